@@ -1,7 +1,18 @@
 cmake_minimum_required(VERSION 3.22)
-project(sprung VERSION 0.1.0 LANGUAGES C CXX)
+project(sprung VERSION 0.2.0 LANGUAGES C CXX)
+# The shared libraries' soname number. Bump it whenever a public struct that callers allocate
+# or read by field (sprModel, sprData, the plugin ABI's structs) changes layout; tests/test_abi.c
+# fails when the recorded layout fingerprint and this number disagree.
+set(SPRUNG_SOVERSION 2)
+
+# Two layers, two libraries:
+#   libsprung         engine/ contact/ actuators/      the simulator: knows no robot, paper or study
+#   libsprung_models  models/ (robots, analysis, the   the source documents' robots and studies,
+#                     studies' CLI commands)           built on libsprung's public headers only
+# and the `sprung` CLI (cli/ + the models' commands in models/cli/).
 
 option(SPRUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPRUNG_TSAN "Build with ThreadSanitizer (the thread tests)" OFF)
 option(SPRUNG_BUILD_TESTS "Build the cmocka test suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPRUNG_BUILD_BENCH "Build the benchmarks (needs MuJoCo for the comparisons)" ${PROJECT_IS_TOP_LEVEL})
 
@@ -18,11 +29,22 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+include(GNUInstallDirs)
+# installed programs find the libraries beside them ($ORIGIN/../lib), wherever the prefix is
+file(RELATIVE_PATH _rel_libdir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${_rel_libdir}")
 
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision only: its float build has a different ABI for btMultiBody
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+pkg_check_modules(BULLET IMPORTED_TARGET bullet-float64)
+if(NOT BULLET_FOUND)
+  message(FATAL_ERROR "sprung needs Bullet built in double precision (pkg-config bullet-float64): "
+                      "install the Debian package libbullet-dev (scripts/deps installs everything)")
+endif()
+pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
+if(NOT LIBXML2_FOUND)
+  message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
+endif()
 
 # MuJoCo, for the comparison benchmarks (bench/) and the MJCF-export test only: never linked
 # into sprung. Debian's CMake config names an include folder that is not installed
@@ -59,39 +81,55 @@ if(SPRUNG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SPRUNG_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
-file(GLOB SPRUNG_SOURCES CONFIGURE_DEPENDS
-  engine/*.c engine/*.cpp contact/*.c actuators/*.c robots/*.c analysis/*.c)
+# the version header (one source for the version: project() above)
+configure_file(include/sprung/version.h.in ${PROJECT_BINARY_DIR}/include/sprung/version.h @ONLY)
 
-# one set of objects, linked into the shared library (the product) and a static library
-# (white-box tests reach internal symbols through it)
-add_library(sprung_obj OBJECT ${SPRUNG_SOURCES})
-target_include_directories(sprung_obj PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/engine)
-target_compile_definitions(sprung_obj PUBLIC _DEFAULT_SOURCE PRIVATE SPRUNG_BUILDING)
-# where spr_data_dir() finds data/gait/*.csv unless $SPRUNG_DATA_DIR says otherwise
-set(SPRUNG_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "Default data directory (holds gait/*.csv)")
-target_compile_definitions(sprung_obj PRIVATE SPRUNG_DATA_DIR="${SPRUNG_DATA_DIR}")
+# ================================================================ layer 1: libsprung
+file(GLOB SPRUNG_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c engine/*.cpp contact/*.c actuators/*.c)
+# one set of objects for the shared library (the product) and a static one (white-box tests
+# reach the engine's internal symbols through it)
+add_library(sprung_obj OBJECT ${SPRUNG_ENGINE_SOURCES})
+target_include_directories(sprung_obj
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/engine)
+target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
-target_link_libraries(sprung_obj PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m pthread)
+target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
 add_library(sprung SHARED $<TARGET_OBJECTS:sprung_obj>)
-target_include_directories(sprung PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(sprung PUBLIC _DEFAULT_SOURCE)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m pthread)
-set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+add_library(sprung::sprung ALIAS sprung)
+target_include_directories(sprung PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
+                                        EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
-target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/engine)
-target_compile_definitions(sprung_static PUBLIC _DEFAULT_SOURCE)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m pthread)
+target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
+                                                ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m Threads::Threads)
 
-# the command-line tool
-file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
+
+# ================================================================ layer 2: libsprung_models
+add_subdirectory(models)
+
+# ================================================================ the command-line tool
+file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c models/cli/*.c)
 add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
+target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(sprung_cli PRIVATE sprung)
+target_link_libraries(sprung_cli PRIVATE sprung_models sprung)
 
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)
@@ -101,3 +139,6 @@ endif()
 if(SPRUNG_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# ================================================================ install and package
+include(cmake/install.cmake)

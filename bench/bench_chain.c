@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   const char* src = argc > 1 && argv[1][0] != '-' ? argv[1] : ".";
   int json = argc > 1 && strcmp(argv[argc - 1], "--json") == 0;
   char path[1024], err[512], cpu[256];
-  snprintf(path, sizeof path, "%s/models/biped7.urdf", src);
+  snprintf(path, sizeof path, "%s/examples/urdf/biped7.urdf", src);
   bench_cpu(cpu, sizeof cpu);
   if (json) printf("{\"cpu\":\"%s\",\"rows\":[", cpu);
   else printf("sprung %s, 7-DOF chain (slider + 2 x 3-joint legs), dt = 1e-4 s, on %s\n", SPRUNG_VERSION_STRING, cpu);

@@ -4,7 +4,7 @@
  *             against MuJoCo's Euler at dt = 5e-5, 1e-4 (the model's default) and 2e-4 s, and
  *             RK4 against RK4 at 1e-4 s; the port validated by peak GRF, bounces and CoM path
  *   scaling   serial chains and binary trees of 7, 15, 31, 63, 127 DOF, Euler at 1e-4 s
- *   accuracy  energy drift of the double pendulum (models/double_pendulum.urdf) over 10 s,
+ *   accuracy  energy drift of the double pendulum (examples/urdf/double_pendulum.urdf) over 10 s,
  *             RK4 and Euler in both engines at the same step
  * Every timing is repeated with the two engines interleaved (sprung, MuJoCo, then MuJoCo,
  * sprung, ...); medians and the min-max spread are printed, and the ratio is taken rep by rep.
@@ -17,7 +17,7 @@
 
 #include "bench_common.h"
 #include "mjcf_export.h"
-#include "sprung/robots.h"
+#include "sprung/models/robots.h"
 #include "sprung/sprung.h"
 
 #ifndef SPRUNG_SOURCE_DIR
@@ -760,7 +760,7 @@ static void accuracy_bench(void) {
   enum { NCFG = sizeof cfg / sizeof cfg[0] };
   AccRow rows[NCFG];
   char path[1024], err[512];
-  snprintf(path, sizeof path, "%s/models/double_pendulum.urdf", g_src);
+  snprintf(path, sizeof path, "%s/examples/urdf/double_pendulum.urdf", g_src);
   for (int i = 0; i < NCFG; i++) {
     AccRow* r = &rows[i];
     r->integrator = cfg[i].in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler";
@@ -801,7 +801,7 @@ static void accuracy_bench(void) {
     pair_close(&p);
   }
   if (g_json) {
-    printf("{\"section\":\"accuracy\",\"model\":\"models/double_pendulum.urdf\",\"duration_s\":%g,\"rows\":[", T);
+    printf("{\"section\":\"accuracy\",\"model\":\"examples/urdf/double_pendulum.urdf\",\"duration_s\":%g,\"rows\":[", T);
     for (int i = 0; i < NCFG; i++) {
       AccRow* r = &rows[i];
       printf("%s{\"integrator\":\"%s\",\"dt\":%g,\"max_drift_sprung_J\":%.4g,\"end_drift_sprung_J\":%.4g,"
@@ -815,7 +815,7 @@ static void accuracy_bench(void) {
     printf("]}\n");
     return;
   }
-  printf("\n4. Accuracy: double pendulum (models/double_pendulum.urdf, released horizontal, E0 = 0 J), 10 s\n");
+  printf("\n4. Accuracy: double pendulum (examples/urdf/double_pendulum.urdf, released horizontal, E0 = 0 J), 10 s\n");
   printf("   %-6s %-7s %-24s %-24s %-20s %-16s\n", "integ.", "dt [s]", "sprung max|dE| (end) J",
          "MuJoCo max|dE| (end) J", "us/step spr / MJ", "us per sim-ms spr / MJ");
   for (int i = 0; i < NCFG; i++) {

@@ -41,21 +41,14 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e);
 int cli_apply_state_edits(sprSpec* s, const ModelEdits* e);
 void cli_model_options_help(FILE* out);
 
-// the commands
+// the engine's commands (cli/)
 int cmd_sim(int argc, char** argv);
 void help_sim(FILE* out);
 int cmd_plugins(int argc, char** argv);
-int cmd_drop(int argc, char** argv);
-int cmd_study(int argc, char** argv);
-int study_seed000(int argc, char** argv);
-int study_seed002(int argc, char** argv);
-int study_seed003(int argc, char** argv);
-void help_study(FILE* out);
-void help_drop(FILE* out);
 void help_plugins(FILE* out);
-int cmd_walk(int argc, char** argv);
-void help_walk(FILE* out);
-int study_seed001(int argc, char** argv);
+// the models layer's commands (models/cli/commands.c): drop, walk, study
+#define CLI_MAX_MODEL_COMMANDS 16
+const CliCommand* cli_model_commands(int* n);
 
 double cli_wall_seconds(void);
 /// Recorders keep parallel columns of samples: make room for sample n in each of cols[0..ncol)

@@ -4,14 +4,22 @@
 
 #include "cli.h"
 
-static const CliCommand kCommands[] = {
+// the engine's commands, then the models layer's (models/cli/commands.c)
+static const CliCommand kEngineCommands[] = {
     {"sim", "simulate a URDF model and write a CSV trace", cmd_sim, help_sim},
     {"plugins", "list actuator plugins, or show one plugin's parameters", cmd_plugins, help_plugins},
-    {"drop", "drop a BioBiped robot and print seed 003's rebound metrics", cmd_drop, help_drop},
-    {"walk", "walk or run the seed 001 standard man with a compliant hip, knee or ankle", cmd_walk, help_walk},
-    {"study", "rerun a source document's tables and figures (seed003, ...)", cmd_study, help_study},
 };
-static const int kNCommands = (int)(sizeof kCommands / sizeof kCommands[0]);
+#define NENGINE ((int)(sizeof kEngineCommands / sizeof kEngineCommands[0]))
+static CliCommand kCommands[NENGINE + CLI_MAX_MODEL_COMMANDS];
+static int kNCommands;
+
+static void collect_commands(void) {
+  kNCommands = 0;
+  for (int i = 0; i < NENGINE; i++) kCommands[kNCommands++] = kEngineCommands[i];
+  int n = 0;
+  const CliCommand* more = cli_model_commands(&n);
+  for (int i = 0; i < n && i < CLI_MAX_MODEL_COMMANDS; i++) kCommands[kNCommands++] = more[i];
+}
 
 static void usage(FILE* out) {
   fprintf(out,
@@ -26,6 +34,7 @@ static void usage(FILE* out) {
 }
 
 int main(int argc, char** argv) {
+  collect_commands();
   if (argc < 2) {
     usage(stderr);
     return CLI_USAGE;

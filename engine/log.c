@@ -8,6 +8,9 @@ static sprLogFn g_log_fn = NULL;
 static void* g_log_user = NULL;
 static sprLogLevel g_log_level = SPR_LOG_WARNING;
 
+int spr_version(void) { return SPRUNG_VERSION; }
+const char* spr_version_string(void) { return SPRUNG_VERSION_STRING; }
+
 const char* spr_status_string(sprStatus status) {
   switch (status) {
     case SPR_OK: return "ok";

@@ -3,7 +3,7 @@
  * Run: drop_sweep */
 #include <stdio.h>
 
-#include <sprung/robots.h>
+#include <sprung/models/robots.h>
 
 int main(void) {
   const double heights[] = {0.05, 0.10, 0.20, 0.40};

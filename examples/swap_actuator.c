@@ -3,7 +3,7 @@
  *
  *   usage: swap_actuator PLUGIN.so [MODEL.urdf]
  *
- * The model (default models/bsea_pendulum.urdf) must have a "bsea" actuator; it is replaced by
+ * The model (default examples/urdf/bsea_pendulum.urdf) must have a "bsea" actuator; it is replaced by
  * the plugin's actuator with the same joint and the same parameter values (by name). Exit code
  * 0 when the two runs agree to 1e-9 rad. */
 #include <math.h>
@@ -14,7 +14,7 @@
 #include "sprung/sprung.h"
 
 #ifndef SPRUNG_MODELS_DIR
-#define SPRUNG_MODELS_DIR "models"
+#define SPRUNG_MODELS_DIR "examples/urdf"
 #endif
 
 enum { NSTEP_MAX = 400000 };

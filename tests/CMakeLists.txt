@@ -7,10 +7,10 @@ function(sprung_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_compile_options(${name} PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
-  target_compile_definitions(${name} PRIVATE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  target_compile_definitions(${name} PRIVATE _DEFAULT_SOURCE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SPRUNG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE sprung_static PkgConfig::CMOCKA)
+  target_link_libraries(${name} PRIVATE sprung_models_static sprung_static PkgConfig::CMOCKA)
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)

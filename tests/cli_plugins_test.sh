@@ -4,7 +4,7 @@
 set -u
 bin=$1
 src=$2
-model="$src/models/bsea_pendulum.urdf"
+model="$src/examples/urdf/bsea_pendulum.urdf"
 
 . "$(dirname "$0")/cli_lib.sh"
 

@@ -12,22 +12,22 @@ trap 'rm -rf "$tmp"' EXIT
 expect 0 "usage: sprung COMMAND" -- --help
 expect 0 "--duration" -- sim --help
 expect 2 "unknown command 'fly'" -- fly
-expect 2 "unknown option '--bogus'" -- sim "$src/models/double_pendulum.urdf" --bogus
+expect 2 "unknown option '--bogus'" -- sim "$src/examples/urdf/double_pendulum.urdf" --bogus
 expect 2 "needs a model file" -- sim
-expect 2 "positive, finite time step" -- sim "$src/models/double_pendulum.urdf" --dt 0
-expect 2 "positive, finite time step" -- sim "$src/models/double_pendulum.urdf" --dt -1e-3
-expect 2 "not a number" -- sim "$src/models/double_pendulum.urdf" --dt abc
-expect 2 "unknown (euler, rk4)" -- sim "$src/models/double_pendulum.urdf" --integrator leapfrog
+expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt 0
+expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt -1e-3
+expect 2 "not a number" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt abc
+expect 2 "unknown (euler, rk4)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
 expect 1 "cannot open" -- sim "$tmp/none.urdf"
-expect 2 "no coordinate named 'knee'" -- sim "$src/models/double_pendulum.urdf" --set knee.q=1
-expect 0 "residual" -- sim "$src/models/double_pendulum.urdf" --duration 0.1 --set shoulder.q=-10deg --out "$tmp/t.csv"
+expect 2 "no coordinate named 'knee'" -- sim "$src/examples/urdf/double_pendulum.urdf" --set knee.q=1
+expect 0 "residual" -- sim "$src/examples/urdf/double_pendulum.urdf" --duration 0.1 --set shoulder.q=-10deg --out "$tmp/t.csv"
 head -1 "$tmp/t.csv" | grep -q '^t,q:shoulder,q:elbow,qd:shoulder,qd:elbow,com_x' && echo "ok: trace header" || { echo "FAIL: trace header"; fails=$((fails+1)); }
 # --set took effect: the first row starts at -10 degrees
 awk -F, 'NR==2 { if ($2 > -0.17454 && $2 < -0.17452) exit 0; else exit 1 }' "$tmp/t.csv" && echo "ok: --set" || { echo "FAIL: --set"; fails=$((fails+1)); }
-expect 0 "4 contacts" -- sim "$src/models/biped7.urdf" --duration 0.05 --contact-param mu_k=0.5 --contact-param friction=coulomb
-expect 2 "unknown contact parameter 'muk'" -- sim "$src/models/biped7.urdf" --contact-param muk=0.5
-expect 2 "mu_s (0.8) must be >= mu_k (0.9)" -- sim "$src/models/biped7.urdf" --contact-param mu_k=0.9
-expect 2 "the model has no contacts" -- sim "$src/models/double_pendulum.urdf" --contact-param k=1e4
+expect 0 "4 contacts" -- sim "$src/examples/urdf/biped7.urdf" --duration 0.05 --contact-param mu_k=0.5 --contact-param friction=coulomb
+expect 2 "unknown contact parameter 'muk'" -- sim "$src/examples/urdf/biped7.urdf" --contact-param muk=0.5
+expect 2 "mu_s (0.8) must be >= mu_k (0.9)" -- sim "$src/examples/urdf/biped7.urdf" --contact-param mu_k=0.9
+expect 2 "the model has no contacts" -- sim "$src/examples/urdf/double_pendulum.urdf" --contact-param k=1e4
 printf '<robot name="x"><link name="a">' > "$tmp/bad.urdf"
 expect 1 "bad.urdf:1: malformed XML" -- sim "$tmp/bad.urdf"
 

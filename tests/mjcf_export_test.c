@@ -10,7 +10,7 @@
 
 #include "fixtures.h"
 #include "mjcf_export.h"
-#include "sprung/robots.h"
+#include "sprung/models/robots.h"
 
 #ifndef SPRUNG_SOURCE_DIR
 #define SPRUNG_SOURCE_DIR "."
@@ -200,7 +200,7 @@ static void test_tree_every_root(void** state) {
 static void test_bsea_pendulum(void** state) {
   (void)state;
   char err[512];
-  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/bsea_pendulum.urdf", err, sizeof err);
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/bsea_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   Pair p;
   pair_open(&p, fx_compile(s));
@@ -245,7 +245,7 @@ static void test_biobiped_in_air(void** state) {
 static void test_double_pendulum_motion(void** state) {
   (void)state;
   char err[512];
-  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/double_pendulum.urdf", err, sizeof err);
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   fx_set_dt(s, 1e-3, SPR_INTEGRATOR_RK4);
   Pair p;

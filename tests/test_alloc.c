@@ -9,7 +9,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/robots.h"
+#include "sprung/models/robots.h"
 
 #ifndef SPRUNG_ALLOC_SKIP
 extern void* __libc_malloc(size_t n);
@@ -76,7 +76,7 @@ static void test_interposer_counts(void** state) {
   // and inside shared libraries: libxml2 parsing a URDF allocates through our malloc
   char err[256];
   count_start();
-  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/double_pendulum.urdf", err, sizeof err);
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   count_stop();
   assert_non_null(s);
   assert_true(g_allocs > 20);

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/robots.h"
+#include "sprung/models/robots.h"
 
 static sprDropResult drop(sprBioBipedVariant v, double h, double scale, int set) {
   sprBioBipedParams p = spr_biobiped_default(v);

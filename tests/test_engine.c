@@ -179,7 +179,7 @@ static void test_pendulum_period(void** state) {
 
 static sprModel* double_pendulum(sprIntegrator in, double dt) {
   char err[512];
-  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/double_pendulum.urdf", err, sizeof err);
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   fx_set_dt(s, dt, in);
   sprModel* m = fx_compile(s);
@@ -645,11 +645,11 @@ static void sine_motion(double t, void* user, double* q, double* qd, double* qdd
 static double prescribed_run(double h, int check) {
   Sine sine = {0.4, 5.0};
   char err[512];
-  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/double_pendulum.urdf", err, sizeof err);
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   fx_set_dt(s, h, SPR_INTEGRATOR_RK4);
   assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "shoulder"), sine_motion, &sine), SPR_OK);
   sprModel* m = fx_compile(s);
-  sprSpec* s2 = spr_urdf_load(SPRUNG_SOURCE_DIR "/models/double_pendulum.urdf", err, sizeof err);
+  sprSpec* s2 = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   fx_set_dt(s2, h, SPR_INTEGRATOR_RK4);
   sprModel* m2 = fx_compile(s2);
   spr_spec_free(s);

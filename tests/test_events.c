@@ -5,8 +5,8 @@
 
 #include "fixtures.h"
 #include "sprung/events.h"
-#include "sprung/gait.h"
-#include "sprung/quasi.h"
+#include "sprung/models/gait.h"
+#include "sprung/models/quasi.h"
 #include "internal.h"
 
 static const double G = 9.81;

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/robots.h"
+#include "sprung/models/robots.h"
 
 typedef struct {
   sprBioBipedVariant v;

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/standard_man.h"
+#include "sprung/models/standard_man.h"
 
 #define DEG (M_PI / 180.0)
 

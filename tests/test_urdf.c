@@ -62,7 +62,7 @@ static void test_sample_models_load(void** state) {
   const char* files[] = {"double_pendulum.urdf", "biped7.urdf"};
   for (int i = 0; i < 2; i++) {
     char path[512], err[1024];
-    snprintf(path, sizeof path, "%s/models/%s", SPRUNG_SOURCE_DIR, files[i]);
+    snprintf(path, sizeof path, "%s/examples/urdf/%s", SPRUNG_SOURCE_DIR, files[i]);
     sprSpec* s = spr_urdf_load(path, err, sizeof err);
     if (!s) fail_msg("%s", err);
     sprModel* m = spr_compile(s, err, sizeof err);

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/quasi.h"
-#include "sprung/walkers.h"
+#include "sprung/models/quasi.h"
+#include "sprung/models/walkers.h"
 
 #define DEG (M_PI / 180.0)
 

@@ -6,6 +6,8 @@
 
 #include <stddef.h>
 
+#include "sprung/version.h" /* generated: build/include/sprung, or the installed include/sprung */
+
 #ifdef __cplusplus
 #define SPR_EXTERN_C extern "C"
 #else
@@ -18,10 +20,11 @@
 #define SPR_API SPR_EXTERN_C
 #endif
 
-#define SPRUNG_VERSION_MAJOR 0
-#define SPRUNG_VERSION_MINOR 1
-#define SPRUNG_VERSION_PATCH 0
-#define SPRUNG_VERSION_STRING "0.1.0"
+/// The version of the library actually loaded, as SPRUNG_VERSION encodes it
+/// (MAJOR * 10000 + MINOR * 100 + PATCH); compare with the header's SPRUNG_VERSION.
+SPR_API int spr_version(void);
+/// The same as a string, e.g. "0.2.0".
+SPR_API const char* spr_version_string(void);
 
 /// Unset or invalid index.
 #define SPR_NONE (-1)

@@ -70,6 +70,12 @@ SPR_API sprStatus spr_bias_forces(const sprModel* m, sprData* d, double* bias);
 /// armature included, contact and actuator forces not.
 SPR_API sprStatus spr_inverse_dynamics(const sprModel* m, sprData* d, const double* qdd, double* tau);
 
+/// Mechanical stiffness an actuator renders at the current state of d: K_ij = -d tau_i / d q_j
+/// with its internal state, the joint velocities and the time held (central differences of its
+/// compute() over the joint positions, step 1e-6 rad or m). K is njoint x njoint, row-major (at
+/// most 2 x 2). A plugin whose reference reads the live state (a closure over d) sees it held too.
+SPR_API sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int actuator, double* K);
+
 /// A time step small enough for the model's stiffest element, with the reason (which element,
 /// its natural frequency) written into why (if not NULL). Used when opt.timestep is 0.
 SPR_API double spr_suggest_timestep(const sprModel* m, char* why, size_t whysz);

@@ -1,0 +1,33 @@
+# `cmake --install`: both libraries, their headers, the CLI, the data the robots read, the
+# example plugin, a CMake package (find_package(sprung) -> sprung::sprung, sprung::models)
+# and pkg-config files (sprung.pc, sprung_models.pc).
+include(CMakePackageConfigHelpers)
+set(SPRUNG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sprung)
+
+install(TARGETS sprung sprung_models EXPORT sprungTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS sprung_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sprung DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/include/sprung/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sprung)
+install(DIRECTORY data/gait DESTINATION ${CMAKE_INSTALL_DATADIR}/sprung/data)
+install(DIRECTORY examples/urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/sprung)
+if(TARGET my_bsea)
+  # the example user plugin: built-in plugins live inside libsprung; this one shows a .so
+  install(TARGETS my_bsea LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sprung/plugins)
+endif()
+
+install(EXPORT sprungTargets NAMESPACE sprung:: DESTINATION ${SPRUNG_CMAKE_DIR})
+configure_package_config_file(cmake/sprungConfig.cmake.in ${PROJECT_BINARY_DIR}/sprungConfig.cmake
+                              INSTALL_DESTINATION ${SPRUNG_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/sprungConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/sprungConfig.cmake ${PROJECT_BINARY_DIR}/sprungConfigVersion.cmake
+        DESTINATION ${SPRUNG_CMAKE_DIR})
+
+foreach(pc sprung sprung_models)
+  configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -1,0 +1,55 @@
+/* sprung — engine/act_stiffness.c: the stiffness an actuator renders at a state (sprung.h),
+ * by central differences of its compute() over the joint positions. */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int a, double* K) {
+  if (!m || !d || !K || a < 0 || a >= m->nact) return SPR_ERR_INVALID;
+  sprStatus st = spr__ensure(m, d);
+  if (st != SPR_OK) return st;
+  const sprActuatorPlugin* p = m->act_plugin[a];
+  const struct sprModelPriv* mp = m->priv;
+  enum { MAXC = 64 };
+  if (p->ncoord > MAXC || p->nstate > MAXC) return SPR_ERR_INVALID;
+  double q[SPR_ACT_MAXJOINT], qd[SPR_ACT_MAXJOINT], xdd[MAXC], sd[MAXC];
+  sprActuatorIO io;
+  memset(&io, 0, sizeof io);
+  io.t = d->time;
+  io.njoint = m->act_njoint[a];
+  io.joint = &mp->act_jinfo[SPR_ACT_MAXJOINT * a];
+  for (int k = 0; k < io.njoint; k++) {
+    int j = m->act_joint[SPR_ACT_MAXJOINT * a + k];
+    q[k] = d->q[m->jnt_qadr[j]];
+    qd[k] = d->qd[m->jnt_dadr[j]];
+  }
+  io.q = q;
+  io.qd = qd;
+  io.p = m->act_param + m->act_paramadr[a];
+  io.table = mp->act_table[a];
+  io.ntable = mp->act_ntable[a];
+  io.ref = mp->act_ref[a];
+  io.ref_user = mp->act_ref_user[a];
+  io.x = d->x + m->act_xadr[a];
+  io.xd = d->xd + m->act_xadr[a];
+  io.s = d->s + m->act_sadr[a];
+  io.xdd = xdd; // scratch: the data's derivatives are not touched
+  io.sd = sd;
+  sprActuatorTelemetry tp, tm;
+  const double eps = 1e-6;
+  for (int j = 0; j < io.njoint; j++) {
+    const double keep = q[j];
+    q[j] = keep + eps;
+    memset(&tp, 0, sizeof tp);
+    io.out = &tp;
+    p->compute(&io);
+    q[j] = keep - eps;
+    memset(&tm, 0, sizeof tm);
+    io.out = &tm;
+    p->compute(&io);
+    q[j] = keep;
+    for (int i = 0; i < io.njoint; i++) K[i * io.njoint + j] = -(tp.tau[i] - tm.tau[i]) / (2 * eps);
+  }
+  return SPR_OK;
+}

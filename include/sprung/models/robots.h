@@ -1,0 +1,95 @@
+/* sprung — robots.h: builders for the robots the seed documents study. A builder writes into
+ * a spec with the public API and returns the names it created, so callers never guess.
+ * SPDX-License-Identifier: MIT */
+#ifndef SPRUNG_ROBOTS_H
+#define SPRUNG_ROBOTS_H
+
+#include "../contact.h"
+#include "drop.h"
+#include "../spec.h"
+
+// ---------------------------------------------------------------- BioBiped drop robots (seed 003)
+
+typedef enum sprBioBipedVariant {
+  SPR_BIOBIPED_STIFF = 0,     ///< stiff geared motors (RE 30 + GP 32 C 66:1) in every joint
+  SPR_BIOBIPED_BSEA = 1,      ///< b-SEA in every joint (87 N m/rad times stiffness_scale)
+  SPR_BIOBIPED_BIOBIPED1 = 2, ///< b-SEA hip, VAS/PL knee, SOL/TA ankle tendons
+} sprBioBipedVariant;
+
+/// Segment data and settings. Fill with spr_biobiped_default(); every field is documented in
+/// robots/README.md with its origin (assumed, derived or calibrated).
+typedef struct sprBioBipedParams {
+  sprBioBipedVariant variant;
+  double stiffness_scale;  ///< b-SEA stiffness multiplier (Table III: 1, 5, 10, 20)
+  int tendon_set;          ///< 1 or 2 (seed 003 section III.C)
+  double height;           ///< drop height: lowest foot point above the ground at t = 0, m
+  double q_hip, q_knee, q_ankle; ///< initial joint angles, rad (seed 003: 10, -25, -14 deg)
+  double mass_scale;       ///< calibrated: scales every segment mass and inertia
+  double contact_share;    ///< calibrated: fraction of Table I's k and lambda given to each contact point
+  double m_trunk, m_thigh, m_shank, m_foot;   ///< kg (before mass_scale)
+  double l_thigh, l_shank;                    ///< m, joint to joint
+  double c_thigh, c_shank;                    ///< m, COM below the proximal joint
+  double foot_heel, foot_toe, foot_height;    ///< m: heel behind / toe ahead of the ankle, sole below it
+  double hip_width;                           ///< m, half distance between the hips
+  double kp_joint, kd_joint;                  ///< joint-space PD gains, N m/rad and N m s/rad (z^2 k_motor)
+  double bsea_k;                              ///< N m/rad, b-SEA stiffness before stiffness_scale
+  double bsea_ratio;                          ///< elastic transmission between a b-SEA's gearbox and its joint
+  double gear_ratio, J_rotor, J_gear;         ///< motor and gearbox (RE 30 + GP 32 C)
+  double rated, limit;                        ///< N m: gearbox rating (6) and short-term limit (12)
+  sprContactParams contact;                   ///< per contact point (Table I times contact_share)
+} sprBioBipedParams;
+
+/// Names the builder used (joints: hip_l, knee_l, ankle_l, hip_r, ...; root "guide").
+typedef struct sprBioBiped {
+  sprJointGroup groups[3]; ///< hip, knee and ankle joint groups for the drop analyzer
+  int ngroups;
+} sprBioBiped;
+
+SPR_API sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant);
+/// Parse "stiff", "bsea" or "biobiped1". SPR_ERR_INVALID for anything else.
+SPR_API sprStatus spr_biobiped_variant(const char* name, sprBioBipedVariant* out);
+SPR_API const char* spr_biobiped_variant_name(sprBioBipedVariant v);
+/// Build the robot into an empty spec: bodies, joints, contacts, actuators with motor setpoints
+/// that hold the initial configuration against gravity, and the root placed so the lowest foot
+/// point is `height` above the ground. Errors (a bad height, set or multiplier) name the field.
+SPR_API sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped* out, char* err, size_t errsz);
+
+/// Called once before the first step and after every step of a run (e.g. to record a trace).
+typedef void (*sprStepHook)(const sprModel* m, sprData* d, void* user);
+
+/// How long a drop runs. Fill with spr_drop_options_default(): until settled or 3 s.
+typedef struct sprDropOptions {
+  double t_max;           ///< s, time limit (<= 60)
+  double stop_above;      ///< stop as soon as a gearbox torque exceeds this, N m (INFINITY: never)
+  int stop_after_bounces; ///< stop once this many bounces are complete (0: never)
+  sprStepHook hook;       ///< sees every state (may be NULL)
+  void* user;
+} sprDropOptions;
+
+SPR_API sprDropOptions spr_drop_options_default(void);
+/// Drop the robot and measure it: simulate until the motion settles or an option stops it.
+/// Returns SPR_ERR_DIVERGED with a message naming time and joint if the state blows up.
+SPR_API sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* opt, sprDropResult* out,
+                                    char* err, size_t errsz);
+/// Largest drop height in [lo, hi] (m) at which no gearbox peak exceeds `limit` (N m), by
+/// bisection to `tol` (m). Returns lo if lo already exceeds it and hi if hi does not. Each trial
+/// runs through its first two bounces (the peaks come from the first impacts) or until the limit
+/// is exceeded.
+SPR_API sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit, double lo, double hi,
+                                               double tol, double* height, char* err, size_t errsz);
+
+/// The calibration targets and outcome: the stiff robot's peak GRF and first flight phase at 5,
+/// 10 and 15 cm (seed 003 Table II) against mass_scale and contact_share.
+typedef struct sprBioBipedCalibration {
+  double mass_scale, contact_share;   ///< the fitted values
+  double rms;                         ///< RMS relative error over the six targets
+  double grf[3], flight[3];           ///< sprung's values at the fit, N and s
+  double grf_paper[3], flight_paper[3];
+  int evaluations;                    ///< drops simulated
+} sprBioBipedCalibration;
+
+/// Fit mass_scale and contact_share (Nelder-Mead on their logarithms, starting from p's values)
+/// so the stiff robot matches Table II's peak GRF and flight phase. Other fields of p are kept.
+SPR_API sprStatus spr_biobiped_calibrate(const sprBioBipedParams* p, sprBioBipedCalibration* out, char* err, size_t errsz);
+
+#endif

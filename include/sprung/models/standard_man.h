@@ -1,0 +1,238 @@
+/* sprung — standard_man.h: the 70 kg, 1.72 m "standard man" biped of seed 001 walking and
+ * running by human joint-angle profiles, with a compliant element in series with the hip, knee
+ * or ankle (robots/standard_man.c; the model, its data and its sign conventions are documented
+ * in robots/README.md).
+ *
+ * Three parts:
+ *   gait profiles   hip flexion, knee flexion and ankle dorsiflexion over one gait cycle, from
+ *                   the 8-harmonic Fourier fits or the sampled tables of data/gait/ (read at run
+ *                   time), smooth and periodic, with analytic first and second derivatives
+ *   the builder     trunk on a wall (x and z only), two legs of thigh, shank and foot, a
+ *                   compliant element K1 (the `spring` plugin on a prismatic joint) in series
+ *                   with one joint kind, heel and toe contact spheres on the `standard_man` ground
+ *   the walk run    motion input (joint angles prescribed exactly, hybrid dynamics) or torque
+ *                   input (the torques recorded in motion input replayed), and the metrics of
+ *                   seed 001: CoM speed, distance, joint torque and power peaks at impact, the
+ *                   compliant elements' deflection, the energy ledger
+ *
+ * Sign conventions (the data's, kept by the model's joint axes): hip flexion, knee flexion and
+ * ankle dorsiflexion are positive. With x forward and z up the hip and the ankle rotate about
+ * -y and the knee about +y, so the joint coordinate equals the data angle, and the sole's
+ * pitch (toe up positive) is hip - knee + ankle. Model II's "sole parallel to the ground"
+ * (seed 001 eq. 8, written there with one common rotation sense for all joints) is therefore
+ * ankle = knee - hip in the data's convention.
+ * SPDX-License-Identifier: MIT */
+#ifndef SPRUNG_STANDARD_MAN_H
+#define SPRUNG_STANDARD_MAN_H
+
+#include "../model.h"
+#include "robots.h"
+#include "../spec.h"
+
+// ---------------------------------------------------------------- data directory
+
+/// The data directory (holding gait/*.csv): $SPRUNG_DATA_DIR if set; else, for an installed
+/// libsprung_models, <prefix>/share/sprung/data found beside the library itself; else the one
+/// compiled in (the source tree's data/). The string is static; thread-safe.
+SPR_API const char* spr_data_dir(void);
+
+// ---------------------------------------------------------------- gait profiles
+
+typedef enum sprGait {
+  SPR_GAIT_WALK = 0, ///< Winter normal-cadence walking, 1.325 m/s, stride 1.1396 s
+  SPR_GAIT_RUN = 1,  ///< Fukuchi 2017 mean of 3 subjects, 3.5 m/s (stride time of subject P01, 0.7335 s)
+} sprGait;
+
+typedef enum sprGaitSource {
+  SPR_GAIT_FOURIER = 0, ///< the 8-harmonic Fourier fits (fourier_coefficients_joint_angles.csv)
+  SPR_GAIT_TABLE = 1,   ///< the sampled table, through a periodic cubic spline
+} sprGaitSource;
+
+/// Joint of a profile.
+enum { SPR_GAIT_HIP = 0, SPR_GAIT_KNEE = 1, SPR_GAIT_ANKLE = 2 };
+
+typedef struct sprGaitProfile sprGaitProfile;
+
+/// Parse "walk"/"run" and "fourier"/"table"; SPR_ERR_INVALID for anything else.
+SPR_API sprStatus spr_gait_parse(const char* name, sprGait* out);
+SPR_API sprStatus spr_gait_source_parse(const char* name, sprGaitSource* out);
+SPR_API const char* spr_gait_name(sprGait g);
+
+/// Load a built-in profile from data_dir (NULL: spr_data_dir()). NULL on failure with a message
+/// naming the file and line (missing file, missing column or row, a bad number, a gap in a
+/// table, a non-periodic end).
+SPR_API sprGaitProfile* spr_gait_profile_load(const char* data_dir, sprGait gait, sprGaitSource source, char* err,
+                                              size_t errsz);
+/// Load a user table: a CSV with a column pct_gc (percent of the gait cycle, 0 = foot strike,
+/// uniformly spaced from 0) and hip, knee and ankle columns in degrees, named as in the built-in
+/// table of `gait` or simply hip_deg, knee_deg, ankle_deg. The table covers one cycle: it ends
+/// one step before 100 % (the cycle wraps) or at 100 % with the 0 % values repeated (within
+/// 0.05 deg). A gap (a step different from the first) is an error, and so is a non-periodic end:
+/// a second difference across the wrap more than three times (+ 0.5 deg) the largest one inside
+/// the table away from its first and last samples.
+/// period is the stride time, s (> 0); speed the data's speed, m/s (only reported).
+SPR_API sprGaitProfile* spr_gait_profile_load_table(const char* path, sprGait gait, double period, double speed,
+                                                    char* err, size_t errsz);
+SPR_API void spr_gait_profile_free(sprGaitProfile* g);
+/// Stride time (s) and the data's walking or running speed (m/s).
+SPR_API double spr_gait_profile_period(const sprGaitProfile* g);
+SPR_API double spr_gait_profile_speed(const sprGaitProfile* g);
+/// Set the stride time (s, > 0).
+SPR_API sprStatus spr_gait_profile_set_period(sprGaitProfile* g, double period);
+/// Angle (rad) and its first and second derivatives with respect to the phase phi (cycles;
+/// 0 = foot strike, periodic with period 1) of joint SPR_GAIT_HIP, _KNEE or _ANKLE.
+SPR_API void spr_gait_profile_eval(const sprGaitProfile* g, int joint, double phi, double* q, double* dq, double* ddq);
+/// Samples of a table profile (0 for a Fourier profile); sample i is at phi = i / n.
+SPR_API int spr_gait_profile_nsamples(const sprGaitProfile* g);
+/// The fit's stated largest reconstruction error on the samples, degrees (the CSV's
+/// max_err_deg); NAN for a table profile.
+SPR_API double spr_gait_profile_fit_error(const sprGaitProfile* g, int joint);
+/// Where the profile came from, e.g. "fourier_coefficients_joint_angles.csv (walk_winter)".
+SPR_API const char* spr_gait_profile_source(const sprGaitProfile* g);
+
+// ---------------------------------------------------------------- the robot
+
+/// The stiffness values of seed 001 (N/m): Ka rigid, Kb = 686,700 (1 mm under the 70 kg
+/// weight), Kc = 87,500 (8 mm), Kd = Kc / 3, Ke = Kc / 5; and the damping of eq. 7 (N s/m).
+#define SPR_SM_KA INFINITY
+#define SPR_SM_KB 686700.0
+#define SPR_SM_KC 87500.0
+#define SPR_SM_KD 29166.67
+#define SPR_SM_KE 17500.0
+#define SPR_SM_DAMPING 1113.7
+
+typedef enum sprSmModel {
+  SPR_SM_MODEL_I = 1,  ///< the human ankle profile
+  SPR_SM_MODEL_II = 2, ///< the sole kept parallel to the ground: ankle = knee - hip
+} sprSmModel;
+
+/// Where the compliant element goes (both legs); the other joints are rigid.
+typedef enum sprSmJoint { SPR_SM_NONE = -1, SPR_SM_HIP = 0, SPR_SM_KNEE = 1, SPR_SM_ANKLE = 2 } sprSmJoint;
+
+typedef enum sprSmSegments {
+  SPR_SM_WINTER = 0, ///< Winter Table 4.1 (set A_Winter of the planar model parameters)
+  SPR_SM_DELEVA = 1, ///< de Leva 1996 male (set B_deLeva)
+} sprSmSegments;
+
+typedef enum sprSmDrive {
+  SPR_SM_MOTION = 0, ///< the six revolute joints follow the profile exactly (spr_spec_set_prescribed)
+  SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
+} sprSmDrive;
+
+/// Fill with spr_standard_man_default(); every field and its origin: robots/README.md.
+typedef struct sprStandardManParams {
+  const char* data_dir;      ///< NULL: spr_data_dir()
+  sprSmSegments segments;
+  sprGait gait;
+  sprGaitSource source;
+  const char* table;         ///< a user profile table (see spr_gait_profile_load_table), else NULL
+  double period;             ///< stride time, s; 0: the data set's
+  sprSmModel model;
+  sprSmJoint compliance;     ///< SPR_SM_NONE: all joints rigid
+  double stiffness;          ///< K1, N/m, > 0; INFINITY (SPR_SM_KA) = rigid: no prismatic joint
+  double damping;            ///< K1's damping, N s/m (SPR_SM_DAMPING)
+  sprSmDrive drive;
+  double housing_mass;       ///< kg: the joint housing between K1 and the revolute, taken out of the proximal segment
+  double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
+  sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
+  double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
+} sprStandardManParams;
+
+typedef struct sprStandardMan sprStandardMan;
+
+SPR_API sprStandardManParams spr_standard_man_default(void);
+/// Parse a stiffness: Ka, Kb, Kc, Kd, Ke or a number in N/m (units allowed: 87.5N/mm). Ka and
+/// "inf" give INFINITY; zero, negative and non-numbers are SPR_ERR_INVALID with a message.
+SPR_API sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_t errsz);
+/// Parse "hip", "knee", "ankle", "none"; "I"/"1", "II"/"2"; "winter", "deleva"; "motion", "torque".
+SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
+SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
+SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
+SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
+SPR_API const char* spr_sm_joint_name(sprSmJoint j);
+
+/// Build the robot into an empty spec. Bodies (13): trunk, and per leg (suffix _r, _l) a hip,
+/// knee and ankle housing, thigh, shank and foot; with the ground they are seed 001's 14.
+/// Joints: root "wall" (planar x-z), per leg K1_hip, K1_knee, K1_ankle (prismatic where
+/// compliant, else fixed) and the revolutes hip, knee, ankle. Contacts heel_r, toe_r, heel_l,
+/// toe_l. The root is placed so the lowest contact sphere just touches the ground at t = 0,
+/// moving forward so that contact point does not slip. The returned object holds the profile
+/// the prescribed joints follow: it must outlive every model compiled from the spec.
+/// NULL on failure with a message (a bad parameter names the field, bad data the file and line).
+SPR_API sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p, char* err, size_t errsz);
+SPR_API void spr_standard_man_free(sprStandardMan* sm);
+SPR_API const sprGaitProfile* spr_standard_man_profile(const sprStandardMan* sm);
+/// The input angle of a revolute joint (side 0 right, 1 left, half a cycle behind; joint
+/// SPR_GAIT_HIP/KNEE/ANKLE) at time t: out = (rad, rad/s, rad/s^2), Model II's ankle included.
+SPR_API void spr_standard_man_reference(const sprStandardMan* sm, int side, int joint, double t, double out[3]);
+/// Names: "hip_r", "knee_l", ...; the prismatic joint "K1_knee_r"; its spring actuator the same.
+SPR_API const char* spr_standard_man_joint(int side, int joint);
+/// Segment data as read (kg, m, m, kg m^2): index 0 trunk, 1 thigh, 2 shank, 3 foot.
+typedef struct sprSmSegment {
+  double mass, length, com_x, com_z, inertia;
+} sprSmSegment;
+SPR_API sprSmSegment spr_standard_man_segment(const sprStandardMan* sm, int segment);
+/// Hip height standing upright (m): sole to hip joint.
+SPR_API double spr_standard_man_standing_height(const sprStandardMan* sm);
+
+// ---------------------------------------------------------------- the walk run
+
+/// The joint torques of a motion-input run, one row per step: hip_r, knee_r, ankle_r, hip_l,
+/// knee_l, ankle_l (N m), the force each step was taken with.
+typedef struct sprWalkTorques {
+  double dt;
+  long n;
+  double* tau; ///< (n x 6)
+} sprWalkTorques;
+SPR_API void spr_walk_torques_free(sprWalkTorques* t);
+
+/// Fill with spr_walk_options_default().
+typedef struct sprWalkOptions {
+  double duration;       ///< s (default 10)
+  double fall_height;    ///< m: the run falls when the hip joints drop below this (default 0.6 x standing)
+  double impact_window;  ///< s after each touchdown in which the impact peaks are taken (default 0.05)
+  double skip;           ///< s: touchdowns before this time are not counted; < 0 (default) = one gait cycle
+  double drift_limit;    ///< rad: torque input's "drifted" threshold (default 5 deg)
+  sprWalkTorques* record;         ///< motion: if not NULL, receives the torques (free with spr_walk_torques_free)
+  const sprWalkTorques* replay;   ///< torque: the torques to replay (NULL: a motion run first records them)
+  sprStepHook hook;      ///< sees the initial state and every step (may be NULL)
+  void* user;
+} sprWalkOptions;
+
+typedef struct sprWalkResult {
+  int fell;                ///< 1 if the run fell (message says when and how low)
+  char message[200];
+  double t_end;            ///< s
+  long steps;
+  double dt;               ///< s
+  double distance;         ///< m: CoM x at t_end minus at t = 0
+  double mean_speed;       ///< m/s: distance / t_end
+  double steady_speed;     ///< m/s: CoM x travelled after the first gait cycle / the time since
+  double hip_height_min, hip_height_mean; ///< m
+  int nimpact;             ///< touchdowns counted (after skip)
+  double impact_torque[3]; ///< N m: per joint (hip, knee, ankle), the largest |torque| of the
+                           ///< touching-down leg within impact_window of any counted touchdown
+  double impact_power[3];  ///< W: the same for |torque x joint angular velocity|
+  double impact_torque_mean[3], impact_power_mean[3]; ///< the mean over touchdowns of each one's peak
+  double peak_torque[3], peak_power[3]; ///< the largest over the whole run after skip, both legs
+  double work_positive;    ///< J: the joint actuators' positive work, both legs, after skip
+  double defl_min, defl_max, defl_rms; ///< m: the compliant elements (extension +, compression -); 0 if rigid
+  double spring_force_max; ///< N: the largest compressive K1 force (elastic + damping)
+  double tracking_error;   ///< motion: largest |qdd - prescribed qdd| (rad/s^2), i.e. round-off
+  double tracking_angle;   ///< motion: largest |q - profile q| of the revolute joints (rad)
+  double drift_rms[3], drift_max[3]; ///< torque: joint angle minus the input profile, rad, both legs
+  double t_drift;          ///< torque: first time a joint is drift_limit off its input (NAN if never)
+  double slip_distance;    ///< m: how far the contact points slid while carrying load (both feet)
+  sprEnergy energy;        ///< the ledger at t_end
+  double wall_seconds, us_per_step;
+} sprWalkResult;
+
+SPR_API sprWalkOptions spr_walk_options_default(void);
+/// Build the robot from p, run it for opt->duration (or until it falls) and measure it. In
+/// torque drive the torques come from opt->replay or, if NULL, from a motion-input run of the
+/// same robot done first. Returns SPR_OK also when the robot falls (out->fell, out->message);
+/// errors (bad parameters, data, divergence) with a message.
+SPR_API sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOptions* opt, sprWalkResult* out,
+                                        char* err, size_t errsz);
+
+#endif

@@ -1,0 +1,257 @@
+/* sprung — cli/cmd_drop.c: `sprung drop` drops a BioBiped robot and prints seed 003's metrics. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "models_cli.h"
+#include "sprung/models/plot.h"
+#include "record.h"
+#include "sprung/models/robots.h"
+
+void help_drop(FILE* out) {
+  fputs("usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
+        "\n"
+        "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
+        "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
+        "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
+        "phase, peak gearbox torque tau_e,M and joint torque tau_e,J per joint, peak GRF.\n"
+        "\n"
+        "  --robot NAME              biobiped1 (the BioBiped1-class drop robot; default)\n"
+        "  --variant V               stiff, bsea or biobiped1 (default bsea)\n"
+        "  --height H                drop height, m (units allowed: 15cm)\n"
+        "  --stiffness-scale X       b-SEA stiffness multiplier (default 1; Table III uses 1, 5, 10, 20)\n"
+        "  --tendon-set 1|2          BioBiped1 tendon setting (default 1)\n"
+        "  --critical                also find the critical height (largest H with every gearbox\n"
+        "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
+        "  --t-max S                 time limit, s (default 3)\n"
+        "  --trace FILE.csv          write the run (every step, or --every N)\n"
+        "  --every N                 trace decimation (default 10)\n"
+        "  --plot FILE.svg           ankle angle, torques and GRF against time\n"
+        "  --json                    print the metrics as JSON\n",
+        out);
+}
+
+static void print_table(const sprBioBipedParams* p, const sprDropResult* r) {
+  printf("bounce  E-restit.  hop      clearance  duty    flight   tau_e,M ank knee hip       (tau_e,J ank knee hip)    GRF total / one leg\n");
+  printf("        [%%]        [m]      [m]        [%%]     [ms]     [N m]                      [N m]                     [N]\n");
+  static const char* const ord[] = {"1st", "2nd", "3rd", "4th", "5th", "6th", "7th", "8th"};
+  for (int i = 0; i < r->nbounce; i++) {
+    const sprDropBounce* b = &r->bounce[i];
+    printf("%-7s %-10.2f %-8.3f %-10.3f %-7.2f %-8.0f %6.2f %6.2f %6.2f        (%6.2f %6.2f %6.2f)   %7.1f / %.1f\n",
+           i < 8 ? ord[i] : "...", 100 * b->energy_restitution, b->hopping_height, b->ground_clearance,
+           100 * b->duty_factor, 1e3 * b->flight_time, b->peak_gearbox[2], b->peak_gearbox[1], b->peak_gearbox[0],
+           b->peak_joint[2], b->peak_joint[1], b->peak_joint[0], b->peak_grf, b->peak_grf_leg);
+  }
+  if (r->nbounce == 0) printf("(no bounce: the robot did not leave the ground after the first touchdown)\n");
+  printf("\nwhole run: peak gearbox torque ankle %.2f, knee %.2f, hip %.2f N m; peak joint torque ankle %.2f, knee %.2f, hip %.2f N m; peak GRF %.1f N\n",
+         r->peak_gearbox[2], r->peak_gearbox[1], r->peak_gearbox[0], r->peak_joint[2], r->peak_joint[1], r->peak_joint[0],
+         r->peak_grf);
+  printf("gearbox rating %.0f N m: %s; short-term limit %.0f N m: %s\n", p->rated,
+         r->max_gearbox > p->rated ? "EXCEEDED" : "not exceeded", p->limit,
+         r->max_gearbox > p->limit ? "EXCEEDED" : "not exceeded");
+  printf("bounces %d; first touchdown at %.3f s; %s at %.3f s; CoM at rest %.4f m (start %.4f m)\n", r->nbounce,
+         r->t_first_touchdown, r->settled ? "settled" : "time limit", r->t_end, r->z_rest, r->z_com0);
+}
+
+static void print_json(const sprBioBipedParams* p, const sprDropResult* r, double critical) {
+  static const char* const g[3] = {"hip", "knee", "ankle"};
+  printf("{\"variant\":\"%s\",\"height\":%.6g,\"stiffness_scale\":%.6g,\"tendon_set\":%d,\"bounces\":[",
+         spr_biobiped_variant_name(p->variant), p->height, p->stiffness_scale, p->tendon_set);
+  for (int i = 0; i < r->nbounce; i++) {
+    const sprDropBounce* b = &r->bounce[i];
+    const double v[] = {b->energy_restitution, b->hopping_height, b->ground_clearance, b->duty_factor, b->flight_time,
+                        b->peak_grf, b->peak_grf_leg};
+    const char* const k[] = {"energy_restitution", "hopping_height", "ground_clearance", "duty_factor", "flight_time",
+                             "peak_grf", "peak_grf_leg"};
+    printf("%s{", i ? "," : "");
+    for (int j = 0; j < 7; j++) {
+      printf("%s\"%s\":", j ? "," : "", k[j]);
+      cli_json_num(stdout, v[j]);
+    }
+    for (int t = 0; t < 2; t++) {
+      printf(",\"%s\":{", t ? "tau_joint" : "tau_gearbox");
+      for (int j = 2; j >= 0; j--) {
+        printf("%s\"%s\":", j < 2 ? "," : "", g[j]);
+        cli_json_num(stdout, t ? b->peak_joint[j] : b->peak_gearbox[j]);
+      }
+      putchar('}');
+    }
+    putchar('}');
+  }
+  printf("],\"peak_gearbox\":{");
+  for (int j = 2; j >= 0; j--) {
+    printf("%s\"%s\":", j < 2 ? "," : "", g[j]);
+    cli_json_num(stdout, r->peak_gearbox[j]);
+  }
+  printf("},\"peak_grf\":");
+  cli_json_num(stdout, r->peak_grf);
+  printf(",\"peak_grf_leg\":");
+  cli_json_num(stdout, r->peak_grf_leg);
+  printf(",\"over_rated\":%s,\"over_limit\":%s,\"settled\":%s,\"t_end\":", r->max_gearbox > p->rated ? "true" : "false",
+         r->max_gearbox > p->limit ? "true" : "false", r->settled ? "true" : "false");
+  cli_json_num(stdout, r->t_end);
+  printf(",\"z_rest\":");
+  cli_json_num(stdout, r->z_rest);
+  if (!isnan(critical)) {
+    printf(",\"critical_height\":");
+    cli_json_num(stdout, critical);
+  }
+  puts("}");
+}
+
+static int write_plot(const char* path, const char* title, DropRecord* r) {
+  sprSeries angle[6] = {{"ankle q", r->t, r->q[2], r->n, 0, 1}, {"ankle q_d", r->t, r->q_set[2], r->n, 1, 1},
+                        {"knee q", r->t, r->q[1], r->n, 0, 2},  {"knee q_d", r->t, r->q_set[1], r->n, 1, 2},
+                        {"hip q", r->t, r->q[0], r->n, 0, 3},   {"hip q_d", r->t, r->q_set[0], r->n, 1, 3}};
+  sprSeries torq[6] = {{"ankle tau_e,M", r->t, r->tm[2], r->n, 0, 1}, {"ankle tau_e,J", r->t, r->tj[2], r->n, 1, 1},
+                       {"knee tau_e,M", r->t, r->tm[1], r->n, 0, 2},  {"knee tau_e,J", r->t, r->tj[1], r->n, 1, 2},
+                       {"hip tau_e,M", r->t, r->tm[0], r->n, 0, 3},   {"hip tau_e,J", r->t, r->tj[0], r->n, 1, 3}};
+  sprSeries grf[1] = {{"GRF (both legs)", r->t, r->grf, r->n, 0, 0}};
+  sprPanel panels[3] = {{"joint angles (left leg): actual q, setpoint q_d dashed", "t [s]", "q [rad]", angle, 6},
+                        {"gearbox (solid) and joint (dashed) torques", "t [s]", "torque [N m]", torq, 6},
+                        {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
+  return spr_plot_svg(path, title, panels, 3) == SPR_OK ? 0 : -1;
+}
+
+int cmd_drop(int argc, char** argv) {
+  sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
+  int have_height = 0, json = 0, critical = 0, every = 10;
+  double t_max = 3.0, scale = 1.0;
+  int set = 1;
+  const char *trace = NULL, *plot = NULL;
+  for (int i = 1; i < argc; i++) {
+    const char* o = argv[i];
+    const char* v = NULL;
+    if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+      help_drop(stdout);
+      return CLI_OK;
+    } else if (!strcmp(o, "--robot")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (strcmp(v, "biobiped1") != 0) {
+        cli_error("--robot '%s' is unknown (the drop robots are the BioBiped1-class ones: biobiped1)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--variant")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      sprBioBipedVariant var;
+      if (spr_biobiped_variant(v, &var) != SPR_OK) {
+        cli_error("--variant '%s' is unknown (stiff, bsea, biobiped1)", v);
+        return CLI_USAGE;
+      }
+      p.variant = var;
+    } else if (!strcmp(o, "--height")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "m", &p.height)) return CLI_USAGE;
+      have_height = 1;
+    } else if (!strcmp(o, "--stiffness-scale")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "", &scale)) return CLI_USAGE;
+    } else if (!strcmp(o, "--tendon-set")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (strcmp(v, "1") && strcmp(v, "2")) {
+        cli_error("--tendon-set must be 1 or 2 (got '%s')", v);
+        return CLI_USAGE;
+      }
+      set = atoi(v);
+    } else if (!strcmp(o, "--t-max")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
+    } else if (!strcmp(o, "--trace")) {
+      if (!(trace = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(o, "--every")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      every = atoi(v);
+      if (every < 1) {
+        cli_error("--every needs a positive integer (got '%s')", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--plot")) {
+      if (!(plot = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(o, "--json")) {
+      json = 1;
+    } else if (!strcmp(o, "--critical")) {
+      critical = 1;
+    } else {
+      cli_error("unknown option '%s' (see `sprung drop --help`)", o);
+      return CLI_USAGE;
+    }
+  }
+  if (!have_height) {
+    cli_error("drop needs --height H (see `sprung drop --help`)");
+    return CLI_USAGE;
+  }
+  p.stiffness_scale = scale;
+  p.tendon_set = set;
+  if (!(scale > 0)) {
+    cli_error("--stiffness-scale must be positive (got %g)", scale);
+    return CLI_USAGE;
+  }
+  if (!(p.height >= 0) || p.height > 5) {
+    cli_error("--height must be between 0 and 5 m (got %g m)", p.height);
+    return CLI_USAGE;
+  }
+  if (!(t_max > 0) || t_max > 60) {
+    cli_error("--t-max must be in (0, 60] s (got %g s)", t_max);
+    return CLI_USAGE;
+  }
+  DropRecord rec;
+  memset(&rec, 0, sizeof rec);
+  rec.every = every;
+  char err[512];
+  if (trace) {
+    // the trace needs the compiled model: open it lazily in a first hook call
+    sprSpec* s = spr_spec_new();
+    sprBioBiped bb;
+    sprModel* m = NULL;
+    if (spr_biobiped_build(s, &p, &bb, err, sizeof err) != SPR_OK || !(m = spr_compile(s, err, sizeof err))) {
+      cli_error("%s", err);
+      spr_spec_free(s);
+      return CLI_FAIL;
+    }
+    spr_spec_free(s);
+    rec.trace = spr_trace_open(m, trace, err, sizeof err);
+    spr_model_free(m);
+    if (!rec.trace) {
+      cli_error("%s", err);
+      return CLI_FAIL;
+    }
+  }
+  sprDropResult r;
+  sprDropOptions o = spr_drop_options_default();
+  o.t_max = t_max;
+  o.hook = drop_record_hook;
+  o.user = &rec;
+  sprStatus st = spr_biobiped_drop(&p, &o, &r, err, sizeof err);
+  int rc = CLI_OK;
+  if (spr_trace_close(rec.trace) != SPR_OK) {
+    cli_error("writing %s failed", trace);
+    rc = CLI_FAIL;
+  }
+  if (st != SPR_OK) {
+    cli_error("%s", err);
+    rc = CLI_FAIL;
+  } else {
+    double hc = NAN;
+    if (critical && spr_biobiped_critical_height(&p, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
+      cli_error("%s", err);
+      rc = CLI_FAIL;
+    }
+    if (json) {
+      print_json(&p, &r, hc);
+    } else {
+      printf("BioBiped drop test: %s robot", spr_biobiped_variant_name(p.variant));
+      if (p.variant == SPR_BIOBIPED_BSEA) printf(" (b-SEA %g x %g N m/rad)", p.stiffness_scale, p.bsea_k);
+      if (p.variant == SPR_BIOBIPED_BIOBIPED1) printf(" (tendon set %d)", p.tendon_set);
+      printf(", dropped from %.3f m\n\n", p.height);
+      print_table(&p, &r);
+      if (critical) printf("critical height (every gearbox peak <= %.0f N m): %.3f m\n", p.limit, hc);
+    }
+    if (plot) {
+      char title[128];
+      snprintf(title, sizeof title, "%s robot dropped from %.2f m", spr_biobiped_variant_name(p.variant), p.height);
+      if (write_plot(plot, title, &rec)) {
+        cli_error("writing %s failed", plot);
+        rc = CLI_FAIL;
+      }
+    }
+  }
+  drop_record_free(&rec);
+  return rc;
+}

@@ -1,0 +1,365 @@
+/* sprung — cli/cmd_walk.c: `sprung walk` runs the standard-man biped of seed 001 walking or
+ * running, with a compliant hip, knee or ankle, in motion or torque input, and prints seed 001's
+ * metrics. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "models_cli.h"
+#include "sprung/models/plot.h"
+#include "sprung/models/standard_man.h"
+#include "walk_record.h"
+
+void help_walk(FILE* out) {
+  fputs("usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
+        "                   [--compliance hip|knee|ankle|none] [--stiffness Ka|Kb|Kc|Kd|Ke|VALUE] [options]\n"
+        "\n"
+        "Run the 70 kg, 1.72 m standard-man biped of seed 001 (trunk on a wall: x and z only) by\n"
+        "human joint-angle profiles, the left leg half a cycle behind the right, and print the mean\n"
+        "CoM forward speed, the distance travelled, the joint torque and power peaks at ground impact,\n"
+        "the compliant elements' deflection and the energy ledger.\n"
+        "\n"
+        "  --gait walk|run           Winter walking (1.325 m/s) or Fukuchi 2017 running (3.5 m/s); default walk\n"
+        "  --model I|II              I: human ankle profile; II: sole parallel to the ground (ankle =\n"
+        "                            knee - hip); default I\n"
+        "  --mode motion|torque      motion: the joint angles are prescribed exactly and the torques\n"
+        "                            computed; torque: those torques replayed as inputs; default motion\n"
+        "  --compliance LOC          where K1 goes (both legs): hip, knee, ankle or none; default none\n"
+        "  --stiffness K             K1: Ka (rigid), Kb 686700, Kc 87500, Kd 29166.67, Ke 17500 N/m,\n"
+        "                            or a value (units allowed: 87.5N/mm); default Kc with a location\n"
+        "  --damping C               K1's damping, N s/m (default 1113.7, seed 001 eq. 7)\n"
+        "  --duration S              simulated time, s (default 10)\n"
+        "  --segments winter|deleva  segment data (default winter: Winter Table 4.1)\n"
+        "  --profile fourier|table   the 8-harmonic Fourier fits (default) or the sampled table\n"
+        "  --table FILE.csv          a user profile table (pct_gc, hip, knee, ankle in degrees)\n"
+        "  --period S                stride time, s (default the data set's)\n"
+        "  --dt S|auto               time step, s (default 1e-4 walking, 5e-5 running; auto =\n"
+        "                            the step spr_suggest_timestep gives, 2.5e-5 s)\n"
+        "  --contact-param KEY=VAL   change the ground contact (k, c, mu_k, mu_s, v_trans, ...)\n"
+        "  --data DIR                data directory holding gait/*.csv (default: $SPRUNG_DATA_DIR,\n"
+        "                            else next to the executable, else the source tree's data/)\n"
+        "  --trace FILE.csv          write the run every --every seconds (default 0.01)\n"
+        "  --every S                 sampling interval of --trace and --plot, s\n"
+        "  --plot FILE.svg           CoM speed, joint angles against their input, torques, GRF\n"
+        "  --json                    print the metrics as JSON\n"
+        "\n"
+        "A run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
+        "measured and exits with status 1.\n",
+        out);
+}
+
+static const char* kname(double k) {
+  if (!isfinite(k)) return "Ka";
+  if (k == SPR_SM_KB) return "Kb";
+  if (k == SPR_SM_KC) return "Kc";
+  if (k == SPR_SM_KD) return "Kd";
+  if (k == SPR_SM_KE) return "Ke";
+  return "";
+}
+
+static void print_text(const sprStandardManParams* p, const sprWalkResult* r, double mass, double standing) {
+  static const char* const jn[3] = {"hip", "knee", "ankle"};
+  printf("standard man (%s segments, %.2f kg), %s (%s), Model %s, %s input\n",
+         p->segments == SPR_SM_DELEVA ? "de Leva" : "Winter", mass, p->gait == SPR_GAIT_RUN ? "running" : "walking",
+         p->table ? p->table : p->source == SPR_GAIT_TABLE ? "table, periodic spline" : "Fourier fit",
+         p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion");
+  if (p->compliance == SPR_SM_NONE || !isfinite(p->stiffness))
+    printf("K1: none (all joints rigid)\n");
+  else
+    printf("K1: %s (both legs), %.6g N/m %s, damping %.6g N s/m; the other joints rigid\n",
+           spr_sm_joint_name(p->compliance), p->stiffness, kname(p->stiffness), p->damping);
+  printf("time step %g s (semi-implicit Euler); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt, r->t_end,
+         r->wall_seconds, r->us_per_step);
+  printf("mean CoM forward speed   %.3f m/s (after the first gait cycle %.3f m/s)\n", r->mean_speed, r->steady_speed);
+  printf("distance travelled       %.3f m in %.3f s\n", r->distance, r->t_end);
+  printf("hip height               mean %.3f m, lowest %.3f m (standing %.3f m)\n", r->hip_height_mean,
+         r->hip_height_min, standing);
+  printf("\nat ground impact (%d touchdowns; 50 ms after each, touching-down leg)\n", r->nimpact);
+  printf("                         %10s %10s %10s\n", jn[0], jn[1], jn[2]);
+  printf("  peak torque  [N m]     %10.1f %10.1f %10.1f\n", r->impact_torque[0], r->impact_torque[1], r->impact_torque[2]);
+  printf("  mean of peaks [N m]    %10.1f %10.1f %10.1f\n", r->impact_torque_mean[0], r->impact_torque_mean[1],
+         r->impact_torque_mean[2]);
+  printf("  peak power   [W]       %10.1f %10.1f %10.1f\n", r->impact_power[0], r->impact_power[1], r->impact_power[2]);
+  printf("  mean of peaks [W]      %10.1f %10.1f %10.1f\n", r->impact_power_mean[0], r->impact_power_mean[1],
+         r->impact_power_mean[2]);
+  printf("whole run (after the first cycle)\n");
+  printf("  peak torque  [N m]     %10.1f %10.1f %10.1f\n", r->peak_torque[0], r->peak_torque[1], r->peak_torque[2]);
+  printf("  peak power   [W]       %10.1f %10.1f %10.1f\n", r->peak_power[0], r->peak_power[1], r->peak_power[2]);
+  printf("  positive joint work    %.1f J (cost of transport %.3f)\n", r->work_positive,
+         r->distance > 0 ? r->work_positive / (mass * 9.81 * r->distance) : NAN);
+  if (p->compliance != SPR_SM_NONE && isfinite(p->stiffness))
+    printf("\nK1 deflection            min %.2f mm, max %.2f mm, rms %.2f mm; largest compressive force %.0f N\n",
+           1e3 * r->defl_min, 1e3 * r->defl_max, 1e3 * r->defl_rms, r->spring_force_max);
+  printf("contact points slid      %.3f m while loaded (both feet)\n", r->slip_distance);
+  if (p->drive == SPR_SM_MOTION)
+    printf("\ntracking (motion input)  largest |qdd - prescribed qdd| %.3g rad/s^2, largest angle error %.3g rad\n",
+           r->tracking_error, r->tracking_angle);
+  else {
+    printf("\ndrift (torque input)     joint angle minus input, rms / max [deg]: hip %.2f / %.2f, knee %.2f / %.2f, "
+           "ankle %.2f / %.2f\n",
+           r->drift_rms[0] * 180 / M_PI, r->drift_max[0] * 180 / M_PI, r->drift_rms[1] * 180 / M_PI,
+           r->drift_max[1] * 180 / M_PI, r->drift_rms[2] * 180 / M_PI, r->drift_max[2] * 180 / M_PI);
+    if (isnan(r->t_drift)) printf("                         no joint drifted 5 deg off its input\n");
+    else printf("                         a joint first drifted 5 deg off its input at t = %.3f s\n", r->t_drift);
+  }
+  const sprEnergy* e = &r->energy;
+  printf("\nenergy ledger [J]        kinetic %.1f, gravity %.1f, elastic %.1f (ground %.2f, K1 %.2f)\n", e->kinetic,
+         e->gravity, e->elastic, e->elastic_ground, e->elastic_actuator);
+  printf("                         work in %.1f (joint drives), dissipated %.1f (ground %.1f, K1 dampers %.1f)\n",
+         e->work_in, e->dissipated, e->dissipated_ground, e->dissipated_actuator);
+  printf("                         E - E0 - W_in + W_diss = %.3g (%.2g %% of the work in)\n", e->residual,
+         100 * fabs(e->residual) / fmax(fabs(e->work_in), 1e-12));
+}
+
+static void print_json(const sprStandardManParams* p, const sprWalkResult* r) {
+  printf("{\"gait\":\"%s\",\"model\":\"%s\",\"mode\":\"%s\",\"compliance\":\"%s\",", spr_gait_name(p->gait),
+         p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion",
+         spr_sm_joint_name(p->compliance));
+  if (isfinite(p->stiffness)) printf("\"stiffness\":%.9g,", p->stiffness);
+  else printf("\"stiffness\":null,");
+  printf("\"damping\":%.9g,\"dt\":%.6g,\"t_end\":%.6g,\"fell\":%s,\"message\":\"%s\",", p->damping, r->dt, r->t_end,
+         r->fell ? "true" : "false", r->message);
+  printf("\"mean_speed\":%.6g,\"steady_speed\":%.6g,\"distance\":%.6g,\"hip_height_mean\":%.6g,\"hip_height_min\":%.6g,",
+         r->mean_speed, isnan(r->steady_speed) ? 0 : r->steady_speed, r->distance,
+         isnan(r->hip_height_mean) ? 0 : r->hip_height_mean, isnan(r->hip_height_min) ? 0 : r->hip_height_min);
+  printf("\"impacts\":%d,", r->nimpact);
+  static const char* const jn[3] = {"hip", "knee", "ankle"};
+  const double* arr[6] = {r->impact_torque, r->impact_power, r->impact_torque_mean, r->impact_power_mean,
+                          r->peak_torque, r->peak_power};
+  static const char* const an[6] = {"impact_torque", "impact_power", "impact_torque_mean", "impact_power_mean",
+                                    "peak_torque", "peak_power"};
+  for (int a = 0; a < 6; a++) {
+    printf("\"%s\":{", an[a]);
+    for (int k = 0; k < 3; k++) printf("%s\"%s\":%.6g", k ? "," : "", jn[k], arr[a][k]);
+    printf("},");
+  }
+  printf("\"work_positive\":%.6g,\"deflection\":{\"min\":%.6g,\"max\":%.6g,\"rms\":%.6g},\"spring_force_max\":%.6g,",
+         r->work_positive, r->defl_min, r->defl_max, r->defl_rms, r->spring_force_max);
+  printf("\"slip_distance\":%.6g,", r->slip_distance);
+  if (p->drive == SPR_SM_MOTION) {
+    printf("\"tracking_error\":%.6g,\"tracking_angle\":%.6g,", r->tracking_error, r->tracking_angle);
+  } else {
+    printf("\"drift_rms\":{\"hip\":%.6g,\"knee\":%.6g,\"ankle\":%.6g},\"drift_max\":{\"hip\":%.6g,\"knee\":%.6g,\"ankle\":%.6g},",
+           r->drift_rms[0], r->drift_rms[1], r->drift_rms[2], r->drift_max[0], r->drift_max[1], r->drift_max[2]);
+    if (isnan(r->t_drift)) printf("\"t_drift\":null,");
+    else printf("\"t_drift\":%.6g,", r->t_drift);
+  }
+  const sprEnergy* e = &r->energy;
+  printf("\"energy\":{\"kinetic\":%.6g,\"gravity\":%.6g,\"elastic\":%.6g,\"work_in\":%.6g,\"dissipated\":%.6g,"
+         "\"dissipated_ground\":%.6g,\"dissipated_actuator\":%.6g,\"residual\":%.6g},",
+         e->kinetic, e->gravity, e->elastic, e->work_in, e->dissipated, e->dissipated_ground, e->dissipated_actuator,
+         e->residual);
+  printf("\"us_per_step\":%.4g,\"steps\":%ld}\n", r->us_per_step, r->steps);
+}
+
+static int write_plot(const char* path, const char* title, WalkRecord* r, double period) {
+  double* avg = malloc((size_t)(r->n > 0 ? r->n : 1) * sizeof(double));
+  if (!avg) return -1;
+  int w = r->n > 1 ? (int)floor(period / (r->t[1] - r->t[0]) + 0.5) : 1;
+  walk_moving_average(r->vcom_x, r->n, w, avg);
+  sprSeries sp[2] = {{"CoM vx", r->t, r->vcom_x, r->n, 0, 1}, {"mean over a stride", r->t, avg, r->n, 1, 2}};
+  sprSeries ang[6] = {{"hip", r->t, r->q[0], r->n, 0, 1},   {"hip input", r->t, r->q_ref[0], r->n, 1, 1},
+                      {"knee", r->t, r->q[1], r->n, 0, 2},  {"knee input", r->t, r->q_ref[1], r->n, 1, 2},
+                      {"ankle", r->t, r->q[2], r->n, 0, 3}, {"ankle input", r->t, r->q_ref[2], r->n, 1, 3}};
+  sprSeries tq[3] = {{"hip", r->t, r->tau[0], r->n, 0, 1}, {"knee", r->t, r->tau[1], r->n, 0, 2},
+                     {"ankle", r->t, r->tau[2], r->n, 0, 3}};
+  sprSeries grf[1] = {{"GRF (both feet)", r->t, r->grf, r->n, 0, 0}};
+  sprPanel panels[4] = {{"CoM forward speed", "t [s]", "v [m/s]", sp, 2},
+                        {"right leg joint angles (dashed: input profile)", "t [s]", "q [rad]", ang, 6},
+                        {"right leg joint torques", "t [s]", "torque [N m]", tq, 3},
+                        {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
+  sprStatus st = spr_plot_svg(path, title, panels, 4);
+  free(avg);
+  return st == SPR_OK ? 0 : -1;
+}
+
+int cmd_walk(int argc, char** argv) {
+  sprStandardManParams p = spr_standard_man_default();
+  sprWalkOptions o = spr_walk_options_default();
+  int json = 0, have_k = 0;
+  double every = 0.01;
+  const char *trace = NULL, *plot = NULL, *data = NULL;
+  const char* cparam[32];
+  int ncparam = 0;
+  char msg[512];
+  for (int i = 1; i < argc; i++) {
+    const char* a = argv[i];
+    const char* v = NULL;
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      help_walk(stdout);
+      return CLI_OK;
+    } else if (!strcmp(a, "--json")) {
+      json = 1;
+      continue;
+    }
+    if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    if (!strcmp(a, "--gait")) {
+      if (spr_gait_parse(v, &p.gait) != SPR_OK) {
+        cli_error("--gait '%s' is unknown (walk, run)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--model")) {
+      if (spr_sm_model_parse(v, &p.model) != SPR_OK) {
+        cli_error("--model '%s' is unknown (I, II)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--mode")) {
+      if (spr_sm_drive_parse(v, &p.drive) != SPR_OK) {
+        cli_error("--mode '%s' is unknown (motion, torque)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--compliance")) {
+      if (spr_sm_joint_parse(v, &p.compliance) != SPR_OK) {
+        cli_error("--compliance '%s' is unknown (hip, knee, ankle, none)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--stiffness")) {
+      if (spr_sm_stiffness_parse(v, &p.stiffness, msg, sizeof msg) != SPR_OK) {
+        cli_error("--stiffness: %s", msg);
+        return CLI_USAGE;
+      }
+      have_k = 1;
+    } else if (!strcmp(a, "--damping")) {
+      if (cli_number(a, v, "N*s/m", &p.damping)) return CLI_USAGE;
+    } else if (!strcmp(a, "--duration")) {
+      if (cli_number(a, v, "s", &o.duration)) return CLI_USAGE;
+    } else if (!strcmp(a, "--segments")) {
+      if (spr_sm_segments_parse(v, &p.segments) != SPR_OK) {
+        cli_error("--segments '%s' is unknown (winter, deleva)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--profile")) {
+      if (spr_gait_source_parse(v, &p.source) != SPR_OK) {
+        cli_error("--profile '%s' is unknown (fourier, table)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--table")) {
+      p.table = v;
+    } else if (!strcmp(a, "--period")) {
+      if (cli_number(a, v, "s", &p.period)) return CLI_USAGE;
+    } else if (!strcmp(a, "--dt")) {
+      if (!strcmp(v, "auto")) p.timestep = -1;
+      else if (cli_number(a, v, "s", &p.timestep)) return CLI_USAGE;
+      else if (!(p.timestep > 0) || p.timestep > 1e-2) {
+        cli_error("--dt must be in (0, 0.01] s or auto (got %g s)", p.timestep);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--contact-param")) {
+      if (ncparam == 32) {
+        cli_error("too many --contact-param options");
+        return CLI_USAGE;
+      }
+      cparam[ncparam++] = v;
+    } else if (!strcmp(a, "--data")) {
+      data = v;
+    } else if (!strcmp(a, "--trace")) {
+      trace = v;
+    } else if (!strcmp(a, "--every")) {
+      if (cli_number(a, v, "s", &every)) return CLI_USAGE;
+    } else if (!strcmp(a, "--plot")) {
+      plot = v;
+    } else {
+      cli_error("unknown option '%s' (see `sprung walk --help`)", a);
+      return CLI_USAGE;
+    }
+  }
+  if (p.compliance != SPR_SM_NONE && !have_k) p.stiffness = SPR_SM_KC;
+  if (p.compliance == SPR_SM_NONE && have_k && isfinite(p.stiffness)) {
+    cli_error("--stiffness %g N/m needs --compliance hip, knee or ankle", p.stiffness);
+    return CLI_USAGE;
+  }
+  if (!(o.duration > 0) || o.duration > 600) {
+    cli_error("--duration must be in (0, 600] s (got %g s)", o.duration);
+    return CLI_USAGE;
+  }
+  if (!(every > 0)) {
+    cli_error("--every must be positive (got %g s)", every);
+    return CLI_USAGE;
+  }
+  if (!(p.damping >= 0)) {
+    cli_error("--damping must not be negative (got %g N s/m)", p.damping);
+    return CLI_USAGE;
+  }
+  if (!(p.period >= 0)) {
+    cli_error("--period must be positive (got %g s)", p.period);
+    return CLI_USAGE;
+  }
+  for (int c = 0; c < ncparam; c++) {
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", cparam[c]);
+    char* eq = strchr(buf, '=');
+    if (!eq) {
+      cli_error("--contact-param '%s': expected KEY=VALUE", cparam[c]);
+      return CLI_USAGE;
+    }
+    *eq = 0;
+    if (spr_contact_params_set(&p.contact, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
+        spr_contact_params_check(&p.contact, msg, sizeof msg) != SPR_OK) {
+      cli_error("--contact-param '%s': %s", cparam[c], msg);
+      return CLI_USAGE;
+    }
+  }
+  p.data_dir = cli_data_dir(data, argv[0]);
+
+  // the robot once more, for its reference angles and numbers (the run builds its own)
+  sprSpec* s = spr_spec_new();
+  sprStandardMan* sm = spr_standard_man_build(s, &p, msg, sizeof msg);
+  sprModel* m = sm ? spr_compile(s, msg, sizeof msg) : NULL;
+  spr_spec_free(s);
+  if (!m) {
+    cli_error("%s", msg);
+    spr_standard_man_free(sm);
+    return CLI_FAIL;
+  }
+  const double mass = m->total_mass, standing = spr_standard_man_standing_height(sm);
+  const double period = spr_gait_profile_period(spr_standard_man_profile(sm));
+  spr_model_free(m);
+
+  WalkRecord rec;
+  memset(&rec, 0, sizeof rec);
+  rec.every_s = every;
+  rec.trace_path = trace;
+  rec.ref = sm;
+  if (trace || plot) {
+    o.hook = walk_record_hook;
+    o.user = &rec;
+  }
+  sprWalkResult r;
+  sprStatus st = spr_standard_man_walk(&p, &o, &r, msg, sizeof msg);
+  int rc = CLI_OK;
+  if (st != SPR_OK) {
+    cli_error("%s", msg);
+    rc = CLI_FAIL;
+  } else {
+    if (json) print_json(&p, &r);
+    else print_text(&p, &r, mass, standing);
+    if (r.fell) {
+      cli_error("%s", r.message);
+      rc = CLI_FAIL;
+    } else if (r.message[0]) {
+      fprintf(stderr, "sprung: %s\n", r.message);
+    }
+  }
+  if (rec.failed) {
+    cli_error("%s", rec.err);
+    rc = CLI_FAIL;
+  }
+  if (rec.trace && spr_trace_close(rec.trace) != SPR_OK) {
+    cli_error("writing %s failed", trace);
+    rc = CLI_FAIL;
+  }
+  rec.trace = NULL;
+  if (st == SPR_OK && plot) {
+    char title[160];
+    snprintf(title, sizeof title, "standard man %s, Model %s, %s input, K1 %s %s", spr_gait_name(p.gait),
+             p.model == SPR_SM_MODEL_II ? "II" : "I", p.drive == SPR_SM_TORQUE ? "torque" : "motion",
+             spr_sm_joint_name(p.compliance), isfinite(p.stiffness) ? kname(p.stiffness) : "rigid");
+    if (write_plot(plot, title, &rec, period)) {
+      cli_error("writing %s failed", plot);
+      rc = CLI_FAIL;
+    }
+  }
+  walk_record_free(&rec);
+  spr_standard_man_free(sm);
+  return rc;
+}

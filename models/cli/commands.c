@@ -1,0 +1,13 @@
+/* sprung — models/cli/commands.c: the commands the models layer adds to `sprung`. */
+#include "models_cli.h"
+
+static const CliCommand kModelCommands[] = {
+    {"drop", "drop a BioBiped robot and print seed 003's rebound metrics", cmd_drop, help_drop},
+    {"walk", "walk or run the seed 001 standard man with a compliant hip, knee or ankle", cmd_walk, help_walk},
+    {"study", "rerun a source document's tables and figures (seed003, ...)", cmd_study, help_study},
+};
+
+const CliCommand* cli_model_commands(int* n) {
+  *n = (int)(sizeof kModelCommands / sizeof kModelCommands[0]);
+  return kModelCommands;
+}

@@ -1,0 +1,722 @@
+/* sprung — cli/study_seed001.c: `sprung study seed001` reruns seed 001's cross analysis: the
+ * compliant element K1 at the hip, knee or ankle (both legs) with stiffness Ka..Ke, walking and
+ * running, Model I and II, in motion input (and the motion-input torques replayed as torque
+ * input); prints the tables behind Figs. 7-10 beside the values the seed reports, checks its
+ * three findings, shows the sensitivity to the (unpublished) contact stiffness, and draws the
+ * figures. Runs are independent and spread over --jobs worker threads. */
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "models_cli.h"
+#include "sprung/models/plot.h"
+#include "sprung/models/standard_man.h"
+#include "walk_record.h"
+
+enum { GROUP_CROSS = 0, GROUP_CONTACT = 1 };
+static const double kStiff[5] = {SPR_SM_KA, SPR_SM_KB, SPR_SM_KC, SPR_SM_KD, SPR_SM_KE};
+static const char* const kStiffName[5] = {"Ka", "Kb", "Kc", "Kd", "Ke"};
+static const char* const kJoint[3] = {"hip", "knee", "ankle"};
+
+typedef struct {
+  int group;
+  sprGait gait;
+  sprSmModel model;
+  sprSmJoint loc; // SPR_SM_NONE with ik = 0: rigid
+  int ik;         // index in kStiff
+  double contact_k;
+  int record;     // keep the time series
+  // results
+  sprStatus st;
+  char err[256];
+  sprWalkResult mo, tq;
+  WalkRecord rec, trec;
+} Run;
+
+typedef struct {
+  Run* runs;
+  int n, next, done;
+  const char* data;
+  double duration;
+  int progress;
+  pthread_mutex_t lock;
+} Queue;
+
+static double g_contact_k0; // the preset's normal stiffness
+
+static void run_one(Run* r, const char* data, double duration) {
+  sprStandardManParams p = spr_standard_man_default();
+  p.data_dir = data;
+  p.gait = r->gait;
+  p.model = r->model;
+  p.compliance = r->loc;
+  p.stiffness = kStiff[r->ik];
+  p.contact.k = r->contact_k;
+  sprWalkOptions o = spr_walk_options_default();
+  o.duration = duration;
+  sprWalkTorques tor = {0, 0, NULL};
+  o.record = &tor;
+  sprSpec* s = NULL;
+  sprStandardMan* sm = NULL;
+  if (r->record) {
+    // the robot's reference angles for the recorded input profile
+    s = spr_spec_new();
+    sm = spr_standard_man_build(s, &p, r->err, sizeof r->err);
+    spr_spec_free(s);
+    if (!sm) {
+      r->st = SPR_ERR_INVALID;
+      return;
+    }
+    r->rec.every_s = r->trec.every_s = 0.01;
+    r->rec.ref = r->trec.ref = sm;
+    o.hook = walk_record_hook;
+    o.user = &r->rec;
+  }
+  r->st = spr_standard_man_walk(&p, &o, &r->mo, r->err, sizeof r->err);
+  if (r->st == SPR_OK) {
+    p.drive = SPR_SM_TORQUE;
+    o.record = NULL;
+    o.replay = &tor;
+    o.user = &r->trec;
+    r->st = spr_standard_man_walk(&p, &o, &r->tq, r->err, sizeof r->err);
+  }
+  spr_walk_torques_free(&tor);
+  // the records keep a pointer to the robot only for the hook
+  r->rec.ref = r->trec.ref = NULL;
+  spr_standard_man_free(sm);
+}
+
+static const char* run_label(const Run* r, char* buf, size_t n) {
+  snprintf(buf, n, "%s Model %s, K1 %s %s%s", spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I",
+           r->loc == SPR_SM_NONE ? "none" : spr_sm_joint_name(r->loc), kStiffName[r->ik],
+           r->group == GROUP_CONTACT ? ", contact k changed" : "");
+  return buf;
+}
+
+static void* worker(void* arg) {
+  Queue* q = arg;
+  for (;;) {
+    pthread_mutex_lock(&q->lock);
+    int i = q->next < q->n ? q->next++ : -1;
+    pthread_mutex_unlock(&q->lock);
+    if (i < 0) break;
+    run_one(&q->runs[i], q->data, q->duration);
+    pthread_mutex_lock(&q->lock);
+    q->done++;
+    if (q->progress) {
+      char lab[160];
+      fprintf(stderr, "\r\033[K  [%d/%d] %s", q->done, q->n, run_label(&q->runs[i], lab, sizeof lab));
+    }
+    pthread_mutex_unlock(&q->lock);
+  }
+  return NULL;
+}
+
+// ---------------------------------------------------------------- the run list
+
+static int nruns = 0, cap = 0;
+static Run* runs = NULL;
+
+static int add(int group, sprGait g, sprSmModel m, sprSmJoint loc, int ik, double ck, int record) {
+  if (nruns == cap) {
+    cap = cap ? 2 * cap : 64;
+    Run* r = realloc(runs, (size_t)cap * sizeof *r);
+    if (!r) return -1;
+    runs = r;
+  }
+  Run* r = &runs[nruns];
+  memset(r, 0, sizeof *r);
+  *r = (Run){.group = group, .gait = g, .model = m, .loc = loc, .ik = ik, .contact_k = ck, .record = record};
+  return nruns++;
+}
+
+static const Run* find(int group, sprGait g, sprSmModel m, sprSmJoint loc, int ik, double ck) {
+  if (ik == 0) loc = SPR_SM_NONE;
+  for (int i = 0; i < nruns; i++) {
+    const Run* r = &runs[i];
+    if (r->group == group && r->gait == g && r->model == m && r->loc == loc && r->ik == ik && r->contact_k == ck)
+      return r;
+  }
+  return NULL;
+}
+
+static const Run* X(sprGait g, sprSmModel m, sprSmJoint loc, int ik) {
+  return find(GROUP_CROSS, g, m, loc, ik, g_contact_k0);
+}
+
+// ---------------------------------------------------------------- output helpers
+
+static void csv_row(FILE* f, const Run* r, const sprWalkResult* w, const char* mode) {
+  fprintf(f, "%s,%s,%s,%s,%s,%.6g,%s,%d,%.6g,%.6g,%.6g,%.6g", r->group == GROUP_CONTACT ? "contact" : "cross",
+          spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc), kStiffName[r->ik],
+          r->contact_k, mode, w->fell, w->t_end, w->mean_speed, isnan(w->steady_speed) ? 0 : w->steady_speed, w->distance);
+  const double* a[6] = {w->impact_torque, w->impact_power, w->impact_torque_mean, w->impact_power_mean, w->peak_torque,
+                        w->peak_power};
+  for (int k = 0; k < 6; k++) fprintf(f, ",%.6g,%.6g,%.6g", a[k][0], a[k][1], a[k][2]);
+  fprintf(f, ",%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", w->nimpact, w->work_positive,
+          w->defl_min, w->defl_max, w->defl_rms, w->spring_force_max, w->slip_distance, w->tracking_error,
+          w->drift_max[0], w->drift_max[1], w->drift_max[2], w->t_drift, w->energy.work_in, w->energy.residual,
+          w->us_per_step);
+}
+
+static const char* kCsvHeader =
+    "group,gait,model,compliance,stiffness,contact_k,mode,fell,t_end,mean_speed,steady_speed,distance,"
+    "impact_torque_hip,impact_torque_knee,impact_torque_ankle,impact_power_hip,impact_power_knee,impact_power_ankle,"
+    "impact_torque_mean_hip,impact_torque_mean_knee,impact_torque_mean_ankle,impact_power_mean_hip,"
+    "impact_power_mean_knee,impact_power_mean_ankle,peak_torque_hip,peak_torque_knee,peak_torque_ankle,"
+    "peak_power_hip,peak_power_knee,peak_power_ankle,impacts,work_positive,defl_min,defl_max,defl_rms,"
+    "spring_force_max,slip_distance,tracking_error,drift_max_hip,drift_max_knee,drift_max_ankle,t_drift,work_in,"
+    "energy_residual,us_per_step\n";
+
+static double pct(double a, double b) { return 100.0 * (a - b) / b; }
+
+// the mean relative change (%) of the impact peaks at the two joints other than loc
+static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJoint loc, int power) {
+  double s = 0;
+  for (int k = 0; k < 3; k++)
+    if (k != (int)loc) s += power ? pct(c->impact_power[k], rigid->impact_power[k]) : pct(c->impact_torque[k], rigid->impact_torque[k]);
+  return s / 2;
+}
+
+static void print_table(sprGait g, sprSmModel m) {
+  printf("%s, Model %s (motion input)\n", g == SPR_GAIT_RUN ? "running" : "walking", m == SPR_SM_MODEL_II ? "II" : "I");
+  printf("  %-6s %-3s %7s %7s %8s %8s %8s %9s %9s %9s %8s %8s\n", "K1 at", "K", "v m/s", "dist m", "tq hip",
+         "tq knee", "tq ank", "P hip", "P knee", "P ank", "defl mm", "tq fall");
+  for (int loc = -1; loc < 3; loc++)
+    for (int ik = loc < 0 ? 0 : 1; ik < (loc < 0 ? 1 : 5); ik++) {
+      const Run* r = X(g, m, (sprSmJoint)loc, ik);
+      if (!r || r->st != SPR_OK) continue;
+      const sprWalkResult* w = &r->mo;
+      printf("  %-6s %-3s %7.3f %7.2f %8.1f %8.1f %8.1f %9.1f %9.1f %9.1f %8.1f %8.2f%s\n",
+             loc < 0 ? "none" : kJoint[loc], kStiffName[ik], w->mean_speed, w->distance, w->impact_torque[0],
+             w->impact_torque[1], w->impact_torque[2], w->impact_power[0], w->impact_power[1], w->impact_power[2],
+             loc < 0 ? 0.0 : 1e3 * w->defl_min, r->tq.t_end, w->fell ? "  FELL" : "");
+    }
+  printf("  (tq: impact peak torque [N m], P: impact peak power [W], defl: largest K1 compression, tq fall: time the\n"
+         "   torque-input replay of the run fell or ended [s])\n\n");
+}
+
+// ---------------------------------------------------------------- figures
+
+static int fig_speed(const char* dir) {
+  const Run* r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+  if (!r || r->st != SPR_OK) return 0;
+  const WalkRecord *a = &r->rec, *b = &r->trec;
+  double* am = malloc((size_t)(a->n + 1) * sizeof(double));
+  if (!am) return -1;
+  walk_moving_average(a->vcom_x, a->n, 114, am); // one stride (1.14 s) at 10 ms
+  sprSeries s1[3] = {{"motion input", a->t, a->vcom_x, a->n, 0, 1},
+                     {"stride mean", a->t, am, a->n, 1, 1},
+                     {"torque input", b->t, b->vcom_x, b->n, 0, 2}};
+  sprSeries s2[2] = {{"motion input", a->t, a->com_x, a->n, 0, 1}, {"torque input", b->t, b->com_x, b->n, 0, 2}};
+  sprPanel p[2] = {{"CoM forward speed (seed 001 Fig. 7: mean about 0.9 m/s; torque input about 0.6 m/s)", "t [s]",
+                    "v [m/s]", s1, 3},
+                   {"CoM forward position", "t [s]", "x [m]", s2, 2}};
+  char path[1024];
+  snprintf(path, sizeof path, "%s/fig7_com_speed.svg", dir);
+  sprStatus st = spr_plot_svg(path, "Fig. 7: walking, Model I, rigid joints (Ka)", p, 2);
+  free(am);
+  return st == SPR_OK ? 0 : -1;
+}
+
+static int fig_torque_input(const char* dir) {
+  const Run* r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+  if (!r || r->st != SPR_OK) return 0;
+  const WalkRecord* b = &r->trec;
+  sprSeries s[6];
+  for (int k = 0; k < 3; k++) {
+    s[2 * k] = (sprSeries){kJoint[k], b->t, b->q[k], b->n, 0, k + 1};
+    s[2 * k + 1] = (sprSeries){k == 0 ? "hip input" : k == 1 ? "knee input" : "ankle input", b->t, b->q_ref[k], b->n, 1, k + 1};
+  }
+  sprSeries tq[3] = {{"hip", b->t, b->tau[0], b->n, 0, 1}, {"knee", b->t, b->tau[1], b->n, 0, 2},
+                     {"ankle", b->t, b->tau[2], b->n, 0, 3}};
+  sprPanel p[2] = {{"right leg: kinematic output under torque input (solid) and the input profile (dashed)", "t [s]",
+                    "q [rad]", s, 6},
+                   {"the replayed torques (recorded in motion input)", "t [s]", "torque [N m]", tq, 3}};
+  char path[1024];
+  snprintf(path, sizeof path, "%s/fig8_torque_input.svg", dir);
+  return spr_plot_svg(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
+}
+
+static int fig_distance(const char* dir, const char* file, const char* title, sprGait g, const int* iks, int nk,
+                        int both_models) {
+  sprSeries s[16], v[16];
+  double* mv[16] = {0};
+  int n = 0;
+  char* names[16] = {0};
+  for (int mi = 0; mi < (both_models ? 2 : 1); mi++)
+    for (int i = 0; i < nk; i++) {
+      const Run* r = X(g, mi ? SPR_SM_MODEL_II : SPR_SM_MODEL_I, SPR_SM_KNEE, iks[i]);
+      if (!r || r->st != SPR_OK) continue;
+      names[n] = malloc(48);
+      if (!names[n]) break;
+      snprintf(names[n], 48, "Model %s, %s", mi ? "II" : "I", kStiffName[iks[i]]);
+      const WalkRecord* a = &r->rec;
+      mv[n] = malloc((size_t)(a->n + 1) * sizeof(double));
+      if (!mv[n]) break;
+      walk_moving_average(a->vcom_x, a->n, g == SPR_GAIT_RUN ? 73 : 114, mv[n]);
+      s[n] = (sprSeries){names[n], a->t, a->com_x, a->n, mi, i + 1};
+      v[n] = (sprSeries){names[n], a->t, mv[n], a->n, mi, i + 1};
+      n++;
+    }
+  sprPanel p[2] = {{"CoM forward displacement (K1 in the knee; Ka: rigid)", "t [s]", "x [m]", s, n},
+                   {"CoM forward speed, mean over one stride", "t [s]", "v [m/s]", v, n}};
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, file);
+  sprStatus st = n ? spr_plot_svg(path, title, p, 2) : SPR_OK;
+  for (int i = 0; i < n; i++) {
+    free(names[i]);
+    free(mv[i]);
+  }
+  return st == SPR_OK ? 0 : -1;
+}
+
+// impact peaks of each joint against log10 K1, one panel per compliance location (Model I)
+static int fig_peaks(const char* dir, sprGait g, int power) {
+  double x[3][4], y[3][3][4], rx[2], ry[3][2];
+  sprSeries s[3][6];
+  sprPanel p[3];
+  static const char* const rn[3] = {"hip (rigid)", "knee (rigid)", "ankle (rigid)"};
+  const Run* r0 = X(g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+  if (!r0 || r0->st != SPR_OK) return 0;
+  char title[3][96];
+  for (int loc = 0; loc < 3; loc++) {
+    for (int i = 0; i < 4; i++) {
+      const Run* r = X(g, SPR_SM_MODEL_I, (sprSmJoint)loc, i + 1);
+      x[loc][i] = log10(kStiff[i + 1]);
+      for (int k = 0; k < 3; k++)
+        y[loc][k][i] = r && r->st == SPR_OK ? (power ? r->mo.impact_power[k] : r->mo.impact_torque[k]) : NAN;
+    }
+    for (int k = 0; k < 3; k++) s[loc][k] = (sprSeries){kJoint[k], x[loc], y[loc][k], 4, 0, k + 1};
+    snprintf(title[loc], sizeof title[loc], "K1 in the %s: impact peak %s at each joint", kJoint[loc], power ? "power" : "torque");
+    p[loc] = (sprPanel){title[loc], "log10 K1 [N/m]  (Ke 4.24, Kd 4.46, Kc 4.94, Kb 5.84)", power ? "P [W]" : "torque [N m]",
+                        s[loc], 6};
+  }
+  rx[0] = log10(SPR_SM_KE);
+  rx[1] = log10(SPR_SM_KB);
+  for (int k = 0; k < 3; k++) {
+    ry[k][0] = ry[k][1] = power ? r0->mo.impact_power[k] : r0->mo.impact_torque[k];
+    for (int loc = 0; loc < 3; loc++) s[loc][3 + k] = (sprSeries){rn[k], rx, ry[k], 2, 1, k + 1};
+  }
+  char path[1024], t[128];
+  snprintf(path, sizeof path, "%s/peaks_%s_%s.svg", dir, power ? "power" : "torque", spr_gait_name(g));
+  snprintf(t, sizeof t, "%s: impact %s peaks against K1 stiffness, Model I (dashed: all joints rigid)",
+           g == SPR_GAIT_RUN ? "running" : "walking", power ? "power" : "torque");
+  return spr_plot_svg(path, t, p, 3) == SPR_OK ? 0 : -1;
+}
+
+// ---------------------------------------------------------------- the study
+
+typedef struct {
+  const char* text;
+  int holds;
+  char detail[1400];
+} Finding;
+
+static void usage_seed001(FILE* out) {
+  fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--no-contact] [--data DIR]\n"
+        "  --out DIR      where the CSV, JSON and SVG figures go (default study-seed001)\n"
+        "  --duration S   simulated time per run, s (default 10, as in seed 001)\n"
+        "  --jobs N       worker threads (default: the processors online)\n"
+        "  --no-contact   skip the contact-stiffness sensitivity runs\n"
+        "  --data DIR     data directory holding gait/*.csv\n",
+        out);
+}
+
+int study_seed001(int argc, char** argv) {
+  const char *dir = "study-seed001", *data = NULL;
+  double duration = 10.0;
+  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1;
+  for (int i = 1; i < argc; i++) {
+    const char* a = argv[i];
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      usage_seed001(stdout);
+      return CLI_OK;
+    } else if (!strcmp(a, "--out")) {
+      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(a, "--data")) {
+      if (!(data = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(a, "--duration")) {
+      const char* v = cli_arg(argc, argv, &i);
+      if (!v || cli_number(a, v, "s", &duration)) return CLI_USAGE;
+      if (!(duration > 0) || duration > 600) {
+        cli_error("--duration must be in (0, 600] s (got %g s)", duration);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--jobs")) {
+      const char* v = cli_arg(argc, argv, &i);
+      if (!v) return CLI_USAGE;
+      jobs = atoi(v);
+      if (jobs < 1 || jobs > 64) {
+        cli_error("--jobs must be between 1 and 64 (got '%s')", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--no-contact")) {
+      contact = 0;
+    } else {
+      cli_error("unknown option '%s' for study seed001 (see `sprung study seed001 --help`)", a);
+      return CLI_USAGE;
+    }
+  }
+  if (jobs < 1) jobs = 1;
+  if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
+    cli_error("cannot create or write the output folder '%s'", dir);
+    return CLI_FAIL;
+  }
+  data = cli_data_dir(data, argv[0]);
+  sprStandardManParams p0 = spr_standard_man_default();
+  g_contact_k0 = p0.contact.k;
+  // fail early, with the loader's message, if the data cannot be read
+  {
+    char err[512];
+    sprSpec* s = spr_spec_new();
+    p0.data_dir = data;
+    sprStandardMan* sm = spr_standard_man_build(s, &p0, err, sizeof err);
+    spr_spec_free(s);
+    if (!sm) {
+      cli_error("%s", err);
+      return CLI_FAIL;
+    }
+    spr_standard_man_free(sm);
+  }
+  const double t0 = cli_wall_seconds();
+
+  // the cross analysis: rigid, and K1 at hip, knee, ankle with Kb..Ke; walking and running; Model I and II
+  nruns = 0;
+  for (int g = 0; g < 2; g++)
+    for (int m = 1; m <= 2; m++) {
+      add(GROUP_CROSS, (sprGait)g, (sprSmModel)m, SPR_SM_NONE, 0, g_contact_k0, 1);
+      for (int loc = 0; loc < 3; loc++)
+        for (int ik = 1; ik < 5; ik++) add(GROUP_CROSS, (sprGait)g, (sprSmModel)m, (sprSmJoint)loc, ik, g_contact_k0, loc == SPR_SM_KNEE);
+    }
+  // contact stiffness: a third and three times the preset's, for the runs the findings rest on
+  const double kc[2] = {g_contact_k0 / 3, 3 * g_contact_k0};
+  if (contact)
+    for (int c = 0; c < 2; c++)
+      for (int g = 0; g < 2; g++) {
+        add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c], 0);
+        for (int loc = 0; loc < 3; loc++) add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, kc[c], 0);
+        if (g == SPR_GAIT_RUN) {
+          add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, kc[c], 0);
+          add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, kc[c], 0);
+        }
+        add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_II, SPR_SM_NONE, 0, kc[c], 0);
+      }
+  if (!runs) {
+    cli_error("out of memory");
+    return CLI_FAIL;
+  }
+
+  printf("seed 001: the standard-man biped with a compliant hip, knee or ankle, re-run by sprung %s\n\n", SPRUNG_VERSION_STRING);
+  printf("model: 70 kg, 1.72 m (Winter Table 4.1 segments, robots/README.md), trunk on a wall (x, z only); K1 =\n"
+         "spring plugin on a prismatic joint along the proximal segment, damping %.1f N s/m; heel and toe spheres\n"
+         "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
+         "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
+         "(stride 1.1396 s) and Fukuchi 2017 running (stride 0.7335 s); dt 1e-4 s walking, 5e-5 s running,\n"
+         "semi-implicit Euler; %g s per run.\n"
+         "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
+         p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans, duration, nruns, jobs, jobs == 1 ? "" : "s");
+  fflush(stdout);
+
+  Queue q = {runs, nruns, 0, 0, data, duration, isatty(2), PTHREAD_MUTEX_INITIALIZER};
+  pthread_t th[64];
+  int started = 0;
+  for (int i = 0; i < jobs && i < nruns; i++)
+    if (pthread_create(&th[i], NULL, worker, &q) == 0) started++;
+  if (started == 0) worker(&q);
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  if (q.progress) fputs("\r\033[K", stderr);
+  const double t_runs = cli_wall_seconds() - t0;
+
+  int rc = CLI_OK;
+  for (int i = 0; i < nruns; i++)
+    if (runs[i].st != SPR_OK) {
+      char lab[160];
+      cli_error("%s: %s", run_label(&runs[i], lab, sizeof lab), runs[i].err);
+      rc = CLI_FAIL;
+    }
+
+  // ---- 4.1 model validation (Figs. 7, 8)
+  const Run* rw = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+  const Run* rr = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+  printf("4.1 model validation: walking, Model I, rigid joints (Ka)\n");
+  if (rw && rw->st == SPR_OK) {
+    printf("  motion input: mean CoM speed %.3f m/s (seed 001 Fig. 7: about 0.9 m/s), %.2f m in %.0f s; the\n"
+           "    prescribed accelerations are met to %.2g rad/s^2 (round-off), the angles exactly\n",
+           rw->mo.mean_speed, rw->mo.distance, rw->mo.t_end, rw->mo.tracking_error);
+    printf("  torque input (the motion input's torques replayed): %s; %.2f m at %.3f m/s until then; a joint is\n"
+           "    5 deg off its input after %.3f s; largest drift before the end hip %.1f, knee %.1f, ankle %.1f deg (the\n"
+           "    legs give way and the free foot spins); seed: it walks on at about 0.6 m/s, Fig. 8 close to the input\n",
+           rw->tq.fell ? "falls" : "does not fall", rw->tq.distance, rw->tq.mean_speed, rw->tq.t_drift,
+           rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI, rw->tq.drift_max[2] * 180 / M_PI);
+    if (rw->tq.fell) printf("    (%s)\n", rw->tq.message);
+  }
+  if (rr && rr->st == SPR_OK)
+    printf("  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input falls at %.2f s\n",
+           rr->mo.mean_speed, rr->mo.distance, rr->tq.t_end);
+  putchar('\n');
+
+  // ---- 4.2-4.4 the cross analysis
+  printf("4.2 cross analysis: K1 in one joint kind (both legs), the others rigid; peaks within 50 ms of each touchdown\n\n");
+  for (int g = 0; g < 2; g++)
+    for (int m = 1; m <= 2; m++) print_table((sprGait)g, (sprSmModel)m);
+
+  // ---- the findings
+  Finding f[8];
+  int nf = 0;
+  {
+    // 1: knee compliance reduces the other joints' impact peaks more than hip or ankle compliance.
+    // The seed's cross analysis uses Ka, Kb and Kc (section 4.2): the verdict is taken there;
+    // Kd and Ke are shown as well
+    int total = 0, knee_best = 0;
+    char d[512] = "";
+    size_t len = 0;
+    printf("4.2 in detail: which K1 location reduces the other two joints' impact peaks most (mean change %%)\n");
+    for (int g = 0; g < 2; g++)
+      for (int ik = 1; ik < 5; ik++)
+        for (int pw = 0; pw < 2; pw++) {
+          const Run* r0 = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+          const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik), *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
+                    *ra = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_ANKLE, ik);
+          if (!r0 || !rh || !rk || !ra || r0->st || rh->st || rk->st || ra->st) continue;
+          double h = others(&rh->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rk->mo, &r0->mo, SPR_SM_KNEE, pw),
+                 a = others(&ra->mo, &r0->mo, SPR_SM_ANKLE, pw);
+          int best = k < h && k < a;
+          const char* winner = k < h && k < a ? "knee" : h < a ? "hip" : "ankle";
+          printf("  %-7s %s %-6s  hip %+7.1f  knee %+7.1f  ankle %+7.1f  -> %-5s%s\n", g ? "running" : "walking",
+                 kStiffName[ik], pw ? "power" : "torque", h, k, a, winner, ik <= 2 ? "" : "   (beyond the seed's 4.2)");
+          if (ik > 2) continue;
+          total++;
+          knee_best += best;
+          if (!best && len < sizeof d - 80)
+            len += (size_t)snprintf(d + len, sizeof d - len, "%s%s %s %s: %s", len ? "; " : "", g ? "run" : "walk",
+                                    kStiffName[ik], pw ? "power" : "torque", winner);
+        }
+    putchar('\n');
+    f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
+    f[nf].holds = total > 0 && knee_best == total;
+    snprintf(f[nf].detail, sizeof f[nf].detail,
+             "knee best in %d of %d cases (walk/run x Kb, Kc x torque/power)%s%s", knee_best, total,
+             len ? "; best instead: " : "", d);
+    nf++;
+  }
+  {
+    // 2: Model II travels less far than Model I: the seed's Fig. 9 is walking with Ka, Kb, Kc
+    // (knee); running is shown as well
+    int total = 0, less = 0, rtotal = 0, rless = 0;
+    char d[512] = "", e[256] = "";
+    size_t len = 0, elen = 0;
+    for (int g = 0; g < 2; g++)
+      for (int ik = 0; ik < 5; ik++) {
+        const Run *a = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik), *b = X((sprGait)g, SPR_SM_MODEL_II, SPR_SM_KNEE, ik);
+        if (!a || !b || a->st || b->st) continue;
+        int l = b->mo.distance < a->mo.distance;
+        if (g == SPR_GAIT_WALK && ik <= 2) {
+          total++;
+          less += l;
+          if (len < sizeof d - 60)
+            len += (size_t)snprintf(d + len, sizeof d - len, "%s%s %.2f vs %.2f m", len ? ", " : "", kStiffName[ik],
+                                    b->mo.distance, a->mo.distance);
+        } else {
+          rtotal++;
+          rless += l;
+          if (!l && elen < sizeof e - 60)
+            elen += (size_t)snprintf(e + elen, sizeof e - elen, "%s%s %s %.2f vs %.2f m", elen ? ", " : "",
+                                     g ? "run" : "walk", kStiffName[ik], b->mo.distance, a->mo.distance);
+        }
+      }
+    f[nf].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
+    f[nf].holds = total > 0 && less == total;
+    snprintf(f[nf].detail, sizeof f[nf].detail, "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
+             "running): shorter in %d of %d%s%s", less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
+    nf++;
+  }
+  {
+    // 3: running distance rises as the knee stiffness falls Kc -> Kd -> Ke, with diminishing returns below Kd
+    const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
+              *e = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+    f[nf].text = "4.4: running distance in 10 s rises as the knee stiffness falls Kc -> Kd -> Ke, diminishing below Kd";
+    if (c && dd && e && !c->st && !dd->st && !e->st) {
+      double g1 = pct(dd->mo.distance, c->mo.distance), g2 = pct(e->mo.distance, dd->mo.distance);
+      f[nf].holds = g1 > 0 && g2 > 0 && g2 < g1;
+      const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2), *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
+                *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
+      int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
+      snprintf(f[nf].detail, sizeof f[nf].detail,
+               "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%); seed: about +54 %% Kc -> Kd, under 5 %% "
+               "below Kd, Ke about 25 m. (Model II: Kc %.2f, Kd %.2f (%+.1f %%), Ke %.2f m (%+.1f %%))",
+               c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
+               have2 ? d2->mo.distance : NAN, have2 ? pct(d2->mo.distance, c2->mo.distance) : NAN,
+               have2 ? e2->mo.distance : NAN, have2 ? pct(e2->mo.distance, d2->mo.distance) : NAN);
+    } else {
+      f[nf].holds = 0;
+      snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
+    }
+    nf++;
+  }
+  printf("seed 001's findings in sprung's model\n");
+  for (int i = 0; i < nf; i++) printf("  [%s] %s\n        %s\n", f[i].holds ? "holds" : "DOES NOT HOLD", f[i].text, f[i].detail);
+  putchar('\n');
+
+  // ---- the seed's reported values
+  printf("values seed 001 reports, beside sprung's\n");
+  const Run *wkc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *wkb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
+            *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3);
+  if (rw && wkc && wkb && rke && rkd) {
+    printf("  walking, Ka, motion input: mean CoM speed      seed about 0.9 m/s    sprung %.3f m/s\n", rw->mo.mean_speed);
+    printf("  walking, Ka, torque input: mean CoM speed      seed about 0.6 m/s    sprung %.3f m/s until it falls at %.2f s\n",
+           rw->tq.mean_speed, rw->tq.t_end);
+    printf("  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f m, %.2f m\n", rw->mo.distance,
+           wkb->mo.distance);
+    printf("  walking, Model I, 10 s, Kc (knee)              seed over 5 m         sprung %.2f m\n", wkc->mo.distance);
+    printf("  running, Model I, 10 s, Ke (knee)              seed about 25 m       sprung %.2f m\n", rke->mo.distance);
+    printf("  running, Model I, 10 s, Kd (knee)              seed over 25 m        sprung %.2f m\n", rkd->mo.distance);
+  }
+  putchar('\n');
+
+  // ---- contact stiffness sensitivity
+  if (contact) {
+    printf("sensitivity to the contact stiffness (not given by seed 001; preset %.3g N/m per sphere, c fixed at %.3g N s/m)\n",
+           g_contact_k0, p0.contact.c);
+    printf("  %-8s %-5s %-6s %-3s %9s %9s %9s %9s %9s %9s\n", "gait", "model", "K1 at", "K", "k N/m", "dist m", "tq hip",
+           "tq knee", "tq ank", "P knee");
+    const double ks[3] = {kc[0], g_contact_k0, kc[1]};
+    for (int g = 0; g < 2; g++)
+      for (int row = 0; row < 7; row++) {
+        sprSmModel m = row == 6 ? SPR_SM_MODEL_II : SPR_SM_MODEL_I;
+        sprSmJoint loc = row == 0 || row == 6 ? SPR_SM_NONE : row <= 3 ? (sprSmJoint)(row - 1) : SPR_SM_KNEE;
+        int ik = row == 0 || row == 6 ? 0 : row <= 3 ? 2 : row == 4 ? 3 : 4;
+        if (g == SPR_GAIT_WALK && (row == 4 || row == 5)) continue;
+        for (int c = 0; c < 3; c++) {
+          const Run* r = find(c == 1 ? GROUP_CROSS : GROUP_CONTACT, (sprGait)g, m, loc, ik, ks[c]);
+          if (!r || r->st) continue;
+          printf("  %-8s %-5s %-6s %-3s %9.3g %9.2f %9.1f %9.1f %9.1f %9.1f\n", g ? "running" : "walking",
+                 m == SPR_SM_MODEL_II ? "II" : "I", loc == SPR_SM_NONE ? "none" : kJoint[loc], kStiffName[ik], ks[c],
+                 r->mo.distance, r->mo.impact_torque[0], r->mo.impact_torque[1], r->mo.impact_torque[2],
+                 r->mo.impact_power[1]);
+        }
+      }
+    // do the findings hold at the other contact stiffnesses?
+    printf("  the findings at the other contact stiffnesses (4.2 at Kc: which K1 location reduces the other joints' peaks most)\n");
+    for (int c = 0; c < 2; c++) {
+      printf("    k = %.3g N/m:", kc[c]);
+      for (int g = 0; g < 2; g++)
+        for (int pw = 0; pw < 2; pw++) {
+          const Run* r0 = find(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c]);
+          const Run* rl[3];
+          int ok = r0 && !r0->st;
+          for (int loc = 0; loc < 3; loc++) {
+            rl[loc] = find(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, kc[c]);
+            ok = ok && rl[loc] && !rl[loc]->st;
+          }
+          if (!ok) continue;
+          double h = others(&rl[0]->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rl[1]->mo, &r0->mo, SPR_SM_KNEE, pw),
+                 a = others(&rl[2]->mo, &r0->mo, SPR_SM_ANKLE, pw);
+          printf(" %s %s: %s;", g ? "run" : "walk", pw ? "power" : "torque", k < h && k < a ? "knee" : h < a ? "hip" : "ankle");
+        }
+      putchar('\n');
+      const Run *w1 = find(GROUP_CONTACT, SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c]),
+                *w2 = find(GROUP_CONTACT, SPR_GAIT_WALK, SPR_SM_MODEL_II, SPR_SM_NONE, 0, kc[c]),
+                *r1 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c]),
+                *r2 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_NONE, 0, kc[c]);
+      const Run *c3 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, kc[c]),
+                *d3 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, kc[c]),
+                *e3 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, kc[c]);
+      if (w1 && w2 && r1 && r2 && c3 && d3 && e3)
+        printf("      4.3 Model II vs I (Ka): walk %.2f vs %.2f m, run %.2f vs %.2f m; 4.4 running knee Kc / Kd / Ke:\n"
+               "      %.2f / %.2f / %.2f m\n",
+               w2->mo.distance, w1->mo.distance, r2->mo.distance, r1->mo.distance, c3->mo.distance, d3->mo.distance,
+               e3->mo.distance);
+    }
+    putchar('\n');
+  }
+
+  // ---- torque input across the cross analysis
+  {
+    double tmin = INFINITY, tmax = 0, dmin = INFINITY, dmax = 0;
+    int nfell = 0, ncross = 0;
+    for (int i = 0; i < nruns; i++) {
+      const Run* r = &runs[i];
+      if (r->group != GROUP_CROSS || r->st) continue;
+      ncross++;
+      nfell += r->tq.fell;
+      tmin = fmin(tmin, r->tq.t_end);
+      tmax = fmax(tmax, r->tq.t_end);
+      if (!isnan(r->tq.t_drift)) {
+        dmin = fmin(dmin, r->tq.t_drift);
+        dmax = fmax(dmax, r->tq.t_drift);
+      }
+    }
+    printf("torque input (each run's recorded torques replayed, open loop): %d of %d runs fall, after %.2f to %.2f s;\n"
+           "a joint first drifts 5 deg off its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
+           nfell, ncross, tmin, tmax, dmin, dmax);
+  }
+
+  // ---- files
+  char path[1024];
+  snprintf(path, sizeof path, "%s/seed001_runs.csv", dir);
+  FILE* csv = fopen(path, "w");
+  snprintf(path, sizeof path, "%s/seed001.json", dir);
+  FILE* js = fopen(path, "w");
+  if (!csv || !js) {
+    cli_error("cannot write into '%s'", dir);
+    if (csv) fclose(csv);
+    if (js) fclose(js);
+    rc = CLI_FAIL;
+  } else {
+    fputs(kCsvHeader, csv);
+    for (int i = 0; i < nruns; i++) {
+      if (runs[i].st) continue;
+      csv_row(csv, &runs[i], &runs[i].mo, "motion");
+      csv_row(csv, &runs[i], &runs[i].tq, "torque");
+    }
+    fprintf(js, "{\"study\":\"seed001\",\"duration\":%g,\"dt_walk\":1e-4,\"dt_run\":5e-5,\"contact_k\":%g,\"runs\":%d,"
+            "\"findings\":[", duration, g_contact_k0, nruns);
+    for (int i = 0; i < nf; i++)
+      fprintf(js, "%s{\"finding\":\"%s\",\"holds\":%s,\"detail\":\"%s\"}", i ? "," : "", f[i].text, f[i].holds ? "true" : "false",
+              f[i].detail);
+    fprintf(js, "],\"seed_values\":[");
+    if (rw && wkc && rke && rkd && wkb)
+      fprintf(js,
+              "{\"what\":\"walking Ka motion mean speed\",\"seed\":0.9,\"sprung\":%.6g},"
+              "{\"what\":\"walking Ka torque mean speed\",\"seed\":0.6,\"sprung\":%.6g,\"fell_at\":%.6g},"
+              "{\"what\":\"walking Model I Ka distance 10 s\",\"seed\":\"< 5\",\"sprung\":%.6g},"
+              "{\"what\":\"walking Model I Kb knee distance 10 s\",\"seed\":\"< 5\",\"sprung\":%.6g},"
+              "{\"what\":\"walking Model I Kc knee distance 10 s\",\"seed\":\"> 5\",\"sprung\":%.6g},"
+              "{\"what\":\"running Model I Ke knee distance 10 s\",\"seed\":25,\"sprung\":%.6g},"
+              "{\"what\":\"running Model I Kd knee distance 10 s\",\"seed\":\"> 25\",\"sprung\":%.6g}",
+              rw->mo.mean_speed, rw->tq.mean_speed, rw->tq.t_end, rw->mo.distance, wkb->mo.distance, wkc->mo.distance,
+              rke->mo.distance, rkd->mo.distance);
+    fprintf(js, "],\"wall_seconds\":%.3f}\n", cli_wall_seconds() - t0);
+    if (fclose(csv) | fclose(js)) rc = CLI_FAIL;
+  }
+  static const int ik3[3] = {0, 1, 2}, ik4[4] = {0, 2, 3, 4};
+  if (fig_speed(dir) || fig_torque_input(dir) ||
+      fig_distance(dir, "fig9_model_I_II.svg", "Fig. 9: walking, Model I (solid) and Model II (dashed), K1 in the knee",
+                   SPR_GAIT_WALK, ik3, 3, 1) ||
+      fig_distance(dir, "fig10_running_knee.svg", "Fig. 10: running, Model I, K1 in the knee", SPR_GAIT_RUN, ik4, 4, 0) ||
+      fig_peaks(dir, SPR_GAIT_WALK, 0) || fig_peaks(dir, SPR_GAIT_WALK, 1) || fig_peaks(dir, SPR_GAIT_RUN, 0) ||
+      fig_peaks(dir, SPR_GAIT_RUN, 1)) {
+    cli_error("cannot write the figures into '%s'", dir);
+    rc = CLI_FAIL;
+  }
+  double us = 0;
+  long steps = 0;
+  for (int i = 0; i < nruns; i++) {
+    us += runs[i].mo.us_per_step * (double)runs[i].mo.steps;
+    steps += runs[i].mo.steps;
+    walk_record_free(&runs[i].rec);
+    walk_record_free(&runs[i].trec);
+  }
+  printf("wrote %s/seed001_runs.csv, %s/seed001.json, fig7_com_speed, fig8_torque_input, fig9_model_I_II,\n"
+         "fig10_running_knee and peaks_{torque,power}_{walk,run} (SVG); %d runs in %.1f s wall time (%.1f s for the\n"
+         "runs on %d threads; %.1f us per step in motion input)\n",
+         dir, dir, nruns, cli_wall_seconds() - t0, t_runs, jobs, steps ? us / (double)steps : 0);
+  free(runs);
+  runs = NULL;
+  nruns = cap = 0;
+  return rc;
+}

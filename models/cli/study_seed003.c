@@ -1,0 +1,447 @@
+/* sprung — cli/study_seed003.c: `sprung study seed003` reruns seed 003's Tables II-IV with the
+ * paper's value, sprung's value and the difference side by side, checks the paper's four
+ * findings, finds the critical heights, and draws Figs. 5-8. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "models_cli.h"
+#include "record.h"
+#include "sprung/models/plot.h"
+#include "sprung/models/robots.h"
+
+enum { M_ER, M_HOP, M_CLEAR, M_DUTY, M_FLIGHT, M_TMA, M_TMK, M_TMH, M_TJA, M_TJK, M_TJH, M_GRF, NMET };
+static const char* const kMetName[NMET] = {"energy_restitution_pct", "hopping_height_m", "ground_clearance_m",
+                                           "duty_factor_pct", "flight_ms", "tauM_ankle_Nm", "tauM_knee_Nm",
+                                           "tauM_hip_Nm", "tauJ_ankle_Nm", "tauJ_knee_Nm", "tauJ_hip_Nm", "grf_leg_N"};
+#define NA NAN
+
+typedef struct {
+  const char* table;
+  const char* label;
+  sprBioBipedVariant variant;
+  double height, scale;
+  int set;
+  int npaper;
+  double paper[4][NMET]; // per bounce
+} Case;
+
+// seed 003 Tables II, III and IV as printed (NA: not given)
+static const Case kCases[] = {
+    {"II", "stiff 0.05 m", SPR_BIOBIPED_STIFF, 0.05, 1, 1, 1,
+     {{17.15, 0.036, 0.004, 52.49, 85, 13.89, 3.67, 0.95, NA, NA, NA, 188.32}}},
+    {"II", "stiff 0.10 m", SPR_BIOBIPED_STIFF, 0.10, 1, 1, 1,
+     {{13.12, 0.036, 0.009, 52.49, 85, 19.16, 4.9, 1.38, NA, NA, NA, 258.4}}},
+    {"II", "stiff 0.15 m", SPR_BIOBIPED_STIFF, 0.15, 1, 1, 1,
+     {{11.05, 0.036, 0.012, 52.49, 85, 23.54, 5.91, 1.73, NA, NA, NA, 316}}},
+    {"III", "b-SEA 1 x 87", SPR_BIOBIPED_BSEA, 0.15, 1, 1, 2,
+     {{26.9, 0.082, 0.035, 40.14, 169, 9.51, 2.63, 0.83, 21.03, 6.39, 1.98, 224.6},
+      {31.99, 0.034, 0.006, 64.10, 69, NA, NA, NA, NA, NA, NA, 132.38}}},
+    {"III", "b-SEA 5 x 87", SPR_BIOBIPED_BSEA, 0.15, 5, 1, 1,
+     {{12.71, 0.048, 0.014, 47.09, 108, 9.55, 2.52, 0.42, 23.79, 7.17, 1.38, 307.78}}},
+    {"III", "b-SEA 10 x 87", SPR_BIOBIPED_BSEA, 0.15, 10, 1, 1,
+     {{11.33, 0.044, 0.012, 48.48, 101, 9.22, 2.4, 0.39, 23.75, 6.23, 1.31, 317.71}}},
+    {"III", "b-SEA 20 x 87", SPR_BIOBIPED_BSEA, 0.15, 20, 1, 1,
+     {{10.71, 0.043, 0.011, 49.48, 97, 8.97, 2.45, 0.53, 23.57, 6.23, 1.46, 321.11}}},
+    {"IV", "BioBiped1 Set 1", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 1, 1,
+     {{31.3, 0.11, 0.032, 51.88, 165, 4.52, 3.85, 1.95, 11.36, 7.16, 4.46, 213.11}}},
+    {"IV", "BioBiped1 Set 2", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 2, 4,
+     {{44.61, 0.118, 0.066, 35.73, 222, 6.77, 5.63, 1.57, 21.09, 6.11, 3.62, 205.18},
+      {53.08, 0.070, 0.030, 45.52, 151, NA, NA, NA, NA, NA, NA, 155.16},
+      {54.90, 0.043, 0.012, 57.83, 96, NA, NA, NA, NA, NA, NA, 122.13},
+      {59.08, 0.028, 0.003, 75.25, 48, NA, NA, NA, NA, NA, NA, 96.70}}},
+};
+enum { NCASE = sizeof kCases / sizeof kCases[0] };
+
+static void metrics(const sprDropBounce* b, double* v) {
+  v[M_ER] = 100 * b->energy_restitution;
+  v[M_HOP] = b->hopping_height;
+  v[M_CLEAR] = b->ground_clearance;
+  v[M_DUTY] = 100 * b->duty_factor;
+  v[M_FLIGHT] = 1e3 * b->flight_time;
+  for (int g = 0; g < 3; g++) {
+    v[M_TMA + g] = b->peak_gearbox[2 - g];
+    v[M_TJA + g] = b->peak_joint[2 - g];
+  }
+  v[M_GRF] = b->peak_grf_leg; // Table II-IV's GRF read as one leg's peak (robots/README.md)
+}
+
+static int g_progress = 0;
+
+static void progress(const char* what) {
+  if (g_progress) fprintf(stderr, "\r\033[K  %s", what);
+}
+
+static sprStatus run(const sprBioBipedParams* base, sprBioBipedVariant v, double h, double scale, int set,
+                     DropRecord* rec, sprDropResult* r, char* err, size_t errsz) {
+  sprBioBipedParams p = *base;
+  p.variant = v;
+  p.height = h;
+  p.stiffness_scale = scale;
+  p.tendon_set = set;
+  sprDropOptions o = spr_drop_options_default();
+  if (rec) {
+    memset(rec, 0, sizeof *rec);
+    rec->every = 10;
+    o.hook = drop_record_hook;
+    o.user = rec;
+  }
+  char msg[160];
+  snprintf(msg, sizeof msg, "%s robot from %.2f m", spr_biobiped_variant_name(v), h);
+  progress(msg);
+  return spr_biobiped_drop(&p, &o, r, err, errsz);
+}
+
+static void print_row(const char* what, const double* v) {
+  printf("  %-7s", what);
+  for (int k = 0; k < NMET; k++) {
+    if (isnan(v[k])) printf(" %8s", "-");
+    else if (k == M_HOP || k == M_CLEAR) printf(" %8.3f", v[k]);
+    else if (k == M_FLIGHT || k == M_GRF) printf(" %8.1f", v[k]);
+    else printf(" %8.2f", v[k]);
+  }
+  putchar('\n');
+}
+
+// a figure: the ankle of several runs (angle, gearbox and joint torque) and the GRF
+static int figure(const char* dir, const char* file, const char* title, DropRecord* recs, const char* const* names,
+                  int n) {
+  sprSeries ang[8], tq[8], grf[4];
+  for (int i = 0; i < n; i++) {
+    ang[2 * i] = (sprSeries){names[i], recs[i].t, recs[i].q[2], recs[i].n, 0, i + 1};
+    char* lab = malloc(64);
+    snprintf(lab, 64, "%s q_d", names[i]);
+    ang[2 * i + 1] = (sprSeries){lab, recs[i].t, recs[i].q_set[2], recs[i].n, 1, i + 1};
+    tq[2 * i] = (sprSeries){names[i], recs[i].t, recs[i].tm[2], recs[i].n, 0, i + 1};
+    lab = malloc(64);
+    snprintf(lab, 64, "%s joint", names[i]);
+    tq[2 * i + 1] = (sprSeries){lab, recs[i].t, recs[i].tj[2], recs[i].n, 1, i + 1};
+    grf[i] = (sprSeries){names[i], recs[i].t, recs[i].grf, recs[i].n, 0, i + 1};
+  }
+  sprPanel panels[3] = {{"ankle angle q (dashed: setpoint q_d)", "t [s]", "q [rad]", ang, 2 * n},
+                        {"ankle torque: gearbox tau_e,M (solid), joint tau_e,J (dashed)", "t [s]", "torque [N m]", tq, 2 * n},
+                        {"vertical ground reaction force (both legs)", "t [s]", "GRF [N]", grf, n}};
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, file);
+  sprStatus st = spr_plot_svg(path, title, panels, 3);
+  for (int i = 0; i < n; i++) {
+    free((char*)ang[2 * i + 1].name);
+    free((char*)tq[2 * i + 1].name);
+  }
+  return st == SPR_OK ? 0 : -1;
+}
+
+typedef struct {
+  const char* text;
+  int holds;
+  char detail[256];
+} Finding;
+
+static void report(Finding* f) {
+  printf("  [%s] %s\n        %s\n", f->holds ? "holds" : "DOES NOT HOLD", f->text, f->detail);
+}
+
+static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
+
+
+
+int study_seed003(int argc, char** argv) {
+  const char* dir = "study-seed003";
+  int calibrate = 0, critical = 1;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--out")) {
+      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(argv[i], "--calibrate")) {
+      calibrate = 1;
+    } else if (!strcmp(argv[i], "--no-critical")) {
+      critical = 0;
+    } else {
+      cli_error("unknown option '%s' for study seed003 (see `sprung study --help`)", argv[i]);
+      return CLI_USAGE;
+    }
+  }
+  if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
+    cli_error("cannot create or write the output folder '%s'", dir);
+    return CLI_FAIL;
+  }
+  g_progress = isatty(2);
+  double t0 = cli_wall_seconds();
+  char err[512];
+  sprBioBipedParams base = spr_biobiped_default(SPR_BIOBIPED_STIFF);
+
+  printf("seed 003: passive rebound of BioBiped robots (stiff, b-SEA, tendon), re-run by sprung %s\n\n",
+         SPRUNG_VERSION_STRING);
+  if (calibrate) {
+    progress("calibrating mass scale and contact share against Table II");
+    sprBioBipedCalibration c;
+    if (spr_biobiped_calibrate(&base, &c, err, sizeof err) != SPR_OK) {
+      cli_error("%s", err);
+      return CLI_FAIL;
+    }
+    progress("");
+    printf("calibration (%d drops): mass scale %.4f, contact share %.4f, RMS relative error %.1f %%\n", c.evaluations,
+           c.mass_scale, c.contact_share, 100 * c.rms);
+    for (int i = 0; i < 3; i++)
+      printf("  %.2f m: peak GRF %.1f N (paper %.1f), flight %.0f ms (paper %.0f)\n", 0.05 * (i + 1), c.grf[i],
+             c.grf_paper[i], 1e3 * c.flight[i], 1e3 * c.flight_paper[i]);
+    base.mass_scale = c.mass_scale;
+    base.contact_share = c.contact_share;
+    putchar('\n');
+  }
+  printf("model: BioBiped1-class segments (robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
+         "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
+         "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+         base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
+         base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
+
+  // ---- Tables II-IV
+  sprDropResult res[NCASE];
+  DropRecord recs[NCASE];
+  memset(recs, 0, sizeof recs);
+  char path[1024];
+  snprintf(path, sizeof path, "%s/seed003_tables.csv", dir);
+  FILE* csv = fopen(path, "w");
+  snprintf(path, sizeof path, "%s/seed003.json", dir);
+  FILE* js = fopen(path, "w");
+  if (!csv || !js) {
+    cli_error("cannot write into '%s'", dir);
+    if (csv) fclose(csv);
+    if (js) fclose(js);
+    return CLI_FAIL;
+  }
+  fprintf(csv, "table,case,bounce,metric,paper,sprung,diff_pct\n");
+  fprintf(js, "{\"study\":\"seed003\",\"mass_scale\":%.6g,\"contact_share\":%.6g,\"cases\":[", base.mass_scale,
+          base.contact_share); // both finite: checked by the builder
+  const char* table = "";
+  int rc = CLI_OK;
+  for (int c = 0; c < NCASE; c++) {
+    const Case* k = &kCases[c];
+    if (run(&base, k->variant, k->height, k->scale, k->set, &recs[c], &res[c], err, sizeof err) != SPR_OK) {
+      progress("");
+      cli_error("%s: %s", k->label, err);
+      rc = CLI_FAIL;
+      res[c].nbounce = -1;
+      continue;
+    }
+    progress("");
+    if (strcmp(table, k->table)) {
+      table = k->table;
+      printf("Table %s — %s, dropped from %.2f m\n", table,
+             k->variant == SPR_BIOBIPED_STIFF ? "stiff robot" : k->variant == SPR_BIOBIPED_BSEA ? "b-SEA robot, joint stiffness varied" : "BioBiped1 robot, tendon settings",
+             k->height);
+      printf("  %-7s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "E-rest%", "hop m", "clear m", "duty%",
+             "flight", "tM ank", "tM kne", "tM hip", "tJ ank", "tJ kne", "tJ hip", "GRF/leg");
+    }
+    int nb = res[c].nbounce > k->npaper ? res[c].nbounce : k->npaper;
+    if (nb > 4) nb = 4;
+    fprintf(js, "%s{\"table\":\"%s\",\"case\":\"%s\",\"bounces\":%d,\"paper_bounces\":%d,\"rows\":[", c ? "," : "",
+            k->table, k->label, res[c].nbounce, k->npaper);
+    printf("  %s: %d bounce%s (paper %d)\n", k->label, res[c].nbounce, res[c].nbounce == 1 ? "" : "s", k->npaper);
+    for (int b = 0; b < nb; b++) {
+      double s[NMET], pp[NMET], d[NMET];
+      for (int m = 0; m < NMET; m++) s[m] = pp[m] = d[m] = NA;
+      if (b < res[c].nbounce) metrics(&res[c].bounce[b], s);
+      if (b < k->npaper) memcpy(pp, k->paper[b], sizeof pp);
+      if (k->variant == SPR_BIOBIPED_STIFF)
+        for (int m = M_TJA; m <= M_TJH; m++) s[m] = NA; // the paper gives no joint torques for the stiff robot
+      for (int m = 0; m < NMET; m++) d[m] = 100 * (s[m] - pp[m]) / pp[m];
+      char lab[16];
+      snprintf(lab, sizeof lab, "#%d", b + 1);
+      printf("  %s\n", lab);
+      print_row("paper", pp);
+      print_row("sprung", s);
+      print_row("diff %", d);
+      fprintf(js, "%s{\"bounce\":%d", b ? "," : "", b + 1);
+      for (int m = 0; m < NMET; m++) {
+        fprintf(csv, "%s,%s,%d,%s,%.6g,%.6g,%.4g\n", k->table, k->label, b + 1, kMetName[m], pp[m], s[m], d[m]);
+        fprintf(js, ",\"%s\":{\"sprung\":", kMetName[m]);
+        cli_json_num(js, s[m]);
+        fputs(",\"paper\":", js);
+        cli_json_num(js, pp[m]);
+        fputs("}", js);
+      }
+      fprintf(js, "}");
+    }
+    fprintf(js, "]}");
+    putchar('\n');
+  }
+  fprintf(js, "]");
+
+  // ---- runs for the findings and Fig. 7
+  sprDropResult bsea[3], stiffres[3], bb1[4];
+  DropRecord fig7[3];
+  memset(fig7, 0, sizeof fig7);
+  const double H[3] = {0.05, 0.10, 0.15}, H7[4] = {0.10, 0.40, 1.00, 1.40};
+  for (int i = 0; i < 3 && rc == CLI_OK; i++) {
+    stiffres[i] = res[i];
+    if (i == 2) bsea[i] = res[3]; // Table III's 1 x 87 row is the b-SEA robot at 15 cm
+    else if (run(&base, SPR_BIOBIPED_BSEA, H[i], 1, 1, NULL, &bsea[i], err, sizeof err) != SPR_OK) rc = CLI_FAIL;
+  }
+  for (int i = 0; i < 4 && rc == CLI_OK; i++) {
+    DropRecord* rec = i == 2 ? NULL : &fig7[i < 2 ? i : 2];
+    if (run(&base, SPR_BIOBIPED_BIOBIPED1, H7[i], 1, 1, rec, &bb1[i], err, sizeof err) != SPR_OK) rc = CLI_FAIL;
+  }
+  progress("");
+  if (rc != CLI_OK) {
+    cli_error("%s", err);
+    fclose(csv);
+    fclose(js);
+    return rc;
+  }
+
+  // ---- critical heights
+  double crit[3] = {NA, NA, NA};
+  static const double crit_paper[3][2] = {{0.0, 0.05}, {0.25, 0.25}, {1.4, INFINITY}};
+  if (critical) {
+    printf("critical height: the largest drop height with every gearbox peak at most %.0f N m (bisection, 5 mm)\n", base.limit);
+    for (int v = 0; v < 3; v++) {
+      sprBioBipedParams p = base;
+      p.variant = (sprBioBipedVariant)v;
+      progress("critical height");
+      if (spr_biobiped_critical_height(&p, base.limit, 0.01, 2.0, 0.005, &crit[v], err, sizeof err) != SPR_OK) {
+        progress("");
+        cli_error("%s", err);
+        rc = CLI_FAIL;
+        break;
+      }
+      progress("");
+      const char* paper = v == 0 ? "below 0.05 m (already exceeded at 5 cm)" : v == 1 ? "about 0.25 m" : "at least 1.4 m";
+      printf("  %-10s sprung %s%.3f m   paper %s\n", spr_biobiped_variant_name(p.variant), crit[v] >= 2.0 ? ">= " : "",
+             crit[v], paper);
+    }
+    (void)crit_paper;
+    putchar('\n');
+  }
+  fputs(",\"critical_height\":{\"stiff\":", js);
+  cli_json_num(js, crit[0]);
+  fputs(",\"bsea\":", js);
+  cli_json_num(js, crit[1]);
+  fputs(",\"biobiped1\":", js);
+  cli_json_num(js, crit[2]);
+  fputs("}", js);
+
+  // ---- the paper's findings
+  printf("seed 003's findings in sprung's model\n");
+  Finding f[12];
+  int nf = 0;
+  // 1. stiff
+  f[nf] = (Finding){"stiff: ankle gearbox peak above 12 N m already at 5 cm", stiffres[0].peak_gearbox[2] > base.limit, ""};
+  snprintf(f[nf].detail, 256, "ankle gearbox peak at 5 cm: %.2f N m (paper 13.89)", stiffres[0].peak_gearbox[2]);
+  nf++;
+  f[nf] = (Finding){"stiff: energy restitution falls as the height rises",
+                    stiffres[0].bounce[0].energy_restitution > stiffres[1].bounce[0].energy_restitution &&
+                        stiffres[1].bounce[0].energy_restitution > stiffres[2].bounce[0].energy_restitution, ""};
+  snprintf(f[nf].detail, 256, "5/10/15 cm: %.1f, %.1f, %.1f %% (paper 17.15, 13.12, 11.05)", 100 * stiffres[0].bounce[0].energy_restitution,
+           100 * stiffres[1].bounce[0].energy_restitution, 100 * stiffres[2].bounce[0].energy_restitution);
+  nf++;
+  f[nf] = (Finding){"stiff: one bounce", stiffres[0].nbounce == 1 && stiffres[1].nbounce == 1 && stiffres[2].nbounce == 1, ""};
+  snprintf(f[nf].detail, 256, "bounces at 5/10/15 cm: %d, %d, %d (second flights %.0f, %.0f, %.0f ms)", stiffres[0].nbounce,
+           stiffres[1].nbounce, stiffres[2].nbounce, stiffres[0].nbounce > 1 ? 1e3 * stiffres[0].bounce[1].flight_time : 0,
+           stiffres[1].nbounce > 1 ? 1e3 * stiffres[1].bounce[1].flight_time : 0,
+           stiffres[2].nbounce > 1 ? 1e3 * stiffres[2].bounce[1].flight_time : 0);
+  nf++;
+  int order = 1;
+  for (int i = 0; i < 3; i++)
+    order &= stiffres[i].peak_gearbox[2] > stiffres[i].peak_gearbox[1] && stiffres[i].peak_gearbox[1] > stiffres[i].peak_gearbox[0];
+  f[nf] = (Finding){"stiff: gearbox peaks ankle > knee > hip", order, ""};
+  snprintf(f[nf].detail, 256, "15 cm: %.2f > %.2f > %.2f N m", stiffres[2].peak_gearbox[2], stiffres[2].peak_gearbox[1],
+           stiffres[2].peak_gearbox[0]);
+  nf++;
+  // 2. b-SEA against stiff at the same heights
+  int lower = 1, lgrf = 1, her = 1;
+  for (int i = 0; i < 3; i++) {
+    for (int g = 0; g < 3; g++) lower &= bsea[i].peak_gearbox[g] < stiffres[i].peak_gearbox[g];
+    lgrf &= bsea[i].peak_grf < stiffres[i].peak_grf;
+    her &= bsea[i].bounce[0].energy_restitution > stiffres[i].bounce[0].energy_restitution;
+  }
+  f[nf] = (Finding){"b-SEA (87 N m/rad): lower gearbox peaks than the stiff robot at the same height", lower, ""};
+  snprintf(f[nf].detail, 256, "15 cm ankle/knee/hip: %.2f/%.2f/%.2f vs stiff %.2f/%.2f/%.2f N m", bsea[2].peak_gearbox[2],
+           bsea[2].peak_gearbox[1], bsea[2].peak_gearbox[0], stiffres[2].peak_gearbox[2], stiffres[2].peak_gearbox[1],
+           stiffres[2].peak_gearbox[0]);
+  nf++;
+  f[nf] = (Finding){"b-SEA: lower peak GRF than the stiff robot", lgrf, ""};
+  snprintf(f[nf].detail, 256, "5/10/15 cm: %.0f/%.0f/%.0f vs stiff %.0f/%.0f/%.0f N", bsea[0].peak_grf, bsea[1].peak_grf,
+           bsea[2].peak_grf, stiffres[0].peak_grf, stiffres[1].peak_grf, stiffres[2].peak_grf);
+  nf++;
+  f[nf] = (Finding){"b-SEA: higher energy restitution than the stiff robot", her, ""};
+  snprintf(f[nf].detail, 256, "5/10/15 cm: %.1f/%.1f/%.1f vs stiff %.1f/%.1f/%.1f %%", 100 * bsea[0].bounce[0].energy_restitution,
+           100 * bsea[1].bounce[0].energy_restitution, 100 * bsea[2].bounce[0].energy_restitution,
+           100 * stiffres[0].bounce[0].energy_restitution, 100 * stiffres[1].bounce[0].energy_restitution,
+           100 * stiffres[2].bounce[0].energy_restitution);
+  nf++;
+  if (critical) {
+    f[nf] = (Finding){"b-SEA: critical height between 15 and 35 cm", crit[1] >= 0.15 && crit[1] <= 0.35, ""};
+    snprintf(f[nf].detail, 256, "sprung: %.3f m", crit[1]);
+    nf++;
+  }
+  // 3. stiffness multiplier
+  const sprDropResult* t3 = &res[3];
+  int mono = t3[0].bounce[0].energy_restitution > t3[1].bounce[0].energy_restitution &&
+             t3[1].bounce[0].energy_restitution > t3[2].bounce[0].energy_restitution &&
+             t3[2].bounce[0].energy_restitution > t3[3].bounce[0].energy_restitution;
+  f[nf] = (Finding){"b-SEA x1 -> x20: energy restitution falls monotonically", mono, ""};
+  snprintf(f[nf].detail, 256, "x1/5/10/20: %.2f, %.2f, %.2f, %.2f %%", 100 * t3[0].bounce[0].energy_restitution,
+           100 * t3[1].bounce[0].energy_restitution, 100 * t3[2].bounce[0].energy_restitution,
+           100 * t3[3].bounce[0].energy_restitution);
+  nf++;
+  double s20[NMET], sst[NMET], worst = 0;
+  int wm = 0;
+  metrics(&t3[3].bounce[0], s20);
+  metrics(&stiffres[2].bounce[0], sst);
+  // the rebound metrics (the paper's "performance criteria"); its own x20 gearbox torques are a
+  // third of the stiff robot's (8.97 vs 23.54 N m), so the torques are not among them
+  for (int m = 0; m < NMET; m++) {
+    if (m >= M_TMA && m <= M_TJH) continue;
+    if (rel(s20[m], sst[m]) > worst) {
+      worst = rel(s20[m], sst[m]);
+      wm = m;
+    }
+  }
+  f[nf] = (Finding){"b-SEA x20: the rebound metrics come within 15 % of the stiff robot's", worst <= 0.15, ""};
+  snprintf(f[nf].detail, 256, "largest difference %.1f %% (%s: %.4g vs %.4g)", 100 * worst, kMetName[wm], s20[wm], sst[wm]);
+  nf++;
+  // 4. BioBiped1
+  f[nf] = (Finding){"BioBiped1: joint torques well above gearbox torques (knee about 3 x at 1 m)",
+                    bb1[2].peak_joint[1] > 2.0 * bb1[2].peak_gearbox[1], ""};
+  snprintf(f[nf].detail, 256, "1 m: knee joint %.2f vs gearbox %.2f N m (ratio %.2f; paper about 3)", bb1[2].peak_joint[1],
+           bb1[2].peak_gearbox[1], bb1[2].peak_joint[1] / bb1[2].peak_gearbox[1]);
+  nf++;
+  f[nf] = (Finding){"BioBiped1: a 1.4 m drop stays under 12 N m at every gearbox", bb1[3].max_gearbox <= base.limit, ""};
+  snprintf(f[nf].detail, 256, "1.4 m: largest gearbox peak %.2f N m", bb1[3].max_gearbox);
+  nf++;
+  const sprDropResult *s1 = &res[7], *s2 = &res[8];
+  f[nf] = (Finding){"BioBiped1: Set 2 rebounds higher and more often than Set 1",
+                    s2->nbounce > s1->nbounce && s2->bounce[0].hopping_height > s1->bounce[0].hopping_height, ""};
+  snprintf(f[nf].detail, 256, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
+           s2->nbounce ? s2->bounce[0].hopping_height : 0, s1->nbounce ? s1->bounce[0].hopping_height : 0);
+  nf++;
+  fprintf(js, ",\"findings\":[");
+  for (int i = 0; i < nf; i++) {
+    report(&f[i]);
+    fprintf(js, "%s{\"finding\":\"%s\",\"holds\":%s,\"detail\":\"%s\"}", i ? "," : "", f[i].text, f[i].holds ? "true" : "false",
+            f[i].detail);
+  }
+  fprintf(js, "]}\n");
+  if (fclose(csv) || fclose(js)) rc = CLI_FAIL;
+
+  // ---- Figs. 5-8
+  const char* n5[3] = {"5 cm", "10 cm", "15 cm"};
+  const char* n6[4] = {"1 x 87", "5 x 87", "10 x 87", "20 x 87"};
+  const char* n7[3] = {"10 cm", "40 cm", "140 cm"};
+  const char* n8[3] = {"BBp Set 1", "BBp Set 2", "b-SEA 87"};
+  DropRecord r8[3] = {recs[7], recs[8], recs[3]};
+  if (figure(dir, "fig5_stiff_heights.svg", "Fig. 5: stiff robot dropped from different heights (ankle)", recs, n5, 3) ||
+      figure(dir, "fig6_bsea_stiffness.svg", "Fig. 6: b-SEA robot, joint stiffness varied, 15 cm (ankle)", recs + 3, n6, 4) ||
+      figure(dir, "fig7_biobiped1_heights.svg", "Fig. 7: BioBiped1 dropped from 10, 40 and 140 cm (ankle)", fig7, n7, 3) ||
+      figure(dir, "fig8_biobiped1_sets.svg", "Fig. 8: BioBiped1 Set 1 and Set 2 against the b-SEA robot, 15 cm (ankle)", r8, n8, 3)) {
+    cli_error("cannot write the figures into '%s'", dir);
+    rc = CLI_FAIL;
+  }
+  for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
+  for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
+  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n", dir, dir, dir,
+         cli_wall_seconds() - t0);
+  return rc;
+}

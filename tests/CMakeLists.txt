@@ -1,8 +1,14 @@
 # sprung tests: one cmocka executable per module, plus validation and regression suites.
-# Labels: unit (fast, every module), validation (physics against closed forms / published
-# numbers), regression (golden files), cli (the command-line tool), example.
+# Labels: unit (fast, every module), validation (physics against closed forms, independent
+# computations or published numbers), regression (pins of sprung's own output: golden files and
+# measured values, including where a published finding does not hold), cli (the command-line
+# tool), example.
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+# A suite that uses only the public API links the shared libraries, so the product itself is
+# tested: libsprung_models (and through it libsprung) if it includes a sprung/models/ header,
+# else libsprung alone. Only white-box suites (they include engine/internal.h or call spr__
+# functions) link the static libraries, which expose the engine's internal symbols.
 function(sprung_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -10,7 +16,19 @@ function(sprung_test name)
   target_compile_definitions(${name} PRIVATE _DEFAULT_SOURCE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SPRUNG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE sprung_models_static sprung_static PkgConfig::CMOCKA)
+  set(text "")
+  foreach(src ${T_SOURCES})
+    file(READ ${src} t)
+    string(APPEND text "${t}")
+  endforeach()
+  if(text MATCHES "#include \"internal\\.h\"|spr__[a-z]")
+    target_link_libraries(${name} PRIVATE sprung_models_static sprung_static)
+  elseif(text MATCHES "#include \"sprung/models/")
+    target_link_libraries(${name} PRIVATE sprung_models sprung)
+  else()
+    target_link_libraries(${name} PRIVATE sprung)
+  endif()
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA)
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
@@ -31,6 +49,19 @@ foreach(src ${SPRUNG_TEST_SOURCES})
   endif()
   sprung_test(${name} SOURCES ${src} LABELS "${labels}")
 endforeach()
+
+# `cmake --build build --target regen-golden`: rewrite the regression golden files after an
+# intended change (review the diff before committing; scripts/regen-golden shows it)
+add_custom_target(regen-golden
+  COMMAND test_regression_drop --regen ${CMAKE_CURRENT_SOURCE_DIR}/golden/drop_metrics.csv
+  DEPENDS test_regression_drop
+  COMMENT "Regenerating tests/golden/drop_metrics.csv"
+  VERBATIM)
+
+# libsprung exports no robot or study symbol; libsprung_models exports its whole API
+add_test(NAME nm_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nm_layers_test.sh $<TARGET_FILE:sprung>
+                                $<TARGET_FILE:sprung_models> ${PROJECT_SOURCE_DIR}/include/sprung/models)
+set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)

@@ -1,7 +1,8 @@
-/* labels: validation -- sprung tests, test_biobiped.c: the BioBiped drop robots against seed
- * 003's findings (section III), the calibration against Table II, and bad input. Findings that do
- * not hold in sprung's model are not asserted here; the study prints them and the closing notes
- * say why. */
+/* labels: validation;unit -- sprung tests, test_biobiped.c: the BioBiped drop robots against
+ * seed 003's findings (section III) and Table II (validation), and the builder's initial state and
+ * bad input (unit). Findings that do not hold in sprung's model are not asserted here; the study
+ * prints them and models/robots/README.md says why. The calibration's own residual is pinned in
+ * test_regression_drop.c. */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -67,19 +68,18 @@ static void test_stiffness_multiplier(void** state) {
   assert_rel(a->peak_grf, b->peak_grf, 0.15);
 }
 
-// the stored calibration reproduces Table II's peak GRF (one leg) and flight phase with the
-// documented residual (robots/README.md: RMS 9.0 % over the six targets)
-static void test_calibration_residual(void** state) {
+// the stored calibration reproduces Table II's peak GRF (one leg: 188.32, 258.4, 316.0 N at 5,
+// 10, 15 cm) within 5 % at every height
+static void test_calibration_grf(void** state) {
   (void)state;
   const double grf[3] = {188.32, 258.4, 316.0};
-  double sum = 0;
   for (int i = 0; i < 3; i++) {
     sprDropResult r = drop(SPR_BIOBIPED_STIFF, H[i], 1, 1);
-    double eg = (r.peak_grf_leg - grf[i]) / grf[i], ef = (r.bounce[0].flight_time - 0.085) / 0.085;
-    assert_true(fabs(eg) < 0.05); // peak GRF within 5 % at every height
-    sum += eg * eg + ef * ef;
+    double eg = (r.peak_grf_leg - grf[i]) / grf[i];
+    print_message("stiff robot, %.0f cm: peak GRF (one leg) %.2f N, Table II %.2f N (%+.2f %%)\n", 100 * H[i], r.peak_grf_leg,
+                  grf[i], 100 * eg);
+    assert_true(fabs(eg) < 0.05);
   }
-  assert_near(sqrt(sum / 6), 0.090, 0.002);
 }
 
 // Finding 4 (BioBiped1): joint torques well above the gearbox torques, the knee's about three
@@ -142,7 +142,7 @@ static void test_bad_input(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_stiff_findings),     cmocka_unit_test(test_bsea_against_stiff),
-      cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_residual),
+      cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_grf),
       cmocka_unit_test(test_initial_state),      cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_biobiped1_torques),
   };

@@ -305,7 +305,7 @@ static void test_double_pendulum_reference(void** state) {
 
 // A 7-link branched tree on a floating base: a pelvis and two 3-link legs, with offset COMs,
 // full (non-diagonal) inertias, rotated joint frames and a prismatic joint among the revolutes.
-static sprModel* branched_tree(sprRootType root) {
+static sprSpec* branched_spec(sprRootType root) {
   sprSpec* s = spr_spec_new();
   const char* names[7] = {"pelvis", "thigh_l", "shank_l", "foot_l", "thigh_r", "shank_r", "foot_r"};
   uint64_t seed = 12345;
@@ -343,9 +343,45 @@ static sprModel* branched_tree(sprRootType root) {
   r.rpy[0] = 0.1;
   r.axis[0] = 0.2;
   spr_spec_set_root(s, &r);
+  return s;
+}
+
+static sprModel* branched_tree(sprRootType root) {
+  sprSpec* s = branched_spec(root);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   return m;
+}
+
+// M is symmetric to round-off and positive definite: an in-place Cholesky factorisation
+// M = L L^T (lower triangle of a copy) succeeds with every pivot positive. Returns the smallest
+// pivot relative to the largest diagonal entry (a measure of how far from singular M is).
+static double check_spd(const double* M, int nv) {
+  double dmax = 0, asym = 0;
+  for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
+  for (int i = 0; i < nv; i++)
+    for (int j = 0; j < i; j++) asym = fmax(asym, fabs(M[i * nv + j] - M[j * nv + i]));
+  if (!(asym <= 1e-12 * dmax)) fail_msg("mass matrix not symmetric: max |M_ij - M_ji| = %.3g, max |M_ii| = %.3g", asym, dmax);
+  double* L = malloc((size_t)nv * nv * sizeof(double));
+  memcpy(L, M, (size_t)nv * nv * sizeof(double));
+  double pmin = INFINITY;
+  for (int j = 0; j < nv; j++) {
+    double p = L[j * nv + j];
+    for (int k = 0; k < j; k++) p -= L[j * nv + k] * L[j * nv + k];
+    if (!(p > 0)) {
+      free(L);
+      fail_msg("mass matrix not positive definite: Cholesky pivot %d is %.3g", j, p);
+    }
+    pmin = fmin(pmin, p);
+    L[j * nv + j] = sqrt(p);
+    for (int i = j + 1; i < nv; i++) {
+      double v = L[i * nv + j];
+      for (int k = 0; k < j; k++) v -= L[i * nv + k] * L[j * nv + k];
+      L[i * nv + j] = v / L[j * nv + j];
+    }
+  }
+  free(L);
+  return pmin / dmax;
 }
 
 static void check_mass_matrix_consistency(sprRootType root) {
@@ -356,6 +392,7 @@ static void check_mass_matrix_consistency(sprRootType root) {
   double* b = calloc((size_t)nv, sizeof(double));
   double* tau = calloc((size_t)nv, sizeof(double));
   uint64_t seed = 99;
+  double pmin = INFINITY;
   for (int trial = 0; trial < 20; trial++) {
     for (int k = 0; k < m->nq; k++) d->q[k] = m->q0[k] + 0.8 * fx_rand(&seed);
     if (root == SPR_ROOT_FLOATING) {
@@ -377,9 +414,10 @@ static void check_mass_matrix_consistency(sprRootType root) {
       for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
       assert_near(r, tau[i], 1e-9);
     }
-    // M is symmetric positive definite: a Cholesky factorisation exists
-    for (int i = 0; i < nv; i++) assert_true(M[i * nv + i] > 0);
+    // M is symmetric positive definite: the Cholesky factorisation exists
+    pmin = fmin(pmin, check_spd(M, nv));
   }
+  print_message("root type %d: smallest Cholesky pivot / largest diagonal of M over 20 states: %.3g\n", (int)root, pmin);
   free(M);
   free(b);
   free(tau);
@@ -510,11 +548,15 @@ static void test_spring_frequencies(void** state) {
 
 // ---------------------------------------------------------------- determinism
 
+// the state after nsteps of the branched tree with the given integrator, hashed bit by bit
 static uint64_t run_hash(int nsteps, sprIntegrator in) {
-  sprModel* m = branched_tree(SPR_ROOT_FLOATING);
+  sprSpec* s = branched_spec(SPR_ROOT_FLOATING);
+  fx_set_dt(s, 1e-3, in);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  assert_int_equal(m->opt.integrator, in);
   sprData* d = fx_data(m);
   for (int k = 0; k < m->nv; k++) d->qd[k] = 0.3 * (k % 3) - 0.2;
-  (void)in;
   for (int i = 0; i < nsteps; i++) assert_int_equal(spr_step(m, d), SPR_OK);
   uint64_t h = fx_hash(d->q, m->nq, 1469598103934665603ull);
   h = fx_hash(d->qd, m->nv, h);
@@ -523,9 +565,17 @@ static uint64_t run_hash(int nsteps, sprIntegrator in) {
   return h;
 }
 
+// two runs from the same model give bit-identical states, for each integrator; and the
+// integrators differ from each other (the runs really use the integrator asked for)
 static void test_determinism(void** state) {
   (void)state;
-  assert_true(run_hash(2000, SPR_INTEGRATOR_EULER) == run_hash(2000, SPR_INTEGRATOR_EULER));
+  const sprIntegrator ins[2] = {SPR_INTEGRATOR_EULER, SPR_INTEGRATOR_RK4};
+  uint64_t h[2];
+  for (int i = 0; i < 2; i++) {
+    h[i] = run_hash(2000, ins[i]);
+    assert_true(run_hash(2000, ins[i]) == h[i]);
+  }
+  assert_true(h[0] != h[1]);
 }
 
 // a copy continues bit-identically, and a reset returns to the initial state
@@ -698,9 +748,6 @@ static void test_prescribed_motion(void** state) {
 static void test_prescribed_tree(void** state) {
   (void)state;
   static Sine sines[3] = {{0.3, 4}, {0.5, 6}, {0.2, 9}};
-  sprModel* base = branched_tree(SPR_ROOT_FLOATING);
-  spr_model_free(base);
-  // rebuild the tree with prescriptions
   sprSpec* s = spr_spec_new();
   const char* names[3] = {"root_body", "a", "b"};
   for (int i = 0; i < 3; i++) {

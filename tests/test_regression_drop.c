@@ -1,12 +1,14 @@
 /* labels: regression -- sprung tests, test_regression_drop.c: every drop-test metric for each
  * BioBiped variant at 5, 10, 15, 25 and 40 cm (and 1.0 and 1.4 m for BioBiped1) against the golden
- * file tests/golden/drop_metrics.csv. A change that moves a metric beyond its tolerance fails.
+ * file tests/golden/drop_metrics.csv, and the stored calibration's residual against seed 003's
+ * Table II. A change that moves a metric beyond its tolerance fails.
  *
  * Tolerances (the runs are deterministic; these absorb compiler and CPU differences and detection
  * events that move by one time step): bounce counts exactly; times 0.3 ms; heights 20 um;
  * energy restitution and duty factor 0.1 percentage points; torques and forces 0.1 % + 1e-6.
  *
- * Regenerate after an intended change with scripts/regen-golden (it shows the diff). */
+ * Regenerate after an intended change with `cmake --build build --target regen-golden` (it runs
+ * this executable with --regen FILE) or scripts/regen-golden (which also shows the diff). */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -109,26 +111,59 @@ static int within(double a, double b, int kind) {
   }
 }
 
+// The stored calibration's residual against Table II's peak GRF (one leg: 188.32, 258.4,
+// 316.0 N at 5, 10, 15 cm) and flight phase (0.085 s): the RMS relative error over the six
+// targets is sprung's own value (models/robots/README.md quotes it), pinned to 0.1 percentage point.
+#define PIN_CALIBRATION_RMS 0.090357 // measured (Release build, x86-64)
+static void test_calibration_residual(void** state) {
+  (void)state;
+  const double H[3] = {0.05, 0.10, 0.15}, grf[3] = {188.32, 258.4, 316.0};
+  double sum = 0;
+  for (int i = 0; i < 3; i++) {
+    sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_STIFF);
+    p.height = H[i];
+    sprDropResult r;
+    char err[512];
+    if (spr_biobiped_drop(&p, NULL, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+    double eg = (r.peak_grf_leg - grf[i]) / grf[i], ef = (r.bounce[0].flight_time - 0.085) / 0.085;
+    sum += eg * eg + ef * ef;
+  }
+  double rms = sqrt(sum / 6);
+  print_message("calibration residual: RMS %.4f %% over the six Table II targets (pinned %.4f %%)\n", 100 * rms,
+                100 * PIN_CALIBRATION_RMS);
+  assert_near(rms, PIN_CALIBRATION_RMS, 1e-3);
+}
+
+// --regen FILE: write the metrics to FILE instead of comparing (the regen-golden target)
+static int regen(const char* path) {
+  FILE* f = fopen(path, "w");
+  if (!f) {
+    fprintf(stderr, "test_regression_drop: cannot write %s\n", path);
+    return 1;
+  }
+  Row* rows = calloc(4096, sizeof(Row));
+  int n = collect(rows);
+  fprintf(f, "# sprung drop-test golden metrics (SI; percentages as %%). Regenerate: cmake --build build --target regen-golden\n");
+  fprintf(f, "key,value\n");
+  for (int i = 0; i < n; i++) fprintf(f, "%s,%.9g\n", rows[i].key, rows[i].value);
+  int bad = fclose(f) != 0;
+  free(rows);
+  if (bad) {
+    fprintf(stderr, "test_regression_drop: error writing %s\n", path);
+    return 1;
+  }
+  printf("wrote %d golden values to %s\n", n, path);
+  return 0;
+}
+
 static void test_drop_metrics_golden(void** state) {
   (void)state;
   Row* rows = calloc(4096, sizeof(Row));
   int n = collect(rows);
-  const char* regen = getenv("SPRUNG_REGEN_GOLDEN");
-  if (regen && regen[0]) {
-    FILE* f = fopen(regen, "w");
-    assert_non_null(f);
-    fprintf(f, "# sprung drop-test golden metrics (SI; percentages as %%). Regenerate: scripts/regen-golden\n");
-    fprintf(f, "key,value\n");
-    for (int i = 0; i < n; i++) fprintf(f, "%s,%.9g\n", rows[i].key, rows[i].value);
-    fclose(f);
-    print_message("wrote %d golden values to %s\n", n, regen);
-    free(rows);
-    return;
-  }
   char path[512];
   snprintf(path, sizeof path, "%s/tests/golden/drop_metrics.csv", SPRUNG_SOURCE_DIR);
   FILE* f = fopen(path, "r");
-  if (!f) fail_msg("cannot read %s (scripts/regen-golden writes it)", path);
+  if (!f) fail_msg("cannot read %s (the regen-golden target writes it)", path);
   char line[256];
   int matched = 0, bad = 0;
   while (fgets(line, sizeof line, f)) {
@@ -154,10 +189,15 @@ static void test_drop_metrics_golden(void** state) {
   fclose(f);
   if (matched != n) print_error("%d metrics produced, %d in the golden file\n", n, matched);
   free(rows);
-  if (bad || matched != n) fail_msg("%d golden metric(s) moved beyond tolerance (see above; scripts/regen-golden after an intended change)", bad + (matched != n));
+  if (bad || matched != n) fail_msg("%d golden metric(s) moved beyond tolerance (see above; the regen-golden target after an intended change)", bad + (matched != n));
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_drop_metrics_golden)};
+int main(int argc, char** argv) {
+  if (argc == 3 && !strcmp(argv[1], "--regen")) return regen(argv[2]);
+  if (argc != 1) {
+    fprintf(stderr, "usage: %s [--regen FILE]\n", argv[0]);
+    return 2;
+  }
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_drop_metrics_golden), cmocka_unit_test(test_calibration_residual)};
   return cmocka_run_group_tests_name("regression_drop", tests, NULL, NULL);
 }

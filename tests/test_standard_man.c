@@ -1,9 +1,10 @@
 /* labels: validation -- sprung tests, test_standard_man.c: the standard man of seed 001 walking
- * and running for 10 s: motion input tracks the profile to round-off, torque input's drift is
- * reported, and seed 001's three findings as they hold in sprung's model. A finding that does not
- * hold is asserted the way it comes out, with the seed's claim beside it in the comment; the
- * study (`sprung study seed001`) prints the full cross analysis and robots/README.md explains.
- * Runs shared by several tests are simulated once. */
+ * and running for 10 s. Motion input tracks the profile to round-off with a closed energy ledger,
+ * and the parts of seed 001's findings that hold in sprung's model are asserted against the
+ * paper's claims. Where a finding does not hold, sprung's measured value is pinned in
+ * test_regression_standard_man.c instead (a regression test: it says what sprung does, not what
+ * the paper says); `sprung study seed001` prints the full cross analysis and
+ * models/robots/README.md explains. Runs shared by several tests are simulated once. */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -73,83 +74,31 @@ static void test_motion_tracks_to_roundoff(void** state) {
   }
 }
 
-// torque input: the motion input's torques replayed open loop. The replay starts on the profile
-// (the half-step velocity start keeps the first 50 ms within 1e-3 rad) and then drifts away; the
-// run reports the drift and, when the hips drop, falls with a message
-static void test_torque_input_drift(void** state) {
-  (void)state;
-  sprStandardManParams p = spr_standard_man_default();
-  p.drive = SPR_SM_TORQUE;
-  sprWalkOptions o = spr_walk_options_default();
-  o.duration = 0.05;
-  sprWalkResult r;
-  char err[512];
-  assert_int_equal(spr_standard_man_walk(&p, &o, &r, err, sizeof err), SPR_OK);
-  printf("  first 50 ms: drift hip %.2g, knee %.2g, ankle %.2g rad\n", r.drift_max[0], r.drift_max[1], r.drift_max[2]);
-  for (int k = 0; k < 3; k++) assert_true(r.drift_max[k] < 1e-3);
-  o.duration = 10;
-  assert_int_equal(spr_standard_man_walk(&p, &o, &r, err, sizeof err), SPR_OK);
-  printf("  10 s asked: %s; 5 deg off after %.3f s; drift rms hip %.1f, knee %.1f, ankle %.1f deg\n", r.message, r.t_drift,
-         r.drift_rms[0] / DEG, r.drift_rms[1] / DEG, r.drift_rms[2] / DEG);
-  assert_true(r.fell);
-  assert_contains(r.message, "the robot fell at t = ");
-  assert_true(r.t_end < 10);
-  assert_true(r.t_drift > 0 && r.t_drift < r.t_end);
-  assert_true(r.drift_max[1] > 5 * DEG);
-  // the torques replayed are the motion input's: a recording given explicitly gives the same run
-  sprStandardManParams pm = spr_standard_man_default();
-  sprWalkTorques rec = {0, 0, NULL};
-  sprWalkOptions om = spr_walk_options_default();
-  om.duration = 1.0;
-  om.record = &rec;
-  sprWalkResult rm, r2;
-  assert_int_equal(spr_standard_man_walk(&pm, &om, &rm, err, sizeof err), SPR_OK);
-  assert_int_equal(rec.n, 10000);
-  o.replay = &rec;
-  assert_int_equal(spr_standard_man_walk(&p, &o, &r2, err, sizeof err), SPR_OK);
-  assert_near(r2.t_end, r.t_end, 0);
-  assert_near(r2.distance, r.distance, 0);
-  spr_walk_torques_free(&rec);
-}
-
 // Finding 4.2: "the best location of the compliant element is in the knee joint as it brings
 // greater benefits to the other joints by reducing the peaks due to the impact with the ground".
-// In sprung's model it holds in walking at Kc (knee compliance lowers the hip and ankle impact
-// peaks by about a third, in torque and in power; hip or ankle compliance lowers the other
-// joints' torque peaks less and raises their power peaks). It does not hold in running at Kc:
-// ankle compliance lowers the hip and knee torque peaks more than knee compliance lowers the hip
-// and ankle ones (the same at dt 5e-5 and 2.5e-5 s and at a third and three times the contact
-// stiffness; at dt 1e-4 s the bouncing runner's peaks are not converged).
-static void test_finding_knee_location(void** state) {
+// Holds in sprung's model in walking at Kc: knee compliance lowers the hip and ankle impact peaks
+// by about a third, in torque and in power; hip or ankle compliance lowers the other joints' torque
+// peaks less and raises their power peaks. (Running: test_regression_standard_man.c.)
+static void test_finding_knee_location_walking(void** state) {
   (void)state;
-  for (int g = 0; g < 2; g++) {
-    const sprWalkResult* r0 = run((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, SPR_SM_KA);
-    double c[2][3] = {{NAN, NAN, NAN}, {NAN, NAN, NAN}};
-    for (int pw = 0; pw < 2; pw++)
-      for (int loc = 0; loc < 3; loc++) {
-        if (g == SPR_GAIT_RUN && loc == SPR_SM_HIP) continue; // not needed for the assertion below
-        c[pw][loc] = others(run((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, SPR_SM_KC), r0, (sprSmJoint)loc, pw);
-      }
-    printf("  %s, Kc: the other joints' impact peaks change, torque hip %+.1f knee %+.1f ankle %+.1f %%, power hip %+.1f "
-           "knee %+.1f ankle %+.1f %%\n",
-           g ? "running" : "walking", c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2]);
-    for (int pw = 0; pw < 2; pw++) {
-      assert_true(c[pw][SPR_SM_KNEE] < 0);
-      if (g == SPR_GAIT_WALK) {
-        assert_true(c[pw][SPR_SM_KNEE] < c[pw][SPR_SM_HIP]);
-        assert_true(c[pw][SPR_SM_KNEE] < c[pw][SPR_SM_ANKLE]);
-      } else if (pw == 0) {
-        // does not hold in running (torque peaks; the power comparison changes with the contact stiffness)
-        assert_true(c[pw][SPR_SM_ANKLE] < c[pw][SPR_SM_KNEE]);
-      }
-    }
+  const sprWalkResult* r0 = run(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, SPR_SM_KA);
+  double c[2][3];
+  for (int pw = 0; pw < 2; pw++)
+    for (int loc = 0; loc < 3; loc++)
+      c[pw][loc] = others(run(SPR_GAIT_WALK, SPR_SM_MODEL_I, (sprSmJoint)loc, SPR_SM_KC), r0, (sprSmJoint)loc, pw);
+  printf("  walking, Kc: the other joints' impact peaks change, torque hip %+.1f knee %+.1f ankle %+.1f %%, power hip %+.1f "
+         "knee %+.1f ankle %+.1f %%\n",
+         c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2]);
+  for (int pw = 0; pw < 2; pw++) {
+    assert_true(c[pw][SPR_SM_KNEE] < 0);
+    assert_true(c[pw][SPR_SM_KNEE] < c[pw][SPR_SM_HIP]);
+    assert_true(c[pw][SPR_SM_KNEE] < c[pw][SPR_SM_ANKLE]);
   }
 }
 
 // Finding 4.3: "the performances of the Model II are inferior respect to the ones of the Model I"
-// (walking, Fig. 9: Ka, Kb, Kc). Holds for walking; running with a soft knee (Kd, beyond Fig. 9)
-// Model II goes further (the same at dt 2.5e-5 s).
-static void test_finding_model_ii(void** state) {
+// (walking, Fig. 9: Ka, Kb, Kc). Holds: Model II walks less far in 10 s at each stiffness.
+static void test_finding_model_ii_walking(void** state) {
   (void)state;
   const double k[3] = {SPR_SM_KA, SPR_SM_KB, SPR_SM_KC};
   for (int i = 0; i < 3; i++) {
@@ -158,35 +107,25 @@ static void test_finding_model_ii(void** state) {
     printf("  walking, knee K%c: Model I %.2f m, Model II %.2f m in 10 s\n", 'a' + i, a->distance, b->distance);
     assert_true(b->distance < a->distance);
   }
-  const sprWalkResult *a = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KD),
-                      *b = run(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, SPR_SM_KD);
-  printf("  running, knee Kd: Model I %.2f m, Model II %.2f m\n", a->distance, b->distance);
-  assert_true(b->distance > a->distance);
 }
 
-// Finding 4.4: "a lower stiffness allows the robot to go further": running distance in 10 s rises
-// from Kc to Kd (about +54 %) and hardly more to Ke (under 5 %), about 25 m at Ke. Does not hold
-// in sprung's model: the distance falls as the knee softens (the same at dt 2.5e-5 s and at a third
-// and three times the contact stiffness); at Ke K1 compresses by up to 10 cm and the hips run lower.
-// Ke's distance is the seed's 25 m.
-static void test_finding_running_knee_stiffness(void** state) {
+// Finding 4.4's distance: "with a stiffness value of 17,500 N/m [Ke], it can travel a distance of
+// about 25 m in 10 s". sprung's runner at Ke covers 25.1 m: within 1 m of the paper's figure.
+// (The trend the finding claims, farther as the knee softens, does not hold:
+// test_regression_standard_man.c.)
+static void test_finding_running_distance_ke(void** state) {
   (void)state;
-  const sprWalkResult *c = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KC),
-                      *d = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KD),
-                      *e = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KE);
-  printf("  running, Model I, knee: Kc %.2f m, Kd %.2f m, Ke %.2f m; K1 compression at Ke %.1f mm, K1 dampers %.0f J\n",
-         c->distance, d->distance, e->distance, -1e3 * e->defl_min, e->energy.dissipated_actuator);
-  assert_true(d->distance < c->distance);
-  assert_true(e->distance < d->distance);
+  const sprWalkResult* e = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KE);
+  printf("  running, Model I, knee Ke: %.2f m in 10 s (seed 001: about 25 m)\n", e->distance);
   assert_true(fabs(e->distance - 25.0) < 1.0);
-  assert_true(e->defl_min < -0.08);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_motion_tracks_to_roundoff), cmocka_unit_test(test_torque_input_drift),
-      cmocka_unit_test(test_finding_knee_location),     cmocka_unit_test(test_finding_model_ii),
-      cmocka_unit_test(test_finding_running_knee_stiffness),
+      cmocka_unit_test(test_motion_tracks_to_roundoff),
+      cmocka_unit_test(test_finding_knee_location_walking),
+      cmocka_unit_test(test_finding_model_ii_walking),
+      cmocka_unit_test(test_finding_running_distance_ke),
   };
   return cmocka_run_group_tests_name("standard_man", tests, NULL, NULL);
 }

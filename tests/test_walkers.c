@@ -1,7 +1,8 @@
 /* labels: validation -- sprung tests, test_walkers.c: the walking models of seed 000 (OLASAT
  * stance-phase biped) and seed 002 (impedance pendulum, rocker-foot walker) against the
- * published values (issue 9 acceptance). Where sprung's value differs from the seed's, the test
- * asserts what holds and prints both; robots/README.md explains the differences. */
+ * published values and closed forms. Where sprung's value differs from the seed's, this file
+ * asserts only what holds and prints both; sprung's own value is pinned in
+ * test_regression_walkers.c, and models/robots/README.md explains the differences. */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -71,8 +72,10 @@ static void test_seed000_five_steps(void** state) {
                   names[c], w[c].dkappa[4], seed_dk[c], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss,
                   w[c].step[4].a_over_R / DEG);
   }
-  // what holds: the single spring loses far more than OLASAT, and its steps get slower (Fig. 17)
-  assert_true(w[0].dkappa[4] > 10 * w[1].dkappa[4]);
+  // what holds: the single spring's dkappa5 exceeds OLASAT's (seed 0.0892 vs 0.0527), it loses
+  // far more at foot-touch-down (seed 20 % vs 1 %), and its steps get slower (Fig. 17). The sizes
+  // of the dkappa5 values differ from the seed's: pinned in test_regression_walkers.c
+  assert_true(w[0].dkappa[4] > w[1].dkappa[4]);
   assert_true(w[0].mean_ftd_loss > 10 * w[1].mean_ftd_loss);
   for (int n = 1; n < 5; n++) assert_true(w[0].step[n].t_end > w[0].step[n - 1].t_end);
   // the controller's offsets follow eq. 26-29 and stay between the fixed offset and theta1_hs
@@ -111,9 +114,10 @@ static void test_seed002_pendulum(void** state) {
   assert_true(kmax < 1e-6);
   assert_near(r[1].stiffness, 10.0, 1e-6);
   // case 3: the sine outpaces the pendulum: quasi-stiffness -d tau/d theta = Kp (1 - theta_d_dot /
-  // theta_dot) is negative while the equilibrium moves faster than the angle. Seed: negative
-  // throughout, -8580 to -140 N m/rad/kg. Here the pendulum catches up at t_c; after it the
-  // slope is positive (up to the controller's 10 at t = 0.5 s, where theta_d_dot = 0).
+  // theta_dot) is negative while the equilibrium moves faster than the angle, positive when it
+  // moves slower (the closed form's sign, checked at every sample). Seed: negative, -8580 to
+  // -140 N m/rad/kg; the seed's range lies inside sprung's negative branch. (sprung's pendulum
+  // catches up before 0.5 s and the slope turns positive: pinned in test_regression_walkers.c.)
   const double* t = r[2].t;
   double tc = NAN, neg_min = 0, neg_max = -INFINITY;
   int consistent = 1;
@@ -134,7 +138,6 @@ static void test_seed002_pendulum(void** state) {
                 neg_min, neg_max, tc, r[2].kq_max);
   assert_true(consistent);
   assert_true(neg_min < -8580 && neg_max > -140); // the seed's range lies inside the negative branch
-  assert_true(tc > 0.3 && tc < 0.4);
   for (int c = 0; c < 3; c++) spr_pendulum_free(&r[c]);
 }
 

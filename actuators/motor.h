@@ -19,7 +19,7 @@
 
 #include "plugin_util.h"
 
-// Maxon RE 30 (60 W, 24 V, part 268214) with GP 32 C 66:1 (shared/docs/biobiped1.md section 3)
+// Maxon RE 30 (60 W, 24 V, part 268214) with GP 32 C 66:1 (docs/biobiped1.md section 3)
 #define SPR_RE30_J_ROTOR 3.35e-6 /* kg m^2 (33.5 g cm^2) */
 #define SPR_GP32C_J_GEAR 0.7e-7  /* kg m^2 at the motor shaft (about 0.7 g cm^2, 3-stage) */
 #define SPR_GP32C_RATIO 66.0

@@ -1,7 +1,7 @@
 /* sprung — actuators/tendon.c: BioBiped1 muscle-tendon units. A cable in series with a linear
  * extension spring spans one joint ("tendon") or two ("tendon2", biarticular); its far end is
- * fixed (passive) or wound by a geared motor through a pulley (active). Seed 003, shared/docs/
- * biobiped1.md section 2, actuators/README_tendons.md.
+ * fixed (passive) or wound by a geared motor through a pulley (active). Seed 003,
+ * docs/biobiped1.md section 2, actuators/README_tendons.md.
  *
  *   path length change   dl(q) = sum_j dl_j(q_j)           (per joint: pulley or lever)
  *   spring elongation    s = dl(q) + pretension/k + u        (u: cable wound in by the motor, m)

@@ -201,7 +201,7 @@ static double measure_omega(sprModel* m, SignalFn f, int ncross) {
   return M_PI * (ncross - 1) / (last - first);
 }
 
-// validation.md 4.2: I_L = 0.05 kg m^2, J = 1e-5 kg m^2, N = 50 (B = 0.025 kg m^2), k = 100 N m/rad.
+// docs/validation.md §4: I_L = 0.05 kg m^2, J = 1e-5 kg m^2, N = 50 (B = 0.025 kg m^2), k = 100 N m/rad.
 // The load starts at 1 rad/s with the motor at rest and the spring relaxed; the spring
 // deflection then oscillates at the two-mass frequency with zero mean.
 //   motor free (kp = kd = 0):  omega = sqrt(k (1/B + 1/I_L)) = 77.45967 rad/s

@@ -1,5 +1,5 @@
 /* labels: unit;validation -- sprung tests, test_contact.c: ground contact laws against closed
- * forms (validation.md section 2), friction against Coulomb's law, and the energy audit. */
+ * forms (docs/validation.md §2), friction against Coulomb's law, and the energy audit. */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -110,7 +110,7 @@ static Bounce bounce(const sprContactParams* p, double mass, double v_in, double
   return b;
 }
 
-// Kelvin-Voigt with the force clamped at zero: Schwager & Poeschel 2007 (validation.md 2.1(b)),
+// Kelvin-Voigt with the force clamped at zero: Schwager & Poeschel 2007 (docs/validation.md §2.1(b)),
 // m = 1, k = 1e4, v_in = 1: e and the contact time t_c for several damping ratios
 static void test_kelvin_voigt_restitution(void** state) {
   (void)state;
@@ -142,7 +142,7 @@ static void test_kelvin_voigt_closed_form(void** state) {
   assert_rel(b.t_out - b.t_in, tc, 1e-3);
 }
 
-// Hunt-Crossley F = k x^n + lambda x^n xd (Marhefka & Orin 1999; validation.md 2.2):
+// Hunt-Crossley F = k x^n + lambda x^n xd (Marhefka & Orin 1999; docs/validation.md §2.2):
 // x_max = {(n+1) (m/lambda^2) [lambda v - k ln(1 + lambda v / k)]}^(1/(n+1)), and e solves
 // (1 + a) = (1 - a e) exp(a (1 + e)) with a = lambda v / k.
 static double hc_e(double a) {
@@ -157,7 +157,7 @@ static double hc_e(double a) {
 
 static void test_hunt_crossley_bounce(void** state) {
   (void)state;
-  // rows of validation.md 2.2: k, lambda, n, v_in, x_max, e
+  // rows of docs/validation.md §2.2: k, lambda, n, v_in, x_max, e
   const double rows[3][6] = {{1e5, 1e4, 1.5, 1.0, 1.06570862e-2, 0.9374756},
                              {1e5, 5e4, 1.5, 1.0, 9.77770326e-3, 0.7484349},
                              {1e5, 2e4, 1.0, 0.5, 1.53130993e-3, 0.9374756}};

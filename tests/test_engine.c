@@ -128,7 +128,7 @@ static void test_no_engine_defaults(void** state) {
 // ---------------------------------------------------------------- pendulum period
 
 // Simple pendulum released horizontal: T = 4 sqrt(L/g) K(1/sqrt 2), K(1/sqrt 2) = 1.854074677301372
-// (validation.md section 1.2). Point mass 1 kg at L = 1 m; its inertia 1e-12 kg m^2 changes T by 5e-13.
+// (docs/validation.md §1). Point mass 1 kg at L = 1 m; its inertia 1e-12 kg m^2 changes T by 5e-13.
 static void test_pendulum_period(void** state) {
   (void)state;
   sprSpec* s = spr_spec_new();
@@ -187,7 +187,7 @@ static sprModel* double_pendulum(sprIntegrator in, double dt) {
   return m;
 }
 
-// Newman's exercise 8.15 (validation.md 3.3): E = 0 at release; the scale for "relative" is the
+// Newman's exercise 8.15 (docs/validation.md §3.3): E = 0 at release; the scale for "relative" is the
 // peak kinetic energy of the run.
 static void run_energy(sprModel* m, double duration, double* max_dE, double* peak_K, double* max_dE_late) {
   sprData* d = fx_data(m);
@@ -218,7 +218,7 @@ static void test_double_pendulum_rk4_drift(void** state) {
   spr_model_free(m);
 }
 
-// Semi-implicit Euler on the simple pendulum released horizontal (validation.md 3.4, computed
+// Semi-implicit Euler on the simple pendulum released horizontal (docs/validation.md §3.4, computed
 // independently): at h = 1e-3 the energy error oscillates with max |dE| = 1.35e-2 J over
 // 0-10 s and the same 1.35e-2 J over 0-200 s (bounded, no secular growth); P1(10 s) =
 // (0.272999, -0.962014). RK4 at h = 1e-2 gives P1(10 s) = (0.275088, -0.961419).
@@ -269,7 +269,8 @@ static void test_pendulum_euler_bounded(void** state) {
 
 // The double pendulum's mass matrix depends on q, so its Hamiltonian is not separable and the
 // velocity-form semi-implicit Euler is not symplectic on it: its energy error is first order in
-// h (it halves with the step) but not bounded in time. This pins that behaviour down.
+// h (it halves with the step) but not bounded in time (docs/validation.md §3.4). Checked: the
+// error ratio between h = 2e-4 and 1e-4 is about 2, and the error stays small.
 static void test_double_pendulum_euler_first_order(void** state) {
   (void)state;
   double dE[2], K;
@@ -283,7 +284,7 @@ static void test_double_pendulum_euler_first_order(void** state) {
     fail_msg("Euler energy error %.3g J at h = 2e-4, %.3g J at 1e-4 (ratio %.3g), peak %.3g J", dE[0], dE[1], ratio, K);
 }
 
-// Newman's setup against the reference angles of validation.md 3.3 (RK4 converged to 9 digits
+// Newman's setup against the reference angles of docs/validation.md §3.3 (RK4 converged to 9 digits
 // for t <= 5 s). Newman's angles are from the downward vertical: theta1 = pi/2 - q1,
 // theta2 = pi/2 - (q1 + q2).
 static void test_double_pendulum_reference(void** state) {
@@ -468,7 +469,7 @@ static void test_kinematics_agree(void** state) {
   }
 }
 
-// RBDL's DynamicsTests.cc planar triple chain (validation.md 3.1): q = qd = tau = 0, g along -y.
+// RBDL's DynamicsTests.cc planar triple chain (docs/validation.md §3.1): q = qd = tau = 0, g along -y.
 static void test_rbdl_triple_chain(void** state) {
   (void)state;
   sprSpec* s = spr_spec_new();

@@ -39,7 +39,7 @@ static sprGaitProfile* load(sprGait g, sprGaitSource s) {
 }
 
 // The Fourier fits reproduce the tables they were computed from to the CSV's stated max_err_deg
-// (walking knee 0.645 deg, the largest: "max error <= 0.65 deg", shared/docs/standard_man.md 2.5)
+// (walking knee 0.645 deg, the largest: "max error <= 0.65 deg", docs/standard_man.md)
 static void test_fourier_matches_table(void** state) {
   (void)state;
   for (int g = 0; g < 2; g++) {

@@ -65,7 +65,7 @@ SPR_API sprStatus spr_tendon_stiffness(const sprSpec* s, int actuator, const dou
 /// (passive ankle flexor); set 1 or 2. Sets k, active, sign, q0, geom (pulley), attach and r,
 /// pretension 0 and (passive) hold 0; motor parameters, damping, target and hold of the active
 /// muscles are left to the caller (gravity compensation is the robot's business). Sign
-/// convention: knee flexion and ankle dorsiflexion negative (shared/docs/biobiped1.md section 6).
+/// convention: knee flexion and ankle dorsiflexion negative (docs/biobiped1.md section 6).
 SPR_API sprStatus spr_tendon_preset(sprSpec* s, int actuator, const char* muscle, int set, char* err, size_t errsz);
 
 #endif

@@ -411,7 +411,7 @@ int study_seed001(int argc, char** argv) {
   }
 
   printf("seed 001: the standard-man biped with a compliant hip, knee or ankle, re-run by sprung %s\n\n", SPRUNG_VERSION_STRING);
-  printf("model: 70 kg, 1.72 m (Winter Table 4.1 segments, robots/README.md), trunk on a wall (x, z only); K1 =\n"
+  printf("model: 70 kg, 1.72 m (Winter Table 4.1 segments, models/robots/README.md), trunk on a wall (x, z only); K1 =\n"
          "spring plugin on a prismatic joint along the proximal segment, damping %.1f N s/m; heel and toe spheres\n"
          "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
          "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"

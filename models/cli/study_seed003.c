@@ -65,7 +65,7 @@ static void metrics(const sprDropBounce* b, double* v) {
     v[M_TMA + g] = b->peak_gearbox[2 - g];
     v[M_TJA + g] = b->peak_joint[2 - g];
   }
-  v[M_GRF] = b->peak_grf_leg; // Table II-IV's GRF read as one leg's peak (robots/README.md)
+  v[M_GRF] = b->peak_grf_leg; // Table II-IV's GRF read as one leg's peak (models/robots/README.md)
 }
 
 static int g_progress = 0;
@@ -190,7 +190,7 @@ int study_seed003(int argc, char** argv) {
     base.contact_share = c.contact_share;
     putchar('\n');
   }
-  printf("model: BioBiped1-class segments (robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
+  printf("model: BioBiped1-class segments (models/robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
          "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
          "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,

@@ -1,8 +1,8 @@
 /* sprung — robots/biobiped.c: the BioBiped1-class drop robots of seed 003 (stiff, b-SEA and
  * tendon-actuated), built with the public API only. Segment data and where each number comes
- * from: robots/README.md.
+ * from: models/robots/README.md.
  *
- * Sign convention (seed 003 section II; shared/docs/biobiped1.md section 6): hip flexion
+ * Sign convention (seed 003 section II; docs/biobiped1.md section 6): hip flexion
  * positive (thigh forward), knee flexion negative, ankle dorsiflexion negative. With x forward
  * and z up, hip and knee rotate about -y and the ankle about +y, so the sole's pitch is
  * q_hip + q_knee - q_ankle: 10 - 25 + 14 = -1 deg, nearly level at touchdown. */
@@ -17,7 +17,7 @@
 
 #define DEG (M_PI / 180.0)
 
-// Maxon RE 30 (60 W) rotor and GP 32 C 66:1 gearbox (shared/docs/biobiped1.md section 3)
+// Maxon RE 30 (60 W) rotor and GP 32 C 66:1 gearbox (docs/biobiped1.md section 3)
 #define RE30_J_ROTOR 3.35e-6 /* kg m^2 */
 #define GP32C_J_GEAR 0.7e-7  /* kg m^2 at the motor shaft */
 #define GP32C_RATIO 66.0
@@ -40,7 +40,7 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   // spr_biobiped_calibrate (`sprung study seed003 --calibrate`): RMS relative error 9.0 %
   p.mass_scale = 0.5729;
   p.contact_share = 0.6532;
-  // BioBiped1-class segments (assumed; robots/README.md)
+  // BioBiped1-class segments (assumed; models/robots/README.md)
   p.m_trunk = 4.0;
   p.m_thigh = 1.5;
   p.m_shank = 0.6;
@@ -425,7 +425,7 @@ typedef struct {
 } Fit;
 
 // RMS relative error of the six targets at (log mass_scale, log contact_share). Table II's GRF
-// is read as one leg's peak (see robots/README.md for why)
+// is read as one leg's peak (see models/robots/README.md for why)
 static double objective(Fit* f, const double* x, int record) {
   sprBioBipedParams q = f->p;
   q.variant = SPR_BIOBIPED_STIFF;

@@ -1,6 +1,6 @@
 /* sprung — robots/standard_man.c: the 70 kg, 1.72 m standard-man biped of seed 001, built with
  * the public API only from the CSV files of data/gait/ (read at run time). Segment data, the
- * compliant element's placement, the contact choice and the sign conventions: robots/README.md.
+ * compliant element's placement, the contact choice and the sign conventions: models/robots/README.md.
  *
  * Frames (gait2d's, with its y as sprung's z): each segment's frame sits at its proximal joint,
  * z up along the segment when standing, x forward; the trunk's frame is at the hips' midpoint.
@@ -59,7 +59,7 @@ sprStandardManParams spr_standard_man_default(void) {
   p.housing_mass = 0.1;
   p.hip_width = 0.085;
   spr_contact_preset("standard_man", &p.contact);
-  p.timestep = 0; // 1e-4 s walking, 5e-5 s running (robots/README.md, "Time step")
+  p.timestep = 0; // 1e-4 s walking, 5e-5 s running (models/robots/README.md, "Time step")
   return p;
 }
 

@@ -17,7 +17,7 @@ typedef enum sprBioBipedVariant {
 } sprBioBipedVariant;
 
 /// Segment data and settings. Fill with spr_biobiped_default(); every field is documented in
-/// robots/README.md with its origin (assumed, derived or calibrated).
+/// models/robots/README.md with its origin (assumed, derived or calibrated).
 typedef struct sprBioBipedParams {
   sprBioBipedVariant variant;
   double stiffness_scale;  ///< b-SEA stiffness multiplier (Table III: 1, 5, 10, 20)

@@ -1,7 +1,7 @@
 /* sprung — standard_man.h: the 70 kg, 1.72 m "standard man" biped of seed 001 walking and
  * running by human joint-angle profiles, with a compliant element in series with the hip, knee
  * or ankle (robots/standard_man.c; the model, its data and its sign conventions are documented
- * in robots/README.md).
+ * in models/robots/README.md).
  *
  * Three parts:
  *   gait profiles   hip flexion, knee flexion and ankle dorsiflexion over one gait cycle, from
@@ -119,7 +119,7 @@ typedef enum sprSmDrive {
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
 } sprSmDrive;
 
-/// Fill with spr_standard_man_default(); every field and its origin: robots/README.md.
+/// Fill with spr_standard_man_default(); every field and its origin: models/robots/README.md.
 typedef struct sprStandardManParams {
   const char* data_dir;      ///< NULL: spr_data_dir()
   sprSmSegments segments;

@@ -1,7 +1,7 @@
 /* sprung — walkers.h: the walking models of seed 000 (the OLASAT stance-phase biped, sec. 3-6)
  * and seed 002 (the impedance-controlled inverted pendulum and the rocker-foot walker), built
  * with the public API (spec, plugins, events.h, gait.h). Modelling choices and how each number
- * is obtained: robots/README.md.
+ * is obtained: models/robots/README.md.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_WALKERS_H
 #define SPRUNG_WALKERS_H
@@ -87,7 +87,7 @@ typedef enum sprOlasatCase {
 
 #define SPR_OLASAT_MAXSTEPS 10
 
-/// Consecutive steps. Reset between steps (sprung's choice, robots/README.md): the next stance
+/// Consecutive steps. Reset between steps (sprung's choice, models/robots/README.md): the next stance
 /// starts from the heel-strike configuration with the whole biped (foot included) moving at the
 /// body's velocity at the end of the previous stance.
 typedef struct sprOlasatWalk {
@@ -144,7 +144,7 @@ SPR_API void spr_pendulum_free(sprPendulumRun* r);
 
 // ================================================================ seed 002: rocker-foot walker
 
-/// The planar biped of seed 002 Fig. 3 (Table I) as sprung models it (robots/README.md): a
+/// The planar biped of seed 002 Fig. 3 (Table I) as sprung models it (models/robots/README.md): a
 /// compass gait with straight legs (de Leva thigh + shank), the hip mass at the hip, massless
 /// circular rocker feet of radius R_f with the ankle at the heel, and the ankle impedance
 /// controller u = -Kp (theta_s - theta_s_des) - Kd (theta_s_dot - theta_s_des_dot) with

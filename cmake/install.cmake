@@ -21,12 +21,14 @@ endif()
 
 install(EXPORT sprungTargets NAMESPACE sprung:: DESTINATION ${SPRUNG_CMAKE_DIR})
 configure_package_config_file(cmake/sprungConfig.cmake.in ${PROJECT_BINARY_DIR}/sprungConfig.cmake
-                              INSTALL_DESTINATION ${SPRUNG_CMAKE_DIR})
+                              INSTALL_DESTINATION ${SPRUNG_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/sprungConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/sprungConfig.cmake ${PROJECT_BINARY_DIR}/sprungConfigVersion.cmake
         DESTINATION ${SPRUNG_CMAKE_DIR})
 
+# relocatable .pc files: the prefix is found from the .pc file's own folder
+file(RELATIVE_PATH SPRUNG_PC_TO_PREFIX "/_p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/_p")
 foreach(pc sprung sprung_models)
   configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

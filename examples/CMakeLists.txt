@@ -1,32 +1,46 @@
-# examples: each is also a test (label: example)
+# examples: each is also a test (label: example). This file builds them inside sprung's tree
+# (add_subdirectory) and, unchanged, as a project of its own against an installed sprung:
+#   cmake -S examples -B build-ex -DCMAKE_PREFIX_PATH=/where/sprung/is/installed
+# (tests/package_test.sh does exactly that from a scratch prefix).
+cmake_minimum_required(VERSION 3.22)
+if(NOT TARGET sprung::sprung)
+  project(sprung_examples LANGUAGES C)
+  find_package(sprung 0.2 REQUIRED)
+  enable_testing()
+  set(EX_FLAGS -Wall -Wextra)
+  # the installed sample models
+  set(EX_URDF_DIR "${sprung_URDF_DIR}")
+else()
+  set(EX_FLAGS ${SPRUNG_C_FLAGS})
+  set(EX_URDF_DIR "${PROJECT_SOURCE_DIR}/examples/urdf")
+endif()
 
 # a user actuator plugin, built as a loadable module against the public plugin header only
+# (the include path of sprung::sprung, without linking the library)
 add_library(my_bsea MODULE user_plugin/my_bsea.c)
-target_include_directories(my_bsea PRIVATE $<TARGET_PROPERTY:sprung,INTERFACE_INCLUDE_DIRECTORIES>)
-target_compile_options(my_bsea PRIVATE ${SPRUNG_C_FLAGS})
+target_include_directories(my_bsea PRIVATE $<TARGET_PROPERTY:sprung::sprung,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_options(my_bsea PRIVATE ${EX_FLAGS})
 set_target_properties(my_bsea PROPERTIES PREFIX "")
 
+# swap the built-in b-SEA for the user plugin on one robot: same trajectory
 add_executable(swap_actuator swap_actuator.c)
-target_compile_options(swap_actuator PRIVATE ${SPRUNG_C_FLAGS})
-target_compile_definitions(swap_actuator PRIVATE SPRUNG_MODELS_DIR="${PROJECT_SOURCE_DIR}/examples/urdf")
-target_link_libraries(swap_actuator PRIVATE sprung_models sprung)
-target_compile_definitions(swap_actuator PRIVATE _DEFAULT_SOURCE)
+target_compile_options(swap_actuator PRIVATE ${EX_FLAGS})
+target_compile_definitions(swap_actuator PRIVATE SPRUNG_MODELS_DIR="${EX_URDF_DIR}")
+target_link_libraries(swap_actuator PRIVATE sprung::sprung)
 add_dependencies(swap_actuator my_bsea)
 add_test(NAME example_swap_actuator COMMAND swap_actuator $<TARGET_FILE:my_bsea>)
 set_tests_properties(example_swap_actuator PROPERTIES LABELS "example" TIMEOUT 120)
 
-# the tutorial: a model built in C, stepped, its energy ledger read
+# the tutorial: a model built in C, stepped, its energy ledger read (engine only)
 add_executable(hello_pendulum hello_pendulum.c)
-target_compile_options(hello_pendulum PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(hello_pendulum PRIVATE sprung_models sprung)
-target_compile_definitions(hello_pendulum PRIVATE _DEFAULT_SOURCE)
+target_compile_options(hello_pendulum PRIVATE ${EX_FLAGS})
+target_link_libraries(hello_pendulum PRIVATE sprung::sprung)
 add_test(NAME example_hello_pendulum COMMAND hello_pendulum)
 set_tests_properties(example_hello_pendulum PROPERTIES LABELS "example" TIMEOUT 60)
 
-# seed 003's question as a user would ask it: sweep heights, find the critical one
+# seed 003's question as a user would ask it: sweep heights, find the critical one (models layer)
 add_executable(drop_sweep drop_sweep.c)
-target_compile_options(drop_sweep PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(drop_sweep PRIVATE sprung_models sprung)
-target_compile_definitions(drop_sweep PRIVATE _DEFAULT_SOURCE)
+target_compile_options(drop_sweep PRIVATE ${EX_FLAGS})
+target_link_libraries(drop_sweep PRIVATE sprung::models)
 add_test(NAME example_drop_sweep COMMAND drop_sweep)
 set_tests_properties(example_drop_sweep PROPERTIES LABELS "example" TIMEOUT 120)

@@ -6,6 +6,7 @@
  * The model (default examples/urdf/bsea_pendulum.urdf) must have a "bsea" actuator; it is replaced by
  * the plugin's actuator with the same joint and the same parameter values (by name). Exit code
  * 0 when the two runs agree to 1e-9 rad. */
+#define _DEFAULT_SOURCE 1 /* M_PI from math.h under -std=c11 */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

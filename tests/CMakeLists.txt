@@ -62,3 +62,7 @@ if(SPRUNG_HAVE_MUJOCO)
   target_include_directories(mjcf_export_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   target_link_libraries(mjcf_export_test PRIVATE sprung_mujoco)
 endif()
+# the installed package: cmake --install to a scratch prefix, examples built outside the tree
+# with find_package(sprung) and with pkg-config (tests/package_test.sh)
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package PROPERTIES LABELS "package" TIMEOUT 300)

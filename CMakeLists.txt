@@ -123,13 +123,37 @@ find_package(Threads REQUIRED)
 add_subdirectory(models)
 
 # ================================================================ the command-line tool
+# `sprung sweep` keeps its results in SQLite and reads its spec with libcjson
+pkg_check_modules(SQLITE3 IMPORTED_TARGET sqlite3)
+pkg_check_modules(CJSON IMPORTED_TARGET libcjson)
+if(NOT SQLITE3_FOUND OR NOT CJSON_FOUND)
+  message(FATAL_ERROR "the sprung CLI's sweeps need SQLite and libcjson (pkg-config sqlite3, libcjson): "
+                      "install libsqlite3-dev and libcjson-dev (scripts/deps installs everything)")
+endif()
 file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c models/cli/*.c)
 add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
 target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(sprung_cli PRIVATE sprung_models sprung)
+target_link_libraries(sprung_cli PRIVATE sprung_models sprung PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+
+# `mpirun -n N sprung sweep SPEC`: the CLI hands over to this driver (so that the CLI itself
+# does not load Open MPI on every run)
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  add_executable(sprung_sweep_mpi cli/mpi/sweep_mpi.c cli/sweep.c)
+  set_target_properties(sprung_sweep_mpi PROPERTIES OUTPUT_NAME sprung-sweep-mpi)
+  target_include_directories(sprung_sweep_mpi PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  target_compile_definitions(sprung_sweep_mpi PRIVATE _DEFAULT_SOURCE)
+  target_compile_options(sprung_sweep_mpi PRIVATE ${SPRUNG_C_FLAGS})
+  target_link_libraries(sprung_sweep_mpi PRIVATE sprung MPI::MPI_C PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+  set(SPRUNG_HAVE_MPI ON)
+  message(STATUS "Open MPI found: building sprung-sweep-mpi (mpirun -n N sprung sweep SPEC)")
+else()
+  set(SPRUNG_HAVE_MPI OFF)
+  message(STATUS "MPI not found (Debian libopenmpi-dev): `sprung sweep` runs on threads only")
+endif()
 
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)

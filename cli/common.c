@@ -35,8 +35,18 @@ int cli_number(const char* opt, const char* text, const char* unit, double* out)
 }
 
 void cli_json_num(FILE* f, double v) {
-  if (isfinite(v)) fprintf(f, "%.6g", v);
-  else fputs("null", f);
+  if (!isfinite(v)) {
+    fputs("null", f);
+    return;
+  }
+  // the shortest text that reads back as the same double, so JSON (and a sweep's database)
+  // keeps every bit
+  char buf[32];
+  for (int p = 6; p <= 17; p++) {
+    snprintf(buf, sizeof buf, "%.*g", p, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  fputs(buf, f);
 }
 
 double cli_wall_seconds(void) {

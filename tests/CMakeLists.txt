@@ -66,3 +66,6 @@ endif()
 # with find_package(sprung) and with pkg-config (tests/package_test.sh)
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package PROPERTIES LABELS "package" TIMEOUT 300)
+# `sprung sweep`: threads, MPI, resuming, failures, bad specs
+add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:sprung_cli> ${SPRUNG_HAVE_MPI})
+set_tests_properties(cli_sweep PROPERTIES LABELS "cli" TIMEOUT 300)

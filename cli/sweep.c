@@ -1,0 +1,898 @@
+/* sprung — cli/sweep.c: the sweep engine (cli/sweep.h): the spec (libcjson), the points, one
+ * child process per point, the SQLite results table, the progress line. */
+#include "sweep.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sqlite3.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "sprung/base.h"
+
+extern char** environ;
+
+static void say(char* err, size_t n, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
+static void say(char* err, size_t n, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, n, fmt, ap);
+  va_end(ap);
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int sweep_self_exe(char* out, size_t n) {
+  ssize_t k = readlink("/proc/self/exe", out, n - 1);
+  if (k <= 0) return -1;
+  out[k] = 0;
+  return 0;
+}
+
+// ---------------------------------------------------------------- child processes
+
+// Run argv, collecting stdout and stderr (both read as they come, so neither pipe fills).
+static int run_child(char* const* argv, char** out, char** errtext, int* code, double* wall) {
+  int po[2], pe[2];
+  *out = *errtext = NULL;
+  *code = -1;
+  if (pipe(po)) return -1;
+  if (pipe(pe)) {
+    close(po[0]), close(po[1]);
+    return -1;
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, po[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, pe[1], 2);
+  posix_spawn_file_actions_addclose(&fa, po[0]);
+  posix_spawn_file_actions_addclose(&fa, pe[0]);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  pid_t pid;
+  double t0 = now_s();
+  int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(po[1]);
+  close(pe[1]);
+  if (rc) {
+    close(po[0]), close(pe[0]);
+    errno = rc;
+    return -1;
+  }
+  size_t cap[2] = {4096, 1024}, len[2] = {0, 0};
+  char* buf[2] = {malloc(cap[0]), malloc(cap[1])};
+  struct pollfd fds[2] = {{po[0], POLLIN, 0}, {pe[0], POLLIN, 0}};
+  int open_fds = 2;
+  while (open_fds > 0 && buf[0] && buf[1]) {
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int k = 0; k < 2; k++) {
+      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      if (len[k] + 4096 + 1 > cap[k]) {
+        char* nb = realloc(buf[k], cap[k] * 2 + 4096);
+        if (!nb) break;
+        buf[k] = nb;
+        cap[k] = cap[k] * 2 + 4096;
+      }
+      ssize_t r = read(fds[k].fd, buf[k] + len[k], 4096);
+      if (r > 0) len[k] += (size_t)r;
+      else if (r == 0 || errno != EINTR) {
+        close(fds[k].fd);
+        fds[k].fd = -1;
+        open_fds--;
+      }
+    }
+  }
+  for (int k = 0; k < 2; k++)
+    if (fds[k].fd >= 0) close(fds[k].fd);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  *wall = now_s() - t0;
+  *code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+  for (int k = 0; k < 2; k++)
+    if (buf[k]) buf[k][len[k]] = 0;
+  *out = buf[0];
+  *errtext = buf[1];
+  return (buf[0] && buf[1]) ? 0 : -1;
+}
+
+// ---------------------------------------------------------------- the spec
+
+static char* read_file(const char* path, char* err, size_t errsz) {
+  FILE* f = fopen(path, "rb");
+  if (!f) {
+    say(err, errsz, "cannot read '%s': %s", path, strerror(errno));
+    return NULL;
+  }
+  struct stat st;
+  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(f);
+    say(err, errsz, "'%s' is a directory, not a sweep spec", path);
+    return NULL;
+  }
+  size_t cap = 4096, n = 0;
+  char* s = malloc(cap);
+  for (size_t r; s && (r = fread(s + n, 1, cap - n - 1, f)) > 0;) {
+    n += r;
+    if (n + 1 == cap) {
+      if (cap > (64u << 20)) {
+        free(s);
+        s = NULL;
+        say(err, errsz, "'%s': larger than 64 MiB, not a sweep spec", path);
+        break;
+      }
+      char* ns = realloc(s, cap *= 2);
+      if (!ns) free(s);
+      s = ns;
+    }
+  }
+  fclose(f);
+  if (s) s[n] = 0;
+  else if (!*err) say(err, errsz, "out of memory reading '%s'", path);
+  return s;
+}
+
+static char* dup_str(const char* s) {
+  size_t n = strlen(s) + 1;
+  char* d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+static void number_text(double v, char* out, size_t n) {
+  // the shortest text that reads back as the same double
+  for (int p = 1; p <= 17; p++) {
+    snprintf(out, n, "%.*g", p, v);
+    if (strtod(out, NULL) == v) return;
+  }
+}
+
+static void column_name(const char* prefix, const char* name, char* out, size_t n) {
+  size_t k = (size_t)snprintf(out, n, "%s", prefix);
+  for (const char* c = name; *c && k + 1 < n; c++)
+    out[k++] = (char)((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ? *c : '_');
+  out[k] = 0;
+}
+
+static int check_keys(const cJSON* obj, const char* where, const char* const* allowed, char* err, size_t errsz) {
+  for (const cJSON* it = obj->child; it; it = it->next) {
+    int ok = 0;
+    for (int i = 0; allowed[i]; i++) ok |= !strcmp(it->string, allowed[i]);
+    if (!ok) {
+      char list[256] = "";
+      for (int i = 0; allowed[i]; i++) {
+        strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+        strncat(list, allowed[i], sizeof list - strlen(list) - 1);
+      }
+      say(err, errsz, "%s: unknown key '%s' (known: %s)", where, it->string, list);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+// values of one grid parameter: a list, or {"linspace": [lo, hi, n]}, {"logspace": [a, b, n]}
+// (10^a .. 10^b), {"range": [lo, hi]} / {"log_range": [lo, hi]} (Latin hypercube only)
+static int parse_param(SweepParam* p, const cJSON* v, const char* where, char* err, size_t errsz) {
+  char txt[64];
+  if (cJSON_IsArray(v)) {
+    int n = cJSON_GetArraySize(v);
+    if (n == 0) {
+      say(err, errsz, "%s: the list of values is empty", where);
+      return -1;
+    }
+    p->values = calloc((size_t)n, sizeof(char*));
+    if (!p->values) return say(err, errsz, "out of memory"), -1;
+    for (const cJSON* e = v->child; e; e = e->next) {
+      if (cJSON_IsNumber(e)) {
+        if (!isfinite(e->valuedouble)) return say(err, errsz, "%s: a value is not finite", where), -1;
+        number_text(e->valuedouble, txt, sizeof txt);
+      } else if (cJSON_IsString(e) && e->valuestring[0] && strlen(e->valuestring) < sizeof txt) {
+        snprintf(txt, sizeof txt, "%s", e->valuestring);
+      } else {
+        say(err, errsz, "%s: values must be numbers or non-empty strings (under 64 characters)", where);
+        return -1;
+      }
+      if (!(p->values[p->nvalues++] = dup_str(txt))) return say(err, errsz, "out of memory"), -1;
+    }
+    return 0;
+  }
+  if (!cJSON_IsObject(v) || !v->child || v->child->next) {
+    say(err, errsz, "%s: give a list of values or one of {\"linspace\": [lo, hi, n]}, {\"logspace\": [a, b, n]}, "
+                    "{\"range\": [lo, hi]}, {\"log_range\": [lo, hi]}", where);
+    return -1;
+  }
+  const cJSON* a = v->child;
+  const char* kind = a->string;
+  int is_space = !strcmp(kind, "linspace") || !strcmp(kind, "logspace");
+  int is_range = !strcmp(kind, "range") || !strcmp(kind, "log_range");
+  if (!is_space && !is_range) {
+    say(err, errsz, "%s: unknown range kind '%s' (linspace, logspace, range, log_range)", where, kind);
+    return -1;
+  }
+  int want = is_space ? 3 : 2;
+  double x[3] = {0, 0, 0};
+  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != want) {
+    say(err, errsz, "%s.%s: needs %d numbers", where, kind, want);
+    return -1;
+  }
+  int k = 0;
+  for (const cJSON* e = a->child; e; e = e->next, k++) {
+    if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble)) return say(err, errsz, "%s.%s: needs %d numbers", where, kind, want), -1;
+    x[k] = e->valuedouble;
+  }
+  if (is_range) {
+    if (!(x[1] > x[0])) return say(err, errsz, "%s.%s: empty range [%g, %g] (needs lo < hi)", where, kind, x[0], x[1]), -1;
+    if (!strcmp(kind, "log_range") && !(x[0] > 0))
+      return say(err, errsz, "%s.log_range: needs 0 < lo < hi", where), -1;
+    p->lhs = 1;
+    p->lhs_log = !strcmp(kind, "log_range");
+    p->lo = x[0];
+    p->hi = x[1];
+    return 0;
+  }
+  if (x[2] != floor(x[2]) || x[2] < 1 || x[2] > 100000)
+    return say(err, errsz, "%s.%s: the count must be an integer from 1 to 100000 (got %g)", where, kind, x[2]), -1;
+  int n = (int)x[2];
+  if (n > 1 && x[1] == x[0]) return say(err, errsz, "%s.%s: empty range (lo = hi with %d points)", where, kind, n), -1;
+  p->values = calloc((size_t)n, sizeof(char*));
+  if (!p->values) return say(err, errsz, "out of memory"), -1;
+  for (int i = 0; i < n; i++) {
+    double t = n == 1 ? 0 : (double)i / (n - 1);
+    double val = x[0] + t * (x[1] - x[0]);
+    if (!strcmp(kind, "logspace")) val = pow(10.0, val);
+    number_text(val, txt, sizeof txt);
+    if (!(p->values[p->nvalues++] = dup_str(txt))) return say(err, errsz, "out of memory"), -1;
+  }
+  return 0;
+}
+
+// Does `exe COMMAND --help` document the option --name?
+static int command_has_option(const char* exe, const char* command, const char* name, char* help_cache, size_t n,
+                              int* have_help, char* err, size_t errsz) {
+  if (!*have_help) {
+    char* argv[] = {(char*)exe, (char*)command, (char*)"--help", NULL};
+    char *out, *etext;
+    int code;
+    double wall;
+    if (run_child(argv, &out, &etext, &code, &wall) || code != 0) {
+      say(err, errsz, "'sprung %s --help' failed (exit %d): is '%s' a sprung command?", command, code, command);
+      free(out), free(etext);
+      return -1;
+    }
+    snprintf(help_cache, n, "%s", out);
+    free(out), free(etext);
+    *have_help = 1;
+  }
+  char opt[80];
+  snprintf(opt, sizeof opt, "--%s", name);
+  for (const char* s = help_cache; (s = strstr(s, opt)); s += strlen(opt)) {
+    char c = s[strlen(opt)];
+    if ((s == help_cache || s[-1] == ' ' || s[-1] == '[' || s[-1] == '\n') && (c == ' ' || c == '\n' || c == '=' || c == ']' || c == 0))
+      return 1;
+  }
+  return 0;
+}
+
+// splitmix64: a small, well-mixed generator for the Latin hypercube (reproducible by seed)
+static uint64_t next_rand(uint64_t* s) {
+  uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+static double unit_rand(uint64_t* s) { return (double)(next_rand(s) >> 11) * (1.0 / 9007199254740992.0); }
+
+static uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
+  const unsigned char* p = data;
+  for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+// hash of what decides a point's result besides its parameters: the command, its fixed
+// arguments, the contents of every file they name, and the sprung version
+static void model_hash(Sweep* sw) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  h = fnv1a(h, sw->command, strlen(sw->command) + 1);
+  h = fnv1a(h, SPRUNG_VERSION_STRING, sizeof SPRUNG_VERSION_STRING);
+  for (int i = 0; i < sw->nargs; i++) {
+    h = fnv1a(h, sw->args[i], strlen(sw->args[i]) + 1);
+    struct stat st;
+    if (stat(sw->args[i], &st) == 0 && S_ISREG(st.st_mode)) {
+      FILE* f = fopen(sw->args[i], "rb");
+      char buf[65536];
+      for (size_t r; f && (r = fread(buf, 1, sizeof buf, f)) > 0;) h = fnv1a(h, buf, r);
+      if (f) fclose(f);
+    }
+  }
+  snprintf(sw->model_hash, sizeof sw->model_hash, "%016llx", (unsigned long long)h);
+}
+
+static int build_points(Sweep* sw, char* err, size_t errsz) {
+  int np = sw->nparam;
+  if (sw->lhs_samples > 0) {
+    int n = sw->lhs_samples;
+    sw->npoint = n;
+    sw->point_values = calloc((size_t)n * (size_t)(np ? np : 1), sizeof(char*));
+    int* perm = malloc(sizeof(int) * (size_t)n);
+    if (!sw->point_values || !perm) return free(perm), say(err, errsz, "out of memory"), -1;
+    uint64_t rng = sw->lhs_seed;
+    char txt[64];
+    for (int j = 0; j < np; j++) {
+      SweepParam* p = &sw->param[j];
+      for (int i = 0; i < n; i++) perm[i] = i;
+      for (int i = n - 1; i > 0; i--) { // Fisher-Yates: one stratum per point per parameter
+        int k = (int)(next_rand(&rng) % (uint64_t)(i + 1));
+        int t = perm[i];
+        perm[i] = perm[k];
+        perm[k] = t;
+      }
+      for (int i = 0; i < n; i++) {
+        double u = (perm[i] + unit_rand(&rng)) / n;
+        if (p->lhs) {
+          double v = p->lhs_log ? pow(10.0, log10(p->lo) + u * (log10(p->hi) - log10(p->lo))) : p->lo + u * (p->hi - p->lo);
+          number_text(v, txt, sizeof txt);
+        } else {
+          int idx = (int)(u * p->nvalues);
+          snprintf(txt, sizeof txt, "%s", p->values[idx < p->nvalues ? idx : p->nvalues - 1]);
+        }
+        if (!(sw->point_values[(size_t)i * np + j] = dup_str(txt))) return free(perm), say(err, errsz, "out of memory"), -1;
+      }
+    }
+    free(perm);
+    return 0;
+  }
+  double total = 1;
+  for (int j = 0; j < np; j++) {
+    if (sw->param[j].lhs) {
+      say(err, errsz, "parameters.%s: a range is sampled only by a Latin hypercube design (\"design\": "
+                      "{\"latin_hypercube\": {\"samples\": N, \"seed\": S}}); a grid needs a list, linspace or logspace",
+          sw->param[j].name);
+      return -1;
+    }
+    total *= sw->param[j].nvalues;
+  }
+  if (total > SWEEP_MAX_POINTS) return say(err, errsz, "the grid has %.0f points (at most %d)", total, SWEEP_MAX_POINTS), -1;
+  int n = (int)total;
+  sw->npoint = n;
+  sw->point_values = calloc((size_t)n * (size_t)(np ? np : 1), sizeof(char*));
+  if (!sw->point_values) return say(err, errsz, "out of memory"), -1;
+  for (int i = 0; i < n; i++) { // the last parameter varies fastest
+    int rest = i;
+    for (int j = np - 1; j >= 0; j--) {
+      int nv = sw->param[j].nvalues;
+      sw->point_values[(size_t)i * np + j] = sw->param[j].values[rest % nv]; // borrowed
+      rest /= nv;
+    }
+  }
+  return 0;
+}
+
+int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, char* err, size_t errsz) {
+  memset(sw, 0, sizeof *sw);
+  snprintf(sw->spec_path, sizeof sw->spec_path, "%s", path);
+  if (!(sw->spec_text = dup_str(text))) return say(err, errsz, "out of memory"), -1;
+  const char* where_end = NULL;
+  cJSON* root = cJSON_ParseWithOpts(text, &where_end, 1);
+  if (!root) {
+    int line = 1;
+    for (const char* c = text; where_end && c < where_end && *c; c++) line += *c == '\n';
+    say(err, errsz, "%s:%d: not valid JSON", path, line);
+    return -1;
+  }
+  int rc = -1;
+  char where[160];
+  static const char* const top[] = {"command", "args", "parameters", "design", "metrics", "database", "comment", NULL};
+  if (!cJSON_IsObject(root)) {
+    say(err, errsz, "%s: a sweep spec is a JSON object", path);
+    goto done;
+  }
+  if (check_keys(root, path, top, err, errsz)) goto done;
+  const cJSON* cmd = cJSON_GetObjectItemCaseSensitive(root, "command");
+  if (!cJSON_IsString(cmd) || !cmd->valuestring[0] || strlen(cmd->valuestring) >= sizeof sw->command) {
+    say(err, errsz, "%s: \"command\" must name a sprung command (drop, walk, sim, ...)", path);
+    goto done;
+  }
+  if (!strcmp(cmd->valuestring, "sweep") || !strcmp(cmd->valuestring, "study")) {
+    say(err, errsz, "%s: \"command\": '%s' cannot be swept (it has no single-run --json output)", path, cmd->valuestring);
+    goto done;
+  }
+  snprintf(sw->command, sizeof sw->command, "%s", cmd->valuestring);
+  const cJSON* args = cJSON_GetObjectItemCaseSensitive(root, "args");
+  if (args) {
+    if (!cJSON_IsArray(args)) {
+      say(err, errsz, "%s: \"args\" must be a list of strings", path);
+      goto done;
+    }
+    for (const cJSON* a = args->child; a; a = a->next) {
+      if (!cJSON_IsString(a) || sw->nargs >= SWEEP_MAX_ARGS) {
+        say(err, errsz, "%s: \"args\" must be a list of at most %d strings", path, SWEEP_MAX_ARGS);
+        goto done;
+      }
+      if (!strcmp(a->valuestring, "--json")) continue; // always added
+      if (!(sw->args[sw->nargs++] = dup_str(a->valuestring))) goto done;
+    }
+  }
+  const cJSON* params = cJSON_GetObjectItemCaseSensitive(root, "parameters");
+  if (!cJSON_IsObject(params) || !params->child) {
+    say(err, errsz, "%s: \"parameters\" must be an object with at least one option to vary", path);
+    goto done;
+  }
+  char* help = malloc(1 << 16);
+  int have_help = 0;
+  if (!help) goto done;
+  for (const cJSON* p = params->child; p; p = p->next) {
+    if (sw->nparam >= SWEEP_MAX_PARAMS) {
+      say(err, errsz, "%s: at most %d parameters", path, SWEEP_MAX_PARAMS);
+      free(help);
+      goto done;
+    }
+    SweepParam* sp = &sw->param[sw->nparam++];
+    const char* name = p->string[0] == '-' && p->string[1] == '-' ? p->string + 2 : p->string;
+    if (!name[0] || strlen(name) >= sizeof sp->name) {
+      say(err, errsz, "%s: parameter name '%s' is empty or too long", path, p->string);
+      free(help);
+      goto done;
+    }
+    snprintf(sp->name, sizeof sp->name, "%s", name);
+    column_name("p_", name, sp->column, sizeof sp->column);
+    for (int q = 0; q + 1 < sw->nparam; q++)
+      if (!strcmp(sw->param[q].name, name)) {
+        say(err, errsz, "%s: parameter '%s' given twice", path, name);
+        free(help);
+        goto done;
+      }
+    snprintf(where, sizeof where, "%s: parameters.%s", path, name);
+    if (parse_param(sp, p, where, err, errsz)) {
+      free(help);
+      goto done;
+    }
+    int has = command_has_option(exe, sw->command, name, help, 1 << 16, &have_help, err, errsz);
+    if (has < 0) {
+      free(help);
+      goto done;
+    }
+    if (!has) {
+      say(err, errsz, "%s: unknown parameter '%s': 'sprung %s' has no option --%s (see sprung %s --help)", path, name,
+          sw->command, name, sw->command);
+      free(help);
+      goto done;
+    }
+  }
+  free(help);
+  const cJSON* design = cJSON_GetObjectItemCaseSensitive(root, "design");
+  if (design && !(cJSON_IsString(design) && !strcmp(design->valuestring, "grid"))) {
+    const cJSON* lhs = cJSON_IsObject(design) ? cJSON_GetObjectItemCaseSensitive(design, "latin_hypercube") : NULL;
+    static const char* const dk[] = {"latin_hypercube", NULL};
+    static const char* const lk[] = {"samples", "seed", NULL};
+    if (!lhs || check_keys(design, "design", dk, err, errsz) || !cJSON_IsObject(lhs) ||
+        check_keys(lhs, "design.latin_hypercube", lk, err, errsz)) {
+      if (!*err) say(err, errsz, "%s: \"design\" is \"grid\" or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}", path);
+      goto done;
+    }
+    const cJSON* ns = cJSON_GetObjectItemCaseSensitive(lhs, "samples");
+    const cJSON* seed = cJSON_GetObjectItemCaseSensitive(lhs, "seed");
+    if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 || ns->valuedouble > SWEEP_MAX_POINTS) {
+      say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, SWEEP_MAX_POINTS);
+      goto done;
+    }
+    if (seed && (!cJSON_IsNumber(seed) || seed->valuedouble < 0 || seed->valuedouble != floor(seed->valuedouble))) {
+      say(err, errsz, "%s: design.latin_hypercube.seed must be a non-negative integer", path);
+      goto done;
+    }
+    sw->lhs_samples = (int)ns->valuedouble;
+    sw->lhs_seed = seed ? (unsigned long long)seed->valuedouble : 1;
+  }
+  const cJSON* metrics = cJSON_GetObjectItemCaseSensitive(root, "metrics");
+  if (!cJSON_IsArray(metrics) || cJSON_GetArraySize(metrics) == 0) {
+    say(err, errsz, "%s: \"metrics\" must list at least one key of 'sprung %s --json' (e.g. \"peak_grf\")", path, sw->command);
+    goto done;
+  }
+  for (const cJSON* m = metrics->child; m; m = m->next) {
+    if (!cJSON_IsString(m) || !m->valuestring[0] || strlen(m->valuestring) >= sizeof sw->metric[0].path ||
+        sw->nmetric >= SWEEP_MAX_METRICS) {
+      say(err, errsz, "%s: \"metrics\" must be at most %d non-empty strings", path, SWEEP_MAX_METRICS);
+      goto done;
+    }
+    SweepMetric* sm = &sw->metric[sw->nmetric++];
+    snprintf(sm->path, sizeof sm->path, "%s", m->valuestring);
+    column_name("m_", sm->path, sm->column, sizeof sm->column);
+  }
+  const cJSON* db = cJSON_GetObjectItemCaseSensitive(root, "database");
+  if (db && (!cJSON_IsString(db) || !db->valuestring[0])) {
+    say(err, errsz, "%s: \"database\" must be a file name", path);
+    goto done;
+  }
+  if (db && db->valuestring[0] == '/') snprintf(sw->database, sizeof sw->database, "%s", db->valuestring);
+  else {
+    // relative to the spec's folder; default: the spec's name with .db
+    const char* slash = strrchr(path, '/');
+    int dirlen = slash ? (int)(slash - path + 1) : 0;
+    if (db) snprintf(sw->database, sizeof sw->database, "%.*s%s", dirlen, path, db->valuestring);
+    else {
+      const char* dot = strrchr(path, '.');
+      int stem = dot && dot > (slash ? slash : path) ? (int)(dot - path) : (int)strlen(path);
+      snprintf(sw->database, sizeof sw->database, "%.*s.db", stem, path);
+    }
+  }
+  model_hash(sw);
+  if (build_points(sw, err, errsz)) goto done;
+  rc = 0;
+done:
+  cJSON_Delete(root);
+  return rc;
+}
+
+int sweep_load(Sweep* sw, const char* path, const char* exe, char* err, size_t errsz) {
+  memset(sw, 0, sizeof *sw);
+  char* text = read_file(path, err, errsz);
+  if (!text) return -1;
+  int rc = sweep_parse(sw, path, text, exe, err, errsz);
+  free(text);
+  return rc;
+}
+
+void sweep_free(Sweep* sw) {
+  if (sw->point_values && sw->lhs_samples > 0)
+    for (size_t i = 0; i < (size_t)sw->npoint * (size_t)sw->nparam; i++) free(sw->point_values[i]);
+  free(sw->point_values);
+  for (int j = 0; j < sw->nparam; j++) {
+    for (int k = 0; k < sw->param[j].nvalues; k++) free(sw->param[j].values[k]);
+    free(sw->param[j].values);
+  }
+  for (int i = 0; i < sw->nargs; i++) free(sw->args[i]);
+  free(sw->spec_text);
+  memset(sw, 0, sizeof *sw);
+}
+
+void sweep_point_argv(const Sweep* sw, int i, const char* exe, char** argv) {
+  int k = 0;
+  static char json[] = "--json";
+  argv[k++] = (char*)exe;
+  argv[k++] = (char*)sw->command;
+  for (int a = 0; a < sw->nargs; a++) argv[k++] = sw->args[a];
+  // "--name" strings live in the params (name is preceded by nothing): build them once per call
+  // in a thread-local buffer so argv can point at them
+  static __thread char opts[SWEEP_MAX_PARAMS][68];
+  for (int j = 0; j < sw->nparam; j++) {
+    snprintf(opts[j], sizeof opts[j], "--%s", sw->param[j].name);
+    argv[k++] = opts[j];
+    argv[k++] = sw->point_values[(size_t)i * sw->nparam + j];
+  }
+  argv[k++] = json;
+  argv[k] = NULL;
+}
+
+void sweep_point_key(const Sweep* sw, int i, char* out, size_t n) {
+  size_t k = (size_t)snprintf(out, n, "{");
+  for (int j = 0; j < sw->nparam && k < n; j++)
+    k += (size_t)snprintf(out + k, n - k, "%s\"%s\":\"%s\"", j ? "," : "", sw->param[j].name,
+                          sw->point_values[(size_t)i * sw->nparam + j]);
+  if (k < n) snprintf(out + k, n - k, "}");
+}
+
+// ---------------------------------------------------------------- running a point
+
+static void last_line(const char* text, char* out, size_t n) {
+  const char* end = text + strlen(text);
+  while (end > text && (end[-1] == '\n' || end[-1] == '\r' || end[-1] == ' ')) end--;
+  const char* start = end;
+  while (start > text && start[-1] != '\n') start--;
+  snprintf(out, n, "%.*s", (int)(end - start), start);
+}
+
+void sweep_run_point(const Sweep* sw, int i, const char* exe, SweepResult* r) {
+  memset(r, 0, sizeof *r);
+  char* argv[SWEEP_MAX_ARGS + 2 * SWEEP_MAX_PARAMS + 4];
+  sweep_point_argv(sw, i, exe, argv);
+  char *out = NULL, *etext = NULL;
+  if (run_child(argv, &out, &etext, &r->exit_code, &r->wall_s)) {
+    say(r->error, sizeof r->error, "could not run '%s %s': %s", exe, sw->command, strerror(errno));
+    free(out), free(etext);
+    return;
+  }
+  if (r->exit_code != 0) {
+    char line[900];
+    last_line(etext, line, sizeof line);
+    if (r->exit_code > 128) say(r->error, sizeof r->error, "killed by signal %d: %s", r->exit_code - 128, line);
+    else say(r->error, sizeof r->error, "exit %d: %s", r->exit_code, line[0] ? line : "(no message)");
+    free(out), free(etext);
+    return;
+  }
+  free(etext);
+  // the JSON object is the command's standard output (its first '{' to the end)
+  char* brace = strchr(out, '{');
+  cJSON* j = brace ? cJSON_Parse(brace) : NULL;
+  if (!j || !cJSON_IsObject(j)) {
+    say(r->error, sizeof r->error, "'sprung %s --json' printed no JSON object", sw->command);
+    cJSON_Delete(j);
+    free(out);
+    return;
+  }
+  cJSON_Delete(j);
+  if (brace != out) memmove(out, brace, strlen(brace) + 1);
+  r->json = out;
+  r->ok = 1;
+}
+
+void sweep_result_free(SweepResult* r) {
+  free(r->json);
+  r->json = NULL;
+}
+
+// ---------------------------------------------------------------- the database
+
+struct SweepDb {
+  sqlite3* db;
+  sqlite3_stmt* done;
+  sqlite3_stmt* insert;
+};
+
+static int exec_sql(sqlite3* db, const char* sql, char* err, size_t errsz) {
+  char* msg = NULL;
+  if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+    say(err, errsz, "sqlite: %s", msg ? msg : sqlite3_errmsg(db));
+    sqlite3_free(msg);
+    return -1;
+  }
+  return 0;
+}
+
+// the sweep's identity: a database holds one sweep (its command, arguments, model and metrics)
+static void signature(const Sweep* sw, char* out, size_t n) {
+  size_t k = (size_t)snprintf(out, n, "command=%s model=%s args=", sw->command, sw->model_hash);
+  for (int i = 0; i < sw->nargs && k < n; i++) k += (size_t)snprintf(out + k, n - k, "%s%s", i ? " " : "", sw->args[i]);
+  if (k < n) k += (size_t)snprintf(out + k, n - k, " params=");
+  for (int j = 0; j < sw->nparam && k < n; j++) k += (size_t)snprintf(out + k, n - k, "%s%s", j ? "," : "", sw->param[j].name);
+  if (k < n) k += (size_t)snprintf(out + k, n - k, " metrics=");
+  for (int m = 0; m < sw->nmetric && k < n; m++) k += (size_t)snprintf(out + k, n - k, "%s%s", m ? "," : "", sw->metric[m].path);
+}
+
+SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
+  SweepDb* d = calloc(1, sizeof *d);
+  if (!d) return say(err, errsz, "out of memory"), NULL;
+  if (sqlite3_open(sw->database, &d->db) != SQLITE_OK) {
+    say(err, errsz, "cannot open the database '%s': %s", sw->database, sqlite3_errmsg(d->db));
+    sweep_db_close(d);
+    return NULL;
+  }
+  sqlite3_busy_timeout(d->db, 10000);
+  char sql[16384], sig[4096];
+  if (exec_sql(d->db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"
+                      "CREATE TABLE IF NOT EXISTS sweep (key TEXT PRIMARY KEY, value TEXT);", err, errsz)) {
+    char tmp[512];
+    snprintf(tmp, sizeof tmp, "%s", err);
+    say(err, errsz, "database '%s': %s", sw->database, tmp);
+    sweep_db_close(d);
+    return NULL;
+  }
+  signature(sw, sig, sizeof sig);
+  sqlite3_stmt* st = NULL;
+  sqlite3_prepare_v2(d->db, "SELECT value FROM sweep WHERE key = 'signature'", -1, &st, NULL);
+  if (st && sqlite3_step(st) == SQLITE_ROW) {
+    const char* old = (const char*)sqlite3_column_text(st, 0);
+    sqlite3_stmt* cnt = NULL;
+    int rows = 0;
+    if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs", -1, &cnt, NULL) == SQLITE_OK && sqlite3_step(cnt) == SQLITE_ROW)
+      rows = sqlite3_column_int(cnt, 0);
+    sqlite3_finalize(cnt);
+    if (old && strcmp(old, sig) && rows == 0) {
+      // nothing recorded yet (e.g. the spec was corrected after an unknown metric): start anew
+      if (exec_sql(d->db, "DROP TABLE IF EXISTS runs", err, errsz)) {
+        sqlite3_finalize(st);
+        sweep_db_close(d);
+        return NULL;
+      }
+    } else if (old && strcmp(old, sig)) {
+      say(err, errsz, "the database '%s' holds another sweep (%s); this spec is (%s): give it another \"database\" or --db",
+          sw->database, old, sig);
+      sqlite3_finalize(st);
+      sweep_db_close(d);
+      return NULL;
+    }
+  }
+  sqlite3_finalize(st);
+  size_t k = (size_t)snprintf(sql, sizeof sql, "CREATE TABLE IF NOT EXISTS runs (point INTEGER NOT NULL, key TEXT NOT NULL UNIQUE");
+  for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
+  for (int m = 0; m < sw->nmetric; m++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
+  snprintf(sql + k, sizeof sql - k, ", status TEXT NOT NULL, error TEXT, exit_code INTEGER, wall_s REAL, version TEXT, "
+                                    "model_hash TEXT, json TEXT, finished TEXT);");
+  if (exec_sql(d->db, sql, err, errsz)) {
+    sweep_db_close(d);
+    return NULL;
+  }
+  sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO sweep (key, value) VALUES ('signature', ?1), ('spec', ?2), ('command', ?3)",
+                     -1, &st, NULL);
+  if (st) {
+    sqlite3_bind_text(st, 1, sig, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, sw->spec_text, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 3, sw->command, -1, SQLITE_TRANSIENT);
+    sqlite3_step(st);
+    sqlite3_finalize(st);
+  }
+  k = (size_t)snprintf(sql, sizeof sql, "INSERT INTO runs (point, key");
+  for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
+  for (int m = 0; m < sw->nmetric; m++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
+  k += (size_t)snprintf(sql + k, sizeof sql - k, ", status, error, exit_code, wall_s, version, model_hash, json, finished) VALUES (?, ?");
+  for (int c = 0; c < sw->nparam + sw->nmetric + 7; c++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", ?");
+  snprintf(sql + k, sizeof sql - k, ", strftime('%%Y-%%m-%%dT%%H:%%M:%%fZ','now'))");
+  if (sqlite3_prepare_v2(d->db, sql, -1, &d->insert, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(d->db, "SELECT 1 FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK) {
+    say(err, errsz, "database '%s': %s (was it made by an older sweep with other columns?)", sw->database, sqlite3_errmsg(d->db));
+    sweep_db_close(d);
+    return NULL;
+  }
+  return d;
+}
+
+int sweep_db_done(SweepDb* d, const Sweep* sw, int i) {
+  char key[4096];
+  sweep_point_key(sw, i, key, sizeof key);
+  sqlite3_reset(d->done);
+  sqlite3_bind_text(d->done, 1, key, -1, SQLITE_TRANSIENT);
+  int rc = sqlite3_step(d->done);
+  return rc == SQLITE_ROW ? 1 : rc == SQLITE_DONE ? 0 : -1;
+}
+
+static const cJSON* json_path(const cJSON* j, const char* path) {
+  char seg[128];
+  const char* p = path;
+  while (j && *p) {
+    const char* dot = strchr(p, '.');
+    size_t n = dot ? (size_t)(dot - p) : strlen(p);
+    if (n >= sizeof seg) return NULL;
+    memcpy(seg, p, n);
+    seg[n] = 0;
+    if (cJSON_IsArray(j)) {
+      char* end;
+      long idx = strtol(seg, &end, 10);
+      j = (*seg && !*end && idx >= 0) ? cJSON_GetArrayItem(j, (int)idx) : NULL;
+    } else {
+      j = cJSON_GetObjectItemCaseSensitive(j, seg);
+    }
+    p += n + (dot ? 1 : 0);
+  }
+  return j;
+}
+
+static void bind_param(sqlite3_stmt* st, int col, const char* text) {
+  char* end;
+  double v = strtod(text, &end);
+  if (*text && !*end && isfinite(v)) sqlite3_bind_double(st, col, v);
+  else sqlite3_bind_text(st, col, text, -1, SQLITE_TRANSIENT);
+}
+
+int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz) {
+  char key[4096];
+  sweep_point_key(sw, i, key, sizeof key);
+  cJSON* j = r->ok ? cJSON_Parse(r->json) : NULL;
+  int missing = -1;
+  for (int m = 0; j && m < sw->nmetric; m++)
+    if (!json_path(j, sw->metric[m].path)) {
+      missing = m;
+      break;
+    }
+  if (missing >= 0) {
+    char keys[512] = "";
+    for (const cJSON* c = j->child; c; c = c->next) {
+      strncat(keys, c != j->child ? ", " : "", sizeof keys - strlen(keys) - 1);
+      strncat(keys, c->string, sizeof keys - strlen(keys) - 1);
+    }
+    say(err, errsz, "unknown metric '%s': not in the output of 'sprung %s --json' (its keys: %s; nested keys as a.b, "
+                    "list items as a.0.b)", sw->metric[missing].path, sw->command, keys);
+    cJSON_Delete(j);
+    return -2;
+  }
+  sqlite3_stmt* st = d->insert;
+  sqlite3_reset(st);
+  sqlite3_clear_bindings(st);
+  int c = 1;
+  sqlite3_bind_int(st, c++, i);
+  sqlite3_bind_text(st, c++, key, -1, SQLITE_TRANSIENT);
+  for (int q = 0; q < sw->nparam; q++) bind_param(st, c++, sw->point_values[(size_t)i * sw->nparam + q]);
+  for (int m = 0; m < sw->nmetric; m++, c++) {
+    const cJSON* v = j ? json_path(j, sw->metric[m].path) : NULL;
+    if (!v || cJSON_IsNull(v)) sqlite3_bind_null(st, c);
+    else if (cJSON_IsNumber(v)) sqlite3_bind_double(st, c, v->valuedouble);
+    else if (cJSON_IsBool(v)) sqlite3_bind_int(st, c, cJSON_IsTrue(v));
+    else if (cJSON_IsString(v)) sqlite3_bind_text(st, c, v->valuestring, -1, SQLITE_TRANSIENT);
+    else {
+      char* txt = cJSON_PrintUnformatted(v);
+      sqlite3_bind_text(st, c, txt ? txt : "", -1, SQLITE_TRANSIENT);
+      free(txt);
+    }
+  }
+  cJSON_Delete(j);
+  sqlite3_bind_text(st, c++, r->ok ? "ok" : "failed", -1, SQLITE_STATIC);
+  if (r->ok) sqlite3_bind_null(st, c++);
+  else sqlite3_bind_text(st, c++, r->error, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int(st, c++, r->exit_code);
+  sqlite3_bind_double(st, c++, r->wall_s);
+  sqlite3_bind_text(st, c++, SPRUNG_VERSION_STRING, -1, SQLITE_STATIC);
+  sqlite3_bind_text(st, c++, sw->model_hash, -1, SQLITE_STATIC);
+  if (r->json) sqlite3_bind_text(st, c++, r->json, -1, SQLITE_TRANSIENT);
+  else sqlite3_bind_null(st, c++);
+  int rc = sqlite3_step(st); // autocommit: the row is durable when this returns
+  if (rc != SQLITE_DONE) {
+    say(err, errsz, "database '%s': %s", sw->database, sqlite3_errmsg(d->db));
+    return -1;
+  }
+  return 0;
+}
+
+int sweep_db_forget_failed(SweepDb* d) {
+  return sqlite3_exec(d->db, "DELETE FROM runs WHERE status != 'ok'", NULL, NULL, NULL) == SQLITE_OK ? 0 : -1;
+}
+
+int sweep_db_count_failed(SweepDb* d) {
+  sqlite3_stmt* st = NULL;
+  int n = -1;
+  if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs WHERE status != 'ok'", -1, &st, NULL) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    n = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  return n;
+}
+
+void sweep_db_close(SweepDb* d) {
+  if (!d) return;
+  sqlite3_finalize(d->done);
+  sqlite3_finalize(d->insert);
+  if (d->db) sqlite3_close(d->db);
+  free(d);
+}
+
+// ---------------------------------------------------------------- progress
+
+void sweep_progress_start(SweepProgress* p, int total, int skipped) {
+  memset(p, 0, sizeof *p);
+  p->enabled = isatty(2);
+  p->total = total;
+  p->skipped = skipped;
+  p->t0 = p->last = now_s();
+}
+
+static void progress_print(SweepProgress* p, int final) {
+  double el = now_s() - p->t0;
+  int todo = p->total - p->skipped;
+  double rate = el > 0 ? p->done / el : 0;
+  double eta = rate > 0 ? (todo - p->done) / rate : NAN;
+  fprintf(stderr, "\r[%d/%d] %.2f points/s, ETA %s%.0f s, %d failed%s%s", p->done + p->skipped, p->total, rate,
+          isfinite(eta) ? "" : "? ", isfinite(eta) ? eta : 0.0, p->failed,
+          p->skipped ? " (resumed)" : "", final ? "\n" : "   ");
+  fflush(stderr);
+}
+
+void sweep_progress_update(SweepProgress* p, int ok) {
+  p->done++;
+  p->failed += !ok;
+  if (!p->enabled) return;
+  double t = now_s();
+  if (t - p->last < 0.2 && p->done + p->skipped < p->total) return;
+  p->last = t;
+  progress_print(p, 0);
+}
+
+void sweep_progress_end(SweepProgress* p) {
+  if (p->enabled) progress_print(p, 1);
+}

@@ -1,0 +1,125 @@
+#!/bin/sh
+# `sprung sweep`: a 20-point sweep on threads and under `mpirun -n 2` gives the same database,
+# row for row and metric for metric, as the 20 single commands; a sweep killed midway and run
+# again completes with no duplicates; a failing point is recorded and the sweep goes on; bad
+# specs are clear errors.   usage: cli_sweep_test.sh SPRUNG [MPI_DRIVER_BUILT:ON|OFF]
+set -u
+bin=$1
+have_mpi=${2:-OFF}
+. "$(dirname "$0")/cli_lib.sh"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# 20 points: 5 heights x 4 stiffness multipliers, short runs (0.4 s each)
+cat >"$tmp/grid.json" <<'J'
+{"command": "drop", "args": ["--variant", "bsea", "--t-max", "0.4"],
+ "parameters": {"height": {"linspace": [0.02, 0.1, 5]}, "stiffness-scale": [1, 2, 5, 10]},
+ "metrics": ["peak_grf", "peak_gearbox.knee", "bounces.0.energy_restitution", "t_end"],
+ "database": "threads.db"}
+J
+expect 0 "20 points, 20 run now" -- sweep "$tmp/grid.json" --jobs 2
+
+# the rows against the single commands (the same text, so the same bits)
+python3 - "$bin" "$tmp/threads.db" <<'P' && echo "ok: sweep rows equal the single runs" || { echo "FAIL: sweep rows vs single runs"; fails=$((fails+1)); }
+import json, sqlite3, subprocess, sys
+exe, db = sys.argv[1], sys.argv[2]
+rows = sqlite3.connect(db).execute("select point, p_height, p_stiffness_scale, m_peak_grf, m_peak_gearbox_knee, json, status from runs order by point").fetchall()
+assert len(rows) == 20, len(rows)
+for point, h, k, grf, knee, js, status in rows:
+    assert status == "ok", (point, status)
+    single = subprocess.run([exe, "drop", "--variant", "bsea", "--t-max", "0.4", "--height", repr(h), "--stiffness-scale", repr(k), "--json"],
+                            capture_output=True, text=True, check=True).stdout.strip()
+    assert single == js.strip(), (point, single, js)
+    d = json.loads(single)
+    assert d["peak_grf"] == grf and d["peak_gearbox"]["knee"] == knee, point
+    assert grf > 50, (point, grf)  # the robot lands within 0.4 s from at most 10 cm
+P
+
+# killed midway (after a few rows), then rerun: complete, no duplicates, same rows
+sed 's/threads.db/killed.db/' "$tmp/grid.json" >"$tmp/killed.json"
+"$bin" sweep "$tmp/killed.json" --jobs 1 >/dev/null 2>&1 &
+pid=$!
+for i in $(seq 1 200); do
+  n=$(python3 -c 'import sqlite3,sys
+try: print(sqlite3.connect(sys.argv[1]).execute("select count(*) from runs").fetchone()[0])
+except Exception: print(0)' "$tmp/killed.db")
+  [ "$n" -ge 3 ] && break
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+if [ "$n" -ge 3 ] && [ "$n" -lt 20 ]; then echo "ok: sweep killed after $n of 20 rows"; else
+  echo "FAIL: the sweep was not killed midway ($n rows)"; fails=$((fails+1)); fi
+expect 0 "already recorded" -- sweep "$tmp/killed.json" --jobs 2
+python3 - "$tmp/threads.db" "$tmp/killed.db" <<'P' && echo "ok: killed sweep resumed, no duplicates" || { echo "FAIL: resumed sweep"; fails=$((fails+1)); }
+import sqlite3, sys
+q = "select point, key, m_peak_grf, m_peak_gearbox_knee, m_bounces_0_energy_restitution, m_t_end, json from runs order by point"
+a = sqlite3.connect(sys.argv[1]).execute(q).fetchall()
+b = sqlite3.connect(sys.argv[2]).execute(q).fetchall()
+assert len(b) == 20 and len({r[1] for r in b}) == 20, len(b)
+assert a == b
+P
+
+# under Open MPI: rank 0 hands out points and writes, rank 1 runs them too
+if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
+  sed 's/threads.db/mpi.db/' "$tmp/grid.json" >"$tmp/mpi.json"
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+    mpirun -n 2 --oversubscribe "$bin" sweep "$tmp/mpi.json" >"$tmp/mpi.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && grep -q "20 points on 2 ranks, 20 run now" "$tmp/mpi.log"; then echo "ok: mpirun -n 2"; else
+    echo "FAIL: mpirun -n 2 (exit $rc)"; cat "$tmp/mpi.log"; fails=$((fails+1)); fi
+  python3 - "$tmp/threads.db" "$tmp/mpi.db" <<'P' && echo "ok: MPI database equals the threads' database" || { echo "FAIL: MPI vs threads"; fails=$((fails+1)); }
+import sqlite3, sys
+q = "select point, key, p_height, p_stiffness_scale, m_peak_grf, m_peak_gearbox_knee, m_bounces_0_energy_restitution, m_t_end, status, json from runs order by point"
+a = sqlite3.connect(sys.argv[1]).execute(q).fetchall()
+b = sqlite3.connect(sys.argv[2]).execute(q).fetchall()
+assert len(a) == 20 and a == b
+P
+else
+  echo "skip: mpirun -n 2 (sprung-sweep-mpi not built: Debian libopenmpi-dev)"
+fi
+
+# a failing point is recorded with its error; the others run; exit 1
+cat >"$tmp/fail.json" <<'J'
+{"command": "drop", "args": ["--t-max", "0.2"], "parameters": {"height": [0.05, -1]}, "metrics": ["peak_grf"]}
+J
+expect 1 "1 failed in all" -- sweep "$tmp/fail.json"
+python3 - "$tmp/fail.db" <<'P' && echo "ok: failed point recorded" || { echo "FAIL: failed point"; fails=$((fails+1)); }
+import sqlite3, sys
+rows = dict(sqlite3.connect(sys.argv[1]).execute("select p_height, status || ':' || coalesce(error,'') from runs").fetchall())
+assert rows[0.05] == "ok:", rows
+assert rows[-1.0].startswith("failed:exit 2") and "height" in rows[-1.0], rows
+P
+
+# Latin hypercube: reproducible by seed, one stratum per point
+cat >"$tmp/lhs.json" <<'J'
+{"command": "drop", "args": ["--t-max", "0.1"], "parameters": {"height": {"range": [0.01, 0.2]}},
+ "design": {"latin_hypercube": {"samples": 6, "seed": 3}}, "metrics": ["t_end"]}
+J
+"$bin" sweep "$tmp/lhs.json" --list >"$tmp/l1" && "$bin" sweep "$tmp/lhs.json" --list >"$tmp/l2"
+python3 - "$tmp/l1" "$tmp/l2" <<'P' && echo "ok: latin hypercube" || { echo "FAIL: latin hypercube"; fails=$((fails+1)); }
+import sys
+a, b = open(sys.argv[1]).read(), open(sys.argv[2]).read()
+assert a == b
+hs = sorted(float(l.split("--height ")[1].split()[0]) for l in a.splitlines())
+assert len(hs) == 6
+for i, h in enumerate(hs):  # stratum i of [0.01, 0.2] holds exactly one sample
+    lo = 0.01 + i * 0.19 / 6
+    assert lo <= h <= lo + 0.19 / 6, (i, h)
+P
+
+# bad specs: clear errors, exit 2
+printf '{"command":"drop","parameters":{"hieght":[0.1]},"metrics":["peak_grf"]}' >"$tmp/b1.json"
+expect 2 "unknown parameter 'hieght'.*no option --hieght" -- sweep "$tmp/b1.json"
+printf '{"command":"drop","parameters":{"height":[]},"metrics":["peak_grf"]}' >"$tmp/b2.json"
+expect 2 "parameters.height: the list of values is empty" -- sweep "$tmp/b2.json"
+printf '{"command":"drop","parameters":{"height":{"range":[0.2,0.1]}},"design":{"latin_hypercube":{"samples":3}},"metrics":["peak_grf"]}' >"$tmp/b3.json"
+expect 2 "empty range" -- sweep "$tmp/b3.json"
+printf '{"command":"drop","args":["--t-max","0.05"],"parameters":{"height":[0.1]},"metrics":["peak_grfx"]}' >"$tmp/b4.json"
+expect 2 "unknown metric 'peak_grfx'" -- sweep "$tmp/b4.json"
+printf '{"command":"drop","parameters":{"height":[0.1]},"metrics":["peak_grf"],"jobs":3}' >"$tmp/b5.json"
+expect 2 "unknown key 'jobs'" -- sweep "$tmp/b5.json"
+printf '{"command":"drop",' >"$tmp/b6.json"
+expect 2 "b6.json:1: not valid JSON" -- sweep "$tmp/b6.json"
+expect 2 "no SPEC" -- sweep
+expect 2 "is a directory" -- sweep "$tmp"
+finish sweep

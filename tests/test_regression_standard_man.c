@@ -11,21 +11,21 @@
  * points; event times 1 ms (10 steps); deflections 20 um. */
 #include <stdlib.h>
 
-#include "fixtures.h"
 #include "sprung/models/standard_man.h"
+#include "standard_man_runs.h"
 
 // sprung's values, measured (Release build, x86-64); the seed's claims are in the tests' comments
-#define PIN_T_FALL 0.6562
-#define PIN_T_DRIFT 0.3243
-#define PIN_KNEE_TQ -32.786
-#define PIN_ANKLE_TQ -58.741
-#define PIN_KNEE_PW -34.934
-#define PIN_ANKLE_PW -47.016
-#define PIN_KC 27.7313
-#define PIN_KD_I 26.4358
-#define PIN_KD_II 31.9170
-#define PIN_KE 25.0936
-#define PIN_DEFL_KE -0.098638
+#define PIN_T_FALL 0.6562 // s
+#define PIN_T_DRIFT 0.3243 // s
+#define PIN_KNEE_TQ -32.786 // %
+#define PIN_ANKLE_TQ -58.741 // %
+#define PIN_KNEE_PW -34.934 // %
+#define PIN_ANKLE_PW -47.016 // %
+#define PIN_KC 27.7313 // m
+#define PIN_KD_I 26.4358 // m
+#define PIN_KD_II 31.9170 // m
+#define PIN_KE 25.0936 // m
+#define PIN_DEFL_KE -0.098638 // m
 
 #define DEG (M_PI / 180.0)
 
@@ -33,49 +33,6 @@
 static void pin(const char* what, double now, double pinned, double tol) {
   printf("  %s: %.6g (pinned %.6g +- %.2g)\n", what, now, pinned, tol);
   assert_near(now, pinned, tol);
-}
-
-typedef struct {
-  sprGait gait;
-  sprSmModel model;
-  sprSmJoint loc;
-  double k;
-  sprWalkResult r;
-  int done;
-} Cached;
-
-static Cached g_cache[32];
-static int g_ncache;
-
-// a 10 s motion-input run, simulated once per configuration
-static const sprWalkResult* run(sprGait g, sprSmModel m, sprSmJoint loc, double k) {
-  if (!isfinite(k)) loc = SPR_SM_NONE;
-  for (int i = 0; i < g_ncache; i++)
-    if (g_cache[i].gait == g && g_cache[i].model == m && g_cache[i].loc == loc && g_cache[i].k == k) return &g_cache[i].r;
-  if (g_ncache == 32) fail_msg("cache full");
-  Cached* c = &g_cache[g_ncache++];
-  *c = (Cached){g, m, loc, k, {0}, 0};
-  sprStandardManParams p = spr_standard_man_default();
-  p.gait = g;
-  p.model = m;
-  p.compliance = loc;
-  p.stiffness = k;
-  char err[512];
-  if (spr_standard_man_walk(&p, NULL, &c->r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
-  if (c->r.fell) fail_msg("%s", c->r.message);
-  return &c->r;
-}
-
-// the mean relative change (%) of the impact peaks at the two joints other than loc, against
-// the all-rigid run
-static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJoint loc, int power) {
-  double s = 0;
-  for (int k = 0; k < 3; k++)
-    if (k != (int)loc) {
-      double a = power ? c->impact_power[k] : c->impact_torque[k], b = power ? rigid->impact_power[k] : rigid->impact_torque[k];
-      s += 100 * (a - b) / b;
-    }
-  return s / 2;
 }
 
 // Torque input: the motion input's torques replayed open loop. Seed 001 section 4 reports torque

@@ -24,6 +24,7 @@ cat "$incdir"/*.h | grep -o 'SPR_API[^(]*(' |
   sed 's/[[:space:]]*($//; s/.*[^A-Za-z0-9_]//' | sort -u >"$tmp/api"
 napi=$(wc -l <"$tmp/api")
 [ "$napi" -gt 0 ] || { echo "FAIL: no SPR_API function found in $incdir/*.h"; exit 1; }
+echo "$napi SPR_API functions in $incdir/*.h; $(wc -l <"$tmp/engine") symbols exported by $(basename "$engine")"
 
 # 1. none of them in libsprung
 comm -12 "$tmp/api" "$tmp/engine" >"$tmp/leak"
@@ -48,7 +49,6 @@ if [ -s "$tmp/named" ]; then
 fi
 
 if [ $fail -eq 0 ]; then
-  echo "ok: $napi models-layer functions, all in libsprung_models and none in libsprung;" \
-       "$(wc -l <"$tmp/engine") libsprung symbols, none named after a robot or study"
+  echo "ok: all in libsprung_models, none in libsprung, no libsprung symbol named after a robot or study"
 fi
 exit $fail

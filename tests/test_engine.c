@@ -354,15 +354,21 @@ static sprModel* branched_tree(sprRootType root) {
   return m;
 }
 
-// M is symmetric to round-off and positive definite: an in-place Cholesky factorisation
-// M = L L^T (lower triangle of a copy) succeeds with every pivot positive. Returns the smallest
-// pivot relative to the largest diagonal entry (a measure of how far from singular M is).
-static double check_spd(const double* M, int nv) {
+// the largest |M_ij - M_ji| relative to the largest |M_ii|
+static double asymmetry(const double* M, int nv) {
   double dmax = 0, asym = 0;
   for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
   for (int i = 0; i < nv; i++)
     for (int j = 0; j < i; j++) asym = fmax(asym, fabs(M[i * nv + j] - M[j * nv + i]));
-  if (!(asym <= 1e-12 * dmax)) fail_msg("mass matrix not symmetric: max |M_ij - M_ji| = %.3g, max |M_ii| = %.3g", asym, dmax);
+  return asym / dmax;
+}
+
+// M is positive definite: an in-place Cholesky factorisation M = L L^T (lower triangle of a
+// copy) succeeds with every pivot positive. Returns the smallest pivot relative to the largest
+// diagonal entry (how far from singular M is).
+static double cholesky_min_pivot(const double* M, int nv) {
+  double dmax = 0;
+  for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
   double* L = malloc((size_t)nv * nv * sizeof(double));
   memcpy(L, M, (size_t)nv * nv * sizeof(double));
   double pmin = INFINITY;
@@ -392,8 +398,11 @@ static void check_mass_matrix_consistency(sprRootType root) {
   double* M = calloc((size_t)nv * nv, sizeof(double));
   double* b = calloc((size_t)nv, sizeof(double));
   double* tau = calloc((size_t)nv, sizeof(double));
+  double* Mc = calloc((size_t)nv * nv, sizeof(double));
+  double* e = calloc((size_t)nv, sizeof(double));
+  double* col = calloc((size_t)nv, sizeof(double));
   uint64_t seed = 99;
-  double pmin = INFINITY;
+  double pmin = INFINITY, amax = 0;
   for (int trial = 0; trial < 20; trial++) {
     for (int k = 0; k < m->nq; k++) d->q[k] = m->q0[k] + 0.8 * fx_rand(&seed);
     if (root == SPR_ROOT_FLOATING) {
@@ -415,10 +424,33 @@ static void check_mass_matrix_consistency(sprRootType root) {
       for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
       assert_near(r, tau[i], 1e-9);
     }
-    // M is symmetric positive definite: the Cholesky factorisation exists
-    pmin = fmin(pmin, check_spd(M, nv));
+    // M is symmetric: spr_mass_matrix symmetrises its Newton-Euler columns, so the columns are
+    // taken here from inverse dynamics, M e_j = ID(e_j) - ID(0), where round-off is all that may
+    // break the symmetry; and spr_mass_matrix is their symmetric part
+    for (int j = 0; j < nv; j++) {
+      e[j] = 1;
+      assert_int_equal(spr_inverse_dynamics(m, d, e, col), SPR_OK);
+      e[j] = 0;
+      for (int i = 0; i < nv; i++) Mc[i * nv + j] = col[i];
+    }
+    assert_int_equal(spr_inverse_dynamics(m, d, e, col), SPR_OK);
+    double dmax = 0;
+    for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
+    for (int j = 0; j < nv; j++)
+      for (int i = 0; i < nv; i++) Mc[i * nv + j] -= col[i];
+    double asym = asymmetry(Mc, nv);
+    if (!(asym <= 1e-12)) fail_msg("inverse-dynamics columns of M not symmetric: max |M_ij - M_ji| / max M_ii = %.3g", asym);
+    for (int i = 0; i < nv; i++)
+      for (int j = 0; j < nv; j++) assert_near(M[i * nv + j], 0.5 * (Mc[i * nv + j] + Mc[j * nv + i]), 1e-12 * dmax);
+    amax = fmax(amax, asym);
+    // and positive definite: the Cholesky factorisation exists
+    pmin = fmin(pmin, cholesky_min_pivot(M, nv));
   }
-  print_message("root type %d: smallest Cholesky pivot / largest diagonal of M over 20 states: %.3g\n", (int)root, pmin);
+  print_message("root type %d, 20 states: M asymmetric by <= %.2g, smallest Cholesky pivot %.3g (both relative to max M_ii)\n",
+                (int)root, amax, pmin);
+  free(Mc);
+  free(e);
+  free(col);
   free(M);
   free(b);
   free(tau);

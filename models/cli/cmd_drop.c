@@ -6,6 +6,7 @@
 #include "models_cli.h"
 #include "sprung/models/plot.h"
 #include "record.h"
+#include "sprung/models/report.h"
 #include "sprung/models/robots.h"
 
 void help_drop(FILE* out) {
@@ -54,49 +55,12 @@ static void print_table(const sprBioBipedParams* p, const sprDropResult* r) {
 }
 
 static void print_json(const sprBioBipedParams* p, const sprDropResult* r, double critical) {
-  static const char* const g[3] = {"hip", "knee", "ankle"};
-  printf("{\"variant\":\"%s\",\"height\":%.6g,\"stiffness_scale\":%.6g,\"tendon_set\":%d,\"bounces\":[",
-         spr_biobiped_variant_name(p->variant), p->height, p->stiffness_scale, p->tendon_set);
-  for (int i = 0; i < r->nbounce; i++) {
-    const sprDropBounce* b = &r->bounce[i];
-    const double v[] = {b->energy_restitution, b->hopping_height, b->ground_clearance, b->duty_factor, b->flight_time,
-                        b->peak_grf, b->peak_grf_leg};
-    const char* const k[] = {"energy_restitution", "hopping_height", "ground_clearance", "duty_factor", "flight_time",
-                             "peak_grf", "peak_grf_leg"};
-    printf("%s{", i ? "," : "");
-    for (int j = 0; j < 7; j++) {
-      printf("%s\"%s\":", j ? "," : "", k[j]);
-      cli_json_num(stdout, v[j]);
-    }
-    for (int t = 0; t < 2; t++) {
-      printf(",\"%s\":{", t ? "tau_joint" : "tau_gearbox");
-      for (int j = 2; j >= 0; j--) {
-        printf("%s\"%s\":", j < 2 ? "," : "", g[j]);
-        cli_json_num(stdout, t ? b->peak_joint[j] : b->peak_gearbox[j]);
-      }
-      putchar('}');
-    }
-    putchar('}');
-  }
-  printf("],\"peak_gearbox\":{");
-  for (int j = 2; j >= 0; j--) {
-    printf("%s\"%s\":", j < 2 ? "," : "", g[j]);
-    cli_json_num(stdout, r->peak_gearbox[j]);
-  }
-  printf("},\"peak_grf\":");
-  cli_json_num(stdout, r->peak_grf);
-  printf(",\"peak_grf_leg\":");
-  cli_json_num(stdout, r->peak_grf_leg);
-  printf(",\"over_rated\":%s,\"over_limit\":%s,\"settled\":%s,\"t_end\":", r->max_gearbox > p->rated ? "true" : "false",
-         r->max_gearbox > p->limit ? "true" : "false", r->settled ? "true" : "false");
-  cli_json_num(stdout, r->t_end);
-  printf(",\"z_rest\":");
-  cli_json_num(stdout, r->z_rest);
-  if (!isnan(critical)) {
-    printf(",\"critical_height\":");
-    cli_json_num(stdout, critical);
-  }
-  puts("}");
+  char buf[8192];
+  size_t n = spr_drop_json(p, r, critical, buf, sizeof buf);
+  char* big = n >= sizeof buf ? malloc(n + 1) : NULL;
+  if (big) spr_drop_json(p, r, critical, big, n + 1);
+  puts(big ? big : buf);
+  free(big);
 }
 
 static int write_plot(const char* path, const char* title, DropRecord* r) {

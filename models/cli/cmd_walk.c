@@ -7,6 +7,7 @@
 
 #include "models_cli.h"
 #include "sprung/models/plot.h"
+#include "sprung/models/report.h"
 #include "sprung/models/standard_man.h"
 #include "walk_record.h"
 
@@ -112,44 +113,12 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
 }
 
 static void print_json(const sprStandardManParams* p, const sprWalkResult* r) {
-  printf("{\"gait\":\"%s\",\"model\":\"%s\",\"mode\":\"%s\",\"compliance\":\"%s\",", spr_gait_name(p->gait),
-         p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion",
-         spr_sm_joint_name(p->compliance));
-  if (isfinite(p->stiffness)) printf("\"stiffness\":%.9g,", p->stiffness);
-  else printf("\"stiffness\":null,");
-  printf("\"damping\":%.9g,\"dt\":%.6g,\"t_end\":%.6g,\"fell\":%s,\"message\":\"%s\",", p->damping, r->dt, r->t_end,
-         r->fell ? "true" : "false", r->message);
-  printf("\"mean_speed\":%.6g,\"steady_speed\":%.6g,\"distance\":%.6g,\"hip_height_mean\":%.6g,\"hip_height_min\":%.6g,",
-         r->mean_speed, isnan(r->steady_speed) ? 0 : r->steady_speed, r->distance,
-         isnan(r->hip_height_mean) ? 0 : r->hip_height_mean, isnan(r->hip_height_min) ? 0 : r->hip_height_min);
-  printf("\"impacts\":%d,", r->nimpact);
-  static const char* const jn[3] = {"hip", "knee", "ankle"};
-  const double* arr[6] = {r->impact_torque, r->impact_power, r->impact_torque_mean, r->impact_power_mean,
-                          r->peak_torque, r->peak_power};
-  static const char* const an[6] = {"impact_torque", "impact_power", "impact_torque_mean", "impact_power_mean",
-                                    "peak_torque", "peak_power"};
-  for (int a = 0; a < 6; a++) {
-    printf("\"%s\":{", an[a]);
-    for (int k = 0; k < 3; k++) printf("%s\"%s\":%.6g", k ? "," : "", jn[k], arr[a][k]);
-    printf("},");
-  }
-  printf("\"work_positive\":%.6g,\"deflection\":{\"min\":%.6g,\"max\":%.6g,\"rms\":%.6g},\"spring_force_max\":%.6g,",
-         r->work_positive, r->defl_min, r->defl_max, r->defl_rms, r->spring_force_max);
-  printf("\"slip_distance\":%.6g,", r->slip_distance);
-  if (p->drive == SPR_SM_MOTION) {
-    printf("\"tracking_error\":%.6g,\"tracking_angle\":%.6g,", r->tracking_error, r->tracking_angle);
-  } else {
-    printf("\"drift_rms\":{\"hip\":%.6g,\"knee\":%.6g,\"ankle\":%.6g},\"drift_max\":{\"hip\":%.6g,\"knee\":%.6g,\"ankle\":%.6g},",
-           r->drift_rms[0], r->drift_rms[1], r->drift_rms[2], r->drift_max[0], r->drift_max[1], r->drift_max[2]);
-    if (isnan(r->t_drift)) printf("\"t_drift\":null,");
-    else printf("\"t_drift\":%.6g,", r->t_drift);
-  }
-  const sprEnergy* e = &r->energy;
-  printf("\"energy\":{\"kinetic\":%.6g,\"gravity\":%.6g,\"elastic\":%.6g,\"work_in\":%.6g,\"dissipated\":%.6g,"
-         "\"dissipated_ground\":%.6g,\"dissipated_actuator\":%.6g,\"residual\":%.6g},",
-         e->kinetic, e->gravity, e->elastic, e->work_in, e->dissipated, e->dissipated_ground, e->dissipated_actuator,
-         e->residual);
-  printf("\"us_per_step\":%.4g,\"steps\":%ld}\n", r->us_per_step, r->steps);
+  char buf[8192];
+  size_t n = spr_walk_json(p, r, buf, sizeof buf);
+  char* big = n >= sizeof buf ? malloc(n + 1) : NULL;
+  if (big) spr_walk_json(p, r, big, n + 1);
+  puts(big ? big : buf);
+  free(big);
 }
 
 static int write_plot(const char* path, const char* title, WalkRecord* r, double period) {

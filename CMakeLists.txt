@@ -155,6 +155,13 @@ else()
   message(STATUS "MPI not found (Debian libopenmpi-dev): `sprung sweep` runs on threads only")
 endif()
 
+# ================================================================ the Python package
+option(SPRUNG_BUILD_PYTHON "Build the Python package (needs Python 3 with cffi and numpy)" ON)
+set(SPRUNG_HAVE_PYTHON OFF)
+if(SPRUNG_BUILD_PYTHON AND NOT SPRUNG_SANITIZE AND NOT SPRUNG_TSAN)
+  add_subdirectory(python)
+endif()
+
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)
   add_subdirectory(tests)

@@ -69,3 +69,17 @@ set_tests_properties(package PROPERTIES LABELS "package" TIMEOUT 300)
 # `sprung sweep`: threads, MPI, resuming, failures, bad specs
 add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:sprung_cli> ${SPRUNG_HAVE_MPI})
 set_tests_properties(cli_sweep PROPERTIES LABELS "cli" TIMEOUT 300)
+# the Python package (pytest): against the C library bit for bit, NumPy views, errors, threads
+if(SPRUNG_HAVE_PYTHON)
+  add_executable(py_ref_run py_ref_run.c)
+  target_compile_options(py_ref_run PRIVATE ${SPRUNG_C_FLAGS})
+  target_link_libraries(py_ref_run PRIVATE sprung)
+  execute_process(COMMAND ${SPRUNG_PYTHON} -c "import pytest" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(_no_pytest EQUAL 0)
+    add_test(NAME python COMMAND ${SPRUNG_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+    set_tests_properties(python PROPERTIES LABELS "python" TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPRUNG_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPRUNG_CLI=$<TARGET_FILE:sprung_cli>;SPRUNG_PY_REF=$<TARGET_FILE:py_ref_run>;SPRUNG_USER_PLUGIN=$<TARGET_FILE:my_bsea>")
+  else()
+    message(STATUS "pytest not found (Debian python3-pytest): the Python tests are skipped")
+  endif()
+endif()

@@ -1,0 +1,127 @@
+"""Build sprung's CFFI extension module (sprung._sprung): API mode, compiled against the C
+headers and linked to libsprung and libsprung_models.
+
+Why CFFI in API (out-of-line) mode: the declarations come from sprung's own headers, run through
+the C preprocessor, so the binding never drifts from the C API and needs no hand-kept list; the
+compiled module calls C directly (a call costs ~0.1 us, where ABI mode's libffi costs ~1 us),
+releases the GIL on every call, and CFFI is a Debian package (python3-cffi).
+
+    python3 build_ffi.py --include DIR [--include DIR] --libdir DIR --out DIR [--rpath PATH]
+(CMake runs this; setup.py calls make_ffi() for `pip install ./python`).
+"""
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import cffi
+
+# the headers the binding covers: the engine's and the models layer's public API
+HEADERS = ["sprung/sprung.h", "sprung/events.h", "sprung/asat.h", "sprung/tendon.h", "sprung/linalg.h",
+           "sprung/models/robots.h", "sprung/models/standard_man.h", "sprung/models/report.h"]
+
+# C helpers compiled into the module: loops that should not cross into Python per step
+SOURCE_EXTRA = r"""
+/* n steps in C (the GIL is released for the whole call); the number done, or -1 - k when step k failed */
+static long sprpy_step_n(const sprModel* m, sprData* d, long n) {
+  for (long k = 0; k < n; k++)
+    if (spr_step(m, d) != SPR_OK) return -1 - k;
+  return n;
+}
+/* seconds of wall time for n steps of a plain C loop over spr_step (the benchmark's reference) */
+#include <time.h>
+static double sprpy_time_c_loop(const sprModel* m, sprData* d, long n) {
+  struct timespec a, b;
+  clock_gettime(CLOCK_MONOTONIC, &a);
+  for (long k = 0; k < n; k++)
+    if (spr_step(m, d) != SPR_OK) return -1;
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  return (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+}
+"""
+CDEF_EXTRA = """
+long sprpy_step_n(const sprModel* m, sprData* d, long n);
+double sprpy_time_c_loop(const sprModel* m, sprData* d, long n);
+"""
+
+
+def find_header(name, include_dirs):
+    for d in include_dirs:
+        if os.path.exists(os.path.join(d, name)):
+            return os.path.join(d, name)
+    raise SystemExit("build_ffi: %s not found in %s" % (name, include_dirs))
+
+
+def cdef_text(include_dirs, cc=None):
+    """the declarations of HEADERS, preprocessed with an empty <stddef.h> (CFFI knows size_t)"""
+    cc = cc or os.environ.get("CC") or shutil.which("cc") or "gcc"
+    with tempfile.TemporaryDirectory() as tmp:
+        fake = os.path.join(tmp, "sys")
+        os.makedirs(fake)
+        open(os.path.join(fake, "stddef.h"), "w").close()
+        top = os.path.join(tmp, "all.h")
+        with open(top, "w") as f:
+            for h in HEADERS:
+                f.write('#include "%s"\n' % h)
+        args = [cc, "-E", "-P", "-nostdinc", "-I", fake] + sum((["-I", d] for d in include_dirs), []) + [top]
+        text = subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout
+    # integer constants the API names (SPR_NONE, SPR_PLUGIN_ABI, array bounds, ...)
+    consts = {}
+    for h in HEADERS:
+        src = open(find_header(h, include_dirs)).read()
+        for name, value in re.findall(r"^#define (SPR_\w+|SPRUNG_VERSION_\w+|SPRUNG_SOVERSION)\s+(\(?-?\d+\)?)\s*(?:/[/*].*)?$",
+                                      src, re.M):
+            consts[name] = value.strip("()")
+    for inc in ("sprung/base.h", "sprung/version.h", "sprung/plugin.h", "sprung/model.h", "sprung/spec.h",
+                "sprung/contact.h", "sprung/models/drop.h"):
+        try:
+            src = open(find_header(inc, include_dirs)).read()
+        except SystemExit:
+            continue
+        for name, value in re.findall(r"^#define (SPR_\w+|SPRUNG_VERSION_\w+|SPRUNG_SOVERSION)\s+(\(?-?\d+\)?)\s*(?:/[/*].*)?$",
+                                      src, re.M):
+            consts[name] = value.strip("()")
+    text = "\n".join("#define %s %s" % kv for kv in sorted(consts.items())) + "\n" + text
+    return text + CDEF_EXTRA
+
+
+def make_ffi(include_dirs, library_dirs, rpath=None):
+    include_dirs = [os.path.abspath(d) for d in include_dirs]
+    library_dirs = [os.path.abspath(d) for d in library_dirs]
+    ffi = cffi.FFI()
+    ffi.cdef(cdef_text(include_dirs))
+    includes = "".join('#include "%s"\n' % h for h in HEADERS)
+    link = []
+    if rpath:
+        link = ["-Wl,-rpath," + r for r in rpath]
+    ffi.set_source("sprung._sprung", "#define _DEFAULT_SOURCE 1\n" + includes + SOURCE_EXTRA,
+                   include_dirs=list(include_dirs), library_dirs=list(library_dirs),
+                   libraries=["sprung_models", "sprung", "m"], extra_link_args=link,
+                   extra_compile_args=["-O2", "-Wno-unused-function"])
+    return ffi
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--include", action="append", required=True)
+    ap.add_argument("--libdir", action="append", required=True)
+    ap.add_argument("--out", required=True, help="folder that receives sprung/_sprung*.so")
+    ap.add_argument("--rpath", action="append", help="run-time search path for libsprung (may be $ORIGIN/...)")
+    a = ap.parse_args()
+    ffi = make_ffi(a.include, a.libdir, a.rpath)
+    with tempfile.TemporaryDirectory() as tmp:
+        so = ffi.compile(tmpdir=tmp, verbose=False)
+        dest = os.path.join(a.out, "sprung")
+        os.makedirs(dest, exist_ok=True)
+        for old in os.listdir(dest):
+            if old.startswith("_sprung") and old.endswith(".so"):
+                os.remove(os.path.join(dest, old))
+        shutil.copy(so, dest)
+    print("build_ffi: %s" % os.path.join(dest, os.path.basename(so)))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

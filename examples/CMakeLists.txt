@@ -44,3 +44,17 @@ target_compile_options(drop_sweep PRIVATE ${EX_FLAGS})
 target_link_libraries(drop_sweep PRIVATE sprung::models)
 add_test(NAME example_drop_sweep COMMAND drop_sweep)
 set_tests_properties(example_drop_sweep PROPERTIES LABELS "example" TIMEOUT 120)
+
+# the Python examples (in sprung's tree, with the package built into build/python)
+if(SPRUNG_HAVE_PYTHON)
+  set(_pyenv "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
+  add_test(NAME example_python_drop_sweep COMMAND ${SPRUNG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/drop_sweep.py
+           ${CMAKE_CURRENT_BINARY_DIR}/drop_sweep.png)
+  add_test(NAME example_python_swap_actuators COMMAND ${SPRUNG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/swap_actuators.py
+           ${EX_URDF_DIR}/bsea_pendulum.urdf)
+  add_test(NAME example_python_pd_controller COMMAND ${SPRUNG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/pd_controller.py
+           ${EX_URDF_DIR}/bsea_pendulum.urdf)
+  foreach(t drop_sweep swap_actuators pd_controller)
+    set_tests_properties(example_python_${t} PROPERTIES LABELS "example;python" TIMEOUT 180 ENVIRONMENT "${_pyenv}")
+  endforeach()
+endif()

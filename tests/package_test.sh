@@ -47,4 +47,22 @@ if pkg-config --cflags sprung sprung_models | grep -q -- "-D"; then fail "pkg-co
   || { cat "$tmp/walk.log"; fail "installed sprung walk"; }
 (cd "$tmp" && "$pfx/bin/sprung" sim "$pfx/share/sprung/urdf/double_pendulum.urdf" --duration 0.1 --out "$tmp/dp.csv" >/dev/null) \
   || fail "installed sprung sim on the installed sample model"
+# the Python package: as cmake --install put it, and as `pip install ./python` builds it
+py=/usr/bin/python3
+if [ -x "$py" ] && "$py" -c "import cffi, numpy" 2>/dev/null && [ -d "$pfx/lib/python3/dist-packages/sprung" ]; then
+  (cd "$tmp" && PYTHONPATH="$pfx/lib/python3/dist-packages" "$py" -c '
+import sprung
+d = sprung.load_urdf(sprung.__file__.rsplit("/lib/", 1)[0] + "/share/sprung/urdf/double_pendulum.urdf").compile().data()
+d.step(100)
+assert d.time > 0 and sprung.biobiped.drop(height=0.05)["bounces"]' >"$tmp/py.log" 2>&1) \
+    || { cat "$tmp/py.log"; fail "the installed Python package"; }
+  if "$py" -m pip --version >/dev/null 2>&1; then
+    cp -r "$src/python" "$tmp/pysrc"
+    (cd "$tmp/pysrc" && PKG_CONFIG_PATH="$pfx/lib/pkgconfig" "$py" -m pip install --no-build-isolation --no-deps --no-index \
+       --target "$tmp/pip" . >"$tmp/pip.log" 2>&1) || { cat "$tmp/pip.log"; fail "pip install ./python"; }
+    (cd "$tmp" && PYTHONPATH="$tmp/pip" "$py" -c 'import sprung; assert sprung.version()' ) || fail "importing the pip-installed package"
+  else
+    echo "package_test: pip missing (Debian python3-pip): pip install ./python not tried"
+  fi
+fi
 echo "package_test: installed to a scratch prefix; examples built with find_package and pkg-config; all ran"

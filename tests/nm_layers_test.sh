@@ -14,9 +14,11 @@ command -v nm >/dev/null 2>&1 || { echo "FAIL: nm not found (binutils)"; exit 1;
 
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
-# defined, exported symbol names (C++ symbols demangled: a robot class would show by name)
-nm -D --defined-only -C "$engine" | awk '{print $NF}' | sort -u >"$tmp/engine"
-nm -D --defined-only "$models" | awk '{print $NF}' | sort -u >"$tmp/models"
+# defined, exported symbol names ("address type name"); and libsprung's demangled, so that a
+# C++ robot class would show by name to the pattern check
+nm -D --defined-only "$engine" | awk '{print $3}' | sort -u >"$tmp/engine"
+nm -D --defined-only "$models" | awk '{print $3}' | sort -u >"$tmp/models"
+nm -D --defined-only -C "$engine" | cut -d' ' -f3- | sort -u >"$tmp/engine_demangled"
 [ -s "$tmp/engine" ] || { echo "FAIL: no exported symbols in $engine"; exit 1; }
 
 # every function the models layer's headers declare SPR_API (one declaration starts per line)
@@ -41,7 +43,7 @@ if [ -s "$tmp/missing" ]; then
   fail=1
 fi
 # 3. no robot, paper or study name among libsprung's symbols, whatever header declares it
-grep -i -E 'biobiped|standard_man|walker|olasat_offset|tendon_preset|seed' "$tmp/engine" >"$tmp/named"
+grep -i -E 'biobiped|standard_man|walker|olasat_offset|tendon_preset|seed' "$tmp/engine_demangled" >"$tmp/named"
 if [ -s "$tmp/named" ]; then
   echo "FAIL: libsprung exports symbols named after a robot, paper or study:"
   sed 's/^/  /' "$tmp/named"

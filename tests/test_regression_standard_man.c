@@ -8,7 +8,8 @@
  *
  * Tolerances (the runs are deterministic; these absorb compiler and CPU differences, as in
  * test_regression_drop.c): distances 0.1 %; relative changes of impact peaks 0.1 percentage
- * points; event times 1 ms (10 steps); deflections 20 um. */
+ * points; event times 1 ms (10 steps); deflections 20 um. After an intended change, review the
+ * printed values and update the PIN_ constants below (they are not golden-file values). */
 #include <stdlib.h>
 
 #include "sprung/models/standard_man.h"

@@ -4,7 +4,8 @@
  * catches up with its moving equilibrium (the seed reports negative quasi-stiffness, sprung's
  * turns positive after it). The published values are quoted beside each pin; what holds is
  * asserted in test_walkers.c. Tolerances as in test_regression_drop.c: 0.1 % (1e-6 absolute
- * floor) on dimensionless values, 0.3 ms on times. */
+ * floor) on dimensionless values, 0.3 ms on times. After an intended change, review the printed
+ * values and update the PIN_ constants. */
 #include <stdlib.h>
 
 #include "fixtures.h"

@@ -277,7 +277,6 @@ class Model:
     """A compiled, immutable model; serves any number of Data."""
 
     def __init__(self, ptr):
-        self._raw = ptr
         self._p = ffi.gc(ptr, lib.spr_model_free)
         self._datas = []
 
@@ -287,17 +286,15 @@ class Model:
         return self._p
 
     def free(self):
-        """Release the C model now; its Data are freed with it, and using either raises Error."""
+        """Release the model: its Data are released with it, and using either raises Error. The
+        memory goes as soon as no NumPy view on it is left."""
         if self._p is None:
             return
         for d in self._datas:
             dd = d()
             if dd is not None:
                 dd.free()
-        p = self._p
-        ffi.gc(p, None)
-        lib.spr_model_free(p)
-        self._p = None
+        self._p = None  # released by its finaliser once no Data or view refers to it
 
     def __getattr__(self, name):
         # the sizes and options of sprModel: nq, nv, nbody, njoint, ncontact, nact, total_mass, ...
@@ -384,12 +381,22 @@ class Model:
 
 # ---------------------------------------------------------------- data
 
-def _view(ptr, shape, writable):
+class _View(np.ndarray):
+    """A NumPy view on a C array that keeps the C owner alive: freeing a Model or Data from
+    Python only releases the memory once no view on it is left, so a stale view never points
+    at freed memory."""
+
+    def __array_finalize__(self, obj):
+        self._owner = getattr(obj, "_owner", None)
+
+
+def _view(ptr, shape, writable, owner):
     n = int(np.prod(shape)) if shape else 0
     if n == 0:
-        a = np.zeros(shape, dtype=np.float64)
+        a = np.zeros(shape, dtype=np.float64).view(_View)
     else:
-        a = np.frombuffer(ffi.buffer(ptr, n * 8), dtype=np.float64).reshape(shape)
+        a = np.frombuffer(ffi.buffer(ptr, n * 8), dtype=np.float64).reshape(shape).view(_View)
+    a._owner = owner
     a.flags.writeable = writable
     return a
 
@@ -415,10 +422,14 @@ class Data:
         self.model = model  # keeps the model alive as long as the data
         self._p = ffi.gc(ptr, lib.spr_data_free)
         m = model._ptr()
-        self._views = {}
+        owner = (self._p, model._p)  # the views keep both C objects alive
+        views = {}
         for name, (size, writable, tail) in self._ARRAYS.items():
             n = getattr(m, size)
-            self._views[name] = _view(getattr(ptr, name), (n,) + tail, writable)
+            views[name] = _view(getattr(ptr, name), (n,) + tail, writable, owner)
+        object.__setattr__(self, "_views", views)
+        # the views sit in the instance's dict, so reading d.q is a plain attribute lookup
+        self.__dict__.update(views)
 
     def _ptr(self):
         if self._p is None or self.model._p is None:
@@ -427,21 +438,16 @@ class Data:
 
     def free(self):
         if self._p is not None:
-            p = self._p
-            ffi.gc(p, None)
-            lib.spr_data_free(p)
+            # released by its finaliser as soon as no view (and nothing else) refers to it
             self._p = None
-            self._views = {}
+            for name in self._views:  # no view may outlive the C arrays
+                self.__dict__.pop(name, None)
+            object.__setattr__(self, "_views", {})
 
-    def __getattr__(self, name):
-        v = self.__dict__.get("_views", {}).get(name)
-        if v is None:
-            if name in Data._ARRAYS:
-                raise Error("this data (or its model) was freed")
-            raise AttributeError("Data has no attribute '%s'" % name)
-        if self._p is None or self.model._p is None:
+    def __getattr__(self, name):  # only reached when the views are gone
+        if name in Data._ARRAYS:
             raise Error("this data (or its model) was freed")
-        return v
+        raise AttributeError("Data has no attribute '%s'" % name)
 
     def __setattr__(self, name, value):
         if name in Data._ARRAYS:

@@ -110,7 +110,13 @@ def test_names_ids_and_errors():
 def test_freed_model_raises():
     m = sprung.load_urdf(os.path.join(URDF, "double_pendulum.urdf")).compile()
     d = m.data()
+    d.step(10)
+    stale = d.q
+    kept = stale.copy()
     m.free()
+    import gc
+    gc.collect()
+    assert np.array_equal(stale, kept)  # a view held past free() still reads live memory
     with pytest.raises(sprung.Error, match="freed"):
         d.step()
     with pytest.raises(sprung.Error, match="freed"):

@@ -2,7 +2,6 @@
  * output, on a thread pool (--jobs) or, under mpirun, on Open MPI ranks (cli/sweep_mpi.c). */
 #include <errno.h>
 #include <limits.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -38,41 +37,6 @@ void help_sweep(FILE* out) {
         "sent to every rank. The exit code is 0 when every point is recorded and none failed, 1 when\n"
         "some failed (their errors are in the table), 2 for a bad spec or option.\n",
         out);
-}
-
-typedef struct {
-  const Sweep* sw;
-  SweepDb* db;
-  const char* exe;
-  int* todo;
-  int ntodo, next;
-  int fatal;
-  char fatal_msg[1024];
-  SweepProgress progress;
-  pthread_mutex_t lock;
-} Pool;
-
-static void* worker(void* arg) {
-  Pool* p = arg;
-  for (;;) {
-    pthread_mutex_lock(&p->lock);
-    int k = p->fatal || p->next >= p->ntodo ? -1 : p->next++;
-    pthread_mutex_unlock(&p->lock);
-    if (k < 0) return NULL;
-    SweepResult r;
-    sweep_run_point(p->sw, p->todo[k], p->exe, &r);
-    pthread_mutex_lock(&p->lock);
-    char err[1024];
-    int rc = p->fatal ? 0 : sweep_db_record(p->db, p->sw, p->todo[k], &r, err, sizeof err);
-    if (rc) {
-      p->fatal = 1;
-      snprintf(p->fatal_msg, sizeof p->fatal_msg, "%s", err);
-    } else {
-      sweep_progress_update(&p->progress, r.ok);
-    }
-    pthread_mutex_unlock(&p->lock);
-    sweep_result_free(&r);
-  }
 }
 
 // Under mpirun, hand over to the MPI driver beside this executable (the plain CLI does not
@@ -163,52 +127,18 @@ int cmd_sweep(int argc, char** argv) {
     sweep_free(&sw);
     return CLI_FAIL;
   }
-  Pool p;
-  memset(&p, 0, sizeof p);
-  p.sw = &sw;
-  p.db = db;
-  p.exe = exe;
-  p.todo = malloc(sizeof(int) * (size_t)(sw.npoint ? sw.npoint : 1));
-  if (!p.todo) {
-    cli_error("sweep: out of memory");
-    sweep_db_close(db);
-    sweep_free(&sw);
-    return CLI_FAIL;
-  }
   if (retry) sweep_db_forget_failed(db);
-  for (int i = 0; i < sw.npoint; i++) {
-    int done = sweep_db_done(db, &sw, i);
-    if (done < 0) {
-      cli_error("sweep: cannot read the database '%s'", sw.database);
-      free(p.todo);
-      sweep_db_close(db);
-      sweep_free(&sw);
-      return CLI_FAIL;
-    }
-    if (!done) p.todo[p.ntodo++] = i;
-  }
-  pthread_mutex_init(&p.lock, NULL);
-  sweep_progress_start(&p.progress, sw.npoint, sw.npoint - p.ntodo);
-  int nthreads = (int)(jobs < p.ntodo ? jobs : p.ntodo);
-  pthread_t th[1024];
-  int started = 0;
-  for (int t = 0; t < nthreads; t++)
-    if (pthread_create(&th[t], NULL, worker, &p) == 0) started++;
-  if (nthreads > 0 && started == 0) worker(&p);
-  for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-  sweep_progress_end(&p.progress);
-  pthread_mutex_destroy(&p.lock);
-  int rc = CLI_OK;
-  if (p.fatal) {
-    cli_error("%s", p.fatal_msg);
-    rc = CLI_USAGE;
+  SweepExec x = {.jobs = (int)jobs, .exe = exe};
+  int rc = CLI_OK, fatal = sweep_execute(&sw, db, &x, err, sizeof err);
+  if (fatal) {
+    cli_error("%s", err);
+    rc = fatal == -2 ? CLI_USAGE : CLI_FAIL;
   } else {
     int failed = sweep_db_count_failed(db);
     printf("sweep %s: %d points, %d run now, %d already recorded, %d failed in all; results in %s (table runs)\n", spec,
-           sw.npoint, p.progress.done, sw.npoint - p.ntodo, failed, sw.database);
+           sw.npoint, x.ran, x.skipped, failed, sw.database);
     if (failed > 0) rc = CLI_FAIL;
   }
-  free(p.todo);
   sweep_db_close(db);
   sweep_free(&sw);
   return rc;

@@ -8,6 +8,7 @@
 #include <limits.h>
 #include <math.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sqlite3.h>
@@ -553,7 +554,7 @@ int sweep_load(Sweep* sw, const char* path, const char* exe, char* err, size_t e
 }
 
 void sweep_free(Sweep* sw) {
-  if (sw->point_values && sw->lhs_samples > 0)
+  if (sw->point_values && (sw->lhs_samples > 0 || sw->own_values))
     for (size_t i = 0; i < (size_t)sw->npoint * (size_t)sw->nparam; i++) free(sw->point_values[i]);
   free(sw->point_values);
   for (int j = 0; j < sw->nparam; j++) {
@@ -563,6 +564,46 @@ void sweep_free(Sweep* sw) {
   for (int i = 0; i < sw->nargs; i++) free(sw->args[i]);
   free(sw->spec_text);
   memset(sw, 0, sizeof *sw);
+}
+
+int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names,
+                 int nargs, const char* const* args, char* err, size_t errsz) {
+  memset(sw, 0, sizeof *sw);
+  if (nparam < 1 || nparam > SWEEP_MAX_PARAMS || nargs < 0 || nargs > SWEEP_MAX_ARGS)
+    return say(err, errsz, "%s: %d parameters and %d arguments (at most %d and %d)", command, nparam, nargs,
+               SWEEP_MAX_PARAMS, SWEEP_MAX_ARGS), -1;
+  snprintf(sw->command, sizeof sw->command, "%s", command);
+  snprintf(sw->spec_path, sizeof sw->spec_path, "%s", command);
+  snprintf(sw->database, sizeof sw->database, "%s", database);
+  sw->own_values = 1;
+  if (!(sw->spec_text = dup_str(command))) return say(err, errsz, "out of memory"), -1;
+  for (int j = 0; j < nparam; j++) {
+    snprintf(sw->param[j].name, sizeof sw->param[j].name, "%s", names[j]);
+    column_name("p_", names[j], sw->param[j].column, sizeof sw->param[j].column);
+  }
+  sw->nparam = nparam;
+  for (; sw->nargs < nargs; sw->nargs++)
+    if (!(sw->args[sw->nargs] = dup_str(args[sw->nargs]))) return say(err, errsz, "out of memory"), -1;
+  model_hash(sw);
+  return 0;
+}
+
+int sweep_add_point(Sweep* sw, const char* const* values) {
+  if (sw->npoint >= SWEEP_MAX_POINTS) return -1;
+  if (sw->npoint == sw->point_cap) {
+    int cap = sw->point_cap ? 2 * sw->point_cap : 64;
+    char** pv = realloc(sw->point_values, (size_t)cap * (size_t)sw->nparam * sizeof *pv);
+    if (!pv) return -1;
+    sw->point_values = pv;
+    sw->point_cap = cap;
+  }
+  char** row = sw->point_values + (size_t)sw->npoint * (size_t)sw->nparam;
+  for (int j = 0; j < sw->nparam; j++)
+    if (!(row[j] = dup_str(values[j]))) {
+      while (j-- > 0) free(row[j]);
+      return -1;
+    }
+  return sw->npoint++;
 }
 
 void sweep_point_argv(const Sweep* sw, int i, const char* exe, char** argv) {
@@ -646,6 +687,7 @@ struct SweepDb {
   sqlite3* db;
   sqlite3_stmt* done;
   sqlite3_stmt* insert;
+  sqlite3_stmt* fetch;
 };
 
 static int exec_sql(sqlite3* db, const char* sql, char* err, size_t errsz) {
@@ -737,7 +779,8 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
   for (int c = 0; c < sw->nparam + sw->nmetric + 7; c++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", ?");
   snprintf(sql + k, sizeof sql - k, ", strftime('%%Y-%%m-%%dT%%H:%%M:%%fZ','now'))");
   if (sqlite3_prepare_v2(d->db, sql, -1, &d->insert, NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(d->db, "SELECT 1 FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK) {
+      sqlite3_prepare_v2(d->db, "SELECT 1 FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(d->db, "SELECT status, error, json FROM runs WHERE key = ?", -1, &d->fetch, NULL) != SQLITE_OK) {
     say(err, errsz, "database '%s': %s (was it made by an older sweep with other columns?)", sw->database, sqlite3_errmsg(d->db));
     sweep_db_close(d);
     return NULL;
@@ -854,10 +897,34 @@ int sweep_db_count_failed(SweepDb* d) {
   return n;
 }
 
+int sweep_db_fetch(SweepDb* d, const Sweep* sw, int i, char** json, char* error, size_t n) {
+  char key[4096];
+  sweep_point_key(sw, i, key, sizeof key);
+  *json = NULL;
+  sqlite3_reset(d->fetch);
+  sqlite3_bind_text(d->fetch, 1, key, -1, SQLITE_TRANSIENT);
+  int rc = sqlite3_step(d->fetch);
+  if (rc != SQLITE_ROW) {
+    if (rc == SQLITE_DONE) say(error, n, "point %s is not in '%s'", key, sw->database);
+    else say(error, n, "database '%s': %s", sw->database, sqlite3_errmsg(d->db));
+    return -1;
+  }
+  const char* status = (const char*)sqlite3_column_text(d->fetch, 0);
+  const char* text = (const char*)sqlite3_column_text(d->fetch, 2);
+  if (status && !strcmp(status, "ok") && text) {
+    if (!(*json = dup_str(text))) return say(error, n, "out of memory"), -1;
+    return 1;
+  }
+  const char* e = (const char*)sqlite3_column_text(d->fetch, 1);
+  say(error, n, "%s", e ? e : "failed (no message recorded)");
+  return 0;
+}
+
 void sweep_db_close(SweepDb* d) {
   if (!d) return;
   sqlite3_finalize(d->done);
   sqlite3_finalize(d->insert);
+  sqlite3_finalize(d->fetch);
   if (d->db) sqlite3_close(d->db);
   free(d);
 }
@@ -895,4 +962,92 @@ void sweep_progress_update(SweepProgress* p, int ok) {
 
 void sweep_progress_end(SweepProgress* p) {
   if (p->enabled) progress_print(p, 1);
+}
+
+// ---------------------------------------------------------------- the thread pool
+
+typedef struct {
+  const Sweep* sw;
+  SweepDb* db;
+  SweepExec* x;
+  int* todo;
+  int ntodo, next;
+  int fatal;
+  char fatal_msg[1024];
+  SweepProgress progress;
+  pthread_mutex_t lock;
+} Pool;
+
+static void* pool_worker(void* arg) {
+  Pool* p = arg;
+  for (;;) {
+    pthread_mutex_lock(&p->lock);
+    int k = p->fatal || p->next >= p->ntodo ? -1 : p->next++;
+    pthread_mutex_unlock(&p->lock);
+    if (k < 0) return NULL;
+    SweepResult r;
+    if (p->x->runner) {
+      memset(&r, 0, sizeof r);
+      double t0 = now_s();
+      p->x->runner(p->sw, p->todo[k], p->x->user, &r);
+      r.wall_s = now_s() - t0;
+      if (r.ok && !r.json) {
+        r.ok = 0;
+        say(r.error, sizeof r.error, "the point produced no JSON (out of memory?)");
+      }
+      if (!r.ok) r.exit_code = 1;
+    } else {
+      sweep_run_point(p->sw, p->todo[k], p->x->exe, &r);
+    }
+    pthread_mutex_lock(&p->lock);
+    char err[1024];
+    int rc = p->fatal ? 0 : sweep_db_record(p->db, p->sw, p->todo[k], &r, err, sizeof err);
+    if (rc) {
+      p->fatal = rc;
+      snprintf(p->fatal_msg, sizeof p->fatal_msg, "%s", err);
+    } else {
+      sweep_progress_update(&p->progress, r.ok);
+    }
+    pthread_mutex_unlock(&p->lock);
+    sweep_result_free(&r);
+  }
+}
+
+int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t errsz) {
+  Pool p;
+  memset(&p, 0, sizeof p);
+  p.sw = sw;
+  p.db = db;
+  p.x = x;
+  x->ran = x->skipped = 0;
+  p.todo = malloc(sizeof(int) * (size_t)(sw->npoint ? sw->npoint : 1));
+  if (!p.todo) return say(err, errsz, "out of memory"), -1;
+  for (int i = 0; i < sw->npoint; i++) {
+    int done = sweep_db_done(db, sw, i);
+    if (done < 0) {
+      say(err, errsz, "cannot read the database '%s'", sw->database);
+      free(p.todo);
+      return -1;
+    }
+    if (!done) p.todo[p.ntodo++] = i;
+  }
+  pthread_mutex_init(&p.lock, NULL);
+  sweep_progress_start(&p.progress, sw->npoint, sw->npoint - p.ntodo);
+  int jobs = x->jobs < 1 ? 1 : x->jobs > 1024 ? 1024 : x->jobs;
+  int nthreads = jobs < p.ntodo ? jobs : p.ntodo, started = 0;
+  pthread_t th[1024];
+  for (int t = 0; t < nthreads; t++)
+    if (pthread_create(&th[started], NULL, pool_worker, &p) == 0) started++;
+  if (nthreads > 0 && started == 0) pool_worker(&p);
+  for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
+  sweep_progress_end(&p.progress);
+  pthread_mutex_destroy(&p.lock);
+  x->ran = p.progress.done;
+  x->skipped = sw->npoint - p.ntodo;
+  free(p.todo);
+  if (p.fatal) {
+    say(err, errsz, "%s", p.fatal_msg);
+    return p.fatal;
+  }
+  return 0;
 }

@@ -51,6 +51,8 @@ typedef struct Sweep {
   char model_hash[17];    // FNV-1a of the command, its fixed args and every file they name
   int npoint;
   char** point_values;    // npoint x nparam option texts (row-major)
+  int point_cap;          // sweep_add_point: rows allocated
+  int own_values;         // the texts in point_values are the sweep's own (freed with it)
 } Sweep;
 
 /// Read and check a spec: unknown keys, empty ranges, bad designs are errors naming the key.
@@ -79,8 +81,32 @@ typedef struct SweepResult {
 void sweep_run_point(const Sweep* sw, int i, const char* exe, SweepResult* r);
 void sweep_result_free(SweepResult* r);
 
-/// The results database.
+/// A sweep defined in code rather than by a spec (the studies): the command names it (e.g.
+/// "study seed003"), names are its parameters; the points follow with sweep_add_point. args
+/// (may be NULL) are settings shared by every point, part of the sweep's identity.
+int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names,
+                 int nargs, const char* const* args, char* err, size_t errsz);
+/// Append a point (nparam texts, copied); returns its index, or -1 when out of memory.
+int sweep_add_point(Sweep* sw, const char* const* values);
+
+/// Runs a point in this process: fill r (ok and a malloc'd JSON object, or an error); called
+/// from several threads at once. Its wall time is measured by the caller.
+typedef void (*SweepRunner)(const Sweep* sw, int i, void* user, SweepResult* r);
+
+typedef struct SweepExec {
+  int jobs;           // threads (>= 1)
+  const char* exe;    // runner NULL: each point is `exe COMMAND ...` as a child process
+  SweepRunner runner; // else the points run in this process
+  void* user;
+  int ran, skipped;   // out: points run now, points found already recorded
+} SweepExec;
+
 typedef struct SweepDb SweepDb;
+/// Run every point not yet recorded in db, on x->jobs threads, recording each as it finishes.
+/// 0; -1 (database error) or -2 (a metric missing from a run's JSON) with err set.
+int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t errsz);
+
+/// The results database.
 SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz);
 /// 1 if point i is already recorded (ok or failed), 0 if not, -1 on error.
 int sweep_db_done(SweepDb* db, const Sweep* sw, int i);
@@ -89,6 +115,9 @@ int sweep_db_done(SweepDb* db, const Sweep* sw, int i);
 int sweep_db_record(SweepDb* db, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz);
 /// Delete the rows of failed points, so they run again. Failed rows in all (after a run).
 int sweep_db_forget_failed(SweepDb* db);
+/// Read point i back: 1 and *json (malloc'd) if it ran fine, 0 and its error in error[n] if it
+/// failed, -1 if it is not recorded (or the database cannot be read; error says which).
+int sweep_db_fetch(SweepDb* db, const Sweep* sw, int i, char** json, char* error, size_t n);
 int sweep_db_count_failed(SweepDb* db);
 void sweep_db_close(SweepDb* db);
 

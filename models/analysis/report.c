@@ -85,6 +85,7 @@ size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double 
   }
   put(&o, "]");
   groups(&o, "peak_gearbox", r->peak_gearbox);
+  groups(&o, "peak_joint", r->peak_joint);
   key_num(&o, ",", "peak_grf", r->peak_grf);
   key_num(&o, ",", "peak_grf_leg", r->peak_grf_leg);
   put(&o, ",\"over_rated\":%s,\"over_limit\":%s,\"settled\":%s", r->max_gearbox > p->rated ? "true" : "false",

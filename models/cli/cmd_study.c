@@ -21,7 +21,13 @@ void help_study(FILE* out) {
   fputs("\noptions (seed003):\n"
         "  --out DIR        where the CSV, JSON and SVG figures go (default study-<name>)\n"
         "  --calibrate      refit the two calibrated unknowns (mass scale, contact share) first\n"
-        "  --no-critical    skip the critical-height searches\n",
+        "  --no-critical    skip the critical-height searches\n"
+        "  --jobs N         simultaneous runs (default: the processors online)\n"
+        "  --fresh          forget the runs recorded in DIR/runs.db and run everything again\n"
+        "The runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
+        "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
+        "tables and figures are built from the database. seed001 works the same way (see\n"
+        "`sprung study seed001 --help`).\n",
         out);
 }
 

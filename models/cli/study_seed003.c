@@ -1,6 +1,9 @@
 /* sprung — cli/study_seed003.c: `sprung study seed003` reruns seed 003's Tables II-IV with the
  * paper's value, sprung's value and the difference side by side, checks the paper's four
- * findings, finds the critical heights, and draws Figs. 5-8. */
+ * findings, finds the critical heights, and draws Figs. 5-8. Its runs (the drops and the
+ * critical-height searches) are the points of an in-process sweep recorded in DIR/runs.db
+ * (study_db.h): they spread over --jobs threads, a rerun reads back what is recorded, and the
+ * tables and figures are built from the database. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +14,7 @@
 #include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/robots.h"
+#include "study_db.h"
 
 enum { M_ER, M_HOP, M_CLEAR, M_DUTY, M_FLIGHT, M_TMA, M_TMK, M_TMH, M_TJA, M_TJK, M_TJH, M_GRF, NMET };
 static const char* const kMetName[NMET] = {"energy_restitution_pct", "hopping_height_m", "ground_clearance_m",
@@ -88,10 +92,92 @@ static sprStatus run(const sprBioBipedParams* base, sprBioBipedVariant v, double
     o.hook = drop_record_hook;
     o.user = rec;
   }
-  char msg[160];
-  snprintf(msg, sizeof msg, "%s robot from %.2f m", spr_biobiped_variant_name(v), h);
-  progress(msg);
   return spr_biobiped_drop(&p, &o, r, err, errsz);
+}
+
+// ---------------------------------------------------------------- the runs as sweep points
+
+enum { P_CASE, P_BSEA, P_BB1, P_CRITICAL };
+typedef struct {
+  int kind, index; // P_CASE: kCases[index]; P_BSEA: H[index]; P_BB1: H7[index]; P_CRITICAL: variant
+  sprBioBipedVariant variant;
+  double height, scale;
+  int set, record;
+} Point;
+
+typedef struct {
+  sprBioBipedParams base;
+  Point pt[NCASE + 12];
+  int n;
+} Plan;
+
+static const double kH[3] = {0.05, 0.10, 0.15}, kH7[4] = {0.10, 0.40, 1.00, 1.40};
+
+static void add_point(Plan* pl, Sweep* sw, Point p) {
+  char h[32], sc[32], set[16], ms[32], cs[32];
+  study_num_text(p.height, h, sizeof h);
+  study_num_text(p.scale, sc, sizeof sc);
+  snprintf(set, sizeof set, "%d", p.set);
+  study_num_text(pl->base.mass_scale, ms, sizeof ms);
+  study_num_text(pl->base.contact_share, cs, sizeof cs);
+  const char* v[8] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
+                      p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no"};
+  if (sweep_add_point(sw, v) >= 0) pl->pt[pl->n++] = p;
+}
+
+// one point: a drop ({"drop": the drop's JSON, "series": its record}) or a critical-height
+// search ({"critical_height": m})
+static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
+  (void)sw;
+  const Plan* pl = user;
+  const Point* p = &pl->pt[i];
+  JText j = {0};
+  if (p->kind == P_CRITICAL) {
+    sprBioBipedParams q = pl->base;
+    q.variant = p->variant;
+    double h = NAN;
+    if (spr_biobiped_critical_height(&q, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error, sizeof r->error) != SPR_OK) return;
+    jt_put(&j, "{\"critical_height\":");
+    jt_num(&j, h);
+    jt_put(&j, "}");
+  } else {
+    DropRecord rec;
+    sprDropResult d;
+    char err[512];
+    if (run(&pl->base, p->variant, p->height, p->scale, p->set, p->record ? &rec : NULL, &d, err, sizeof err) != SPR_OK) {
+      snprintf(r->error, sizeof r->error, "%s", err);
+      if (p->record) drop_record_free(&rec);
+      return;
+    }
+    sprBioBipedParams q = pl->base;
+    q.variant = p->variant;
+    q.height = p->height;
+    q.stiffness_scale = p->scale;
+    q.tendon_set = p->set;
+    jt_put(&j, "{\"drop\":");
+    jt_drop(&j, &q, &d);
+    if (p->record) {
+      jt_put(&j, ",\"series\":");
+      drop_record_json(&j, &rec);
+      drop_record_free(&rec);
+    }
+    jt_put(&j, "}");
+  }
+  jt_finish(&j, r);
+}
+
+// point i read back: its drop (and record, if rec) or its critical height
+static int read_drop(SweepDb* db, const Sweep* sw, int i, sprDropResult* d, DropRecord* rec, char* err, size_t errsz) {
+  cJSON* o = study_db_point(db, sw, i, err, errsz);
+  if (!o) return -1;
+  drop_result_from_json(cJSON_GetObjectItemCaseSensitive(o, "drop"), d);
+  int rc = 0;
+  if (rec && drop_record_from_json(cJSON_GetObjectItemCaseSensitive(o, "series"), rec)) {
+    snprintf(err, errsz, "point %d of %.400s has no complete time series", i, sw->database);
+    rc = -1;
+  }
+  cJSON_Delete(o);
+  return rc;
 }
 
 static void print_row(const char* what, const double* v) {
@@ -149,10 +235,22 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 int study_seed003(int argc, char** argv) {
   const char* dir = "study-seed003";
-  int calibrate = 0, critical = 1;
+  int calibrate = 0, critical = 1, fresh = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--out")) {
       if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
+    } else if (!strcmp(argv[i], "--jobs")) {
+      const char* v = cli_arg(argc, argv, &i);
+      if (!v) return CLI_USAGE;
+      char* end;
+      long n = strtol(v, &end, 10);
+      if (*end || n < 1 || n > 64) {
+        cli_error("--jobs must be a whole number from 1 to 64 (got '%s')", v);
+        return CLI_USAGE;
+      }
+      jobs = (int)n;
+    } else if (!strcmp(argv[i], "--fresh")) {
+      fresh = 1;
     } else if (!strcmp(argv[i], "--calibrate")) {
       calibrate = 1;
     } else if (!strcmp(argv[i], "--no-critical")) {
@@ -196,11 +294,46 @@ int study_seed003(int argc, char** argv) {
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
          base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
 
+  // ---- every run, as the points of a sweep recorded in DIR/runs.db
+  static const char* const kParams[8] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
+                                         "contact_share", "series"};
+  char path[1024];
+  snprintf(path, sizeof path, "%s/runs.db", dir);
+  Sweep sw;
+  Plan* plan = calloc(1, sizeof *plan);
+  if (!plan || sweep_define(&sw, "study seed003", path, 8, kParams, 0, NULL, err, sizeof err)) {
+    cli_error("%s", plan ? err : "out of memory");
+    free(plan);
+    return CLI_FAIL;
+  }
+  plan->base = base;
+  for (int c = 0; c < NCASE; c++) // Tables II-IV: points 0 .. NCASE-1
+    add_point(plan, &sw, (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1});
+  for (int i = 0; i < 2; i++) // the b-SEA robot at 5 and 10 cm (15 cm is Table III's 1 x 87)
+    add_point(plan, &sw, (Point){P_BSEA, i, SPR_BIOBIPED_BSEA, kH[i], 1, 1, 0});
+  for (int i = 0; i < 4; i++) // BioBiped1 from 10, 40, 100, 140 cm (Fig. 7 draws three)
+    add_point(plan, &sw, (Point){P_BB1, i, SPR_BIOBIPED_BIOBIPED1, kH7[i], 1, 1, i != 2});
+  if (critical)
+    for (int v = 0; v < 3; v++) add_point(plan, &sw, (Point){P_CRITICAL, v, (sprBioBipedVariant)v, NAN, 1, 1, 0});
+  const int p_bsea = NCASE, p_bb1 = NCASE + 2, p_crit = NCASE + 6;
+  if (sw.npoint != (critical ? NCASE + 9 : NCASE + 6)) {
+    cli_error("out of memory");
+    sweep_free(&sw);
+    free(plan);
+    return CLI_FAIL;
+  }
+  SweepDb* db = NULL;
+  SweepExec x;
+  if (study_db_run(&sw, fresh, jobs, run_point, plan, &db, &x)) {
+    sweep_free(&sw);
+    free(plan);
+    return CLI_FAIL;
+  }
+
   // ---- Tables II-IV
   sprDropResult res[NCASE];
   DropRecord recs[NCASE];
   memset(recs, 0, sizeof recs);
-  char path[1024];
   snprintf(path, sizeof path, "%s/seed003_tables.csv", dir);
   FILE* csv = fopen(path, "w");
   snprintf(path, sizeof path, "%s/seed003.json", dir);
@@ -209,6 +342,9 @@ int study_seed003(int argc, char** argv) {
     cli_error("cannot write into '%s'", dir);
     if (csv) fclose(csv);
     if (js) fclose(js);
+    sweep_db_close(db);
+    sweep_free(&sw);
+    free(plan);
     return CLI_FAIL;
   }
   fprintf(csv, "table,case,bounce,metric,paper,sprung,diff_pct\n");
@@ -218,14 +354,12 @@ int study_seed003(int argc, char** argv) {
   int rc = CLI_OK;
   for (int c = 0; c < NCASE; c++) {
     const Case* k = &kCases[c];
-    if (run(&base, k->variant, k->height, k->scale, k->set, &recs[c], &res[c], err, sizeof err) != SPR_OK) {
-      progress("");
+    if (read_drop(db, &sw, c, &res[c], &recs[c], err, sizeof err)) {
       cli_error("%s: %s", k->label, err);
       rc = CLI_FAIL;
       res[c].nbounce = -1;
       continue;
     }
-    progress("");
     if (strcmp(table, k->table)) {
       table = k->table;
       printf("Table %s — %s, dropped from %.2f m\n", table,
@@ -273,21 +407,24 @@ int study_seed003(int argc, char** argv) {
   sprDropResult bsea[3], stiffres[3], bb1[4];
   DropRecord fig7[3];
   memset(fig7, 0, sizeof fig7);
-  const double H[3] = {0.05, 0.10, 0.15}, H7[4] = {0.10, 0.40, 1.00, 1.40};
   for (int i = 0; i < 3 && rc == CLI_OK; i++) {
     stiffres[i] = res[i];
     if (i == 2) bsea[i] = res[3]; // Table III's 1 x 87 row is the b-SEA robot at 15 cm
-    else if (run(&base, SPR_BIOBIPED_BSEA, H[i], 1, 1, NULL, &bsea[i], err, sizeof err) != SPR_OK) rc = CLI_FAIL;
+    else if (read_drop(db, &sw, p_bsea + i, &bsea[i], NULL, err, sizeof err)) rc = CLI_FAIL;
   }
   for (int i = 0; i < 4 && rc == CLI_OK; i++) {
     DropRecord* rec = i == 2 ? NULL : &fig7[i < 2 ? i : 2];
-    if (run(&base, SPR_BIOBIPED_BIOBIPED1, H7[i], 1, 1, rec, &bb1[i], err, sizeof err) != SPR_OK) rc = CLI_FAIL;
+    if (read_drop(db, &sw, p_bb1 + i, &bb1[i], rec, err, sizeof err)) rc = CLI_FAIL;
   }
-  progress("");
   if (rc != CLI_OK) {
     cli_error("%s", err);
     fclose(csv);
     fclose(js);
+    for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
+    for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
+    sweep_db_close(db);
+    sweep_free(&sw);
+    free(plan);
     return rc;
   }
 
@@ -299,14 +436,15 @@ int study_seed003(int argc, char** argv) {
     for (int v = 0; v < 3; v++) {
       sprBioBipedParams p = base;
       p.variant = (sprBioBipedVariant)v;
-      progress("critical height");
-      if (spr_biobiped_critical_height(&p, base.limit, 0.01, 2.0, 0.005, &crit[v], err, sizeof err) != SPR_OK) {
-        progress("");
+      cJSON* o = study_db_point(db, &sw, p_crit + v, err, sizeof err);
+      if (!o) {
         cli_error("%s", err);
         rc = CLI_FAIL;
         break;
       }
-      progress("");
+      const cJSON* ch = cJSON_GetObjectItemCaseSensitive(o, "critical_height");
+      crit[v] = cJSON_IsNumber(ch) ? ch->valuedouble : NA;
+      cJSON_Delete(o);
       const char* paper = v == 0 ? "below 0.05 m (already exceeded at 5 cm)" : v == 1 ? "about 0.25 m" : "at least 1.4 m";
       printf("  %-10s sprung %s%.3f m   paper %s\n", spr_biobiped_variant_name(p.variant), crit[v] >= 2.0 ? ">= " : "",
              crit[v], paper);
@@ -441,7 +579,11 @@ int study_seed003(int argc, char** argv) {
   }
   for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
   for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
-  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n", dir, dir, dir,
-         cli_wall_seconds() - t0);
+  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s; %d runs: %d run now on %d\n"
+         "thread%s, %d from the database %s\n",
+         dir, dir, dir, cli_wall_seconds() - t0, sw.npoint, x.ran, jobs, jobs == 1 ? "" : "s", x.skipped, sw.database);
+  sweep_db_close(db);
+  sweep_free(&sw);
+  free(plan);
   return rc;
 }

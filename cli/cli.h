@@ -67,5 +67,10 @@ int cli_write_failed(const char* path);
 void cli_columns_free(double** const* cols, int ncol);
 // a JSON number, or null for NAN and infinities
 void cli_json_num(FILE* f, double v);
+/// `sprung sim --json`: one JSON object (model, integrator, dt s, t_end s, steps, q and qd by
+/// coordinate name, the energy ledger at the end in J, the largest |residual| of the run in J,
+/// the peak energy in J and their ratio, wall time s). Numbers keep every bit; NAN is null.
+void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,
+                  double wall_s);
 
 #endif

@@ -15,7 +15,8 @@ void help_sim(FILE* out) {
         "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
-        "  --quiet                   print nothing but errors\n",
+        "  --quiet                   print nothing but errors\n"
+        "  --json                    print the summary as one JSON object (for `sprung sweep`)\n",
         out);
   cli_model_options_help(out);
 }
@@ -24,7 +25,7 @@ int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
   double duration = 1.0, dt = -1;
-  int integrator = -1, every = 1, quiet = 0;
+  int integrator = -1, every = 1, quiet = 0, json = 0;
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
   for (int i = 1; i < argc; i++) {
@@ -72,6 +73,8 @@ int cmd_sim(int argc, char** argv) {
       every = (int)n;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
+    } else if (strcmp(o, "--json") == 0) {
+      json = 1;
     } else if (o[0] == '-') {
       cli_error("unknown option '%s' (see `sprung sim --help`)", o);
       return CLI_USAGE;
@@ -155,7 +158,9 @@ int cmd_sim(int argc, char** argv) {
     cli_error("writing %s failed", out);
     rc = CLI_FAIL;
   }
-  if (!quiet) {
+  if (json && rc == CLI_OK) {
+    cli_sim_json(stdout, m, d, k, worst, peak, wall);
+  } else if (!quiet && !json) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
            m->nv, m->ncontact, m->nact);
     printf("integrator  %s, dt = %g s (%s; automatic choice %g s: %s)\n",

@@ -262,3 +262,60 @@ int cli_write_failed(const char* path) {
   cli_error("cannot write '%s'", path);
   return CLI_FAIL;
 }
+
+static void json_str(FILE* f, const char* s) {
+  fputc('"', f);
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20) fprintf(f, "\\u%04x", c);
+    else fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+static void json_key_num(FILE* f, const char* sep, const char* key, double v) {
+  fprintf(f, "%s\"%s\":", sep, key);
+  cli_json_num(f, v);
+}
+
+void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,
+                  double wall_s) {
+  sprEnergy e;
+  spr_energy(m, d, &e);
+  fputs("{\"model\":", f);
+  json_str(f, m->name);
+  fprintf(f, ",\"integrator\":\"%s\"", m->opt.integrator == SPR_INTEGRATOR_EULER ? "euler"
+                                       : m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "other");
+  json_key_num(f, ",", "dt", m->opt.timestep);
+  json_key_num(f, ",", "t_end", d->time);
+  fprintf(f, ",\"steps\":%ld,\"q\":{", steps);
+  for (int i = 0; i < m->nq; i++) {
+    fputs(i ? "," : "", f);
+    json_str(f, m->q_name[i]);
+    fputc(':', f);
+    cli_json_num(f, d->q[i]);
+  }
+  fputs("},\"qd\":{", f);
+  for (int i = 0; i < m->nv; i++) {
+    fputs(i ? "," : "", f);
+    json_str(f, m->dof_name[i]);
+    fputc(':', f);
+    cli_json_num(f, d->qd[i]);
+  }
+  fputs("},\"energy\":{", f);
+  json_key_num(f, "", "total0", e.total0);
+  json_key_num(f, ",", "total", e.total);
+  json_key_num(f, ",", "kinetic", e.kinetic);
+  json_key_num(f, ",", "gravity", e.gravity);
+  json_key_num(f, ",", "elastic", e.elastic);
+  json_key_num(f, ",", "work_in", e.work_in);
+  json_key_num(f, ",", "dissipated", e.dissipated);
+  json_key_num(f, ",", "residual", e.residual);
+  fputs("}", f);
+  json_key_num(f, ",", "max_residual", max_residual);
+  json_key_num(f, ",", "peak_energy", peak_energy);
+  json_key_num(f, ",", "max_residual_rel", peak_energy > 0 ? max_residual / peak_energy : 0.0);
+  json_key_num(f, ",", "wall_s", wall_s);
+  fputs("}\n", f);
+}

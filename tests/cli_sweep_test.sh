@@ -2,7 +2,7 @@
 # `sprung sweep`: a 20-point sweep on threads and under `mpirun -n 2` gives the same database,
 # row for row and metric for metric, as the 20 single commands; a sweep killed midway and run
 # again completes with no duplicates; a failing point is recorded and the sweep goes on; bad
-# specs are clear errors.   usage: cli_sweep_test.sh SPRUNG [MPI_DRIVER_BUILT:ON|OFF]
+# specs are clear errors; `sim` sweeps; the studies resume from their database.   usage: cli_sweep_test.sh SPRUNG [MPI_DRIVER_BUILT:ON|OFF]
 set -u
 bin=$1
 have_mpi=${2:-OFF}
@@ -106,6 +106,80 @@ for i, h in enumerate(hs):  # stratum i of [0.01, 0.2] holds exactly one sample
     lo = 0.01 + i * 0.19 / 6
     assert lo <= h <= lo + 0.19 / 6, (i, h)
 P
+
+# `sim` on a URDF is sweepable: 2 time steps x 2 initial angles of the double pendulum
+urdf=$(cd "$(dirname "$0")/../examples/urdf" && pwd)/double_pendulum.urdf
+cat >"$tmp/sim.json" <<J
+{"command": "sim", "args": ["$urdf", "--duration", "0.5"],
+ "parameters": {"dt": [0.001, 0.0005], "set": ["shoulder.q=0.3", "shoulder.q=0.6"]},
+ "metrics": ["t_end", "steps", "q.shoulder", "qd.elbow", "energy.total0", "max_residual_rel"]}
+J
+expect 0 "4 points, 4 run now" -- sweep "$tmp/sim.json" --jobs 2
+python3 - "$bin" "$tmp/sim.db" "$urdf" <<'P' && echo "ok: sim sweep rows equal the single runs; RK4 conserves the pendulum's energy" || { echo "FAIL: sim sweep"; fails=$((fails+1)); }
+import json, sqlite3, subprocess, sys
+exe, db, urdf = sys.argv[1:4]
+rows = sqlite3.connect(db).execute("select p_dt, p_set, m_q_shoulder, m_steps, m_max_residual_rel, json from runs order by point").fetchall()
+assert len(rows) == 4, len(rows)
+res = {}
+for dt, st, q, steps, rel, js in rows:
+    single = json.loads(subprocess.run([exe, "sim", urdf, "--duration", "0.5", "--dt", repr(dt), "--set", st, "--json"],
+                                       capture_output=True, text=True, check=True).stdout)
+    row = json.loads(js)
+    del single["wall_s"], row["wall_s"]  # the only field that is not the simulation's
+    assert single == row, (dt, st)
+    assert row["q"]["shoulder"] == q and steps == round(0.5 / dt), (dt, st, steps)
+    # a frictionless pendulum keeps its energy (closed form: E = E(0)); RK4's ledger error is far below 1e-8
+    assert row["energy"]["work_in"] == 0 and rel < 1e-8, (dt, st, rel)
+    res[(dt, st)] = row["q"]["shoulder"]
+for st in ("shoulder.q=0.3", "shoulder.q=0.6"):  # halving dt: the end state converges (4th order)
+    assert abs(res[(0.001, st)] - res[(0.0005, st)]) < 1e-8, st
+assert abs(res[(0.001, "shoulder.q=0.3")] - res[(0.001, "shoulder.q=0.6")]) > 1e-3
+P
+
+# the studies run through the same engine: study seed003 (no critical-height searches, to keep
+# it short) killed midway, then rerun, gives the tables of an uninterrupted run; a third run
+# reads every run back from DIR/runs.db and simulates nothing; the tables are what it read
+"$bin" study seed003 --no-critical --jobs 2 --out "$tmp/s3full" >"$tmp/s3full.log" 2>&1 || { echo "FAIL: study seed003"; fails=$((fails+1)); }
+"$bin" study seed003 --no-critical --jobs 1 --out "$tmp/s3" >/dev/null 2>&1 &
+pid=$!
+n=0
+for i in $(seq 1 400); do
+  n=$(python3 -c 'import sqlite3,sys
+try: print(sqlite3.connect(sys.argv[1]).execute("select count(*) from runs").fetchone()[0])
+except Exception: print(0)' "$tmp/s3/runs.db")
+  [ "$n" -ge 2 ] && break
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+if [ "$n" -ge 2 ] && [ "$n" -lt 15 ]; then echo "ok: study seed003 killed after $n of 15 runs"; else
+  echo "FAIL: study seed003 was not killed midway ($n runs)"; fails=$((fails+1)); fi
+expect 0 "15 runs: [0-9]* run now on 2.*, [1-9][0-9]* from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
+expect 0 "15 runs: 0 run now on 2.*, 15 from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
+python3 - "$tmp/s3full" "$tmp/s3" <<'P' && echo "ok: resumed study: same tables and figures, 15 rows, no duplicates" || { echo "FAIL: resumed study"; fails=$((fails+1)); }
+import sqlite3, sys
+a, b = sys.argv[1:3]
+for f in ("seed003_tables.csv", "seed003.json", "fig5_stiff_heights.svg", "fig6_bsea_stiffness.svg",
+          "fig7_biobiped1_heights.svg", "fig8_biobiped1_sets.svg"):
+    assert open(f"{a}/{f}").read() == open(f"{b}/{f}").read(), f
+rows = sqlite3.connect(f"{b}/runs.db").execute("select key, status from runs").fetchall()
+assert len(rows) == 15 and len({k for k, _ in rows}) == 15 and all(s == "ok" for _, s in rows), rows
+P
+# the tables come from the database: change one recorded value, the table shows it
+python3 - "$tmp/s3/runs.db" <<'P'
+import json, sqlite3, sys
+c = sqlite3.connect(sys.argv[1])
+key, js = c.execute("select key, json from runs where point = 0").fetchone()
+d = json.loads(js)
+d["drop"]["bounces"][0]["energy_restitution"] = 0.4321
+c.execute("update runs set json = ? where key = ?", (json.dumps(d), key))
+c.commit()
+P
+expect 0 "0 run now" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
+grep -q "^II,stiff 0.05 m,1,energy_restitution_pct,17.15,43.21," "$tmp/s3/seed003_tables.csv" &&
+  echo "ok: study tables read back from runs.db" || { echo "FAIL: study tables not from the database"; fails=$((fails+1)); }
+expect 0 "15 runs: 15 run now" -- study seed003 --no-critical --jobs 2 --fresh --out "$tmp/s3"
+cmp -s "$tmp/s3full/seed003_tables.csv" "$tmp/s3/seed003_tables.csv" && echo "ok: --fresh runs everything again" ||
+  { echo "FAIL: --fresh"; fails=$((fails+1)); }
 
 # bad specs: clear errors, exit 2
 printf '{"command":"drop","parameters":{"hieght":[0.1]},"metrics":["peak_grf"]}' >"$tmp/b1.json"

@@ -3,9 +3,11 @@
  * running, Model I and II, in motion input (and the motion-input torques replayed as torque
  * input); prints the tables behind Figs. 7-10 beside the values the seed reports, checks its
  * three findings, shows the sensitivity to the (unpublished) contact stiffness, and draws the
- * figures. Runs are independent and spread over --jobs worker threads. */
+ * figures. Each run (a motion-input run and the replay of its torques) is one point of an
+ * in-process sweep recorded in DIR/runs.db (study_db.h): the points spread over --jobs threads,
+ * a rerun reads back the runs recorded there, and the tables and figures are built from the
+ * database. */
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -14,6 +16,7 @@
 #include "models_cli.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/standard_man.h"
+#include "study_db.h"
 #include "walk_record.h"
 
 enum { GROUP_CROSS = 0, GROUP_CONTACT = 1 };
@@ -37,17 +40,15 @@ typedef struct {
 } Run;
 
 typedef struct {
-  Run* runs;
-  int n, next, done;
+  const Run* runs;
   const char* data;
   double duration;
-  int progress;
-  pthread_mutex_t lock;
-} Queue;
+} Plan;
 
 static double g_contact_k0; // the preset's normal stiffness
 
-static void run_one(Run* r, const char* data, double duration) {
+// the run; *pm and *pt get the parameters of its motion-input and torque-input halves
+static void run_one(Run* r, const char* data, double duration, sprStandardManParams* pm, sprStandardManParams* pt) {
   sprStandardManParams p = spr_standard_man_default();
   p.data_dir = data;
   p.gait = r->gait;
@@ -75,9 +76,11 @@ static void run_one(Run* r, const char* data, double duration) {
     o.hook = walk_record_hook;
     o.user = &r->rec;
   }
+  *pm = *pt = p;
   r->st = spr_standard_man_walk(&p, &o, &r->mo, r->err, sizeof r->err);
   if (r->st == SPR_OK) {
     p.drive = SPR_SM_TORQUE;
+    *pt = p;
     o.record = NULL;
     o.replay = &tor;
     o.user = &r->trec;
@@ -96,23 +99,54 @@ static const char* run_label(const Run* r, char* buf, size_t n) {
   return buf;
 }
 
-static void* worker(void* arg) {
-  Queue* q = arg;
-  for (;;) {
-    pthread_mutex_lock(&q->lock);
-    int i = q->next < q->n ? q->next++ : -1;
-    pthread_mutex_unlock(&q->lock);
-    if (i < 0) break;
-    run_one(&q->runs[i], q->data, q->duration);
-    pthread_mutex_lock(&q->lock);
-    q->done++;
-    if (q->progress) {
-      char lab[160];
-      fprintf(stderr, "\r\033[K  [%d/%d] %s", q->done, q->n, run_label(&q->runs[i], lab, sizeof lab));
+// one point: {"motion": the walk's JSON, "torque": its replay's, "series": {"motion": ..,
+// "torque": ..} for the runs a figure draws}
+static void run_point(const Sweep* sw, int i, void* user, SweepResult* res) {
+  (void)sw;
+  const Plan* pl = user;
+  Run r = pl->runs[i];
+  sprStandardManParams pm, pt;
+  run_one(&r, pl->data, pl->duration, &pm, &pt);
+  if (r.st == SPR_OK) {
+    JText j = {0};
+    jt_put(&j, "{\"motion\":");
+    jt_walk(&j, &pm, &r.mo);
+    jt_put(&j, ",\"torque\":");
+    jt_walk(&j, &pt, &r.tq);
+    if (r.record) {
+      jt_put(&j, ",\"series\":{\"motion\":");
+      walk_record_json(&j, &r.rec);
+      jt_put(&j, ",\"torque\":");
+      walk_record_json(&j, &r.trec);
+      jt_put(&j, "}");
     }
-    pthread_mutex_unlock(&q->lock);
+    jt_put(&j, "}");
+    jt_finish(&j, res);
+  } else {
+    snprintf(res->error, sizeof res->error, "%s", r.err);
   }
-  return NULL;
+  walk_record_free(&r.rec);
+  walk_record_free(&r.trec);
+}
+
+// run r read back from point i of the database
+static void read_run(SweepDb* db, const Sweep* sw, int i, Run* r) {
+  cJSON* o = study_db_point(db, sw, i, r->err, sizeof r->err);
+  if (!o) {
+    r->st = SPR_ERR_INVALID;
+    return;
+  }
+  walk_result_from_json(cJSON_GetObjectItemCaseSensitive(o, "motion"), &r->mo);
+  walk_result_from_json(cJSON_GetObjectItemCaseSensitive(o, "torque"), &r->tq);
+  const cJSON* se = cJSON_GetObjectItemCaseSensitive(o, "series");
+  if (r->record && (walk_record_from_json(cJSON_GetObjectItemCaseSensitive(se, "motion"), &r->rec) ||
+                    walk_record_from_json(cJSON_GetObjectItemCaseSensitive(se, "torque"), &r->trec))) {
+    snprintf(r->err, sizeof r->err, "point %d of %.200s has no complete time series", i, sw->database);
+    r->st = SPR_ERR_INVALID;
+  } else {
+    r->st = SPR_OK;
+  }
+  cJSON_Delete(o);
 }
 
 // ---------------------------------------------------------------- the run list
@@ -317,19 +351,22 @@ typedef struct {
 } Finding;
 
 static void usage_seed001(FILE* out) {
-  fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--no-contact] [--data DIR]\n"
+  fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
         "  --out DIR      where the CSV, JSON and SVG figures go (default study-seed001)\n"
         "  --duration S   simulated time per run, s (default 10, as in seed 001)\n"
-        "  --jobs N       worker threads (default: the processors online)\n"
+        "  --jobs N       simultaneous runs (default: the processors online)\n"
+        "  --fresh        forget the runs recorded in DIR/runs.db and run everything again\n"
         "  --no-contact   skip the contact-stiffness sensitivity runs\n"
-        "  --data DIR     data directory holding gait/*.csv\n",
+        "  --data DIR     data directory holding gait/*.csv\n"
+        "The runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
+        "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
         out);
 }
 
 int study_seed001(int argc, char** argv) {
   const char *dir = "study-seed001", *data = NULL;
   double duration = 10.0;
-  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1;
+  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1, fresh = 0;
   for (int i = 1; i < argc; i++) {
     const char* a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -354,6 +391,8 @@ int study_seed001(int argc, char** argv) {
         cli_error("--jobs must be between 1 and 64 (got '%s')", v);
         return CLI_USAGE;
       }
+    } else if (!strcmp(a, "--fresh")) {
+      fresh = 1;
     } else if (!strcmp(a, "--no-contact")) {
       contact = 0;
     } else {
@@ -421,15 +460,48 @@ int study_seed001(int argc, char** argv) {
          p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans, duration, nruns, jobs, jobs == 1 ? "" : "s");
   fflush(stdout);
 
-  Queue q = {runs, nruns, 0, 0, data, duration, isatty(2), PTHREAD_MUTEX_INITIALIZER};
-  pthread_t th[64];
-  int started = 0;
-  for (int i = 0; i < jobs && i < nruns; i++)
-    if (pthread_create(&th[i], NULL, worker, &q) == 0) started++;
-  if (started == 0) worker(&q);
-  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
-  if (q.progress) fputs("\r\033[K", stderr);
+  // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
+  static const char* const kParams[7] = {"gait", "model", "compliance", "stiffness", "contact_k", "duration", "series"};
+  const char* const shared[2] = {"--data", data};
+  char dbpath[1024], err[1024];
+  snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
+  Sweep sw;
+  if (sweep_define(&sw, "study seed001", dbpath, 7, kParams, 2, shared, err, sizeof err)) {
+    cli_error("%s", err);
+    free(runs);
+    runs = NULL;
+    nruns = cap = 0;
+    return CLI_FAIL;
+  }
+  for (int i = 0; i < nruns; i++) {
+    const Run* r = &runs[i];
+    char ck[32], du[32];
+    study_num_text(r->contact_k, ck, sizeof ck);
+    study_num_text(duration, du, sizeof du);
+    const char* v[7] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
+                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no"};
+    if (sweep_add_point(&sw, v) != i) {
+      cli_error("out of memory");
+      sweep_free(&sw);
+      free(runs);
+      runs = NULL;
+      nruns = cap = 0;
+      return CLI_FAIL;
+    }
+  }
+  Plan plan = {runs, data, duration};
+  SweepDb* db = NULL;
+  SweepExec x;
+  if (study_db_run(&sw, fresh, jobs, run_point, &plan, &db, &x)) {
+    sweep_free(&sw);
+    free(runs);
+    runs = NULL;
+    nruns = cap = 0;
+    return CLI_FAIL;
+  }
   const double t_runs = cli_wall_seconds() - t0;
+  for (int i = 0; i < nruns; i++) read_run(db, &sw, i, &runs[i]);
+  sweep_db_close(db);
 
   int rc = CLI_OK;
   for (int i = 0; i < nruns; i++)
@@ -713,8 +785,10 @@ int study_seed001(int argc, char** argv) {
   }
   printf("wrote %s/seed001_runs.csv, %s/seed001.json, fig7_com_speed, fig8_torque_input, fig9_model_I_II,\n"
          "fig10_running_knee and peaks_{torque,power}_{walk,run} (SVG); %d runs in %.1f s wall time (%.1f s for the\n"
-         "runs on %d threads; %.1f us per step in motion input)\n",
-         dir, dir, nruns, cli_wall_seconds() - t0, t_runs, jobs, steps ? us / (double)steps : 0);
+         "runs on %d threads; %.1f us per step in motion input); %d run now, %d from the database %s\n",
+         dir, dir, nruns, cli_wall_seconds() - t0, t_runs, jobs, steps ? us / (double)steps : 0, x.ran, x.skipped,
+         sw.database);
+  sweep_free(&sw);
   free(runs);
   runs = NULL;
   nruns = cap = 0;

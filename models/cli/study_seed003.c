@@ -579,8 +579,8 @@ int study_seed003(int argc, char** argv) {
   }
   for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
   for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
-  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s; %d runs: %d run now on %d\n"
-         "thread%s, %d from the database %s\n",
+  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n"
+         "%d runs: %d run now on %d thread%s, %d from the database %s\n",
          dir, dir, dir, cli_wall_seconds() - t0, sw.npoint, x.ran, jobs, jobs == 1 ? "" : "s", x.skipped, sw.database);
   sweep_db_close(db);
   sweep_free(&sw);

@@ -7,6 +7,7 @@
 
 #include "internal.h"
 #include "mathx.h"
+#include "sprung/xmacro.h"
 
 #define ALLOC(ptr, n) \
   do { \
@@ -29,19 +30,6 @@ void spr_model_free(sprModel* m) {
   }
   free(m);
 }
-
-static int root_nq(sprRootType t) {
-  switch (t) {
-    case SPR_ROOT_FIXED: return 0;
-    case SPR_ROOT_SLIDER: return 1;
-    case SPR_ROOT_PLANAR_XZ: return 2;
-    case SPR_ROOT_PLANAR_XZ_PITCH: return 3;
-    case SPR_ROOT_FLOATING: return 7;
-  }
-  return 0;
-}
-
-static int root_nv(sprRootType t) { return t == SPR_ROOT_FLOATING ? 6 : root_nq(t); }
 
 sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   if (!s) {
@@ -113,27 +101,42 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     }
   }
 
-  // ---- sizes and coordinate layout
+  // ---- sizes, then every array of the model from the lists (sprung/xmacro.h, internal.h)
+  const int nbody = nb, njoint = nb, ncontact = s->ncontact, nact = s->nact;
+  const sprRootInfo* rootinfo = &spr__root_info[s->root.type];
+  int nq = rootinfo->nq, nv = rootinfo->nv, nparam = 0;
+  for (int j = 0; j < s->njoint; j++) nq += s->joint[j].type != SPR_JOINT_FIXED;
+  nv += nq - rootinfo->nq;
+  for (int a = 0; a < nact; a++) nparam += s->act[a].plugin->nparam;
+  priv->npresc = 0;
+  for (int j = 0; j < s->njoint; j++)
+    if (s->presc_fn[j]) priv->npresc++;
+  if (priv->npresc > SPR__MAX_PRESCRIBED) {
+    spr__err(err, errsz, "at most %d joints may be prescribed (%d are)", SPR__MAX_PRESCRIBED, priv->npresc);
+    goto fail;
+  }
+  const int npresc = priv->npresc;
+#define X(type, name, rows, cols) type* name;
+  SPR_MODEL_ARRAYS(X)
+#undef X
+#define X(type, name, rows, cols) ALLOC(name, (rows) * (cols));
+  SPR_MODEL_ARRAYS(X)
+#undef X
+#define X(type, name, rows, cols) ALLOC(priv->name, (rows) * (cols));
+  SPR__MODEL_PRIV_ARRAYS(X)
+#undef X
+
   m->nbody = m->njoint = nb;
   m->root_type = s->root.type;
   m->opt = s->opt;
   m->name = intern(&priv->arena, s->name ? s->name : "model");
   if (!m->name) goto nomem;
 
-  char** body_name; int* body_parent; double *body_mass, *body_com, *body_inertia;
-  ALLOC(body_name, nb); ALLOC(body_parent, nb); ALLOC(body_mass, nb); ALLOC(body_com, 3 * nb); ALLOC(body_inertia, 9 * nb);
-  char** jnt_name; int *jnt_type, *jnt_qadr, *jnt_dadr, *jnt_nq, *jnt_nv, *jnt_limited;
-  double *jnt_pos, *jnt_rot, *jnt_axis, *jnt_range, *jnt_limit_k, *jnt_limit_c, *jnt_stiffness, *jnt_rest, *jnt_damping;
-  ALLOC(jnt_name, nb); ALLOC(jnt_type, nb); ALLOC(jnt_qadr, nb); ALLOC(jnt_dadr, nb); ALLOC(jnt_nq, nb);
-  ALLOC(jnt_nv, nb); ALLOC(jnt_limited, nb); ALLOC(jnt_pos, 3 * nb); ALLOC(jnt_rot, 9 * nb); ALLOC(jnt_axis, 3 * nb);
-  ALLOC(jnt_range, 2 * nb); ALLOC(jnt_limit_k, nb); ALLOC(jnt_limit_c, nb); ALLOC(jnt_stiffness, nb);
-  ALLOC(jnt_rest, nb); ALLOC(jnt_damping, nb);
-
-  int nq = 0, nv = 0;
+  int qadr = 0, dadr = 0;
   double total_mass = 0;
   for (int i = 0; i < nb; i++) {
     const sprBodyDef* bd = &s->body[order[i]];
-    body_name[i] = (char*)intern(&priv->arena, bd->name);
+    body_name[i] = intern(&priv->arena, bd->name);
     if (!body_name[i]) goto nomem;
     body_mass[i] = bd->mass;
     total_mass += bd->mass;
@@ -143,11 +146,11 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     memcpy(body_inertia + 9 * i, Ib, sizeof Ib);
     if (i == 0) {
       body_parent[0] = -1;
-      jnt_name[0] = (char*)intern(&priv->arena, s->root.name);
+      jnt_name[0] = intern(&priv->arena, s->root.name);
       if (!jnt_name[0]) goto nomem;
       jnt_type[0] = SPR_JOINT_FIXED;
-      jnt_nq[0] = root_nq(s->root.type);
-      jnt_nv[0] = root_nv(s->root.type);
+      jnt_nq[0] = rootinfo->nq;
+      jnt_nv[0] = rootinfo->nv;
       v3_copy(jnt_pos, s->root.pos);
       m3_from_rpy(jnt_rot, s->root.rpy);
       double n = v3_norm(s->root.axis);
@@ -160,7 +163,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     } else {
       const sprJointDef* jd = &s->joint[parent_joint[order[i]]];
       body_parent[i] = newidx[jd->parent];
-      jnt_name[i] = (char*)intern(&priv->arena, jd->name);
+      jnt_name[i] = intern(&priv->arena, jd->name);
       if (!jnt_name[i]) goto nomem;
       jnt_type[i] = jd->type;
       jnt_nq[i] = jnt_nv[i] = jd->type == SPR_JOINT_FIXED ? 0 : 1;
@@ -176,19 +179,16 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       jnt_rest[i] = jd->rest;
       jnt_damping[i] = jd->damping;
     }
-    jnt_qadr[i] = nq;
-    jnt_dadr[i] = nv;
-    nq += jnt_nq[i];
-    nv += jnt_nv[i];
+    jnt_qadr[i] = qadr;
+    jnt_dadr[i] = dadr;
+    qadr += jnt_nq[i];
+    dadr += jnt_nv[i];
   }
   m->nq = nq;
   m->nv = nv;
   m->total_mass = total_mass;
 
   // ---- initial state, names and per-coordinate maps
-  double *q0, *qd0, *dof_armature; int *q_joint, *dof_joint; char **q_name, **dof_name;
-  ALLOC(q0, nq); ALLOC(qd0, nv); ALLOC(dof_armature, nv); ALLOC(q_joint, nq); ALLOC(dof_joint, nv);
-  ALLOC(q_name, nq); ALLOC(dof_name, nv);
   for (int i = 0; i < nb; i++) {
     for (int k = 0; k < jnt_nq[i]; k++) q_joint[jnt_qadr[i] + k] = i;
     for (int k = 0; k < jnt_nv[i]; k++) dof_joint[jnt_dadr[i] + k] = i;
@@ -197,24 +197,20 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       q0[jnt_qadr[i]] = jd->q0;
       qd0[jnt_dadr[i]] = jd->qd0;
       dof_armature[jnt_dadr[i]] = jd->armature;
-      q_name[jnt_qadr[i]] = (char*)jnt_name[i];
-      dof_name[jnt_dadr[i]] = (char*)jnt_name[i];
+      q_name[jnt_qadr[i]] = jnt_name[i];
+      dof_name[jnt_dadr[i]] = jnt_name[i];
     }
   }
   {
-    static const char* const qsuf[5][7] = {
-        {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"}};
-    static const char* const vsuf[5][6] = {
-        {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}};
     char buf[256];
     for (int k = 0; k < jnt_nq[0]; k++) {
-      snprintf(buf, sizeof buf, "%s%s", jnt_name[0], qsuf[s->root.type][k]);
-      if (!(q_name[k] = (char*)intern(&priv->arena, buf))) goto nomem;
+      snprintf(buf, sizeof buf, "%s%s", jnt_name[0], rootinfo->qsuffix[k]);
+      if (!(q_name[k] = intern(&priv->arena, buf))) goto nomem;
       q0[k] = s->root.q0[k];
     }
     for (int k = 0; k < jnt_nv[0]; k++) {
-      snprintf(buf, sizeof buf, "%s%s", jnt_name[0], vsuf[s->root.type][k]);
-      if (!(dof_name[k] = (char*)intern(&priv->arena, buf))) goto nomem;
+      snprintf(buf, sizeof buf, "%s%s", jnt_name[0], rootinfo->vsuffix[k]);
+      if (!(dof_name[k] = intern(&priv->arena, buf))) goto nomem;
       qd0[k] = s->root.qd0[k];
     }
     if (s->root.type == SPR_ROOT_FLOATING) {
@@ -233,13 +229,10 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   }
 
   // ---- contacts
-  int nc = s->ncontact;
-  m->ncontact = nc;
-  char** con_name; int* con_body; double *con_pos, *con_radius; sprContactParams* con_params;
-  ALLOC(con_name, nc); ALLOC(con_body, nc); ALLOC(con_pos, 3 * nc); ALLOC(con_radius, nc); ALLOC(con_params, nc);
-  for (int c = 0; c < nc; c++) {
+  m->ncontact = ncontact;
+  for (int c = 0; c < ncontact; c++) {
     const sprContactDef* cd = &s->contact[c];
-    if (!(con_name[c] = (char*)intern(&priv->arena, cd->name))) goto nomem;
+    if (!(con_name[c] = intern(&priv->arena, cd->name))) goto nomem;
     con_body[c] = newidx[cd->body];
     v3_copy(con_pos + 3 * c, cd->pos);
     con_radius[c] = cd->radius;
@@ -248,23 +241,15 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   m->ground = s->ground;
 
   // ---- actuators: resolve parameters, check them, lay out internal states, add armature
-  int na = s->nact, nparam = 0, nx = 0, ns = 0;
-  for (int a = 0; a < na; a++) nparam += s->act[a].plugin->nparam;
-  m->nact = na;
-  char** act_name; const sprActuatorPlugin** act_plugin; int *act_njoint, *act_joint, *act_paramadr, *act_xadr, *act_sadr;
-  double* act_param;
-  ALLOC(act_name, na); ALLOC(act_plugin, na); ALLOC(act_njoint, na); ALLOC(act_joint, SPR_ACT_MAXJOINT * na);
-  ALLOC(act_paramadr, na); ALLOC(act_xadr, na); ALLOC(act_sadr, na); ALLOC(act_param, nparam);
-  ALLOC(priv->act_jinfo, SPR_ACT_MAXJOINT * na); ALLOC(priv->act_table, na); ALLOC(priv->act_ntable, na);
-  ALLOC(priv->act_ref, na); ALLOC(priv->act_ref_user, na);
-  nparam = 0;
-  for (int a = 0; a < na; a++) {
+  int paramadr = 0, nx = 0, ns = 0;
+  m->nact = nact;
+  for (int a = 0; a < nact; a++) {
     const sprSpecActuator* sa = &s->act[a];
     const sprActuatorPlugin* p = sa->plugin;
-    if (!(act_name[a] = (char*)intern(&priv->arena, sa->name))) goto nomem;
+    if (!(act_name[a] = intern(&priv->arena, sa->name))) goto nomem;
     act_plugin[a] = p;
     act_njoint[a] = sa->njoint;
-    act_paramadr[a] = nparam;
+    act_paramadr[a] = paramadr;
     for (int k = 0; k < SPR_ACT_MAXJOINT; k++) {
       int mj = k < sa->njoint ? newidx[s->joint[sa->joint[k]].child] : -1;
       act_joint[SPR_ACT_MAXJOINT * a + k] = mj;
@@ -281,16 +266,16 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
                  p->params[k].doc);
         goto fail;
       }
-      act_param[nparam + k] = sa->param[k];
+      act_param[paramadr + k] = sa->param[k];
     }
     char msg[256] = "";
-    if (p->validate && p->validate(act_param + nparam, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], msg, sizeof msg)) {
+    if (p->validate && p->validate(act_param + paramadr, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], msg, sizeof msg)) {
       spr__err(err, errsz, "actuator '%s' (%s): %s", sa->name, p->name, msg);
       goto fail;
     }
     if (p->armature) {
       double arm[SPR_ACT_MAXJOINT] = {0};
-      p->armature(act_param + nparam, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], arm);
+      p->armature(act_param + paramadr, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], arm);
       for (int k = 0; k < sa->njoint; k++) {
         if (!(arm[k] >= 0) || !isfinite(arm[k])) {
           spr__err(err, errsz, "actuator '%s': armature %g is not a non-negative number", sa->name, arm[k]);
@@ -312,7 +297,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     act_sadr[a] = ns;
     nx += p->ncoord;
     ns += p->nstate;
-    nparam += p->nparam;
+    paramadr += p->nparam;
   }
   m->nx = nx;
   m->ns = ns;
@@ -321,21 +306,10 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   priv->narm = 0;
   for (int k = 0; k < nv; k++)
     if (dof_armature[k] > 0) priv->narm++;
-  ALLOC(priv->arm_dof, priv->narm);
   for (int k = 0, n = 0; k < nv; k++)
     if (dof_armature[k] > 0) priv->arm_dof[n++] = k;
 
-  // ---- prescribed joints
-  priv->npresc = 0;
-  for (int j = 0; j < s->njoint; j++)
-    if (s->presc_fn[j]) priv->npresc++;
-  if (priv->npresc > SPR__MAX_PRESCRIBED) {
-    spr__err(err, errsz, "at most %d joints may be prescribed (%d are)", SPR__MAX_PRESCRIBED, priv->npresc);
-    goto fail;
-  }
-  ALLOC(priv->presc_dof, priv->npresc);
-  ALLOC(priv->presc_fn, priv->npresc);
-  ALLOC(priv->presc_user, priv->npresc);
+  // ---- prescribed joints (counted above)
   for (int i = 1, n = 0; i < nb; i++) {
     int sj = parent_joint[order[i]];
     if (!s->presc_fn[sj]) continue;
@@ -348,19 +322,9 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   priv->nstamp = 1 + nq + nv + 2 * nx + ns + nv + 6 * nb;
 
   // ---- publish
-  m->body_name = (const char* const*)body_name; m->body_parent = body_parent; m->body_mass = body_mass;
-  m->body_com = body_com; m->body_inertia = body_inertia;
-  m->jnt_name = (const char* const*)jnt_name; m->jnt_type = jnt_type; m->jnt_qadr = jnt_qadr; m->jnt_dadr = jnt_dadr;
-  m->jnt_nq = jnt_nq; m->jnt_nv = jnt_nv; m->jnt_pos = jnt_pos; m->jnt_rot = jnt_rot; m->jnt_axis = jnt_axis;
-  m->jnt_limited = jnt_limited; m->jnt_range = jnt_range; m->jnt_limit_k = jnt_limit_k; m->jnt_limit_c = jnt_limit_c;
-  m->jnt_stiffness = jnt_stiffness; m->jnt_rest = jnt_rest; m->jnt_damping = jnt_damping;
-  m->q0 = q0; m->qd0 = qd0; m->q_joint = q_joint; m->dof_joint = dof_joint; m->dof_armature = dof_armature;
-  m->q_name = (const char* const*)q_name; m->dof_name = (const char* const*)dof_name;
-  m->con_name = (const char* const*)con_name; m->con_body = con_body; m->con_pos = con_pos;
-  m->con_radius = con_radius; m->con_params = con_params;
-  m->act_name = (const char* const*)act_name; m->act_plugin = act_plugin; m->act_njoint = act_njoint;
-  m->act_joint = act_joint; m->act_paramadr = act_paramadr; m->act_param = act_param; m->act_xadr = act_xadr;
-  m->act_sadr = act_sadr;
+#define X(type, name, rows, cols) m->name = name;
+  SPR_MODEL_ARRAYS(X)
+#undef X
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia
   {

@@ -551,7 +551,7 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
   st = spr__evaluate(m, d, 0);
   if (st != SPR_OK) return st;
   const double K1 = kinetic(m, d);
-  d->priv->quad[4] += K0 - K1; // plastic impact with the ground: ground dissipation
+  d->priv->quad[SPR__Q_DISS_GROUND] += K0 - K1; // plastic impact with the ground: ground dissipation
   if (out) {
     out->kinetic_before = K0;
     out->kinetic_after = K1;

@@ -4,11 +4,15 @@
 #include <string.h>
 
 #include "internal.h"
+#include "sprung/xmacro.h"
 
-typedef struct {
-  double** ptr;
-  size_t n;
-} Block;
+// the dimension names of the array lists (sprung/xmacro.h, internal.h)
+#define DIMS(m) \
+  const size_t nbody = (size_t)(m)->nbody, nv = (size_t)(m)->nv, nq = (size_t)(m)->nq, nx = (size_t)(m)->nx, \
+               ns = (size_t)(m)->ns, ncontact = (size_t)(m)->ncontact, nact = (size_t)(m)->nact
+
+// zeroed; never a NULL pointer for an empty array (NULL means out of memory)
+static void* calloc_n(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
 sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   if (!m) {
@@ -23,27 +27,20 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
     return NULL;
   }
   d->priv = p;
-  const size_t nb = (size_t)m->nbody, nv = (size_t)m->nv, nq = (size_t)m->nq, nx = (size_t)m->nx,
-               ns = (size_t)m->ns, nc = (size_t)m->ncontact, narm = (size_t)m->priv->narm;
-  Block blocks[] = {
-      {&d->q, nq}, {&d->qd, nv}, {&d->qdd, nv}, {&d->x, nx}, {&d->xd, nx}, {&d->xdd, nx}, {&d->s, ns},
-      {&d->sd, ns}, {&d->qfrc_applied, nv}, {&d->xfrc_applied, 6 * nb}, {&d->qfrc_passive, nv},
-      {&d->qfrc_actuator, nv}, {&d->qfrc_prescribed, nv}, {&d->body_xpos, 3 * nb}, {&d->body_xrot, 9 * nb}, {&d->body_xcom, 3 * nb},
-      {&d->body_omega, 3 * nb}, {&d->body_vcom, 3 * nb}, {&d->con_depth, nc}, {&d->con_point, 3 * nc},
-      {&d->con_force, 3 * nc}, {&d->con_fn, nc}, {&p->xfrc, 6 * nb}, {&p->tau, nv}, {&p->minv, narm * nv},
-      {&p->armA, narm * narm}, {&p->army, narm}, {&p->pW, (size_t)m->priv->npresc * nv},
-      {&p->pA, (size_t)m->priv->npresc * m->priv->npresc}, {&p->pb, (size_t)m->priv->npresc}, {&p->con_anchor, 3 * nc}, {&p->q0, nq}, {&p->qd0, nv},
-      {&p->x0, nx}, {&p->xd0, nx}, {&p->s0, ns}, {&p->kqd, 4 * nv}, {&p->kqdd, 4 * nv}, {&p->kxd, 4 * nx},
-      {&p->kxdd, 4 * nx}, {&p->ksd, 4 * ns}, {&p->stamp, (size_t)m->priv->nstamp},
-  };
-  for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) {
-    *blocks[i].ptr = calloc(blocks[i].n ? blocks[i].n : 1, sizeof(double));
-    if (!*blocks[i].ptr) goto nomem;
-  }
-  d->con_mode = calloc(nc ? nc : 1, sizeof(int));
-  d->act = calloc(m->nact ? (size_t)m->nact : 1, sizeof(sprActuatorTelemetry));
+  DIMS(m);
+  const size_t narm = (size_t)m->priv->narm, npresc = (size_t)m->priv->npresc, nstamp = (size_t)m->priv->nstamp,
+               ndynwork = spr__dyn_work_size(m);
+#define X(type, name, rows, cols) \
+  if (!(d->name = calloc_n((rows) * (cols), sizeof(type)))) goto nomem;
+  SPR_DATA_ARRAYS(X)
+#undef X
+#define X(name, rows, cols) \
+  if (!(p->name = calloc_n((rows) * (cols), sizeof(double)))) goto nomem;
+  SPR__DATA_PRIV_STATE(X)
+  SPR__DATA_PRIV_SCRATCH(X)
+#undef X
   p->hyb = spr__hybrid_new(m);
-  if (!d->con_mode || !d->act || !p->hyb) goto nomem;
+  if (!p->hyb) goto nomem;
   p->be = m->priv->backend->create(m, err, errsz);
   if (!p->be) {
     spr_data_free(d);
@@ -65,16 +62,14 @@ nomem:
 void spr_data_free(sprData* d) {
   if (!d) return;
   struct sprDataPriv* p = d->priv;
-  double* arrays[] = {d->q, d->qd, d->qdd, d->x, d->xd, d->xdd, d->s, d->sd, d->qfrc_applied, d->xfrc_applied,
-                      d->qfrc_passive, d->qfrc_actuator, d->qfrc_prescribed, d->body_xpos, d->body_xrot, d->body_xcom, d->body_omega,
-                      d->body_vcom, d->con_depth, d->con_point, d->con_force, d->con_fn};
-  for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
-  free(d->con_mode);
-  free(d->act);
+#define X(type, name, rows, cols) free(d->name);
+  SPR_DATA_ARRAYS(X)
+#undef X
   if (p) {
-    double* parr[] = {p->xfrc, p->tau, p->minv, p->armA, p->army, p->pW, p->pA, p->pb, p->con_anchor, p->q0, p->qd0, p->x0, p->xd0,
-                      p->s0, p->kqd, p->kqdd, p->kxd, p->kxdd, p->ksd, p->stamp};
-    for (size_t i = 0; i < sizeof parr / sizeof parr[0]; i++) free(parr[i]);
+#define X(name, rows, cols) free(p->name);
+    SPR__DATA_PRIV_STATE(X)
+    SPR__DATA_PRIV_SCRATCH(X)
+#undef X
     if (p->be) spr__bullet_backend.destroy(p->be);
     spr__hybrid_free(p->hyb);
     free(p);
@@ -113,22 +108,18 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
 sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   if (!m || !dst || !src) return SPR_ERR_INVALID;
   if (dst == src) return SPR_OK;
-  const size_t nb = (size_t)m->nbody, nv = (size_t)m->nv, nq = (size_t)m->nq, nx = (size_t)m->nx,
-               ns = (size_t)m->ns, nc = (size_t)m->ncontact;
+  DIMS(m);
+  const size_t nstamp = (size_t)m->priv->nstamp;
   struct sprDataPriv *pd = dst->priv, *ps = src->priv;
-#define CP(field, n) memcpy(dst->field, src->field, (n) * sizeof(*dst->field))
   dst->time = src->time;
-  CP(q, nq); CP(qd, nv); CP(qdd, nv); CP(x, nx); CP(xd, nx); CP(xdd, nx); CP(s, ns); CP(sd, ns);
-  CP(qfrc_applied, nv); CP(xfrc_applied, 6 * nb); CP(qfrc_passive, nv); CP(qfrc_actuator, nv);
-  CP(qfrc_prescribed, nv);
   dst->prescribed_residual = src->prescribed_residual;
-  CP(body_xpos, 3 * nb); CP(body_xrot, 9 * nb); CP(body_xcom, 3 * nb); CP(body_omega, 3 * nb); CP(body_vcom, 3 * nb);
-  CP(con_depth, nc); CP(con_point, 3 * nc); CP(con_force, 3 * nc); CP(con_fn, nc); CP(con_mode, nc);
-  CP(act, (size_t)m->nact);
-  CP(error, sizeof dst->error);
-#undef CP
-  memcpy(pd->con_anchor, ps->con_anchor, 3 * nc * sizeof(double));
-  memcpy(pd->stamp, ps->stamp, (size_t)m->priv->nstamp * sizeof(double));
+  memcpy(dst->error, src->error, sizeof dst->error);
+#define X(type, name, rows, cols) memcpy(dst->name, src->name, (rows) * (cols) * sizeof(type));
+  SPR_DATA_ARRAYS(X)
+#undef X
+#define X(name, rows, cols) memcpy(pd->name, ps->name, (rows) * (cols) * sizeof(double));
+  SPR__DATA_PRIV_STATE(X)
+#undef X
   memcpy(pd->quad, ps->quad, sizeof pd->quad);
   pd->rates = ps->rates;
   pd->E0 = ps->E0;

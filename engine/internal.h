@@ -15,6 +15,13 @@
 void spr__log(sprLogLevel level, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 // write a formatted message into err (NULL-safe, always terminated)
 void spr__err(char* err, size_t errsz, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
+// A failed call: the message goes into err (d->error, s->error, ...) or, where the call has
+// no object to hold it (a NULL argument), to the log as an error. Returns status.
+sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+// spr__fail into a data's error buffer (d may be NULL)
+#define SPR__DFAIL(d, status, ...) \
+  spr__fail((d) ? (d)->error : NULL, (d) ? sizeof (d)->error : 0, status, __VA_ARGS__)
 char* spr__strdup(const char* s);
 
 // ---------------------------------------------------------------- spec
@@ -86,61 +93,116 @@ typedef struct sprArena {
 void* spr__arena_alloc(sprArena* a, size_t bytes); // zeroed; NULL if out of memory
 void spr__arena_free(sprArena* a);
 
+// One row per sprRootType (engine/spec.c): the root joint's coordinates and their names.
+typedef struct sprRootInfo {
+  const char* name;         // as the URDF extension <sprung:root type="..."> spells it
+  int nq, nv;               // coordinates and velocities
+  int nlinear;              // leading coordinates (and velocities) in m (m/s); the rest rad (rad/s)
+  const char* qsuffix[7];   // coordinate k is named <root name><qsuffix[k]>
+  const char* vsuffix[6];   // velocity k is named <root name><vsuffix[k]>
+} sprRootInfo;
+enum { SPR__NROOT = SPR_ROOT_FLOATING + 1 };
+extern const sprRootInfo spr__root_info[SPR__NROOT];
+
 // prescribed joints per model (compile() refuses more; step.c keeps their targets on the stack)
 #define SPR__MAX_PRESCRIBED 64
+
+// The arrays of sprModelPriv, X(type, name, rows, cols) as in sprung/xmacro.h.
+#define SPR__MODEL_PRIV_ARRAYS(X) \
+  X(int, arm_dof, nv, 1) /* DOFs with armature (the first narm entries) */ \
+  X(sprJointInfo, act_jinfo, nact, SPR_ACT_MAXJOINT) \
+  X(const double*, act_table, nact, 1) \
+  X(int, act_ntable, nact, 1) \
+  X(sprReferenceFn, act_ref, nact, 1) \
+  X(void*, act_ref_user, nact, 1) \
+  X(int, presc_dof, npresc, 1) \
+  X(sprMotionFn, presc_fn, npresc, 1) \
+  X(void*, presc_user, npresc, 1)
 
 struct sprModelPriv {
   sprArena arena;
   const sprBackendClass* backend;
   int narm;                  // DOFs with armature
-  int* arm_dof;              // (narm)
-  sprJointInfo* act_jinfo;   // (nact x SPR_ACT_MAXJOINT)
-  const double** act_table;  // (nact)
-  int* act_ntable;           // (nact)
-  sprReferenceFn* act_ref;   // (nact)
-  void** act_ref_user;       // (nact)
   int npresc;                // prescribed DOFs
-  int* presc_dof;            // (npresc)
-  sprMotionFn* presc_fn;     // (npresc)
-  void** presc_user;         // (npresc)
+#define SPR__X(type, name, rows, cols) type* name;
+  SPR__MODEL_PRIV_ARRAYS(SPR__X)
+#undef SPR__X
   int nstamp;                // doubles in the state stamp
   char timestep_reason[256];
 };
 
 // ---------------------------------------------------------------- data
 
+// The energy ledger, each term named once. Integrated terms: X(slot, rate field of sprRates
+// (W), sprEnergy field (J)); the integrators accumulate the rate into quad[SPR__Q_slot].
+#define SPR__LEDGER_INTEGRATED(X) \
+  X(MOTOR, P_motor, work_motor) \
+  X(APPLIED, P_applied, work_applied) \
+  X(DISS_JOINT, D_joint, dissipated_joint) \
+  X(DISS_ACTUATOR, D_actuator, dissipated_actuator) \
+  X(DISS_GROUND, D_ground, dissipated_ground)
+// stored terms: X(field of sprRates (J), sprEnergy field (J))
+#define SPR__LEDGER_STORED(X) \
+  X(E_joint, elastic_joint) \
+  X(E_actuator, elastic_actuator) \
+  X(E_ground, elastic_ground)
+
+enum {
+#define SPR__X(slot, rate, field) SPR__Q_##slot,
+  SPR__LEDGER_INTEGRATED(SPR__X)
+#undef SPR__X
+  SPR_NQUAD
+};
+
 // power and energy of one evaluation, summed over the force elements
 typedef struct sprRates {
-  double P_motor, P_applied;              // W, power into the mechanism
-  double D_joint, D_actuator, D_ground;   // W, dissipation rates (>= 0)
-  double E_joint, E_actuator, E_ground;   // J, stored elastic energy
+#define SPR__X(slot, rate, field) double rate; // W; P_ into the mechanism, D_ dissipated (>= 0)
+  SPR__LEDGER_INTEGRATED(SPR__X)
+#undef SPR__X
+#define SPR__X(stored, field) double stored; // J, stored elastic energy
+  SPR__LEDGER_STORED(SPR__X)
+#undef SPR__X
   double K_internal;                      // J, kinetic energy of actuator internal inertias
 } sprRates;
 
-enum { SPR_NQUAD = 5 }; // integrated ledger quantities: W_motor, W_applied, D_joint, D_act, D_ground
+// The double arrays of sprDataPriv, X(name, rows, cols) as in sprung/xmacro.h (narm, npresc and
+// nstamp from sprModelPriv). State arrays are copied by spr_data_copy; scratch arrays are not.
+#define SPR__DATA_PRIV_STATE(X) \
+  X(con_anchor, ncontact, 3) /* stick-slip anchors on the ground, world */ \
+  X(stamp, nstamp, 1)        /* the state the cached evaluation belongs to */
+#define SPR__DATA_PRIV_SCRATCH(X) \
+  X(xfrc, nbody, 6)    /* total body wrench at the COM, world */ \
+  X(tau, nv, 1)        /* total generalized force */ \
+  X(minv, narm, nv)    /* inverse mass matrix columns of armature DOFs */ \
+  X(armA, narm, narm) \
+  X(army, narm, 1) \
+  X(pW, npresc, nv)    /* armature-corrected M^-1 columns of prescribed DOFs */ \
+  X(pA, npresc, npresc) \
+  X(pb, npresc, 1) \
+  X(q0, nq, 1)         /* integrator: start-of-step state ... */ \
+  X(qd0, nv, 1) \
+  X(x0, nx, 1) \
+  X(xd0, nx, 1) \
+  X(s0, ns, 1) \
+  X(kqd, 4, nv)        /* ... and RK4 stage derivatives */ \
+  X(kqdd, 4, nv) \
+  X(kxd, 4, nx) \
+  X(kxdd, 4, nx) \
+  X(ksd, 4, ns) \
+  X(dyn_work, ndynwork, 1) /* spr_mass_matrix, spr_bias_forces, spr_inverse_dynamics */
 
 struct sprDataPriv {
   sprBackend* be;
-  double* xfrc;            // total body wrench at the COM, world (nbody x 6)
-  double* tau;             // total generalized force (nv)
-  double* minv;            // inverse mass matrix columns of armature DOFs (narm x nv)
-  double* armA;            // (narm x narm) scratch
-  double* army;            // (narm) scratch
-  double* pW;              // armature-corrected M^-1 columns of prescribed DOFs (npresc x nv)
-  double* pA;              // (npresc x npresc) scratch
-  double* pb;              // (npresc) scratch
-  double* con_anchor;      // stick-slip anchors on the ground, world (ncontact x 3)
+#define SPR__X(name, rows, cols) double* name;
+  SPR__DATA_PRIV_STATE(SPR__X)
+  SPR__DATA_PRIV_SCRATCH(SPR__X)
+#undef SPR__X
   sprRates rates;          // from the last evaluation
-  double quad[SPR_NQUAD];  // integrated ledger quantities, J
+  double quad[SPR_NQUAD];  // integrated ledger quantities (SPR__Q_*), J
   double E0;               // total energy at time 0
   int have_E0;
-  // integrator scratch: start-of-step state and RK4 stage derivatives
-  double *q0, *qd0, *x0, *xd0, *s0;
-  double *kqd, *kqdd, *kxd, *kxdd, *ksd; // (4 x n) each
-  double kquad[4 * SPR_NQUAD];
-  // the state the cached evaluation belongs to
-  double* stamp;
-  int valid;
+  double kquad[4 * SPR_NQUAD]; // RK4 stage rates of the ledger
+  int valid;               // the cached evaluation belongs to stamp
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
 };
@@ -171,6 +233,9 @@ sprStatus spr__ensure(const sprModel* m, sprData* d);
 void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on,
                double* tau, double* work);
 size_t spr__rnea_work_size(const sprModel* m);
+// doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and
+// spr_inverse_dynamics, so that a controller calling them each step allocates nothing
+size_t spr__dyn_work_size(const sprModel* m);
 // body frames and velocities from q, qd by sprung's own recursion (for tests and inverse dynamics)
 void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, double* xpos,
                          double* xrot, double* omega, double* vorigin);

@@ -52,6 +52,17 @@ void spr__err(char* err, size_t errsz, const char* fmt, ...) {
   va_end(ap);
 }
 
+sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  if (err && errsz) snprintf(err, errsz, "%s", buf);
+  else spr__log(SPR_LOG_ERROR, "%s", buf);
+  return status;
+}
+
 char* spr__strdup(const char* s) {
   if (!s) return NULL;
   size_t n = strlen(s) + 1;

@@ -6,6 +6,7 @@
 
 #include "internal.h"
 #include "mathx.h"
+#include "sprung/xmacro.h"
 
 static int find(const char* const* names, int n, const char* name) {
   if (!name) return SPR_NONE;
@@ -21,14 +22,52 @@ int spr_contact_id(const sprModel* m, const char* name) { return m ? find(m->con
 int spr_coord_id(const sprModel* m, const char* name) { return m ? find(m->q_name, m->nq, name) : SPR_NONE; }
 int spr_dof_id(const sprModel* m, const char* name) { return m ? find(m->dof_name, m->nv, name) : SPR_NONE; }
 
-void spr_body_pose(const sprModel* m, sprData* d, int body, double pos[3], double rot[9]) {
-  if (!m || !d || body < 0 || body >= m->nbody || spr__ensure(m, d) != SPR_OK) return;
-  if (pos) v3_copy(pos, d->body_xpos + 3 * body);
-  if (rot) memcpy(rot, d->body_xrot + 9 * body, 9 * sizeof(double));
+// ---------------------------------------------------------------- kinematic and energy queries
+//
+// Every query returns SPR_OK, or an error with the reason in d->error (in the log when d is NULL)
+// and every requested output set to NaN, so a bad id can never pass for a value.
+
+static void fill_nan(double* v, int n) {
+  if (v)
+    for (int i = 0; i < n; i++) v[i] = NAN;
 }
 
-void spr_point_state(const sprModel* m, sprData* d, int body, const double local[3], double pos[3], double vel[3]) {
-  if (!m || !d || !local || body < 0 || body >= m->nbody || spr__ensure(m, d) != SPR_OK) return;
+static sprStatus check_data(const char* fn, const sprModel* m, sprData* d) {
+  if (!m || !d) return SPR__DFAIL(d, SPR_ERR_INVALID, "%s: %s is NULL", fn, !m ? "model" : "data");
+  return SPR_OK;
+}
+
+// the model and data are given and the body id is valid; then make the evaluation current
+static sprStatus check_body(const char* fn, const sprModel* m, sprData* d, int body) {
+  sprStatus st = check_data(fn, m, d);
+  if (st != SPR_OK) return st;
+  if (body < 0 || body >= m->nbody)
+    return SPR__DFAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d)", fn, body,
+                      m->name, m->nbody - 1);
+  return spr__ensure(m, d);
+}
+
+sprStatus spr_body_pose(const sprModel* m, sprData* d, int body, double pos[3], double rot[9]) {
+  sprStatus st = check_body(__func__, m, d, body);
+  if (st != SPR_OK) {
+    fill_nan(pos, 3);
+    fill_nan(rot, 9);
+    return st;
+  }
+  if (pos) v3_copy(pos, d->body_xpos + 3 * body);
+  if (rot) memcpy(rot, d->body_xrot + 9 * body, 9 * sizeof(double));
+  return SPR_OK;
+}
+
+sprStatus spr_point_state(const sprModel* m, sprData* d, int body, const double local[3], double pos[3],
+                          double vel[3]) {
+  sprStatus st = check_body(__func__, m, d, body);
+  if (st == SPR_OK && !local) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: the local point is NULL", __func__);
+  if (st != SPR_OK) {
+    fill_nan(pos, 3);
+    fill_nan(vel, 3);
+    return st;
+  }
   double p[3], t[3], arm[3];
   m3_mulv(t, d->body_xrot + 9 * body, local);
   v3_add(p, d->body_xpos + 3 * body, t);
@@ -38,17 +77,29 @@ void spr_point_state(const sprModel* m, sprData* d, int body, const double local
     v3_cross(t, d->body_omega + 3 * body, arm);
     v3_add(vel, d->body_vcom + 3 * body, t);
   }
+  return SPR_OK;
 }
 
-void spr_body_velocity(const sprModel* m, sprData* d, int body, double omega[3], double v[3]) {
+sprStatus spr_body_velocity(const sprModel* m, sprData* d, int body, double omega[3], double v[3]) {
   static const double origin[3] = {0, 0, 0};
-  if (!m || !d || body < 0 || body >= m->nbody || spr__ensure(m, d) != SPR_OK) return;
+  sprStatus st = check_body(__func__, m, d, body);
+  if (st != SPR_OK) {
+    fill_nan(omega, 3);
+    fill_nan(v, 3);
+    return st;
+  }
   if (omega) v3_copy(omega, d->body_omega + 3 * body);
-  if (v) spr_point_state(m, d, body, origin, NULL, v);
+  return v ? spr_point_state(m, d, body, origin, NULL, v) : SPR_OK;
 }
 
-void spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]) {
-  if (!m || !d || spr__ensure(m, d) != SPR_OK) return;
+sprStatus spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]) {
+  sprStatus st = check_data(__func__, m, d);
+  if (st == SPR_OK) st = spr__ensure(m, d);
+  if (st != SPR_OK) {
+    fill_nan(com, 3);
+    fill_nan(vcom, 3);
+    return st;
+  }
   double c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
   for (int i = 0; i < m->nbody; i++) {
     v3_addscl(c, d->body_xcom + 3 * i, m->body_mass[i]);
@@ -56,12 +107,21 @@ void spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]) {
   }
   if (com) v3_scale(com, c, 1.0 / m->total_mass);
   if (vcom) v3_scale(vcom, v, 1.0 / m->total_mass);
+  return SPR_OK;
 }
 
-void spr_energy(const sprModel* m, sprData* d, sprEnergy* e) {
-  if (!e) return;
-  memset(e, 0, sizeof *e);
-  if (!m || !d || spr__ensure(m, d) != SPR_OK) return;
+sprStatus spr_energy(const sprModel* m, sprData* d, sprEnergy* e) {
+  sprStatus st = check_data(__func__, m, d);
+  if (st == SPR_OK && !e) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: the output is NULL", __func__);
+  if (st == SPR_OK) st = spr__ensure(m, d);
+  if (st != SPR_OK) {
+    if (e) {
+#define X(field) e->field = NAN;
+      SPR_ENERGY_FIELDS(X)
+#undef X
+    }
+    return st;
+  }
   const struct sprDataPriv* p = d->priv;
   double K = 0, U = 0;
   for (int i = 0; i < m->nbody; i++) {
@@ -78,78 +138,32 @@ void spr_energy(const sprModel* m, sprData* d, sprEnergy* e) {
   K += p->rates.K_internal;
   e->kinetic = K;
   e->gravity = U;
-  e->elastic_joint = p->rates.E_joint;
-  e->elastic_actuator = p->rates.E_actuator;
-  e->elastic_ground = p->rates.E_ground;
+#define X(stored, field) e->field = p->rates.stored;
+  SPR__LEDGER_STORED(X)
+#undef X
   e->elastic = e->elastic_joint + e->elastic_actuator + e->elastic_ground;
   e->total = e->kinetic + e->gravity + e->elastic;
   e->total0 = p->have_E0 ? p->E0 : e->total;
-  e->work_motor = p->quad[0];
-  e->work_applied = p->quad[1];
-  e->dissipated_joint = p->quad[2];
-  e->dissipated_actuator = p->quad[3];
-  e->dissipated_ground = p->quad[4];
+#define X(slot, rate, field) e->field = p->quad[SPR__Q_##slot];
+  SPR__LEDGER_INTEGRATED(X)
+#undef X
   e->work_in = e->work_motor + e->work_applied;
   e->dissipated = e->dissipated_joint + e->dissipated_actuator + e->dissipated_ground;
   e->residual = e->total - e->total0 - e->work_in + e->dissipated;
-}
-
-// ---------------------------------------------------------------- inverse dynamics
-
-static sprStatus rnea_alloc(const sprModel* m, double** work) {
-  *work = malloc(spr__rnea_work_size(m) * sizeof(double));
-  return *work ? SPR_OK : SPR_ERR_NOMEM;
-}
-
-sprStatus spr_mass_matrix(const sprModel* m, sprData* d, double* M) {
-  if (!m || !d || !M) return SPR_ERR_INVALID;
-  const int nv = m->nv;
-  double *work, *e = calloc((size_t)nv + 1, sizeof(double)), *zero = calloc((size_t)nv + 1, sizeof(double));
-  double* col = calloc((size_t)nv + 1, sizeof(double));
-  if (!e || !zero || !col || rnea_alloc(m, &work) != SPR_OK) {
-    free(e); free(zero); free(col);
-    return SPR_ERR_NOMEM;
-  }
-  // column j = RNEA with unit acceleration j, no velocity, no gravity
-  for (int j = 0; j < nv; j++) {
-    e[j] = 1.0;
-    spr__rnea(m, d->q, zero, e, 0, col, work);
-    e[j] = 0.0;
-    for (int i = 0; i < nv; i++) M[i * nv + j] = col[i];
-    M[j * nv + j] += m->dof_armature[j];
-  }
-  // symmetrise the round-off
-  for (int i = 0; i < nv; i++)
-    for (int j = i + 1; j < nv; j++) M[i * nv + j] = M[j * nv + i] = 0.5 * (M[i * nv + j] + M[j * nv + i]);
-  free(e); free(zero); free(col); free(work);
   return SPR_OK;
 }
 
-sprStatus spr_bias_forces(const sprModel* m, sprData* d, double* bias) {
-  if (!m || !d || !bias) return SPR_ERR_INVALID;
-  double *work, *zero = calloc((size_t)m->nv + 1, sizeof(double));
-  if (!zero || rnea_alloc(m, &work) != SPR_OK) {
-    free(zero);
-    return SPR_ERR_NOMEM;
+sprStatus spr_ground_reaction(const sprModel* m, sprData* d, int body, double force[3], double cop[3]) {
+  sprStatus st = check_data(__func__, m, d);
+  if (st == SPR_OK && body != SPR_NONE && (body < 0 || body >= m->nbody))
+    st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d; SPR_NONE = all)",
+                    __func__, body, m->name, m->nbody - 1);
+  if (st == SPR_OK) st = spr__ensure(m, d);
+  if (st != SPR_OK) {
+    fill_nan(force, 3);
+    fill_nan(cop, 3);
+    return st;
   }
-  spr__rnea(m, d->q, d->qd, zero, 1, bias, work);
-  free(zero);
-  free(work);
-  return SPR_OK;
-}
-
-sprStatus spr_inverse_dynamics(const sprModel* m, sprData* d, const double* qdd, double* tau) {
-  if (!m || !d || !qdd || !tau) return SPR_ERR_INVALID;
-  double* work;
-  if (rnea_alloc(m, &work) != SPR_OK) return SPR_ERR_NOMEM;
-  spr__rnea(m, d->q, d->qd, qdd, 1, tau, work);
-  for (int k = 0; k < m->nv; k++) tau[k] += m->dof_armature[k] * qdd[k];
-  free(work);
-  return SPR_OK;
-}
-
-void spr_ground_reaction(const sprModel* m, const sprData* d, int body, double force[3], double cop[3]) {
-  if (!m || !d) return;
   double F[3] = {0, 0, 0}, P[3] = {0, 0, 0}, fn = 0;
   for (int c = 0; c < m->ncontact; c++) {
     if (body != SPR_NONE && m->con_body[c] != body) continue;
@@ -164,6 +178,66 @@ void spr_ground_reaction(const sprModel* m, const sprData* d, int body, double f
     else
       v3_set(cop, NAN, NAN, NAN);
   }
+  return SPR_OK;
+}
+
+// ---------------------------------------------------------------- inverse dynamics
+//
+// The scratch is sprDataPriv.dyn_work, allocated with the data: unit vector e, zero velocity,
+// one column, then the recursion's own workspace.
+
+size_t spr__dyn_work_size(const sprModel* m) { return 3 * (size_t)m->nv + spr__rnea_work_size(m); }
+
+static sprStatus check_dyn(const char* fn, const sprModel* m, sprData* d, const void* in, const void* out) {
+  sprStatus st = check_data(fn, m, d);
+  if (st == SPR_OK && (!in || !out)) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: an input or output array is NULL", fn);
+  return st;
+}
+
+sprStatus spr_mass_matrix(const sprModel* m, sprData* d, double* M) {
+  sprStatus st = check_dyn(__func__, m, d, M, M);
+  if (st != SPR_OK) {
+    if (m) fill_nan(M, m->nv * m->nv);
+    return st;
+  }
+  const int nv = m->nv;
+  double *e = d->priv->dyn_work, *zero = e + nv, *col = zero + nv, *work = col + nv;
+  memset(e, 0, 2 * (size_t)nv * sizeof(double));
+  // column j = RNEA with unit acceleration j, no velocity, no gravity
+  for (int j = 0; j < nv; j++) {
+    e[j] = 1.0;
+    spr__rnea(m, d->q, zero, e, 0, col, work);
+    e[j] = 0.0;
+    for (int i = 0; i < nv; i++) M[i * nv + j] = col[i];
+    M[j * nv + j] += m->dof_armature[j];
+  }
+  // symmetrise the round-off
+  for (int i = 0; i < nv; i++)
+    for (int j = i + 1; j < nv; j++) M[i * nv + j] = M[j * nv + i] = 0.5 * (M[i * nv + j] + M[j * nv + i]);
+  return SPR_OK;
+}
+
+sprStatus spr_bias_forces(const sprModel* m, sprData* d, double* bias) {
+  sprStatus st = check_dyn(__func__, m, d, bias, bias);
+  if (st != SPR_OK) {
+    if (m) fill_nan(bias, m->nv);
+    return st;
+  }
+  double *zero = d->priv->dyn_work, *work = zero + 3 * m->nv;
+  memset(zero, 0, (size_t)m->nv * sizeof(double));
+  spr__rnea(m, d->q, d->qd, zero, 1, bias, work);
+  return SPR_OK;
+}
+
+sprStatus spr_inverse_dynamics(const sprModel* m, sprData* d, const double* qdd, double* tau) {
+  sprStatus st = check_dyn(__func__, m, d, qdd, tau);
+  if (st != SPR_OK) {
+    if (m) fill_nan(tau, m->nv);
+    return st;
+  }
+  spr__rnea(m, d->q, d->qd, qdd, 1, tau, d->priv->dyn_work + 3 * m->nv);
+  for (int k = 0; k < m->nv; k++) tau[k] += m->dof_armature[k] * qdd[k];
+  return SPR_OK;
 }
 
 // ---------------------------------------------------------------- time step

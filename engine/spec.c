@@ -84,20 +84,22 @@ void spr_spec_free(sprSpec* s) {
 
 const char* spr_spec_error(const sprSpec* s) { return s ? s->error : "no spec"; }
 
-// root coordinate suffixes, as compile.c names them
-static const char* const kRootQ[5][7] = {
-    {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"}};
-static const char* const kRootV[5][6] = {
-    {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}};
-static const int kRootN[5][2] = {{0, 0}, {1, 1}, {2, 2}, {3, 3}, {7, 6}};
+const sprRootInfo spr__root_info[SPR__NROOT] = {
+    [SPR_ROOT_FIXED] = {"fixed", 0, 0, 0, {0}, {0}},
+    [SPR_ROOT_SLIDER] = {"slider", 1, 1, 1, {""}, {""}},
+    [SPR_ROOT_PLANAR_XZ] = {"planar_xz", 2, 2, 2, {"_x", "_z"}, {"_x", "_z"}},
+    [SPR_ROOT_PLANAR_XZ_PITCH] = {"planar_xz_pitch", 3, 3, 2, {"_x", "_z", "_pitch"}, {"_x", "_z", "_pitch"}},
+    [SPR_ROOT_FLOATING] = {"floating", 7, 6, 3, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"},
+                           {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}},
+};
 
 // index of a root coordinate name, or -1
 static int root_coord(const sprSpec* s, const char* coord, int velocity) {
   size_t n = strlen(s->root.name);
   if (strncmp(coord, s->root.name, n) != 0) return -1;
-  int t = s->root.type;
-  for (int k = 0; k < kRootN[t][velocity ? 1 : 0]; k++)
-    if (strcmp(coord + n, velocity ? kRootV[t][k] : kRootQ[t][k]) == 0) return k;
+  const sprRootInfo* r = &spr__root_info[s->root.type];
+  for (int k = 0; k < (velocity ? r->nv : r->nq); k++)
+    if (strcmp(coord + n, velocity ? r->vsuffix[k] : r->qsuffix[k]) == 0) return k;
   return -1;
 }
 
@@ -129,11 +131,7 @@ int spr_spec_coord_is_linear(const sprSpec* s, const char* coord, int velocity) 
   if (j != SPR_NONE) return s->joint[j].type == SPR_JOINT_PRISMATIC;
   int k = root_coord(s, coord, velocity);
   if (k < 0) return -1;
-  switch (s->root.type) {
-    case SPR_ROOT_PLANAR_XZ_PITCH: return k < 2;
-    case SPR_ROOT_FLOATING: return k < 3;
-    default: return 1;
-  }
+  return k < spr__root_info[s->root.type].nlinear;
 }
 
 #define SPEC_FAIL(s, ...)                                  \

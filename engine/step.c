@@ -195,7 +195,9 @@ sprStatus spr_forward(const sprModel* m, sprData* d) {
 // ---------------------------------------------------------------- divergence
 
 static void quad_rates(const sprRates* r, double* k) {
-  k[0] = r->P_motor; k[1] = r->P_applied; k[2] = r->D_joint; k[3] = r->D_actuator; k[4] = r->D_ground;
+#define X(slot, rate, field) k[SPR__Q_##slot] = r->rate;
+  SPR__LEDGER_INTEGRATED(X)
+#undef X
 }
 
 static int bad(double v) { return !isfinite(v) || fabs(v) > 1e12; }

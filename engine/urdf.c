@@ -344,16 +344,17 @@ static void ext_root(Ctx* c, xmlNodePtr e) {
   char* type = attr(e, "type");
   char* name = attr(e, "name");
   if (type) {
-    static const struct { const char* n; sprRootType t; } T[] = {
-        {"fixed", SPR_ROOT_FIXED}, {"slider", SPR_ROOT_SLIDER}, {"planar_xz", SPR_ROOT_PLANAR_XZ},
-        {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH}, {"floating", SPR_ROOT_FLOATING}};
-    size_t i = 0;
-    for (; i < sizeof T / sizeof T[0]; i++)
-      if (strcmp(type, T[i].n) == 0) break;
-    if (i == sizeof T / sizeof T[0])
-      fail_at(c, e, "root type '%s' is unknown (fixed, slider, planar_xz, planar_xz_pitch, floating)", type);
-    else
-      r.type = T[i].t;
+    int i = 0;
+    for (; i < SPR__NROOT; i++)
+      if (strcmp(type, spr__root_info[i].name) == 0) break;
+    if (i == SPR__NROOT) {
+      char known[128] = "";
+      for (int k = 0; k < SPR__NROOT; k++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", k ? ", " : "", spr__root_info[k].name);
+      fail_at(c, e, "root type '%s' is unknown (%s)", type, known);
+    } else {
+      r.type = (sprRootType)i;
+    }
   }
   xmlFree(type);
   if (name) r.name = name;

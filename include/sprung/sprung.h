@@ -48,18 +48,34 @@ SPR_API int spr_coord_id(const sprModel* m, const char* name);
 /// Index in qd of a velocity name, or SPR_NONE.
 SPR_API int spr_dof_id(const sprModel* m, const char* name);
 
-/// World position (m) and rotation (row-major) of a body frame. Either output may be NULL.
-SPR_API void spr_body_pose(const sprModel* m, sprData* d, int body, double pos[3], double rot[9]);
-/// Angular velocity (rad/s) and velocity of the body frame origin (m/s), world frame.
-SPR_API void spr_body_velocity(const sprModel* m, sprData* d, int body, double omega[3], double v[3]);
-/// World position and velocity of a point given in a body's frame. Either output may be NULL.
-SPR_API void spr_point_state(const sprModel* m, sprData* d, int body, const double local[3],
-                             double pos[3], double vel[3]);
-/// Centre of mass of the whole system (m) and its velocity (m/s). Either may be NULL.
-SPR_API void spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]);
+/// Queries. Each re-evaluates the data if its state was changed by hand (as spr_forward) and
+/// returns SPR_OK, or SPR_ERR_INVALID for a NULL model, data or input, or a body id out of range
+/// (SPR_ERR_BACKEND if the evaluation failed). On an error every requested output is set to NaN
+/// and the reason is in d->error (in the log, as an error, when d is NULL).
 
-/// The energy ledger at the current state.
-SPR_API void spr_energy(const sprModel* m, sprData* d, sprEnergy* e);
+/// World position (m) and rotation (row-major) of a body frame. Either output may be NULL.
+SPR_API sprStatus spr_body_pose(const sprModel* m, sprData* d, int body, double pos[3], double rot[9]);
+/// Angular velocity (rad/s) and velocity of the body frame origin (m/s), world frame.
+SPR_API sprStatus spr_body_velocity(const sprModel* m, sprData* d, int body, double omega[3], double v[3]);
+/// World position (m) and velocity (m/s) of a point given in a body's frame (m). Either output
+/// may be NULL.
+SPR_API sprStatus spr_point_state(const sprModel* m, sprData* d, int body, const double local[3],
+                                  double pos[3], double vel[3]);
+/// Centre of mass of the whole system (m) and its velocity (m/s). Either may be NULL.
+SPR_API sprStatus spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]);
+
+/// The energy ledger at the current state (every field NaN on an error).
+SPR_API sprStatus spr_energy(const sprModel* m, sprData* d, sprEnergy* e);
+
+/// Ground reaction force on one body (or all bodies: body = SPR_NONE), world frame, N, and its
+/// centre of pressure on the ground plane, m (NAN if there is no contact force). Either output
+/// may be NULL.
+SPR_API sprStatus spr_ground_reaction(const sprModel* m, sprData* d, int body, double force[3], double cop[3]);
+
+/// Rigid-body dynamics at the current q (and qd). They use scratch allocated with the data, so a
+/// controller may call them every step without allocating; the outputs are NaN on an error (a
+/// NULL argument), with the message in d->error. They do not change the state or the cached
+/// evaluation. One data must not be used from two threads at once (as for spr_step).
 
 /// Joint-space mass matrix at the current coordinates, armature included, row-major (nv x nv).
 /// Computed by sprung's own recursive Newton-Euler code, independently of the backend.
@@ -79,10 +95,5 @@ SPR_API sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int actu
 /// A time step small enough for the model's stiffest element, with the reason (which element,
 /// its natural frequency) written into why (if not NULL). Used when opt.timestep is 0.
 SPR_API double spr_suggest_timestep(const sprModel* m, char* why, size_t whysz);
-
-/// Ground reaction force on one body (or all bodies: body = SPR_NONE), world frame, N, and its
-/// centre of pressure on the ground plane, m (NAN if there is no contact force).
-SPR_API void spr_ground_reaction(const sprModel* m, const sprData* d, int body, double force[3],
-                                 double cop[3]);
 
 #endif

@@ -34,7 +34,7 @@ struct sprDropAnalyzer {
   int foot[8];
 };
 
-static double grf_z(const sprModel* m, const sprData* d) {
+static double grf_z(const sprModel* m, sprData* d) {
   double F[3];
   spr_ground_reaction(m, d, SPR_NONE, F, NULL);
   // along the ground normal

@@ -6,13 +6,19 @@
 #include "internal.h"
 
 sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int a, double* K) {
-  if (!m || !d || !K || a < 0 || a >= m->nact) return SPR_ERR_INVALID;
+  if (!m || !d || !K)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: %s is NULL", !m ? "model" : !d ? "data" : "K");
+  if (a < 0 || a >= m->nact)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: actuator id %d is out of range (model '%s' has %d)",
+                      a, m->name, m->nact);
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   const sprActuatorPlugin* p = m->act_plugin[a];
   const struct sprModelPriv* mp = m->priv;
   enum { MAXC = 64 };
-  if (p->ncoord > MAXC || p->nstate > MAXC) return SPR_ERR_INVALID;
+  if (p->ncoord > MAXC || p->nstate > MAXC)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: actuator '%s' has more than %d internal coordinates or states",
+                      m->act_name[a], MAXC);
   double q[SPR_ACT_MAXJOINT], qd[SPR_ACT_MAXJOINT], xdd[MAXC], sd[MAXC];
   sprActuatorIO io;
   memset(&io, 0, sizeof io);

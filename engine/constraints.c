@@ -452,7 +452,8 @@ int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* de
 
 sprStatus spr_constraint_remove(sprData* d, int c) {
   sprHybrid* H = hyb(d);
-  if (!H || c < 0 || c >= SPR_MAX_CONSTRAINTS || !H->con[c].used) return SPR_ERR_INVALID;
+  if (!H || c < 0 || c >= SPR_MAX_CONSTRAINTS || !H->con[c].used)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_remove: %s", !H ? "data is NULL" : "no active constraint has this id");
   H->con[c].used = 0;
   H->ncon--;
   d->priv->valid = 0;
@@ -479,7 +480,8 @@ int spr_constraint_active(const sprData* d, int c) {
 
 sprStatus spr_constraint_set_baumgarte(sprData* d, double omega) {
   sprHybrid* H = hyb(d);
-  if (!H || !(omega >= 0) || !isfinite(omega)) return SPR_ERR_INVALID;
+  if (!H || !(omega >= 0) || !isfinite(omega))
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_set_baumgarte: %s", !H ? "data is NULL" : "omega must be finite and >= 0 (1/s)");
   H->baumgarte = omega;
   d->priv->valid = 0;
   return SPR_OK;
@@ -487,7 +489,9 @@ sprStatus spr_constraint_set_baumgarte(sprData* d, double omega) {
 
 sprStatus spr_constraint_force(const sprModel* m, sprData* d, int c, double force[3]) {
   sprHybrid* H = hyb(d);
-  if (!m || !H || !force || !spr_constraint_active(d, c)) return SPR_ERR_INVALID;
+  if (!m || !H || !force || !spr_constraint_active(d, c))
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_force: %s",
+                      !m || !H || !force ? "model, data or output is NULL" : "no active constraint has this id");
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   v3_copy(force, H->con[c].force);
@@ -496,7 +500,7 @@ sprStatus spr_constraint_force(const sprModel* m, sprData* d, int c, double forc
 
 sprStatus spr_constraint_qfrc(const sprModel* m, sprData* d, double* qfrc) {
   sprHybrid* H = hyb(d);
-  if (!m || !H || !qfrc) return SPR_ERR_INVALID;
+  if (!m || !H || !qfrc) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_qfrc: model, data or output is NULL");
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   memcpy(qfrc, H->qfrc, (size_t)m->nv * sizeof(double));
@@ -505,7 +509,9 @@ sprStatus spr_constraint_qfrc(const sprModel* m, sprData* d, double* qfrc) {
 
 sprStatus spr_constraint_impulse(const sprData* d, int c, double impulse[3]) {
   const sprHybrid* H = hyb(d);
-  if (!H || !impulse || c < 0 || c >= SPR_MAX_CONSTRAINTS) return SPR_ERR_INVALID;
+  if (!H || !impulse || c < 0 || c >= SPR_MAX_CONSTRAINTS)
+    return spr__fail(NULL, 0, SPR_ERR_INVALID, "spr_constraint_impulse: %s",
+                     !H || !impulse ? "data or output is NULL" : "constraint id out of range");
   v3_copy(impulse, H->con[c].impulse);
   return SPR_OK;
 }
@@ -539,7 +545,7 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
   if (st != SPR_OK) return st;
   const double K0 = kinetic(m, d);
   const int nr = build_rows(m, d, H);
-  if (form_system(m, d, H, nr)) return SPR_ERR_BACKEND;
+  if (form_system(m, d, H, nr)) return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_impact: the inverse-mass columns failed at t = %.9g s", d->time);
   for (int r = 0; r < nr; r++) H->rhs[r] = -row_velocity(m, H, d, r);
   const int rank = solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
   for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].impulse, 0, 0, 0);
@@ -569,7 +575,7 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
 sprStatus spr_impact(const sprModel* m, sprData* d, sprImpact* out) {
   sprHybrid* H = hyb(d);
   if (out) memset(out, 0, sizeof *out);
-  if (!m || !H) return SPR_ERR_INVALID;
+  if (!m || !H) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_impact: model or data is NULL");
   if (H->ncon == 0) {
     snprintf(d->error, sizeof d->error, "spr_impact: no constraint is active");
     return SPR_ERR_INVALID;
@@ -579,7 +585,8 @@ sprStatus spr_impact(const sprModel* m, sprData* d, sprImpact* out) {
 
 sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int maxit) {
   sprHybrid* H = hyb(d);
-  if (!m || !H || !(tol > 0)) return SPR_ERR_INVALID;
+  if (!m || !H || !(tol > 0))
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_project: %s", !m || !H ? "model or data is NULL" : "tol must be > 0");
   if (H->ncon == 0) return SPR_OK;
   const int nv = m->nv;
   for (int it = 0; it < maxit; it++) {
@@ -601,7 +608,8 @@ sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int 
       nh++;
     }
     if (emax <= tol || nh == 0) break;
-    if (form_system(m, d, H, nh)) return SPR_ERR_BACKEND;
+    if (form_system(m, d, H, nh))
+      return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_constraint_project: the inverse-mass columns failed at t = %.9g s", d->time);
     for (int r = 0; r < nh; r++) H->rhs[r] = -H->perr[r];
     solve_psd(H->A, H->rhs, H->lam, nh, H->perm, H->y);
     for (int i = 0; i < nv; i++) H->dq[i] = 0;

@@ -36,8 +36,7 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
 #undef X
 #define X(name, rows, cols) \
   if (!(p->name = calloc_n((rows) * (cols), sizeof(double)))) goto nomem;
-  SPR__DATA_PRIV_STATE(X)
-  SPR__DATA_PRIV_SCRATCH(X)
+  SPR__DATA_PRIV_ARRAYS(X)
 #undef X
   p->hyb = spr__hybrid_new(m);
   if (!p->hyb) goto nomem;
@@ -67,8 +66,7 @@ void spr_data_free(sprData* d) {
 #undef X
   if (p) {
 #define X(name, rows, cols) free(p->name);
-    SPR__DATA_PRIV_STATE(X)
-    SPR__DATA_PRIV_SCRATCH(X)
+    SPR__DATA_PRIV_ARRAYS(X)
 #undef X
     if (p->be) spr__bullet_backend.destroy(p->be);
     spr__hybrid_free(p->hyb);
@@ -78,7 +76,7 @@ void spr_data_free(sprData* d) {
 }
 
 sprStatus spr_data_reset(const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_data_reset: model or data is NULL");
   struct sprDataPriv* p = d->priv;
   d->time = 0;
   d->error[0] = 0;
@@ -106,7 +104,7 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
 }
 
 sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
-  if (!m || !dst || !src) return SPR_ERR_INVALID;
+  if (!m || !dst || !src) return SPR__FAIL(dst, SPR_ERR_INVALID, "spr_data_copy: model, destination or source is NULL");
   if (dst == src) return SPR_OK;
   DIMS(m);
   const size_t nstamp = (size_t)m->priv->nstamp;

@@ -32,7 +32,8 @@ int spr_guard_add(sprData* d, const char* name, sprGuardFn fn, void* user, sprCr
 
 sprStatus spr_guard_enable(sprData* d, int i, int on) {
   sprHybrid* H = hyb(d);
-  if (!H || i < 0 || i >= SPR_MAX_GUARDS || !H->guard[i].used) return SPR_ERR_INVALID;
+  if (!H || i < 0 || i >= SPR_MAX_GUARDS || !H->guard[i].used)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_guard_enable: %s", !H ? "data is NULL" : "no guard has this id");
   H->guard[i].enabled = on != 0;
   return SPR_OK;
 }
@@ -50,7 +51,8 @@ double spr_guard_value(const sprModel* m, sprData* d, int i) {
 
 sprStatus spr_event_set_tolerance(sprData* d, double tol) {
   sprHybrid* H = hyb(d);
-  if (!H || !(tol > 0) || !isfinite(tol)) return SPR_ERR_INVALID;
+  if (!H || !(tol > 0) || !isfinite(tol))
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_event_set_tolerance: %s", !H ? "data is NULL" : "tol must be finite and > 0 (s)");
   H->event_tol = tol;
   return SPR_OK;
 }
@@ -160,7 +162,7 @@ sprStatus spr_step_event(const sprModel* m, sprData* d, double h, sprEvent* ev) 
     ev->name = "";
   }
   sprHybrid* H = hyb(d);
-  if (!m || !H) return SPR_ERR_INVALID;
+  if (!m || !H) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_step_event: model or data is NULL");
   if (!(h > 0)) h = m->opt.timestep;
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
@@ -267,7 +269,7 @@ sprStatus spr_run_until(const sprModel* m, sprData* d, double t_end, sprEvent* e
     ev->guard = SPR_NONE;
     ev->name = "";
   }
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: model or data is NULL");
   const double h = m->opt.timestep;
   while (d->time < t_end) {
     double left = t_end - d->time;

@@ -19,9 +19,9 @@ void spr__err(char* err, size_t errsz, const char* fmt, ...) __attribute__((form
 // no object to hold it (a NULL argument), to the log as an error. Returns status.
 sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, ...)
     __attribute__((format(printf, 4, 5)));
-// spr__fail into a data's error buffer (d may be NULL)
-#define SPR__DFAIL(d, status, ...) \
-  spr__fail((d) ? (d)->error : NULL, (d) ? sizeof (d)->error : 0, status, __VA_ARGS__)
+// spr__fail into the error buffer of obj (a sprData* or sprSpec*; NULL: the log)
+#define SPR__FAIL(obj, status, ...) \
+  spr__fail((obj) ? (obj)->error : NULL, (obj) ? sizeof (obj)->error : 0, status, __VA_ARGS__)
 char* spr__strdup(const char* s);
 
 // ---------------------------------------------------------------- spec
@@ -190,12 +190,12 @@ typedef struct sprRates {
   X(kxdd, 4, nx) \
   X(ksd, 4, ns) \
   X(dyn_work, ndynwork, 1) /* spr_mass_matrix, spr_bias_forces, spr_inverse_dynamics */
+#define SPR__DATA_PRIV_ARRAYS(X) SPR__DATA_PRIV_STATE(X) SPR__DATA_PRIV_SCRATCH(X)
 
 struct sprDataPriv {
   sprBackend* be;
 #define SPR__X(name, rows, cols) double* name;
-  SPR__DATA_PRIV_STATE(SPR__X)
-  SPR__DATA_PRIV_SCRATCH(SPR__X)
+  SPR__DATA_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
   sprRates rates;          // from the last evaluation
   double quad[SPR_NQUAD];  // integrated ledger quantities (SPR__Q_*), J

@@ -33,7 +33,7 @@ static void fill_nan(double* v, int n) {
 }
 
 static sprStatus check_data(const char* fn, const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR__DFAIL(d, SPR_ERR_INVALID, "%s: %s is NULL", fn, !m ? "model" : "data");
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "%s: %s is NULL", fn, !m ? "model" : "data");
   return SPR_OK;
 }
 
@@ -42,7 +42,7 @@ static sprStatus check_body(const char* fn, const sprModel* m, sprData* d, int b
   sprStatus st = check_data(fn, m, d);
   if (st != SPR_OK) return st;
   if (body < 0 || body >= m->nbody)
-    return SPR__DFAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d)", fn, body,
+    return SPR__FAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d)", fn, body,
                       m->name, m->nbody - 1);
   return spr__ensure(m, d);
 }
@@ -62,7 +62,7 @@ sprStatus spr_body_pose(const sprModel* m, sprData* d, int body, double pos[3], 
 sprStatus spr_point_state(const sprModel* m, sprData* d, int body, const double local[3], double pos[3],
                           double vel[3]) {
   sprStatus st = check_body(__func__, m, d, body);
-  if (st == SPR_OK && !local) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: the local point is NULL", __func__);
+  if (st == SPR_OK && !local) st = SPR__FAIL(d, SPR_ERR_INVALID, "%s: the local point is NULL", __func__);
   if (st != SPR_OK) {
     fill_nan(pos, 3);
     fill_nan(vel, 3);
@@ -112,7 +112,7 @@ sprStatus spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]) 
 
 sprStatus spr_energy(const sprModel* m, sprData* d, sprEnergy* e) {
   sprStatus st = check_data(__func__, m, d);
-  if (st == SPR_OK && !e) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: the output is NULL", __func__);
+  if (st == SPR_OK && !e) st = SPR__FAIL(d, SPR_ERR_INVALID, "%s: the output is NULL", __func__);
   if (st == SPR_OK) st = spr__ensure(m, d);
   if (st != SPR_OK) {
     if (e) {
@@ -156,7 +156,7 @@ sprStatus spr_energy(const sprModel* m, sprData* d, sprEnergy* e) {
 sprStatus spr_ground_reaction(const sprModel* m, sprData* d, int body, double force[3], double cop[3]) {
   sprStatus st = check_data(__func__, m, d);
   if (st == SPR_OK && body != SPR_NONE && (body < 0 || body >= m->nbody))
-    st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d; SPR_NONE = all)",
+    st = SPR__FAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d; SPR_NONE = all)",
                     __func__, body, m->name, m->nbody - 1);
   if (st == SPR_OK) st = spr__ensure(m, d);
   if (st != SPR_OK) {
@@ -190,7 +190,7 @@ size_t spr__dyn_work_size(const sprModel* m) { return 3 * (size_t)m->nv + spr__r
 
 static sprStatus check_dyn(const char* fn, const sprModel* m, sprData* d, const void* in, const void* out) {
   sprStatus st = check_data(fn, m, d);
-  if (st == SPR_OK && (!in || !out)) st = SPR__DFAIL(d, SPR_ERR_INVALID, "%s: an input or output array is NULL", fn);
+  if (st == SPR_OK && (!in || !out)) st = SPR__FAIL(d, SPR_ERR_INVALID, "%s: an input or output array is NULL", fn);
   return st;
 }
 

@@ -104,7 +104,7 @@ static int root_coord(const sprSpec* s, const char* coord, int velocity) {
 }
 
 sprStatus spr_spec_set_initial(sprSpec* s, const char* coord, int velocity, double value) {
-  if (!s || !coord) return SPR_ERR_INVALID;
+  if (!s || !coord) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_initial: %s is NULL", !s ? "spec" : "coordinate name");
   if (!isfinite(value)) {
     snprintf(s->error, sizeof s->error, "initial %s of '%s' must be finite", velocity ? "velocity" : "position", coord);
     return SPR_ERR_INVALID;
@@ -157,9 +157,9 @@ static int finite_n(const double* v, int n) {
 }
 
 sprStatus spr_spec_set_name(sprSpec* s, const char* name) {
-  if (!s || !name) return SPR_ERR_INVALID;
+  if (!s || !name) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_name: %s is NULL", !s ? "spec" : "name");
   char* c = spr__strdup(name);
-  if (!c) return SPR_ERR_NOMEM;
+  if (!c) return SPR__FAIL(s, SPR_ERR_NOMEM, "spr_spec_set_name: out of memory");
   free(s->name);
   s->name = c;
   return SPR_OK;
@@ -289,7 +289,7 @@ int spr_spec_add_joint(sprSpec* s, const sprJointDef* def) {
 }
 
 sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user) {
-  if (!s) return SPR_ERR_INVALID;
+  if (!s) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_prescribed: spec is NULL");
   if (joint < 0 || joint >= s->njoint || s->joint[joint].type == SPR_JOINT_FIXED) {
     snprintf(s->error, sizeof s->error, "prescribed motion: joint %d does not exist or is fixed", joint);
     return SPR_ERR_INVALID;
@@ -300,7 +300,7 @@ sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* u
 }
 
 sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
-  if (!s || !def) return SPR_ERR_INVALID;
+  if (!s || !def) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_root: %s is NULL", !s ? "spec" : "definition");
   const char* nm = def->name && def->name[0] ? def->name : "root";
   if (spr_spec_find_joint(s, nm) != SPR_NONE) {
     snprintf(s->error, sizeof s->error, "root joint '%s': name used by another joint", nm);
@@ -327,7 +327,7 @@ sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
     }
   }
   char* c = spr__strdup(nm);
-  if (!c) return SPR_ERR_NOMEM;
+  if (!c) return SPR__FAIL(s, SPR_ERR_NOMEM, "root joint '%s': out of memory", nm);
   free((char*)s->root.name);
   s->root = *def;
   s->root.name = c;
@@ -335,7 +335,7 @@ sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
 }
 
 sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt) {
-  if (!s || !opt) return SPR_ERR_INVALID;
+  if (!s || !opt) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_options: %s is NULL", !s ? "spec" : "options");
   if (!isfinite(opt->timestep) || opt->timestep < 0) {
     snprintf(s->error, sizeof s->error, "time step must be positive and finite (got %g s; 0 = automatic)",
              opt->timestep);
@@ -389,7 +389,7 @@ sprContactDef* spr_spec_contact(sprSpec* s, int contact) {
 }
 
 sprStatus spr_spec_set_ground(sprSpec* s, const sprGroundDef* def) {
-  if (!s || !def) return SPR_ERR_INVALID;
+  if (!s || !def) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_ground: %s is NULL", !s ? "spec" : "definition");
   double n = v3_norm(def->normal);
   if (!finite_n(def->normal, 3) || !isfinite(def->height) || n < 1e-12) {
     snprintf(s->error, sizeof s->error, "ground: normal must be finite and non-zero, height finite");
@@ -442,7 +442,7 @@ int spr_spec_add_actuator(sprSpec* s, const char* plugin, const char* name, cons
 }
 
 sprStatus spr_spec_set_actuator_param(sprSpec* s, int act, const char* param, double value) {
-  if (!s) return SPR_ERR_INVALID;
+  if (!s) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_param: spec is NULL");
   if (act < 0 || act >= s->nact) {
     snprintf(s->error, sizeof s->error, "actuator %d does not exist", act);
     return SPR_ERR_INVALID;
@@ -477,7 +477,9 @@ double spr_spec_actuator_param(const sprSpec* s, int act, const char* param) {
 }
 
 sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values, int n) {
-  if (!s || act < 0 || act >= s->nact || n < 0 || (n > 0 && !values)) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact || n < 0 || (n > 0 && !values))
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_table: %s",
+                     !s ? "spec is NULL" : act < 0 || act >= s->nact ? "actuator id out of range" : "bad table (n < 0 or values NULL)");
   if (!finite_n(values, n)) {
     snprintf(s->error, sizeof s->error, "actuator '%s': table has a non-finite value", s->act[act].name);
     return SPR_ERR_INVALID;
@@ -485,7 +487,7 @@ sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values,
   double* t = NULL;
   if (n > 0) {
     t = malloc((size_t)n * sizeof(double));
-    if (!t) return SPR_ERR_NOMEM;
+    if (!t) return SPR__FAIL(s, SPR_ERR_NOMEM, "actuator '%s': out of memory for a table of %d", s->act[act].name, n);
     memcpy(t, values, (size_t)n * sizeof(double));
   }
   free(s->act[act].table);
@@ -495,14 +497,16 @@ sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values,
 }
 
 sprStatus spr_spec_set_actuator_reference(sprSpec* s, int act, sprReferenceFn fn, void* user) {
-  if (!s || act < 0 || act >= s->nact) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact)
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_reference: %s", !s ? "spec is NULL" : "actuator id out of range");
   s->act[act].ref = fn;
   s->act[act].ref_user = user;
   return SPR_OK;
 }
 
 sprStatus spr_spec_remove_actuator(sprSpec* s, int act) {
-  if (!s || act < 0 || act >= s->nact) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact)
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_remove_actuator: %s", !s ? "spec is NULL" : "actuator id out of range");
   free(s->act[act].name);
   free(s->act[act].param);
   free(s->act[act].table);

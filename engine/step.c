@@ -188,7 +188,7 @@ sprStatus spr__ensure(const sprModel* m, sprData* d) {
 }
 
 sprStatus spr_forward(const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_forward: model or data is NULL");
   return spr__ensure(m, d);
 }
 
@@ -335,7 +335,7 @@ static sprStatus step_rk4(const sprModel* m, sprData* d, double h) {
 }
 
 sprStatus spr_step(const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_step: model or data is NULL");
   return spr__step_h(m, d, m->opt.timestep);
 }
 

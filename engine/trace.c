@@ -88,7 +88,8 @@ static void put(sprTrace* t, double v, int* first) {
 }
 
 sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
-  if (!t || !m || !d || !t->f) return SPR_ERR_INVALID;
+  if (!t || !m || !d || !t->f)
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_trace_write: %s", !t || !t->f ? "the trace is NULL or closed" : "model or data is NULL");
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   int first = 1;

@@ -40,7 +40,7 @@ static int unit_allowed(const char* spec, const char* u) {
 }
 
 sprStatus spr_parse_quantity(const char* text, const char* si_unit, double* out, char* err, size_t errsz) {
-  if (!text || !out) return SPR_ERR_INVALID;
+  if (!text || !out) return spr__fail(err, errsz, SPR_ERR_INVALID, "spr_parse_quantity: text or output is NULL");
   while (isspace((unsigned char)*text)) text++;
   char* end = NULL;
   double v = strtod(text, &end);

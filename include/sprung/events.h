@@ -65,7 +65,8 @@ typedef struct sprEvent {
 
 /// Register a guard on d (name is copied, at most 31 characters, may be NULL). Returns its id or
 /// SPR_NONE if d already holds SPR_MAX_GUARDS guards or fn is NULL. Guards stay registered
-/// through spr_data_reset; spr_data_copy copies them.
+/// through spr_data_reset; spr_data_copy copies them. user is kept, not copied: it must stay valid
+/// while the guard is registered on d or on a copy of d.
 SPR_API int spr_guard_add(sprData* d, const char* name, sprGuardFn fn, void* user, sprCrossing direction);
 /// Enable (on = 1) or disable (0) a guard. A disabled guard is not evaluated.
 SPR_API sprStatus spr_guard_enable(sprData* d, int guard, int on);

@@ -4,6 +4,13 @@
  * validates it and produces an immutable sprModel; the spec may then be edited and compiled
  * again (sweeps), or freed. Definitions passed to spr_spec_add_* are copied, never retained.
  *
+ * Lifetimes of what a spec keeps. Copied (the caller's memory may go at once): every name, every
+ * definition struct, option and ground set, and actuator tables. Kept by reference, and copied
+ * into every model compiled from the spec: the user pointers of spr_spec_set_prescribed and
+ * spr_spec_set_actuator_reference (and their functions, which must stay loaded), which must stay
+ * valid until the last of the spec and those models, and of the data made from them, is freed;
+ * and the actuator plugins the instances name (see spr_plugin_register).
+ *
  * Frames follow URDF: a joint's frame is placed in its parent body's frame by (pos, rpy);
  * the child body's frame coincides with the joint frame at q = 0 and moves with the joint.
  * World: z up, gravity along -z by default, x forward, pitch about +y.
@@ -131,6 +138,8 @@ typedef void (*sprMotionFn)(double t, void* user, double* q, double* qd, double*
 /// Prescribe a 1-DOF joint's motion (hybrid dynamics, as a simulator's "motion input"): the joint
 /// follows fn exactly and the generalized force that realises it is computed each evaluation
 /// (sprData.qfrc_prescribed), while every other coordinate moves under the forces. NULL clears.
+/// fn and user are kept, not copied: both must outlive the spec and every model compiled from it
+/// (fn is called with user at every evaluation of the data of those models).
 SPR_API sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user);
 
 /// Message of the last failed spr_spec_* call ("" if none).

@@ -4,7 +4,8 @@
  * seen: sprung's, Bullet's (shared libraries, operator new) and the C library's. After the first
  * step, thousands of spr_step calls through a drop (flight, touchdown, stick-slip transitions,
  * rebound) must allocate nothing: the b-SEA robot with contacts, the stiff robot whose armature
- * takes the backend's inverse-mass columns, and BioBiped1's tendons, with both integrators.
+ * takes the backend's inverse-mass columns, and BioBiped1's tendons, with both integrators; and
+ * so must a controller calling the mass matrix, bias forces and inverse dynamics every step.
  * Under the sanitizers (which own malloc themselves) the test is skipped. */
 #include <stdlib.h>
 
@@ -117,6 +118,60 @@ static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
   spr_model_free(m);
 }
 
+// A controller that calls the rigid-body dynamics queries every step (mass matrix, bias forces,
+// inverse dynamics at the accelerations of the last evaluation) allocates nothing either. Their
+// buffers are the controller's, allocated before the loop. Each step also checks the identity
+// tau = M qdd + b that ties the three together.
+static void run_dynamics_queries(sprBioBipedVariant v, int nsteps) {
+  char err[512];
+  sprSpec* s = spr_spec_new();
+  sprBioBipedParams p = spr_biobiped_default(v);
+  p.height = 0.05;
+  if (spr_biobiped_build(s, &p, NULL, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  fx_set_dt(s, 1e-4, SPR_INTEGRATOR_EULER);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  const int nv = m->nv;
+  double* M = malloc((size_t)nv * nv * sizeof(double));
+  double* b = malloc((size_t)nv * sizeof(double));
+  double* tau = malloc((size_t)nv * sizeof(double));
+  assert_true(M && b && tau);
+  assert_int_equal(spr_step(m, d), SPR_OK);
+  double worst = 0;
+  int ok = 1;
+  count_start();
+  for (int k = 0; k < nsteps && ok; k++) {
+    ok = spr_step(m, d) == SPR_OK && spr_mass_matrix(m, d, M) == SPR_OK && spr_bias_forces(m, d, b) == SPR_OK &&
+         spr_inverse_dynamics(m, d, d->qdd, tau) == SPR_OK;
+    for (int i = 0; i < nv && ok; i++) {
+      double r = b[i];
+      for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
+      worst = fmax(worst, fabs(r - tau[i]) / (1.0 + fabs(tau[i])));
+    }
+  }
+  count_stop();
+  long allocs = g_allocs, frees = g_frees;
+  assert_true(ok);
+  assert_true(worst < 1e-9); // the same recursion three ways: round-off only
+  if (allocs || frees)
+    fail_msg("%s robot: %ld allocations and %ld frees in %d steps with the dynamics queries",
+             spr_biobiped_variant_name(v), allocs, frees, nsteps);
+  print_message("%s robot: 0 allocations in %d steps, each with spr_mass_matrix, spr_bias_forces and "
+                "spr_inverse_dynamics (%d DOF; |M qdd + b - tau| / (1 + |tau|) <= %.2g)\n",
+                spr_biobiped_variant_name(v), nsteps, nv, worst);
+  free(M);
+  free(b);
+  free(tau);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_dynamics_queries_each_step(void** state) {
+  (void)state;
+  run_dynamics_queries(SPR_BIOBIPED_STIFF, 2000);
+}
+
 static void test_step_loop_bsea(void** state) {
   (void)state;
   run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_EULER, 5000);
@@ -140,6 +195,7 @@ int main(void) {
       cmocka_unit_test(test_step_loop_bsea),
       cmocka_unit_test(test_step_loop_stiff_armature),
       cmocka_unit_test(test_step_loop_tendons),
+      cmocka_unit_test(test_dynamics_queries_each_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

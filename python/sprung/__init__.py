@@ -502,10 +502,15 @@ class Data:
         _check(lib.spr_data_reset(self.model._ptr(), self._ptr()), "reset")
         return self
 
+    def _query(self, status, what):
+        # a failed query says why in d->error (its outputs are NaN)
+        if status != lib.SPR_OK:
+            raise Error("%s: %s" % (what, _str(self._ptr().error) or "failed"))
+
     def energy(self):
         """The energy ledger (dict of J values, see sprEnergy)."""
         e = ffi.new("sprEnergy*")
-        lib.spr_energy(self.model._ptr(), self._ptr(), e)
+        self._query(lib.spr_energy(self.model._ptr(), self._ptr(), e), "energy")
         return {f: getattr(e, f) for f, _ in ffi.typeof("sprEnergy").fields}
 
     def body_pose(self, body):
@@ -514,22 +519,20 @@ class Data:
         if not 0 <= b < self.model.nbody:
             raise Error("body id %d out of range (0..%d)" % (b, self.model.nbody - 1))
         pos, rot = ffi.new("double[3]"), ffi.new("double[9]")
-        r = lib.spr_body_pose(self.model._ptr(), self._ptr(), b, pos, rot)
-        if r is not None and r != lib.SPR_OK:
-            raise Error("body_pose: %s" % (_str(self._ptr().error) or "failed"))
+        self._query(lib.spr_body_pose(self.model._ptr(), self._ptr(), b, pos, rot), "body_pose")
         return np.array(list(pos)), np.array(list(rot)).reshape(3, 3)
 
     def com(self):
         """Centre of mass (m) and its velocity (m/s)."""
         c, v = ffi.new("double[3]"), ffi.new("double[3]")
-        lib.spr_com(self.model._ptr(), self._ptr(), c, v)
+        self._query(lib.spr_com(self.model._ptr(), self._ptr(), c, v), "com")
         return np.array(list(c)), np.array(list(v))
 
     def ground_reaction(self, body=None):
         """Ground reaction force (N, world) on one body or all, and its centre of pressure (m)."""
         b = -1 if body is None else (self.model.body_id(body) if isinstance(body, str) else int(body))
         f, c = ffi.new("double[3]"), ffi.new("double[3]")
-        lib.spr_ground_reaction(self.model._ptr(), self._ptr(), b, f, c)
+        self._query(lib.spr_ground_reaction(self.model._ptr(), self._ptr(), b, f, c), "ground_reaction")
         return np.array(list(f)), np.array(list(c))
 
     def mass_matrix(self):

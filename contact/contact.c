@@ -123,7 +123,8 @@ sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t 
 }
 
 sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const char* value, char* err, size_t errsz) {
-  if (!p || !key || !value) return SPR_ERR_INVALID;
+  if (!p || !key || !value)
+    return spr__fail(err, errsz, SPR_ERR_INVALID, "spr_contact_params_set: %s is NULL", !p ? "params" : !key ? "key" : "value");
   if (strcmp(key, "normal") == 0) {
     if (strcmp(value, "kelvin_voigt") == 0) p->normal = SPR_NORMAL_KELVIN_VOIGT;
     else if (strcmp(value, "hunt_crossley") == 0) p->normal = SPR_NORMAL_HUNT_CROSSLEY;

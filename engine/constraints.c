@@ -519,7 +519,12 @@ sprStatus spr_constraint_impulse(const sprData* d, int c, double impulse[3]) {
 void spr_constraint_drift(const sprModel* m, sprData* d, double* pos, double* vel) {
   double ep = 0, ev = 0;
   sprHybrid* H = hyb(d);
-  if (m && H && H->ncon && spr__ensure(m, d) == SPR_OK) {
+  if (!m || !H) {
+    SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_drift: model or data is NULL");
+    ep = ev = NAN;
+  } else if (H->ncon && spr__ensure(m, d) != SPR_OK) {
+    ep = ev = NAN; // the evaluation's message is in d->error
+  } else if (H->ncon) {
     const int nr = build_rows(m, d, H);
     for (int r = 0; r < nr; r++) {
       if (isfinite(H->perr[r])) ep = fmax(ep, fabs(H->perr[r]));

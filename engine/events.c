@@ -45,7 +45,11 @@ void spr_guard_clear(sprData* d) {
 
 double spr_guard_value(const sprModel* m, sprData* d, int i) {
   sprHybrid* H = hyb(d);
-  if (!m || !H || i < 0 || i >= SPR_MAX_GUARDS || !H->guard[i].used || spr__ensure(m, d) != SPR_OK) return NAN;
+  if (!m || !H || i < 0 || i >= SPR_MAX_GUARDS || !H->guard[i].used) {
+    SPR__FAIL(d, SPR_ERR_INVALID, "spr_guard_value: %s", !m || !H ? "model or data is NULL" : "no guard has this id");
+    return NAN;
+  }
+  if (spr__ensure(m, d) != SPR_OK) return NAN; // the evaluation's message is in d->error
   return H->guard[i].fn(m, d, H->guard[i].user);
 }
 

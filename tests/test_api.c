@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "sprung/events.h"
 
 static char g_log[512];
 static int g_nlog;
@@ -79,6 +80,9 @@ static void test_bad_body_id(void** state) {
   d->error[0] = 0;
   assert_int_equal(spr_actuator_stiffness(m, d, 0, K), SPR_ERR_INVALID); // the block has no actuator
   assert_contains(d->error, "actuator id 0 is out of range");
+  d->error[0] = 0;
+  assert_true(isnan(spr_guard_value(m, d, 3))); // no guard was added
+  assert_contains(d->error, "spr_guard_value: no guard has this id");
   // a valid id still works after the errors
   double pos[3];
   assert_int_equal(spr_body_pose(m, d, 0, pos, NULL), SPR_OK);

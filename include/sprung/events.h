@@ -72,7 +72,7 @@ SPR_API int spr_guard_add(sprData* d, const char* name, sprGuardFn fn, void* use
 SPR_API sprStatus spr_guard_enable(sprData* d, int guard, int on);
 /// Remove every guard.
 SPR_API void spr_guard_clear(sprData* d);
-/// Current value of a guard (NAN if the id is not a guard).
+/// Current value of a guard (NAN, with the reason in d->error, if the id is not a guard).
 SPR_API double spr_guard_value(const sprModel* m, sprData* d, int guard);
 /// Event-time tolerance, s (default SPR_EVENT_TOL; must be > 0).
 SPR_API sprStatus spr_event_set_tolerance(sprData* d, double tol);
@@ -127,7 +127,8 @@ SPR_API sprStatus spr_constraint_force(const sprModel* m, sprData* d, int constr
 /// Generalized constraint force J^T lambda of all constraints at the current state (nv).
 SPR_API sprStatus spr_constraint_qfrc(const sprModel* m, sprData* d, double* qfrc);
 /// Drift at the current state: the largest position error of a holonomic row (m) and the largest
-/// velocity error of any row (m/s). Either may be NULL.
+/// velocity error of any row (m/s). Either may be NULL. NaN (reason in d->error, or the log) if
+/// the model or data is NULL or the evaluation failed.
 SPR_API void spr_constraint_drift(const sprModel* m, sprData* d, double* pos, double* vel);
 /// Project the state back onto the constraints: positions by Gauss-Newton with the M-weighted
 /// least correction until the position error is below tol (m) or maxit iterations, then the

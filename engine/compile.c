@@ -105,7 +105,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   const int nbody = nb, njoint = nb, ncontact = s->ncontact, nact = s->nact;
   const sprRootInfo* rootinfo = &spr__root_info[s->root.type];
   int nq = rootinfo->nq, nv = rootinfo->nv, nparam = 0;
-  for (int j = 0; j < s->njoint; j++) nq += s->joint[j].type != SPR_JOINT_FIXED;
+  for (int i = 1; i < nb; i++) nq += s->joint[parent_joint[order[i]]].type != SPR_JOINT_FIXED; // 1 each
   nv += nq - rootinfo->nq;
   for (int a = 0; a < nact; a++) nparam += s->act[a].plugin->nparam;
   priv->npresc = 0;

@@ -62,10 +62,11 @@ void jt_num(JText* j, double v) {
 }
 
 void jt_array(JText* j, const char* key, const double* v, int n) {
+  // the series are long: %.17g (always reads back) in one call, not the shortest text
   jt_put(j, "\"%s\":[", key);
   for (int i = 0; i < n; i++) {
-    if (i) jt_put(j, ",");
-    jt_num(j, v[i]);
+    if (isfinite(v[i])) jt_put(j, i ? ",%.17g" : "%.17g", v[i]);
+    else jt_put(j, i ? ",null" : "null");
   }
   jt_put(j, "]");
 }

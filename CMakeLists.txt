@@ -41,6 +41,12 @@ if(NOT BULLET_FOUND)
   message(FATAL_ERROR "sprung needs Bullet built in double precision (pkg-config bullet-float64): "
                       "install the Debian package libbullet-dev (scripts/deps installs everything)")
 endif()
+# ODE's collision library finds contacts for shaped geoms and terrain (contact/geom.c); its
+# dynamics is never used
+pkg_check_modules(ODE IMPORTED_TARGET ode)
+if(NOT ODE_FOUND)
+  message(FATAL_ERROR "sprung needs ODE's collision library (pkg-config ode): install libode-dev")
+endif()
 pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
 if(NOT LIBXML2_FOUND)
   message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
@@ -99,7 +105,7 @@ target_include_directories(sprung_obj
   PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
-target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2)
+target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
 add_library(sprung SHARED $<TARGET_OBJECTS:sprung_obj>)
@@ -107,14 +113,14 @@ add_library(sprung::sprung ALIAS sprung)
 target_include_directories(sprung PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
 set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
                                         EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
                                                 ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m Threads::Threads)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)

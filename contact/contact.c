@@ -191,14 +191,98 @@ static void tangential(double* o, const double* v, const double* n) {
   o[2] = v[2] - vn * n[2];
 }
 
-void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
+// The force laws of one contact (shared by the plane fast path and the geometry module, so the
+// two give identical results): penetration depth > 0, unit normal n (towards the body), pc the
+// body's material point at the contact and v its velocity relative to the other side. Mode and
+// anchor are read, and written when update_modes (stick-slip) or always (the memoryless laws).
+void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
+                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
+                      double* fn_out) {
+  double t[3], vt[3];
+  const double vn = v3_dot(v, n);
+  tangential(vt, v, n);
+  const double vts = v3_norm(vt);
+
+  // normal force, clamped so the ground never pulls
+  const double dd = -vn;
+  const int hc = p->normal == SPR_NORMAL_HUNT_CROSSLEY;
+  const double dn = hc && p->n != 1.0 ? pow(depth, p->n) : depth;
+  const double kel = p->k * dn;
+  double damp;
+  if (hc)
+    damp = p->c * dn * dd;
+  else
+    damp = p->c * (p->damp_compression_only && dd < 0 ? 0.0 : dd);
+  double fn = kel + damp;
+  if (fn < 0) fn = 0;
+  // stored energy: integral of k d^n, i.e. k d^(n+1) / (n+1)
+  r->E_ground += hc && p->n != 1.0 ? p->k * dn * depth / (p->n + 1) : 0.5 * p->k * depth * depth;
+  r->D_ground += (fn - kel) * dd;
+  v3_scale(F, n, fn);
+  *fn_out = fn;
+
+  // friction
+  double ft[3] = {0, 0, 0};
+  switch (p->friction) {
+    case SPR_FRICTION_NONE:
+      *mode_io = SPR_CONTACT_SLIP;
+      break;
+    case SPR_FRICTION_STICK_SLIP: {
+      int mode = *mode_io;
+      if (update_modes) {
+        if (mode == SPR_CONTACT_NONE || (mode == SPR_CONTACT_SLIP && vts < p->v_trans)) {
+          mode = vts < p->v_trans ? SPR_CONTACT_STICK : SPR_CONTACT_SLIP;
+          if (mode == SPR_CONTACT_STICK) v3_copy(anchor, pc);
+        }
+      } else if (mode == SPR_CONTACT_NONE) {
+        // a contact found between transitions slides until the step's end decides
+        mode = SPR_CONTACT_SLIP;
+      }
+      double off[3] = {0, 0, 0};
+      if (mode == SPR_CONTACT_STICK) {
+        v3_sub(t, pc, anchor);
+        tangential(off, t, n);
+        for (int k = 0; k < 3; k++) ft[k] = -p->k_t * off[k] - p->d_t * vt[k];
+        if (update_modes && v3_norm(ft) > p->mu_s * fn) {
+          // break away: the stored stiction energy is lost
+          *quad_ground += 0.5 * p->k_t * v3_dot(off, off);
+          mode = SPR_CONTACT_SLIP;
+        }
+      }
+      if (mode == SPR_CONTACT_STICK) {
+        r->E_ground += 0.5 * p->k_t * v3_dot(off, off);
+        r->D_ground += p->d_t * vts * vts;
+      } else if (vts > 0) {
+        v3_scale(ft, vt, -p->mu_k * fn / vts);
+        r->D_ground += p->mu_k * fn * vts;
+      } else {
+        v3_set(ft, 0, 0, 0);
+      }
+      if (update_modes) *mode_io = mode;
+      break;
+    }
+    case SPR_FRICTION_CONTINUOUS:
+    case SPR_FRICTION_COULOMB: {
+      double mu = p->friction == SPR_FRICTION_CONTINUOUS ? mu_continuous(p, vts) : p->mu_k * tanh(vts / p->v_trans);
+      if (vts > 0) v3_scale(ft, vt, -mu * fn / vts);
+      r->D_ground += mu * fn * vts;
+      *mode_io = vts < p->v_trans ? SPR_CONTACT_STICK : SPR_CONTACT_SLIP;
+      break;
+    }
+  }
+  v3_add(F, F, ft);
+}
+
+int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
+  // a geometry model: every element and geom goes through ODE's collision (contact/geom.c)
+  if (m->priv->geom) return spr__geom_compute(m, d, r, update_modes);
   const double* n = m->ground.normal;
   const double h = m->ground.height;
   for (int c = 0; c < m->ncontact; c++) {
     const sprContactParams* p = &m->con_params[c];
     const int b = m->con_body[c];
     const double* R = d->body_xrot + 9 * b;
-    double centre[3], pc[3], arm[3], v[3], t[3], vt[3];
+    double centre[3], pc[3], arm[3], v[3], t[3];
     m3_mulv(t, R, m->con_pos + 3 * c);
     v3_add(centre, d->body_xpos + 3 * b, t);
     const double rad = m->con_radius[c];
@@ -231,78 +315,8 @@ void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update
     v3_sub(arm, pc, d->body_xcom + 3 * b);
     v3_cross(t, d->body_omega + 3 * b, arm);
     v3_add(v, d->body_vcom + 3 * b, t);
-    const double vn = v3_dot(v, n);
-    tangential(vt, v, n);
-    const double vts = v3_norm(vt);
-
-    // normal force, clamped so the ground never pulls
-    const double dd = -vn;
-    const int hc = p->normal == SPR_NORMAL_HUNT_CROSSLEY;
-    const double dn = hc && p->n != 1.0 ? pow(depth, p->n) : depth;
-    const double kel = p->k * dn;
-    double damp;
-    if (hc)
-      damp = p->c * dn * dd;
-    else
-      damp = p->c * (p->damp_compression_only && dd < 0 ? 0.0 : dd);
-    double fn = kel + damp;
-    if (fn < 0) fn = 0;
-    // stored energy: integral of k d^n, i.e. k d^(n+1) / (n+1)
-    r->E_ground += hc && p->n != 1.0 ? p->k * dn * depth / (p->n + 1) : 0.5 * p->k * depth * depth;
-    r->D_ground += (fn - kel) * dd;
-    v3_scale(F, n, fn);
-    d->con_fn[c] = fn;
-
-    // friction
-    double ft[3] = {0, 0, 0};
-    switch (p->friction) {
-      case SPR_FRICTION_NONE:
-        d->con_mode[c] = SPR_CONTACT_SLIP;
-        break;
-      case SPR_FRICTION_STICK_SLIP: {
-        int mode = d->con_mode[c];
-        if (update_modes) {
-          if (mode == SPR_CONTACT_NONE || (mode == SPR_CONTACT_SLIP && vts < p->v_trans)) {
-            mode = vts < p->v_trans ? SPR_CONTACT_STICK : SPR_CONTACT_SLIP;
-            if (mode == SPR_CONTACT_STICK) v3_copy(anchor, pc);
-          }
-        } else if (mode == SPR_CONTACT_NONE) {
-          // a contact found between transitions slides until the step's end decides
-          mode = SPR_CONTACT_SLIP;
-        }
-        double off[3] = {0, 0, 0};
-        if (mode == SPR_CONTACT_STICK) {
-          v3_sub(t, pc, anchor);
-          tangential(off, t, n);
-          for (int k = 0; k < 3; k++) ft[k] = -p->k_t * off[k] - p->d_t * vt[k];
-          if (update_modes && v3_norm(ft) > p->mu_s * fn) {
-            // break away: the stored stiction energy is lost
-            d->priv->quad[QUAD_D_GROUND] += 0.5 * p->k_t * v3_dot(off, off);
-            mode = SPR_CONTACT_SLIP;
-          }
-        }
-        if (mode == SPR_CONTACT_STICK) {
-          r->E_ground += 0.5 * p->k_t * v3_dot(off, off);
-          r->D_ground += p->d_t * vts * vts;
-        } else if (vts > 0) {
-          v3_scale(ft, vt, -p->mu_k * fn / vts);
-          r->D_ground += p->mu_k * fn * vts;
-        } else {
-          v3_set(ft, 0, 0, 0);
-        }
-        if (update_modes) d->con_mode[c] = mode;
-        break;
-      }
-      case SPR_FRICTION_CONTINUOUS:
-      case SPR_FRICTION_COULOMB: {
-        double mu = p->friction == SPR_FRICTION_CONTINUOUS ? mu_continuous(p, vts) : p->mu_k * tanh(vts / p->v_trans);
-        if (vts > 0) v3_scale(ft, vt, -mu * fn / vts);
-        r->D_ground += mu * fn * vts;
-        d->con_mode[c] = vts < p->v_trans ? SPR_CONTACT_STICK : SPR_CONTACT_SLIP;
-        break;
-      }
-    }
-    v3_add(F, F, ft);
+    spr__contact_law(p, depth, n, pc, v, &d->con_mode[c], anchor, update_modes, r, &d->priv->quad[QUAD_D_GROUND], F,
+                     &d->con_fn[c]);
 
     // apply at the contact point: force at the COM plus its moment
     double* w = d->priv->xfrc + 6 * b;
@@ -310,26 +324,32 @@ void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update
     v3_cross(t, arm, F);
     v3_add(w + 3, w + 3, t);
   }
+  return 0;
+}
+
+// fastest vibration of one contact's laws on a body of the given mass, rad/s
+double spr__contact_law_frequency(const sprContactParams* p, double mass) {
+  // linearised normal stiffness at a millimetre of penetration for Hunt-Crossley n > 1
+  double k = p->normal == SPR_NORMAL_HUNT_CROSSLEY && p->n > 1 ? p->k * p->n * pow(1e-3, p->n - 1) : p->k;
+  double w = sqrt(k / mass);
+  if (p->normal == SPR_NORMAL_KELVIN_VOIGT && 0.5 * p->c / mass > w) w = 0.5 * p->c / mass;
+  if (p->friction == SPR_FRICTION_STICK_SLIP) {
+    double wt = sqrt(p->k_t / mass);
+    if (0.5 * p->d_t / mass > wt) wt = 0.5 * p->d_t / mass;
+    if (wt > w) w = wt;
+  }
+  return w;
 }
 
 double spr__contact_max_frequency(const sprModel* m, const char** which) {
   double wmax = 0;
   for (int c = 0; c < m->ncontact; c++) {
-    const sprContactParams* p = &m->con_params[c];
-    double mass = m->body_mass[m->con_body[c]];
-    // linearised normal stiffness at a millimetre of penetration for Hunt-Crossley n > 1
-    double k = p->normal == SPR_NORMAL_HUNT_CROSSLEY && p->n > 1 ? p->k * p->n * pow(1e-3, p->n - 1) : p->k;
-    double w = sqrt(k / mass);
-    if (p->normal == SPR_NORMAL_KELVIN_VOIGT && 0.5 * p->c / mass > w) w = 0.5 * p->c / mass;
-    if (p->friction == SPR_FRICTION_STICK_SLIP) {
-      double wt = sqrt(p->k_t / mass);
-      if (0.5 * p->d_t / mass > wt) wt = 0.5 * p->d_t / mass;
-      if (wt > w) w = wt;
-    }
+    double w = spr__contact_law_frequency(&m->con_params[c], m->body_mass[m->con_body[c]]);
     if (w > wmax) {
       wmax = w;
       if (which) *which = m->con_name[c];
     }
   }
+  if (m->priv->geom) spr__geom_max_frequency(m, &wmax, which);
   return wmax;
 }

@@ -24,6 +24,7 @@ static const char* intern(sprArena* a, const char* s) {
 void spr_model_free(sprModel* m) {
   if (!m) return;
   if (m->priv) {
+    spr__geom_model_free(m->priv->geom);
     spr__arena_free(&m->priv->arena);
     free(m->priv);
   }
@@ -246,6 +247,8 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     con_params[c] = cd->params;
   }
   m->ground = s->ground;
+  // link geoms and terrain (contact/geom.c); the message names the geom or file
+  if (spr__geom_compile(s, m, newidx, err, errsz)) goto fail;
 
   // ---- actuators: resolve parameters, check them, lay out internal states, add armature
   int na = s->nact, nparam = 0, nx = 0, ns = 0;

@@ -46,6 +46,7 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
+  struct sprGeomSpec* geom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
   char error[512];
 };
 
@@ -104,6 +105,7 @@ struct sprModelPriv {
   sprMotionFn* presc_fn;     // (npresc)
   void** presc_user;         // (npresc)
   int nstamp;                // doubles in the state stamp
+  struct sprGeomModel* geom; // the geometry module (contact/geom.c); NULL = the plane fast path
   char timestep_reason[256];
 };
 
@@ -143,15 +145,33 @@ struct sprDataPriv {
   int valid;
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
+  struct sprGeomData* geom; // ODE geoms and the contact buffers (contact/geom.c), if the model has one
 };
 
 // ---------------------------------------------------------------- modules called by the step
 
 // joint springs, dampers and limits (engine/passive.c)
 void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r);
-// contact forces (contact/contact.c); update_modes applies the stick-slip transitions
-void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+// contact forces (contact/contact.c); update_modes applies the stick-slip transitions. 0, or -1
+// with d->error set (a contact buffer overflow)
+int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
 void spr__contact_reset(const sprModel* m, sprData* d);
+// the force laws of one contact, shared by the plane fast path and the geometry module
+void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
+                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
+                      double* fn_out);
+double spr__contact_law_frequency(const sprContactParams* p, double mass);
+
+// the geometry module (contact/geom.c): ODE finds contacts, the laws above push
+void spr__geom_spec_free(struct sprGeomSpec* g);
+int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
+void spr__geom_model_free(struct sprGeomModel* g);
+struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz);
+void spr__geom_data_free(struct sprGeomData* g);
+void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g);
+void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src);
+int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which);
 // actuator instances (engine/actuators.c)
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);

@@ -157,6 +157,15 @@ void spr_ground_reaction(const sprModel* m, const sprData* d, int body, double f
     v3_addscl(P, d->con_point + 3 * c, d->con_fn[c]);
     fn += d->con_fn[c];
   }
+  // the link geoms' terrain contacts (the elements' are in con_force already; self-contacts are internal)
+  for (int i = 0, n = spr_geom_contact_count(m, d); i < n; i++) {
+    sprGeomContact gc;
+    spr_geom_contact(m, d, i, &gc);
+    if (gc.geom < 0 || gc.self || (body != SPR_NONE && gc.body != body)) continue;
+    v3_add(F, F, gc.force);
+    v3_addscl(P, gc.pos, gc.fn);
+    fn += gc.fn;
+  }
   if (force) v3_copy(force, F);
   if (cop) {
     if (fn > 0)

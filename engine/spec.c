@@ -76,6 +76,7 @@ void spr_spec_free(sprSpec* s) {
   free(s->presc_fn);
   free(s->presc_user);
   free(s->contact);
+  spr__geom_spec_free(s->geom);
   free(s->act);
   free((char*)s->root.name);
   free(s->name);

@@ -143,7 +143,10 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   memset(d->qfrc_actuator, 0, (size_t)nv * sizeof(double));
 
   spr__passive_compute(m, d, &r);
-  spr__contact_compute(m, d, &r, update_modes);
+  if (spr__contact_compute(m, d, &r, update_modes)) { // the message is in d->error
+    p->valid = 0;
+    return SPR_ERR_INVALID;
+  }
   spr__actuators_compute(m, d, &r);
 
   // applied inputs (force and torque given about the body origin) and gravity

@@ -1,0 +1,388 @@
+/* sprung — contact/terrain.c: reading terrain: the terrain file, height-field CSV grids, mesh
+ * files (through the mesh loader) and the checks that refuse holes, NaNs and non-manifold meshes.
+ *
+ * Terrain file (`sprung ... --terrain FILE`, spr_spec_load_terrain): one element per line,
+ *     TYPE key=value key=value ...        # comment
+ * TYPE is plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, or `none` (drop the
+ * default ground plane). Keys are those of <sprung:ground> (spr_terrain_def_set); vectors are
+ * written with commas (xyz=0.2,0,0.015); numbers may carry units (height=3cm, slope=20deg);
+ * relative file names are taken from the terrain file's directory. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "geom_priv.h"
+#include "mathx.h"
+#include "sprung/units.h"
+#if __has_include("sprung/mesh.h")
+#include "sprung/mesh.h"
+#define SPRUNG_HAVE_MESH_LOADER 1
+#endif
+
+// ---------------------------------------------------------------- height fields
+
+int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, char* err, size_t errsz) {
+  FILE* f = fopen(path, "r");
+  if (!f) {
+    spr__err(err, errsz, "height field '%s': cannot open: %s", path, strerror(errno));
+    return -1;
+  }
+  int cap = 1024, n = 0, nx = -1, ny = 0, line = 0;
+  double* h = malloc((size_t)cap * sizeof(double));
+  char buf[65536];
+  int rc = -1;
+  if (!h) {
+    spr__err(err, errsz, "out of memory");
+    goto done;
+  }
+  while (fgets(buf, sizeof buf, f)) {
+    line++;
+    size_t len = strlen(buf);
+    if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
+      spr__err(err, errsz, "%s:%d: line too long (over %zu characters)", path, line, sizeof buf - 2);
+      goto done;
+    }
+    char* p = buf;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '#' || *p == '\n' || *p == '\r' || *p == 0) continue; // comments and blank lines
+    int col = 0;
+    for (;;) {
+      while (*p == ' ' || *p == '\t') p++;
+      char* end;
+      double v = strtod(p, &end);
+      if (end == p) {
+        spr__err(err, errsz, "%s:%d: column %d: %s (a hole in the height field)", path, line, col + 1,
+                 *p == ',' || *p == '\n' || *p == '\r' || *p == 0 ? "empty cell" : "not a number");
+        goto done;
+      }
+      if (!isfinite(v)) {
+        spr__err(err, errsz, "%s:%d: column %d: height is %g (a hole in the height field: every cell needs a finite height)",
+                 path, line, col + 1, v);
+        goto done;
+      }
+      if (n == cap) {
+        double* nh = realloc(h, (size_t)(cap *= 2) * sizeof(double));
+        if (!nh) {
+          spr__err(err, errsz, "out of memory");
+          goto done;
+        }
+        h = nh;
+      }
+      h[n++] = v;
+      col++;
+      p = end;
+      while (*p == ' ' || *p == '\t') p++;
+      if (*p == ',') {
+        p++;
+        continue;
+      }
+      if (*p == '\n' || *p == '\r' || *p == 0) break;
+      spr__err(err, errsz, "%s:%d: column %d: unexpected '%c' (cells are separated by commas)", path, line, col + 1, *p);
+      goto done;
+    }
+    if (nx < 0) nx = col;
+    if (col != nx) {
+      spr__err(err, errsz, "%s:%d: row has %d cells, the first row %d (ragged rows leave holes)", path, line, col, nx);
+      goto done;
+    }
+    ny++;
+  }
+  if (ferror(f)) {
+    spr__err(err, errsz, "height field '%s': read error", path);
+    goto done;
+  }
+  if (nx < 2 || ny < 2) {
+    spr__err(err, errsz, "height field '%s': needs at least 2 x 2 heights (got %d rows of %d)", path, ny, nx < 0 ? 0 : nx);
+    goto done;
+  }
+  *out = h;
+  *onx = nx;
+  *ony = ny;
+  h = NULL;
+  rc = 0;
+done:
+  free(h);
+  fclose(f);
+  return rc;
+}
+
+// ---------------------------------------------------------------- meshes
+
+typedef struct {
+  int a, b;   // a < b
+  int fwd;    // 1 if the triangle runs a -> b
+  int tri;
+} Edge;
+
+static int edge_cmp(const void* x, const void* y) {
+  const Edge *e = x, *f = y;
+  if (e->a != f->a) return e->a < f->a ? -1 : 1;
+  if (e->b != f->b) return e->b < f->b ? -1 : 1;
+  return e->tri < f->tri ? -1 : e->tri > f->tri;
+}
+
+int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err, size_t errsz) {
+  for (int i = 0; i < nvert; i++)
+    if (!v3_finite(vert + 3 * i)) {
+      spr__err(err, errsz, "%s: vertex %d is not finite", what, i);
+      return -1;
+    }
+  double lo[3], hi[3];
+  v3_copy(lo, vert);
+  v3_copy(hi, vert);
+  for (int i = 1; i < nvert; i++)
+    for (int k = 0; k < 3; k++) {
+      lo[k] = fmin(lo[k], vert[3 * i + k]);
+      hi[k] = fmax(hi[k], vert[3 * i + k]);
+    }
+  double ext = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+  Edge* e = malloc((size_t)3 * ntri * sizeof(Edge) + 1);
+  if (!e) {
+    spr__err(err, errsz, "out of memory");
+    return -1;
+  }
+  for (int t = 0; t < ntri; t++) {
+    const int* v = tri + 3 * t;
+    for (int k = 0; k < 3; k++)
+      if (v[k] < 0 || v[k] >= nvert) {
+        spr__err(err, errsz, "%s: triangle %d uses vertex %d, but the mesh has %d vertices", what, t, v[k], nvert);
+        free(e);
+        return -1;
+      }
+    double ab[3], ac[3], c[3];
+    v3_sub(ab, vert + 3 * v[1], vert + 3 * v[0]);
+    v3_sub(ac, vert + 3 * v[2], vert + 3 * v[0]);
+    v3_cross(c, ab, ac);
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] || !(v3_norm(c) > 1e-20 * ext * ext)) {
+      spr__err(err, errsz, "%s: triangle %d (vertices %d %d %d) is degenerate (zero area)", what, t, v[0], v[1], v[2]);
+      free(e);
+      return -1;
+    }
+    for (int k = 0; k < 3; k++) {
+      int p = v[k], q = v[(k + 1) % 3];
+      Edge* x = &e[3 * t + k];
+      x->a = p < q ? p : q;
+      x->b = p < q ? q : p;
+      x->fwd = p < q;
+      x->tri = t;
+    }
+  }
+  qsort(e, (size_t)3 * ntri, sizeof(Edge), edge_cmp);
+  int rc = 0;
+  for (int i = 0; i < 3 * ntri && rc == 0;) {
+    int j = i;
+    while (j < 3 * ntri && e[j].a == e[i].a && e[j].b == e[i].b) j++;
+    if (j - i > 2) {
+      spr__err(err, errsz, "%s is not manifold: edge %d-%d is shared by %d triangles (%d, %d, %d, ...)", what, e[i].a, e[i].b,
+               j - i, e[i].tri, e[i + 1].tri, e[i + 2].tri);
+      rc = -1;
+    } else if (j - i == 2 && e[i].fwd == e[i + 1].fwd) {
+      spr__err(err, errsz,
+               "%s is not manifold: triangles %d and %d run the same way along edge %d-%d (inconsistent winding or a "
+               "fold)",
+               what, e[i].tri, e[i + 1].tri, e[i].a, e[i].b);
+      rc = -1;
+    }
+    i = j;
+  }
+  free(e);
+  return rc;
+}
+
+int spr__mesh_file(const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri, char* err,
+                   size_t errsz) {
+#ifdef SPRUNG_HAVE_MESH_LOADER
+  sprMesh mesh;
+  memset(&mesh, 0, sizeof mesh);
+  char msg[512];
+  double sc[3] = {scale[0], scale[1], scale[2]};
+  if (spr_mesh_load(path, sc, &mesh, msg, sizeof msg) != SPR_OK) {
+    spr__err(err, errsz, "%s", msg);
+    return -1;
+  }
+  *nvert = mesh.nvert;
+  *ntri = mesh.ntri;
+  *vert = malloc((size_t)3 * mesh.nvert * sizeof(double) + 1);
+  *tri = malloc((size_t)3 * mesh.ntri * sizeof(int) + 1);
+  if (!*vert || !*tri) {
+    free(*vert);
+    free(*tri);
+    spr_mesh_free(&mesh);
+    spr__err(err, errsz, "out of memory");
+    return -1;
+  }
+  memcpy(*vert, mesh.vert, (size_t)3 * mesh.nvert * sizeof(double));
+  memcpy(*tri, mesh.tri, (size_t)3 * mesh.ntri * sizeof(int));
+  spr_mesh_free(&mesh);
+  return 0;
+#else
+  (void)scale; (void)nvert; (void)vert; (void)ntri; (void)tri;
+  spr__err(err, errsz, "mesh '%s': this build has no mesh loader", path);
+  return -1;
+#endif
+}
+
+// ---------------------------------------------------------------- element text
+
+// read up to max numbers separated by commas or spaces, each with an optional unit fitting
+// unit; returns the count, -1 on junk
+static int read_vec(const char* s, const char* unit, double* out, int max) {
+  char buf[512];
+  snprintf(buf, sizeof buf, "%s", s);
+  int k = 0;
+  char* save = NULL;
+  for (char* t = strtok_r(buf, ", \t", &save); t; t = strtok_r(NULL, ", \t", &save)) {
+    char msg[128];
+    if (k == max || spr_parse_quantity(t, unit, &out[k], msg, sizeof msg) != SPR_OK || !isfinite(out[k])) return -1;
+    k++;
+  }
+  return k;
+}
+
+sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value, char* err, size_t errsz) {
+  if (!g || !key || !value) return SPR_ERR_INVALID;
+  char msg[256];
+  if (!strcmp(key, "type")) {
+    static const struct { const char* n; sprShape s; } T[] = {
+        {"plane", SPR_SHAPE_PLANE}, {"slope", SPR_SHAPE_PLANE},        {"box", SPR_SHAPE_BOX},
+        {"sphere", SPR_SHAPE_SPHERE}, {"capsule", SPR_SHAPE_CAPSULE}, {"cylinder", SPR_SHAPE_CYLINDER},
+        {"heightfield", SPR_SHAPE_HEIGHTFIELD}, {"mesh", SPR_SHAPE_MESH}};
+    for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)
+      if (!strcmp(value, T[i].n)) {
+        g->shape = T[i].s;
+        return SPR_OK;
+      }
+    spr__err(err, errsz, "terrain type '%s' is unknown (plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, none)",
+             value);
+    return SPR_ERR_INVALID;
+  }
+  if (!strcmp(key, "file")) {
+    g->file = value;
+    return SPR_OK;
+  }
+  if (!strcmp(key, "name")) {
+    g->name = value;
+    return SPR_OK;
+  }
+  struct { const char* k; double* v; int n; const char* unit; } V[] = {
+      {"xyz", g->pos, 3, "m"}, {"pos", g->pos, 3, "m"}, {"rpy", g->rpy, 3, "rad"}, {"normal", g->normal, 3, NULL},
+      {"size", g->size, 3, "m"}, {"scale", g->scale, 3, NULL}};
+  for (size_t i = 0; i < sizeof V / sizeof V[0]; i++) {
+    if (strcmp(key, V[i].k)) continue;
+    double tmp[3];
+    int n = read_vec(value, V[i].unit, tmp, 3);
+    int ok = n == V[i].n || (!strcmp(key, "size") && n >= 1) || (!strcmp(key, "scale") && n == 1);
+    if (n < 0 || !ok) {
+      spr__err(err, errsz, "terrain %s=\"%s\": expected %d numbers", key, value, V[i].n);
+      return SPR_ERR_INVALID;
+    }
+    for (int k = 0; k < n; k++) V[i].v[k] = tmp[k];
+    if (!strcmp(key, "scale") && n == 1) V[i].v[1] = V[i].v[2] = tmp[0];
+    return SPR_OK;
+  }
+  struct { const char* k; double* v; const char* unit; } S[] = {
+      {"height", &g->height, "m"}, {"dx", &g->hf_dx, "m"}, {"dy", &g->hf_dy, "m"},
+      {"radius", &g->size[0], "m"}, {"length", &g->size[1], "m"}};
+  for (size_t i = 0; i < sizeof S / sizeof S[0]; i++) {
+    if (strcmp(key, S[i].k)) continue;
+    if (spr_parse_quantity(value, S[i].unit, S[i].v, msg, sizeof msg) != SPR_OK) {
+      spr__err(err, errsz, "terrain %s: %s", key, msg);
+      return SPR_ERR_INVALID;
+    }
+    return SPR_OK;
+  }
+  if (!strcmp(key, "slope")) {
+    double a;
+    if (spr_parse_quantity(value, "rad", &a, msg, sizeof msg) != SPR_OK) {
+      spr__err(err, errsz, "terrain slope: %s", msg);
+      return SPR_ERR_INVALID;
+    }
+    sprGroundDef s = spr_ground_def_slope(a);
+    g->shape = SPR_SHAPE_PLANE;
+    v3_copy(g->normal, s.normal);
+    return SPR_OK;
+  }
+  spr__err(err, errsz,
+           "unknown terrain key '%s' (type, name, xyz, rpy, size, radius, length, normal, height, slope, file, scale, dx, dy)",
+           key);
+  return SPR_ERR_INVALID;
+}
+
+// ---------------------------------------------------------------- the terrain file
+
+sprStatus spr_spec_load_terrain(sprSpec* s, const char* path, char* err, size_t errsz) {
+  if (!s || !path) {
+    spr__err(err, errsz, "terrain: no spec or no path");
+    return SPR_ERR_INVALID;
+  }
+  FILE* f = fopen(path, "r");
+  if (!f) {
+    spr__err(err, errsz, "cannot open terrain file '%s': %s", path, strerror(errno));
+    return SPR_ERR_IO;
+  }
+  char dir[1024];
+  snprintf(dir, sizeof dir, "%s", path);
+  char* slash = strrchr(dir, '/');
+  if (slash)
+    slash[1] = 0;
+  else
+    dir[0] = 0;
+  char line[4096], msg[768];
+  int ln = 0, nel = 0;
+  sprStatus st = SPR_OK;
+  while (st == SPR_OK && fgets(line, sizeof line, f)) {
+    ln++;
+    char* hash = strchr(line, '#');
+    if (hash) *hash = 0;
+    char* save = NULL;
+    char* tok = strtok_r(line, " \t\r\n", &save);
+    if (!tok) continue;
+    if (!strcmp(tok, "none")) {
+      spr_spec_set_ground_plane(s, 0);
+      nel++;
+      continue;
+    }
+    sprGeomDef g = spr_geom_def_default();
+    char full[2048];
+    if (spr_terrain_def_set(&g, "type", tok, msg, sizeof msg) != SPR_OK) {
+      spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
+      st = SPR_ERR_INVALID;
+      break;
+    }
+    while (st == SPR_OK && (tok = strtok_r(NULL, " \t\r\n", &save))) {
+      char* eq = strchr(tok, '=');
+      if (!eq) {
+        spr__err(err, errsz, "%s:%d: '%s' must be KEY=VALUE", path, ln, tok);
+        st = SPR_ERR_INVALID;
+        break;
+      }
+      *eq = 0;
+      if (spr_terrain_def_set(&g, tok, eq + 1, msg, sizeof msg) != SPR_OK) {
+        spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
+        st = SPR_ERR_INVALID;
+      }
+    }
+    if (st != SPR_OK) break;
+    if (g.file && g.file[0] != '/') {
+      snprintf(full, sizeof full, "%s%s", dir, g.file);
+      g.file = full;
+    }
+    if (spr_spec_add_terrain(s, &g) == SPR_NONE) {
+      spr__err(err, errsz, "%s:%d: %s", path, ln, spr_spec_error(s));
+      st = SPR_ERR_INVALID;
+      break;
+    }
+    nel++;
+  }
+  if (st == SPR_OK && ferror(f)) {
+    spr__err(err, errsz, "terrain file '%s': read error", path);
+    st = SPR_ERR_IO;
+  }
+  if (st == SPR_OK && nel == 0) {
+    spr__err(err, errsz, "terrain file '%s' has no elements", path);
+    st = SPR_ERR_INVALID;
+  }
+  fclose(f);
+  return st;
+}

@@ -292,6 +292,11 @@ int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def) {
 
 int spr_spec_geom_count(const sprSpec* s) { return s && s->geom ? s->geom->ngeom : 0; }
 
+sprGeomDef* spr_spec_geom(sprSpec* s, int geom) {
+  if (!s || !s->geom || geom < 0 || geom >= s->geom->ngeom) return NULL;
+  return &s->geom->geom[geom];
+}
+
 int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
   if (!s) return SPR_NONE;
   if (!def) {
@@ -337,10 +342,18 @@ sprStatus spr_spec_add_collision_shape(sprSpec* s, const sprGeomDef* def) {
     spr__err(s->error, sizeof s->error, "collision shape: body %d does not exist", def->body);
     return SPR_ERR_INVALID;
   }
-  char what[300];
-  snprintf(what, sizeof what, "<collision> %s of link '%s'", shape_name(def->shape), s->body[def->body].name);
-  sprGeomDef o;
-  if (def_own(def, &o, what, 0, s->error, sizeof s->error)) return SPR_ERR_INVALID;
+  // kept as given: sizes are checked and meshes read when the shape is used
+  sprGeomDef o = *def;
+  o.name = NULL;
+  o.vert = NULL;
+  o.tri = NULL;
+  o.hf_height = NULL;
+  o.file = def->file ? spr__strdup(def->file) : NULL;
+  if (def->file && !o.file) return SPR_ERR_NOMEM;
+  if (def->vert || def->tri) {
+    o.vert = dup_mem(def->vert, (size_t)3 * def->nvert * sizeof(double));
+    o.tri = dup_mem(def->tri, (size_t)3 * def->ntri * sizeof(int));
+  }
   g->coll[g->ncoll++] = o;
   return SPR_OK;
 }
@@ -355,7 +368,9 @@ int spr_spec_use_collision(sprSpec* s, int body, const sprContactParams* params)
     sprGeomDef d = g->coll[i];
     d.params = *params;
     d.name = NULL;
-    d.file = NULL; // the mesh is already read: pass its arrays
+    char nm[300];
+    snprintf(nm, sizeof nm, "%s:collision%d", s->body[d.body].name, i);
+    d.name = nm;
     if (spr_spec_add_geom(s, &d) == SPR_NONE) return -1;
     made++;
   }

@@ -26,6 +26,10 @@ typedef struct {
   int failed;
   int* massless;       // per body id: the link had no inertial (a frame)
   int nmassless;
+  // <collision> shapes, added to the spec once the links are final (frames may be dropped)
+  sprGeomDef* coll;
+  char** coll_link;
+  int ncoll, cap_coll;
 } Ctx;
 
 static void fail_at(Ctx* c, xmlNodePtr n, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -132,7 +136,7 @@ static int read_origin(Ctx* c, xmlNodePtr parent, double* xyz, double* rpy) {
 
 // ---------------------------------------------------------------- links and joints
 
-static const char* const kIgnoredLinkChildren[] = {"visual", "collision", "self_collision_checking", NULL};
+static const char* const kIgnoredLinkChildren[] = {"visual", "self_collision_checking", NULL};
 static const char* const kIgnoredJointChildren[] = {"mimic", "calibration", "safety_controller", NULL};
 static const char* const kIgnoredTop[] = {"material", "transmission", "gazebo", NULL};
 
@@ -140,6 +144,85 @@ static int in_list(const char* const* list, const char* s) {
   for (int i = 0; list[i]; i++)
     if (strcmp(list[i], s) == 0) return 1;
   return 0;
+}
+
+// a <collision> element: kept as a shape of the link, used on request (<sprung:contact
+// geometry="collision"/>, spr_spec_use_collision); mesh files are read only then
+static void read_collision(Ctx* c, xmlNodePtr n, const char* link) {
+  sprGeomDef g = spr_geom_def_default();
+  if (read_origin(c, n, g.pos, g.rpy)) return;
+  xmlNodePtr geo = child(n, "geometry");
+  xmlNodePtr sh = NULL;
+  for (xmlNodePtr k = geo ? geo->children : NULL; k; k = k->next)
+    if (k->type == XML_ELEMENT_NODE) {
+      sh = k;
+      break;
+    }
+  if (!sh) {
+    warn_at(c, n, "link '%s': <collision> without a <geometry> shape ignored", link);
+    return;
+  }
+  const char* t = (const char*)sh->name;
+  char* file = NULL;
+  if (!strcmp(t, "box")) {
+    g.shape = SPR_SHAPE_BOX;
+    if (vec_attr(c, sh, "size", 3, g.size) <= 0) {
+      if (!c->failed) fail_at(c, sh, "link '%s': <box> needs size=\"x y z\"", link);
+      return;
+    }
+  } else if (!strcmp(t, "sphere")) {
+    g.shape = SPR_SHAPE_SPHERE;
+    if (num_attr(c, sh, "radius", "m", 1, &g.size[0]) < 0) return;
+  } else if (!strcmp(t, "cylinder") || !strcmp(t, "capsule")) {
+    g.shape = t[1] == 'y' ? SPR_SHAPE_CYLINDER : SPR_SHAPE_CAPSULE;
+    if (num_attr(c, sh, "radius", "m", 1, &g.size[0]) < 0 || num_attr(c, sh, "length", "m", 1, &g.size[1]) < 0) return;
+  } else if (!strcmp(t, "mesh")) {
+    g.shape = SPR_SHAPE_MESH;
+    char* fn = attr(sh, "filename");
+    if (!fn) {
+      fail_at(c, sh, "link '%s': <mesh> needs filename=", link);
+      return;
+    }
+    if (vec_attr(c, sh, "scale", 3, g.scale) < 0) {
+      xmlFree(fn);
+      return;
+    }
+    // package://pkg/path and file:// name files beside the URDF (no ROS package lookup)
+    const char* rel = fn;
+    if (!strncmp(rel, "file://", 7)) rel += 7;
+    if (!strncmp(rel, "package://", 10)) {
+      rel += 10;
+      const char* sl = strchr(rel, '/');
+      rel = sl ? sl + 1 : rel;
+    }
+    size_t len = strlen(c->dir) + strlen(rel) + 2;
+    file = malloc(len);
+    if (file) snprintf(file, len, "%s%s%s", rel[0] == '/' ? "" : c->dir, rel[0] == '/' ? "" : "/", rel);
+    xmlFree(fn);
+    if (!file) {
+      fail_at(c, sh, "out of memory");
+      return;
+    }
+    g.file = file;
+  } else {
+    warn_at(c, sh, "link '%s': collision shape <%s> is not supported (box, sphere, cylinder, capsule, mesh); ignored", link, t);
+    return;
+  }
+  if (c->ncoll == c->cap_coll) {
+    int cap = c->cap_coll ? 2 * c->cap_coll : 8;
+    sprGeomDef* nc = realloc(c->coll, (size_t)cap * sizeof *nc);
+    char** nl = nc ? realloc(c->coll_link, (size_t)cap * sizeof *nl) : NULL;
+    if (nc) c->coll = nc;
+    if (!nc || !nl) {
+      free(file);
+      fail_at(c, n, "out of memory");
+      return;
+    }
+    c->coll_link = nl;
+    c->cap_coll = cap;
+  }
+  c->coll_link[c->ncoll] = spr__strdup(link);
+  c->coll[c->ncoll++] = g; // g.file (malloc'ed) is freed with the context
 }
 
 static void read_link(Ctx* c, xmlNodePtr n) {
@@ -177,6 +260,8 @@ static void read_link(Ctx* c, xmlNodePtr n) {
       b.inertia[0] = B[0]; b.inertia[1] = B[4]; b.inertia[2] = B[8];
       b.inertia[3] = B[1]; b.inertia[4] = B[2]; b.inertia[5] = B[5];
       v3_copy(b.com, xyz);
+    } else if (strcmp(tag, "collision") == 0) {
+      read_collision(c, k, name);
     } else if (!in_list(kIgnoredLinkChildren, tag)) {
       warn_at(c, k, "link '%s': unknown element <%s> ignored", name, tag);
     }
@@ -399,7 +484,34 @@ static void ext_options(Ctx* c, xmlNodePtr e) {
   if (!c->failed && spr_spec_set_options(c->s, &o) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));
 }
 
+// <sprung:ground> without type: the ground plane (slope, normal, height); with type: a terrain
+// element (spr_terrain_def_set's keys; files beside the URDF); type="none": no ground plane
 static void ext_ground(Ctx* c, xmlNodePtr e) {
+  char* type = attr(e, "type");
+  if (type) {
+    if (!strcmp(type, "none")) {
+      spr_spec_set_ground_plane(c->s, 0);
+      xmlFree(type);
+      return;
+    }
+    sprGeomDef g = spr_geom_def_default();
+    char msg[512], full[2048];
+    char* vals[32];
+    int nv = 0;
+    for (xmlAttrPtr a = e->properties; a && !c->failed && nv < 32; a = a->next) {
+      const char* k = (const char*)a->name;
+      char* v = vals[nv++] = attr(e, k);
+      if (!strcmp(k, "file") && v[0] != '/') {
+        snprintf(full, sizeof full, "%s/%s", c->dir, v);
+        v = full;
+      }
+      if (spr_terrain_def_set(&g, k, v, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
+    }
+    if (!c->failed && spr_spec_add_terrain(c->s, &g) == SPR_NONE) fail_at(c, e, "%s", spr_spec_error(c->s));
+    for (int i = 0; i < nv; i++) xmlFree(vals[i]);
+    xmlFree(type);
+    return;
+  }
   sprGroundDef g = spr_ground_def_default();
   double slope = 0;
   int has_slope = num_attr(c, e, "slope", "rad", 0, &slope);
@@ -409,11 +521,42 @@ static void ext_ground(Ctx* c, xmlNodePtr e) {
   if (spr_spec_set_ground(c->s, &g) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));
 }
 
+// <sprung:self_collision link1="a" link2="b"/>: the two links' geoms collide
+static void ext_self_collision(Ctx* c, xmlNodePtr e) {
+  char* a = attr(e, "link1");
+  char* b = attr(e, "link2");
+  int ia = a ? spr_spec_find_body(c->s, a) : SPR_NONE, ib = b ? spr_spec_find_body(c->s, b) : SPR_NONE;
+  if (!a || !b)
+    fail_at(c, e, "attributes 'link1' and 'link2' are required");
+  else if (ia == SPR_NONE || ib == SPR_NONE)
+    fail_at(c, e, "link '%s' does not exist", ia == SPR_NONE ? a : b);
+  else if (spr_spec_self_collision(c->s, ia, ib) != SPR_OK)
+    fail_at(c, e, "%s", spr_spec_error(c->s));
+  xmlFree(a);
+  xmlFree(b);
+}
+
+// <sprung:collision capacity="256" match_distance="1cm" point_reach="5cm"/>: geometry options
+static void ext_collision(Ctx* c, xmlNodePtr e) {
+  sprGeomOptions o = spr_spec_geom_options(c->s);
+  double cap = o.capacity;
+  if (num_attr(c, e, "capacity", NULL, 0, &cap) < 0 || num_attr(c, e, "match_distance", "m", 0, &o.match_distance) < 0 ||
+      num_attr(c, e, "point_reach", "m", 0, &o.point_reach) < 0)
+    return;
+  if (cap != floor(cap) || cap < 0 || cap > 1e7) {
+    fail_at(c, e, "capacity must be a whole number of contacts, >= 0 (got %g)", cap);
+    return;
+  }
+  o.capacity = (int)cap;
+  if (spr_spec_set_geom_options(c->s, &o) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));
+}
+
 static void ext_contact(Ctx* c, xmlNodePtr e) {
   sprContactDef d = spr_contact_def_default();
   char* link = attr(e, "link");
   char* name = attr(e, "name");
   char* preset = attr(e, "preset");
+  char* geometry = attr(e, "geometry");
   if (!link) {
     fail_at(c, e, "attribute 'link' is missing");
     goto done;
@@ -430,7 +573,8 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
   if (vec_attr(c, e, "xyz", 3, d.pos) < 0 || num_attr(c, e, "radius", "m", 0, &d.radius) < 0) goto done;
   for (xmlAttrPtr a = e->properties; a && !c->failed; a = a->next) {
     const char* k = (const char*)a->name;
-    if (!strcmp(k, "link") || !strcmp(k, "name") || !strcmp(k, "preset") || !strcmp(k, "xyz") || !strcmp(k, "radius"))
+    if (!strcmp(k, "link") || !strcmp(k, "name") || !strcmp(k, "preset") || !strcmp(k, "xyz") || !strcmp(k, "radius") ||
+        !strcmp(k, "geometry"))
       continue;
     char* v = attr(e, k);
     char msg[256], conv[64];
@@ -445,11 +589,20 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
     xmlFree(v);
   }
   d.name = name;
-  if (!c->failed && spr_spec_add_contact(c->s, &d) == SPR_NONE) fail_at(c, e, "%s", spr_spec_error(c->s));
+  if (geometry) {
+    // the link's <collision> shapes become geoms with these laws
+    if (strcmp(geometry, "collision") != 0)
+      fail_at(c, e, "geometry='%s' is unknown (collision: use the link's <collision> shapes)", geometry);
+    else if (!c->failed && spr_spec_use_collision(c->s, d.body, &d.params) < 0)
+      fail_at(c, e, "%s", spr_spec_error(c->s));
+  } else if (!c->failed && spr_spec_add_contact(c->s, &d) == SPR_NONE) {
+    fail_at(c, e, "%s", spr_spec_error(c->s));
+  }
 done:
   xmlFree(link);
   xmlFree(name);
   xmlFree(preset);
+  xmlFree(geometry);
 }
 
 static void ext_plugin(Ctx* c, xmlNodePtr e) {
@@ -549,6 +702,7 @@ typedef void (*ExtFn)(Ctx*, xmlNodePtr);
 static const struct { const char* name; ExtFn fn; } kExtensions[] = {
     {"root", ext_root}, {"joint", ext_joint}, {"options", ext_options}, {"ground", ext_ground},
     {"contact", ext_contact}, {"actuator", ext_actuator}, {"plugin", ext_plugin},
+    {"self_collision", ext_self_collision}, {"collision", ext_collision},
 };
 
 // ---------------------------------------------------------------- document
@@ -684,6 +838,15 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
   free(has_parent);
   free(has_child);
 
+  // the links' <collision> shapes, now that body ids are final
+  for (int i = 0; i < c->ncoll && !c->failed; i++) {
+    int b = spr_spec_find_body(c->s, c->coll_link[i]);
+    if (b == SPR_NONE) continue; // a dropped frame link
+    c->coll[i].body = b;
+    if (spr_spec_add_collision_shape(c->s, &c->coll[i]) != SPR_OK)
+      spr__err(c->err, c->errsz, "%s: %s", c->file, spr_spec_error(c->s)), c->failed = 1;
+  }
+
   // pass 3: extensions (plugins first), then warn about unknown top-level elements
   for (int pass = 0; pass < 2 && !c->failed; pass++) {
     for (xmlNodePtr n = root->children; n && !c->failed; n = n->next) {
@@ -758,6 +921,12 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   }
   sprSpec* s = build(&c, doc);
   free(c.massless);
+  for (int i = 0; i < c.ncoll; i++) {
+    free((char*)c.coll[i].file);
+    free(c.coll_link[i]);
+  }
+  free(c.coll);
+  free(c.coll_link);
   xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);
   return s;

@@ -685,6 +685,46 @@ static void test_contact_buffer(void** state) {
   spr_model_free(m);
 }
 
+// URDF: a link's <collision> box becomes a geom on request, a step from <sprung:ground type=box>;
+// the box rests on the step at m g / (4 k) per corner; a bad <collision> size names the link
+static void test_urdf_geometry(void** state) {
+  (void)state;
+  const char* urdf =
+      "<robot name='b' xmlns:sprung='https://sprung.dev/urdf'>\n"
+      " <link name='block'><inertial><mass value='2'/><inertia ixx='0.01' iyy='0.01' izz='0.01'/></inertial>\n"
+      "  <collision><origin xyz='0 0 -0.01'/><geometry><box size='0.2 0.1 0.05'/></geometry></collision></link>\n"
+      " <sprung:root type='floating' xyz='0.5 0 0.075'/>\n"
+      " <sprung:options dt='1e-4'/>\n"
+      " <sprung:contact link='block' geometry='collision' k='1e5' c='300'/>\n"
+      " <sprung:ground type='box' name='step' size='1 1 3cm' xyz='0.5 0 0.015'/>\n"
+      " <sprung:collision capacity='32'/>\n"
+      "</robot>\n";
+  char err[1024];
+  sprSpec* s = spr_urdf_parse(urdf, strlen(urdf), "block.urdf", err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  assert_int_equal(spr_spec_geom_count(s), 1);
+  assert_int_equal(spr_spec_terrain_count(s), 1);
+  assert_int_equal(spr_spec_geom_options(s).capacity, 32);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  run(m, d, 10000);
+  assert_int_equal(spr_geom_contact_count(m, d), 4);
+  // the box bottom (origin -0.01 - 0.025 below the link) on the step top at 0.03
+  assert_near(d->body_xpos[2], 0.03 + 0.035 - 2 * G / (4 * 1e5), 1e-8);
+  spr_data_free(d);
+  spr_model_free(m);
+  const char* bad =
+      "<robot name='b' xmlns:sprung='https://sprung.dev/urdf'>\n"
+      " <link name='foot'><inertial><mass value='1'/><inertia ixx='0.01' iyy='0.01' izz='0.01'/></inertial>\n"
+      "  <collision><geometry><cylinder radius='0.05' length='-1'/></geometry></collision></link>\n"
+      " <sprung:contact link='foot' geometry='collision'/>\n"
+      "</robot>\n";
+  assert_null(spr_urdf_parse(bad, strlen(bad), "foot.urdf", err, sizeof err));
+  assert_contains(err, "foot.urdf:4");
+  assert_contains(err, "geom 'foot:collision0': cylinder radius and length must be positive");
+}
+
 // ---------------------------------------------------------------- threads
 
 // ODE's global state is set up once; separate models in two threads on mesh terrain give the
@@ -779,6 +819,7 @@ int main(void) {
       cmocka_unit_test(test_self_collision),
       cmocka_unit_test(test_terrain_file_and_bad_input),
       cmocka_unit_test(test_contact_buffer),
+      cmocka_unit_test(test_urdf_geometry),
       cmocka_unit_test(test_two_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

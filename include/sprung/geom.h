@@ -93,6 +93,8 @@ SPR_API sprGeomOptions spr_geom_options_default(void);
 /// Add a geom on a link. Returns its id or SPR_NONE (spr_spec_error() names the field).
 SPR_API int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def);
 SPR_API int spr_spec_geom_count(const sprSpec* s);
+/// Modifiable link geom (NULL if out of range; change params only); valid until the next add.
+SPR_API sprGeomDef* spr_spec_geom(sprSpec* s, int geom);
 /// Add a terrain element (plane, box, height field, mesh, sphere, capsule, cylinder). Returns its
 /// id or SPR_NONE. Heights and meshes are read and checked here (NaN, holes, non-manifold).
 SPR_API int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def);

@@ -33,6 +33,10 @@ typedef struct {
   const char* act[64];
   int ncparam;
   const char* cparam[32];
+  int nterrain;
+  const char* terrain[8];   // --terrain FILE (terrain files, in order)
+  int collision;            // --collision-geoms: the URDF's <collision> shapes become contact geoms
+  int capacity;             // --contact-capacity N (0: the model's)
 } ModelEdits;
 int cli_model_option(int argc, char** argv, int* i, ModelEdits* e);
 // apply --actuator and --contact-param edits to a spec; 0 on success

@@ -158,6 +158,9 @@ int cmd_sim(int argc, char** argv) {
   if (!quiet) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
            m->nv, m->ncontact, m->nact);
+    if (spr_model_has_geometry(m))
+      printf("geometry    %d contact geoms, %d terrain elements (ODE collision); %d contacts at the end\n",
+             spr_model_geom_count(m), spr_model_terrain_count(m), spr_geom_contact_count(m, d));
     printf("integrator  %s, dt = %g s (%s; automatic choice %g s: %s)\n",
            m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "semi-implicit euler", h,
            (dt > 0 || opt.timestep > 0) ? "given" : "automatic", m->timestep_suggested, why);

@@ -58,6 +58,29 @@ int cli_model_option(int argc, char** argv, int* i, ModelEdits* e) {
     }
     return 1;
   }
+  if (strcmp(o, "--terrain") == 0) {
+    const char* v = cli_arg(argc, argv, i);
+    if (!v) return -1;
+    if (e->nterrain == 8) { cli_error("too many --terrain options"); return -1; }
+    e->terrain[e->nterrain++] = v;
+    return 1;
+  }
+  if (strcmp(o, "--collision-geoms") == 0) {
+    e->collision = 1;
+    return 1;
+  }
+  if (strcmp(o, "--contact-capacity") == 0) {
+    const char* v = cli_arg(argc, argv, i);
+    if (!v) return -1;
+    char* end;
+    long n = strtol(v, &end, 10);
+    if (*end || n < 1 || n > 10000000) {
+      cli_error("--contact-capacity needs a positive number of contacts (got '%s')", v);
+      return -1;
+    }
+    e->capacity = (int)n;
+    return 1;
+  }
   if (strcmp(o, "--set") == 0 || strcmp(o, "--actuator") == 0 || strcmp(o, "--contact-param") == 0) {
     const char* v = cli_arg(argc, argv, i);
     if (!v) return -1;
@@ -83,7 +106,12 @@ void cli_model_options_help(FILE* out) {
         "                           e.g. knee:bsea:k=87,kp=5 (replaces the joint's existing actuators)\n"
         "  --plugin PATH.so         load a user actuator plugin from a shared object\n"
         "  --contact-param KEY=VAL  set a parameter on every contact (k, c, n, mu_k, mu_s, v_trans, k_t,\n"
-        "                           d_t, normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)\n",
+        "                           d_t, normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)\n"
+        "  --terrain FILE           add the terrain of a terrain file (steps, slopes, height fields,\n"
+        "                           meshes; format in contact/README.md)\n"
+        "  --collision-geoms        the URDF's <collision> shapes become contact geoms (default laws,\n"
+        "                           changed with --contact-param)\n"
+        "  --contact-capacity N     contacts the collision buffer holds (default 64 + 16 per geom)\n",
         out);
 }
 
@@ -152,6 +180,24 @@ static int apply_actuator(sprSpec* s, const char* spec) {
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nact; i++)
     if (apply_actuator(s, e->act[i])) return -1;
+  char err[1024];
+  for (int i = 0; i < e->nterrain; i++)
+    if (spr_spec_load_terrain(s, e->terrain[i], err, sizeof err) != SPR_OK) {
+      cli_error("--terrain: %s", err);
+      return -1;
+    }
+  if (e->collision) {
+    sprContactParams p = spr_contact_params_default();
+    if (spr_spec_use_collision(s, SPR_NONE, &p) < 0) {
+      cli_error("--collision-geoms: %s", spr_spec_error(s));
+      return -1;
+    }
+  }
+  if (e->capacity > 0) {
+    sprGeomOptions o = spr_spec_geom_options(s);
+    o.capacity = e->capacity;
+    spr_spec_set_geom_options(s, &o);
+  }
   for (int i = 0; i < e->ncparam; i++) {
     char buf[256];
     snprintf(buf, sizeof buf, "%s", e->cparam[i]);
@@ -161,16 +207,17 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
       return -1;
     }
     *eq = 0;
-    int n = spr_spec_contact_count(s);
-    if (n == 0) {
+    int n = spr_spec_contact_count(s), ng = spr_spec_geom_count(s);
+    if (n == 0 && ng == 0) {
       cli_error("--contact-param '%s': the model has no contacts", e->cparam[i]);
       return -1;
     }
-    for (int c = 0; c < n; c++) {
-      sprContactDef* cd = spr_spec_contact(s, c);
+    // every contact element and every contact geom
+    for (int c = 0; c < n + ng; c++) {
+      sprContactParams* cp = c < n ? &spr_spec_contact(s, c)->params : &spr_spec_geom(s, c - n)->params;
       char msg[256];
-      if (spr_contact_params_set(&cd->params, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
-          spr_contact_params_check(&cd->params, msg, sizeof msg) != SPR_OK) {
+      if (spr_contact_params_set(cp, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
+          spr_contact_params_check(cp, msg, sizeof msg) != SPR_OK) {
         cli_error("--contact-param '%s': %s", e->cparam[i], msg);
         return -1;
       }

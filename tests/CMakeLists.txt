@@ -55,6 +55,9 @@ set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
+# --terrain for sim, drop and walk; <collision> shapes; bad terrain input
+add_test(NAME cli_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_terrain_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_terrain PROPERTIES LABELS "cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c

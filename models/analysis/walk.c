@@ -101,6 +101,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   sprStatus st = SPR_OK;
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
+  if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain, err, errsz) != SPR_OK) {
+    spr_standard_man_free(sm);
+    sm = NULL;
+  }
   sprModel* m = sm ? spr_compile(s, err, errsz) : NULL;
   spr_spec_free(s);
   sprData* d = m ? spr_data_new(m, err, errsz) : NULL;

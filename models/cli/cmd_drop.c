@@ -24,6 +24,8 @@ void help_drop(FILE* out) {
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
+        "  --terrain FILE            land on this terrain (a terrain file: steps, height fields, meshes;\n"
+        "                            see contact/README.md); the feet stay point contacts\n"
         "  --trace FILE.csv          write the run (every step, or --every N)\n"
         "  --every N                 trace decimation (default 10)\n"
         "  --plot FILE.svg           ankle angle, torques and GRF against time\n"
@@ -118,7 +120,7 @@ int cmd_drop(int argc, char** argv) {
   int have_height = 0, json = 0, critical = 0, every = 10;
   double t_max = 3.0, scale = 1.0;
   int set = 1;
-  const char *trace = NULL, *plot = NULL;
+  const char *trace = NULL, *plot = NULL, *terrain = NULL;
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     const char* v = NULL;
@@ -153,6 +155,8 @@ int cmd_drop(int argc, char** argv) {
       set = atoi(v);
     } else if (!strcmp(o, "--t-max")) {
       if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
+    } else if (!strcmp(o, "--terrain")) {
+      if (!(terrain = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(o, "--trace")) {
       if (!(trace = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(o, "--every")) {
@@ -218,6 +222,7 @@ int cmd_drop(int argc, char** argv) {
   o.t_max = t_max;
   o.hook = drop_record_hook;
   o.user = &rec;
+  o.terrain = terrain;
   sprStatus st = spr_biobiped_drop(&p, &o, &r, err, sizeof err);
   int rc = CLI_OK;
   if (spr_trace_close(rec.trace) != SPR_OK) {
@@ -239,7 +244,7 @@ int cmd_drop(int argc, char** argv) {
       printf("BioBiped drop test: %s robot", spr_biobiped_variant_name(p.variant));
       if (p.variant == SPR_BIOBIPED_BSEA) printf(" (b-SEA %g x %g N m/rad)", p.stiffness_scale, p.bsea_k);
       if (p.variant == SPR_BIOBIPED_BIOBIPED1) printf(" (tendon set %d)", p.tendon_set);
-      printf(", dropped from %.3f m\n\n", p.height);
+      printf(", dropped from %.3f m%s%s\n\n", p.height, terrain ? " onto " : "", terrain ? terrain : "");
       print_table(&p, &r);
       if (critical) printf("critical height (every gearbox peak <= %.0f N m): %.3f m\n", p.limit, hc);
     }

@@ -36,6 +36,8 @@ void help_walk(FILE* out) {
         "  --dt S|auto               time step, s (default 1e-4 walking, 5e-5 running; auto =\n"
         "                            the step spr_suggest_timestep gives, 2.5e-5 s)\n"
         "  --contact-param KEY=VAL   change the ground contact (k, c, mu_k, mu_s, v_trans, ...)\n"
+        "  --terrain FILE            walk on this terrain (a terrain file: a height-field bump, steps,\n"
+        "                            meshes; see contact/README.md); the foot spheres stay spheres\n"
         "  --data DIR                data directory holding gait/*.csv (default: $SPRUNG_DATA_DIR,\n"
         "                            else next to the executable, else the source tree's data/)\n"
         "  --trace FILE.csv          write the run every --every seconds (default 0.01)\n"
@@ -193,7 +195,9 @@ int cmd_walk(int argc, char** argv) {
       continue;
     }
     if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    if (!strcmp(a, "--gait")) {
+    if (!strcmp(a, "--terrain")) {
+      o.terrain = v;
+    } else if (!strcmp(a, "--gait")) {
       if (spr_gait_parse(v, &p.gait) != SPR_OK) {
         cli_error("--gait '%s' is unknown (walk, run)", v);
         return CLI_USAGE;

@@ -64,6 +64,7 @@ typedef struct sprDropOptions {
   int stop_after_bounces; ///< stop once this many bounces are complete (0: never)
   sprStepHook hook;       ///< sees every state (may be NULL)
   void* user;
+  const char* terrain;    ///< terrain file (spr_spec_load_terrain) to land on, or NULL for the flat ground
 } sprDropOptions;
 
 SPR_API sprDropOptions spr_drop_options_default(void);

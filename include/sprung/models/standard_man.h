@@ -197,6 +197,7 @@ typedef struct sprWalkOptions {
   const sprWalkTorques* replay;   ///< torque: the torques to replay (NULL: a motion run first records them)
   sprStepHook hook;      ///< sees the initial state and every step (may be NULL)
   void* user;
+  const char* terrain;   ///< terrain file (spr_spec_load_terrain) to walk on, or NULL for the flat ground
 } sprWalkOptions;
 
 typedef struct sprWalkResult {

@@ -646,6 +646,33 @@ static dGeomID make_mesh(dTriMeshDataID* td, int nv, const double* v, int nt, co
 
 enum { CAT_TERRAIN = 1, CAT_ROBOT = 2 };
 
+// ODE's trimesh and height-field colliders grow working buffers (OPCODE's lists of touched
+// triangles, the height field's cell buffers) on first use and keep them. Colliding each kind of
+// shape once over the whole of a mesh or height field makes them reach their largest size here,
+// at data creation, instead of in the step loop. (A mesh-mesh pair can still grow its pair list
+// the first time it overlaps more triangle pairs than before.)
+static void warm_up(struct sprGeomData* g, dGeomID target) {
+  dReal bb[6];
+  dGeomGetAABB(target, bb);
+  double c[3], e[3];
+  for (int k = 0; k < 3; k++) {
+    c[k] = 0.5 * (bb[2 * k] + bb[2 * k + 1]);
+    e[k] = 0.5 * (bb[2 * k + 1] - bb[2 * k]) + 1e-3;
+  }
+  const double r = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  dGeomID probe[5] = {dCreateBox(NULL, 2 * e[0], 2 * e[1], 2 * e[2]), dCreateSphere(NULL, r), dCreateCapsule(NULL, r, r),
+                      dCreateCylinder(NULL, r, 2 * r), dCreateRay(NULL, 2 * e[2])};
+  for (int k = 0; k < 5; k++) {
+    if (!probe[k]) continue;
+    if (k == 4)
+      dGeomRaySet(probe[k], c[0], c[1], c[2] + e[2], 0, 0, -1);
+    else
+      dGeomSetPosition(probe[k], c[0], c[1], c[2]);
+    dCollide(probe[k], target, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    dGeomDestroy(probe[k]);
+  }
+}
+
 struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz) {
   const struct sprGeomModel* gm = m->priv->geom;
   if (!ode_ready()) {
@@ -674,7 +701,9 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
   if (!g->item_geom || !g->terr_geom || !g->tmd || !g->hfd || !g->raw || !g->raw_item || !g->raw_other || !g->scratch ||
       !g->cur || !g->prev || !g->used)
     goto nomem;
-  g->space = dHashSpaceCreate(NULL);
+  // a simple space: AABB tests over all pairs (a robot has tens of geoms); ODE's hash space
+  // allocates its hash table on every call, which the step loop must not do
+  g->space = dSimpleSpaceCreate(NULL);
   if (!g->space) goto nomem;
   dSpaceSetCleanup(g->space, 0); // sprung destroys its geoms itself
   // self-collision pairs: which bodies' geoms must see each other
@@ -742,6 +771,12 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     dGeomSetData(geo, (void*)(intptr_t)(-(t + 1)));
     dSpaceAdd(g->space, geo);
   }
+  if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
+  for (int i = 0; i < gm->nitem; i++)
+    if (gm->item[i].shape == SPR_SHAPE_MESH) warm_up(g, g->item_geom[i]);
+  for (int t = 0; t < gm->nterr; t++)
+    if (gm->terr[t].shape == SPR_SHAPE_MESH || gm->terr[t].shape == SPR_SHAPE_HEIGHTFIELD) warm_up(g, g->terr_geom[t]);
+  if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
   return g;
 nomem:
   spr__err(err, errsz, "out of memory (ODE geoms and contact buffers)");

@@ -4,7 +4,8 @@
  * seen: sprung's, Bullet's (shared libraries, operator new) and the C library's. After the first
  * step, thousands of spr_step calls through a drop (flight, touchdown, stick-slip transitions,
  * rebound) must allocate nothing: the b-SEA robot with contacts, the stiff robot whose armature
- * takes the backend's inverse-mass columns, and BioBiped1's tendons, with both integrators.
+ * takes the backend's inverse-mass columns, BioBiped1's tendons, and a box with point contacts
+ * on ODE mesh and height-field terrain, with both integrators.
  * Under the sanitizers (which own malloc themselves) the test is skipped. */
 #include <stdlib.h>
 
@@ -117,6 +118,107 @@ static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
   spr_model_free(m);
 }
 
+// A box geom and four point elements on ODE terrain (a wavy triangle mesh and a height field):
+// the collision pass (ODE's hash space, trimesh and height-field colliders) and the contact
+// matching use only the buffers allocated with the data.
+static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
+  char err[512];
+  sprSpec* s = spr_spec_new();
+  sprBodyDef b = spr_body_def_default();
+  b.name = "block";
+  b.mass = 1;
+  b.inertia[0] = b.inertia[1] = b.inertia[2] = 0.003;
+  spr_spec_add_body(s, &b);
+  sprRootDef r = spr_root_def_default();
+  r.type = SPR_ROOT_FLOATING;
+  r.pos[2] = 0.06;
+  r.rpy[0] = 0.2;
+  r.qd0[0] = 0.3;
+  spr_spec_set_root(s, &r);
+  fx_set_dt(s, 1e-4, in);
+  sprContactParams p;
+  spr_contact_preset("biobiped", &p);
+  sprGeomDef g = spr_geom_def_default();
+  g.body = 0;
+  g.shape = SPR_SHAPE_BOX;
+  g.size[0] = 0.1;
+  g.size[1] = 0.08;
+  g.size[2] = 0.04;
+  g.params = p;
+  assert_int_not_equal(spr_spec_add_geom(s, &g), SPR_NONE);
+  for (int i = 0; i < 4; i++) {
+    sprContactDef c = spr_contact_def_default();
+    c.body = 0;
+    c.pos[0] = i & 1 ? 0.05 : -0.05;
+    c.pos[1] = i & 2 ? 0.04 : -0.04;
+    c.pos[2] = -0.02;
+    c.params = p;
+    assert_int_not_equal(spr_spec_add_contact(s, &c), SPR_NONE);
+  }
+  enum { N = 21 };
+  static double v[N * N * 3], h[N * N];
+  static int tri[(N - 1) * (N - 1) * 6];
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double x = -0.5 + 0.05 * j, y = -0.5 + 0.05 * i;
+      h[i * N + j] = 0.005 * sin(7 * x) * cos(5 * y);
+      v[3 * (i * N + j)] = x;
+      v[3 * (i * N + j) + 1] = y;
+      v[3 * (i * N + j) + 2] = h[i * N + j];
+    }
+  int k = 0;
+  for (int i = 0; i < N - 1; i++)
+    for (int j = 0; j < N - 1; j++) {
+      int a = i * N + j, t6[6] = {a, a + 1, a + N + 1, a, a + N + 1, a + N};
+      for (int u = 0; u < 6; u++) tri[k++] = t6[u];
+    }
+  sprGeomDef t = spr_geom_def_default();
+  if (mesh) {
+    t.shape = SPR_SHAPE_MESH;
+    t.nvert = N * N;
+    t.ntri = (N - 1) * (N - 1) * 2;
+    t.vert = v;
+    t.tri = tri;
+  } else {
+    t.shape = SPR_SHAPE_HEIGHTFIELD;
+    t.hf_nx = t.hf_ny = N;
+    t.hf_dx = t.hf_dy = 0.05;
+    t.hf_height = h;
+  }
+  assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+  spr_spec_set_ground_plane(s, 0);
+  sprModel* m = spr_compile(s, err, sizeof err);
+  if (!m) fail_msg("%s", err);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  assert_int_equal(spr_step(m, d), SPR_OK);
+  int most = 0;
+  count_start();
+  for (int i = 0; i < nsteps; i++) {
+    if (spr_step(m, d) != SPR_OK) break;
+    int n = spr_geom_contact_count(m, d);
+    if (n > most) most = n;
+  }
+  count_stop();
+  long allocs = g_allocs, frees = g_frees;
+  assert_true(d->time > 0.99 * (nsteps + 1) * 1e-4);
+  assert_true(most >= 4); // landed
+  if (allocs || frees)
+    fail_msg("box on %s terrain (%s): %ld allocations and %ld frees in %d steps", mesh ? "mesh" : "height-field",
+             in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", allocs, frees, nsteps);
+  print_message("box on %s terrain (%s): 0 allocations in %d steps (up to %d contacts)\n", mesh ? "mesh" : "height-field",
+                in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", nsteps, most);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_step_loop_terrain(void** state) {
+  (void)state;
+  run_terrain(1, SPR_INTEGRATOR_EULER, 3000);
+  run_terrain(0, SPR_INTEGRATOR_EULER, 3000);
+  run_terrain(1, SPR_INTEGRATOR_RK4, 1500);
+}
+
 static void test_step_loop_bsea(void** state) {
   (void)state;
   run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_EULER, 5000);
@@ -140,6 +242,7 @@ int main(void) {
       cmocka_unit_test(test_step_loop_bsea),
       cmocka_unit_test(test_step_loop_stiff_armature),
       cmocka_unit_test(test_step_loop_tendons),
+      cmocka_unit_test(test_step_loop_terrain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

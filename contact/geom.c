@@ -946,6 +946,35 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
              d->time, g->nraw, g->overflow, g->capacity);
     return -1;
   }
+  // 2b. one touch reported by several triangles (a sphere over a mesh vertex, a box corner on a
+  // triangle edge) is one contact: of contacts of one pair closer than match_distance / 2 with
+  // normals within 2.6 deg, the deepest is kept
+  {
+    const double mr2 = 0.25 * gm->opt.match_distance * gm->opt.match_distance;
+    int n = 0;
+    for (int k = 0; k < g->nraw; k++) {
+      const dContactGeom* a = &g->raw[k];
+      int dup = -1;
+      for (int j = n - 1; j >= 0 && g->raw_item[j] == g->raw_item[k] && g->raw_other[j] == g->raw_other[k]; j--) {
+        const dContactGeom* b = &g->raw[j];
+        double dx = a->pos[0] - b->pos[0], dy = a->pos[1] - b->pos[1], dz = a->pos[2] - b->pos[2];
+        double nn = a->normal[0] * b->normal[0] + a->normal[1] * b->normal[1] + a->normal[2] * b->normal[2];
+        if (dx * dx + dy * dy + dz * dz < mr2 && nn > 0.999) {
+          dup = j;
+          break;
+        }
+      }
+      if (dup >= 0) {
+        if (a->depth > g->raw[dup].depth) g->raw[dup] = *a;
+        continue;
+      }
+      g->raw[n] = *a;
+      g->raw_item[n] = g->raw_item[k];
+      g->raw_other[n] = g->raw_other[k];
+      n++;
+    }
+    g->nraw = n;
+  }
   // 3. forces, with each contact matched to the last step's
   memset(g->used, 0, (size_t)g->nprev);
   const double md2 = gm->opt.match_distance * gm->opt.match_distance;

@@ -462,6 +462,25 @@ static void test_terrain_kinds(void** state) {
     }
     assert_rel(fz, mass * G, 1e-6);
     assert_near(d->body_xpos[2], top + 0.025 - mass * G / (n * p.k), 1e-8);
+    if (kind == 1) {
+      // a sphere resting on the mesh's corner vertex (1, 1) shared by both triangles, and on
+      // a point of their shared diagonal: each triangle reports the touch, it is one contact
+      for (int where = 0; where < 2; where++) {
+        spr_data_free(d);
+        spr_model_free(m);
+        const double sp[3] = {where ? 0.3 : 1.0, where ? 0.3 : 1.0, top + 0.05};
+        s = body_spec(mass, 0.001, SPR_ROOT_PLANAR_XZ, sp, 0);
+        set_dt(s, 1e-4);
+        add_geom(s, SPR_SHAPE_SPHERE, 0.05, 0, 0, &p);
+        assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+        m = fx_compile(s);
+        spr_spec_free(s);
+        d = fx_data(m);
+        run(m, d, 5000);
+        assert_int_equal(spr_geom_contact_count(m, d), 1);
+        assert_near(d->body_xpos[2], top + 0.05 - mass * G / p.k, 1e-8);
+      }
+    }
     if (kind == 2)
       for (int e = 0; e < 4; e++) assert_rel(d->con_fn[e], mass * G / 4, 1e-6);
     spr_data_free(d);

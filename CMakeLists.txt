@@ -45,6 +45,10 @@ pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
 if(NOT LIBXML2_FOUND)
   message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
 endif()
+pkg_check_modules(ASSIMP IMPORTED_TARGET assimp)
+if(NOT ASSIMP_FOUND)
+  message(FATAL_ERROR "sprung needs assimp for URDF meshes (pkg-config assimp): install libassimp-dev")
+endif()
 
 # MuJoCo, for the comparison benchmarks (bench/) and the MJCF-export test only: never linked
 # into sprung. Debian's CMake config names an include folder that is not installed
@@ -99,7 +103,7 @@ target_include_directories(sprung_obj
   PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
-target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2)
+target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
 add_library(sprung SHARED $<TARGET_OBJECTS:sprung_obj>)
@@ -107,14 +111,14 @@ add_library(sprung::sprung ALIAS sprung)
 target_include_directories(sprung PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
 set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
                                         EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
                                                 ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m Threads::Threads)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)

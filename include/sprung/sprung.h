@@ -13,6 +13,7 @@
 #include "actuator.h"
 #include "base.h"
 #include "contact.h"
+#include "mesh.h"
 #include "model.h"
 #include "plugin.h"
 #include "spec.h"

@@ -317,6 +317,7 @@ double spr__contact_max_frequency(const sprModel* m, const char** which) {
   for (int c = 0; c < m->ncontact; c++) {
     const sprContactParams* p = &m->con_params[c];
     double mass = m->body_mass[m->con_body[c]];
+    if (!(mass > 0)) continue; // a massless frame moves with the bodies below it: no own vibration
     // linearised normal stiffness at a millimetre of penetration for Hunt-Crossley n > 1
     double k = p->normal == SPR_NORMAL_HUNT_CROSSLEY && p->n > 1 ? p->k * p->n * pow(1e-3, p->n - 1) : p->k;
     double w = sqrt(k / mass);

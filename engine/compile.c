@@ -185,6 +185,33 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   m->nv = nv;
   m->total_mass = total_mass;
 
+  // ---- massless frames: welded, or moving something that has mass (else the joint has no inertia)
+  {
+    double* sub;
+    ALLOC(sub, nb);
+    for (int i = nb - 1; i >= 0; i--) {
+      sub[i] += body_mass[i];
+      if (i > 0) sub[body_parent[i]] += sub[i];
+    }
+    for (int i = 0; i < nb; i++) {
+      if (body_mass[i] > 0) continue;
+      if (i == 0 && s->root.type != SPR_ROOT_FIXED) {
+        spr__err(err, errsz, "root body '%s' has no mass but its root joint lets it move: give it a mass, "
+                 "or make a body with mass the root", body_name[0]);
+        goto fail;
+      }
+      if (i > 0 && jnt_type[i] != SPR_JOINT_FIXED && !(sub[i] > 0)) {
+        spr__err(err, errsz, "body '%s' has no mass and nothing attached below it has: joint '%s' moves no inertia "
+                 "(give the body a mass, or make the joint fixed)", body_name[i], jnt_name[i]);
+        goto fail;
+      }
+    }
+    if (!(total_mass > 0)) {
+      spr__err(err, errsz, "no body has mass");
+      goto fail;
+    }
+  }
+
   // ---- initial state, names and per-coordinate maps
   double *q0, *qd0, *dof_armature; int *q_joint, *dof_joint; char **q_name, **dof_name;
   ALLOC(q0, nq); ALLOC(qd0, nv); ALLOC(dof_armature, nv); ALLOC(q_joint, nq); ALLOC(dof_joint, nv);
@@ -361,6 +388,9 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   m->act_name = (const char* const*)act_name; m->act_plugin = act_plugin; m->act_njoint = act_njoint;
   m->act_joint = act_joint; m->act_paramadr = act_paramadr; m->act_param = act_param; m->act_xadr = act_xadr;
   m->act_sadr = act_sadr;
+
+  // ---- meshes and joint couplings (engine/geom.c)
+  if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia
   {

@@ -24,7 +24,7 @@
 sprHybrid* spr__hybrid_new(const sprModel* m) {
   sprHybrid* H = calloc(1, sizeof *H);
   if (!H) return NULL;
-  const size_t nv = (size_t)m->nv, R = SPR_HYB_MAXROWS, nv1 = nv ? nv : 1;
+  const size_t nv = (size_t)m->nv, R = SPR_HYB_MAXROWS + (size_t)m->priv->ncouple, nv1 = nv ? nv : 1;
   H->nv = m->nv;
   H->nq = m->nq;
   H->nx = m->nx;
@@ -248,8 +248,26 @@ static int build_rows(const sprModel* m, sprData* d, sprHybrid* H) {
       for (int j = 0; j < 2; j++) nr = add_row(m, H, nr, c, t[j], jmp, am, NAN);
     }
   }
+  // joint couplings (URDF <mimic>): qd_f - mult qd_l = 0, linear in q, so no bias
+  const struct sprModelPriv* P = m->priv;
+  for (int c = 0; c < P->ncouple; c++) {
+    const int f = P->couple_dof[2 * c], l = P->couple_dof[2 * c + 1];
+    const double mult = P->couple_coef[2 * c], off = P->couple_coef[2 * c + 1];
+    double* Jr = H->J + (size_t)nr * nv;
+    for (int i = 0; i < nv; i++) Jr[i] = 0;
+    Jr[f] = 1;
+    Jr[l] -= mult;
+    H->bias[nr] = 0;
+    H->perr[nr] = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - off;
+    v3_set(H->dir + 3 * nr, 0, 0, 0);
+    H->rcon[nr] = -1; // no point constraint: no force or impulse to report
+    nr++;
+  }
   return nr;
 }
+
+// any rows at all: point constraints or the model's couplings
+static int has_rows(const sprModel* m, const sprHybrid* H) { return H->ncon > 0 || m->priv->ncouple > 0; }
 
 // ---------------------------------------------------------------- the solve
 
@@ -342,7 +360,7 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
   const int nv = m->nv;
-  if (H->ncon == 0) {
+  if (!has_rows(m, H)) {
     if (H->have_qfrc) memset(H->qfrc, 0, (size_t)nv * sizeof(double));
     H->have_qfrc = 0;
     return 0;
@@ -371,7 +389,7 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
       d->qdd[i] += Wr[i] * l;
       H->qfrc[i] += Jr[i] * l;
     }
-    v3_addscl(H->con[H->rcon[r]].force, H->dir + 3 * r, l);
+    if (H->rcon[r] >= 0) v3_addscl(H->con[H->rcon[r]].force, H->dir + 3 * r, l);
   }
   double P = 0;
   for (int i = 0; i < nv; i++) P += H->qfrc[i] * d->qd[i];
@@ -513,7 +531,7 @@ sprStatus spr_constraint_impulse(const sprData* d, int c, double impulse[3]) {
 void spr_constraint_drift(const sprModel* m, sprData* d, double* pos, double* vel) {
   double ep = 0, ev = 0;
   sprHybrid* H = hyb(d);
-  if (m && H && H->ncon && spr__ensure(m, d) == SPR_OK) {
+  if (m && H && has_rows(m, H) && spr__ensure(m, d) == SPR_OK) {
     const int nr = build_rows(m, d, H);
     for (int r = 0; r < nr; r++) {
       if (isfinite(H->perr[r])) ep = fmax(ep, fabs(H->perr[r]));
@@ -546,7 +564,7 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
   for (int r = 0; r < nr; r++) {
     const double* Wr = H->W + (size_t)r * nv;
     for (int i = 0; i < nv; i++) d->qd[i] += Wr[i] * H->lam[r];
-    v3_addscl(H->con[H->rcon[r]].impulse, H->dir + 3 * r, H->lam[r]);
+    if (H->rcon[r] >= 0) v3_addscl(H->con[H->rcon[r]].impulse, H->dir + 3 * r, H->lam[r]);
   }
   st = spr__evaluate(m, d, 0);
   if (st != SPR_OK) return st;
@@ -580,7 +598,7 @@ sprStatus spr_impact(const sprModel* m, sprData* d, sprImpact* out) {
 sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int maxit) {
   sprHybrid* H = hyb(d);
   if (!m || !H || !(tol > 0)) return SPR_ERR_INVALID;
-  if (H->ncon == 0) return SPR_OK;
+  if (!has_rows(m, H)) return SPR_OK;
   const int nv = m->nv;
   for (int it = 0; it < maxit; it++) {
     sprStatus st = spr__evaluate(m, d, 0);

@@ -46,11 +46,21 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
+  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
   char error[512];
 };
 
-// validate a body definition (shared by the builder and the URDF loader)
+// validate a body definition (shared by the builder and the URDF loader); mass 0 with a zero
+// inertia is a massless frame (spr_compile checks where one may be)
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
+int spr__body_massless(const sprBodyDef* def);
+
+// meshes and joint couplings of a spec and a model (engine/geom.c)
+struct sprSpecGeom;
+struct sprModelGeom;
+void spr__spec_geom_free(struct sprSpecGeom* g);
+// copy them into the model (bodies renumbered by newidx, joints by the child body); 0 on success
+int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -105,6 +115,10 @@ struct sprModelPriv {
   void** presc_user;         // (npresc)
   int nstamp;                // doubles in the state stamp
   char timestep_reason[256];
+  struct sprModelGeom* geom;  // meshes (engine/geom.c), in the arena
+  int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
+  int* couple_dof;           // (ncouple x 2): follower, leader DOF
+  double* couple_coef;       // (ncouple x 2): multiplier, offset
 };
 
 // ---------------------------------------------------------------- data

@@ -77,6 +77,7 @@ void spr_spec_free(sprSpec* s) {
   free(s->presc_user);
   free(s->contact);
   free(s->act);
+  spr__spec_geom_free(s->geom);
   free((char*)s->root.name);
   free(s->name);
   free(s);
@@ -167,9 +168,23 @@ sprStatus spr_spec_set_name(sprSpec* s, const char* name) {
   return SPR_OK;
 }
 
+int spr__body_massless(const sprBodyDef* def) {
+  if (def->mass != 0) return 0;
+  for (int k = 0; k < 6; k++)
+    if (def->inertia[k] != 0) return 0;
+  return 1;
+}
+
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz) {
+  if (spr__body_massless(def)) {
+    if (!finite_n(def->com, 3)) {
+      spr__err(err, errsz, "centre of mass must be finite");
+      return -1;
+    }
+    return 0; // a massless frame: spr_compile checks that something below it carries mass
+  }
   if (!isfinite(def->mass) || def->mass <= 0) {
-    spr__err(err, errsz, "mass must be positive and finite (got %g kg)", def->mass);
+    spr__err(err, errsz, "mass must be positive and finite (got %g kg; 0 with a zero inertia is a massless frame)", def->mass);
     return -1;
   }
   if (!finite_n(def->com, 3) || !finite_n(def->inertia, 6)) {

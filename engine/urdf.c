@@ -14,18 +14,89 @@
 #include "internal.h"
 #include "mathx.h"
 #include "sprung/units.h"
+#include "urdf_geom.h"
 
 #define SPRUNG_NS "https://sprung.dev/urdf"
 
+// what the loader assumed, one kind per line of the summary (kAssumeText)
+enum {
+  A_XML_VERSION, A_ROOT_DROPPED, A_ROOT_FLOATING, A_ROOT_INERTIA, A_FUSED, A_FUSED_SINGULAR, A_MASSLESS_MOVING,
+  A_FROZEN, A_ZERO_MASS_INERTIA, A_NO_LIMIT, A_FRICTION, A_MESH_INERTIA, A_MIMIC, A_COUNT
+};
+static const char* const kAssumeText[A_COUNT] = {
+    "the XML declaration's version is not 1.x; read as XML 1.0",
+    "a massless root link with one fixed child is dropped, the child is the root at the joint's origin",
+    "a floating joint from the massless root makes the root floating (<sprung:root type=\"floating\">)",
+    "the root is welded to the world, so its inertial has no effect and is not checked",
+    "massless links on fixed joints are frames, fused into their parents",
+    "links on fixed joints whose own inertia is singular are fused into their parents (the sum is checked)",
+    "massless links on moving joints are massless bodies (the links below them carry the inertia)",
+    "joints that move only massless links have no inertia and are frozen at 0 (made fixed)",
+    "a link with mass 0 is massless whatever inertia it states",
+    "revolute/prismatic joints without <limit> are unlimited",
+    "joint dry friction (<dynamics friction>) is not modelled",
+    "links without <inertial> take their collision meshes' mass properties",
+    "<mimic> joints follow their leader exactly: q = multiplier * q_leader + offset",
+};
+
+typedef struct {
+  int count, truncated;
+  char names[320];
+} Assumption;
+
+typedef struct {
+  int kind;          // sprMeshKind
+  sprMesh mesh;      // in the geometry's own frame (scale applied)
+  double xyz[3], rpy[3];
+  double rgba[4];
+} LinkMesh;
+
+typedef struct {
+  char* name;
+  xmlNodePtr node;
+  sprBodyDef def;    // as read (mass 0: massless); def.name = name
+  sprBodyDef acc;    // with the links fused into it
+  int has_inertial;
+  int parent_joint;  // pending joint index, -1 for a root
+  int body;          // link whose body this link is part of (itself unless fused or dropped)
+  double R[9], p[3]; // this link's frame in that body's frame
+  int sid;           // spec body id of body
+  int nmesh;
+  LinkMesh* mesh;
+} Link;
+
+typedef struct {
+  xmlNodePtr node;
+  char* name;
+  char* parent;
+  char* child;
+  sprJointDef def;
+  int pl, cl;        // parent and child link index
+  int floating;      // URDF type "floating"
+  int skip;          // consumed: fused, or the dropped root's joint
+  int frozen;        // moves only massless links: made fixed
+  char* mimic;       // leader joint name, or NULL
+  double mimic_mult, mimic_offset;
+} PendingJoint;
+
 typedef struct {
   const char* file;    // for messages
-  char dir[1024];      // directory of the file, for relative plugin paths
+  char dir[1024];      // directory of the file, for relative plugin and mesh paths
   sprSpec* s;
   char* err;
   size_t errsz;
   int failed;
-  int* massless;       // per body id: the link had no inertial (a frame)
-  int nmassless;
+  sprUrdfOptions opt;
+  double density;      // kg/m^3 for mesh inertials, 0 = off
+  int fix_inertia;
+  int root_fixed;      // no <sprung:root>, or one of type fixed
+  int has_root_ext;
+  xmlNodePtr robot;
+  Link* link;
+  int nlink, caplink;
+  int nignored[16];
+  int nmissing;        // mesh files not found
+  Assumption assumed[A_COUNT];
 } Ctx;
 
 static void fail_at(Ctx* c, xmlNodePtr n, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -132,14 +203,180 @@ static int read_origin(Ctx* c, xmlNodePtr parent, double* xyz, double* rpy) {
 
 // ---------------------------------------------------------------- links and joints
 
-static const char* const kIgnoredLinkChildren[] = {"visual", "collision", "self_collision_checking", NULL};
-static const char* const kIgnoredJointChildren[] = {"mimic", "calibration", "safety_controller", NULL};
+// known elements with no effect on the dynamics: counted, reported in one line (kIgnored order)
+static const char* const kIgnored[] = {"visual", "collision", "transmission", "gazebo", "contact", "material",
+                                       "self_collision_checking", "calibration", "safety_controller", NULL};
+static const char* const kIgnoredLinkChildren[] = {"visual", "collision", "self_collision_checking", "contact", NULL};
+static const char* const kIgnoredJointChildren[] = {"calibration", "safety_controller", NULL};
 static const char* const kIgnoredTop[] = {"material", "transmission", "gazebo", NULL};
 
 static int in_list(const char* const* list, const char* s) {
   for (int i = 0; list[i]; i++)
     if (strcmp(list[i], s) == 0) return 1;
   return 0;
+}
+
+static void count_ignored(Ctx* c, const char* tag) {
+  for (int i = 0; kIgnored[i]; i++)
+    if (strcmp(kIgnored[i], tag) == 0) c->nignored[i]++;
+}
+
+// an assumption of one kind, printed once with every link or joint it applies to
+static void assume(Ctx* c, int kind, const char* name) {
+  Assumption* a = &c->assumed[kind];
+  a->count++;
+  size_t n = strlen(a->names);
+  if (n + strlen(name) + 8 < sizeof a->names)
+    snprintf(a->names + n, sizeof a->names - n, "%s'%s'", n ? ", " : "", name);
+  else if (!a->truncated && n + 6 < sizeof a->names) {
+    snprintf(a->names + n, sizeof a->names - n, ", ...");
+    a->truncated = 1;
+  }
+}
+
+static Link* find_link(Ctx* c, const char* name) {
+  for (int i = 0; i < c->nlink; i++)
+    if (strcmp(c->link[i].name, name) == 0) return &c->link[i];
+  return NULL;
+}
+
+// <material> colour: inline <color rgba>, or a robot-level <material name> of that name
+static void material_rgba(Ctx* c, xmlNodePtr vis, double rgba[4]) {
+  xmlNodePtr mat = child(vis, "material");
+  if (!mat) return;
+  xmlNodePtr col = child(mat, "color");
+  if (!col && c->robot) {
+    char* nm = attr(mat, "name");
+    for (xmlNodePtr k = c->robot->children; nm && k && !col; k = k->next) {
+      if (!is_elem(k, "material")) continue;
+      char* n2 = attr(k, "name");
+      if (n2 && strcmp(n2, nm) == 0) col = child(k, "color");
+      xmlFree(n2);
+    }
+    xmlFree(nm);
+  }
+  if (!col) return;
+  double v[4];
+  char* s = attr(col, "rgba");
+  if (s && sscanf(s, "%lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3]) == 4) memcpy(rgba, v, sizeof v);
+  xmlFree(s);
+}
+
+static int add_link_mesh(Ctx* c, Link* L, int kind, sprMesh* mesh, const double xyz[3], const double rpy[3],
+                         const double rgba[4]) {
+  LinkMesh* nm = realloc(L->mesh, (size_t)(L->nmesh + 1) * sizeof *nm);
+  if (!nm) {
+    spr_mesh_free(mesh);
+    return -1;
+  }
+  L->mesh = nm;
+  LinkMesh* lm = &L->mesh[L->nmesh++];
+  lm->kind = kind;
+  lm->mesh = *mesh; // owned now
+  v3_copy(lm->xyz, xyz);
+  v3_copy(lm->rpy, rpy);
+  memcpy(lm->rgba, rgba, sizeof lm->rgba);
+  return 0;
+}
+
+// one <visual> or <collision>: its geometry as a triangle set; a missing file is a warning
+static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
+  const char* tag = kind == SPR_MESH_VISUAL ? "visual" : "collision";
+  double xyz[3] = {0, 0, 0}, rpy[3] = {0, 0, 0}, rgba[4] = {0.7, 0.7, 0.7, 1};
+  xmlNodePtr geo = child(g, "geometry");
+  if (c->opt.no_meshes || !geo) {
+    c->nignored[kind]++; // kIgnored lists visual, collision first
+    return;
+  }
+  if (read_origin(c, g, xyz, rpy)) return;
+  if (kind == SPR_MESH_VISUAL) material_rgba(c, g, rgba);
+  sprMesh mesh;
+  memset(&mesh, 0, sizeof mesh);
+  int ok = 0;
+  xmlNodePtr s;
+  if ((s = child(geo, "mesh"))) {
+    char* fn = attr(s, "filename");
+    double scale[3] = {1, 1, 1};
+    if (vec_attr(c, s, "scale", 3, scale) < 0) {
+      xmlFree(fn);
+      return;
+    }
+    char path[4096], searched[1024], msg[512];
+    if (!fn || !fn[0]) {
+      warn_at(c, s, "link '%s': <%s> <mesh> has no filename; ignored", L->name, tag);
+    } else if (!spr__urdf_resolve(fn, c->dir, c->opt.package_path, path, sizeof path, searched, sizeof searched)) {
+      c->nmissing++;
+      if (c->nmissing <= 3)
+        warn_at(c, s, "link '%s': mesh '%s' not found (searched %s); the model runs without it", L->name, fn, searched);
+    } else if (spr_mesh_load(path, scale, &mesh, msg, sizeof msg) != SPR_OK) {
+      warn_at(c, s, "link '%s': %s; the model runs without it", L->name, msg);
+    } else {
+      ok = 1;
+    }
+    xmlFree(fn);
+  } else if ((s = child(geo, "box"))) {
+    double size[3];
+    if (vec_attr(c, s, "size", 3, size) <= 0) {
+      if (!c->failed) fail_at(c, s, "link '%s': <box> needs size=\"x y z\"", L->name);
+      return;
+    }
+    ok = spr__mesh_box(size, &mesh) == 0;
+  } else if ((s = child(geo, "cylinder")) || (s = child(geo, "capsule"))) {
+    double r = 0, len = 0;
+    if (num_attr(c, s, "radius", "m", 1, &r) < 0 || num_attr(c, s, "length", "m", 1, &len) < 0) return;
+    ok = r > 0 && len > 0 && spr__mesh_cylinder(r, len, 24, &mesh) == 0;
+  } else if ((s = child(geo, "sphere"))) {
+    double r = 0;
+    if (num_attr(c, s, "radius", "m", 1, &r) < 0) return;
+    ok = r > 0 && spr__mesh_sphere(r, 12, 24, &mesh) == 0;
+  }
+  if (!ok) {
+    c->nignored[kind]++; // kIgnored lists visual, collision first
+    return;
+  }
+  if (add_link_mesh(c, L, kind, &mesh, xyz, rpy, rgba)) fail_at(c, g, "out of memory");
+}
+
+// mass properties of a link without <inertial> from its closed collision meshes (opt-in)
+static void inertial_from_meshes(Ctx* c, Link* L) {
+  double M = 0, mc[3] = {0, 0, 0}, J[9] = {0}; // J: second moment about the link origin
+  int used = 0;
+  for (int i = 0; i < L->nmesh; i++) {
+    const LinkMesh* lm = &L->mesh[i];
+    if (lm->kind != SPR_MESH_COLLISION) continue;
+    double m, com[3], I[9], R[9], msg[1];
+    char err[256];
+    (void)msg;
+    if (spr_mesh_mass_properties(&lm->mesh, c->density, &m, com, I, err, sizeof err) != SPR_OK) {
+      warn_at(c, L->node, "link '%s': no inertia from its collision mesh %d: %s", L->name, i, err);
+      return;
+    }
+    // to the link frame: com' = R com + p, I' = R I R^T; accumulate about the origin
+    m3_from_rpy(R, lm->rpy);
+    double cw[3], T[9], Iw[9];
+    m3_mulv(cw, R, com);
+    v3_add(cw, cw, lm->xyz);
+    m3_mul(T, R, I);
+    m3_mult(Iw, T, R);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) J[3 * a + b] += Iw[3 * a + b] + m * ((a == b ? v3_dot(cw, cw) : 0) - cw[a] * cw[b]);
+    v3_addscl(mc, cw, m);
+    M += m;
+    used++;
+  }
+  if (!used) return;
+  double com[3];
+  v3_scale(com, mc, 1.0 / M);
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) J[3 * a + b] -= M * ((a == b ? v3_dot(com, com) : 0) - com[a] * com[b]);
+  L->def.mass = M;
+  v3_copy(L->def.com, com);
+  L->def.inertia[0] = J[0]; L->def.inertia[1] = J[4]; L->def.inertia[2] = J[8];
+  L->def.inertia[3] = J[1]; L->def.inertia[4] = J[2]; L->def.inertia[5] = J[5];
+  L->has_inertial = 1;
+  char line[160];
+  snprintf(line, sizeof line, "%s (%.6g kg)", L->name, M);
+  assume(c, A_MESH_INERTIA, line);
 }
 
 static void read_link(Ctx* c, xmlNodePtr n) {
@@ -149,10 +386,31 @@ static void read_link(Ctx* c, xmlNodePtr n) {
     xmlFree(name);
     return;
   }
-  sprBodyDef b = spr_body_def_default();
-  b.name = name;
-  b.mass = 0;
-  memset(b.inertia, 0, sizeof b.inertia);
+  if (find_link(c, name)) {
+    fail_at(c, n, "link name '%s' is used twice", name);
+    xmlFree(name);
+    return;
+  }
+  if (c->nlink == c->caplink) {
+    int cap = c->caplink ? 2 * c->caplink : 16;
+    Link* nl = realloc(c->link, (size_t)cap * sizeof *nl);
+    if (!nl) {
+      fail_at(c, n, "out of memory");
+      xmlFree(name);
+      return;
+    }
+    c->link = nl;
+    c->caplink = cap;
+  }
+  Link* L = &c->link[c->nlink++];
+  memset(L, 0, sizeof *L);
+  L->name = name;
+  L->node = n;
+  L->parent_joint = -1;
+  L->def = spr_body_def_default();
+  L->def.name = name;
+  L->def.mass = 0;
+  memset(L->def.inertia, 0, sizeof L->def.inertia);
   for (xmlNodePtr k = n->children; k && !c->failed; k = k->next) {
     if (k->type != XML_ELEMENT_NODE || ext_name(k)) continue;
     const char* tag = (const char*)k->name;
@@ -163,7 +421,12 @@ static void read_link(Ctx* c, xmlNodePtr n) {
       xmlNodePtr in = child(k, "inertia");
       if (!mass) { fail_at(c, k, "inertial has no <mass>"); break; }
       if (!in) { fail_at(c, k, "inertial has no <inertia>"); break; }
-      if (num_attr(c, mass, "value", "kg", 1, &b.mass) < 0) break;
+      if (num_attr(c, mass, "value", "kg", 1, &L->def.mass) < 0) break;
+      if (!(L->def.mass >= 0) || !isfinite(L->def.mass)) {
+        fail_at(c, mass, "link '%s': mass must be positive and finite (got %g kg; 0 makes the link a massless frame)",
+                name, L->def.mass);
+        break;
+      }
       double I[6] = {0};
       static const char* const keys[6] = {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"};
       for (int i = 0; i < 6; i++)
@@ -174,55 +437,43 @@ static void read_link(Ctx* c, xmlNodePtr n) {
       m3_from_rpy(R, rpy);
       m3_mul(T, R, A);
       m3_mult(B, T, R);
-      b.inertia[0] = B[0]; b.inertia[1] = B[4]; b.inertia[2] = B[8];
-      b.inertia[3] = B[1]; b.inertia[4] = B[2]; b.inertia[5] = B[5];
-      v3_copy(b.com, xyz);
-    } else if (!in_list(kIgnoredLinkChildren, tag)) {
+      L->def.inertia[0] = B[0]; L->def.inertia[1] = B[4]; L->def.inertia[2] = B[8];
+      L->def.inertia[3] = B[1]; L->def.inertia[4] = B[2]; L->def.inertia[5] = B[5];
+      v3_copy(L->def.com, xyz);
+      L->has_inertial = 1;
+      if (L->def.mass == 0) {
+        // no mass: a frame, whatever inertia it states
+        if (L->def.inertia[0] != 0 || L->def.inertia[1] != 0 || L->def.inertia[2] != 0) assume(c, A_ZERO_MASS_INERTIA, name);
+        memset(L->def.inertia, 0, sizeof L->def.inertia);
+        v3_set(L->def.com, 0, 0, 0);
+      }
+    } else if (strcmp(tag, "visual") == 0 || strcmp(tag, "collision") == 0) {
+      read_geometry(c, L, k, tag[0] == 'v' ? SPR_MESH_VISUAL : SPR_MESH_COLLISION);
+    } else if (in_list(kIgnoredLinkChildren, tag)) {
+      count_ignored(c, tag);
+    } else {
       warn_at(c, k, "link '%s': unknown element <%s> ignored", name, tag);
     }
   }
-  if (!c->failed) {
-    // a link without mass is a frame: allowed only as a leaf on a fixed joint (dropped) or as
-    // a "world" root; it is added with a placeholder and resolved after the joints are read
-    int frame = b.mass == 0 && b.inertia[0] == 0 && b.inertia[1] == 0 && b.inertia[2] == 0 && !child(n, "inertial");
-    char msg[256];
-    if (!frame && spr__check_body(&b, msg, sizeof msg)) {
-      fail_at(c, n, "%s", msg);
-    } else {
-      sprBodyDef add = b;
-      if (frame) {
-        add.mass = 1.0;
-        add.inertia[0] = add.inertia[1] = add.inertia[2] = 1.0;
-        add.inertia[3] = add.inertia[4] = add.inertia[5] = 0.0;
-      }
-      int id = spr_spec_add_body(c->s, &add);
-      if (id == SPR_NONE) {
-        fail_at(c, n, "%s", spr_spec_error(c->s));
-      } else {
-        int* nm = realloc(c->massless, (size_t)(id + 1) * sizeof(int));
-        if (!nm) {
-          fail_at(c, n, "out of memory");
-        } else {
-          c->massless = nm;
-          c->massless[id] = frame;
-          c->nmassless = id + 1;
-        }
-      }
-    }
-  }
-  xmlFree(name);
+  if (!c->failed && !L->has_inertial && c->density > 0) inertial_from_meshes(c, L);
 }
 
-typedef struct {
-  xmlNodePtr node;
-  char* name;
-  char* parent;
-  char* child;
-  sprJointDef def;
-  int massless_child;
-} PendingJoint;
-
 static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j);
+
+static void read_mimic(Ctx* c, xmlNodePtr k, PendingJoint* pj) {
+  char* leader = attr(k, "joint");
+  if (!leader || !leader[0]) {
+    fail_at(c, k, "joint '%s': <mimic> needs joint=\"<leader joint>\"", pj->name);
+    xmlFree(leader);
+    return;
+  }
+  pj->mimic = leader;
+  pj->mimic_mult = 1;
+  pj->mimic_offset = 0;
+  const char* u = pj->def.type == SPR_JOINT_PRISMATIC ? "m" : "rad";
+  if (num_attr(c, k, "multiplier", NULL, 0, &pj->mimic_mult) < 0) return;
+  num_attr(c, k, "offset", u, 0, &pj->mimic_offset);
+}
 
 static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
   memset(pj, 0, sizeof *pj);
@@ -251,8 +502,23 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
     j->limited = 1;
   } else if (strcmp(type, "fixed") == 0) {
     j->type = SPR_JOINT_FIXED;
+  } else if (strcmp(type, "floating") == 0) {
+    j->type = SPR_JOINT_FIXED;
+    pj->floating = 1; // allowed from a massless root only (resolved with the tree)
+  } else if (strcmp(type, "spherical") == 0 || strcmp(type, "ball") == 0) {
+    fail_at(c, n, "joint '%s' is %s: sprung's joints have one coordinate each, and a ball joint needs a "
+            "quaternion; replace it with three revolute joints (axes x, y, z) through two massless links, "
+            "or with a fixed joint", pj->name, type);
+    xmlFree(type);
+    return;
+  } else if (strcmp(type, "planar") == 0) {
+    fail_at(c, n, "joint '%s' is planar: replace it with two prismatic and one revolute joint through two massless "
+            "links (or, for the root, use <sprung:root type=\"planar_xz_pitch\">)", pj->name);
+    xmlFree(type);
+    return;
   } else {
-    fail_at(c, n, "joint type '%s' is not supported (revolute, continuous, prismatic, fixed; the root joint is set with <sprung:root>)", type);
+    fail_at(c, n, "joint type '%s' is not supported (revolute, continuous, prismatic, fixed, floating from the root; "
+            "the root joint can also be set with <sprung:root>)", type);
     xmlFree(type);
     return;
   }
@@ -282,8 +548,9 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
     const char* tag = (const char*)k->name;
     if (strcmp(tag, "axis") == 0) {
       if (vec_attr(c, k, "xyz", 3, j->axis) < 0) return;
-      if (v3_norm(j->axis) < 1e-12) {
-        fail_at(c, k, "joint '%s': axis is zero", pj->name);
+      // a fixed joint's axis means nothing: any value (zero too) is accepted
+      if (j->type != SPR_JOINT_FIXED && v3_norm(j->axis) < 1e-12) {
+        fail_at(c, k, "joint '%s': axis is zero (give the direction of motion, e.g. xyz=\"0 0 1\")", pj->name);
         return;
       }
     } else if (strcmp(tag, "limit") == 0) {
@@ -301,19 +568,22 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
       if (num_attr(c, k, "damping", NULL, 0, &j->damping) < 0) return;
       double fr = 0;
       if (num_attr(c, k, "friction", NULL, 0, &fr) < 0) return;
-      if (fr != 0) warn_at(c, k, "joint '%s': dry friction is not modelled; friction=\"%g\" ignored", pj->name, fr);
+      if (fr != 0) assume(c, A_FRICTION, pj->name);
+    } else if (strcmp(tag, "mimic") == 0) {
+      if (j->type != SPR_JOINT_FIXED) read_mimic(c, k, pj);
     } else if (strcmp(tag, "parent") == 0 || strcmp(tag, "child") == 0 || strcmp(tag, "origin") == 0) {
-    } else if (!in_list(kIgnoredJointChildren, tag)) {
+    } else if (in_list(kIgnoredJointChildren, tag)) {
+      count_ignored(c, tag);
+    } else {
       warn_at(c, k, "joint '%s': unknown element <%s> ignored", pj->name, tag);
     }
   }
   if (!c->failed && needs_limit) {
-    fail_at(c, n, "joint '%s' is %s and needs a <limit> (use type=\"continuous\" for an unlimited revolute joint)",
-            pj->name, j->type == SPR_JOINT_PRISMATIC ? "prismatic" : "revolute");
+    // URDF requires <limit> here; without one the joint is free, as other loaders read it
+    j->limited = 0;
+    assume(c, A_NO_LIMIT, pj->name);
   }
 }
-
-// <sprung:joint> attributes (inside a <joint> or at robot level with name=)
 static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
   const char* lin = j->type == SPR_JOINT_PRISMATIC ? "N/m" : "N*m/rad";
   const char* pos = j->type == SPR_JOINT_PRISMATIC ? "m" : "rad";
@@ -418,16 +688,23 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
     fail_at(c, e, "attribute 'link' is missing");
     goto done;
   }
-  d.body = spr_spec_find_body(c->s, link);
-  if (d.body == SPR_NONE) {
+  Link* L = find_link(c, link);
+  if (!L) {
     fail_at(c, e, "link '%s' does not exist", link);
     goto done;
   }
+  d.body = L->sid;
   if (preset && spr_contact_preset(preset, &d.params) != SPR_OK) {
     fail_at(c, e, "contact preset '%s' is unknown (biobiped, standard_man)", preset);
     goto done;
   }
   if (vec_attr(c, e, "xyz", 3, d.pos) < 0 || num_attr(c, e, "radius", "m", 0, &d.radius) < 0) goto done;
+  {
+    // a link fused into another body (a frame) places the point in that body
+    double pb[3];
+    m3_mulv(pb, L->R, d.pos);
+    v3_add(d.pos, pb, L->p);
+  }
   for (xmlAttrPtr a = e->properties; a && !c->failed; a = a->next) {
     const char* k = (const char*)a->name;
     if (!strcmp(k, "link") || !strcmp(k, "name") || !strcmp(k, "preset") || !strcmp(k, "xyz") || !strcmp(k, "radius"))
@@ -551,6 +828,354 @@ static const struct { const char* name; ExtFn fn; } kExtensions[] = {
     {"contact", ext_contact}, {"actuator", ext_actuator}, {"plugin", ext_plugin},
 };
 
+// ---------------------------------------------------------------- the tree: frames, fusion, roots
+
+// URDF roll-pitch-yaw of R = Rz(y) Ry(p) Rx(r) (inverse of m3_from_rpy)
+static void rpy_of(const double* R, double* rpy) {
+  double sp = -R[6];
+  if (sp > 1) sp = 1;
+  if (sp < -1) sp = -1;
+  rpy[1] = asin(sp);
+  if (fabs(sp) < 1 - 1e-12) {
+    rpy[0] = atan2(R[7], R[8]);
+    rpy[2] = atan2(R[3], R[0]);
+  } else { // gimbal lock: put the whole rotation about z into yaw
+    rpy[0] = 0;
+    rpy[2] = atan2(-R[1], R[4]);
+  }
+}
+
+// (R, p) = (Ra, pa) * (Rb, pb)
+static void compose(const double* Ra, const double* pa, const double* Rb, const double* pb, double* R, double* p) {
+  double t[3], Rt[9];
+  m3_mulv(t, Ra, pb);
+  m3_mul(Rt, Ra, Rb);
+  v3_add(p, t, pa);
+  memcpy(R, Rt, sizeof Rt);
+}
+
+static void inertia_matrix(const sprBodyDef* b, double* A) {
+  const double* I = b->inertia;
+  double M[9] = {I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2]};
+  memcpy(A, M, sizeof M);
+}
+
+static void set_inertia(sprBodyDef* b, const double* A) {
+  b->inertia[0] = A[0]; b->inertia[1] = A[4]; b->inertia[2] = A[8];
+  b->inertia[3] = A[1]; b->inertia[4] = A[2]; b->inertia[5] = A[5];
+}
+
+// add body x (placed by R, p in acc's frame) to acc: masses, centres and inertias combined exactly
+static void add_mass(sprBodyDef* acc, const sprBodyDef* x, const double* R, const double* p) {
+  if (!(x->mass > 0)) return;
+  double cx[3], Ix[9], Ia[9], T[9], Ixw[9];
+  m3_mulv(cx, R, x->com);
+  v3_add(cx, cx, p);
+  inertia_matrix(x, Ix);
+  m3_mul(T, R, Ix);
+  m3_mult(Ixw, T, R);
+  inertia_matrix(acc, Ia);
+  double m = acc->mass + x->mass, c[3];
+  for (int k = 0; k < 3; k++) c[k] = (acc->mass * acc->com[k] + x->mass * cx[k]) / m;
+  double da[3], dx[3];
+  v3_sub(da, acc->com, c);
+  v3_sub(dx, cx, c);
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++)
+      Ia[3 * a + b] += Ixw[3 * a + b] + acc->mass * ((a == b ? v3_dot(da, da) : 0) - da[a] * da[b]) +
+                       x->mass * ((a == b ? v3_dot(dx, dx) : 0) - dx[a] * dx[b]);
+  acc->mass = m;
+  v3_copy(acc->com, c);
+  set_inertia(acc, Ia);
+}
+
+// the explicit repair (fix_inertia): principal moments raised to a floor, then the largest
+// lowered to the sum of the other two; prints the change
+static void repair_inertia(Ctx* c, Link* L, sprBodyDef* b) {
+  double A[9], l[3], V[9], l0[3];
+  inertia_matrix(b, A);
+  m3_sym_eig(A, l, V);
+  memcpy(l0, l, sizeof l);
+  double lmax = fmax(l[0], fmax(l[1], l[2]));
+  // floor: 1e-3 of the largest moment, or a 1 mm sphere's if none is positive
+  double floor_ = lmax > 0 ? 1e-3 * lmax : 0.4 * b->mass * 1e-6;
+  for (int k = 0; k < 3; k++)
+    if (!(l[k] >= floor_)) l[k] = floor_;
+  for (int k = 0; k < 3; k++) {
+    double s = l[(k + 1) % 3] + l[(k + 2) % 3];
+    if (l[k] > s) l[k] = s;
+  }
+  double B[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) B[3 * i + j] = V[3 * i] * l[0] * V[3 * j] + V[3 * i + 1] * l[1] * V[3 * j + 1] + V[3 * i + 2] * l[2] * V[3 * j + 2];
+  set_inertia(b, B);
+  spr__log(SPR_LOG_WARNING, "%s:%ld: link '%s': inertia repaired (fix_inertia): principal moments %.6g, %.6g, %.6g -> "
+           "%.6g, %.6g, %.6g kg m^2", c->file, (long)xmlGetLineNo(L->node), L->name, l0[0], l0[1], l0[2], l[0], l[1], l[2]);
+}
+
+static int link_index(Ctx* c, const char* name) {
+  Link* L = find_link(c, name);
+  return L ? (int)(L - c->link) : -1;
+}
+
+static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
+  const int nl = c->nlink;
+  int* order = malloc((size_t)nl * sizeof(int));
+  int* hasmass = calloc((size_t)nl, sizeof(int));
+  if (!order || !hasmass) {
+    fail_at(c, c->robot, "out of memory");
+    goto done;
+  }
+  // connect
+  for (int i = 0; i < nj && !c->failed; i++) {
+    pj[i].pl = link_index(c, pj[i].parent);
+    pj[i].cl = link_index(c, pj[i].child);
+    if (pj[i].pl < 0) fail_at(c, pj[i].node, "parent link '%s' does not exist", pj[i].parent);
+    else if (pj[i].cl < 0) fail_at(c, pj[i].node, "child link '%s' does not exist", pj[i].child);
+    else if (pj[i].pl == pj[i].cl) fail_at(c, pj[i].node, "joint '%s' joins link '%s' to itself", pj[i].name, pj[i].child);
+    else if (c->link[pj[i].cl].parent_joint >= 0)
+      fail_at(c, pj[i].node, "link '%s' already has parent joint '%s': a link has one parent (a URDF is a tree)",
+              pj[i].child, pj[c->link[pj[i].cl].parent_joint].name);
+    else c->link[pj[i].cl].parent_joint = i;
+  }
+  if (c->failed) goto done;
+  int root = -1;
+  for (int l = 0; l < nl && !c->failed; l++) {
+    if (c->link[l].parent_joint >= 0) continue;
+    if (root >= 0)
+      fail_at(c, c->link[l].node, "links '%s' and '%s' both have no parent joint: a robot has exactly one root link "
+              "(join them with a joint, or remove one)", c->link[root].name, c->link[l].name);
+    root = l;
+  }
+  if (c->failed) goto done;
+  if (root < 0) {
+    fail_at(c, c->robot, "every link has a parent joint, so the joints form a cycle: a URDF must be a tree");
+    goto done;
+  }
+  // breadth-first order from the root: parents before children
+  int n = 0;
+  order[n++] = root;
+  for (int h = 0; h < n; h++)
+    for (int i = 0; i < nj; i++)
+      if (pj[i].pl == order[h]) order[n++] = pj[i].cl;
+  if (n < nl) {
+    for (int l = 0; l < nl; l++) {
+      int seen = 0;
+      for (int k = 0; k < n; k++) seen |= order[k] == l;
+      if (!seen) {
+        fail_at(c, c->link[l].node, "link '%s' is on a cycle of joints: a URDF must be a tree", c->link[l].name);
+        break;
+      }
+    }
+    goto done;
+  }
+  for (int l = 0; l < nl; l++) {
+    Link* L = &c->link[l];
+    L->body = l;
+    m3_identity(L->R);
+    v3_set(L->p, 0, 0, 0);
+    L->acc = L->def;
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    int l = order[k];
+    if (c->link[l].def.mass > 0) hasmass[l] = 1;
+    if (c->link[l].parent_joint >= 0 && hasmass[l]) hasmass[pj[c->link[l].parent_joint].pl] = 1;
+  }
+  // a massless root with one fixed (or floating) child is dropped: the child is the root
+  int first = 0;
+  {
+    int nchild = 0, k = -1;
+    for (int i = 0; i < nj; i++)
+      if (pj[i].pl == root) nchild++, k = i;
+    Link* R0 = &c->link[root];
+    if (R0->def.mass == 0 && nchild == 1 && pj[k].def.type == SPR_JOINT_FIXED) {
+      sprRootDef* r = spr_spec_root(c->s);
+      v3_copy(r->pos, pj[k].def.pos);
+      v3_copy(r->rpy, pj[k].def.rpy);
+      if (pj[k].floating) {
+        if (!c->has_root_ext) r->type = SPR_ROOT_FLOATING;
+        assume(c, A_ROOT_FLOATING, pj[k].name);
+      } else {
+        assume(c, A_ROOT_DROPPED, R0->name);
+      }
+      // the dropped link is a frame of the new root: the inverse of the joint's transform
+      double Rj[9], RjT[9], pinv[3];
+      m3_from_rpy(Rj, pj[k].def.rpy);
+      m3_transpose(RjT, Rj);
+      m3_mulv(pinv, RjT, pj[k].def.pos);
+      v3_scale(pinv, pinv, -1);
+      R0->body = pj[k].cl;
+      memcpy(R0->R, RjT, sizeof RjT);
+      v3_copy(R0->p, pinv);
+      pj[k].skip = 1;
+      root = pj[k].cl;
+      first = 1; // order[1] is the new root
+    }
+  }
+  for (int i = 0; i < nj && !c->failed; i++)
+    if (pj[i].floating && !pj[i].skip)
+      fail_at(c, pj[i].node, "joint '%s' is floating, which sprung allows only from a massless root link (e.g. "
+              "'world') to the robot; use <sprung:root type=\"floating\"> on the root instead", pj[i].name);
+  if (c->failed) goto done;
+  // joints that move nothing with mass are frozen
+  for (int i = 0; i < nj; i++)
+    if (!pj[i].skip && pj[i].def.type != SPR_JOINT_FIXED && !hasmass[pj[i].cl]) {
+      pj[i].frozen = 1;
+      assume(c, A_FROZEN, pj[i].name);
+    }
+  // fuse, parents first
+  for (int k = first + 1; k < n; k++) {
+    int l = order[k];
+    Link* L = &c->link[l];
+    PendingJoint* J = &pj[L->parent_joint];
+    Link* P = &c->link[J->pl];
+    int B = P->body;
+    double Rj[9], R[9], p[3];
+    m3_from_rpy(Rj, J->def.rpy);
+    compose(P->R, P->p, Rj, J->def.pos, R, p);
+    int welded = J->def.type == SPR_JOINT_FIXED || J->frozen;
+    char msg[256];
+    if (welded && (L->def.mass == 0 || spr__check_body(&L->def, msg, sizeof msg))) {
+      L->body = B;
+      memcpy(L->R, R, sizeof R);
+      v3_copy(L->p, p);
+      add_mass(&c->link[B].acc, &L->def, R, p);
+      J->skip = 1;
+      assume(c, L->def.mass == 0 ? A_FUSED : A_FUSED_SINGULAR, L->name);
+    } else {
+      // its joint now hangs from the body P belongs to
+      v3_copy(J->def.pos, p);
+      rpy_of(R, J->def.rpy);
+      if (L->def.mass == 0 && !J->frozen && J->def.type != SPR_JOINT_FIXED) assume(c, A_MASSLESS_MOVING, L->name);
+    }
+  }
+  // check the bodies, add them
+  for (int k = first; k < n && !c->failed; k++) {
+    int l = order[k];
+    Link* L = &c->link[l];
+    if (L->body != l) continue;
+    sprBodyDef* b = &L->acc;
+    b->name = L->name;
+    char msg[256];
+    if (b->mass == 0) {
+      memset(b->inertia, 0, sizeof b->inertia);
+    } else if (spr__check_body(b, msg, sizeof msg)) {
+      if (l == root && c->root_fixed) {
+        b->mass = 0;
+        memset(b->inertia, 0, sizeof b->inertia);
+        v3_set(b->com, 0, 0, 0);
+        assume(c, A_ROOT_INERTIA, L->name);
+      } else if (c->fix_inertia && isfinite(b->mass) && b->mass > 0) {
+        repair_inertia(c, L, b);
+        if (spr__check_body(b, msg, sizeof msg)) fail_at(c, L->node, "link '%s': %s (after the repair)", L->name, msg);
+      } else {
+        fail_at(c, L->node, "%s; correct the link's <inertial>, or let sprung repair it with "
+                "<sprung:options fix_inertia=\"true\"/> (sprung sim --fix-inertia)", msg);
+      }
+    }
+    if (c->failed) break;
+    L->sid = spr_spec_add_body(c->s, b);
+    if (L->sid == SPR_NONE) fail_at(c, L->node, "%s", spr_spec_error(c->s));
+  }
+  for (int l = 0; l < nl; l++) c->link[l].sid = c->link[c->link[l].body].sid;
+  // joints
+  for (int i = 0; i < nj && !c->failed; i++) {
+    if (pj[i].skip) continue;
+    PendingJoint* J = &pj[i];
+    J->def.name = J->name;
+    J->def.parent = c->link[J->pl].sid;
+    J->def.child = c->link[J->cl].sid;
+    if (J->frozen) J->def.type = SPR_JOINT_FIXED;
+    if (spr_spec_add_joint(c->s, &J->def) == SPR_NONE) fail_at(c, J->node, "%s", spr_spec_error(c->s));
+  }
+  // meshes, in the frame of the body each link belongs to
+  for (int l = 0; l < nl && !c->failed; l++) {
+    Link* L = &c->link[l];
+    for (int i = 0; i < L->nmesh; i++) {
+      LinkMesh* lm = &L->mesh[i];
+      double Rm[9], R[9], p[3], rpy[3];
+      m3_from_rpy(Rm, lm->rpy);
+      compose(L->R, L->p, Rm, lm->xyz, R, p);
+      rpy_of(R, rpy);
+      if (spr_spec_add_mesh(c->s, L->sid, (sprMeshKind)lm->kind, &lm->mesh, p, rpy, lm->rgba) == SPR_NONE)
+        fail_at(c, L->node, "%s", spr_spec_error(c->s));
+    }
+  }
+  // mimic couplings
+  for (int i = 0; i < nj && !c->failed; i++) {
+    PendingJoint* J = &pj[i];
+    if (!J->mimic) continue;
+    int f = spr_spec_find_joint(c->s, J->name), ld = spr_spec_find_joint(c->s, J->mimic);
+    int li = -1;
+    for (int k = 0; k < nj; k++)
+      if (strcmp(pj[k].name, J->mimic) == 0) li = k;
+    if (li < 0) {
+      fail_at(c, J->node, "joint '%s' mimics joint '%s', which does not exist", J->name, J->mimic);
+      break;
+    }
+    if (J->frozen || pj[li].frozen || f == SPR_NONE || ld == SPR_NONE || pj[li].def.type == SPR_JOINT_FIXED) {
+      warn_at(c, J->node, "joint '%s' mimics '%s', but one of them is fixed or frozen: the coupling is dropped", J->name,
+              J->mimic);
+      continue;
+    }
+    if (spr_spec_add_coupling(c->s, f, ld, J->mimic_mult, J->mimic_offset) != SPR_OK)
+      fail_at(c, J->node, "%s", spr_spec_error(c->s));
+    else
+      assume(c, A_MIMIC, J->name);
+  }
+done:
+  free(order);
+  free(hasmass);
+}
+
+// <sprung:options> and <sprung:root> settings the tree depends on, read before the links
+static void prescan(Ctx* c, xmlNodePtr robot) {
+  c->fix_inertia = c->opt.fix_inertia;
+  c->density = c->opt.mesh_density > 0 ? c->opt.mesh_density : 0;
+  c->root_fixed = 1;
+  for (xmlNodePtr n = robot->children; n && !c->failed; n = n->next) {
+    const char* en = ext_name(n);
+    if (!en) continue;
+    if (strcmp(en, "options") == 0) {
+      char* fi = attr(n, "fix_inertia");
+      if (fi) {
+        if (!strcmp(fi, "true") || !strcmp(fi, "1")) c->fix_inertia = 1;
+        else if (!strcmp(fi, "false") || !strcmp(fi, "0")) c->fix_inertia = c->opt.fix_inertia;
+        else fail_at(c, n, "fix_inertia=\"%s\" must be true or false", fi);
+        xmlFree(fi);
+      }
+      double rho = 0;
+      int r = num_attr(c, n, "mesh_density", "kg/m^3", 0, &rho);
+      if (r > 0 && !(rho > 0 && isfinite(rho))) fail_at(c, n, "mesh_density must be a positive density in kg/m^3 (got %g)", rho);
+      else if (r > 0) c->density = rho;
+    } else if (strcmp(en, "root") == 0) {
+      c->has_root_ext = 1;
+      char* t = attr(n, "type");
+      c->root_fixed = !t || strcmp(t, "fixed") == 0;
+      xmlFree(t);
+    }
+  }
+}
+
+// the summary lines: what was ignored, what was assumed
+static void report(Ctx* c) {
+  char line[1024];
+  size_t n = 0;
+  line[0] = 0;
+  for (int i = 0; kIgnored[i]; i++) {
+    if (!c->nignored[i]) continue;
+    n += (size_t)snprintf(line + n, n < sizeof line ? sizeof line - n : 0, "%s%d <%s>", n ? ", " : "", c->nignored[i], kIgnored[i]);
+    if (n >= sizeof line) break;
+  }
+  if (line[0]) spr__log(SPR_LOG_WARNING, "%s: ignored (no effect on the dynamics): %s", c->file, line);
+  if (c->nmissing > 3)
+    spr__log(SPR_LOG_WARNING, "%s: %d mesh files were not found (the first 3 are named above); the model runs without them",
+             c->file, c->nmissing);
+  for (int k = 0; k < A_COUNT; k++)
+    if (c->assumed[k].count)
+      spr__log(SPR_LOG_WARNING, "%s: assumed: %s: %s", c->file, kAssumeText[k], c->assumed[k].names);
+}
+
 // ---------------------------------------------------------------- document
 
 static sprSpec* build(Ctx* c, xmlDocPtr doc) {
@@ -559,6 +1184,7 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
     fail_at(c, root, "the document element must be <robot>");
     return NULL;
   }
+  c->robot = root;
   c->s = spr_spec_new();
   if (!c->s) {
     spr__err(c->err, c->errsz, "out of memory");
@@ -567,122 +1193,35 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
   char* rname = attr(root, "name");
   if (rname) spr_spec_set_name(c->s, rname);
   xmlFree(rname);
+  prescan(c, root);
 
   // pass 1: links
   for (xmlNodePtr n = root->children; n && !c->failed; n = n->next)
     if (is_elem(n, "link")) read_link(c, n);
-  if (!c->failed && spr_spec_body_count(c->s) == 0) fail_at(c, root, "the robot has no <link>");
+  if (!c->failed && c->nlink == 0) fail_at(c, root, "the robot has no <link>");
 
-  // pass 2: joints, resolved by link name; massless frame links are dropped
+  // pass 2: joints, then the tree (frames fused, roots resolved, bodies and joints added)
   int nj = 0;
   for (xmlNodePtr n = root->children; n; n = n->next)
     if (is_elem(n, "joint")) nj++;
   PendingJoint* pj = calloc((size_t)nj + 1, sizeof *pj);
   if (!pj) {
     spr_spec_free(c->s);
+    c->s = NULL;
     spr__err(c->err, c->errsz, "out of memory");
     return NULL;
   }
   int k = 0;
   for (xmlNodePtr n = root->children; n && !c->failed; n = n->next)
     if (is_elem(n, "joint")) read_joint(c, n, &pj[k++]);
-  sprSpec* s = c->s;
-  int nb = spr_spec_body_count(s);
-  int* massless = c->massless;
-  int* has_parent = calloc((size_t)nb + 1, sizeof(int));
-  int* has_child = calloc((size_t)nb + 1, sizeof(int));
-  if (!has_parent || !has_child) fail_at(c, root, "out of memory");
-  for (int i = 0; i < nj && !c->failed; i++) {
-    int p = spr_spec_find_body(s, pj[i].parent), ch = spr_spec_find_body(s, pj[i].child);
-    if (p == SPR_NONE) fail_at(c, pj[i].node, "parent link '%s' does not exist", pj[i].parent);
-    else if (ch == SPR_NONE) fail_at(c, pj[i].node, "child link '%s' does not exist", pj[i].child);
-    else {
-      pj[i].def.parent = p;
-      pj[i].def.child = ch;
-      has_parent[ch] = 1;
-      has_child[p] = 1;
-    }
-  }
-  // a massless root named "world" welded to one link: that link becomes the root, fixed there
-  int world = spr_spec_find_body(s, "world");
-  int drop_world = -1;
-  if (!c->failed && world != SPR_NONE && massless[world] && !has_parent[world]) {
-    for (int i = 0; i < nj; i++)
-      if (pj[i].def.parent == world) {
-        if (pj[i].def.type != SPR_JOINT_FIXED) {
-          fail_at(c, pj[i].node, "joint '%s' connects link 'world' with a %s joint; set the root joint with <sprung:root> instead",
-                  pj[i].name, pj[i].def.type == SPR_JOINT_PRISMATIC ? "prismatic" : "revolute");
-          break;
-        }
-        if (drop_world >= 0) {
-          fail_at(c, pj[i].node, "link 'world' has more than one child");
-          break;
-        }
-        drop_world = i;
-      }
-  }
-  for (int i = 0; i < nj && !c->failed; i++) {
-    if (i == drop_world) continue;
-    int ch = pj[i].def.child;
-    if (massless[ch]) {
-      if (pj[i].def.type == SPR_JOINT_FIXED && !has_child[ch]) {
-        pj[i].massless_child = 1;
-        warn_at(c, pj[i].node, "link '%s' has no mass; it is a frame on fixed joint '%s' and is dropped", pj[i].child, pj[i].name);
-        continue;
-      }
-      fail_at(c, pj[i].node, "link '%s' has no mass (inertial) but moves on joint '%s'", pj[i].child, pj[i].name);
-    }
-  }
-  for (int b = 0; b < nb && !c->failed; b++)
-    if (massless[b] && !has_parent[b] && !(b == world && drop_world >= 0))
-      fail_at(c, root, "root link '%s' has no mass (inertial)", s->body[b].name);
-  // rebuild the spec without the dropped links so body ids stay dense
-  if (!c->failed) {
-    int dropped = drop_world >= 0;
-    for (int i = 0; i < nj; i++) dropped |= pj[i].massless_child;
-    if (dropped) {
-      sprSpec* s2 = spr_spec_new();
-      int* map = calloc((size_t)nb + 1, sizeof(int));
-      if (!s2 || !map) c->failed = 1;
-      for (int b = 0; b < nb && !c->failed; b++) {
-        map[b] = SPR_NONE;
-        int drop = (b == world && drop_world >= 0);
-        for (int i = 0; i < nj; i++)
-          if (pj[i].massless_child && pj[i].def.child == b) drop = 1;
-        if (drop) continue;
-        map[b] = spr_spec_add_body(s2, &s->body[b]);
-      }
-      if (s->name) spr_spec_set_name(s2, s->name);
-      spr_spec_free(s);
-      c->s = s = s2;
-      for (int i = 0; i < nj; i++) {
-        if (pj[i].massless_child) continue;
-        if (i == drop_world) {
-          sprRootDef* r = spr_spec_root(s);
-          v3_copy(r->pos, pj[i].def.pos);
-          v3_copy(r->rpy, pj[i].def.rpy);
-          pj[i].massless_child = 1; // consumed
-          continue;
-        }
-        pj[i].def.parent = map[pj[i].def.parent];
-        pj[i].def.child = map[pj[i].def.child];
-      }
-      free(map);
-    }
-  }
-  for (int i = 0; i < nj && !c->failed; i++) {
-    if (pj[i].massless_child) continue;
-    pj[i].def.name = pj[i].name;
-    if (spr_spec_add_joint(s, &pj[i].def) == SPR_NONE) fail_at(c, pj[i].node, "%s", spr_spec_error(s));
-  }
+  if (!c->failed) resolve_tree(c, pj, k);
   for (int i = 0; i < nj; i++) {
     xmlFree(pj[i].name);
     xmlFree(pj[i].parent);
     xmlFree(pj[i].child);
+    xmlFree(pj[i].mimic);
   }
   free(pj);
-  free(has_parent);
-  free(has_child);
 
   // pass 3: extensions (plugins first), then warn about unknown top-level elements
   for (int pass = 0; pass < 2 && !c->failed; pass++) {
@@ -690,8 +1229,10 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
       if (n->type != XML_ELEMENT_NODE) continue;
       const char* en = ext_name(n);
       if (!en) {
-        if (pass == 1 && !is_elem(n, "link") && !is_elem(n, "joint") && !in_list(kIgnoredTop, (const char*)n->name))
-          warn_at(c, n, "unknown element <%s> ignored", (const char*)n->name);
+        if (pass == 1 && !is_elem(n, "link") && !is_elem(n, "joint")) {
+          if (in_list(kIgnoredTop, (const char*)n->name)) count_ignored(c, (const char*)n->name);
+          else warn_at(c, n, "unknown element <%s> ignored", (const char*)n->name);
+        }
         continue;
       }
       if ((pass == 0) != (strcmp(en, "plugin") == 0)) continue;
@@ -707,11 +1248,11 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
   if (c->failed) {
     spr_spec_free(c->s);
     c->s = NULL;
+  } else {
+    report(c);
   }
   return c->s;
 }
-
-// keep the first libxml2 error: it names the real problem, later ones are consequences
 typedef struct {
   int have;
   int line;
@@ -726,15 +1267,70 @@ static void first_error(void* user, xmlErrorPtr e) {
   snprintf(f->msg, sizeof f->msg, "%s", e->message ? e->message : "not well-formed XML");
 }
 
-static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, char* err, size_t errsz) {
+
+// pybullet writes <?xml version="0.0"?>, which libxml2 refuses: such a declaration is read as
+// XML 1.0. Returns a rewritten copy (to free) or NULL if the text needs none.
+static char* fix_xml_version(const char* buf, size_t len, size_t* newlen) {
+  size_t i = 0;
+  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) i = 3;
+  while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n')) i++;
+  if (len - i < 6 || strncmp(buf + i, "<?xml", 5) != 0) return NULL;
+  size_t end = i;
+  while (end + 1 < len && !(buf[end] == '?' && buf[end + 1] == '>')) end++;
+  const char* v = NULL;
+  for (size_t k = i; k + 8 < end; k++)
+    if (strncmp(buf + k, "version", 7) == 0) {
+      v = buf + k + 7;
+      break;
+    }
+  if (!v) return NULL;
+  while (v < buf + end && (*v == ' ' || *v == '=')) v++;
+  if (v >= buf + end || (*v != '"' && *v != '\'')) return NULL;
+  const char q = *v++;
+  const char* ve = v;
+  while (ve < buf + end && *ve != q) ve++;
+  if (ve - v >= 2 && v[0] == '1' && v[1] == '.') return NULL;
+  size_t pre = (size_t)(v - buf), post = len - (size_t)(ve - buf);
+  char* out = malloc(pre + 3 + post + 1);
+  if (!out) return NULL;
+  memcpy(out, buf, pre);
+  memcpy(out + pre, "1.0", 3);
+  memcpy(out + pre + 3, ve, post);
+  out[pre + 3 + post] = 0;
+  *newlen = pre + 3 + post;
+  return out;
+}
+
+static void free_links(Ctx* c) {
+  for (int l = 0; l < c->nlink; l++) {
+    xmlFree(c->link[l].name);
+    for (int i = 0; i < c->link[l].nmesh; i++) spr_mesh_free(&c->link[l].mesh[i].mesh);
+    free(c->link[l].mesh);
+  }
+  free(c->link);
+  c->link = NULL;
+  c->nlink = 0;
+}
+
+static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, const sprUrdfOptions* opt,
+                      char* err, size_t errsz) {
   Ctx c;
   memset(&c, 0, sizeof c);
   c.file = file;
   c.err = err;
   c.errsz = errsz;
+  c.opt = opt ? *opt : spr_urdf_options_default();
   snprintf(c.dir, sizeof c.dir, "%s", dir);
+  size_t fixed_len = 0;
+  char* fixed = fix_xml_version(buf, len, &fixed_len);
+  if (fixed) {
+    buf = fixed;
+    len = fixed_len;
+    assume(&c, A_XML_VERSION, file);
+  }
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
   if (!ctxt) {
+    free(fixed);
     spr__err(err, errsz, "out of memory");
     return NULL;
   }
@@ -744,6 +1340,7 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL,
                                     XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_NOBLANKS);
   xmlSetStructuredErrorFunc(NULL, NULL);
+  free(fixed);
   if (!doc) {
     if (!fe.have) {
       const xmlError* e = xmlCtxtGetLastError(ctxt);
@@ -757,21 +1354,32 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
     return NULL;
   }
   sprSpec* s = build(&c, doc);
-  free(c.massless);
+  free_links(&c);
   xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);
   return s;
 }
 
-sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
+sprUrdfOptions spr_urdf_options_default(void) {
+  sprUrdfOptions o;
+  memset(&o, 0, sizeof o);
+  return o;
+}
+
+sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt, char* err,
+                           size_t errsz) {
   if (!xml) {
     spr__err(err, errsz, "no URDF text");
     return NULL;
   }
-  return parse(xml, len, source ? source : "<string>", ".", err, errsz);
+  return parse(xml, len, source ? source : "<string>", ".", opt, err, errsz);
 }
 
-sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) {
+sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
+  return spr_urdf_parse_ex(xml, len, source, NULL, err, errsz);
+}
+
+sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz) {
   if (!path) {
     spr__err(err, errsz, "no URDF path");
     return NULL;
@@ -800,7 +1408,9 @@ sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) {
     *slash = 0;
   else
     snprintf(dir, sizeof dir, ".");
-  sprSpec* s = parse(buf, (size_t)n, path, dir, err, errsz);
+  sprSpec* s = parse(buf, (size_t)n, path, dir, opt, err, errsz);
   free(buf);
   return s;
 }
+
+sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) { return spr_urdf_load_ex(path, NULL, err, errsz); }

@@ -5,6 +5,12 @@
 
 static char g_warnings[4096];
 
+static int count_lines(const char* text, const char* needle) {
+  int n = 0;
+  for (const char* p = text; (p = strstr(p, needle)); p++) n++;
+  return n;
+}
+
 static void capture_log(sprLogLevel level, const char* msg, void* user) {
   (void)user;
   if (level >= SPR_LOG_WARNING) {
@@ -111,9 +117,12 @@ static void test_continuous_and_limits(void** state) {
   assert_int_equal(m->jnt_limited[1], 0);
   assert_near(m->jnt_axis[3], 1.0, 0); // URDF default axis x
   spr_model_free(m);
-  expect_error(HDR LINK("a", "1") LINK("b", "1")
-               "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>",
-               "t.urdf:", "needs a <limit>");
+  // URDF requires <limit> on a revolute joint; without one it is read as unlimited, said once
+  m = load_ok(HDR LINK("a", "1") LINK("b", "1")
+              "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+  assert_int_equal(m->jnt_limited[1], 0);
+  assert_contains(g_warnings, "without <limit> are unlimited: 'j'");
+  spr_model_free(m);
 }
 
 // a massless "world" root welded to the real root: the root stays fixed there; a massless
@@ -139,8 +148,9 @@ static void test_unknown_elements_warn(void** state) {
   assert_contains(g_warnings, "t.urdf:3: link 'a': unknown element <wibble> ignored");
   assert_contains(g_warnings, "unknown element <frobnicate> ignored");
   assert_contains(g_warnings, "unknown extension element <sprung:teleport>");
-  assert_true(strstr(g_warnings, "visual") == NULL);
-  assert_true(strstr(g_warnings, "material") == NULL);
+  // known elements without dynamics are counted in one line, never one warning each
+  assert_contains(g_warnings, "t.urdf: ignored (no effect on the dynamics): 1 <visual>, 1 <material>\n");
+  assert_int_equal(count_lines(g_warnings, "<visual>"), 1);
   spr_model_free(m);
 }
 
@@ -165,7 +175,7 @@ static void test_joint_errors(void** state) {
                "t.urdf:5: <joint name=\"knee\">", "parent link 'thighh' does not exist");
   expect_error(HDR LINK("a", "1") LINK("b", "1")
                "<joint name=\"j\" type=\"ball\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>",
-               "joint type 'ball' is not supported", NULL);
+               "joint 'j' is ball", "three revolute joints");
   expect_error(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"fixed\"><child link=\"b\"/></joint></robot>",
                "has no <parent link=...>", NULL);
   expect_error(HDR LINK("a", "1") LINK("b", "1")
@@ -184,23 +194,27 @@ static void test_cycle(void** state) {
   expect_error(HDR LINK("a", "1") LINK("b", "1")
                "<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
                "<joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>",
-               "is on a cycle", NULL);
+               "form a cycle", NULL);
   // two roots
   expect_error(HDR LINK("a", "1") LINK("b", "1") "</robot>", "both have no parent joint", NULL);
 }
 
+// a link "a" with the given inertial, on a moving joint below a root "base"
+#define MOVING(inertial) HDR LINK("base", "1") "<link name=\"a\"><inertial>" inertial "</inertial></link>" \
+  "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint>"
+
 static void test_mass_and_inertia_errors(void** state) {
   (void)state;
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
-               "t.urdf:3: <link name=\"a\">", "mass must be positive");
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/></inertial></link></robot>",
-               "not positive definite", NULL);
+               "t.urdf:3: <mass>: link 'a'", "mass must be positive");
+  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/>") "</robot>",
+               "not positive definite", "fix_inertia=\"true\"");
   // off-diagonal terms too large: not positive definite
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"2\"/></inertial></link></robot>",
-               "not positive definite", NULL);
+  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"2\"/>") "</robot>",
+               "not positive definite", "--fix-inertia");
   // principal moments 1, 1, 5: 1 + 1 < 5
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/></inertial></link></robot>",
-               "triangle inequality", NULL);
+  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>",
+               "triangle inequality", "<sprung:options fix_inertia");
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link></robot>", "has no <inertia>", NULL);
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"abc\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
                "attribute value", "not a number");
@@ -240,6 +254,300 @@ static void test_floating_root(void** state) {
   spr_model_free(m);
 }
 
+// ---------------------------------------------------------------- what published URDF files do
+
+#define INERTIAL(m, i) "<inertial><mass value=\"" m "\"/><inertia ixx=\"" i "\" iyy=\"" i "\" izz=\"" i "\"/></inertial>"
+
+static sprModel* load_opt(const char* xml, const sprUrdfOptions* o) {
+  char err[1024] = "";
+  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), "t.urdf", o, err, sizeof err);
+  if (!s) fail_msg("parse failed: %s", err);
+  sprModel* m = spr_compile(s, err, sizeof err);
+  spr_spec_free(s);
+  if (!m) fail_msg("compile failed: %s", err);
+  return m;
+}
+
+static void run(const sprModel* m, sprData* d, int steps) {
+  for (int k = 0; k < steps; k++) assert_int_equal(spr_step(m, d), SPR_OK);
+}
+
+// Massless frames on fixed joints (a chain: flange -> tool0, a zero <mass> and no <inertial>)
+// are fused into the arm; a joint below them hangs from the arm at the composed origin. The
+// same robot written without the frames (origin composed by hand) must move identically.
+static void test_massless_frames_fused(void** state) {
+  (void)state;
+  const char* with_frames =
+      HDR "<link name=\"world\"/><link name=\"base\">" INERTIAL("2", "0.02") "</link>"
+      "<link name=\"arm\"><inertial><origin xyz=\"0.25 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" iyy=\"0.02\" izz=\"0.02\"/></inertial></link>"
+      "<link name=\"flange\"/><link name=\"tool0\"><inertial><mass value=\"0\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+      "<link name=\"finger\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.2\"/><inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\"/></inertial></link>"
+      "<joint name=\"mount\" type=\"fixed\"><parent link=\"world\"/><child link=\"base\"/><origin xyz=\"0 0 1\"/><axis xyz=\"0 0 0\"/></joint>"
+      "<joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 1 0\"/></joint>"
+      "<joint name=\"f1\" type=\"fixed\"><parent link=\"arm\"/><child link=\"flange\"/><origin xyz=\"0.5 0 0\" rpy=\"0 0 1.5707963267948966\"/></joint>"
+      "<joint name=\"f2\" type=\"fixed\"><parent link=\"flange\"/><child link=\"tool0\"/><origin xyz=\"0.1 0 0\" rpy=\"0.3 0 0\"/></joint>"
+      "<joint name=\"j2\" type=\"continuous\"><parent link=\"tool0\"/><child link=\"finger\"/><origin xyz=\"0 0.02 0\"/><axis xyz=\"1 0 0\"/></joint>"
+      "<sprung:contact link=\"tool0\" xyz=\"0 0 0\"/>"
+      "<sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>";
+  sprModel* a = load_ok(with_frames);
+  assert_int_equal(a->nbody, 3); // base, arm, finger
+  assert_int_equal(a->nv, 2);
+  assert_contains(g_warnings, "fused into their parents: 'flange', 'tool0'");
+  assert_int_equal(count_lines(g_warnings, "fused"), 1);
+  // the contact on tool0 sits on the arm at flange * tool0: (0.5, 0.1, 0)
+  assert_int_equal(a->con_body[0], spr_body_id(a, "arm"));
+  assert_near(a->con_pos[0], 0.5, 1e-15);
+  assert_near(a->con_pos[1], 0.1, 1e-15);
+  // j2's frame in the arm: Rz(pi/2) Rx(0.3) composed, origin (0.5, 0.1, 0) + Rz(pi/2) Rx(0.3) (0, 0.02, 0)
+  char xml2[4096];
+  const double c3 = cos(0.3), s3 = sin(0.3);
+  snprintf(xml2, sizeof xml2,
+           HDR "<link name=\"base\">" INERTIAL("2", "0.02") "</link>"
+           "<link name=\"arm\"><inertial><origin xyz=\"0.25 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" iyy=\"0.02\" izz=\"0.02\"/></inertial></link>"
+           "<link name=\"finger\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.2\"/><inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\"/></inertial></link>"
+           "<joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 1 0\"/></joint>"
+           "<joint name=\"j2\" type=\"continuous\"><parent link=\"arm\"/><child link=\"finger\"/>"
+           "<origin xyz=\"%.17g %.17g %.17g\" rpy=\"0.3 0 1.5707963267948966\"/><axis xyz=\"1 0 0\"/></joint>"
+           "<sprung:root xyz=\"0 0 1\"/><sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>",
+           0.5 - 0.02 * c3, 0.1, 0.02 * s3);
+  sprModel* b = load_ok(xml2);
+  sprData *da = fx_data(a), *db = fx_data(b);
+  da->q[0] = db->q[0] = 0.4;
+  da->q[1] = db->q[1] = -0.7;
+  run(a, da, 2000);
+  run(b, db, 2000);
+  assert_true(fabs(da->q[0] - 0.4) > 1e-2); // it moved
+  assert_near(da->q[0], db->q[0], 1e-12);
+  assert_near(da->q[1], db->q[1], 1e-12);
+  spr_data_free(da);
+  spr_data_free(db);
+  spr_model_free(a);
+  spr_model_free(b);
+}
+
+// A massless link on a moving joint with mass below it stays a massless body (the energy of the
+// conservative system is kept by RK4); a joint that moves only massless links is frozen.
+static void test_massless_moving_links(void** state) {
+  (void)state;
+  sprModel* m = load_ok(HDR "<link name=\"base\">" INERTIAL("1", "0.01") "</link><link name=\"yaw\"/>"
+                        "<link name=\"pitch\"><inertial><origin xyz=\"0 0 -0.3\"/><mass value=\"1.5\"/><inertia ixx=\"0.01\" iyy=\"0.02\" izz=\"0.03\"/></inertial></link>"
+                        "<link name=\"cam_pan\"/><link name=\"cam\"/>"
+                        "<joint name=\"jy\" type=\"continuous\"><parent link=\"base\"/><child link=\"yaw\"/><axis xyz=\"0 0 1\"/></joint>"
+                        "<joint name=\"jp\" type=\"continuous\"><parent link=\"yaw\"/><child link=\"pitch\"/><origin xyz=\"0.1 0 0\"/><axis xyz=\"0 1 0\"/></joint>"
+                        "<joint name=\"pan\" type=\"continuous\"><parent link=\"base\"/><child link=\"cam_pan\"/><axis xyz=\"0 0 1\"/></joint>"
+                        "<joint name=\"tilt\" type=\"continuous\"><parent link=\"cam_pan\"/><child link=\"cam\"/><axis xyz=\"0 1 0\"/></joint>"
+                        "<sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>");
+  assert_int_equal(m->nv, 2);
+  assert_near(m->body_mass[spr_body_id(m, "yaw")], 0, 0);
+  assert_contains(g_warnings, "massless bodies (the links below them carry the inertia): 'yaw'");
+  assert_contains(g_warnings, "frozen at 0 (made fixed): 'pan', 'tilt'");
+  sprData* d = fx_data(m);
+  d->q[1] = 1.0;
+  d->qd[0] = 2.0;
+  sprEnergy e0, e1;
+  spr_forward(m, d);
+  spr_energy(m, d, &e0);
+  run(m, d, 3000);
+  spr_energy(m, d, &e1);
+  assert_true(fabs(e1.total - e0.total) < 1e-9 * fabs(e0.kinetic));
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+// A root welded to the world needs no valid inertia; a "world" link mounts a robot with a
+// moving joint: a pendulum whose first acceleration is the closed form -m g l / (I + m l^2).
+static void test_fixed_root_and_world_mount(void** state) {
+  (void)state;
+  sprModel* m = load_ok(HDR "<link name=\"base\"><inertial><mass value=\"0\"/><inertia ixx=\"0.1\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+                        LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
+  spr_model_free(m);
+  m = load_ok(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+              LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
+  assert_contains(g_warnings, "its inertial has no effect and is not checked: 'base'");
+  spr_model_free(m);
+  // the same root allowed to move must have a valid inertia
+  expect_error(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+               "<sprung:root type=\"floating\"/></robot>", "not positive definite", "fix_inertia");
+  g_warnings[0] = 0;
+  m = load_ok(HDR "<link name=\"world\"/><link name=\"arm\"><inertial><origin xyz=\"0.4 0 0\"/><mass value=\"2\"/>"
+              "<inertia ixx=\"0.01\" iyy=\"0.05\" izz=\"0.05\"/></inertial></link>"
+              "<joint name=\"shoulder\" type=\"revolute\"><parent link=\"world\"/><child link=\"arm\"/><origin xyz=\"0 0 1\"/>"
+              "<axis xyz=\"0 1 0\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+  assert_int_equal(m->nv, 1);
+  assert_int_equal(m->root_type, SPR_ROOT_FIXED);
+  sprData* d = fx_data(m);
+  assert_int_equal(spr_forward(m, d), SPR_OK);
+  // arm horizontal along +x, gravity -z, axis +y: the torque m g l about +y is positive
+  assert_near(d->qdd[0], 2 * 9.81 * 0.4 / (0.05 + 2 * 0.4 * 0.4), 1e-12);
+  spr_data_free(d);
+  spr_model_free(m);
+  // a floating joint from the world makes the root floating
+  m = load_ok(HDR "<link name=\"world\"/>" LINK("trunk", "5")
+              "<joint name=\"free\" type=\"floating\"><parent link=\"world\"/><child link=\"trunk\"/><origin xyz=\"0 0 0.5\"/></joint></robot>");
+  assert_int_equal(m->root_type, SPR_ROOT_FLOATING);
+  assert_near(m->q0[2], 0.5, 0);
+  spr_model_free(m);
+}
+
+// <?xml version="0.0"?> (pybullet) is read as XML 1.0, said once
+static void test_xml_version(void** state) {
+  (void)state;
+  const char* xml = "<?xml version=\"0.0\" ?>\n<robot name=\"r\">" LINK("a", "1") "</robot>";
+  sprModel* m = load_ok(xml);
+  assert_contains(g_warnings, "version is not 1.x; read as XML 1.0");
+  spr_model_free(m);
+}
+
+// <mimic>: a parallel gripper's fingers keep q2 = q1 (to 1e-9 over 0.5 s), and a coupling with
+// multiplier 0.5 falls with the closed-form acceleration -(1 + 0.5) g / (1 + 0.25)
+static void test_mimic_gripper(void** state) {
+  (void)state;
+  const char* xml =
+      HDR "<link name=\"palm\">" INERTIAL("1", "0.01") "</link>"
+      "<link name=\"left\">" INERTIAL("0.1", "1e-4") "</link><link name=\"right\">" INERTIAL("0.1", "1e-4") "</link>"
+      "<joint name=\"q1\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"left\"/><axis xyz=\"0 1 0\"/>"
+      "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"
+      "<joint name=\"q2\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"right\"/><axis xyz=\"0 -1 0\"/>"
+      "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/><mimic joint=\"q1\"/></joint>"
+      "<sprung:joint name=\"q1\" stiffness=\"40\" qd0=\"0.3\"/><sprung:joint name=\"q2\" damping=\"0.5\"/>"
+      "<sprung:options integrator=\"rk4\" dt=\"1e-4\" gravity=\"0 -9.81 0\"/></robot>";
+  sprModel* m = load_ok(xml);
+  assert_contains(g_warnings, "follow their leader exactly");
+  sprData* d = fx_data(m);
+  assert_near(d->qd[1], 0.3, 0); // the follower starts on the constraint
+  double worst = 0;
+  for (int k = 0; k < 5000; k++) {
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    worst = fmax(worst, fabs(d->q[1] - d->q[0]));
+  }
+  assert_true(fabs(d->q[0]) > 1e-3);
+  assert_true(worst < 1e-9);
+  spr_data_free(d);
+  spr_model_free(m);
+  // two equal fingers along z, the follower at half the leader's travel plus 1 cm
+  m = load_ok(HDR "<link name=\"palm\">" INERTIAL("1", "0.01") "</link>"
+              "<link name=\"a\">" INERTIAL("0.1", "1e-4") "</link><link name=\"b\">" INERTIAL("0.1", "1e-4") "</link>"
+              "<joint name=\"q1\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/>"
+              "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
+              "<joint name=\"q2\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
+              "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/><mimic joint=\"q1\" multiplier=\"0.5\" offset=\"0.01\"/></joint>"
+              "<sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>");
+  d = fx_data(m);
+  assert_near(d->q[1], 0.01, 0);
+  run(m, d, 5000);
+  const double t = 0.5, a = -1.5 * 9.81 / 1.25;
+  assert_near(d->q[0], 0.5 * a * t * t, 1e-9);
+  assert_near(d->q[1], 0.5 * d->q[0] + 0.01, 1e-9);
+  spr_data_free(d);
+  spr_model_free(m);
+  expect_error(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+               "<mimic joint=\"nope\"/></joint></robot>", "mimics joint 'nope', which does not exist", NULL);
+}
+
+// fix_inertia repairs, link by link, and says what it changed; the API flag does the same
+static void test_fix_inertia(void** state) {
+  (void)state;
+  sprModel* m = load_ok(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>")
+                        "<sprung:options fix_inertia=\"true\"/></robot>");
+  assert_contains(g_warnings, "link 'a': inertia repaired (fix_inertia): principal moments 1, 1, 5 -> 1, 1, 2 kg m^2");
+  const double* I = m->body_inertia + 9 * spr_body_id(m, "a");
+  assert_near(I[8], 2, 1e-12);
+  spr_model_free(m);
+  g_warnings[0] = 0;
+  sprUrdfOptions o = spr_urdf_options_default();
+  o.fix_inertia = 1;
+  m = load_opt(MOVING("<mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/>") "</robot>", &o);
+  assert_contains(g_warnings, "link 'a': inertia repaired");
+  spr_model_free(m);
+}
+
+// transmissions, gazebo and bullet's <contact>: one summary line
+static void test_ignored_summary(void** state) {
+  (void)state;
+  sprModel* m = load_ok(HDR "<link name=\"a\">" INERTIAL("1", "1") "<contact><lateral_friction value=\"1\"/></contact>"
+                        "<visual/><visual/></link><transmission name=\"t1\"/><transmission name=\"t2\"/>"
+                        "<gazebo reference=\"a\"/><gazebo/><gazebo/></robot>");
+  assert_contains(g_warnings, "ignored (no effect on the dynamics): 2 <visual>, 2 <transmission>, 3 <gazebo>, 1 <contact>");
+  assert_int_equal(count_lines(g_warnings, "\n"), 1);
+  spr_model_free(m);
+}
+
+#define DATA SPRUNG_SOURCE_DIR "/tests/data"
+
+// meshes: package:// through the search path option, kept in the link frame; a missing file is
+// a warning naming the paths searched; primitives become triangle sets
+static void test_meshes(void** state) {
+  (void)state;
+  const char* xml = HDR "<link name=\"a\">" INERTIAL("1", "1")
+      "<visual><origin xyz=\"1 0 0\" rpy=\"0 0 1.5707963267948966\"/><geometry><mesh filename=\"package://data/meshes/box.stl\" scale=\"2 2 2\"/></geometry>"
+      "<material name=\"red\"><color rgba=\"1 0 0 1\"/></material></visual>"
+      "<visual><geometry><mesh filename=\"package://nopkg/meshes/gone.dae\"/></geometry></visual>"
+      "<collision><geometry><box size=\"0.1 0.2 0.3\"/></geometry></collision>"
+      "<collision><geometry><cylinder radius=\"0.1\" length=\"0.2\"/></geometry></collision></link></robot>";
+  sprUrdfOptions o = spr_urdf_options_default();
+  o.package_path = "/nonexistent:" SPRUNG_SOURCE_DIR "/tests";
+  sprModel* m = load_opt(xml, &o);
+  assert_contains(g_warnings, "mesh 'package://nopkg/meshes/gone.dae' not found (searched /nonexistent/nopkg/meshes/gone.dae");
+  assert_int_equal(spr_model_visual_count(m), 1);
+  assert_int_equal(spr_model_collision_count(m), 2);
+  int body = -1;
+  sprMesh mesh;
+  double rgba[4];
+  assert_int_equal(spr_model_visual(m, 0, &body, &mesh, rgba), SPR_OK);
+  assert_int_equal(body, 0);
+  assert_int_equal(mesh.nvert, 8);
+  assert_near(rgba[0], 1, 0);
+  assert_near(rgba[1], 0, 0);
+  // box.stl spans x in [-0.05, 0.15]; scaled by 2 and turned by 90 deg about z, then shifted by 1 m in x:
+  // y in [-0.1, 0.3], x in 1 + [-0.1, 0.1] (its y span [-0.07, 0.03] times 2, negated)
+  double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+  for (int i = 0; i < mesh.nvert; i++)
+    for (int k = 0; k < 3; k++) lo[k] = fmin(lo[k], mesh.vert[3 * i + k]), hi[k] = fmax(hi[k], mesh.vert[3 * i + k]);
+  assert_near(lo[1], -0.1, 1e-6);
+  assert_near(hi[1], 0.3, 1e-6);
+  assert_near(lo[0], 1 - 0.06, 1e-6);
+  assert_near(hi[0], 1 + 0.14, 1e-6);
+  assert_int_equal(spr_model_visual(m, 1, NULL, NULL, NULL), SPR_ERR_INVALID);
+  // the primitives are closed: their mass properties are the solids' (box exactly; the
+  // 24-sided cylinder's volume is (24/2pi) sin(2pi/24) of the round one's)
+  double mass, com[3], I[9];
+  char err[256];
+  assert_int_equal(spr_model_collision(m, 0, NULL, &mesh), SPR_OK);
+  assert_int_equal(spr_mesh_mass_properties(&mesh, 1000, &mass, com, I, err, sizeof err), SPR_OK);
+  assert_near(mass, 1000 * 0.1 * 0.2 * 0.3, 1e-12);
+  assert_near(I[0], mass / 12 * (0.04 + 0.09), 1e-14);
+  assert_int_equal(spr_model_collision(m, 1, NULL, &mesh), SPR_OK);
+  assert_int_equal(spr_mesh_mass_properties(&mesh, 1000, &mass, com, I, err, sizeof err), SPR_OK);
+  assert_near(mass, 1000 * 0.5 * 24 * sin(2 * M_PI / 24) * 0.01 * 0.2, 1e-12);
+  spr_model_free(m);
+}
+
+// mesh_density: a link without <inertial> takes its closed collision mesh's exact mass
+// properties (box: m = rho a b c, I = m (b^2 + c^2) / 12; icosahedron: I = m s^2 (3 + sqrt 5) / 20)
+static void test_mesh_density_inertia(void** state) {
+  (void)state;
+  const char* xml = HDR "<link name=\"base\">" INERTIAL("1", "1") "</link><link name=\"boxlink\">"
+      "<collision><geometry><mesh filename=\"" DATA "/meshes/box.stl\"/></geometry></collision></link>"
+      "<link name=\"ico\"><collision><origin xyz=\"0 0 -1\"/><geometry><mesh filename=\"" DATA "/meshes/icosahedron.obj\"/></geometry></collision></link>"
+      "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"boxlink\"/></joint>"
+      "<joint name=\"k\" type=\"continuous\"><parent link=\"boxlink\"/><child link=\"ico\"/></joint>"
+      "<sprung:options mesh_density=\"1000\"/></robot>";
+  sprModel* m = load_ok(xml);
+  int b = spr_body_id(m, "boxlink"), c = spr_body_id(m, "ico");
+  const double M = 1000 * 0.2 * 0.1 * 0.4;
+  assert_near(m->body_mass[b], M, 1e-6 * M);
+  assert_near(m->body_com[3 * b], 0.05, 1e-7);
+  assert_near(m->body_com[3 * b + 1], -0.02, 1e-7);
+  assert_near(m->body_inertia[9 * b], M / 12 * (0.01 + 0.16), 1e-6 * M / 12 * 0.17);
+  assert_near(m->body_inertia[9 * b + 8], M / 12 * (0.04 + 0.01), 1e-6 * M / 12 * 0.05);
+  const double s = 0.1, Mi = 1000 * 5.0 / 12 * (3 + sqrt(5)) * s * s * s, Ii = Mi * s * s * (3 + sqrt(5)) / 20;
+  assert_near(m->body_mass[c], Mi, 1e-6 * Mi);
+  assert_near(m->body_com[3 * c + 2], -1, 1e-7);
+  assert_near(m->body_inertia[9 * c + 4], Ii, 1e-6 * Ii);
+  assert_contains(g_warnings, "collision meshes' mass properties: 'boxlink (8 kg)'");
+  spr_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_sample_models_load, setup, teardown),
@@ -254,6 +562,15 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_mass_and_inertia_errors, setup, teardown),
       cmocka_unit_test_setup_teardown(test_extension_errors, setup, teardown),
       cmocka_unit_test_setup_teardown(test_floating_root, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_massless_frames_fused, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_massless_moving_links, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_fixed_root_and_world_mount, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_xml_version, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_mimic_gripper, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_fix_inertia, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_ignored_summary, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_meshes, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_mesh_density_inertia, setup, teardown),
   };
   return cmocka_run_group_tests_name("urdf", tests, NULL, NULL);
 }

@@ -27,4 +27,30 @@ SPR_API void spr_mesh_free(sprMesh* mesh);
 SPR_API sprStatus spr_mesh_mass_properties(const sprMesh* mesh, double density, double* mass, double com[3],
                                            double inertia[9], char* err, size_t errsz);
 
+// ---------------------------------------------------------------- meshes of a model
+
+typedef struct sprSpec sprSpec;
+typedef struct sprModel sprModel;
+
+/// What a mesh is for: drawing (URDF <visual>) or contact geometry (<collision>).
+typedef enum sprMeshKind { SPR_MESH_VISUAL = 0, SPR_MESH_COLLISION = 1 } sprMeshKind;
+
+/// Attach a copy of mesh to a body: vertices placed in the body frame by (pos m, rpy rad; either
+/// NULL = zero); rgba (NULL = opaque grey 0.7) is the colour for drawing. Returns its index
+/// among the spec's meshes, or SPR_NONE (see spr_spec_error()). The dynamics never use it.
+SPR_API int spr_spec_add_mesh(sprSpec* s, int body, sprMeshKind kind, const sprMesh* mesh, const double pos[3],
+                              const double rpy[3], const double rgba[4]);
+
+/// Meshes of a compiled model, visual and collision listed apart, each in the frame of its body
+/// (model body ids; vertices in m, scale and the URDF <origin> applied, triangles
+/// counter-clockwise seen from outside as the file gives them). To draw visual i at a state:
+/// x_world = body_xpos[body] + body_xrot[body] * vert.
+SPR_API int spr_model_visual_count(const sprModel* m);
+/// Visual i: body id, the triangles (borrowed from the model: valid while it lives, never freed
+/// or changed by the caller) and rgba in [0, 1]. Any output may be NULL. SPR_ERR_INVALID if out of range.
+SPR_API sprStatus spr_model_visual(const sprModel* m, int i, int* body, sprMesh* mesh, double rgba[4]);
+SPR_API int spr_model_collision_count(const sprModel* m);
+/// Collision mesh i, as spr_model_visual.
+SPR_API sprStatus spr_model_collision(const sprModel* m, int i, int* body, sprMesh* mesh);
+
 #endif

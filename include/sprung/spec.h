@@ -133,6 +133,14 @@ typedef void (*sprMotionFn)(double t, void* user, double* q, double* qd, double*
 /// (sprData.qfrc_prescribed), while every other coordinate moves under the forces. NULL clears.
 SPR_API sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user);
 
+/// Couple two 1-DOF joints holonomically: q[follower] = multiplier * q[leader] + offset (URDF
+/// <mimic>), in m or rad as the joints are. Solved with the point constraints (events.h) in every
+/// evaluation; spr_compile sets the follower's q0 and qd0 from the leader's. Not combinable
+/// with prescribed joints. SPR_ERR_INVALID for fixed or equal joints, a follower coupled twice,
+/// a cycle of couplings or a non-finite coefficient.
+SPR_API sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double multiplier, double offset);
+SPR_API int spr_spec_coupling_count(const sprSpec* s);
+
 /// Message of the last failed spr_spec_* call ("" if none).
 SPR_API const char* spr_spec_error(const sprSpec* s);
 

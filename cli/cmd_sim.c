@@ -15,7 +15,11 @@ void help_sim(FILE* out) {
         "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
-        "  --quiet                   print nothing but errors\n",
+        "  --quiet                   print nothing but errors\n"
+        "  --fix-inertia             repair invalid link inertias (prints each change; default: refuse them)\n"
+        "  --package-path DIRS       ':'-separated folders searched first for package://NAME/ meshes\n"
+        "                            (then ROS_PACKAGE_PATH, then the URDF's folder and its parents)\n"
+        "  --no-meshes               do not read mesh files\n",
         out);
   cli_model_options_help(out);
 }
@@ -27,6 +31,7 @@ int cmd_sim(int argc, char** argv) {
   int integrator = -1, every = 1, quiet = 0;
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
+  sprUrdfOptions uo = spr_urdf_options_default();
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     int r = cli_model_option(argc, argv, &i, &edits);
@@ -72,6 +77,12 @@ int cmd_sim(int argc, char** argv) {
       every = (int)n;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
+    } else if (strcmp(o, "--fix-inertia") == 0) {
+      uo.fix_inertia = 1;
+    } else if (strcmp(o, "--no-meshes") == 0) {
+      uo.no_meshes = 1;
+    } else if (strcmp(o, "--package-path") == 0) {
+      if (!(uo.package_path = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (o[0] == '-') {
       cli_error("unknown option '%s' (see `sprung sim --help`)", o);
       return CLI_USAGE;
@@ -88,7 +99,7 @@ int cmd_sim(int argc, char** argv) {
   }
 
   char err[1024];
-  sprSpec* s = spr_urdf_load(model, err, sizeof err);
+  sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;

@@ -1110,8 +1110,10 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
     for (int k = 0; k < nj; k++)
       if (strcmp(pj[k].name, J->mimic) == 0) li = k;
     if (li < 0) {
-      fail_at(c, J->node, "joint '%s' mimics joint '%s', which does not exist", J->name, J->mimic);
-      break;
+      // a broken reference in a published file: said, and the joint moves on its own
+      warn_at(c, J->node, "joint '%s' mimics joint '%s', which does not exist: it moves on its own (name the leader "
+              "joint in <mimic joint=...>)", J->name, J->mimic);
+      continue;
     }
     if (J->frozen || pj[li].frozen || f == SPR_NONE || ld == SPR_NONE || pj[li].def.type == SPR_JOINT_FIXED) {
       warn_at(c, J->node, "joint '%s' mimics '%s', but one of them is fixed or frozen: the coupling is dropped", J->name,

@@ -440,8 +440,10 @@ static void test_mimic_gripper(void** state) {
   assert_near(d->q[1], 0.5 * d->q[0] + 0.01, 1e-9);
   spr_data_free(d);
   spr_model_free(m);
-  expect_error(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
-               "<mimic joint=\"nope\"/></joint></robot>", "mimics joint 'nope', which does not exist", NULL);
+  m = load_ok(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+              "<mimic joint=\"nope\"/></joint></robot>");
+  assert_contains(g_warnings, "mimics joint 'nope', which does not exist: it moves on its own");
+  spr_model_free(m);
 }
 
 // fix_inertia repairs, link by link, and says what it changed; the API flag does the same

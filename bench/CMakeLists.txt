@@ -18,6 +18,16 @@ if(SPRUNG_HAVE_MUJOCO)
   target_compile_definitions(bench_mujoco PRIVATE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_mujoco PRIVATE sprung_mjcf sprung_models sprung m)
   target_compile_definitions(bench_mujoco PRIVATE _DEFAULT_SOURCE)
+
+  # the public URDF corpus: load counts and dynamics against MuJoCo's own URDF import
+  add_executable(urdf_public urdf_public.c)
+  target_compile_options(urdf_public PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
+  target_compile_definitions(urdf_public PRIVATE _DEFAULT_SOURCE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(urdf_public PRIVATE sprung sprung_mujoco m)
+  if(BUILD_TESTING)
+    add_test(NAME urdf_public_mujoco COMMAND urdf_public --check)
+    set_tests_properties(urdf_public_mujoco PROPERTIES LABELS "bench" TIMEOUT 300)
+  endif()
 endif()
 
 # `cmake --build build --target bench`: every benchmark, one table (bench/run)

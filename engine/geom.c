@@ -168,6 +168,7 @@ sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double mul
 }
 
 int spr_spec_coupling_count(const sprSpec* s) { return s && s->geom ? s->geom->ncouple : 0; }
+int spr_model_coupling_count(const sprModel* m) { return m && m->priv ? m->priv->ncouple : 0; }
 
 int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
   struct sprModelPriv* priv = m->priv;

@@ -140,6 +140,8 @@ SPR_API sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn,
 /// a cycle of couplings or a non-finite coefficient.
 SPR_API sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double multiplier, double offset);
 SPR_API int spr_spec_coupling_count(const sprSpec* s);
+/// Couplings in a compiled model.
+SPR_API int spr_model_coupling_count(const sprModel* m);
 
 /// Message of the last failed spr_spec_* call ("" if none).
 SPR_API const char* spr_spec_error(const sprSpec* s);

@@ -550,6 +550,31 @@ static void test_mesh_density_inertia(void** state) {
   spr_model_free(m);
 }
 
+// Fetch-free reproductions of the failure modes of corpus files that are not checked in
+// (tests/data/urdf-public/MANIFEST.tsv, checked_in = no):
+//  icub (CC-BY-SA): a moving link with mass and a zero inertia (r_hip_1) is refused, naming the
+//    repair; repaired it loads. tiago (CC-BY-NC-ND): the triangle inequality, as
+//    test_mass_and_inertia_errors. alex_psyonic_hands (CC-BY-NC-ND): <mimic> naming no joint, as
+//    test_mimic_gripper. talos (LGPL): links with mass but singular inertia on fixed joints are fused.
+static void test_public_failure_modes(void** state) {
+  (void)state;
+  const char* icub = MOVING("<mass value=\"0.7\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/>") "</robot>";
+  expect_error(icub, "<link name=\"a\">: inertia is not positive definite", "fix_inertia=\"true\"");
+  sprUrdfOptions o = spr_urdf_options_default();
+  o.fix_inertia = 1;
+  sprModel* m = load_opt(icub, &o);
+  assert_near(m->body_mass[spr_body_id(m, "a")], 0.7, 0);
+  spr_model_free(m);
+  m = load_ok(HDR LINK("base", "2") "<link name=\"ft\"><inertial><mass value=\"0.1\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+              "<joint name=\"w\" type=\"fixed\"><parent link=\"base\"/><child link=\"ft\"/><origin xyz=\"0 0 0.1\"/></joint>"
+              "<sprung:root type=\"floating\"/></robot>");
+  assert_int_equal(m->nbody, 1);
+  assert_near(m->body_mass[0], 2.1, 1e-15);
+  assert_near(m->body_com[2], 0.1 * 0.1 / 2.1, 1e-15);
+  assert_contains(g_warnings, "whose own inertia is singular are fused into their parents (the sum is checked): 'ft'");
+  spr_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_sample_models_load, setup, teardown),
@@ -573,6 +598,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_ignored_summary, setup, teardown),
       cmocka_unit_test_setup_teardown(test_meshes, setup, teardown),
       cmocka_unit_test_setup_teardown(test_mesh_density_inertia, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_public_failure_modes, setup, teardown),
   };
   return cmocka_run_group_tests_name("urdf", tests, NULL, NULL);
 }

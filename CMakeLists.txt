@@ -51,6 +51,10 @@ pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
 if(NOT LIBXML2_FOUND)
   message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
 endif()
+pkg_check_modules(ASSIMP IMPORTED_TARGET assimp)
+if(NOT ASSIMP_FOUND)
+  message(FATAL_ERROR "sprung needs assimp for URDF meshes (pkg-config assimp): install libassimp-dev")
+endif()
 
 # MuJoCo, for the comparison benchmarks (bench/) and the MJCF-export test only: never linked
 # into sprung. Debian's CMake config names an include folder that is not installed
@@ -105,7 +109,7 @@ target_include_directories(sprung_obj
   PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
-target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE)
+target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
 add_library(sprung SHARED $<TARGET_OBJECTS:sprung_obj>)
@@ -113,14 +117,14 @@ add_library(sprung::sprung ALIAS sprung)
 target_include_directories(sprung PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
 set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
                                         EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
                                                 ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ODE ${CMAKE_DL_LIBS} m Threads::Threads)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
@@ -129,13 +133,44 @@ find_package(Threads REQUIRED)
 add_subdirectory(models)
 
 # ================================================================ the command-line tool
+# `sprung sweep` keeps its results in SQLite and reads its spec with libcjson
+pkg_check_modules(SQLITE3 IMPORTED_TARGET sqlite3)
+pkg_check_modules(CJSON IMPORTED_TARGET libcjson)
+if(NOT SQLITE3_FOUND OR NOT CJSON_FOUND)
+  message(FATAL_ERROR "the sprung CLI's sweeps need SQLite and libcjson (pkg-config sqlite3, libcjson): "
+                      "install libsqlite3-dev and libcjson-dev (scripts/deps installs everything)")
+endif()
 file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c models/cli/*.c)
 add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
 target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(sprung_cli PRIVATE sprung_models sprung)
+target_link_libraries(sprung_cli PRIVATE sprung_models sprung PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+
+# `mpirun -n N sprung sweep SPEC`: the CLI hands over to this driver (so that the CLI itself
+# does not load Open MPI on every run)
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  add_executable(sprung_sweep_mpi cli/mpi/sweep_mpi.c cli/sweep.c)
+  set_target_properties(sprung_sweep_mpi PROPERTIES OUTPUT_NAME sprung-sweep-mpi)
+  target_include_directories(sprung_sweep_mpi PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  target_compile_definitions(sprung_sweep_mpi PRIVATE _DEFAULT_SOURCE)
+  target_compile_options(sprung_sweep_mpi PRIVATE ${SPRUNG_C_FLAGS})
+  target_link_libraries(sprung_sweep_mpi PRIVATE sprung MPI::MPI_C PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+  set(SPRUNG_HAVE_MPI ON)
+  message(STATUS "Open MPI found: building sprung-sweep-mpi (mpirun -n N sprung sweep SPEC)")
+else()
+  set(SPRUNG_HAVE_MPI OFF)
+  message(STATUS "MPI not found (Debian libopenmpi-dev): `sprung sweep` runs on threads only")
+endif()
+
+# ================================================================ the Python package
+option(SPRUNG_BUILD_PYTHON "Build the Python package (needs Python 3 with cffi and numpy)" ON)
+set(SPRUNG_HAVE_PYTHON OFF)
+if(SPRUNG_BUILD_PYTHON AND NOT SPRUNG_SANITIZE AND NOT SPRUNG_TSAN)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)

@@ -275,7 +275,7 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
 
 int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
   // a geometry model: every element and geom goes through ODE's collision (contact/geom.c)
-  if (m->priv->geom) return spr__geom_compute(m, d, r, update_modes);
+  if (m->priv->cgeom) return spr__geom_compute(m, d, r, update_modes);
   const double* n = m->ground.normal;
   const double h = m->ground.height;
   for (int c = 0; c < m->ncontact; c++) {
@@ -344,12 +344,13 @@ double spr__contact_law_frequency(const sprContactParams* p, double mass) {
 double spr__contact_max_frequency(const sprModel* m, const char** which) {
   double wmax = 0;
   for (int c = 0; c < m->ncontact; c++) {
+    if (!(m->body_mass[m->con_body[c]] > 0)) continue; // a massless frame moves with the bodies below it: no own vibration
     double w = spr__contact_law_frequency(&m->con_params[c], m->body_mass[m->con_body[c]]);
     if (w > wmax) {
       wmax = w;
       if (which) *which = m->con_name[c];
     }
   }
-  if (m->priv->geom) spr__geom_max_frequency(m, &wmax, which);
+  if (m->priv->cgeom) spr__geom_max_frequency(m, &wmax, which);
   return wmax;
 }

@@ -14,11 +14,8 @@
 
 #include "geom_priv.h"
 #include "mathx.h"
-#include "sprung/units.h"
-#if __has_include("sprung/mesh.h")
 #include "sprung/mesh.h"
-#define SPRUNG_HAVE_MESH_LOADER 1
-#endif
+#include "sprung/units.h"
 
 // ---------------------------------------------------------------- height fields
 
@@ -192,7 +189,6 @@ int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, c
 
 int spr__mesh_file(const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri, char* err,
                    size_t errsz) {
-#ifdef SPRUNG_HAVE_MESH_LOADER
   sprMesh mesh;
   memset(&mesh, 0, sizeof mesh);
   char msg[512];
@@ -216,11 +212,6 @@ int spr__mesh_file(const char* path, const double* scale, int* nvert, double** v
   memcpy(*tri, mesh.tri, (size_t)3 * mesh.ntri * sizeof(int));
   spr_mesh_free(&mesh);
   return 0;
-#else
-  (void)scale; (void)nvert; (void)vert; (void)ntri; (void)tri;
-  spr__err(err, errsz, "mesh '%s': this build has no mesh loader", path);
-  return -1;
-#endif
 }
 
 // ---------------------------------------------------------------- element text

@@ -46,12 +46,22 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
-  struct sprGeomSpec* geom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
+  struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
+  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
   char error[512];
 };
 
-// validate a body definition (shared by the builder and the URDF loader)
+// validate a body definition (shared by the builder and the URDF loader); mass 0 with a zero
+// inertia is a massless frame (spr_compile checks where one may be)
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
+int spr__body_massless(const sprBodyDef* def);
+
+// meshes and joint couplings of a spec and a model (engine/geom.c)
+struct sprSpecGeom;
+struct sprModelGeom;
+void spr__spec_geom_free(struct sprSpecGeom* g);
+// copy them into the model (bodies renumbered by newidx, joints by the child body); 0 on success
+int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -105,8 +115,12 @@ struct sprModelPriv {
   sprMotionFn* presc_fn;     // (npresc)
   void** presc_user;         // (npresc)
   int nstamp;                // doubles in the state stamp
-  struct sprGeomModel* geom; // the geometry module (contact/geom.c); NULL = the plane fast path
+  struct sprGeomModel* cgeom; // contact geometry (contact/geom.c); NULL = the plane fast path
   char timestep_reason[256];
+  struct sprModelGeom* geom;  // meshes (engine/geom.c), in the arena
+  int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
+  int* couple_dof;           // (ncouple x 2): follower, leader DOF
+  double* couple_coef;       // (ncouple x 2): multiplier, offset
 };
 
 // ---------------------------------------------------------------- data
@@ -145,7 +159,7 @@ struct sprDataPriv {
   int valid;
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
-  struct sprGeomData* geom; // ODE geoms and the contact buffers (contact/geom.c), if the model has one
+  struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/geom.c), if the model has them
 };
 
 // ---------------------------------------------------------------- modules called by the step

@@ -14,6 +14,7 @@
 #include "base.h"
 #include "contact.h"
 #include "geom.h"
+#include "mesh.h"
 #include "model.h"
 #include "plugin.h"
 #include "spec.h"

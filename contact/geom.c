@@ -75,11 +75,11 @@ static const char* shape_name(sprShape s) {
 }
 
 static struct sprGeomSpec* gspec(sprSpec* s) {
-  if (!s->geom) {
-    s->geom = calloc(1, sizeof *s->geom);
-    if (s->geom) s->geom->opt = spr_geom_options_default();
+  if (!s->cgeom) {
+    s->cgeom = calloc(1, sizeof *s->cgeom);
+    if (s->cgeom) s->cgeom->opt = spr_geom_options_default();
   }
-  return s->geom;
+  return s->cgeom;
 }
 
 static void def_free(sprGeomDef* g) {
@@ -290,11 +290,11 @@ int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def) {
   return g->ngeom++;
 }
 
-int spr_spec_geom_count(const sprSpec* s) { return s && s->geom ? s->geom->ngeom : 0; }
+int spr_spec_geom_count(const sprSpec* s) { return s && s->cgeom ? s->cgeom->ngeom : 0; }
 
 sprGeomDef* spr_spec_geom(sprSpec* s, int geom) {
-  if (!s || !s->geom || geom < 0 || geom >= s->geom->ngeom) return NULL;
-  return &s->geom->geom[geom];
+  if (!s || !s->cgeom || geom < 0 || geom >= s->cgeom->ngeom) return NULL;
+  return &s->cgeom->geom[geom];
 }
 
 int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
@@ -321,7 +321,7 @@ int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
   return g->nterr++;
 }
 
-int spr_spec_terrain_count(const sprSpec* s) { return s && s->geom ? s->geom->nterr : 0; }
+int spr_spec_terrain_count(const sprSpec* s) { return s && s->cgeom ? s->cgeom->nterr : 0; }
 
 sprStatus spr_spec_set_ground_plane(sprSpec* s, int on) {
   if (!s) return SPR_ERR_INVALID;
@@ -421,7 +421,7 @@ sprStatus spr_spec_set_geom_options(sprSpec* s, const sprGeomOptions* o) {
 }
 
 sprGeomOptions spr_spec_geom_options(const sprSpec* s) {
-  return s && s->geom ? s->geom->opt : spr_geom_options_default();
+  return s && s->cgeom ? s->cgeom->opt : spr_geom_options_default();
 }
 
 // ---------------------------------------------------------------- compile
@@ -461,7 +461,7 @@ static int copy_mesh(int nv, const double* v, int nt, const int* t, double** ov,
 }
 
 int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
-  const struct sprGeomSpec* gs = s->geom;
+  const struct sprGeomSpec* gs = s->cgeom;
   if (!gs || (gs->ngeom == 0 && gs->nterr == 0)) return 0; // the plane fast path
   if (!ode_ready()) {
     spr__err(err, errsz, "ODE's collision library failed to initialise");
@@ -469,7 +469,7 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
   }
   struct sprGeomModel* g = calloc(1, sizeof *g);
   if (!g) goto nomem;
-  m->priv->geom = g;
+  m->priv->cgeom = g;
   g->opt = gs->opt;
   g->ngeom = gs->ngeom;
   g->nitem = gs->ngeom + s->ncontact;
@@ -674,7 +674,7 @@ static void warm_up(struct sprGeomData* g, dGeomID target) {
 }
 
 struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz) {
-  const struct sprGeomModel* gm = m->priv->geom;
+  const struct sprGeomModel* gm = m->priv->cgeom;
   if (!ode_ready()) {
     spr__err(err, errsz, "ODE's collision library failed to initialise");
     return NULL;
@@ -904,8 +904,8 @@ static void tangential(double* o, const double* v, const double* n) {
 }
 
 int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
-  const struct sprGeomModel* gm = m->priv->geom;
-  struct sprGeomData* g = d->priv->geom;
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  struct sprGeomData* g = d->priv->cgeom;
   double* quad = &d->priv->quad[QUAD_D_GROUND];
   if (!g_ode_thread_ready) ode_ready();
   // 1. place the robot's geoms
@@ -1083,7 +1083,7 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
 }
 
 void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which) {
-  const struct sprGeomModel* gm = m->priv->geom;
+  const struct sprGeomModel* gm = m->priv->cgeom;
   for (int i = 0; i < gm->ngeom; i++) {
     const GeomItem* it = &gm->item[i];
     // a box, cylinder or mesh rests on up to four corners: four springs in parallel
@@ -1098,19 +1098,19 @@ void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which
 
 // ---------------------------------------------------------------- queries
 
-int spr_model_has_geometry(const sprModel* m) { return m && m->priv->geom ? 1 : 0; }
-int spr_model_geom_count(const sprModel* m) { return m && m->priv->geom ? m->priv->geom->ngeom : 0; }
-int spr_model_terrain_count(const sprModel* m) { return m && m->priv->geom ? m->priv->geom->nterr : 0; }
+int spr_model_has_geometry(const sprModel* m) { return m && m->priv->cgeom ? 1 : 0; }
+int spr_model_geom_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->ngeom : 0; }
+int spr_model_terrain_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->nterr : 0; }
 
 int spr_geom_contact_count(const sprModel* m, const sprData* d) {
-  if (!m || !d || !m->priv->geom || !d->priv->geom) return 0;
-  return d->priv->geom->nshow;
+  if (!m || !d || !m->priv->cgeom || !d->priv->cgeom) return 0;
+  return d->priv->cgeom->nshow;
 }
 
 sprStatus spr_geom_contact(const sprModel* m, const sprData* d, int i, sprGeomContact* out) {
   if (!out || i < 0 || i >= spr_geom_contact_count(m, d)) return SPR_ERR_INVALID;
-  const struct sprGeomModel* gm = m->priv->geom;
-  const GContact* c = &d->priv->geom->show[i];
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  const GContact* c = &d->priv->cgeom->show[i];
   const GeomItem* it = &gm->item[c->item];
   memset(out, 0, sizeof *out);
   out->body = it->body;

@@ -24,7 +24,7 @@ static const char* intern(sprArena* a, const char* s) {
 void spr_model_free(sprModel* m) {
   if (!m) return;
   if (m->priv) {
-    spr__geom_model_free(m->priv->geom);
+    spr__geom_model_free(m->priv->cgeom);
     spr__arena_free(&m->priv->arena);
     free(m->priv);
   }

@@ -44,7 +44,7 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   d->act = calloc(m->nact ? (size_t)m->nact : 1, sizeof(sprActuatorTelemetry));
   p->hyb = spr__hybrid_new(m);
   if (!d->con_mode || !d->act || !p->hyb) goto nomem;
-  if (m->priv->geom && !(p->geom = spr__geom_data_new(m, err, errsz))) {
+  if (m->priv->cgeom && !(p->cgeom = spr__geom_data_new(m, err, errsz))) {
     spr_data_free(d);
     return NULL;
   }
@@ -81,7 +81,7 @@ void spr_data_free(sprData* d) {
     for (size_t i = 0; i < sizeof parr / sizeof parr[0]; i++) free(parr[i]);
     if (p->be) spr__bullet_backend.destroy(p->be);
     spr__hybrid_free(p->hyb);
-    spr__geom_data_free(p->geom);
+    spr__geom_data_free(p->cgeom);
     free(p);
   }
   free(d);
@@ -99,7 +99,7 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
   memset(p->quad, 0, sizeof p->quad);
   spr__hybrid_reset(p->hyb);
   spr__contact_reset(m, d);
-  if (p->geom) spr__geom_data_reset(m, p->geom);
+  if (p->cgeom) spr__geom_data_reset(m, p->cgeom);
   char msg[256];
   if (spr__actuators_init(m, d, msg, sizeof msg)) {
     snprintf(d->error, sizeof d->error, "%s", msg);
@@ -140,7 +140,7 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   pd->E0 = ps->E0;
   pd->have_E0 = ps->have_E0;
   spr__hybrid_copy(m, pd->hyb, ps->hyb);
-  if (pd->geom && ps->geom) spr__geom_data_copy(m, pd->geom, ps->geom);
+  if (pd->cgeom && ps->cgeom) spr__geom_data_copy(m, pd->cgeom, ps->cgeom);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
   return SPR_OK;

@@ -76,7 +76,7 @@ void spr_spec_free(sprSpec* s) {
   free(s->presc_fn);
   free(s->presc_user);
   free(s->contact);
-  spr__geom_spec_free(s->geom);
+  spr__geom_spec_free(s->cgeom);
   free(s->act);
   spr__spec_geom_free(s->geom);
   free((char*)s->root.name);

@@ -744,6 +744,75 @@ static void test_urdf_geometry(void** state) {
   assert_contains(err, "geom 'foot:collision0': cylinder radius and length must be positive");
 }
 
+// meshes from files through the mesh loader: a link mesh (a box read from OBJ) resting on the
+// plane on its four bottom vertices at m g / (4 k) each; a terrain sheet (examples/terrain/ridge.obj)
+// carrying a box; an unreadable and a non-manifold mesh file named in the error
+static void test_mesh_files(void** state) {
+  (void)state;
+  const double mass = 2.0;
+  sprContactParams p = kv(1e5, 500);
+  const double pos[3] = {0, 0, 0.1};
+  sprSpec* s = body_spec(mass, 0.02, SPR_ROOT_FLOATING, pos, 0);
+  set_dt(s, 1e-4);
+  sprGeomDef g = spr_geom_def_default();
+  g.body = 0;
+  g.shape = SPR_SHAPE_MESH;
+  g.file = SPRUNG_SOURCE_DIR "/tests/data/meshes/box.obj"; // 0.2 x 0.1 x 0.4 m, bottom at z = -0.1
+  g.pos[0] = -0.05; // its centre under the body's COM: the four corners share the load equally
+  g.pos[1] = 0.02;
+  g.params = p;
+  assert_int_not_equal(spr_spec_add_geom(s, &g), SPR_NONE);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  run(m, d, 10000);
+  assert_int_equal(spr_geom_contact_count(m, d), 4);
+  for (int i = 0; i < 4; i++) {
+    sprGeomContact c;
+    spr_geom_contact(m, d, i, &c);
+    assert_rel(c.depth, mass * G / (4 * p.k), 1e-6);
+  }
+  spr_data_free(d);
+  spr_model_free(m);
+  // the ridge sheet, 1 cm above the floor: a box on its flat part at x = 0, clear of the ridge
+  const double pb[3] = {0, 0, 0.01 + 0.025};
+  s = body_spec(1.0, 0.01, SPR_ROOT_FLOATING, pb, 0);
+  set_dt(s, 1e-4);
+  add_geom(s, SPR_SHAPE_BOX, 0.2, 0.1, 0.05, &p);
+  char err[1024];
+  if (spr_spec_load_terrain(s, SPRUNG_SOURCE_DIR "/examples/terrain/ridge.terrain", err, sizeof err) != SPR_OK)
+    fail_msg("%s", err);
+  m = fx_compile(s);
+  spr_spec_free(s);
+  d = fx_data(m);
+  run(m, d, 10000);
+  int n = spr_geom_contact_count(m, d);
+  assert_true(n >= 4);
+  double fz = 0;
+  for (int i = 0; i < n; i++) {
+    sprGeomContact c;
+    spr_geom_contact(m, d, i, &c);
+    assert_int_equal(c.other, 1); // the sheet, not the floor
+    assert_rel(c.depth, 1.0 * G / (n * p.k), 1e-6);
+    fz += c.force[2];
+  }
+  assert_rel(fz, 1.0 * G, 1e-6);
+  spr_data_free(d);
+  spr_model_free(m);
+  // bad files
+  s = body_spec(1.0, 0.01, SPR_ROOT_FLOATING, NULL, 0);
+  sprGeomDef t = spr_geom_def_default();
+  t.shape = SPR_SHAPE_MESH;
+  t.file = "/nonexistent/ground.stl";
+  assert_int_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+  assert_contains(spr_spec_error(s), "/nonexistent/ground.stl");
+  const char* obj = tmpfile_with("geom_test_fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  t.file = obj;
+  assert_int_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+  assert_contains(spr_spec_error(s), "geom_test_fan.obj') is not manifold: edge 0-1 is shared by 3 triangles");
+  spr_spec_free(s);
+}
+
 // ---------------------------------------------------------------- threads
 
 // ODE's global state is set up once; separate models in two threads on mesh terrain give the
@@ -839,6 +908,7 @@ int main(void) {
       cmocka_unit_test(test_terrain_file_and_bad_input),
       cmocka_unit_test(test_contact_buffer),
       cmocka_unit_test(test_urdf_geometry),
+      cmocka_unit_test(test_mesh_files),
       cmocka_unit_test(test_two_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

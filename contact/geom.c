@@ -195,7 +195,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
         for (int i = 0; i < 3 * nv; i++) v[i] = in->vert[i] * in->scale[i % 3];
       }
       char label[600];
-      snprintf(label, sizeof label, "%s%s%s%s", what, in->file ? " (mesh '" : "", in->file ? in->file : "", in->file ? "')" : "");
+      const int say_file = in->file && !strstr(what, in->file);
+      snprintf(label, sizeof label, "%s%s%s%s", what, say_file ? " (mesh '" : "", say_file ? in->file : "", say_file ? "')" : "");
       if (spr__mesh_check(label, nv, v, nt, t, err, errsz)) {
         free(v);
         free(t);

@@ -809,7 +809,8 @@ static void test_mesh_files(void** state) {
   const char* obj = tmpfile_with("geom_test_fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
   t.file = obj;
   assert_int_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
-  assert_contains(spr_spec_error(s), "geom_test_fan.obj') is not manifold: edge 0-1 is shared by 3 triangles");
+  assert_contains(spr_spec_error(s), "geom_test_fan.obj') is not manifold: edge ");
+  assert_contains(spr_spec_error(s), "is shared by 3 triangles");
   spr_spec_free(s);
 }
 

@@ -4,9 +4,9 @@
  * semi-implicit Euler at 1e-4 s, after 0.2 s of settling, on:
  *   plane   sprung's fast special case (closed form, no ODE) | MuJoCo's plane
  *   plane*  the same plane as an ODE terrain element (the geometry path; sprung only)
- *   mesh    a 1 m x 1 m triangle mesh: an N x N grid on top (2 N^2 triangles), closed by a fan to a
- *           point 0.1 m below (the same vertices in both; MuJoCo collides with their convex hull,
- *           ODE with the triangles)
+ *   mesh    a 1 m x 1 m triangle mesh, an N x N grid (2 N^2 triangles): ODE collides with the
+ *           triangles of the open sheet; MuJoCo with the convex hull of the same vertices and one
+ *           point 0.1 m below (MuJoCo meshes are convex: the hull is the solid under the sheet)
  *   hfield  the same N x N grid as a height field (ODE's | MuJoCo's hfield)
  * The contact cost per step is the step time minus that of the same block with its contacts
  * switched off (sprung: no contact elements; MuJoCo: contype = conaffinity = 0). Reps are
@@ -35,11 +35,12 @@ static void die(const char* what, const char* msg) {
   exit(1);
 }
 
-// the grid's vertices (top, then the fan apex) and triangles, in the xy square [-0.5, 0.5]^2
-static void grid_mesh(int n, double** v, int* nv, int** t, int* nt) {
+// the grid's vertices and triangles, in the xy square [-0.5, 0.5]^2; closed (MuJoCo's hull):
+// the border fanned to a point below
+static void grid_mesh(int n, int closed, double** v, int* nv, int** t, int* nt) {
   int nvtop = (n + 1) * (n + 1);
-  *nv = nvtop + 1;
-  *nt = 2 * n * n + 4 * n;
+  *nv = nvtop + (closed ? 1 : 0);
+  *nt = 2 * n * n + (closed ? 4 * n : 0);
   *v = malloc((size_t)3 * *nv * sizeof(double));
   *t = malloc((size_t)3 * *nt * sizeof(int));
   for (int i = 0; i <= n; i++)
@@ -49,9 +50,6 @@ static void grid_mesh(int n, double** v, int* nv, int** t, int* nt) {
       p[1] = -0.5 + (double)i / n;
       p[2] = 0;
     }
-  double* apex = *v + 3 * nvtop;
-  apex[0] = apex[1] = 0;
-  apex[2] = -0.1;
   int k = 0;
   int* T = *t;
 #define TRI(a, b, c) (T[k++] = (a), T[k++] = (b), T[k++] = (c))
@@ -61,6 +59,10 @@ static void grid_mesh(int n, double** v, int* nv, int** t, int* nt) {
       TRI(a, b, d);
       TRI(a, d, c);
     }
+  if (!closed) return;
+  double* apex = *v + 3 * nvtop;
+  apex[0] = apex[1] = 0;
+  apex[2] = -0.1;
   // the border, walked counter-clockwise seen from above, fanned to the apex below
   for (int j = 0; j < n; j++) TRI(j + 1, j, nvtop);                                            // y = -0.5
   for (int i = 0; i < n; i++) TRI((i + 1) * (n + 1) + n, i * (n + 1) + n, nvtop);              // x = +0.5
@@ -109,7 +111,7 @@ static sprModel* sprung_model(int terrain) {
   if (terrain == T_PLANE_ODE) {
     t.shape = SPR_SHAPE_PLANE;
   } else if (terrain == T_MESH) {
-    grid_mesh(n, &v, &nv, &tri, &nt);
+    grid_mesh(n, 0, &v, &nv, &tri, &nt);
     t.shape = SPR_SHAPE_MESH;
     t.nvert = nv;
     t.vert = v;
@@ -145,7 +147,7 @@ static char* mujoco_xml(int terrain) {
   if (terrain == T_MESH) {
     double* v;
     int *t, nv, nt;
-    grid_mesh(n, &v, &nv, &t, &nt);
+    grid_mesh(n, 1, &v, &nv, &t, &nt);
     P("<mesh name='ground' vertex='");
     for (int i = 0; i < 3 * nv; i++) P("%.9g ", v[i]);
     P("' face='");
@@ -244,7 +246,7 @@ int main(int argc, char** argv) {
     S[t] = stat_of(us_s[t], reps);
     if (mm[t]) M[t] = stat_of(us_m[t], reps);
   }
-  const int ntri = 2 * g_grid * g_grid + 4 * g_grid;
+  const int ntri = 2 * g_grid * g_grid;
   if (json) {
     printf("{\"section\":\"terrain\",\"grid\":%d,\"mesh_triangles\":%d,\"steps\":%ld,\"reps\":%d,\"rows\":[", g_grid, ntri,
            nsteps, reps);

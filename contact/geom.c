@@ -44,8 +44,9 @@ static void ode_init_once(void) {
 static int ode_ready(void) {
   pthread_once(&g_ode_once, ode_init_once);
   if (!g_ode_ok) return 0;
-  if (g_ode_mt && !g_ode_thread_ready) g_ode_thread_ready = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
-  return 1;
+  // thread-local collider caches: each thread allocates its own once; global ones: nothing to do
+  if (!g_ode_thread_ready) g_ode_thread_ready = g_ode_mt ? dAllocateODEDataForThread(dAllocateMaskAll) != 0 : 1;
+  return g_ode_thread_ready;
 }
 
 // ---------------------------------------------------------------- definitions

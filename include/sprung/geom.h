@@ -20,6 +20,10 @@
  * and sphere elements against the one plane, evaluated in closed form; both paths use the same
  * force laws and give identical results for a sphere on a plane.
  *
+ * One touch that several triangles report (a sphere over a mesh vertex, a box corner on a
+ * triangle edge) is one contact: of contacts of one pair closer than match_distance / 2 with
+ * normals within 2.6 deg, the deepest is kept.
+ *
  * Stick-slip anchors persist across steps: each step's contacts are matched to the last step's
  * by (geom, terrain element or other body's geom) pair and by position: the nearest previous
  * contact of the same pair within `match_distance` (world frame) inherits its mode and anchor,

@@ -48,10 +48,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     spr__err(err, errsz, "spec is NULL");
     return NULL;
   }
-  if (s->nbody < 1) {
-    spr__err(err, errsz, "model has no bodies");
-    return NULL;
-  }
+  if (spr__validate_spec(s, err, errsz)) return NULL; // fields may have been edited through pointers
   int nb = s->nbody;
   int* parent_joint = malloc((size_t)nb * sizeof(int)); // spec joint whose child is body b
   int* order = malloc((size_t)nb * sizeof(int));        // model index -> spec body
@@ -87,29 +84,42 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     spr__err(err, errsz, "joint '%s' is on a cycle: a model must be a tree", s->joint[parent_joint[c]].name);
     goto fail;
   }
-  for (int b = 0; b < nb; b++) {
-    int steps = 0, c = b;
-    while (parent_joint[c] >= 0 && steps <= nb) {
-      c = s->joint[parent_joint[c]].parent;
-      steps++;
-    }
-    if (steps > nb || c != root) {
-      spr__err(err, errsz, "joint '%s' is on a cycle: a model must be a tree", s->joint[parent_joint[b]].name);
-      goto fail;
-    }
-  }
-
-  // ---- depth-first order, children in joint order, so each subtree is contiguous
+  // ---- depth-first order, children in joint order, so each subtree is contiguous; O(n) with
+  // child lists. A body the walk from the root does not reach hangs on a cycle.
   {
+    int* first = malloc((size_t)nb * sizeof(int)); // first child joint of body b, then next sibling
+    int* next = malloc((size_t)(s->njoint + 1) * sizeof(int));
+    if (!first || !next) {
+      free(first); free(next);
+      goto nomem;
+    }
+    for (int b = 0; b < nb; b++) first[b] = -1;
+    for (int j = s->njoint - 1; j >= 0; j--) {
+      next[j] = first[s->joint[j].parent];
+      first[s->joint[j].parent] = j;
+    }
+    for (int b = 0; b < nb; b++) newidx[b] = -1;
     int n = 0, top = 0;
     stack[top++] = root;
     while (top > 0) {
       int b = stack[--top];
+      if (newidx[b] >= 0) continue;
       order[n] = b;
       newidx[b] = n++;
       // push children in reverse joint order so the first joint's child comes first
-      for (int j = s->njoint - 1; j >= 0; j--)
-        if (s->joint[j].parent == b) stack[top++] = s->joint[j].child;
+      int cnt = 0;
+      for (int j = first[b]; j >= 0; j = next[j]) cnt++;
+      int base = top;
+      top += cnt;
+      for (int j = first[b], k = 0; j >= 0; j = next[j], k++) stack[base + cnt - 1 - k] = s->joint[j].child;
+    }
+    free(first); free(next);
+    if (n < nb) {
+      int c = 0;
+      while (newidx[c] >= 0) c++;
+      for (int k = 0; k < nb; k++) c = s->joint[parent_joint[c]].parent; // lands on the cycle
+      spr__err(err, errsz, "joint '%s' is on a cycle: a model must be a tree", s->joint[parent_joint[c]].name);
+      goto fail;
     }
   }
 
@@ -365,30 +375,21 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia
   {
     double* Md = calloc((size_t)nv + 1, sizeof(double));
-    double* e = calloc((size_t)nv + 1, sizeof(double));
-    double* zero = calloc((size_t)nv + 1, sizeof(double));
-    double* col = calloc((size_t)nv + 1, sizeof(double));
-    double* work = malloc(spr__rnea_work_size(m) * sizeof(double));
-    int ok = Md && e && zero && col && work;
-    for (int j = 0; ok && j < nv; j++) {
-      e[j] = 1.0;
-      spr__rnea(m, q0, zero, e, 0, col, work);
-      e[j] = 0.0;
-      Md[j] = col[j] + dof_armature[j];
-    }
+    int ok = Md && spr__mass_diag(m, q0, Md) == 0;
     for (int i = 1; ok && i < nb; i++) {
       if (!jnt_limited[i] || jnt_limit_k[i] > 0) continue;
       const double w = 2 * M_PI * 50.0, I = Md[jnt_dadr[i]];
       jnt_limit_k[i] = I * w * w;
       if (jnt_limit_c[i] == 0) jnt_limit_c[i] = 2.0 * I * w;
     }
-    free(Md); free(e); free(zero); free(col); free(work);
+    free(Md);
     if (!ok) goto nomem;
   }
 
   // ---- time step
   m->timestep_suggested = spr_suggest_timestep(m, priv->timestep_reason, sizeof priv->timestep_reason);
   if (m->opt.timestep <= 0) m->opt.timestep = m->timestep_suggested;
+  if (spr__divergence_setup(m)) goto nomem;
 
   free(parent_joint); free(order); free(newidx); free(stack);
   return m;

@@ -161,6 +161,10 @@ sprStatus spr_step_event(const sprModel* m, sprData* d, double h, sprEvent* ev) 
   }
   sprHybrid* H = hyb(d);
   if (!m || !H) return SPR_ERR_INVALID;
+  if (!isfinite(h)) {
+    snprintf(d->error, sizeof d->error, "spr_step_event: step h = %g s is not a finite number", h);
+    return SPR_ERR_INVALID;
+  }
   if (!(h > 0)) h = m->opt.timestep;
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
@@ -268,6 +272,10 @@ sprStatus spr_run_until(const sprModel* m, sprData* d, double t_end, sprEvent* e
     ev->name = "";
   }
   if (!m || !d) return SPR_ERR_INVALID;
+  if (!isfinite(t_end)) {
+    snprintf(d->error, sizeof d->error, "spr_run_until: end time %g s is not a finite number", t_end);
+    return SPR_ERR_INVALID;
+  }
   const double h = m->opt.timestep;
   while (d->time < t_end) {
     double left = t_end - d->time;

@@ -51,6 +51,11 @@ struct sprSpec {
 
 // validate a body definition (shared by the builder and the URDF loader)
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
+// validate one joint's fields against nbody bodies, the root, the whole spec (engine/validate.c);
+// 0, or -1 with a message naming the element and parameter
+int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz);
+int spr__check_root(const sprRootDef* r, char* err, size_t errsz);
+int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -105,6 +110,9 @@ struct sprModelPriv {
   void** presc_user;         // (npresc)
   int nstamp;                // doubles in the state stamp
   char timestep_reason[256];
+  double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
+  double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
+  double* v_scale;           // (nv)
 };
 
 // ---------------------------------------------------------------- data
@@ -165,12 +173,18 @@ double spr__contact_max_frequency(const sprModel* m, const char** which);
 sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes);
 // make the cached evaluation current (re-evaluates if the state was changed by hand)
 sprStatus spr__ensure(const sprModel* m, sprData* d);
+// the scales the divergence check judges a step by (engine/step.c); 0, or -1 if out of memory
+int spr__divergence_setup(sprModel* m);
 
 // independent rigid-body algorithms (engine/rbd.c)
 // recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (no armature); g_on = 0 drops gravity
 void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on,
                double* tau, double* work);
 size_t spr__rnea_work_size(const sprModel* m);
+// diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
+int spr__mass_diag(const sprModel* m, const double* q, double* Md);
+// the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
+double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // body frames and velocities from q, qd by sprung's own recursion (for tests and inverse dynamics)
 void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, double* xpos,
                          double* xrot, double* omega, double* vorigin);

@@ -168,54 +168,47 @@ void spr_ground_reaction(const sprModel* m, const sprData* d, int body, double f
 
 // ---------------------------------------------------------------- time step
 
+double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz) {
+  double wmax = 0;
+  spr__err(what, whatsz, "no stiff element; gravity-driven motion");
+  for (int j = 1; j < m->njoint; j++) {
+    if (m->jnt_nv[j] == 0) continue;
+    double I = Md[m->jnt_dadr[j]];
+    if (!(I > 0)) continue;
+    double k = m->jnt_stiffness[j], c = m->jnt_damping[j];
+    if (m->jnt_limited[j]) {
+      k = fmax(k, m->jnt_limit_k[j]);
+      c = fmax(c, m->jnt_limit_c[j]);
+    }
+    double w = fmax(sqrt(k / I), 0.5 * c / I); // critical damping counts as its frequency
+    if (w > wmax) {
+      wmax = w;
+      spr__err(what, whatsz, "joint '%s' spring/limit/damper, %.4g rad/s", m->jnt_name[j], w);
+    }
+  }
+  const char* cname = NULL;
+  double wc = spr__contact_max_frequency(m, &cname);
+  if (wc > wmax) {
+    wmax = wc;
+    spr__err(what, whatsz, "contact '%s', %.4g rad/s", cname, wc);
+  }
+  const char* aname = NULL;
+  double wa = spr__actuators_max_frequency(m, Md, &aname);
+  if (wa > wmax) {
+    wmax = wa;
+    spr__err(what, whatsz, "actuator '%s', %.4g rad/s", aname, wa);
+  }
+  return wmax;
+}
+
 double spr_suggest_timestep(const sprModel* m, char* why, size_t whysz) {
   if (!m) return 1e-3;
-  const int nv = m->nv;
   double wmax = 0;
   char what[200] = "no stiff element; gravity-driven motion";
   // effective inertia of each DOF at the initial configuration
-  double* M = calloc((size_t)nv * nv + 1, sizeof(double));
-  double* Md = calloc((size_t)nv + 1, sizeof(double));
-  double* zero = calloc((size_t)nv + 1, sizeof(double));
-  double* e = calloc((size_t)nv + 1, sizeof(double));
-  double* col = calloc((size_t)nv + 1, sizeof(double));
-  double* work = malloc(spr__rnea_work_size(m) * sizeof(double));
-  if (M && Md && zero && e && col && work) {
-    for (int j = 0; j < nv; j++) {
-      e[j] = 1.0;
-      spr__rnea(m, m->q0, zero, e, 0, col, work);
-      e[j] = 0.0;
-      Md[j] = col[j] + m->dof_armature[j];
-    }
-    for (int j = 1; j < m->njoint; j++) {
-      if (m->jnt_nv[j] == 0) continue;
-      double I = Md[m->jnt_dadr[j]];
-      if (!(I > 0)) continue;
-      double k = m->jnt_stiffness[j], c = m->jnt_damping[j];
-      if (m->jnt_limited[j]) {
-        k = fmax(k, m->jnt_limit_k[j]);
-        c = fmax(c, m->jnt_limit_c[j]);
-      }
-      double w = fmax(sqrt(k / I), 0.5 * c / I); // critical damping counts as its frequency
-      if (w > wmax) {
-        wmax = w;
-        snprintf(what, sizeof what, "joint '%s' spring/limit/damper, %.4g rad/s", m->jnt_name[j], w);
-      }
-    }
-    const char* cname = NULL;
-    double wc = spr__contact_max_frequency(m, &cname);
-    if (wc > wmax) {
-      wmax = wc;
-      snprintf(what, sizeof what, "contact '%s', %.4g rad/s", cname, wc);
-    }
-    const char* aname = NULL;
-    double wa = spr__actuators_max_frequency(m, Md, &aname);
-    if (wa > wmax) {
-      wmax = wa;
-      snprintf(what, sizeof what, "actuator '%s', %.4g rad/s", aname, wa);
-    }
-  }
-  free(M); free(Md); free(zero); free(e); free(col); free(work);
+  double* Md = calloc((size_t)m->nv + 1, sizeof(double));
+  if (Md && spr__mass_diag(m, m->q0, Md) == 0) wmax = spr__fastest_frequency(m, Md, what, sizeof what);
+  free(Md);
   // about 300 steps per period of the fastest vibration (semi-implicit Euler's energy error is
   // of order omega h), rounded down to 1, 2, 2.5 or 5 x 10^k
   double dt = wmax > 0 ? 0.02 / wmax : 1e-3;

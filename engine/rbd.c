@@ -4,6 +4,7 @@
  * forces taken about each body's frame origin. They give the mass matrix, the bias forces and
  * inverse dynamics, and let the tests check the backend's articulated-body algorithm against
  * an independent computation. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -216,4 +217,70 @@ void spr__integrate_q(const sprModel* m, const double* q, const double* v, doubl
   }
   // every other coordinate has its own velocity, in the same order
   for (int k = k0, j = d0; k < m->nq; k++, j++) qout[k] = q[k] + h * v[j];
+}
+
+// Diagonal of the joint-space mass matrix (armature included) in O(n): composite rigid-body
+// inertias accumulated leaves-first about each body origin. M_jj is the subtree's inertia about
+// joint j's axis through the joint origin (revolute) or its mass (prismatic, root translations).
+// Equal to the diagonal of spr_mass_matrix (tests/test_engine.c), without its n RNEA passes.
+int spr__mass_diag(const sprModel* m, const double* q, double* Md) {
+  enum { C_M = 15, C_H = 16, C_I = 19 }; // in the W_V.. slots: mass, first moment, inertia about the origin
+  const int nb = m->nbody;
+  double* work = malloc(spr__rnea_work_size(m) * sizeof(double));
+  if (!work) return -1;
+  for (int i = 0; i < nb; i++) {
+    double* W = work + W_STRIDE * i;
+    double *R = W + W_R, *p = W + W_P;
+    if (i == 0) {
+      root_pose(m, q, R, p);
+      v3_set(W + W_W, 0, 0, 0);
+    } else {
+      const double* P = work + W_STRIDE * m->body_parent[i];
+      child_pose(m, i, q, P + W_R, P + W_P, R, p, W + W_W);
+    }
+    // the body's own inertia about its origin, world axes
+    double c[3], tmp[9], Ic[9];
+    const double mass = m->body_mass[i];
+    m3_mulv(c, R, m->body_com + 3 * i);
+    m3_mul(tmp, R, m->body_inertia + 9 * i);
+    m3_mult(Ic, tmp, R);
+    W[C_M] = mass;
+    v3_scale(W + C_H, c, mass);
+    const double cc = v3_dot(c, c);
+    for (int r = 0; r < 3; r++)
+      for (int k = 0; k < 3; k++) W[C_I + 3 * r + k] = Ic[3 * r + k] + mass * ((r == k) * cc - c[r] * c[k]);
+  }
+  for (int i = nb - 1; i >= 0; i--) {
+    double* W = work + W_STRIDE * i;
+    const double M = W[C_M], *h = W + C_H, *I = W + C_I;
+    if (i > 0 && m->jnt_nv[i]) {
+      const double* a = W + W_W;
+      double Ia[3];
+      m3_mulv(Ia, I, a);
+      Md[m->jnt_dadr[i]] = m->jnt_type[i] == SPR_JOINT_REVOLUTE ? v3_dot(a, Ia) : M;
+    }
+    if (i == 0) break;
+    // move the subtree's inertia to the parent's origin: r = this origin - parent origin
+    double* P = work + W_STRIDE * m->body_parent[i];
+    double r[3];
+    v3_sub(r, W + W_P, P + W_P);
+    const double rr = v3_dot(r, r), rh = v3_dot(r, h);
+    for (int a = 0; a < 3; a++)
+      for (int k = 0; k < 3; k++)
+        P[C_I + 3 * a + k] += I[3 * a + k] + M * ((a == k) * rr - r[a] * r[k]) + 2 * (a == k) * rh - h[a] * r[k] -
+                              r[a] * h[k];
+    for (int k = 0; k < 3; k++) P[C_H + k] += h[k] + M * r[k];
+    P[C_M] += M;
+  }
+  const double M = work[C_M], *I0 = work + C_I;
+  switch (m->root_type) {
+    case SPR_ROOT_FIXED: break;
+    case SPR_ROOT_SLIDER: Md[0] = M; break;
+    case SPR_ROOT_PLANAR_XZ: Md[0] = Md[1] = M; break;
+    case SPR_ROOT_PLANAR_XZ_PITCH: Md[0] = Md[1] = M; Md[2] = I0[4]; break;
+    case SPR_ROOT_FLOATING: Md[0] = Md[1] = Md[2] = M; Md[3] = I0[0]; Md[4] = I0[4]; Md[5] = I0[8]; break;
+  }
+  for (int k = 0; k < m->nv; k++) Md[k] += m->dof_armature[k];
+  free(work);
+  return 0;
 }

@@ -248,30 +248,12 @@ int spr_spec_add_joint(sprSpec* s, const sprJointDef* def) {
   if (!nm || !nm[0]) SPEC_FAIL(s, "joint %d: name is empty", s->njoint);
   if (spr_spec_find_joint(s, nm) != SPR_NONE || strcmp(nm, s->root.name) == 0)
     SPEC_FAIL(s, "joint '%s': name used twice", nm);
-  if (def->type != SPR_JOINT_REVOLUTE && def->type != SPR_JOINT_PRISMATIC && def->type != SPR_JOINT_FIXED)
-    SPEC_FAIL(s, "joint '%s': unknown type %d", nm, (int)def->type);
-  if (def->parent < 0 || def->parent >= s->nbody)
-    SPEC_FAIL(s, "joint '%s': parent body %d does not exist", nm, def->parent);
-  if (def->child < 0 || def->child >= s->nbody)
-    SPEC_FAIL(s, "joint '%s': child body %d does not exist", nm, def->child);
-  if (def->parent == def->child)
-    SPEC_FAIL(s, "joint '%s': body '%s' cannot be its own parent", nm, s->body[def->child].name);
+  char msg[256];
+  if (spr__check_joint(def, s->nbody, msg, sizeof msg)) SPEC_FAIL(s, "%s", msg);
   for (int i = 0; i < s->njoint; i++)
     if (s->joint[i].child == def->child)
       SPEC_FAIL(s, "joint '%s': body '%s' already has parent joint '%s'", nm, s->body[def->child].name,
                 s->joint[i].name);
-  if (!finite_n(def->pos, 3) || !finite_n(def->rpy, 3) || !finite_n(def->axis, 3) || !isfinite(def->q0) ||
-      !isfinite(def->qd0) || !isfinite(def->stiffness) || !isfinite(def->damping) || !isfinite(def->rest) ||
-      !isfinite(def->armature) || !isfinite(def->limit_stiffness) || !isfinite(def->limit_damping))
-    SPEC_FAIL(s, "joint '%s': non-finite value", nm);
-  if (def->type != SPR_JOINT_FIXED && v3_norm(def->axis) < 1e-12) SPEC_FAIL(s, "joint '%s': axis is zero", nm);
-  if (def->limited && !(def->lower <= def->upper))
-    SPEC_FAIL(s, "joint '%s': lower limit %g is above upper limit %g", nm, def->lower, def->upper);
-  if (def->stiffness < 0) SPEC_FAIL(s, "joint '%s': stiffness must be >= 0 (got %g)", nm, def->stiffness);
-  if (def->damping < 0) SPEC_FAIL(s, "joint '%s': damping must be >= 0 (got %g)", nm, def->damping);
-  if (def->armature < 0) SPEC_FAIL(s, "joint '%s': armature must be >= 0 (got %g)", nm, def->armature);
-  if (def->limit_stiffness < 0 || def->limit_damping < 0)
-    SPEC_FAIL(s, "joint '%s': limit stiffness and damping must be >= 0", nm);
   int cap = s->cap_joint;
   if (grow((void**)&s->joint, &s->cap_joint, s->njoint, sizeof *s->joint)) SPEC_FAIL(s, "out of memory");
   if (s->cap_joint != cap) {
@@ -308,26 +290,9 @@ sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
     snprintf(s->error, sizeof s->error, "root joint '%s': name used by another joint", nm);
     return SPR_ERR_INVALID;
   }
-  if (def->type < SPR_ROOT_FIXED || def->type > SPR_ROOT_FLOATING) {
-    snprintf(s->error, sizeof s->error, "root joint '%s': unknown type %d", nm, (int)def->type);
-    return SPR_ERR_INVALID;
-  }
-  if (!finite_n(def->pos, 3) || !finite_n(def->rpy, 3) || !finite_n(def->axis, 3) || !finite_n(def->q0, 7) ||
-      !finite_n(def->qd0, 6)) {
-    snprintf(s->error, sizeof s->error, "root joint '%s': non-finite value", nm);
-    return SPR_ERR_INVALID;
-  }
-  if (def->type == SPR_ROOT_SLIDER && v3_norm(def->axis) < 1e-12) {
-    snprintf(s->error, sizeof s->error, "root joint '%s': slider axis is zero", nm);
-    return SPR_ERR_INVALID;
-  }
-  if (def->type == SPR_ROOT_FLOATING) {
-    double n = sqrt(def->q0[3] * def->q0[3] + def->q0[4] * def->q0[4] + def->q0[5] * def->q0[5] + def->q0[6] * def->q0[6]);
-    if (n < 1e-9) {
-      snprintf(s->error, sizeof s->error, "root joint '%s': initial quaternion is zero", nm);
-      return SPR_ERR_INVALID;
-    }
-  }
+  sprRootDef r = *def;
+  r.name = nm;
+  if (spr__check_root(&r, s->error, sizeof s->error)) return SPR_ERR_INVALID;
   char* c = spr__strdup(nm);
   if (!c) return SPR_ERR_NOMEM;
   free((char*)s->root.name);

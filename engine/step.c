@@ -8,6 +8,7 @@
  * stick-slip transitions exactly once per step and (b) is reused as the first stage of the next
  * step, so after spr_step every computed quantity in sprData belongs to the state it holds. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -198,46 +199,96 @@ static void quad_rates(const sprRates* r, double* k) {
   k[0] = r->P_motor; k[1] = r->P_applied; k[2] = r->D_joint; k[3] = r->D_actuator; k[4] = r->D_ground;
 }
 
-static int bad(double v) { return !isfinite(v) || fabs(v) > 1e12; }
+// A step diverged when a value is not finite, or when it changed within one step by more than
+// kJump times its own scale: a coordinate by more than kJump lengths (or radians), a velocity by
+// enough to move it that far in one step, an internal state by kJump times its size. The scales
+// are the model's (its longest joint offset, contact reach, radius of gyration), so neither a
+// light stiff model (large accelerations, small steps) nor a huge one trips it while stable;
+// an integrator that is unstable at the step grows by orders of magnitude per step and does.
+static const double kJump = 1e3;
 
-// sum of squares of an array: NaN or Inf anywhere makes it non-finite, any |v| > 1e12 makes it large
-static double sumsq(const double* v, int n) {
-  double s = 0;
-  for (int i = 0; i < n; i++) s += v[i] * v[i];
-  return s;
+int spr__divergence_setup(sprModel* m) {
+  struct sprModelPriv* mp = m->priv;
+  double L = 0;
+  for (int i = 0; i < m->nbody; i++) {
+    L = fmax(L, v3_norm(m->jnt_pos + 3 * i));
+    L = fmax(L, v3_norm(m->body_com + 3 * i));
+    const double* I = m->body_inertia + 9 * i;
+    L = fmax(L, sqrt((I[0] + I[4] + I[8]) / m->body_mass[i]));
+  }
+  for (int c = 0; c < m->ncontact; c++) L = fmax(L, v3_norm(m->con_pos + 3 * c) + m->con_radius[c]);
+  for (int k = 0; k < m->nq; k++) L = fmax(L, fabs(m->q0[k]));
+  if (!(L > 0) || !isfinite(L)) L = 1.0;
+  mp->q_scale = spr__arena_alloc(&mp->arena, (size_t)(m->nq + 1) * sizeof(double));
+  mp->v_scale = spr__arena_alloc(&mp->arena, (size_t)(m->nv + 1) * sizeof(double));
+  double* Md = calloc((size_t)m->nv + 1, sizeof(double));
+  if (!mp->q_scale || !mp->v_scale || !Md || spr__mass_diag(m, m->q0, Md)) {
+    free(Md);
+    return -1;
+  }
+  char what[200];
+  mp->omega_max = spr__fastest_frequency(m, Md, what, sizeof what);
+  free(Md);
+  // linear coordinates: the root's translations and prismatic joints
+  int lin_root = m->root_type == SPR_ROOT_FLOATING ? 3 : m->root_type == SPR_ROOT_PLANAR_XZ_PITCH ? 2 : m->jnt_nq[0];
+  for (int k = 0; k < m->nq; k++) {
+    int j = m->q_joint[k];
+    int lin = j == 0 ? k < lin_root : m->jnt_type[j] == SPR_JOINT_PRISMATIC;
+    mp->q_scale[k] = lin ? L : 1.0;
+  }
+  for (int k = 0; k < m->nv; k++) {
+    int j = m->dof_joint[k];
+    int lin = j == 0 ? k < lin_root : m->jnt_type[j] == SPR_JOINT_PRISMATIC;
+    mp->v_scale[k] = lin ? L : 1.0;
+  }
+  return 0;
 }
 
-// name the first coordinate that is non-finite or exploded; 0 if all is well
-static int check_state(const sprModel* m, sprData* d, double t) {
-  double ss = sumsq(d->q, m->nq) + sumsq(d->qd, m->nv) + sumsq(d->qdd, m->nv) + sumsq(d->x, m->nx) +
-              sumsq(d->xd, m->nx) + sumsq(d->s, m->ns);
-  if (ss < 1e24) return 0; // fast path: all finite and none beyond 1e12
+static int jumped(double v, double v0, double scale) { return !isfinite(v) || fabs(v - v0) > kJump * scale; }
+
+// name the first value that is non-finite or jumped; 0 if all is well. h: the step just taken.
+static int check_state(const sprModel* m, sprData* d, double t, double h) {
+  const struct sprModelPriv* mp = m->priv;
+  const struct sprDataPriv* p = d->priv;
   const char* what = NULL;
   const char* where = NULL;
   double val = 0;
   for (int k = 0; k < m->nq && !what; k++)
-    if (bad(d->q[k])) { what = "q"; where = m->jnt_name[m->q_joint[k]]; val = d->q[k]; }
+    if (jumped(d->q[k], p->q0[k], mp->q_scale[k])) { what = "q"; where = m->jnt_name[m->q_joint[k]]; val = d->q[k]; }
   for (int k = 0; k < m->nv && !what; k++)
-    if (bad(d->qd[k])) { what = "qd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qd[k]; }
+    if (jumped(h * d->qd[k], h * p->qd0[k], mp->v_scale[k])) {
+      what = "qd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qd[k];
+    }
   for (int k = 0; k < m->nv && !what; k++)
-    if (bad(d->qdd[k])) { what = "qdd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qdd[k]; }
+    if (!isfinite(d->qdd[k])) { what = "qdd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qdd[k]; }
   for (int a = 0; a < m->nact && !what; a++) {
     const sprActuatorPlugin* pl = m->act_plugin[a];
     for (int k = 0; k < pl->ncoord && !what; k++) {
       int i = m->act_xadr[a] + k;
-      if (bad(d->x[i]) || bad(d->xd[i])) {
+      double sc = fmax(1.0, fabs(p->x0[i]));
+      if (jumped(d->x[i], p->x0[i], sc) || jumped(h * d->xd[i], h * p->xd0[i], sc)) {
         what = "internal coordinate";
         where = m->act_name[a];
-        val = bad(d->x[i]) ? d->x[i] : d->xd[i];
+        val = jumped(d->x[i], p->x0[i], sc) ? d->x[i] : d->xd[i];
       }
     }
-    for (int k = 0; k < pl->nstate && !what; k++)
-      if (bad(d->s[m->act_sadr[a] + k])) { what = "state"; where = m->act_name[a]; val = d->s[m->act_sadr[a] + k]; }
+    for (int k = 0; k < pl->nstate && !what; k++) {
+      int i = m->act_sadr[a] + k;
+      if (jumped(d->s[i], p->s0[i], kJump * fmax(1.0, fabs(p->s0[i])))) { what = "state"; where = m->act_name[a]; val = d->s[i]; }
+    }
   }
   if (!what) return 0;
-  snprintf(d->error, sizeof d->error,
-           "simulation diverged at t = %.9g s: %s of %s '%s' became %g (reduce the time step or check the model)",
-           t, what, strcmp(what, "q") && strcmp(what, "qd") && strcmp(what, "qdd") ? "actuator" : "joint", where, val);
+  // advice that fits: beyond semi-implicit Euler's stability limit (omega h < 2) a smaller step
+  // helps; within it, something produced a huge force
+  const double wh = mp->omega_max * h;
+  char advice[128];
+  if (wh >= 2.0)
+    snprintf(advice, sizeof advice, "reduce the time step: dt %g s > 2/omega = %.3g s of the stiffest element", h,
+             2.0 / mp->omega_max);
+  else
+    snprintf(advice, sizeof advice, "dt %g s is stable for the stiffest element: check the forces (actuators, inputs)", h);
+  snprintf(d->error, sizeof d->error, "simulation diverged at t = %.9g s: %s of %s '%s' became %g; %s", t, what,
+           strcmp(what, "q") && strcmp(what, "qd") && strcmp(what, "qdd") ? "actuator" : "joint", where, val, advice);
   return 1;
 }
 
@@ -353,7 +404,7 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
   }
   d->time = t0 + h;
   if (st == SPR_OK) st = spr__evaluate(m, d, 1);
-  if (st == SPR_OK && check_state(m, d, d->time)) st = SPR_ERR_DIVERGED;
+  if (st == SPR_OK && check_state(m, d, d->time, h)) st = SPR_ERR_DIVERGED;
   if (st != SPR_OK) {
     // keep the message, go back to the last good state
     char msg[sizeof d->error];

@@ -36,7 +36,7 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
     size_t n;
   } blocks[] = {{&H->J, R * nv1},   {&H->W, R * nv1},        {&H->A, R * R},           {&H->bias, R},
                 {&H->perr, R},      {&H->dir, 3 * R},        {&H->rhs, R},             {&H->lam, R},
-                {&H->y, R},         {&H->Minv, nv1 * nv1},   {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
+                {&H->y, R},         {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
                 {&H->qfrc, nv1},    {&H->dq, nv1},           {&H->q0, (size_t)m->nq + 1}, {&H->qd0, nv1},
                 {&H->x0, (size_t)m->nx + 1}, {&H->xd0, (size_t)m->nx + 1}, {&H->s0, (size_t)m->ns + 1},
                 {&H->anchor0, 3 * (size_t)m->ncontact + 1}};
@@ -74,6 +74,7 @@ void spr__hybrid_copy(const sprModel* m, sprHybrid* dst, const sprHybrid* src) {
   dst->event_tol = src->event_tol;
   dst->have_qfrc = src->have_qfrc;
   memcpy(dst->qfrc, src->qfrc, (size_t)m->nv * sizeof(double));
+  if (src->Minv && !dst->Minv) dst->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)); // NULL: the step says so
 }
 
 void spr__hybrid_reset(sprHybrid* H) {
@@ -303,6 +304,7 @@ static int solve_psd(double* A, const double* b, double* x, int n, int* perm, do
 // W = M^-1 J^T (by rows) and A = J W^T for nr rows; needs the evaluation's backend state
 static int form_system(const sprModel* m, sprData* d, sprHybrid* H, int nr) {
   const int nv = m->nv;
+  if (!H->Minv) return -1;
   for (int i = 0; i < nv; i++) H->need[i] = 0;
   for (int r = 0; r < nr; r++)
     for (int i = 0; i < nv; i++)
@@ -420,6 +422,11 @@ int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* de
   }
   if (def->axes < 0 || def->axes > 7) {
     spr__err(err, errsz, "constraint axes %d: use bits 1 (x), 2 (y), 4 (z)", def->axes);
+    return SPR_NONE;
+  }
+  // the inverse-mass columns (nv x nv) only once a constraint needs them: set-up stays O(n)
+  if (!H->Minv && !(H->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)))) {
+    spr__err(err, errsz, "out of memory (%d DOFs)", m->nv);
     return SPR_NONE;
   }
   int c = 0;

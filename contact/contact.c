@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "sprung/units.h"
 #include "mathx.h"
 
 enum { QUAD_D_GROUND = 4 };
@@ -144,23 +145,22 @@ sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const cha
     }
     return SPR_OK;
   }
-  char* end = NULL;
-  double v = strtod(value, &end);
-  if (end == value || *end != 0 || !isfinite(v)) {
-    spr__err(err, errsz, "contact parameter '%s': '%s' is not a number", key, value);
-    return SPR_ERR_INVALID;
-  }
-  struct { const char* name; double* field; } f[] = {
-      {"k", &p->k}, {"c", &p->c}, {"lambda", &p->c}, {"n", &p->n}, {"mu_k", &p->mu_k}, {"mu_s", &p->mu_s},
-      {"v_trans", &p->v_trans}, {"k_t", &p->k_t}, {"d_t", &p->d_t},
+  // numbers may carry a unit where one fits (units.h): k and k_t in N/mm, v_trans in m/s
+  struct { const char* name; double* field; const char* unit; } f[] = {
+      {"k", &p->k, "N/m"}, {"c", &p->c, ""}, {"lambda", &p->c, ""}, {"n", &p->n, ""}, {"mu_k", &p->mu_k, ""},
+      {"mu_s", &p->mu_s, ""}, {"v_trans", &p->v_trans, "m/s"}, {"k_t", &p->k_t, "N/m"}, {"d_t", &p->d_t, ""},
+      {"damp_compression_only", NULL, ""},
   };
-  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
-    if (strcmp(key, f[i].name) == 0) {
-      *f[i].field = v;
-      return SPR_OK;
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+    if (strcmp(key, f[i].name) != 0) continue;
+    double v;
+    char msg[160];
+    if (spr_parse_quantity(value, f[i].unit, &v, msg, sizeof msg) != SPR_OK) {
+      spr__err(err, errsz, "contact parameter '%s': %s", key, msg);
+      return SPR_ERR_INVALID;
     }
-  if (strcmp(key, "damp_compression_only") == 0) {
-    p->damp_compression_only = v != 0;
+    if (f[i].field) *f[i].field = v;
+    else p->damp_compression_only = v != 0;
     return SPR_OK;
   }
   spr__err(err, errsz,

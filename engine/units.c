@@ -45,33 +45,36 @@ sprStatus spr_parse_quantity(const char* text, const char* si_unit, double* out,
   char* end = NULL;
   double v = strtod(text, &end);
   if (end == text) {
-    spr__err(err, errsz, "'%s' is not a number", text);
+    spr__err(err, errsz, "'%.64s%s' is not a number", text, strlen(text) > 64 ? "..." : "");
     return SPR_ERR_INVALID;
   }
   while (isspace((unsigned char)*end)) end++;
-  if (*end == 0) {
-    if (!isfinite(v)) {
-      spr__err(err, errsz, "'%s' is not a finite number", text);
+  double factor = 1.0;
+  if (*end) {
+    size_t n = strlen(end);
+    while (n > 0 && isspace((unsigned char)end[n - 1])) n--;
+    size_t i = 0;
+    for (; i < sizeof kUnits / sizeof kUnits[0]; i++)
+      if (strlen(kUnits[i].suffix) == n && strncmp(end, kUnits[i].suffix, n) == 0) break;
+    if (i == sizeof kUnits / sizeof kUnits[0]) {
+      spr__err(err, errsz, "'%.64s': unknown unit '%.32s'", text, end);
       return SPR_ERR_INVALID;
     }
-    *out = v;
-    return SPR_OK;
-  }
-  char suf[32];
-  size_t n = strlen(end);
-  while (n > 0 && isspace((unsigned char)end[n - 1])) n--;
-  if (n >= sizeof suf) n = sizeof suf - 1;
-  memcpy(suf, end, n);
-  suf[n] = 0;
-  for (size_t i = 0; i < sizeof kUnits / sizeof kUnits[0]; i++) {
-    if (strcmp(suf, kUnits[i].suffix) != 0) continue;
-    if (si_unit && si_unit[0] && !unit_allowed(si_unit, kUnits[i].si)) {
-      spr__err(err, errsz, "'%s': unit '%s' does not fit a quantity in %s", text, suf, si_unit);
+    // "" is a pure number: no unit fits it; NULL accepts any known unit
+    if (si_unit && (!si_unit[0] || !unit_allowed(si_unit, kUnits[i].si))) {
+      if (!si_unit[0])
+        spr__err(err, errsz, "'%.64s': a plain number is expected, without a unit", text);
+      else
+        spr__err(err, errsz, "'%.64s': unit '%s' does not fit a quantity in %s", text, kUnits[i].suffix, si_unit);
       return SPR_ERR_INVALID;
     }
-    *out = v * kUnits[i].factor;
-    return SPR_OK;
+    factor = kUnits[i].factor;
   }
-  spr__err(err, errsz, "'%s': unknown unit '%s'", text, suf);
-  return SPR_ERR_INVALID;
+  v *= factor;
+  if (!isfinite(v)) {
+    spr__err(err, errsz, "'%.64s' is not a finite number", text);
+    return SPR_ERR_INVALID;
+  }
+  *out = v;
+  return SPR_OK;
 }

@@ -5,7 +5,10 @@
  * error names the file, the line and the element. Extension elements are dispatched through
  * one table (kExtensions below): a new element is one function and one row. */
 #include <errno.h>
+#include <limits.h>
 #include <libxml/parser.h>
+#include <pthread.h>
+#include <sys/stat.h>
 #include <libxml/tree.h>
 #include <math.h>
 #include <stdlib.h>
@@ -26,6 +29,7 @@ typedef struct {
   int failed;
   int* massless;       // per body id: the link had no inertial (a frame)
   int nmassless;
+  unsigned flags;      // SPR_URDF_* (urdf.h)
 } Ctx;
 
 static void fail_at(Ctx* c, xmlNodePtr n, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -84,6 +88,8 @@ static xmlNodePtr child(xmlNodePtr n, const char* name) {
 // attribute as a new string (caller frees with xmlFree) or NULL
 static char* attr(xmlNodePtr n, const char* name) { return (char*)xmlGetProp(n, (const xmlChar*)name); }
 
+static int in_list(const char* const* list, const char* s);
+
 // read a number (with an optional unit suffix fitting si_unit) from attribute name
 static int num_attr(Ctx* c, xmlNodePtr n, const char* name, const char* si_unit, int required, double* out) {
   char* v = attr(n, name);
@@ -121,6 +127,22 @@ static int vec_attr(Ctx* c, xmlNodePtr n, const char* name, int count, double* o
   }
   xmlFree(v);
   return rc;
+}
+
+// an attribute not in the NULL-terminated list is a typo: fail naming it (type_="slider" must
+// not silently give a fixed root)
+static int known_attrs(Ctx* c, xmlNodePtr e, const char* const* names) {
+  for (xmlAttrPtr a = e->properties; a; a = a->next) {
+    if (a->ns) continue; // namespaced attributes (xmlns, other tools) are not ours
+    if (!in_list(names, (const char*)a->name)) {
+      char list[256] = "";
+      for (int i = 0; names[i]; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", names[i]);
+      fail_at(c, e, "unknown attribute '%s' (%s)", (const char*)a->name, list);
+      return -1;
+    }
+  }
+  return 0;
 }
 
 static int read_origin(Ctx* c, xmlNodePtr parent, double* xyz, double* rpy) {
@@ -298,9 +320,9 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
         needs_limit = 0;
       }
     } else if (strcmp(tag, "dynamics") == 0) {
-      if (num_attr(c, k, "damping", NULL, 0, &j->damping) < 0) return;
+      if (num_attr(c, k, "damping", "", 0, &j->damping) < 0) return;
       double fr = 0;
-      if (num_attr(c, k, "friction", NULL, 0, &fr) < 0) return;
+      if (num_attr(c, k, "friction", "", 0, &fr) < 0) return;
       if (fr != 0) warn_at(c, k, "joint '%s': dry friction is not modelled; friction=\"%g\" ignored", pj->name, fr);
     } else if (strcmp(tag, "parent") == 0 || strcmp(tag, "child") == 0 || strcmp(tag, "origin") == 0) {
     } else if (!in_list(kIgnoredJointChildren, tag)) {
@@ -317,10 +339,13 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
 static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
   const char* lin = j->type == SPR_JOINT_PRISMATIC ? "N/m" : "N*m/rad";
   const char* pos = j->type == SPR_JOINT_PRISMATIC ? "m" : "rad";
+  const char* vel = j->type == SPR_JOINT_PRISMATIC ? "m/s" : "rad/s";
+  const char* arm = j->type == SPR_JOINT_PRISMATIC ? "kg" : "kg*m^2";
+  // damping (N m s/rad or N s/m) has no unit in the list: a plain number
   struct { const char* key; double* field; const char* unit; } f[] = {
-      {"stiffness", &j->stiffness, lin}, {"rest", &j->rest, pos}, {"damping", &j->damping, NULL},
-      {"armature", &j->armature, NULL}, {"limit_stiffness", &j->limit_stiffness, lin},
-      {"limit_damping", &j->limit_damping, NULL}, {"q0", &j->q0, pos}, {"qd0", &j->qd0, NULL},
+      {"stiffness", &j->stiffness, lin}, {"rest", &j->rest, pos}, {"damping", &j->damping, ""},
+      {"armature", &j->armature, arm}, {"limit_stiffness", &j->limit_stiffness, lin},
+      {"limit_damping", &j->limit_damping, ""}, {"q0", &j->q0, pos}, {"qd0", &j->qd0, vel},
   };
   for (xmlAttrPtr a = e->properties; a; a = a->next) {
     const char* k = (const char*)a->name;
@@ -340,6 +365,8 @@ static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
 // ---------------------------------------------------------------- extensions
 
 static void ext_root(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"type", "name", "axis", "xyz", "rpy", "q0", "qd0", NULL};
+  if (known_attrs(c, e, known)) return;
   sprRootDef r = *spr_spec_root(c->s);
   char* type = attr(e, "type");
   char* name = attr(e, "name");
@@ -379,14 +406,18 @@ static void ext_joint(Ctx* c, xmlNodePtr e) {
     return;
   }
   int j = spr_spec_find_joint(c->s, name);
+  char msg[256];
   if (j == SPR_NONE)
     fail_at(c, e, "joint '%s' does not exist", name);
-  else
-    read_joint_ext(c, e, spr_spec_joint(c->s, j));
+  else if (read_joint_ext(c, e, spr_spec_joint(c->s, j)) == 0 &&
+           spr__check_joint(spr_spec_joint(c->s, j), spr_spec_body_count(c->s), msg, sizeof msg))
+    fail_at(c, e, "%s", msg); // the joint was checked when added; these values were not
   xmlFree(name);
 }
 
 static void ext_options(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"dt", "integrator", "gravity", NULL};
+  if (known_attrs(c, e, known)) return;
   sprOptions o = spr_spec_options(c->s);
   if (num_attr(c, e, "dt", "s", 0, &o.timestep) < 0 || vec_attr(c, e, "gravity", 3, o.gravity) < 0) return;
   char* in = attr(e, "integrator");
@@ -400,6 +431,8 @@ static void ext_options(Ctx* c, xmlNodePtr e) {
 }
 
 static void ext_ground(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"slope", "normal", "height", NULL};
+  if (known_attrs(c, e, known)) return;
   sprGroundDef g = spr_ground_def_default();
   double slope = 0;
   int has_slope = num_attr(c, e, "slope", "rad", 0, &slope);
@@ -433,15 +466,9 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
     if (!strcmp(k, "link") || !strcmp(k, "name") || !strcmp(k, "preset") || !strcmp(k, "xyz") || !strcmp(k, "radius"))
       continue;
     char* v = attr(e, k);
-    char msg[256], conv[64];
-    // stiffness-like values may be given in N/mm
-    double x;
-    const char* val = v;
-    if ((!strcmp(k, "k") || !strcmp(k, "k_t")) && spr_parse_quantity(v, "N/m", &x, msg, sizeof msg) == SPR_OK) {
-      snprintf(conv, sizeof conv, "%.17g", x);
-      val = conv;
-    }
-    if (spr_contact_params_set(&d.params, k, val, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
+    char msg[256];
+    // unknown keys are refused by name; stiffness-like values may be given in N/mm
+    if (spr_contact_params_set(&d.params, k, v, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
     xmlFree(v);
   }
   d.name = name;
@@ -453,9 +480,18 @@ done:
 }
 
 static void ext_plugin(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"path", NULL};
+  if (known_attrs(c, e, known)) return;
   char* path = attr(e, "path");
   if (!path) {
     fail_at(c, e, "attribute 'path' is missing");
+    return;
+  }
+  // loading a shared object runs its constructors before any check: only when the caller allows it
+  if (!(c->flags & SPR_URDF_ALLOW_PLUGINS)) {
+    fail_at(c, e, "the model wants to load code from '%s'; plugins in model files are refused unless allowed "
+                  "(sprung --allow-plugins, or SPR_URDF_ALLOW_PLUGINS with spr_urdf_load_ex)", path);
+    xmlFree(path);
     return;
   }
   char full[2048];
@@ -511,9 +547,14 @@ static void ext_actuator(Ctx* c, xmlNodePtr e) {
       double* t = malloc((size_t)cap * sizeof(double));
       char* q = v;
       while (t) {
+        while (*q == ' ' || *q == '\t' || *q == '\n' || *q == '\r' || *q == ',') q++;
+        if (!*q) break;
         char* end;
         double x = strtod(q, &end);
-        if (end == q) break;
+        if (end == q || !isfinite(x) || (*end && *end != ' ' && *end != '\t' && *end != '\n' && *end != '\r' && *end != ',')) {
+          fail_at(c, e, "attribute table: entry %d '%.32s' is not a finite number", n + 1, q);
+          break;
+        }
         if (n == cap) {
           double* nt = realloc(t, (size_t)(cap *= 2) * sizeof(double));
           if (!nt) { free(t); t = NULL; break; }
@@ -522,7 +563,7 @@ static void ext_actuator(Ctx* c, xmlNodePtr e) {
         t[n++] = x;
         q = end;
       }
-      if (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK) fail_at(c, e, "table: %s", spr_spec_error(c->s));
+      if (!c->failed && (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK)) fail_at(c, e, "table: %s", spr_spec_error(c->s));
       free(t);
       xmlFree(v);
       continue;
@@ -726,12 +767,38 @@ static void first_error(void* user, xmlErrorPtr e) {
   snprintf(f->msg, sizeof f->msg, "%s", e->message ? e->message : "not well-formed XML");
 }
 
-static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, char* err, size_t errsz) {
+// URDF has no use for entity declarations, and expanding them is how a small file becomes
+// gigabytes (one 100 KB entity used 2,000 times): the first declaration stops the parse
+static void refuse_entity(void* ctx, const xmlChar* name, int type, const xmlChar* pub, const xmlChar* sys,
+                          xmlChar* content) {
+  (void)type; (void)pub; (void)sys; (void)content;
+  xmlParserCtxtPtr ctxt = ctx;
+  FirstError* f = ctxt->_private;
+  if (f && !f->have) {
+    f->have = 1;
+    f->line = ctxt->input ? ctxt->input->line : 0;
+    snprintf(f->msg, sizeof f->msg, "entity declarations are not supported (<!ENTITY %s>)", (const char*)name);
+  }
+  xmlStopParser(ctxt);
+}
+
+// libxml2 sets up its global state on first use; two threads doing that at once race
+static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
+static void xml_init(void) { xmlInitParser(); }
+
+static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, unsigned flags, char* err,
+                      size_t errsz) {
+  pthread_once(&xml_once, xml_init);
+  if (len > (size_t)INT_MAX) {
+    spr__err(err, errsz, "%s: %zu bytes is more than a URDF may hold (%d)", file, len, INT_MAX);
+    return NULL;
+  }
   Ctx c;
   memset(&c, 0, sizeof c);
   c.file = file;
   c.err = err;
   c.errsz = errsz;
+  c.flags = flags;
   snprintf(c.dir, sizeof c.dir, "%s", dir);
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
   if (!ctxt) {
@@ -740,11 +807,13 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   }
   FirstError fe;
   memset(&fe, 0, sizeof fe);
+  ctxt->_private = &fe;
+  if (ctxt->sax) ctxt->sax->entityDecl = refuse_entity;
   xmlSetStructuredErrorFunc(&fe, first_error); // libxml2 keeps this per thread
   xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL,
                                     XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_NOBLANKS);
   xmlSetStructuredErrorFunc(NULL, NULL);
-  if (!doc) {
+  if (!doc || fe.have) {
     if (!fe.have) {
       const xmlError* e = xmlCtxtGetLastError(ctxt);
       fe.line = e ? e->line : 0;
@@ -753,6 +822,7 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
     size_t n = strlen(fe.msg);
     while (n > 0 && (fe.msg[n - 1] == '\n' || fe.msg[n - 1] == ' ')) fe.msg[--n] = 0;
     spr__err(err, errsz, "%s:%d: malformed XML: %s", file, fe.line, fe.msg);
+    xmlFreeDoc(doc);
     xmlFreeParserCtxt(ctxt);
     return NULL;
   }
@@ -763,15 +833,19 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   return s;
 }
 
-sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
+sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, unsigned flags, char* err, size_t errsz) {
   if (!xml) {
     spr__err(err, errsz, "no URDF text");
     return NULL;
   }
-  return parse(xml, len, source ? source : "<string>", ".", err, errsz);
+  return parse(xml, len, source ? source : "<string>", ".", flags, err, errsz);
 }
 
-sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) {
+sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
+  return spr_urdf_parse_ex(xml, len, source, 0, err, errsz);
+}
+
+sprSpec* spr_urdf_load_ex(const char* path, unsigned flags, char* err, size_t errsz) {
   if (!path) {
     spr__err(err, errsz, "no URDF path");
     return NULL;
@@ -781,14 +855,24 @@ sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) {
     spr__err(err, errsz, "cannot open '%s': %s", path, strerror(errno));
     return NULL;
   }
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char* buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
-  if (!buf || fread(buf, 1, (size_t)n, f) != (size_t)n) {
+  struct stat st;
+  if (fstat(fileno(f), &st) != 0 || S_ISDIR(st.st_mode) || !S_ISREG(st.st_mode)) {
+    int dir = fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode);
+    fclose(f);
+    spr__err(err, errsz, "cannot read '%s': %s", path, dir ? "it is a directory" : "not a regular file");
+    return NULL;
+  }
+  if (st.st_size > INT_MAX) {
+    fclose(f);
+    spr__err(err, errsz, "'%s' is %lld bytes: more than a URDF may hold (%d)", path, (long long)st.st_size, INT_MAX);
+    return NULL;
+  }
+  size_t n = (size_t)st.st_size;
+  char* buf = malloc(n + 1);
+  if (!buf || fread(buf, 1, n, f) != n) {
     fclose(f);
     free(buf);
-    spr__err(err, errsz, "cannot read '%s'", path);
+    spr__err(err, errsz, "cannot read '%s'%s", path, buf ? "" : ": out of memory");
     return NULL;
   }
   fclose(f);
@@ -800,7 +884,9 @@ sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) {
     *slash = 0;
   else
     snprintf(dir, sizeof dir, ".");
-  sprSpec* s = parse(buf, (size_t)n, path, dir, err, errsz);
+  sprSpec* s = parse(buf, n, path, dir, flags, err, errsz);
   free(buf);
   return s;
 }
+
+sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) { return spr_urdf_load_ex(path, 0, err, errsz); }

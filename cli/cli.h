@@ -16,12 +16,34 @@ typedef struct {
 
 // exit codes
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
+// the longest option value accepted (longer ones are refused, never cut)
+#define CLI_MAX_ARG 400
+// the most steps a run may take (a duration / time step beyond it is refused)
+#define CLI_MAX_STEPS 1e9
+// energy ledger: |residual| above this fraction of the run's energy scale (sim, drop: the peak
+// mechanical energy; walk: the work put in) is a warning, and with --strict an error
+#define CLI_LEDGER_TOLERANCE 0.05
 
 void cli_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 // value of an option that takes one argument; advances *i. NULL (and an error) if missing.
 const char* cli_arg(int argc, char** argv, int* i);
 // parse a number with optional unit (see units.h); prints an error naming the option on failure
 int cli_number(const char* opt, const char* text, const char* unit, double* out);
+// a whole number in [lo, hi], digits only (no unit, no sign but +); 0, or -1 with an error
+int cli_count(const char* opt, const char* text, long lo, long hi, long* out);
+// the steps a run of duration takes at step h: 1..CLI_MAX_STEPS, else -1 with an error
+int cli_steps(double duration, double h, long* n);
+// the energy ledger's verdict: a warning (0) or with strict an error (-1) when
+// |residual| / scale > CLI_LEDGER_TOLERANCE; what names the scale
+int cli_ledger_check(const char* what, double residual, double scale, int strict);
+// 1 if both paths name the same existing file
+int cli_same_file(const char* a, const char* b);
+// refuse outputs that are an input, a directory, or named twice; 0, or -1 with an error
+int cli_check_outputs(const char* const* outs, int nout, const char* const* ins, int nin);
+// a new temporary file beside path (name in tmp); then cli_temp_finish renames it over path if
+// ok, else removes it. 0, or -1 with an error.
+int cli_temp_name(const char* path, char* tmp, size_t n);
+int cli_temp_finish(const char* tmp, const char* path, int ok);
 
 // options shared by commands that build models: --plugin PATH, --actuator J:P:k=v,...,
 // --contact-param KEY=VALUE, --set COORD.q=V / COORD.qd=V. Returns 1 if argv[*i] was one of
@@ -33,6 +55,7 @@ typedef struct {
   const char* act[64];
   int ncparam;
   const char* cparam[32];
+  int allow_plugins; // --allow-plugins: the model file may load shared objects
 } ModelEdits;
 int cli_model_option(int argc, char** argv, int* i, ModelEdits* e);
 // apply --actuator and --contact-param edits to a spec; 0 on success
@@ -54,10 +77,11 @@ double cli_wall_seconds(void);
 /// Recorders keep parallel columns of samples: make room for sample n in each of cols[0..ncol)
 /// (capacity *cap, doubled when full). 0, or -1 when out of memory (the columns stay valid).
 int cli_columns_grow(double** const* cols, int ncol, int n, int* cap);
-/// Open DIR/NAME for writing (the path goes into path[n]); on failure says which file and why
-/// and returns NULL.
+/// Open DIR/NAME for writing (the path goes into path[n]), under a temporary name beside it; on
+/// failure says which file and why and returns NULL.
 FILE* cli_open_out(char* path, size_t n, const char* dir, const char* name);
-/// Close a file from cli_open_out; on a write error says which file. 0, or -1.
+/// Close a file from cli_open_out and give it its name; on a write error says which file and
+/// why, removes the temporary and leaves any existing file as it was. 0, or -1.
 int cli_close_out(FILE* f, const char* path);
 /// Say that PATH could not be written; returns CLI_FAIL.
 int cli_write_failed(const char* path);

@@ -1,4 +1,5 @@
 /* sprung — cli/cmd_sim.c: `sprung sim MODEL.urdf ...` runs a model and writes a CSV trace. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,8 @@ void help_sim(FILE* out) {
         "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
+        "  --strict                  an energy-ledger residual above 5 % of the peak energy is an error\n"
+        "                            (without it, a warning)\n"
         "  --quiet                   print nothing but errors\n",
         out);
   cli_model_options_help(out);
@@ -24,7 +27,8 @@ int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
   double duration = 1.0, dt = -1;
-  int integrator = -1, every = 1, quiet = 0;
+  int integrator = -1, quiet = 0, strict = 0;
+  long every = 1;
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
   for (int i = 1; i < argc; i++) {
@@ -38,8 +42,8 @@ int cmd_sim(int argc, char** argv) {
     } else if (strcmp(o, "--duration") == 0) {
       const char* v = cli_arg(argc, argv, &i);
       if (!v || cli_number(o, v, "s", &duration)) return CLI_USAGE;
-      if (!(duration >= 0)) {
-        cli_error("--duration must not be negative (got %g s)", duration);
+      if (!(duration > 0)) {
+        cli_error("--duration must be positive (got %g s)", duration);
         return CLI_USAGE;
       }
     } else if (strcmp(o, "--dt") == 0) {
@@ -62,16 +66,11 @@ int cmd_sim(int argc, char** argv) {
       if (!(out = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (strcmp(o, "--every") == 0) {
       const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      char* end;
-      long n = strtol(v, &end, 10);
-      if (*end || n < 1) {
-        cli_error("--every needs a positive integer (got '%s')", v);
-        return CLI_USAGE;
-      }
-      every = (int)n;
+      if (!v || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
+    } else if (strcmp(o, "--strict") == 0) {
+      strict = 1;
     } else if (o[0] == '-') {
       cli_error("unknown option '%s' (see `sprung sim --help`)", o);
       return CLI_USAGE;
@@ -87,8 +86,10 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
 
+  const char* outs[1] = {out};
+  if (cli_check_outputs(outs, 1, &model, 1)) return CLI_USAGE;
   char err[1024];
-  sprSpec* s = spr_urdf_load(model, err, sizeof err);
+  sprSpec* s = spr_urdf_load_ex(model, edits.allow_plugins ? SPR_URDF_ALLOW_PLUGINS : 0, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;
@@ -117,6 +118,15 @@ int cmd_sim(int argc, char** argv) {
     spr_model_free(m);
     return CLI_FAIL;
   }
+  char why[256];
+  spr_suggest_timestep(m, why, sizeof why);
+  const double h = m->opt.timestep;
+  long nsteps = 0;
+  if (cli_steps(duration, h, &nsteps)) {
+    spr_data_free(d);
+    spr_model_free(m);
+    return CLI_USAGE;
+  }
   sprTrace* tr = NULL;
   if (out && !(tr = spr_trace_open(m, out, err, sizeof err))) {
     cli_error("%s", err);
@@ -124,10 +134,6 @@ int cmd_sim(int argc, char** argv) {
     spr_model_free(m);
     return CLI_FAIL;
   }
-  char why[256];
-  spr_suggest_timestep(m, why, sizeof why);
-  const double h = m->opt.timestep;
-  const long nsteps = (long)floor(duration / h + 0.5);
   sprEnergy e;
   spr_energy(m, d, &e);
   double peak = fabs(e.total) + fabs(e.kinetic), worst = 0;
@@ -151,7 +157,10 @@ int cmd_sim(int argc, char** argv) {
     }
   }
   double wall = cli_wall_seconds() - t0;
-  if (spr_trace_close(tr) != SPR_OK && rc == CLI_OK) {
+  if (rc == CLI_OK && cli_ledger_check("the peak energy", worst, peak, strict)) rc = CLI_FAIL;
+  if (rc != CLI_OK) {
+    spr_trace_abort(tr); // a failed run leaves no partial trace, and an existing file as it was
+  } else if (spr_trace_close(tr) != SPR_OK) {
     cli_error("writing %s failed", out);
     rc = CLI_FAIL;
   }
@@ -171,7 +180,7 @@ int cmd_sim(int argc, char** argv) {
     printf("final      ");
     for (int i = 0; i < m->nq && i < 12; i++) printf(" %s=%.6g", m->q_name[i], d->q[i]);
     printf("%s\n", m->nq > 12 ? " ..." : "");
-    if (out) printf("trace       %s\n", out);
+    if (out && rc == CLI_OK) printf("trace       %s\n", out);
   }
   spr_data_free(d);
   spr_model_free(m);

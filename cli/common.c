@@ -1,10 +1,13 @@
 /* sprung — cli/common.c: option helpers shared by the commands. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -22,7 +25,122 @@ const char* cli_arg(int argc, char** argv, int* i) {
     cli_error("option %s needs a value", argv[*i]);
     return NULL;
   }
-  return argv[++*i];
+  const char* v = argv[++*i];
+  if (strlen(v) > CLI_MAX_ARG) {
+    cli_error("option %s: the value is %zu characters long (at most %d)", argv[*i - 1], strlen(v), CLI_MAX_ARG);
+    return NULL;
+  }
+  return v;
+}
+
+int cli_count(const char* opt, const char* text, long lo, long hi, long* out) {
+  const char* p = text;
+  if (*p == '+') p++;
+  int digits = *p != 0;
+  for (const char* q = p; *q; q++) digits &= *q >= '0' && *q <= '9';
+  errno = 0;
+  char* end = NULL;
+  long n = digits ? strtol(p, &end, 10) : 0;
+  if (!digits || errno == ERANGE || n < lo || n > hi) {
+    cli_error("%s needs a whole number from %ld to %ld (got '%.64s')", opt, lo, hi, text);
+    return -1;
+  }
+  *out = n;
+  return 0;
+}
+
+int cli_steps(double duration, double h, long* n) {
+  if (!(h > 0) || !isfinite(h) || !(duration > 0) || !isfinite(duration)) {
+    cli_error("the duration (%g s) and the time step (%g s) must be positive and finite", duration, h);
+    return -1;
+  }
+  const double r = duration / h; // compared as a double: no float-to-integer overflow
+  if (!(r <= CLI_MAX_STEPS)) {
+    cli_error("%g s at a time step of %g s would take %.3g steps (at most %.0e): use a larger time step or a "
+              "shorter duration", duration, h, r, CLI_MAX_STEPS);
+    return -1;
+  }
+  long k = (long)floor(r + 0.5);
+  if (k < 1) {
+    cli_error("the time step %g s is longer than twice the duration %g s: nothing would be simulated", h, duration);
+    return -1;
+  }
+  *n = k;
+  return 0;
+}
+
+int cli_ledger_check(const char* what, double residual, double scale, int strict) {
+  const double rel = scale > 0 ? fabs(residual) / scale : 0;
+  if (!(rel > CLI_LEDGER_TOLERANCE) && isfinite(residual)) return 0;
+  if (strict) {
+    cli_error("energy ledger: residual %.3g J is %.3g of %s (more than %g): the run is not accurate; reduce the "
+              "time step", residual, rel, what, CLI_LEDGER_TOLERANCE);
+    return -1;
+  }
+  fprintf(stderr, "sprung: warning: energy ledger: residual %.3g J is %.3g of %s (more than %g); reduce the time "
+                  "step (--strict makes this an error)\n", residual, rel, what, CLI_LEDGER_TOLERANCE);
+  return 0;
+}
+
+int cli_same_file(const char* a, const char* b) {
+  struct stat sa, sb;
+  if (!a || !b || stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+int cli_check_outputs(const char* const* outs, int nout, const char* const* ins, int nin) {
+  for (int o = 0; o < nout; o++) {
+    if (!outs[o]) continue;
+    if (strlen(outs[o]) > CLI_MAX_ARG) {
+      cli_error("output path is too long");
+      return -1;
+    }
+    struct stat st;
+    if (stat(outs[o], &st) == 0 && S_ISDIR(st.st_mode)) {
+      cli_error("cannot write '%s': it is a directory", outs[o]);
+      return -1;
+    }
+    for (int i = 0; i < nin; i++)
+      if (ins[i] && (cli_same_file(outs[o], ins[i]) || strcmp(outs[o], ins[i]) == 0)) {
+        cli_error("'%s' is an input of this run: it would be overwritten; choose another output file", outs[o]);
+        return -1;
+      }
+    for (int k = 0; k < o; k++)
+      if (outs[k] && (strcmp(outs[k], outs[o]) == 0 || cli_same_file(outs[k], outs[o]))) {
+        cli_error("'%s' is named as two outputs", outs[o]);
+        return -1;
+      }
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- outputs: a temporary name beside
+// the file, renamed over it only when everything was written, so a failed run leaves an existing
+// file as it was and no partial one
+
+int cli_temp_name(const char* path, char* tmp, size_t n) {
+  if (snprintf(tmp, n, "%s.tmp-XXXXXX", path) >= (int)n) {
+    cli_error("cannot write '%s': the path is too long", path);
+    return -1;
+  }
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    cli_error("cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  mode_t mask = umask(0); // mkstemp makes 0600; the renamed file gets the usual permissions
+  umask(mask);
+  if (fchmod(fd, 0666 & ~mask)) { /* keep 0600 */ }
+  close(fd);
+  return 0;
+}
+
+int cli_temp_finish(const char* tmp, const char* path, int ok) {
+  if (ok && rename(tmp, path) == 0) return 0;
+  int e = errno;
+  unlink(tmp);
+  if (ok) cli_error("cannot write '%s': %s", path, strerror(e));
+  return -1;
 }
 
 int cli_number(const char* opt, const char* text, const char* unit, double* out) {
@@ -47,6 +165,10 @@ double cli_wall_seconds(void) {
 
 int cli_model_option(int argc, char** argv, int* i, ModelEdits* e) {
   const char* o = argv[*i];
+  if (strcmp(o, "--allow-plugins") == 0) {
+    e->allow_plugins = 1;
+    return 1;
+  }
   if (strcmp(o, "--plugin") == 0) {
     const char* path = cli_arg(argc, argv, i);
     if (!path) return -1;
@@ -82,6 +204,8 @@ void cli_model_options_help(FILE* out) {
         "  --actuator SPEC          add or replace an actuator: JOINT:PLUGIN[:KEY=VALUE,...]\n"
         "                           e.g. knee:bsea:k=87,kp=5 (replaces the joint's existing actuators)\n"
         "  --plugin PATH.so         load a user actuator plugin from a shared object\n"
+        "  --allow-plugins          let the model file load plugins (<sprung:plugin path=...>): that runs\n"
+        "                           the shared object's code, so only for model files you trust\n"
         "  --contact-param KEY=VAL  set a parameter on every contact (k, c, n, mu_k, mu_s, v_trans, k_t,\n"
         "                           d_t, normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)\n",
         out);
@@ -89,7 +213,11 @@ void cli_model_options_help(FILE* out) {
 
 // rebuild the spec's actuator list, replacing those on joints named by --actuator
 static int apply_actuator(sprSpec* s, const char* spec) {
-  char buf[512];
+  char buf[CLI_MAX_ARG + 1];
+  if (strlen(spec) > CLI_MAX_ARG) {
+    cli_error("--actuator: the value is too long");
+    return -1;
+  }
   snprintf(buf, sizeof buf, "%s", spec);
   char* joint = buf;
   char* plugin = strchr(buf, ':');
@@ -153,8 +281,8 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nact; i++)
     if (apply_actuator(s, e->act[i])) return -1;
   for (int i = 0; i < e->ncparam; i++) {
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", e->cparam[i]);
+    char buf[CLI_MAX_ARG + 1];
+    snprintf(buf, sizeof buf, "%s", e->cparam[i]); // cli_arg bounds the length
     char* eq = strchr(buf, '=');
     if (!eq) {
       cli_error("--contact-param '%s': expected KEY=VALUE", e->cparam[i]);
@@ -181,8 +309,8 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
 
 int cli_apply_state_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nset; i++) {
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", e->set[i]);
+    char buf[CLI_MAX_ARG + 1];
+    snprintf(buf, sizeof buf, "%s", e->set[i]); // cli_arg bounds the length
     char* eq = strchr(buf, '=');
     char* dot = eq;
     while (dot && dot > buf && *dot != '.') dot--;
@@ -232,20 +360,51 @@ void cli_columns_free(double** const* cols, int ncol) {
   }
 }
 
+// the open outputs' temporary names (the CLI is single-threaded)
+static struct {
+  FILE* f;
+  char tmp[4200];
+} g_out[16];
+
 FILE* cli_open_out(char* path, size_t n, const char* dir, const char* name) {
-  snprintf(path, n, "%s/%s", dir, name);
-  FILE* f = fopen(path, "w");
-  if (!f) cli_error("cannot write '%s': %s", path, strerror(errno));
+  if (snprintf(path, n, "%s/%s", dir, name) >= (int)n) {
+    cli_error("cannot write '%s/%s': the path is too long", dir, name);
+    return NULL;
+  }
+  int slot = 0;
+  while (slot < 16 && g_out[slot].f) slot++;
+  if (slot == 16) {
+    cli_error("cannot write '%s': too many open outputs", path);
+    return NULL;
+  }
+  if (cli_temp_name(path, g_out[slot].tmp, sizeof g_out[slot].tmp)) return NULL;
+  FILE* f = fopen(g_out[slot].tmp, "w");
+  if (!f) {
+    cli_error("cannot write '%s': %s", path, strerror(errno));
+    unlink(g_out[slot].tmp);
+    return NULL;
+  }
+  g_out[slot].f = f;
   return f;
 }
 
 int cli_close_out(FILE* f, const char* path) {
+  int slot = 0;
+  while (slot < 16 && g_out[slot].f != f) slot++;
   int bad = ferror(f);
-  if (fclose(f) || bad) {
-    cli_error("writing '%s' failed", path);
+  int e = bad ? errno : 0;
+  if (fclose(f)) {
+    bad = 1;
+    e = errno;
+  }
+  if (slot == 16) return bad ? -1 : 0;
+  g_out[slot].f = NULL;
+  if (bad) {
+    unlink(g_out[slot].tmp);
+    cli_error("writing '%s' failed%s%s", path, e ? ": " : "", e ? strerror(e) : "");
     return -1;
   }
-  return 0;
+  return cli_temp_finish(g_out[slot].tmp, path, 1);
 }
 
 int cli_write_failed(const char* path) {

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "internal.h"
 
@@ -12,6 +14,8 @@ struct sprTrace {
   int ncol;
   char** names;
   int io_error;
+  char* path; // the file's name; rows go to tmp until spr_trace_close renames it
+  char* tmp;
 };
 
 static int add_col(sprTrace* t, int* cap, const char* fmt, const char* a, const char* b) {
@@ -40,6 +44,11 @@ sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t 
     return NULL;
   }
   sprTrace* t = calloc(1, sizeof *t);
+  if (t && strlen(path) > 4000) {
+    spr__err(err, errsz, "cannot write '%.64s...': the path is too long", path);
+    free(t);
+    return NULL;
+  }
   if (!t) {
     spr__err(err, errsz, "out of memory");
     return NULL;
@@ -68,16 +77,59 @@ sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t 
   }
   if (bad) {
     spr__err(err, errsz, "out of memory");
-    spr_trace_close(t);
+    spr_trace_abort(t);
     return NULL;
   }
-  t->f = fopen(path, "w");
+  for (int i = 0; i < t->ncol; i++)
+    for (const char* q = t->names[i]; *q; q++)
+      if ((unsigned char)*q < 0x20 || *q == 0x7f) {
+        spr__err(err, errsz, "column '%s': a name with a control character (newline, tab, ...) cannot head a CSV column",
+                 t->names[i]);
+        spr_trace_abort(t);
+        return NULL;
+      }
+  // write beside the file under a temporary name: an existing file stays as it was until the
+  // trace is complete, and a failed run leaves no partial one
+  size_t n = strlen(path);
+  t->path = spr__strdup(path);
+  t->tmp = malloc(n + 16);
+  if (!t->path || !t->tmp) {
+    spr__err(err, errsz, "out of memory");
+    spr_trace_abort(t);
+    return NULL;
+  }
+  snprintf(t->tmp, n + 16, "%s.tmp-XXXXXX", path);
+  int fd = mkstemp(t->tmp);
+  if (fd >= 0) {
+    mode_t mask = umask(0); // not thread-safe, but only restores what it read
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask)) { /* keep 0600 */ }
+    t->f = fdopen(fd, "w");
+    if (!t->f) close(fd);
+  }
   if (!t->f) {
     spr__err(err, errsz, "cannot write '%s': %s", path, strerror(errno));
-    spr_trace_close(t);
+    if (fd >= 0) unlink(t->tmp);
+    free(t->tmp);
+    t->tmp = NULL;
+    spr_trace_abort(t);
     return NULL;
   }
-  for (int i = 0; i < t->ncol; i++) fprintf(t->f, "%s%s", i ? "," : "", t->names[i]);
+  // RFC 4180: a name holding a comma or a quote is quoted, its quotes doubled
+  for (int i = 0; i < t->ncol; i++) {
+    const char* nm = t->names[i];
+    if (i) fputc(',', t->f);
+    if (strpbrk(nm, ",\"")) {
+      fputc('"', t->f);
+      for (const char* q = nm; *q; q++) {
+        if (*q == '"') fputc('"', t->f);
+        fputc(*q, t->f);
+      }
+      fputc('"', t->f);
+    } else {
+      fputs(nm, t->f);
+    }
+  }
   fputc('\n', t->f);
   return t;
 }
@@ -123,14 +175,33 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
   return t->io_error ? SPR_ERR_IO : SPR_OK;
 }
 
+static void trace_free(sprTrace* t) {
+  for (int i = 0; i < t->ncol; i++) free(t->names[i]);
+  free(t->names);
+  free(t->path);
+  free(t->tmp);
+  free(t);
+}
+
 sprStatus spr_trace_close(sprTrace* t) {
   if (!t) return SPR_OK;
   int bad = t->io_error;
   if (t->f && fclose(t->f) != 0) bad = 1;
-  for (int i = 0; i < t->ncol; i++) free(t->names[i]);
-  free(t->names);
-  free(t);
+  if (t->tmp) {
+    if (bad || rename(t->tmp, t->path) != 0) {
+      bad = 1;
+      unlink(t->tmp);
+    }
+  }
+  trace_free(t);
   return bad ? SPR_ERR_IO : SPR_OK;
+}
+
+void spr_trace_abort(sprTrace* t) {
+  if (!t) return;
+  if (t->f) fclose(t->f);
+  if (t->tmp) unlink(t->tmp);
+  trace_free(t);
 }
 
 int spr_trace_ncolumns(const sprTrace* t) { return t ? t->ncol : 0; }

@@ -1,4 +1,5 @@
 /* sprung — cli/cmd_drop.c: `sprung drop` drops a BioBiped robot and prints seed 003's metrics. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,7 +28,8 @@ void help_drop(FILE* out) {
         "  --trace FILE.csv          write the run (every step, or --every N)\n"
         "  --every N                 trace decimation (default 10)\n"
         "  --plot FILE.svg           ankle angle, torques and GRF against time\n"
-        "  --json                    print the metrics as JSON\n",
+        "  --json                    print the metrics as JSON\n"
+        "  --strict                  an energy-ledger residual above 5 % of the peak energy is an error\n",
         out);
 }
 
@@ -110,12 +112,13 @@ static int write_plot(const char* path, const char* title, DropRecord* r) {
   sprPanel panels[3] = {{"joint angles (left leg): actual q, setpoint q_d dashed", "t [s]", "q [rad]", angle, 6},
                         {"gearbox (solid) and joint (dashed) torques", "t [s]", "torque [N m]", torq, 6},
                         {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
-  return spr_plot_svg(path, title, panels, 3) == SPR_OK ? 0 : -1;
+  return cli_plot(path, title, panels, 3) == SPR_OK ? 0 : -1;
 }
 
 int cmd_drop(int argc, char** argv) {
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
-  int have_height = 0, json = 0, critical = 0, every = 10;
+  int have_height = 0, json = 0, critical = 0, strict = 0;
+  long every = 10;
   double t_max = 3.0, scale = 1.0;
   int set = 1;
   const char *trace = NULL, *plot = NULL;
@@ -156,18 +159,15 @@ int cmd_drop(int argc, char** argv) {
     } else if (!strcmp(o, "--trace")) {
       if (!(trace = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(o, "--every")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      every = atoi(v);
-      if (every < 1) {
-        cli_error("--every needs a positive integer (got '%s')", v);
-        return CLI_USAGE;
-      }
+      if (!(v = cli_arg(argc, argv, &i)) || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
     } else if (!strcmp(o, "--plot")) {
       if (!(plot = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(o, "--json")) {
       json = 1;
     } else if (!strcmp(o, "--critical")) {
       critical = 1;
+    } else if (!strcmp(o, "--strict")) {
+      strict = 1;
     } else {
       cli_error("unknown option '%s' (see `sprung drop --help`)", o);
       return CLI_USAGE;
@@ -191,9 +191,11 @@ int cmd_drop(int argc, char** argv) {
     cli_error("--t-max must be in (0, 60] s (got %g s)", t_max);
     return CLI_USAGE;
   }
+  const char* outs[2] = {trace, plot};
+  if (cli_check_outputs(outs, 2, NULL, 0)) return CLI_USAGE;
   DropRecord rec;
   memset(&rec, 0, sizeof rec);
-  rec.every = every;
+  rec.every = (int)every;
   char err[512];
   if (trace) {
     // the trace needs the compiled model: open it lazily in a first hook call
@@ -220,7 +222,13 @@ int cmd_drop(int argc, char** argv) {
   o.user = &rec;
   sprStatus st = spr_biobiped_drop(&p, &o, &r, err, sizeof err);
   int rc = CLI_OK;
-  if (spr_trace_close(rec.trace) != SPR_OK) {
+  if (st == SPR_OK && (rec.failed || cli_ledger_check("the peak energy", rec.e_worst, rec.e_peak, strict))) {
+    if (rec.failed) cli_error("recording the run failed (out of memory, or writing %s)", trace ? trace : "the record");
+    rc = CLI_FAIL;
+  }
+  if (st != SPR_OK || rc != CLI_OK) {
+    spr_trace_abort(rec.trace); // no partial trace; an existing file stays as it was
+  } else if (spr_trace_close(rec.trace) != SPR_OK) {
     cli_error("writing %s failed", trace);
     rc = CLI_FAIL;
   }
@@ -246,10 +254,7 @@ int cmd_drop(int argc, char** argv) {
     if (plot) {
       char title[128];
       snprintf(title, sizeof title, "%s robot dropped from %.2f m", spr_biobiped_variant_name(p.variant), p.height);
-      if (write_plot(plot, title, &rec)) {
-        cli_error("writing %s failed", plot);
-        rc = CLI_FAIL;
-      }
+      if (write_plot(plot, title, &rec)) rc = CLI_FAIL; // cli_plot said why
     }
   }
   drop_record_free(&rec);

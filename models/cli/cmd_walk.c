@@ -9,6 +9,7 @@
 #include "sprung/models/plot.h"
 #include "sprung/models/standard_man.h"
 #include "walk_record.h"
+#include "record.h"
 
 void help_walk(FILE* out) {
   fputs("usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
@@ -41,6 +42,7 @@ void help_walk(FILE* out) {
         "  --trace FILE.csv          write the run every --every seconds (default 0.01)\n"
         "  --every S                 sampling interval of --trace and --plot, s\n"
         "  --plot FILE.svg           CoM speed, joint angles against their input, torques, GRF\n"
+        "  --strict                  an energy-ledger residual above 5 % of the work put in is an error\n"
         "  --json                    print the metrics as JSON\n"
         "\n"
         "A run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
@@ -168,7 +170,7 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
                         {"right leg joint angles (dashed: input profile)", "t [s]", "q [rad]", ang, 6},
                         {"right leg joint torques", "t [s]", "torque [N m]", tq, 3},
                         {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
-  sprStatus st = spr_plot_svg(path, title, panels, 4);
+  sprStatus st = cli_plot(path, title, panels, 4);
   free(avg);
   return st == SPR_OK ? 0 : -1;
 }
@@ -176,7 +178,7 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
 int cmd_walk(int argc, char** argv) {
   sprStandardManParams p = spr_standard_man_default();
   sprWalkOptions o = spr_walk_options_default();
-  int json = 0, have_k = 0;
+  int json = 0, have_k = 0, strict = 0;
   double every = 0.01;
   const char *trace = NULL, *plot = NULL, *data = NULL;
   const char* cparam[32];
@@ -191,6 +193,19 @@ int cmd_walk(int argc, char** argv) {
     } else if (!strcmp(a, "--json")) {
       json = 1;
       continue;
+    } else if (!strcmp(a, "--strict")) {
+      strict = 1;
+      continue;
+    }
+    // every other option takes a value: name an unknown one before asking for its value
+    static const char* const valued[] = {"--gait", "--model", "--mode", "--compliance", "--stiffness", "--damping",
+                                         "--duration", "--segments", "--profile", "--table", "--period", "--dt",
+                                         "--contact-param", "--data", "--trace", "--every", "--plot", NULL};
+    int known = 0;
+    for (int k = 0; valued[k]; k++) known |= !strcmp(a, valued[k]);
+    if (!known) {
+      cli_error("unknown option '%s' (see `sprung walk --help`)", a);
+      return CLI_USAGE;
     }
     if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
     if (!strcmp(a, "--gait")) {
@@ -315,6 +330,12 @@ int cmd_walk(int argc, char** argv) {
   const double period = spr_gait_profile_period(spr_standard_man_profile(sm));
   spr_model_free(m);
 
+  const char* outs[2] = {trace, plot};
+  const char* ins[1] = {p.table};
+  if (cli_check_outputs(outs, 2, ins, 1)) {
+    spr_standard_man_free(sm);
+    return CLI_USAGE;
+  }
   WalkRecord rec;
   memset(&rec, 0, sizeof rec);
   rec.every_s = every;
@@ -339,12 +360,17 @@ int cmd_walk(int argc, char** argv) {
     } else if (r.message[0]) {
       fprintf(stderr, "sprung: %s\n", r.message);
     }
+    const sprEnergy* e = &r.energy;
+    if (rc == CLI_OK && cli_ledger_check("the work put in", e->residual, fmax(fabs(e->work_in), 1e-12), strict))
+      rc = CLI_FAIL;
   }
   if (rec.failed) {
     cli_error("%s", rec.err);
     rc = CLI_FAIL;
   }
-  if (rec.trace && spr_trace_close(rec.trace) != SPR_OK) {
+  if (rec.trace && rc != CLI_OK) {
+    spr_trace_abort(rec.trace); // no partial trace; an existing file stays as it was
+  } else if (rec.trace && spr_trace_close(rec.trace) != SPR_OK) {
     cli_error("writing %s failed", trace);
     rc = CLI_FAIL;
   }
@@ -354,10 +380,7 @@ int cmd_walk(int argc, char** argv) {
     snprintf(title, sizeof title, "standard man %s, Model %s, %s input, K1 %s %s", spr_gait_name(p.gait),
              p.model == SPR_SM_MODEL_II ? "II" : "I", p.drive == SPR_SM_TORQUE ? "torque" : "motion",
              spr_sm_joint_name(p.compliance), isfinite(p.stiffness) ? kname(p.stiffness) : "rigid");
-    if (write_plot(plot, title, &rec, period)) {
-      cli_error("writing %s failed", plot);
-      rc = CLI_FAIL;
-    }
+    if (write_plot(plot, title, &rec, period)) rc = CLI_FAIL; // cli_plot said why
   }
   walk_record_free(&rec);
   spr_standard_man_free(sm);

@@ -1,10 +1,12 @@
 /* sprung — cli/record.c: the drop-run recorder shared by `sprung drop` and `sprung study`. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "models_cli.h"
 #include "record.h"
+#include "sprung/models/plot.h"
 
 // the recorder's columns, for cli_columns_grow / cli_columns_free
 #define COLUMNS(r) \
@@ -32,6 +34,11 @@ void drop_record_hook(const sprModel* m, sprData* d, void* user) {
     r->ready = 1;
     if (r->every < 1) r->every = 10;
   }
+  // the energy ledger at every step: its worst residual against the peak mechanical energy
+  sprEnergy en;
+  spr_energy(m, d, &en);
+  r->e_peak = fmax(r->e_peak, fabs(en.kinetic) + fabs(en.elastic) + fabs(en.gravity));
+  if (!(fabs(en.residual) <= r->e_worst)) r->e_worst = fabs(en.residual); // NaN sticks
   if (r->k++ % r->every) return;
   if (r->trace && spr_trace_write(r->trace, m, d) != SPR_OK) r->failed = 1;
   if (grow(r)) {
@@ -61,4 +68,21 @@ void drop_record_free(DropRecord* r) {
   COLUMNS(r);
   cli_columns_free(cols, ncol);
   r->n = r->cap = 0;
+}
+
+sprStatus cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels) {
+  char tmp[4200];
+  if (cli_temp_name(path, tmp, sizeof tmp)) return SPR_ERR_IO; // says why (no such folder, ...)
+  errno = 0;
+  sprStatus st = spr_plot_svg(tmp, title, panels, npanels);
+  int e = errno;
+  if (st != SPR_OK) {
+    cli_temp_finish(tmp, path, 0);
+    if (st == SPR_ERR_IO)
+      cli_error("cannot write the plot '%s': %s", path, e ? strerror(e) : "write error");
+    else
+      cli_error("cannot draw the plot '%s': %s (no data to draw?)", path, spr_status_string(st));
+    return st;
+  }
+  return cli_temp_finish(tmp, path, 1) ? SPR_ERR_IO : SPR_OK;
 }

@@ -16,10 +16,15 @@ typedef struct {
   double* tj[3];      // joint torque tau_e,J (all actuators on the joint)
   double* grf;        // total vertical ground force
   int act[3], dof[3], qa[3], ready, failed;
+  double e_peak, e_worst; // J: largest |E_kin| + |E_elastic| + |E_grav|, largest |ledger residual|
 } DropRecord;
 
 // a sprStepHook: pass a zeroed DropRecord with `every` set as user
 void drop_record_hook(const sprModel* m, sprData* d, void* user);
 void drop_record_free(DropRecord* r);
+
+// spr_plot_svg under a temporary name, renamed on success; a failure says why. SPR_OK or the error.
+struct sprPanel;
+sprStatus cli_plot(const char* path, const char* title, const struct sprPanel* panels, int npanels);
 
 #endif

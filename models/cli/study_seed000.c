@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "models_cli.h"
+#include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/walkers.h"
 
@@ -280,7 +281,7 @@ int study_seed000(int argc, char** argv) {
                      {"(c) dimensionless kinetic energy kappa = KE / (m2 g l2)", "t [s]", "kappa", c15, 2},
                      {"(d) body COM relative to the heel in the collision phase", "x [m]", "z [m]", d15, 3}};
   snprintf(path, sizeof path, "%s/fig15_single_step.svg", dir);
-  if (spr_plot_svg(path, "seed 000 Fig. 15: one stance, single spring vs OLASAT", f15, 4) != SPR_OK) rc = cli_write_failed(path);
+  if (cli_plot(path, "seed 000 Fig. 15: one stance, single spring vs OLASAT", f15, 4) != SPR_OK) rc = cli_write_failed(path);
   // ---- Fig. 16: ankle torque with the engagement points
   double tx[2][32], ty[2][32];
   const double pts1[2] = {s[0].t_ftd, s[0].t_E}, pts2[4] = {s[1].t_A, s[1].t_ftd, s[1].t_D, s[1].t_E};
@@ -292,7 +293,7 @@ int study_seed000(int argc, char** argv) {
   sprPanel f16 = {"OLASAT ankle torque / (m2 g l2); ticks: B, C foot-touch-down, A/D spring 2 on/off, E, F unloaded",
                   "t [s]", "tau_ankle", s16, 4};
   snprintf(path, sizeof path, "%s/fig16_ankle_torque.svg", dir);
-  if (spr_plot_svg(path, "seed 000 Fig. 16: dimensionless OLASAT torque", &f16, 1) != SPR_OK) rc = cli_write_failed(path);
+  if (cli_plot(path, "seed 000 Fig. 16: dimensionless OLASAT torque", &f16, 1) != SPR_OK) rc = cli_write_failed(path);
   // ---- Fig. 17: COM speed over five steps
   double* t5[3], *v5[3];
   for (int c = 0; c < 3; c++) {
@@ -305,7 +306,7 @@ int study_seed000(int argc, char** argv) {
                       {"controller", t5[2], v5[2], r5[2].n, 1, 3}};
   sprPanel f17 = {"speed of the body COM over five stances", "t [s]", "|v| [m/s]", s17, 3};
   snprintf(path, sizeof path, "%s/fig17_five_steps.svg", dir);
-  if (spr_plot_svg(path, "seed 000 Fig. 17: five consecutive steps", &f17, 1) != SPR_OK) rc = cli_write_failed(path);
+  if (cli_plot(path, "seed 000 Fig. 17: five consecutive steps", &f17, 1) != SPR_OK) rc = cli_write_failed(path);
   for (int c = 0; c < 2; c++) {
     free(t[c]); free(th1[c]); free(th2[c]); free(vb[c]); free(ka[c]); free(tau[c]); free(xb[c]); free(zb[c]);
     rec_free(&r1[c]);

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "models_cli.h"
+#include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/standard_man.h"
 #include "walk_record.h"
@@ -217,7 +218,7 @@ static int fig_speed(const char* dir) {
                    {"CoM forward position", "t [s]", "x [m]", s2, 2}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig7_com_speed.svg", dir);
-  sprStatus st = spr_plot_svg(path, "Fig. 7: walking, Model I, rigid joints (Ka)", p, 2);
+  sprStatus st = cli_plot(path, "Fig. 7: walking, Model I, rigid joints (Ka)", p, 2);
   free(am);
   return st == SPR_OK ? 0 : -1;
 }
@@ -238,7 +239,7 @@ static int fig_torque_input(const char* dir) {
                    {"the replayed torques (recorded in motion input)", "t [s]", "torque [N m]", tq, 3}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig8_torque_input.svg", dir);
-  return spr_plot_svg(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
+  return cli_plot(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
 }
 
 static int fig_distance(const char* dir, const char* file, const char* title, sprGait g, const int* iks, int nk,
@@ -266,7 +267,7 @@ static int fig_distance(const char* dir, const char* file, const char* title, sp
                    {"CoM forward speed, mean over one stride", "t [s]", "v [m/s]", v, n}};
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  sprStatus st = n ? spr_plot_svg(path, title, p, 2) : SPR_OK;
+  sprStatus st = n ? cli_plot(path, title, p, 2) : SPR_OK;
   for (int i = 0; i < n; i++) {
     free(names[i]);
     free(mv[i]);
@@ -305,7 +306,7 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
   snprintf(path, sizeof path, "%s/peaks_%s_%s.svg", dir, power ? "power" : "torque", spr_gait_name(g));
   snprintf(t, sizeof t, "%s: impact %s peaks against K1 stiffness, Model I (dashed: all joints rigid)",
            g == SPR_GAIT_RUN ? "running" : "walking", power ? "power" : "torque");
-  return spr_plot_svg(path, t, p, 3) == SPR_OK ? 0 : -1;
+  return cli_plot(path, t, p, 3) == SPR_OK ? 0 : -1;
 }
 
 // ---------------------------------------------------------------- the study

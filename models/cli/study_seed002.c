@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "models_cli.h"
+#include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/quasi.h"
 #include "sprung/models/walkers.h"
@@ -118,7 +119,7 @@ int study_seed002(int argc, char** argv) {
       pn[2 * c + 1] = (sprPanel){title_b[c], "theta [rad]", "torque [N m]", &st[c], 1};
     }
     snprintf(path, sizeof path, "%s/fig2_pendulum.svg", dir);
-    if (spr_plot_svg(path, "seed 002 Fig. 2: impedance-controlled inverted pendulum", pn, 6) != SPR_OK) rc = cli_write_failed(path);
+    if (cli_plot(path, "seed 002 Fig. 2: impedance-controlled inverted pendulum", pn, 6) != SPR_OK) rc = cli_write_failed(path);
     for (int c = 0; c < 3; c++) free(rt[c]);
   }
 
@@ -253,7 +254,7 @@ int study_seed002(int argc, char** argv) {
                       {"(b) ankle torque against ankle angle (the non-zero region: the foot rolls)", "theta_ank [rad]", "u [N m/kg]", b, 1},
                       {"quasi-stiffness du/dtheta_ank along the curve, and the mechanical stiffness", "theta_ank [rad]", "[N m/rad/kg]", c, 2}};
     snprintf(path, sizeof path, "%s/fig5_walker_ankle.svg", dir);
-    if (spr_plot_svg(path, "seed 002 Fig. 5: rocker-foot walker, ankle over one periodic stance", pn, 3) != SPR_OK) rc = cli_write_failed(path);
+    if (cli_plot(path, "seed 002 Fig. 5: rocker-foot walker, ankle over one periodic stance", pn, 3) != SPR_OK) rc = cli_write_failed(path);
   }
   free(qa); free(ta); free(th); free(uu); free(uk); free(kq); free(km); free(ur); free(thr); free(kqr); free(des);
   free(wr.s);

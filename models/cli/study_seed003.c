@@ -125,7 +125,7 @@ static int figure(const char* dir, const char* file, const char* title, DropReco
                         {"vertical ground reaction force (both legs)", "t [s]", "GRF [N]", grf, n}};
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  sprStatus st = spr_plot_svg(path, title, panels, 3);
+  sprStatus st = cli_plot(path, title, panels, 3);
   for (int i = 0; i < n; i++) {
     free((char*)ang[2 * i + 1].name);
     free((char*)tq[2 * i + 1].name);

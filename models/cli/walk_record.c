@@ -84,7 +84,7 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
 void walk_record_free(WalkRecord* r) {
   COLUMNS(r);
   cli_columns_free(cols, ncol);
-  if (r->trace) spr_trace_close(r->trace);
+  spr_trace_abort(r->trace); // still open: the run did not finish
   r->trace = NULL;
   r->n = r->cap = 0;
 }

@@ -47,6 +47,12 @@ struct sprSpec {
   int nact, cap_act;
   sprSpecActuator* act;
   char error[512];
+  // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
+  // building an n-link spec O(n)
+  int* body_index;
+  int* joint_index;
+  int body_index_cap, joint_index_cap;
+  int* body_parent_joint; // (cap of body_index) joint whose child the body is, -1 = none, at add time
 };
 
 // validate a body definition (shared by the builder and the URDF loader)

@@ -73,6 +73,9 @@ void spr_spec_free(sprSpec* s) {
   }
   free(s->body);
   free(s->joint);
+  free(s->body_index);
+  free(s->joint_index);
+  free(s->body_parent_joint);
   free(s->presc_fn);
   free(s->presc_user);
   free(s->contact);
@@ -202,18 +205,54 @@ int spr__check_body(const sprBodyDef* def, char* err, size_t errsz) {
   return 0;
 }
 
+// ---------------------------------------------------------------- name indexes
+
+static unsigned name_hash(const char* k) {
+  unsigned h = 2166136261u;
+  for (; *k; k++) h = (h ^ (unsigned char)*k) * 16777619u;
+  return h;
+}
+
+static const char* body_name_at(const sprSpec* s, int i) { return s->body[i].name; }
+static const char* joint_name_at(const sprSpec* s, int i) { return s->joint[i].name; }
+
+static int index_find(const sprSpec* s, const int* tab, int cap, const char* (*name_at)(const sprSpec*, int),
+                      const char* name) {
+  if (!tab) return SPR_NONE;
+  for (unsigned i = name_hash(name) & (unsigned)(cap - 1);; i = (i + 1) & (unsigned)(cap - 1)) {
+    if (!tab[i]) return SPR_NONE;
+    if (strcmp(name_at(s, tab[i] - 1), name) == 0) return tab[i] - 1;
+  }
+}
+
+// add id (whose name is already stored) to the index, growing it to keep it at most half full;
+// all n entries are re-inserted on growth. 0, or -1 if out of memory.
+static int index_add(const sprSpec* s, int** tab, int* cap, int n, const char* (*name_at)(const sprSpec*, int), int id) {
+  if (2 * (n + 1) > *cap) {
+    int nc = *cap ? 2 * *cap : 16;
+    while (2 * (n + 1) > nc) nc *= 2;
+    int* t = calloc((size_t)nc, sizeof(int));
+    if (!t) return -1;
+    free(*tab);
+    *tab = t;
+    *cap = nc;
+    for (int k = 0; k < n; k++)
+      if (k != id) index_add(s, tab, cap, k, name_at, k);
+  }
+  unsigned i = name_hash(name_at(s, id)) & (unsigned)(*cap - 1);
+  while ((*tab)[i]) i = (i + 1) & (unsigned)(*cap - 1);
+  (*tab)[i] = id + 1;
+  return 0;
+}
+
 int spr_spec_find_body(const sprSpec* s, const char* name) {
   if (!s || !name) return SPR_NONE;
-  for (int i = 0; i < s->nbody; i++)
-    if (strcmp(s->body[i].name, name) == 0) return i;
-  return SPR_NONE;
+  return index_find(s, s->body_index, s->body_index_cap, body_name_at, name);
 }
 
 int spr_spec_find_joint(const sprSpec* s, const char* name) {
   if (!s || !name) return SPR_NONE;
-  for (int i = 0; i < s->njoint; i++)
-    if (strcmp(s->joint[i].name, name) == 0) return i;
-  return SPR_NONE;
+  return index_find(s, s->joint_index, s->joint_index_cap, joint_name_at, name);
 }
 
 int spr_spec_body_count(const sprSpec* s) { return s ? s->nbody : 0; }
@@ -238,6 +277,14 @@ int spr_spec_add_body(sprSpec* s, const sprBodyDef* def) {
   b.name = spr__strdup(def->name);
   if (!b.name) SPEC_FAIL(s, "out of memory");
   s->body[s->nbody] = b;
+  int* bp = realloc(s->body_parent_joint, (size_t)s->cap_body * sizeof(int));
+  if (!bp || index_add(s, &s->body_index, &s->body_index_cap, s->nbody, body_name_at, s->nbody)) {
+    if (bp) s->body_parent_joint = bp;
+    free((char*)b.name);
+    SPEC_FAIL(s, "out of memory");
+  }
+  s->body_parent_joint = bp;
+  bp[s->nbody] = -1;
   return s->nbody++;
 }
 
@@ -250,10 +297,11 @@ int spr_spec_add_joint(sprSpec* s, const sprJointDef* def) {
     SPEC_FAIL(s, "joint '%s': name used twice", nm);
   char msg[256];
   if (spr__check_joint(def, s->nbody, msg, sizeof msg)) SPEC_FAIL(s, "%s", msg);
-  for (int i = 0; i < s->njoint; i++)
-    if (s->joint[i].child == def->child)
-      SPEC_FAIL(s, "joint '%s': body '%s' already has parent joint '%s'", nm, s->body[def->child].name,
-                s->joint[i].name);
+  // the index may be stale after edits through spr_spec_joint(): then spr_compile finds it
+  int pj = s->body_parent_joint[def->child];
+  if (pj >= 0 && pj < s->njoint && s->joint[pj].child == def->child)
+    SPEC_FAIL(s, "joint '%s': body '%s' already has parent joint '%s'", nm, s->body[def->child].name,
+              s->joint[pj].name);
   int cap = s->cap_joint;
   if (grow((void**)&s->joint, &s->cap_joint, s->njoint, sizeof *s->joint)) SPEC_FAIL(s, "out of memory");
   if (s->cap_joint != cap) {
@@ -269,6 +317,11 @@ int spr_spec_add_joint(sprSpec* s, const sprJointDef* def) {
   j.name = spr__strdup(nm);
   if (!j.name) SPEC_FAIL(s, "out of memory");
   s->joint[s->njoint] = j;
+  if (index_add(s, &s->joint_index, &s->joint_index_cap, s->njoint, joint_name_at, s->njoint)) {
+    free((char*)j.name);
+    SPEC_FAIL(s, "out of memory");
+  }
+  s->body_parent_joint[def->child] = s->njoint;
   return s->njoint++;
 }
 

@@ -62,3 +62,12 @@ if(SPRUNG_HAVE_MUJOCO)
   target_include_directories(mjcf_export_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   target_link_libraries(mjcf_export_test PRIVATE sprung_mujoco)
 endif()
+
+# hostile and careless input (tests/hostile/): the library's cases, the command line's (exit codes,
+# messages, inputs byte-for-byte unchanged) and the fuzzers' regression inputs, replayed
+sprung_test(test_hostile SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile.c LABELS "unit;hostile")
+sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.c ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_urdf.c
+            LABELS "unit;hostile")
+target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
+add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_hostile PROPERTIES LABELS "cli;hostile" TIMEOUT 180)

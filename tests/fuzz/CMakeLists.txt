@@ -1,0 +1,23 @@
+# libFuzzer targets (SPRUNG_FUZZ=ON, clang only): the URDF parser and the command line's option
+# parsers. scripts/fuzz builds and runs them for a bounded time; their crashes become regression
+# inputs in tests/hostile/corpus/, replayed by the normal test test_corpus.
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SPRUNG_FUZZ needs clang (libFuzzer): configure with CC=clang-14 CXX=clang++-14 "
+                      "(Debian packages clang-14 and libfuzzer-14-dev)")
+endif()
+set(SPRUNG_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-sanitize-recover=all -g)
+
+add_executable(fuzz_urdf fuzz_urdf.c)
+target_compile_options(fuzz_urdf PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_options(fuzz_urdf PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_libraries(fuzz_urdf PRIVATE sprung_static)
+
+# the CLI's sources without its main()
+file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c ${PROJECT_SOURCE_DIR}/models/cli/*.c)
+list(REMOVE_ITEM _cli_sources ${PROJECT_SOURCE_DIR}/cli/main.c)
+add_executable(fuzz_cli fuzz_cli.c ${_cli_sources})
+target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/models/cli)
+target_compile_definitions(fuzz_cli PRIVATE _DEFAULT_SOURCE)
+target_compile_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_libraries(fuzz_cli PRIVATE sprung_models_static sprung_static)

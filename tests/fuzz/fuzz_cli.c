@@ -1,0 +1,64 @@
+/* sprung tests — fuzz/fuzz_cli.c: libFuzzer target for the command line's option parsers. The
+ * input is split into arguments at NUL and newline bytes and given to `sprung sim`, `drop` or
+ * `walk` (chosen by the first byte) with a final unknown option: every command parses its
+ * options in order and stops at the first unknown one, so each input exercises the whole parser
+ * (numbers with units, counts, bounds, output checks) and returns before anything is loaded or
+ * simulated. --plugin and --allow-plugins are dropped: fuzzed text never loads code. The shared
+ * parsers (cli_number, cli_count) are fed each argument directly as well. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "models_cli.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
+int LLVMFuzzerInitialize(int* argc, char*** argv);
+
+int LLVMFuzzerInitialize(int* argc, char*** argv) {
+  (void)argc; (void)argv;
+  // the parsers print errors and help: keep the fuzzer's output readable
+  if (!getenv("SPRUNG_FUZZ_VERBOSE")) {
+    if (!freopen("/dev/null", "w", stderr)) return 0;
+    if (!freopen("/dev/null", "w", stdout)) return 0;
+  }
+  return 0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1 || size > 4096) return 0;
+  char* buf = malloc(size + 1);
+  if (!buf) return 0;
+  memcpy(buf, data + 1, size - 1);
+  buf[size - 1] = 0;
+  char* argv[66];
+  int argc = 1;
+  static const char* const cmds[3] = {"sim", "drop", "walk"};
+  argv[0] = (char*)cmds[data[0] % 3];
+  char* p = buf;
+  char* end = buf + size - 1;
+  while (p <= end && argc < 64) {
+    char* q = p;
+    while (q < end && *q && *q != '\n') q++;
+    *q = 0;
+    int drop_next = !strcmp(p, "--plugin");
+    if (!drop_next && strcmp(p, "--allow-plugins") != 0) argv[argc++] = p;
+    double v;
+    long n;
+    cli_number("fuzz", p, data[0] & 4 ? "m" : "", &v);
+    cli_count("fuzz", p, 1, 1000, &n);
+    p = q + 1;
+    if (drop_next) { // skip the path too
+      while (p < end && *p && *p != '\n') p++;
+      p++;
+    }
+  }
+  argv[argc++] = (char*)"--fuzz-stop-here";
+  argv[argc] = NULL;
+  if (data[0] % 3 == 0) cmd_sim(argc, argv);
+  else if (data[0] % 3 == 1) cmd_drop(argc, argv);
+  else cmd_walk(argc, argv);
+  free(buf);
+  return 0;
+}

@@ -1,0 +1,1 @@
+<robot name="dup"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link><link name="a"/></robot>

@@ -13,6 +13,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   char err[512];
+  spr_set_log_level(SPR_LOG_ERROR); // the inputs' warnings (unknown elements) are expected
   sprSpec* s = spr_urdf_parse((const char*)data, size, "fuzz.urdf", err, sizeof err);
   if (!s) return 0;
   sprModel* m = spr_compile(s, err, sizeof err);

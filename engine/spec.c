@@ -272,12 +272,13 @@ int spr_spec_add_body(sprSpec* s, const sprBodyDef* def) {
   if (spr_spec_find_body(s, def->name) != SPR_NONE) SPEC_FAIL(s, "body '%s': name used twice", def->name);
   char msg[256];
   if (spr__check_body(def, msg, sizeof msg)) SPEC_FAIL(s, "body '%s': %s", def->name, msg);
+  int bcap = s->cap_body;
   if (grow((void**)&s->body, &s->cap_body, s->nbody, sizeof *s->body)) SPEC_FAIL(s, "out of memory");
   sprBodyDef b = *def;
   b.name = spr__strdup(def->name);
   if (!b.name) SPEC_FAIL(s, "out of memory");
   s->body[s->nbody] = b;
-  int* bp = realloc(s->body_parent_joint, (size_t)s->cap_body * sizeof(int));
+  int* bp = bcap == s->cap_body ? s->body_parent_joint : realloc(s->body_parent_joint, (size_t)s->cap_body * sizeof(int));
   if (!bp || index_add(s, &s->body_index, &s->body_index_cap, s->nbody, body_name_at, s->nbody)) {
     if (bp) s->body_parent_joint = bp;
     free((char*)b.name);

@@ -137,6 +137,13 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     con[side][1] = spr_contact_id(m, side ? "toe_l" : "toe_r");
   }
   const int rz = spr_coord_id(m, "wall_z");
+  // compared as a double first: a tiny automatic step must not overflow the count
+  if (!(o.duration > 0) || !(o.duration / dt <= 1e9)) {
+    snprintf(err, errsz, "%g s at a time step of %g s would take %.3g steps (at most 1e9): use a larger time step",
+             o.duration, dt, o.duration / dt);
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
   const long nsteps = (long)ceil(o.duration / dt - 1e-9);
   if (o.record) {
     o.record->dt = dt;

@@ -5,10 +5,12 @@
  * (numbers with units, counts, bounds, output checks) and returns before anything is loaded or
  * simulated. --plugin and --allow-plugins are dropped: fuzzed text never loads code. The shared
  * parsers (cli_number, cli_count) are fed each argument directly as well. */
+#include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "models_cli.h"
@@ -16,14 +18,24 @@
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 int LLVMFuzzerInitialize(int* argc, char*** argv);
 
+// the parsers print errors and help: silenced around each call, unless SPRUNG_FUZZ_VERBOSE is set
+// (rerun a crash input with it to see the sanitizer's report)
+static int g_null = -1, g_err = -1;
+
 int LLVMFuzzerInitialize(int* argc, char*** argv) {
   (void)argc; (void)argv;
-  // the parsers print errors and help: keep the fuzzer's output readable
   if (!getenv("SPRUNG_FUZZ_VERBOSE")) {
-    if (!freopen("/dev/null", "w", stderr)) return 0;
+    g_null = open("/dev/null", O_WRONLY);
+    g_err = dup(2);
     if (!freopen("/dev/null", "w", stdout)) return 0;
   }
   return 0;
+}
+
+static void quiet(int on) {
+  if (g_null < 0 || g_err < 0) return;
+  fflush(stderr);
+  dup2(on ? g_null : g_err, 2);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -46,8 +58,10 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!drop_next && strcmp(p, "--allow-plugins") != 0) argv[argc++] = p;
     double v;
     long n;
+    quiet(1);
     cli_number("fuzz", p, data[0] & 4 ? "m" : "", &v);
     cli_count("fuzz", p, 1, 1000, &n);
+    quiet(0);
     p = q + 1;
     if (drop_next) { // skip the path too
       while (p < end && *p && *p != '\n') p++;
@@ -56,9 +70,11 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   argv[argc++] = (char*)"--fuzz-stop-here";
   argv[argc] = NULL;
+  quiet(1);
   if (data[0] % 3 == 0) cmd_sim(argc, argv);
   else if (data[0] % 3 == 1) cmd_drop(argc, argv);
   else cmd_walk(argc, argv);
+  quiet(0);
   free(buf);
   return 0;
 }

@@ -36,6 +36,8 @@ expect 2 "must be positive" -- sim "$m" --duration 0
 sed -e 's|</robot>|<sprung:joint name="elbow" stiffness="1e300"/></robot>|' -e 's|<sprung:options dt="1e-4" integrator="rk4"/>||' "$m" > "$tmp/stiff.urdf"
 grep -q 1e300 "$tmp/stiff.urdf" || bad "stiff.urdf fixture"
 expect 2 "steps (at most" -- sim "$tmp/stiff.urdf"
+expect 1 "would take 4e+151 steps" -- walk --compliance knee --stiffness 1e300 --dt auto --duration 1
+expect 1 "diverged at t = " -- walk --compliance knee --stiffness 1e300 --duration 1
 
 # ---- counts are bounded whole numbers; numbers are strict with units
 expect 2 "whole number from 1 to 2147483647 (got '4294967296')" -- sim "$m" --every 4294967296

@@ -347,25 +347,37 @@ static void test_mass_diag_matches_rnea(void** state) {
   spr_model_free(m);
 }
 
-// A 10,000-link chain: spec and compile in under a second and 100 MB (they were 56 s and 834 MB
-// with per-DOF RNEA passes and an n x n matrix in the time-step chooser). The Bullet backend's
-// data (spr_data_new) is not counted: btMultiBody itself allocates n^2 doubles.
-static void test_chain_setup_is_linear(void** state) {
-  (void)state;
+static double setup_seconds(int n, long* grew_kb) {
   long rss0 = rss_kb();
   double t0 = now();
-  sprSpec* s = chain(10000);
+  sprSpec* s = chain(n);
   char err[256];
   sprModel* m = spr_compile(s, err, sizeof err);
   double dt = now() - t0;
-  if (!m) fail_msg("%s", err);
   spr_spec_free(s);
-  long grew = rss_kb() - rss0;
-  print_message("10,000-link chain: spec + compile %.3f s, peak RSS grew %ld KB\n", dt, grew);
-  assert_true(dt < 1.0);
-  assert_true(grew < 100 * 1024);
+  if (!m) fail_msg("%s", err);
+  *grew_kb = rss_kb() - rss0;
   assert_true(m->timestep_suggested > 0);
   spr_model_free(m);
+  return dt;
+}
+
+// A 10,000-link chain: spec and compile in under a second and 100 MB (they were 56 s and 834 MB
+// with per-DOF RNEA passes and an n x n matrix in the time-step chooser), and four times the
+// links cost at most about four times the time (a quadratic set-up would cost 16 times). The
+// absolute bounds hold for the optimised build (NDEBUG); the sanitizer builds check the ratio.
+// The Bullet backend's data (spr_data_new) is not counted: btMultiBody allocates n^2 doubles.
+static void test_chain_setup_is_linear(void** state) {
+  (void)state;
+  long g1, g4;
+  double t1 = setup_seconds(2500, &g1);
+  double t4 = setup_seconds(10000, &g4);
+  print_message("chain set-up: 2,500 links %.3f s, 10,000 links %.3f s (peak RSS grew %ld KB)\n", t1, t4, g1 + g4);
+  assert_true(t4 < 8.0 * t1 + 0.05);
+#ifdef NDEBUG
+  assert_true(t4 < 1.0);
+  assert_true(g1 + g4 < 100 * 1024);
+#endif
 }
 
 // ---------------------------------------------------------------- traces

@@ -33,6 +33,12 @@ SPR_API sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* 
 
 /// Advance by m->opt.timestep with m->opt.integrator. On divergence returns SPR_ERR_DIVERGED
 /// and d->error says when and in which joint; the state is then left as it was before the step.
+/// A step diverged when a value became NaN or infinite, or changed within the step by more than
+/// 1e3 times its own scale (a coordinate by 1e3 of the model's length scale, its longest joint
+/// offset, contact reach or radius of gyration, or 1e3 rad; a velocity by enough to move that far
+/// in one step; an actuator state by 1e6 times its size), so a light, stiff, stable model runs.
+/// The message advises a smaller step only when the step exceeds the stiffest element's
+/// stability limit 2/omega; otherwise it points at the forces.
 SPR_API sprStatus spr_step(const sprModel* m, sprData* d);
 /// Compute every derived quantity (kinematics, forces, accelerations, telemetry) for the current
 /// state without advancing. Needed only after writing to d->q, d->qd, ... by hand.

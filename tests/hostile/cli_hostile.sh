@@ -59,6 +59,11 @@ expect 2 "unknown option '--bogus'" -- walk --bogus
 expect 2 "unknown option '--bogus'" -- walk --bogus 1
 expect 1 "cannot write '$tmp/no/such/dir/p.svg': No such file or directory" -- drop --height 0.05 --t-max 0.3 --plot "$tmp/no/such/dir/p.svg"
 
+truncate -s 2200M "$tmp/huge.urdf" 2>/dev/null && {
+  expect 1 "more than a URDF may hold" -- sim "$tmp/huge.urdf"
+  rm -f "$tmp/huge.urdf"
+}
+
 # ---- the energy ledger: a warning, an error with --strict
 expect 0 "warning: energy ledger" -- sim "$b" --dt 1.5e-3 --duration 1 --quiet
 expect 1 "energy ledger: residual" -- sim "$b" --dt 1.5e-3 --duration 1 --quiet --strict

@@ -68,6 +68,7 @@ truncate -s 2200M "$tmp/huge.urdf" 2>/dev/null && {
 expect 0 "warning: energy ledger" -- sim "$b" --dt 1.5e-3 --duration 1 --quiet
 expect 1 "energy ledger: residual" -- sim "$b" --dt 1.5e-3 --duration 1 --quiet --strict
 expect 1 "energy ledger: residual" -- walk --duration 1 --dt 1e-2 --strict
+expect 0 "bounces" -- drop --height 0.1 --strict
 out=$("$bin" sim "$m" --duration 0.2 --strict 2>&1) && ! printf '%s' "$out" | grep -q warning && ok "accurate run: no ledger warning" || bad "accurate run warned: $out"
 
 # ---- model files: typos, units and plugins

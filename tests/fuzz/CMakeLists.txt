@@ -20,4 +20,4 @@ target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_
 target_compile_definitions(fuzz_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
-target_link_libraries(fuzz_cli PRIVATE sprung_models_static sprung_static)
+target_link_libraries(fuzz_cli PRIVATE sprung_models_static sprung_static PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)

@@ -87,25 +87,27 @@ void spr_spec_free(sprSpec* s) {
 
 const char* spr_spec_error(const sprSpec* s) { return s ? s->error : "no spec"; }
 
-// root coordinate suffixes, as compile.c names them
-static const char* const kRootQ[5][7] = {
-    {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"}};
-static const char* const kRootV[5][6] = {
-    {0}, {""}, {"_x", "_z"}, {"_x", "_z", "_pitch"}, {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}};
-static const int kRootN[5][2] = {{0, 0}, {1, 1}, {2, 2}, {3, 3}, {7, 6}};
+const sprRootInfo spr__root_info[SPR__NROOT] = {
+    [SPR_ROOT_FIXED] = {"fixed", 0, 0, 0, {0}, {0}},
+    [SPR_ROOT_SLIDER] = {"slider", 1, 1, 1, {""}, {""}},
+    [SPR_ROOT_PLANAR_XZ] = {"planar_xz", 2, 2, 2, {"_x", "_z"}, {"_x", "_z"}},
+    [SPR_ROOT_PLANAR_XZ_PITCH] = {"planar_xz_pitch", 3, 3, 2, {"_x", "_z", "_pitch"}, {"_x", "_z", "_pitch"}},
+    [SPR_ROOT_FLOATING] = {"floating", 7, 6, 3, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"},
+                           {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}},
+};
 
 // index of a root coordinate name, or -1
 static int root_coord(const sprSpec* s, const char* coord, int velocity) {
   size_t n = strlen(s->root.name);
   if (strncmp(coord, s->root.name, n) != 0) return -1;
-  int t = s->root.type;
-  for (int k = 0; k < kRootN[t][velocity ? 1 : 0]; k++)
-    if (strcmp(coord + n, velocity ? kRootV[t][k] : kRootQ[t][k]) == 0) return k;
+  const sprRootInfo* r = &spr__root_info[s->root.type];
+  for (int k = 0; k < (velocity ? r->nv : r->nq); k++)
+    if (strcmp(coord + n, velocity ? r->vsuffix[k] : r->qsuffix[k]) == 0) return k;
   return -1;
 }
 
 sprStatus spr_spec_set_initial(sprSpec* s, const char* coord, int velocity, double value) {
-  if (!s || !coord) return SPR_ERR_INVALID;
+  if (!s || !coord) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_initial: %s is NULL", !s ? "spec" : "coordinate name");
   if (!isfinite(value)) {
     snprintf(s->error, sizeof s->error, "initial %s of '%s' must be finite", velocity ? "velocity" : "position", coord);
     return SPR_ERR_INVALID;
@@ -132,11 +134,7 @@ int spr_spec_coord_is_linear(const sprSpec* s, const char* coord, int velocity) 
   if (j != SPR_NONE) return s->joint[j].type == SPR_JOINT_PRISMATIC;
   int k = root_coord(s, coord, velocity);
   if (k < 0) return -1;
-  switch (s->root.type) {
-    case SPR_ROOT_PLANAR_XZ_PITCH: return k < 2;
-    case SPR_ROOT_FLOATING: return k < 3;
-    default: return 1;
-  }
+  return k < spr__root_info[s->root.type].nlinear;
 }
 
 #define SPEC_FAIL(s, ...)                                  \
@@ -162,9 +160,9 @@ static int finite_n(const double* v, int n) {
 }
 
 sprStatus spr_spec_set_name(sprSpec* s, const char* name) {
-  if (!s || !name) return SPR_ERR_INVALID;
+  if (!s || !name) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_name: %s is NULL", !s ? "spec" : "name");
   char* c = spr__strdup(name);
-  if (!c) return SPR_ERR_NOMEM;
+  if (!c) return SPR__FAIL(s, SPR_ERR_NOMEM, "spr_spec_set_name: out of memory");
   free(s->name);
   s->name = c;
   return SPR_OK;
@@ -327,7 +325,7 @@ int spr_spec_add_joint(sprSpec* s, const sprJointDef* def) {
 }
 
 sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user) {
-  if (!s) return SPR_ERR_INVALID;
+  if (!s) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_prescribed: spec is NULL");
   if (joint < 0 || joint >= s->njoint || s->joint[joint].type == SPR_JOINT_FIXED) {
     snprintf(s->error, sizeof s->error, "prescribed motion: joint %d does not exist or is fixed", joint);
     return SPR_ERR_INVALID;
@@ -338,7 +336,7 @@ sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* u
 }
 
 sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
-  if (!s || !def) return SPR_ERR_INVALID;
+  if (!s || !def) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_root: %s is NULL", !s ? "spec" : "definition");
   const char* nm = def->name && def->name[0] ? def->name : "root";
   if (spr_spec_find_joint(s, nm) != SPR_NONE) {
     snprintf(s->error, sizeof s->error, "root joint '%s': name used by another joint", nm);
@@ -348,7 +346,7 @@ sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
   r.name = nm;
   if (spr__check_root(&r, s->error, sizeof s->error)) return SPR_ERR_INVALID;
   char* c = spr__strdup(nm);
-  if (!c) return SPR_ERR_NOMEM;
+  if (!c) return SPR__FAIL(s, SPR_ERR_NOMEM, "root joint '%s': out of memory", nm);
   free((char*)s->root.name);
   s->root = *def;
   s->root.name = c;
@@ -356,7 +354,7 @@ sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def) {
 }
 
 sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt) {
-  if (!s || !opt) return SPR_ERR_INVALID;
+  if (!s || !opt) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_options: %s is NULL", !s ? "spec" : "options");
   if (!isfinite(opt->timestep) || opt->timestep < 0) {
     snprintf(s->error, sizeof s->error, "time step must be positive and finite (got %g s; 0 = automatic)",
              opt->timestep);
@@ -410,7 +408,7 @@ sprContactDef* spr_spec_contact(sprSpec* s, int contact) {
 }
 
 sprStatus spr_spec_set_ground(sprSpec* s, const sprGroundDef* def) {
-  if (!s || !def) return SPR_ERR_INVALID;
+  if (!s || !def) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_ground: %s is NULL", !s ? "spec" : "definition");
   double n = v3_norm(def->normal);
   if (!finite_n(def->normal, 3) || !isfinite(def->height) || n < 1e-12) {
     snprintf(s->error, sizeof s->error, "ground: normal must be finite and non-zero, height finite");
@@ -463,7 +461,7 @@ int spr_spec_add_actuator(sprSpec* s, const char* plugin, const char* name, cons
 }
 
 sprStatus spr_spec_set_actuator_param(sprSpec* s, int act, const char* param, double value) {
-  if (!s) return SPR_ERR_INVALID;
+  if (!s) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_param: spec is NULL");
   if (act < 0 || act >= s->nact) {
     snprintf(s->error, sizeof s->error, "actuator %d does not exist", act);
     return SPR_ERR_INVALID;
@@ -498,7 +496,9 @@ double spr_spec_actuator_param(const sprSpec* s, int act, const char* param) {
 }
 
 sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values, int n) {
-  if (!s || act < 0 || act >= s->nact || n < 0 || (n > 0 && !values)) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact || n < 0 || (n > 0 && !values))
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_table: %s",
+                     !s ? "spec is NULL" : act < 0 || act >= s->nact ? "actuator id out of range" : "bad table (n < 0 or values NULL)");
   if (!finite_n(values, n)) {
     snprintf(s->error, sizeof s->error, "actuator '%s': table has a non-finite value", s->act[act].name);
     return SPR_ERR_INVALID;
@@ -506,7 +506,7 @@ sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values,
   double* t = NULL;
   if (n > 0) {
     t = malloc((size_t)n * sizeof(double));
-    if (!t) return SPR_ERR_NOMEM;
+    if (!t) return SPR__FAIL(s, SPR_ERR_NOMEM, "actuator '%s': out of memory for a table of %d", s->act[act].name, n);
     memcpy(t, values, (size_t)n * sizeof(double));
   }
   free(s->act[act].table);
@@ -516,14 +516,16 @@ sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values,
 }
 
 sprStatus spr_spec_set_actuator_reference(sprSpec* s, int act, sprReferenceFn fn, void* user) {
-  if (!s || act < 0 || act >= s->nact) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact)
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_reference: %s", !s ? "spec is NULL" : "actuator id out of range");
   s->act[act].ref = fn;
   s->act[act].ref_user = user;
   return SPR_OK;
 }
 
 sprStatus spr_spec_remove_actuator(sprSpec* s, int act) {
-  if (!s || act < 0 || act >= s->nact) return SPR_ERR_INVALID;
+  if (!s || act < 0 || act >= s->nact)
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_remove_actuator: %s", !s ? "spec is NULL" : "actuator id out of range");
   free(s->act[act].name);
   free(s->act[act].param);
   free(s->act[act].table);

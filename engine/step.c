@@ -189,14 +189,16 @@ sprStatus spr__ensure(const sprModel* m, sprData* d) {
 }
 
 sprStatus spr_forward(const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_forward: model or data is NULL");
   return spr__ensure(m, d);
 }
 
 // ---------------------------------------------------------------- divergence
 
 static void quad_rates(const sprRates* r, double* k) {
-  k[0] = r->P_motor; k[1] = r->P_applied; k[2] = r->D_joint; k[3] = r->D_actuator; k[4] = r->D_ground;
+#define X(slot, rate, field) k[SPR__Q_##slot] = r->rate;
+  SPR__LEDGER_INTEGRATED(X)
+#undef X
 }
 
 // A step diverged when a value is not finite, or when it changed within one step by more than
@@ -384,7 +386,7 @@ static sprStatus step_rk4(const sprModel* m, sprData* d, double h) {
 }
 
 sprStatus spr_step(const sprModel* m, sprData* d) {
-  if (!m || !d) return SPR_ERR_INVALID;
+  if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_step: model or data is NULL");
   return spr__step_h(m, d, m->opt.timestep);
 }
 

@@ -56,6 +56,12 @@ struct sprSpec {
   struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
   struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
   char error[512];
+  // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
+  // building an n-link spec O(n)
+  int* body_index;
+  int* joint_index;
+  int body_index_cap, joint_index_cap;
+  int* body_parent_joint; // (cap of body_index) joint whose child the body is, -1 = none, at add time
 };
 
 // validate a body definition (shared by the builder and the URDF loader); mass 0 with a zero
@@ -69,6 +75,11 @@ struct sprModelGeom;
 void spr__spec_geom_free(struct sprSpecGeom* g);
 // copy them into the model (bodies renumbered by newidx, joints by the child body); 0 on success
 int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
+// validate one joint's fields against nbody bodies, the root, the whole spec (engine/validate.c);
+// 0, or -1 with a message naming the element and parameter
+int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz);
+int spr__check_root(const sprRootDef* r, char* err, size_t errsz);
+int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -145,6 +156,9 @@ struct sprModelPriv {
   int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
   int* couple_dof;           // (ncouple x 2): follower, leader DOF
   double* couple_coef;       // (ncouple x 2): multiplier, offset
+  double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
+  double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
+  double* v_scale;           // (nv)
 };
 
 // ---------------------------------------------------------------- data
@@ -261,12 +275,18 @@ double spr__contact_max_frequency(const sprModel* m, const char** which);
 sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes);
 // make the cached evaluation current (re-evaluates if the state was changed by hand)
 sprStatus spr__ensure(const sprModel* m, sprData* d);
+// the scales the divergence check judges a step by (engine/step.c); 0, or -1 if out of memory
+int spr__divergence_setup(sprModel* m);
 
 // independent rigid-body algorithms (engine/rbd.c)
 // recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (no armature); g_on = 0 drops gravity
 void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on,
                double* tau, double* work);
 size_t spr__rnea_work_size(const sprModel* m);
+// diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
+int spr__mass_diag(const sprModel* m, const double* q, double* Md);
+// the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
+double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and
 // spr_inverse_dynamics, so that a controller calling them each step allocates nothing
 size_t spr__dyn_work_size(const sprModel* m);

@@ -36,8 +36,18 @@
  *   <sprung:ground normal="0 0 1" height="0"/>
  *   <sprung:contact link="foot" xyz="..." radius="0" preset="biobiped" k="..." .../>
  *   <sprung:actuator plugin="bsea" joint="knee" k="87" .../>   (joint2="..." for two joints)
+ *   <sprung:plugin path="my_actuator.so"/>   (loads a user plugin: refused unless allowed, below)
  * Without <sprung:root> the root link is fixed to the world. Numbers may carry a unit suffix
- * where the quantity allows it: deg, mm, cm, N/mm (converted to SI when read).
+ * where the quantity allows it: deg, mm, cm, N/mm (converted to SI when read); a unit that does
+ * not fit (damping="5cm", armature="90deg") and an attribute the element does not know are errors
+ * naming the file, line and attribute. Entity declarations (<!ENTITY>) are refused, and so is a
+ * file larger than 2 GiB.
+ *
+ * Code from model files. <sprung:plugin path=...> loads a shared object, and loading runs its
+ * constructors before sprung can check anything: a model file from elsewhere could run any code.
+ * spr_urdf_load and spr_urdf_parse therefore refuse it with an error; set allow_plugins in the
+ * options of the _ex functions (the CLI: --allow-plugins) to load plugins named by a trusted model. A
+ * relative path is taken relative to the model file.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_URDF_H
 #define SPRUNG_URDF_H
@@ -50,6 +60,7 @@ typedef struct sprUrdfOptions {
   const char* package_path; ///< ':'-separated folders searched first for package://NAME/...; NULL = none
   int no_meshes;            ///< nonzero: do not read mesh files (they count as ignored)
   double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
+  int allow_plugins;        ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
 } sprUrdfOptions;
 
 SPR_API sprUrdfOptions spr_urdf_options_default(void);
@@ -58,7 +69,8 @@ SPR_API sprUrdfOptions spr_urdf_options_default(void);
 SPR_API sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz);
 /// Same, from a string in memory; source names it in messages (relative mesh paths: the current folder).
 SPR_API sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz);
-/// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults).
+/// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults). Thread-safe: several
+/// threads may load at once.
 SPR_API sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
 SPR_API sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
                                    char* err, size_t errsz);

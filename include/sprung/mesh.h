@@ -4,7 +4,7 @@
 #ifndef SPRUNG_MESH_H
 #define SPRUNG_MESH_H
 
-#include "base.h"
+#include "spec.h"
 
 /// A triangle set. Owned by whoever filled it (spr_mesh_load: free with spr_mesh_free).
 typedef struct sprMesh {
@@ -28,9 +28,6 @@ SPR_API sprStatus spr_mesh_mass_properties(const sprMesh* mesh, double density, 
                                            double inertia[9], char* err, size_t errsz);
 
 // ---------------------------------------------------------------- meshes of a model
-
-typedef struct sprSpec sprSpec;
-typedef struct sprModel sprModel;
 
 /// What a mesh is for: drawing (URDF <visual>) or contact geometry (<collision>).
 typedef enum sprMeshKind { SPR_MESH_VISUAL = 0, SPR_MESH_COLLISION = 1 } sprMeshKind;

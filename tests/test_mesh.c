@@ -75,6 +75,21 @@ static void check_icosahedron(const sprMesh* m, double tol) {
     for (int j = 0; j < 3; j++) assert_true(fabs(I[3 * i + j] - (i == j ? Ie : 0)) < tol * Ie);
 }
 
+// COLLADA and glTF through the same path: a COLLADA file's <unit> scales it to metres but its
+// <up_axis>Z_UP does not rotate it (URDF meshes are in the link frame); glTF node transforms apply
+static void test_box_dae_gltf(void** st) {
+  sprMesh m;
+  load(MESH("box_cm_zup.dae"), NULL, &m);
+  assert_int_equal(m.ntri, 12);
+  const double ctr[3] = {0.05, -0.02, 0.1};
+  check_box(&m, 0.2, 0.1, 0.4, ctr);
+  spr_mesh_free(&m);
+  load(MESH("box.gltf"), NULL, &m);
+  const double ctr2[3] = {1.05, -0.02, 0.1};
+  check_box(&m, 0.2, 0.1, 0.4, ctr2);
+  spr_mesh_free(&m);
+}
+
 static void test_icosahedron(void** st) {
   // in double precision (built here): the formula is exact up to rounding
   static const int F[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
@@ -171,6 +186,7 @@ static void test_missing_and_bad(void** st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_box_stl),     cmocka_unit_test(test_box_obj_scaled),    cmocka_unit_test(test_icosahedron),
+      cmocka_unit_test(test_box_dae_gltf),
       cmocka_unit_test(test_icosphere),   cmocka_unit_test(test_open_and_inverted), cmocka_unit_test(test_missing_and_bad),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

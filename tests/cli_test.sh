@@ -30,5 +30,13 @@ expect 2 "mu_s (0.8) must be >= mu_k (0.9)" -- sim "$src/examples/urdf/biped7.ur
 expect 2 "the model has no contacts" -- sim "$src/examples/urdf/double_pendulum.urdf" --contact-param k=1e4
 printf '<robot name="x"><link name="a">' > "$tmp/bad.urdf"
 expect 1 "bad.urdf:1: malformed XML" -- sim "$tmp/bad.urdf"
+# published files: an invalid inertia is refused with the repair named, and repaired on request;
+# a missing mesh is a warning naming the paths searched
+pub="$src/tests/data/urdf-public/romeo__romeo_small.urdf"
+expect 1 "RShoulderYawLink.*triangle inequality.*--fix-inertia" -- sim "$pub" --duration 0
+expect 0 "link 'RShoulderYawLink': inertia repaired (fix_inertia)" -- sim "$pub" --duration 0.001 --fix-inertia
+printf '%s\n' '<robot name="m"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial>' \
+  '<visual><geometry><mesh filename="package://nopkg/m.stl"/></geometry></visual></link></robot>' > "$tmp/mesh.urdf"
+expect 0 "mesh 'package://nopkg/m.stl' not found (searched $tmp/nopkg/m.stl" -- sim "$tmp/mesh.urdf" --duration 0.001 --package-path "$tmp"
 
 finish "cli"

@@ -575,6 +575,42 @@ static void test_public_failure_modes(void** state) {
   spr_model_free(m);
 }
 
+// the coupling API refuses what it cannot solve, naming the joints
+static void test_coupling_api(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef b = spr_body_def_default();
+  b.name = "base";
+  spr_spec_add_body(s, &b);
+  const char* names[3] = {"a", "b", "c"};
+  for (int i = 0; i < 3; i++) {
+    b.name = names[i];
+    int id = spr_spec_add_body(s, &b);
+    sprJointDef j = spr_joint_def_default();
+    j.name = names[i];
+    j.parent = 0;
+    j.child = id;
+    if (i == 2) j.type = SPR_JOINT_FIXED;
+    assert_int_not_equal(spr_spec_add_joint(s, &j), SPR_NONE);
+  }
+  assert_int_equal(spr_spec_add_coupling(s, 1, 0, 2, 0), SPR_OK);
+  assert_int_equal(spr_spec_add_coupling(s, 0, 1, 1, 0), SPR_ERR_INVALID);
+  assert_contains(spr_spec_error(s), "cycle");
+  assert_int_equal(spr_spec_add_coupling(s, 1, 0, 1, 0), SPR_ERR_INVALID);
+  assert_contains(spr_spec_error(s), "already follows");
+  assert_int_equal(spr_spec_add_coupling(s, 2, 0, 1, 0), SPR_ERR_INVALID);
+  assert_contains(spr_spec_error(s), "distinct moving joints");
+  assert_int_equal(spr_spec_add_coupling(s, 0, 0, 1, 0), SPR_ERR_INVALID);
+  assert_int_equal(spr_spec_add_coupling(s, 0, 1, NAN, 0), SPR_ERR_INVALID);
+  assert_int_equal(spr_spec_coupling_count(s), 1);
+  char err[256];
+  sprModel* m = spr_compile(s, err, sizeof err);
+  assert_non_null(m);
+  assert_int_equal(spr_model_coupling_count(m), 1);
+  spr_model_free(m);
+  spr_spec_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_sample_models_load, setup, teardown),
@@ -599,6 +635,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_meshes, setup, teardown),
       cmocka_unit_test_setup_teardown(test_mesh_density_inertia, setup, teardown),
       cmocka_unit_test_setup_teardown(test_public_failure_modes, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_coupling_api, setup, teardown),
   };
   return cmocka_run_group_tests_name("urdf", tests, NULL, NULL);
 }

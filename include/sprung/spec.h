@@ -98,8 +98,10 @@ SPR_API void spr_spec_free(sprSpec* s);
 /// Name of the model (URDF robot name). Copied.
 SPR_API sprStatus spr_spec_set_name(sprSpec* s, const char* name);
 /// Add a body. Returns its id (0, 1, ...) or SPR_NONE; spr_spec_error() says why
-/// (empty or duplicate name, mass <= 0, inertia not symmetric positive definite or violating
-/// the triangle inequality, non-finite values).
+/// (empty or duplicate name, mass < 0, inertia not symmetric positive definite or violating
+/// the triangle inequality, non-finite values). Mass 0 with an all-zero inertia is a massless
+/// frame: spr_compile accepts it as a fixed root, on a fixed joint, or on a moving joint with
+/// mass somewhere below it (otherwise that joint would move no inertia).
 SPR_API int spr_spec_add_body(sprSpec* s, const sprBodyDef* def);
 /// Add a joint. Returns its id or SPR_NONE (see spr_spec_error()).
 SPR_API int spr_spec_add_joint(sprSpec* s, const sprJointDef* def);

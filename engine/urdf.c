@@ -321,7 +321,7 @@ static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
       return;
     }
     ok = spr__mesh_box(size, &mesh) == 0;
-  } else if ((s = child(geo, "cylinder")) || (s = child(geo, "capsule"))) {
+  } else if ((s = child(geo, "cylinder")) || (s = child(geo, "capsule"))) { // a capsule is drawn as its cylinder
     double r = 0, len = 0;
     if (num_attr(c, s, "radius", "m", 1, &r) < 0 || num_attr(c, s, "length", "m", 1, &len) < 0) return;
     ok = r > 0 && len > 0 && spr__mesh_cylinder(r, len, 24, &mesh) == 0;
@@ -344,9 +344,8 @@ static void inertial_from_meshes(Ctx* c, Link* L) {
   for (int i = 0; i < L->nmesh; i++) {
     const LinkMesh* lm = &L->mesh[i];
     if (lm->kind != SPR_MESH_COLLISION) continue;
-    double m, com[3], I[9], R[9], msg[1];
+    double m, com[3], I[9], R[9];
     char err[256];
-    (void)msg;
     if (spr_mesh_mass_properties(&lm->mesh, c->density, &m, com, I, err, sizeof err) != SPR_OK) {
       warn_at(c, L->node, "link '%s': no inertia from its collision mesh %d: %s", L->name, i, err);
       return;

@@ -48,7 +48,7 @@
 typedef struct sprUrdfOptions {
   int fix_inertia;          ///< nonzero: repair invalid inertias (as fix_inertia="true"), printing each change
   const char* package_path; ///< ':'-separated folders searched first for package://NAME/...; NULL = none
-  int no_meshes;            ///< nonzero: do not read mesh files (they count as ignored)
+  int no_meshes;            ///< nonzero: keep no geometry, read no mesh file (<visual>, <collision> count as ignored)
   double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
 } sprUrdfOptions;
 

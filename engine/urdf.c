@@ -24,7 +24,7 @@ enum {
   A_FROZEN, A_ZERO_MASS_INERTIA, A_NO_LIMIT, A_FRICTION, A_MESH_INERTIA, A_MIMIC, A_COUNT
 };
 static const char* const kAssumeText[A_COUNT] = {
-    "the XML declaration's version is not 1.x; read as XML 1.0",
+    "an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML 1.0, UTF-8",
     "a massless root link with one fixed child is dropped, the child is the root at the joint's origin",
     "a floating joint from the massless root makes the root floating (<sprung:root type=\"floating\">)",
     "the root is welded to the world, so its inertial has no effect and is not checked",
@@ -1269,36 +1269,34 @@ static void first_error(void* user, xmlErrorPtr e) {
 }
 
 
-// pybullet writes <?xml version="0.0"?>, which libxml2 refuses: such a declaration is read as
-// XML 1.0. Returns a rewritten copy (to free) or NULL if the text needs none.
-static char* fix_xml_version(const char* buf, size_t len, size_t* newlen) {
-  size_t i = 0;
-  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) i = 3;
-  while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n')) i++;
+// pybullet writes <?xml version="0.0"?>, which libxml2 refuses, and generated files often put
+// white space before the declaration, which XML forbids. Such a declaration is blanked out
+// (spaces, so line numbers stay), and the text read as XML 1.0 in UTF-8. Returns the rewritten
+// copy (to free), or NULL if the text needs none.
+static char* fix_xml_decl(const char* buf, size_t len) {
+  size_t bom = 0, i;
+  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) bom = 3;
+  for (i = bom; i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'); i++) {
+  }
   if (len - i < 6 || strncmp(buf + i, "<?xml", 5) != 0) return NULL;
   size_t end = i;
   while (end + 1 < len && !(buf[end] == '?' && buf[end + 1] == '>')) end++;
-  const char* v = NULL;
-  for (size_t k = i; k + 8 < end; k++)
+  if (end + 1 >= len) return NULL; // unterminated: libxml2 reports it
+  int bad_version = 0;
+  for (size_t k = i; k + 7 < end; k++)
     if (strncmp(buf + k, "version", 7) == 0) {
-      v = buf + k + 7;
+      const char* v = buf + k + 7;
+      while (v < buf + end && (*v == ' ' || *v == '=')) v++;
+      if (v < buf + end && (*v == '"' || *v == '\'')) bad_version = !(v[1] == '1' && v[2] == '.');
       break;
     }
-  if (!v) return NULL;
-  while (v < buf + end && (*v == ' ' || *v == '=')) v++;
-  if (v >= buf + end || (*v != '"' && *v != '\'')) return NULL;
-  const char q = *v++;
-  const char* ve = v;
-  while (ve < buf + end && *ve != q) ve++;
-  if (ve - v >= 2 && v[0] == '1' && v[1] == '.') return NULL;
-  size_t pre = (size_t)(v - buf), post = len - (size_t)(ve - buf);
-  char* out = malloc(pre + 3 + post + 1);
+  if (i == bom && !bad_version) return NULL;
+  char* out = malloc(len + 1);
   if (!out) return NULL;
-  memcpy(out, buf, pre);
-  memcpy(out + pre, "1.0", 3);
-  memcpy(out + pre + 3, ve, post);
-  out[pre + 3 + post] = 0;
-  *newlen = pre + 3 + post;
+  memcpy(out, buf, len);
+  out[len] = 0;
+  for (size_t k = i; k < end + 2; k++)
+    if (out[k] != '\n') out[k] = ' ';
   return out;
 }
 
@@ -1322,11 +1320,9 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   c.errsz = errsz;
   c.opt = opt ? *opt : spr_urdf_options_default();
   snprintf(c.dir, sizeof c.dir, "%s", dir);
-  size_t fixed_len = 0;
-  char* fixed = fix_xml_version(buf, len, &fixed_len);
+  char* fixed = fix_xml_decl(buf, len);
   if (fixed) {
     buf = fixed;
-    len = fixed_len;
     assume(&c, A_XML_VERSION, file);
   }
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();

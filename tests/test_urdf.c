@@ -394,7 +394,14 @@ static void test_xml_version(void** state) {
   (void)state;
   const char* xml = "<?xml version=\"0.0\" ?>\n<robot name=\"r\">" LINK("a", "1") "</robot>";
   sprModel* m = load_ok(xml);
-  assert_contains(g_warnings, "version is not 1.x; read as XML 1.0");
+  assert_contains(g_warnings, "is skipped: the file is read as XML 1.0, UTF-8");
+  spr_model_free(m);
+  // generated files: white space before the declaration (which XML forbids), with or without a good version
+  m = load_ok("\n    <?xml version=\"0.0\" ?>\n<robot name=\"r\">" LINK("a", "1") "</robot>");
+  spr_model_free(m);
+  // line numbers are kept: the error is on line 3
+  expect_error("\n<?xml version=\"0.0\"?>\n<robot name=\"r\"><link/></robot>", "t.urdf:3: <link>", "link has no name");
+  m = load_ok("  \n<?xml version='1.0'?><robot name=\"r\">" LINK("a", "1") "</robot>");
   spr_model_free(m);
 }
 

@@ -13,6 +13,7 @@ set(SPRUNG_SOVERSION 2)
 
 option(SPRUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPRUNG_TSAN "Build with ThreadSanitizer (the thread tests)" OFF)
+option(SPRUNG_FUZZ "Build the libFuzzer targets (tests/fuzz/; needs clang)" OFF)
 option(SPRUNG_BUILD_TESTS "Build the cmocka test suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPRUNG_BUILD_BENCH "Build the benchmarks (needs MuJoCo for the comparisons)" ${PROJECT_IS_TOP_LEVEL})
 
@@ -41,9 +42,20 @@ if(NOT BULLET_FOUND)
   message(FATAL_ERROR "sprung needs Bullet built in double precision (pkg-config bullet-float64): "
                       "install the Debian package libbullet-dev (scripts/deps installs everything)")
 endif()
+# ODE's collision library finds contacts for shaped geoms and terrain (contact/geom.c); its
+# dynamics is never used
+pkg_check_modules(ODE IMPORTED_TARGET ode)
+if(NOT ODE_FOUND)
+  message(FATAL_ERROR "sprung needs ODE's collision library (pkg-config ode): install libode-dev")
+endif()
+message(STATUS "ODE ${ODE_VERSION} found: contact geometry and terrain (its collision library only)")
 pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
 if(NOT LIBXML2_FOUND)
   message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
+endif()
+pkg_check_modules(ASSIMP IMPORTED_TARGET assimp)
+if(NOT ASSIMP_FOUND)
+  message(FATAL_ERROR "sprung needs assimp for URDF meshes (pkg-config assimp): install libassimp-dev")
 endif()
 
 # MuJoCo, for the comparison benchmarks (bench/) and the MJCF-export test only: never linked
@@ -78,8 +90,14 @@ set(SPRUNG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 set(SPRUNG_C_FLAGS ${SPRUNG_WARNINGS} -Wmissing-prototypes -ffp-contract=off)
 set(SPRUNG_CXX_FLAGS ${SPRUNG_WARNINGS} -ffp-contract=off)
 if(SPRUNG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow: a double too large for its integer type (e.g. a step count) is caught too
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(SPRUNG_FUZZ)
+  # coverage for libFuzzer in every object, the sanitizers it runs under (tests/fuzz/)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(SPRUNG_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
@@ -99,7 +117,7 @@ target_include_directories(sprung_obj
   PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
-target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2)
+target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
 add_library(sprung SHARED $<TARGET_OBJECTS:sprung_obj>)
@@ -107,14 +125,14 @@ add_library(sprung::sprung ALIAS sprung)
 target_include_directories(sprung PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
 set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
                                         EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
                                                 ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m Threads::Threads)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
@@ -166,6 +184,9 @@ include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)
   add_subdirectory(tests)
   add_subdirectory(examples)
+endif()
+if(SPRUNG_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SPRUNG_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -24,7 +24,7 @@
 sprHybrid* spr__hybrid_new(const sprModel* m) {
   sprHybrid* H = calloc(1, sizeof *H);
   if (!H) return NULL;
-  const size_t nv = (size_t)m->nv, R = SPR_HYB_MAXROWS, nv1 = nv ? nv : 1;
+  const size_t nv = (size_t)m->nv, R = SPR_HYB_MAXROWS + (size_t)m->priv->ncouple, nv1 = nv ? nv : 1;
   H->nv = m->nv;
   H->nq = m->nq;
   H->nx = m->nx;
@@ -36,7 +36,7 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
     size_t n;
   } blocks[] = {{&H->J, R * nv1},   {&H->W, R * nv1},        {&H->A, R * R},           {&H->bias, R},
                 {&H->perr, R},      {&H->dir, 3 * R},        {&H->rhs, R},             {&H->lam, R},
-                {&H->y, R},         {&H->Minv, nv1 * nv1},   {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
+                {&H->y, R},         {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
                 {&H->qfrc, nv1},    {&H->dq, nv1},           {&H->q0, (size_t)m->nq + 1}, {&H->qd0, nv1},
                 {&H->x0, (size_t)m->nx + 1}, {&H->xd0, (size_t)m->nx + 1}, {&H->s0, (size_t)m->ns + 1},
                 {&H->anchor0, 3 * (size_t)m->ncontact + 1}};
@@ -47,6 +47,8 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
   H->need = calloc(nv1, sizeof(int));
   H->mode0 = calloc((size_t)m->ncontact + 1, sizeof(int));
   if (!H->perm || !H->rcon || !H->need || !H->mode0) goto fail;
+  // joint couplings (mimic) are rows from the start: their inverse-mass columns too
+  if (m->priv->ncouple > 0 && !(H->Minv = calloc(nv * nv + 1, sizeof(double)))) goto fail;
   return H;
 fail:
   spr__hybrid_free(H);
@@ -74,6 +76,7 @@ void spr__hybrid_copy(const sprModel* m, sprHybrid* dst, const sprHybrid* src) {
   dst->event_tol = src->event_tol;
   dst->have_qfrc = src->have_qfrc;
   memcpy(dst->qfrc, src->qfrc, (size_t)m->nv * sizeof(double));
+  if (src->Minv && !dst->Minv) dst->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)); // NULL: the step says so
 }
 
 void spr__hybrid_reset(sprHybrid* H) {
@@ -248,8 +251,26 @@ static int build_rows(const sprModel* m, sprData* d, sprHybrid* H) {
       for (int j = 0; j < 2; j++) nr = add_row(m, H, nr, c, t[j], jmp, am, NAN);
     }
   }
+  // joint couplings (URDF <mimic>): qd_f - mult qd_l = 0, linear in q, so no bias
+  const struct sprModelPriv* P = m->priv;
+  for (int c = 0; c < P->ncouple; c++) {
+    const int f = P->couple_dof[2 * c], l = P->couple_dof[2 * c + 1];
+    const double mult = P->couple_coef[2 * c], off = P->couple_coef[2 * c + 1];
+    double* Jr = H->J + (size_t)nr * nv;
+    for (int i = 0; i < nv; i++) Jr[i] = 0;
+    Jr[f] = 1;
+    Jr[l] -= mult;
+    H->bias[nr] = 0;
+    H->perr[nr] = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - off;
+    v3_set(H->dir + 3 * nr, 0, 0, 0);
+    H->rcon[nr] = -1; // no point constraint: no force or impulse to report
+    nr++;
+  }
   return nr;
 }
+
+// any rows at all: point constraints or the model's couplings
+static int has_rows(const sprModel* m, const sprHybrid* H) { return H->ncon > 0 || m->priv->ncouple > 0; }
 
 // ---------------------------------------------------------------- the solve
 
@@ -303,6 +324,7 @@ static int solve_psd(double* A, const double* b, double* x, int n, int* perm, do
 // W = M^-1 J^T (by rows) and A = J W^T for nr rows; needs the evaluation's backend state
 static int form_system(const sprModel* m, sprData* d, sprHybrid* H, int nr) {
   const int nv = m->nv;
+  if (!H->Minv) return -1;
   for (int i = 0; i < nv; i++) H->need[i] = 0;
   for (int r = 0; r < nr; r++)
     for (int i = 0; i < nv; i++)
@@ -342,7 +364,7 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
   const int nv = m->nv;
-  if (H->ncon == 0) {
+  if (!has_rows(m, H)) {
     if (H->have_qfrc) memset(H->qfrc, 0, (size_t)nv * sizeof(double));
     H->have_qfrc = 0;
     return 0;
@@ -371,7 +393,7 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
       d->qdd[i] += Wr[i] * l;
       H->qfrc[i] += Jr[i] * l;
     }
-    v3_addscl(H->con[H->rcon[r]].force, H->dir + 3 * r, l);
+    if (H->rcon[r] >= 0) v3_addscl(H->con[H->rcon[r]].force, H->dir + 3 * r, l);
   }
   double P = 0;
   for (int i = 0; i < nv; i++) P += H->qfrc[i] * d->qd[i];
@@ -420,6 +442,11 @@ int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* de
   }
   if (def->axes < 0 || def->axes > 7) {
     spr__err(err, errsz, "constraint axes %d: use bits 1 (x), 2 (y), 4 (z)", def->axes);
+    return SPR_NONE;
+  }
+  // the inverse-mass columns (nv x nv) only once a constraint needs them: set-up stays O(n)
+  if (!H->Minv && !(H->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)))) {
+    spr__err(err, errsz, "out of memory (%d DOFs)", m->nv);
     return SPR_NONE;
   }
   int c = 0;
@@ -522,9 +549,9 @@ void spr_constraint_drift(const sprModel* m, sprData* d, double* pos, double* ve
   if (!m || !H) {
     SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_drift: model or data is NULL");
     ep = ev = NAN;
-  } else if (H->ncon && spr__ensure(m, d) != SPR_OK) {
+  } else if (has_rows(m, H) && spr__ensure(m, d) != SPR_OK) {
     ep = ev = NAN; // the evaluation's message is in d->error
-  } else if (H->ncon) {
+  } else if (has_rows(m, H)) {
     const int nr = build_rows(m, d, H);
     for (int r = 0; r < nr; r++) {
       if (isfinite(H->perr[r])) ep = fmax(ep, fabs(H->perr[r]));
@@ -557,7 +584,7 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
   for (int r = 0; r < nr; r++) {
     const double* Wr = H->W + (size_t)r * nv;
     for (int i = 0; i < nv; i++) d->qd[i] += Wr[i] * H->lam[r];
-    v3_addscl(H->con[H->rcon[r]].impulse, H->dir + 3 * r, H->lam[r]);
+    if (H->rcon[r] >= 0) v3_addscl(H->con[H->rcon[r]].impulse, H->dir + 3 * r, H->lam[r]);
   }
   st = spr__evaluate(m, d, 0);
   if (st != SPR_OK) return st;
@@ -592,7 +619,7 @@ sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int 
   sprHybrid* H = hyb(d);
   if (!m || !H || !(tol > 0))
     return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_project: %s", !m || !H ? "model or data is NULL" : "tol must be > 0");
-  if (H->ncon == 0) return SPR_OK;
+  if (!has_rows(m, H)) return SPR_OK;
   const int nv = m->nv;
   for (int it = 0; it < maxit; it++) {
     sprStatus st = spr__evaluate(m, d, 0);

@@ -167,6 +167,7 @@ sprStatus spr_step_event(const sprModel* m, sprData* d, double h, sprEvent* ev) 
   }
   sprHybrid* H = hyb(d);
   if (!m || !H) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_step_event: model or data is NULL");
+  if (!isfinite(h)) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_step_event: step h = %g s is not a finite number", h);
   if (!(h > 0)) h = m->opt.timestep;
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
@@ -274,6 +275,7 @@ sprStatus spr_run_until(const sprModel* m, sprData* d, double t_end, sprEvent* e
     ev->name = "";
   }
   if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: model or data is NULL");
+  if (!isfinite(t_end)) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: end time %g s is not a finite number", t_end);
   const double h = m->opt.timestep;
   while (d->time < t_end) {
     double left = t_end - d->time;

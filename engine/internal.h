@@ -53,11 +53,33 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
+  struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
+  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
   char error[512];
+  // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
+  // building an n-link spec O(n)
+  int* body_index;
+  int* joint_index;
+  int body_index_cap, joint_index_cap;
+  int* body_parent_joint; // (cap of body_index) joint whose child the body is, -1 = none, at add time
 };
 
-// validate a body definition (shared by the builder and the URDF loader)
+// validate a body definition (shared by the builder and the URDF loader); mass 0 with a zero
+// inertia is a massless frame (spr_compile checks where one may be)
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
+int spr__body_massless(const sprBodyDef* def);
+
+// meshes and joint couplings of a spec and a model (engine/geom.c)
+struct sprSpecGeom;
+struct sprModelGeom;
+void spr__spec_geom_free(struct sprSpecGeom* g);
+// copy them into the model (bodies renumbered by newidx, joints by the child body); 0 on success
+int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
+// validate one joint's fields against nbody bodies, the root, the whole spec (engine/validate.c);
+// 0, or -1 with a message naming the element and parameter
+int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz);
+int spr__check_root(const sprRootDef* r, char* err, size_t errsz);
+int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -128,7 +150,15 @@ struct sprModelPriv {
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
   int nstamp;                // doubles in the state stamp
+  struct sprGeomModel* cgeom; // contact geometry (contact/geom.c); NULL = the plane fast path
   char timestep_reason[256];
+  struct sprModelGeom* geom;  // meshes (engine/geom.c), in the arena
+  int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
+  int* couple_dof;           // (ncouple x 2): follower, leader DOF
+  double* couple_coef;       // (ncouple x 2): multiplier, offset
+  double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
+  double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
+  double* v_scale;           // (nv)
 };
 
 // ---------------------------------------------------------------- data
@@ -205,15 +235,33 @@ struct sprDataPriv {
   int valid;               // the cached evaluation belongs to stamp
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
+  struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/geom.c), if the model has them
 };
 
 // ---------------------------------------------------------------- modules called by the step
 
 // joint springs, dampers and limits (engine/passive.c)
 void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r);
-// contact forces (contact/contact.c); update_modes applies the stick-slip transitions
-void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+// contact forces (contact/contact.c); update_modes applies the stick-slip transitions. 0, or -1
+// with d->error set (a contact buffer overflow)
+int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
 void spr__contact_reset(const sprModel* m, sprData* d);
+// the force laws of one contact, shared by the plane fast path and the geometry module
+void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
+                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
+                      double* fn_out);
+double spr__contact_law_frequency(const sprContactParams* p, double mass);
+
+// the geometry module (contact/geom.c): ODE finds contacts, the laws above push
+void spr__geom_spec_free(struct sprGeomSpec* g);
+int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
+void spr__geom_model_free(struct sprGeomModel* g);
+struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz);
+void spr__geom_data_free(struct sprGeomData* g);
+void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g);
+void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src);
+int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which);
 // actuator instances (engine/actuators.c)
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);
@@ -227,12 +275,18 @@ double spr__contact_max_frequency(const sprModel* m, const char** which);
 sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes);
 // make the cached evaluation current (re-evaluates if the state was changed by hand)
 sprStatus spr__ensure(const sprModel* m, sprData* d);
+// the scales the divergence check judges a step by (engine/step.c); 0, or -1 if out of memory
+int spr__divergence_setup(sprModel* m);
 
 // independent rigid-body algorithms (engine/rbd.c)
 // recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (no armature); g_on = 0 drops gravity
 void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on,
                double* tau, double* work);
 size_t spr__rnea_work_size(const sprModel* m);
+// diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
+int spr__mass_diag(const sprModel* m, const double* q, double* Md);
+// the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
+double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and
 // spr_inverse_dynamics, so that a controller calling them each step allocates nothing
 size_t spr__dyn_work_size(const sprModel* m);

@@ -86,6 +86,9 @@ set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
+# --terrain for sim, drop and walk; <collision> shapes; bad terrain input
+add_test(NAME cli_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_terrain_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_terrain PROPERTIES LABELS "cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c
@@ -114,3 +117,12 @@ if(SPRUNG_HAVE_PYTHON)
     message(STATUS "pytest not found (Debian python3-pytest): the Python tests are skipped")
   endif()
 endif()
+
+# hostile and careless input (tests/hostile/): the library's cases, the command line's (exit codes,
+# messages, inputs byte-for-byte unchanged) and the fuzzers' regression inputs, replayed
+sprung_test(test_hostile SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile.c LABELS "unit;hostile")
+sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.c ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_urdf.c
+            LABELS "unit;hostile")
+target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
+add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_hostile PROPERTIES LABELS "cli;hostile" TIMEOUT 180)

@@ -105,8 +105,10 @@ SPR_API void spr_spec_free(sprSpec* s);
 /// Name of the model (URDF robot name). Copied.
 SPR_API sprStatus spr_spec_set_name(sprSpec* s, const char* name);
 /// Add a body. Returns its id (0, 1, ...) or SPR_NONE; spr_spec_error() says why
-/// (empty or duplicate name, mass <= 0, inertia not symmetric positive definite or violating
-/// the triangle inequality, non-finite values).
+/// (empty or duplicate name, mass < 0, inertia not symmetric positive definite or violating
+/// the triangle inequality, non-finite values). Mass 0 with an all-zero inertia is a massless
+/// frame: spr_compile accepts it as a fixed root, on a fixed joint, or on a moving joint with
+/// mass somewhere below it (otherwise that joint would move no inertia).
 SPR_API int spr_spec_add_body(sprSpec* s, const sprBodyDef* def);
 /// Add a joint. Returns its id or SPR_NONE (see spr_spec_error()).
 SPR_API int spr_spec_add_joint(sprSpec* s, const sprJointDef* def);
@@ -141,6 +143,16 @@ typedef void (*sprMotionFn)(double t, void* user, double* q, double* qd, double*
 /// fn and user are kept, not copied: both must outlive the spec and every model compiled from it
 /// (fn is called with user at every evaluation of the data of those models).
 SPR_API sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user);
+
+/// Couple two 1-DOF joints holonomically: q[follower] = multiplier * q[leader] + offset (URDF
+/// <mimic>), in m or rad as the joints are. Solved with the point constraints (events.h) in every
+/// evaluation; spr_compile sets the follower's q0 and qd0 from the leader's. Not combinable
+/// with prescribed joints. SPR_ERR_INVALID for fixed or equal joints, a follower coupled twice,
+/// a cycle of couplings or a non-finite coefficient.
+SPR_API sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double multiplier, double offset);
+SPR_API int spr_spec_coupling_count(const sprSpec* s);
+/// Couplings in a compiled model.
+SPR_API int spr_model_coupling_count(const sprModel* m);
 
 /// Message of the last failed spr_spec_* call ("" if none).
 SPR_API const char* spr_spec_error(const sprSpec* s);

@@ -101,6 +101,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   sprStatus st = SPR_OK;
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
+  if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain, err, errsz) != SPR_OK) {
+    spr_standard_man_free(sm);
+    sm = NULL;
+  }
   sprModel* m = sm ? spr_compile(s, err, errsz) : NULL;
   spr_spec_free(s);
   sprData* d = m ? spr_data_new(m, err, errsz) : NULL;
@@ -137,6 +141,13 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     con[side][1] = spr_contact_id(m, side ? "toe_l" : "toe_r");
   }
   const int rz = spr_coord_id(m, "wall_z");
+  // compared as a double first: a tiny automatic step must not overflow the count
+  if (!(o.duration > 0) || !(o.duration / dt <= 1e9)) {
+    snprintf(err, errsz, "%g s at a time step of %g s would take %.3g steps (at most 1e9): use a larger time step",
+             o.duration, dt, o.duration / dt);
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
   const long nsteps = (long)ceil(o.duration / dt - 1e-9);
   if (o.record) {
     o.record->dt = dt;

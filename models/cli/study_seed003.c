@@ -462,7 +462,7 @@ int study_seed003(int argc, char** argv) {
 
   // ---- the paper's findings
   printf("seed 003's findings in sprung's model\n");
-  Finding f[12];
+  Finding f[16]; // 13 with the critical heights
   int nf = 0;
   // 1. stiff
   f[nf] = (Finding){"stiff: ankle gearbox peak above 12 N m already at 5 cm", stiffres[0].peak_gearbox[2] > base.limit, ""};

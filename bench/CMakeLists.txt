@@ -1,7 +1,7 @@
 # sprung benchmarks: timings are printed, never asserted (these machines are noisy).
 add_executable(bench_chain bench_chain.c)
 target_compile_options(bench_chain PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
-target_link_libraries(bench_chain PRIVATE sprung)
+target_link_libraries(bench_chain PRIVATE sprung_models sprung) # biped7.urdf uses preset="biobiped"
 target_compile_definitions(bench_chain PRIVATE _DEFAULT_SOURCE)
 
 # sprung against MuJoCo on the same models (MJCF written from the compiled sprung model)

@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "bench_common.h"
+#include "sprung/models/register.h"
 #include "sprung/sprung.h"
 
 static double time_steps(const sprModel* m, sprData* d, long n) {
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
   int json = argc > 1 && strcmp(argv[argc - 1], "--json") == 0;
   char path[1024], err[512], cpu[256];
   snprintf(path, sizeof path, "%s/examples/urdf/biped7.urdf", src);
+  if (spr_models_register(err, sizeof err) != SPR_OK) {
+    fprintf(stderr, "bench_chain: %s\n", err);
+    return 1;
+  }
   bench_cpu(cpu, sizeof cpu);
   if (json) printf("{\"cpu\":\"%s\",\"rows\":[", cpu);
   else printf("sprung %s, 7-DOF chain (slider + 2 x 3-joint legs), dt = 1e-4 s, on %s\n", SPRUNG_VERSION_STRING, cpu);

@@ -454,8 +454,7 @@ static ContactTune tune_contact(double height) {
   const double T = 2.5;
   t.sink_spr = sinkage_sprung(T);
   t.dbar = dissipation_depth(height, 1.5);
-  sprContactParams hc;
-  spr_contact_preset("biobiped", &hc);
+  sprContactParams hc = spr_biobiped_contact();
   t.ratio_c = hc.c * t.dbar / hc.k;
   t.k = 1e4;
   for (t.iterations = 1; t.iterations <= 12; t.iterations++) {

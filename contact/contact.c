@@ -10,6 +10,8 @@
  * spring k_t |anchor offset|^2 / 2) and its dissipation rate D = absorbed power - dE/dt, which
  * is non-negative for all laws; energy released when a stiction spring lets go is dissipation. */
 #include <math.h>
+#include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,38 +59,92 @@ sprGroundDef spr_ground_def_slope(double angle) {
   return g;
 }
 
-sprStatus spr_contact_preset(const char* name, sprContactParams* out) {
-  if (!name || !out) return SPR_ERR_INVALID;
-  sprContactParams p = spr_contact_params_default();
-  if (strcmp(name, "biobiped") == 0) {
-    // seed 003 Table I: F = k d + lambda d dd (Hunt-Crossley, n = 1) and a stick-slip machine
-    p.normal = SPR_NORMAL_HUNT_CROSSLEY;
-    p.k = 8e3;
-    p.c = 1e4;
-    p.n = 1.0;
-    p.friction = SPR_FRICTION_STICK_SLIP;
-    p.mu_k = 0.6;
-    p.v_trans = 0.001;
-    p.mu_s = 0.8;
-    p.k_t = 1e4;
-    p.d_t = 40;
-  } else if (strcmp(name, "standard_man") == 0) {
-    // seed 001: Simscape CFL linear sphere-plane law (damping only while penetrating deeper)
-    // with Stick-Slip Continuous friction. The seed gives no stiffness or damping: sprung's
-    // choice (1e5 N/m, 1e3 N s/m per sphere) gives ~2 mm static sinkage for 70 kg on 4 spheres.
-    p.normal = SPR_NORMAL_KELVIN_VOIGT;
-    p.k = 1e5;
-    p.c = 1e3;
-    p.damp_compression_only = 1;
-    p.friction = SPR_FRICTION_CONTINUOUS;
-    p.mu_k = 0.6;
-    p.mu_s = 0.8;
-    p.v_trans = 0.01;
-  } else {
+// ---------------------------------------------------------------- named presets
+// A registry of named parameter sets, read by the URDF loader's preset="..." attribute. The
+// engine registers none: a robot's numbers belong to the layer that knows the robot
+// (libsprung_models registers its sets in spr_models_register()).
+enum { MAX_PRESETS = 64, PRESET_NAME = 64 };
+static struct {
+  char name[PRESET_NAME];
+  sprContactParams p;
+} g_presets[MAX_PRESETS];
+static int g_npresets = 0;
+static pthread_mutex_t g_preset_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int preset_name_ok(const char* s) {
+  if (!s || !s[0] || strlen(s) >= PRESET_NAME) return 0;
+  for (const char* c = s; *c; c++)
+    if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '_' || *c == '-'))
+      return 0;
+  return 1;
+}
+
+// field by field: the struct has padding
+static int params_equal(const sprContactParams* a, const sprContactParams* b) {
+  return a->normal == b->normal && a->k == b->k && a->c == b->c && a->n == b->n &&
+         a->damp_compression_only == b->damp_compression_only && a->friction == b->friction && a->mu_k == b->mu_k &&
+         a->mu_s == b->mu_s && a->v_trans == b->v_trans && a->k_t == b->k_t && a->d_t == b->d_t;
+}
+
+sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err, size_t errsz) {
+  if (!preset_name_ok(name)) {
+    spr__err(err, errsz, "contact preset name '%s' is empty, longer than %d characters or has characters other than "
+             "letters, digits, '_' and '-'", name ? name : "(null)", PRESET_NAME - 1);
     return SPR_ERR_INVALID;
   }
-  *out = p;
-  return SPR_OK;
+  char msg[256];
+  if (spr_contact_params_check(params, msg, sizeof msg) != SPR_OK) {
+    spr__err(err, errsz, "contact preset '%s': %s", name, msg);
+    return SPR_ERR_INVALID;
+  }
+  sprStatus st = SPR_OK;
+  pthread_mutex_lock(&g_preset_lock);
+  int i = 0;
+  while (i < g_npresets && strcmp(g_presets[i].name, name) != 0) i++;
+  if (i < g_npresets) {
+    // the same set again is harmless (registration may run more than once); another set is not
+    if (!params_equal(&g_presets[i].p, params)) {
+      spr__err(err, errsz, "a different contact preset named '%s' is already registered", name);
+      st = SPR_ERR_INVALID;
+    }
+  } else if (g_npresets == MAX_PRESETS) {
+    spr__err(err, errsz, "too many contact presets (%d)", MAX_PRESETS);
+    st = SPR_ERR_INVALID;
+  } else {
+    snprintf(g_presets[i].name, PRESET_NAME, "%s", name);
+    g_presets[i].p = *params;
+    g_npresets++;
+  }
+  pthread_mutex_unlock(&g_preset_lock);
+  return st;
+}
+
+sprStatus spr_contact_preset(const char* name, sprContactParams* out) {
+  if (!name || !out) return SPR_ERR_INVALID;
+  sprStatus st = SPR_ERR_INVALID;
+  pthread_mutex_lock(&g_preset_lock);
+  for (int i = 0; i < g_npresets; i++)
+    if (strcmp(g_presets[i].name, name) == 0) {
+      *out = g_presets[i].p;
+      st = SPR_OK;
+      break;
+    }
+  pthread_mutex_unlock(&g_preset_lock);
+  return st;
+}
+
+int spr_contact_preset_count(void) {
+  pthread_mutex_lock(&g_preset_lock);
+  int n = g_npresets;
+  pthread_mutex_unlock(&g_preset_lock);
+  return n;
+}
+
+const char* spr_contact_preset_name(int i) {
+  pthread_mutex_lock(&g_preset_lock);
+  const char* s = i >= 0 && i < g_npresets ? g_presets[i].name : NULL;
+  pthread_mutex_unlock(&g_preset_lock);
+  return s; // entries are never removed, so the name stays valid
 }
 
 sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t errsz) {

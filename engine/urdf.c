@@ -424,7 +424,15 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
     goto done;
   }
   if (preset && spr_contact_preset(preset, &d.params) != SPR_OK) {
-    fail_at(c, e, "contact preset '%s' is unknown (biobiped, standard_man)", preset);
+    char names[256] = "";
+    size_t len = 0;
+    for (int i = 0, n = spr_contact_preset_count(); i < n && len < sizeof names; i++)
+      len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", i ? ", " : "", spr_contact_preset_name(i));
+    if (names[0])
+      fail_at(c, e, "contact preset '%s' is unknown (registered: %s)", preset, names);
+    else
+      fail_at(c, e, "contact preset '%s' is unknown: no presets are registered (a program using libsprung_models "
+              "calls spr_models_register() first)", preset);
     goto done;
   }
   if (vec_attr(c, e, "xyz", 3, d.pos) < 0 || num_attr(c, e, "radius", "m", 0, &d.radius) < 0) goto done;

@@ -3,6 +3,9 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "sprung/models/register.h"
+#include "sprung/models/robots.h"
+#include "sprung/models/standard_man.h"
 
 // a box of mass m on n contact points at its bottom face, on a given root
 static sprModel* block(double mass, int npoints, const sprContactParams* p, sprRootType root, double z0, double vz0,
@@ -183,7 +186,7 @@ static void test_hunt_crossley_bounce(void** state) {
 static void test_biobiped_normal_law(void** state) {
   (void)state;
   sprContactParams p;
-  assert_int_equal(spr_contact_preset("biobiped", &p), SPR_OK);
+  p = spr_biobiped_contact();
   p.friction = SPR_FRICTION_NONE;
   Bounce b = bounce(&p, 1.0, 0.5, 1e-6);
   assert_rel(b.v_out / b.v_in, hc_e(p.c * 0.5 / p.k), 1e-3);
@@ -195,7 +198,7 @@ static void test_biobiped_normal_law(void** state) {
 static void test_block_slides_then_sticks(void** state) {
   (void)state;
   sprContactParams p;
-  spr_contact_preset("biobiped", &p); // stick-slip: mu_k 0.6, mu_s 0.8, v 1 mm/s, k_t 1e4, d_t 40
+  p = spr_biobiped_contact(); // stick-slip: mu_k 0.6, mu_s 0.8, v 1 mm/s, k_t 1e4, d_t 40
   p.normal = SPR_NORMAL_KELVIN_VOIGT;
   p.k = 1e5;
   p.c = 1e3;
@@ -235,7 +238,7 @@ static void test_block_slides_then_sticks(void** state) {
 // so the holding case uses a critically damped stiction spring (d_t = 100 N s/m per point).
 static void incline(double angle, double* accel, double* drift, int* stuck) {
   sprContactParams p;
-  spr_contact_preset("biobiped", &p);
+  p = spr_biobiped_contact();
   p.d_t = 100;
   p.normal = SPR_NORMAL_KELVIN_VOIGT;
   p.k = 1e5;
@@ -291,7 +294,7 @@ static void test_continuous_friction_law(void** state) {
   (void)state;
   for (int law = 0; law < 2; law++) {
     sprContactParams p;
-    spr_contact_preset("standard_man", &p);
+    p = spr_standard_man_contact();
     if (law) p.friction = SPR_FRICTION_COULOMB;
     const double mass = 1.0;
     sprModel* m = block(mass, 1, &p, SPR_ROOT_PLANAR_XZ, -1e-3, 0, 0, -9.81, 1e-4, SPR_INTEGRATOR_EULER, NULL, 0);
@@ -324,7 +327,7 @@ static void test_sphere_rolls(void** state) {
   sprContactDef c = spr_contact_def_default();
   c.body = 0;
   c.radius = 0.1;
-  spr_contact_preset("standard_man", &c.params);
+  c.params = spr_standard_man_contact();
   spr_spec_add_contact(s, &c);
   sprRootDef r = spr_root_def_default();
   r.type = SPR_ROOT_FLOATING;
@@ -351,7 +354,7 @@ static void test_sphere_rolls(void** state) {
 static void test_energy_audit(void** state) {
   (void)state;
   sprContactParams p;
-  spr_contact_preset("biobiped", &p);
+  p = spr_biobiped_contact();
   sprModel* m = block(2.0, 4, &p, SPR_ROOT_PLANAR_XZ, 0.05, 0, 0.3, -9.81, 1e-5, SPR_INTEGRATOR_RK4, NULL, 0);
   sprData* d = fx_data(m);
   sprEnergy e;
@@ -373,8 +376,7 @@ static void test_energy_audit(void** state) {
 
 static void test_presets(void** state) {
   (void)state;
-  sprContactParams p;
-  assert_int_equal(spr_contact_preset("biobiped", &p), SPR_OK);
+  sprContactParams p = spr_biobiped_contact();
   // seed 003 Table I
   assert_int_equal(p.normal, SPR_NORMAL_HUNT_CROSSLEY);
   assert_near(p.k, 8e3, 0);
@@ -387,13 +389,44 @@ static void test_presets(void** state) {
   assert_near(p.k_t, 1e4, 0);
   assert_near(p.d_t, 40, 0);
   // seed 001: stick-slip continuous, mu_k 0.6, mu_s 0.8, v 0.01 m/s
-  assert_int_equal(spr_contact_preset("standard_man", &p), SPR_OK);
+  p = spr_standard_man_contact();
   assert_int_equal(p.friction, SPR_FRICTION_CONTINUOUS);
   assert_near(p.mu_k, 0.6, 0);
   assert_near(p.mu_s, 0.8, 0);
   assert_near(p.v_trans, 0.01, 0);
   assert_true(p.damp_compression_only);
+}
+
+// the engine's preset registry: empty until the models register theirs; copies; refuses a
+// different set under a taken name
+static void test_preset_registry(void** state) {
+  (void)state;
+  char err[256] = "";
+  sprContactParams p, q = spr_contact_params_default();
+  assert_int_equal(spr_contact_preset("biobiped", &p), SPR_ERR_INVALID); // the engine ships none
+  assert_int_equal(spr_models_register(err, sizeof err), SPR_OK);
+  assert_int_equal(spr_models_register(err, sizeof err), SPR_OK); // idempotent
+  assert_int_equal(spr_contact_preset("biobiped", &p), SPR_OK);
+  sprContactParams b = spr_biobiped_contact();
+  assert_true(p.normal == b.normal && p.k == b.k && p.c == b.c && p.friction == b.friction && p.v_trans == b.v_trans);
+  assert_int_equal(spr_contact_preset("standard_man", &p), SPR_OK);
   assert_int_equal(spr_contact_preset("moon", &p), SPR_ERR_INVALID);
+  q.k = 123;
+  assert_int_equal(spr_contact_preset_register("moon", &q, err, sizeof err), SPR_OK);
+  q.k = 456; // the registry kept its own copy
+  assert_int_equal(spr_contact_preset("moon", &p), SPR_OK);
+  assert_near(p.k, 123, 0);
+  assert_int_equal(spr_contact_preset_register("moon", &q, err, sizeof err), SPR_ERR_INVALID);
+  assert_contains(err, "different contact preset named 'moon'");
+  q.k = -1;
+  assert_int_equal(spr_contact_preset_register("mars", &q, err, sizeof err), SPR_ERR_INVALID);
+  assert_contains(err, "contact preset 'mars': stiffness k");
+  assert_int_equal(spr_contact_preset_register("a b", &q, err, sizeof err), SPR_ERR_INVALID);
+  assert_contains(err, "name 'a b'");
+  int n = spr_contact_preset_count(), found = 0;
+  for (int i = 0; i < n; i++) found += strcmp(spr_contact_preset_name(i), "moon") == 0;
+  assert_int_equal(found, 1);
+  assert_null(spr_contact_preset_name(n));
 }
 
 static void expect_bad(sprContactParams p, const char* needle) {
@@ -474,6 +507,7 @@ int main(void) {
       cmocka_unit_test(test_sphere_rolls),
       cmocka_unit_test(test_energy_audit),
       cmocka_unit_test(test_presets),
+      cmocka_unit_test(test_preset_registry),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_urdf_contact),
   };

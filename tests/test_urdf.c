@@ -2,6 +2,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "sprung/models/register.h"
 
 static char g_warnings[4096];
 
@@ -17,7 +18,9 @@ static int setup(void** state) {
   (void)state;
   g_warnings[0] = 0;
   spr_set_log(capture_log, NULL);
-  return 0;
+  // examples/urdf/biped7.urdf names preset="biobiped", which libsprung_models provides
+  char err[256];
+  return spr_models_register(err, sizeof err) == SPR_OK ? 0 : -1;
 }
 
 static int teardown(void** state) {
@@ -222,6 +225,9 @@ static void test_extension_errors(void** state) {
                "unit 'deg' does not fit", NULL);
   expect_error(HDR LINK("a", "1") "<sprung:contact link=\"b\"/></robot>", "link 'b' does not exist", NULL);
   expect_error(HDR LINK("a", "1") "<sprung:contact link=\"a\" k=\"-5\"/></robot>", "stiffness k must be positive", NULL);
+  // presets come from a registry (the models register theirs in setup); a bad name lists them
+  expect_error(HDR LINK("a", "1") "<sprung:contact link=\"a\" preset=\"moon\"/></robot>",
+               "contact preset 'moon' is unknown (registered: ", "biobiped, standard_man");
   expect_error(HDR LINK("a", "1") "<sprung:actuator plugin=\"warpdrive\" joint=\"j\"/></robot>", "plugin 'warpdrive' is unknown", NULL);
 }
 

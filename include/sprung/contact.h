@@ -6,7 +6,7 @@
  *
  * Normal laws (d = penetration >= 0, dd = penetration rate, > 0 while sinking), clamped at 0:
  *   Kelvin-Voigt:  F = k d + c dd          (optionally damping only while dd > 0)
- *   Hunt-Crossley: F = k d^n + c d^n dd    (n = 1 with c in N s/m^2 is seed 003 Table I)
+ *   Hunt-Crossley: F = k d^n + c d^n dd    (n = 1: damping proportional to penetration)
  * Friction laws (v = tangential slip velocity):
  *   stick-slip:  a stiction spring k_t and damper d_t anchored where sticking began; slips
  *                (Coulomb, mu_k) when the stiction force exceeds mu_s F; sticks again when
@@ -35,7 +35,7 @@ typedef enum sprFrictionLaw {
 /// Contact state of one element.
 typedef enum sprContactMode { SPR_CONTACT_NONE = 0, SPR_CONTACT_STICK = 1, SPR_CONTACT_SLIP = 2 } sprContactMode;
 
-/// Force-law parameters of a contact element. Fill with spr_contact_params_default() or a preset.
+/// Force-law parameters of a contact element. Fill with spr_contact_params_default() or spr_contact_preset().
 typedef struct sprContactParams {
   sprNormalLaw normal;       ///< default Kelvin-Voigt
   double k;                  ///< normal stiffness: N/m (Kelvin-Voigt), N/m^n (Hunt-Crossley); > 0
@@ -71,9 +71,17 @@ SPR_API sprGroundDef spr_ground_def_default(void);
 /// A ground with a slope: rises by angle (rad) towards +x, through the origin.
 SPR_API sprGroundDef spr_ground_def_slope(double angle);
 
-/// Named parameter sets: "biobiped" (seed 003 Table I) and "standard_man" (seed 001 walking model).
-/// Returns SPR_ERR_INVALID for an unknown name.
+/// Named parameter sets, e.g. for the URDF attribute <sprung:contact preset="NAME"/>. The engine
+/// itself registers none; libsprung_models registers its robots' sets in spr_models_register().
+/// Registering a checked set under a new name (letters, digits, '_', '-'; < 64 characters) or
+/// the identical set again succeeds; a different set under a taken name, an invalid set or a
+/// full registry (64) fails with a message. The registry copies the set. Thread-safe.
+SPR_API sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err, size_t errsz);
+/// Copy the preset `name` into *out. SPR_ERR_INVALID (out untouched) for an unknown name.
 SPR_API sprStatus spr_contact_preset(const char* name, sprContactParams* out);
+/// Number of registered presets and the i-th name (NULL if out of range; valid for the process).
+SPR_API int spr_contact_preset_count(void);
+SPR_API const char* spr_contact_preset_name(int i);
 /// Check a parameter set; returns SPR_ERR_INVALID and a message naming the parameter.
 SPR_API sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t errsz);
 /// Set one parameter by name ("k", "c", "n", "mu_k", "mu_s", "v_trans", "k_t", "d_t",

@@ -64,7 +64,23 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.J_gear = GP32C_J_GEAR;
   p.rated = GP32C_RATED;
   p.limit = GP32C_PEAK;
-  spr_contact_preset("biobiped", &p.contact);
+  p.contact = spr_biobiped_contact();
+  return p;
+}
+
+sprContactParams spr_biobiped_contact(void) {
+  // seed 003 Table I: F = k d + lambda d dd (Hunt-Crossley, n = 1) and a stick-slip machine
+  sprContactParams p = spr_contact_params_default();
+  p.normal = SPR_NORMAL_HUNT_CROSSLEY;
+  p.k = 8e3;
+  p.c = 1e4;
+  p.n = 1.0;
+  p.friction = SPR_FRICTION_STICK_SLIP;
+  p.mu_k = 0.6;
+  p.v_trans = 0.001;
+  p.mu_s = 0.8;
+  p.k_t = 1e4;
+  p.d_t = 40;
   return p;
 }
 

@@ -58,8 +58,24 @@ sprStandardManParams spr_standard_man_default(void) {
   p.drive = SPR_SM_MOTION;
   p.housing_mass = 0.1;
   p.hip_width = 0.085;
-  spr_contact_preset("standard_man", &p.contact);
+  p.contact = spr_standard_man_contact();
   p.timestep = 0; // 1e-4 s walking, 5e-5 s running (robots/README.md, "Time step")
+  return p;
+}
+
+sprContactParams spr_standard_man_contact(void) {
+  // seed 001: Simscape CFL linear sphere-plane law (damping only while penetrating deeper)
+  // with Stick-Slip Continuous friction. The seed gives no stiffness or damping: sprung's
+  // choice (1e5 N/m, 1e3 N s/m per sphere) gives ~2 mm static sinkage for 70 kg on 4 spheres.
+  sprContactParams p = spr_contact_params_default();
+  p.normal = SPR_NORMAL_KELVIN_VOIGT;
+  p.k = 1e5;
+  p.c = 1e3;
+  p.damp_compression_only = 1;
+  p.friction = SPR_FRICTION_CONTINUOUS;
+  p.mu_k = 0.6;
+  p.mu_s = 0.8;
+  p.v_trans = 0.01;
   return p;
 }
 

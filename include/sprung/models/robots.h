@@ -46,6 +46,10 @@ typedef struct sprBioBiped {
 } sprBioBiped;
 
 SPR_API sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant);
+/// Seed 003 Table I's ground (registered as contact preset "biobiped" by spr_models_register()):
+/// Hunt-Crossley n = 1, k = 8e3 N/m, c = lambda = 1e4 N s/m^2; stick-slip mu_k 0.6, mu_s 0.8,
+/// v_trans 1 mm/s, k_t 1e4 N/m, d_t 40 N s/m. Per robot, not per contact point (see contact_share).
+SPR_API sprContactParams spr_biobiped_contact(void);
 /// Parse "stiff", "bsea" or "biobiped1". SPR_ERR_INVALID for anything else.
 SPR_API sprStatus spr_biobiped_variant(const char* name, sprBioBipedVariant* out);
 SPR_API const char* spr_biobiped_variant_name(sprBioBipedVariant v);

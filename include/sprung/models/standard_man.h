@@ -141,6 +141,10 @@ typedef struct sprStandardManParams {
 typedef struct sprStandardMan sprStandardMan;
 
 SPR_API sprStandardManParams spr_standard_man_default(void);
+/// The ground of seed 001 (registered as contact preset "standard_man" by spr_models_register()):
+/// Kelvin-Voigt k = 1e5 N/m, c = 1e3 N s/m damping only while penetrating, continuous stick-slip
+/// mu_k 0.6, mu_s 0.8, v_trans 0.01 m/s (robots/README.md).
+SPR_API sprContactParams spr_standard_man_contact(void);
 /// Parse a stiffness: Ka, Kb, Kc, Kd, Ke or a number in N/m (units allowed: 87.5N/mm). Ka and
 /// "inf" give INFINITY; zero, negative and non-numbers are SPR_ERR_INVALID with a message.
 SPR_API sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_t errsz);

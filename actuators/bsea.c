@@ -21,11 +21,9 @@ enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TL
 _Static_assert((int)P_TLIM == (int)SPR_MP_TLIM && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
 enum { X_PSI, X_PSID, X_OVER, X_SAT, X_COUNT };
 
-// kp = 0.5, kd = 2e-3 at the motor shaft: 2178 N m/rad and 8.71 N m s/rad on psi with N = 66;
-// with k = 87 the motor loop (sqrt((z^2 kp + k)/B) = 390 rad/s) is damped at about 0.75
 static const sprParam params[P_COUNT] = {
     SPR_MOTOR_PARAM_ROWS("joint angle at which the actuator delivers hold at rest"),
-    {"k", "N*m/rad", 87, 0, INFINITY, "series spring stiffness, joint side, > 0 (BioBiped1 hip: 87)"},
+    {"k", "N*m/rad", NAN, 0, INFINITY, "series spring stiffness, joint side, > 0"},
     {"c", "N*m*s/rad", 0, 0, INFINITY, "damper parallel to the spring, joint side"},
 };
 

@@ -3,11 +3,11 @@
  *
  * Conventions. The motor shaft angle theta drives a gearbox of ratio N; the gearbox output may
  * drive the joint through a further (elastic-side) transmission of ratio z_e ("ratio"), so the
- * combined transmission is z = N z_e (seed 003 section II.C). Positions and torques are given on
+ * combined transmission is z = N z_e. Positions and torques are given on
  * the joint side unless named otherwise: psi = theta / z is the motor position in joint units.
  *   reflected inertia          B   = z^2 (J_rotor + J_gear)                  [kg m^2]
- *   PD in motor space          tau_m = kp (theta_d - theta) - kd theta_dot   (seed 003 eq. 2)
- *   reflected to the joint     z tau_m = z^2 kp (psi_d - psi) - z^2 kd psi_dot (eq. 3)
+ *   PD in motor space          tau_m = kp (theta_d - theta) - kd theta_dot
+ *   reflected to the joint     z tau_m = z^2 kp (psi_d - psi) - z^2 kd psi_dot
  *   viscous motor friction     z^2 b psi_dot (b at the motor shaft)
  *   gearbox output torque      (joint-side torque) / z_e
  * J_gear is the gearbox inertia referred to the motor shaft, as data sheets give it. */
@@ -19,29 +19,25 @@
 
 #include "plugin_util.h"
 
-// Maxon RE 30 (60 W, 24 V, part 268214) with GP 32 C 66:1 (shared/docs/biobiped1.md section 3)
-#define SPR_RE30_J_ROTOR 3.35e-6 /* kg m^2 (33.5 g cm^2) */
-#define SPR_GP32C_J_GEAR 0.7e-7  /* kg m^2 at the motor shaft (about 0.7 g cm^2, 3-stage) */
-#define SPR_GP32C_RATIO 66.0
-#define SPR_GP32C_RATED 6.0      /* N m continuous at the gearbox output */
-#define SPR_GP32C_PEAK 12.0      /* N m assumed short-term limit (seed 003 section II) */
-
 // The parameter rows every motorised joint plugin declares first, in this order (stiff, bsea);
 // TARGET_DOC says what `target` means for the plugin.
 enum { SPR_MP_N, SPR_MP_JR, SPR_MP_JG, SPR_MP_RATIO, SPR_MP_KP, SPR_MP_KD, SPR_MP_B, SPR_MP_TARGET, SPR_MP_HOLD,
        SPR_MP_TMAX, SPR_MP_TLIM, SPR_MP_COUNT };
+// No default names a particular motor: the gearbox, the rotor and the gains are required
+// (NAN), the gearbox inertia defaults to 0 (fold it into J_rotor if the data sheet lumps them)
+// and no torque limit is flagged unless tau_limit is given.
 #define SPR_MOTOR_PARAM_ROWS(TARGET_DOC)                                                                          \
-  {"N", "", SPR_GP32C_RATIO, 0, INFINITY, "gearbox ratio (motor turns per output turn), > 0"},                   \
-  {"J_rotor", "kg*m^2", SPR_RE30_J_ROTOR, 0, INFINITY, "rotor inertia (default Maxon RE 30)"},                    \
-  {"J_gear", "kg*m^2", SPR_GP32C_J_GEAR, 0, INFINITY, "gearbox inertia referred to the motor shaft (default GP 32 C)"}, \
+  {"N", "", NAN, 0, INFINITY, "gearbox ratio (motor turns per output turn), > 0"},                               \
+  {"J_rotor", "kg*m^2", NAN, 0, INFINITY, "rotor inertia"},                                                       \
+  {"J_gear", "kg*m^2", 0, 0, INFINITY, "gearbox inertia referred to the motor shaft"},                            \
   {"ratio", "", 1, 0, INFINITY, "transmission between gearbox output and joint, > 0; z = N ratio"},              \
-  {"kp", "N*m/rad", 0.5, 0, INFINITY, "PD stiffness on the motor position at the motor shaft (joint side: z^2 kp)"}, \
-  {"kd", "N*m*s/rad", 2e-3, 0, INFINITY, "PD damping on the motor velocity at the motor shaft (joint side: z^2 kd)"}, \
+  {"kp", "N*m/rad", NAN, 0, INFINITY, "PD stiffness on the motor position at the motor shaft (joint side: z^2 kp)"}, \
+  {"kd", "N*m*s/rad", NAN, 0, INFINITY, "PD damping on the motor velocity at the motor shaft (joint side: z^2 kd)"}, \
   {"b", "N*m*s/rad", 0, 0, INFINITY, "viscous motor friction at the motor shaft (joint side: z^2 b)"},            \
   {"target", "rad", 0, -INFINITY, INFINITY, TARGET_DOC},                                                         \
   {"hold", "N*m", 0, -INFINITY, INFINITY, "joint torque delivered at rest at q = target (e.g. gravity compensation)"}, \
   {"tau_max", "N*m", INFINITY, 0, INFINITY, "saturation of the motor torque at the gearbox output (default: none)"}, \
-  {"tau_limit", "N*m", SPR_GP32C_PEAK, 0, INFINITY, "gearbox torque above which over_limit is flagged"}
+  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "gearbox torque above which over_limit is flagged (default: never)"}
 
 typedef struct sprMotor {
   double N;        // gear ratio

@@ -27,7 +27,7 @@ enum { P_K1, P_MU, P_L, P_D, P_DMAX, P_REST, P_TOL, P_N };
 
 static const sprParam params[P_N] = {
     {"k1", "N/m", NAN, 0, INFINITY, "stiffness K1 of spring 1 (the soft spring)"},
-    {"mu", "", 5, 0, INFINITY, "stiffness ratio K2 / K1 (seed 000 Figs. 2-3: 5)"},
+    {"mu", "", NAN, 0, INFINITY, "stiffness ratio K2 / K1 (e.g. 5 in seed 000 Figs. 2-3)"},
     {"l", "m", NAN, 0, INFINITY, "offset l between spring 1 and spring 2"},
     {"d", "m", NAN, 0, INFINITY, "initial distance d of the springs from the axis (state s[0])"},
     {"d_max", "m", NAN, 0, INFINITY, "largest distance the adjuster reaches"},

@@ -1,7 +1,7 @@
-/* sprung — actuators/tendon.c: BioBiped1 muscle-tendon units. A cable in series with a linear
- * extension spring spans one joint ("tendon") or two ("tendon2", biarticular); its far end is
- * fixed (passive) or wound by a geared motor through a pulley (active). Seed 003, shared/docs/
- * biobiped1.md section 2, actuators/README_tendons.md.
+/* sprung — actuators/tendon.c: muscle-tendon units (as in BioBiped-class robots). A cable in
+ * series with a linear extension spring spans one joint ("tendon") or two ("tendon2",
+ * biarticular); its far end is fixed (passive) or wound by a geared motor through a pulley
+ * (active). Model and parameters: actuators/README_tendons.md.
  *
  *   path length change   dl(q) = sum_j dl_j(q_j)           (per joint: pulley or lever)
  *   spring elongation    s = dl(q) + pretension/k + u        (u: cable wound in by the motor, m)
@@ -31,31 +31,26 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-// Calibrated attachment-point table (hole -> distance from the joint axis). Not published:
-// fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (README_tendons.md).
-static const double kAttach[SPR_TENDON_NATTACH] = {0.0399, 0.0466, 0.0533, 0.0596, 0.0666};
-
 enum {
   P_K, P_C, P_PRE, P_ACTIVE,
-  P_SIGN, P_Q0, P_GEOM, P_ATTACH, P_R, P_L, P_PHI0, P_TARGET,
+  P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET,
   P_HOLD, P_RM, P_NG, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TMAX, P_TLIM,
   P_N1,
   // tendon2 only: the second joint
-  P2_SIGN = P_N1, P2_Q0, P2_GEOM, P2_ATTACH, P2_R, P2_L, P2_PHI0, P2_TARGET,
+  P2_SIGN = P_N1, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET,
   P_N2
 };
 
-// per-joint parameter indices: sign, q0, geom, attach, r, L, phi0, target
-enum { G_SIGN, G_Q0, G_GEOM, G_ATTACH, G_R, G_L, G_PHI0, G_TARGET, G_N };
-static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_ATTACH, P_R, P_L, P_PHI0, P_TARGET},
-                                 {P2_SIGN, P2_Q0, P2_GEOM, P2_ATTACH, P2_R, P2_L, P2_PHI0, P2_TARGET}};
+// per-joint parameter indices: sign, q0, geom, r, L, phi0, target
+enum { G_SIGN, G_Q0, G_GEOM, G_R, G_L, G_PHI0, G_TARGET, G_N };
+static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET},
+                                 {P2_SIGN, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET}};
 
 #define JOINT_PARAMS(S, J)                                                                                         \
   {"sign" S, "", NAN, -1, 1, "+1: increasing " J " angle stretches the tendon; -1: decreasing stretches it"},      \
   {"q0" S, "rad", NAN, -INFINITY, INFINITY, J " angle at which the tendon is just taut (no pretension, no take-up)"}, \
   {"geom" S, "", 0, 0, 1, "0: constant moment arm r (pulley); 1: lever, hole at r, cable anchor at L"},            \
-  {"attach" S, "", 0, 0, SPR_TENDON_NATTACH, "attachment point 1..5: r from the calibrated table; 0: use r"},      \
-  {"r" S, "m", 0, 0, INFINITY, "moment arm / pulley radius / hole distance from the axis (when attach = 0)"},       \
+  {"r" S, "m", NAN, 0, INFINITY, "moment arm / pulley radius / hole distance from the axis, > 0"},                 \
   {"L" S, "m", 0, 0, INFINITY, "lever: distance from the axis of the cable's other end (anchor or routing pulley)"}, \
   {"phi0" S, "rad", M_PI / 2, 0, M_PI, "lever: angle between axis->hole and axis->anchor at q = q0, in (0, pi)"},  \
   {"target" S, "rad", 0, -INFINITY, INFINITY, "active: " J " angle the motor holds"}
@@ -67,16 +62,16 @@ static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_ATTACH, P_R, P_L, P_PH
   {"active", "", 0, 0, 1, "1: a geared motor winds the cable (PD in motor space); 0: cable end fixed"},           \
   JOINT_PARAMS("", "joint"),                                                                                      \
   {"hold", "N*m", 0, -INFINITY, INFINITY, "active: torque the tendon delivers at rest at q = target (tendon2: first joint)"},       \
-  {"r_motor", "m", 0.02, 0, INFINITY, "active: radius of the motor pulley winding the cable"},                     \
-  {"N", "", SPR_GP32C_RATIO, 0, INFINITY, "active: gear ratio"},                                                   \
-  {"J_rotor", "kg*m^2", SPR_RE30_J_ROTOR, 0, INFINITY, "active: rotor inertia"},                                   \
-  {"J_gear", "kg*m^2", SPR_GP32C_J_GEAR, 0, INFINITY, "active: gearbox inertia at the motor shaft"},               \
+  {"r_motor", "m", 0, 0, INFINITY, "active: radius of the motor pulley winding the cable, > 0"},               \
+  {"N", "", 0, 0, INFINITY, "active: gear ratio, > 0"},                                                         \
+  {"J_rotor", "kg*m^2", 0, 0, INFINITY, "active: rotor inertia (J_rotor + J_gear > 0)"},                       \
+  {"J_gear", "kg*m^2", 0, 0, INFINITY, "active: gearbox inertia at the motor shaft"},                           \
   {"ratio", "", 1, 0, INFINITY, "active: reduction between gearbox output and motor pulley"},                     \
-  {"kp", "N*m/rad", 0.5, 0, INFINITY, "active: PD stiffness at the motor shaft"},                                  \
-  {"kd", "N*m*s/rad", 0.0025, 0, INFINITY, "active: PD damping at the motor shaft"},                               \
+  {"kp", "N*m/rad", 0, 0, INFINITY, "active: PD stiffness at the motor shaft, > 0"},                            \
+  {"kd", "N*m*s/rad", 0, 0, INFINITY, "active: PD damping at the motor shaft"},                                  \
   {"b", "N*m*s/rad", 0, 0, INFINITY, "active: viscous friction at the motor shaft"},                               \
   {"tau_max", "N*m", INFINITY, 0, INFINITY, "active: saturation of the motor torque at the gearbox output"},        \
-  {"tau_limit", "N*m", SPR_GP32C_PEAK, 0, INFINITY, "active: gearbox torque limit for the 'load' channel"}
+  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "active: gearbox torque limit for the 'load' channel (default: none)"}
 
 static const sprParam params1[P_N1] = {COMMON_PARAMS};
 static const sprParam params2[P_N2] = {COMMON_PARAMS, JOINT_PARAMS("_2", "second joint")};
@@ -99,10 +94,6 @@ typedef struct {
   double z_e; // ratio / r_motor, 1/m
 } Tendon;
 
-double spr_tendon_attach_radius(int point) {
-  return point >= 1 && point <= SPR_TENDON_NATTACH ? kAttach[point - 1] : NAN;
-}
-
 static double lever_len(double r, double L, double phi) { return sqrt(r * r + L * L - 2 * r * L * cos(phi)); }
 
 static void load(const double* p, int nj, Tendon* t) {
@@ -116,18 +107,17 @@ static void load(const double* p, int nj, Tendon* t) {
   for (int j = 0; j < nj; j++) {
     const int* gi = kGeo[j];
     Geo* g = &t->geo[j];
-    int hole = (int)p[gi[G_ATTACH]];
     g->lever = p[gi[G_GEOM]] > 0.5;
     g->sign = p[gi[G_SIGN]];
     g->q0 = p[gi[G_Q0]];
-    g->r = hole >= 1 && hole <= SPR_TENDON_NATTACH ? kAttach[hole - 1] : p[gi[G_R]];
+    g->r = p[gi[G_R]];
     g->L = p[gi[G_L]];
     g->phi0 = p[gi[G_PHI0]];
     g->l0 = g->lever ? lever_len(g->r, g->L, g->phi0) : 0;
     t->target[j] = p[gi[G_TARGET]];
   }
   t->mot.N = p[P_NG];
-  t->z_e = p[P_RATIO] / p[P_RM];
+  t->z_e = p[P_RM] > 0 ? p[P_RATIO] / p[P_RM] : 0; // used only when active (validate: r_motor > 0)
   t->mot.z_e = t->z_e;
   t->mot.J_rotor = p[P_JR];
   t->mot.J_gear = p[P_JG];
@@ -206,8 +196,6 @@ static void tendon_eval(const Tendon* t, const double* q, const double* qd, doub
 
 // ---------------------------------------------------------------- validation
 
-static int is_int(double v) { return v == floor(v); }
-
 static int validate(const double* p, int nj, const sprJointInfo* joints, char* err, size_t n) {
   const sprParam* tab = nj == 2 ? params2 : params1;
   int np = nj == 2 ? P_N2 : P_N1;
@@ -226,13 +214,8 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
       return act_fail(err, n, "parameter '%s' must be +1 or -1 (got %g)", tab[gi[G_SIGN]].name, p[gi[G_SIGN]]);
     if (p[gi[G_GEOM]] != 0 && p[gi[G_GEOM]] != 1)
       return act_fail(err, n, "parameter '%s' must be 0 (pulley) or 1 (lever)", tab[gi[G_GEOM]].name);
-    double a = p[gi[G_ATTACH]];
-    if (!is_int(a) || a < 0 || a > SPR_TENDON_NATTACH)
-      return act_fail(err, n, "parameter '%s' = %g is not an attachment point 1..%d (or 0 to use '%s')",
-                  tab[gi[G_ATTACH]].name, a, SPR_TENDON_NATTACH, tab[gi[G_R]].name);
-    double r = a >= 1 ? kAttach[(int)a - 1] : p[gi[G_R]];
-    if (!(r > 0))
-      return act_fail(err, n, "parameter '%s' must be > 0 when '%s' = 0", tab[gi[G_R]].name, tab[gi[G_ATTACH]].name);
+    double r = p[gi[G_R]];
+    if (!(r > 0)) return act_fail(err, n, "parameter '%s' must be > 0 (got %g m)", tab[gi[G_R]].name, r);
     if (p[gi[G_GEOM]] == 1) {
       double L = p[gi[G_L]], phi0 = p[gi[G_PHI0]];
       if (!(L > 0) || !(fabs(L - r) > 1e-6 * (L + r)))
@@ -248,6 +231,7 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   if (!(p[P_RM] > 0)) return act_fail(err, n, "parameter 'r_motor' must be > 0");
   if (!(p[P_NG] > 0)) return act_fail(err, n, "parameter 'N' must be > 0");
   if (!(p[P_RATIO] > 0)) return act_fail(err, n, "parameter 'ratio' must be > 0");
+  if (!(p[P_KP] > 0)) return act_fail(err, n, "parameter 'kp' must be > 0 (the motor's position loop holds the cable)");
   if (!(p[P_JR] + p[P_JG] > 0)) return act_fail(err, n, "parameters 'J_rotor' + 'J_gear' must be > 0 (the motor's inertia)");
   if (!(p[P_TMAX] > 0)) return act_fail(err, n, "parameter 'tau_max' must be > 0");
   if (!(p[P_TLIM] > 0)) return act_fail(err, n, "parameter 'tau_limit' must be > 0");
@@ -342,7 +326,7 @@ static void compute(const sprActuatorIO* io) {
 const sprActuatorPlugin spr_actuator_tendon = {
     .abi = SPR_PLUGIN_ABI,
     .name = "tendon",
-    .summary = "muscle-tendon unit on one joint: cable + spring, pulley or lever, passive or motor-wound (BioBiped1)",
+    .summary = "muscle-tendon unit on one joint: cable + spring, pulley or lever, passive or motor-wound",
     .njoint = 1,
     .ncoord = 1,
     .nparam = P_N1,

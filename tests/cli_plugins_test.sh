@@ -20,7 +20,7 @@ json_ok() {
 for p in spring stiff bsea impedance; do
   expect 0 "^$p " -- plugins
 done
-expect 0 "k  *N\*m/rad  *87" -- plugins bsea
+expect 0 "k  *N\*m/rad  *(required)" -- plugins bsea
 expect 0 "J_rotor" -- plugins bsea
 expect 0 "(required)" -- plugins impedance
 expect 1 "no plugin named 'nosuch'" -- plugins nosuch
@@ -35,7 +35,7 @@ assert p["name"] == "bsea" and p["internal_coordinates"] == 1, p
 for n in ("N", "J_rotor", "J_gear", "ratio", "kp", "kd", "b", "target", "hold", "tau_max", "tau_limit", "k", "c"):
     assert n in names, n
 k = p["parameters"][names.index("k")]
-assert k["default"] == 87 and k["unit"] == "N*m/rad", k
+assert k["required"] and k["unit"] == "N*m/rad", k
 ' && echo "ok: bsea JSON parameter table" || { echo "FAIL: bsea JSON parameter table"; fails=$((fails+1)); }
 "$bin" plugins --json | python3 -c '
 import json, sys
@@ -45,13 +45,16 @@ assert {"spring", "stiff", "bsea", "impedance"} <= set(names), names
 
 # actuators on the command line
 expect 0 "1 actuators" -- sim "$model" --duration 0.05
-expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:bsea:k=87
-expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:stiff:kp=0.3,target=10deg
+# the motorised plugins name no motor: gearbox, rotor and gains are required
+motor="N=66,J_rotor=3.35e-6,kd=2e-3"
+expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:bsea:k=87,kp=0.5,$motor
+expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:stiff:kp=0.3,target=10deg,$motor
+expect 1 "required parameter 'N'" -- sim "$model" --actuator hip:bsea:k=87
 expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:impedance:kp=20,theta_d=5deg
 expect 2 "'kk'" -- sim "$model" --actuator hip:bsea:kk=1
 expect 2 "outside" -- sim "$model" --actuator hip:bsea:k=-5
 expect 2 "unknown plugin 'nosuch'" -- sim "$model" --actuator hip:nosuch
-expect 1 "N must be > 0" -- sim "$model" --actuator hip:stiff:N=0
+expect 1 "N must be > 0" -- sim "$model" --actuator hip:stiff:kp=0.3,$motor,N=0
 expect 1 "required parameter 'kp'" -- sim "$model" --actuator hip:impedance
 
 finish "plugin cli"

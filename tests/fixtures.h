@@ -65,6 +65,19 @@ static inline int fx_joint(sprSpec* s, const char* name, sprJointType type, int 
   return spr_spec_add_joint(s, &j);
 }
 
+// The geared motor of the actuator tests (a 60 W DC motor, rotor 3.35e-6 kg m^2, behind a 66:1
+// gearbox of 0.7e-7 kg m^2, flagged above 12 N m; PD kp 0.5 N m/rad, kd as given, at the motor
+// shaft). The motorised plugins name no motor, so every test that uses one sets it; the tests'
+// expected numbers were derived with these values. Tendons also get a 20 mm motor pulley.
+static inline void fx_geared_motor(sprSpec* s, int a, double kd) {
+  const sprActuatorPlugin* p = spr_spec_actuator_plugin(s, a);
+  const int tendon = p && strncmp(p->name, "tendon", 6) == 0;
+  const struct { const char* k; double v; } kv[] = {
+      {"N", 66}, {"J_rotor", 3.35e-6}, {"J_gear", 0.7e-7}, {"kp", 0.5}, {"kd", kd}, {"tau_limit", 12}, {"r_motor", 0.02}};
+  for (int i = 0; i < (int)(sizeof kv / sizeof kv[0]) - !tendon; i++)
+    if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) fail_msg("%s", spr_spec_error(s));
+}
+
 static inline sprModel* fx_compile(sprSpec* s) {
   char err[512];
   sprModel* m = spr_compile(s, err, sizeof err);

@@ -17,6 +17,9 @@ static int act_add(sprSpec* s, const char* plugin, const char* joint) {
   assert_int_not_equal(j, SPR_NONE);
   int a = spr_spec_add_actuator(s, plugin, NULL, &j, 1);
   if (a == SPR_NONE) fail_msg("add_actuator %s: %s", plugin, spr_spec_error(s));
+  // the motorised plugins name no motor: the tests' geared motor, and an 87 N m/rad b-SEA spring
+  if (!strcmp(plugin, "stiff") || !strcmp(plugin, "bsea")) fx_geared_motor(s, a, 2e-3);
+  if (!strcmp(plugin, "bsea") && spr_spec_set_actuator_param(s, a, "k", 87) != SPR_OK) fail_msg("%s", spr_spec_error(s));
   return a;
 }
 

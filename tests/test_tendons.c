@@ -5,6 +5,8 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "sprung/models/biobiped1_tendons.h"
+#include "sprung/models/olasat_controller.h"
 #include "sprung/asat.h"
 #include "sprung/tendon.h"
 #include "sprung/units.h"
@@ -48,9 +50,16 @@ static sprSpec* spec2(void) {
   return s;
 }
 
+// a tendon or tendon2 with the tests' geared motor (fixtures.h; kd 2.5e-3 N m s/rad)
+static int add_tendon(sprSpec* s, const char* plugin, const char* name, const int* joints, int nj) {
+  int a = spr_spec_add_actuator(s, plugin, name, joints, nj);
+  if (a != SPR_NONE) fx_geared_motor(s, a, 0.0025);
+  return a;
+}
+
 static int add1(sprSpec* s, const char* plugin, const KV* kv, int n) {
   int j = 0;
-  int a = spr_spec_add_actuator(s, plugin, "act", &j, 1);
+  int a = strncmp(plugin, "tendon", 6) == 0 ? add_tendon(s, plugin, "act", &j, 1) : spr_spec_add_actuator(s, plugin, "act", &j, 1);
   if (a == SPR_NONE) fail_msg("%s", spr_spec_error(s));
   set_params(s, a, kv, n);
   return a;
@@ -478,7 +487,7 @@ static void test_tendon_slack(void** state) {
   // biarticular: slack at one joint's angle even though the other joint stretches it a little
   sprSpec* s = spec2();
   int js[2] = {0, 1};
-  int a = spr_spec_add_actuator(s, "tendon2", "gas", js, 2);
+  int a = add_tendon(s, "tendon2", "gas", js, 2);
   const KV k2[] = {{"k", 4000}, {"sign", 1}, {"q0", 0}, {"r", 0.03}, {"sign_2", -1}, {"q0_2", 0}, {"r_2", 0.05}};
   set_params(s, a, k2, NKV(k2));
   m = fx_compile(s);
@@ -528,7 +537,7 @@ static void check_fd(const sprModel* m, sprData* d, const double* q, const doubl
 static void test_tendon_energy_and_stiffness(void** state) {
   (void)state;
   // pulley, with pretension
-  const KV kp[] = {{"k", 7900}, {"sign", -1}, {"q0", -0.5}, {"attach", 5}, {"pretension", 15}};
+  const KV kp[] = {{"k", 7900}, {"sign", -1}, {"q0", -0.5}, {"r", 0.0666}, {"pretension", 15}};
   sprModel* m = build1("tendon", 0, kp, NKV(kp));
   sprData* d = fx_data(m);
   double q = -0.9, z = 0;
@@ -543,7 +552,7 @@ static void test_tendon_energy_and_stiffness(void** state) {
   spr_data_free(d);
   spr_model_free(m);
   // lever, active with a fixed take-up, damped and moving (the channel includes the c d2l/dq2 qd term)
-  const KV ka[] = {{"k", 6000}, {"c", 40}, {"sign", 1}, {"q0", 0.1}, {"geom", 1}, {"attach", 2},
+  const KV ka[] = {{"k", 6000}, {"c", 40}, {"sign", 1}, {"q0", 0.1}, {"geom", 1}, {"r", 0.0466},
                    {"L", 0.2}, {"phi0", 2.0}, {"active", 1}};
   m = build1("tendon", 0, ka, NKV(ka));
   d = fx_data(m);
@@ -556,9 +565,9 @@ static void test_tendon_energy_and_stiffness(void** state) {
   // biarticular: lever at the first joint, pulley at the second
   sprSpec* s = spec2();
   int js[2] = {0, 1};
-  int a = spr_spec_add_actuator(s, "tendon2", "gas", js, 2);
+  int a = add_tendon(s, "tendon2", "gas", js, 2);
   const KV k2[] = {{"k", 4000},  {"sign", 1}, {"q0", 0},     {"geom", 1},       {"r", 0.03},  {"L", 0.3},
-                   {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"attach_2", 4}, {"active", 1}};
+                   {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"r_2", 0.0596}, {"active", 1}};
   set_params(s, a, k2, NKV(k2));
   m = fx_compile(s);
   spr_spec_free(s);
@@ -576,9 +585,9 @@ static void test_tendon_stiffness_api(void** state) {
   char err[256];
   sprSpec* s = spec2();
   int js[2] = {0, 1};
-  int a = spr_spec_add_actuator(s, "tendon2", "gas", js, 2);
+  int a = add_tendon(s, "tendon2", "gas", js, 2);
   const KV k2[] = {{"k", 4000},  {"sign", 1}, {"q0", 0},     {"geom", 1},       {"r", 0.03},  {"L", 0.3},
-                   {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"attach_2", 4}, {"active", 1}};
+                   {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"r_2", 0.0596}, {"active", 1}};
   set_params(s, a, k2, NKV(k2));
   sprModel* m = fx_compile(s);
   sprData* d = fx_data(m);
@@ -617,7 +626,7 @@ static void test_tendon_hold(void** state) {
   char err[256];
   sprSpec* s = spec1(0, 1.0, 0.3);
   spr_spec_joint(s, 0)->q0 = -0.4;
-  const KV kv[] = {{"k", 7900}, {"sign", -1}, {"q0", -1.4}, {"attach", 5}, {"active", 1}, {"target", -0.4},
+  const KV kv[] = {{"k", 7900}, {"sign", -1}, {"q0", -1.4}, {"r", 0.0666}, {"active", 1}, {"target", -0.4},
                    {"hold", 2.5}, {"r_motor", 0.015}, {"ratio", 1.5}, {"pretension", 5}};
   int a = add1(s, "tendon", kv, NKV(kv));
   sprModel* m = fx_compile(s);
@@ -626,7 +635,7 @@ static void test_tendon_hold(void** state) {
   const sprActuatorTelemetry* t = &d->act[0];
   assert_near(t->tau[0], 2.5, 1e-9);
   assert_near(d->xdd[0], 0, 1e-6);
-  double F = 2.5 / spr_tendon_attach_radius(5);
+  double F = 2.5 / spr_biobiped1_attach_radius(5);
   assert_near(t->extra[0], F, 1e-9);
   assert_near(t->tau_gearbox, F * 0.015 / 1.5, 1e-9);
   assert_near(t->tau_motor, t->tau_gearbox, 1e-9);
@@ -672,8 +681,8 @@ static void test_biobiped_stiffness(void** state) {
       int act[4];
       for (int i = 0; i < 4; i++) {
         int j = i < 2 ? jk : ja;
-        act[i] = spr_spec_add_actuator(s, "tendon", names[i], &j, 1);
-        if (spr_tendon_preset(s, act[i], names[i], set, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+        act[i] = add_tendon(s, "tendon", names[i], &j, 1);
+        if (spr_biobiped1_tendon_preset(s, act[i], names[i], set, err, sizeof err) != SPR_OK) fail_msg("%s", err);
       }
       // the passive partners at the drop configuration: PL stretched (q > q0 for a flexor), TA slack
       sprTendonState pl, ta, vas, sol;
@@ -738,8 +747,8 @@ static sprSpec* leg_spec(double gz) {
   char err[256];
   for (int i = 0; i < 4; i++) {
     int j = i < 2 ? jk : ja;
-    int a = spr_spec_add_actuator(s, "tendon", names[i], &j, 1);
-    if (spr_tendon_preset(s, a, names[i], 1, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+    int a = add_tendon(s, "tendon", names[i], &j, 1);
+    if (spr_biobiped1_tendon_preset(s, a, names[i], 1, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   }
   return s;
 }
@@ -806,13 +815,13 @@ static void test_bad_input(void** state) {
   char err[256];
   // range and finiteness at set time, naming the parameter
   sprSpec* s = spec1(0, 1, 0.3);
-  int j = 0, a = spr_spec_add_actuator(s, "tendon", "t", &j, 1);
+  int j = 0, a = add_tendon(s, "tendon", "t", &j, 1);
   assert_int_equal(spr_spec_set_actuator_param(s, a, "k", -7900), SPR_ERR_INVALID);
   assert_contains(spr_spec_error(s), "'k'");
   assert_int_equal(spr_spec_set_actuator_param(s, a, "q0", NAN), SPR_ERR_INVALID);
   assert_contains(spr_spec_error(s), "'q0'");
-  assert_int_equal(spr_spec_set_actuator_param(s, a, "attach", 6), SPR_ERR_INVALID);
-  assert_contains(spr_spec_error(s), "'attach'");
+  assert_int_equal(spr_spec_set_actuator_param(s, a, "r", -0.01), SPR_ERR_INVALID);
+  assert_contains(spr_spec_error(s), "'r'");
   assert_int_equal(spr_spec_set_actuator_param(s, a, "c", -1), SPR_ERR_INVALID);
   assert_contains(spr_spec_error(s), "'c'");
   expect_compile_error(s, "'k'"); // still required
@@ -825,7 +834,7 @@ static void test_bad_input(void** state) {
     KV kv;
     const char* needle;
   } bad[] = {
-      {{"attach", 2.5}, "'attach'"},  {{"sign", 0}, "'sign'"},  {{"k", 0}, "'k'"},
+      {{"geom", 0.5}, "'geom'"},  {{"sign", 0}, "'sign'"},  {{"k", 0}, "'k'"},
       {{"active", 0.5}, "'active'"},  {{"hold", 1.0}, "'hold'"}, // passive tendon with a hold torque
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -846,10 +855,12 @@ static void test_bad_input(void** state) {
   expect_compile_error(s, "tau_max");
   set_params(s, a, (KV[]){{"tau_max", 1e9}, {"r_motor", 0}}, 2);
   expect_compile_error(s, "'r_motor'");
+  set_params(s, a, (KV[]){{"r_motor", 0.02}, {"kp", 0}}, 2); // an active tendon needs its position loop
+  expect_compile_error(s, "'kp'");
   spr_spec_free(s);
   // a tendon on a slider
   s = spec1(1, 1, 0.3);
-  a = spr_spec_add_actuator(s, "tendon", "t", &j, 1);
+  a = add_tendon(s, "tendon", "t", &j, 1);
   set_params(s, a, (KV[]){{"k", 7900}, {"q0", 0}, {"sign", 1}, {"r", 0.05}}, 4);
   expect_compile_error(s, "prismatic");
   spr_spec_free(s);
@@ -867,13 +878,13 @@ static void test_bad_input(void** state) {
   assert_int_equal(p->validate(v, 1, NULL, err, sizeof err), 1);
   assert_contains(err, "'k'");
   v[spr_plugin_param_index(p, "k")] = 7900;
-  v[spr_plugin_param_index(p, "attach")] = SPR_TENDON_NATTACH + 1;
+  v[spr_plugin_param_index(p, "r")] = 0;
   assert_int_equal(p->validate(v, 1, NULL, err, sizeof err), 1);
-  assert_contains(err, "'attach'");
+  assert_contains(err, "'r'");
   // the ASATs
   s = spec1(0, 1, 0.3);
   a = spr_spec_add_actuator(s, "rasat", "r", &j, 1);
-  set_params(s, a, (KV[]){{"k1", 1000}, {"l", 0.005}, {"d", 0.06}, {"d_max", 0.05}}, 4);
+  set_params(s, a, (KV[]){{"k1", 1000}, {"mu", 5}, {"l", 0.005}, {"d", 0.06}, {"d_max", 0.05}}, 5);
   expect_compile_error(s, "'d'");
   spr_spec_remove_actuator(s, a);
   a = spr_spec_add_actuator(s, "lasat", "l", &j, 1);
@@ -888,12 +899,12 @@ static void test_bad_input(void** state) {
   spr_spec_free(s);
   // presets
   s = spec1(0, 1, 0.3);
-  a = spr_spec_add_actuator(s, "tendon", "t", &j, 1);
-  assert_int_equal(spr_tendon_preset(s, a, "GAS", 1, err, sizeof err), SPR_ERR_INVALID);
+  a = add_tendon(s, "tendon", "t", &j, 1);
+  assert_int_equal(spr_biobiped1_tendon_preset(s, a, "GAS", 1, err, sizeof err), SPR_ERR_INVALID);
   assert_contains(err, "GAS");
-  assert_int_equal(spr_tendon_preset(s, a, "VAS", 3, err, sizeof err), SPR_ERR_INVALID);
+  assert_int_equal(spr_biobiped1_tendon_preset(s, a, "VAS", 3, err, sizeof err), SPR_ERR_INVALID);
   assert_contains(err, "set 3");
-  assert_true(isnan(spr_tendon_attach_radius(0)) && isnan(spr_tendon_attach_radius(SPR_TENDON_NATTACH + 1)));
+  assert_true(isnan(spr_biobiped1_attach_radius(0)) && isnan(spr_biobiped1_attach_radius(SPR_BIOBIPED1_NATTACH + 1)));
   spr_spec_free(s);
 }
 

@@ -1,7 +1,7 @@
-/* sprung — tendon.h: muscle-tendon units (plugins "tendon" and "tendon2", BioBiped1 style):
- * static evaluation, the linearised joint stiffness with the motors fixed (seed 003 eq. 4-5),
- * the calibrated attachment-point table, and the BioBiped1 presets (seed 003 Set 1 and Set 2).
- * Model, parameters and calibration: actuators/README_tendons.md.
+/* sprung — tendon.h: muscle-tendon units (plugins "tendon" and "tendon2"): static evaluation
+ * and the linearised joint stiffness with the motors fixed. Model and parameters:
+ * actuators/README_tendons.md. (A robot's muscle table belongs to its model, e.g.
+ * include/sprung/models/biobiped1_tendons.h.)
  *
  * Conventions: q in rad; the tendon's spring elongation s = dl(q) + pretension/k + takeup (m),
  * where dl is the change of the cable path length from its value at q0 and takeup is the cable
@@ -13,13 +13,6 @@
 
 #include "plugin.h"
 #include "spec.h"
-
-/// Holes in the calibrated attachment-point table (param attach = 1 .. SPR_TENDON_NATTACH).
-#define SPR_TENDON_NATTACH 5
-
-/// Distance of attachment point (hole) 1 .. SPR_TENDON_NATTACH from the joint axis, m; NAN
-/// if out of range. Calibrated, not published (README_tendons.md).
-SPR_API double spr_tendon_attach_radius(int point);
 
 /// A tendon evaluated in static conditions (joint and motor velocities zero).
 typedef struct sprTendonState {
@@ -53,19 +46,11 @@ SPR_API sprStatus spr_tendon_spec_eval(const sprSpec* s, int actuator, const dou
                                        sprTendonState* out, char* err, size_t errsz);
 
 /// Linearised joint stiffness of one tendon actuator of a spec at joint angles q with the motor
-/// fixed (seed 003 eq. 5: K = -J_tau = -d tau/dq at theta = theta_bar), analytically:
+/// fixed (K = -J_tau = -d tau/dq at theta = theta_bar), analytically:
 ///   K_ij = k (dl/dq_i)(dl/dq_j) + F d2l/dq_i^2 delta_ij  while taut, 0 while slack.
 /// K is njoint x njoint, row-major. takeup as in spr_tendon_eval (NULL: motor at its setpoint
 /// equilibrium). The stiffness of an antagonistic pair is the sum over its tendons.
 SPR_API sprStatus spr_tendon_stiffness(const sprSpec* s, int actuator, const double* q, const double* takeup,
                                        double* K, char* err, size_t errsz);
-
-/// Set the parameters of a "tendon" actuator to a BioBiped1 muscle of seed 003: muscle "VAS"
-/// (active knee extensor), "PL" (passive knee flexor), "SOL" (active ankle extensor) or "TA"
-/// (passive ankle flexor); set 1 or 2. Sets k, active, sign, q0, geom (pulley), attach and r,
-/// pretension 0 and (passive) hold 0; motor parameters, damping, target and hold of the active
-/// muscles are left to the caller (gravity compensation is the robot's business). Sign
-/// convention: knee flexion and ankle dorsiflexion negative (shared/docs/biobiped1.md section 6).
-SPR_API sprStatus spr_tendon_preset(sprSpec* s, int actuator, const char* muscle, int set, char* err, size_t errsz);
 
 #endif

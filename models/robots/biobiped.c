@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sprung/models/biobiped1_tendons.h"
 #include "sprung/models/robots.h"
 #include "sprung/sprung.h"
 #include "sprung/tendon.h"
@@ -181,13 +182,13 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
     snprintf(err, errsz, "%s", spr_spec_error(s));
     return -1;
   }
-  if (spr_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
-      spr_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
+  if (spr_biobiped1_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
+      spr_biobiped1_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
     return -1;
   sprTendonState ps;
   if (spr_tendon_spec_eval(s, ap, &target, NULL, &ps, err, errsz) != SPR_OK) return -1;
   // joint-space gains to motor space through the cable: z = N ratio arm / r_motor
-  double arm = spr_tendon_attach_radius((int)spr_spec_actuator_param(s, aa, "attach"));
+  double arm = spr_spec_actuator_param(s, aa, "r");
   double z = p->gear_ratio * arm / spr_spec_actuator_param(s, aa, "r_motor");
   double hold = need - ps.tau[0];
   struct { const char* k; double v; } kv[] = {

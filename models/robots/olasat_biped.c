@@ -15,6 +15,7 @@
 #include "sprung/asat.h"
 #include "sprung/events.h"
 #include "sprung/sprung.h"
+#include "sprung/models/olasat_controller.h"
 #include "sprung/models/walkers.h"
 
 #define DEG (M_PI / 180.0)

@@ -48,18 +48,18 @@ static int validate(const double* p, int njoint, const sprJointInfo* joints, cha
 
 // The motor starts at rest where its own forces balance for the initial joint angle q0:
 // z^2 kp (psi_set - psi0) = k (psi0 - q0). At q0 = target this is psi0 = target + hold/k.
-static void init(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void init(const sprActuatorInit* io) {
+  const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
-  const double kpj = spr_motor_kp_joint(&m), q0 = io->joint[0].q0;
-  io->x_init[0] = (kpj * setpoint(p, &m) + p[P_K] * q0) / (kpj + p[P_K]);
-  io->xd_init[0] = 0;
+  const double kpj = spr_motor_kp_joint(&m), q0 = io->ctx.joint[0].q0;
+  io->x[0] = (kpj * setpoint(p, &m) + p[P_K] * q0) / (kpj + p[P_K]);
+  io->xd[0] = 0;
 }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
-  const double q = io->q[0], qd = io->qd[0], psi = io->x[0], psid = io->xd[0];
+  const double q = io->ctx.q[0], qd = io->ctx.qd[0], psi = io->x[0], psid = io->xd[0];
   const double k = p[P_K], c = p[P_C], B = spr_motor_inertia(&m);
   const double e = psi - q, ed = psid - qd;
   const double ts = k * e + c * ed;
@@ -82,7 +82,7 @@ static void compute(const sprActuatorIO* io) {
 }
 
 const sprActuatorPlugin spr_actuator_bsea = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "bsea",
     .summary = "bidirectional series elastic actuator: geared motor (internal coordinate) + torsion spring k",
     .njoint = 1,

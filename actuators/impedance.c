@@ -1,7 +1,7 @@
 /* sprung — actuators/impedance.c: an ideal impedance-controlled motor (seed 002):
  *   tau = -Kp (q - q_d(t)) - Kd (qd - qd_d(t)),   Kp = mass kp, Kd = mass kd
  * The equilibrium q_d(t) comes from, in this order of precedence: the instance's C reference
- * function (io->ref), its table (pairs t0, q0, t1, q1, ... with strictly increasing times,
+ * function (io->ctx.ref), its table (pairs t0, q0, t1, q1, ... with strictly increasing times,
  * linear interpolation, qd_d = the segment's slope, held constant outside the table unless
  * periodic = 1), else theta_d + amp sin(2 pi freq t + phase). The controller stiffness stores
  * no energy (seed 002: "there is no actual energy storage element"), so all of tau qd is motor
@@ -87,30 +87,30 @@ static void from_table(const double* tab, int ntab, int periodic, double t, doub
   *v = va + *r * (t - ta);
 }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   double eq = 0, rate = 0;
-  if (io->ref) {
-    io->ref(io->t, io->ref_user, &eq, &rate);
-  } else if (io->ntable > 0) {
-    from_table(io->table, io->ntable, p[P_PERIODIC] != 0, io->t, &eq, &rate);
+  if (io->ctx.ref) {
+    io->ctx.ref(io->ctx.t, io->ctx.ref_user, &eq, &rate);
+  } else if (io->ctx.ntable > 0) {
+    from_table(io->ctx.table, io->ctx.ntable, p[P_PERIODIC] != 0, io->ctx.t, &eq, &rate);
   } else {
     const double w = 2 * M_PI * p[P_FREQ];
-    eq = p[P_THETA] + p[P_AMP] * sin(w * io->t + p[P_PHASE]);
-    rate = p[P_AMP] * w * cos(w * io->t + p[P_PHASE]);
+    eq = p[P_THETA] + p[P_AMP] * sin(w * io->ctx.t + p[P_PHASE]);
+    rate = p[P_AMP] * w * cos(w * io->ctx.t + p[P_PHASE]);
   }
   const double Kp = p[P_MASS] * p[P_KP], Kd = p[P_MASS] * p[P_KD];
-  const double tau = -Kp * (io->q[0] - eq) - Kd * (io->qd[0] - rate);
+  const double tau = -Kp * (io->ctx.q[0] - eq) - Kd * (io->ctx.qd[0] - rate);
   sprActuatorTelemetry* o = io->out;
   o->tau[0] = tau;
   o->tau_motor = tau; // an ideal direct-drive motor: no gearbox, tau_gearbox stays NAN
-  o->P_motor = tau * io->qd[0];
+  o->P_motor = tau * io->ctx.qd[0];
   o->extra[X_EQ] = eq;
   o->extra[X_EQ_RATE] = rate;
 }
 
 const sprActuatorPlugin spr_actuator_impedance = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "impedance",
     .summary = "ideal motor with impedance control about an equilibrium trajectory (constant, sine, table, callback)",
     .njoint = 1,

@@ -48,14 +48,14 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   return 0;
 }
 
-static void init(const sprActuatorIO* io) { io->s_init[0] = io->p[P_LAMBDA]; }
+static void init(const sprActuatorInit* io) { io->s[0] = io->ctx.p[P_LAMBDA]; }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   const double Ks2 = p[P_KS2], rho = p[P_RHO], Ls = p[P_LS];
   const double lam = fmin(fmax(io->s[0], 1e-9), 1 - 1e-9); // a hand-written state is kept inside (0, 1)
-  const double arm = io->joint[0].prismatic ? p[P_SIGN] : p[P_SIGN] * p[P_R];
-  const double d = arm * (io->q[0] - p[P_REST]);
+  const double arm = io->ctx.joint[0].prismatic ? p[P_SIGN] : p[P_SIGN] * p[P_R];
+  const double d = arm * (io->ctx.q[0] - p[P_REST]);
   const double Keq = rho * Ks2 / (1 + (rho - 1) * lam), Ka1 = rho * Ks2 / (1 - lam);
   const double ds = Ls * (1 + (rho - 1) * lam) / rho; // deflection at which spring 2 shuts
   double F = 0, E = 0, kd = 0;
@@ -81,7 +81,7 @@ static void compute(const sprActuatorIO* io) {
 }
 
 const sprActuatorPlugin spr_actuator_lasat = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "lasat",
     .summary = "linear adjustable-stiffness artificial tendon: series springs, adjustable active coils (seed 000)",
     .njoint = 1,

@@ -48,14 +48,14 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   return 0;
 }
 
-static void init(const sprActuatorIO* io) { io->s_init[0] = io->p[P_A]; }
+static void init(const sprActuatorInit* io) { io->s[0] = io->ctx.p[P_A]; }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   const double K1 = p[P_K], K2 = p[P_ETA] * p[P_K];
   const double a = fmin(fmax(io->s[0], 0.0), p[P_AMAX]); // a hand-written state outside the travel is clamped
-  const double arm = io->joint[0].prismatic ? p[P_SIGN] : p[P_SIGN] * p[P_R];
-  const double d = arm * (io->q[0] - p[P_NEUTRAL]);
+  const double arm = io->ctx.joint[0].prismatic ? p[P_SIGN] : p[P_SIGN] * p[P_R];
+  const double d = arm * (io->ctx.q[0] - p[P_NEUTRAL]);
   double F = 0, E = 0, kd = 0;
   int engaged = 0;
   if (d > 0) {
@@ -80,7 +80,7 @@ static void compute(const sprActuatorIO* io) {
 }
 
 const sprActuatorPlugin spr_actuator_olasat = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "olasat",
     .summary = "offset-location adjustable-stiffness artificial tendon: parallel springs, adjustable offset (seed 000)",
     .njoint = 1,

@@ -49,13 +49,13 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   return 0;
 }
 
-static void init(const sprActuatorIO* io) { io->s_init[0] = io->p[P_D]; }
+static void init(const sprActuatorInit* io) { io->s[0] = io->ctx.p[P_D]; }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   const double K1 = p[P_K1], mu = p[P_MU], l = p[P_L];
   const double d = fmin(fmax(io->s[0], 0.0), p[P_DMAX]); // a hand-written state outside the travel is clamped
-  double th = io->q[0] - p[P_REST], a = fabs(th), sg = th < 0 ? -1.0 : 1.0;
+  double th = io->ctx.q[0] - p[P_REST], a = fabs(th), sg = th < 0 ? -1.0 : 1.0;
   double T, E, kth;
   int engaged = 0;
   if (a >= 0.5 * M_PI) {
@@ -85,7 +85,7 @@ static void compute(const sprActuatorIO* io) {
 }
 
 const sprActuatorPlugin spr_actuator_rasat = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "rasat",
     .summary = "rotary adjustable-stiffness artificial tendon: offset spring pairs at adjustable distance d (seed 000)",
     .njoint = 1,

@@ -13,18 +13,18 @@ static const sprParam params[P_N] = {
     {"rest", "rad | m", 0, -INFINITY, INFINITY, "joint position at which the spring is relaxed"},
 };
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
-  double e = io->q[0] - p[P_REST];
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
+  double e = io->ctx.q[0] - p[P_REST];
   double fs = -p[P_K] * e;
-  io->out->tau[0] = fs - p[P_C] * io->qd[0];
+  io->out->tau[0] = fs - p[P_C] * io->ctx.qd[0];
   io->out->tau_elastic = fs;
   io->out->E_elastic = 0.5 * p[P_K] * e * e;
-  io->out->P_dissipated = p[P_C] * io->qd[0] * io->qd[0];
+  io->out->P_dissipated = p[P_C] * io->ctx.qd[0] * io->ctx.qd[0];
 }
 
 const sprActuatorPlugin spr_actuator_spring = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "spring",
     .summary = "passive spring-damper with rest position on a rotary or linear joint",
     .njoint = 1,

@@ -44,10 +44,10 @@ static void armature(const double* p, int njoint, const sprJointInfo* joints, do
   out[0] = spr_motor_inertia(&m);
 }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
-  const double q = io->q[0], qd = io->qd[0];
+  const double q = io->ctx.q[0], qd = io->ctx.qd[0];
   const double qset = setpoint(p, &m);
   const double tm = spr_motor_torque(&m, qset, q, qd); // joint side, saturated
   const double tf = spr_motor_friction(&m, qd);
@@ -63,15 +63,15 @@ static void compute(const sprActuatorIO* io) {
 // The rotor is upstream of the gearbox output: its inertial reaction B qdd is supplied by the
 // motor torque before it reaches the output shaft, so the shaft carries the joint torque minus
 // B qdd (B qdd is large in an impact even when the PD torque is not).
-static void post(const sprActuatorIO* io) {
-  sprMotor m = motor_of(io->p);
+static void post(const sprActuatorPost* io) {
+  sprMotor m = motor_of(io->ctx.p);
   sprActuatorTelemetry* o = io->out;
   o->tau_gearbox = (o->tau[0] - spr_motor_inertia(&m) * io->qdd[0]) / m.z_e;
-  o->extra[X_OVER] = fabs(o->tau_gearbox) > io->p[P_TLIM];
+  o->extra[X_OVER] = fabs(o->tau_gearbox) > io->ctx.p[P_TLIM];
 }
 
 const sprActuatorPlugin spr_actuator_stiff = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "stiff",
     .summary = "geared DC motor, rigid transmission: reflected inertia z^2 J, PD in motor space",
     .njoint = 1,

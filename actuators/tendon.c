@@ -270,20 +270,20 @@ static double rest_takeup(const Tendon* t, const double* q) {
   return u;
 }
 
-static void init(const sprActuatorIO* io) {
+static void init(const sprActuatorInit* io) {
   Tendon t;
-  load(io->p, io->njoint, &t);
-  io->x_init[0] = t.active ? rest_takeup(&t, io->q) : 0;
-  io->xd_init[0] = 0;
+  load(io->ctx.p, io->ctx.njoint, &t);
+  io->x[0] = t.active ? rest_takeup(&t, io->ctx.q) : 0;
+  io->xd[0] = 0;
 }
 
-static void compute(const sprActuatorIO* io) {
+static void compute(const sprActuatorCompute* io) {
   Tendon t;
-  load(io->p, io->njoint, &t);
+  load(io->ctx.p, io->ctx.njoint, &t);
   sprActuatorTelemetry* out = io->out;
   double u = t.active ? io->x[0] : 0, ud = t.active ? io->xd[0] : 0;
   Eval e;
-  tendon_eval(&t, io->q, io->qd, u, ud, &e);
+  tendon_eval(&t, io->ctx.q, io->ctx.qd, u, ud, &e);
   for (int j = 0; j < t.nj; j++) out->tau[j] = -e.F * e.g[j];
   out->tau_elastic = e.Fs;
   out->E_elastic = e.s > 0 ? 0.5 * t.k * e.s * e.s : 0;
@@ -292,7 +292,7 @@ static void compute(const sprActuatorIO* io) {
   // s (slope dl/dq) and s_dot (slope d2l/dq2 qd)
   double K[2] = {0, 0};
   if (e.F > 0)
-    for (int j = 0; j < t.nj; j++) K[j] = (t.k * e.g[j] + t.c * e.h[j] * io->qd[j]) * e.g[j] + e.F * e.h[j];
+    for (int j = 0; j < t.nj; j++) K[j] = (t.k * e.g[j] + t.c * e.h[j] * io->ctx.qd[j]) * e.g[j] + e.F * e.h[j];
   double* x = out->extra;
   x[0] = e.F;
   x[1] = e.s;
@@ -320,11 +320,11 @@ static void compute(const sprActuatorIO* io) {
   out->P_dissipated += -Ff * ud;
   out->tau_motor = Fm / t.z_e;   // motor torque at the gearbox output
   out->tau_gearbox = e.F / t.z_e; // cable load on the gearbox output: F r_motor / ratio
-  if (t.nj == 1) x[5] = fabs(out->tau_gearbox) / io->p[P_TLIM];
+  if (t.nj == 1) x[5] = fabs(out->tau_gearbox) / io->ctx.p[P_TLIM];
 }
 
 const sprActuatorPlugin spr_actuator_tendon = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "tendon",
     .summary = "muscle-tendon unit on one joint: cable + spring, pulley or lever, passive or motor-wound",
     .njoint = 1,
@@ -339,7 +339,7 @@ const sprActuatorPlugin spr_actuator_tendon = {
 };
 
 const sprActuatorPlugin spr_actuator_tendon2 = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "tendon2",
     .summary = "biarticular muscle-tendon unit on two joints: cable + spring, passive or motor-wound",
     .njoint = 2,
@@ -355,10 +355,9 @@ const sprActuatorPlugin spr_actuator_tendon2 = {
 
 // ---------------------------------------------------------------- public static API
 
+// the registry holds copies of the tables, so a tendon is recognised by its callback
 static int njoint_of(const sprActuatorPlugin* plugin) {
-  if (plugin == &spr_actuator_tendon) return 1;
-  if (plugin == &spr_actuator_tendon2) return 2;
-  return 0;
+  return plugin && plugin->compute == compute && (plugin->njoint == 1 || plugin->njoint == 2) ? plugin->njoint : 0;
 }
 
 sprStatus spr_tendon_setpoint(const sprActuatorPlugin* plugin, const double* params, double* takeup_eq,

@@ -14,31 +14,35 @@ sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int a, double* K
   enum { MAXC = 64 };
   if (p->ncoord > MAXC || p->nstate > MAXC) return SPR_ERR_INVALID;
   double q[SPR_ACT_MAXJOINT], qd[SPR_ACT_MAXJOINT], xdd[MAXC], sd[MAXC];
-  sprActuatorIO io;
-  memset(&io, 0, sizeof io);
-  io.t = d->time;
-  io.njoint = m->act_njoint[a];
-  io.joint = &mp->act_jinfo[SPR_ACT_MAXJOINT * a];
-  for (int k = 0; k < io.njoint; k++) {
+  const struct sprDataPriv* dp = d->priv;
+  const int nj = m->act_njoint[a];
+  for (int k = 0; k < nj; k++) {
     int j = m->act_joint[SPR_ACT_MAXJOINT * a + k];
     q[k] = d->q[m->jnt_qadr[j]];
     qd[k] = d->qd[m->jnt_dadr[j]];
   }
-  io.q = q;
-  io.qd = qd;
-  io.p = m->act_param + m->act_paramadr[a];
-  io.table = mp->act_table[a];
-  io.ntable = mp->act_ntable[a];
-  io.ref = mp->act_ref[a];
-  io.ref_user = mp->act_ref_user[a];
-  io.x = d->x + m->act_xadr[a];
-  io.xd = d->xd + m->act_xadr[a];
-  io.s = d->s + m->act_sadr[a];
-  io.xdd = xdd; // scratch: the data's derivatives are not touched
-  io.sd = sd;
+  sprActuatorCompute io = {
+      .ctx = {.plugin = p,
+              .t = d->time,
+              .njoint = nj,
+              .joint = &mp->act_jinfo[SPR_ACT_MAXJOINT * a],
+              .q = q,
+              .qd = qd,
+              .p = m->act_param + m->act_paramadr[a],
+              .table = mp->act_table[a],
+              .ntable = mp->act_ntable[a],
+              .ref = mp->act_ref[a],
+              .ref_user = mp->act_ref_user[a],
+              .user = p->instance_size ? dp->act_user + dp->act_useradr[a] : NULL},
+      .x = d->x + m->act_xadr[a],
+      .xd = d->xd + m->act_xadr[a],
+      .s = d->s + m->act_sadr[a],
+      .xdd = xdd, // scratch: the data's derivatives are not touched
+      .sd = sd,
+  };
   sprActuatorTelemetry tp, tm;
   const double eps = 1e-6;
-  for (int j = 0; j < io.njoint; j++) {
+  for (int j = 0; j < nj; j++) {
     const double keep = q[j];
     q[j] = keep + eps;
     memset(&tp, 0, sizeof tp);
@@ -49,7 +53,7 @@ sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int a, double* K
     io.out = &tm;
     p->compute(&io);
     q[j] = keep;
-    for (int i = 0; i < io.njoint; i++) K[i * io.njoint + j] = -(tp.tau[i] - tm.tau[i]) / (2 * eps);
+    for (int i = 0; i < nj; i++) K[i * nj + j] = -(tp.tau[i] - tm.tau[i]) / (2 * eps);
   }
   return SPR_OK;
 }

@@ -43,7 +43,7 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   d->con_mode = calloc(nc ? nc : 1, sizeof(int));
   d->act = calloc(m->nact ? (size_t)m->nact : 1, sizeof(sprActuatorTelemetry));
   p->hyb = spr__hybrid_new(m);
-  if (!d->con_mode || !d->act || !p->hyb) goto nomem;
+  if (!d->con_mode || !d->act || !p->hyb || spr__actuators_data_alloc(m, p)) goto nomem;
   p->be = m->priv->backend->create(m, err, errsz);
   if (!p->be) {
     spr_data_free(d);
@@ -77,6 +77,7 @@ void spr_data_free(sprData* d) {
     for (size_t i = 0; i < sizeof parr / sizeof parr[0]; i++) free(parr[i]);
     if (p->be) spr__bullet_backend.destroy(p->be);
     spr__hybrid_free(p->hyb);
+    spr__actuators_data_free(p);
     free(p);
   }
   free(d);
@@ -134,6 +135,7 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   pd->E0 = ps->E0;
   pd->have_E0 = ps->have_E0;
   spr__hybrid_copy(m, pd->hyb, ps->hyb);
+  spr__actuators_data_copy(pd, ps);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
   return SPR_OK;

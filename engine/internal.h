@@ -143,6 +143,10 @@ struct sprDataPriv {
   int valid;
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
+  // plugins' per-instance scratch (engine/actuators.c): instance a at act_user + act_useradr[a]
+  unsigned char* act_user;
+  size_t* act_useradr;     // (nact)
+  size_t act_usersize;     // bytes
 };
 
 // ---------------------------------------------------------------- modules called by the step
@@ -156,6 +160,10 @@ void spr__contact_reset(const sprModel* m, sprData* d);
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);
 int spr__actuators_init(const sprModel* m, sprData* d, char* err, size_t errsz);
+// the data's per-instance plugin scratch: allocate (0 or -1), free, copy
+int spr__actuators_data_alloc(const sprModel* m, struct sprDataPriv* p);
+void spr__actuators_data_free(struct sprDataPriv* p);
+void spr__actuators_data_copy(struct sprDataPriv* dst, const struct sprDataPriv* src);
 // fastest vibration an actuator adds, from finite differences about the initial state, rad/s
 double spr__actuators_max_frequency(const sprModel* m, const double* Mdiag, const char** which);
 // contact module's share of the time-step suggestion: the fastest contact vibration, rad/s

@@ -4,7 +4,8 @@
 add_library(my_bsea MODULE user_plugin/my_bsea.c)
 target_include_directories(my_bsea PRIVATE $<TARGET_PROPERTY:sprung,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(my_bsea PRIVATE ${SPRUNG_C_FLAGS})
-set_target_properties(my_bsea PROPERTIES PREFIX "")
+# hidden by default: only what SPR_PLUGIN_EXPORT marks (spr_plugin_entry) is exported
+set_target_properties(my_bsea PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
 
 add_executable(swap_actuator swap_actuator.c)
 target_compile_options(swap_actuator PRIVATE ${SPRUNG_C_FLAGS})

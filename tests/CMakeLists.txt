@@ -45,6 +45,17 @@ set_tests_properties(cli PROPERTIES LABELS "cli" TIMEOUT 120)
 target_compile_definitions(test_actuators PRIVATE SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
 add_dependencies(test_actuators my_bsea)
 
+# a plugin built against the frozen plugin ABI 1 header (tests/abi_v1/plugin.h, not the current
+# one), loaded by test_plugin_abi through today's loader; hidden visibility, like a careful user
+add_library(v1_spring MODULE ${CMAKE_CURRENT_SOURCE_DIR}/abi_v1/v1_spring.c)
+target_include_directories(v1_spring PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi_v1 ${PROJECT_SOURCE_DIR}/include
+                                             ${PROJECT_BINARY_DIR}/include)
+target_compile_options(v1_spring PRIVATE ${SPRUNG_C_FLAGS})
+set_target_properties(v1_spring PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
+target_compile_definitions(test_plugin_abi PRIVATE SPRUNG_V1_PLUGIN="$<TARGET_FILE:v1_spring>"
+                                                   SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
+add_dependencies(test_plugin_abi v1_spring my_bsea)
+
 # `sprung plugins` and --actuator
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugins_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_plugins PROPERTIES LABELS "cli" TIMEOUT 120)

@@ -778,21 +778,22 @@ static void test_user_plugin_matches_builtin(void** state) {
 
 // ---------------------------------------------------------------- registry and bad input
 
-static void nop_compute(const sprActuatorIO* io) { (void)io; }
+static void nop_compute(const sprActuatorCompute* io) { (void)io; }
 
 static void test_registry_errors(void** state) {
   (void)state;
   char err[512], want[64];
-  // wrong ABI version: the message names both versions
-  static sprActuatorPlugin future = {.abi = SPR_PLUGIN_ABI + 1, .name = "from_the_future", .njoint = 1, .compute = nop_compute};
+  // wrong ABI version: the message names it and the versions this sprung loads
+  static sprActuatorPlugin future = {SPR_PLUGIN_TABLE_HEADER, .name = "from_the_future", .njoint = 1, .compute = nop_compute};
+  future.abi = SPR_PLUGIN_ABI + 1;
   assert_int_equal(spr_plugin_register(&future, err, sizeof err), SPR_ERR_PLUGIN);
-  snprintf(want, sizeof want, "version %d", SPR_PLUGIN_ABI + 1);
+  snprintf(want, sizeof want, "ABI version %d", SPR_PLUGIN_ABI + 1);
   assert_contains(err, want);
-  snprintf(want, sizeof want, "expects version %d", SPR_PLUGIN_ABI);
+  snprintf(want, sizeof want, "loads versions 1 and %d", SPR_PLUGIN_ABI);
   assert_contains(err, want);
   assert_null(spr_plugin_find("from_the_future"));
   // a different table under a taken name
-  static sprActuatorPlugin impostor = {.abi = SPR_PLUGIN_ABI, .name = "bsea", .njoint = 1, .compute = nop_compute};
+  static sprActuatorPlugin impostor = {SPR_PLUGIN_TABLE_HEADER, .name = "bsea", .njoint = 1, .compute = nop_compute};
   assert_int_equal(spr_plugin_register(&impostor, err, sizeof err), SPR_ERR_PLUGIN);
   assert_contains(err, "already registered");
   // a file that is not there

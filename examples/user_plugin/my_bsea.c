@@ -8,7 +8,7 @@
  *   tau_m   = clamp(z^2 kp (psi_set - psi) - z^2 kd psid, +-tau_max ratio)
  *   B psidd = tau_m - tau_s - z^2 b psid,        B = z^2 (J_rotor + J_gear)
  *   psi_set = target + hold/k + hold/(z^2 kp)
- * Build: cc -shared -fPIC -I<sprung>/include my_bsea.c -o my_bsea.so
+ * Build: cc -shared -fPIC -fvisibility=hidden -I<sprung>/include my_bsea.c -o my_bsea.so
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdio.h>
@@ -40,7 +40,7 @@ typedef struct {
   double z, B, Kp, Kd, Bf, lim, set;
 } Derived;
 
-// everything the equations need, recomputed from the parameters on each call (no state here)
+// everything the equations need, from the parameters
 static Derived derive(const double* p) {
   Derived d;
   d.z = p[N_] * p[RATIO];
@@ -66,19 +66,35 @@ static int validate(const double* p, int njoint, const sprJointInfo* joints, cha
   return why != NULL;
 }
 
-static void init(const sprActuatorIO* io) {
-  Derived d = derive(io->p);
-  const double k = io->p[K];
-  // at rest where the motor's forces balance: Kp (set - psi) = k (psi - q0)
-  io->x_init[0] = (d.Kp * d.set + k * io->joint[0].q0) / (d.Kp + k);
-  io->xd_init[0] = 0;
+// The per-instance scratch block (instance_size bytes, zeroed at reset): the derived constants,
+// computed on the first call. A model's parameters never change, so the cache stays valid.
+typedef struct {
+  int ready;
+  Derived d;
+} Cache;
+
+static Derived derived(const sprActuatorContext* c) {
+  Cache* cache = c->user;
+  if (!cache->ready) {
+    cache->d = derive(c->p);
+    cache->ready = 1;
+  }
+  return cache->d;
 }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
-  Derived d = derive(p);
+static void init(const sprActuatorInit* io) {
+  Derived d = derived(&io->ctx);
+  const double k = io->ctx.p[K];
+  // at rest where the motor's forces balance: Kp (set - psi) = k (psi - q0)
+  io->x[0] = (d.Kp * d.set + k * io->ctx.joint[0].q0) / (d.Kp + k);
+  io->xd[0] = 0;
+}
+
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
+  Derived d = derived(&io->ctx);
   const double psi = io->x[0], psid = io->xd[0];
-  const double defl = psi - io->q[0], rate = psid - io->qd[0];
+  const double defl = psi - io->ctx.q[0], rate = psid - io->ctx.qd[0];
   const double spring = p[K] * defl + p[C] * rate;
   double motor = d.Kp * (d.set - psi) - d.Kd * psid;
   if (motor > d.lim) motor = d.lim;
@@ -100,21 +116,23 @@ static void compute(const sprActuatorIO* io) {
   o->extra[2] = fabs(o->tau_gearbox) > p[TLIM];
 }
 
-static const sprActuatorPlugin my_bsea = {
-    .abi = SPR_PLUGIN_ABI,
-    .name = "my_bsea",
-    .summary = "user plugin: series elastic actuator (an independent copy of the built-in bsea)",
-    .njoint = 1,
-    .ncoord = 1,
-    .nparam = NPARAM,
-    .params = params,
-    .nextra = 3,
-    .extra_names = extra_names,
-    .validate = validate,
-    .init = init,
-    .compute = compute,
-};
-
-// the one symbol a plugin shared object must export
-const sprActuatorPlugin* spr_plugin_entry(void);
-const sprActuatorPlugin* spr_plugin_entry(void) { return &my_bsea; }
+// the one symbol a plugin shared object must export; the registry copies the table, so it may
+// be built at run time (fields this header does not know stay zero: spr_plugin_default)
+SPR_PLUGIN_EXPORT const sprActuatorPlugin* spr_plugin_entry(void);
+SPR_PLUGIN_EXPORT const sprActuatorPlugin* spr_plugin_entry(void) {
+  static sprActuatorPlugin p;
+  p = spr_plugin_default();
+  p.name = "my_bsea";
+  p.summary = "user plugin: series elastic actuator (an independent copy of the built-in bsea)";
+  p.njoint = 1;
+  p.ncoord = 1;
+  p.nparam = NPARAM;
+  p.params = params;
+  p.nextra = 3;
+  p.extra_names = extra_names;
+  p.instance_size = sizeof(Cache);
+  p.validate = validate;
+  p.init = init;
+  p.compute = compute;
+  return &p;
+}

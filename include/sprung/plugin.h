@@ -3,24 +3,60 @@
  * Every actuator, built in or loaded from a shared object, is a table of callbacks
  * (sprActuatorPlugin). A plugin is stateless logic: its state lives in the data (internal
  * coordinates x with velocities xd, and first-order states s), so reset, copy and the
- * integrators cover it. A plugin instance acts on one joint, or on two (biarticular).
+ * integrators cover it; scratch it wants to keep between calls (caches) lives in a per-instance
+ * block the engine allocates (instance_size). A plugin instance acts on one joint, or on two
+ * (biarticular). Plugins may use only this header and the headers it includes.
  *
- * A shared-object plugin exports a function named spr_plugin_entry (type sprPluginEntryFn)
- * that returns its table; the loader checks the table's abi field against SPR_PLUGIN_ABI.
- * Plugins may use only this header and the headers it includes.
+ * A shared-object plugin exports its entry point with SPR_PLUGIN_EXPORT:
+ *
+ *   SPR_PLUGIN_EXPORT const sprActuatorPlugin* spr_plugin_entry(void) {
+ *     static sprActuatorPlugin p;
+ *     p = spr_plugin_default();          // struct_size, abi, and every other field zero
+ *     p.name = "my_spring"; p.njoint = 1; p.compute = my_compute; ...
+ *     return &p;
+ *   }
+ *
+ * (or a static table starting with SPR_PLUGIN_TABLE_HEADER, see below).
+ *
+ * ABI rules (what may change without breaking a compiled plugin):
+ *   - struct_size records sizeof(sprActuatorPlugin) as the plugin saw it. New fields and
+ *     callbacks are only ever APPENDED to sprActuatorPlugin; the loader copies struct_size
+ *     bytes into a zeroed table of its own size, so a callback an older plugin does not know
+ *     reads as NULL (= not provided). The registry owns that copy; the plugin's table need not
+ *     outlive registration (its strings and arrays must: static storage).
+ *   - The phase structs (sprActuatorInit, sprActuatorCompute, sprActuatorPost) are created by
+ *     the engine and passed by pointer; fields are only ever appended to them (a plugin reads
+ *     the ones it knows). sprParam, sprJointInfo and sprActuatorTelemetry never change layout.
+ *   - Any other change (a field removed, reordered or retyped, a changed meaning) bumps
+ *     SPR_PLUGIN_ABI, and the loader refuses tables of another version with a message. ABI 1
+ *     (sprung 0.2, one sprActuatorIO for every phase, no struct_size) is still loaded: the
+ *     loader adapts its callbacks (tests/test_plugin_abi.c runs a plugin built against a frozen
+ *     copy of that header, tests/abi_v1/).
+ *   - A table larger than this sprung's (a plugin built against a newer header) or smaller
+ *     than the first ABI 2 table is refused with a message.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_PLUGIN_H
 #define SPRUNG_PLUGIN_H
 
+#include <string.h>
+
 #include "base.h"
 
-/// Bump on any change to the layout or meaning of the structs in this header.
-#define SPR_PLUGIN_ABI 1
+/// Bump on any change to the structs in this header other than appending a field (see above).
+#define SPR_PLUGIN_ABI 2
 
 /// Most joints a plugin instance may span.
 #define SPR_ACT_MAXJOINT 2
 /// Plugin-defined telemetry channels per instance.
 #define SPR_ACT_NEXTRA 6
+
+/// The entry point's linkage: C names and default visibility, also from C++ and from a
+/// library built with -fvisibility=hidden.
+#if defined(__GNUC__)
+#define SPR_PLUGIN_EXPORT SPR_EXTERN_C __attribute__((visibility("default")))
+#else
+#define SPR_PLUGIN_EXPORT SPR_EXTERN_C
+#endif
 
 /// A declared numeric parameter.
 typedef struct sprParam {
@@ -56,33 +92,62 @@ typedef struct sprJointInfo {
 /// Writes value and its time derivative at time t.
 typedef void (*sprReferenceFn)(double t, void* user, double* value, double* rate);
 
-/// Everything a callback may read or write for one instance. Arrays are the instance's own slices.
-typedef struct sprActuatorIO {
+struct sprActuatorPlugin;
+
+/// What every phase may read about one instance. Arrays are the instance's own slices.
+typedef struct sprActuatorContext {
+  const struct sprActuatorPlugin* plugin; ///< the registry's copy of this plugin's table
   double t;            ///< time, s
   int njoint;          ///< joints this instance spans (1 or 2)
   const sprJointInfo* joint; ///< (njoint)
   const double* q;     ///< joint positions (njoint)
   const double* qd;    ///< joint velocities (njoint)
-  const double* qdd;   ///< joint accelerations (njoint); only valid in post()
   const double* p;     ///< parameter values, in declaration order (nparam)
   const double* table; ///< optional data table given to the instance (ntable values), else NULL
   int ntable;
   sprReferenceFn ref;  ///< optional C reference function, else NULL
   void* ref_user;
+  /// instance_size bytes of per-instance scratch, aligned for any type, zeroed by
+  /// spr_data_reset and copied by spr_data_copy; NULL when instance_size is 0. One block per
+  /// instance and per sprData (so threads stepping different data never share it).
+  void* user;
+} sprActuatorContext;
+
+/// init(): write the initial internal state from the initial joint state.
+typedef struct sprActuatorInit {
+  sprActuatorContext ctx;
+  double* x;           ///< write the initial internal coordinates (ncoord)
+  double* xd;          ///< write their initial velocities (ncoord)
+  double* s;           ///< write the initial first-order states (nstate)
+} sprActuatorInit;
+
+/// compute(): joint torques, internal derivatives and telemetry at the current state.
+typedef struct sprActuatorCompute {
+  sprActuatorContext ctx;
   const double* x;     ///< internal coordinates (ncoord)
   const double* xd;    ///< their velocities (ncoord)
   const double* s;     ///< first-order states (nstate)
-  double* x_init;      ///< init(): write initial x here (ncoord)
-  double* xd_init;     ///< init(): write initial xd here (ncoord)
-  double* s_init;      ///< init(): write initial s here (nstate)
-  double* xdd;         ///< compute(): write internal accelerations (ncoord)
-  double* sd;          ///< compute(): write first-order state derivatives (nstate)
-  sprActuatorTelemetry* out; ///< compute()/post(): torques and telemetry
-} sprActuatorIO;
+  double* xdd;         ///< write the internal accelerations (ncoord; zeroed before the call)
+  double* sd;          ///< write the first-order state derivatives (nstate; zeroed before the call)
+  sprActuatorTelemetry* out; ///< write torques and telemetry (zeroed, tau_gearbox/tau_motor NAN)
+} sprActuatorCompute;
 
-/// The plugin table. Strings and arrays must have static storage duration.
+/// post(): telemetry that needs the accelerations, once they are known.
+typedef struct sprActuatorPost {
+  sprActuatorContext ctx;
+  const double* x;     ///< internal coordinates (ncoord)
+  const double* xd;    ///< their velocities (ncoord)
+  const double* s;     ///< first-order states (nstate)
+  const double* qdd;   ///< joint accelerations (njoint)
+  const double* xdd;   ///< internal accelerations, as compute() wrote them (ncoord)
+  sprActuatorTelemetry* out; ///< what compute() wrote: complete it
+} sprActuatorPost;
+
+/// The plugin table. Fill with spr_plugin_default() or start a static initialiser with
+/// SPR_PLUGIN_TABLE_HEADER. Strings and arrays must have static storage duration.
 typedef struct sprActuatorPlugin {
-  int abi;             ///< SPR_PLUGIN_ABI
+  int abi;             ///< SPR_PLUGIN_ABI (first in every version: the loader reads it first)
+  unsigned struct_size; ///< sizeof(sprActuatorPlugin) where the plugin was compiled
   const char* name;    ///< unique, e.g. "bsea"
   const char* summary; ///< one line for `sprung plugins`
   int njoint;          ///< 1, or 2 for a biarticular element
@@ -92,28 +157,48 @@ typedef struct sprActuatorPlugin {
   const sprParam* params;
   int nextra;          ///< telemetry channels in extra[] (<= SPR_ACT_NEXTRA)
   const char* const* extra_names; ///< (nextra) names, used as trace column names
+  size_t instance_size; ///< bytes of per-instance scratch (sprActuatorContext.user); 0: none
 
   /// Check parameter values beyond their ranges (optional). Return 0 if fine, else write err.
   int (*validate)(const double* p, int njoint, const sprJointInfo* joints, char* err, size_t errsz);
   /// Inertia this instance adds to the diagonal of its joints' mass matrix, e.g. N^2 J (optional).
   void (*armature)(const double* p, int njoint, const sprJointInfo* joints, double* out);
-  /// Write the initial internal state from the initial joint state (required if ncoord + nstate > 0).
-  void (*init)(const sprActuatorIO* io);
-  /// Compute joint torques, internal derivatives and telemetry. Must not keep state (required).
-  void (*compute)(const sprActuatorIO* io);
+  /// Write the initial internal state (required if ncoord + nstate > 0).
+  void (*init)(const sprActuatorInit* io);
+  /// Compute joint torques, internal derivatives and telemetry. No state outside the data and
+  /// the user block; no allocation (required).
+  void (*compute)(const sprActuatorCompute* io);
   /// Complete telemetry that needs the joint accelerations, e.g. gearbox torque (optional).
-  void (*post)(const sprActuatorIO* io);
+  void (*post)(const sprActuatorPost* io);
+  // New fields and callbacks go here, at the end (they read as 0/NULL for older plugins).
 } sprActuatorPlugin;
+
+/// The first fields of a static table: `static const sprActuatorPlugin t = {SPR_PLUGIN_TABLE_HEADER, .name = ...};`
+/// (designated initialisers zero every field not named).
+#define SPR_PLUGIN_TABLE_HEADER .abi = SPR_PLUGIN_ABI, .struct_size = (unsigned)sizeof(sprActuatorPlugin)
+
+/// A table with abi and struct_size set and every other field 0/NULL (njoint 1). Inline on
+/// purpose: struct_size must be the size the plugin was compiled with.
+static inline sprActuatorPlugin spr_plugin_default(void) {
+  sprActuatorPlugin p;
+  memset(&p, 0, sizeof p);
+  p.abi = SPR_PLUGIN_ABI;
+  p.struct_size = (unsigned)sizeof p;
+  p.njoint = 1;
+  return p;
+}
 
 /// Signature of the function a shared-object plugin exports as "spr_plugin_entry".
 typedef const sprActuatorPlugin* (*sprPluginEntryFn)(void);
 
-/// Register a plugin (the table is referenced, not copied: it must outlive its use).
-/// Fails with a message if the ABI version, the name or the table is invalid, or a different
-/// plugin already has the name. Registering the same table twice is allowed.
+/// Register a plugin: the table (struct_size bytes, or an ABI 1 table) is checked and copied;
+/// the registry's copy is what spr_plugin_find returns. Fails with a message if the ABI
+/// version, the size, the name or the table is invalid, or a different plugin already has the
+/// name. Registering the same table (same address) again is allowed and changes nothing.
 SPR_API sprStatus spr_plugin_register(const sprActuatorPlugin* plugin, char* err, size_t errsz);
 /// Load a shared object by path, call its spr_plugin_entry and register the result.
-/// On success *out (if not NULL) is the plugin. The library stays loaded for the process.
+/// On success *out (if not NULL) is the registered copy. The library stays loaded for the
+/// process (the table's strings and callbacks live in it).
 SPR_API sprStatus spr_plugin_load(const char* path, const sprActuatorPlugin** out, char* err, size_t errsz);
 /// Find a registered plugin (built-ins are always registered). NULL if unknown.
 SPR_API const sprActuatorPlugin* spr_plugin_find(const char* name);

@@ -1,7 +1,7 @@
 /* sprung — actuators/bsea.c: bidirectional series elastic actuator (seed 003's b-SEA robot).
  * The geared motor is an internal coordinate psi (motor position in joint units, psi = theta/z,
  * z = N ratio) coupled to the joint q by a torsional spring k and damper c, both given on the
- * joint side (Spong's elastic joint; biobiped1.md section 4):
+ * joint side (Spong's elastic joint):
  *   tau_s  = k (psi - q) + c (psid - qd)                    torque on the joint
  *   tau_m  = clamp(z^2 kp (psi_set - psi) - z^2 kd psid, +-tau_max ratio)   PD in motor space
  *   B psidd = tau_m - tau_s - z^2 b psid,   B = z^2 (J_rotor + J_gear)

@@ -10,8 +10,8 @@
  *                 limit_stiffness="..." limit_damping="..." q0="..." qd0="..."/>
  *   <sprung:options dt="1e-4" integrator="euler|rk4" gravity="0 0 -9.81"/>
  *   <sprung:ground normal="0 0 1" height="0"/>
- *   <sprung:contact link="foot" xyz="..." radius="0" preset="biobiped" k="..." .../>
- *   <sprung:actuator plugin="bsea" joint="knee" k="87" .../>   (joint2="..." for two joints)
+ *   <sprung:contact link="foot" xyz="..." radius="0" preset="NAME" k="..." .../>  (a registered preset)
+ *   <sprung:actuator plugin="spring" joint="knee" k="87" .../>   (joint2="..." for two joints)
  * Without <sprung:root> the root link is fixed to the world. Numbers may carry a unit suffix
  * where the quantity allows it: deg, mm, cm, N/mm (converted to SI when read).
  * SPDX-License-Identifier: MIT */

@@ -11,7 +11,7 @@
 #define DEG (M_PI / 180.0)
 
 // Calibrated attachment-point table (hole -> distance from the joint axis). Not published:
-// fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (README_tendons.md).
+// fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (robots/README.md).
 static const double kAttach[SPR_BIOBIPED1_NATTACH] = {0.0399, 0.0466, 0.0533, 0.0596, 0.0666};
 
 double spr_biobiped1_attach_radius(int hole) {
@@ -24,7 +24,7 @@ double spr_biobiped1_attach_radius(int hole) {
 // Sign (knee flexion, ankle dorsiflexion negative): the extensors VAS and SOL are stretched by
 // decreasing angles (sign -1), the flexors PL and TA by increasing angles (sign +1).
 // The passive partners' lever arms are not published: both run over a 15 mm pulley (decision
-// and reasons in README_tendons.md); the active muscles' motor pulley is assumed 20 mm.
+// and reasons in robots/README.md); the active muscles' motor pulley is assumed 20 mm.
 #define PASSIVE_ARM 0.015
 #define MOTOR_PULLEY 0.02
 

@@ -1,6 +1,7 @@
 /* sprung — models/biobiped1_tendons.h: BioBiped1's muscle-tendon units of seed 003 (set 1 and
  * set 2) for the generic "tendon" plugin, and the calibrated attachment-point table of its
- * knee and ankle levers. Values and their origin: actuators/README_tendons.md section 3.
+ * knee and ankle levers. Values and their origin: robots/README.md,
+ * "BioBiped1 tendon presets".
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_MODELS_BIOBIPED1_TENDONS_H
 #define SPRUNG_MODELS_BIOBIPED1_TENDONS_H
@@ -11,7 +12,7 @@
 #define SPR_BIOBIPED1_NATTACH 5
 
 /// Distance of hole 1 .. SPR_BIOBIPED1_NATTACH from the joint axis, m; NAN if out of range.
-/// Calibrated, not published (README_tendons.md).
+/// Calibrated, not published (robots/README.md).
 SPR_API double spr_biobiped1_attach_radius(int hole);
 
 /// Set the parameters of a "tendon" actuator to a BioBiped1 muscle of seed 003: muscle "VAS"

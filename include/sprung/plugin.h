@@ -38,8 +38,6 @@
 #ifndef SPRUNG_PLUGIN_H
 #define SPRUNG_PLUGIN_H
 
-#include <string.h>
-
 #include "base.h"
 
 /// Bump on any change to the structs in this header other than appending a field (see above).
@@ -178,7 +176,10 @@ typedef struct sprActuatorPlugin {
 #define SPR_PLUGIN_TABLE_HEADER .abi = SPR_PLUGIN_ABI, .struct_size = (unsigned)sizeof(sprActuatorPlugin)
 
 /// A table with abi and struct_size set and every other field 0/NULL (njoint 1). Inline on
-/// purpose: struct_size must be the size the plugin was compiled with.
+/// purpose: struct_size must be the size the plugin was compiled with. (Binding generators
+/// that read declarations only define SPR_DECLARATIONS_ONLY.)
+#ifndef SPR_DECLARATIONS_ONLY
+#include <string.h>
 static inline sprActuatorPlugin spr_plugin_default(void) {
   sprActuatorPlugin p;
   memset(&p, 0, sizeof p);
@@ -187,6 +188,7 @@ static inline sprActuatorPlugin spr_plugin_default(void) {
   p.njoint = 1;
   return p;
 }
+#endif
 
 /// Signature of the function a shared-object plugin exports as "spr_plugin_entry".
 typedef const sprActuatorPlugin* (*sprPluginEntryFn)(void);

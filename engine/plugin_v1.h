@@ -1,4 +1,4 @@
-/* sprung — engine/plugin_v1.h: the layout of plugin ABI 1 (sprung 0.2), which the loader still
+/* sprung — engine/plugin_v1.h: the layout of plugin ABI 1 (the first), which the loader still
  * accepts and adapts (engine/actuators.c). Private: a copy of the old public structs under other
  * names. sprParam, sprJointInfo and sprActuatorTelemetry are unchanged since ABI 1. */
 #ifndef SPRUNG_ENGINE_PLUGIN_V1_H

@@ -26,10 +26,12 @@
  *     outlive registration (its strings and arrays must: static storage).
  *   - The phase structs (sprActuatorInit, sprActuatorCompute, sprActuatorPost) are created by
  *     the engine and passed by pointer; fields are only ever appended to them (a plugin reads
- *     the ones it knows). sprParam, sprJointInfo and sprActuatorTelemetry never change layout.
+ *     the ones it knows). Their first member, sprActuatorContext, never changes layout (a new
+ *     common field is appended to each phase struct), nor do sprParam, sprJointInfo and
+ *     sprActuatorTelemetry.
  *   - Any other change (a field removed, reordered or retyped, a changed meaning) bumps
  *     SPR_PLUGIN_ABI, and the loader refuses tables of another version with a message. ABI 1
- *     (sprung 0.2, one sprActuatorIO for every phase, no struct_size) is still loaded: the
+ *     (the first one: one sprActuatorIO for every phase, no struct_size) is still loaded: the
  *     loader adapts its callbacks (tests/test_plugin_abi.c runs a plugin built against a frozen
  *     copy of that header, tests/abi_v1/).
  *   - A table larger than this sprung's (a plugin built against a newer header) or smaller

@@ -1,4 +1,4 @@
-/* FROZEN COPY, do not edit: include/sprung/plugin.h as of plugin ABI 1 (sprung 0.2.0), kept so
+/* FROZEN COPY, do not edit: include/sprung/plugin.h as of plugin ABI 1 (commit 5f17ac4), kept so
  * tests/test_plugin_abi.c can build a plugin against the old header and load it with today's
  * loader. Changes from the original: the include guard's name and the path of base.h.
  *

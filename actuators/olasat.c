@@ -11,8 +11,8 @@
  *
  * The offset a is the first-order state s[0] (zero derivative). Seed 000 adjusts it once per
  * step, during swing, while the foot carries no load: spr_asat_adjust() (include/sprung/asat.h)
- * does that between steps and refuses while F > adjust_tol. spr_olasat_offset() there is the
- * seed's stiffness-adjustment controller (eq. 26-29) that computes the next offset. */
+ * does that between steps and refuses while F > adjust_tol. A controller that picks the next
+ * offset is a model's (seed 000's: include/sprung/models/olasat_controller.h). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -128,7 +128,7 @@ static void test_no_engine_defaults(void** state) {
 // ---------------------------------------------------------------- pendulum period
 
 // Simple pendulum released horizontal: T = 4 sqrt(L/g) K(1/sqrt 2), K(1/sqrt 2) = 1.854074677301372
-// (validation.md section 1.2). Point mass 1 kg at L = 1 m; its inertia 1e-12 kg m^2 changes T by 5e-13.
+// (docs/validation.md §1). Point mass 1 kg at L = 1 m; its inertia 1e-12 kg m^2 changes T by 5e-13.
 static void test_pendulum_period(void** state) {
   (void)state;
   sprSpec* s = spr_spec_new();
@@ -187,7 +187,7 @@ static sprModel* double_pendulum(sprIntegrator in, double dt) {
   return m;
 }
 
-// Newman's exercise 8.15 (validation.md 3.3): E = 0 at release; the scale for "relative" is the
+// Newman's exercise 8.15 (docs/validation.md §3.3): E = 0 at release; the scale for "relative" is the
 // peak kinetic energy of the run.
 static void run_energy(sprModel* m, double duration, double* max_dE, double* peak_K, double* max_dE_late) {
   sprData* d = fx_data(m);
@@ -218,7 +218,7 @@ static void test_double_pendulum_rk4_drift(void** state) {
   spr_model_free(m);
 }
 
-// Semi-implicit Euler on the simple pendulum released horizontal (validation.md 3.4, computed
+// Semi-implicit Euler on the simple pendulum released horizontal (docs/validation.md §3.4, computed
 // independently): at h = 1e-3 the energy error oscillates with max |dE| = 1.35e-2 J over
 // 0-10 s and the same 1.35e-2 J over 0-200 s (bounded, no secular growth); P1(10 s) =
 // (0.272999, -0.962014). RK4 at h = 1e-2 gives P1(10 s) = (0.275088, -0.961419).
@@ -269,7 +269,8 @@ static void test_pendulum_euler_bounded(void** state) {
 
 // The double pendulum's mass matrix depends on q, so its Hamiltonian is not separable and the
 // velocity-form semi-implicit Euler is not symplectic on it: its energy error is first order in
-// h (it halves with the step) but not bounded in time. This pins that behaviour down.
+// h (it halves with the step) but not bounded in time (docs/validation.md §3.4). Checked: the
+// error ratio between h = 2e-4 and 1e-4 is about 2, and the error stays small.
 static void test_double_pendulum_euler_first_order(void** state) {
   (void)state;
   double dE[2], K;
@@ -283,7 +284,7 @@ static void test_double_pendulum_euler_first_order(void** state) {
     fail_msg("Euler energy error %.3g J at h = 2e-4, %.3g J at 1e-4 (ratio %.3g), peak %.3g J", dE[0], dE[1], ratio, K);
 }
 
-// Newman's setup against the reference angles of validation.md 3.3 (RK4 converged to 9 digits
+// Newman's setup against the reference angles of docs/validation.md §3.3 (RK4 converged to 9 digits
 // for t <= 5 s). Newman's angles are from the downward vertical: theta1 = pi/2 - q1,
 // theta2 = pi/2 - (q1 + q2).
 static void test_double_pendulum_reference(void** state) {
@@ -305,7 +306,7 @@ static void test_double_pendulum_reference(void** state) {
 
 // A 7-link branched tree on a floating base: a pelvis and two 3-link legs, with offset COMs,
 // full (non-diagonal) inertias, rotated joint frames and a prismatic joint among the revolutes.
-static sprModel* branched_tree(sprRootType root) {
+static sprSpec* branched_spec(sprRootType root) {
   sprSpec* s = spr_spec_new();
   const char* names[7] = {"pelvis", "thigh_l", "shank_l", "foot_l", "thigh_r", "shank_r", "foot_r"};
   uint64_t seed = 12345;
@@ -343,9 +344,51 @@ static sprModel* branched_tree(sprRootType root) {
   r.rpy[0] = 0.1;
   r.axis[0] = 0.2;
   spr_spec_set_root(s, &r);
+  return s;
+}
+
+static sprModel* branched_tree(sprRootType root) {
+  sprSpec* s = branched_spec(root);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   return m;
+}
+
+// the largest |M_ij - M_ji| relative to the largest |M_ii|
+static double asymmetry(const double* M, int nv) {
+  double dmax = 0, asym = 0;
+  for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
+  for (int i = 0; i < nv; i++)
+    for (int j = 0; j < i; j++) asym = fmax(asym, fabs(M[i * nv + j] - M[j * nv + i]));
+  return asym / dmax;
+}
+
+// M is positive definite: an in-place Cholesky factorisation M = L L^T (lower triangle of a
+// copy) succeeds with every pivot positive. Returns the smallest pivot relative to the largest
+// diagonal entry (how far from singular M is).
+static double cholesky_min_pivot(const double* M, int nv) {
+  double dmax = 0;
+  for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
+  double* L = malloc((size_t)nv * nv * sizeof(double));
+  memcpy(L, M, (size_t)nv * nv * sizeof(double));
+  double pmin = INFINITY;
+  for (int j = 0; j < nv; j++) {
+    double p = L[j * nv + j];
+    for (int k = 0; k < j; k++) p -= L[j * nv + k] * L[j * nv + k];
+    if (!(p > 0)) {
+      free(L);
+      fail_msg("mass matrix not positive definite: Cholesky pivot %d is %.3g", j, p);
+    }
+    pmin = fmin(pmin, p);
+    L[j * nv + j] = sqrt(p);
+    for (int i = j + 1; i < nv; i++) {
+      double v = L[i * nv + j];
+      for (int k = 0; k < j; k++) v -= L[i * nv + k] * L[j * nv + k];
+      L[i * nv + j] = v / L[j * nv + j];
+    }
+  }
+  free(L);
+  return pmin / dmax;
 }
 
 static void check_mass_matrix_consistency(sprRootType root) {
@@ -355,7 +398,11 @@ static void check_mass_matrix_consistency(sprRootType root) {
   double* M = calloc((size_t)nv * nv, sizeof(double));
   double* b = calloc((size_t)nv, sizeof(double));
   double* tau = calloc((size_t)nv, sizeof(double));
+  double* Mc = calloc((size_t)nv * nv, sizeof(double));
+  double* e = calloc((size_t)nv, sizeof(double));
+  double* col = calloc((size_t)nv, sizeof(double));
   uint64_t seed = 99;
+  double pmin = INFINITY, amax = 0;
   for (int trial = 0; trial < 20; trial++) {
     for (int k = 0; k < m->nq; k++) d->q[k] = m->q0[k] + 0.8 * fx_rand(&seed);
     if (root == SPR_ROOT_FLOATING) {
@@ -377,9 +424,33 @@ static void check_mass_matrix_consistency(sprRootType root) {
       for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
       assert_near(r, tau[i], 1e-9);
     }
-    // M is symmetric positive definite: a Cholesky factorisation exists
-    for (int i = 0; i < nv; i++) assert_true(M[i * nv + i] > 0);
+    // M is symmetric: spr_mass_matrix symmetrises its Newton-Euler columns, so the columns are
+    // taken here from inverse dynamics, M e_j = ID(e_j) - ID(0), where round-off is all that may
+    // break the symmetry; and spr_mass_matrix is their symmetric part
+    for (int j = 0; j < nv; j++) {
+      e[j] = 1;
+      assert_int_equal(spr_inverse_dynamics(m, d, e, col), SPR_OK);
+      e[j] = 0;
+      for (int i = 0; i < nv; i++) Mc[i * nv + j] = col[i];
+    }
+    assert_int_equal(spr_inverse_dynamics(m, d, e, col), SPR_OK);
+    double dmax = 0;
+    for (int i = 0; i < nv; i++) dmax = fmax(dmax, fabs(M[i * nv + i]));
+    for (int j = 0; j < nv; j++)
+      for (int i = 0; i < nv; i++) Mc[i * nv + j] -= col[i];
+    double asym = asymmetry(Mc, nv);
+    if (!(asym <= 1e-12)) fail_msg("inverse-dynamics columns of M not symmetric: max |M_ij - M_ji| / max M_ii = %.3g", asym);
+    for (int i = 0; i < nv; i++)
+      for (int j = 0; j < nv; j++) assert_near(M[i * nv + j], 0.5 * (Mc[i * nv + j] + Mc[j * nv + i]), 1e-12 * dmax);
+    amax = fmax(amax, asym);
+    // and positive definite: the Cholesky factorisation exists
+    pmin = fmin(pmin, cholesky_min_pivot(M, nv));
   }
+  print_message("root type %d, 20 states: M asymmetric by <= %.2g, smallest Cholesky pivot %.3g (both relative to max M_ii)\n",
+                (int)root, amax, pmin);
+  free(Mc);
+  free(e);
+  free(col);
   free(M);
   free(b);
   free(tau);
@@ -430,7 +501,7 @@ static void test_kinematics_agree(void** state) {
   }
 }
 
-// RBDL's DynamicsTests.cc planar triple chain (validation.md 3.1): q = qd = tau = 0, g along -y.
+// RBDL's DynamicsTests.cc planar triple chain (docs/validation.md §3.1): q = qd = tau = 0, g along -y.
 static void test_rbdl_triple_chain(void** state) {
   (void)state;
   sprSpec* s = spr_spec_new();
@@ -510,11 +581,15 @@ static void test_spring_frequencies(void** state) {
 
 // ---------------------------------------------------------------- determinism
 
+// the state after nsteps of the branched tree with the given integrator, hashed bit by bit
 static uint64_t run_hash(int nsteps, sprIntegrator in) {
-  sprModel* m = branched_tree(SPR_ROOT_FLOATING);
+  sprSpec* s = branched_spec(SPR_ROOT_FLOATING);
+  fx_set_dt(s, 1e-3, in);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  assert_int_equal(m->opt.integrator, in);
   sprData* d = fx_data(m);
   for (int k = 0; k < m->nv; k++) d->qd[k] = 0.3 * (k % 3) - 0.2;
-  (void)in;
   for (int i = 0; i < nsteps; i++) assert_int_equal(spr_step(m, d), SPR_OK);
   uint64_t h = fx_hash(d->q, m->nq, 1469598103934665603ull);
   h = fx_hash(d->qd, m->nv, h);
@@ -523,9 +598,17 @@ static uint64_t run_hash(int nsteps, sprIntegrator in) {
   return h;
 }
 
+// two runs from the same model give bit-identical states, for each integrator; and the
+// integrators differ from each other (the runs really use the integrator asked for)
 static void test_determinism(void** state) {
   (void)state;
-  assert_true(run_hash(2000, SPR_INTEGRATOR_EULER) == run_hash(2000, SPR_INTEGRATOR_EULER));
+  const sprIntegrator ins[2] = {SPR_INTEGRATOR_EULER, SPR_INTEGRATOR_RK4};
+  uint64_t h[2];
+  for (int i = 0; i < 2; i++) {
+    h[i] = run_hash(2000, ins[i]);
+    assert_true(run_hash(2000, ins[i]) == h[i]);
+  }
+  assert_true(h[0] != h[1]);
 }
 
 // a copy continues bit-identically, and a reset returns to the initial state
@@ -698,9 +781,6 @@ static void test_prescribed_motion(void** state) {
 static void test_prescribed_tree(void** state) {
   (void)state;
   static Sine sines[3] = {{0.3, 4}, {0.5, 6}, {0.2, 9}};
-  sprModel* base = branched_tree(SPR_ROOT_FLOATING);
-  spr_model_free(base);
-  // rebuild the tree with prescriptions
   sprSpec* s = spr_spec_new();
   const char* names[3] = {"root_body", "a", "b"};
   for (int i = 0; i < 3; i++) {

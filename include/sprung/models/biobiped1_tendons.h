@@ -1,6 +1,6 @@
 /* sprung — models/biobiped1_tendons.h: BioBiped1's muscle-tendon units of seed 003 (set 1 and
  * set 2) for the generic "tendon" plugin, and the calibrated attachment-point table of its
- * knee and ankle levers. Values and their origin: robots/README.md,
+ * knee and ankle levers. Values and their origin: models/robots/README.md,
  * "BioBiped1 tendon presets".
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_MODELS_BIOBIPED1_TENDONS_H
@@ -12,7 +12,7 @@
 #define SPR_BIOBIPED1_NATTACH 5
 
 /// Distance of hole 1 .. SPR_BIOBIPED1_NATTACH from the joint axis, m; NAN if out of range.
-/// Calibrated, not published (robots/README.md).
+/// Calibrated, not published (models/robots/README.md).
 SPR_API double spr_biobiped1_attach_radius(int hole);
 
 /// Set the parameters of a "tendon" actuator to a BioBiped1 muscle of seed 003: muscle "VAS"
@@ -21,7 +21,7 @@ SPR_API double spr_biobiped1_attach_radius(int hole);
 /// radius, or the passive partners' 15 mm pulley), pretension 0, the active muscles' motor
 /// pulley r_motor (20 mm) and (passive) hold 0; the motor, its gains, damping, target and hold
 /// of the active muscles are left to the caller (gravity compensation is the robot's business).
-/// Sign convention: knee flexion and ankle dorsiflexion negative (robots/README.md).
+/// Sign convention: knee flexion and ankle dorsiflexion negative (docs/biobiped1.md section 6).
 SPR_API sprStatus spr_biobiped1_tendon_preset(sprSpec* s, int actuator, const char* muscle, int set, char* err,
                                               size_t errsz);
 

@@ -1,7 +1,7 @@
 /* sprung — standard_man.h: the 70 kg, 1.72 m "standard man" biped of seed 001 walking and
  * running by human joint-angle profiles, with a compliant element in series with the hip, knee
  * or ankle (robots/standard_man.c; the model, its data and its sign conventions are documented
- * in robots/README.md).
+ * in models/robots/README.md).
  *
  * Three parts:
  *   gait profiles   hip flexion, knee flexion and ankle dorsiflexion over one gait cycle, from
@@ -119,7 +119,7 @@ typedef enum sprSmDrive {
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
 } sprSmDrive;
 
-/// Fill with spr_standard_man_default(); every field and its origin: robots/README.md.
+/// Fill with spr_standard_man_default(); every field and its origin: models/robots/README.md.
 typedef struct sprStandardManParams {
   const char* data_dir;      ///< NULL: spr_data_dir()
   sprSmSegments segments;
@@ -143,7 +143,7 @@ typedef struct sprStandardMan sprStandardMan;
 SPR_API sprStandardManParams spr_standard_man_default(void);
 /// The ground of seed 001 (registered as contact preset "standard_man" by spr_models_register()):
 /// Kelvin-Voigt k = 1e5 N/m, c = 1e3 N s/m damping only while penetrating, continuous stick-slip
-/// mu_k 0.6, mu_s 0.8, v_trans 0.01 m/s (robots/README.md).
+/// mu_k 0.6, mu_s 0.8, v_trans 0.01 m/s (models/robots/README.md).
 SPR_API sprContactParams spr_standard_man_contact(void);
 /// Parse a stiffness: Ka, Kb, Kc, Kd, Ke or a number in N/m (units allowed: 87.5N/mm). Ka and
 /// "inf" give INFINITY; zero, negative and non-numbers are SPR_ERR_INVALID with a message.

@@ -9,7 +9,7 @@
  * its struct byte for byte (each field where the previous one ends, up to alignment padding), so
  * a field added to a header without its line here, or in xmacro.h, fails too.
  *
- * Not fingerprinted: the plugin ABI's structs (plugin.h: sprActuatorPlugin, sprActuatorIO,
+ * Not fingerprinted: the plugin ABI's structs (plugin.h: sprActuatorPlugin, the phase structs,
  * sprParam, sprJointInfo, sprActuatorTelemetry, even though sprData.act holds the last), which
  * are versioned by SPR_PLUGIN_ABI. */
 #include <stdlib.h>

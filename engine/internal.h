@@ -53,11 +53,22 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
+  struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
+  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
   char error[512];
 };
 
-// validate a body definition (shared by the builder and the URDF loader)
+// validate a body definition (shared by the builder and the URDF loader); mass 0 with a zero
+// inertia is a massless frame (spr_compile checks where one may be)
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
+int spr__body_massless(const sprBodyDef* def);
+
+// meshes and joint couplings of a spec and a model (engine/geom.c)
+struct sprSpecGeom;
+struct sprModelGeom;
+void spr__spec_geom_free(struct sprSpecGeom* g);
+// copy them into the model (bodies renumbered by newidx, joints by the child body); 0 on success
+int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
 
 // ---------------------------------------------------------------- backend interface
 
@@ -128,7 +139,12 @@ struct sprModelPriv {
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
   int nstamp;                // doubles in the state stamp
+  struct sprGeomModel* cgeom; // contact geometry (contact/geom.c); NULL = the plane fast path
   char timestep_reason[256];
+  struct sprModelGeom* geom;  // meshes (engine/geom.c), in the arena
+  int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
+  int* couple_dof;           // (ncouple x 2): follower, leader DOF
+  double* couple_coef;       // (ncouple x 2): multiplier, offset
 };
 
 // ---------------------------------------------------------------- data
@@ -209,15 +225,33 @@ struct sprDataPriv {
   unsigned char* act_user;
   size_t* act_useradr;     // (nact)
   size_t act_usersize;     // bytes
+  struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/geom.c), if the model has them
 };
 
 // ---------------------------------------------------------------- modules called by the step
 
 // joint springs, dampers and limits (engine/passive.c)
 void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r);
-// contact forces (contact/contact.c); update_modes applies the stick-slip transitions
-void spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+// contact forces (contact/contact.c); update_modes applies the stick-slip transitions. 0, or -1
+// with d->error set (a contact buffer overflow)
+int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
 void spr__contact_reset(const sprModel* m, sprData* d);
+// the force laws of one contact, shared by the plane fast path and the geometry module
+void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
+                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
+                      double* fn_out);
+double spr__contact_law_frequency(const sprContactParams* p, double mass);
+
+// the geometry module (contact/geom.c): ODE finds contacts, the laws above push
+void spr__geom_spec_free(struct sprGeomSpec* g);
+int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
+void spr__geom_model_free(struct sprGeomModel* g);
+struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz);
+void spr__geom_data_free(struct sprGeomData* g);
+void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g);
+void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src);
+int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
+void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which);
 // actuator instances (engine/actuators.c)
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);

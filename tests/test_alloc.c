@@ -138,7 +138,7 @@ static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
   spr_spec_set_root(s, &r);
   fx_set_dt(s, 1e-4, in);
   sprContactParams p;
-  spr_contact_preset("biobiped", &p);
+  p = spr_biobiped_contact();
   sprGeomDef g = spr_geom_def_default();
   g.body = 0;
   g.shape = SPR_SHAPE_BOX;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
+#include "sprung/models/robots.h"
 
 static const double G = 9.81;
 
@@ -54,7 +55,7 @@ static sprContactParams kv(double k, double c) {
 
 static sprContactParams stick_slip(double mu_k, double mu_s) {
   sprContactParams p;
-  spr_contact_preset("biobiped", &p);
+  p = spr_biobiped_contact();
   p.normal = SPR_NORMAL_KELVIN_VOIGT;
   p.k = 1e5;
   p.c = 1e3;
@@ -141,7 +142,7 @@ static void test_fast_path_identical(void** state) {
   p.friction = SPR_FRICTION_CONTINUOUS;
   identical_paths(&p, 0.15, 0.4, 3.0, 4000);
   // Hunt-Crossley with the stick-slip machine (anchors persisting across steps), in contact throughout
-  spr_contact_preset("biobiped", &p);
+  p = spr_biobiped_contact();
   identical_paths(&p, 0.1 - 1.5 * G / p.k, 0.05, 0.0, 4000);
 }
 

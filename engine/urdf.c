@@ -5,7 +5,10 @@
  * error names the file, the line and the element. Extension elements are dispatched through
  * one table (kExtensions below): a new element is one function and one row. */
 #include <errno.h>
+#include <limits.h>
 #include <libxml/parser.h>
+#include <pthread.h>
+#include <sys/stat.h>
 #include <libxml/tree.h>
 #include <math.h>
 #include <stdlib.h>
@@ -24,7 +27,7 @@ enum {
   A_FROZEN, A_ZERO_MASS_INERTIA, A_NO_LIMIT, A_FRICTION, A_MESH_INERTIA, A_MIMIC, A_COUNT
 };
 static const char* const kAssumeText[A_COUNT] = {
-    "the XML declaration's version is not 1.x; read as XML 1.0",
+    "an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML 1.0, UTF-8",
     "a massless root link with one fixed child is dropped, the child is the root at the joint's origin",
     "a floating joint from the massless root makes the root floating (<sprung:root type=\"floating\">)",
     "the root is welded to the world, so its inertial has no effect and is not checked",
@@ -157,6 +160,8 @@ static xmlNodePtr child(xmlNodePtr n, const char* name) {
 // attribute as a new string (caller frees with xmlFree) or NULL
 static char* attr(xmlNodePtr n, const char* name) { return (char*)xmlGetProp(n, (const xmlChar*)name); }
 
+static int in_list(const char* const* list, const char* s);
+
 // read a number (with an optional unit suffix fitting si_unit) from attribute name
 static int num_attr(Ctx* c, xmlNodePtr n, const char* name, const char* si_unit, int required, double* out) {
   char* v = attr(n, name);
@@ -194,6 +199,22 @@ static int vec_attr(Ctx* c, xmlNodePtr n, const char* name, int count, double* o
   }
   xmlFree(v);
   return rc;
+}
+
+// an attribute not in the NULL-terminated list is a typo: fail naming it (type_="slider" must
+// not silently give a fixed root)
+static int known_attrs(Ctx* c, xmlNodePtr e, const char* const* names) {
+  for (xmlAttrPtr a = e->properties; a; a = a->next) {
+    if (a->ns) continue; // namespaced attributes (xmlns, other tools) are not ours
+    if (!in_list(names, (const char*)a->name)) {
+      char list[256] = "";
+      for (int i = 0; names[i]; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", names[i]);
+      fail_at(c, e, "unknown attribute '%s' (%s)", (const char*)a->name, list);
+      return -1;
+    }
+  }
+  return 0;
 }
 
 static int read_origin(Ctx* c, xmlNodePtr parent, double* xyz, double* rpy) {
@@ -324,7 +345,7 @@ static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
     }
     shape = SPR_SHAPE_BOX;
     ok = spr__mesh_box(size, &mesh) == 0;
-  } else if ((s = child(geo, "cylinder")) || (s = child(geo, "capsule"))) {
+  } else if ((s = child(geo, "cylinder")) || (s = child(geo, "capsule"))) { // a capsule is drawn as its cylinder
     double r = 0, len = 0;
     if (num_attr(c, s, "radius", "m", 1, &r) < 0 || num_attr(c, s, "length", "m", 1, &len) < 0) return;
     shape = !strcmp((const char*)s->name, "capsule") ? SPR_SHAPE_CAPSULE : SPR_SHAPE_CYLINDER;
@@ -362,9 +383,8 @@ static void inertial_from_meshes(Ctx* c, Link* L) {
   for (int i = 0; i < L->nmesh; i++) {
     const LinkMesh* lm = &L->mesh[i];
     if (lm->kind != SPR_MESH_COLLISION) continue;
-    double m, com[3], I[9], R[9], msg[1];
+    double m, com[3], I[9], R[9];
     char err[256];
-    (void)msg;
     if (spr_mesh_mass_properties(&lm->mesh, c->density, &m, com, I, err, sizeof err) != SPR_OK) {
       warn_at(c, L->node, "link '%s': no inertia from its collision mesh %d: %s", L->name, i, err);
       return;
@@ -583,9 +603,9 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
         needs_limit = 0;
       }
     } else if (strcmp(tag, "dynamics") == 0) {
-      if (num_attr(c, k, "damping", NULL, 0, &j->damping) < 0) return;
+      if (num_attr(c, k, "damping", "", 0, &j->damping) < 0) return;
       double fr = 0;
-      if (num_attr(c, k, "friction", NULL, 0, &fr) < 0) return;
+      if (num_attr(c, k, "friction", "", 0, &fr) < 0) return;
       if (fr != 0) assume(c, A_FRICTION, pj->name);
     } else if (strcmp(tag, "mimic") == 0) {
       if (j->type != SPR_JOINT_FIXED) read_mimic(c, k, pj);
@@ -605,10 +625,13 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
 static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
   const char* lin = j->type == SPR_JOINT_PRISMATIC ? "N/m" : "N*m/rad";
   const char* pos = j->type == SPR_JOINT_PRISMATIC ? "m" : "rad";
+  const char* vel = j->type == SPR_JOINT_PRISMATIC ? "m/s" : "rad/s";
+  const char* arm = j->type == SPR_JOINT_PRISMATIC ? "kg" : "kg*m^2";
+  // damping (N m s/rad or N s/m) has no unit in the list: a plain number
   struct { const char* key; double* field; const char* unit; } f[] = {
-      {"stiffness", &j->stiffness, lin}, {"rest", &j->rest, pos}, {"damping", &j->damping, NULL},
-      {"armature", &j->armature, NULL}, {"limit_stiffness", &j->limit_stiffness, lin},
-      {"limit_damping", &j->limit_damping, NULL}, {"q0", &j->q0, pos}, {"qd0", &j->qd0, NULL},
+      {"stiffness", &j->stiffness, lin}, {"rest", &j->rest, pos}, {"damping", &j->damping, ""},
+      {"armature", &j->armature, arm}, {"limit_stiffness", &j->limit_stiffness, lin},
+      {"limit_damping", &j->limit_damping, ""}, {"q0", &j->q0, pos}, {"qd0", &j->qd0, vel},
   };
   for (xmlAttrPtr a = e->properties; a; a = a->next) {
     const char* k = (const char*)a->name;
@@ -628,6 +651,8 @@ static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
 // ---------------------------------------------------------------- extensions
 
 static void ext_root(Ctx* c, xmlNodePtr e) {
+  static const char* const attrs[] = {"type", "name", "axis", "xyz", "rpy", "q0", "qd0", NULL};
+  if (known_attrs(c, e, attrs)) return;
   sprRootDef r = *spr_spec_root(c->s);
   char* type = attr(e, "type");
   char* name = attr(e, "name");
@@ -668,14 +693,18 @@ static void ext_joint(Ctx* c, xmlNodePtr e) {
     return;
   }
   int j = spr_spec_find_joint(c->s, name);
+  char msg[256];
   if (j == SPR_NONE)
     fail_at(c, e, "joint '%s' does not exist", name);
-  else
-    read_joint_ext(c, e, spr_spec_joint(c->s, j));
+  else if (read_joint_ext(c, e, spr_spec_joint(c->s, j)) == 0 &&
+           spr__check_joint(spr_spec_joint(c->s, j), spr_spec_body_count(c->s), msg, sizeof msg))
+    fail_at(c, e, "%s", msg); // the joint was checked when added; these values were not
   xmlFree(name);
 }
 
 static void ext_options(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"dt", "integrator", "gravity", "fix_inertia", "mesh_density", NULL}; // the last two: prescan()
+  if (known_attrs(c, e, known)) return;
   sprOptions o = spr_spec_options(c->s);
   if (num_attr(c, e, "dt", "s", 0, &o.timestep) < 0 || vec_attr(c, e, "gravity", 3, o.gravity) < 0) return;
   char* in = attr(e, "integrator");
@@ -716,6 +745,8 @@ static void ext_ground(Ctx* c, xmlNodePtr e) {
     xmlFree(type);
     return;
   }
+  static const char* const known[] = {"slope", "normal", "height", NULL};
+  if (known_attrs(c, e, known)) return;
   sprGroundDef g = spr_ground_def_default();
   double slope = 0;
   int has_slope = num_attr(c, e, "slope", "rad", 0, &slope);
@@ -766,15 +797,9 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
         !strcmp(k, "geometry"))
       continue;
     char* v = attr(e, k);
-    char msg[256], conv[64];
-    // stiffness-like values may be given in N/mm
-    double x;
-    const char* val = v;
-    if ((!strcmp(k, "k") || !strcmp(k, "k_t")) && spr_parse_quantity(v, "N/m", &x, msg, sizeof msg) == SPR_OK) {
-      snprintf(conv, sizeof conv, "%.17g", x);
-      val = conv;
-    }
-    if (spr_contact_params_set(&d.params, k, val, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
+    char msg[256];
+    // unknown keys are refused by name; stiffness-like values may be given in N/mm
+    if (spr_contact_params_set(&d.params, k, v, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
     xmlFree(v);
   }
   d.name = name;
@@ -826,9 +851,18 @@ static void ext_collision(Ctx* c, xmlNodePtr e) {
 }
 
 static void ext_plugin(Ctx* c, xmlNodePtr e) {
+  static const char* const known[] = {"path", NULL};
+  if (known_attrs(c, e, known)) return;
   char* path = attr(e, "path");
   if (!path) {
     fail_at(c, e, "attribute 'path' is missing");
+    return;
+  }
+  // loading a shared object runs its constructors before any check: only when the caller allows it
+  if (!c->opt.allow_plugins) {
+    fail_at(c, e, "the model wants to load code from '%s'; plugins in model files are refused unless allowed "
+                  "(sprung --allow-plugins, or allow_plugins in the sprUrdfOptions of spr_urdf_load_ex)", path);
+    xmlFree(path);
     return;
   }
   char full[2048];
@@ -884,9 +918,14 @@ static void ext_actuator(Ctx* c, xmlNodePtr e) {
       double* t = malloc((size_t)cap * sizeof(double));
       char* q = v;
       while (t) {
+        while (*q == ' ' || *q == '\t' || *q == '\n' || *q == '\r' || *q == ',') q++;
+        if (!*q) break;
         char* end;
         double x = strtod(q, &end);
-        if (end == q) break;
+        if (end == q || !isfinite(x) || (*end && *end != ' ' && *end != '\t' && *end != '\n' && *end != '\r' && *end != ',')) {
+          fail_at(c, e, "attribute table: entry %d '%.32s' is not a finite number", n + 1, q);
+          break;
+        }
         if (n == cap) {
           double* nt = realloc(t, (size_t)(cap *= 2) * sizeof(double));
           if (!nt) { free(t); t = NULL; break; }
@@ -895,7 +934,7 @@ static void ext_actuator(Ctx* c, xmlNodePtr e) {
         t[n++] = x;
         q = end;
       }
-      if (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK) fail_at(c, e, "table: %s", spr_spec_error(c->s));
+      if (!c->failed && (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK)) fail_at(c, e, "table: %s", spr_spec_error(c->s));
       free(t);
       xmlFree(v);
       continue;
@@ -1382,36 +1421,34 @@ static void first_error(void* user, xmlErrorPtr e) {
 }
 
 
-// pybullet writes <?xml version="0.0"?>, which libxml2 refuses: such a declaration is read as
-// XML 1.0. Returns a rewritten copy (to free) or NULL if the text needs none.
-static char* fix_xml_version(const char* buf, size_t len, size_t* newlen) {
-  size_t i = 0;
-  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) i = 3;
-  while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n')) i++;
+// pybullet writes <?xml version="0.0"?>, which libxml2 refuses, and generated files often put
+// white space before the declaration, which XML forbids. Such a declaration is blanked out
+// (spaces, so line numbers stay), and the text read as XML 1.0 in UTF-8. Returns the rewritten
+// copy (to free), or NULL if the text needs none.
+static char* fix_xml_decl(const char* buf, size_t len) {
+  size_t bom = 0, i;
+  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) bom = 3;
+  for (i = bom; i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'); i++) {
+  }
   if (len - i < 6 || strncmp(buf + i, "<?xml", 5) != 0) return NULL;
   size_t end = i;
   while (end + 1 < len && !(buf[end] == '?' && buf[end + 1] == '>')) end++;
-  const char* v = NULL;
-  for (size_t k = i; k + 8 < end; k++)
+  if (end + 1 >= len) return NULL; // unterminated: libxml2 reports it
+  int bad_version = 0;
+  for (size_t k = i; k + 7 < end; k++)
     if (strncmp(buf + k, "version", 7) == 0) {
-      v = buf + k + 7;
+      const char* v = buf + k + 7;
+      while (v < buf + end && (*v == ' ' || *v == '=')) v++;
+      if (v < buf + end && (*v == '"' || *v == '\'')) bad_version = !(v[1] == '1' && v[2] == '.');
       break;
     }
-  if (!v) return NULL;
-  while (v < buf + end && (*v == ' ' || *v == '=')) v++;
-  if (v >= buf + end || (*v != '"' && *v != '\'')) return NULL;
-  const char q = *v++;
-  const char* ve = v;
-  while (ve < buf + end && *ve != q) ve++;
-  if (ve - v >= 2 && v[0] == '1' && v[1] == '.') return NULL;
-  size_t pre = (size_t)(v - buf), post = len - (size_t)(ve - buf);
-  char* out = malloc(pre + 3 + post + 1);
+  if (i == bom && !bad_version) return NULL;
+  char* out = malloc(len + 1);
   if (!out) return NULL;
-  memcpy(out, buf, pre);
-  memcpy(out + pre, "1.0", 3);
-  memcpy(out + pre + 3, ve, post);
-  out[pre + 3 + post] = 0;
-  *newlen = pre + 3 + post;
+  memcpy(out, buf, len);
+  out[len] = 0;
+  for (size_t k = i; k < end + 2; k++)
+    if (out[k] != '\n') out[k] = ' ';
   return out;
 }
 
@@ -1426,8 +1463,32 @@ static void free_links(Ctx* c) {
   c->nlink = 0;
 }
 
+// URDF has no use for entity declarations, and expanding them is how a small file becomes
+// gigabytes (one 100 KB entity used 2,000 times): the first declaration stops the parse
+static void refuse_entity(void* ctx, const xmlChar* name, int type, const xmlChar* pub, const xmlChar* sys,
+                          xmlChar* content) {
+  (void)type; (void)pub; (void)sys; (void)content;
+  xmlParserCtxtPtr ctxt = ctx;
+  FirstError* f = ctxt->_private;
+  if (f && !f->have) {
+    f->have = 1;
+    f->line = ctxt->input ? ctxt->input->line : 0;
+    snprintf(f->msg, sizeof f->msg, "entity declarations are not supported (<!ENTITY %s>)", (const char*)name);
+  }
+  xmlStopParser(ctxt);
+}
+
+// libxml2 sets up its global state on first use; two threads doing that at once race
+static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
+static void xml_init(void) { xmlInitParser(); }
+
 static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, const sprUrdfOptions* opt,
                       char* err, size_t errsz) {
+  pthread_once(&xml_once, xml_init);
+  if (len > (size_t)INT_MAX) {
+    spr__err(err, errsz, "%s: %zu bytes is more than a URDF may hold (%d)", file, len, INT_MAX);
+    return NULL;
+  }
   Ctx c;
   memset(&c, 0, sizeof c);
   c.file = file;
@@ -1435,11 +1496,9 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   c.errsz = errsz;
   c.opt = opt ? *opt : spr_urdf_options_default();
   snprintf(c.dir, sizeof c.dir, "%s", dir);
-  size_t fixed_len = 0;
-  char* fixed = fix_xml_version(buf, len, &fixed_len);
+  char* fixed = fix_xml_decl(buf, len);
   if (fixed) {
     buf = fixed;
-    len = fixed_len;
     assume(&c, A_XML_VERSION, file);
   }
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
@@ -1450,12 +1509,14 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   }
   FirstError fe;
   memset(&fe, 0, sizeof fe);
+  ctxt->_private = &fe;
+  if (ctxt->sax) ctxt->sax->entityDecl = refuse_entity;
   xmlSetStructuredErrorFunc(&fe, first_error); // libxml2 keeps this per thread
   xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL,
                                     XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_NOBLANKS);
   xmlSetStructuredErrorFunc(NULL, NULL);
   free(fixed);
-  if (!doc) {
+  if (!doc || fe.have) {
     if (!fe.have) {
       const xmlError* e = xmlCtxtGetLastError(ctxt);
       fe.line = e ? e->line : 0;
@@ -1464,6 +1525,7 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
     size_t n = strlen(fe.msg);
     while (n > 0 && (fe.msg[n - 1] == '\n' || fe.msg[n - 1] == ' ')) fe.msg[--n] = 0;
     spr__err(err, errsz, "%s:%d: malformed XML: %s", file, fe.line, fe.msg);
+    xmlFreeDoc(doc);
     xmlFreeParserCtxt(ctxt);
     return NULL;
   }
@@ -1503,14 +1565,24 @@ sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err
     spr__err(err, errsz, "cannot open '%s': %s", path, strerror(errno));
     return NULL;
   }
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char* buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
-  if (!buf || fread(buf, 1, (size_t)n, f) != (size_t)n) {
+  struct stat st;
+  if (fstat(fileno(f), &st) != 0 || S_ISDIR(st.st_mode) || !S_ISREG(st.st_mode)) {
+    int dir = fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode);
+    fclose(f);
+    spr__err(err, errsz, "cannot read '%s': %s", path, dir ? "it is a directory" : "not a regular file");
+    return NULL;
+  }
+  if (st.st_size > INT_MAX) {
+    fclose(f);
+    spr__err(err, errsz, "'%s' is %lld bytes: more than a URDF may hold (%d)", path, (long long)st.st_size, INT_MAX);
+    return NULL;
+  }
+  size_t n = (size_t)st.st_size;
+  char* buf = malloc(n + 1);
+  if (!buf || fread(buf, 1, n, f) != n) {
     fclose(f);
     free(buf);
-    spr__err(err, errsz, "cannot read '%s'", path);
+    spr__err(err, errsz, "cannot read '%s'%s", path, buf ? "" : ": out of memory");
     return NULL;
   }
   fclose(f);

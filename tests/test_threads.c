@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "sprung/models/register.h"
 
 enum { NSTEP = 2000 };
 
@@ -94,5 +95,11 @@ static void test_shared_model(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_own_models), cmocka_unit_test(test_shared_model)};
+  // biped7.urdf names preset="biobiped", which the models layer registers
+  char err[256];
+  if (spr_models_register(err, sizeof err) != SPR_OK) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

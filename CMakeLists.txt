@@ -124,9 +124,14 @@ add_subdirectory(models)
 
 # ================================================================ the command-line tool
 file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c models/cli/*.c)
-add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
+# the animated view's page (cli/view_template.html), compiled in by cli/view.c
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/cli/view_template.inc
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/cli/view_template.html
+          -DOUT=${PROJECT_BINARY_DIR}/cli/view_template.inc -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/cli/view_template.html ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
+add_executable(sprung_cli ${SPRUNG_CLI_SOURCES} ${PROJECT_BINARY_DIR}/cli/view_template.inc)
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
-target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_BINARY_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
 target_link_libraries(sprung_cli PRIVATE sprung_models sprung)

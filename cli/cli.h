@@ -46,6 +46,8 @@ int cmd_sim(int argc, char** argv);
 void help_sim(FILE* out);
 int cmd_plugins(int argc, char** argv);
 void help_plugins(FILE* out);
+int cmd_view(int argc, char** argv);
+void help_view(FILE* out);
 // the models layer's commands (models/cli/commands.c): drop, walk, study
 #define CLI_MAX_MODEL_COMMANDS 16
 const CliCommand* cli_model_commands(int* n);

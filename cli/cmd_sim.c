@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "view.h"
 
 void help_sim(FILE* out) {
   fputs("usage: sprung sim MODEL.urdf [options]\n"
@@ -15,6 +16,10 @@ void help_sim(FILE* out) {
         "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
+        "  --poses                   the trace also holds body poses, contact points and forces, and\n"
+        "                            the model's geometry in '#' lines (see `sprung view`)\n"
+        "  --animate FILE.html       write an animated view of the run (with --out: that trace, with\n"
+        "                            poses, is its source; else a temporary one sampled every 1 ms)\n"
         "  --quiet                   print nothing but errors\n",
         out);
   cli_model_options_help(out);
@@ -23,6 +28,8 @@ void help_sim(FILE* out) {
 int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
+  const char* animate = NULL;
+  int poses = 0;
   double duration = 1.0, dt = -1;
   int integrator = -1, every = 1, quiet = 0;
   ModelEdits edits;
@@ -70,6 +77,10 @@ int cmd_sim(int argc, char** argv) {
         return CLI_USAGE;
       }
       every = (int)n;
+    } else if (strcmp(o, "--poses") == 0) {
+      poses = 1;
+    } else if (strcmp(o, "--animate") == 0) {
+      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
     } else if (o[0] == '-') {
@@ -87,6 +98,7 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
 
+  if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
   sprSpec* s = spr_urdf_load(model, err, sizeof err);
   if (!s) {
@@ -118,15 +130,24 @@ int cmd_sim(int argc, char** argv) {
     return CLI_FAIL;
   }
   sprTrace* tr = NULL;
-  if (out && !(tr = spr_trace_open(m, out, err, sizeof err))) {
+  char tmp[4096];
+  const char* path = out;
+  if (animate && !(path = cli_animate_trace(out, tmp, sizeof tmp))) {
+    spr_data_free(d);
+    spr_model_free(m);
+    return CLI_FAIL;
+  }
+  const double h = m->opt.timestep;
+  if (animate && !out) every = (int)fmax(1, floor(1e-3 / h + 0.5)); // the temporary trace: every 1 ms
+  if (path && !(tr = spr_trace_open_with(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
     cli_error("%s", err);
+    if (animate && !out) remove(path);
     spr_data_free(d);
     spr_model_free(m);
     return CLI_FAIL;
   }
   char why[256];
   spr_suggest_timestep(m, why, sizeof why);
-  const double h = m->opt.timestep;
   const long nsteps = (long)floor(duration / h + 0.5);
   sprEnergy e;
   spr_energy(m, d, &e);
@@ -145,15 +166,19 @@ int cmd_sim(int argc, char** argv) {
     if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak) peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
     if (fabs(e.residual) > worst) worst = fabs(e.residual);
     if (tr && (k + 1) % every == 0 && spr_trace_write(tr, m, d) != SPR_OK) {
-      cli_error("writing %s failed", out);
+      cli_error("writing %s failed", path);
       rc = CLI_FAIL;
       break;
     }
   }
   double wall = cli_wall_seconds() - t0;
   if (spr_trace_close(tr) != SPR_OK && rc == CLI_OK) {
-    cli_error("writing %s failed", out);
+    cli_error("writing %s failed", path);
     rc = CLI_FAIL;
+  }
+  if (animate) {
+    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate) ? CLI_FAIL : CLI_OK;
+    else if (!out) remove(path);
   }
   if (!quiet) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
@@ -172,6 +197,7 @@ int cmd_sim(int argc, char** argv) {
     for (int i = 0; i < m->nq && i < 12; i++) printf(" %s=%.6g", m->q_name[i], d->q[i]);
     printf("%s\n", m->nq > 12 ? " ..." : "");
     if (out) printf("trace       %s\n", out);
+    if (animate && rc == CLI_OK) printf("view        %s\n", animate);
   }
   spr_data_free(d);
   spr_model_free(m);

@@ -6,12 +6,14 @@
 #include <string.h>
 
 #include "internal.h"
+#include "mathx.h"
 
 struct sprTrace {
   FILE* f;
   int ncol;
   char** names;
   int io_error;
+  int flags;
 };
 
 static int add_col(sprTrace* t, int* cap, const char* fmt, const char* a, const char* b) {
@@ -34,7 +36,104 @@ static const char* const kActCols[] = {"tau", "tau_gearbox", "tau_motor", "tau_e
 static const char* const kTopCols[] = {"com_x", "com_y", "com_z", "vcom_x", "vcom_y", "vcom_z", "E_kin", "E_grav",
                                        "E_elastic", "E_total", "W_in", "W_diss", "E_residual"};
 
+// a name on a `#` line: the rest of the line, so only line breaks need replacing
+static void put_name(FILE* f, const char* s) {
+  for (; s && *s; s++) fputc(*s == '\n' || *s == '\r' ? '_' : *s, f);
+  fputc('\n', f);
+}
+
+// The drawing shape of a body from its mass and inertia: the uniform box with the same
+// principal moments (full edge a_i = sqrt(6 (I_j + I_k - I_i) / m)), shown as a capsule when it
+// is long and round (limbs). Principal axes as a rotation in the body frame.
+static void body_shape(const sprModel* m, int b, const char** kind, double dim[3], double quat[4]) {
+  const double mass = m->body_mass[b];
+  double l[3], V[9];
+  m3_sym_eig(m->body_inertia + 9 * b, l, V);
+  m3_to_quat(quat, V);
+  quat_normalize(quat);
+  for (int i = 0; i < 3; i++) {
+    double s = mass > 0 ? 6 * (l[(i + 1) % 3] + l[(i + 2) % 3] - l[i]) / mass : 0;
+    dim[i] = s > 0 ? sqrt(s) : 0;
+  }
+  double big = fmax(dim[0], fmax(dim[1], dim[2]));
+  *kind = "box";
+  if (!(mass > 0)) *kind = "none";
+  else if (!(big > 1e-4)) { // a point mass: a small sphere
+    *kind = "sphere";
+    dim[0] = dim[1] = dim[2] = 0.02;
+  } else {
+    int a = dim[0] == big ? 0 : dim[1] == big ? 1 : 2;
+    double w1 = dim[(a + 1) % 3], w2 = dim[(a + 2) % 3];
+    if (big > 2 * fmax(w1, w2) && fmax(w1, w2) < 1.6 * fmin(w1, w2) + 1e-9) {
+      // a capsule along principal axis a: dim = (length, radius, 0) along the shape's x
+      double r = 0.25 * (w1 + w2), len = big;
+      if (a != 0) { // rotate the shape so that its x axis is principal axis a
+        double Ra[9], qa[4], qo[4];
+        if (a == 1) { double R1[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}; memcpy(Ra, R1, sizeof Ra); }
+        else { double R2[9] = {0, 0, -1, 0, 1, 0, 1, 0, 0}; memcpy(Ra, R2, sizeof Ra); }
+        m3_to_quat(qa, Ra);
+        quat_mul(qo, quat, qa);
+        quat_normalize(qo);
+        memcpy(quat, qo, sizeof qo);
+      }
+      *kind = "capsule";
+      dim[0] = len;
+      dim[1] = r;
+      dim[2] = 0;
+    }
+  }
+}
+
+// the `#` lines of a pose trace: what a viewer needs to draw the run without the model file
+static void write_geometry(FILE* f, const sprModel* m) {
+  fprintf(f, "# sprung trace 1: body poses; the lines below describe the model (SI units)\n# model ");
+  put_name(f, m->name);
+  fprintf(f, "# ground %.9g %.9g %.9g %.9g\n", m->ground.normal[0], m->ground.normal[1], m->ground.normal[2],
+          m->ground.height);
+  // planar: the root moves in x-z only and every revolute joint turns about the world y axis
+  int planar = m->root_type == SPR_ROOT_SLIDER || m->root_type == SPR_ROOT_PLANAR_XZ ||
+               m->root_type == SPR_ROOT_PLANAR_XZ_PITCH || m->root_type == SPR_ROOT_FIXED;
+  for (int j = 1; j < m->njoint && planar; j++) {
+    if (m->jnt_type[j] == SPR_JOINT_FIXED) continue;
+    // the axis in world at the reference pose: compose joint frame rotations up the tree
+    double a[3], R[9];
+    memcpy(a, m->jnt_axis + 3 * j, sizeof a);
+    for (int b = j; b >= 0; b = m->body_parent[b]) {
+      memcpy(R, m->jnt_rot + 9 * b, sizeof R);
+      double o[3];
+      m3_mulv(o, R, a);
+      memcpy(a, o, sizeof a);
+    }
+    if (m->jnt_type[j] == SPR_JOINT_REVOLUTE ? fabs(fabs(a[1]) - 1) > 1e-6 : fabs(a[1]) > 1e-6) planar = 0;
+  }
+  fprintf(f, "# planar %d\n", planar);
+  for (int b = 0; b < m->nbody; b++) {
+    const char* kind;
+    double dim[3], q[4];
+    body_shape(m, b, &kind, dim, q);
+    const double* c = m->body_com + 3 * b;
+    fprintf(f, "# body %d %d %.6g %s %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g ", b, m->body_parent[b],
+            m->body_mass[b], kind, dim[0], dim[1], dim[2], c[0], c[1], c[2], q[0], q[1], q[2], q[3]);
+    put_name(f, m->body_name[b]);
+  }
+  for (int k = 0; k < m->nq; k++) {
+    int j = m->q_joint[k];
+    const char* kind = j == 0 ? "root" : m->jnt_type[j] == SPR_JOINT_PRISMATIC ? "prismatic" : "revolute";
+    fprintf(f, "# coord %s ", kind);
+    put_name(f, m->q_name[k]);
+  }
+  for (int c = 0; c < m->ncontact; c++) {
+    const double* p = m->con_pos + 3 * c;
+    fprintf(f, "# contact %d %.6g %.6g %.6g %.6g ", m->con_body[c], p[0], p[1], p[2], m->con_radius[c]);
+    put_name(f, m->con_name[c]);
+  }
+}
+
 sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz) {
+  return spr_trace_open_with(m, path, 0, err, errsz);
+}
+
+sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, char* err, size_t errsz) {
   if (!m || !path) {
     spr__err(err, errsz, "model or path is NULL");
     return NULL;
@@ -44,6 +143,12 @@ sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t 
     spr__err(err, errsz, "out of memory");
     return NULL;
   }
+  if (flags & ~SPR_TRACE_POSES) {
+    spr__err(err, errsz, "unknown trace flags 0x%x", (unsigned)flags);
+    free(t);
+    return NULL;
+  }
+  t->flags = flags;
   int cap = 0, bad = 0;
   bad |= add_col(t, &cap, "t", NULL, NULL);
   for (int k = 0; k < m->nq; k++) bad |= add_col(t, &cap, "q:%s", m->q_name[k], NULL);
@@ -66,6 +171,15 @@ sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t 
     bad |= add_col(t, &cap, "grf_y", NULL, NULL);
     bad |= add_col(t, &cap, "grf_z", NULL, NULL);
   }
+  if (flags & SPR_TRACE_POSES) {
+    static const char* const pc[] = {"px:%s", "py:%s", "pz:%s", "qw:%s", "qx:%s", "qy:%s", "qz:%s"};
+    static const char* const cc[] = {"cp_x:%s", "cp_y:%s", "cp_z:%s", "cf_x:%s", "cf_y:%s", "cf_z:%s"};
+    for (int b = 0; b < m->nbody; b++)
+      for (int k = 0; k < 7; k++) bad |= add_col(t, &cap, pc[k], m->body_name[b], NULL);
+    for (int c = 0; c < m->ncontact; c++)
+      for (int k = 0; k < 6; k++) bad |= add_col(t, &cap, cc[k], m->con_name[c], NULL);
+    for (int k = 0; k < m->nv; k++) bad |= add_col(t, &cap, "qfrc:%s", m->dof_name[k], NULL);
+  }
   if (bad) {
     spr__err(err, errsz, "out of memory");
     spr_trace_close(t);
@@ -77,6 +191,7 @@ sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t 
     spr_trace_close(t);
     return NULL;
   }
+  if (flags & SPR_TRACE_POSES) write_geometry(t->f, m);
   for (int i = 0; i < t->ncol; i++) fprintf(t->f, "%s%s", i ? "," : "", t->names[i]);
   fputc('\n', t->f);
   return t;
@@ -118,6 +233,20 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
     double F[3];
     spr_ground_reaction(m, d, SPR_NONE, F, NULL);
     for (int k = 0; k < 3; k++) put(t, F[k], &first);
+  }
+  if (t->flags & SPR_TRACE_POSES) {
+    for (int b = 0; b < m->nbody; b++) {
+      double q[4];
+      m3_to_quat(q, d->body_xrot + 9 * b);
+      quat_normalize(q);
+      for (int k = 0; k < 3; k++) put(t, d->body_xpos[3 * b + k], &first);
+      for (int k = 0; k < 4; k++) put(t, q[k], &first);
+    }
+    for (int c = 0; c < m->ncontact; c++) {
+      for (int k = 0; k < 3; k++) put(t, d->con_point[3 * c + k], &first);
+      for (int k = 0; k < 3; k++) put(t, d->con_force[3 * c + k], &first);
+    }
+    for (int k = 0; k < m->nv; k++) put(t, d->qfrc_actuator[k] + d->qfrc_prescribed[k] + d->qfrc_applied[k], &first);
   }
   if (fputc('\n', t->f) == EOF) t->io_error = 1;
   return t->io_error ? SPR_ERR_IO : SPR_OK;

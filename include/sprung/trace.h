@@ -6,6 +6,18 @@
  * P_motor:<act>, P_diss:<act> and its extra channels <channel>:<act>, then per contact
  * fn:<contact>, ft_x:<contact>, depth:<contact>, mode:<contact>, and grf_x, grf_y, grf_z.
  * Units are SI (s, m, rad, N, N m, J, W).
+ *
+ * With SPR_TRACE_POSES the rows also carry, per body, the world pose of its frame: px:, py:,
+ * pz:<body> (m) and the unit quaternion qw:, qx:, qy:, qz:<body>; per contact the ground point
+ * cp_x:, cp_y:, cp_z:<contact> (m) and the force on the body cf_x:, cf_y:, cf_z:<contact> (N,
+ * world); per DOF qfrc:<dof>, the actuator + prescribed + applied generalized force (N m or N).
+ * The header line is then preceded by `#` lines describing the model, so that a viewer needs no
+ * model file (`sprung view`; pandas: comment='#'): `# ground nx ny nz height`, `# planar 0|1`,
+ * `# body INDEX PARENT MASS SHAPE D0 D1 D2 CX CY CZ QW QX QY QZ NAME` (SHAPE box: edges D0-D2;
+ * capsule: length D0 and radius D1 along the shape's x; sphere: radius D0; none; placed at the
+ * COM C with rotation Q in the body frame: the uniform box of the body's principal moments),
+ * `# coord root|revolute|prismatic NAME`, `# contact BODY X Y Z RADIUS NAME`. A name is the
+ * rest of its line.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_TRACE_H
 #define SPRUNG_TRACE_H
@@ -16,6 +28,10 @@ typedef struct sprTrace sprTrace;
 
 /// Open path for writing and write the header. NULL on failure (err says why).
 SPR_API sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz);
+enum { SPR_TRACE_POSES = 1 }; ///< flag of spr_trace_open_with: body poses and the model's geometry
+
+/// spr_trace_open with flags (0 or SPR_TRACE_POSES).
+SPR_API sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, char* err, size_t errsz);
 /// Append one row for the current state of d.
 SPR_API sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d);
 /// Flush and close; SPR_ERR_IO if a write failed. NULL is allowed.

@@ -1,0 +1,580 @@
+/* sprung — cli/view.c: pose trace -> self-contained HTML view (see view.h). The page's code is
+ * cli/view_template.html, compiled in (view_template.inc, made by cmake/embed.cmake); the
+ * run goes into it as one JSON block in which '<', '>' and '&' are escaped, so no text of the
+ * trace (joint or body names) can end the script element or be parsed as markup. */
+#include "view.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+static const char kTemplate[] = {
+#include "view_template.inc"
+    , 0};
+#define DATA_MARK "/*SPRUNG_VIEW_DATA*/"
+
+CliViewOptions cli_view_defaults(void) {
+  CliViewOptions o = {60.0, 1000};
+  return o;
+}
+
+// ------------------------------------------------------------------ the trace
+typedef struct {
+  char* name;
+  int index, parent;
+  double mass;
+  char shape[16];
+  double dim[3], com[3], quat[4];
+} Body;
+
+typedef struct {
+  char* name;
+  int body;
+  double pos[3], radius;
+} Contact;
+
+typedef struct {
+  char* name;
+  char kind[16];
+} Coord;
+
+typedef struct {
+  const char* path;
+  char* model;
+  int have_magic, planar;
+  double ground[4];
+  Body* body;
+  int nbody;
+  Contact* con;
+  int ncon;
+  Coord* coord;
+  int ncoord;
+  int ncol;
+  char** col;
+  long nrow, cap;
+  double* v; // nrow x ncol
+} Trace;
+
+static void trace_free(Trace* t) {
+  free(t->model);
+  for (int i = 0; i < t->nbody; i++) free(t->body[i].name);
+  for (int i = 0; i < t->ncon; i++) free(t->con[i].name);
+  for (int i = 0; i < t->ncoord; i++) free(t->coord[i].name);
+  for (int i = 0; i < t->ncol; i++) free(t->col[i]);
+  free(t->body);
+  free(t->con);
+  free(t->coord);
+  free(t->col);
+  free(t->v);
+  memset(t, 0, sizeof *t);
+}
+
+static char* dupstr(const char* s) {
+  size_t n = strlen(s) + 1;
+  char* p = malloc(n);
+  if (p) memcpy(p, s, n);
+  return p;
+}
+
+// the rest of a `#` line after n fields: the name
+static const char* skip_fields(const char* s, int n) {
+  for (int i = 0; i < n; i++) {
+    while (*s == ' ') s++;
+    while (*s && *s != ' ') s++;
+  }
+  if (*s == ' ') s++;
+  return s;
+}
+
+static int fail(const Trace* t, long line, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(const Trace* t, long line, const char* fmt, ...) {
+  char msg[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  if (line > 0) cli_error("%s:%ld: %s", t->path, line, msg);
+  else cli_error("%s: %s", t->path, msg);
+  return -1;
+}
+
+static int grow(void** p, int n, size_t size) {
+  void* q = realloc(*p, (size_t)(n + 1) * size);
+  if (!q) return -1;
+  *p = q;
+  return 0;
+}
+
+static int parse_comment(Trace* t, const char* s, long line) {
+  if (!strncmp(s, "# sprung trace ", 15)) {
+    t->have_magic = 1;
+  } else if (!strncmp(s, "# model ", 8)) {
+    free(t->model);
+    if (!(t->model = dupstr(s + 8))) return fail(t, line, "out of memory");
+  } else if (!strncmp(s, "# ground ", 9)) {
+    if (sscanf(s + 9, "%lf %lf %lf %lf", &t->ground[0], &t->ground[1], &t->ground[2], &t->ground[3]) != 4)
+      return fail(t, line, "malformed '# ground' line (expected nx ny nz height)");
+  } else if (!strncmp(s, "# planar ", 9)) {
+    t->planar = atoi(s + 9) != 0;
+  } else if (!strncmp(s, "# body ", 7)) {
+    if (grow((void**)&t->body, t->nbody, sizeof(Body))) return fail(t, line, "out of memory");
+    Body* b = &t->body[t->nbody];
+    memset(b, 0, sizeof *b);
+    if (sscanf(s + 7, "%d %d %lf %15s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &b->index, &b->parent, &b->mass,
+               b->shape, &b->dim[0], &b->dim[1], &b->dim[2], &b->com[0], &b->com[1], &b->com[2], &b->quat[0],
+               &b->quat[1], &b->quat[2], &b->quat[3]) != 14)
+      return fail(t, line, "malformed '# body' line (expected 14 fields and a name)");
+    if (b->index != t->nbody || b->parent >= b->index || b->parent < -1)
+      return fail(t, line, "'# body' line out of order (index %d, parent %d)", b->index, b->parent);
+    if (!(b->name = dupstr(skip_fields(s + 7, 14)))) return fail(t, line, "out of memory");
+    t->nbody++;
+  } else if (!strncmp(s, "# coord ", 8)) {
+    if (grow((void**)&t->coord, t->ncoord, sizeof(Coord))) return fail(t, line, "out of memory");
+    Coord* c = &t->coord[t->ncoord];
+    if (sscanf(s + 8, "%15s", c->kind) != 1) return fail(t, line, "malformed '# coord' line");
+    if (!(c->name = dupstr(skip_fields(s + 8, 1)))) return fail(t, line, "out of memory");
+    t->ncoord++;
+  } else if (!strncmp(s, "# contact ", 10)) {
+    if (grow((void**)&t->con, t->ncon, sizeof(Contact))) return fail(t, line, "out of memory");
+    Contact* c = &t->con[t->ncon];
+    if (sscanf(s + 10, "%d %lf %lf %lf %lf", &c->body, &c->pos[0], &c->pos[1], &c->pos[2], &c->radius) != 5)
+      return fail(t, line, "malformed '# contact' line (expected body x y z radius and a name)");
+    if (c->body < 0 || c->body >= t->nbody) return fail(t, line, "'# contact' names body %d, which does not exist", c->body);
+    if (!(c->name = dupstr(skip_fields(s + 10, 5)))) return fail(t, line, "out of memory");
+    t->ncon++;
+  } // other `#` lines: comments
+  return 0;
+}
+
+static int parse_header(Trace* t, char* s, long line) {
+  for (char* tok = s;;) {
+    char* comma = strchr(tok, ',');
+    if (comma) *comma = 0;
+    if (grow((void**)&t->col, t->ncol, sizeof(char*)) || !(t->col[t->ncol] = dupstr(tok)))
+      return fail(t, line, "out of memory");
+    t->ncol++;
+    if (!comma) break;
+    tok = comma + 1;
+  }
+  if (t->ncol < 2 || strcmp(t->col[0], "t") != 0)
+    return fail(t, line, "not a sprung trace: the header must start with column 't' (got '%.40s')", t->col[0]);
+  return 0;
+}
+
+static int parse_row(Trace* t, char* s, long line) {
+  if (t->nrow == t->cap) {
+    long c = t->cap ? 2 * t->cap : 1024;
+    double* v = realloc(t->v, (size_t)c * (size_t)t->ncol * sizeof(double));
+    if (!v) return fail(t, line, "out of memory");
+    t->v = v;
+    t->cap = c;
+  }
+  double* row = t->v + t->nrow * t->ncol;
+  int k = 0;
+  for (char* p = s;; k++) {
+    if (k == t->ncol) return fail(t, line, "more fields than the header's %d columns", t->ncol);
+    char* end;
+    errno = 0;
+    double x = strtod(p, &end);
+    if (end == p) {
+      // "nan"/"inf" are read by strtod; anything else is not a number
+      return fail(t, line, "field %d ('%s') is not a number", k + 1, t->col[k]);
+    }
+    row[k] = x;
+    if (*end == ',') p = end + 1;
+    else if (*end == 0) break;
+    else return fail(t, line, "field %d ('%s') is not a number", k + 1, t->col[k]);
+  }
+  if (k + 1 != t->ncol)
+    return fail(t, line, "%d fields, the header has %d (a truncated file?)", k + 1, t->ncol);
+  if (!isfinite(row[0])) return fail(t, line, "time is not finite");
+  if (t->nrow > 0 && !(row[0] >= t->v[(t->nrow - 1) * t->ncol]))
+    return fail(t, line, "time goes backwards (%g s after %g s)", row[0], t->v[(t->nrow - 1) * t->ncol]);
+  t->nrow++;
+  return 0;
+}
+
+static int read_trace(Trace* t, const char* path) {
+  memset(t, 0, sizeof *t);
+  t->path = path;
+  t->ground[2] = 1;
+  FILE* f = fopen(path, "r");
+  if (!f) {
+    cli_error("cannot read '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  char* buf = NULL;
+  size_t cap = 0;
+  ssize_t n;
+  long line = 0;
+  int rc = 0, ended = 1;
+  while (rc == 0 && (n = getline(&buf, &cap, f)) >= 0) {
+    line++;
+    ended = n > 0 && buf[n - 1] == '\n';
+    while (n > 0 && (buf[n - 1] == '\n' || buf[n - 1] == '\r')) buf[--n] = 0;
+    if ((ssize_t)strlen(buf) != n) rc = fail(t, line, "contains a NUL byte: not a text trace");
+    else if (buf[0] == '#') {
+      if (t->ncol) rc = fail(t, line, "a '#' line after the header");
+      else rc = parse_comment(t, buf, line);
+    } else if (n == 0) {
+      continue;
+    } else if (!t->ncol) rc = parse_header(t, buf, line);
+    else rc = parse_row(t, buf, line);
+  }
+  if (rc == 0 && ferror(f)) rc = fail(t, 0, "read error");
+  fclose(f);
+  free(buf);
+  if (rc) return -1;
+  if (!t->ncol) return fail(t, 0, "empty: no header line");
+  if (t->nrow == 0) return fail(t, 0, "no data rows after the header");
+  if (!ended) return fail(t, line, "the last line has no line end (a truncated file?)");
+  return 0;
+}
+
+static int col_index(const Trace* t, const char* prefix, const char* name) {
+  size_t np = strlen(prefix);
+  for (int i = 0; i < t->ncol; i++)
+    if (!strncmp(t->col[i], prefix, np) && !strcmp(t->col[i] + np, name)) return i;
+  return -1;
+}
+
+// ------------------------------------------------------------------ output
+typedef struct {
+  FILE* f;
+  int first;
+} Json;
+
+static void jnum(Json* j, double v, int digits) {
+  if (!j->first) fputc(',', j->f);
+  j->first = 0;
+  if (!isfinite(v)) {
+    fputs("null", j->f);
+    return;
+  }
+  if (fabs(v) < 1e-12) v = 0;
+  fprintf(j->f, "%.*g", digits, v);
+}
+
+// a JSON string that is also safe inside a <script> element of an HTML page
+static void jstr(FILE* f, const char* s) {
+  fputc('"', f);
+  for (const unsigned char* p = (const unsigned char*)(s ? s : ""); *p; p++) {
+    unsigned c = *p;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20 || c == '<' || c == '>' || c == '&' || c == 0x7f) fprintf(f, "\\u%04x", c);
+    else if (c == 0xe2 && p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9)) { // U+2028/9 line separators
+      fprintf(f, "\\u%04x", p[2] == 0xa8 ? 0x2028 : 0x2029);
+      p += 2;
+    } else fputc((int)c, f);
+  }
+  fputc('"', f);
+}
+
+// the row i and fraction a with time tt between rows i and i+1 (rows sorted by time; *hint
+// is where the search starts and is advanced)
+static long locate(const Trace* t, double tt, long* hint, double* a) {
+  long i = *hint;
+  const int nc = t->ncol;
+  while (i + 1 < t->nrow && t->v[(i + 1) * nc] <= tt) i++;
+  *hint = i;
+  *a = 0;
+  if (i + 1 < t->nrow) {
+    double t0 = t->v[i * nc], t1 = t->v[(i + 1) * nc];
+    *a = t1 > t0 ? fmin(fmax((tt - t0) / (t1 - t0), 0), 1) : 0;
+  }
+  return i;
+}
+
+static double lerp_col(const Trace* t, int c, long i, double a) {
+  double v0 = t->v[i * t->ncol + c];
+  return a > 0 ? (1 - a) * v0 + a * t->v[(i + 1) * t->ncol + c] : v0;
+}
+
+typedef struct {
+  const char* title;
+  const char* unit;
+  int n;
+  int col[64];
+  const char* label[64];
+} Plot;
+
+static void plot_add(Plot* p, int col, const char* label) {
+  if (col >= 0 && p->n < 64) {
+    p->col[p->n] = col;
+    p->label[p->n++] = label;
+  }
+}
+
+static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc) {
+  const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
+  const double dur = t1 - t0;
+  long nf = (long)floor(dur * o->fps + 1e-9) + 1;
+  if (nf < 1) nf = 1;
+  fputs("{\"format\":\"sprung-view-1\",\"model\":", f);
+  jstr(f, t->model ? t->model : "");
+  fputs(",\"source\":", f);
+  const char* base = strrchr(t->path, '/');
+  jstr(f, base ? base + 1 : t->path);
+  fprintf(f, ",\"planar\":%d,\"fps\":%.6g,\"t0\":%.9g,\"t1\":%.9g,\"nframe\":%ld,\"ground\":[", t->planar, o->fps, t0,
+          t1, nf);
+  Json j = {f, 1};
+  for (int k = 0; k < 4; k++) jnum(&j, t->ground[k], 9);
+  fputs("],\"bodies\":[", f);
+  for (int b = 0; b < t->nbody; b++) {
+    const Body* B = &t->body[b];
+    fprintf(f, "%s{\"name\":", b ? "," : "");
+    jstr(f, B->name);
+    fprintf(f, ",\"parent\":%d,\"mass\":%.6g,\"shape\":", B->parent, B->mass);
+    jstr(f, B->shape);
+    fputs(",\"dim\":[", f);
+    j.first = 1;
+    for (int k = 0; k < 3; k++) jnum(&j, B->dim[k], 6);
+    fputs("],\"com\":[", f);
+    j.first = 1;
+    for (int k = 0; k < 3; k++) jnum(&j, B->com[k], 6);
+    fputs("],\"quat\":[", f);
+    j.first = 1;
+    for (int k = 0; k < 4; k++) jnum(&j, B->quat[k], 6);
+    fputs("]}", f);
+  }
+  fputs("],\"contacts\":[", f);
+  for (int c = 0; c < t->ncon; c++) {
+    fprintf(f, "%s{\"name\":", c ? "," : "");
+    jstr(f, t->con[c].name);
+    fprintf(f, ",\"body\":%d,\"pos\":[", t->con[c].body);
+    j.first = 1;
+    for (int k = 0; k < 3; k++) jnum(&j, t->con[c].pos[k], 6);
+    fprintf(f, "],\"radius\":%.6g}", t->con[c].radius);
+  }
+  // poses, resampled to the display rate: position interpolated, quaternion normalised lerp
+  fputs("],\"pose\":[", f);
+  j.first = 1;
+  long hint = 0;
+  for (long k = 0; k < nf; k++) {
+    double a, tt = fmin(t0 + (double)k / o->fps, t1);
+    long i = locate(t, tt, &hint, &a);
+    for (int b = 0; b < t->nbody; b++) {
+      for (int c = 0; c < 3; c++) jnum(&j, lerp_col(t, pc[7 * b + c], i, a), 6);
+      double q[4], dot = 0, n = 0;
+      if (a > 0)
+        for (int c = 0; c < 4; c++) dot += t->v[i * t->ncol + pc[7 * b + 3 + c]] * t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]];
+      for (int c = 0; c < 4; c++) {
+        double q0 = t->v[i * t->ncol + pc[7 * b + 3 + c]];
+        double q1 = a > 0 ? t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]] : q0;
+        q[c] = (1 - a) * q0 + a * (dot < 0 ? -q1 : q1); // q and -q are the same rotation
+        n += q[c] * q[c];
+      }
+      n = n > 0 ? sqrt(n) : 1;
+      for (int c = 0; c < 4; c++) jnum(&j, q[c] / n, 5);
+    }
+  }
+  fputs("],\"contact\":[", f);
+  j.first = 1;
+  hint = 0;
+  for (long k = 0; k < nf && t->ncon; k++) {
+    double a, tt = fmin(t0 + (double)k / o->fps, t1);
+    long i = locate(t, tt, &hint, &a);
+    for (int c = 0; c < 6 * t->ncon; c++) jnum(&j, lerp_col(t, cc[c], i, a), c % 6 < 3 ? 6 : 4);
+  }
+  fputs("]", f);
+
+  // plots: joint angles, joint forces, ground reaction force; min and max per time bin
+  static Plot plots[3];
+  memset(plots, 0, sizeof plots);
+  plots[0] = (Plot){"joint angles", "rad", 0, {0}, {0}};
+  plots[1] = (Plot){"joint torques (actuator + prescribed + applied)", "N m", 0, {0}, {0}};
+  plots[2] = (Plot){"ground reaction force", "N", 0, {0}, {0}};
+  for (int c = 0; c < t->ncoord; c++) {
+    if (!strcmp(t->coord[c].kind, "root")) continue;
+    int angle = !strcmp(t->coord[c].kind, "revolute");
+    if (angle) plot_add(&plots[0], col_index(t, "q:", t->coord[c].name), t->coord[c].name);
+    plot_add(&plots[1], col_index(t, "qfrc:", t->coord[c].name), t->coord[c].name);
+  }
+  static const char* const gl[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) {
+    char cn[8];
+    snprintf(cn, sizeof cn, "grf_%s", gl[k]);
+    plot_add(&plots[2], col_index(t, "", cn), gl[k]);
+  }
+  int nb = o->plot_bins;
+  if (t->nrow < nb) nb = (int)t->nrow;
+  fprintf(f, ",\"plot_t\":[");
+  j.first = 1;
+  for (int k = 0; k < nb; k++) jnum(&j, nb > 1 ? t0 + dur * k / (nb - 1) : t0, 7);
+  fputs("],\"plots\":[", f);
+  int np = 0;
+  for (int p = 0; p < 3; p++) {
+    if (!plots[p].n) continue;
+    fprintf(f, "%s{\"title\":", np++ ? "," : "");
+    jstr(f, plots[p].title);
+    fputs(",\"unit\":", f);
+    jstr(f, plots[p].unit);
+    fputs(",\"series\":[", f);
+    for (int s = 0; s < plots[p].n; s++) {
+      int c = plots[p].col[s];
+      fprintf(f, "%s{\"name\":", s ? "," : "");
+      jstr(f, plots[p].label[s]);
+      for (int side = 0; side < 2; side++) {
+        fputs(side ? ",\"hi\":[" : ",\"lo\":[", f);
+        j.first = 1;
+        long i = 0;
+        for (int k = 0; k < nb; k++) {
+          // bin k covers [tb - w/2, tb + w/2); each sample goes to the bin nearest to it
+          double tb = nb > 1 ? t0 + dur * k / (nb - 1) : t0, w = nb > 1 ? dur / (nb - 1) : 0;
+          double lo = INFINITY, hi = -INFINITY;
+          while (i < t->nrow && (k == nb - 1 || t->v[i * t->ncol] < tb + 0.5 * w)) {
+            double v = t->v[i * t->ncol + c];
+            if (isfinite(v)) {
+              lo = fmin(lo, v);
+              hi = fmax(hi, v);
+            }
+            i++;
+          }
+          if (!(lo <= hi)) { // no sample in the bin: the value between its neighbours
+            long h = i > 0 ? i - 1 : 0;
+            double a;
+            long r = locate(t, tb, &h, &a);
+            lo = hi = lerp_col(t, c, r, a);
+          }
+          jnum(&j, side ? hi : lo, 5);
+        }
+        fputs("]", f);
+      }
+      fputs("}", f);
+    }
+    fputs("]}", f);
+  }
+  fputs("]}", f);
+  return ferror(f) ? -1 : 0;
+}
+
+// mkstemp makes 0600 files; the view gets the mode fopen would have given it
+static int chmod_like_umask(const char* path) {
+  mode_t mask = umask(0);
+  umask(mask);
+  return chmod(path, 0666 & ~mask);
+}
+
+static int tmp_sibling(char* buf, size_t n, const char* path) {
+  if ((size_t)snprintf(buf, n, "%s.tmpXXXXXX", path) >= n) {
+    cli_error("path too long: '%s'", path);
+    return -1;
+  }
+  int fd = mkstemp(buf);
+  if (fd < 0) {
+    cli_error("cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  return fd;
+}
+
+int cli_view_check_out(const char* html) {
+  char tmp[4096];
+  int fd = tmp_sibling(tmp, sizeof tmp, html);
+  if (fd < 0) return -1;
+  close(fd);
+  unlink(tmp);
+  return 0;
+}
+
+int cli_view_write(const char* trace, const char* html, const CliViewOptions* opt) {
+  CliViewOptions o = opt ? *opt : cli_view_defaults();
+  if (!(o.fps >= 1 && o.fps <= 1000)) {
+    cli_error("the display rate must be within 1 to 1000 frames/s (got %g)", o.fps);
+    return -1;
+  }
+  if (o.plot_bins < 2) o.plot_bins = 2;
+  Trace t;
+  if (read_trace(&t, trace)) {
+    trace_free(&t);
+    return -1;
+  }
+  int rc = 0;
+  int* pc = NULL;
+  int* cc = NULL;
+  if (!t.have_magic || t.nbody == 0) {
+    rc = fail(&t, 0,
+              "has no body poses (no '# sprung trace' / '# body' lines): record it with --poses "
+              "(sprung sim --poses, drop/walk --trace with --poses)");
+    goto done;
+  }
+  pc = malloc(sizeof(int) * 7 * (size_t)t.nbody);
+  cc = malloc(sizeof(int) * 6 * (size_t)(t.ncon + 1));
+  if (!pc || !cc) {
+    rc = fail(&t, 0, "out of memory");
+    goto done;
+  }
+  static const char* const pn[7] = {"px:", "py:", "pz:", "qw:", "qx:", "qy:", "qz:"};
+  static const char* const cn[6] = {"cp_x:", "cp_y:", "cp_z:", "cf_x:", "cf_y:", "cf_z:"};
+  for (int b = 0; b < t.nbody && !rc; b++)
+    for (int k = 0; k < 7 && !rc; k++)
+      if ((pc[7 * b + k] = col_index(&t, pn[k], t.body[b].name)) < 0)
+        rc = fail(&t, 0, "has no column '%s%s': the pose columns are missing or incomplete", pn[k], t.body[b].name);
+  for (int c = 0; c < t.ncon && !rc; c++)
+    for (int k = 0; k < 6 && !rc; k++)
+      if ((cc[6 * c + k] = col_index(&t, cn[k], t.con[c].name)) < 0)
+        rc = fail(&t, 0, "has no column '%s%s'", cn[k], t.con[c].name);
+  if (rc) goto done;
+
+  char tmp[4096];
+  int fd = tmp_sibling(tmp, sizeof tmp, html);
+  if (fd < 0) {
+    rc = -1;
+    goto done;
+  }
+  FILE* f = fdopen(fd, "w");
+  if (!f) {
+    close(fd);
+    unlink(tmp);
+    cli_error("cannot write '%s': %s", html, strerror(errno));
+    rc = -1;
+    goto done;
+  }
+  const char* mark = strstr(kTemplate, DATA_MARK);
+  fwrite(kTemplate, 1, (size_t)(mark - kTemplate), f);
+  int bad = write_data(f, &t, &o, pc, cc);
+  fputs(mark + strlen(DATA_MARK), f);
+  if (ferror(f)) bad = 1;
+  if (fclose(f) != 0) bad = 1;
+  if (!bad && chmod_like_umask(tmp) != 0) bad = 1;
+  if (bad || rename(tmp, html) != 0) {
+    cli_error("writing '%s' failed: %s", html, strerror(errno));
+    unlink(tmp);
+    rc = -1;
+  }
+done:
+  free(pc);
+  free(cc);
+  trace_free(&t);
+  return rc;
+}
+
+const char* cli_animate_trace(const char* user_trace, char* buf, size_t n) {
+  if (user_trace) return user_trace;
+  const char* dir = getenv("TMPDIR");
+  if (!dir || !*dir) dir = "/tmp";
+  if ((size_t)snprintf(buf, n, "%s/sprung-animate-XXXXXX", dir) >= n) {
+    cli_error("TMPDIR is too long");
+    return NULL;
+  }
+  int fd = mkstemp(buf);
+  if (fd < 0) {
+    cli_error("cannot make a temporary trace in '%s': %s", dir, strerror(errno));
+    return NULL;
+  }
+  close(fd);
+  return buf;
+}
+
+int cli_animate_finish(const char* trace, const char* user_trace, const char* html) {
+  int rc = cli_view_write(trace, html, NULL);
+  if (!user_trace) unlink(trace);
+  return rc;
+}

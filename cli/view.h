@@ -1,0 +1,30 @@
+/* sprung — cli/view.h: the animated view of a run (`sprung view`, and --animate on sim, drop
+ * and walk): a pose trace (spr_trace_open_with(..., SPR_TRACE_POSES, ...)) turned into one
+ * self-contained HTML file that plays it. */
+#ifndef SPRUNG_CLI_VIEW_H
+#define SPRUNG_CLI_VIEW_H
+
+#include <stddef.h>
+
+typedef struct {
+  double fps;     // display rate of the poses, frames per second (default 60)
+  int plot_bins;  // time bins of the plots (min and max kept per bin; default 1000)
+} CliViewOptions;
+
+CliViewOptions cli_view_defaults(void);
+/// Read the pose trace `trace` and write the HTML view to `html` (through a temporary file in
+/// the same folder, renamed at the end: no partial file is left). Prints an error naming the
+/// file and line and returns -1 on failure, 0 on success.
+int cli_view_write(const char* trace, const char* html, const CliViewOptions* o);
+/// Check before a run that `html`'s folder is writable (creates and removes a temporary file
+/// there); prints the error and returns -1 if not.
+int cli_view_check_out(const char* html);
+
+/// --animate support: the trace the run writes for the view. If `user_trace` is set, that is
+/// it (written with poses); otherwise a temporary file is made (path into buf). Returns the
+/// path to trace into, or NULL after printing an error.
+const char* cli_animate_trace(const char* user_trace, char* buf, size_t n);
+/// After the run: write the view from the trace, remove a temporary trace. 0 or -1.
+int cli_animate_finish(const char* trace, const char* user_trace, const char* html);
+
+#endif

@@ -23,3 +23,16 @@ set_target_properties(sprung_models PROPERTIES VERSION ${PROJECT_VERSION} SOVERS
 
 add_library(sprung_models_static STATIC $<TARGET_OBJECTS:sprung_models_obj>)
 target_link_libraries(sprung_models_static PUBLIC sprung_static ${CMAKE_DL_LIBS} m)
+
+# cairo (optional): PDF figures (spr_plot_pdf, --plot FILE.pdf)
+pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo-pdf)
+if(CAIRO_FOUND)
+  message(STATUS "cairo found: PDF figures (--plot FILE.pdf)")
+  target_compile_definitions(sprung_models_obj PRIVATE SPRUNG_HAVE_CAIRO)
+  target_link_libraries(sprung_models_obj PRIVATE PkgConfig::CAIRO)
+  target_link_libraries(sprung_models PRIVATE PkgConfig::CAIRO)
+  target_link_libraries(sprung_models_static PRIVATE PkgConfig::CAIRO)
+else()
+  message(STATUS "cairo not found (pkg-config cairo-pdf; Debian: libcairo2-dev): figures are SVG only, "
+                 "--plot FILE.pdf reports that PDF is unavailable")
+endif()

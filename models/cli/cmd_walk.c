@@ -8,6 +8,7 @@
 #include "models_cli.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/standard_man.h"
+#include "view.h"
 #include "walk_record.h"
 
 void help_walk(FILE* out) {
@@ -39,8 +40,14 @@ void help_walk(FILE* out) {
         "  --data DIR                data directory holding gait/*.csv (default: $SPRUNG_DATA_DIR,\n"
         "                            else next to the executable, else the source tree's data/)\n"
         "  --trace FILE.csv          write the run every --every seconds (default 0.01)\n"
-        "  --every S                 sampling interval of --trace and --plot, s\n"
-        "  --plot FILE.svg           CoM speed, joint angles against their input, torques, GRF\n"
+        "  --every S                 sampling interval of --trace, s\n"
+        "  --poses                   the trace also holds body poses and the model's geometry (see\n"
+        "                            `sprung view`)\n"
+        "  --animate FILE.html       write an animated view of the run (from --trace, with poses, if\n"
+        "                            given; else from a temporary trace sampled every 5 ms)\n"
+        "  --plot FILE.svg|FILE.pdf  CoM speed, joint angles against their input, torques, GRF (every\n"
+        "                            step recorded: each pixel column shows its minimum and maximum)\n"
+        "  --figure-width single|double  PDF width: one column (88 mm) or two (180 mm); default double\n"
         "  --json                    print the metrics as JSON\n"
         "\n"
         "A run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
@@ -152,7 +159,7 @@ static void print_json(const sprStandardManParams* p, const sprWalkResult* r) {
   printf("\"us_per_step\":%.4g,\"steps\":%ld}\n", r->us_per_step, r->steps);
 }
 
-static int write_plot(const char* path, const char* title, WalkRecord* r, double period) {
+static int write_plot(const char* path, const char* title, WalkRecord* r, double period, double width) {
   double* avg = malloc((size_t)(r->n > 0 ? r->n : 1) * sizeof(double));
   if (!avg) return -1;
   int w = r->n > 1 ? (int)floor(period / (r->t[1] - r->t[0]) + 0.5) : 1;
@@ -168,7 +175,7 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
                         {"right leg joint angles (dashed: input profile)", "t [s]", "q [rad]", ang, 6},
                         {"right leg joint torques", "t [s]", "torque [N m]", tq, 3},
                         {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
-  sprStatus st = spr_plot_svg(path, title, panels, 4);
+  sprStatus st = cli_plot(path, title, panels, 4, width);
   free(avg);
   return st == SPR_OK ? 0 : -1;
 }
@@ -176,8 +183,9 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
 int cmd_walk(int argc, char** argv) {
   sprStandardManParams p = spr_standard_man_default();
   sprWalkOptions o = spr_walk_options_default();
-  int json = 0, have_k = 0;
-  double every = 0.01;
+  int json = 0, have_k = 0, poses = 0;
+  const char* animate = NULL;
+  double every = 0.01, fig_width = SPR_FIGURE_DOUBLE;
   const char *trace = NULL, *plot = NULL, *data = NULL;
   const char* cparam[32];
   int ncparam = 0;
@@ -190,6 +198,9 @@ int cmd_walk(int argc, char** argv) {
       return CLI_OK;
     } else if (!strcmp(a, "--json")) {
       json = 1;
+      continue;
+    } else if (!strcmp(a, "--poses")) {
+      poses = 1;
       continue;
     }
     if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
@@ -258,6 +269,10 @@ int cmd_walk(int argc, char** argv) {
       if (cli_number(a, v, "s", &every)) return CLI_USAGE;
     } else if (!strcmp(a, "--plot")) {
       plot = v;
+    } else if (!strcmp(a, "--animate")) {
+      animate = v;
+    } else if (!strcmp(a, "--figure-width")) {
+      if (cli_figure_width(v, &fig_width)) return CLI_USAGE;
     } else {
       cli_error("unknown option '%s' (see `sprung walk --help`)", a);
       return CLI_USAGE;
@@ -300,6 +315,8 @@ int cmd_walk(int argc, char** argv) {
     }
   }
   p.data_dir = cli_data_dir(data, argv[0]);
+  if (animate && cli_view_check_out(animate)) return CLI_FAIL;
+  if (plot && cli_plot_check(plot)) return CLI_USAGE;
 
   // the robot once more, for its reference angles and numbers (the run builds its own)
   sprSpec* s = spr_spec_new();
@@ -318,9 +335,19 @@ int cmd_walk(int argc, char** argv) {
   WalkRecord rec;
   memset(&rec, 0, sizeof rec);
   rec.every_s = every;
+  rec.record_s = plot ? 1e-9 : every; // a plot gets every step
   rec.trace_path = trace;
+  rec.trace_flags = poses || animate ? SPR_TRACE_POSES : 0;
   rec.ref = sm;
-  if (trace || plot) {
+  char tmp[4096];
+  if (animate) {
+    if (!(rec.trace_path = cli_animate_trace(trace, tmp, sizeof tmp))) {
+      spr_standard_man_free(sm);
+      return CLI_FAIL;
+    }
+    if (!trace) rec.every_s = 0.005;
+  }
+  if (rec.trace_path || plot) {
     o.hook = walk_record_hook;
     o.user = &rec;
   }
@@ -345,16 +372,23 @@ int cmd_walk(int argc, char** argv) {
     rc = CLI_FAIL;
   }
   if (rec.trace && spr_trace_close(rec.trace) != SPR_OK) {
-    cli_error("writing %s failed", trace);
+    cli_error("writing %s failed", rec.trace_path);
     rc = CLI_FAIL;
   }
   rec.trace = NULL;
+  if (animate) {
+    if (st == SPR_OK && !rec.failed) {
+      if (cli_animate_finish(rec.trace_path, trace, animate)) rc = CLI_FAIL;
+    } else if (!trace) {
+      remove(rec.trace_path);
+    }
+  }
   if (st == SPR_OK && plot) {
     char title[160];
     snprintf(title, sizeof title, "standard man %s, Model %s, %s input, K1 %s %s", spr_gait_name(p.gait),
              p.model == SPR_SM_MODEL_II ? "II" : "I", p.drive == SPR_SM_TORQUE ? "torque" : "motion",
              spr_sm_joint_name(p.compliance), isfinite(p.stiffness) ? kname(p.stiffness) : "rigid");
-    if (write_plot(plot, title, &rec, period)) {
+    if (write_plot(plot, title, &rec, period, fig_width)) {
       cli_error("writing %s failed", plot);
       rc = CLI_FAIL;
     }

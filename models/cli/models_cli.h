@@ -4,6 +4,7 @@
 #define SPRUNG_MODELS_CLI_H
 
 #include "cli.h"
+#include "sprung/models/plot.h"
 
 int cmd_drop(int argc, char** argv);
 void help_drop(FILE* out);
@@ -15,5 +16,14 @@ int study_seed000(int argc, char** argv);
 int study_seed001(int argc, char** argv);
 int study_seed002(int argc, char** argv);
 int study_seed003(int argc, char** argv);
+
+// figures (models/cli/figure.c): --plot FILE.svg|FILE.pdf, --figure-width single|double|MM
+/// Write the figure as SVG or PDF by the path's ending; width_mm applies to PDF. 0 or -1
+/// (after an error naming the file).
+int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm);
+/// Check a --plot path's ending (.svg, .pdf; PDF needs cairo); prints the error and returns -1.
+int cli_plot_check(const char* path);
+/// Parse --figure-width: single (88 mm), double (180 mm) or a width with unit (e.g. 120mm).
+int cli_figure_width(const char* text, double* width_mm);
 
 #endif

@@ -28,6 +28,10 @@ void drop_record_hook(const sprModel* m, sprData* d, void* user) {
       r->act[g] = -1;
       for (int a = 0; a < m->nact && r->act[g] < 0; a++)
         if (m->act_joint[SPR_ACT_MAXJOINT * a] == j && !isnan(d->act[a].tau_gearbox)) r->act[g] = a;
+      r->target[g] = NAN;
+      const int a = r->act[g];
+      const int pi = a >= 0 ? spr_plugin_param_index(m->act_plugin[a], "target") : -1;
+      if (pi >= 0) r->target[g] = m->act_param[m->act_paramadr[a] + pi];
     }
     r->ready = 1;
     if (r->every < 1) r->every = 10;
@@ -46,13 +50,9 @@ void drop_record_hook(const sprModel* m, sprData* d, void* user) {
     r->q[g][i] = r->qa[g] >= 0 ? d->q[r->qa[g]] : NAN;
     r->tm[g][i] = r->act[g] >= 0 ? d->act[r->act[g]].tau_gearbox : NAN;
     r->tj[g][i] = r->dof[g] >= 0 ? d->qfrc_actuator[r->dof[g]] : NAN;
-    // the controller's setpoint, where the plugin reports it as extra channel "q_set"
-    r->q_set[g][i] = NAN;
-    if (r->act[g] >= 0) {
-      const sprActuatorPlugin* p = m->act_plugin[r->act[g]];
-      for (int e = 0; e < p->nextra; e++)
-        if (strcmp(p->extra_names[e], "q_set") == 0) r->q_set[g][i] = d->act[r->act[g]].extra[e];
-    }
+    // the desired joint angle q_d: the motorised actuator's `target` (the angle its controller
+    // holds; seed 003 Figs. 5-8 draw it dashed), NAN where the joint has none
+    r->q_set[g][i] = r->target[g];
   }
   r->grf[i] = F[2];
 }

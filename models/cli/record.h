@@ -11,10 +11,11 @@ typedef struct {
   int n, cap;
   double* t;
   double* q[3];       // hip, knee, ankle (left)
-  double* q_set[3];   // the controller's setpoint for the joint, if it reports one
+  double* q_set[3];   // the desired joint angle q_d (the motorised actuator's target), NAN if none
   double* tm[3];      // gearbox torque tau_e,M of the joint's motorised actuator
   double* tj[3];      // joint torque tau_e,J (all actuators on the joint)
   double* grf;        // total vertical ground force
+  double target[3];   // q_d of each joint
   int act[3], dof[3], qa[3], ready, failed;
 } DropRecord;
 

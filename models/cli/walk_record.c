@@ -42,8 +42,10 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
     if (!(r->every_s > 0)) r->every_s = 0.01;
     r->every = (long)floor(r->every_s / m->opt.timestep + 0.5);
     if (r->every < 1) r->every = 1;
+    r->every_rec = r->record_s > 0 ? (long)floor(r->record_s / m->opt.timestep + 0.5) : r->every;
+    if (r->every_rec < 1) r->every_rec = 1;
     if (r->trace_path) {
-      r->trace = spr_trace_open(m, r->trace_path, r->err, sizeof r->err);
+      r->trace = spr_trace_open_with(m, r->trace_path, r->trace_flags, r->err, sizeof r->err);
       if (!r->trace) {
         r->failed = 1;
         return;
@@ -51,11 +53,12 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
     }
     r->ready = 1;
   }
-  if (r->k++ % r->every) return;
-  if (r->trace && spr_trace_write(r->trace, m, d) != SPR_OK) {
+  const long step = r->k++;
+  if (r->trace && step % r->every == 0 && spr_trace_write(r->trace, m, d) != SPR_OK) {
     snprintf(r->err, sizeof r->err, "writing %s failed", r->trace_path);
     r->failed = 1;
   }
+  if (step % r->every_rec) return;
   if (grow(r)) {
     snprintf(r->err, sizeof r->err, "out of memory");
     r->failed = 1;

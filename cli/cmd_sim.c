@@ -177,7 +177,7 @@ int cmd_sim(int argc, char** argv) {
     rc = CLI_FAIL;
   }
   if (animate) {
-    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate) ? CLI_FAIL : CLI_OK;
+    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
     else if (!out) remove(path);
   }
   if (!quiet) {

@@ -21,7 +21,7 @@ static const char kTemplate[] = {
 #define DATA_MARK "/*SPRUNG_VIEW_DATA*/"
 
 CliViewOptions cli_view_defaults(void) {
-  CliViewOptions o = {60.0, 1000};
+  CliViewOptions o = {60.0, 1000, NULL};
   return o;
 }
 
@@ -321,7 +321,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   jstr(f, t->model ? t->model : "");
   fputs(",\"source\":", f);
   const char* base = strrchr(t->path, '/');
-  jstr(f, base ? base + 1 : t->path);
+  jstr(f, o->source ? o->source : base ? base + 1 : t->path);
   fprintf(f, ",\"planar\":%d,\"fps\":%.6g,\"t0\":%.9g,\"t1\":%.9g,\"nframe\":%ld,\"ground\":[", t->planar, o->fps, t0,
           t1, nf);
   Json j = {f, 1};
@@ -573,8 +573,10 @@ const char* cli_animate_trace(const char* user_trace, char* buf, size_t n) {
   return buf;
 }
 
-int cli_animate_finish(const char* trace, const char* user_trace, const char* html) {
-  int rc = cli_view_write(trace, html, NULL);
+int cli_animate_finish(const char* trace, const char* user_trace, const char* html, const char* what) {
+  CliViewOptions o = cli_view_defaults();
+  if (!user_trace) o.source = what;
+  int rc = cli_view_write(trace, html, &o);
   if (!user_trace) unlink(trace);
   return rc;
 }

@@ -9,6 +9,7 @@
 typedef struct {
   double fps;     // display rate of the poses, frames per second (default 60)
   int plot_bins;  // time bins of the plots (min and max kept per bin; default 1000)
+  const char* source; // what the page names as its source (default: the trace's file name)
 } CliViewOptions;
 
 CliViewOptions cli_view_defaults(void);
@@ -24,7 +25,8 @@ int cli_view_check_out(const char* html);
 /// it (written with poses); otherwise a temporary file is made (path into buf). Returns the
 /// path to trace into, or NULL after printing an error.
 const char* cli_animate_trace(const char* user_trace, char* buf, size_t n);
-/// After the run: write the view from the trace, remove a temporary trace. 0 or -1.
-int cli_animate_finish(const char* trace, const char* user_trace, const char* html);
+/// After the run: write the view from the trace, remove a temporary trace; `what` names the
+/// run on the page (e.g. "sprung drop"). 0 or -1.
+int cli_animate_finish(const char* trace, const char* user_trace, const char* html, const char* what);
 
 #endif

@@ -62,3 +62,13 @@ if(SPRUNG_HAVE_MUJOCO)
   target_include_directories(mjcf_export_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   target_link_libraries(mjcf_export_test PRIVATE sprung_mujoco)
 endif()
+# the animated view in a real browser (Debian chromium, headless): loads without errors, the
+# slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
+# without chromium.
+find_program(SPRUNG_CHROMIUM NAMES chromium chromium-browser)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
+           $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
+  set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()

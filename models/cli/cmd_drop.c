@@ -7,6 +7,7 @@
 #include "sprung/models/plot.h"
 #include "record.h"
 #include "sprung/models/robots.h"
+#include "view.h"
 
 void help_drop(FILE* out) {
   fputs("usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
@@ -24,9 +25,14 @@ void help_drop(FILE* out) {
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
-        "  --trace FILE.csv          write the run (every step, or --every N)\n"
-        "  --every N                 trace decimation (default 10)\n"
-        "  --plot FILE.svg           ankle angle, torques and GRF against time\n"
+        "  --trace FILE.csv          write the run (every --every steps)\n"
+        "  --every N                 trace and plot decimation (default 10: every 1 ms)\n"
+        "  --poses                   the trace also holds body poses and the model's geometry (see\n"
+        "                            `sprung view`)\n"
+        "  --animate FILE.html       write an animated view of the drop (from --trace, with poses, if\n"
+        "                            given; else from a temporary trace)\n"
+        "  --plot FILE.svg|FILE.pdf  joint angles (q_d dashed), torques and GRF against time\n"
+        "  --figure-width single|double  PDF width: one column (88 mm) or two (180 mm); default double\n"
         "  --json                    print the metrics as JSON\n",
         out);
 }
@@ -99,7 +105,7 @@ static void print_json(const sprBioBipedParams* p, const sprDropResult* r, doubl
   puts("}");
 }
 
-static int write_plot(const char* path, const char* title, DropRecord* r) {
+static int write_plot(const char* path, const char* title, DropRecord* r, double width) {
   sprSeries angle[6] = {{"ankle q", r->t, r->q[2], r->n, 0, 1}, {"ankle q_d", r->t, r->q_set[2], r->n, 1, 1},
                         {"knee q", r->t, r->q[1], r->n, 0, 2},  {"knee q_d", r->t, r->q_set[1], r->n, 1, 2},
                         {"hip q", r->t, r->q[0], r->n, 0, 3},   {"hip q_d", r->t, r->q_set[0], r->n, 1, 3}};
@@ -110,15 +116,15 @@ static int write_plot(const char* path, const char* title, DropRecord* r) {
   sprPanel panels[3] = {{"joint angles (left leg): actual q, setpoint q_d dashed", "t [s]", "q [rad]", angle, 6},
                         {"gearbox (solid) and joint (dashed) torques", "t [s]", "torque [N m]", torq, 6},
                         {"vertical ground reaction force", "t [s]", "GRF [N]", grf, 1}};
-  return spr_plot_svg(path, title, panels, 3) == SPR_OK ? 0 : -1;
+  return cli_plot(path, title, panels, 3, width);
 }
 
 int cmd_drop(int argc, char** argv) {
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
-  int have_height = 0, json = 0, critical = 0, every = 10;
-  double t_max = 3.0, scale = 1.0;
+  int have_height = 0, json = 0, critical = 0, every = 10, poses = 0;
+  double t_max = 3.0, scale = 1.0, fig_width = SPR_FIGURE_DOUBLE;
   int set = 1;
-  const char *trace = NULL, *plot = NULL;
+  const char *trace = NULL, *plot = NULL, *animate = NULL;
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     const char* v = NULL;
@@ -163,7 +169,13 @@ int cmd_drop(int argc, char** argv) {
         return CLI_USAGE;
       }
     } else if (!strcmp(o, "--plot")) {
-      if (!(plot = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (!(plot = cli_arg(argc, argv, &i)) || cli_plot_check(plot)) return CLI_USAGE;
+    } else if (!strcmp(o, "--figure-width")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_figure_width(v, &fig_width)) return CLI_USAGE;
+    } else if (!strcmp(o, "--poses")) {
+      poses = 1;
+    } else if (!strcmp(o, "--animate")) {
+      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(o, "--json")) {
       json = 1;
     } else if (!strcmp(o, "--critical")) {
@@ -191,11 +203,15 @@ int cmd_drop(int argc, char** argv) {
     cli_error("--t-max must be in (0, 60] s (got %g s)", t_max);
     return CLI_USAGE;
   }
+  if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   DropRecord rec;
   memset(&rec, 0, sizeof rec);
   rec.every = every;
   char err[512];
-  if (trace) {
+  char tmp[4096];
+  const char* tpath = trace;
+  if (animate && !(tpath = cli_animate_trace(trace, tmp, sizeof tmp))) return CLI_FAIL;
+  if (tpath) {
     // the trace needs the compiled model: open it lazily in a first hook call
     sprSpec* s = spr_spec_new();
     sprBioBiped bb;
@@ -203,13 +219,15 @@ int cmd_drop(int argc, char** argv) {
     if (spr_biobiped_build(s, &p, &bb, err, sizeof err) != SPR_OK || !(m = spr_compile(s, err, sizeof err))) {
       cli_error("%s", err);
       spr_spec_free(s);
+      if (tpath != trace) remove(tpath);
       return CLI_FAIL;
     }
     spr_spec_free(s);
-    rec.trace = spr_trace_open(m, trace, err, sizeof err);
+    rec.trace = spr_trace_open_with(m, tpath, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err);
     spr_model_free(m);
     if (!rec.trace) {
       cli_error("%s", err);
+      if (tpath != trace) remove(tpath);
       return CLI_FAIL;
     }
   }
@@ -220,9 +238,16 @@ int cmd_drop(int argc, char** argv) {
   o.user = &rec;
   sprStatus st = spr_biobiped_drop(&p, &o, &r, err, sizeof err);
   int rc = CLI_OK;
-  if (spr_trace_close(rec.trace) != SPR_OK) {
-    cli_error("writing %s failed", trace);
+  if (spr_trace_close(rec.trace) != SPR_OK || rec.failed) {
+    cli_error("writing %s failed", tpath ? tpath : "the recording (out of memory)");
     rc = CLI_FAIL;
+  }
+  if (animate) {
+    if (st == SPR_OK && rc == CLI_OK) {
+      if (cli_animate_finish(tpath, trace, animate, "sprung drop")) rc = CLI_FAIL;
+    } else if (tpath != trace) {
+      remove(tpath);
+    }
   }
   if (st != SPR_OK) {
     cli_error("%s", err);
@@ -246,10 +271,7 @@ int cmd_drop(int argc, char** argv) {
     if (plot) {
       char title[128];
       snprintf(title, sizeof title, "%s robot dropped from %.2f m", spr_biobiped_variant_name(p.variant), p.height);
-      if (write_plot(plot, title, &rec)) {
-        cli_error("writing %s failed", plot);
-        rc = CLI_FAIL;
-      }
+      if (write_plot(plot, title, &rec, fig_width)) rc = CLI_FAIL;
     }
   }
   drop_record_free(&rec);

@@ -378,7 +378,7 @@ int cmd_walk(int argc, char** argv) {
   rec.trace = NULL;
   if (animate) {
     if (st == SPR_OK && !rec.failed) {
-      if (cli_animate_finish(rec.trace_path, trace, animate)) rc = CLI_FAIL;
+      if (cli_animate_finish(rec.trace_path, trace, animate, "sprung walk")) rc = CLI_FAIL;
     } else if (!trace) {
       remove(rec.trace_path);
     }
@@ -388,10 +388,7 @@ int cmd_walk(int argc, char** argv) {
     snprintf(title, sizeof title, "standard man %s, Model %s, %s input, K1 %s %s", spr_gait_name(p.gait),
              p.model == SPR_SM_MODEL_II ? "II" : "I", p.drive == SPR_SM_TORQUE ? "torque" : "motion",
              spr_sm_joint_name(p.compliance), isfinite(p.stiffness) ? kname(p.stiffness) : "rigid");
-    if (write_plot(plot, title, &rec, period, fig_width)) {
-      cli_error("writing %s failed", plot);
-      rc = CLI_FAIL;
-    }
+    if (write_plot(plot, title, &rec, period, fig_width)) rc = CLI_FAIL;
   }
   walk_record_free(&rec);
   spr_standard_man_free(sm);

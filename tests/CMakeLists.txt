@@ -55,6 +55,9 @@ set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
+# `sprung view`, --poses, --animate and PDF figures
+add_test(NAME cli_view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_view PROPERTIES LABELS "cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c

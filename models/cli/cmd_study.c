@@ -21,7 +21,8 @@ void help_study(FILE* out) {
   fputs("\noptions (seed003):\n"
         "  --out DIR        where the CSV, JSON and SVG figures go (default study-<name>)\n"
         "  --calibrate      refit the two calibrated unknowns (mass scale, contact share) first\n"
-        "  --no-critical    skip the critical-height searches\n",
+        "  --no-critical    skip the critical-height searches\n"
+        "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n",
         out);
 }
 

@@ -30,8 +30,8 @@ int cli_figure_width(const char* text, double* width_mm) {
   else if (!strcmp(text, "double")) *width_mm = SPR_FIGURE_DOUBLE;
   else {
     double m;
-    if (cli_number("--figure-width", text, "m", &m)) return -1;
-    *width_mm = 1e3 * m;
+    char msg[128];
+    *width_mm = spr_parse_quantity(text, "m", &m, msg, sizeof msg) == SPR_OK ? 1e3 * m : NAN;
   }
   if (!(*width_mm >= 40 && *width_mm <= 500)) {
     cli_error("--figure-width must be single (88 mm), double (180 mm) or a width within 40-500 mm (got '%s')", text);
@@ -48,4 +48,19 @@ int cli_plot(const char* path, const char* title, const sprPanel* panels, int np
     return -1;
   }
   return 0;
+}
+
+static double g_study_pdf_mm = 0; // the studies' --pdf width, mm (0: SVG only)
+
+void cli_study_pdf(double width_mm) { g_study_pdf_mm = width_mm; }
+
+sprStatus cli_study_figure(const char* svg_path, const char* title, const sprPanel* panels, int npanels) {
+  sprStatus st = spr_plot_svg(svg_path, title, panels, npanels);
+  if (st != SPR_OK || !(g_study_pdf_mm > 0)) return st;
+  char pdf[4096];
+  size_t n = strlen(svg_path);
+  if (n < 4 || n + 1 > sizeof pdf) return SPR_ERR_INVALID;
+  memcpy(pdf, svg_path, n - 4);
+  memcpy(pdf + n - 4, ".pdf", 5);
+  return spr_plot_pdf(pdf, title, panels, npanels, g_study_pdf_mm);
 }

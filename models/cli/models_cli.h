@@ -25,5 +25,9 @@ int cli_plot(const char* path, const char* title, const sprPanel* panels, int np
 int cli_plot_check(const char* path);
 /// Parse --figure-width: single (88 mm), double (180 mm) or a width with unit (e.g. 120mm).
 int cli_figure_width(const char* text, double* width_mm);
+/// The studies' figures: an SVG file, and beside it (same name, .pdf) a PDF width_mm wide once
+/// cli_study_pdf(width_mm > 0) was called (the studies' --pdf option).
+void cli_study_pdf(double width_mm);
+sprStatus cli_study_figure(const char* svg_path, const char* title, const sprPanel* panels, int npanels);
 
 #endif

@@ -217,7 +217,7 @@ static int fig_speed(const char* dir) {
                    {"CoM forward position", "t [s]", "x [m]", s2, 2}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig7_com_speed.svg", dir);
-  sprStatus st = spr_plot_svg(path, "Fig. 7: walking, Model I, rigid joints (Ka)", p, 2);
+  sprStatus st = cli_study_figure(path, "Fig. 7: walking, Model I, rigid joints (Ka)", p, 2);
   free(am);
   return st == SPR_OK ? 0 : -1;
 }
@@ -238,7 +238,7 @@ static int fig_torque_input(const char* dir) {
                    {"the replayed torques (recorded in motion input)", "t [s]", "torque [N m]", tq, 3}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig8_torque_input.svg", dir);
-  return spr_plot_svg(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
+  return cli_study_figure(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
 }
 
 static int fig_distance(const char* dir, const char* file, const char* title, sprGait g, const int* iks, int nk,
@@ -266,7 +266,7 @@ static int fig_distance(const char* dir, const char* file, const char* title, sp
                    {"CoM forward speed, mean over one stride", "t [s]", "v [m/s]", v, n}};
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  sprStatus st = n ? spr_plot_svg(path, title, p, 2) : SPR_OK;
+  sprStatus st = n ? cli_study_figure(path, title, p, 2) : SPR_OK;
   for (int i = 0; i < n; i++) {
     free(names[i]);
     free(mv[i]);
@@ -290,7 +290,7 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
       for (int k = 0; k < 3; k++)
         y[loc][k][i] = r && r->st == SPR_OK ? (power ? r->mo.impact_power[k] : r->mo.impact_torque[k]) : NAN;
     }
-    for (int k = 0; k < 3; k++) s[loc][k] = (sprSeries){kJoint[k], x[loc], y[loc][k], 4, 0, k + 1};
+    for (int k = 0; k < 3; k++) s[loc][k] = (sprSeries){kJoint[k], x[loc], y[loc][k], 4, SPR_SERIES_MARKERS, k + 1};
     snprintf(title[loc], sizeof title[loc], "K1 in the %s: impact peak %s at each joint", kJoint[loc], power ? "power" : "torque");
     p[loc] = (sprPanel){title[loc], "log10 K1 [N/m]  (Ke 4.24, Kd 4.46, Kc 4.94, Kb 5.84)", power ? "P [W]" : "torque [N m]",
                         s[loc], 6};
@@ -305,7 +305,7 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
   snprintf(path, sizeof path, "%s/peaks_%s_%s.svg", dir, power ? "power" : "torque", spr_gait_name(g));
   snprintf(t, sizeof t, "%s: impact %s peaks against K1 stiffness, Model I (dashed: all joints rigid)",
            g == SPR_GAIT_RUN ? "running" : "walking", power ? "power" : "torque");
-  return spr_plot_svg(path, t, p, 3) == SPR_OK ? 0 : -1;
+  return cli_study_figure(path, t, p, 3) == SPR_OK ? 0 : -1;
 }
 
 // ---------------------------------------------------------------- the study
@@ -322,7 +322,8 @@ static void usage_seed001(FILE* out) {
         "  --duration S   simulated time per run, s (default 10, as in seed 001)\n"
         "  --jobs N       worker threads (default: the processors online)\n"
         "  --no-contact   skip the contact-stiffness sensitivity runs\n"
-        "  --data DIR     data directory holding gait/*.csv\n",
+        "  --data DIR     data directory holding gait/*.csv\n"
+        "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n",
         out);
 }
 
@@ -356,6 +357,12 @@ int study_seed001(int argc, char** argv) {
       }
     } else if (!strcmp(a, "--no-contact")) {
       contact = 0;
+    } else if (!strcmp(a, "--pdf")) {
+      const char* v = cli_arg(argc, argv, &i);
+      double w;
+      if (!v || cli_figure_width(v, &w)) return CLI_USAGE;
+      if (cli_plot_check("--pdf.pdf")) return CLI_USAGE;
+      cli_study_pdf(w);
     } else {
       cli_error("unknown option '%s' for study seed001 (see `sprung study seed001 --help`)", a);
       return CLI_USAGE;

@@ -125,7 +125,7 @@ static int figure(const char* dir, const char* file, const char* title, DropReco
                         {"vertical ground reaction force (both legs)", "t [s]", "GRF [N]", grf, n}};
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  sprStatus st = spr_plot_svg(path, title, panels, 3);
+  sprStatus st = cli_study_figure(path, title, panels, 3);
   for (int i = 0; i < n; i++) {
     free((char*)ang[2 * i + 1].name);
     free((char*)tq[2 * i + 1].name);
@@ -157,6 +157,12 @@ int study_seed003(int argc, char** argv) {
       calibrate = 1;
     } else if (!strcmp(argv[i], "--no-critical")) {
       critical = 0;
+    } else if (!strcmp(argv[i], "--pdf")) {
+      const char* v = cli_arg(argc, argv, &i);
+      double w;
+      if (!v || cli_figure_width(v, &w)) return CLI_USAGE;
+      if (cli_plot_check("--pdf.pdf")) return CLI_USAGE;
+      cli_study_pdf(w);
     } else {
       cli_error("unknown option '%s' for study seed003 (see `sprung study --help`)", argv[i]);
       return CLI_USAGE;

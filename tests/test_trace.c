@@ -1,0 +1,208 @@
+/* labels: unit */
+/* sprung tests — test_trace.c: the pose trace (SPR_TRACE_POSES): the drawing shapes derived from
+ * the inertia against the closed form of a uniform box, the pose columns against the data they
+ * were written from, and the contact forces against the total ground reaction. */
+#include "fixtures.h"
+
+#include <stdlib.h>
+
+#define TRACE_PATH SPRUNG_BINARY_DIR "/test_trace.csv"
+
+// read the whole file
+static char* slurp(const char* path) {
+  FILE* f = fopen(path, "r");
+  assert_non_null(f);
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char* s = malloc((size_t)n + 1);
+  assert_non_null(s);
+  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = 0;
+  fclose(f);
+  return s;
+}
+
+// the uniform box a x b x c of mass m: I = m/12 (b^2 + c^2, a^2 + c^2, a^2 + b^2)
+static sprBodyDef box_body(const char* name, double m, double a, double b, double c) {
+  sprBodyDef d = fx_body(name, m, 0.01, 0.02, -0.03, 0);
+  d.inertia[0] = m / 12 * (b * b + c * c);
+  d.inertia[1] = m / 12 * (a * a + c * c);
+  d.inertia[2] = m / 12 * (a * a + b * b);
+  return d;
+}
+
+static int cmp(const void* a, const void* b) {
+  double x = *(const double*)a, y = *(const double*)b;
+  return x < y ? -1 : x > y;
+}
+
+// the `# body` line of body `name`: shape, dims, com, quat
+static void body_line(const char* text, const char* name, char* shape, double* dim, double* com, double* q) {
+  char key[64];
+  snprintf(key, sizeof key, " %s\n", name);
+  for (const char* l = text; (l = strstr(l, "# body ")); l++) {
+    const char* e = strchr(l, '\n');
+    if (!e || e - l < (long)strlen(key) || strncmp(e - strlen(key) + 1, key, strlen(key))) continue;
+    int idx, par;
+    double mass;
+    int n = sscanf(l + 7, "%d %d %lf %15s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &idx, &par, &mass, shape, &dim[0],
+                   &dim[1], &dim[2], &com[0], &com[1], &com[2], &q[0], &q[1], &q[2], &q[3]);
+    assert_int_equal(n, 14);
+    return;
+  }
+  fail_msg("no '# body' line for %s", name);
+}
+
+static void test_shapes_from_inertia(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = fx_body("base", 1, 0, 0, 0, 0.01);
+  int b0 = spr_spec_add_body(s, &base);
+  sprBodyDef bx = box_body("brick", 3, 0.1, 0.2, 0.35);
+  sprBodyDef rod = box_body("rod", 2, 0.05, 0.05, 0.5);
+  int b1 = spr_spec_add_body(s, &bx), b2 = spr_spec_add_body(s, &rod);
+  assert_true(fx_joint(s, "j1", SPR_JOINT_REVOLUTE, b0, b1, 0, 0, 0, 0, 1, 0) >= 0);
+  assert_true(fx_joint(s, "j2", SPR_JOINT_REVOLUTE, b0, b2, 0.3, 0, 0, 0, 1, 0) >= 0);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  char err[256];
+  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  assert_non_null(t);
+  assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
+  assert_int_equal(spr_trace_close(t), SPR_OK);
+  char* text = slurp(TRACE_PATH);
+  assert_contains(text, "# planar 1\n"); // fixed base, every joint about y
+  char shape[16];
+  double dim[3], com[3], q[4];
+  // the brick: the box of its principal moments is the box itself (edges in some axis order)
+  body_line(text, "brick", shape, dim, com, q);
+  assert_string_equal(shape, "box");
+  qsort(dim, 3, sizeof dim[0], cmp);
+  assert_near(dim[0], 0.1, 1e-5);
+  assert_near(dim[1], 0.2, 1e-5);
+  assert_near(dim[2], 0.35, 1e-5);
+  assert_near(com[0], 0.01, 1e-9);
+  assert_near(com[2], -0.03, 1e-9);
+  // the rod (0.05 x 0.05 x 0.5): a capsule 0.5 long, radius 0.025, its axis along body z
+  body_line(text, "rod", shape, dim, com, q);
+  assert_string_equal(shape, "capsule");
+  assert_near(dim[0], 0.5, 1e-5);
+  assert_near(dim[1], 0.025, 1e-5);
+  double R[9];
+  // the shape's x axis in body axes: first column of R(q)
+  R[0] = 1 - 2 * (q[2] * q[2] + q[3] * q[3]);
+  R[3] = 2 * (q[1] * q[2] + q[0] * q[3]);
+  R[6] = 2 * (q[1] * q[3] - q[0] * q[2]);
+  assert_near(fabs(R[6]), 1, 1e-5);
+  assert_near(R[0], 0, 1e-5);
+  assert_near(R[3], 0, 1e-5);
+  free(text);
+  remove(TRACE_PATH);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static double field(const char* header, const char* row, const char* name) {
+  // column index of name in the header, then that field of row
+  int idx = 0;
+  const char* p = header;
+  size_t n = strlen(name);
+  for (;;) {
+    if (!strncmp(p, name, n) && (p[n] == ',' || p[n] == '\n')) break;
+    p = strchr(p, ',');
+    if (!p || p > strchr(header, '\n')) fail_msg("no column %s", name);
+    p++;
+    idx++;
+  }
+  const char* r = row;
+  for (int i = 0; i < idx; i++) r = strchr(r, ',') + 1;
+  return strtod(r, NULL);
+}
+
+static void test_pose_columns(void** state) {
+  (void)state;
+  char err[512];
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/biped7.urdf", err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  assert_non_null(t);
+  assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
+  for (int k = 0; k < 2500; k++) assert_int_equal(spr_step(m, d), SPR_OK); // 0.25 s: standing on the ground
+  assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
+  assert_int_equal(spr_trace_close(t), SPR_OK);
+  char* text = slurp(TRACE_PATH);
+  const char* header = strstr(text, "\nt,") + 1;
+  const char* row = strchr(header, '\n') + 1;
+  row = strchr(row, '\n') + 1; // the second row: after the steps
+  int ncomma = 0;
+  for (const char* p = header; *p != '\n'; p++) ncomma += *p == ',';
+  // the header names every column, geometry lines count for nothing
+  {
+    sprTrace* t2 = spr_trace_open_with(m, TRACE_PATH ".2", SPR_TRACE_POSES, err, sizeof err);
+    assert_int_equal(spr_trace_ncolumns(t2), ncomma + 1);
+    spr_trace_close(t2);
+    remove(TRACE_PATH ".2");
+  }
+  for (int b = 0; b < m->nbody; b++) {
+    char c[96];
+    static const char* const pn[3] = {"px", "py", "pz"};
+    for (int k = 0; k < 3; k++) {
+      snprintf(c, sizeof c, "%s:%s", pn[k], m->body_name[b]);
+      assert_near(field(header, row, c), d->body_xpos[3 * b + k], 1e-8);
+    }
+    double q[4];
+    static const char* const qn[4] = {"qw", "qx", "qy", "qz"};
+    for (int k = 0; k < 4; k++) {
+      snprintf(c, sizeof c, "%s:%s", qn[k], m->body_name[b]);
+      q[k] = field(header, row, c);
+    }
+    // the quaternion gives back the rotation matrix the data holds
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                         2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                         2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    for (int k = 0; k < 9; k++) assert_near(R[k], d->body_xrot[9 * b + k], 1e-8);
+  }
+  // the contact forces add up to the total ground reaction, which carries the weight at rest
+  double F[3] = {0, 0, 0};
+  for (int c = 0; c < m->ncontact; c++) {
+    static const char* const fn[3] = {"cf_x", "cf_y", "cf_z"};
+    char name[96];
+    for (int k = 0; k < 3; k++) {
+      snprintf(name, sizeof name, "%s:%s", fn[k], m->con_name[c]);
+      F[k] += field(header, row, name);
+    }
+  }
+  assert_near(F[0], field(header, row, "grf_x"), 1e-6);
+  assert_near(F[2], field(header, row, "grf_z"), 1e-6);
+  assert_true(F[2] > 0);
+  free(text);
+  // without the flag: no '#' lines, the header is the first line
+  t = spr_trace_open(m, TRACE_PATH, err, sizeof err);
+  assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
+  assert_int_equal(spr_trace_close(t), SPR_OK);
+  text = slurp(TRACE_PATH);
+  assert_true(text[0] == 't' && text[1] == ',');
+  assert_null(strstr(text, "px:"));
+  free(text);
+  // unknown flags are refused with a message
+  err[0] = 0;
+  assert_null(spr_trace_open_with(m, TRACE_PATH, 0x10, err, sizeof err));
+  assert_contains(err, "flags");
+  remove(TRACE_PATH);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_shapes_from_inertia),
+      cmocka_unit_test(test_pose_columns),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -68,6 +68,15 @@ expect 0 "mean CoM forward speed" -- walk --duration 10 --animate "$tmp/walk.htm
 wsize=$(wc -c < "$tmp/walk.html")
 [ "$wsize" -lt 3000000 ] && ok "10 s walk view is $wsize bytes (< 3 MB)" || bad "10 s walk view is $wsize bytes"
 
+# walk --plot shows the peaks: the hip torque curve's highest point against the largest value of
+# the same run's trace written every step (qfrc: the prescribed torque under motion input)
+expect 0 "mean CoM forward speed" -- walk --duration 1.5 --plot "$tmp/wp.svg" --trace "$tmp/wp.csv" --every 1e-4 --poses
+if command -v python3 >/dev/null 2>&1; then
+  out=$(python3 "$src/tests/plot_peak_check.py" "$tmp/wp.svg" 3 '#1f77b4' "$tmp/wp.csv" qfrc:hip_r) \
+    && ok "walk --plot hip torque peak: $out" || bad "walk --plot hip torque peak: $out"
+fi
+rm -f "$tmp/wp.csv"
+
 # PDF figures at one and two column widths (88 mm = 249.4 pt, 180 mm = 510.2 pt)
 expect 2 "must end in .svg or .pdf" -- drop --height 0.1 --plot "$tmp/d.png"
 expect 2 "single (88 mm), double" -- drop --height 0.1 --plot "$tmp/d.pdf" --figure-width wide

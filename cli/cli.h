@@ -48,6 +48,8 @@ int cmd_plugins(int argc, char** argv);
 void help_plugins(FILE* out);
 int cmd_view(int argc, char** argv);
 void help_view(FILE* out);
+int cmd_sweep(int argc, char** argv);
+void help_sweep(FILE* out);
 // the models layer's commands (models/cli/commands.c): drop, walk, study
 #define CLI_MAX_MODEL_COMMANDS 16
 const CliCommand* cli_model_commands(int* n);

@@ -46,6 +46,13 @@ typedef struct {
 } Coord;
 
 typedef struct {
+  int body, nv, nt, gotv, gott;
+  double rgba[4];
+  double* v; // nv x 3, body frame, m
+  int* t;    // nt x 3
+} Mesh;
+
+typedef struct {
   const char* path;
   char* model;
   int have_magic, planar;
@@ -56,6 +63,8 @@ typedef struct {
   int ncon;
   Coord* coord;
   int ncoord;
+  Mesh* mesh;
+  int nmesh;
   int ncol;
   char** col;
   long nrow, cap;
@@ -67,6 +76,11 @@ static void trace_free(Trace* t) {
   for (int i = 0; i < t->nbody; i++) free(t->body[i].name);
   for (int i = 0; i < t->ncon; i++) free(t->con[i].name);
   for (int i = 0; i < t->ncoord; i++) free(t->coord[i].name);
+  for (int i = 0; i < t->nmesh; i++) {
+    free(t->mesh[i].v);
+    free(t->mesh[i].t);
+  }
+  free(t->mesh);
   for (int i = 0; i < t->ncol; i++) free(t->col[i]);
   free(t->body);
   free(t->con);
@@ -149,6 +163,40 @@ static int parse_comment(Trace* t, const char* s, long line) {
     if (c->body < 0 || c->body >= t->nbody) return fail(t, line, "'# contact' names body %d, which does not exist", c->body);
     if (!(c->name = dupstr(skip_fields(s + 10, 5)))) return fail(t, line, "out of memory");
     t->ncon++;
+  } else if (!strncmp(s, "# mesh ", 7)) {
+    if (grow((void**)&t->mesh, t->nmesh, sizeof(Mesh))) return fail(t, line, "out of memory");
+    Mesh* me = &t->mesh[t->nmesh];
+    memset(me, 0, sizeof *me);
+    if (sscanf(s + 7, "%d %d %d %lf %lf %lf %lf", &me->body, &me->nv, &me->nt, &me->rgba[0], &me->rgba[1], &me->rgba[2],
+               &me->rgba[3]) != 7)
+      return fail(t, line, "malformed '# mesh' line (expected body nvert ntri r g b a)");
+    t->nmesh++;
+    if (me->body < 0 || me->body >= t->nbody) return fail(t, line, "'# mesh' names body %d, which does not exist", me->body);
+    if (me->nv < 3 || me->nt < 1 || me->nv > 10000000 || me->nt > 10000000)
+      return fail(t, line, "'# mesh' with %d vertices and %d triangles", me->nv, me->nt);
+    me->v = malloc(sizeof(double) * 3 * (size_t)me->nv);
+    me->t = malloc(sizeof(int) * 3 * (size_t)me->nt);
+    if (!me->v || !me->t) return fail(t, line, "out of memory");
+  } else if (!strncmp(s, "# mv ", 5) || !strncmp(s, "# mt ", 5)) {
+    Mesh* me = t->nmesh ? &t->mesh[t->nmesh - 1] : NULL;
+    if (!me) return fail(t, line, "mesh data before any '# mesh' line");
+    const int tri = s[3] == 't';
+    for (const char* p = s + 5; *p;) {
+      char* end;
+      double x = strtod(p, &end);
+      if (end == p) return fail(t, line, "malformed mesh data");
+      if (tri) {
+        if (me->gott == 3 * me->nt) return fail(t, line, "more triangles than the '# mesh' line says");
+        if (!(x >= 0 && x < me->nv) || x != floor(x)) return fail(t, line, "triangle corner %g is not a vertex index", x);
+        me->t[me->gott++] = (int)x;
+      } else {
+        if (me->gotv == 3 * me->nv) return fail(t, line, "more vertices than the '# mesh' line says");
+        if (!isfinite(x)) return fail(t, line, "vertex coordinate is not finite");
+        me->v[me->gotv++] = x;
+      }
+      p = end;
+      while (*p == ' ') p++;
+    }
   } // other `#` lines: comments
   return 0;
 }
@@ -233,6 +281,9 @@ static int read_trace(Trace* t, const char* path) {
   free(buf);
   if (rc) return -1;
   if (!t->ncol) return fail(t, 0, "empty: no header line");
+  for (int i = 0; i < t->nmesh; i++)
+    if (t->mesh[i].gotv != 3 * t->mesh[i].nv || t->mesh[i].gott != 3 * t->mesh[i].nt)
+      return fail(t, 0, "mesh %d of body %d is incomplete", i, t->mesh[i].body);
   if (t->nrow == 0) return fail(t, 0, "no data rows after the header");
   if (!ended) return fail(t, line, "the last line has no line end (a truncated file?)");
   return 0;
@@ -352,6 +403,20 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
     j.first = 1;
     for (int k = 0; k < 3; k++) jnum(&j, t->con[c].pos[k], 6);
     fprintf(f, "],\"radius\":%.6g}", t->con[c].radius);
+  }
+  fputs("],\"meshes\":[", f);
+  for (int i = 0; i < t->nmesh; i++) {
+    const Mesh* me = &t->mesh[i];
+    fprintf(f, "%s{\"body\":%d,\"rgba\":[", i ? "," : "", me->body);
+    j.first = 1;
+    for (int k = 0; k < 4; k++) jnum(&j, me->rgba[k], 3);
+    fputs("],\"v\":[", f);
+    j.first = 1;
+    for (int k = 0; k < 3 * me->nv; k++) jnum(&j, me->v[k], 5);
+    fputs("],\"t\":[", f);
+    j.first = 1;
+    for (int k = 0; k < 3 * me->nt; k++) jnum(&j, me->t[k], 10);
+    fputs("]}", f);
   }
   // poses, resampled to the display rate: position interpolated, quaternion normalised lerp
   fputs("],\"pose\":[", f);

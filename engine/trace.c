@@ -7,6 +7,7 @@
 
 #include "internal.h"
 #include "mathx.h"
+#include "sprung/mesh.h"
 
 struct sprTrace {
   FILE* f;
@@ -84,8 +85,86 @@ static void body_shape(const sprModel* m, int b, const char** kind, double dim[3
   }
 }
 
+// Visual meshes go into the trace's `#` lines, so a large one is thinned first by vertex
+// clustering: vertices are snapped to a grid over the mesh's bounding box and merged per cell,
+// triangles that collapse are dropped; the grid is coarsened until at most kMeshTriangles remain.
+enum { kMeshTriangles = 4000 };
+
+static int cell_cmp(const void* a, const void* b) {
+  const long long* x = a;
+  const long long* y = b;
+  return x[0] < y[0] ? -1 : x[0] > y[0];
+}
+
+// writes the (possibly thinned) mesh as `# mesh`, `# mv`, `# mt` lines; 0, or -1 out of memory
+static int write_mesh(FILE* f, int body, const sprMesh* me, const double rgba[4]) {
+  const int nv = me->nvert, nt = me->ntri;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < nv; i++)
+    for (int k = 0; k < 3; k++) {
+      lo[k] = fmin(lo[k], me->vert[3 * i + k]);
+      hi[k] = fmax(hi[k], me->vert[3 * i + k]);
+    }
+  int* map = malloc(sizeof(int) * (size_t)(nv ? nv : 1));
+  long long* key = malloc(sizeof(long long) * 2 * (size_t)(nv ? nv : 1));
+  double* vout = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
+  int* tout = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
+  if (!map || !key || !vout || !tout) {
+    free(map); free(key); free(vout); free(tout);
+    return -1;
+  }
+  int nvo = nv, nto = 0;
+  for (int cells = 1 << 12;; cells /= 2) {
+    if (nt <= kMeshTriangles) { // as it is
+      for (int i = 0; i < nv; i++) map[i] = i;
+      memcpy(vout, me->vert, sizeof(double) * 3 * (size_t)nv);
+      nvo = nv;
+    } else {
+      double h[3];
+      for (int k = 0; k < 3; k++) h[k] = (hi[k] - lo[k]) / cells + 1e-12;
+      for (int i = 0; i < nv; i++) {
+        long long c[3];
+        for (int k = 0; k < 3; k++) c[k] = (long long)floor((me->vert[3 * i + k] - lo[k]) / h[k]);
+        key[2 * i] = (c[0] * (cells + 1LL) + c[1]) * (cells + 1LL) + c[2];
+        key[2 * i + 1] = i;
+      }
+      qsort(key, (size_t)nv, 2 * sizeof(long long), cell_cmp);
+      nvo = 0;
+      for (int i = 0; i < nv;) { // one output vertex per cell: the mean of its vertices
+        int j = i;
+        double m[3] = {0, 0, 0};
+        while (j < nv && key[2 * j] == key[2 * i]) {
+          for (int k = 0; k < 3; k++) m[k] += me->vert[3 * key[2 * j + 1] + k];
+          map[key[2 * j + 1]] = nvo;
+          j++;
+        }
+        for (int k = 0; k < 3; k++) vout[3 * nvo + k] = m[k] / (j - i);
+        nvo++;
+        i = j;
+      }
+    }
+    nto = 0;
+    for (int t = 0; t < nt; t++) {
+      int a = map[me->tri[3 * t]], b = map[me->tri[3 * t + 1]], c = map[me->tri[3 * t + 2]];
+      if (a == b || b == c || a == c) continue;
+      tout[3 * nto] = a; tout[3 * nto + 1] = b; tout[3 * nto + 2] = c;
+      nto++;
+    }
+    if (nto <= kMeshTriangles || cells <= 2) break;
+  }
+  fprintf(f, "# mesh %d %d %d %.3g %.3g %.3g %.3g\n", body, nvo, nto, rgba[0], rgba[1], rgba[2], rgba[3]);
+  for (int i = 0; i < nvo; i++)
+    fprintf(f, "%s%.6g %.6g %.6g%s", i % 40 ? " " : "# mv ", vout[3 * i], vout[3 * i + 1], vout[3 * i + 2],
+            i % 40 == 39 || i == nvo - 1 ? "\n" : "");
+  for (int t = 0; t < nto; t++)
+    fprintf(f, "%s%d %d %d%s", t % 60 ? " " : "# mt ", tout[3 * t], tout[3 * t + 1], tout[3 * t + 2],
+            t % 60 == 59 || t == nto - 1 ? "\n" : "");
+  free(map); free(key); free(vout); free(tout);
+  return 0;
+}
+
 // the `#` lines of a pose trace: what a viewer needs to draw the run without the model file
-static void write_geometry(FILE* f, const sprModel* m) {
+static int write_geometry(FILE* f, const sprModel* m) {
   fprintf(f, "# sprung trace 1: body poses; the lines below describe the model (SI units)\n# model ");
   put_name(f, m->name);
   fprintf(f, "# ground %.9g %.9g %.9g %.9g\n", m->ground.normal[0], m->ground.normal[1], m->ground.normal[2],
@@ -127,6 +206,14 @@ static void write_geometry(FILE* f, const sprModel* m) {
     fprintf(f, "# contact %d %.6g %.6g %.6g %.6g ", m->con_body[c], p[0], p[1], p[2], m->con_radius[c]);
     put_name(f, m->con_name[c]);
   }
+  for (int i = 0; i < spr_model_visual_count(m); i++) {
+    int body;
+    sprMesh me;
+    double rgba[4];
+    if (spr_model_visual(m, i, &body, &me, rgba) == SPR_OK && me.ntri > 0 && write_mesh(f, body, &me, rgba))
+      return -1;
+  }
+  return 0;
 }
 
 sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz) {
@@ -191,7 +278,11 @@ sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, ch
     spr_trace_close(t);
     return NULL;
   }
-  if (flags & SPR_TRACE_POSES) write_geometry(t->f, m);
+  if ((flags & SPR_TRACE_POSES) && write_geometry(t->f, m)) {
+    spr__err(err, errsz, "out of memory writing the meshes of '%s'", path);
+    spr_trace_close(t);
+    return NULL;
+  }
   for (int i = 0; i < t->ncol; i++) fprintf(t->f, "%s%s", i ? "," : "", t->names[i]);
   fputc('\n', t->f);
   return t;

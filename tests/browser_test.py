@@ -22,6 +22,18 @@ import time
 import zlib
 
 SKIP = 77
+MESHBOT = """<?xml version="1.0"?>
+<robot name="meshbot">
+  <material name="orange"><color rgba="0.85 0.4 0.15 1"/></material>
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm">
+    <inertial><origin xyz="0 0 -0.3"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><origin xyz="0 0 -0.3"/><geometry><mesh filename="%s" scale="2 2 2"/></geometry><material name="orange"/></visual>
+  </link>
+  <joint name="swing" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 1" rpy="0 0.8 0"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>
+"""
 fails = []
 
 
@@ -256,6 +268,13 @@ def main():
         pend = os.path.join(outdir, "pendulum.html")
         run([sprung, "sim", os.path.join(src, "examples/urdf/double_pendulum.urdf"), "--duration", "2", "--quiet",
              "--animate", pend])
+        # a link drawn as its visual mesh (an icosphere in orange)
+        mesh_urdf = os.path.join(work, "meshbot.urdf")
+        with open(mesh_urdf, "w") as f:
+            f.write(MESHBOT % os.path.join(os.path.abspath(src), "tests/data/meshes/icosphere.obj"))
+        meshpage = os.path.join(outdir, "mesh.html")
+        run([sprung, "sim", mesh_urdf, "--duration", "1.5", "--quiet", "--animate", meshpage])
+        check('"meshes":[{"body":1,' in open(meshpage, encoding="utf-8").read(), "mesh: the page carries the mesh")
         # a joint whose name is a script injection: the page must show it as text and run nothing
         with open(os.path.join(src, "examples/urdf/double_pendulum.urdf")) as f:
             urdf = f.read()
@@ -276,6 +295,7 @@ def main():
         try:
             play_check(br, drop, "drop", [0.05, 0.30, 0.60], outdir)   # falling, at touchdown, rebounding
             play_check(br, pend, "pendulum", [0.0, 0.5, 1.0], outdir)
+            play_check(br, meshpage, "mesh", [0.0, 0.3, 0.6], outdir)  # a swing lasts 1.2 s
             s = open_page(br, evil_html)
             check(js(br, s, "document.body.dataset.status") == "ok" and "PWNED" not in js(br, s, "document.title"),
                   "injection: the page loads and the injected script did not run")

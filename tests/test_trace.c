@@ -199,10 +199,85 @@ static void test_pose_columns(void** state) {
   spr_model_free(m);
 }
 
+// a visual mesh of 20 000 triangles (a 100 x 100 grid folded into a tube) goes into the trace
+// thinned to at most 4000, inside the original's bounding box, every index a vertex
+static void test_mesh_thinning(void** state) {
+  (void)state;
+  enum { G = 101 };
+  sprMesh me = {G * G, 2 * (G - 1) * (G - 1), malloc(sizeof(double) * 3 * G * G), malloc(sizeof(int) * 6 * (G - 1) * (G - 1))};
+  assert_non_null(me.vert);
+  assert_non_null(me.tri);
+  for (int i = 0; i < G; i++)
+    for (int j = 0; j < G; j++) {
+      double a = 2 * M_PI * i / (G - 1);
+      double* v = me.vert + 3 * (i * G + j);
+      v[0] = 0.05 * cos(a);
+      v[1] = 0.05 * sin(a);
+      v[2] = -0.4 * j / (G - 1);
+    }
+  int nt = 0;
+  for (int i = 0; i + 1 < G; i++)
+    for (int j = 0; j + 1 < G; j++) {
+      int a = i * G + j, b = a + G, c = a + 1, d = b + 1;
+      int* t = me.tri + 3 * nt;
+      t[0] = a; t[1] = b; t[2] = c; t[3] = c; t[4] = b; t[5] = d;
+      nt += 2;
+    }
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = fx_body("base", 1, 0, 0, 0, 0.01), arm = fx_body("arm", 1, 0, 0, -0.2, 0.01);
+  int b0 = spr_spec_add_body(s, &base), b1 = spr_spec_add_body(s, &arm);
+  assert_true(fx_joint(s, "j", SPR_JOINT_REVOLUTE, b0, b1, 0, 0, 1, 0, 1, 0) >= 0);
+  assert_true(spr_spec_add_mesh(s, b1, SPR_MESH_VISUAL, &me, NULL, NULL, NULL) >= 0);
+  free(me.vert);
+  free(me.tri);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  char err[256];
+  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  assert_non_null(t);
+  assert_int_equal(spr_trace_close(t), SPR_OK);
+  char* text = slurp(TRACE_PATH);
+  const char* l = strstr(text, "# mesh ");
+  assert_non_null(l);
+  int body, nv, ntri;
+  assert_int_equal(sscanf(l, "# mesh %d %d %d", &body, &nv, &ntri), 3);
+  assert_int_equal(body, 1);
+  print_message("a 20000-triangle mesh thinned to %d triangles, %d vertices\n", ntri, nv);
+  assert_true(ntri <= 4000 && ntri >= 500);
+  int gotv = 0, gott = 0;
+  for (const char* p = text; (p = strstr(p, "\n# m")); p++) {
+    const int tri = p[4] == 't';
+    if (p[4] != 'v' && p[4] != 't') continue;
+    if (p[5] != ' ') continue;
+    for (const char* q = p + 6; *q && *q != '\n';) {
+      char* e;
+      double x = strtod(q, &e);
+      if (e == q) break;
+      if (tri) {
+        assert_true(x >= 0 && x < nv);
+        gott++;
+      } else {
+        const int k = gotv % 3;
+        assert_true(k == 2 ? (x >= -0.4 - 1e-9 && x <= 1e-9) : fabs(x) <= 0.05 + 1e-9);
+        gotv++;
+      }
+      q = e;
+    }
+  }
+  assert_int_equal(gotv, 3 * nv);
+  assert_int_equal(gott, 3 * ntri);
+  free(text);
+  remove(TRACE_PATH);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shapes_from_inertia),
       cmocka_unit_test(test_pose_columns),
+      cmocka_unit_test(test_mesh_thinning),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,8 +16,10 @@
  * `# body INDEX PARENT MASS SHAPE D0 D1 D2 CX CY CZ QW QX QY QZ NAME` (SHAPE box: edges D0-D2;
  * capsule: length D0 and radius D1 along the shape's x; sphere: radius D0; none; placed at the
  * COM C with rotation Q in the body frame: the uniform box of the body's principal moments),
- * `# coord root|revolute|prismatic NAME`, `# contact BODY X Y Z RADIUS NAME`. A name is the
- * rest of its line.
+ * `# coord root|revolute|prismatic NAME`, `# contact BODY X Y Z RADIUS NAME`, and per visual
+ * mesh of the model `# mesh BODY NVERT NTRI R G B A` followed by `# mv` lines (vertices x y z in
+ * the body frame, m) and `# mt` lines (triangles, 0-based vertex indices); a mesh of more than
+ * 4000 triangles is thinned by vertex clustering first. A name is the rest of its line.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_TRACE_H
 #define SPRUNG_TRACE_H

@@ -35,6 +35,8 @@ endforeach()
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)
+  # PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
+  set_tests_properties(test_plot PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # the command-line tool: exit codes and messages for good and bad input

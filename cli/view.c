@@ -451,7 +451,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   fputs("]", f);
 
   // plots: joint angles, joint forces, ground reaction force; min and max per time bin
-  static Plot plots[3];
+  Plot plots[3];
   memset(plots, 0, sizeof plots);
   plots[0] = (Plot){"joint angles", "rad", 0, {0}, {0}};
   plots[1] = (Plot){"joint torques (actuator + prescribed + applied)", "N m", 0, {0}, {0}};

@@ -11,10 +11,11 @@ typedef struct {
   int n, cap;
   double* t;
   double* q[3];       // hip, knee, ankle (left)
-  double* q_set[3];   // the controller's setpoint for the joint, if it reports one
+  double* q_set[3];   // the desired joint angle q_d (the motorised actuator's target), NAN if none
   double* tm[3];      // gearbox torque tau_e,M of the joint's motorised actuator
   double* tj[3];      // joint torque tau_e,J (all actuators on the joint)
   double* grf;        // total vertical ground force
+  double target[3];   // q_d of each joint
   int act[3], dof[3], qa[3], ready, failed;
   double e_peak, e_worst; // J: largest |E_kin| + |E_elastic| + |E_grav|, largest |ledger residual|
 } DropRecord;
@@ -23,8 +24,5 @@ typedef struct {
 void drop_record_hook(const sprModel* m, sprData* d, void* user);
 void drop_record_free(DropRecord* r);
 
-// spr_plot_svg under a temporary name, renamed on success; a failure says why. SPR_OK or the error.
-struct sprPanel;
-sprStatus cli_plot(const char* path, const char* title, const struct sprPanel* panels, int npanels);
 
 #endif

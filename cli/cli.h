@@ -73,6 +73,8 @@ int cmd_sim(int argc, char** argv);
 void help_sim(FILE* out);
 int cmd_plugins(int argc, char** argv);
 void help_plugins(FILE* out);
+int cmd_view(int argc, char** argv);
+void help_view(FILE* out);
 int cmd_sweep(int argc, char** argv);
 void help_sweep(FILE* out);
 // the models layer's commands (models/cli/commands.c): drop, walk, study

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "view.h"
 
 void help_sim(FILE* out) {
   fputs("usage: sprung sim MODEL.urdf [options]\n"
@@ -16,6 +17,10 @@ void help_sim(FILE* out) {
         "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
+        "  --poses                   the trace also holds body poses, contact points and forces, and\n"
+        "                            the model's geometry in '#' lines (see `sprung view`)\n"
+        "  --animate FILE.html       write an animated view of the run (with --out: that trace, with\n"
+        "                            poses, is its source; else a temporary one sampled every 1 ms)\n"
         "  --quiet                   print nothing but errors\n"
         "  --fix-inertia             repair invalid link inertias (prints each change; default: refuse them)\n"
         "  --package-path DIRS       ':'-separated folders searched first for package://NAME/ meshes\n"
@@ -30,6 +35,8 @@ void help_sim(FILE* out) {
 int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
+  const char* animate = NULL;
+  int poses = 0;
   double duration = 1.0, dt = -1;
   int integrator = -1, quiet = 0, strict = 0;
   long every = 1;
@@ -72,6 +79,10 @@ int cmd_sim(int argc, char** argv) {
     } else if (strcmp(o, "--every") == 0) {
       const char* v = cli_arg(argc, argv, &i);
       if (!v || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
+    } else if (strcmp(o, "--poses") == 0) {
+      poses = 1;
+    } else if (strcmp(o, "--animate") == 0) {
+      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
     } else if (strcmp(o, "--fix-inertia") == 0) {
@@ -97,8 +108,9 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
 
-  const char* outs[1] = {out};
-  if (cli_check_outputs(outs, 1, &model, 1)) return CLI_USAGE;
+  const char* outs[2] = {out, animate};
+  if (cli_check_outputs(outs, 2, &model, 1)) return CLI_USAGE;
+  if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
   uo.allow_plugins = edits.allow_plugins;
   sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
@@ -140,8 +152,17 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
   sprTrace* tr = NULL;
-  if (out && !(tr = spr_trace_open(m, out, err, sizeof err))) {
+  char tmp[4096];
+  const char* path = out;
+  if (animate && !(path = cli_animate_trace(out, tmp, sizeof tmp))) {
+    spr_data_free(d);
+    spr_model_free(m);
+    return CLI_FAIL;
+  }
+  if (animate && !out) every = (int)fmax(1, floor(1e-3 / h + 0.5)); // the temporary trace: every 1 ms
+  if (path && !(tr = spr_trace_open_with(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
     cli_error("%s", err);
+    if (animate && !out) remove(path);
     spr_data_free(d);
     spr_model_free(m);
     return CLI_FAIL;
@@ -163,7 +184,7 @@ int cmd_sim(int argc, char** argv) {
     if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak) peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
     if (fabs(e.residual) > worst) worst = fabs(e.residual);
     if (tr && (k + 1) % every == 0 && spr_trace_write(tr, m, d) != SPR_OK) {
-      cli_error("writing %s failed", out);
+      cli_error("writing %s failed", path);
       rc = CLI_FAIL;
       break;
     }
@@ -173,8 +194,12 @@ int cmd_sim(int argc, char** argv) {
   if (rc != CLI_OK) {
     spr_trace_abort(tr); // a failed run leaves no partial trace, and an existing file as it was
   } else if (spr_trace_close(tr) != SPR_OK) {
-    cli_error("writing %s failed", out);
+    cli_error("writing %s failed", path);
     rc = CLI_FAIL;
+  }
+  if (animate) {
+    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
+    else if (!out) remove(path);
   }
   if (!quiet) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
@@ -196,6 +221,7 @@ int cmd_sim(int argc, char** argv) {
     for (int i = 0; i < m->nq && i < 12; i++) printf(" %s=%.6g", m->q_name[i], d->q[i]);
     printf("%s\n", m->nq > 12 ? " ..." : "");
     if (out && rc == CLI_OK) printf("trace       %s\n", out);
+    if (animate && rc == CLI_OK) printf("view        %s\n", animate);
   }
   spr_data_free(d);
   spr_model_free(m);

@@ -66,6 +66,8 @@ set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)
+  # PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
+  set_tests_properties(test_plot PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # the command-line tool: exit codes and messages for good and bad input
@@ -100,6 +102,9 @@ set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
 # --terrain for sim, drop and walk; <collision> shapes; bad terrain input
 add_test(NAME cli_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_terrain_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_terrain PROPERTIES LABELS "cli" TIMEOUT 120)
+# `sprung view`, --poses, --animate and PDF figures
+add_test(NAME cli_view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_view PROPERTIES LABELS "cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c
@@ -137,3 +142,13 @@ sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "cli;hostile" TIMEOUT 180)
+# the animated view in a real browser (Debian chromium, headless): loads without errors, the
+# slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
+# without chromium.
+find_program(SPRUNG_CHROMIUM NAMES chromium chromium-browser)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
+           $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
+  set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()

@@ -27,7 +27,7 @@ expect 2 "is an input of this run" -- sim "$m" --out "$m"
 ln -s "$m" "$tmp/alias.urdf"
 expect 2 "is an input of this run" -- sim "$m" --out "$tmp/alias.urdf"
 expect 2 "is a directory" -- sim "$m" --out "$tmp"
-expect 2 "named as two outputs" -- drop --height 0.1 --trace "$tmp/x.csv" --plot "$tmp/x.csv"
+expect 2 "named as two outputs" -- drop --height 0.1 --trace "$tmp/x.svg" --plot "$tmp/x.svg"
 
 # ---- a run that simulates nothing is never a success
 expect 2 "nothing would be simulated" -- sim "$m" --dt 1e9

@@ -3,6 +3,7 @@
  * the inertia against the closed form of a uniform box, the pose columns against the data they
  * were written from, and the contact forces against the total ground reaction. */
 #include "fixtures.h"
+#include "sprung/models/register.h"
 
 #include <stdlib.h>
 
@@ -279,5 +280,11 @@ int main(void) {
       cmocka_unit_test(test_pose_columns),
       cmocka_unit_test(test_mesh_thinning),
   };
+  // biped7.urdf names preset="biobiped", which the models layer registers
+  char err[256];
+  if (spr_models_register(err, sizeof err) != SPR_OK) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

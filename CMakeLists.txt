@@ -46,6 +46,30 @@ if(NOT LIBXML2_FOUND)
   message(FATAL_ERROR "sprung needs libxml2 for URDF (pkg-config libxml-2.0): install libxml2-dev")
 endif()
 
+# SUNDIALS 6.x (Debian libsundials-dev), for the adaptive integrators (engine/integrate_sundials.c):
+# ARKODE's explicit Runge-Kutta and CVODE's BDF. Found by its libraries and headers: Debian's
+# CMake package names MPI and hypre components that are not installed.
+set(SPRUNG_SUNDIALS_LIBRARIES "")
+foreach(_sun nvecserial sunmatrixdense sunlinsoldense arkode cvode)
+  find_library(SPRUNG_SUNDIALS_${_sun} NAMES sundials_${_sun})
+  if(NOT SPRUNG_SUNDIALS_${_sun})
+    message(FATAL_ERROR "sprung needs SUNDIALS (library sundials_${_sun} not found): install the Debian package "
+                        "libsundials-dev (scripts/deps installs everything)")
+  endif()
+  list(APPEND SPRUNG_SUNDIALS_LIBRARIES ${SPRUNG_SUNDIALS_${_sun}})
+endforeach()
+find_path(SPRUNG_SUNDIALS_INCLUDE_DIR arkode/arkode_erkstep.h)
+find_path(_sun_cvode_include cvode/cvode.h)
+if(NOT SPRUNG_SUNDIALS_INCLUDE_DIR OR NOT _sun_cvode_include)
+  message(FATAL_ERROR "sprung needs the SUNDIALS headers (arkode/arkode_erkstep.h, cvode/cvode.h): install libsundials-dev")
+endif()
+file(STRINGS ${SPRUNG_SUNDIALS_INCLUDE_DIR}/sundials/sundials_config.h _sun_ver REGEX "define SUNDIALS_VERSION ")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" SPRUNG_SUNDIALS_VERSION "${_sun_ver}")
+if(SPRUNG_SUNDIALS_VERSION VERSION_LESS 6.0 OR NOT SPRUNG_SUNDIALS_VERSION VERSION_LESS 7.0)
+  message(FATAL_ERROR "sprung needs SUNDIALS 6.x (found '${SPRUNG_SUNDIALS_VERSION}'): install libsundials-dev of Debian 12")
+endif()
+message(STATUS "SUNDIALS ${SPRUNG_SUNDIALS_VERSION} found: adaptive integrators dopri5 (ARKODE) and bdf (CVODE)")
+
 # MuJoCo, for the comparison benchmarks (bench/) and the MJCF-export test only: never linked
 # into sprung. Debian's CMake config names an include folder that is not installed
 # (libqhull_r), so its target is not used as is: an interface target takes its library.
@@ -99,6 +123,7 @@ target_include_directories(sprung_obj
   PRIVATE ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
+target_include_directories(sprung_obj SYSTEM PRIVATE ${SPRUNG_SUNDIALS_INCLUDE_DIR})
 target_link_libraries(sprung_obj PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2)
 set_target_properties(sprung_obj PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 
@@ -107,14 +132,14 @@ add_library(sprung::sprung ALIAS sprung)
 target_include_directories(sprung PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
+target_link_libraries(sprung PRIVATE PkgConfig::BULLET PkgConfig::LIBXML2 ${SPRUNG_SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} PUBLIC m Threads::Threads)
 set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_SOVERSION}
                                         EXPORT_NAME sprung)
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
                                                 ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${CMAKE_DL_LIBS} m Threads::Threads)
+target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 ${SPRUNG_SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)

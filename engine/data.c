@@ -44,6 +44,10 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   d->act = calloc(m->nact ? (size_t)m->nact : 1, sizeof(sprActuatorTelemetry));
   p->hyb = spr__hybrid_new(m);
   if (!d->con_mode || !d->act || !p->hyb) goto nomem;
+  if (spr_integrator_adaptive(m->opt.integrator) && !(p->sun = spr__sundials_new(m, err, errsz))) {
+    spr_data_free(d);
+    return NULL;
+  }
   p->be = m->priv->backend->create(m, err, errsz);
   if (!p->be) {
     spr_data_free(d);
@@ -76,6 +80,7 @@ void spr_data_free(sprData* d) {
                       p->s0, p->kqd, p->kqdd, p->kxd, p->kxdd, p->ksd, p->stamp};
     for (size_t i = 0; i < sizeof parr / sizeof parr[0]; i++) free(parr[i]);
     if (p->be) spr__bullet_backend.destroy(p->be);
+    spr__sundials_free(p->sun);
     spr__hybrid_free(p->hyb);
     free(p);
   }
@@ -101,6 +106,7 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
   }
   p->valid = 0;
   p->have_E0 = 0;
+  spr__sundials_invalidate(p->sun);
   sprStatus st = spr__evaluate(m, d, 1);
   if (st != SPR_OK) return st;
   sprEnergy e;
@@ -136,5 +142,6 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   spr__hybrid_copy(m, pd->hyb, ps->hyb);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
+  spr__sundials_invalidate(pd->sun);
   return SPR_OK;
 }

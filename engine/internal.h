@@ -143,6 +143,8 @@ struct sprDataPriv {
   int valid;
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
+  // adaptive integrator's solver (engine/integrate_sundials.c); NULL for Euler and RK4
+  struct sprSundials* sun;
 };
 
 // ---------------------------------------------------------------- modules called by the step
@@ -190,6 +192,20 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* r);
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out);
 // advance by a step of size h with m->opt.integrator (engine/step.c)
 sprStatus spr__step_h(const sprModel* m, sprData* d, double h);
+
+// adaptive integrators (engine/integrate_sundials.c). One solver (and SUNContext) per data.
+typedef struct sprSundials sprSundials;
+sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz);
+void spr__sundials_free(sprSundials* s);
+// forget the solver's history: the next step re-initialises it from the data's state
+void spr__sundials_invalidate(sprSundials* s);
+// integrate from d->time to d->time + h (contact and limit events located and restarted on);
+// leaves the state at the end in d, not yet evaluated (spr__step_h evaluates it)
+sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h);
+// after spr__step_h's final evaluation: remember the state the solver may continue from
+void spr__sundials_record(const sprModel* m, sprData* d);
+// stick-slip switching function of contact c at the evaluated state (contact/contact_switch.c)
+double spr__contact_switch(const sprModel* m, const sprData* d, int c);
 
 // integrate positions: q_out = q (+) h v (handles the floating root's quaternion)
 void spr__integrate_q(const sprModel* m, const double* q, const double* v, double h, double* qout);

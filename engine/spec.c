@@ -14,6 +14,8 @@ sprOptions spr_options_default(void) {
   o.timestep = 0.0;
   o.integrator = SPR_INTEGRATOR_EULER;
   o.gravity[2] = -9.81;
+  o.rtol = 1e-6;
+  o.atol = 1e-8;
   return o;
 }
 
@@ -343,8 +345,14 @@ sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt) {
              opt->timestep);
     return SPR_ERR_INVALID;
   }
-  if (opt->integrator != SPR_INTEGRATOR_EULER && opt->integrator != SPR_INTEGRATOR_RK4) {
-    snprintf(s->error, sizeof s->error, "unknown integrator %d", (int)opt->integrator);
+  if (!strcmp(spr_integrator_name(opt->integrator), "?")) {
+    snprintf(s->error, sizeof s->error, "unknown integrator %d (" SPR_INTEGRATOR_NAMES ")", (int)opt->integrator);
+    return SPR_ERR_INVALID;
+  }
+  if (!(opt->rtol > 0) || !isfinite(opt->rtol) || !(opt->atol > 0) || !isfinite(opt->atol)) {
+    snprintf(s->error, sizeof s->error,
+             "integrator tolerances must be positive and finite (got rtol = %g, atol = %g; defaults 1e-6, 1e-8)",
+             opt->rtol, opt->atol);
     return SPR_ERR_INVALID;
   }
   if (!finite_n(opt->gravity, 3)) {

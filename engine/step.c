@@ -346,7 +346,9 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
   double quad0[SPR_NQUAD];
   memcpy(quad0, p->quad, sizeof quad0);
   save_start(m, d);
-  if (m->opt.integrator == SPR_INTEGRATOR_RK4) {
+  if (spr_integrator_adaptive(m->opt.integrator)) {
+    st = spr__sundials_step(m, d, h); // engine/integrate_sundials.c
+  } else if (m->opt.integrator == SPR_INTEGRATOR_RK4) {
     st = step_rk4(m, d, h);
   } else {
     step_euler(m, d, h);
@@ -364,5 +366,6 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
     memcpy(d->error, msg, sizeof msg);
     return st;
   }
+  if (p->sun) spr__sundials_record(m, d);
   return SPR_OK;
 }

@@ -388,12 +388,13 @@ static void ext_joint(Ctx* c, xmlNodePtr e) {
 
 static void ext_options(Ctx* c, xmlNodePtr e) {
   sprOptions o = spr_spec_options(c->s);
-  if (num_attr(c, e, "dt", "s", 0, &o.timestep) < 0 || vec_attr(c, e, "gravity", 3, o.gravity) < 0) return;
+  if (num_attr(c, e, "dt", "s", 0, &o.timestep) < 0 || vec_attr(c, e, "gravity", 3, o.gravity) < 0 ||
+      num_attr(c, e, "rtol", NULL, 0, &o.rtol) < 0 || num_attr(c, e, "atol", NULL, 0, &o.atol) < 0)
+    return;
   char* in = attr(e, "integrator");
   if (in) {
-    if (strcmp(in, "euler") == 0) o.integrator = SPR_INTEGRATOR_EULER;
-    else if (strcmp(in, "rk4") == 0) o.integrator = SPR_INTEGRATOR_RK4;
-    else fail_at(c, e, "integrator '%s' is unknown (euler, rk4)", in);
+    if (spr_integrator_from_name(in, &o.integrator) != SPR_OK)
+      fail_at(c, e, "integrator '%s' is unknown (" SPR_INTEGRATOR_NAMES ")", in);
     xmlFree(in);
   }
   if (!c->failed && spr_spec_set_options(c->s, &o) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));

@@ -36,14 +36,32 @@ typedef enum sprRootType {
 typedef enum sprIntegrator {
   SPR_INTEGRATOR_EULER = 0, ///< semi-implicit (symplectic) Euler: velocities first, then positions
   SPR_INTEGRATOR_RK4 = 1,   ///< classical 4th-order Runge-Kutta
+  /// Adaptive (SUNDIALS, engine/integrate_sundials.c): error-controlled variable steps with the
+  /// discontinuities (contact onset and release, stick-slip switches, joint-limit contact)
+  /// located as events. opt.timestep is then the output period: spr_step advances by one
+  /// output interval, taking as many internal steps as rtol/atol need, and returns the solver's
+  /// dense-output state at the output time.
+  SPR_INTEGRATOR_DOPRI5 = 2, ///< ARKODE explicit Dormand-Prince 5(4), for non-stiff models
+  SPR_INTEGRATOR_BDF = 3,    ///< CVODE variable-order BDF, dense Newton, difference Jacobian: stiff models
 } sprIntegrator;
 
 /// Global options. Fill with spr_options_default().
 typedef struct sprOptions {
-  double timestep;          ///< s; 0 = choose from the model's stiffest element (see spr_suggest_timestep)
+  double timestep;          ///< s; 0 = choose from the model's stiffest element (see spr_suggest_timestep). Adaptive integrators: the output period
   sprIntegrator integrator; ///< default SPR_INTEGRATOR_EULER
   double gravity[3];        ///< m/s^2; default (0, 0, -9.81)
+  double rtol;              ///< adaptive integrators: relative tolerance (> 0), default 1e-6
+  double atol;              ///< adaptive integrators: absolute tolerance (> 0) in the state's SI units (m, rad, m/s, rad/s, actuator units), default 1e-8; the ledger's energies use atol * total mass * 9.81 m/s^2 * 1 m (J)
 } sprOptions;
+
+/// Integrator by name ("euler", "rk4", "dopri5", "bdf"): SPR_OK, or SPR_ERR_INVALID for an
+/// unknown name. spr_integrator_name is the inverse ("?" for a value that is no integrator).
+SPR_API sprStatus spr_integrator_from_name(const char* name, sprIntegrator* out);
+SPR_API const char* spr_integrator_name(sprIntegrator in);
+/// The names, comma-separated, for messages: "euler, rk4, dopri5, bdf".
+#define SPR_INTEGRATOR_NAMES "euler, rk4, dopri5, bdf"
+/// 1 for an adaptive (SUNDIALS) integrator, else 0.
+SPR_API int spr_integrator_adaptive(sprIntegrator in);
 
 /// A rigid body. Fill with spr_body_def_default().
 typedef struct sprBodyDef {

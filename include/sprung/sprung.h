@@ -33,7 +33,26 @@ SPR_API sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* 
 
 /// Advance by m->opt.timestep with m->opt.integrator. On divergence returns SPR_ERR_DIVERGED
 /// and d->error says when and in which joint; the state is then left as it was before the step.
+/// With an adaptive integrator (SPR_INTEGRATOR_DOPRI5, _BDF) opt.timestep is the output period:
+/// one call advances by one output interval with as many error-controlled internal steps as
+/// needed, and the state returned is the solver's dense output at the new time; a solver failure
+/// (too many steps, step size underflow) returns SPR_ERR_DIVERGED naming the time, the state
+/// component and what to change.
 SPR_API sprStatus spr_step(const sprModel* m, sprData* d);
+/// Advance to t_end (>= d->time, s). Fixed-step integrators take opt.timestep steps, the last one
+/// shortened to land on t_end; adaptive ones (dopri5, bdf) integrate to t_end in one output
+/// interval, with as many internal steps as the tolerances need. Errors as spr_step.
+SPR_API sprStatus spr_integrate_to(const sprModel* m, sprData* d, double t_end);
+
+/// Work of an adaptive integrator over the data's life (zeros for Euler and RK4).
+typedef struct sprIntegratorStats {
+  long evaluations; ///< model evaluations by the solver (right-hand sides, root functions, Jacobian columns)
+  long events;      ///< contact and joint-limit events located by the rootfinder
+  long restarts;    ///< solver (re)initialisations: at the start, after events and after changes by hand
+  double last_event_time; ///< s, time the rootfinder located the last event at (NAN if none)
+} sprIntegratorStats;
+SPR_API sprStatus spr_integrator_stats(const sprData* d, sprIntegratorStats* out);
+
 /// Compute every derived quantity (kinematics, forces, accelerations, telemetry) for the current
 /// state without advancing. Needed only after writing to d->q, d->qd, ... by hand.
 SPR_API sprStatus spr_forward(const sprModel* m, sprData* d);

@@ -1,0 +1,312 @@
+/* labels: unit;validation -- sprung tests, test_integrators.c: the adaptive integrators
+ * (dopri5: ARKODE Dormand-Prince 5(4), bdf: CVODE BDF; engine/integrate_sundials.c).
+ *
+ * Against closed forms: the harmonic oscillator's phase and energy (errors shrink with rtol), a
+ * free fall's contact onset located by the rootfinder (t = sqrt(2 h / g)), and the slip-to-stick
+ * transition of a block sliding up a ramp (t = (v0 - v_trans) / (g (sin a + mu_k cos a))).
+ * Against an independent computation: the BioBiped b-SEA drop's trajectory from dopri5 and from
+ * sprung's RK4 at a small fixed step. Bad input: tolerances, names, a solver that must give up. */
+#include "fixtures.h"
+#include "sprung/events.h"
+#include "sprung/models/robots.h"
+
+// ---------------------------------------------------------------- harmonic oscillator
+
+static const double kK = 100.0, kA = 0.1; // N/m, m; mass 1 kg: w = 10 rad/s
+
+static sprModel* oscillator(sprIntegrator in, double rtol, double atol) {
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = fx_body("base", 1, 0, 0, 0, 0.01), mass = fx_body("mass", 1, 0, 0, 0, 0.01);
+  spr_spec_add_body(s, &base);
+  spr_spec_add_body(s, &mass);
+  sprJointDef j = spr_joint_def_default();
+  j.name = "x";
+  j.type = SPR_JOINT_PRISMATIC;
+  j.parent = 0;
+  j.child = 1;
+  j.axis[0] = 1;
+  j.axis[1] = 0;
+  j.stiffness = kK;
+  j.q0 = kA;
+  spr_spec_add_joint(s, &j);
+  sprOptions o = spr_spec_options(s);
+  o.timestep = 0.01; // output period
+  o.integrator = in;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.gravity[2] = 0;
+  assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  return m;
+}
+
+// largest position error over ten periods against A cos(w t), and the final energy error (J)
+static void oscillator_errors(sprIntegrator in, double rtol, double* pos_err, double* energy_err) {
+  sprModel* m = oscillator(in, rtol, rtol * 1e-2);
+  sprData* d = fx_data(m);
+  const double w = sqrt(kK / 1.0), T = 10 * 2 * M_PI / w;
+  double e = 0;
+  while (d->time < T - 1e-9) {
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    e = fmax(e, fabs(d->q[0] - kA * cos(w * d->time)));
+  }
+  sprEnergy en;
+  spr_energy(m, d, &en);
+  *pos_err = e;
+  *energy_err = fabs(en.total - 0.5 * kK * kA * kA);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_oscillator_scaling(void** state) {
+  (void)state;
+  const sprIntegrator ins[2] = {SPR_INTEGRATOR_DOPRI5, SPR_INTEGRATOR_BDF};
+  for (int k = 0; k < 2; k++) {
+    double e4, e6, e8, E4, E6, E8;
+    oscillator_errors(ins[k], 1e-4, &e4, &E4);
+    oscillator_errors(ins[k], 1e-6, &e6, &E6);
+    oscillator_errors(ins[k], 1e-8, &e8, &E8);
+    print_message("%s: position error %.3g %.3g %.3g m, energy error %.3g %.3g %.3g J at rtol 1e-4, 1e-6, 1e-8\n",
+                  spr_integrator_name(ins[k]), e4, e6, e8, E4, E6, E8);
+    // the global error of ten periods stays within a multiple of rtol times the amplitude and
+    // the energy (100 for the 5th-order dopri5, 2000 for BDF, whose local error control lets more
+    // through per period), and tightening rtol by 100 makes both at least 10 times smaller
+    const double E = 0.5 * kK * kA * kA, c = ins[k] == SPR_INTEGRATOR_BDF ? 2000 : 100;
+    assert_true(e4 < c * 1e-4 * kA && e6 < c * 1e-6 * kA && e8 < c * 1e-8 * kA);
+    assert_true(E4 < c * 1e-4 * E && E6 < c * 1e-6 * E && E8 < c * 1e-8 * E);
+    assert_true(e6 < e4 / 10 && e8 < e6 / 10);
+  }
+}
+
+// ---------------------------------------------------------------- free fall onto the ground
+
+static void test_contact_onset_time(void** state) {
+  (void)state;
+  const double h0 = 0.3, g = 9.81;
+  const sprIntegrator ins[2] = {SPR_INTEGRATOR_DOPRI5, SPR_INTEGRATOR_BDF};
+  for (int k = 0; k < 2; k++) {
+    sprSpec* s = spr_spec_new();
+    sprBodyDef b = fx_body("ball", 1, 0, 0, 0, 0.01);
+    spr_spec_add_body(s, &b);
+    sprRootDef r = spr_root_def_default();
+    r.type = SPR_ROOT_SLIDER;
+    r.q0[0] = h0;
+    spr_spec_set_root(s, &r);
+    sprContactDef c = spr_contact_def_default();
+    c.body = 0;
+    c.params.k = 1e5;
+    c.params.c = 200; // Kelvin-Voigt: the force jumps to c dd at the onset
+    spr_spec_add_contact(s, &c);
+    sprOptions o = spr_spec_options(s);
+    o.timestep = 0.05; // coarse output: the onset lies inside an interval
+    o.integrator = ins[k];
+    o.rtol = 1e-8;
+    o.atol = 1e-10;
+    spr_spec_set_options(s, &o);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    sprData* d = fx_data(m);
+    const double t_on = sqrt(2 * h0 / g); // closed form: the point reaches z = 0
+    while (d->time < t_on) assert_int_equal(spr_step(m, d), SPR_OK);
+    sprIntegratorStats st;
+    assert_int_equal(spr_integrator_stats(d, &st), SPR_OK);
+    print_message("%s: onset at %.12f s (closed form %.12f s), %ld evaluations\n", spr_integrator_name(ins[k]),
+                  st.last_event_time, t_on, st.evaluations);
+    assert_int_equal(st.events, 1);
+    // the root is located on the solver's interpolant to round-off; what is left is the flight's
+    // own position error, ~rtol h0, divided by the speed at the onset (with a margin of 10)
+    assert_near(st.last_event_time, t_on, 10 * o.rtol * h0 / (g * t_on));
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
+// ---------------------------------------------------------------- block sliding up a ramp
+
+static void test_slip_to_stick_time(void** state) {
+  (void)state;
+  const double angle = 20 * M_PI / 180, v0 = 1.0, mass = 2.0, g = 9.81;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef b = fx_body("block", mass, 0, 0, 0, 0.01);
+  spr_spec_add_body(s, &b);
+  sprContactDef c = spr_contact_def_default();
+  c.body = 0;
+  c.params.k = 1e5;
+  c.params.c = 500;
+  c.params.friction = SPR_FRICTION_STICK_SLIP;
+  c.params.mu_k = 0.6;
+  c.params.mu_s = 0.8; // > tan(20 deg): the block stays once it sticks
+  c.params.v_trans = 0.01;
+  spr_spec_add_contact(s, &c);
+  sprGroundDef gr = spr_ground_def_slope(angle);
+  spr_spec_set_ground(s, &gr);
+  // start at the static sinkage, moving up the slope: the normal force is m g cos a throughout
+  const double n[3] = {-sin(angle), 0, cos(angle)}, t[3] = {cos(angle), 0, sin(angle)};
+  const double depth = mass * g * cos(angle) / c.params.k;
+  sprRootDef r = spr_root_def_default();
+  r.type = SPR_ROOT_PLANAR_XZ;
+  r.q0[0] = -depth * n[0];
+  r.q0[1] = -depth * n[2];
+  r.qd0[0] = v0 * t[0];
+  r.qd0[1] = v0 * t[2];
+  spr_spec_set_root(s, &r);
+  sprOptions o = spr_spec_options(s);
+  o.timestep = 0.02;
+  o.integrator = SPR_INTEGRATOR_DOPRI5;
+  o.rtol = 1e-9;
+  o.atol = 1e-11;
+  spr_spec_set_options(s, &o);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  assert_int_equal(d->con_mode[0], SPR_CONTACT_SLIP);
+  // closed form: kinetic friction and gravity decelerate it until the slip speed reaches v_trans
+  const double a = g * (sin(angle) + c.params.mu_k * cos(angle));
+  const double t_stick = (v0 - c.params.v_trans) / a;
+  while (d->time < t_stick + 0.6) assert_int_equal(spr_step(m, d), SPR_OK);
+  sprIntegratorStats st;
+  spr_integrator_stats(d, &st);
+  print_message("slip-to-stick at %.12f s (closed form %.12f s), %ld events\n", st.last_event_time, t_stick, st.events);
+  assert_int_equal(d->con_mode[0], SPR_CONTACT_STICK);
+  assert_int_equal(st.events, 1);
+  assert_near(st.last_event_time, t_stick, 1e-8);
+  // where it rests: s = (v0^2 - v_trans^2) / (2 a) up the slope, less the stiction spring's
+  // static stretch under the slope's pull, m g sin a / k_t; the spring's ring-down (amplitude
+  // ~1 mm, decay rate d_t / 2m = 10 /s) has decayed to a few micrometres after 0.6 s
+  double along = d->q[0] * t[0] + d->q[1] * t[2];
+  assert_near(along, (v0 * v0 - c.params.v_trans * c.params.v_trans) / (2 * a) - mass * g * sin(angle) / c.params.k_t,
+              3e-5);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+// ---------------------------------------------------------------- a robot against RK4
+
+// final state of a 0.25 s b-SEA BioBiped drop (touchdown, stance with stick-slip feet)
+static void biobiped_state(sprIntegrator in, double dt, double rtol, double* q, double* qd, double* E, int* n,
+                           long* evals) {
+  sprSpec* s = spr_spec_new();
+  sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
+  p.height = 0.05;
+  char err[256];
+  assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
+  sprOptions o = spr_spec_options(s);
+  o.timestep = dt;
+  o.integrator = in;
+  o.rtol = rtol;
+  o.atol = rtol * 1e-2;
+  spr_spec_set_options(s, &o);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  assert_int_equal(spr_integrate_to(m, d, 0.25), SPR_OK);
+  memcpy(q, d->q, (size_t)m->nq * sizeof(double));
+  memcpy(qd, d->qd, (size_t)m->nv * sizeof(double));
+  sprEnergy e;
+  spr_energy(m, d, &e);
+  E[0] = e.total;
+  E[1] = e.dissipated;
+  *n = m->nv;
+  sprIntegratorStats st;
+  spr_integrator_stats(d, &st);
+  *evals = st.evaluations;
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_biobiped_vs_rk4(void** state) {
+  (void)state;
+  double q0[32], qd0[32], E0[2], q1[32], qd1[32], E1[2];
+  int nv;
+  long ev0, ev1;
+  biobiped_state(SPR_INTEGRATOR_RK4, 1e-5, 1e-6, q0, qd0, E0, &nv, &ev0);
+  biobiped_state(SPR_INTEGRATOR_DOPRI5, 1e-3, 1e-8, q1, qd1, E1, &nv, &ev1);
+  double dq = 0, dqd = 0;
+  for (int k = 0; k < nv; k++) {
+    dq = fmax(dq, fabs(q1[k] - q0[k]));
+    dqd = fmax(dqd, fabs(qd1[k] - qd0[k]));
+  }
+  print_message("b-SEA drop at 0.25 s: max |dq| %.3g, max |dqd| %.3g, dE %.3g J, ddissipated %.3g J; dopri5 %ld evaluations\n",
+                dq, dqd, fabs(E1[0] - E0[0]), fabs(E1[1] - E0[1]), ev1);
+  // RK4 switches the feet's stick-slip modes at its step ends, an O(dt) error: at 1e-5 s it is
+  // 5e-5 m/s in the velocities (measured: 2e-6 s halves the gap to dopri5's state, by 1/5), far
+  // above dopri5's own error at rtol 1e-8; the bounds hold the fixed-step method's share
+  assert_true(dq < 1e-5);
+  assert_true(dqd < 2e-4);
+  assert_near(E1[0], E0[0], 1e-5);
+  assert_near(E1[1], E0[1], 1e-5);
+}
+
+// ---------------------------------------------------------------- bad input
+
+static void test_bad_options(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprOptions o = spr_options_default();
+  const double bad[4] = {0, -1e-6, NAN, INFINITY};
+  for (int i = 0; i < 4; i++) {
+    sprOptions b = o;
+    b.rtol = bad[i];
+    assert_int_equal(spr_spec_set_options(s, &b), SPR_ERR_INVALID);
+    assert_contains(spr_spec_error(s), "tolerances must be positive");
+    b = o;
+    b.atol = bad[i];
+    assert_int_equal(spr_spec_set_options(s, &b), SPR_ERR_INVALID);
+  }
+  o.integrator = (sprIntegrator)7;
+  assert_int_equal(spr_spec_set_options(s, &o), SPR_ERR_INVALID);
+  assert_contains(spr_spec_error(s), "unknown integrator 7 (euler, rk4, dopri5, bdf)");
+  spr_spec_free(s);
+  sprIntegrator in;
+  assert_int_equal(spr_integrator_from_name("dopri5", &in), SPR_OK);
+  assert_int_equal(in, SPR_INTEGRATOR_DOPRI5);
+  assert_int_equal(spr_integrator_from_name("bdf", &in), SPR_OK);
+  assert_int_equal(in, SPR_INTEGRATOR_BDF);
+  assert_int_equal(spr_integrator_from_name("cvode", &in), SPR_ERR_INVALID);
+  assert_string_equal(spr_integrator_name(SPR_INTEGRATOR_RK4), "rk4");
+}
+
+// a stiff spring that dopri5 must resolve with steps far below its period: too many steps
+static void test_solver_gives_up(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = fx_body("base", 1, 0, 0, 0, 0.01), mass = fx_body("mass", 1e-3, 0, 0, 0, 1e-6);
+  spr_spec_add_body(s, &base);
+  spr_spec_add_body(s, &mass);
+  sprJointDef j = spr_joint_def_default();
+  j.name = "stiff_slider";
+  j.type = SPR_JOINT_PRISMATIC;
+  j.parent = 0;
+  j.child = 1;
+  j.stiffness = 1e12; // w = 3e7 rad/s
+  j.damping = 1e3;
+  j.q0 = 1e-3;
+  spr_spec_add_joint(s, &j);
+  sprOptions o = spr_spec_options(s);
+  o.timestep = 1.0;
+  o.integrator = SPR_INTEGRATOR_DOPRI5;
+  spr_spec_set_options(s, &o);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  sprStatus st = spr_step(m, d);
+  print_message("%s\n", d->error);
+  assert_int_equal(st, SPR_ERR_DIVERGED);
+  assert_contains(d->error, "integrator dopri5 failed at t = ");
+  assert_contains(d->error, "too many internal steps");
+  assert_contains(d->error, "stiff_slider");
+  assert_contains(d->error, "bdf");
+  assert_near(d->time, 0.0, 0); // the state is left at the last good one
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_oscillator_scaling), cmocka_unit_test(test_contact_onset_time),
+      cmocka_unit_test(test_slip_to_stick_time), cmocka_unit_test(test_biobiped_vs_rk4),
+      cmocka_unit_test(test_bad_options),        cmocka_unit_test(test_solver_gives_up),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -41,6 +41,19 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e);
 int cli_apply_state_edits(sprSpec* s, const ModelEdits* e);
 void cli_model_options_help(FILE* out);
 
+// integration options shared by the commands: --integrator NAME, --rtol X, --atol X. Fields
+// the user did not give stay as they are (fill from the command's defaults first). Returns 1 if
+// argv[*i] was one of them (consumed), 0 if not, -1 on error (printed).
+typedef struct {
+  sprIntegrator integrator;
+  double rtol, atol;
+} CliIntegrator;
+int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci);
+#define CLI_INTEGRATOR_HELP \
+  "  --integrator NAME         euler (semi-implicit), rk4, dopri5 (adaptive Dormand-Prince 5(4)) or\n" \
+  "                            bdf (adaptive, stiff); adaptive ones take --dt as the output period\n" \
+  "  --rtol X, --atol X        adaptive integrators' relative and absolute tolerances (> 0)\n"
+
 // the engine's commands (cli/)
 int cmd_sim(int argc, char** argv);
 void help_sim(FILE* out);

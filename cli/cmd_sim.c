@@ -12,7 +12,7 @@ void help_sim(FILE* out) {
         "\n"
         "  --duration S              simulated time, s (default 1)\n"
         "  --dt S                    time step, s (default: the model's, else chosen from its stiffest element)\n"
-        "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
+        CLI_INTEGRATOR_HELP
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
         "  --quiet                   print nothing but errors\n",
@@ -24,13 +24,17 @@ int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
   double duration = 1.0, dt = -1;
-  int integrator = -1, every = 1, quiet = 0;
+  int every = 1, quiet = 0, have_integrator = 0;
+  CliIntegrator ci = {SPR_INTEGRATOR_EULER, -1, -1};
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     int r = cli_model_option(argc, argv, &i, &edits);
     if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(o, "--integrator")) have_integrator = 1;
+    if ((r = cli_integrator_option(argc, argv, &i, &ci)) < 0) return CLI_USAGE;
     if (r > 0) continue;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       help_sim(stdout);
@@ -47,15 +51,6 @@ int cmd_sim(int argc, char** argv) {
       if (!v || cli_number(o, v, "s", &dt)) return CLI_USAGE;
       if (!(dt > 0) || !isfinite(dt)) {
         cli_error("--dt must be a positive, finite time step (got %g s)", dt);
-        return CLI_USAGE;
-      }
-    } else if (strcmp(o, "--integrator") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      if (strcmp(v, "euler") == 0) integrator = SPR_INTEGRATOR_EULER;
-      else if (strcmp(v, "rk4") == 0) integrator = SPR_INTEGRATOR_RK4;
-      else {
-        cli_error("--integrator '%s' is unknown (euler, rk4)", v);
         return CLI_USAGE;
       }
     } else if (strcmp(o, "--out") == 0) {
@@ -95,7 +90,9 @@ int cmd_sim(int argc, char** argv) {
   }
   sprOptions opt = spr_spec_options(s);
   if (dt > 0) opt.timestep = dt;
-  if (integrator >= 0) opt.integrator = (sprIntegrator)integrator;
+  if (have_integrator) opt.integrator = ci.integrator;
+  if (ci.rtol > 0) opt.rtol = ci.rtol;
+  if (ci.atol > 0) opt.atol = ci.atol;
   if (spr_spec_set_options(s, &opt) != SPR_OK) {
     cli_error("%s", spr_spec_error(s));
     spr_spec_free(s);
@@ -158,8 +155,14 @@ int cmd_sim(int argc, char** argv) {
   if (!quiet) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
            m->nv, m->ncontact, m->nact);
-    printf("integrator  %s, dt = %g s (%s; automatic choice %g s: %s)\n",
-           m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "semi-implicit euler", h,
+    if (spr_integrator_adaptive(m->opt.integrator)) {
+      sprIntegratorStats is;
+      spr_integrator_stats(d, &is);
+      printf("solver      %s, rtol %g, atol %g: %ld evaluations, %ld events, %ld restarts\n", spr_integrator_name(m->opt.integrator),
+             m->opt.rtol, m->opt.atol, is.evaluations, is.events, is.restarts);
+    }
+    printf("integrator  %s, %s = %g s (%s; automatic choice %g s: %s)\n", spr_integrator_name(m->opt.integrator),
+           spr_integrator_adaptive(m->opt.integrator) ? "output period" : "dt", h,
            (dt > 0 || opt.timestep > 0) ? "given" : "automatic", m->timestep_suggested, why);
     printf("simulated   %.6g s in %ld steps, %.3g s wall, %.3g us/step\n", d->time, k, wall,
            k ? 1e6 * wall / (double)k : 0.0);

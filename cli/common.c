@@ -34,6 +34,29 @@ int cli_number(const char* opt, const char* text, const char* unit, double* out)
   return 0;
 }
 
+int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci) {
+  const char* o = argv[*i];
+  if (strcmp(o, "--integrator") && strcmp(o, "--rtol") && strcmp(o, "--atol")) return 0;
+  const char* v = cli_arg(argc, argv, i);
+  if (!v) return -1;
+  if (!strcmp(o, "--integrator")) {
+    if (spr_integrator_from_name(v, &ci->integrator) != SPR_OK) {
+      cli_error("--integrator '%s' is unknown (" SPR_INTEGRATOR_NAMES ")", v);
+      return -1;
+    }
+    return 1;
+  }
+  double x;
+  if (cli_number(o, v, NULL, &x)) return -1;
+  if (!(x > 0) || !isfinite(x)) {
+    cli_error("%s must be a positive, finite tolerance (got '%s')", o, v);
+    return -1;
+  }
+  if (!strcmp(o, "--rtol")) ci->rtol = x;
+  else ci->atol = x;
+  return 1;
+}
+
 void cli_json_num(FILE* f, double v) {
   if (isfinite(v)) fprintf(f, "%.6g", v);
   else fputs("null", f);

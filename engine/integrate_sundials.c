@@ -1,6 +1,6 @@
 /* sprung — engine/integrate_sundials.c: error-controlled, variable-step integration with SUNDIALS
  * (SPR_INTEGRATOR_DOPRI5: ARKODE ERKStep, Dormand-Prince 5(4); SPR_INTEGRATOR_BDF: CVODE BDF with
- * a dense Newton solver and CVODE's difference-quotient Jacobian).
+ * a dense Newton solver and a difference-quotient Jacobian).
  *
  * The ODE state is y = (q, qd, x, xd, s, ledger), the ledger being the five integrated power
  * terms (motor and applied work, joint, actuator and ground dissipation), so the energy ledger is
@@ -206,6 +206,37 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void* user) {
   return 0;
 }
 
+// Difference-quotient Jacobian for CVODE's Newton iteration, column by column with CVODE's own
+// increments (sqrt(unit round-off) relative, bounded below through the error weights). Written
+// here because CVODE's built-in one clones a vector per call, and stepping must not allocate.
+static int jacobian(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector tmp2,
+                    N_Vector tmp3) {
+  (void)tmp2;
+  (void)tmp3;
+  sprSundials* S = user;
+  double* y = N_VGetArrayPointer(yv);
+  const double* f0 = N_VGetArrayPointer(fy);
+  const double* f1 = N_VGetArrayPointer(tmp1);
+  double h = 0;
+  CVodeGetCurrentStep(S->mem, &h);
+  CVodeGetErrWeights(S->mem, S->ewt);
+  const double* w = N_VGetArrayPointer(S->ewt);
+  const double uround = 2.220446049250313e-16, srur = sqrt(uround);
+  const double fnorm = N_VWrmsNorm(fy, S->ewt);
+  const double min_inc = fnorm != 0 ? 1000 * fabs(h) * uround * S->n * fnorm : 1.0;
+  for (int j = 0; j < S->n; j++) {
+    const double yj = y[j], inc = fmax(srur * fabs(yj), min_inc / w[j]);
+    y[j] = yj + inc;
+    int rc = rhs(t, yv, tmp1, user);
+    y[j] = yj;
+    if (rc) return rc;
+    double* col = SUNDenseMatrix_Column(J, j);
+    for (int i = 0; i < S->n; i++) col[i] = (f1[i] - f0[i]) / inc;
+  }
+  S->cache_ok = 0;
+  return 0;
+}
+
 static int roots(sunrealtype t, N_Vector yv, sunrealtype* g, void* user) {
   sprSundials* S = user;
   const sprModel* m = S->m;
@@ -306,6 +337,7 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
     S->LS = S->A ? SUNLinSol_Dense(S->y, S->A, S->ctx) : NULL;
     if (!S->A || !S->LS) goto nomem;
     fail |= CVodeSetLinearSolver(S->mem, S->LS, S->A);
+    fail |= CVodeSetJacFn(S->mem, jacobian);
     if (S->nroot) fail |= CVodeRootInit(S->mem, S->nroot, roots);
     // a root at the initial point of a restart is the event just handled, not a new one
     if (S->nroot) fail |= CVodeSetNoInactiveRootWarn(S->mem);
@@ -317,6 +349,9 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
     fail |= ERKStepSVtolerances(S->mem, m->opt.rtol, S->atol);
     fail |= ERKStepSetUserData(S->mem, S);
     fail |= ERKStepSetMaxNumSteps(S->mem, MAX_STEPS);
+    // cubic Hermite dense output: built from the step ends and their derivatives (the FSAL
+    // stage), so an output costs no extra evaluation; higher degrees evaluate the model again
+    fail |= ERKStepSetInterpolantDegree(S->mem, 3);
     if (S->nroot) fail |= ERKStepRootInit(S->mem, S->nroot, roots);
     if (S->nroot) fail |= ERKStepSetNoInactiveRootWarn(S->mem);
   }
@@ -347,6 +382,16 @@ static void make_record(const sprModel* m, const sprData* d, double* rec) {
   memcpy(p, d->xfrc_applied, (size_t)6 * m->nbody * sizeof(double)); p += 6 * m->nbody;
   for (int c = 0; c < m->ncontact; c++) *p++ = d->con_mode[c];
   memcpy(p, d->priv->con_anchor, (size_t)3 * m->ncontact * sizeof(double));
+}
+
+sprStatus spr__sundials_finish(const sprModel* m, sprData* d) {
+  sprSundials* S = d->priv->sun;
+  // the rootfinder evaluated the data at this very output state with no transition due (every
+  // switching function kept its sign): that evaluation is the final one
+  if (S && S->cache_ok && S->ct == d->time && S->nroot > 0 &&
+      memcmp(S->cy, N_VGetArrayPointer(S->y), (size_t)S->n * sizeof(double)) == 0)
+    return SPR_OK;
+  return spr__evaluate(m, d, 1);
 }
 
 void spr__sundials_record(const sprModel* m, sprData* d) {

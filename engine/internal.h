@@ -202,6 +202,8 @@ void spr__sundials_invalidate(sprSundials* s);
 // integrate from d->time to d->time + h (contact and limit events located and restarted on);
 // leaves the state at the end in d, not yet evaluated (spr__step_h evaluates it)
 sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h);
+// spr__step_h's final evaluation at the output state (reuses the rootfinder's when it is current)
+sprStatus spr__sundials_finish(const sprModel* m, sprData* d);
 // after spr__step_h's final evaluation: remember the state the solver may continue from
 void spr__sundials_record(const sprModel* m, sprData* d);
 // stick-slip switching function of contact c at the evaluated state (contact/contact_switch.c)

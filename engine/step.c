@@ -354,7 +354,7 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
     step_euler(m, d, h);
   }
   d->time = t0 + h;
-  if (st == SPR_OK) st = spr__evaluate(m, d, 1);
+  if (st == SPR_OK) st = p->sun ? spr__sundials_finish(m, d) : spr__evaluate(m, d, 1);
   if (st == SPR_OK && check_state(m, d, d->time)) st = SPR_ERR_DIVERGED;
   if (st != SPR_OK) {
     // keep the message, go back to the last good state

@@ -17,7 +17,7 @@ expect 2 "needs a model file" -- sim
 expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt 0
 expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt -1e-3
 expect 2 "not a number" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt abc
-expect 2 "unknown (euler, rk4)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
+expect 2 "unknown (euler, rk4, dopri5, bdf)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
 expect 1 "cannot open" -- sim "$tmp/none.urdf"
 expect 2 "no coordinate named 'knee'" -- sim "$src/examples/urdf/double_pendulum.urdf" --set knee.q=1
 expect 0 "residual" -- sim "$src/examples/urdf/double_pendulum.urdf" --duration 0.1 --set shoulder.q=-10deg --out "$tmp/t.csv"

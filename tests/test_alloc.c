@@ -4,7 +4,8 @@
  * seen: sprung's, Bullet's (shared libraries, operator new) and the C library's. After the first
  * step, thousands of spr_step calls through a drop (flight, touchdown, stick-slip transitions,
  * rebound) must allocate nothing: the b-SEA robot with contacts, the stiff robot whose armature
- * takes the backend's inverse-mass columns, and BioBiped1's tendons, with both integrators.
+ * takes the backend's inverse-mass columns, and BioBiped1's tendons, with the fixed-step
+ * integrators, and the b-SEA robot with the adaptive ones (dopri5, bdf: events and restarts).
  * Under the sanitizers (which own malloc themselves) the test is skipped. */
 #include <stdlib.h>
 
@@ -109,9 +110,9 @@ static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
   assert_true(touched && stuck);                      // through contact and stiction
   if (allocs || frees)
     fail_msg("%s robot (%s): %ld allocations and %ld frees in %d steps", spr_biobiped_variant_name(v),
-             in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", allocs, frees, nsteps);
+             spr_integrator_name(in), allocs, frees, nsteps);
   print_message("%s robot (%s): 0 allocations in %d steps (%d DOF, %d internal coordinates, %d contacts)\n",
-                spr_biobiped_variant_name(v), in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", nsteps, m->nv, m->nx,
+                spr_biobiped_variant_name(v), spr_integrator_name(in), nsteps, m->nv, m->nx,
                 m->ncontact);
   spr_data_free(d);
   spr_model_free(m);
@@ -121,6 +122,10 @@ static void test_step_loop_bsea(void** state) {
   (void)state;
   run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_EULER, 5000);
   run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_RK4, 2000);
+  // adaptive: each step is one 0.1 ms output interval; touchdown and stick-slip events make the
+  // rootfinder stop and the solver restart (ReInit), all without allocating
+  run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_DOPRI5, 3000);
+  run_drop(SPR_BIOBIPED_BSEA, SPR_INTEGRATOR_BDF, 3000);
 }
 
 static void test_step_loop_stiff_armature(void** state) {

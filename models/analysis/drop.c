@@ -29,6 +29,7 @@ struct sprDropAnalyzer {
   double lift_apex, lift_clear;
   sprDropResult res;
   double t_still;      // time the CoM speed fell below the threshold, or -1
+  double t_prev, f_prev; // the previous sample (t_prev < 0: none), for crossing times
   int settled;
   int nfoot;           // bodies that carry contacts
   int foot[8];
@@ -82,6 +83,7 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
   a->f_stance = 1.0 * m->total_mass * g;
   a->phase = FALL;
   a->t_still = -1;
+  a->t_prev = -1;
   a->res.ngroup = ngroup;
   for (int k = 0; k < ngroup; k++) {
     memcpy(a->res.group[k], a->name[k], sizeof a->res.group[k]);
@@ -166,19 +168,27 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, fleg);
   a->res.t_end = t;
   const int touching = f > a->f_on;
+  // touchdown and lift-off times: where the force crosses the threshold, interpolated linearly
+  // between this sample and the previous one (an O(dt^2) time, so a coarse output period, as an
+  // adaptive integrator's, times the phases as well as a fine one)
+  double tc = t;
+  if (a->t_prev >= 0 && touching != (a->f_prev > a->f_on) && f != a->f_prev)
+    tc = a->t_prev + (t - a->t_prev) * (a->f_on - a->f_prev) / (f - a->f_prev);
+  a->t_prev = t;
+  a->f_prev = f;
 
   switch (a->phase) {
     case FALL:
       if (touching) {
-        a->res.t_first_touchdown = t;
-        new_stance(a, t, zc);
+        a->res.t_first_touchdown = tc;
+        new_stance(a, tc, zc);
         a->phase = STANCE;
       }
       break;
     case STANCE:
       if (!touching) {
         a->phase = LIFTING;
-        a->t_lift = t;
+        a->t_lift = tc;
         a->lift_apex = zc;
         a->lift_clear = lowest_point(m, d);
       }
@@ -205,10 +215,10 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
           break;
         }
         // the bounce is complete if this stance turns out to carry the robot
-        a->cur.t_next = t;
+        a->cur.t_next = tc;
         a->pending = a->cur;
         a->have_pending = 1;
-        new_stance(a, t, zc);
+        new_stance(a, tc, zc);
         a->phase = STANCE;
       }
       break;

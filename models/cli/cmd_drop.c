@@ -24,6 +24,8 @@ void help_drop(FILE* out) {
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
+        "  --dt S                    time step, or output period of an adaptive integrator (default 1e-4 s)\n"
+        CLI_INTEGRATOR_HELP
         "  --trace FILE.csv          write the run (every step, or --every N)\n"
         "  --every N                 trace decimation (default 10)\n"
         "  --plot FILE.svg           ankle angle, torques and GRF against time\n"
@@ -119,9 +121,22 @@ int cmd_drop(int argc, char** argv) {
   double t_max = 3.0, scale = 1.0;
   int set = 1;
   const char *trace = NULL, *plot = NULL;
+  sprDropOptions dopt = spr_drop_options_default();
+  CliIntegrator ci = {dopt.integrator, dopt.rtol, dopt.atol};
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     const char* v = NULL;
+    int r = cli_integrator_option(argc, argv, &i, &ci);
+    if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(o, "--dt")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.dt)) return CLI_USAGE;
+      if (!(dopt.dt > 0) || dopt.dt > 1e-2) {
+        cli_error("--dt must be in (0, 0.01] s (got %g s)", dopt.dt);
+        return CLI_USAGE;
+      }
+      continue;
+    }
     if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
       help_drop(stdout);
       return CLI_OK;
@@ -214,7 +229,10 @@ int cmd_drop(int argc, char** argv) {
     }
   }
   sprDropResult r;
-  sprDropOptions o = spr_drop_options_default();
+  sprDropOptions o = dopt;
+  o.integrator = ci.integrator;
+  o.rtol = ci.rtol;
+  o.atol = ci.atol;
   o.t_max = t_max;
   o.hook = drop_record_hook;
   o.user = &rec;

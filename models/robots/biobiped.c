@@ -326,6 +326,13 @@ sprDropOptions spr_drop_options_default(void) {
   memset(&o, 0, sizeof o);
   o.t_max = 3.0;
   o.stop_above = INFINITY;
+  // Today's fixed step stays the default: measured against RK4 at 1e-6 s, dopri5 (rtol 1e-7,
+  // 0.25 ms output) gives the metrics to 0.1 % but costs 1.2-2x Euler's time on these drops,
+  // and fails (too many steps) on the b-SEA robot dropped from 1 m; see README "Integrators".
+  o.integrator = SPR_INTEGRATOR_EULER;
+  o.dt = 1e-4;
+  o.rtol = 1e-7;
+  o.atol = 1e-9;
   return o;
 }
 
@@ -343,6 +350,16 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
   if (st != SPR_OK) {
     spr_spec_free(s);
     return st;
+  }
+  sprOptions so = spr_spec_options(s);
+  so.integrator = o.integrator;
+  so.timestep = o.dt;
+  so.rtol = o.rtol;
+  so.atol = o.atol;
+  if (!(o.dt > 0) || spr_spec_set_options(s, &so) != SPR_OK) {
+    snprintf(err, errsz, "drop integration options: %s", o.dt > 0 ? spr_spec_error(s) : "dt must be positive");
+    spr_spec_free(s);
+    return SPR_ERR_INVALID;
   }
   sprModel* m = spr_compile(s, err, errsz);
   spr_spec_free(s);

@@ -64,6 +64,11 @@ typedef struct sprDropOptions {
   int stop_after_bounces; ///< stop once this many bounces are complete (0: never)
   sprStepHook hook;       ///< sees every state (may be NULL)
   void* user;
+  /// Integration: integrator, step (fixed-step) or output period (adaptive; the analyzer and the
+  /// hook see every output), tolerances (adaptive). Defaults: see spr_drop_options_default().
+  sprIntegrator integrator;
+  double dt;              ///< s, > 0
+  double rtol, atol;      ///< see sprOptions
 } sprDropOptions;
 
 SPR_API sprDropOptions spr_drop_options_default(void);

@@ -18,6 +18,12 @@ if(SPRUNG_HAVE_MUJOCO)
   target_compile_definitions(bench_mujoco PRIVATE SPRUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_mujoco PRIVATE sprung_mjcf sprung_models sprung m)
   target_compile_definitions(bench_mujoco PRIVATE _DEFAULT_SOURCE)
+
+  # work-precision of the integrators, sprung's and MuJoCo's (bench_workprec.c)
+  add_executable(bench_workprec bench_workprec.c)
+  target_compile_options(bench_workprec PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
+  target_link_libraries(bench_workprec PRIVATE sprung_mjcf sprung_models sprung m)
+  target_compile_definitions(bench_workprec PRIVATE _DEFAULT_SOURCE)
 endif()
 
 # `cmake --build build --target bench`: every benchmark, one table (bench/run)
@@ -25,6 +31,6 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_FOUND)
   add_custom_target(bench
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run --build ${PROJECT_BINARY_DIR}
-    DEPENDS bench_chain sprung_cli $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_mujoco>
+    DEPENDS bench_chain sprung_cli $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_mujoco> $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_workprec>
     USES_TERMINAL VERBATIM)
 endif()

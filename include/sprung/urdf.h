@@ -8,7 +8,7 @@
  *                xyz="0 0 1" rpy="0 0 0" q0="..." qd0="..."/>
  *   <sprung:joint name="knee" stiffness="..." rest="..." damping="..." armature="..."
  *                 limit_stiffness="..." limit_damping="..." q0="..." qd0="..."/>
- *   <sprung:options dt="1e-4" integrator="euler|rk4" gravity="0 0 -9.81"/>
+ *   <sprung:options dt="1e-4" integrator="euler|rk4|dopri5|bdf" rtol="1e-6" atol="1e-8" gravity="0 0 -9.81"/>
  *   <sprung:ground normal="0 0 1" height="0"/>
  *   <sprung:contact link="foot" xyz="..." radius="0" preset="biobiped" k="..." .../>
  *   <sprung:actuator plugin="bsea" joint="knee" k="87" .../>   (joint2="..." for two joints)

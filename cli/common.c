@@ -41,7 +41,7 @@ int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci) {
   if (!v) return -1;
   if (!strcmp(o, "--integrator")) {
     if (spr_integrator_from_name(v, &ci->integrator) != SPR_OK) {
-      cli_error("--integrator '%s' is unknown (" SPR_INTEGRATOR_NAMES ")", v);
+      cli_error("--integrator '%s' is unknown (" SPR_INTEGRATORS_LIST ")", v);
       return -1;
     }
     return 1;

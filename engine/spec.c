@@ -346,7 +346,7 @@ sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt) {
     return SPR_ERR_INVALID;
   }
   if (!strcmp(spr_integrator_name(opt->integrator), "?")) {
-    snprintf(s->error, sizeof s->error, "unknown integrator %d (" SPR_INTEGRATOR_NAMES ")", (int)opt->integrator);
+    snprintf(s->error, sizeof s->error, "unknown integrator %d (" SPR_INTEGRATORS_LIST ")", (int)opt->integrator);
     return SPR_ERR_INVALID;
   }
   if (!(opt->rtol > 0) || !isfinite(opt->rtol) || !(opt->atol > 0) || !isfinite(opt->atol)) {

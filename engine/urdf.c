@@ -394,7 +394,7 @@ static void ext_options(Ctx* c, xmlNodePtr e) {
   char* in = attr(e, "integrator");
   if (in) {
     if (spr_integrator_from_name(in, &o.integrator) != SPR_OK)
-      fail_at(c, e, "integrator '%s' is unknown (" SPR_INTEGRATOR_NAMES ")", in);
+      fail_at(c, e, "integrator '%s' is unknown (" SPR_INTEGRATORS_LIST ")", in);
     xmlFree(in);
   }
   if (!c->failed && spr_spec_set_options(c->s, &o) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));

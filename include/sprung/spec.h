@@ -59,7 +59,7 @@ typedef struct sprOptions {
 SPR_API sprStatus spr_integrator_from_name(const char* name, sprIntegrator* out);
 SPR_API const char* spr_integrator_name(sprIntegrator in);
 /// The names, comma-separated, for messages: "euler, rk4, dopri5, bdf".
-#define SPR_INTEGRATOR_NAMES "euler, rk4, dopri5, bdf"
+#define SPR_INTEGRATORS_LIST "euler, rk4, dopri5, bdf"
 /// 1 for an adaptive (SUNDIALS) integrator, else 0.
 SPR_API int spr_integrator_adaptive(sprIntegrator in);
 

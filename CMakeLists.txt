@@ -3,7 +3,7 @@ project(sprung VERSION 0.2.0 LANGUAGES C CXX)
 # The shared libraries' soname number. Bump it whenever a public struct that callers allocate
 # or read by field (sprModel, sprData, the plugin ABI's structs) changes layout; tests/test_abi.c
 # fails when the recorded layout fingerprint and this number disagree.
-set(SPRUNG_SOVERSION 2)
+set(SPRUNG_SOVERSION 3)
 
 # Two layers, two libraries:
 #   libsprung         engine/ contact/ actuators/      the simulator: knows no robot, paper or study

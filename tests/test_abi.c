@@ -23,7 +23,7 @@
 static const struct {
   int soversion;
   uint64_t fingerprint;
-} kRecorded = {2, 0x4197bcf21c58623bull};
+} kRecorded = {3, 0x1841620cbe92f6b3ull};
 
 typedef struct {
   const char* name;
@@ -53,7 +53,7 @@ static Layout g_layouts[] = {
     LAYOUT_BEGIN(sprData) SPR_DATA_SCALARS(DATA_SCALAR) SPR_DATA_ARRAYS(DATA_ARRAY) LAYOUT_END,
     LAYOUT_BEGIN(sprEnergy) SPR_ENERGY_FIELDS(ENERGY) LAYOUT_END,
     LAYOUT_BEGIN(sprOptions) FIELD(sprOptions, timestep), FIELD(sprOptions, integrator),
-    FIELD(sprOptions, gravity) LAYOUT_END,
+    FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol) LAYOUT_END,
     LAYOUT_BEGIN(sprBodyDef) FIELD(sprBodyDef, name), FIELD(sprBodyDef, mass), FIELD(sprBodyDef, com),
     FIELD(sprBodyDef, inertia) LAYOUT_END,
     LAYOUT_BEGIN(sprJointDef) FIELD(sprJointDef, name), FIELD(sprJointDef, type), FIELD(sprJointDef, parent),

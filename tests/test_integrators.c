@@ -265,6 +265,24 @@ static void test_bad_options(void** state) {
   assert_int_equal(in, SPR_INTEGRATOR_BDF);
   assert_int_equal(spr_integrator_from_name("cvode", &in), SPR_ERR_INVALID);
   assert_string_equal(spr_integrator_name(SPR_INTEGRATOR_RK4), "rk4");
+  // the URDF options: the names and tolerances, and a bad tolerance named with its line
+  static const char* const urdf =
+      "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"a\"><inertial><mass value=\"1\"/>"
+      "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+      "<sprung:options integrator=\"bdf\" rtol=\"1e-5\" atol=\"%s\"/></robot>";
+  char xml[1024], err[512];
+  snprintf(xml, sizeof xml, urdf, "1e-7");
+  sprSpec* u = spr_urdf_parse(xml, strlen(xml), "opts.urdf", err, sizeof err);
+  assert_non_null(u);
+  sprOptions uo = spr_spec_options(u);
+  assert_int_equal(uo.integrator, SPR_INTEGRATOR_BDF);
+  assert_near(uo.rtol, 1e-5, 0);
+  assert_near(uo.atol, 1e-7, 0);
+  spr_spec_free(u);
+  snprintf(xml, sizeof xml, urdf, "-1");
+  assert_null(spr_urdf_parse(xml, strlen(xml), "opts.urdf", err, sizeof err));
+  assert_contains(err, "opts.urdf");
+  assert_contains(err, "tolerances must be positive");
 }
 
 // a stiff spring that dopri5 must resolve with steps far below its period: too many steps

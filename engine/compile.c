@@ -25,6 +25,7 @@ static const char* intern(sprArena* a, const char* s) {
 void spr_model_free(sprModel* m) {
   if (!m) return;
   if (m->priv) {
+    spr__geom_model_free(m->priv->cgeom);
     spr__arena_free(&m->priv->arena);
     free(m->priv);
   }
@@ -188,6 +189,33 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   m->nv = nv;
   m->total_mass = total_mass;
 
+  // ---- massless frames: welded, or moving something that has mass (else the joint has no inertia)
+  {
+    double* sub;
+    ALLOC(sub, nb);
+    for (int i = nb - 1; i >= 0; i--) {
+      sub[i] += body_mass[i];
+      if (i > 0) sub[body_parent[i]] += sub[i];
+    }
+    for (int i = 0; i < nb; i++) {
+      if (body_mass[i] > 0) continue;
+      if (i == 0 && s->root.type != SPR_ROOT_FIXED) {
+        spr__err(err, errsz, "root body '%s' has no mass but its root joint lets it move: give it a mass, "
+                 "or make a body with mass the root", body_name[0]);
+        goto fail;
+      }
+      if (i > 0 && jnt_type[i] != SPR_JOINT_FIXED && !(sub[i] > 0)) {
+        spr__err(err, errsz, "body '%s' has no mass and nothing attached below it has: joint '%s' moves no inertia "
+                 "(give the body a mass, or make the joint fixed)", body_name[i], jnt_name[i]);
+        goto fail;
+      }
+    }
+    if (!(total_mass > 0)) {
+      spr__err(err, errsz, "no body has mass");
+      goto fail;
+    }
+  }
+
   // ---- initial state, names and per-coordinate maps
   for (int i = 0; i < nb; i++) {
     for (int k = 0; k < jnt_nq[i]; k++) q_joint[jnt_qadr[i] + k] = i;
@@ -239,6 +267,8 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     con_params[c] = cd->params;
   }
   m->ground = s->ground;
+  // link geoms and terrain (contact/geom.c); the message names the geom or file
+  if (spr__geom_compile(s, m, newidx, err, errsz)) goto fail;
 
   // ---- actuators: resolve parameters, check them, lay out internal states, add armature
   int paramadr = 0, nx = 0, ns = 0;
@@ -325,6 +355,9 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
 #define X(type, name, rows, cols) m->name = name;
   SPR_MODEL_ARRAYS(X)
 #undef X
+
+  // ---- meshes and joint couplings (engine/geom.c)
+  if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia
   {

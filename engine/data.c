@@ -40,6 +40,10 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
 #undef X
   p->hyb = spr__hybrid_new(m);
   if (!p->hyb) goto nomem;
+  if (m->priv->cgeom && !(p->cgeom = spr__geom_data_new(m, err, errsz))) {
+    spr_data_free(d);
+    return NULL;
+  }
   if (spr_integrator_adaptive(m->opt.integrator) && !(p->sun = spr__sundials_new(m, err, errsz))) {
     spr_data_free(d);
     return NULL;
@@ -75,6 +79,7 @@ void spr_data_free(sprData* d) {
     if (p->be) spr__bullet_backend.destroy(p->be);
     spr__sundials_free(p->sun);
     spr__hybrid_free(p->hyb);
+    spr__geom_data_free(p->cgeom);
     free(p);
   }
   free(d);
@@ -92,6 +97,7 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
   memset(p->quad, 0, sizeof p->quad);
   spr__hybrid_reset(p->hyb);
   spr__contact_reset(m, d);
+  if (p->cgeom) spr__geom_data_reset(m, p->cgeom);
   char msg[256];
   if (spr__actuators_init(m, d, msg, sizeof msg)) {
     snprintf(d->error, sizeof d->error, "%s", msg);
@@ -129,6 +135,7 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   pd->E0 = ps->E0;
   pd->have_E0 = ps->have_E0;
   spr__hybrid_copy(m, pd->hyb, ps->hyb);
+  if (pd->cgeom && ps->cgeom) spr__geom_data_copy(m, pd->cgeom, ps->cgeom);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
   spr__sundials_invalidate(pd->sun);

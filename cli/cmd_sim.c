@@ -14,7 +14,7 @@ void help_sim(FILE* out) {
         "\n"
         "  --duration S              simulated time, s (default 1)\n"
         "  --dt S                    time step, s (default: the model's, else chosen from its stiffest element)\n"
-        "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
+        CLI_INTEGRATOR_HELP
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
         "  --poses                   the trace also holds body poses, contact points and forces, and\n"
@@ -38,8 +38,9 @@ int cmd_sim(int argc, char** argv) {
   const char* animate = NULL;
   int poses = 0;
   double duration = 1.0, dt = -1;
-  int integrator = -1, quiet = 0, strict = 0;
+  int quiet = 0, strict = 0, have_integrator = 0;
   long every = 1;
+  CliIntegrator ci = {SPR_INTEGRATOR_EULER, -1, -1};
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
   sprUrdfOptions uo = spr_urdf_options_default();
@@ -47,6 +48,9 @@ int cmd_sim(int argc, char** argv) {
     const char* o = argv[i];
     int r = cli_model_option(argc, argv, &i, &edits);
     if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(o, "--integrator")) have_integrator = 1;
+    if ((r = cli_integrator_option(argc, argv, &i, &ci)) < 0) return CLI_USAGE;
     if (r > 0) continue;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       help_sim(stdout);
@@ -63,15 +67,6 @@ int cmd_sim(int argc, char** argv) {
       if (!v || cli_number(o, v, "s", &dt)) return CLI_USAGE;
       if (!(dt > 0) || !isfinite(dt)) {
         cli_error("--dt must be a positive, finite time step (got %g s)", dt);
-        return CLI_USAGE;
-      }
-    } else if (strcmp(o, "--integrator") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      if (strcmp(v, "euler") == 0) integrator = SPR_INTEGRATOR_EULER;
-      else if (strcmp(v, "rk4") == 0) integrator = SPR_INTEGRATOR_RK4;
-      else {
-        cli_error("--integrator '%s' is unknown (euler, rk4)", v);
         return CLI_USAGE;
       }
     } else if (strcmp(o, "--out") == 0) {
@@ -120,7 +115,9 @@ int cmd_sim(int argc, char** argv) {
   }
   sprOptions opt = spr_spec_options(s);
   if (dt > 0) opt.timestep = dt;
-  if (integrator >= 0) opt.integrator = (sprIntegrator)integrator;
+  if (have_integrator) opt.integrator = ci.integrator;
+  if (ci.rtol > 0) opt.rtol = ci.rtol;
+  if (ci.atol > 0) opt.atol = ci.atol;
   if (spr_spec_set_options(s, &opt) != SPR_OK) {
     cli_error("%s", spr_spec_error(s));
     spr_spec_free(s);
@@ -204,11 +201,17 @@ int cmd_sim(int argc, char** argv) {
   if (!quiet) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
            m->nv, m->ncontact, m->nact);
+    if (spr_integrator_adaptive(m->opt.integrator)) {
+      sprIntegratorStats is;
+      spr_integrator_stats(d, &is);
+      printf("solver      %s, rtol %g, atol %g: %ld evaluations, %ld events, %ld restarts\n", spr_integrator_name(m->opt.integrator),
+             m->opt.rtol, m->opt.atol, is.evaluations, is.events, is.restarts);
+    }
     if (spr_model_has_geometry(m))
       printf("geometry    %d contact geoms, %d terrain elements (ODE collision); %d contacts at the end\n",
              spr_model_geom_count(m), spr_model_terrain_count(m), spr_geom_contact_count(m, d));
-    printf("integrator  %s, dt = %g s (%s; automatic choice %g s: %s)\n",
-           m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "semi-implicit euler", h,
+    printf("integrator  %s, %s = %g s (%s; automatic choice %g s: %s)\n", spr_integrator_name(m->opt.integrator),
+           spr_integrator_adaptive(m->opt.integrator) ? "output period" : "dt", h,
            (dt > 0 || opt.timestep > 0) ? "given" : "automatic", m->timestep_suggested, why);
     printf("simulated   %.6g s in %ld steps, %.3g s wall, %.3g us/step\n", d->time, k, wall,
            k ? 1e6 * wall / (double)k : 0.0);

@@ -44,6 +44,10 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
     spr_data_free(d);
     return NULL;
   }
+  if (spr_integrator_adaptive(m->opt.integrator) && !(p->sun = spr__sundials_new(m, err, errsz))) {
+    spr_data_free(d);
+    return NULL;
+  }
   p->be = m->priv->backend->create(m, err, errsz);
   if (!p->be) {
     spr_data_free(d);
@@ -73,6 +77,7 @@ void spr_data_free(sprData* d) {
     SPR__DATA_PRIV_ARRAYS(X)
 #undef X
     if (p->be) spr__bullet_backend.destroy(p->be);
+    spr__sundials_free(p->sun);
     spr__hybrid_free(p->hyb);
     spr__geom_data_free(p->cgeom);
     free(p);
@@ -100,6 +105,7 @@ sprStatus spr_data_reset(const sprModel* m, sprData* d) {
   }
   p->valid = 0;
   p->have_E0 = 0;
+  spr__sundials_invalidate(p->sun);
   sprStatus st = spr__evaluate(m, d, 1);
   if (st != SPR_OK) return st;
   sprEnergy e;
@@ -132,5 +138,6 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   if (pd->cgeom && ps->cgeom) spr__geom_data_copy(m, pd->cgeom, ps->cgeom);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
+  spr__sundials_invalidate(pd->sun);
   return SPR_OK;
 }

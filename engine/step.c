@@ -402,13 +402,15 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
   double quad0[SPR_NQUAD];
   memcpy(quad0, p->quad, sizeof quad0);
   save_start(m, d);
-  if (m->opt.integrator == SPR_INTEGRATOR_RK4) {
+  if (spr_integrator_adaptive(m->opt.integrator)) {
+    st = spr__sundials_step(m, d, h); // engine/integrate_sundials.c
+  } else if (m->opt.integrator == SPR_INTEGRATOR_RK4) {
     st = step_rk4(m, d, h);
   } else {
     step_euler(m, d, h);
   }
   d->time = t0 + h;
-  if (st == SPR_OK) st = spr__evaluate(m, d, 1);
+  if (st == SPR_OK) st = p->sun ? spr__sundials_finish(m, d) : spr__evaluate(m, d, 1);
   if (st == SPR_OK && check_state(m, d, d->time, h)) st = SPR_ERR_DIVERGED;
   if (st != SPR_OK) {
     // keep the message, go back to the last good state
@@ -420,5 +422,6 @@ sprStatus spr__step_h(const sprModel* m, sprData* d, double h) {
     memcpy(d->error, msg, sizeof msg);
     return st;
   }
+  if (p->sun) spr__sundials_record(m, d);
   return SPR_OK;
 }

@@ -72,8 +72,10 @@ int spr__validate_spec(const sprSpec* s, char* err, size_t errsz) {
   if (spr__check_root(&s->root, err, errsz)) return -1;
   REQ(isfinite(s->opt.timestep) && s->opt.timestep >= 0, "time step must be positive and finite (got %g s)",
       s->opt.timestep);
-  REQ(s->opt.integrator == SPR_INTEGRATOR_EULER || s->opt.integrator == SPR_INTEGRATOR_RK4, "unknown integrator %d",
+  REQ(strcmp(spr_integrator_name(s->opt.integrator), "?") != 0, "unknown integrator %d (" SPR_INTEGRATORS_LIST ")",
       (int)s->opt.integrator);
+  REQ(s->opt.rtol > 0 && isfinite(s->opt.rtol) && s->opt.atol > 0 && isfinite(s->opt.atol),
+      "integrator tolerances must be positive and finite (got rtol = %g, atol = %g)", s->opt.rtol, s->opt.atol);
   REQ(finite_n(s->opt.gravity, 3), "gravity must be finite");
   int* parent_of = malloc((size_t)s->nbody * sizeof(int));
   REQ(parent_of, "out of memory");

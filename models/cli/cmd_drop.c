@@ -29,6 +29,8 @@ void help_drop(FILE* out) {
         "  --t-max S                 time limit, s (default 3)\n"
         "  --terrain FILE            land on this terrain (a terrain file: steps, height fields, meshes;\n"
         "                            see contact/README.md); the feet stay point contacts\n"
+        "  --dt S                    time step, or output period of an adaptive integrator (default 1e-4 s)\n"
+        CLI_INTEGRATOR_HELP
         "  --trace FILE.csv          write the run (every --every steps)\n"
         "  --every N                 trace and plot decimation (default 10: every 1 ms)\n"
         "  --poses                   the trace also holds body poses and the model's geometry (see\n"
@@ -94,9 +96,22 @@ int cmd_drop(int argc, char** argv) {
   double t_max = 3.0, scale = 1.0, fig_width = SPR_FIGURE_DOUBLE;
   int set = 1;
   const char *trace = NULL, *plot = NULL, *terrain = NULL, *animate = NULL;
+  sprDropOptions dopt = spr_drop_options_default();
+  CliIntegrator ci = {dopt.integrator, dopt.rtol, dopt.atol};
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     const char* v = NULL;
+    int r = cli_integrator_option(argc, argv, &i, &ci);
+    if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(o, "--dt")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.dt)) return CLI_USAGE;
+      if (!(dopt.dt > 0) || dopt.dt > 1e-2) {
+        cli_error("--dt must be in (0, 0.01] s (got %g s)", dopt.dt);
+        return CLI_USAGE;
+      }
+      continue;
+    }
     if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
       help_drop(stdout);
       return CLI_OK;
@@ -202,7 +217,10 @@ int cmd_drop(int argc, char** argv) {
     }
   }
   sprDropResult r;
-  sprDropOptions o = spr_drop_options_default();
+  sprDropOptions o = dopt;
+  o.integrator = ci.integrator;
+  o.rtol = ci.rtol;
+  o.atol = ci.atol;
   o.t_max = t_max;
   o.hook = drop_record_hook;
   o.user = &rec;

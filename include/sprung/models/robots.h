@@ -65,6 +65,11 @@ typedef struct sprDropOptions {
   sprStepHook hook;       ///< sees every state (may be NULL)
   void* user;
   const char* terrain;    ///< terrain file (spr_spec_load_terrain) to land on, or NULL for the flat ground
+  /// Integration: integrator, step (fixed-step) or output period (adaptive; the analyzer and the
+  /// hook see every output), tolerances (adaptive). Defaults: see spr_drop_options_default().
+  sprIntegrator integrator;
+  double dt;              ///< s, > 0
+  double rtol, atol;      ///< see sprOptions
 } sprDropOptions;
 
 SPR_API sprDropOptions spr_drop_options_default(void);

@@ -21,11 +21,9 @@ enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TL
 _Static_assert((int)P_TLIM == (int)SPR_MP_TLIM && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
 enum { X_PSI, X_PSID, X_OVER, X_SAT, X_COUNT };
 
-// kp = 0.5, kd = 2e-3 at the motor shaft: 2178 N m/rad and 8.71 N m s/rad on psi with N = 66;
-// with k = 87 the motor loop (sqrt((z^2 kp + k)/B) = 390 rad/s) is damped at about 0.75
 static const sprParam params[P_COUNT] = {
     SPR_MOTOR_PARAM_ROWS("joint angle at which the actuator delivers hold at rest"),
-    {"k", "N*m/rad", 87, 0, INFINITY, "series spring stiffness, joint side, > 0 (BioBiped1 hip: 87)"},
+    {"k", "N*m/rad", NAN, 0, INFINITY, "series spring stiffness, joint side, > 0"},
     {"c", "N*m*s/rad", 0, 0, INFINITY, "damper parallel to the spring, joint side"},
 };
 
@@ -50,18 +48,18 @@ static int validate(const double* p, int njoint, const sprJointInfo* joints, cha
 
 // The motor starts at rest where its own forces balance for the initial joint angle q0:
 // z^2 kp (psi_set - psi0) = k (psi0 - q0). At q0 = target this is psi0 = target + hold/k.
-static void init(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void init(const sprActuatorInit* io) {
+  const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
-  const double kpj = spr_motor_kp_joint(&m), q0 = io->joint[0].q0;
-  io->x_init[0] = (kpj * setpoint(p, &m) + p[P_K] * q0) / (kpj + p[P_K]);
-  io->xd_init[0] = 0;
+  const double kpj = spr_motor_kp_joint(&m), q0 = io->ctx.joint[0].q0;
+  io->x[0] = (kpj * setpoint(p, &m) + p[P_K] * q0) / (kpj + p[P_K]);
+  io->xd[0] = 0;
 }
 
-static void compute(const sprActuatorIO* io) {
-  const double* p = io->p;
+static void compute(const sprActuatorCompute* io) {
+  const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
-  const double q = io->q[0], qd = io->qd[0], psi = io->x[0], psid = io->xd[0];
+  const double q = io->ctx.q[0], qd = io->ctx.qd[0], psi = io->x[0], psid = io->xd[0];
   const double k = p[P_K], c = p[P_C], B = spr_motor_inertia(&m);
   const double e = psi - q, ed = psid - qd;
   const double ts = k * e + c * ed;
@@ -84,7 +82,7 @@ static void compute(const sprActuatorIO* io) {
 }
 
 const sprActuatorPlugin spr_actuator_bsea = {
-    .abi = SPR_PLUGIN_ABI,
+    SPR_PLUGIN_TABLE_HEADER,
     .name = "bsea",
     .summary = "bidirectional series elastic actuator: geared motor (internal coordinate) + torsion spring k",
     .njoint = 1,

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "view.h"
 
 void help_sim(FILE* out) {
   fputs("usage: sprung sim MODEL.urdf [options]\n"
@@ -13,9 +14,13 @@ void help_sim(FILE* out) {
         "\n"
         "  --duration S              simulated time, s (default 1)\n"
         "  --dt S                    time step, s (default: the model's, else chosen from its stiffest element)\n"
-        "  --integrator euler|rk4    semi-implicit Euler (default) or classical Runge-Kutta 4\n"
+        CLI_INTEGRATOR_HELP
         "  --out FILE.csv            write a trace; the header names every column\n"
         "  --every N                 write every N-th step to the trace (default 1)\n"
+        "  --poses                   the trace also holds body poses, contact points and forces, and\n"
+        "                            the model's geometry in '#' lines (see `sprung view`)\n"
+        "  --animate FILE.html       write an animated view of the run (with --out: that trace, with\n"
+        "                            poses, is its source; else a temporary one sampled every 1 ms)\n"
         "  --quiet                   print nothing but errors\n"
         "  --json                    print the summary as one JSON object (for `sprung sweep`)\n"
         "  --fix-inertia             repair invalid link inertias (prints each change; default: refuse them)\n"
@@ -31,9 +36,12 @@ void help_sim(FILE* out) {
 int cmd_sim(int argc, char** argv) {
   const char* model = NULL;
   const char* out = NULL;
+  const char* animate = NULL;
+  int poses = 0;
   double duration = 1.0, dt = -1;
-  int integrator = -1, quiet = 0, strict = 0, json = 0;
+  int quiet = 0, strict = 0, have_integrator = 0, json = 0;
   long every = 1;
+  CliIntegrator ci = {SPR_INTEGRATOR_EULER, -1, -1};
   ModelEdits edits;
   memset(&edits, 0, sizeof edits);
   sprUrdfOptions uo = spr_urdf_options_default();
@@ -41,6 +49,9 @@ int cmd_sim(int argc, char** argv) {
     const char* o = argv[i];
     int r = cli_model_option(argc, argv, &i, &edits);
     if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(o, "--integrator")) have_integrator = 1;
+    if ((r = cli_integrator_option(argc, argv, &i, &ci)) < 0) return CLI_USAGE;
     if (r > 0) continue;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       help_sim(stdout);
@@ -59,20 +70,15 @@ int cmd_sim(int argc, char** argv) {
         cli_error("--dt must be a positive, finite time step (got %g s)", dt);
         return CLI_USAGE;
       }
-    } else if (strcmp(o, "--integrator") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      if (strcmp(v, "euler") == 0) integrator = SPR_INTEGRATOR_EULER;
-      else if (strcmp(v, "rk4") == 0) integrator = SPR_INTEGRATOR_RK4;
-      else {
-        cli_error("--integrator '%s' is unknown (euler, rk4)", v);
-        return CLI_USAGE;
-      }
     } else if (strcmp(o, "--out") == 0) {
       if (!(out = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (strcmp(o, "--every") == 0) {
       const char* v = cli_arg(argc, argv, &i);
       if (!v || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
+    } else if (strcmp(o, "--poses") == 0) {
+      poses = 1;
+    } else if (strcmp(o, "--animate") == 0) {
+      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (strcmp(o, "--quiet") == 0) {
       quiet = 1;
     } else if (strcmp(o, "--json") == 0) {
@@ -100,8 +106,9 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
 
-  const char* outs[1] = {out};
-  if (cli_check_outputs(outs, 1, &model, 1)) return CLI_USAGE;
+  const char* outs[2] = {out, animate};
+  if (cli_check_outputs(outs, 2, &model, 1)) return CLI_USAGE;
+  if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
   uo.allow_plugins = edits.allow_plugins;
   sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
@@ -111,7 +118,9 @@ int cmd_sim(int argc, char** argv) {
   }
   sprOptions opt = spr_spec_options(s);
   if (dt > 0) opt.timestep = dt;
-  if (integrator >= 0) opt.integrator = (sprIntegrator)integrator;
+  if (have_integrator) opt.integrator = ci.integrator;
+  if (ci.rtol > 0) opt.rtol = ci.rtol;
+  if (ci.atol > 0) opt.atol = ci.atol;
   if (spr_spec_set_options(s, &opt) != SPR_OK) {
     cli_error("%s", spr_spec_error(s));
     spr_spec_free(s);
@@ -143,8 +152,17 @@ int cmd_sim(int argc, char** argv) {
     return CLI_USAGE;
   }
   sprTrace* tr = NULL;
-  if (out && !(tr = spr_trace_open(m, out, err, sizeof err))) {
+  char tmp[4096];
+  const char* path = out;
+  if (animate && !(path = cli_animate_trace(out, tmp, sizeof tmp))) {
+    spr_data_free(d);
+    spr_model_free(m);
+    return CLI_FAIL;
+  }
+  if (animate && !out) every = (int)fmax(1, floor(1e-3 / h + 0.5)); // the temporary trace: every 1 ms
+  if (path && !(tr = spr_trace_open_with(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
     cli_error("%s", err);
+    if (animate && !out) remove(path);
     spr_data_free(d);
     spr_model_free(m);
     return CLI_FAIL;
@@ -166,7 +184,7 @@ int cmd_sim(int argc, char** argv) {
     if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak) peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
     if (fabs(e.residual) > worst) worst = fabs(e.residual);
     if (tr && (k + 1) % every == 0 && spr_trace_write(tr, m, d) != SPR_OK) {
-      cli_error("writing %s failed", out);
+      cli_error("writing %s failed", path);
       rc = CLI_FAIL;
       break;
     }
@@ -176,19 +194,29 @@ int cmd_sim(int argc, char** argv) {
   if (rc != CLI_OK) {
     spr_trace_abort(tr); // a failed run leaves no partial trace, and an existing file as it was
   } else if (spr_trace_close(tr) != SPR_OK) {
-    cli_error("writing %s failed", out);
+    cli_error("writing %s failed", path);
     rc = CLI_FAIL;
+  }
+  if (animate) {
+    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
+    else if (!out) remove(path);
   }
   if (json && rc == CLI_OK) {
     cli_sim_json(stdout, m, d, k, worst, peak, wall);
   } else if (!quiet && !json) {
     printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
            m->nv, m->ncontact, m->nact);
+    if (spr_integrator_adaptive(m->opt.integrator)) {
+      sprIntegratorStats is;
+      spr_integrator_stats(d, &is);
+      printf("solver      %s, rtol %g, atol %g: %ld evaluations, %ld events, %ld restarts\n", spr_integrator_name(m->opt.integrator),
+             m->opt.rtol, m->opt.atol, is.evaluations, is.events, is.restarts);
+    }
     if (spr_model_has_geometry(m))
       printf("geometry    %d contact geoms, %d terrain elements (ODE collision); %d contacts at the end\n",
              spr_model_geom_count(m), spr_model_terrain_count(m), spr_geom_contact_count(m, d));
-    printf("integrator  %s, dt = %g s (%s; automatic choice %g s: %s)\n",
-           m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "semi-implicit euler", h,
+    printf("integrator  %s, %s = %g s (%s; automatic choice %g s: %s)\n", spr_integrator_name(m->opt.integrator),
+           spr_integrator_adaptive(m->opt.integrator) ? "output period" : "dt", h,
            (dt > 0 || opt.timestep > 0) ? "given" : "automatic", m->timestep_suggested, why);
     printf("simulated   %.6g s in %ld steps, %.3g s wall, %.3g us/step\n", d->time, k, wall,
            k ? 1e6 * wall / (double)k : 0.0);
@@ -201,6 +229,7 @@ int cmd_sim(int argc, char** argv) {
     for (int i = 0; i < m->nq && i < 12; i++) printf(" %s=%.6g", m->q_name[i], d->q[i]);
     printf("%s\n", m->nq > 12 ? " ..." : "");
     if (out && rc == CLI_OK) printf("trace       %s\n", out);
+    if (animate && rc == CLI_OK) printf("view        %s\n", animate);
   }
   spr_data_free(d);
   spr_model_free(m);

@@ -20,7 +20,8 @@ endif()
 add_library(my_bsea MODULE user_plugin/my_bsea.c)
 target_include_directories(my_bsea PRIVATE $<TARGET_PROPERTY:sprung::sprung,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(my_bsea PRIVATE ${EX_FLAGS})
-set_target_properties(my_bsea PROPERTIES PREFIX "")
+# hidden by default: only what SPR_PLUGIN_EXPORT marks (spr_plugin_entry) is exported
+set_target_properties(my_bsea PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
 
 # swap the built-in b-SEA for the user plugin on one robot: same trajectory
 add_executable(swap_actuator swap_actuator.c)

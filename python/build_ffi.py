@@ -21,7 +21,8 @@ import cffi
 
 # the headers the binding covers: the engine's and the models layer's public API
 HEADERS = ["sprung/sprung.h", "sprung/events.h", "sprung/asat.h", "sprung/tendon.h", "sprung/linalg.h",
-           "sprung/models/robots.h", "sprung/models/standard_man.h", "sprung/models/report.h"]
+           "sprung/models/robots.h", "sprung/models/standard_man.h", "sprung/models/report.h",
+           "sprung/models/register.h"]
 
 # C helpers compiled into the module: loops that should not cross into Python per step
 SOURCE_EXTRA = r"""
@@ -66,7 +67,7 @@ def cdef_text(include_dirs, cc=None):
         with open(top, "w") as f:
             for h in HEADERS:
                 f.write('#include "%s"\n' % h)
-        args = [cc, "-E", "-P", "-nostdinc", "-I", fake] + sum((["-I", d] for d in include_dirs), []) + [top]
+        args = [cc, "-E", "-P", "-nostdinc", "-DSPR_DECLARATIONS_ONLY", "-I", fake] + sum((["-I", d] for d in include_dirs), []) + [top]
         text = subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout
     # integer constants the API names (SPR_NONE, SPR_PLUGIN_ABI, array bounds, ...)
     consts = {}

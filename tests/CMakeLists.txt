@@ -66,6 +66,8 @@ set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)
+  # PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
+  set_tests_properties(test_plot PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # the command-line tool: exit codes and messages for good and bad input
@@ -75,6 +77,17 @@ set_tests_properties(cli PROPERTIES LABELS "cli" TIMEOUT 120)
 # test_actuators loads the example user plugin (examples/user_plugin/my_bsea.c) by path
 target_compile_definitions(test_actuators PRIVATE SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
 add_dependencies(test_actuators my_bsea)
+
+# a plugin built against the frozen plugin ABI 1 header (tests/abi_v1/plugin.h, not the current
+# one), loaded by test_plugin_abi through today's loader; hidden visibility, like a careful user
+add_library(v1_spring MODULE ${CMAKE_CURRENT_SOURCE_DIR}/abi_v1/v1_spring.c)
+target_include_directories(v1_spring PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi_v1 ${PROJECT_SOURCE_DIR}/include
+                                             ${PROJECT_BINARY_DIR}/include)
+target_compile_options(v1_spring PRIVATE ${SPRUNG_C_FLAGS})
+set_target_properties(v1_spring PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
+target_compile_definitions(test_plugin_abi PRIVATE SPRUNG_V1_PLUGIN="$<TARGET_FILE:v1_spring>"
+                                                   SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
+add_dependencies(test_plugin_abi v1_spring my_bsea)
 
 # `sprung plugins` and --actuator
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugins_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
@@ -89,6 +102,9 @@ set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
 # --terrain for sim, drop and walk; <collision> shapes; bad terrain input
 add_test(NAME cli_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_terrain_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_terrain PROPERTIES LABELS "cli" TIMEOUT 120)
+# `sprung view`, --poses, --animate and PDF figures
+add_test(NAME cli_view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_view PROPERTIES LABELS "cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c
@@ -107,7 +123,7 @@ set_tests_properties(cli_sweep PROPERTIES LABELS "cli" TIMEOUT 300)
 if(SPRUNG_HAVE_PYTHON)
   add_executable(py_ref_run py_ref_run.c)
   target_compile_options(py_ref_run PRIVATE ${SPRUNG_C_FLAGS})
-  target_link_libraries(py_ref_run PRIVATE sprung)
+  target_link_libraries(py_ref_run PRIVATE sprung_models sprung)
   execute_process(COMMAND ${SPRUNG_PYTHON} -c "import pytest" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)
   if(_no_pytest EQUAL 0)
     add_test(NAME python COMMAND ${SPRUNG_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
@@ -126,3 +142,13 @@ sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "cli;hostile" TIMEOUT 180)
+# the animated view in a real browser (Debian chromium, headless): loads without errors, the
+# slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
+# without chromium.
+find_program(SPRUNG_CHROMIUM NAMES chromium chromium-browser)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
+           $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
+  set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()

@@ -17,7 +17,7 @@ expect 2 "needs a model file" -- sim
 expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt 0
 expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt -1e-3
 expect 2 "not a number" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt abc
-expect 2 "unknown (euler, rk4)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
+expect 2 "unknown (euler, rk4, dopri5, bdf)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
 expect 1 "cannot open" -- sim "$tmp/none.urdf"
 expect 2 "no coordinate named 'knee'" -- sim "$src/examples/urdf/double_pendulum.urdf" --set knee.q=1
 expect 0 "residual" -- sim "$src/examples/urdf/double_pendulum.urdf" --duration 0.1 --set shoulder.q=-10deg --out "$tmp/t.csv"
@@ -33,7 +33,7 @@ expect 1 "bad.urdf:1: malformed XML" -- sim "$tmp/bad.urdf"
 # published files: an invalid inertia is refused with the repair named, and repaired on request;
 # a missing mesh is a warning naming the paths searched
 pub="$src/tests/data/urdf-public/romeo__romeo_small.urdf"
-expect 1 "RShoulderYawLink.*triangle inequality.*--fix-inertia" -- sim "$pub" --duration 0
+expect 1 "RShoulderYawLink.*triangle inequality.*--fix-inertia" -- sim "$pub" --duration 0.001
 expect 0 "link 'RShoulderYawLink': inertia repaired (fix_inertia)" -- sim "$pub" --duration 0.001 --fix-inertia
 printf '%s\n' '<robot name="m"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial>' \
   '<visual><geometry><mesh filename="package://nopkg/m.stl"/></geometry></visual></link></robot>' > "$tmp/mesh.urdf"

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sprung/models/register.h"
 #include "sprung/sprung.h"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   char err[512];
+  if (spr_models_register(err, sizeof err) != SPR_OK) { // biped7.urdf names preset="biobiped"
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   sprSpec* s = spr_urdf_load(argv[1], err, sizeof err);
   if (!s) {
     fprintf(stderr, "%s\n", err);

@@ -29,13 +29,13 @@
  *                xyz="0 0 1" rpy="0 0 0" q0="..." qd0="..."/>
  *   <sprung:joint name="knee" stiffness="..." rest="..." damping="..." armature="..."
  *                 limit_stiffness="..." limit_damping="..." q0="..." qd0="..."/>
- *   <sprung:options dt="1e-4" integrator="euler|rk4" gravity="0 0 -9.81"
+ *   <sprung:options dt="1e-4" integrator="euler|rk4|dopri5|bdf" rtol="1e-6" atol="1e-8" gravity="0 0 -9.81"
  *                   fix_inertia="false" mesh_density="1000"/>
  *     (mesh_density, kg/m^3: a link without <inertial> takes the exact mass properties of its
  *      closed collision meshes at that density; off by default)
  *   <sprung:ground normal="0 0 1" height="0"/>
- *   <sprung:contact link="foot" xyz="..." radius="0" preset="biobiped" k="..." .../>
- *   <sprung:actuator plugin="bsea" joint="knee" k="87" .../>   (joint2="..." for two joints)
+ *   <sprung:contact link="foot" xyz="..." radius="0" preset="NAME" k="..." .../>  (a registered preset)
+ *   <sprung:actuator plugin="spring" joint="knee" k="87" .../>   (joint2="..." for two joints)
  *   <sprung:plugin path="my_actuator.so"/>   (loads a user plugin: refused unless allowed, below)
  * Without <sprung:root> the root link is fixed to the world. Numbers may carry a unit suffix
  * where the quantity allows it: deg, mm, cm, N/mm (converted to SI when read); a unit that does

@@ -22,6 +22,7 @@ void help_study(FILE* out) {
         "  --out DIR        where the CSV, JSON and SVG figures go (default study-<name>)\n"
         "  --calibrate      refit the two calibrated unknowns (mass scale, contact share) first\n"
         "  --no-critical    skip the critical-height searches\n"
+        "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "  --jobs N         simultaneous runs (default: the processors online)\n"
         "  --fresh          forget the runs recorded in DIR/runs.db and run everything again\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"

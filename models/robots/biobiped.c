@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sprung/models/biobiped1_tendons.h"
 #include "sprung/models/robots.h"
 #include "sprung/sprung.h"
 #include "sprung/tendon.h"
@@ -64,7 +65,23 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.J_gear = GP32C_J_GEAR;
   p.rated = GP32C_RATED;
   p.limit = GP32C_PEAK;
-  spr_contact_preset("biobiped", &p.contact);
+  p.contact = spr_biobiped_contact();
+  return p;
+}
+
+sprContactParams spr_biobiped_contact(void) {
+  // seed 003 Table I: F = k d + lambda d dd (Hunt-Crossley, n = 1) and a stick-slip machine
+  sprContactParams p = spr_contact_params_default();
+  p.normal = SPR_NORMAL_HUNT_CROSSLEY;
+  p.k = 8e3;
+  p.c = 1e4;
+  p.n = 1.0;
+  p.friction = SPR_FRICTION_STICK_SLIP;
+  p.mu_k = 0.6;
+  p.v_trans = 0.001;
+  p.mu_s = 0.8;
+  p.k_t = 1e4;
+  p.d_t = 40;
   return p;
 }
 
@@ -165,13 +182,13 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
     snprintf(err, errsz, "%s", spr_spec_error(s));
     return -1;
   }
-  if (spr_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
-      spr_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
+  if (spr_biobiped1_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
+      spr_biobiped1_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
     return -1;
   sprTendonState ps;
   if (spr_tendon_spec_eval(s, ap, &target, NULL, &ps, err, errsz) != SPR_OK) return -1;
   // joint-space gains to motor space through the cable: z = N ratio arm / r_motor
-  double arm = spr_tendon_attach_radius((int)spr_spec_actuator_param(s, aa, "attach"));
+  double arm = spr_spec_actuator_param(s, aa, "r");
   double z = p->gear_ratio * arm / spr_spec_actuator_param(s, aa, "r_motor");
   double hold = need - ps.tau[0];
   struct { const char* k; double v; } kv[] = {
@@ -326,6 +343,13 @@ sprDropOptions spr_drop_options_default(void) {
   memset(&o, 0, sizeof o);
   o.t_max = 3.0;
   o.stop_above = INFINITY;
+  // Today's fixed step stays the default: measured against RK4 at 1e-6 s, dopri5 (rtol 1e-7,
+  // 0.25 ms output) gives the metrics to 0.1 % but costs 1.2-2x Euler's time on these drops,
+  // and fails (too many steps) on the b-SEA robot dropped from 1 m; see README "Integrators".
+  o.integrator = SPR_INTEGRATOR_EULER;
+  o.dt = 1e-4;
+  o.rtol = 1e-7;
+  o.atol = 1e-9;
   return o;
 }
 
@@ -344,6 +368,16 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
   if (st != SPR_OK) {
     spr_spec_free(s);
     return st;
+  }
+  sprOptions so = spr_spec_options(s);
+  so.integrator = o.integrator;
+  so.timestep = o.dt;
+  so.rtol = o.rtol;
+  so.atol = o.atol;
+  if (!(o.dt > 0) || spr_spec_set_options(s, &so) != SPR_OK) {
+    snprintf(err, errsz, "drop integration options: %s", o.dt > 0 ? spr_spec_error(s) : "dt must be positive");
+    spr_spec_free(s);
+    return SPR_ERR_INVALID;
   }
   sprModel* m = spr_compile(s, err, errsz);
   spr_spec_free(s);

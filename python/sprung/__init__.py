@@ -17,6 +17,11 @@ import numpy as np
 
 from ._sprung import ffi, lib
 
+# the models layer's contact presets (preset="biobiped" in a URDF) are registered with the engine
+_regerr = ffi.new("char[]", 1024)
+if lib.spr_models_register(_regerr, 1024) != lib.SPR_OK:
+    raise ImportError("sprung: " + ffi.string(_regerr).decode())
+
 __all__ = ["Error", "Spec", "Model", "Data", "Joint", "load_urdf", "parse_urdf", "plugins", "plugin", "load_plugin",
            "version", "biobiped", "walk"]
 

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
+#include "sprung/models/robots.h"
 #include "internal.h"
 #include "sprung/events.h"
 #include "sprung/units.h"
@@ -251,9 +252,9 @@ static void test_blowup_caught_with_advice(void** state) {
 }
 
 // a plugin that returns 1e300 N m: a small step cannot help, and the message does not say it can
-static void huge_compute(const sprActuatorIO* io) { io->out->tau[0] = 1e300; }
+static void huge_compute(const sprActuatorCompute* io) { io->out->tau[0] = 1e300; }
 static const sprActuatorPlugin kHuge = {
-    .abi = SPR_PLUGIN_ABI, .name = "hostile_huge", .summary = "returns 1e300 N m", .njoint = 1, .compute = huge_compute};
+    SPR_PLUGIN_TABLE_HEADER, .name = "hostile_huge", .summary = "returns 1e300 N m", .njoint = 1, .compute = huge_compute};
 
 static void test_huge_force_caught(void** state) {
   (void)state;
@@ -457,8 +458,7 @@ static void test_quantities_strict(void** state) {
   assert_contains(err, "unknown unit 'abc'");
   assert_int_equal(spr_parse_quantity("7.9N/mm", "N/m", &v, err, sizeof err), SPR_OK);
   assert_near(v, 7900, 1e-9);
-  sprContactParams p;
-  assert_int_equal(spr_contact_preset("biobiped", &p), SPR_OK);
+  sprContactParams p = spr_biobiped_contact();
   assert_int_equal(spr_contact_params_set(&p, "k", "7.9N/mm", err, sizeof err), SPR_OK);
   assert_near(p.k, 7900, 1e-9);
   assert_int_equal(spr_contact_params_set(&p, "mu_k", "0.5deg", err, sizeof err), SPR_ERR_INVALID);

@@ -179,7 +179,9 @@ add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/cli/view_template.inc
   COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/cli/view_template.html
           -DOUT=${PROJECT_BINARY_DIR}/cli/view_template.inc -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
   DEPENDS ${PROJECT_SOURCE_DIR}/cli/view_template.html ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
-add_executable(sprung_cli ${SPRUNG_CLI_SOURCES} ${PROJECT_BINARY_DIR}/cli/view_template.inc)
+add_custom_target(sprung_view_template DEPENDS ${PROJECT_BINARY_DIR}/cli/view_template.inc)
+add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
+add_dependencies(sprung_cli sprung_view_template)
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
 target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_BINARY_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)

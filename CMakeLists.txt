@@ -1,8 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
 project(sprung VERSION 0.2.0 LANGUAGES C CXX)
 # The shared libraries' soname number. Bump it whenever a public struct that callers allocate
-# or read by field (sprModel, sprData, the plugin ABI's structs) changes layout; tests/test_abi.c
-# fails when the recorded layout fingerprint and this number disagree.
+# or read by field (sprModel, sprData, sprEnergy, the spec's definitions) changes layout;
+# tests/test_abi.c fails when the recorded layout fingerprint and this number disagree. The
+# plugin tables are versioned on their own (SPR_PLUGIN_ABI and the table's struct_size), so a
+# plugin built against an older plugin.h keeps loading.
 set(SPRUNG_SOVERSION 3)
 
 # Two layers, two libraries:

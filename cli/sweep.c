@@ -214,6 +214,8 @@ static int parse_param(SweepParam* p, const cJSON* v, const char* where, char* e
         say(err, errsz, "%s: values must be numbers or non-empty strings (under 64 characters)", where);
         return -1;
       }
+      for (int k = 0; k < p->nvalues; k++) // a point is known by its values: each once
+        if (!strcmp(p->values[k], txt)) return say(err, errsz, "%s: the value '%s' is listed twice", where, txt), -1;
       if (!(p->values[p->nvalues++] = dup_str(txt))) return say(err, errsz, "out of memory"), -1;
     }
     return 0;

@@ -194,6 +194,8 @@ printf '{"command":"drop","parameters":{"height":[0.1]},"metrics":["peak_grf"],"
 expect 2 "unknown key 'jobs'" -- sweep "$tmp/b5.json"
 printf '{"command":"drop",' >"$tmp/b6.json"
 expect 2 "b6.json:1: not valid JSON" -- sweep "$tmp/b6.json"
+printf '{"command":"drop","parameters":{"height":[0.1,"10cm",0.1]},"metrics":["peak_grf"]}' >"$tmp/b7.json"
+expect 2 "parameters.height: the value '0.1' is listed twice" -- sweep "$tmp/b7.json"
 expect 2 "no SPEC" -- sweep
 expect 2 "is a directory" -- sweep "$tmp"
 finish sweep

@@ -104,6 +104,8 @@ FILE* cli_open_out(char* path, size_t n, const char* dir, const char* name);
 /// Close a file from cli_open_out and give it its name; on a write error says which file and
 /// why, removes the temporary and leaves any existing file as it was. 0, or -1.
 int cli_close_out(FILE* f, const char* path);
+/// Close a file from cli_open_out and drop it: the file at its path is left as it was.
+void cli_abort_out(FILE* f);
 /// Say that PATH could not be written; returns CLI_FAIL.
 int cli_write_failed(const char* path);
 /// Free the columns and set them to NULL.

@@ -487,6 +487,16 @@ int cli_close_out(FILE* f, const char* path) {
   return cli_temp_finish(g_out[slot].tmp, path, 1);
 }
 
+void cli_abort_out(FILE* f) {
+  if (!f) return;
+  int slot = 0;
+  while (slot < 16 && g_out[slot].f != f) slot++;
+  fclose(f);
+  if (slot == 16) return;
+  g_out[slot].f = NULL;
+  unlink(g_out[slot].tmp); // the existing file stays as it was
+}
+
 int cli_write_failed(const char* path) {
   cli_error("cannot write '%s'", path);
   return CLI_FAIL;

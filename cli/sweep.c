@@ -943,9 +943,9 @@ void sweep_progress_start(SweepProgress* p, int total, int skipped) {
 
 static void progress_print(SweepProgress* p, int final) {
   double el = now_s() - p->t0;
-  int todo = p->total - p->skipped;
+  int pending = p->total - p->skipped;
   double rate = el > 0 ? p->done / el : 0;
-  double eta = rate > 0 ? (todo - p->done) / rate : NAN;
+  double eta = rate > 0 ? (pending - p->done) / rate : NAN;
   fprintf(stderr, "\r[%d/%d] %.2f points/s, ETA %s%.0f s, %d failed%s%s", p->done + p->skipped, p->total, rate,
           isfinite(eta) ? "" : "? ", isfinite(eta) ? eta : 0.0, p->failed,
           p->skipped ? " (resumed)" : "", final ? "\n" : "   ");
@@ -972,8 +972,8 @@ typedef struct {
   const Sweep* sw;
   SweepDb* db;
   SweepExec* x;
-  int* todo;
-  int ntodo, next;
+  int* pending;
+  int npending, next;
   int fatal;
   char fatal_msg[1024];
   SweepProgress progress;
@@ -984,14 +984,14 @@ static void* pool_worker(void* arg) {
   Pool* p = arg;
   for (;;) {
     pthread_mutex_lock(&p->lock);
-    int k = p->fatal || p->next >= p->ntodo ? -1 : p->next++;
+    int k = p->fatal || p->next >= p->npending ? -1 : p->next++;
     pthread_mutex_unlock(&p->lock);
     if (k < 0) return NULL;
     SweepResult r;
     if (p->x->runner) {
       memset(&r, 0, sizeof r);
       double t0 = now_s();
-      p->x->runner(p->sw, p->todo[k], p->x->user, &r);
+      p->x->runner(p->sw, p->pending[k], p->x->user, &r);
       r.wall_s = now_s() - t0;
       if (r.ok && !r.json) {
         r.ok = 0;
@@ -999,11 +999,11 @@ static void* pool_worker(void* arg) {
       }
       if (!r.ok) r.exit_code = 1;
     } else {
-      sweep_run_point(p->sw, p->todo[k], p->x->exe, &r);
+      sweep_run_point(p->sw, p->pending[k], p->x->exe, &r);
     }
     pthread_mutex_lock(&p->lock);
     char err[1024];
-    int rc = p->fatal ? 0 : sweep_db_record(p->db, p->sw, p->todo[k], &r, err, sizeof err);
+    int rc = p->fatal ? 0 : sweep_db_record(p->db, p->sw, p->pending[k], &r, err, sizeof err);
     if (rc) {
       p->fatal = rc;
       snprintf(p->fatal_msg, sizeof p->fatal_msg, "%s", err);
@@ -1022,21 +1022,21 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
   p.db = db;
   p.x = x;
   x->ran = x->skipped = 0;
-  p.todo = malloc(sizeof(int) * (size_t)(sw->npoint ? sw->npoint : 1));
-  if (!p.todo) return say(err, errsz, "out of memory"), -1;
+  p.pending = malloc(sizeof(int) * (size_t)(sw->npoint ? sw->npoint : 1));
+  if (!p.pending) return say(err, errsz, "out of memory"), -1;
   for (int i = 0; i < sw->npoint; i++) {
     int done = sweep_db_done(db, sw, i);
     if (done < 0) {
       say(err, errsz, "cannot read the database '%s'", sw->database);
-      free(p.todo);
+      free(p.pending);
       return -1;
     }
-    if (!done) p.todo[p.ntodo++] = i;
+    if (!done) p.pending[p.npending++] = i;
   }
   pthread_mutex_init(&p.lock, NULL);
-  sweep_progress_start(&p.progress, sw->npoint, sw->npoint - p.ntodo);
+  sweep_progress_start(&p.progress, sw->npoint, sw->npoint - p.npending);
   int jobs = x->jobs < 1 ? 1 : x->jobs > 1024 ? 1024 : x->jobs;
-  int nthreads = jobs < p.ntodo ? jobs : p.ntodo, started = 0;
+  int nthreads = jobs < p.npending ? jobs : p.npending, started = 0;
   pthread_t th[1024];
   for (int t = 0; t < nthreads; t++)
     if (pthread_create(&th[started], NULL, pool_worker, &p) == 0) started++;
@@ -1045,8 +1045,8 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
   sweep_progress_end(&p.progress);
   pthread_mutex_destroy(&p.lock);
   x->ran = p.progress.done;
-  x->skipped = sw->npoint - p.ntodo;
-  free(p.todo);
+  x->skipped = sw->npoint - p.npending;
+  free(p.pending);
   if (p.fatal) {
     say(err, errsz, "%s", p.fatal_msg);
     return p.fatal;

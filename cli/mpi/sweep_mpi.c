@@ -20,8 +20,8 @@ typedef struct {
   Sweep sw;
   SweepDb* db;
   const char* exe;
-  int* todo;
-  int ntodo, next, local_done, fatal;
+  int* pending;
+  int npending, next, local_done, fatal;
   char fatal_msg[1024];
   SweepProgress progress;
   pthread_mutex_t lock;
@@ -29,7 +29,7 @@ typedef struct {
 
 static int take(Master* m) {
   pthread_mutex_lock(&m->lock);
-  int k = m->fatal || m->next >= m->ntodo ? -1 : m->todo[m->next++];
+  int k = m->fatal || m->next >= m->npending ? -1 : m->pending[m->next++];
   pthread_mutex_unlock(&m->lock);
   return k;
 }
@@ -187,19 +187,19 @@ int main(int argc, char** argv) {
   if (dbpath) snprintf(m.sw.database, sizeof m.sw.database, "%s", dbpath);
   m.exe = exe;
   m.db = sweep_db_open(&m.sw, err, sizeof err);
-  m.todo = malloc(sizeof(int) * (size_t)(m.sw.npoint ? m.sw.npoint : 1));
+  m.pending = malloc(sizeof(int) * (size_t)(m.sw.npoint ? m.sw.npoint : 1));
   int rc = 0;
-  if (!m.db || !m.todo) {
+  if (!m.db || !m.pending) {
     fprintf(stderr, "sprung: error: %s\n", m.db ? "out of memory" : err);
     rc = 1;
     m.fatal = 1;
   } else {
     if (retry) sweep_db_forget_failed(m.db);
     for (int i = 0; i < m.sw.npoint; i++)
-      if (sweep_db_done(m.db, &m.sw, i) == 0) m.todo[m.ntodo++] = i;
+      if (sweep_db_done(m.db, &m.sw, i) == 0) m.pending[m.npending++] = i;
   }
   pthread_mutex_init(&m.lock, NULL);
-  sweep_progress_start(&m.progress, m.sw.npoint, m.sw.npoint - m.ntodo);
+  sweep_progress_start(&m.progress, m.sw.npoint, m.sw.npoint - m.npending);
   pthread_t th;
   int have_thread = pthread_create(&th, NULL, local_worker, &m) == 0;
   int active = size - 1;
@@ -237,11 +237,11 @@ int main(int argc, char** argv) {
   } else if (m.db) {
     int failed = sweep_db_count_failed(m.db);
     printf("sweep %s: %d points on %d ranks, %d run now, %d already recorded, %d failed in all; results in %s (table runs)\n",
-           spec, m.sw.npoint, size, m.progress.done, m.sw.npoint - m.ntodo, failed, m.sw.database);
+           spec, m.sw.npoint, size, m.progress.done, m.sw.npoint - m.npending, failed, m.sw.database);
     if (failed > 0) rc = 1;
   }
   pthread_mutex_destroy(&m.lock);
-  free(m.todo);
+  free(m.pending);
   sweep_db_close(m.db);
   sweep_free(&m.sw);
   MPI_Finalize();

@@ -736,15 +736,11 @@ int study_seed001(int argc, char** argv) {
   }
 
   // ---- files
-  char path[1024];
-  snprintf(path, sizeof path, "%s/seed001_runs.csv", dir);
-  FILE* csv = fopen(path, "w");
-  snprintf(path, sizeof path, "%s/seed001.json", dir);
-  FILE* js = fopen(path, "w");
+  char path[1024], csv_path[1024];
+  FILE* csv = cli_open_out(csv_path, sizeof csv_path, dir, "seed001_runs.csv"); // both say why they fail
+  FILE* js = csv ? cli_open_out(path, sizeof path, dir, "seed001.json") : NULL;
   if (!csv || !js) {
-    cli_error("cannot write into '%s'", dir);
-    if (csv) fclose(csv);
-    if (js) fclose(js);
+    cli_abort_out(csv);
     rc = CLI_FAIL;
   } else {
     fputs(kCsvHeader, csv);
@@ -771,7 +767,7 @@ int study_seed001(int argc, char** argv) {
               rw->mo.mean_speed, rw->tq.mean_speed, rw->tq.t_end, rw->mo.distance, wkb->mo.distance, wkc->mo.distance,
               rke->mo.distance, rkd->mo.distance);
     fprintf(js, "],\"wall_seconds\":%.3f}\n", cli_wall_seconds() - t0);
-    if (fclose(csv) | fclose(js)) rc = CLI_FAIL;
+    if (cli_close_out(csv, csv_path) | cli_close_out(js, path)) rc = CLI_FAIL;
   }
   static const int ik3[3] = {0, 1, 2}, ik4[4] = {0, 2, 3, 4};
   if (fig_speed(dir) || fig_torque_input(dir) ||

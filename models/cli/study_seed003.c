@@ -340,14 +340,11 @@ int study_seed003(int argc, char** argv) {
   sprDropResult res[NCASE];
   DropRecord recs[NCASE];
   memset(recs, 0, sizeof recs);
-  snprintf(path, sizeof path, "%s/seed003_tables.csv", dir);
-  FILE* csv = fopen(path, "w");
-  snprintf(path, sizeof path, "%s/seed003.json", dir);
-  FILE* js = fopen(path, "w");
+  char csv_path[1024], js_path[1024];
+  FILE* csv = cli_open_out(csv_path, sizeof csv_path, dir, "seed003_tables.csv"); // both say why they fail
+  FILE* js = csv ? cli_open_out(js_path, sizeof js_path, dir, "seed003.json") : NULL;
   if (!csv || !js) {
-    cli_error("cannot write into '%s'", dir);
-    if (csv) fclose(csv);
-    if (js) fclose(js);
+    cli_abort_out(csv);
     sweep_db_close(db);
     sweep_free(&sw);
     free(plan);
@@ -424,8 +421,8 @@ int study_seed003(int argc, char** argv) {
   }
   if (rc != CLI_OK) {
     cli_error("%s", err);
-    fclose(csv);
-    fclose(js);
+    cli_abort_out(csv);
+    cli_abort_out(js);
     for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
     for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
     sweep_db_close(db);
@@ -568,7 +565,7 @@ int study_seed003(int argc, char** argv) {
             f[i].detail);
   }
   fprintf(js, "]}\n");
-  if (fclose(csv) || fclose(js)) rc = CLI_FAIL;
+  if (cli_close_out(csv, csv_path) | cli_close_out(js, js_path)) rc = CLI_FAIL;
 
   // ---- Figs. 5-8
   const char* n5[3] = {"5 cm", "10 cm", "15 cm"};

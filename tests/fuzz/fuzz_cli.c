@@ -1,6 +1,6 @@
 /* sprung tests — fuzz/fuzz_cli.c: libFuzzer target for the command line's option parsers. The
  * input is split into arguments at NUL and newline bytes and given to `sprung sim`, `drop` or
- * `walk` (chosen by the first byte) with a final unknown option: every command parses its
+ * `walk` (chosen by the first byte) with a final unknown option (given twice, see below): every command parses its
  * options in order and stops at the first unknown one, so each input exercises the whole parser
  * (numbers with units, counts, bounds, output checks) and returns before anything is loaded or
  * simulated. --plugin and --allow-plugins are dropped: fuzzed text never loads code. The shared
@@ -44,7 +44,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!buf) return 0;
   memcpy(buf, data + 1, size - 1);
   buf[size - 1] = 0;
-  char* argv[66];
+  char* argv[67];
   int argc = 1;
   static const char* const cmds[3] = {"sim", "drop", "walk"};
   argv[0] = (char*)cmds[data[0] % 3];
@@ -68,6 +68,9 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       p++;
     }
   }
+  // twice: when the input ends with an option that takes a value, that option swallows the
+  // first, and the second still stops the parser before anything runs
+  argv[argc++] = (char*)"--fuzz-stop-here";
   argv[argc++] = (char*)"--fuzz-stop-here";
   argv[argc] = NULL;
   quiet(1);

@@ -11,7 +11,7 @@
  * slipping element re-anchors one step after it broke away and breaks again at once if the new
  * stiction cannot hold, so it slips only while it could not stick. g changes sign exactly where
  * a transition is due; it is +1 for elements that are apart (their onset is the penetration's
- * root) and for laws without modes. Needs an evaluation at the current state. */
+ * root) and for laws without modes, -1 for an element in penetration that has no mode yet. Needs an evaluation at the current state. */
 #include <math.h>
 
 #include "internal.h"
@@ -20,7 +20,12 @@
 double spr__contact_switch(const sprModel* m, const sprData* d, int c) {
   const sprContactParams* p = &m->con_params[c];
   const int mode = d->con_mode[c];
-  if (p->friction != SPR_FRICTION_STICK_SLIP || mode == SPR_CONTACT_NONE) return 1.0;
+  if (p->friction != SPR_FRICTION_STICK_SLIP) return 1.0;
+  // an element in penetration without a mode: its onset is due. The rootfinder locates the
+  // penetration's zero from either side; located on the near side (depth exactly 0) the onset
+  // finds the element apart and leaves it without a mode, and this jump makes the rootfinder
+  // stop again just past the zero (else the element would slide on the frozen mode's sign law)
+  if (mode == SPR_CONTACT_NONE) return d->con_depth[c] > 0 ? -1.0 : 1.0;
   const double* n = m->ground.normal;
   const double fn = d->con_fn[c];
   const double* F = d->con_force + 3 * c;

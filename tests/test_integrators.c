@@ -238,6 +238,46 @@ static void test_biobiped_vs_rk4(void** state) {
   assert_near(E1[1], E0[1], 1e-5);
 }
 
+// ---------------------------------------------------------------- contact onset on the near side
+
+typedef struct {
+  int unmoded; // outputs with a stick-slip contact in penetration but without a mode
+} OnsetCheck;
+
+static void onset_hook(const sprModel* m, sprData* d, void* user) {
+  OnsetCheck* c = user;
+  for (int k = 0; k < m->ncontact; k++)
+    if (d->con_depth[k] > 0 && d->con_mode[k] == SPR_CONTACT_NONE) c->unmoded++;
+}
+
+// The rootfinder may locate a penetration's zero on the near side (depth exactly 0): the onset
+// then finds the contact apart and leaves it without a mode, and with the modes frozen it slid on
+// the sign law of friction, which dopri5 resolved with ~1e6 evaluations in one stance (the b-SEA
+// drop at rtol 1e-5, 0.5 ms; from 1 m it gave up: too many steps). The no-mode switching
+// function (contact_switch.c) stops the solver again just past the zero.
+static void test_onset_on_near_side(void** state) {
+  (void)state;
+  sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
+  p.height = 0.15;
+  sprDropOptions o = spr_drop_options_default();
+  o.integrator = SPR_INTEGRATOR_DOPRI5;
+  o.dt = 5e-4;
+  o.rtol = 1e-5;
+  o.atol = 1e-9;
+  o.t_max = 0.26; // through the first stance
+  OnsetCheck c = {0};
+  o.hook = onset_hook;
+  o.user = &c;
+  sprDropResult r;
+  char err[512];
+  assert_int_equal(spr_biobiped_drop(&p, &o, &r, err, sizeof err), SPR_OK);
+  assert_int_equal(c.unmoded, 0);
+  // the default integration from 1 m (dopri5 gave up there): five bounces, as Euler at 1e-4 s
+  p.height = 1.0;
+  assert_int_equal(spr_biobiped_drop(&p, NULL, &r, err, sizeof err), SPR_OK);
+  assert_int_equal(r.nbounce, 5);
+}
+
 // ---------------------------------------------------------------- bad input
 
 static void test_bad_options(void** state) {
@@ -325,6 +365,7 @@ int main(void) {
       cmocka_unit_test(test_oscillator_scaling), cmocka_unit_test(test_contact_onset_time),
       cmocka_unit_test(test_slip_to_stick_time), cmocka_unit_test(test_biobiped_vs_rk4),
       cmocka_unit_test(test_bad_options),        cmocka_unit_test(test_solver_gives_up),
+      cmocka_unit_test(test_onset_on_near_side),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,8 +29,10 @@ void help_drop(FILE* out) {
         "  --t-max S                 time limit, s (default 3)\n"
         "  --terrain FILE            land on this terrain (a terrain file: steps, height fields, meshes;\n"
         "                            see contact/README.md); the feet stay point contacts\n"
-        "  --dt S                    time step, or output period of an adaptive integrator (default 1e-4 s)\n"
+        "  --dt S                    time step, or output period of an adaptive integrator (default 2.5e-4 s)\n"
         CLI_INTEGRATOR_HELP
+        "                            (default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within\n"
+        "                            0.5 % of RK4 at 1e-6 s; euler at --dt 1e-4 is as cheap, less accurate)\n"
         "  --trace FILE.csv          write the run (every --every steps)\n"
         "  --every N                 trace and plot decimation (default 10: every 1 ms)\n"
         "  --poses                   the trace also holds body poses and the model's geometry (see\n"

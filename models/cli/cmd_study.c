@@ -24,6 +24,8 @@ void help_study(FILE* out) {
         "  --no-critical    skip the critical-height searches\n"
         "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "  --jobs N         simultaneous runs (default: the processors online)\n"
+        "  --dt S           every drop's step, or output period of an adaptive integrator\n"
+        CLI_INTEGRATOR_HELP
         "  --fresh          forget the runs recorded in DIR/runs.db and run everything again\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
         "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"

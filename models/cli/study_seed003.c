@@ -78,17 +78,17 @@ static void progress(const char* what) {
   if (g_progress) fprintf(stderr, "\r\033[K  %s", what);
 }
 
-static sprStatus run(const sprBioBipedParams* base, sprBioBipedVariant v, double h, double scale, int set,
-                     DropRecord* rec, sprDropResult* r, char* err, size_t errsz) {
+static sprStatus run(const sprBioBipedParams* base, const sprDropOptions* integ, sprBioBipedVariant v, double h,
+                     double scale, int set, DropRecord* rec, sprDropResult* r, char* err, size_t errsz) {
   sprBioBipedParams p = *base;
   p.variant = v;
   p.height = h;
   p.stiffness_scale = scale;
   p.tendon_set = set;
-  sprDropOptions o = spr_drop_options_default();
+  sprDropOptions o = *integ;
   if (rec) {
     memset(rec, 0, sizeof *rec);
-    rec->every = 10;
+    rec->every = o.dt < 1e-3 ? (int)lround(1e-3 / o.dt) : 1; // the figures' series: every 1 ms
     o.hook = drop_record_hook;
     o.user = rec;
   }
@@ -107,6 +107,7 @@ typedef struct {
 
 typedef struct {
   sprBioBipedParams base;
+  sprDropOptions integ; // integrator, dt, tolerances of every run
   Point pt[NCASE + 12];
   int n;
 } Plan;
@@ -114,14 +115,21 @@ typedef struct {
 static const double kH[3] = {0.05, 0.10, 0.15}, kH7[4] = {0.10, 0.40, 1.00, 1.40};
 
 static void add_point(Plan* pl, Sweep* sw, Point p) {
-  char h[32], sc[32], set[16], ms[32], cs[32];
+  char h[32], sc[32], set[16], ms[32], cs[32], in[160], a[32], b[32], c[32];
   study_num_text(p.height, h, sizeof h);
   study_num_text(p.scale, sc, sizeof sc);
   snprintf(set, sizeof set, "%d", p.set);
   study_num_text(pl->base.mass_scale, ms, sizeof ms);
   study_num_text(pl->base.contact_share, cs, sizeof cs);
-  const char* v[8] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
-                      p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no"};
+  study_num_text(pl->integ.dt, a, sizeof a);
+  study_num_text(pl->integ.rtol, b, sizeof b);
+  study_num_text(pl->integ.atol, c, sizeof c);
+  if (spr_integrator_adaptive(pl->integ.integrator))
+    snprintf(in, sizeof in, "%s dt=%s rtol=%s atol=%s", spr_integrator_name(pl->integ.integrator), a, b, c);
+  else
+    snprintf(in, sizeof in, "%s dt=%s", spr_integrator_name(pl->integ.integrator), a);
+  const char* v[9] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
+                      p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no", in};
   if (sweep_add_point(sw, v) >= 0) pl->pt[pl->n++] = p;
 }
 
@@ -136,7 +144,9 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
     sprBioBipedParams q = pl->base;
     q.variant = p->variant;
     double h = NAN;
-    if (spr_biobiped_critical_height(&q, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error, sizeof r->error) != SPR_OK) return;
+    if (spr_biobiped_critical_height_with(&q, &pl->integ, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error,
+                                          sizeof r->error) != SPR_OK)
+      return;
     jt_put(&j, "{\"critical_height\":");
     jt_num(&j, h);
     jt_put(&j, "}");
@@ -144,7 +154,8 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
     DropRecord rec;
     sprDropResult d;
     char err[512];
-    if (run(&pl->base, p->variant, p->height, p->scale, p->set, p->record ? &rec : NULL, &d, err, sizeof err) != SPR_OK) {
+    if (run(&pl->base, &pl->integ, p->variant, p->height, p->scale, p->set, p->record ? &rec : NULL, &d, err,
+            sizeof err) != SPR_OK) {
       snprintf(r->error, sizeof r->error, "%s", err);
       if (p->record) drop_record_free(&rec);
       return;
@@ -236,8 +247,20 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 int study_seed003(int argc, char** argv) {
   const char* dir = "study-seed003";
   int calibrate = 0, critical = 1, fresh = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  sprDropOptions integ = spr_drop_options_default();
+  CliIntegrator ci = {integ.integrator, integ.rtol, integ.atol};
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--out")) {
+    const int r = cli_integrator_option(argc, argv, &i, &ci);
+    if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
+    if (!strcmp(argv[i], "--dt")) {
+      const char* v = cli_arg(argc, argv, &i);
+      if (!v || cli_number("--dt", v, "s", &integ.dt)) return CLI_USAGE;
+      if (!(integ.dt > 0) || integ.dt > 1e-2) {
+        cli_error("--dt must be in (0, 0.01] s (got %g s)", integ.dt);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(argv[i], "--out")) {
       if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(argv[i], "--jobs")) {
       const char* v = cli_arg(argc, argv, &i);
@@ -270,6 +293,9 @@ int study_seed003(int argc, char** argv) {
     cli_error("cannot create or write the output folder '%s'", dir);
     return CLI_FAIL;
   }
+  integ.integrator = ci.integrator;
+  integ.rtol = ci.rtol;
+  integ.atol = ci.atol;
   g_progress = isatty(2);
   double t0 = cli_wall_seconds();
   char err[512];
@@ -296,23 +322,27 @@ int study_seed003(int argc, char** argv) {
   }
   printf("model: BioBiped1-class segments (models/robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
          "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
-         "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+         "%g N m s/rad; b-SEA elastic transmission %.2f; integrator %s, %s %g s",
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
-         base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
+         base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio, spr_integrator_name(integ.integrator),
+         spr_integrator_adaptive(integ.integrator) ? "output period" : "step", integ.dt);
+  if (spr_integrator_adaptive(integ.integrator)) printf(", rtol %g, atol %g", integ.rtol, integ.atol);
+  printf(".\n\n");
 
   // ---- every run, as the points of a sweep recorded in DIR/runs.db
-  static const char* const kParams[8] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
-                                         "contact_share", "series"};
+  static const char* const kParams[9] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
+                                         "contact_share", "series", "integration"};
   char path[1024];
   snprintf(path, sizeof path, "%s/runs.db", dir);
   Sweep sw;
   Plan* plan = calloc(1, sizeof *plan);
-  if (!plan || sweep_define(&sw, "study seed003", path, 8, kParams, 0, NULL, err, sizeof err)) {
+  if (!plan || sweep_define(&sw, "study seed003", path, 9, kParams, 0, NULL, err, sizeof err)) {
     cli_error("%s", plan ? err : "out of memory");
     free(plan);
     return CLI_FAIL;
   }
   plan->base = base;
+  plan->integ = integ;
   for (int c = 0; c < NCASE; c++) // Tables II-IV: points 0 .. NCASE-1
     add_point(plan, &sw, (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1});
   for (int i = 0; i < 2; i++) // the b-SEA robot at 5 and 10 cm (15 cm is Table III's 1 x 87)
@@ -373,8 +403,10 @@ int study_seed003(int argc, char** argv) {
     }
     int nb = res[c].nbounce > k->npaper ? res[c].nbounce : k->npaper;
     if (nb > 4) nb = 4;
-    fprintf(js, "%s{\"table\":\"%s\",\"case\":\"%s\",\"bounces\":%d,\"paper_bounces\":%d,\"rows\":[", c ? "," : "",
-            k->table, k->label, res[c].nbounce, k->npaper);
+    fprintf(js, "%s{\"table\":\"%s\",\"case\":\"%s\",\"bounces\":%d,\"paper_bounces\":%d,", c ? "," : "", k->table,
+            k->label, res[c].nbounce, k->npaper);
+    fprintf(js, "\"drop\":{\"variant\":\"%s\",\"height\":%.17g,\"stiffness_scale\":%.17g,\"tendon_set\":%d},\"rows\":[",
+            spr_biobiped_variant_name(k->variant), k->height, k->scale, k->set);
     printf("  %s: %d bounce%s (paper %d)\n", k->label, res[c].nbounce, res[c].nbounce == 1 ? "" : "s", k->npaper);
     for (int b = 0; b < nb; b++) {
       double s[NMET], pp[NMET], d[NMET];

@@ -343,13 +343,14 @@ sprDropOptions spr_drop_options_default(void) {
   memset(&o, 0, sizeof o);
   o.t_max = 3.0;
   o.stop_above = INFINITY;
-  // Today's fixed step stays the default: measured against RK4 at 1e-6 s, dopri5 (rtol 1e-7,
-  // 0.25 ms output) gives the metrics to 0.1 % but costs 1.2-2x Euler's time on these drops,
-  // and fails (too many steps) on the b-SEA robot dropped from 1 m; see README "Integrators".
-  o.integrator = SPR_INTEGRATOR_EULER;
-  o.dt = 1e-4;
-  o.rtol = 1e-7;
-  o.atol = 1e-9;
+  // dopri5 with a 0.25 ms output period: the cheapest integration found that gives every seed-003
+  // metric within 0.5 % of RK4 at 1e-6 s (scripts/seed003_accuracy.py, bench/README.md). Euler
+  // at 1e-4 s, as cheap, misses BioBiped1's and the stiffer b-SEA robots' metrics by up to a few
+  // per cent (and a bounce); a 0.5 ms output period times the phases (duty factor) to ~1 % only.
+  o.integrator = SPR_INTEGRATOR_DOPRI5;
+  o.dt = 2.5e-4;
+  o.rtol = 1e-6;
+  o.atol = 1e-8;
   return o;
 }
 
@@ -409,9 +410,27 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
 
 sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit, double lo, double hi, double tol,
                                        double* height, char* err, size_t errsz) {
+  return spr_biobiped_critical_height_with(p, NULL, limit, lo, hi, tol, height, err, errsz);
+}
+
+// Bisection on [lo, hi]: its trial heights are the midpoints, whatever the peaks, so the
+// answer is the same as long as each trial is; the peaks are not monotone in the height near the
+// limit (the gearbox torque flattens there), so a search that placed its trials by the peaks'
+// values would land elsewhere within the bracket. lo itself is never tried: the answer is lo
+// whether it exceeds the limit or not once no midpoint stayed below it, and a drop from lo (1 cm
+// in the studies) rarely completes two bounces and runs until it settles, the dearest trial.
+sprStatus spr_biobiped_critical_height_with(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
+                                            double lo, double hi, double tol, double* height, char* err,
+                                            size_t errsz) {
   if (!p || !height || !(lo >= 0) || !(hi > lo) || !(tol > 0)) return SPR_ERR_INVALID;
   sprBioBipedParams q = *p;
   sprDropOptions o = spr_drop_options_default();
+  if (opt) {
+    o.integrator = opt->integrator;
+    o.dt = opt->dt;
+    o.rtol = opt->rtol;
+    o.atol = opt->atol;
+  }
   o.stop_above = limit;
   o.stop_after_bounces = 2;
   sprDropResult r;
@@ -424,11 +443,6 @@ sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit,
     (over) = r.max_gearbox > limit;                        \
   } while (0)
   int over;
-  PEAK_AT(lo, over);
-  if (over) {
-    *height = lo;
-    return SPR_OK;
-  }
   PEAK_AT(hi, over);
   if (!over) {
     *height = hi;

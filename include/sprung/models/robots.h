@@ -82,11 +82,17 @@ SPR_API sprDropOptions spr_drop_options_default(void);
 SPR_API sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* opt, sprDropResult* out,
                                     char* err, size_t errsz);
 /// Largest drop height in [lo, hi] (m) at which no gearbox peak exceeds `limit` (N m), by
-/// bisection to `tol` (m). Returns lo if lo already exceeds it and hi if hi does not. Each trial
+/// bisection to `tol` (m). Returns hi if hi does not exceed it, and lo if no midpoint stays
+/// below it (lo itself is not tried: lo exceeding the limit gives the same answer). Each trial
 /// runs through its first two bounces (the peaks come from the first impacts) or until the limit
 /// is exceeded.
 SPR_API sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit, double lo, double hi,
                                                double tol, double* height, char* err, size_t errsz);
+/// The same with the trials' integration (integrator, dt, rtol, atol) taken from opt (NULL: the
+/// defaults); opt's stop criteria and hook are not used.
+SPR_API sprStatus spr_biobiped_critical_height_with(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
+                                                    double lo, double hi, double tol, double* height, char* err,
+                                                    size_t errsz);
 
 /// The calibration targets and outcome: the stiff robot's peak GRF and first flight phase at 5,
 /// 10 and 15 cm (seed 003 Table II) against mass_scale and contact_share.

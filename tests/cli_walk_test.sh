@@ -27,6 +27,17 @@ expect 2 "--duration must be in (0, 600] s" -- walk --duration 0
 expect 2 "unknown option '--bogus'" -- walk --bogus 1
 expect 2 "option --gait needs a value" -- walk --gait
 expect 2 "unknown option '--bogus' for study seed001" -- study seed001 --bogus
+# the integrator options of walk and the studies
+expect 2 "--integrator 'leapfrog' is unknown (euler, rk4, dopri5, bdf)" -- walk --integrator leapfrog
+expect 2 "--rtol must be a positive, finite tolerance (got '0')" -- walk --rtol 0
+expect 2 "--atol must be a positive, finite tolerance (got '-1e-9')" -- walk --atol -1e-9
+expect 2 "--rtol: 'nan' is not a finite number" -- walk --rtol nan
+expect 2 "--integrator 'rk5' is unknown" -- study seed001 --integrator rk5
+expect 2 "--rtol must be a positive, finite tolerance" -- study seed001 --rtol -1
+expect 2 "--integrator 'rk5' is unknown" -- study seed003 --integrator rk5
+expect 2 "--atol must be a positive, finite tolerance" -- study seed003 --atol 0
+expect 2 "--dt must be in (0, 0.01] s" -- study seed003 --dt 0
+expect 0 "distance travelled" -- walk --duration 0.05 --integrator dopri5 --rtol 1e-5 --atol 1e-7
 expect 1 "/nonexistent/gait/standard_man_70kg_1720mm_planar_model_params.csv: cannot open" -- walk --data /nonexistent
 
 # gait tables: Winter's, with a gap (the 24 % row removed) and with a non-periodic end (the knee

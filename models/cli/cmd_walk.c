@@ -37,7 +37,10 @@ void help_walk(FILE* out) {
         "  --table FILE.csv          a user profile table (pct_gc, hip, knee, ankle in degrees)\n"
         "  --period S                stride time, s (default the data set's)\n"
         "  --dt S|auto               time step, s (default 1e-4 walking, 5e-5 running; auto =\n"
-        "                            the step spr_suggest_timestep gives, 2.5e-5 s)\n"
+        "                            the step spr_suggest_timestep gives, 2.5e-5 s); the output period of\n"
+        "                            an adaptive integrator\n"
+        CLI_INTEGRATOR_HELP
+        "                            (default euler)\n"
         "  --contact-param KEY=VAL   change the ground contact (k, c, mu_k, mu_s, v_trans, ...)\n"
         "  --terrain FILE            walk on this terrain (a terrain file: a height-field bump, steps,\n"
         "                            meshes; see contact/README.md); the foot spheres stay spheres\n"
@@ -163,9 +166,13 @@ int cmd_walk(int argc, char** argv) {
   const char* cparam[32];
   int ncparam = 0;
   char msg[512];
+  CliIntegrator ci = {p.integrator, p.rtol, p.atol};
   for (int i = 1; i < argc; i++) {
     const char* a = argv[i];
     const char* v = NULL;
+    const int r = cli_integrator_option(argc, argv, &i, &ci);
+    if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
       help_walk(stdout);
       return CLI_OK;
@@ -304,6 +311,9 @@ int cmd_walk(int argc, char** argv) {
     }
   }
   p.data_dir = cli_data_dir(data, argv[0]);
+  p.integrator = ci.integrator;
+  p.rtol = ci.rtol;
+  p.atol = ci.atol;
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   if (plot && cli_plot_check(plot)) return CLI_USAGE;
 

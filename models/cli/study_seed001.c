@@ -44,14 +44,19 @@ typedef struct {
   const Run* runs;
   const char* data;
   double duration;
+  const CliIntegrator* integ; // every run's integrator and tolerances
 } Plan;
 
 static double g_contact_k0; // the preset's normal stiffness
 
 // the run; *pm and *pt get the parameters of its motion-input and torque-input halves
-static void run_one(Run* r, const char* data, double duration, sprStandardManParams* pm, sprStandardManParams* pt) {
+static void run_one(Run* r, const char* data, double duration, const CliIntegrator* ci, sprStandardManParams* pm,
+                    sprStandardManParams* pt) {
   sprStandardManParams p = spr_standard_man_default();
   p.data_dir = data;
+  p.integrator = ci->integrator;
+  p.rtol = ci->rtol;
+  p.atol = ci->atol;
   p.gait = r->gait;
   p.model = r->model;
   p.compliance = r->loc;
@@ -107,7 +112,7 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* res) {
   const Plan* pl = user;
   Run r = pl->runs[i];
   sprStandardManParams pm, pt;
-  run_one(&r, pl->data, pl->duration, &pm, &pt);
+  run_one(&r, pl->data, pl->duration, pl->integ, &pm, &pt);
   if (r.st == SPR_OK) {
     JText j = {0};
     jt_put(&j, "{\"motion\":");
@@ -358,6 +363,8 @@ static void usage_seed001(FILE* out) {
         "  --jobs N       simultaneous runs (default: the processors online)\n"
         "  --fresh        forget the runs recorded in DIR/runs.db and run everything again\n"
         "  --no-contact   skip the contact-stiffness sensitivity runs\n"
+        CLI_INTEGRATOR_HELP
+        "                            (default euler; the adaptive ones take the gait's step as output period)\n"
         "  --data DIR     data directory holding gait/*.csv\n"
         "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
@@ -369,8 +376,13 @@ int study_seed001(int argc, char** argv) {
   const char *dir = "study-seed001", *data = NULL;
   double duration = 10.0;
   int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1, fresh = 0;
+  const sprStandardManParams pd = spr_standard_man_default();
+  CliIntegrator ci = {pd.integrator, pd.rtol, pd.atol};
   for (int i = 1; i < argc; i++) {
     const char* a = argv[i];
+    const int r = cli_integrator_option(argc, argv, &i, &ci);
+    if (r < 0) return CLI_USAGE;
+    if (r > 0) continue;
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
       usage_seed001(stdout);
       return CLI_OK;
@@ -463,18 +475,22 @@ int study_seed001(int argc, char** argv) {
          "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
          "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
          "(stride 1.1396 s) and Fukuchi 2017 running (stride 0.7335 s); dt 1e-4 s walking, 5e-5 s running,\n"
-         "semi-implicit Euler; %g s per run.\n"
+         "%s%s; %g s per run.\n"
          "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
-         p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans, duration, nruns, jobs, jobs == 1 ? "" : "s");
+         p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans,
+         ci.integrator == SPR_INTEGRATOR_EULER ? "semi-implicit Euler" : spr_integrator_name(ci.integrator),
+         spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", duration, nruns, jobs,
+         jobs == 1 ? "" : "s");
   fflush(stdout);
 
   // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
-  static const char* const kParams[7] = {"gait", "model", "compliance", "stiffness", "contact_k", "duration", "series"};
+  static const char* const kParams[8] = {"gait",     "model",  "compliance", "stiffness", "contact_k",
+                                         "duration", "series", "integration"};
   const char* const shared[2] = {"--data", data};
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
   Sweep sw;
-  if (sweep_define(&sw, "study seed001", dbpath, 7, kParams, 2, shared, err, sizeof err)) {
+  if (sweep_define(&sw, "study seed001", dbpath, 8, kParams, 2, shared, err, sizeof err)) {
     cli_error("%s", err);
     free(runs);
     runs = NULL;
@@ -483,11 +499,17 @@ int study_seed001(int argc, char** argv) {
   }
   for (int i = 0; i < nruns; i++) {
     const Run* r = &runs[i];
-    char ck[32], du[32];
+    char ck[32], du[32], rt[32], at[32], in[128];
     study_num_text(r->contact_k, ck, sizeof ck);
     study_num_text(duration, du, sizeof du);
-    const char* v[7] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
-                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no"};
+    study_num_text(ci.rtol, rt, sizeof rt);
+    study_num_text(ci.atol, at, sizeof at);
+    if (spr_integrator_adaptive(ci.integrator))
+      snprintf(in, sizeof in, "%s rtol=%s atol=%s", spr_integrator_name(ci.integrator), rt, at);
+    else
+      snprintf(in, sizeof in, "%s", spr_integrator_name(ci.integrator));
+    const char* v[8] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
+                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no", in};
     if (sweep_add_point(&sw, v) != i) {
       cli_error("out of memory");
       sweep_free(&sw);
@@ -497,7 +519,7 @@ int study_seed001(int argc, char** argv) {
       return CLI_FAIL;
     }
   }
-  Plan plan = {runs, data, duration};
+  Plan plan = {runs, data, duration, &ci};
   SweepDb* db = NULL;
   SweepExec x;
   if (study_db_run(&sw, fresh, jobs, run_point, &plan, &db, &x)) {

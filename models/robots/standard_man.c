@@ -60,6 +60,9 @@ sprStandardManParams spr_standard_man_default(void) {
   p.hip_width = 0.085;
   p.contact = spr_standard_man_contact();
   p.timestep = 0; // 1e-4 s walking, 5e-5 s running (models/robots/README.md, "Time step")
+  p.integrator = SPR_INTEGRATOR_EULER;
+  p.rtol = 1e-6;
+  p.atol = 1e-8;
   return p;
 }
 
@@ -510,8 +513,13 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
   sprOptions o = spr_spec_options(s);
   // running's landings are five to ten times harder than walking's: half the step
   o.timestep = p->timestep > 0 ? p->timestep : p->timestep < 0 ? 0 : p->gait == SPR_GAIT_RUN ? 5e-5 : 1e-4;
-  o.integrator = SPR_INTEGRATOR_EULER;
-  spr_spec_set_options(s, &o);
+  o.integrator = p->integrator;
+  o.rtol = p->rtol;
+  o.atol = p->atol;
+  if (spr_spec_set_options(s, &o) != SPR_OK) { // names the bad integrator or tolerance
+    snprintf(err, errsz, "standard man: %s", spr_spec_error(s));
+    goto fail;
+  }
 
   // ---- the start: the lowest sphere just touches the ground and does not slip
   {
@@ -540,7 +548,7 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
     r->qd0[1] = 0;
     // torque drive: semi-implicit Euler's velocity lags by half a step (v_n ~ qd(t_n - h/2)), so
     // starting the free revolutes at qd(0) - h/2 qdd(0) follows the profile to second order
-    if (p->drive == SPR_SM_TORQUE)
+    if (p->drive == SPR_SM_TORQUE && !spr_integrator_adaptive(p->integrator))
       for (int side = 0; side < 2; side++)
         for (int k = 0; k < 3; k++) {
           double r0[3];

@@ -136,6 +136,9 @@ typedef struct sprStandardManParams {
   double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
   sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
   double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
+                             ///< (the output period for an adaptive integrator)
+  sprIntegrator integrator;  ///< SPR_INTEGRATOR_EULER (default), RK4, DOPRI5 or BDF
+  double rtol, atol;         ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
 } sprStandardManParams;
 
 typedef struct sprStandardMan sprStandardMan;

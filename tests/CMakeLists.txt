@@ -96,6 +96,24 @@ set_tests_properties(cli_plugins PROPERTIES LABELS "cli" TIMEOUT 120)
 # `sprung drop` and `sprung study`
 add_test(NAME cli_drop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_drop_test.sh $<TARGET_FILE:sprung_cli>)
 set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
+# seed 003's accuracy: two drops with `sprung drop`'s default integration against the stored
+# reference (RK4 at 1e-6 s, tests/data/seed003_reference.json) within 0.5 %. The full table is
+# `scripts/seed003_accuracy.py compare`; `--target seed003_reference` remakes the reference (RK4
+# at 1e-6 s over the whole study: tens of CPU minutes) after a change to the robots or metrics.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME seed003_accuracy COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py drops
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/seed003_reference.json $<TARGET_FILE:sprung_cli> "stiff 0.15 m" "b-SEA 1 x 87")
+  set_tests_properties(seed003_accuracy PROPERTIES LABELS "validation" TIMEOUT 120)
+  add_custom_target(seed003_reference
+    COMMAND $<TARGET_FILE:sprung_cli> study seed003 --integrator rk4 --dt 1e-6 --fresh --out ${PROJECT_BINARY_DIR}/seed003-reference
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py reference
+            ${PROJECT_BINARY_DIR}/seed003-reference ${CMAKE_CURRENT_SOURCE_DIR}/data/seed003_reference.json
+            --made-by "sprung study seed003 --integrator rk4 --dt 1e-6 (cmake --build build --target seed003_reference)"
+    DEPENDS sprung_cli
+    COMMENT "seed 003's reference: the whole study with RK4 at 1e-6 s (tens of CPU minutes)"
+    VERBATIM USES_TERMINAL)
+endif()
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)

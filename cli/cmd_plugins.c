@@ -14,14 +14,6 @@ void help_plugins(FILE* out) {
         out);
 }
 
-static void json_str(const char* s) {
-  putchar('"');
-  for (; *s; s++) {
-    if (*s == '"' || *s == '\\') putchar('\\');
-    putchar(*s);
-  }
-  putchar('"');
-}
 
 static void json_num(double v) {
   if (isnan(v)) fputs("null", stdout);
@@ -66,9 +58,9 @@ int cmd_plugins(int argc, char** argv) {
       const sprActuatorPlugin* p = spr_plugin_at(i);
       if (json) {
         printf("%s{\"name\":", i ? "," : "");
-        json_str(p->name);
+        cli_json_str(stdout, p->name);
         printf(",\"summary\":");
-        json_str(p->summary ? p->summary : "");
+        cli_json_str(stdout, p->summary ? p->summary : "");
         printf(",\"joints\":%d,\"internal_coordinates\":%d,\"states\":%d}", p->njoint, p->ncoord, p->nstate);
       } else {
         printf("%-12s %s\n", p->name, p->summary ? p->summary : "");
@@ -84,16 +76,16 @@ int cmd_plugins(int argc, char** argv) {
   }
   if (json) {
     printf("{\"name\":");
-    json_str(p->name);
+    cli_json_str(stdout, p->name);
     printf(",\"summary\":");
-    json_str(p->summary ? p->summary : "");
+    cli_json_str(stdout, p->summary ? p->summary : "");
     printf(",\"joints\":%d,\"internal_coordinates\":%d,\"states\":%d,\"parameters\":[", p->njoint, p->ncoord, p->nstate);
     for (int k = 0; k < p->nparam; k++) {
       const sprParam* q = &p->params[k];
       printf("%s{\"name\":", k ? "," : "");
-      json_str(q->name);
+      cli_json_str(stdout, q->name);
       printf(",\"unit\":");
-      json_str(q->unit);
+      cli_json_str(stdout, q->unit);
       printf(",\"default\":");
       json_num(q->dflt);
       printf(",\"min\":");
@@ -101,7 +93,7 @@ int cmd_plugins(int argc, char** argv) {
       printf(",\"max\":");
       json_num(q->max);
       printf(",\"required\":%s,\"doc\":", isnan(q->dflt) ? "true" : "false");
-      json_str(q->doc);
+      cli_json_str(stdout, q->doc);
       putchar('}');
     }
     puts("]}");

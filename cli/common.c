@@ -502,7 +502,7 @@ int cli_write_failed(const char* path) {
   return CLI_FAIL;
 }
 
-static void json_str(FILE* f, const char* s) {
+void cli_json_str(FILE* f, const char* s) {
   fputc('"', f);
   for (; s && *s; s++) {
     unsigned char c = (unsigned char)*s;
@@ -523,7 +523,7 @@ void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max
   sprEnergy e;
   spr_energy(m, d, &e);
   fputs("{\"model\":", f);
-  json_str(f, m->name);
+  cli_json_str(f, m->name);
   fprintf(f, ",\"integrator\":\"%s\"", m->opt.integrator == SPR_INTEGRATOR_EULER ? "euler"
                                        : m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "other");
   json_key_num(f, ",", "dt", m->opt.timestep);
@@ -531,14 +531,14 @@ void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max
   fprintf(f, ",\"steps\":%ld,\"q\":{", steps);
   for (int i = 0; i < m->nq; i++) {
     fputs(i ? "," : "", f);
-    json_str(f, m->q_name[i]);
+    cli_json_str(f, m->q_name[i]);
     fputc(':', f);
     cli_json_num(f, d->q[i]);
   }
   fputs("},\"qd\":{", f);
   for (int i = 0; i < m->nv; i++) {
     fputs(i ? "," : "", f);
-    json_str(f, m->dof_name[i]);
+    cli_json_str(f, m->dof_name[i]);
     fputc(':', f);
     cli_json_num(f, d->qd[i]);
   }

@@ -27,6 +27,15 @@ for f in seed003_tables.csv seed003.json fig5_stiff_heights.svg fig6_bsea_stiffn
 done
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["cases"])==9 and len(d["findings"])>=10' "$tmp/s3/seed003.json" \
   && echo "ok: study json" || { echo "FAIL: study json"; fails=$((fails+1)); }
+# each finding has one of three answers; holds is null exactly when the document cannot decide,
+# and then a reason is given
+python3 -c '
+import json,sys
+F=json.load(open(sys.argv[1]))["findings"]
+pair={"holds":True,"does_not_hold":False,"cannot_determine":None}
+assert all(f["status"] in pair and f["holds"] is pair[f["status"]] for f in F)
+assert all(f.get("reason") for f in F if f["status"]=="cannot_determine")' "$tmp/s3/seed003.json" \
+  && echo "ok: study findings: three statuses" || { echo "FAIL: study findings status"; fails=$((fails+1)); }
 expect 2 "unknown study 'seed999'" -- study seed999
 expect 2 "unknown option '--bogus'" -- study seed003 --bogus
 # a file the study cannot write is named, and the status is 1

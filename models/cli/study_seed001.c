@@ -17,6 +17,7 @@
 #include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/standard_man.h"
+#include "finding.h"
 #include "study_db.h"
 #include "walk_record.h"
 
@@ -345,11 +346,6 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
 
 // ---------------------------------------------------------------- the study
 
-typedef struct {
-  const char* text;
-  int holds;
-  char detail[1400];
-} Finding;
 
 static void usage_seed001(FILE* out) {
   fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
@@ -577,7 +573,7 @@ int study_seed001(int argc, char** argv) {
         }
     putchar('\n');
     f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
-    f[nf].holds = total > 0 && knee_best == total;
+    f[nf].status = finding_status(total > 0 && knee_best == total);
     snprintf(f[nf].detail, sizeof f[nf].detail,
              "knee best in %d of %d cases (walk/run x Kb, Kc x torque/power)%s%s", knee_best, total,
              len ? "; best instead: " : "", d);
@@ -609,7 +605,7 @@ int study_seed001(int argc, char** argv) {
         }
       }
     f[nf].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
-    f[nf].holds = total > 0 && less == total;
+    f[nf].status = finding_status(total > 0 && less == total);
     snprintf(f[nf].detail, sizeof f[nf].detail, "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
              "running): shorter in %d of %d%s%s", less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
     nf++;
@@ -621,7 +617,7 @@ int study_seed001(int argc, char** argv) {
     f[nf].text = "4.4: running distance in 10 s rises as the knee stiffness falls Kc -> Kd -> Ke, diminishing below Kd";
     if (c && dd && e && !c->st && !dd->st && !e->st) {
       double g1 = pct(dd->mo.distance, c->mo.distance), g2 = pct(e->mo.distance, dd->mo.distance);
-      f[nf].holds = g1 > 0 && g2 > 0 && g2 < g1;
+      f[nf].status = finding_status(g1 > 0 && g2 > 0 && g2 < g1);
       const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2), *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
                 *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
       int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
@@ -632,13 +628,12 @@ int study_seed001(int argc, char** argv) {
                have2 ? d2->mo.distance : NAN, have2 ? pct(d2->mo.distance, c2->mo.distance) : NAN,
                have2 ? e2->mo.distance : NAN, have2 ? pct(e2->mo.distance, d2->mo.distance) : NAN);
     } else {
-      f[nf].holds = 0;
+      f[nf].status = finding_status(0);
       snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
     }
     nf++;
   }
-  printf("seed 001's findings in sprung's model\n");
-  for (int i = 0; i < nf; i++) printf("  [%s] %s\n        %s\n", f[i].holds ? "holds" : "DOES NOT HOLD", f[i].text, f[i].detail);
+  finding_print_all(stdout, "seed 001's findings in sprung's model", f, nf);
   putchar('\n');
 
   // ---- the seed's reported values
@@ -750,11 +745,9 @@ int study_seed001(int argc, char** argv) {
       csv_row(csv, &runs[i], &runs[i].tq, "torque");
     }
     fprintf(js, "{\"study\":\"seed001\",\"duration\":%g,\"dt_walk\":1e-4,\"dt_run\":5e-5,\"contact_k\":%g,\"runs\":%d,"
-            "\"findings\":[", duration, g_contact_k0, nruns);
-    for (int i = 0; i < nf; i++)
-      fprintf(js, "%s{\"finding\":\"%s\",\"holds\":%s,\"detail\":\"%s\"}", i ? "," : "", f[i].text, f[i].holds ? "true" : "false",
-              f[i].detail);
-    fprintf(js, "],\"seed_values\":[");
+            "\"findings\":", duration, g_contact_k0, nruns);
+    finding_json(js, f, nf);
+    fprintf(js, ",\"seed_values\":[");
     if (rw && wkc && rke && rkd && wkb)
       fprintf(js,
               "{\"what\":\"walking Ka motion mean speed\",\"seed\":0.9,\"sprung\":%.6g},"

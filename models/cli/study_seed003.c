@@ -14,6 +14,7 @@
 #include "record.h"
 #include "sprung/models/plot.h"
 #include "sprung/models/robots.h"
+#include "finding.h"
 #include "study_db.h"
 
 enum { M_ER, M_HOP, M_CLEAR, M_DUTY, M_FLIGHT, M_TMA, M_TMK, M_TMH, M_TJA, M_TJK, M_TJH, M_GRF, NMET };
@@ -219,15 +220,6 @@ static int figure(const char* dir, const char* file, const char* title, DropReco
   return st == SPR_OK ? 0 : -1;
 }
 
-typedef struct {
-  const char* text;
-  int holds;
-  char detail[256];
-} Finding;
-
-static void report(Finding* f) {
-  printf("  [%s] %s\n        %s\n", f->holds ? "holds" : "DOES NOT HOLD", f->text, f->detail);
-}
 
 static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
@@ -468,17 +460,17 @@ int study_seed003(int argc, char** argv) {
   Finding f[16]; // 13 with the critical heights
   int nf = 0;
   // 1. stiff
-  f[nf] = (Finding){"stiff: ankle gearbox peak above 12 N m already at 5 cm", stiffres[0].peak_gearbox[2] > base.limit, ""};
-  snprintf(f[nf].detail, 256, "ankle gearbox peak at 5 cm: %.2f N m (paper 13.89)", stiffres[0].peak_gearbox[2]);
+  f[nf] = (Finding){.text = "stiff: ankle gearbox peak above 12 N m already at 5 cm", .status = finding_status(stiffres[0].peak_gearbox[2] > base.limit)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "ankle gearbox peak at 5 cm: %.2f N m (paper 13.89)", stiffres[0].peak_gearbox[2]);
   nf++;
-  f[nf] = (Finding){"stiff: energy restitution falls as the height rises",
-                    stiffres[0].bounce[0].energy_restitution > stiffres[1].bounce[0].energy_restitution &&
-                        stiffres[1].bounce[0].energy_restitution > stiffres[2].bounce[0].energy_restitution, ""};
-  snprintf(f[nf].detail, 256, "5/10/15 cm: %.1f, %.1f, %.1f %% (paper 17.15, 13.12, 11.05)", 100 * stiffres[0].bounce[0].energy_restitution,
+  f[nf] = (Finding){.text = "stiff: energy restitution falls as the height rises",
+                    .status = finding_status(stiffres[0].bounce[0].energy_restitution > stiffres[1].bounce[0].energy_restitution &&
+                        stiffres[1].bounce[0].energy_restitution > stiffres[2].bounce[0].energy_restitution)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "5/10/15 cm: %.1f, %.1f, %.1f %% (paper 17.15, 13.12, 11.05)", 100 * stiffres[0].bounce[0].energy_restitution,
            100 * stiffres[1].bounce[0].energy_restitution, 100 * stiffres[2].bounce[0].energy_restitution);
   nf++;
-  f[nf] = (Finding){"stiff: one bounce", stiffres[0].nbounce == 1 && stiffres[1].nbounce == 1 && stiffres[2].nbounce == 1, ""};
-  snprintf(f[nf].detail, 256, "bounces at 5/10/15 cm: %d, %d, %d (second flights %.0f, %.0f, %.0f ms)", stiffres[0].nbounce,
+  f[nf] = (Finding){.text = "stiff: one bounce", .status = finding_status(stiffres[0].nbounce == 1 && stiffres[1].nbounce == 1 && stiffres[2].nbounce == 1)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "bounces at 5/10/15 cm: %d, %d, %d (second flights %.0f, %.0f, %.0f ms)", stiffres[0].nbounce,
            stiffres[1].nbounce, stiffres[2].nbounce, stiffres[0].nbounce > 1 ? 1e3 * stiffres[0].bounce[1].flight_time : 0,
            stiffres[1].nbounce > 1 ? 1e3 * stiffres[1].bounce[1].flight_time : 0,
            stiffres[2].nbounce > 1 ? 1e3 * stiffres[2].bounce[1].flight_time : 0);
@@ -486,8 +478,8 @@ int study_seed003(int argc, char** argv) {
   int order = 1;
   for (int i = 0; i < 3; i++)
     order &= stiffres[i].peak_gearbox[2] > stiffres[i].peak_gearbox[1] && stiffres[i].peak_gearbox[1] > stiffres[i].peak_gearbox[0];
-  f[nf] = (Finding){"stiff: gearbox peaks ankle > knee > hip", order, ""};
-  snprintf(f[nf].detail, 256, "15 cm: %.2f > %.2f > %.2f N m", stiffres[2].peak_gearbox[2], stiffres[2].peak_gearbox[1],
+  f[nf] = (Finding){.text = "stiff: gearbox peaks ankle > knee > hip", .status = finding_status(order)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "15 cm: %.2f > %.2f > %.2f N m", stiffres[2].peak_gearbox[2], stiffres[2].peak_gearbox[1],
            stiffres[2].peak_gearbox[0]);
   nf++;
   // 2. b-SEA against stiff at the same heights
@@ -497,24 +489,24 @@ int study_seed003(int argc, char** argv) {
     lgrf &= bsea[i].peak_grf < stiffres[i].peak_grf;
     her &= bsea[i].bounce[0].energy_restitution > stiffres[i].bounce[0].energy_restitution;
   }
-  f[nf] = (Finding){"b-SEA (87 N m/rad): lower gearbox peaks than the stiff robot at the same height", lower, ""};
-  snprintf(f[nf].detail, 256, "15 cm ankle/knee/hip: %.2f/%.2f/%.2f vs stiff %.2f/%.2f/%.2f N m", bsea[2].peak_gearbox[2],
+  f[nf] = (Finding){.text = "b-SEA (87 N m/rad): lower gearbox peaks than the stiff robot at the same height", .status = finding_status(lower)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "15 cm ankle/knee/hip: %.2f/%.2f/%.2f vs stiff %.2f/%.2f/%.2f N m", bsea[2].peak_gearbox[2],
            bsea[2].peak_gearbox[1], bsea[2].peak_gearbox[0], stiffres[2].peak_gearbox[2], stiffres[2].peak_gearbox[1],
            stiffres[2].peak_gearbox[0]);
   nf++;
-  f[nf] = (Finding){"b-SEA: lower peak GRF than the stiff robot", lgrf, ""};
-  snprintf(f[nf].detail, 256, "5/10/15 cm: %.0f/%.0f/%.0f vs stiff %.0f/%.0f/%.0f N", bsea[0].peak_grf, bsea[1].peak_grf,
+  f[nf] = (Finding){.text = "b-SEA: lower peak GRF than the stiff robot", .status = finding_status(lgrf)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "5/10/15 cm: %.0f/%.0f/%.0f vs stiff %.0f/%.0f/%.0f N", bsea[0].peak_grf, bsea[1].peak_grf,
            bsea[2].peak_grf, stiffres[0].peak_grf, stiffres[1].peak_grf, stiffres[2].peak_grf);
   nf++;
-  f[nf] = (Finding){"b-SEA: higher energy restitution than the stiff robot", her, ""};
-  snprintf(f[nf].detail, 256, "5/10/15 cm: %.1f/%.1f/%.1f vs stiff %.1f/%.1f/%.1f %%", 100 * bsea[0].bounce[0].energy_restitution,
+  f[nf] = (Finding){.text = "b-SEA: higher energy restitution than the stiff robot", .status = finding_status(her)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "5/10/15 cm: %.1f/%.1f/%.1f vs stiff %.1f/%.1f/%.1f %%", 100 * bsea[0].bounce[0].energy_restitution,
            100 * bsea[1].bounce[0].energy_restitution, 100 * bsea[2].bounce[0].energy_restitution,
            100 * stiffres[0].bounce[0].energy_restitution, 100 * stiffres[1].bounce[0].energy_restitution,
            100 * stiffres[2].bounce[0].energy_restitution);
   nf++;
   if (critical) {
-    f[nf] = (Finding){"b-SEA: critical height between 15 and 35 cm", crit[1] >= 0.15 && crit[1] <= 0.35, ""};
-    snprintf(f[nf].detail, 256, "sprung: %.3f m", crit[1]);
+    f[nf] = (Finding){.text = "b-SEA: critical height between 15 and 35 cm", .status = finding_status(crit[1] >= 0.15 && crit[1] <= 0.35)};
+    snprintf(f[nf].detail, sizeof f[nf].detail, "sprung: %.3f m", crit[1]);
     nf++;
   }
   // 3. stiffness multiplier
@@ -522,8 +514,8 @@ int study_seed003(int argc, char** argv) {
   int mono = t3[0].bounce[0].energy_restitution > t3[1].bounce[0].energy_restitution &&
              t3[1].bounce[0].energy_restitution > t3[2].bounce[0].energy_restitution &&
              t3[2].bounce[0].energy_restitution > t3[3].bounce[0].energy_restitution;
-  f[nf] = (Finding){"b-SEA x1 -> x20: energy restitution falls monotonically", mono, ""};
-  snprintf(f[nf].detail, 256, "x1/5/10/20: %.2f, %.2f, %.2f, %.2f %%", 100 * t3[0].bounce[0].energy_restitution,
+  f[nf] = (Finding){.text = "b-SEA x1 -> x20: energy restitution falls monotonically", .status = finding_status(mono)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "x1/5/10/20: %.2f, %.2f, %.2f, %.2f %%", 100 * t3[0].bounce[0].energy_restitution,
            100 * t3[1].bounce[0].energy_restitution, 100 * t3[2].bounce[0].energy_restitution,
            100 * t3[3].bounce[0].energy_restitution);
   nf++;
@@ -540,31 +532,28 @@ int study_seed003(int argc, char** argv) {
       wm = m;
     }
   }
-  f[nf] = (Finding){"b-SEA x20: the rebound metrics come within 15 % of the stiff robot's", worst <= 0.15, ""};
-  snprintf(f[nf].detail, 256, "largest difference %.1f %% (%s: %.4g vs %.4g)", 100 * worst, kMetName[wm], s20[wm], sst[wm]);
+  f[nf] = (Finding){.text = "b-SEA x20: the rebound metrics come within 15 % of the stiff robot's", .status = finding_status(worst <= 0.15)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "largest difference %.1f %% (%s: %.4g vs %.4g)", 100 * worst, kMetName[wm], s20[wm], sst[wm]);
   nf++;
   // 4. BioBiped1
-  f[nf] = (Finding){"BioBiped1: joint torques well above gearbox torques (knee about 3 x at 1 m)",
-                    bb1[2].peak_joint[1] > 2.0 * bb1[2].peak_gearbox[1], ""};
-  snprintf(f[nf].detail, 256, "1 m: knee joint %.2f vs gearbox %.2f N m (ratio %.2f; paper about 3)", bb1[2].peak_joint[1],
+  f[nf] = (Finding){.text = "BioBiped1: joint torques well above gearbox torques (knee about 3 x at 1 m)",
+                    .status = finding_status(bb1[2].peak_joint[1] > 2.0 * bb1[2].peak_gearbox[1])};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "1 m: knee joint %.2f vs gearbox %.2f N m (ratio %.2f; paper about 3)", bb1[2].peak_joint[1],
            bb1[2].peak_gearbox[1], bb1[2].peak_joint[1] / bb1[2].peak_gearbox[1]);
   nf++;
-  f[nf] = (Finding){"BioBiped1: a 1.4 m drop stays under 12 N m at every gearbox", bb1[3].max_gearbox <= base.limit, ""};
-  snprintf(f[nf].detail, 256, "1.4 m: largest gearbox peak %.2f N m", bb1[3].max_gearbox);
+  f[nf] = (Finding){.text = "BioBiped1: a 1.4 m drop stays under 12 N m at every gearbox", .status = finding_status(bb1[3].max_gearbox <= base.limit)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "1.4 m: largest gearbox peak %.2f N m", bb1[3].max_gearbox);
   nf++;
   const sprDropResult *s1 = &res[7], *s2 = &res[8];
-  f[nf] = (Finding){"BioBiped1: Set 2 rebounds higher and more often than Set 1",
-                    s2->nbounce > s1->nbounce && s2->bounce[0].hopping_height > s1->bounce[0].hopping_height, ""};
-  snprintf(f[nf].detail, 256, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
+  f[nf] = (Finding){.text = "BioBiped1: Set 2 rebounds higher and more often than Set 1",
+                    .status = finding_status(s2->nbounce > s1->nbounce && s2->bounce[0].hopping_height > s1->bounce[0].hopping_height)};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
            s2->nbounce ? s2->bounce[0].hopping_height : 0, s1->nbounce ? s1->bounce[0].hopping_height : 0);
   nf++;
-  fprintf(js, ",\"findings\":[");
-  for (int i = 0; i < nf; i++) {
-    report(&f[i]);
-    fprintf(js, "%s{\"finding\":\"%s\",\"holds\":%s,\"detail\":\"%s\"}", i ? "," : "", f[i].text, f[i].holds ? "true" : "false",
-            f[i].detail);
-  }
-  fprintf(js, "]}\n");
+  for (int i = 0; i < nf; i++) finding_print(stdout, &f[i]);
+  fprintf(js, ",\"findings\":");
+  finding_json(js, f, nf);
+  fprintf(js, "}\n");
   if (cli_close_out(csv, csv_path) | cli_close_out(js, js_path)) rc = CLI_FAIL;
 
   // ---- Figs. 5-8

@@ -242,18 +242,28 @@ int main(int argc, char** argv) {
           printf("%-8s %-14s %10.3g %12.3f %12.3g %10ld\n", "", kMeth[k], cv->knob[i], 1e3 * cv->wall[i], cv->err[i],
                  cv->evals[i]);
       }
-    // at equal error: the least time sprung and MuJoCo need to reach the best MuJoCo error
-    double best_mj = INFINITY, t_mj = NAN;
-    for (int k = 4; k < NMETH; k++)
-      for (int i = 0; i < g_curve[c][k].n; i++)
-        if (isfinite(g_curve[c][k].wall[i]) && g_curve[c][k].err[i] < best_mj) best_mj = g_curve[c][k].err[i], t_mj = g_curve[c][k].wall[i];
-    double t_spr = INFINITY;
-    for (int k = 0; k < 4; k++)
-      for (int i = 0; i < g_curve[c][k].n; i++)
-        if (isfinite(g_curve[c][k].wall[i]) && g_curve[c][k].err[i] <= best_mj && g_curve[c][k].wall[i] < t_spr) t_spr = g_curve[c][k].wall[i];
-    if (!g_json && isfinite(best_mj))
-      printf("%-8s at MuJoCo's best error %.3g: MuJoCo %.3f ms, sprung %.3f ms (%.2fx)\n", "", best_mj, 1e3 * t_mj,
-             1e3 * t_spr, t_mj / t_spr);
+    // at equal error: for each MuJoCo point's error e, the least time each engine needs to reach
+    // at most e, and their ratio. Errors below a reference's own (sprung's RK4 reference switches
+    // the stick-slip modes at its step ends, an O(dt) error: ~4e-7 on the b-SEA drop) cannot be
+    // reached against it, so the smallest MuJoCo errors may have no sprung counterpart.
+    for (int k = 4; k < NMETH && !g_json; k++)
+      for (int i = 0; i < g_curve[c][k].n; i++) {
+        const double e = g_curve[c][k].err[i];
+        double t_mj = INFINITY, t_spr = INFINITY;
+        for (int kk = 0; kk < NMETH; kk++)
+          for (int ii = 0; ii < g_curve[c][kk].n; ii++) {
+            const Curve* cv = &g_curve[c][kk];
+            if (!isfinite(cv->wall[ii]) || !(cv->err[ii] <= e)) continue;
+            if (kk >= 4) t_mj = fmin(t_mj, cv->wall[ii]);
+            else t_spr = fmin(t_spr, cv->wall[ii]);
+          }
+        if (isfinite(t_spr))
+          printf("%-8s at error %.3g (%s %g): MuJoCo's least %.3f ms, sprung's %.3f ms (%.2fx)\n", "", e, kMeth[k],
+                 g_curve[c][k].knob[i], 1e3 * t_mj, 1e3 * t_spr, t_mj / t_spr);
+        else
+          printf("%-8s at error %.3g (%s %g): MuJoCo's least %.3f ms, sprung does not reach it\n", "", e, kMeth[k],
+                 g_curve[c][k].knob[i], 1e3 * t_mj);
+      }
   }
 
   if (svg) {

@@ -251,7 +251,7 @@ int cmd_drop(int argc, char** argv) {
     rc = CLI_FAIL;
   } else {
     double hc = NAN;
-    if (critical && spr_biobiped_critical_height(&p, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
+    if (critical && spr_biobiped_critical_height_with(&p, &o, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
       cli_error("%s", err);
       rc = CLI_FAIL;
     }

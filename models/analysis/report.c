@@ -157,6 +157,16 @@ size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char
   key_num(&o, ",", "dissipated_actuator", e->dissipated_actuator);
   key_num(&o, ",", "residual", e->residual);
   put(&o, "}");
+  put(&o, ",\"foot\":\"%s\"", spr_sm_foot_name(p->foot));
+  if (p->foot == SPR_SM_FOOT_ARC) {
+    key_num(&o, ",", "foot_radius", p->foot_radius);
+    put(&o, ",\"foot_spheres\":%d", p->foot_spheres);
+  }
+  key_num(&o, ",", "pelvis_tilt", p->pelvis_tilt);
+  key_num(&o, ",", "heel_peak", r->heel_peak);
+  key_num(&o, ",", "heel_share", r->heel_share);
+  key_num(&o, ",", "double_support", isnan(r->double_support) ? 0 : r->double_support);
+  key_num(&o, ",", "flight", isnan(r->flight) ? 0 : r->flight);
   key_num(&o, ",", "us_per_step", r->us_per_step);
   put(&o, ",\"steps\":%ld}", r->steps);
   return o.len;

@@ -8,6 +8,9 @@
  *               joints; touchdowns before `skip` (one gait cycle: the start) are not counted
  *   torque      the force the joint's drive applies: qfrc_prescribed in motion input,
  *               qfrc_applied in torque input; power = torque x joint angular velocity
+ *   heel        the foot's contact spheres behind the ankle joint (foot-frame x < 0); heel_peak
+ *               the largest force they carry, heel_share their part of both feet's impulse
+ *   support     double support: both feet carry more than 2 % of the body weight; flight: neither
  *   the state of step n is measured with the torque that drives step n. */
 #include <math.h>
 #include <stdio.h>
@@ -123,7 +126,9 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     goto done;
   }
   // indices
-  int dof[2][3], qa[2][3], kq[2] = {-1, -1}, ka[2] = {-1, -1}, con[2][2];
+  // each foot's contact spheres (all on its body) and which of them are behind the ankle (heel)
+  enum { MAXC = 32 };
+  int dof[2][3], qa[2][3], kq[2] = {-1, -1}, ka[2] = {-1, -1}, con[2][MAXC], ncon[2] = {0, 0}, heel[2][MAXC];
   for (int side = 0; side < 2; side++) {
     for (int k = 0; k < 3; k++) {
       int j = spr_joint_id(m, spr_standard_man_joint(side, k));
@@ -137,8 +142,17 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
       kq[side] = m->jnt_qadr[j];
       ka[side] = spr_actuator_id(m, kn);
     }
-    con[side][0] = spr_contact_id(m, side ? "heel_l" : "heel_r");
-    con[side][1] = spr_contact_id(m, side ? "toe_l" : "toe_r");
+    int fb = spr_body_id(m, side ? "foot_l" : "foot_r");
+    for (int c = 0; c < m->ncontact; c++)
+      if (m->con_body[c] == fb && ncon[side] < MAXC) {
+        heel[side][ncon[side]] = m->con_pos[3 * c] < 0;
+        con[side][ncon[side]++] = c;
+      }
+    if (ncon[side] < 2) {
+      snprintf(err, errsz, "the %s foot has %d contact spheres (at least 2 expected)", side ? "left" : "right", ncon[side]);
+      st = SPR_ERR_INVALID;
+      goto done;
+    }
   }
   const int rz = spr_coord_id(m, "wall_z");
   // compared as a double first: a tiny automatic step must not overflow the count
@@ -171,14 +185,18 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     foot[side].t_td = -1;
     foot[side].t_off = -1;
   }
-  double com[3], x0, x_skip = NAN, t_skip = NAN, defl_ss = 0, hip_sum = 0;
-  long nmeas = 0, ndrift = 0;
+  double com[3], x0, x_skip = NAN, t_skip = NAN, defl_ss = 0, hip_sum = 0, imp_heel = 0, imp_all = 0;
+  long nmeas = 0, ndrift = 0, ndouble = 0, nflight = 0;
   if ((st = spr_forward(m, d)) != SPR_OK) {
     snprintf(err, errsz, "%s", d->error);
     goto done;
   }
   // the first evaluation already set the initial contact state
-  for (int side = 0; side < 2; side++) foot[side].on = d->con_fn[con[side][0]] + d->con_fn[con[side][1]] > 1.0;
+  for (int side = 0; side < 2; side++) {
+    double F = 0;
+    for (int c = 0; c < ncon[side]; c++) F += d->con_fn[con[side][c]];
+    foot[side].on = F > 1.0;
+  }
   spr_com(m, d, com, NULL);
   x0 = com[0];
   if (o.hook) o.hook(m, d, o.user);
@@ -231,10 +249,21 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     if (torque) ndrift++;
     if (!torque) out->tracking_error = fmax(out->tracking_error, d->prescribed_residual);
     if (o.record) o.record->n = n + 1;
-    // feet: touchdowns and impact windows; slip of loaded contact points
+    // feet: touchdowns and impact windows; slip of loaded contact points; heel load; support
+    int loaded = 0;
     for (int side = 0; side < 2; side++) {
       Foot* f = &foot[side];
-      double F = d->con_fn[con[side][0]] + d->con_fn[con[side][1]];
+      double F = 0, Fh = 0;
+      for (int c = 0; c < ncon[side]; c++) {
+        F += d->con_fn[con[side][c]];
+        if (heel[side][c]) Fh += d->con_fn[con[side][c]];
+      }
+      if (counted) {
+        out->heel_peak = fmax(out->heel_peak, Fh);
+        imp_heel += Fh * dt;
+        imp_all += F * dt;
+        loaded += F > 0.02 * BW;
+      }
       if (f->on && F < 1.0) {
         f->on = 0;
         f->t_off = t;
@@ -256,17 +285,20 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
           finish_impact(f, skip, out);
         }
       }
-      if (counted)
-        for (int c = 0; c < 2; c++) {
+      // a foot's slip speed: its loaded points' sliding speeds weighted by their normal forces (a
+      // flat foot sliding as a whole slides once, whatever the number of points)
+      if (counted && F >= 10.0) {
+        double sv = 0;
+        for (int c = 0; c < ncon[side]; c++) {
           int ci = con[side][c];
-          if (d->con_fn[ci] < 10.0) continue;
           double v[3], arm[3] = {0, 0, -m->con_radius[ci]};
           int b = m->con_body[ci];
           spr_point_state(m, d, b, m->con_pos + 3 * ci, NULL, v);
           const double* om = d->body_omega + 3 * b;
-          double vx = v[0] + om[1] * arm[2] - om[2] * arm[1];
-          out->slip_distance += fabs(vx) * dt;
+          sv += d->con_fn[ci] * fabs(v[0] + om[1] * arm[2] - om[2] * arm[1]);
         }
+        out->slip_distance += sv / F * dt;
+      }
       if (counted && kq[side] >= 0) {
         double e = d->q[kq[side]];
         out->defl_min = fmin(out->defl_min, e);
@@ -274,6 +306,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
         defl_ss += e * e;
         if (ka[side] >= 0) out->spring_force_max = fmax(out->spring_force_max, d->act[ka[side]].tau[0]);
       }
+    }
+    if (counted) {
+      ndouble += loaded == 2;
+      nflight += loaded == 0;
     }
     double hz = d->q[rz];
     if (counted) {
@@ -306,6 +342,9 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   out->mean_speed = out->t_end > 0 ? out->distance / out->t_end : 0;
   out->steady_speed = !isnan(t_skip) && out->t_end > t_skip ? (com[0] - x_skip) / (out->t_end - t_skip) : NAN;
   out->hip_height_mean = nmeas ? hip_sum / (double)nmeas : NAN;
+  out->heel_share = imp_all > 0 ? imp_heel / imp_all : 0;
+  out->double_support = nmeas ? (double)ndouble / (double)nmeas : NAN;
+  out->flight = nmeas ? (double)nflight / (double)nmeas : NAN;
   if (nmeas == 0) out->hip_height_min = NAN;
   for (int k = 0; k < 3; k++) {
     if (out->nimpact) {

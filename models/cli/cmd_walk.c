@@ -39,6 +39,12 @@ void help_walk(FILE* out) {
         "  --dt S|auto               time step, s (default 1e-4 walking, 5e-5 running; auto =\n"
         "                            the step spr_suggest_timestep gives, 2.5e-5 s)\n"
         "  --contact-param KEY=VAL   change the ground contact (k, c, mu_k, mu_s, v_trans, ...)\n"
+        "  --foot points|arc         heel and toe spheres, or a row of spheres along an arc that rolls\n"
+        "                            over (default points)\n"
+        "  --foot-radius R           the arc's radius, m (default 0.3; inf: a flat row)\n"
+        "  --foot-spheres N          spheres per foot on the arc (default 9)\n"
+        "  --pelvis-tilt A           anterior pelvis tilt the hip data are measured from, rad (units\n"
+        "                            allowed: 4deg); the thigh turns by hip - A (default 0)\n"
         "  --terrain FILE            walk on this terrain (a terrain file: a height-field bump, steps,\n"
         "                            meshes; see contact/README.md); the foot spheres stay spheres\n"
         "  --data DIR                data directory holding gait/*.csv (default: $SPRUNG_DATA_DIR,\n"
@@ -75,6 +81,11 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
          p->segments == SPR_SM_DELEVA ? "de Leva" : "Winter", mass, p->gait == SPR_GAIT_RUN ? "running" : "walking",
          p->table ? p->table : p->source == SPR_GAIT_TABLE ? "table, periodic spline" : "Fourier fit",
          p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion");
+  if (p->foot == SPR_SM_FOOT_ARC)
+    printf("foot: %d spheres on an arc of radius %.3g m; pelvis tilt %.1f deg\n", p->foot_spheres, p->foot_radius,
+           p->pelvis_tilt * 180 / M_PI);
+  else
+    printf("foot: heel and toe spheres; pelvis tilt %.1f deg\n", p->pelvis_tilt * 180 / M_PI);
   if (p->compliance == SPR_SM_NONE || !isfinite(p->stiffness))
     printf("K1: none (all joints rigid)\n");
   else
@@ -103,6 +114,9 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
     printf("\nK1 deflection            min %.2f mm, max %.2f mm, rms %.2f mm; largest compressive force %.0f N\n",
            1e3 * r->defl_min, 1e3 * r->defl_max, 1e3 * r->defl_rms, r->spring_force_max);
   printf("contact points slid      %.3f m while loaded (both feet)\n", r->slip_distance);
+  printf("foot loading             heel peak %.0f N (%.2f BW), heel share of the impulse %.1f %%; double support\n"
+         "                         %.1f %% of the time, flight %.1f %%\n",
+         r->heel_peak, r->heel_peak / (mass * 9.81), 100 * r->heel_share, 100 * r->double_support, 100 * r->flight);
   if (p->drive == SPR_SM_MOTION)
     printf("\ntracking (motion input)  largest |qdd - prescribed qdd| %.3g rad/s^2, largest angle error %.3g rad\n",
            r->tracking_error, r->tracking_angle);
@@ -183,7 +197,8 @@ int cmd_walk(int argc, char** argv) {
     static const char* const valued[] = {"--gait", "--model", "--mode", "--compliance", "--stiffness", "--damping",
                                          "--duration", "--segments", "--profile", "--table", "--period", "--dt",
                                          "--contact-param", "--data", "--trace", "--every", "--plot", "--terrain",
-                                         "--animate", "--figure-width", NULL};
+                                         "--animate", "--figure-width", "--foot", "--foot-radius", "--foot-spheres",
+                                         "--pelvis-tilt", NULL};
     int known = 0;
     for (int k = 0; valued[k]; k++) known |= !strcmp(a, valued[k]);
     if (!known) {
@@ -252,6 +267,24 @@ int cmd_walk(int argc, char** argv) {
       cparam[ncparam++] = v;
     } else if (!strcmp(a, "--data")) {
       data = v;
+    } else if (!strcmp(a, "--foot")) {
+      if (spr_sm_foot_parse(v, &p.foot) != SPR_OK) {
+        cli_error("--foot '%s' is unknown (points, arc)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--foot-radius")) {
+      if (!strcmp(v, "inf")) p.foot_radius = INFINITY;
+      else if (cli_number(a, v, "m", &p.foot_radius)) return CLI_USAGE;
+    } else if (!strcmp(a, "--foot-spheres")) {
+      char* end;
+      long nsp = strtol(v, &end, 10);
+      if (*end || nsp < 3 || nsp > 32) {
+        cli_error("--foot-spheres must be an integer in [3, 32] (got '%s')", v);
+        return CLI_USAGE;
+      }
+      p.foot_spheres = (int)nsp;
+    } else if (!strcmp(a, "--pelvis-tilt")) {
+      if (cli_number(a, v, "rad", &p.pelvis_tilt)) return CLI_USAGE;
     } else if (!strcmp(a, "--trace")) {
       trace = v;
     } else if (!strcmp(a, "--every")) {

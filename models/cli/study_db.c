@@ -169,6 +169,10 @@ void walk_result_from_json(const cJSON* o, sprWalkResult* w) {
   w->energy.dissipated_actuator = num(e, "dissipated_actuator");
   w->energy.residual = num(e, "residual");
   w->us_per_step = num(o, "us_per_step");
+  w->heel_peak = num(o, "heel_peak");
+  w->heel_share = num(o, "heel_share");
+  w->double_support = num(o, "double_support");
+  w->flight = num(o, "flight");
   w->steps = (long)num(o, "steps");
 }
 

@@ -32,6 +32,7 @@ struct sprStandardMan {
   double heel[2], toe[2], radius; // contact sphere centres (x, z) in the foot frame, m
   Motion motion[2][3];
   double standing;
+  double tilt; // pelvis tilt, rad (subtracted from the hip's data angle)
 };
 
 static const char* const kSideSuffix[2] = {"r", "l"};
@@ -60,6 +61,11 @@ sprStandardManParams spr_standard_man_default(void) {
   p.hip_width = 0.085;
   p.contact = spr_standard_man_contact();
   p.timestep = 0; // 1e-4 s walking, 5e-5 s running (models/robots/README.md, "Time step")
+  // the foot and the pelvis: models/robots/README.md, "The foot"
+  p.foot = SPR_SM_FOOT_POINTS;
+  p.foot_radius = 0.3;
+  p.foot_spheres = 9;
+  p.pelvis_tilt = 0;
   return p;
 }
 
@@ -138,6 +144,16 @@ sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out) {
   else return SPR_ERR_INVALID;
   return SPR_OK;
 }
+
+sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out) {
+  if (!text || !out) return SPR_ERR_INVALID;
+  if (!strcmp(text, "points")) *out = SPR_SM_FOOT_POINTS;
+  else if (!strcmp(text, "arc")) *out = SPR_SM_FOOT_ARC;
+  else return SPR_ERR_INVALID;
+  return SPR_OK;
+}
+
+const char* spr_sm_foot_name(sprSmFoot f) { return f == SPR_SM_FOOT_ARC ? "arc" : f == SPR_SM_FOOT_POINTS ? "points" : "?"; }
 
 const char* spr_sm_joint_name(sprSmJoint j) {
   switch (j) {
@@ -255,6 +271,10 @@ void spr_standard_man_reference(const sprStandardMan* sm, int side, int joint, d
     double v = joint == SPR_GAIT_ANKLE && sm->model == SPR_SM_MODEL_II ? a[1][k] - a[0][k] : a[joint][k];
     out[k] = v / (k == 0 ? 1.0 : k == 1 ? T : T * T);
   }
+  // the data's hip angle is measured from the tilted pelvis; the thigh's from the upright trunk
+  // is that minus the tilt (Model II's sole stays parallel to the ground with the thigh's angle)
+  if (joint == SPR_GAIT_HIP) out[0] -= sm->tilt;
+  if (joint == SPR_GAIT_ANKLE && sm->model == SPR_SM_MODEL_II) out[0] += sm->tilt;
 }
 
 static void motion_fn(double t, void* user, double* q, double* qd, double* qdd) {
@@ -282,6 +302,30 @@ void spr_standard_man_free(sprStandardMan* sm) {
 }
 
 // ---------------------------------------------------------------- building
+
+// centre (x, z in the foot frame, m) of sphere c of nc. Points: the heel and toe spheres resting
+// on the sole. Arc: the spheres' lowest points lie on a circle of radius R from the heel's x to
+// the toe's, lowest at mid-foot on the sole (so the ankle stands as high as on the flat sole and
+// the ends rise by the sagitta); each centre sits on the concentric circle of radius R - r, so
+// the spheres' envelope is that arc. R = INFINITY: the row lies flat on the sole.
+static void foot_sphere(const sprStandardMan* sm, const sprStandardManParams* p, int c, int nc, double* x, double* z) {
+  const double r = sm->radius, sole = sm->heel[1];
+  if (p->foot != SPR_SM_FOOT_ARC) {
+    *x = c ? sm->toe[0] : sm->heel[0];
+    *z = (c ? sm->toe[1] : sm->heel[1]) + r;
+    return;
+  }
+  const double xm = 0.5 * (sm->heel[0] + sm->toe[0]), c2 = 0.5 * (sm->toe[0] - sm->heel[0]);
+  const double u = -1.0 + 2.0 * c / (nc - 1); // -1 heel .. +1 toe
+  if (!isfinite(p->foot_radius)) {
+    *x = xm + u * c2;
+    *z = sole + r;
+    return;
+  }
+  const double R = p->foot_radius, th = u * asin(c2 / R);
+  *x = xm + (R - r) * sin(th);
+  *z = sole + R - (R - r) * cos(th);
+}
 
 // a segment body with the housings of its distal joints taken out, so that body and housings
 // together have the segment's mass, COM and (medio-lateral) inertia
@@ -369,6 +413,13 @@ static int check(const sprStandardManParams* p, char* err, size_t errsz) {
       p->housing_mass);
   REQ(isfinite(p->hip_width) && p->hip_width >= 0 && p->hip_width < 0.5, "hip half-width must be in [0, 0.5) m (got %g m)",
       p->hip_width);
+  REQ(p->foot == SPR_SM_FOOT_POINTS || p->foot == SPR_SM_FOOT_ARC, "unknown foot shape %d (points, arc)", (int)p->foot);
+  REQ(p->foot != SPR_SM_FOOT_ARC || (p->foot_spheres >= 3 && p->foot_spheres <= 32),
+      "foot_spheres must be in [3, 32] (got %d)", p->foot_spheres);
+  REQ(!isnan(p->foot_radius) && p->foot_radius > 0, "foot_radius must be positive, INFINITY for a flat sole (got %g m)",
+      p->foot_radius);
+  REQ(isfinite(p->pelvis_tilt) && fabs(p->pelvis_tilt) <= 0.5, "pelvis_tilt must be in [-0.5, 0.5] rad (got %g rad)",
+      p->pelvis_tilt);
   REQ(isfinite(p->timestep) && p->timestep <= 1e-2,
       "time step must be in (0, 0.01] s, 0 for the gait's default or negative for spr_suggest_timestep (got %g s)", p->timestep);
 #undef REQ
@@ -396,6 +447,7 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
     return NULL;
   }
   sm->model = p->model;
+  sm->tilt = p->pelvis_tilt;
   if (load_segments(p, sm, err, errsz) || load_contacts(p, sm, err, errsz)) goto fail;
   if (p->table) {
     // a user table: the stride time and speed of the built-in data set unless given
@@ -483,15 +535,27 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
         }
       }
     }
-    // ---- heel and toe spheres, resting on the sole
-    for (int c = 0; c < 2; c++) {
+    // ---- the sole: heel and toe spheres resting on it, or a row of spheres along an arc
+    if (p->foot == SPR_SM_FOOT_ARC) {
+      const double c2 = 0.5 * (sm->toe[0] - sm->heel[0]);
+      if (!(p->foot_radius > c2 + sm->radius)) {
+        snprintf(err, errsz, "foot_radius %g m must exceed half the heel-toe distance plus the sphere radius (%g m)",
+                 p->foot_radius, c2 + sm->radius);
+        goto fail;
+      }
+    }
+    const int nc = p->foot == SPR_SM_FOOT_ARC ? p->foot_spheres : 2;
+    for (int c = 0; c < nc; c++) {
       char cn[32];
-      snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", sx);
+      if (c == 0 || c == nc - 1) snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", sx);
+      else snprintf(cn, sizeof cn, "sole%d_%s", c, sx);
       sprContactDef cd = spr_contact_def_default();
       cd.name = cn;
       cd.body = id[5];
-      cd.pos[0] = c ? sm->toe[0] : sm->heel[0];
-      cd.pos[2] = (c ? sm->toe[1] : sm->heel[1]) + sm->radius;
+      double cx, cz;
+      foot_sphere(sm, p, c, nc, &cx, &cz);
+      cd.pos[0] = cx;
+      cd.pos[2] = cz;
       cd.radius = sm->radius;
       cd.params = p->contact;
       if (spr_spec_add_contact(s, &cd) == SPR_NONE) {

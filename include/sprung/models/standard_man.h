@@ -114,6 +114,13 @@ typedef enum sprSmSegments {
   SPR_SM_DELEVA = 1, ///< de Leva 1996 male (set B_deLeva)
 } sprSmSegments;
 
+/// The foot's contact shape (models/robots/README.md, "The foot").
+typedef enum sprSmFoot {
+  SPR_SM_FOOT_POINTS = 0, ///< one sphere at the heel and one at the toe (gait2dc's points): a flat two-point sole
+  SPR_SM_FOOT_ARC = 1,    ///< foot_spheres spheres whose lowest points lie on a circular arc of radius
+                          ///< foot_radius from heel to toe, lowest at mid-foot on the sole: a rocker that rolls over
+} sprSmFoot;
+
 typedef enum sprSmDrive {
   SPR_SM_MOTION = 0, ///< the six revolute joints follow the profile exactly (spr_spec_set_prescribed)
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
@@ -136,6 +143,11 @@ typedef struct sprStandardManParams {
   double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
   sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
   double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
+  sprSmFoot foot;            ///< the foot's contact shape
+  double foot_radius;        ///< m: the arc's radius (SPR_SM_FOOT_ARC), > half the heel-toe distance; INFINITY: flat row
+  int foot_spheres;          ///< spheres per foot along the arc (SPR_SM_FOOT_ARC), 3..32; the first is heel_*, the last toe_*
+  double pelvis_tilt;        ///< rad, anterior positive: the data's hip flexion is measured from a pelvis tilted
+                             ///< this far forward, so the thigh's angle from the upright trunk is hip - pelvis_tilt
 } sprStandardManParams;
 
 typedef struct sprStandardMan sprStandardMan;
@@ -153,13 +165,16 @@ SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
 SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
 SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
 SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
+/// Parse "points" or "arc".
+SPR_API sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out);
+SPR_API const char* spr_sm_foot_name(sprSmFoot f);
 SPR_API const char* spr_sm_joint_name(sprSmJoint j);
 
 /// Build the robot into an empty spec. Bodies (13): trunk, and per leg (suffix _r, _l) a hip,
 /// knee and ankle housing, thigh, shank and foot; with the ground they are seed 001's 14.
 /// Joints: root "wall" (planar x-z), per leg K1_hip, K1_knee, K1_ankle (prismatic where
-/// compliant, else fixed) and the revolutes hip, knee, ankle. Contacts heel_r, toe_r, heel_l,
-/// toe_l. The root is placed so the lowest contact sphere just touches the ground at t = 0,
+/// compliant, else fixed) and the revolutes hip, knee, ankle. Contacts per foot: heel_r, toe_r
+/// (points) or heel_r, sole1_r .. sole<n-2>_r, toe_r (arc), the same with _l. The root is placed so the lowest contact sphere just touches the ground at t = 0,
 /// moving forward so that contact point does not slip. The returned object holds the profile
 /// the prescribed joints follow: it must outlive every model compiled from the spec.
 /// NULL on failure with a message (a bad parameter names the field, bad data the file and line).
@@ -167,7 +182,8 @@ SPR_API sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManP
 SPR_API void spr_standard_man_free(sprStandardMan* sm);
 SPR_API const sprGaitProfile* spr_standard_man_profile(const sprStandardMan* sm);
 /// The input angle of a revolute joint (side 0 right, 1 left, half a cycle behind; joint
-/// SPR_GAIT_HIP/KNEE/ANKLE) at time t: out = (rad, rad/s, rad/s^2), Model II's ankle included.
+/// SPR_GAIT_HIP/KNEE/ANKLE) at time t: out = (rad, rad/s, rad/s^2), Model II's ankle and the
+/// pelvis tilt (subtracted from the hip) included.
 SPR_API void spr_standard_man_reference(const sprStandardMan* sm, int side, int joint, double t, double out[3]);
 /// Names: "hip_r", "knee_l", ...; the prismatic joint "K1_knee_r"; its spring actuator the same.
 SPR_API const char* spr_standard_man_joint(int side, int joint);
@@ -227,9 +243,15 @@ typedef struct sprWalkResult {
   double tracking_angle;   ///< motion: largest |q - profile q| of the revolute joints (rad)
   double drift_rms[3], drift_max[3]; ///< torque: joint angle minus the input profile, rad, both legs
   double t_drift;          ///< torque: first time a joint is drift_limit off its input (NAN if never)
-  double slip_distance;    ///< m: how far the contact points slid while carrying load (both feet)
+  double slip_distance;    ///< m: how far the feet slid while carrying load (both feet; per foot the
+                           ///< normal-force-weighted mean of its points' sliding speeds, integrated)
   sprEnergy energy;        ///< the ledger at t_end
   double wall_seconds, us_per_step;
+  // foot loading, after skip, both feet (heel: the contact spheres behind the ankle joint)
+  double heel_peak;          ///< N: the largest normal force carried by one foot's heel spheres
+  double heel_share;         ///< the heel spheres' share of the feet's normal-force impulse (0..1)
+  double double_support;     ///< fraction of the time both feet carry more than 2 % of the body weight
+  double flight;             ///< fraction of the time neither foot carries more than 2 % of the body weight
 } sprWalkResult;
 
 SPR_API sprWalkOptions spr_walk_options_default(void);

@@ -52,6 +52,7 @@ typedef struct {
   double t_off;      // when the force last fell below 1 N
   double t_td;       // touchdown being measured, or -1
   double pk_tau[3], pk_pow[3];
+  double pk_grf;     // the foot's largest normal force in the window, N
 } Foot;
 
 static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
@@ -62,6 +63,7 @@ static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
       r->impact_torque_mean[k] += f->pk_tau[k];
       r->impact_power_mean[k] += f->pk_pow[k];
     }
+    r->impact_grf = fmax(r->impact_grf, f->pk_grf);
     r->nimpact++;
   }
   f->t_td = -1;
@@ -273,10 +275,12 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
           if (f->t_td >= 0) finish_impact(f, skip, out);
           f->t_td = t;
           for (int k = 0; k < 3; k++) f->pk_tau[k] = f->pk_pow[k] = 0;
+          f->pk_grf = 0;
         }
       }
       if (f->t_td >= 0) {
         if (t - f->t_td <= o.impact_window) {
+          f->pk_grf = fmax(f->pk_grf, F);
           for (int k = 0; k < 3; k++) {
             f->pk_tau[k] = fmax(f->pk_tau[k], fabs(tau[side][k]));
             f->pk_pow[k] = fmax(f->pk_pow[k], fabs(tau[side][k] * d->qd[dof[side][k]]));

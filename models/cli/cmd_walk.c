@@ -117,6 +117,8 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
   printf("foot loading             heel peak %.0f N (%.2f BW), heel share of the impulse %.1f %%; double support\n"
          "                         %.1f %% of the time, flight %.1f %%\n",
          r->heel_peak, r->heel_peak / (mass * 9.81), 100 * r->heel_share, 100 * r->double_support, 100 * r->flight);
+  printf("ground reaction at impact largest %.0f N (%.2f BW), one foot, 50 ms after a touchdown\n", r->impact_grf,
+         r->impact_grf / (mass * 9.81));
   if (p->drive == SPR_SM_MOTION)
     printf("\ntracking (motion input)  largest |qdd - prescribed qdd| %.3g rad/s^2, largest angle error %.3g rad\n",
            r->tracking_error, r->tracking_angle);

@@ -173,6 +173,7 @@ void walk_result_from_json(const cJSON* o, sprWalkResult* w) {
   w->heel_share = num(o, "heel_share");
   w->double_support = num(o, "double_support");
   w->flight = num(o, "flight");
+  w->impact_grf = num(o, "impact_grf");
   w->steps = (long)num(o, "steps");
 }
 

@@ -39,6 +39,7 @@ typedef struct {
   char err[256];
   sprWalkResult mo, tq;
   WalkRecord rec, trec;
+  int sens, sval; // a sensitivity run: 1 + its row of kSens (0: not one) and the value's index
 } Run;
 
 typedef struct {
@@ -49,6 +50,63 @@ typedef struct {
 
 static double g_contact_k0; // the preset's normal stiffness
 
+// ---------------------------------------------------------------- the unpublished choices
+
+// `study seed001 --sensitivity`: each row is one choice seed 001 does not publish, varied over its
+// plausible values one at a time from the model's defaults. ONE table: a choice is a row {name,
+// what it is, values (text, as the sweep records them), whether the torque-input replay is run
+// too, and how a value is applied to the parameters}; new rows are appended at the end.
+typedef int (*SensApply)(sprStandardManParams* p, const char* value, char* err, size_t errsz);
+
+static int sens_number(const char* value, const char* unit, double* out, char* err, size_t errsz) {
+  if (!strcmp(value, "inf")) {
+    *out = INFINITY;
+    return 0;
+  }
+  return spr_parse_quantity(value, unit, out, err, errsz) == SPR_OK ? 0 : -1;
+}
+static int sens_foot(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
+  if (spr_sm_foot_parse(v, &p->foot) == SPR_OK) return 0;
+  snprintf(err, errsz, "foot '%s' is unknown (points, arc)", v);
+  return -1;
+}
+static int sens_foot_radius(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
+  p->foot = SPR_SM_FOOT_ARC;
+  return sens_number(v, "m", &p->foot_radius, err, errsz);
+}
+static int sens_foot_spheres(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
+  p->foot = SPR_SM_FOOT_ARC;
+  p->foot_spheres = atoi(v);
+  (void)err, (void)errsz;
+  return 0;
+}
+static int sens_tilt(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
+  return sens_number(v, "rad", &p->pelvis_tilt, err, errsz);
+}
+static int sens_tilt_arc(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
+  p->foot = SPR_SM_FOOT_ARC;
+  return sens_tilt(p, v, err, errsz);
+}
+
+enum { SENS_MAXV = 8 };
+static const struct {
+  const char* name;
+  const char* what;
+  const char* values[SENS_MAXV]; // NULL-terminated
+  int torque;                    // 1: the torque-input replay is run and measured too
+  SensApply apply;
+} kSens[] = {
+    {"foot", "the foot's contact shape: heel and toe spheres (default) or 9 spheres on a 0.3 m arc", {"points", "arc", NULL},
+     0, sens_foot},
+    {"foot_radius", "the arc sole's radius, m (inf: a flat row of 9)", {"0.15", "0.3", "0.5", "inf", NULL}, 0,
+     sens_foot_radius},
+    {"foot_spheres", "spheres on the 0.3 m arc sole", {"5", "9", "17", NULL}, 0, sens_foot_spheres},
+    {"pelvis_tilt", "anterior pelvis tilt the hip data are read from, heel and toe foot (default 0)",
+     {"0deg", "2deg", "4deg", "6deg", NULL}, 0, sens_tilt},
+    {"pelvis_tilt_arc", "the same tilt with the 0.3 m arc sole", {"0deg", "2deg", "4deg", "6deg", NULL}, 0, sens_tilt_arc},
+};
+enum { NSENS = (int)(sizeof kSens / sizeof kSens[0]) };
+
 // the run; *pm and *pt get the parameters of its motion-input and torque-input halves
 static void run_one(Run* r, const char* data, double duration, sprStandardManParams* pm, sprStandardManParams* pt) {
   sprStandardManParams p = spr_standard_man_default();
@@ -58,6 +116,10 @@ static void run_one(Run* r, const char* data, double duration, sprStandardManPar
   p.compliance = r->loc;
   p.stiffness = kStiff[r->ik];
   p.contact.k = r->contact_k;
+  if (r->sens && kSens[r->sens - 1].apply(&p, kSens[r->sens - 1].values[r->sval], r->err, sizeof r->err)) {
+    r->st = SPR_ERR_INVALID;
+    return;
+  }
   sprWalkOptions o = spr_walk_options_default();
   o.duration = duration;
   sprWalkTorques tor = {0, 0, NULL};
@@ -80,7 +142,7 @@ static void run_one(Run* r, const char* data, double duration, sprStandardManPar
   }
   *pm = *pt = p;
   r->st = spr_standard_man_walk(&p, &o, &r->mo, r->err, sizeof r->err);
-  if (r->st == SPR_OK) {
+  if (r->st == SPR_OK && (!r->sens || kSens[r->sens - 1].torque)) {
     p.drive = SPR_SM_TORQUE;
     *pt = p;
     o.record = NULL;
@@ -114,7 +176,8 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* res) {
     jt_put(&j, "{\"motion\":");
     jt_walk(&j, &pm, &r.mo);
     jt_put(&j, ",\"torque\":");
-    jt_walk(&j, &pt, &r.tq);
+    if (!r.sens || kSens[r.sens - 1].torque) jt_walk(&j, &pt, &r.tq);
+    else jt_put(&j, "null");
     if (r.record) {
       jt_put(&j, ",\"series\":{\"motion\":");
       walk_record_json(&j, &r.rec);
@@ -344,16 +407,290 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
   return cli_study_figure(path, t, p, 3) == SPR_OK ? 0 : -1;
 }
 
+// ---------------------------------------------------------------- "knee best": the readings
+
+// Seed 001 4.2 names the knee the best location of K1 without defining the score. The readings
+// (lower is better; the location with the lowest score wins): `meant` marks the ones the
+// sentence names ("benefits to the other joints by reducing the peaks due to the impact").
+enum { BEST_OTHERS_MEAN, BEST_OTHERS_SUM, BEST_ALL_SUM, BEST_OWN, BEST_GRF, BEST_WORK, NBEST };
+static const struct {
+  const char* name;
+  const char* what;
+  int per_quantity; // scored on torque and on power separately
+  int meant;
+} kBest[NBEST] = {
+    {"others-mean", "mean relative change of the two other joints' impact peaks", 1, 1},
+    {"others-sum", "relative change of the sum of the two other joints' impact peaks", 1, 1},
+    {"all-sum", "sum of all three joints' impact peaks (N m or W)", 1, 0},
+    {"own", "relative change of the compliant joint's own impact peak", 1, 0},
+    {"grf", "largest ground reaction force of a foot at impact", 0, 0},
+    {"work", "positive work of the joint drives over the run", 0, 0},
+};
+
+static double best_score(int b, const sprWalkResult* c, const sprWalkResult* r0, int loc, int pw) {
+  const double *v = pw ? c->impact_power : c->impact_torque, *v0 = pw ? r0->impact_power : r0->impact_torque;
+  double s = 0, s0 = 0;
+  switch (b) {
+    case BEST_OTHERS_MEAN: return others(c, r0, (sprSmJoint)loc, pw);
+    case BEST_OTHERS_SUM:
+      for (int k = 0; k < 3; k++)
+        if (k != loc) s += v[k], s0 += v0[k];
+      return pct(s, s0);
+    case BEST_ALL_SUM: return v[0] + v[1] + v[2];
+    case BEST_OWN: return pct(v[loc], v0[loc]);
+    case BEST_GRF: return c->impact_grf;
+    default: return c->work_positive;
+  }
+}
+
+// the location (SPR_SM_HIP, _KNEE, _ANKLE) that scores lowest under reading b
+static int best_location(int b, const sprWalkResult* r0, const sprWalkResult* const rl[3], int pw) {
+  int w = 0;
+  double sw = best_score(b, rl[0], r0, 0, pw);
+  for (int l = 1; l < 3; l++) {
+    double sl = best_score(b, rl[l], r0, l, pw);
+    if (sl < sw) w = l, sw = sl;
+  }
+  return w;
+}
+
 // ---------------------------------------------------------------- the study
 
 
+// ---------------------------------------------------------------- --sensitivity
+
+// The reduced case set each value is run on (motion input; the torque replay only for rows that
+// ask for it): what the findings and the foot metrics rest on, not the whole cross analysis.
+// walking Model I rigid, hip/knee/ankle Kc (4.2 walking, the foot metrics), Model II rigid (4.3);
+// running Model I rigid, knee Kc, Kd, Ke (4.4)
+static const struct {
+  sprGait g;
+  sprSmModel m;
+  sprSmJoint loc;
+  int ik;
+} kSensCase[] = {
+    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0}, {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_HIP, 2},
+    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2}, {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_ANKLE, 2},
+    {SPR_GAIT_WALK, SPR_SM_MODEL_II, SPR_SM_NONE, 0}, {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0},
+    {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2},  {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3},
+    {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4},
+};
+enum { NSCASE = (int)(sizeof kSensCase / sizeof kSensCase[0]) };
+enum { SC_W0, SC_WH, SC_WK, SC_WA, SC_W2, SC_R0, SC_RKC, SC_RKD, SC_RKE };
+
+// the metrics printed per value: what moves (one list; NAN where the runs are missing)
+typedef const Run* SensRuns[NSCASE];
+static double sm_knee_best_walk(const SensRuns r) {
+  const sprWalkResult* rl[3] = {&r[SC_WH]->mo, &r[SC_WK]->mo, &r[SC_WA]->mo};
+  return (best_location(BEST_OTHERS_MEAN, &r[SC_W0]->mo, rl, 0) == SPR_SM_KNEE) +
+         (best_location(BEST_OTHERS_MEAN, &r[SC_W0]->mo, rl, 1) == SPR_SM_KNEE);
+}
+static double sm_walk_speed(const SensRuns r) { return r[SC_W0]->mo.mean_speed; }
+static double sm_walk_slip(const SensRuns r) { return r[SC_W0]->mo.slip_distance; }
+static double sm_walk_heel(const SensRuns r) { return 100 * r[SC_W0]->mo.heel_share; }
+static double sm_walk_double(const SensRuns r) { return 100 * r[SC_W0]->mo.double_support; }
+static double sm_walk_flight(const SensRuns r) { return 100 * r[SC_W0]->mo.flight; }
+static double sm_walk_tq(const SensRuns r) {
+  const double* v = r[SC_W0]->mo.impact_torque;
+  return v[0] + v[1] + v[2];
+}
+static double sm_m2_m1(const SensRuns r) { return r[SC_W2]->mo.distance - r[SC_W0]->mo.distance; }
+static double sm_run_speed(const SensRuns r) { return r[SC_R0]->mo.mean_speed; }
+static double sm_run_kc(const SensRuns r) { return r[SC_RKC]->mo.distance; }
+static double sm_run_kd(const SensRuns r) { return r[SC_RKD]->mo.distance; }
+static double sm_run_ke(const SensRuns r) { return r[SC_RKE]->mo.distance; }
+static double sm_walk_tq_fall(const SensRuns r) { return r[SC_W0]->tq.t_end; }
+static const struct {
+  const char* name;
+  const char* what;
+  double (*f)(const SensRuns r);
+} kSensMetric[] = {
+    {"walk v", "walking Ka mean CoM speed, m/s (seed: about 0.9)", sm_walk_speed},
+    {"slip m", "walking Ka: the feet's slip while loaded, m", sm_walk_slip},
+    {"heel %", "walking Ka: heel share of the feet's impulse, %", sm_walk_heel},
+    {"dbl %", "walking Ka: double support, % of the time (human data about 25)", sm_walk_double},
+    {"fly %", "walking Ka: flight, % of the time (human walking 0)", sm_walk_flight},
+    {"tq sum", "walking Ka: sum of the three joints' impact torque peaks, N m", sm_walk_tq},
+    {"knee4.2", "walking Kc: torque and power cases where the knee is best (others-mean), of 2", sm_knee_best_walk},
+    {"II-I m", "walking Ka: Model II distance minus Model I, m (4.3: negative)", sm_m2_m1},
+    {"run v", "running Ka mean CoM speed, m/s", sm_run_speed},
+    {"run Kc", "running knee Kc distance in the run, m", sm_run_kc},
+    {"run Kd", "running knee Kd distance, m (4.4: above Kc)", sm_run_kd},
+    {"run Ke", "running knee Ke distance, m (4.4: above Kd, seed about 25 in 10 s)", sm_run_ke},
+    {"tq fall", "walking Ka torque input: time it fell or ended, s (rows with the replay)", sm_walk_tq_fall},
+};
+enum { NSMETRIC = (int)(sizeof kSensMetric / sizeof kSensMetric[0]) };
+
+static int sensitivity(const char* dir, const char* data, double duration, int jobs, int fresh, const char* const* vary,
+                       int nvary) {
+  for (int v = 0; v < nvary; v++) {
+    int known = 0;
+    for (int c = 0; c < NSENS; c++) known |= !strcmp(vary[v], kSens[c].name);
+    if (!known) {
+      cli_error("--vary '%s' is not an unpublished choice of seed 001 (see `sprung study seed001 --help`)", vary[v]);
+      return CLI_USAGE;
+    }
+  }
+  nruns = 0;
+  for (int c = 0; c < NSENS; c++) {
+    int on = nvary == 0;
+    for (int v = 0; v < nvary; v++) on |= !strcmp(vary[v], kSens[c].name);
+    if (!on) continue;
+    for (int v = 0; kSens[c].values[v]; v++)
+      for (int k = 0; k < NSCASE; k++) {
+        int i = add(GROUP_CROSS, kSensCase[k].g, kSensCase[k].m, kSensCase[k].loc, kSensCase[k].ik, g_contact_k0, 0);
+        if (i < 0) {
+          cli_error("out of memory");
+          return CLI_FAIL;
+        }
+        runs[i].sens = c + 1;
+        runs[i].sval = v;
+      }
+  }
+  printf("seed 001: sensitivity to the choices the document does not publish (each varied alone from the\n"
+         "defaults; per value %d motion-input runs of %g s: walking Model I rigid and hip/knee/ankle Kc, Model II\n"
+         "rigid; running Model I rigid and knee Kc/Kd/Ke). %d runs on %d thread%s.\n\n",
+         NSCASE, duration, nruns, jobs, jobs == 1 ? "" : "s");
+  fflush(stdout);
+  static const char* const kP[7] = {"choice", "value", "gait", "model", "compliance", "stiffness", "duration"};
+  const char* const shared[2] = {"--data", data};
+  char dbpath[1024], err[1024];
+  snprintf(dbpath, sizeof dbpath, "%s/sensitivity.db", dir);
+  Sweep sw;
+  int rc = CLI_OK;
+  if (sweep_define(&sw, "study seed001 --sensitivity", dbpath, 7, kP, 2, shared, err, sizeof err)) {
+    cli_error("%s", err);
+    return CLI_FAIL;
+  }
+  for (int i = 0; i < nruns; i++) {
+    const Run* r = &runs[i];
+    char du[32];
+    study_num_text(duration, du, sizeof du);
+    const char* v[7] = {kSens[r->sens - 1].name, kSens[r->sens - 1].values[r->sval], spr_gait_name(r->gait),
+                        r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc), kStiffName[r->ik], du};
+    if (sweep_add_point(&sw, v) != i) {
+      cli_error("out of memory");
+      sweep_free(&sw);
+      return CLI_FAIL;
+    }
+  }
+  Plan plan = {runs, data, duration};
+  SweepDb* db = NULL;
+  SweepExec x;
+  if (study_db_run(&sw, fresh, jobs, run_point, &plan, &db, &x)) {
+    sweep_free(&sw);
+    return CLI_FAIL;
+  }
+  for (int i = 0; i < nruns; i++) read_run(db, &sw, i, &runs[i]);
+  sweep_db_close(db);
+  for (int i = 0; i < nruns; i++)
+    if (runs[i].st != SPR_OK) {
+      char lab[160];
+      cli_error("%s = %s, %s: %s", kSens[runs[i].sens - 1].name, kSens[runs[i].sens - 1].values[runs[i].sval],
+                run_label(&runs[i], lab, sizeof lab), runs[i].err);
+      rc = CLI_FAIL;
+    }
+  // the metric of each row and value; the range over a row is how much the choice moves it
+  double range[NSENS][NSMETRIC];
+  char path[1024];
+  FILE* js = cli_open_out(path, sizeof path, dir, "seed001_sensitivity.json");
+  if (!js) rc = CLI_FAIL;
+  if (js) fprintf(js, "{\"study\":\"seed001\",\"sensitivity\":[");
+  int nrow = 0;
+  for (int c = 0; c < NSENS; c++) {
+    int have = 0;
+    for (int i = 0; i < nruns; i++) have |= runs[i].sens == c + 1;
+    for (int k = 0; k < NSMETRIC; k++) range[c][k] = NAN;
+    if (!have) continue;
+    printf("%s: %s\n  %-8s", kSens[c].name, kSens[c].what, "value");
+    for (int k = 0; k < NSMETRIC; k++) printf(" %8s", kSensMetric[k].name);
+    putchar('\n');
+    if (js) {
+      fprintf(js, "%s{\"name\":", nrow++ ? "," : "");
+      cli_json_str(js, kSens[c].name);
+      fprintf(js, ",\"what\":");
+      cli_json_str(js, kSens[c].what);
+      fprintf(js, ",\"values\":[");
+    }
+    double lo[NSMETRIC], hi[NSMETRIC];
+    for (int k = 0; k < NSMETRIC; k++) lo[k] = INFINITY, hi[k] = -INFINITY;
+    for (int v = 0; kSens[c].values[v]; v++) {
+      SensRuns rr;
+      int ok = 1;
+      for (int k = 0; k < NSCASE; k++) {
+        rr[k] = NULL;
+        for (int i = 0; i < nruns; i++)
+          if (runs[i].sens == c + 1 && runs[i].sval == v && runs[i].gait == kSensCase[k].g &&
+              runs[i].model == kSensCase[k].m && runs[i].loc == kSensCase[k].loc && runs[i].ik == kSensCase[k].ik)
+            rr[k] = &runs[i];
+        ok = ok && rr[k] && rr[k]->st == SPR_OK;
+      }
+      printf("  %-8s", kSens[c].values[v]);
+      if (js) {
+        fprintf(js, "%s{\"value\":", v ? "," : "");
+        cli_json_str(js, kSens[c].values[v]);
+      }
+      for (int k = 0; k < NSMETRIC; k++) {
+        double m = ok ? kSensMetric[k].f(rr) : NAN;
+        printf(" %8.3g", m);
+        if (js) {
+          fprintf(js, ",\"%s\":", kSensMetric[k].name);
+          if (isfinite(m)) fprintf(js, "%.6g", m);
+          else fprintf(js, "null");
+        }
+        if (isfinite(m)) lo[k] = fmin(lo[k], m), hi[k] = fmax(hi[k], m);
+      }
+      int fell = 0;
+      for (int k = 0; k < NSCASE; k++) fell |= rr[k] && rr[k]->mo.fell;
+      printf("%s\n", fell ? "  (a run fell)" : "");
+      if (js) fprintf(js, ",\"fell\":%s}", fell ? "true" : "false");
+    }
+    printf("  %-8s", "moves by");
+    for (int k = 0; k < NSMETRIC; k++) {
+      range[c][k] = hi[k] >= lo[k] ? hi[k] - lo[k] : NAN;
+      printf(" %8.3g", range[c][k]);
+    }
+    printf("\n\n");
+    if (js) fprintf(js, "]}");
+  }
+  // per metric: the choice that moves it most
+  printf("which choice moves each metric most (range over its values)\n");
+  for (int k = 0; k < NSMETRIC; k++) {
+    int w = -1;
+    for (int c = 0; c < NSENS; c++)
+      if (isfinite(range[c][k]) && (w < 0 || range[c][k] > range[w][k])) w = c;
+    if (w >= 0) printf("  %-8s %-74s %-16s %.3g\n", kSensMetric[k].name, kSensMetric[k].what, kSens[w].name, range[w][k]);
+  }
+  if (js) {
+    fprintf(js, "],\"metrics\":[");
+    for (int k = 0; k < NSMETRIC; k++) {
+      fprintf(js, "%s{\"name\":", k ? "," : "");
+      cli_json_str(js, kSensMetric[k].name);
+      fprintf(js, ",\"what\":");
+      cli_json_str(js, kSensMetric[k].what);
+      fprintf(js, "}");
+    }
+    fprintf(js, "]}\n");
+    if (cli_close_out(js, path)) rc = CLI_FAIL;
+  }
+  printf("\nwrote %s/seed001_sensitivity.json; %d run now, %d from the database %s\n", dir, x.ran, x.skipped, sw.database);
+  sweep_free(&sw);
+  return rc;
+}
+
 static void usage_seed001(FILE* out) {
   fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
+        "                             [--sensitivity [--vary NAME]...]\n"
         "  --out DIR      where the CSV, JSON and SVG figures go (default study-seed001)\n"
         "  --duration S   simulated time per run, s (default 10, as in seed 001)\n"
         "  --jobs N       simultaneous runs (default: the processors online)\n"
         "  --fresh        forget the runs recorded in DIR/runs.db and run everything again\n"
         "  --no-contact   skip the contact-stiffness sensitivity runs\n"
+        "  --sensitivity  instead of the study: vary each choice seed 001 does not publish over its plausible\n"
+        "                 values (on a reduced set of runs) and print how far each metric moves; the runs are\n"
+        "                 recorded in DIR/sensitivity.db, the table in DIR/seed001_sensitivity.json\n"
+        "  --vary NAME    with --sensitivity: only this choice (repeatable): foot, foot_radius, foot_spheres,\n"
+        "                 pelvis_tilt, pelvis_tilt_arc\n"
         "  --data DIR     data directory holding gait/*.csv\n"
         "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
@@ -364,7 +701,8 @@ static void usage_seed001(FILE* out) {
 int study_seed001(int argc, char** argv) {
   const char *dir = "study-seed001", *data = NULL;
   double duration = 10.0;
-  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1, fresh = 0;
+  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1, fresh = 0, sens = 0, nvary = 0;
+  const char* vary[16];
   for (int i = 1; i < argc; i++) {
     const char* a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -393,6 +731,14 @@ int study_seed001(int argc, char** argv) {
       fresh = 1;
     } else if (!strcmp(a, "--no-contact")) {
       contact = 0;
+    } else if (!strcmp(a, "--sensitivity")) {
+      sens = 1;
+    } else if (!strcmp(a, "--vary")) {
+      if (!(vary[nvary] = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (++nvary == 16) {
+        cli_error("too many --vary options");
+        return CLI_USAGE;
+      }
     } else if (!strcmp(a, "--pdf")) {
       const char* v = cli_arg(argc, argv, &i);
       double w;
@@ -424,6 +770,17 @@ int study_seed001(int argc, char** argv) {
       return CLI_FAIL;
     }
     spr_standard_man_free(sm);
+  }
+  if (nvary && !sens) {
+    cli_error("--vary needs --sensitivity");
+    return CLI_USAGE;
+  }
+  if (sens) {
+    int rc = sensitivity(dir, data, duration, jobs, fresh, vary, nvary);
+    free(runs);
+    runs = NULL;
+    nruns = cap = 0;
+    return rc;
   }
   const double t0 = cli_wall_seconds();
 
@@ -544,12 +901,14 @@ int study_seed001(int argc, char** argv) {
   Finding f[8];
   int nf = 0;
   {
-    // 1: knee compliance reduces the other joints' impact peaks more than hip or ankle compliance.
-    // The seed's cross analysis uses Ka, Kb and Kc (section 4.2): the verdict is taken there;
-    // Kd and Ke are shown as well
-    int total = 0, knee_best = 0;
-    char d[512] = "";
-    size_t len = 0;
+    // 1: "the best location of the compliant element is in the knee joint as it brings greater
+    // benefits to the other joints by reducing the peaks due to the impact with the ground". The
+    // seed's cross analysis uses Ka, Kb and Kc (section 4.2): the verdict is taken there; Kd and
+    // Ke are shown as well. The seed never says how "best" is scored: every reading in kBest is
+    // counted, and the verdict comes from the readings the sentence names (kBest[].meant)
+    int total[NBEST][2] = {{0}}, knee[NBEST][2] = {{0}};
+    char d[NBEST][400] = {""};
+    size_t len[NBEST] = {0};
     printf("4.2 in detail: which K1 location reduces the other two joints' impact peaks most (mean change %%)\n");
     for (int g = 0; g < 2; g++)
       for (int ik = 1; ik < 5; ik++)
@@ -558,25 +917,56 @@ int study_seed001(int argc, char** argv) {
           const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik), *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
                     *ra = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_ANKLE, ik);
           if (!r0 || !rh || !rk || !ra || r0->st || rh->st || rk->st || ra->st) continue;
+          const sprWalkResult* rl[3] = {&rh->mo, &rk->mo, &ra->mo};
           double h = others(&rh->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rk->mo, &r0->mo, SPR_SM_KNEE, pw),
                  a = others(&ra->mo, &r0->mo, SPR_SM_ANKLE, pw);
-          int best = k < h && k < a;
-          const char* winner = k < h && k < a ? "knee" : h < a ? "hip" : "ankle";
           printf("  %-7s %s %-6s  hip %+7.1f  knee %+7.1f  ankle %+7.1f  -> %-5s%s\n", g ? "running" : "walking",
-                 kStiffName[ik], pw ? "power" : "torque", h, k, a, winner, ik <= 2 ? "" : "   (beyond the seed's 4.2)");
-          if (ik > 2) continue;
-          total++;
-          knee_best += best;
-          if (!best && len < sizeof d - 80)
-            len += (size_t)snprintf(d + len, sizeof d - len, "%s%s %s %s: %s", len ? "; " : "", g ? "run" : "walk",
-                                    kStiffName[ik], pw ? "power" : "torque", winner);
+                 kStiffName[ik], pw ? "power" : "torque", h, k, a, kJoint[best_location(0, &r0->mo, rl, pw)],
+                 ik <= 2 ? "" : "   (beyond the seed's 4.2)");
+          for (int b = 0; b < NBEST; b++) {
+            if (!kBest[b].per_quantity && pw) continue; // one case per gait and stiffness
+            int w = best_location(b, &r0->mo, rl, pw), in = ik <= 2;
+            for (int set = 0; set < 2; set++)
+              if (set || in) {
+                total[b][set]++;
+                knee[b][set] += w == SPR_SM_KNEE;
+              }
+            if (in && w != SPR_SM_KNEE && len[b] < sizeof d[b] - 60)
+              len[b] += (size_t)snprintf(d[b] + len[b], sizeof d[b] - len[b], "%s%s %s%s%s: %s", len[b] ? "; " : "",
+                                         g ? "run" : "walk", kStiffName[ik], kBest[b].per_quantity ? " " : "",
+                                         kBest[b].per_quantity ? (pw ? "power" : "torque") : "", kJoint[w]);
+          }
         }
     putchar('\n');
+    printf("4.2 under each reading of \"best\" (knee best in n of the cases: the seed's Kb, Kc | all of Kb..Ke)\n");
+    for (int b = 0; b < NBEST; b++)
+      printf("  %-11s %2d of %2d | %2d of %2d  %s%s\n", kBest[b].name, knee[b][0], total[b][0], knee[b][1], total[b][1],
+             kBest[b].what, kBest[b].meant ? "  [the reading the sentence names]" : "");
+    printf("  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
+           "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined)\n\n");
+    // the verdict: the readings the sentence names, on the seed's cases
+    int nmeant = 0, nall = 0;
+    char det[1400] = "";
+    size_t dl = 0;
+    for (int b = 0; b < NBEST; b++) {
+      if (kBest[b].meant) {
+        nmeant++;
+        nall += total[b][0] > 0 && knee[b][0] == total[b][0];
+      }
+      dl += (size_t)snprintf(det + dl, sizeof det - dl > 0 ? sizeof det - dl : 0, "%s%s %d/%d%s%s%s", b ? "; " : "",
+                             kBest[b].name, knee[b][0], total[b][0], len[b] ? " (best instead: " : "", d[b],
+                             len[b] ? ")" : "");
+      if (dl >= sizeof det) dl = sizeof det - 1;
+    }
     f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
-    f[nf].status = finding_status(total > 0 && knee_best == total);
-    snprintf(f[nf].detail, sizeof f[nf].detail,
-             "knee best in %d of %d cases (walk/run x Kb, Kc x torque/power)%s%s", knee_best, total,
-             len ? "; best instead: " : "", d);
+    snprintf(f[nf].detail, sizeof f[nf].detail, "knee best (walk/run x Kb, Kc [x torque/power]) by reading: %s", det);
+    if (nall == nmeant) f[nf].status = FINDING_HOLDS;
+    else if (nall == 0) f[nf].status = FINDING_FAILS;
+    else {
+      f[nf].status = FINDING_UNDETERMINED;
+      snprintf(f[nf].reason, sizeof f[nf].reason,
+               "the seed does not define how the other joints' peaks are combined, and the two readings disagree here");
+    }
     nf++;
   }
   {

@@ -252,6 +252,7 @@ typedef struct sprWalkResult {
   double heel_share;         ///< the heel spheres' share of the feet's normal-force impulse (0..1)
   double double_support;     ///< fraction of the time both feet carry more than 2 % of the body weight
   double flight;             ///< fraction of the time neither foot carries more than 2 % of the body weight
+  double impact_grf;         ///< N: the touching-down foot's largest normal force within impact_window of a counted touchdown
 } sprWalkResult;
 
 SPR_API sprWalkOptions spr_walk_options_default(void);

@@ -52,4 +52,14 @@ grep -q '<svg' "$tmp/p.svg" && echo "ok: plot" || { echo "FAIL: plot"; fails=$((
 # the motion-input torques replayed open loop: the robot falls, with a message and status 1
 expect 1 "the robot fell at t = " -- walk --mode torque --duration 2
 
+# the foot and pelvis options; the sensitivity run of seed 001 on one choice, 0.2 s per run
+expect 2 "--foot 'box' is unknown (points, arc)" -- walk --foot box
+expect 2 "--foot-spheres must be an integer in .3, 32. (got '2')" -- walk --foot arc --foot-spheres 2
+expect 1 "foot_radius 0.05 m must exceed half the heel-toe distance" -- walk --foot arc --foot-radius 0.05
+expect 0 "foot: 5 spheres on an arc of radius 0.4 m; pelvis tilt 4.0 deg" -- walk --foot arc --foot-radius 0.4 --foot-spheres 5 --pelvis-tilt 4deg --duration 0.05
+expect 0 '"heel_share":' -- walk --foot arc --duration 0.05 --json
+expect 2 "--vary needs --sensitivity" -- study seed001 --vary foot
+expect 2 "--vary 'shoe' is not an unpublished choice of seed 001" -- study seed001 --sensitivity --vary shoe
+expect 0 "which choice moves each metric most" -- study seed001 --sensitivity --vary foot --duration 0.2 --jobs 2 --out "$tmp/sens"
+grep -q '"name":"foot"' "$tmp/sens/seed001_sensitivity.json" && echo "ok: sensitivity json" || { echo "FAIL: sensitivity json"; fails=$((fails+1)); }
 finish "walk cli"

@@ -168,6 +168,8 @@ size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char
   key_num(&o, ",", "double_support", isnan(r->double_support) ? 0 : r->double_support);
   key_num(&o, ",", "flight", isnan(r->flight) ? 0 : r->flight);
   key_num(&o, ",", "impact_grf", r->impact_grf);
+  key_num(&o, ",", "vcom_min", r->vcom_min);
+  key_num(&o, ",", "vcom_max", r->vcom_max);
   key_num(&o, ",", "us_per_step", r->us_per_step);
   put(&o, ",\"steps\":%ld}", r->steps);
   return o.len;

@@ -181,6 +181,8 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   out->defl_min = INFINITY;
   out->defl_max = -INFINITY;
   out->hip_height_min = INFINITY;
+  out->vcom_min = INFINITY;
+  out->vcom_max = -INFINITY;
   Foot foot[2];
   memset(foot, 0, sizeof foot);
   for (int side = 0; side < 2; side++) {
@@ -314,6 +316,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     if (counted) {
       ndouble += loaded == 2;
       nflight += loaded == 0;
+      double vc[3];
+      spr_com(m, d, com, vc);
+      out->vcom_min = fmin(out->vcom_min, vc[0]);
+      out->vcom_max = fmax(out->vcom_max, vc[0]);
     }
     double hz = d->q[rz];
     if (counted) {
@@ -349,7 +355,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   out->heel_share = imp_all > 0 ? imp_heel / imp_all : 0;
   out->double_support = nmeas ? (double)ndouble / (double)nmeas : NAN;
   out->flight = nmeas ? (double)nflight / (double)nmeas : NAN;
-  if (nmeas == 0) out->hip_height_min = NAN;
+  if (nmeas == 0) out->hip_height_min = out->vcom_min = out->vcom_max = NAN;
   for (int k = 0; k < 3; k++) {
     if (out->nimpact) {
       out->impact_torque_mean[k] /= out->nimpact;

@@ -94,6 +94,7 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
   printf("time step %g s (semi-implicit Euler); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt, r->t_end,
          r->wall_seconds, r->us_per_step);
   printf("mean CoM forward speed   %.3f m/s (after the first gait cycle %.3f m/s)\n", r->mean_speed, r->steady_speed);
+  printf("CoM forward speed range  %.3f to %.3f m/s (after the first gait cycle)\n", r->vcom_min, r->vcom_max);
   printf("distance travelled       %.3f m in %.3f s\n", r->distance, r->t_end);
   printf("hip height               mean %.3f m, lowest %.3f m (standing %.3f m)\n", r->hip_height_mean,
          r->hip_height_min, standing);

@@ -174,6 +174,8 @@ void walk_result_from_json(const cJSON* o, sprWalkResult* w) {
   w->double_support = num(o, "double_support");
   w->flight = num(o, "flight");
   w->impact_grf = num(o, "impact_grf");
+  w->vcom_min = num(o, "vcom_min");
+  w->vcom_max = num(o, "vcom_max");
   w->steps = (long)num(o, "steps");
 }
 

@@ -255,10 +255,12 @@ static void csv_row(FILE* f, const Run* r, const sprWalkResult* w, const char* m
   const double* a[6] = {w->impact_torque, w->impact_power, w->impact_torque_mean, w->impact_power_mean, w->peak_torque,
                         w->peak_power};
   for (int k = 0; k < 6; k++) fprintf(f, ",%.6g,%.6g,%.6g", a[k][0], a[k][1], a[k][2]);
-  fprintf(f, ",%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", w->nimpact, w->work_positive,
+  fprintf(f, ",%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w->nimpact, w->work_positive,
           w->defl_min, w->defl_max, w->defl_rms, w->spring_force_max, w->slip_distance, w->tracking_error,
           w->drift_max[0], w->drift_max[1], w->drift_max[2], w->t_drift, w->energy.work_in, w->energy.residual,
           w->us_per_step);
+  fprintf(f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", w->heel_peak, w->heel_share, w->double_support, w->flight,
+          w->impact_grf, w->vcom_min, w->vcom_max);
 }
 
 static const char* kCsvHeader =
@@ -268,7 +270,7 @@ static const char* kCsvHeader =
     "impact_power_mean_knee,impact_power_mean_ankle,peak_torque_hip,peak_torque_knee,peak_torque_ankle,"
     "peak_power_hip,peak_power_knee,peak_power_ankle,impacts,work_positive,defl_min,defl_max,defl_rms,"
     "spring_force_max,slip_distance,tracking_error,drift_max_hip,drift_max_knee,drift_max_ankle,t_drift,work_in,"
-    "energy_residual,us_per_step\n";
+    "energy_residual,us_per_step,heel_peak,heel_share,double_support,flight,impact_grf,vcom_min,vcom_max\n";
 
 static double pct(double a, double b) { return 100.0 * (a - b) / b; }
 
@@ -487,6 +489,7 @@ static double sm_knee_best_walk(const SensRuns r) {
 }
 static double sm_walk_speed(const SensRuns r) { return r[SC_W0]->mo.mean_speed; }
 static double sm_walk_slip(const SensRuns r) { return r[SC_W0]->mo.slip_distance; }
+static double sm_walk_vswing(const SensRuns r) { return r[SC_W0]->mo.vcom_max - r[SC_W0]->mo.vcom_min; }
 static double sm_walk_heel(const SensRuns r) { return 100 * r[SC_W0]->mo.heel_share; }
 static double sm_walk_double(const SensRuns r) { return 100 * r[SC_W0]->mo.double_support; }
 static double sm_walk_flight(const SensRuns r) { return 100 * r[SC_W0]->mo.flight; }
@@ -506,6 +509,7 @@ static const struct {
   double (*f)(const SensRuns r);
 } kSensMetric[] = {
     {"walk v", "walking Ka mean CoM speed, m/s (seed: about 0.9)", sm_walk_speed},
+    {"v swing", "walking Ka: fastest minus slowest CoM forward speed, m/s", sm_walk_vswing},
     {"slip m", "walking Ka: the feet's slip while loaded, m", sm_walk_slip},
     {"heel %", "walking Ka: heel share of the feet's impulse, %", sm_walk_heel},
     {"dbl %", "walking Ka: double support, % of the time (human data about 25)", sm_walk_double},
@@ -891,6 +895,21 @@ int study_seed001(int argc, char** argv) {
     printf("  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input falls at %.2f s\n",
            rr->mo.mean_speed, rr->mo.distance, rr->tq.t_end);
   putchar('\n');
+  // ---- the foot: where the load goes (human walking: heel strike, double support about 25 %)
+  printf("foot loading (motion input, after the first cycle; heel: the spheres behind the ankle)\n");
+  printf("  %-8s %-5s %-9s %8s %8s %7s %7s %7s %15s\n", "gait", "model", "K1", "heel kN", "heel %", "dbl %", "fly %",
+         "slip m", "CoM v m/s");
+  for (int g = 0; g < 2; g++)
+    for (int row = 0; row < 3; row++) {
+      const Run* r = row == 2 ? X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, 2)
+                              : X((sprGait)g, row ? SPR_SM_MODEL_II : SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+      if (!r || r->st) continue;
+      const sprWalkResult* w = &r->mo;
+      printf("  %-8s %-5s %-9s %8.2f %8.1f %7.1f %7.1f %7.3f %5.2f (%.2f-%.2f)\n", g ? "running" : "walking",
+             row == 1 ? "II" : "I", row == 2 ? "knee Kc" : "none", 1e-3 * w->heel_peak, 100 * w->heel_share,
+             100 * w->double_support, 100 * w->flight, w->slip_distance, w->mean_speed, w->vcom_min, w->vcom_max);
+    }
+  printf("  (the default foot and pelvis; `sprung study seed001 --sensitivity` varies them)\n\n");
 
   // ---- 4.2-4.4 the cross analysis
   printf("4.2 cross analysis: K1 in one joint kind (both legs), the others rigid; peaks within 50 ms of each touchdown\n\n");

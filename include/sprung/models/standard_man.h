@@ -253,6 +253,7 @@ typedef struct sprWalkResult {
   double double_support;     ///< fraction of the time both feet carry more than 2 % of the body weight
   double flight;             ///< fraction of the time neither foot carries more than 2 % of the body weight
   double impact_grf;         ///< N: the touching-down foot's largest normal force within impact_window of a counted touchdown
+  double vcom_min, vcom_max; ///< m/s: the CoM's slowest and fastest forward speed after skip
 } sprWalkResult;
 
 SPR_API sprWalkOptions spr_walk_options_default(void);

@@ -972,7 +972,7 @@ int study_seed001(int argc, char** argv) {
         nmeant++;
         nall += total[b][0] > 0 && knee[b][0] == total[b][0];
       }
-      dl += (size_t)snprintf(det + dl, sizeof det - dl > 0 ? sizeof det - dl : 0, "%s%s %d/%d%s%s%s", b ? "; " : "",
+      dl += (size_t)snprintf(det + dl, sizeof det - dl, "%s%s %d/%d%s%s%s", b ? "; " : "",
                              kBest[b].name, knee[b][0], total[b][0], len[b] ? " (best instead: " : "", d[b],
                              len[b] ? ")" : "");
       if (dl >= sizeof det) dl = sizeof det - 1;

@@ -962,7 +962,9 @@ int study_seed001(int argc, char** argv) {
       printf("  %-11s %2d of %2d | %2d of %2d  %s%s\n", kBest[b].name, knee[b][0], total[b][0], knee[b][1], total[b][1],
              kBest[b].what, kBest[b].meant ? "  [the reading the sentence names]" : "");
     printf("  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
-           "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined)\n\n");
+           "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined.\n"
+           "   Verdict: holds if the knee is best in every one of the seed's cases under both of those readings, does\n"
+           "   not hold if under neither, cannot be determined if under one only)\n\n");
     // the verdict: the readings the sentence names, on the seed's cases
     int nmeant = 0, nall = 0;
     char det[1400] = "";

@@ -636,7 +636,8 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
       }
       for (int k = 0; k < NSMETRIC; k++) {
         double m = ok ? kSensMetric[k].f(rr) : NAN;
-        printf(" %8.3g", m);
+        if (isfinite(m)) printf(" %8.3g", m);
+        else printf(" %8s", "-");
         if (js) {
           fprintf(js, ",\"%s\":", kSensMetric[k].name);
           if (isfinite(m)) fprintf(js, "%.6g", m);
@@ -652,7 +653,8 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     printf("  %-8s", "moves by");
     for (int k = 0; k < NSMETRIC; k++) {
       range[c][k] = hi[k] >= lo[k] ? hi[k] - lo[k] : NAN;
-      printf(" %8.3g", range[c][k]);
+      if (isfinite(range[c][k])) printf(" %8.3g", range[c][k]);
+      else printf(" %8s", "-");
     }
     printf("\n\n");
     if (js) fprintf(js, "]}");

@@ -136,7 +136,8 @@ void walk_result_from_json(const cJSON* o, sprWalkResult* w) {
   w->distance = num(o, "distance");
   w->hip_height_mean = num(o, "hip_height_mean");
   w->hip_height_min = num(o, "hip_height_min");
-  w->nimpact = (int)num(o, "impacts");
+  const double ni = num(o, "impacts"), ns = num(o, "steps"); // absent (a run not made): 0
+  w->nimpact = isfinite(ni) ? (int)ni : 0;
   triple(o, "impact_torque", w->impact_torque);
   triple(o, "impact_power", w->impact_power);
   triple(o, "impact_torque_mean", w->impact_torque_mean);
@@ -176,7 +177,7 @@ void walk_result_from_json(const cJSON* o, sprWalkResult* w) {
   w->impact_grf = num(o, "impact_grf");
   w->vcom_min = num(o, "vcom_min");
   w->vcom_max = num(o, "vcom_max");
-  w->steps = (long)num(o, "steps");
+  w->steps = isfinite(ns) ? (long)ns : 0;
 }
 
 // the drop's groups: hip, knee, ankle (as in spr_drop_json)

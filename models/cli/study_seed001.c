@@ -202,6 +202,7 @@ static void read_run(SweepDb* db, const Sweep* sw, int i, Run* r) {
     return;
   }
   walk_result_from_json(cJSON_GetObjectItemCaseSensitive(o, "motion"), &r->mo);
+  // a sensitivity run without the torque replay records "torque": null; its fields read NAN
   walk_result_from_json(cJSON_GetObjectItemCaseSensitive(o, "torque"), &r->tq);
   const cJSON* se = cJSON_GetObjectItemCaseSensitive(o, "series");
   if (r->record && (walk_record_from_json(cJSON_GetObjectItemCaseSensitive(se, "motion"), &r->rec) ||
@@ -969,7 +970,7 @@ int study_seed001(int argc, char** argv) {
            "   not hold if under neither, cannot be determined if under one only)\n\n");
     // the verdict: the readings the sentence names, on the seed's cases
     int nmeant = 0, nall = 0;
-    char det[1400] = "";
+    char det[1300] = ""; // leaves room for the detail's prefix
     size_t dl = 0;
     for (int b = 0; b < NBEST; b++) {
       if (kBest[b].meant) {

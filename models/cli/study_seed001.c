@@ -696,13 +696,18 @@ static void usage_seed001(FILE* out) {
         "  --sensitivity  instead of the study: vary each choice seed 001 does not publish over its plausible\n"
         "                 values (on a reduced set of runs) and print how far each metric moves; the runs are\n"
         "                 recorded in DIR/sensitivity.db, the table in DIR/seed001_sensitivity.json\n"
-        "  --vary NAME    with --sensitivity: only this choice (repeatable): foot, foot_radius, foot_spheres,\n"
-        "                 pelvis_tilt, pelvis_tilt_arc\n"
+        "  --vary NAME    with --sensitivity: only this choice (repeatable; the choices are listed below)\n"
         "  --data DIR     data directory holding gait/*.csv\n"
         "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
         "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
         out);
+  fputs("The unpublished choices --sensitivity varies (--vary NAME):\n", out);
+  for (int c = 0; c < NSENS; c++) {
+    fprintf(out, "  %-16s %s; values", kSens[c].name, kSens[c].what);
+    for (int v = 0; kSens[c].values[v]; v++) fprintf(out, " %s", kSens[c].values[v]);
+    fputc('\n', out);
+  }
 }
 
 int study_seed001(int argc, char** argv) {

@@ -114,7 +114,7 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
   if (p->compliance != SPR_SM_NONE && isfinite(p->stiffness))
     printf("\nK1 deflection            min %.2f mm, max %.2f mm, rms %.2f mm; largest compressive force %.0f N\n",
            1e3 * r->defl_min, 1e3 * r->defl_max, 1e3 * r->defl_rms, r->spring_force_max);
-  printf("contact points slid      %.3f m while loaded (both feet)\n", r->slip_distance);
+  printf("feet slid                %.3f m while loaded (both feet; force-weighted per foot)\n", r->slip_distance);
   printf("foot loading             heel peak %.0f N (%.2f BW), heel share of the impulse %.1f %%; double support\n"
          "                         %.1f %% of the time, flight %.1f %%\n",
          r->heel_peak, r->heel_peak / (mass * 9.81), 100 * r->heel_share, 100 * r->double_support, 100 * r->flight);

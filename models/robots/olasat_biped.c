@@ -39,6 +39,7 @@ sprOlasatBipedParams spr_olasat_biped_default(void) {
   p.theta2_hs = 105.0 * DEG;
   p.V0 = 1.5;
   p.phi0 = 11.7 * DEG;
+  p.transition_loss = 0.0;
   p.point_inertia = 1e-9;
   p.dt = 1e-4;
   p.t_max = 3.0;
@@ -62,6 +63,11 @@ static int check(const sprOlasatBipedParams* p, char* err, size_t errsz) {
     }
   if (!(p->eta >= 0)) {
     snprintf(err, errsz, "OLASAT biped: eta must be >= 0");
+    return -1;
+  }
+  if (!(p->transition_loss >= 0 && p->transition_loss < 1)) {
+    snprintf(err, errsz, "OLASAT biped: transition_loss must be in [0, 1) (a fraction of the kinetic energy; got %g)",
+             p->transition_loss);
     return -1;
   }
   if (p->nu != 0) {
@@ -372,7 +378,8 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
   const double pe_end = p->m2 * p->g * p->l2 * cos(p->phi0);
   const double pe_hs = p->m2 * p->g * (l1 * sin(p->theta1_hs) + p->l2 * sin(p->theta2_hs)) + m1 * p->g * d1 * sin(p->theta1_hs);
   sprStatus st = SPR_OK;
-  double sum_ftd = 0, sum_hs = 0, sum_step = 0, sum_reset = 0;
+  double sum_ftd = 0, sum_hs = 0, sum_step = 0, sum_reset = 0, sum_speed = 0;
+  const double keep = sqrt(1 - p->transition_loss); // of the speed, in each step-to-step transition
   for (int n = 0; n < nsteps; n++) {
     sprOlasatStep* s = &out->step[n];
     st = stance(&b, v, aR, hook, user, s, err, errsz);
@@ -382,10 +389,13 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
     sum_ftd += s->ke_ftd_before > 0 ? (s->ke_ftd_before - s->ke_ftd_after) / s->ke_ftd_before : 0;
     sum_hs += (s->ke_hs_before - s->ke_hs_after) / s->ke_hs_before;
     sum_step += 1.0 - s->ke_end / s->ke_hs_before;
+    sum_speed += 1.0 - hypot(s->v_end[0], s->v_end[1]) / hypot(v[0], v[1]);
     if (!s->sustained) break;
-    // the next stance: the biped moves on with the body's velocity, the foot carried along
-    v[0] = s->v_end[0];
-    v[1] = s->v_end[1];
+    // the next stance: the biped moves on with the body's velocity, the foot carried along, less
+    // the transition loss: scaling the velocity by sqrt(1 - f) removes exactly f of the energy
+    v[0] = keep * s->v_end[0];
+    v[1] = keep * s->v_end[1];
+    if (n < nsteps - 1) out->transition_ke += (1 - keep * keep) * 0.5 * (m1 + p->m2) * (s->v_end[0] * s->v_end[0] + s->v_end[1] * s->v_end[1]);
     if (n < nsteps - 1) sum_reset += 0.5 * m1 * (v[0] * v[0] + v[1] * v[1]);
     if (c == SPR_OLASAT_CONTROLLED) {
       sprOlasatInput in;
@@ -409,6 +419,7 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
     out->mean_ftd_loss = sum_ftd / out->nsteps;
     out->mean_hs_loss = sum_hs / out->nsteps;
     out->mean_step_loss = sum_step / out->nsteps;
+    out->mean_speed_loss = sum_speed / out->nsteps;
     out->reset_ke = out->nsteps > 1 ? sum_reset / (out->nsteps - 1) : 0;
     out->reset_pe = pe_hs - pe_end;
   }

@@ -26,6 +26,9 @@ typedef struct sprOlasatBipedParams {
   double foot_length;         ///< heel to toe, m (0.15, assumed: where the sole touches, no dynamics)
   double theta1_hs, theta2_hs;///< rad, before heel strike (15 deg, 105 deg)
   double V0, phi0;            ///< m/s and rad: the biped moves at V0 along -phi0 before heel strike (1.5, 11.7 deg)
+  double transition_loss;     ///< fraction in [0, 1) of the biped's kinetic energy lost in each step-to-step
+                              ///< transition of spr_olasat_biped_walk, which the seed does not publish: the next
+                              ///< stance starts at sqrt(1 - f) x the body's final velocity (0, the default: lossless)
   double point_inertia;       ///< kg m^2 given to the two point masses (a body needs one; 1e-9)
   double dt;                  ///< s, RK4 step (1e-4)
   double t_max;               ///< s, longest stance (3)
@@ -89,7 +92,7 @@ typedef enum sprOlasatCase {
 
 /// Consecutive steps. Reset between steps (sprung's choice, models/robots/README.md): the next stance
 /// starts from the heel-strike configuration with the whole biped (foot included) moving at the
-/// body's velocity at the end of the previous stance.
+/// body's velocity at the end of the previous stance, scaled by sqrt(1 - transition_loss).
 typedef struct sprOlasatWalk {
   int nsteps;                 ///< steps completed
   sprOlasatStep step[SPR_OLASAT_MAXSTEPS];
@@ -98,6 +101,8 @@ typedef struct sprOlasatWalk {
   double mean_ftd_loss;       ///< mean fraction of the kinetic energy lost at foot-touch-down
   double mean_hs_loss;        ///< mean fraction lost at heel strike
   double mean_step_loss;      ///< mean of 1 - ke_end / ke (before heel strike) over the steps
+  double mean_speed_loss;     ///< mean of 1 - |v_end| / |v_start| of the body COM over the steps
+  double transition_ke;       ///< J removed by the step-to-step transition losses, summed over the steps
   double reset_ke;            ///< J per step the reset adds (the foot is given the body's velocity), mean
   double reset_pe;            ///< J per step the reset adds as gravitational energy (configuration change), mean
 } sprOlasatWalk;

@@ -552,9 +552,9 @@ int study_seed000(int argc, char** argv) {
     fprintf(f, ",\"transition_loss_sensitivity\":[");
     for (int i = 0; i < NGRID; i++) {
       const Set* g = &grid[i];
-      fprintf(f, "%s{\"f\":%.6g,\"ftd_loss_pct\":[%.6g,%.6g],\"dkappa5\":[%.6g,%.6g,%.6g],\"step_energy_loss_pct\":[%.6g,%.6g,%.6g],"
+      fprintf(f, "%s{\"f\":%.6g,\"mean_ftd_loss_pct\":[%.6g,%.6g,%.6g],\"dkappa5\":[%.6g,%.6g,%.6g],\"step_energy_loss_pct\":[%.6g,%.6g,%.6g],"
                  "\"step_speed_loss_pct\":[%.6g,%.6g,%.6g]}",
-              i ? "," : "", g->f, 100 * g->ftd_loss[0], 100 * g->ftd_loss[1], dk5(g, 0), dk5(g, 1), dk5(g, 2),
+              i ? "," : "", g->f, 100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, 100 * g->w[2].mean_ftd_loss, dk5(g, 0), dk5(g, 1), dk5(g, 2),
               100 * g->w[0].mean_step_loss, 100 * g->w[1].mean_step_loss, 100 * g->w[2].mean_step_loss,
               100 * g->w[0].mean_speed_loss, 100 * g->w[1].mean_speed_loss, 100 * g->w[2].mean_speed_loss);
     }

@@ -190,3 +190,106 @@ sprStatus spr_pendulum_run(const sprPendulumParams* p, sprPendulumCase c, sprPen
   if (st != SPR_OK) spr_pendulum_free(out);
   return st;
 }
+
+// ---------------------------------------------------------------- eq. 1, either reading
+
+typedef struct {
+  const sprPendulumParams* p;
+  sprPendulumCase c;
+  double sign; // +1 restoring (sprung's), -1 as printed
+} Eq1;
+
+// the equilibrium and its rate at t (case 2 integrates its own, state y[2..3])
+static void eq1_target(const Eq1* e, double t, const double* y, double* qd, double* wd) {
+  const sprPendulumParams* p = e->p;
+  if (e->c == SPR_PENDULUM_CONSTANT) {
+    *qd = p->theta_const;
+    *wd = 0;
+  } else if (e->c == SPR_PENDULUM_SINE) {
+    const double w = 2 * M_PI * p->freq;
+    *qd = p->amp * sin(w * t);
+    *wd = p->amp * w * cos(w * t);
+  } else {
+    *qd = y[2];
+    *wd = y[3];
+  }
+}
+
+// the controller's torque on the pendulum: -sign (k_a e + k_d e_dot)
+static double eq1_tau(const Eq1* e, double t, const double* y) {
+  double qd, wd;
+  eq1_target(e, t, y, &qd, &wd);
+  return -e->sign * e->p->mass * (e->p->kp * (y[0] - qd) + e->p->kd * (y[1] - wd));
+}
+
+static void eq1_rhs(const Eq1* e, double t, const double* y, double* dy) {
+  const sprPendulumParams* p = e->p;
+  const double I = p->mass * p->length * p->length, WL = p->mass * p->g * p->length;
+  dy[0] = y[1];
+  dy[1] = (eq1_tau(e, t, y) + e->sign * WL * sin(y[0])) / I;
+  dy[2] = y[3]; // case 2: the passive trajectory under the same gravity
+  dy[3] = e->sign * WL * sin(y[2]) / I;
+}
+
+sprStatus spr_pendulum_eq1(const sprPendulumParams* p, sprPendulumCase c, sprEq1Reading reading, sprPendulumRun* out,
+                           char* err, size_t errsz) {
+  if (!p || !out) return SPR_ERR_INVALID;
+  memset(out, 0, sizeof *out);
+  if (!(p->mass > 0 && p->length > 0 && p->dt > 0 && p->duration > 0 && p->kp >= 0 && p->kd >= 0) ||
+      (c != SPR_PENDULUM_CONSTANT && c != SPR_PENDULUM_PASSIVE && c != SPR_PENDULUM_SINE) ||
+      (reading != SPR_EQ1_RESTORING && reading != SPR_EQ1_AS_PRINTED)) {
+    snprintf(err, errsz, "pendulum eq. 1: mass, length, dt, duration must be positive, gains >= 0, case 1-3, reading 0-1");
+    return SPR_ERR_INVALID;
+  }
+  if (!(p->duration / p->dt <= 1e8)) {
+    snprintf(err, errsz, "pendulum eq. 1: duration / dt = %g samples is too many (at most 1e8)", p->duration / p->dt);
+    return SPR_ERR_INVALID;
+  }
+  const Eq1 e = {p, c, reading == SPR_EQ1_RESTORING ? 1.0 : -1.0};
+  const int n = (int)floor(p->duration / p->dt + 0.5) + 1;
+  if (n < 2) {
+    snprintf(err, errsz, "pendulum eq. 1: the run needs at least two samples (duration %g s, dt %g s)", p->duration, p->dt);
+    return SPR_ERR_INVALID;
+  }
+  out->t = malloc((size_t)n * sizeof(double));
+  out->theta = malloc((size_t)n * sizeof(double));
+  out->theta_d = malloc((size_t)n * sizeof(double));
+  out->tau = malloc((size_t)n * sizeof(double));
+  out->kq = malloc((size_t)n * sizeof(double));
+  if (!out->t || !out->theta || !out->theta_d || !out->tau || !out->kq) {
+    spr_pendulum_free(out);
+    snprintf(err, errsz, "out of memory");
+    return SPR_ERR_NOMEM;
+  }
+  double y[4] = {p->theta0, p->omega0, p->theta0, p->omega0}, h = p->dt;
+  for (int i = 0; i < n; i++) {
+    const double t = i * h;
+    double qd, wd;
+    eq1_target(&e, t, y, &qd, &wd);
+    out->t[i] = t;
+    out->theta[i] = y[0];
+    out->theta_d[i] = qd;
+    out->tau[i] = eq1_tau(&e, t, y);
+    double k1[4], k2[4], k3[4], k4[4], z[4];
+    eq1_rhs(&e, t, y, k1);
+    for (int j = 0; j < 4; j++) z[j] = y[j] + 0.5 * h * k1[j];
+    eq1_rhs(&e, t + 0.5 * h, z, k2);
+    for (int j = 0; j < 4; j++) z[j] = y[j] + 0.5 * h * k2[j];
+    eq1_rhs(&e, t + 0.5 * h, z, k3);
+    for (int j = 0; j < 4; j++) z[j] = y[j] + h * k3[j];
+    eq1_rhs(&e, t + h, z, k4);
+    for (int j = 0; j < 4; j++) y[j] += h * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]) / 6;
+  }
+  out->n = n;
+  // spr_quasi_stiffness gives -d tau / d theta: the slope whose case 1 value is +k_a for the
+  // restoring reading; the printed reading's torque has the other sign
+  spr_quasi_stiffness(out->theta, out->tau, n, 1e-8, out->kq);
+  for (int i = 0; i < n; i++) out->kq[i] *= e.sign / p->mass;
+  sprQuasiSummary q;
+  spr_quasi_summary(out->kq, out->tau, n, &q);
+  out->kq_min = q.min;
+  out->kq_max = q.max;
+  out->tau_max_abs = q.max_abs_tau;
+  out->stiffness = e.sign * p->kp;
+  return SPR_OK;
+}

@@ -147,6 +147,25 @@ SPR_API sprStatus spr_pendulum_run(const sprPendulumParams* p, sprPendulumCase c
                                    size_t errsz);
 SPR_API void spr_pendulum_free(sprPendulumRun* r);
 
+/// The two sign readings of seed 002 eq. 1, printed as I theta_dd = k_a (theta - theta_d(t)) - W L sin(theta).
+typedef enum sprEq1Reading {
+  /// I theta_dd = -k_a (theta - theta_d) + W L sin(theta): the controller restores, gravity topples,
+  /// as the text describes (an inverted pendulum whose controller stiffness exceeds "the inherent
+  /// small-angle destabilizing torque caused by gravity"). sprung's reading: spr_pendulum_run.
+  SPR_EQ1_RESTORING = 0,
+  /// The signs as printed: the controller term pushes away from theta_d, gravity restores.
+  SPR_EQ1_AS_PRINTED = 1,
+} sprEq1Reading;
+
+/// Seed 002 eq. 1 integrated directly under a reading (RK4 at p->dt, no engine; I = mass length^2,
+/// W = mass g, k_a = kp mass, the damping kd mass with the controller term's sign), sampled as
+/// spr_pendulum_run. tau is the controller's torque on the pendulum; kq the quasi-stiffness
+/// k_a (1 - theta_d_dot / theta_dot) / mass, the torque-angle slope whose sign makes case 1 give
+/// +kp under both readings; stiffness is kp (restoring) or -kp (as printed: the torque pushes away).
+/// Case 2's equilibrium is the passive trajectory of the reading's own gravity. Free with spr_pendulum_free.
+SPR_API sprStatus spr_pendulum_eq1(const sprPendulumParams* p, sprPendulumCase c, sprEq1Reading reading,
+                                   sprPendulumRun* out, char* err, size_t errsz);
+
 // ================================================================ seed 002: rocker-foot walker
 
 /// The planar biped of seed 002 Fig. 3 (Table I) as sprung models it (models/robots/README.md): a

@@ -96,6 +96,9 @@ set_tests_properties(cli_plugins PROPERTIES LABELS "cli" TIMEOUT 120)
 # `sprung drop` and `sprung study`
 add_test(NAME cli_drop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_drop_test.sh $<TARGET_FILE:sprung_cli>)
 set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
+# `sprung study seed000` and `seed002`: readings, sensitivity, three-status findings
+add_test(NAME cli_study_walkers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_walkers_test.sh $<TARGET_FILE:sprung_cli>)
+set_tests_properties(cli_study_walkers PROPERTIES LABELS "cli" TIMEOUT 180)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)

@@ -83,6 +83,52 @@ static void test_seed000_five_steps(void** state) {
   assert_true(w[2].dkappa[4] < w[0].dkappa[4]);
 }
 
+// ---------------------------------------------------------------- seed 000, lossy step transition
+
+// The transition loss f (unpublished in seed 000) acts only between stances: step 1 is the same
+// at any f, and the next stance starts with exactly (1 - f) of the kinetic energy (sqrt(1 - f)
+// of the speed) it has with the lossless transition. Closed form: scaling every velocity by
+// sqrt(1 - f) scales the kinetic energy, a quadratic form in the velocities, by 1 - f.
+static void test_seed000_transition_loss(void** state) {
+  (void)state;
+  const double f = 0.107;
+  sprOlasatBipedParams p0 = spr_olasat_biped_default(), pf = p0;
+  assert_true(p0.transition_loss == 0); // the default: today's lossless reset
+  pf.transition_loss = f;
+  char err[256];
+  for (int c = 0; c < 3; c++) {
+    sprOlasatWalk w0, wf;
+    assert_int_equal(spr_olasat_biped_walk(&p0, (sprOlasatCase)c, 2, NULL, NULL, &w0, err, sizeof err), SPR_OK);
+    assert_int_equal(spr_olasat_biped_walk(&pf, (sprOlasatCase)c, 2, NULL, NULL, &wf, err, sizeof err), SPR_OK);
+    assert_int_equal(w0.nsteps, 2);
+    assert_int_equal(wf.nsteps, 2);
+    // step 1: no transition yet
+    assert_true(wf.step[0].ke_end == w0.step[0].ke_end && wf.step[0].t_end == w0.step[0].t_end);
+    // step 2 starts with (1 - f) of the lossless energy, sqrt(1 - f) of its speed, in the same direction
+    const sprOlasatStep *a = &w0.step[1], *b = &wf.step[1];
+    print_message("case %d: step 2 starts with %.9f J (lossless %.9f J, ratio %.12f; 1 - f = %.12f)\n", c, b->ke_hs_before,
+                  a->ke_hs_before, b->ke_hs_before / a->ke_hs_before, 1 - f);
+    assert_rel(b->ke_hs_before, (1 - f) * a->ke_hs_before, 1e-12);
+    assert_rel(hypot(b->v_start[0], b->v_start[1]), sqrt(1 - f) * hypot(a->v_start[0], a->v_start[1]), 1e-12);
+    assert_near(atan2(b->v_start[1], b->v_start[0]), atan2(a->v_start[1], a->v_start[0]), 1e-12);
+    // what the transition removed: f of the lossless start energy; nothing without it
+    assert_rel(wf.transition_ke, f * a->ke_hs_before, 1e-12);
+    assert_true(w0.transition_ke == 0);
+    // the body COM speed lost in step 1 is 1 - |v_end| / |v_start|, the same with or without f
+    assert_rel(w0.mean_speed_loss * 2 - (1 - hypot(a->v_end[0], a->v_end[1]) / hypot(a->v_start[0], a->v_start[1])),
+               1 - hypot(w0.step[0].v_end[0], w0.step[0].v_end[1]) / p0.V0, 1e-9);
+  }
+  // out of range: an error naming the parameter
+  sprOlasatWalk w;
+  const double bad[] = {1.0, -0.01, NAN};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    pf.transition_loss = bad[k];
+    err[0] = 0;
+    assert_int_equal(spr_olasat_biped_walk(&pf, SPR_OLASAT_FIXED, 2, NULL, NULL, &w, err, sizeof err), SPR_ERR_INVALID);
+    assert_contains(err, "transition_loss");
+  }
+}
+
 // ---------------------------------------------------------------- seed 002, pendulum (sec. II)
 
 static void test_seed002_pendulum(void** state) {
@@ -139,6 +185,49 @@ static void test_seed002_pendulum(void** state) {
   assert_true(consistent);
   assert_true(neg_min < -8580 && neg_max > -140); // the seed's range lies inside the negative branch
   for (int c = 0; c < 3; c++) spr_pendulum_free(&r[c]);
+}
+
+// ---------------------------------------------------------------- seed 002, eq. 1 under both readings
+
+// spr_pendulum_eq1 integrates eq. 1 directly. The restoring reading is the engine's model, so the
+// two are independent computations of one trajectory (agreement: RK4 at the same step, the
+// engine's 1e-9 point inertia). Under both readings case 1's quasi-stiffness is the controller's
+// 10 N m/rad/kg and case 2's torque is zero (seed 002's cases 1 and 2), and along case 3 the
+// quasi-stiffness is the closed form Kp (1 - d theta_d / d theta) over each central difference.
+static void test_seed002_eq1_readings(void** state) {
+  (void)state;
+  sprPendulumParams p = spr_pendulum_default();
+  char err[256];
+  for (int c = 1; c <= 3; c++) {
+    sprPendulumRun eng, ode[2];
+    assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)c, &eng, err, sizeof err), SPR_OK);
+    for (int r = 0; r < 2; r++)
+      assert_int_equal(spr_pendulum_eq1(&p, (sprPendulumCase)c, (sprEq1Reading)r, &ode[r], err, sizeof err), SPR_OK);
+    assert_int_equal(ode[0].n, eng.n);
+    double dth = 0;
+    for (int i = 0; i < eng.n; i++) dth = fmax(dth, fabs(eng.theta[i] - ode[0].theta[i]));
+    print_message("case %d: restoring eq. 1 vs the engine: |theta| differs by <= %.2e rad; printed signs end at %.4f rad\n", c,
+                  dth, ode[1].theta[ode[1].n - 1]);
+    assert_true(dth < 1e-8);
+    for (int r = 0; r < 2; r++) {
+      const sprPendulumRun* q = &ode[r];
+      assert_near(q->stiffness, r ? -p.kp : p.kp, 1e-12);
+      if (c == 1) assert_true(fabs(q->kq_min - p.kp) < 1e-6 && fabs(q->kq_max - p.kp) < 1e-6);
+      if (c == 2) assert_true(q->tau_max_abs < 1e-9);
+      if (c == 3)
+        for (int i = 1; i < q->n - 1; i++) {
+          if (isnan(q->kq[i])) continue;
+          double closed = p.kp * (1 - (q->theta_d[i + 1] - q->theta_d[i - 1]) / (q->theta[i + 1] - q->theta[i - 1]));
+          assert_true(fabs(q->kq[i] - closed) <= 1e-6 * fmax(1, fabs(closed)));
+        }
+    }
+    spr_pendulum_free(&eng);
+    spr_pendulum_free(&ode[0]);
+    spr_pendulum_free(&ode[1]);
+  }
+  sprPendulumRun bad;
+  assert_int_equal(spr_pendulum_eq1(&p, SPR_PENDULUM_SINE, (sprEq1Reading)7, &bad, err, sizeof err), SPR_ERR_INVALID);
+  assert_contains(err, "reading");
 }
 
 // ---------------------------------------------------------------- seed 002, rocker-foot walker (sec. III)
@@ -218,7 +307,9 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_seed000_single_step),
       cmocka_unit_test(test_seed000_five_steps),
+      cmocka_unit_test(test_seed000_transition_loss),
       cmocka_unit_test(test_seed002_pendulum),
+      cmocka_unit_test(test_seed002_eq1_readings),
       cmocka_unit_test(test_seed002_rocker_gait),
   };
   return cmocka_run_group_tests_name("walkers", tests, NULL, NULL);

@@ -28,7 +28,11 @@ void help_study(FILE* out) {
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
         "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
         "tables and figures are built from the database. seed001 works the same way (see\n"
-        "`sprung study seed001 --help`).\n",
+        "`sprung study seed001 --help`).\n"
+        "\noptions (seed000):\n"
+        "  --out DIR        as above\n"
+        "  --transition-loss F  the fraction (or F%) of the kinetic energy lost between two stances, which\n"
+        "                   seed 000 does not publish (default 0); the study also sweeps it over 0-20 %\n",
         out);
 }
 

@@ -147,7 +147,11 @@ static double dk5_of(sprOlasatBipedParams p, int c, double f, char* err, size_t 
 }
 
 // the published findings of sec. 6, evaluated on one setting (1 holds, 0 does not)
-enum { F_FTD, F_JUMP, F_VFINAL, F_TORQUE, F_SUSTAINED, F_PERIOD, F_FLAT, F_STEPRATIO, F_STEPSIZE, F_DKORDER, F_DKSIZE, F_CONTROLLER, NF };
+enum {
+  F_FTD, F_JUMP, F_VFINAL, F_TORQUE, // sec. 6.1, one stance
+  F_SUSTAINED, F_PERIOD, F_FLAT, F_STEPRATIO, F_STEPSIZE, F_DKORDER, F_DKSIZE, F_CONTROLLER, // sec. 6.2
+  NF
+};
 static int predicate(const Set* g, int k) {
   const sprOlasatWalk* w = g->w;
   switch (k) {
@@ -554,7 +558,8 @@ int study_seed000(int argc, char** argv) {
       const Set* g = &grid[i];
       fprintf(f, "%s{\"f\":%.6g,\"mean_ftd_loss_pct\":[%.6g,%.6g,%.6g],\"dkappa5\":[%.6g,%.6g,%.6g],\"step_energy_loss_pct\":[%.6g,%.6g,%.6g],"
                  "\"step_speed_loss_pct\":[%.6g,%.6g,%.6g]}",
-              i ? "," : "", g->f, 100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, 100 * g->w[2].mean_ftd_loss, dk5(g, 0), dk5(g, 1), dk5(g, 2),
+              i ? "," : "", g->f, 100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, 100 * g->w[2].mean_ftd_loss,
+              dk5(g, 0), dk5(g, 1), dk5(g, 2),
               100 * g->w[0].mean_step_loss, 100 * g->w[1].mean_step_loss, 100 * g->w[2].mean_step_loss,
               100 * g->w[0].mean_speed_loss, 100 * g->w[1].mean_speed_loss, 100 * g->w[2].mean_speed_loss);
     }

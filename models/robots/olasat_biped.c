@@ -395,7 +395,8 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
     // the transition loss: scaling the velocity by sqrt(1 - f) removes exactly f of the energy
     v[0] = keep * s->v_end[0];
     v[1] = keep * s->v_end[1];
-    if (n < nsteps - 1) out->transition_ke += (1 - keep * keep) * 0.5 * (m1 + p->m2) * (s->v_end[0] * s->v_end[0] + s->v_end[1] * s->v_end[1]);
+    if (n < nsteps - 1)
+      out->transition_ke += p->transition_loss * 0.5 * (m1 + p->m2) * (s->v_end[0] * s->v_end[0] + s->v_end[1] * s->v_end[1]);
     if (n < nsteps - 1) sum_reset += 0.5 * m1 * (v[0] * v[0] + v[1] * v[1]);
     if (c == SPR_OLASAT_CONTROLLED) {
       sprOlasatInput in;

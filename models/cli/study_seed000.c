@@ -253,7 +253,7 @@ int study_seed000(int argc, char** argv) {
   printf("model (Fig. 13, Table 2): m2 = %g kg, l2 = %g m, beta %g, psi %g, zeta %g, varsigma %g, eta %g, nu %g;\n"
          "pulley R = %g m (only K1 R^2 = %.4g N m/rad enters), foot %g m heel to toe; heel strike at theta1 = %g deg,\n"
          "theta2 = %g deg, V0 = %g m/s along -%g deg; RK4, dt %g s; impacts and phase changes at located events;\n"
-         "step-transition loss %g %% of the kinetic energy at each heel strike (unpublished; --transition-loss).\n\n",
+         "step-transition loss %g %% of the kinetic energy between two stances (unpublished; --transition-loss).\n\n",
          p.m2, p.l2, p.beta, p.psi, p.zeta, p.varsigma, p.eta, p.nu, p.R, p.varsigma * W, p.foot_length, p.theta1_hs / DEG,
          p.theta2_hs / DEG, p.V0, p.phi0 / DEG, p.dt, 100 * p.transition_loss);
 

@@ -82,6 +82,37 @@ static void test_calibration_grf(void** state) {
   }
 }
 
+// Table II fixes the lever arms itself: joint torque / GRF of one leg is constant with height,
+// ankle 73.8-74.5 mm, knee 18.7-19.5 mm, hip 5.0-5.5 mm (arithmetic on the table's columns).
+// sprung's stiff robot must be as constant (a spread no larger than the table's own) and its
+// ankle lever within 2 % of 74 mm: the foot's toe length was derived from that lever (README),
+// so this checks the derivation still holds. The knee and hip levers (10 and 10 mm) do not match
+// the table; the study prints them.
+static void test_lever_arms(void** state) {
+  (void)state;
+  const double tau[3][3] = {{0.95, 3.67, 13.89}, {1.38, 4.9, 19.16}, {1.73, 5.91, 23.54}}; // hip, knee, ankle
+  const double grf[3] = {188.32, 258.4, 316.0};
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {0, 0, 0}, plo[3] = {INFINITY, INFINITY, INFINITY},
+         phi[3] = {0, 0, 0}, ankle = 0;
+  for (int i = 0; i < 3; i++) {
+    sprDropResult r = drop(SPR_BIOBIPED_STIFF, H[i], 1, 1);
+    for (int g = 0; g < 3; g++) {
+      double l = r.peak_gearbox[g] / r.peak_grf_leg, pl = tau[i][g] / grf[i];
+      lo[g] = fmin(lo[g], l);
+      hi[g] = fmax(hi[g], l);
+      plo[g] = fmin(plo[g], pl);
+      phi[g] = fmax(phi[g], pl);
+    }
+    print_message("%.0f cm: lever ankle %.1f, knee %.1f, hip %.1f mm (Table II %.1f, %.1f, %.1f)\n", 100 * H[i],
+                  1e3 * r.peak_gearbox[2] / r.peak_grf_leg, 1e3 * r.peak_gearbox[1] / r.peak_grf_leg,
+                  1e3 * r.peak_gearbox[0] / r.peak_grf_leg, 1e3 * tau[i][2] / grf[i], 1e3 * tau[i][1] / grf[i],
+                  1e3 * tau[i][0] / grf[i]);
+    ankle += r.peak_gearbox[2] / r.peak_grf_leg / 3;
+  }
+  for (int g = 0; g < 3; g++) assert_true(hi[g] / lo[g] <= phi[g] / plo[g]);
+  assert_rel(ankle, 0.074, 0.02);
+}
+
 // Finding 4 (BioBiped1): joint torques well above the gearbox torques, the knee's about three
 // times its motor's at 1 m
 static void test_biobiped1_torques(void** state) {
@@ -106,12 +137,28 @@ static void test_initial_state(void** state) {
   double lowest = INFINITY;
   for (int c = 0; c < m->ncontact; c++) lowest = fmin(lowest, -d->con_depth[c]);
   assert_near(lowest, 0.2, 1e-12);
-  // the sole is within 1 degree of level: q_hip + q_knee - q_ankle = -1 deg about -y, i.e. the
-  // foot is rotated +1 deg about +y, toe 1 deg down
+  // one pitch sense: the sole's pitch is q_hip + q_knee + q_ankle = -29 deg about -y, i.e. the
+  // foot is rotated +29 deg about +y, toe down (closed form from seed 003's three angles)
   int foot = spr_body_id(m, "foot_l");
   double R[9];
   spr_body_pose(m, d, foot, NULL, R);
+  assert_near(atan2(-R[6], R[0]) * 180 / M_PI, 29.0, 1e-9);
+  spr_data_free(d);
+  spr_model_free(m);
+  // the flat reading reverses the ankle: q_hip + q_knee - q_ankle = -1 deg, toe 1 deg down
+  p.posture = SPR_BIOBIPED_POSTURE_FLAT;
+  s = spr_spec_new();
+  assert_int_equal(spr_biobiped_build(s, &p, &bb, err, sizeof err), SPR_OK);
+  m = fx_compile(s);
+  spr_spec_free(s);
+  d = fx_data(m);
+  spr_body_pose(m, d, spr_body_id(m, "foot_l"), NULL, R);
   assert_near(atan2(-R[6], R[0]) * 180 / M_PI, 1.0, 1e-9);
+  // four contacts per foot (two per row), the lowest at the drop height in both readings
+  assert_int_equal(m->ncontact, 8);
+  lowest = INFINITY;
+  for (int c = 0; c < m->ncontact; c++) lowest = fmin(lowest, -d->con_depth[c]);
+  assert_near(lowest, 0.2, 1e-12);
   spr_data_free(d);
   spr_model_free(m);
 }
@@ -144,7 +191,7 @@ int main(void) {
       cmocka_unit_test(test_stiff_findings),     cmocka_unit_test(test_bsea_against_stiff),
       cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_grf),
       cmocka_unit_test(test_initial_state),      cmocka_unit_test(test_bad_input),
-      cmocka_unit_test(test_biobiped1_torques),
+      cmocka_unit_test(test_biobiped1_torques),  cmocka_unit_test(test_lever_arms),
   };
   return cmocka_run_group_tests_name("biobiped", tests, NULL, NULL);
 }

@@ -189,6 +189,13 @@ static void biobiped_state(sprIntegrator in, double dt, double rtol, double* q, 
   sprSpec* s = spr_spec_new();
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
   p.height = 0.05;
+  // the model the bounds below were measured on (flat landing, heel and toe points, its own
+  // calibration): the test is of the integrators, not of the robot's default reading
+  p.posture = SPR_BIOBIPED_POSTURE_FLAT;
+  p.sole_points = 1;
+  p.foot_toe = 0.14;
+  p.mass_scale = 0.5729;
+  p.contact_share = 0.6532;
   char err[256];
   assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
   sprOptions o = spr_spec_options(s);

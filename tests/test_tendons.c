@@ -664,7 +664,8 @@ static void test_biobiped_stiffness(void** state) {
   char err[256];
   const double knee = -25 * DEG, ankle = -14 * DEG;
   const double published[2][2] = {{36, 19}, {56, 56}};
-  const double loads[2][2] = {{3.0, 2.0}, {0.5, 8.0}}; // N m extension (knee) / plantarflexion (ankle)
+  // N m: knee extension (positive) and ankle plantarflexion (negative: one pitch sense)
+  const double loads[2][2] = {{3.0, -2.0}, {0.5, -8.0}};
   for (int set = 1; set <= 2; set++) {
     for (int L = 0; L < 2; L++) {
       sprSpec* s = spr_spec_new();
@@ -684,19 +685,22 @@ static void test_biobiped_stiffness(void** state) {
         act[i] = add_tendon(s, "tendon", names[i], &j, 1);
         if (spr_biobiped1_tendon_preset(s, act[i], names[i], set, err, sizeof err) != SPR_OK) fail_msg("%s", err);
       }
-      // the passive partners at the drop configuration: PL stretched (q > q0 for a flexor), TA slack
+      // the passive partners at the drop configuration are both stretched: PL by 60 deg (Set 2: 50)
+      // of knee extension beyond q0, TA by 24 deg (34) of plantarflexion beyond q0
       sprTendonState pl, ta, vas, sol;
       assert_int_equal(spr_tendon_spec_eval(s, act[1], &knee, NULL, &pl, err, sizeof err), SPR_OK);
       assert_int_equal(spr_tendon_spec_eval(s, act[3], &ankle, NULL, &ta, err, sizeof err), SPR_OK);
       assert_true(pl.taut);
-      assert_false(ta.taut);
-      // the motors hold the configuration: VAS balances PL plus the load, SOL the load
+      assert_true(ta.taut);
+      assert_true(pl.tau[0] < 0 && ta.tau[0] > 0); // PL flexes the knee, TA dorsiflexes the ankle
+      // the motors hold the configuration: VAS balances PL plus the load, SOL TA plus the load
       set_params(s, act[0], (KV[]){{"target", knee}, {"hold", loads[L][0] - pl.tau[0]}}, 2);
       set_params(s, act[2], (KV[]){{"target", ankle}, {"hold", loads[L][1] - ta.tau[0]}}, 2);
       assert_int_equal(spr_tendon_spec_eval(s, act[0], &knee, NULL, &vas, err, sizeof err), SPR_OK);
       assert_int_equal(spr_tendon_spec_eval(s, act[2], &ankle, NULL, &sol, err, sizeof err), SPR_OK);
       assert_true(vas.taut && sol.taut);
       assert_near(vas.tau[0] + pl.tau[0], loads[L][0], 1e-9);
+      assert_near(sol.tau[0] + ta.tau[0], loads[L][1], 1e-9);
       double k[4];
       for (int i = 0; i < 4; i++) {
         const double* q = i < 2 ? &knee : &ankle;

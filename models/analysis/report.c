@@ -68,7 +68,13 @@ size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double 
   str(&o, spr_biobiped_variant_name(p->variant));
   key_num(&o, ",", "height", p->height);
   key_num(&o, ",", "stiffness_scale", p->stiffness_scale);
-  put(&o, ",\"tendon_set\":%d,\"bounces\":[", p->tendon_set);
+  put(&o, ",\"tendon_set\":%d,\"posture\":", p->tendon_set);
+  str(&o, spr_biobiped_posture_name(p->posture));
+  put(&o, ",\"stiction\":");
+  str(&o, spr_biobiped_stiction_name(p->stiction));
+  put(&o, ",\"sole_points\":%d,\"segments\":", p->sole_points);
+  str(&o, spr_biobiped_segments_name(p->segments));
+  put(&o, ",\"bounces\":[");
   for (int i = 0; i < r->nbounce; i++) {
     const sprDropBounce* b = &r->bounce[i];
     put(&o, "%s{", i ? "," : "");

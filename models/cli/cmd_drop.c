@@ -24,6 +24,11 @@ void help_drop(FILE* out) {
         "  --height H                drop height, m (units allowed: 15cm)\n"
         "  --stiffness-scale X       b-SEA stiffness multiplier (default 1; Table III uses 1, 5, 10, 20)\n"
         "  --tendon-set 1|2          BioBiped1 tendon setting (default 1)\n"
+        "  --posture pitch|flat      how seed 003's angles are read: one pitch sense, foot 29 deg toe-down\n"
+        "                            (default), or the ankle reversed, sole nearly flat\n"
+        "  --stiction point|foot     Table I's stiction spring per contact point (default) or per foot\n"
+        "  --sole-points N           contact points across the sole in the heel and toe rows (default 1)\n"
+        "  --segments default|light-legs  segment mass set (same total mass; models/robots/README.md)\n"
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
@@ -141,6 +146,29 @@ int cmd_drop(int argc, char** argv) {
         return CLI_USAGE;
       }
       set = atoi(v);
+    } else if (!strcmp(o, "--posture")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (spr_biobiped_posture(v, &p.posture) != SPR_OK) {
+        cli_error("--posture '%s' is unknown (pitch, flat)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--stiction")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (spr_biobiped_stiction(v, &p.stiction) != SPR_OK) {
+        cli_error("--stiction '%s' is unknown (point, foot)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--sole-points")) {
+      long n;
+      if (!(v = cli_arg(argc, argv, &i)) || cli_count(o, v, 1, 16, &n)) return CLI_USAGE;
+      p.sole_points = (int)n;
+    } else if (!strcmp(o, "--segments")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      sprBioBipedSegments sg;
+      if (spr_biobiped_segments_parse(v, &sg) != SPR_OK || spr_biobiped_segments(&p, sg) != SPR_OK) {
+        cli_error("--segments '%s' is unknown (default, light-legs)", v);
+        return CLI_USAGE;
+      }
     } else if (!strcmp(o, "--t-max")) {
       if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
     } else if (!strcmp(o, "--terrain")) {

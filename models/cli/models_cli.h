@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "sprung/models/plot.h"
+#include "sprung/models/robots.h"
 
 int cmd_drop(int argc, char** argv);
 void help_drop(FILE* out);
@@ -16,6 +17,10 @@ int study_seed000(int argc, char** argv);
 int study_seed001(int argc, char** argv);
 int study_seed002(int argc, char** argv);
 int study_seed003(int argc, char** argv);
+/// `study seed003 --sensitivity`: seed 003's unpublished choices (all, or the one named `only`)
+/// over their values against the default model base; critical: also the critical heights.
+int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, const char* only, int critical, int fresh,
+                              int jobs);
 
 // figures (models/cli/figure.c): --plot FILE.svg|FILE.pdf, --figure-width single|double|MM
 /// Write the figure as SVG or PDF by the path's ending; width_mm applies to PDF. 0 or -1

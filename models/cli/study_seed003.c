@@ -235,7 +235,8 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 int study_seed003(int argc, char** argv) {
   const char* dir = "study-seed003";
-  int calibrate = 0, critical = 1, fresh = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  int calibrate = 0, critical = 1, fresh = 0, sensitivity = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  const char* only = NULL;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--out")) {
       if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
@@ -253,6 +254,10 @@ int study_seed003(int argc, char** argv) {
       fresh = 1;
     } else if (!strcmp(argv[i], "--calibrate")) {
       calibrate = 1;
+    } else if (!strcmp(argv[i], "--sensitivity")) {
+      sensitivity = 1;
+    } else if (!strcmp(argv[i], "--only")) {
+      if (!(only = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(argv[i], "--no-critical")) {
       critical = 0;
     } else if (!strcmp(argv[i], "--pdf")) {
@@ -294,6 +299,11 @@ int study_seed003(int argc, char** argv) {
     base.contact_share = c.contact_share;
     putchar('\n');
   }
+  if (only && !sensitivity) {
+    cli_error("--only NAME needs --sensitivity");
+    return CLI_USAGE;
+  }
+  if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
   printf("model: BioBiped1-class segments (models/robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
          "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
          "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",

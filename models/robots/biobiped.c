@@ -2,10 +2,12 @@
  * tendon-actuated), built with the public API only. Segment data and where each number comes
  * from: models/robots/README.md.
  *
- * Sign convention (seed 003 section II; docs/biobiped1.md section 6): hip flexion
- * positive (thigh forward), knee flexion negative, ankle dorsiflexion negative. With x forward
- * and z up, hip and knee rotate about -y and the ankle about +y, so the sole's pitch is
- * q_hip + q_knee - q_ankle: 10 - 25 + 14 = -1 deg, nearly level at touchdown. */
+ * Sign convention (seed 003 section II: every joint has "a degree of freedom along the pitch
+ * axis"): one pitch sense for all three joints. With x forward and z up, hip, knee and ankle
+ * rotate about -y: hip flexion positive, knee flexion negative, ankle plantarflexion negative,
+ * and the sole's pitch is q_hip + q_knee + q_ankle = 10 - 25 - 14 = -29 deg: the foot lands toe
+ * first. SPR_BIOBIPED_POSTURE_FLAT reverses the ankle (about +y, and the SOL/TA rest angles with
+ * it): pitch q_hip + q_knee - q_ankle = -1 deg. Reasons: models/robots/README.md. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +27,8 @@
 #define GP32C_RATED 6.0      /* N m, continuous (seed 003 section II) */
 #define GP32C_PEAK 12.0      /* N m, assumed short-term limit (seed 003 section II) */
 
+#define FOOT_WIDTH 0.06   /* m, assumed (the sole's contact rows span it) */
+
 static const char* const kSide[2] = {"l", "r"};
 
 sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
@@ -37,21 +41,19 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.q_hip = 10 * DEG;
   p.q_knee = -25 * DEG;
   p.q_ankle = -14 * DEG;
+  p.posture = SPR_BIOBIPED_POSTURE_PITCH;
+  p.stiction = SPR_BIOBIPED_STICTION_POINT;
+  p.sole_points = 2; // four corners per sole (models/robots/README.md, "Stiction")
   // calibrated against Table II (stiff robot: peak GRF and flight phase at 5, 10, 15 cm) by
-  // spr_biobiped_calibrate (`sprung study seed003 --calibrate`): RMS relative error 9.0 %
-  p.mass_scale = 0.5729;
-  p.contact_share = 0.6532;
-  // BioBiped1-class segments (assumed; models/robots/README.md)
-  p.m_trunk = 4.0;
-  p.m_thigh = 1.5;
-  p.m_shank = 0.6;
-  p.m_foot = 0.3;
+  // spr_biobiped_calibrate (`sprung study seed003 --calibrate`) with this default model (one
+  // pitch sense, four-corner soles, foot_toe 0.115 m): RMS relative error 8.7 % (147 drops)
+  p.mass_scale = 0.6541;
+  p.contact_share = 1.1462;
+  spr_biobiped_segments(&p, SPR_BIOBIPED_SEGMENTS_DEFAULT);
   p.l_thigh = 0.30;
   p.l_shank = 0.30;
-  p.c_thigh = 0.10;
-  p.c_shank = 0.11;
   p.foot_heel = 0.04;
-  p.foot_toe = 0.14;
+  p.foot_toe = 0.115; // derived: the stiff robot's ankle lever (torque / GRF) is Table II's 74 mm
   p.foot_height = 0.04;
   p.hip_width = 0.08;
   p.kp_joint = 3000.0;
@@ -68,6 +70,47 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.contact = spr_biobiped_contact();
   return p;
 }
+
+sprStatus spr_biobiped_segments(sprBioBipedParams* p, sprBioBipedSegments set) {
+  if (!p) return SPR_ERR_INVALID;
+  switch (set) {
+    case SPR_BIOBIPED_SEGMENTS_DEFAULT: // BioBiped1-class (assumed; models/robots/README.md)
+      p->m_trunk = 4.0;
+      p->m_thigh = 1.5;
+      p->m_shank = 0.6;
+      p->m_foot = 0.3;
+      p->c_thigh = 0.10;
+      p->c_shank = 0.11;
+      break;
+    case SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS:
+      // alternative (assumed): the knee and ankle motor units (RE 30 + GP 32 C, about 0.45 kg each)
+      // off the thigh, 0.2 kg off the shank and 0.1 kg off the foot, all onto the trunk: the legs
+      // weigh half as much, the total (8.8 kg before mass_scale) is unchanged
+      p->m_trunk = 6.4;
+      p->m_thigh = 0.6;
+      p->m_shank = 0.4;
+      p->m_foot = 0.2;
+      p->c_thigh = 0.15; // mid-thigh without the motors near the hip
+      p->c_shank = 0.11;
+      break;
+    default: return SPR_ERR_INVALID;
+  }
+  p->segments = set;
+  return SPR_OK;
+}
+
+#define NAMES(fn, parse, T, n0, n1)                                   \
+  const char* fn(T v) { return v == 0 ? n0 : v == 1 ? n1 : "?"; }      \
+  sprStatus parse(const char* name, T* out) {                          \
+    if (name && !strcmp(name, n0)) *out = (T)0;                        \
+    else if (name && !strcmp(name, n1)) *out = (T)1;                   \
+    else return SPR_ERR_INVALID;                                       \
+    return SPR_OK;                                                     \
+  }
+NAMES(spr_biobiped_posture_name, spr_biobiped_posture, sprBioBipedPosture, "pitch", "flat")
+NAMES(spr_biobiped_stiction_name, spr_biobiped_stiction, sprBioBipedStiction, "point", "foot")
+NAMES(spr_biobiped_segments_name, spr_biobiped_segments_parse, sprBioBipedSegments, "default", "light-legs")
+#undef NAMES
 
 sprContactParams spr_biobiped_contact(void) {
   // seed 003 Table I: F = k d + lambda d dd (Hunt-Crossley, n = 1) and a stick-slip machine
@@ -119,6 +162,9 @@ static int check(const sprBioBipedParams* p, char* err, size_t errsz) {
   REQ(p->mass_scale > 0 && p->m_trunk > 0 && p->m_thigh > 0 && p->m_shank > 0 && p->m_foot > 0, "segment masses must be positive");
   REQ(p->l_thigh > 0 && p->l_shank > 0 && p->foot_height > 0 && p->foot_heel + p->foot_toe > 0, "segment lengths must be positive");
   REQ(p->contact_share > 0, "contact share must be positive (got %g)", p->contact_share);
+  REQ(p->posture == SPR_BIOBIPED_POSTURE_PITCH || p->posture == SPR_BIOBIPED_POSTURE_FLAT, "unknown posture reading %d (pitch, flat)", (int)p->posture);
+  REQ(p->stiction == SPR_BIOBIPED_STICTION_POINT || p->stiction == SPR_BIOBIPED_STICTION_FOOT, "unknown stiction reading %d (point, foot)", (int)p->stiction);
+  REQ(p->sole_points >= 1 && p->sole_points <= 16, "sole points must be 1 to 16 per row (got %d)", p->sole_points);
   REQ(p->kp_joint > 0 && p->kd_joint >= 0, "PD gains must be positive");
 #undef REQ
   return 0;
@@ -185,6 +231,16 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
   if (spr_biobiped1_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
       spr_biobiped1_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
     return -1;
+  // the presets use one pitch sense; the flat reading reverses the ankle's, so its tendons stretch
+  // the other way (their rest angles keep their numbers, read in the reversed sense too)
+  if (k == 2 && p->posture == SPR_BIOBIPED_POSTURE_FLAT)
+    for (int i = 0; i < 2; i++) {
+      int a = i ? aa : ap;
+      if (spr_spec_set_actuator_param(s, a, "sign", -spr_spec_actuator_param(s, a, "sign")) != SPR_OK) {
+        snprintf(err, errsz, "%s", spr_spec_error(s));
+        return -1;
+      }
+    }
   sprTendonState ps;
   if (spr_tendon_spec_eval(s, ap, &target, NULL, &ps, err, errsz) != SPR_OK) return -1;
   // joint-space gains to motor space through the cable: z = N ratio arm / r_motor
@@ -200,8 +256,8 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
       snprintf(err, errsz, "%s", spr_spec_error(s));
       return -1;
     }
-  // the extensors deliver positive (extending) torque only
-  if (hold < 0) hold = 0;
+  // a tendon delivers torque of one sign only (-sign: it pulls against its stretching direction)
+  if (hold * spr_spec_actuator_param(s, aa, "sign") > 0) hold = 0;
   if (spr_spec_set_actuator_param(s, aa, "hold", hold) != SPR_OK) {
     snprintf(err, errsz, "%s", spr_spec_error(s));
     return -1;
@@ -227,7 +283,7 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
     sprBodyDef th = box_body(n[0], p->m_thigh * ms, 0, -p->c_thigh, 0.05, 0.05, p->l_thigh);
     sprBodyDef sh = box_body(n[1], p->m_shank * ms, 0, -p->c_shank, 0.04, 0.04, p->l_shank);
     double fl = p->foot_heel + p->foot_toe;
-    sprBodyDef ft = box_body(n[2], p->m_foot * ms, 0.5 * (p->foot_toe - p->foot_heel), -0.5 * p->foot_height, fl, 0.06, p->foot_height);
+    sprBodyDef ft = box_body(n[2], p->m_foot * ms, 0.5 * (p->foot_toe - p->foot_heel), -0.5 * p->foot_height, fl, FOOT_WIDTH, p->foot_height);
     int b1 = spr_spec_add_body(s, &th), b2 = spr_spec_add_body(s, &sh), b3 = spr_spec_add_body(s, &ft);
     char jn[3][32];
     snprintf(jn[0], 32, "hip_%s", kSide[side]);
@@ -236,19 +292,28 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
     double y = side == 0 ? p->hip_width : -p->hip_width;
     joint_ids[side][0] = add_joint(s, jn[0], bt, b1, y, 0, -1, p->q_hip);
     joint_ids[side][1] = add_joint(s, jn[1], b1, b2, 0, -p->l_thigh, -1, p->q_knee);
-    joint_ids[side][2] = add_joint(s, jn[2], b2, b3, 0, -p->l_shank, 1, p->q_ankle);
-    // heel and toe contacts with Table I's constants, shared as calibrated
-    for (int c = 0; c < 2; c++) {
+    joint_ids[side][2] = add_joint(s, jn[2], b2, b3, 0, -p->l_shank, p->posture == SPR_BIOBIPED_POSTURE_FLAT ? 1 : -1, p->q_ankle);
+    // a heel row and a toe row of sole_points contacts each across the sole. The normal law is
+    // calibrated per row (contact_share of Table I, split among the row's points); the stiction
+    // spring and damper are Table I's at every point, or the foot's total split among its points
+    const int np = p->sole_points;
+    for (int c = 0; c < 2 * np; c++) {
       char cn[32];
-      snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", kSide[side]);
+      if (np == 1) snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", kSide[side]);
+      else snprintf(cn, sizeof cn, "%s%d_%s", c / np ? "toe" : "heel", c % np + 1, kSide[side]);
       sprContactDef cd = spr_contact_def_default();
       cd.name = cn;
       cd.body = b3;
-      cd.pos[0] = c ? p->foot_toe : -p->foot_heel;
+      cd.pos[0] = c / np ? p->foot_toe : -p->foot_heel;
+      cd.pos[1] = np == 1 ? 0 : FOOT_WIDTH * ((c % np + 0.5) / np - 0.5);
       cd.pos[2] = -p->foot_height;
       cd.params = p->contact;
-      cd.params.k *= p->contact_share;
-      cd.params.c *= p->contact_share;
+      cd.params.k *= p->contact_share / np;
+      cd.params.c *= p->contact_share / np;
+      if (p->stiction == SPR_BIOBIPED_STICTION_FOOT) {
+        cd.params.k_t /= 2 * np;
+        cd.params.d_t /= 2 * np;
+      }
       if (spr_spec_add_contact(s, &cd) == SPR_NONE) {
         snprintf(err, errsz, "%s", spr_spec_error(s));
         return SPR_ERR_INVALID;

@@ -12,7 +12,7 @@
 
 // Calibrated attachment-point table (hole -> distance from the joint axis). Not published:
 // fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (models/robots/README.md).
-static const double kAttach[SPR_BIOBIPED1_NATTACH] = {0.0399, 0.0466, 0.0533, 0.0596, 0.0666};
+static const double kAttach[SPR_BIOBIPED1_NATTACH] = {0.0373, 0.0446, 0.0519, 0.0592, 0.0666};
 
 double spr_biobiped1_attach_radius(int hole) {
   return hole >= 1 && hole <= SPR_BIOBIPED1_NATTACH ? kAttach[hole - 1] : NAN;
@@ -21,8 +21,11 @@ double spr_biobiped1_attach_radius(int hole) {
 // Seed 003, section III.C. Set 1: VAS 7.9 N/mm at point 5, PL 4.1 N/mm, q0 = -85 deg (knee);
 // SOL 6.7 N/mm at point 3, TA 4.1 N/mm, q0 = 10 deg (ankle). Set 2: VAS 15.5 N/mm at point 4,
 // PL 8 N/mm, q0 = -75 deg; SOL 15.5 N/mm at point 4, TA 6.7 N/mm, q0 = 20 deg.
-// Sign (knee flexion, ankle dorsiflexion negative): the extensors VAS and SOL are stretched by
-// decreasing angles (sign -1), the flexors PL and TA by increasing angles (sign +1).
+// Sign: one pitch sense (knee flexion and ankle plantarflexion negative). VAS, a knee extensor,
+// and TA, an ankle dorsiflexor, are stretched by decreasing angles (sign -1); PL, a knee flexor,
+// and SOL, an ankle plantarflexor, by increasing angles (sign +1). In the drop posture (knee
+// -25, ankle -14 deg) both passive partners are taut and both active muscles are wound in by
+// their motors: PL stretched by 60 deg (Set 2: 50), TA by 24 deg (34).
 // The passive partners' lever arms are not published: both run over a 15 mm pulley (decision
 // and reasons in models/robots/README.md); the active muscles' motor pulley is assumed 20 mm.
 #define PASSIVE_ARM 0.015
@@ -40,8 +43,8 @@ typedef struct {
 static const Muscle kMuscles[] = {
     {"VAS", 1, -1, {7.9e3, 15.5e3}, {5, 4}, {-85 * DEG, -75 * DEG}},
     {"PL", 0, +1, {4.1e3, 8.0e3}, {0, 0}, {-85 * DEG, -75 * DEG}},
-    {"SOL", 1, -1, {6.7e3, 15.5e3}, {3, 4}, {10 * DEG, 20 * DEG}},
-    {"TA", 0, +1, {4.1e3, 6.7e3}, {0, 0}, {10 * DEG, 20 * DEG}},
+    {"SOL", 1, +1, {6.7e3, 15.5e3}, {3, 4}, {10 * DEG, 20 * DEG}},
+    {"TA", 0, -1, {4.1e3, 6.7e3}, {0, 0}, {10 * DEG, 20 * DEG}},
 };
 
 sprStatus spr_biobiped1_tendon_preset(sprSpec* s, int actuator, const char* muscle, int set, char* err, size_t errsz) {

@@ -21,7 +21,8 @@ SPR_API double spr_biobiped1_attach_radius(int hole);
 /// radius, or the passive partners' 15 mm pulley), pretension 0, the active muscles' motor
 /// pulley r_motor (20 mm) and (passive) hold 0; the motor, its gains, damping, target and hold
 /// of the active muscles are left to the caller (gravity compensation is the robot's business).
-/// Sign convention: knee flexion and ankle dorsiflexion negative (docs/biobiped1.md section 6).
+/// Sign convention: one pitch sense, knee flexion and ankle plantarflexion negative
+/// (models/robots/README.md, "Landing posture").
 SPR_API sprStatus spr_biobiped1_tendon_preset(sprSpec* s, int actuator, const char* muscle, int set, char* err,
                                               size_t errsz);
 

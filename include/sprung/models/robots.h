@@ -16,6 +16,27 @@ typedef enum sprBioBipedVariant {
   SPR_BIOBIPED_BIOBIPED1 = 2, ///< b-SEA hip, VAS/PL knee, SOL/TA ankle tendons
 } sprBioBipedVariant;
 
+/// How seed 003's joint angles are read (models/robots/README.md, "Landing posture").
+typedef enum sprBioBipedPosture {
+  SPR_BIOBIPED_POSTURE_PITCH = 0, ///< one pitch sense for hip, knee and ankle: ankle -14 deg is plantarflexion, the
+                                  ///< sole lands 29 deg toe-down (forefoot first; default)
+  SPR_BIOBIPED_POSTURE_FLAT = 1,  ///< the ankle's sense reversed (angle and tendon rest angles): -14 deg is
+                                  ///< dorsiflexion, the sole lands 1 deg toe-down, nearly flat
+} sprBioBipedPosture;
+
+/// Whether Table I's stiction spring and damper (k_t, d_t) act at every contact point or are the
+/// whole foot's, shared by its points (models/robots/README.md, "Stiction").
+typedef enum sprBioBipedStiction {
+  SPR_BIOBIPED_STICTION_POINT = 0, ///< every contact point has Table I's k_t and d_t (default)
+  SPR_BIOBIPED_STICTION_FOOT = 1,  ///< Table I's k_t and d_t divided equally among the foot's contact points
+} sprBioBipedStiction;
+
+/// Segment mass sets at the same total mass (spr_biobiped_segments; models/robots/README.md).
+typedef enum sprBioBipedSegments {
+  SPR_BIOBIPED_SEGMENTS_DEFAULT = 0,    ///< BioBiped1-class set: knee and ankle motors on the thigh
+  SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS = 1, ///< alternative: those motors on the trunk, cable-driven; lighter legs
+} sprBioBipedSegments;
+
 /// Segment data and settings. Fill with spr_biobiped_default(); every field is documented in
 /// models/robots/README.md with its origin (assumed, derived or calibrated).
 typedef struct sprBioBipedParams {
@@ -24,8 +45,13 @@ typedef struct sprBioBipedParams {
   int tendon_set;          ///< 1 or 2 (seed 003 section III.C)
   double height;           ///< drop height: lowest foot point above the ground at t = 0, m
   double q_hip, q_knee, q_ankle; ///< initial joint angles, rad (seed 003: 10, -25, -14 deg)
+  sprBioBipedPosture posture;    ///< how the angles' signs are read (default: one pitch sense)
+  sprBioBipedStiction stiction;  ///< Table I's stiction per contact point (default) or per foot
+  int sole_points;               ///< contact points across the sole in the heel row and in the toe row (>= 1)
+  sprBioBipedSegments segments;  ///< which set filled the m_ and c_ fields (set by spr_biobiped_segments)
   double mass_scale;       ///< calibrated: scales every segment mass and inertia
-  double contact_share;    ///< calibrated: fraction of Table I's k and lambda given to each contact point
+  double contact_share;    ///< calibrated: fraction of Table I's k and lambda given to each heel or toe row
+                           ///< (each of its sole_points points carries contact_share / sole_points)
   double m_trunk, m_thigh, m_shank, m_foot;   ///< kg (before mass_scale)
   double l_thigh, l_shank;                    ///< m, joint to joint
   double c_thigh, c_shank;                    ///< m, COM below the proximal joint
@@ -36,7 +62,7 @@ typedef struct sprBioBipedParams {
   double bsea_ratio;                          ///< elastic transmission between a b-SEA's gearbox and its joint
   double gear_ratio, J_rotor, J_gear;         ///< motor and gearbox (RE 30 + GP 32 C)
   double rated, limit;                        ///< N m: gearbox rating (6) and short-term limit (12)
-  sprContactParams contact;                   ///< per contact point (Table I times contact_share)
+  sprContactParams contact;                   ///< Table I (k, c times contact_share; k_t, d_t per the stiction field)
 } sprBioBipedParams;
 
 /// Names the builder used (joints: hip_l, knee_l, ankle_l, hip_r, ...; root "guide").
@@ -46,9 +72,21 @@ typedef struct sprBioBiped {
 } sprBioBiped;
 
 SPR_API sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant);
+/// Fill p's segment masses and centres of mass with one of the sets (same total mass) and record
+/// it in p->segments. SPR_ERR_INVALID for an unknown set.
+SPR_API sprStatus spr_biobiped_segments(sprBioBipedParams* p, sprBioBipedSegments set);
+/// Names of the options ("pitch"/"flat", "point"/"foot", "default"/"light-legs") and their parsers
+/// (SPR_ERR_INVALID for anything else).
+SPR_API const char* spr_biobiped_posture_name(sprBioBipedPosture v);
+SPR_API sprStatus spr_biobiped_posture(const char* name, sprBioBipedPosture* out);
+SPR_API const char* spr_biobiped_stiction_name(sprBioBipedStiction v);
+SPR_API sprStatus spr_biobiped_stiction(const char* name, sprBioBipedStiction* out);
+SPR_API const char* spr_biobiped_segments_name(sprBioBipedSegments v);
+SPR_API sprStatus spr_biobiped_segments_parse(const char* name, sprBioBipedSegments* out);
 /// Seed 003 Table I's ground (registered as contact preset "biobiped" by spr_models_register()):
 /// Hunt-Crossley n = 1, k = 8e3 N/m, c = lambda = 1e4 N s/m^2; stick-slip mu_k 0.6, mu_s 0.8,
-/// v_trans 1 mm/s, k_t 1e4 N/m, d_t 40 N s/m. Per robot, not per contact point (see contact_share).
+/// v_trans 1 mm/s, k_t 1e4 N/m, d_t 40 N s/m, as printed. How the robot spreads them over its contact
+/// points: sprBioBipedParams contact_share, stiction and sole_points.
 SPR_API sprContactParams spr_biobiped_contact(void);
 /// Parse "stiff", "bsea" or "biobiped1". SPR_ERR_INVALID for anything else.
 SPR_API sprStatus spr_biobiped_variant(const char* name, sprBioBipedVariant* out);

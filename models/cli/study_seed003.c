@@ -304,11 +304,17 @@ int study_seed003(int argc, char** argv) {
     return CLI_USAGE;
   }
   if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
-  printf("model: BioBiped1-class segments (models/robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
-         "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
-         "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+  printf("model: BioBiped1-class segments (%s set; models/robots/README.md), total mass %.2f kg (mass scale\n"
+         "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
+         "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
+         "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+         spr_biobiped_segments_name(base.segments),
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
-         base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
+         base.posture == SPR_BIOBIPED_POSTURE_PITCH ? "one pitch sense" : "the flat reading (ankle reversed)",
+         (base.q_hip + base.q_knee + (base.posture == SPR_BIOBIPED_POSTURE_PITCH ? 1 : -1) * base.q_ankle) * 180 / M_PI,
+         base.sole_points, base.sole_points == 1 ? "" : "s", base.contact_share,
+         base.stiction == SPR_BIOBIPED_STICTION_POINT ? "contact point" : "foot", base.kp_joint, base.kd_joint,
+         base.bsea_ratio);
 
   // ---- every run, as the points of a sweep recorded in DIR/runs.db
   static const char* const kParams[8] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
@@ -415,6 +421,27 @@ int study_seed003(int argc, char** argv) {
     putchar('\n');
   }
   fprintf(js, "]");
+
+  // ---- Table II's lever arms: joint torque / GRF of one leg, constant with height in the table;
+  // a check of the foot geometry (the ankle's fixed the toe length; models/robots/README.md)
+  if (rc == CLI_OK) {
+    printf("lever arms of the stiff robot, gearbox peak / GRF peak of one leg [mm] (Table II's arithmetic)\n");
+    printf("  %-7s %8s %8s %8s %8s %8s %8s\n", "height", "ankle", "paper", "knee", "paper", "hip", "paper");
+    fputs(",\"lever_arms_mm\":[", js);
+    for (int i = 0; i < 3; i++) {
+      const double* pp = kCases[i].paper[0];
+      double l[3], lp[3];
+      for (int g = 0; g < 3; g++) {
+        l[g] = 1e3 * res[i].peak_gearbox[2 - g] / res[i].peak_grf_leg;
+        lp[g] = 1e3 * pp[M_TMA + g] / pp[M_GRF];
+      }
+      printf("  %4.2f m  %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f\n", kCases[i].height, l[0], lp[0], l[1], lp[1], l[2], lp[2]);
+      fprintf(js, "%s{\"height\":%.2f,\"ankle\":%.4g,\"knee\":%.4g,\"hip\":%.4g,\"paper\":{\"ankle\":%.4g,\"knee\":%.4g,"
+              "\"hip\":%.4g}}", i ? "," : "", kCases[i].height, l[0], l[1], l[2], lp[0], lp[1], lp[2]);
+    }
+    fputs("]", js);
+    putchar('\n');
+  }
 
   // ---- runs for the findings and Fig. 7
   sprDropResult bsea[3], stiffres[3], bb1[4];

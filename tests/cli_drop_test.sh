@@ -36,6 +36,19 @@ pair={"holds":True,"does_not_hold":False,"cannot_determine":None}
 assert all(f["status"] in pair and f["holds"] is pair[f["status"]] for f in F)
 assert all(f.get("reason") for f in F if f["status"]=="cannot_determine")' "$tmp/s3/seed003.json" \
   && echo "ok: study findings: three statuses" || { echo "FAIL: study findings status"; fails=$((fails+1)); }
+# the unpublished choices: one choice, no critical heights (a few seconds); the posture's flat
+# reading must move the stiff ankle peak (the foot lands flat instead of toe-down)
+expect 0 "posture: sign of the ankle angle" -- study seed003 --sensitivity --only posture --no-critical --jobs 2 --out "$tmp/s3s"
+python3 -c '
+import csv,sys
+R=[r for r in csv.DictReader(open(sys.argv[1])) if r["metric"]=="tauM_ankle_Nm"]
+assert len(R)==6 and all(r["choice"]=="posture" and r["value"]=="flat" for r in R)
+assert all(abs(float(r["change"]))>5 for r in R if r["run"].startswith("stiff"))' "$tmp/s3s/seed003_sensitivity.csv" \
+  && echo "ok: study seed003 --sensitivity csv" || { echo "FAIL: study seed003 --sensitivity csv"; fails=$((fails+1)); }
+expect 2 "not an unpublished choice of seed 003" -- study seed003 --sensitivity --only bogus --out "$tmp/s3s"
+expect 2 "needs --sensitivity" -- study seed003 --only posture --out "$tmp/s3s"
+expect 2 "--posture 'sideways' is unknown" -- drop --height 0.1 --posture sideways
+expect 2 "--sole-points" -- drop --height 0.1 --sole-points 0
 expect 2 "unknown study 'seed999'" -- study seed999
 expect 2 "unknown option '--bogus'" -- study seed003 --bogus
 # a file the study cannot write is named, and the status is 1

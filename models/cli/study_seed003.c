@@ -494,7 +494,7 @@ int study_seed003(int argc, char** argv) {
 
   // ---- the paper's findings
   printf("seed 003's findings in sprung's model\n");
-  Finding f[16]; // 13 with the critical heights
+  Finding f[18]; // 15 with the critical heights
   int nf = 0;
   // 1. stiff
   f[nf] = (Finding){.text = "stiff: ankle gearbox peak above 12 N m already at 5 cm", .status = finding_status(stiffres[0].peak_gearbox[2] > base.limit)};
@@ -586,6 +586,32 @@ int study_seed003(int argc, char** argv) {
                     .status = finding_status(s2->nbounce > s1->nbounce && s2->bounce[0].hopping_height > s1->bounce[0].hopping_height)};
   snprintf(f[nf].detail, sizeof f[nf].detail, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
            s2->nbounce ? s2->bounce[0].hopping_height : 0, s1->nbounce ? s1->bounce[0].hopping_height : 0);
+  nf++;
+  // 5. Table II's lever arms (joint torque / GRF of one leg): the same at every height
+  double lev[3][3], spread[3], pspread[3];
+  for (int g = 0; g < 3; g++) {
+    double lo = INFINITY, hi = 0, plo = INFINITY, phi = 0;
+    for (int i = 0; i < 3; i++) {
+      lev[i][g] = 1e3 * stiffres[i].peak_gearbox[2 - g] / stiffres[i].peak_grf_leg; // ankle, knee, hip
+      double pl = 1e3 * kCases[i].paper[0][M_TMA + g] / kCases[i].paper[0][M_GRF];
+      lo = fmin(lo, lev[i][g]);
+      hi = fmax(hi, lev[i][g]);
+      plo = fmin(plo, pl);
+      phi = fmax(phi, pl);
+    }
+    spread[g] = hi / lo - 1;
+    pspread[g] = phi / plo - 1;
+  }
+  f[nf] = (Finding){.text = "stiff: joint torque / GRF is the same at every height (Table II's lever arms)",
+                    .status = finding_status(spread[0] <= pspread[0] && spread[1] <= pspread[1] && spread[2] <= pspread[2])};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "spread over 5-15 cm ankle/knee/hip: %.1f/%.1f/%.1f %% (Table II %.1f/%.1f/%.1f %%)",
+           100 * spread[0], 100 * spread[1], 100 * spread[2], 100 * pspread[0], 100 * pspread[1], 100 * pspread[2]);
+  nf++;
+  f[nf] = (Finding){.text = "stiff: knee and hip lever arms of Table II (about 19 and 5 mm)", .status = FINDING_UNDETERMINED};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "15 cm: knee %.1f mm, hip %.1f mm (ankle %.1f mm, 74.5 in Table II, fixes the toe length)",
+           lev[2][1], lev[2][2], lev[2][0]);
+  snprintf(f[nf].reason, sizeof f[nf].reason, "seed 003 gives no segment lengths or sole contact points; these levers move "
+           "with them (the hip's by -88..+88 %% over sole_points: --sensitivity)");
   nf++;
   for (int i = 0; i < nf; i++) finding_print(stdout, &f[i]);
   fprintf(js, ",\"findings\":");

@@ -171,6 +171,40 @@ static void expect_bad(sprBioBipedParams p, const char* needle) {
   spr_spec_free(s);
 }
 
+// the contact options as built: the normal law's row total is the calibrated share whatever the
+// point count; the stiction spring is Table I's at every point, or the foot's total split among
+// its points. The light-legs set keeps the total mass (arithmetic on the two sets).
+static void test_contact_options(void** state) {
+  (void)state;
+  const int np[2] = {1, 4};
+  for (int per = 0; per < 2; per++)
+    for (int i = 0; i < 2; i++) {
+      sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_STIFF);
+      p.sole_points = np[i];
+      p.stiction = per ? SPR_BIOBIPED_STICTION_FOOT : SPR_BIOBIPED_STICTION_POINT;
+      sprSpec* s = spr_spec_new();
+      char err[512];
+      assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
+      sprModel* m = fx_compile(s);
+      spr_spec_free(s);
+      assert_int_equal(m->ncontact, 4 * np[i]); // two feet, two rows
+      double k = 0, kt = 0;
+      for (int c = 0; c < m->ncontact; c++)
+        if (m->con_body[c] == m->con_body[0]) {
+          k += m->con_params[c].k;
+          kt += m->con_params[c].k_t;
+        }
+      assert_near(k, 2 * 8e3 * p.contact_share, 1e-9);
+      assert_near(kt, per ? 1e4 : 2 * np[i] * 1e4, 1e-9);
+      spr_model_free(m);
+    }
+  sprBioBipedParams a = spr_biobiped_default(SPR_BIOBIPED_STIFF), b = a;
+  assert_int_equal(spr_biobiped_segments(&b, SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS), SPR_OK);
+  assert_int_equal(b.segments, SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS);
+  assert_near(a.m_trunk + 2 * (a.m_thigh + a.m_shank + a.m_foot), b.m_trunk + 2 * (b.m_thigh + b.m_shank + b.m_foot), 1e-12);
+  assert_true(b.m_thigh + b.m_shank + b.m_foot < 0.6 * (a.m_thigh + a.m_shank + a.m_foot));
+}
+
 static void test_bad_input(void** state) {
   (void)state;
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA), q;
@@ -180,6 +214,10 @@ static void test_bad_input(void** state) {
   q = p; q.stiffness_scale = 0; expect_bad(q, "stiffness multiplier");
   q = p; q.tendon_set = 3; expect_bad(q, "tendon set");
   q = p; q.variant = (sprBioBipedVariant)7; expect_bad(q, "unknown variant");
+  q = p; q.posture = (sprBioBipedPosture)5; expect_bad(q, "posture");
+  q = p; q.stiction = (sprBioBipedStiction)5; expect_bad(q, "stiction");
+  q = p; q.sole_points = 0; expect_bad(q, "sole points");
+  assert_int_equal(spr_biobiped_segments(&q, (sprBioBipedSegments)9), SPR_ERR_INVALID);
   sprBioBipedVariant v;
   assert_int_equal(spr_biobiped_variant("bsea", &v), SPR_OK);
   assert_int_equal(v, SPR_BIOBIPED_BSEA);
@@ -192,6 +230,7 @@ int main(void) {
       cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_grf),
       cmocka_unit_test(test_initial_state),      cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_biobiped1_torques),  cmocka_unit_test(test_lever_arms),
+      cmocka_unit_test(test_contact_options),
   };
   return cmocka_run_group_tests_name("biobiped", tests, NULL, NULL);
 }

@@ -243,7 +243,7 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
     free(pl);
     return CLI_FAIL;
   }
-  fprintf(csv, "choice,value,run,metric,default,sprung,change\n");
+  fprintf(csv, "choice,value,run,metric,default,sprung,change,change_unit\n");
   int rc = CLI_OK;
   double ref[NSCASE][NSMET], ref_crit[3] = {NAN, NAN, NAN};
   for (int k = 0; k < nrun && rc == CLI_OK; k++) {
@@ -289,7 +289,7 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
           int vv = k - NSCASE;
           printf("    critical %-12s %.3f m (default %.3f m)\n", spr_biobiped_variant_name((sprBioBipedVariant)vv), val[0],
                  ref_crit[vv]);
-          fprintf(csv, "%s,%s,critical %s,critical_height_m,%.6g,%.6g,%.4g\n", ch->name, ch->value[v],
+          fprintf(csv, "%s,%s,critical %s,critical_height_m,%.6g,%.6g,%.4g,pct\n", ch->name, ch->value[v],
                   spr_biobiped_variant_name((sprBioBipedVariant)vv), ref_crit[vv], val[0],
                   100 * (val[0] - ref_crit[vv]) / ref_crit[vv]);
           continue;
@@ -302,8 +302,8 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
             lo[m] = fmin(lo[m], d);
             hi[m] = fmax(hi[m], d);
           }
-          fprintf(csv, "%s,%s,%s,%s,%.6g,%.6g,%.4g\n", ch->name, ch->value[v], kSCases[k].label, kSMetKey[m], ref[k][m],
-                  val[m], d);
+          fprintf(csv, "%s,%s,%s,%s,%.6g,%.6g,%.4g,%s\n", ch->name, ch->value[v], kSCases[k].label, kSMetKey[m], ref[k][m],
+                  val[m], d, m == S_NB ? "count" : "pct");
         }
         putchar('\n');
       }

@@ -422,7 +422,16 @@ int study_seed000(int argc, char** argv) {
          100 * (1 - grid[1].w[1].step[1].ke_ftd_after / grid[1].w[1].step[1].ke_ftd_before),
          100 * (1 - grid[1].w[1].step[0].ke_ftd_after / grid[1].w[1].step[0].ke_ftd_before));
   double f_match[3];
-  for (int c = 0; c < 3; c++) f_match[c] = matching_loss(&p, grid, c, err, sizeof err);
+  for (int c = 0; c < 3; c++) {
+    err[0] = '\0';
+    f_match[c] = matching_loss(&p, grid, c, err, sizeof err);
+    if (err[0]) { // a walk of the bisection failed: the study did not run as a whole
+      cli_error("study seed000: the walk matching the seed's dkappa5 (case %d) failed: %s", c + 1, err);
+      for (int k = 0; k < 3; k++) rec_free(&r5[k]);
+      for (int k = 0; k < 2; k++) rec_free(&r1[k]);
+      return CLI_FAIL;
+    }
+  }
   printf("  sprung's dkappa5 equals the seed's at f = %.1f %% (single spring), %.1f %% (fixed OLASAT), %.1f %% (controller)\n"
          "  (bisection between the rows; nan: not within %.0f .. %.1f %%)\n\n",
          100 * f_match[0], 100 * f_match[1], 100 * f_match[2], 100 * kLossGrid[0], 100 * kLossGrid[NGRID - 1]);

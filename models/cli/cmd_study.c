@@ -22,13 +22,21 @@ void help_study(FILE* out) {
         "  --out DIR        where the CSV, JSON and SVG figures go (default study-<name>)\n"
         "  --calibrate      refit the two calibrated unknowns (mass scale, contact share) first\n"
         "  --no-critical    skip the critical-height searches\n"
+        "  --sensitivity    instead of the tables: run every choice seed 003 leaves unpublished over its\n"
+        "                   values and print how much each metric moves against the default model\n"
+        "                   (DIR/seed003_sensitivity.csv, runs in DIR/sensitivity.db)\n"
+        "  --only NAME      with --sensitivity: only that choice (posture, stiction, sole_points, segments)\n"
         "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
         "  --jobs N         simultaneous runs (default: the processors online)\n"
         "  --fresh          forget the runs recorded in DIR/runs.db and run everything again\n"
         "The runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
         "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
         "tables and figures are built from the database. seed001 works the same way (see\n"
-        "`sprung study seed001 --help`).\n",
+        "`sprung study seed001 --help`).\n"
+        "\noptions (seed000):\n"
+        "  --out DIR        as above\n"
+        "  --transition-loss F  the fraction (or F%) of the kinetic energy lost between two stances, which\n"
+        "                   seed 000 does not publish (default 0); the study also sweeps it over 0-20 %\n",
         out);
 }
 

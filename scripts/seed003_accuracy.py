@@ -3,6 +3,9 @@
 
   seed003_accuracy.py reference STUDY_DIR OUT.json --made-by TEXT
       store the metrics of `sprung study seed003` (its STUDY_DIR/seed003.json) as a reference
+  seed003_accuracy.py reference-drops STUDY_DIR OUT.json SPRUNG CASE... --made-by TEXT
+      a reference of the named cases only (their parameters from STUDY_DIR/seed003.json), each by
+      `SPRUNG drop --integrator rk4 --dt 1e-6 --json`: minutes instead of the whole study's hour
   seed003_accuracy.py compare REF.json STUDY_DIR [--tol 0.005] [--label NAME]
       print every metric of STUDY_DIR against REF.json with the relative difference; exit 1 if
       one differs by more than tol or a bounce count differs
@@ -93,6 +96,33 @@ def cmd_reference(argv):
     return 0
 
 
+def cmd_reference_drops(argv):
+    made_by = opt(argv, "--made-by", "unknown")
+    study_dir, out_path, sprung, labels = argv[0], argv[1], argv[2], argv[3:]
+    with open(os.path.join(study_dir, "seed003.json")) as f:
+        cases, _ = study_metrics(json.load(f))
+    ref = {}
+    for label in labels:
+        d = cases[label]["drop"]
+        cmd = [sprung, "drop", "--variant", d["variant"], "--height", repr(d["height"]), "--stiffness-scale",
+               repr(d["stiffness_scale"]), "--tendon-set", str(d["tendon_set"]), "--json", "--integrator", "rk4",
+               "--dt", "1e-6"]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0:
+            print("seed003_accuracy: %s failed: %s" % (" ".join(cmd), res.stderr), file=sys.stderr)
+            return 2
+        rows = drop_metrics(json.loads(res.stdout), d["variant"])
+        ref[label] = {"bounces": len(rows), "rows": rows, "drop": d}
+    doc = {"what": "seed 003 metrics of the named cases by RK4 at 1e-6 s (sprung drop)", "made_by": made_by,
+           "cases": ref, "critical_height": {}}
+    with open(out_path + ".tmp", "w") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(out_path + ".tmp", out_path)
+    print("wrote %s (%d cases)" % (out_path, len(ref)))
+    return 0
+
+
 def opt(argv, name, default):
     if name in argv:
         i = argv.index(name)
@@ -159,10 +189,12 @@ def cmd_drops(argv):
 
 
 def main():
-    if len(sys.argv) < 2 or sys.argv[1] not in ("reference", "compare", "drops"):
+    cmds = {"reference": cmd_reference, "reference-drops": cmd_reference_drops, "compare": cmd_compare,
+            "drops": cmd_drops}
+    if len(sys.argv) < 2 or sys.argv[1] not in cmds:
         print(__doc__, file=sys.stderr)
         return 2
-    return {"reference": cmd_reference, "compare": cmd_compare, "drops": cmd_drops}[sys.argv[1]](sys.argv[2:])
+    return cmds[sys.argv[1]](sys.argv[2:])
 
 
 if __name__ == "__main__":

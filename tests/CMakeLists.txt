@@ -114,6 +114,9 @@ if(Python3_FOUND)
     COMMENT "seed 003's reference: the whole study with RK4 at 1e-6 s (tens of CPU minutes)"
     VERBATIM USES_TERMINAL)
 endif()
+# `sprung study seed000` and `seed002`: readings, sensitivity, three-status findings
+add_test(NAME cli_study_walkers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_walkers_test.sh $<TARGET_FILE:sprung_cli>)
+set_tests_properties(cli_study_walkers PROPERTIES LABELS "cli" TIMEOUT 180)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)

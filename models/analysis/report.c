@@ -68,7 +68,13 @@ size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double 
   str(&o, spr_biobiped_variant_name(p->variant));
   key_num(&o, ",", "height", p->height);
   key_num(&o, ",", "stiffness_scale", p->stiffness_scale);
-  put(&o, ",\"tendon_set\":%d,\"bounces\":[", p->tendon_set);
+  put(&o, ",\"tendon_set\":%d,\"posture\":", p->tendon_set);
+  str(&o, spr_biobiped_posture_name(p->posture));
+  put(&o, ",\"stiction\":");
+  str(&o, spr_biobiped_stiction_name(p->stiction));
+  put(&o, ",\"sole_points\":%d,\"segments\":", p->sole_points);
+  str(&o, spr_biobiped_segments_name(p->segments));
+  put(&o, ",\"bounces\":[");
   for (int i = 0; i < r->nbounce; i++) {
     const sprDropBounce* b = &r->bounce[i];
     put(&o, "%s{", i ? "," : "");
@@ -157,6 +163,19 @@ size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char
   key_num(&o, ",", "dissipated_actuator", e->dissipated_actuator);
   key_num(&o, ",", "residual", e->residual);
   put(&o, "}");
+  put(&o, ",\"foot\":\"%s\"", spr_sm_foot_name(p->foot));
+  if (p->foot == SPR_SM_FOOT_ARC) {
+    key_num(&o, ",", "foot_radius", p->foot_radius);
+    put(&o, ",\"foot_spheres\":%d", p->foot_spheres);
+  }
+  key_num(&o, ",", "pelvis_tilt", p->pelvis_tilt);
+  key_num(&o, ",", "heel_peak", r->heel_peak);
+  key_num(&o, ",", "heel_share", r->heel_share);
+  key_num(&o, ",", "double_support", isnan(r->double_support) ? 0 : r->double_support);
+  key_num(&o, ",", "flight", isnan(r->flight) ? 0 : r->flight);
+  key_num(&o, ",", "impact_grf", r->impact_grf);
+  key_num(&o, ",", "vcom_min", r->vcom_min);
+  key_num(&o, ",", "vcom_max", r->vcom_max);
   key_num(&o, ",", "us_per_step", r->us_per_step);
   put(&o, ",\"steps\":%ld}", r->steps);
   return o.len;

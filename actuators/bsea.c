@@ -4,7 +4,9 @@
  * joint side (Spong's elastic joint; docs/biobiped1.md section 4):
  *   tau_s  = k (psi - q) + c (psid - qd)                    torque on the joint
  *   tau_m  = clamp(z^2 kp (psi_set - psi) - z^2 kd psid, +-tau_max ratio)   PD in motor space
- *   B psidd = tau_m - tau_s - z^2 b psid,   B = z^2 (J_rotor + J_gear)
+ *   B psidd = tau_m - tau_s - z^2 b psid + tau_g,   B = z^2 (J_rotor + J_gear)
+ *   tau_g   gearbox friction on the spring load (output side), motor.h: -(1/eta - 1)|tau_s| driving,
+ *           -(1 - eta_back)|tau_s| backdriven, - tau_c ratio, opposing psid
  *   psi_set = target + hold/k + hold/(z^2 kp)              tau_s = hold at rest at q = target
  * The spring attaches to the gearbox output, so the output shaft carries tau_s / ratio exactly.
  * The motor's kinetic energy is the plugin's own (E_kinetic); there is no armature. */
@@ -17,8 +19,8 @@
 #include "sprung/plugin.h"
 
 // the motor rows first (motor.h), in SPR_MP_* order
-enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_K, P_C, P_COUNT };
-_Static_assert((int)P_TLIM == (int)SPR_MP_TLIM && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
+enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_K, P_C, P_COUNT };
+_Static_assert((int)P_K == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
 enum { X_PSI, X_PSID, X_OVER, X_SAT, X_COUNT };
 
 static const sprParam params[P_COUNT] = {
@@ -64,7 +66,7 @@ static void compute(const sprActuatorCompute* io) {
   const double e = psi - q, ed = psid - qd;
   const double ts = k * e + c * ed;
   const double tm = spr_motor_torque(&m, setpoint(p, &m), psi, psid); // joint side, saturated
-  const double tf = spr_motor_friction(&m, psid);
+  const double tf = spr_motor_friction(&m, psid) + spr_motor_gear_friction(&m, ts, 0, psid);
   io->xdd[0] = (tm - ts + tf) / B;
   sprActuatorTelemetry* o = io->out;
   o->tau[0] = ts;

@@ -2,7 +2,9 @@
  * "stiff robot"). With z = N ratio and the motor position psi = q (joint units):
  *   B           = z^2 (J_rotor + J_gear)        reflected inertia, added to M exactly (armature)
  *   tau_m,joint = clamp(z^2 kp (q_set - q) - z^2 kd qd, +-tau_max ratio)   PD in motor space (eq. 2-3)
- *   tau         = tau_m,joint - z^2 b qd        torque on the joint
+ *   tau         = tau_m,joint - z^2 b qd + tau_g   torque on the joint
+ *   tau_g       gearbox friction on the PD torque (input side), motor.h: -(1 - eta)|tau_m| driving,
+ *               -(1/eta_back - 1)|tau_m| backdriven, - tau_c ratio, opposing qd
  *   q_set       = target + hold / (z^2 kp)      so that tau = hold at rest at q = target
  * The rotor's kinetic energy 1/2 B qd^2 is counted by the engine with the armature, so this
  * plugin reports E_kinetic = 0. */
@@ -15,8 +17,8 @@
 #include "sprung/plugin.h"
 
 // the motor rows first (motor.h), in SPR_MP_* order
-enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_COUNT };
-_Static_assert((int)P_TLIM == (int)SPR_MP_TLIM && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
+enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_COUNT };
+_Static_assert((int)P_COUNT == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
 enum { X_OVER, X_SAT, X_QSET, X_COUNT };
 
 // kp = 0.5 and kd = 2e-3 at the motor shaft give 2178 N m/rad and 8.71 N m s/rad at the joint
@@ -50,7 +52,7 @@ static void compute(const sprActuatorCompute* io) {
   const double q = io->ctx.q[0], qd = io->ctx.qd[0];
   const double qset = setpoint(p, &m);
   const double tm = spr_motor_torque(&m, qset, q, qd); // joint side, saturated
-  const double tf = spr_motor_friction(&m, qd);
+  const double tf = spr_motor_friction(&m, qd) + spr_motor_gear_friction(&m, tm, 1, qd);
   sprActuatorTelemetry* o = io->out;
   o->tau[0] = tm + tf;
   o->tau_motor = tm / m.z_e;

@@ -7,13 +7,20 @@
  *   path length change   dl(q) = sum_j dl_j(q_j)           (per joint: pulley or lever)
  *   spring elongation    s = dl(q) + pretension/k + u        (u: cable wound in by the motor, m)
  *   cable tension        F = max(0, k s + c s_dot) if s > 0, else 0   (pulls only, no damping while slack)
- *   joint torque         tau_j = -F dl_j/dq_j                (virtual work)
+ *   at the joint         F_j = F exp(mu wrap sat(v / v_s)),  v = dl_dot   (capstan friction on guides)
+ *   joint torque         tau_j = -F_j dl_j/dq_j              (virtual work)
  *   pulley: dl_j = sign r (q - q0)
  *   lever:  phi = phi0 + sign (q - q0), l(phi) = sqrt(r^2 + L^2 - 2 r L cos phi), dl_j = l(phi) - l(phi0)
  *
  * The motor is actuators/motor.h in cable units: u = r_motor theta / (N ratio), i.e. motor.h's
  * z_e = ratio / r_motor, so z = N ratio / r_motor (1/m), reflected mass B = z^2 (J_rotor + J_gear):
- *   B u_dd = z^2 kp (u_d - u) - z^2 kd u_dot - z^2 b u_dot - F
+ *   B u_dd = z^2 kp (u_d - u) - z^2 kd u_dot - z^2 b u_dot - F + F_g
+ * F_g: gearbox friction on the cable load (output side, motor.h), opposing u_dot.
+ * Capstan (Euler-Eytelwein): the cable slides over fixed guides (total wrap angle `wrap`, friction
+ * coefficient `mu`) between the spring and the joint at the speed v = dl_dot; the joint side
+ * carries the higher tension when the joint pulls the cable out (v > 0), the lower one when the
+ * spring pulls it back. sat = clamp to [-1, 1] regularises the direction below v_s. The guides
+ * dissipate (F_j - F) v >= 0.
  * The setpoint u_d is this plugin's own static solution of "deliver `hold` at q = target".
  *
  * Both plugin tables live here because they share every line of physics; tendon2's parameter
@@ -36,6 +43,7 @@ enum {
   P_K, P_C, P_PRE, P_ACTIVE,
   P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET,
   P_HOLD, P_RM, P_NG, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TMAX, P_TLIM,
+  P_ETA, P_ETAB, P_TC, P_WS, P_MU, P_WRAP, P_VS,
   P_N1,
   // tendon2 only: the second joint
   P2_SIGN = P_N1, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET,
@@ -72,7 +80,11 @@ static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARG
   {"kd", "N*m*s/rad", 0, 0, INFINITY, "active: PD damping at the motor shaft"},                                  \
   {"b", "N*m*s/rad", 0, 0, INFINITY, "active: viscous friction at the motor shaft"},                               \
   {"tau_max", "N*m", INFINITY, 0, INFINITY, "active: saturation of the motor torque at the gearbox output"},        \
-  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "active: gearbox torque limit for the 'load' channel (default: none)"}
+  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "active: gearbox torque limit for the 'load' channel (default: none)"}, \
+  SPR_GEAR_LOSS_ROWS("active: "),                                                                                   \
+  {"mu", "", 0, 0, INFINITY, "friction coefficient of the cable on its fixed guides (capstan); 0: none"},          \
+  {"wrap", "rad", 0, 0, INFINITY, "total wrap angle of the cable over fixed guides between spring and joint"},      \
+  {"v_s", "m/s", 5e-3, 0, INFINITY, "cable speed below which the capstan friction is regularised linearly, > 0"}
 
 static const sprParam params1[P_N1] = {COMMON_PARAMS};
 static const sprParam params2[P_N2] = {COMMON_PARAMS, JOINT_PARAMS("_2", "second joint")};
@@ -91,6 +103,7 @@ typedef struct {
   int nj, active;
   Geo geo[2];
   double k, c, pre_s, hold, target[2];
+  double mu_wrap, v_s; // capstan: mu x wrap, regularisation speed (m/s)
   sprMotor mot;
   double z_e; // ratio / r_motor, 1/m
 } Tendon;
@@ -126,6 +139,12 @@ static void load(const double* p, int nj, Tendon* t) {
   t->mot.kd = p[P_KD];
   t->mot.b = p[P_B];
   t->mot.tau_max = p[P_TMAX];
+  t->mot.eta = p[P_ETA];
+  t->mot.eta_back = p[P_ETAB];
+  t->mot.tau_c = p[P_TC];
+  t->mot.w_s = p[P_WS];
+  t->mu_wrap = p[P_MU] * p[P_WRAP];
+  t->v_s = p[P_VS];
 }
 
 // path length change dl, dl/dq and d2l/dq2 of one joint's span
@@ -176,6 +195,9 @@ static int setpoint(const Tendon* t, double* F_req, double* u_eq, double* u_d) {
 
 typedef struct {
   double dl, g[2], h[2], s, sd, Fs, F;
+  double v;    // dl_dot: the cable's speed over the guides, m/s
+  double fac;  // capstan factor exp(mu wrap sat(v / v_s)); F fac is the tension at the joint
+  double dfac; // d fac / d v (0 outside the regularisation band)
 } Eval;
 
 // tendon state at (q, qd) with take-up (u, ud)
@@ -186,6 +208,15 @@ static void tendon_eval(const Tendon* t, const double* q, const double* qd, doub
     geo_eval(&t->geo[j], q[j], &dlj, &e->g[j], &e->h[j]);
     e->dl += dlj;
     e->sd += e->g[j] * qd[j];
+  }
+  e->v = e->sd;
+  e->fac = 1;
+  if (t->mu_wrap > 0) {
+    double x = e->v / t->v_s;
+    int band = fabs(x) < 1;
+    if (!band) x = x > 0 ? 1 : -1;
+    e->fac = exp(t->mu_wrap * x);
+    e->dfac = band ? e->fac * t->mu_wrap / t->v_s : 0;
   }
   e->s = e->dl + t->pre_s + u;
   e->sd += ud;
@@ -206,6 +237,10 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
       return act_fail(err, n, "parameter '%s' = %g is not a finite number in [%g, %g]", tab[k].name, p[k], tab[k].min,
                   tab[k].max);
   if (!(p[P_K] > 0)) return act_fail(err, n, "parameter 'k' must be > 0 (got %g N/m)", p[P_K]);
+  if (!(p[P_VS] > 0)) return act_fail(err, n, "parameter 'v_s' must be > 0 m/s (got %g)", p[P_VS]);
+  if (p[P_MU] * p[P_WRAP] > 20)
+    return act_fail(err, n, "parameters 'mu' x 'wrap' = %g: a capstan ratio exp(%g) is not a cable on guides",
+                    p[P_MU] * p[P_WRAP], p[P_MU] * p[P_WRAP]);
   if (p[P_ACTIVE] != 0 && p[P_ACTIVE] != 1) return act_fail(err, n, "parameter 'active' must be 0 or 1");
   for (int j = 0; j < nj; j++) {
     const int* gi = kGeo[j];
@@ -236,6 +271,7 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   if (!(p[P_JR] + p[P_JG] > 0)) return act_fail(err, n, "parameters 'J_rotor' + 'J_gear' must be > 0 (the motor's inertia)");
   if (!(p[P_TMAX] > 0)) return act_fail(err, n, "parameter 'tau_max' must be > 0");
   if (!(p[P_TLIM] > 0)) return act_fail(err, n, "parameter 'tau_limit' must be > 0");
+  if (spr_motor_check_losses(p[P_ETA], p[P_ETAB], p[P_WS], err, n)) return 1;
   Tendon t;
   load(p, nj, &t);
   double F, ueq, ud;
@@ -285,17 +321,22 @@ static void compute(const sprActuatorCompute* io) {
   double u = t.active ? io->x[0] : 0, ud = t.active ? io->xd[0] : 0;
   Eval e;
   tendon_eval(&t, io->ctx.q, io->ctx.qd, u, ud, &e);
-  for (int j = 0; j < t.nj; j++) out->tau[j] = -e.F * e.g[j];
+  const double Fj = e.F * e.fac; // tension at the joint
+  for (int j = 0; j < t.nj; j++) out->tau[j] = -Fj * e.g[j];
   out->tau_elastic = e.Fs;
   out->E_elastic = e.s > 0 ? 0.5 * t.k * e.s * e.s : 0;
-  out->P_dissipated = (e.F - e.Fs) * e.sd; // c s_dot^2, or -Fs s_dot >= 0 where the clamp acts
+  // c s_dot^2, or -Fs s_dot >= 0 where the clamp acts; the guides (Fj - F) v >= 0
+  out->P_dissipated = (e.F - e.Fs) * e.sd + (Fj - e.F) * e.v;
   // exact -d tau/dq at this state (qd, u, u_dot held): F = k s + c s_dot depends on q through
-  // s (slope dl/dq) and s_dot (slope d2l/dq2 qd)
+  // s (slope dl/dq) and s_dot (slope d2l/dq2 qd), the capstan factor through v (slope d2l/dq2 qd)
   double K[2] = {0, 0};
   if (e.F > 0)
-    for (int j = 0; j < t.nj; j++) K[j] = (t.k * e.g[j] + t.c * e.h[j] * io->ctx.qd[j]) * e.g[j] + e.F * e.h[j];
+    for (int j = 0; j < t.nj; j++) {
+      double dv = e.h[j] * io->ctx.qd[j];
+      K[j] = ((t.k * e.g[j] + t.c * dv) * e.fac + e.F * e.dfac * dv) * e.g[j] + Fj * e.h[j];
+    }
   double* x = out->extra;
-  x[0] = e.F;
+  x[0] = Fj;
   x[1] = e.s;
   if (t.nj == 2) {
     x[2] = -e.g[0];
@@ -313,7 +354,8 @@ static void compute(const sprActuatorCompute* io) {
   }
   double F_req, ueq, u_d;
   if (setpoint(&t, &F_req, &ueq, &u_d)) u_d = 0; // cannot happen after validate
-  double Fm = spr_motor_torque(&t.mot, u_d, u, ud), Ff = spr_motor_friction(&t.mot, ud);
+  double Fm = spr_motor_torque(&t.mot, u_d, u, ud);
+  double Ff = spr_motor_friction(&t.mot, ud) + spr_motor_gear_friction(&t.mot, e.F, 0, ud);
   double B = spr_motor_inertia(&t.mot);
   io->xdd[0] = (Fm + Ff - e.F) / B;
   out->E_kinetic = 0.5 * B * ud * ud;

@@ -78,8 +78,9 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
   double g = sqrt(m->opt.gravity[0] * m->opt.gravity[0] + m->opt.gravity[1] * m->opt.gravity[1] +
                   m->opt.gravity[2] * m->opt.gravity[2]);
   a->f_on = fmax(0.05 * m->total_mass * g, 1e-6);
-  a->t_chatter = 10e-3;
-  a->h_clear = 2e-3;
+  sprDropCriteria dc = spr_drop_criteria_default();
+  a->t_chatter = dc.min_flight;
+  a->h_clear = dc.clearance;
   a->f_stance = 1.0 * m->total_mass * g;
   a->phase = FALL;
   a->t_still = -1;
@@ -101,6 +102,27 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
 }
 
 void spr_drop_analyzer_free(sprDropAnalyzer* a) { free(a); }
+
+sprDropCriteria spr_drop_criteria_default(void) {
+  sprDropCriteria c = {2e-3, 10e-3};
+  return c;
+}
+
+sprStatus spr_drop_analyzer_set_criteria(sprDropAnalyzer* a, const sprDropCriteria* c, char* err, size_t errsz) {
+  const char* bad = !a || !c ? "no analyzer or criteria"
+                    : !(c->clearance >= 0 && isfinite(c->clearance)) ? "clearance must be a finite height >= 0 m"
+                    : !(c->min_flight >= 0 && isfinite(c->min_flight)) ? "min_flight must be a finite time >= 0 s"
+                    : NULL;
+  if (bad) {
+    if (err && errsz)
+      snprintf(err, errsz, "drop bounce criteria: %s (got clearance %g m, min_flight %g s)", bad, c ? c->clearance : NAN,
+               c ? c->min_flight : NAN);
+    return SPR_ERR_INVALID;
+  }
+  a->h_clear = c->clearance;
+  a->t_chatter = c->min_flight;
+  return SPR_OK;
+}
 
 int spr_drop_analyzer_settled(const sprDropAnalyzer* a) { return a ? a->settled : 0; }
 

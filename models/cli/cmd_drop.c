@@ -24,6 +24,12 @@ void help_drop(FILE* out) {
         "  --height H                drop height, m (units allowed: 15cm)\n"
         "  --stiffness-scale X       b-SEA stiffness multiplier (default 1; Table III uses 1, 5, 10, 20)\n"
         "  --tendon-set 1|2          BioBiped1 tendon setting (default 1)\n"
+        "  --losses on|off           actuation losses (gearbox efficiency and friction, tendon damping,\n"
+        "                            cable friction on guides; values: models/robots/README.md); default off\n"
+        "  --bsea-ratio X            b-SEA transmission between gearbox and joint (default 2.34)\n"
+        "  --bounce-clearance H      a flight must lift the feet this high to count as a bounce, m\n"
+        "                            (default 2 mm)\n"
+        "  --bounce-min-flight S     a shorter flight is contact chatter, s (default 10 ms)\n"
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
@@ -141,6 +147,23 @@ int cmd_drop(int argc, char** argv) {
         return CLI_USAGE;
       }
       set = atoi(v);
+    } else if (!strcmp(o, "--losses")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (strcmp(v, "on") && strcmp(v, "off")) {
+        cli_error("--losses must be on or off (got '%s')", v);
+        return CLI_USAGE;
+      }
+      spr_biobiped_losses(&p, !strcmp(v, "on"));
+    } else if (!strcmp(o, "--bsea-ratio")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "", &p.bsea_ratio)) return CLI_USAGE;
+      if (!(p.bsea_ratio > 0) || !isfinite(p.bsea_ratio)) {
+        cli_error("--bsea-ratio must be a positive number (got %g)", p.bsea_ratio);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--bounce-clearance")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "m", &dopt.criteria.clearance)) return CLI_USAGE;
+    } else if (!strcmp(o, "--bounce-min-flight")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.criteria.min_flight)) return CLI_USAGE;
     } else if (!strcmp(o, "--t-max")) {
       if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
     } else if (!strcmp(o, "--terrain")) {

@@ -24,6 +24,13 @@
 #define GP32C_RATIO 66.0
 #define GP32C_RATED 6.0      /* N m, continuous (seed 003 section II) */
 #define GP32C_PEAK 12.0      /* N m, assumed short-term limit (seed 003 section II) */
+// Losses (spr_biobiped_losses; sources in models/robots/README.md, "Actuation losses")
+#define GP32C_ETA 0.70       /* GP 32 C 3-stage maximum efficiency (data sheet) */
+#define GP32C_ETA_BACK 0.57  /* derived: 2 - 1/eta, the same mesh loss per stage in both directions */
+#define RE30_TAU_C 0.28      /* N m at the output: no-load current 165 mA x kt 25.9 mN m/A x 66 */
+#define TENDON_C 20.0        /* N s/m, assumed: loss factor ~0.05 of a 7-16 N/mm spring at ~10 Hz */
+#define CABLE_MU 0.15        /* assumed: steel or polymer cable on aluminium guides */
+#define CABLE_WRAP (M_PI / 2) /* rad, assumed: one quarter-turn guide between spring and joint */
 
 static const char* const kSide[2] = {"l", "r"};
 
@@ -66,7 +73,18 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.rated = GP32C_RATED;
   p.limit = GP32C_PEAK;
   p.contact = spr_biobiped_contact();
+  spr_biobiped_losses(&p, 0);
   return p;
+}
+
+void spr_biobiped_losses(sprBioBipedParams* p, int on) {
+  if (!p) return;
+  p->gear_eta = on ? GP32C_ETA : 1;
+  p->gear_eta_back = on ? GP32C_ETA_BACK : 1;
+  p->gear_tau_c = on ? RE30_TAU_C : 0;
+  p->tendon_c = on ? TENDON_C : 0;
+  p->tendon_mu = on ? CABLE_MU : 0;
+  p->tendon_wrap = on ? CABLE_WRAP : 0;
 }
 
 sprContactParams spr_biobiped_contact(void) {
@@ -119,7 +137,14 @@ static int check(const sprBioBipedParams* p, char* err, size_t errsz) {
   REQ(p->mass_scale > 0 && p->m_trunk > 0 && p->m_thigh > 0 && p->m_shank > 0 && p->m_foot > 0, "segment masses must be positive");
   REQ(p->l_thigh > 0 && p->l_shank > 0 && p->foot_height > 0 && p->foot_heel + p->foot_toe > 0, "segment lengths must be positive");
   REQ(p->contact_share > 0, "contact share must be positive (got %g)", p->contact_share);
+  for (int k = 0; k < 3; k++)
+    REQ(isfinite(p->bsea_joint_k[k]) && p->bsea_joint_k[k] >= 0, "b-SEA stiffness of joint %d (hip, knee, ankle) must be >= 0 N m/rad (0: bsea_k; got %g)", k, p->bsea_joint_k[k]);
   REQ(p->kp_joint > 0 && p->kd_joint >= 0, "PD gains must be positive");
+  REQ(p->gear_eta > 0 && p->gear_eta <= 1 && p->gear_eta_back > 0 && p->gear_eta_back <= 1,
+      "gearbox efficiencies must be in (0, 1] (got %g driving, %g backdriven)", p->gear_eta, p->gear_eta_back);
+  REQ(p->gear_tau_c >= 0 && p->tendon_c >= 0 && p->tendon_mu >= 0 && p->tendon_wrap >= 0,
+      "loss parameters must be >= 0 (tau_c %g N m, tendon c %g N s/m, mu %g, wrap %g rad)", p->gear_tau_c,
+      p->tendon_c, p->tendon_mu, p->tendon_wrap);
 #undef REQ
   return 0;
 }
@@ -158,7 +183,7 @@ static int set_motor(sprSpec* s, int a, const sprBioBipedParams* p, double ratio
   struct { const char* k; double v; } kv[] = {
       {"N", p->gear_ratio}, {"J_rotor", p->J_rotor}, {"J_gear", p->J_gear}, {"ratio", ratio},
       {"kp", p->kp_joint / (z * z)}, {"kd", p->kd_joint / (z * z)}, {"target", target}, {"hold", hold},
-      {"tau_limit", p->limit},
+      {"tau_limit", p->limit}, {"eta", p->gear_eta}, {"eta_back", p->gear_eta_back}, {"tau_c", p->gear_tau_c},
   };
   for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
     if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) return -1;
@@ -185,6 +210,15 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
   if (spr_biobiped1_tendon_preset(s, ap, pm, p->tendon_set, err, errsz) != SPR_OK ||
       spr_biobiped1_tendon_preset(s, aa, am, p->tendon_set, err, errsz) != SPR_OK)
     return -1;
+  for (int i = 0; i < 2; i++) { // the cable losses of both muscles
+    int a = i ? aa : ap;
+    if (spr_spec_set_actuator_param(s, a, "c", p->tendon_c) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "mu", p->tendon_mu) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "wrap", p->tendon_wrap) != SPR_OK) {
+      snprintf(err, errsz, "%s", spr_spec_error(s));
+      return -1;
+    }
+  }
   sprTendonState ps;
   if (spr_tendon_spec_eval(s, ap, &target, NULL, &ps, err, errsz) != SPR_OK) return -1;
   // joint-space gains to motor space through the cable: z = N ratio arm / r_motor
@@ -194,6 +228,7 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
   struct { const char* k; double v; } kv[] = {
       {"N", p->gear_ratio}, {"J_rotor", p->J_rotor}, {"J_gear", p->J_gear}, {"ratio", 1.0},
       {"kp", p->kp_joint / (z * z)}, {"kd", p->kd_joint / (z * z)}, {"target", target}, {"tau_limit", p->limit},
+      {"eta", p->gear_eta}, {"eta_back", p->gear_eta_back}, {"tau_c", p->gear_tau_c},
   };
   for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
     if (spr_spec_set_actuator_param(s, aa, kv[i].k, kv[i].v) != SPR_OK) {
@@ -305,8 +340,10 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
         if (a != SPR_NONE && set_motor(s, a, p, 1.0, q0[k], hold[side][k])) a = SPR_NONE;
       } else if (p->variant == SPR_BIOBIPED_BSEA || k == 0) {
         a = spr_spec_add_actuator(s, "bsea", NULL, &j, 1);
+        const int all_bsea = p->variant == SPR_BIOBIPED_BSEA;
+        const double kb = all_bsea && p->bsea_joint_k[k] > 0 ? p->bsea_joint_k[k] : p->bsea_k;
         if (a != SPR_NONE && (set_motor(s, a, p, p->bsea_ratio, q0[k], hold[side][k]) ||
-                              spr_spec_set_actuator_param(s, a, "k", p->bsea_k * (p->variant == SPR_BIOBIPED_BSEA ? p->stiffness_scale : 1.0)) != SPR_OK))
+                              spr_spec_set_actuator_param(s, a, "k", kb * (all_bsea ? p->stiffness_scale : 1.0)) != SPR_OK))
           a = SPR_NONE;
       } else if (add_tendon_pair(s, p, side, k, j, q0[k], hold[side][k], err, errsz)) {
         return SPR_ERR_PLUGIN;
@@ -350,6 +387,7 @@ sprDropOptions spr_drop_options_default(void) {
   o.dt = 1e-4;
   o.rtol = 1e-7;
   o.atol = 1e-9;
+  o.criteria = spr_drop_criteria_default();
   return o;
 }
 
@@ -385,6 +423,7 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
   sprData* d = spr_data_new(m, err, errsz);
   sprDropAnalyzer* an = d ? spr_drop_analyzer_new(m, bb.groups, bb.ngroups, err, errsz) : NULL;
   if (!d || !an) st = SPR_ERR_INVALID;
+  else st = spr_drop_analyzer_set_criteria(an, &o.criteria, err, errsz);
   if (st == SPR_OK) {
     spr_drop_analyzer_step(an, m, d);
     if (o.hook) o.hook(m, d, o.user);

@@ -15,8 +15,8 @@
  *   peak GRF            largest total vertical ground force during stance i, and the largest
  *                       vertical force on one contact body (one foot, i.e. one leg)
  * Detection rule: contact when the total normal force exceeds 5 % of the body weight; a flight
- * shorter than 10 ms, or one in which the lowest contact point never rises 2 mm above the
- * ground, is contact chatter (a leg oscillating on a light touch) and joins the stance around
+ * shorter than min_flight (10 ms), or one in which the lowest contact point never rises
+ * `clearance` (2 mm) above the ground, is contact chatter (a leg oscillating on a light touch) and joins the stance around
  * it; a stance whose total force never reaches the body weight is a tap (one foot touching) during a flight
  * and joins the flight; a bounce is a stance followed by a flight. The run has settled when the CoM speed stays below 5 mm/s for 0.2 s.
  * SPDX-License-Identifier: MIT */
@@ -66,6 +66,19 @@ typedef struct sprDropResult {
 } sprDropResult;
 
 typedef struct sprDropAnalyzer sprDropAnalyzer;
+
+/// What counts as a bounce (the paper defines none; its smallest counted flight, Table IV Set 2's
+/// fourth, lasts 48 ms and clears 3 mm, so any thresholds up to those agree with it).
+typedef struct sprDropCriteria {
+  double clearance;  ///< m, >= 0: a flight must lift the lowest contact point this high (default 2e-3)
+  double min_flight; ///< s, >= 0: a shorter flight is contact chatter and joins the stance (default 10e-3)
+} sprDropCriteria;
+
+/// The defaults above (2 mm, 10 ms).
+SPR_API sprDropCriteria spr_drop_criteria_default(void);
+/// Use these criteria from now on (call before the first step). SPR_ERR_INVALID with a message
+/// naming the field for a negative or non-finite value.
+SPR_API sprStatus spr_drop_analyzer_set_criteria(sprDropAnalyzer* a, const sprDropCriteria* c, char* err, size_t errsz);
 
 /// Create an analyzer for model m with up to SPR_DROP_MAXGROUP joint groups. NULL with a message
 /// if a joint name is unknown.

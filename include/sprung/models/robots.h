@@ -37,6 +37,15 @@ typedef struct sprBioBipedParams {
   double gear_ratio, J_rotor, J_gear;         ///< motor and gearbox (RE 30 + GP 32 C)
   double rated, limit;                        ///< N m: gearbox rating (6) and short-term limit (12)
   sprContactParams contact;                   ///< per contact point (Table I times contact_share)
+  /// Actuation losses (actuators/motor.h, tendon.c; values and sources: models/robots/README.md).
+  /// Lossless: eta = eta_back = 1 and the rest 0.
+  double gear_eta, gear_eta_back; ///< gearbox efficiency driving / backdriven, (0, 1]
+  double gear_tau_c;              ///< N m, no-load Coulomb friction at the gearbox output
+  double tendon_c;                ///< N s/m, damping of every tendon's spring
+  double tendon_mu, tendon_wrap;  ///< cable-on-guide friction coefficient, wrap angle (rad) per tendon
+  /// b-SEA robot: per-joint stiffness hip, knee, ankle (N m/rad, before stiffness_scale); 0: bsea_k.
+  /// Seed 003 section IV's b-SEA robot "with the parameters of Set 2" is {87, 56, 56}.
+  double bsea_joint_k[3];
 } sprBioBipedParams;
 
 /// Names the builder used (joints: hip_l, knee_l, ankle_l, hip_r, ...; root "guide").
@@ -46,6 +55,10 @@ typedef struct sprBioBiped {
 } sprBioBiped;
 
 SPR_API sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant);
+/// Set p's actuation losses: on = 1 gives BioBiped1's (GP 32 C efficiency 0.70 driving, 0.57
+/// backdriven, 0.28 N m no-load friction; tendon damping 20 N s/m; cable friction 0.15 over a
+/// quarter turn), on = 0 lossless (the default). Sources: models/robots/README.md.
+SPR_API void spr_biobiped_losses(sprBioBipedParams* p, int on);
 /// Seed 003 Table I's ground (registered as contact preset "biobiped" by spr_models_register()):
 /// Hunt-Crossley n = 1, k = 8e3 N/m, c = lambda = 1e4 N s/m^2; stick-slip mu_k 0.6, mu_s 0.8,
 /// v_trans 1 mm/s, k_t 1e4 N/m, d_t 40 N s/m. Per robot, not per contact point (see contact_share).
@@ -74,6 +87,7 @@ typedef struct sprDropOptions {
   sprIntegrator integrator;
   double dt;              ///< s, > 0
   double rtol, atol;      ///< see sprOptions
+  sprDropCriteria criteria; ///< what counts as a bounce (spr_drop_criteria_default())
 } sprDropOptions;
 
 SPR_API sprDropOptions spr_drop_options_default(void);

@@ -79,13 +79,7 @@ static void progress(const char* what) {
   if (g_progress) fprintf(stderr, "\r\033[K  %s", what);
 }
 
-static sprStatus run(const sprBioBipedParams* base, sprBioBipedVariant v, double h, double scale, int set,
-                     DropRecord* rec, sprDropResult* r, char* err, size_t errsz) {
-  sprBioBipedParams p = *base;
-  p.variant = v;
-  p.height = h;
-  p.stiffness_scale = scale;
-  p.tendon_set = set;
+static sprStatus run(const sprBioBipedParams* p, DropRecord* rec, sprDropResult* r, char* err, size_t errsz) {
   sprDropOptions o = spr_drop_options_default();
   if (rec) {
     memset(rec, 0, sizeof *rec);
@@ -93,26 +87,53 @@ static sprStatus run(const sprBioBipedParams* base, sprBioBipedVariant v, double
     o.hook = drop_record_hook;
     o.user = rec;
   }
-  return spr_biobiped_drop(&p, &o, r, err, errsz);
+  return spr_biobiped_drop(p, &o, r, err, errsz);
 }
 
 // ---------------------------------------------------------------- the runs as sweep points
 
-enum { P_CASE, P_BSEA, P_BB1, P_CRITICAL };
+enum { P_CASE, P_BSEA, P_BB1, P_EXTRA, P_CRITICAL };
 typedef struct {
-  int kind, index; // P_CASE: kCases[index]; P_BSEA: H[index]; P_BB1: H7[index]; P_CRITICAL: variant
+  int kind, index; // P_CASE: kCases[index]; P_BSEA: H[index]; P_BB1: H7[index]; P_EXTRA: kExtra[index]; P_CRITICAL: variant
   sprBioBipedVariant variant;
   double height, scale;
   int set, record;
+  int losses;      // 1: spr_biobiped_losses(on)
+  int bsea_set2;   // 1: the b-SEA robot with Set 2's joint stiffnesses (kBseaSet2)
 } Point;
+
+// seed 003 section IV: "a b-SEA robot with the parameters of Set 2 (87, 56, 56 N m/rad for the
+// hip, knee and ankle joint)"
+static const double kBseaSet2[3] = {87, 56, 56};
+
+// runs beyond Tables II-IV, at 15 cm: the b-SEA robot with Set 2's stiffnesses (section IV's
+// finding), and BioBiped1 Set 1 and Set 2 with the actuation losses on
+static const Point kExtra[] = {
+    {P_EXTRA, 0, SPR_BIOBIPED_BSEA, 0.15, 1, 1, 1, 0, 1},
+    {P_EXTRA, 1, SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 1, 0, 1, 0},
+    {P_EXTRA, 2, SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 2, 0, 1, 0},
+};
+enum { NEXTRA = sizeof kExtra / sizeof kExtra[0] };
 
 typedef struct {
   sprBioBipedParams base;
-  Point pt[NCASE + 12];
+  Point pt[NCASE + NEXTRA + 12];
   int n;
 } Plan;
 
 static const double kH[3] = {0.05, 0.10, 0.15}, kH7[4] = {0.10, 0.40, 1.00, 1.40};
+
+// the robot a point runs
+static sprBioBipedParams point_params(const Plan* pl, const Point* p) {
+  sprBioBipedParams q = pl->base;
+  q.variant = p->variant;
+  q.height = p->height;
+  q.stiffness_scale = p->scale;
+  q.tendon_set = p->set;
+  if (p->losses) spr_biobiped_losses(&q, 1);
+  if (p->bsea_set2) memcpy(q.bsea_joint_k, kBseaSet2, sizeof kBseaSet2);
+  return q;
+}
 
 static void add_point(Plan* pl, Sweep* sw, Point p) {
   char h[32], sc[32], set[16], ms[32], cs[32];
@@ -121,8 +142,9 @@ static void add_point(Plan* pl, Sweep* sw, Point p) {
   snprintf(set, sizeof set, "%d", p.set);
   study_num_text(pl->base.mass_scale, ms, sizeof ms);
   study_num_text(pl->base.contact_share, cs, sizeof cs);
-  const char* v[8] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
-                      p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no"};
+  const char* v[10] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
+                       p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no", p.losses ? "on" : "off",
+                       p.bsea_set2 ? "87/56/56" : "-"};
   if (sweep_add_point(sw, v) >= 0) pl->pt[pl->n++] = p;
 }
 
@@ -134,8 +156,7 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
   const Point* p = &pl->pt[i];
   JText j = {0};
   if (p->kind == P_CRITICAL) {
-    sprBioBipedParams q = pl->base;
-    q.variant = p->variant;
+    sprBioBipedParams q = point_params(pl, p);
     double h = NAN;
     if (spr_biobiped_critical_height(&q, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error, sizeof r->error) != SPR_OK) return;
     jt_put(&j, "{\"critical_height\":");
@@ -145,16 +166,12 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
     DropRecord rec;
     sprDropResult d;
     char err[512];
-    if (run(&pl->base, p->variant, p->height, p->scale, p->set, p->record ? &rec : NULL, &d, err, sizeof err) != SPR_OK) {
+    sprBioBipedParams q = point_params(pl, p);
+    if (run(&q, p->record ? &rec : NULL, &d, err, sizeof err) != SPR_OK) {
       snprintf(r->error, sizeof r->error, "%s", err);
       if (p->record) drop_record_free(&rec);
       return;
     }
-    sprBioBipedParams q = pl->base;
-    q.variant = p->variant;
-    q.height = p->height;
-    q.stiffness_scale = p->scale;
-    q.tendon_set = p->set;
     jt_put(&j, "{\"drop\":");
     jt_drop(&j, &q, &d);
     if (p->record) {
@@ -293,28 +310,29 @@ int study_seed003(int argc, char** argv) {
          base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
 
   // ---- every run, as the points of a sweep recorded in DIR/runs.db
-  static const char* const kParams[8] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
-                                         "contact_share", "series"};
+  static const char* const kParams[10] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
+                                          "contact_share", "series", "losses", "bsea_k"};
   char path[1024];
   snprintf(path, sizeof path, "%s/runs.db", dir);
   Sweep sw;
   Plan* plan = calloc(1, sizeof *plan);
-  if (!plan || sweep_define(&sw, "study seed003", path, 8, kParams, 0, NULL, err, sizeof err)) {
+  if (!plan || sweep_define(&sw, "study seed003", path, 10, kParams, 0, NULL, err, sizeof err)) {
     cli_error("%s", plan ? err : "out of memory");
     free(plan);
     return CLI_FAIL;
   }
   plan->base = base;
   for (int c = 0; c < NCASE; c++) // Tables II-IV: points 0 .. NCASE-1
-    add_point(plan, &sw, (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1});
+    add_point(plan, &sw, (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1, 0, 0});
   for (int i = 0; i < 2; i++) // the b-SEA robot at 5 and 10 cm (15 cm is Table III's 1 x 87)
-    add_point(plan, &sw, (Point){P_BSEA, i, SPR_BIOBIPED_BSEA, kH[i], 1, 1, 0});
+    add_point(plan, &sw, (Point){P_BSEA, i, SPR_BIOBIPED_BSEA, kH[i], 1, 1, 0, 0, 0});
   for (int i = 0; i < 4; i++) // BioBiped1 from 10, 40, 100, 140 cm (Fig. 7 draws three)
-    add_point(plan, &sw, (Point){P_BB1, i, SPR_BIOBIPED_BIOBIPED1, kH7[i], 1, 1, i != 2});
+    add_point(plan, &sw, (Point){P_BB1, i, SPR_BIOBIPED_BIOBIPED1, kH7[i], 1, 1, i != 2, 0, 0});
+  for (int i = 0; i < NEXTRA; i++) add_point(plan, &sw, kExtra[i]);
   if (critical)
-    for (int v = 0; v < 3; v++) add_point(plan, &sw, (Point){P_CRITICAL, v, (sprBioBipedVariant)v, NAN, 1, 1, 0});
-  const int p_bsea = NCASE, p_bb1 = NCASE + 2, p_crit = NCASE + 6;
-  if (sw.npoint != (critical ? NCASE + 9 : NCASE + 6)) {
+    for (int v = 0; v < 3; v++) add_point(plan, &sw, (Point){P_CRITICAL, v, (sprBioBipedVariant)v, NAN, 1, 1, 0, 0, 0});
+  const int p_bsea = NCASE, p_bb1 = NCASE + 2, p_extra = NCASE + 6, p_crit = NCASE + 6 + NEXTRA;
+  if (sw.npoint != (critical ? p_crit + 3 : p_crit)) {
     cli_error("out of memory");
     sweep_free(&sw);
     free(plan);
@@ -411,12 +429,18 @@ int study_seed003(int argc, char** argv) {
     DropRecord* rec = i == 2 ? NULL : &fig7[i < 2 ? i : 2];
     if (read_drop(db, &sw, p_bb1 + i, &bb1[i], rec, err, sizeof err)) rc = CLI_FAIL;
   }
+  sprDropResult extra[NEXTRA];
+  DropRecord rec_bsea2;
+  memset(&rec_bsea2, 0, sizeof rec_bsea2);
+  for (int i = 0; i < NEXTRA && rc == CLI_OK; i++)
+    if (read_drop(db, &sw, p_extra + i, &extra[i], kExtra[i].record ? &rec_bsea2 : NULL, err, sizeof err)) rc = CLI_FAIL;
   if (rc != CLI_OK) {
     cli_error("%s", err);
     cli_abort_out(csv);
     cli_abort_out(js);
     for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
     for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
+    drop_record_free(&rec_bsea2);
     sweep_db_close(db);
     sweep_free(&sw);
     free(plan);
@@ -457,7 +481,7 @@ int study_seed003(int argc, char** argv) {
 
   // ---- the paper's findings
   printf("seed 003's findings in sprung's model\n");
-  Finding f[16]; // 13 with the critical heights
+  Finding f[20]; // 16 with the critical heights
   int nf = 0;
   // 1. stiff
   f[nf] = (Finding){.text = "stiff: ankle gearbox peak above 12 N m already at 5 cm", .status = finding_status(stiffres[0].peak_gearbox[2] > base.limit)};
@@ -550,6 +574,75 @@ int study_seed003(int argc, char** argv) {
   snprintf(f[nf].detail, sizeof f[nf].detail, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
            s2->nbounce ? s2->bounce[0].hopping_height : 0, s1->nbounce ? s1->bounce[0].hopping_height : 0);
   nf++;
+  // Table IV's bounce counts, and what the actuation losses (spr_biobiped_losses) do to them
+  const sprDropResult *l1 = &extra[1], *l2 = &extra[2];
+  f[nf] = (Finding){.text = "BioBiped1 at 15 cm: Set 1 bounces once, Set 2 four times (Table IV)",
+                    .status = finding_status(s1->nbounce == 1 && s2->nbounce == 4)};
+  snprintf(f[nf].detail, sizeof f[nf].detail,
+           "Set 1 / Set 2: %d / %d bounces lossless (the study's model); with the actuation losses on (--losses on): %d / %d, "
+           "first energy restitution %.1f / %.1f %% (paper 31.3 / 44.61), hop %.3f / %.3f m (paper 0.11 / 0.118)",
+           s1->nbounce, s2->nbounce, l1->nbounce, l2->nbounce, l1->nbounce ? 100 * l1->bounce[0].energy_restitution : NA,
+           l2->nbounce ? 100 * l2->bounce[0].energy_restitution : NA, l1->nbounce ? l1->bounce[0].hopping_height : NA,
+           l2->nbounce ? l2->bounce[0].hopping_height : NA);
+  nf++;
+  // section IV: the b-SEA robot with Set 2's stiffnesses against BioBiped1 Set 2, on the rebound
+  // metrics of the first bounce (the criteria the x20 finding uses) and the bounce count
+  {
+    const sprDropResult* bs = &extra[0];
+    double vb[NMET], vt[NMET], w = 0;
+    int wmet = 0;
+    int have = bs->nbounce > 0 && s2->nbounce > 0;
+    if (have) {
+      metrics(&bs->bounce[0], vb);
+      metrics(&s2->bounce[0], vt);
+      for (int m = 0; m < NMET; m++) {
+        if (m >= M_TMA && m <= M_TJH) continue;
+        if (rel(vb[m], vt[m]) > w) {
+          w = rel(vb[m], vt[m]);
+          wmet = m;
+        }
+      }
+    }
+    f[nf] = (Finding){.text = "b-SEA with Set 2's stiffnesses (87/56/56 N m/rad) gives almost the same results as BioBiped1 Set 2",
+                      .status = finding_status(have && bs->nbounce == s2->nbounce && w <= 0.15)};
+    if (have)
+      snprintf(f[nf].detail, sizeof f[nf].detail,
+               "15 cm: %d vs %d bounces; first-bounce rebound metrics differ by at most %.1f %% (%s: %.4g vs %.4g; "
+               "15 %% allowed); ankle gearbox %.2f vs %.2f N m, joint %.2f vs %.2f N m",
+               bs->nbounce, s2->nbounce, 100 * w, kMetName[wmet], vb[wmet], vt[wmet], vb[M_TMA], vt[M_TMA], vb[M_TJA], vt[M_TJA]);
+    else
+      snprintf(f[nf].detail, sizeof f[nf].detail, "15 cm: %d vs %d bounces", bs->nbounce, s2->nbounce);
+    nf++;
+  }
+  // section II.C: joint torques include the elastic transmission ratio, gearbox torques do not;
+  // one b-SEA spring then gives joint = ratio x gearbox at every instant, but Table III's peaks
+  // imply different ratios per joint and stiffness
+  {
+    double lo = INFINITY, hi = 0;
+    int len = snprintf(f[nf].detail, sizeof f[nf].detail, "paper's tau_e,J / tau_e,M (ankle knee hip):");
+    for (int c = 0; c < NCASE; c++) {
+      const Case* k = &kCases[c];
+      if (k->variant == SPR_BIOBIPED_STIFF) continue;
+      len += snprintf(f[nf].detail + len, sizeof f[nf].detail - (size_t)len, " %s", k->label);
+      for (int g = 0; g < 3; g++) {
+        if (k->variant == SPR_BIOBIPED_BIOBIPED1 && g != 2) continue; // only the hip is a b-SEA there
+        double r = k->paper[0][M_TJA + g] / k->paper[0][M_TMA + g];
+        lo = fmin(lo, r);
+        hi = fmax(hi, r);
+        len += snprintf(f[nf].detail + len, sizeof f[nf].detail - (size_t)len, " %.2f", r);
+        if (len >= (int)sizeof f[nf].detail) len = (int)sizeof f[nf].detail - 1;
+      }
+      len += snprintf(f[nf].detail + len, sizeof f[nf].detail - (size_t)len, ";");
+      if (len >= (int)sizeof f[nf].detail) len = (int)sizeof f[nf].detail - 1;
+    }
+    snprintf(f[nf].detail + len, sizeof f[nf].detail - (size_t)len, " range %.2f-%.2f; sprung uses %.2f (--bsea-ratio)", lo, hi,
+             base.bsea_ratio);
+    f[nf].text = "b-SEA: joint torque = elastic transmission ratio x gearbox torque (section II.C)";
+    f[nf].status = FINDING_UNDETERMINED;
+    snprintf(f[nf].reason, sizeof f[nf].reason,
+             "the paper gives no b-SEA transmission ratio, and its own peaks imply %.2f-%.2f, which no one fixed ratio gives", lo, hi);
+    nf++;
+  }
   for (int i = 0; i < nf; i++) finding_print(stdout, &f[i]);
   fprintf(js, ",\"findings\":");
   finding_json(js, f, nf);
@@ -560,17 +653,18 @@ int study_seed003(int argc, char** argv) {
   const char* n5[3] = {"5 cm", "10 cm", "15 cm"};
   const char* n6[4] = {"1 x 87", "5 x 87", "10 x 87", "20 x 87"};
   const char* n7[3] = {"10 cm", "40 cm", "140 cm"};
-  const char* n8[3] = {"BBp Set 1", "BBp Set 2", "b-SEA 87"};
-  DropRecord r8[3] = {recs[7], recs[8], recs[3]};
+  const char* n8[4] = {"BBp Set 1", "BBp Set 2", "b-SEA 87", "b-SEA 87/56/56"};
+  DropRecord r8[4] = {recs[7], recs[8], recs[3], rec_bsea2};
   if (figure(dir, "fig5_stiff_heights.svg", "Fig. 5: stiff robot dropped from different heights (ankle)", recs, n5, 3) ||
       figure(dir, "fig6_bsea_stiffness.svg", "Fig. 6: b-SEA robot, joint stiffness varied, 15 cm (ankle)", recs + 3, n6, 4) ||
       figure(dir, "fig7_biobiped1_heights.svg", "Fig. 7: BioBiped1 dropped from 10, 40 and 140 cm (ankle)", fig7, n7, 3) ||
-      figure(dir, "fig8_biobiped1_sets.svg", "Fig. 8: BioBiped1 Set 1 and Set 2 against the b-SEA robot, 15 cm (ankle)", r8, n8, 3)) {
+      figure(dir, "fig8_biobiped1_sets.svg", "Fig. 8: BioBiped1 Set 1 and Set 2 against the b-SEA robot, 15 cm (ankle)", r8, n8, 4)) {
     cli_error("cannot write the figures into '%s'", dir);
     rc = CLI_FAIL;
   }
   for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
   for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
+  drop_record_free(&rec_bsea2);
   printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n"
          "%d runs: %d run now on %d thread%s, %d from the database %s\n",
          dir, dir, dir, cli_wall_seconds() - t0, sw.npoint, x.ran, jobs, jobs == 1 ? "" : "s", x.skipped, sw.database);

@@ -16,6 +16,14 @@ expect 2 "must be 1 or 2" -- drop --variant biobiped1 --tendon-set 3 --height 0.
 expect 2 "must be positive" -- drop --variant bsea --stiffness-scale 0 --height 0.1
 expect 2 "--robot 'atlas' is unknown" -- drop --robot atlas --height 0.1
 expect 2 "unknown option '--fast'" -- drop --height 0.1 --fast
+expect 2 "--losses must be on or off" -- drop --height 0.1 --losses maybe
+expect 2 "--bsea-ratio must be a positive number" -- drop --height 0.1 --bsea-ratio 0
+expect 2 "must be >= 0" -- drop --height 0.1 --bounce-clearance -1mm
+expect 2 "must be >= 0" -- drop --height 0.1 --bounce-min-flight -0.01
+# with the actuation losses on the energy ledger still closes (--strict: residual <= 5 % of the peak)
+expect 0 "E-restit" -- drop --variant biobiped1 --height 0.15 --losses on --strict
+# a bounce criterion above the first flight's clearance leaves no bounce
+expect 0 "no bounce" -- drop --variant bsea --height 0.15 --bounce-clearance 0.5
 expect 0 "E-restit" -- drop --variant bsea --height 5cm --trace "$tmp/d.csv" --plot "$tmp/d.svg"
 head -1 "$tmp/d.csv" | grep -q 'tau_gearbox:bsea:ankle_l' && echo "ok: drop trace" || { echo "FAIL: drop trace header"; fails=$((fails+1)); }
 grep -q '<svg' "$tmp/d.svg" && echo "ok: drop plot" || { echo "FAIL: drop plot"; fails=$((fails+1)); }

@@ -205,6 +205,11 @@ int cmd_drop(int argc, char** argv) {
     cli_error("--height must be between 0 and 5 m (got %g m)", p.height);
     return CLI_USAGE;
   }
+  if (!(dopt.criteria.clearance >= 0) || !(dopt.criteria.min_flight >= 0)) {
+    cli_error("--bounce-clearance and --bounce-min-flight must be >= 0 (got %g m, %g s)", dopt.criteria.clearance,
+              dopt.criteria.min_flight);
+    return CLI_USAGE;
+  }
   if (!(t_max > 0) || t_max > 60) {
     cli_error("--t-max must be in (0, 60] s (got %g s)", t_max);
     return CLI_USAGE;

@@ -4,7 +4,8 @@
  *   usage: swap_actuator PLUGIN.so [MODEL.urdf]
  *
  * The model (default examples/urdf/bsea_pendulum.urdf) must have a "bsea" actuator; it is replaced by
- * the plugin's actuator with the same joint and the same parameter values (by name). Exit code
+ * the plugin's actuator with the same joint and the same parameter values (by name; a parameter
+ * the plugin does not declare must be at the built-in's default). Exit code
  * 0 when the two runs agree to 1e-9 rad. */
 #define _DEFAULT_SOURCE 1 /* M_PI from math.h under -std=c11 */
 #include <math.h>
@@ -102,9 +103,22 @@ int main(int argc, char** argv) {
     for (int k = 0; k < builtin->nparam && k < 32; k++) values[k] = spr_spec_actuator_param(s, act, builtin->params[k].name);
     spr_spec_remove_actuator(s, act);
     int a = spr_spec_add_actuator(s, user->name, NULL, &joint, 1);
-    for (int k = 0; k < builtin->nparam && k < 32 && a != SPR_NONE; k++)
-      if (spr_spec_set_actuator_param(s, a, builtin->params[k].name, values[k]) != SPR_OK) a = SPR_NONE;
-    if (a == SPR_NONE) {
+    // a parameter the user plugin does not declare (e.g. the gearbox losses) must be at the
+    // built-in's default, so both run the same physics
+    for (int k = 0; k < builtin->nparam && k < 32 && a != SPR_NONE; k++) {
+      const sprParam* bp = &builtin->params[k];
+      if (spr_plugin_param_index(user, bp->name) == SPR_NONE) {
+        if (values[k] != bp->dflt) {
+          fprintf(stderr, "plugin '%s' has no parameter '%s' (set to %g here; the built-in's default is %g)\n",
+                  user->name, bp->name, values[k], bp->dflt);
+          rc = 1;
+          break;
+        }
+        continue;
+      }
+      if (spr_spec_set_actuator_param(s, a, bp->name, values[k]) != SPR_OK) a = SPR_NONE;
+    }
+    if (a == SPR_NONE && !rc) {
       fprintf(stderr, "%s\n", spr_spec_error(s));
       rc = 1;
     }

@@ -68,7 +68,17 @@ size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double 
   str(&o, spr_biobiped_variant_name(p->variant));
   key_num(&o, ",", "height", p->height);
   key_num(&o, ",", "stiffness_scale", p->stiffness_scale);
-  put(&o, ",\"tendon_set\":%d,\"bounces\":[", p->tendon_set);
+  put(&o, ",\"tendon_set\":%d", p->tendon_set);
+  key_num(&o, ",", "bsea_ratio", p->bsea_ratio);
+  // the actuation losses the run used (all 1 / 0: lossless)
+  put(&o, ",\"losses\":{");
+  key_num(&o, "", "eta", p->gear_eta);
+  key_num(&o, ",", "eta_back", p->gear_eta_back);
+  key_num(&o, ",", "tau_c", p->gear_tau_c);
+  key_num(&o, ",", "tendon_c", p->tendon_c);
+  key_num(&o, ",", "tendon_mu", p->tendon_mu);
+  key_num(&o, ",", "tendon_wrap", p->tendon_wrap);
+  put(&o, "},\"bounces\":[");
   for (int i = 0; i < r->nbounce; i++) {
     const sprDropBounce* b = &r->bounce[i];
     put(&o, "%s{", i ? "," : "");

@@ -206,6 +206,37 @@ static void test_capstan_ratio(void** state) {
   spr_model_free(m);
 }
 
+// The tendon's `stiffness` channel stays the exact -d tau/dq with the capstan on: on a lever
+// (moment arm varying with q, so the cable speed v = dl/dq qd depends on q) inside the
+// regularisation band, against central differences of the torque at fixed qd.
+static void test_capstan_stiffness(void** state) {
+  (void)state;
+  sprSpec* s = disc(0.02);
+  int j = 0;
+  int a = spr_spec_add_actuator(s, "tendon", "lever", &j, 1);
+  SET(s, a, {"k", 1e4}, {"c", 3}, {"sign", 1}, {"q0", 0}, {"geom", 1}, {"r", 0.04}, {"L", 0.2}, {"phi0", 1.3},
+      {"mu", 0.2}, {"wrap", M_PI}, {"v_s", 0.05});
+  sprModel* m = compile_free(s);
+  sprData* d = fx_data(m);
+  const double q = 0.2, qd = 0.4, h = 1e-6;
+  double t[2];
+  for (int i = 0; i < 2; i++) {
+    d->q[0] = q + (i ? -h : h);
+    d->qd[0] = qd;
+    assert_int_equal(spr_forward(m, d), SPR_OK);
+    t[i] = d->act[0].tau[0];
+  }
+  d->q[0] = q;
+  assert_int_equal(spr_forward(m, d), SPR_OK);
+  const double K = d->act[0].extra[3], fd = -(t[0] - t[1]) / (2 * h), v = -d->act[0].extra[2] * qd;
+  print_message("lever with capstan, cable speed %.4f m/s (band %.2f): stiffness %.6f N m/rad, central difference %.6f\n", v,
+                0.05, K, fd);
+  assert_true(fabs(v) < 0.05); // inside the band: the direction blend's slope counts
+  assert_rel(K, fd, 1e-6);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
 // ---------------------------------------------------------------- tendon damping
 
 // A disc (inertia I) between two antagonistic pretensioned tendons (pulley r, stiffness k,
@@ -374,6 +405,7 @@ int main(void) {
       cmocka_unit_test(test_gear_coulomb),
       cmocka_unit_test(test_gear_efficiency_tendon),
       cmocka_unit_test(test_capstan_ratio),
+      cmocka_unit_test(test_capstan_stiffness),
       cmocka_unit_test(test_tendon_damping),
       cmocka_unit_test(test_ledger_with_losses),
       cmocka_unit_test(test_loss_bad_input),

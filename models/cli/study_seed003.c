@@ -308,6 +308,12 @@ int study_seed003(int argc, char** argv) {
          "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
          base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
+  {
+    sprDropCriteria dc = spr_drop_options_default().criteria;
+    printf("actuation lossless (the paper omits Coulomb friction; the losses are run once, for Table IV); a bounce\n"
+           "needs %.0f mm ground clearance and a %.0f ms flight (models/robots/README.md).\n\n",
+           1e3 * dc.clearance, 1e3 * dc.min_flight);
+  }
 
   // ---- every run, as the points of a sweep recorded in DIR/runs.db
   static const char* const kParams[10] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",

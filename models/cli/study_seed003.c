@@ -244,7 +244,8 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 int study_seed003(int argc, char** argv) {
   const char* dir = "study-seed003";
-  int calibrate = 0, critical = 1, fresh = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  int calibrate = 0, critical = 1, fresh = 0, sensitivity = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  const char* only = NULL;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--out")) {
       if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
@@ -262,6 +263,10 @@ int study_seed003(int argc, char** argv) {
       fresh = 1;
     } else if (!strcmp(argv[i], "--calibrate")) {
       calibrate = 1;
+    } else if (!strcmp(argv[i], "--sensitivity")) {
+      sensitivity = 1;
+    } else if (!strcmp(argv[i], "--only")) {
+      if (!(only = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(argv[i], "--no-critical")) {
       critical = 0;
     } else if (!strcmp(argv[i], "--pdf")) {
@@ -303,11 +308,22 @@ int study_seed003(int argc, char** argv) {
     base.contact_share = c.contact_share;
     putchar('\n');
   }
-  printf("model: BioBiped1-class segments (models/robots/README.md), total mass %.2f kg (mass scale %.4f), Table I\n"
-         "contact constants x %.4f per contact point (heel and toe of each foot), joint-space PD %g N m/rad,\n"
-         "%g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+  if (only && !sensitivity) {
+    cli_error("--only NAME needs --sensitivity");
+    return CLI_USAGE;
+  }
+  if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
+  printf("model: BioBiped1-class segments (%s set; models/robots/README.md), total mass %.2f kg (mass scale\n"
+         "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
+         "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
+         "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; dt 1e-4 s, semi-implicit Euler.\n\n",
+         spr_biobiped_segments_name(base.segments),
          base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
-         base.contact_share, base.kp_joint, base.kd_joint, base.bsea_ratio);
+         base.posture == SPR_BIOBIPED_POSTURE_PITCH ? "one pitch sense" : "the flat reading (ankle reversed)",
+         (base.q_hip + base.q_knee + (base.posture == SPR_BIOBIPED_POSTURE_PITCH ? 1 : -1) * base.q_ankle) * 180 / M_PI,
+         base.sole_points, base.sole_points == 1 ? "" : "s", base.contact_share,
+         base.stiction == SPR_BIOBIPED_STICTION_POINT ? "contact point" : "foot", base.kp_joint, base.kd_joint,
+         base.bsea_ratio);
   {
     sprDropCriteria dc = spr_drop_options_default().criteria;
     printf("actuation lossless (the paper omits Coulomb friction; the losses are run once, for Table IV); a bounce\n"
@@ -422,6 +438,27 @@ int study_seed003(int argc, char** argv) {
   }
   fprintf(js, "]");
 
+  // ---- Table II's lever arms: joint torque / GRF of one leg, constant with height in the table;
+  // a check of the foot geometry (the ankle's fixed the toe length; models/robots/README.md)
+  if (rc == CLI_OK) {
+    printf("lever arms of the stiff robot, gearbox peak / GRF peak of one leg [mm] (Table II's arithmetic)\n");
+    printf("  %-7s %8s %8s %8s %8s %8s %8s\n", "height", "ankle", "paper", "knee", "paper", "hip", "paper");
+    fputs(",\"lever_arms_mm\":[", js);
+    for (int i = 0; i < 3; i++) {
+      const double* pp = kCases[i].paper[0];
+      double l[3], lp[3];
+      for (int g = 0; g < 3; g++) {
+        l[g] = 1e3 * res[i].peak_gearbox[2 - g] / res[i].peak_grf_leg;
+        lp[g] = 1e3 * pp[M_TMA + g] / pp[M_GRF];
+      }
+      printf("  %4.2f m  %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f\n", kCases[i].height, l[0], lp[0], l[1], lp[1], l[2], lp[2]);
+      fprintf(js, "%s{\"height\":%.2f,\"ankle\":%.4g,\"knee\":%.4g,\"hip\":%.4g,\"paper\":{\"ankle\":%.4g,\"knee\":%.4g,"
+              "\"hip\":%.4g}}", i ? "," : "", kCases[i].height, l[0], l[1], l[2], lp[0], lp[1], lp[2]);
+    }
+    fputs("]", js);
+    putchar('\n');
+  }
+
   // ---- runs for the findings and Fig. 7
   sprDropResult bsea[3], stiffres[3], bb1[4];
   DropRecord fig7[3];
@@ -487,7 +524,7 @@ int study_seed003(int argc, char** argv) {
 
   // ---- the paper's findings
   printf("seed 003's findings in sprung's model\n");
-  Finding f[20]; // 16 with the critical heights
+  Finding f[22]; // 18 with the critical heights
   int nf = 0;
   // 1. stiff
   f[nf] = (Finding){.text = "stiff: ankle gearbox peak above 12 N m already at 5 cm", .status = finding_status(stiffres[0].peak_gearbox[2] > base.limit)};
@@ -579,6 +616,32 @@ int study_seed003(int argc, char** argv) {
                     .status = finding_status(s2->nbounce > s1->nbounce && s2->bounce[0].hopping_height > s1->bounce[0].hopping_height)};
   snprintf(f[nf].detail, sizeof f[nf].detail, "Set 2 vs Set 1: %d vs %d bounces; first hop %.3f vs %.3f m", s2->nbounce, s1->nbounce,
            s2->nbounce ? s2->bounce[0].hopping_height : 0, s1->nbounce ? s1->bounce[0].hopping_height : 0);
+  nf++;
+  // 5. Table II's lever arms (joint torque / GRF of one leg): the same at every height
+  double lev[3][3], spread[3], pspread[3];
+  for (int g = 0; g < 3; g++) {
+    double lo = INFINITY, hi = 0, plo = INFINITY, phi = 0;
+    for (int i = 0; i < 3; i++) {
+      lev[i][g] = 1e3 * stiffres[i].peak_gearbox[2 - g] / stiffres[i].peak_grf_leg; // ankle, knee, hip
+      double pl = 1e3 * kCases[i].paper[0][M_TMA + g] / kCases[i].paper[0][M_GRF];
+      lo = fmin(lo, lev[i][g]);
+      hi = fmax(hi, lev[i][g]);
+      plo = fmin(plo, pl);
+      phi = fmax(phi, pl);
+    }
+    spread[g] = hi / lo - 1;
+    pspread[g] = phi / plo - 1;
+  }
+  f[nf] = (Finding){.text = "stiff: joint torque / GRF is the same at every height (Table II's lever arms)",
+                    .status = finding_status(spread[0] <= pspread[0] && spread[1] <= pspread[1] && spread[2] <= pspread[2])};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "spread over 5-15 cm ankle/knee/hip: %.1f/%.1f/%.1f %% (Table II %.1f/%.1f/%.1f %%)",
+           100 * spread[0], 100 * spread[1], 100 * spread[2], 100 * pspread[0], 100 * pspread[1], 100 * pspread[2]);
+  nf++;
+  f[nf] = (Finding){.text = "stiff: knee and hip lever arms of Table II (about 19 and 5 mm)", .status = FINDING_UNDETERMINED};
+  snprintf(f[nf].detail, sizeof f[nf].detail, "15 cm: knee %.1f mm, hip %.1f mm (ankle %.1f mm, 74.5 in Table II, fixes the toe length)",
+           lev[2][1], lev[2][2], lev[2][0]);
+  snprintf(f[nf].reason, sizeof f[nf].reason, "seed 003 gives no segment lengths or sole contact points; these levers move "
+           "with them (the hip's by -88..+88 %% over sole_points: --sensitivity)");
   nf++;
   // Table IV's bounce counts, and what the actuation losses (spr_biobiped_losses) do to them
   const sprDropResult *l1 = &extra[1], *l2 = &extra[2];

@@ -45,6 +45,57 @@ static int set_segments(sprBioBipedParams* p, sprDropOptions* o, const char* v) 
   return spr_biobiped_segments_parse(v, &s) == SPR_OK && spr_biobiped_segments(p, s) == SPR_OK ? 0 : -1;
 }
 
+// a number from a row's value text; -1 when it is not one
+static int num(const char* v, double* x) {
+  char* end;
+  *x = strtod(v, &end);
+  return end != v && !*end && isfinite(*x) ? 0 : -1;
+}
+static int set_losses(sprBioBipedParams* p, sprDropOptions* o, const char* v) {
+  (void)o;
+  if (strcmp(v, "on") && strcmp(v, "off")) return -1;
+  spr_biobiped_losses(p, !strcmp(v, "on"));
+  return 0;
+}
+static int set_gear_eta(sprBioBipedParams* p, sprDropOptions* o, const char* v) { // "eta/eta_back"
+  (void)o;
+  char a[32], *b;
+  snprintf(a, sizeof a, "%s", v);
+  if (!(b = strchr(a, '/'))) return -1;
+  *b++ = '\0';
+  return num(a, &p->gear_eta) || num(b, &p->gear_eta_back) ? -1 : 0;
+}
+static int set_gear_tau_c(sprBioBipedParams* p, sprDropOptions* o, const char* v) {
+  (void)o;
+  return num(v, &p->gear_tau_c);
+}
+static int set_tendon_c(sprBioBipedParams* p, sprDropOptions* o, const char* v) {
+  (void)o;
+  return num(v, &p->tendon_c);
+}
+static int set_tendon_mu(sprBioBipedParams* p, sprDropOptions* o, const char* v) { // over a quarter turn
+  (void)o;
+  if (num(v, &p->tendon_mu)) return -1;
+  p->tendon_wrap = p->tendon_mu > 0 ? M_PI / 2 : 0;
+  return 0;
+}
+static int set_clearance(sprBioBipedParams* p, sprDropOptions* o, const char* v) { // mm
+  (void)p;
+  if (num(v, &o->criteria.clearance)) return -1;
+  o->criteria.clearance *= 1e-3;
+  return 0;
+}
+static int set_min_flight(sprBioBipedParams* p, sprDropOptions* o, const char* v) { // ms
+  (void)p;
+  if (num(v, &o->criteria.min_flight)) return -1;
+  o->criteria.min_flight *= 1e-3;
+  return 0;
+}
+static int set_bsea_ratio(sprBioBipedParams* p, sprDropOptions* o, const char* v) {
+  (void)o;
+  return num(v, &p->bsea_ratio);
+}
+
 // every choice seed 003 does not publish (models/robots/README.md gives each one's reasons)
 static const Choice kChoices[] = {
     {"posture", "sign of the ankle angle: one pitch sense (toe-down 29 deg) or the ankle reversed (sole -1 deg)", 2,
@@ -55,6 +106,24 @@ static const Choice kChoices[] = {
      {"2", "1", "4", "10"}, set_sole_points},
     {"segments", "segment mass set at the same total mass (light-legs: knee/ankle motors on the trunk)", 2,
      {"default", "light-legs"}, set_segments},
+    // the actuation's losses (seed 003 omits Coulomb friction; values and sources: models/robots/README.md)
+    {"losses", "every actuation loss at BioBiped1's hardware values (GP 32 C efficiency, RE 30 no-load, tendons)", 2,
+     {"off", "on"}, set_losses},
+    {"gear_eta", "gearbox efficiency driving / backdriven (data sheet 0.70; backdriven 2 - 1/eta; lower at part load)", 3,
+     {"1/1", "0.7/0.57", "0.6/0.33"}, set_gear_eta},
+    {"gear_tau_c", "gearbox no-load Coulomb friction at the output, N m (RE 30 no-load current x kt x 66 = 0.28)", 3,
+     {"0", "0.28", "0.5"}, set_gear_tau_c},
+    {"tendon_c", "damping of every tendon's spring, N s/m (loss factor 0 to about 0.3)", 4, {"0", "20", "80", "150"},
+     set_tendon_c},
+    {"tendon_mu", "friction coefficient of each cable on its guide over a quarter turn (cable on aluminium 0.1-0.3)", 3,
+     {"0", "0.15", "0.3"}, set_tendon_mu},
+    // what the paper counts (it defines neither)
+    {"bounce_clearance", "clearance a flight needs to count as a bounce, mm (the paper counts a 3 mm bounce)", 3,
+     {"2", "0.5", "3"}, set_clearance},
+    {"bounce_min_flight", "shortest flight that counts as a bounce, ms (the paper counts a 48 ms flight)", 3,
+     {"10", "5", "48"}, set_min_flight},
+    {"bsea_ratio", "b-SEA joint/gearbox torque ratio (Tables III-IV imply 2.21 to 3.36)", 3, {"2.34", "2.21", "3.36"},
+     set_bsea_ratio},
 };
 enum { NCHOICE = sizeof kChoices / sizeof kChoices[0] };
 

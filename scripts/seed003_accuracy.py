@@ -67,7 +67,7 @@ def compare_case(label, ref, rows, nb, tol, out):
     if nb != ref["bounces"]:
         out.append("  %-16s bounces %d, reference %d: DIFFERENT" % (label, nb, ref["bounces"]))
         bad += 1
-    for b in range(min(nb, ref["bounces"])):
+    for b in range(min(nb, ref["bounces"], len(rows), len(ref["rows"]))):  # the study lists at most 4
         cells = []
         for m, s in zip(METRICS, SHORT):
             if m not in ref["rows"][b]:

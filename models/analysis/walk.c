@@ -51,6 +51,26 @@ typedef struct {
   double pk_tau[3], pk_pow[3];
 } Foot;
 
+// zero-phase low-pass of one column of an (n x stride) table: a 2nd-order Butterworth run
+// forward then backward (no lag, |H| = 1 / (1 + (f/fc)^4)), each pass started at rest on its
+// first sample
+static void lowpass(double* x, long n, int stride, double fc, double dt) {
+  const double K = tan(M_PI * fc * dt), q = sqrt(2.0), nrm = 1 / (1 + q * K + K * K);
+  const double b0 = K * K * nrm, b1 = 2 * b0, b2 = b0, a1 = 2 * (K * K - 1) * nrm, a2 = (1 - q * K + K * K) * nrm;
+  for (int pass = 0; pass < 2; pass++) {
+    double x1 = x[pass ? (n - 1) * stride : 0], x2 = x1, y1 = x1, y2 = x1;
+    for (long i = 0; i < n; i++) {
+      const long ii = pass ? n - 1 - i : i;
+      const double xi = x[ii * stride], y = b0 * xi + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = xi;
+      y2 = y1;
+      y1 = y;
+      x[ii * stride] = y;
+    }
+  }
+}
+
 static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
   if (f->t_td >= skip) {
     for (int k = 0; k < 3; k++) {
@@ -99,6 +119,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
 
   sprStatus st = SPR_OK;
+  double* ff = NULL; // torque input's filtered feed-forward
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
   if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain, err, errsz) != SPR_OK) {
@@ -117,6 +138,25 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   const double skip = o.skip < 0 ? T : o.skip;
   const double fall = isnan(o.fall_height) ? 0.6 * spr_standard_man_standing_height(sm) : o.fall_height;
   const int torque = p->drive == SPR_SM_TORQUE;
+  const int pd = torque && p->torque_mode == SPR_SM_TORQUE_PD;
+  // PD mode's feed-forward: the recording low-passed at ff_harmonics stride harmonics
+  if (pd && p->ff_harmonics > 0 && o.replay->n > 0) {
+    if (!(ff = malloc((size_t)o.replay->n * 6 * sizeof(double)))) {
+      snprintf(err, errsz, "out of memory");
+      st = SPR_ERR_NOMEM;
+      goto done;
+    }
+    memcpy(ff, o.replay->tau, (size_t)o.replay->n * 6 * sizeof(double));
+    const double fc = p->ff_harmonics / T;
+    if (!(fc * dt < 0.25)) {
+      snprintf(err, errsz, "the feed-forward cutoff %g Hz (%g harmonics of the %g s stride) is not below a quarter of the "
+               "step rate %g Hz", fc, p->ff_harmonics, T, 1 / dt);
+      st = SPR_ERR_INVALID;
+      goto done;
+    }
+    for (int c = 0; c < 6; c++) lowpass(ff + c, o.replay->n, 6, fc, dt);
+  }
+  const double* tau_ff = ff ? ff : o.replay ? o.replay->tau : NULL;
   if (torque && fabs(o.replay->dt - dt) > 1e-12 * dt) {
     snprintf(err, errsz, "the torques to replay were recorded with dt = %g s, the model steps with %g s", o.replay->dt, dt);
     st = SPR_ERR_INVALID;
@@ -190,8 +230,17 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
         snprintf(out->message, sizeof out->message, "the recorded torques end at t = %.4g s", d->time);
         break;
       }
+      // the feed-forward torques, and in PD mode a low-gain PD about the profile
       for (int side = 0; side < 2; side++)
-        for (int k = 0; k < 3; k++) d->qfrc_applied[dof[side][k]] = o.replay->tau[6 * n + 3 * side + k];
+        for (int k = 0; k < 3; k++) {
+          double tau = tau_ff[6 * n + 3 * side + k];
+          if (pd) {
+            double ref[3];
+            spr_standard_man_reference(sm, side, k, d->time, ref);
+            tau += p->pd_kp[k] * (ref[0] - d->q[qa[side][k]]) + p->pd_kd[k] * (ref[1] - d->qd[dof[side][k]]);
+          }
+          d->qfrc_applied[dof[side][k]] = tau;
+        }
       if ((st = spr_forward(m, d)) != SPR_OK) {
         snprintf(err, errsz, "%s", d->error);
         goto done;
@@ -321,6 +370,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
   spr_energy(m, d, &out->energy);
 done:
+  free(ff);
   spr_data_free(d);
   spr_model_free(m);
   spr_standard_man_free(sm);

@@ -26,7 +26,22 @@ void help_walk(FILE* out) {
         "  --model I|II              I: human ankle profile; II: sole parallel to the ground (ankle =\n"
         "                            knee - hip); default I\n"
         "  --mode motion|torque      motion: the joint angles are prescribed exactly and the torques\n"
-        "                            computed; torque: those torques replayed as inputs; default motion\n"
+        "                            computed; torque: those torques are the inputs; default motion\n"
+        "  --torque-mode pd|replay   torque input: pd (default) adds a low-gain PD about the profile to\n"
+        "                            the motion input's torques; replay applies them alone (open loop)\n"
+        "  --pd-kp H,K,A             the PD's stiffness at hip, knee, ankle, N m/rad (default 500,500,150)\n"
+        "  --pd-kd H,K,A             its damping, N m s/rad (default 50,30,6)\n"
+        "  --ff-harmonics N          pd: the torques are low-passed (zero phase) at N stride harmonics\n"
+        "                            (default 12: 10.5 Hz walking, 16.4 Hz running); 0: unfiltered\n"
+        "  --joint-damping C         viscous damping in the six revolutes, N m s/rad (default 0)\n"
+        "  --joint-stops on|off      limit each revolute to its input's range +- the margin (default on)\n"
+        "  --stop-margin DEG         that margin, degrees (default 10)\n"
+        "  --k1-stop-force F|inf     K1 reaches its hard stop at F, N: travel F / K1 (default 700 N,\n"
+        "                            seed 001's mount: 8 mm at Kc); inf: unlimited travel\n"
+        "  --k1-sides one|two        one (default): K1 only pushes, held at its free length in\n"
+        "                            extension; two: linear both ways (the travel limits both)\n",
+        out);
+  fputs(
         "  --compliance LOC          where K1 goes (both legs): hip, knee, ankle or none; default none\n"
         "  --stiffness K             K1: Ka (rigid), Kb 686700, Kc 87500, Kd 29166.67, Ke 17500 N/m,\n"
         "                            or a value (units allowed: 87.5N/mm); default Kc with a location\n"
@@ -78,8 +93,24 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
   if (p->compliance == SPR_SM_NONE || !isfinite(p->stiffness))
     printf("K1: none (all joints rigid)\n");
   else
-    printf("K1: %s (both legs), %.6g N/m %s, damping %.6g N s/m; the other joints rigid\n",
-           spr_sm_joint_name(p->compliance), p->stiffness, kname(p->stiffness), p->damping);
+    printf("K1: %s (both legs), %.6g N/m %s, damping %.6g N s/m, %s, travel %.3g mm to the stop (%g N); the other\n"
+           "    joints rigid\n",
+           spr_sm_joint_name(p->compliance), p->stiffness, kname(p->stiffness), p->damping,
+           p->k1_one_sided ? "compression only" : "both ways", 1e3 * spr_sm_k1_travel(p), p->k1_stop_force);
+  if (p->joint_stops)
+    printf("joint stops at the input's range +- %.1f deg (%s); joint damping %g N m s/rad\n", p->stop_margin * 180 / M_PI,
+           p->stop_stiffness > 0 ? "given stiffness" : "automatic stiffness, critically damped", p->joint_damping);
+  else
+    printf("no joint stops; joint damping %g N m s/rad\n", p->joint_damping);
+  if (p->drive == SPR_SM_TORQUE) {
+    if (p->torque_mode == SPR_SM_TORQUE_PD)
+      printf("torque input: the motion input's torques (low-passed at %g stride harmonics%s) + PD about the profile,\n"
+             "    kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle)\n",
+             p->ff_harmonics, p->ff_harmonics > 0 ? "" : ": unfiltered", p->pd_kp[0], p->pd_kp[1], p->pd_kp[2], p->pd_kd[0],
+             p->pd_kd[1], p->pd_kd[2]);
+    else
+      printf("torque input: the motion input's torques replayed open loop\n");
+  }
   printf("time step %g s (semi-implicit Euler); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt, r->t_end,
          r->wall_seconds, r->us_per_step);
   printf("mean CoM forward speed   %.3f m/s (after the first gait cycle %.3f m/s)\n", r->mean_speed, r->steady_speed);
@@ -183,7 +214,9 @@ int cmd_walk(int argc, char** argv) {
     static const char* const valued[] = {"--gait", "--model", "--mode", "--compliance", "--stiffness", "--damping",
                                          "--duration", "--segments", "--profile", "--table", "--period", "--dt",
                                          "--contact-param", "--data", "--trace", "--every", "--plot", "--terrain",
-                                         "--animate", "--figure-width", NULL};
+                                         "--animate", "--figure-width", "--torque-mode", "--pd-kp", "--pd-kd",
+                                         "--joint-damping", "--joint-stops", "--stop-margin", "--k1-stop-force",
+                                         "--k1-sides", "--ff-harmonics", NULL};
     int known = 0;
     for (int k = 0; valued[k]; k++) known |= !strcmp(a, valued[k]);
     if (!known) {
@@ -208,6 +241,64 @@ int cmd_walk(int argc, char** argv) {
         cli_error("--mode '%s' is unknown (motion, torque)", v);
         return CLI_USAGE;
       }
+    } else if (!strcmp(a, "--torque-mode")) {
+      if (spr_sm_torque_mode_parse(v, &p.torque_mode) != SPR_OK) {
+        cli_error("--torque-mode '%s' is unknown (pd, replay)", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--pd-kp") || !strcmp(a, "--pd-kd")) {
+      double g[3];
+      char extra;
+      if (sscanf(v, "%lf,%lf,%lf%c", &g[0], &g[1], &g[2], &extra) != 3) {
+        cli_error("%s '%s': expected three numbers hip,knee,ankle (%s)", a, v, a[6] == 'p' ? "N m/rad" : "N m s/rad");
+        return CLI_USAGE;
+      }
+      for (int k = 0; k < 3; k++) {
+        if (!isfinite(g[k]) || g[k] < 0) {
+          cli_error("%s '%s': gains must be finite and not negative", a, v);
+          return CLI_USAGE;
+        }
+        (a[6] == 'p' ? p.pd_kp : p.pd_kd)[k] = g[k];
+      }
+    } else if (!strcmp(a, "--ff-harmonics")) {
+      if (cli_number(a, v, "", &p.ff_harmonics)) return CLI_USAGE;
+      if (!(p.ff_harmonics >= 0) || !isfinite(p.ff_harmonics)) {
+        cli_error("--ff-harmonics must be a finite number >= 0 (got '%s')", v);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--joint-damping")) {
+      if (cli_number(a, v, "N*m*s/rad", &p.joint_damping)) return CLI_USAGE;
+      if (!(p.joint_damping >= 0)) {
+        cli_error("--joint-damping must not be negative (got %g N m s/rad)", p.joint_damping);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--joint-stops")) {
+      if (strcmp(v, "on") && strcmp(v, "off")) {
+        cli_error("--joint-stops '%s' is unknown (on, off)", v);
+        return CLI_USAGE;
+      }
+      p.joint_stops = !strcmp(v, "on");
+    } else if (!strcmp(a, "--stop-margin")) {
+      double deg;
+      if (cli_number(a, v, "", &deg)) return CLI_USAGE;
+      if (!(deg >= 0) || deg > 180) {
+        cli_error("--stop-margin must be in [0, 180] degrees (got %g)", deg);
+        return CLI_USAGE;
+      }
+      p.stop_margin = deg * M_PI / 180;
+    } else if (!strcmp(a, "--k1-stop-force")) {
+      if (!strcmp(v, "inf")) p.k1_stop_force = INFINITY;
+      else if (cli_number(a, v, "N", &p.k1_stop_force)) return CLI_USAGE;
+      if (!(p.k1_stop_force > 0)) {
+        cli_error("--k1-stop-force must be positive or inf (got %g N)", p.k1_stop_force);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(a, "--k1-sides")) {
+      if (strcmp(v, "one") && strcmp(v, "two")) {
+        cli_error("--k1-sides '%s' is unknown (one, two)", v);
+        return CLI_USAGE;
+      }
+      p.k1_one_sided = !strcmp(v, "one");
     } else if (!strcmp(a, "--compliance")) {
       if (spr_sm_joint_parse(v, &p.compliance) != SPR_OK) {
         cli_error("--compliance '%s' is unknown (hip, knee, ankle, none)", v);

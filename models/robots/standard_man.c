@@ -32,6 +32,7 @@ struct sprStandardMan {
   double heel[2], toe[2], radius; // contact sphere centres (x, z) in the foot frame, m
   Motion motion[2][3];
   double standing;
+  double stops[3][2]; // revolute stops (rad), lower and upper; NAN without joint stops
 };
 
 static const char* const kSideSuffix[2] = {"r", "l"};
@@ -60,6 +61,19 @@ sprStandardManParams spr_standard_man_default(void) {
   p.hip_width = 0.085;
   p.contact = spr_standard_man_contact();
   p.timestep = 0; // 1e-4 s walking, 5e-5 s running (models/robots/README.md, "Time step")
+  // torque input and the compliant element's travel (models/robots/README.md, "Torque input",
+  // "The compliant element")
+  p.torque_mode = SPR_SM_TORQUE_PD;
+  static const double kp[3] = {500, 500, 150}, kd[3] = {50, 30, 6}; // N m/rad, N m s/rad
+  for (int k = 0; k < 3; k++) p.pd_kp[k] = kp[k], p.pd_kd[k] = kd[k];
+  p.joint_damping = 0;
+  p.joint_stops = 1;
+  p.stop_margin = 10 * M_PI / 180;
+  p.stop_stiffness = 0;
+  p.stop_damping = 0;
+  p.k1_stop_force = 700;
+  p.k1_one_sided = 1;
+  p.ff_harmonics = 12;
   return p;
 }
 
@@ -137,6 +151,29 @@ sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out) {
   else if (!strcmp(text, "torque")) *out = SPR_SM_TORQUE;
   else return SPR_ERR_INVALID;
   return SPR_OK;
+}
+
+sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out) {
+  if (!text || !out) return SPR_ERR_INVALID;
+  if (!strcmp(text, "pd")) *out = SPR_SM_TORQUE_PD;
+  else if (!strcmp(text, "replay")) *out = SPR_SM_TORQUE_REPLAY;
+  else return SPR_ERR_INVALID;
+  return SPR_OK;
+}
+
+const char* spr_sm_torque_mode_name(sprSmTorqueMode m) {
+  return m == SPR_SM_TORQUE_PD ? "pd" : m == SPR_SM_TORQUE_REPLAY ? "replay" : "?";
+}
+
+double spr_sm_k1_travel(const sprStandardManParams* p) {
+  if (!p || p->compliance == SPR_SM_NONE || !isfinite(p->stiffness) || !isfinite(p->k1_stop_force)) return INFINITY;
+  return p->k1_stop_force / p->stiffness;
+}
+
+void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, double* upper) {
+  const int ok = sm && joint >= 0 && joint < 3;
+  if (lower) *lower = ok ? sm->stops[joint][0] : NAN;
+  if (upper) *upper = ok ? sm->stops[joint][1] : NAN;
 }
 
 const char* spr_sm_joint_name(sprSmJoint j) {
@@ -369,6 +406,22 @@ static int check(const sprStandardManParams* p, char* err, size_t errsz) {
       p->housing_mass);
   REQ(isfinite(p->hip_width) && p->hip_width >= 0 && p->hip_width < 0.5, "hip half-width must be in [0, 0.5) m (got %g m)",
       p->hip_width);
+  REQ(p->torque_mode == SPR_SM_TORQUE_PD || p->torque_mode == SPR_SM_TORQUE_REPLAY, "unknown torque mode %d (pd, replay)",
+      (int)p->torque_mode);
+  for (int k = 0; k < 3; k++)
+    REQ(isfinite(p->pd_kp[k]) && p->pd_kp[k] >= 0 && isfinite(p->pd_kd[k]) && p->pd_kd[k] >= 0,
+        "%s PD gains must be finite and not negative (got kp %g N m/rad, kd %g N m s/rad)", kJointBase[k], p->pd_kp[k],
+        p->pd_kd[k]);
+  REQ(isfinite(p->joint_damping) && p->joint_damping >= 0, "joint damping must not be negative (got %g N m s/rad)",
+      p->joint_damping);
+  REQ(isfinite(p->stop_margin) && p->stop_margin >= 0 && p->stop_margin <= M_PI, "stop margin must be in [0, pi] rad (got %g rad)",
+      p->stop_margin);
+  REQ(isfinite(p->stop_stiffness) && p->stop_stiffness >= 0 && isfinite(p->stop_damping) && p->stop_damping >= 0,
+      "joint stop stiffness and damping must not be negative (got %g N m/rad, %g N m s/rad)", p->stop_stiffness,
+      p->stop_damping);
+  REQ(isfinite(p->ff_harmonics) && p->ff_harmonics >= 0, "feed-forward harmonics must not be negative (got %g)",
+      p->ff_harmonics);
+  REQ(p->k1_stop_force > 0, "K1 stop force must be positive, INFINITY for unlimited travel (got %g N)", p->k1_stop_force);
   REQ(isfinite(p->timestep) && p->timestep <= 1e-2,
       "time step must be in (0, 0.01] s, 0 for the gait's default or negative for spr_suggest_timestep (got %g s)", p->timestep);
 #undef REQ
@@ -409,6 +462,20 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
   }
   if (!sm->profile) goto fail;
   if (p->period > 0) spr_gait_profile_set_period(sm->profile, p->period);
+  // joint stops: the input's range over one cycle (400 samples: a Fourier fit's 8th harmonic
+  // gets 50 per period) widened by the margin, so that the profile never reaches them
+  for (int k = 0; k < 3; k++) {
+    double lo = INFINITY, hi = -INFINITY;
+    const double T = spr_gait_profile_period(sm->profile);
+    for (int i = 0; i < 400; i++) {
+      double r[3];
+      spr_standard_man_reference(sm, 0, k, T * i / 400.0, r);
+      lo = fmin(lo, r[0]);
+      hi = fmax(hi, r[0]);
+    }
+    sm->stops[k][0] = p->joint_stops ? lo - p->stop_margin : NAN;
+    sm->stops[k][1] = p->joint_stops ? hi + p->stop_margin : NAN;
+  }
 
   const sprSmSegment* g = sm->seg;
   const double mh = p->housing_mass, rh = 0.03, Ih = 0.4 * mh * rh * rh; // a small sphere
@@ -423,6 +490,7 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
   int trunk = add_segment(s, "trunk", &g[SEG_TRUNK], g[SEG_TRUNK].com_x, g[SEG_TRUNK].com_z, 2, hips, mh, Ih, err, errsz);
   if (trunk == SPR_NONE) goto fail;
   const int compliant = p->compliance != SPR_SM_NONE && isfinite(p->stiffness);
+  const double travel = spr_sm_k1_travel(p);
   for (int side = 0; side < 2; side++) {
     char n[6][32];
     const char* sx = kSideSuffix[side];
@@ -468,6 +536,14 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
       sprJointDef* jd = spr_spec_joint(s, rj);
       jd->q0 = r0[0];
       jd->qd0 = r0[1];
+      jd->damping = p->joint_damping;
+      if (p->joint_stops) {
+        jd->limited = 1;
+        jd->lower = sm->stops[k][0];
+        jd->upper = sm->stops[k][1];
+        jd->limit_stiffness = p->stop_stiffness;
+        jd->limit_damping = p->stop_damping;
+      }
       sm->motion[side][k] = (Motion){sm, side, k};
       if (p->drive == SPR_SM_MOTION && spr_spec_set_prescribed(s, rj, motion_fn, &sm->motion[side][k]) != SPR_OK) {
         snprintf(err, errsz, "%s", spr_spec_error(s));
@@ -477,7 +553,10 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
         int a = spr_spec_add_actuator(s, "spring", kn, &pj, 1);
         if (a == SPR_NONE || spr_spec_set_actuator_param(s, a, "k", p->stiffness) != SPR_OK ||
             spr_spec_set_actuator_param(s, a, "c", p->damping) != SPR_OK ||
-            spr_spec_set_actuator_param(s, a, "rest", 0.0) != SPR_OK) {
+            spr_spec_set_actuator_param(s, a, "rest", 0.0) != SPR_OK ||
+            spr_spec_set_actuator_param(s, a, "travel", travel) != SPR_OK ||
+            spr_spec_set_actuator_param(s, a, "extension", p->k1_one_sided ? 0.0 : travel) != SPR_OK ||
+            spr_spec_set_actuator_param(s, a, "one_sided", p->k1_one_sided ? 1.0 : 0.0) != SPR_OK) {
           snprintf(err, errsz, "%s", spr_spec_error(s));
           goto fail;
         }

@@ -119,6 +119,13 @@ typedef enum sprSmDrive {
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
 } sprSmDrive;
 
+/// How torque drive makes its torques. Both start from the torques of a motion-input run
+/// (the feed-forward, tau_ff).
+typedef enum sprSmTorqueMode {
+  SPR_SM_TORQUE_PD = 0,     ///< tau = tau_ff + kp (q_ref - q) + kd (qd_ref - qd): a low-gain PD about the profile
+  SPR_SM_TORQUE_REPLAY = 1, ///< tau = tau_ff, open loop (falls within 2 s)
+} sprSmTorqueMode;
+
 /// Fill with spr_standard_man_default(); every field and its origin: models/robots/README.md.
 typedef struct sprStandardManParams {
   const char* data_dir;      ///< NULL: spr_data_dir()
@@ -136,6 +143,22 @@ typedef struct sprStandardManParams {
   double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
   sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
   double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
+  // ---- torque input, joint stops and damping, K1's travel (seed 001 leaves them open; the
+  // defaults and why: models/robots/README.md, "Torque input" and "The compliant element")
+  sprSmTorqueMode torque_mode; ///< torque drive: SPR_SM_TORQUE_PD (default) or SPR_SM_TORQUE_REPLAY
+  double pd_kp[3];           ///< N m/rad, hip, knee, ankle: SPR_SM_TORQUE_PD's stiffness about the profile
+  double pd_kd[3];           ///< N m s/rad, hip, knee, ankle: its damping about the profile's rate
+  double joint_damping;      ///< N m s/rad: viscous damping in the six revolutes, both drives (default 0)
+  int joint_stops;           ///< nonzero (default): each revolute is limited to its input's range +- stop_margin
+  double stop_margin;        ///< rad (default 10 deg)
+  double stop_stiffness;     ///< N m/rad; 0 (default): the engine's automatic limit stiffness (50 Hz, critical)
+  double stop_damping;       ///< N m s/rad; 0 with automatic stiffness: critical
+  double k1_stop_force;      ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness
+                             ///< (default 700 N: seed 001's mount, 8 mm at Kc); INFINITY: unlimited travel
+  int k1_one_sided;          ///< nonzero (default): K1 only pushes (compression) and is held at its free
+                             ///< length in extension; 0: linear both ways, travel limited both ways
+  double ff_harmonics;       ///< SPR_SM_TORQUE_PD's feed-forward is low-passed (zero phase) at this many
+                             ///< stride harmonics, Hz x stride time (default 12; the profiles have 8); 0: raw
 } sprStandardManParams;
 
 typedef struct sprStandardMan sprStandardMan;
@@ -153,6 +176,14 @@ SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
 SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
 SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
 SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
+/// Parse "pd" or "replay".
+SPR_API sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out);
+SPR_API const char* spr_sm_torque_mode_name(sprSmTorqueMode m);
+/// K1's travel to its hard stop (m) for the parameters: k1_stop_force / stiffness; INFINITY if unlimited or rigid.
+SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);
+/// The stops of revolute joint SPR_GAIT_HIP/KNEE/ANKLE (rad): its input's range over a cycle
+/// (Model II's ankle included) widened by p->stop_margin. Both NAN without joint stops.
+SPR_API void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, double* upper);
 SPR_API const char* spr_sm_joint_name(sprSmJoint j);
 
 /// Build the robot into an empty spec. Bodies (13): trunk, and per leg (suffix _r, _l) a hip,

@@ -1,5 +1,5 @@
-/* labels: unit;validation -- sprung tests, test_actuators.c: the stiff, bsea and impedance
- * plugins against closed forms, the energy ledger with actuators, a user plugin loaded from a
+/* labels: unit;validation -- sprung tests, test_actuators.c: the stiff, bsea, impedance and
+ * spring (travel stops, compression only) plugins against closed forms, the energy ledger with actuators, a user plugin loaded from a
  * shared object, and the registry's answers to bad input (issue 4 acceptance). */
 #include <float.h>
 #include <stdlib.h>
@@ -721,6 +721,144 @@ static void test_ledger_stiff_and_impedance(void** state) {
   spr_model_free(m);
 }
 
+// ---------------------------------------------------------------- spring: travel stops, compression only
+
+// a mass m on a vertical slider; up = 1: q along +z (gravity compresses the spring, q < rest),
+// up = 0: q along -z (the mass hangs: gravity stretches it, q > rest)
+static sprSpec* slider_spec(double m, int up) {
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = fx_body("base", 1, 0, 0, 0, 1e-3), mass = fx_body("mass", m, 0, 0, 0, 1e-3);
+  spr_spec_add_body(s, &base);
+  spr_spec_add_body(s, &mass);
+  int j = fx_joint(s, "j", SPR_JOINT_PRISMATIC, 0, 1, 0, 0, 0, 0, 0, up ? 1 : -1);
+  spr_spec_joint(s, j)->limited = 0;
+  fx_set_dt(s, 1e-4, SPR_INTEGRATOR_RK4);
+  return s;
+}
+
+// settle for t seconds; the final q, the largest pull (most negative force along +q) seen
+static double settle(sprModel* m, double t, double* min_tau) {
+  sprData* d = fx_data(m);
+  *min_tau = INFINITY;
+  for (long k = 0; k < (long)(t / m->opt.timestep + 0.5); k++) {
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    *min_tau = fmin(*min_tau, d->act[0].tau[0]);
+  }
+  double q = d->q[0];
+  assert_true(fabs(d->qd[0]) < 1e-6);
+  spr_data_free(d);
+  return q;
+}
+
+// Compression only (closed forms). A 2 kg mass hung on a one-sided spring (k 1000 N/m) stretches
+// it: the spring carries nothing and the mass falls freely, q = g t^2 / 2 (RK4 is exact for a
+// constant acceleration); the same spring two-sided oscillates, q = (m g / k)(1 - cos w t).
+// Resting on it (compression) the one-sided spring holds the mass at q = -m g / k like the
+// two-sided one, and with damping it never pulls while it recovers.
+static void test_spring_one_sided(void** state) {
+  (void)state;
+  const double m = 2, k = 1000, g = 9.81, t = 0.2, w = sqrt(k / m);
+  for (int one = 0; one < 2; one++) {
+    sprSpec* s = slider_spec(m, 0);
+    int a = act_add(s, "spring", "j");
+    act_set(s, a, "k", k);
+    act_set(s, a, "one_sided", one);
+    sprModel* mo = compile_free(s);
+    sprData* d = fx_data(mo);
+    double tau_max = 0;
+    for (long n = 0; n < (long)(t / mo->opt.timestep + 0.5); n++) {
+      assert_int_equal(spr_step(mo, d), SPR_OK);
+      tau_max = fmax(tau_max, fabs(d->act[0].tau[0]));
+    }
+    const double expect = one ? 0.5 * g * t * t : m * g / k * (1 - cos(w * t));
+    print_message("hanging on a %s spring: q(%.1f s) %.9f m, closed form %.9f m\n", one ? "one-sided" : "two-sided", t,
+                  d->q[0], expect);
+    assert_near(d->q[0], expect, one ? 1e-12 : 1e-7);
+    if (one) assert_true(tau_max == 0);
+    spr_data_free(d);
+    spr_model_free(mo);
+  }
+  // resting on it, damped: q settles at -m g / k and the force never turns into a pull
+  sprSpec* s = slider_spec(m, 1);
+  int a = act_add(s, "spring", "j");
+  act_set(s, a, "k", k);
+  act_set(s, a, "c", 20);
+  act_set(s, a, "one_sided", 1);
+  sprJointDef* jd = spr_spec_joint(s, spr_spec_find_joint(s, "j"));
+  jd->q0 = -0.1; // released from deeper in: it rebounds past the rest position and lifts off
+  sprModel* mo = compile_free(s);
+  sprData* d = fx_data(mo);
+  double qmax = -INFINITY;
+  for (int n = 0; n < 3000; n++) {
+    assert_int_equal(spr_step(mo, d), SPR_OK);
+    qmax = fmax(qmax, d->q[0]);
+  }
+  spr_data_free(d);
+  assert_true(qmax > 0.01); // it did lift off (a two-sided spring-damper would pull there)
+  double min_tau, q = settle(mo, 4.0, &min_tau);
+  print_message("resting on a one-sided spring: q %.9f m (closed form %.9f), least force %.3g N\n", q, -m * g / k, min_tau);
+  assert_near(q, -m * g / k, 1e-9);
+  assert_true(min_tau >= 0);
+  spr_model_free(mo);
+}
+
+// Travel to a hard stop (closed forms). A load below the travel's (m g < k travel) settles at
+// e = -m g / k, the stop untouched; a load beyond it reaches the stop and settles where spring
+// and stop together carry it: k e + stop_k (e - travel) = m g (e the compression). The default
+// stop is 100 k. An element held at its free length (one-sided, extension 0) carries a hanging
+// mass on its extension stop at e = m g / stop_k. The ledger closes through the stop impacts.
+static void test_spring_travel_stop(void** state) {
+  (void)state;
+  const double k = 1000, travel = 0.01, g = 9.81;
+  for (int c = 0; c < 3; c++) {
+    const double m = c == 0 ? 0.5 : 5, sk = c == 2 ? 0 : 3e5; // c = 2: the default stop (100 k)
+    sprSpec* s = slider_spec(m, 1);
+    int a = act_add(s, "spring", "j");
+    act_set(s, a, "k", k);
+    act_set(s, a, "c", 20);
+    act_set(s, a, "travel", travel);
+    if (sk > 0) act_set(s, a, "stop_k", sk);
+    // the stop's damper switches on inside a step, which RK4 does not resolve: the ledger
+    // residual converges with the step (1e-5 of the peak energy at 1e-4 s, 1.4e-7 at 1e-5 s,
+    // 9e-11 at 1e-6 s), so this test steps at 1e-5 s
+    fx_set_dt(s, 1e-5, SPR_INTEGRATOR_RK4);
+    sprModel* mo = compile_free(s);
+    double peak, win, diss;
+    double r = ledger(mo, 0.5, &peak, &win, &diss);
+    double min_tau, q = settle(mo, 4.0, &min_tau);
+    const double K = sk > 0 ? sk : 100 * k;
+    const double expect = m * g < k * travel ? -m * g / k : -(m * g + K * travel) / (k + K);
+    print_message("%.1f kg on %g mm of travel (stop %g N/m): q %.9f m, closed form %.9f m; ledger residual %.2e of %.3g J\n",
+                  m, 1e3 * travel, K, q, expect, r, peak);
+    assert_near(q, expect, 1e-9);
+    assert_true(c == 0 ? q > -travel : q < -travel);
+    assert_true(r < 1e-6);
+    spr_model_free(mo);
+  }
+  sprSpec* s = slider_spec(2, 0);
+  int a = act_add(s, "spring", "j");
+  act_set(s, a, "k", k);
+  act_set(s, a, "c", 20);
+  act_set(s, a, "one_sided", 1);
+  act_set(s, a, "extension", 0);
+  act_set(s, a, "stop_k", 1e5);
+  sprModel* mo = compile_free(s);
+  double min_tau, q = settle(mo, 4.0, &min_tau);
+  print_message("hanging on the extension stop: q %.9f m, closed form %.9f m\n", q, 2 * g / 1e5);
+  assert_near(q, 2 * g / 1e5, 1e-10);
+  spr_model_free(mo);
+  // bad values name the parameter
+  s = slider_spec(1, 1);
+  a = act_add(s, "spring", "j");
+  act_set(s, a, "k", 0);
+  act_set(s, a, "travel", 0.01);
+  char err[512];
+  assert_null(spr_compile(s, err, sizeof err));
+  assert_contains(err, "stop_k");
+  assert_int_not_equal(spr_spec_set_actuator_param(s, a, "travel", -1), SPR_OK);
+  spr_spec_free(s);
+}
+
 // ---------------------------------------------------------------- a user plugin from a shared object
 
 // examples/user_plugin/my_bsea.c re-implements the b-SEA from its equations with plugin.h only.
@@ -909,6 +1047,8 @@ int main(void) {
       cmocka_unit_test(test_impedance_sources),
       cmocka_unit_test(test_ledger_bsea),
       cmocka_unit_test(test_ledger_stiff_and_impedance),
+      cmocka_unit_test(test_spring_one_sided),
+      cmocka_unit_test(test_spring_travel_stop),
       cmocka_unit_test(test_user_plugin_matches_builtin),
       cmocka_unit_test(test_registry_errors),
       cmocka_unit_test(test_validation_errors),

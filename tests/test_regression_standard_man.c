@@ -36,7 +36,8 @@ static void pin(const char* what, double now, double pinned, double tol) {
   assert_near(now, pinned, tol);
 }
 
-// Torque input: the motion input's torques replayed open loop. Seed 001 section 4 reports torque
+// Torque input replayed: the motion input's torques applied open loop (SPR_SM_TORQUE_REPLAY,
+// no joint stops; the default PD mode is a validation test in test_standard_man.c). Seed 001 section 4 reports torque
 // input that "generate[s] the same kinematic of Figures 3-6 but as output" (Fig. 8), walking at
 // about 0.6 m/s. sprung's replay starts on the profile (the half-step velocity start keeps the
 // first 50 ms within 1e-3 rad), then drifts away and falls, with a message, when the hips drop.
@@ -46,6 +47,8 @@ static void test_torque_input_drift(void** state) {
   (void)state;
   sprStandardManParams p = spr_standard_man_default();
   p.drive = SPR_SM_TORQUE;
+  p.torque_mode = SPR_SM_TORQUE_REPLAY; // open loop, and free joints: no stops
+  p.joint_stops = 0;
   sprWalkOptions o = spr_walk_options_default();
   o.duration = 0.05;
   sprWalkResult r;

@@ -7,6 +7,7 @@
  * models/robots/README.md explains. Runs shared by several tests are simulated once. */
 #include <stdlib.h>
 
+#include "sprung/models/report.h"
 #include "sprung/models/standard_man.h"
 #include "standard_man_runs.h"
 
@@ -75,12 +76,50 @@ static void test_finding_running_distance_ke(void** state) {
   assert_true(fabs(e->distance - 25.0) < 1.0);
 }
 
+// Torque input, section 4.1: "we included torques input instead of kinematic ones, which generate
+// the same kinematic of Figures 3-6 but as output ... we reduced the maximum peak torques in the
+// joints". sprung's torque input (the default SPR_SM_TORQUE_PD: the motion input's torques
+// low-passed at 12 stride harmonics plus a PD about the profile) walks the whole 10 s, follows
+// the input within a few degrees rms (Fig. 8), and its largest joint torque is below motion
+// input's. The gains are reported back in the walk's JSON.
+static void test_torque_input_pd_walks(void** state) {
+  (void)state;
+  sprStandardManParams p = spr_standard_man_default();
+  sprWalkTorques rec = {0, 0, NULL};
+  sprWalkOptions o = spr_walk_options_default();
+  o.record = &rec;
+  sprWalkResult mo, tq;
+  char err[512];
+  assert_int_equal(spr_standard_man_walk(&p, &o, &mo, err, sizeof err), SPR_OK);
+  p.drive = SPR_SM_TORQUE;
+  assert_int_equal(p.torque_mode, SPR_SM_TORQUE_PD);
+  o.record = NULL;
+  o.replay = &rec;
+  assert_int_equal(spr_standard_man_walk(&p, &o, &tq, err, sizeof err), SPR_OK);
+  double ma = 0, mb = 0;
+  for (int k = 0; k < 3; k++) ma = fmax(ma, mo.peak_torque[k]), mb = fmax(mb, tq.peak_torque[k]);
+  printf("  torque input (PD): %s, %.2f s, %.2f m; drift rms hip %.2f knee %.2f ankle %.2f deg; largest joint torque %.0f N m "
+         "(motion input %.0f N m)\n",
+         tq.fell ? tq.message : "up", tq.t_end, tq.distance, tq.drift_rms[0] * 180 / M_PI, tq.drift_rms[1] * 180 / M_PI,
+         tq.drift_rms[2] * 180 / M_PI, mb, ma);
+  assert_false(tq.fell);
+  assert_near(tq.t_end, 10.0, 1e-9);
+  for (int k = 0; k < 3; k++) assert_true(tq.drift_rms[k] < 5 * M_PI / 180);
+  assert_true(mb < ma);
+  char js[8192];
+  assert_true(spr_walk_json(&p, &tq, js, sizeof js) < sizeof js);
+  assert_contains(js, "\"torque_mode\":\"pd\"");
+  assert_contains(js, "\"pd_kp\":{\"hip\":500");
+  spr_walk_torques_free(&rec);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_motion_tracks_to_roundoff),
       cmocka_unit_test(test_finding_knee_location_walking),
       cmocka_unit_test(test_finding_model_ii_walking),
       cmocka_unit_test(test_finding_running_distance_ke),
+      cmocka_unit_test(test_torque_input_pd_walks),
   };
   return cmocka_run_group_tests_name("standard_man", tests, NULL, NULL);
 }

@@ -111,6 +111,19 @@ size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char
       spr_sm_joint_name(p->compliance));
   key_num(&o, "", "stiffness", p->stiffness);
   key_num(&o, ",", "damping", p->damping);
+  // the choices seed 001 leaves open: K1's travel and sides, the joint stops and damping, and
+  // torque input's mode and gains
+  key_num(&o, ",", "k1_travel", spr_sm_k1_travel(p));
+  put(&o, ",\"k1_one_sided\":%s", p->k1_one_sided ? "true" : "false");
+  put(&o, ",\"joint_stops\":%s", p->joint_stops ? "true" : "false");
+  key_num(&o, ",", "stop_margin", p->stop_margin);
+  key_num(&o, ",", "joint_damping", p->joint_damping);
+  if (p->drive == SPR_SM_TORQUE) {
+    put(&o, ",\"torque_mode\":\"%s\",", spr_sm_torque_mode_name(p->torque_mode));
+    triple(&o, "pd_kp", p->pd_kp);
+    triple(&o, "pd_kd", p->pd_kd);
+    key_num(&o, "", "ff_harmonics", p->ff_harmonics);
+  }
   key_num(&o, ",", "dt", r->dt);
   key_num(&o, ",", "t_end", r->t_end);
   put(&o, ",\"fell\":%s,\"message\":", r->fell ? "true" : "false");

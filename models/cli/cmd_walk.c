@@ -36,10 +36,10 @@ void help_walk(FILE* out) {
         "  --joint-damping C         viscous damping in the six revolutes, N m s/rad (default 0)\n"
         "  --joint-stops on|off      limit each revolute to its input's range +- the margin (default on)\n"
         "  --stop-margin DEG         that margin, degrees (default 10)\n"
-        "  --k1-stop-force F|inf     K1 reaches its hard stop at F, N: travel F / K1 (default 700 N,\n"
-        "                            seed 001's mount: 8 mm at Kc); inf: unlimited travel\n"
-        "  --k1-sides one|two        one (default): K1 only pushes, held at its free length in\n"
-        "                            extension; two: linear both ways (the travel limits both)\n",
+        "  --k1-stop-force F|inf     K1 reaches its hard stop at F, N: travel F / K1 (700: seed 001's\n"
+        "                            mount, 8 mm at Kc); default inf: unlimited travel\n"
+        "  --k1-sides one|two        one: K1 only pushes, held at its free length in extension;\n"
+        "                            two (default): linear both ways (a travel limits both)\n",
         out);
   fputs(
         "  --compliance LOC          where K1 goes (both legs): hip, knee, ankle or none; default none\n"

@@ -21,7 +21,8 @@
 #include "study_db.h"
 #include "walk_record.h"
 
-enum { GROUP_CROSS = 0, GROUP_CONTACT = 1 };
+// GROUP_MOUNT: K1 as seed 001's elastomer mount (a hard stop at 700 N, compression only)
+enum { GROUP_CROSS = 0, GROUP_CONTACT = 1, GROUP_MOUNT = 2 };
 static const double kStiff[5] = {SPR_SM_KA, SPR_SM_KB, SPR_SM_KC, SPR_SM_KD, SPR_SM_KE};
 static const char* const kStiffName[5] = {"Ka", "Kb", "Kc", "Kd", "Ke"};
 static const char* const kJoint[3] = {"hip", "knee", "ankle"};
@@ -58,6 +59,10 @@ static void run_one(Run* r, const char* data, double duration, sprStandardManPar
   p.compliance = r->loc;
   p.stiffness = kStiff[r->ik];
   p.contact.k = r->contact_k;
+  if (r->group == GROUP_MOUNT) {
+    p.k1_stop_force = SPR_SM_MOUNT_FORCE;
+    p.k1_one_sided = 1;
+  }
   sprWalkOptions o = spr_walk_options_default();
   o.duration = duration;
   sprWalkTorques tor = {0, 0, NULL};
@@ -97,7 +102,7 @@ static void run_one(Run* r, const char* data, double duration, sprStandardManPar
 static const char* run_label(const Run* r, char* buf, size_t n) {
   snprintf(buf, n, "%s Model %s, K1 %s %s%s", spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I",
            r->loc == SPR_SM_NONE ? "none" : spr_sm_joint_name(r->loc), kStiffName[r->ik],
-           r->group == GROUP_CONTACT ? ", contact k changed" : "");
+           r->group == GROUP_CONTACT ? ", contact k changed" : r->group == GROUP_MOUNT ? ", K1 as the mount" : "");
   return buf;
 }
 
@@ -186,7 +191,8 @@ static const Run* X(sprGait g, sprSmModel m, sprSmJoint loc, int ik) {
 // ---------------------------------------------------------------- output helpers
 
 static void csv_row(FILE* f, const Run* r, const sprWalkResult* w, const char* mode) {
-  fprintf(f, "%s,%s,%s,%s,%s,%.6g,%s,%d,%.6g,%.6g,%.6g,%.6g", r->group == GROUP_CONTACT ? "contact" : "cross",
+  fprintf(f, "%s,%s,%s,%s,%s,%.6g,%s,%d,%.6g,%.6g,%.6g,%.6g",
+          r->group == GROUP_CONTACT ? "contact" : r->group == GROUP_MOUNT ? "mount" : "cross",
           spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc), kStiffName[r->ik],
           r->contact_k, mode, w->fell, w->t_end, w->mean_speed, isnan(w->steady_speed) ? 0 : w->steady_speed, w->distance);
   const double* a[6] = {w->impact_torque, w->impact_power, w->impact_torque_mean, w->impact_power_mean, w->peak_torque,
@@ -271,7 +277,7 @@ static int fig_torque_input(const char* dir) {
                      {"ankle", b->t, b->tau[2], b->n, 0, 3}};
   sprPanel p[2] = {{"right leg: kinematic output under torque input (solid) and the input profile (dashed)", "t [s]",
                     "q [rad]", s, 6},
-                   {"the replayed torques (recorded in motion input)", "t [s]", "torque [N m]", tq, 3}};
+                   {"the input torques (the motion input's, low-passed, plus the PD; or replayed)", "t [s]", "torque [N m]", tq, 3}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig8_torque_input.svg", dir);
   return cli_study_figure(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
@@ -448,6 +454,12 @@ int study_seed001(int argc, char** argv) {
         }
         add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_II, SPR_SM_NONE, 0, kc[c], 0);
       }
+  // K1 as the mount: the runs findings 4.2 (Kc) and 4.4 (running Kc, Kd, Ke) rest on
+  for (int g = 0; g < 2; g++) {
+    for (int loc = 0; loc < 3; loc++) add(GROUP_MOUNT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, g_contact_k0, 0);
+    if (g == SPR_GAIT_RUN)
+      for (int ik = 3; ik < 5; ik++) add(GROUP_MOUNT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik, g_contact_k0, 0);
+  }
   if (!runs) {
     cli_error("out of memory");
     return CLI_FAIL;
@@ -462,15 +474,32 @@ int study_seed001(int argc, char** argv) {
          "semi-implicit Euler; %g s per run.\n"
          "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
          p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans, duration, nruns, jobs, jobs == 1 ? "" : "s");
+  // the choices seed 001 leaves open, and why (models/robots/README.md)
+  printf("K1 is seed 001's elastomer mount: %s, with a hard stop at %g N (8 mm at Kc, as the mount's 700 N, 8 mm;\n"
+         "Kb %.1f, Kd %.0f, Ke %.0f mm: the series of mounts shares the load). Joint stops: each revolute is limited to its\n"
+         "input's range +- %.0f deg, critically damped 50 Hz stops; joint damping %g N m s/rad.\n",
+         p0.k1_one_sided ? "compression only (it pushes, and is held at its free length in extension)" : "linear both ways",
+         p0.k1_stop_force, 1e3 * p0.k1_stop_force / SPR_SM_KB, 1e3 * p0.k1_stop_force / SPR_SM_KD,
+         1e3 * p0.k1_stop_force / SPR_SM_KE, p0.stop_margin * 180 / M_PI, p0.joint_damping);
+  if (p0.torque_mode == SPR_SM_TORQUE_PD)
+    printf("Torque input: the motion input's torques, low-passed at %g stride harmonics (zero phase), plus a PD about the\n"
+           "profile, kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle). Why: seed 001's torque input\n"
+           "\"reduced the maximum peak torques\" and walked on (Fig. 8), so it was not the recorded torques replayed: a\n"
+           "replay keeps the impact spikes and, open loop, falls within 2 s in every run (sprung walk --torque-mode\n"
+           "replay). The PD is the least feedback that keeps the walk up; below about 400 N m/rad at hip and knee the\n"
+           "stance knee folds under the body's weight or the robot walks in place.\n\n",
+           p0.ff_harmonics, p0.pd_kp[0], p0.pd_kp[1], p0.pd_kp[2], p0.pd_kd[0], p0.pd_kd[1], p0.pd_kd[2]);
+  else
+    printf("Torque input: the motion input's torques replayed open loop.\n\n");
   fflush(stdout);
 
   // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
-  static const char* const kParams[7] = {"gait", "model", "compliance", "stiffness", "contact_k", "duration", "series"};
+  static const char* const kParams[8] = {"gait", "model", "compliance", "stiffness", "contact_k", "duration", "series", "k1"};
   const char* const shared[2] = {"--data", data};
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
   Sweep sw;
-  if (sweep_define(&sw, "study seed001", dbpath, 7, kParams, 2, shared, err, sizeof err)) {
+  if (sweep_define(&sw, "study seed001", dbpath, 8, kParams, 2, shared, err, sizeof err)) {
     cli_error("%s", err);
     free(runs);
     runs = NULL;
@@ -482,8 +511,8 @@ int study_seed001(int argc, char** argv) {
     char ck[32], du[32];
     study_num_text(r->contact_k, ck, sizeof ck);
     study_num_text(duration, du, sizeof du);
-    const char* v[7] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
-                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no"};
+    const char* v[8] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
+                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no", r->group == GROUP_MOUNT ? "mount" : "linear"};
     if (sweep_add_point(&sw, v) != i) {
       cli_error("out of memory");
       sweep_free(&sw);
@@ -523,11 +552,14 @@ int study_seed001(int argc, char** argv) {
     printf("  motion input: mean CoM speed %.3f m/s (seed 001 Fig. 7: about 0.9 m/s), %.2f m in %.0f s; the\n"
            "    prescribed accelerations are met to %.2g rad/s^2 (round-off), the angles exactly\n",
            rw->mo.mean_speed, rw->mo.distance, rw->mo.t_end, rw->mo.tracking_error);
-    printf("  torque input (the motion input's torques replayed): %s; %.2f m at %.3f m/s until then; a joint is\n"
-           "    5 deg off its input after %.3f s; largest drift before the end hip %.1f, knee %.1f, ankle %.1f deg (the\n"
-           "    legs give way and the free foot spins); seed: it walks on at about 0.6 m/s, Fig. 8 close to the input\n",
-           rw->tq.fell ? "falls" : "does not fall", rw->tq.distance, rw->tq.mean_speed, rw->tq.t_drift,
-           rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI, rw->tq.drift_max[2] * 180 / M_PI);
+    printf("  torque input (%s): %s; %.2f m at %.3f m/s%s; a joint is first 5 deg off its input\n"
+           "    after %.3f s; largest drift hip %.1f, knee %.1f, ankle %.1f deg, rms %.1f, %.1f, %.1f deg; seed: it walks on\n"
+           "    at about 0.6 m/s, Fig. 8 close to the input\n",
+           p0.torque_mode == SPR_SM_TORQUE_PD ? "low-passed recorded torques + PD" : "the recorded torques replayed",
+           rw->tq.fell ? "falls" : "stays up", rw->tq.distance, rw->tq.mean_speed, rw->tq.fell ? " until then" : "",
+           rw->tq.t_drift, rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI,
+           rw->tq.drift_max[2] * 180 / M_PI, rw->tq.drift_rms[0] * 180 / M_PI, rw->tq.drift_rms[1] * 180 / M_PI,
+           rw->tq.drift_rms[2] * 180 / M_PI);
     if (rw->tq.fell) printf("    (%s)\n", rw->tq.message);
   }
   if (rr && rr->st == SPR_OK)
@@ -541,7 +573,7 @@ int study_seed001(int argc, char** argv) {
     for (int m = 1; m <= 2; m++) print_table((sprGait)g, (sprSmModel)m);
 
   // ---- the findings
-  Finding f[8];
+  Finding f[10];
   int nf = 0;
   {
     // 1: knee compliance reduces the other joints' impact peaks more than hip or ankle compliance.
@@ -627,6 +659,56 @@ int study_seed001(int argc, char** argv) {
                c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
                have2 ? d2->mo.distance : NAN, have2 ? pct(d2->mo.distance, c2->mo.distance) : NAN,
                have2 ? e2->mo.distance : NAN, have2 ? pct(e2->mo.distance, d2->mo.distance) : NAN);
+      // the same with K1 as the mount (travel 700 N / K, compression only)
+      const Run *cm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, g_contact_k0),
+                *dm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, g_contact_k0),
+                *em = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, g_contact_k0);
+      if (cm && dm && em && !cm->st && !dm->st && !em->st) {
+        size_t len = strlen(f[nf].detail);
+        snprintf(f[nf].detail + len, sizeof f[nf].detail - len,
+                 "; K1 as the mount (stop at 700 N: 8 / 24 / 40 mm, compression only): Kc %.2f, Kd %.2f (%+.1f %%), Ke %.2f m "
+                 "(%+.1f %%)",
+                 cm->mo.distance, dm->mo.distance, pct(dm->mo.distance, cm->mo.distance), em->mo.distance,
+                 pct(em->mo.distance, dm->mo.distance));
+      }
+    } else {
+      f[nf].status = finding_status(0);
+      snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
+    }
+    nf++;
+  }
+  {
+    // 4: torque input "reduced the maximum peak torques in the joints" (4.1: walking, Model I, rigid)
+    // ("the maximum peak torques": read as the largest joint torque of the run, which sizes the
+    // actuators; every joint's is in the detail)
+    f[nf].text = "4.1: torque input (the input kinematics as output) lowers the maximum peak joint torque";
+    if (rw && !rw->st) {
+      const sprWalkResult *a = &rw->mo, *b = &rw->tq;
+      double ma = 0, mb = 0;
+      for (int k = 0; k < 3; k++) ma = fmax(ma, a->peak_torque[k]), mb = fmax(mb, b->peak_torque[k]);
+      f[nf].status = finding_status(!b->fell && mb < ma);
+      snprintf(f[nf].detail, sizeof f[nf].detail,
+               "walking, rigid: whole-run peak torque hip %.0f vs %.0f N m (%+.1f %%), knee %.0f vs %.0f (%+.1f %%), ankle %.0f vs "
+               "%.0f (%+.1f %%), torque vs motion input; impact peaks hip %.0f vs %.0f, knee %.0f vs %.0f, ankle %.0f vs %.0f N m; "
+               "the torque-input walk %s (%.2f s), drift rms hip %.1f, knee %.1f, ankle %.1f deg (%s torque input)",
+               b->peak_torque[0], a->peak_torque[0], pct(b->peak_torque[0], a->peak_torque[0]), b->peak_torque[1],
+               a->peak_torque[1], pct(b->peak_torque[1], a->peak_torque[1]), b->peak_torque[2], a->peak_torque[2],
+               pct(b->peak_torque[2], a->peak_torque[2]), b->impact_torque[0], a->impact_torque[0], b->impact_torque[1],
+               a->impact_torque[1], b->impact_torque[2], a->impact_torque[2], b->fell ? "falls" : "stays up for the whole run",
+               b->t_end, b->drift_rms[0] * 180 / M_PI, b->drift_rms[1] * 180 / M_PI, b->drift_rms[2] * 180 / M_PI,
+               spr_sm_torque_mode_name(p0.torque_mode));
+    } else {
+      f[nf].status = finding_status(0);
+      snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
+    }
+    nf++;
+    // 5: and walks slower, "from around 0.9 m/s to around 0.6 m/s"
+    f[nf].text = "4.1: the torque-input walk is slower than the motion-input one (about 0.6 against 0.9 m/s)";
+    if (rw && !rw->st) {
+      f[nf].status = finding_status(!rw->tq.fell && rw->tq.mean_speed < rw->mo.mean_speed);
+      snprintf(f[nf].detail, sizeof f[nf].detail, "walking, rigid: %.3f m/s in torque input against %.3f m/s in motion input "
+               "(%+.1f %%; seed about -33 %%)%s", rw->tq.mean_speed, rw->mo.mean_speed,
+               pct(rw->tq.mean_speed, rw->mo.mean_speed), rw->tq.fell ? "; the torque-input walk falls" : "");
     } else {
       f[nf].status = finding_status(0);
       snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
@@ -642,8 +724,8 @@ int study_seed001(int argc, char** argv) {
             *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3);
   if (rw && wkc && wkb && rke && rkd) {
     printf("  walking, Ka, motion input: mean CoM speed      seed about 0.9 m/s    sprung %.3f m/s\n", rw->mo.mean_speed);
-    printf("  walking, Ka, torque input: mean CoM speed      seed about 0.6 m/s    sprung %.3f m/s until it falls at %.2f s\n",
-           rw->tq.mean_speed, rw->tq.t_end);
+    printf("  walking, Ka, torque input: mean CoM speed      seed about 0.6 m/s    sprung %.3f m/s %s %.2f s\n",
+           rw->tq.mean_speed, rw->tq.fell ? "until it falls at" : "over", rw->tq.t_end);
     printf("  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f m, %.2f m\n", rw->mo.distance,
            wkb->mo.distance);
     printf("  walking, Model I, 10 s, Kc (knee)              seed over 5 m         sprung %.2f m\n", wkc->mo.distance);
@@ -709,6 +791,40 @@ int study_seed001(int argc, char** argv) {
     putchar('\n');
   }
 
+  // ---- K1 as the elastomer mount
+  {
+    printf("K1 as seed 001's elastomer mount (a hard stop at %g N: travel 8 mm at Kc, 24 mm at Kd, 40 mm at Ke;\n"
+           "compression only) against the linear, unlimited K1 of the cross analysis (Model I, motion input)\n",
+           SPR_SM_MOUNT_FORCE);
+    printf("  %-8s %-6s %-3s %9s %9s %9s %9s %9s %9s %9s\n", "gait", "K1 at", "K", "dist m", "linear", "tq hip", "tq knee",
+           "tq ank", "defl mm", "linear");
+    for (int i = 0; i < nruns; i++) {
+      const Run* r = &runs[i];
+      if (r->group != GROUP_MOUNT || r->st) continue;
+      const Run* l = X(r->gait, r->model, r->loc, r->ik);
+      printf("  %-8s %-6s %-3s %9.2f %9.2f %9.1f %9.1f %9.1f %9.1f %9.1f\n", r->gait ? "running" : "walking", kJoint[r->loc],
+             kStiffName[r->ik], r->mo.distance, l && !l->st ? l->mo.distance : NAN, r->mo.impact_torque[0],
+             r->mo.impact_torque[1], r->mo.impact_torque[2], 1e3 * r->mo.defl_min, l && !l->st ? 1e3 * l->mo.defl_min : NAN);
+    }
+    printf("  4.2 at Kc with the mount (which K1 location lowers the other joints' impact peaks most):");
+    for (int g = 0; g < 2; g++)
+      for (int pw = 0; pw < 2; pw++) {
+        const Run* r0 = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+        const Run* rl[3];
+        int ok = r0 && !r0->st;
+        for (int loc = 0; loc < 3; loc++) {
+          rl[loc] = find(GROUP_MOUNT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, g_contact_k0);
+          ok = ok && rl[loc] && !rl[loc]->st;
+        }
+        if (!ok) continue;
+        double h = others(&rl[0]->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rl[1]->mo, &r0->mo, SPR_SM_KNEE, pw),
+               a = others(&rl[2]->mo, &r0->mo, SPR_SM_ANKLE, pw);
+        printf(" %s %s: %s (%+.0f / %+.0f / %+.0f %%);", g ? "run" : "walk", pw ? "power" : "torque",
+               k < h && k < a ? "knee" : h < a ? "hip" : "ankle", h, k, a);
+      }
+    printf("\n  (the stop carries each landing beyond 700 N, so the mount passes the impact on as a stiff joint does)\n\n");
+  }
+
   // ---- torque input across the cross analysis
   {
     double tmin = INFINITY, tmax = 0, dmin = INFINITY, dmax = 0;
@@ -725,8 +841,10 @@ int study_seed001(int argc, char** argv) {
         dmax = fmax(dmax, r->tq.t_drift);
       }
     }
-    printf("torque input (each run's recorded torques replayed, open loop): %d of %d runs fall, after %.2f to %.2f s;\n"
-           "a joint first drifts 5 deg off its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
+    printf("torque input (%s): %d of %d runs fall; the runs end at %.2f to %.2f s; a joint first drifts 5 deg off its\n"
+           "input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
+           p0.torque_mode == SPR_SM_TORQUE_PD ? "the recorded torques, low-passed, plus the PD about the profile"
+                                              : "each run's recorded torques replayed, open loop",
            nfell, ncross, tmin, tmax, dmin, dmax);
   }
 

@@ -71,8 +71,8 @@ sprStandardManParams spr_standard_man_default(void) {
   p.stop_margin = 10 * M_PI / 180;
   p.stop_stiffness = 0;
   p.stop_damping = 0;
-  p.k1_stop_force = 700;
-  p.k1_one_sided = 1;
+  p.k1_stop_force = INFINITY; // a Simscape prismatic spring: linear, unlimited; the mount: 700 N, one-sided
+  p.k1_one_sided = 0;
   p.ff_harmonics = 12;
   return p;
 }

@@ -100,6 +100,8 @@ SPR_API const char* spr_gait_profile_source(const sprGaitProfile* g);
 #define SPR_SM_KD 29166.67
 #define SPR_SM_KE 17500.0
 #define SPR_SM_DAMPING 1113.7
+/// The elastomer mount's rated load (N): 700 N compresses it by 8 mm (seed 001 eqs. 1-2), Kc = 700 N / 8 mm.
+#define SPR_SM_MOUNT_FORCE 700.0
 
 typedef enum sprSmModel {
   SPR_SM_MODEL_I = 1,  ///< the human ankle profile
@@ -153,10 +155,10 @@ typedef struct sprStandardManParams {
   double stop_margin;        ///< rad (default 10 deg)
   double stop_stiffness;     ///< N m/rad; 0 (default): the engine's automatic limit stiffness (50 Hz, critical)
   double stop_damping;       ///< N m s/rad; 0 with automatic stiffness: critical
-  double k1_stop_force;      ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness
-                             ///< (default 700 N: seed 001's mount, 8 mm at Kc); INFINITY: unlimited travel
-  int k1_one_sided;          ///< nonzero (default): K1 only pushes (compression) and is held at its free
-                             ///< length in extension; 0: linear both ways, travel limited both ways
+  double k1_stop_force;      ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness;
+                             ///< INFINITY (default): unlimited; SPR_SM_MOUNT_FORCE: seed 001's mount, 8 mm at Kc
+  int k1_one_sided;          ///< nonzero: K1 only pushes (compression) and is held at its free length in
+                             ///< extension; 0 (default): linear both ways, the travel limited both ways
   double ff_harmonics;       ///< SPR_SM_TORQUE_PD's feed-forward is low-passed (zero phase) at this many
                              ///< stride harmonics, Hz x stride time (default 12; the profiles have 8); 0: raw
 } sprStandardManParams;

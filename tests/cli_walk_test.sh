@@ -49,7 +49,17 @@ expect 0 "tracking (motion input)" -- walk --model II --duration 0.2 --trace "$t
 head -1 "$tmp/t.csv" | grep -q '^t,q:wall_x,q:wall_z,q:hip_r,q:knee_r,q:ankle_r' && echo "ok: trace header" || { echo "FAIL: trace header"; fails=$((fails+1)); }
 [ "$(wc -l < "$tmp/t.csv")" -ge 20 ] && echo "ok: trace rows" || { echo "FAIL: trace rows"; fails=$((fails+1)); }
 grep -q '<svg' "$tmp/p.svg" && echo "ok: plot" || { echo "FAIL: plot"; fails=$((fails+1)); }
-# the motion-input torques replayed open loop: the robot falls, with a message and status 1
-expect 1 "the robot fell at t = " -- walk --mode torque --duration 2
+# the motion-input torques replayed open loop on free joints: the robot falls, with a message and status 1
+expect 1 "the robot fell at t = " -- walk --mode torque --torque-mode replay --joint-stops off --duration 2
+# torque input's default: the PD about the profile, its gains reported; K1 as the mount
+expect 0 "kp 500 / 500 / 150 N m/rad, kd 50 / 30 / 6 N m s/rad" -- walk --mode torque --duration 0.2
+expect 0 "compression only, travel 8 mm to the stop (700 N); the other joints rigid" -- walk --compliance knee --k1-stop-force 700 --k1-sides one --duration 0.05
+expect 2 "--torque-mode 'pid' is unknown (pd, replay)" -- walk --torque-mode pid
+expect 2 "--pd-kp '1,2': expected three numbers hip,knee,ankle" -- walk --pd-kp 1,2
+expect 2 "--pd-kd '1,-2,3': gains must be finite and not negative" -- walk --pd-kd 1,-2,3
+expect 2 "--k1-sides 'three' is unknown (one, two)" -- walk --k1-sides three
+expect 2 "--k1-stop-force must be positive or inf" -- walk --k1-stop-force 0
+expect 2 "--ff-harmonics must be a finite number >= 0" -- walk --ff-harmonics -1
+expect 2 "--joint-stops 'yes' is unknown (on, off)" -- walk --joint-stops yes
 
 finish "walk cli"

@@ -92,11 +92,14 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
          p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion");
   if (p->compliance == SPR_SM_NONE || !isfinite(p->stiffness))
     printf("K1: none (all joints rigid)\n");
-  else
-    printf("K1: %s (both legs), %.6g N/m %s, damping %.6g N s/m, %s, travel %.3g mm to the stop (%g N); the other\n"
-           "    joints rigid\n",
+  else {
+    char tr[64] = "unlimited travel";
+    if (isfinite(spr_sm_k1_travel(p)))
+      snprintf(tr, sizeof tr, "travel %.3g mm to the stop (%g N)", 1e3 * spr_sm_k1_travel(p), p->k1_stop_force);
+    printf("K1: %s (both legs), %.6g N/m %s, damping %.6g N s/m, %s, %s; the other joints rigid\n",
            spr_sm_joint_name(p->compliance), p->stiffness, kname(p->stiffness), p->damping,
-           p->k1_one_sided ? "compression only" : "both ways", 1e3 * spr_sm_k1_travel(p), p->k1_stop_force);
+           p->k1_one_sided ? "compression only" : "both ways", tr);
+  }
   if (p->joint_stops)
     printf("joint stops at the input's range +- %.1f deg (%s); joint damping %g N m s/rad\n", p->stop_margin * 180 / M_PI,
            p->stop_stiffness > 0 ? "given stiffness" : "automatic stiffness, critically damped", p->joint_damping);

@@ -819,21 +819,28 @@ int study_seed001(int argc, char** argv) {
         if (!ok) continue;
         double h = others(&rl[0]->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rl[1]->mo, &r0->mo, SPR_SM_KNEE, pw),
                a = others(&rl[2]->mo, &r0->mo, SPR_SM_ANKLE, pw);
-        printf(" %s %s: %s (%+.0f / %+.0f / %+.0f %%);", g ? "run" : "walk", pw ? "power" : "torque",
-               k < h && k < a ? "knee" : h < a ? "hip" : "ankle", h, k, a);
+        printf("\n    %s %s: %s best (K1 at the hip %+.0f %%, knee %+.0f %%, ankle %+.0f %%)", g ? "running" : "walking",
+               pw ? "power " : "torque", k < h && k < a ? "knee" : h < a ? "hip" : "ankle", h, k, a);
       }
-    printf("\n  (the stop carries each landing beyond 700 N, so the mount passes the impact on as a stiff joint does)\n\n");
+    printf("\n  (every mount reaches its stop: the deflection column; beyond 700 N a landing passes through the stop)\n\n");
   }
 
   // ---- torque input across the cross analysis
   {
     double tmin = INFINITY, tmax = 0, dmin = INFINITY, dmax = 0;
     int nfell = 0, ncross = 0;
+    char fell[512] = "";
+    size_t flen = 0;
     for (int i = 0; i < nruns; i++) {
       const Run* r = &runs[i];
       if (r->group != GROUP_CROSS || r->st) continue;
       ncross++;
       nfell += r->tq.fell;
+      if (r->tq.fell && flen < sizeof fell - 80) {
+        char lab[160];
+        flen += (size_t)snprintf(fell + flen, sizeof fell - flen, "%s%s at %.2f s", flen ? "; " : ": ",
+                                 run_label(r, lab, sizeof lab), r->tq.t_end);
+      }
       tmin = fmin(tmin, r->tq.t_end);
       tmax = fmax(tmax, r->tq.t_end);
       if (!isnan(r->tq.t_drift)) {
@@ -841,11 +848,11 @@ int study_seed001(int argc, char** argv) {
         dmax = fmax(dmax, r->tq.t_drift);
       }
     }
-    printf("torque input (%s): %d of %d runs fall; the runs end at %.2f to %.2f s; a joint first drifts 5 deg off its\n"
-           "input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
+    printf("torque input (%s):\n  %d of %d runs fall%s;\n  the runs end at %.2f to %.2f s; a joint first drifts 5 deg off"
+           " its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
            p0.torque_mode == SPR_SM_TORQUE_PD ? "the recorded torques, low-passed, plus the PD about the profile"
                                               : "each run's recorded torques replayed, open loop",
-           nfell, ncross, tmin, tmax, dmin, dmax);
+           nfell, ncross, fell, tmin, tmax, dmin, dmax);
   }
 
   // ---- files

@@ -11,7 +11,8 @@
  *                   compliant element K1 (the `spring` plugin on a prismatic joint) in series
  *                   with one joint kind, heel and toe contact spheres on the `standard_man` ground
  *   the walk run    motion input (joint angles prescribed exactly, hybrid dynamics) or torque
- *                   input (the torques recorded in motion input replayed), and the metrics of
+ *                   input (the torques recorded in motion input, low-passed, plus a low-gain PD
+ *                   about the profile; or replayed open loop), and the metrics of
  *                   seed 001: CoM speed, distance, joint torque and power peaks at impact, the
  *                   compliant elements' deflection, the energy ledger
  *

@@ -29,6 +29,12 @@ void help_drop(FILE* out) {
         "  --stiction point|foot     Table I's stiction spring per contact point (default) or per foot\n"
         "  --sole-points N           contact points across the sole in the heel and toe rows (default 1)\n"
         "  --segments default|light-legs  segment mass set (same total mass; models/robots/README.md)\n"
+        "  --losses on|off           actuation losses (gearbox efficiency and friction, tendon damping,\n"
+        "                            cable friction on guides; values: models/robots/README.md); default off\n"
+        "  --bsea-ratio X            b-SEA transmission between gearbox and joint (default 2.34)\n"
+        "  --bounce-clearance H      a flight must lift the feet this high to count as a bounce, m\n"
+        "                            (default 2 mm)\n"
+        "  --bounce-min-flight S     a shorter flight is contact chatter, s (default 10 ms)\n"
         "  --critical                also find the critical height (largest H with every gearbox\n"
         "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
         "  --t-max S                 time limit, s (default 3)\n"
@@ -169,6 +175,23 @@ int cmd_drop(int argc, char** argv) {
         cli_error("--segments '%s' is unknown (default, light-legs)", v);
         return CLI_USAGE;
       }
+    } else if (!strcmp(o, "--losses")) {
+      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
+      if (strcmp(v, "on") && strcmp(v, "off")) {
+        cli_error("--losses must be on or off (got '%s')", v);
+        return CLI_USAGE;
+      }
+      spr_biobiped_losses(&p, !strcmp(v, "on"));
+    } else if (!strcmp(o, "--bsea-ratio")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "", &p.bsea_ratio)) return CLI_USAGE;
+      if (!(p.bsea_ratio > 0) || !isfinite(p.bsea_ratio)) {
+        cli_error("--bsea-ratio must be a positive number (got %g)", p.bsea_ratio);
+        return CLI_USAGE;
+      }
+    } else if (!strcmp(o, "--bounce-clearance")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "m", &dopt.criteria.clearance)) return CLI_USAGE;
+    } else if (!strcmp(o, "--bounce-min-flight")) {
+      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.criteria.min_flight)) return CLI_USAGE;
     } else if (!strcmp(o, "--t-max")) {
       if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
     } else if (!strcmp(o, "--terrain")) {
@@ -208,6 +231,11 @@ int cmd_drop(int argc, char** argv) {
   }
   if (!(p.height >= 0) || p.height > 5) {
     cli_error("--height must be between 0 and 5 m (got %g m)", p.height);
+    return CLI_USAGE;
+  }
+  if (!(dopt.criteria.clearance >= 0) || !(dopt.criteria.min_flight >= 0)) {
+    cli_error("--bounce-clearance and --bounce-min-flight must be >= 0 (got %g m, %g s)", dopt.criteria.clearance,
+              dopt.criteria.min_flight);
     return CLI_USAGE;
   }
   if (!(t_max > 0) || t_max > 60) {

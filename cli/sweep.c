@@ -1,11 +1,13 @@
 /* sprung — cli/sweep.c: the sweep engine (cli/sweep.h): the spec (libcjson), the points, one
  * child process per point, the SQLite results table, the progress line. */
+#define _GNU_SOURCE // dl_iterate_phdr (link.h)
 #include "sweep.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <link.h>
 #include <math.h>
 #include <poll.h>
 #include <pthread.h>
@@ -331,6 +333,34 @@ static void model_hash(Sweep* sw) {
   snprintf(sw->model_hash, sizeof sw->model_hash, "%016llx", (unsigned long long)h);
 }
 
+static uint64_t fnv1a_file(uint64_t h, const char* path) {
+  FILE* f = fopen(path, "rb");
+  char buf[65536];
+  for (size_t r; f && (r = fread(buf, 1, sizeof buf, f)) > 0;) h = fnv1a(h, buf, r);
+  if (f) fclose(f);
+  return h;
+}
+
+static int hash_sprung_object(struct dl_phdr_info* info, size_t size, void* user) {
+  (void)size;
+  const char* slash = strrchr(info->dlpi_name, '/');
+  if (!strncmp(slash ? slash + 1 : info->dlpi_name, "libsprung", 9)) {
+    uint64_t* h = user;
+    *h = fnv1a_file(*h, info->dlpi_name);
+  }
+  return 0;
+}
+
+// an in-process sweep (a study) runs this program's own code: its results also depend on the
+// executable and the sprung libraries it loaded, so a rebuilt program does not read back the
+// records of an older one (the version string alone does not change between builds)
+static void code_hash(Sweep* sw) {
+  uint64_t h = strtoull(sw->model_hash, NULL, 16);
+  h = fnv1a_file(h, "/proc/self/exe");
+  dl_iterate_phdr(hash_sprung_object, &h);
+  snprintf(sw->model_hash, sizeof sw->model_hash, "%016llx", (unsigned long long)h);
+}
+
 static int build_points(Sweep* sw, char* err, size_t errsz) {
   int np = sw->nparam;
   if (sw->lhs_samples > 0) {
@@ -587,6 +617,8 @@ int sweep_define(Sweep* sw, const char* command, const char* database, int npara
   for (; sw->nargs < nargs; sw->nargs++)
     if (!(sw->args[sw->nargs] = dup_str(args[sw->nargs]))) return say(err, errsz, "out of memory"), -1;
   model_hash(sw);
+  code_hash(sw);
+  sw->cache = 1;
   return 0;
 }
 
@@ -731,31 +763,41 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
     return NULL;
   }
   signature(sw, sig, sizeof sig);
+  // the signature recorded, copied out so no statement is pending when the table is dropped
+  char old[4096] = "";
+  int have_old = 0;
   sqlite3_stmt* st = NULL;
   sqlite3_prepare_v2(d->db, "SELECT value FROM sweep WHERE key = 'signature'", -1, &st, NULL);
-  if (st && sqlite3_step(st) == SQLITE_ROW) {
-    const char* old = (const char*)sqlite3_column_text(st, 0);
+  if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
+    snprintf(old, sizeof old, "%s", (const char*)sqlite3_column_text(st, 0));
+    have_old = 1;
+  }
+  sqlite3_finalize(st);
+  if (have_old && strcmp(old, sig)) {
     sqlite3_stmt* cnt = NULL;
     int rows = 0;
     if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs", -1, &cnt, NULL) == SQLITE_OK && sqlite3_step(cnt) == SQLITE_ROW)
       rows = sqlite3_column_int(cnt, 0);
     sqlite3_finalize(cnt);
-    if (old && strcmp(old, sig) && rows == 0) {
-      // nothing recorded yet (e.g. the spec was corrected after an unknown metric): start anew
+    if (rows > 0 && sw->cache) {
+      // a study's database is a cache of this program's own runs: another build's are stale
+      fprintf(stderr, "sprung: %s was recorded by another build or setting of '%s': running every point again\n",
+              sw->database, sw->command);
+      rows = 0;
+    }
+    if (rows == 0) {
+      // nothing (valid) recorded yet (e.g. the spec was corrected after an unknown metric): start anew
       if (exec_sql(d->db, "DROP TABLE IF EXISTS runs", err, errsz)) {
-        sqlite3_finalize(st);
         sweep_db_close(d);
         return NULL;
       }
-    } else if (old && strcmp(old, sig)) {
+    } else {
       say(err, errsz, "the database '%s' holds another sweep (%s); this spec is (%s): give it another \"database\" or --db",
           sw->database, old, sig);
-      sqlite3_finalize(st);
       sweep_db_close(d);
       return NULL;
     }
   }
-  sqlite3_finalize(st);
   size_t k = (size_t)snprintf(sql, sizeof sql, "CREATE TABLE IF NOT EXISTS runs (point INTEGER NOT NULL, key TEXT NOT NULL UNIQUE");
   for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
   for (int m = 0; m < sw->nmetric; m++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);

@@ -49,6 +49,8 @@ typedef struct Sweep {
   unsigned long long lhs_seed;
   char database[1024];    // path of the SQLite file
   char model_hash[17];    // FNV-1a of the command, its fixed args and every file they name
+                          // (sweep_define: also of the executable and the sprung libraries)
+  int cache;              // sweep_define: records of another signature are dropped, not an error
   int npoint;
   char** point_values;    // npoint x nparam option texts (row-major)
   int point_cap;          // sweep_add_point: rows allocated
@@ -83,7 +85,9 @@ void sweep_result_free(SweepResult* r);
 
 /// A sweep defined in code rather than by a spec (the studies): the command names it (e.g.
 /// "study seed003"), names are its parameters; the points follow with sweep_add_point. args
-/// (may be NULL) are settings shared by every point, part of the sweep's identity.
+/// (may be NULL) are settings shared by every point, part of the sweep's identity. The identity
+/// also covers this executable and the sprung libraries it loaded: the database is a cache, and
+/// records made by another build are dropped and run again.
 int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names,
                  int nargs, const char* const* args, char* err, size_t errsz);
 /// Append a point (nparam texts, copied); returns its index, or -1 when out of memory.

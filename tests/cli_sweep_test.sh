@@ -180,6 +180,18 @@ grep -q "^II,stiff 0.05 m,1,energy_restitution_pct,17.15,43.21," "$tmp/s3/seed00
 expect 0 "18 runs: 18 run now" -- study seed003 --no-critical --jobs 2 --fresh --out "$tmp/s3"
 cmp -s "$tmp/s3full/seed003_tables.csv" "$tmp/s3/seed003_tables.csv" && echo "ok: --fresh runs everything again" ||
   { echo "FAIL: --fresh"; fails=$((fails+1)); }
+# records made by another build of sprung (a different signature) are not read back: run again
+python3 - "$tmp/s3/runs.db" <<'P'
+import sqlite3, sys
+c = sqlite3.connect(sys.argv[1])
+c.execute("update sweep set value = 'command=study seed003 model=0123456789abcdef' where key = 'signature'")
+c.commit()
+P
+out=$("$bin" study seed003 --no-critical --jobs 2 --out "$tmp/s3" 2>&1)
+printf '%s' "$out" | grep -q "recorded by another build" && printf '%s' "$out" | grep -q "18 runs: 18 run now" &&
+  echo "ok: study seed003 notices another build's database" || { echo "FAIL: another build's database read back"; fails=$((fails+1)); }
+cmp -s "$tmp/s3full/seed003_tables.csv" "$tmp/s3/seed003_tables.csv" && echo "ok: another build's records run again" ||
+  { echo "FAIL: another build's records"; fails=$((fails+1)); }
 
 # bad specs: clear errors, exit 2
 printf '{"command":"drop","parameters":{"hieght":[0.1]},"metrics":["peak_grf"]}' >"$tmp/b1.json"

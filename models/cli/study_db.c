@@ -2,6 +2,7 @@
 #include "study_db.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -255,8 +256,9 @@ void walk_record_json(JText* j, const WalkRecord* cr) {
 int walk_record_from_json(const cJSON* o, WalkRecord* r) {
   memset(r, 0, sizeof *r);
   WALK_COLUMNS(r);
-  int n = (int)num(o, "n");
-  if (!(n >= 0)) return -1;
+  double nn = num(o, "n"); // NAN when missing: check before the conversion
+  if (!(nn >= 0 && nn <= INT_MAX)) return -1;
+  int n = (int)nn;
   for (int c = 0; c < NCOLS; c++)
     if (column_from_json(o, cols[c].name, n, cols[c].col)) {
       walk_record_free(r);
@@ -280,8 +282,9 @@ void drop_record_json(JText* j, const DropRecord* cr) {
 int drop_record_from_json(const cJSON* o, DropRecord* r) {
   memset(r, 0, sizeof *r);
   DROP_COLUMNS(r);
-  int n = (int)num(o, "n");
-  if (!(n >= 0)) return -1;
+  double nn = num(o, "n"); // NAN when missing: check before the conversion
+  if (!(nn >= 0 && nn <= INT_MAX)) return -1;
+  int n = (int)nn;
   for (int c = 0; c < NCOLS; c++)
     if (column_from_json(o, cols[c].name, n, cols[c].col)) {
       drop_record_free(r);

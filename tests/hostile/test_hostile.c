@@ -17,9 +17,10 @@
 #include "sprung/events.h"
 #include "sprung/units.h"
 
+// this process's CPU time: the set-up's cost, not the machine's load (other tests run beside it)
 static double now(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -437,9 +438,11 @@ static void test_trace_temporary_and_abort(void** state) {
   assert_true(fx_joint(s, "new\nline", SPR_JOINT_REVOLUTE, 1, 2, 0, 0, 0, 0, 1, 0) >= 0);
   m = fx_compile(s);
   spr_spec_free(s);
-  assert_null(spr_trace_open(m, "/tmp/sprung_never.csv", err, sizeof err));
+  char never[64]; // this process's own name: other test runs on the machine cannot interfere
+  snprintf(never, sizeof never, "/tmp/sprung_never_%ld.csv", (long)getpid());
+  assert_null(spr_trace_open(m, never, err, sizeof err));
   assert_contains(err, "control character");
-  assert_int_equal(access("/tmp/sprung_never.csv", F_OK), -1);
+  assert_int_equal(access(never, F_OK), -1);
   spr_model_free(m);
 }
 

@@ -11,7 +11,8 @@
  *                   compliant element K1 (the `spring` plugin on a prismatic joint) in series
  *                   with one joint kind, heel and toe contact spheres on the `standard_man` ground
  *   the walk run    motion input (joint angles prescribed exactly, hybrid dynamics) or torque
- *                   input (the torques recorded in motion input replayed), and the metrics of
+ *                   input (the torques recorded in motion input, low-passed, plus a low-gain PD
+ *                   about the profile; or replayed open loop), and the metrics of
  *                   seed 001: CoM speed, distance, joint torque and power peaks at impact, the
  *                   compliant elements' deflection, the energy ledger
  *
@@ -100,6 +101,8 @@ SPR_API const char* spr_gait_profile_source(const sprGaitProfile* g);
 #define SPR_SM_KD 29166.67
 #define SPR_SM_KE 17500.0
 #define SPR_SM_DAMPING 1113.7
+/// The elastomer mount's rated load (N): 700 N compresses it by 8 mm (seed 001 eqs. 1-2), Kc = 700 N / 8 mm.
+#define SPR_SM_MOUNT_FORCE 700.0
 
 typedef enum sprSmModel {
   SPR_SM_MODEL_I = 1,  ///< the human ankle profile
@@ -126,6 +129,13 @@ typedef enum sprSmDrive {
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
 } sprSmDrive;
 
+/// How torque drive makes its torques. Both start from the torques of a motion-input run
+/// (the feed-forward, tau_ff).
+typedef enum sprSmTorqueMode {
+  SPR_SM_TORQUE_PD = 0,     ///< tau = tau_ff + kp (q_ref - q) + kd (qd_ref - qd): a low-gain PD about the profile
+  SPR_SM_TORQUE_REPLAY = 1, ///< tau = tau_ff, open loop (falls within 2 s)
+} sprSmTorqueMode;
+
 /// Fill with spr_standard_man_default(); every field and its origin: models/robots/README.md.
 typedef struct sprStandardManParams {
   const char* data_dir;      ///< NULL: spr_data_dir()
@@ -146,6 +156,22 @@ typedef struct sprStandardManParams {
                              ///< (the output period for an adaptive integrator)
   sprIntegrator integrator;  ///< SPR_INTEGRATOR_EULER (default), RK4, DOPRI5 or BDF
   double rtol, atol;         ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
+  // ---- torque input, joint stops and damping, K1's travel (seed 001 leaves them open; the
+  // defaults and why: models/robots/README.md, "Torque input" and "The compliant element")
+  sprSmTorqueMode torque_mode; ///< torque drive: SPR_SM_TORQUE_PD (default) or SPR_SM_TORQUE_REPLAY
+  double pd_kp[3];           ///< N m/rad, hip, knee, ankle: SPR_SM_TORQUE_PD's stiffness about the profile
+  double pd_kd[3];           ///< N m s/rad, hip, knee, ankle: its damping about the profile's rate
+  double joint_damping;      ///< N m s/rad: viscous damping in the six revolutes, both drives (default 0)
+  int joint_stops;           ///< nonzero (default): each revolute is limited to its input's range +- stop_margin
+  double stop_margin;        ///< rad (default 10 deg)
+  double stop_stiffness;     ///< N m/rad; 0 (default): the engine's automatic limit stiffness (50 Hz, critical)
+  double stop_damping;       ///< N m s/rad; 0 with automatic stiffness: critical
+  double k1_stop_force;      ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness;
+                             ///< INFINITY (default): unlimited; SPR_SM_MOUNT_FORCE: seed 001's mount, 8 mm at Kc
+  int k1_one_sided;          ///< nonzero: K1 only pushes (compression) and is held at its free length in
+                             ///< extension; 0 (default): linear both ways, the travel limited both ways
+  double ff_harmonics;       ///< SPR_SM_TORQUE_PD's feed-forward is low-passed (zero phase) at this many
+                             ///< stride harmonics, Hz x stride time (default 12; the profiles have 8); 0: raw
   sprSmFoot foot;            ///< the foot's contact shape
   double foot_radius;        ///< m: the arc's radius (SPR_SM_FOOT_ARC), > half the heel-toe distance; INFINITY: flat row
   int foot_spheres;          ///< spheres per foot along the arc (SPR_SM_FOOT_ARC), 3..32; the first is heel_*, the last toe_*
@@ -168,6 +194,14 @@ SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
 SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
 SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
 SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
+/// Parse "pd" or "replay".
+SPR_API sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out);
+SPR_API const char* spr_sm_torque_mode_name(sprSmTorqueMode m);
+/// K1's travel to its hard stop (m) for the parameters: k1_stop_force / stiffness; INFINITY if unlimited or rigid.
+SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);
+/// The stops of revolute joint SPR_GAIT_HIP/KNEE/ANKLE (rad): its input's range over a cycle
+/// (Model II's ankle included) widened by p->stop_margin. Both NAN without joint stops.
+SPR_API void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, double* upper);
 /// Parse "points" or "arc".
 SPR_API sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out);
 SPR_API const char* spr_sm_foot_name(sprSmFoot f);

@@ -1,11 +1,13 @@
 cmake_minimum_required(VERSION 3.22)
 project(sprung VERSION 0.2.0 LANGUAGES C CXX)
-# The shared libraries' soname number. Bump it whenever a public struct that callers allocate
-# or read by field (sprModel, sprData, sprEnergy, the spec's definitions) changes layout;
-# tests/test_abi.c fails when the recorded layout fingerprint and this number disagree. The
-# plugin tables are versioned on their own (SPR_PLUGIN_ABI and the table's struct_size), so a
-# plugin built against an older plugin.h keeps loading.
-set(SPRUNG_SOVERSION 3)
+# The shared libraries' soname number, one for libsprung and libsprung_models. Bump it whenever
+# a public struct that callers allocate or read by field changes layout: the engine's (sprModel,
+# sprData, sprEnergy, the spec's definitions) or the models layer's (include/sprung/models/: the
+# robots' parameters, the drop and walk options and results, ...); tests/test_abi.c fails when
+# the recorded layout fingerprint and this number disagree. The plugin tables are versioned on
+# their own (SPR_PLUGIN_ABI and the table's struct_size), so a plugin built against an older
+# plugin.h keeps loading.
+set(SPRUNG_SOVERSION 4)
 
 # Two layers, two libraries:
 #   libsprung         engine/ contact/ actuators/      the simulator: knows no robot, paper or study

@@ -1,21 +1,39 @@
 /* labels: unit -- sprung tests, test_abi.c: the soname policy. A program built against one set
- * of headers reads sprModel and sprData by field and passes the spec structs by value or pointer,
- * so any change of their layout must change the libraries' soname (SPRUNG_SOVERSION). This test
- * fingerprints the layouts (sizeof, alignment and the offset and size of every field) and
- * compares with the pair recorded below for the current SPRUNG_SOVERSION.
+ * of headers reads sprModel and sprData by field, passes the spec structs by value or pointer,
+ * and allocates and reads the models layer's parameter, option and result structs, so any change
+ * of their layout must change the libraries' soname (SPRUNG_SOVERSION, shared by libsprung and
+ * libsprung_models). This test fingerprints the layouts (sizeof, alignment and the offset and
+ * size of every field) and compares with the pair recorded below for the current
+ * SPRUNG_SOVERSION.
  *
  * The field lists of sprModel, sprData and sprEnergy come from sprung/xmacro.h (the lists the
  * engine allocates and copies from); the others are listed here. Every list is checked to cover
- * its struct byte for byte (each field where the previous one ends, up to alignment padding), so
- * a field added to a header without its line here, or in xmacro.h, fails too.
+ * its struct byte for byte (each field where the previous one ends, up to alignment padding),
+ * and each list written here against the field names its header declares (a field added into
+ * padding moves no offset), so a field added to a header without its line here, or in
+ * xmacro.h, fails too. Every struct with a body in the sprung/models/ headers must have a list
+ * here; the models layer's opaque types (sprDropAnalyzer, sprGaitProfile, sprStandardMan) have
+ * no body.
  *
  * Not fingerprinted: the plugin ABI's structs (plugin.h: sprActuatorPlugin, the phase structs,
  * sprParam, sprJointInfo, sprActuatorTelemetry, even though sprData.act holds the last), which
  * are versioned by SPR_PLUGIN_ABI. */
+#include <dirent.h>
 #include <stdlib.h>
 
 #include "fixtures.h"
 #include "sprung/events.h"
+#include "sprung/models/biobiped1_tendons.h"
+#include "sprung/models/drop.h"
+#include "sprung/models/gait.h"
+#include "sprung/models/olasat_controller.h"
+#include "sprung/models/plot.h"
+#include "sprung/models/quasi.h"
+#include "sprung/models/register.h"
+#include "sprung/models/report.h"
+#include "sprung/models/robots.h"
+#include "sprung/models/standard_man.h"
+#include "sprung/models/walkers.h"
 #include "sprung/xmacro.h"
 
 // The recorded layout: when this test fails because the layout changed, bump SPRUNG_SOVERSION
@@ -23,7 +41,7 @@
 static const struct {
   int soversion;
   uint64_t fingerprint;
-} kRecorded = {3, 0x1841620cbe92f6b3ull};
+} kRecorded = {4, 0x8767cac8eb37d346ull};
 
 typedef struct {
   const char* name;
@@ -35,12 +53,14 @@ typedef struct {
   size_t size, align;
   Field f[80];
   int n;
+  int xmacro; // the list comes from sprung/xmacro.h, not from this file
 } Layout;
 
 #define FIELD(T, fld) \
   {#fld, offsetof(T, fld), sizeof(((T*)0)->fld), _Alignof(__typeof__(((T*)0)->fld))}
 #define LAYOUT_BEGIN(T) {#T, sizeof(T), _Alignof(T), {
-#define LAYOUT_END }, 0}
+#define LAYOUT_END }, 0, 0}
+#define XMACRO_END }, 0, 1}
 
 #define MODEL_SCALAR(fld) FIELD(sprModel, fld),
 #define MODEL_ARRAY(type, fld, rows, cols) FIELD(sprModel, fld),
@@ -49,9 +69,9 @@ typedef struct {
 #define ENERGY(fld) FIELD(sprEnergy, fld),
 
 static Layout g_layouts[] = {
-    LAYOUT_BEGIN(sprModel) SPR_MODEL_SCALARS(MODEL_SCALAR) SPR_MODEL_ARRAYS(MODEL_ARRAY) LAYOUT_END,
-    LAYOUT_BEGIN(sprData) SPR_DATA_SCALARS(DATA_SCALAR) SPR_DATA_ARRAYS(DATA_ARRAY) LAYOUT_END,
-    LAYOUT_BEGIN(sprEnergy) SPR_ENERGY_FIELDS(ENERGY) LAYOUT_END,
+    LAYOUT_BEGIN(sprModel) SPR_MODEL_SCALARS(MODEL_SCALAR) SPR_MODEL_ARRAYS(MODEL_ARRAY) XMACRO_END,
+    LAYOUT_BEGIN(sprData) SPR_DATA_SCALARS(DATA_SCALAR) SPR_DATA_ARRAYS(DATA_ARRAY) XMACRO_END,
+    LAYOUT_BEGIN(sprEnergy) SPR_ENERGY_FIELDS(ENERGY) XMACRO_END,
     LAYOUT_BEGIN(sprOptions) FIELD(sprOptions, timestep), FIELD(sprOptions, integrator),
     FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol) LAYOUT_END,
     LAYOUT_BEGIN(sprBodyDef) FIELD(sprBodyDef, name), FIELD(sprBodyDef, mass), FIELD(sprBodyDef, com),
@@ -78,6 +98,151 @@ static Layout g_layouts[] = {
     FIELD(sprConstraintDef, axes), FIELD(sprConstraintDef, radius) LAYOUT_END,
     LAYOUT_BEGIN(sprImpact) FIELD(sprImpact, kinetic_before), FIELD(sprImpact, kinetic_after),
     FIELD(sprImpact, dissipated), FIELD(sprImpact, rows), FIELD(sprImpact, rank), FIELD(sprImpact, residual) LAYOUT_END,
+    // the models layer (include/sprung/models/)
+    LAYOUT_BEGIN(sprJointGroup) FIELD(sprJointGroup, name), FIELD(sprJointGroup, joints) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropBounce) FIELD(sprDropBounce, t_touchdown), FIELD(sprDropBounce, t_liftoff),
+    FIELD(sprDropBounce, t_next), FIELD(sprDropBounce, energy_restitution), FIELD(sprDropBounce, hopping_height),
+    FIELD(sprDropBounce, ground_clearance), FIELD(sprDropBounce, duty_factor), FIELD(sprDropBounce, flight_time),
+    FIELD(sprDropBounce, peak_grf), FIELD(sprDropBounce, peak_grf_leg), FIELD(sprDropBounce, z_apex),
+    FIELD(sprDropBounce, z_min), FIELD(sprDropBounce, peak_gearbox), FIELD(sprDropBounce, peak_joint) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropResult) FIELD(sprDropResult, ngroup), FIELD(sprDropResult, group),
+    FIELD(sprDropResult, nbounce), FIELD(sprDropResult, bounce), FIELD(sprDropResult, peak_gearbox),
+    FIELD(sprDropResult, peak_joint), FIELD(sprDropResult, peak_grf), FIELD(sprDropResult, peak_grf_leg),
+    FIELD(sprDropResult, max_gearbox), FIELD(sprDropResult, z_com0), FIELD(sprDropResult, z_rest),
+    FIELD(sprDropResult, t_first_touchdown), FIELD(sprDropResult, t_end), FIELD(sprDropResult, settled) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropCriteria) FIELD(sprDropCriteria, clearance), FIELD(sprDropCriteria, min_flight) LAYOUT_END,
+    LAYOUT_BEGIN(sprBioBipedParams) FIELD(sprBioBipedParams, variant), FIELD(sprBioBipedParams, stiffness_scale),
+    FIELD(sprBioBipedParams, tendon_set), FIELD(sprBioBipedParams, height), FIELD(sprBioBipedParams, q_hip),
+    FIELD(sprBioBipedParams, q_knee), FIELD(sprBioBipedParams, q_ankle), FIELD(sprBioBipedParams, posture),
+    FIELD(sprBioBipedParams, stiction), FIELD(sprBioBipedParams, sole_points), FIELD(sprBioBipedParams, segments),
+    FIELD(sprBioBipedParams, mass_scale), FIELD(sprBioBipedParams, contact_share), FIELD(sprBioBipedParams, m_trunk),
+    FIELD(sprBioBipedParams, m_thigh), FIELD(sprBioBipedParams, m_shank), FIELD(sprBioBipedParams, m_foot),
+    FIELD(sprBioBipedParams, l_thigh), FIELD(sprBioBipedParams, l_shank), FIELD(sprBioBipedParams, c_thigh),
+    FIELD(sprBioBipedParams, c_shank), FIELD(sprBioBipedParams, foot_heel), FIELD(sprBioBipedParams, foot_toe),
+    FIELD(sprBioBipedParams, foot_height), FIELD(sprBioBipedParams, hip_width), FIELD(sprBioBipedParams, kp_joint),
+    FIELD(sprBioBipedParams, kd_joint), FIELD(sprBioBipedParams, bsea_k), FIELD(sprBioBipedParams, bsea_ratio),
+    FIELD(sprBioBipedParams, gear_ratio), FIELD(sprBioBipedParams, J_rotor), FIELD(sprBioBipedParams, J_gear),
+    FIELD(sprBioBipedParams, rated), FIELD(sprBioBipedParams, limit), FIELD(sprBioBipedParams, contact),
+    FIELD(sprBioBipedParams, gear_eta), FIELD(sprBioBipedParams, gear_eta_back),
+    FIELD(sprBioBipedParams, gear_tau_c), FIELD(sprBioBipedParams, tendon_c), FIELD(sprBioBipedParams, tendon_mu),
+    FIELD(sprBioBipedParams, tendon_wrap), FIELD(sprBioBipedParams, bsea_joint_k) LAYOUT_END,
+    LAYOUT_BEGIN(sprBioBiped) FIELD(sprBioBiped, groups), FIELD(sprBioBiped, ngroups) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropOptions) FIELD(sprDropOptions, t_max), FIELD(sprDropOptions, stop_above),
+    FIELD(sprDropOptions, stop_after_bounces), FIELD(sprDropOptions, hook), FIELD(sprDropOptions, user),
+    FIELD(sprDropOptions, terrain), FIELD(sprDropOptions, integrator), FIELD(sprDropOptions, dt),
+    FIELD(sprDropOptions, rtol), FIELD(sprDropOptions, atol), FIELD(sprDropOptions, criteria) LAYOUT_END,
+    LAYOUT_BEGIN(sprBioBipedCalibration) FIELD(sprBioBipedCalibration, mass_scale),
+    FIELD(sprBioBipedCalibration, contact_share), FIELD(sprBioBipedCalibration, rms),
+    FIELD(sprBioBipedCalibration, grf), FIELD(sprBioBipedCalibration, flight),
+    FIELD(sprBioBipedCalibration, grf_paper), FIELD(sprBioBipedCalibration, flight_paper),
+    FIELD(sprBioBipedCalibration, evaluations) LAYOUT_END,
+    LAYOUT_BEGIN(sprStandardManParams) FIELD(sprStandardManParams, data_dir), FIELD(sprStandardManParams, segments),
+    FIELD(sprStandardManParams, gait), FIELD(sprStandardManParams, source), FIELD(sprStandardManParams, table),
+    FIELD(sprStandardManParams, period), FIELD(sprStandardManParams, model), FIELD(sprStandardManParams, compliance),
+    FIELD(sprStandardManParams, stiffness), FIELD(sprStandardManParams, damping), FIELD(sprStandardManParams, drive),
+    FIELD(sprStandardManParams, housing_mass), FIELD(sprStandardManParams, hip_width),
+    FIELD(sprStandardManParams, contact), FIELD(sprStandardManParams, timestep),
+    FIELD(sprStandardManParams, integrator), FIELD(sprStandardManParams, rtol), FIELD(sprStandardManParams, atol),
+    FIELD(sprStandardManParams, torque_mode), FIELD(sprStandardManParams, pd_kp), FIELD(sprStandardManParams, pd_kd),
+    FIELD(sprStandardManParams, joint_damping), FIELD(sprStandardManParams, joint_stops),
+    FIELD(sprStandardManParams, stop_margin), FIELD(sprStandardManParams, stop_stiffness),
+    FIELD(sprStandardManParams, stop_damping), FIELD(sprStandardManParams, k1_stop_force),
+    FIELD(sprStandardManParams, k1_one_sided), FIELD(sprStandardManParams, ff_harmonics),
+    FIELD(sprStandardManParams, foot), FIELD(sprStandardManParams, foot_radius),
+    FIELD(sprStandardManParams, foot_spheres), FIELD(sprStandardManParams, pelvis_tilt) LAYOUT_END,
+    LAYOUT_BEGIN(sprSmSegment) FIELD(sprSmSegment, mass), FIELD(sprSmSegment, length), FIELD(sprSmSegment, com_x),
+    FIELD(sprSmSegment, com_z), FIELD(sprSmSegment, inertia) LAYOUT_END,
+    LAYOUT_BEGIN(sprWalkTorques) FIELD(sprWalkTorques, dt), FIELD(sprWalkTorques, n),
+    FIELD(sprWalkTorques, tau) LAYOUT_END,
+    LAYOUT_BEGIN(sprWalkOptions) FIELD(sprWalkOptions, duration), FIELD(sprWalkOptions, fall_height),
+    FIELD(sprWalkOptions, impact_window), FIELD(sprWalkOptions, skip), FIELD(sprWalkOptions, drift_limit),
+    FIELD(sprWalkOptions, record), FIELD(sprWalkOptions, replay), FIELD(sprWalkOptions, hook),
+    FIELD(sprWalkOptions, user), FIELD(sprWalkOptions, terrain) LAYOUT_END,
+    LAYOUT_BEGIN(sprWalkResult) FIELD(sprWalkResult, fell), FIELD(sprWalkResult, message),
+    FIELD(sprWalkResult, t_end), FIELD(sprWalkResult, steps), FIELD(sprWalkResult, dt),
+    FIELD(sprWalkResult, distance), FIELD(sprWalkResult, mean_speed), FIELD(sprWalkResult, steady_speed),
+    FIELD(sprWalkResult, hip_height_min), FIELD(sprWalkResult, hip_height_mean), FIELD(sprWalkResult, nimpact),
+    FIELD(sprWalkResult, impact_torque), FIELD(sprWalkResult, impact_power),
+    FIELD(sprWalkResult, impact_torque_mean), FIELD(sprWalkResult, impact_power_mean),
+    FIELD(sprWalkResult, peak_torque), FIELD(sprWalkResult, peak_power), FIELD(sprWalkResult, work_positive),
+    FIELD(sprWalkResult, defl_min), FIELD(sprWalkResult, defl_max), FIELD(sprWalkResult, defl_rms),
+    FIELD(sprWalkResult, spring_force_max), FIELD(sprWalkResult, tracking_error),
+    FIELD(sprWalkResult, tracking_angle), FIELD(sprWalkResult, drift_rms), FIELD(sprWalkResult, drift_max),
+    FIELD(sprWalkResult, t_drift), FIELD(sprWalkResult, slip_distance), FIELD(sprWalkResult, energy),
+    FIELD(sprWalkResult, wall_seconds), FIELD(sprWalkResult, us_per_step), FIELD(sprWalkResult, heel_peak),
+    FIELD(sprWalkResult, heel_share), FIELD(sprWalkResult, double_support), FIELD(sprWalkResult, flight),
+    FIELD(sprWalkResult, impact_grf), FIELD(sprWalkResult, vcom_min), FIELD(sprWalkResult, vcom_max) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatBipedParams) FIELD(sprOlasatBipedParams, m2), FIELD(sprOlasatBipedParams, l2),
+    FIELD(sprOlasatBipedParams, g), FIELD(sprOlasatBipedParams, beta), FIELD(sprOlasatBipedParams, psi),
+    FIELD(sprOlasatBipedParams, zeta), FIELD(sprOlasatBipedParams, varsigma), FIELD(sprOlasatBipedParams, eta),
+    FIELD(sprOlasatBipedParams, nu), FIELD(sprOlasatBipedParams, R), FIELD(sprOlasatBipedParams, a_over_R),
+    FIELD(sprOlasatBipedParams, foot_length), FIELD(sprOlasatBipedParams, theta1_hs),
+    FIELD(sprOlasatBipedParams, theta2_hs), FIELD(sprOlasatBipedParams, V0), FIELD(sprOlasatBipedParams, phi0),
+    FIELD(sprOlasatBipedParams, transition_loss), FIELD(sprOlasatBipedParams, point_inertia),
+    FIELD(sprOlasatBipedParams, dt), FIELD(sprOlasatBipedParams, t_max) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatSample) FIELD(sprOlasatSample, t), FIELD(sprOlasatSample, theta1),
+    FIELD(sprOlasatSample, theta2), FIELD(sprOlasatSample, theta1_dot), FIELD(sprOlasatSample, theta2_dot),
+    FIELD(sprOlasatSample, xb), FIELD(sprOlasatSample, zb), FIELD(sprOlasatSample, vbx), FIELD(sprOlasatSample, vbz),
+    FIELD(sprOlasatSample, vb), FIELD(sprOlasatSample, kappa), FIELD(sprOlasatSample, tau),
+    FIELD(sprOlasatSample, deflection), FIELD(sprOlasatSample, engaged), FIELD(sprOlasatSample, phase) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatStep) FIELD(sprOlasatStep, sustained), FIELD(sprOlasatStep, a_over_R),
+    FIELD(sprOlasatStep, v_start), FIELD(sprOlasatStep, ke_hs_before), FIELD(sprOlasatStep, ke_hs_after),
+    FIELD(sprOlasatStep, ke_ftd_before), FIELD(sprOlasatStep, ke_ftd_after), FIELD(sprOlasatStep, ke_end),
+    FIELD(sprOlasatStep, v_ftd_before), FIELD(sprOlasatStep, v_ftd_after), FIELD(sprOlasatStep, theta1_dot_ftd),
+    FIELD(sprOlasatStep, theta2_ftd), FIELD(sprOlasatStep, theta2_dot_md), FIELD(sprOlasatStep, t_ftd),
+    FIELD(sprOlasatStep, t_md), FIELD(sprOlasatStep, t_end), FIELD(sprOlasatStep, t_A), FIELD(sprOlasatStep, t_D),
+    FIELD(sprOlasatStep, t_E), FIELD(sprOlasatStep, tau_peak), FIELD(sprOlasatStep, v_end),
+    FIELD(sprOlasatStep, heel_fz_min), FIELD(sprOlasatStep, toe_fz_min), FIELD(sprOlasatStep, drift),
+    FIELD(sprOlasatStep, ledger) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatWalk) FIELD(sprOlasatWalk, nsteps), FIELD(sprOlasatWalk, step), FIELD(sprOlasatWalk, ke0),
+    FIELD(sprOlasatWalk, dkappa), FIELD(sprOlasatWalk, mean_ftd_loss), FIELD(sprOlasatWalk, mean_hs_loss),
+    FIELD(sprOlasatWalk, mean_step_loss), FIELD(sprOlasatWalk, mean_speed_loss), FIELD(sprOlasatWalk, transition_ke),
+    FIELD(sprOlasatWalk, reset_ke), FIELD(sprOlasatWalk, reset_pe) LAYOUT_END,
+    LAYOUT_BEGIN(sprPendulumParams) FIELD(sprPendulumParams, mass), FIELD(sprPendulumParams, length),
+    FIELD(sprPendulumParams, g), FIELD(sprPendulumParams, kp), FIELD(sprPendulumParams, kd),
+    FIELD(sprPendulumParams, theta0), FIELD(sprPendulumParams, omega0), FIELD(sprPendulumParams, duration),
+    FIELD(sprPendulumParams, dt), FIELD(sprPendulumParams, theta_const), FIELD(sprPendulumParams, amp),
+    FIELD(sprPendulumParams, freq) LAYOUT_END,
+    LAYOUT_BEGIN(sprPendulumRun) FIELD(sprPendulumRun, n), FIELD(sprPendulumRun, t), FIELD(sprPendulumRun, theta),
+    FIELD(sprPendulumRun, theta_d), FIELD(sprPendulumRun, tau), FIELD(sprPendulumRun, kq),
+    FIELD(sprPendulumRun, stiffness), FIELD(sprPendulumRun, kq_min), FIELD(sprPendulumRun, kq_max),
+    FIELD(sprPendulumRun, tau_max_abs) LAYOUT_END,
+    LAYOUT_BEGIN(sprRockerParams) FIELD(sprRockerParams, m_hip), FIELD(sprRockerParams, m_leg),
+    FIELD(sprRockerParams, l), FIELD(sprRockerParams, leg_com), FIELD(sprRockerParams, leg_inertia),
+    FIELD(sprRockerParams, slope), FIELD(sprRockerParams, R_f), FIELD(sprRockerParams, R_s),
+    FIELD(sprRockerParams, P_s), FIELD(sprRockerParams, kp), FIELD(sprRockerParams, kd),
+    FIELD(sprRockerParams, gain_mass), FIELD(sprRockerParams, m_foot), FIELD(sprRockerParams, foot_com),
+    FIELD(sprRockerParams, foot_inertia), FIELD(sprRockerParams, dt), FIELD(sprRockerParams, t_max) LAYOUT_END,
+    LAYOUT_BEGIN(sprRockerSample) FIELD(sprRockerSample, t), FIELD(sprRockerSample, theta_s),
+    FIELD(sprRockerSample, theta_ns), FIELD(sprRockerSample, theta_s_dot), FIELD(sprRockerSample, theta_ns_dot),
+    FIELD(sprRockerSample, theta_ank), FIELD(sprRockerSample, cop), FIELD(sprRockerSample, u),
+    FIELD(sprRockerSample, u_des), FIELD(sprRockerSample, k_mech), FIELD(sprRockerSample, rolling) LAYOUT_END,
+    LAYOUT_BEGIN(sprRockerStep) FIELD(sprRockerStep, x_next), FIELD(sprRockerStep, t_step),
+    FIELD(sprRockerStep, t_roll), FIELD(sprRockerStep, step_length), FIELD(sprRockerStep, speed),
+    FIELD(sprRockerStep, ke_loss), FIELD(sprRockerStep, motor_work), FIELD(sprRockerStep, trail_lift),
+    FIELD(sprRockerStep, foot_ke), FIELD(sprRockerStep, drift), FIELD(sprRockerStep, scuffs) LAYOUT_END,
+    LAYOUT_BEGIN(sprFixedPointOptions) FIELD(sprFixedPointOptions, tol), FIELD(sprFixedPointOptions, max_iter),
+    FIELD(sprFixedPointOptions, fd_step), FIELD(sprFixedPointOptions, scale),
+    FIELD(sprFixedPointOptions, central) LAYOUT_END,
+    LAYOUT_BEGIN(sprFixedPointResult) FIELD(sprFixedPointResult, n), FIELD(sprFixedPointResult, converged),
+    FIELD(sprFixedPointResult, iterations), FIELD(sprFixedPointResult, evaluations), FIELD(sprFixedPointResult, x),
+    FIELD(sprFixedPointResult, residual), FIELD(sprFixedPointResult, jacobian), FIELD(sprFixedPointResult, eig_re),
+    FIELD(sprFixedPointResult, eig_im), FIELD(sprFixedPointResult, eig_abs),
+    FIELD(sprFixedPointResult, spectral_radius), FIELD(sprFixedPointResult, stable) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatInput) FIELD(sprOlasatInput, theta2_dot_md), FIELD(sprOlasatInput, phi0),
+    FIELD(sprOlasatInput, theta1_hs), FIELD(sprOlasatInput, K_t), FIELD(sprOlasatInput, dL_col),
+    FIELD(sprOlasatInput, dL_dss), FIELD(sprOlasatInput, m2), FIELD(sprOlasatInput, l2), FIELD(sprOlasatInput, g),
+    FIELD(sprOlasatInput, K_sp2), FIELD(sprOlasatInput, R), FIELD(sprOlasatInput, K_adjust) LAYOUT_END,
+    LAYOUT_BEGIN(sprOlasatOutput) FIELD(sprOlasatOutput, a), FIELD(sprOlasatOutput, a_over_R),
+    FIELD(sprOlasatOutput, dvartheta), FIELD(sprOlasatOutput, theta2_dot_en), FIELD(sprOlasatOutput, K_adjust),
+    FIELD(sprOlasatOutput, clamped) LAYOUT_END,
+    LAYOUT_BEGIN(sprSeries) FIELD(sprSeries, name), FIELD(sprSeries, x), FIELD(sprSeries, y), FIELD(sprSeries, n),
+    FIELD(sprSeries, style), FIELD(sprSeries, color) LAYOUT_END,
+    LAYOUT_BEGIN(sprPanel) FIELD(sprPanel, title), FIELD(sprPanel, xlabel), FIELD(sprPanel, ylabel),
+    FIELD(sprPanel, series), FIELD(sprPanel, nseries) LAYOUT_END,
+    LAYOUT_BEGIN(sprQuasiSummary) FIELD(sprQuasiSummary, defined), FIELD(sprQuasiSummary, min),
+    FIELD(sprQuasiSummary, max), FIELD(sprQuasiSummary, mean), FIELD(sprQuasiSummary, positive),
+    FIELD(sprQuasiSummary, negative), FIELD(sprQuasiSummary, max_abs_tau) LAYOUT_END,
 };
 enum { NLAYOUT = sizeof g_layouts / sizeof g_layouts[0] };
 
@@ -126,6 +291,174 @@ static void test_lists_cover_the_structs(void** state) {
   }
 }
 
+// ---- the field names the headers declare
+
+typedef struct {
+  char name[64];
+  char file[64];  // e.g. "models/drop.h"
+  char* body;     // between the braces, comments blanked
+  int models;     // in sprung/models/
+} HeaderStruct;
+
+static HeaderStruct g_hs[256];
+static int g_nhs;
+
+// Blank comments (keeping string literals, which may hold "//") in place.
+static void blank_comments(char* s) {
+  for (char* p = s; *p; p++) {
+    if (*p == '"') {
+      for (p++; *p && *p != '"'; p++)
+        if (*p == '\\' && p[1]) p++;
+      if (!*p) return;
+    } else if (p[0] == '/' && p[1] == '/') {
+      for (; *p && *p != '\n'; p++) *p = ' ';
+      if (!*p) return;
+    } else if (p[0] == '/' && p[1] == '*') {
+      for (; *p && !(p[0] == '*' && p[1] == '/'); p++)
+        if (*p != '\n') *p = ' ';
+      if (!*p) return;
+      p[0] = p[1] = ' ';
+      p++;
+    }
+  }
+}
+
+static int is_ident(char c) {
+  return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
+// Every "typedef struct NAME { ... }" of one header (opaque "typedef struct NAME NAME;" has no body).
+static void read_header(const char* dir, const char* sub, const char* fname, int models) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s%s", dir, sub, fname);
+  FILE* f = fopen(path, "rb");
+  if (!f) fail_msg("cannot open %s", path);
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char* text = malloc((size_t)len + 1);
+  assert_non_null(text);
+  assert_int_equal(fread(text, 1, (size_t)len, f), (size_t)len);
+  text[len] = 0;
+  fclose(f);
+  blank_comments(text);
+  static const char kw[] = "typedef struct ";
+  for (char* p = strstr(text, kw); p; p = strstr(p, kw)) {
+    p += sizeof kw - 1;
+    char* q = p;
+    while (is_ident(*q)) q++;
+    char* brace = q;
+    while (*brace == ' ') brace++;
+    if (q == p || *brace != '{') continue;
+    char* end = strchr(brace, '}');
+    if (!end) fail_msg("%s: struct %.*s has no closing brace", path, (int)(q - p), p);
+    char* nested = strchr(brace + 1, '{');
+    if (nested && nested < end)
+      fail_msg("%s: struct %.*s has a nested brace, which this test cannot read", path, (int)(q - p), p);
+    assert_true(g_nhs < (int)(sizeof g_hs / sizeof g_hs[0]) && q - p < 64);
+    HeaderStruct* h = &g_hs[g_nhs++];
+    snprintf(h->name, sizeof h->name, "%.*s", (int)(q - p), p);
+    snprintf(h->file, sizeof h->file, "%s%s", sub, fname);
+    h->body = strndup(brace + 1, (size_t)(end - brace - 1));
+    h->models = models;
+    p = end;
+  }
+  free(text);
+}
+
+static void read_headers(void) {
+  if (g_nhs) return;
+  static const char* const subs[] = {"", "models/"};
+  for (int k = 0; k < 2; k++) {
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s/include/sprung/%s", SPRUNG_SOURCE_DIR, subs[k]);
+    DIR* d = opendir(dir);
+    if (!d) fail_msg("cannot open %s", dir);
+    for (struct dirent* e; (e = readdir(d));) {
+      size_t n = strlen(e->d_name);
+      if (n > 2 && strcmp(e->d_name + n - 2, ".h") == 0)
+        read_header(SPRUNG_SOURCE_DIR "/include/sprung", subs[k], e->d_name, k == 1);
+    }
+    closedir(d);
+  }
+}
+
+static int listed(const Layout* L, const char* name) {
+  for (int i = 0; i < count_fields((Layout*)L); i++)
+    if (strcmp(L->f[i].name, name) == 0) return 1;
+  return 0;
+}
+
+// The declarators of a struct body: each declaration up to ';', split at ',', the last identifier
+// of each piece after dropping array bounds ("double a, b[3];" declares a and b).
+static int body_fields(const char* body, char names[][64], int max) {
+  int n = 0;
+  const char* p = body;
+  while (*p) {
+    const char* semi = strchr(p, ';');
+    if (!semi) break;
+    char decl[512];
+    size_t k = 0;
+    for (int depth = 0; p < semi && k + 1 < sizeof decl; p++) {
+      if (*p == '[') depth++;
+      else if (*p == ']') depth--;
+      else if (!depth) decl[k++] = *p;
+    }
+    decl[k] = 0;
+    p = semi + 1;
+    for (char* piece = strtok(decl, ","); piece; piece = strtok(NULL, ",")) {
+      const char *last = NULL, *lend = NULL;
+      for (char* c = piece; *c;) {
+        if (is_ident(*c)) {
+          last = c;
+          while (is_ident(*c)) c++;
+          lend = c;
+        } else {
+          c++;
+        }
+      }
+      if (last && n < max) snprintf(names[n++], 64, "%.*s", (int)(lend - last), last);
+    }
+  }
+  return n;
+}
+
+// Each hand-written list names exactly the fields its header declares, and every struct with a
+// body in sprung/models/ has a list.
+static void test_lists_name_the_header_fields(void** state) {
+  (void)state;
+  read_headers();
+  for (int k = 0; k < NLAYOUT; k++) {
+    const Layout* L = &g_layouts[k];
+    if (L->xmacro) continue;
+    const HeaderStruct* h = NULL;
+    for (int j = 0; j < g_nhs && !h; j++)
+      if (strcmp(g_hs[j].name, L->name) == 0) h = &g_hs[j];
+    if (!h) fail_msg("%s: no \"typedef struct %s {\" in include/sprung/ or include/sprung/models/", L->name, L->name);
+    char names[96][64];
+    int n = body_fields(h->body, names, 96);
+    assert_true(n < 96);
+    for (int i = 0; i < n; i++)
+      if (!listed(L, names[i]))
+        fail_msg("%s: field '%s' (include/sprung/%s) is missing from its list in tests/test_abi.c", L->name, names[i],
+                 h->file);
+    if (n != count_fields((Layout*)L))
+      fail_msg("%s: include/sprung/%s declares %d fields, tests/test_abi.c lists %d", L->name, h->file, n,
+               count_fields((Layout*)L));
+  }
+  for (int j = 0; j < g_nhs; j++) {
+    if (!g_hs[j].models) continue;
+    int found = 0;
+    for (int k = 0; k < NLAYOUT && !found; k++) found = strcmp(g_layouts[k].name, g_hs[j].name) == 0;
+    if (!found)
+      fail_msg("%s (include/sprung/%s) is a public struct of the models layer with no layout list in tests/test_abi.c: "
+               "add one (and bump SPRUNG_SOVERSION)",
+               g_hs[j].name, g_hs[j].file);
+  }
+  for (int j = 0; j < g_nhs; j++) free(g_hs[j].body);
+  g_nhs = 0;
+}
+
 static void test_layout_fingerprint(void** state) {
   (void)state;
   if (sizeof(void*) != 8 || sizeof(int) != 4 || _Alignof(double) != 8)
@@ -154,6 +487,7 @@ static void test_layout_fingerprint(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lists_cover_the_structs),
+      cmocka_unit_test(test_lists_name_the_header_fields),
       cmocka_unit_test(test_layout_fingerprint),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

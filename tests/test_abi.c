@@ -1,6 +1,7 @@
 /* labels: unit -- sprung tests, test_abi.c: the soname policy. A program built against one set
- * of headers reads sprModel and sprData by field, passes the spec structs by value or pointer,
- * and allocates and reads the models layer's parameter, option and result structs, so any change
+ * of headers reads sprModel and sprData by field, passes the spec and option structs by value or
+ * pointer, reads the engine's result structs (geom contacts, meshes, integrator stats, tendon
+ * states) and the models layer's parameter, option and result structs, so any change
  * of their layout must change the libraries' soname (SPRUNG_SOVERSION, shared by libsprung and
  * libsprung_models). This test fingerprints the layouts (sizeof, alignment and the offset and
  * size of every field) and compares with the pair recorded below for the current
@@ -11,9 +12,8 @@
  * its struct byte for byte (each field where the previous one ends, up to alignment padding),
  * and each list written here against the field names its header declares (a field added into
  * padding moves no offset), so a field added to a header without its line here, or in
- * xmacro.h, fails too. Every struct with a body in the sprung/models/ headers must have a list
- * here; the models layer's opaque types (sprDropAnalyzer, sprGaitProfile, sprStandardMan) have
- * no body.
+ * xmacro.h, fails too. Every struct with a body in the sprung/ and sprung/models/ headers must
+ * have a list here; opaque types (sprSpec, sprDropAnalyzer, sprGaitProfile, ...) have no body.
  *
  * Not fingerprinted: the plugin ABI's structs (plugin.h: sprActuatorPlugin, the phase structs,
  * sprParam, sprJointInfo, sprActuatorTelemetry, even though sprData.act holds the last), which
@@ -23,6 +23,8 @@
 
 #include "fixtures.h"
 #include "sprung/events.h"
+#include "sprung/geom.h"
+#include "sprung/mesh.h"
 #include "sprung/models/biobiped1_tendons.h"
 #include "sprung/models/drop.h"
 #include "sprung/models/gait.h"
@@ -34,6 +36,8 @@
 #include "sprung/models/robots.h"
 #include "sprung/models/standard_man.h"
 #include "sprung/models/walkers.h"
+#include "sprung/tendon.h"
+#include "sprung/urdf.h"
 #include "sprung/xmacro.h"
 
 // The recorded layout: when this test fails because the layout changed, bump SPRUNG_SOVERSION
@@ -41,7 +45,7 @@
 static const struct {
   int soversion;
   uint64_t fingerprint;
-} kRecorded = {4, 0x8767cac8eb37d346ull};
+} kRecorded = {4, 0xa0ae97abdbe1c650ull};
 
 typedef struct {
   const char* name;
@@ -98,6 +102,30 @@ static Layout g_layouts[] = {
     FIELD(sprConstraintDef, axes), FIELD(sprConstraintDef, radius) LAYOUT_END,
     LAYOUT_BEGIN(sprImpact) FIELD(sprImpact, kinetic_before), FIELD(sprImpact, kinetic_after),
     FIELD(sprImpact, dissipated), FIELD(sprImpact, rows), FIELD(sprImpact, rank), FIELD(sprImpact, residual) LAYOUT_END,
+    // the engine's geometry, mesh, integrator, tendon and URDF-loader structs
+    LAYOUT_BEGIN(sprGeomDef) FIELD(sprGeomDef, name), FIELD(sprGeomDef, body), FIELD(sprGeomDef, shape),
+    FIELD(sprGeomDef, pos), FIELD(sprGeomDef, rpy), FIELD(sprGeomDef, size), FIELD(sprGeomDef, normal),
+    FIELD(sprGeomDef, height), FIELD(sprGeomDef, file), FIELD(sprGeomDef, scale), FIELD(sprGeomDef, nvert),
+    FIELD(sprGeomDef, ntri), FIELD(sprGeomDef, vert), FIELD(sprGeomDef, tri), FIELD(sprGeomDef, hf_nx),
+    FIELD(sprGeomDef, hf_ny), FIELD(sprGeomDef, hf_height), FIELD(sprGeomDef, hf_dx), FIELD(sprGeomDef, hf_dy),
+    FIELD(sprGeomDef, params) LAYOUT_END,
+    LAYOUT_BEGIN(sprGeomOptions) FIELD(sprGeomOptions, capacity), FIELD(sprGeomOptions, match_distance),
+    FIELD(sprGeomOptions, point_reach) LAYOUT_END,
+    LAYOUT_BEGIN(sprGeomContact) FIELD(sprGeomContact, body), FIELD(sprGeomContact, body2), FIELD(sprGeomContact, geom),
+    FIELD(sprGeomContact, other), FIELD(sprGeomContact, self), FIELD(sprGeomContact, pos),
+    FIELD(sprGeomContact, normal), FIELD(sprGeomContact, depth), FIELD(sprGeomContact, fn),
+    FIELD(sprGeomContact, force), FIELD(sprGeomContact, mode) LAYOUT_END,
+    LAYOUT_BEGIN(sprMesh) FIELD(sprMesh, nvert), FIELD(sprMesh, ntri), FIELD(sprMesh, vert), FIELD(sprMesh, tri)
+    LAYOUT_END,
+    LAYOUT_BEGIN(sprIntegratorStats) FIELD(sprIntegratorStats, evaluations), FIELD(sprIntegratorStats, events),
+    FIELD(sprIntegratorStats, restarts), FIELD(sprIntegratorStats, last_event_time) LAYOUT_END,
+    LAYOUT_BEGIN(sprTendonState) FIELD(sprTendonState, njoint), FIELD(sprTendonState, taut),
+    FIELD(sprTendonState, length), FIELD(sprTendonState, stretch), FIELD(sprTendonState, force),
+    FIELD(sprTendonState, takeup), FIELD(sprTendonState, tau), FIELD(sprTendonState, arm), FIELD(sprTendonState, K)
+    LAYOUT_END,
+    LAYOUT_BEGIN(sprUrdfOptions) FIELD(sprUrdfOptions, fix_inertia), FIELD(sprUrdfOptions, package_path),
+    FIELD(sprUrdfOptions, no_meshes), FIELD(sprUrdfOptions, mesh_density), FIELD(sprUrdfOptions, allow_plugins)
+    LAYOUT_END,
     // the models layer (include/sprung/models/)
     LAYOUT_BEGIN(sprJointGroup) FIELD(sprJointGroup, name), FIELD(sprJointGroup, joints) LAYOUT_END,
     LAYOUT_BEGIN(sprDropBounce) FIELD(sprDropBounce, t_touchdown), FIELD(sprDropBounce, t_liftoff),
@@ -298,6 +326,7 @@ typedef struct {
   char file[64];  // e.g. "models/drop.h"
   char* body;     // between the braces, comments blanked
   int models;     // in sprung/models/
+  int plugin;     // in plugin.h: versioned by SPR_PLUGIN_ABI, not fingerprinted here
 } HeaderStruct;
 
 static HeaderStruct g_hs[256];
@@ -327,7 +356,8 @@ static int is_ident(char c) {
   return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
 }
 
-// Every "typedef struct NAME { ... }" of one header (opaque "typedef struct NAME NAME;" has no body).
+// Every "struct NAME { ... }" of one header, typedef'd or not (an opaque "typedef struct NAME
+// NAME;" has no body; an anonymous struct fails, as it could not be listed by name).
 static void read_header(const char* dir, const char* sub, const char* fname, int models) {
   char path[512];
   snprintf(path, sizeof path, "%s/%s%s", dir, sub, fname);
@@ -342,14 +372,18 @@ static void read_header(const char* dir, const char* sub, const char* fname, int
   text[len] = 0;
   fclose(f);
   blank_comments(text);
-  static const char kw[] = "typedef struct ";
+  static const char kw[] = "struct";
   for (char* p = strstr(text, kw); p; p = strstr(p, kw)) {
+    int word = (p == text || !is_ident(p[-1])) && !is_ident(p[sizeof kw - 1]);
     p += sizeof kw - 1;
+    if (!word) continue;
+    while (*p == ' ' || *p == '\t' || *p == '\n') p++;
     char* q = p;
     while (is_ident(*q)) q++;
     char* brace = q;
-    while (*brace == ' ') brace++;
-    if (q == p || *brace != '{') continue;
+    while (*brace == ' ' || *brace == '\t' || *brace == '\n') brace++;
+    if (*brace != '{') continue;
+    if (q == p) fail_msg("%s: an anonymous struct, which this test cannot list: give it a name", path);
     char* end = strchr(brace, '}');
     if (!end) fail_msg("%s: struct %.*s has no closing brace", path, (int)(q - p), p);
     char* nested = strchr(brace + 1, '{');
@@ -361,6 +395,7 @@ static void read_header(const char* dir, const char* sub, const char* fname, int
     snprintf(h->file, sizeof h->file, "%s%s", sub, fname);
     h->body = strndup(brace + 1, (size_t)(end - brace - 1));
     h->models = models;
+    h->plugin = !models && strcmp(fname, "plugin.h") == 0;
     p = end;
   }
   free(text);
@@ -424,7 +459,8 @@ static int body_fields(const char* body, char names[][64], int max) {
 }
 
 // Each hand-written list names exactly the fields its header declares, and every struct with a
-// body in sprung/models/ has a list.
+// body in sprung/ and sprung/models/ has a list (sprModel, sprData and sprEnergy from xmacro.h),
+// except the plugin ABI's in plugin.h.
 static void test_lists_name_the_header_fields(void** state) {
   (void)state;
   read_headers();
@@ -447,11 +483,11 @@ static void test_lists_name_the_header_fields(void** state) {
                count_fields((Layout*)L));
   }
   for (int j = 0; j < g_nhs; j++) {
-    if (!g_hs[j].models) continue;
+    if (g_hs[j].plugin) continue;
     int found = 0;
     for (int k = 0; k < NLAYOUT && !found; k++) found = strcmp(g_layouts[k].name, g_hs[j].name) == 0;
     if (!found)
-      fail_msg("%s (include/sprung/%s) is a public struct of the models layer with no layout list in tests/test_abi.c: "
+      fail_msg("%s (include/sprung/%s) is a public struct with no layout list in tests/test_abi.c: "
                "add one (and bump SPRUNG_SOVERSION)",
                g_hs[j].name, g_hs[j].file);
   }

@@ -921,6 +921,15 @@ static void test_units(void** state) {
   assert_int_equal(spr_parse_quantity("7.9N/mm", "N/m", &v, err, sizeof err), SPR_OK);
   assert_near(v, 7900, 1e-9);
   assert_int_equal(spr_parse_quantity("7.9N/mm", "rad", &v, err, sizeof err), SPR_ERR_INVALID);
+  // forces and torques: 700N and 1.4kN for a force, N*m for a torque; N is not N/m
+  assert_int_equal(spr_parse_quantity("700N", "N", &v, err, sizeof err), SPR_OK);
+  assert_near(v, 700, 1e-12);
+  assert_int_equal(spr_parse_quantity("1.4kN", "N", &v, err, sizeof err), SPR_OK);
+  assert_near(v, 1400, 1e-9);
+  assert_int_equal(spr_parse_quantity("12Nm", "N*m", &v, err, sizeof err), SPR_OK);
+  assert_near(v, 12, 1e-12);
+  assert_int_equal(spr_parse_quantity("700N", "N/m", &v, err, sizeof err), SPR_ERR_INVALID);
+  assert_contains(err, "does not fit");
   const char* xml =
       "<robot name='leg' xmlns:sprung='https://sprung.dev/urdf'>"
       "<link name='thigh'><inertial><mass value='1'/><inertia ixx='1e-2' iyy='1e-2' izz='1e-2'/></inertial></link>"

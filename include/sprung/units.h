@@ -7,7 +7,8 @@
 #include "base.h"
 
 /// Parse a number with an optional unit suffix and convert it to SI. Suffixes: rad, deg; m, cm,
-/// mm; s, ms; N/m, N/mm; N*m/rad, Nm/rad, N*m/deg; kg*m^2, g*cm^2; kg, g; m/s; rad/s, deg/s. If
+/// mm; s, ms; N, kN; N*m, Nm; N/m, N/mm; N*m/rad, Nm/rad, N*m/deg; kg*m^2, g*cm^2; kg, g; m/s;
+/// rad/s, deg/s. If
 /// si_unit is not NULL (e.g. "rad", "m", "N/m", or alternatives "N*m/rad | N/m"), a suffix must
 /// convert to one of them; si_unit "" is a plain number (a ratio, a coefficient, or a unit not in
 /// the list, such as N*s/m): any suffix is an error. The result must be finite. Returns SPR_OK, or

@@ -1,4 +1,4 @@
-/* labels: unit;validation -- sprung tests, test_losses.c: actuation losses (issue 20 item 4)
+/* labels: unit;validation -- sprung tests, test_losses.c: actuation losses (gearbox efficiency and friction, tendon damping, capstan friction)
  * against closed forms: gearbox efficiency driving and backdriven (stiff, bsea, active tendon),
  * no-load Coulomb friction, capstan friction of a cable on guides (Euler-Eytelwein e^{mu theta}),
  * tendon damping as a damped oscillator, and the energy ledger with every loss on; and the drop

@@ -229,14 +229,39 @@ static int column_from_json(const cJSON* o, const char* key, int n, double** out
 }
 
 // the columns of the records, named as in the JSON
+typedef struct {
+  const char* name;
+  double** col;
+} Column;
+
+// {"n":N,"name":[...],...}
+static void columns_json(JText* j, int n, const Column* cols, int ncol) {
+  jt_put(j, "{\"n\":%d", n);
+  for (int c = 0; c < ncol; c++) {
+    jt_put(j, ",");
+    jt_array(j, cols[c].name, *cols[c].col, n);
+  }
+  jt_put(j, "}");
+}
+
+// allocates every column and returns the length, or -1 (the caller frees what was allocated)
+static int columns_from_json(const cJSON* o, const Column* cols, int ncol) {
+  double nn = num(o, "n"); // NAN when missing: check before the conversion
+  if (!(nn >= 0 && nn <= INT_MAX)) return -1;
+  int n = (int)nn;
+  for (int c = 0; c < ncol; c++)
+    if (column_from_json(o, cols[c].name, n, cols[c].col)) return -1;
+  return n;
+}
+
 #define WALK_COLUMNS(r) \
-  struct { const char* name; double** col; } cols[] = { \
+  Column cols[] = { \
       {"t", &r->t}, {"com_x", &r->com_x}, {"vcom_x", &r->vcom_x}, {"hip_z", &r->hip_z}, {"q_hip", &r->q[0]}, \
       {"q_knee", &r->q[1]}, {"q_ankle", &r->q[2]}, {"q_ref_hip", &r->q_ref[0]}, {"q_ref_knee", &r->q_ref[1]}, \
       {"q_ref_ankle", &r->q_ref[2]}, {"tau_hip", &r->tau[0]}, {"tau_knee", &r->tau[1]}, {"tau_ankle", &r->tau[2]}, \
       {"grf", &r->grf}, {"defl", &r->defl}}
 #define DROP_COLUMNS(r) \
-  struct { const char* name; double** col; } cols[] = { \
+  Column cols[] = { \
       {"t", &r->t}, {"q_hip", &r->q[0]}, {"q_knee", &r->q[1]}, {"q_ankle", &r->q[2]}, {"q_set_hip", &r->q_set[0]}, \
       {"q_set_knee", &r->q_set[1]}, {"q_set_ankle", &r->q_set[2]}, {"tm_hip", &r->tm[0]}, {"tm_knee", &r->tm[1]}, \
       {"tm_ankle", &r->tm[2]}, {"tj_hip", &r->tj[0]}, {"tj_knee", &r->tj[1]}, {"tj_ankle", &r->tj[2]}, {"grf", &r->grf}}
@@ -245,51 +270,35 @@ static int column_from_json(const cJSON* o, const char* key, int n, double** out
 void walk_record_json(JText* j, const WalkRecord* cr) {
   WalkRecord* r = (WalkRecord*)cr; // the macro takes addresses; nothing is written
   WALK_COLUMNS(r);
-  jt_put(j, "{\"n\":%d", r->n);
-  for (int c = 0; c < NCOLS; c++) {
-    jt_put(j, ",");
-    jt_array(j, cols[c].name, *cols[c].col, r->n);
-  }
-  jt_put(j, "}");
+  columns_json(j, r->n, cols, NCOLS);
 }
 
 int walk_record_from_json(const cJSON* o, WalkRecord* r) {
   memset(r, 0, sizeof *r);
   WALK_COLUMNS(r);
-  double nn = num(o, "n"); // NAN when missing: check before the conversion
-  if (!(nn >= 0 && nn <= INT_MAX)) return -1;
-  int n = (int)nn;
-  for (int c = 0; c < NCOLS; c++)
-    if (column_from_json(o, cols[c].name, n, cols[c].col)) {
-      walk_record_free(r);
-      return -1;
-    }
+  int n = columns_from_json(o, cols, NCOLS);
+  if (n < 0) {
+    walk_record_free(r);
+    return -1;
+  }
   r->n = r->cap = n;
   return 0;
 }
 
 void drop_record_json(JText* j, const DropRecord* cr) {
-  DropRecord* r = (DropRecord*)cr;
+  DropRecord* r = (DropRecord*)cr; // the macro takes addresses; nothing is written
   DROP_COLUMNS(r);
-  jt_put(j, "{\"n\":%d", r->n);
-  for (int c = 0; c < NCOLS; c++) {
-    jt_put(j, ",");
-    jt_array(j, cols[c].name, *cols[c].col, r->n);
-  }
-  jt_put(j, "}");
+  columns_json(j, r->n, cols, NCOLS);
 }
 
 int drop_record_from_json(const cJSON* o, DropRecord* r) {
   memset(r, 0, sizeof *r);
   DROP_COLUMNS(r);
-  double nn = num(o, "n"); // NAN when missing: check before the conversion
-  if (!(nn >= 0 && nn <= INT_MAX)) return -1;
-  int n = (int)nn;
-  for (int c = 0; c < NCOLS; c++)
-    if (column_from_json(o, cols[c].name, n, cols[c].col)) {
-      drop_record_free(r);
-      return -1;
-    }
+  int n = columns_from_json(o, cols, NCOLS);
+  if (n < 0) {
+    drop_record_free(r);
+    return -1;
+  }
   r->n = r->cap = n;
   return 0;
 }

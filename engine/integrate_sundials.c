@@ -545,6 +545,11 @@ sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h) {
   }
   unpack(m, d, tout, N_VGetArrayPointer(S->y));
   d->time = tout;
+  // the solver's copies of the prescribed coordinates only follow their trajectories to the
+  // tolerance; the data holds the trajectories' values, as every evaluation does. Without this
+  // the output state differs from the one last evaluated, the next call sees a changed state
+  // and restarts the solver: at every output, for a motion-input walk
+  if (m->priv->npresc) spr__prescribed_state(m, d);
   memcpy(S->mode, d->con_mode, (size_t)m->ncontact * sizeof(int));
   return SPR_OK;
 }

@@ -283,6 +283,8 @@ double spr__contact_max_frequency(const sprModel* m, const char** which);
 
 // evaluate everything at the current state (engine/step.c)
 sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes);
+// prescribed joints' q and qd from their trajectories at d->time (what spr__evaluate starts with)
+void spr__prescribed_state(const sprModel* m, sprData* d);
 // make the cached evaluation current (re-evaluates if the state was changed by hand)
 sprStatus spr__ensure(const sprModel* m, sprData* d);
 // the scales the divergence check judges a step by (engine/step.c); 0, or -1 if out of memory

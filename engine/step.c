@@ -117,7 +117,7 @@ static int prescribe(const sprModel* m, sprData* d, sprRates* r) {
 
 // put prescribed joints where their trajectory says at the current time; keep the desired
 // accelerations for prescribe()
-static void prescribed_state(const sprModel* m, sprData* d) {
+void spr__prescribed_state(const sprModel* m, sprData* d) {
   struct sprModelPriv* mp = m->priv;
   for (int i = 0; i < mp->npresc; i++) {
     int dof = mp->presc_dof[i];
@@ -133,7 +133,7 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   struct sprDataPriv* p = d->priv;
   const sprBackendClass* be = m->priv->backend;
   const int nb = m->nbody, nv = m->nv;
-  if (m->priv->npresc) prescribed_state(m, d);
+  if (m->priv->npresc) spr__prescribed_state(m, d);
   be->set_state(p->be, m, d->q, d->qd);
   be->kinematics(p->be, m, d->body_xpos, d->body_xrot, d->body_xcom, d->body_omega, d->body_vcom);
 

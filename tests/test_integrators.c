@@ -154,8 +154,8 @@ static void test_slip_to_stick_time(void** state) {
   sprOptions o = spr_spec_options(s);
   o.timestep = 0.02;
   o.integrator = SPR_INTEGRATOR_DOPRI5;
-  o.rtol = 1e-9;
-  o.atol = 1e-11;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
   spr_spec_set_options(s, &o);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
@@ -370,12 +370,83 @@ static void test_solver_gives_up(void** state) {
   spr_model_free(m);
 }
 
+// ---------------------------------------------------------------- prescribed motion
+
+typedef struct {
+  double amp, w;
+} Sine;
+
+static void sine_motion(double t, void* user, double* q, double* qd, double* qdd) {
+  const Sine* s = user;
+  *q = s->amp * sin(s->w * t);
+  *qd = s->amp * s->w * cos(s->w * t);
+  *qdd = -s->amp * s->w * s->w * sin(s->w * t);
+}
+
+static sprModel* prescribed_pendulum(sprIntegrator in, double dt, Sine* sine) {
+  char err[512];
+  sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
+  assert_non_null(s);
+  sprOptions o = spr_spec_options(s);
+  o.timestep = dt;
+  o.integrator = in;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+  assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "shoulder"), sine_motion, sine), SPR_OK);
+  // a limit the elbow never reaches: its distances are root functions, so the rootfinder
+  // evaluates the model at every output (the evaluation an output may reuse)
+  sprJointDef* elbow = spr_spec_joint(s, spr_spec_find_joint(s, "elbow"));
+  elbow->limited = 1;
+  elbow->lower = -3;
+  elbow->upper = 3;
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  return m;
+}
+
+// The double pendulum's shoulder follows a sine, the elbow swings freely. dopri5 continues
+// across its outputs (one start, no restart: a restart at every output would cost the error
+// control its step history and an evaluation or two per output), the data shows the shoulder exactly on the sine at every output,
+// and the free elbow agrees with sprung's RK4 at 1e-5 s (an independent integration; its own
+// error, from RK4 at 2e-6 s, is below 1e-10 rad) to 1e-7 rad at rtol 1e-10.
+static void test_prescribed_no_restart(void** state) {
+  (void)state;
+  Sine sine = {0.4, 5.0};
+  sprModel* m = prescribed_pendulum(SPR_INTEGRATOR_DOPRI5, 1e-3, &sine);
+  sprModel* r = prescribed_pendulum(SPR_INTEGRATOR_RK4, 1e-5, &sine);
+  sprData* d = fx_data(m);
+  sprData* e = fx_data(r);
+  double worst = 0;
+  for (int i = 0; i < 500; i++) {
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    assert_int_equal(spr_integrate_to(r, e, d->time), SPR_OK);
+    double q, qd, qdd;
+    sine_motion(d->time, &sine, &q, &qd, &qdd);
+    assert_true(d->q[0] == q && d->qd[0] == qd);
+    double com[3];
+    spr_com(m, d, com, NULL); // a query between outputs, as an analyzer makes: changes nothing
+    worst = fmax(worst, fabs(d->q[1] - e->q[1]));
+  }
+  sprIntegratorStats st;
+  assert_int_equal(spr_integrator_stats(d, &st), SPR_OK);
+  print_message("prescribed shoulder, 0.5 s: %ld evaluations, %ld restart(s), elbow within %.3g rad of RK4\n",
+                st.evaluations, st.restarts, worst);
+  assert_int_equal(st.restarts, 1);
+  assert_true(st.evaluations < 3000); // 500 outputs: a restart at each would cost at least 2 evaluations more per output
+  assert_true(worst < 1e-7);
+  spr_data_free(d);
+  spr_data_free(e);
+  spr_model_free(m);
+  spr_model_free(r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_oscillator_scaling), cmocka_unit_test(test_contact_onset_time),
       cmocka_unit_test(test_slip_to_stick_time), cmocka_unit_test(test_biobiped_vs_rk4),
       cmocka_unit_test(test_bad_options),        cmocka_unit_test(test_solver_gives_up),
-      cmocka_unit_test(test_onset_on_near_side),
+      cmocka_unit_test(test_onset_on_near_side), cmocka_unit_test(test_prescribed_no_restart),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

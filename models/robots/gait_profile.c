@@ -432,8 +432,16 @@ void spr_gait_profile_eval(const sprGaitProfile* g, int joint, double phi, doubl
     if (g->fourier) {
       const double* k = g->c[joint];
       a = k[0];
+      // harmonic h's cos and sin by the angle-addition recurrence from the fundamental's: one
+      // sin/cos pair per call instead of NHARM (this runs in every evaluation of a motion-input
+      // walk, for every joint); the recurrence's round-off over 8 harmonics is a few ulp
+      const double c1 = cos(2 * M_PI * phi), s1 = sin(2 * M_PI * phi);
+      double cs = 1, sn = 0;
       for (int h = 1; h <= NHARM; h++) {
-        double w = 2 * M_PI * h, cs = cos(w * phi), sn = sin(w * phi);
+        const double cn = cs * c1 - sn * s1;
+        sn = sn * c1 + cs * s1;
+        cs = cn;
+        double w = 2 * M_PI * h;
         double ak = k[2 * h - 1], bk = k[2 * h];
         a += ak * cs + bk * sn;
         b += w * (-ak * sn + bk * cs);

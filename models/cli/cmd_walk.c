@@ -129,8 +129,13 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
     else
       printf("torque input: the motion input's torques replayed open loop\n");
   }
-  printf("time step %g s (semi-implicit Euler); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt, r->t_end,
-         r->wall_seconds, r->us_per_step);
+  if (spr_integrator_adaptive(p->integrator))
+    printf("%s, rtol %g, atol %g, output period %g s; %.3f s simulated in %.2f s (%.2f us/output)\n\n",
+           spr_integrator_name(p->integrator), p->rtol, p->atol, r->dt, r->t_end, r->wall_seconds, r->us_per_step);
+  else
+    printf("time step %g s (%s); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt,
+           p->integrator == SPR_INTEGRATOR_RK4 ? "RK4" : "semi-implicit Euler", r->t_end, r->wall_seconds,
+           r->us_per_step);
   printf("mean CoM forward speed   %.3f m/s (after the first gait cycle %.3f m/s)\n", r->mean_speed, r->steady_speed);
   printf("CoM forward speed range  %.3f to %.3f m/s (after the first gait cycle)\n", r->vcom_min, r->vcom_max);
   printf("distance travelled       %.3f m in %.3f s\n", r->distance, r->t_end);

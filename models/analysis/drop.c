@@ -9,6 +9,7 @@
 #include "sprung/sprung.h"
 
 enum { FALL, STANCE, LIFTING, FLIGHT };
+enum { NSIG = 2 + 2 * SPR_DROP_MAXGROUP }; // peak signals: grf, grf_leg, joint[g], gearbox[g]
 
 struct sprDropAnalyzer {
   int ngroup;
@@ -30,6 +31,12 @@ struct sprDropAnalyzer {
   sprDropResult res;
   double t_still;      // time the CoM speed fell below the threshold, or -1
   double t_prev, f_prev; // the previous sample (t_prev < 0: none), for crossing times
+  double h_prev;       // its lowest contact point's height, m
+  // the peak signals of the last two samples (grf, grf_leg, then per group joint and gearbox
+  // torque), for the parabolic refinement of a peak between samples; nsig_hist samples held
+  double sig[2][NSIG];
+  int nsig_hist;
+  int fed_grf, fed_tq; // whether the previous sample counted in cur's force / torque peaks
   int settled;
   int nfoot;           // bodies that carry contacts
   int foot[8];
@@ -174,6 +181,61 @@ static void push_bounce_pending(sprDropAnalyzer* a) {
   a->have_pending = 0;
 }
 
+// This instant's peak signals: total and one-leg GRF, and per group the largest joint torque and
+// gearbox torque magnitudes (NAN: the group has no gearbox)
+static void peak_signals(const sprDropAnalyzer* a, const sprModel* m, const sprData* d, double f, double fleg,
+                         double* sig) {
+  sig[0] = f;
+  sig[1] = fleg;
+  for (int g = 0; g < a->ngroup; g++) {
+    double tj = 0, tg = NAN;
+    for (int k = 0; k < a->ndof[g]; k++) {
+      tj = fmax(tj, fabs(d->qfrc_actuator[a->dof[g][k]]));
+      for (int i = 0; i < m->nact; i++)
+        for (int s = 0; s < m->act_njoint[i]; s++)
+          if (m->act_joint[SPR_ACT_MAXJOINT * i + s] == a->joint[g][k] && !isnan(d->act[i].tau_gearbox))
+            tg = fmax_nan(tg, fabs(d->act[i].tau_gearbox));
+    }
+    sig[2 + g] = tj;
+    sig[2 + SPR_DROP_MAXGROUP + g] = tg;
+  }
+}
+
+// The vertex of the parabola through three equally spaced samples whose middle one is the largest:
+// a smooth peak between output times, exact to O(dt^3) where the sampled maximum is only O(dt^2),
+// so the peaks do not depend on the output period. NAN if the middle sample is no local maximum.
+static double parabolic_peak(double s0, double s1, double s2) {
+  const double curv = 2 * s1 - s0 - s2;
+  if (!(s1 >= s0 && s1 > s2 && curv > 0)) return NAN;
+  return s1 + (s0 - s2) * (s0 - s2) / (8 * curv);
+}
+
+// raise the peaks the previous sample counted in to the refined values of a peak at that sample
+static void refine_peaks(sprDropAnalyzer* a, const double* now) {
+  if (a->nsig_hist < 2) return;
+  const double *s0 = a->sig[1], *s1 = a->sig[0];
+  double r[NSIG];
+  for (int i = 0; i < NSIG; i++) r[i] = isnan(s1[i]) ? NAN : parabolic_peak(s0[i], s1[i], now[i]);
+  if (!isnan(r[0])) a->res.peak_grf = fmax(a->res.peak_grf, r[0]);
+  if (!isnan(r[1])) a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, r[1]);
+  if (a->fed_grf) {
+    if (!isnan(r[0])) a->cur.peak_grf = fmax(a->cur.peak_grf, r[0]);
+    if (!isnan(r[1])) a->cur.peak_grf_leg = fmax(a->cur.peak_grf_leg, r[1]);
+  }
+  if (!a->fed_tq) return;
+  for (int g = 0; g < a->ngroup; g++) {
+    const double tj = r[2 + g], tg = r[2 + SPR_DROP_MAXGROUP + g];
+    if (!isnan(tj)) {
+      a->cur.peak_joint[g] = fmax(a->cur.peak_joint[g], tj);
+      a->res.peak_joint[g] = fmax(a->res.peak_joint[g], tj);
+    }
+    if (!isnan(tg)) {
+      a->cur.peak_gearbox[g] = fmax_nan(a->cur.peak_gearbox[g], tg);
+      a->res.peak_gearbox[g] = fmax_nan(a->res.peak_gearbox[g], tg);
+    }
+  }
+}
+
 void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   if (!a || !m || !d) return;
   double com[3], vcom[3];
@@ -190,14 +252,34 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, fleg);
   a->res.t_end = t;
   const int touching = f > a->f_on;
+  const double h = lowest_point(m, d);
   // touchdown and lift-off times: where the force crosses the threshold, interpolated linearly
   // between this sample and the previous one (an O(dt^2) time, so a coarse output period, as an
-  // adaptive integrator's, times the phases as well as a fine one)
+  // adaptive integrator's, times the phases as well as a fine one). The force has a kink where
+  // the first contact touches or the last one releases, and the threshold (5 % of the weight)
+  // lies just beside it: when one of the two samples carries no force, the kink's time is where
+  // the lowest point (smooth through it) crosses the ground, and the line runs from there
   double tc = t;
-  if (a->t_prev >= 0 && touching != (a->f_prev > a->f_on) && f != a->f_prev)
-    tc = a->t_prev + (t - a->t_prev) * (a->f_on - a->f_prev) / (f - a->f_prev);
+  if (a->t_prev >= 0 && touching != (a->f_prev > a->f_on) && f != a->f_prev) {
+    const double dt = t - a->t_prev;
+    tc = a->t_prev + dt * (a->f_on - a->f_prev) / (f - a->f_prev);
+    if (touching && a->f_prev == 0 && a->h_prev > 0 && h <= 0) {
+      const double t_on = a->t_prev + dt * a->h_prev / (a->h_prev - h);
+      tc = t_on + (t - t_on) * a->f_on / f;
+    } else if (!touching && f == 0 && a->h_prev <= 0 && h > 0) {
+      const double t_off = a->t_prev + dt * -a->h_prev / (h - a->h_prev);
+      tc = a->t_prev + (t_off - a->t_prev) * (a->f_prev - a->f_on) / a->f_prev;
+    }
+  }
   a->t_prev = t;
   a->f_prev = f;
+  a->h_prev = h;
+  double sig[NSIG];
+  peak_signals(a, m, d, f, fleg, sig);
+  refine_peaks(a, sig);
+  memcpy(a->sig[1], a->sig[0], sizeof sig);
+  memcpy(a->sig[0], sig, sizeof sig);
+  if (a->nsig_hist < 2) a->nsig_hist++;
 
   switch (a->phase) {
     case FALL:
@@ -254,6 +336,8 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   if (a->have_pending && f >= a->f_stance) {
     push_bounce_pending(a);
   }
+  a->fed_grf = a->phase == STANCE || a->phase == LIFTING;
+  a->fed_tq = a->fed_grf || a->phase == FLIGHT;
   if (a->phase == STANCE || a->phase == LIFTING) {
     a->cur.peak_grf = fmax(a->cur.peak_grf, f);
     a->cur.peak_grf_leg = fmax(a->cur.peak_grf_leg, fleg);

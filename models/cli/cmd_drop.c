@@ -43,9 +43,9 @@ void help_drop(FILE* out) {
         "  --dt S                    time step, or output period of an adaptive integrator (default 2.5e-4 s)\n"
         CLI_INTEGRATOR_HELP
         "                            (default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within\n"
-        "                            0.5 % of RK4 at 1e-6 s; euler at --dt 1e-4 is as cheap, less accurate)\n"
+        "                            0.03 % of RK4 at 1e-6 s; euler at --dt 1e-4 is as cheap, less accurate)\n"
         "  --trace FILE.csv          write the run (every --every steps)\n"
-        "  --every N                 trace and plot decimation (default 10: every 1 ms)\n"
+        "  --every N                 trace and plot decimation (default 10: every 2.5 ms at the default --dt)\n"
         "  --poses                   the trace also holds body poses and the model's geometry (see\n"
         "                            `sprung view`)\n"
         "  --animate FILE.html       write an animated view of the drop (from --trace, with poses, if\n"

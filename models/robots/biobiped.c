@@ -445,10 +445,14 @@ sprDropOptions spr_drop_options_default(void) {
   memset(&o, 0, sizeof o);
   o.t_max = 3.0;
   o.stop_above = INFINITY;
-  // dopri5 with a 0.25 ms output period: the cheapest integration found that gives every seed-003
-  // metric within 0.5 % of RK4 at 1e-6 s (scripts/seed003_accuracy.py, bench/README.md). Euler
-  // at 1e-4 s, as cheap, misses BioBiped1's and the stiffer b-SEA robots' metrics by up to a few
-  // per cent (and a bounce); a 0.5 ms output period times the phases (duty factor) to ~1 % only.
+  // dopri5 at rtol 1e-6 with a 0.25 ms output period: every seed-003 metric within 0.03 % of RK4
+  // at 1e-6 s (scripts/seed003_accuracy.py, bench/README.md). Each output costs a model
+  // evaluation, and the analyzer times the phases and finds the peaks between outputs
+  // (models/analysis/drop.c), so a 0.5 ms period keeps the tabulated metrics within 0.03 % for
+  // 17 % fewer evaluations; but BioBiped1's 1.4 m drop lifts off over a grazing contact whose
+  // outcome then depends on the step sequence (its later bounces change; at rtol 3e-7 the 0.5 ms
+  // period follows RK4 again, for as many evaluations as this default). Euler at 1e-4 s misses
+  // BioBiped1's and the stiffer b-SEA robots' metrics by up to a few per cent (and a bounce).
   o.integrator = SPR_INTEGRATOR_DOPRI5;
   o.dt = 2.5e-4;
   o.rtol = 1e-6;

@@ -230,6 +230,23 @@ sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const cha
 void spr__contact_reset(const sprModel* m, sprData* d) {
   memset(d->con_mode, 0, (size_t)m->ncontact * sizeof(int));
   memset(d->priv->con_anchor, 0, (size_t)3 * m->ncontact * sizeof(double));
+  memset(d->priv->con_vt, 0, (size_t)3 * m->ncontact * sizeof(double));
+}
+
+// Whether the slip velocity came within v_trans of zero during the interval since the last mode
+// update, read as a straight line from v0 to v1: a reversal passes through zero between two
+// updates, and the stick-slip law sticks there, however briefly |v_t| < v_trans lasted (at an
+// impact the slip reverses at thousands of m/s^2, through the 1 mm/s window in under a
+// microsecond: a fixed step that only looks at its ends slides on past it)
+static int slip_passed_zero(const double* v0, const double* v1, double v_trans) {
+  double e[3], c[3];
+  v3_sub(e, v1, v0);
+  const double ee = v3_dot(e, e);
+  double s = ee > 0 ? -v3_dot(v0, e) / ee : 1.0;
+  s = s < 0 ? 0 : s > 1 ? 1 : s;
+  v3_copy(c, v0);
+  v3_addscl(c, e, s);
+  return v3_norm(c) < v_trans;
 }
 
 // continuous stick-slip friction coefficient (Simscape CFL lookup table)
@@ -253,8 +270,8 @@ static void tangential(double* o, const double* v, const double* n) {
 // body's material point at the contact and v its velocity relative to the other side. Mode and
 // anchor are read, and written when update_modes (stick-slip) or always (the memoryless laws).
 void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
-                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
-                      double* fn_out) {
+                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
+                      double* quad_ground, double* F, double* fn_out) {
   double t[3], vt[3];
   const double vn = v3_dot(v, n);
   tangential(vt, v, n);
@@ -287,10 +304,13 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
     case SPR_FRICTION_STICK_SLIP: {
       int mode = *mode_io;
       if (update_modes) {
-        if (mode == SPR_CONTACT_NONE || (mode == SPR_CONTACT_SLIP && vts < p->v_trans)) {
+        if (mode == SPR_CONTACT_NONE) {
           mode = vts < p->v_trans ? SPR_CONTACT_STICK : SPR_CONTACT_SLIP;
-          if (mode == SPR_CONTACT_STICK) v3_copy(anchor, pc);
+        } else if (mode == SPR_CONTACT_SLIP && slip_passed_zero(vt_last, vt, p->v_trans)) {
+          mode = SPR_CONTACT_STICK;
         }
+        if (mode == SPR_CONTACT_STICK && *mode_io != SPR_CONTACT_STICK) v3_copy(anchor, pc);
+        v3_copy(vt_last, vt);
       } else if (mode == SPR_CONTACT_NONE) {
         // a contact found between transitions slides until the step's end decides
         mode = SPR_CONTACT_SLIP;
@@ -372,8 +392,8 @@ int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_
     v3_sub(arm, pc, d->body_xcom + 3 * b);
     v3_cross(t, d->body_omega + 3 * b, arm);
     v3_add(v, d->body_vcom + 3 * b, t);
-    spr__contact_law(p, depth, n, pc, v, &d->con_mode[c], anchor, update_modes, r, &d->priv->quad[QUAD_D_GROUND], F,
-                     &d->con_fn[c]);
+    spr__contact_law(p, depth, n, pc, v, &d->con_mode[c], anchor, d->priv->con_vt + 3 * c, update_modes, r,
+                     &d->priv->quad[QUAD_D_GROUND], F, &d->con_fn[c]);
 
     // apply at the contact point: force at the COM plus its moment
     double* w = d->priv->xfrc + 6 * b;

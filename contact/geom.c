@@ -593,6 +593,7 @@ typedef struct GContact {
   double pos[3], normal[3], depth;
   double pbody[3];      // the contact point in the body frame (lift-off accounting)
   double anchor[3];
+  double vt_last[3];    // slip velocity at the last mode update (the stick-slip law's reversal test)
   int mode;
   double force[3], fn;
 } GContact;
@@ -1031,9 +1032,11 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
       g->used[best] = 1;
       c->mode = g->prev[best].mode;
       v3_copy(c->anchor, g->prev[best].anchor);
+      v3_copy(c->vt_last, g->prev[best].vt_last);
     } else {
       c->mode = SPR_CONTACT_NONE;
       v3_set(c->anchor, 0, 0, 0);
+      v3_set(c->vt_last, 0, 0, 0);
     }
     double v[3];
     point_velocity(d, b, pc, v);
@@ -1044,7 +1047,8 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
       point_velocity(d, b2, pc, v2);
       v3_sub(v, v, v2);
     }
-    spr__contact_law(it->params, depth, n, pc, v, &c->mode, c->anchor, update_modes, r, quad, c->force, &c->fn);
+    spr__contact_law(it->params, depth, n, pc, v, &c->mode, c->anchor, c->vt_last, update_modes, r, quad, c->force,
+                     &c->fn);
     apply_force(d, b, pc, c->force, 1.0);
     if (b2 >= 0) apply_force(d, b2, pc, c->force, -1.0);
     if (it->kind != GI_GEOM) {

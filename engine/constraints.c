@@ -39,7 +39,7 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
                 {&H->y, R},         {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
                 {&H->qfrc, nv1},    {&H->dq, nv1},           {&H->q0, (size_t)m->nq + 1}, {&H->qd0, nv1},
                 {&H->x0, (size_t)m->nx + 1}, {&H->xd0, (size_t)m->nx + 1}, {&H->s0, (size_t)m->ns + 1},
-                {&H->anchor0, 3 * (size_t)m->ncontact + 1}};
+                {&H->anchor0, 6 * (size_t)m->ncontact + 1}};
   for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++)
     if (!(*blocks[i].p = calloc(blocks[i].n, sizeof(double)))) goto fail;
   H->perm = calloc(R, sizeof(int));

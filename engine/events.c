@@ -70,7 +70,9 @@ static void save(const sprModel* m, sprData* d, sprHybrid* H) {
   memcpy(H->x0, d->x, (size_t)m->nx * sizeof(double));
   memcpy(H->xd0, d->xd, (size_t)m->nx * sizeof(double));
   memcpy(H->s0, d->s, (size_t)m->ns * sizeof(double));
+  // the stick-slip anchors, then the slip velocities of the last mode update
   memcpy(H->anchor0, d->priv->con_anchor, 3 * (size_t)m->ncontact * sizeof(double));
+  memcpy(H->anchor0 + 3 * m->ncontact, d->priv->con_vt, 3 * (size_t)m->ncontact * sizeof(double));
   memcpy(H->mode0, d->con_mode, (size_t)m->ncontact * sizeof(int));
   memcpy(H->quad0, d->priv->quad, sizeof H->quad0);
 }
@@ -84,6 +86,7 @@ static sprStatus advance(const sprModel* m, sprData* d, sprHybrid* H, double tau
   memcpy(d->xd, H->xd0, (size_t)m->nx * sizeof(double));
   memcpy(d->s, H->s0, (size_t)m->ns * sizeof(double));
   memcpy(d->priv->con_anchor, H->anchor0, 3 * (size_t)m->ncontact * sizeof(double));
+  memcpy(d->priv->con_vt, H->anchor0 + 3 * m->ncontact, 3 * (size_t)m->ncontact * sizeof(double));
   memcpy(d->con_mode, H->mode0, (size_t)m->ncontact * sizeof(int));
   memcpy(d->priv->quad, H->quad0, sizeof H->quad0);
   // evaluate without contact transitions: they were applied when the start state was reached

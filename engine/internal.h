@@ -199,6 +199,7 @@ typedef struct sprRates {
 // nstamp from sprModelPriv). State arrays are copied by spr_data_copy; scratch arrays are not.
 #define SPR__DATA_PRIV_STATE(X) \
   X(con_anchor, ncontact, 3) /* stick-slip anchors on the ground, world */ \
+  X(con_vt, ncontact, 3)     /* stick-slip: tangential slip velocity at the last mode update, world */ \
   X(stamp, nstamp, 1)        /* the state the cached evaluation belongs to */
 #define SPR__DATA_PRIV_SCRATCH(X) \
   X(xfrc, nbody, 6)    /* total body wrench at the COM, world */ \
@@ -253,9 +254,10 @@ void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r);
 int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
 void spr__contact_reset(const sprModel* m, sprData* d);
 // the force laws of one contact, shared by the plane fast path and the geometry module
+// (anchor and vt_last: the stick-slip anchor and the slip velocity at the last mode update)
 void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
-                      int* mode_io, double* anchor, int update_modes, sprRates* r, double* quad_ground, double* F,
-                      double* fn_out);
+                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
+                      double* quad_ground, double* F, double* fn_out);
 double spr__contact_law_frequency(const sprContactParams* p, double mass);
 
 // the geometry module (contact/geom.c): ODE finds contacts, the laws above push

@@ -494,6 +494,45 @@ static void test_urdf_contact(void** state) {
   spr_model_free(m);
 }
 
+// A block sliding in -x at 1 m/s, pushed in +x by a constant 6.5 N between mu_k m g and
+// mu_s m g: friction and the push stop it at t* = v0 / a, a = (F + mu_k m g) / m, and the
+// stick-slip law holds it there (its stiction spring critically damped, so loading it does not
+// overshoot mu_s F_n), stretched by F / k_t (closed form: it rests at -v0^2 / (2 a) + F / k_t).
+// The slip speed passes the 1 mm/s window in 161 us; a fixed step of 1 ms lands on either side
+// of it (-9.1 mm/s, then +3.3 mm/s), so the law's reversal test, not a step end inside the
+// window, must make it stick (without it the block slides off in +x at (F - mu_k m g) / m).
+// dopri5 locates the window as an event.
+static void test_reversal_sticks(void** state) {
+  (void)state;
+  sprContactParams p = spr_contact_params_default();
+  p.k = 1e5;
+  p.c = 2 * sqrt(1e5 * 1.0); // critically damped normal
+  p.friction = SPR_FRICTION_STICK_SLIP;
+  p.mu_k = 0.6;
+  p.mu_s = 0.8;
+  p.v_trans = 1e-3;
+  p.k_t = 1e4;
+  p.d_t = 2 * sqrt(1e4 * 1.0);
+  const double mass = 1.0, g = 9.81, F = 6.5, v0 = 1.0, a = (F + p.mu_k * mass * g) / mass;
+  const double x_rest = -v0 * v0 / (2 * a) + F / p.k_t;
+  const sprIntegrator ins[3] = {SPR_INTEGRATOR_EULER, SPR_INTEGRATOR_RK4, SPR_INTEGRATOR_DOPRI5};
+  for (int k = 0; k < 3; k++) {
+    sprModel* m = block(mass, 1, &p, SPR_ROOT_PLANAR_XZ, -mass * g / p.k, 0, -v0, -g, 1e-3, ins[k], NULL, 0);
+    sprData* d = fx_data(m);
+    d->xfrc_applied[0] = F;
+    while (d->time < 0.6 - 1e-9) assert_int_equal(spr_step(m, d), SPR_OK);
+    print_message("%s: rests at x = %.6f m (closed form %.6f m), vx %.2e m/s, mode %d\n", spr_integrator_name(ins[k]),
+                  d->q[0], x_rest, d->qd[0], d->con_mode[0]);
+    assert_int_equal(d->con_mode[0], SPR_CONTACT_STICK);
+    // semi-implicit Euler's own position error over the slide is v0 dt / 2 = 5e-4 m; RK4 sticks up
+    // to one step late, O(a dt^2) = 1.2e-5 m
+    assert_near(d->q[0], x_rest, ins[k] == SPR_INTEGRATOR_EULER ? 1e-3 : 1e-4);
+    assert_near(d->qd[0], 0, 1e-5);
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_rest),
@@ -510,6 +549,7 @@ int main(void) {
       cmocka_unit_test(test_preset_registry),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_urdf_contact),
+      cmocka_unit_test(test_reversal_sticks),
   };
   return cmocka_run_group_tests_name("contact", tests, NULL, NULL);
 }

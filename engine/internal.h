@@ -295,6 +295,9 @@ void spr__rnea(const sprModel* m, const double* q, const double* qd, const doubl
 size_t spr__rnea_work_size(const sprModel* m);
 // diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
 int spr__mass_diag(const sprModel* m, const double* q, double* Md);
+// composite rigid-body algorithm: the whole M(q) WITHOUT armature (nv x nv, row-major, both
+// triangles) in O(nv x depth); work holds spr__rnea_work_size(m) doubles
+void spr__crba(const sprModel* m, const double* q, double* M, double* work);
 // the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
 double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and

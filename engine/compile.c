@@ -358,6 +358,12 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     priv->presc_user[n++] = s->presc_user[sj];
   }
 
+  // ---- the path of the armature and prescribed corrections (engine/step.c). The dense one
+  // costs a CRBA (O(nv x depth)), a Cholesky factorisation (nv^3 / 6) and O(nv^2) per column;
+  // the backend's costs one O(nv) pass per column (armature and prescribed DOFs, each
+  // evaluation). SPR__DENSE_MAX_NV: see its definition for where the dense one stops paying.
+  priv->dense_minv = (priv->narm > 0 || priv->npresc > 0) && nv <= SPR__DENSE_MAX_NV;
+
   // state stamp: time, q, qd, x, xd, s and the applied inputs
   priv->nstamp = 1 + nq + nv + 2 * nx + ns + nv + 6 * nb;
 

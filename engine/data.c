@@ -30,6 +30,8 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   DIMS(m);
   const size_t narm = (size_t)m->priv->narm, npresc = (size_t)m->priv->npresc, nstamp = (size_t)m->priv->nstamp,
                ndynwork = spr__dyn_work_size(m);
+  const int dense = m->priv->dense_minv; // the dense path's buffers (engine/step.c)
+  const size_t nmfac = dense ? nv * nv : 0, ncrbw = dense ? spr__rnea_work_size(m) : 0, nmvec = dense ? nv : 0;
 #define X(type, name, rows, cols) \
   if (!(d->name = calloc_n((rows) * (cols), sizeof(type)))) goto nomem;
   SPR_DATA_ARRAYS(X)
@@ -140,6 +142,7 @@ sprStatus spr_data_copy(const sprModel* m, sprData* dst, const sprData* src) {
   if (pd->cgeom && ps->cgeom) spr__geom_data_copy(m, pd->cgeom, ps->cgeom);
   // the cached evaluation is copied too; the backend is re-synchronised at the next evaluation
   pd->valid = ps->valid;
+  pd->mfac_valid = 0; // scratch, not copied
   spr__sundials_invalidate(pd->sun);
   return SPR_OK;
 }

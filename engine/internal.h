@@ -126,6 +126,10 @@ typedef struct sprRootInfo {
 enum { SPR__NROOT = SPR_ROOT_FLOATING + 1 };
 extern const sprRootInfo spr__root_info[SPR__NROOT];
 
+// Largest nv for which the armature and prescribed corrections use sprung's factored mass
+// matrix instead of one backend pass per column (engine/step.c, engine/compile.c).
+#define SPR__DENSE_MAX_NV 64
+
 // prescribed joints per model (compile() refuses more; step.c keeps their targets on the stack)
 #define SPR__MAX_PRESCRIBED 64
 
@@ -146,6 +150,7 @@ struct sprModelPriv {
   const sprBackendClass* backend;
   int narm;                  // DOFs with armature
   int npresc;                // prescribed DOFs
+  int dense_minv;            // armature and prescribed corrections from a factored M (step.c)
 #define SPR__X(type, name, rows, cols) type* name;
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
@@ -196,7 +201,7 @@ typedef struct sprRates {
 } sprRates;
 
 // The double arrays of sprDataPriv, X(name, rows, cols) as in sprung/xmacro.h (narm, npresc and
-// nstamp from sprModelPriv). State arrays are copied by spr_data_copy; scratch arrays are not.
+// nstamp from sprModelPriv; nmfac, ncrbw, nmvec from engine/data.c). State arrays are copied by spr_data_copy; scratch arrays are not.
 #define SPR__DATA_PRIV_STATE(X) \
   X(con_anchor, ncontact, 3) /* stick-slip anchors on the ground, world */ \
   X(stamp, nstamp, 1)        /* the state the cached evaluation belongs to */
@@ -209,6 +214,9 @@ typedef struct sprRates {
   X(pW, npresc, nv)    /* armature-corrected M^-1 columns of prescribed DOFs */ \
   X(pA, npresc, npresc) \
   X(pb, npresc, 1) \
+  X(mfac, nmfac, 1)    /* dense path: Cholesky factor of M0 + armature (nv x nv) ... */ \
+  X(crb_work, ncrbw, 1) /* ... the composite rigid-body recursion's scratch ... */ \
+  X(mvec, nmvec, 1)    /* ... and a right-hand side (nv); empty on the backend-column path */ \
   X(q0, nq, 1)         /* integrator: start-of-step state ... */ \
   X(qd0, nv, 1) \
   X(x0, nx, 1) \
@@ -233,6 +241,7 @@ struct sprDataPriv {
   int have_E0;
   double kquad[4 * SPR_NQUAD]; // RK4 stage rates of the ledger
   int valid;               // the cached evaluation belongs to stamp
+  int mfac_valid;          // mfac belongs to the state of the last evaluation
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
   // plugins' per-instance scratch (engine/actuators.c): instance a at act_user + act_useradr[a]

@@ -46,10 +46,83 @@ static int stamp_diff(const sprModel* m, const sprData* d) {
   return 0;
 }
 
-// Exact reflected inertia. With A = diag(armature) on the k armature DOFs P and W = M^-1 P (k
-// columns from the backend), (M + P A P^T)^-1 M v = v - W A y with (I + P^T W A) y = P^T v
-// (Woodbury). Applied to qdd0 = M^-1 tau it gives the accelerations; applied to a column of
-// M^-1 it gives the armature-corrected column. The columns must be current (load_armature).
+// Two ways to the armature and prescribed-motion corrections; the model picks one at compile
+// time (sprModelPriv.dense_minv, engine/compile.c). Both leave the backend's articulated-body
+// pass as the forward dynamics, qdd0 = M0^-1 (tau - bias) with M0 the mass matrix WITHOUT
+// armature A, and correct it; the constraint solve takes its columns of (M0 + A)^-1 from the
+// same source (spr__minv_column).
+//  - dense: M0 from sprung's composite rigid-body algorithm (engine/rbd.c), M0 + A factored
+//    once per evaluation (Cholesky), every column a pair of triangular solves: O(nv^2) each.
+//  - backend columns: each column of M0^-1 is one backend pass (O(nv)), Woodbury adds A.
+
+// ---- dense: factor M0 + A = L L^T (lower triangle, row-major, in place)
+static int chol_factor(double* A, int n) {
+  for (int j = 0; j < n; j++) {
+    double* Aj = A + (size_t)j * n;
+    double dj = Aj[j];
+    for (int k = 0; k < j; k++) dj -= Aj[k] * Aj[k];
+    if (!(dj > 0)) return -1; // not finite (a diverging state) or not positive definite
+    dj = sqrt(dj);
+    Aj[j] = dj;
+    for (int i = j + 1; i < n; i++) {
+      double* Ai = A + (size_t)i * n;
+      double v = Ai[j];
+      for (int k = 0; k < j; k++) v -= Ai[k] * Aj[k];
+      Ai[j] = v / dj;
+    }
+  }
+  return 0;
+}
+
+// b := (L L^T)^-1 b, given b[k] = 0 for k < k0 (a unit column starts at its DOF)
+static void chol_solve(const double* L, double* b, int n, int k0) {
+  for (int i = k0; i < n; i++) {
+    const double* Li = L + (size_t)i * n;
+    double v = b[i];
+    for (int k = k0; k < i; k++) v -= Li[k] * b[k];
+    b[i] = v / Li[i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int k = i + 1; k < n; k++) v -= L[(size_t)k * n + i] * b[k];
+    b[i] = v / L[(size_t)i * n + i];
+  }
+}
+
+static int mass_factor(const sprModel* m, sprData* d) {
+  struct sprDataPriv* p = d->priv;
+  const int nv = m->nv;
+  spr__crba(m, d->q, p->mfac, p->crb_work);
+  for (int k = 0; k < nv; k++) p->mfac[(size_t)k * nv + k] += m->dof_armature[k];
+  if (chol_factor(p->mfac, nv)) return -1;
+  p->mfac_valid = 1;
+  return 0;
+}
+
+// column dof of (M0 + A)^-1 from the factor
+static void dense_column(const sprModel* m, const sprData* d, int dof, double* out) {
+  memset(out, 0, (size_t)m->nv * sizeof(double));
+  out[dof] = 1.0;
+  chol_solve(d->priv->mfac, out, m->nv, dof);
+}
+
+// (M0 + A) qdd = M0 qdd0 = tau - bias: qdd = qdd0 - (M0 + A)^-1 A qdd0, one solve
+static void dense_armature(const sprModel* m, sprData* d) {
+  struct sprModelPriv* mp = m->priv;
+  struct sprDataPriv* p = d->priv;
+  const int nv = m->nv;
+  if (mp->narm == 0) return;
+  double* y = p->mvec;
+  memset(y, 0, (size_t)nv * sizeof(double));
+  for (int a = 0; a < mp->narm; a++) y[mp->arm_dof[a]] = m->dof_armature[mp->arm_dof[a]] * d->qdd[mp->arm_dof[a]];
+  chol_solve(p->mfac, y, nv, mp->arm_dof[0]);
+  for (int k = 0; k < nv; k++) d->qdd[k] -= y[k];
+}
+
+// ---- backend columns: exact reflected inertia by Woodbury. With the k armature DOFs P and
+// W = M0^-1 P (k backend columns), (M0 + P A P^T)^-1 M0 v = v - W A y with (I + P^T W A) y = P^T v.
+// Applied to qdd0 = M0^-1 tau it gives the accelerations; applied to a column of M0^-1 it gives
+// the armature-corrected column. The columns must be current (load_armature).
 static int load_armature(const sprModel* m, sprData* d) {
   struct sprModelPriv* mp = m->priv;
   for (int a = 0; a < mp->narm; a++)
@@ -76,9 +149,26 @@ static int armature_apply(const sprModel* m, sprData* d, double* v) {
   return 0;
 }
 
-// Armature-corrected column dof of M^-1 at the state of the last evaluation, for the constraint
-// solve and the impact map (engine/constraints.c): the backend's column, then Woodbury.
+// the armature correction of qdd0 in d->qdd, by the model's path. A state where the factor
+// fails (non-finite: a diverging step) takes the backend columns, which propagate what they
+// get to qdd for the divergence check to name, as before the dense path existed.
+static int armature_correct(const sprModel* m, sprData* d) {
+  if (m->priv->dense_minv && mass_factor(m, d) == 0) {
+    dense_armature(m, d);
+    return 0;
+  }
+  return load_armature(m, d) || armature_apply(m, d, d->qdd);
+}
+
+// Armature-corrected column dof of (M0 + A)^-1 at the state of the last evaluation, for the
+// constraint solve and the impact map (engine/constraints.c): from the evaluation's factor when
+// it is current, else the backend's column and Woodbury.
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out) {
+  if (m->priv->dense_minv && d->priv->mfac_valid) {
+    dense_column(m, d, dof, out);
+    return 0;
+  }
+  if (m->priv->dense_minv && load_armature(m, d)) return -1; // the dense path leaves minv unloaded
   if (m->priv->backend->minv_column(d->priv->be, m, dof, out)) return -1;
   return armature_apply(m, d, out);
 }
@@ -93,10 +183,8 @@ static int prescribe(const sprModel* m, sprData* d, sprRates* r) {
   memset(d->qfrc_prescribed, 0, (size_t)nv * sizeof(double));
   d->prescribed_residual = 0;
   if (np == 0) return 0;
-  for (int i = 0; i < np; i++) {
-    double* col = p->pW + (size_t)i * nv;
-    if (mp->backend->minv_column(p->be, m, mp->presc_dof[i], col) || armature_apply(m, d, col)) return -1;
-  }
+  for (int i = 0; i < np; i++)
+    if (spr__minv_column(m, d, mp->presc_dof[i], p->pW + (size_t)i * nv)) return -1;
   double des[SPR__MAX_PRESCRIBED];
   for (int i = 0; i < np; i++) des[i] = p->pb[i];
   for (int i = 0; i < np; i++) {
@@ -133,6 +221,7 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   struct sprDataPriv* p = d->priv;
   const sprBackendClass* be = m->priv->backend;
   const int nb = m->nbody, nv = m->nv;
+  p->mfac_valid = 0;
   if (m->priv->npresc) prescribed_state(m, d);
   be->set_state(p->be, m, d->q, d->qd);
   be->kinematics(p->be, m, d->body_xpos, d->body_xrot, d->body_xcom, d->body_omega, d->body_vcom);
@@ -171,8 +260,8 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   // Hybrid-dynamics hook (engine/constraints.c): the forces of the active point constraints
   // are added to qdd last, after the armature correction and the prescribed-motion solve, so
   // they see the exact accelerations qdd0 of the unconstrained system. No constraints: no-op.
-  if (be->forward_dynamics(p->be, m, p->tau, p->xfrc, d->qdd) || load_armature(m, d) ||
-      armature_apply(m, d, d->qdd) || prescribe(m, d, &r) || spr__constraints_apply(m, d, &r)) {
+  if (be->forward_dynamics(p->be, m, p->tau, p->xfrc, d->qdd) || armature_correct(m, d) || prescribe(m, d, &r) ||
+      spr__constraints_apply(m, d, &r)) {
     p->valid = 0;
     snprintf(d->error, sizeof d->error, "backend '%s' failed at t = %.9g s", be->name, d->time);
     return SPR_ERR_BACKEND;

@@ -1,5 +1,7 @@
 /* labels: unit -- sprung tests, test_crba.c: the composite rigid-body mass matrix (engine/rbd.c)
- * against an independent computation: spr_mass_matrix (nv Newton-Euler passes). */
+ * and the factored-mass-matrix path of the armature and prescribed corrections (engine/step.c),
+ * each against an independent computation: spr_mass_matrix (nv Newton-Euler passes) and the
+ * backend's articulated-body columns of M^-1. */
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -95,7 +97,7 @@ static void test_crba_matches_rnea(void** state) {
     sprModel* m = tree(kRoots[ri]);
     sprData* d = fx_data(m);
     const int nv = m->nv;
-    assert_int_equal(m->priv->narm, 4);
+    assert_true(m->priv->narm == 4 && m->priv->dense_minv);
     double* M = calloc((size_t)nv * nv, sizeof(double));
     double* Mc = calloc((size_t)nv * nv, sizeof(double));
     double* work = calloc(spr__rnea_work_size(m), sizeof(double));
@@ -147,10 +149,139 @@ static void test_mass_diag_is_crba_diagonal(void** state) {
   }
 }
 
+// The evaluation's accelerations with armature solve (M0 + A) qdd = tau - bias (spr_mass_matrix
+// includes A, spr_bias_forces is Newton-Euler); the factored path's columns of (M0 + A)^-1 equal
+// the backend's articulated-body columns corrected by Woodbury (the fallback path, forced by
+// marking the factor stale).
+static void test_dense_armature_and_columns(void** state) {
+  (void)state;
+  for (int ri = 0; ri < 5; ri++) {
+    sprModel* m = tree(kRoots[ri]);
+    sprData* d = fx_data(m);
+    const int nv = m->nv;
+    double* M = calloc((size_t)nv * nv, sizeof(double));
+    double* b = calloc((size_t)nv, sizeof(double));
+    double* c1 = calloc((size_t)nv, sizeof(double));
+    double* c2 = calloc((size_t)nv, sizeof(double));
+    uint64_t seed = 77 + (uint64_t)ri;
+    double worst_res = 0, worst_col = 0;
+    for (int trial = 0; trial < 10; trial++) {
+      random_state(m, d, &seed);
+      assert_int_equal(spr_forward(m, d), SPR_OK);
+      assert_true(d->priv->mfac_valid);
+      assert_int_equal(spr_mass_matrix(m, d, M), SPR_OK);
+      assert_int_equal(spr_bias_forces(m, d, b), SPR_OK);
+      double scale = 0;
+      for (int i = 0; i < nv; i++) scale = fmax(scale, fabs(d->qfrc_applied[i] - b[i]));
+      for (int i = 0; i < nv; i++) {
+        double r = b[i] - d->qfrc_applied[i];
+        for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
+        worst_res = fmax(worst_res, fabs(r) / scale);
+        if (!(fabs(r) <= 1e-11 * scale)) fail_msg("root type %d: (M + A) qdd - (tau - bias) [%d] = %.3g", (int)kRoots[ri], i, r);
+      }
+      for (int k = 0; k < nv; k++) {
+        d->priv->mfac_valid = 1;
+        assert_int_equal(spr__minv_column(m, d, k, c1), 0);
+        d->priv->mfac_valid = 0;
+        assert_int_equal(spr__minv_column(m, d, k, c2), 0);
+        double cmax = 0;
+        for (int i = 0; i < nv; i++) cmax = fmax(cmax, fabs(c2[i]));
+        for (int i = 0; i < nv; i++) {
+          const double e = fabs(c1[i] - c2[i]) / cmax;
+          worst_col = fmax(worst_col, e);
+          if (!(e <= 1e-11)) fail_msg("root type %d: column %d of (M0 + A)^-1 [%d]: factored %.17g, backend %.17g", (int)kRoots[ri], k, i, c1[i], c2[i]);
+        }
+      }
+      d->priv->mfac_valid = 1;
+    }
+    print_message("root type %d: |(M + A) qdd - (tau - bias)| <= %.2g, factored vs backend (M0 + A)^-1 columns <= %.2g (relative)\n",
+                  (int)kRoots[ri], worst_res, worst_col);
+    free(M);
+    free(b);
+    free(c1);
+    free(c2);
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
+// prescribed motion on the dense path: a sinusoid on two joints (one revolute, one prismatic)
+static void presc_sine(double t, void* user, double* q, double* qd, double* qdd) {
+  const double w = *(const double*)user;
+  *q = 0.2 * sin(w * t);
+  *qd = 0.2 * w * cos(w * t);
+  *qdd = -0.2 * w * w * sin(w * t);
+}
+
+// With prescribed joints the accelerations solve (M + A) qdd = tau - bias + qfrc_prescribed,
+// qfrc_prescribed is zero off the prescribed DOFs and their accelerations are the prescribed ones.
+static void test_dense_prescribed(void** state) {
+  (void)state;
+  static double w1 = 3.0, w2 = 5.0;
+  for (int ri = 0; ri < 5; ri++) {
+    sprSpec* s = tree_spec(kRoots[ri]);
+    assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "j_shank_r"), presc_sine, &w1), SPR_OK);
+    assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "j_shank_l"), presc_sine, &w2), SPR_OK);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    assert_true(m->priv->npresc == 2 && m->priv->dense_minv);
+    sprData* d = fx_data(m);
+    const int nv = m->nv;
+    double* M = calloc((size_t)nv * nv, sizeof(double));
+    double* b = calloc((size_t)nv, sizeof(double));
+    uint64_t seed = 31 + (uint64_t)ri;
+    for (int trial = 0; trial < 10; trial++) {
+      random_state(m, d, &seed);
+      d->time = 0.1 * trial;
+      assert_int_equal(spr_forward(m, d), SPR_OK);
+      assert_int_equal(spr_mass_matrix(m, d, M), SPR_OK);
+      assert_int_equal(spr_bias_forces(m, d, b), SPR_OK);
+      double scale = 0;
+      for (int i = 0; i < nv; i++) scale = fmax(scale, fabs(d->qfrc_applied[i] + d->qfrc_prescribed[i] - b[i]));
+      for (int i = 0; i < nv; i++) {
+        double r = b[i] - d->qfrc_applied[i] - d->qfrc_prescribed[i];
+        for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
+        if (!(fabs(r) <= 1e-11 * scale)) fail_msg("root type %d: residual [%d] = %.3g", (int)kRoots[ri], i, r);
+      }
+      for (int k = 0; k < m->priv->npresc; k++) {
+        const int dof = m->priv->presc_dof[k];
+        const double wk = strcmp(m->jnt_name[m->dof_joint[dof]], "j_shank_r") == 0 ? w1 : w2;
+        assert_near(d->qdd[dof], -0.2 * wk * wk * sin(wk * d->time), 1e-10);
+      }
+      int nonzero = 0;
+      for (int i = 0; i < nv; i++) nonzero += d->qfrc_prescribed[i] != 0;
+      assert_true(nonzero <= 2);
+    }
+    free(M);
+    free(b);
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
+// a model with neither armature nor prescribed DOFs keeps the backend path and allocates no
+// dense buffers' worth of work
+static void test_no_armature_keeps_backend_path(void** state) {
+  (void)state;
+  sprSpec* s = tree_spec(SPR_ROOT_FLOATING);
+  for (int j = 0; j < spr_spec_joint_count(s); j++) spr_spec_joint(s, j)->armature = 0;
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  assert_int_equal(m->priv->narm, 0);
+  assert_false(m->priv->dense_minv);
+  sprData* d = fx_data(m);
+  assert_false(d->priv->mfac_valid);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_crba_matches_rnea),
       cmocka_unit_test(test_mass_diag_is_crba_diagonal),
+      cmocka_unit_test(test_dense_armature_and_columns),
+      cmocka_unit_test(test_dense_prescribed),
+      cmocka_unit_test(test_no_armature_keeps_backend_path),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -4,6 +4,12 @@ target_compile_options(bench_chain PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-protot
 target_link_libraries(bench_chain PRIVATE sprung_models sprung) # biped7.urdf uses preset="biobiped"
 target_compile_definitions(bench_chain PRIVATE _DEFAULT_SOURCE)
 
+# the armature correction's two paths (engine/step.c) against nv: where SPR__DENSE_MAX_NV comes from
+add_executable(bench_dense bench_dense.c)
+target_compile_options(bench_dense PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
+target_link_libraries(bench_dense PRIVATE sprung_static) # forces the path through the model's private flag
+target_compile_definitions(bench_dense PRIVATE _DEFAULT_SOURCE)
+
 # sprung against MuJoCo on the same models (MJCF written from the compiled sprung model)
 if(SPRUNG_HAVE_MUJOCO)
   add_library(sprung_mjcf STATIC mjcf_export.c)

@@ -126,16 +126,13 @@ typedef struct sprRootInfo {
 enum { SPR__NROOT = SPR_ROOT_FLOATING + 1 };
 extern const sprRootInfo spr__root_info[SPR__NROOT];
 
-// Largest nv for which the armature and prescribed corrections use sprung's factored mass
-// matrix instead of one backend pass per column (engine/step.c, engine/compile.c).
-#define SPR__DENSE_MAX_NV 64
-
 // prescribed joints per model (compile() refuses more; step.c keeps their targets on the stack)
 #define SPR__MAX_PRESCRIBED 64
 
 // The arrays of sprModelPriv, X(type, name, rows, cols) as in sprung/xmacro.h.
 #define SPR__MODEL_PRIV_ARRAYS(X) \
   X(int, arm_dof, nv, 1) /* DOFs with armature (the first narm entries) */ \
+  X(int, dof_parent, nv, 1) /* the nearest DOF towards the root whose motion moves this one's, -1 = none */ \
   X(sprJointInfo, act_jinfo, nact, SPR_ACT_MAXJOINT) \
   X(const double*, act_table, nact, 1) \
   X(int, act_ntable, nact, 1) \
@@ -307,6 +304,8 @@ int spr__mass_diag(const sprModel* m, const double* q, double* Md);
 // composite rigid-body algorithm: the whole M(q) WITHOUT armature (nv x nv, row-major, both
 // triangles) in O(nv x depth); work holds spr__rnea_work_size(m) doubles
 void spr__crba(const sprModel* m, const double* q, double* M, double* work);
+// the same from body poses already computed at q (sprData's body_xpos, body_xrot)
+void spr__crba_poses(const sprModel* m, const double* xpos, const double* xrot, double* M, double* work);
 // the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
 double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and

@@ -231,28 +231,48 @@ void spr__integrate_q(const sprModel* m, const double* q, const double* v, doubl
 // momentum about body i's origin carried along the path; 0 for unrelated joints.
 enum { C_A = W_W, C_M = 15, C_H = 16, C_I = 19 }; // axis; mass, first moment, inertia about the origin
 
-// poses, joint axes (world) and each body's own inertia about its origin
+// each body's own inertia about its origin, world axes, from its pose in W
+static void crb_body(const sprModel* m, int i, double* W) {
+  const double* R = W + W_R;
+  double c[3], tmp[9], Ic[9];
+  const double mass = m->body_mass[i];
+  m3_mulv(c, R, m->body_com + 3 * i);
+  m3_mul(tmp, R, m->body_inertia + 9 * i);
+  m3_mult(Ic, tmp, R);
+  W[C_M] = mass;
+  v3_scale(W + C_H, c, mass);
+  const double cc = v3_dot(c, c);
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) W[C_I + 3 * r + k] = Ic[3 * r + k] + mass * ((r == k) * cc - c[r] * c[k]);
+}
+
+// poses from q, joint axes (world) and each body's own inertia about its origin
 static void crb_setup(const sprModel* m, const double* q, double* work) {
   for (int i = 0; i < m->nbody; i++) {
     double* W = work + W_STRIDE * i;
-    double *R = W + W_R, *p = W + W_P;
     if (i == 0) {
-      root_pose(m, q, R, p);
+      root_pose(m, q, W + W_R, W + W_P);
       v3_set(W + C_A, 0, 0, 0);
     } else {
       const double* P = work + W_STRIDE * m->body_parent[i];
-      child_pose(m, i, q, P + W_R, P + W_P, R, p, W + C_A);
+      child_pose(m, i, q, P + W_R, P + W_P, W + W_R, W + W_P, W + C_A);
     }
-    double c[3], tmp[9], Ic[9];
-    const double mass = m->body_mass[i];
-    m3_mulv(c, R, m->body_com + 3 * i);
-    m3_mul(tmp, R, m->body_inertia + 9 * i);
-    m3_mult(Ic, tmp, R);
-    W[C_M] = mass;
-    v3_scale(W + C_H, c, mass);
-    const double cc = v3_dot(c, c);
-    for (int r = 0; r < 3; r++)
-      for (int k = 0; k < 3; k++) W[C_I + 3 * r + k] = Ic[3 * r + k] + mass * ((r == k) * cc - c[r] * c[k]);
+    crb_body(m, i, W);
+  }
+}
+
+// the same from evaluated poses: a joint's axis is fixed in its child body (the joint's own
+// rotation is about it), so a = R_child axis and no trigonometry is needed
+static void crb_setup_poses(const sprModel* m, const double* xpos, const double* xrot, double* work) {
+  for (int i = 0; i < m->nbody; i++) {
+    double* W = work + W_STRIDE * i;
+    memcpy(W + W_R, xrot + 9 * i, 9 * sizeof(double));
+    v3_copy(W + W_P, xpos + 3 * i);
+    if (i == 0)
+      v3_set(W + C_A, 0, 0, 0);
+    else
+      m3_mulv(W + C_A, W + W_R, m->jnt_axis + 3 * i);
+    crb_body(m, i, W);
   }
 }
 
@@ -309,12 +329,12 @@ static void joint_twist(const sprModel* m, const double* work, int i, double* s)
 
 static double twist_dot(const double* s, const double* f, const double* n) { return v3_dot(s, n) + v3_dot(s + 3, f); }
 
-void spr__crba(const sprModel* m, const double* q, double* M, double* work) {
+// M from the setup in work
+static void crba(const sprModel* m, double* M, double* work) {
   const int nb = m->nbody, nv = m->nv;
   double S0[6][6];
   const int nr = root_twists(m, S0);
   memset(M, 0, (size_t)nv * nv * sizeof(double));
-  crb_setup(m, q, work);
   for (int i = nb - 1; i > 0; i--) {
     if (m->jnt_nv[i]) {
       const int di = m->jnt_dadr[i];
@@ -346,6 +366,16 @@ void spr__crba(const sprModel* m, const double* q, double* M, double* work) {
     crb_apply(work, S0[k], f, n);
     for (int l = 0; l <= k; l++) M[l * nv + k] = M[k * nv + l] = twist_dot(S0[l], f, n);
   }
+}
+
+void spr__crba(const sprModel* m, const double* q, double* M, double* work) {
+  crb_setup(m, q, work);
+  crba(m, M, work);
+}
+
+void spr__crba_poses(const sprModel* m, const double* xpos, const double* xrot, double* M, double* work) {
+  crb_setup_poses(m, xpos, xrot, work);
+  crba(m, M, work);
 }
 
 // Diagonal of the joint-space mass matrix (armature included) in O(n): M_jj is the subtree's

@@ -90,7 +90,8 @@ static double max_diag(const double* M, int nv) {
 }
 
 // CRBA against spr_mass_matrix (nv RNEA passes with unit accelerations, minus the armature it
-// adds): every entry to 1e-12 of the largest diagonal entry, and CRBA exactly symmetric.
+// adds): every entry to 1e-12 of the largest diagonal entry, and CRBA exactly symmetric; from q
+// and from the backend's body poses alike.
 static void test_crba_matches_rnea(void** state) {
   (void)state;
   for (int ri = 0; ri < 5; ri++) {
@@ -100,6 +101,7 @@ static void test_crba_matches_rnea(void** state) {
     assert_true(m->priv->narm == 4 && m->priv->dense_minv);
     double* M = calloc((size_t)nv * nv, sizeof(double));
     double* Mc = calloc((size_t)nv * nv, sizeof(double));
+    double* Mp = calloc((size_t)nv * nv, sizeof(double));
     double* work = calloc(spr__rnea_work_size(m), sizeof(double));
     uint64_t seed = 5 + (uint64_t)ri;
     double worst = 0;
@@ -110,6 +112,10 @@ static void test_crba_matches_rnea(void** state) {
       for (int k = 0; k < nv; k++) M[k * nv + k] -= m->dof_armature[k];
       spr__crba(m, d->q, Mc, work);
       const double dmax = max_diag(M, nv);
+      // from the backend's evaluated poses (what the step uses): the same matrix
+      spr__crba_poses(m, d->body_xpos, d->body_xrot, Mp, work);
+      for (int i = 0; i < nv * nv; i++)
+        if (!(fabs(Mp[i] - Mc[i]) <= 1e-12 * dmax)) fail_msg("root type %d: CRBA from poses [%d] = %.17g, from q %.17g", (int)kRoots[ri], i, Mp[i], Mc[i]);
       for (int i = 0; i < nv; i++)
         for (int j = 0; j < nv; j++) {
           assert_true(Mc[i * nv + j] == Mc[j * nv + i]);
@@ -125,6 +131,7 @@ static void test_crba_matches_rnea(void** state) {
     free(work);
     free(M);
     free(Mc);
+    free(Mp);
     spr_data_free(d);
     spr_model_free(m);
   }
@@ -259,20 +266,24 @@ static void test_dense_prescribed(void** state) {
   }
 }
 
-// a model with neither armature nor prescribed DOFs keeps the backend path and allocates no
-// dense buffers' worth of work
-static void test_no_armature_keeps_backend_path(void** state) {
+// the path choice (engine/compile.c): neither armature nor prescribed DOFs, or a single one
+// (its backend column is cheaper than a CRBA), keep the backend path; the factor is never made
+static void test_path_choice(void** state) {
   (void)state;
-  sprSpec* s = tree_spec(SPR_ROOT_FLOATING);
-  for (int j = 0; j < spr_spec_joint_count(s); j++) spr_spec_joint(s, j)->armature = 0;
-  sprModel* m = fx_compile(s);
-  spr_spec_free(s);
-  assert_int_equal(m->priv->narm, 0);
-  assert_false(m->priv->dense_minv);
-  sprData* d = fx_data(m);
-  assert_false(d->priv->mfac_valid);
-  spr_data_free(d);
-  spr_model_free(m);
+  for (int narm = 0; narm < 2; narm++) {
+    sprSpec* s = tree_spec(SPR_ROOT_FLOATING);
+    for (int j = 0; j < spr_spec_joint_count(s); j++) spr_spec_joint(s, j)->armature = 0;
+    if (narm) spr_spec_joint(s, 2)->armature = 0.1;
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    assert_int_equal(m->priv->narm, narm);
+    assert_false(m->priv->dense_minv);
+    sprData* d = fx_data(m);
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    assert_false(d->priv->mfac_valid);
+    spr_data_free(d);
+    spr_model_free(m);
+  }
 }
 
 int main(void) {
@@ -281,7 +292,7 @@ int main(void) {
       cmocka_unit_test(test_mass_diag_is_crba_diagonal),
       cmocka_unit_test(test_dense_armature_and_columns),
       cmocka_unit_test(test_dense_prescribed),
-      cmocka_unit_test(test_no_armature_keeps_backend_path),
+      cmocka_unit_test(test_path_choice),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

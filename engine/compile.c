@@ -349,6 +349,16 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   for (int k = 0, n = 0; k < nv; k++)
     if (dof_armature[k] > 0) priv->arm_dof[n++] = k;
 
+  // ---- the DOF tree: M_ij != 0 only if one of i, j is an ancestor of the other along it (the
+  // root's DOFs form a chain), so step.c's factorisation of M keeps M's sparsity
+  for (int k = 0; k < jnt_nv[0]; k++) priv->dof_parent[k] = k - 1;
+  for (int i = 1; i < nb; i++) {
+    if (!jnt_nv[i]) continue;
+    int a = body_parent[i];
+    while (a > 0 && !jnt_nv[a]) a = body_parent[a];
+    priv->dof_parent[jnt_dadr[i]] = a > 0 ? jnt_dadr[a] : jnt_nv[0] - 1;
+  }
+
   // ---- prescribed joints (counted above)
   for (int i = 1, n = 0; i < nb; i++) {
     int sj = parent_joint[order[i]];
@@ -358,11 +368,25 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     priv->presc_user[n++] = s->presc_user[sj];
   }
 
-  // ---- the path of the armature and prescribed corrections (engine/step.c). The dense one
-  // costs a CRBA (O(nv x depth)), a Cholesky factorisation (nv^3 / 6) and O(nv^2) per column;
-  // the backend's costs one O(nv) pass per column (armature and prescribed DOFs, each
-  // evaluation). SPR__DENSE_MAX_NV: see its definition for where the dense one stops paying.
-  priv->dense_minv = (priv->narm > 0 || priv->npresc > 0) && nv <= SPR__DENSE_MAX_NV;
+  // ---- the path of the armature and prescribed corrections (engine/step.c), by their cost per
+  // evaluation measured with bench/bench_dense (revolute chains and four-limb floating trees,
+  // nv 6..102, k = 1..nv corrected DOFs; the rule picked the faster path in all but a 1 % tie):
+  //   backend columns:  k passes of O(nv), about 0.05 us x nv each on the bench machine;
+  //   factored M:       CRBA + factor + solves, about 0.06 us x nv + 1.7 ns x F, with
+  //                     F = sum over DOFs of depth^2 / 2 the factorisation's multiply-adds.
+  // So one corrected DOF always stays with the backend (its column is cheaper than the CRBA);
+  // long chains stay with it until k is large (F grows as nv^3 / 6). Constraint columns are
+  // counted in neither: they are a run's, not the model's.
+  {
+    const int k = priv->narm + priv->npresc;
+    double F = 0;
+    for (int j = 0; j < nv; j++) {
+      int depth = 0;
+      for (int a = j; a >= 0; a = priv->dof_parent[a]) depth++;
+      F += 0.5 * depth * depth;
+    }
+    priv->dense_minv = k > 0 && 1.2 * nv + 0.034 * F < (double)k * nv;
+  }
 
   // state stamp: time, q, qd, x, xd, s and the applied inputs
   priv->nstamp = 1 + nq + nv + 2 * nx + ns + nv + 6 * nb;

@@ -52,49 +52,47 @@ static int stamp_diff(const sprModel* m, const sprData* d) {
 // armature A, and correct it; the constraint solve takes its columns of (M0 + A)^-1 from the
 // same source (spr__minv_column).
 //  - dense: M0 from sprung's composite rigid-body algorithm (engine/rbd.c), M0 + A factored
-//    once per evaluation (Cholesky), every column a pair of triangular solves: O(nv^2) each.
+//    once per evaluation, every column a pair of triangular solves.
 //  - backend columns: each column of M0^-1 is one backend pass (O(nv)), Woodbury adds A.
 
-// ---- dense: factor M0 + A = L L^T (lower triangle, row-major, in place)
-static int chol_factor(double* A, int n) {
-  for (int j = 0; j < n; j++) {
-    double* Aj = A + (size_t)j * n;
-    double dj = Aj[j];
-    for (int k = 0; k < j; k++) dj -= Aj[k] * Aj[k];
-    if (!(dj > 0)) return -1; // not finite (a diverging state) or not positive definite
-    dj = sqrt(dj);
-    Aj[j] = dj;
-    for (int i = j + 1; i < n; i++) {
-      double* Ai = A + (size_t)i * n;
-      double v = Ai[j];
-      for (int k = 0; k < j; k++) v -= Ai[k] * Aj[k];
-      Ai[j] = v / dj;
+// ---- dense: factor M0 + A = L^T D L along the DOF tree (Featherstone's LTDL; L unit lower
+// triangular, stored below the diagonal, D on it). With par the DOF parents, L has M's
+// sparsity, so the factorisation costs sum over DOFs of depth^2 / 2 and a solve 2 x sum of
+// depths (a chain is the dense worst case: nv^3 / 6 and nv^2).
+static int ltdl_factor(double* H, const int* par, int n) {
+  for (int k = n - 1; k >= 0; k--) {
+    double* Hk = H + (size_t)k * n;
+    if (!(Hk[k] > 0)) return -1; // not finite (a diverging state) or not positive definite
+    for (int i = par[k]; i >= 0; i = par[i]) {
+      const double a = Hk[i] / Hk[k];
+      double* Hi = H + (size_t)i * n;
+      for (int j = i; j >= 0; j = par[j]) Hi[j] -= Hk[j] * a;
+      Hk[i] = a;
     }
   }
   return 0;
 }
 
-// b := (L L^T)^-1 b, given b[k] = 0 for k < k0 (a unit column starts at its DOF)
-static void chol_solve(const double* L, double* b, int n, int k0) {
-  for (int i = k0; i < n; i++) {
-    const double* Li = L + (size_t)i * n;
-    double v = b[i];
-    for (int k = k0; k < i; k++) v -= Li[k] * b[k];
-    b[i] = v / Li[i];
+// b := M^-1 b from the factor, given b[k] = 0 for k > top
+static void ltdl_solve(const double* H, const int* par, int n, double* b, int top) {
+  for (int i = top; i >= 0; i--) {
+    const double* Hi = H + (size_t)i * n;
+    for (int j = par[i]; j >= 0; j = par[j]) b[j] -= Hi[j] * b[i];
   }
-  for (int i = n - 1; i >= 0; i--) {
-    double v = b[i];
-    for (int k = i + 1; k < n; k++) v -= L[(size_t)k * n + i] * b[k];
-    b[i] = v / L[(size_t)i * n + i];
+  for (int i = 0; i < n; i++) b[i] /= H[(size_t)i * n + i];
+  for (int i = 0; i < n; i++) {
+    const double* Hi = H + (size_t)i * n;
+    for (int j = par[i]; j >= 0; j = par[j]) b[i] -= Hi[j] * b[j];
   }
 }
 
+// M0 from the evaluated body poses (the backend's kinematics at this q)
 static int mass_factor(const sprModel* m, sprData* d) {
   struct sprDataPriv* p = d->priv;
   const int nv = m->nv;
-  spr__crba(m, d->q, p->mfac, p->crb_work);
+  spr__crba_poses(m, d->body_xpos, d->body_xrot, p->mfac, p->crb_work);
   for (int k = 0; k < nv; k++) p->mfac[(size_t)k * nv + k] += m->dof_armature[k];
-  if (chol_factor(p->mfac, nv)) return -1;
+  if (ltdl_factor(p->mfac, m->priv->dof_parent, nv)) return -1;
   p->mfac_valid = 1;
   return 0;
 }
@@ -103,19 +101,19 @@ static int mass_factor(const sprModel* m, sprData* d) {
 static void dense_column(const sprModel* m, const sprData* d, int dof, double* out) {
   memset(out, 0, (size_t)m->nv * sizeof(double));
   out[dof] = 1.0;
-  chol_solve(d->priv->mfac, out, m->nv, dof);
+  ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, out, dof);
 }
 
 // (M0 + A) qdd = M0 qdd0 = tau - bias: qdd = qdd0 - (M0 + A)^-1 A qdd0, one solve
 static void dense_armature(const sprModel* m, sprData* d) {
   struct sprModelPriv* mp = m->priv;
   struct sprDataPriv* p = d->priv;
-  const int nv = m->nv;
-  if (mp->narm == 0) return;
+  const int nv = m->nv, na = mp->narm;
+  if (na == 0) return;
   double* y = p->mvec;
   memset(y, 0, (size_t)nv * sizeof(double));
-  for (int a = 0; a < mp->narm; a++) y[mp->arm_dof[a]] = m->dof_armature[mp->arm_dof[a]] * d->qdd[mp->arm_dof[a]];
-  chol_solve(p->mfac, y, nv, mp->arm_dof[0]);
+  for (int a = 0; a < na; a++) y[mp->arm_dof[a]] = m->dof_armature[mp->arm_dof[a]] * d->qdd[mp->arm_dof[a]];
+  ltdl_solve(p->mfac, mp->dof_parent, nv, y, mp->arm_dof[na - 1]);
   for (int k = 0; k < nv; k++) d->qdd[k] -= y[k];
 }
 

@@ -2,8 +2,9 @@
  * the two ways to the armature correction (engine/step.c): sprung's factored mass matrix (CRBA +
  * Cholesky) against one backend pass per armature column (Woodbury), on revolute chains (the
  * CRBA's worst case: depth = nv) and four-limb floating trees, nv and the armature count k
- * varied. It is what SPR__DENSE_MAX_NV (engine/internal.h) was chosen from. The path is forced
- * through the model's private flag, so this links the static library.
+ * varied; "rule" is the path engine/compile.c's cost model picks, whose constants were fitted
+ * to this table. The path is forced through the model's private flag, so this links the static
+ * library.
  * usage: bench_dense. Timing is a benchmark, never a test. */
 #include <math.h>
 
@@ -96,7 +97,7 @@ int main(void) {
   bench_cpu(cpu, sizeof cpu);
   printf("sprung %s, armature correction: factored M (dense) against backend columns, us/step, on %s\n",
          SPRUNG_VERSION_STRING, cpu);
-  printf("%-22s %5s %5s %10s %10s %8s\n", "model", "nv", "k", "dense", "columns", "ratio");
+  printf("%-22s %5s %5s %10s %10s %8s %8s\n", "model", "nv", "k", "dense", "columns", "ratio", "rule");
   const int lens[] = {6, 12, 24, 48, 96};
   for (int shape = 0; shape < 2; shape++)
     for (size_t li = 0; li < sizeof lens / sizeof lens[0]; li++) {
@@ -106,10 +107,12 @@ int main(void) {
       for (int ki = 0; ki < 3; ki++) {
         if (ki > 0 && ks[ki] == ks[ki - 1]) continue;
         sprModel* m = limbs(nlimb, len, ks[ki]);
+        const int rule = m->priv->dense_minv;
         double td = us_per_step(m, 1), tc = us_per_step(m, 0);
         char name[64];
         snprintf(name, sizeof name, shape ? "floating, 4 x %d links" : "chain, %d links", len);
-        printf("%-22s %5d %5d %10.2f %10.2f %8.2f\n", name, m->nv, ks[ki], td, tc, td / tc);
+        printf("%-22s %5d %5d %10.2f %10.2f %8.2f %8s\n", name, m->nv, ks[ki], td, tc, td / tc,
+               rule ? "dense" : "columns");
         fflush(stdout);
         spr_model_free(m);
       }

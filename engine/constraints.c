@@ -11,7 +11,8 @@
  *   revolute j:  Jv = a x (P - o_j), Jw = a,  d/dt: (w_parent x a) x (P - o_j) + a x (v_P - v_oj), w_parent x a
  *   prismatic j: Jv = a,                      d/dt: w_parent x a
  * with a the world axis and o_j the child body origin, plus the root's columns.
- * The inverse mass matrix columns are the backend's, armature-corrected (spr__minv_column). */
+ * The inverse mass matrix columns, armature included, are the step's (spr__minv_column): from
+ * its factored mass matrix or the backend's columns, whichever the model's corrections use. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

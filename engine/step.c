@@ -52,7 +52,7 @@ static int stamp_diff(const sprModel* m, const sprData* d) {
 // armature A, and correct it; the constraint solve takes its columns of (M0 + A)^-1 from the
 // same source (spr__minv_column).
 //  - dense: M0 from sprung's composite rigid-body algorithm (engine/rbd.c), M0 + A factored
-//    once per evaluation, every column a pair of triangular solves.
+//    once per evaluation, every column a pair of triangular solves along the DOF tree.
 //  - backend columns: each column of M0^-1 is one backend pass (O(nv)), Woodbury adds A.
 
 // ---- dense: factor M0 + A = L^T D L along the DOF tree (Featherstone's LTDL; L unit lower

@@ -19,9 +19,9 @@
 #define PIN_T_FALL 0.6562 // s
 #define PIN_T_DRIFT 0.3243 // s
 #define PIN_KNEE_TQ -32.786 // %
-#define PIN_ANKLE_TQ -58.820 // %
-#define PIN_KNEE_PW -34.962 // %
-#define PIN_ANKLE_PW -46.910 // %
+#define PIN_ANKLE_TQ -58.800 // %
+#define PIN_KNEE_PW -34.677 // %
+#define PIN_ANKLE_PW -46.509 // %
 #define PIN_KC 27.7313 // m
 #define PIN_KD_I 26.4358 // m
 #define PIN_KD_II 31.9170 // m
@@ -90,8 +90,8 @@ static void test_torque_input_drift(void** state) {
 // These peaks (the largest values in 50 ms windows after touchdowns) are sensitive to round-off
 // beyond their 0.1-point tolerance: scaling every evaluation's accelerations by 1 + 2e-16,
 // 4e-16 or 1e-15 moved the knee-compliant power peaks by 0.004, 0.06 and 8.5 points (measured),
-// so a change to the dynamics' round-off (such as the armature and prescribed corrections' path,
-// engine/step.c) re-pins them.
+// so a change to the round-off of the dynamics or of the inputs (the armature and prescribed
+// corrections' path, engine/step.c; the gait profile's harmonics) re-pins them.
 static void test_finding_knee_location_running(void** state) {
   (void)state;
   const sprWalkResult* r0 = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, SPR_SM_KA);

@@ -132,6 +132,7 @@ extern const sprRootInfo spr__root_info[SPR__NROOT];
 // The arrays of sprModelPriv, X(type, name, rows, cols) as in sprung/xmacro.h.
 #define SPR__MODEL_PRIV_ARRAYS(X) \
   X(int, arm_dof, nv, 1) /* DOFs with armature (the first narm entries) */ \
+  X(int, dof_parent, nv, 1) /* the nearest DOF towards the root whose motion moves this one's, -1 = none */ \
   X(sprJointInfo, act_jinfo, nact, SPR_ACT_MAXJOINT) \
   X(const double*, act_table, nact, 1) \
   X(int, act_ntable, nact, 1) \
@@ -146,6 +147,7 @@ struct sprModelPriv {
   const sprBackendClass* backend;
   int narm;                  // DOFs with armature
   int npresc;                // prescribed DOFs
+  int dense_minv;            // armature and prescribed corrections from a factored M (step.c)
 #define SPR__X(type, name, rows, cols) type* name;
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
@@ -196,7 +198,7 @@ typedef struct sprRates {
 } sprRates;
 
 // The double arrays of sprDataPriv, X(name, rows, cols) as in sprung/xmacro.h (narm, npresc and
-// nstamp from sprModelPriv). State arrays are copied by spr_data_copy; scratch arrays are not.
+// nstamp from sprModelPriv; nmfac, ncrbw, nmvec from engine/data.c). State arrays are copied by spr_data_copy; scratch arrays are not.
 #define SPR__DATA_PRIV_STATE(X) \
   X(con_anchor, ncontact, 3) /* stick-slip anchors on the ground, world */ \
   X(con_vt, ncontact, 3)     /* stick-slip: tangential slip velocity at the last mode update, world */ \
@@ -210,6 +212,9 @@ typedef struct sprRates {
   X(pW, npresc, nv)    /* armature-corrected M^-1 columns of prescribed DOFs */ \
   X(pA, npresc, npresc) \
   X(pb, npresc, 1) \
+  X(mfac, nmfac, 1)    /* dense path: Cholesky factor of M0 + armature (nv x nv) ... */ \
+  X(crb_work, ncrbw, 1) /* ... the composite rigid-body recursion's scratch ... */ \
+  X(mvec, nmvec, 1)    /* ... and a right-hand side (nv); empty on the backend-column path */ \
   X(q0, nq, 1)         /* integrator: start-of-step state ... */ \
   X(qd0, nv, 1) \
   X(x0, nx, 1) \
@@ -234,6 +239,7 @@ struct sprDataPriv {
   int have_E0;
   double kquad[4 * SPR_NQUAD]; // RK4 stage rates of the ledger
   int valid;               // the cached evaluation belongs to stamp
+  int mfac_valid;          // mfac belongs to the state of the last evaluation
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
   // plugins' per-instance scratch (engine/actuators.c): instance a at act_user + act_useradr[a]
@@ -299,6 +305,11 @@ void spr__rnea(const sprModel* m, const double* q, const double* qd, const doubl
 size_t spr__rnea_work_size(const sprModel* m);
 // diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
 int spr__mass_diag(const sprModel* m, const double* q, double* Md);
+// composite rigid-body algorithm: the whole M(q) WITHOUT armature (nv x nv, row-major, both
+// triangles) in O(nv x depth); work holds spr__rnea_work_size(m) doubles
+void spr__crba(const sprModel* m, const double* q, double* M, double* work);
+// the same from body poses already computed at q (sprData's body_xpos, body_xrot)
+void spr__crba_poses(const sprModel* m, const double* xpos, const double* xrot, double* M, double* work);
 // the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
 double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and

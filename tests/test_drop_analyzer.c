@@ -15,7 +15,7 @@
  * to 1 ms early. The analyzer's own error budget: the touch and release times come from the
  * lowest point's height interpolated linearly between outputs, off by at most g dt^2 / (8 v0) =
  * 1.2 us each at dt = 1 ms, so a stance or flight (two crossings) within 5 us; the peak from a
- * parabola through three outputs, within 1e-5 of the closed form. */
+ * parabola through three outputs, within 1e-5 of the closed form; the same at uneven intervals. */
 #include "fixtures.h"
 #include "sprung/models/drop.h"
 
@@ -48,8 +48,9 @@ static sprModel* bouncer(double dt) {
   return m;
 }
 
-static void test_bounce_closed_form(void** state) {
-  (void)state;
+// uneven: the analyzer is fed at alternating 0.6 ms and 1.4 ms intervals (spr_integrate_to), as
+// a run with event-shortened steps would feed it
+static void bounce_closed_form(int uneven) {
   const double w = sqrt(kKs / kM), xs = kM * kG / kKs, v0 = sqrt(2 * kG * kH), A = sqrt(xs * xs + v0 * v0 / (w * w));
   const double xon = 0.05 * kM * kG / kKs;
   const double peak = kKs * (xs + A), stance = (M_PI + 2 * asin((xs - xon) / A)) / w;
@@ -61,8 +62,9 @@ static void test_bounce_closed_form(void** state) {
   sprDropAnalyzer* a = spr_drop_analyzer_new(m, NULL, 0, err, sizeof err);
   assert_non_null(a);
   spr_drop_analyzer_step(a, m, d);
-  while (d->time < 1.0) {
-    assert_int_equal(spr_step(m, d), SPR_OK);
+  for (int i = 0; d->time < 1.0; i++) {
+    if (uneven) assert_int_equal(spr_integrate_to(m, d, d->time + (i % 2 ? 1.4e-3 : 0.6e-3)), SPR_OK);
+    else assert_int_equal(spr_step(m, d), SPR_OK);
     spr_drop_analyzer_step(a, m, d);
   }
   sprDropResult r;
@@ -85,7 +87,17 @@ static void test_bounce_closed_form(void** state) {
   spr_model_free(m);
 }
 
+static void test_bounce_closed_form(void** state) {
+  (void)state;
+  bounce_closed_form(0);
+}
+
+static void test_bounce_uneven_outputs(void** state) {
+  (void)state;
+  bounce_closed_form(1);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_bounce_closed_form)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_bounce_closed_form), cmocka_unit_test(test_bounce_uneven_outputs)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,7 +34,7 @@ struct sprDropAnalyzer {
   double h_prev;       // its lowest contact point's height, m
   // the peak signals of the last two samples (grf, grf_leg, then per group joint and gearbox
   // torque), for the parabolic refinement of a peak between samples; nsig_hist samples held
-  double sig[2][NSIG];
+  double sig[2][NSIG], sig_t[2];
   int nsig_hist;
   int fed_grf, fed_tq; // whether the previous sample counted in cur's force / torque peaks
   int settled;
@@ -201,21 +201,25 @@ static void peak_signals(const sprDropAnalyzer* a, const sprModel* m, const sprD
   }
 }
 
-// The vertex of the parabola through three equally spaced samples whose middle one is the largest:
-// a smooth peak between output times, exact to O(dt^3) where the sampled maximum is only O(dt^2),
-// so the peaks do not depend on the output period. NAN if the middle sample is no local maximum.
-static double parabolic_peak(double s0, double s1, double s2) {
-  const double curv = 2 * s1 - s0 - s2;
-  if (!(s1 >= s0 && s1 > s2 && curv > 0)) return NAN;
-  return s1 + (s0 - s2) * (s0 - s2) / (8 * curv);
+// The vertex of the parabola through three samples (t0, s0), (t1, s1), (t2, s2) whose middle one
+// is the largest: a smooth peak between output times, exact to O(dt^3) where the sampled maximum
+// is only O(dt^2), so the peaks do not depend on the output period. NAN if the middle sample is
+// no local maximum. Equally spaced: s1 + (s0 - s2)^2 / (8 (2 s1 - s0 - s2)).
+static double parabolic_peak(double t0, double s0, double t1, double s1, double t2, double s2) {
+  const double h1 = t1 - t0, h2 = t2 - t1;
+  if (!(s1 >= s0 && s1 > s2 && h1 > 0 && h2 > 0)) return NAN;
+  const double d1 = (s1 - s0) / h1, d2 = (s2 - s1) / h2, c = (d2 - d1) / (h1 + h2), b = d1 + c * h1;
+  if (!(c < 0)) return NAN;
+  return s1 - b * b / (4 * c);
 }
 
 // raise the peaks the previous sample counted in to the refined values of a peak at that sample
-static void refine_peaks(sprDropAnalyzer* a, const double* now) {
+static void refine_peaks(sprDropAnalyzer* a, double t, const double* now) {
   if (a->nsig_hist < 2) return;
   const double *s0 = a->sig[1], *s1 = a->sig[0];
   double r[NSIG];
-  for (int i = 0; i < NSIG; i++) r[i] = isnan(s1[i]) ? NAN : parabolic_peak(s0[i], s1[i], now[i]);
+  for (int i = 0; i < NSIG; i++)
+    r[i] = isnan(s1[i]) ? NAN : parabolic_peak(a->sig_t[1], s0[i], a->sig_t[0], s1[i], t, now[i]);
   if (!isnan(r[0])) a->res.peak_grf = fmax(a->res.peak_grf, r[0]);
   if (!isnan(r[1])) a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, r[1]);
   if (a->fed_grf) {
@@ -276,9 +280,11 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   a->h_prev = h;
   double sig[NSIG];
   peak_signals(a, m, d, f, fleg, sig);
-  refine_peaks(a, sig);
+  refine_peaks(a, t, sig);
   memcpy(a->sig[1], a->sig[0], sizeof sig);
   memcpy(a->sig[0], sig, sizeof sig);
+  a->sig_t[1] = a->sig_t[0];
+  a->sig_t[0] = t;
   if (a->nsig_hist < 2) a->nsig_hist++;
 
   switch (a->phase) {

@@ -197,7 +197,8 @@ int main(int argc, char** argv) {
   const double T = g_quick ? 0.25 : 0.5;     // s simulated: touchdown at ~0.17 s, then stance
   const double ref_dt = g_quick ? 4e-6 : 1e-6; // the references' RK4 step
   const double dts[3] = {2e-4, 1e-4, 5e-5};
-  const double rtols[4] = {1e-4, 1e-6, 1e-8, 1e-10};
+  // every decade: at equal error the least time an engine needs is read off its own points
+  const double rtols[7] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
   for (int c = 0; c < NCASE; c++) {
     long ev;
     double q[64];
@@ -216,7 +217,7 @@ int main(int argc, char** argv) {
         add_point((Case)c, 5, dts[i], w, qerr((Case)c, 1, q), (long)llround(4 * T / dts[i]));
       }
     }
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 7; i++)
       for (int k = 0; k < 2; k++) {
         sprIntegrator in = k ? SPR_INTEGRATOR_BDF : SPR_INTEGRATOR_DOPRI5;
         double w = run_sprung((Case)c, in, 1e-3, rtols[i], T, q, &ev);

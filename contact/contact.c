@@ -404,6 +404,45 @@ int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_
   return 0;
 }
 
+// The stick-slip transition of plane contact c at an event its switching function located
+// (contact/contact_switch.c), for the rootfinder's boundary case: it returns the state where the
+// function is zero, where the law's strict inequalities (|f_t| > mu_s F_n, |v_t| < v_trans) still
+// keep the old mode. Left there, the solver would restart on the zero, take the function's sign
+// just after it as its reference, and never see the crossing: a foot would stay stuck with a
+// stiction force above mu_s F_n (or slide on below v_trans) until it left the ground. Returns 1 if
+// the mode changed. Needs an evaluation at the current state.
+int spr__contact_cross(const sprModel* m, sprData* d, int c) {
+  const sprContactParams* p = &m->con_params[c];
+  if (m->priv->cgeom || p->friction != SPR_FRICTION_STICK_SLIP || d->con_depth[c] <= 0) return 0;
+  const double* n = m->ground.normal;
+  const int b = m->con_body[c];
+  double t[3], pc[3], arm[3], v[3], vt[3];
+  m3_mulv(t, d->body_xrot + 9 * b, m->con_pos + 3 * c);
+  v3_add(pc, d->body_xpos + 3 * b, t);
+  v3_addscl(pc, n, -m->con_radius[c]);
+  double* anchor = d->priv->con_anchor + 3 * c;
+  if (d->con_mode[c] == SPR_CONTACT_STICK) {
+    // break away: the stored stiction energy is lost
+    double off[3];
+    v3_sub(t, pc, anchor);
+    tangential(off, t, n);
+    d->priv->quad[QUAD_D_GROUND] += 0.5 * p->k_t * v3_dot(off, off);
+    d->con_mode[c] = SPR_CONTACT_SLIP;
+    return 1;
+  }
+  if (d->con_mode[c] == SPR_CONTACT_SLIP) {
+    v3_sub(arm, pc, d->body_xcom + 3 * b);
+    v3_cross(t, d->body_omega + 3 * b, arm);
+    v3_add(v, d->body_vcom + 3 * b, t);
+    tangential(vt, v, n);
+    v3_copy(anchor, pc);
+    v3_copy(d->priv->con_vt + 3 * c, vt);
+    d->con_mode[c] = SPR_CONTACT_STICK;
+    return 1;
+  }
+  return 0;
+}
+
 // fastest vibration of one contact's laws on a body of the given mass, rad/s
 double spr__contact_law_frequency(const sprContactParams* p, double mass) {
   // linearised normal stiffness at a millimetre of penetration for Hunt-Crossley n > 1

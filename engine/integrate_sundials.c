@@ -421,12 +421,26 @@ static int restart(sprSundials* S, const sprModel* m, sprData* d, double h0) {
   return fail;
 }
 
-// apply the contact transitions at an event until the modes settle (a breakaway can re-stick)
+// apply the contact transitions at an event until the modes settle (a breakaway can re-stick).
+// A stick-slip element whose switching function the rootfinder found falling to zero takes its
+// transition even where the law's strict condition does not yet hold (spr__contact_cross)
 static sprStatus transitions(sprSundials* S, const sprModel* m, sprData* d) {
+  const int bdf = S->kind == SPR_INTEGRATOR_BDF;
+  if ((bdf ? CVodeGetRootInfo(S->mem, S->rootsfound) : ERKStepGetRootInfo(S->mem, S->rootsfound)) != 0)
+    memset(S->rootsfound, 0, (size_t)S->nroot * sizeof(int));
   for (int it = 0; it < 4; it++) {
     memcpy(S->mode, d->con_mode, (size_t)m->ncontact * sizeof(int));
     sprStatus st = spr__evaluate(m, d, 1);
     if (st != SPR_OK) return st;
+    if (it == 0) {
+      int crossed = 0;
+      for (int i = 0; i < S->nroot; i++)
+        if (S->rootsfound[i] < 0 && S->root_kind[i] == ROOT_SWITCH) {
+          const int c = S->root_index[i];
+          if (d->con_mode[c] == S->mode[c]) crossed |= spr__contact_cross(m, d, c);
+        }
+      if (crossed && (st = spr__evaluate(m, d, 0)) != SPR_OK) return st;
+    }
     if (memcmp(S->mode, d->con_mode, (size_t)m->ncontact * sizeof(int)) == 0) break;
   }
   return SPR_OK;

@@ -265,6 +265,9 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
                       int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
                       double* quad_ground, double* F, double* fn_out);
 double spr__contact_law_frequency(const sprContactParams* p, double mass);
+// contact c's stick-slip transition where its switching function is zero (an event's boundary
+// case; contact/contact.c); 1 if the mode changed
+int spr__contact_cross(const sprModel* m, sprData* d, int c);
 
 // the geometry module (contact/geom.c): ODE finds contacts, the laws above push
 void spr__geom_spec_free(struct sprGeomSpec* g);

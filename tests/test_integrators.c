@@ -441,12 +441,51 @@ static void test_prescribed_no_restart(void** state) {
   spr_model_free(r);
 }
 
+// The b-SEA robot dropped from 15 cm with its default model, 0.5 s through touchdown and stance:
+// dopri5 at rtol 1e-8 and 1e-10 (1 ms outputs) end within 1e-6 of each other, as a converging
+// integration must. Before the rootfinder's boundary case took its transition
+// (spr__contact_cross), the toes' breakaway at 0.2464 s was located exactly on its switching
+// function's zero, the law's strict |f_t| > mu_s F_n kept them stuck and the restarted solver
+// never saw the crossing: at rtol 1e-8 the feet stayed stuck for 10 ms with no normal force and
+// the run ended 2e-2 away.
+static void test_breakaway_on_the_zero(void** state) {
+  (void)state;
+  double q[2][32];
+  int nq = 0;
+  for (int k = 0; k < 2; k++) {
+    sprSpec* s = spr_spec_new();
+    sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
+    p.height = 0.15;
+    char err[256];
+    assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
+    sprOptions o = spr_spec_options(s);
+    o.integrator = SPR_INTEGRATOR_DOPRI5;
+    o.timestep = 1e-3;
+    o.rtol = k ? 1e-10 : 1e-8;
+    o.atol = o.rtol * 1e-2;
+    assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    sprData* d = fx_data(m);
+    for (int i = 0; i < 500; i++) assert_int_equal(spr_step(m, d), SPR_OK);
+    nq = m->nq;
+    memcpy(q[k], d->q, (size_t)nq * sizeof(double));
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+  double e = 0;
+  for (int i = 0; i < nq; i++) e = fmax(e, fabs(q[0][i] - q[1][i]));
+  print_message("b-SEA drop, 0.5 s: rtol 1e-8 and 1e-10 end %.3g apart\n", e);
+  assert_true(e < 1e-6);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_oscillator_scaling), cmocka_unit_test(test_contact_onset_time),
       cmocka_unit_test(test_slip_to_stick_time), cmocka_unit_test(test_biobiped_vs_rk4),
       cmocka_unit_test(test_bad_options),        cmocka_unit_test(test_solver_gives_up),
       cmocka_unit_test(test_onset_on_near_side), cmocka_unit_test(test_prescribed_no_restart),
+      cmocka_unit_test(test_breakaway_on_the_zero),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -423,7 +423,9 @@ static int restart(sprSundials* S, const sprModel* m, sprData* d, double h0) {
 
 // apply the contact transitions at an event until the modes settle (a breakaway can re-stick).
 // A stick-slip element whose switching function the rootfinder found falling to zero takes its
-// transition even where the law's strict condition does not yet hold (spr__contact_cross)
+// transition even where the law's strict condition does not yet hold (spr__contact_cross; plane
+// contacts: the geometry module's contacts, found anew by ODE at each evaluation, keep the law's
+// conditions and with them this boundary case)
 static sprStatus transitions(sprSundials* S, const sprModel* m, sprData* d) {
   const int bdf = S->kind == SPR_INTEGRATOR_BDF;
   if ((bdf ? CVodeGetRootInfo(S->mem, S->rootsfound) : ERKStepGetRootInfo(S->mem, S->rootsfound)) != 0)

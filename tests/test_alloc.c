@@ -7,12 +7,14 @@
  * takes the backend's inverse-mass columns, BioBiped1's tendons, and a box with point contacts
  * on ODE mesh and height-field terrain, with the fixed-step integrators, and the b-SEA robot with
  * the adaptive ones (dopri5, bdf: events and restarts); and so must a controller calling the
- * mass matrix, bias forces and inverse dynamics every step.
+ * mass matrix, bias forces and inverse dynamics every step, and the standard man in motion input
+ * (prescribed joints through sprung's factored mass matrix), fixed-step and dopri5.
  * Under the sanitizers (which own malloc themselves) the test is skipped. */
 #include <stdlib.h>
 
 #include "fixtures.h"
 #include "sprung/models/robots.h"
+#include "sprung/models/standard_man.h"
 
 #ifndef SPRUNG_ALLOC_SKIP
 extern void* __libc_malloc(size_t n);
@@ -263,6 +265,41 @@ static void run_dynamics_queries(sprBioBipedVariant v, int nsteps) {
   spr_model_free(m);
 }
 
+// The standard man in motion input: six prescribed joints, whose corrections come from sprung's
+// factored mass matrix (engine/step.c), with the fixed step and with dopri5
+static void run_motion_input(sprIntegrator in, int nsteps) {
+  char err[512];
+  sprSpec* s = spr_spec_new();
+  sprStandardManParams p = spr_standard_man_default();
+  p.compliance = SPR_SM_KNEE;
+  sprStandardMan* sm = spr_standard_man_build(s, &p, err, sizeof err);
+  if (!sm) fail_msg("%s", err);
+  fx_set_dt(s, 1e-4, in);
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  assert_int_equal(spr_step(m, d), SPR_OK);
+  count_start();
+  int ok = 1;
+  for (int i = 0; i < nsteps && ok; i++) ok = spr_step(m, d) == SPR_OK;
+  count_stop();
+  long allocs = g_allocs, frees = g_frees;
+  assert_true(ok);
+  if (allocs || frees)
+    fail_msg("standard man, motion input (%s): %ld allocations and %ld frees in %d steps", spr_integrator_name(in), allocs,
+             frees, nsteps);
+  print_message("standard man, motion input (%s): 0 allocations in %d steps\n", spr_integrator_name(in), nsteps);
+  spr_data_free(d);
+  spr_model_free(m);
+  spr_standard_man_free(sm);
+}
+
+static void test_step_loop_motion_input(void** state) {
+  (void)state;
+  run_motion_input(SPR_INTEGRATOR_EULER, 5000);
+  run_motion_input(SPR_INTEGRATOR_DOPRI5, 3000);
+}
+
 static void test_step_loop_terrain(void** state) {
   (void)state;
   run_terrain(1, SPR_INTEGRATOR_EULER, 3000);
@@ -304,6 +341,7 @@ int main(void) {
       cmocka_unit_test(test_step_loop_tendons),
       cmocka_unit_test(test_step_loop_terrain),
       cmocka_unit_test(test_dynamics_queries_each_step),
+      cmocka_unit_test(test_step_loop_motion_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -25,14 +25,54 @@ def _params(variant, height, stiffness_scale, tendon_set, overrides):
     for k, val in overrides.items():
         if not hasattr(p, k) or k in ("variant", "contact"):
             raise Error("drop: unknown robot parameter '%s'" % k)
-        setattr(p, k, float(val))
+        if k in _CHOICES:
+            _set_choice(p, k, val)
+            continue
+        cur = getattr(p, k)
+        if isinstance(cur, ffi.CData):  # an array field, e.g. bsea_joint_k (hip, knee, ankle)
+            try:
+                vals = [float(x) for x in val]
+            except TypeError:
+                raise Error("drop: '%s' takes %d numbers, got %r" % (k, len(cur), val)) from None
+            if len(vals) != len(cur):
+                raise Error("drop: '%s' takes %d numbers, got %d" % (k, len(cur), len(vals)))
+            for i, x in enumerate(vals):
+                cur[i] = x
+        elif isinstance(cur, int):  # a count, e.g. sole_points
+            if isinstance(val, bool) or int(val) != val:
+                raise Error("drop: '%s' takes a whole number, got %r" % (k, val))
+            setattr(p, k, int(val))
+        else:
+            setattr(p, k, float(val))
     return p
+
+
+# the named choices of sprBioBipedParams: their C parsers and types; the segment set also fills
+# the segment masses it names (spr_biobiped_segments)
+_CHOICES = {"posture": ("spr_biobiped_posture", "sprBioBipedPosture*"),
+            "stiction": ("spr_biobiped_stiction", "sprBioBipedStiction*"),
+            "segments": ("spr_biobiped_segments_parse", "sprBioBipedSegments*")}
+
+
+def _set_choice(p, k, val):
+    from . import Error
+    parse, ctype = _CHOICES[k]
+    out = ffi.new(ctype)
+    if not isinstance(val, str) or getattr(lib, parse)(val.encode(), out) != lib.SPR_OK:
+        raise Error("drop: unknown %s %r" % (k, val))
+    if k == "segments":
+        lib.spr_biobiped_segments(p, out[0])
+    else:
+        setattr(p, k, out[0])
 
 
 def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3.0, critical=False, **params):
     """Drop the robot from `height` (m, lowest foot point above the ground) and measure it.
     Returns a dict with the keys of `sprung drop --json`; critical=True adds critical_height (m).
-    Extra keywords override fields of sprBioBipedParams (e.g. mass_scale=0.6)."""
+    Extra keywords override fields of sprBioBipedParams: numbers (mass_scale=0.6), counts
+    (sole_points=2), the per-joint b-SEA stiffnesses as a sequence (bsea_joint_k=(87, 56, 56):
+    hip, knee, ankle, N m/rad) and the named choices (posture="flat", stiction="foot",
+    segments="light-legs")."""
     from . import Error
     p = _params(variant, height, stiffness_scale, tendon_set, params)
     o = ffi.new("sprDropOptions*", lib.spr_drop_options_default())

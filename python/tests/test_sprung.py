@@ -186,6 +186,29 @@ def test_drop_metrics_are_the_cli_json():
 
 
 @pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
+def test_drop_choices_are_the_cli_options():
+    py = sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.6, posture="flat", stiction="foot", sole_points=2,
+                              segments="light-legs")
+    cli = json.loads(subprocess.run([CLI, "drop", "--variant", "bsea", "--height", "0.1", "--t-max", "0.6", "--posture",
+                                     "flat", "--stiction", "foot", "--sole-points", "2", "--segments", "light-legs",
+                                     "--json"], check=True, capture_output=True, text=True).stdout)
+    assert py == cli
+
+
+def test_drop_per_joint_bsea_stiffness():
+    base = sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.6)
+    # the per-joint stiffnesses at the common value are the common value (0 there means bsea_k)
+    assert sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.6, bsea_joint_k=(87, 87, 87)) == base
+    set2 = sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.6, bsea_joint_k=[87, 56, 56])
+    assert set2["bounces"][0]["tau_joint"]["knee"] != base["bounces"][0]["tau_joint"]["knee"]
+    for bad, name in ((dict(bsea_joint_k=(87, 56)), "bsea_joint_k"), (dict(bsea_joint_k=87), "bsea_joint_k"),
+                      (dict(sole_points=1.5), "sole_points"), (dict(posture="upright"), "posture"),
+                      (dict(segments="heavy"), "segments"), (dict(wings=2), "wings")):
+        with pytest.raises(sprung.Error, match=name):
+            sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.1, **bad)
+
+
+@pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
 def test_walk_metrics_are_the_cli_json():
     py = sprung.walk(gait="walk", compliance="knee", stiffness="Kc", duration=0.4)
     cli = json.loads(subprocess.run([CLI, "walk", "--compliance", "knee", "--stiffness", "Kc", "--duration", "0.4",

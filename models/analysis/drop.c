@@ -154,21 +154,15 @@ static void new_stance(sprDropAnalyzer* a, double t, double zc) {
 
 static double fmax_nan(double a, double b) { return isnan(a) ? b : (isnan(b) ? a : fmax(a, b)); }
 
-// torque peaks of this instant
-static void track_torques(sprDropAnalyzer* a, const sprModel* m, const sprData* d, sprDropBounce* b) {
+// raise bounce b's and the run's torque peaks to the group maxima sig (peak_signals' layout;
+// NAN entries leave a peak as it is)
+static void track_torques(sprDropAnalyzer* a, const double* sig, sprDropBounce* b) {
   for (int g = 0; g < a->ngroup; g++) {
-    for (int k = 0; k < a->ndof[g]; k++) {
-      double tj = fabs(d->qfrc_actuator[a->dof[g][k]]);
-      b->peak_joint[g] = fmax(b->peak_joint[g], tj);
-      a->res.peak_joint[g] = fmax(a->res.peak_joint[g], tj);
-      for (int i = 0; i < m->nact; i++)
-        for (int s = 0; s < m->act_njoint[i]; s++) {
-          if (m->act_joint[SPR_ACT_MAXJOINT * i + s] != a->joint[g][k] || isnan(d->act[i].tau_gearbox)) continue;
-          double tg = fabs(d->act[i].tau_gearbox);
-          b->peak_gearbox[g] = fmax_nan(b->peak_gearbox[g], tg);
-          a->res.peak_gearbox[g] = fmax_nan(a->res.peak_gearbox[g], tg);
-        }
-    }
+    const double tj = sig[2 + g], tg = sig[2 + SPR_DROP_MAXGROUP + g];
+    b->peak_joint[g] = fmax(b->peak_joint[g], tj);
+    a->res.peak_joint[g] = fmax(a->res.peak_joint[g], tj);
+    b->peak_gearbox[g] = fmax_nan(b->peak_gearbox[g], tg);
+    a->res.peak_gearbox[g] = fmax_nan(a->res.peak_gearbox[g], tg);
   }
 }
 
@@ -220,24 +214,14 @@ static void refine_peaks(sprDropAnalyzer* a, double t, const double* now) {
   double r[NSIG];
   for (int i = 0; i < NSIG; i++)
     r[i] = isnan(s1[i]) ? NAN : parabolic_peak(a->sig_t[1], s0[i], a->sig_t[0], s1[i], t, now[i]);
-  if (!isnan(r[0])) a->res.peak_grf = fmax(a->res.peak_grf, r[0]);
-  if (!isnan(r[1])) a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, r[1]);
+  // fmax ignores a NAN argument: no refined peak leaves the value as it is
+  a->res.peak_grf = fmax(a->res.peak_grf, r[0]);
+  a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, r[1]);
   if (a->fed_grf) {
-    if (!isnan(r[0])) a->cur.peak_grf = fmax(a->cur.peak_grf, r[0]);
-    if (!isnan(r[1])) a->cur.peak_grf_leg = fmax(a->cur.peak_grf_leg, r[1]);
+    a->cur.peak_grf = fmax(a->cur.peak_grf, r[0]);
+    a->cur.peak_grf_leg = fmax(a->cur.peak_grf_leg, r[1]);
   }
-  if (!a->fed_tq) return;
-  for (int g = 0; g < a->ngroup; g++) {
-    const double tj = r[2 + g], tg = r[2 + SPR_DROP_MAXGROUP + g];
-    if (!isnan(tj)) {
-      a->cur.peak_joint[g] = fmax(a->cur.peak_joint[g], tj);
-      a->res.peak_joint[g] = fmax(a->res.peak_joint[g], tj);
-    }
-    if (!isnan(tg)) {
-      a->cur.peak_gearbox[g] = fmax_nan(a->cur.peak_gearbox[g], tg);
-      a->res.peak_gearbox[g] = fmax_nan(a->res.peak_gearbox[g], tg);
-    }
-  }
+  if (a->fed_tq) track_torques(a, r, &a->cur);
 }
 
 void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
@@ -348,11 +332,11 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
     a->cur.peak_grf = fmax(a->cur.peak_grf, f);
     a->cur.peak_grf_leg = fmax(a->cur.peak_grf_leg, fleg);
     a->cur.z_min = fmin(a->cur.z_min, zc);
-    track_torques(a, m, d, &a->cur);
+    track_torques(a, sig, &a->cur);
   } else if (a->phase == FLIGHT) {
     a->cur.z_apex = fmax(a->cur.z_apex, zc);
     a->cur.ground_clearance = fmax(a->cur.ground_clearance, lowest_point(m, d));
-    track_torques(a, m, d, &a->cur);
+    track_torques(a, sig, &a->cur);
   }
 
   // settling: the CoM slower than 5 mm/s for 0.2 s after the first touchdown

@@ -265,6 +265,14 @@ static void tangential(double* o, const double* v, const double* n) {
   o[2] = v[2] - vn * n[2];
 }
 
+// the stiction spring's stored energy, lost when an element breaks away or lifts off
+static double stiction_energy(const sprContactParams* p, const double* pc, const double* anchor, const double* n) {
+  double t[3], off[3];
+  v3_sub(t, pc, anchor);
+  tangential(off, t, n);
+  return 0.5 * p->k_t * v3_dot(off, off);
+}
+
 // The force laws of one contact (shared by the plane fast path and the geometry module, so the
 // two give identical results): penetration depth > 0, unit normal n (towards the body), pc the
 // body's material point at the contact and v its velocity relative to the other side. Mode and
@@ -322,7 +330,7 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
         for (int k = 0; k < 3; k++) ft[k] = -p->k_t * off[k] - p->d_t * vt[k];
         if (update_modes && v3_norm(ft) > p->mu_s * fn) {
           // break away: the stored stiction energy is lost
-          *quad_ground += 0.5 * p->k_t * v3_dot(off, off);
+          *quad_ground += stiction_energy(p, pc, anchor, n);
           mode = SPR_CONTACT_SLIP;
         }
       }
@@ -350,6 +358,22 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
   v3_add(F, F, ft);
 }
 
+// Plane contact c at the evaluated poses: its sphere centre, the body's material point touching
+// the plane (pc) and, when v is given, that point's arm from the body's COM and its velocity
+void spr__contact_point(const sprModel* m, const sprData* d, int c, double* centre, double* pc, double* arm,
+                        double* v) {
+  const int b = m->con_body[c];
+  double t[3];
+  m3_mulv(t, d->body_xrot + 9 * b, m->con_pos + 3 * c);
+  v3_add(centre, d->body_xpos + 3 * b, t);
+  v3_copy(pc, centre);
+  v3_addscl(pc, m->ground.normal, -m->con_radius[c]);
+  if (!v) return;
+  v3_sub(arm, pc, d->body_xcom + 3 * b);
+  v3_cross(t, d->body_omega + 3 * b, arm);
+  v3_add(v, d->body_vcom + 3 * b, t);
+}
+
 int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
   // a geometry model: every element and geom goes through ODE's collision (contact/geom.c)
   if (m->priv->cgeom) return spr__geom_compute(m, d, r, update_modes);
@@ -358,13 +382,11 @@ int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_
   for (int c = 0; c < m->ncontact; c++) {
     const sprContactParams* p = &m->con_params[c];
     const int b = m->con_body[c];
-    const double* R = d->body_xrot + 9 * b;
     double centre[3], pc[3], arm[3], v[3], t[3];
-    m3_mulv(t, R, m->con_pos + 3 * c);
-    v3_add(centre, d->body_xpos + 3 * b, t);
-    const double rad = m->con_radius[c];
+    // the body's material point touching the plane (its velocity only matters in contact)
+    spr__contact_point(m, d, c, centre, pc, NULL, NULL);
     const double dist = v3_dot(centre, n) - h;
-    const double depth = rad - dist;
+    const double depth = m->con_radius[c] - dist;
     double* anchor = d->priv->con_anchor + 3 * c;
     double* F = d->con_force + 3 * c;
     d->con_depth[c] = depth;
@@ -372,26 +394,17 @@ int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_
     v3_addscl(d->con_point + 3 * c, n, -dist);
     v3_set(F, 0, 0, 0);
     d->con_fn[c] = 0;
-    // the body's material point touching the plane (its velocity only matters in contact)
-    v3_copy(pc, centre);
-    v3_addscl(pc, n, -rad);
 
     if (depth <= 0) {
-      if (update_modes && d->con_mode[c] == SPR_CONTACT_STICK && p->friction == SPR_FRICTION_STICK_SLIP) {
-        // lift-off releases the stiction spring
-        double off[3];
-        v3_sub(t, pc, anchor);
-        tangential(off, t, n);
-        d->priv->quad[QUAD_D_GROUND] += 0.5 * p->k_t * v3_dot(off, off);
-      }
+      // lift-off releases the stiction spring
+      if (update_modes && d->con_mode[c] == SPR_CONTACT_STICK && p->friction == SPR_FRICTION_STICK_SLIP)
+        d->priv->quad[QUAD_D_GROUND] += stiction_energy(p, pc, anchor, n);
       if (update_modes || p->friction != SPR_FRICTION_STICK_SLIP) d->con_mode[c] = SPR_CONTACT_NONE;
       continue;
     }
 
     // the contact point's true velocity
-    v3_sub(arm, pc, d->body_xcom + 3 * b);
-    v3_cross(t, d->body_omega + 3 * b, arm);
-    v3_add(v, d->body_vcom + 3 * b, t);
+    spr__contact_point(m, d, c, centre, pc, arm, v);
     spr__contact_law(p, depth, n, pc, v, &d->con_mode[c], anchor, d->priv->con_vt + 3 * c, update_modes, r,
                      &d->priv->quad[QUAD_D_GROUND], F, &d->con_fn[c]);
 
@@ -415,25 +428,16 @@ int spr__contact_cross(const sprModel* m, sprData* d, int c) {
   const sprContactParams* p = &m->con_params[c];
   if (m->priv->cgeom || p->friction != SPR_FRICTION_STICK_SLIP || d->con_depth[c] <= 0) return 0;
   const double* n = m->ground.normal;
-  const int b = m->con_body[c];
-  double t[3], pc[3], arm[3], v[3], vt[3];
-  m3_mulv(t, d->body_xrot + 9 * b, m->con_pos + 3 * c);
-  v3_add(pc, d->body_xpos + 3 * b, t);
-  v3_addscl(pc, n, -m->con_radius[c]);
+  double centre[3], pc[3], arm[3], v[3], vt[3];
+  spr__contact_point(m, d, c, centre, pc, arm, v);
   double* anchor = d->priv->con_anchor + 3 * c;
   if (d->con_mode[c] == SPR_CONTACT_STICK) {
     // break away: the stored stiction energy is lost
-    double off[3];
-    v3_sub(t, pc, anchor);
-    tangential(off, t, n);
-    d->priv->quad[QUAD_D_GROUND] += 0.5 * p->k_t * v3_dot(off, off);
+    d->priv->quad[QUAD_D_GROUND] += stiction_energy(p, pc, anchor, n);
     d->con_mode[c] = SPR_CONTACT_SLIP;
     return 1;
   }
   if (d->con_mode[c] == SPR_CONTACT_SLIP) {
-    v3_sub(arm, pc, d->body_xcom + 3 * b);
-    v3_cross(t, d->body_omega + 3 * b, arm);
-    v3_add(v, d->body_vcom + 3 * b, t);
     tangential(vt, v, n);
     v3_copy(anchor, pc);
     v3_copy(d->priv->con_vt + 3 * c, vt);

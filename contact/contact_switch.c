@@ -33,15 +33,8 @@ double spr__contact_switch(const sprModel* m, const sprData* d, int c) {
   for (int k = 0; k < 3; k++) ft[k] = F[k] - fn * n[k];
   if (mode == SPR_CONTACT_STICK) return p->mu_s * fn - v3_norm(ft);
   // tangential velocity of the body's material point at the contact, as contact.c computes it
-  const int b = m->con_body[c];
-  double t[3], centre[3], pc[3], arm[3], v[3];
-  m3_mulv(t, d->body_xrot + 9 * b, m->con_pos + 3 * c);
-  v3_add(centre, d->body_xpos + 3 * b, t);
-  v3_copy(pc, centre);
-  v3_addscl(pc, n, -m->con_radius[c]);
-  v3_sub(arm, pc, d->body_xcom + 3 * b);
-  v3_cross(t, d->body_omega + 3 * b, arm);
-  v3_add(v, d->body_vcom + 3 * b, t);
+  double centre[3], pc[3], arm[3], v[3], t[3];
+  spr__contact_point(m, d, c, centre, pc, arm, v);
   const double vn = v3_dot(v, n);
   for (int k = 0; k < 3; k++) t[k] = v[k] - vn * n[k];
   const double vts = v3_norm(t);

@@ -1,19 +1,27 @@
 cmake_minimum_required(VERSION 3.22)
 project(sprung VERSION 0.2.0 LANGUAGES C CXX)
-# The shared libraries' soname number, one for libsprung and libsprung_models. Bump it whenever
-# a public struct that callers allocate or read by field changes layout: the engine's (sprModel,
-# sprData, sprEnergy, the spec's definitions) or the models layer's (include/sprung/models/: the
-# robots' parameters, the drop and walk options and results, ...); tests/test_abi.c fails when
-# the recorded layout fingerprint and this number disagree. The plugin tables are versioned on
-# their own (SPR_PLUGIN_ABI and the table's struct_size), so a plugin built against an older
-# plugin.h keeps loading.
-set(SPRUNG_SOVERSION 4)
+# The shared libraries' soname numbers, one per library. Bump one whenever a public struct that
+# callers allocate or read by field changes layout in that library's headers: SPRUNG_SOVERSION for
+# libsprung (include/sprung/*.h: sprModel, sprData, sprEnergy, the spec's definitions, ...),
+# SPRUNG_MODELS_SOVERSION for libsprung_models (include/sprung/analysis/ and robots/: the analyzers'
+# and robots' parameters, options and results). tests/test_abi.c fails when a recorded layout
+# fingerprint and its number disagree. The plugin tables are versioned on their own
+# (SPR_PLUGIN_ABI and the table's struct_size), so a plugin built against an older plugin.h keeps
+# loading.
+set(SPRUNG_SOVERSION 5)
+set(SPRUNG_MODELS_SOVERSION 5)
 
-# Two layers, two libraries:
-#   libsprung         engine/ contact/ actuators/      the simulator: knows no robot, paper or study
-#   libsprung_models  models/ (robots, analysis, the   the source documents' robots and studies,
-#                     studies' CLI commands)           built on libsprung's public headers only
-# and the `sprung` CLI (cli/ + the models' commands in models/cli/).
+# Layers, each a folder, and the libraries they make:
+#   libsprung         engine/          the core: spec -> model -> data, step, integrators, backends,
+#                                      rigid-body algorithms
+#                     engine/io/       files: URDF, meshes, traces, units
+#                     contact/         ground and shape contact (ODE's collision library), terrain
+#                     actuators/       the built-in actuator plugins (plugin.h only)
+#   libsprung_models  analysis/        metrics and plots for any model (drop analyzer, gaits, plots)
+#                     robots/          the source documents' robots, built on the public headers only
+#   sprung (the CLI)  cli/             commands and shared option handling
+#                     studies/         the four paper studies, their commands and findings
+# libsprung knows no robot, paper or study; libsprung_models uses only libsprung's public headers.
 
 option(SPRUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPRUNG_TSAN "Build with ThreadSanitizer (the thread tests)" OFF)
@@ -46,7 +54,7 @@ if(NOT BULLET_FOUND)
   message(FATAL_ERROR "sprung needs Bullet built in double precision (pkg-config bullet-float64): "
                       "install the Debian package libbullet-dev (scripts/deps installs everything)")
 endif()
-# ODE's collision library finds contacts for shaped geoms and terrain (contact/geom.c); its
+# ODE's collision library finds contacts for shaped geoms and terrain (contact/collision.c); its
 # dynamics is never used
 pkg_check_modules(ODE IMPORTED_TARGET ode)
 if(NOT ODE_FOUND)
@@ -136,13 +144,13 @@ endif()
 configure_file(include/sprung/version.h.in ${PROJECT_BINARY_DIR}/include/sprung/version.h @ONLY)
 
 # ================================================================ layer 1: libsprung
-file(GLOB SPRUNG_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c engine/*.cpp contact/*.c actuators/*.c)
+file(GLOB SPRUNG_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c engine/*.cpp engine/io/*.c contact/*.c actuators/*.c)
 # one set of objects for the shared library (the product) and a static one (white-box tests
 # reach the engine's internal symbols through it)
 add_library(sprung_obj OBJECT ${SPRUNG_ENGINE_SOURCES})
 target_include_directories(sprung_obj
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-  PRIVATE ${PROJECT_SOURCE_DIR}/engine)
+  PRIVATE ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/engine/io ${PROJECT_SOURCE_DIR}/contact)
 target_compile_definitions(sprung_obj PRIVATE _DEFAULT_SOURCE SPRUNG_BUILDING)
 target_compile_options(sprung_obj PRIVATE $<$<COMPILE_LANGUAGE:C>:${SPRUNG_C_FLAGS}> $<$<COMPILE_LANGUAGE:CXX>:${SPRUNG_CXX_FLAGS}>)
 target_include_directories(sprung_obj SYSTEM PRIVATE ${SPRUNG_SUNDIALS_INCLUDE_DIR})
@@ -160,14 +168,15 @@ set_target_properties(sprung PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${S
 
 add_library(sprung_static STATIC $<TARGET_OBJECTS:sprung_obj>)
 target_include_directories(sprung_static PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
-                                                ${PROJECT_SOURCE_DIR}/engine)
+                                                ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/engine/io
+                                                ${PROJECT_SOURCE_DIR}/contact)
 target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 PkgConfig::ASSIMP PkgConfig::ODE ${SPRUNG_SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m Threads::Threads)
 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
 # ================================================================ layer 2: libsprung_models
-add_subdirectory(models)
+include(cmake/models.cmake)
 
 # ================================================================ the command-line tool
 # `sprung sweep` keeps its results in SQLite and reads its spec with libcjson
@@ -177,7 +186,7 @@ if(NOT SQLITE3_FOUND OR NOT CJSON_FOUND)
   message(FATAL_ERROR "the sprung CLI's sweeps need SQLite and libcjson (pkg-config sqlite3, libcjson): "
                       "install libsqlite3-dev and libcjson-dev (scripts/deps installs everything)")
 endif()
-file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c models/cli/*.c)
+file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c studies/*.c)
 # the animated view's page (cli/view_template.html), compiled in by cli/view.c
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/cli/view_template.inc
   COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/cli/view_template.html
@@ -187,7 +196,7 @@ add_custom_target(sprung_view_template DEPENDS ${PROJECT_BINARY_DIR}/cli/view_te
 add_executable(sprung_cli ${SPRUNG_CLI_SOURCES})
 add_dependencies(sprung_cli sprung_view_template)
 set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
-target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_BINARY_DIR}/cli)
+target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/studies ${PROJECT_BINARY_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
 target_link_libraries(sprung_cli PRIVATE sprung_models sprung PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)

@@ -12,7 +12,7 @@
  * The offset a is the first-order state s[0] (zero derivative). Seed 000 adjusts it once per
  * step, during swing, while the foot carries no load: spr_asat_adjust() (include/sprung/asat.h)
  * does that between steps and refuses while F > adjust_tol. A controller that picks the next
- * offset is a model's (seed 000's: include/sprung/models/olasat_controller.h). */
+ * offset is a model's (seed 000's: include/sprung/robots/olasat_controller.h). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -4,7 +4,7 @@
 #include <math.h>
 
 #include "bench_common.h"
-#include "sprung/models/register.h"
+#include "sprung/robots/register.h"
 #include "sprung/sprung.h"
 
 static double time_steps(const sprModel* m, sprData* d, long n) {

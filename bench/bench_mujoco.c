@@ -17,7 +17,7 @@
 
 #include "bench_common.h"
 #include "mjcf_export.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 #include "sprung/sprung.h"
 
 #ifndef SPRUNG_SOURCE_DIR

@@ -19,9 +19,9 @@
 
 #include "bench_common.h"
 #include "mjcf_export.h"
-#include "sprung/models/plot.h"
-#include "sprung/models/robots.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/analysis/plot.h"
+#include "sprung/robots/robots.h"
+#include "sprung/robots/standard_man.h"
 #include "sprung/sprung.h"
 
 static int g_quick = 0, g_json = 0;

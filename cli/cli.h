@@ -90,7 +90,7 @@ int cmd_view(int argc, char** argv);
 void help_view(FILE* out);
 int cmd_sweep(int argc, char** argv);
 void help_sweep(FILE* out);
-// the models layer's commands (models/cli/commands.c): drop, walk, study
+// the models layer's commands (cli/commands.c): drop, walk, study
 #define CLI_MAX_MODEL_COMMANDS 16
 const CliCommand* cli_model_commands(int* n);
 

@@ -4,7 +4,7 @@
 
 #include "cli.h"
 
-// the engine's commands, then the models layer's (models/cli/commands.c)
+// the engine's commands, then the models layer's (cli/commands.c)
 static const CliCommand kEngineCommands[] = {
     {"sim", "simulate a URDF model and write a CSV trace", cmd_sim, help_sim},
     {"plugins", "list actuator plugins, or show one plugin's parameters", cmd_plugins, help_plugins},

@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "contact_priv.h"
 #include "sprung/units.h"
 #include "mathx.h"
 
@@ -375,7 +375,7 @@ void spr__contact_point(const sprModel* m, const sprData* d, int c, double* cent
 }
 
 int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
-  // a geometry model: every element and geom goes through ODE's collision (contact/geom.c)
+  // a geometry model: every element and geom goes through ODE's collision (contact/collision.c)
   if (m->priv->cgeom) return spr__geom_compute(m, d, r, update_modes);
   const double* n = m->ground.normal;
   const double h = m->ground.height;

@@ -14,7 +14,7 @@
  * root) and for laws without modes, -1 for an element in penetration that has no mode yet. Needs an evaluation at the current state. */
 #include <math.h>
 
-#include "internal.h"
+#include "contact_priv.h"
 #include "mathx.h"
 
 double spr__contact_switch(const sprModel* m, const sprData* d, int c) {

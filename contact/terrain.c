@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "geom_priv.h"
+#include "collision_priv.h"
 #include "mathx.h"
 #include "sprung/mesh.h"
 #include "sprung/units.h"

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "mathx.h"
 #include "sprung/xmacro.h"
 
@@ -277,7 +278,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     con_params[c] = cd->params;
   }
   m->ground = s->ground;
-  // link geoms and terrain (contact/geom.c); the message names the geom or file
+  // link geoms and terrain (contact/collision.c); the message names the geom or file
   if (spr__geom_compile(s, m, newidx, err, errsz)) goto fail;
 
   // ---- actuators: resolve parameters, check them, lay out internal states, add armature
@@ -396,7 +397,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   SPR_MODEL_ARRAYS(X)
 #undef X
 
-  // ---- meshes and joint couplings (engine/geom.c)
+  // ---- meshes and joint couplings (engine/couplings.c)
   if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia

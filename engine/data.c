@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "sprung/xmacro.h"
 
 // the dimension names of the array lists (sprung/xmacro.h, internal.h)

@@ -39,6 +39,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "sprung/events.h"
 
 // internal steps allowed per output interval before the solver gives up

@@ -1,5 +1,7 @@
-/* sprung — engine/internal.h: private structures shared by engine/, contact/ and the
- * engine side of actuators. Never included by public headers. */
+/* sprung — engine/internal.h: the engine's private model, data and spec structures and the
+ * functions of its core (spec, compile, step, integrators, rigid-body algorithms). Included by
+ * engine/, engine/io/ and contact/ for the structures; the engine core reaches the contact module
+ * only through contact/contact_priv.h. Never included by public headers. */
 #ifndef SPRUNG_INTERNAL_H
 #define SPRUNG_INTERNAL_H
 
@@ -7,22 +9,8 @@
 #include <stdio.h>
 
 #include "sprung/sprung.h"
-
-#define SPR_UNUSED(x) ((void)(x))
-
-// ---------------------------------------------------------------- messages
-
-void spr__log(sprLogLevel level, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-// write a formatted message into err (NULL-safe, always terminated)
-void spr__err(char* err, size_t errsz, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
-// A failed call: the message goes into err (d->error, s->error, ...) or, where the call has
-// no object to hold it (a NULL argument), to the log as an error. Returns status.
-sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-// spr__fail into the error buffer of obj (a sprData* or sprSpec*; NULL: the log)
-#define SPR__FAIL(obj, status, ...) \
-  spr__fail((obj) ? (obj)->error : NULL, (obj) ? sizeof (obj)->error : 0, status, __VA_ARGS__)
-char* spr__strdup(const char* s);
+#include "util.h"
+#include "backend.h"
 
 // ---------------------------------------------------------------- spec
 
@@ -53,8 +41,8 @@ struct sprSpec {
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
-  struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/geom.c); NULL = none
-  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/geom.c)
+  struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/collision.c); NULL = none
+  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/couplings.c)
   char error[512];
   // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
   // building an n-link spec O(n)
@@ -69,7 +57,7 @@ struct sprSpec {
 int spr__check_body(const sprBodyDef* def, char* err, size_t errsz);
 int spr__body_massless(const sprBodyDef* def);
 
-// meshes and joint couplings of a spec and a model (engine/geom.c)
+// meshes and joint couplings of a spec and a model (engine/couplings.c)
 struct sprSpecGeom;
 struct sprModelGeom;
 void spr__spec_geom_free(struct sprSpecGeom* g);
@@ -81,39 +69,7 @@ int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz);
 int spr__check_root(const sprRootDef* r, char* err, size_t errsz);
 int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
 
-// ---------------------------------------------------------------- backend interface
-
-typedef struct sprBackend sprBackend;
-
-// What a dynamics backend supplies. It speaks sprung's generalized coordinates; forces and
-// integration are sprung's. Bullet's btMultiBody is the only backend so far (backend_bullet.cpp).
-typedef struct sprBackendClass {
-  const char* name;
-  sprBackend* (*create)(const sprModel* m, char* err, size_t errsz);
-  void (*destroy)(sprBackend* b);
-  // push the state; kinematics() and forward_dynamics() then refer to it
-  void (*set_state)(sprBackend* b, const sprModel* m, const double* q, const double* qd);
-  // body frames, COMs and velocities in the world frame (see sprData's body_* arrays)
-  void (*kinematics)(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
-                     double* omega, double* vcom);
-  // accelerations from generalized forces tau (nv) and body wrenches (nbody x 6: force at the
-  // COM and torque about the COM, world frame); gravity is in the wrenches. 0 on success.
-  int (*forward_dynamics)(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
-                          double* qdd);
-  // column dof of the inverse mass matrix (nv), valid after forward_dynamics at the same state
-  int (*minv_column)(sprBackend* b, const sprModel* m, int dof, double* out);
-} sprBackendClass;
-
-extern const sprBackendClass spr__bullet_backend;
-
 // ---------------------------------------------------------------- model
-
-typedef struct sprArena {
-  void** blocks;
-  int n, cap;
-} sprArena;
-void* spr__arena_alloc(sprArena* a, size_t bytes); // zeroed; NULL if out of memory
-void spr__arena_free(sprArena* a);
 
 // One row per sprRootType (engine/spec.c): the root joint's coordinates and their names.
 typedef struct sprRootInfo {
@@ -152,9 +108,9 @@ struct sprModelPriv {
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
   int nstamp;                // doubles in the state stamp
-  struct sprGeomModel* cgeom; // contact geometry (contact/geom.c); NULL = the plane fast path
+  struct sprGeomModel* cgeom; // contact geometry (contact/collision.c); NULL = the plane fast path
   char timestep_reason[256];
-  struct sprModelGeom* geom;  // meshes (engine/geom.c), in the arena
+  struct sprModelGeom* geom;  // meshes (engine/couplings.c), in the arena
   int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
   int* couple_dof;           // (ncouple x 2): follower, leader DOF
   double* couple_coef;       // (ncouple x 2): multiplier, offset
@@ -248,41 +204,13 @@ struct sprDataPriv {
   size_t act_usersize;     // bytes
   // adaptive integrator's solver (engine/integrate_sundials.c); NULL for Euler and RK4
   struct sprSundials* sun;
-  struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/geom.c), if the model has them
+  struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/collision.c), if the model has them
 };
 
 // ---------------------------------------------------------------- modules called by the step
 
 // joint springs, dampers and limits (engine/passive.c)
 void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r);
-// contact forces (contact/contact.c); update_modes applies the stick-slip transitions. 0, or -1
-// with d->error set (a contact buffer overflow)
-int spr__contact_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
-void spr__contact_reset(const sprModel* m, sprData* d);
-// the force laws of one contact, shared by the plane fast path and the geometry module
-// (anchor and vt_last: the stick-slip anchor and the slip velocity at the last mode update)
-void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
-                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
-                      double* quad_ground, double* F, double* fn_out);
-double spr__contact_law_frequency(const sprContactParams* p, double mass);
-// plane contact c's sphere centre, the body's material point touching the plane and (v != NULL)
-// that point's arm from the COM and velocity, at the evaluated poses (contact/contact.c)
-void spr__contact_point(const sprModel* m, const sprData* d, int c, double* centre, double* pc, double* arm,
-                        double* v);
-// contact c's stick-slip transition where its switching function is zero (an event's boundary
-// case; contact/contact.c); 1 if the mode changed
-int spr__contact_cross(const sprModel* m, sprData* d, int c);
-
-// the geometry module (contact/geom.c): ODE finds contacts, the laws above push
-void spr__geom_spec_free(struct sprGeomSpec* g);
-int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
-void spr__geom_model_free(struct sprGeomModel* g);
-struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz);
-void spr__geom_data_free(struct sprGeomData* g);
-void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g);
-void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src);
-int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
-void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which);
 // actuator instances (engine/actuators.c)
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);
@@ -293,9 +221,6 @@ void spr__actuators_data_free(struct sprDataPriv* p);
 void spr__actuators_data_copy(struct sprDataPriv* dst, const struct sprDataPriv* src);
 // fastest vibration an actuator adds, from finite differences about the initial state, rad/s
 double spr__actuators_max_frequency(const sprModel* m, const double* Mdiag, const char** which);
-// contact module's share of the time-step suggestion: the fastest contact vibration, rad/s
-double spr__contact_max_frequency(const sprModel* m, const char** which);
-
 // evaluate everything at the current state (engine/step.c)
 sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes);
 // prescribed joints' q and qd from their trajectories at d->time (what spr__evaluate starts with)
@@ -355,9 +280,6 @@ sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h);
 sprStatus spr__sundials_finish(const sprModel* m, sprData* d);
 // after spr__step_h's final evaluation: remember the state the solver may continue from
 void spr__sundials_record(const sprModel* m, sprData* d);
-// stick-slip switching function of contact c at the evaluated state (contact/contact_switch.c)
-double spr__contact_switch(const sprModel* m, const sprData* d, int c);
-
 // integrate positions: q_out = q (+) h v (handles the floating root's quaternion)
 void spr__integrate_q(const sprModel* m, const double* q, const double* v, double h, double* qout);
 

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "mathx.h"
 #include "sprung/xmacro.h"
 

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "mathx.h"
 
 sprOptions spr_options_default(void) {

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "contact_priv.h"
 #include "mathx.h"
 
 static void write_stamp(const sprModel* m, const sprData* d, double* st) {

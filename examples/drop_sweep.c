@@ -3,7 +3,7 @@
  * Run: drop_sweep */
 #include <stdio.h>
 
-#include <sprung/models/robots.h>
+#include <sprung/robots/robots.h>
 
 int main(void) {
   const double heights[] = {0.05, 0.10, 0.20, 0.40};

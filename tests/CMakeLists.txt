@@ -6,7 +6,7 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # A suite that uses only the public API links the shared libraries, so the product itself is
-# tested: libsprung_models (and through it libsprung) if it includes a sprung/models/ header,
+# tested: libsprung_models (and through it libsprung) if it includes a sprung/robots/ header,
 # else libsprung alone. Only white-box suites (they include engine/internal.h or call spr__
 # functions) link the static libraries, which expose the engine's internal symbols.
 function(sprung_test name)
@@ -23,7 +23,7 @@ function(sprung_test name)
   endforeach()
   if(text MATCHES "#include \"internal\\.h\"|spr__[a-z]")
     target_link_libraries(${name} PRIVATE sprung_models_static sprung_static)
-  elseif(text MATCHES "#include \"sprung/models/")
+  elseif(text MATCHES "#include \"sprung/(analysis|robots)/")
     target_link_libraries(${name} PRIVATE sprung_models sprung)
   else()
     target_link_libraries(${name} PRIVATE sprung)
@@ -60,7 +60,7 @@ add_custom_target(regen-golden
 
 # libsprung exports no robot or study symbol; libsprung_models exports its whole API
 add_test(NAME nm_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nm_layers_test.sh $<TARGET_FILE:sprung>
-                                $<TARGET_FILE:sprung_models> ${PROJECT_SOURCE_DIR}/include/sprung/models)
+                                $<TARGET_FILE:sprung_models> ${PROJECT_SOURCE_DIR}/include/sprung/analysis ${PROJECT_SOURCE_DIR}/include/sprung/robots)
 set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips

@@ -10,7 +10,7 @@
 
 #include "fixtures.h"
 #include "mjcf_export.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 
 #ifndef SPRUNG_SOURCE_DIR
 #define SPRUNG_SOURCE_DIR "."

@@ -31,14 +31,14 @@ echo "$napi SPR_API functions in $incdir/*.h; $(wc -l <"$tmp/engine") symbols ex
 # 1. none of them in libsprung
 comm -12 "$tmp/api" "$tmp/engine" >"$tmp/leak"
 if [ -s "$tmp/leak" ]; then
-  echo "FAIL: libsprung exports models-layer API (include/sprung/models/*.h):"
+  echo "FAIL: libsprung exports models-layer API (include/sprung/robots/*.h):"
   sed 's/^/  /' "$tmp/leak"
   fail=1
 fi
 # 2. all of them in libsprung_models
 comm -23 "$tmp/api" "$tmp/models" >"$tmp/missing"
 if [ -s "$tmp/missing" ]; then
-  echo "FAIL: declared SPR_API in include/sprung/models/*.h but not exported by libsprung_models:"
+  echo "FAIL: declared SPR_API in include/sprung/robots/*.h but not exported by libsprung_models:"
   sed 's/^/  /' "$tmp/missing"
   fail=1
 fi

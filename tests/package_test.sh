@@ -13,7 +13,7 @@ pfx=$tmp/prefix
 fail() { echo "package_test: FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$pfx" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
-for f in bin/sprung include/sprung/sprung.h include/sprung/version.h include/sprung/models/robots.h \
+for f in bin/sprung include/sprung/sprung.h include/sprung/version.h include/sprung/robots/robots.h \
          lib/cmake/sprung/sprungConfig.cmake lib/cmake/sprung/sprungConfigVersion.cmake \
          lib/pkgconfig/sprung.pc lib/pkgconfig/sprung_models.pc share/sprung/data/gait \
          lib/sprung/plugins/my_bsea.so; do

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sprung/models/register.h"
+#include "sprung/robots/register.h"
 #include "sprung/sprung.h"
 
 int main(int argc, char** argv) {

@@ -5,7 +5,7 @@
 #define SPRUNG_TEST_STANDARD_MAN_RUNS_H
 
 #include "fixtures.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/standard_man.h"
 
 typedef struct {
   sprGait gait;

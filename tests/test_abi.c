@@ -2,17 +2,17 @@
  * of headers reads sprModel and sprData by field, passes the spec and option structs by value or
  * pointer, reads the engine's result structs (geom contacts, meshes, integrator stats, tendon
  * states) and the models layer's parameter, option and result structs, so any change
- * of their layout must change the libraries' soname (SPRUNG_SOVERSION, shared by libsprung and
- * libsprung_models). This test fingerprints the layouts (sizeof, alignment and the offset and
- * size of every field) and compares with the pair recorded below for the current
- * SPRUNG_SOVERSION.
+ * of their layout must change that library's soname (SPRUNG_SOVERSION for libsprung's
+ * include/sprung/ headers, SPRUNG_MODELS_SOVERSION for libsprung_models' include/sprung/analysis/ and
+ * robots/). This test fingerprints each library's layouts (sizeof, alignment and the offset and
+ * size of every field) and compares with the pairs recorded below for the current numbers.
  *
  * The field lists of sprModel, sprData and sprEnergy come from sprung/xmacro.h (the lists the
  * engine allocates and copies from); the others are listed here. Every list is checked to cover
  * its struct byte for byte (each field where the previous one ends, up to alignment padding),
  * and each list written here against the field names its header declares (a field added into
  * padding moves no offset), so a field added to a header without its line here, or in
- * xmacro.h, fails too. Every struct with a body in the sprung/ and sprung/models/ headers must
+ * xmacro.h, fails too. Every struct with a body in the sprung/ and sprung/robots/ headers must
  * have a list here; opaque types (sprSpec, sprDropAnalyzer, sprGaitProfile, ...) have no body.
  *
  * Not fingerprinted: the plugin ABI's structs (plugin.h: sprActuatorPlugin, the phase structs,
@@ -25,27 +25,30 @@
 #include "sprung/events.h"
 #include "sprung/geom.h"
 #include "sprung/mesh.h"
-#include "sprung/models/biobiped1_tendons.h"
-#include "sprung/models/drop.h"
-#include "sprung/models/gait.h"
-#include "sprung/models/olasat_controller.h"
-#include "sprung/models/plot.h"
-#include "sprung/models/quasi.h"
-#include "sprung/models/register.h"
-#include "sprung/models/report.h"
-#include "sprung/models/robots.h"
-#include "sprung/models/standard_man.h"
-#include "sprung/models/walkers.h"
+#include "sprung/robots/biobiped1_tendons.h"
+#include "sprung/analysis/drop.h"
+#include "sprung/analysis/gait.h"
+#include "sprung/robots/olasat_controller.h"
+#include "sprung/analysis/plot.h"
+#include "sprung/analysis/quasi.h"
+#include "sprung/robots/register.h"
+#include "sprung/robots/report.h"
+#include "sprung/robots/robots.h"
+#include "sprung/robots/standard_man.h"
+#include "sprung/robots/walkers.h"
 #include "sprung/tendon.h"
 #include "sprung/urdf.h"
 #include "sprung/xmacro.h"
 
-// The recorded layout: when this test fails because the layout changed, bump SPRUNG_SOVERSION
-// in CMakeLists.txt and record the new pair here (the failure message prints it).
-static const struct {
+// The recorded layouts, one per library: when this test fails because a layout changed, bump that
+// library's number in CMakeLists.txt and record the new pair here (the failure message prints it).
+typedef struct {
   int soversion;
   uint64_t fingerprint;
-} kRecorded = {4, 0xa0ae97abdbe1c650ull};
+} Recorded;
+static const Recorded kEngine = {5, 0x1dcf92705b1e19ccull}, kModels = {5, 0xd3232442ad2cce9bull};
+// the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
+#define FIRST_MODELS_LAYOUT "sprJointGroup"
 
 typedef struct {
   const char* name;
@@ -126,7 +129,7 @@ static Layout g_layouts[] = {
     LAYOUT_BEGIN(sprUrdfOptions) FIELD(sprUrdfOptions, fix_inertia), FIELD(sprUrdfOptions, package_path),
     FIELD(sprUrdfOptions, no_meshes), FIELD(sprUrdfOptions, mesh_density), FIELD(sprUrdfOptions, allow_plugins)
     LAYOUT_END,
-    // the models layer (include/sprung/models/)
+    // libsprung_models (include/sprung/analysis/, include/sprung/robots/): from FIRST_MODELS_LAYOUT on
     LAYOUT_BEGIN(sprJointGroup) FIELD(sprJointGroup, name), FIELD(sprJointGroup, joints) LAYOUT_END,
     LAYOUT_BEGIN(sprDropBounce) FIELD(sprDropBounce, t_touchdown), FIELD(sprDropBounce, t_liftoff),
     FIELD(sprDropBounce, t_next), FIELD(sprDropBounce, energy_restitution), FIELD(sprDropBounce, hopping_height),
@@ -274,6 +277,13 @@ static Layout g_layouts[] = {
 };
 enum { NLAYOUT = sizeof g_layouts / sizeof g_layouts[0] };
 
+static int first_models_layout(void) {
+  for (int k = 0; k < NLAYOUT; k++)
+    if (strcmp(g_layouts[k].name, FIRST_MODELS_LAYOUT) == 0) return k;
+  fail_msg("tests/test_abi.c: no layout named %s", FIRST_MODELS_LAYOUT);
+  return NLAYOUT;
+}
+
 static int count_fields(Layout* L) {
   int n = 0;
   while (n < (int)(sizeof L->f / sizeof L->f[0]) && L->f[n].name) n++;
@@ -323,9 +333,9 @@ static void test_lists_cover_the_structs(void** state) {
 
 typedef struct {
   char name[64];
-  char file[64];  // e.g. "models/drop.h"
+  char file[64];  // e.g. "analysis/drop.h"
   char* body;     // between the braces, comments blanked
-  int models;     // in sprung/models/
+  int models;     // in sprung/analysis/ or sprung/robots/ (libsprung_models)
   int plugin;     // in plugin.h: versioned by SPR_PLUGIN_ABI, not fingerprinted here
 } HeaderStruct;
 
@@ -403,8 +413,8 @@ static void read_header(const char* dir, const char* sub, const char* fname, int
 
 static void read_headers(void) {
   if (g_nhs) return;
-  static const char* const subs[] = {"", "models/"};
-  for (int k = 0; k < 2; k++) {
+  static const char* const subs[] = {"", "analysis/", "robots/"};
+  for (int k = 0; k < 3; k++) {
     char dir[512];
     snprintf(dir, sizeof dir, "%s/include/sprung/%s", SPRUNG_SOURCE_DIR, subs[k]);
     DIR* d = opendir(dir);
@@ -412,7 +422,7 @@ static void read_headers(void) {
     for (struct dirent* e; (e = readdir(d));) {
       size_t n = strlen(e->d_name);
       if (n > 2 && strcmp(e->d_name + n - 2, ".h") == 0)
-        read_header(SPRUNG_SOURCE_DIR "/include/sprung", subs[k], e->d_name, k == 1);
+        read_header(SPRUNG_SOURCE_DIR "/include/sprung", subs[k], e->d_name, k > 0);
     }
     closedir(d);
   }
@@ -459,7 +469,7 @@ static int body_fields(const char* body, char names[][64], int max) {
 }
 
 // Each hand-written list names exactly the fields its header declares, and every struct with a
-// body in sprung/ and sprung/models/ has a list (sprModel, sprData and sprEnergy from xmacro.h),
+// body in sprung/, sprung/analysis/ and sprung/robots/ has a list (sprModel, sprData and sprEnergy from xmacro.h),
 // except the plugin ABI's in plugin.h.
 static void test_lists_name_the_header_fields(void** state) {
   (void)state;
@@ -470,7 +480,10 @@ static void test_lists_name_the_header_fields(void** state) {
     const HeaderStruct* h = NULL;
     for (int j = 0; j < g_nhs && !h; j++)
       if (strcmp(g_hs[j].name, L->name) == 0) h = &g_hs[j];
-    if (!h) fail_msg("%s: no \"typedef struct %s {\" in include/sprung/ or include/sprung/models/", L->name, L->name);
+    if (!h)
+      fail_msg("%s: no \"typedef struct %s {\" in include/sprung/, analysis/ or robots/", L->name, L->name);
+    if (h->models != (k >= first_models_layout()))
+      fail_msg("%s (include/sprung/%s) is listed with the other library's layouts in tests/test_abi.c", L->name, h->file);
     char names[96][64];
     int n = body_fields(h->body, names, 96);
     assert_true(n < 96);
@@ -495,29 +508,40 @@ static void test_lists_name_the_header_fields(void** state) {
   g_nhs = 0;
 }
 
+// one library's fingerprint: its layouts [k0, k1) of g_layouts
+static uint64_t fingerprint(int k0, int k1) {
+  uint64_t h = 1469598103934665603ull;
+  for (int k = k0; k < k1; k++) {
+    Layout* L = &g_layouts[k];
+    L->n = count_fields(L);
+    qsort(L->f, (size_t)L->n, sizeof L->f[0], by_offset);
+    h = fnv(fnv(fnv(h, (uint64_t)(k - k0)), L->size), L->align);
+    for (int i = 0; i < L->n; i++) h = fnv(fnv(h, L->f[i].offset), L->f[i].size);
+  }
+  return h;
+}
+
+static void check_soversion(const char* lib, const char* var, int soversion, const Recorded* rec, uint64_t h) {
+  print_message("%s: layout fingerprint 0x%016llx, %s %d\n", lib, (unsigned long long)h, var, soversion);
+  if (h != rec->fingerprint && soversion == rec->soversion)
+    fail_msg("%s: the layout of a public struct changed (fingerprint 0x%016llx, recorded 0x%016llx for soversion "
+             "%d): bump %s in CMakeLists.txt and record the new pair {%d, 0x%016llx} in tests/test_abi.c",
+             lib, (unsigned long long)h, (unsigned long long)rec->fingerprint, rec->soversion, var,
+             rec->soversion + 1, (unsigned long long)h);
+  if (soversion != rec->soversion || h != rec->fingerprint)
+    fail_msg("%s: %s is %d but tests/test_abi.c records soversion %d: record the new pair {%d, 0x%016llx} in "
+             "tests/test_abi.c",
+             lib, var, soversion, rec->soversion, soversion, (unsigned long long)h);
+}
+
 static void test_layout_fingerprint(void** state) {
   (void)state;
   if (sizeof(void*) != 8 || sizeof(int) != 4 || _Alignof(double) != 8)
     skip(); // the recorded layout is that of LP64 targets (x86-64 and AArch64 Linux)
-  uint64_t h = 1469598103934665603ull;
-  for (int k = 0; k < NLAYOUT; k++) {
-    Layout* L = &g_layouts[k];
-    L->n = count_fields(L);
-    qsort(L->f, (size_t)L->n, sizeof L->f[0], by_offset);
-    h = fnv(fnv(fnv(h, (uint64_t)k), L->size), L->align);
-    for (int i = 0; i < L->n; i++) h = fnv(fnv(h, L->f[i].offset), L->f[i].size);
-  }
-  print_message("layout fingerprint 0x%016llx, SPRUNG_SOVERSION %d\n", (unsigned long long)h, SPRUNG_SOVERSION);
-  if (h != kRecorded.fingerprint && SPRUNG_SOVERSION == kRecorded.soversion)
-    fail_msg("the layout of a public struct changed (fingerprint 0x%016llx, recorded 0x%016llx for soversion %d): "
-             "bump SPRUNG_SOVERSION in CMakeLists.txt and record the new fingerprint {%d, 0x%016llx} in "
-             "tests/test_abi.c",
-             (unsigned long long)h, (unsigned long long)kRecorded.fingerprint, kRecorded.soversion,
-             kRecorded.soversion + 1, (unsigned long long)h);
-  if (SPRUNG_SOVERSION != kRecorded.soversion || h != kRecorded.fingerprint)
-    fail_msg("SPRUNG_SOVERSION is %d but tests/test_abi.c records soversion %d: record the new fingerprint "
-             "{%d, 0x%016llx} in tests/test_abi.c",
-             SPRUNG_SOVERSION, kRecorded.soversion, SPRUNG_SOVERSION, (unsigned long long)h);
+  const int km = first_models_layout();
+  check_soversion("libsprung", "SPRUNG_SOVERSION", SPRUNG_SOVERSION, &kEngine, fingerprint(0, km));
+  check_soversion("libsprung_models", "SPRUNG_MODELS_SOVERSION", SPRUNG_MODELS_SOVERSION, &kModels,
+                  fingerprint(km, NLAYOUT));
 }
 
 int main(void) {

@@ -13,8 +13,8 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/robots.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/robots.h"
+#include "sprung/robots/standard_man.h"
 
 #ifndef SPRUNG_ALLOC_SKIP
 extern void* __libc_malloc(size_t n);

@@ -3,9 +3,9 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/register.h"
-#include "sprung/models/robots.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/register.h"
+#include "sprung/robots/robots.h"
+#include "sprung/robots/standard_man.h"
 
 // a box of mass m on n contact points at its bottom face, on a given root
 static sprModel* block(double mass, int npoints, const sprContactParams* p, sprRootType root, double z0, double vz0,

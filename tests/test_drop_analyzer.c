@@ -1,5 +1,5 @@
 /* labels: unit;validation -- sprung tests, test_drop_analyzer.c: the drop analyzer
- * (models/analysis/drop.c) against the closed form of a mass bouncing on a linear spring.
+ * (analysis/drop.c) against the closed form of a mass bouncing on a linear spring.
  *
  * A 1 kg mass on a vertical guide falls from h onto a point contact with a linear, undamped
  * spring k (Kelvin-Voigt, c = 0, no friction). Each landing is half a period of the shifted
@@ -17,7 +17,7 @@
  * 1.2 us each at dt = 1 ms, so a stance or flight (two crossings) within 5 us; the peak from a
  * parabola through three outputs, within 1e-5 of the closed form; the same at uneven intervals. */
 #include "fixtures.h"
-#include "sprung/models/drop.h"
+#include "sprung/analysis/drop.h"
 
 static const double kM = 1.0, kKs = 1e4, kH = 0.05, kG = 9.81;
 

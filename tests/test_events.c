@@ -5,8 +5,8 @@
 
 #include "fixtures.h"
 #include "sprung/events.h"
-#include "sprung/models/gait.h"
-#include "sprung/models/quasi.h"
+#include "sprung/analysis/gait.h"
+#include "sprung/analysis/quasi.h"
 #include "internal.h"
 
 static const double G = 9.81;

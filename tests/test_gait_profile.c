@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/standard_man.h"
 
 #define DEG (M_PI / 180.0)
 

@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 
 static const double G = 9.81;
 

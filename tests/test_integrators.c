@@ -8,7 +8,7 @@
  * sprung's RK4 at a small fixed step. Bad input: tolerances, names, a solver that must give up. */
 #include "fixtures.h"
 #include "sprung/events.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 
 // ---------------------------------------------------------------- harmonic oscillator
 

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 
 typedef struct {
   const char* k;

@@ -7,7 +7,7 @@
 
 #include <stdlib.h>
 
-#include "sprung/models/plot.h"
+#include "sprung/analysis/plot.h"
 
 #define SVG SPRUNG_BINARY_DIR "/test_plot.svg"
 #define PDF SPRUNG_BINARY_DIR "/test_plot.pdf"

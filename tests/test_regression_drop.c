@@ -12,7 +12,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 
 typedef struct {
   sprBioBipedVariant v;
@@ -113,7 +113,7 @@ static int within(double a, double b, int kind) {
 
 // The stored calibration's residual against Table II's peak GRF (one leg: 188.32, 258.4,
 // 316.0 N at 5, 10, 15 cm) and flight phase (0.085 s): the RMS relative error over the six
-// targets is sprung's own value (models/robots/README.md quotes it), pinned to 0.1 percentage point.
+// targets is sprung's own value (robots/README.md quotes it), pinned to 0.1 percentage point.
 #define PIN_CALIBRATION_RMS 0.086617 // measured (Release build, x86-64), one pitch sense, four-corner soles
 static void test_calibration_residual(void** state) {
   (void)state;

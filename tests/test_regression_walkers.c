@@ -9,7 +9,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/walkers.h"
+#include "sprung/robots/walkers.h"
 
 // sprung's values, measured (Release build, x86-64)
 #define PIN_DK5_SINGLE 0.066267 // (dimensionless)

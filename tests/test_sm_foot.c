@@ -5,7 +5,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/standard_man.h"
 #include "sprung/sprung.h"
 
 #define DEG (M_PI / 180.0)

@@ -4,11 +4,11 @@
  * paper's claims. Where a finding does not hold, sprung's measured value is pinned in
  * test_regression_standard_man.c instead (a regression test: it says what sprung does, not what
  * the paper says); `sprung study seed001` prints the full cross analysis and
- * models/robots/README.md explains. Runs shared by several tests are simulated once. */
+ * robots/README.md explains. Runs shared by several tests are simulated once. */
 #include <stdlib.h>
 
-#include "sprung/models/report.h"
-#include "sprung/models/standard_man.h"
+#include "sprung/robots/report.h"
+#include "sprung/robots/standard_man.h"
 #include "standard_man_runs.h"
 
 // motion input: the six revolutes follow the profile exactly (the angles are set from it, the

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/biobiped1_tendons.h"
-#include "sprung/models/olasat_controller.h"
+#include "sprung/robots/biobiped1_tendons.h"
+#include "sprung/robots/olasat_controller.h"
 #include "sprung/asat.h"
 #include "sprung/tendon.h"
 #include "sprung/units.h"

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/register.h"
+#include "sprung/robots/register.h"
 
 enum { NSTEP = 2000 };
 

@@ -3,7 +3,7 @@
  * the inertia against the closed form of a uniform box, the pose columns against the data they
  * were written from, and the contact forces against the total ground reaction. */
 #include "fixtures.h"
-#include "sprung/models/register.h"
+#include "sprung/robots/register.h"
 
 #include <stdlib.h>
 

@@ -2,7 +2,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/register.h"
+#include "sprung/robots/register.h"
 
 static char g_warnings[4096];
 

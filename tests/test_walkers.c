@@ -2,12 +2,12 @@
  * stance-phase biped) and seed 002 (impedance pendulum, rocker-foot walker) against the
  * published values and closed forms. Where sprung's value differs from the seed's, this file
  * asserts only what holds and prints both; sprung's own value is pinned in
- * test_regression_walkers.c, and models/robots/README.md explains the differences. */
+ * test_regression_walkers.c, and robots/README.md explains the differences. */
 #include <stdlib.h>
 
 #include "fixtures.h"
-#include "sprung/models/quasi.h"
-#include "sprung/models/walkers.h"
+#include "sprung/analysis/quasi.h"
+#include "sprung/robots/walkers.h"
 
 #define DEG (M_PI / 180.0)
 

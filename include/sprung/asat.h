@@ -1,6 +1,6 @@
 /* sprung — asat.h: adjustable-stiffness artificial tendons (plugins "rasat", "lasat",
  * "olasat"): changing their setting during a run. (A controller that chooses the setting is a
- * model's, e.g. spr_olasat_offset in include/sprung/models/olasat_controller.h.)
+ * model's, e.g. spr_olasat_offset in include/sprung/robots/olasat_controller.h.)
  *
  * The setting (RASAT: spring distance d [m]; LASAT: active-coil fraction lambda [-]; OLASAT:
  * offset a [m]) is the instance's first-order state s[0], with zero derivative: the

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "models_cli.h"
+#include "commands.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 int LLVMFuzzerInitialize(int* argc, char*** argv);

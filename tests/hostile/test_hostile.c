@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
-#include "sprung/models/robots.h"
+#include "sprung/robots/robots.h"
 #include "internal.h"
 #include "sprung/events.h"
 #include "sprung/units.h"

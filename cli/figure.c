@@ -1,0 +1,78 @@
+/* sprung — cli/figure.c: the commands' --plot (SVG or PDF by the file's ending) and
+ * --figure-width options. */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "commands.h"
+
+static int ends_with(const char* s, const char* tail) {
+  size_t n = strlen(s), m = strlen(tail);
+  return n >= m && strcmp(s + n - m, tail) == 0;
+}
+
+int cli_plot_check(const char* path) {
+  if (ends_with(path, ".pdf")) {
+    if (!spr_plot_pdf_available()) {
+      cli_error("--plot %s: this sprung was built without cairo, so PDF is unavailable (install libcairo2-dev "
+                "and reconfigure; or write .svg)",
+                path);
+      return -1;
+    }
+    return 0;
+  }
+  if (ends_with(path, ".svg")) return 0;
+  cli_error("--plot %s: the file must end in .svg or .pdf", path);
+  return -1;
+}
+
+int cli_figure_width(const char* text, double* width_mm) {
+  if (!strcmp(text, "single")) *width_mm = SPR_FIGURE_SINGLE;
+  else if (!strcmp(text, "double")) *width_mm = SPR_FIGURE_DOUBLE;
+  else {
+    double m;
+    char msg[128];
+    *width_mm = spr_parse_quantity(text, "m", &m, msg, sizeof msg) == SPR_OK ? 1e3 * m : NAN;
+  }
+  if (!(*width_mm >= 40 && *width_mm <= 500)) {
+    cli_error("--figure-width must be single (88 mm), double (180 mm) or a width within 40-500 mm (got '%s')", text);
+    return -1;
+  }
+  return 0;
+}
+
+int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm) {
+  // drawn under a temporary name and renamed: a failed plot leaves an existing file as it was
+  char tmp[4200];
+  if (cli_temp_name(path, tmp, sizeof tmp)) return -1; // says why (no such folder, ...)
+  errno = 0;
+  sprStatus st = ends_with(path, ".pdf") ? spr_plot_pdf(tmp, title, panels, npanels, width_mm)
+                                         : spr_plot_svg(tmp, title, panels, npanels);
+  int e = errno;
+  if (st != SPR_OK) {
+    cli_temp_finish(tmp, path, 0);
+    if (st == SPR_ERR_IO)
+      cli_error("cannot write the plot '%s': %s", path, e ? strerror(e) : "write error");
+    else if (ends_with(path, ".pdf") && !spr_plot_pdf_available())
+      cli_error("cannot draw the plot '%s': this sprung was built without cairo (no PDF)", path);
+    else
+      cli_error("cannot draw the plot '%s': %s (no data to draw?)", path, spr_status_string(st));
+    return -1;
+  }
+  return cli_temp_finish(tmp, path, 1) ? -1 : 0;
+}
+
+static double g_study_pdf_mm = 0; // the studies' --pdf width, mm (0: SVG only)
+
+void cli_study_pdf(double width_mm) { g_study_pdf_mm = width_mm; }
+
+sprStatus cli_study_figure(const char* svg_path, const char* title, const sprPanel* panels, int npanels) {
+  if (cli_plot(svg_path, title, panels, npanels, 0)) return SPR_ERR_IO;
+  if (!(g_study_pdf_mm > 0)) return SPR_OK;
+  char pdf[4096];
+  size_t n = strlen(svg_path);
+  if (n < 4 || n + 1 > sizeof pdf) return SPR_ERR_INVALID;
+  memcpy(pdf, svg_path, n - 4);
+  memcpy(pdf + n - 4, ".pdf", 5);
+  return cli_plot(pdf, title, panels, npanels, g_study_pdf_mm) ? SPR_ERR_IO : SPR_OK;
+}

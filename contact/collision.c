@@ -1,0 +1,1134 @@
+/* sprung — contact/collision.c: contact geometry of any shape (include/sprung/geom.h).
+ *
+ * ODE's collision library finds the contacts; sprung's laws (spr__contact_law, the same function
+ * the plane fast path calls) compute the forces. Per evaluation:
+ *   1. place every robot geom from its body's pose (terrain geoms never move);
+ *   2. collide: dSpaceCollide on a hash space; the callback runs dCollide for robot-terrain pairs
+ *      and for the self-collision pairs asked for, writing into the preallocated buffer;
+ *   3. match each contact to the last step's (same pair, nearest within match_distance) so
+ *      stick-slip anchors persist, and turn it into forces on the body (and on the other body for
+ *      self-collision), booking stored energy and dissipation in the ledger;
+ *   4. at the step's end (update_modes) the contacts become the persistent set; a sticking contact
+ *      that found no successor has lifted off and its stiction energy is booked as dissipated.
+ * ODE objects live in the data (they hold poses), so one model serves any number of data in any
+ * number of threads. ODE is initialised once per process (pthread_once). */
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ode/ode.h>
+
+#include "collision_priv.h"
+#include "mathx.h"
+
+enum { QUAD_D_GROUND = 4, COUNT_SCRATCH = 512 };
+
+// ---------------------------------------------------------------- ODE, once per process
+
+static pthread_once_t g_ode_once = PTHREAD_ONCE_INIT;
+static int g_ode_ok = 0, g_ode_mt = 0;
+static pthread_mutex_t g_trimesh_lock = PTHREAD_MUTEX_INITIALIZER;
+static _Thread_local int g_ode_thread_ready = 0;
+
+static void ode_init_once(void) {
+  g_ode_ok = dInitODE2(0) != 0;
+  // Without thread-local storage (Debian's build), ODE's trimesh colliders share one global
+  // cache: collisions involving meshes are then serialised by g_trimesh_lock.
+  g_ode_mt = dCheckConfiguration("ODE_EXT_mt_collisions");
+  if (g_ode_ok) g_ode_ok = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  if (g_ode_ok) g_ode_thread_ready = 1;
+}
+
+static int ode_ready(void) {
+  pthread_once(&g_ode_once, ode_init_once);
+  if (!g_ode_ok) return 0;
+  // thread-local collider caches: each thread allocates its own once; global ones: nothing to do
+  if (!g_ode_thread_ready) g_ode_thread_ready = g_ode_mt ? dAllocateODEDataForThread(dAllocateMaskAll) != 0 : 1;
+  return g_ode_thread_ready;
+}
+
+// ---------------------------------------------------------------- definitions
+
+sprGeomDef spr_geom_def_default(void) {
+  sprGeomDef g;
+  memset(&g, 0, sizeof g);
+  g.body = SPR_NONE;
+  g.shape = SPR_SHAPE_SPHERE;
+  g.normal[2] = 1.0;
+  g.scale[0] = g.scale[1] = g.scale[2] = 1.0;
+  g.params = spr_contact_params_default();
+  return g;
+}
+
+sprGeomOptions spr_geom_options_default(void) {
+  sprGeomOptions o;
+  o.capacity = 0;
+  o.match_distance = 0.01;
+  o.point_reach = 0.05;
+  return o;
+}
+
+static const char* shape_name(sprShape s) {
+  static const char* const n[] = {"sphere", "box", "capsule", "cylinder", "mesh", "plane", "heightfield"};
+  return (int)s >= 0 && (int)s < 7 ? n[s] : "unknown";
+}
+
+static struct sprGeomSpec* gspec(sprSpec* s) {
+  if (!s->cgeom) {
+    s->cgeom = calloc(1, sizeof *s->cgeom);
+    if (s->cgeom) s->cgeom->opt = spr_geom_options_default();
+  }
+  return s->cgeom;
+}
+
+static void def_free(sprGeomDef* g) {
+  free((char*)g->name);
+  free((char*)g->file);
+  free((double*)g->vert);
+  free((int*)g->tri);
+  free((double*)g->hf_height);
+}
+
+void spr__geom_spec_free(struct sprGeomSpec* g) {
+  if (!g) return;
+  for (int i = 0; i < g->ngeom; i++) def_free(&g->geom[i]);
+  for (int i = 0; i < g->nterr; i++) def_free(&g->terr[i]);
+  for (int i = 0; i < g->ncoll; i++) def_free(&g->coll[i]);
+  free(g->geom);
+  free(g->terr);
+  free(g->coll);
+  free(g->pair);
+  free(g);
+}
+
+static void* dup_mem(const void* p, size_t n) {
+  if (!p || n == 0) return NULL;
+  void* q = malloc(n);
+  if (q) memcpy(q, p, n);
+  return q;
+}
+
+static int grow_defs(sprGeomDef** a, int* cap, int n) {
+  if (n < *cap) return 0;
+  int c = *cap ? 2 * *cap : 8;
+  sprGeomDef* p = realloc(*a, (size_t)c * sizeof *p);
+  if (!p) return -1;
+  *a = p;
+  *cap = c;
+  return 0;
+}
+
+// check the shape's sizes and read its data (mesh file, height-field CSV) into an owned copy
+static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int terrain, char* err, size_t errsz) {
+  *out = *in;
+  out->name = NULL;
+  out->file = NULL;
+  out->vert = NULL;
+  out->tri = NULL;
+  out->hf_height = NULL;
+  const double* sz = in->size;
+  for (int k = 0; k < 3; k++)
+    if (!isfinite(in->pos[k]) || !isfinite(in->rpy[k])) {
+      spr__err(err, errsz, "%s: position and orientation must be finite", what);
+      return -1;
+    }
+  switch (in->shape) {
+    case SPR_SHAPE_SPHERE:
+      if (!(sz[0] > 0) || !isfinite(sz[0])) {
+        spr__err(err, errsz, "%s: sphere radius must be positive (got %g m)", what, sz[0]);
+        return -1;
+      }
+      break;
+    case SPR_SHAPE_BOX:
+      if (!(sz[0] > 0 && sz[1] > 0 && sz[2] > 0) || !v3_finite(sz)) {
+        spr__err(err, errsz, "%s: box sizes must be positive (got %g %g %g m)", what, sz[0], sz[1], sz[2]);
+        return -1;
+      }
+      break;
+    case SPR_SHAPE_CAPSULE:
+    case SPR_SHAPE_CYLINDER:
+      if (!(sz[0] > 0 && sz[1] > 0) || !isfinite(sz[0]) || !isfinite(sz[1])) {
+        spr__err(err, errsz, "%s: %s radius and length must be positive (got %g, %g m)", what, shape_name(in->shape), sz[0],
+                 sz[1]);
+        return -1;
+      }
+      break;
+    case SPR_SHAPE_PLANE: {
+      if (!terrain) {
+        spr__err(err, errsz, "%s: a plane can only be terrain", what);
+        return -1;
+      }
+      double n = v3_norm(in->normal);
+      if (!(n > 0) || !isfinite(n) || !isfinite(in->height)) {
+        spr__err(err, errsz, "%s: plane normal must be finite and non-zero, height finite", what);
+        return -1;
+      }
+      v3_scale(out->normal, in->normal, 1.0 / n);
+      break;
+    }
+    case SPR_SHAPE_MESH: {
+      if (!(in->scale[0] > 0 && in->scale[1] > 0 && in->scale[2] > 0) || !v3_finite(in->scale)) {
+        spr__err(err, errsz, "%s: mesh scale must be positive (got %g %g %g)", what, in->scale[0], in->scale[1], in->scale[2]);
+        return -1;
+      }
+      int nv, nt;
+      double* v = NULL;
+      int* t = NULL;
+      if (in->file) {
+        if (spr__mesh_file(in->file, in->scale, &nv, &v, &nt, &t, err, errsz)) return -1;
+      } else {
+        if (in->nvert < 3 || in->ntri < 1 || !in->vert || !in->tri) {
+          spr__err(err, errsz, "%s: a mesh needs a file or at least 3 vertices and 1 triangle", what);
+          return -1;
+        }
+        nv = in->nvert;
+        nt = in->ntri;
+        v = malloc((size_t)3 * nv * sizeof(double));
+        t = dup_mem(in->tri, (size_t)3 * nt * sizeof(int));
+        if (!v || !t) {
+          free(v);
+          free(t);
+          spr__err(err, errsz, "out of memory");
+          return -1;
+        }
+        for (int i = 0; i < 3 * nv; i++) v[i] = in->vert[i] * in->scale[i % 3];
+      }
+      char label[600];
+      const int say_file = in->file && !strstr(what, in->file);
+      snprintf(label, sizeof label, "%s%s%s%s", what, say_file ? " (mesh '" : "", say_file ? in->file : "", say_file ? "')" : "");
+      if (spr__mesh_check(label, nv, v, nt, t, err, errsz)) {
+        free(v);
+        free(t);
+        return -1;
+      }
+      out->nvert = nv;
+      out->ntri = nt;
+      out->vert = v;
+      out->tri = t;
+      break;
+    }
+    case SPR_SHAPE_HEIGHTFIELD: {
+      if (!terrain) {
+        spr__err(err, errsz, "%s: a height field can only be terrain", what);
+        return -1;
+      }
+      if (!(in->hf_dx > 0 && in->hf_dy > 0) || !isfinite(in->hf_dx) || !isfinite(in->hf_dy)) {
+        spr__err(err, errsz, "%s: height-field spacing dx, dy must be positive (got %g, %g m)", what, in->hf_dx, in->hf_dy);
+        return -1;
+      }
+      double* h = NULL;
+      int nx, ny;
+      if (in->file) {
+        if (spr__hfield_read_csv(in->file, &h, &nx, &ny, err, errsz)) return -1;
+      } else {
+        nx = in->hf_nx;
+        ny = in->hf_ny;
+        if (nx < 2 || ny < 2 || !in->hf_height) {
+          spr__err(err, errsz, "%s: a height field needs a file or a grid of at least 2 x 2 heights", what);
+          return -1;
+        }
+        for (int i = 0; i < nx * ny; i++)
+          if (!isfinite(in->hf_height[i])) {
+            spr__err(err, errsz, "%s: height at row %d, column %d is not a finite number (a hole)", what, i / nx, i % nx);
+            return -1;
+          }
+        h = dup_mem(in->hf_height, (size_t)nx * ny * sizeof(double));
+        if (!h) {
+          spr__err(err, errsz, "out of memory");
+          return -1;
+        }
+      }
+      out->hf_nx = nx;
+      out->hf_ny = ny;
+      out->hf_height = h;
+      break;
+    }
+    default:
+      spr__err(err, errsz, "%s: unknown shape %d", what, (int)in->shape);
+      return -1;
+  }
+  if ((in->name && !(out->name = spr__strdup(in->name))) || (in->file && !(out->file = spr__strdup(in->file)))) {
+    def_free(out);
+    spr__err(err, errsz, "out of memory");
+    return -1;
+  }
+  return 0;
+}
+
+int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def) {
+  if (!s) return SPR_NONE;
+  if (!def) {
+    spr__err(s->error, sizeof s->error, "geom definition is NULL");
+    return SPR_NONE;
+  }
+  struct sprGeomSpec* g = gspec(s);
+  if (!g) {
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_NONE;
+  }
+  char what[300];
+  if (def->body < 0 || def->body >= s->nbody) {
+    spr__err(s->error, sizeof s->error, "geom %s: body %d does not exist", def->name ? def->name : "", def->body);
+    return SPR_NONE;
+  }
+  if (def->name)
+    snprintf(what, sizeof what, "geom '%s'", def->name);
+  else
+    snprintf(what, sizeof what, "geom '%s:g%d' (%s)", s->body[def->body].name, g->ngeom, shape_name(def->shape));
+  char msg[512];
+  if (spr_contact_params_check(&def->params, msg, sizeof msg) != SPR_OK) {
+    spr__err(s->error, sizeof s->error, "%s: %s", what, msg);
+    return SPR_NONE;
+  }
+  if (grow_defs(&g->geom, &g->cap_geom, g->ngeom)) {
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_NONE;
+  }
+  sprGeomDef o;
+  if (def_own(def, &o, what, 0, s->error, sizeof s->error)) return SPR_NONE;
+  g->geom[g->ngeom] = o;
+  return g->ngeom++;
+}
+
+int spr_spec_geom_count(const sprSpec* s) { return s && s->cgeom ? s->cgeom->ngeom : 0; }
+
+sprGeomDef* spr_spec_geom(sprSpec* s, int geom) {
+  if (!s || !s->cgeom || geom < 0 || geom >= s->cgeom->ngeom) return NULL;
+  return &s->cgeom->geom[geom];
+}
+
+int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
+  if (!s) return SPR_NONE;
+  if (!def) {
+    spr__err(s->error, sizeof s->error, "terrain definition is NULL");
+    return SPR_NONE;
+  }
+  struct sprGeomSpec* g = gspec(s);
+  if (!g || grow_defs(&g->terr, &g->cap_terr, g->nterr)) {
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_NONE;
+  }
+  char what[300];
+  if (def->name)
+    snprintf(what, sizeof what, "terrain '%s'", def->name);
+  else if (def->file)
+    snprintf(what, sizeof what, "terrain %d (%s '%s')", g->nterr, shape_name(def->shape), def->file);
+  else
+    snprintf(what, sizeof what, "terrain %d (%s)", g->nterr, shape_name(def->shape));
+  sprGeomDef o;
+  if (def_own(def, &o, what, 1, s->error, sizeof s->error)) return SPR_NONE;
+  g->terr[g->nterr] = o;
+  return g->nterr++;
+}
+
+int spr_spec_terrain_count(const sprSpec* s) { return s && s->cgeom ? s->cgeom->nterr : 0; }
+
+sprStatus spr_spec_set_ground_plane(sprSpec* s, int on) {
+  if (!s) return SPR_ERR_INVALID;
+  struct sprGeomSpec* g = gspec(s);
+  if (!g) return SPR_ERR_NOMEM;
+  g->no_ground_plane = !on;
+  return SPR_OK;
+}
+
+sprStatus spr_spec_add_collision_shape(sprSpec* s, const sprGeomDef* def) {
+  if (!s || !def) return SPR_ERR_INVALID;
+  struct sprGeomSpec* g = gspec(s);
+  if (!g || grow_defs(&g->coll, &g->cap_coll, g->ncoll)) {
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_ERR_NOMEM;
+  }
+  if (def->body < 0 || def->body >= s->nbody) {
+    spr__err(s->error, sizeof s->error, "collision shape: body %d does not exist", def->body);
+    return SPR_ERR_INVALID;
+  }
+  // kept as given: sizes are checked and meshes read when the shape is used
+  sprGeomDef o = *def;
+  o.name = NULL;
+  o.vert = NULL;
+  o.tri = NULL;
+  o.hf_height = NULL;
+  o.file = def->file ? spr__strdup(def->file) : NULL;
+  if (def->file && !o.file) return SPR_ERR_NOMEM;
+  if (def->vert || def->tri) {
+    o.vert = dup_mem(def->vert, (size_t)3 * def->nvert * sizeof(double));
+    o.tri = dup_mem(def->tri, (size_t)3 * def->ntri * sizeof(int));
+  }
+  g->coll[g->ncoll++] = o;
+  return SPR_OK;
+}
+
+int spr_spec_use_collision(sprSpec* s, int body, const sprContactParams* params) {
+  if (!s || !params) return -1;
+  struct sprGeomSpec* g = gspec(s);
+  if (!g) return -1;
+  int made = 0;
+  for (int i = 0; i < g->ncoll; i++) {
+    if (body != SPR_NONE && g->coll[i].body != body) continue;
+    sprGeomDef d = g->coll[i];
+    d.params = *params;
+    d.name = NULL;
+    char nm[300];
+    snprintf(nm, sizeof nm, "%s:collision%d", s->body[d.body].name, i);
+    d.name = nm;
+    if (spr_spec_add_geom(s, &d) == SPR_NONE) return -1;
+    made++;
+  }
+  if (made == 0) {
+    if (body == SPR_NONE)
+      spr__err(s->error, sizeof s->error, "the model has no <collision> shapes");
+    else
+      spr__err(s->error, sizeof s->error, "link '%s' has no <collision> shape", s->body[body].name);
+    return -1;
+  }
+  return made;
+}
+
+sprStatus spr_spec_self_collision(sprSpec* s, int a, int b) {
+  if (!s) return SPR_ERR_INVALID;
+  if (a < 0 || b < 0 || a >= s->nbody || b >= s->nbody || a == b) {
+    spr__err(s->error, sizeof s->error, "self-collision: bodies %d and %d must be two different existing bodies", a, b);
+    return SPR_ERR_INVALID;
+  }
+  struct sprGeomSpec* g = gspec(s);
+  if (!g) return SPR_ERR_NOMEM;
+  if (g->npair == g->cap_pair) {
+    int c = g->cap_pair ? 2 * g->cap_pair : 8;
+    int* p = realloc(g->pair, (size_t)2 * c * sizeof(int));
+    if (!p) return SPR_ERR_NOMEM;
+    g->pair = p;
+    g->cap_pair = c;
+  }
+  g->pair[2 * g->npair] = a;
+  g->pair[2 * g->npair + 1] = b;
+  g->npair++;
+  return SPR_OK;
+}
+
+sprStatus spr_spec_set_geom_options(sprSpec* s, const sprGeomOptions* o) {
+  if (!s || !o) return SPR_ERR_INVALID;
+  if (o->capacity < 0 || !(o->match_distance > 0) || !(o->point_reach > 0) || !isfinite(o->match_distance) ||
+      !isfinite(o->point_reach)) {
+    spr__err(s->error, sizeof s->error,
+             "geom options: capacity must be >= 0 (got %d), match_distance and point_reach positive (got %g, %g m)",
+             o->capacity, o->match_distance, o->point_reach);
+    return SPR_ERR_INVALID;
+  }
+  struct sprGeomSpec* g = gspec(s);
+  if (!g) return SPR_ERR_NOMEM;
+  g->opt = *o;
+  return SPR_OK;
+}
+
+sprGeomOptions spr_spec_geom_options(const sprSpec* s) {
+  return s && s->cgeom ? s->cgeom->opt : spr_geom_options_default();
+}
+
+// ---------------------------------------------------------------- compile
+
+void spr__geom_model_free(struct sprGeomModel* g) {
+  if (!g) return;
+  for (int i = 0; i < g->nitem; i++) {
+    free(g->item[i].vert);
+    free(g->item[i].tri);
+    free((char*)g->item[i].name);
+  }
+  for (int i = 0; i < g->nterr; i++) {
+    free(g->terr[i].vert);
+    free(g->terr[i].tri);
+    free(g->terr[i].hf);
+    free((char*)g->terr[i].name);
+  }
+  free(g->item);
+  free(g->terr);
+  free(g->pair);
+  free(g);
+}
+
+static char* fmt_name(const char* given, const char* fmt, const char* a, int i) {
+  char buf[256];
+  if (given)
+    snprintf(buf, sizeof buf, "%s", given);
+  else
+    snprintf(buf, sizeof buf, fmt, a, i);
+  return spr__strdup(buf);
+}
+
+static int copy_mesh(int nv, const double* v, int nt, const int* t, double** ov, int** ot) {
+  *ov = dup_mem(v, (size_t)3 * nv * sizeof(double));
+  *ot = dup_mem(t, (size_t)3 * nt * sizeof(int));
+  return *ov && *ot ? 0 : -1;
+}
+
+int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
+  const struct sprGeomSpec* gs = s->cgeom;
+  if (!gs || (gs->ngeom == 0 && gs->nterr == 0)) return 0; // the plane fast path
+  if (!ode_ready()) {
+    spr__err(err, errsz, "ODE's collision library failed to initialise");
+    return -1;
+  }
+  struct sprGeomModel* g = calloc(1, sizeof *g);
+  if (!g) goto nomem;
+  m->priv->cgeom = g;
+  g->opt = gs->opt;
+  g->ngeom = gs->ngeom;
+  g->nitem = gs->ngeom + s->ncontact;
+  g->item = calloc((size_t)g->nitem + 1, sizeof *g->item);
+  g->nterr = gs->nterr + (gs->no_ground_plane ? 0 : 1);
+  g->terr = calloc((size_t)g->nterr + 1, sizeof *g->terr);
+  g->npair = gs->npair;
+  g->pair = calloc((size_t)2 * g->npair + 1, sizeof(int));
+  if (!g->item || !g->terr || !g->pair) goto nomem;
+  double gn = v3_norm(m->opt.gravity);
+  if (gn > 0)
+    v3_scale(g->up, m->opt.gravity, -1.0 / gn);
+  else
+    v3_set(g->up, 0, 0, 1);
+  int per_item_cap = 0;
+  for (int i = 0; i < gs->ngeom; i++) {
+    const sprGeomDef* d = &gs->geom[i];
+    GeomItem* it = &g->item[i];
+    it->kind = GI_GEOM;
+    it->index = i;
+    it->body = newidx[d->body];
+    it->shape = d->shape;
+    v3_copy(it->pos, d->pos);
+    m3_from_rpy(it->R, d->rpy);
+    v3_copy(it->size, d->size);
+    it->params = &d->params; // copied below into the model's own storage
+    if (!(it->name = fmt_name(d->name, "%s:g%d", s->body[d->body].name, i))) goto nomem;
+    if (d->shape == SPR_SHAPE_MESH) {
+      it->nvert = d->nvert;
+      it->ntri = d->ntri;
+      if (copy_mesh(d->nvert, d->vert, d->ntri, d->tri, &it->vert, &it->tri)) goto nomem;
+      if (d->nvert > per_item_cap) per_item_cap = d->nvert;
+    }
+  }
+  for (int c = 0; c < s->ncontact; c++) {
+    // (the model's con_* arrays are published later: read the spec's elements)
+    const sprContactDef* cd = &s->contact[c];
+    GeomItem* it = &g->item[gs->ngeom + c];
+    it->kind = cd->radius > 0 ? GI_SPHERE_ELEMENT : GI_POINT_ELEMENT;
+    it->index = c;
+    it->body = newidx[cd->body];
+    it->shape = SPR_SHAPE_SPHERE;
+    v3_copy(it->pos, cd->pos);
+    m3_identity(it->R);
+    it->size[0] = cd->radius;
+    if (!(it->name = spr__strdup(cd->name))) goto nomem;
+  }
+  int t = 0;
+  if (!gs->no_ground_plane) {
+    Terrain* tr = &g->terr[t++];
+    tr->shape = SPR_SHAPE_PLANE;
+    v3_copy(tr->normal, m->ground.normal);
+    tr->height = m->ground.height;
+    m3_identity(tr->R);
+    if (!(tr->name = spr__strdup("ground"))) goto nomem;
+  }
+  for (int i = 0; i < gs->nterr; i++, t++) {
+    const sprGeomDef* d = &gs->terr[i];
+    Terrain* tr = &g->terr[t];
+    tr->shape = d->shape;
+    v3_copy(tr->pos, d->pos);
+    m3_from_rpy(tr->R, d->rpy);
+    v3_copy(tr->size, d->size);
+    v3_copy(tr->normal, d->normal);
+    tr->height = d->height;
+    if (!(tr->name = fmt_name(d->name, "%sterrain%d", "", i))) goto nomem;
+    if (d->shape == SPR_SHAPE_MESH) {
+      tr->nvert = d->nvert;
+      tr->ntri = d->ntri;
+      if (copy_mesh(d->nvert, d->vert, d->ntri, d->tri, &tr->vert, &tr->tri)) goto nomem;
+      g->has_mesh = 1;
+    } else if (d->shape == SPR_SHAPE_HEIGHTFIELD) {
+      tr->nx = d->hf_nx;
+      tr->ny = d->hf_ny;
+      tr->dx = d->hf_dx;
+      tr->dy = d->hf_dy;
+      tr->hf = malloc((size_t)tr->nx * tr->ny * sizeof(double));
+      if (!tr->hf) goto nomem;
+      // ODE's rows run along its local z, which the placement turns into world -y: reverse them
+      for (int r = 0; r < tr->ny; r++)
+        memcpy(tr->hf + (size_t)(tr->ny - 1 - r) * tr->nx, d->hf_height + (size_t)r * tr->nx, (size_t)tr->nx * sizeof(double));
+    }
+  }
+  for (int i = 0; i < gs->ngeom; i++)
+    if (g->item[i].shape == SPR_SHAPE_MESH) g->has_mesh = 1;
+  for (int p = 0; p < 2 * g->npair; p++) g->pair[p] = newidx[gs->pair[p]];
+  // the contact parameters of the link geoms, in the model's arena (the spec may go away)
+  {
+    sprContactParams* prm = spr__arena_alloc(&m->priv->arena, (size_t)(g->nitem + 1) * sizeof *prm);
+    if (!prm) goto nomem;
+    for (int i = 0; i < g->nitem; i++) {
+      prm[i] = i < gs->ngeom ? gs->geom[i].params : s->contact[i - gs->ngeom].params;
+      g->item[i].params = &prm[i];
+    }
+  }
+  g->capacity = g->opt.capacity > 0 ? g->opt.capacity : 64 + 16 * g->nitem;
+  // a link mesh touching a plane makes up to one contact per vertex: refuse what cannot fit
+  for (int i = 0; i < gs->ngeom; i++)
+    if (g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > g->capacity) {
+      spr__err(err, errsz,
+               "geom '%s': its collision mesh%s%s%s has %d vertices, so it can make up to %d contacts, more than the contact "
+               "buffer holds (capacity %d, short by %d): raise the capacity (sprGeomOptions.capacity, <sprung:collision "
+               "capacity=...>) or simplify the mesh",
+               g->item[i].name, gs->geom[i].file ? " '" : "", gs->geom[i].file ? gs->geom[i].file : "",
+               gs->geom[i].file ? "'" : "", g->item[i].nvert, g->item[i].nvert, g->capacity, g->item[i].nvert - g->capacity);
+      return -1;
+    }
+  (void)per_item_cap;
+  return 0;
+nomem:
+  spr__err(err, errsz, "out of memory");
+  return -1;
+}
+
+// ---------------------------------------------------------------- data
+
+typedef struct GContact {
+  int item, other;      // other: terrain index >= 0, or -1 - item for self-collision
+  double pos[3], normal[3], depth;
+  double pbody[3];      // the contact point in the body frame (lift-off accounting)
+  double anchor[3];
+  double vt_last[3];    // slip velocity at the last mode update (the stick-slip law's reversal test)
+  int mode;
+  double force[3], fn;
+} GContact;
+
+struct sprGeomData {
+  dSpaceID space;
+  dGeomID* item_geom;    // (nitem)
+  dGeomID* terr_geom;    // (nterr)
+  dTriMeshDataID* tmd;   // (nitem + nterr), NULL where not a mesh
+  dHeightfieldDataID* hfd; // (nterr)
+  dContactGeom* raw;     // (capacity) ODE's output
+  int* raw_item;         // (capacity) the item and other of each raw contact
+  int* raw_other;
+  dContactGeom* scratch; // (COUNT_SCRATCH) for counting what did not fit
+  int nraw, overflow;
+  GContact* cur;         // (capacity) this evaluation
+  GContact* prev;        // (capacity) the persistent set from the last step's end
+  int ncur, nprev;
+  unsigned char* used;   // (capacity) matching
+  GContact* show;        // the contacts of the last evaluation (cur, or prev after a step's end)
+  int nshow;
+  const struct sprGeomModel* gm;
+  int nitem, nterr, capacity;
+  int lock;              // take g_trimesh_lock around the collision pass
+};
+
+static void set_pose(dGeomID g, const double* p, const double* R) {
+  dMatrix3 M;
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++) M[4 * i + j] = R[3 * i + j];
+    M[4 * i + 3] = 0;
+  }
+  dGeomSetPosition(g, p[0], p[1], p[2]);
+  dGeomSetRotation(g, M);
+}
+
+static dGeomID make_shape(sprShape sh, const double* size) {
+  switch (sh) {
+    case SPR_SHAPE_SPHERE: return dCreateSphere(NULL, size[0]);
+    case SPR_SHAPE_BOX: return dCreateBox(NULL, size[0], size[1], size[2]);
+    case SPR_SHAPE_CAPSULE: return dCreateCapsule(NULL, size[0], size[1]);
+    case SPR_SHAPE_CYLINDER: return dCreateCylinder(NULL, size[0], size[1]);
+    default: return NULL;
+  }
+}
+
+static dGeomID make_mesh(dTriMeshDataID* td, int nv, const double* v, int nt, const int* t) {
+  *td = dGeomTriMeshDataCreate();
+  if (!*td) return NULL;
+  dGeomTriMeshDataBuildDouble(*td, v, 3 * sizeof(double), nv, t, 3 * nt, 3 * sizeof(int));
+  return dCreateTriMesh(NULL, *td, NULL, NULL, NULL);
+}
+
+enum { CAT_TERRAIN = 1, CAT_ROBOT = 2 };
+
+// ODE's trimesh and height-field colliders grow working buffers (OPCODE's lists of touched
+// triangles, the height field's cell buffers) on first use and keep them. Colliding each kind of
+// shape once over the whole of a mesh or height field makes them reach their largest size here,
+// at data creation, instead of in the step loop. (A mesh-mesh pair can still grow its pair list
+// the first time it overlaps more triangle pairs than before.)
+static void warm_up(struct sprGeomData* g, dGeomID target) {
+  dReal bb[6];
+  dGeomGetAABB(target, bb);
+  double c[3], e[3];
+  for (int k = 0; k < 3; k++) {
+    c[k] = 0.5 * (bb[2 * k] + bb[2 * k + 1]);
+    e[k] = 0.5 * (bb[2 * k + 1] - bb[2 * k]) + 1e-3;
+  }
+  const double r = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  dGeomID probe[5] = {dCreateBox(NULL, 2 * e[0], 2 * e[1], 2 * e[2]), dCreateSphere(NULL, r), dCreateCapsule(NULL, r, r),
+                      dCreateCylinder(NULL, r, 2 * r), dCreateRay(NULL, 2 * e[2])};
+  for (int k = 0; k < 5; k++) {
+    if (!probe[k]) continue;
+    if (k == 4)
+      dGeomRaySet(probe[k], c[0], c[1], c[2] + e[2], 0, 0, -1);
+    else
+      dGeomSetPosition(probe[k], c[0], c[1], c[2]);
+    dCollide(probe[k], target, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    dGeomDestroy(probe[k]);
+  }
+}
+
+struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz) {
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  if (!ode_ready()) {
+    spr__err(err, errsz, "ODE's collision library failed to initialise");
+    return NULL;
+  }
+  struct sprGeomData* g = calloc(1, sizeof *g);
+  if (!g) goto nomem;
+  const int cap = gm->capacity;
+  g->nitem = gm->nitem;
+  g->nterr = gm->nterr;
+  g->capacity = cap;
+  g->lock = gm->has_mesh && !g_ode_mt;
+  g->gm = gm;
+  g->item_geom = calloc((size_t)gm->nitem + 1, sizeof(dGeomID));
+  g->terr_geom = calloc((size_t)gm->nterr + 1, sizeof(dGeomID));
+  g->tmd = calloc((size_t)(gm->nitem + gm->nterr) + 1, sizeof(dTriMeshDataID));
+  g->hfd = calloc((size_t)gm->nterr + 1, sizeof(dHeightfieldDataID));
+  g->raw = calloc((size_t)cap, sizeof(dContactGeom));
+  g->raw_item = calloc((size_t)cap, sizeof(int));
+  g->raw_other = calloc((size_t)cap, sizeof(int));
+  g->scratch = calloc(COUNT_SCRATCH, sizeof(dContactGeom));
+  g->cur = calloc((size_t)cap, sizeof(GContact));
+  g->prev = calloc((size_t)cap, sizeof(GContact));
+  g->used = calloc((size_t)cap, 1);
+  if (!g->item_geom || !g->terr_geom || !g->tmd || !g->hfd || !g->raw || !g->raw_item || !g->raw_other || !g->scratch ||
+      !g->cur || !g->prev || !g->used)
+    goto nomem;
+  // a simple space: AABB tests over all pairs (a robot has tens of geoms); ODE's hash space
+  // allocates its hash table on every call, which the step loop must not do
+  g->space = dSimpleSpaceCreate(NULL);
+  if (!g->space) goto nomem;
+  dSpaceSetCleanup(g->space, 0); // sprung destroys its geoms itself
+  // self-collision pairs: which bodies' geoms must see each other
+  for (int i = 0; i < gm->nitem; i++) {
+    const GeomItem* it = &gm->item[i];
+    dGeomID geo;
+    if (it->kind == GI_POINT_ELEMENT)
+      geo = dCreateRay(NULL, gm->opt.point_reach);
+    else if (it->shape == SPR_SHAPE_MESH)
+      geo = make_mesh(&g->tmd[i], it->nvert, it->vert, it->ntri, it->tri);
+    else
+      geo = make_shape(it->shape, it->size);
+    if (!geo) goto nomem;
+    g->item_geom[i] = geo;
+    if (it->kind == GI_POINT_ELEMENT) {
+      dGeomRaySetClosestHit(geo, 1);
+      dGeomRaySetBackfaceCull(geo, 1);
+    }
+    unsigned long coll = CAT_TERRAIN;
+    for (int p = 0; p < 2 * gm->npair; p++)
+      if (gm->pair[p] == it->body) coll |= CAT_ROBOT;
+    dGeomSetCategoryBits(geo, CAT_ROBOT);
+    dGeomSetCollideBits(geo, coll);
+    dGeomSetData(geo, (void*)(intptr_t)(i + 1));
+    dSpaceAdd(g->space, geo);
+  }
+  static const double hf_rot[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0}; // ODE's height axis (local y) up
+  for (int t = 0; t < gm->nterr; t++) {
+    const Terrain* tr = &gm->terr[t];
+    dGeomID geo = NULL;
+    double R[9];
+    switch (tr->shape) {
+      case SPR_SHAPE_PLANE:
+        geo = dCreatePlane(NULL, tr->normal[0], tr->normal[1], tr->normal[2], tr->height);
+        break;
+      case SPR_SHAPE_MESH:
+        geo = make_mesh(&g->tmd[gm->nitem + t], tr->nvert, tr->vert, tr->ntri, tr->tri);
+        if (geo) set_pose(geo, tr->pos, tr->R);
+        break;
+      case SPR_SHAPE_HEIGHTFIELD: {
+        g->hfd[t] = dGeomHeightfieldDataCreate();
+        if (!g->hfd[t]) goto nomem;
+        double lo = tr->hf[0], hi = tr->hf[0];
+        for (int k = 1; k < tr->nx * tr->ny; k++) {
+          lo = fmin(lo, tr->hf[k]);
+          hi = fmax(hi, tr->hf[k]);
+        }
+        dGeomHeightfieldDataBuildDouble(g->hfd[t], tr->hf, 0, (tr->nx - 1) * tr->dx, (tr->ny - 1) * tr->dy, tr->nx, tr->ny,
+                                        1.0, 0.0, 1.0, 0);
+        dGeomHeightfieldDataSetBounds(g->hfd[t], lo, hi);
+        geo = dCreateHeightfield(NULL, g->hfd[t], 1);
+        m3_mul(R, tr->R, hf_rot);
+        if (geo) set_pose(geo, tr->pos, R);
+        break;
+      }
+      default:
+        geo = make_shape(tr->shape, tr->size);
+        if (geo) set_pose(geo, tr->pos, tr->R);
+        break;
+    }
+    if (!geo) goto nomem;
+    g->terr_geom[t] = geo;
+    dGeomSetCategoryBits(geo, CAT_TERRAIN);
+    dGeomSetCollideBits(geo, CAT_ROBOT);
+    dGeomSetData(geo, (void*)(intptr_t)(-(t + 1)));
+    dSpaceAdd(g->space, geo);
+  }
+  if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
+  for (int i = 0; i < gm->nitem; i++)
+    if (gm->item[i].shape == SPR_SHAPE_MESH) warm_up(g, g->item_geom[i]);
+  for (int t = 0; t < gm->nterr; t++)
+    if (gm->terr[t].shape == SPR_SHAPE_MESH || gm->terr[t].shape == SPR_SHAPE_HEIGHTFIELD) warm_up(g, g->terr_geom[t]);
+  if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
+  return g;
+nomem:
+  spr__err(err, errsz, "out of memory (ODE geoms and contact buffers)");
+  spr__geom_data_free(g);
+  return NULL;
+}
+
+void spr__geom_data_free(struct sprGeomData* g) {
+  if (!g) return;
+  if (g->space) dSpaceDestroy(g->space); // cleanup is off: the geoms are destroyed below
+  for (int i = 0; g->item_geom && i < g->nitem; i++)
+    if (g->item_geom[i]) dGeomDestroy(g->item_geom[i]);
+  for (int i = 0; g->terr_geom && i < g->nterr; i++)
+    if (g->terr_geom[i]) dGeomDestroy(g->terr_geom[i]);
+  for (int i = 0; g->tmd && i < g->nitem + g->nterr; i++)
+    if (g->tmd[i]) dGeomTriMeshDataDestroy(g->tmd[i]);
+  for (int i = 0; g->hfd && i < g->nterr; i++)
+    if (g->hfd[i]) dGeomHeightfieldDataDestroy(g->hfd[i]);
+  free(g->item_geom);
+  free(g->terr_geom);
+  free(g->tmd);
+  free(g->hfd);
+  free(g->raw);
+  free(g->raw_item);
+  free(g->raw_other);
+  free(g->scratch);
+  free(g->cur);
+  free(g->prev);
+  free(g->used);
+  free(g);
+}
+
+void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g) {
+  (void)m;
+  g->ncur = g->nprev = g->nshow = 0;
+  g->show = g->cur;
+}
+
+void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src) {
+  (void)m;
+  memcpy(dst->prev, src->prev, (size_t)src->nprev * sizeof(GContact));
+  memcpy(dst->cur, src->cur, (size_t)src->ncur * sizeof(GContact));
+  dst->nprev = src->nprev;
+  dst->ncur = src->ncur;
+  dst->nshow = src->nshow;
+  dst->show = src->show == src->prev ? dst->prev : dst->cur;
+}
+
+// ---------------------------------------------------------------- collision
+
+static int pair_allowed(const struct sprGeomModel* gm, int a, int b) {
+  for (int p = 0; p < gm->npair; p++)
+    if ((gm->pair[2 * p] == a && gm->pair[2 * p + 1] == b) || (gm->pair[2 * p] == b && gm->pair[2 * p + 1] == a)) return 1;
+  return 0;
+}
+
+// dSpaceCollide's callback: one candidate pair from the broadphase
+static void near_cb(void* user, dGeomID a, dGeomID b) {
+  struct sprGeomData* g = user;
+  const struct sprGeomModel* gm = g->gm;
+  intptr_t ca = (intptr_t)dGeomGetData(a), cb = (intptr_t)dGeomGetData(b);
+  if (ca < 0 && cb < 0) return;
+  int item, other;
+  dGeomID o1, o2;
+  if (ca > 0 && cb > 0) {
+    int ia = (int)ca - 1, ib = (int)cb - 1;
+    if (ia > ib) {
+      int t = ia;
+      ia = ib;
+      ib = t;
+    }
+    if (gm->item[ia].body == gm->item[ib].body || !pair_allowed(gm, gm->item[ia].body, gm->item[ib].body)) return;
+    item = ia;
+    other = -1 - ib;
+    o1 = g->item_geom[ia];
+    o2 = g->item_geom[ib];
+  } else {
+    item = (int)(ca > 0 ? ca : cb) - 1;
+    other = (int)(-(ca > 0 ? cb : ca)) - 1;
+    o1 = g->item_geom[item];
+    o2 = g->terr_geom[other];
+  }
+  int room = g->capacity - g->nraw;
+  if (room <= 0) {
+    g->overflow += dCollide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    return;
+  }
+  if (room > 0xffff) room = 0xffff;
+  int n = dCollide(o1, o2, room, g->raw + g->nraw, sizeof(dContactGeom));
+  if (n == room) {
+    // the buffer may have cut this pair short: count what it really has
+    int all = dCollide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    if (all > n) g->overflow += all - n;
+  }
+  for (int k = 0; k < n; k++) {
+    g->raw_item[g->nraw + k] = item;
+    g->raw_other[g->nraw + k] = other;
+  }
+  g->nraw += n;
+}
+
+// velocity of body b's material point at world point p
+static void point_velocity(const sprData* d, int b, const double* p, double* v) {
+  double arm[3], t[3];
+  v3_sub(arm, p, d->body_xcom + 3 * b);
+  v3_cross(t, d->body_omega + 3 * b, arm);
+  v3_add(v, d->body_vcom + 3 * b, t);
+}
+
+static void apply_force(sprData* d, int b, const double* p, const double* F, double sign) {
+  double arm[3], t[3], f[3];
+  v3_scale(f, F, sign);
+  v3_sub(arm, p, d->body_xcom + 3 * b);
+  double* w = d->priv->xfrc + 6 * b;
+  v3_add(w, w, f);
+  v3_cross(t, arm, f);
+  v3_add(w + 3, w + 3, t);
+}
+
+static void tangential(double* o, const double* v, const double* n) {
+  double vn = v3_dot(v, n);
+  o[0] = v[0] - vn * n[0];
+  o[1] = v[1] - vn * n[1];
+  o[2] = v[2] - vn * n[2];
+}
+
+int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  struct sprGeomData* g = d->priv->cgeom;
+  double* quad = &d->priv->quad[QUAD_D_GROUND];
+  if (!g_ode_thread_ready) ode_ready();
+  // 1. place the robot's geoms
+  for (int i = 0; i < gm->nitem; i++) {
+    const GeomItem* it = &gm->item[i];
+    const double* R = d->body_xrot + 9 * it->body;
+    double p[3], Rw[9];
+    m3_mulv(p, R, it->pos);
+    v3_add(p, p, d->body_xpos + 3 * it->body);
+    if (it->kind == GI_POINT_ELEMENT) {
+      const double* up = gm->up;
+      const double L = gm->opt.point_reach;
+      dGeomRaySet(g->item_geom[i], p[0] + L * up[0], p[1] + L * up[1], p[2] + L * up[2], -up[0], -up[1], -up[2]);
+    } else {
+      m3_mul(Rw, R, it->R);
+      set_pose(g->item_geom[i], p, Rw);
+    }
+  }
+  for (int c = 0; c < m->ncontact; c++) {
+    d->con_depth[c] = 0;
+    d->con_fn[c] = 0;
+    v3_set(d->con_force + 3 * c, 0, 0, 0);
+    d->con_mode[c] = SPR_CONTACT_NONE;
+    const double* R = d->body_xrot + 9 * m->con_body[c];
+    m3_mulv(d->con_point + 3 * c, R, m->con_pos + 3 * c);
+    v3_add(d->con_point + 3 * c, d->con_point + 3 * c, d->body_xpos + 3 * m->con_body[c]);
+  }
+  // 2. collide
+  g->nraw = 0;
+  g->overflow = 0;
+  if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
+  dSpaceCollide(g->space, g, near_cb);
+  if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
+  if (g->overflow > 0) {
+    snprintf(d->error, sizeof d->error,
+             "contact buffer overflow at t = %.9g s: %d contacts found, at least %d more did not fit (capacity %d); raise "
+             "the capacity (sprGeomOptions.capacity, <sprung:collision capacity=...>, --contact-capacity)",
+             d->time, g->nraw, g->overflow, g->capacity);
+    return -1;
+  }
+  // 2b. one touch reported by several triangles (a sphere over a mesh vertex, a box corner on a
+  // triangle edge) is one contact: of contacts of one pair closer than match_distance / 2 with
+  // normals within 2.6 deg, the deepest is kept
+  {
+    const double mr2 = 0.25 * gm->opt.match_distance * gm->opt.match_distance;
+    int n = 0;
+    for (int k = 0; k < g->nraw; k++) {
+      const dContactGeom* a = &g->raw[k];
+      int dup = -1;
+      for (int j = n - 1; j >= 0 && g->raw_item[j] == g->raw_item[k] && g->raw_other[j] == g->raw_other[k]; j--) {
+        const dContactGeom* b = &g->raw[j];
+        double dx = a->pos[0] - b->pos[0], dy = a->pos[1] - b->pos[1], dz = a->pos[2] - b->pos[2];
+        double nn = a->normal[0] * b->normal[0] + a->normal[1] * b->normal[1] + a->normal[2] * b->normal[2];
+        if (dx * dx + dy * dy + dz * dz < mr2 && nn > 0.999) {
+          dup = j;
+          break;
+        }
+      }
+      if (dup >= 0) {
+        if (a->depth > g->raw[dup].depth) g->raw[dup] = *a;
+        continue;
+      }
+      g->raw[n] = *a;
+      g->raw_item[n] = g->raw_item[k];
+      g->raw_other[n] = g->raw_other[k];
+      n++;
+    }
+    g->nraw = n;
+  }
+  // 3. forces, with each contact matched to the last step's
+  memset(g->used, 0, (size_t)g->nprev);
+  const double md2 = gm->opt.match_distance * gm->opt.match_distance;
+  g->ncur = 0;
+  for (int k = 0; k < g->nraw; k++) {
+    const dContactGeom* cg = &g->raw[k];
+    const int item = g->raw_item[k], other = g->raw_other[k];
+    const GeomItem* it = &gm->item[item];
+    const int b = it->body;
+    double n[3] = {cg->normal[0], cg->normal[1], cg->normal[2]};
+    double pc[3], depth;
+    if (it->kind == GI_POINT_ELEMENT) {
+      // the ray's hit is on the surface above the point: penetration along the surface normal
+      double hit[3] = {cg->pos[0], cg->pos[1], cg->pos[2]}, t[3];
+      const double* R = d->body_xrot + 9 * b;
+      m3_mulv(pc, R, it->pos);
+      v3_add(pc, pc, d->body_xpos + 3 * b);
+      v3_sub(t, hit, pc);
+      depth = v3_dot(t, n);
+    } else {
+      pc[0] = cg->pos[0];
+      pc[1] = cg->pos[1];
+      pc[2] = cg->pos[2];
+      depth = cg->depth;
+    }
+    if (!(depth > 0)) continue;
+    GContact* c = &g->cur[g->ncur++];
+    c->item = item;
+    c->other = other;
+    v3_copy(c->pos, pc);
+    v3_copy(c->normal, n);
+    c->depth = depth;
+    {
+      double t[3];
+      v3_sub(t, pc, d->body_xpos + 3 * b);
+      m3_tmulv(c->pbody, d->body_xrot + 9 * b, t);
+    }
+    int best = -1;
+    double bd = md2;
+    for (int j = 0; j < g->nprev; j++) {
+      const GContact* q = &g->prev[j];
+      if (g->used[j] || q->item != item || q->other != other) continue;
+      double t[3];
+      v3_sub(t, q->pos, pc);
+      double d2 = v3_dot(t, t);
+      if (d2 <= bd) {
+        bd = d2;
+        best = j;
+      }
+    }
+    if (best >= 0) {
+      g->used[best] = 1;
+      c->mode = g->prev[best].mode;
+      v3_copy(c->anchor, g->prev[best].anchor);
+      v3_copy(c->vt_last, g->prev[best].vt_last);
+    } else {
+      c->mode = SPR_CONTACT_NONE;
+      v3_set(c->anchor, 0, 0, 0);
+      v3_set(c->vt_last, 0, 0, 0);
+    }
+    double v[3];
+    point_velocity(d, b, pc, v);
+    int b2 = -1;
+    if (other < 0) {
+      double v2[3];
+      b2 = gm->item[-1 - other].body;
+      point_velocity(d, b2, pc, v2);
+      v3_sub(v, v, v2);
+    }
+    spr__contact_law(it->params, depth, n, pc, v, &c->mode, c->anchor, c->vt_last, update_modes, r, quad, c->force,
+                     &c->fn);
+    apply_force(d, b, pc, c->force, 1.0);
+    if (b2 >= 0) apply_force(d, b2, pc, c->force, -1.0);
+    if (it->kind != GI_GEOM) {
+      const int e = it->index;
+      v3_add(d->con_force + 3 * e, d->con_force + 3 * e, c->force);
+      d->con_fn[e] += c->fn;
+      if (depth > d->con_depth[e]) {
+        d->con_depth[e] = depth;
+        d->con_mode[e] = c->mode;
+        v3_copy(d->con_point + 3 * e, pc);
+        v3_addscl(d->con_point + 3 * e, n, depth); // on the other surface
+      }
+    }
+  }
+  g->show = g->cur;
+  g->nshow = g->ncur;
+  // 4. the step's end: a sticking contact without a successor lifted off; the set persists
+  if (update_modes) {
+    for (int j = 0; j < g->nprev; j++) {
+      const GContact* q = &g->prev[j];
+      const sprContactParams* p = gm->item[q->item].params;
+      if (g->used[j] || q->mode != SPR_CONTACT_STICK || p->friction != SPR_FRICTION_STICK_SLIP) continue;
+      const int b = gm->item[q->item].body;
+      double pw[3], t[3], off[3];
+      m3_mulv(pw, d->body_xrot + 9 * b, q->pbody);
+      v3_add(pw, pw, d->body_xpos + 3 * b);
+      v3_sub(t, pw, q->anchor);
+      tangential(off, t, q->normal);
+      *quad += 0.5 * p->k_t * v3_dot(off, off);
+    }
+    GContact* t = g->prev;
+    g->prev = g->cur;
+    g->cur = t;
+    g->nprev = g->ncur;
+    g->show = g->prev;
+  }
+  return 0;
+}
+
+void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which) {
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  for (int i = 0; i < gm->ngeom; i++) {
+    const GeomItem* it = &gm->item[i];
+    // a box, cylinder or mesh rests on up to four corners: four springs in parallel
+    double mass = m->body_mass[it->body] / (it->shape == SPR_SHAPE_SPHERE ? 1.0 : 4.0);
+    double w = spr__contact_law_frequency(it->params, mass);
+    if (w > *wmax) {
+      *wmax = w;
+      if (which) *which = it->name;
+    }
+  }
+}
+
+// ---------------------------------------------------------------- queries
+
+int spr_model_has_geometry(const sprModel* m) { return m && m->priv->cgeom ? 1 : 0; }
+int spr_model_geom_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->ngeom : 0; }
+int spr_model_terrain_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->nterr : 0; }
+
+int spr_geom_contact_count(const sprModel* m, const sprData* d) {
+  if (!m || !d || !m->priv->cgeom || !d->priv->cgeom) return 0;
+  return d->priv->cgeom->nshow;
+}
+
+sprStatus spr_geom_contact(const sprModel* m, const sprData* d, int i, sprGeomContact* out) {
+  if (!out || i < 0 || i >= spr_geom_contact_count(m, d)) return SPR_ERR_INVALID;
+  const struct sprGeomModel* gm = m->priv->cgeom;
+  const GContact* c = &d->priv->cgeom->show[i];
+  const GeomItem* it = &gm->item[c->item];
+  memset(out, 0, sizeof *out);
+  out->body = it->body;
+  out->self = c->other < 0;
+  out->body2 = out->self ? gm->item[-1 - c->other].body : -1;
+  out->geom = it->kind == GI_GEOM ? it->index : -1 - it->index;
+  out->other = out->self ? gm->item[-1 - c->other].index : c->other;
+  v3_copy(out->pos, c->pos);
+  v3_copy(out->normal, c->normal);
+  out->depth = c->depth;
+  out->fn = c->fn;
+  v3_copy(out->force, c->force);
+  out->mode = c->mode;
+  return SPR_OK;
+}

@@ -1,0 +1,35 @@
+/* sprung — engine/backend.h: the table a dynamics backend fills (Bullet's btMultiBody in
+ * engine/backend_bullet.cpp). The engine calls a backend only through this table: creation,
+ * state, kinematics, forward dynamics, inverse-mass columns and destruction.
+ * SPDX-License-Identifier: MIT */
+#ifndef SPRUNG_BACKEND_H
+#define SPRUNG_BACKEND_H
+
+#include <stddef.h>
+
+#include "sprung/model.h"
+
+typedef struct sprBackend sprBackend;
+
+// What a dynamics backend supplies. It speaks sprung's generalized coordinates; forces and
+// integration are sprung's. Bullet's btMultiBody is the only backend so far (backend_bullet.cpp).
+typedef struct sprBackendClass {
+  const char* name;
+  sprBackend* (*create)(const sprModel* m, char* err, size_t errsz);
+  void (*destroy)(sprBackend* b);
+  // push the state; kinematics() and forward_dynamics() then refer to it
+  void (*set_state)(sprBackend* b, const sprModel* m, const double* q, const double* qd);
+  // body frames, COMs and velocities in the world frame (see sprData's body_* arrays)
+  void (*kinematics)(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                     double* omega, double* vcom);
+  // accelerations from generalized forces tau (nv) and body wrenches (nbody x 6: force at the
+  // COM and torque about the COM, world frame); gravity is in the wrenches. 0 on success.
+  int (*forward_dynamics)(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
+                          double* qdd);
+  // column dof of the inverse mass matrix (nv), valid after forward_dynamics at the same state
+  int (*minv_column)(sprBackend* b, const sprModel* m, int dof, double* out);
+} sprBackendClass;
+
+extern const sprBackendClass spr__bullet_backend;
+
+#endif

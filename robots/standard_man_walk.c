@@ -1,0 +1,429 @@
+/* sprung — robots/standard_man_walk.c: a walking or running run of the standard man (standard_man.h) and
+ * seed 001's metrics, computed online from each step's data. Uses only the public API.
+ *
+ * Definitions (robots/README.md, "Metrics"):
+ *   touchdown   a foot's normal force (heel + toe) rises above 2 % of the body weight after the
+ *               foot has carried less than 1 N for at least 30 ms (shorter lifts are chatter)
+ *   at impact   within impact_window (50 ms) after a touchdown, on the touching-down leg's
+ *               joints; touchdowns before `skip` (one gait cycle: the start) are not counted
+ *   torque      the force the joint's drive applies: qfrc_prescribed in motion input,
+ *               qfrc_applied in torque input; power = torque x joint angular velocity
+ *   heel        the foot's contact spheres behind the ankle joint (foot-frame x < 0); heel_peak
+ *               the largest force they carry, heel_share their part of both feet's impulse
+ *   support     double support: both feet carry more than 2 % of the body weight; flight: neither
+ *   the state of step n is measured with the torque that drives step n. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sprung/sprung.h"
+#include "sprung/robots/standard_man.h"
+
+#define DEG (M_PI / 180.0)
+
+sprWalkOptions spr_walk_options_default(void) {
+  sprWalkOptions o;
+  memset(&o, 0, sizeof o);
+  o.duration = 10.0;
+  o.fall_height = NAN;
+  o.impact_window = 0.05;
+  o.skip = -1;
+  o.drift_limit = 5 * DEG;
+  return o;
+}
+
+void spr_walk_torques_free(sprWalkTorques* t) {
+  if (!t) return;
+  free(t->tau);
+  t->tau = NULL;
+  t->n = 0;
+}
+
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct {
+  int on;            // in contact
+  double t_off;      // when the force last fell below 1 N
+  double t_td;       // touchdown being measured, or -1
+  double pk_tau[3], pk_pow[3];
+  double pk_grf;     // the foot's largest normal force in the window, N
+} Foot;
+
+// zero-phase low-pass of one column of an (n x stride) table: a 2nd-order Butterworth run
+// forward then backward (no lag, |H| = 1 / (1 + (f/fc)^4)), each pass started at rest on its
+// first sample
+static void lowpass(double* x, long n, int stride, double fc, double dt) {
+  const double K = tan(M_PI * fc * dt), q = sqrt(2.0), nrm = 1 / (1 + q * K + K * K);
+  const double b0 = K * K * nrm, b1 = 2 * b0, b2 = b0, a1 = 2 * (K * K - 1) * nrm, a2 = (1 - q * K + K * K) * nrm;
+  for (int pass = 0; pass < 2; pass++) {
+    double x1 = x[pass ? (n - 1) * stride : 0], x2 = x1, y1 = x1, y2 = x1;
+    for (long i = 0; i < n; i++) {
+      const long ii = pass ? n - 1 - i : i;
+      const double xi = x[ii * stride], y = b0 * xi + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = xi;
+      y2 = y1;
+      y1 = y;
+      x[ii * stride] = y;
+    }
+  }
+}
+
+static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
+  if (f->t_td >= skip) {
+    for (int k = 0; k < 3; k++) {
+      r->impact_torque[k] = fmax(r->impact_torque[k], f->pk_tau[k]);
+      r->impact_power[k] = fmax(r->impact_power[k], f->pk_pow[k]);
+      r->impact_torque_mean[k] += f->pk_tau[k];
+      r->impact_power_mean[k] += f->pk_pow[k];
+    }
+    r->impact_grf = fmax(r->impact_grf, f->pk_grf);
+    r->nimpact++;
+  }
+  f->t_td = -1;
+}
+
+sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOptions* opt, sprWalkResult* out,
+                                char* err, size_t errsz) {
+  if (!p || !out) {
+    snprintf(err, errsz, "spr_standard_man_walk: NULL parameters or result");
+    return SPR_ERR_INVALID;
+  }
+  sprWalkOptions o = opt ? *opt : spr_walk_options_default();
+  memset(out, 0, sizeof *out);
+  if (!(o.duration > 0) || o.duration > 600) {
+    snprintf(err, errsz, "duration must be in (0, 600] s (got %g s)", o.duration);
+    return SPR_ERR_INVALID;
+  }
+  if (!(o.impact_window > 0) || !(o.drift_limit > 0)) {
+    snprintf(err, errsz, "impact window and drift limit must be positive");
+    return SPR_ERR_INVALID;
+  }
+  // torque input without a recording: record one in motion input first
+  sprWalkTorques own = {0, 0, NULL};
+  if (p->drive == SPR_SM_TORQUE && !o.replay) {
+    sprStandardManParams pm = *p;
+    pm.drive = SPR_SM_MOTION;
+    sprWalkOptions om = o;
+    om.record = &own;
+    om.replay = NULL;
+    om.hook = NULL;
+    sprWalkResult rm;
+    sprStatus st = spr_standard_man_walk(&pm, &om, &rm, err, errsz);
+    if (st != SPR_OK) {
+      spr_walk_torques_free(&own);
+      return st;
+    }
+    o.replay = &own;
+  }
+
+  sprStatus st = SPR_OK;
+  double* ff = NULL; // torque input's filtered feed-forward
+  sprSpec* s = spr_spec_new();
+  sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
+  if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain, err, errsz) != SPR_OK) {
+    spr_standard_man_free(sm);
+    sm = NULL;
+  }
+  sprModel* m = sm ? spr_compile(s, err, errsz) : NULL;
+  spr_spec_free(s);
+  sprData* d = m ? spr_data_new(m, err, errsz) : NULL;
+  if (!d) {
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
+  const double dt = m->opt.timestep, T = spr_gait_profile_period(spr_standard_man_profile(sm));
+  const double BW = m->total_mass * fabs(m->opt.gravity[2]);
+  const double skip = o.skip < 0 ? T : o.skip;
+  const double fall = isnan(o.fall_height) ? 0.6 * spr_standard_man_standing_height(sm) : o.fall_height;
+  const int torque = p->drive == SPR_SM_TORQUE;
+  const int pd = torque && p->torque_mode == SPR_SM_TORQUE_PD;
+  // PD mode's feed-forward: the recording low-passed at ff_harmonics stride harmonics
+  if (pd && p->ff_harmonics > 0 && o.replay->n > 0) {
+    if (!(ff = malloc((size_t)o.replay->n * 6 * sizeof(double)))) {
+      snprintf(err, errsz, "out of memory");
+      st = SPR_ERR_NOMEM;
+      goto done;
+    }
+    memcpy(ff, o.replay->tau, (size_t)o.replay->n * 6 * sizeof(double));
+    const double fc = p->ff_harmonics / T;
+    if (!(fc * dt < 0.25)) {
+      snprintf(err, errsz, "the feed-forward cutoff %g Hz (%g harmonics of the %g s stride) is not below a quarter of the "
+               "step rate %g Hz", fc, p->ff_harmonics, T, 1 / dt);
+      st = SPR_ERR_INVALID;
+      goto done;
+    }
+    for (int c = 0; c < 6; c++) lowpass(ff + c, o.replay->n, 6, fc, dt);
+  }
+  const double* tau_ff = ff ? ff : o.replay ? o.replay->tau : NULL;
+  if (torque && fabs(o.replay->dt - dt) > 1e-12 * dt) {
+    snprintf(err, errsz, "the torques to replay were recorded with dt = %g s, the model steps with %g s", o.replay->dt, dt);
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
+  // indices
+  // each foot's contact spheres (all on its body) and which of them are behind the ankle (heel)
+  enum { MAXC = 32 };
+  int dof[2][3], qa[2][3], kq[2] = {-1, -1}, ka[2] = {-1, -1}, con[2][MAXC], ncon[2] = {0, 0}, heel[2][MAXC];
+  for (int side = 0; side < 2; side++) {
+    for (int k = 0; k < 3; k++) {
+      int j = spr_joint_id(m, spr_standard_man_joint(side, k));
+      dof[side][k] = m->jnt_dadr[j];
+      qa[side][k] = m->jnt_qadr[j];
+    }
+    if (p->compliance != SPR_SM_NONE && isfinite(p->stiffness)) {
+      char kn[32];
+      snprintf(kn, sizeof kn, "K1_%s_%s", spr_sm_joint_name(p->compliance), side ? "l" : "r");
+      int j = spr_joint_id(m, kn);
+      kq[side] = m->jnt_qadr[j];
+      ka[side] = spr_actuator_id(m, kn);
+    }
+    int fb = spr_body_id(m, side ? "foot_l" : "foot_r");
+    for (int c = 0; c < m->ncontact; c++)
+      if (m->con_body[c] == fb && ncon[side] < MAXC) {
+        heel[side][ncon[side]] = m->con_pos[3 * c] < 0;
+        con[side][ncon[side]++] = c;
+      }
+    if (ncon[side] < 2) {
+      snprintf(err, errsz, "the %s foot has %d contact spheres (at least 2 expected)", side ? "left" : "right", ncon[side]);
+      st = SPR_ERR_INVALID;
+      goto done;
+    }
+  }
+  const int rz = spr_coord_id(m, "wall_z");
+  // compared as a double first: a tiny automatic step must not overflow the count
+  if (!(o.duration > 0) || !(o.duration / dt <= 1e9)) {
+    snprintf(err, errsz, "%g s at a time step of %g s would take %.3g steps (at most 1e9): use a larger time step",
+             o.duration, dt, o.duration / dt);
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
+  const long nsteps = (long)ceil(o.duration / dt - 1e-9);
+  if (o.record) {
+    o.record->dt = dt;
+    o.record->n = 0;
+    o.record->tau = malloc((size_t)nsteps * 6 * sizeof(double));
+    if (!o.record->tau) {
+      snprintf(err, errsz, "out of memory");
+      st = SPR_ERR_NOMEM;
+      goto done;
+    }
+  }
+  out->dt = dt;
+  for (int k = 0; k < 3; k++) out->drift_rms[k] = out->drift_max[k] = torque ? 0 : NAN;
+  out->t_drift = NAN;
+  out->defl_min = INFINITY;
+  out->defl_max = -INFINITY;
+  out->hip_height_min = INFINITY;
+  out->vcom_min = INFINITY;
+  out->vcom_max = -INFINITY;
+  Foot foot[2];
+  memset(foot, 0, sizeof foot);
+  for (int side = 0; side < 2; side++) {
+    foot[side].t_td = -1;
+    foot[side].t_off = -1;
+  }
+  double com[3], x0, x_skip = NAN, t_skip = NAN, defl_ss = 0, hip_sum = 0, imp_heel = 0, imp_all = 0;
+  long nmeas = 0, ndrift = 0, ndouble = 0, nflight = 0;
+  if ((st = spr_forward(m, d)) != SPR_OK) {
+    snprintf(err, errsz, "%s", d->error);
+    goto done;
+  }
+  // the first evaluation already set the initial contact state
+  for (int side = 0; side < 2; side++) {
+    double F = 0;
+    for (int c = 0; c < ncon[side]; c++) F += d->con_fn[con[side][c]];
+    foot[side].on = F > 1.0;
+  }
+  spr_com(m, d, com, NULL);
+  x0 = com[0];
+  if (o.hook) o.hook(m, d, o.user);
+  const double t0w = wall_now();
+  long n = 0;
+  for (; n < nsteps; n++) {
+    if (torque) {
+      if (n >= o.replay->n) {
+        snprintf(out->message, sizeof out->message, "the recorded torques end at t = %.4g s", d->time);
+        break;
+      }
+      // the feed-forward torques, and in PD mode a low-gain PD about the profile
+      for (int side = 0; side < 2; side++)
+        for (int k = 0; k < 3; k++) {
+          double tau = tau_ff[6 * n + 3 * side + k];
+          if (pd) {
+            double ref[3];
+            spr_standard_man_reference(sm, side, k, d->time, ref);
+            tau += p->pd_kp[k] * (ref[0] - d->q[qa[side][k]]) + p->pd_kd[k] * (ref[1] - d->qd[dof[side][k]]);
+          }
+          d->qfrc_applied[dof[side][k]] = tau;
+        }
+      if ((st = spr_forward(m, d)) != SPR_OK) {
+        snprintf(err, errsz, "%s", d->error);
+        goto done;
+      }
+    }
+    // ---- measure the state of step n with the torque that drives it
+    const double t = d->time;
+    const int counted = t >= skip;
+    if (counted && isnan(t_skip)) {
+      spr_com(m, d, com, NULL);
+      x_skip = com[0];
+      t_skip = t;
+    }
+    double tau[2][3];
+    for (int side = 0; side < 2; side++)
+      for (int k = 0; k < 3; k++) {
+        int v = dof[side][k];
+        tau[side][k] = torque ? d->qfrc_applied[v] : d->qfrc_prescribed[v];
+        if (o.record) o.record->tau[6 * n + 3 * side + k] = tau[side][k];
+        double pw = fabs(tau[side][k] * d->qd[v]);
+        if (counted) {
+          out->peak_torque[k] = fmax(out->peak_torque[k], fabs(tau[side][k]));
+          out->peak_power[k] = fmax(out->peak_power[k], pw);
+          if (tau[side][k] * d->qd[v] > 0) out->work_positive += tau[side][k] * d->qd[v] * dt;
+        }
+        double ref[3];
+        spr_standard_man_reference(sm, side, k, t, ref);
+        double e = fabs(d->q[qa[side][k]] - ref[0]);
+        if (torque) {
+          out->drift_max[k] = fmax(out->drift_max[k], e);
+          out->drift_rms[k] += e * e;
+          if (e > o.drift_limit && isnan(out->t_drift)) out->t_drift = t;
+        } else {
+          out->tracking_angle = fmax(out->tracking_angle, e);
+        }
+      }
+    if (torque) ndrift++;
+    if (!torque) out->tracking_error = fmax(out->tracking_error, d->prescribed_residual);
+    if (o.record) o.record->n = n + 1;
+    // feet: touchdowns and impact windows; slip of loaded contact points; heel load; support
+    int loaded = 0;
+    for (int side = 0; side < 2; side++) {
+      Foot* f = &foot[side];
+      double F = 0, Fh = 0;
+      for (int c = 0; c < ncon[side]; c++) {
+        F += d->con_fn[con[side][c]];
+        if (heel[side][c]) Fh += d->con_fn[con[side][c]];
+      }
+      if (counted) {
+        out->heel_peak = fmax(out->heel_peak, Fh);
+        imp_heel += Fh * dt;
+        imp_all += F * dt;
+        loaded += F > 0.02 * BW;
+      }
+      if (f->on && F < 1.0) {
+        f->on = 0;
+        f->t_off = t;
+      } else if (!f->on && F > 0.02 * BW) {
+        f->on = 1;
+        if (f->t_off >= 0 && t - f->t_off >= 0.03) {
+          if (f->t_td >= 0) finish_impact(f, skip, out);
+          f->t_td = t;
+          for (int k = 0; k < 3; k++) f->pk_tau[k] = f->pk_pow[k] = 0;
+          f->pk_grf = 0;
+        }
+      }
+      if (f->t_td >= 0) {
+        if (t - f->t_td <= o.impact_window) {
+          f->pk_grf = fmax(f->pk_grf, F);
+          for (int k = 0; k < 3; k++) {
+            f->pk_tau[k] = fmax(f->pk_tau[k], fabs(tau[side][k]));
+            f->pk_pow[k] = fmax(f->pk_pow[k], fabs(tau[side][k] * d->qd[dof[side][k]]));
+          }
+        } else {
+          finish_impact(f, skip, out);
+        }
+      }
+      // a foot's slip speed: its loaded points' sliding speeds weighted by their normal forces (a
+      // flat foot sliding as a whole slides once, whatever the number of points)
+      if (counted && F >= 10.0) {
+        double sv = 0;
+        for (int c = 0; c < ncon[side]; c++) {
+          int ci = con[side][c];
+          double v[3], arm[3] = {0, 0, -m->con_radius[ci]};
+          int b = m->con_body[ci];
+          spr_point_state(m, d, b, m->con_pos + 3 * ci, NULL, v);
+          const double* om = d->body_omega + 3 * b;
+          sv += d->con_fn[ci] * fabs(v[0] + om[1] * arm[2] - om[2] * arm[1]);
+        }
+        out->slip_distance += sv / F * dt;
+      }
+      if (counted && kq[side] >= 0) {
+        double e = d->q[kq[side]];
+        out->defl_min = fmin(out->defl_min, e);
+        out->defl_max = fmax(out->defl_max, e);
+        defl_ss += e * e;
+        if (ka[side] >= 0) out->spring_force_max = fmax(out->spring_force_max, d->act[ka[side]].tau[0]);
+      }
+    }
+    if (counted) {
+      ndouble += loaded == 2;
+      nflight += loaded == 0;
+      double vc[3];
+      spr_com(m, d, com, vc);
+      out->vcom_min = fmin(out->vcom_min, vc[0]);
+      out->vcom_max = fmax(out->vcom_max, vc[0]);
+    }
+    double hz = d->q[rz];
+    if (counted) {
+      out->hip_height_min = fmin(out->hip_height_min, hz);
+      hip_sum += hz;
+      nmeas++;
+    }
+    if (hz < fall) {
+      out->fell = 1;
+      snprintf(out->message, sizeof out->message,
+               "the robot fell at t = %.3f s: its hips dropped below %.3f m above the ground%s", t, fall,
+               isnan(o.fall_height) ? " (0.6 x the standing hip height)" : "");
+      break;
+    }
+    // ---- step
+    if ((st = spr_step(m, d)) != SPR_OK) {
+      snprintf(err, errsz, "%s", d->error);
+      goto done;
+    }
+    if (o.hook) o.hook(m, d, o.user);
+  }
+  out->wall_seconds = wall_now() - t0w;
+  out->steps = n;
+  out->us_per_step = n > 0 ? 1e6 * out->wall_seconds / (double)n : 0;
+  for (int side = 0; side < 2; side++)
+    if (foot[side].t_td >= 0 && d->time - foot[side].t_td >= o.impact_window) finish_impact(&foot[side], skip, out);
+  out->t_end = d->time;
+  spr_com(m, d, com, NULL);
+  out->distance = com[0] - x0;
+  out->mean_speed = out->t_end > 0 ? out->distance / out->t_end : 0;
+  out->steady_speed = !isnan(t_skip) && out->t_end > t_skip ? (com[0] - x_skip) / (out->t_end - t_skip) : NAN;
+  out->hip_height_mean = nmeas ? hip_sum / (double)nmeas : NAN;
+  out->heel_share = imp_all > 0 ? imp_heel / imp_all : 0;
+  out->double_support = nmeas ? (double)ndouble / (double)nmeas : NAN;
+  out->flight = nmeas ? (double)nflight / (double)nmeas : NAN;
+  if (nmeas == 0) out->hip_height_min = out->vcom_min = out->vcom_max = NAN;
+  for (int k = 0; k < 3; k++) {
+    if (out->nimpact) {
+      out->impact_torque_mean[k] /= out->nimpact;
+      out->impact_power_mean[k] /= out->nimpact;
+    }
+    if (torque) out->drift_rms[k] = ndrift ? sqrt(out->drift_rms[k] / (2.0 * (double)ndrift)) : 0;
+  }
+  if (kq[0] >= 0 && nmeas) {
+    out->defl_rms = sqrt(defl_ss / (2.0 * (double)nmeas));
+  } else {
+    out->defl_min = out->defl_max = out->defl_rms = 0;
+  }
+  spr_energy(m, d, &out->energy);
+done:
+  free(ff);
+  spr_data_free(d);
+  spr_model_free(m);
+  spr_standard_man_free(sm);
+  spr_walk_torques_free(&own);
+  if (st != SPR_OK && o.record) spr_walk_torques_free(o.record);
+  return st;
+}

@@ -1,0 +1,18 @@
+/* sprung — studies/studies.h: the four paper studies that `sprung study` runs (studies/cmd_study.c
+ * dispatches to them). Each reruns a source document's tables and figures and prints its findings.
+ * SPDX-License-Identifier: MIT */
+#ifndef SPRUNG_STUDIES_H
+#define SPRUNG_STUDIES_H
+
+#include "commands.h"
+
+int study_seed000(int argc, char** argv);
+int study_seed001(int argc, char** argv);
+int study_seed002(int argc, char** argv);
+int study_seed003(int argc, char** argv);
+/// `study seed003 --sensitivity`: seed 003's unpublished choices (all, or the one named `only`)
+/// over their values against the default model base; critical: also the critical heights.
+int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, const char* only, int critical, int fresh,
+                              int jobs);
+
+#endif

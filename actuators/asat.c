@@ -7,8 +7,9 @@
 #include "sprung/asat.h"
 #include "sprung/sprung.h"
 
-static void msg(char* err, size_t n, const char* text) {
-  if (err && n) snprintf(err, n, "%s", text);
+// a data call's message goes into d->error (base.h's rule)
+static void msg(sprData* d, const char* text) {
+  if (d) snprintf(d->error, sizeof d->error, "%s", text);
 }
 
 // which ASAT, and the names of its setting and travel limit
@@ -35,18 +36,18 @@ double spr_asat_setting(const sprModel* m, const sprData* d, int a) {
   return d->s[m->act_sadr[a]];
 }
 
-sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int a, double value, double* work, char* err, size_t errsz) {
-  char buf[320];
+sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int a, double value, double* work) {
+  char buf[SPR_ERROR_SIZE];
   const char *set = NULL, *lim = NULL;
   if (!m || !d || a < 0 || a >= m->nact) {
-    msg(err, errsz, "actuator does not exist");
+    msg(d, "actuator does not exist");
     return SPR_ERR_INVALID;
   }
   int kind = asat_kind(m->act_plugin[a], &set, &lim);
   if (!kind) {
     snprintf(buf, sizeof buf, "actuator '%s' (%s) is not an adjustable-stiffness tendon (rasat, lasat, olasat)",
              m->act_name[a], m->act_plugin[a]->name);
-    msg(err, errsz, buf);
+    msg(d, buf);
     return SPR_ERR_INVALID;
   }
   double hi = lim ? param(m, a, lim) : 1.0;
@@ -54,7 +55,7 @@ sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int a, double value, do
   if (!isfinite(value) || !ok) {
     snprintf(buf, sizeof buf, "actuator '%s': %s = %g is outside its travel %s0, %g%s", m->act_name[a], set, value,
              kind == 2 ? "(" : "[", hi, kind == 2 ? ")" : "]");
-    msg(err, errsz, buf);
+    msg(d, buf);
     return SPR_ERR_INVALID;
   }
   sprStatus st = spr_forward(m, d);
@@ -65,7 +66,7 @@ sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int a, double value, do
              "actuator '%s' is loaded (|%s| = %g %s > adjust_tol = %g): its %s changes only while unloaded; try "
              "again after a later step",
              m->act_name[a], kind == 1 ? "T" : "F", load, kind == 1 ? "N m" : "N", tol, set);
-    msg(err, errsz, buf);
+    msg(d, buf);
     return SPR_ERR_INVALID;
   }
   double E0 = d->act[a].E_elastic;

@@ -341,10 +341,9 @@ static int apply_actuator(sprSpec* s, const char* spec) {
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nact; i++)
     if (apply_actuator(s, e->act[i])) return -1;
-  char err[1024];
   for (int i = 0; i < e->nterrain; i++)
-    if (spr_spec_load_terrain(s, e->terrain[i], err, sizeof err) != SPR_OK) {
-      cli_error("--terrain: %s", err);
+    if (spr_spec_load_terrain(s, e->terrain[i]) != SPR_OK) {
+      cli_error("--terrain: %s", spr_spec_error(s));
       return -1;
     }
   if (e->collision) {

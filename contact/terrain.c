@@ -302,9 +302,12 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
 
 // ---------------------------------------------------------------- the terrain file
 
-sprStatus spr_spec_load_terrain(sprSpec* s, const char* path, char* err, size_t errsz) {
+sprStatus spr_spec_load_terrain(sprSpec* s, const char* path) {
+  // a spec call: the reason goes into the spec's error (spr_spec_error), or the log without a spec
+  char* err = s ? s->error : NULL;
+  const size_t errsz = s ? sizeof s->error : 0;
   if (!s || !path) {
-    spr__err(err, errsz, "terrain: no spec or no path");
+    spr__fail(err, errsz, SPR_ERR_INVALID, "spr_spec_load_terrain: no spec or no path");
     return SPR_ERR_INVALID;
   }
   FILE* f = fopen(path, "r");
@@ -360,7 +363,8 @@ sprStatus spr_spec_load_terrain(sprSpec* s, const char* path, char* err, size_t 
       g.file = full;
     }
     if (spr_spec_add_terrain(s, &g) == SPR_NONE) {
-      spr__err(err, errsz, "%s:%d: %s", path, ln, spr_spec_error(s));
+      snprintf(msg, sizeof msg, "%s", spr_spec_error(s)); // the spec's message is the buffer written next
+      spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
       st = SPR_ERR_INVALID;
       break;
     }

@@ -414,10 +414,13 @@ sprConstraintDef spr_constraint_def_default(void) {
   return c;
 }
 
-int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* def, char* err, size_t errsz) {
+int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* def) {
   sprHybrid* H = hyb(d);
+  // a data call: the reason goes into d->error (or the log, without a data)
+  char* err = d ? d->error : NULL;
+  const size_t errsz = d ? sizeof d->error : 0;
   if (!m || !H || !def) {
-    spr__err(err, errsz, "model, data and definition must not be NULL");
+    spr__fail(err, errsz, SPR_ERR_INVALID, "spr_constraint_add: model, data and definition must not be NULL");
     return SPR_NONE;
   }
   if (m->priv->npresc > 0) {

@@ -51,7 +51,8 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
     spr_data_free(d);
     return NULL;
   }
-  p->be = m->priv->backend->create(m, err, errsz);
+  p->be_class = m->priv->backend;
+  p->be = p->be_class->create(m, err, errsz);
   if (!p->be) {
     spr_data_free(d);
     return NULL;
@@ -79,7 +80,7 @@ void spr_data_free(sprData* d) {
 #define X(name, rows, cols) free(p->name);
     SPR__DATA_PRIV_ARRAYS(X)
 #undef X
-    if (p->be) spr__bullet_backend.destroy(p->be);
+    if (p->be) p->be_class->destroy(p->be);
     spr__sundials_free(p->sun);
     spr__hybrid_free(p->hyb);
     spr__actuators_data_free(p);

@@ -70,7 +70,7 @@ struct sprSundials {
   const sprModel* m;
   sprData* d;
   sprStatus rhs_status;
-  char rhs_msg[256];
+  char rhs_msg[SPR_ERROR_SIZE];
   char msg[256];    // SUNDIALS' last message
   // statistics over the data's life (see spr_integrator_stats)
   long nrhs, nevents, ninit;

@@ -43,7 +43,7 @@ struct sprSpec {
   sprSpecActuator* act;
   struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/collision.c); NULL = none
   struct sprSpecGeom* geom;   // meshes and joint couplings (engine/couplings.c)
-  char error[512];
+  char error[SPR_ERROR_SIZE];
   // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
   // building an n-link spec O(n)
   int* body_index;
@@ -186,6 +186,7 @@ typedef struct sprRates {
 
 struct sprDataPriv {
   sprBackend* be;
+  const sprBackendClass* be_class; // the table be came from: it alone may destroy be
 #define SPR__X(name, rows, cols) double* name;
   SPR__DATA_PRIV_ARRAYS(SPR__X)
 #undef SPR__X

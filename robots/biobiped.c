@@ -472,7 +472,8 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
   sprSpec* s = spr_spec_new();
   sprBioBiped bb;
   sprStatus st = spr_biobiped_build(s, p, &bb, err, errsz);
-  if (st == SPR_OK && o.terrain) st = spr_spec_load_terrain(s, o.terrain, err, errsz);
+  if (st == SPR_OK && o.terrain && (st = spr_spec_load_terrain(s, o.terrain)) != SPR_OK)
+    snprintf(err, errsz, "%s", spr_spec_error(s));
   if (st != SPR_OK) {
     spr_spec_free(s);
     return st;

@@ -255,7 +255,10 @@ static sprStatus stance(Biped* b, const double v_start[2], double a_over_R, sprO
   d->qd[2] = d->qd[3] = 0;
   b->a_over_R = a_over_R;
   double a = isinf(a_over_R) ? 1e3 * p->R : a_over_R * p->R;
-  if (spr_asat_adjust(m, d, b->act, a, NULL, err, errsz) != SPR_OK) return SPR_ERR_INVALID;
+  if (spr_asat_adjust(m, d, b->act, a, NULL) != SPR_OK) {
+    snprintf(err, errsz, "%s", d->error);
+    return SPR_ERR_INVALID;
+  }
   sprEnergy e0;
   spr_energy(m, d, &e0);
   sprOlasatSample smp;
@@ -268,9 +271,12 @@ static sprStatus stance(Biped* b, const double v_start[2], double a_over_R, sprO
   c.name = "heel";
   c.body = 0;
   c.axes = 1 | 4;
-  int heel = spr_constraint_add(m, d, &c, err, errsz);
+  int heel = spr_constraint_add(m, d, &c);
   sprImpact im;
-  if (heel < 0 || spr_impact(m, d, &im) != SPR_OK) return SPR_ERR_INVALID;
+  if (heel < 0 || spr_impact(m, d, &im) != SPR_OK) {
+    snprintf(err, errsz, "%s", d->error);
+    return SPR_ERR_INVALID;
+  }
   out->ke_hs_before = im.kinetic_before;
   out->ke_hs_after = im.kinetic_after;
   if (hook) {
@@ -310,8 +316,11 @@ static sprStatus stance(Biped* b, const double v_start[2], double a_over_R, sprO
       c.body = 0;
       c.pos[0] = p->foot_length;
       c.axes = 4;
-      toe = spr_constraint_add(m, d, &c, err, errsz);
-      if (toe < 0 || spr_impact(m, d, &im) != SPR_OK) return SPR_ERR_INVALID;
+      toe = spr_constraint_add(m, d, &c);
+      if (toe < 0 || spr_impact(m, d, &im) != SPR_OK) {
+        snprintf(err, errsz, "%s", d->error);
+        return SPR_ERR_INVALID;
+      }
       out->ke_ftd_after = im.kinetic_after;
       out->v_ftd_after = body_speed(b);
       spr_guard_enable(d, g_ftd, 0);

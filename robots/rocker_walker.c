@@ -292,13 +292,15 @@ static int set_heel_contact(Walker* w, char* err, size_t errsz) {
   sprConstraintDef c = spr_constraint_def_default();
   c.name = "heel";
   c.body = 0;
-  w->pin_heel = spr_constraint_add(w->m, w->d, &c, err, errsz);
+  w->pin_heel = spr_constraint_add(w->m, w->d, &c);
   c.name = "foot flat";
   c.pos[0] = 0.1; // a second foot point: the foot rests on its heel without turning
-  w->pin_foot = spr_constraint_add(w->m, w->d, &c, err, errsz);
+  w->pin_foot = spr_constraint_add(w->m, w->d, &c);
   w->roll = SPR_NONE;
   w->rolling = 0;
-  return w->pin_heel < 0 || w->pin_foot < 0 ? -1 : 0;
+  if (w->pin_heel >= 0 && w->pin_foot >= 0) return 0;
+  snprintf(err, errsz, "%s", w->d->error);
+  return -1;
 }
 
 static int set_rolling(Walker* w, char* err, size_t errsz) {
@@ -309,10 +311,12 @@ static int set_rolling(Walker* w, char* err, size_t errsz) {
   c.body = 0;
   c.pos[2] = w->p->R_f;
   c.radius = w->p->R_f;
-  w->roll = spr_constraint_add(w->m, w->d, &c, err, errsz);
+  w->roll = spr_constraint_add(w->m, w->d, &c);
   w->pin_heel = w->pin_foot = SPR_NONE;
   w->rolling = 1;
-  return w->roll < 0 ? -1 : 0;
+  if (w->roll >= 0) return 0;
+  snprintf(err, errsz, "%s", w->d->error);
+  return -1;
 }
 
 static void sample(Walker* w, sprRockerSample* s) {
@@ -426,9 +430,12 @@ static sprStatus step(Walker* w, const double* x, sprRockerHook hook, void* user
   c.name = "new heel";
   c.body = 2;
   c.pos[2] = -p->l;
-  int pin = spr_constraint_add(m, d, &c, err, errsz);
+  int pin = spr_constraint_add(m, d, &c);
   sprImpact im;
-  if (pin < 0 || spr_impact(m, d, &im) != SPR_OK) return SPR_ERR_INVALID;
+  if (pin < 0 || spr_impact(m, d, &im) != SPR_OK) {
+    snprintf(err, errsz, "%s", d->error);
+    return SPR_ERR_INVALID;
+  }
   out->ke_loss += im.dissipated;
   double v0[3];
   const double o0[3] = {0, 0, 0};

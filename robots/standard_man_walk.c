@@ -127,7 +127,8 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   double* ff = NULL; // torque input's filtered feed-forward
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
-  if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain, err, errsz) != SPR_OK) {
+  if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain) != SPR_OK) {
+    snprintf(err, errsz, "%s", spr_spec_error(s));
     spr_standard_man_free(sm);
     sm = NULL;
   }

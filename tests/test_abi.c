@@ -46,7 +46,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {5, 0x1dcf92705b1e19ccull}, kModels = {5, 0xd3232442ad2cce9bull};
+static const Recorded kEngine = {5, 0xce53d60d16115755ull}, kModels = {5, 0xd3232442ad2cce9bull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 

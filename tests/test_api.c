@@ -2,7 +2,9 @@
  * a bad id or a NULL argument returns an error, sets every requested output to NaN and says why
  * (in d->error, or in the log when there is no data); spr_ground_reaction re-evaluates a state
  * written by hand, as the other queries do; the root joint's coordinates carry the names spec.h
- * documents; a failed spec call leaves a message in spr_spec_error(). */
+ * documents; a failed spec call leaves a message in spr_spec_error(); the umbrella header sprung.h
+ * includes every engine header. */
+#include <dirent.h>
 #include <stdlib.h>
 
 #include "fixtures.h"
@@ -216,6 +218,40 @@ static void test_spec_errors_have_messages(void** state) {
   spr_spec_free(s);
 }
 
+// sprung.h includes every header of include/sprung/ (the engine's), so one include gives the
+// whole engine API; version.h is generated from version.h.in
+static void test_umbrella_includes_every_header(void** state) {
+  (void)state;
+  const char* dir = SPRUNG_SOURCE_DIR "/include/sprung";
+  FILE* f = fopen(SPRUNG_SOURCE_DIR "/include/sprung/sprung.h", "rb");
+  assert_non_null(f);
+  static char text[1 << 16];
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = 0;
+  DIR* d = opendir(dir);
+  assert_non_null(d);
+  int nheader = 0;
+  for (struct dirent* e; (e = readdir(d));) {
+    char name[256];
+    size_t len = strlen(e->d_name);
+    if (len > 5 && strcmp(e->d_name + len - 5, ".h.in") == 0)
+      snprintf(name, sizeof name, "%.*s", (int)(len - 3), e->d_name);
+    else if (len > 2 && strcmp(e->d_name + len - 2, ".h") == 0)
+      snprintf(name, sizeof name, "%s", e->d_name);
+    else
+      continue;
+    if (strcmp(name, "sprung.h") == 0) continue;
+    char line[300], line2[310];
+    snprintf(line, sizeof line, "#include \"%s\"", name);
+    snprintf(line2, sizeof line2, "#include \"sprung/%s\"", name);
+    if (!strstr(text, line) && !strstr(text, line2)) fail_msg("include/sprung/sprung.h does not include %s", name);
+    nheader++;
+  }
+  closedir(d);
+  assert_true(nheader >= 16);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_body_id),
@@ -223,6 +259,7 @@ int main(void) {
       cmocka_unit_test(test_ground_reaction_reevaluates),
       cmocka_unit_test(test_root_coordinates),
       cmocka_unit_test(test_spec_errors_have_messages),
+      cmocka_unit_test(test_umbrella_includes_every_header),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

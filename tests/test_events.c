@@ -226,8 +226,7 @@ static void test_impact_two_link(void** state) {
   sprConstraintDef c = spr_constraint_def_default();
   c.name = "P";
   c.body = 0;
-  char err[256];
-  int id = spr_constraint_add(m, d, &c, err, sizeof err);
+  int id = spr_constraint_add(m, d, &c);
   assert_true(id >= 0);
   sprImpact im;
   sprEnergy e0, e1;
@@ -308,8 +307,7 @@ static void test_constraint_pinned_pendulum(void** state) {
   sprConstraintDef c = spr_constraint_def_default();
   c.body = 0;
   c.axes = 1 | 4; // x and z: the planar model cannot move along y
-  char err[256];
-  int id = spr_constraint_add(mf, df, &c, err, sizeof err);
+  int id = spr_constraint_add(mf, df, &c);
   assert_true(id >= 0);
   assert_int_equal(spr_constraint_count(df), 1);
   double worst = 0, drift = 0, vdrift = 0;
@@ -409,8 +407,7 @@ static void test_constraint_floating_chain(void** state) {
   sprConstraintDef c = spr_constraint_def_default();
   c.body = i3; // on the last link: every joint kind is between it and the root
   c.pos[0] = 0.08;
-  char err[256];
-  int id = spr_constraint_add(m, d, &c, err, sizeof err);
+  int id = spr_constraint_add(m, d, &c);
   assert_true(id >= 0);
   sprImpact im;
   assert_int_equal(spr_impact(m, d, &im), SPR_OK); // make the velocities consistent first
@@ -496,8 +493,7 @@ static void test_constraint_rolling_disc(void** state) {
   c.type = SPR_CONSTRAINT_ROLL;
   c.body = 0;
   c.radius = rr;
-  char err[256];
-  assert_true(spr_constraint_add(m, d, &c, err, sizeof err) >= 0);
+  assert_true(spr_constraint_add(m, d, &c) >= 0);
   for (int i = 0; i < 1000; i++) assert_int_equal(spr_step(m, d), SPR_OK);
   const double acc = G * sin(a) / (1 + I / (mass * rr * rr)), t = d->time;
   const double sl = 0.5 * acc * t * t;
@@ -517,23 +513,22 @@ static void test_constraint_bad_input(void** state) {
   (void)state;
   sprModel* m = rod(0, 0.0);
   sprData* d = fx_data(m);
-  char err[256];
   sprConstraintDef c = spr_constraint_def_default();
   c.body = 5;
-  assert_int_equal(spr_constraint_add(m, d, &c, err, sizeof err), SPR_NONE);
-  assert_contains(err, "does not exist");
+  assert_int_equal(spr_constraint_add(m, d, &c), SPR_NONE);
+  assert_contains(d->error, "does not exist");
   c.body = 0;
   c.type = SPR_CONSTRAINT_ROLL;
   c.radius = -1;
-  assert_int_equal(spr_constraint_add(m, d, &c, err, sizeof err), SPR_NONE);
-  assert_contains(err, "radius");
+  assert_int_equal(spr_constraint_add(m, d, &c), SPR_NONE);
+  assert_contains(d->error, "radius");
   assert_int_equal(spr_impact(m, d, NULL), SPR_ERR_INVALID);
   assert_int_equal(spr_constraint_remove(d, 3), SPR_ERR_INVALID);
   c = spr_constraint_def_default();
   c.body = 0;
-  for (int i = 0; i < SPR_MAX_CONSTRAINTS; i++) assert_true(spr_constraint_add(m, d, &c, err, sizeof err) >= 0);
-  assert_int_equal(spr_constraint_add(m, d, &c, err, sizeof err), SPR_NONE);
-  assert_contains(err, "already holds");
+  for (int i = 0; i < SPR_MAX_CONSTRAINTS; i++) assert_true(spr_constraint_add(m, d, &c) >= 0);
+  assert_int_equal(spr_constraint_add(m, d, &c), SPR_NONE);
+  assert_contains(d->error, "already holds");
   spr_data_free(d);
   spr_model_free(m);
 }

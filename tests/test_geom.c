@@ -606,7 +606,7 @@ static void test_terrain_file_and_bad_input(void** state) {
   const char* tf = tmpfile_with("geom_test.terrain",
                                 "# a step and a bump\nbox size=0.4,0.4,3cm xyz=0.3,0,0.015\n"
                                 "heightfield file=geom_test_bump.csv dx=0.1 dy=0.1 xyz=1,0,0\nslope slope=5deg height=-1\n");
-  if (spr_spec_load_terrain(s, tf, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  if (spr_spec_load_terrain(s, tf) != SPR_OK) fail_msg("%s", spr_spec_error(s));
   assert_int_equal(spr_spec_terrain_count(s), 3);
   // a height field with a NaN, an empty cell, a ragged row
   const char* bad[3] = {"0,0\n0,nan\n", "0,0\n0,\n", "0,0,0\n0,0\n"};
@@ -654,10 +654,10 @@ static void test_terrain_file_and_bad_input(void** state) {
   assert_contains(spr_spec_error(s), "run the same way along edge 0-1");
   // terrain file errors name the file and line
   const char* tb = tmpfile_with("geom_test_bad.terrain", "box size=1,1,1\nbox colour=red\n");
-  assert_int_not_equal(spr_spec_load_terrain(s, tb, err, sizeof err), SPR_OK);
-  assert_contains(err, "geom_test_bad.terrain:2: unknown terrain key 'colour'");
-  assert_int_not_equal(spr_spec_load_terrain(s, "/nonexistent/x.terrain", err, sizeof err), SPR_OK);
-  assert_contains(err, "cannot open terrain file '/nonexistent/x.terrain'");
+  assert_int_not_equal(spr_spec_load_terrain(s, tb), SPR_OK);
+  assert_contains(spr_spec_error(s), "geom_test_bad.terrain:2: unknown terrain key 'colour'");
+  assert_int_not_equal(spr_spec_load_terrain(s, "/nonexistent/x.terrain"), SPR_OK);
+  assert_contains(spr_spec_error(s), "cannot open terrain file '/nonexistent/x.terrain'");
   spr_spec_free(s);
 }
 
@@ -781,8 +781,8 @@ static void test_mesh_files(void** state) {
   set_dt(s, 1e-4);
   add_geom(s, SPR_SHAPE_BOX, 0.2, 0.1, 0.05, &p);
   char err[1024];
-  if (spr_spec_load_terrain(s, SPRUNG_SOURCE_DIR "/examples/terrain/ridge.terrain", err, sizeof err) != SPR_OK)
-    fail_msg("%s", err);
+  if (spr_spec_load_terrain(s, SPRUNG_SOURCE_DIR "/examples/terrain/ridge.terrain") != SPR_OK)
+    fail_msg("%s", spr_spec_error(s));
   m = fx_compile(s);
   spr_spec_free(s);
   d = fx_data(m);

@@ -84,7 +84,7 @@ static const sprActuatorTelemetry* at(const sprModel* m, sprData* d, double q, d
 static void adjust_ok(const sprModel* m, sprData* d, double value) {
   char err[320];
   double w = NAN;
-  if (spr_asat_adjust(m, d, 0, value, &w, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  if (spr_asat_adjust(m, d, 0, value, &w) != SPR_OK) fail_msg("%s", d->error);
   assert_near(spr_asat_setting(m, d, 0), value, 0);
   assert_near(w, 0, 0); // adjusted unloaded: no work
 }
@@ -361,14 +361,14 @@ static void test_olasat_adjust(void** state) {
   sprModel* m = olasat_model(0, 0.02);
   sprData* d = fx_data(m);
   at(m, d, O_NEUTRAL + 0.5 * O_A / O_R, 0); // loaded
-  assert_int_equal(spr_asat_adjust(m, d, 0, 0.005, &w, err, sizeof err), SPR_ERR_INVALID);
-  assert_contains(err, "loaded");
+  assert_int_equal(spr_asat_adjust(m, d, 0, 0.005, &w), SPR_ERR_INVALID);
+  assert_contains(d->error, "loaded");
   assert_near(spr_asat_setting(m, d, 0), O_A, 0);
   at(m, d, O_NEUTRAL - 0.1, 0); // unloaded side of the neutral position
   adjust_ok(m, d, 0.005);
   assert_near(olasat_force(m, d, 0.0075), O_K * 0.005 + 6 * O_K * 0.0025, 1e-9); // engages at the new a
-  assert_int_equal(spr_asat_adjust(m, d, 0, 0.03, NULL, err, sizeof err), SPR_ERR_INVALID);
-  assert_contains(err, "travel");
+  assert_int_equal(spr_asat_adjust(m, d, 0, 0.03, NULL), SPR_ERR_INVALID);
+  assert_contains(d->error, "travel");
   // the setting survives integration
   for (int i = 0; i < 50; i++) assert_int_equal(spr_step(m, d), SPR_OK);
   assert_near(spr_asat_setting(m, d, 0), 0.005, 0);
@@ -379,7 +379,7 @@ static void test_olasat_adjust(void** state) {
   m = olasat_model(1000, 0);
   d = fx_data(m);
   at(m, d, O_NEUTRAL + 0.015 / O_R, 0);
-  if (spr_asat_adjust(m, d, 0, 0.012, &w, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  if (spr_asat_adjust(m, d, 0, 0.012, &w) != SPR_OK) fail_msg("%s", d->error);
   assert_near(w, 0.5 * 5 * O_K * (0.003 * 0.003 - 0.005 * 0.005), 1e-12);
   spr_data_free(d);
   spr_model_free(m);

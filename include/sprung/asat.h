@@ -18,12 +18,11 @@
 /// Current setting of a rasat/lasat/olasat actuator in d; NAN if the actuator is none of them.
 SPR_API double spr_asat_setting(const sprModel* m, const sprData* d, int actuator);
 
-/// Change the setting between steps. Fails (SPR_ERR_INVALID, reason in err) if the actuator is
+/// Change the setting between steps. Fails (SPR_ERR_INVALID, reason in d->error) if the actuator is
 /// not an ASAT, if value is outside its travel (RASAT [0, d_max], LASAT (0, 1), OLASAT [0, a_max]),
 /// or if the tendon is loaded at the current state (|tau_elastic| > adjust_tol): call it again
 /// after a later step. On success the data is re-evaluated; *work (if not NULL) receives the
 /// change of the tendon's elastic energy, J (0 when adjusted unloaded).
-SPR_API sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int actuator, double value, double* work, char* err,
-                                  size_t errsz);
+SPR_API sprStatus spr_asat_adjust(const sprModel* m, sprData* d, int actuator, double value, double* work);
 
 #endif

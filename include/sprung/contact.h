@@ -75,7 +75,7 @@ SPR_API sprGroundDef spr_ground_def_slope(double angle);
 /// itself registers none; libsprung_models registers its robots' sets in spr_models_register().
 /// Registering a checked set under a new name (letters, digits, '_', '-'; < 64 characters) or
 /// the identical set again succeeds; a different set under a taken name, an invalid set or a
-/// full registry (64) fails with a message. The registry copies the set. Thread-safe.
+/// full registry (64) fails with a message. The registry copies the set.
 SPR_API sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err, size_t errsz);
 /// Copy the preset `name` into *out. SPR_ERR_INVALID (out untouched) for an unknown name.
 SPR_API sprStatus spr_contact_preset(const char* name, sprContactParams* out);

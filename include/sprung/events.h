@@ -107,9 +107,9 @@ typedef struct sprConstraintDef {
 SPR_API sprConstraintDef spr_constraint_def_default(void);
 
 /// Add a constraint between steps. Returns its id (stable until removed) or SPR_NONE with the
-/// reason in err: full, bad body or radius, a model with prescribed joints. The data is
+/// reason in d->error: full, bad body or radius, a model with prescribed joints. The data is
 /// re-evaluated at the next query or step; call spr_impact() to make the velocities consistent.
-SPR_API int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* def, char* err, size_t errsz);
+SPR_API int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* def);
 /// Remove a constraint (its id may then be reused).
 SPR_API sprStatus spr_constraint_remove(sprData* d, int constraint);
 /// Remove every constraint.

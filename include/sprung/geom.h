@@ -106,8 +106,8 @@ SPR_API int spr_spec_terrain_count(const sprSpec* s);
 /// Include the ground plane (spr_spec_set_ground) in a geometry model's terrain: 1 (default) or 0.
 SPR_API sprStatus spr_spec_set_ground_plane(sprSpec* s, int on);
 /// Read a terrain file (format in contact/README.md: one element per line, `TYPE key=value ...`).
-/// Errors name the file and line.
-SPR_API sprStatus spr_spec_load_terrain(sprSpec* s, const char* path, char* err, size_t errsz);
+/// Errors name the file and line (spr_spec_error() gives them).
+SPR_API sprStatus spr_spec_load_terrain(sprSpec* s, const char* path);
 /// Parse one terrain element from key/value text (the keys of the terrain file and of
 /// <sprung:ground>: type, name, xyz, rpy, size, radius, length, normal, height, slope, file, scale,
 /// dx, dy). Vectors are numbers separated by commas or spaces; lengths and angles may carry units.

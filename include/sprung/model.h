@@ -132,7 +132,7 @@ struct sprData {
   int* con_mode;         // sprContactMode (ncontact)
   sprActuatorTelemetry* act; // (nact)
 
-  char error[256];       // message of the last failed call on this data (a step: divergence with time and joint; a query: the bad id)
+  char error[SPR_ERROR_SIZE]; // message of the last failed call on this data (a step: divergence with time and joint; a query: the bad id)
   struct sprDataPriv* priv;
 };
 

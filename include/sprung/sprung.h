@@ -10,16 +10,26 @@
 #ifndef SPRUNG_SPRUNG_H
 #define SPRUNG_SPRUNG_H
 
+// every engine header (libsprung): one include gives the whole engine API; the analysis and
+// robot headers (sprung/analysis/, sprung/robots/) belong to libsprung_models and are included
+// on their own. tests/test_api.c checks that this list names every header in include/sprung/.
 #include "actuator.h"
+#include "asat.h"
 #include "base.h"
 #include "contact.h"
+#include "events.h"
 #include "geom.h"
+#include "linalg.h"
 #include "mesh.h"
 #include "model.h"
 #include "plugin.h"
 #include "spec.h"
+#include "sprung/version.h" // generated beside the installed headers (base.h includes it the same way)
+#include "tendon.h"
 #include "trace.h"
+#include "units.h"
 #include "urdf.h"
+#include "xmacro.h"
 
 SPR_API void spr_model_free(sprModel* m);
 
@@ -102,7 +112,7 @@ SPR_API sprStatus spr_ground_reaction(const sprModel* m, sprData* d, int body, d
 /// Rigid-body dynamics at the current q (and qd). They use scratch allocated with the data, so a
 /// controller may call them every step without allocating; the outputs are NaN on an error (a
 /// NULL argument), with the message in d->error. They do not change the state or the cached
-/// evaluation. One data must not be used from two threads at once (as for spr_step).
+/// evaluation.
 
 /// Joint-space mass matrix at the current coordinates, armature included, row-major (nv x nv).
 /// Computed by sprung's own recursive Newton-Euler code, independently of the backend.

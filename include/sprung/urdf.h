@@ -69,8 +69,7 @@ SPR_API sprUrdfOptions spr_urdf_options_default(void);
 SPR_API sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz);
 /// Same, from a string in memory; source names it in messages (relative mesh paths: the current folder).
 SPR_API sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz);
-/// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults). Thread-safe: several
-/// threads may load at once.
+/// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults).
 SPR_API sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
 SPR_API sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
                                    char* err, size_t errsz);

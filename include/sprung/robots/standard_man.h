@@ -34,7 +34,7 @@
 
 /// The data directory (holding gait/*.csv): $SPRUNG_DATA_DIR if set; else, for an installed
 /// libsprung_models, <prefix>/share/sprung/data found beside the library itself; else the one
-/// compiled in (the source tree's data/). The string is static; thread-safe.
+/// compiled in (the source tree's data/). The string is static.
 SPR_API const char* spr_data_dir(void);
 
 // ---------------------------------------------------------------- gait profiles

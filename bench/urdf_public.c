@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   }
   closedir(dp);
   qsort(names, (size_t)n, sizeof names[0], cmp);
-  int n_spr = 0, n_mj = 0, n_both = 0, n_cmp = 0, n_agree = 0;
+  int n_spr = 0, n_default = 0, n_mj = 0, n_both = 0, n_cmp = 0, n_agree = 0;
   double worst_all = 0;
   printf("%-48s %-7s %-7s %5s %12s %10s\n", "file", "sprung", "mujoco", "dofs", "max |dq|", "moved");
   for (int i = 0; i < n; i++) {
@@ -115,7 +115,14 @@ int main(int argc, char** argv) {
     snprintf(path, sizeof path, "%s/%s", dir, names[i]);
     sprUrdfOptions o = spr_urdf_options_default();
     o.no_meshes = 1;
+    // as published and repaired by default (counted), but compared under strict: a repaired
+    // inertia is not the one MuJoCo integrates, and contact stays as the file declares it
     sprSpec* s = spr_urdf_load_ex(path, &o, err, sizeof err);
+    n_default += s != NULL;
+    spr_spec_free(s);
+    o.strict = 1;
+    o.contact = SPR_URDF_CONTACT_POINTS;
+    s = spr_urdf_load_ex(path, &o, err, sizeof err);
     sprModel* sm = NULL;
     if (s) {
       sprOptions opt = spr_spec_options(s);
@@ -158,8 +165,9 @@ int main(int argc, char** argv) {
     if (mm) mj_deleteModel(mm);
     free(names[i]);
   }
-  printf("\n%d files: sprung loads %d, MuJoCo %s loads %d, both %d; dynamics compared on %d, %d agree to 1e-6 rad "
-         "(worst %.3g rad)\n", n, n_spr, mj_versionString(), n_mj, n_both, n_cmp, n_agree, worst_all);
+  printf("\n%d files: sprung loads %d as published (%d under --strict), MuJoCo %s loads %d, both %d; dynamics "
+         "compared on %d, %d agree to 1e-6 rad (worst %.3g rad)\n", n, n_default, n_spr, mj_versionString(), n_mj,
+         n_both, n_cmp, n_agree, worst_all);
   if (check && (n_spr < n_mj || n_agree < 10 || n_agree < n_cmp)) {
     fprintf(stderr, "urdf_public: FAILED (need sprung >= MuJoCo loads and >= 10 agreeing files, all compared agreeing)\n");
     return 1;

@@ -46,7 +46,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {5, 0xce53d60d16115755ull}, kModels = {5, 0xd3232442ad2cce9bull};
+static const Recorded kEngine = {5, 0xda8d2d8637ef23a9ull}, kModels = {5, 0xd3232442ad2cce9bull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 
@@ -127,7 +127,8 @@ static Layout g_layouts[] = {
     FIELD(sprTendonState, takeup), FIELD(sprTendonState, tau), FIELD(sprTendonState, arm), FIELD(sprTendonState, K)
     LAYOUT_END,
     LAYOUT_BEGIN(sprUrdfOptions) FIELD(sprUrdfOptions, fix_inertia), FIELD(sprUrdfOptions, package_path),
-    FIELD(sprUrdfOptions, no_meshes), FIELD(sprUrdfOptions, mesh_density), FIELD(sprUrdfOptions, allow_plugins)
+    FIELD(sprUrdfOptions, no_meshes), FIELD(sprUrdfOptions, mesh_density), FIELD(sprUrdfOptions, allow_plugins),
+    FIELD(sprUrdfOptions, strict), FIELD(sprUrdfOptions, root), FIELD(sprUrdfOptions, contact)
     LAYOUT_END,
     // libsprung_models (include/sprung/analysis/, include/sprung/robots/): from FIRST_MODELS_LAYOUT on
     LAYOUT_BEGIN(sprJointGroup) FIELD(sprJointGroup, name), FIELD(sprJointGroup, joints) LAYOUT_END,

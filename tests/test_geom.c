@@ -600,7 +600,6 @@ static const char* tmpfile_with(const char* name, const char* text) {
 
 static void test_terrain_file_and_bad_input(void** state) {
   (void)state;
-  char err[1024];
   sprSpec* s = body_spec(1, 0.01, SPR_ROOT_FLOATING, NULL, 0);
   tmpfile_with("geom_test_bump.csv", "# heights\n0,0,0\n0,0.02,0\n0,0,0\n");
   const char* tf = tmpfile_with("geom_test.terrain",
@@ -780,7 +779,6 @@ static void test_mesh_files(void** state) {
   s = body_spec(1.0, 0.01, SPR_ROOT_FLOATING, pb, 0);
   set_dt(s, 1e-4);
   add_geom(s, SPR_SHAPE_BOX, 0.2, 0.1, 0.05, &p);
-  char err[1024];
   if (spr_spec_load_terrain(s, SPRUNG_SOURCE_DIR "/examples/terrain/ridge.terrain") != SPR_OK)
     fail_msg("%s", spr_spec_error(s));
   m = fx_compile(s);

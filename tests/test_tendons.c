@@ -82,7 +82,6 @@ static const sprActuatorTelemetry* at(const sprModel* m, sprData* d, double q, d
 }
 
 static void adjust_ok(const sprModel* m, sprData* d, double value) {
-  char err[320];
   double w = NAN;
   if (spr_asat_adjust(m, d, 0, value, &w) != SPR_OK) fail_msg("%s", d->error);
   assert_near(spr_asat_setting(m, d, 0), value, 0);
@@ -356,7 +355,6 @@ static void test_olasat_fig_11(void** state) {
 // tolerance the elastic-energy change is reported; RK4 keeps the setting constant.
 static void test_olasat_adjust(void** state) {
   (void)state;
-  char err[320];
   double w;
   sprModel* m = olasat_model(0, 0.02);
   sprData* d = fx_data(m);

@@ -56,6 +56,25 @@ static void expect_error(const char* xml, const char* n1, const char* n2) {
   if (n2) assert_contains(err, n2);
 }
 
+// the same under strict: what a repair rule would mend is refused
+static void expect_error_strict(const char* xml, const char* n1, const char* n2) {
+  char err[1024] = "";
+  sprUrdfOptions o = spr_urdf_options_default();
+  o.strict = 1;
+  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), "t.urdf", &o, err, sizeof err);
+  sprModel* m = NULL;
+  if (s) {
+    m = spr_compile(s, err, sizeof err);
+    spr_spec_free(s);
+  }
+  if (m) {
+    spr_model_free(m);
+    fail_msg("expected an error containing '%s' under strict", n1);
+  }
+  assert_contains(err, n1);
+  if (n2) assert_contains(err, n2);
+}
+
 static sprModel* load_ok(const char* xml) {
   char err[1024] = "";
   sprSpec* s = spr_urdf_parse(xml, strlen(xml), "t.urdf", err, sizeof err);
@@ -210,14 +229,15 @@ static void test_mass_and_inertia_errors(void** state) {
   (void)state;
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
                "t.urdf:3: <mass>: link 'a'", "mass must be positive");
-  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/>") "</robot>",
-               "not positive definite", "fix_inertia=\"true\"");
+  // inertias a repair rule mends load by default (test_fix_inertia) and are refused under strict
+  expect_error_strict(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/>") "</robot>",
+                      "not positive definite", "fix_inertia=\"true\"");
   // off-diagonal terms too large: not positive definite
-  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"2\"/>") "</robot>",
-               "not positive definite", "--fix-inertia");
+  expect_error_strict(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"2\"/>") "</robot>",
+                      "not positive definite", "refused under strict");
   // principal moments 1, 1, 5: 1 + 1 < 5
-  expect_error(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>",
-               "triangle inequality", "<sprung:options fix_inertia");
+  expect_error_strict(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>",
+                      "triangle inequality", "<sprung:options fix_inertia");
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link></robot>", "has no <inertia>", NULL);
   expect_error(HDR "<link name=\"a\"><inertial><mass value=\"abc\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
                "attribute value", "not a number");
@@ -372,8 +392,8 @@ static void test_fixed_root_and_world_mount(void** state) {
   assert_contains(g_warnings, "its inertial has no effect and is not checked: 'base'");
   spr_model_free(m);
   // the same root allowed to move must have a valid inertia
-  expect_error(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
-               "<sprung:root type=\"floating\"/></robot>", "not positive definite", "fix_inertia");
+  expect_error_strict(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+                      "<sprung:root type=\"floating\"/></robot>", "not positive definite", "fix_inertia");
   g_warnings[0] = 0;
   m = load_ok(HDR "<link name=\"world\"/><link name=\"arm\"><inertial><origin xyz=\"0.4 0 0\"/><mass value=\"2\"/>"
               "<inertia ixx=\"0.01\" iyy=\"0.05\" izz=\"0.05\"/></inertial></link>"
@@ -459,20 +479,108 @@ static void test_mimic_gripper(void** state) {
   spr_model_free(m);
 }
 
-// fix_inertia repairs, link by link, and says what it changed; the API flag does the same
+// Repairs by default, link by link, each naming the rule and the change (MuJoCo's balanceinertia:
+// the principal moments become their mean); under strict only an explicit fix_inertia repairs.
 static void test_fix_inertia(void** state) {
   (void)state;
-  sprModel* m = load_ok(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>")
-                        "<sprung:options fix_inertia=\"true\"/></robot>");
-  assert_contains(g_warnings, "link 'a': inertia repaired (fix_inertia): principal moments 1, 1, 5 -> 1, 1, 2 kg m^2");
+  const char* bad = MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>";
+  sprModel* m = load_ok(bad);
+  assert_contains(g_warnings, "link 'a': inertia repaired (rule: balance the principal moments to their mean): 1, 1, 5 "
+                              "-> 2.33333, 2.33333, 2.33333 kg m^2");
   const double* I = m->body_inertia + 9 * spr_body_id(m, "a");
-  assert_near(I[8], 2, 1e-12);
+  for (int k = 0; k < 9; k++) assert_near(I[k], k % 4 == 0 ? 7.0 / 3 : 0, 1e-12); // (1 + 1 + 5) / 3, isotropic
   spr_model_free(m);
   g_warnings[0] = 0;
   sprUrdfOptions o = spr_urdf_options_default();
+  o.strict = 1;
   o.fix_inertia = 1;
+  // a zero inertia with mass 2: the mean is 0, so a 1 mm sphere's 0.4 m r^2
   m = load_opt(MOVING("<mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/>") "</robot>", &o);
   assert_contains(g_warnings, "link 'a': inertia repaired");
+  assert_near(m->body_inertia[9 * spr_body_id(m, "a")], 0.4 * 2 * 1e-6, 1e-18);
+  spr_model_free(m);
+  // the file's fix_inertia="true" consents under strict too
+  g_warnings[0] = 0;
+  m = load_opt(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>")
+               "<sprung:options fix_inertia=\"true\"/></robot>", &o);
+  assert_contains(g_warnings, "inertia repaired");
+  spr_model_free(m);
+}
+
+// a lower limit above the upper is swapped with a warning, refused under strict
+static void test_swapped_limits(void** state) {
+  (void)state;
+  const char* xml = HDR LINK("base", "1") LINK("a", "1")
+      "<joint name=\"knee\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 1 0\"/>"
+      "<limit lower=\"0.5\" upper=\"-1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
+  sprModel* m = load_ok(xml);
+  assert_contains(g_warnings, "joint 'knee': lower limit 0.5 is above upper limit -1: repaired (rule: swap the limits) "
+                              "to [-1, 0.5]");
+  int j = spr_joint_id(m, "knee");
+  assert_near(m->jnt_range[2 * j], -1, 0);
+  assert_near(m->jnt_range[2 * j + 1], 0.5, 0);
+  spr_model_free(m);
+  expect_error_strict(xml, "joint 'knee': lower limit 0.5 is above upper limit -1", "refused under strict");
+}
+
+// root= replaces the file's root; contact= chooses where contact comes from; a floating model
+// without any contact declaration gets its <collision> shapes, with a note
+static void test_root_and_contact_options(void** state) {
+  (void)state;
+  const char* arm = HDR "<link name=\"base\"><inertial><mass value=\"2\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/>"
+      "</inertial><collision><geometry><box size=\"0.2 0.2 0.1\"/></geometry></collision></link>"
+      LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>";
+  // as the file says: welded to the world, points only (none declared), no geoms
+  sprModel* m = load_ok(arm);
+  assert_int_equal(m->root_type, SPR_ROOT_FIXED);
+  assert_int_equal(spr_model_geom_count(m), 0);
+  spr_model_free(m);
+  g_warnings[0] = 0;
+  sprUrdfOptions o = spr_urdf_options_default();
+  o.root = SPR_ROOT_FLOATING;
+  m = load_opt(arm, &o);
+  assert_int_equal(m->root_type, SPR_ROOT_FLOATING);
+  assert_int_equal(m->nq, 7 + 1);
+  assert_near(m->q0[3], 1, 0); // identity quaternion
+  assert_int_equal(spr_model_geom_count(m), 1);
+  assert_contains(g_warnings, "the model floats and declares no contact: its links' 1 <collision> shapes touch the ground");
+  spr_model_free(m);
+  g_warnings[0] = 0;
+  o.contact = SPR_URDF_CONTACT_NONE;
+  m = load_opt(arm, &o);
+  assert_int_equal(spr_model_geom_count(m), 0);
+  assert_contains(g_warnings, "contact=none: the model touches nothing");
+  spr_model_free(m);
+  g_warnings[0] = 0;
+  o.contact = SPR_URDF_CONTACT_POINTS;
+  m = load_opt(arm, &o);
+  assert_int_equal(spr_model_geom_count(m), 0);
+  assert_contains(g_warnings, "the model floats but declares no contact (contact=points)");
+  spr_model_free(m);
+  o.root = 17;
+  char err[SPR_ERROR_SIZE] = "";
+  assert_null(spr_urdf_parse_ex(arm, strlen(arm), "t.urdf", &o, err, sizeof err));
+  assert_contains(err, "root type 17 is unknown");
+  int c = -1;
+  assert_int_equal(spr_urdf_contact_from_name("collision", &c), SPR_OK);
+  assert_int_equal(c, SPR_URDF_CONTACT_COLLISION);
+  assert_string_equal(spr_urdf_contact_name(SPR_URDF_CONTACT_NONE), "none");
+  assert_int_equal(spr_urdf_contact_from_name("mesh", &c), SPR_ERR_INVALID);
+}
+
+// initial values outside the limits, and beyond 2 pi with limits, are warned about once
+static void test_initial_value_warnings(void** state) {
+  (void)state;
+  sprModel* m = load_ok(HDR LINK("base", "1") LINK("a", "1") LINK("b", "1")
+      "<joint name=\"calf\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 1 0\"/>"
+      "<limit lower=\"-2.7\" upper=\"-0.9\" effort=\"1\" velocity=\"1\"/></joint>"
+      "<joint name=\"wrist\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/>"
+      "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
+      "<sprung:joint name=\"wrist\" q0=\"7\"/></robot>");
+  assert_contains(g_warnings, "1 joint(s) start outside their limits, where the limit spring throws them: 'calf' 0 "
+                              "outside [-2.7, -0.9]");
+  assert_contains(g_warnings, "1 revolute joint(s) with limits start beyond 2 pi: 'wrist' 7 rad");
+  assert_int_equal(count_lines(g_warnings, "start outside their limits"), 1);
   spr_model_free(m);
 }
 
@@ -572,9 +680,8 @@ static void test_mesh_density_inertia(void** state) {
 static void test_public_failure_modes(void** state) {
   (void)state;
   const char* icub = MOVING("<mass value=\"0.7\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/>") "</robot>";
-  expect_error(icub, "<link name=\"a\">: inertia is not positive definite", "fix_inertia=\"true\"");
+  expect_error_strict(icub, "<link name=\"a\">: inertia is not positive definite", "fix_inertia=\"true\"");
   sprUrdfOptions o = spr_urdf_options_default();
-  o.fix_inertia = 1;
   sprModel* m = load_opt(icub, &o);
   assert_near(m->body_mass[spr_body_id(m, "a")], 0.7, 0);
   spr_model_free(m);
@@ -644,6 +751,9 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_xml_version, setup, teardown),
       cmocka_unit_test_setup_teardown(test_mimic_gripper, setup, teardown),
       cmocka_unit_test_setup_teardown(test_fix_inertia, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_swapped_limits, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_root_and_contact_options, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_initial_value_warnings, setup, teardown),
       cmocka_unit_test_setup_teardown(test_ignored_summary, setup, teardown),
       cmocka_unit_test_setup_teardown(test_meshes, setup, teardown),
       cmocka_unit_test_setup_teardown(test_mesh_density_inertia, setup, teardown),

@@ -39,11 +39,11 @@ static int read_manifest(Entry* e, int cap) {
   return n;
 }
 
-static int load(const char* name, int fix, char* err, size_t errsz) {
+static int load(const char* name, int strict, char* err, size_t errsz) {
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", CORPUS, name);
   sprUrdfOptions o = spr_urdf_options_default();
-  o.fix_inertia = fix;
+  o.strict = strict;
   sprSpec* s = spr_urdf_load_ex(path, &o, err, errsz);
   if (!s) return 0;
   sprModel* m = spr_compile(s, err, errsz);
@@ -71,21 +71,22 @@ static void test_corpus(void** state) {
     if (!e[i].checked_in) continue;
     nin++;
     char err[1024] = "";
-    if (load(e[i].name, 0, err, sizeof err)) {
+    if (load(e[i].name, 1, err, sizeof err)) {
       ok++;
     } else {
-      // every refusal here is an invalid inertia, and the message names the repair
+      // every refusal under strict here is an invalid inertia, and the message names the repair
+      assert_contains(err, "refused under strict");
       assert_contains(err, "fix_inertia=\"true\"");
-      assert_contains(err, "--fix-inertia");
     }
-    if (load(e[i].name, 1, err, sizeof err)) ok_fixed++;
-    else fail_msg("%s with fix_inertia: %s", e[i].name, err);
+    // by default the repair rules mend them (each with a warning)
+    if (load(e[i].name, 0, err, sizeof err)) ok_fixed++;
+    else fail_msg("%s with the default repairs: %s", e[i].name, err);
   }
   spr_set_log(NULL, NULL);
   // regression: measured on this corpus (MuJoCo 2.2.2 loads 24 of these 34)
   assert_int_equal(nin, 34);
-  assert_int_equal(ok, 27);
-  assert_int_equal(ok_fixed, 34);
+  assert_int_equal(ok, 27);       // under strict
+  assert_int_equal(ok_fixed, 34); // as published, repaired by default
   // no stray files: every .urdf in the folder is in the manifest
   DIR* dp = opendir(CORPUS);
   assert_non_null(dp);

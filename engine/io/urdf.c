@@ -96,6 +96,7 @@ typedef struct {
   int fix_inertia;
   int root_fixed;      // no <sprung:root>, or one of type fixed
   int has_root_ext;
+  int contact_skipped; // <sprung:contact> elements ignored under SPR_URDF_CONTACT_NONE
   xmlNodePtr robot;
   Link* link;
   int nlink, caplink;
@@ -596,8 +597,16 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
         const char* u = j->type == SPR_JOINT_PRISMATIC ? "m" : "rad";
         if (num_attr(c, k, "lower", u, 0, &j->lower) < 0 || num_attr(c, k, "upper", u, 0, &j->upper) < 0) return;
         if (j->lower > j->upper) {
-          fail_at(c, k, "joint '%s': lower limit %g is above upper limit %g", pj->name, j->lower, j->upper);
-          return;
+          if (c->opt.strict) {
+            fail_at(c, k, "joint '%s': lower limit %g is above upper limit %g (refused under strict; without it the "
+                    "limits are swapped)", pj->name, j->lower, j->upper);
+            return;
+          }
+          warn_at(c, k, "joint '%s': lower limit %g is above upper limit %g: repaired (rule: swap the limits) to "
+                  "[%g, %g]", pj->name, j->lower, j->upper, j->upper, j->lower);
+          double t = j->lower;
+          j->lower = j->upper;
+          j->upper = t;
         }
         if (j->lower == 0 && j->upper == 0) j->limited = 0; // URDF: no range given
         needs_limit = 0;
@@ -759,6 +768,10 @@ static void ext_ground(Ctx* c, xmlNodePtr e) {
 }
 
 static void ext_contact(Ctx* c, xmlNodePtr e) {
+  if (c->opt.contact == SPR_URDF_CONTACT_NONE) {
+    c->contact_skipped++;
+    return;
+  }
   sprContactDef d = spr_contact_def_default();
   char* link = attr(e, "link");
   char* name = attr(e, "name");
@@ -1027,28 +1040,24 @@ static void add_mass(sprBodyDef* acc, const sprBodyDef* x, const double* R, cons
   set_inertia(acc, Ia);
 }
 
-// the explicit repair (fix_inertia): principal moments raised to a floor, then the largest
-// lowered to the sum of the other two; prints the change
+// The inertia repair (balanced as MuJoCo's balanceinertia does): the principal moments are
+// replaced by their mean, which satisfies the triangle inequality and is positive definite when
+// the mean is positive; a 1 mm sphere's moment of the link's mass when it is not. The principal
+// axes stay (they no longer matter for an isotropic inertia). Prints the change.
 static void repair_inertia(Ctx* c, Link* L, sprBodyDef* b) {
   double A[9], l[3], V[9], l0[3];
   inertia_matrix(b, A);
   m3_sym_eig(A, l, V);
   memcpy(l0, l, sizeof l);
-  double lmax = fmax(l[0], fmax(l[1], l[2]));
-  // floor: 1e-3 of the largest moment, or a 1 mm sphere's if none is positive
-  double floor_ = lmax > 0 ? 1e-3 * lmax : 0.4 * b->mass * 1e-6;
-  for (int k = 0; k < 3; k++)
-    if (!(l[k] >= floor_)) l[k] = floor_;
-  for (int k = 0; k < 3; k++) {
-    double s = l[(k + 1) % 3] + l[(k + 2) % 3];
-    if (l[k] > s) l[k] = s;
-  }
+  double mean = (l[0] + l[1] + l[2]) / 3;
+  if (!(mean > 0) || !isfinite(mean)) mean = 0.4 * b->mass * 1e-6;
+  l[0] = l[1] = l[2] = mean;
   double B[9];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) B[3 * i + j] = V[3 * i] * l[0] * V[3 * j] + V[3 * i + 1] * l[1] * V[3 * j + 1] + V[3 * i + 2] * l[2] * V[3 * j + 2];
   set_inertia(b, B);
-  spr__log(SPR_LOG_WARNING, "%s:%ld: link '%s': inertia repaired (fix_inertia): principal moments %.6g, %.6g, %.6g -> "
-           "%.6g, %.6g, %.6g kg m^2", c->file, (long)xmlGetLineNo(L->node), L->name, l0[0], l0[1], l0[2], l[0], l[1], l[2]);
+  spr__log(SPR_LOG_WARNING, "%s:%ld: link '%s': inertia repaired (rule: balance the principal moments to their "
+           "mean): %.6g, %.6g, %.6g -> %.6g, %.6g, %.6g kg m^2", c->file, (long)xmlGetLineNo(L->node), L->name, l0[0], l0[1], l0[2], l[0], l[1], l[2]);
 }
 
 static int link_index(Ctx* c, const char* name) {
@@ -1203,11 +1212,11 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
         memset(b->inertia, 0, sizeof b->inertia);
         v3_set(b->com, 0, 0, 0);
         assume(c, A_ROOT_INERTIA, L->name);
-      } else if (c->fix_inertia && isfinite(b->mass) && b->mass > 0) {
+      } else if ((c->fix_inertia || !c->opt.strict) && isfinite(b->mass) && b->mass > 0) {
         repair_inertia(c, L, b);
         if (spr__check_body(b, msg, sizeof msg)) fail_at(c, L->node, "link '%s': %s (after the repair)", L->name, msg);
       } else {
-        fail_at(c, L->node, "%s; correct the link's <inertial>, or let sprung repair it with "
+        fail_at(c, L->node, "%s (refused under strict); correct the link's <inertial>, or let sprung repair it with "
                 "<sprung:options fix_inertia=\"true\"/> (sprung sim --fix-inertia)", msg);
       }
     }
@@ -1310,6 +1319,12 @@ static void prescan(Ctx* c, xmlNodePtr robot) {
       xmlFree(t);
     }
   }
+  // the options' root replaces the file's (finish() sets it): a root that will move needs a valid
+  // inertia, and a floating joint from a dropped world link no longer decides the type
+  if (c->opt.root != SPR_URDF_ROOT_FILE) {
+    c->root_fixed = c->opt.root == SPR_ROOT_FIXED;
+    c->has_root_ext = 1;
+  }
 }
 
 // the summary lines: what was ignored, what was assumed
@@ -1332,6 +1347,92 @@ static void report(Ctx* c) {
 }
 
 // ---------------------------------------------------------------- document
+
+// A revolute joint's initial value above this (rad) with limits set is almost surely a unit slip.
+#define TWO_PI 6.283185307179586
+
+// What the options change once the file is read (the root joint, where contact comes from), and
+// the warnings a run would otherwise meet in silence, once per model: initial joint values
+// outside their limits (the limit spring throws them), a revolute value over 2 pi with limits,
+// a floating model that touches nothing.
+static void finish(Ctx* c) {
+  sprSpec* s = c->s;
+  sprRootDef r = *spr_spec_root(s);
+  if (c->opt.root != SPR_URDF_ROOT_FILE) {
+    if (c->opt.root < SPR_ROOT_FIXED || c->opt.root > SPR_ROOT_FLOATING) {
+      fail_at(c, c->robot, "root type %d is unknown (the sprRootType values, or SPR_URDF_ROOT_FILE)", c->opt.root);
+      return;
+    }
+    if ((int)r.type != c->opt.root) {
+      const sprRootDef d = spr_root_def_default();
+      r.type = (sprRootType)c->opt.root;
+      memcpy(r.q0, d.q0, sizeof r.q0);
+      memset(r.qd0, 0, sizeof r.qd0);
+      if (r.type == SPR_ROOT_SLIDER && v3_norm(r.axis) < 1e-12) v3_copy(r.axis, d.axis);
+      if (spr_spec_set_root(s, &r) != SPR_OK) {
+        fail_at(c, c->robot, "root: %s", spr_spec_error(s));
+        return;
+      }
+    }
+  }
+  const int floating = r.type != SPR_ROOT_FIXED;
+  int mode = c->opt.contact;
+  if (mode < SPR_URDF_CONTACT_AUTO || mode > SPR_URDF_CONTACT_NONE) {
+    fail_at(c, c->robot, "contact mode %d is unknown (auto, collision, points, none)", mode);
+    return;
+  }
+  const int declared = spr_spec_contact_count(s) + spr_spec_geom_count(s);
+  if (mode == SPR_URDF_CONTACT_AUTO) mode = floating && declared == 0 ? SPR_URDF_CONTACT_COLLISION : SPR_URDF_CONTACT_POINTS;
+  if (mode == SPR_URDF_CONTACT_COLLISION) {
+    // every link's <collision> shapes, except links whose laws the file already gave
+    const sprContactParams p = spr_contact_params_default();
+    int made = 0;
+    for (int b = 0; b < spr_spec_body_count(s); b++) {
+      int has = 0;
+      for (int g = 0; g < spr_spec_geom_count(s) && !has; g++) has = spr_spec_geom(s, g)->body == b;
+      int n = has ? 0 : spr_spec_use_collision(s, b, &p);
+      if (n > 0) made += n;
+    }
+    if (made > 0 && c->opt.contact == SPR_URDF_CONTACT_AUTO)
+      spr__log(SPR_LOG_WARNING, "%s: assumed: the model floats and declares no contact: its links' %d <collision> shapes touch "
+               "the ground (contact=collision; contact=none turns this off)", c->file, made);
+    if (made == 0 && declared == 0 && floating)
+      spr__log(SPR_LOG_WARNING, "%s: the model floats but has no contact: no <sprung:contact> and no <collision> "
+               "shape, so it falls through the ground", c->file);
+  } else if (mode == SPR_URDF_CONTACT_NONE) {
+    spr__log(SPR_LOG_WARNING, "%s: contact=none: the model touches nothing%s", c->file,
+             c->contact_skipped ? " (its <sprung:contact> elements are ignored)" : "");
+  } else if (floating && declared == 0) {
+    spr__log(SPR_LOG_WARNING, "%s: the model floats but declares no contact (contact=points): it falls through the "
+             "ground", c->file);
+  }
+  // initial values against the limits
+  char out[512] = "", wrap[512] = "";
+  int nout = 0, nwrap = 0;
+  for (int j = 0; j < spr_spec_joint_count(s); j++) {
+    const sprJointDef* J = spr_spec_joint(s, j);
+    if (!J->limited || J->type == SPR_JOINT_FIXED) continue;
+    if (J->q0 < J->lower || J->q0 > J->upper) {
+      size_t n = strlen(out);
+      if (n + 80 < sizeof out)
+        snprintf(out + n, sizeof out - n, "%s'%s' %g outside [%g, %g]", nout ? ", " : "", J->name, J->q0, J->lower,
+                 J->upper);
+      nout++;
+    }
+    if (J->type == SPR_JOINT_REVOLUTE && fabs(J->q0) > TWO_PI) {
+      size_t n = strlen(wrap);
+      if (n + 40 < sizeof wrap) snprintf(wrap + n, sizeof wrap - n, "%s'%s' %g rad", nwrap ? ", " : "", J->name, J->q0);
+      nwrap++;
+    }
+  }
+  if (nout)
+    spr__log(SPR_LOG_WARNING, "%s: %d joint(s) start outside their limits, where the limit spring throws them: %s%s "
+             "(set q0 inside the range: <sprung:joint q0=...>, or --set JOINT.q=...)", c->file, nout, out,
+             (int)strlen(out) + 80 >= (int)sizeof out ? ", ..." : "");
+  if (nwrap)
+    spr__log(SPR_LOG_WARNING, "%s: %d revolute joint(s) with limits start beyond 2 pi: %s (degrees given as radians?)",
+             c->file, nwrap, wrap);
+}
 
 static sprSpec* build(Ctx* c, xmlDocPtr doc) {
   xmlNodePtr root = xmlDocGetRootElement(doc);
@@ -1400,6 +1501,7 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
         kExtensions[i].fn(c, n);
     }
   }
+  if (!c->failed) finish(c);
   if (c->failed) {
     spr_spec_free(c->s);
     c->s = NULL;
@@ -1541,7 +1643,24 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
 sprUrdfOptions spr_urdf_options_default(void) {
   sprUrdfOptions o;
   memset(&o, 0, sizeof o);
+  o.root = SPR_URDF_ROOT_FILE;
+  o.contact = SPR_URDF_CONTACT_AUTO;
   return o;
+}
+
+static const char* const kContactNames[] = {"auto", "collision", "points", "none"};
+
+const char* spr_urdf_contact_name(int contact) {
+  return contact >= 0 && contact < (int)(sizeof kContactNames / sizeof kContactNames[0]) ? kContactNames[contact] : NULL;
+}
+
+sprStatus spr_urdf_contact_from_name(const char* name, int* out) {
+  for (int i = 0; name && i < (int)(sizeof kContactNames / sizeof kContactNames[0]); i++)
+    if (strcmp(name, kContactNames[i]) == 0) {
+      if (out) *out = i;
+      return SPR_OK;
+    }
+  return SPR_ERR_INVALID;
 }
 
 sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt, char* err,

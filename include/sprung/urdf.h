@@ -54,16 +54,46 @@
 
 #include "spec.h"
 
+/// Where a model's contact comes from (sprUrdfOptions.contact).
+typedef enum sprUrdfContact {
+  SPR_URDF_CONTACT_AUTO = 0,  ///< the file's <sprung:contact> declarations; a floating model that declares none
+                              ///< gets SPR_URDF_CONTACT_COLLISION, with a one-line note
+  SPR_URDF_CONTACT_COLLISION, ///< every link's <collision> shapes touch the ground and terrain (ODE), with
+                              ///< spr_contact_params_default() (links the file gives laws keep theirs)
+  SPR_URDF_CONTACT_POINTS,    ///< only the file's <sprung:contact> declarations
+  SPR_URDF_CONTACT_NONE,      ///< no contact at all: <sprung:contact> is ignored, with a note
+} sprUrdfContact;
+
+/// sprUrdfOptions.root: keep the root joint the file gives (<sprung:root>, or welded to the world).
+#define SPR_URDF_ROOT_FILE (-1)
+
 /// Loader options. Fill with spr_urdf_options_default().
+///
+/// Repairs: values a rule can mend are mended by default, each with a warning naming the link or
+/// joint, the rule and the change: an inertia that violates the triangle inequality or is not
+/// positive definite is balanced as MuJoCo's balanceinertia does (its principal moments replaced
+/// by their mean; a 1 mm sphere's inertia when that mean is not positive), and a lower limit above
+/// the upper is swapped. With strict set they are refused (an error naming the rule), except the
+/// inertia repair when fix_inertia (or the file's fix_inertia="true") asks for it. Malformed
+/// syntax is always an error.
 typedef struct sprUrdfOptions {
-  int fix_inertia;          ///< nonzero: repair invalid inertias (as fix_inertia="true"), printing each change
+  int fix_inertia;          ///< nonzero: repair invalid inertias even under strict (as fix_inertia="true")
   const char* package_path; ///< ':'-separated folders searched first for package://NAME/...; NULL = none
   int no_meshes;            ///< nonzero: keep no geometry, read no mesh file (<visual>, <collision> count as ignored)
   double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
   int allow_plugins;        ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
+  int strict;               ///< nonzero: refuse what a repair rule would mend (see above)
+  int root;                 ///< SPR_URDF_ROOT_FILE, or an sprRootType that replaces the file's root joint
+                            ///< (e.g. SPR_ROOT_FLOATING for a robot the file welds to the world)
+  int contact;              ///< an sprUrdfContact; default SPR_URDF_CONTACT_AUTO
 } sprUrdfOptions;
 
 SPR_API sprUrdfOptions spr_urdf_options_default(void);
+
+/// Name of a contact mode ("auto", "collision", "points", "none"), NULL if out of range.
+SPR_API const char* spr_urdf_contact_name(int contact);
+/// The contact mode of a name; SPR_ERR_INVALID for an unknown name.
+SPR_API sprStatus spr_urdf_contact_from_name(const char* name, int* out);
 
 /// Parse a URDF file into a new spec. NULL on failure; err gets "file:line: <element>: reason".
 SPR_API sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz);

@@ -301,13 +301,26 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
         ji->q0 = q0[jnt_qadr[mj]];
       }
     }
+    // every required parameter not set, named in one message (not one per attempt)
+    int nmissing = 0, first = -1;
     for (int k = 0; k < p->nparam; k++) {
-      if (isnan(sa->param[k])) {
-        spr__err(err, errsz, "actuator '%s': required parameter '%s' (%s) is not set", sa->name, p->params[k].name,
-                 p->params[k].doc);
-        goto fail;
-      }
+      if (isnan(sa->param[k]) && nmissing++ == 0) first = k;
       act_param[paramadr + k] = sa->param[k];
+    }
+    if (nmissing == 1) {
+      spr__err(err, errsz, "actuator '%s': required parameter '%s' (%s) is not set", sa->name, p->params[first].name,
+               p->params[first].doc);
+      goto fail;
+    }
+    if (nmissing > 1) {
+      char list[768];
+      size_t len = 0;
+      for (int k = 0, i = 0; k < p->nparam && len < sizeof list; k++)
+        if (isnan(sa->param[k]))
+          len += (size_t)snprintf(list + len, sizeof list - len, "%s'%s' (%s)", i++ ? ", " : "", p->params[k].name,
+                                  p->params[k].doc);
+      spr__err(err, errsz, "actuator '%s': %d required parameters are not set: %s", sa->name, nmissing, list);
+      goto fail;
     }
     char msg[256] = "";
     if (p->validate && p->validate(act_param + paramadr, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], msg, sizeof msg)) {

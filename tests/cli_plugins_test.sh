@@ -49,7 +49,8 @@ expect 0 "1 actuators" -- sim "$model" --duration 0.05
 motor="N=66,J_rotor=3.35e-6,kd=2e-3"
 expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:bsea:k=87,kp=0.5,$motor
 expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:stiff:kp=0.3,target=10deg,$motor
-expect 1 "required parameter 'N'" -- sim "$model" --actuator hip:bsea:k=87
+# every missing required parameter in one message
+expect 1 "required parameters are not set: 'N' .*'J_rotor' .*'kp' .*'kd' " -- sim "$model" --actuator hip:bsea:k=87
 expect 0 "residual" -- sim "$model" --duration 0.05 --actuator hip:impedance:kp=20,theta_d=5deg
 expect 2 "'kk'" -- sim "$model" --actuator hip:bsea:kk=1
 expect 2 "outside" -- sim "$model" --actuator hip:bsea:k=-5

@@ -6,6 +6,7 @@
 
 #include "sprung/sprung.h"
 #include "sprung/units.h"
+#include "options.h"
 
 typedef struct {
   const char* name;
@@ -25,8 +26,6 @@ enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 #define CLI_LEDGER_TOLERANCE 0.05
 
 void cli_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-// value of an option that takes one argument; advances *i. NULL (and an error) if missing.
-const char* cli_arg(int argc, char** argv, int* i);
 // parse a number with optional unit (see units.h); prints an error naming the option on failure
 int cli_number(const char* opt, const char* text, const char* unit, double* out);
 // a whole number in [lo, hi], digits only (no unit, no sign but +); 0, or -1 with an error
@@ -45,9 +44,10 @@ int cli_check_outputs(const char* const* outs, int nout, const char* const* ins,
 int cli_temp_name(const char* path, char* tmp, size_t n);
 int cli_temp_finish(const char* tmp, const char* path, int ok);
 
-// options shared by commands that build models: --plugin PATH, --actuator J:P:k=v,...,
-// --contact-param KEY=VALUE, --set COORD.q=V / COORD.qd=V. Returns 1 if argv[*i] was one of
-// them (consumed), 0 if not, -1 on error.
+// The model group, for commands that load a URDF: --set COORD.q=V / COORD.qd=V, --actuator
+// J:P:k=v,..., --plugin PATH, --allow-plugins, --contact-param KEY=VALUE, --terrain FILE,
+// --collision-geoms, --contact-capacity N and the URDF reader's --fix-inertia, --package-path,
+// --no-meshes. Fill urdf with spr_urdf_options_default() first.
 typedef struct {
   int nset;
   const char* set[64];
@@ -59,27 +59,32 @@ typedef struct {
   const char* terrain[8];   // --terrain FILE (terrain files, in order)
   int collision;            // --collision-geoms: the URDF's <collision> shapes become contact geoms
   int capacity;             // --contact-capacity N (0: the model's)
-  int allow_plugins; // --allow-plugins: the model file may load shared objects
+  sprUrdfOptions urdf;      // --allow-plugins, --fix-inertia, --package-path, --no-meshes
 } ModelEdits;
-int cli_model_option(int argc, char** argv, int* i, ModelEdits* e);
-// apply --actuator and --contact-param edits to a spec; 0 on success
+extern const CliOpt cli_model_group[];
+// apply --actuator, --terrain, --collision-geoms, --contact-capacity and --contact-param edits to
+// a spec; 0 on success
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e);
 // apply --set edits to the spec's initial state; 0 on success
 int cli_apply_state_edits(sprSpec* s, const ModelEdits* e);
-void cli_model_options_help(FILE* out);
+// --contact-param KEY=VALUE onto one set of contact parameters; 0, or -1 after an error
+int cli_contact_param(sprContactParams* cp, const char* kv);
 
-// integration options shared by the commands: --integrator NAME, --rtol X, --atol X. Fields
-// the user did not give stay as they are (fill from the command's defaults first). Returns 1 if
-// argv[*i] was one of them (consumed), 0 if not, -1 on error (printed).
+// The integrator group: --integrator NAME, --rtol X, --atol X. Fields the user did not give stay
+// as they are (fill from the command's defaults first); given says whether --integrator was.
 typedef struct {
   sprIntegrator integrator;
   double rtol, atol;
+  int given;
 } CliIntegrator;
-int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci);
-#define CLI_INTEGRATOR_HELP \
-  "  --integrator NAME         euler (semi-implicit), rk4, dopri5 (adaptive Dormand-Prince 5(4)) or\n" \
-  "                            bdf (adaptive, stiff); adaptive ones take --dt as the output period\n" \
-  "  --rtol X, --atol X        adaptive integrators' relative and absolute tolerances (> 0)\n"
+extern const CliOpt cli_integrator_group[];
+
+// The run-output group of sim, drop and walk: --poses, --animate FILE.html, --json, --strict.
+typedef struct {
+  const char* animate;
+  int poses, json, strict;
+} CliRunOutputs;
+extern const CliOpt cli_run_output_group[];
 
 // the engine's commands (cli/)
 int cmd_sim(int argc, char** argv);

@@ -1,5 +1,6 @@
 /* sprung — cli/cmd_drop.c: `sprung drop` drops a BioBiped robot and prints seed 003's metrics. */
 #include <limits.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,51 +12,112 @@
 #include "sprung/robots/robots.h"
 #include "view.h"
 
-void help_drop(FILE* out) {
-  fputs("usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
-        "\n"
-        "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
-        "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
-        "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
-        "phase, peak gearbox torque tau_e,M and joint torque tau_e,J per joint, peak GRF.\n"
-        "\n"
-        "  --robot NAME              biobiped1 (the BioBiped1-class drop robot; default)\n"
-        "  --variant V               stiff, bsea or biobiped1 (default bsea)\n"
-        "  --height H                drop height, m (units allowed: 15cm)\n"
-        "  --stiffness-scale X       b-SEA stiffness multiplier (default 1; Table III uses 1, 5, 10, 20)\n"
-        "  --tendon-set 1|2          BioBiped1 tendon setting (default 1)\n"
-        "  --posture pitch|flat      how seed 003's angles are read: one pitch sense, foot 29 deg toe-down\n"
-        "                            (default), or the ankle reversed, sole nearly flat\n"
-        "  --stiction point|foot     Table I's stiction spring per contact point (default) or per foot\n"
-        "  --sole-points N           contact points across the sole in the heel and toe rows (default 1)\n"
-        "  --segments default|light-legs  segment mass set (same total mass; robots/README.md)\n"
-        "  --losses on|off           actuation losses (gearbox efficiency and friction, tendon damping,\n"
-        "                            cable friction on guides; values: robots/README.md); default off\n"
-        "  --bsea-ratio X            b-SEA transmission between gearbox and joint (default 2.34)\n"
-        "  --bounce-clearance H      a flight must lift the feet this high to count as a bounce, m\n"
-        "                            (default 2 mm)\n"
-        "  --bounce-min-flight S     a shorter flight is contact chatter, s (default 10 ms)\n"
-        "  --critical                also find the critical height (largest H with every gearbox\n"
-        "                            peak at most 12 N m) by bisection between 1 cm and 2 m\n"
-        "  --t-max S                 time limit, s (default 3)\n"
-        "  --terrain FILE            land on this terrain (a terrain file: steps, height fields, meshes;\n"
-        "                            see contact/README.md); the feet stay point contacts\n"
-        "  --dt S                    time step, or output period of an adaptive integrator (default 2.5e-4 s)\n"
-        CLI_INTEGRATOR_HELP
-        "                            (default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within\n"
-        "                            0.03 % of RK4 at 1e-6 s; euler at --dt 1e-4 is as cheap, less accurate)\n"
-        "  --trace FILE.csv          write the run (every --every steps)\n"
-        "  --every N                 trace and plot decimation (default 10: every 2.5 ms at the default --dt)\n"
-        "  --poses                   the trace also holds body poses and the model's geometry (see\n"
-        "                            `sprung view`)\n"
-        "  --animate FILE.html       write an animated view of the drop (from --trace, with poses, if\n"
-        "                            given; else from a temporary trace)\n"
-        "  --plot FILE.svg|FILE.pdf  joint angles (q_d dashed), torques and GRF against time\n"
-        "  --figure-width single|double  PDF width: one column (88 mm) or two (180 mm); default double\n"
-        "  --json                    print the metrics as JSON\n"
-        "  --strict                  an energy-ledger residual above 5 % of the peak energy is an error\n",
-        out);
+typedef struct {
+  sprBioBipedParams p;
+  sprDropOptions dopt;
+  CliIntegrator ci;
+  CliRunOutputs ro;
+  CliPlotOpts plot;
+  int have_height, critical, every, robot, tendon_set, losses; // losses -1: the default's
+  double t_max, scale;
+  const char *trace, *terrain;
+} DropArgs;
+
+_Static_assert(sizeof(sprBioBipedVariant) == sizeof(int) && sizeof(sprBioBipedPosture) == sizeof(int) &&
+                   sizeof(sprBioBipedStiction) == sizeof(int),
+               "the enum options are stored as ints");
+
+static int parse_segments(const CliOpt* o, const char* v, void* base) {
+  sprBioBipedSegments sg;
+  if (spr_biobiped_segments_parse(v, &sg) != SPR_OK || spr_biobiped_segments(&((DropArgs*)base)->p, sg) != SPR_OK) {
+    cli_error("%s '%s' is unknown (default, light-legs)", o->name, v);
+    return CLI_USAGE;
+  }
+  return 0;
 }
+
+static const CliChoice kRobots[] = {{"biobiped1", 0, 0}, {NULL, 0, 0}};
+static const CliChoice kVariants[] = {{"stiff", SPR_BIOBIPED_STIFF, 0}, {"bsea", SPR_BIOBIPED_BSEA, 0},
+                                      {"biobiped1", SPR_BIOBIPED_BIOBIPED1, 0}, {NULL, 0, 0}};
+static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
+static const CliChoice kTendonSets[] = {{"1", 1, 0}, {"2", 2, 0}, {NULL, 0, 0}};
+static const CliChoice kPostures[] = {{"pitch", SPR_BIOBIPED_POSTURE_PITCH, 0}, {"flat", SPR_BIOBIPED_POSTURE_FLAT, 0},
+                                      {NULL, 0, 0}};
+static const CliChoice kStictions[] = {{"point", SPR_BIOBIPED_STICTION_POINT, 0},
+                                       {"foot", SPR_BIOBIPED_STICTION_FOOT, 0}, {NULL, 0, 0}};
+
+#define OFF(m) offsetof(DropArgs, m)
+static const CliOpt kDropOpts[] = {
+    {.name = "--robot", .kind = CLI_OPT_ENUM, .off = OFF(robot), .choices = kRobots,
+     .help = "the BioBiped1-class drop robot", .dflt = "biobiped1"},
+    {.name = "--variant", .kind = CLI_OPT_ENUM, .off = OFF(p.variant), .choices = kVariants, .meta = "V",
+     .help = "stiff, bsea or biobiped1", .dflt = "bsea"},
+    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(p.height), .seen = CLI_SEEN(DropArgs, have_height),
+     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 5, .why = "must be between 0 and 5 m",
+     .help = "drop height, m (units allowed: 15cm); required"},
+    {.name = "--stiffness-scale", .kind = CLI_OPT_NUMBER, .off = OFF(scale), .meta = "X", .unit = "", .lim = CLI_GT_LO,
+     .why = "must be positive", .help = "b-SEA stiffness multiplier (Table III uses 1, 5, 10, 20)", .dflt = "1"},
+    {.name = "--tendon-set", .kind = CLI_OPT_ENUM, .off = OFF(tendon_set), .choices = kTendonSets,
+     .why = "must be 1 or 2", .help = "BioBiped1 tendon setting", .dflt = "1"},
+    {.name = "--posture", .kind = CLI_OPT_ENUM, .off = OFF(p.posture), .choices = kPostures,
+     .help = "how seed 003's angles are read: one pitch sense, foot 29 deg toe-down (pitch), or the ankle reversed, "
+             "sole nearly flat",
+     .dflt = "pitch"},
+    {.name = "--stiction", .kind = CLI_OPT_ENUM, .off = OFF(p.stiction), .choices = kStictions,
+     .help = "Table I's stiction spring per contact point or per foot", .dflt = "point"},
+    {.name = "--sole-points", .kind = CLI_OPT_INT, .off = OFF(p.sole_points), .meta = "N", .lo = 1, .hi = 16,
+     .help = "contact points across the sole in the heel and toe rows", .dflt = "2"},
+    {.name = "--segments", .kind = CLI_OPT_CUSTOM, .parse = parse_segments, .meta = "default|light-legs",
+     .help = "segment mass set (same total mass; robots/README.md)", .dflt = "default"},
+    {.name = "--losses", .kind = CLI_OPT_ENUM, .off = OFF(losses), .choices = kOnOff, .why = "must be on or off",
+     .help = "actuation losses (gearbox efficiency and friction, tendon damping, cable friction on guides; values: "
+             "robots/README.md)",
+     .dflt = "off"},
+    {.name = "--bsea-ratio", .kind = CLI_OPT_NUMBER, .off = OFF(p.bsea_ratio), .meta = "X", .unit = "",
+     .lim = CLI_GT_LO, .why = "must be a positive number", .help = "b-SEA transmission between gearbox and joint",
+     .dflt = "2.34"},
+    {.name = "--bounce-clearance", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.criteria.clearance), .meta = "H",
+     .unit = "m", .lim = CLI_GE_LO, .why = "must be >= 0",
+     .help = "a flight must lift the feet this high to count as a bounce, m", .dflt = "2 mm"},
+    {.name = "--bounce-min-flight", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.criteria.min_flight), .meta = "S",
+     .unit = "s", .lim = CLI_GE_LO, .why = "must be >= 0", .help = "a shorter flight is contact chatter, s",
+     .dflt = "10 ms"},
+    {.name = "--critical", .kind = CLI_OPT_FLAG, .off = OFF(critical),
+     .help = "also find the critical height (largest H with every gearbox peak at most 12 N m) by bisection "
+             "between 1 cm and 2 m"},
+    {.name = "--t-max", .kind = CLI_OPT_NUMBER, .off = OFF(t_max), .meta = "S", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 60, .why = "must be in (0, 60] s", .help = "time limit, s",
+     .dflt = "3"},
+    {.name = "--terrain", .kind = CLI_OPT_STRING, .off = OFF(terrain), .meta = "FILE",
+     .help = "land on this terrain (a terrain file: steps, height fields, meshes; see contact/README.md); the feet "
+             "stay point contacts"},
+    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.dt), .meta = "S", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s",
+     .help = "time step, or output period of an adaptive integrator", .dflt = "2.5e-4 s"},
+    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci),
+     .help = "(default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within 0.03 % of RK4 at 1e-6 s; euler "
+             "at --dt 1e-4 is as cheap, less accurate)"},
+    {.name = "--trace", .kind = CLI_OPT_STRING, .off = OFF(trace), .meta = "FILE.csv",
+     .help = "write the run (every --every steps)"},
+    {.name = "--every", .kind = CLI_OPT_INT, .off = OFF(every), .meta = "N", .lo = 1, .hi = INT_MAX,
+     .help = "trace and plot decimation", .dflt = "10: every 2.5 ms at the default --dt"},
+    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro)},
+    {.kind = CLI_OPT_GROUP, .group = cli_plot_group, .off = OFF(plot),
+     .help = "(the plot: joint angles with q_d dashed, torques and GRF against time)"},
+    {.name = NULL}};
+#undef OFF
+
+static const CliSpec kDrop = {
+    .name = "drop",
+    .usage = "usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]",
+    .about = "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
+             "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
+             "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
+             "phase, peak gearbox torque tau_e,M and joint torque tau_e,J per joint, peak GRF.",
+    .opts = kDropOpts,
+};
+
+void help_drop(FILE* out) { cli_help(&kDrop, out); }
 
 static void print_table(const sprBioBipedParams* p, const sprDropResult* r) {
   printf("bounce  E-restit.  hop      clearance  duty    flight   tau_e,M ank knee hip       (tau_e,J ank knee hip)    GRF total / one leg\n");
@@ -103,153 +165,39 @@ static int write_plot(const char* path, const char* title, DropRecord* r, double
 }
 
 int cmd_drop(int argc, char** argv) {
-  sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
-  int have_height = 0, json = 0, critical = 0, strict = 0, poses = 0;
-  long every = 10;
-  double t_max = 3.0, scale = 1.0, fig_width = SPR_FIGURE_DOUBLE;
-  int set = 1;
-  const char *trace = NULL, *plot = NULL, *terrain = NULL, *animate = NULL;
-  sprDropOptions dopt = spr_drop_options_default();
-  CliIntegrator ci = {dopt.integrator, dopt.rtol, dopt.atol};
-  for (int i = 1; i < argc; i++) {
-    const char* o = argv[i];
-    const char* v = NULL;
-    int r = cli_integrator_option(argc, argv, &i, &ci);
-    if (r < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (!strcmp(o, "--dt")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.dt)) return CLI_USAGE;
-      if (!(dopt.dt > 0) || dopt.dt > 1e-2) {
-        cli_error("--dt must be in (0, 0.01] s (got %g s)", dopt.dt);
-        return CLI_USAGE;
-      }
-      continue;
-    }
-    if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-      help_drop(stdout);
-      return CLI_OK;
-    } else if (!strcmp(o, "--robot")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (strcmp(v, "biobiped1") != 0) {
-        cli_error("--robot '%s' is unknown (the drop robots are the BioBiped1-class ones: biobiped1)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--variant")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      sprBioBipedVariant var;
-      if (spr_biobiped_variant(v, &var) != SPR_OK) {
-        cli_error("--variant '%s' is unknown (stiff, bsea, biobiped1)", v);
-        return CLI_USAGE;
-      }
-      p.variant = var;
-    } else if (!strcmp(o, "--height")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "m", &p.height)) return CLI_USAGE;
-      have_height = 1;
-    } else if (!strcmp(o, "--stiffness-scale")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "", &scale)) return CLI_USAGE;
-    } else if (!strcmp(o, "--tendon-set")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (strcmp(v, "1") && strcmp(v, "2")) {
-        cli_error("--tendon-set must be 1 or 2 (got '%s')", v);
-        return CLI_USAGE;
-      }
-      set = atoi(v);
-    } else if (!strcmp(o, "--posture")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (spr_biobiped_posture(v, &p.posture) != SPR_OK) {
-        cli_error("--posture '%s' is unknown (pitch, flat)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--stiction")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (spr_biobiped_stiction(v, &p.stiction) != SPR_OK) {
-        cli_error("--stiction '%s' is unknown (point, foot)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--sole-points")) {
-      long n;
-      if (!(v = cli_arg(argc, argv, &i)) || cli_count(o, v, 1, 16, &n)) return CLI_USAGE;
-      p.sole_points = (int)n;
-    } else if (!strcmp(o, "--segments")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      sprBioBipedSegments sg;
-      if (spr_biobiped_segments_parse(v, &sg) != SPR_OK || spr_biobiped_segments(&p, sg) != SPR_OK) {
-        cli_error("--segments '%s' is unknown (default, light-legs)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--losses")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (strcmp(v, "on") && strcmp(v, "off")) {
-        cli_error("--losses must be on or off (got '%s')", v);
-        return CLI_USAGE;
-      }
-      spr_biobiped_losses(&p, !strcmp(v, "on"));
-    } else if (!strcmp(o, "--bsea-ratio")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "", &p.bsea_ratio)) return CLI_USAGE;
-      if (!(p.bsea_ratio > 0) || !isfinite(p.bsea_ratio)) {
-        cli_error("--bsea-ratio must be a positive number (got %g)", p.bsea_ratio);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--bounce-clearance")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "m", &dopt.criteria.clearance)) return CLI_USAGE;
-    } else if (!strcmp(o, "--bounce-min-flight")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &dopt.criteria.min_flight)) return CLI_USAGE;
-    } else if (!strcmp(o, "--t-max")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_number(o, v, "s", &t_max)) return CLI_USAGE;
-    } else if (!strcmp(o, "--terrain")) {
-      if (!(terrain = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(o, "--trace")) {
-      if (!(trace = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(o, "--every")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
-    } else if (!strcmp(o, "--plot")) {
-      if (!(plot = cli_arg(argc, argv, &i)) || cli_plot_check(plot)) return CLI_USAGE;
-    } else if (!strcmp(o, "--figure-width")) {
-      if (!(v = cli_arg(argc, argv, &i)) || cli_figure_width(v, &fig_width)) return CLI_USAGE;
-    } else if (!strcmp(o, "--poses")) {
-      poses = 1;
-    } else if (!strcmp(o, "--animate")) {
-      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(o, "--json")) {
-      json = 1;
-    } else if (!strcmp(o, "--critical")) {
-      critical = 1;
-    } else if (!strcmp(o, "--strict")) {
-      strict = 1;
-    } else {
-      cli_error("unknown option '%s' (see `sprung drop --help`)", o);
-      return CLI_USAGE;
-    }
-  }
-  if (!have_height) {
+  DropArgs a;
+  memset(&a, 0, sizeof a);
+  a.p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
+  a.dopt = spr_drop_options_default();
+  a.ci = (CliIntegrator){a.dopt.integrator, a.dopt.rtol, a.dopt.atol, 0};
+  a.plot.width_mm = SPR_FIGURE_DOUBLE;
+  a.every = 10;
+  a.t_max = 3.0;
+  a.scale = 1.0;
+  a.tendon_set = 1;
+  a.losses = -1;
+  const int pr = cli_parse(&kDrop, argc, argv, &a);
+  if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
+  if (!a.have_height) {
     cli_error("drop needs --height H (see `sprung drop --help`)");
     return CLI_USAGE;
   }
-  p.stiffness_scale = scale;
-  p.tendon_set = set;
-  if (!(scale > 0)) {
-    cli_error("--stiffness-scale must be positive (got %g)", scale);
-    return CLI_USAGE;
-  }
-  if (!(p.height >= 0) || p.height > 5) {
-    cli_error("--height must be between 0 and 5 m (got %g m)", p.height);
-    return CLI_USAGE;
-  }
-  if (!(dopt.criteria.clearance >= 0) || !(dopt.criteria.min_flight >= 0)) {
-    cli_error("--bounce-clearance and --bounce-min-flight must be >= 0 (got %g m, %g s)", dopt.criteria.clearance,
-              dopt.criteria.min_flight);
-    return CLI_USAGE;
-  }
-  if (!(t_max > 0) || t_max > 60) {
-    cli_error("--t-max must be in (0, 60] s (got %g s)", t_max);
-    return CLI_USAGE;
-  }
+  sprBioBipedParams p = a.p;
+  p.stiffness_scale = a.scale;
+  p.tendon_set = a.tendon_set;
+  if (a.losses >= 0) spr_biobiped_losses(&p, a.losses);
+  const sprDropOptions dopt = a.dopt;
+  const CliIntegrator ci = a.ci;
+  const char *trace = a.trace, *plot = a.plot.path, *terrain = a.terrain, *animate = a.ro.animate;
+  const int json = a.ro.json, critical = a.critical, strict = a.ro.strict, poses = a.ro.poses;
+  const int every = a.every;
+  const double t_max = a.t_max, fig_width = a.plot.width_mm;
   const char* outs[3] = {trace, plot, animate};
   if (cli_check_outputs(outs, 3, NULL, 0)) return CLI_USAGE;
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   DropRecord rec;
   memset(&rec, 0, sizeof rec);
-  rec.every = (int)every;
+  rec.every = every;
   char err[512];
   char tmp[4096];
   const char* tpath = trace;

@@ -1,19 +1,48 @@
 /* sprung — cli/cmd_plugins.c: `sprung plugins [NAME] [--json]` lists actuator plugins. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "cli.h"
 
-void help_plugins(FILE* out) {
-  fputs("usage: sprung plugins [NAME] [--json] [--plugin PATH.so ...]\n"
-        "\n"
-        "Without NAME: every registered actuator plugin with its one-line summary.\n"
-        "With NAME: the plugin's parameter table (name, unit, default, allowed range, description).\n"
-        "  --json          machine-readable output\n"
-        "  --plugin PATH   load a shared-object plugin first\n",
-        out);
+typedef struct {
+  const char* name;
+  int json;
+} PluginsArgs;
+
+// a failed load is a run failure here (exit 1), as before
+static int load_plugin(const CliOpt* o, const char* v, void* base) {
+  (void)base;
+  char msg[512];
+  if (spr_plugin_load(v, NULL, msg, sizeof msg) != SPR_OK) {
+    cli_error("%s: %s", o->name, msg);
+    return CLI_FAIL;
+  }
+  return 0;
 }
 
+static const CliOpt kPluginsOpts[] = {
+    {.name = "--json", .kind = CLI_OPT_FLAG, .off = offsetof(PluginsArgs, json), .help = "machine-readable output"},
+    {.name = "--plugin", .kind = CLI_OPT_CUSTOM, .parse = load_plugin, .meta = "PATH",
+     .help = "load a shared-object plugin first"},
+    {.name = NULL}};
+
+static const CliSpec kPlugins = {
+    .name = "plugins",
+    .usage = "usage: sprung plugins [NAME] [--json] [--plugin PATH.so ...]",
+    .about = "Without NAME: every registered actuator plugin with its one-line summary.\n"
+             "With NAME: the plugin's parameter table (name, unit, default, allowed range, description).",
+    .opts = kPluginsOpts,
+    .positional = "plugin name",
+    .pos_off = offsetof(PluginsArgs, name),
+};
+
+void help_plugins(FILE* out) { cli_help(&kPlugins, out); }
+
+static const char* plugin_name(const void* ctx, int i) {
+  (void)ctx;
+  return spr_plugin_at(i)->name;
+}
 
 static void json_num(double v) {
   if (isnan(v)) fputs("null", stdout);
@@ -27,30 +56,11 @@ static void print_value(double v) {
 }
 
 int cmd_plugins(int argc, char** argv) {
-  const char* name = NULL;
-  int json = 0;
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--json") == 0) json = 1;
-    else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      help_plugins(stdout);
-      return CLI_OK;
-    } else if (strcmp(argv[i], "--plugin") == 0) {
-      const char* path = cli_arg(argc, argv, &i);
-      char msg[512];
-      if (!path) return CLI_USAGE;
-      if (spr_plugin_load(path, NULL, msg, sizeof msg) != SPR_OK) {
-        cli_error("--plugin: %s", msg);
-        return CLI_FAIL;
-      }
-    } else if (argv[i][0] == '-') {
-      cli_error("unknown option '%s' (see `sprung plugins --help`)", argv[i]);
-      return CLI_USAGE;
-    } else if (!name) name = argv[i];
-    else {
-      cli_error("unexpected argument '%s'", argv[i]);
-      return CLI_USAGE;
-    }
-  }
+  PluginsArgs a = {NULL, 0};
+  const int pr = cli_parse(&kPlugins, argc, argv, &a);
+  if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
+  const char* name = a.name;
+  const int json = a.json;
   if (!name) {
     int n = spr_plugin_count();
     if (json) putchar('[');
@@ -71,7 +81,9 @@ int cmd_plugins(int argc, char** argv) {
   }
   const sprActuatorPlugin* p = spr_plugin_find(name);
   if (!p) {
-    cli_error("no plugin named '%s' (see `sprung plugins`)", name);
+    char list[1024];
+    cli_error("no plugin named '%s' (the plugins: %s; see `sprung plugins`)", name,
+              cli_name_list(list, sizeof list, plugin_name, NULL, spr_plugin_count()));
     return CLI_FAIL;
   }
   if (json) {

@@ -1,5 +1,6 @@
 /* sprung — cli/cmd_sim.c: `sprung sim MODEL.urdf ...` runs a model and writes a CSV trace. */
 #include <limits.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,100 +8,64 @@
 #include "cli.h"
 #include "view.h"
 
-void help_sim(FILE* out) {
-  fputs("usage: sprung sim MODEL.urdf [options]\n"
-        "\n"
-        "Simulate a URDF model (with optional <sprung:*> extensions) and print a summary.\n"
-        "\n"
-        "  --duration S              simulated time, s (default 1)\n"
-        "  --dt S                    time step, s (default: the model's, else chosen from its stiffest element)\n"
-        CLI_INTEGRATOR_HELP
-        "  --out FILE.csv            write a trace; the header names every column\n"
-        "  --every N                 write every N-th step to the trace (default 1)\n"
-        "  --poses                   the trace also holds body poses, contact points and forces, and\n"
-        "                            the model's geometry in '#' lines (see `sprung view`)\n"
-        "  --animate FILE.html       write an animated view of the run (with --out: that trace, with\n"
-        "                            poses, is its source; else a temporary one sampled every 1 ms)\n"
-        "  --quiet                   print nothing but errors\n"
-        "  --json                    print the summary as one JSON object (for `sprung sweep`)\n"
-        "  --fix-inertia             repair invalid link inertias (prints each change; default: refuse them)\n"
-        "  --package-path DIRS       ':'-separated folders searched first for package://NAME/ meshes\n"
-        "                            (then ROS_PACKAGE_PATH, then the URDF's folder and its parents)\n"
-        "  --no-meshes               do not read mesh files\n"
-        "  --strict                  an energy-ledger residual above 5 % of the peak energy is an error\n"
-        "                            (without it, a warning)\n",
-        out);
-  cli_model_options_help(out);
-}
+typedef struct {
+  const char* model;
+  const char* out;
+  double duration, dt;
+  int every, quiet;
+  CliIntegrator ci;
+  CliRunOutputs ro;
+  ModelEdits edits;
+} SimArgs;
+
+#define OFF(m) offsetof(SimArgs, m)
+static const CliOpt kSimOpts[] = {
+    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(duration), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
+     .why = "must be positive", .help = "simulated time, s", .dflt = "1"},
+    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(dt), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
+     .why = "must be a positive, finite time step", .help = "time step, s",
+     .dflt = "the model's, else chosen from its stiffest element"},
+    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci)},
+    {.name = "--out", .kind = CLI_OPT_STRING, .off = OFF(out), .meta = "FILE.csv",
+     .help = "write a trace; the header names every column"},
+    {.name = "--every", .kind = CLI_OPT_INT, .off = OFF(every), .meta = "N", .lo = 1, .hi = INT_MAX,
+     .help = "write every N-th step to the trace", .dflt = "1"},
+    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
+     .help = "(--animate without --out: a temporary trace sampled every 1 ms)"},
+    {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
+    {.kind = CLI_OPT_GROUP, .group = cli_model_group, .off = OFF(edits)},
+    {.name = NULL}};
+#undef OFF
+
+static const CliSpec kSim = {
+    .name = "sim",
+    .usage = "usage: sprung sim MODEL.urdf [options]",
+    .about = "Simulate a URDF model (with optional <sprung:*> extensions) and print a summary.",
+    .opts = kSimOpts,
+    .positional = "model file",
+    .pos_off = offsetof(SimArgs, model),
+};
+
+void help_sim(FILE* out) { cli_help(&kSim, out); }
 
 int cmd_sim(int argc, char** argv) {
-  const char* model = NULL;
-  const char* out = NULL;
-  const char* animate = NULL;
-  int poses = 0;
-  double duration = 1.0, dt = -1;
-  int quiet = 0, strict = 0, have_integrator = 0, json = 0;
-  long every = 1;
-  CliIntegrator ci = {SPR_INTEGRATOR_EULER, -1, -1};
-  ModelEdits edits;
-  memset(&edits, 0, sizeof edits);
-  sprUrdfOptions uo = spr_urdf_options_default();
-  for (int i = 1; i < argc; i++) {
-    const char* o = argv[i];
-    int r = cli_model_option(argc, argv, &i, &edits);
-    if (r < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (!strcmp(o, "--integrator")) have_integrator = 1;
-    if ((r = cli_integrator_option(argc, argv, &i, &ci)) < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
-      help_sim(stdout);
-      return CLI_OK;
-    } else if (strcmp(o, "--duration") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v || cli_number(o, v, "s", &duration)) return CLI_USAGE;
-      if (!(duration > 0)) {
-        cli_error("--duration must be positive (got %g s)", duration);
-        return CLI_USAGE;
-      }
-    } else if (strcmp(o, "--dt") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v || cli_number(o, v, "s", &dt)) return CLI_USAGE;
-      if (!(dt > 0) || !isfinite(dt)) {
-        cli_error("--dt must be a positive, finite time step (got %g s)", dt);
-        return CLI_USAGE;
-      }
-    } else if (strcmp(o, "--out") == 0) {
-      if (!(out = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (strcmp(o, "--every") == 0) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v || cli_count(o, v, 1, INT_MAX, &every)) return CLI_USAGE;
-    } else if (strcmp(o, "--poses") == 0) {
-      poses = 1;
-    } else if (strcmp(o, "--animate") == 0) {
-      if (!(animate = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (strcmp(o, "--quiet") == 0) {
-      quiet = 1;
-    } else if (strcmp(o, "--json") == 0) {
-      json = 1;
-    } else if (strcmp(o, "--fix-inertia") == 0) {
-      uo.fix_inertia = 1;
-    } else if (strcmp(o, "--no-meshes") == 0) {
-      uo.no_meshes = 1;
-    } else if (strcmp(o, "--package-path") == 0) {
-      if (!(uo.package_path = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (strcmp(o, "--strict") == 0) {
-      strict = 1;
-    } else if (o[0] == '-') {
-      cli_error("unknown option '%s' (see `sprung sim --help`)", o);
-      return CLI_USAGE;
-    } else if (!model) {
-      model = o;
-    } else {
-      cli_error("unexpected argument '%s' (one model file only)", o);
-      return CLI_USAGE;
-    }
-  }
+  SimArgs a;
+  memset(&a, 0, sizeof a);
+  a.duration = 1.0;
+  a.dt = -1;
+  a.every = 1;
+  a.ci = (CliIntegrator){SPR_INTEGRATOR_EULER, -1, -1, 0};
+  a.edits.urdf = spr_urdf_options_default();
+  const int pr = cli_parse(&kSim, argc, argv, &a);
+  if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
+  const char* model = a.model;
+  const char* out = a.out;
+  const char* animate = a.ro.animate;
+  const int poses = a.ro.poses, quiet = a.quiet, strict = a.ro.strict, json = a.ro.json;
+  const double duration = a.duration, dt = a.dt;
+  int every = a.every;
+  const CliIntegrator ci = a.ci;
+  const ModelEdits* edits = &a.edits;
   if (!model) {
     cli_error("sim needs a model file (see `sprung sim --help`)");
     return CLI_USAGE;
@@ -110,15 +75,14 @@ int cmd_sim(int argc, char** argv) {
   if (cli_check_outputs(outs, 2, &model, 1)) return CLI_USAGE;
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
-  uo.allow_plugins = edits.allow_plugins;
-  sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
+  sprSpec* s = spr_urdf_load_ex(model, &edits->urdf, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;
   }
   sprOptions opt = spr_spec_options(s);
   if (dt > 0) opt.timestep = dt;
-  if (have_integrator) opt.integrator = ci.integrator;
+  if (ci.given) opt.integrator = ci.integrator;
   if (ci.rtol > 0) opt.rtol = ci.rtol;
   if (ci.atol > 0) opt.atol = ci.atol;
   if (spr_spec_set_options(s, &opt) != SPR_OK) {
@@ -126,7 +90,7 @@ int cmd_sim(int argc, char** argv) {
     spr_spec_free(s);
     return CLI_USAGE;
   }
-  if (cli_apply_spec_edits(s, &edits) || cli_apply_state_edits(s, &edits)) { // they print their errors
+  if (cli_apply_spec_edits(s, edits) || cli_apply_state_edits(s, edits)) { // they print their errors
     spr_spec_free(s);
     return CLI_USAGE;
   }

@@ -2,6 +2,7 @@
  * output, on a thread pool (--jobs) or, under mpirun, on Open MPI ranks (cli/sweep_mpi.c). */
 #include <errno.h>
 #include <limits.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -9,9 +10,26 @@
 #include "cli.h"
 #include "sweep.h"
 
-void help_sweep(FILE* out) {
-  fputs("usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]\n"
-        "\n"
+typedef struct {
+  const char *spec, *db;
+  int jobs, retry, list;
+} SweepArgs;
+
+static const CliOpt kSweepOpts[] = {
+    {.name = "--jobs", .kind = CLI_OPT_INT, .off = offsetof(SweepArgs, jobs), .meta = "N", .lo = 1, .hi = 1024,
+     .help = "simultaneous runs", .dflt = "every core"},
+    {.name = "--db", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, db), .meta = "FILE",
+     .help = "the database (overrides the spec's)"},
+    {.name = "--retry-failed", .kind = CLI_OPT_FLAG, .off = offsetof(SweepArgs, retry),
+     .help = "run again the points recorded as failed"},
+    {.name = "--list", .kind = CLI_OPT_FLAG, .off = offsetof(SweepArgs, list),
+     .help = "print the points' command lines and exit"},
+    {.name = NULL}};
+
+static const CliSpec kSweep = {
+    .name = "sweep",
+    .usage = "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]",
+    .about =
         "Run one command over a set of parameter values and record every run in SQLite. SPEC is\n"
         "a JSON object:\n"
         "  {\"command\": \"drop\",                       any sprung command with --json output\n"
@@ -26,18 +44,17 @@ void help_sweep(FILE* out) {
         "holds exactly what the single command prints (column json) and a failing point records its\n"
         "error while the sweep goes on. Table `runs`: point, key, p_<parameter>..., m_<metric>...,\n"
         "status (ok|failed), error, exit_code, wall_s, version, model_hash, json, finished. Rows are\n"
-        "committed one by one: rerunning a sweep skips the points already recorded.\n"
-        "\n"
-        "  --jobs N         simultaneous runs (default: every core)\n"
-        "  --db FILE        the database (overrides the spec's)\n"
-        "  --retry-failed   run again the points recorded as failed\n"
-        "  --list           print the points' command lines and exit\n"
-        "Under Open MPI (`mpirun -n N sprung sweep SPEC`) rank 0 hands out points and writes the\n"
-        "database, the other ranks run them; only rank 0 needs the database's folder, the spec is\n"
-        "sent to every rank. The exit code is 0 when every point is recorded and none failed, 1 when\n"
-        "some failed (their errors are in the table), 2 for a bad spec or option.\n",
-        out);
-}
+        "committed one by one: rerunning a sweep skips the points already recorded.",
+    .opts = kSweepOpts,
+    .positional = "SPEC",
+    .pos_off = offsetof(SweepArgs, spec),
+    .epilog = "Under Open MPI (`mpirun -n N sprung sweep SPEC`) rank 0 hands out points and writes the\n"
+              "database, the other ranks run them; only rank 0 needs the database's folder, the spec is\n"
+              "sent to every rank. The exit code is 0 when every point is recorded and none failed, 1 when\n"
+              "some failed (their errors are in the table), 2 for a bad spec or option.\n",
+};
+
+void help_sweep(FILE* out) { cli_help(&kSweep, out); }
 
 // Under mpirun, hand over to the MPI driver beside this executable (the plain CLI does not
 // link Open MPI, so single runs stay light).
@@ -48,41 +65,12 @@ static int under_mpi(void) {
 }
 
 int cmd_sweep(int argc, char** argv) {
-  const char* spec = NULL;
-  const char* dbpath = NULL;
-  long jobs = sysconf(_SC_NPROCESSORS_ONLN);
-  int retry = 0, list = 0;
-  for (int i = 1; i < argc; i++) {
-    const char* o = argv[i];
-    const char* v;
-    if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-      help_sweep(stdout);
-      return CLI_OK;
-    } else if (!strcmp(o, "--jobs")) {
-      if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      char* end;
-      errno = 0;
-      jobs = strtol(v, &end, 10);
-      if (errno || *end || jobs < 1 || jobs > 1024) {
-        cli_error("--jobs: '%s' is not a whole number from 1 to 1024", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(o, "--db")) {
-      if (!(dbpath = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(o, "--retry-failed")) {
-      retry = 1;
-    } else if (!strcmp(o, "--list")) {
-      list = 1;
-    } else if (o[0] == '-') {
-      cli_error("sweep: unknown option '%s' (see sprung sweep --help)", o);
-      return CLI_USAGE;
-    } else if (spec) {
-      cli_error("sweep: one SPEC only ('%s' and '%s')", spec, o);
-      return CLI_USAGE;
-    } else {
-      spec = o;
-    }
-  }
+  long nproc = sysconf(_SC_NPROCESSORS_ONLN);
+  SweepArgs a = {NULL, NULL, nproc < 1 ? 1 : nproc > 1024 ? 1024 : (int)nproc, 0, 0};
+  const int pr = cli_parse(&kSweep, argc, argv, &a);
+  if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
+  const char *spec = a.spec, *dbpath = a.db;
+  const int jobs = a.jobs, retry = a.retry, list = a.list;
   if (!spec) {
     cli_error("sweep: no SPEC given (see sprung sweep --help)");
     return CLI_USAGE;
@@ -128,7 +116,7 @@ int cmd_sweep(int argc, char** argv) {
     return CLI_FAIL;
   }
   if (retry) sweep_db_forget_failed(db);
-  SweepExec x = {.jobs = (int)jobs, .exe = exe};
+  SweepExec x = {.jobs = jobs, .exe = exe};
   int rc = CLI_OK, fatal = sweep_execute(&sw, db, &x, err, sizeof err);
   if (fatal) {
     cli_error("%s", err);

@@ -2,6 +2,7 @@
  * running, with a compliant hip, knee or ankle, in motion or torque input, and prints seed 001's
  * metrics. */
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,77 +14,178 @@
 #include "walk_record.h"
 #include "record.h"
 
-void help_walk(FILE* out) {
-  fputs("usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
-        "                   [--compliance hip|knee|ankle|none] [--stiffness Ka|Kb|Kc|Kd|Ke|VALUE] [options]\n"
-        "\n"
-        "Run the 70 kg, 1.72 m standard-man biped of seed 001 (trunk on a wall: x and z only) by\n"
-        "human joint-angle profiles, the left leg half a cycle behind the right, and print the mean\n"
-        "CoM forward speed, the distance travelled, the joint torque and power peaks at ground impact,\n"
-        "the compliant elements' deflection and the energy ledger.\n"
-        "\n"
-        "  --gait walk|run           Winter walking (1.325 m/s) or Fukuchi 2017 running (3.5 m/s); default walk\n"
-        "  --model I|II              I: human ankle profile; II: sole parallel to the ground (ankle =\n"
-        "                            knee - hip); default I\n"
-        "  --mode motion|torque      motion: the joint angles are prescribed exactly and the torques\n"
-        "                            computed; torque: those torques are the inputs; default motion\n"
-        "  --torque-mode pd|replay   torque input: pd (default) adds a low-gain PD about the profile to\n"
-        "                            the motion input's torques; replay applies them alone (open loop)\n"
-        "  --pd-kp H,K,A             the PD's stiffness at hip, knee, ankle, N m/rad (default 500,500,150)\n"
-        "  --pd-kd H,K,A             its damping, N m s/rad (default 50,30,6)\n"
-        "  --ff-harmonics N          pd: the torques are low-passed (zero phase) at N stride harmonics\n"
-        "                            (default 12: 10.5 Hz walking, 16.4 Hz running); 0: unfiltered\n"
-        "  --joint-damping C         viscous damping in the six revolutes, N m s/rad (default 0)\n"
-        "  --joint-stops on|off      limit each revolute to its input's range +- the margin (default on)\n"
-        "  --stop-margin DEG         that margin, degrees (default 10)\n"
-        "  --k1-stop-force F|inf     K1 reaches its hard stop at F, N: travel F / K1 (700: seed 001's\n"
-        "                            mount, 8 mm at Kc); default inf: unlimited travel\n"
-        "  --k1-sides one|two        one: K1 only pushes, held at its free length in extension;\n"
-        "                            two (default): linear both ways (a travel limits both)\n",
-        out);
-  fputs(
-        "  --compliance LOC          where K1 goes (both legs): hip, knee, ankle or none; default none\n"
-        "  --stiffness K             K1: Ka (rigid), Kb 686700, Kc 87500, Kd 29166.67, Ke 17500 N/m,\n"
-        "                            or a value (units allowed: 87.5N/mm); default Kc with a location\n"
-        "  --damping C               K1's damping, N s/m (default 1113.7, seed 001 eq. 7)\n"
-        "  --duration S              simulated time, s (default 10)\n"
-        "  --segments winter|deleva  segment data (default winter: Winter Table 4.1)\n"
-        "  --profile fourier|table   the 8-harmonic Fourier fits (default) or the sampled table\n"
-        "  --table FILE.csv          a user profile table (pct_gc, hip, knee, ankle in degrees)\n"
-        "  --period S                stride time, s (default the data set's)\n"
-        "  --dt S|auto               time step, s (default 1e-4 walking, 5e-5 running; auto =\n"
-        "                            the step spr_suggest_timestep gives, 2.5e-5 s); the output period of\n"
-        "                            an adaptive integrator\n"
-        , out);
-  fputs(CLI_INTEGRATOR_HELP
-        "                            (default euler)\n"
-        "  --contact-param KEY=VAL   change the ground contact (k, c, mu_k, mu_s, v_trans, ...)\n"
-        "  --foot points|arc         heel and toe spheres, or a row of spheres along an arc that rolls\n"
-        "                            over (default points)\n"
-        "  --foot-radius R           the arc's radius, m (default 0.3; inf: a flat row)\n"
-        "  --foot-spheres N          spheres per foot on the arc (default 9)\n"
-        "  --pelvis-tilt A           anterior pelvis tilt the hip data are measured from, rad (units\n"
-        "                            allowed: 4deg); the thigh turns by hip - A (default 0)\n"
-        "  --terrain FILE            walk on this terrain (a terrain file: a height-field bump, steps,\n"
-        "                            meshes; see contact/README.md); the foot spheres stay spheres\n"
-        "  --data DIR                data directory holding gait/*.csv (default: $SPRUNG_DATA_DIR,\n"
-        "                            else next to the executable, else the source tree's data/)\n"
-        "  --trace FILE.csv          write the run every --every seconds (default 0.01)\n"
-        "  --every S                 sampling interval of --trace, s\n"
-        "  --poses                   the trace also holds body poses and the model's geometry (see\n"
-        "                            `sprung view`)\n"
-        "  --animate FILE.html       write an animated view of the run (from --trace, with poses, if\n"
-        "                            given; else from a temporary trace sampled every 5 ms)\n"
-        "  --plot FILE.svg|FILE.pdf  CoM speed, joint angles against their input, torques, GRF (every\n"
-        "                            step recorded: each pixel column shows its minimum and maximum)\n"
-        "  --figure-width single|double  PDF width: one column (88 mm) or two (180 mm); default double\n"
-        "  --strict                  an energy-ledger residual above 5 % of the work put in is an error\n"
-        "  --json                    print the metrics as JSON\n"
-        "\n"
-        "A run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
-        "measured and exits with status 1.\n",
-        out);
+typedef struct {
+  sprStandardManParams p;
+  sprWalkOptions o;
+  CliIntegrator ci;
+  CliRunOutputs ro;
+  CliPlotOpts plot;
+  int have_k, have_margin, ncparam;
+  const char* cparam[32];
+  double every, stop_margin_deg;
+  const char *trace, *data;
+} WalkArgs;
+
+_Static_assert(sizeof(sprGait) == sizeof(int) && sizeof(sprSmModel) == sizeof(int) &&
+                   sizeof(sprSmDrive) == sizeof(int) && sizeof(sprSmTorqueMode) == sizeof(int) &&
+                   sizeof(sprSmJoint) == sizeof(int) && sizeof(sprSmSegments) == sizeof(int) &&
+                   sizeof(sprGaitSource) == sizeof(int) && sizeof(sprSmFoot) == sizeof(int),
+               "the enum options are stored as ints");
+
+// --pd-kp / --pd-kd H,K,A
+static int parse_gains(const CliOpt* o, const char* v, void* base) {
+  sprStandardManParams* p = &((WalkArgs*)base)->p;
+  const int kp = o->name[6] == 'p';
+  double g[3];
+  char extra;
+  if (sscanf(v, "%lf,%lf,%lf%c", &g[0], &g[1], &g[2], &extra) != 3) {
+    cli_error("%s '%s': expected three numbers hip,knee,ankle (%s)", o->name, v, kp ? "N m/rad" : "N m s/rad");
+    return CLI_USAGE;
+  }
+  for (int k = 0; k < 3; k++) {
+    if (!isfinite(g[k]) || g[k] < 0) {
+      cli_error("%s '%s': gains must be finite and not negative", o->name, v);
+      return CLI_USAGE;
+    }
+    (kp ? p->pd_kp : p->pd_kd)[k] = g[k];
+  }
+  return 0;
 }
+
+static int parse_stiffness(const CliOpt* o, const char* v, void* base) {
+  char msg[512];
+  if (spr_sm_stiffness_parse(v, &((WalkArgs*)base)->p.stiffness, msg, sizeof msg) != SPR_OK) {
+    cli_error("%s: %s", o->name, msg);
+    return CLI_USAGE;
+  }
+  return 0;
+}
+
+static const CliChoice kGaits[] = {{"walk", SPR_GAIT_WALK, 0}, {"run", SPR_GAIT_RUN, 0}, {NULL, 0, 0}};
+static const CliChoice kModels[] = {{"I", SPR_SM_MODEL_I, 0}, {"II", SPR_SM_MODEL_II, 0}, {"1", SPR_SM_MODEL_I, 1},
+                                    {"2", SPR_SM_MODEL_II, 1}, {NULL, 0, 0}};
+static const CliChoice kDrives[] = {{"motion", SPR_SM_MOTION, 0}, {"torque", SPR_SM_TORQUE, 0}, {NULL, 0, 0}};
+static const CliChoice kTorqueModes[] = {{"pd", SPR_SM_TORQUE_PD, 0}, {"replay", SPR_SM_TORQUE_REPLAY, 0},
+                                         {NULL, 0, 0}};
+static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
+static const CliChoice kSides[] = {{"one", 1, 0}, {"two", 0, 0}, {NULL, 0, 0}};
+static const CliChoice kJoints[] = {{"hip", SPR_SM_HIP, 0}, {"knee", SPR_SM_KNEE, 0}, {"ankle", SPR_SM_ANKLE, 0},
+                                    {"none", SPR_SM_NONE, 0}, {NULL, 0, 0}};
+static const CliChoice kSegments[] = {{"winter", SPR_SM_WINTER, 0}, {"deleva", SPR_SM_DELEVA, 0}, {NULL, 0, 0}};
+static const CliChoice kProfiles[] = {{"fourier", SPR_GAIT_FOURIER, 0}, {"table", SPR_GAIT_TABLE, 0}, {NULL, 0, 0}};
+static const CliChoice kFeet[] = {{"points", SPR_SM_FOOT_POINTS, 0}, {"arc", SPR_SM_FOOT_ARC, 0}, {NULL, 0, 0}};
+
+#define OFF(m) offsetof(WalkArgs, m)
+static const CliOpt kWalkOpts[] = {
+    {.name = "--gait", .kind = CLI_OPT_ENUM, .off = OFF(p.gait), .choices = kGaits,
+     .help = "Winter walking (1.325 m/s) or Fukuchi 2017 running (3.5 m/s)", .dflt = "walk"},
+    {.name = "--model", .kind = CLI_OPT_ENUM, .off = OFF(p.model), .choices = kModels,
+     .help = "I: human ankle profile; II: sole parallel to the ground (ankle = knee - hip)", .dflt = "I"},
+    {.name = "--mode", .kind = CLI_OPT_ENUM, .off = OFF(p.drive), .choices = kDrives,
+     .help = "motion: the joint angles are prescribed exactly and the torques computed; torque: those torques are "
+             "the inputs",
+     .dflt = "motion"},
+    {.name = "--torque-mode", .kind = CLI_OPT_ENUM, .off = OFF(p.torque_mode), .choices = kTorqueModes,
+     .help = "torque input: pd adds a low-gain PD about the profile to the motion input's torques; replay applies "
+             "them alone (open loop)",
+     .dflt = "pd"},
+    {.name = "--pd-kp", .kind = CLI_OPT_CUSTOM, .parse = parse_gains, .meta = "H,K,A",
+     .help = "the PD's stiffness at hip, knee, ankle, N m/rad", .dflt = "500,500,150"},
+    {.name = "--pd-kd", .kind = CLI_OPT_CUSTOM, .parse = parse_gains, .meta = "H,K,A",
+     .help = "its damping, N m s/rad", .dflt = "50,30,6"},
+    {.name = "--ff-harmonics", .kind = CLI_OPT_NUMBER, .off = OFF(p.ff_harmonics), .meta = "N", .unit = "",
+     .lim = CLI_GE_LO, .why = "must be a finite number >= 0",
+     .help = "pd: the torques are low-passed (zero phase) at N stride harmonics; 0: unfiltered",
+     .dflt = "12: 10.5 Hz walking, 16.4 Hz running"},
+    {.name = "--joint-damping", .kind = CLI_OPT_NUMBER, .off = OFF(p.joint_damping), .meta = "C",
+     .unit = "N*m*s/rad", .lim = CLI_GE_LO, .why = "must not be negative",
+     .help = "viscous damping in the six revolutes, N m s/rad", .dflt = "0"},
+    {.name = "--joint-stops", .kind = CLI_OPT_ENUM, .off = OFF(p.joint_stops), .choices = kOnOff,
+     .help = "limit each revolute to its input's range +- the margin", .dflt = "on"},
+    {.name = "--stop-margin", .kind = CLI_OPT_NUMBER, .off = OFF(stop_margin_deg),
+     .seen = CLI_SEEN(WalkArgs, have_margin), .meta = "DEG", .unit = "", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0,
+     .hi = 180, .why = "must be in [0, 180] degrees", .help = "that margin, degrees", .dflt = "10"},
+    {.name = "--k1-stop-force", .kind = CLI_OPT_NUMBER, .off = OFF(p.k1_stop_force), .meta = "F|inf", .unit = "N",
+     .lim = CLI_GT_LO, .why = "must be positive or inf", .word = "inf", .word_value = INFINITY,
+     .help = "K1 reaches its hard stop at F, N: travel F / K1 (700: seed 001's mount, 8 mm at Kc); inf: unlimited "
+             "travel",
+     .dflt = "inf"},
+    {.name = "--k1-sides", .kind = CLI_OPT_ENUM, .off = OFF(p.k1_one_sided), .choices = kSides,
+     .help = "one: K1 only pushes, held at its free length in extension; two: linear both ways (a travel limits "
+             "both)",
+     .dflt = "two"},
+    {.name = "--compliance", .kind = CLI_OPT_ENUM, .off = OFF(p.compliance), .choices = kJoints, .meta = "LOC",
+     .help = "where K1 goes (both legs): hip, knee, ankle or none", .dflt = "none"},
+    {.name = "--stiffness", .kind = CLI_OPT_CUSTOM, .parse = parse_stiffness, .seen = CLI_SEEN(WalkArgs, have_k),
+     .meta = "K",
+     .help = "K1: Ka (rigid), Kb 686700, Kc 87500, Kd 29166.67, Ke 17500 N/m, or a value (units allowed: "
+             "87.5N/mm)",
+     .dflt = "Kc with a location"},
+    {.name = "--damping", .kind = CLI_OPT_NUMBER, .off = OFF(p.damping), .meta = "C", .unit = "N*s/m",
+     .lim = CLI_GE_LO, .why = "must not be negative", .help = "K1's damping, N s/m",
+     .dflt = "1113.7, seed 001 eq. 7"},
+    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(o.duration), .meta = "S", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 600, .why = "must be in (0, 600] s", .help = "simulated time, s",
+     .dflt = "10"},
+    {.name = "--segments", .kind = CLI_OPT_ENUM, .off = OFF(p.segments), .choices = kSegments,
+     .help = "segment data (winter: Winter Table 4.1)", .dflt = "winter"},
+    {.name = "--profile", .kind = CLI_OPT_ENUM, .off = OFF(p.source), .choices = kProfiles,
+     .help = "the 8-harmonic Fourier fits or the sampled table", .dflt = "fourier"},
+    {.name = "--table", .kind = CLI_OPT_STRING, .off = OFF(p.table), .meta = "FILE.csv",
+     .help = "a user profile table (pct_gc, hip, knee, ankle in degrees)"},
+    {.name = "--period", .kind = CLI_OPT_NUMBER, .off = OFF(p.period), .meta = "S", .unit = "s", .lim = CLI_GE_LO,
+     .why = "must be positive", .help = "stride time, s", .dflt = "the data set's"},
+    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(p.timestep), .meta = "S|auto", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s or auto", .word = "auto",
+     .word_value = -1,
+     .help = "time step, s (auto = the step spr_suggest_timestep gives, 2.5e-5 s); the output period of an "
+             "adaptive integrator",
+     .dflt = "1e-4 walking, 5e-5 running"},
+    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci), .help = "(default euler)"},
+    {.name = "--contact-param", .kind = CLI_OPT_LIST, .off = OFF(cparam), .count_off = OFF(ncparam), .max = 32,
+     .meta = "KEY=VAL", .help = "change the ground contact (k, c, mu_k, mu_s, v_trans, ...)"},
+    {.name = "--foot", .kind = CLI_OPT_ENUM, .off = OFF(p.foot), .choices = kFeet,
+     .help = "heel and toe spheres, or a row of spheres along an arc that rolls over", .dflt = "points"},
+    {.name = "--foot-radius", .kind = CLI_OPT_NUMBER, .off = OFF(p.foot_radius), .meta = "R", .unit = "m",
+     .word = "inf", .word_value = INFINITY, .help = "the arc's radius, m (inf: a flat row)", .dflt = "0.3"},
+    {.name = "--foot-spheres", .kind = CLI_OPT_INT, .off = OFF(p.foot_spheres), .meta = "N", .lo = 3, .hi = 32,
+     .why = "must be an integer in [3, 32]", .help = "spheres per foot on the arc", .dflt = "9"},
+    {.name = "--pelvis-tilt", .kind = CLI_OPT_NUMBER, .off = OFF(p.pelvis_tilt), .meta = "A", .unit = "rad",
+     .help = "anterior pelvis tilt the hip data are measured from, rad (units allowed: 4deg); the thigh turns by "
+             "hip - A",
+     .dflt = "0"},
+    {.name = "--terrain", .kind = CLI_OPT_STRING, .off = OFF(o.terrain), .meta = "FILE",
+     .help = "walk on this terrain (a terrain file: a height-field bump, steps, meshes; see contact/README.md); the "
+             "foot spheres stay spheres"},
+    {.name = "--data", .kind = CLI_OPT_STRING, .off = OFF(data), .meta = "DIR",
+     .help = "data directory holding gait/*.csv", .dflt = "$SPRUNG_DATA_DIR, else next to the executable, else the "
+                                                          "source tree's data/"},
+    {.name = "--trace", .kind = CLI_OPT_STRING, .off = OFF(trace), .meta = "FILE.csv",
+     .help = "write the run every --every seconds"},
+    {.name = "--every", .kind = CLI_OPT_NUMBER, .off = OFF(every), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
+     .why = "must be positive", .help = "sampling interval of --trace, s", .dflt = "0.01"},
+    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
+     .help = "(--animate without --trace: a temporary trace sampled every 5 ms)"},
+    {.kind = CLI_OPT_GROUP, .group = cli_plot_group, .off = OFF(plot),
+     .help = "(the plot: CoM speed, joint angles against their input, torques, GRF; every step recorded, each "
+             "pixel column shows its minimum and maximum)"},
+    {.name = NULL}};
+#undef OFF
+
+static const CliSpec kWalk = {
+    .name = "walk",
+    .usage = "usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
+             "                   [--compliance hip|knee|ankle|none] [--stiffness Ka|Kb|Kc|Kd|Ke|VALUE] [options]",
+    .about = "Run the 70 kg, 1.72 m standard-man biped of seed 001 (trunk on a wall: x and z only) by\n"
+             "human joint-angle profiles, the left leg half a cycle behind the right, and print the mean\n"
+             "CoM forward speed, the distance travelled, the joint torque and power peaks at ground impact,\n"
+             "the compliant elements' deflection and the energy ledger.",
+    .opts = kWalkOpts,
+    .epilog = "\nA run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
+              "measured and exits with status 1.\n",
+};
+
+void help_walk(FILE* out) { cli_help(&kWalk, out); }
 
 static const char* kname(double k) {
   if (!isfinite(k)) return "Ka";
@@ -214,244 +316,35 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
 }
 
 int cmd_walk(int argc, char** argv) {
-  sprStandardManParams p = spr_standard_man_default();
-  sprWalkOptions o = spr_walk_options_default();
-  int json = 0, have_k = 0, strict = 0, poses = 0;
-  const char* animate = NULL;
-  double every = 0.01, fig_width = SPR_FIGURE_DOUBLE;
-  const char *trace = NULL, *plot = NULL, *data = NULL;
-  const char* cparam[32];
-  int ncparam = 0;
+  WalkArgs a;
+  memset(&a, 0, sizeof a);
+  a.p = spr_standard_man_default();
+  a.o = spr_walk_options_default();
+  a.ci = (CliIntegrator){a.p.integrator, a.p.rtol, a.p.atol, 0};
+  a.plot.width_mm = SPR_FIGURE_DOUBLE;
+  a.every = 0.01;
+  const int pr = cli_parse(&kWalk, argc, argv, &a);
+  if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
+  sprStandardManParams p = a.p;
+  sprWalkOptions o = a.o;
+  const CliIntegrator ci = a.ci;
+  const int json = a.ro.json, strict = a.ro.strict, poses = a.ro.poses;
+  const char *animate = a.ro.animate, *trace = a.trace, *plot = a.plot.path, *data = a.data;
+  const double every = a.every, fig_width = a.plot.width_mm;
   char msg[512];
-  CliIntegrator ci = {p.integrator, p.rtol, p.atol};
-  for (int i = 1; i < argc; i++) {
-    const char* a = argv[i];
-    const char* v = NULL;
-    const int r = cli_integrator_option(argc, argv, &i, &ci);
-    if (r < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      help_walk(stdout);
-      return CLI_OK;
-    } else if (!strcmp(a, "--json")) {
-      json = 1;
-      continue;
-    } else if (!strcmp(a, "--poses")) {
-      poses = 1;
-      continue;
-    } else if (!strcmp(a, "--strict")) {
-      strict = 1;
-      continue;
-    }
-    // every other option takes a value: name an unknown one before asking for its value
-    static const char* const valued[] = {"--gait", "--model", "--mode", "--compliance", "--stiffness", "--damping",
-                                         "--duration", "--segments", "--profile", "--table", "--period", "--dt",
-                                         "--contact-param", "--data", "--trace", "--every", "--plot", "--terrain",
-                                         "--animate", "--figure-width", "--foot", "--foot-radius", "--foot-spheres",
-                                         "--pelvis-tilt", "--torque-mode", "--pd-kp", "--pd-kd", "--joint-damping",
-                                         "--joint-stops", "--stop-margin", "--k1-stop-force", "--k1-sides",
-                                         "--ff-harmonics", NULL};
-    int known = 0;
-    for (int k = 0; valued[k]; k++) known |= !strcmp(a, valued[k]);
-    if (!known) {
-      cli_error("unknown option '%s' (see `sprung walk --help`)", a);
-      return CLI_USAGE;
-    }
-    if (!(v = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    if (!strcmp(a, "--terrain")) {
-      o.terrain = v;
-    } else if (!strcmp(a, "--gait")) {
-      if (spr_gait_parse(v, &p.gait) != SPR_OK) {
-        cli_error("--gait '%s' is unknown (walk, run)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--model")) {
-      if (spr_sm_model_parse(v, &p.model) != SPR_OK) {
-        cli_error("--model '%s' is unknown (I, II)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--mode")) {
-      if (spr_sm_drive_parse(v, &p.drive) != SPR_OK) {
-        cli_error("--mode '%s' is unknown (motion, torque)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--torque-mode")) {
-      if (spr_sm_torque_mode_parse(v, &p.torque_mode) != SPR_OK) {
-        cli_error("--torque-mode '%s' is unknown (pd, replay)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--pd-kp") || !strcmp(a, "--pd-kd")) {
-      double g[3];
-      char extra;
-      if (sscanf(v, "%lf,%lf,%lf%c", &g[0], &g[1], &g[2], &extra) != 3) {
-        cli_error("%s '%s': expected three numbers hip,knee,ankle (%s)", a, v, a[6] == 'p' ? "N m/rad" : "N m s/rad");
-        return CLI_USAGE;
-      }
-      for (int k = 0; k < 3; k++) {
-        if (!isfinite(g[k]) || g[k] < 0) {
-          cli_error("%s '%s': gains must be finite and not negative", a, v);
-          return CLI_USAGE;
-        }
-        (a[6] == 'p' ? p.pd_kp : p.pd_kd)[k] = g[k];
-      }
-    } else if (!strcmp(a, "--ff-harmonics")) {
-      if (cli_number(a, v, "", &p.ff_harmonics)) return CLI_USAGE;
-      if (!(p.ff_harmonics >= 0) || !isfinite(p.ff_harmonics)) {
-        cli_error("--ff-harmonics must be a finite number >= 0 (got '%s')", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--joint-damping")) {
-      if (cli_number(a, v, "N*m*s/rad", &p.joint_damping)) return CLI_USAGE;
-      if (!(p.joint_damping >= 0)) {
-        cli_error("--joint-damping must not be negative (got %g N m s/rad)", p.joint_damping);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--joint-stops")) {
-      if (strcmp(v, "on") && strcmp(v, "off")) {
-        cli_error("--joint-stops '%s' is unknown (on, off)", v);
-        return CLI_USAGE;
-      }
-      p.joint_stops = !strcmp(v, "on");
-    } else if (!strcmp(a, "--stop-margin")) {
-      double deg;
-      if (cli_number(a, v, "", &deg)) return CLI_USAGE;
-      if (!(deg >= 0) || deg > 180) {
-        cli_error("--stop-margin must be in [0, 180] degrees (got %g)", deg);
-        return CLI_USAGE;
-      }
-      p.stop_margin = deg * M_PI / 180;
-    } else if (!strcmp(a, "--k1-stop-force")) {
-      if (!strcmp(v, "inf")) p.k1_stop_force = INFINITY;
-      else if (cli_number(a, v, "N", &p.k1_stop_force)) return CLI_USAGE;
-      if (!(p.k1_stop_force > 0)) {
-        cli_error("--k1-stop-force must be positive or inf (got %g N)", p.k1_stop_force);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--k1-sides")) {
-      if (strcmp(v, "one") && strcmp(v, "two")) {
-        cli_error("--k1-sides '%s' is unknown (one, two)", v);
-        return CLI_USAGE;
-      }
-      p.k1_one_sided = !strcmp(v, "one");
-    } else if (!strcmp(a, "--compliance")) {
-      if (spr_sm_joint_parse(v, &p.compliance) != SPR_OK) {
-        cli_error("--compliance '%s' is unknown (hip, knee, ankle, none)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--stiffness")) {
-      if (spr_sm_stiffness_parse(v, &p.stiffness, msg, sizeof msg) != SPR_OK) {
-        cli_error("--stiffness: %s", msg);
-        return CLI_USAGE;
-      }
-      have_k = 1;
-    } else if (!strcmp(a, "--damping")) {
-      if (cli_number(a, v, "N*s/m", &p.damping)) return CLI_USAGE;
-    } else if (!strcmp(a, "--duration")) {
-      if (cli_number(a, v, "s", &o.duration)) return CLI_USAGE;
-    } else if (!strcmp(a, "--segments")) {
-      if (spr_sm_segments_parse(v, &p.segments) != SPR_OK) {
-        cli_error("--segments '%s' is unknown (winter, deleva)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--profile")) {
-      if (spr_gait_source_parse(v, &p.source) != SPR_OK) {
-        cli_error("--profile '%s' is unknown (fourier, table)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--table")) {
-      p.table = v;
-    } else if (!strcmp(a, "--period")) {
-      if (cli_number(a, v, "s", &p.period)) return CLI_USAGE;
-    } else if (!strcmp(a, "--dt")) {
-      if (!strcmp(v, "auto")) p.timestep = -1;
-      else if (cli_number(a, v, "s", &p.timestep)) return CLI_USAGE;
-      else if (!(p.timestep > 0) || p.timestep > 1e-2) {
-        cli_error("--dt must be in (0, 0.01] s or auto (got %g s)", p.timestep);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--contact-param")) {
-      if (ncparam == 32) {
-        cli_error("too many --contact-param options");
-        return CLI_USAGE;
-      }
-      cparam[ncparam++] = v;
-    } else if (!strcmp(a, "--data")) {
-      data = v;
-    } else if (!strcmp(a, "--foot")) {
-      if (spr_sm_foot_parse(v, &p.foot) != SPR_OK) {
-        cli_error("--foot '%s' is unknown (points, arc)", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--foot-radius")) {
-      if (!strcmp(v, "inf")) p.foot_radius = INFINITY;
-      else if (cli_number(a, v, "m", &p.foot_radius)) return CLI_USAGE;
-    } else if (!strcmp(a, "--foot-spheres")) {
-      char* end;
-      long nsp = strtol(v, &end, 10);
-      if (*end || nsp < 3 || nsp > 32) {
-        cli_error("--foot-spheres must be an integer in [3, 32] (got '%s')", v);
-        return CLI_USAGE;
-      }
-      p.foot_spheres = (int)nsp;
-    } else if (!strcmp(a, "--pelvis-tilt")) {
-      if (cli_number(a, v, "rad", &p.pelvis_tilt)) return CLI_USAGE;
-    } else if (!strcmp(a, "--trace")) {
-      trace = v;
-    } else if (!strcmp(a, "--every")) {
-      if (cli_number(a, v, "s", &every)) return CLI_USAGE;
-    } else if (!strcmp(a, "--plot")) {
-      plot = v;
-    } else if (!strcmp(a, "--animate")) {
-      animate = v;
-    } else if (!strcmp(a, "--figure-width")) {
-      if (cli_figure_width(v, &fig_width)) return CLI_USAGE;
-    } else {
-      cli_error("unknown option '%s' (see `sprung walk --help`)", a);
-      return CLI_USAGE;
-    }
-  }
-  if (p.compliance != SPR_SM_NONE && !have_k) p.stiffness = SPR_SM_KC;
-  if (p.compliance == SPR_SM_NONE && have_k && isfinite(p.stiffness)) {
+  if (a.have_margin) p.stop_margin = a.stop_margin_deg * M_PI / 180;
+  if (p.compliance != SPR_SM_NONE && !a.have_k) p.stiffness = SPR_SM_KC;
+  if (p.compliance == SPR_SM_NONE && a.have_k && isfinite(p.stiffness)) {
     cli_error("--stiffness %g N/m needs --compliance hip, knee or ankle", p.stiffness);
     return CLI_USAGE;
   }
-  if (!(o.duration > 0) || o.duration > 600) {
-    cli_error("--duration must be in (0, 600] s (got %g s)", o.duration);
-    return CLI_USAGE;
-  }
-  if (!(every > 0)) {
-    cli_error("--every must be positive (got %g s)", every);
-    return CLI_USAGE;
-  }
-  if (!(p.damping >= 0)) {
-    cli_error("--damping must not be negative (got %g N s/m)", p.damping);
-    return CLI_USAGE;
-  }
-  if (!(p.period >= 0)) {
-    cli_error("--period must be positive (got %g s)", p.period);
-    return CLI_USAGE;
-  }
-  for (int c = 0; c < ncparam; c++) {
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", cparam[c]);
-    char* eq = strchr(buf, '=');
-    if (!eq) {
-      cli_error("--contact-param '%s': expected KEY=VALUE", cparam[c]);
-      return CLI_USAGE;
-    }
-    *eq = 0;
-    if (spr_contact_params_set(&p.contact, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
-        spr_contact_params_check(&p.contact, msg, sizeof msg) != SPR_OK) {
-      cli_error("--contact-param '%s': %s", cparam[c], msg);
-      return CLI_USAGE;
-    }
-  }
+  for (int c = 0; c < a.ncparam; c++)
+    if (cli_contact_param(&p.contact, a.cparam[c])) return CLI_USAGE;
   p.data_dir = cli_data_dir(data, argv[0]);
   p.integrator = ci.integrator;
   p.rtol = ci.rtol;
   p.atol = ci.atol;
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
-  if (plot && cli_plot_check(plot)) return CLI_USAGE;
 
   // the robot once more, for its reference angles and numbers (the run builds its own)
   sprSpec* s = spr_spec_new();

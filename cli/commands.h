@@ -16,6 +16,12 @@ int cmd_study(int argc, char** argv);
 void help_study(FILE* out);
 
 // figures (cli/figure.c): --plot FILE.svg|FILE.pdf, --figure-width single|double|MM
+/// The plot group of drop and walk: --plot FILE (checked when given), --figure-width.
+typedef struct {
+  const char* path;
+  double width_mm;
+} CliPlotOpts;
+extern const CliOpt cli_plot_group[];
 /// Write the figure as SVG or PDF by the path's ending; width_mm applies to PDF. 0 or -1
 /// (after an error naming the file).
 int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm);

@@ -1,5 +1,6 @@
 /* sprung — cli/common.c: option helpers shared by the commands. */
 #include <errno.h>
+#include <stddef.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -18,19 +19,6 @@ void cli_error(const char* fmt, ...) {
   vfprintf(stderr, fmt, ap);
   fputc('\n', stderr);
   va_end(ap);
-}
-
-const char* cli_arg(int argc, char** argv, int* i) {
-  if (*i + 1 >= argc) {
-    cli_error("option %s needs a value", argv[*i]);
-    return NULL;
-  }
-  const char* v = argv[++*i];
-  if (strlen(v) > CLI_MAX_ARG) {
-    cli_error("option %s: the value is %zu characters long (at most %d)", argv[*i - 1], strlen(v), CLI_MAX_ARG);
-    return NULL;
-  }
-  return v;
 }
 
 int cli_count(const char* opt, const char* text, long lo, long hi, long* out) {
@@ -152,29 +140,6 @@ int cli_number(const char* opt, const char* text, const char* unit, double* out)
   return 0;
 }
 
-int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci) {
-  const char* o = argv[*i];
-  if (strcmp(o, "--integrator") && strcmp(o, "--rtol") && strcmp(o, "--atol")) return 0;
-  const char* v = cli_arg(argc, argv, i);
-  if (!v) return -1;
-  if (!strcmp(o, "--integrator")) {
-    if (spr_integrator_from_name(v, &ci->integrator) != SPR_OK) {
-      cli_error("--integrator '%s' is unknown (" SPR_INTEGRATORS_LIST ")", v);
-      return -1;
-    }
-    return 1;
-  }
-  double x;
-  if (cli_number(o, v, NULL, &x)) return -1;
-  if (!(x > 0) || !isfinite(x)) {
-    cli_error("%s must be a positive, finite tolerance (got '%s')", o, v);
-    return -1;
-  }
-  if (!strcmp(o, "--rtol")) ci->rtol = x;
-  else ci->atol = x;
-  return 1;
-}
-
 void cli_json_num(FILE* f, double v) {
   if (!isfinite(v)) {
     fputs("null", f);
@@ -196,80 +161,131 @@ double cli_wall_seconds(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int cli_model_option(int argc, char** argv, int* i, ModelEdits* e) {
-  const char* o = argv[*i];
-  if (strcmp(o, "--allow-plugins") == 0) {
-    e->allow_plugins = 1;
-    return 1;
-  }
-  if (strcmp(o, "--plugin") == 0) {
-    const char* path = cli_arg(argc, argv, i);
-    if (!path) return -1;
-    char msg[512];
-    const sprActuatorPlugin* p = NULL;
-    if (spr_plugin_load(path, &p, msg, sizeof msg) != SPR_OK) {
-      cli_error("--plugin: %s", msg);
-      return -1;
-    }
-    return 1;
-  }
-  if (strcmp(o, "--terrain") == 0) {
-    const char* v = cli_arg(argc, argv, i);
-    if (!v) return -1;
-    if (e->nterrain == 8) { cli_error("too many --terrain options"); return -1; }
-    e->terrain[e->nterrain++] = v;
-    return 1;
-  }
-  if (strcmp(o, "--collision-geoms") == 0) {
-    e->collision = 1;
-    return 1;
-  }
-  if (strcmp(o, "--contact-capacity") == 0) {
-    const char* v = cli_arg(argc, argv, i);
-    if (!v) return -1;
-    char* end;
-    long n = strtol(v, &end, 10);
-    if (*end || n < 1 || n > 10000000) {
-      cli_error("--contact-capacity needs a positive number of contacts (got '%s')", v);
-      return -1;
-    }
-    e->capacity = (int)n;
-    return 1;
-  }
-  if (strcmp(o, "--set") == 0 || strcmp(o, "--actuator") == 0 || strcmp(o, "--contact-param") == 0) {
-    const char* v = cli_arg(argc, argv, i);
-    if (!v) return -1;
-    if (o[2] == 's') {
-      if (e->nset == 64) { cli_error("too many --set options"); return -1; }
-      e->set[e->nset++] = v;
-    } else if (o[2] == 'a') {
-      if (e->nact == 64) { cli_error("too many --actuator options"); return -1; }
-      e->act[e->nact++] = v;
-    } else {
-      if (e->ncparam == 32) { cli_error("too many --contact-param options"); return -1; }
-      e->cparam[e->ncparam++] = v;
-    }
-    return 1;
+// ---------------------------------------------------------------- the shared option groups
+
+static const CliChoice kIntegrators[] = {{"euler", SPR_INTEGRATOR_EULER, 0}, {"rk4", SPR_INTEGRATOR_RK4, 0},
+                                         {"dopri5", SPR_INTEGRATOR_DOPRI5, 0}, {"bdf", SPR_INTEGRATOR_BDF, 0},
+                                         {NULL, 0, 0}};
+_Static_assert(sizeof(sprIntegrator) == sizeof(int), "--integrator is stored as an int");
+
+const CliOpt cli_integrator_group[] = {
+    {.name = "--integrator", .kind = CLI_OPT_ENUM, .off = offsetof(CliIntegrator, integrator),
+     .seen = CLI_SEEN(CliIntegrator, given), .meta = "NAME", .choices = kIntegrators,
+     .help = "euler (semi-implicit), rk4, dopri5 (adaptive Dormand-Prince 5(4)) or bdf (adaptive, stiff); adaptive "
+             "ones take --dt as the output period"},
+    {.name = "--rtol", .kind = CLI_OPT_NUMBER, .off = offsetof(CliIntegrator, rtol), .meta = "X", .lim = CLI_GT_LO,
+     .why = "must be a positive, finite tolerance", .help = "adaptive integrators' relative tolerance (> 0)"},
+    {.name = "--atol", .kind = CLI_OPT_NUMBER, .off = offsetof(CliIntegrator, atol), .meta = "X", .lim = CLI_GT_LO,
+     .why = "must be a positive, finite tolerance", .help = "adaptive integrators' absolute tolerance (> 0)"},
+    {.name = NULL}};
+
+const CliOpt cli_run_output_group[] = {
+    {.name = "--poses", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, poses),
+     .help = "the trace also holds body poses, contact points and forces, and the model's geometry in '#' lines "
+             "(see `sprung view`)"},
+    {.name = "--animate", .kind = CLI_OPT_STRING, .off = offsetof(CliRunOutputs, animate), .meta = "FILE.html",
+     .help = "write an animated view of the run (from the trace, with poses, if one is written; else from a "
+             "temporary one)"},
+    {.name = "--json", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, json),
+     .help = "print the results as one JSON object (what `sprung sweep` records)"},
+    {.name = "--strict", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, strict),
+     .help = "an energy-ledger residual above 5 % of the run's energy scale (the peak energy; walk: the work put "
+             "in) is an error (without it, a warning)"},
+    {.name = NULL}};
+
+// loaded at once: later --actuator options may name its plugins
+static int parse_plugin(const CliOpt* o, const char* v, void* base) {
+  (void)base;
+  char msg[512];
+  const sprActuatorPlugin* p = NULL;
+  if (spr_plugin_load(v, &p, msg, sizeof msg) != SPR_OK) {
+    cli_error("%s: %s", o->name, msg);
+    return CLI_USAGE;
   }
   return 0;
 }
 
-void cli_model_options_help(FILE* out) {
-  fputs("  --set COORD.q=VALUE      initial position of a coordinate (joint name, or root_x, root_z, ...);\n"
-        "  --set COORD.qd=VALUE     initial velocity; values in SI or with a unit (e.g. -25deg, 5cm)\n"
-        "  --actuator SPEC          add or replace an actuator: JOINT:PLUGIN[:KEY=VALUE,...]\n"
-        "                           e.g. knee:bsea:k=87,kp=5 (replaces the joint's existing actuators)\n"
-        "  --plugin PATH.so         load a user actuator plugin from a shared object\n"
-        "  --allow-plugins          let the model file load plugins (<sprung:plugin path=...>): that runs\n"
-        "                           the shared object's code, so only for model files you trust\n"
-        "  --contact-param KEY=VAL  set a parameter on every contact (k, c, n, mu_k, mu_s, v_trans, k_t,\n"
-        "                           d_t, normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)\n"
-        "  --terrain FILE           add the terrain of a terrain file (steps, slopes, height fields,\n"
-        "                           meshes; format in contact/README.md)\n"
-        "  --collision-geoms        the URDF's <collision> shapes become contact geoms (default laws,\n"
-        "                           changed with --contact-param)\n"
-        "  --contact-capacity N     contacts the collision buffer holds (default 64 + 16 per geom)\n",
-        out);
+#define ME(m) offsetof(ModelEdits, m)
+const CliOpt cli_model_group[] = {
+    {.name = "--set", .kind = CLI_OPT_LIST, .off = ME(set), .count_off = ME(nset), .max = 64, .meta = "COORD.q=VALUE",
+     .help = "initial position of a coordinate (joint name, or root_x, root_z, ...); COORD.qd=VALUE: its initial "
+             "velocity; values in SI or with a unit (e.g. -25deg, 5cm)"},
+    {.name = "--actuator", .kind = CLI_OPT_LIST, .off = ME(act), .count_off = ME(nact), .max = 64, .meta = "SPEC",
+     .help = "add or replace an actuator: JOINT:PLUGIN[:KEY=VALUE,...], e.g. knee:bsea:k=87,kp=5 (replaces the "
+             "joint's existing actuators; `sprung plugins` lists the plugins)"},
+    {.name = "--plugin", .kind = CLI_OPT_CUSTOM, .parse = parse_plugin, .meta = "PATH.so",
+     .help = "load a user actuator plugin from a shared object"},
+    {.name = "--allow-plugins", .kind = CLI_OPT_FLAG, .off = ME(urdf.allow_plugins),
+     .help = "let the model file load plugins (<sprung:plugin path=...>): that runs the shared object's code, so "
+             "only for model files you trust"},
+    {.name = "--contact-param", .kind = CLI_OPT_LIST, .off = ME(cparam), .count_off = ME(ncparam), .max = 32,
+     .meta = "KEY=VAL",
+     .help = "set a parameter on every contact (k, c, n, mu_k, mu_s, v_trans, k_t, d_t, "
+             "normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)"},
+    {.name = "--terrain", .kind = CLI_OPT_LIST, .off = ME(terrain), .count_off = ME(nterrain), .max = 8,
+     .meta = "FILE",
+     .help = "add the terrain of a terrain file (steps, slopes, height fields, meshes; format in contact/README.md)"},
+    {.name = "--collision-geoms", .kind = CLI_OPT_FLAG, .off = ME(collision),
+     .help = "the URDF's <collision> shapes become contact geoms (default laws, changed with --contact-param)"},
+    {.name = "--contact-capacity", .kind = CLI_OPT_INT, .off = ME(capacity), .meta = "N", .lo = 1, .hi = 10000000,
+     .why = "needs a positive number of contacts", .help = "contacts the collision buffer holds",
+     .dflt = "64 + 16 per geom"},
+    {.name = "--fix-inertia", .kind = CLI_OPT_FLAG, .off = ME(urdf.fix_inertia),
+     .help = "repair invalid link inertias (prints each change; default: refuse them)"},
+    {.name = "--package-path", .kind = CLI_OPT_STRING, .off = ME(urdf.package_path), .meta = "DIRS",
+     .help = "':'-separated folders searched first for package://NAME/ meshes (then ROS_PACKAGE_PATH, then the "
+             "URDF's folder and its parents)"},
+    {.name = "--no-meshes", .kind = CLI_OPT_FLAG, .off = ME(urdf.no_meshes), .help = "do not read mesh files"},
+    {.name = NULL}};
+#undef ME
+
+// ---------------------------------------------------------------- names for messages
+
+// the movable joints of a spec (what --actuator and --set name)
+typedef struct {
+  sprSpec* s;
+  int idx[256];
+  int n;
+} JointNames;
+
+static const char* joint_at(const void* ctx, int i) {
+  const JointNames* j = ctx;
+  return spr_spec_joint(j->s, j->idx[i])->name;
+}
+
+static const char* movable_joints(sprSpec* s, char* buf, size_t size) {
+  JointNames j = {s, {0}, 0};
+  for (int k = 0; k < spr_spec_joint_count(s) && j.n < 256; k++) {
+    const sprJointDef* d = spr_spec_joint(s, k);
+    if (d && d->type != SPR_JOINT_FIXED) j.idx[j.n++] = k;
+  }
+  return j.n ? cli_name_list(buf, size, joint_at, &j, j.n) : "none";
+}
+
+// the coordinates --set accepts: movable joints, then the root's (probed by name, so the list is
+// what spr_spec_set_initial takes)
+static const char* coordinate_names(sprSpec* s, int vel, char* buf, size_t size) {
+  static const char* const qs[] = {"", "_x", "_y", "_z", "_pitch", "_qw", "_qx", "_qy", "_qz"};
+  static const char* const vs[] = {"", "_x", "_z", "_pitch", "_vx", "_vy", "_vz", "_wx", "_wy", "_wz"};
+  const char* const* suf = vel ? vs : qs;
+  const int nsuf = vel ? (int)(sizeof vs / sizeof vs[0]) : (int)(sizeof qs / sizeof qs[0]);
+  movable_joints(s, buf, size);
+  if (!strcmp(buf, "none")) buf[0] = 0;
+  const sprRootDef* r = spr_spec_root(s);
+  for (int k = 0; r && r->name && k < nsuf; k++) {
+    char name[128];
+    snprintf(name, sizeof name, "%s%s", r->name, suf[k]);
+    if (spr_spec_find_joint(s, name) == SPR_NONE && spr_spec_coord_is_linear(s, name, vel) >= 0) {
+      size_t len = strlen(buf);
+      snprintf(buf + len, size - len, "%s%s", len ? ", " : "", name);
+    }
+  }
+  return buf[0] ? buf : "none";
+}
+
+static const char* plugin_at(const void* ctx, int i) {
+  (void)ctx;
+  return spr_plugin_at(i)->name;
 }
 
 // rebuild the spec's actuator list, replacing those on joints named by --actuator
@@ -296,14 +312,18 @@ static int apply_actuator(sprSpec* s, const char* spec) {
   for (int k = 0; k < 2 && js[k]; k++) {
     joints[k] = spr_spec_find_joint(s, js[k]);
     if (joints[k] == SPR_NONE) {
-      cli_error("--actuator '%s': joint '%s' does not exist", spec, js[k]);
+      char list[1024];
+      cli_error("--actuator '%s': joint '%s' does not exist (the joints: %s)", spec, js[k],
+                movable_joints(s, list, sizeof list));
       return -1;
     }
     nj++;
   }
   const sprActuatorPlugin* p = spr_plugin_find(plugin);
   if (!p) {
-    cli_error("--actuator '%s': unknown plugin '%s' (see `sprung plugins`)", spec, plugin);
+    char list[1024];
+    cli_error("--actuator '%s': unknown plugin '%s' (the plugins: %s; see `sprung plugins`)", spec, plugin,
+              cli_name_list(list, sizeof list, plugin_at, NULL, spr_plugin_count()));
     return -1;
   }
   // the new actuator replaces any acting on the same joint(s)
@@ -360,29 +380,37 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
     spr_spec_set_geom_options(s, &o);
   }
   for (int i = 0; i < e->ncparam; i++) {
-    char buf[CLI_MAX_ARG + 1];
-    snprintf(buf, sizeof buf, "%s", e->cparam[i]); // cli_arg bounds the length
-    char* eq = strchr(buf, '=');
-    if (!eq) {
+    if (!strchr(e->cparam[i], '=')) {
       cli_error("--contact-param '%s': expected KEY=VALUE", e->cparam[i]);
       return -1;
     }
-    *eq = 0;
     int n = spr_spec_contact_count(s), ng = spr_spec_geom_count(s);
     if (n == 0 && ng == 0) {
       cli_error("--contact-param '%s': the model has no contacts", e->cparam[i]);
       return -1;
     }
     // every contact element and every contact geom
-    for (int c = 0; c < n + ng; c++) {
-      sprContactParams* cp = c < n ? &spr_spec_contact(s, c)->params : &spr_spec_geom(s, c - n)->params;
-      char msg[256];
-      if (spr_contact_params_set(cp, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
-          spr_contact_params_check(cp, msg, sizeof msg) != SPR_OK) {
-        cli_error("--contact-param '%s': %s", e->cparam[i], msg);
+    for (int c = 0; c < n + ng; c++)
+      if (cli_contact_param(c < n ? &spr_spec_contact(s, c)->params : &spr_spec_geom(s, c - n)->params, e->cparam[i]))
         return -1;
-      }
-    }
+  }
+  return 0;
+}
+
+int cli_contact_param(sprContactParams* cp, const char* kv) {
+  char buf[CLI_MAX_ARG + 1];
+  snprintf(buf, sizeof buf, "%s", kv); // the parser bounds the length
+  char* eq = strchr(buf, '=');
+  if (!eq) {
+    cli_error("--contact-param '%s': expected KEY=VALUE", kv);
+    return -1;
+  }
+  *eq = 0;
+  char msg[256];
+  if (spr_contact_params_set(cp, buf, eq + 1, msg, sizeof msg) != SPR_OK ||
+      spr_contact_params_check(cp, msg, sizeof msg) != SPR_OK) {
+    cli_error("--contact-param '%s': %s", kv, msg);
+    return -1;
   }
   return 0;
 }
@@ -390,7 +418,7 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
 int cli_apply_state_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nset; i++) {
     char buf[CLI_MAX_ARG + 1];
-    snprintf(buf, sizeof buf, "%s", e->set[i]); // cli_arg bounds the length
+    snprintf(buf, sizeof buf, "%s", e->set[i]); // the parser bounds the length
     char* eq = strchr(buf, '=');
     char* dot = eq;
     while (dot && dot > buf && *dot != '.') dot--;
@@ -408,7 +436,9 @@ int cli_apply_state_edits(sprSpec* s, const ModelEdits* e) {
     }
     int lin = spr_spec_coord_is_linear(s, buf, vel);
     if (lin < 0) {
-      cli_error("--set '%s': the model has no %s named '%s'", e->set[i], vel ? "velocity" : "coordinate", buf);
+      char list[1024];
+      cli_error("--set '%s': the model has no %s named '%s' (the %s: %s)", e->set[i], vel ? "velocity" : "coordinate",
+                buf, vel ? "velocities" : "coordinates", coordinate_names(s, vel, list, sizeof list));
       return -1;
     }
     double v;

@@ -41,6 +41,24 @@ int cli_figure_width(const char* text, double* width_mm) {
   return 0;
 }
 
+static int parse_plot(const CliOpt* o, const char* v, void* base) {
+  (void)o;
+  ((CliPlotOpts*)base)->path = v;
+  return cli_plot_check(v) ? CLI_USAGE : 0;
+}
+
+static int parse_width(const CliOpt* o, const char* v, void* base) {
+  (void)o;
+  return cli_figure_width(v, &((CliPlotOpts*)base)->width_mm) ? CLI_USAGE : 0;
+}
+
+const CliOpt cli_plot_group[] = {
+    {.name = "--plot", .kind = CLI_OPT_CUSTOM, .parse = parse_plot, .meta = "FILE.svg|FILE.pdf",
+     .help = "plot the run against time (SVG or PDF by the ending)"},
+    {.name = "--figure-width", .kind = CLI_OPT_CUSTOM, .parse = parse_width, .meta = "single|double|MM",
+     .help = "PDF width: one column (88 mm), two (180 mm) or a width (e.g. 120mm)", .dflt = "double"},
+    {.name = NULL}};
+
 int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm) {
   // drawn under a temporary name and renamed: a failed plot leaves an existing file as it was
   char tmp[4200];

@@ -6,6 +6,17 @@
 
 #include "commands.h"
 
+// the options every study shares (studies/cmd_study.c): --out DIR, and for the studies that run
+// many simulations --jobs N, --fresh and --pdf single|double (which calls cli_study_pdf)
+typedef struct {
+  const char* dir;
+  int jobs, fresh;
+} StudyCommon;
+extern const CliOpt study_out_group[];
+extern const CliOpt study_runs_group[];
+// each study's option table (for `sprung study --help`)
+extern const CliSpec study_seed000_spec, study_seed001_spec, study_seed002_spec, study_seed003_spec;
+
 int study_seed000(int argc, char** argv);
 int study_seed001(int argc, char** argv);
 int study_seed002(int argc, char** argv);

@@ -216,32 +216,49 @@ static double matching_loss(const sprOlasatBipedParams* p, const Set* grid, int 
   return NAN;
 }
 
-int study_seed000(int argc, char** argv) {
-  const char* dir = "study-seed000";
-  sprOlasatBipedParams p = spr_olasat_biped_default();
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--out")) {
-      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(argv[i], "--transition-loss")) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      char num[64];
-      size_t len = strlen(v);
-      int pct = len > 0 && len < sizeof num && v[len - 1] == '%';
-      snprintf(num, sizeof num, "%.*s", pct ? (int)len - 1 : (int)len, v);
-      double x;
-      if (cli_number("--transition-loss", num, "", &x)) return CLI_USAGE;
-      if (pct) x /= 100;
-      if (!(x >= 0 && x < 1)) {
-        cli_error("--transition-loss must be a fraction in [0, 1) or a percentage below 100%% (got '%s')", v);
-        return CLI_USAGE;
-      }
-      p.transition_loss = x;
-    } else {
-      cli_error("unknown option '%s' for study seed000 (see `sprung study --help`)", argv[i]);
-      return CLI_USAGE;
-    }
+typedef struct {
+  StudyCommon c;
+  double loss;
+} Seed000Args;
+
+// a fraction, or a percentage with '%'
+static int parse_loss(const CliOpt* o, const char* v, void* base) {
+  char num[64];
+  size_t len = strlen(v);
+  int pct = len > 0 && len < sizeof num && v[len - 1] == '%';
+  snprintf(num, sizeof num, "%.*s", pct ? (int)len - 1 : (int)len, v);
+  double x;
+  if (cli_number(o->name, num, "", &x)) return CLI_USAGE;
+  if (pct) x /= 100;
+  if (!(x >= 0 && x < 1)) {
+    cli_error("%s must be a fraction in [0, 1) or a percentage below 100%% (got '%s')", o->name, v);
+    return CLI_USAGE;
   }
+  ((Seed000Args*)base)->loss = x;
+  return 0;
+}
+
+static const CliOpt kSeed000Opts[] = {
+    {.kind = CLI_OPT_GROUP, .group = study_out_group, .off = offsetof(Seed000Args, c)},
+    {.name = "--transition-loss", .kind = CLI_OPT_CUSTOM, .parse = parse_loss, .meta = "F",
+     .help = "the fraction (or F%) of the kinetic energy lost between two stances, which seed 000 does not publish; "
+             "the study also sweeps it over 0-20 %",
+     .dflt = "0"},
+    {.name = NULL}};
+
+const CliSpec study_seed000_spec = {
+    .name = "study seed000",
+    .usage = "usage: sprung study seed000 [--out DIR] [--transition-loss F]",
+    .opts = kSeed000Opts,
+};
+
+int study_seed000(int argc, char** argv) {
+  sprOlasatBipedParams p = spr_olasat_biped_default();
+  Seed000Args args = {{"study-seed000", 0, 0}, p.transition_loss};
+  const int parsed = cli_parse(&study_seed000_spec, argc, argv, &args);
+  if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
+  const char* dir = args.c.dir;
+  p.transition_loss = args.loss;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);
     return CLI_FAIL;

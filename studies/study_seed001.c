@@ -9,6 +9,7 @@
  * database. */
 #include <math.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -588,13 +589,20 @@ static const struct {
 };
 enum { NSMETRIC = (int)(sizeof kSensMetric / sizeof kSensMetric[0]) };
 
+static const char* sens_name(const void* ctx, int i) {
+  (void)ctx;
+  return kSens[i].name;
+}
+
 static int sensitivity(const char* dir, const char* data, double duration, int jobs, int fresh, const char* const* vary,
                        int nvary) {
   for (int v = 0; v < nvary; v++) {
     int known = 0;
     for (int c = 0; c < NSENS; c++) known |= !strcmp(vary[v], kSens[c].name);
     if (!known) {
-      cli_error("--vary '%s' is not an unpublished choice of seed 001 (see `sprung study seed001 --help`)", vary[v]);
+      char list[512];
+      cli_error("--vary '%s' is not an unpublished choice of seed 001 (%s; see `sprung study seed001 --help`)",
+                vary[v], cli_name_list(list, sizeof list, sens_name, NULL, NSENS));
       return CLI_USAGE;
     }
   }
@@ -747,25 +755,16 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
   return rc;
 }
 
-static void usage_seed001(FILE* out) {
-  fputs("usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
-        "                             [--sensitivity [--vary NAME]...]\n"
-        "  --out DIR      where the CSV, JSON and SVG figures go (default study-seed001)\n"
-        "  --duration S   simulated time per run, s (default 10, as in seed 001)\n"
-        "  --jobs N       simultaneous runs (default: the processors online)\n"
-        "  --fresh        forget the runs recorded in DIR/runs.db and run everything again\n"
-        "  --no-contact   skip the contact-stiffness sensitivity runs\n"
-        CLI_INTEGRATOR_HELP
-        "                            (default euler; the adaptive ones take the gait's step as output period)\n"
-        "  --sensitivity  instead of the study: vary each choice seed 001 does not publish over its plausible\n"
-        "                 values (on a reduced set of runs) and print how far each metric moves; the runs are\n"
-        "                 recorded in DIR/sensitivity.db, the table in DIR/seed001_sensitivity.json\n"
-        "  --vary NAME    with --sensitivity: only this choice (repeatable; the choices are listed below)\n"
-        "  --data DIR     data directory holding gait/*.csv\n"
-        "  --pdf single|double  also write each figure as PDF, one column (88 mm) or two (180 mm) wide\n"
-        "The runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
-        "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
-        out);
+typedef struct {
+  StudyCommon c;
+  const char* data;
+  double duration;
+  int contact, sens, nvary;
+  const char* vary[16];
+  CliIntegrator ci;
+} Seed001Args;
+
+static void seed001_choices(FILE* out) {
   fputs("The unpublished choices --sensitivity varies (--vary NAME):\n", out);
   for (int c = 0; c < NSENS; c++) {
     fprintf(out, "  %-16s %s; values", kSens[c].name, kSens[c].what);
@@ -774,63 +773,53 @@ static void usage_seed001(FILE* out) {
   }
 }
 
+#define OFF(m) offsetof(Seed001Args, m)
+static const CliOpt kSeed001Opts[] = {
+    {.kind = CLI_OPT_GROUP, .group = study_runs_group, .off = OFF(c)},
+    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(duration), .meta = "S", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 600, .why = "must be in (0, 600] s",
+     .help = "simulated time per run, s", .dflt = "10, as in seed 001"},
+    {.name = "--no-contact", .kind = CLI_OPT_UNFLAG, .off = OFF(contact),
+     .help = "skip the contact-stiffness sensitivity runs"},
+    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci),
+     .help = "(default euler; the adaptive ones take the gait's step as output period)"},
+    {.name = "--sensitivity", .kind = CLI_OPT_FLAG, .off = OFF(sens),
+     .help = "instead of the study: vary each choice seed 001 does not publish over its plausible values (on a "
+             "reduced set of runs) and print how far each metric moves; the runs are recorded in DIR/sensitivity.db, "
+             "the table in DIR/seed001_sensitivity.json"},
+    {.name = "--vary", .kind = CLI_OPT_LIST, .off = OFF(vary), .count_off = OFF(nvary), .max = 16, .meta = "NAME",
+     .help = "with --sensitivity: only this choice (the choices are listed below)"},
+    {.name = "--data", .kind = CLI_OPT_STRING, .off = OFF(data), .meta = "DIR",
+     .help = "data directory holding gait/*.csv"},
+    {.name = NULL}};
+#undef OFF
+
+const CliSpec study_seed001_spec = {
+    .name = "study seed001",
+    .usage = "usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
+             "                             [--sensitivity [--vary NAME]...]",
+    .opts = kSeed001Opts,
+    .epilog = "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
+              "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
+    .epilog_fn = seed001_choices,
+};
+
 int study_seed001(int argc, char** argv) {
-  const char *dir = "study-seed001", *data = NULL;
-  double duration = 10.0;
-  int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), contact = 1, fresh = 0, sens = 0, nvary = 0;
-  const char* vary[16];
   const sprStandardManParams pd = spr_standard_man_default();
-  CliIntegrator ci = {pd.integrator, pd.rtol, pd.atol};
-  for (int i = 1; i < argc; i++) {
-    const char* a = argv[i];
-    const int r = cli_integrator_option(argc, argv, &i, &ci);
-    if (r < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      usage_seed001(stdout);
-      return CLI_OK;
-    } else if (!strcmp(a, "--out")) {
-      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(a, "--data")) {
-      if (!(data = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(a, "--duration")) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v || cli_number(a, v, "s", &duration)) return CLI_USAGE;
-      if (!(duration > 0) || duration > 600) {
-        cli_error("--duration must be in (0, 600] s (got %g s)", duration);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--jobs")) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      jobs = atoi(v);
-      if (jobs < 1 || jobs > 64) {
-        cli_error("--jobs must be between 1 and 64 (got '%s')", v);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--fresh")) {
-      fresh = 1;
-    } else if (!strcmp(a, "--no-contact")) {
-      contact = 0;
-    } else if (!strcmp(a, "--sensitivity")) {
-      sens = 1;
-    } else if (!strcmp(a, "--vary")) {
-      if (!(vary[nvary] = cli_arg(argc, argv, &i))) return CLI_USAGE;
-      if (++nvary == 16) {
-        cli_error("too many --vary options");
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(a, "--pdf")) {
-      const char* v = cli_arg(argc, argv, &i);
-      double w;
-      if (!v || cli_figure_width(v, &w)) return CLI_USAGE;
-      if (cli_plot_check("--pdf.pdf")) return CLI_USAGE;
-      cli_study_pdf(w);
-    } else {
-      cli_error("unknown option '%s' for study seed001 (see `sprung study seed001 --help`)", a);
-      return CLI_USAGE;
-    }
-  }
+  Seed001Args args;
+  memset(&args, 0, sizeof args);
+  args.c = (StudyCommon){"study-seed001", (int)sysconf(_SC_NPROCESSORS_ONLN), 0};
+  args.duration = 10.0;
+  args.contact = 1;
+  args.ci = (CliIntegrator){pd.integrator, pd.rtol, pd.atol, 0};
+  const int parsed = cli_parse(&study_seed001_spec, argc, argv, &args);
+  if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
+  const char *dir = args.c.dir, *data = args.data;
+  const double duration = args.duration;
+  int jobs = args.c.jobs;
+  const int contact = args.contact, fresh = args.c.fresh, sens = args.sens, nvary = args.nvary;
+  const char* const* vary = args.vary;
+  const CliIntegrator ci = args.ci;
   if (jobs < 1) jobs = 1;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);

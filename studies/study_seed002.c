@@ -32,16 +32,19 @@ static void wrec_hook(const sprRockerSample* s, void* user) {
   r->s[r->n++] = *s;
 }
 
+static const CliOpt kSeed002Opts[] = {{.kind = CLI_OPT_GROUP, .group = study_out_group}, {.name = NULL}};
+
+const CliSpec study_seed002_spec = {
+    .name = "study seed002",
+    .usage = "usage: sprung study seed002 [--out DIR]",
+    .opts = kSeed002Opts,
+};
+
 int study_seed002(int argc, char** argv) {
-  const char* dir = "study-seed002";
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--out")) {
-      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else {
-      cli_error("unknown option '%s' for study seed002 (see `sprung study --help`)", argv[i]);
-      return CLI_USAGE;
-    }
-  }
+  StudyCommon args = {"study-seed002", 0, 0};
+  const int parsed = cli_parse(&study_seed002_spec, argc, argv, &args);
+  if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
+  const char* dir = args.dir;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);
     return CLI_FAIL;

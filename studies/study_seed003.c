@@ -6,6 +6,7 @@
  * tables and figures are built from the database. */
 #include <math.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -253,56 +254,56 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 
 
+typedef struct {
+  StudyCommon c;
+  sprDropOptions integ;
+  CliIntegrator ci;
+  int calibrate, critical, sensitivity;
+  const char* only;
+} Seed003Args;
+
+#define OFF(m) offsetof(Seed003Args, m)
+static const CliOpt kSeed003Opts[] = {
+    {.kind = CLI_OPT_GROUP, .group = study_runs_group, .off = OFF(c)},
+    {.name = "--calibrate", .kind = CLI_OPT_FLAG, .off = OFF(calibrate),
+     .help = "refit the two calibrated unknowns (mass scale, contact share) first"},
+    {.name = "--no-critical", .kind = CLI_OPT_UNFLAG, .off = OFF(critical), .help = "skip the critical-height searches"},
+    {.name = "--sensitivity", .kind = CLI_OPT_FLAG, .off = OFF(sensitivity),
+     .help = "instead of the tables: run every choice seed 003 leaves unpublished over its values and print how much "
+             "each metric moves against the default model (DIR/seed003_sensitivity.csv, runs in DIR/sensitivity.db)"},
+    {.name = "--only", .kind = CLI_OPT_STRING, .off = OFF(only), .meta = "NAME",
+     .help = "with --sensitivity: only that choice (posture, stiction, sole_points, segments, ...)"},
+    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(integ.dt), .meta = "S", .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s",
+     .help = "every drop's step, or output period of an adaptive integrator"},
+    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci)},
+    {.name = NULL}};
+#undef OFF
+
+const CliSpec study_seed003_spec = {
+    .name = "study seed003",
+    .usage = "usage: sprung study seed003 [--out DIR] [options]",
+    .opts = kSeed003Opts,
+    .epilog = "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
+              "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
+              "tables and figures are built from the database.\n",
+};
+
 int study_seed003(int argc, char** argv) {
-  const char* dir = "study-seed003";
-  int calibrate = 0, critical = 1, fresh = 0, sensitivity = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
-  const char* only = NULL;
-  sprDropOptions integ = spr_drop_options_default();
-  CliIntegrator ci = {integ.integrator, integ.rtol, integ.atol};
-  for (int i = 1; i < argc; i++) {
-    const int r = cli_integrator_option(argc, argv, &i, &ci);
-    if (r < 0) return CLI_USAGE;
-    if (r > 0) continue;
-    if (!strcmp(argv[i], "--dt")) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v || cli_number("--dt", v, "s", &integ.dt)) return CLI_USAGE;
-      if (!(integ.dt > 0) || integ.dt > 1e-2) {
-        cli_error("--dt must be in (0, 0.01] s (got %g s)", integ.dt);
-        return CLI_USAGE;
-      }
-    } else if (!strcmp(argv[i], "--out")) {
-      if (!(dir = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(argv[i], "--jobs")) {
-      const char* v = cli_arg(argc, argv, &i);
-      if (!v) return CLI_USAGE;
-      char* end;
-      long n = strtol(v, &end, 10);
-      if (*end || n < 1 || n > 64) {
-        cli_error("--jobs must be a whole number from 1 to 64 (got '%s')", v);
-        return CLI_USAGE;
-      }
-      jobs = (int)n;
-    } else if (!strcmp(argv[i], "--fresh")) {
-      fresh = 1;
-    } else if (!strcmp(argv[i], "--calibrate")) {
-      calibrate = 1;
-    } else if (!strcmp(argv[i], "--sensitivity")) {
-      sensitivity = 1;
-    } else if (!strcmp(argv[i], "--only")) {
-      if (!(only = cli_arg(argc, argv, &i))) return CLI_USAGE;
-    } else if (!strcmp(argv[i], "--no-critical")) {
-      critical = 0;
-    } else if (!strcmp(argv[i], "--pdf")) {
-      const char* v = cli_arg(argc, argv, &i);
-      double w;
-      if (!v || cli_figure_width(v, &w)) return CLI_USAGE;
-      if (cli_plot_check("--pdf.pdf")) return CLI_USAGE;
-      cli_study_pdf(w);
-    } else {
-      cli_error("unknown option '%s' for study seed003 (see `sprung study --help`)", argv[i]);
-      return CLI_USAGE;
-    }
-  }
+  Seed003Args args;
+  memset(&args, 0, sizeof args);
+  args.c = (StudyCommon){"study-seed003", (int)sysconf(_SC_NPROCESSORS_ONLN), 0};
+  args.integ = spr_drop_options_default();
+  args.ci = (CliIntegrator){args.integ.integrator, args.integ.rtol, args.integ.atol, 0};
+  args.critical = 1;
+  const int parsed = cli_parse(&study_seed003_spec, argc, argv, &args);
+  if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
+  const char* dir = args.c.dir;
+  const int calibrate = args.calibrate, critical = args.critical, fresh = args.c.fresh, sensitivity = args.sensitivity;
+  const int jobs = args.c.jobs;
+  const char* only = args.only;
+  sprDropOptions integ = args.integ;
+  const CliIntegrator ci = args.ci;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);
     return CLI_FAIL;

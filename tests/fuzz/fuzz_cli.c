@@ -3,8 +3,8 @@
  * `walk` (chosen by the first byte) with a final unknown option (given twice, see below): every command parses its
  * options in order and stops at the first unknown one, so each input exercises the whole parser
  * (numbers with units, counts, bounds, output checks) and returns before anything is loaded or
- * simulated. --plugin and --allow-plugins are dropped: fuzzed text never loads code. The shared
- * parsers (cli_number, cli_count) are fed each argument directly as well. */
+ * simulated. --plugin (also as --plugin=PATH) and --allow-plugins are dropped: fuzzed text never
+ * loads code. The shared parsers (cli_number, cli_count) are fed each argument directly as well. */
 #include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -55,7 +55,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     while (q < end && *q && *q != '\n') q++;
     *q = 0;
     int drop_next = !strcmp(p, "--plugin");
-    if (!drop_next && strcmp(p, "--allow-plugins") != 0) argv[argc++] = p;
+    if (!drop_next && strcmp(p, "--allow-plugins") != 0 && strncmp(p, "--plugin=", 9) != 0) argv[argc++] = p;
     double v;
     long n;
     quiet(1);

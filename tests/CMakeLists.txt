@@ -50,6 +50,10 @@ foreach(src ${SPRUNG_TEST_SOURCES})
   sprung_test(${name} SOURCES ${src} LABELS "${labels}")
 endforeach()
 
+# test_cli_options: the CLI's option tables (cli/options.c) with the shared pieces they call
+target_sources(test_cli_options PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.c ${PROJECT_SOURCE_DIR}/cli/common.c)
+target_include_directories(test_cli_options PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+
 # `cmake --build build --target regen-golden`: rewrite the regression golden files after an
 # intended change (review the diff before committing; scripts/regen-golden shows it)
 add_custom_target(regen-golden
@@ -88,6 +92,10 @@ set_target_properties(v1_spring PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
 target_compile_definitions(test_plugin_abi PRIVATE SPRUNG_V1_PLUGIN="$<TARGET_FILE:v1_spring>"
                                                    SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
 add_dependencies(test_plugin_abi v1_spring my_bsea)
+
+# the option tables behind every command: both value forms, suggestions, known names, help = parser
+add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_options_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_options PROPERTIES LABELS "cli" TIMEOUT 120)
 
 # `sprung plugins` and --actuator
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugins_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})

@@ -198,10 +198,10 @@ static int unknown(const CliSpec* spec, const char* name) {
   names[n++] = "--help";
   const char* near = cli_nearest(name, names, n);
   if (near)
-    cli_error("unknown option '%s' for %s: did you mean %s? (see `sprung %s --help`)", name, spec->name, near,
+    cli_error("unknown option '%.80s' for %s: did you mean %s? (see `sprung %s --help`)", name, spec->name, near,
               spec->name);
   else
-    cli_error("unknown option '%s' for %s (see `sprung %s --help`)", name, spec->name, spec->name);
+    cli_error("unknown option '%.80s' for %s (see `sprung %s --help`)", name, spec->name, spec->name);
   return CLI_USAGE;
 }
 

@@ -1,4 +1,5 @@
-/* sprung — actuator.h: adding actuator plugin instances to a spec.
+/** @file
+ * sprung — actuator.h: adding actuator plugin instances to a spec.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_ACTUATOR_H
 #define SPRUNG_ACTUATOR_H
@@ -29,9 +30,11 @@ SPR_API sprStatus spr_spec_set_actuator_reference(sprSpec* s, int actuator, sprR
 SPR_API sprStatus spr_spec_remove_actuator(sprSpec* s, int actuator);
 /// Joints an actuator acts on (up to SPR_ACT_MAXJOINT written to joints); returns their number.
 SPR_API int spr_spec_actuator_joints(const sprSpec* s, int actuator, int* joints);
+/// Id of the actuator named name, or SPR_NONE.
 SPR_API int spr_spec_find_actuator(const sprSpec* s, const char* name);
 /// The plugin an actuator instantiates, or NULL if the id is out of range.
 SPR_API const sprActuatorPlugin* spr_spec_actuator_plugin(const sprSpec* s, int actuator);
+/// Number of actuators in the spec.
 SPR_API int spr_spec_actuator_count(const sprSpec* s);
 
 #endif

@@ -1,4 +1,5 @@
-/* sprung — asat.h: adjustable-stiffness artificial tendons (plugins "rasat", "lasat",
+/** @file
+ * sprung — asat.h: adjustable-stiffness artificial tendons (plugins "rasat", "lasat",
  * "olasat"): changing their setting during a run. (A controller that chooses the setting is a
  * model's, e.g. spr_olasat_offset in include/sprung/robots/olasat_controller.h.)
  *

@@ -1,4 +1,5 @@
-/* sprung — simulation of legged robots with compliant actuation.
+/** @file
+ * sprung — simulation of legged robots with compliant actuation.
  * base.h: export macro, version, status codes and the log hook.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_BASE_H
@@ -9,14 +10,18 @@
 #include "sprung/version.h" /* generated: build/include/sprung, or the installed include/sprung */
 
 #ifdef __cplusplus
+/// `extern "C"` when compiled as C++, so the declarations keep C linkage.
 #define SPR_EXTERN_C extern "C"
 #else
+/// Empty in C.
 #define SPR_EXTERN_C
 #endif
 
 #if defined(SPRUNG_BUILDING) && defined(__GNUC__)
+/// Marks the library's exported functions (default visibility while building sprung).
 #define SPR_API SPR_EXTERN_C __attribute__((visibility("default")))
 #else
+/// Marks the library's exported functions (plain C linkage when using the library).
 #define SPR_API SPR_EXTERN_C
 #endif
 
@@ -43,6 +48,7 @@ typedef enum sprStatus {
 /// Name of a status code, e.g. "diverged".
 SPR_API const char* spr_status_string(sprStatus status);
 
+/// Severity of a library message.
 typedef enum sprLogLevel { SPR_LOG_INFO = 0, SPR_LOG_WARNING = 1, SPR_LOG_ERROR = 2 } sprLogLevel;
 
 /// Receives library messages (warnings such as an ignored URDF element).

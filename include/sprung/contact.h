@@ -1,4 +1,5 @@
-/* sprung — contact.h: compliant ground contact.
+/** @file
+ * sprung — contact.h: compliant ground contact.
  *
  * Contact elements are points or spheres fixed on bodies, pressed against one ground plane
  * {p : n.p = height}. Each element has its own force law; forces are evaluated at the contact
@@ -20,16 +21,18 @@
 
 #include "spec.h"
 
+/// Normal force law of a contact, clamped at zero (the ground never pulls).
 typedef enum sprNormalLaw {
-  SPR_NORMAL_KELVIN_VOIGT = 0,
-  SPR_NORMAL_HUNT_CROSSLEY = 1,
+  SPR_NORMAL_KELVIN_VOIGT = 0,  ///< linear spring and damper, F = k d + c v
+  SPR_NORMAL_HUNT_CROSSLEY = 1, ///< F = k d^n + c d^n v: damping grows with the penetration d
 } sprNormalLaw;
 
+/// Tangential friction law of a contact (docs/guide/contact-and-terrain.md gives each law).
 typedef enum sprFrictionLaw {
-  SPR_FRICTION_NONE = 0,
-  SPR_FRICTION_STICK_SLIP = 1,
-  SPR_FRICTION_CONTINUOUS = 2,
-  SPR_FRICTION_COULOMB = 3,
+  SPR_FRICTION_NONE = 0,       ///< frictionless
+  SPR_FRICTION_STICK_SLIP = 1, ///< stiction spring-damper while sticking, Coulomb while slipping
+  SPR_FRICTION_CONTINUOUS = 2, ///< mu rises linearly to mu_s at v_trans, falls to mu_k at 1.5 v_trans
+  SPR_FRICTION_COULOMB = 3,    ///< Coulomb, regularised: mu_k tanh(|v| / v_trans)
 } sprFrictionLaw;
 
 /// Contact state of one element.
@@ -56,7 +59,7 @@ typedef struct sprContactDef {
   int body;                ///< body id
   double pos[3];           ///< point, or sphere centre, in the body frame, m
   double radius;           ///< sphere radius, m; 0 = point
-  sprContactParams params;
+  sprContactParams params; ///< force laws of the element
 } sprContactDef;
 
 /// The ground plane {p : normal . p = height}. Default: z = 0, normal +z.
@@ -65,8 +68,12 @@ typedef struct sprGroundDef {
   double height;    ///< plane offset along the normal, m
 } sprGroundDef;
 
+/// Defaults: Kelvin-Voigt with k = 1e4 N/m, c = 100 N s/m, n = 1; no friction (its parameters
+/// preset to mu_k = 0.6, mu_s = 0.8, v_trans = 0.01 m/s, k_t = 1e4 N/m, d_t = 40 N s/m).
 SPR_API sprContactParams spr_contact_params_default(void);
+/// Defaults: a point (radius 0) at the body origin, body SPR_NONE (set it), spr_contact_params_default().
 SPR_API sprContactDef spr_contact_def_default(void);
+/// The plane z = 0 with normal +z.
 SPR_API sprGroundDef spr_ground_def_default(void);
 /// A ground with a slope: rises by angle (rad) towards +x, through the origin.
 SPR_API sprGroundDef spr_ground_def_slope(double angle);
@@ -81,6 +88,7 @@ SPR_API sprStatus spr_contact_preset_register(const char* name, const sprContact
 SPR_API sprStatus spr_contact_preset(const char* name, sprContactParams* out);
 /// Number of registered presets and the i-th name (NULL if out of range; valid for the process).
 SPR_API int spr_contact_preset_count(void);
+/// Name of the i-th registered preset, or NULL if i is out of range.
 SPR_API const char* spr_contact_preset_name(int i);
 /// Check a parameter set; returns SPR_ERR_INVALID and a message naming the parameter.
 SPR_API sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t errsz);
@@ -92,9 +100,11 @@ SPR_API sprStatus spr_contact_params_set(sprContactParams* p, const char* key, c
 
 /// Add a contact element. Returns its id or SPR_NONE (spr_spec_error() names the parameter).
 SPR_API int spr_spec_add_contact(sprSpec* s, const sprContactDef* def);
+/// Number of contact elements in the spec.
 SPR_API int spr_spec_contact_count(const sprSpec* s);
 /// Modifiable contact element (NULL if out of range); valid until the next spr_spec_add_contact.
 SPR_API sprContactDef* spr_spec_contact(sprSpec* s, int contact);
+/// Set the ground plane (the normal is normalised).
 SPR_API sprStatus spr_spec_set_ground(sprSpec* s, const sprGroundDef* def);
 
 #endif

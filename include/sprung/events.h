@@ -1,4 +1,5 @@
-/* sprung — events.h: hybrid dynamics. Guards located in time by root finding, point constraints
+/** @file
+ * sprung — events.h: hybrid dynamics. Guards located in time by root finding, point constraints
  * added and removed between steps, and the rigid perfectly plastic impact.
  *
  * Guards. A guard is a function g(state) registered on a data; an event happens when g crosses
@@ -35,6 +36,7 @@
 
 /// Guards and constraints a data may hold at once.
 #define SPR_MAX_GUARDS 16
+/// Point constraints a data may hold at once.
 #define SPR_MAX_CONSTRAINTS 16
 /// Default event-time tolerance, s: the width of the final bracket.
 #define SPR_EVENT_TOL 1e-12
@@ -88,6 +90,7 @@ SPR_API sprStatus spr_run_until(const sprModel* m, sprData* d, double t_end, spr
 
 // ---------------------------------------------------------------- point constraints
 
+/// Kind of a point constraint.
 typedef enum sprConstraintType {
   SPR_CONSTRAINT_PIN = 0,  ///< a body point held at a world anchor along chosen world axes
   SPR_CONSTRAINT_ROLL = 1, ///< a circle (centre, radius, in a plane of the body) rolling on the ground without slip
@@ -96,7 +99,7 @@ typedef enum sprConstraintType {
 /// A constraint. Fill with spr_constraint_def_default().
 typedef struct sprConstraintDef {
   const char* name;        ///< optional, copied (at most 31 characters)
-  sprConstraintType type;
+  sprConstraintType type; ///< SPR_CONSTRAINT_PIN (default) or SPR_CONSTRAINT_ROLL
   int body;                ///< body id
   double pos[3];           ///< PIN: the point; ROLL: the circle's centre; body frame, m
   double anchor[3];        ///< PIN: world position it is held at; NAN (default): its current position
@@ -104,6 +107,8 @@ typedef struct sprConstraintDef {
   double radius;           ///< ROLL: circle radius, m (> 0); the contact is the point below the centre
 } sprConstraintDef;
 
+/// Defaults: a PIN on body SPR_NONE (set it) at the body origin, anchor NAN (its current
+/// position), all three axes.
 SPR_API sprConstraintDef spr_constraint_def_default(void);
 
 /// Add a constraint between steps. Returns its id (stable until removed) or SPR_NONE with the

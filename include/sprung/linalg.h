@@ -1,4 +1,5 @@
-/* sprung — linalg.h: the small dense linear algebra that controllers and analyses built on
+/** @file
+ * sprung — linalg.h: the small dense linear algebra that controllers and analyses built on
  * sprung need (the engine uses the same routines internally).
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_LINALG_H

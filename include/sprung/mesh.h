@@ -1,4 +1,5 @@
-/* sprung — mesh.h: triangle meshes read with assimp (STL, OBJ, DAE, glTF, ... whatever the
+/** @file
+ * sprung — mesh.h: triangle meshes read with assimp (STL, OBJ, DAE, glTF, ... whatever the
  * installed assimp imports), and the exact mass properties of a closed mesh.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_MESH_H
@@ -8,7 +9,9 @@
 
 /// A triangle set. Owned by whoever filled it (spr_mesh_load: free with spr_mesh_free).
 typedef struct sprMesh {
-  int nvert, ntri;
+  ///@{
+  int nvert, ntri; ///< vertex and triangle counts
+  ///@}
   double* vert;   ///< 3*nvert, m, in the frame the caller asked for (scale applied)
   int* tri;       ///< 3*ntri vertex indices, counter-clockwise seen from outside
 } sprMesh;
@@ -29,7 +32,7 @@ SPR_API sprStatus spr_mesh_mass_properties(const sprMesh* mesh, double density, 
 
 // ---------------------------------------------------------------- meshes of a model
 
-/// What a mesh is for: drawing (URDF <visual>) or contact geometry (<collision>).
+/// What a mesh is for: drawing (URDF `<visual>`) or contact geometry (`<collision>`).
 typedef enum sprMeshKind { SPR_MESH_VISUAL = 0, SPR_MESH_COLLISION = 1 } sprMeshKind;
 
 /// Attach a copy of mesh to a body: vertices placed in the body frame by (pos m, rpy rad; either
@@ -39,13 +42,14 @@ SPR_API int spr_spec_add_mesh(sprSpec* s, int body, sprMeshKind kind, const sprM
                               const double rpy[3], const double rgba[4]);
 
 /// Meshes of a compiled model, visual and collision listed apart, each in the frame of its body
-/// (model body ids; vertices in m, scale and the URDF <origin> applied, triangles
+/// (model body ids; vertices in m, scale and the URDF `<origin>` applied, triangles
 /// counter-clockwise seen from outside as the file gives them). To draw visual i at a state:
 /// x_world = body_xpos[body] + body_xrot[body] * vert.
 SPR_API int spr_model_visual_count(const sprModel* m);
 /// Visual i: body id, the triangles (borrowed from the model: valid while it lives, never freed
 /// or changed by the caller) and rgba in [0, 1]. Any output may be NULL. SPR_ERR_INVALID if out of range.
 SPR_API sprStatus spr_model_visual(const sprModel* m, int i, int* body, sprMesh* mesh, double rgba[4]);
+/// Number of collision meshes in a compiled model.
 SPR_API int spr_model_collision_count(const sprModel* m);
 /// Collision mesh i, as spr_model_visual.
 SPR_API sprStatus spr_model_collision(const sprModel* m, int i, int* body, sprMesh* mesh);

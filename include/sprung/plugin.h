@@ -1,4 +1,5 @@
-/* sprung — plugin.h: the actuator plugin ABI.
+/** @file
+ * sprung — plugin.h: the actuator plugin ABI.
  *
  * Every actuator, built in or loaded from a shared object, is a table of callbacks
  * (sprActuatorPlugin). A plugin is stateless logic: its state lives in the data (internal
@@ -8,14 +9,14 @@
  * (biarticular). Plugins may use only this header and the headers it includes.
  *
  * A shared-object plugin exports its entry point with SPR_PLUGIN_EXPORT:
- *
+ * @code{.c}
  *   SPR_PLUGIN_EXPORT const sprActuatorPlugin* spr_plugin_entry(void) {
  *     static sprActuatorPlugin p;
  *     p = spr_plugin_default();          // struct_size, abi, and every other field zero
  *     p.name = "my_spring"; p.njoint = 1; p.compute = my_compute; ...
  *     return &p;
  *   }
- *
+ * @endcode
  * (or a static table starting with SPR_PLUGIN_TABLE_HEADER, see below).
  *
  * ABI rules (what may change without breaking a compiled plugin):
@@ -63,7 +64,9 @@ typedef struct sprParam {
   const char* name; ///< key used from C, URDF and the CLI, e.g. "k"
   const char* unit; ///< SI unit, e.g. "N*m/rad"; "" for dimensionless
   double dflt;      ///< default; NAN means required (must be set)
+  ///@{
   double min, max;  ///< allowed closed range
+  ///@}
   const char* doc;  ///< one-line description
 } sprParam;
 
@@ -83,7 +86,7 @@ typedef struct sprActuatorTelemetry {
 
 /// Static facts about a joint an instance acts on (given to validate and init).
 typedef struct sprJointInfo {
-  const char* name;
+  const char* name; ///< joint name
   int prismatic;     ///< 1 for a linear joint (q in m), 0 for a rotary one (q in rad)
   double q0;         ///< initial position
 } sprJointInfo;
@@ -104,9 +107,9 @@ typedef struct sprActuatorContext {
   const double* qd;    ///< joint velocities (njoint)
   const double* p;     ///< parameter values, in declaration order (nparam)
   const double* table; ///< optional data table given to the instance (ntable values), else NULL
-  int ntable;
+  int ntable; ///< number of values in table
   sprReferenceFn ref;  ///< optional C reference function, else NULL
-  void* ref_user;
+  void* ref_user; ///< user pointer passed to ref
   /// instance_size bytes of per-instance scratch, aligned for any type, zeroed by
   /// spr_data_reset and copied by spr_data_copy; NULL when instance_size is 0. One block per
   /// instance and per sprData (so threads stepping different data never share it).
@@ -115,7 +118,7 @@ typedef struct sprActuatorContext {
 
 /// init(): write the initial internal state from the initial joint state.
 typedef struct sprActuatorInit {
-  sprActuatorContext ctx;
+  sprActuatorContext ctx; ///< what init() may read
   double* x;           ///< write the initial internal coordinates (ncoord)
   double* xd;          ///< write their initial velocities (ncoord)
   double* s;           ///< write the initial first-order states (nstate)
@@ -123,7 +126,7 @@ typedef struct sprActuatorInit {
 
 /// compute(): joint torques, internal derivatives and telemetry at the current state.
 typedef struct sprActuatorCompute {
-  sprActuatorContext ctx;
+  sprActuatorContext ctx; ///< what compute() may read
   const double* x;     ///< internal coordinates (ncoord)
   const double* xd;    ///< their velocities (ncoord)
   const double* s;     ///< first-order states (nstate)
@@ -134,7 +137,7 @@ typedef struct sprActuatorCompute {
 
 /// post(): telemetry that needs the accelerations, once they are known.
 typedef struct sprActuatorPost {
-  sprActuatorContext ctx;
+  sprActuatorContext ctx; ///< what post() may read
   const double* x;     ///< internal coordinates (ncoord)
   const double* xd;    ///< their velocities (ncoord)
   const double* s;     ///< first-order states (nstate)
@@ -153,8 +156,8 @@ typedef struct sprActuatorPlugin {
   int njoint;          ///< 1, or 2 for a biarticular element
   int ncoord;          ///< internal second-order coordinates (e.g. motor angle)
   int nstate;          ///< internal first-order states
-  int nparam;
-  const sprParam* params;
+  int nparam; ///< number of declared parameters
+  const sprParam* params; ///< (nparam) declared parameters; their values reach the callbacks as ctx.p, in this order
   int nextra;          ///< telemetry channels in extra[] (<= SPR_ACT_NEXTRA)
   const char* const* extra_names; ///< (nextra) names, used as trace column names
   size_t instance_size; ///< bytes of per-instance scratch (sprActuatorContext.user); 0: none
@@ -208,6 +211,7 @@ SPR_API sprStatus spr_plugin_load(const char* path, const sprActuatorPlugin** ou
 SPR_API const sprActuatorPlugin* spr_plugin_find(const char* name);
 /// Number of registered plugins and the i-th, in registration order (built-ins first).
 SPR_API int spr_plugin_count(void);
+/// The i-th registered plugin, or NULL if i is out of range.
 SPR_API const sprActuatorPlugin* spr_plugin_at(int i);
 /// Index of a parameter by name, or SPR_NONE.
 SPR_API int spr_plugin_param_index(const sprActuatorPlugin* plugin, const char* name);

@@ -1,4 +1,5 @@
-/* sprung — spec.h: the mutable model builder.
+/** @file
+ * sprung — spec.h: the mutable model builder.
  *
  * A spec collects bodies, joints, the root joint, contacts and actuators. spr_compile()
  * validates it and produces an immutable sprModel; the spec may then be edited and compiled
@@ -20,7 +21,9 @@
 
 #include "base.h"
 
+/// The mutable model builder (spr_spec_new, spr_urdf_load); compile it with spr_compile.
 typedef struct sprSpec sprSpec;
+/// The compiled, immutable model (model.h).
 typedef struct sprModel sprModel;
 
 /// Joint between a body and its parent body.
@@ -64,6 +67,7 @@ typedef struct sprOptions {
 /// Integrator by name ("euler", "rk4", "dopri5", "bdf"): SPR_OK, or SPR_ERR_INVALID for an
 /// unknown name. spr_integrator_name is the inverse ("?" for a value that is no integrator).
 SPR_API sprStatus spr_integrator_from_name(const char* name, sprIntegrator* out);
+/// Name of an integrator ("euler", ...), or "?".
 SPR_API const char* spr_integrator_name(sprIntegrator in);
 /// The names, comma-separated, for messages: "euler, rk4, dopri5, bdf".
 #define SPR_INTEGRATORS_LIST "euler, rk4, dopri5, bdf"
@@ -90,7 +94,9 @@ typedef struct sprJointDef {
   double q0;               ///< initial position, rad or m
   double qd0;              ///< initial velocity, rad/s or m/s
   int limited;             ///< nonzero: [lower, upper] enforced by a stiff one-sided spring-damper
+  ///@{
   double lower, upper;     ///< limits, rad or m
+  ///@}
   double limit_stiffness;  ///< N m/rad or N/m; 0 (default) = automatic: the joint's inertia at q0 times (2 pi 50 Hz)^2
   double limit_damping;    ///< N m s/rad or N s/m; 0 with automatic stiffness = critical damping. Acts only while violated, never pulls
   double stiffness;        ///< passive spring, N m/rad or N/m; default 0
@@ -110,9 +116,15 @@ typedef struct sprRootDef {
   double qd0[6];     ///< initial velocities
 } sprRootDef;
 
+/// Defaults: timestep 0 (automatic), semi-implicit Euler, gravity (0, 0, -9.81) m/s^2,
+/// rtol 1e-6, atol 1e-8.
 SPR_API sprOptions spr_options_default(void);
+/// Defaults: mass 1 kg, COM at the body origin, inertia diag(1e-3, 1e-3, 1e-3) kg m^2.
 SPR_API sprBodyDef spr_body_def_default(void);
+/// Defaults: revolute, parent and child SPR_NONE (set them), axis (0, 1, 0), no limits, springs
+/// or dampers; automatic limit stiffness and damping.
 SPR_API sprJointDef spr_joint_def_default(void);
+/// Defaults: "root", fixed to the world at the origin; slider axis (0, 0, 1).
 SPR_API sprRootDef spr_root_def_default(void);
 
 /// Create an empty spec. NULL only if out of memory.
@@ -132,13 +144,19 @@ SPR_API int spr_spec_add_body(sprSpec* s, const sprBodyDef* def);
 SPR_API int spr_spec_add_joint(sprSpec* s, const sprJointDef* def);
 /// Set the root joint (default: fixed to the world at the origin).
 SPR_API sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def);
+/// Set the global options; SPR_ERR_INVALID for a negative or non-finite time step, an unknown
+/// integrator or a tolerance that is not positive and finite (spr_spec_error() says which).
 SPR_API sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt);
+/// The options currently in the spec (the defaults for NULL).
 SPR_API sprOptions spr_spec_options(const sprSpec* s);
 
 /// Ids by name, or SPR_NONE.
 SPR_API int spr_spec_find_body(const sprSpec* s, const char* name);
+/// Id of the joint named name, or SPR_NONE.
 SPR_API int spr_spec_find_joint(const sprSpec* s, const char* name);
+/// Number of bodies in the spec.
 SPR_API int spr_spec_body_count(const sprSpec* s);
+/// Number of joints in the spec.
 SPR_API int spr_spec_joint_count(const sprSpec* s);
 /// Read or modify a joint already added (e.g. to set q0 after loading a URDF). NULL if out of range.
 /// The returned pointer is valid until the next spr_spec_add_joint; its name must not be changed.
@@ -163,11 +181,12 @@ typedef void (*sprMotionFn)(double t, void* user, double* q, double* qd, double*
 SPR_API sprStatus spr_spec_set_prescribed(sprSpec* s, int joint, sprMotionFn fn, void* user);
 
 /// Couple two 1-DOF joints holonomically: q[follower] = multiplier * q[leader] + offset (URDF
-/// <mimic>), in m or rad as the joints are. Solved with the point constraints (events.h) in every
+/// `<mimic>`), in m or rad as the joints are. Solved with the point constraints (events.h) in every
 /// evaluation; spr_compile sets the follower's q0 and qd0 from the leader's. Not combinable
 /// with prescribed joints. SPR_ERR_INVALID for fixed or equal joints, a follower coupled twice,
 /// a cycle of couplings or a non-finite coefficient.
 SPR_API sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double multiplier, double offset);
+/// Number of joint couplings in the spec.
 SPR_API int spr_spec_coupling_count(const sprSpec* s);
 /// Couplings in a compiled model.
 SPR_API int spr_model_coupling_count(const sprModel* m);

@@ -1,4 +1,5 @@
-/* sprung — sprung.h: the umbrella header and the simulation API.
+/** @file
+ * sprung — sprung.h: the umbrella header and the simulation API.
  *
  *   sprSpec* s = spr_spec_new();            // or spr_urdf_load("robot.urdf", ...)
  *   ... spr_spec_add_body / add_joint / add_contact / add_actuator ...
@@ -21,11 +22,13 @@
 #include "trace.h"
 #include "urdf.h"
 
+/// Free a compiled model (after every sprData made from it). NULL is allowed.
 SPR_API void spr_model_free(sprModel* m);
 
 /// Allocate data for a model in its initial state (model q0/qd0, actuators initialised, t = 0).
 /// NULL on failure, with the reason in err. The model must outlive the data.
 SPR_API sprData* spr_data_new(const sprModel* m, char* err, size_t errsz);
+/// Free a data. NULL is allowed.
 SPR_API void spr_data_free(sprData* d);
 /// Back to the initial state; inputs zeroed, ledger restarted.
 SPR_API sprStatus spr_data_reset(const sprModel* m, sprData* d);
@@ -59,6 +62,7 @@ typedef struct sprIntegratorStats {
   long restarts;    ///< solver (re)initialisations: at the start, after events and after changes by hand
   double last_event_time; ///< s, time the rootfinder located the last event at (NAN if none)
 } sprIntegratorStats;
+/// The adaptive integrator's statistics of a data, written to *out.
 SPR_API sprStatus spr_integrator_stats(const sprData* d, sprIntegratorStats* out);
 
 /// Compute every derived quantity (kinematics, forces, accelerations, telemetry) for the current
@@ -67,8 +71,11 @@ SPR_API sprStatus spr_forward(const sprModel* m, sprData* d);
 
 /// Ids by name, or SPR_NONE.
 SPR_API int spr_body_id(const sprModel* m, const char* name);
+/// Id of the joint named name, or SPR_NONE.
 SPR_API int spr_joint_id(const sprModel* m, const char* name);
+/// Id of the actuator named name, or SPR_NONE.
 SPR_API int spr_actuator_id(const sprModel* m, const char* name);
+/// Id of the contact element named name, or SPR_NONE.
 SPR_API int spr_contact_id(const sprModel* m, const char* name);
 /// Index in q of a coordinate name (joint name, or root_x, root_z, ...), or SPR_NONE.
 SPR_API int spr_coord_id(const sprModel* m, const char* name);

@@ -1,6 +1,7 @@
-/* sprung — tendon.h: muscle-tendon units (plugins "tendon" and "tendon2"): static evaluation
+/** @file
+ * sprung — tendon.h: muscle-tendon units (plugins "tendon" and "tendon2"): static evaluation
  * and the linearised joint stiffness with the motors fixed. Model and parameters:
- * actuators/README_tendons.md. (A robot's muscle table belongs to its model, e.g.
+ * docs/guide/actuators.md. (A robot's muscle table belongs to its model, e.g.
  * include/sprung/robots/biobiped1_tendons.h.)
  *
  * Conventions: q in rad; the tendon's spring elongation s = dl(q) + pretension/k + takeup (m),

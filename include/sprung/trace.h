@@ -1,10 +1,11 @@
-/* sprung — trace.h: recording a run to CSV.
+/** @file
+ * sprung — trace.h: recording a run to CSV.
  *
- * The header names every column: t, q:<coord>, qd:<dof>, com_x, com_y, com_z, vcom_x, vcom_y,
+ * The header names every column: t, q:\<coord>, qd:\<dof>, com_x, com_y, com_z, vcom_x, vcom_y,
  * vcom_z, E_kin, E_grav, E_elastic, E_total, W_in, W_diss, E_residual, then per actuator
- * tau:<act>, tau_gearbox:<act>, tau_motor:<act>, tau_elastic:<act>, E_elastic:<act>,
- * P_motor:<act>, P_diss:<act> and its extra channels <channel>:<act>, then per contact
- * fn:<contact>, ft_x:<contact>, depth:<contact>, mode:<contact>, and grf_x, grf_y, grf_z.
+ * tau:\<act>, tau_gearbox:\<act>, tau_motor:\<act>, tau_elastic:\<act>, E_elastic:\<act>,
+ * P_motor:\<act>, P_diss:\<act> and its extra channels \<channel>:\<act>, then per contact
+ * fn:\<contact>, ft_x:\<contact>, depth:\<contact>, mode:\<contact>, and grf_x, grf_y, grf_z.
  * Units are SI (s, m, rad, N, N m, J, W). A name holding a comma or a double quote is quoted
  * (RFC 4180); one holding a control character (a newline, ...) is refused.
  *
@@ -13,9 +14,9 @@
  * failed run leaves any existing file untouched and no partial one).
  *
  * With SPR_TRACE_POSES the rows also carry, per body, the world pose of its frame: px:, py:,
- * pz:<body> (m) and the unit quaternion qw:, qx:, qy:, qz:<body>; per contact the ground point
- * cp_x:, cp_y:, cp_z:<contact> (m) and the force on the body cf_x:, cf_y:, cf_z:<contact> (N,
- * world); per DOF qfrc:<dof>, the actuator + prescribed + applied generalized force (N m or N).
+ * pz:\<body> (m) and the unit quaternion qw:, qx:, qy:, qz:\<body>; per contact the ground point
+ * cp_x:, cp_y:, cp_z:\<contact> (m) and the force on the body cf_x:, cf_y:, cf_z:\<contact> (N,
+ * world); per DOF qfrc:\<dof>, the actuator + prescribed + applied generalized force (N m or N).
  * The header line is then preceded by `#` lines describing the model, so that a viewer needs no
  * model file (`sprung view`; pandas: comment='#'): `# ground nx ny nz height`, `# planar 0|1`,
  * `# body INDEX PARENT MASS SHAPE D0 D1 D2 CX CY CZ QW QX QY QZ NAME` (SHAPE box: edges D0-D2;
@@ -31,6 +32,7 @@
 
 #include "model.h"
 
+/// An open CSV trace (spr_trace_open).
 typedef struct sprTrace sprTrace;
 
 /// Open path for writing and write the header. NULL on failure (err says why).
@@ -48,6 +50,7 @@ SPR_API sprStatus spr_trace_close(sprTrace* t);
 SPR_API void spr_trace_abort(sprTrace* t);
 /// Number of columns, and the name of column i (valid while the trace is open).
 SPR_API int spr_trace_ncolumns(const sprTrace* t);
+/// Name of column i, or NULL if out of range.
 SPR_API const char* spr_trace_column(const sprTrace* t, int i);
 
 #endif

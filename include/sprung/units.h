@@ -1,4 +1,5 @@
-/* sprung — units.h: reading numbers with unit suffixes at the edge (URDF, CLI).
+/** @file
+ * sprung — units.h: reading numbers with unit suffixes at the edge (URDF, CLI).
  * Inside sprung everything is SI; these convert once, when text is read.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_UNITS_H

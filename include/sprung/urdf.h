@@ -1,10 +1,11 @@
-/* sprung — urdf.h: loading URDF models.
+/** @file
+ * sprung — urdf.h: loading URDF models.
  *
  * Standard URDF: links with inertials, joints (revolute, continuous, prismatic, fixed) with
  * origin, axis, limit, dynamics and mimic. Unknown elements are ignored with a warning; known
- * elements without effect on the dynamics (<transmission>, <gazebo>, bullet's <contact>, ...)
+ * elements without effect on the dynamics (`<transmission>`, `<gazebo>`, bullet's `<contact>`, ...)
  * are counted in one summary line. What the loader assumes is printed once per kind:
- *  - a link without mass (no <inertial>, or mass 0) is a frame: on a fixed joint it is fused
+ *  - a link without mass (no `<inertial>`, or mass 0) is a frame: on a fixed joint it is fused
  *    into its parent (its name still works, e.g. for <sprung:contact link=>); on a moving joint
  *    it stays a massless body when something below it has mass, else the joint is frozen at 0
  *    (fixed) because it moves no inertia. A link with mass on a fixed joint whose own inertia
@@ -16,7 +17,7 @@
  *    (spr_spec_add_coupling). spherical, planar and floating (not from the root) joints are refused.
  *  - an inertia that is not positive definite or violates the triangle inequality is refused,
  *    unless repaired on request (fix_inertia), which prints what it changed link by link.
- * Geometry: <visual> and <collision> meshes (any format assimp reads: STL, OBJ, DAE, glTF, ...)
+ * Geometry: `<visual>` and `<collision>` meshes (any format assimp reads: STL, OBJ, DAE, glTF, ...)
  * and box/cylinder/sphere primitives are kept in the model as triangle sets in the link frame
  * (mesh.h: spr_model_visual). package://NAME/path is searched in the folders of
  * sprUrdfOptions.package_path, then ROS_PACKAGE_PATH (both ':'-separated; a folder may be the
@@ -31,7 +32,7 @@
  *                 limit_stiffness="..." limit_damping="..." q0="..." qd0="..."/>
  *   <sprung:options dt="1e-4" integrator="euler|rk4|dopri5|bdf" rtol="1e-6" atol="1e-8" gravity="0 0 -9.81"
  *                   fix_inertia="false" mesh_density="1000"/>
- *     (mesh_density, kg/m^3: a link without <inertial> takes the exact mass properties of its
+ *     (mesh_density, kg/m^3: a link without `<inertial>` takes the exact mass properties of its
  *      closed collision meshes at that density; off by default)
  *   <sprung:ground normal="0 0 1" height="0"/>
  *   <sprung:contact link="foot" xyz="..." radius="0" preset="NAME" k="..." .../>  (a registered preset)
@@ -58,20 +59,22 @@
 typedef struct sprUrdfOptions {
   int fix_inertia;          ///< nonzero: repair invalid inertias (as fix_inertia="true"), printing each change
   const char* package_path; ///< ':'-separated folders searched first for package://NAME/...; NULL = none
-  int no_meshes;            ///< nonzero: keep no geometry, read no mesh file (<visual>, <collision> count as ignored)
+  int no_meshes;            ///< nonzero: keep no geometry, read no mesh file (`<visual>`, `<collision>` count as ignored)
   double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
   int allow_plugins;        ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
 } sprUrdfOptions;
 
+/// Defaults: every option off (zero).
 SPR_API sprUrdfOptions spr_urdf_options_default(void);
 
-/// Parse a URDF file into a new spec. NULL on failure; err gets "file:line: <element>: reason".
+/// Parse a URDF file into a new spec. NULL on failure; err gets "file:line: `<element>`: reason".
 SPR_API sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz);
 /// Same, from a string in memory; source names it in messages (relative mesh paths: the current folder).
 SPR_API sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz);
 /// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults). Thread-safe: several
 /// threads may load at once.
 SPR_API sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
+/// spr_urdf_parse with options (NULL = the defaults).
 SPR_API sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
                                    char* err, size_t errsz);
 

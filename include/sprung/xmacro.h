@@ -1,4 +1,5 @@
-/* sprung — xmacro.h: the fields of sprModel, sprData and sprEnergy as X-macro lists, in the
+/** @file
+ * sprung — xmacro.h: the fields of sprModel, sprData and sprEnergy as X-macro lists, in the
  * manner of MuJoCo's mjxmacro.h. The engine allocates, frees and copies the arrays from these
  * lists (engine/compile.c, engine/data.c), and tests/test_abi.c fingerprints the layouts from
  * them, so a field added to model.h without its line here fails that test.
@@ -14,10 +15,12 @@
 
 #include "model.h"
 
+/// The scalar fields of sprModel: X(name).
 #define SPR_MODEL_SCALARS(X) \
   X(name) X(nbody) X(njoint) X(nq) X(nv) X(ncontact) X(nact) X(nx) X(ns) X(opt) \
   X(timestep_suggested) X(root_type) X(total_mass) X(ground) X(priv)
 
+/// The arrays of sprModel: X(type, name, rows, cols).
 #define SPR_MODEL_ARRAYS(X) \
   X(const char*, body_name, nbody, 1) \
   X(int, body_parent, nbody, 1) \
@@ -61,9 +64,11 @@
   X(int, act_xadr, nact, 1) \
   X(int, act_sadr, nact, 1)
 
+/// The scalar fields of sprData: X(name).
 #define SPR_DATA_SCALARS(X) X(time) X(prescribed_residual) X(error) X(priv)
 
 // every array of sprData is state or a result of the last evaluation: spr_data_copy copies all
+/// The arrays of sprData: X(type, name, rows, cols).
 #define SPR_DATA_ARRAYS(X) \
   X(double, q, nq, 1) \
   X(double, qd, nv, 1) \
@@ -91,6 +96,7 @@
   X(sprActuatorTelemetry, act, nact, 1)
 
 // sprEnergy: all doubles, J
+/// The fields of sprEnergy: X(name).
 #define SPR_ENERGY_FIELDS(X) \
   X(kinetic) X(gravity) X(elastic) X(elastic_joint) X(elastic_actuator) X(elastic_ground) X(total) \
   X(total0) X(work_motor) X(work_applied) X(dissipated_joint) X(dissipated_actuator) \

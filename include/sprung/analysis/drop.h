@@ -1,4 +1,5 @@
-/* sprung — analysis/drop.h: drop-test metrics (seed 003 section II.B), computed while a run steps.
+/** @file
+ * sprung — analysis/drop.h: drop-test metrics (seed 003 section II.B), computed while a run steps.
  *
  * Feed the analyzer after every step; it detects touchdowns and lift-offs from the total
  * normal ground force and reports per bounce:
@@ -25,7 +26,9 @@
 
 #include "../model.h"
 
+/// Bounces a sprDropResult holds.
 #define SPR_DROP_MAXBOUNCE 16
+/// Joint groups an analyzer reports.
 #define SPR_DROP_MAXGROUP 4
 
 /// A named group of joints whose torques are reported together (largest magnitude).
@@ -34,8 +37,11 @@ typedef struct sprJointGroup {
   const char* joints[2]; ///< joint names (second may be NULL)
 } sprJointGroup;
 
+/// The metrics of one bounce: a stance and the flight after it (seed 003 section II.B).
 typedef struct sprDropBounce {
+  ///@{
   double t_touchdown, t_liftoff, t_next; ///< s; t_next = next touchdown (or end of run)
+  ///@}
   double energy_restitution;  ///< fraction (not %)
   double hopping_height;      ///< m
   double ground_clearance;    ///< m
@@ -43,16 +49,19 @@ typedef struct sprDropBounce {
   double flight_time;         ///< s
   double peak_grf;            ///< N, all contacts together
   double peak_grf_leg;        ///< N, the largest over contact bodies (one foot = one leg)
+  ///@{
   double z_apex, z_min;       ///< m, CoM
+  ///@}
   double peak_gearbox[SPR_DROP_MAXGROUP]; ///< N m, NAN if no motor in the group
   double peak_joint[SPR_DROP_MAXGROUP];   ///< N m
 } sprDropBounce;
 
+/// The metrics of a whole drop, per bounce and over the run.
 typedef struct sprDropResult {
-  int ngroup;
-  char group[SPR_DROP_MAXGROUP][16];
+  int ngroup; ///< joint groups reported
+  char group[SPR_DROP_MAXGROUP][16]; ///< their names, in the order of the peak_* arrays
   int nbounce;                 ///< stances followed by a flight
-  sprDropBounce bounce[SPR_DROP_MAXBOUNCE];
+  sprDropBounce bounce[SPR_DROP_MAXBOUNCE]; ///< (nbounce) the bounces, first first
   double peak_gearbox[SPR_DROP_MAXGROUP]; ///< over the whole run, N m
   double peak_joint[SPR_DROP_MAXGROUP];   ///< over the whole run, N m
   double peak_grf;             ///< over the whole run, N
@@ -65,6 +74,7 @@ typedef struct sprDropResult {
   int settled;                 ///< 1 if the motion settled before the time limit
 } sprDropResult;
 
+/// Measures a drop while it steps (spr_drop_analyzer_new).
 typedef struct sprDropAnalyzer sprDropAnalyzer;
 
 /// What counts as a bounce (the paper defines none; its smallest counted flight, Table IV Set 2's
@@ -84,13 +94,15 @@ SPR_API sprStatus spr_drop_analyzer_set_criteria(sprDropAnalyzer* a, const sprDr
 /// if a joint name is unknown.
 SPR_API sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* groups, int ngroup,
                                                char* err, size_t errsz);
+/// Free an analyzer. NULL is allowed.
 SPR_API void spr_drop_analyzer_free(sprDropAnalyzer* a);
 /// Feed the current state (call once before the first step and after every step).
 SPR_API void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d);
 /// 1 once the motion has settled.
 SPR_API int spr_drop_analyzer_settled(const sprDropAnalyzer* a);
-/// Bounces completed so far, and the largest gearbox torque seen so far (N m, NAN if none).
+/// Bounces completed so far.
 SPR_API int spr_drop_analyzer_bounces(const sprDropAnalyzer* a);
+/// The largest gearbox torque seen so far, N m (NAN if none).
 SPR_API double spr_drop_analyzer_max_gearbox(const sprDropAnalyzer* a);
 /// Close the run and compute the metrics that need the rest height.
 SPR_API void spr_drop_analyzer_finish(sprDropAnalyzer* a, const sprModel* m, sprData* d, sprDropResult* out);

@@ -1,4 +1,5 @@
-/* sprung — analysis/gait.h: periodic gaits as fixed points of a step-to-step (Poincare) map, their
+/** @file
+ * sprung — analysis/gait.h: periodic gaits as fixed points of a step-to-step (Poincare) map, their
  * stability, and a dense eigenvalue routine for the small matrices involved.
  *
  * The map is the caller's: x (a point on a Poincare section, e.g. the state just after heel
@@ -30,19 +31,22 @@ typedef struct sprFixedPointOptions {
 
 /// What spr_fixed_point() found.
 typedef struct sprFixedPointResult {
-  int n;
+  int n;             ///< dimension of the state
   int converged;     ///< 1 if the residual reached tol
   int iterations;    ///< Newton iterations taken
   int evaluations;   ///< map evaluations
   double x[SPR_GAIT_MAXDIM];        ///< the fixed point
   double residual;                  ///< |P(x) - x|_inf at x
   double jacobian[SPR_GAIT_MAXDIM * SPR_GAIT_MAXDIM]; ///< dP/dx at x, row-major (n x n)
+  ///@{
   double eig_re[SPR_GAIT_MAXDIM], eig_im[SPR_GAIT_MAXDIM]; ///< its eigenvalues
+  ///@}
   double eig_abs[SPR_GAIT_MAXDIM];  ///< their moduli, largest first (eig_re/eig_im in the same order)
   double spectral_radius;           ///< largest modulus
   int stable;                       ///< 1 if every modulus is below 1
 } sprFixedPointResult;
 
+/// Defaults: tol 1e-10, 30 Newton iterations, central differences with step 1e-6, no scaling.
 SPR_API sprFixedPointOptions spr_fixed_point_options_default(void);
 
 /// Find a fixed point of map near x0 (n <= SPR_GAIT_MAXDIM). Returns SPR_OK when converged;

@@ -1,4 +1,5 @@
-/* sprung — analysis/plot.h: line charts for the studies' figures, as SVG (no dependencies) or as PDF
+/** @file
+ * sprung — analysis/plot.h: line charts for the studies' figures, as SVG (no dependencies) or as PDF
  * (through cairo, when sprung was built with it) at a journal's column width.
  *
  * Every series has its colour and a legend entry; NAN values break a line; dashed series are
@@ -11,30 +12,34 @@
 
 #include "../base.h"
 
+/// One curve of a panel.
 typedef struct sprSeries {
   const char* name;  ///< legend entry (UTF-8; shown whole: the legend widens to fit it)
   const double* x;   ///< (n)
   const double* y;   ///< (n); NAN values break the line
-  int n;
+  int n; ///< number of points
   int style;         ///< sprSeriesStyle bits: 0 solid, SPR_SERIES_DASHED, | SPR_SERIES_MARKERS
   int color;         ///< 0: by position in the panel; k > 0: the k-th palette colour
 } sprSeries;
 
+/// Style bits of a sprSeries.
 typedef enum sprSeriesStyle {
   SPR_SERIES_DASHED = 1,  ///< draw dashed (e.g. a reference or desired value)
   SPR_SERIES_MARKERS = 2, ///< a dot on every point (a curve of a few measured points)
 } sprSeriesStyle;
 
+/// One chart: axes, labels and its curves.
 typedef struct sprPanel {
-  const char* title;
-  const char* xlabel;
-  const char* ylabel;
-  const sprSeries* series;
-  int nseries;
+  const char* title; ///< shown above the chart (may be NULL)
+  const char* xlabel; ///< x axis label, with its unit
+  const char* ylabel; ///< y axis label, with its unit
+  const sprSeries* series; ///< (nseries) the curves
+  int nseries; ///< number of curves
 } sprPanel;
 
 /// Figure widths for spr_plot_pdf, mm: one column and two columns of a two-column journal page.
 #define SPR_FIGURE_SINGLE 88.0
+/// Two columns, mm (see SPR_FIGURE_SINGLE).
 #define SPR_FIGURE_DOUBLE 180.0
 
 /// Write panels stacked vertically into one SVG file. SPR_ERR_IO if the file cannot be written.

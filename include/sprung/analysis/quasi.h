@@ -1,4 +1,5 @@
-/* sprung — analysis/quasi.h: quasi-stiffness (the slope of a joint's torque-angle curve along a run,
+/** @file
+ * sprung — analysis/quasi.h: quasi-stiffness (the slope of a joint's torque-angle curve along a run,
  * seed 002) beside the mechanical stiffness an actuator renders.
  *
  * Sign convention (as tendon.h): a stiffness is K = -d tau / d q, positive for a restoring
@@ -19,13 +20,16 @@ SPR_API int spr_quasi_stiffness(const double* q, const double* tau, int n, doubl
 /// Summary of a quasi-stiffness trace over the defined values.
 typedef struct sprQuasiSummary {
   int defined;      ///< values that are not NAN
+  ///@{
   double min, max;  ///< extremes
+  ///@}
   double mean;      ///< mean
   int positive;     ///< values > 0
   int negative;     ///< values < 0
   double max_abs_tau; ///< largest |tau| of the trace
 } sprQuasiSummary;
 
+/// Summarise n quasi-stiffness values kq (from spr_quasi_stiffness) and their torques tau into *out.
 SPR_API void spr_quasi_summary(const double* kq, const double* tau, int n, sprQuasiSummary* out);
 
 /// The stiffness an actuator renders at a state, to set beside a quasi-stiffness:

@@ -1,4 +1,5 @@
-/* sprung — robots/olasat_controller.h: seed 000's OLASAT stiffness-adjustment controller
+/** @file
+ * sprung — robots/olasat_controller.h: seed 000's OLASAT stiffness-adjustment controller
  * (section 5, eq. 26-29), which picks the "olasat" plugin's offset for the next walking step.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_MODELS_OLASAT_CONTROLLER_H
@@ -22,6 +23,7 @@ typedef struct sprOlasatInput {
   double K_adjust;      ///< controller gain (dimensionless in eq. 26); NAN: the seed's adaptive 3 l2 |MD theta2_dot|
 } sprOlasatInput;
 
+/// What the controller decides for the next step.
 typedef struct sprOlasatOutput {
   double a;             ///< m: new offset R (a/R), clamped at 0
   double a_over_R;      ///< rad: eq. 29 before clamping

@@ -1,4 +1,5 @@
-/* sprung — robots/register.h: what libsprung_models adds to the engine's registries.
+/** @file
+ * sprung — robots/register.h: what libsprung_models adds to the engine's registries.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_MODELS_REGISTER_H
 #define SPRUNG_MODELS_REGISTER_H

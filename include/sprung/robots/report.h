@@ -1,4 +1,5 @@
-/* sprung — robots/report.h: the metrics of a drop or a walk as one JSON object, the same text
+/** @file
+ * sprung — robots/report.h: the metrics of a drop or a walk as one JSON object, the same text
  * for the CLI (`sprung drop --json`, `sprung walk --json`), the Python package and the sweep
  * database. Numbers keep every bit (the shortest text that reads back as the same double);
  * NAN and infinities are null.

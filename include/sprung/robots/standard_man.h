@@ -1,7 +1,8 @@
-/* sprung — robots/standard_man.h: the 70 kg, 1.72 m "standard man" biped of seed 001 walking and
+/** @file
+ * sprung — robots/standard_man.h: the 70 kg, 1.72 m "standard man" biped of seed 001 walking and
  * running by human joint-angle profiles, with a compliant element in series with the hip, knee
  * or ankle (robots/standard_man.c; the model, its data and its sign conventions are documented
- * in robots/README.md).
+ * in docs/guide/robots.md).
  *
  * Three parts:
  *   gait profiles   hip flexion, knee flexion and ankle dorsiflexion over one gait cycle, from
@@ -33,17 +34,19 @@
 // ---------------------------------------------------------------- data directory
 
 /// The data directory (holding gait/*.csv): $SPRUNG_DATA_DIR if set; else, for an installed
-/// libsprung_models, <prefix>/share/sprung/data found beside the library itself; else the one
+/// libsprung_models, \<prefix>/share/sprung/data found beside the library itself; else the one
 /// compiled in (the source tree's data/). The string is static; thread-safe.
 SPR_API const char* spr_data_dir(void);
 
 // ---------------------------------------------------------------- gait profiles
 
+/// The gait a profile describes.
 typedef enum sprGait {
   SPR_GAIT_WALK = 0, ///< Winter normal-cadence walking, 1.325 m/s, stride 1.1396 s
   SPR_GAIT_RUN = 1,  ///< Fukuchi 2017 mean of 3 subjects, 3.5 m/s (stride time of subject P01, 0.7335 s)
 } sprGait;
 
+/// How a profile is read from the data.
 typedef enum sprGaitSource {
   SPR_GAIT_FOURIER = 0, ///< the 8-harmonic Fourier fits (fourier_coefficients_joint_angles.csv)
   SPR_GAIT_TABLE = 1,   ///< the sampled table, through a periodic cubic spline
@@ -52,11 +55,14 @@ typedef enum sprGaitSource {
 /// Joint of a profile.
 enum { SPR_GAIT_HIP = 0, SPR_GAIT_KNEE = 1, SPR_GAIT_ANKLE = 2 };
 
+/// Joint-angle profiles of one gait (spr_gait_profile_load and friends).
 typedef struct sprGaitProfile sprGaitProfile;
 
 /// Parse "walk"/"run" and "fourier"/"table"; SPR_ERR_INVALID for anything else.
 SPR_API sprStatus spr_gait_parse(const char* name, sprGait* out);
+/// Parse "fourier" or "table".
 SPR_API sprStatus spr_gait_source_parse(const char* name, sprGaitSource* out);
+/// Name of a gait: "walk" or "run".
 SPR_API const char* spr_gait_name(sprGait g);
 
 /// Load a built-in profile from data_dir (NULL: spr_data_dir()). NULL on failure with a message
@@ -74,9 +80,11 @@ SPR_API sprGaitProfile* spr_gait_profile_load(const char* data_dir, sprGait gait
 /// period is the stride time, s (> 0); speed the data's speed, m/s (only reported).
 SPR_API sprGaitProfile* spr_gait_profile_load_table(const char* path, sprGait gait, double period, double speed,
                                                     char* err, size_t errsz);
+/// Free a profile. NULL is allowed.
 SPR_API void spr_gait_profile_free(sprGaitProfile* g);
-/// Stride time (s) and the data's walking or running speed (m/s).
+/// Stride time, s.
 SPR_API double spr_gait_profile_period(const sprGaitProfile* g);
+/// The data's walking or running speed, m/s.
 SPR_API double spr_gait_profile_speed(const sprGaitProfile* g);
 /// Set the stride time (s, > 0).
 SPR_API sprStatus spr_gait_profile_set_period(sprGaitProfile* g, double period);
@@ -96,14 +104,20 @@ SPR_API const char* spr_gait_profile_source(const sprGaitProfile* g);
 /// The stiffness values of seed 001 (N/m): Ka rigid, Kb = 686,700 (1 mm under the 70 kg
 /// weight), Kc = 87,500 (8 mm), Kd = Kc / 3, Ke = Kc / 5; and the damping of eq. 7 (N s/m).
 #define SPR_SM_KA INFINITY
+/// Kb, N/m: 1 mm under the 70 kg weight.
 #define SPR_SM_KB 686700.0
+/// Kc, N/m: 8 mm under the weight (700 N / 8 mm).
 #define SPR_SM_KC 87500.0
+/// Kd = Kc / 3, N/m.
 #define SPR_SM_KD 29166.67
+/// Ke = Kc / 5, N/m.
 #define SPR_SM_KE 17500.0
+/// K1's damping of seed 001 eq. 7, N s/m.
 #define SPR_SM_DAMPING 1113.7
 /// The elastomer mount's rated load (N): 700 N compresses it by 8 mm (seed 001 eqs. 1-2), Kc = 700 N / 8 mm.
 #define SPR_SM_MOUNT_FORCE 700.0
 
+/// How the ankle moves (seed 001's Models I and II).
 typedef enum sprSmModel {
   SPR_SM_MODEL_I = 1,  ///< the human ankle profile
   SPR_SM_MODEL_II = 2, ///< the sole kept parallel to the ground: ankle = knee - hip
@@ -112,18 +126,20 @@ typedef enum sprSmModel {
 /// Where the compliant element goes (both legs); the other joints are rigid.
 typedef enum sprSmJoint { SPR_SM_NONE = -1, SPR_SM_HIP = 0, SPR_SM_KNEE = 1, SPR_SM_ANKLE = 2 } sprSmJoint;
 
+/// Which segment data set the body uses.
 typedef enum sprSmSegments {
   SPR_SM_WINTER = 0, ///< Winter Table 4.1 (set A_Winter of the planar model parameters)
   SPR_SM_DELEVA = 1, ///< de Leva 1996 male (set B_deLeva)
 } sprSmSegments;
 
-/// The foot's contact shape (robots/README.md, "The foot").
+/// The foot's contact shape (docs/guide/robots.md, "The foot").
 typedef enum sprSmFoot {
   SPR_SM_FOOT_POINTS = 0, ///< one sphere at the heel and one at the toe (gait2dc's points): a flat two-point sole
   SPR_SM_FOOT_ARC = 1,    ///< foot_spheres spheres whose lowest points lie on a circular arc of radius
                           ///< foot_radius from heel to toe, lowest at mid-foot on the sole: a rocker that rolls over
 } sprSmFoot;
 
+/// How the revolute joints are driven.
 typedef enum sprSmDrive {
   SPR_SM_MOTION = 0, ///< the six revolute joints follow the profile exactly (spr_spec_set_prescribed)
   SPR_SM_TORQUE = 1, ///< the revolute joints are free; the caller applies torques (qfrc_applied)
@@ -136,28 +152,30 @@ typedef enum sprSmTorqueMode {
   SPR_SM_TORQUE_REPLAY = 1, ///< tau = tau_ff, open loop (falls within 2 s)
 } sprSmTorqueMode;
 
-/// Fill with spr_standard_man_default(); every field and its origin: robots/README.md.
+/// Fill with spr_standard_man_default(); every field and its origin: docs/guide/robots.md.
 typedef struct sprStandardManParams {
   const char* data_dir;      ///< NULL: spr_data_dir()
-  sprSmSegments segments;
-  sprGait gait;
-  sprGaitSource source;
+  sprSmSegments segments; ///< segment data set (SPR_SM_WINTER)
+  sprGait gait; ///< walking or running profile
+  sprGaitSource source; ///< Fourier fit or sampled table
   const char* table;         ///< a user profile table (see spr_gait_profile_load_table), else NULL
   double period;             ///< stride time, s; 0: the data set's
-  sprSmModel model;
+  sprSmModel model; ///< Model I or II
   sprSmJoint compliance;     ///< SPR_SM_NONE: all joints rigid
   double stiffness;          ///< K1, N/m, > 0; INFINITY (SPR_SM_KA) = rigid: no prismatic joint
   double damping;            ///< K1's damping, N s/m (SPR_SM_DAMPING)
-  sprSmDrive drive;
+  sprSmDrive drive; ///< motion input (prescribed angles) or torque input
   double housing_mass;       ///< kg: the joint housing between K1 and the revolute, taken out of the proximal segment
   double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
   sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
   double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
                              ///< (the output period for an adaptive integrator)
   sprIntegrator integrator;  ///< SPR_INTEGRATOR_EULER (default), RK4, DOPRI5 or BDF
+  ///@{
   double rtol, atol;         ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
+  ///@}
   // ---- torque input, joint stops and damping, K1's travel (seed 001 leaves them open; the
-  // defaults and why: robots/README.md, "Torque input" and "The compliant element")
+  // defaults and why: docs/guide/robots.md, "Torque input" and "The compliant element")
   sprSmTorqueMode torque_mode; ///< torque drive: SPR_SM_TORQUE_PD (default) or SPR_SM_TORQUE_REPLAY
   double pd_kp[3];           ///< N m/rad, hip, knee, ankle: SPR_SM_TORQUE_PD's stiffness about the profile
   double pd_kd[3];           ///< N m s/rad, hip, knee, ankle: its damping about the profile's rate
@@ -179,23 +197,29 @@ typedef struct sprStandardManParams {
                              ///< this far forward, so the thigh's angle from the upright trunk is hip - pelvis_tilt
 } sprStandardManParams;
 
+/// A built standard man: the profile its prescribed joints follow and its segment data.
 typedef struct sprStandardMan sprStandardMan;
 
+/// The default parameters (each field's comment gives its default; origins: docs/guide/robots.md).
 SPR_API sprStandardManParams spr_standard_man_default(void);
 /// The ground of seed 001 (registered as contact preset "standard_man" by spr_models_register()):
 /// Kelvin-Voigt k = 1e5 N/m, c = 1e3 N s/m damping only while penetrating, continuous stick-slip
-/// mu_k 0.6, mu_s 0.8, v_trans 0.01 m/s (robots/README.md).
+/// mu_k 0.6, mu_s 0.8, v_trans 0.01 m/s (docs/guide/robots.md).
 SPR_API sprContactParams spr_standard_man_contact(void);
 /// Parse a stiffness: Ka, Kb, Kc, Kd, Ke or a number in N/m (units allowed: 87.5N/mm). Ka and
 /// "inf" give INFINITY; zero, negative and non-numbers are SPR_ERR_INVALID with a message.
 SPR_API sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_t errsz);
 /// Parse "hip", "knee", "ankle", "none"; "I"/"1", "II"/"2"; "winter", "deleva"; "motion", "torque".
 SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
+/// Parse "I"/"1" or "II"/"2".
 SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
+/// Parse "winter" or "deleva".
 SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
+/// Parse "motion" or "torque".
 SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
 /// Parse "pd" or "replay".
 SPR_API sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out);
+/// Name of a torque mode: "pd" or "replay" ("?" otherwise).
 SPR_API const char* spr_sm_torque_mode_name(sprSmTorqueMode m);
 /// K1's travel to its hard stop (m) for the parameters: k1_stop_force / stiffness; INFINITY if unlimited or rigid.
 SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);
@@ -204,7 +228,9 @@ SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);
 SPR_API void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, double* upper);
 /// Parse "points" or "arc".
 SPR_API sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out);
+/// Name of a foot shape: "points" or "arc" ("?" otherwise).
 SPR_API const char* spr_sm_foot_name(sprSmFoot f);
+/// Name of a compliance location: "hip", "knee", "ankle" or "none" ("?" otherwise).
 SPR_API const char* spr_sm_joint_name(sprSmJoint j);
 
 /// Build the robot into an empty spec. Bodies (13): trunk, and per leg (suffix _r, _l) a hip,
@@ -216,7 +242,9 @@ SPR_API const char* spr_sm_joint_name(sprSmJoint j);
 /// the prescribed joints follow: it must outlive every model compiled from the spec.
 /// NULL on failure with a message (a bad parameter names the field, bad data the file and line).
 SPR_API sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p, char* err, size_t errsz);
+/// Free a built standard man (after the models compiled from its spec). NULL is allowed.
 SPR_API void spr_standard_man_free(sprStandardMan* sm);
+/// The gait profile the robot follows (owned by sm).
 SPR_API const sprGaitProfile* spr_standard_man_profile(const sprStandardMan* sm);
 /// The input angle of a revolute joint (side 0 right, 1 left, half a cycle behind; joint
 /// SPR_GAIT_HIP/KNEE/ANKLE) at time t: out = (rad, rad/s, rad/s^2), Model II's ankle and the
@@ -226,8 +254,11 @@ SPR_API void spr_standard_man_reference(const sprStandardMan* sm, int side, int 
 SPR_API const char* spr_standard_man_joint(int side, int joint);
 /// Segment data as read (kg, m, m, kg m^2): index 0 trunk, 1 thigh, 2 shank, 3 foot.
 typedef struct sprSmSegment {
-  double mass, length, com_x, com_z, inertia;
+  ///@{
+  double mass, length, com_x, com_z, inertia; ///< kg, m, m, m, kg m^2 (COM in the segment frame)
+  ///@}
 } sprSmSegment;
+/// Segment data of segment 0..3 (see sprSmSegment).
 SPR_API sprSmSegment spr_standard_man_segment(const sprStandardMan* sm, int segment);
 /// Hip height standing upright (m): sole to hip joint.
 SPR_API double spr_standard_man_standing_height(const sprStandardMan* sm);
@@ -237,10 +268,11 @@ SPR_API double spr_standard_man_standing_height(const sprStandardMan* sm);
 /// The joint torques of a motion-input run, one row per step: hip_r, knee_r, ankle_r, hip_l,
 /// knee_l, ankle_l (N m), the force each step was taken with.
 typedef struct sprWalkTorques {
-  double dt;
-  long n;
+  double dt;   ///< s, the step between rows
+  long n;      ///< rows
   double* tau; ///< (n x 6)
 } sprWalkTorques;
+/// Free the rows of a torque record and zero it. NULL is allowed.
 SPR_API void spr_walk_torques_free(sprWalkTorques* t);
 
 /// Fill with spr_walk_options_default().
@@ -253,46 +285,63 @@ typedef struct sprWalkOptions {
   sprWalkTorques* record;         ///< motion: if not NULL, receives the torques (free with spr_walk_torques_free)
   const sprWalkTorques* replay;   ///< torque: the torques to replay (NULL: a motion run first records them)
   sprStepHook hook;      ///< sees the initial state and every step (may be NULL)
-  void* user;
+  void* user;            ///< passed to hook
   const char* terrain;   ///< terrain file (spr_spec_load_terrain) to walk on, or NULL for the flat ground
 } sprWalkOptions;
 
+/// The metrics of a walk or run (spr_standard_man_walk).
 typedef struct sprWalkResult {
   int fell;                ///< 1 if the run fell (message says when and how low)
-  char message[200];
+  char message[200]; ///< how the run ended, when it fell
   double t_end;            ///< s
-  long steps;
+  long steps; ///< integration steps taken
   double dt;               ///< s
   double distance;         ///< m: CoM x at t_end minus at t = 0
   double mean_speed;       ///< m/s: distance / t_end
   double steady_speed;     ///< m/s: CoM x travelled after the first gait cycle / the time since
+  ///@{
   double hip_height_min, hip_height_mean; ///< m
+  ///@}
   int nimpact;             ///< touchdowns counted (after skip)
   double impact_torque[3]; ///< N m: per joint (hip, knee, ankle), the largest |torque| of the
                            ///< touching-down leg within impact_window of any counted touchdown
   double impact_power[3];  ///< W: the same for |torque x joint angular velocity|
+  ///@{
   double impact_torque_mean[3], impact_power_mean[3]; ///< the mean over touchdowns of each one's peak
+  ///@}
+  ///@{
   double peak_torque[3], peak_power[3]; ///< the largest over the whole run after skip, both legs
+  ///@}
   double work_positive;    ///< J: the joint actuators' positive work, both legs, after skip
+  ///@{
   double defl_min, defl_max, defl_rms; ///< m: the compliant elements (extension +, compression -); 0 if rigid
+  ///@}
   double spring_force_max; ///< N: the largest compressive K1 force (elastic + damping)
   double tracking_error;   ///< motion: largest |qdd - prescribed qdd| (rad/s^2), i.e. round-off
   double tracking_angle;   ///< motion: largest |q - profile q| of the revolute joints (rad)
+  ///@{
   double drift_rms[3], drift_max[3]; ///< torque: joint angle minus the input profile, rad, both legs
+  ///@}
   double t_drift;          ///< torque: first time a joint is drift_limit off its input (NAN if never)
   double slip_distance;    ///< m: how far the feet slid while carrying load (both feet; per foot the
                            ///< normal-force-weighted mean of its points' sliding speeds, integrated)
   sprEnergy energy;        ///< the ledger at t_end
-  double wall_seconds, us_per_step;
+  ///@{
+  double wall_seconds, us_per_step; ///< the run's wall time, s, and per step, us
+  ///@}
   // foot loading, after skip, both feet (heel: the contact spheres behind the ankle joint)
   double heel_peak;          ///< N: the largest normal force carried by one foot's heel spheres
   double heel_share;         ///< the heel spheres' share of the feet's normal-force impulse (0..1)
   double double_support;     ///< fraction of the time both feet carry more than 2 % of the body weight
   double flight;             ///< fraction of the time neither foot carries more than 2 % of the body weight
   double impact_grf;         ///< N: the touching-down foot's largest normal force within impact_window of a counted touchdown
+  ///@{
   double vcom_min, vcom_max; ///< m/s: the CoM's slowest and fastest forward speed after skip
+  ///@}
 } sprWalkResult;
 
+/// Defaults: 10 s, falls below 0.6 x the standing hip height, 0.05 s impact window, one gait
+/// cycle skipped, 5 deg drift limit, no record, replay, hook or terrain.
 SPR_API sprWalkOptions spr_walk_options_default(void);
 /// Build the robot from p, run it for opt->duration (or until it falls) and measure it. In
 /// torque drive the torques come from opt->replay or, if NULL, from a motion-input run of the

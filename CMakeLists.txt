@@ -225,6 +225,9 @@ if(SPRUNG_BUILD_PYTHON AND NOT SPRUNG_SANITIZE AND NOT SPRUNG_TSAN)
   add_subdirectory(python)
 endif()
 
+# ================================================================ the API reference (doxygen)
+include(cmake/docs.cmake)
+
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)
   add_subdirectory(tests)

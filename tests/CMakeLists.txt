@@ -63,6 +63,12 @@ add_test(NAME nm_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nm_layers_test.sh $<
                                 $<TARGET_FILE:sprung_models> ${PROJECT_SOURCE_DIR}/include/sprung/analysis ${PROJECT_SOURCE_DIR}/include/sprung/robots)
 set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 
+# every public declaration is documented: doxygen over include/sprung prints no warning (skipped
+# without doxygen)
+add_test(NAME doxygen_warnings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/doxygen_warnings_test.sh ${PROJECT_SOURCE_DIR}
+                                       ${PROJECT_BINARY_DIR}/doxygen-warnings)
+set_tests_properties(doxygen_warnings PROPERTIES LABELS "unit" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)

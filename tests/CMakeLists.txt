@@ -69,6 +69,10 @@ add_test(NAME doxygen_warnings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/doxygen_warni
                                        ${PROJECT_BINARY_DIR}/doxygen-warnings)
 set_tests_properties(doxygen_warnings PROPERTIES LABELS "unit" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# every relative link in the Markdown files (README, docs/, the folders' READMEs) resolves
+add_test(NAME docs_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS "unit" TIMEOUT 60 SKIP_RETURN_CODE 77)
+
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)

@@ -11,7 +11,7 @@ mkdir -p "$work" || exit 1
 log="$work/warnings.txt"
 rm -f "$log"
 cd "$src" || exit 1
-printf '@INCLUDE = %s\nINPUT = %s\nINCLUDE_PATH = %s\nSTRIP_FROM_PATH = %s\nOUTPUT_DIRECTORY = %s\nWARN_LOGFILE = %s\nGENERATE_HTML = NO\n' \
+printf '@INCLUDE = %s\nINPUT = %s\nUSE_MDFILE_AS_MAINPAGE =\nFILE_PATTERNS = *.h *.h.in\nINCLUDE_PATH = %s\nSTRIP_FROM_PATH = %s\nOUTPUT_DIRECTORY = %s\nWARN_LOGFILE = %s\nGENERATE_HTML = NO\n' \
   "$src/docs/Doxyfile" "$src/include/sprung" "$src/include" "$src/include" "$work" "$log" | doxygen - >"$work/stdout.txt" 2>&1
 rc=$?
 if [ "$rc" -ne 0 ]; then

@@ -44,10 +44,10 @@ int cli_check_outputs(const char* const* outs, int nout, const char* const* ins,
 int cli_temp_name(const char* path, char* tmp, size_t n);
 int cli_temp_finish(const char* tmp, const char* path, int ok);
 
-// The model group, for commands that load a URDF: --set COORD.q=V / COORD.qd=V, --actuator
-// J:P:k=v,..., --plugin PATH, --allow-plugins, --contact-param KEY=VALUE, --terrain FILE,
-// --collision-geoms, --contact-capacity N and the URDF reader's --fix-inertia, --package-path,
-// --no-meshes. Fill urdf with spr_urdf_options_default() first.
+// The model group, for commands that load a URDF: --root TYPE, --contact MODE, --set COORD.q=V /
+// COORD.qd=V, --actuator J:P:k=v,..., --plugin PATH, --allow-plugins, --contact-param KEY=VALUE,
+// --terrain FILE, --collision-geoms, --contact-capacity N and the URDF reader's --fix-inertia,
+// --package-path, --no-meshes. Fill urdf with spr_urdf_options_default() first.
 typedef struct {
   int nset;
   const char* set[64];
@@ -57,12 +57,15 @@ typedef struct {
   const char* cparam[32];
   int nterrain;
   const char* terrain[8];   // --terrain FILE (terrain files, in order)
-  int collision;            // --collision-geoms: the URDF's <collision> shapes become contact geoms
   int capacity;             // --contact-capacity N (0: the model's)
-  sprUrdfOptions urdf;      // --allow-plugins, --fix-inertia, --package-path, --no-meshes
+  int collision;            // --collision-geoms: --contact collision (cli_model_urdf_options applies it)
+  sprUrdfOptions urdf;      // --root, --contact, --allow-plugins, --fix-inertia, --package-path, --no-meshes
+                            // (the command sets urdf.strict from its --strict)
 } ModelEdits;
 extern const CliOpt cli_model_group[];
-// apply --actuator, --terrain, --collision-geoms, --contact-capacity and --contact-param edits to
+// the URDF reader's options of the model group: urdf, with --collision-geoms and --strict applied
+sprUrdfOptions cli_model_urdf_options(const ModelEdits* e, int strict);
+// apply --actuator, --terrain, --contact-capacity and --contact-param edits to
 // a spec; 0 on success
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e);
 // apply --set edits to the spec's initial state; 0 on success

@@ -75,7 +75,8 @@ int cmd_sim(int argc, char** argv) {
   if (cli_check_outputs(outs, 2, &model, 1)) return CLI_USAGE;
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
-  sprSpec* s = spr_urdf_load_ex(model, &edits->urdf, err, sizeof err);
+  const sprUrdfOptions uo = cli_model_urdf_options(edits, strict);
+  sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;

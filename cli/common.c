@@ -205,8 +205,24 @@ static int parse_plugin(const CliOpt* o, const char* v, void* base) {
   return 0;
 }
 
+static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0},       {"fixed", SPR_ROOT_FIXED, 0},
+                                   {"floating", SPR_ROOT_FLOATING, 0},   {"slider", SPR_ROOT_SLIDER, 0},
+                                   {"planar", SPR_ROOT_PLANAR_XZ_PITCH, 0}, {"planar_xz", SPR_ROOT_PLANAR_XZ, 0},
+                                   {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH, 1}, {NULL, 0, 0}};
+static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0}, {"collision", SPR_URDF_CONTACT_COLLISION, 0},
+                                      {"points", SPR_URDF_CONTACT_POINTS, 0}, {"none", SPR_URDF_CONTACT_NONE, 0},
+                                      {NULL, 0, 0}};
+
 #define ME(m) offsetof(ModelEdits, m)
 const CliOpt cli_model_group[] = {
+    {.name = "--root", .kind = CLI_OPT_ENUM, .off = ME(urdf.root), .choices = kRoots, .meta = "TYPE", .dflt = "file",
+     .help = "the root joint, replacing the file's: fixed (welded to the world, URDF's default), floating (a free "
+             "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says"},
+    {.name = "--contact", .kind = CLI_OPT_ENUM, .off = ME(urdf.contact), .choices = kContacts, .meta = "MODE",
+     .dflt = "auto",
+     .help = "where contact comes from: collision (the links' <collision> shapes touch the ground and terrain), "
+             "points (only <sprung:contact> declarations), none (nothing touches); auto: points, or collision for "
+             "a floating model that declares no contact (with a note)"},
     {.name = "--set", .kind = CLI_OPT_LIST, .off = ME(set), .count_off = ME(nset), .max = 64, .meta = "COORD.q=VALUE",
      .help = "initial position of a coordinate (joint name, or root_x, root_z, ...); COORD.qd=VALUE: its initial "
              "velocity; values in SI or with a unit (e.g. -25deg, 5cm)"},
@@ -226,12 +242,13 @@ const CliOpt cli_model_group[] = {
      .meta = "FILE",
      .help = "add the terrain of a terrain file (steps, slopes, height fields, meshes; format in contact/README.md)"},
     {.name = "--collision-geoms", .kind = CLI_OPT_FLAG, .off = ME(collision),
-     .help = "the URDF's <collision> shapes become contact geoms (default laws, changed with --contact-param)"},
+     .help = "the same as --contact collision (default laws, changed with --contact-param)"},
     {.name = "--contact-capacity", .kind = CLI_OPT_INT, .off = ME(capacity), .meta = "N", .lo = 1, .hi = 10000000,
      .why = "needs a positive number of contacts", .help = "contacts the collision buffer holds",
      .dflt = "64 + 16 per geom"},
     {.name = "--fix-inertia", .kind = CLI_OPT_FLAG, .off = ME(urdf.fix_inertia),
-     .help = "repair invalid link inertias (prints each change; default: refuse them)"},
+     .help = "repair invalid link inertias even under --strict (they are repaired by default, each change printed; "
+             "--strict refuses what a repair rule would mend)"},
     {.name = "--package-path", .kind = CLI_OPT_STRING, .off = ME(urdf.package_path), .meta = "DIRS",
      .help = "':'-separated folders searched first for package://NAME/ meshes (then ROS_PACKAGE_PATH, then the "
              "URDF's folder and its parents)"},
@@ -358,6 +375,13 @@ static int apply_actuator(sprSpec* s, const char* spec) {
   return 0;
 }
 
+sprUrdfOptions cli_model_urdf_options(const ModelEdits* e, int strict) {
+  sprUrdfOptions o = e->urdf;
+  if (e->collision) o.contact = SPR_URDF_CONTACT_COLLISION;
+  o.strict = strict; // --strict also refuses what a repair rule would mend
+  return o;
+}
+
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
   for (int i = 0; i < e->nact; i++)
     if (apply_actuator(s, e->act[i])) return -1;
@@ -366,13 +390,6 @@ int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
       cli_error("--terrain: %s", spr_spec_error(s));
       return -1;
     }
-  if (e->collision) {
-    sprContactParams p = spr_contact_params_default();
-    if (spr_spec_use_collision(s, SPR_NONE, &p) < 0) {
-      cli_error("--collision-geoms: %s", spr_spec_error(s));
-      return -1;
-    }
-  }
   if (e->capacity > 0) {
     sprGeomOptions o = spr_spec_geom_options(s);
     o.capacity = e->capacity;

@@ -22,7 +22,7 @@ printf '0,0\n0,nan\n' > "$tmp/hole.csv"
 printf 'heightfield file=hole.csv dx=0.1 dy=0.1\n' > "$tmp/hole.terrain"
 expect 1 "hole.csv:2: column 2: height is nan" -- drop --height 5cm --terrain "$tmp/hole.terrain"
 expect 1 "cannot open terrain file" -- walk --duration 1 --terrain "$tmp/none.terrain"
-expect 2 "has no <collision> shapes" -- sim "$ex/urdf/double_pendulum.urdf" --collision-geoms
+expect 1 "has no <collision> shapes" -- sim "$ex/urdf/double_pendulum.urdf" --collision-geoms
 expect 2 "contact-capacity needs a positive" -- sim "$ex/urdf/box_feet.urdf" --contact-capacity 0
 expect 1 "contact buffer overflow" -- sim "$ex/urdf/box_feet.urdf" --contact-capacity 3 --duration 0.3
 finish terrain

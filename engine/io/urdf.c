@@ -1396,6 +1396,10 @@ static void finish(Ctx* c) {
     if (made > 0 && c->opt.contact == SPR_URDF_CONTACT_AUTO)
       spr__log(SPR_LOG_WARNING, "%s: assumed: the model floats and declares no contact: its links' %d <collision> shapes touch "
                "the ground (contact=collision; contact=none turns this off)", c->file, made);
+    if (made == 0 && spr_spec_geom_count(s) == 0 && c->opt.contact == SPR_URDF_CONTACT_COLLISION) {
+      fail_at(c, c->robot, "contact=collision: the model has no <collision> shapes");
+      return;
+    }
     if (made == 0 && declared == 0 && floating)
       spr__log(SPR_LOG_WARNING, "%s: the model floats but has no contact: no <sprung:contact> and no <collision> "
                "shape, so it falls through the ground", c->file);

@@ -40,6 +40,11 @@ struct sprDropAnalyzer {
   int settled;
   int nfoot;           // bodies that carry contacts
   int foot[8];
+  // a model that touches through link geoms only: the vertices of its <collision> triangle sets
+  // in their bodies' frames, whose lowest is the lowest contact point (NULL with contact elements)
+  int nvert;
+  double* vert;
+  int* vbody;
 };
 
 static double grf_z(const sprModel* m, sprData* d) {
@@ -49,11 +54,51 @@ static double grf_z(const sprModel* m, sprData* d) {
   return F[0] * m->ground.normal[0] + F[1] * m->ground.normal[1] + F[2] * m->ground.normal[2];
 }
 
-static double lowest_point(const sprModel* m, const sprData* d) {
+static double lowest_point(const sprDropAnalyzer* a, const sprModel* m, const sprData* d) {
   double h = INFINITY;
   for (int c = 0; c < m->ncontact; c++)
     if (-d->con_depth[c] < h) h = -d->con_depth[c];
+  const double* n = m->ground.normal;
+  for (int k = 0; k < a->nvert; k++) {
+    const double *R = d->body_xrot + 9 * a->vbody[k], *x = d->body_xpos + 3 * a->vbody[k], *v = a->vert + 3 * k;
+    double z = 0;
+    for (int i = 0; i < 3; i++) z += n[i] * (x[i] + R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2]);
+    if (z - m->ground.height < h) h = z - m->ground.height;
+  }
   return h;
+}
+
+// the geoms-only case: every <collision> vertex of the bodies that carry link geoms, and those
+// bodies as the feet (at most 8, by body id); 0, or -1 with a message
+static int geom_points(sprDropAnalyzer* a, const sprModel* m, char* err, size_t errsz) {
+  int total = 0;
+  for (int i = 0; i < spr_model_collision_count(m); i++) {
+    int b;
+    sprMesh mesh;
+    if (spr_model_collision(m, i, &b, &mesh) == SPR_OK) total += mesh.nvert;
+  }
+  if (total == 0 || !spr_model_has_geometry(m) || spr_model_geom_count(m) == 0) {
+    if (err && errsz) snprintf(err, errsz, "drop analyzer: the model has no contacts (no contact elements, no link geoms)");
+    return -1;
+  }
+  a->vert = malloc((size_t)total * 3 * sizeof(double));
+  a->vbody = malloc((size_t)total * sizeof(int));
+  if (!a->vert || !a->vbody) {
+    if (err && errsz) snprintf(err, errsz, "drop analyzer: out of memory (%d collision vertices)", total);
+    return -1;
+  }
+  for (int i = 0; i < spr_model_collision_count(m); i++) {
+    int b;
+    sprMesh mesh;
+    if (spr_model_collision(m, i, &b, &mesh) != SPR_OK) continue;
+    memcpy(a->vert + 3 * a->nvert, mesh.vert, (size_t)mesh.nvert * 3 * sizeof(double));
+    for (int k = 0; k < mesh.nvert; k++) a->vbody[a->nvert + k] = b;
+    a->nvert += mesh.nvert;
+    int seen = 0;
+    for (int k = 0; k < a->nfoot; k++) seen |= a->foot[k] == b;
+    if (!seen && a->nfoot < 8) a->foot[a->nfoot++] = b;
+  }
+  return 0;
 }
 
 sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* groups, int ngroup, char* err,
@@ -62,12 +107,12 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
     if (err && errsz) snprintf(err, errsz, "drop analyzer: bad arguments (at most %d joint groups)", SPR_DROP_MAXGROUP);
     return NULL;
   }
-  if (m->ncontact == 0) {
-    if (err && errsz) snprintf(err, errsz, "drop analyzer: the model has no contacts");
-    return NULL;
-  }
   sprDropAnalyzer* a = calloc(1, sizeof *a);
   if (!a) return NULL;
+  if (m->ncontact == 0 && geom_points(a, m, err, errsz)) {
+    spr_drop_analyzer_free(a);
+    return NULL;
+  }
   a->ngroup = ngroup;
   for (int g = 0; g < ngroup; g++) {
     snprintf(a->name[g], sizeof a->name[g], "%s", groups[g].name ? groups[g].name : "");
@@ -75,7 +120,7 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
       int j = spr_joint_id(m, groups[g].joints[k]);
       if (j == SPR_NONE || m->jnt_nv[j] != 1) {
         if (err && errsz) snprintf(err, errsz, "drop analyzer: group '%s': no 1-DOF joint named '%s'", a->name[g], groups[g].joints[k]);
-        free(a);
+        spr_drop_analyzer_free(a);
         return NULL;
       }
       a->joint[g][a->ndof[g]] = j;
@@ -108,7 +153,12 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
   return a;
 }
 
-void spr_drop_analyzer_free(sprDropAnalyzer* a) { free(a); }
+void spr_drop_analyzer_free(sprDropAnalyzer* a) {
+  if (!a) return;
+  free(a->vert);
+  free(a->vbody);
+  free(a);
+}
 
 sprDropCriteria spr_drop_criteria_default(void) {
   sprDropCriteria c = {2e-3, 10e-3};
@@ -240,7 +290,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   a->res.peak_grf_leg = fmax(a->res.peak_grf_leg, fleg);
   a->res.t_end = t;
   const int touching = f > a->f_on;
-  const double h = lowest_point(m, d);
+  const double h = lowest_point(a, m, d);
   // touchdown and lift-off times: where the force crosses the threshold, interpolated linearly
   // between this sample and the previous one (an O(dt^2) time, so a coarse output period, as an
   // adaptive integrator's, times the phases as well as a fine one). The force has a kink where
@@ -284,7 +334,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
         a->phase = LIFTING;
         a->t_lift = tc;
         a->lift_apex = zc;
-        a->lift_clear = lowest_point(m, d);
+        a->lift_clear = lowest_point(a, m, d);
       }
       break;
     case LIFTING:
@@ -297,7 +347,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
         a->phase = FLIGHT;
       } else {
         a->lift_apex = fmax(a->lift_apex, zc);
-        a->lift_clear = fmax(a->lift_clear, lowest_point(m, d));
+        a->lift_clear = fmax(a->lift_clear, lowest_point(a, m, d));
       }
       break;
     case FLIGHT:
@@ -335,7 +385,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
     track_torques(a, sig, &a->cur);
   } else if (a->phase == FLIGHT) {
     a->cur.z_apex = fmax(a->cur.z_apex, zc);
-    a->cur.ground_clearance = fmax(a->cur.ground_clearance, lowest_point(m, d));
+    a->cur.ground_clearance = fmax(a->cur.ground_clearance, lowest_point(a, m, d));
     track_torques(a, sig, &a->cur);
   }
 

@@ -89,6 +89,20 @@ typedef struct {
 } CliRunOutputs;
 extern const CliOpt cli_run_output_group[];
 
+// Progress of a long run on stderr: before the run its step and step count (unless quiet); then,
+// on a terminal (or forced), once the run is planned to take more than 10 s of wall time, a line
+// a second with the simulated time and an estimate of the time left.
+typedef struct {
+  int forced, quiet;  // --progress; --quiet (or JSON on stdout)
+  double duration;    // s, simulated time of the run
+  const char* what;
+  int active, shown;
+  double wall0, sim0, next;
+} CliProgress;
+void cli_progress_start(CliProgress* p, const char* what, const sprModel* m, const sprData* d);
+void cli_progress_tick(CliProgress* p, double t);
+void cli_progress_end(CliProgress* p);
+
 // the engine's commands (cli/)
 int cmd_sim(int argc, char** argv);
 void help_sim(FILE* out);

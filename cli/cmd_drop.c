@@ -109,7 +109,8 @@ static const CliOpt kDropOpts[] = {
 
 static const CliSpec kDrop = {
     .name = "drop",
-    .usage = "usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]",
+    .usage = "usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
+             "       sprung drop MODEL.urdf --height H [options]   (any robot: sprung drop MODEL.urdf --help)",
     .about = "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
              "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
              "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
@@ -165,6 +166,8 @@ static int write_plot(const char* path, const char* title, DropRecord* r, double
 }
 
 int cmd_drop(int argc, char** argv) {
+  // `sprung drop MODEL.urdf ...`: any robot (cmd_drop_urdf.c); options alone: the BioBiped robots
+  if (argc > 1 && argv[1][0] != '-') return cmd_drop_urdf(argc, argv);
   DropArgs a;
   memset(&a, 0, sizeof a);
   a.p = spr_biobiped_default(SPR_BIOBIPED_BSEA);

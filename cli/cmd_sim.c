@@ -12,7 +12,8 @@ typedef struct {
   const char* model;
   const char* out;
   double duration, dt;
-  int every, quiet;
+  int every, quiet, progress, have_height;
+  double height;
   CliIntegrator ci;
   CliRunOutputs ro;
   ModelEdits edits;
@@ -33,6 +34,13 @@ static const CliOpt kSimOpts[] = {
     {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
      .help = "(--animate without --out: a temporary trace sampled every 1 ms)"},
     {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
+    {.name = "--progress", .kind = CLI_OPT_FLAG, .off = OFF(progress),
+     .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
+             "10 s)"},
+    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(height), .seen = CLI_SEEN(SimArgs, have_height),
+     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 100,
+     .why = "must be a height above the ground between 0 and 100 m",
+     .help = "start at rest with the lowest contact point H above the ground (moves the root), m"},
     {.kind = CLI_OPT_GROUP, .group = cli_model_group, .off = OFF(edits)},
     {.name = NULL}};
 #undef OFF
@@ -95,6 +103,11 @@ int cmd_sim(int argc, char** argv) {
     spr_spec_free(s);
     return CLI_USAGE;
   }
+  if (a.have_height && spr_spec_place(s, a.height) != SPR_OK) {
+    cli_error("--height: %s", spr_spec_error(s));
+    spr_spec_free(s);
+    return CLI_USAGE;
+  }
   sprModel* m = spr_compile(s, err, sizeof err);
   spr_spec_free(s);
   if (!m) {
@@ -137,9 +150,12 @@ int cmd_sim(int argc, char** argv) {
   double peak = fabs(e.total) + fabs(e.kinetic), worst = 0;
   int rc = CLI_OK;
   if (tr) spr_trace_write(tr, m, d);
+  CliProgress prog = {.forced = a.progress, .quiet = quiet || json, .duration = duration};
+  cli_progress_start(&prog, "sim", m, d);
   double t0 = cli_wall_seconds();
   long k = 0;
   for (; k < nsteps; k++) {
+    if ((k & 255) == 0) cli_progress_tick(&prog, d->time);
     if (spr_step(m, d) != SPR_OK) {
       cli_error("%s", d->error);
       rc = CLI_FAIL;
@@ -155,6 +171,7 @@ int cmd_sim(int argc, char** argv) {
     }
   }
   double wall = cli_wall_seconds() - t0;
+  cli_progress_end(&prog);
   if (rc == CLI_OK && cli_ledger_check("the peak energy", worst, peak, strict)) rc = CLI_FAIL;
   if (rc != CLI_OK) {
     spr_trace_abort(tr); // a failed run leaves no partial trace, and an existing file as it was

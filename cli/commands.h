@@ -10,6 +10,9 @@
 
 int cmd_drop(int argc, char** argv);
 void help_drop(FILE* out);
+/// `sprung drop MODEL.urdf --height H`: drop any robot (cli/cmd_drop_urdf.c)
+int cmd_drop_urdf(int argc, char** argv);
+void help_drop_urdf(FILE* out);
 int cmd_walk(int argc, char** argv);
 void help_walk(FILE* out);
 int cmd_study(int argc, char** argv);

@@ -205,7 +205,8 @@ static int parse_plugin(const CliOpt* o, const char* v, void* base) {
   return 0;
 }
 
-static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0},       {"fixed", SPR_ROOT_FIXED, 0},
+static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0}, {"auto", SPR_URDF_ROOT_FLOAT_WELDED, 0},
+                                   {"fixed", SPR_ROOT_FIXED, 0},
                                    {"floating", SPR_ROOT_FLOATING, 0},   {"slider", SPR_ROOT_SLIDER, 0},
                                    {"planar", SPR_ROOT_PLANAR_XZ_PITCH, 0}, {"planar_xz", SPR_ROOT_PLANAR_XZ, 0},
                                    {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH, 1}, {NULL, 0, 0}};
@@ -215,9 +216,11 @@ static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0}, {"coll
 
 #define ME(m) offsetof(ModelEdits, m)
 const CliOpt cli_model_group[] = {
-    {.name = "--root", .kind = CLI_OPT_ENUM, .off = ME(urdf.root), .choices = kRoots, .meta = "TYPE", .dflt = "file",
+    {.name = "--root", .kind = CLI_OPT_ENUM, .off = ME(urdf.root), .choices = kRoots, .meta = "TYPE",
+     .dflt = "file (drop: auto)",
      .help = "the root joint, replacing the file's: fixed (welded to the world, URDF's default), floating (a free "
-             "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says"},
+             "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says; auto: "
+             "as the model says, but floating where it welds the robot to the world"},
     {.name = "--contact", .kind = CLI_OPT_ENUM, .off = ME(urdf.contact), .choices = kContacts, .meta = "MODE",
      .dflt = "auto",
      .help = "where contact comes from: collision (the links' <collision> shapes touch the ground and terrain), "
@@ -245,7 +248,7 @@ const CliOpt cli_model_group[] = {
      .help = "the same as --contact collision (default laws, changed with --contact-param)"},
     {.name = "--contact-capacity", .kind = CLI_OPT_INT, .off = ME(capacity), .meta = "N", .lo = 1, .hi = 10000000,
      .why = "needs a positive number of contacts", .help = "contacts the collision buffer holds",
-     .dflt = "64 + 16 per geom"},
+     .dflt = "64 + 16 per geom, a mesh its vertex count"},
     {.name = "--fix-inertia", .kind = CLI_OPT_FLAG, .off = ME(urdf.fix_inertia),
      .help = "repair invalid link inertias even under --strict (they are repaired by default, each change printed; "
              "--strict refuses what a repair rule would mend)"},
@@ -603,4 +606,38 @@ void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max
   json_key_num(f, ",", "max_residual_rel", peak_energy > 0 ? max_residual / peak_energy : 0.0);
   json_key_num(f, ",", "wall_s", wall_s);
   fputs("}\n", f);
+}
+
+// ---------------------------------------------------------------- progress of long runs
+
+void cli_progress_start(CliProgress* p, const char* what, const sprModel* m, const sprData* d) {
+  p->what = what;
+  p->wall0 = cli_wall_seconds();
+  p->sim0 = d->time;
+  p->next = p->wall0 + 0.5; // the first estimate after half a second of wall time
+  if (p->quiet) return;
+  const double h = m->opt.timestep, steps = h > 0 ? ceil((p->duration - d->time) / h - 1e-9) : 0;
+  fprintf(stderr, "sprung: %s: %s, %s %g s, %.0f steps\n", what, spr_integrator_name(m->opt.integrator),
+          spr_integrator_adaptive(m->opt.integrator) ? "output period" : "dt", h, steps);
+}
+
+void cli_progress_tick(CliProgress* p, double t) {
+  if (p->quiet && !p->forced) return;
+  const double now = cli_wall_seconds();
+  if (now < p->next) return;
+  p->next = now + 1.0;
+  const double done = t - p->sim0, left_sim = p->duration - t;
+  if (!(done > 0)) return;
+  const double left = (now - p->wall0) * left_sim / done;
+  if (!p->active) p->active = p->forced || (isatty(2) && (now - p->wall0) + left > 10.0);
+  if (!p->active) return;
+  fprintf(stderr, "\rsprung: %s: t = %.4g of %.4g s (%3.0f %%), about %.0f s left   ", p->what, t, p->duration,
+          100.0 * t / p->duration, left);
+  fflush(stderr);
+  p->shown = 1;
+}
+
+void cli_progress_end(CliProgress* p) {
+  if (p->shown) fputc('\n', stderr);
+  p->shown = 0;
 }

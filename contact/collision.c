@@ -567,7 +567,14 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
       g->item[i].params = &prm[i];
     }
   }
-  g->capacity = g->opt.capacity > 0 ? g->opt.capacity : 64 + 16 * g->nitem;
+  // automatic: 16 per item, and a mesh as many as it has vertices (each can touch), plus 64
+  if (g->opt.capacity > 0) {
+    g->capacity = g->opt.capacity;
+  } else {
+    long cap = 64;
+    for (int i = 0; i < g->nitem; i++) cap += g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > 16 ? g->item[i].nvert : 16;
+    g->capacity = cap > 10000000 ? 10000000 : (int)cap;
+  }
   // a link mesh touching a plane makes up to one contact per vertex: refuse what cannot fit
   for (int i = 0; i < gs->ngeom; i++)
     if (g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > g->capacity) {
@@ -1088,12 +1095,54 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
   return 0;
 }
 
+// The mass a link geom's contact pushes against: its body and every body welded to it by fixed
+// joints move as one rigid body (a foot link on a fixed joint below the calf is the calf's).
+// INFINITY for a body welded to the world through a fixed root.
+static double welded_mass(const sprModel* m, int b) {
+  int r = b;
+  while (r > 0 && m->jnt_type[r] == SPR_JOINT_FIXED) r = m->body_parent[r];
+  if (r == 0 && m->root_type == SPR_ROOT_FIXED) return INFINITY;
+  double mass = 0;
+  for (int i = 0; i < m->nbody; i++) {
+    int g = i;
+    while (g > 0 && m->jnt_type[g] == SPR_JOINT_FIXED) g = m->body_parent[g];
+    if (g == r) mass += m->body_mass[i];
+  }
+  return mass;
+}
+
+// a geom's largest extent, m (its bounding box for a mesh)
+static double geom_extent(const GeomItem* it) {
+  switch (it->shape) {
+    case SPR_SHAPE_SPHERE: return 2 * it->size[0];
+    case SPR_SHAPE_BOX: return fmax(it->size[0], fmax(it->size[1], it->size[2]));
+    case SPR_SHAPE_CAPSULE: return 2 * it->size[0] + it->size[1];
+    case SPR_SHAPE_CYLINDER: return fmax(2 * it->size[0], it->size[1]);
+    default: break;
+  }
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int k = 0; k < it->nvert; k++)
+    for (int a = 0; a < 3; a++) lo[a] = fmin(lo[a], it->vert[3 * k + a]), hi[a] = fmax(hi[a], it->vert[3 * k + a]);
+  return it->nvert ? fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2])) : 0;
+}
+
+// The time-step rule for link geoms: a geom's contact vibrates against its welded mass (above),
+// split over four corners unless it is a sphere. A geom whose welded mass is under 1 % of the
+// model's and whose extent is under 5 mm (a sensor's box) is left out: it carries no load that
+// matters to the motion, and its own vibration would set a step hundreds of times smaller than
+// the feet need. Contact elements (spheres, points) keep their body's mass, as before.
 void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which) {
   const struct sprGeomModel* gm = m->priv->cgeom;
   for (int i = 0; i < gm->ngeom; i++) {
     const GeomItem* it = &gm->item[i];
+    double mass = m->body_mass[it->body];
+    if (it->kind == GI_GEOM) {
+      mass = welded_mass(m, it->body);
+      if (!isfinite(mass)) continue; // welded to the world: it cannot vibrate
+      if (mass < 0.01 * m->total_mass && geom_extent(it) < 5e-3) continue;
+    }
     // a box, cylinder or mesh rests on up to four corners: four springs in parallel
-    double mass = m->body_mass[it->body] / (it->shape == SPR_SHAPE_SPHERE ? 1.0 : 4.0);
+    mass /= it->shape == SPR_SHAPE_SPHERE ? 1.0 : 4.0;
     double w = spr__contact_law_frequency(it->params, mass);
     if (w > *wmax) {
       *wmax = w;

@@ -1321,7 +1321,9 @@ static void prescan(Ctx* c, xmlNodePtr robot) {
   }
   // the options' root replaces the file's (finish() sets it): a root that will move needs a valid
   // inertia, and a floating joint from a dropped world link no longer decides the type
-  if (c->opt.root != SPR_URDF_ROOT_FILE) {
+  if (c->opt.root == SPR_URDF_ROOT_FLOAT_WELDED) {
+    c->root_fixed = 0; // a welded root will float; a floating joint from a dropped world link still decides
+  } else if (c->opt.root != SPR_URDF_ROOT_FILE) {
     c->root_fixed = c->opt.root == SPR_ROOT_FIXED;
     c->has_root_ext = 1;
   }
@@ -1358,14 +1360,22 @@ static void report(Ctx* c) {
 static void finish(Ctx* c) {
   sprSpec* s = c->s;
   sprRootDef r = *spr_spec_root(s);
-  if (c->opt.root != SPR_URDF_ROOT_FILE) {
-    if (c->opt.root < SPR_ROOT_FIXED || c->opt.root > SPR_ROOT_FLOATING) {
-      fail_at(c, c->robot, "root type %d is unknown (the sprRootType values, or SPR_URDF_ROOT_FILE)", c->opt.root);
+  int root = c->opt.root;
+  if (root == SPR_URDF_ROOT_FLOAT_WELDED) {
+    root = r.type == SPR_ROOT_FIXED ? SPR_ROOT_FLOATING : SPR_URDF_ROOT_FILE;
+    if (root == SPR_ROOT_FLOATING)
+      spr__log(SPR_LOG_WARNING, "%s: assumed: the file welds the robot to the world; it floats here (--root fixed "
+               "keeps it welded)", c->file);
+  }
+  if (root != SPR_URDF_ROOT_FILE) {
+    if (root < SPR_ROOT_FIXED || root > SPR_ROOT_FLOATING) {
+      fail_at(c, c->robot, "root type %d is unknown (the sprRootType values, SPR_URDF_ROOT_FILE or "
+              "SPR_URDF_ROOT_FLOAT_WELDED)", root);
       return;
     }
-    if ((int)r.type != c->opt.root) {
+    if ((int)r.type != root) {
       const sprRootDef d = spr_root_def_default();
-      r.type = (sprRootType)c->opt.root;
+      r.type = (sprRootType)root;
       memcpy(r.q0, d.q0, sizeof r.q0);
       memset(r.qd0, 0, sizeof r.qd0);
       if (r.type == SPR_ROOT_SLIDER && v3_norm(r.axis) < 1e-12) v3_copy(r.axis, d.axis);
@@ -1384,8 +1394,9 @@ static void finish(Ctx* c) {
   const int declared = spr_spec_contact_count(s) + spr_spec_geom_count(s);
   if (mode == SPR_URDF_CONTACT_AUTO) mode = floating && declared == 0 ? SPR_URDF_CONTACT_COLLISION : SPR_URDF_CONTACT_POINTS;
   if (mode == SPR_URDF_CONTACT_COLLISION) {
-    // every link's <collision> shapes, except links whose laws the file already gave
-    const sprContactParams p = spr_contact_params_default();
+    // every link's <collision> shapes, except links whose laws the file already gave, with
+    // spr_urdf_collision_params()
+    const sprContactParams p = spr_urdf_collision_params();
     int made = 0;
     for (int b = 0; b < spr_spec_body_count(s); b++) {
       int has = 0;
@@ -1642,6 +1653,18 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);
   return s;
+}
+
+sprContactParams spr_urdf_collision_params(void) {
+  sprContactParams p = spr_contact_params_default();
+  // damping that grows with the depth (Hunt-Crossley, n = 1): no force jump at touchdown, and a
+  // light link's contact is not dominated by a damper tuned for the whole robot
+  p.normal = SPR_NORMAL_HUNT_CROSSLEY;
+  p.n = 1;
+  p.c = 0.3 * p.k; // N s/m^2: 30 % of the spring force at 1 m/s
+  p.friction = SPR_FRICTION_STICK_SLIP;
+  p.d_t = 2; // N s/m: a light stiction damper, for the same reason
+  return p;
 }
 
 sprUrdfOptions spr_urdf_options_default(void) {

@@ -80,7 +80,7 @@ typedef struct sprGeomDef {
 
 /// Run-time settings of the geometry module.
 typedef struct sprGeomOptions {
-  int capacity;           ///< contact buffer, contacts per data (default 0: 64 + 16 per geom/element)
+  int capacity;           ///< contact buffer, contacts per data (default 0: 64 + 16 per geom/element, a mesh its vertex count)
   double match_distance;  ///< stick-slip matching radius, m (default 0.01)
   double point_reach;     ///< point elements: the ray starts this far above the point, m (default 0.05)
 } sprGeomOptions;
@@ -104,7 +104,7 @@ typedef struct sprGeomContact {
 /// Defaults: a sphere on body SPR_NONE (set it), sizes 0 (set them), normal +z, scale 1 1 1,
 /// spr_contact_params_default().
 SPR_API sprGeomDef spr_geom_def_default(void);
-/// Defaults: capacity 0 (64 + 16 per geom or element), match_distance 0.01 m, point_reach 0.05 m.
+/// Defaults: capacity 0 (64 + 16 per geom or element, a mesh its vertex count), match_distance 0.01 m, point_reach 0.05 m.
 SPR_API sprGeomOptions spr_geom_options_default(void);
 
 /// Add a geom on a link. Returns its id or SPR_NONE (spr_spec_error() names the field).

@@ -147,6 +147,12 @@ SPR_API sprStatus spr_spec_set_root(sprSpec* s, const sprRootDef* def);
 /// Set the global options; SPR_ERR_INVALID for a negative or non-finite time step, an unknown
 /// integrator or a tolerance that is not positive and finite (spr_spec_error() says which).
 SPR_API sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt);
+/// Place the model at rest in its initial pose with its lowest contact point (contact spheres,
+/// link geoms, else the `<collision>` shapes) height m above the ground plane, by moving the root:
+/// the floating and planar roots' initial position, the slider's coordinate, a fixed root's weld
+/// point. Every initial velocity becomes 0. Compiles the spec once to evaluate the pose.
+/// SPR_ERR_INVALID (spr_spec_error() says why) for a negative height or nothing to place.
+SPR_API sprStatus spr_spec_place(sprSpec* s, double height);
 /// The options currently in the spec (the defaults for NULL).
 SPR_API sprOptions spr_spec_options(const sprSpec* s);
 

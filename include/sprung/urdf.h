@@ -53,6 +53,7 @@
 #ifndef SPRUNG_URDF_H
 #define SPRUNG_URDF_H
 
+#include "contact.h"
 #include "spec.h"
 
 /// Where a model's contact comes from (sprUrdfOptions.contact).
@@ -60,13 +61,16 @@ typedef enum sprUrdfContact {
   SPR_URDF_CONTACT_AUTO = 0,  ///< the file's `<sprung:contact>` declarations; a floating model that declares none
                               ///< gets SPR_URDF_CONTACT_COLLISION, with a one-line note
   SPR_URDF_CONTACT_COLLISION, ///< every link's `<collision>` shapes touch the ground and terrain (ODE), with
-                              ///< spr_contact_params_default() (links the file gives laws keep theirs)
+                              ///< spr_urdf_collision_params() (links the file gives laws keep theirs)
   SPR_URDF_CONTACT_POINTS,    ///< only the file's `<sprung:contact>` declarations
   SPR_URDF_CONTACT_NONE,      ///< no contact at all: `<sprung:contact>` is ignored, with a note
 } sprUrdfContact;
 
 /// sprUrdfOptions.root: keep the root joint the file gives (`<sprung:root>`, or welded to the world).
 #define SPR_URDF_ROOT_FILE (-1)
+/// sprUrdfOptions.root: the file's root joint, but floating where the file welds the robot to the
+/// world (URDF's default, or `<sprung:root type="fixed">`): what a drop or a walk wants.
+#define SPR_URDF_ROOT_FLOAT_WELDED (-2)
 
 /// Loader options. Fill with spr_urdf_options_default().
 ///
@@ -84,10 +88,16 @@ typedef struct sprUrdfOptions {
   double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
   int allow_plugins;        ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
   int strict;               ///< nonzero: refuse what a repair rule would mend (see above)
-  int root;                 ///< SPR_URDF_ROOT_FILE, or an sprRootType that replaces the file's root joint
+  int root;                 ///< SPR_URDF_ROOT_FILE, SPR_URDF_ROOT_FLOAT_WELDED, or an sprRootType that replaces the file's root joint
                             ///< (e.g. SPR_ROOT_FLOATING for a robot the file welds to the world)
   int contact;              ///< an sprUrdfContact; default SPR_URDF_CONTACT_AUTO
 } sprUrdfOptions;
+
+/// The contact laws SPR_URDF_CONTACT_COLLISION gives the links' `<collision>` shapes: Hunt-Crossley
+/// (n = 1) with k = 1e4 N/m and c = 3e3 N s/m^2, stick-slip friction (mu_s 0.8, mu_k 0.6) with
+/// k_t = 1e4 N/m and d_t = 2 N s/m. Change them with --contact-param or per link with
+/// `<sprung:contact geometry="collision" ...>`.
+SPR_API sprContactParams spr_urdf_collision_params(void);
 
 /// Defaults: every option off (zero), root SPR_URDF_ROOT_FILE, contact SPR_URDF_CONTACT_AUTO.
 SPR_API sprUrdfOptions spr_urdf_options_default(void);

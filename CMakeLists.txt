@@ -175,16 +175,29 @@ target_link_libraries(sprung_static PUBLIC PkgConfig::BULLET PkgConfig::LIBXML2 
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
+# ================================================================ the JSON writer
+# One writer for every JSON text of libsprung_models and the CLI (json/json_out.h), built on
+# libcjson: private objects compiled into both, neither installed nor exported
+pkg_check_modules(CJSON IMPORTED_TARGET libcjson)
+if(NOT CJSON_FOUND)
+  message(FATAL_ERROR "sprung's JSON output (libsprung_models and the CLI) needs libcjson (pkg-config libcjson): "
+                      "install the Debian package libcjson-dev (scripts/deps installs everything)")
+endif()
+add_library(sprung_json OBJECT json/json_out.c)
+target_include_directories(sprung_json PUBLIC ${PROJECT_SOURCE_DIR}/json)
+target_compile_options(sprung_json PRIVATE ${SPRUNG_C_FLAGS})
+target_link_libraries(sprung_json PUBLIC PkgConfig::CJSON)
+set_target_properties(sprung_json PROPERTIES C_VISIBILITY_PRESET hidden)
+
 # ================================================================ layer 2: libsprung_models
 include(cmake/models.cmake)
 
 # ================================================================ the command-line tool
 # `sprung sweep` keeps its results in SQLite and reads its spec with libcjson
 pkg_check_modules(SQLITE3 IMPORTED_TARGET sqlite3)
-pkg_check_modules(CJSON IMPORTED_TARGET libcjson)
-if(NOT SQLITE3_FOUND OR NOT CJSON_FOUND)
-  message(FATAL_ERROR "the sprung CLI's sweeps need SQLite and libcjson (pkg-config sqlite3, libcjson): "
-                      "install libsqlite3-dev and libcjson-dev (scripts/deps installs everything)")
+if(NOT SQLITE3_FOUND)
+  message(FATAL_ERROR "the sprung CLI's sweeps need SQLite (pkg-config sqlite3): "
+                      "install libsqlite3-dev (scripts/deps installs everything)")
 endif()
 file(GLOB SPRUNG_CLI_SOURCES CONFIGURE_DEPENDS cli/*.c studies/*.c)
 # the animated view's page (cli/view_template.html), compiled in by cli/view.c
@@ -199,7 +212,7 @@ set_target_properties(sprung_cli PROPERTIES OUTPUT_NAME sprung)
 target_include_directories(sprung_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/studies ${PROJECT_BINARY_DIR}/cli)
 target_compile_definitions(sprung_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(sprung_cli PRIVATE ${SPRUNG_C_FLAGS})
-target_link_libraries(sprung_cli PRIVATE sprung_models sprung PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+target_link_libraries(sprung_cli PRIVATE sprung_json sprung_models sprung PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
 
 # `mpirun -n N sprung sweep SPEC`: the CLI hands over to this driver (so that the CLI itself
 # does not load Open MPI on every run)

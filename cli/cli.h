@@ -40,10 +40,6 @@ int cli_ledger_check(const char* what, double residual, double scale, int strict
 int cli_same_file(const char* a, const char* b);
 // refuse outputs that are an input, a directory, or named twice; 0, or -1 with an error
 int cli_check_outputs(const char* const* outs, int nout, const char* const* ins, int nin);
-// a new temporary file beside path (name in tmp); then cli_temp_finish renames it over path if
-// ok, else removes it. 0, or -1 with an error.
-int cli_temp_name(const char* path, char* tmp, size_t n);
-int cli_temp_finish(const char* tmp, const char* path, int ok);
 
 // options shared by commands that build models: --plugin PATH, --actuator J:P:k=v,...,
 // --contact-param KEY=VALUE, --set COORD.q=V / COORD.qd=V. Returns 1 if argv[*i] was one of

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "sprung/file.h"
+#include "json_out.h"
 
 void cli_error(const char* fmt, ...) {
   va_list ap;
@@ -114,35 +116,6 @@ int cli_check_outputs(const char* const* outs, int nout, const char* const* ins,
   return 0;
 }
 
-// ---------------------------------------------------------------- outputs: a temporary name beside
-// the file, renamed over it only when everything was written, so a failed run leaves an existing
-// file as it was and no partial one
-
-int cli_temp_name(const char* path, char* tmp, size_t n) {
-  if (snprintf(tmp, n, "%s.tmp-XXXXXX", path) >= (int)n) {
-    cli_error("cannot write '%s': the path is too long", path);
-    return -1;
-  }
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    cli_error("cannot write '%s': %s", path, strerror(errno));
-    return -1;
-  }
-  mode_t mask = umask(0); // mkstemp makes 0600; the renamed file gets the usual permissions
-  umask(mask);
-  if (fchmod(fd, 0666 & ~mask)) { /* keep 0600 */ }
-  close(fd);
-  return 0;
-}
-
-int cli_temp_finish(const char* tmp, const char* path, int ok) {
-  if (ok && rename(tmp, path) == 0) return 0;
-  int e = errno;
-  unlink(tmp);
-  if (ok) cli_error("cannot write '%s': %s", path, strerror(e));
-  return -1;
-}
-
 int cli_number(const char* opt, const char* text, const char* unit, double* out) {
   char msg[256];
   if (spr_parse_quantity(text, unit, out, msg, sizeof msg) != SPR_OK) {
@@ -176,17 +149,8 @@ int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci) {
 }
 
 void cli_json_num(FILE* f, double v) {
-  if (!isfinite(v)) {
-    fputs("null", f);
-    return;
-  }
-  // the shortest text that reads back as the same double, so JSON (and a sweep's database)
-  // keeps every bit
-  char buf[32];
-  for (int p = 6; p <= 17; p++) {
-    snprintf(buf, sizeof buf, "%.*g", p, v);
-    if (strtod(buf, NULL) == v) break;
-  }
+  char buf[SJ_NUM_MAX]; // the one number printer: every bit kept, NAN and infinities null
+  sj_num_text(v, buf);
   fputs(buf, f);
 }
 
@@ -440,11 +404,10 @@ void cli_columns_free(double** const* cols, int ncol) {
   }
 }
 
-// the open outputs' temporary names (the CLI is single-threaded)
-static struct {
-  FILE* f;
-  char tmp[4200];
-} g_out[16];
+// the open outputs, each written under a temporary name beside its file (include/sprung/file.h)
+// and renamed over it only when complete, so a failed run leaves an existing file as it was and
+// no partial one (the CLI is single-threaded)
+static sprAtomicFile* g_out[16];
 
 FILE* cli_open_out(char* path, size_t n, const char* dir, const char* name) {
   if (snprintf(path, n, "%s/%s", dir, name) >= (int)n) {
@@ -452,49 +415,47 @@ FILE* cli_open_out(char* path, size_t n, const char* dir, const char* name) {
     return NULL;
   }
   int slot = 0;
-  while (slot < 16 && g_out[slot].f) slot++;
+  while (slot < 16 && g_out[slot]) slot++;
   if (slot == 16) {
     cli_error("cannot write '%s': too many open outputs", path);
     return NULL;
   }
-  if (cli_temp_name(path, g_out[slot].tmp, sizeof g_out[slot].tmp)) return NULL;
-  FILE* f = fopen(g_out[slot].tmp, "w");
-  if (!f) {
-    cli_error("cannot write '%s': %s", path, strerror(errno));
-    unlink(g_out[slot].tmp);
+  char err[4400];
+  if (!(g_out[slot] = spr_atomic_open(path, err, sizeof err))) {
+    cli_error("%s", err);
     return NULL;
   }
-  g_out[slot].f = f;
-  return f;
+  return spr_atomic_stream(g_out[slot]);
+}
+
+static int out_slot(FILE* f) {
+  int slot = 0;
+  while (slot < 16 && (!g_out[slot] || spr_atomic_stream(g_out[slot]) != f)) slot++;
+  return slot;
 }
 
 int cli_close_out(FILE* f, const char* path) {
-  int slot = 0;
-  while (slot < 16 && g_out[slot].f != f) slot++;
-  int bad = ferror(f);
-  int e = bad ? errno : 0;
-  if (fclose(f)) {
-    bad = 1;
-    e = errno;
-  }
-  if (slot == 16) return bad ? -1 : 0;
-  g_out[slot].f = NULL;
-  if (bad) {
-    unlink(g_out[slot].tmp);
-    cli_error("writing '%s' failed%s%s", path, e ? ": " : "", e ? strerror(e) : "");
+  int slot = out_slot(f);
+  if (slot == 16) return fclose(f) ? -1 : 0;
+  char err[4400];
+  sprStatus st = spr_atomic_commit(g_out[slot], err, sizeof err);
+  g_out[slot] = NULL;
+  if (st != SPR_OK) {
+    cli_error("%s", err);
     return -1;
   }
-  return cli_temp_finish(g_out[slot].tmp, path, 1);
+  return 0;
 }
 
 void cli_abort_out(FILE* f) {
   if (!f) return;
-  int slot = 0;
-  while (slot < 16 && g_out[slot].f != f) slot++;
-  fclose(f);
-  if (slot == 16) return;
-  g_out[slot].f = NULL;
-  unlink(g_out[slot].tmp); // the existing file stays as it was
+  int slot = out_slot(f);
+  if (slot == 16) {
+    fclose(f);
+    return;
+  }
+  spr_atomic_abort(g_out[slot]); // the existing file stays as it was
+  g_out[slot] = NULL;
 }
 
 int cli_write_failed(const char* path) {
@@ -503,58 +464,39 @@ int cli_write_failed(const char* path) {
 }
 
 void cli_json_str(FILE* f, const char* s) {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
-}
-
-static void json_key_num(FILE* f, const char* sep, const char* key, double v) {
-  fprintf(f, "%s\"%s\":", sep, key);
-  cli_json_num(f, v);
+  cJSON* j = cJSON_CreateString(s ? s : "");
+  if (!j || sj_write(f, j, 0)) fputs("null", f); // out of memory: still a JSON value
+  cJSON_Delete(j);
 }
 
 void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,
                   double wall_s) {
   sprEnergy e;
   spr_energy(m, d, &e);
-  fputs("{\"model\":", f);
-  cli_json_str(f, m->name);
-  fprintf(f, ",\"integrator\":\"%s\"", m->opt.integrator == SPR_INTEGRATOR_EULER ? "euler"
-                                       : m->opt.integrator == SPR_INTEGRATOR_RK4 ? "rk4" : "other");
-  json_key_num(f, ",", "dt", m->opt.timestep);
-  json_key_num(f, ",", "t_end", d->time);
-  fprintf(f, ",\"steps\":%ld,\"q\":{", steps);
-  for (int i = 0; i < m->nq; i++) {
-    fputs(i ? "," : "", f);
-    cli_json_str(f, m->q_name[i]);
-    fputc(':', f);
-    cli_json_num(f, d->q[i]);
-  }
-  fputs("},\"qd\":{", f);
-  for (int i = 0; i < m->nv; i++) {
-    fputs(i ? "," : "", f);
-    cli_json_str(f, m->dof_name[i]);
-    fputc(':', f);
-    cli_json_num(f, d->qd[i]);
-  }
-  fputs("},\"energy\":{", f);
-  json_key_num(f, "", "total0", e.total0);
-  json_key_num(f, ",", "total", e.total);
-  json_key_num(f, ",", "kinetic", e.kinetic);
-  json_key_num(f, ",", "gravity", e.gravity);
-  json_key_num(f, ",", "elastic", e.elastic);
-  json_key_num(f, ",", "work_in", e.work_in);
-  json_key_num(f, ",", "dissipated", e.dissipated);
-  json_key_num(f, ",", "residual", e.residual);
-  fputs("}", f);
-  json_key_num(f, ",", "max_residual", max_residual);
-  json_key_num(f, ",", "peak_energy", peak_energy);
-  json_key_num(f, ",", "max_residual_rel", peak_energy > 0 ? max_residual / peak_energy : 0.0);
-  json_key_num(f, ",", "wall_s", wall_s);
-  fputs("}\n", f);
+  cJSON* o = cJSON_CreateObject();
+  sj_add_str(o, "model", m->name);
+  sj_add_str(o, "integrator", spr_integrator_name(m->opt.integrator));
+  sj_add_num(o, "dt", m->opt.timestep);
+  sj_add_num(o, "t_end", d->time);
+  sj_add_int(o, "steps", steps);
+  cJSON* q = sj_add_obj(o, "q");
+  for (int i = 0; i < m->nq; i++) sj_add_num(q, m->q_name[i], d->q[i]);
+  cJSON* qd = sj_add_obj(o, "qd");
+  for (int i = 0; i < m->nv; i++) sj_add_num(qd, m->dof_name[i], d->qd[i]);
+  cJSON* en = sj_add_obj(o, "energy");
+  sj_add_num(en, "total0", e.total0);
+  sj_add_num(en, "total", e.total);
+  sj_add_num(en, "kinetic", e.kinetic);
+  sj_add_num(en, "gravity", e.gravity);
+  sj_add_num(en, "elastic", e.elastic);
+  sj_add_num(en, "work_in", e.work_in);
+  sj_add_num(en, "dissipated", e.dissipated);
+  sj_add_num(en, "residual", e.residual);
+  sj_add_num(o, "max_residual", max_residual);
+  sj_add_num(o, "peak_energy", peak_energy);
+  sj_add_num(o, "max_residual_rel", peak_energy > 0 ? max_residual / peak_energy : 0.0);
+  sj_add_num(o, "wall_s", wall_s);
+  if (sj_write(f, o, 0) == 0) fputc('\n', f);
+  else cli_error("out of memory writing the run's JSON");
+  cJSON_Delete(o);
 }

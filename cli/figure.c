@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "commands.h"
+#include "sprung/file.h"
 
 static int ends_with(const char* s, const char* tail) {
   size_t n = strlen(s), m = strlen(tail);
@@ -43,14 +44,19 @@ int cli_figure_width(const char* text, double* width_mm) {
 
 int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm) {
   // drawn under a temporary name and renamed: a failed plot leaves an existing file as it was
-  char tmp[4200];
-  if (cli_temp_name(path, tmp, sizeof tmp)) return -1; // says why (no such folder, ...)
+  char err[4400];
+  sprAtomicFile* out = spr_atomic_open(path, err, sizeof err);
+  if (!out) {
+    cli_error("%s", err); // says why (no such folder, ...)
+    return -1;
+  }
+  const char* tmp = spr_atomic_temp_path(out);
   errno = 0;
   sprStatus st = ends_with(path, ".pdf") ? spr_plot_pdf(tmp, title, panels, npanels, width_mm)
                                          : spr_plot_svg(tmp, title, panels, npanels);
   int e = errno;
   if (st != SPR_OK) {
-    cli_temp_finish(tmp, path, 0);
+    spr_atomic_abort(out);
     if (st == SPR_ERR_IO)
       cli_error("cannot write the plot '%s': %s", path, e ? strerror(e) : "write error");
     else if (ends_with(path, ".pdf") && !spr_plot_pdf_available())
@@ -59,7 +65,11 @@ int cli_plot(const char* path, const char* title, const sprPanel* panels, int np
       cli_error("cannot draw the plot '%s': %s (no data to draw?)", path, spr_status_string(st));
     return -1;
   }
-  return cli_temp_finish(tmp, path, 1) ? -1 : 0;
+  if (spr_atomic_commit(out, err, sizeof err) != SPR_OK) {
+    cli_error("%s", err);
+    return -1;
+  }
+  return 0;
 }
 
 static double g_study_pdf_mm = 0; // the studies' --pdf width, mm (0: SVG only)

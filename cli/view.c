@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "json_out.h"
+#include "sprung/file.h"
 
 static const char kTemplate[] = {
 #include "view_template.inc"
@@ -297,35 +299,19 @@ static int col_index(const Trace* t, const char* prefix, const char* name) {
 }
 
 // ------------------------------------------------------------------ output
-typedef struct {
-  FILE* f;
-  int first;
-} Json;
-
-static void jnum(Json* j, double v, int digits) {
-  if (!j->first) fputc(',', j->f);
-  j->first = 0;
-  if (!isfinite(v)) {
-    fputs("null", j->f);
-    return;
+// A number of the page, rounded to the digits it is drawn with (the page stays small), then
+// printed by the one JSON number printer; tiny values are 0 (no -1e-17 noise in the page).
+static cJSON* vnum(cJSON* parent, const char* key, double v, int digits) {
+  if (isfinite(v)) {
+    char t[SJ_NUM_MAX];
+    snprintf(t, sizeof t, "%.*g", digits, fabs(v) < 1e-12 ? 0.0 : v);
+    v = strtod(t, NULL);
   }
-  if (fabs(v) < 1e-12) v = 0;
-  fprintf(j->f, "%.*g", digits, v);
+  return sj_add_num(parent, key, v);
 }
 
-// a JSON string that is also safe inside a <script> element of an HTML page
-static void jstr(FILE* f, const char* s) {
-  fputc('"', f);
-  for (const unsigned char* p = (const unsigned char*)(s ? s : ""); *p; p++) {
-    unsigned c = *p;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20 || c == '<' || c == '>' || c == '&' || c == 0x7f) fprintf(f, "\\u%04x", c);
-    else if (c == 0xe2 && p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9)) { // U+2028/9 line separators
-      fprintf(f, "\\u%04x", p[2] == 0xa8 ? 0x2028 : 0x2029);
-      p += 2;
-    } else fputc((int)c, f);
-  }
-  fputc('"', f);
+static void vnums(cJSON* arr, const double* v, int n, int digits) {
+  for (int k = 0; k < n; k++) vnum(arr, NULL, v[k], digits);
 }
 
 // the row i and fraction a with time tt between rows i and i+1 (rows sorted by time; *hint
@@ -363,70 +349,61 @@ static void plot_add(Plot* p, int col, const char* label) {
   }
 }
 
+// the page's data: one JSON object, printed safe for a <script> element (SJ_HTML_SAFE)
 static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc) {
   const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
   const double dur = t1 - t0;
   long nf = (long)floor(dur * o->fps + 1e-9) + 1;
   if (nf < 1) nf = 1;
-  fputs("{\"format\":\"sprung-view-1\",\"model\":", f);
-  jstr(f, t->model ? t->model : "");
-  fputs(",\"source\":", f);
+  cJSON* doc = cJSON_CreateObject();
+  sj_add_str(doc, "format", "sprung-view-1");
+  sj_add_str(doc, "model", t->model ? t->model : "");
   const char* base = strrchr(t->path, '/');
-  jstr(f, o->source ? o->source : base ? base + 1 : t->path);
-  fprintf(f, ",\"planar\":%d,\"fps\":%.6g,\"t0\":%.9g,\"t1\":%.9g,\"nframe\":%ld,\"ground\":[", t->planar, o->fps, t0,
-          t1, nf);
-  Json j = {f, 1};
-  for (int k = 0; k < 4; k++) jnum(&j, t->ground[k], 9);
-  fputs("],\"bodies\":[", f);
+  sj_add_str(doc, "source", o->source ? o->source : base ? base + 1 : t->path);
+  sj_add_int(doc, "planar", t->planar);
+  vnum(doc, "fps", o->fps, 6);
+  vnum(doc, "t0", t0, 9);
+  vnum(doc, "t1", t1, 9);
+  sj_add_int(doc, "nframe", nf);
+  vnums(sj_add_arr(doc, "ground"), t->ground, 4, 9);
+  cJSON* bodies = sj_add_arr(doc, "bodies");
   for (int b = 0; b < t->nbody; b++) {
     const Body* B = &t->body[b];
-    fprintf(f, "%s{\"name\":", b ? "," : "");
-    jstr(f, B->name);
-    fprintf(f, ",\"parent\":%d,\"mass\":%.6g,\"shape\":", B->parent, B->mass);
-    jstr(f, B->shape);
-    fputs(",\"dim\":[", f);
-    j.first = 1;
-    for (int k = 0; k < 3; k++) jnum(&j, B->dim[k], 6);
-    fputs("],\"com\":[", f);
-    j.first = 1;
-    for (int k = 0; k < 3; k++) jnum(&j, B->com[k], 6);
-    fputs("],\"quat\":[", f);
-    j.first = 1;
-    for (int k = 0; k < 4; k++) jnum(&j, B->quat[k], 6);
-    fputs("]}", f);
+    cJSON* e = sj_add_obj(bodies, NULL);
+    sj_add_str(e, "name", B->name);
+    sj_add_int(e, "parent", B->parent);
+    vnum(e, "mass", B->mass, 6);
+    sj_add_str(e, "shape", B->shape);
+    vnums(sj_add_arr(e, "dim"), B->dim, 3, 6);
+    vnums(sj_add_arr(e, "com"), B->com, 3, 6);
+    vnums(sj_add_arr(e, "quat"), B->quat, 4, 6);
   }
-  fputs("],\"contacts\":[", f);
+  cJSON* contacts = sj_add_arr(doc, "contacts");
   for (int c = 0; c < t->ncon; c++) {
-    fprintf(f, "%s{\"name\":", c ? "," : "");
-    jstr(f, t->con[c].name);
-    fprintf(f, ",\"body\":%d,\"pos\":[", t->con[c].body);
-    j.first = 1;
-    for (int k = 0; k < 3; k++) jnum(&j, t->con[c].pos[k], 6);
-    fprintf(f, "],\"radius\":%.6g}", t->con[c].radius);
+    cJSON* e = sj_add_obj(contacts, NULL);
+    sj_add_str(e, "name", t->con[c].name);
+    sj_add_int(e, "body", t->con[c].body);
+    vnums(sj_add_arr(e, "pos"), t->con[c].pos, 3, 6);
+    vnum(e, "radius", t->con[c].radius, 6);
   }
-  fputs("],\"meshes\":[", f);
+  cJSON* meshes = sj_add_arr(doc, "meshes");
   for (int i = 0; i < t->nmesh; i++) {
     const Mesh* me = &t->mesh[i];
-    fprintf(f, "%s{\"body\":%d,\"rgba\":[", i ? "," : "", me->body);
-    j.first = 1;
-    for (int k = 0; k < 4; k++) jnum(&j, me->rgba[k], 3);
-    fputs("],\"v\":[", f);
-    j.first = 1;
-    for (int k = 0; k < 3 * me->nv; k++) jnum(&j, me->v[k], 5);
-    fputs("],\"t\":[", f);
-    j.first = 1;
-    for (int k = 0; k < 3 * me->nt; k++) jnum(&j, me->t[k], 10);
-    fputs("]}", f);
+    cJSON* e = sj_add_obj(meshes, NULL);
+    sj_add_int(e, "body", me->body);
+    vnums(sj_add_arr(e, "rgba"), me->rgba, 4, 3);
+    vnums(sj_add_arr(e, "v"), me->v, 3 * me->nv, 5);
+    cJSON* tri = sj_add_arr(e, "t");
+    for (int k = 0; k < 3 * me->nt; k++) sj_add_int(tri, NULL, me->t[k]);
   }
   // poses, resampled to the display rate: position interpolated, quaternion normalised lerp
-  fputs("],\"pose\":[", f);
-  j.first = 1;
+  cJSON* pose = sj_add_arr(doc, "pose");
   long hint = 0;
   for (long k = 0; k < nf; k++) {
     double a, tt = fmin(t0 + (double)k / o->fps, t1);
     long i = locate(t, tt, &hint, &a);
     for (int b = 0; b < t->nbody; b++) {
-      for (int c = 0; c < 3; c++) jnum(&j, lerp_col(t, pc[7 * b + c], i, a), 6);
+      for (int c = 0; c < 3; c++) vnum(pose, NULL, lerp_col(t, pc[7 * b + c], i, a), 6);
       double q[4], dot = 0, n = 0;
       if (a > 0)
         for (int c = 0; c < 4; c++) dot += t->v[i * t->ncol + pc[7 * b + 3 + c]] * t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]];
@@ -437,18 +414,16 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
         n += q[c] * q[c];
       }
       n = n > 0 ? sqrt(n) : 1;
-      for (int c = 0; c < 4; c++) jnum(&j, q[c] / n, 5);
+      for (int c = 0; c < 4; c++) vnum(pose, NULL, q[c] / n, 5);
     }
   }
-  fputs("],\"contact\":[", f);
-  j.first = 1;
+  cJSON* contact = sj_add_arr(doc, "contact");
   hint = 0;
   for (long k = 0; k < nf && t->ncon; k++) {
     double a, tt = fmin(t0 + (double)k / o->fps, t1);
     long i = locate(t, tt, &hint, &a);
-    for (int c = 0; c < 6 * t->ncon; c++) jnum(&j, lerp_col(t, cc[c], i, a), c % 6 < 3 ? 6 : 4);
+    for (int c = 0; c < 6 * t->ncon; c++) vnum(contact, NULL, lerp_col(t, cc[c], i, a), c % 6 < 3 ? 6 : 4);
   }
-  fputs("]", f);
 
   // plots: joint angles, joint forces, ground reaction force; min and max per time bin
   Plot plots[3];
@@ -470,25 +445,21 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   }
   int nb = o->plot_bins;
   if (t->nrow < nb) nb = (int)t->nrow;
-  fprintf(f, ",\"plot_t\":[");
-  j.first = 1;
-  for (int k = 0; k < nb; k++) jnum(&j, nb > 1 ? t0 + dur * k / (nb - 1) : t0, 7);
-  fputs("],\"plots\":[", f);
-  int np = 0;
+  cJSON* pt = sj_add_arr(doc, "plot_t");
+  for (int k = 0; k < nb; k++) vnum(pt, NULL, nb > 1 ? t0 + dur * k / (nb - 1) : t0, 7);
+  cJSON* pl = sj_add_arr(doc, "plots");
   for (int p = 0; p < 3; p++) {
     if (!plots[p].n) continue;
-    fprintf(f, "%s{\"title\":", np++ ? "," : "");
-    jstr(f, plots[p].title);
-    fputs(",\"unit\":", f);
-    jstr(f, plots[p].unit);
-    fputs(",\"series\":[", f);
+    cJSON* po = sj_add_obj(pl, NULL);
+    sj_add_str(po, "title", plots[p].title);
+    sj_add_str(po, "unit", plots[p].unit);
+    cJSON* series = sj_add_arr(po, "series");
     for (int s = 0; s < plots[p].n; s++) {
       int c = plots[p].col[s];
-      fprintf(f, "%s{\"name\":", s ? "," : "");
-      jstr(f, plots[p].label[s]);
+      cJSON* so = sj_add_obj(series, NULL);
+      sj_add_str(so, "name", plots[p].label[s]);
       for (int side = 0; side < 2; side++) {
-        fputs(side ? ",\"hi\":[" : ",\"lo\":[", f);
-        j.first = 1;
+        cJSON* arr = sj_add_arr(so, side ? "hi" : "lo");
         long i = 0;
         for (int k = 0; k < nb; k++) {
           // bin k covers [tb - w/2, tb + w/2); each sample goes to the bin nearest to it
@@ -508,44 +479,24 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
             long r = locate(t, tb, &h, &a);
             lo = hi = lerp_col(t, c, r, a);
           }
-          jnum(&j, side ? hi : lo, 5);
+          vnum(arr, NULL, side ? hi : lo, 5);
         }
-        fputs("]", f);
       }
-      fputs("}", f);
     }
-    fputs("]}", f);
   }
-  fputs("]}", f);
-  return ferror(f) ? -1 : 0;
-}
-
-// mkstemp makes 0600 files; the view gets the mode fopen would have given it
-static int chmod_like_umask(const char* path) {
-  mode_t mask = umask(0);
-  umask(mask);
-  return chmod(path, 0666 & ~mask);
-}
-
-static int tmp_sibling(char* buf, size_t n, const char* path) {
-  if ((size_t)snprintf(buf, n, "%s.tmpXXXXXX", path) >= n) {
-    cli_error("path too long: '%s'", path);
-    return -1;
-  }
-  int fd = mkstemp(buf);
-  if (fd < 0) {
-    cli_error("cannot write '%s': %s", path, strerror(errno));
-    return -1;
-  }
-  return fd;
+  int rc = sj_write(f, doc, SJ_HTML_SAFE);
+  cJSON_Delete(doc);
+  return rc;
 }
 
 int cli_view_check_out(const char* html) {
-  char tmp[4096];
-  int fd = tmp_sibling(tmp, sizeof tmp, html);
-  if (fd < 0) return -1;
-  close(fd);
-  unlink(tmp);
+  char err[4400];
+  sprAtomicFile* out = spr_atomic_open(html, err, sizeof err); // the folder exists and is writable
+  if (!out) {
+    cli_error("%s", err);
+    return -1;
+  }
+  spr_atomic_abort(out);
   return 0;
 }
 
@@ -588,30 +539,25 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
         rc = fail(&t, 0, "has no column '%s%s'", cn[k], t.con[c].name);
   if (rc) goto done;
 
-  char tmp[4096];
-  int fd = tmp_sibling(tmp, sizeof tmp, html);
-  if (fd < 0) {
+  char err[4400];
+  sprAtomicFile* out = spr_atomic_open(html, err, sizeof err);
+  if (!out) {
+    cli_error("%s", err);
     rc = -1;
     goto done;
   }
-  FILE* f = fdopen(fd, "w");
-  if (!f) {
-    close(fd);
-    unlink(tmp);
-    cli_error("cannot write '%s': %s", html, strerror(errno));
-    rc = -1;
-    goto done;
-  }
+  FILE* f = spr_atomic_stream(out);
   const char* mark = strstr(kTemplate, DATA_MARK);
   fwrite(kTemplate, 1, (size_t)(mark - kTemplate), f);
-  int bad = write_data(f, &t, &o, pc, cc);
+  if (write_data(f, &t, &o, pc, cc)) {
+    spr_atomic_abort(out);
+    cli_error("writing '%s' failed: out of memory", html);
+    rc = -1;
+    goto done;
+  }
   fputs(mark + strlen(DATA_MARK), f);
-  if (ferror(f)) bad = 1;
-  if (fclose(f) != 0) bad = 1;
-  if (!bad && chmod_like_umask(tmp) != 0) bad = 1;
-  if (bad || rename(tmp, html) != 0) {
-    cli_error("writing '%s' failed: %s", html, strerror(errno));
-    unlink(tmp);
+  if (spr_atomic_commit(out, err, sizeof err) != SPR_OK) { // a write error too
+    cli_error("%s", err);
     rc = -1;
   }
 done:

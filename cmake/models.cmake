@@ -14,14 +14,18 @@ target_compile_definitions(sprung_models_obj PRIVATE SPRUNG_DATA_DIR="${SPRUNG_D
 target_compile_options(sprung_models_obj PRIVATE ${SPRUNG_C_FLAGS})
 set_target_properties(sprung_models_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 
-add_library(sprung_models SHARED $<TARGET_OBJECTS:sprung_models_obj>)
+# the JSON writer (json/, on libcjson): compiled in, not exported
+target_include_directories(sprung_models_obj PRIVATE ${PROJECT_SOURCE_DIR}/json)
+target_link_libraries(sprung_models_obj PRIVATE PkgConfig::CJSON)
+
+add_library(sprung_models SHARED $<TARGET_OBJECTS:sprung_models_obj> $<TARGET_OBJECTS:sprung_json>)
 add_library(sprung::models ALIAS sprung_models)
-target_link_libraries(sprung_models PUBLIC sprung PRIVATE ${CMAKE_DL_LIBS} m)
+target_link_libraries(sprung_models PUBLIC sprung PRIVATE PkgConfig::CJSON ${CMAKE_DL_LIBS} m)
 set_target_properties(sprung_models PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SPRUNG_MODELS_SOVERSION}
                                                EXPORT_NAME models)
 
-add_library(sprung_models_static STATIC $<TARGET_OBJECTS:sprung_models_obj>)
-target_link_libraries(sprung_models_static PUBLIC sprung_static ${CMAKE_DL_LIBS} m)
+add_library(sprung_models_static STATIC $<TARGET_OBJECTS:sprung_models_obj> $<TARGET_OBJECTS:sprung_json>)
+target_link_libraries(sprung_models_static PUBLIC sprung_static PkgConfig::CJSON ${CMAKE_DL_LIBS} m)
 
 # cairo (optional): PDF figures (spr_plot_pdf, --plot FILE.pdf)
 pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo-pdf)

@@ -1,204 +1,158 @@
 /* sprung — robots/report.c: drop and walk metrics as JSON (include/sprung/robots/report.h). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sprung/robots/report.h"
 
-// a writer that counts what it could not store, so the caller learns the size it needs
-typedef struct {
-  char* buf;
-  size_t n, len;
-} Out;
-
-static void put(Out* o, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-static void put(Out* o, const char* fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  size_t room = o->len < o->n ? o->n - o->len : 0;
-  int k = vsnprintf(room ? o->buf + o->len : NULL, room, fmt, ap);
-  va_end(ap);
-  if (k > 0) o->len += (size_t)k;
-}
-
-static void num(Out* o, double v) {
-  if (!isfinite(v)) {
-    put(o, "null");
-    return;
-  }
-  char t[32];
-  for (int p = 6; p <= 17; p++) {
-    snprintf(t, sizeof t, "%.*g", p, v);
-    if (strtod(t, NULL) == v) break;
-  }
-  put(o, "%s", t);
-}
-
-static void key_num(Out* o, const char* sep, const char* key, double v) {
-  put(o, "%s\"%s\":", sep, key);
-  num(o, v);
-}
-
-static void str(Out* o, const char* s) {
-  put(o, "\"");
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') put(o, "\\%c", c);
-    else if (c < 0x20) put(o, "\\u%04x", c);
-    else put(o, "%c", c);
-  }
-  put(o, "\"");
-}
+#include "json_out.h"
 
 static const char* const kJoints[3] = {"hip", "knee", "ankle"};
 
 // {"ankle":..,"knee":..,"hip":..}: the drop's groups are hip, knee, ankle; printed distal first
-static void groups(Out* o, const char* key, const double* v) {
-  put(o, ",\"%s\":{", key);
-  for (int j = 2; j >= 0; j--) key_num(o, j < 2 ? "," : "", kJoints[j], v[j]);
-  put(o, "}");
+static void groups(cJSON* o, const char* key, const double* v) {
+  cJSON* g = sj_add_obj(o, key);
+  for (int j = 2; j >= 0; j--) sj_add_num(g, kJoints[j], v[j]);
+}
+
+// the document printed into buf (snprintf's contract) and freed
+static size_t finish(cJSON* o, char* buf, size_t n) {
+  size_t len = sj_snprint(o, 0, buf, n);
+  cJSON_Delete(o);
+  return len;
 }
 
 size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double critical, char* buf, size_t n) {
-  Out o = {buf, n, 0};
-  if (buf && n) buf[0] = 0;
-  put(&o, "{\"variant\":");
-  str(&o, spr_biobiped_variant_name(p->variant));
-  key_num(&o, ",", "height", p->height);
-  key_num(&o, ",", "stiffness_scale", p->stiffness_scale);
-  put(&o, ",\"tendon_set\":%d,\"posture\":", p->tendon_set);
-  str(&o, spr_biobiped_posture_name(p->posture));
-  put(&o, ",\"stiction\":");
-  str(&o, spr_biobiped_stiction_name(p->stiction));
-  put(&o, ",\"sole_points\":%d,\"segments\":", p->sole_points);
-  str(&o, spr_biobiped_segments_name(p->segments));
-  key_num(&o, ",", "bsea_ratio", p->bsea_ratio);
+  cJSON* o = cJSON_CreateObject();
+  sj_add_str(o, "variant", spr_biobiped_variant_name(p->variant));
+  sj_add_num(o, "height", p->height);
+  sj_add_num(o, "stiffness_scale", p->stiffness_scale);
+  sj_add_int(o, "tendon_set", p->tendon_set);
+  sj_add_str(o, "posture", spr_biobiped_posture_name(p->posture));
+  sj_add_str(o, "stiction", spr_biobiped_stiction_name(p->stiction));
+  sj_add_int(o, "sole_points", p->sole_points);
+  sj_add_str(o, "segments", spr_biobiped_segments_name(p->segments));
+  sj_add_num(o, "bsea_ratio", p->bsea_ratio);
   // the actuation losses the run used (all 1 / 0: lossless)
-  put(&o, ",\"losses\":{");
-  key_num(&o, "", "eta", p->gear_eta);
-  key_num(&o, ",", "eta_back", p->gear_eta_back);
-  key_num(&o, ",", "tau_c", p->gear_tau_c);
-  key_num(&o, ",", "tendon_c", p->tendon_c);
-  key_num(&o, ",", "tendon_mu", p->tendon_mu);
-  key_num(&o, ",", "tendon_wrap", p->tendon_wrap);
-  put(&o, "},\"bounces\":[");
+  cJSON* l = sj_add_obj(o, "losses");
+  sj_add_num(l, "eta", p->gear_eta);
+  sj_add_num(l, "eta_back", p->gear_eta_back);
+  sj_add_num(l, "tau_c", p->gear_tau_c);
+  sj_add_num(l, "tendon_c", p->tendon_c);
+  sj_add_num(l, "tendon_mu", p->tendon_mu);
+  sj_add_num(l, "tendon_wrap", p->tendon_wrap);
+  cJSON* bs = sj_add_arr(o, "bounces");
   for (int i = 0; i < r->nbounce; i++) {
     const sprDropBounce* b = &r->bounce[i];
-    put(&o, "%s{", i ? "," : "");
-    key_num(&o, "", "energy_restitution", b->energy_restitution);
-    key_num(&o, ",", "hopping_height", b->hopping_height);
-    key_num(&o, ",", "ground_clearance", b->ground_clearance);
-    key_num(&o, ",", "duty_factor", b->duty_factor);
-    key_num(&o, ",", "flight_time", b->flight_time);
-    key_num(&o, ",", "peak_grf", b->peak_grf);
-    key_num(&o, ",", "peak_grf_leg", b->peak_grf_leg);
-    groups(&o, "tau_gearbox", b->peak_gearbox);
-    groups(&o, "tau_joint", b->peak_joint);
-    put(&o, "}");
+    cJSON* e = sj_add_obj(bs, NULL);
+    sj_add_num(e, "energy_restitution", b->energy_restitution);
+    sj_add_num(e, "hopping_height", b->hopping_height);
+    sj_add_num(e, "ground_clearance", b->ground_clearance);
+    sj_add_num(e, "duty_factor", b->duty_factor);
+    sj_add_num(e, "flight_time", b->flight_time);
+    sj_add_num(e, "peak_grf", b->peak_grf);
+    sj_add_num(e, "peak_grf_leg", b->peak_grf_leg);
+    groups(e, "tau_gearbox", b->peak_gearbox);
+    groups(e, "tau_joint", b->peak_joint);
   }
-  put(&o, "]");
-  groups(&o, "peak_gearbox", r->peak_gearbox);
-  groups(&o, "peak_joint", r->peak_joint);
-  key_num(&o, ",", "peak_grf", r->peak_grf);
-  key_num(&o, ",", "peak_grf_leg", r->peak_grf_leg);
-  put(&o, ",\"over_rated\":%s,\"over_limit\":%s,\"settled\":%s", r->max_gearbox > p->rated ? "true" : "false",
-      r->max_gearbox > p->limit ? "true" : "false", r->settled ? "true" : "false");
-  key_num(&o, ",", "t_end", r->t_end);
-  key_num(&o, ",", "z_rest", r->z_rest);
-  if (!isnan(critical)) key_num(&o, ",", "critical_height", critical);
-  put(&o, "}");
-  return o.len;
+  groups(o, "peak_gearbox", r->peak_gearbox);
+  groups(o, "peak_joint", r->peak_joint);
+  sj_add_num(o, "peak_grf", r->peak_grf);
+  sj_add_num(o, "peak_grf_leg", r->peak_grf_leg);
+  sj_add_bool(o, "over_rated", r->max_gearbox > p->rated);
+  sj_add_bool(o, "over_limit", r->max_gearbox > p->limit);
+  sj_add_bool(o, "settled", r->settled);
+  sj_add_num(o, "t_end", r->t_end);
+  sj_add_num(o, "z_rest", r->z_rest);
+  if (!isnan(critical)) sj_add_num(o, "critical_height", critical);
+  return finish(o, buf, n);
 }
 
-static void triple(Out* o, const char* key, const double* v) {
-  put(o, "\"%s\":{", key);
-  for (int k = 0; k < 3; k++) key_num(o, k ? "," : "", kJoints[k], v[k]);
-  put(o, "},");
+static void triple(cJSON* o, const char* key, const double* v) {
+  cJSON* t = sj_add_obj(o, key);
+  for (int k = 0; k < 3; k++) sj_add_num(t, kJoints[k], v[k]);
 }
+
+// NAN (not measured: no steady phase, no stance, ...) reads 0 in the walk's JSON
+static double or0(double v) { return isnan(v) ? 0 : v; }
 
 size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char* buf, size_t n) {
-  Out o = {buf, n, 0};
-  if (buf && n) buf[0] = 0;
-  put(&o, "{\"gait\":\"%s\",\"model\":\"%s\",\"mode\":\"%s\",\"compliance\":\"%s\",", spr_gait_name(p->gait),
-      p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion",
-      spr_sm_joint_name(p->compliance));
-  key_num(&o, "", "stiffness", p->stiffness);
-  key_num(&o, ",", "damping", p->damping);
+  cJSON* o = cJSON_CreateObject();
+  sj_add_str(o, "gait", spr_gait_name(p->gait));
+  sj_add_str(o, "model", p->model == SPR_SM_MODEL_II ? "II" : "I");
+  sj_add_str(o, "mode", p->drive == SPR_SM_TORQUE ? "torque" : "motion");
+  sj_add_str(o, "compliance", spr_sm_joint_name(p->compliance));
+  sj_add_num(o, "stiffness", p->stiffness);
+  sj_add_num(o, "damping", p->damping);
   // the choices seed 001 leaves open: K1's travel and sides, the joint stops and damping, and
   // torque input's mode and gains
-  key_num(&o, ",", "k1_travel", spr_sm_k1_travel(p));
-  put(&o, ",\"k1_one_sided\":%s", p->k1_one_sided ? "true" : "false");
-  put(&o, ",\"joint_stops\":%s", p->joint_stops ? "true" : "false");
-  key_num(&o, ",", "stop_margin", p->stop_margin);
-  key_num(&o, ",", "joint_damping", p->joint_damping);
+  sj_add_num(o, "k1_travel", spr_sm_k1_travel(p));
+  sj_add_bool(o, "k1_one_sided", p->k1_one_sided);
+  sj_add_bool(o, "joint_stops", p->joint_stops);
+  sj_add_num(o, "stop_margin", p->stop_margin);
+  sj_add_num(o, "joint_damping", p->joint_damping);
   if (p->drive == SPR_SM_TORQUE) {
-    put(&o, ",\"torque_mode\":\"%s\",", spr_sm_torque_mode_name(p->torque_mode));
-    triple(&o, "pd_kp", p->pd_kp);
-    triple(&o, "pd_kd", p->pd_kd);
-    key_num(&o, "", "ff_harmonics", p->ff_harmonics);
+    sj_add_str(o, "torque_mode", spr_sm_torque_mode_name(p->torque_mode));
+    triple(o, "pd_kp", p->pd_kp);
+    triple(o, "pd_kd", p->pd_kd);
+    sj_add_num(o, "ff_harmonics", p->ff_harmonics);
   }
-  key_num(&o, ",", "dt", r->dt);
-  key_num(&o, ",", "t_end", r->t_end);
-  put(&o, ",\"fell\":%s,\"message\":", r->fell ? "true" : "false");
-  str(&o, r->message);
-  key_num(&o, ",", "mean_speed", r->mean_speed);
-  key_num(&o, ",", "steady_speed", isnan(r->steady_speed) ? 0 : r->steady_speed);
-  key_num(&o, ",", "distance", r->distance);
-  key_num(&o, ",", "hip_height_mean", isnan(r->hip_height_mean) ? 0 : r->hip_height_mean);
-  key_num(&o, ",", "hip_height_min", isnan(r->hip_height_min) ? 0 : r->hip_height_min);
-  put(&o, ",\"impacts\":%d,", r->nimpact);
-  triple(&o, "impact_torque", r->impact_torque);
-  triple(&o, "impact_power", r->impact_power);
-  triple(&o, "impact_torque_mean", r->impact_torque_mean);
-  triple(&o, "impact_power_mean", r->impact_power_mean);
-  triple(&o, "peak_torque", r->peak_torque);
-  triple(&o, "peak_power", r->peak_power);
-  key_num(&o, "", "work_positive", r->work_positive);
-  put(&o, ",\"deflection\":{");
-  key_num(&o, "", "min", r->defl_min);
-  key_num(&o, ",", "max", r->defl_max);
-  key_num(&o, ",", "rms", r->defl_rms);
-  put(&o, "}");
-  key_num(&o, ",", "spring_force_max", r->spring_force_max);
-  key_num(&o, ",", "slip_distance", r->slip_distance);
-  put(&o, ",");
+  sj_add_num(o, "dt", r->dt);
+  sj_add_num(o, "t_end", r->t_end);
+  sj_add_bool(o, "fell", r->fell);
+  sj_add_str(o, "message", r->message);
+  sj_add_num(o, "mean_speed", r->mean_speed);
+  sj_add_num(o, "steady_speed", or0(r->steady_speed));
+  sj_add_num(o, "distance", r->distance);
+  sj_add_num(o, "hip_height_mean", or0(r->hip_height_mean));
+  sj_add_num(o, "hip_height_min", or0(r->hip_height_min));
+  sj_add_int(o, "impacts", r->nimpact);
+  triple(o, "impact_torque", r->impact_torque);
+  triple(o, "impact_power", r->impact_power);
+  triple(o, "impact_torque_mean", r->impact_torque_mean);
+  triple(o, "impact_power_mean", r->impact_power_mean);
+  triple(o, "peak_torque", r->peak_torque);
+  triple(o, "peak_power", r->peak_power);
+  sj_add_num(o, "work_positive", r->work_positive);
+  cJSON* d = sj_add_obj(o, "deflection");
+  sj_add_num(d, "min", r->defl_min);
+  sj_add_num(d, "max", r->defl_max);
+  sj_add_num(d, "rms", r->defl_rms);
+  sj_add_num(o, "spring_force_max", r->spring_force_max);
+  sj_add_num(o, "slip_distance", r->slip_distance);
   if (p->drive == SPR_SM_MOTION) {
-    key_num(&o, "", "tracking_error", r->tracking_error);
-    key_num(&o, ",", "tracking_angle", r->tracking_angle);
-    put(&o, ",");
+    sj_add_num(o, "tracking_error", r->tracking_error);
+    sj_add_num(o, "tracking_angle", r->tracking_angle);
   } else {
-    triple(&o, "drift_rms", r->drift_rms);
-    triple(&o, "drift_max", r->drift_max);
-    key_num(&o, "", "t_drift", r->t_drift);
-    put(&o, ",");
+    triple(o, "drift_rms", r->drift_rms);
+    triple(o, "drift_max", r->drift_max);
+    sj_add_num(o, "t_drift", r->t_drift);
   }
   const sprEnergy* e = &r->energy;
-  put(&o, "\"energy\":{");
-  key_num(&o, "", "kinetic", e->kinetic);
-  key_num(&o, ",", "gravity", e->gravity);
-  key_num(&o, ",", "elastic", e->elastic);
-  key_num(&o, ",", "work_in", e->work_in);
-  key_num(&o, ",", "dissipated", e->dissipated);
-  key_num(&o, ",", "dissipated_ground", e->dissipated_ground);
-  key_num(&o, ",", "dissipated_actuator", e->dissipated_actuator);
-  key_num(&o, ",", "residual", e->residual);
-  put(&o, "}");
-  put(&o, ",\"foot\":\"%s\"", spr_sm_foot_name(p->foot));
+  cJSON* en = sj_add_obj(o, "energy");
+  sj_add_num(en, "kinetic", e->kinetic);
+  sj_add_num(en, "gravity", e->gravity);
+  sj_add_num(en, "elastic", e->elastic);
+  sj_add_num(en, "work_in", e->work_in);
+  sj_add_num(en, "dissipated", e->dissipated);
+  sj_add_num(en, "dissipated_ground", e->dissipated_ground);
+  sj_add_num(en, "dissipated_actuator", e->dissipated_actuator);
+  sj_add_num(en, "residual", e->residual);
+  sj_add_str(o, "foot", spr_sm_foot_name(p->foot));
   if (p->foot == SPR_SM_FOOT_ARC) {
-    key_num(&o, ",", "foot_radius", p->foot_radius);
-    put(&o, ",\"foot_spheres\":%d", p->foot_spheres);
+    sj_add_num(o, "foot_radius", p->foot_radius);
+    sj_add_int(o, "foot_spheres", p->foot_spheres);
   }
-  key_num(&o, ",", "pelvis_tilt", p->pelvis_tilt);
-  key_num(&o, ",", "heel_peak", r->heel_peak);
-  key_num(&o, ",", "heel_share", r->heel_share);
-  key_num(&o, ",", "double_support", isnan(r->double_support) ? 0 : r->double_support);
-  key_num(&o, ",", "flight", isnan(r->flight) ? 0 : r->flight);
-  key_num(&o, ",", "impact_grf", r->impact_grf);
-  key_num(&o, ",", "vcom_min", r->vcom_min);
-  key_num(&o, ",", "vcom_max", r->vcom_max);
-  key_num(&o, ",", "us_per_step", r->us_per_step);
-  put(&o, ",\"steps\":%ld}", r->steps);
-  return o.len;
+  sj_add_num(o, "pelvis_tilt", p->pelvis_tilt);
+  sj_add_num(o, "heel_peak", r->heel_peak);
+  sj_add_num(o, "heel_share", r->heel_share);
+  sj_add_num(o, "double_support", or0(r->double_support));
+  sj_add_num(o, "flight", or0(r->flight));
+  sj_add_num(o, "impact_grf", r->impact_grf);
+  sj_add_num(o, "vcom_min", r->vcom_min);
+  sj_add_num(o, "vcom_max", r->vcom_max);
+  sj_add_num(o, "us_per_step", r->us_per_step);
+  sj_add_int(o, "steps", r->steps);
+  return finish(o, buf, n);
 }

@@ -2,6 +2,7 @@
 #include "finding.h"
 
 #include "cli.h"
+#include "json_out.h"
 
 FindingStatus finding_status(int holds) { return holds ? FINDING_HOLDS : FINDING_FAILS; }
 
@@ -21,18 +22,16 @@ void finding_print_all(FILE* out, const char* heading, const Finding* f, int n) 
 
 void finding_json(FILE* js, const Finding* f, int n) {
   static const char* const kStatus[] = {"holds", "does_not_hold", "cannot_determine"};
-  static const char* const kHolds[] = {"true", "false", "null"};
-  fputc('[', js);
+  cJSON* a = cJSON_CreateArray();
   for (int i = 0; i < n; i++) {
-    fprintf(js, "%s{\"finding\":", i ? "," : "");
-    cli_json_str(js, f[i].text);
-    fprintf(js, ",\"status\":\"%s\",\"holds\":%s,\"detail\":", kStatus[f[i].status], kHolds[f[i].status]);
-    cli_json_str(js, f[i].detail);
-    if (f[i].status == FINDING_UNDETERMINED) {
-      fputs(",\"reason\":", js);
-      cli_json_str(js, f[i].reason);
-    }
-    fputc('}', js);
+    cJSON* o = sj_add_obj(a, NULL);
+    sj_add_str(o, "finding", f[i].text);
+    sj_add_str(o, "status", kStatus[f[i].status]);
+    if (f[i].status == FINDING_UNDETERMINED) sj_add_null(o, "holds");
+    else sj_add_bool(o, "holds", f[i].status == FINDING_HOLDS);
+    sj_add_str(o, "detail", f[i].detail);
+    if (f[i].status == FINDING_UNDETERMINED) sj_add_str(o, "reason", f[i].reason);
   }
-  fputc(']', js);
+  if (sj_write(js, a, 0)) fputs("null", js); // out of memory: the document stays valid JSON
+  cJSON_Delete(a);
 }

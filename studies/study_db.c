@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "json_out.h"
 #include "studies.h"
 
 // ---------------------------------------------------------------- JSON text
@@ -50,26 +51,9 @@ void study_num_text(double v, char* out, size_t n) {
 }
 
 void jt_num(JText* j, double v) {
-  if (!isfinite(v)) {
-    jt_put(j, "null");
-    return;
-  }
-  char t[32];
-  for (int p = 15; p <= 17; p++) { // %.17g always reads back; shorter when it can be
-    snprintf(t, sizeof t, "%.*g", p, v);
-    if (strtod(t, NULL) == v) break;
-  }
+  char t[SJ_NUM_MAX];
+  sj_num_text(v, t);
   jt_put(j, "%s", t);
-}
-
-void jt_array(JText* j, const char* key, const double* v, int n) {
-  // the series are long: %.17g (always reads back) in one call, not the shortest text
-  jt_put(j, "\"%s\":[", key);
-  for (int i = 0; i < n; i++) {
-    if (isfinite(v[i])) jt_put(j, i ? ",%.17g" : "%.17g", v[i]);
-    else jt_put(j, i ? ",null" : "null");
-  }
-  jt_put(j, "]");
 }
 
 void jt_finish(JText* j, SweepResult* r) {
@@ -236,12 +220,17 @@ typedef struct {
 
 // {"n":N,"name":[...],...}
 static void columns_json(JText* j, int n, const Column* cols, int ncol) {
-  jt_put(j, "{\"n\":%d", n);
-  for (int c = 0; c < ncol; c++) {
-    jt_put(j, ",");
-    jt_array(j, cols[c].name, *cols[c].col, n);
+  cJSON* o = cJSON_CreateObject();
+  sj_add_int(o, "n", n);
+  for (int c = 0; c < ncol; c++) sj_add_nums(o, cols[c].name, *cols[c].col, n);
+  char* s = sj_print(o, 0);
+  cJSON_Delete(o);
+  if (!s) {
+    j->oom = 1;
+    return;
   }
-  jt_put(j, "}");
+  jt_put(j, "%s", s);
+  free(s);
 }
 
 // allocates every column and returns the length, or -1 (the caller frees what was allocated)

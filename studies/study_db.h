@@ -22,10 +22,9 @@ typedef struct {
   int oom;
 } JText;
 void jt_put(JText* j, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-/// A number that reads back as the same double; null for NAN and infinities.
+/// A number as the shortest text that reads back as the same double (the one JSON number
+/// printer, json_out.h); null for NAN and infinities.
 void jt_num(JText* j, double v);
-/// "key":[v0,v1,...] (%.17g: every bit; null for NAN and infinities)
-void jt_array(JText* j, const char* key, const double* v, int n);
 /// Hand the text to a SweepResult (ok when complete), or record why not.
 void jt_finish(JText* j, SweepResult* r);
 

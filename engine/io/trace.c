@@ -4,11 +4,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "internal.h"
 #include "mathx.h"
+#include "sprung/file.h"
 #include "sprung/mesh.h"
 
 struct sprTrace {
@@ -16,8 +15,7 @@ struct sprTrace {
   int ncol;
   char** names;
   int io_error;
-  char* path; // the file's name; rows go to tmp until spr_trace_close renames it
-  char* tmp;
+  sprAtomicFile* out; // rows go to a temporary beside the file until spr_trace_close commits it
   int flags;
 };
 
@@ -291,31 +289,11 @@ sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, ch
       }
   // write beside the file under a temporary name: an existing file stays as it was until the
   // trace is complete, and a failed run leaves no partial one
-  size_t n = strlen(path);
-  t->path = spr__strdup(path);
-  t->tmp = malloc(n + 16);
-  if (!t->path || !t->tmp) {
-    spr__err(err, errsz, "out of memory");
+  if (!(t->out = spr_atomic_open(path, err, errsz))) {
     spr_trace_abort(t);
     return NULL;
   }
-  snprintf(t->tmp, n + 16, "%s.tmp-XXXXXX", path);
-  int fd = mkstemp(t->tmp);
-  if (fd >= 0) {
-    mode_t mask = umask(0); // not thread-safe, but only restores what it read
-    umask(mask);
-    if (fchmod(fd, 0666 & ~mask)) { /* keep 0600 */ }
-    t->f = fdopen(fd, "w");
-    if (!t->f) close(fd);
-  }
-  if (!t->f) {
-    spr__err(err, errsz, "cannot write '%s': %s", path, strerror(errno));
-    if (fd >= 0) unlink(t->tmp);
-    free(t->tmp);
-    t->tmp = NULL;
-    spr_trace_abort(t);
-    return NULL;
-  }
+  t->f = spr_atomic_stream(t->out);
   if ((flags & SPR_TRACE_POSES) && write_geometry(t->f, m)) {
     spr__err(err, errsz, "out of memory writing the meshes of '%s'", path);
     spr_trace_abort(t);
@@ -399,29 +377,24 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
 static void trace_free(sprTrace* t) {
   for (int i = 0; i < t->ncol; i++) free(t->names[i]);
   free(t->names);
-  free(t->path);
-  free(t->tmp);
   free(t);
 }
 
 sprStatus spr_trace_close(sprTrace* t) {
   if (!t) return SPR_OK;
-  int bad = t->io_error;
-  if (t->f && fclose(t->f) != 0) bad = 1;
-  if (t->tmp) {
-    if (bad || rename(t->tmp, t->path) != 0) {
-      bad = 1;
-      unlink(t->tmp);
-    }
+  sprStatus st = SPR_OK;
+  if (t->out) {
+    if (t->io_error) spr_atomic_abort(t->out); // a row went missing: keep the file as it was
+    else st = spr_atomic_commit(t->out, NULL, 0);
   }
+  int bad = t->io_error || st != SPR_OK;
   trace_free(t);
   return bad ? SPR_ERR_IO : SPR_OK;
 }
 
 void spr_trace_abort(sprTrace* t) {
   if (!t) return;
-  if (t->f) fclose(t->f);
-  if (t->tmp) unlink(t->tmp);
+  spr_atomic_abort(t->out);
   trace_free(t);
 }
 

@@ -17,7 +17,7 @@ file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c ${PROJECT
 list(REMOVE_ITEM _cli_sources ${PROJECT_SOURCE_DIR}/cli/main.c)
 add_executable(fuzz_cli fuzz_cli.c ${_cli_sources})
 add_dependencies(fuzz_cli sprung_view_template) # cli/view_template.inc, compiled into view.c
-target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/studies
+target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/studies ${PROJECT_SOURCE_DIR}/json
                                             ${PROJECT_BINARY_DIR}/cli)
 target_compile_definitions(fuzz_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})

@@ -12,6 +12,7 @@
 /// Write the drop's JSON into buf (at most n bytes, always terminated when n > 0). critical is
 /// the critical height in m, or NAN when it was not searched. Returns the length the whole text
 /// needs (without the terminator), as snprintf does: call again with a larger buffer if >= n.
+/// Returns 0 (and "" in buf) when out of memory.
 SPR_API size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double critical, char* buf, size_t n);
 
 /// The same for a walk of the standard man.

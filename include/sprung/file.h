@@ -1,0 +1,38 @@
+/* sprung — file.h: writing a file atomically. The text goes to a new temporary file beside the
+ * target (same folder, so the rename stays on one file system); committing renames it over the
+ * target, aborting removes it, so readers see the old file or the whole new one, never a part,
+ * and a failed run leaves an existing file as it was. The temporary is created with mode 0666
+ * under the caller's umask (the kernel applies it: no umask() call, which would race with other
+ * threads creating files), so the finished file has the mode a plain fopen would give it.
+ * SPDX-License-Identifier: MIT */
+#ifndef SPRUNG_FILE_H
+#define SPRUNG_FILE_H
+
+#include <stdio.h>
+
+#include "base.h"
+
+/// A file being written under a temporary name (opaque).
+typedef struct sprAtomicFile sprAtomicFile;
+
+/// Create a new, empty temporary file beside path (named PATH.tmp-PID-N-RANDOM, made with
+/// O_EXCL: a name that exists is never reused) and open it for writing. Returns the handle,
+/// owned by the caller until spr_atomic_commit or spr_atomic_abort; NULL on failure, with
+/// "cannot write 'PATH': REASON" in err (no such folder, no permission, path too long, out of
+/// memory). Safe to call from several threads at once.
+SPR_API sprAtomicFile* spr_atomic_open(const char* path, char* err, size_t errsz);
+/// The stream to write to (owned by the handle: do not fclose it).
+SPR_API FILE* spr_atomic_stream(sprAtomicFile* a);
+/// The temporary file's name, for writers that open a file by name themselves (cairo's PDF);
+/// valid until commit or abort.
+SPR_API const char* spr_atomic_temp_path(const sprAtomicFile* a);
+/// Flush, fsync and close the stream, then rename the temporary over the target. SPR_OK, or
+/// SPR_ERR_IO when a write, the flush, the fsync or the rename failed: then the temporary is
+/// removed, the target is left as it was, and err says "writing 'PATH' failed: REASON" (or
+/// "cannot write 'PATH': REASON" when the rename failed: the target is a folder, ...). The
+/// handle is freed either way. NULL is SPR_ERR_INVALID.
+SPR_API sprStatus spr_atomic_commit(sprAtomicFile* a, char* err, size_t errsz);
+/// Close and remove the temporary: the target is left as it was. Frees the handle; NULL is allowed.
+SPR_API void spr_atomic_abort(sprAtomicFile* a);
+
+#endif

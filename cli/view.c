@@ -15,6 +15,7 @@
 
 #include "cli.h"
 #include "json_out.h"
+#include "sprung/csv.h"
 #include "sprung/file.h"
 
 static const char kTemplate[] = {
@@ -67,10 +68,10 @@ typedef struct {
   int ncoord;
   Mesh* mesh;
   int nmesh;
+  sprCsv* csv; // the rows as read (include/sprung/csv.h)
   int ncol;
-  char** col;
-  long nrow, cap;
-  double* v; // nrow x ncol
+  long nrow;
+  const double* v; // nrow x ncol, owned by csv
 } Trace;
 
 static void trace_free(Trace* t) {
@@ -83,12 +84,10 @@ static void trace_free(Trace* t) {
     free(t->mesh[i].t);
   }
   free(t->mesh);
-  for (int i = 0; i < t->ncol; i++) free(t->col[i]);
   free(t->body);
   free(t->con);
   free(t->coord);
-  free(t->col);
-  free(t->v);
+  spr_csv_free(t->csv);
   memset(t, 0, sizeof *t);
 }
 
@@ -203,54 +202,6 @@ static int parse_comment(Trace* t, const char* s, long line) {
   return 0;
 }
 
-static int parse_header(Trace* t, char* s, long line) {
-  for (char* tok = s;;) {
-    char* comma = strchr(tok, ',');
-    if (comma) *comma = 0;
-    if (grow((void**)&t->col, t->ncol, sizeof(char*)) || !(t->col[t->ncol] = dupstr(tok)))
-      return fail(t, line, "out of memory");
-    t->ncol++;
-    if (!comma) break;
-    tok = comma + 1;
-  }
-  if (t->ncol < 2 || strcmp(t->col[0], "t") != 0)
-    return fail(t, line, "not a sprung trace: the header must start with column 't' (got '%.40s')", t->col[0]);
-  return 0;
-}
-
-static int parse_row(Trace* t, char* s, long line) {
-  if (t->nrow == t->cap) {
-    long c = t->cap ? 2 * t->cap : 1024;
-    double* v = realloc(t->v, (size_t)c * (size_t)t->ncol * sizeof(double));
-    if (!v) return fail(t, line, "out of memory");
-    t->v = v;
-    t->cap = c;
-  }
-  double* row = t->v + t->nrow * t->ncol;
-  int k = 0;
-  for (char* p = s;; k++) {
-    if (k == t->ncol) return fail(t, line, "more fields than the header's %d columns", t->ncol);
-    char* end;
-    errno = 0;
-    double x = strtod(p, &end);
-    if (end == p) {
-      // "nan"/"inf" are read by strtod; anything else is not a number
-      return fail(t, line, "field %d ('%s') is not a number", k + 1, t->col[k]);
-    }
-    row[k] = x;
-    if (*end == ',') p = end + 1;
-    else if (*end == 0) break;
-    else return fail(t, line, "field %d ('%s') is not a number", k + 1, t->col[k]);
-  }
-  if (k + 1 != t->ncol)
-    return fail(t, line, "%d fields, the header has %d (a truncated file?)", k + 1, t->ncol);
-  if (!isfinite(row[0])) return fail(t, line, "time is not finite");
-  if (t->nrow > 0 && !(row[0] >= t->v[(t->nrow - 1) * t->ncol]))
-    return fail(t, line, "time goes backwards (%g s after %g s)", row[0], t->v[(t->nrow - 1) * t->ncol]);
-  t->nrow++;
-  return 0;
-}
-
 static int read_trace(Trace* t, const char* path) {
   memset(t, 0, sizeof *t);
   t->path = path;
@@ -260,41 +211,46 @@ static int read_trace(Trace* t, const char* path) {
     cli_error("cannot read '%s': %s", path, strerror(errno));
     return -1;
   }
-  char* buf = NULL;
-  size_t cap = 0;
-  ssize_t n;
-  long line = 0;
-  int rc = 0, ended = 1;
-  while (rc == 0 && (n = getline(&buf, &cap, f)) >= 0) {
-    line++;
-    ended = n > 0 && buf[n - 1] == '\n';
-    while (n > 0 && (buf[n - 1] == '\n' || buf[n - 1] == '\r')) buf[--n] = 0;
-    if ((ssize_t)strlen(buf) != n) rc = fail(t, line, "contains a NUL byte: not a text trace");
-    else if (buf[0] == '#') {
-      if (t->ncol) rc = fail(t, line, "a '#' line after the header");
-      else rc = parse_comment(t, buf, line);
-    } else if (n == 0) {
-      continue;
-    } else if (!t->ncol) rc = parse_header(t, buf, line);
-    else rc = parse_row(t, buf, line);
-  }
-  if (rc == 0 && ferror(f)) rc = fail(t, 0, "read error");
+  char err[1024];
+  t->csv = spr_csv_read_stream(f, path, SPR_CSV_NUMBERS | SPR_CSV_LINE_END, err, sizeof err);
   fclose(f);
-  free(buf);
-  if (rc) return -1;
-  if (!t->ncol) return fail(t, 0, "empty: no header line");
+  if (!t->csv) {
+    cli_error("%s", err);
+    return -1;
+  }
+  // the '#' lines describe the model; they come before the header
+  const long header = spr_csv_header_line(t->csv);
+  for (int i = 0; i < spr_csv_ncomments(t->csv); i++) {
+    long line;
+    const char* s = spr_csv_comment(t->csv, i, &line);
+    if (line > header) return fail(t, line, "a '#' line after the header");
+    if (parse_comment(t, s, line)) return -1;
+  }
+  t->ncol = spr_csv_ncols(t->csv);
+  t->nrow = spr_csv_nrows(t->csv);
+  t->v = spr_csv_numbers(t->csv);
+  if (t->ncol < 2 || strcmp(spr_csv_column(t->csv, 0), "t") != 0)
+    return fail(t, header, "not a sprung trace: the header must start with column 't' (got '%.40s')",
+                spr_csv_column(t->csv, 0));
+  for (long r = 0; r < t->nrow; r++) {
+    const double tr = t->v[r * t->ncol];
+    if (!isfinite(tr)) return fail(t, spr_csv_line(t->csv, r), "time is not finite");
+    if (r > 0 && !(tr >= t->v[(r - 1) * t->ncol]))
+      return fail(t, spr_csv_line(t->csv, r), "time goes backwards (%g s after %g s)", tr, t->v[(r - 1) * t->ncol]);
+  }
   for (int i = 0; i < t->nmesh; i++)
     if (t->mesh[i].gotv != 3 * t->mesh[i].nv || t->mesh[i].gott != 3 * t->mesh[i].nt)
       return fail(t, 0, "mesh %d of body %d is incomplete", i, t->mesh[i].body);
   if (t->nrow == 0) return fail(t, 0, "no data rows after the header");
-  if (!ended) return fail(t, line, "the last line has no line end (a truncated file?)");
   return 0;
 }
 
 static int col_index(const Trace* t, const char* prefix, const char* name) {
   size_t np = strlen(prefix);
-  for (int i = 0; i < t->ncol; i++)
-    if (!strncmp(t->col[i], prefix, np) && !strcmp(t->col[i] + np, name)) return i;
+  for (int i = 0; i < t->ncol; i++) {
+    const char* c = spr_csv_column(t->csv, i);
+    if (!strncmp(c, prefix, np) && !strcmp(c + np, name)) return i;
+  }
   return -1;
 }
 

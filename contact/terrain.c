@@ -8,12 +8,14 @@
  * written with commas (xyz=0.2,0,0.015); numbers may carry units (height=3cm, slope=20deg);
  * relative file names are taken from the terrain file's directory. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "collision_priv.h"
 #include "mathx.h"
+#include "sprung/csv.h"
 #include "sprung/mesh.h"
 #include "sprung/units.h"
 
@@ -25,82 +27,37 @@ int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, cha
     spr__err(err, errsz, "height field '%s': cannot open: %s", path, strerror(errno));
     return -1;
   }
-  int cap = 1024, n = 0, nx = -1, ny = 0, line = 0;
-  double* h = malloc((size_t)cap * sizeof(double));
-  char buf[65536];
+  // rows of heights, no header; '#' comments and blank lines skipped; an empty cell, a word or
+  // a ragged row is an error naming the line and column (a hole in the height field)
+  sprCsv* c = spr_csv_read_stream(f, path, SPR_CSV_NO_HEADER | SPR_CSV_NUMBERS, err, errsz);
+  fclose(f);
+  if (!c) return -1;
+  const int nx = spr_csv_ncols(c);
+  const long ny = spr_csv_nrows(c);
+  const double* h = spr_csv_numbers(c);
   int rc = -1;
-  if (!h) {
+  if (nx < 2 || ny < 2 || ny > INT_MAX / nx) {
+    spr__err(err, errsz, "height field '%s': needs at least 2 x 2 heights (got %ld rows of %d)", path, ny, nx);
+    goto done;
+  }
+  for (long k = 0; k < ny * nx; k++)
+    if (!isfinite(h[k])) {
+      spr__err(err, errsz, "%s:%ld: column %d: height is %g (a hole in the height field: every cell needs a finite height)",
+               path, spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k]);
+      goto done;
+    }
+  double* copy = malloc((size_t)(ny * nx) * sizeof(double));
+  if (!copy) {
     spr__err(err, errsz, "out of memory");
     goto done;
   }
-  while (fgets(buf, sizeof buf, f)) {
-    line++;
-    size_t len = strlen(buf);
-    if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
-      spr__err(err, errsz, "%s:%d: line too long (over %zu characters)", path, line, sizeof buf - 2);
-      goto done;
-    }
-    char* p = buf;
-    while (*p == ' ' || *p == '\t') p++;
-    if (*p == '#' || *p == '\n' || *p == '\r' || *p == 0) continue; // comments and blank lines
-    int col = 0;
-    for (;;) {
-      while (*p == ' ' || *p == '\t') p++;
-      char* end;
-      double v = strtod(p, &end);
-      if (end == p) {
-        spr__err(err, errsz, "%s:%d: column %d: %s (a hole in the height field)", path, line, col + 1,
-                 *p == ',' || *p == '\n' || *p == '\r' || *p == 0 ? "empty cell" : "not a number");
-        goto done;
-      }
-      if (!isfinite(v)) {
-        spr__err(err, errsz, "%s:%d: column %d: height is %g (a hole in the height field: every cell needs a finite height)",
-                 path, line, col + 1, v);
-        goto done;
-      }
-      if (n == cap) {
-        double* nh = realloc(h, (size_t)(cap *= 2) * sizeof(double));
-        if (!nh) {
-          spr__err(err, errsz, "out of memory");
-          goto done;
-        }
-        h = nh;
-      }
-      h[n++] = v;
-      col++;
-      p = end;
-      while (*p == ' ' || *p == '\t') p++;
-      if (*p == ',') {
-        p++;
-        continue;
-      }
-      if (*p == '\n' || *p == '\r' || *p == 0) break;
-      spr__err(err, errsz, "%s:%d: column %d: unexpected '%c' (cells are separated by commas)", path, line, col + 1, *p);
-      goto done;
-    }
-    if (nx < 0) nx = col;
-    if (col != nx) {
-      spr__err(err, errsz, "%s:%d: row has %d cells, the first row %d (ragged rows leave holes)", path, line, col, nx);
-      goto done;
-    }
-    ny++;
-  }
-  if (ferror(f)) {
-    spr__err(err, errsz, "height field '%s': read error", path);
-    goto done;
-  }
-  if (nx < 2 || ny < 2) {
-    spr__err(err, errsz, "height field '%s': needs at least 2 x 2 heights (got %d rows of %d)", path, ny, nx < 0 ? 0 : nx);
-    goto done;
-  }
-  *out = h;
+  memcpy(copy, h, (size_t)(ny * nx) * sizeof(double));
+  *out = copy;
   *onx = nx;
-  *ony = ny;
-  h = NULL;
+  *ony = (int)ny;
   rc = 0;
 done:
-  free(h);
-  fclose(f);
+  spr_csv_free(c);
   return rc;
 }
 

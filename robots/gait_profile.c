@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "csv.h"
+#include "sprung/csv.h"
 #include "sprung/robots/standard_man.h"
 
 #define DEG (M_PI / 180.0)
@@ -115,33 +115,33 @@ static void join(char* out, size_t n, const char* dir, const char* file) {
 static int spatiotemporal(const char* dir, sprGait gait, double* period, double* speed, char* err, size_t errsz) {
   char path[1024];
   join(path, sizeof path, dir, "spatiotemporal_walking_running.csv");
-  SprCsv c;
-  if (spr__csv_read(path, &c, err, errsz)) return -1;
-  int cg = spr__csv_col(&c, "gait"), cd = spr__csv_col(&c, "dataset"), ct = spr__csv_col(&c, "stride_time_s"),
-      cs = spr__csv_col(&c, "speed_m_s");
+  sprCsv* c = spr_csv_read(path, 0, err, errsz);
+  if (!c) return -1;
+  int cg = spr_csv_find(c, "gait"), cd = spr_csv_find(c, "dataset"), ct = spr_csv_find(c, "stride_time_s"),
+      cs = spr_csv_find(c, "speed_m_s");
   if (cg < 0 || cd < 0 || ct < 0 || cs < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks gait, dataset, speed_m_s or stride_time_s", path, c.header_line);
-    spr__csv_free(&c);
+    snprintf(err, errsz, "%s:%d: the header lacks gait, dataset, speed_m_s or stride_time_s", path, (int)spr_csv_header_line(c));
+    spr_csv_free(c);
     return -1;
   }
   const GaitData* g = &kGait[gait];
   int found_t = 0, found_v = 0, bad = 0;
-  for (int r = 0; r < c.nrow && !bad; r++) {
-    if (strcmp(spr__csv_text(&c, r, cg), g->st_gait)) continue;
-    const char* ds = spr__csv_text(&c, r, cd);
+  for (int r = 0; r < (int)spr_csv_nrows(c) && !bad; r++) {
+    if (strcmp(spr_csv_text(c, r, cg), g->st_gait)) continue;
+    const char* ds = spr_csv_text(c, r, cd);
     if (!found_t && !strcmp(ds, g->st_dataset)) {
-      bad = spr__csv_num(&c, r, ct, period, err, errsz);
+      bad = spr_csv_number(c, r, ct, period, err, errsz);
       found_t = !bad;
     }
     if (!bad && !found_v && !strcmp(ds, g->st_speed_dataset)) {
-      bad = spr__csv_num(&c, r, cs, speed, err, errsz);
+      bad = spr_csv_number(c, r, cs, speed, err, errsz);
       found_v = !bad;
     }
   }
   int ok = found_t && found_v;
   if (!ok && !bad)
     snprintf(err, errsz, "%s: no '%s' row for dataset '%s'", path, g->st_gait, found_t ? g->st_speed_dataset : g->st_dataset);
-  spr__csv_free(&c);
+  spr_csv_free(c);
   return ok ? 0 : -1;
 }
 
@@ -168,47 +168,47 @@ void spr_gait_profile_free(sprGaitProfile* g) {
 static int load_fourier(const char* dir, sprGaitProfile* g, char* err, size_t errsz) {
   char path[1024];
   join(path, sizeof path, dir, "fourier_coefficients_joint_angles.csv");
-  SprCsv c;
-  if (spr__csv_read(path, &c, err, errsz)) return -1;
+  sprCsv* c = spr_csv_read(path, 0, err, errsz);
+  if (!c) return -1;
   int rc = -1;
-  int cg = spr__csv_col(&c, "gait"), cj = spr__csv_col(&c, "joint"), ce = spr__csv_col(&c, "max_err_deg");
+  int cg = spr_csv_find(c, "gait"), cj = spr_csv_find(c, "joint"), ce = spr_csv_find(c, "max_err_deg");
   int cc[1 + 2 * NHARM];
   char name[8];
-  cc[0] = spr__csv_col(&c, "a0");
+  cc[0] = spr_csv_find(c, "a0");
   for (int k = 1; k <= NHARM; k++) {
     snprintf(name, sizeof name, "a%d", k);
-    cc[2 * k - 1] = spr__csv_col(&c, name);
+    cc[2 * k - 1] = spr_csv_find(c, name);
     snprintf(name, sizeof name, "b%d", k);
-    cc[2 * k] = spr__csv_col(&c, name);
+    cc[2 * k] = spr_csv_find(c, name);
   }
   for (int i = 0; i < 1 + 2 * NHARM; i++)
     if (cc[i] < 0) cg = -1;
   if (cg < 0 || cj < 0 || ce < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks gait, joint, a0..a%d, b1..b%d or max_err_deg", path, c.header_line,
+    snprintf(err, errsz, "%s:%d: the header lacks gait, joint, a0..a%d, b1..b%d or max_err_deg", path, (int)spr_csv_header_line(c),
              NHARM, NHARM);
     goto done;
   }
   const char* key = kGait[g->gait].fourier_key;
   for (int j = 0; j < 3; j++) {
     int row = -1;
-    for (int r = 0; r < c.nrow && row < 0; r++)
-      if (!strcmp(spr__csv_text(&c, r, cg), key) && !strcmp(spr__csv_text(&c, r, cj), kJointKey[j])) row = r;
+    for (int r = 0; r < (int)spr_csv_nrows(c) && row < 0; r++)
+      if (!strcmp(spr_csv_text(c, r, cg), key) && !strcmp(spr_csv_text(c, r, cj), kJointKey[j])) row = r;
     if (row < 0) {
       snprintf(err, errsz, "%s: no row for gait '%s', joint '%s'", path, key, kJointKey[j]);
       goto done;
     }
     for (int i = 0; i < 1 + 2 * NHARM; i++) {
       double v;
-      if (spr__csv_num(&c, row, cc[i], &v, err, errsz)) goto done;
+      if (spr_csv_number(c, row, cc[i], &v, err, errsz)) goto done;
       g->c[j][i] = v * DEG;
     }
-    if (spr__csv_num(&c, row, ce, &g->fit_err[j], err, errsz)) goto done;
+    if (spr_csv_number(c, row, ce, &g->fit_err[j], err, errsz)) goto done;
   }
   snprintf(g->source, sizeof g->source, "%s (%s, %d harmonics)", path, key, NHARM);
   g->fourier = 1;
   rc = 0;
 done:
-  spr__csv_free(&c);
+  spr_csv_free(c);
   return rc;
 }
 
@@ -236,29 +236,29 @@ static void spline(const double* y, double* M, int n) {
   }
 }
 
-static int find_col(const SprCsv* c, sprGait gait, int j) {
-  int k = spr__csv_col(c, kGait[gait].table_col[j]);
-  return k >= 0 ? k : spr__csv_col(c, kGenericCol[j]);
+static int find_col(const sprCsv* c, sprGait gait, int j) {
+  int k = spr_csv_find(c, kGait[gait].table_col[j]);
+  return k >= 0 ? k : spr_csv_find(c, kGenericCol[j]);
 }
 
 static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_t errsz) {
-  SprCsv c;
-  if (spr__csv_read(path, &c, err, errsz)) return -1;
+  sprCsv* c = spr_csv_read(path, 0, err, errsz);
+  if (!c) return -1;
   int rc = -1;
-  int cp = spr__csv_col(&c, "pct_gc"), cj[3];
-  for (int j = 0; j < 3; j++) cj[j] = find_col(&c, g->gait, j);
+  int cp = spr_csv_find(c, "pct_gc"), cj[3];
+  for (int j = 0; j < 3; j++) cj[j] = find_col(c, g->gait, j);
   if (cp < 0 || cj[0] < 0 || cj[1] < 0 || cj[2] < 0) {
     snprintf(err, errsz, "%s:%d: the header needs pct_gc and the hip, knee and ankle columns (%s, %s, %s or %s, %s, %s)",
-             path, c.header_line, kGait[g->gait].table_col[0], kGait[g->gait].table_col[1], kGait[g->gait].table_col[2],
+             path, (int)spr_csv_header_line(c), kGait[g->gait].table_col[0], kGait[g->gait].table_col[1], kGait[g->gait].table_col[2],
              kGenericCol[0], kGenericCol[1], kGenericCol[2]);
     goto done;
   }
-  if (c.nrow < 8) {
-    snprintf(err, errsz, "%s: %d rows; a gait cycle needs at least 8 samples", path, c.nrow);
+  if ((int)spr_csv_nrows(c) < 8) {
+    snprintf(err, errsz, "%s: %d rows; a gait cycle needs at least 8 samples", path, (int)spr_csv_nrows(c));
     goto done;
   }
-  double* pct = malloc((size_t)c.nrow * sizeof(double));
-  double* val = malloc((size_t)c.nrow * 3 * sizeof(double));
+  double* pct = malloc((size_t)(int)spr_csv_nrows(c) * sizeof(double));
+  double* val = malloc((size_t)(int)spr_csv_nrows(c) * 3 * sizeof(double));
   if (!pct || !val) {
     free(pct);
     free(val);
@@ -266,40 +266,40 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
     goto done;
   }
   int bad = 0;
-  for (int r = 0; r < c.nrow && !bad; r++) {
-    bad = spr__csv_num(&c, r, cp, &pct[r], err, errsz);
-    for (int j = 0; j < 3 && !bad; j++) bad = spr__csv_num(&c, r, cj[j], &val[3 * r + j], err, errsz);
+  for (int r = 0; r < (int)spr_csv_nrows(c) && !bad; r++) {
+    bad = spr_csv_number(c, r, cp, &pct[r], err, errsz);
+    for (int j = 0; j < 3 && !bad; j++) bad = spr_csv_number(c, r, cj[j], &val[3 * r + j], err, errsz);
   }
   const double step = bad ? 0 : pct[1] - pct[0];
   if (!bad && fabs(pct[0]) > 1e-9) {
-    snprintf(err, errsz, "%s:%d: the table must start at pct_gc = 0 (foot strike), not %g", path, c.line[0], pct[0]);
+    snprintf(err, errsz, "%s:%d: the table must start at pct_gc = 0 (foot strike), not %g", path, (int)spr_csv_line(c, 0), pct[0]);
     bad = 1;
   }
   if (!bad && !(step > 0 && step <= 100.0 / 8)) {
     snprintf(err, errsz, "%s:%d: pct_gc must rise in equal steps of at most 12.5 %% (it goes from %g to %g)", path,
-             c.line[1], pct[0], pct[1]);
+             (int)spr_csv_line(c, 1), pct[0], pct[1]);
     bad = 1;
   }
-  for (int r = 1; r < c.nrow && !bad; r++)
+  for (int r = 1; r < (int)spr_csv_nrows(c) && !bad; r++)
     if (fabs(pct[r] - pct[r - 1] - step) > 1e-6 * step) {
       snprintf(err, errsz, "%s:%d: gap in the table: pct_gc goes from %g to %g, but the table's step is %g", path,
-               c.line[r], pct[r - 1], pct[r], step);
+               (int)spr_csv_line(c, r), pct[r - 1], pct[r], step);
       bad = 1;
     }
-  int n = c.nrow;
-  const double last = pct[c.nrow - 1];
+  int n = (int)spr_csv_nrows(c);
+  const double last = pct[(int)spr_csv_nrows(c) - 1];
   if (!bad && fabs(last - 100.0) <= 1e-6 * step) {
     // a closing 100 % row must repeat the 0 % row
     for (int j = 0; j < 3 && !bad; j++)
       if (fabs(val[3 * (n - 1) + j] - val[j]) > 0.05) {
         snprintf(err, errsz, "%s:%d: non-periodic end: at 100 %% column '%s' is %g deg, at 0 %% it is %g deg", path,
-                 c.line[n - 1], c.col[cj[j]], val[3 * (n - 1) + j], val[j]);
+                 (int)spr_csv_line(c, n - 1), spr_csv_column(c, cj[j]), val[3 * (n - 1) + j], val[j]);
         bad = 1;
       }
     n--;
   } else if (!bad && fabs(last + step - 100.0) > 1e-6 * step) {
     snprintf(err, errsz, "%s:%d: the table ends at %g %%; one gait cycle needs rows up to %g %% (or 100 %%)", path,
-             c.line[c.nrow - 1], last, 100.0 - step);
+             (int)spr_csv_line(c, (int)spr_csv_nrows(c) - 1), last, 100.0 - step);
     bad = 1;
   }
   // the end must join the start smoothly: the second differences across the wrap within three
@@ -316,7 +316,7 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
       snprintf(err, errsz,
                "%s:%d: non-periodic end: column '%s' jumps from %g deg (%g %%) to %g deg (0 %%), a kink of %.3g deg "
                "against at most %.3g deg inside the table",
-               path, c.line[n - 1], c.col[cj[j]], val[3 * (n - 1) + j], pct[n - 1], val[j], w, inner);
+               path, (int)spr_csv_line(c, n - 1), spr_csv_column(c, cj[j]), val[3 * (n - 1) + j], pct[n - 1], val[j], w, inner);
       bad = 1;
     }
   }
@@ -341,7 +341,7 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
     rc = 0;
   }
 done:
-  spr__csv_free(&c);
+  spr_csv_free(c);
   return rc;
 }
 

@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "csv.h"
 #include "sprung/actuator.h"
 #include "sprung/sprung.h"
+#include "sprung/csv.h"
 #include "sprung/robots/standard_man.h"
 #include "sprung/units.h"
 
@@ -214,40 +214,40 @@ static void data_path(char* out, size_t n, const sprStandardManParams* p, const 
 static int load_segments(const sprStandardManParams* p, sprStandardMan* sm, char* err, size_t errsz) {
   char path[1024];
   data_path(path, sizeof path, p, "standard_man_70kg_1720mm_planar_model_params.csv");
-  SprCsv c;
-  if (spr__csv_read(path, &c, err, errsz)) return -1;
+  sprCsv* c = spr_csv_read(path, 0, err, errsz);
+  if (!c) return -1;
   int rc = -1;
   const char* set = p->segments == SPR_SM_DELEVA ? "B_deLeva" : "A_Winter";
   static const char* const seg[NSEG] = {"HAT(trunk)", "thigh", "shank", "foot"};
   static const char* const colname[5] = {"mass_kg", "length_m", "com_x_m", "com_y_m", "Icm_kgm2"};
-  int cs = spr__csv_col(&c, "set"), cg = spr__csv_col(&c, "segment"), cv[5];
+  int cs = spr_csv_find(c, "set"), cg = spr_csv_find(c, "segment"), cv[5];
   for (int k = 0; k < 5; k++)
-    if ((cv[k] = spr__csv_col(&c, colname[k])) < 0) cs = -1;
+    if ((cv[k] = spr_csv_find(c, colname[k])) < 0) cs = -1;
   if (cs < 0 || cg < 0) {
     snprintf(err, errsz, "%s:%d: the header lacks set, segment, mass_kg, length_m, com_x_m, com_y_m or Icm_kgm2", path,
-             c.header_line);
+             (int)spr_csv_header_line(c));
     goto done;
   }
   for (int s = 0; s < NSEG; s++) {
     int row = -1;
-    for (int r = 0; r < c.nrow && row < 0; r++)
-      if (!strcmp(spr__csv_text(&c, r, cs), set) && !strcmp(spr__csv_text(&c, r, cg), seg[s])) row = r;
+    for (int r = 0; r < (int)spr_csv_nrows(c) && row < 0; r++)
+      if (!strcmp(spr_csv_text(c, r, cs), set) && !strcmp(spr_csv_text(c, r, cg), seg[s])) row = r;
     if (row < 0) {
       snprintf(err, errsz, "%s: no row for set '%s', segment '%s'", path, set, seg[s]);
       goto done;
     }
     double v[5];
     for (int k = 0; k < 5; k++)
-      if (spr__csv_num(&c, row, cv[k], &v[k], err, errsz)) goto done;
+      if (spr_csv_number(c, row, cv[k], &v[k], err, errsz)) goto done;
     if (!(v[0] > 0) || !(v[1] > 0) || !(v[4] > 0)) {
-      snprintf(err, errsz, "%s:%d: segment '%s' needs a positive mass, length and inertia", path, c.line[row], seg[s]);
+      snprintf(err, errsz, "%s:%d: segment '%s' needs a positive mass, length and inertia", path, (int)spr_csv_line(c, row), seg[s]);
       goto done;
     }
     sm->seg[s] = (sprSmSegment){v[0], v[1], v[2], v[3], v[4]};
   }
   rc = 0;
 done:
-  spr__csv_free(&c);
+  spr_csv_free(c);
   return rc;
 }
 
@@ -255,29 +255,29 @@ done:
 static int load_contacts(const sprStandardManParams* p, sprStandardMan* sm, char* err, size_t errsz) {
   char path[1024];
   data_path(path, sizeof path, p, "foot_contact_points_gait2d.csv");
-  SprCsv c;
-  if (spr__csv_read(path, &c, err, errsz)) return -1;
+  sprCsv* c = spr_csv_read(path, 0, err, errsz);
+  if (!c) return -1;
   int rc = -1;
-  int cm = spr__csv_col(&c, "model"), cp = spr__csv_col(&c, "point"), cx = spr__csv_col(&c, "x_m"),
-      cy = spr__csv_col(&c, "y_m"), cr = spr__csv_col(&c, "radius_m");
+  int cm = spr_csv_find(c, "model"), cp = spr_csv_find(c, "point"), cx = spr_csv_find(c, "x_m"),
+      cy = spr_csv_find(c, "y_m"), cr = spr_csv_find(c, "radius_m");
   if (cm < 0 || cp < 0 || cx < 0 || cy < 0 || cr < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks model, point, x_m, y_m or radius_m", path, c.header_line);
+    snprintf(err, errsz, "%s:%d: the header lacks model, point, x_m, y_m or radius_m", path, (int)spr_csv_header_line(c));
     goto done;
   }
   static const char* const kModel = "scaled_1.72m (gait2dc recipe)";
   int found = 0;
-  for (int r = 0; r < c.nrow; r++) {
-    const char* model = spr__csv_text(&c, r, cm);
-    const char* point = spr__csv_text(&c, r, cp);
+  for (int r = 0; r < (int)spr_csv_nrows(c); r++) {
+    const char* model = spr_csv_text(c, r, cm);
+    const char* point = spr_csv_text(c, r, cp);
     double* dst = NULL;
     if (!strcmp(model, kModel) && !strcmp(point, "heel")) dst = sm->heel;
     if (!strcmp(model, kModel) && !strcmp(point, "toe")) dst = sm->toe;
     if (dst) {
-      if (spr__csv_num(&c, r, cx, &dst[0], err, errsz) || spr__csv_num(&c, r, cy, &dst[1], err, errsz)) goto done;
+      if (spr_csv_number(c, r, cx, &dst[0], err, errsz) || spr_csv_number(c, r, cy, &dst[1], err, errsz)) goto done;
       found |= dst == sm->heel ? 1 : 2;
     }
     if (!strcmp(model, "gait2d.osim") && !strcmp(point, "heel_r")) {
-      if (spr__csv_num(&c, r, cr, &sm->radius, err, errsz)) goto done;
+      if (spr_csv_number(c, r, cr, &sm->radius, err, errsz)) goto done;
       found |= 4;
     }
   }
@@ -293,7 +293,7 @@ static int load_contacts(const sprStandardManParams* p, sprStandardMan* sm, char
   }
   rc = 0;
 done:
-  spr__csv_free(&c);
+  spr_csv_free(c);
   return rc;
 }
 

@@ -8,8 +8,6 @@
 #ifndef SPRUNG_FILE_H
 #define SPRUNG_FILE_H
 
-#include <stdio.h>
-
 #include "base.h"
 
 /// A file being written under a temporary name (opaque).
@@ -21,8 +19,11 @@ typedef struct sprAtomicFile sprAtomicFile;
 /// "cannot write 'PATH': REASON" in err (no such folder, no permission, path too long, out of
 /// memory). Safe to call from several threads at once.
 SPR_API sprAtomicFile* spr_atomic_open(const char* path, char* err, size_t errsz);
+#ifndef SPR_DECLARATIONS_ONLY // binding generators read the declarations without the C library's headers
+#include <stdio.h>
 /// The stream to write to (owned by the handle: do not fclose it).
 SPR_API FILE* spr_atomic_stream(sprAtomicFile* a);
+#endif
 /// The temporary file's name, for writers that open a file by name themselves (cairo's PDF);
 /// valid until commit or abort.
 SPR_API const char* spr_atomic_temp_path(const sprAtomicFile* a);

@@ -13,6 +13,8 @@
 #include "actuator.h"
 #include "base.h"
 #include "contact.h"
+#include "csv.h"
+#include "file.h"
 #include "geom.h"
 #include "mesh.h"
 #include "model.h"

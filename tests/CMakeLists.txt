@@ -173,3 +173,6 @@ if(Python3_FOUND)
            $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
   set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
+
+# test_json tests the private JSON writer (json/json_out.h) of libsprung_models and the CLI
+target_link_libraries(test_json PRIVATE sprung_json)

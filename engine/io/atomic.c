@@ -47,7 +47,7 @@ sprAtomicFile* spr_atomic_open(const char* path, char* err, size_t errsz) {
   int fd = -1, e = EEXIST;
   for (int tries = 0; fd < 0 && e == EEXIST && tries < 100; tries++) {
     snprintf(a->tmp, n, "%s.tmp-%ld-%u-%08x", path, (long)getpid(), atomic_fetch_add(&g_counter, 1u), random_bits());
-    // mode 0666 under the process's umask, applied by the kernel as for any new file
+    // mode 0666 less the process's file-creation mask, applied by the kernel as for any new file
     fd = open(a->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     e = fd < 0 ? errno : 0;
   }

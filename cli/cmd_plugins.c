@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "json_out.h"
 
 void help_plugins(FILE* out) {
   fputs("usage: sprung plugins [NAME] [--json] [--plugin PATH.so ...]\n"
@@ -15,10 +16,47 @@ void help_plugins(FILE* out) {
 }
 
 
-static void json_num(double v) {
-  if (isnan(v)) fputs("null", stdout);
-  else if (isinf(v)) fputs(v > 0 ? "\"inf\"" : "\"-inf\"", stdout);
-  else printf("%.17g", v);
+// a parameter's bound: null when absent (NAN), the strings "inf" / "-inf" for no bound (JSON
+// has no infinity), else the number
+static void json_bound(cJSON* o, const char* key, double v) {
+  if (isinf(v)) sj_add_str(o, key, v > 0 ? "inf" : "-inf");
+  else sj_add_num(o, key, v);
+}
+
+// one plugin: name, summary, counts and (with params) its parameters; a new object
+static cJSON* plugin_json(const sprActuatorPlugin* p, int params) {
+  cJSON* o = cJSON_CreateObject();
+  sj_add_str(o, "name", p->name);
+  sj_add_str(o, "summary", p->summary ? p->summary : "");
+  sj_add_int(o, "joints", p->njoint);
+  sj_add_int(o, "internal_coordinates", p->ncoord);
+  sj_add_int(o, "states", p->nstate);
+  if (!params || !o) return o;
+  cJSON* ps = sj_add_arr(o, "parameters");
+  for (int k = 0; k < p->nparam; k++) {
+    const sprParam* q = &p->params[k];
+    cJSON* e = sj_add_obj(ps, NULL);
+    sj_add_str(e, "name", q->name);
+    sj_add_str(e, "unit", q->unit);
+    json_bound(e, "default", q->dflt);
+    json_bound(e, "min", q->min);
+    json_bound(e, "max", q->max);
+    sj_add_bool(e, "required", isnan(q->dflt));
+    sj_add_str(e, "doc", q->doc);
+  }
+  return o;
+}
+
+// print a document and a line end; CLI_FAIL when out of memory
+static int print_json(cJSON* doc) {
+  int bad = !doc || sj_write(stdout, doc, 0);
+  cJSON_Delete(doc);
+  if (bad) {
+    cli_error("out of memory writing the plugins' JSON");
+    return CLI_FAIL;
+  }
+  putchar('\n');
+  return CLI_OK;
 }
 
 static void print_value(double v) {
@@ -53,21 +91,13 @@ int cmd_plugins(int argc, char** argv) {
   }
   if (!name) {
     int n = spr_plugin_count();
-    if (json) putchar('[');
+    cJSON* list = json ? cJSON_CreateArray() : NULL;
     for (int i = 0; i < n; i++) {
       const sprActuatorPlugin* p = spr_plugin_at(i);
-      if (json) {
-        printf("%s{\"name\":", i ? "," : "");
-        cli_json_str(stdout, p->name);
-        printf(",\"summary\":");
-        cli_json_str(stdout, p->summary ? p->summary : "");
-        printf(",\"joints\":%d,\"internal_coordinates\":%d,\"states\":%d}", p->njoint, p->ncoord, p->nstate);
-      } else {
-        printf("%-12s %s\n", p->name, p->summary ? p->summary : "");
-      }
+      if (json) sj_add(list, NULL, plugin_json(p, 0));
+      else printf("%-12s %s\n", p->name, p->summary ? p->summary : "");
     }
-    if (json) puts("]");
-    return CLI_OK;
+    return json ? print_json(list) : CLI_OK;
   }
   const sprActuatorPlugin* p = spr_plugin_find(name);
   if (!p) {
@@ -75,29 +105,7 @@ int cmd_plugins(int argc, char** argv) {
     return CLI_FAIL;
   }
   if (json) {
-    printf("{\"name\":");
-    cli_json_str(stdout, p->name);
-    printf(",\"summary\":");
-    cli_json_str(stdout, p->summary ? p->summary : "");
-    printf(",\"joints\":%d,\"internal_coordinates\":%d,\"states\":%d,\"parameters\":[", p->njoint, p->ncoord, p->nstate);
-    for (int k = 0; k < p->nparam; k++) {
-      const sprParam* q = &p->params[k];
-      printf("%s{\"name\":", k ? "," : "");
-      cli_json_str(stdout, q->name);
-      printf(",\"unit\":");
-      cli_json_str(stdout, q->unit);
-      printf(",\"default\":");
-      json_num(q->dflt);
-      printf(",\"min\":");
-      json_num(q->min);
-      printf(",\"max\":");
-      json_num(q->max);
-      printf(",\"required\":%s,\"doc\":", isnan(q->dflt) ? "true" : "false");
-      cli_json_str(stdout, q->doc);
-      putchar('}');
-    }
-    puts("]}");
-    return CLI_OK;
+    return print_json(plugin_json(p, 1));
   }
   printf("%s: %s\n", p->name, p->summary ? p->summary : "");
   printf("acts on %d joint%s; %d internal coordinate%s, %d first-order state%s\n\n", p->njoint, p->njoint > 1 ? "s" : "",

@@ -2,6 +2,7 @@
  * child process per point, the SQLite results table, the progress line. */
 #define _GNU_SOURCE // dl_iterate_phdr (link.h)
 #include "sweep.h"
+#include "json_out.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -659,11 +660,10 @@ void sweep_point_argv(const Sweep* sw, int i, const char* exe, char** argv) {
 }
 
 void sweep_point_key(const Sweep* sw, int i, char* out, size_t n) {
-  size_t k = (size_t)snprintf(out, n, "{");
-  for (int j = 0; j < sw->nparam && k < n; j++)
-    k += (size_t)snprintf(out + k, n - k, "%s\"%s\":\"%s\"", j ? "," : "", sw->param[j].name,
-                          sw->point_values[(size_t)i * sw->nparam + j]);
-  if (k < n) snprintf(out + k, n - k, "}");
+  cJSON* o = cJSON_CreateObject();
+  for (int j = 0; j < sw->nparam; j++) sj_add_str(o, sw->param[j].name, sw->point_values[(size_t)i * sw->nparam + j]);
+  sj_snprint(o, 0, out, n); // "" when out of memory: no point matches it
+  cJSON_Delete(o);
 }
 
 // ---------------------------------------------------------------- running a point

@@ -258,12 +258,7 @@ static int col_index(const Trace* t, const char* prefix, const char* name) {
 // A number of the page, rounded to the digits it is drawn with (the page stays small), then
 // printed by the one JSON number printer; tiny values are 0 (no -1e-17 noise in the page).
 static cJSON* vnum(cJSON* parent, const char* key, double v, int digits) {
-  if (isfinite(v)) {
-    char t[SJ_NUM_MAX];
-    snprintf(t, sizeof t, "%.*g", digits, fabs(v) < 1e-12 ? 0.0 : v);
-    v = strtod(t, NULL);
-  }
-  return sj_add_num(parent, key, v);
+  return sj_add_num_digits(parent, key, fabs(v) < 1e-12 ? 0.0 : v, digits);
 }
 
 static void vnums(cJSON* arr, const double* v, int n, int digits) {

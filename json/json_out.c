@@ -57,6 +57,15 @@ cJSON* sj_add_null(cJSON* parent, const char* key) { return parent ? sj_add(pare
 cJSON* sj_add_obj(cJSON* parent, const char* key) { return parent ? sj_add(parent, key, cJSON_CreateObject()) : NULL; }
 cJSON* sj_add_arr(cJSON* parent, const char* key) { return parent ? sj_add(parent, key, cJSON_CreateArray()) : NULL; }
 
+cJSON* sj_add_num_digits(cJSON* parent, const char* key, double v, int digits) {
+  if (isfinite(v)) {
+    char t[SJ_NUM_MAX];
+    snprintf(t, sizeof t, "%.*g", digits, v);
+    v = strtod(t, NULL);
+  }
+  return sj_add_num(parent, key, v);
+}
+
 cJSON* sj_add_nums(cJSON* parent, const char* key, const double* v, int n) {
   cJSON* a = sj_add_arr(parent, key);
   for (int i = 0; a && i < n; i++) sj_add_num(a, NULL, v[i]);

@@ -27,6 +27,9 @@ cJSON* sj_add_bool(cJSON* parent, const char* key, int b);
 cJSON* sj_add_null(cJSON* parent, const char* key);
 cJSON* sj_add_obj(cJSON* parent, const char* key);
 cJSON* sj_add_arr(cJSON* parent, const char* key);
+/// A number rounded to digits significant digits first (a table's or a page's precision: the
+/// value read back is the rounded one), then printed as sj_num prints it.
+cJSON* sj_add_num_digits(cJSON* parent, const char* key, double v, int digits);
 /// An array of n numbers.
 cJSON* sj_add_nums(cJSON* parent, const char* key, const double* v, int n);
 

@@ -2,7 +2,6 @@
 #include "finding.h"
 
 #include "cli.h"
-#include "json_out.h"
 
 FindingStatus finding_status(int holds) { return holds ? FINDING_HOLDS : FINDING_FAILS; }
 
@@ -20,7 +19,7 @@ void finding_print_all(FILE* out, const char* heading, const Finding* f, int n) 
   for (int i = 0; i < n; i++) finding_print(out, &f[i]);
 }
 
-void finding_json(FILE* js, const Finding* f, int n) {
+cJSON* finding_tree(const Finding* f, int n) {
   static const char* const kStatus[] = {"holds", "does_not_hold", "cannot_determine"};
   cJSON* a = cJSON_CreateArray();
   for (int i = 0; i < n; i++) {
@@ -32,6 +31,11 @@ void finding_json(FILE* js, const Finding* f, int n) {
     sj_add_str(o, "detail", f[i].detail);
     if (f[i].status == FINDING_UNDETERMINED) sj_add_str(o, "reason", f[i].reason);
   }
+  return a;
+}
+
+void finding_json(FILE* js, const Finding* f, int n) {
+  cJSON* a = finding_tree(f, n);
   if (sj_write(js, a, 0)) fputs("null", js); // out of memory: the document stays valid JSON
   cJSON_Delete(a);
 }

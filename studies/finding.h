@@ -6,6 +6,8 @@
 
 #include <stdio.h>
 
+#include "json_out.h"
+
 typedef enum { FINDING_HOLDS, FINDING_FAILS, FINDING_UNDETERMINED } FindingStatus;
 
 typedef struct {
@@ -26,5 +28,7 @@ void finding_print_all(FILE* out, const char* heading, const Finding* f, int n);
 /// A JSON array of {"finding","status","holds","detail"[,"reason"]}: status is "holds",
 /// "does_not_hold" or "cannot_determine"; holds is true, false or null (undetermined).
 void finding_json(FILE* js, const Finding* f, int n);
+/// The same array as a new cJSON node (for a study's document; NULL when out of memory).
+cJSON* finding_tree(const Finding* f, int n);
 
 #endif

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "finding.h"
+#include "json_out.h"
 #include "studies.h"
 #include "record.h"
 #include "sprung/analysis/plot.h"
@@ -529,58 +530,96 @@ int study_seed000(int argc, char** argv) {
   } else rc = CLI_FAIL;
   f = cli_open_out(path, sizeof path, dir, "seed000.json");
   if (f) {
-    fprintf(f, "{\"study\":\"seed000\",\"single_step\":{");
-    for (int c = 0; c < 2; c++)
-      fprintf(f, "%s\"case%d\":{\"ke_hs_before\":%.6g,\"ke_hs_after\":%.6g,\"ke_ftd_before\":%.6g,\"ke_ftd_after\":%.6g,"
-                 "\"ftd_loss_pct\":{\"sprung\":%.6g,\"seed\":%g},\"ftd_velocity_jump\":{\"sprung\":%.6g,\"seed\":%g},"
-                 "\"t_ftd\":%.6g,\"t_md\":%.6g,\"t_end\":%.6g,\"t_A\":%.6g,\"t_D\":%.6g,\"t_E\":%.6g,\"tau_peak\":%.6g,"
-                 "\"toe_fz_min\":%.6g}",
-              c ? "," : "", c + 1, s[c].ke_hs_before, s[c].ke_hs_after, s[c].ke_ftd_before, s[c].ke_ftd_after, loss[c],
-              c ? 1.0 : 20.0, jump[c], c ? 0.01 : 0.15, s[c].t_ftd, s[c].t_md, s[c].t_end, isnan(s[c].t_A) ? -1 : s[c].t_A,
-              isnan(s[c].t_D) ? -1 : s[c].t_D, isnan(s[c].t_E) ? -1 : s[c].t_E, s[c].tau_peak, s[c].toe_fz_min);
-    fprintf(f, "},\"five_steps\":{");
-    for (int c = 0; c < 3; c++) {
-      fprintf(f, "%s\"%s\":{\"dkappa5\":{\"sprung\":%.6g,\"seed\":%g},\"mean_ftd_loss_pct\":%.6g,\"mean_step_loss_pct\":%.6g,"
-                 "\"mean_speed_loss_pct\":%.6g,\"a_over_R_deg\":[",
-              c ? "," : "", cname[c], w[c].dkappa[4], kSeedDk[c], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss,
-              100 * w[c].mean_speed_loss);
-      for (int n = 0; n < w[c].nsteps; n++) fprintf(f, "%s%.6g", n ? "," : "", isinf(w[c].step[n].a_over_R) ? -1 : w[c].step[n].a_over_R / DEG);
-      fprintf(f, "]}");
+    // numbers at the tables' precision (6 significant digits), f_match in full
+    cJSON* js = cJSON_CreateObject();
+    sj_add_str(js, "study", "seed000");
+    cJSON* single = sj_add_obj(js, "single_step");
+    for (int c = 0; c < 2; c++) {
+      char key[16];
+      snprintf(key, sizeof key, "case%d", c + 1);
+      cJSON* o = sj_add_obj(single, key);
+      sj_add_num_digits(o, "ke_hs_before", s[c].ke_hs_before, 6);
+      sj_add_num_digits(o, "ke_hs_after", s[c].ke_hs_after, 6);
+      sj_add_num_digits(o, "ke_ftd_before", s[c].ke_ftd_before, 6);
+      sj_add_num_digits(o, "ke_ftd_after", s[c].ke_ftd_after, 6);
+      cJSON* l = sj_add_obj(o, "ftd_loss_pct");
+      sj_add_num_digits(l, "sprung", loss[c], 6);
+      sj_add_num_digits(l, "seed", c ? 1.0 : 20.0, 6);
+      cJSON* jv = sj_add_obj(o, "ftd_velocity_jump");
+      sj_add_num_digits(jv, "sprung", jump[c], 6);
+      sj_add_num_digits(jv, "seed", c ? 0.01 : 0.15, 6);
+      sj_add_num_digits(o, "t_ftd", s[c].t_ftd, 6);
+      sj_add_num_digits(o, "t_md", s[c].t_md, 6);
+      sj_add_num_digits(o, "t_end", s[c].t_end, 6);
+      sj_add_num_digits(o, "t_A", isnan(s[c].t_A) ? -1 : s[c].t_A, 6);
+      sj_add_num_digits(o, "t_D", isnan(s[c].t_D) ? -1 : s[c].t_D, 6);
+      sj_add_num_digits(o, "t_E", isnan(s[c].t_E) ? -1 : s[c].t_E, 6);
+      sj_add_num_digits(o, "tau_peak", s[c].tau_peak, 6);
+      sj_add_num_digits(o, "toe_fz_min", s[c].toe_fz_min, 6);
     }
-    fprintf(f, "},\"transition_loss\":%.6g", p.transition_loss);
+    cJSON* five = sj_add_obj(js, "five_steps");
+    for (int c = 0; c < 3; c++) {
+      cJSON* o = sj_add_obj(five, cname[c]);
+      cJSON* dk = sj_add_obj(o, "dkappa5");
+      sj_add_num_digits(dk, "sprung", w[c].dkappa[4], 6);
+      sj_add_num_digits(dk, "seed", kSeedDk[c], 6);
+      sj_add_num_digits(o, "mean_ftd_loss_pct", 100 * w[c].mean_ftd_loss, 6);
+      sj_add_num_digits(o, "mean_step_loss_pct", 100 * w[c].mean_step_loss, 6);
+      sj_add_num_digits(o, "mean_speed_loss_pct", 100 * w[c].mean_speed_loss, 6);
+      cJSON* ar = sj_add_arr(o, "a_over_R_deg");
+      for (int n = 0; n < w[c].nsteps; n++)
+        sj_add_num_digits(ar, NULL, isinf(w[c].step[n].a_over_R) ? -1 : w[c].step[n].a_over_R / DEG, 6);
+    }
+    sj_add_num_digits(js, "transition_loss", p.transition_loss, 6);
     // the seed's 8 % / 0.5 % per step: both readings, and which one the seed's numbers match
-    fprintf(f, ",\"per_step_loss\":{\"seed_pct\":{\"single spring\":8,\"fixed OLASAT\":0.5},\"seed_as_speed_is_energy_pct\":"
-               "{\"single spring\":%.6g,\"fixed OLASAT\":%.6g},\"energy_pct\":{",
-            100 * e_of_speed[0], 100 * e_of_speed[1]);
-    for (int c = 0; c < 3; c++) fprintf(f, "%s\"%s\":%.6g", c ? "," : "", cname[c], 100 * w[c].mean_step_loss);
-    fprintf(f, "},\"speed_pct\":{");
-    for (int c = 0; c < 3; c++) fprintf(f, "%s\"%s\":%.6g", c ? "," : "", cname[c], 100 * w[c].mean_speed_loss);
-    fprintf(f, "},\"seed_matches\":\"%s\"}", reading);
+    cJSON* ps = sj_add_obj(js, "per_step_loss");
+    cJSON* sp = sj_add_obj(ps, "seed_pct");
+    sj_add_int(sp, "single spring", 8);
+    sj_add_num_digits(sp, "fixed OLASAT", 0.5, 6);
+    cJSON* se = sj_add_obj(ps, "seed_as_speed_is_energy_pct");
+    sj_add_num_digits(se, "single spring", 100 * e_of_speed[0], 6);
+    sj_add_num_digits(se, "fixed OLASAT", 100 * e_of_speed[1], 6);
+    cJSON* ep = sj_add_obj(ps, "energy_pct");
+    for (int c = 0; c < 3; c++) sj_add_num_digits(ep, cname[c], 100 * w[c].mean_step_loss, 6);
+    cJSON* vp = sj_add_obj(ps, "speed_pct");
+    for (int c = 0; c < 3; c++) sj_add_num_digits(vp, cname[c], 100 * w[c].mean_speed_loss, 6);
+    sj_add_str(ps, "seed_matches", reading);
     // the seed's own arithmetic: the loss outside the stance its dkappa5 values imply
-    fprintf(f, ",\"dkappa5_implied\":{\"kappa0\":%.6g,\"kept_per_step_pct\":[%.6g,%.6g,%.6g],"
-               "\"transition_loss_pct_energy_reading\":[%.6g,%.6g],\"transition_loss_pct_speed_reading\":[%.6g,%.6g],"
-               "\"transition_loss_pct_speed_reading_4_transitions\":[%.6g,%.6g]}",
-            kappa0, 100 * kept[0], 100 * kept[1], 100 * kept[2], 100 * x_energy[0], 100 * x_energy[1], 100 * x_speed[0],
-            100 * x_speed[1], 100 * x_speed4[0], 100 * x_speed4[1]);
-    fprintf(f, ",\"transition_loss_sensitivity\":[");
+    cJSON* im = sj_add_obj(js, "dkappa5_implied");
+    sj_add_num_digits(im, "kappa0", kappa0, 6);
+    cJSON* kp = sj_add_arr(im, "kept_per_step_pct");
+    for (int c = 0; c < 3; c++) sj_add_num_digits(kp, NULL, 100 * kept[c], 6);
+    const double* const reads[3] = {x_energy, x_speed, x_speed4};
+    static const char* const read_key[3] = {"transition_loss_pct_energy_reading", "transition_loss_pct_speed_reading",
+                                            "transition_loss_pct_speed_reading_4_transitions"};
+    for (int r = 0; r < 3; r++) {
+      cJSON* ra = sj_add_arr(im, read_key[r]);
+      for (int c = 0; c < 2; c++) sj_add_num_digits(ra, NULL, 100 * reads[r][c], 6);
+    }
+    cJSON* sens = sj_add_arr(js, "transition_loss_sensitivity");
     for (int i = 0; i < NGRID; i++) {
       const Set* g = &grid[i];
-      fprintf(f, "%s{\"f\":%.6g,\"mean_ftd_loss_pct\":[%.6g,%.6g,%.6g],\"dkappa5\":[%.6g,%.6g,%.6g],\"step_energy_loss_pct\":[%.6g,%.6g,%.6g],"
-                 "\"step_speed_loss_pct\":[%.6g,%.6g,%.6g]}",
-              i ? "," : "", g->f, 100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, 100 * g->w[2].mean_ftd_loss,
-              dk5(g, 0), dk5(g, 1), dk5(g, 2),
-              100 * g->w[0].mean_step_loss, 100 * g->w[1].mean_step_loss, 100 * g->w[2].mean_step_loss,
-              100 * g->w[0].mean_speed_loss, 100 * g->w[1].mean_speed_loss, 100 * g->w[2].mean_speed_loss);
+      cJSON* o = sj_add_obj(sens, NULL);
+      sj_add_num_digits(o, "f", g->f, 6);
+      cJSON* a1 = sj_add_arr(o, "mean_ftd_loss_pct");
+      cJSON* a2 = sj_add_arr(o, "dkappa5");
+      cJSON* a3 = sj_add_arr(o, "step_energy_loss_pct");
+      cJSON* a4 = sj_add_arr(o, "step_speed_loss_pct");
+      for (int c = 0; c < 3; c++) {
+        sj_add_num_digits(a1, NULL, 100 * g->w[c].mean_ftd_loss, 6);
+        sj_add_num_digits(a2, NULL, dk5(g, c), 6);
+        sj_add_num_digits(a3, NULL, 100 * g->w[c].mean_step_loss, 6);
+        sj_add_num_digits(a4, NULL, 100 * g->w[c].mean_speed_loss, 6);
+      }
     }
-    fprintf(f, "],\"transition_loss_matching_dkappa5\":[");
-    for (int c = 0; c < 3; c++) {
-      if (c) fputc(',', f);
-      cli_json_num(f, f_match[c]);
-    }
-    fprintf(f, "],\"findings\":");
-    finding_json(f, fd, NF);
-    fprintf(f, "}\n");
-    if (cli_close_out(f, path)) rc = CLI_FAIL;
+    sj_add_nums(js, "transition_loss_matching_dkappa5", f_match, 3);
+    sj_add(js, "findings", finding_tree(fd, NF));
+    if (sj_write(f, js, 0) || fputc('\n', f) == EOF) {
+      cli_abort_out(f);
+      cli_error("writing '%s' failed (out of memory?)", path);
+      rc = CLI_FAIL;
+    } else if (cli_close_out(f, path)) rc = CLI_FAIL;
+    cJSON_Delete(js);
   } else rc = CLI_FAIL;
 
   // ---- Fig. 15: angles, COM speed, kappa, COM path with velocity vectors in the collision phase

@@ -106,10 +106,6 @@ void cli_abort_out(FILE* f);
 int cli_write_failed(const char* path);
 /// Free the columns and set them to NULL.
 void cli_columns_free(double** const* cols, int ncol);
-// a JSON number, or null for NAN and infinities
-void cli_json_num(FILE* f, double v);
-/// A JSON string: quotes and backslashes escaped, control characters as \uXXXX; NULL as "".
-void cli_json_str(FILE* f, const char* s);
 /// `sprung sim --json`: one JSON object (model, integrator, dt s, t_end s, steps, q and qd by
 /// coordinate name, the energy ledger at the end in J, the largest |residual| of the run in J,
 /// the peak energy in J and their ratio, wall time s). Numbers keep every bit; NAN is null.

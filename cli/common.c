@@ -148,12 +148,6 @@ int cli_integrator_option(int argc, char** argv, int* i, CliIntegrator* ci) {
   return 1;
 }
 
-void cli_json_num(FILE* f, double v) {
-  char buf[SJ_NUM_MAX]; // the one number printer: every bit kept, NAN and infinities null
-  sj_num_text(v, buf);
-  fputs(buf, f);
-}
-
 double cli_wall_seconds(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -461,12 +455,6 @@ void cli_abort_out(FILE* f) {
 int cli_write_failed(const char* path) {
   cli_error("cannot write '%s'", path);
   return CLI_FAIL;
-}
-
-void cli_json_str(FILE* f, const char* s) {
-  cJSON* j = cJSON_CreateString(s ? s : "");
-  if (!j || sj_write(f, j, 0)) fputs("null", f); // out of memory: still a JSON value
-  cJSON_Delete(j);
 }
 
 void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,

@@ -92,6 +92,15 @@ void jt_drop(JText* j, const sprBioBipedParams* p, const sprDropResult* d) {
   free(b);
 }
 
+int study_write_json(FILE* f, const char* path, const cJSON* doc) {
+  if (sj_write(f, doc, 0) || fputc('\n', f) == EOF) {
+    cli_abort_out(f); // the file at path stays as it was
+    cli_error("writing '%s' failed (out of memory or a write error)", path);
+    return -1;
+  }
+  return cli_close_out(f, path);
+}
+
 // ---------------------------------------------------------------- results back from JSON
 
 // a number of the JSON: null and absent are NAN

@@ -54,6 +54,10 @@ int study_db_run(Sweep* sw, int fresh, int jobs, SweepRunner fn, void* user, Swe
 /// error (the point's own failure, or why it could not be read) in err.
 cJSON* study_db_point(SweepDb* db, const Sweep* sw, int i, char* err, size_t errsz);
 
+/// Write a study's document and a line end into an output of cli_open_out and close it: 0, or
+/// -1 with the error printed (the file at path is then left as it was).
+int study_write_json(FILE* f, const char* path, const cJSON* doc);
+
 /// A double as the shortest text that reads back as itself (a point's parameter value).
 void study_num_text(double v, char* out, size_t n);
 

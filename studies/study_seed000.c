@@ -11,6 +11,7 @@
 
 #include "finding.h"
 #include "json_out.h"
+#include "study_db.h"
 #include "studies.h"
 #include "record.h"
 #include "sprung/analysis/plot.h"
@@ -614,11 +615,7 @@ int study_seed000(int argc, char** argv) {
     }
     sj_add_nums(js, "transition_loss_matching_dkappa5", f_match, 3);
     sj_add(js, "findings", finding_tree(fd, NF));
-    if (sj_write(f, js, 0) || fputc('\n', f) == EOF) {
-      cli_abort_out(f);
-      cli_error("writing '%s' failed (out of memory?)", path);
-      rc = CLI_FAIL;
-    } else if (cli_close_out(f, path)) rc = CLI_FAIL;
+    if (study_write_json(f, path, js)) rc = CLI_FAIL;
     cJSON_Delete(js);
   } else rc = CLI_FAIL;
 

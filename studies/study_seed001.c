@@ -18,6 +18,7 @@
 #include "sprung/analysis/plot.h"
 #include "sprung/robots/standard_man.h"
 #include "finding.h"
+#include "json_out.h"
 #include "study_db.h"
 #include "walk_record.h"
 
@@ -662,8 +663,10 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
   char path[1024];
   FILE* js = cli_open_out(path, sizeof path, dir, "seed001_sensitivity.json");
   if (!js) rc = CLI_FAIL;
-  if (js) fprintf(js, "{\"study\":\"seed001\",\"sensitivity\":[");
-  int nrow = 0;
+  // the document is built as the table prints, and written at the end
+  cJSON* doc = js ? cJSON_CreateObject() : NULL;
+  sj_add_str(doc, "study", "seed001");
+  cJSON* sens = sj_add_arr(doc, "sensitivity");
   for (int c = 0; c < NSENS; c++) {
     int have = 0;
     for (int i = 0; i < nruns; i++) have |= runs[i].sens == c + 1;
@@ -672,13 +675,10 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     printf("%s: %s\n  %-8s", kSens[c].name, kSens[c].what, "value");
     for (int k = 0; k < NSMETRIC; k++) printf(" %8s", kSensMetric[k].name);
     putchar('\n');
-    if (js) {
-      fprintf(js, "%s{\"name\":", nrow++ ? "," : "");
-      cli_json_str(js, kSens[c].name);
-      fprintf(js, ",\"what\":");
-      cli_json_str(js, kSens[c].what);
-      fprintf(js, ",\"values\":[");
-    }
+    cJSON* row = sj_add_obj(sens, NULL);
+    sj_add_str(row, "name", kSens[c].name);
+    sj_add_str(row, "what", kSens[c].what);
+    cJSON* values = sj_add_arr(row, "values");
     double lo[NSMETRIC], hi[NSMETRIC];
     for (int k = 0; k < NSMETRIC; k++) lo[k] = INFINITY, hi[k] = -INFINITY;
     for (int v = 0; kSens[c].values[v]; v++) {
@@ -693,25 +693,19 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
         ok = ok && rr[k] && rr[k]->st == SPR_OK;
       }
       printf("  %-8s", kSens[c].values[v]);
-      if (js) {
-        fprintf(js, "%s{\"value\":", v ? "," : "");
-        cli_json_str(js, kSens[c].values[v]);
-      }
+      cJSON* val = sj_add_obj(values, NULL);
+      sj_add_str(val, "value", kSens[c].values[v]);
       for (int k = 0; k < NSMETRIC; k++) {
         double m = ok ? kSensMetric[k].f(rr) : NAN;
         if (isfinite(m)) printf(" %8.3g", m);
         else printf(" %8s", "-");
-        if (js) {
-          fprintf(js, ",\"%s\":", kSensMetric[k].name);
-          if (isfinite(m)) fprintf(js, "%.6g", m);
-          else fprintf(js, "null");
-        }
+        sj_add_num_digits(val, kSensMetric[k].name, m, 6);
         if (isfinite(m)) lo[k] = fmin(lo[k], m), hi[k] = fmax(hi[k], m);
       }
       int fell = 0;
       for (int k = 0; k < NSCASE; k++) fell |= rr[k] && rr[k]->mo.fell;
       printf("%s\n", fell ? "  (a run fell)" : "");
-      if (js) fprintf(js, ",\"fell\":%s}", fell ? "true" : "false");
+      sj_add_bool(val, "fell", fell);
     }
     printf("  %-8s", "moves by");
     for (int k = 0; k < NSMETRIC; k++) {
@@ -720,7 +714,6 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
       else printf(" %8s", "-");
     }
     printf("\n\n");
-    if (js) fprintf(js, "]}");
   }
   // per metric: the choice that moves it most
   printf("which choice moves each metric most (range over its values)\n");
@@ -731,17 +724,15 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     if (w >= 0) printf("  %-8s %-74s %-16s %.3g\n", kSensMetric[k].name, kSensMetric[k].what, kSens[w].name, range[w][k]);
   }
   if (js) {
-    fprintf(js, "],\"metrics\":[");
+    cJSON* metrics = sj_add_arr(doc, "metrics");
     for (int k = 0; k < NSMETRIC; k++) {
-      fprintf(js, "%s{\"name\":", k ? "," : "");
-      cli_json_str(js, kSensMetric[k].name);
-      fprintf(js, ",\"what\":");
-      cli_json_str(js, kSensMetric[k].what);
-      fprintf(js, "}");
+      cJSON* o = sj_add_obj(metrics, NULL);
+      sj_add_str(o, "name", kSensMetric[k].name);
+      sj_add_str(o, "what", kSensMetric[k].what);
     }
-    fprintf(js, "]}\n");
-    if (cli_close_out(js, path)) rc = CLI_FAIL;
+    if (study_write_json(js, path, doc)) rc = CLI_FAIL;
   }
+  cJSON_Delete(doc);
   printf("\nwrote %s/seed001_sensitivity.json; %d run now, %d from the database %s\n", dir, x.ran, x.skipped, sw.database);
   sweep_free(&sw);
   return rc;
@@ -1362,23 +1353,41 @@ int study_seed001(int argc, char** argv) {
       csv_row(csv, &runs[i], &runs[i].mo, "motion");
       csv_row(csv, &runs[i], &runs[i].tq, "torque");
     }
-    fprintf(js, "{\"study\":\"seed001\",\"duration\":%g,\"dt_walk\":1e-4,\"dt_run\":5e-5,\"contact_k\":%g,\"runs\":%d,"
-            "\"findings\":", duration, g_contact_k0, nruns);
-    finding_json(js, f, nf);
-    fprintf(js, ",\"seed_values\":[");
-    if (rw && wkc && rke && rkd && wkb)
-      fprintf(js,
-              "{\"what\":\"walking Ka motion mean speed\",\"seed\":0.9,\"sprung\":%.6g},"
-              "{\"what\":\"walking Ka torque mean speed\",\"seed\":0.6,\"sprung\":%.6g,\"fell_at\":%.6g},"
-              "{\"what\":\"walking Model I Ka distance 10 s\",\"seed\":\"< 5\",\"sprung\":%.6g},"
-              "{\"what\":\"walking Model I Kb knee distance 10 s\",\"seed\":\"< 5\",\"sprung\":%.6g},"
-              "{\"what\":\"walking Model I Kc knee distance 10 s\",\"seed\":\"> 5\",\"sprung\":%.6g},"
-              "{\"what\":\"running Model I Ke knee distance 10 s\",\"seed\":25,\"sprung\":%.6g},"
-              "{\"what\":\"running Model I Kd knee distance 10 s\",\"seed\":\"> 25\",\"sprung\":%.6g}",
-              rw->mo.mean_speed, rw->tq.mean_speed, rw->tq.t_end, rw->mo.distance, wkb->mo.distance, wkc->mo.distance,
-              rke->mo.distance, rkd->mo.distance);
-    fprintf(js, "],\"wall_seconds\":%.3f}\n", cli_wall_seconds() - t0);
-    if (cli_close_out(csv, csv_path) | cli_close_out(js, path)) rc = CLI_FAIL;
+    cJSON* doc = cJSON_CreateObject();
+    sj_add_str(doc, "study", "seed001");
+    sj_add_num_digits(doc, "duration", duration, 6);
+    sj_add_num(doc, "dt_walk", 1e-4);
+    sj_add_num(doc, "dt_run", 5e-5);
+    sj_add_num_digits(doc, "contact_k", g_contact_k0, 6);
+    sj_add_int(doc, "runs", nruns);
+    sj_add(doc, "findings", finding_tree(f, nf));
+    cJSON* sv = sj_add_arr(doc, "seed_values");
+    if (rw && wkc && rke && rkd && wkb) {
+      // what the seed says (a number, or a bound as text) and sprung's value, 6 digits
+      static const struct {
+        const char* what;
+        double seed;
+        const char* bound;
+      } kSv[7] = {{"walking Ka motion mean speed", 0.9, NULL},          {"walking Ka torque mean speed", 0.6, NULL},
+                  {"walking Model I Ka distance 10 s", 0, "< 5"},       {"walking Model I Kb knee distance 10 s", 0, "< 5"},
+                  {"walking Model I Kc knee distance 10 s", 0, "> 5"},  {"running Model I Ke knee distance 10 s", 25, NULL},
+                  {"running Model I Kd knee distance 10 s", 0, "> 25"}};
+      const double got[7] = {rw->mo.mean_speed, rw->tq.mean_speed, rw->mo.distance, wkb->mo.distance,
+                             wkc->mo.distance,  rke->mo.distance,  rkd->mo.distance};
+      for (int k = 0; k < 7; k++) {
+        cJSON* o = sj_add_obj(sv, NULL);
+        sj_add_str(o, "what", kSv[k].what);
+        if (kSv[k].bound) sj_add_str(o, "seed", kSv[k].bound);
+        else sj_add_num(o, "seed", kSv[k].seed);
+        sj_add_num_digits(o, "sprung", got[k], 6);
+        if (k == 1) sj_add_num_digits(o, "fell_at", rw->tq.t_end, 6);
+      }
+    }
+    char wall[32]; // ms are enough
+    snprintf(wall, sizeof wall, "%.3f", cli_wall_seconds() - t0);
+    sj_add_num(doc, "wall_seconds", strtod(wall, NULL));
+    if (cli_close_out(csv, csv_path) | study_write_json(js, path, doc)) rc = CLI_FAIL;
+    cJSON_Delete(doc);
   }
   static const int ik3[3] = {0, 1, 2}, ik4[4] = {0, 2, 3, 4};
   if (fig_speed(dir) || fig_torque_input(dir) ||

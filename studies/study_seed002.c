@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include "finding.h"
+#include "json_out.h"
 #include "studies.h"
+#include "study_db.h"
 #include "record.h"
 #include "sprung/analysis/plot.h"
 #include "sprung/analysis/quasi.h"
@@ -407,46 +409,79 @@ int study_seed002(int argc, char** argv) {
     } else rc = CLI_FAIL;
     f = cli_open_out(path, sizeof path, dir, "seed002.json");
     if (f) {
-      fprintf(f, "{\"study\":\"seed002\",\"pendulum\":{\"case1_kq\":[%.10g,%.10g],\"case2_tau_max\":%.6g,\"case3_kq_negative\":[%.6g,%.6g],"
-                 "\"case3_sign_change_s\":%.6g,\"case3_kq_max\":%.6g,\"stiffness\":%.10g,\"seed\":{\"case1\":10,\"case2\":0,\"case3\":[-8580,-140]}},",
-              pr[0].kq_min, pr[0].kq_max, pr[1].tau_max_abs, neg_min, neg_max, tc, pr[2].kq_max, pr[0].stiffness);
-      fprintf(f, "\"walker\":{\"x\":[%.12g,%.12g,%.12g,%.12g],\"residual\":%.6g,\"iterations\":%d,\"stable\":%s,\"eigenvalues\":[",
-              g.x[0], g.x[1], g.x[2], g.x[3], g.residual, g.iterations, g.stable ? "true" : "false");
-      for (int i = 0; i < SPR_ROCKER_NX; i++) fprintf(f, "%s[%.8g,%.8g]", i ? "," : "", g.eig_re[i], g.eig_im[i]);
-      fprintf(f, "],\"step_length\":%.6g,\"step_time\":%.6g,\"speed\":%.6g,\"quasi_stiffness_rolling\":[%.6g,%.6g],\"near6\":%d,\"rolling_samples\":%d}",
-              ws.step_length, ws.t_step, ws.speed, kmin, kmax, near6, nr);
-      // eq. 1: the reading used and why, and what both readings give beside the published values
-      fprintf(f, ",\"eq1\":{\"used\":\"restoring\",\"why\":");
-      cli_json_str(f, "the text's inverted pendulum: the controller stiffness is greater than gravity's small-angle destabilizing "
-                      "torque, so the controller must restore and gravity topple; the printed signs do the opposite");
-      fprintf(f, ",\"engine_agreement_rad\":");
-      cli_json_num(f, eq1_agree);
-      fprintf(f, ",\"published\":{\"case3_kq\":[-8580,-140],\"case3_theta\":[0.087,0.090],\"case3_theta_d_end\":0.31},\"readings\":{");
-      for (int r = 0; r < 2; r++) {
-        fprintf(f, "%s\"%s\":{\"case1_kq\":[", r ? "," : "", r ? "as_printed" : "restoring");
-        cli_json_num(f, er[r][0].kq_min);
-        fputc(',', f);
-        cli_json_num(f, er[r][0].kq_max);
-        fprintf(f, "],\"case3_negative_samples\":%d,\"case3_samples\":%d,\"case3_kq_negative\":[", c3[r].neg, c3[r].def);
-        cli_json_num(f, c3[r].neg ? c3[r].neg_min : NAN);
-        fputc(',', f);
-        cli_json_num(f, c3[r].neg ? c3[r].neg_max : NAN);
-        fprintf(f, "],\"case3_kq_range\":[");
-        cli_json_num(f, er[r][2].kq_min);
-        fputc(',', f);
-        cli_json_num(f, er[r][2].kq_max);
-        fprintf(f, "],\"case3_theta\":[");
-        cli_json_num(f, c3[r].th0);
-        fputc(',', f);
-        cli_json_num(f, c3[r].th1);
-        fprintf(f, "],\"case3_theta_d_end\":");
-        cli_json_num(f, c3[r].thd1);
-        fputc('}', f);
+      cJSON* doc = cJSON_CreateObject();
+      sj_add_str(doc, "study", "seed002");
+      cJSON* pe = sj_add_obj(doc, "pendulum");
+      cJSON* k1 = sj_add_arr(pe, "case1_kq");
+      sj_add_num_digits(k1, NULL, pr[0].kq_min, 10);
+      sj_add_num_digits(k1, NULL, pr[0].kq_max, 10);
+      sj_add_num_digits(pe, "case2_tau_max", pr[1].tau_max_abs, 6);
+      cJSON* kn = sj_add_arr(pe, "case3_kq_negative");
+      sj_add_num_digits(kn, NULL, neg_min, 6);
+      sj_add_num_digits(kn, NULL, neg_max, 6);
+      sj_add_num_digits(pe, "case3_sign_change_s", tc, 6);
+      sj_add_num_digits(pe, "case3_kq_max", pr[2].kq_max, 6);
+      sj_add_num_digits(pe, "stiffness", pr[0].stiffness, 10);
+      cJSON* sd = sj_add_obj(pe, "seed");
+      sj_add_int(sd, "case1", 10);
+      sj_add_int(sd, "case2", 0);
+      cJSON* s3 = sj_add_arr(sd, "case3");
+      sj_add_int(s3, NULL, -8580);
+      sj_add_int(s3, NULL, -140);
+      cJSON* wk = sj_add_obj(doc, "walker");
+      cJSON* wx = sj_add_arr(wk, "x");
+      for (int i = 0; i < 4; i++) sj_add_num_digits(wx, NULL, g.x[i], 12);
+      sj_add_num_digits(wk, "residual", g.residual, 6);
+      sj_add_int(wk, "iterations", g.iterations);
+      sj_add_bool(wk, "stable", g.stable);
+      cJSON* ev = sj_add_arr(wk, "eigenvalues");
+      for (int i = 0; i < SPR_ROCKER_NX; i++) {
+        cJSON* e = sj_add_arr(ev, NULL);
+        sj_add_num_digits(e, NULL, g.eig_re[i], 8);
+        sj_add_num_digits(e, NULL, g.eig_im[i], 8);
       }
-      fprintf(f, "},\"published_reachable\":false},\"findings\":");
-      finding_json(f, fd, nf);
-      fprintf(f, "}\n");
-      if (cli_close_out(f, path)) rc = CLI_FAIL;
+      sj_add_num_digits(wk, "step_length", ws.step_length, 6);
+      sj_add_num_digits(wk, "step_time", ws.t_step, 6);
+      sj_add_num_digits(wk, "speed", ws.speed, 6);
+      cJSON* qr = sj_add_arr(wk, "quasi_stiffness_rolling");
+      sj_add_num_digits(qr, NULL, kmin, 6);
+      sj_add_num_digits(qr, NULL, kmax, 6);
+      sj_add_int(wk, "near6", near6);
+      sj_add_int(wk, "rolling_samples", nr);
+      // eq. 1: the reading used and why, and what both readings give beside the published values
+      cJSON* eq = sj_add_obj(doc, "eq1");
+      sj_add_str(eq, "used", "restoring");
+      sj_add_str(eq, "why", "the text's inverted pendulum: the controller stiffness is greater than gravity's small-angle "
+                            "destabilizing torque, so the controller must restore and gravity topple; the printed signs do "
+                            "the opposite");
+      sj_add_num(eq, "engine_agreement_rad", eq1_agree);
+      cJSON* pu = sj_add_obj(eq, "published");
+      cJSON* pk = sj_add_arr(pu, "case3_kq");
+      sj_add_int(pk, NULL, -8580);
+      sj_add_int(pk, NULL, -140);
+      cJSON* pt = sj_add_arr(pu, "case3_theta");
+      sj_add_num(pt, NULL, 0.087);
+      sj_add_num(pt, NULL, 0.090);
+      sj_add_num(pu, "case3_theta_d_end", 0.31);
+      cJSON* rd = sj_add_obj(eq, "readings");
+      for (int r = 0; r < 2; r++) {
+        cJSON* o = sj_add_obj(rd, r ? "as_printed" : "restoring");
+        const double c1[2] = {er[r][0].kq_min, er[r][0].kq_max};
+        sj_add_nums(o, "case1_kq", c1, 2);
+        sj_add_int(o, "case3_negative_samples", c3[r].neg);
+        sj_add_int(o, "case3_samples", c3[r].def);
+        const double kneg[2] = {c3[r].neg ? c3[r].neg_min : NAN, c3[r].neg ? c3[r].neg_max : NAN};
+        sj_add_nums(o, "case3_kq_negative", kneg, 2);
+        const double krange[2] = {er[r][2].kq_min, er[r][2].kq_max};
+        sj_add_nums(o, "case3_kq_range", krange, 2);
+        const double theta[2] = {c3[r].th0, c3[r].th1};
+        sj_add_nums(o, "case3_theta", theta, 2);
+        sj_add_num(o, "case3_theta_d_end", c3[r].thd1);
+      }
+      sj_add_bool(eq, "published_reachable", 0);
+      sj_add(doc, "findings", finding_tree(fd, nf));
+      if (study_write_json(f, path, doc)) rc = CLI_FAIL;
+      cJSON_Delete(doc);
     } else rc = CLI_FAIL;
     // Fig. 5
     sprSeries a[2] = {{"theta_ank", ta, th, n, 0, 1}, {"effective-shape target", ta, des, n, 1, 8}};

@@ -15,6 +15,7 @@
 #include "sprung/analysis/plot.h"
 #include "sprung/robots/robots.h"
 #include "finding.h"
+#include "json_out.h"
 #include "study_db.h"
 
 enum { M_ER, M_HOP, M_CLEAR, M_DUTY, M_FLIGHT, M_TMA, M_TMK, M_TMH, M_TJA, M_TJK, M_TJH, M_GRF, NMET };
@@ -413,8 +414,12 @@ int study_seed003(int argc, char** argv) {
     return CLI_FAIL;
   }
   fprintf(csv, "table,case,bounce,metric,paper,sprung,diff_pct\n");
-  fprintf(js, "{\"study\":\"seed003\",\"mass_scale\":%.6g,\"contact_share\":%.6g,\"cases\":[", base.mass_scale,
-          base.contact_share); // both finite: checked by the builder
+  // the document is built as the tables print, and written at the end
+  cJSON* doc = cJSON_CreateObject();
+  sj_add_str(doc, "study", "seed003");
+  sj_add_num_digits(doc, "mass_scale", base.mass_scale, 6);
+  sj_add_num_digits(doc, "contact_share", base.contact_share, 6);
+  cJSON* cases = sj_add_arr(doc, "cases");
   const char* table = "";
   int rc = CLI_OK;
   for (int c = 0; c < NCASE; c++) {
@@ -435,10 +440,17 @@ int study_seed003(int argc, char** argv) {
     }
     int nb = res[c].nbounce > k->npaper ? res[c].nbounce : k->npaper;
     if (nb > 4) nb = 4;
-    fprintf(js, "%s{\"table\":\"%s\",\"case\":\"%s\",\"bounces\":%d,\"paper_bounces\":%d,", c ? "," : "", k->table,
-            k->label, res[c].nbounce, k->npaper);
-    fprintf(js, "\"drop\":{\"variant\":\"%s\",\"height\":%.17g,\"stiffness_scale\":%.17g,\"tendon_set\":%d},\"rows\":[",
-            spr_biobiped_variant_name(k->variant), k->height, k->scale, k->set);
+    cJSON* co = sj_add_obj(cases, NULL);
+    sj_add_str(co, "table", k->table);
+    sj_add_str(co, "case", k->label);
+    sj_add_int(co, "bounces", res[c].nbounce);
+    sj_add_int(co, "paper_bounces", k->npaper);
+    cJSON* dr = sj_add_obj(co, "drop");
+    sj_add_str(dr, "variant", spr_biobiped_variant_name(k->variant));
+    sj_add_num(dr, "height", k->height);
+    sj_add_num(dr, "stiffness_scale", k->scale);
+    sj_add_int(dr, "tendon_set", k->set);
+    cJSON* rows = sj_add_arr(co, "rows");
     printf("  %s: %d bounce%s (paper %d)\n", k->label, res[c].nbounce, res[c].nbounce == 1 ? "" : "s", k->npaper);
     for (int b = 0; b < nb; b++) {
       double s[NMET], pp[NMET], d[NMET];
@@ -454,28 +466,24 @@ int study_seed003(int argc, char** argv) {
       print_row("paper", pp);
       print_row("sprung", s);
       print_row("diff %", d);
-      fprintf(js, "%s{\"bounce\":%d", b ? "," : "", b + 1);
+      cJSON* ro = sj_add_obj(rows, NULL);
+      sj_add_int(ro, "bounce", b + 1);
       for (int m = 0; m < NMET; m++) {
         fprintf(csv, "%s,%s,%d,%s,%.6g,%.6g,%.4g\n", k->table, k->label, b + 1, kMetName[m], pp[m], s[m], d[m]);
-        fprintf(js, ",\"%s\":{\"sprung\":", kMetName[m]);
-        cli_json_num(js, s[m]);
-        fputs(",\"paper\":", js);
-        cli_json_num(js, pp[m]);
-        fputs("}", js);
+        cJSON* mo = sj_add_obj(ro, kMetName[m]);
+        sj_add_num(mo, "sprung", s[m]);
+        sj_add_num(mo, "paper", pp[m]);
       }
-      fprintf(js, "}");
     }
-    fprintf(js, "]}");
     putchar('\n');
   }
-  fprintf(js, "]");
 
   // ---- Table II's lever arms: joint torque / GRF of one leg, constant with height in the table;
   // a check of the foot geometry (the ankle's fixed the toe length; robots/README.md)
   if (rc == CLI_OK) {
     printf("lever arms of the stiff robot, gearbox peak / GRF peak of one leg [mm] (Table II's arithmetic)\n");
     printf("  %-7s %8s %8s %8s %8s %8s %8s\n", "height", "ankle", "paper", "knee", "paper", "hip", "paper");
-    fputs(",\"lever_arms_mm\":[", js);
+    cJSON* levers = sj_add_arr(doc, "lever_arms_mm");
     for (int i = 0; i < 3; i++) {
       const double* pp = kCases[i].paper[0];
       double l[3], lp[3];
@@ -484,10 +492,15 @@ int study_seed003(int argc, char** argv) {
         lp[g] = 1e3 * pp[M_TMA + g] / pp[M_GRF];
       }
       printf("  %4.2f m  %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f\n", kCases[i].height, l[0], lp[0], l[1], lp[1], l[2], lp[2]);
-      fprintf(js, "%s{\"height\":%.2f,\"ankle\":%.4g,\"knee\":%.4g,\"hip\":%.4g,\"paper\":{\"ankle\":%.4g,\"knee\":%.4g,"
-              "\"hip\":%.4g}}", i ? "," : "", kCases[i].height, l[0], l[1], l[2], lp[0], lp[1], lp[2]);
+      cJSON* lo = sj_add_obj(levers, NULL);
+      char h[32]; // the heights in cm
+      snprintf(h, sizeof h, "%.2f", kCases[i].height);
+      sj_add_num(lo, "height", strtod(h, NULL));
+      static const char* const kJ[3] = {"ankle", "knee", "hip"};
+      for (int g = 0; g < 3; g++) sj_add_num_digits(lo, kJ[g], l[g], 4);
+      cJSON* lpo = sj_add_obj(lo, "paper");
+      for (int g = 0; g < 3; g++) sj_add_num_digits(lpo, kJ[g], lp[g], 4);
     }
-    fputs("]", js);
     putchar('\n');
   }
 
@@ -513,6 +526,7 @@ int study_seed003(int argc, char** argv) {
     cli_error("%s", err);
     cli_abort_out(csv);
     cli_abort_out(js);
+    cJSON_Delete(doc);
     for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
     for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
     drop_record_free(&rec_bsea2);
@@ -546,13 +560,10 @@ int study_seed003(int argc, char** argv) {
     (void)crit_paper;
     putchar('\n');
   }
-  fputs(",\"critical_height\":{\"stiff\":", js);
-  cli_json_num(js, crit[0]);
-  fputs(",\"bsea\":", js);
-  cli_json_num(js, crit[1]);
-  fputs(",\"biobiped1\":", js);
-  cli_json_num(js, crit[2]);
-  fputs("}", js);
+  cJSON* ch = sj_add_obj(doc, "critical_height");
+  sj_add_num(ch, "stiff", crit[0]);
+  sj_add_num(ch, "bsea", crit[1]);
+  sj_add_num(ch, "biobiped1", crit[2]);
 
   // ---- the paper's findings
   printf("seed 003's findings in sprung's model\n");
@@ -745,10 +756,9 @@ int study_seed003(int argc, char** argv) {
     nf++;
   }
   for (int i = 0; i < nf; i++) finding_print(stdout, &f[i]);
-  fprintf(js, ",\"findings\":");
-  finding_json(js, f, nf);
-  fprintf(js, "}\n");
-  if (cli_close_out(csv, csv_path) | cli_close_out(js, js_path)) rc = CLI_FAIL;
+  sj_add(doc, "findings", finding_tree(f, nf));
+  if (cli_close_out(csv, csv_path) | study_write_json(js, js_path, doc)) rc = CLI_FAIL;
+  cJSON_Delete(doc);
 
   // ---- Figs. 5-8
   const char* n5[3] = {"5 cm", "10 cm", "15 cm"};

@@ -4,7 +4,6 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,34 +14,6 @@
 
 // ---------------------------------------------------------------- JSON text
 
-void jt_put(JText* j, const char* fmt, ...) {
-  if (j->oom) return;
-  for (;;) {
-    va_list ap;
-    va_start(ap, fmt);
-    size_t room = j->cap - j->len;
-    int k = vsnprintf(j->s ? j->s + j->len : NULL, j->s ? room : 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) {
-      j->oom = 1;
-      return;
-    }
-    if (j->s && (size_t)k < room) {
-      j->len += (size_t)k;
-      return;
-    }
-    size_t cap = j->cap ? j->cap : 4096;
-    while (cap < j->len + (size_t)k + 1) cap *= 2;
-    char* s = realloc(j->s, cap);
-    if (!s) {
-      j->oom = 1;
-      return;
-    }
-    j->s = s;
-    j->cap = cap;
-  }
-}
-
 void study_num_text(double v, char* out, size_t n) {
   for (int p = 1; p <= 17; p++) {
     snprintf(out, n, "%.*g", p, v);
@@ -50,46 +21,36 @@ void study_num_text(double v, char* out, size_t n) {
   }
 }
 
-void jt_num(JText* j, double v) {
-  char t[SJ_NUM_MAX];
-  sj_num_text(v, t);
-  jt_put(j, "%s", t);
-}
-
-void jt_finish(JText* j, SweepResult* r) {
-  if (j->oom || !j->s) {
-    free(j->s);
+void study_result(SweepResult* r, cJSON* doc) {
+  char* s = sj_print(doc, 0);
+  cJSON_Delete(doc);
+  if (!s) {
     r->ok = 0;
     snprintf(r->error, sizeof r->error, "out of memory writing the run's JSON");
-  } else {
-    r->json = j->s;
-    r->ok = 1;
+    return;
   }
-  memset(j, 0, sizeof *j);
+  r->json = s;
+  r->ok = 1;
 }
 
-void jt_walk(JText* j, const sprStandardManParams* p, const sprWalkResult* w) {
+cJSON* study_walk_node(const sprStandardManParams* p, const sprWalkResult* w) {
   size_t n = spr_walk_json(p, w, NULL, 0);
-  char* b = malloc(n + 1);
-  if (!b) {
-    j->oom = 1;
-    return;
-  }
+  char* b = n ? malloc(n + 1) : NULL;
+  if (!b) return NULL;
   spr_walk_json(p, w, b, n + 1);
-  jt_put(j, "%s", b);
+  cJSON* o = cJSON_CreateRaw(b);
   free(b);
+  return o;
 }
 
-void jt_drop(JText* j, const sprBioBipedParams* p, const sprDropResult* d) {
+cJSON* study_drop_node(const sprBioBipedParams* p, const sprDropResult* d) {
   size_t n = spr_drop_json(p, d, NAN, NULL, 0);
-  char* b = malloc(n + 1);
-  if (!b) {
-    j->oom = 1;
-    return;
-  }
+  char* b = n ? malloc(n + 1) : NULL;
+  if (!b) return NULL;
   spr_drop_json(p, d, NAN, b, n + 1);
-  jt_put(j, "%s", b);
+  cJSON* o = cJSON_CreateRaw(b);
   free(b);
+  return o;
 }
 
 int study_write_json(FILE* f, const char* path, const cJSON* doc) {
@@ -228,18 +189,11 @@ typedef struct {
 } Column;
 
 // {"n":N,"name":[...],...}
-static void columns_json(JText* j, int n, const Column* cols, int ncol) {
+static cJSON* columns_tree(int n, const Column* cols, int ncol) {
   cJSON* o = cJSON_CreateObject();
   sj_add_int(o, "n", n);
   for (int c = 0; c < ncol; c++) sj_add_nums(o, cols[c].name, *cols[c].col, n);
-  char* s = sj_print(o, 0);
-  cJSON_Delete(o);
-  if (!s) {
-    j->oom = 1;
-    return;
-  }
-  jt_put(j, "%s", s);
-  free(s);
+  return o;
 }
 
 // allocates every column and returns the length, or -1 (the caller frees what was allocated)
@@ -265,10 +219,10 @@ static int columns_from_json(const cJSON* o, const Column* cols, int ncol) {
       {"tm_ankle", &r->tm[2]}, {"tj_hip", &r->tj[0]}, {"tj_knee", &r->tj[1]}, {"tj_ankle", &r->tj[2]}, {"grf", &r->grf}}
 #define NCOLS (int)(sizeof cols / sizeof cols[0])
 
-void walk_record_json(JText* j, const WalkRecord* cr) {
+cJSON* walk_record_tree(const WalkRecord* cr) {
   WalkRecord* r = (WalkRecord*)cr; // the macro takes addresses; nothing is written
   WALK_COLUMNS(r);
-  columns_json(j, r->n, cols, NCOLS);
+  return columns_tree(r->n, cols, NCOLS);
 }
 
 int walk_record_from_json(const cJSON* o, WalkRecord* r) {
@@ -283,10 +237,10 @@ int walk_record_from_json(const cJSON* o, WalkRecord* r) {
   return 0;
 }
 
-void drop_record_json(JText* j, const DropRecord* cr) {
+cJSON* drop_record_tree(const DropRecord* cr) {
   DropRecord* r = (DropRecord*)cr; // the macro takes addresses; nothing is written
   DROP_COLUMNS(r);
-  columns_json(j, r->n, cols, NCOLS);
+  return columns_tree(r->n, cols, NCOLS);
 }
 
 int drop_record_from_json(const cJSON* o, DropRecord* r) {

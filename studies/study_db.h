@@ -15,22 +15,14 @@
 #include "sweep.h"
 #include "walk_record.h"
 
-/// A growing JSON text (a point's result). Out of memory sets oom and stops growing.
-typedef struct {
-  char* s;
-  size_t len, cap;
-  int oom;
-} JText;
-void jt_put(JText* j, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-/// A number as the shortest text that reads back as the same double (the one JSON number
-/// printer, json_out.h); null for NAN and infinities.
-void jt_num(JText* j, double v);
-/// Hand the text to a SweepResult (ok when complete), or record why not.
-void jt_finish(JText* j, SweepResult* r);
+/// A point's result: doc printed by the one JSON writer (json_out.h) into r (ok), or, out of
+/// memory, the reason in r->error. Takes doc (deleted here; NULL counts as out of memory).
+void study_result(SweepResult* r, cJSON* doc);
 
-/// The library's JSON of a walk or a drop appended to j.
-void jt_walk(JText* j, const sprStandardManParams* p, const sprWalkResult* w);
-void jt_drop(JText* j, const sprBioBipedParams* p, const sprDropResult* d);
+/// The library's JSON of a walk or a drop (spr_walk_json, spr_drop_json) as a node holding that
+/// text as it is; NULL when out of memory.
+cJSON* study_walk_node(const sprStandardManParams* p, const sprWalkResult* w);
+cJSON* study_drop_node(const sprBioBipedParams* p, const sprDropResult* d);
 
 /// The results back from that JSON: every number the JSON holds, bit for bit. The fields the
 /// JSON of a drive mode omits (drift in motion input, tracking in torque input) get the values
@@ -40,9 +32,9 @@ void drop_result_from_json(const cJSON* o, sprDropResult* d);
 
 /// A record's columns as one JSON object of arrays, and back (0, or -1 if a column is missing
 /// or out of memory). The record read back owns its columns (free with *_record_free).
-void walk_record_json(JText* j, const WalkRecord* r);
+cJSON* walk_record_tree(const WalkRecord* r);
 int walk_record_from_json(const cJSON* o, WalkRecord* r);
-void drop_record_json(JText* j, const DropRecord* r);
+cJSON* drop_record_tree(const DropRecord* r);
 int drop_record_from_json(const cJSON* o, DropRecord* r);
 
 /// Open the sweep's database (the study's DIR/runs.db; --fresh: delete it first), forget

@@ -227,21 +227,16 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* res) {
   sprStandardManParams pm, pt;
   run_one(&r, pl->data, pl->duration, pl->integ, &pm, &pt);
   if (r.st == SPR_OK) {
-    JText j = {0};
-    jt_put(&j, "{\"motion\":");
-    jt_walk(&j, &pm, &r.mo);
-    jt_put(&j, ",\"torque\":");
-    if (!r.sens || kSens[r.sens - 1].torque) jt_walk(&j, &pt, &r.tq);
-    else jt_put(&j, "null");
+    cJSON* o = cJSON_CreateObject();
+    sj_add(o, "motion", study_walk_node(&pm, &r.mo));
+    if (!r.sens || kSens[r.sens - 1].torque) sj_add(o, "torque", study_walk_node(&pt, &r.tq));
+    else sj_add_null(o, "torque");
     if (r.record) {
-      jt_put(&j, ",\"series\":{\"motion\":");
-      walk_record_json(&j, &r.rec);
-      jt_put(&j, ",\"torque\":");
-      walk_record_json(&j, &r.trec);
-      jt_put(&j, "}");
+      cJSON* se = sj_add_obj(o, "series");
+      sj_add(se, "motion", walk_record_tree(&r.rec));
+      sj_add(se, "torque", walk_record_tree(&r.trec));
     }
-    jt_put(&j, "}");
-    jt_finish(&j, res);
+    study_result(res, o);
   } else {
     snprintf(res->error, sizeof res->error, "%s", r.err);
   }

@@ -164,16 +164,16 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
   (void)sw;
   const Plan* pl = user;
   const Point* p = &pl->pt[i];
-  JText j = {0};
+  cJSON* o = cJSON_CreateObject();
   if (p->kind == P_CRITICAL) {
     sprBioBipedParams q = point_params(pl, p);
     double h = NAN;
     if (spr_biobiped_critical_height_with(&q, &pl->integ, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error,
-                                          sizeof r->error) != SPR_OK)
+                                          sizeof r->error) != SPR_OK) {
+      cJSON_Delete(o);
       return;
-    jt_put(&j, "{\"critical_height\":");
-    jt_num(&j, h);
-    jt_put(&j, "}");
+    }
+    sj_add_num(o, "critical_height", h);
   } else {
     DropRecord rec;
     sprDropResult d;
@@ -182,18 +182,16 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
     if (run(&q, &pl->integ, p->record ? &rec : NULL, &d, err, sizeof err) != SPR_OK) {
       snprintf(r->error, sizeof r->error, "%s", err);
       if (p->record) drop_record_free(&rec);
+      cJSON_Delete(o);
       return;
     }
-    jt_put(&j, "{\"drop\":");
-    jt_drop(&j, &q, &d);
+    sj_add(o, "drop", study_drop_node(&q, &d));
     if (p->record) {
-      jt_put(&j, ",\"series\":");
-      drop_record_json(&j, &rec);
+      sj_add(o, "series", drop_record_tree(&rec));
       drop_record_free(&rec);
     }
-    jt_put(&j, "}");
   }
-  jt_finish(&j, r);
+  study_result(r, o);
 }
 
 // point i read back: its drop (and record, if rec) or its critical height

@@ -12,6 +12,7 @@
 
 #include "studies.h"
 #include "sprung/robots/robots.h"
+#include "json_out.h"
 #include "study_db.h"
 
 typedef struct {
@@ -178,14 +179,13 @@ static void run_spoint(const Sweep* sw, int i, void* user, SweepResult* r) {
              kChoices[p->choice].value[p->value]);
     return;
   }
-  JText j = {0};
   if (p->scase >= NSCASE) {
     q.variant = (sprBioBipedVariant)(p->scase - NSCASE);
     double h = NAN;
     if (spr_biobiped_critical_height(&q, q.limit, 0.01, 2.0, 0.005, &h, r->error, sizeof r->error) != SPR_OK) return;
-    jt_put(&j, "{\"critical_height\":");
-    jt_num(&j, h);
-    jt_put(&j, "}");
+    cJSON* doc = cJSON_CreateObject();
+    sj_add_num(doc, "critical_height", h);
+    study_result(r, doc);
   } else {
     const SCase* c = &kSCases[p->scase];
     q.variant = c->variant;
@@ -194,11 +194,10 @@ static void run_spoint(const Sweep* sw, int i, void* user, SweepResult* r) {
     q.tendon_set = c->set;
     sprDropResult d;
     if (spr_biobiped_drop(&q, &o, &d, r->error, sizeof r->error) != SPR_OK) return;
-    jt_put(&j, "{\"drop\":");
-    jt_drop(&j, &q, &d);
-    jt_put(&j, "}");
+    cJSON* doc = cJSON_CreateObject();
+    sj_add(doc, "drop", study_drop_node(&q, &d));
+    study_result(r, doc);
   }
-  jt_finish(&j, r);
 }
 
 static void smetrics(const sprDropResult* d, double* v) {

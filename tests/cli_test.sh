@@ -19,6 +19,10 @@ expect 2 "positive, finite time step" -- sim "$src/examples/urdf/double_pendulum
 expect 2 "not a number" -- sim "$src/examples/urdf/double_pendulum.urdf" --dt abc
 expect 2 "unknown (euler, rk4, dopri5, bdf)" -- sim "$src/examples/urdf/double_pendulum.urdf" --integrator leapfrog
 expect 1 "cannot open" -- sim "$tmp/none.urdf"
+# sim --json names every integrator by the engine's name table (dopri5 and bdf were "other")
+for integ in euler rk4 dopri5 bdf; do
+  expect 0 "\"integrator\":\"$integ\"" -- sim "$src/examples/urdf/double_pendulum.urdf" --duration 0.05 --json --integrator $integ
+done
 expect 2 "no coordinate named 'knee'" -- sim "$src/examples/urdf/double_pendulum.urdf" --set knee.q=1
 expect 0 "residual" -- sim "$src/examples/urdf/double_pendulum.urdf" --duration 0.1 --set shoulder.q=-10deg --out "$tmp/t.csv"
 head -1 "$tmp/t.csv" | grep -q '^t,q:shoulder,q:elbow,qd:shoulder,qd:elbow,com_x' && echo "ok: trace header" || { echo "FAIL: trace header"; fails=$((fails+1)); }

@@ -5,17 +5,41 @@
 #include <stdlib.h>
 #include <string.h>
 
+// the text of v with p significant digits, and whether it reads back as v
+static int reads_back(double v, int p, char* buf) {
+  snprintf(buf, SJ_NUM_MAX, "%.*g", p, v);
+  return strtod(buf, NULL) == v;
+}
+
 void sj_num_text(double v, char* buf) {
   if (!isfinite(v)) {
     strcpy(buf, "null");
     return;
   }
-  // from 6 digits up (the text the writers have always printed), stopping at the first that
-  // reads back; %.17g always does
-  for (int p = 6; p <= 17; p++) {
-    snprintf(buf, SJ_NUM_MAX, "%.*g", p, v);
-    if (strtod(buf, NULL) == v) break;
+  // The fewest digits from 6 up (the text the writers have always printed) that read back;
+  // %.17g always does. More digits never read back worse (the p + 1 digit rounding is at least
+  // as near), and the doubles that read back form an interval symmetric about v except at a
+  // power of two (the gap below is half the gap above): there the digits are tried one by one,
+  // elsewhere by bisection, which finds the same count in 4 tries instead of up to 12.
+  int e;
+  if (frexp(v, &e) == 0.5 || frexp(v, &e) == -0.5) {
+    for (int p = 6; p <= 17; p++)
+      if (reads_back(v, p, buf)) return;
+    return;
   }
+  int lo = 6, hi = 17, have = 0; // have: buf holds the text of hi
+  char t[SJ_NUM_MAX];
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    if (reads_back(v, mid, t)) {
+      hi = mid;
+      memcpy(buf, t, SJ_NUM_MAX);
+      have = 1;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  if (!have) reads_back(v, 17, buf);
 }
 
 cJSON* sj_num(double v) {

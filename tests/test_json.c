@@ -54,6 +54,39 @@ static void test_numbers_read_back(void** state) {
   assert_string_equal(t, "null");
 }
 
+// the reference: every digit count from 6 up, one by one
+static void linear_text(double v, char* s) {
+  for (int p = 6; p <= 17; p++) {
+    snprintf(s, SJ_NUM_MAX, "%.*g", p, v);
+    if (strtod(s, NULL) == v) return;
+  }
+}
+
+// the bisection gives the text the one-by-one search gives, for any double: random bit
+// patterns, powers of two (where the doubles that read back are not symmetric about v), short
+// decimals, whole numbers and their neighbours
+static void test_same_text_as_linear_search(void** state) {
+  uint64_t x = 88172645463325252ull;
+  for (int i = 0; i < 300000; i++) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17; // xorshift64
+    double v;
+    switch (i % 6) {
+      case 0: memcpy(&v, &x, sizeof v); break;
+      case 1: v = ldexp(1.0, (int)(x % 2090) - 1070) * (x & 1 ? -1 : 1); break;
+      case 2: v = (double)(int64_t)(x % 2000001 - 1000000) / 1000.0; break;
+      case 3: v = (double)(x >> 11) * 0x1p-53; break;
+      case 4: v = nextafter(ldexp(1.0, (int)(x % 200) - 100), x & 1 ? INFINITY : 0); break;
+      default: v = (double)(int64_t)(x >> 20); break;
+    }
+    if (!isfinite(v)) continue;
+    char a[SJ_NUM_MAX], b[SJ_NUM_MAX];
+    sj_num_text(v, a);
+    linear_text(v, b);
+    if (strcmp(a, b) != 0) fail_msg("%a: '%s', one by one '%s'", v, a, b);
+    if (!same_bits(strtod(a, NULL), v)) fail_msg("%a printed as '%s' does not read back", v, a);
+  }
+}
+
 // a whole document printed, parsed back by cJSON: every number the same double
 static void test_document_round_trip(void** state) {
   const double v[] = {1e-300, 0.1, -0.0, 1.0 / 3, DBL_MAX, NAN};
@@ -165,7 +198,8 @@ static void test_failed_node_fails_the_print(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_numbers_read_back),  cmocka_unit_test(test_document_round_trip),
+      cmocka_unit_test(test_numbers_read_back),  cmocka_unit_test(test_same_text_as_linear_search),
+      cmocka_unit_test(test_document_round_trip),
       cmocka_unit_test(test_nested_in_order),    cmocka_unit_test(test_strings_escaped),
       cmocka_unit_test(test_html_safe),          cmocka_unit_test(test_snprint_contract),
       cmocka_unit_test(test_failed_node_fails_the_print),

@@ -39,10 +39,6 @@ int cli_ledger_check(const char* what, double residual, double scale, int strict
 int cli_same_file(const char* a, const char* b);
 // refuse outputs that are an input, a directory, or named twice; 0, or -1 with an error
 int cli_check_outputs(const char* const* outs, int nout, const char* const* ins, int nin);
-// a new temporary file beside path (name in tmp); then cli_temp_finish renames it over path if
-// ok, else removes it. 0, or -1 with an error.
-int cli_temp_name(const char* path, char* tmp, size_t n);
-int cli_temp_finish(const char* tmp, const char* path, int ok);
 
 // The model group, for commands that load a URDF: --root TYPE, --contact MODE, --set COORD.q=V /
 // COORD.qd=V, --actuator J:P:k=v,..., --plugin PATH, --allow-plugins, --contact-param KEY=VALUE,
@@ -132,10 +128,6 @@ void cli_abort_out(FILE* f);
 int cli_write_failed(const char* path);
 /// Free the columns and set them to NULL.
 void cli_columns_free(double** const* cols, int ncol);
-// a JSON number, or null for NAN and infinities
-void cli_json_num(FILE* f, double v);
-/// A JSON string: quotes and backslashes escaped, control characters as \uXXXX; NULL as "".
-void cli_json_str(FILE* f, const char* s);
 /// `sprung sim --json`: one JSON object (model, integrator, dt s, t_end s, steps, q and qd by
 /// coordinate name, the energy ledger at the end in J, the largest |residual| of the run in J,
 /// the peak energy in J and their ratio, wall time s). Numbers keep every bit; NAN is null.

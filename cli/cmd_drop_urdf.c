@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "json_out.h"
 #include "sprung/analysis/drop_any.h"
 #include "view.h"
 
@@ -100,53 +101,45 @@ static int hook(const sprModel* m, sprData* d, void* user) {
   return 0;
 }
 
-static void print_json(const char* model, const sprDropAny* r) {
+// the result as one JSON object (json/json_out.h: every number the shortest text that reads back)
+static int print_json(const char* model, const sprDropAny* r) {
   const sprDropResult* dr = &r->drop;
-  fputs("{\"model\":", stdout);
-  cli_json_str(stdout, model);
-  fputs(",\"integrator\":", stdout);
-  cli_json_str(stdout, spr_integrator_name((sprIntegrator)r->integrator));
-  const struct {
-    const char* key;
-    double v;
-  } top[] = {{"mass", r->mass},       {"weight", r->weight},       {"dt", r->dt},
-             {"grf_rest", r->grf_rest}, {"peak_grf", r->peak_grf}, {"z_com0", dr->z_com0},
-             {"z_rest", dr->z_rest},  {"t_first_touchdown", dr->t_first_touchdown}, {"t_end", dr->t_end},
-             {"max_residual_rel", r->max_residual_rel}};
-  for (size_t i = 0; i < sizeof top / sizeof top[0]; i++) {
-    printf(",\"%s\":", top[i].key);
-    cli_json_num(stdout, top[i].v);
-  }
-  printf(",\"steps\":%ld,\"settled\":%s,\"touched\":%s,\"bounces\":[", r->steps, r->settled ? "true" : "false",
-         r->touched ? "true" : "false");
-  for (int i = 0; i < dr->nbounce; i++) {
+  cJSON* doc = cJSON_CreateObject();
+  if (!doc) return -1;
+  sj_add_str(doc, "model", model);
+  sj_add_str(doc, "integrator", spr_integrator_name((sprIntegrator)r->integrator));
+  sj_add_num(doc, "mass", r->mass);
+  sj_add_num(doc, "weight", r->weight);
+  sj_add_num(doc, "dt", r->dt);
+  sj_add_int(doc, "steps", r->steps);
+  sj_add_bool(doc, "settled", r->settled);
+  sj_add_bool(doc, "touched", r->touched);
+  sj_add_num(doc, "grf_rest", r->grf_rest);
+  sj_add_num(doc, "peak_grf", r->peak_grf);
+  sj_add_num(doc, "z_com0", dr->z_com0);
+  sj_add_num(doc, "z_rest", dr->z_rest);
+  sj_add_num(doc, "t_first_touchdown", dr->t_first_touchdown);
+  sj_add_num(doc, "t_end", dr->t_end);
+  sj_add_num(doc, "max_residual_rel", r->max_residual_rel);
+  cJSON* bounces = sj_add_arr(doc, "bounces");
+  for (int i = 0; bounces && i < dr->nbounce; i++) {
     const sprDropBounce* b = &dr->bounce[i];
-    const struct {
-      const char* key;
-      double v;
-    } f[] = {{"t_touchdown", b->t_touchdown},
-             {"t_liftoff", b->t_liftoff},
-             {"energy_restitution", b->energy_restitution},
-             {"hopping_height", b->hopping_height},
-             {"ground_clearance", b->ground_clearance},
-             {"duty_factor", b->duty_factor},
-             {"flight_time", b->flight_time},
-             {"peak_grf", b->peak_grf}};
-    fputs(i ? ",{" : "{", stdout);
-    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
-      printf("%s\"%s\":", k ? "," : "", f[k].key);
-      cli_json_num(stdout, f[k].v);
-    }
-    fputs("}", stdout);
+    cJSON* o = sj_add_obj(bounces, NULL);
+    sj_add_num(o, "t_touchdown", b->t_touchdown);
+    sj_add_num(o, "t_liftoff", b->t_liftoff);
+    sj_add_num(o, "energy_restitution", b->energy_restitution);
+    sj_add_num(o, "hopping_height", b->hopping_height);
+    sj_add_num(o, "ground_clearance", b->ground_clearance);
+    sj_add_num(o, "duty_factor", b->duty_factor);
+    sj_add_num(o, "flight_time", b->flight_time);
+    sj_add_num(o, "peak_grf", b->peak_grf);
   }
-  fputs("],\"feet\":{", stdout);
-  for (int k = 0; k < r->nfeet; k++) {
-    fputs(k ? "," : "", stdout);
-    cli_json_str(stdout, r->feet[k].name);
-    fputc(':', stdout);
-    cli_json_num(stdout, r->feet[k].peak_fz);
-  }
-  fputs("}}\n", stdout);
+  cJSON* feet = sj_add_obj(doc, "feet");
+  for (int k = 0; feet && k < r->nfeet; k++) sj_add_num(feet, r->feet[k].name, r->feet[k].peak_fz);
+  int rc = sj_write(stdout, doc, 0);
+  if (rc == 0) fputc('\n', stdout);
+  cJSON_Delete(doc);
+  return rc;
 }
 
 static void print_text(const char* model, const sprDropAny* r) {
@@ -269,7 +262,10 @@ int cmd_drop_urdf(int argc, char** argv) {
     return CLI_FAIL;
   }
   if (cli_ledger_check("the peak mechanical energy", r.max_residual_rel, 1.0, a.ro.strict)) return CLI_FAIL;
-  if (a.ro.json) print_json(a.model, &r);
-  else if (!a.quiet) print_text(a.model, &r);
+  if (a.ro.json && print_json(a.model, &r)) {
+    cli_error("writing the JSON failed (out of memory or standard output closed)");
+    return CLI_FAIL;
+  }
+  if (!a.ro.json && !a.quiet) print_text(a.model, &r);
   return CLI_OK;
 }

@@ -4,43 +4,15 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "json_out.h"
 #include "studies.h"
 
 // ---------------------------------------------------------------- JSON text
-
-void jt_put(JText* j, const char* fmt, ...) {
-  if (j->oom) return;
-  for (;;) {
-    va_list ap;
-    va_start(ap, fmt);
-    size_t room = j->cap - j->len;
-    int k = vsnprintf(j->s ? j->s + j->len : NULL, j->s ? room : 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) {
-      j->oom = 1;
-      return;
-    }
-    if (j->s && (size_t)k < room) {
-      j->len += (size_t)k;
-      return;
-    }
-    size_t cap = j->cap ? j->cap : 4096;
-    while (cap < j->len + (size_t)k + 1) cap *= 2;
-    char* s = realloc(j->s, cap);
-    if (!s) {
-      j->oom = 1;
-      return;
-    }
-    j->s = s;
-    j->cap = cap;
-  }
-}
 
 void study_num_text(double v, char* out, size_t n) {
   for (int p = 1; p <= 17; p++) {
@@ -49,63 +21,45 @@ void study_num_text(double v, char* out, size_t n) {
   }
 }
 
-void jt_num(JText* j, double v) {
-  if (!isfinite(v)) {
-    jt_put(j, "null");
-    return;
-  }
-  char t[32];
-  for (int p = 15; p <= 17; p++) { // %.17g always reads back; shorter when it can be
-    snprintf(t, sizeof t, "%.*g", p, v);
-    if (strtod(t, NULL) == v) break;
-  }
-  jt_put(j, "%s", t);
-}
-
-void jt_array(JText* j, const char* key, const double* v, int n) {
-  // the series are long: %.17g (always reads back) in one call, not the shortest text
-  jt_put(j, "\"%s\":[", key);
-  for (int i = 0; i < n; i++) {
-    if (isfinite(v[i])) jt_put(j, i ? ",%.17g" : "%.17g", v[i]);
-    else jt_put(j, i ? ",null" : "null");
-  }
-  jt_put(j, "]");
-}
-
-void jt_finish(JText* j, SweepResult* r) {
-  if (j->oom || !j->s) {
-    free(j->s);
+void study_result(SweepResult* r, cJSON* doc) {
+  char* s = sj_print(doc, 0);
+  cJSON_Delete(doc);
+  if (!s) {
     r->ok = 0;
     snprintf(r->error, sizeof r->error, "out of memory writing the run's JSON");
-  } else {
-    r->json = j->s;
-    r->ok = 1;
+    return;
   }
-  memset(j, 0, sizeof *j);
+  r->json = s;
+  r->ok = 1;
 }
 
-void jt_walk(JText* j, const sprStandardManParams* p, const sprWalkResult* w) {
+cJSON* study_walk_node(const sprStandardManParams* p, const sprWalkResult* w) {
   size_t n = spr_walk_json(p, w, NULL, 0);
-  char* b = malloc(n + 1);
-  if (!b) {
-    j->oom = 1;
-    return;
-  }
+  char* b = n ? malloc(n + 1) : NULL;
+  if (!b) return NULL;
   spr_walk_json(p, w, b, n + 1);
-  jt_put(j, "%s", b);
+  cJSON* o = cJSON_CreateRaw(b);
   free(b);
+  return o;
 }
 
-void jt_drop(JText* j, const sprBioBipedParams* p, const sprDropResult* d) {
+cJSON* study_drop_node(const sprBioBipedParams* p, const sprDropResult* d) {
   size_t n = spr_drop_json(p, d, NAN, NULL, 0);
-  char* b = malloc(n + 1);
-  if (!b) {
-    j->oom = 1;
-    return;
-  }
+  char* b = n ? malloc(n + 1) : NULL;
+  if (!b) return NULL;
   spr_drop_json(p, d, NAN, b, n + 1);
-  jt_put(j, "%s", b);
+  cJSON* o = cJSON_CreateRaw(b);
   free(b);
+  return o;
+}
+
+int study_write_json(FILE* f, const char* path, const cJSON* doc) {
+  if (sj_write(f, doc, 0) || fputc('\n', f) == EOF) {
+    cli_abort_out(f); // the file at path stays as it was
+    cli_error("writing '%s' failed (out of memory or a write error)", path);
+    return -1;
+  }
+  return cli_close_out(f, path);
 }
 
 // ---------------------------------------------------------------- results back from JSON
@@ -235,13 +189,11 @@ typedef struct {
 } Column;
 
 // {"n":N,"name":[...],...}
-static void columns_json(JText* j, int n, const Column* cols, int ncol) {
-  jt_put(j, "{\"n\":%d", n);
-  for (int c = 0; c < ncol; c++) {
-    jt_put(j, ",");
-    jt_array(j, cols[c].name, *cols[c].col, n);
-  }
-  jt_put(j, "}");
+static cJSON* columns_tree(int n, const Column* cols, int ncol) {
+  cJSON* o = cJSON_CreateObject();
+  sj_add_int(o, "n", n);
+  for (int c = 0; c < ncol; c++) sj_add_nums(o, cols[c].name, *cols[c].col, n);
+  return o;
 }
 
 // allocates every column and returns the length, or -1 (the caller frees what was allocated)
@@ -267,10 +219,10 @@ static int columns_from_json(const cJSON* o, const Column* cols, int ncol) {
       {"tm_ankle", &r->tm[2]}, {"tj_hip", &r->tj[0]}, {"tj_knee", &r->tj[1]}, {"tj_ankle", &r->tj[2]}, {"grf", &r->grf}}
 #define NCOLS (int)(sizeof cols / sizeof cols[0])
 
-void walk_record_json(JText* j, const WalkRecord* cr) {
+cJSON* walk_record_tree(const WalkRecord* cr) {
   WalkRecord* r = (WalkRecord*)cr; // the macro takes addresses; nothing is written
   WALK_COLUMNS(r);
-  columns_json(j, r->n, cols, NCOLS);
+  return columns_tree(r->n, cols, NCOLS);
 }
 
 int walk_record_from_json(const cJSON* o, WalkRecord* r) {
@@ -285,10 +237,10 @@ int walk_record_from_json(const cJSON* o, WalkRecord* r) {
   return 0;
 }
 
-void drop_record_json(JText* j, const DropRecord* cr) {
+cJSON* drop_record_tree(const DropRecord* cr) {
   DropRecord* r = (DropRecord*)cr; // the macro takes addresses; nothing is written
   DROP_COLUMNS(r);
-  columns_json(j, r->n, cols, NCOLS);
+  return columns_tree(r->n, cols, NCOLS);
 }
 
 int drop_record_from_json(const cJSON* o, DropRecord* r) {

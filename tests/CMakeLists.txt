@@ -53,6 +53,7 @@ endforeach()
 # test_cli_options: the CLI's option tables (cli/options.c) with the shared pieces they call
 target_sources(test_cli_options PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.c ${PROJECT_SOURCE_DIR}/cli/common.c)
 target_include_directories(test_cli_options PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(test_cli_options PRIVATE sprung_json)
 
 # `cmake --build build --target regen-golden`: rewrite the regression golden files after an
 # intended change (review the diff before committing; scripts/regen-golden shows it)
@@ -191,3 +192,6 @@ if(Python3_FOUND)
            $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
   set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
+
+# test_json tests the private JSON writer (json/json_out.h) of libsprung_models and the CLI
+target_link_libraries(test_json PRIVATE sprung_json)

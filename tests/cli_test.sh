@@ -52,7 +52,7 @@ expect 0 "declares no contact: its links' 1 <collision> shapes touch the ground"
 expect 0 "arm: 2 bodies, 8 coordinates" -- sim "$tmp/arm.urdf" --duration 0.001 --root floating
 expect 0 "contact=none: the model touches nothing" -- sim "$tmp/arm.urdf" --duration 0.001 --root floating --contact none
 expect 0 "falls through the ground" -- sim "$src/tests/data/urdf-public/ur__ur5_robot.urdf" --duration 0.001 --root floating
-expect 2 "--root 'flying' is unknown (file, fixed, floating" -- sim "$tmp/arm.urdf" --root flying
+expect 2 "--root 'flying' is unknown (file, auto, fixed, floating" -- sim "$tmp/arm.urdf" --root flying
 expect 2 "--contact 'mesh' is unknown (auto, collision, points, none)" -- sim "$tmp/arm.urdf" --contact=mesh
 expect 1 "contact=collision: the model has no <collision> shapes" -- sim "$src/examples/urdf/double_pendulum.urdf" --contact collision
 printf '%s\n' '<robot name="m"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial>' \

@@ -4,7 +4,9 @@
  * the plane fast path calls) compute the forces. Per evaluation:
  *   1. place every robot geom from its body's pose (terrain geoms never move);
  *   2. collide: dSpaceCollide on a hash space; the callback runs dCollide for robot-terrain pairs
- *      and for the self-collision pairs asked for, writing into the preallocated buffer;
+ *      and for the self-collision pairs asked for, writing into the preallocated buffer; then
+ *      what coplanar mesh triangles report becomes the plane's contacts (merge_coplanar) and
+ *      duplicates of one touch are merged;
  *   3. match each contact to the last step's (same pair, nearest within match_distance) so
  *      stick-slip anchors persist, and turn it into forces on the body (and on the other body for
  *      self-collision), booking stored energy and dissipation in the ledger;
@@ -439,6 +441,10 @@ void spr__geom_model_free(struct sprGeomModel* g) {
     free(g->terr[i].vert);
     free(g->terr[i].tri);
     free(g->terr[i].hf);
+    free(g->terr[i].tplane);
+    free(g->terr[i].twv);
+    free(g->terr[i].tflat);
+    free(g->terr[i].tnbr);
     free((char*)g->terr[i].name);
   }
   free(g->item);
@@ -460,6 +466,72 @@ static int copy_mesh(int nv, const double* v, int nt, const int* t, double** ov,
   *ov = dup_mem(v, (size_t)3 * nv * sizeof(double));
   *ot = dup_mem(t, (size_t)3 * nt * sizeof(int));
   return *ov && *ot ? 0 : -1;
+}
+
+// Two triangles are coplanar when their unit normals differ by at most this (|n1 x n2|, rad) and
+// they point the same way (and, not sharing an edge, their planes' offsets differ by at most
+// kCoplanar times the geom's size): exactly coplanar triangles in double precision differ by
+// rounding (1e-16), single-precision mesh files by about 1e-7.
+static const double kCoplanar = 1e-6;
+
+static int normals_parallel(const double* a, const double* b) {
+  double c[3];
+  v3_cross(c, a, b);
+  return v3_dot(a, b) > 0 && v3_dot(c, c) <= kCoplanar * kCoplanar;
+}
+
+static int edge_cmp(const void* x, const void* y) {
+  const int* a = x;
+  const int* b = y;
+  return a[0] != b[0] ? (a[0] < b[0] ? -1 : 1) : a[1] != b[1] ? (a[1] < b[1] ? -1 : 1) : 0;
+}
+
+// a terrain mesh's triangles in the world: vertices, planes, and which edges are shared with a
+// coplanar neighbour (the mesh check has made sure an edge has at most two triangles)
+static int mesh_planes(Terrain* tr) {
+  const int nt = tr->ntri;
+  tr->tplane = malloc((size_t)4 * nt * sizeof(double));
+  tr->twv = malloc((size_t)9 * nt * sizeof(double));
+  tr->tflat = calloc((size_t)3 * nt, 1);
+  tr->tnbr = malloc((size_t)3 * nt * sizeof(int));
+  int* e = malloc((size_t)12 * nt * sizeof(int));
+  if (!tr->tplane || !tr->twv || !tr->tflat || !tr->tnbr || !e) {
+    free(e);
+    return -1;
+  }
+  for (int i = 0; i < nt; i++) {
+    double* w = tr->twv + 9 * i;
+    for (int k = 0; k < 3; k++) {
+      m3_mulv(w + 3 * k, tr->R, tr->vert + 3 * tr->tri[3 * i + k]);
+      v3_add(w + 3 * k, w + 3 * k, tr->pos);
+    }
+    double u[3], v[3], n[3];
+    v3_sub(u, w + 3, w);
+    v3_sub(v, w + 6, w);
+    v3_cross(n, u, v);
+    v3_scale(n, n, 1.0 / v3_norm(n)); // the mesh check refused degenerate triangles
+    v3_copy(tr->tplane + 4 * i, n);
+    tr->tplane[4 * i + 3] = (v3_dot(n, w) + v3_dot(n, w + 3) + v3_dot(n, w + 6)) / 3;
+    for (int k = 0; k < 3; k++) {
+      int a = tr->tri[3 * i + k], b = tr->tri[3 * i + (k + 1) % 3];
+      int* r = e + 4 * (3 * i + k);
+      r[0] = a < b ? a : b;
+      r[1] = a < b ? b : a;
+      r[2] = i;
+      r[3] = k;
+    }
+  }
+  qsort(e, (size_t)3 * nt, 4 * sizeof(int), edge_cmp);
+  for (int j = 0; j < 3 * nt; j++) tr->tnbr[j] = -1;
+  for (int j = 0; j + 1 < 3 * nt; j++) {
+    const int *a = e + 4 * j, *b = e + 4 * (j + 1);
+    if (a[0] != b[0] || a[1] != b[1]) continue;
+    tr->tnbr[3 * a[2] + a[3]] = b[2];
+    tr->tnbr[3 * b[2] + b[3]] = a[2];
+    if (normals_parallel(tr->tplane + 4 * a[2], tr->tplane + 4 * b[2])) tr->tflat[3 * a[2] + a[3]] = tr->tflat[3 * b[2] + b[3]] = 1;
+  }
+  free(e);
+  return 0;
 }
 
 int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
@@ -541,7 +613,7 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
     if (d->shape == SPR_SHAPE_MESH) {
       tr->nvert = d->nvert;
       tr->ntri = d->ntri;
-      if (copy_mesh(d->nvert, d->vert, d->ntri, d->tri, &tr->vert, &tr->tri)) goto nomem;
+      if (copy_mesh(d->nvert, d->vert, d->ntri, d->tri, &tr->vert, &tr->tri) || mesh_planes(tr)) goto nomem;
       g->has_mesh = 1;
     } else if (d->shape == SPR_SHAPE_HEIGHTFIELD) {
       tr->nx = d->hf_nx;
@@ -618,6 +690,13 @@ struct sprGeomData {
   const struct sprGeomModel* gm;
   int nitem, nterr, capacity;
   int lock;              // take g_trimesh_lock around the collision pass
+  // merge_mesh_pair: a plane outside the space, the merged contacts, the groups' planes
+  dGeomID plane;
+  dContactGeom* out;     // (capacity)
+  int* out_item;         // (capacity)
+  int* out_other;
+  int* grp;              // (capacity) each raw contact's group, or -1
+  int* grp_tri;          // (capacity) each group's first triangle
 };
 
 static void set_pose(dGeomID g, const double* p, const double* R) {
@@ -701,8 +780,14 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
   g->cur = calloc((size_t)cap, sizeof(GContact));
   g->prev = calloc((size_t)cap, sizeof(GContact));
   g->used = calloc((size_t)cap, 1);
+  g->out = calloc((size_t)cap, sizeof(dContactGeom));
+  g->out_item = calloc((size_t)cap, sizeof(int));
+  g->out_other = calloc((size_t)cap, sizeof(int));
+  g->grp = calloc((size_t)cap, sizeof(int));
+  g->grp_tri = calloc((size_t)cap, sizeof(int));
+  g->plane = dCreatePlane(NULL, 0, 0, 1, 0);
   if (!g->item_geom || !g->terr_geom || !g->tmd || !g->hfd || !g->raw || !g->raw_item || !g->raw_other || !g->scratch ||
-      !g->cur || !g->prev || !g->used)
+      !g->cur || !g->prev || !g->used || !g->out || !g->out_item || !g->out_other || !g->grp || !g->grp_tri || !g->plane)
     goto nomem;
   // a simple space: AABB tests over all pairs (a robot has tens of geoms); ODE's hash space
   // allocates its hash table on every call, which the step loop must not do
@@ -809,6 +894,12 @@ void spr__geom_data_free(struct sprGeomData* g) {
   free(g->cur);
   free(g->prev);
   free(g->used);
+  free(g->out);
+  free(g->out_item);
+  free(g->out_other);
+  free(g->grp);
+  free(g->grp_tri);
+  if (g->plane) dGeomDestroy(g->plane);
   free(g);
 }
 
@@ -906,6 +997,162 @@ static void tangential(double* o, const double* v, const double* n) {
   o[2] = v[2] - vn * n[2];
 }
 
+// ---------------------------------------------------------------- coplanar triangles as one plane
+//
+// ODE collides a geom with a mesh one triangle at a time, and each triangle reports its own part
+// of the touch: a box face clipped to the triangle gives the corners over it plus the points where
+// the triangle's edges cross the face; a sphere near a shared edge gets a second, tilted contact
+// from the neighbour; a small piece of a triangle under a face may give a single point. On a mesh
+// that is a plane this puts force along shared edges and vertices where the plane has none, and
+// misses some the plane has (a symmetric box sliding down a two-triangle ramp yawed and drifted
+// sideways). The rule, exact for coplanar triangles:
+//   for a primitive (sphere, box, capsule, cylinder) against a terrain mesh, the pair's contacts
+//   are grouped by the plane of the triangle that reported each (ODE's side2): triangles whose
+//   normals agree within kCoplanar and whose offsets agree within kCoplanar times the geom's
+//   size are one plane. Each group is replaced by
+//   - the geom's contacts with that plane (ODE's primitive-plane collider: the analytic shape's
+//     own points, normals and depths) whose point lies over the flat patch of one of the group's
+//     triangles (the coplanar triangles joined to it by shared edges; within 1e-9 of the geom's
+//     size), and
+//   - the group's own contacts that lie on an edge where the flat patch ends (the mesh's border,
+//     or a crease: an edge not shared with a coplanar triangle), within 1e-3 of the geom's size
+//     (ODE places a touch's point up to about 1e-5 m off): there the plane's contacts stop.
+// So over a flat patch the contacts are the plane's, and so are the forces and moments; a contact
+// whose triangle ODE does not name, and every other pair, stay as ODE reports them. This runs
+// before the stick-slip matching, which therefore only ever sees the merged set.
+
+static double item_reach(const GeomItem* it) {
+  const double* s = it->size;
+  if (it->kind == GI_POINT_ELEMENT) return 0;
+  switch (it->shape) {
+    case SPR_SHAPE_SPHERE: return s[0];
+    case SPR_SHAPE_BOX: return 0.5 * sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    case SPR_SHAPE_CAPSULE: return s[0] + 0.5 * s[1];
+    case SPR_SHAPE_CYLINDER: return sqrt(s[0] * s[0] + 0.25 * s[1] * s[1]);
+    default: return 0; // a link mesh: its contacts stay as ODE reports them
+  }
+}
+
+// p lies over the flat patch of triangle i: a walk from i towards p, across edges shared with
+// coplanar triangles only, ends in a triangle that has p on the inner side of its three edges
+// (tol outside allowed). Short: p is within the geom's reach of where ODE found the touch.
+static int over_patch(const Terrain* tr, int i, const double* p, double tol) {
+  for (int step = 0; step < 64; step++) {
+    const double *w = tr->twv + 9 * i, *n = tr->tplane + 4 * i;
+    int across = -1, outside = 0;
+    double worst = 0;
+    for (int k = 0; k < 3; k++) {
+      double e[3], q[3], c[3];
+      v3_sub(e, w + 3 * ((k + 1) % 3), w + 3 * k);
+      v3_sub(q, p, w + 3 * k);
+      v3_cross(c, e, q);
+      const double s = v3_dot(c, n) / v3_norm(e); // signed distance inside edge k
+      if (s >= -tol) continue;
+      outside = 1;
+      if (tr->tflat[3 * i + k] && s < worst) {
+        worst = s;
+        across = k;
+      }
+    }
+    if (!outside) return 1;
+    if (across < 0) return 0; // past the patch's edge
+    i = tr->tnbr[3 * i + across];
+  }
+  return 0;
+}
+
+// p lies (within tol, in the plane) on an edge of triangle i that no coplanar triangle shares
+static int on_patch_edge(const Terrain* tr, int i, const double* p, double tol) {
+  const double *w = tr->twv + 9 * i, *n = tr->tplane + 4 * i;
+  for (int k = 0; k < 3; k++) {
+    if (tr->tflat[3 * i + k]) continue;
+    double e[3], q[3], c[3];
+    v3_sub(e, w + 3 * ((k + 1) % 3), w + 3 * k);
+    v3_sub(q, p, w + 3 * k);
+    v3_cross(c, e, q);
+    const double L = v3_norm(e), s = v3_dot(q, e) / L;
+    if (fabs(v3_dot(c, n)) <= tol * L && s >= -tol && s <= L + tol) return 1;
+  }
+  return 0;
+}
+
+static void emit(struct sprGeomData* g, int* n, const dContactGeom* c, int item, int other) {
+  if (*n == g->capacity) {
+    g->overflow++;
+    return;
+  }
+  g->out[*n] = *c;
+  g->out_item[*n] = item;
+  g->out_other[*n] = other;
+  (*n)++;
+}
+
+// raw contacts k0 .. k1 - 1 are one primitive-mesh pair: append the merged set to g->out
+static void merge_mesh_pair(struct sprGeomData* g, int k0, int k1, int* nout) {
+  const struct sprGeomModel* gm = g->gm;
+  const int item = g->raw_item[k0], other = g->raw_other[k0];
+  const Terrain* tr = &gm->terr[other];
+  const double L = item_reach(&gm->item[item]);
+  int ng = 0;
+  for (int k = k0; k < k1; k++) {
+    const int tri = g->raw[k].side2;
+    g->grp[k] = -1;
+    if (tri < 0 || tri >= tr->ntri) {
+      emit(g, nout, &g->raw[k], item, other);
+      continue;
+    }
+    const double* pt = tr->tplane + 4 * tri;
+    int j = 0;
+    for (; j < ng; j++) {
+      const double* pj = tr->tplane + 4 * g->grp_tri[j];
+      if (normals_parallel(pj, pt) && fabs(pj[3] - pt[3]) <= kCoplanar * L) break;
+    }
+    if (j == ng) g->grp_tri[ng++] = tri;
+    g->grp[k] = j;
+  }
+  for (int j = 0; j < ng; j++) {
+    const double* pl = tr->tplane + 4 * g->grp_tri[j];
+    int first = k0;
+    while (g->grp[first] != j) first++;
+    // the plane faces the geom as the group's contact normal closest to the plane's does (ODE
+    // adds edge contacts with normals across the face); the solid side is below it
+    double best = 0;
+    for (int k = first; k < k1; k++)
+      if (g->grp[k] == j && fabs(v3_dot(pl, g->raw[k].normal)) > fabs(best)) best = v3_dot(pl, g->raw[k].normal);
+    const double sg = best >= 0 ? 1.0 : -1.0;
+    dGeomPlaneSetParams(g->plane, sg * pl[0], sg * pl[1], sg * pl[2], sg * pl[3]);
+    const int nq = dCollide(g->item_geom[item], g->plane, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    for (int q = 0; q < nq; q++)
+      for (int k = first; k < k1; k++)
+        if (g->grp[k] == j && over_patch(tr, g->raw[k].side2, g->scratch[q].pos, 1e-9 * L)) {
+          g->scratch[q].side2 = g->raw[k].side2;
+          emit(g, nout, &g->scratch[q], item, other);
+          break;
+        }
+    for (int k = first; k < k1; k++)
+      if (g->grp[k] == j && on_patch_edge(tr, g->raw[k].side2, g->raw[k].pos, 1e-3 * L))
+        emit(g, nout, &g->raw[k], item, other);
+  }
+}
+
+// every pair's raw contacts through the coplanar rule where it applies (g->raw replaced)
+static void merge_coplanar(struct sprGeomData* g) {
+  const struct sprGeomModel* gm = g->gm;
+  int n = 0;
+  for (int k0 = 0, k1; k0 < g->nraw; k0 = k1) {
+    const int item = g->raw_item[k0], other = g->raw_other[k0];
+    for (k1 = k0 + 1; k1 < g->nraw && g->raw_item[k1] == item && g->raw_other[k1] == other;) k1++;
+    if (other >= 0 && gm->terr[other].shape == SPR_SHAPE_MESH && item_reach(&gm->item[item]) > 0)
+      merge_mesh_pair(g, k0, k1, &n);
+    else
+      for (int k = k0; k < k1; k++) emit(g, &n, &g->raw[k], item, other);
+  }
+  memcpy(g->raw, g->out, (size_t)n * sizeof *g->raw);
+  memcpy(g->raw_item, g->out_item, (size_t)n * sizeof *g->raw_item);
+  memcpy(g->raw_other, g->out_other, (size_t)n * sizeof *g->raw_other);
+  g->nraw = n;
+}
+
 int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
   const struct sprGeomModel* gm = m->priv->cgeom;
   struct sprGeomData* g = d->priv->cgeom;
@@ -942,6 +1189,7 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
   if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
   dSpaceCollide(g->space, g, near_cb);
   if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
+  if (gm->has_mesh && g->overflow == 0) merge_coplanar(g);
   if (g->overflow > 0) {
     snprintf(d->error, sizeof d->error,
              "contact buffer overflow at t = %.9g s: %d contacts found, at least %d more did not fit (capacity %d); raise "

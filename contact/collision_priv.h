@@ -45,6 +45,13 @@ typedef struct Terrain {
   double dx, dy;
   double* hf;               // heights in ODE's row order (owned)
   const char* name;         // owned
+  // meshes, for merging what coplanar triangles report (collision.c, merge_mesh_pair): per
+  // triangle its world plane (unit normal, offset) and world vertices, and per edge (k: vertex k
+  // to k + 1) the triangle across it and whether that one lies in the same plane (owned)
+  double* tplane;           // (4 ntri) nx ny nz h: {p : n.p = h}
+  double* twv;              // (9 ntri) world vertices
+  unsigned char* tflat;     // (3 ntri)
+  int* tnbr;                // (3 ntri) the triangle across each edge, or -1
 } Terrain;
 
 struct sprGeomModel {

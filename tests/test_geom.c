@@ -279,6 +279,172 @@ static void test_box_on_slope_stick_vs_slip(void** state) {
   assert_rel(depth, 1.0 * G * cos(a) / (4 * 1e5), 1e-3);
 }
 
+// ---------------------------------------------------------------- meshes as the analytic shape
+
+// A triangle mesh that is a plane, made of coplanar triangles, must push like the plane itself:
+// each triangle reports its part of the touch (a box face clipped to the triangle: its corners
+// inside the triangle plus the points where the triangle's edges cross the face), so without
+// merging, points along shared edges and vertices inside the face carry force the analytic plane
+// does not have. (A symmetric box sliding down a 30 deg two-triangle ramp yawed 0.8 deg and
+// drifted 1 mm sideways in 1 s.)
+//
+// ramp: {s u + w e_y}, u = (cos a, 0, sin a) up the slope, s in [-6, 6], w in [-0.5, 0.5]; the
+// two triangles share the diagonal w = s / 12, which runs under the box all the way down.
+static void ramp_box(int mesh, double* yaw, double* drift, double* accel, int* ncontact) {
+  const double a = 30 * M_PI / 180, mass = 1.0, hz = 0.05;
+  sprContactParams p = stick_slip(0.3, 0.3);
+  p.friction = SPR_FRICTION_COULOMB;
+  const double dn = mass * G * cos(a) / (4 * p.k);
+  const double pos[3] = {-sin(a) * (hz - dn), 0, cos(a) * (hz - dn)};
+  // the box: 0.2 x 0.2 x 0.1, uniform, inertia of the box about its axes
+  sprSpec* s = spr_spec_new();
+  sprBodyDef b = fx_body("box", mass, 0, 0, 0, 0);
+  b.inertia[0] = mass * (0.04 + 0.01) / 12; // ixx = m (ly^2 + lz^2) / 12
+  b.inertia[1] = mass * (0.04 + 0.01) / 12;
+  b.inertia[2] = mass * (0.04 + 0.04) / 12;
+  spr_spec_add_body(s, &b);
+  sprRootDef r = spr_root_def_default();
+  r.type = SPR_ROOT_FLOATING;
+  memcpy(r.pos, pos, sizeof r.pos);
+  r.rpy[1] = -a;
+  assert_int_equal(spr_spec_set_root(s, &r), SPR_OK);
+  set_dt(s, 1e-4);
+  sprOptions o = spr_spec_options(s);
+  o.integrator = SPR_INTEGRATOR_RK4;
+  assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+  add_geom(s, SPR_SHAPE_BOX, 0.2, 0.2, 2 * hz, &p);
+  const double u[3] = {cos(a), 0, sin(a)};
+  if (mesh) {
+    double v[12];
+    const double sw[4][2] = {{-6, -0.5}, {6, -0.5}, {6, 0.5}, {-6, 0.5}};
+    for (int i = 0; i < 4; i++) {
+      v[3 * i] = sw[i][0] * u[0];
+      v[3 * i + 1] = sw[i][1];
+      v[3 * i + 2] = sw[i][0] * u[2];
+    }
+    const int tri[] = {0, 1, 2, 0, 2, 3};
+    sprGeomDef t = spr_geom_def_default();
+    t.shape = SPR_SHAPE_MESH;
+    t.nvert = 4;
+    t.ntri = 2;
+    t.vert = v;
+    t.tri = tri;
+    assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+    spr_spec_set_ground_plane(s, 0);
+  } else {
+    sprGroundDef gr = spr_ground_def_slope(a);
+    spr_spec_set_ground(s, &gr); // the box geom makes it a geometry model: ODE's plane
+  }
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  run(m, d, 5000);
+  double v1 = d->qd[0] * u[0] + d->qd[2] * u[2], t1 = d->time;
+  run(m, d, 5000);
+  double v2 = d->qd[0] * u[0] + d->qd[2] * u[2];
+  *accel = -(v2 - v1) / (d->time - t1);
+  *drift = d->body_xpos[1];
+  // yaw: the box's x axis (its first column) against the slope's down direction, in the slope
+  const double* R = d->body_xrot;
+  *yaw = atan2(R[3], R[0] * u[0] + R[6] * u[2]);
+  *ncontact = spr_geom_contact_count(m, d);
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_mesh_ramp_as_slope(void** state) {
+  (void)state;
+  const double a = 30 * M_PI / 180, want = G * (sin(a) - 0.3 * cos(a));
+  double yaw[2], drift[2], acc[2];
+  int n[2];
+  for (int mesh = 0; mesh < 2; mesh++) {
+    ramp_box(mesh, &yaw[mesh], &drift[mesh], &acc[mesh], &n[mesh]);
+    print_message("%s: yaw %.3g rad, lateral drift %.3g m, acceleration %.12g (g (sin - mu cos) %.12g, error %.3g), %d "
+                  "contacts\n",
+                  mesh ? "two-triangle ramp" : "analytic slope", yaw[mesh], drift[mesh], acc[mesh], want,
+                  acc[mesh] - want, n[mesh]);
+  }
+  for (int mesh = 0; mesh < 2; mesh++) {
+    assert_true(fabs(yaw[mesh]) < 1e-6);
+    assert_true(fabs(drift[mesh]) < 1e-6);
+    assert_rel(acc[mesh], want, 1e-6);
+    assert_int_equal(n[mesh], 4);
+  }
+}
+
+// a box (0.2 x 0.2 x 0.05, turned 0.3 rad about z and off the grid's lines) and a sphere (on a
+// vertex six triangles share) resting on a plane made of 800 triangles (a 1 m square in 20 x 20
+// cells, diagonals alternating) push as on the analytic plane: the same contacts, the same normal
+// force (to 1e-9) and the same rest height
+static void rest_on_grid(int mesh, int shape, double* fz, double* z, int* n) {
+  const double mass = 1.5;
+  sprContactParams p = kv(1e5, 400);
+  p.friction = SPR_FRICTION_COULOMB;
+  const double pos[3] = {shape ? 0.1 : 0.013, shape ? 0.05 : 0.007, shape ? 0.05 : 0.025};
+  sprSpec* s = body_spec(mass, 0.01, SPR_ROOT_FLOATING, pos, 0);
+  spr_spec_root(s)->rpy[2] = shape ? 0 : 0.3;
+  set_dt(s, 1e-4);
+  if (shape)
+    add_geom(s, SPR_SHAPE_SPHERE, 0.05, 0, 0, &p);
+  else
+    add_geom(s, SPR_SHAPE_BOX, 0.2, 0.2, 0.05, &p);
+  enum { N = 21 };
+  double v[3 * N * N];
+  int tri[6 * (N - 1) * (N - 1)], k = 0;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      v[3 * (i * N + j)] = -0.5 + 0.05 * j;
+      v[3 * (i * N + j) + 1] = -0.5 + 0.05 * i;
+      v[3 * (i * N + j) + 2] = 0;
+    }
+  for (int i = 0; i < N - 1; i++)
+    for (int j = 0; j < N - 1; j++) {
+      const int a = i * N + j, b = a + 1, c = a + N, e = c + 1;
+      const int t6[2][6] = {{a, b, e, a, e, c}, {a, b, c, b, e, c}};
+      for (int u = 0; u < 6; u++) tri[k++] = t6[(i + j) % 2][u];
+    }
+  if (mesh) {
+    sprGeomDef t = spr_geom_def_default();
+    t.shape = SPR_SHAPE_MESH;
+    t.nvert = N * N;
+    t.ntri = 2 * (N - 1) * (N - 1);
+    t.vert = v;
+    t.tri = tri;
+    assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+    spr_spec_set_ground_plane(s, 0);
+  }
+  sprModel* m = fx_compile(s);
+  spr_spec_free(s);
+  sprData* d = fx_data(m);
+  run(m, d, 10000);
+  *n = spr_geom_contact_count(m, d);
+  *fz = 0;
+  for (int i = 0; i < *n; i++) {
+    sprGeomContact c;
+    spr_geom_contact(m, d, i, &c);
+    *fz += c.fn;
+  }
+  *z = d->body_xpos[2];
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
+static void test_mesh_plane_as_plane(void** state) {
+  (void)state;
+  for (int shape = 0; shape < 2; shape++) {
+    double fz[2], z[2];
+    int n[2];
+    for (int mesh = 0; mesh < 2; mesh++) rest_on_grid(mesh, shape, &fz[mesh], &z[mesh], &n[mesh]);
+    print_message("%s: plane %d contacts, F_n %.12g N, z %.12g m; 800-triangle mesh %d contacts, F_n %.12g N, z %.12g m\n",
+                  shape ? "sphere" : "box", n[0], fz[0], z[0], n[1], fz[1], z[1]);
+    assert_int_equal(n[1], n[0]);
+    assert_int_equal(n[0], shape ? 1 : 4);
+    assert_rel(fz[1], fz[0], 1e-9);
+    assert_rel(fz[0], 1.5 * G, 1e-6);
+    assert_near(z[1], z[0], 1e-12);
+  }
+}
+
 // ---------------------------------------------------------------- impacts and edges
 
 // a box pitched 25 deg about y falls from rest: its lowest edge (two corners, y = +-0.05) is
@@ -449,10 +615,11 @@ static void test_terrain_kinds(void** state) {
     spr_spec_free(s);
     sprData* d = fx_data(m);
     run(m, d, 10000);
-    // a box face on a height field or a box rests on its four corners; on a mesh ODE also
-    // returns the points where a triangle's edge crosses the face (six here), all at one depth
+    // a box face rests on its four corners on a height field, on a box and on a flat mesh (ODE
+    // also returns the points where a triangle's edge crosses the face, which merging the
+    // coplanar triangles' contacts removes: contact/collision.c)
     int n = spr_geom_contact_count(m, d);
-    assert_int_equal(n, kind == 1 ? 6 : 4);
+    assert_int_equal(n, 4);
     double fz = 0;
     for (int i = 0; i < n; i++) {
       sprGeomContact c;
@@ -902,6 +1069,8 @@ int main(void) {
       cmocka_unit_test(test_rest_on_plane),
       cmocka_unit_test(test_sphere_rolls_down_slope),
       cmocka_unit_test(test_box_on_slope_stick_vs_slip),
+      cmocka_unit_test(test_mesh_ramp_as_slope),
+      cmocka_unit_test(test_mesh_plane_as_plane),
       cmocka_unit_test(test_box_edge_first),
       cmocka_unit_test(test_sphere_leaves_step),
       cmocka_unit_test(test_terrain_kinds),

@@ -20,9 +20,13 @@
  * and sphere elements against the one plane, evaluated in closed form; both paths use the same
  * force laws and give identical results for a sphere on a plane.
  *
- * One touch that several triangles report (a sphere over a mesh vertex, a box corner on a
- * triangle edge) is one contact: of contacts of one pair closer than match_distance / 2 with
- * normals within 2.6 deg, the deepest is kept.
+ * A mesh that is flat pushes like the plane: for a sphere, box, capsule or cylinder on terrain
+ * meshes, the contacts that coplanar triangles report (each its own piece of the touch, with
+ * extra points along shared edges and vertices) are replaced by the geom's contacts with their
+ * plane, over the flat patch, plus ODE's own where the patch ends (its border, a crease); rule in
+ * contact/collision.c. Then one touch that several triangles report (a sphere on a crease) is
+ * one contact: of contacts of one pair closer than match_distance / 2 with normals within
+ * 2.6 deg, the deepest is kept.
  *
  * Stick-slip anchors persist across steps: each step's contacts are matched to the last step's
  * by (geom, terrain element or other body's geom) pair and by position: the nearest previous

@@ -1356,6 +1356,10 @@ int spr_model_has_geometry(const sprModel* m) { return m && m->priv->cgeom ? 1 :
 int spr_model_geom_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->ngeom : 0; }
 int spr_model_terrain_count(const sprModel* m) { return m && m->priv->cgeom ? m->priv->cgeom->nterr : 0; }
 
+int spr__geom_body(const sprModel* m, int geom) {
+  return geom >= 0 && geom < spr_model_geom_count(m) ? m->priv->cgeom->item[geom].body : -1;
+}
+
 int spr_geom_contact_count(const sprModel* m, const sprData* d) {
   if (!m || !d || !m->priv->cgeom || !d->priv->cgeom) return 0;
   return d->priv->cgeom->nshow;

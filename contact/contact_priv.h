@@ -37,6 +37,8 @@ void spr__geom_data_reset(const sprModel* m, struct sprGeomData* g);
 void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struct sprGeomData* src);
 int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes);
 void spr__geom_max_frequency(const sprModel* m, double* wmax, const char** which);
+// the body of link geom `geom` (0 .. spr_model_geom_count - 1), or -1 (the trace's per-link columns)
+int spr__geom_body(const sprModel* m, int geom);
 // contact module's share of the time-step suggestion: the fastest contact vibration, rad/s
 double spr__contact_max_frequency(const sprModel* m, const char** which);
 

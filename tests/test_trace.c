@@ -1,7 +1,8 @@
 /* labels: unit */
 /* sprung tests — test_trace.c: the pose trace (SPR_TRACE_POSES): the drawing shapes derived from
  * the inertia against the closed form of a uniform box, the pose columns against the data they
- * were written from, and the contact forces against the total ground reaction. */
+ * were written from, and the contact forces against the total ground reaction; the ground force
+ * per link with collision geoms. */
 #include "fixtures.h"
 #include "sprung/robots/register.h"
 
@@ -200,6 +201,87 @@ static void test_pose_columns(void** state) {
   spr_model_free(m);
 }
 
+// per-link ground force of links with collision geoms: a box (the URDF way: a <collision> shape
+// turned into a link geom) resting on the ground carries m g on its own column, and a body
+// standing on two feet (each a link with a box geom, fixed to it symmetrically) puts M g / 2 on
+// each foot's; the per-link columns add up to grf_z, and the pose trace carries each link's
+// centre of pressure (under the foot's centre at rest)
+static void test_link_ground_force(void** state) {
+  (void)state;
+  char err[512];
+  for (int feet = 0; feet < 2; feet++) {
+    sprSpec* s = spr_spec_new();
+    sprBodyDef base = box_body(feet ? "trunk" : "box", 2.0, 0.3, 0.2, 0.1);
+    base.com[0] = base.com[1] = base.com[2] = 0;
+    spr_spec_add_body(s, &base);
+    sprRootDef r = spr_root_def_default();
+    r.type = SPR_ROOT_FLOATING;
+    r.pos[2] = feet ? 0.07 : 0.05;
+    assert_int_equal(spr_spec_set_root(s, &r), SPR_OK);
+    sprContactParams p = spr_contact_params_default();
+    p.k = 1e5;
+    p.c = 400;
+    sprGeomDef g = spr_geom_def_default();
+    g.shape = SPR_SHAPE_BOX;
+    if (!feet) {
+      g.body = 0;
+      g.size[0] = 0.3;
+      g.size[1] = 0.2;
+      g.size[2] = 0.1;
+      assert_int_equal(spr_spec_add_collision_shape(s, &g), SPR_OK);
+      assert_int_equal(spr_spec_use_collision(s, 0, &p), 1);
+    } else {
+      const char* name[2] = {"left", "right"};
+      for (int k = 0; k < 2; k++) {
+        sprBodyDef f = box_body(name[k], 0.5, 0.06, 0.06, 0.02);
+        f.com[0] = f.com[1] = f.com[2] = 0;
+        int b = spr_spec_add_body(s, &f);
+        assert_true(fx_joint(s, name[k], SPR_JOINT_FIXED, 0, b, k ? 0.1 : -0.1, 0, -0.06, 0, 0, 1) >= 0);
+        g.body = b;
+        g.size[0] = g.size[1] = 0.06;
+        g.size[2] = 0.02;
+        g.params = p;
+        assert_int_not_equal(spr_spec_add_geom(s, &g), SPR_NONE);
+      }
+    }
+    sprOptions o = spr_spec_options(s);
+    o.timestep = 1e-4;
+    assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    sprData* d = fx_data(m);
+    for (int k = 0; k < 20000; k++) assert_int_equal(spr_step(m, d), SPR_OK); // 2 s: at rest
+    sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+    assert_non_null(t);
+    assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
+    assert_int_equal(spr_trace_close(t), SPR_OK);
+    char* text = slurp(TRACE_PATH);
+    const char* header = strstr(text, "\nt,") + 1;
+    const char* row = strchr(header, '\n') + 1;
+    const double mg = (feet ? 3.0 : 2.0) * 9.81, z = field(header, row, "grf_z");
+    assert_rel(z, mg, 1e-6);
+    assert_near(field(header, row, "grf_x"), 0, 1e-9);
+    double sum = 0;
+    for (int b = feet ? 1 : 0; b < m->nbody; b++) {
+      char c[96];
+      snprintf(c, sizeof c, "grf_z:%s", m->body_name[b]);
+      const double fz = field(header, row, c);
+      assert_rel(fz, feet ? mg / 2 : mg, 1e-6);
+      sum += fz;
+      snprintf(c, sizeof c, "cop_x:%s", m->body_name[b]);
+      assert_near(field(header, row, c), d->body_xpos[3 * b], 1e-6);
+      snprintf(c, sizeof c, "cop_z:%s", m->body_name[b]);
+      assert_near(field(header, row, c), 0, 1e-3); // on the ground
+    }
+    assert_near(sum, z, 1e-9 * mg);
+    if (feet) assert_null(strstr(header, "grf_z:trunk")); // no geoms: no columns
+    free(text);
+    remove(TRACE_PATH);
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
 // a visual mesh of 20 000 triangles (a 100 x 100 grid folded into a tube) goes into the trace
 // thinned to at most 4000, inside the original's bounding box, every index a vertex
 static void test_mesh_thinning(void** state) {
@@ -278,6 +360,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shapes_from_inertia),
       cmocka_unit_test(test_pose_columns),
+      cmocka_unit_test(test_link_ground_force),
       cmocka_unit_test(test_mesh_thinning),
   };
   // biped7.urdf names preset="biobiped", which the models layer registers

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "contact_priv.h"
 #include "internal.h"
 #include "mathx.h"
 #include "sprung/mesh.h"
@@ -19,6 +20,8 @@ struct sprTrace {
   char* path; // the file's name; rows go to tmp until spr_trace_close renames it
   char* tmp;
   int flags;
+  int nlink;  // links with collision geoms: per-link ground force columns (link_grf_*)
+  int* link;  // their body ids
 };
 
 static int add_col(sprTrace* t, int* cap, const char* fmt, const char* a, const char* b) {
@@ -220,6 +223,48 @@ static int write_geometry(FILE* f, const sprModel* m) {
   return 0;
 }
 
+// ---------------------------------------------------------------- per-link ground force
+// Every body with link geoms (the URDF's <collision> shapes, spr_spec_add_geom) gets the ground
+// reaction on it, spr_ground_reaction(m, d, body): grf_x:, grf_y:, grf_z:<link> after the totals,
+// and with SPR_TRACE_POSES its centre of pressure cop_x:, cop_y:, cop_z:<link> at the end of the row
+// (the link's origin while it carries no load).
+
+static int link_grf_cols(sprTrace* t, int* cap, const sprModel* m) {
+  const int ng = spr_model_geom_count(m);
+  t->link = malloc(sizeof(int) * (size_t)(ng + 1));
+  if (!t->link) return -1;
+  for (int b = 0; b < m->nbody; b++)
+    for (int k = 0; k < ng; k++)
+      if (spr__geom_body(m, k) == b) {
+        t->link[t->nlink++] = b;
+        break;
+      }
+  int bad = 0;
+  for (int i = 0; i < t->nlink; i++)
+    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, k == 0 ? "grf_x:%s" : k == 1 ? "grf_y:%s" : "grf_z:%s", m->body_name[t->link[i]], NULL);
+  return bad;
+}
+
+static int link_cop_cols(sprTrace* t, int* cap, const sprModel* m) {
+  int bad = 0;
+  for (int i = 0; i < t->nlink; i++)
+    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, k == 0 ? "cop_x:%s" : k == 1 ? "cop_y:%s" : "cop_z:%s", m->body_name[t->link[i]], NULL);
+  return bad;
+}
+
+static void put(sprTrace* t, double v, int* first);
+
+static void put_link_grf(sprTrace* t, const sprModel* m, sprData* d, int* first, int cop) {
+  for (int i = 0; i < t->nlink; i++) {
+    double F[3], P[3];
+    spr_ground_reaction(m, d, t->link[i], F, P);
+    if (!cop)
+      for (int k = 0; k < 3; k++) put(t, F[k], first);
+    else
+      for (int k = 0; k < 3; k++) put(t, isfinite(P[k]) ? P[k] : d->body_xpos[3 * t->link[i] + k], first);
+  }
+}
+
 sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz) {
   return spr_trace_open_with(m, path, 0, err, errsz);
 }
@@ -262,11 +307,12 @@ sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, ch
     bad |= add_col(t, &cap, "depth:%s", m->con_name[c], NULL);
     bad |= add_col(t, &cap, "mode:%s", m->con_name[c], NULL);
   }
-  if (m->ncontact) {
+  if (m->ncontact || spr_model_geom_count(m)) {
     bad |= add_col(t, &cap, "grf_x", NULL, NULL);
     bad |= add_col(t, &cap, "grf_y", NULL, NULL);
     bad |= add_col(t, &cap, "grf_z", NULL, NULL);
   }
+  bad |= link_grf_cols(t, &cap, m);
   if (flags & SPR_TRACE_POSES) {
     static const char* const pc[] = {"px:%s", "py:%s", "pz:%s", "qw:%s", "qx:%s", "qy:%s", "qz:%s"};
     static const char* const cc[] = {"cp_x:%s", "cp_y:%s", "cp_z:%s", "cf_x:%s", "cf_y:%s", "cf_z:%s"};
@@ -275,6 +321,7 @@ sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, ch
     for (int c = 0; c < m->ncontact; c++)
       for (int k = 0; k < 6; k++) bad |= add_col(t, &cap, cc[k], m->con_name[c], NULL);
     for (int k = 0; k < m->nv; k++) bad |= add_col(t, &cap, "qfrc:%s", m->dof_name[k], NULL);
+    bad |= link_cop_cols(t, &cap, m);
   }
   if (bad) {
     spr__err(err, errsz, "out of memory");
@@ -373,11 +420,12 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
     put(t, d->con_depth[c], &first);
     put(t, d->con_mode[c], &first);
   }
-  if (m->ncontact) {
+  if (m->ncontact || spr_model_geom_count(m)) {
     double F[3];
     spr_ground_reaction(m, d, SPR_NONE, F, NULL);
     for (int k = 0; k < 3; k++) put(t, F[k], &first);
   }
+  put_link_grf(t, m, d, &first, 0);
   if (t->flags & SPR_TRACE_POSES) {
     for (int b = 0; b < m->nbody; b++) {
       double q[4];
@@ -391,6 +439,7 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
       for (int k = 0; k < 3; k++) put(t, d->con_force[3 * c + k], &first);
     }
     for (int k = 0; k < m->nv; k++) put(t, d->qfrc_actuator[k] + d->qfrc_prescribed[k] + d->qfrc_applied[k], &first);
+    put_link_grf(t, m, d, &first, 1);
   }
   if (fputc('\n', t->f) == EOF) t->io_error = 1;
   return t->io_error ? SPR_ERR_IO : SPR_OK;
@@ -399,6 +448,7 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
 static void trace_free(sprTrace* t) {
   for (int i = 0; i < t->ncol; i++) free(t->names[i]);
   free(t->names);
+  free(t->link);
   free(t->path);
   free(t->tmp);
   free(t);

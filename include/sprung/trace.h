@@ -4,7 +4,11 @@
  * vcom_z, E_kin, E_grav, E_elastic, E_total, W_in, W_diss, E_residual, then per actuator
  * tau:<act>, tau_gearbox:<act>, tau_motor:<act>, tau_elastic:<act>, E_elastic:<act>,
  * P_motor:<act>, P_diss:<act> and its extra channels <channel>:<act>, then per contact
- * fn:<contact>, ft_x:<contact>, depth:<contact>, mode:<contact>, and grf_x, grf_y, grf_z.
+ * fn:<contact>, ft_x:<contact>, depth:<contact>, mode:<contact>, and grf_x, grf_y, grf_z (the total
+ * ground reaction, spr_ground_reaction: with contacts or link geoms), then per link that has link
+ * geoms (collision shapes) the ground reaction on it, grf_x:<link>, grf_y:<link>, grf_z:<link>
+ * (its geoms' and contact elements' ground contacts: spr_ground_reaction(m, d, link)); these add
+ * up to grf_* when every contact element sits on such a link.
  * Units are SI (s, m, rad, N, N m, J, W). A name holding a comma or a double quote is quoted
  * (RFC 4180); one holding a control character (a newline, ...) is refused.
  *
@@ -15,7 +19,9 @@
  * With SPR_TRACE_POSES the rows also carry, per body, the world pose of its frame: px:, py:,
  * pz:<body> (m) and the unit quaternion qw:, qx:, qy:, qz:<body>; per contact the ground point
  * cp_x:, cp_y:, cp_z:<contact> (m) and the force on the body cf_x:, cf_y:, cf_z:<contact> (N,
- * world); per DOF qfrc:<dof>, the actuator + prescribed + applied generalized force (N m or N).
+ * world); per DOF qfrc:<dof>, the actuator + prescribed + applied generalized force (N m or N);
+ * per link with link geoms its centre of pressure cop_x:, cop_y:, cop_z:<link> (m, world; the
+ * link's origin while it carries no load).
  * The header line is then preceded by `#` lines describing the model, so that a viewer needs no
  * model file (`sprung view`; pandas: comment='#'): `# ground nx ny nz height`, `# planar 0|1`,
  * `# body INDEX PARENT MASS SHAPE D0 D1 D2 CX CY CZ QW QX QY QZ NAME` (SHAPE box: edges D0-D2;

@@ -69,6 +69,11 @@ typedef struct {
   char** col;
   long nrow, cap;
   double* v; // nrow x ncol
+  // links with a ground force per link (grf_*:<link>, cop_*:<link>: "ground force per link" below)
+  int nlink;
+  int* link_body;   // (nlink)
+  int* link_col;    // (6 nlink) cop_x, cop_y, cop_z, grf_x, grf_y, grf_z
+  char** link_label; // (nlink) "z: <link>" for the ground-reaction plot
 } Trace;
 
 static void trace_free(Trace* t) {
@@ -87,6 +92,10 @@ static void trace_free(Trace* t) {
   free(t->coord);
   free(t->col);
   free(t->v);
+  for (int i = 0; i < t->nlink; i++) free(t->link_label[i]);
+  free(t->link_body);
+  free(t->link_col);
+  free(t->link_label);
   memset(t, 0, sizeof *t);
 }
 
@@ -363,6 +372,54 @@ static void plot_add(Plot* p, int col, const char* label) {
   }
 }
 
+// ------------------------------------------------------------------ ground force per link
+// A trace of a model with link geoms carries per link grf_x:, grf_y:, grf_z:<link> and, with
+// poses, cop_x:, cop_y:, cop_z:<link> (engine/io/trace.c): the page draws each link's ground force
+// as an arrow from its centre of pressure, and the ground-reaction plot gets each link's z.
+static int find_link_columns(Trace* t) {
+  static const char* const ln[6] = {"cop_x:", "cop_y:", "cop_z:", "grf_x:", "grf_y:", "grf_z:"};
+  const size_t nb = t->nbody > 0 ? (size_t)t->nbody : 0;
+  t->link_body = calloc(nb + 1, sizeof(int));
+  t->link_col = calloc(6 * nb + 6, sizeof(int));
+  t->link_label = calloc(nb + 1, sizeof(char*));
+  if (!t->link_body || !t->link_col || !t->link_label) return fail(t, 0, "out of memory");
+  for (int b = 0; b < t->nbody; b++) {
+    int* c = t->link_col + 6 * t->nlink;
+    int all = 1;
+    for (int k = 0; k < 6; k++) all &= (c[k] = col_index(t, ln[k], t->body[b].name)) >= 0;
+    if (!all) continue;
+    size_t n = strlen(t->body[b].name) + 4;
+    if (!(t->link_label[t->nlink] = malloc(n))) return fail(t, 0, "out of memory");
+    snprintf(t->link_label[t->nlink], n, "z: %s", t->body[b].name);
+    t->link_body[t->nlink++] = b;
+  }
+  return 0;
+}
+
+// ,"links":[{"name":..,"body":b}],"linkforce":[per frame, per link: cop xyz, force xyz]
+static void write_links(FILE* f, const Trace* t, const CliViewOptions* o, long nf, Json* j) {
+  fputs(",\"links\":[", f);
+  for (int i = 0; i < t->nlink; i++) {
+    fprintf(f, "%s{\"name\":", i ? "," : "");
+    jstr(f, t->body[t->link_body[i]].name);
+    fprintf(f, ",\"body\":%d}", t->link_body[i]);
+  }
+  fputs("],\"linkforce\":[", f);
+  j->first = 1;
+  long hint = 0;
+  const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
+  for (long k = 0; k < nf && t->nlink; k++) {
+    double a, tt = fmin(t0 + (double)k / o->fps, t1);
+    long i = locate(t, tt, &hint, &a);
+    for (int c = 0; c < 6 * t->nlink; c++) jnum(j, lerp_col(t, t->link_col[c], i, a), c % 6 < 3 ? 6 : 4);
+  }
+  fputs("]", f);
+}
+
+static void plot_add_links(Plot* p, const Trace* t) {
+  for (int i = 0; i < t->nlink; i++) plot_add(p, t->link_col[6 * i + 5], t->link_label[i]);
+}
+
 static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc) {
   const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
   const double dur = t1 - t0;
@@ -449,6 +506,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
     for (int c = 0; c < 6 * t->ncon; c++) jnum(&j, lerp_col(t, cc[c], i, a), c % 6 < 3 ? 6 : 4);
   }
   fputs("]", f);
+  write_links(f, t, o, nf, &j);
 
   // plots: joint angles, joint forces, ground reaction force; min and max per time bin
   Plot plots[3];
@@ -468,6 +526,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
     snprintf(cn, sizeof cn, "grf_%s", gl[k]);
     plot_add(&plots[2], col_index(t, "", cn), gl[k]);
   }
+  plot_add_links(&plots[2], t);
   int nb = o->plot_bins;
   if (t->nrow < nb) nb = (int)t->nrow;
   fprintf(f, ",\"plot_t\":[");
@@ -586,6 +645,7 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
     for (int k = 0; k < 6 && !rc; k++)
       if ((cc[6 * c + k] = col_index(&t, cn[k], t.con[c].name)) < 0)
         rc = fail(&t, 0, "has no column '%s%s'", cn[k], t.con[c].name);
+  if (!rc) rc = find_link_columns(&t);
   if (rc) goto done;
 
   char tmp[4096];

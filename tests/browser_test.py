@@ -7,6 +7,11 @@ screenshot of the 3-D view at each (kept in ARTEFACTS/ as test artefacts) and ch
 robot's pixels move between them. A joint named like a script injection must show as text and
 run nothing.
 
+The layout: each page at 1200x800 and 1920x1080 (screenshots kept too) has every plot, the scene
+and the controls inside the window (getBoundingClientRect). A 24-joint chain's plots give their 24
+series 24 distinct (colour, dash) pairs. A model with link geoms (box_feet.urdf) shows its link's
+ground force as an arrow and the robot's shadow on the ground.
+
 usage: browser_test.py SPRUNG SOURCE_DIR ARTEFACTS [CHROMIUM]   exit 77 (skip) without chromium
 """
 import base64
@@ -34,6 +39,24 @@ MESHBOT = """<?xml version="1.0"?>
     <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
 </robot>
 """
+CHAIN_JOINTS = 24
+
+
+def chain_urdf(n):
+    """A hanging chain of n revolute joints about y (fixed base): n series per joint plot."""
+    links = ['<link name="l0"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" '
+             'iyz="0"/></inertial></link>']
+    joints = []
+    for i in range(1, n + 1):
+        links.append('<link name="l%d"><inertial><origin xyz="0 0 -0.02"/><mass value="0.1"/><inertia ixx="1e-4" '
+                     'iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial></link>' % i)
+        joints.append('<joint name="j%02d" type="revolute"><parent link="l%d"/><child link="l%d"/>'
+                      '<origin xyz="0 0 %s" rpy="0 %.2f 0"/><axis xyz="0 1 0"/>'
+                      '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
+                      % (i, i - 1, i, "1.5" if i == 1 else "-0.04", 0.3 if i == 1 else 0.05))
+    return '<?xml version="1.0"?>\n<robot name="chain">\n%s\n%s\n</robot>\n' % ("\n".join(links), "\n".join(joints))
+
+
 fails = []
 
 
@@ -210,6 +233,40 @@ def js(br, s, expr):
     return r["result"].get("value")
 
 
+def set_window(br, s, w, h):
+    br.call("Emulation.setDeviceMetricsOverride", {"width": w, "height": h, "deviceScaleFactor": 1, "mobile": False},
+            session=s)
+    js(br, s, "window.dispatchEvent(new Event('resize')); 0")
+
+
+INSIDE = """(function(){
+  const W = window.innerWidth, H = window.innerHeight, out = [];
+  const els = [].concat([].slice.call(document.querySelectorAll('#plots .panel')),
+                        [document.getElementById('scene'), document.getElementById('controls')]);
+  for (const e of els) {
+    const r = e.getBoundingClientRect();
+    const name = e.id || ('plot ' + (e.querySelector('.title') || e).textContent.slice(0, 30));
+    if (!(r.left >= 0 && r.top >= 0 && r.right <= W + 0.5 && r.bottom <= H + 0.5 && r.width > 0 && r.height > 0))
+      out.push(name + ' at ' + [r.left, r.top, r.right, r.bottom].map(Math.round).join(','));
+  }
+  return JSON.stringify({n: els.length, plots: document.querySelectorAll('#plots .panel').length, outside: out});
+})()"""
+
+
+def fit_check(br, s, name, outdir):
+    """At each window size every plot, the scene and the controls lie inside the viewport."""
+    for w, h in ((1200, 800), (1920, 1080)):
+        set_window(br, s, w, h)
+        r = json.loads(js(br, s, INSIDE))
+        check(not r["outside"] and r["plots"] > 0,
+              "%s at %dx%d: all %d plots, the scene and the controls inside the window%s" %
+              (name, w, h, r["plots"], (": outside: " + "; ".join(r["outside"])) if r["outside"] else ""))
+        shot = br.call("Page.captureScreenshot", {"format": "png"}, session=s)
+        with open(os.path.join(outdir, "%s_%dx%d.png" % (name, w, h)), "wb") as f:
+            f.write(base64.b64decode(shot["data"]))
+    set_window(br, s, 1280, 720)
+
+
 def play_check(br, html, name, times, outdir):
     """Load html, step the slider to each time, screenshot the 3-D view, check motion."""
     s = open_page(br, html)
@@ -238,6 +295,7 @@ def play_check(br, html, name, times, outdir):
         moved = len(a ^ b) / max(1, len(a | b))
         check(moved > 0.05, "%s: robot pixels change between t = %.2f and %.2f s (%.0f %% of them differ)" %
               (name, times[i - 1], times[i], 100 * moved))
+    fit_check(br, s, name, outdir)
     errs = errors_in(br.events)
     check(not errs, "%s: no script or console errors%s" % (name, (": " + "; ".join(errs)) if errs else ""))
     br.events.clear()
@@ -291,11 +349,44 @@ def main():
         page = open(evil_html, encoding="utf-8").read()
         check("</script><script>alert" not in page, "injection: the raw joint name does not appear in the page")
 
+        # 24 joints: 24 series in each joint plot
+        chain = os.path.join(work, "chain.urdf")
+        with open(chain, "w") as f:
+            f.write(chain_urdf(CHAIN_JOINTS))
+        chainpage = os.path.join(outdir, "chain.html")
+        run([sprung, "sim", chain, "--duration", "1", "--quiet", "--animate", chainpage])
+        # box feet from <collision> shapes: a ground force per link
+        boxpage = os.path.join(outdir, "box_feet.html")
+        run([sprung, "sim", os.path.join(src, "examples/urdf/box_feet.urdf"), "--duration", "1", "--quiet",
+             "--animate", boxpage])
+        check('"links":[{"name":' in open(boxpage, encoding="utf-8").read(), "box_feet: the page carries its links' ground force")
+
         br = Browser(exe, os.path.join(work, "profile"))
         try:
             play_check(br, drop, "drop", [0.05, 0.30, 0.60], outdir)   # falling, at touchdown, rebounding
             play_check(br, pend, "pendulum", [0.0, 0.5, 1.0], outdir)
             play_check(br, meshpage, "mesh", [0.0, 0.3, 0.6], outdir)  # a swing lasts 1.2 s
+            s = play_check(br, chainpage, "chain", [0.0, 0.3, 0.6], outdir)
+            styles = json.loads(js(br, s, """JSON.stringify([].map.call(document.querySelectorAll('#plots .panel'),
+                (p) => [].map.call(p.querySelectorAll('.legend .item'), (i) => [i.dataset.color, i.dataset.dash])))"""))
+            check(len(styles) >= 1 and all(len(p) == CHAIN_JOINTS for p in styles[:1]),
+                  "chain: the joint-angle plot has %d series (legends: %s)" % (CHAIN_JOINTS, [len(p) for p in styles]))
+            for i, p in enumerate(styles):
+                pairs = set(tuple(x) for x in p)
+                check(len(pairs) == len(p), "chain: plot %d's %d series get %d distinct (colour, dash) pairs" %
+                      (i + 1, len(p), len(pairs)))
+            api = json.loads(js(br, s, "JSON.stringify([...Array(24).keys()].map((i) => {"
+                                       "const st = window.sprungSeriesStyle(i); return st.color + '/' + st.dash.join(','); }))"))
+            check(len(set(api)) == 24, "the page's series styles 0..23 are 24 distinct (colour, dash) pairs")
+            s = play_check(br, boxpage, "box_feet", [0.0, 0.2, 0.8], outdir)
+            js(br, s, "(function(){const e=document.getElementById('time'); e.value='48';"
+                      "e.dispatchEvent(new Event('input')); return 0;})()")
+            check(int(js(br, s, "document.body.dataset.linkArrows")) >= 1,
+                  "box_feet: the link's ground force is drawn as an arrow at t = 0.8 s")
+            check(int(js(br, s, "document.body.dataset.shadow")) >= 1, "box_feet: the robot casts a shadow on the ground")
+            help_text = js(br, s, "document.getElementById('help').textContent")
+            check(all(k in help_text for k in ("t=", "view=", "follow=", "play=")),
+                  "the page's help documents the URL options t=, view=, follow=, play=")
             s = open_page(br, evil_html)
             check(js(br, s, "document.body.dataset.status") == "ok" and "PWNED" not in js(br, s, "document.title"),
                   "injection: the page loads and the injected script did not run")

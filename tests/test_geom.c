@@ -290,6 +290,31 @@ static void test_box_on_slope_stick_vs_slip(void** state) {
 //
 // ramp: {s u + w e_y}, u = (cos a, 0, sin a) up the slope, s in [-6, 6], w in [-0.5, 0.5]; the
 // two triangles share the diagonal w = s / 12, which runs under the box all the way down.
+static void ramp_terrain(sprSpec* s, int mesh, double a) {
+  if (mesh) {
+    const double u[3] = {cos(a), 0, sin(a)};
+    double v[12];
+    const double sw[4][2] = {{-6, -0.5}, {6, -0.5}, {6, 0.5}, {-6, 0.5}};
+    for (int i = 0; i < 4; i++) {
+      v[3 * i] = sw[i][0] * u[0];
+      v[3 * i + 1] = sw[i][1];
+      v[3 * i + 2] = sw[i][0] * u[2];
+    }
+    const int tri[] = {0, 1, 2, 0, 2, 3};
+    sprGeomDef t = spr_geom_def_default();
+    t.shape = SPR_SHAPE_MESH;
+    t.nvert = 4;
+    t.ntri = 2;
+    t.vert = v;
+    t.tri = tri;
+    assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+    spr_spec_set_ground_plane(s, 0);
+  } else {
+    sprGroundDef gr = spr_ground_def_slope(a);
+    spr_spec_set_ground(s, &gr); // the box geom makes it a geometry model: ODE's plane
+  }
+}
+
 static void ramp_box(int mesh, double* yaw, double* drift, double* accel, int* ncontact) {
   const double a = 30 * M_PI / 180, mass = 1.0, hz = 0.05;
   sprContactParams p = stick_slip(0.3, 0.3);
@@ -314,27 +339,7 @@ static void ramp_box(int mesh, double* yaw, double* drift, double* accel, int* n
   assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
   add_geom(s, SPR_SHAPE_BOX, 0.2, 0.2, 2 * hz, &p);
   const double u[3] = {cos(a), 0, sin(a)};
-  if (mesh) {
-    double v[12];
-    const double sw[4][2] = {{-6, -0.5}, {6, -0.5}, {6, 0.5}, {-6, 0.5}};
-    for (int i = 0; i < 4; i++) {
-      v[3 * i] = sw[i][0] * u[0];
-      v[3 * i + 1] = sw[i][1];
-      v[3 * i + 2] = sw[i][0] * u[2];
-    }
-    const int tri[] = {0, 1, 2, 0, 2, 3};
-    sprGeomDef t = spr_geom_def_default();
-    t.shape = SPR_SHAPE_MESH;
-    t.nvert = 4;
-    t.ntri = 2;
-    t.vert = v;
-    t.tri = tri;
-    assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
-    spr_spec_set_ground_plane(s, 0);
-  } else {
-    sprGroundDef gr = spr_ground_def_slope(a);
-    spr_spec_set_ground(s, &gr); // the box geom makes it a geometry model: ODE's plane
-  }
+  ramp_terrain(s, mesh, a);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   sprData* d = fx_data(m);
@@ -370,6 +375,42 @@ static void test_mesh_ramp_as_slope(void** state) {
     assert_rel(acc[mesh], want, 1e-6);
     assert_int_equal(n[mesh], 4);
   }
+}
+
+// stick-slip anchors on the merged contacts: the box on a 20 deg two-triangle ramp, held by
+// stiction (mu_s 0.8 > tan 20), straddling the shared diagonal, keeps its four anchors from step
+// to step (matched by match_distance) and creeps as on the analytic slope: m g sin a / (4 k_t)
+static void test_mesh_ramp_stiction(void** state) {
+  (void)state;
+  const double a = 20 * M_PI / 180, hz = 0.025;
+  double x[2], z[2];
+  for (int mesh = 0; mesh < 2; mesh++) {
+    sprContactParams p = stick_slip(0.6, 0.8);
+    const double dn = G * cos(a) / (4 * p.k);
+    const double pos[3] = {-sin(a) * (hz - dn), 0, cos(a) * (hz - dn)};
+    sprSpec* s = body_spec(1.0, 0.01, SPR_ROOT_PLANAR_XZ, pos, -a);
+    set_dt(s, 1e-5);
+    add_geom(s, SPR_SHAPE_BOX, 0.2, 0.1, 2 * hz, &p);
+    ramp_terrain(s, mesh, a);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    sprData* d = fx_data(m);
+    run(m, d, 30000);
+    assert_int_equal(spr_geom_contact_count(m, d), 4);
+    for (int i = 0; i < 4; i++) {
+      sprGeomContact c;
+      spr_geom_contact(m, d, i, &c);
+      assert_int_equal(c.mode, SPR_CONTACT_STICK);
+    }
+    x[mesh] = d->q[0];
+    z[mesh] = d->q[1];
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+  const double creep = -(x[0] * cos(a) + z[0] * sin(a)); // down the slope from s = 0
+  assert_rel(creep, G * sin(a) / (4 * 1e4), 3e-2);
+  assert_near(x[1], x[0], 1e-9);
+  assert_near(z[1], z[0], 1e-9);
 }
 
 // a box (0.2 x 0.2 x 0.05, turned 0.3 rad about z and off the grid's lines) and a sphere (on a
@@ -1071,6 +1112,7 @@ int main(void) {
       cmocka_unit_test(test_box_on_slope_stick_vs_slip),
       cmocka_unit_test(test_mesh_ramp_as_slope),
       cmocka_unit_test(test_mesh_plane_as_plane),
+      cmocka_unit_test(test_mesh_ramp_stiction),
       cmocka_unit_test(test_box_edge_first),
       cmocka_unit_test(test_sphere_leaves_step),
       cmocka_unit_test(test_terrain_kinds),

@@ -528,7 +528,8 @@ static int mesh_planes(Terrain* tr) {
     if (a[0] != b[0] || a[1] != b[1]) continue;
     tr->tnbr[3 * a[2] + a[3]] = b[2];
     tr->tnbr[3 * b[2] + b[3]] = a[2];
-    if (normals_parallel(tr->tplane + 4 * a[2], tr->tplane + 4 * b[2])) tr->tflat[3 * a[2] + a[3]] = tr->tflat[3 * b[2] + b[3]] = 1;
+    if (normals_parallel(tr->tplane + 4 * a[2], tr->tplane + 4 * b[2]))
+      tr->tflat[3 * a[2] + a[3]] = tr->tflat[3 * b[2] + b[3]] = 1;
   }
   free(e);
   return 0;

@@ -476,7 +476,8 @@ static void test_mesh_plane_as_plane(void** state) {
     double fz[2], z[2];
     int n[2];
     for (int mesh = 0; mesh < 2; mesh++) rest_on_grid(mesh, shape, &fz[mesh], &z[mesh], &n[mesh]);
-    print_message("%s: plane %d contacts, F_n %.12g N, z %.12g m; 800-triangle mesh %d contacts, F_n %.12g N, z %.12g m\n",
+    print_message("%s: plane %d contacts, F_n %.12g N, z %.12g m; 800-triangle mesh %d contacts, F_n %.12g N, "
+                  "z %.12g m\n",
                   shape ? "sphere" : "box", n[0], fz[0], z[0], n[1], fz[1], z[1]);
     assert_int_equal(n[1], n[0]);
     assert_int_equal(n[0], shape ? 1 : 4);

@@ -20,7 +20,7 @@ struct sprTrace {
   char* path; // the file's name; rows go to tmp until spr_trace_close renames it
   char* tmp;
   int flags;
-  int nlink;  // links with collision geoms: per-link ground force columns (link_grf_*)
+  int nlink;  // links with link geoms: per-link ground force columns (link_grf_cols)
   int* link;  // their body ids
 };
 
@@ -239,16 +239,18 @@ static int link_grf_cols(sprTrace* t, int* cap, const sprModel* m) {
         t->link[t->nlink++] = b;
         break;
       }
+  static const char* const fc[3] = {"grf_x:%s", "grf_y:%s", "grf_z:%s"};
   int bad = 0;
   for (int i = 0; i < t->nlink; i++)
-    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, k == 0 ? "grf_x:%s" : k == 1 ? "grf_y:%s" : "grf_z:%s", m->body_name[t->link[i]], NULL);
+    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, fc[k], m->body_name[t->link[i]], NULL);
   return bad;
 }
 
 static int link_cop_cols(sprTrace* t, int* cap, const sprModel* m) {
+  static const char* const pc[3] = {"cop_x:%s", "cop_y:%s", "cop_z:%s"};
   int bad = 0;
   for (int i = 0; i < t->nlink; i++)
-    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, k == 0 ? "cop_x:%s" : k == 1 ? "cop_y:%s" : "cop_z:%s", m->body_name[t->link[i]], NULL);
+    for (int k = 0; k < 3; k++) bad |= add_col(t, cap, pc[k], m->body_name[t->link[i]], NULL);
   return bad;
 }
 

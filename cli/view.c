@@ -72,6 +72,11 @@ typedef struct {
   int ncol;
   long nrow;
   const double* v; // nrow x ncol, owned by csv
+  // links with a ground force per link (grf_*:<link>, cop_*:<link>: "ground force per link" below)
+  int nlink;
+  int* link_body;   // (nlink)
+  int* link_col;    // (6 nlink) cop_x, cop_y, cop_z, grf_x, grf_y, grf_z
+  char** link_label; // (nlink) "z: <link>" for the ground-reaction plot
 } Trace;
 
 static void trace_free(Trace* t) {
@@ -88,6 +93,10 @@ static void trace_free(Trace* t) {
   free(t->con);
   free(t->coord);
   spr_csv_free(t->csv);
+  for (int i = 0; i < t->nlink; i++) free(t->link_label[i]);
+  free(t->link_body);
+  free(t->link_col);
+  free(t->link_label);
   memset(t, 0, sizeof *t);
 }
 
@@ -300,6 +309,52 @@ static void plot_add(Plot* p, int col, const char* label) {
   }
 }
 
+// ------------------------------------------------------------------ ground force per link
+// A trace of a model with link geoms carries per link grf_x:, grf_y:, grf_z:<link> and, with
+// poses, cop_x:, cop_y:, cop_z:<link> (engine/io/trace.c): the page draws each link's ground force
+// as an arrow from its centre of pressure, and the ground-reaction plot gets each link's z.
+static int find_link_columns(Trace* t) {
+  static const char* const ln[6] = {"cop_x:", "cop_y:", "cop_z:", "grf_x:", "grf_y:", "grf_z:"};
+  const size_t nb = t->nbody > 0 ? (size_t)t->nbody : 0;
+  t->link_body = calloc(nb + 1, sizeof(int));
+  t->link_col = calloc(6 * nb + 6, sizeof(int));
+  t->link_label = calloc(nb + 1, sizeof(char*));
+  if (!t->link_body || !t->link_col || !t->link_label) return fail(t, 0, "out of memory");
+  for (int b = 0; b < t->nbody; b++) {
+    int* c = t->link_col + 6 * t->nlink;
+    int all = 1;
+    for (int k = 0; k < 6; k++) all &= (c[k] = col_index(t, ln[k], t->body[b].name)) >= 0;
+    if (!all) continue;
+    size_t n = strlen(t->body[b].name) + 4;
+    if (!(t->link_label[t->nlink] = malloc(n))) return fail(t, 0, "out of memory");
+    snprintf(t->link_label[t->nlink], n, "z: %s", t->body[b].name);
+    t->link_body[t->nlink++] = b;
+  }
+  return 0;
+}
+
+// "links": [{"name", "body"}], "linkforce": per frame, per link: cop xyz, force xyz
+static void write_links(cJSON* doc, const Trace* t, const CliViewOptions* o, long nf) {
+  cJSON* links = sj_add_arr(doc, "links");
+  for (int i = 0; i < t->nlink; i++) {
+    cJSON* e = sj_add_obj(links, NULL);
+    sj_add_str(e, "name", t->body[t->link_body[i]].name);
+    sj_add_int(e, "body", t->link_body[i]);
+  }
+  cJSON* lf = sj_add_arr(doc, "linkforce");
+  long hint = 0;
+  const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
+  for (long k = 0; k < nf && t->nlink; k++) {
+    double a, tt = fmin(t0 + (double)k / o->fps, t1);
+    long i = locate(t, tt, &hint, &a);
+    for (int c = 0; c < 6 * t->nlink; c++) vnum(lf, NULL, lerp_col(t, t->link_col[c], i, a), c % 6 < 3 ? 6 : 4);
+  }
+}
+
+static void plot_add_links(Plot* p, const Trace* t) {
+  for (int i = 0; i < t->nlink; i++) plot_add(p, t->link_col[6 * i + 5], t->link_label[i]);
+}
+
 // the page's data: one JSON object, printed safe for a <script> element (SJ_HTML_SAFE)
 static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc) {
   const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
@@ -375,6 +430,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
     long i = locate(t, tt, &hint, &a);
     for (int c = 0; c < 6 * t->ncon; c++) vnum(contact, NULL, lerp_col(t, cc[c], i, a), c % 6 < 3 ? 6 : 4);
   }
+  write_links(doc, t, o, nf);
 
   // plots: joint angles, joint forces, ground reaction force; min and max per time bin
   Plot plots[3];
@@ -394,6 +450,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
     snprintf(cn, sizeof cn, "grf_%s", gl[k]);
     plot_add(&plots[2], col_index(t, "", cn), gl[k]);
   }
+  plot_add_links(&plots[2], t);
   int nb = o->plot_bins;
   if (t->nrow < nb) nb = (int)t->nrow;
   cJSON* pt = sj_add_arr(doc, "plot_t");
@@ -488,6 +545,7 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
     for (int k = 0; k < 6 && !rc; k++)
       if ((cc[6 * c + k] = col_index(&t, cn[k], t.con[c].name)) < 0)
         rc = fail(&t, 0, "has no column '%s%s'", cn[k], t.con[c].name);
+  if (!rc) rc = find_link_columns(&t);
   if (rc) goto done;
 
   char err[4400];

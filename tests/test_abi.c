@@ -27,6 +27,7 @@
 #include "sprung/mesh.h"
 #include "sprung/robots/biobiped1_tendons.h"
 #include "sprung/analysis/drop.h"
+#include "sprung/analysis/drop_any.h"
 #include "sprung/analysis/gait.h"
 #include "sprung/robots/olasat_controller.h"
 #include "sprung/analysis/plot.h"
@@ -46,7 +47,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {5, 0xda8d2d8637ef23a9ull}, kModels = {5, 0xd3232442ad2cce9bull};
+static const Recorded kEngine = {5, 0xda8d2d8637ef23a9ull}, kModels = {5, 0x91a6a456188226b7ull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 
@@ -275,6 +276,15 @@ static Layout g_layouts[] = {
     LAYOUT_BEGIN(sprQuasiSummary) FIELD(sprQuasiSummary, defined), FIELD(sprQuasiSummary, min),
     FIELD(sprQuasiSummary, max), FIELD(sprQuasiSummary, mean), FIELD(sprQuasiSummary, positive),
     FIELD(sprQuasiSummary, negative), FIELD(sprQuasiSummary, max_abs_tau) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropAnyOptions) FIELD(sprDropAnyOptions, height), FIELD(sprDropAnyOptions, duration),
+    FIELD(sprDropAnyOptions, dt), FIELD(sprDropAnyOptions, integrator), FIELD(sprDropAnyOptions, hold),
+    FIELD(sprDropAnyOptions, hold_kp), FIELD(sprDropAnyOptions, hold_kd), FIELD(sprDropAnyOptions, rest_window),
+    FIELD(sprDropAnyOptions, hook), FIELD(sprDropAnyOptions, user) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropFoot) FIELD(sprDropFoot, name), FIELD(sprDropFoot, peak_fz) LAYOUT_END,
+    LAYOUT_BEGIN(sprDropAny) FIELD(sprDropAny, drop), FIELD(sprDropAny, mass), FIELD(sprDropAny, weight),
+    FIELD(sprDropAny, dt), FIELD(sprDropAny, integrator), FIELD(sprDropAny, steps), FIELD(sprDropAny, settled),
+    FIELD(sprDropAny, touched), FIELD(sprDropAny, grf_rest), FIELD(sprDropAny, peak_grf), FIELD(sprDropAny, nfeet),
+    FIELD(sprDropAny, feet), FIELD(sprDropAny, max_residual_rel) LAYOUT_END,
 };
 enum { NLAYOUT = sizeof g_layouts / sizeof g_layouts[0] };
 

@@ -17,6 +17,9 @@
 /// Links whose peak ground force a result lists (the ones that touched, first by body id).
 #define SPR_DROP_ANY_MAXFEET 32
 
+/// A step hook of spr_drop_any, e.g. to write a trace: a nonzero return stops the run (SPR_ERR_IO).
+typedef int (*sprDropAnyHook)(const sprModel* m, sprData* d, void* user);
+
 /// Options of spr_drop_any. Fill with spr_drop_any_options_default().
 typedef struct sprDropAnyOptions {
   double height;   ///< m, >= 0: the lowest contact point's height above the ground at the start
@@ -27,9 +30,7 @@ typedef struct sprDropAnyOptions {
   double hold_kp;  ///< N m/rad (N/m on a prismatic joint), > 0; 0 = auto: 10 N m/rad per kg of the model
   double hold_kd;  ///< N m s/rad (N s/m), >= 0; with hold_kp auto: 0.05 s times the automatic kp
   double rest_window; ///< s, > 0: grf_rest is the mean over this last part of the run (default 0.25)
-  /// called after every step (and once before the first), e.g. to write a trace; a nonzero return
-  /// stops the run with SPR_ERR_IO
-  int (*hook)(const sprModel* m, sprData* d, void* user);
+  sprDropAnyHook hook; ///< called after every step (and once before the first); NULL = none
   void* user; ///< passed to hook
 } sprDropAnyOptions;
 

@@ -1285,10 +1285,23 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
       }
     }
     if (best >= 0) {
+      const GContact* q = &g->prev[best];
       g->used[best] = 1;
-      c->mode = g->prev[best].mode;
-      v3_copy(c->anchor, g->prev[best].anchor);
-      v3_copy(c->vt_last, g->prev[best].vt_last);
+      c->mode = q->mode;
+      v3_copy(c->anchor, q->anchor);
+      v3_copy(c->vt_last, q->vt_last);
+      // A mesh touches at its vertices: when a neighbouring vertex takes over from the one that
+      // left (another material point, within match_distance), it inherits the stiction spring's
+      // stretch, not its world anchor, which would stretch the spring by the vertices' spacing
+      // and push energy into the robot. The same vertex (the same point in the body frame, to
+      // round-off) keeps the anchor, so stiction still holds it.
+      double dp[3];
+      v3_sub(dp, c->pbody, q->pbody);
+      if (it->shape == SPR_SHAPE_MESH && v3_dot(dp, dp) > 1e-18 * (1 + v3_dot(c->pbody, c->pbody))) {
+        double stretch[3];
+        v3_sub(stretch, q->anchor, q->pos);
+        v3_add(c->anchor, pc, stretch);
+      }
     } else {
       c->mode = SPR_CONTACT_NONE;
       v3_set(c->anchor, 0, 0, 0);

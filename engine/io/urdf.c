@@ -1661,7 +1661,7 @@ sprContactParams spr_urdf_collision_params(void) {
   // light link's contact is not dominated by a damper tuned for the whole robot
   p.normal = SPR_NORMAL_HUNT_CROSSLEY;
   p.n = 1;
-  p.c = 0.3 * p.k; // N s/m^2: 30 % of the spring force at 1 m/s
+  p.c = 3 * p.k; // N s/m^2 (alpha = c / (1.5 k) = 2 s/m): a landing foot keeps about half its speed
   p.friction = SPR_FRICTION_STICK_SLIP;
   p.d_t = 2; // N s/m: a light stiction damper, for the same reason
   return p;

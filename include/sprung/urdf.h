@@ -94,7 +94,7 @@ typedef struct sprUrdfOptions {
 } sprUrdfOptions;
 
 /// The contact laws SPR_URDF_CONTACT_COLLISION gives the links' `<collision>` shapes: Hunt-Crossley
-/// (n = 1) with k = 1e4 N/m and c = 3e3 N s/m^2, stick-slip friction (mu_s 0.8, mu_k 0.6) with
+/// (n = 1) with k = 1e4 N/m and c = 3e4 N s/m^2, stick-slip friction (mu_s 0.8, mu_k 0.6) with
 /// k_t = 1e4 N/m and d_t = 2 N s/m. Change them with --contact-param or per link with
 /// `<sprung:contact geometry="collision" ...>`.
 SPR_API sprContactParams spr_urdf_collision_params(void);

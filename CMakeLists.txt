@@ -8,7 +8,7 @@ project(sprung VERSION 0.2.0 LANGUAGES C CXX)
 # fingerprint and its number disagree. The plugin tables are versioned on their own
 # (SPR_PLUGIN_ABI and the table's struct_size), so a plugin built against an older plugin.h keeps
 # loading.
-set(SPRUNG_SOVERSION 5)
+set(SPRUNG_SOVERSION 6)
 set(SPRUNG_MODELS_SOVERSION 5)
 
 # Layers, each a folder, and the libraries they make:

@@ -1,5 +1,5 @@
 /* sprung — engine/backend.h: the table a dynamics backend fills (Bullet's btMultiBody in
- * engine/backend_bullet.cpp). The engine calls a backend only through this table: creation,
+ * engine/backend_bullet.cpp, sprung's own articulated-body algorithm in engine/backend_native.c). The engine calls a backend only through this table: creation,
  * state, kinematics, forward dynamics, inverse-mass columns and destruction.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_BACKEND_H
@@ -12,7 +12,8 @@
 typedef struct sprBackend sprBackend;
 
 // What a dynamics backend supplies. It speaks sprung's generalized coordinates; forces and
-// integration are sprung's. Bullet's btMultiBody is the only backend so far (backend_bullet.cpp).
+// integration are sprung's: Bullet's btMultiBody (backend_bullet.cpp) or sprung's own
+// articulated-body algorithm (backend_native.c), chosen by sprOptions.backend.
 typedef struct sprBackendClass {
   const char* name;
   sprBackend* (*create)(const sprModel* m, char* err, size_t errsz);
@@ -31,5 +32,6 @@ typedef struct sprBackendClass {
 } sprBackendClass;
 
 extern const sprBackendClass spr__bullet_backend;
+extern const sprBackendClass spr__native_backend; // engine/backend_native.c
 
 #endif

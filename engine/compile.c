@@ -52,7 +52,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     return NULL;
   }
   m->priv = priv;
-  priv->backend = &spr__bullet_backend;
+  priv->backend = s->opt.backend == SPR_BACKEND_NATIVE ? &spr__native_backend : &spr__bullet_backend;
 
   // ---- the tree: exactly one body without a parent joint, no cycles
   for (int b = 0; b < nb; b++) parent_joint[b] = -1;

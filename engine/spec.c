@@ -17,7 +17,24 @@ sprOptions spr_options_default(void) {
   o.gravity[2] = -9.81;
   o.rtol = 1e-6;
   o.atol = 1e-8;
+  o.backend = SPR_BACKEND_BULLET;
   return o;
+}
+
+static const char* const kBackendNames[] = {"bullet", "native"};
+
+sprStatus spr_backend_from_name(const char* name, sprBackendType* out) {
+  if (!name || !out) return SPR_ERR_INVALID;
+  for (int i = 0; i < (int)(sizeof kBackendNames / sizeof kBackendNames[0]); i++)
+    if (strcmp(name, kBackendNames[i]) == 0) {
+      *out = (sprBackendType)i;
+      return SPR_OK;
+    }
+  return SPR_ERR_INVALID;
+}
+
+const char* spr_backend_name(sprBackendType b) {
+  return (int)b >= 0 && (int)b < (int)(sizeof kBackendNames / sizeof kBackendNames[0]) ? kBackendNames[b] : "?";
 }
 
 sprBodyDef spr_body_def_default(void) {
@@ -377,6 +394,10 @@ sprStatus spr_spec_set_options(sprSpec* s, const sprOptions* opt) {
   if (!isfinite(opt->timestep) || opt->timestep < 0) {
     snprintf(s->error, sizeof s->error, "time step must be positive and finite (got %g s; 0 = automatic)",
              opt->timestep);
+    return SPR_ERR_INVALID;
+  }
+  if (!strcmp(spr_backend_name(opt->backend), "?")) {
+    snprintf(s->error, sizeof s->error, "unknown backend %d (" SPR_BACKENDS_LIST ")", (int)opt->backend);
     return SPR_ERR_INVALID;
   }
   if (!strcmp(spr_integrator_name(opt->integrator), "?")) {

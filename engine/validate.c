@@ -74,6 +74,8 @@ int spr__validate_spec(const sprSpec* s, char* err, size_t errsz) {
       s->opt.timestep);
   REQ(strcmp(spr_integrator_name(s->opt.integrator), "?") != 0, "unknown integrator %d (" SPR_INTEGRATORS_LIST ")",
       (int)s->opt.integrator);
+  REQ(strcmp(spr_backend_name(s->opt.backend), "?") != 0, "unknown backend %d (" SPR_BACKENDS_LIST ")",
+      (int)s->opt.backend);
   REQ(s->opt.rtol > 0 && isfinite(s->opt.rtol) && s->opt.atol > 0 && isfinite(s->opt.atol),
       "integrator tolerances must be positive and finite (got rtol = %g, atol = %g)", s->opt.rtol, s->opt.atol);
   REQ(finite_n(s->opt.gravity, 3), "gravity must be finite");

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -78,8 +79,19 @@ static inline void fx_geared_motor(sprSpec* s, int a, double kd) {
     if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) fail_msg("%s", spr_spec_error(s));
 }
 
+// SPRUNG_TEST_BACKEND=native (tests/CMakeLists.txt's <suite>_native entries) runs a suite on the
+// native backend: every model a test compiles through here takes it
+static inline void fx_backend_from_env(sprSpec* s) {
+  const char* b = getenv("SPRUNG_TEST_BACKEND");
+  if (!b || !b[0]) return;
+  sprOptions o = spr_spec_options(s);
+  if (spr_backend_from_name(b, &o.backend) != SPR_OK) fail_msg("SPRUNG_TEST_BACKEND=%s: unknown backend", b);
+  spr_spec_set_options(s, &o);
+}
+
 static inline sprModel* fx_compile(sprSpec* s) {
   char err[512];
+  fx_backend_from_env(s);
   sprModel* m = spr_compile(s, err, sizeof err);
   if (!m) fail_msg("compile failed: %s", err);
   return m;

@@ -46,7 +46,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {5, 0xce53d60d16115755ull}, kModels = {5, 0xd3232442ad2cce9bull};
+static const Recorded kEngine = {6, 0xbff0e5150e8227b6ull}, kModels = {5, 0xd3232442ad2cce9bull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 
@@ -80,7 +80,8 @@ static Layout g_layouts[] = {
     LAYOUT_BEGIN(sprData) SPR_DATA_SCALARS(DATA_SCALAR) SPR_DATA_ARRAYS(DATA_ARRAY) XMACRO_END,
     LAYOUT_BEGIN(sprEnergy) SPR_ENERGY_FIELDS(ENERGY) XMACRO_END,
     LAYOUT_BEGIN(sprOptions) FIELD(sprOptions, timestep), FIELD(sprOptions, integrator),
-    FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol) LAYOUT_END,
+    FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol),
+    FIELD(sprOptions, backend) LAYOUT_END,
     LAYOUT_BEGIN(sprBodyDef) FIELD(sprBodyDef, name), FIELD(sprBodyDef, mass), FIELD(sprBodyDef, com),
     FIELD(sprBodyDef, inertia) LAYOUT_END,
     LAYOUT_BEGIN(sprJointDef) FIELD(sprJointDef, name), FIELD(sprJointDef, type), FIELD(sprJointDef, parent),

@@ -703,7 +703,7 @@ static void ext_joint(Ctx* c, xmlNodePtr e) {
 }
 
 static void ext_options(Ctx* c, xmlNodePtr e) {
-  static const char* const known[] = {"dt", "integrator", "rtol", "atol", "gravity", "fix_inertia", "mesh_density", NULL};
+  static const char* const known[] = {"dt", "integrator", "backend", "rtol", "atol", "gravity", "fix_inertia", "mesh_density", NULL};
   // (fix_inertia and mesh_density are read by prescan())
   if (known_attrs(c, e, known)) return;
   sprOptions o = spr_spec_options(c->s);
@@ -715,6 +715,12 @@ static void ext_options(Ctx* c, xmlNodePtr e) {
     if (spr_integrator_from_name(in, &o.integrator) != SPR_OK)
       fail_at(c, e, "integrator '%s' is unknown (" SPR_INTEGRATORS_LIST ")", in);
     xmlFree(in);
+  }
+  char* bk = attr(e, "backend");
+  if (bk) {
+    if (spr_backend_from_name(bk, &o.backend) != SPR_OK)
+      fail_at(c, e, "backend '%s' is unknown (" SPR_BACKENDS_LIST ")", bk);
+    xmlFree(bk);
   }
   if (!c->failed && spr_spec_set_options(c->s, &o) != SPR_OK) fail_at(c, e, "%s", spr_spec_error(c->s));
 }

@@ -52,6 +52,21 @@ typedef enum sprIntegrator {
   SPR_INTEGRATOR_BDF = 3,    ///< CVODE variable-order BDF, dense Newton, difference Jacobian: stiff models
 } sprIntegrator;
 
+/// Rigid-body dynamics backend: what computes the accelerations from the forces sprung applies.
+/// Both give the same equations of motion (tests/test_backends.c checks them against each
+/// other); they differ in speed and rounding.
+typedef enum sprBackendType {
+  SPR_BACKEND_BULLET = 0, ///< Bullet's btMultiBody (Featherstone, double precision); the default
+  SPR_BACKEND_NATIVE = 1, ///< sprung's own articulated-body algorithm: allocation-free, O(n) set-up and memory
+} sprBackendType;
+
+/// Backend by name ("bullet", "native"): SPR_OK, or SPR_ERR_INVALID for an unknown name.
+/// spr_backend_name is the inverse ("?" for a value that is no backend).
+SPR_API sprStatus spr_backend_from_name(const char* name, sprBackendType* out);
+SPR_API const char* spr_backend_name(sprBackendType b);
+/// The names, comma-separated, for messages.
+#define SPR_BACKENDS_LIST "bullet, native"
+
 /// Global options. Fill with spr_options_default().
 typedef struct sprOptions {
   double timestep;          ///< s; 0 = choose from the model's stiffest element (see spr_suggest_timestep). Adaptive integrators: the output period
@@ -59,6 +74,7 @@ typedef struct sprOptions {
   double gravity[3];        ///< m/s^2; default (0, 0, -9.81)
   double rtol;              ///< adaptive integrators: relative tolerance (> 0), default 1e-6
   double atol;              ///< adaptive integrators: absolute tolerance (> 0) in the state's SI units (m, rad, m/s, rad/s, actuator units), default 1e-8; the ledger's energies use atol * total mass * 9.81 m/s^2 * 1 m (J)
+  sprBackendType backend;   ///< default SPR_BACKEND_BULLET
 } sprOptions;
 
 /// Integrator by name ("euler", "rk4", "dopri5", "bdf"): SPR_OK, or SPR_ERR_INVALID for an

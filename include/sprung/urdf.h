@@ -29,7 +29,7 @@
  *                xyz="0 0 1" rpy="0 0 0" q0="..." qd0="..."/>
  *   <sprung:joint name="knee" stiffness="..." rest="..." damping="..." armature="..."
  *                 limit_stiffness="..." limit_damping="..." q0="..." qd0="..."/>
- *   <sprung:options dt="1e-4" integrator="euler|rk4|dopri5|bdf" rtol="1e-6" atol="1e-8" gravity="0 0 -9.81"
+ *   <sprung:options dt="1e-4" integrator="euler|rk4|dopri5|bdf" backend="bullet|native" rtol="1e-6" atol="1e-8" gravity="0 0 -9.81"
  *                   fix_inertia="false" mesh_density="1000"/>
  *     (mesh_density, kg/m^3: a link without <inertial> takes the exact mass properties of its
  *      closed collision meshes at that density; off by default)

@@ -211,14 +211,19 @@ class Spec:
         if lib.spr_spec_set_initial(self._ptr(), _s(coord), 1 if velocity else 0, float(value)) != lib.SPR_OK:
             self._fail("set_initial(%s)" % coord)
 
-    def set_timestep(self, dt, integrator=None):
+    def set_timestep(self, dt, integrator=None, backend=None):
         """Time step in s (0: automatic); integrator 'euler' or 'rk4' (or another name the
-        library knows)."""
+        library knows); backend 'bullet' (default) or 'native'."""
         s = self._ptr()
         o = lib.spr_spec_options(s)
         o.timestep = float(dt)
         if integrator is not None:
             o.integrator = _integrator(integrator)
+        if backend is not None:
+            b = ffi.new("sprBackendType*")
+            if lib.spr_backend_from_name(_s(backend), b) != lib.SPR_OK:
+                raise Error("unknown backend '%s' (known: bullet, native)" % backend)
+            o.backend = b[0]
         if lib.spr_spec_set_options(s, ffi.new("sprOptions*", o)) != lib.SPR_OK:
             self._fail("set_timestep")
 

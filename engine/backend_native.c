@@ -1,0 +1,378 @@
+/* sprung — engine/backend_native.c: sprung's own articulated-body algorithm (Featherstone) as a
+ * backend, beside Bullet's btMultiBody (engine/backend_bullet.cpp), with the same inputs and outputs.
+ *
+ * Every spatial quantity is expressed in world axes about one point O: the root body's origin at
+ * the current state. A world frame needs no per-joint transform of the articulated inertias
+ * (children add to parents as they are); taking O at the root and not the world origin keeps the
+ * lever arms of a robot that has walked far from the origin short. Motion vectors are (omega,
+ * velocity of the body point at O), force vectors (moment about O, force).
+ *
+ * set_state computes the world kinematics (poses, spatial velocities, velocity-product
+ * accelerations) once; kinematics() hands them to sprung, forward_dynamics() runs the inertia,
+ * backward and forward passes on them. The root joint is one block of 0 (fixed), 1 (slider),
+ * 2 (planar xz), 3 (planar xz + pitch) or 6 (floating) DOFs with constant columns S0 at O, its
+ * articulated inertia solved by a Cholesky factor kept for minv_column. Armature is not in M
+ * here, as with Bullet: engine/step.c corrects for it. All scratch is allocated at create, O(n). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbd.h"
+
+struct sprBackend {
+  int nb, nr;       // bodies; root DOFs
+  double S0[36];    // root columns (6 x nr, column k at S0 + 6k): (omega, velocity at O) per unit qd
+  double H0[36];    // Cholesky factor (lower, row-major nr x nr) of S0^T IA0 S0 from the last pass
+  double c0[6];     // root velocity-product acceleration
+  double proot[3];  // O: the root body's origin, world
+  int* dof;         // (nb) the body's DOF, -1 = fixed joint (and the root)
+  double* R;        // (nb x 9) body -> world, row-major
+  double* p;        // (nb x 3) body origin, world
+  double* xcom;     // (nb x 3) COM, world
+  double* c;        // (nb x 3) COM - O
+  double* S;        // (nb x 6) joint motion per unit qd
+  double* v;        // (nb x 6) spatial velocity
+  double* cb;       // (nb x 6) velocity-product acceleration of the joint
+  double* IA;       // (nb x 36) articulated inertia, row-major
+  double* pA;       // (nb x 6) articulated bias force
+  double* U;        // (nb x 6) IA S
+  double* Dinv;     // (nb) 1 / (S^T IA S)
+  double* u;        // (nb) tau - S^T pA
+  double* a;        // (nb x 6) spatial acceleration
+};
+
+// o = v x u (motion cross motion)
+static inline void crm(double* o, const double* v, const double* u) {
+  double t[3];
+  v3_cross(o, v, u);
+  v3_cross(o + 3, v, u + 3);
+  v3_cross(t, v + 3, u);
+  v3_add(o + 3, o + 3, t);
+}
+
+static inline double dot6(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
+}
+
+// o = A x (6 x 6 row-major)
+static inline void mul6(double* o, const double* A, const double* x) {
+  for (int r = 0; r < 6; r++) o[r] = dot6(A + 6 * r, x);
+}
+
+static void nat_destroy(sprBackend* b) {
+  if (!b) return;
+  free(b->dof);
+  free(b->R);
+  free(b);
+}
+
+static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
+  const int nb = m->nbody;
+  sprBackend* b = calloc(1, sizeof *b);
+  if (!b) goto nomem;
+  b->nb = nb;
+  b->nr = m->jnt_nv[0];
+  b->dof = malloc((size_t)nb * sizeof(int));
+  // one block for every per-body double array
+  const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6;
+  b->R = calloc((size_t)nb * per, sizeof(double));
+  if (!b->dof || !b->R) goto nomem;
+  double* s = b->R + 9 * (size_t)nb;
+#define TAKE(f, k) (b->f = s, s += (size_t)(k) * nb)
+  TAKE(p, 3); TAKE(xcom, 3); TAKE(c, 3); TAKE(S, 6); TAKE(v, 6); TAKE(cb, 6); TAKE(IA, 36); TAKE(pA, 6);
+  TAKE(U, 6); TAKE(Dinv, 1); TAKE(u, 1); TAKE(a, 6);
+#undef TAKE
+  for (int i = 0; i < nb; i++) b->dof[i] = i > 0 && m->jnt_nv[i] ? m->jnt_dadr[i] : -1;
+  // root columns at O = the root origin (sprung's root velocities: engine/rbd.h, spr__root_motion)
+  double* S0 = b->S0;
+  switch (m->root_type) {
+    case SPR_ROOT_FIXED: break;
+    case SPR_ROOT_SLIDER: v3_copy(S0 + 3, m->jnt_axis); break;
+    case SPR_ROOT_PLANAR_XZ_PITCH: S0[12 + 1] = 1; // pitch: omega along y; then x, z as planar
+    /* fall through */
+    case SPR_ROOT_PLANAR_XZ: S0[3] = 1; S0[6 + 5] = 1; break;
+    case SPR_ROOT_FLOATING:
+      for (int k = 0; k < 3; k++) {
+        S0[6 * k + 3 + k] = 1;   // qd[k]: velocity of the origin
+        S0[6 * (k + 3) + k] = 1; // qd[3 + k]: omega
+      }
+      break;
+  }
+  if (b->nr != spr__root_info[m->root_type].nv) {
+    spr__err(err, errsz, "internal error: root has %d DOFs, expected %d", b->nr, spr__root_info[m->root_type].nv);
+    nat_destroy(b);
+    return NULL;
+  }
+  return b;
+nomem:
+  spr__err(err, errsz, "out of memory creating the native backend");
+  nat_destroy(b);
+  return NULL;
+}
+
+static void nat_set_state(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+  const int nb = b->nb;
+  double w0[3], l0[3];
+  spr__root_pose(m, q, b->R, b->p);
+  spr__root_motion(m, qd, w0, l0);
+  v3_copy(b->proot, b->p);
+  // at O = the root origin the spatial velocity is (omega, v of the origin); the origin moves,
+  // so the root's spatial acceleration is S0 qdd + (0, -omega x v)
+  v3_copy(b->v, w0);
+  v3_copy(b->v + 3, l0);
+  memset(b->c0, 0, sizeof b->c0);
+  v3_cross(b->c0 + 3, l0, w0);
+  memset(b->cb, 0, 6 * sizeof(double));
+  for (int i = 0; i < nb; i++) {
+    double* R = b->R + 9 * i;
+    double* p = b->p + 3 * i;
+    double* S = b->S + 6 * i;
+    double* v = b->v + 6 * i;
+    if (i > 0) {
+      const int pa = m->body_parent[i];
+      double aw[3], r[3];
+      spr__child_pose(m, i, q, b->R + 9 * pa, b->p + 3 * pa, R, p, aw);
+      memcpy(v, b->v + 6 * pa, 6 * sizeof(double));
+      const int k = b->dof[i];
+      if (k >= 0) {
+        if (m->jnt_type[i] == SPR_JOINT_REVOLUTE) {
+          v3_sub(r, p, b->proot);
+          v3_copy(S, aw);
+          v3_cross(S + 3, r, aw);
+        } else {
+          v3_set(S, 0, 0, 0);
+          v3_copy(S + 3, aw);
+        }
+        double sq[6];
+        for (int j = 0; j < 6; j++) sq[j] = S[j] * qd[k];
+        crm(b->cb + 6 * i, v, sq); // parent's velocity x joint motion (= own velocity x it)
+        for (int j = 0; j < 6; j++) v[j] += sq[j];
+      } else {
+        memset(S, 0, 6 * sizeof(double));
+        memset(b->cb + 6 * i, 0, 6 * sizeof(double));
+      }
+    }
+    double cw[3];
+    m3_mulv(cw, R, m->body_com + 3 * i);
+    v3_add(b->xcom + 3 * i, p, cw);
+    v3_sub(b->c + 3 * i, b->xcom + 3 * i, b->proot);
+  }
+}
+
+static void nat_kinematics(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
+                           double* vcom) {
+  (void)m;
+  const int nb = b->nb;
+  memcpy(xpos, b->p, (size_t)nb * 3 * sizeof(double));
+  memcpy(xrot, b->R, (size_t)nb * 9 * sizeof(double));
+  memcpy(xcom, b->xcom, (size_t)nb * 3 * sizeof(double));
+  for (int i = 0; i < nb; i++) {
+    const double* v = b->v + 6 * i;
+    double t[3];
+    v3_copy(omega + 3 * i, v);
+    v3_cross(t, v, b->c + 3 * i);
+    v3_add(vcom + 3 * i, v + 3, t);
+  }
+}
+
+// body i's spatial inertia at O into IA_i, and its bias force (gyroscopic minus the wrench
+// applied at the COM, f then moment about the COM) into pA_i
+static void body_inertia(sprBackend* b, const sprModel* m, int i, const double* wrench) {
+  const double mass = m->body_mass[i];
+  const double* R = b->R + 9 * i;
+  const double* Ib = m->body_inertia + 9 * i;
+  const double* c = b->c + 3 * i;
+  const double* v = b->v + 6 * i;
+  double* I = b->IA + 36 * i;
+  double RI[9], Ic[9];
+  m3_mul(RI, R, Ib);
+  m3_mult(Ic, RI, R); // R Ib R^T: the inertia about the COM in world axes
+  const double cc = v3_dot(c, c);
+  const double mc[3] = {mass * c[0], mass * c[1], mass * c[2]};
+  // [[Ic + m (|c|^2 1 - c c^T), m [c]x], [-m [c]x, m 1]]
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) I[6 * r + k] = Ic[3 * r + k] + (r == k ? mass * cc : 0.0) - mc[r] * c[k];
+  I[3] = 0;       I[4] = -mc[2]; I[5] = mc[1];
+  I[9] = mc[2];   I[10] = 0;     I[11] = -mc[0];
+  I[15] = -mc[1]; I[16] = mc[0]; I[17] = 0;
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) {
+      I[6 * (r + 3) + k] = I[6 * k + 3 + r]; // -m [c]x = (m [c]x)^T
+      I[6 * (r + 3) + 3 + k] = r == k ? mass : 0.0;
+    }
+  // momentum: h = m (v_O + omega x c), L = Ic omega + c x h; bias = v x* (L, h) - f_ext
+  double h[3], L[3], t[3];
+  v3_cross(t, v, c);
+  v3_add(h, v + 3, t);
+  v3_scale(h, h, mass);
+  m3_mulv(L, Ic, v);
+  v3_cross(t, c, h);
+  v3_add(L, L, t);
+  double* pA = b->pA + 6 * i;
+  v3_cross(pA, v, L);
+  v3_cross(t, v + 3, h);
+  v3_add(pA, pA, t);
+  v3_cross(pA + 3, v, h);
+  // the applied wrench moved from the COM to O
+  v3_cross(t, c, wrench);
+  pA[0] -= wrench[3] + t[0];
+  pA[1] -= wrench[4] + t[1];
+  pA[2] -= wrench[5] + t[2];
+  v3_sub(pA + 3, pA + 3, wrench);
+}
+
+// the root block: H0 = S0^T IA0 S0 factored into b->H0; 0, or -1 if not positive definite
+static int root_factor(sprBackend* b) {
+  const int nr = b->nr;
+  double* H = b->H0;
+  for (int r = 0; r < nr; r++) {
+    double t[6];
+    mul6(t, b->IA, b->S0 + 6 * r);
+    for (int k = 0; k <= r; k++) H[nr * r + k] = dot6(b->S0 + 6 * k, t);
+  }
+  for (int j = 0; j < nr; j++) {
+    double d = H[nr * j + j];
+    for (int k = 0; k < j; k++) d -= H[nr * j + k] * H[nr * j + k];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    H[nr * j + j] = d;
+    for (int r = j + 1; r < nr; r++) {
+      double x = H[nr * r + j];
+      for (int k = 0; k < j; k++) x -= H[nr * r + k] * H[nr * j + k];
+      H[nr * r + j] = x / d;
+    }
+  }
+  return 0;
+}
+
+static void root_solve(const sprBackend* b, double* x) {
+  const int nr = b->nr;
+  const double* H = b->H0;
+  for (int r = 0; r < nr; r++) {
+    double s = x[r];
+    for (int k = 0; k < r; k++) s -= H[nr * r + k] * x[k];
+    x[r] = s / H[nr * r + r];
+  }
+  for (int r = nr - 1; r >= 0; r--) {
+    double s = x[r];
+    for (int k = r + 1; k < nr; k++) s -= H[nr * k + r] * x[k];
+    x[r] = s / H[nr * r + r];
+  }
+}
+
+// a_i = a_parent + cb_i, qdd_i = D^-1 (u_i - U_i . a_i), a_i += S_i qdd_i, from the root's a
+static void forward_pass(sprBackend* b, const sprModel* m, int bias, double* qdd) {
+  for (int i = 1; i < b->nb; i++) {
+    double* a = b->a + 6 * i;
+    const double* ap = b->a + 6 * m->body_parent[i];
+    const int k = b->dof[i];
+    if (bias && k >= 0)
+      for (int j = 0; j < 6; j++) a[j] = ap[j] + b->cb[6 * i + j];
+    else
+      memcpy(a, ap, 6 * sizeof(double));
+    if (k < 0) continue;
+    const double* S = b->S + 6 * i;
+    const double x = (b->u[i] - dot6(b->U + 6 * i, a)) * b->Dinv[i];
+    qdd[k] = x;
+    for (int j = 0; j < 6; j++) a[j] += S[j] * x;
+  }
+}
+
+// the root's accelerations from its articulated inertia (factored) and bias force f, tau_r the
+// root's generalized forces (NULL = 0); c0 added when bias
+static void root_accel(sprBackend* b, const double* tau, const double* f, int bias, double* qdd) {
+  const int nr = b->nr;
+  double* a0 = b->a;
+  double x[6];
+  for (int k = 0; k < nr; k++) x[k] = (tau ? tau[k] : 0.0) - dot6(b->S0 + 6 * k, f);
+  root_solve(b, x);
+  for (int j = 0; j < 6; j++) a0[j] = bias ? b->c0[j] : 0.0;
+  for (int k = 0; k < nr; k++) {
+    qdd[k] = x[k];
+    for (int j = 0; j < 6; j++) a0[j] += b->S0[6 * k + j] * x[k];
+  }
+}
+
+static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
+                                double* qdd) {
+  const int nb = b->nb;
+  for (int i = 0; i < nb; i++) body_inertia(b, m, i, xfrc + 6 * i);
+  // backward: each body's articulated inertia and bias, projected across its joint, into its parent
+  for (int i = nb - 1; i > 0; i--) {
+    double* IA = b->IA + 36 * i;
+    double* pA = b->pA + 6 * i;
+    double* IAp = b->IA + 36 * m->body_parent[i];
+    double* pAp = b->pA + 6 * m->body_parent[i];
+    const int k = b->dof[i];
+    if (k < 0) { // welded: the body's inertia and bias are its parent's
+      for (int j = 0; j < 36; j++) IAp[j] += IA[j];
+      for (int j = 0; j < 6; j++) pAp[j] += pA[j];
+      continue;
+    }
+    const double* S = b->S + 6 * i;
+    double* U = b->U + 6 * i;
+    mul6(U, IA, S);
+    const double Dinv = 1.0 / dot6(S, U);
+    const double u = tau[k] - dot6(S, pA);
+    b->Dinv[i] = Dinv;
+    b->u[i] = u;
+    // Ia = IA - U U^T / D; pa = pA + Ia cb + U u / D
+    for (int r = 0; r < 6; r++) {
+      const double f = U[r] * Dinv;
+      for (int j = 0; j < 6; j++) IA[6 * r + j] -= f * U[j];
+    }
+    double t[6];
+    mul6(t, IA, b->cb + 6 * i);
+    const double uD = u * Dinv;
+    for (int r = 0; r < 6; r++) pAp[r] += pA[r] + t[r] + U[r] * uD;
+    for (int j = 0; j < 36; j++) IAp[j] += IA[j];
+  }
+  if (b->nr) {
+    double f[6];
+    mul6(f, b->IA, b->c0);
+    for (int j = 0; j < 6; j++) f[j] += b->pA[j];
+    if (root_factor(b)) {
+      // not positive definite (a diverging state): propagate NaN as Bullet does
+      for (int k = 0; k < m->nv; k++) qdd[k] = NAN;
+      return 0;
+    }
+    root_accel(b, tau, f, 1, qdd);
+  } else {
+    memset(b->a, 0, 6 * sizeof(double));
+  }
+  forward_pass(b, m, 1, qdd);
+  return 0;
+}
+
+// column dof of M^-1: unit tau at dof, no velocity, gravity or wrench, on the articulated
+// inertias of the last forward_dynamics. The bias forces are non-zero only on dof's path to
+// the root, so the backward pass walks that path alone; the forward pass is O(n).
+static int nat_minv_column(sprBackend* b, const sprModel* m, int dof, double* out) {
+  const int nb = b->nb;
+  for (int i = 1; i < nb; i++) b->u[i] = 0.0;
+  double f[6] = {0, 0, 0, 0, 0, 0};
+  double e[6] = {0, 0, 0, 0, 0, 0};
+  if (dof < b->nr) {
+    e[dof] = 1.0;
+  } else {
+    int i = m->dof_joint[dof];
+    double uD = b->Dinv[i]; // u = 1 at the column's DOF, pA = 0 below it
+    b->u[i] = 1.0;
+    for (int j = 0; j < 6; j++) f[j] = b->U[6 * i + j] * uD;
+    for (i = m->body_parent[i]; i > 0; i = m->body_parent[i]) {
+      if (b->dof[i] < 0) continue;
+      const double u = -dot6(b->S + 6 * i, f);
+      b->u[i] = u;
+      uD = u * b->Dinv[i];
+      for (int j = 0; j < 6; j++) f[j] += b->U[6 * i + j] * uD;
+    }
+  }
+  if (b->nr) root_accel(b, e, f, 0, out);
+  else memset(b->a, 0, 6 * sizeof(double));
+  forward_pass(b, m, 0, out);
+  return 0;
+}
+
+const sprBackendClass spr__native_backend = {
+    "native", nat_create, nat_destroy, nat_set_state, nat_kinematics, nat_forward_dynamics, nat_minv_column,
+};

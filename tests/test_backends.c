@@ -1,0 +1,366 @@
+/* labels: unit;validation */
+/* sprung tests, test_backends.c: the native articulated-body backend (engine/backend_native.c)
+ * against Bullet's btMultiBody on every URDF of the public corpus and the examples (the same
+ * accelerations, inverse-mass columns and kinematics at random states, the same trajectory after
+ * 0.5 s of RK4), on a tree with every root type, and alone against closed forms (a pendulum's
+ * period and energy, a free body's torque-free precession). */
+#include <dirent.h>
+#include <stdlib.h>
+
+#include "fixtures.h"
+#include "internal.h"
+#include "mathx.h"
+
+static void quiet(sprLogLevel level, const char* msg, void* user) {
+  (void)level, (void)msg, (void)user;
+}
+
+static uint64_t g_seed = 12345;
+static double urand(void) { return fx_rand(&g_seed); }
+static double u01(uint64_t* s) { return 0.5 * (fx_rand(s) + 1.0); }
+
+static sprModel* compile_as(sprSpec* s, sprBackendType b, sprIntegrator in, double dt) {
+  sprOptions o = spr_spec_options(s);
+  o.backend = b;
+  o.integrator = in;
+  o.timestep = dt;
+  assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
+  char err[1024];
+  sprModel* m = spr_compile(s, err, sizeof err);
+  if (!m) fail_msg("compile: %s", err);
+  assert_string_equal(m->priv->backend->name, spr_backend_name(b));
+  return m;
+}
+
+static double maxabs(const double* a, int n) {
+  double x = 0;
+  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k]));
+  return x;
+}
+
+static double maxdiff(const double* a, const double* b, int n) {
+  double x = 0;
+  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k] - b[k]));
+  return x;
+}
+
+// a random state about q0 (the same in both datas)
+static void random_state(const sprModel* m, sprData* a, sprData* b) {
+  for (int k = 0; k < m->nq; k++) a->q[k] = m->q0[k] + 0.5 * urand();
+  if (m->root_type == SPR_ROOT_FLOATING) {
+    double* qr = a->q + 3;
+    for (int k = 0; k < 4; k++) qr[k] = urand();
+    quat_normalize(qr);
+  }
+  for (int k = 0; k < m->nv; k++) a->qd[k] = urand();
+  memcpy(b->q, a->q, (size_t)m->nq * sizeof(double));
+  memcpy(b->qd, a->qd, (size_t)m->nv * sizeof(double));
+}
+
+typedef struct {
+  double qdd, minv, kin, q, qd; // the largest differences seen
+} Agreement;
+
+// the two backends on one spec: accelerations (relative to their scale), M^-1 columns and
+// kinematics at random states; then 0.5 s of RK4 at 1e-4 s from q0 perturbed
+static Agreement compare_backends(sprSpec* sb, sprSpec* sn, double t_end) {
+  Agreement g = {0, 0, 0, 0, 0};
+  sprModel* mb = compile_as(sb, SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
+  sprModel* mn = compile_as(sn, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+  assert_int_equal(mb->nv, mn->nv);
+  sprData* db = fx_data(mb);
+  sprData* dn = fx_data(mn);
+  const int nv = mb->nv, nb = mb->nbody;
+  double* cb = malloc((size_t)nv * sizeof(double));
+  double* cn = malloc((size_t)nv * sizeof(double));
+  for (int trial = 0; trial < 3; trial++) {
+    random_state(mb, db, dn);
+    assert_int_equal(spr_forward(mb, db), SPR_OK);
+    assert_int_equal(spr_forward(mn, dn), SPR_OK);
+    const double scale = fmax(1.0, maxabs(db->qdd, nv));
+    g.qdd = fmax(g.qdd, maxdiff(db->qdd, dn->qdd, nv) / scale);
+    g.kin = fmax(g.kin, maxdiff(db->body_xpos, dn->body_xpos, 3 * nb));
+    g.kin = fmax(g.kin, maxdiff(db->body_xrot, dn->body_xrot, 9 * nb));
+    g.kin = fmax(g.kin, maxdiff(db->body_xcom, dn->body_xcom, 3 * nb));
+    g.kin = fmax(g.kin, maxdiff(db->body_omega, dn->body_omega, 3 * nb));
+    g.kin = fmax(g.kin, maxdiff(db->body_vcom, dn->body_vcom, 3 * nb));
+    for (int k = 0; k < nv; k++) {
+      assert_int_equal(mb->priv->backend->minv_column(db->priv->be, mb, k, cb), 0);
+      assert_int_equal(mn->priv->backend->minv_column(dn->priv->be, mn, k, cn), 0);
+      g.minv = fmax(g.minv, maxdiff(cb, cn, nv) / fmax(1e-300, maxabs(cb, nv)));
+    }
+  }
+  // the trajectory: from q0 with a small perturbation, at rest
+  assert_int_equal(spr_data_reset(mb, db), SPR_OK);
+  assert_int_equal(spr_data_reset(mn, dn), SPR_OK);
+  for (int k = mb->jnt_nv[0]; k < nv; k++) {
+    int q = mb->jnt_qadr[mb->dof_joint[k]];
+    db->q[q] = dn->q[q] = mb->q0[q] + 0.3 * sin(k + 1.0);
+  }
+  if (mb->root_type == SPR_ROOT_FLOATING) db->q[2] = dn->q[2] = mb->q0[2] + 100.0; // above any terrain
+  if (spr_integrate_to(mb, db, t_end) != SPR_OK) fail_msg("bullet: %s", db->error);
+  if (spr_integrate_to(mn, dn, t_end) != SPR_OK) fail_msg("native: %s", dn->error);
+  g.q = maxdiff(db->q, dn->q, mb->nq);
+  g.qd = maxdiff(db->qd, dn->qd, nv);
+  free(cb);
+  free(cn);
+  spr_data_free(db);
+  spr_data_free(dn);
+  spr_model_free(mb);
+  spr_model_free(mn);
+  return g;
+}
+
+static sprSpec* load(const char* path) {
+  char err[1024];
+  sprUrdfOptions o = spr_urdf_options_default();
+  sprSpec* s = spr_urdf_load_ex(path, &o, err, sizeof err);
+  if (!s) {
+    o.fix_inertia = 1; // the corpus' copies with invalid inertias (test_urdf_public.c)
+    s = spr_urdf_load_ex(path, &o, err, sizeof err);
+  }
+  if (!s) return NULL;
+  spr_spec_set_ground_plane(s, 0); // no contact; no limits, damping or springs: only the rigid bodies
+  for (int j = 0; j < spr_spec_joint_count(s); j++) {
+    sprJointDef* jd = spr_spec_joint(s, j);
+    jd->limited = 0;
+    jd->damping = jd->stiffness = 0;
+  }
+  return s;
+}
+
+static int urdf_name(const struct dirent* e) {
+  size_t n = strlen(e->d_name);
+  return n > 5 && strcmp(e->d_name + n - 5, ".urdf") == 0;
+}
+
+static void check_folder(const char* dir, int* count) {
+  struct dirent** list;
+  int n = scandir(dir, &list, urdf_name, alphasort);
+  assert_true(n > 0);
+  for (int i = 0; i < n; i++) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, list[i]->d_name);
+    sprSpec* sb = load(path);
+    sprSpec* sn = load(path);
+    if (sb && sn) {
+      char err[1024];
+      sprModel* probe = spr_compile(sb, err, sizeof err);
+      if (probe) {
+        spr_model_free(probe);
+        Agreement g = compare_backends(sb, sn, 0.5);
+        printf("  %-50s |dqdd|/scale %.2e  |dMinv| %.2e  kin %.2e  0.5 s: |dq| %.2e |dqd| %.2e\n", list[i]->d_name,
+               g.qdd, g.minv, g.kin, g.q, g.qd);
+        if (!(g.qdd <= 1e-10 && g.minv <= 1e-10 && g.kin <= 1e-12 && g.q <= 1e-9))
+          fail_msg("%s: native and Bullet disagree", list[i]->d_name);
+        (*count)++;
+      }
+    }
+    spr_spec_free(sb);
+    spr_spec_free(sn);
+    free(list[i]);
+  }
+  free(list);
+}
+
+static void test_urdf_corpus(void** state) {
+  (void)state;
+  spr_set_log(quiet, NULL);
+  int n = 0;
+  check_folder(SPRUNG_SOURCE_DIR "/tests/data/urdf-public", &n);
+  check_folder(SPRUNG_SOURCE_DIR "/examples/urdf", &n);
+  spr_set_log(NULL, NULL);
+  assert_true(n >= 30);
+}
+
+// a branched tree with revolute, prismatic and fixed joints (a mass on the fixed one), tilted
+// axes, off-axis COMs and full inertias, on each root type
+static sprSpec* tree(sprRootType root) {
+  sprSpec* s = spr_spec_new();
+  const int parent[8] = {-1, 0, 1, 2, 0, 4, 0, 5};
+  const sprJointType type[8] = {0, SPR_JOINT_REVOLUTE, SPR_JOINT_PRISMATIC, SPR_JOINT_REVOLUTE, SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_FIXED, SPR_JOINT_FIXED, SPR_JOINT_REVOLUTE};
+  uint64_t seed = 7;
+  for (int i = 0; i < 8; i++) {
+    sprBodyDef b = spr_body_def_default();
+    char nm[16];
+    snprintf(nm, sizeof nm, "b%d", i);
+    b.name = nm;
+    b.mass = 0.5 + u01(&seed);
+    for (int k = 0; k < 3; k++) b.com[k] = 0.1 * (u01(&seed) - 0.5);
+    double d0 = 0.01 + 0.01 * u01(&seed), d1 = 0.01 + 0.01 * u01(&seed);
+    double d2 = 0.01 + 0.01 * u01(&seed);
+    b.inertia[0] = d0 + d1; b.inertia[1] = d1 + d2; b.inertia[2] = d0 + d2;
+    b.inertia[3] = 0.002; b.inertia[4] = -0.001; b.inertia[5] = 0.0015;
+    assert_int_equal(spr_spec_add_body(s, &b), i);
+    if (i == 0) continue;
+    sprJointDef j = spr_joint_def_default();
+    snprintf(nm, sizeof nm, "j%d", i);
+    j.name = nm;
+    j.type = type[i];
+    j.parent = parent[i];
+    j.child = i;
+    for (int k = 0; k < 3; k++) {
+      j.pos[k] = 0.2 * (u01(&seed) - 0.5);
+      j.rpy[k] = u01(&seed) - 0.5;
+      j.axis[k] = u01(&seed) - 0.5;
+    }
+    j.q0 = 0.3;
+    assert_int_not_equal(spr_spec_add_joint(s, &j), SPR_NONE);
+  }
+  sprRootDef r = spr_root_def_default();
+  r.type = root;
+  v3_set(r.pos, 0.1, -0.2, 0.3);
+  v3_set(r.rpy, 0.2, -0.1, 0.3);
+  v3_set(r.axis, 0.3, 0.4, 1.0);
+  assert_int_equal(spr_spec_set_root(s, &r), SPR_OK);
+  spr_spec_set_ground_plane(s, 0);
+  return s;
+}
+
+static void test_root_types(void** state) {
+  (void)state;
+  for (int rt = 0; rt < SPR__NROOT; rt++) {
+    sprSpec* sb = tree((sprRootType)rt);
+    sprSpec* sn = tree((sprRootType)rt);
+    Agreement g = compare_backends(sb, sn, 0.5);
+    printf("  root %-16s |dqdd|/scale %.2e  |dMinv| %.2e  kin %.2e  0.5 s: |dq| %.2e\n", spr__root_info[rt].name,
+           g.qdd, g.minv, g.kin, g.q);
+    assert_true(g.qdd <= 1e-10 && g.minv <= 1e-10 && g.kin <= 1e-12 && g.q <= 1e-9);
+    spr_spec_free(sb);
+    spr_spec_free(sn);
+  }
+}
+
+// complete elliptic integral of the first kind by the arithmetic-geometric mean
+static double ellip_k(double k) {
+  double a = 1, b = sqrt(1 - k * k);
+  for (int i = 0; i < 40; i++) {
+    double an = 0.5 * (a + b);
+    b = sqrt(a * b);
+    a = an;
+  }
+  return M_PI / (2 * a);
+}
+
+// a compound pendulum released at 1 rad: its period is 4 K(sin 0.5) / omega0 with
+// omega0^2 = m g l / I_pivot, and its energy is conserved
+static void test_pendulum(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef base = spr_body_def_default();
+  base.name = "base";
+  spr_spec_add_body(s, &base);
+  sprBodyDef b = spr_body_def_default();
+  b.name = "bob";
+  b.mass = 2.0;
+  v3_set(b.com, 0, 0, -0.6);
+  b.inertia[0] = 0.03; b.inertia[1] = 0.02; b.inertia[2] = 0.01;
+  spr_spec_add_body(s, &b);
+  sprJointDef j = spr_joint_def_default();
+  j.name = "hinge";
+  j.parent = 0;
+  j.child = 1;
+  v3_set(j.axis, 0, 1, 0);
+  j.q0 = 1.0;
+  assert_int_not_equal(spr_spec_add_joint(s, &j), SPR_NONE);
+  spr_spec_set_ground_plane(s, 0);
+  const double dt = 1e-4;
+  sprModel* m = compile_as(s, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, dt);
+  sprData* d = fx_data(m);
+  const double Ip = 0.02 + 2.0 * 0.36, w0 = sqrt(2.0 * 9.81 * 0.6 / Ip);
+  const double T = 4 * ellip_k(sin(0.5)) / w0;
+  sprEnergy e0;
+  assert_int_equal(spr_energy(m, d, &e0), SPR_OK);
+  // the period from the velocity's downward zero crossings (at the turning points q = 1)
+  double prev = d->qd[0], tcross[4];
+  int nc = 0;
+  while (d->time < 3.2 * T && nc < 4) {
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    if (prev > 0 && d->qd[0] <= 0) tcross[nc++] = d->time - dt * d->qd[0] / (d->qd[0] - prev);
+    prev = d->qd[0];
+  }
+  assert_true(nc >= 3);
+  const double Tm = (tcross[nc - 1] - tcross[0]) / (nc - 1);
+  sprEnergy e1;
+  assert_int_equal(spr_energy(m, d, &e1), SPR_OK);
+  printf("  pendulum: period %.9f s (exact %.9f), energy drift %.2e J\n", Tm, T, e1.total - e0.total);
+  assert_true(fabs(Tm - T) < 1e-7 * T);
+  assert_true(fabs(e1.total - e0.total) < 1e-9 * fabs(e0.gravity - e1.gravity + 1.0));
+  spr_data_free(d);
+  spr_model_free(m);
+  spr_spec_free(s);
+}
+
+// a free asymmetric body without gravity: angular momentum about the COM (world) and the
+// kinetic energy are conserved, the COM moves uniformly, while omega precesses
+static void test_free_precession(void** state) {
+  (void)state;
+  sprSpec* s = spr_spec_new();
+  sprBodyDef b = spr_body_def_default();
+  b.name = "brick";
+  b.mass = 3.0;
+  v3_set(b.com, 0.05, -0.02, 0.1); // the origin off the COM exercises the root's conversions
+  b.inertia[0] = 0.05; b.inertia[1] = 0.03; b.inertia[2] = 0.07;
+  b.inertia[3] = 0.004; b.inertia[4] = -0.002; b.inertia[5] = 0.001;
+  spr_spec_add_body(s, &b);
+  sprRootDef r = spr_root_def_default();
+  r.type = SPR_ROOT_FLOATING;
+  v3_set(r.qd0, 0.3, -0.1, 0.2);
+  v3_set(r.qd0 + 3, 1.0, 4.0, 0.5); // near the intermediate axis: a strong precession
+  assert_int_equal(spr_spec_set_root(s, &r), SPR_OK);
+  sprOptions o = spr_spec_options(s);
+  v3_set(o.gravity, 0, 0, 0);
+  spr_spec_set_options(s, &o);
+  spr_spec_set_ground_plane(s, 0);
+  sprModel* m = compile_as(s, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+  sprData* d = fx_data(m);
+  double L0[3], p0[3], c0[3], v0[3], w_start[3];
+  const double* I = m->body_inertia;
+  assert_int_equal(spr_forward(m, d), SPR_OK);
+  double K0 = 0;
+  v3_copy(w_start, d->body_omega);
+  for (int pass = 0; pass < 2; pass++) {
+    double RI[9], Iw[9], L[3];
+    m3_mul(RI, d->body_xrot, I);
+    m3_mult(Iw, RI, d->body_xrot);
+    m3_mulv(L, Iw, d->body_omega);
+    const double K = 0.5 * v3_dot(d->body_omega, L) + 0.5 * m->body_mass[0] * v3_dot(d->body_vcom, d->body_vcom);
+    if (pass == 0) {
+      v3_copy(L0, L);
+      v3_copy(c0, d->body_xcom);
+      v3_copy(v0, d->body_vcom);
+      v3_scale(p0, v0, m->body_mass[0]);
+      K0 = K;
+      assert_int_equal(spr_integrate_to(m, d, 2.0), SPR_OK);
+      assert_int_equal(spr_forward(m, d), SPR_OK);
+    } else {
+      double dL[3], c[3];
+      v3_sub(dL, L, L0);
+      v3_copy(c, c0);
+      v3_addscl(c, v0, d->time);
+      double dw[3];
+      v3_sub(dw, d->body_omega, w_start);
+      printf("  free body: |L| %.3f |dL| %.2e, K %.3f dK %.2e, COM off the line %.2e, omega moved by %.2f rad/s\n", v3_norm(L0), v3_norm(dL),
+             K0, K - K0, maxdiff(c, d->body_xcom, 3), v3_norm(dw));
+      // RK4's truncation error at 1e-4 s over 2 s (the step's local error, not the backend's)
+      assert_true(v3_norm(dL) < 1e-8 * v3_norm(L0));
+      assert_true(fabs(K - K0) < 1e-8 * K0);
+      assert_true(maxdiff(c, d->body_xcom, 3) < 1e-8);
+      assert_true(v3_norm(dw) > 0.5); // it did precess
+    }
+  }
+  spr_data_free(d);
+  spr_model_free(m);
+  spr_spec_free(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_root_types),
+      cmocka_unit_test(test_pendulum),
+      cmocka_unit_test(test_free_precession),
+      cmocka_unit_test(test_urdf_corpus),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -173,3 +173,13 @@ if(Python3_FOUND)
            $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
   set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
+
+# The dynamics suites once more on the native backend (tests/fixtures.h: fx_compile reads
+# SPRUNG_TEST_BACKEND); same labels as the originals. The golden-file suites are not repeated:
+# their pins are Bullet's bits (tests/test_backends.c checks the backends against each other).
+foreach(name test_engine test_crba test_integrators test_events test_contact test_actuators test_tendons
+             test_losses test_geom test_alloc)
+  get_test_property(${name} LABELS labels)
+  add_test(NAME ${name}_native COMMAND ${name})
+  set_tests_properties(${name}_native PROPERTIES LABELS "${labels}" TIMEOUT 120 ENVIRONMENT SPRUNG_TEST_BACKEND=native)
+endforeach()

@@ -9,6 +9,7 @@
  * the adaptive ones (dopri5, bdf: events and restarts); and so must a controller calling the
  * mass matrix, bias forces and inverse dynamics every step, and the standard man in motion input
  * (prescribed joints through sprung's factored mass matrix), fixed-step and dopri5.
+ * ctest test_alloc_native runs it all on the native backend (SPRUNG_TEST_BACKEND=native).
  * Under the sanitizers (which own malloc themselves) the test is skipped. */
 #include <stdlib.h>
 
@@ -191,6 +192,7 @@ static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
   }
   assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
   spr_spec_set_ground_plane(s, 0);
+  fx_backend_from_env(s);
   sprModel* m = spr_compile(s, err, sizeof err);
   if (!m) fail_msg("%s", err);
   spr_spec_free(s);

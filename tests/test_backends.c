@@ -315,7 +315,7 @@ static void test_free_precession(void** state) {
   spr_spec_set_ground_plane(s, 0);
   sprModel* m = compile_as(s, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
   sprData* d = fx_data(m);
-  double L0[3], p0[3], c0[3], v0[3], w_start[3];
+  double L0[3] = {0, 0, 0}, p0[3], c0[3], v0[3], w_start[3];
   const double* I = m->body_inertia;
   assert_int_equal(spr_forward(m, d), SPR_OK);
   double K0 = 0;

@@ -6,13 +6,18 @@
  *   scaling   serial chains and binary trees of 7, 15, 31, 63, 127 DOF, Euler at 1e-4 s
  *   accuracy  energy drift of the double pendulum (examples/urdf/double_pendulum.urdf) over 10 s,
  *             RK4 and Euler in both engines at the same step
+ *   robots    public robots without contact (every .urdf in --robots DIR, default a set from
+ *             tests/data/urdf-public), fixed base as MuJoCo's URDF import, limits and damping off:
+ *             sprung on Bullet, sprung native and MuJoCo side by side, RK4 and Euler at 1e-4 s;
+ *             a robot with <mimic> couplings once with them and once without (MuJoCo never has them)
  * Every timing is repeated with the two engines interleaved (sprung, MuJoCo, then MuJoCo,
  * sprung, ...); medians and the min-max spread are printed, and the ratio is taken rep by rep.
  * The MuJoCo models are written from the compiled sprung models by mjcf_export.c.
  *
- * usage: bench_mujoco [all|drop|scaling|accuracy]... [--json] [--reps N] [--quick]
- *                     [--mjcf-dir DIR] [--source-dir DIR]
+ * usage: bench_mujoco [all|drop|scaling|accuracy|robots]... [--json] [--reps N] [--quick]
+ *                     [--mjcf-dir DIR] [--source-dir DIR] [--robots DIR]
  * Timing is a benchmark, never a test. */
+#include <dirent.h>
 #include <math.h>
 
 #include "bench_common.h"
@@ -29,6 +34,7 @@ static int g_quick = 0;
 static int g_json = 0;
 static const char* g_mjcf_dir = NULL;
 static const char* g_src = SPRUNG_SOURCE_DIR;
+static const char* g_robots = NULL;
 static int g_mj_warnings = 0;
 static double g_contact_d = 0.01; // MuJoCo contact impedance (solimp dmin = dmax); 0: MuJoCo's default
 
@@ -831,8 +837,216 @@ static void accuracy_bench(void) {
 
 // ---------------------------------------------------------------- main
 
+
+// ---------------------------------------------------------------- public robots, both backends
+
+// the URDF text without its <mimic .../> elements
+static char* strip_mimic(const char* xml) {
+  char* out = malloc(strlen(xml) + 1);
+  const char* p = xml;
+  char* o = out;
+  for (const char* q; (q = strstr(p, "<mimic"));) {
+    memcpy(o, p, (size_t)(q - p));
+    o += q - p;
+    const char* e = strstr(q, "/>");
+    p = e ? e + 2 : q + 6;
+  }
+  strcpy(o, p);
+  return out;
+}
+
+static char* read_text(const char* path) {
+  FILE* f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char* t = malloc((size_t)n + 1);
+  if (fread(t, 1, (size_t)n, f) != (size_t)n) n = 0;
+  t[n] = 0;
+  fclose(f);
+  return t;
+}
+
+// the robot for timing: no ground, no limits, no damping or springs (MuJoCo's import keeps the
+// rest); NULL if sprung refuses the file
+static sprModel* robot_model(const char* xml, const char* path, sprBackendType be, sprIntegrator in) {
+  char err[1024];
+  sprUrdfOptions uo = spr_urdf_options_default();
+  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), path, &uo, err, sizeof err);
+  if (!s) {
+    uo.fix_inertia = 1;
+    s = spr_urdf_parse_ex(xml, strlen(xml), path, &uo, err, sizeof err);
+  }
+  if (!s) return NULL;
+  spr_spec_set_ground_plane(s, 0);
+  for (int j = 0; j < spr_spec_joint_count(s); j++) {
+    sprJointDef* jd = spr_spec_joint(s, j);
+    jd->limited = 0;
+    jd->damping = jd->stiffness = 0;
+  }
+  sprOptions o = spr_spec_options(s);
+  o.timestep = 1e-4;
+  o.integrator = in;
+  o.backend = be;
+  spr_spec_set_options(s, &o);
+  sprModel* m = spr_compile(s, err, sizeof err);
+  spr_spec_free(s);
+  return m;
+}
+
+static double time_steps_of(const sprModel* m, sprData* d, long n) {
+  spr_data_reset(m, d);
+  double t0 = bench_now();
+  for (long k = 0; k < n; k++)
+    if (spr_step(m, d) != SPR_OK) die("sprung step", d->error);
+  return (bench_now() - t0) / (double)n;
+}
+
+typedef struct {
+  char name[96];
+  int in, nv, nbody;
+  Stat us_b, us_n, us_mj, r_b, r_n; // r = sprung time / MuJoCo time, rep by rep
+} RobotRow;
+
+static int robot_bench_one(const char* path, const char* name, const char* xml, sprIntegrator in, RobotRow* row) {
+  sprModel* mb = robot_model(xml, path, SPR_BACKEND_BULLET, in);
+  sprModel* mn = robot_model(xml, path, SPR_BACKEND_NATIVE, in);
+  if (!mb || !mn) {
+    spr_model_free(mb);
+    spr_model_free(mn);
+    return 0;
+  }
+  Pair p;
+  pair_open(&p, mb, NULL, NULL);
+  char err[512];
+  sprData* dn = spr_data_new(mn, err, sizeof err);
+  if (!dn) die("sprung data", err);
+  enum { MAXR = 64 };
+  double a[MAXR], b[MAXR], c[MAXR], ra[MAXR], rb[MAXR];
+  const int reps = g_reps < MAXR ? g_reps : MAXR;
+  long n = (long)(3e5 / (mb->nbody + 10) / (in == SPR_INTEGRATOR_RK4 ? 4 : 1));
+  if (g_quick) n /= 5;
+  if (n < 200) n = 200;
+  time_sprung(&p, n / 4 + 1);
+  time_steps_of(mn, dn, n / 4 + 1);
+  time_mujoco(&p, n / 4 + 1);
+  for (int k = 0; k < reps; k++) {
+    switch (k % 3) { // rotate the order
+      case 0: a[k] = time_sprung(&p, n); b[k] = time_steps_of(mn, dn, n); c[k] = time_mujoco(&p, n); break;
+      case 1: b[k] = time_steps_of(mn, dn, n); c[k] = time_mujoco(&p, n); a[k] = time_sprung(&p, n); break;
+      default: c[k] = time_mujoco(&p, n); a[k] = time_sprung(&p, n); b[k] = time_steps_of(mn, dn, n); break;
+    }
+    ra[k] = a[k] / c[k];
+    rb[k] = b[k] / c[k];
+    a[k] *= 1e6; b[k] *= 1e6; c[k] *= 1e6;
+  }
+  snprintf(row->name, sizeof row->name, "%s", name);
+  row->in = in;
+  row->nv = mb->nv;
+  row->nbody = mb->nbody;
+  row->us_b = stat_of(a, reps);
+  row->us_n = stat_of(b, reps);
+  row->us_mj = stat_of(c, reps);
+  row->r_b = stat_of(ra, reps);
+  row->r_n = stat_of(rb, reps);
+  spr_data_free(dn);
+  spr_model_free(mn);
+  pair_close(&p);
+  return 1;
+}
+
+static int urdf_entry(const struct dirent* e) {
+  size_t n = strlen(e->d_name);
+  return n > 5 && strcmp(e->d_name + n - 5, ".urdf") == 0;
+}
+
+static void quiet_log(sprLogLevel level, const char* msg, void* user) {
+  (void)level, (void)msg, (void)user;
+}
+
+static void robots_bench(void) {
+  spr_set_log(quiet_log, NULL); // the corpus' missing meshes and assumptions, once per load
+  static const char* const kDefault[] = {"anymal_b_simple__anymal.urdf", "solo__solo12.urdf", "panda__panda.urdf",
+                                         "ur__ur5_robot.urdf", "romeo__romeo.urdf", "baxter__baxter.urdf"};
+  char dir[1024];
+  char* names[256];
+  int nn = 0;
+  if (g_robots) {
+    snprintf(dir, sizeof dir, "%s", g_robots);
+    struct dirent** list;
+    int k = scandir(dir, &list, urdf_entry, alphasort);
+    for (int i = 0; i < k; i++) {
+      if (nn < 256) names[nn++] = strdup(list[i]->d_name);
+      free(list[i]);
+    }
+    if (k > 0) free(list);
+  } else {
+    snprintf(dir, sizeof dir, "%s/tests/data/urdf-public", g_src);
+    for (int i = 0; i < (int)(sizeof kDefault / sizeof kDefault[0]); i++) names[nn++] = strdup(kDefault[i]);
+  }
+  RobotRow* rows = calloc((size_t)nn * 4 + 1, sizeof *rows);
+  int nr = 0;
+  for (int i = 0; i < nn; i++) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    char* xml = read_text(path);
+    if (!xml) continue;
+    char base[64];
+    snprintf(base, sizeof base, "%.*s", (int)(strlen(names[i]) - 5 < 50 ? strlen(names[i]) - 5 : 50), names[i]);
+    const int mimic = strstr(xml, "<mimic") != NULL;
+    for (int variant = 0; variant <= mimic; variant++) {
+      char* text = variant ? strip_mimic(xml) : xml;
+      char nm[96];
+      snprintf(nm, sizeof nm, "%s%s", base, !mimic ? "" : variant ? " (no mimic)" : " (mimic)");
+      for (int in = 1; in >= 0; in--) // RK4, then Euler
+        if (robot_bench_one(path, nm, text, in ? SPR_INTEGRATOR_RK4 : SPR_INTEGRATOR_EULER, &rows[nr])) nr++;
+      if (variant) free(text);
+    }
+    free(xml);
+    free(names[i]);
+  }
+  if (g_json) {
+    printf("{\"section\":\"robots\",\"dt\":1e-4,\"rows\":[");
+    for (int i = 0; i < nr; i++) {
+      RobotRow* r = &rows[i];
+      printf("%s{\"model\":\"%s\",\"integrator\":\"%s\",\"dof\":%d,\"bodies\":%d,", i ? "," : "", r->name,
+             r->in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", r->nv, r->nbody);
+      json_stat("us_per_step_bullet", r->us_b);
+      putchar(',');
+      json_stat("us_per_step_native", r->us_n);
+      putchar(',');
+      json_stat("us_per_step_mujoco", r->us_mj);
+      putchar(',');
+      json_stat("bullet_over_mujoco_time", r->r_b);
+      putchar(',');
+      json_stat("native_over_mujoco_time", r->r_n);
+      putchar('}');
+    }
+    printf("]}\n");
+  } else {
+    printf("\n5. Public robots, no contact (fixed base, limits and damping off), dt = 1e-4 s: us/step median (min),\n"
+           "   and sprung's time over MuJoCo's, rep by rep (median (min)); < 1 = faster than MuJoCo\n");
+    printf("   %-36s %-5s %4s %4s  %-17s %-17s %-17s %-15s %-15s\n", "robot", "integ", "DOF", "body", "sprung-bullet",
+           "sprung-native", "MuJoCo", "bullet/MuJoCo", "native/MuJoCo");
+    for (int i = 0; i < nr; i++) {
+      RobotRow* r = &rows[i];
+      char a[40], b[40], c[40], d[40], e[40];
+      snprintf(a, sizeof a, "%.2f (%.2f)", r->us_b.med, r->us_b.lo);
+      snprintf(b, sizeof b, "%.2f (%.2f)", r->us_n.med, r->us_n.lo);
+      snprintf(c, sizeof c, "%.2f (%.2f)", r->us_mj.med, r->us_mj.lo);
+      snprintf(d, sizeof d, "%.2f (%.2f)", r->r_b.med, r->r_b.lo);
+      snprintf(e, sizeof e, "%.2f (%.2f)", r->r_n.med, r->r_n.lo);
+      printf("   %-36s %-5s %4d %4d  %-17s %-17s %-17s %-15s %-15s\n", r->name,
+             r->in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", r->nv, r->nbody, a, b, c, d, e);
+    }
+  }
+  free(rows);
+  spr_set_log(NULL, NULL);
+}
+
 int main(int argc, char** argv) {
-  int drop = 0, scaling = 0, accuracy = 0;
+  int drop = 0, scaling = 0, accuracy = 0, robots = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--json")) g_json = 1;
     else if (!strcmp(argv[i], "--quick")) g_quick = 1;
@@ -840,18 +1054,20 @@ int main(int argc, char** argv) {
     else if (!strcmp(argv[i], "--mjcf-dir") && i + 1 < argc) g_mjcf_dir = argv[++i];
     else if (!strcmp(argv[i], "--source-dir") && i + 1 < argc) g_src = argv[++i];
     else if (!strcmp(argv[i], "--mj-impedance") && i + 1 < argc) g_contact_d = atof(argv[++i]);
-    else if (!strcmp(argv[i], "all")) drop = scaling = accuracy = 1;
+    else if (!strcmp(argv[i], "--robots") && i + 1 < argc) g_robots = argv[++i];
+    else if (!strcmp(argv[i], "all")) drop = scaling = accuracy = robots = 1;
+    else if (!strcmp(argv[i], "robots")) robots = 1;
     else if (!strcmp(argv[i], "drop")) drop = 1;
     else if (!strcmp(argv[i], "scaling")) scaling = 1;
     else if (!strcmp(argv[i], "accuracy")) accuracy = 1;
     else {
       fprintf(stderr,
-              "usage: bench_mujoco [all|drop|scaling|accuracy]... [--json] [--reps N] [--quick] [--mjcf-dir DIR] "
-              "[--source-dir DIR]\n");
+              "usage: bench_mujoco [all|drop|scaling|accuracy|robots]... [--json] [--reps N] [--quick] [--mjcf-dir DIR] "
+              "[--source-dir DIR] [--robots DIR]\n");
       return 2;
     }
   }
-  if (!drop && !scaling && !accuracy) drop = scaling = accuracy = 1;
+  if (!drop && !scaling && !accuracy && !robots) drop = scaling = accuracy = robots = 1;
   if (g_reps < 1) g_reps = 1;
   mju_user_warning = on_mj_warning;
   char cpu[256];
@@ -864,6 +1080,7 @@ int main(int argc, char** argv) {
   if (drop) drop_bench();
   if (scaling) scaling_bench();
   if (accuracy) accuracy_bench();
+  if (robots) robots_bench();
   if (g_mj_warnings) fprintf(stderr, "bench_mujoco: MuJoCo printed %d warnings\n", g_mj_warnings);
   return 0;
 }

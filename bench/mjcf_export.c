@@ -185,12 +185,16 @@ static void body(Ctx* c, int i, int depth) {
   put(b, "\" quat=\""); num(b, q[0]); put(b, " "); num(b, q[1]); put(b, " "); num(b, q[2]); put(b, " "); num(b, q[3]);
   put(b, "\">\n");
   const double* I = m->body_inertia + 9 * i;
-  put(b, "%*s  <inertial pos=\"", 2 * depth, "");
-  vec3(b, m->body_com + 3 * i);
-  put(b, "\" mass=\""); num(b, m->body_mass[i]);
-  put(b, "\" fullinertia=\"");
-  num(b, I[0]); put(b, " "); num(b, I[4]); put(b, " "); num(b, I[8]); put(b, " ");
-  num(b, I[1]); put(b, " "); num(b, I[2]); put(b, " "); num(b, I[5]); put(b, "\"/>\n");
+  // a massless frame, or a root welded to the world (sprung does not check its inertia, it has
+  // no effect), has no <inertial>: MuJoCo refuses one with a zero or invalid tensor
+  if (m->body_mass[i] > 0 && !(i == 0 && m->root_type == SPR_ROOT_FIXED)) {
+    put(b, "%*s  <inertial pos=\"", 2 * depth, "");
+    vec3(b, m->body_com + 3 * i);
+    put(b, "\" mass=\""); num(b, m->body_mass[i]);
+    put(b, "\" fullinertia=\"");
+    num(b, I[0]); put(b, " "); num(b, I[4]); put(b, " "); num(b, I[8]); put(b, " ");
+    num(b, I[1]); put(b, " "); num(b, I[2]); put(b, " "); num(b, I[5]); put(b, "\"/>\n");
+  }
 
   if (i == 0) {
     // the root joint

@@ -369,26 +369,6 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     priv->presc_user[n++] = s->presc_user[sj];
   }
 
-  // ---- the path of the armature and prescribed corrections (engine/step.c), by their cost per
-  // evaluation measured with bench/bench_dense (revolute chains and four-limb floating trees,
-  // nv 6..102, k = 1..nv corrected DOFs; the rule picked the faster path in all but a 1 % tie):
-  //   backend columns:  k passes of O(nv), about 0.05 us x nv each on the bench machine;
-  //   factored M:       CRBA + factor + solves, about 0.06 us x nv + 1.7 ns x F, with
-  //                     F = sum over DOFs of depth^2 / 2 the factorisation's multiply-adds.
-  // So one corrected DOF always stays with the backend (its column is cheaper than the CRBA);
-  // long chains stay with it until k is large (F grows as nv^3 / 6). Constraint columns are
-  // counted in neither: they are a run's, not the model's.
-  {
-    const int k = priv->narm + priv->npresc;
-    double F = 0;
-    for (int j = 0; j < nv; j++) {
-      int depth = 0;
-      for (int a = j; a >= 0; a = priv->dof_parent[a]) depth++;
-      F += 0.5 * depth * depth;
-    }
-    priv->dense_minv = k > 0 && 1.2 * nv + 0.034 * F < (double)k * nv;
-  }
-
   // state stamp: time, q, qd, x, xd, s and the applied inputs
   priv->nstamp = 1 + nq + nv + 2 * nx + ns + nv + 6 * nb;
 
@@ -399,6 +379,35 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
 
   // ---- meshes and joint couplings (engine/couplings.c)
   if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;
+
+  // ---- the path of the armature, prescribed and coupling corrections (engine/step.c), by their
+  // cost per evaluation measured with bench/bench_dense (revolute chains and four-limb floating
+  // trees, nv 6..102, k = 1..nv corrected DOFs; the rule picked the faster path in all but a 1 % tie):
+  //   backend columns:  k passes of O(nv), about 0.05 us x nv each on the bench machine;
+  //   factored M:       CRBA + factor + solves, about 0.06 us x nv + 1.7 ns x F, with
+  //                     F = sum over DOFs of depth^2 / 2 the factorisation's multiply-adds.
+  // So one corrected DOF always stays with the backend (its column is cheaper than the CRBA);
+  // long chains stay with it until k is large (F grows as nv^3 / 6). The joint couplings'
+  // rows (URDF <mimic>) are the model's and solved at every evaluation (engine/constraints.c):
+  // their columns, one per DOF a coupling names, count too. Point constraints added at run time
+  // are a run's, not the model's, and do not.
+  {
+    int k = priv->narm + priv->npresc;
+    if (priv->ncouple > 0) {
+      int* named = calloc((size_t)nv + 1, sizeof(int));
+      if (!named) goto nomem;
+      for (int c = 0; c < 2 * priv->ncouple; c++) named[priv->couple_dof[c]] = 1;
+      for (int j = 0; j < nv; j++) k += named[j] && !(dof_armature[j] > 0); // armature DOFs counted above
+      free(named);
+    }
+    double F = 0;
+    for (int j = 0; j < nv; j++) {
+      int depth = 0;
+      for (int a = j; a >= 0; a = priv->dof_parent[a]) depth++;
+      F += 0.5 * depth * depth;
+    }
+    priv->dense_minv = k > 0 && 1.2 * nv + 0.034 * F < (double)k * nv;
+  }
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia
   {

@@ -361,6 +361,50 @@ static double row_velocity(const sprModel* m, const sprHybrid* H, const sprData*
   return v;
 }
 
+// The couplings alone (no point constraint) on the factored mass matrix M = L^T D L: with
+// Y = L^-T J^T, A = J M^-1 J^T = Y^T D^-1 Y, each column of Y a walk up the two coupled DOFs'
+// paths, and the correction M^-1 J^T lambda one solve; no inverse-mass column is formed.
+static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprRates* rates) {
+  const struct sprModelPriv* P = m->priv;
+  const int nv = m->nv, nr = P->ncouple;
+  const int* cd = P->couple_dof;
+  const double w = H->baumgarte;
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    const double mult = P->couple_coef[2 * r], off = P->couple_coef[2 * r + 1];
+    double* Y = H->W + (size_t)r * nv;
+    memset(Y, 0, (size_t)nv * sizeof(double));
+    Y[f] = 1;
+    Y[l] -= mult;
+    spr__mass_half_pair(m, d, Y, f, l);
+    for (int q = 0; q <= r; q++)
+      H->A[r * nr + q] = H->A[q * nr + r] = spr__mass_dot_pair(m, d, Y, H->W + (size_t)q * nv, f, l);
+    double a = d->qdd[f] - mult * d->qdd[l];
+    if (w > 0) {
+      const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - off;
+      a += 2 * w * (d->qd[f] - mult * d->qd[l]) + w * w * perr;
+    }
+    H->rhs[r] = -a;
+  }
+  solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
+  memset(H->qfrc, 0, (size_t)nv * sizeof(double));
+  for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
+  for (int r = 0; r < nr; r++) {
+    H->qfrc[cd[2 * r]] += H->lam[r];
+    H->qfrc[cd[2 * r + 1]] -= P->couple_coef[2 * r] * H->lam[r];
+  }
+  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
+  memcpy(x, H->qfrc, (size_t)nv * sizeof(double));
+  spr__mass_solve(m, d, x);
+  double Pw = 0;
+  for (int i = 0; i < nv; i++) {
+    d->qdd[i] += x[i];
+    Pw += H->qfrc[i] * d->qd[i];
+  }
+  rates->P_applied += Pw; // the work of constraint forces: zero but for drift
+  H->have_qfrc = 1;
+}
+
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
@@ -368,6 +412,10 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   if (!has_rows(m, H)) {
     if (H->have_qfrc) memset(H->qfrc, 0, (size_t)nv * sizeof(double));
     H->have_qfrc = 0;
+    return 0;
+  }
+  if (H->ncon == 0 && spr__mass_factor_current(m, d)) {
+    couplings_factored(m, d, H, rates);
     return 0;
   }
   const int nr = build_rows(m, d, H);

@@ -265,6 +265,13 @@ void spr__hybrid_reset(sprHybrid* h);
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* r);
 // armature-corrected column dof of M^-1 at the state of the last evaluation (engine/step.c)
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out);
+// the factored M0 + A of the last evaluation (dense path, engine/step.c) for the couplings'
+// rows: whether it is current; b := L^-T b for b non-zero only on DOFs i, j and their ancestors;
+// sum of x y / D over those DOFs; b := (M0 + A)^-1 b
+int spr__mass_factor_current(const sprModel* m, const sprData* d);
+void spr__mass_half_pair(const sprModel* m, const sprData* d, double* b, int i, int j);
+double spr__mass_dot_pair(const sprModel* m, const sprData* d, const double* x, const double* y, int i, int j);
+void spr__mass_solve(const sprModel* m, const sprData* d, double* b);
 // advance by a step of size h with m->opt.integrator (engine/step.c)
 sprStatus spr__step_h(const sprModel* m, sprData* d, double h);
 

@@ -87,6 +87,45 @@ static void ltdl_solve(const double* H, const int* par, int n, double* b, int to
   }
 }
 
+// ---- sparse work on the factor for the joint couplings (engine/constraints.c): a coupling row
+// J = e_f - mult e_l touches f, l and their ancestors along the DOF tree, so L^-T J and the
+// products of two such vectors walk those two paths only. Merged walk, deepest index first.
+static inline int pair_next(int* i, int* j, const int* par) {
+  const int k = *i > *j ? *i : *j;
+  if (k < 0) return -1;
+  if (*i == k) *i = par[k];
+  if (*j == k) *j = par[k];
+  return k;
+}
+
+int spr__mass_factor_current(const sprModel* m, const sprData* d) {
+  return m->priv->dense_minv && d->priv->mfac_valid;
+}
+
+void spr__mass_half_pair(const sprModel* m, const sprData* d, double* b, int i, int j) {
+  const double* H = d->priv->mfac;
+  const int* par = m->priv->dof_parent;
+  const size_t n = (size_t)m->nv;
+  for (int k; (k = pair_next(&i, &j, par)) >= 0;) {
+    const double* Hk = H + (size_t)k * n;
+    const double bk = b[k];
+    for (int a = par[k]; a >= 0; a = par[a]) b[a] -= Hk[a] * bk;
+  }
+}
+
+double spr__mass_dot_pair(const sprModel* m, const sprData* d, const double* x, const double* y, int i, int j) {
+  const double* H = d->priv->mfac;
+  const int* par = m->priv->dof_parent;
+  const size_t n = (size_t)m->nv;
+  double s = 0;
+  for (int k; (k = pair_next(&i, &j, par)) >= 0;) s += x[k] * y[k] / H[(size_t)k * n + k];
+  return s;
+}
+
+void spr__mass_solve(const sprModel* m, const sprData* d, double* b) {
+  ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, b, m->nv - 1);
+}
+
 // M0 from the evaluated body poses (the backend's kinematics at this q)
 static int mass_factor(const sprModel* m, sprData* d) {
   struct sprDataPriv* p = d->priv;

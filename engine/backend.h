@@ -29,6 +29,10 @@ typedef struct sprBackendClass {
                           double* qdd);
   // column dof of the inverse mass matrix (nv), valid after forward_dynamics at the same state
   int (*minv_column)(sprBackend* b, const sprModel* m, int dof, double* out);
+  // M^-1 tau (nv) for any tau, under the same terms as minv_column; NULL = not supplied (the
+  // engine then forms columns). The joint couplings' rows take one each (engine/constraints.c).
+  // coupled != 0: out need only be right at the DOFs the model's couplings name.
+  int (*minv_apply)(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out);
 } sprBackendClass;
 
 extern const sprBackendClass spr__bullet_backend;

@@ -451,7 +451,7 @@ static int bt_minv_column(sprBackend* b, const sprModel* m, int dof, double* out
 }
 
 const sprBackendClass spr__bullet_backend = {
-    "bullet", bt_create, bt_destroy, bt_set_state, bt_kinematics, bt_forward_dynamics, bt_minv_column,
+    "bullet", bt_create, bt_destroy, bt_set_state, bt_kinematics, bt_forward_dynamics, bt_minv_column, nullptr,
 };
 
 }  // extern "C"

@@ -39,6 +39,10 @@ struct sprBackend {
   double* Dinv;     // (nb) 1 / (S^T IA S)
   double* u;        // (nb) tau - S^T pA
   double* a;        // (nb x 6) spatial acceleration
+  int* mark;        // (nb) minv_apply: bodies on the paths of tau's DOFs, marked with stamp
+  int stamp;
+  int* cpath;       // bodies on the paths from the root to the coupled DOFs, parents first
+  int ncpath;
 };
 
 // o = v x u (motion cross motion)
@@ -62,6 +66,8 @@ static inline void mul6(double* o, const double* A, const double* x) {
 static void nat_destroy(sprBackend* b) {
   if (!b) return;
   free(b->dof);
+  free(b->mark);
+  free(b->cpath);
   free(b->R);
   free(b);
 }
@@ -73,10 +79,20 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   b->nb = nb;
   b->nr = m->jnt_nv[0];
   b->dof = malloc((size_t)nb * sizeof(int));
+  b->mark = calloc((size_t)nb, sizeof(int));
   // one block for every per-body double array
   const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6;
   b->R = calloc((size_t)nb * per, sizeof(double));
-  if (!b->dof || !b->R) goto nomem;
+  b->cpath = malloc((size_t)nb * sizeof(int));
+  if (!b->dof || !b->mark || !b->cpath || !b->R) goto nomem;
+  {
+    const struct sprModelPriv* P = m->priv;
+    for (int c = 0; c < 2 * P->ncouple; c++)
+      for (int i = m->dof_joint[P->couple_dof[c]]; i > 0 && !b->mark[i]; i = m->body_parent[i]) b->mark[i] = 1;
+    for (int i = 1; i < nb; i++)
+      if (b->mark[i]) b->cpath[b->ncpath++] = i;
+    memset(b->mark, 0, (size_t)nb * sizeof(int));
+  }
   double* s = b->R + 9 * (size_t)nb;
 #define TAKE(f, k) (b->f = s, s += (size_t)(k) * nb)
   TAKE(p, 3); TAKE(xcom, 3); TAKE(c, 3); TAKE(S, 6); TAKE(v, 6); TAKE(cb, 6); TAKE(IA, 36); TAKE(pA, 6);
@@ -373,6 +389,70 @@ static int nat_minv_column(sprBackend* b, const sprModel* m, int dof, double* ou
   return 0;
 }
 
+// one body of minv_apply's backward pass: its bias force across its joint into its parent's
+static inline void minv_back(sprBackend* b, const sprModel* m, const double* tau, int i) {
+  const double* pA = b->pA + 6 * i;
+  double* pAp = b->pA + 6 * m->body_parent[i];
+  const int k = b->dof[i];
+  if (k < 0) {
+    for (int j = 0; j < 6; j++) pAp[j] += pA[j];
+    return;
+  }
+  const double u = tau[k] - dot6(b->S + 6 * i, pA);
+  const double uD = u * b->Dinv[i];
+  const double* U = b->U + 6 * i;
+  b->u[i] = u;
+  for (int j = 0; j < 6; j++) pAp[j] += pA[j] + U[j] * uD;
+}
+
+// M^-1 tau: the backward pass for the bias forces of tau alone (no velocity, gravity or wrench)
+// on the last pass's articulated inertias, then the forward pass. The bias forces are non-zero
+// only on the paths from tau's DOFs to the root (a coupling row names two DOFs), so the backward
+// pass visits those bodies alone: marked while walking up, then taken deepest first.
+static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out) {
+  const int nb = b->nb;
+  memset(b->pA, 0, 6 * sizeof(double));
+  {
+    int* mark = b->mark;
+    if (++b->stamp == 0) { // wrapped: clear the marks once
+      memset(mark, 0, (size_t)nb * sizeof(int));
+      b->stamp = 1;
+    }
+    const int st = b->stamp;
+    mark[0] = st;
+    for (int k = b->nr; k < m->nv; k++) {
+      if (tau[k] == 0) continue;
+      for (int i = m->dof_joint[k]; mark[i] != st; i = m->body_parent[i]) {
+        mark[i] = st;
+        memset(b->pA + 6 * i, 0, 6 * sizeof(double));
+      }
+    }
+    for (int i = nb - 1; i > 0; i--) {
+      if (mark[i] == st) minv_back(b, m, tau, i);
+      else b->u[i] = 0.0;
+    }
+  }
+  if (b->nr) root_accel(b, tau, b->pA, 0, out);
+  else memset(b->a, 0, 6 * sizeof(double));
+  if (!coupled) {
+    forward_pass(b, m, 0, out);
+    return 0;
+  }
+  // the coupled DOFs' accelerations need the bodies on their paths only (parents first)
+  for (int n = 0; n < b->ncpath; n++) {
+    const int i = b->cpath[n];
+    double* a = b->a + 6 * i;
+    memcpy(a, b->a + 6 * m->body_parent[i], 6 * sizeof(double));
+    const int k = b->dof[i];
+    if (k < 0) continue;
+    const double x = (b->u[i] - dot6(b->U + 6 * i, a)) * b->Dinv[i];
+    out[k] = x;
+    for (int j = 0; j < 6; j++) a[j] += b->S[6 * i + j] * x;
+  }
+  return 0;
+}
+
 const sprBackendClass spr__native_backend = {
     "native", nat_create, nat_destroy, nat_set_state, nat_kinematics, nat_forward_dynamics, nat_minv_column,
+    nat_minv_apply,
 };

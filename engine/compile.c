@@ -389,11 +389,12 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   // So one corrected DOF always stays with the backend (its column is cheaper than the CRBA);
   // long chains stay with it until k is large (F grows as nv^3 / 6). The joint couplings'
   // rows (URDF <mimic>) are the model's and solved at every evaluation (engine/constraints.c):
-  // their columns, one per DOF a coupling names, count too. Point constraints added at run time
-  // are a run's, not the model's, and do not.
+  // their columns, one per DOF a coupling names, count too, unless the backend applies M^-1 to
+  // a vector (the native one): then each row is one O(nv) pass, as cheap as its columns' half
+  // and needing no factor. Point constraints added at run time are a run's, not the model's.
   {
     int k = priv->narm + priv->npresc;
-    if (priv->ncouple > 0) {
+    if (priv->ncouple > 0 && !priv->backend->minv_apply) {
       int* named = calloc((size_t)nv + 1, sizeof(int));
       if (!named) goto nomem;
       for (int c = 0; c < 2 * priv->ncouple; c++) named[priv->couple_dof[c]] = 1;

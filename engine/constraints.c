@@ -405,6 +405,58 @@ static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprR
   H->have_qfrc = 1;
 }
 
+// The couplings alone with a backend that applies M^-1 to a vector: W_r = M^-1 J_r^T at the
+// coupled DOFs, one pass per row (not per DOF), A_rq = J_r W_q from the two entries J_r names,
+// and the correction M^-1 J^T lambda one full pass. -1 if a pass failed.
+static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates* rates) {
+  const struct sprModelPriv* P = m->priv;
+  const int nv = m->nv, nr = P->ncouple;
+  const int* cd = P->couple_dof;
+  const double* cc = P->couple_coef;
+  const double w = H->baumgarte;
+  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
+  memset(x, 0, (size_t)nv * sizeof(double));
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    double* Wr = H->W + (size_t)r * nv;
+    x[f] = 1;
+    x[l] -= cc[2 * r];
+    const int bad = spr__minv_apply(m, d, x, 1, Wr);
+    x[f] = x[l] = 0;
+    if (bad) return -1;
+  }
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    const double mult = cc[2 * r];
+    for (int q = 0; q <= r; q++) {
+      const double* Wq = H->W + (size_t)q * nv;
+      H->A[r * nr + q] = H->A[q * nr + r] = Wq[f] - mult * Wq[l];
+    }
+    double a = d->qdd[f] - mult * d->qdd[l];
+    if (w > 0) {
+      const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - cc[2 * r + 1];
+      a += 2 * w * (d->qd[f] - mult * d->qd[l]) + w * w * perr;
+    }
+    H->rhs[r] = -a;
+  }
+  solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
+  memset(H->qfrc, 0, (size_t)nv * sizeof(double));
+  for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
+  for (int r = 0; r < nr; r++) {
+    H->qfrc[cd[2 * r]] += H->lam[r];
+    H->qfrc[cd[2 * r + 1]] -= cc[2 * r] * H->lam[r];
+  }
+  if (spr__minv_apply(m, d, H->qfrc, 0, x)) return -1;
+  double Pw = 0;
+  for (int i = 0; i < nv; i++) {
+    d->qdd[i] += x[i];
+    Pw += H->qfrc[i] * d->qd[i];
+  }
+  rates->P_applied += Pw; // the work of constraint forces: zero but for drift
+  H->have_qfrc = 1;
+  return 0;
+}
+
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
@@ -418,6 +470,7 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
     couplings_factored(m, d, H, rates);
     return 0;
   }
+  if (H->ncon == 0 && m->priv->backend->minv_apply) return couplings_rows(m, d, H, rates);
   const int nr = build_rows(m, d, H);
   if (form_system(m, d, H, nr)) return -1;
   const double w = H->baumgarte;

@@ -265,6 +265,8 @@ void spr__hybrid_reset(sprHybrid* h);
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* r);
 // armature-corrected column dof of M^-1 at the state of the last evaluation (engine/step.c)
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out);
+// (M0 + A)^-1 tau likewise, from the factor or the backend's minv_apply; -1 if neither is there
+int spr__minv_apply(const sprModel* m, sprData* d, const double* tau, int coupled, double* out);
 // the factored M0 + A of the last evaluation (dense path, engine/step.c) for the couplings'
 // rows: whether it is current; b := L^-T b for b non-zero only on DOFs i, j and their ancestors;
 // sum of x y / D over those DOFs; b := (M0 + A)^-1 b

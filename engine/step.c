@@ -211,6 +211,23 @@ int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out) {
   return armature_apply(m, d, out);
 }
 
+// (M0 + A)^-1 tau at the state of the last evaluation: from the factor when it is current, else
+// from the backend's minv_apply (and Woodbury); -1 if the backend has none. coupled: only the
+// entries at the DOFs the couplings name are needed.
+int spr__minv_apply(const sprModel* m, sprData* d, const double* tau, int coupled, double* out) {
+  if (spr__mass_factor_current(m, d)) {
+    memcpy(out, tau, (size_t)m->nv * sizeof(double));
+    spr__mass_solve(m, d, out);
+    return 0;
+  }
+  const sprBackendClass* be = m->priv->backend;
+  if (!be->minv_apply) return -1;
+  if (m->priv->dense_minv && load_armature(m, d)) return -1; // the dense path leaves minv unloaded
+  if (m->priv->narm) coupled = 0; // Woodbury mixes every armature DOF's entry in
+  if (be->minv_apply(d->priv->be, m, tau, coupled, out)) return -1;
+  return armature_apply(m, d, out);
+}
+
 // Prescribed joints: the accelerations are qdd = qdd0 + W lambda with W the (armature-corrected)
 // inverse-mass columns of the prescribed DOFs; lambda, the force that realises the prescribed
 // accelerations, solves W_pp lambda = qdd_des - qdd0_p.

@@ -232,6 +232,50 @@ static void test_root_types(void** state) {
   }
 }
 
+// Joint couplings three ways: Bullet on the factored mass matrix (the path rule's choice), Bullet
+// with inverse-mass columns (the path forced), native with one M^-1 pass per row. The tree of
+// test_root_types with j3 following j1 and j7 following j4 (multipliers, offsets), with and
+// without armature on a coupled DOF; the same accelerations and coupling forces at random states.
+static void test_couplings_paths(void** state) {
+  (void)state;
+  for (int arm = 0; arm < 2; arm++)
+    for (int rt = 0; rt < SPR__NROOT; rt += SPR_ROOT_FLOATING) {
+      sprModel* ms[3];
+      sprData* ds[3];
+      for (int v = 0; v < 3; v++) {
+        sprSpec* s = tree((sprRootType)rt);
+        assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j1"), 0.7, 0.05),
+                         SPR_OK);
+        assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j7"), spr_spec_find_joint(s, "j4"), -1.2, 0),
+                         SPR_OK);
+        if (arm) spr_spec_joint(s, spr_spec_find_joint(s, "j4"))->armature = 0.05;
+        ms[v] = compile_as(s, v == 2 ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
+        if (v == 1) ms[v]->priv->dense_minv = 0; // before the data: no factor, columns from Bullet
+        ds[v] = fx_data(ms[v]);
+        spr_spec_free(s);
+      }
+      assert_true(ms[0]->priv->dense_minv);
+      assert_false(ms[2]->priv->dense_minv);
+      const int nv = ms[0]->nv;
+      double worst[2] = {0, 0};
+      for (int trial = 0; trial < 4; trial++) {
+        random_state(ms[0], ds[0], ds[1]);
+        memcpy(ds[2]->q, ds[0]->q, (size_t)ms[0]->nq * sizeof(double));
+        memcpy(ds[2]->qd, ds[0]->qd, (size_t)nv * sizeof(double));
+        for (int v = 0; v < 3; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
+        const double scale = fmax(1.0, maxabs(ds[1]->qdd, nv));
+        for (int v = 0; v < 3; v += 2) worst[v / 2] = fmax(worst[v / 2], maxdiff(ds[v]->qdd, ds[1]->qdd, nv) / scale);
+      }
+      printf("  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e\n", spr__root_info[rt].name,
+             arm ? ", armature" : "", worst[0], worst[1]);
+      assert_true(worst[0] < 1e-10 && worst[1] < 1e-10);
+      for (int v = 0; v < 3; v++) {
+        spr_data_free(ds[v]);
+        spr_model_free(ms[v]);
+      }
+    }
+}
+
 // complete elliptic integral of the first kind by the arithmetic-geometric mean
 static double ellip_k(double k) {
   double a = 1, b = sqrt(1 - k * k);
@@ -358,6 +402,7 @@ static void test_free_precession(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_root_types),
+      cmocka_unit_test(test_couplings_paths),
       cmocka_unit_test(test_pendulum),
       cmocka_unit_test(test_free_precession),
       cmocka_unit_test(test_urdf_corpus),

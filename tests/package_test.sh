@@ -19,11 +19,12 @@ for f in bin/sprung include/sprung/sprung.h include/sprung/version.h include/spr
          lib/sprung/plugins/my_bsea.so; do
   [ -e "$pfx/$f" ] || fail "not installed: $f"
 done
-# both libraries carry the soname number the installed version.h states
-sov=$(sed -n 's/^#define SPRUNG_SOVERSION \([0-9][0-9]*\)$/\1/p' "$pfx/include/sprung/version.h")
-[ -n "$sov" ] || fail "no SPRUNG_SOVERSION in the installed version.h"
-for l in libsprung libsprung_models; do
-  [ -e "$pfx/lib/$l.so.$sov" ] || fail "$l.so.$sov (SPRUNG_SOVERSION $sov) not installed"
+# each library carries its own soname number, as the installed version.h states it
+for lv in libsprung:SPRUNG_SOVERSION libsprung_models:SPRUNG_MODELS_SOVERSION; do
+  l=${lv%%:*} v=${lv#*:}
+  sov=$(sed -n "s/^#define $v \([0-9][0-9]*\)\$/\1/p" "$pfx/include/sprung/version.h")
+  [ -n "$sov" ] || fail "no $v in the installed version.h"
+  [ -e "$pfx/lib/$l.so.$sov" ] || fail "$l.so.$sov ($v $sov) not installed"
 done
 
 # the examples as a project of their own, outside the source tree (no path into it)

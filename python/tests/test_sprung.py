@@ -107,6 +107,20 @@ def test_names_ids_and_errors():
         spec.set_timestep(1e-4, "leapfrog")
 
 
+def test_backend_option():
+    # the native backend gives the same motion as Bullet's to round-off
+    qs = []
+    for backend in ("bullet", "native"):
+        spec = sprung.load_urdf(os.path.join(URDF, "double_pendulum.urdf"))
+        spec.set_timestep(1e-4, "rk4", backend=backend)
+        d = spec.compile().data()
+        d.step(2000)
+        qs.append(d.q.copy())
+    assert np.max(np.abs(qs[0] - qs[1])) < 1e-10
+    with pytest.raises(sprung.Error, match="unknown backend"):
+        sprung.load_urdf(os.path.join(URDF, "double_pendulum.urdf")).set_timestep(1e-4, backend="ode")
+
+
 def test_freed_model_raises():
     m = sprung.load_urdf(os.path.join(URDF, "double_pendulum.urdf")).compile()
     d = m.data()

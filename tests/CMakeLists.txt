@@ -178,7 +178,7 @@ endif()
 # SPRUNG_TEST_BACKEND); same labels as the originals. The golden-file suites are not repeated:
 # their pins are Bullet's bits (tests/test_backends.c checks the backends against each other).
 foreach(name test_engine test_crba test_integrators test_events test_contact test_actuators test_tendons
-             test_losses test_geom test_alloc)
+             test_losses test_geom test_alloc test_biobiped test_hostile)
   get_test_property(${name} LABELS labels)
   add_test(NAME ${name}_native COMMAND ${name})
   set_tests_properties(${name}_native PROPERTIES LABELS "${labels}" TIMEOUT 120 ENVIRONMENT SPRUNG_TEST_BACKEND=native)

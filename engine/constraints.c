@@ -322,6 +322,48 @@ static int solve_psd(double* A, const double* b, double* x, int n, int* perm, do
   return rank;
 }
 
+// solve_psd for the couplings' rows, which are independent but for a model that couples one
+// DOF twice: plain Cholesky on the lower triangle, the upper one and the diagonal (in y) kept,
+// so that a pivot at solve_psd's tolerance restores A and hands it over
+static void solve_coupled(sprHybrid* H, int n) {
+  double* A = H->A;
+  double dmax = 0;
+  for (int i = 0; i < n; i++) {
+    H->y[i] = A[i * n + i];
+    dmax = fmax(dmax, A[i * n + i]);
+  }
+  const double tol = 1e-11 * dmax;
+  for (int j = 0; j < n; j++) {
+    double dj = A[j * n + j];
+    for (int k = 0; k < j; k++) dj -= A[j * n + k] * A[j * n + k];
+    if (!(dj > tol)) { // dependent rows: the pivoting solve
+      for (int i = 0; i < n; i++) {
+        A[i * n + i] = H->y[i];
+        for (int k = 0; k < i; k++) A[i * n + k] = A[k * n + i];
+      }
+      solve_psd(A, H->rhs, H->lam, n, H->perm, H->y);
+      return;
+    }
+    dj = sqrt(dj);
+    A[j * n + j] = dj;
+    for (int i = j + 1; i < n; i++) {
+      double x = A[j * n + i]; // = A[i][j], from the upper triangle
+      for (int k = 0; k < j; k++) x -= A[i * n + k] * A[j * n + k];
+      A[i * n + j] = x / dj;
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    double x = H->rhs[i];
+    for (int k = 0; k < i; k++) x -= A[i * n + k] * H->lam[k];
+    H->lam[i] = x / A[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double x = H->lam[i];
+    for (int k = i + 1; k < n; k++) x -= A[k * n + i] * H->lam[k];
+    H->lam[i] = x / A[i * n + i];
+  }
+}
+
 // W = M^-1 J^T (by rows) and A = J W^T for nr rows; needs the evaluation's backend state
 static int form_system(const sprModel* m, sprData* d, sprHybrid* H, int nr) {
   const int nv = m->nv;
@@ -386,7 +428,7 @@ static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprR
     }
     H->rhs[r] = -a;
   }
-  solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
+  solve_coupled(H, nr);
   memset(H->qfrc, 0, (size_t)nv * sizeof(double));
   for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
   for (int r = 0; r < nr; r++) {
@@ -439,7 +481,7 @@ static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates*
     }
     H->rhs[r] = -a;
   }
-  solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
+  solve_coupled(H, nr);
   memset(H->qfrc, 0, (size_t)nv * sizeof(double));
   for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
   for (int r = 0; r < nr; r++) {

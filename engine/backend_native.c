@@ -11,8 +11,11 @@
  * accelerations) once; kinematics() hands them to sprung, forward_dynamics() runs the inertia,
  * backward and forward passes on them. The root joint is one block of 0 (fixed), 1 (slider),
  * 2 (planar xz), 3 (planar xz + pitch) or 6 (floating) DOFs with constant columns S0 at O, its
- * articulated inertia solved by a Cholesky factor kept for minv_column. Armature is not in M
- * here, as with Bullet: engine/step.c corrects for it. All scratch is allocated at create, O(n). */
+ * articulated inertia solved by a Cholesky factor kept for minv_column. Bodies welded to their
+ * parent by fixed joints are one rigid body with it here (their masses, COMs and inertias summed
+ * at create); the model keeps them as bodies, so their frames, names and kinematics stay.
+ * Armature is not in M here, as with Bullet: engine/step.c corrects for it. All scratch is
+ * allocated at create, O(n). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,6 +46,12 @@ struct sprBackend {
   int stamp;
   int* cpath;       // bodies on the paths from the root to the coupled DOFs, parents first
   int ncpath;
+  // bodies welded to their parent (fixed joints) move as one rigid body with the nearest body
+  // above them that has a DOF (or the root): the group's inertia is summed once at create
+  int* group;       // (nb) the group's first body (itself for a body with a DOF and the root)
+  double* gmass;    // (nb) group mass, at the group's first body
+  double* gcom;     // (nb x 3) group COM in that body's frame
+  double* ginertia; // (nb x 9) group inertia about the group COM, that body's axes
 };
 
 // o = v x u (motion cross motion)
@@ -68,8 +77,56 @@ static void nat_destroy(sprBackend* b) {
   free(b->dof);
   free(b->mark);
   free(b->cpath);
+  free(b->group);
   free(b->R);
   free(b);
+}
+
+// The welded groups: each member's pose in its group's first body (b->R and b->p as scratch,
+// parents first), its mass, COM and inertia summed there (parallel-axis theorem)
+static void fuse_groups(sprBackend* b, const sprModel* m) {
+  const int nb = m->nbody;
+  double* Rg = b->R; // member -> group frame
+  double* pg = b->p;
+  for (int i = 0; i < nb; i++) {
+    const int pa = m->body_parent[i];
+    const int own = i == 0 || m->jnt_nv[i] > 0;
+    b->group[i] = own ? i : b->group[pa];
+    if (own) {
+      m3_identity(Rg + 9 * i);
+      v3_set(pg + 3 * i, 0, 0, 0);
+    } else {
+      double t[3];
+      m3_mul(Rg + 9 * i, Rg + 9 * pa, m->jnt_rot + 9 * i);
+      m3_mulv(t, Rg + 9 * pa, m->jnt_pos + 3 * i);
+      v3_add(pg + 3 * i, pg + 3 * pa, t);
+    }
+  }
+  // mass and first moment, then the inertia about the group COM
+  for (int i = 0; i < nb; i++) {
+    const int g = b->group[i];
+    double c[3];
+    m3_mulv(c, Rg + 9 * i, m->body_com + 3 * i);
+    v3_add(c, c, pg + 3 * i);
+    b->gmass[g] += m->body_mass[i];
+    v3_addscl(b->gcom + 3 * g, c, m->body_mass[i]);
+  }
+  for (int g = 0; g < nb; g++)
+    if (b->group[g] == g && b->gmass[g] > 0) v3_scale(b->gcom + 3 * g, b->gcom + 3 * g, 1.0 / b->gmass[g]);
+  for (int i = 0; i < nb; i++) {
+    const int g = b->group[i];
+    double c[3], d[3], RI[9], Ii[9];
+    m3_mulv(c, Rg + 9 * i, m->body_com + 3 * i);
+    v3_add(c, c, pg + 3 * i);
+    v3_sub(d, c, b->gcom + 3 * g);
+    m3_mul(RI, Rg + 9 * i, m->body_inertia + 9 * i);
+    m3_mult(Ii, RI, Rg + 9 * i);
+    const double mi = m->body_mass[i], dd = v3_dot(d, d);
+    double* I = b->ginertia + 9 * g;
+    for (int r = 0; r < 3; r++)
+      for (int k = 0; k < 3; k++) I[3 * r + k] += Ii[3 * r + k] + mi * ((r == k ? dd : 0.0) - d[r] * d[k]);
+  }
+  memset(Rg, 0, (size_t)nb * 12 * sizeof(double));
 }
 
 static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
@@ -81,10 +138,11 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   b->dof = malloc((size_t)nb * sizeof(int));
   b->mark = calloc((size_t)nb, sizeof(int));
   // one block for every per-body double array
-  const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6;
+  const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6 + 1 + 3 + 9;
   b->R = calloc((size_t)nb * per, sizeof(double));
   b->cpath = malloc((size_t)nb * sizeof(int));
-  if (!b->dof || !b->mark || !b->cpath || !b->R) goto nomem;
+  b->group = malloc((size_t)nb * sizeof(int));
+  if (!b->dof || !b->mark || !b->cpath || !b->group || !b->R) goto nomem;
   {
     const struct sprModelPriv* P = m->priv;
     for (int c = 0; c < 2 * P->ncouple; c++)
@@ -96,8 +154,9 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   double* s = b->R + 9 * (size_t)nb;
 #define TAKE(f, k) (b->f = s, s += (size_t)(k) * nb)
   TAKE(p, 3); TAKE(xcom, 3); TAKE(c, 3); TAKE(S, 6); TAKE(v, 6); TAKE(cb, 6); TAKE(IA, 36); TAKE(pA, 6);
-  TAKE(U, 6); TAKE(Dinv, 1); TAKE(u, 1); TAKE(a, 6);
+  TAKE(U, 6); TAKE(Dinv, 1); TAKE(u, 1); TAKE(a, 6); TAKE(gmass, 1); TAKE(gcom, 3); TAKE(ginertia, 9);
 #undef TAKE
+  fuse_groups(b, m);
   for (int i = 0; i < nb; i++) b->dof[i] = i > 0 && m->jnt_nv[i] ? m->jnt_dadr[i] : -1;
   // root columns at O = the root origin (sprung's root velocities: engine/rbd.h, spr__root_motion)
   double* S0 = b->S0;
@@ -191,18 +250,18 @@ static void nat_kinematics(sprBackend* b, const sprModel* m, double* xpos, doubl
   }
 }
 
-// body i's spatial inertia at O into IA_i, and its bias force (gyroscopic minus the wrench
-// applied at the COM, f then moment about the COM) into pA_i
-static void body_inertia(sprBackend* b, const sprModel* m, int i, const double* wrench) {
-  const double mass = m->body_mass[i];
-  const double* R = b->R + 9 * i;
-  const double* Ib = m->body_inertia + 9 * i;
-  const double* c = b->c + 3 * i;
-  const double* v = b->v + 6 * i;
-  double* I = b->IA + 36 * i;
-  double RI[9], Ic[9];
-  m3_mul(RI, R, Ib);
-  m3_mult(Ic, RI, R); // R Ib R^T: the inertia about the COM in world axes
+// group g's spatial inertia at O into IA_g and its gyroscopic bias force into pA_g
+static void body_inertia(sprBackend* b, int g) {
+  const double mass = b->gmass[g];
+  const double* R = b->R + 9 * g;
+  const double* v = b->v + 6 * g;
+  double* I = b->IA + 36 * g;
+  double RI[9], Ic[9], c[3];
+  m3_mulv(c, R, b->gcom + 3 * g);
+  v3_add(c, c, b->p + 3 * g);
+  v3_sub(c, c, b->proot); // the group COM - O
+  m3_mul(RI, R, b->ginertia + 9 * g);
+  m3_mult(Ic, RI, R); // R Ig R^T: the inertia about the COM in world axes
   const double cc = v3_dot(c, c);
   const double mc[3] = {mass * c[0], mass * c[1], mass * c[2]};
   // [[Ic + m (|c|^2 1 - c c^T), m [c]x], [-m [c]x, m 1]]
@@ -216,7 +275,7 @@ static void body_inertia(sprBackend* b, const sprModel* m, int i, const double* 
       I[6 * (r + 3) + k] = I[6 * k + 3 + r]; // -m [c]x = (m [c]x)^T
       I[6 * (r + 3) + 3 + k] = r == k ? mass : 0.0;
     }
-  // momentum: h = m (v_O + omega x c), L = Ic omega + c x h; bias = v x* (L, h) - f_ext
+  // momentum: h = m (v_O + omega x c), L = Ic omega + c x h; bias = v x* (L, h)
   double h[3], L[3], t[3];
   v3_cross(t, v, c);
   v3_add(h, v + 3, t);
@@ -224,13 +283,19 @@ static void body_inertia(sprBackend* b, const sprModel* m, int i, const double* 
   m3_mulv(L, Ic, v);
   v3_cross(t, c, h);
   v3_add(L, L, t);
-  double* pA = b->pA + 6 * i;
+  double* pA = b->pA + 6 * g;
   v3_cross(pA, v, L);
   v3_cross(t, v + 3, h);
   v3_add(pA, pA, t);
   v3_cross(pA + 3, v, h);
-  // the applied wrench moved from the COM to O
-  v3_cross(t, c, wrench);
+}
+
+// minus the wrench applied to body i (force at its COM, moment about it) moved to O, into the
+// bias force of its group
+static void body_wrench(sprBackend* b, int i, const double* wrench) {
+  double* pA = b->pA + 6 * b->group[i];
+  double t[3];
+  v3_cross(t, b->c + 3 * i, wrench);
   pA[0] -= wrench[3] + t[0];
   pA[1] -= wrench[4] + t[1];
   pA[2] -= wrench[5] + t[2];
@@ -312,19 +377,18 @@ static void root_accel(sprBackend* b, const double* tau, const double* f, int bi
 static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
                                 double* qdd) {
   const int nb = b->nb;
-  for (int i = 0; i < nb; i++) body_inertia(b, m, i, xfrc + 6 * i);
-  // backward: each body's articulated inertia and bias, projected across its joint, into its parent
+  for (int i = 0; i < nb; i++)
+    if (b->group[i] == i) body_inertia(b, i);
+  for (int i = 0; i < nb; i++) body_wrench(b, i, xfrc + 6 * i);
+  // backward: each body's articulated inertia and bias, projected across its joint, into its
+  // parent; a welded body is in its group's already
   for (int i = nb - 1; i > 0; i--) {
+    const int k = b->dof[i];
+    if (k < 0) continue;
     double* IA = b->IA + 36 * i;
     double* pA = b->pA + 6 * i;
-    double* IAp = b->IA + 36 * m->body_parent[i];
-    double* pAp = b->pA + 6 * m->body_parent[i];
-    const int k = b->dof[i];
-    if (k < 0) { // welded: the body's inertia and bias are its parent's
-      for (int j = 0; j < 36; j++) IAp[j] += IA[j];
-      for (int j = 0; j < 6; j++) pAp[j] += pA[j];
-      continue;
-    }
+    double* IAp = b->IA + 36 * b->group[m->body_parent[i]];
+    double* pAp = b->pA + 6 * b->group[m->body_parent[i]];
     const double* S = b->S + 6 * i;
     double* U = b->U + 6 * i;
     mul6(U, IA, S);

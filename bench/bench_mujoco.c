@@ -968,7 +968,7 @@ static void quiet_log(sprLogLevel level, const char* msg, void* user) {
 static void robots_bench(void) {
   spr_set_log(quiet_log, NULL); // the corpus' missing meshes and assumptions, once per load
   static const char* const kDefault[] = {"anymal_b_simple__anymal.urdf", "solo__solo12.urdf", "panda__panda.urdf",
-                                         "ur__ur5_robot.urdf", "romeo__romeo.urdf", "baxter__baxter.urdf"};
+                                         "ur__ur5_robot.urdf", "hyq__hyq_no_sensors.urdf", "baxter__baxter.urdf"};
   char dir[1024];
   char* names[256];
   int nn = 0;

@@ -475,26 +475,24 @@ static inline void minv_back(sprBackend* b, const sprModel* m, const double* tau
 // pass visits those bodies alone: marked while walking up, then taken deepest first.
 static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out) {
   const int nb = b->nb;
+  int* mark = b->mark;
+  if (++b->stamp == 0) { // wrapped: clear the marks once
+    memset(mark, 0, (size_t)nb * sizeof(int));
+    b->stamp = 1;
+  }
+  const int st = b->stamp;
+  mark[0] = st;
   memset(b->pA, 0, 6 * sizeof(double));
-  {
-    int* mark = b->mark;
-    if (++b->stamp == 0) { // wrapped: clear the marks once
-      memset(mark, 0, (size_t)nb * sizeof(int));
-      b->stamp = 1;
+  for (int k = b->nr; k < m->nv; k++) {
+    if (tau[k] == 0) continue;
+    for (int i = m->dof_joint[k]; mark[i] != st; i = m->body_parent[i]) {
+      mark[i] = st;
+      memset(b->pA + 6 * i, 0, 6 * sizeof(double));
     }
-    const int st = b->stamp;
-    mark[0] = st;
-    for (int k = b->nr; k < m->nv; k++) {
-      if (tau[k] == 0) continue;
-      for (int i = m->dof_joint[k]; mark[i] != st; i = m->body_parent[i]) {
-        mark[i] = st;
-        memset(b->pA + 6 * i, 0, 6 * sizeof(double));
-      }
-    }
-    for (int i = nb - 1; i > 0; i--) {
-      if (mark[i] == st) minv_back(b, m, tau, i);
-      else b->u[i] = 0.0;
-    }
+  }
+  for (int i = nb - 1; i > 0; i--) {
+    if (mark[i] == st) minv_back(b, m, tau, i);
+    else b->u[i] = 0.0;
   }
   if (b->nr) root_accel(b, tau, b->pA, 0, out);
   else memset(b->a, 0, 6 * sizeof(double));

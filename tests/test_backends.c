@@ -169,8 +169,11 @@ static void test_urdf_corpus(void** state) {
   int n = 0;
   check_folder(SPRUNG_SOURCE_DIR "/tests/data/urdf-public", &n);
   check_folder(SPRUNG_SOURCE_DIR "/examples/urdf", &n);
-  spr_set_log(NULL, NULL);
   assert_true(n >= 30);
+  // robots not checked in (licences, size): SPRUNG_BACKENDS_URDF_DIR=folder checks its URDFs too
+  const char* extra = getenv("SPRUNG_BACKENDS_URDF_DIR");
+  if (extra && extra[0]) check_folder(extra, &n);
+  spr_set_log(NULL, NULL);
 }
 
 // a branched tree with revolute, prismatic and fixed joints (a mass on the fixed one), tilted

@@ -322,6 +322,48 @@ static int solve_psd(double* A, const double* b, double* x, int n, int* perm, do
   return rank;
 }
 
+// solve_psd for the couplings' rows, which are independent but for a model that couples one
+// DOF twice: plain Cholesky on the lower triangle, the upper one and the diagonal (in y) kept,
+// so that a pivot at solve_psd's tolerance restores A and hands it over
+static void solve_coupled(sprHybrid* H, int n) {
+  double* A = H->A;
+  double dmax = 0;
+  for (int i = 0; i < n; i++) {
+    H->y[i] = A[i * n + i];
+    dmax = fmax(dmax, A[i * n + i]);
+  }
+  const double tol = 1e-11 * dmax;
+  for (int j = 0; j < n; j++) {
+    double dj = A[j * n + j];
+    for (int k = 0; k < j; k++) dj -= A[j * n + k] * A[j * n + k];
+    if (!(dj > tol)) { // dependent rows: the pivoting solve
+      for (int i = 0; i < n; i++) {
+        A[i * n + i] = H->y[i];
+        for (int k = 0; k < i; k++) A[i * n + k] = A[k * n + i];
+      }
+      solve_psd(A, H->rhs, H->lam, n, H->perm, H->y);
+      return;
+    }
+    dj = sqrt(dj);
+    A[j * n + j] = dj;
+    for (int i = j + 1; i < n; i++) {
+      double x = A[j * n + i]; // = A[i][j], from the upper triangle
+      for (int k = 0; k < j; k++) x -= A[i * n + k] * A[j * n + k];
+      A[i * n + j] = x / dj;
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    double x = H->rhs[i];
+    for (int k = 0; k < i; k++) x -= A[i * n + k] * H->lam[k];
+    H->lam[i] = x / A[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double x = H->lam[i];
+    for (int k = i + 1; k < n; k++) x -= A[k * n + i] * H->lam[k];
+    H->lam[i] = x / A[i * n + i];
+  }
+}
+
 // W = M^-1 J^T (by rows) and A = J W^T for nr rows; needs the evaluation's backend state
 static int form_system(const sprModel* m, sprData* d, sprHybrid* H, int nr) {
   const int nv = m->nv;
@@ -361,6 +403,102 @@ static double row_velocity(const sprModel* m, const sprHybrid* H, const sprData*
   return v;
 }
 
+// The couplings alone (no point constraint) on the factored mass matrix M = L^T D L: with
+// Y = L^-T J^T, A = J M^-1 J^T = Y^T D^-1 Y, each column of Y a walk up the two coupled DOFs'
+// paths, and the correction M^-1 J^T lambda one solve; no inverse-mass column is formed.
+static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprRates* rates) {
+  const struct sprModelPriv* P = m->priv;
+  const int nv = m->nv, nr = P->ncouple;
+  const int* cd = P->couple_dof;
+  const double w = H->baumgarte;
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    const double mult = P->couple_coef[2 * r], off = P->couple_coef[2 * r + 1];
+    double* Y = H->W + (size_t)r * nv;
+    memset(Y, 0, (size_t)nv * sizeof(double));
+    Y[f] = 1;
+    Y[l] -= mult;
+    spr__mass_half_pair(m, d, Y, f, l);
+    for (int q = 0; q <= r; q++)
+      H->A[r * nr + q] = H->A[q * nr + r] = spr__mass_dot_pair(m, d, Y, H->W + (size_t)q * nv, f, l);
+    double a = d->qdd[f] - mult * d->qdd[l];
+    if (w > 0) {
+      const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - off;
+      a += 2 * w * (d->qd[f] - mult * d->qd[l]) + w * w * perr;
+    }
+    H->rhs[r] = -a;
+  }
+  solve_coupled(H, nr);
+  memset(H->qfrc, 0, (size_t)nv * sizeof(double));
+  for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
+  for (int r = 0; r < nr; r++) {
+    H->qfrc[cd[2 * r]] += H->lam[r];
+    H->qfrc[cd[2 * r + 1]] -= P->couple_coef[2 * r] * H->lam[r];
+  }
+  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
+  memcpy(x, H->qfrc, (size_t)nv * sizeof(double));
+  spr__mass_solve(m, d, x);
+  double Pw = 0;
+  for (int i = 0; i < nv; i++) {
+    d->qdd[i] += x[i];
+    Pw += H->qfrc[i] * d->qd[i];
+  }
+  rates->P_applied += Pw; // the work of constraint forces: zero but for drift
+  H->have_qfrc = 1;
+}
+
+// The couplings alone with a backend that applies M^-1 to a vector: W_r = M^-1 J_r^T at the
+// coupled DOFs, one pass per row (not per DOF), A_rq = J_r W_q from the two entries J_r names,
+// and the correction M^-1 J^T lambda one full pass. -1 if a pass failed.
+static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates* rates) {
+  const struct sprModelPriv* P = m->priv;
+  const int nv = m->nv, nr = P->ncouple;
+  const int* cd = P->couple_dof;
+  const double* cc = P->couple_coef;
+  const double w = H->baumgarte;
+  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
+  memset(x, 0, (size_t)nv * sizeof(double));
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    double* Wr = H->W + (size_t)r * nv;
+    x[f] = 1;
+    x[l] -= cc[2 * r];
+    const int bad = spr__minv_apply(m, d, x, 1, Wr);
+    x[f] = x[l] = 0;
+    if (bad) return -1;
+  }
+  for (int r = 0; r < nr; r++) {
+    const int f = cd[2 * r], l = cd[2 * r + 1];
+    const double mult = cc[2 * r];
+    for (int q = 0; q <= r; q++) {
+      const double* Wq = H->W + (size_t)q * nv;
+      H->A[r * nr + q] = H->A[q * nr + r] = Wq[f] - mult * Wq[l];
+    }
+    double a = d->qdd[f] - mult * d->qdd[l];
+    if (w > 0) {
+      const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - cc[2 * r + 1];
+      a += 2 * w * (d->qd[f] - mult * d->qd[l]) + w * w * perr;
+    }
+    H->rhs[r] = -a;
+  }
+  solve_coupled(H, nr);
+  memset(H->qfrc, 0, (size_t)nv * sizeof(double));
+  for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
+  for (int r = 0; r < nr; r++) {
+    H->qfrc[cd[2 * r]] += H->lam[r];
+    H->qfrc[cd[2 * r + 1]] -= cc[2 * r] * H->lam[r];
+  }
+  if (spr__minv_apply(m, d, H->qfrc, 0, x)) return -1;
+  double Pw = 0;
+  for (int i = 0; i < nv; i++) {
+    d->qdd[i] += x[i];
+    Pw += H->qfrc[i] * d->qd[i];
+  }
+  rates->P_applied += Pw; // the work of constraint forces: zero but for drift
+  H->have_qfrc = 1;
+  return 0;
+}
+
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
@@ -370,6 +508,11 @@ int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
     H->have_qfrc = 0;
     return 0;
   }
+  if (H->ncon == 0 && spr__mass_factor_current(m, d)) {
+    couplings_factored(m, d, H, rates);
+    return 0;
+  }
+  if (H->ncon == 0 && m->priv->backend->minv_apply) return couplings_rows(m, d, H, rates);
   const int nr = build_rows(m, d, H);
   if (form_system(m, d, H, nr)) return -1;
   const double w = H->baumgarte;

@@ -47,7 +47,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {5, 0xda8d2d8637ef23a9ull}, kModels = {5, 0x91a6a456188226b7ull};
+static const Recorded kEngine = {6, 0x2e015216e7dc948aull}, kModels = {5, 0x91a6a456188226b7ull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 
@@ -81,7 +81,8 @@ static Layout g_layouts[] = {
     LAYOUT_BEGIN(sprData) SPR_DATA_SCALARS(DATA_SCALAR) SPR_DATA_ARRAYS(DATA_ARRAY) XMACRO_END,
     LAYOUT_BEGIN(sprEnergy) SPR_ENERGY_FIELDS(ENERGY) XMACRO_END,
     LAYOUT_BEGIN(sprOptions) FIELD(sprOptions, timestep), FIELD(sprOptions, integrator),
-    FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol) LAYOUT_END,
+    FIELD(sprOptions, gravity), FIELD(sprOptions, rtol), FIELD(sprOptions, atol),
+    FIELD(sprOptions, backend) LAYOUT_END,
     LAYOUT_BEGIN(sprBodyDef) FIELD(sprBodyDef, name), FIELD(sprBodyDef, mass), FIELD(sprBodyDef, com),
     FIELD(sprBodyDef, inertia) LAYOUT_END,
     LAYOUT_BEGIN(sprJointDef) FIELD(sprJointDef, name), FIELD(sprJointDef, type), FIELD(sprJointDef, parent),

@@ -22,7 +22,7 @@ import cffi
 # the headers the binding covers: the engine's and the models layer's public API
 HEADERS = ["sprung/sprung.h", "sprung/events.h", "sprung/asat.h", "sprung/tendon.h", "sprung/linalg.h",
            "sprung/robots/robots.h", "sprung/robots/standard_man.h", "sprung/robots/report.h",
-           "sprung/robots/register.h"]
+           "sprung/robots/register.h", "sprung/analysis/drop_any.h"]
 
 # C helpers compiled into the module: loops that should not cross into Python per step
 SOURCE_EXTRA = r"""
@@ -77,7 +77,7 @@ def cdef_text(include_dirs, cc=None):
                                       src, re.M):
             consts[name] = value.strip("()")
     for inc in ("sprung/base.h", "sprung/version.h", "sprung/plugin.h", "sprung/model.h", "sprung/spec.h",
-                "sprung/contact.h", "sprung/analysis/drop.h"):
+                "sprung/contact.h", "sprung/urdf.h", "sprung/analysis/drop.h"):
         try:
             src = open(find_header(inc, include_dirs)).read()
         except SystemExit:

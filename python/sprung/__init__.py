@@ -10,8 +10,9 @@ GIL, and errors arrive as sprung.Error carrying the C library's message.
 
 Units are SI throughout (m, kg, s, rad, N, N m, J).
 """
-import json
 import math
+import os
+import warnings
 
 import numpy as np
 
@@ -22,8 +23,8 @@ _regerr = ffi.new("char[]", 1024)
 if lib.spr_models_register(_regerr, 1024) != lib.SPR_OK:
     raise ImportError("sprung: " + ffi.string(_regerr).decode())
 
-__all__ = ["Error", "Spec", "Model", "Data", "Joint", "load_urdf", "parse_urdf", "plugins", "plugin", "load_plugin",
-           "version", "biobiped", "walk"]
+__all__ = ["Error", "Spec", "Model", "Data", "Joint", "JointState", "load_urdf", "parse_urdf", "plugins", "plugin", "load_plugin",
+           "version", "biobiped", "walk", "drop"]
 
 _ERRSZ = 1024
 
@@ -93,10 +94,11 @@ def load_plugin(path):
 class Spec:
     """An editable description of a robot (bodies, joints, contacts, actuators)."""
 
-    def __init__(self, ptr):
+    def __init__(self, ptr, source=None):
         if ptr == ffi.NULL:
             raise Error("no spec")
         self._p = ffi.gc(ptr, lib.spr_spec_free)
+        self.source = source  # the file (or parse_urdf's source) it was read from
 
     def _ptr(self):
         if self._p is None:
@@ -222,6 +224,48 @@ class Spec:
         if lib.spr_spec_set_options(s, ffi.new("sprOptions*", o)) != lib.SPR_OK:
             self._fail("set_timestep")
 
+    def add_contact(self, link, pos=(0.0, 0.0, 0.0), radius=0.0, name=None, preset=None, **params):
+        """Add a contact point (radius 0) or sphere at pos (m, link frame) on a link, with the
+        force-law parameters of a registered preset or the defaults, changed by keywords named as
+        spr_contact_params_set takes them: k, c, n, mu_k, mu_s, v_trans, k_t, d_t, normal
+        ("kelvin_voigt", "hunt_crossley"), friction ("none", "stick_slip", "continuous",
+        "coulomb"), damp_compression_only. Returns the contact id."""
+        s = self._ptr()
+        body = lib.spr_spec_find_body(s, _s(link))
+        if body < 0:
+            raise Error("add_contact: the spec has no link named '%s'" % link)
+        d = ffi.new("sprContactDef*", lib.spr_contact_def_default())
+        d.body = body
+        try:
+            d.pos = [float(v) for v in pos]
+        except (TypeError, ValueError, IndexError):
+            raise Error("add_contact: pos=%r: expected 3 numbers (m)" % (pos,)) from None
+        d.radius = float(radius)
+        if preset is not None and lib.spr_contact_preset(_s(preset), ffi.addressof(d, "params")) != lib.SPR_OK:
+            known = [_str(lib.spr_contact_preset_name(i)) for i in range(lib.spr_contact_preset_count())]
+            raise Error("add_contact: unknown preset '%s' (presets: %s)" % (preset, ", ".join(known) or "none"))
+        err = _errbuf()
+        for k, v in params.items():
+            text = str(int(v)) if isinstance(v, bool) else repr(float(v)) if isinstance(v, (int, float)) else str(v)
+            if lib.spr_contact_params_set(ffi.addressof(d, "params"), _s(k), _s(text), err, _ERRSZ) != lib.SPR_OK:
+                raise Error("add_contact(%s=%r): %s" % (k, v, _str(err)))
+        if lib.spr_contact_params_check(ffi.addressof(d, "params"), err, _ERRSZ) != lib.SPR_OK:
+            raise Error("add_contact: %s" % _str(err))
+        keep = ffi.new("char[]", _s(name)) if name else ffi.NULL
+        d.name = keep
+        c = lib.spr_spec_add_contact(s, d)
+        if c < 0:
+            self._fail("add_contact(%s)" % link)
+        return c
+
+    def place(self, height):
+        """Put the robot at rest in its initial pose with its lowest contact point (contact
+        spheres, link geoms, else the <collision> shapes) height m above the ground, by moving
+        its root; every initial velocity becomes 0."""
+        if lib.spr_spec_place(self._ptr(), float(height)) != lib.SPR_OK:
+            self._fail("place(%r)" % (height,))
+        return self
+
     def compile(self):
         err = _errbuf()
         m = lib.spr_compile(self._ptr(), err, _ERRSZ)
@@ -241,23 +285,137 @@ def _integrator(name):
     return getattr(lib, key)
 
 
-def load_urdf(path):
-    """Read a URDF file (with sprung's extensions) into a Spec."""
+# load_urdf's root= names: the CLI's --root choices (None = "file")
+_ROOTS = {None: lib.SPR_URDF_ROOT_FILE, "file": lib.SPR_URDF_ROOT_FILE, "auto": lib.SPR_URDF_ROOT_FLOAT_WELDED,
+          "fixed": lib.SPR_ROOT_FIXED, "floating": lib.SPR_ROOT_FLOATING, "slider": lib.SPR_ROOT_SLIDER,
+          "planar": lib.SPR_ROOT_PLANAR_XZ_PITCH, "planar_xz": lib.SPR_ROOT_PLANAR_XZ,
+          "planar_xz_pitch": lib.SPR_ROOT_PLANAR_XZ_PITCH}
+_CONTACTS = ("auto", "collision", "points", "none")
+
+
+def _urdf_options(what, root, contact, package_path, fix_inertia, strict, no_meshes, allow_plugins):
+    """sprUrdfOptions from keywords, and the buffers it points into (keep them while it is used)"""
+    o = ffi.new("sprUrdfOptions*", lib.spr_urdf_options_default())
+    if not (root is None or isinstance(root, str)) or root not in _ROOTS:
+        raise Error("%s: root=%r: not one of None, %s" % (what, root, ", ".join(repr(k) for k in _ROOTS if k)))
+    o.root = _ROOTS[root]
+    c = ffi.new("int*")
+    if not isinstance(contact, str) or lib.spr_urdf_contact_from_name(_s(contact), c) != lib.SPR_OK:
+        raise Error("%s: contact=%r: not one of %s" % (what, contact, ", ".join(repr(k) for k in _CONTACTS)))
+    o.contact = c[0]
+    keep = None
+    if package_path is not None:  # one folder, or a list of them
+        dirs = [package_path] if isinstance(package_path, (str, bytes)) or hasattr(package_path, "__fspath__") \
+            else list(package_path)
+        keep = ffi.new("char[]", _s(":".join(str(d) for d in dirs)))
+        o.package_path = keep
+    o.fix_inertia, o.strict, o.no_meshes, o.allow_plugins = (int(bool(v)) for v in (fix_inertia, strict, no_meshes,
+                                                                                     allow_plugins))
+    return o, keep
+
+
+def load_urdf(path, root=None, contact="auto", package_path=None, fix_inertia=False, strict=False, no_meshes=False,
+              allow_plugins=False):
+    """Read a URDF file (with sprung's extensions) into a Spec. The options are the CLI's:
+    root None or "file" (the file's root joint), "auto" (floating where the file welds the robot
+    to the world), "fixed", "floating", "slider", "planar" (x, z, pitch) or "planar_xz";
+    contact "auto", "collision" (the links' <collision> shapes), "points" (<sprung:contact>
+    only) or "none"; package_path: folders searched first for package:// meshes (a list or a
+    ':'-separated string); fix_inertia repairs invalid inertias even when strict; strict refuses
+    what a repair rule would mend; no_meshes reads no mesh file; allow_plugins lets the file's
+    <sprung:plugin> load (and run) a shared object."""
+    path = str(path)
+    o, keep = _urdf_options("load_urdf", root, contact, package_path, fix_inertia, strict, no_meshes, allow_plugins)
     err = _errbuf()
-    s = lib.spr_urdf_load(_s(str(path)), err, _ERRSZ)
+    s = lib.spr_urdf_load_ex(_s(path), o, err, _ERRSZ)
     if s == ffi.NULL:
         raise Error(_str(err))
-    return Spec(s)
+    return Spec(s, source=path)
 
 
-def parse_urdf(text, source="<string>"):
-    """A URDF document given as a string."""
+def parse_urdf(text, source="<string>", root=None, contact="auto", package_path=None, fix_inertia=False, strict=False,
+               no_meshes=False, allow_plugins=False):
+    """A URDF document given as a string; the options are load_urdf's."""
+    o, keep = _urdf_options("parse_urdf", root, contact, package_path, fix_inertia, strict, no_meshes, allow_plugins)
     err = _errbuf()
     b = _s(text)
-    s = lib.spr_urdf_parse(b, len(b), _s(source), err, _ERRSZ)
+    s = lib.spr_urdf_parse_ex(b, len(b), _s(source), o, err, _ERRSZ)
     if s == ffi.NULL:
         raise Error(_str(err))
-    return Spec(s)
+    return Spec(s, source=source)
+
+
+def _num(v):
+    return v if math.isfinite(v) else None  # as the CLI's JSON writes it: null
+
+
+def _drop_dict(model, r):
+    """an sprDropAny as `sprung drop MODEL.urdf --json` prints it (cli/cmd_drop_urdf.c), parsed"""
+    dr = r.drop
+    out = {"model": model, "integrator": _str(lib.spr_integrator_name(r.integrator)), "mass": _num(r.mass),
+           "weight": _num(r.weight), "dt": _num(r.dt), "steps": r.steps, "settled": bool(r.settled),
+           "touched": bool(r.touched), "grf_rest": _num(r.grf_rest), "peak_grf": _num(r.peak_grf),
+           "z_com0": _num(dr.z_com0), "z_rest": _num(dr.z_rest), "t_first_touchdown": _num(dr.t_first_touchdown),
+           "t_end": _num(dr.t_end), "max_residual_rel": _num(r.max_residual_rel)}
+    keys = ("t_touchdown", "t_liftoff", "energy_restitution", "hopping_height", "ground_clearance", "duty_factor",
+            "flight_time", "peak_grf")
+    out["bounces"] = [{k: _num(getattr(dr.bounce[i], k)) for k in keys} for i in range(dr.nbounce)]
+    out["feet"] = {ffi.string(r.feet[k].name).decode(): _num(r.feet[k].peak_fz) for k in range(r.nfeet)}
+    return out
+
+
+_LEDGER_TOLERANCE = 0.05  # the CLI's CLI_LEDGER_TOLERANCE
+
+
+def drop(model, height, duration=2.0, dt=None, integrator=None, hold=None, root="auto", contact="auto", **load):
+    """Drop any robot and measure it, as `sprung drop MODEL.urdf --height H --json`: the same
+    dict, number for number. model is a URDF path (loaded with root, contact and load_urdf's
+    other keywords; root "auto" makes a welded robot floating) or a Spec, which is used as it is
+    and changed (placed at the height, hold actuators added). height (m): the lowest contact
+    point's height above the ground; duration (s); dt (s; None: the model's, else automatic);
+    integrator (None: the model's); hold None (free joints), "auto" or (kp, kd) to hold the
+    initial pose with joint PDs. Raises Error for a robot that never touches anything. (The
+    bundled BioBiped robots are sprung.biobiped.drop(variant=..., height=...).)"""
+    strict = load.get("strict", False)
+    if isinstance(model, Spec):
+        given = sorted(load) + [k for k, v in (("root", root), ("contact", contact)) if v != "auto"]
+        if given:
+            raise Error("drop: %s: load_urdf's options, but a Spec is used as it is" % ", ".join(given))
+        spec, name = model, model.source or "<spec>"
+    else:
+        name = str(model)
+        if not os.path.exists(name) and name in biobiped.variants():
+            raise Error("drop: no file '%s': the bundled BioBiped is sprung.biobiped.drop(variant='%s', height=...)"
+                        % (name, name))
+        spec = load_urdf(name, root=root, contact=contact, **load)
+    o = ffi.new("sprDropAnyOptions*", lib.spr_drop_any_options_default())
+    o.height, o.duration = float(height), float(duration)
+    o.dt = 0.0 if dt is None else float(dt)
+    o.integrator = -1 if integrator is None else _integrator(integrator)
+    if hold is not None:
+        o.hold = 1
+        if not (isinstance(hold, str) and hold == "auto"):
+            try:
+                kp, kd = (float(v) for v in hold)
+            except (TypeError, ValueError):
+                raise Error("drop: hold=%r: expected None, 'auto' or (kp, kd)" % (hold,)) from None
+            if not (kp > 0 and math.isfinite(kp) and kd >= 0 and math.isfinite(kd)):
+                raise Error("drop: hold=%r: expected (kp, kd) with kp > 0 N m/rad and kd >= 0 N m s/rad" % (hold,))
+            o.hold_kp, o.hold_kd = kp, kd
+    r = ffi.new("sprDropAny*")
+    err = _errbuf()
+    if lib.spr_drop_any(spec._ptr(), o, r, err, _ERRSZ) != lib.SPR_OK:
+        raise Error("%s: %s" % (name, _str(err)))
+    if not r.touched:
+        raise Error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
+                    "floating (root='floating') and does it have contact (contact=...)?" % (name, o.duration))
+    rel = r.max_residual_rel
+    if not (abs(rel) <= _LEDGER_TOLERANCE):
+        msg = "energy ledger: residual is %.3g of the peak mechanical energy (more than %g)" % (rel, _LEDGER_TOLERANCE)
+        if strict:
+            raise Error(msg + ": the run is not accurate; reduce the time step")
+        warnings.warn(msg + "; reduce the time step", RuntimeWarning, stacklevel=2)
+    return _drop_dict(name, r)
 
 
 # ---------------------------------------------------------------- model
@@ -569,6 +727,12 @@ class Data:
                                         ffi.cast("double*", out.ctypes.data)), "inverse_dynamics")
         return out
 
+    def joint(self, name):
+        """One joint's values by name, read and written through the state arrays:
+        data.joint("knee").q, .qd and .tau (its entry of qfrc_applied, the generalized force
+        a controller applies); a float for a 1-DOF joint, else a view of its entries."""
+        return JointState(self, self.model.joint(name))
+
     def actuator(self, name):
         """Telemetry of one actuator (dict: tau, tau_gearbox, tau_motor, tau_elastic, energies, powers)."""
         a = self.model.actuator_id(name) if isinstance(name, str) else int(name)
@@ -576,6 +740,44 @@ class Data:
         return {"tau": [t.tau[k] for k in range(lib.SPR_ACT_MAXJOINT)], "tau_gearbox": t.tau_gearbox,
                 "tau_motor": t.tau_motor, "tau_elastic": t.tau_elastic, "E_elastic": t.E_elastic,
                 "E_kinetic": t.E_kinetic, "P_motor": t.P_motor, "P_dissipated": t.P_dissipated}
+
+
+class JointState:
+    """The values of one joint in one Data (Data.joint(name)): q, qd and tau read and write the
+    entries of data.q, data.qd and data.qfrc_applied at the joint's addresses."""
+
+    _FIELDS = {"q": ("q", "qadr", "nq"), "qd": ("qd", "dadr", "nv"), "tau": ("qfrc_applied", "dadr", "nv")}
+
+    def __init__(self, data, joint):
+        object.__setattr__(self, "data", data)
+        object.__setattr__(self, "joint", joint)
+
+    def __getattr__(self, name):
+        if name not in JointState._FIELDS:
+            raise AttributeError("JointState has no attribute '%s' (q, qd, tau)" % name)
+        arr, adr, n = JointState._FIELDS[name]
+        a, j = getattr(self.data, arr), self.joint
+        i, n = getattr(j, adr), getattr(j, n)
+        return float(a[i]) if n == 1 else a[i:i + n]
+
+    def __setattr__(self, name, value):
+        if name not in JointState._FIELDS:
+            raise AttributeError("JointState has no attribute '%s' (q, qd, tau)" % name)
+        arr, adr, n = JointState._FIELDS[name]
+        j = self.joint
+        i, n = getattr(j, adr), getattr(j, n)
+        try:
+            v = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise Error("joint '%s'.%s: needs real numbers, got %r" % (j.name, name, value)) from None
+        if v.shape not in ((), (n,)):
+            raise Error("joint '%s'.%s: needs %d value%s, got shape %s" % (j.name, name, n, "s"[:n != 1], v.shape))
+        if not np.all(np.isfinite(v)):
+            raise Error("joint '%s'.%s: values must be finite" % (j.name, name))
+        getattr(self.data, arr)[i:i + n] = v
+
+    def __repr__(self):
+        return "JointState(%r, q=%r, qd=%r)" % (self.joint.name, self.q, self.qd)
 
 
 from . import biobiped  # noqa: E402  (uses the classes above)

@@ -1,6 +1,7 @@
 """The Python package against the C library: the same numbers bit for bit, zero-copy NumPy
 views, actuators swapped by name, the robots' metrics under the CLI's JSON names, errors as
-exceptions carrying sprung's message, and threads running separate models."""
+exceptions carrying sprung's message, threads running separate models, and any robot dropped as
+the CLI drops it."""
 import json
 import os
 import subprocess
@@ -245,3 +246,159 @@ def test_divergence_is_an_exception():
     d = spec.compile().data()
     with pytest.raises(sprung.Error):
         d.step(2000)
+
+
+# ---------------------------------------------------------------- any robot (issue 26)
+
+BOX = """<?xml version="1.0"?>
+<robot name="box">
+  <link name="box">
+    <inertial><mass value="2.0"/><inertia ixx="0.02" iyy="0.03" izz="0.04"/></inertial>
+    <collision><origin xyz="0.01 -0.02 0.03" rpy="0.3 -0.2 0.5"/><geometry><box size="0.2 0.1 0.05"/></geometry></collision>
+  </link>
+</robot>
+"""
+
+
+def box_corners_z(d):
+    """the world heights of the box's eight corners (the collision frame above, by hand)"""
+    pos, rot = d.body_pose("box")
+    r, p, y = 0.3, -0.2, 0.5
+    rx = np.array([[1, 0, 0], [0, np.cos(r), -np.sin(r)], [0, np.sin(r), np.cos(r)]])
+    ry = np.array([[np.cos(p), 0, np.sin(p)], [0, 1, 0], [-np.sin(p), 0, np.cos(p)]])
+    rz = np.array([[np.cos(y), -np.sin(y), 0], [np.sin(y), np.cos(y), 0], [0, 0, 1]])
+    rg = rz @ ry @ rx  # URDF's rpy: R = Rz(y) Ry(p) Rx(r)
+    half = np.array([0.1, 0.05, 0.025])
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    local = np.array([0.01, -0.02, 0.03]) + (signs * half) @ rg.T
+    return (pos + local @ rot.T)[:, 2]
+
+
+def test_load_urdf_options():
+    path = os.path.join(URDF, "double_pendulum.urdf")
+    welded = sprung.load_urdf(path).compile()
+    assert sprung.load_urdf(path, root="file").compile().nq == welded.nq
+    assert sprung.load_urdf(path, root="floating").compile().nq == welded.nq + 7
+    assert sprung.load_urdf(path, root="planar").compile().nq == welded.nq + 3
+    assert sprung.load_urdf(path, root="planar_xz").compile().nq == welded.nq + 2
+    assert sprung.load_urdf(path, root="slider").compile().nq == welded.nq + 1
+    assert sprung.load_urdf(path, root="auto").compile().nq == welded.nq + 7  # floating where the file welds it
+    biped = os.path.join(URDF, "biped7.urdf")
+    assert sprung.load_urdf(biped).compile().ncontact > 0
+    assert sprung.load_urdf(biped, contact="none").compile().ncontact == 0
+    assert sprung.parse_urdf(open(path).read(), root="slider").compile().nq == welded.nq + 1
+    for kw, name, choice in ((dict(root="hovering"), "root=", "'floating'"), (dict(root=3), "root=", "'planar_xz'"),
+                             (dict(contact="mesh"), "contact=", "'collision'")):
+        with pytest.raises(sprung.Error, match=name) as e:
+            sprung.load_urdf(path, **kw)
+        assert choice in str(e.value)
+        with pytest.raises(sprung.Error, match=name):
+            sprung.parse_urdf(open(path).read(), **kw)
+
+
+def test_place_puts_the_lowest_corner_at_the_height():
+    spec = sprung.parse_urdf(BOX, root="floating", contact="collision")
+    spec.place(0.3)
+    d = spec.compile().data()
+    z = box_corners_z(d)
+    assert abs(z.min() - 0.3) < 1e-12 and z.max() > 0.3 + 0.05
+    with pytest.raises(sprung.Error, match=r"place\(-0.1\): placement height -0.1 m must be finite and >= 0"):
+        spec.place(-0.1)
+
+
+def test_add_contact():
+    spec = sprung.parse_urdf(BOX, root="floating", contact="none")
+    c = spec.add_contact("box", pos=(0.1, 0.05, -0.025), radius=0.01, k=2e4, c=50, friction="coulomb", mu_k=0.5)
+    spec.add_contact("box", pos=(-0.1, -0.05, -0.025), name="corner2")
+    m = spec.compile()
+    assert c == 0 and m.ncontact == 2 and m.contact_names[1] == "corner2"
+    spec.place(0.0)  # the lowest point of the lower sphere on the ground
+    d = spec.compile().data()
+    pos, rot = d.body_pose("box")
+    assert abs(min((pos + rot @ np.array(p))[2] - r for p, r in (((0.1, 0.05, -0.025), 0.01),
+                                                              ((-0.1, -0.05, -0.025), 0.0)))) < 1e-12
+    for kw, key in ((dict(stiffness=1.0), "stiffness"), (dict(k=-1.0), "stiffness k must be positive"), (dict(friction="sticky"), "friction")):
+        with pytest.raises(sprung.Error, match=key):
+            spec.add_contact("box", **kw)
+    with pytest.raises(sprung.Error, match="no link named 'lid'"):
+        spec.add_contact("lid")
+    assert spec.compile().ncontact == 2  # the failed ones added nothing
+
+
+def cli_drop(path, *args):
+    return subprocess.run([CLI, "drop", str(path)] + list(args) + ["--json"], capture_output=True, text=True)
+
+
+@pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
+@pytest.mark.parametrize("case", ["box", "biped7", "biped7_hold"])
+def test_drop_any_is_the_cli_json(tmp_path, case):
+    """every value of sprung.drop(...) == `sprung drop MODEL --height H --json`, parsed"""
+    if case == "box":
+        path = tmp_path / "box.urdf"
+        path.write_text(BOX)  # welded by the file: floating with its collision box (root and contact auto)
+        py, args = sprung.drop(str(path), 0.2, duration=1.0), ["--height", "0.2", "--duration", "1"]
+    elif case == "biped7":
+        path = os.path.join(URDF, "biped7.urdf")
+        py, args = sprung.drop(path, 0.1), ["--height", "0.1"]
+    else:
+        path = os.path.join(URDF, "biped7.urdf")
+        py = sprung.drop(path, 0.05, duration=0.8, dt=2e-4, integrator="rk4", hold=(40, 0.5), root="planar")
+        args = ["--height", "0.05", "--duration", "0.8", "--dt", "2e-4", "--integrator", "rk4", "--hold", "40,0.5",
+                "--root", "planar"]
+    out = cli_drop(path, *args)
+    assert out.returncode == 0, out.stderr
+    cli = json.loads(out.stdout)
+    assert py.keys() == cli.keys()
+    for k in cli:
+        assert py[k] == cli[k], k
+    assert py["touched"] and py["feet"] and py["peak_grf"] > py["weight"] > 0
+    if case == "box":
+        assert py["mass"] == 2.0 and list(py["feet"]) == ["box"] and abs(py["grf_rest"] / py["weight"] - 1) < 0.05
+    if case == "biped7_hold":
+        assert py["integrator"] == "rk4" and py["dt"] == 2e-4
+
+
+@pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
+def test_drop_never_touching_raises(tmp_path):
+    path = tmp_path / "box.urdf"
+    path.write_text(BOX)
+    with pytest.raises(sprung.Error, match="never touched anything"):  # welded 10 cm above the ground
+        sprung.drop(path, 0.1, duration=0.2, root="fixed", contact="collision")
+    out = cli_drop(path, "--height", "0.1", "--duration", "0.2", "--root", "fixed", "--contact", "collision")
+    assert out.returncode == 1 and "never touched anything" in out.stderr
+
+
+def test_drop_a_spec_and_bad_options():
+    path = os.path.join(URDF, "biped7.urdf")
+    by_path = sprung.drop(path, 0.1, duration=0.5)
+    assert sprung.drop(sprung.load_urdf(path, root="auto"), 0.1, duration=0.5) == by_path
+    with pytest.raises(sprung.Error, match="root, contact: load_urdf's options"):
+        sprung.drop(sprung.load_urdf(path), 0.1, root="floating", contact="none")
+    with pytest.raises(sprung.Error, match="hold="):
+        sprung.drop(path, 0.1, hold=(0, 1))
+    with pytest.raises(sprung.Error, match="root="):
+        sprung.drop(path, 0.1, root="welded")
+    with pytest.raises(sprung.Error, match=r"sprung.biobiped.drop\(variant='bsea'"):
+        sprung.drop("bsea", 0.1)
+
+
+def test_joint_values_by_name():
+    m = sprung.load_urdf(os.path.join(URDF, "biped7.urdf"), root="floating").compile()
+    d = m.data()
+    knee = m.joint("knee_l")
+    d.joint("knee_l").q = -0.4
+    d.joint("knee_l").qd = 1.5
+    d.joint("knee_l").tau = 2.0
+    assert d.q[knee.qadr] == -0.4 and d.qd[knee.dadr] == 1.5 and d.qfrc_applied[knee.dadr] == 2.0
+    d.step(5)
+    assert d.joint("knee_l").q == d.q[knee.qadr] and d.joint("knee_l").qd == d.qd[knee.dadr]
+    root = d.joint(m.joint_names[0])  # the floating root: views on its 7 coordinates and 6 velocities
+    assert root.q.shape == (7,) and root.qd.shape == (6,)
+    root.q[2] = 1.25
+    assert d.q[m.joint(m.joint_names[0]).qadr + 2] == 1.25
+    with pytest.raises(sprung.Error, match=r"unknown joint 'kne' \(joints: root, hip_l, knee_l"):
+        d.joint("kne")
+    with pytest.raises(sprung.Error, match="finite"):
+        d.joint("knee_l").q = float("nan")
+    with pytest.raises(sprung.Error, match="needs 1 value"):
+        d.joint("knee_l").q = [1.0, 2.0]

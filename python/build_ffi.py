@@ -7,11 +7,12 @@ compiled module calls C directly (a call costs ~0.1 us, where ABI mode's libffi 
 releases the GIL on every call, and CFFI is a Debian package (python3-cffi).
 
     python3 build_ffi.py --include DIR [--include DIR] --libdir DIR --out DIR [--rpath PATH]
-(CMake runs this; setup.py calls make_ffi() for `pip install ./python`).
+(CMake runs this; for `pip install ./python`, setup.py names ffi_for_setup in cffi_modules).
 """
 import argparse
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -89,7 +90,7 @@ def cdef_text(include_dirs, cc=None):
     return text + CDEF_EXTRA
 
 
-def make_ffi(include_dirs, library_dirs, rpath=None):
+def make_ffi(include_dirs, library_dirs, rpath=None, **extension):
     include_dirs = [os.path.abspath(d) for d in include_dirs]
     library_dirs = [os.path.abspath(d) for d in library_dirs]
     ffi = cffi.FFI()
@@ -101,8 +102,41 @@ def make_ffi(include_dirs, library_dirs, rpath=None):
     ffi.set_source("sprung._sprung", "#define _DEFAULT_SOURCE 1\n" + includes + SOURCE_EXTRA,
                    include_dirs=list(include_dirs), library_dirs=list(library_dirs),
                    libraries=["sprung_models", "sprung", "m"], extra_link_args=link,
-                   extra_compile_args=["-O2", "-Wno-unused-function"])
+                   extra_compile_args=["-O2", "-Wno-unused-function"], **extension)
     return ffi
+
+
+def find_sprung():
+    """The include and library folders of a sprung to build against: SPRUNG_PREFIX (an install
+    prefix or a CMake build tree), else pkg-config's sprung_models (PKG_CONFIG_PATH)."""
+    prefix = os.environ.get("SPRUNG_PREFIX")
+    if prefix:
+        prefix = os.path.abspath(prefix)
+        cache = os.path.join(prefix, "CMakeCache.txt")
+        if os.path.exists(cache):  # a build tree: the source's headers, the generated version.h, build/lib
+            src = re.search(r"^CMAKE_HOME_DIRECTORY:INTERNAL=(.*)$", open(cache).read(), re.M).group(1)
+            return [os.path.join(src, "include"), os.path.join(prefix, "include")], [os.path.join(prefix, "lib")]
+        libs = [os.path.join(prefix, d) for d in ["lib", "lib64"] + sorted(os.listdir(os.path.join(prefix, "lib")))
+                if os.path.exists(os.path.join(prefix, d, "libsprung.so"))] if os.path.isdir(prefix) else []
+        if not libs:
+            raise SystemExit("sprung: SPRUNG_PREFIX=%s holds no lib*/libsprung.so (an install prefix or a build tree)"
+                             % prefix)
+        return [os.path.join(prefix, "include")], libs[:1]
+    try:
+        run = lambda *a: subprocess.run(["pkg-config"] + list(a) + ["sprung_models"], check=True,  # noqa: E731
+                                        capture_output=True, text=True).stdout
+        cflags, libs = run("--cflags-only-I"), run("--libs-only-L")
+    except (OSError, subprocess.CalledProcessError):
+        raise SystemExit("sprung: cannot find an installed sprung: set SPRUNG_PREFIX=<prefix or build tree>, or "
+                         "PKG_CONFIG_PATH=<prefix>/lib/pkgconfig (cmake --install puts sprung_models.pc there)")
+    return [f[2:] for f in shlex.split(cflags)], [f[2:] for f in shlex.split(libs)]
+
+
+def ffi_for_setup():
+    """setup.py's cffi_modules entry: the module for the interpreter that runs the build (its own
+    ABI tag, not the stable ABI), with the libraries' folder as its run path."""
+    inc, lib = find_sprung()
+    return make_ffi(inc, lib, rpath=lib, py_limited_api=False)
 
 
 def main():

@@ -172,6 +172,10 @@ if(SPRUNG_HAVE_PYTHON)
   else()
     message(STATUS "pytest not found (Debian python3-pytest): the Python tests are skipped")
   endif()
+  # the wheel as a user builds and installs it (pip wheel against an installed sprung, a venv)
+  add_test(NAME python_wheel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_wheel_test.sh ${SPRUNG_PYTHON}
+                                     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_wheel PROPERTIES LABELS "slow;python;package" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
 
 # hostile and careless input (tests/hostile/): the library's cases, the command line's (exit codes,

@@ -26,6 +26,7 @@ set(SPRUNG_MODELS_SOVERSION 5)
 option(SPRUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPRUNG_TSAN "Build with ThreadSanitizer (the thread tests)" OFF)
 option(SPRUNG_FUZZ "Build the libFuzzer targets (tests/fuzz/; needs clang)" OFF)
+option(SPRUNG_WERROR "Treat the project's own warnings as errors (-Werror; CI turns it on)" OFF)
 option(SPRUNG_BUILD_TESTS "Build the cmocka test suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPRUNG_BUILD_BENCH "Build the benchmarks (needs MuJoCo for the comparisons)" ${PROJECT_IS_TOP_LEVEL})
 
@@ -125,6 +126,12 @@ endif()
 set(SPRUNG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 set(SPRUNG_C_FLAGS ${SPRUNG_WARNINGS} -Wmissing-prototypes -ffp-contract=off)
 set(SPRUNG_CXX_FLAGS ${SPRUNG_WARNINGS} -ffp-contract=off)
+if(SPRUNG_WERROR)
+  # the project's own targets only (they take SPRUNG_C_FLAGS / SPRUNG_CXX_FLAGS), not the system
+  # libraries' headers or CMake's checks
+  list(APPEND SPRUNG_C_FLAGS -Werror)
+  list(APPEND SPRUNG_CXX_FLAGS -Werror)
+endif()
 if(SPRUNG_SANITIZE)
   # float-cast-overflow: a double too large for its integer type (e.g. a step count) is caught too
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -1,4 +1,4 @@
-/* labels: regression -- sprung tests, test_regression_standard_man.c: sprung's own measured
+/* labels: unit;regression -- sprung tests, test_regression_standard_man.c: sprung's own measured
  * values for the standard man of seed 001 where they are not what the paper reports: the
  * open-loop torque replay that drifts and falls, and the parts of findings 4.2, 4.3 and 4.4 that
  * do not hold in sprung's model. Each test pins what sprung computes today, with the paper's
@@ -7,9 +7,15 @@
  * The parts that hold are validation tests in test_standard_man.c.
  *
  * Tolerances (the runs are deterministic; these absorb compiler and CPU differences, as in
- * test_regression_drop.c): distances 0.1 %; relative changes of impact peaks 0.1 percentage
- * points; event times 1 ms (10 steps); deflections 20 um. After an intended change, review the
- * printed values and update the PIN_ constants below (they are not golden-file values). */
+ * test_regression_drop.c): distances 0.1 %; event times 1 ms (10 steps); deflections 20 um.
+ * Each pin was checked against round-off: scaling the root's initial velocities (an initial
+ * condition, from the step hook's first call) by 1 + e, e = +-1e-15, 1e-14, 1e-13, +-1e-12,
+ * +-3e-12, 1e-11 (measured, Release build, x86-64), moved the distances by at most 5.5e-4 m
+ * (0.002 %), the fall and drift times by 0.1 ms (one step) and the deflection by less than 1e-6 m. The
+ * running impact peaks are not pinned: they move by points (see the finding below), so what is
+ * asserted is the finding, with a margin round-off does not cross. After an intended change,
+ * review the printed values and update the PIN_ constants below (they are not golden-file
+ * values). */
 #include <stdlib.h>
 
 #include "sprung/robots/standard_man.h"
@@ -18,10 +24,6 @@
 // sprung's values, measured (Release build, x86-64); the seed's claims are in the tests' comments
 #define PIN_T_FALL 0.6562 // s
 #define PIN_T_DRIFT 0.3243 // s
-#define PIN_KNEE_TQ -32.786 // %
-#define PIN_ANKLE_TQ -58.800 // %
-#define PIN_KNEE_PW -34.677 // %
-#define PIN_ANKLE_PW -46.509 // %
 #define PIN_KC 27.7313 // m
 #define PIN_KD_I 26.4358 // m
 #define PIN_KD_II 31.9170 // m
@@ -86,21 +88,35 @@ static void test_torque_input_drift(void** state) {
 // with the ground". In sprung's running at Kc, ankle compliance lowers the hip and knee torque
 // peaks more than knee compliance lowers the hip and ankle ones (the same at dt 5e-5 and
 // 2.5e-5 s and at a third and three times the contact stiffness; at dt 1e-4 s the bouncing
-// runner's peaks are not converged). Pinned: the mean change of the other two joints' peaks.
-// These peaks (the largest values in 50 ms windows after touchdowns) are sensitive to round-off
-// beyond their 0.1-point tolerance: scaling every evaluation's accelerations by 1 + 2e-16,
-// 4e-16 or 1e-15 moved the knee-compliant power peaks by 0.004, 0.06 and 8.5 points (measured),
-// so a change to the round-off of the dynamics or of the inputs (the armature and prescribed
-// corrections' path, engine/step.c; the gait profile's harmonics) re-pins them.
+// runner's peaks are not converged). Asserted: that finding, as the mean change of the other two
+// joints' peaks against the rigid runner, with margins round-off does not cross.
+// These peaks (the largest values in 50 ms windows after touchdowns) are sensitive to round-off:
+// scaling every evaluation's accelerations by 1 + 2e-16, 4e-16 or 1e-15 moved the knee-compliant
+// power peaks by 0.004, 0.06 and 8.5 points (measured), and scaling the root's initial velocities
+// by 1 + e (33 values: e = -4.6e-12 .. 4.6e-12 in steps of 4e-13, +-1e-15, 1e-14, 1e-13, +-1e-12,
+// +-3e-12 and 1e-11; measured, Release build, x86-64) gave, in %: knee-compliant torques -32.786 at every e; ankle-compliant torques
+// -57.19 .. -58.84; knee-compliant powers -33.86 .. -35.29; ankle-compliant powers -46.39 ..
+// -47.37. The thresholds below sit at least 7 points (torques) and 13 points (powers: beyond
+// the 8.5-point move) inside those ranges; they used to be pins at 0.1 point, re-pinned after
+// every change to the round-off of the dynamics or of the inputs.
 static void test_finding_knee_location_running(void** state) {
   (void)state;
   const sprWalkResult* r0 = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, SPR_SM_KA);
   const sprWalkResult* knee = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KC);
   const sprWalkResult* ankle = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_ANKLE, SPR_SM_KC);
-  pin("running Kc, knee compliant: other joints' torque peaks (%)", others(knee, r0, SPR_SM_KNEE, 0), PIN_KNEE_TQ, 0.1);
-  pin("running Kc, ankle compliant: other joints' torque peaks (%)", others(ankle, r0, SPR_SM_ANKLE, 0), PIN_ANKLE_TQ, 0.1);
-  pin("running Kc, knee compliant: other joints' power peaks (%)", others(knee, r0, SPR_SM_KNEE, 1), PIN_KNEE_PW, 0.1);
-  pin("running Kc, ankle compliant: other joints' power peaks (%)", others(ankle, r0, SPR_SM_ANKLE, 1), PIN_ANKLE_PW, 0.1);
+  double ktq = others(knee, r0, SPR_SM_KNEE, 0), atq = others(ankle, r0, SPR_SM_ANKLE, 0);
+  double kpw = others(knee, r0, SPR_SM_KNEE, 1), apw = others(ankle, r0, SPR_SM_ANKLE, 1);
+  printf("  running Kc, the other joints' impact peaks against the rigid runner: knee compliant torque %.3f %%, power "
+         "%.3f %%; ankle compliant torque %.3f %%, power %.3f %%\n", ktq, kpw, atq, apw);
+  // knee compliance lowers the hip and ankle torque peaks by more than 25 % (observed 32.8 %)
+  assert_true(ktq < -25);
+  // ankle compliance lowers the hip and knee torque peaks by more than 50 % (observed 57.2 .. 58.8 %)
+  assert_true(atq < -50);
+  // ... which is more than knee compliance does, by over 15 points (observed 24.4 .. 26.1)
+  assert_true(atq < ktq - 15);
+  // both lower the other joints' power peaks by more than 20 % (observed 33.9 .. 35.3 % and 46.4 .. 47.4 %)
+  assert_true(kpw < -20);
+  assert_true(apw < -20);
 }
 
 // Finding 4.3 beyond Fig. 9. Seed 001: "the performances of the Model II are inferior respect to

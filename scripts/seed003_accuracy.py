@@ -13,8 +13,8 @@
       run `SPRUNG drop --json` for the named cases (labels of Tables II-IV, e.g. "stiff 0.15 m")
       with sprung drop's defaults (or the options after --) and compare them with REF.json
 
-The reference is made by `cmake --build build --target seed003_reference` (RK4 at 1e-6 s; see
-bench/README.md). Relative differences are |value - ref| / |ref|.
+The reference, tests/golden/seed003_reference.json, is made by `cmake --build build --target
+regen-golden` with the other golden files (RK4 at 1e-6 s; see bench/README.md). Relative differences are |value - ref| / |ref|.
 """
 import json
 import math

@@ -50,14 +50,6 @@ foreach(src ${SPRUNG_TEST_SOURCES})
   sprung_test(${name} SOURCES ${src} LABELS "${labels}")
 endforeach()
 
-# `cmake --build build --target regen-golden`: rewrite the regression golden files after an
-# intended change (review the diff before committing; scripts/regen-golden shows it)
-add_custom_target(regen-golden
-  COMMAND test_regression_drop --regen ${CMAKE_CURRENT_SOURCE_DIR}/golden/drop_metrics.csv
-  DEPENDS test_regression_drop
-  COMMENT "Regenerating tests/golden/drop_metrics.csv"
-  VERBATIM)
-
 # libsprung exports no robot or study symbol; libsprung_models exports its whole API
 add_test(NAME nm_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nm_layers_test.sh $<TARGET_FILE:sprung>
                                 $<TARGET_FILE:sprung_models> ${PROJECT_SOURCE_DIR}/include/sprung/analysis ${PROJECT_SOURCE_DIR}/include/sprung/robots)
@@ -97,23 +89,44 @@ set_tests_properties(cli_plugins PROPERTIES LABELS "cli" TIMEOUT 120)
 add_test(NAME cli_drop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_drop_test.sh $<TARGET_FILE:sprung_cli>)
 set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
 # seed 003's accuracy: two drops with `sprung drop`'s default integration against the stored
-# reference (RK4 at 1e-6 s, tests/data/seed003_reference.json) within 0.5 %. The full table is
-# `scripts/seed003_accuracy.py compare`; `--target seed003_reference` remakes the reference (RK4
-# at 1e-6 s over the whole study: tens of CPU minutes) after a change to the robots or metrics.
+# reference (RK4 at 1e-6 s, the golden file tests/golden/seed003_reference.json) within 0.5 %.
+# The full table is `scripts/seed003_accuracy.py compare`; the regen-golden target (below)
+# remakes the reference after a change to the robots or metrics.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME seed003_accuracy COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py drops
-           ${CMAKE_CURRENT_SOURCE_DIR}/data/seed003_reference.json $<TARGET_FILE:sprung_cli> "stiff 0.15 m" "b-SEA 1 x 87")
+           ${CMAKE_CURRENT_SOURCE_DIR}/golden/seed003_reference.json $<TARGET_FILE:sprung_cli> "stiff 0.15 m" "b-SEA 1 x 87")
   set_tests_properties(seed003_accuracy PROPERTIES LABELS "validation" TIMEOUT 120)
-  add_custom_target(seed003_reference
-    COMMAND $<TARGET_FILE:sprung_cli> study seed003 --integrator rk4 --dt 1e-6 --fresh --out ${PROJECT_BINARY_DIR}/seed003-reference
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py reference
-            ${PROJECT_BINARY_DIR}/seed003-reference ${CMAKE_CURRENT_SOURCE_DIR}/data/seed003_reference.json
-            --made-by "sprung study seed003 --integrator rk4 --dt 1e-6 (cmake --build build --target seed003_reference)"
-    DEPENDS sprung_cli
-    COMMENT "seed 003's reference: the whole study with RK4 at 1e-6 s (tens of CPU minutes)"
-    VERBATIM USES_TERMINAL)
 endif()
+
+# The golden files, tests/golden/ (sprung's own output, stored; the tests' inputs are in
+# tests/data/), and the one way to rewrite them all after an intended change:
+#   cmake --build build --target regen-golden      (scripts/regen-golden also shows the diff)
+#   drop_metrics.csv        test_regression_drop --regen FILE: every drop metric, the median of
+#                           five perturbed runs and its tolerance (a minute)
+#   seed003_reference.json  `sprung study seed003` with RK4 at 1e-6 s over the whole study, read by
+#                           scripts/seed003_accuracy.py reference (tens of CPU minutes, on all cores)
+# Review the diff before committing.
+cmake_host_system_information(RESULT _sprung_ncpu QUERY NUMBER_OF_LOGICAL_CORES)
+set(_regen_commands
+  COMMAND test_regression_drop --regen ${CMAKE_CURRENT_SOURCE_DIR}/golden/drop_metrics.csv)
+set(_regen_depends test_regression_drop)
+if(Python3_FOUND)
+  list(APPEND _regen_commands
+    COMMAND $<TARGET_FILE:sprung_cli> study seed003 --integrator rk4 --dt 1e-6 --fresh --jobs ${_sprung_ncpu}
+            --out ${PROJECT_BINARY_DIR}/seed003-reference
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py reference
+            ${PROJECT_BINARY_DIR}/seed003-reference ${CMAKE_CURRENT_SOURCE_DIR}/golden/seed003_reference.json
+            --made-by "sprung study seed003 --integrator rk4 --dt 1e-6 (cmake --build build --target regen-golden)")
+  list(APPEND _regen_depends sprung_cli)
+else()
+  message(STATUS "Python 3 not found: regen-golden cannot remake tests/golden/seed003_reference.json")
+endif()
+add_custom_target(regen-golden ${_regen_commands}
+  DEPENDS ${_regen_depends}
+  COMMENT "Regenerating the golden files in tests/golden/ (drop metrics; seed 003's RK4 reference: tens of CPU minutes)"
+  VERBATIM USES_TERMINAL)
+
 # `sprung study seed000` and `seed002`: readings, sensitivity, three-status findings
 add_test(NAME cli_study_walkers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_walkers_test.sh $<TARGET_FILE:sprung_cli>)
 set_tests_properties(cli_study_walkers PROPERTIES LABELS "cli" TIMEOUT 180)

@@ -234,6 +234,9 @@ endif()
 
 include(CTest)
 if(SPRUNG_BUILD_TESTS AND BUILD_TESTING)
+  # sprung_test_policy(): labels (exactly one of unit and slow) and the sanitizers' longer
+  # timeouts, called at the end of each folder's CMakeLists.txt
+  include(cmake/test_policy.cmake)
   add_subdirectory(tests)
   add_subdirectory(examples)
 endif()

@@ -1,4 +1,4 @@
-# examples: each is also a test (label: example). This file builds them inside sprung's tree
+# examples: each is also a test (labels: unit;example). This file builds them inside sprung's tree
 # (add_subdirectory) and, unchanged, as a project of its own against an installed sprung:
 #   cmake -S examples -B build-ex -DCMAKE_PREFIX_PATH=/where/sprung/is/installed
 # (tests/package_test.sh does exactly that from a scratch prefix).
@@ -30,21 +30,21 @@ target_compile_definitions(swap_actuator PRIVATE SPRUNG_MODELS_DIR="${EX_URDF_DI
 target_link_libraries(swap_actuator PRIVATE sprung::sprung)
 add_dependencies(swap_actuator my_bsea)
 add_test(NAME example_swap_actuator COMMAND swap_actuator $<TARGET_FILE:my_bsea>)
-set_tests_properties(example_swap_actuator PROPERTIES LABELS "example" TIMEOUT 120)
+set_tests_properties(example_swap_actuator PROPERTIES LABELS "unit;example" TIMEOUT 120)
 
 # the tutorial: a model built in C, stepped, its energy ledger read (engine only)
 add_executable(hello_pendulum hello_pendulum.c)
 target_compile_options(hello_pendulum PRIVATE ${EX_FLAGS})
 target_link_libraries(hello_pendulum PRIVATE sprung::sprung)
 add_test(NAME example_hello_pendulum COMMAND hello_pendulum)
-set_tests_properties(example_hello_pendulum PROPERTIES LABELS "example" TIMEOUT 60)
+set_tests_properties(example_hello_pendulum PROPERTIES LABELS "unit;example" TIMEOUT 60)
 
 # seed 003's question as a user would ask it: sweep heights, find the critical one (models layer)
 add_executable(drop_sweep drop_sweep.c)
 target_compile_options(drop_sweep PRIVATE ${EX_FLAGS})
 target_link_libraries(drop_sweep PRIVATE sprung::models)
 add_test(NAME example_drop_sweep COMMAND drop_sweep)
-set_tests_properties(example_drop_sweep PROPERTIES LABELS "example" TIMEOUT 120)
+set_tests_properties(example_drop_sweep PROPERTIES LABELS "unit;example" TIMEOUT 120)
 
 # the Python examples (in sprung's tree, with the package built into build/python)
 if(SPRUNG_HAVE_PYTHON)
@@ -56,6 +56,12 @@ if(SPRUNG_HAVE_PYTHON)
   add_test(NAME example_python_pd_controller COMMAND ${SPRUNG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/pd_controller.py
            ${EX_URDF_DIR}/bsea_pendulum.urdf)
   foreach(t drop_sweep swap_actuators pd_controller)
-    set_tests_properties(example_python_${t} PROPERTIES LABELS "example;python" TIMEOUT 180 ENVIRONMENT "${_pyenv}")
+    set_tests_properties(example_python_${t} PROPERTIES LABELS "unit;example;python" TIMEOUT 180 ENVIRONMENT "${_pyenv}")
   endforeach()
+endif()
+
+# in sprung's tree: every test exactly one of unit and slow, timeouts scaled under the sanitizers
+# (cmake/test_policy.cmake; not in a project of its own)
+if(COMMAND sprung_test_policy)
+  sprung_test_policy()
 endif()

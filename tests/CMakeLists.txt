@@ -1,8 +1,12 @@
 # sprung tests: one cmocka executable per module, plus validation and regression suites.
-# Labels: unit (fast, every module), validation (physics against closed forms, independent
-# computations or published numbers), regression (pins of sprung's own output: golden files and
-# measured values, including where a published finding does not hold), cli (the command-line
-# tool), example.
+# Labels: every test has exactly one of
+#   unit   the fast gate: `ctest -L unit -j2` (about a minute on two cores; keep it under two)
+#   slow   studies, sweeps, the installed package, the browser, long validation
+# (cmake/test_policy.cmake stops the configure otherwise) and its kinds: validation (physics
+# against closed forms, independent computations or published numbers), regression (sprung's own
+# output: golden files, measured values with margins round-off cannot cross, bit-identity),
+# cli (the command-line tool), python, hostile, threads, example, browser, package, bench.
+# A test file's labels are on its first line: /* labels: unit;validation */
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # A suite that uses only the public API links the shared libraries, so the product itself is
@@ -45,7 +49,7 @@ foreach(src ${SPRUNG_TEST_SOURCES})
   string(REGEX MATCH "^/\\* labels: ([a-z;]+)" _ "${first}")
   set(labels ${CMAKE_MATCH_1})
   if(NOT labels)
-    set(labels unit)
+    message(FATAL_ERROR "${src}: no labels on the first line (/* labels: unit;validation */)")
   endif()
   sprung_test(${name} SOURCES ${src} LABELS "${labels}")
 endforeach()
@@ -64,7 +68,7 @@ endif()
 
 # the command-line tool: exit codes and messages for good and bad input
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 
 # test_actuators loads the example user plugin (examples/user_plugin/my_bsea.c) by path
 target_compile_definitions(test_actuators PRIVATE SPRUNG_USER_PLUGIN="$<TARGET_FILE:my_bsea>")
@@ -83,11 +87,11 @@ add_dependencies(test_plugin_abi v1_spring my_bsea)
 
 # `sprung plugins` and --actuator
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugins_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_plugins PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli_plugins PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 
 # `sprung drop` and `sprung study`
 add_test(NAME cli_drop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_drop_test.sh $<TARGET_FILE:sprung_cli>)
-set_tests_properties(cli_drop PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli_drop PROPERTIES LABELS "slow;cli" TIMEOUT 120)
 # seed 003's accuracy: two drops with `sprung drop`'s default integration against the stored
 # reference (RK4 at 1e-6 s, the golden file tests/golden/seed003_reference.json) within 0.5 %.
 # The full table is `scripts/seed003_accuracy.py compare`; the regen-golden target (below)
@@ -96,7 +100,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME seed003_accuracy COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/seed003_accuracy.py drops
            ${CMAKE_CURRENT_SOURCE_DIR}/golden/seed003_reference.json $<TARGET_FILE:sprung_cli> "stiff 0.15 m" "b-SEA 1 x 87")
-  set_tests_properties(seed003_accuracy PROPERTIES LABELS "validation" TIMEOUT 120)
+  set_tests_properties(seed003_accuracy PROPERTIES LABELS "unit;validation" TIMEOUT 120)
 endif()
 
 # The golden files, tests/golden/ (sprung's own output, stored; the tests' inputs are in
@@ -129,30 +133,30 @@ add_custom_target(regen-golden ${_regen_commands}
 
 # `sprung study seed000` and `seed002`: readings, sensitivity, three-status findings
 add_test(NAME cli_study_walkers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_walkers_test.sh $<TARGET_FILE:sprung_cli>)
-set_tests_properties(cli_study_walkers PROPERTIES LABELS "cli" TIMEOUT 180)
+set_tests_properties(cli_study_walkers PROPERTIES LABELS "slow;cli" TIMEOUT 180)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli_walk PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 # --terrain for sim, drop and walk; <collision> shapes; bad terrain input
 add_test(NAME cli_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_terrain_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_terrain PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli_terrain PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 # `sprung view`, --poses, --animate and PDF figures
 add_test(NAME cli_view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_view PROPERTIES LABELS "cli" TIMEOUT 120)
+set_tests_properties(cli_view PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 # the MJCF port of the MuJoCo benchmarks reproduces sprung's dynamics (only with MuJoCo)
 if(SPRUNG_HAVE_MUJOCO)
   sprung_test(mjcf_export_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_export_test.c
-              ${PROJECT_SOURCE_DIR}/bench/mjcf_export.c LABELS bench)
+              ${PROJECT_SOURCE_DIR}/bench/mjcf_export.c LABELS "unit;bench")
   target_include_directories(mjcf_export_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   target_link_libraries(mjcf_export_test PRIVATE sprung_mujoco)
 endif()
 # the installed package: cmake --install to a scratch prefix, examples built outside the tree
 # with find_package(sprung) and with pkg-config (tests/package_test.sh)
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(package PROPERTIES LABELS "package" TIMEOUT 300)
+set_tests_properties(package PROPERTIES LABELS "slow;package" TIMEOUT 300)
 # `sprung sweep`: threads, MPI, resuming, failures, bad specs
 add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:sprung_cli> ${SPRUNG_HAVE_MPI})
-set_tests_properties(cli_sweep PROPERTIES LABELS "cli" TIMEOUT 300)
+set_tests_properties(cli_sweep PROPERTIES LABELS "slow;cli" TIMEOUT 300)
 # the Python package (pytest): against the C library bit for bit, NumPy views, errors, threads
 if(SPRUNG_HAVE_PYTHON)
   add_executable(py_ref_run py_ref_run.c)
@@ -161,7 +165,7 @@ if(SPRUNG_HAVE_PYTHON)
   execute_process(COMMAND ${SPRUNG_PYTHON} -c "import pytest" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)
   if(_no_pytest EQUAL 0)
     add_test(NAME python COMMAND ${SPRUNG_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-    set_tests_properties(python PROPERTIES LABELS "python" TIMEOUT 300
+    set_tests_properties(python PROPERTIES LABELS "unit;python" TIMEOUT 300
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPRUNG_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPRUNG_CLI=$<TARGET_FILE:sprung_cli>;SPRUNG_PY_REF=$<TARGET_FILE:py_ref_run>;SPRUNG_USER_PLUGIN=$<TARGET_FILE:my_bsea>")
   else()
     message(STATUS "pytest not found (Debian python3-pytest): the Python tests are skipped")
@@ -175,7 +179,7 @@ sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.
             LABELS "unit;hostile")
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_hostile PROPERTIES LABELS "cli;hostile" TIMEOUT 180)
+set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
 # the animated view in a real browser (Debian chromium, headless): loads without errors, the
 # slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
 # without chromium.
@@ -184,5 +188,8 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
            $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
-  set_tests_properties(browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
+  set_tests_properties(browser PROPERTIES LABELS "slow;browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
+
+# every test above: exactly one of unit and slow; timeouts scaled under the sanitizers
+sprung_test_policy()

@@ -1,4 +1,4 @@
-/* labels: regression -- sprung tests, test_regression_walkers.c: sprung's own measured values for
+/* labels: unit;regression -- sprung tests, test_regression_walkers.c: sprung's own measured values for
  * the walking models of seed 000 and seed 002 where they are not the seed's: the five-step
  * dkappa5 of the three OLASAT cases, and the time at which the seed 002 pendulum of case 3
  * catches up with its moving equilibrium (the seed reports negative quasi-stiffness, sprung's

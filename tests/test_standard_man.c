@@ -1,4 +1,4 @@
-/* labels: validation -- sprung tests, test_standard_man.c: the standard man of seed 001 walking
+/* labels: unit;validation -- sprung tests, test_standard_man.c: the standard man of seed 001 walking
  * and running for 10 s. Motion input tracks the profile to round-off with a closed energy ledger,
  * and the parts of seed 001's findings that hold in sprung's model are asserted against the
  * paper's claims. Where a finding does not hold, sprung's measured value is pinned in

@@ -1,4 +1,4 @@
-/* labels: validation -- sprung tests, test_walkers.c: the walking models of seed 000 (OLASAT
+/* labels: unit;validation -- sprung tests, test_walkers.c: the walking models of seed 000 (OLASAT
  * stance-phase biped) and seed 002 (impedance pendulum, rocker-foot walker) against the
  * published values and closed forms. Where sprung's value differs from the seed's, this file
  * asserts only what holds and prints both; sprung's own value is pinned in

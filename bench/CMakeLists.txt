@@ -44,7 +44,7 @@ if(SPRUNG_HAVE_MUJOCO)
   target_link_libraries(urdf_public PRIVATE sprung sprung_mujoco m)
   if(BUILD_TESTING)
     add_test(NAME urdf_public_mujoco COMMAND urdf_public --check)
-    set_tests_properties(urdf_public_mujoco PROPERTIES LABELS "bench" TIMEOUT 300)
+    set_tests_properties(urdf_public_mujoco PROPERTIES LABELS "slow;bench" TIMEOUT 300)
   endif()
 endif()
 
@@ -55,4 +55,9 @@ if(Python3_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run --build ${PROJECT_BINARY_DIR}
     DEPENDS bench_chain sprung_cli $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_mujoco> $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_terrain> $<$<BOOL:${SPRUNG_HAVE_MUJOCO}>:bench_workprec>
     USES_TERMINAL VERBATIM)
+endif()
+
+# every test exactly one of unit and slow, timeouts scaled under the sanitizers (cmake/test_policy.cmake)
+if(COMMAND sprung_test_policy)
+  sprung_test_policy()
 endif()

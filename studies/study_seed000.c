@@ -181,7 +181,9 @@ static int predicate(const Set* g, int k) {
 // transition loss, else cannot determine (with the range where it holds)
 static void robust_status(Finding* f, const Set* grid, int k) {
   int yes = 0;
-  char on[96] = "", off[96] = "";
+  // five values of at most 4 characters each (28 with the commas): sized so that the reason
+  // below provably fits (-Wformat-truncation)
+  char on[64] = "", off[64] = "";
   for (int i = 0; i < NGRID; i++) {
     int h = predicate(&grid[i], k);
     yes += h;

@@ -4,8 +4,11 @@
  * catches up with its moving equilibrium (the seed reports negative quasi-stiffness, sprung's
  * turns positive after it). The published values are quoted beside each pin; what holds is
  * asserted in test_walkers.c. Tolerances as in test_regression_drop.c: 0.1 % (1e-6 absolute
- * floor) on dimensionless values, 0.3 ms on times. After an intended change, review the printed
- * values and update the PIN_ constants. */
+ * floor) on dimensionless values, 0.3 ms on times. Round-off does not move these pins: scaling
+ * the OLASAT biped's V0 and the pendulum's theta0 (initial conditions) by 1 + e, e = +-1e-15,
+ * 1e-14, 1e-13, +-1e-12, +-3e-12, 1e-11, left dkappa5 unchanged to 9 digits and t_c on the same
+ * sample (measured, Release build, x86-64). After an intended change, review the printed values
+ * and update the PIN_ constants. */
 #include <stdlib.h>
 
 #include "fixtures.h"

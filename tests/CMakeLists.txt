@@ -62,8 +62,6 @@ set_tests_properties(nm_layers PROPERTIES LABELS "unit" TIMEOUT 60)
 # test_alloc replaces malloc in its executable; the sanitizers own malloc, so there it skips
 if(SPRUNG_SANITIZE)
   target_compile_definitions(test_alloc PRIVATE SPRUNG_ALLOC_SKIP)
-  # PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
-  set_tests_properties(test_plot PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # the command-line tool: exit codes and messages for good and bad input
@@ -189,6 +187,12 @@ if(Python3_FOUND)
   add_test(NAME browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
            $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/browser "${SPRUNG_CHROMIUM}")
   set_tests_properties(browser PROPERTIES LABELS "slow;browser" SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()
+
+# PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
+# (test_plot and cli_view draw PDFs; both are in the unit label the ASan build runs)
+if(SPRUNG_SANITIZE)
+  set_tests_properties(test_plot cli_view PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # every test above: exactly one of unit and slow; timeouts scaled under the sanitizers

@@ -1,6 +1,7 @@
 # sprung tests: one cmocka executable per module, plus validation and regression suites.
 # Labels: every test has exactly one of
-#   unit   the fast gate: `ctest -L unit -j2` (about a minute on two cores; keep it under two)
+#   unit   the fast gate: `ctest -L unit -j2` (about a minute of CPU time; keep it under two
+#          minutes on two cores)
 #   slow   studies, sweeps, the installed package, the browser, long validation
 # (cmake/test_policy.cmake stops the configure otherwise) and its kinds: validation (physics
 # against closed forms, independent computations or published numbers), regression (sprung's own
@@ -104,8 +105,9 @@ endif()
 # The golden files, tests/golden/ (sprung's own output, stored; the tests' inputs are in
 # tests/data/), and the one way to rewrite them all after an intended change:
 #   cmake --build build --target regen-golden      (scripts/regen-golden also shows the diff)
-#   drop_metrics.csv        test_regression_drop --regen FILE: every drop metric, the median of
-#                           five perturbed runs and its tolerance (a minute)
+#   drop_metrics.csv        test_regression_drop --regen FILE: every drop metric and its tolerance
+#                           (the spread over twenty perturbed runs; medians of five for the
+#                           round-off-sensitive cases), about a minute
 #   seed003_reference.json  `sprung study seed003` with RK4 at 1e-6 s over the whole study, read by
 #                           scripts/seed003_accuracy.py reference (tens of CPU minutes, on all cores)
 # Review the diff before committing.

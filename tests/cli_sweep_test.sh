@@ -182,9 +182,9 @@ def same(a, b):
 if __name__ == "__main__":
     same(sys.argv[1], sys.argv[2])
 P
-$bin $s1 --jobs 2 --out "$tmp/s1full" >"$tmp/s1full.log" 2>&1 || { echo "FAIL: study seed001"; cat "$tmp/s1full.log"; fails=$((fails+1)); }
+"$bin" $s1 --jobs 2 --out "$tmp/s1full" >"$tmp/s1full.log" 2>&1 || { echo "FAIL: study seed001"; cat "$tmp/s1full.log"; fails=$((fails+1)); }
 nruns=$(python3 -c 'import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute("select count(*) from runs").fetchone()[0])' "$tmp/s1full/runs.db")
-$bin $s1 --jobs 1 --out "$tmp/s1" >/dev/null 2>&1 &
+"$bin" $s1 --jobs 1 --out "$tmp/s1" >/dev/null 2>&1 &
 pid=$!
 n=0
 for i in $(seq 1 400); do
@@ -237,7 +237,7 @@ c = sqlite3.connect(sys.argv[1])
 c.execute("update sweep set value = 'command=study seed001 model=0123456789abcdef' where key = 'signature'")
 c.commit()
 P
-out=$($bin $s1 --jobs 2 --out "$tmp/s1" 2>&1)
+out=$("$bin" $s1 --jobs 2 --out "$tmp/s1" 2>&1)
 printf '%s' "$out" | grep -q "recorded by another build" && printf '%s' "$out" | grep -q "$nruns run now, 0 from the database" &&
   echo "ok: study seed001 notices another build's database" || { echo "FAIL: another build's database read back"; fails=$((fails+1)); }
 python3 "$tmp/same.py" "$tmp/s1full" "$tmp/s1" && echo "ok: another build's records run again" ||

@@ -74,6 +74,16 @@ sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out
   sprModel* m = spr_compile(s, msg, sizeof msg);
   if (!m) return fail(err, errsz, SPR_ERR_INVALID, msg);
   sprData* d = spr_data_new(m, msg, sizeof msg);
+  if (d && m->ncontact == 0 && spr_model_geom_count(m) == 0) {
+    // nothing can touch the ground: not a failure of the call, a robot that touches nothing
+    for (int b = 0; b < m->nbody; b++) out->mass += m->body_mass[b];
+    out->dt = m->opt.timestep;
+    out->integrator = (int)m->opt.integrator;
+    out->grf_rest = NAN;
+    spr_data_free(d);
+    spr_model_free(m);
+    return SPR_OK;
+  }
   sprDropAnalyzer* an = d ? spr_drop_analyzer_new(m, NULL, 0, msg, sizeof msg) : NULL;
   if (!an) {
     spr_data_free(d);

@@ -171,6 +171,7 @@ int cmd_drop_urdf(int argc, char** argv) {
   a.every = 1;
   a.ci = (CliIntegrator){SPR_INTEGRATOR_EULER, -1, -1, 0};
   a.edits.urdf = spr_urdf_options_default();
+  a.edits.backend = -1;
   a.edits.urdf.root = SPR_URDF_ROOT_FLOAT_WELDED; // a drop of a welded robot measures nothing
   const int pr = cli_parse(&kSpec, argc, argv, &a);
   if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
@@ -256,9 +257,12 @@ int cmd_drop_urdf(int argc, char** argv) {
     return st == SPR_ERR_INVALID ? CLI_USAGE : CLI_FAIL;
   }
   if (!r.touched) {
-    cli_error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it floating "
-              "(--root floating) and does it have contact (--contact)?",
-              a.model, a.duration);
+    if (r.steps == 0)
+      cli_error("%s: the robot never touched anything: it has no contact point and no contact geom (a welded model "
+                "gets none by default: --root floating or --contact collision)", a.model);
+    else
+      cli_error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
+                "floating (--root floating) and does it have contact (--contact)?", a.model, a.duration);
     return CLI_FAIL;
   }
   if (cli_ledger_check("the peak mechanical energy", r.max_residual_rel, 1.0, a.ro.strict)) return CLI_FAIL;

@@ -64,6 +64,7 @@ int cmd_sim(int argc, char** argv) {
   a.every = 1;
   a.ci = (CliIntegrator){SPR_INTEGRATOR_EULER, -1, -1, 0};
   a.edits.urdf = spr_urdf_options_default();
+  a.edits.backend = -1;
   const int pr = cli_parse(&kSim, argc, argv, &a);
   if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
   const char* model = a.model;
@@ -147,7 +148,8 @@ int cmd_sim(int argc, char** argv) {
   }
   sprEnergy e;
   spr_energy(m, d, &e);
-  double peak = fabs(e.total) + fabs(e.kinetic), worst = 0;
+  double peak = fabs(e.total) + fabs(e.kinetic), worst = 0, peak_grf = 0;
+  const int ground = m->ncontact > 0 || spr_model_geom_count(m) > 0; // something can touch
   int rc = CLI_OK;
   if (tr) spr_trace_write(tr, m, d);
   CliProgress prog = {.forced = a.progress, .quiet = quiet || json, .duration = duration};
@@ -164,6 +166,11 @@ int cmd_sim(int argc, char** argv) {
     spr_energy(m, d, &e);
     if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak) peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
     if (fabs(e.residual) > worst) worst = fabs(e.residual);
+    if (ground) {
+      double f[3];
+      spr_ground_reaction(m, d, SPR_NONE, f, NULL);
+      if (f[2] > peak_grf) peak_grf = f[2];
+    }
     if (tr && (k + 1) % every == 0 && spr_trace_write(tr, m, d) != SPR_OK) {
       cli_error("writing %s failed", path);
       rc = CLI_FAIL;
@@ -184,10 +191,10 @@ int cmd_sim(int argc, char** argv) {
     else if (!out) remove(path);
   }
   if (json && rc == CLI_OK) {
-    cli_sim_json(stdout, m, d, k, worst, peak, wall);
+    cli_sim_json(stdout, m, d, k, worst, peak, wall, peak_grf);
   } else if (!quiet && !json) {
-    printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators\n", m->name, m->nbody, m->nq,
-           m->nv, m->ncontact, m->nact);
+    printf("model       %s: %d bodies, %d coordinates, %d DOF, %d contacts, %d actuators; backend %s\n", m->name,
+           m->nbody, m->nq, m->nv, m->ncontact, m->nact, spr_backend_name(m->opt.backend));
     if (spr_integrator_adaptive(m->opt.integrator)) {
       sprIntegratorStats is;
       spr_integrator_stats(d, &is);

@@ -168,6 +168,8 @@ static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0}, {"auto", SPR
                                    {"floating", SPR_ROOT_FLOATING, 0},   {"slider", SPR_ROOT_SLIDER, 0},
                                    {"planar", SPR_ROOT_PLANAR_XZ_PITCH, 0}, {"planar_xz", SPR_ROOT_PLANAR_XZ, 0},
                                    {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH, 1}, {NULL, 0, 0}};
+static const CliChoice kBackends[] = {{"bullet", SPR_BACKEND_BULLET, 0}, {"native", SPR_BACKEND_NATIVE, 0},
+                                      {NULL, 0, 0}};
 static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0}, {"collision", SPR_URDF_CONTACT_COLLISION, 0},
                                       {"points", SPR_URDF_CONTACT_POINTS, 0}, {"none", SPR_URDF_CONTACT_NONE, 0},
                                       {NULL, 0, 0}};
@@ -179,6 +181,10 @@ const CliOpt cli_model_group[] = {
      .help = "the root joint, replacing the file's: fixed (welded to the world, URDF's default), floating (a free "
              "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says; auto: "
              "as the model says, but floating where it welds the robot to the world"},
+    {.name = "--backend", .kind = CLI_OPT_ENUM, .off = ME(backend), .choices = kBackends, .meta = "NAME",
+     .dflt = "the model's (backend= in <sprung:options>), else bullet",
+     .help = "the articulated-body pass: bullet (Bullet's btMultiBody) or native (sprung's own Featherstone "
+             "algorithm: the same equations, about half MuJoCo's time per step)"},
     {.name = "--contact", .kind = CLI_OPT_ENUM, .off = ME(urdf.contact), .choices = kContacts, .meta = "MODE",
      .dflt = "auto",
      .help = "where contact comes from: collision (the links' <collision> shapes touch the ground and terrain), "
@@ -344,6 +350,14 @@ sprUrdfOptions cli_model_urdf_options(const ModelEdits* e, int strict) {
 }
 
 int cli_apply_spec_edits(sprSpec* s, const ModelEdits* e) {
+  if (e->backend >= 0) {
+    sprOptions o = spr_spec_options(s);
+    o.backend = (sprBackendType)e->backend;
+    if (spr_spec_set_options(s, &o) != SPR_OK) {
+      cli_error("--backend: %s", spr_spec_error(s));
+      return -1;
+    }
+  }
   for (int i = 0; i < e->nact; i++)
     if (apply_actuator(s, e->act[i])) return -1;
   for (int i = 0; i < e->nterrain; i++)
@@ -507,12 +521,13 @@ int cli_write_failed(const char* path) {
 }
 
 void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,
-                  double wall_s) {
+                  double wall_s, double peak_grf) {
   sprEnergy e;
   spr_energy(m, d, &e);
   cJSON* o = cJSON_CreateObject();
   sj_add_str(o, "model", m->name);
   sj_add_str(o, "integrator", spr_integrator_name(m->opt.integrator));
+  sj_add_str(o, "backend", spr_backend_name(m->opt.backend));
   sj_add_num(o, "dt", m->opt.timestep);
   sj_add_num(o, "t_end", d->time);
   sj_add_int(o, "steps", steps);
@@ -533,6 +548,11 @@ void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max
   sj_add_num(o, "peak_energy", peak_energy);
   sj_add_num(o, "max_residual_rel", peak_energy > 0 ? max_residual / peak_energy : 0.0);
   sj_add_num(o, "wall_s", wall_s);
+  // the ground: the largest total vertical force of the run, and what touches at the end
+  sj_add_num(o, "peak_grf", peak_grf);
+  int touching = 0;
+  for (int c = 0; c < m->ncontact; c++) touching += d->con_depth[c] > 0;
+  sj_add_int(o, "contacts_end", touching + spr_geom_contact_count(m, d));
   if (sj_write(f, o, 0) == 0) fputc('\n', f);
   else cli_error("out of memory writing the run's JSON");
   cJSON_Delete(o);

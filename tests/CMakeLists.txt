@@ -173,6 +173,11 @@ endif()
 # with find_package(sprung) and with pkg-config (tests/package_test.sh)
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package PROPERTIES LABELS "slow;package" TIMEOUT 300)
+# your own robot, end to end: two public robots as published dropped with no edit, bad input
+find_package(Python3 COMPONENTS Interpreter QUIET)
+add_test(NAME cli_own_robot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_own_robot_test.sh $<TARGET_FILE:sprung_cli>
+                                    ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
+set_tests_properties(cli_own_robot PROPERTIES LABELS "slow;cli;validation" TIMEOUT 600)
 # `sprung sweep`: threads, MPI, resuming, failures, bad specs
 add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh $<TARGET_FILE:sprung_cli> ${SPRUNG_HAVE_MPI})
 set_tests_properties(cli_sweep PROPERTIES LABELS "slow;cli" TIMEOUT 300)

@@ -66,6 +66,7 @@ typedef enum sprBackendType {
 /// Backend by name ("bullet", "native"): SPR_OK, or SPR_ERR_INVALID for an unknown name.
 /// spr_backend_name is the inverse ("?" for a value that is no backend).
 SPR_API sprStatus spr_backend_from_name(const char* name, sprBackendType* out);
+/// The name of a backend ("bullet", "native"), "?" for a value that is no backend.
 SPR_API const char* spr_backend_name(sprBackendType b);
 /// The names, comma-separated, for messages.
 #define SPR_BACKENDS_LIST "bullet, native"

@@ -350,7 +350,8 @@ def test_drop_any_is_the_cli_json(tmp_path, case):
     if case == "box":
         path = tmp_path / "box.urdf"
         path.write_text(BOX)  # welded by the file: floating with its collision box (root and contact auto)
-        py, args = sprung.drop(str(path), 0.2, duration=1.0), ["--height", "0.2", "--duration", "1"]
+        # 2 s: the tilted box lands on a corner and rocks before it rests (Hunt-Crossley damping)
+        py, args = sprung.drop(str(path), 0.2, duration=2.0), ["--height", "0.2", "--duration", "2"]
     elif case == "biped7":
         path = os.path.join(URDF, "biped7.urdf")
         py, args = sprung.drop(path, 0.1), ["--height", "0.1"]

@@ -61,8 +61,8 @@ typedef struct sprDropAny {
 /// rest_window 0.25 s, no hook.
 SPR_API sprDropAnyOptions spr_drop_any_options_default(void);
 /// Place s (which it changes: the root's initial position, the hold actuators), compile, run and
-/// measure. SPR_OK also for a robot that never touched anything (out->touched = 0: the caller
-/// decides what that means); SPR_ERR_INVALID for a bad option (the message names it) or a model
+/// measure. SPR_OK also for a robot that never touched anything, or has nothing that could touch
+/// (out->touched = 0, steps 0 when nothing could: the caller decides what that means); SPR_ERR_INVALID for a bad option (the message names it) or a model
 /// with nothing to hold or place; SPR_ERR_DIVERGED when the run diverged (the message gives time
 /// and joint). The message goes into err.
 SPR_API sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out, char* err, size_t errsz);

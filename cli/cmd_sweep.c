@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "commands.h"
 #include "sweep.h"
+#include "sweep_export.h"
 
 typedef struct {
-  const char *spec, *db;
+  const char *spec, *db, *csv, *plot, *x, *y, *by;
   int jobs, retry, list;
 } SweepArgs;
 
@@ -24,11 +26,22 @@ static const CliOpt kSweepOpts[] = {
      .help = "run again the points recorded as failed"},
     {.name = "--list", .kind = CLI_OPT_FLAG, .off = offsetof(SweepArgs, list),
      .help = "print the points' command lines and exit"},
+    {.name = "--csv", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, csv), .meta = "FILE.csv",
+     .help = "then write the recorded runs (every ok row's p_* parameters and m_* metrics) as CSV"},
+    {.name = "--plot", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, plot), .meta = "FILE.svg|pdf",
+     .help = "then plot --y against --x from the recorded runs, one line per value of --by"},
+    {.name = "--x", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, x), .meta = "NAME",
+     .help = "the plot's x: a parameter or metric name (e.g. height)"},
+    {.name = "--y", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, y), .meta = "NAME",
+     .help = "the plot's y: a parameter or metric name (e.g. peak_grf)"},
+    {.name = "--by", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, by), .meta = "NAME",
+     .help = "one line per value of this parameter or metric (at most 24)"},
     {.name = NULL}};
 
 static const CliSpec kSweep = {
     .name = "sweep",
-    .usage = "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]",
+    .usage = "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]\n"
+             "                         [--csv FILE.csv] [--plot FILE.svg|pdf --x X --y Y [--by Z]]",
     .about =
         "Run one command over a set of parameter values and record every run in SQLite. SPEC is\n"
         "a JSON object:\n"
@@ -66,7 +79,7 @@ static int under_mpi(void) {
 
 int cmd_sweep(int argc, char** argv) {
   long nproc = sysconf(_SC_NPROCESSORS_ONLN);
-  SweepArgs a = {NULL, NULL, nproc < 1 ? 1 : nproc > 1024 ? 1024 : (int)nproc, 0, 0};
+  SweepArgs a = {.jobs = nproc < 1 ? 1 : nproc > 1024 ? 1024 : (int)nproc};
   const int pr = cli_parse(&kSweep, argc, argv, &a);
   if (pr) return pr == CLI_HELP_SHOWN ? CLI_OK : pr;
   const char *spec = a.spec, *dbpath = a.db;
@@ -75,6 +88,17 @@ int cmd_sweep(int argc, char** argv) {
     cli_error("sweep: no SPEC given (see sprung sweep --help)");
     return CLI_USAGE;
   }
+  if (a.plot && (!a.x || !a.y)) {
+    cli_error("sweep --plot needs --x NAME and --y NAME (a parameter or metric each)");
+    return CLI_USAGE;
+  }
+  if ((a.x || a.y || a.by) && !a.plot) {
+    cli_error("sweep: --x, --y and --by go with --plot FILE.svg|pdf");
+    return CLI_USAGE;
+  }
+  if (a.plot && cli_plot_check(a.plot)) return CLI_USAGE;
+  const char* outs[2] = {a.csv, a.plot};
+  if (cli_check_outputs(outs, 2, &spec, 1)) return CLI_USAGE;
   char exe[PATH_MAX];
   if (sweep_self_exe(exe, sizeof exe)) {
     cli_error("sweep: cannot find the sprung executable (/proc/self/exe)");
@@ -128,6 +152,23 @@ int cmd_sweep(int argc, char** argv) {
     if (failed > 0) rc = CLI_FAIL;
   }
   sweep_db_close(db);
+  // the recorded rows, as the user asked for them (also after failed points: the ok rows)
+  if (!fatal && a.csv) {
+    if (sweep_export_csv(sw.database, a.csv, err, sizeof err)) {
+      cli_error("--csv: %s", err);
+      rc = CLI_FAIL;
+    } else {
+      printf("csv         %s\n", a.csv);
+    }
+  }
+  if (!fatal && a.plot) {
+    if (sweep_export_plot(sw.database, a.plot, a.x, a.y, a.by, err, sizeof err)) {
+      if (err[0]) cli_error("--plot: %s", err);
+      rc = CLI_FAIL;
+    } else {
+      printf("plot        %s\n", a.plot);
+    }
+  }
   sweep_free(&sw);
   return rc;
 }

@@ -76,6 +76,21 @@ else
   echo "ok: the sensor robot's ledger stays under its warning threshold"
 fi
 
+# the sweep's recorded rows as CSV and as a plot, one line per value of --by
+(cd "$src" && "$bin" sweep examples/sweep/drop_heights.json --db "$tmp/sw.db" --jobs 2 --csv "$tmp/sw.csv" \
+  --plot "$tmp/sw.svg" --x height --y peak_grf --by dt >"$tmp/sweep.out" 2>&1)
+if [ "$(head -1 "$tmp/sw.csv")" = "p_height,p_dt,m_peak_grf,m_grf_rest,m_weight,m_bounces_0_energy_restitution,m_settled" ] &&
+   [ "$(wc -l <"$tmp/sw.csv")" -eq 9 ] && grep -q "dt = 0.0001" "$tmp/sw.svg" && grep -q "dt = 0.0002" "$tmp/sw.svg"; then
+  echo "ok: sweep --csv and --plot --by from the recorded rows"
+else
+  echo "FAIL: sweep --csv/--plot"; cat "$tmp/sweep.out"; fails=$((fails+1))
+fi
+expect 2 "sweep --plot needs --x NAME and --y NAME" -- sweep "$src/examples/sweep/drop_heights.json" --plot "$tmp/p.svg"
+cd "$src" # the spec's model path is relative to the folder the sweep runs in
+expect 1 "no parameter or metric named 'mass' in the sweep (known: height dt peak_grf" -- sweep \
+  examples/sweep/drop_heights.json --db "$tmp/sw.db" --plot "$tmp/p.svg" --x mass --y peak_grf
+cd - >/dev/null
+
 # bad input names the option
 expect 2 "--root 'flying' is unknown" -- drop "$tmp/sensor.urdf" --height 0.1 --root flying
 expect 2 "--contact 'mesh' is unknown" -- drop "$tmp/sensor.urdf" --height 0.1 --contact mesh

@@ -1,6 +1,7 @@
 /* sprung — engine/io/mesh.c: triangle meshes through assimp, and exact polyhedral mass
  * properties (divergence theorem over signed tetrahedra, as Mirtich 1996 / Tonon 2004).
  * SPDX-License-Identifier: MIT */
+#define _GNU_SOURCE // qsort_r
 #include <assimp/cimport.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -84,10 +85,11 @@ static void gather_node(Gather* g, const struct aiScene* sc, const struct aiNode
   for (unsigned k = 0; k < nd->mNumChildren && !g->nomem; k++) gather_node(g, sc, nd->mChildren[k], w);
 }
 
-static const double* g_sort_vert; // qsort has no user pointer; loading is not reentrant here
-static int cmp_vert(const void* a, const void* b) {
-  const double* p = g_sort_vert + 3 * *(const int*)a;
-  const double* q = g_sort_vert + 3 * *(const int*)b;
+// vertices in lexicographic order; the vertex array comes as qsort_r's argument (no global: two
+// threads load meshes at once)
+static int cmp_vert(const void* a, const void* b, void* vert) {
+  const double* p = (const double*)vert + 3 * *(const int*)a;
+  const double* q = (const double*)vert + 3 * *(const int*)b;
   for (int k = 0; k < 3; k++)
     if (p[k] != q[k]) return p[k] < q[k] ? -1 : 1;
   return 0;
@@ -107,8 +109,7 @@ static int weld(sprMesh* m) {
     return 0;
   }
   for (int i = 0; i < m->nvert; i++) order[i] = i;
-  g_sort_vert = m->vert;
-  qsort(order, (size_t)m->nvert, sizeof(int), cmp_vert);
+  qsort_r(order, (size_t)m->nvert, sizeof(int), cmp_vert, m->vert);
   int n = 0;
   for (int i = 0; i < m->nvert; i++) {
     const double* p = m->vert + 3 * order[i];
@@ -171,7 +172,9 @@ sprStatus spr_mesh_load(const char* path, const double scale[3], sprMesh* out, c
   }
   aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   const struct aiScene* sc = aiImportFileExWithProperties(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices, NULL, props);
+      // ValidateDataStructure first: a face index out of range (a PLY can claim any) is then an
+      // error here, not a read past an array inside assimp's later steps
+      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices, NULL, props);
   aiReleasePropertyStore(props);
   if (!sc || !sc->mRootNode) {
     spr__err(err, errsz, "mesh '%s' cannot be read: %s", path, aiGetErrorString());

@@ -741,6 +741,9 @@ class Data:
     def actuator(self, name):
         """Telemetry of one actuator (dict: tau, tau_gearbox, tau_motor, tau_elastic, energies, powers)."""
         a = self.model.actuator_id(name) if isinstance(name, str) else int(name)
+        n = self.model.nact
+        if not 0 <= a < n:  # the C array has nact entries: anything else reads foreign memory
+            raise Error("actuator index %d is out of range (the model has %d actuators: 0 to %d)" % (a, n, n - 1))
         t = self._ptr().act[a]
         return {"tau": [t.tau[k] for k in range(lib.SPR_ACT_MAXJOINT)], "tau_gearbox": t.tau_gearbox,
                 "tau_motor": t.tau_motor, "tau_elastic": t.tau_elastic, "E_elastic": t.E_elastic,

@@ -417,3 +417,12 @@ def test_joint_values_by_name():
         d.joint("knee_l").q = float("nan")
     with pytest.raises(sprung.Error, match="needs 1 value"):
         d.joint("knee_l").q = [1.0, 2.0]
+
+
+def test_actuator_index_bounds():
+    """Data.actuator(i) refuses an index outside the model's actuators (it read foreign memory)"""
+    d = sprung.load_urdf(os.path.join(URDF, "biped7.urdf")).compile().data()
+    n = d.model.nact
+    for i in (n, n + 10**6, -1):
+        with pytest.raises(sprung.Error, match="out of range"):
+            d.actuator(i)

@@ -116,6 +116,14 @@ expect 0 "trace" -- sim "$m" --duration 0.01 --out "$tmp/keep.csv"
 head -1 "$tmp/keep.csv" | grep -q '^t,' && ok "trace replaced on success" || bad "trace not replaced"
 [ "$(stat -c %a "$tmp/keep.csv")" != 600 ] && ok "trace permissions" || bad "trace is 0600"
 
+# ---- a PLY face whose index is out of range: a warning naming the mesh and the index, no crash
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999\n' >"$tmp/bad.ply"
+printf '%s\n' '<robot name="p"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial>' \
+  '<collision><geometry><mesh filename="bad.ply"/></geometry></collision></link></robot>' >"$tmp/ply.urdf"
+out=$("$bin" sim "$tmp/ply.urdf" --duration 0.001 2>&1); rc=$?
+if [ "$rc" = 0 ] && printf '%s' "$out" | grep -q "bad.ply' cannot be read: Validation failed: .*mIndices.* is out of range"; then
+  ok "PLY face index out of range"; else bad "PLY face index out of range (rc $rc): $out"; fi
+
 # ---- the inputs are byte-for-byte unchanged
 [ "$(sum "$m")" = "$m0" ] && ok "model.urdf unchanged" || bad "model.urdf changed"
 [ "$(sum "$b")" = "$b0" ] && ok "biped7.urdf unchanged" || bad "biped7.urdf changed"

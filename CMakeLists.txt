@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(sprung VERSION 0.2.0 LANGUAGES C CXX)
+project(sprung VERSION 0.3.0 LANGUAGES C CXX)
 # The shared libraries' soname numbers, one per library. Bump one whenever a public struct that
 # callers allocate or read by field changes layout in that library's headers: SPRUNG_SOVERSION for
 # libsprung (include/sprung/*.h: sprModel, sprData, sprEnergy, the spec's definitions, ...),

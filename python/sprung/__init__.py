@@ -34,7 +34,7 @@ class Error(Exception):
 
 
 def version():
-    """The version of the loaded library, e.g. '0.2.0'."""
+    """The version of the loaded library, e.g. '0.3.0'."""
     return ffi.string(lib.spr_version_string()).decode()
 
 

@@ -35,14 +35,20 @@ for f in seed003_tables.csv seed003.json fig5_stiff_heights.svg fig6_bsea_stiffn
 done
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["cases"])==9 and len(d["findings"])>=10' "$tmp/s3/seed003.json" \
   && echo "ok: study json" || { echo "FAIL: study json"; fails=$((fails+1)); }
-# each finding has one of three answers; holds is null exactly when the document cannot decide,
-# and then a reason is given
+# each finding has one of three answers (holds is null exactly when the document cannot decide,
+# and then why names what it lacks), its sentence and its basis; the counts add up; the error
+# distributions split fitted from predicted numbers
 python3 -c '
 import json,sys
-F=json.load(open(sys.argv[1]))["findings"]
+d=json.load(open(sys.argv[1])); F=d["findings"]
 pair={"holds":True,"does_not_hold":False,"cannot_determine":None}
 assert all(f["status"] in pair and f["holds"] is pair[f["status"]] for f in F)
-assert all(f.get("reason") for f in F if f["status"]=="cannot_determine")' "$tmp/s3/seed003.json" \
+assert all(f.get("why") for f in F if f["status"]=="cannot_determine")
+assert all(f["quote"] and f["section"] and f["basis"] in ("fitted","predicted") for f in F)
+assert all(f.get("fitted") for f in F if f["basis"]=="fitted")
+C=d["finding_counts"]; assert C["total"]==len(F)==C["holds"]+C["does_not_hold"]+C["cannot_determine"]
+T=d["errors"]["tables"]; assert {t["table"] for t in T}=={"Table II","Table III","Table IV"}
+assert sum(t["n"]+t["missing"] for t in T)==123 and sum(t["n"] for t in T if t["basis"]=="fitted")==15' "$tmp/s3/seed003.json" \
   && echo "ok: study findings: three statuses" || { echo "FAIL: study findings status"; fails=$((fails+1)); }
 # the unpublished choices: one choice, no critical heights (a few seconds); the posture's flat
 # reading must move the stiff ankle peak (the foot lands flat instead of toe-down)

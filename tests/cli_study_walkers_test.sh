@@ -38,7 +38,8 @@ pair = {"holds": True, "does_not_hold": False, "cannot_determine": None}
 for d in (s0, s2):
     F = d["findings"]
     assert F and all(f["status"] in pair and f["holds"] is pair[f["status"]] for f in F)
-    assert all(f.get("reason") for f in F if f["status"] == "cannot_determine")
+    assert all(f.get("why") for f in F if f["status"] == "cannot_determine")
+    assert all(f["quote"] and f["basis"] in ("fitted", "predicted") for f in F)
 # seed 000: both readings of the per-step loss, and the one the seed's numbers match
 L = s0["per_step_loss"]
 assert L["seed_matches"] in ("speed", "energy")

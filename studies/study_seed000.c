@@ -146,10 +146,14 @@ static double dk5_of(sprOlasatBipedParams p, int c, double f, char* err, size_t 
   return w.dkappa[w.nsteps - 1];
 }
 
-// the published findings of sec. 6, evaluated on one setting (1 holds, 0 does not)
+// the published findings of sec. 6-7, evaluated on one setting (1 holds, 0 does not); a published
+// magnitude is met within kMagTol (the comparisons are judged on the comparison)
+static const double kMagTol = 0.15;
+static int near(double x, double seed) { return fabs(x / seed - 1) <= kMagTol; }
 enum {
-  F_FTD, F_JUMP, F_VFINAL, F_TORQUE, // sec. 6.1, one stance
-  F_SUSTAINED, F_PERIOD, F_FLAT, F_STEPRATIO, F_STEPSIZE, F_DKORDER, F_DKSIZE, F_CONTROLLER, // sec. 6.2
+  F_FTD, F_JUMP, F_VFINAL, F_TORQUE, F_SUST1, F_KE0, F_VZ, // sec. 6.1, one stance
+  F_SUSTAINED, F_PERIOD, F_STEP1, F_FLAT, F_STEP2, F_DKORDER, F_CTRLJUMP, F_CONTROLLER, // sec. 6.2
+  F_STEPRATIO, F_CTRLOK, // sec. 7
   NF
 };
 static int predicate(const Set* g, int k) {
@@ -158,28 +162,34 @@ static int predicate(const Set* g, int k) {
   case F_FTD: return g->ftd_loss[1] < 0.1 * g->ftd_loss[0]; // seed: 1 % of 20 %, a twentieth
   case F_JUMP: return g->jump[1] < g->jump[0] / 5;          // seed: 0.01 against 0.15 m/s
   case F_VFINAL: return g->v_final[1] > g->v_final[0];
-  case F_TORQUE: return g->s[1].tau_peak > g->s[0].tau_peak;
+  case F_TORQUE: return g->s[0].tau_peak < 0.5 * g->s[1].tau_peak; // "much lower": under half
+  case F_SUST1: return g->s[0].sustained && g->s[1].sustained;
+  case F_KE0: return near(w[0].ke0, kSeedKe0);
   case F_SUSTAINED: return !g->fell[0] && !g->fell[1] && !g->fell[2];
   case F_PERIOD: {
     int up = !g->fell[0];
     for (int n = 1; n < 5; n++) up &= w[0].step[n].t_end > w[0].step[n - 1].t_end;
     return up;
   }
-  case F_FLAT: { // OLASAT's step period changes by a small fraction of the single spring's change
+  case F_STEP1: return near(w[0].mean_step_loss, kSeedStepLoss[0]) && near(dk5(g, 0), kSeedDk[0]);
+  case F_FLAT: { // OLASAT's step period and COM speed change by a small fraction of the single spring's
     double r0 = w[0].step[4].t_end - w[0].step[0].t_end, r1 = 0;
     for (int n = 1; n < 5; n++) r1 = fmax(r1, fabs(w[1].step[n].t_end - w[1].step[0].t_end));
-    return !g->fell[0] && !g->fell[1] && r1 < 0.1 * fabs(r0);
+    return !g->fell[0] && !g->fell[1] && r1 < 0.1 * fabs(r0) && fabs(w[1].mean_speed_loss) < 0.1 * fabs(w[0].mean_speed_loss);
   }
-  case F_STEPRATIO: return w[1].mean_speed_loss < 0.2 * w[0].mean_speed_loss && w[1].mean_step_loss < 0.2 * w[0].mean_step_loss;
+  case F_STEP2: return near(w[1].mean_step_loss, kSeedStepLoss[1]) && near(dk5(g, 1), kSeedDk[1]);
   case F_DKORDER: return dk5(g, 0) > dk5(g, 1);
-  case F_CONTROLLER: return dk5(g, 2) < dk5(g, 1) && dk5(g, 2) < dk5(g, 0);
+  case F_CTRLJUMP: return w[2].mean_ftd_loss < w[0].mean_ftd_loss && w[2].mean_ftd_loss < w[1].mean_ftd_loss;
+  case F_CONTROLLER: return dk5(g, 2) < dk5(g, 1) && dk5(g, 2) < dk5(g, 0) && near(dk5(g, 2), kSeedDk[2]);
+  case F_STEPRATIO: return w[1].mean_step_loss < 0.2 * w[0].mean_step_loss; // kinetic energy, as the sentence says
+  case F_CTRLOK: return dk5(g, 2) < dk5(g, 0);
   default: return 0;
   }
 }
 
-// holds / does not hold if the answer is the same over the whole range of the unpublished
-// transition loss, else cannot determine (with the range where it holds)
-static void robust_status(Finding* f, const Set* grid, int k) {
+// the verdict is on the literal model (grid[0]: f = 0, the seed publishes no step-transition loss);
+// the sweep over f is a sensitivity note in the detail, never a reason for CANNOT DETERMINE
+static void literal_status(Finding* f, const Set* grid, int k) {
   int yes = 0;
   char on[96] = "", off[96] = "";
   for (int i = 0; i < NGRID; i++) {
@@ -189,13 +199,14 @@ static void robust_status(Finding* f, const Set* grid, int k) {
     size_t len = strlen(b);
     snprintf(b + len, sizeof on - len, "%s%.3g", len ? ", " : "", 100 * kLossGrid[i]);
   }
-  if (yes == NGRID || yes == 0) {
-    f->status = finding_status(yes == NGRID);
-    return;
-  }
-  f->status = FINDING_UNDETERMINED;
-  snprintf(f->reason, sizeof f->reason,
-           "it depends on the unpublished step-transition loss f: holds at f = %s %%, not at %s %%", on, off);
+  f->status = finding_status(predicate(&grid[0], k));
+  size_t len = strlen(f->detail);
+  if (yes == NGRID || yes == 0)
+    snprintf(f->detail + len, sizeof f->detail - len, "; the same over the transition loss f = 0-%.0f %% (sensitivity)",
+             100 * kLossGrid[NGRID - 1]);
+  else
+    snprintf(f->detail + len, sizeof f->detail - len, "; sensitivity to the unpublished transition loss f: holds at f = %s %%, "
+             "not at %s %%", on, off);
 }
 
 // f at which the model's dkappa5 of case c equals the seed's: the grid brackets it, bisection
@@ -436,72 +447,141 @@ int study_seed000(int argc, char** argv) {
          "  (bisection between the rows; nan: not within %.0f .. %.1f %%)\n\n",
          100 * f_match[0], 100 * f_match[1], 100 * f_match[2], 100 * kLossGrid[0], 100 * kLossGrid[NGRID - 1]);
 
-  // ---- the findings: each evaluated over the whole range of the transition loss
+  // ---- the findings: sec. 6 and 7 sentence by sentence, each verdict on the literal model (f = 0)
   Finding fd[NF];
   memset(fd, 0, sizeof fd);
   const Set* g0 = &grid[0];
-  fd[F_FTD].text = "6.1: OLASAT (a/R = 6 deg) cuts the kinetic energy lost at foot-touch-down from 20 % (single spring) to 1 %";
-  snprintf(fd[F_FTD].detail, sizeof fd[F_FTD].detail,
-           "case 1 %.2f %%, case 2 %.2f %% (ratio %.3f; seed 0.05; criterion < 0.1); one stance, no transition",
-           100 * g0->ftd_loss[0], 100 * g0->ftd_loss[1], g0->ftd_loss[1] / g0->ftd_loss[0]);
-  fd[F_JUMP].text = "6.1: the COM velocity jump at foot-touch-down falls from 0.15 m/s (single spring) to 0.01 m/s (OLASAT)";
-  snprintf(fd[F_JUMP].detail, sizeof fd[F_JUMP].detail, "%.4f vs %.4f m/s (criterion: under a fifth)", g0->jump[0],
-           g0->jump[1]);
-  fd[F_VFINAL].text = "6.1: the final COM speed is higher with OLASAT than with the single spring";
-  snprintf(fd[F_VFINAL].detail, sizeof fd[F_VFINAL].detail, "%.4f vs %.4f m/s", g0->v_final[1], g0->v_final[0]);
-  fd[F_TORQUE].text = "6.1, Fig. 16: OLASAT exerts a larger ankle torque than the single spring (more energy stored and released)";
-  snprintf(fd[F_TORQUE].detail, sizeof fd[F_TORQUE].detail, "peak tau/(m2 g l2) %.4f vs %.4f", g0->s[1].tau_peak,
-           g0->s[0].tau_peak);
-  fd[F_SUSTAINED].text = "6.2, Fig. 17: the motion is sustained in all five steps in every case";
-  snprintf(fd[F_SUSTAINED].detail, sizeof fd[F_SUSTAINED].detail, "at f = %.1f %%: single spring %s, fixed OLASAT %s, controller %s",
-           100 * grid[NGRID - 1].f, grid[NGRID - 1].fell[0] ? "falls back" : "sustained",
-           grid[NGRID - 1].fell[1] ? "falls back" : "sustained", grid[NGRID - 1].fell[2] ? "falls back" : "sustained");
-  fd[F_PERIOD].text = "6.2, Fig. 17: the single spring's step period grows step by step";
-  snprintf(fd[F_PERIOD].detail, sizeof fd[F_PERIOD].detail, "%.3f, %.3f, %.3f, %.3f, %.3f s at f = 0", g0->w[0].step[0].t_end,
-           g0->w[0].step[1].t_end, g0->w[0].step[2].t_end, g0->w[0].step[3].t_end, g0->w[0].step[4].t_end);
-  fd[F_FLAT].text = "6.2, Fig. 17: with fixed OLASAT the step period changes insignificantly against the single spring's";
-  snprintf(fd[F_FLAT].detail, sizeof fd[F_FLAT].detail,
-           "step 1 -> 5: OLASAT %.4f -> %.4f s, single spring %.3f -> %.3f s at f = 0 (criterion: under a tenth of the change)",
-           g0->w[1].step[0].t_end, g0->w[1].step[4].t_end, g0->w[0].step[0].t_end, g0->w[0].step[4].t_end);
-  fd[F_STEPRATIO].text = "6.2: OLASAT loses far less per step than the single spring (0.5 % against 8 %)";
-  snprintf(fd[F_STEPRATIO].detail, sizeof fd[F_STEPRATIO].detail,
-           "at f = 0: energy %.2f vs %.2f %%, COM speed %.2f vs %.2f %% (criterion: under a fifth in both readings)",
-           100 * g0->w[1].mean_step_loss, 100 * g0->w[0].mean_step_loss, 100 * g0->w[1].mean_speed_loss,
-           100 * g0->w[0].mean_speed_loss);
-  fd[F_STEPSIZE].text = "6.2: on average 8 % (single spring) and 0.5 % (OLASAT) of the kinetic energy is dissipated per step";
-  fd[F_STEPSIZE].status = FINDING_UNDETERMINED;
-  snprintf(fd[F_STEPSIZE].detail, sizeof fd[F_STEPSIZE].detail,
-           "sprung at f = 0: energy %.2f / %.2f %%, COM speed %.2f / %.2f %%; the seed's numbers match the %s reading "
-           "(8 %% of speed = %.2f %% of energy); at f = 10.7 %%: energy %.2f / %.2f %%, speed %.2f / %.2f %%",
-           100 * g0->w[0].mean_step_loss, 100 * g0->w[1].mean_step_loss, 100 * g0->w[0].mean_speed_loss,
-           100 * g0->w[1].mean_speed_loss, reading, 100 * e_of_speed[0], 100 * grid[2].w[0].mean_step_loss,
-           100 * grid[2].w[1].mean_step_loss, 100 * grid[2].w[0].mean_speed_loss, 100 * grid[2].w[1].mean_speed_loss);
-  snprintf(fd[F_STEPSIZE].reason, sizeof fd[F_STEPSIZE].reason,
-           "the text says kinetic energy but its numbers fit COM speed, and a step includes the unpublished step transition");
-  fd[F_DKORDER].text = "6.2: dkappa5 of the single spring (0.0892) exceeds fixed OLASAT's (0.0527)";
-  snprintf(fd[F_DKORDER].detail, sizeof fd[F_DKORDER].detail, "%.4f vs %.4f at f = 0, %.4f vs %.4f at f = %.0f %%", dk5(g0, 0),
-           dk5(g0, 1), dk5(&grid[NGRID - 1], 0), dk5(&grid[NGRID - 1], 1), 100 * kLossGrid[NGRID - 1]);
-  fd[F_DKSIZE].text = "6.2: dkappa5 = 0.0892 (single spring), 0.0527 (fixed OLASAT), 0.052 (controller)";
-  fd[F_DKSIZE].status = FINDING_UNDETERMINED;
-  snprintf(fd[F_DKSIZE].detail, sizeof fd[F_DKSIZE].detail,
-           "sprung at f = 0: %.4f / %.4f / %.4f; at f = 10.7 %%: %.4f / %.4f / %.4f; the seed's values are met at f = %.1f / "
-           "%.1f / %.1f %%; they imply %.1f .. %.1f %% lost per step outside the stance (l read as speed)",
-           dk5(g0, 0), dk5(g0, 1), dk5(g0, 2), dk5(&grid[2], 0), dk5(&grid[2], 1), dk5(&grid[2], 2), 100 * f_match[0],
-           100 * f_match[1], 100 * f_match[2], 100 * fmin(x_speed[0], x_speed[1]), 100 * fmax(x_speed[0], x_speed[1]));
-  snprintf(fd[F_DKSIZE].reason, sizeof fd[F_DKSIZE].reason,
-           "dkappa5 counts the step transition between stances, which the seed does not publish (no swing leg in the model)");
-  fd[F_CONTROLLER].text = "6.2: the offset controller (eq. 26-29) loses the least: dkappa = 0.052 against 0.0527 and 0.0892";
-  snprintf(fd[F_CONTROLLER].detail, sizeof fd[F_CONTROLLER].detail,
-           "controller %.4f, fixed OLASAT %.4f, single spring %.4f at f = 0 (a/R of steps 2-5: %.2f .. %.2f deg); at f = %.0f %%: "
-           "%.4f, %.4f, %.4f",
-           dk5(g0, 2), dk5(g0, 1), dk5(g0, 0), g0->w[2].step[1].a_over_R / DEG, g0->w[2].step[4].a_over_R / DEG,
-           100 * kLossGrid[NGRID - 1], dk5(&grid[NGRID - 1], 2), dk5(&grid[NGRID - 1], 1), dk5(&grid[NGRID - 1], 0));
+  static const struct {
+    const char *section, *text, *quote;
+  } kF[NF] = {
+      [F_FTD] = {"6.1", "OLASAT (a/R = 6 deg) cuts the kinetic energy lost at foot-touch-down from 20 % (single spring) to 1 %",
+                 "Fig. 15c depicts the  $\\kappa$  versus time, and the comparison of the results indicates that the kinetic "
+                 "energy loss at the FTD is significantly reduced in case 2, that is by 1%, resulting from the proper "
+                 "adjustment of the OLASAT, compared to the  $\\kappa$  in case 1 which is as high as 20%."},
+      [F_JUMP] = {"6.1", "the COM velocity jump at foot-touch-down falls from 0.15 m/s (single spring) to 0.01 m/s (OLASAT)",
+                  "As shown in Fig. 15b, the velocity jump of the COM of the body during the FTD in case 2, which equals "
+                  "0.01  $\\frac{m}{sec}$ , is significantly lower than case 1, which equals 0.15  $\\frac{m}{sec}$ ."},
+      [F_VFINAL] = {"6.1", "the final COM speed is higher with OLASAT than with the single spring",
+                    "Consequently, the final velocity of the COM of the body is higher in case 2 compared to case 1."},
+      [F_TORQUE] = {"6.1", "Fig. 16: the single spring's ankle torque is much lower than OLASAT's",
+                    "The exerted torque by OLASAT in case 1 is much lower than case 2."},
+      [F_SUST1] = {"6.1", "the motion is sustained through the stance in both cases",
+                   "These results indicate that the biped can sustain the motion during the stance phase in both cases."},
+      [F_KE0] = {"6.1", "the kinetic energy before heel strike is 1.125 J",
+                 "Using those initial conditions, the total kinetic energy of the biped before the heel-strike is equal to "
+                 "1.125 [J]."},
+      [F_VZ] = {"6.1", "Fig. 15d: the body COM's vertical velocity falls gradually during the collision phase",
+                "Fig. 15d shows that the vertical component of the velocity of the body's COM is gradually decreased during "
+                "the collision phase which can reduce the energy loss at the FTD as discussed in Section 4."},
+      [F_SUSTAINED] = {"6.2", "Fig. 17: the motion is sustained in all five steps in every case",
+                       "It also demonstrates that the motion of the biped is sustained in all steps for all cases."},
+      [F_PERIOD] = {"6.2", "Fig. 17: the single spring's step period grows step by step",
+                    "For the case of a single spring, it shows how stepping forward increases the period of each walking "
+                    "step."},
+      [F_STEP1] = {"6.2", "single spring: 8 % of the kinetic energy lost per step, dkappa5 = 0.0892",
+                   "On average, for the single spring with the bests stiffness, 8% of the kinetic energy of the biped is "
+                   "dissipated in each step and  $\\Delta \\kappa_5 = 0.0892$ ."},
+      [F_FLAT] = {"6.2", "fixed OLASAT: step period and COM speed change insignificantly against the single spring's",
+                  "For the case of OLASAT the changes in the step period and velocity of the COM of the body are "
+                  "insignificant as compared with those for the case of the single spring."},
+      [F_STEP2] = {"6.2", "fixed OLASAT: 0.5 % of the kinetic energy lost per step, dkappa5 = 0.0527",
+                   "On average in this case, 0.5% of the kinetic energy of the biped is dissipated in each walking step when  "
+                   "$\\Delta \\kappa_5 = 0.0527$ ."},
+      [F_DKORDER] = {"6.2", "OLASAT improves the energetics: dkappa5 below the single spring's",
+                     "These results show how the OLASAT, with ability of proper adjustment of the stiffness, significantly "
+                     "improves the energetics of the biped and makes it more efficient."},
+      [F_CTRLJUMP] = {"6.2", "the controller's velocity change at foot-touch-down is below both others'",
+                      "As shown in Fig. 17, the sudden change in the velocity of the COM of the body is significantly "
+                      "reduced with compare to both the single spring and fixed stiffness."},
+      [F_CONTROLLER] = {"6.2", "the offset controller (eq. 26-29) loses the least: dkappa = 0.052 against cases 1 and 2",
+                        "The energy loss is also significantly reduced,  $\\Delta \\kappa = 0.052$ , compared to case 1 and "
+                        "2."},
+      [F_STEPRATIO] = {"7", "over five steps the loss per step falls from 8 % (single spring) to 0.5 % (OLASAT)",
+                       "On average, the kinetic energy loss during multiple walking steps is reduced from 8% to 0.5% in each "
+                       "walking step."},
+      [F_CTRLOK] = {"7", "the automated stiffness adjustment reduces the energy loss",
+                    "Simulation results illustrated that the automated stiffness adjustment controller can successfully "
+                    "reduce the energy loss during the stance phase."},
+  };
+  for (int k = 0; k < NF; k++) {
+    fd[k].section = kF[k].section;
+    fd[k].text = kF[k].text;
+    fd[k].quote = kF[k].quote;
+    fd[k].model = "step-transition loss f = 0: the seed publishes none (its model has no swing leg); f swept as sensitivity";
+  }
+#define D(k, ...) snprintf(fd[k].detail, sizeof fd[k].detail, __VA_ARGS__)
+  D(F_FTD, "case 1 %.2f %%, case 2 %.2f %% (ratio %.3f; seed 0.05; criterion: under a tenth); one stance, no transition",
+    100 * g0->ftd_loss[0], 100 * g0->ftd_loss[1], g0->ftd_loss[1] / g0->ftd_loss[0]);
+  D(F_JUMP, "%.4f vs %.4f m/s (criterion: under a fifth)", g0->jump[0], g0->jump[1]);
+  D(F_VFINAL, "%.4f vs %.4f m/s", g0->v_final[1], g0->v_final[0]);
+  D(F_TORQUE, "peak tau/(m2 g l2): single spring %.4f, OLASAT %.4f (criterion: under half)", g0->s[0].tau_peak,
+    g0->s[1].tau_peak);
+  D(F_SUST1, "single step: single spring %s, OLASAT %s", g0->s[0].sustained ? "sustained" : "falls back",
+    g0->s[1].sustained ? "sustained" : "falls back");
+  D(F_KE0, "sprung %.4f J: the whole biped, foot (beta m2) included, at V0; the body alone, m2 V0^2 / 2, is 1.125 J "
+           "(criterion: within %.0f %%)", g0->w[0].ke0, 100 * kMagTol);
+  D(F_SUSTAINED, "f = 0: single spring %s, fixed OLASAT %s, controller %s", g0->fell[0] ? "falls back" : "sustained",
+    g0->fell[1] ? "falls back" : "sustained", g0->fell[2] ? "falls back" : "sustained");
+  D(F_PERIOD, "%.3f, %.3f, %.3f, %.3f, %.3f s", g0->w[0].step[0].t_end, g0->w[0].step[1].t_end, g0->w[0].step[2].t_end,
+    g0->w[0].step[3].t_end, g0->w[0].step[4].t_end);
+  D(F_STEP1, "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 8 %% and "
+             "0.0892; read as COM speed the 8 %% is met)", 100 * g0->w[0].mean_step_loss, 100 * g0->w[0].mean_speed_loss,
+    dk5(g0, 0), 100 * kMagTol);
+  D(F_FLAT, "step 1 -> 5: OLASAT %.4f -> %.4f s, single spring %.3f -> %.3f s; COM speed lost per step %.2f vs %.2f %% "
+            "(criterion: under a tenth of the single spring's change in both)", g0->w[1].step[0].t_end,
+    g0->w[1].step[4].t_end, g0->w[0].step[0].t_end, g0->w[0].step[4].t_end, 100 * g0->w[1].mean_speed_loss,
+    100 * g0->w[0].mean_speed_loss);
+  D(F_STEP2, "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 0.5 %% and "
+             "0.0527); the seed's values are met at f = %.1f %% (dkappa5)", 100 * g0->w[1].mean_step_loss,
+    100 * g0->w[1].mean_speed_loss, dk5(g0, 1), 100 * kMagTol, 100 * f_match[1]);
+  D(F_DKORDER, "dkappa5 single spring %.4f, fixed OLASAT %.4f", dk5(g0, 0), dk5(g0, 1));
+  D(F_CTRLJUMP, "kinetic energy lost at foot-touch-down, mean over the steps: controller %.2f %%, fixed OLASAT %.2f %%, "
+                "single spring %.2f %%", 100 * g0->w[2].mean_ftd_loss, 100 * g0->w[1].mean_ftd_loss,
+    100 * g0->w[0].mean_ftd_loss);
+  D(F_CONTROLLER, "controller %.4f, fixed OLASAT %.4f, single spring %.4f (a/R of steps 2-5: %.2f .. %.2f deg; criterion: "
+                  "the least and within %.0f %% of 0.052); the seed's value is met at f = %.1f %%",
+    dk5(g0, 2), dk5(g0, 1), dk5(g0, 0), g0->w[2].step[1].a_over_R / DEG, g0->w[2].step[4].a_over_R / DEG, 100 * kMagTol,
+    100 * f_match[2]);
+  D(F_STEPRATIO, "energy lost per step: OLASAT %.2f %%, single spring %.2f %% (criterion: under a fifth; COM speed %.2f vs "
+                 "%.2f %%)", 100 * g0->w[1].mean_step_loss, 100 * g0->w[0].mean_step_loss, 100 * g0->w[1].mean_speed_loss,
+    100 * g0->w[0].mean_speed_loss);
+  D(F_CTRLOK, "dkappa5 controller %.4f, single spring %.4f", dk5(g0, 2), dk5(g0, 0));
+  {
+    // Fig. 15d: the body COM's downward speed over the collision phase (heel strike to foot-touch-
+    // down) in case 2, whose lower FTD loss the sentence explains; case 1 is reported
+    double vz0[2], vz1[2], lo[2];
+    for (int c = 0; c < 2; c++) {
+      vz0[c] = vz1[c] = lo[c] = NAN;
+      for (int i = 0; i < r1[c].n; i++) {
+        if (r1[c].s[i].phase != SPR_OLASAT_COLLISION) continue;
+        if (isnan(vz0[c])) vz0[c] = r1[c].s[i].vbz;
+        vz1[c] = r1[c].s[i].vbz;
+        lo[c] = isnan(lo[c]) ? vz1[c] : fmin(lo[c], vz1[c]);
+      }
+    }
+    fd[F_VZ].status = finding_status(fmax(-vz1[1], 0) < fmax(-vz0[1], 0));
+    D(F_VZ, "vertical velocity of the body COM, heel strike -> fastest down -> foot-touch-down: OLASAT %.3f -> %.3f -> %.3f m/s, "
+            "single spring %.3f -> %.3f -> %.3f m/s (criterion: OLASAT's downward speed at FTD below its heel-strike value); "
+            "one stance, no transition", vz0[1], lo[1], vz1[1], vz0[0], lo[0], vz1[0]);
+  }
+#undef D
   for (int k = 0; k < NF; k++)
-    if (k != F_STEPSIZE && k != F_DKSIZE) robust_status(&fd[k], grid, k);
-  char heading[128];
-  snprintf(heading, sizeof heading, "seed 000's findings in sprung's model (each over the transition loss f = %.0f .. %.0f %%)",
-           100 * kLossGrid[0], 100 * kLossGrid[NGRID - 1]);
-  finding_print_all(stdout, heading, fd, NF);
+    if (k != F_VZ) literal_status(&fd[k], grid, k);
+  finding_print_all(stdout, "seed 000's findings in sprung's model (the literal model: no step-transition loss)", fd, NF);
+  putchar('\n');
+  // the published numbers against sprung's (nothing was fitted to them)
+  const Compared cmp[] = {
+      {"6.1", BASIS_PREDICTED, 20, 100 * g0->ftd_loss[0]},       {"6.1", BASIS_PREDICTED, 1, 100 * g0->ftd_loss[1]},
+      {"6.1", BASIS_PREDICTED, 0.15, g0->jump[0]},               {"6.1", BASIS_PREDICTED, 0.01, g0->jump[1]},
+      {"6.1", BASIS_PREDICTED, kSeedKe0, g0->w[0].ke0},          {"6.2", BASIS_PREDICTED, 8, 100 * g0->w[0].mean_step_loss},
+      {"6.2", BASIS_PREDICTED, 0.5, 100 * g0->w[1].mean_step_loss}, {"6.2", BASIS_PREDICTED, kSeedDk[0], dk5(g0, 0)},
+      {"6.2", BASIS_PREDICTED, kSeedDk[1], dk5(g0, 1)},          {"6.2", BASIS_PREDICTED, kSeedDk[2], dk5(g0, 2)},
+  };
+  const int ncmp = (int)(sizeof cmp / sizeof cmp[0]);
+  static const char* const kFit0 = "none: no parameter was fitted to the seed's results (Table 2's parameters, a/R = 6 deg "
+                                   "and the initial conditions are the seed's; losses per step in the kinetic-energy reading)";
+  compared_print(stdout, "seed 000: |sprung - seed| / seed of its published numbers (literal model, f = 0)", kFit0, cmp,
+                 ncmp);
   putchar('\n');
 
   // ---- files
@@ -579,6 +659,8 @@ int study_seed000(int argc, char** argv) {
     }
     fprintf(f, "],\"findings\":");
     finding_json(f, fd, NF);
+    finding_counts_json(f, fd, NF);
+    compared_json(f, kFit0, cmp, ncmp);
     fprintf(f, "}\n");
     if (cli_close_out(f, path)) rc = CLI_FAIL;
   } else rc = CLI_FAIL;

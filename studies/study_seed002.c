@@ -185,46 +185,72 @@ int study_seed002(int argc, char** argv) {
     for (int i = 0; i < pr[0].n; i++)
       if (!isnan(pr[0].kq[i])) worst = fmax(worst, fabs(pr[0].kq[i] - pp.kp));
     fd[nf].text = "II case 1 (constant equilibrium): the quasi-stiffness equals the controller's stiffness, 10 N m/rad/kg";
+    fd[nf].section = "II.B";
+    fd[nf].quote = "Case 1: The system behaved passively, yielding a quasistiffness that matched the stiffness of the motor's "
+                   "impedance controller [10 N\u00b7m/rad/kg, Fig. 2(a)].";
     fd[nf].status = finding_status(worst < 1e-6);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "%.9f .. %.9f (largest difference %.1e); either reading of eq. 1", pr[0].kq_min,
              pr[0].kq_max, worst);
     nf++;
     fd[nf].text = "II case 2 (passive trajectory): no reaction torque, quasi-stiffness zero";
+    fd[nf].section = "II.B";
+    fd[nf].quote = "With zero reaction torque, the derivative of the torque\u2013angle function was zero [see Fig. 2(b)].";
+    fd[nf].basis = BASIS_FITTED;
+    fd[nf].fitted = "the equilibrium trajectory is the passive solution from the pendulum's own initial condition (the seed's "
+                    "case 2): the torque is zero by construction";
     fd[nf].status = finding_status(pr[1].tau_max_abs < 1e-6 && fmax(fabs(pr[1].kq_min), fabs(pr[1].kq_max)) < 1e-6);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "|tau| <= %.1e N m, |Kq| <= %.1e N m/rad/kg", pr[1].tau_max_abs,
              fmax(fabs(pr[1].kq_min), fabs(pr[1].kq_max)));
     nf++;
-    // the sign of Kq = Kp (1 - theta_d_dot / theta_dot) at every sample where the angle moves
-    int outpaced = 0, consistent = 1;
+    // case 3 as the seed states it: outpaced throughout, every quasi-stiffness negative, from -8580
+    // to -140 (every parameter is published: judged under both readings of eq. 1). Where the
+    // equilibrium outpaces the pendulum Kq = Kp (1 - theta_d_dot / theta_dot) < 0 is an identity,
+    // so the sign alone is no check.
+    int outpaced = 0;
     const sprPendulumRun* q = &pr[2];
     for (int i = 1; i < q->n - 1; i++) {
       if (isnan(q->kq[i])) continue;
       double w = (q->theta[i + 1] - q->theta[i - 1]) / (q->t[i + 1] - q->t[i - 1]);
       double wd = (q->theta_d[i + 1] - q->theta_d[i - 1]) / (q->t[i + 1] - q->t[i - 1]);
-      if (wd > w * (1 + 1e-6)) {
-        outpaced++;
-        consistent &= q->kq[i] < 0;
-      }
+      outpaced += wd > w * (1 + 1e-6);
     }
-    fd[nf].text = "II case 3 (0.35 rad, 0.5 Hz sine): while the equilibrium outpaces the pendulum the quasi-stiffness is negative";
-    fd[nf].status = finding_status(outpaced > 0 && consistent);
+    int ok3 = 0;
+    for (int r = 0; r < 2; r++)
+      ok3 |= c3[r].neg == c3[r].def && c3[r].neg > 0 && fabs(c3[r].neg_min / -8580 - 1) <= 0.15 &&
+             fabs(c3[r].neg_max / -140 - 1) <= 0.15;
+    fd[nf].text = "II case 3 (0.35 rad, 0.5 Hz sine): the equilibrium outpaces the pendulum and the quasi-stiffness is negative, "
+                  "-8580 to -140 N m/rad/kg";
+    fd[nf].section = "II.B";
+    fd[nf].quote = "Case 3: The pendulum angle was outpaced by the equilibrium position, creating a negative relationship between "
+                   "the torque and the angle [see Fig. 2(c)] leading to negative quasi-stiffness values\u2014ranging from -8580 "
+                   "to -140 N\u00b7m/rad/kg\u2014which are not physically realizable with a spring.";
+    fd[nf].status = finding_status(ok3);
     snprintf(fd[nf].detail, sizeof fd[nf].detail,
-             "restoring reading: negative at all %d samples where theta_d moves faster than theta (until t = %.3f s), positive "
-             "after; the printed signs never give a negative value", outpaced, tc);
+             "restoring reading (used): outpaced at %d samples, negative at %d of %d, %.0f .. %.2f until %.3f s, then positive up "
+             "to %.2f; as printed: %d negative samples, %.2f .. %.0f; criterion: negative at every sample and both ends within "
+             "15 %% of the seed's under either reading; the restoring run passes the seed's range only from %.3f to %.3f s",
+             outpaced, c3[0].neg, c3[0].def, c3[0].neg_min, c3[0].neg_max, c3[0].t_sign, c3[0].kq_max, c3[1].neg,
+             er[1][2].kq_min, er[1][2].kq_max, c3[0].w_t0, c3[0].w_t1);
     nf++;
-    fd[nf].text = "II case 3: quasi-stiffness from -8580 to -140 N m/rad/kg while the angle goes 0.087 -> 0.090 rad";
-    fd[nf].status = FINDING_UNDETERMINED;
+    int okd = 0;
+    for (int r = 0; r < 2; r++)
+      okd |= fabs(c3[r].thd1 / 0.31 - 1) <= 0.15 && fabs(c3[r].th1 / 0.090 - 1) <= 0.15;
+    fd[nf].text = "IV, case 3: the equilibrium rises from 0 to about 0.31 rad while the angle goes 0.087 -> about 0.090 rad";
+    fd[nf].section = "IV";
+    fd[nf].quote = "When the controller's equilibrium position trajectory was altered, we see a dramatic effect; the equilibrium "
+                   "position began at zero and increased to approximately 0.31 rad, while the pendulum angle began at 0.087 rad "
+                   "and tended to approximately 0.090 rad.";
+    fd[nf].status = finding_status(okd);
     snprintf(fd[nf].detail, sizeof fd[nf].detail,
-             "restoring (used): %.0f .. %.2f until %.3f s, then up to %.2f, angle %.4f -> %.4f rad; as printed: %d negative "
-             "samples, %.2f .. %.0f, angle %.4f -> %.4f rad; the restoring run passes the seed's range from %.3f to %.3f s "
-             "(angle %.4f -> %.4f)",
-             c3[0].neg_min, c3[0].neg_max, c3[0].t_sign, c3[0].kq_max, c3[0].th0, c3[0].th1, c3[1].neg, er[1][2].kq_min,
-             er[1][2].kq_max, c3[1].th0, c3[1].th1, c3[0].w_t0, c3[0].w_t1, c3[0].w_th0, c3[0].w_th1);
-    snprintf(fd[nf].reason, sizeof fd[nf].reason,
-             "not reachable with the published parameters under either sign reading of eq. 1: the seed's run differs in "
-             "something it does not publish");
+             "theta_d at 0.5 s: %.4f rad (restoring) / %.4f (as printed); angle %.4f -> %.4f rad (restoring) / %.4f -> %.4f (as "
+             "printed); the seed's own initial angle is 0.09 rad (II.A); criterion: both ends within 15 %% under either reading",
+             c3[0].thd1, c3[1].thd1, c3[0].th0, c3[0].th1, c3[1].th0, c3[1].th1);
     nf++;
     fd[nf].text = "II: one mechanical stiffness (10 N m/rad/kg) in every case, whatever the quasi-stiffness";
+    fd[nf].section = "Fig. 2";
+    fd[nf].quote = "The quasi-stiffness values are given for each case and the mechanical stiffness is 10 N-m/rad/kg.";
+    fd[nf].basis = BASIS_FITTED;
+    fd[nf].fitted = "the rendered stiffness is the controller's Kp, set to the published 10 N m/rad/kg: true by construction";
     fd[nf].status = finding_status(fabs(pr[0].stiffness - pp.kp) < 1e-9 && fabs(pr[1].stiffness - pp.kp) < 1e-9 &&
                                    fabs(pr[2].stiffness - pp.kp) < 1e-9);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "rendered %.6f / %.6f / %.6f; quasi-stiffness 10, 0, %.0f .. %.2f",
@@ -232,6 +258,16 @@ int study_seed002(int argc, char** argv) {
     nf++;
   }
 
+  // the published numbers against sprung's (restoring reading; nothing was fitted to them)
+  const Compared cmp[] = {
+      {"II (pendulum)", BASIS_PREDICTED, 10, pr[0].kq_min},          {"II (pendulum)", BASIS_PREDICTED, 10, pr[0].kq_max},
+      {"II (pendulum)", BASIS_PREDICTED, -8580, c3[0].neg_min},      {"II (pendulum)", BASIS_PREDICTED, -140, c3[0].neg_max},
+      {"IV (pendulum case 3)", BASIS_PREDICTED, 0.31, c3[0].thd1},   {"IV (pendulum case 3)", BASIS_PREDICTED, 0.087, c3[0].th0},
+      {"IV (pendulum case 3)", BASIS_PREDICTED, 0.090, c3[0].th1},
+  };
+  const int ncmp = (int)(sizeof cmp / sizeof cmp[0]);
+  static const char* const kFit2 = "none: the pendulum's and the walker's parameters are the seed's (II.A, Table I); eq. 1 "
+                                   "in its restoring reading";
   FILE* f = cli_open_out(path, sizeof path, dir, "seed002_pendulum.csv");
   if (f) {
     fprintf(f, "case,t,theta,theta_d,tau,quasi_stiffness_per_kg\n");
@@ -373,25 +409,46 @@ int study_seed002(int argc, char** argv) {
     // ---- the findings of sec. III
     const double kmech = wr.s[n - 1].k_mech / p.gain_mass;
     fd[nf].text = "III: stable walking gaits on the 0.01 rad slope with the Table I parameters";
+    fd[nf].section = "III";
+    fd[nf].quote = "We simulated this biped in MATLAB (The Mathworks) and found stable walking gaits on a slope of  "
+                   "$\\gamma=0.01$  rad using the methods described in [24].";
     fd[nf].status = finding_status(g.stable);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "fixed point, spectral radius %.4f; %.3f m steps at %.3f m/s", g.spectral_radius,
              ws.step_length, ws.speed);
     nf++;
     fd[nf].text = "III: after heel strike the quasi-stiffness is about zero (no corrective torque)";
+    fd[nf].section = "III";
+    fd[nf].quote = "At the beginning of the stance cycle, the quasi-stiffness is approximately zero, because the actual leg angle "
+                   "is equal to the desired angle after heel strike and the ankle controller does not produce corrective torques.";
+    fd[nf].basis = BASIS_FITTED;
+    fd[nf].fitted = "during heel contact the equilibrium is set to the actual angle (the seed's own explanation): zero by "
+                    "construction";
     fd[nf].status = finding_status(heel > 0 && heel0 == heel);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "%d of %d heel-contact samples are 0", heel0, heel);
     nf++;
     fd[nf].text = "III: the quasi-stiffness passes the mechanical stiffness (6 N m/rad/kg) only briefly";
+    fd[nf].section = "III";
+    fd[nf].quote = "The quasi-stiffness (i.e., the tangential slope) in Fig. 5(b) only briefly passes through the actual stiffness "
+                   "of 6 N\u00b7m/rad/kg\u2014most quasi-stiffness values do not resemble the mechanical stiffness of the ankle.";
     fd[nf].status = finding_status(nr > 0 && near6 < 0.1 * nr);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "%d of %d rolling samples within 10 %% of 6 (criterion: under a tenth)", near6, nr);
     nf++;
     fd[nf].text = "III: the quasi-stiffness goes from zero to positive, to negative, then unbounded near contralateral heel strike";
+    fd[nf].section = "III";
+    fd[nf].quote = "The overall trend in quasi-stiffness values\u2014from zero after ipsilateral heel strike, to positive, to "
+                   "negative, and then to infinity near contralateral heel strike\u2014is consistent with human walking at normal "
+                   "speeds as seen in the torque\u2014angle plots of [1].";
     fd[nf].status = finding_status(nr > 0 && pos > 0 && neg_after > 0.05 * nr);
     snprintf(fd[nf].detail, sizeof fd[nf].detail,
              "%d of %d rolling samples > 0, %d negative after the positive stretch (criterion: over 5 %%), %.2f .. %.2f, "
              "%.2f at the end of the stance", pos, nr, neg_after, kmin, kmax, kend);
     nf++;
     fd[nf].text = "III: one mechanical stiffness (6 N m/rad/kg) while the quasi-stiffness varies widely";
+    fd[nf].section = "Abstract";
+    fd[nf].quote = "Both models have widely varying quasi-stiffness but each have a single stiffness value.";
+    fd[nf].basis = BASIS_FITTED;
+    fd[nf].fitted = "the rendered stiffness is the ankle controller's Kp, set to Table I's 6 N m/rad/kg: true by construction; "
+                    "the quasi-stiffness's spread is predicted";
     fd[nf].status = finding_status(fabs(kmech - p.kp) < 1e-9 && kmax - kmin > p.kp);
     snprintf(fd[nf].detail, sizeof fd[nf].detail, "rendered %.6f; quasi-stiffness %.2f .. %.2f", kmech, kmin, kmax);
     nf++;
@@ -445,6 +502,8 @@ int study_seed002(int argc, char** argv) {
       }
       fprintf(f, "},\"published_reachable\":false},\"findings\":");
       finding_json(f, fd, nf);
+      finding_counts_json(f, fd, nf);
+      compared_json(f, kFit2, cmp, ncmp);
       fprintf(f, "}\n");
       if (cli_close_out(f, path)) rc = CLI_FAIL;
     } else rc = CLI_FAIL;
@@ -459,6 +518,8 @@ int study_seed002(int argc, char** argv) {
     if (cli_study_figure(path, "seed 002 Fig. 5: rocker-foot walker, ankle over one periodic stance", pn, 3) != SPR_OK) rc = CLI_FAIL; // it said why
   }
   finding_print_all(stdout, "seed 002's findings in sprung's model", fd, nf);
+  putchar('\n');
+  compared_print(stdout, "seed 002: |sprung - seed| / seed of its published numbers", kFit2, cmp, ncmp);
   putchar('\n');
   free(qa); free(ta); free(th); free(uu); free(uk); free(kq); free(km); free(ur); free(thr); free(kqr); free(des);
   free(wr.s);

@@ -23,13 +23,16 @@ check "seed000 names the matching reading" "so they are read as losses of" "$tmp
 check "seed000 dkappa5 arithmetic" "what seed 000's dkappa5 values imply" "$tmp/s0.log"
 check "seed000 sensitivity table" "sensitivity to the step-transition loss f" "$tmp/s0.log"
 check "seed000 findings" "seed 000's findings in sprung's model" "$tmp/s0.log"
-check "seed000 third status" "\[CANNOT DETERMINE\]" "$tmp/s0.log"
-check "seed000 reason line" "        why: " "$tmp/s0.log"
+check "seed000 status with basis" "  \[[A-Za-z ]* | predicted\] " "$tmp/s0.log"
+check "seed000 verdict counts" "findings: [0-9]* hold, [0-9]* DO NOT HOLD, [0-9]* CANNOT DETERMINE" "$tmp/s0.log"
+check "seed000 transition loss as sensitivity" "sensitivity to the unpublished transition loss f" "$tmp/s0.log"
+check "seed000 error distribution" "seed 000: |sprung - seed| / seed" "$tmp/s0.log"
 "$bin" study seed002 --out "$tmp/s2" >"$tmp/s2.log" 2>&1 || { echo "FAIL: study seed002"; fails=$((fails+1)); }
 check "seed002 says which eq. 1 reading" "The study uses that reading" "$tmp/s2.log"
 check "seed002 both readings beside the seed" "restoring (used).*as printed" "$tmp/s2.log"
 check "seed002 findings" "seed 002's findings in sprung's model" "$tmp/s2.log"
-check "seed002 third status" "\[CANNOT DETERMINE\] II case 3: quasi-stiffness from -8580" "$tmp/s2.log"
+check "seed002 case 3 judged on the seed's numbers" "\] II case 3 (0.35 rad, 0.5 Hz sine): .* -8580 to -140" "$tmp/s2.log"
+check "seed002 basis beside the status" "  \[[A-Za-z ]* | fitted\] II: one mechanical stiffness" "$tmp/s2.log"
 
 python3 - "$tmp/s0/seed000.json" "$tmp/s2/seed002.json" <<'P' && echo "ok: study JSON: readings, sensitivity, three statuses" || { echo "FAIL: study JSON"; fails=$((fails+1)); }
 import json, sys

@@ -330,6 +330,15 @@ static const char* kCsvHeader =
 
 static double pct(double a, double b) { return 100.0 * (a - b) / b; }
 
+// the findings: a published magnitude ("about", "around") is met within kMagTol1
+static const double kMagTol1 = 0.15;
+static const char* const kQuoteTorqueInput =
+    "With this novel input, we reduced the maximum peak torques in the joints and the speed of our model is from around 0.9 "
+    "m/s (from the **Figure 7**) to around 0.6 m/s, which may be optimized in future works.";
+static const char* const kFit1 =
+    "none of the seed's results entered a fit: the contact law's stiffness (unpublished) is sprung's choice, swept as "
+    "sensitivity; torque input replays the motion-input torques, low-passed";
+
 // the mean relative change (%) of the impact peaks at the two joints other than loc
 static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJoint loc, int power) {
   double s = 0;
@@ -1031,7 +1040,8 @@ int study_seed001(int argc, char** argv) {
     for (int m = 1; m <= 2; m++) print_table((sprGait)g, (sprSmModel)m);
 
   // ---- the findings
-  Finding f[10];
+  Finding f[24];
+  memset(f, 0, sizeof f);
   int nf = 0;
   {
     // 1: "the best location of the compliant element is in the knee joint as it brings greater
@@ -1094,13 +1104,17 @@ int study_seed001(int argc, char** argv) {
       if (dl >= sizeof det) dl = sizeof det - 1;
     }
     f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
+    f[nf].section = "4.2";
+    f[nf].quote = "With our research we noted that the best location of the compliant element is in the knee joint as it "
+                  "brings greater benefits to the other joints by reducing the peaks due to the impact with the ground.";
     snprintf(f[nf].detail, sizeof f[nf].detail, "knee best (walk/run x Kb, Kc [x torque/power]) by reading: %s", det);
     if (nall == nmeant) f[nf].status = FINDING_HOLDS;
     else if (nall == 0) f[nf].status = FINDING_FAILS;
     else {
       f[nf].status = FINDING_UNDETERMINED;
       snprintf(f[nf].reason, sizeof f[nf].reason,
-               "the seed does not define how the other joints' peaks are combined, and the two readings disagree here");
+               "how the other joints' peaks are combined into \"greater benefits\": the seed never defines it, and the two "
+               "readings disagree here");
     }
     nf++;
   }
@@ -1130,51 +1144,156 @@ int study_seed001(int argc, char** argv) {
         }
       }
     f[nf].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
+    f[nf].section = "4.3";
+    f[nf].quote = "It is possible to note how the performances of the Model II are inferior respect to the ones of the Model I.";
     f[nf].status = finding_status(total > 0 && less == total);
     snprintf(f[nf].detail, sizeof f[nf].detail, "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
              "running): shorter in %d of %d%s%s", less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
     nf++;
   }
   {
-    // 3: running distance rises as the knee stiffness falls Kc -> Kd -> Ke, with diminishing returns below Kd
+    // 4.4, sentence by sentence: running, Model I, K1 in the knee at Kc, Kd, Ke
     const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
               *e = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
-    f[nf].text = "4.4: running distance in 10 s rises as the knee stiffness falls Kc -> Kd -> Ke, diminishing below Kd";
     if (c && dd && e && !c->st && !dd->st && !e->st) {
       double g1 = pct(dd->mo.distance, c->mo.distance), g2 = pct(e->mo.distance, dd->mo.distance);
-      f[nf].status = finding_status(g1 > 0 && g2 > 0 && g2 < g1);
       const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2), *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
                 *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
       int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
-      snprintf(f[nf].detail, sizeof f[nf].detail,
-               "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%); seed: about +54 %% Kc -> Kd, under 5 %% "
-               "below Kd, Ke about 25 m. (Model II: Kc %.2f, Kd %.2f (%+.1f %%), Ke %.2f m (%+.1f %%))",
-               c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
-               have2 ? d2->mo.distance : NAN, have2 ? pct(d2->mo.distance, c2->mo.distance) : NAN,
-               have2 ? e2->mo.distance : NAN, have2 ? pct(e2->mo.distance, d2->mo.distance) : NAN);
-      // the same with K1 as the mount (travel 700 N / K, compression only)
+      char base[400];
+      snprintf(base, sizeof base, "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%) (Model II: Kc %.2f, Kd %.2f, "
+               "Ke %.2f m)", c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
+               have2 ? d2->mo.distance : NAN, have2 ? e2->mo.distance : NAN);
+      // the same with K1 as the mount (travel 700 N / K, compression only): a sensitivity row
       const Run *cm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, g_contact_k0),
                 *dm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, g_contact_k0),
                 *em = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, g_contact_k0);
-      if (cm && dm && em && !cm->st && !dm->st && !em->st) {
-        size_t len = strlen(f[nf].detail);
-        snprintf(f[nf].detail + len, sizeof f[nf].detail - len,
-                 "; K1 as the mount (stop at 700 N: 8 / 24 / 40 mm, compression only): Kc %.2f, Kd %.2f (%+.1f %%), Ke %.2f m "
-                 "(%+.1f %%)",
-                 cm->mo.distance, dm->mo.distance, pct(dm->mo.distance, cm->mo.distance), em->mo.distance,
-                 pct(em->mo.distance, dm->mo.distance));
-      }
-    } else {
-      f[nf].status = finding_status(0);
-      snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
+      char mount[200] = "";
+      if (cm && dm && em && !cm->st && !dm->st && !em->st)
+        snprintf(mount, sizeof mount, "; K1 as the mount (stop at 700 N, compression only; sensitivity): Kc %.2f, Kd %.2f, "
+                 "Ke %.2f m", cm->mo.distance, dm->mo.distance, em->mo.distance);
+      Finding* fx = &f[nf++];
+      fx->section = "4.4";
+      fx->text = "4.4: a lower knee stiffness lets the runner go further (Kc -> Kd -> Ke)";
+      fx->quote = "From **Figure 10**, we can notice that a lower stiffness allows the robot to go further.";
+      fx->status = finding_status(g1 > 0 && g2 > 0);
+      snprintf(fx->detail, sizeof fx->detail, "%s%s", base, mount);
+      fx = &f[nf++];
+      fx->section = "4.4";
+      fx->text = "4.4: with Ke (17,500 N/m) the runner travels about 25 m in 10 s";
+      fx->quote = "In fact with a stiffness value of $17,500 \\frac{N}{m}$, it can travel a distance of about 25 m in 10 s (of "
+                 "simulation).";
+      fx->status = finding_status(fabs(e->mo.distance / 25 - 1) <= kMagTol1);
+      snprintf(fx->detail, sizeof fx->detail, "Ke: %.2f m (criterion: within %.0f %% of 25 m)", e->mo.distance, 100 * kMagTol1);
+      fx = &f[nf++];
+      fx->section = "4.4";
+      fx->text = "4.4: with Kd the runner travels more than 25 m in 10 s";
+      fx->quote = "Another indicator that shows how the optimization procedure has almost reached convergence toward an ideal "
+                 "value of stiffness is shown in **Figure 10**, where using k_d a travelled distance of more than 25 m in 10 s "
+                 "of simulation may be reached.";
+      fx->status = finding_status(dd->mo.distance > 25);
+      snprintf(fx->detail, sizeof fx->detail, "Kd: %.2f m", dd->mo.distance);
+      fx = &f[nf++];
+      fx->section = "4.4";
+      fx->text = "4.4: Kc -> Kd changes the distance by about 54 %";
+      fx->quote = "On the other hand, there is a greater difference in the final CoM displacement depending on the use of a "
+                 "stiffness equal to K_d or one equal to K_c because we have a percentage change of about 54%.";
+      fx->status = finding_status(fabs(g1 / 54 - 1) <= kMagTol1);
+      snprintf(fx->detail, sizeof fx->detail, "Kc -> Kd: %+.1f %% (criterion: within %.0f %% of +54 %%); %s", g1,
+               100 * kMagTol1, base);
+      fx = &f[nf++];
+      fx->section = "4.4";
+      fx->text = "4.4: below Kd the distance changes by less than 5 %";
+      fx->quote = "It would be useless to go down to lower values because we will get percentage changes in final CoM "
+                 "displacement less than 5%.";
+      fx->status = finding_status(fabs(g2) < 5);
+      snprintf(fx->detail, sizeof fx->detail, "Kd -> Ke: %+.1f %%%s", g2, mount);
     }
-    nf++;
+    // 4.4: torque and power near an absolute minimum at Kd (walking and running, knee K1)
+    {
+      int ok = 1, have = 1;
+      char d[600] = "";
+      size_t dl = 0;
+      for (int g = 0; g < 2; g++)
+        for (int pw = 0; pw < 2; pw++) {
+          double v[5], lo = INFINITY;
+          for (int ik = 0; ik < 5; ik++) {
+            const Run* r = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik);
+            if (!r || r->st) {
+              have = 0;
+              v[ik] = NAN;
+              continue;
+            }
+            const double* q = pw ? r->mo.impact_power : r->mo.impact_torque;
+            v[ik] = fmax(fmax(q[0], q[1]), q[2]);
+            lo = fmin(lo, v[ik]);
+          }
+          ok &= v[3] <= 1.1 * lo;
+          if (dl < sizeof d - 120)
+            dl += (size_t)snprintf(d + dl, sizeof d - dl, "%s%s %s Ka..Ke %.0f/%.0f/%.0f/%.0f/%.0f", dl ? "; " : "",
+                                   g ? "run" : "walk", pw ? "power W" : "torque N m", v[0], v[1], v[2], v[3], v[4]);
+        }
+      if (have) {
+        Finding* fx = &f[nf++];
+        fx->section = "4.4";
+        fx->text = "4.4: the joints' impact torque and power are close to an absolute minimum at Kd (walking and running)";
+        fx->quote = "If we observe the torque and power trends at the robot joints as a function of the compliant element "
+                   "stiffness value in the knee joint, we can notice that for the stiffness value corresponding to K_d with "
+                   "presence of damping, we are close to an absolute minimum both for walking and running gait.";
+        fx->status = finding_status(ok);
+        snprintf(fx->detail, sizeof fx->detail, "largest impact peak over the joints, K1 in the knee: %s (criterion: Kd within "
+                 "10 %% of the least in all four)", d);
+      }
+    }
+    // 4.3: the 10 s walking distances of Fig. 9 (Model I, knee)
+    {
+      const Run *ka = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0), *kb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
+                *wc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
+      if (ka && kb && wc && !ka->st && !kb->st && !wc->st) {
+        Finding* fx = &f[nf++];
+        fx->section = "4.3";
+        fx->text = "4.3: walking 10 s, Model I travels under 5 m with Ka or Kb and over 5 m with Kc (knee)";
+        fx->quote = "In 10 s, if $K_1 = K_a$ (or $K_1 = K_b$) the CoM of the Model I travels a distance of minus than 5 m; on the "
+                   "contrary, using $K_1 = K_c$ the travelled distance is more than 5 m.";
+        fx->status = finding_status(ka->mo.distance < 5 && kb->mo.distance < 5 && wc->mo.distance > 5);
+        snprintf(fx->detail, sizeof fx->detail, "Ka %.2f m, Kb %.2f m, Kc %.2f m", ka->mo.distance, kb->mo.distance,
+                 wc->mo.distance);
+      }
+    }
+    // 5: the knee's compliance raises the performance (the distance) more than the hip's or ankle's
+    {
+      int ok = 1, have = 1;
+      double dist[2][3];
+      for (int g = 0; g < 2; g++)
+        for (int j = 0; j < 3; j++) {
+          const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, 2);
+          if (!r || r->st) have = 0;
+          dist[g][j] = r && !r->st ? r->mo.distance : NAN;
+        }
+      for (int g = 0; g < 2; g++) ok &= dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_HIP] && dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_ANKLE];
+      if (have) {
+        Finding* fx = &f[nf++];
+        fx->section = "5";
+        fx->text = "5: compliance in the knee raises the performance more than in the hip or the ankle";
+        fx->quote = "In particular, the robot performances are increased more including the compliance in the knee joint respect "
+                   "to include the compliance in hip and ankle.";
+        fx->status = finding_status(ok);
+        snprintf(fx->detail, sizeof fx->detail, "distance in 10 s with K1 = Kc at the hip / knee / ankle: walking %.2f / %.2f / "
+                 "%.2f m, running %.2f / %.2f / %.2f m (performance read as the distance, the seed's measure in 4.3-4.4)",
+                 dist[0][0], dist[0][1], dist[0][2], dist[1][0], dist[1][1], dist[1][2]);
+      }
+    }
   }
   {
     // 4: torque input "reduced the maximum peak torques in the joints" (4.1: walking, Model I, rigid)
     // ("the maximum peak torques": read as the largest joint torque of the run, which sizes the
     // actuators; every joint's is in the detail)
     f[nf].text = "4.1: torque input (the input kinematics as output) lowers the maximum peak joint torque";
+    f[nf].section = "4.1";
+    f[nf].quote = kQuoteTorqueInput;
+    f[nf].basis = BASIS_FITTED;
+    f[nf].fitted = "torque input is defined as the motion-input run's own joint torques, low-passed (plus a PD about the "
+                   "profile): lower peaks follow from the low-pass by construction";
     if (rw && !rw->st) {
       const sprWalkResult *a = &rw->mo, *b = &rw->tq;
       double ma = 0, mb = 0;
@@ -1196,11 +1315,14 @@ int study_seed001(int argc, char** argv) {
     }
     nf++;
     // 5: and walks slower, "from around 0.9 m/s to around 0.6 m/s"
-    f[nf].text = "4.1: the torque-input walk is slower than the motion-input one (about 0.6 against 0.9 m/s)";
+    f[nf].text = "4.1: with torque input the walk slows from about 0.9 to about 0.6 m/s";
+    f[nf].section = "4.1";
+    f[nf].quote = kQuoteTorqueInput;
     if (rw && !rw->st) {
-      f[nf].status = finding_status(!rw->tq.fell && rw->tq.mean_speed < rw->mo.mean_speed);
+      f[nf].status = finding_status(!rw->tq.fell && fabs(rw->tq.mean_speed / 0.6 - 1) <= kMagTol1 &&
+                                    fabs(rw->mo.mean_speed / 0.9 - 1) <= kMagTol1);
       snprintf(f[nf].detail, sizeof f[nf].detail, "walking, rigid: %.3f m/s in torque input against %.3f m/s in motion input "
-               "(%+.1f %%; seed about -33 %%)%s", rw->tq.mean_speed, rw->mo.mean_speed,
+               "(%+.1f %%; seed about -33 %%; criterion: both within 15 %% of the seed's)%s", rw->tq.mean_speed, rw->mo.mean_speed,
                pct(rw->tq.mean_speed, rw->mo.mean_speed), rw->tq.fell ? "; the torque-input walk falls" : "");
     } else {
       f[nf].status = finding_status(0);
@@ -1208,10 +1330,34 @@ int study_seed001(int argc, char** argv) {
     }
     nf++;
   }
+  if (rw && !rw->st) {
+    Finding* fx = &f[nf++];
+    fx->section = "4.1";
+    fx->text = "4.1: with motion input (rigid K1) Model I walks at about 0.9 m/s";
+    fx->quote = "It may be noted how the mean value of the CoM speed of the model I is approximately 0.9 m/s during walking gait.";
+    fx->status = finding_status(fabs(rw->mo.mean_speed / 0.9 - 1) <= kMagTol1);
+    snprintf(fx->detail, sizeof fx->detail, "%.3f m/s (criterion: within %.0f %%)", rw->mo.mean_speed, 100 * kMagTol1);
+  }
+  for (int i = 0; i < nf; i++)
+    f[i].model = "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear (the mount as a "
+                 "sensitivity row)";
   finding_print_all(stdout, "seed 001's findings in sprung's model", f, nf);
   putchar('\n');
 
-  // ---- the seed's reported values
+  // ---- the seed's reported values (judged among the findings above) and their errors
+  if (rw && !rw->st) {
+    const Run *rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
+              *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+    if (rkc && rkd && rke) {
+      const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},
+                              {"4.1", BASIS_PREDICTED, 0.6, rw->tq.mean_speed},
+                              {"4.4", BASIS_PREDICTED, 25, rke->mo.distance},
+                              {"4.4", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
+      compared_print(stdout, "seed 001: |sprung - seed| / seed of its point values (its bounds, < 5 m and > 25 m, are "
+                     "findings)", kFit1, cmp, 4);
+      putchar('\n');
+    }
+  }
   printf("values seed 001 reports, beside sprung's\n");
   const Run *wkc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *wkb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
             *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3);
@@ -1365,6 +1511,15 @@ int study_seed001(int argc, char** argv) {
     fprintf(js, "{\"study\":\"seed001\",\"duration\":%g,\"dt_walk\":1e-4,\"dt_run\":5e-5,\"contact_k\":%g,\"runs\":%d,"
             "\"findings\":", duration, g_contact_k0, nruns);
     finding_json(js, f, nf);
+    finding_counts_json(js, f, nf);
+    if (rw && rke && rkd && X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2)) {
+      const Run* rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
+      const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},
+                              {"4.1", BASIS_PREDICTED, 0.6, rw->tq.mean_speed},
+                              {"4.4", BASIS_PREDICTED, 25, rke->mo.distance},
+                              {"4.4", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
+      compared_json(js, kFit1, cmp, 4);
+    }
     fprintf(js, ",\"seed_values\":[");
     if (rw && wkc && rke && rkd && wkb)
       fprintf(js,

@@ -2,7 +2,8 @@
  * The geared motor is an internal coordinate psi (motor position in joint units, psi = theta/z,
  * z = N ratio) coupled to the joint q by a torsional spring k and damper c, both given on the
  * joint side (Spong's elastic joint; docs/biobiped1.md section 4):
- *   tau_s  = k (psi - q) + c (psid - qd)                    torque on the joint
+ *   tau_s  = k (psi - q) + (c + lambda |psi - q|) (psid - qd)   torque on the joint (lambda: damping
+ *            proportional to the deflection, the form of seed 003's contact law; default 0)
  *   tau_m  = clamp(z^2 kp (psi_set - psi) - z^2 kd psid, +-tau_max ratio)   PD in motor space
  *   B psidd = tau_m - tau_s - z^2 b psid + tau_g,   B = z^2 (J_rotor + J_gear)
  *   tau_g   gearbox friction on the spring load (output side), motor.h: -(1/eta - 1)|tau_s| driving,
@@ -19,7 +20,7 @@
 #include "sprung/plugin.h"
 
 // the motor rows first (motor.h), in SPR_MP_* order
-enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_K, P_C, P_COUNT };
+enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_K, P_C, P_LAMBDA, P_COUNT };
 _Static_assert((int)P_K == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
 enum { X_PSI, X_PSID, X_OVER, X_SAT, X_COUNT };
 
@@ -27,6 +28,7 @@ static const sprParam params[P_COUNT] = {
     SPR_MOTOR_PARAM_ROWS("joint angle at which the actuator delivers hold at rest"),
     {"k", "N*m/rad", NAN, 0, INFINITY, "series spring stiffness, joint side, > 0"},
     {"c", "N*m*s/rad", 0, 0, INFINITY, "damper parallel to the spring, joint side"},
+    {"lambda", "N*m*s/rad^2", 0, 0, INFINITY, "damping proportional to the deflection: (c + lambda |psi - q|) d/dt(psi - q)"},
 };
 
 static const char* const extra_names[X_COUNT] = {"motor_pos", "motor_vel", "over_limit", "saturated"};
@@ -62,8 +64,9 @@ static void compute(const sprActuatorCompute* io) {
   const double* p = io->ctx.p;
   sprMotor m = motor_of(p);
   const double q = io->ctx.q[0], qd = io->ctx.qd[0], psi = io->x[0], psid = io->xd[0];
-  const double k = p[P_K], c = p[P_C], B = spr_motor_inertia(&m);
+  const double k = p[P_K], B = spr_motor_inertia(&m);
   const double e = psi - q, ed = psid - qd;
+  const double c = p[P_C] + p[P_LAMBDA] * fabs(e); // lambda = 0: c exactly
   const double ts = k * e + c * ed;
   const double tm = spr_motor_torque(&m, setpoint(p, &m), psi, psid); // joint side, saturated
   const double tf = spr_motor_friction(&m, psid) + spr_motor_gear_friction(&m, ts, 0, psid);

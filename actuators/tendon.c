@@ -6,7 +6,8 @@
  *
  *   path length change   dl(q) = sum_j dl_j(q_j)           (per joint: pulley or lever)
  *   spring elongation    s = dl(q) + pretension/k + u        (u: cable wound in by the motor, m)
- *   cable tension        F = max(0, k s + c s_dot) if s > 0, else 0   (pulls only, no damping while slack)
+ *   cable tension        F = max(0, k s + (c + lambda s) s_dot) if s > 0, else 0   (pulls only, no damping while
+ *                        slack; lambda: damping proportional to the stretch, the form of seed 003's contact law)
  *   at the joint         F_j = F exp(mu wrap sat(v / v_s)),  v = dl_dot   (capstan friction on guides)
  *   joint torque         tau_j = -F_j dl_j/dq_j              (virtual work)
  *   pulley: dl_j = sign r (q - q0)
@@ -43,7 +44,7 @@ enum {
   P_K, P_C, P_PRE, P_ACTIVE,
   P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET,
   P_HOLD, P_RM, P_NG, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TMAX, P_TLIM,
-  P_ETA, P_ETAB, P_TC, P_WS, P_MU, P_WRAP, P_VS,
+  P_ETA, P_ETAB, P_TC, P_WS, P_MU, P_WRAP, P_VS, P_LAMBDA,
   P_N1,
   // tendon2 only: the second joint
   P2_SIGN = P_N1, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET,
@@ -84,7 +85,8 @@ static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARG
   SPR_GEAR_LOSS_ROWS("active: "),                                                                                   \
   {"mu", "", 0, 0, INFINITY, "friction coefficient of the cable on its fixed guides (capstan); 0: none"},          \
   {"wrap", "rad", 0, 0, INFINITY, "total wrap angle of the cable over fixed guides between spring and joint"},      \
-  {"v_s", "m/s", 5e-3, 0, INFINITY, "cable speed below which the capstan friction is regularised linearly, > 0"}
+  {"v_s", "m/s", 5e-3, 0, INFINITY, "cable speed below which the capstan friction is regularised linearly, > 0"},    \
+  {"lambda", "N*s/m^2", 0, 0, INFINITY, "spring damping proportional to the stretch: (c + lambda s) s_dot; 0: none"}
 
 static const sprParam params1[P_N1] = {COMMON_PARAMS};
 static const sprParam params2[P_N2] = {COMMON_PARAMS, JOINT_PARAMS("_2", "second joint")};
@@ -102,7 +104,7 @@ typedef struct {
 typedef struct {
   int nj, active;
   Geo geo[2];
-  double k, c, pre_s, hold, target[2];
+  double k, c, lambda, pre_s, hold, target[2];
   double mu_wrap, v_s; // capstan: mu x wrap, regularisation speed (m/s)
   sprMotor mot;
   double z_e; // ratio / r_motor, 1/m
@@ -116,6 +118,7 @@ static void load(const double* p, int nj, Tendon* t) {
   t->active = p[P_ACTIVE] > 0.5;
   t->k = p[P_K];
   t->c = p[P_C];
+  t->lambda = p[P_LAMBDA];
   t->pre_s = t->k > 0 ? p[P_PRE] / t->k : 0;
   t->hold = p[P_HOLD];
   for (int j = 0; j < nj; j++) {
@@ -222,7 +225,7 @@ static void tendon_eval(const Tendon* t, const double* q, const double* qd, doub
   e->sd += ud;
   if (e->s > 0) {
     e->Fs = t->k * e->s;
-    e->F = fmax(0.0, e->Fs + t->c * e->sd);
+    e->F = fmax(0.0, e->Fs + (t->c + t->lambda * e->s) * e->sd); // lambda = 0: c exactly
   }
 }
 
@@ -325,15 +328,16 @@ static void compute(const sprActuatorCompute* io) {
   for (int j = 0; j < t.nj; j++) out->tau[j] = -Fj * e.g[j];
   out->tau_elastic = e.Fs;
   out->E_elastic = e.s > 0 ? 0.5 * t.k * e.s * e.s : 0;
-  // c s_dot^2, or -Fs s_dot >= 0 where the clamp acts; the guides (Fj - F) v >= 0
+  // (c + lambda s) s_dot^2, or -Fs s_dot >= 0 where the clamp acts; the guides (Fj - F) v >= 0
   out->P_dissipated = (e.F - e.Fs) * e.sd + (Fj - e.F) * e.v;
-  // exact -d tau/dq at this state (qd, u, u_dot held): F = k s + c s_dot depends on q through
-  // s (slope dl/dq) and s_dot (slope d2l/dq2 qd), the capstan factor through v (slope d2l/dq2 qd)
+  // exact -d tau/dq at this state (qd, u, u_dot held): F = k s + (c + lambda s) s_dot depends on q
+  // through s (slope dl/dq) and s_dot (slope d2l/dq2 qd), the capstan factor through v (same slope)
   double K[2] = {0, 0};
   if (e.F > 0)
     for (int j = 0; j < t.nj; j++) {
       double dv = e.h[j] * io->ctx.qd[j];
-      K[j] = ((t.k * e.g[j] + t.c * dv) * e.fac + e.F * e.dfac * dv) * e.g[j] + Fj * e.h[j];
+      K[j] = (((t.k + t.lambda * e.sd) * e.g[j] + (t.c + t.lambda * e.s) * dv) * e.fac + e.F * e.dfac * dv) * e.g[j] +
+             Fj * e.h[j];
     }
   double* x = out->extra;
   x[0] = Fj;

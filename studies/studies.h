@@ -14,5 +14,8 @@ int study_seed003(int argc, char** argv);
 /// over their values against the default model base; critical: also the critical heights.
 int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, const char* only, int critical, int fresh,
                               int jobs);
+/// `study seed003 --damping`: one stretch-proportional spring damping fitted per actuation type
+/// (tendons on Table IV's Set 2, the b-SEA on Table III's 1 x 87) and tested on the held-out cases.
+int study_seed003_damping(const sprBioBipedParams* base, const char* dir);
 
 #endif

@@ -354,7 +354,7 @@ static void hold_error(const DropRecord* r, double* d) {
 
 int study_seed003(int argc, char** argv) {
   const char* dir = "study-seed003";
-  int calibrate = 0, critical = 1, fresh = 0, sensitivity = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  int calibrate = 0, critical = 1, fresh = 0, sensitivity = 0, damping = 0, jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
   const char* only = NULL;
   sprDropOptions integ = spr_drop_options_default();
   CliIntegrator ci = {integ.integrator, integ.rtol, integ.atol};
@@ -387,6 +387,8 @@ int study_seed003(int argc, char** argv) {
       calibrate = 1;
     } else if (!strcmp(argv[i], "--sensitivity")) {
       sensitivity = 1;
+    } else if (!strcmp(argv[i], "--damping")) { // issue 28: fitted spring damping, held-out cases
+      damping = 1;
     } else if (!strcmp(argv[i], "--only")) {
       if (!(only = cli_arg(argc, argv, &i))) return CLI_USAGE;
     } else if (!strcmp(argv[i], "--no-critical")) {
@@ -438,6 +440,7 @@ int study_seed003(int argc, char** argv) {
     return CLI_USAGE;
   }
   if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
+  if (damping) return study_seed003_damping(&base, dir);
   printf("model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
          "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
          "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"

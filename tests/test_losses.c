@@ -283,6 +283,41 @@ static void test_tendon_damping(void** state) {
   spr_model_free(m);
 }
 
+// Stretch-proportional damping F = k s + lambda s s_dot (the form of seed 003's contact law), two
+// antagonist tendons pretensioned to s0 = P / k: for a small swing (r x0 << s0) each acts as a
+// linear damper c = lambda s0, so one damped period Td loses E0 (1 - exp(-2 zeta w0 Td)), zeta =
+// lambda s0 r^2 / (I w0); the ledger books exactly the energy the motion loses. lambda = 0 is
+// the undamped law (bit-identical to before the parameter existed).
+static void test_tendon_stretch_damping(void** state) {
+  (void)state;
+  const double I = 0.02, k = 1e4, r = 0.03, P = 200, s0 = P / k, lambda = 667, x0 = 0.02, h = 1e-5;
+  const double w0 = r * sqrt(2 * k / I), zeta = lambda * s0 * r * r / (I * w0), wd = w0 * sqrt(1 - zeta * zeta);
+  const double Td = 2 * M_PI / wd, E0 = k * r * r * x0 * x0;
+  sprSpec* s = disc(I);
+  spr_spec_joint(s, 0)->q0 = x0;
+  fx_set_dt(s, h, SPR_INTEGRATOR_RK4);
+  int j = 0;
+  for (int side = 0; side < 2; side++) {
+    int a = spr_spec_add_actuator(s, "tendon", side ? "flexor" : "extensor", &j, 1);
+    SET(s, a, {"k", k}, {"lambda", lambda}, {"pretension", P}, {"sign", side ? -1 : 1}, {"q0", 0}, {"r", r});
+  }
+  sprModel* m = compile_free(s);
+  sprData* d = fx_data(m);
+  long n = (long)(Td / h + 0.5);
+  for (long i = 0; i < n; i++) assert_int_equal(spr_step(m, d), SPR_OK);
+  sprEnergy e;
+  spr_energy(m, d, &e);
+  double x = d->q[0], lost = E0 - (0.5 * I * d->qd[0] * d->qd[0] + k * r * r * x * x);
+  double closed = E0 * (1 - exp(-2 * zeta * w0 * Td));
+  print_message("stretch-proportional tendon damping lambda %.0f N s/m^2 (c = lambda s0 = %.2f N s/m, zeta %.4f): one period "
+                "loses %.6e J (ledger), %.6e J (motion), closed form %.6e J (%.2f %%)\n",
+                lambda, lambda * s0, zeta, e.dissipated_actuator, lost, closed, 100 * (lost / closed - 1));
+  assert_rel(e.dissipated_actuator, lost, 1e-6);
+  assert_rel(lost, closed, 0.02); // r x0 / s0 = 3 %: the stretch's swing modulates c by that much
+  spr_data_free(d);
+  spr_model_free(m);
+}
+
 // ---------------------------------------------------------------- ledger with every loss
 
 // A gravity pendulum on an active tendon with every loss on (gearbox efficiency both ways,
@@ -407,6 +442,7 @@ int main(void) {
       cmocka_unit_test(test_capstan_ratio),
       cmocka_unit_test(test_capstan_stiffness),
       cmocka_unit_test(test_tendon_damping),
+      cmocka_unit_test(test_tendon_stretch_damping),
       cmocka_unit_test(test_ledger_with_losses),
       cmocka_unit_test(test_loss_bad_input),
       cmocka_unit_test(test_bounce_criteria),

@@ -27,7 +27,7 @@ void help_drop(FILE* out) {
         "  --posture pitch|flat      how seed 003's angles are read: one pitch sense, foot 29 deg toe-down\n"
         "                            (default), or the ankle reversed, sole nearly flat\n"
         "  --stiction point|foot     Table I's stiction spring per contact point (default) or per foot\n"
-        "  --sole-points N           contact points across the sole in the heel and toe rows (default 1)\n"
+        "  --sole-points N           contact points across the sole in the heel and toe rows (default 2)\n"
         "  --segments default|light-legs  segment mass set (same total mass; robots/README.md)\n"
         "  --losses on|off           actuation losses (gearbox efficiency and friction, tendon damping,\n"
         "                            cable friction on guides; values: robots/README.md); default off\n"

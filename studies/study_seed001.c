@@ -1015,8 +1015,8 @@ int study_seed001(int argc, char** argv) {
     if (rw->tq.fell) printf("    (%s)\n", rw->tq.message);
   }
   if (rr && rr->st == SPR_OK)
-    printf("  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input falls at %.2f s\n",
-           rr->mo.mean_speed, rr->mo.distance, rr->tq.t_end);
+    printf("  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input %s %.2f s\n",
+           rr->mo.mean_speed, rr->mo.distance, rr->tq.fell ? "falls at" : "stays up for the whole run,", rr->tq.t_end);
   putchar('\n');
   // ---- the foot: where the load goes (human walking: heel strike, double support about 25 %)
   printf("foot loading (motion input, after the first cycle; heel: the spheres behind the ankle)\n");

@@ -29,6 +29,10 @@ head -1 "$tmp/d.csv" | grep -q 'tau_gearbox:bsea:ankle_l' && echo "ok: drop trac
 grep -q '<svg' "$tmp/d.svg" && echo "ok: drop plot" || { echo "FAIL: drop plot"; fails=$((fails+1)); }
 out=$("$bin" drop --variant stiff --height 0.1 --json) && printf '%s' "$out" | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["variant"]=="stiff" and len(d["bounces"])>=1' \
   && echo "ok: drop --json" || { echo "FAIL: drop --json"; fails=$((fails+1)); }
+# drop --help states the sole-points default the robot uses (issue 28: it said 1 after the default became 2)
+n=$("$bin" drop --variant stiff --height 0.05 --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["sole_points"])')
+"$bin" drop --help | grep -q -- "--sole-points N .*(default $n)" && echo "ok: drop --help sole-points default" \
+  || { echo "FAIL: drop --help's sole-points default is not $n"; fails=$((fails+1)); }
 expect 0 "seed 003's findings" -- study seed003 --no-critical --out "$tmp/s3"
 for f in seed003_tables.csv seed003.json fig5_stiff_heights.svg fig6_bsea_stiffness.svg fig7_biobiped1_heights.svg fig8_biobiped1_sets.svg; do
   [ -s "$tmp/s3/$f" ] && echo "ok: study wrote $f" || { echo "FAIL: study did not write $f"; fails=$((fails+1)); }

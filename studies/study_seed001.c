@@ -1043,6 +1043,7 @@ int study_seed001(int argc, char** argv) {
   Finding f[24];
   memset(f, 0, sizeof f);
   int nf = 0;
+  int kb_total[NBEST][2], kb_knee[NBEST][2]; // 4.2's counts per reading, for the JSON
   {
     // 1: "the best location of the compliant element is in the knee joint as it brings greater
     // benefits to the other joints by reducing the peaks due to the impact with the ground". The
@@ -1103,6 +1104,8 @@ int study_seed001(int argc, char** argv) {
                              len[b] ? ")" : "");
       if (dl >= sizeof det) dl = sizeof det - 1;
     }
+    memcpy(kb_total, total, sizeof kb_total);
+    memcpy(kb_knee, knee, sizeof kb_knee);
     f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
     f[nf].section = "4.2";
     f[nf].quote = "With our research we noted that the best location of the compliant element is in the knee joint as it "
@@ -1512,6 +1515,11 @@ int study_seed001(int argc, char** argv) {
             "\"findings\":", duration, g_contact_k0, nruns);
     finding_json(js, f, nf);
     finding_counts_json(js, f, nf);
+    fputs(",\"knee_best\":{", js); // 4.2: knee best in n of the seed's Kb, Kc cases | of all Kb..Ke
+    for (int b = 0; b < NBEST; b++)
+      fprintf(js, "%s\"%s\":{\"seed_cases\":[%d,%d],\"all\":[%d,%d]}", b ? "," : "", kBest[b].name, kb_knee[b][0],
+              kb_total[b][0], kb_knee[b][1], kb_total[b][1]);
+    fputc('}', js);
     if (rw && rke && rkd && X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2)) {
       const Run* rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
       const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},

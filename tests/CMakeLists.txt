@@ -117,6 +117,10 @@ endif()
 # `sprung study seed000` and `seed002`: readings, sensitivity, three-status findings
 add_test(NAME cli_study_walkers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_walkers_test.sh $<TARGET_FILE:sprung_cli>)
 set_tests_properties(cli_study_walkers PROPERTIES LABELS "cli" TIMEOUT 180)
+# the study numbers the docs quote are generated (scripts/docs_numbers.py): a fresh run must match
+add_test(NAME study_docs_numbers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_numbers_test.sh $<TARGET_FILE:sprung_cli>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_docs_numbers PROPERTIES LABELS "cli" TIMEOUT 400)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "cli" TIMEOUT 120)

@@ -888,6 +888,8 @@ int study_seed003(int argc, char** argv) {
       l14->max_gearbox, critical ? crit[4] : NA, bb1[3].max_gearbox, critical ? crit[2] : NA);
   fx = new_finding(f, &nf, "III.C", "BioBiped1 at 1.4 m: impact forces about 13 times the body weight",
                   f[nf - 1].quote);
+  fitted(fx, "the body weight is the total mass, whose mass scale was fitted to Table II's peak GRF and flight "
+             "(spr_biobiped_calibrate)");
   {
     double bw = mtot * g0, a = bb1[3].peak_grf / bw, b = l14->peak_grf / bw;
     fx->status = finding_status(fabs(a - 13) <= 0.15 * 13);

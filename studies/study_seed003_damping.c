@@ -2,10 +2,11 @@
  * damping seed 003 does not publish and tests it on cases the fit did not see.
  *
  * Lossless, the b-SEA x1 robot rebounds about 50 % too much and BioBiped1 Set 1 bounces 9 times
- * against Table IV's once. A constant tendon damping that reproduces Table IV has to differ
- * between the sets (about 85 against 40 N s/m), in the ratio of their spring stiffnesses: what a
- * damping proportional to the stretch gives, F = k s + lambda s s_dot (the form of the paper's own
- * contact law, Table I). So one lambda is fitted on Set 2 and tested on Set 1 (held out); and one
+ * against Table IV's once. A constant tendon damping c fitted on each set alone comes out
+ * different for the two sets (printed first), roughly in the ratio of their spring stiffnesses:
+ * what a damping proportional to the stretch gives, F = k s + lambda s s_dot (the form of the
+ * paper's own contact law, Table I). So one lambda is fitted on Set 2 and tested on Set 1 (held
+ * out); and one
  * b-SEA deflection damping, (c + lambda |psi - q|) d/dt(psi - q), is fitted on Table III's 1 x 87
  * row and tested on 5, 10 and 20 x 87. The fit: golden-section search on log lambda minimising the
  * RMS relative error of the case's published rebound metrics (energy restitution, hop, clearance,
@@ -45,10 +46,10 @@ static const DCase kD[] = {
 };
 enum { ND = sizeof kD / sizeof kD[0] };
 
-// spr_biobiped_drop with every tendon's (or b-SEA's) lambda set in the built spec: the robot's
-// parameters have no such field, so the study sets the plugins' own parameter
-static sprStatus drop_damped(const sprBioBipedParams* p, const char* plugin_prefix, double lambda, sprDropResult* out,
-                             char* err, size_t errsz) {
+// spr_biobiped_drop with one damping parameter (c or lambda) of every tendon (or b-SEA) set in
+// the built spec: the robot's parameters have no lambda, so the study sets the plugins' own
+static sprStatus drop_damped(const sprBioBipedParams* p, const char* plugin_prefix, const char* param, double value,
+                             sprDropResult* out, char* err, size_t errsz) {
   sprDropOptions o = spr_drop_options_default();
   sprSpec* s = spr_spec_new();
   sprBioBiped bb;
@@ -56,7 +57,7 @@ static sprStatus drop_damped(const sprBioBipedParams* p, const char* plugin_pref
   for (int a = 0; st == SPR_OK && a < spr_spec_actuator_count(s); a++) {
     const sprActuatorPlugin* pl = spr_spec_actuator_plugin(s, a);
     if (pl && !strncmp(pl->name, plugin_prefix, strlen(plugin_prefix)) &&
-        spr_spec_set_actuator_param(s, a, "lambda", lambda) != SPR_OK) {
+        spr_spec_set_actuator_param(s, a, param, value) != SPR_OK) {
       snprintf(err, errsz, "%s", spr_spec_error(s));
       st = SPR_ERR_INVALID;
     }
@@ -112,14 +113,16 @@ static int cmp_d(const void* a, const void* b) {
   return (x > y) - (x < y);
 }
 
-static int eval_case(const sprBioBipedParams* base, int c, double lambda, Eval* e, char* err, size_t errsz) {
+static int eval_case(const sprBioBipedParams* base, int c, const char* param, double lambda, Eval* e, char* err,
+                     size_t errsz) {
   const DCase* k = &kD[c];
   sprBioBipedParams p = *base;
   p.variant = k->variant;
   p.height = 0.15;
   p.stiffness_scale = k->scale;
   p.tendon_set = k->set;
-  if (drop_damped(&p, k->variant == SPR_BIOBIPED_BSEA ? "bsea" : "tendon", lambda, &e->r, err, errsz) != SPR_OK) return -1;
+  if (drop_damped(&p, k->variant == SPR_BIOBIPED_BSEA ? "bsea" : "tendon", param, lambda, &e->r, err, errsz) != SPR_OK)
+    return -1;
   double rel[4 * NR + 4 * NR], ss = 0;
   int n = 0;
   const int nb = e->r.nbounce > k->npaper ? (e->r.nbounce < 4 ? e->r.nbounce : 4) : k->npaper;
@@ -139,20 +142,20 @@ static int eval_case(const sprBioBipedParams* base, int c, double lambda, Eval* 
 }
 
 // golden-section search of log lambda in [lo, hi] on case c's RMS error
-static int fit(const sprBioBipedParams* base, int c, double lo, double hi, double* best, Eval* e, int* nev, char* err,
-               size_t errsz) {
+static int fit(const sprBioBipedParams* base, int c, const char* param, double lo, double hi, double* best, Eval* e,
+               int* nev, char* err, size_t errsz) {
   const double g = (sqrt(5) - 1) / 2;
   double a = log(lo), b = log(hi), x1 = b - g * (b - a), x2 = a + g * (b - a);
   Eval e1, e2;
-  if (eval_case(base, c, exp(x1), &e1, err, errsz) || eval_case(base, c, exp(x2), &e2, err, errsz)) return -1;
+  if (eval_case(base, c, param, exp(x1), &e1, err, errsz) || eval_case(base, c, param, exp(x2), &e2, err, errsz)) return -1;
   *nev = 2;
   while (b - a > 0.02) { // 2 % in lambda
     if (e1.rms < e2.rms) {
       b = x2, x2 = x1, e2 = e1, x1 = b - g * (b - a);
-      if (eval_case(base, c, exp(x1), &e1, err, errsz)) return -1;
+      if (eval_case(base, c, param, exp(x1), &e1, err, errsz)) return -1;
     } else {
       a = x1, x1 = x2, e1 = e2, x2 = a + g * (b - a);
-      if (eval_case(base, c, exp(x2), &e2, err, errsz)) return -1;
+      if (eval_case(base, c, param, exp(x2), &e2, err, errsz)) return -1;
     }
     ++*nev;
   }
@@ -161,7 +164,7 @@ static int fit(const sprBioBipedParams* base, int c, double lo, double hi, doubl
   return 0;
 }
 
-static void row(FILE* js, const char* role, int c, double lambda, const Eval* e, int first) {
+static void row(FILE* js, const char* param, const char* role, int c, double value, const Eval* e, int first) {
   const DCase* k = &kD[c];
   printf("  %-16s %-9s %3d bounces (paper %d)  rebound metrics: median error %5.1f %%, RMS %5.1f %%\n", k->label, role,
          e->r.nbounce, k->npaper, 100 * e->median, 100 * e->rms);
@@ -172,8 +175,8 @@ static void row(FILE* js, const char* role, int c, double lambda, const Eval* e,
     for (int m = 0; m < NR; m++) printf("  %s %.4g (%.4g)", kR[m], v[m], k->paper[b][m]);
     putchar('\n');
   }
-  fprintf(js, "%s{\"case\":\"%s\",\"role\":\"%s\",\"lambda\":%.6g,\"bounces\":%d,\"paper_bounces\":%d,\"median_pct\":%.6g,"
-          "\"rms_pct\":%.6g}", first ? "" : ",", k->label, role, lambda, e->r.nbounce, k->npaper, 100 * e->median,
+  fprintf(js, "%s{\"case\":\"%s\",\"role\":\"%s\",\"param\":\"%s\",\"value\":%.6g,\"bounces\":%d,\"paper_bounces\":%d,\"median_pct\":%.6g,"
+          "\"rms_pct\":%.6g}", first ? "" : ",", k->label, role, param, value, e->r.nbounce, k->npaper, 100 * e->median,
           100 * e->rms);
 }
 
@@ -188,38 +191,42 @@ int study_seed003_damping(const sprBioBipedParams* base, const char* dir) {
   printf("spring damping fitted on one case, tested on the held-out ones (15 cm; rebound metrics; lossless otherwise)\n");
   fputs("{\"study\":\"seed003\",\"damping\":[", js);
   int rc = CLI_OK, first = 1;
+  // the constant damping c fitted on each set alone first: the evidence for lambda (its ratio
+  // between the sets against their springs'), then lambda fitted on one case, the others held out
   static const struct {
-    const char* what;
+    const char *what, *param;
     int fit, test[3], ntest;
     double lo, hi;
-  } kFits[2] = {{"tendon spring, F = k s + lambda s s_dot [N s/m^2]; fitted on Set 2", 5, {4}, 1, 100, 1e5},
-                {"b-SEA spring, (c + lambda |e|) e_dot [N m s/rad^2]; fitted on 1 x 87", 0, {1, 2, 3}, 3, 0.1, 1e3}};
-  for (int f = 0; f < 2 && rc == CLI_OK; f++) {
+  } kFits[4] = {{"tendon spring, constant c [N s/m]; fitted on Set 1 alone", "c", 4, {0}, 0, 1, 1e3},
+                {"tendon spring, constant c [N s/m]; fitted on Set 2 alone", "c", 5, {0}, 0, 1, 1e3},
+                {"tendon spring, F = k s + lambda s s_dot [N s/m^2]; fitted on Set 2", "lambda", 5, {4}, 1, 100, 1e5},
+                {"b-SEA spring, (c + lambda |e|) e_dot [N m s/rad^2]; fitted on 1 x 87", "lambda", 0, {1, 2, 3}, 3, 0.1, 1e3}};
+  for (int f = 0; f < 4 && rc == CLI_OK; f++) {
     double lam;
     Eval e;
     int nev;
-    if (fit(base, kFits[f].fit, kFits[f].lo, kFits[f].hi, &lam, &e, &nev, err, sizeof err)) {
+    if (fit(base, kFits[f].fit, kFits[f].param, kFits[f].lo, kFits[f].hi, &lam, &e, &nev, err, sizeof err)) {
       rc = CLI_FAIL;
       break;
     }
     Eval e0;
-    if (eval_case(base, kFits[f].fit, 0, &e0, err, sizeof err)) {
+    if (eval_case(base, kFits[f].fit, kFits[f].param, 0, &e0, err, sizeof err)) {
       rc = CLI_FAIL;
       break;
     }
-    printf("%s: lambda = %.4g (%d drops)\n", kFits[f].what, lam, nev);
-    row(js, "lossless", kFits[f].fit, 0, &e0, first);
+    printf("%s: %s = %.4g (%d drops)\n", kFits[f].what, kFits[f].param, lam, nev);
+    row(js, kFits[f].param, "lossless", kFits[f].fit, 0, &e0, first);
     first = 0;
-    row(js, "fit", kFits[f].fit, lam, &e, 0);
+    row(js, kFits[f].param, "fit", kFits[f].fit, lam, &e, 0);
     for (int t = 0; t < kFits[f].ntest; t++) {
       Eval h, h0;
-      if (eval_case(base, kFits[f].test[t], lam, &h, err, sizeof err) ||
-          eval_case(base, kFits[f].test[t], 0, &h0, err, sizeof err)) {
+      if (eval_case(base, kFits[f].test[t], kFits[f].param, lam, &h, err, sizeof err) ||
+          eval_case(base, kFits[f].test[t], kFits[f].param, 0, &h0, err, sizeof err)) {
         rc = CLI_FAIL;
         break;
       }
-      row(js, "lossless", kFits[f].test[t], 0, &h0, 0);
-      row(js, "held out", kFits[f].test[t], lam, &h, 0);
+      row(js, kFits[f].param, "lossless", kFits[f].test[t], 0, &h0, 0);
+      row(js, kFits[f].param, "held out", kFits[f].test[t], lam, &h, 0);
     }
     putchar('\n');
   }

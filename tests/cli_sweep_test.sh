@@ -151,18 +151,18 @@ except Exception: print(0)' "$tmp/s3/runs.db")
   sleep 0.05
 done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-if [ "$n" -ge 2 ] && [ "$n" -lt 18 ]; then echo "ok: study seed003 killed after $n of 18 runs"; else
+if [ "$n" -ge 2 ] && [ "$n" -lt 19 ]; then echo "ok: study seed003 killed after $n of 19 runs"; else
   echo "FAIL: study seed003 was not killed midway ($n runs)"; fails=$((fails+1)); fi
-expect 0 "18 runs: [0-9]* run now on 2.*, [1-9][0-9]* from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
-expect 0 "18 runs: 0 run now on 2.*, 18 from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
-python3 - "$tmp/s3full" "$tmp/s3" <<'P' && echo "ok: resumed study: same tables and figures, 18 rows, no duplicates" || { echo "FAIL: resumed study"; fails=$((fails+1)); }
+expect 0 "19 runs: [0-9]* run now on 2.*, [1-9][0-9]* from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
+expect 0 "19 runs: 0 run now on 2.*, 19 from the database" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
+python3 - "$tmp/s3full" "$tmp/s3" <<'P' && echo "ok: resumed study: same tables and figures, 19 rows, no duplicates" || { echo "FAIL: resumed study"; fails=$((fails+1)); }
 import sqlite3, sys
 a, b = sys.argv[1:3]
 for f in ("seed003_tables.csv", "seed003.json", "fig5_stiff_heights.svg", "fig6_bsea_stiffness.svg",
           "fig7_biobiped1_heights.svg", "fig8_biobiped1_sets.svg"):
     assert open(f"{a}/{f}").read() == open(f"{b}/{f}").read(), f
 rows = sqlite3.connect(f"{b}/runs.db").execute("select key, status from runs").fetchall()
-assert len(rows) == 18 and len({k for k, _ in rows}) == 18 and all(s == "ok" for _, s in rows), rows
+assert len(rows) == 19 and len({k for k, _ in rows}) == 19 and all(s == "ok" for _, s in rows), rows
 P
 # the tables come from the database: change one recorded value, the table shows it
 python3 - "$tmp/s3/runs.db" <<'P'
@@ -177,7 +177,7 @@ P
 expect 0 "0 run now" -- study seed003 --no-critical --jobs 2 --out "$tmp/s3"
 grep -q "^II,stiff 0.05 m,1,energy_restitution_pct,17.15,43.21," "$tmp/s3/seed003_tables.csv" &&
   echo "ok: study tables read back from runs.db" || { echo "FAIL: study tables not from the database"; fails=$((fails+1)); }
-expect 0 "18 runs: 18 run now" -- study seed003 --no-critical --jobs 2 --fresh --out "$tmp/s3"
+expect 0 "19 runs: 19 run now" -- study seed003 --no-critical --jobs 2 --fresh --out "$tmp/s3"
 cmp -s "$tmp/s3full/seed003_tables.csv" "$tmp/s3/seed003_tables.csv" && echo "ok: --fresh runs everything again" ||
   { echo "FAIL: --fresh"; fails=$((fails+1)); }
 # records made by another build of sprung (a different signature) are not read back: run again
@@ -188,7 +188,7 @@ c.execute("update sweep set value = 'command=study seed003 model=0123456789abcde
 c.commit()
 P
 out=$("$bin" study seed003 --no-critical --jobs 2 --out "$tmp/s3" 2>&1)
-printf '%s' "$out" | grep -q "recorded by another build" && printf '%s' "$out" | grep -q "18 runs: 18 run now" &&
+printf '%s' "$out" | grep -q "recorded by another build" && printf '%s' "$out" | grep -q "19 runs: 19 run now" &&
   echo "ok: study seed003 notices another build's database" || { echo "FAIL: another build's database read back"; fails=$((fails+1)); }
 cmp -s "$tmp/s3full/seed003_tables.csv" "$tmp/s3/seed003_tables.csv" && echo "ok: another build's records run again" ||
   { echo "FAIL: another build's records"; fails=$((fails+1)); }

@@ -672,12 +672,44 @@ int study_seed003(int argc, char** argv) {
 
   // ---- the paper's findings, sentence by sentence (III.A-C, IV); each verdict on the study's
   // model (lossless: the paper omits the actuation's Coulomb friction, II.C) unless it says
-  Finding f[48];
+  Finding f[56];
   int nf = 0;
   const double mtot = base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), g0 = 9.81;
   const sprDropResult *t3 = &res[3], *s1 = &res[7], *s2 = &res[8], *l1 = &extra[1], *l2 = &extra[2], *bs2 = &extra[0];
   const sprDropResult* l14 = &extra[3];
 #define ER(r) (100 * ((r)->nbounce ? (r)->bounce[0].energy_restitution : 0))
+  // --- I: the experiment the models were validated on (BioBiped1 dropped from 15 cm, knee and
+  // ankle motors PD-held), against sprung's BioBiped1 with Set 1, the "typical actuation
+  // configuration" (III.C)
+  {
+    static const char* kExp = "the experiment is the real robot's (ref. [8]); sprung's BioBiped1 Set 1 at 15 cm stands in "
+                              "for it, the paper's validated model of that robot";
+    const sprDropBounce* b = s1->nbounce ? &s1->bounce[0] : NULL;
+    Finding* fx = new_finding(f, &nf, "I", "experiment: the robot rebounds and lifts off its weight by about 5 cm",
+                     "It could be observed that the robot was able to rebound and lift off its weight by about 5 cm.");
+    // "lift off its weight by" read as the hop or as the clearance: the text does not say which
+    fx->status = finding_status(b && (fabs(b->hopping_height / 0.05 - 1) <= 0.15 || fabs(b->ground_clearance / 0.05 - 1) <= 0.15));
+    DET(fx, "Set 1, first hop %.3f m, clearance %.3f m (criterion: either within 15 %% of 5 cm); with the losses on %.3f and "
+            "%.3f m; %s", b ? b->hopping_height : NA, b ? b->ground_clearance : NA,
+        l1->nbounce ? l1->bounce[0].hopping_height : NA, l1->nbounce ? l1->bounce[0].ground_clearance : NA, kExp);
+    fx = new_finding(f, &nf, "I", "experiment: at least two rebounds",
+                     "It was capable of rebounding at least twice (cf. Fig. 2).");
+    fx->status = finding_status(s1->nbounce >= 2);
+    DET(fx, "Set 1: %d bounces (with the losses on %d); %s", s1->nbounce, l1->nbounce, kExp);
+    fx = new_finding(f, &nf, "I", "experiment: the flight between the first and second bounce lasts about 150 ms",
+                     "The initiated flight phase between the first and second bounce lasted for about 150 ms (cf. Fig. 2).");
+    fx->status = finding_status(b && fabs(1e3 * b->flight_time / 150 - 1) <= 0.15);
+    DET(fx, "Set 1, first flight %.0f ms (criterion: within 15 %% of 150 ms); with the losses on %.0f ms; %s",
+        b ? 1e3 * b->flight_time : NA, l1->nbounce ? 1e3 * l1->bounce[0].flight_time : NA, kExp);
+    fx = new_finding(f, &nf, "I", "experiment: the peaks at the joints and motors decrease distally, smallest at the hip",
+                     "Further, the peaks arriving at the joints and thus motors decrease distally, being smallest at the hip "
+                     "level.");
+    fx->status = finding_status(s1->peak_gearbox[0] < s1->peak_gearbox[1] && s1->peak_gearbox[0] < s1->peak_gearbox[2] &&
+                                s1->peak_joint[0] < s1->peak_joint[1] && s1->peak_joint[0] < s1->peak_joint[2]);
+    DET(fx, "Set 1, gearbox ankle/knee/hip %.2f/%.2f/%.2f N m, joint %.2f/%.2f/%.2f N m (paper's own Table IV Set 1: 4.52/"
+            "3.85/1.95 and 11.36/7.16/4.46); %s", s1->peak_gearbox[2], s1->peak_gearbox[1], s1->peak_gearbox[0],
+        s1->peak_joint[2], s1->peak_joint[1], s1->peak_joint[0], kExp);
+  }
   // --- III.A, the stiff robot
   Finding* fx = new_finding(f, &nf, "III.A", "stiff: the ankle gearbox peak exceeds 12 N m already at 5 cm",
                            "Assuming a maximum possible peak torque of 12 Nm, a dropping height of only 5 cm seems to be "

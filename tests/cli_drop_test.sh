@@ -63,6 +63,17 @@ R=[r for r in csv.DictReader(open(sys.argv[1])) if r["metric"]=="tauM_ankle_Nm"]
 assert len(R)==6 and all(r["choice"]=="posture" and r["value"]=="flat" for r in R)
 assert all(abs(float(r["change"]))>5 for r in R if r["run"].startswith("stiff"))' "$tmp/s3s/seed003_sensitivity.csv" \
   && echo "ok: study seed003 --sensitivity csv" || { echo "FAIL: study seed003 --sensitivity csv"; fails=$((fails+1)); }
+# --damping: each fit row comes with its lossless baseline; sprung's own fitted values pinned
+# (regression, not a finding: margins far beyond the search's 2 % bracket and round-off)
+expect 0 "fitted on Set 2: lambda = " -- study seed003 --damping --out "$tmp/s3d"
+python3 -c '
+import json,sys
+D=json.load(open(sys.argv[1]))["damping"]
+fit={(r["case"],r["param"]):r["value"] for r in D if r["role"]=="fit"}
+assert abs(fit[("BioBiped1 Set 2","lambda")]/7030-1)<0.1 and abs(fit[("b-SEA 1 x 87","lambda")]/11.33-1)<0.1, fit
+assert abs(fit[("BioBiped1 Set 1","c")]/82.5-1)<0.1 and abs(fit[("BioBiped1 Set 2","c")]/41.8-1)<0.1, fit
+assert {r["role"] for r in D}=={"lossless","fit","held out"}' "$tmp/s3d/seed003_damping.json" \
+  && echo "ok: study seed003 --damping" || { echo "FAIL: study seed003 --damping"; fails=$((fails+1)); }
 expect 2 "not an unpublished choice of seed 003" -- study seed003 --sensitivity --only bogus --out "$tmp/s3s"
 expect 2 "needs --sensitivity" -- study seed003 --only posture --out "$tmp/s3s"
 expect 2 "--posture 'sideways' is unknown" -- drop --height 0.1 --posture sideways

@@ -1263,6 +1263,47 @@ int study_seed001(int argc, char** argv) {
                  wc->mo.distance);
       }
     }
+    // 4.4: "a significant reduction in energy expenditure" with the compliant knee, read as the
+    // drives' positive work per metre against the rigid runner's; and 5: speed from the stiffness
+    // alone, the input unchanged
+    {
+      const Run *r0 = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0), *re = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+      if (r0 && re && !r0->st && !re->st) {
+        double w0 = r0->mo.work_positive / r0->mo.distance, we = re->mo.work_positive / re->mo.distance;
+        Finding* fx = &f[nf++];
+        fx->section = "4.4";
+        fx->text = "4.4: the compliant knee (Ke) runs with a significant reduction in energy expenditure";
+        fx->quote = "This confirms how a compliant element in the knee joint let us to obtain better performance with a "
+                    "significant reduction in energy expenditure.";
+        fx->status = finding_status(we < 0.9 * w0 && re->mo.distance > r0->mo.distance);
+        snprintf(fx->detail, sizeof fx->detail, "running, Model I: drives' positive work %.0f J over %.2f m (%.0f J/m) with "
+                 "knee Ke, %.0f J over %.2f m (%.0f J/m) rigid (criterion: at least 10 %% less work per metre and a longer "
+                 "run; energy expenditure read as the drives' positive work)", re->mo.work_positive, re->mo.distance, we,
+                 r0->mo.work_positive, r0->mo.distance, w0);
+      }
+      const Run* w0r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+      if (w0r && !w0r->st && r0 && !r0->st) {
+        double best[2] = {0, 0};
+        const char* at[2] = {"", ""};
+        static const char* const kLoc[3] = {"hip", "knee", "ankle"};
+        for (int g = 0; g < 2; g++)
+          for (int j = 0; j < 3; j++)
+            for (int ik = 1; ik < 5; ik++) {
+              const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, ik);
+              if (r && !r->st && r->mo.mean_speed > best[g]) best[g] = r->mo.mean_speed, at[g] = kLoc[j];
+            }
+        Finding* fx = &f[nf++];
+        fx->section = "5";
+        fx->text = "5: the robot can walk and run faster by changing only the joints' stiffness and damping";
+        fx->quote = "We performed also comparison of different stiffness and damping coefficients, underlining some good "
+                    "values and how the robot may increase its speed without modifying the input to the actuators but only "
+                    "modifying the stiffness and damping value of the joints.";
+        fx->status = finding_status(best[0] > w0r->mo.mean_speed && best[1] > r0->mo.mean_speed);
+        snprintf(fx->detail, sizeof fx->detail, "fastest compliant K1 (Kb..Ke, any joint): walking %.3f m/s (%s) against rigid "
+                 "%.3f, running %.3f m/s (%s) against rigid %.3f", best[0], at[0], w0r->mo.mean_speed, best[1], at[1],
+                 r0->mo.mean_speed);
+      }
+    }
     // 5: the knee's compliance raises the performance (the distance) more than the hip's or ankle's
     {
       int ok = 1, have = 1;

@@ -873,10 +873,10 @@ static char* read_text(const char* path) {
 static sprModel* robot_model(const char* xml, const char* path, sprBackendType be, sprIntegrator in) {
   char err[1024];
   sprUrdfOptions uo = spr_urdf_options_default();
-  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), path, &uo, err, sizeof err);
+  sprSpec* s = spr_urdf_parse_opt(xml, strlen(xml), path, &uo, err, sizeof err);
   if (!s) {
     uo.fix_inertia = 1;
-    s = spr_urdf_parse_ex(xml, strlen(xml), path, &uo, err, sizeof err);
+    s = spr_urdf_parse_opt(xml, strlen(xml), path, &uo, err, sizeof err);
   }
   if (!s) return NULL;
   spr_spec_set_ground_plane(s, 0);

@@ -117,12 +117,12 @@ int main(int argc, char** argv) {
     o.no_meshes = 1;
     // as published and repaired by default (counted), but compared under strict: a repaired
     // inertia is not the one MuJoCo integrates, and contact stays as the file declares it
-    sprSpec* s = spr_urdf_load_ex(path, &o, err, sizeof err);
+    sprSpec* s = spr_urdf_load_opt(path, &o, err, sizeof err);
     n_default += s != NULL;
     spr_spec_free(s);
     o.strict = 1;
     o.contact = SPR_URDF_CONTACT_POINTS;
-    s = spr_urdf_load_ex(path, &o, err, sizeof err);
+    s = spr_urdf_load_opt(path, &o, err, sizeof err);
     sprModel* sm = NULL;
     if (s) {
       sprOptions opt = spr_spec_options(s);

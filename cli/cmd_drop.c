@@ -29,7 +29,7 @@ _Static_assert(sizeof(sprBioBipedVariant) == sizeof(int) && sizeof(sprBioBipedPo
 
 static int parse_segments(const CliOpt* o, const char* v, void* base) {
   sprBioBipedSegments sg;
-  if (spr_biobiped_segments_parse(v, &sg) != SPR_OK || spr_biobiped_segments(&((DropArgs*)base)->p, sg) != SPR_OK) {
+  if (spr_biobiped_segments_from_name(v, &sg) != SPR_OK || spr_biobiped_segments(&((DropArgs*)base)->p, sg) != SPR_OK) {
     cli_error("%s '%s' is unknown (default, light-legs)", o->name, v);
     return CLI_USAGE;
   }
@@ -217,7 +217,7 @@ int cmd_drop(int argc, char** argv) {
       return CLI_FAIL;
     }
     spr_spec_free(s);
-    rec.trace = spr_trace_open_with(m, tpath, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err);
+    rec.trace = spr_trace_open_opt(m, tpath, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err);
     spr_model_free(m);
     if (!rec.trace) {
       cli_error("%s", err);
@@ -258,7 +258,7 @@ int cmd_drop(int argc, char** argv) {
     rc = CLI_FAIL;
   } else {
     double hc = NAN;
-    if (critical && spr_biobiped_critical_height_with(&p, &o, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
+    if (critical && spr_biobiped_critical_height_opt(&p, &o, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
       cli_error("%s", err);
       rc = CLI_FAIL;
     }

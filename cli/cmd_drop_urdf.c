@@ -85,7 +85,7 @@ typedef struct {
 static int hook(const sprModel* m, sprData* d, void* user) {
   Hook* h = user;
   if (h->path && !h->trace && !h->failed &&
-      !(h->trace = spr_trace_open_with(m, h->path, h->flags, h->err, sizeof h->err))) {
+      !(h->trace = spr_trace_open_opt(m, h->path, h->flags, h->err, sizeof h->err))) {
     h->failed = 1;
     return 1;
   }
@@ -200,7 +200,7 @@ int cmd_drop_urdf(int argc, char** argv) {
   if (a.ro.animate && cli_view_check_out(a.ro.animate)) return CLI_FAIL;
   char err[SPR_ERROR_SIZE];
   const sprUrdfOptions uo = cli_model_urdf_options(&a.edits, a.ro.strict);
-  sprSpec* s = spr_urdf_load_ex(a.model, &uo, err, sizeof err);
+  sprSpec* s = spr_urdf_load_opt(a.model, &uo, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;

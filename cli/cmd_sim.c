@@ -85,7 +85,7 @@ int cmd_sim(int argc, char** argv) {
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   char err[1024];
   const sprUrdfOptions uo = cli_model_urdf_options(edits, strict);
-  sprSpec* s = spr_urdf_load_ex(model, &uo, err, sizeof err);
+  sprSpec* s = spr_urdf_load_opt(model, &uo, err, sizeof err);
   if (!s) {
     cli_error("%s", err);
     return CLI_FAIL;
@@ -139,7 +139,7 @@ int cmd_sim(int argc, char** argv) {
     return CLI_FAIL;
   }
   if (animate && !out) every = (int)fmax(1, floor(1e-3 / h + 0.5)); // the temporary trace: every 1 ms
-  if (path && !(tr = spr_trace_open_with(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
+  if (path && !(tr = spr_trace_open_opt(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
     cli_error("%s", err);
     if (animate && !out) remove(path);
     spr_data_free(d);

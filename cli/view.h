@@ -1,5 +1,5 @@
 /* sprung — cli/view.h: the animated view of a run (`sprung view`, and --animate on sim, drop
- * and walk): a pose trace (spr_trace_open_with(..., SPR_TRACE_POSES, ...)) turned into one
+ * and walk): a pose trace (spr_trace_open_opt(..., SPR_TRACE_POSES, ...)) turned into one
  * self-contained HTML file that plays it. */
 #ifndef SPRUNG_CLI_VIEW_H
 #define SPRUNG_CLI_VIEW_H

@@ -45,7 +45,7 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
     r->every_rec = r->record_s > 0 ? (long)floor(r->record_s / m->opt.timestep + 0.5) : r->every;
     if (r->every_rec < 1) r->every_rec = 1;
     if (r->trace_path) {
-      r->trace = spr_trace_open_with(m, r->trace_path, r->trace_flags, r->err, sizeof r->err);
+      r->trace = spr_trace_open_opt(m, r->trace_path, r->trace_flags, r->err, sizeof r->err);
       if (!r->trace) {
         r->failed = 1;
         return;

@@ -11,7 +11,7 @@ typedef struct {
   double record_s;       // sampling interval of the recorded columns, s (0: every_s; below the
                          // time step: every step, so that a plot shows every peak)
   const char* trace_path;// optional: also write a CSV row (spr_trace) every every_s
-  int trace_flags;       // spr_trace_open_with flags (SPR_TRACE_POSES)
+  int trace_flags;       // spr_trace_open_opt flags (SPR_TRACE_POSES)
   const sprStandardMan* ref; // optional: the robot whose reference angles to record (else NAN)
   sprTrace* trace;
   long k, every, every_rec;

@@ -220,7 +220,7 @@ static void register_builtins(void) {
   const sprActuatorPlugin* const* b = spr__builtin_plugins(&n);
   pthread_mutex_lock(&g_lock);
   for (int i = 0; i < n; i++) {
-    char err[256];
+    char err[SPR_ERROR_SIZE];
     if (register_locked(b[i], NULL, err, sizeof err) != SPR_OK) spr__log(SPR_LOG_ERROR, "built-in plugin: %s", err);
   }
   pthread_mutex_unlock(&g_lock);

@@ -127,7 +127,7 @@ sprStatus spr_biobiped_segments(sprBioBipedParams* p, sprBioBipedSegments set) {
   }
 NAMES(spr_biobiped_posture_name, spr_biobiped_posture, sprBioBipedPosture, "pitch", "flat")
 NAMES(spr_biobiped_stiction_name, spr_biobiped_stiction, sprBioBipedStiction, "point", "foot")
-NAMES(spr_biobiped_segments_name, spr_biobiped_segments_parse, sprBioBipedSegments, "default", "light-legs")
+NAMES(spr_biobiped_segments_name, spr_biobiped_segments_from_name, sprBioBipedSegments, "default", "light-legs")
 #undef NAMES
 
 sprContactParams spr_biobiped_contact(void) {
@@ -519,7 +519,7 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
 
 sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit, double lo, double hi, double tol,
                                        double* height, char* err, size_t errsz) {
-  return spr_biobiped_critical_height_with(p, NULL, limit, lo, hi, tol, height, err, errsz);
+  return spr_biobiped_critical_height_opt(p, NULL, limit, lo, hi, tol, height, err, errsz);
 }
 
 // Bisection on [lo, hi]: its trial heights are the midpoints, whatever the peaks, so the
@@ -528,7 +528,7 @@ sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit,
 // values would land elsewhere within the bracket. lo itself is never tried: the answer is lo
 // whether it exceeds the limit or not once no midpoint stayed below it, and a drop from lo (1 cm
 // in the studies) rarely completes two bounces and runs until it settles, the dearest trial.
-sprStatus spr_biobiped_critical_height_with(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
+sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
                                             double lo, double hi, double tol, double* height, char* err,
                                             size_t errsz) {
   if (!p || !height || !(lo >= 0) || !(hi > lo) || !(tol > 0)) return SPR_ERR_INVALID;

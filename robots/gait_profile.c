@@ -67,7 +67,7 @@ const char* spr_data_dir(void) {
   return g_data_dir;
 }
 
-sprStatus spr_gait_parse(const char* name, sprGait* out) {
+sprStatus spr_gait_from_name(const char* name, sprGait* out) {
   if (!name || !out) return SPR_ERR_INVALID;
   if (!strcmp(name, "walk")) *out = SPR_GAIT_WALK;
   else if (!strcmp(name, "run")) *out = SPR_GAIT_RUN;
@@ -75,7 +75,7 @@ sprStatus spr_gait_parse(const char* name, sprGait* out) {
   return SPR_OK;
 }
 
-sprStatus spr_gait_source_parse(const char* name, sprGaitSource* out) {
+sprStatus spr_gait_source_from_name(const char* name, sprGaitSource* out) {
   if (!name || !out) return SPR_ERR_INVALID;
   if (!strcmp(name, "fourier")) *out = SPR_GAIT_FOURIER;
   else if (!strcmp(name, "table")) *out = SPR_GAIT_TABLE;

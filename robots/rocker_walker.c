@@ -476,7 +476,7 @@ typedef struct {
 static sprStatus step_map(const double* x, double* px, void* user) {
   MapCtx* c = user;
   sprRockerStep s;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   c->calls++;
   sprStatus st = step(c->w, x, NULL, NULL, &s, err, sizeof err);
   if (st == SPR_OK) memcpy(px, s.x_next, SPR_ROCKER_NX * sizeof(double));

@@ -128,7 +128,7 @@ sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_
   return SPR_OK;
 }
 
-sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out) {
+sprStatus spr_sm_joint_from_name(const char* text, sprSmJoint* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "hip")) *out = SPR_SM_HIP;
   else if (!strcmp(text, "knee")) *out = SPR_SM_KNEE;
@@ -138,7 +138,7 @@ sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out) {
   return SPR_OK;
 }
 
-sprStatus spr_sm_model_parse(const char* text, sprSmModel* out) {
+sprStatus spr_sm_model_from_name(const char* text, sprSmModel* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "I") || !strcmp(text, "1")) *out = SPR_SM_MODEL_I;
   else if (!strcmp(text, "II") || !strcmp(text, "2")) *out = SPR_SM_MODEL_II;
@@ -146,7 +146,7 @@ sprStatus spr_sm_model_parse(const char* text, sprSmModel* out) {
   return SPR_OK;
 }
 
-sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out) {
+sprStatus spr_sm_segments_from_name(const char* text, sprSmSegments* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "winter")) *out = SPR_SM_WINTER;
   else if (!strcmp(text, "deleva")) *out = SPR_SM_DELEVA;
@@ -154,7 +154,7 @@ sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out) {
   return SPR_OK;
 }
 
-sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out) {
+sprStatus spr_sm_drive_from_name(const char* text, sprSmDrive* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "motion")) *out = SPR_SM_MOTION;
   else if (!strcmp(text, "torque")) *out = SPR_SM_TORQUE;
@@ -162,7 +162,7 @@ sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out) {
   return SPR_OK;
 }
 
-sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out) {
+sprStatus spr_sm_torque_mode_from_name(const char* text, sprSmTorqueMode* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "pd")) *out = SPR_SM_TORQUE_PD;
   else if (!strcmp(text, "replay")) *out = SPR_SM_TORQUE_REPLAY;
@@ -170,7 +170,7 @@ sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out) {
   return SPR_OK;
 }
 
-sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out) {
+sprStatus spr_sm_foot_from_name(const char* text, sprSmFoot* out) {
   if (!text || !out) return SPR_ERR_INVALID;
   if (!strcmp(text, "points")) *out = SPR_SM_FOOT_POINTS;
   else if (!strcmp(text, "arc")) *out = SPR_SM_FOOT_ARC;

@@ -70,7 +70,7 @@ static int sens_number(const char* value, const char* unit, double* out, char* e
   return spr_parse_quantity(value, unit, out, err, errsz) == SPR_OK ? 0 : -1;
 }
 static int sens_foot(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
-  if (spr_sm_foot_parse(v, &p->foot) == SPR_OK) return 0;
+  if (spr_sm_foot_from_name(v, &p->foot) == SPR_OK) return 0;
   snprintf(err, errsz, "foot '%s' is unknown (points, arc)", v);
   return -1;
 }

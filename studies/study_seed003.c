@@ -171,7 +171,7 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
   if (p->kind == P_CRITICAL) {
     sprBioBipedParams q = point_params(pl, p);
     double h = NAN;
-    if (spr_biobiped_critical_height_with(&q, &pl->integ, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error,
+    if (spr_biobiped_critical_height_opt(&q, &pl->integ, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error,
                                           sizeof r->error) != SPR_OK) {
       cJSON_Delete(o);
       return;

@@ -43,7 +43,7 @@ static int set_sole_points(sprBioBipedParams* p, sprDropOptions* o, const char* 
 static int set_segments(sprBioBipedParams* p, sprDropOptions* o, const char* v) {
   (void)o;
   sprBioBipedSegments s;
-  return spr_biobiped_segments_parse(v, &s) == SPR_OK && spr_biobiped_segments(p, s) == SPR_OK ? 0 : -1;
+  return spr_biobiped_segments_from_name(v, &s) == SPR_OK && spr_biobiped_segments(p, s) == SPR_OK ? 0 : -1;
 }
 
 // a number from a row's value text; -1 when it is not one

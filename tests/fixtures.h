@@ -90,7 +90,7 @@ static inline void fx_backend_from_env(sprSpec* s) {
 }
 
 static inline sprModel* fx_compile(sprSpec* s) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   fx_backend_from_env(s);
   sprModel* m = spr_compile(s, err, sizeof err);
   if (!m) fail_msg("compile failed: %s", err);
@@ -98,7 +98,7 @@ static inline sprModel* fx_compile(sprSpec* s) {
 }
 
 static inline sprData* fx_data(const sprModel* m) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprData* d = spr_data_new(m, err, sizeof err);
   if (!d) fail_msg("data failed: %s", err);
   return d;

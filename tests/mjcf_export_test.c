@@ -25,7 +25,7 @@ typedef struct {
 } Pair;
 
 static void pair_open_opt(Pair* p, sprModel* m, const sprMjcfOptions* o) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   p->m = m;
   p->d = fx_data(m);
   char* xml = spr_mjcf_export(m, p->d, o, err, sizeof err);
@@ -199,7 +199,7 @@ static void test_tree_every_root(void** state) {
 // accelerations away from rest
 static void test_bsea_pendulum(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/bsea_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   Pair p;
@@ -220,7 +220,7 @@ static void test_bsea_pendulum(void** state) {
 // b-SEA (motor DOFs): the robots the drop benchmark compares
 static void test_biobiped_in_air(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   for (int v = 0; v < 2; v++) {
     sprSpec* s = spr_spec_new();
     sprBioBipedParams bp = spr_biobiped_default(v ? SPR_BIOBIPED_BSEA : SPR_BIOBIPED_STIFF);
@@ -244,7 +244,7 @@ static void test_biobiped_in_air(void** state) {
 // 1 s; and the total energy agrees along the way
 static void test_double_pendulum_motion(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   fx_set_dt(s, 1e-3, SPR_INTEGRATOR_RK4);

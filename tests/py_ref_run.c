@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "usage: py_ref_run MODEL.urdf N euler|rk4|-\n");
     return 2;
   }
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   if (spr_models_register(err, sizeof err) != SPR_OK) { // biped7.urdf names preset="biobiped"
     fprintf(stderr, "%s\n", err);
     return 1;

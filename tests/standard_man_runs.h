@@ -32,7 +32,7 @@ static const sprWalkResult* run(sprGait g, sprSmModel m, sprSmJoint loc, double 
   p.model = m;
   p.compliance = loc;
   p.stiffness = k;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   if (spr_standard_man_walk(&p, NULL, &c->r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   if (c->r.fell) fail_msg("%s", c->r.message);
   return &c->r;

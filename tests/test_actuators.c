@@ -852,7 +852,7 @@ static void test_spring_travel_stop(void** state) {
   a = act_add(s, "spring", "j");
   act_set(s, a, "k", 0);
   act_set(s, a, "travel", 0.01);
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_null(spr_compile(s, err, sizeof err));
   assert_contains(err, "stop_k");
   assert_int_not_equal(spr_spec_set_actuator_param(s, a, "travel", -1), SPR_OK);
@@ -867,7 +867,7 @@ static void test_spring_travel_stop(void** state) {
 // assertion allows 1e-12 so that a harmless reordering in either file does not fail it.
 static void test_user_plugin_matches_builtin(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   const sprActuatorPlugin* p = NULL;
   if (spr_plugin_load(SPRUNG_USER_PLUGIN, &p, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   assert_string_equal(p->name, "my_bsea");
@@ -920,7 +920,7 @@ static void nop_compute(const sprActuatorCompute* io) { (void)io; }
 
 static void test_registry_errors(void** state) {
   (void)state;
-  char err[512], want[64];
+  char err[SPR_ERROR_SIZE], want[64];
   // wrong ABI version: the message names it and the versions this sprung loads
   static sprActuatorPlugin future = {SPR_PLUGIN_TABLE_HEADER, .name = "from_the_future", .njoint = 1, .compute = nop_compute};
   future.abi = SPR_PLUGIN_ABI + 1;
@@ -961,7 +961,7 @@ static void test_registry_errors(void** state) {
 
 // compile s and expect failure with every needle in the message
 static void expect_compile_error(sprSpec* s, const char* n1, const char* n2) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   if (m) fail_msg("compiled, expected an error with '%s'", n1);
   assert_contains(err, n1);

@@ -80,7 +80,7 @@ static void test_interposer_counts(void** state) {
   assert_int_equal(g_allocs, 2);
   assert_int_equal(g_frees, 2);
   // and inside shared libraries: libxml2 parsing a URDF allocates through our malloc
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   count_start();
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   count_stop();
@@ -90,7 +90,7 @@ static void test_interposer_counts(void** state) {
 }
 
 static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprBioBipedParams p = spr_biobiped_default(v);
   p.height = 0.05; // touchdown after about 0.1 s
@@ -127,7 +127,7 @@ static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
 // the collision pass (ODE's simple space, trimesh and height-field colliders) and the contact
 // matching use only the buffers allocated with the data.
 static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprBodyDef b = spr_body_def_default();
   b.name = "block";
@@ -223,7 +223,7 @@ static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
 // buffers are the controller's, allocated before the loop. Each step also checks the identity
 // tau = M qdd + b that ties the three together.
 static void run_dynamics_queries(sprBioBipedVariant v, int nsteps) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprBioBipedParams p = spr_biobiped_default(v);
   p.height = 0.05;
@@ -270,7 +270,7 @@ static void run_dynamics_queries(sprBioBipedVariant v, int nsteps) {
 // The standard man in motion input: six prescribed joints, whose corrections come from sprung's
 // factored mass matrix (engine/step.c), with the fixed step and with dopri5
 static void run_motion_input(sprIntegrator in, int nsteps) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprStandardManParams p = spr_standard_man_default();
   p.compliance = SPR_SM_KNEE;

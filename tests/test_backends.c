@@ -25,7 +25,7 @@ static sprModel* compile_as(sprSpec* s, sprBackendType b, sprIntegrator in, doub
   o.integrator = in;
   o.timestep = dt;
   assert_int_equal(spr_spec_set_options(s, &o), SPR_OK);
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   if (!m) fail_msg("compile: %s", err);
   assert_string_equal(m->priv->backend->name, spr_backend_name(b));
@@ -112,12 +112,12 @@ static Agreement compare_backends(sprSpec* sb, sprSpec* sn, double t_end) {
 }
 
 static sprSpec* load(const char* path) {
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprUrdfOptions o = spr_urdf_options_default();
-  sprSpec* s = spr_urdf_load_ex(path, &o, err, sizeof err);
+  sprSpec* s = spr_urdf_load_opt(path, &o, err, sizeof err);
   if (!s) {
     o.fix_inertia = 1; // the corpus' copies with invalid inertias (test_urdf_public.c)
-    s = spr_urdf_load_ex(path, &o, err, sizeof err);
+    s = spr_urdf_load_opt(path, &o, err, sizeof err);
   }
   if (!s) return NULL;
   spr_spec_set_ground_plane(s, 0); // no contact; no limits, damping or springs: only the rigid bodies
@@ -144,7 +144,7 @@ static void check_folder(const char* dir, int* count) {
     sprSpec* sb = load(path);
     sprSpec* sn = load(path);
     if (sb && sn) {
-      char err[1024];
+      char err[SPR_ERROR_SIZE];
       sprModel* probe = spr_compile(sb, err, sizeof err);
       if (probe) {
         spr_model_free(probe);

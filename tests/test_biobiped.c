@@ -14,7 +14,7 @@ static sprDropResult drop(sprBioBipedVariant v, double h, double scale, int set)
   p.stiffness_scale = scale;
   p.tendon_set = set;
   sprDropResult r;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   if (spr_biobiped_drop(&p, NULL, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   return r;
 }
@@ -129,7 +129,7 @@ static void test_initial_state(void** state) {
   p.height = 0.2;
   sprSpec* s = spr_spec_new();
   sprBioBiped bb;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_biobiped_build(s, &p, &bb, err, sizeof err), SPR_OK);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
@@ -165,7 +165,7 @@ static void test_initial_state(void** state) {
 
 static void expect_bad(sprBioBipedParams p, const char* needle) {
   sprSpec* s = spr_spec_new();
-  char err[512] = "";
+  char err[SPR_ERROR_SIZE] = "";
   assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_ERR_INVALID);
   assert_contains(err, needle);
   spr_spec_free(s);
@@ -183,7 +183,7 @@ static void test_contact_options(void** state) {
       p.sole_points = np[i];
       p.stiction = per ? SPR_BIOBIPED_STICTION_FOOT : SPR_BIOBIPED_STICTION_POINT;
       sprSpec* s = spr_spec_new();
-      char err[512];
+      char err[SPR_ERROR_SIZE];
       assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
       sprModel* m = fx_compile(s);
       spr_spec_free(s);

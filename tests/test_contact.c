@@ -401,7 +401,7 @@ static void test_presets(void** state) {
 // different set under a taken name
 static void test_preset_registry(void** state) {
   (void)state;
-  char err[256] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprContactParams p, q = spr_contact_params_default();
   assert_int_equal(spr_contact_preset("biobiped", &p), SPR_ERR_INVALID); // the engine ships none
   assert_int_equal(spr_models_register(err, sizeof err), SPR_OK);
@@ -460,7 +460,7 @@ static void test_bad_input(void** state) {
   assert_contains(spr_spec_error(s), "body 3 does not exist");
   spr_spec_free(s);
   // parameters by name, as the URDF loader and the CLI set them
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   q = p;
   assert_int_equal(spr_contact_params_set(&q, "friction", "stick_slip", err, sizeof err), SPR_OK);
   assert_int_equal(q.friction, SPR_FRICTION_STICK_SLIP);
@@ -479,7 +479,7 @@ static void test_urdf_contact(void** state) {
                     "<mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
                     "<sprung:contact name=\"toe\" link=\"foot\" xyz=\"0.1 0 -0.05\" preset=\"biobiped\" k=\"9N/mm\" mu_k=\"0.5\"/>"
                     "<sprung:ground normal=\"0 0 1\" height=\"0.01\"/></robot>";
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_parse(xml, strlen(xml), "c.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   sprModel* m = fx_compile(s);

@@ -20,7 +20,7 @@ static const char* put(const char* text, size_t n) {
 #define PUT(s) put(s, sizeof(s) - 1)
 
 static void expect_error(const char* text, size_t n, int flags, const char* needle) {
-  char err[512] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprCsv* c = spr_csv_read(put(text, n), flags, err, sizeof err);
   if (c) fail_msg("read '%s' without an error (expected '%s')", text, needle);
   if (!strstr(err, needle)) fail_msg("error '%s' lacks '%s'", err, needle);
@@ -28,7 +28,7 @@ static void expect_error(const char* text, size_t n, int flags, const char* need
 #define EXPECT_ERROR(s, flags, needle) expect_error(s, sizeof(s) - 1, flags, needle)
 
 static void test_header_rows_comments(void** state) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprCsv* c = spr_csv_read(PUT("# a comment\n\nname, value ,\"x, y\"\n  # indented comment\n"
                                 "first, 1.5, \"say \"\"hi\"\"\"\n   \nsecond,2e3,\n"),
                            0, err, sizeof err);
@@ -67,7 +67,7 @@ static void test_line_ends(void** state) {
                                       "t,x\r\n\r\n0,1\r2,3"};
   static const long second[] = {3, 3, 3, 3, 4};
   for (int i = 0; i < 5; i++) {
-    char err[512];
+    char err[SPR_ERROR_SIZE];
     sprCsv* c = spr_csv_read(put(files[i], strlen(files[i])), SPR_CSV_NUMBERS, err, sizeof err);
     if (!c) fail_msg("file %d: %s", i, err);
     assert_int_equal(spr_csv_nrows(c), 2);
@@ -91,7 +91,7 @@ static void test_long_lines(void** state) {
   memset(text + k, 'a', n);
   k += n;
   k += (size_t)sprintf(text + k, ",1\n");
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprCsv* c = spr_csv_read(put(text, k), 0, err, sizeof err);
   if (!c) fail_msg("%s", err);
   assert_int_equal(strlen(spr_csv_text(c, 0, 0)), n);
@@ -115,7 +115,7 @@ static void test_long_lines(void** state) {
 }
 
 static void test_numbers(void** state) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprCsv* c = spr_csv_read(PUT("t, a ,b\n0, 1e-300 ,-0\n1,nan,inf\n"), SPR_CSV_NUMBERS, err, sizeof err);
   if (!c) fail_msg("%s", err);
   const double* v = spr_csv_numbers(c);
@@ -144,7 +144,7 @@ static void test_errors(void** state) {
   EXPECT_ERROR("a,b\n1,\0002\n", 0, "test_csv.csv:2: contains a NUL byte");
   EXPECT_ERROR("# only comments\n\n", 0, "test_csv.csv: no header line");
   EXPECT_ERROR("", 0, "no header line (the file is empty");
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_null(spr_csv_read(SPRUNG_BINARY_DIR "/no/such/file.csv", 0, err, sizeof err));
   assert_non_null(strstr(err, "file.csv: cannot open ("));
   // a header only, and a grid without rows: tables with no rows, not errors

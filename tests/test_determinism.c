@@ -63,7 +63,7 @@ static void test_drop_twice(void** state) {
     o.hook = final_hook;
     o.user = &f[k];
     memset(&r[k], 0, sizeof r[k]);
-    char err[512];
+    char err[SPR_ERROR_SIZE];
     if (spr_biobiped_drop(&p, &o, &r[k], err, sizeof err) != SPR_OK) fail_msg("%s", err);
   }
   printf("  BioBiped1 from 25 cm: %d bounces, %ld states, t_end %.4f s, z_rest %.9g m (twice)\n", r[0].nbounce, f[0].calls,
@@ -90,7 +90,7 @@ static void test_walk_twice(void** state) {
     o.duration = 2.0;
     o.hook = final_hook;
     o.user = &f[k];
-    char err[512];
+    char err[SPR_ERROR_SIZE];
     if (spr_standard_man_walk(&p, &o, &r[k], err, sizeof err) != SPR_OK) fail_msg("%s", err);
     r[k].wall_seconds = r[k].us_per_step = 0; // the only fields that are not the simulation's
   }
@@ -122,7 +122,7 @@ static void same_data(const sprModel* m, sprData* a, sprData* b, long step) {
 }
 
 static void step_two(const sprModel* m, long nstep) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprData* a = spr_data_new(m, err, sizeof err);
   if (!a) fail_msg("%s", err);
   sprData* b = spr_data_new(m, err, sizeof err);
@@ -144,7 +144,7 @@ static void test_drop_two_data(void** state) {
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BIOBIPED1);
   p.height = 0.25;
   sprBioBiped bb;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   if (spr_biobiped_build(s, &p, &bb, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   sprModel* m = spr_compile(s, err, sizeof err);
   if (!m) fail_msg("%s", err);
@@ -161,7 +161,7 @@ static void test_walk_two_data(void** state) {
   p.gait = SPR_GAIT_RUN;
   p.compliance = SPR_SM_ANKLE;
   p.stiffness = SPR_SM_KC;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprStandardMan* sm = spr_standard_man_build(s, &p, err, sizeof err);
   if (!sm) fail_msg("%s", err);
   sprModel* m = spr_compile(s, err, sizeof err);

@@ -56,7 +56,7 @@ static void bounce_closed_form(int uneven) {
   const double peak = kKs * (xs + A), stance = (M_PI + 2 * asin((xs - xon) / A)) / w;
   const double flight = 2 * v0 / kG + 2 * (asin(xs / A) - asin((xs - xon) / A)) / w;
   const double t_first = sqrt(2 * kH / kG) + (asin(xs / A) - asin((xs - xon) / A)) / w;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = bouncer(1e-3);
   sprData* d = fx_data(m);
   sprDropAnalyzer* a = spr_drop_analyzer_new(m, NULL, 0, err, sizeof err);

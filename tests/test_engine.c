@@ -178,7 +178,7 @@ static void test_pendulum_period(void** state) {
 // ---------------------------------------------------------------- double pendulum energy
 
 static sprModel* double_pendulum(sprIntegrator in, double dt) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   fx_set_dt(s, dt, in);
@@ -727,7 +727,7 @@ static void sine_motion(double t, void* user, double* q, double* qd, double* qdd
 // error that is first order in the step: it halves when the step halves.
 static double prescribed_run(double h, int check) {
   Sine sine = {0.4, 5.0};
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   fx_set_dt(s, h, SPR_INTEGRATOR_RK4);
   assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "shoulder"), sine_motion, &sine), SPR_OK);

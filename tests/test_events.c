@@ -656,7 +656,7 @@ static void test_fixed_point(void** state) {
   Quad q = {{0.3, -1.2, 2.0}, {0.5, 0.2, 0, -0.3, 0.4, 0.1, 0, 0.05, -0.6}, 0};
   const double x0[3] = {0.5, -1.0, 1.7};
   sprFixedPointResult r;
-  char err[256] = "";
+  char err[SPR_ERROR_SIZE] = "";
   assert_int_equal(spr_fixed_point(quad_map, &q, 3, x0, NULL, &r, err, sizeof err), SPR_OK);
   print_message("fixed point in %d iterations, %d map calls, residual %.2e, |eig| %.6f %.6f %.6f\n", r.iterations,
                 r.evaluations, r.residual, r.eig_abs[0], r.eig_abs[1], r.eig_abs[2]);

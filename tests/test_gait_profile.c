@@ -32,7 +32,7 @@ static int teardown(void** state) {
 }
 
 static sprGaitProfile* load(sprGait g, sprGaitSource s) {
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprGaitProfile* p = spr_gait_profile_load(NULL, g, s, err, sizeof err);
   if (!p) fail_msg("%s", err);
   return p;
@@ -141,7 +141,7 @@ static void write_table(const char* path, int n, int step, double shift_end, int
 }
 
 static void expect_table_error(const char* path, const char* needle) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprGaitProfile* p = spr_gait_profile_load_table(path, SPR_GAIT_WALK, 1.1396, 1.325, err, sizeof err);
   if (p) fail_msg("%s loaded, expected an error containing '%s'", path, needle);
   printf("  %s\n", err);
@@ -245,7 +245,7 @@ static void test_bad_tables(void** state) {
 // the built-in files: a missing directory, a missing row, a bad number name the file (and line)
 static void test_bad_data_dir(void** state) {
   (void)state;
-  char err[1024], dir[300], path[1400];
+  char err[SPR_ERROR_SIZE], dir[300], path[1400];
   assert_null(spr_gait_profile_load("/nonexistent/sprung", SPR_GAIT_WALK, SPR_GAIT_FOURIER, err, sizeof err));
   assert_contains(err, "/nonexistent/sprung/gait/fourier_coefficients_joint_angles.csv: cannot open");
   snprintf(dir, sizeof dir, "%s/data", g_tmp);
@@ -306,7 +306,7 @@ static void read_segments(const char* set, Seg out[4]) {
 // so the ones not asked for are kept until the suite ends (g_keep)
 
 static sprModel* build(sprStandardManParams p, sprStandardMan** sm_out) {
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = spr_standard_man_build(s, &p, err, sizeof err);
   if (!sm) fail_msg("%s", err);
@@ -529,7 +529,7 @@ static void test_start_state(void** state) {
 }
 
 static void expect_build_error(sprStandardManParams p, const char* needle) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprSpec* s = spr_spec_new();
   assert_null(spr_standard_man_build(s, &p, err, sizeof err));
   assert_contains(err, needle);
@@ -538,7 +538,7 @@ static void expect_build_error(sprStandardManParams p, const char* needle) {
 
 static void test_bad_input(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   double k;
   // stiffness: names, values with units, and the errors
   assert_int_equal(spr_sm_stiffness_parse("Kc", &k, err, sizeof err), SPR_OK);
@@ -558,11 +558,11 @@ static void test_bad_input(void** state) {
   sprSmModel mo;
   sprSmJoint j;
   sprSmDrive dr;
-  assert_int_equal(spr_gait_parse("jog", &g), SPR_ERR_INVALID);
-  assert_int_equal(spr_sm_model_parse("III", &mo), SPR_ERR_INVALID);
-  assert_int_equal(spr_sm_joint_parse("elbow", &j), SPR_ERR_INVALID);
-  assert_int_equal(spr_sm_drive_parse("velocity", &dr), SPR_ERR_INVALID);
-  assert_int_equal(spr_sm_model_parse("II", &mo), SPR_OK);
+  assert_int_equal(spr_gait_from_name("jog", &g), SPR_ERR_INVALID);
+  assert_int_equal(spr_sm_model_from_name("III", &mo), SPR_ERR_INVALID);
+  assert_int_equal(spr_sm_joint_from_name("elbow", &j), SPR_ERR_INVALID);
+  assert_int_equal(spr_sm_drive_from_name("velocity", &dr), SPR_ERR_INVALID);
+  assert_int_equal(spr_sm_model_from_name("II", &mo), SPR_OK);
   assert_int_equal(mo, SPR_SM_MODEL_II);
   // the builder names the field
   sprStandardManParams p = spr_standard_man_default(), q;

@@ -873,7 +873,7 @@ static void test_terrain_file_and_bad_input(void** state) {
 // more contacts than the buffer holds stops and says by how much
 static void test_contact_buffer(void** state) {
   (void)state;
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprContactParams p = kv(1e4, 100);
   // an octahedron foot: 6 vertices, buffer of 4
   const double v[] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1};
@@ -927,7 +927,7 @@ static void test_urdf_geometry(void** state) {
       " <sprung:ground type='box' name='step' size='1 1 3cm' xyz='0.5 0 0.015'/>\n"
       " <sprung:collision capacity='32'/>\n"
       "</robot>\n";
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_parse(urdf, strlen(urdf), "block.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   assert_int_equal(spr_spec_geom_count(s), 1);
@@ -1072,7 +1072,7 @@ static void* drop_on_mesh(void* arg) {
   t.tri = tri;
   if (spr_spec_add_terrain(s, &t) == SPR_NONE) return NULL;
   spr_spec_set_ground_plane(s, 0);
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   spr_spec_free(s);
   sprData* d = m ? spr_data_new(m, err, sizeof err) : NULL;

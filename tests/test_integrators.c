@@ -196,7 +196,7 @@ static void biobiped_state(sprIntegrator in, double dt, double rtol, double* q, 
   p.foot_toe = 0.14;
   p.mass_scale = 0.5729;
   p.contact_share = 0.6532;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
   sprOptions o = spr_spec_options(s);
   o.timestep = dt;
@@ -276,7 +276,7 @@ static void test_onset_on_near_side(void** state) {
   o.hook = onset_hook;
   o.user = &c;
   sprDropResult r;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_biobiped_drop(&p, &o, &r, err, sizeof err), SPR_OK);
   assert_int_equal(c.unmoded, 0);
   // the default integration from 1 m (dopri5 gave up there at 0.25 ms): it runs, and the first
@@ -384,7 +384,7 @@ static void sine_motion(double t, void* user, double* q, double* qd, double* qdd
 }
 
 static sprModel* prescribed_pendulum(sprIntegrator in, double dt, Sine* sine) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/double_pendulum.urdf", err, sizeof err);
   assert_non_null(s);
   sprOptions o = spr_spec_options(s);
@@ -456,7 +456,7 @@ static void test_breakaway_on_the_zero(void** state) {
     sprSpec* s = spr_spec_new();
     sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA);
     p.height = 0.15;
-    char err[256];
+    char err[SPR_ERROR_SIZE];
     assert_int_equal(spr_biobiped_build(s, &p, NULL, err, sizeof err), SPR_OK);
     sprOptions o = spr_spec_options(s);
     o.integrator = SPR_INTEGRATOR_DOPRI5;

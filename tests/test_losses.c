@@ -380,7 +380,7 @@ static void test_loss_bad_input(void** state) {
     if (!strcmp(bad[i].plugin, "bsea")) SET(s, a, {"k", 87});
     if (!strcmp(bad[i].plugin, "tendon")) SET(s, a, {"k", 1e4}, {"sign", 1}, {"q0", 0}, {"r", 0.03}, {"mu", 0.2});
     SET(s, a, {bad[i].name, bad[i].v});
-    char err[512] = "";
+    char err[SPR_ERROR_SIZE] = "";
     sprModel* m = spr_compile(s, err, sizeof err);
     assert_null(m);
     assert_contains(err, bad[i].msg);
@@ -405,7 +405,7 @@ static void test_bounce_criteria(void** state) {
   p.height = 0.15;
   sprDropOptions o = spr_drop_options_default();
   sprDropResult base, r;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   if (spr_biobiped_drop(&p, &o, &base, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   assert_true(base.nbounce >= 2);
   for (int b = 1; b < base.nbounce; b++) assert_true(base.bounce[b].flight_time < base.bounce[b - 1].flight_time);

@@ -17,7 +17,7 @@
 #define MESH(f) SPRUNG_SOURCE_DIR "/tests/data/meshes/" f
 
 static void load(const char* path, const double* scale, sprMesh* m) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprStatus st = spr_mesh_load(path, scale, m, err, sizeof err);
   if (st != SPR_OK) fail_msg("%s", err);
 }
@@ -25,7 +25,7 @@ static void load(const char* path, const double* scale, sprMesh* m) {
 static void check_box(const sprMesh* m, double a, double b, double c, const double ctr[3]) {
   const double rho = 1000;
   double mass, com[3], I[9];
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_mesh_mass_properties(m, rho, &mass, com, I, err, sizeof err), SPR_OK);
   double M = rho * a * b * c;
   // Debian's assimp stores vertices in single precision: relative 6e-8 per coordinate
@@ -65,7 +65,7 @@ static void test_box_obj_scaled(void** st) {
 
 static void check_icosahedron(const sprMesh* m, double tol) {
   double mass, com[3], I[9];
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_mesh_mass_properties(m, 2700, &mass, com, I, err, sizeof err), SPR_OK);
   const double s = 0.1, V = 5.0 / 12 * (3 + sqrt(5)) * s * s * s, M = 2700 * V;
   const double Ie = M * s * s * (3 + sqrt(5)) / 20;
@@ -116,7 +116,7 @@ static void test_icosphere(void** st) {
   load(MESH("icosphere.obj"), NULL, &m);
   assert_int_equal(m.ntri, 1280);
   double mass, com[3], I[9];
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_mesh_mass_properties(&m, 1000, &mass, com, I, err, sizeof err), SPR_OK);
   // inscribed sphere: the smallest face-plane distance; circumscribed: R
   const double R = 0.05;
@@ -145,7 +145,7 @@ static void test_icosphere(void** st) {
 
 static void test_open_and_inverted(void** st) {
   sprMesh m;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   double mass, com[3], I[9];
   load(MESH("box_open.obj"), NULL, &m);
   assert_int_equal(spr_mesh_mass_properties(&m, 1000, &mass, com, I, err, sizeof err), SPR_ERR_INVALID);
@@ -173,7 +173,7 @@ static void test_open_and_inverted(void** st) {
 
 static void test_missing_and_bad(void** st) {
   sprMesh m;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_mesh_load(MESH("nope.stl"), NULL, &m, err, sizeof err), SPR_ERR_IO);
   assert_non_null(strstr(err, "nope.stl"));
   assert_null(m.vert);

@@ -39,7 +39,7 @@ static sprModel* pendulum(const char* plugin) {
 
 static void test_v1_plugin_runs(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   const sprActuatorPlugin* p = NULL;
   if (spr_plugin_load(SPRUNG_V1_PLUGIN, &p, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   assert_string_equal(p->name, "v1_spring");
@@ -92,7 +92,7 @@ static void register_from_stack(const char* name) {
   t.name = name;
   t.summary = "test: registered from a stack table";
   t.compute = spring_compute;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   if (spr_plugin_register(&t, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   memset(&t, 0xA5, sizeof t); // what the caller does with its table afterwards is its business
 }
@@ -109,7 +109,7 @@ static sprActuatorPlugin* sized_table(const sprActuatorPlugin* t, size_t size) {
 
 static void test_tables_copied_and_sized(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   register_from_stack("from_stack");
   const sprActuatorPlugin* p = spr_plugin_find("from_stack");
   assert_non_null(p);
@@ -173,7 +173,7 @@ static const char* const kCounterExtra[1] = {"calls"};
 
 static void test_instance_scratch(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprActuatorPlugin t = spr_plugin_default();
   t.name = "counter";
   t.summary = "test: counts compute() calls in its scratch";

@@ -68,7 +68,7 @@ static int collect_case(int c, double eps, Row* rows, int n) {
   p.height = kCases[c].h * (1 + eps);
   p.tendon_set = kCases[c].set;
   sprDropResult r;
-  char err[512], base[64], key[200];
+  char err[SPR_ERROR_SIZE], base[64], key[200];
   if (spr_biobiped_drop(&p, NULL, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   snprintf(base, sizeof base, "%s_set%d_h%.2f", spr_biobiped_variant_name(kCases[c].v), kCases[c].set, kCases[c].h);
 #define ADD(name, v, kind) \
@@ -215,7 +215,7 @@ static void test_calibration_residual(void** state) {
     sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_STIFF);
     p.height = H[i];
     sprDropResult r;
-    char err[512];
+    char err[SPR_ERROR_SIZE];
     if (spr_biobiped_drop(&p, NULL, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
     double eg = (r.peak_grf_leg - grf[i]) / grf[i], ef = (r.bounce[0].flight_time - 0.085) / 0.085;
     sum += eg * eg + ef * ef;

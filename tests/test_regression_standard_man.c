@@ -54,7 +54,7 @@ static void test_torque_input_drift(void** state) {
   sprWalkOptions o = spr_walk_options_default();
   o.duration = 0.05;
   sprWalkResult r;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_standard_man_walk(&p, &o, &r, err, sizeof err), SPR_OK);
   printf("  first 50 ms: drift hip %.2g, knee %.2g, ankle %.2g rad\n", r.drift_max[0], r.drift_max[1], r.drift_max[2]);
   for (int k = 0; k < 3; k++) assert_true(r.drift_max[k] < 1e-3);

@@ -33,7 +33,7 @@ static void test_seed000_five_steps_dkappa(void** state) {
   sprOlasatBipedParams p = spr_olasat_biped_default();
   static const char* const names[3] = {"single spring", "fixed OLASAT", "controller"};
   const double pinned[3] = {PIN_DK5_SINGLE, PIN_DK5_FIXED, PIN_DK5_CONTROLLER};
-  char err[256], what[64];
+  char err[SPR_ERROR_SIZE], what[64];
   for (int c = 0; c < 3; c++) {
     sprOlasatWalk w;
     assert_int_equal(spr_olasat_biped_walk(&p, (sprOlasatCase)c, 5, NULL, NULL, &w, err, sizeof err), SPR_OK);
@@ -51,7 +51,7 @@ static void test_seed002_case3_catch_up(void** state) {
   (void)state;
   sprPendulumParams p = spr_pendulum_default();
   sprPendulumRun r;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)3, &r, err, sizeof err), SPR_OK);
   double tc = NAN;
   for (int i = 1; i < r.n - 1 && isnan(tc); i++)

@@ -19,7 +19,7 @@ static void test_arc_geometry(void** state) {
   p.foot = SPR_SM_FOOT_ARC;
   p.foot_radius = 0.3;
   p.foot_spheres = 7;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = spr_standard_man_build(s, &p, err, sizeof err);
   assert_non_null(sm);
@@ -61,7 +61,7 @@ static void test_arc_geometry(void** state) {
 // parallel to the ground (sole pitch = hip - knee + ankle = 0, standard_man.h) with the tilt too
 static void test_pelvis_tilt(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   for (int model = 1; model <= 2; model++) {
     sprStandardManParams p = spr_standard_man_default();
     p.model = (sprSmModel)model;
@@ -122,7 +122,7 @@ static void count_hook(const sprModel* m, sprData* d, void* user) {
 }
 
 static void check_counts(sprStandardManParams* p, const char* label) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = spr_standard_man_build(s, p, err, sizeof err);
   assert_non_null(sm);
@@ -169,7 +169,7 @@ static void test_foot_metrics_match_hook(void** state) {
 
 static void test_bad_parameters(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprStandardManParams p;
   const char* want[4] = {"foot_radius 0.1 m must exceed half the heel-toe distance", "foot_spheres must be in [3, 32] (got 2)",
                          "pelvis_tilt must be in [-0.5, 0.5] rad (got 1 rad)", "unknown foot shape 7 (points, arc)"};
@@ -187,9 +187,9 @@ static void test_bad_parameters(void** state) {
     spr_spec_free(s);
   }
   sprSmFoot f;
-  assert_int_equal(spr_sm_foot_parse("arc", &f), SPR_OK);
+  assert_int_equal(spr_sm_foot_from_name("arc", &f), SPR_OK);
   assert_int_equal(f, SPR_SM_FOOT_ARC);
-  assert_int_equal(spr_sm_foot_parse("box", &f), SPR_ERR_INVALID);
+  assert_int_equal(spr_sm_foot_from_name("box", &f), SPR_ERR_INVALID);
 }
 
 int main(void) {

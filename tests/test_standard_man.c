@@ -89,7 +89,7 @@ static void test_torque_input_pd_walks(void** state) {
   sprWalkOptions o = spr_walk_options_default();
   o.record = &rec;
   sprWalkResult mo, tq;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_standard_man_walk(&p, &o, &mo, err, sizeof err), SPR_OK);
   p.drive = SPR_SM_TORQUE;
   assert_int_equal(p.torque_mode, SPR_SM_TORQUE_PD);

@@ -407,7 +407,7 @@ static void test_olasat_adjust(void** state) {
 //  Case 4: K_t = 200 N/m in case 2's geometry stores 0.06 J > 0.0431 J: negative radicand, refused.
 static void test_olasat_controller(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprOlasatInput in = {.theta2_dot_md = -1.2, .phi0 = 11.7 * DEG, .theta1_hs = 15 * DEG, .K_t = 0, .dL_col = 0,
                        .dL_dss = 0, .m2 = 1, .l2 = 1, .g = 9.81, .K_sp2 = 7848, .R = 0.05, .K_adjust = NAN};
   sprOlasatOutput out;
@@ -580,7 +580,7 @@ static void test_tendon_energy_and_stiffness(void** state) {
 // the library computes, including the off-diagonal coupling of a biarticular tendon.
 static void test_tendon_stiffness_api(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spec2();
   int js[2] = {0, 1};
   int a = add_tendon(s, "tendon2", "gas", js, 2);
@@ -621,7 +621,7 @@ static void test_tendon_stiffness_api(void** state) {
 // (B u_dd = 0); the gearbox carries the cable force times r_motor / ratio.
 static void test_tendon_hold(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spec1(0, 1.0, 0.3);
   spr_spec_joint(s, 0)->q0 = -0.4;
   const KV kv[] = {{"k", 7900}, {"sign", -1}, {"q0", -1.4}, {"r", 0.0666}, {"active", 1}, {"target", -0.4},
@@ -659,7 +659,7 @@ static void test_tendon_hold(void** state) {
 // different assumed standing loads are used, and the stiffness must come out the same for both.
 static void test_biobiped_stiffness(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   const double knee = -25 * DEG, ankle = -14 * DEG;
   const double published[2][2] = {{36, 19}, {56, 56}};
   // N m: knee extension (positive) and ankle plantarflexion (negative: one pitch sense)
@@ -746,7 +746,7 @@ static sprSpec* leg_spec(double gz) {
   spr_spec_joint(s, jk)->q0 = -25 * DEG;
   spr_spec_joint(s, ja)->q0 = -14 * DEG;
   const char* names[4] = {"VAS", "PL", "SOL", "TA"};
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   for (int i = 0; i < 4; i++) {
     int j = i < 2 ? jk : ja;
     int a = add_tendon(s, "tendon", names[i], &j, 1);
@@ -774,7 +774,7 @@ static sprModel* leg_hold(sprSpec* s, char* err, size_t n) {
 
 static void test_biobiped_holds_pose(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = leg_spec(+9.81);
   sprModel* m = leg_hold(s, err, sizeof err);
   if (!m) fail_msg("%s", err);
@@ -803,7 +803,7 @@ static void test_biobiped_holds_pose(void** state) {
 // ================================================================= bad input
 
 static void expect_compile_error(sprSpec* s, const char* needle) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   if (m) {
     spr_model_free(m);
@@ -814,7 +814,7 @@ static void expect_compile_error(sprSpec* s, const char* needle) {
 
 static void test_bad_input(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   // range and finiteness at set time, naming the parameter
   sprSpec* s = spec1(0, 1, 0.3);
   int j = 0, a = add_tendon(s, "tendon", "t", &j, 1);
@@ -914,7 +914,7 @@ static void test_bad_input(void** state) {
 // parameter whose unit is N/m, in the URDF as on the command line.
 static void test_units(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   double v;
   assert_int_equal(spr_parse_quantity("7.9N/mm", "N/m", &v, err, sizeof err), SPR_OK);
   assert_near(v, 7900, 1e-9);

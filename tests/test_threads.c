@@ -18,7 +18,7 @@ typedef struct {
   const sprModel* m;    // ... or step this shared one
   uint64_t hash;        // of q and qd after every step
   sprStatus st;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
 } Job;
 
 static uint64_t run(const sprModel* m, sprStatus* st, char* err, size_t errsz) {
@@ -77,7 +77,7 @@ static void test_own_models(void** state) {
 // two threads stepping one model, each with its own data
 static void test_shared_model(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/biped7.urdf", err, sizeof err);
   assert_non_null(s);
   sprModel* m = spr_compile(s, err, sizeof err);
@@ -96,7 +96,7 @@ static void test_shared_model(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_own_models), cmocka_unit_test(test_shared_model)};
   // biped7.urdf names preset="biobiped", which the models layer registers
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   if (spr_models_register(err, sizeof err) != SPR_OK) {
     fprintf(stderr, "%s\n", err);
     return 1;

@@ -69,8 +69,8 @@ static void test_shapes_from_inertia(void** state) {
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   sprData* d = fx_data(m);
-  char err[256];
-  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  char err[SPR_ERROR_SIZE];
+  sprTrace* t = spr_trace_open_opt(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
   assert_non_null(t);
   assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
   assert_int_equal(spr_trace_close(t), SPR_OK);
@@ -125,13 +125,13 @@ static double field(const char* header, const char* row, const char* name) {
 
 static void test_pose_columns(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_load(SPRUNG_SOURCE_DIR "/examples/urdf/biped7.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   sprData* d = fx_data(m);
-  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  sprTrace* t = spr_trace_open_opt(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
   assert_non_null(t);
   assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
   for (int k = 0; k < 2500; k++) assert_int_equal(spr_step(m, d), SPR_OK); // 0.25 s: standing on the ground
@@ -145,7 +145,7 @@ static void test_pose_columns(void** state) {
   for (const char* p = header; *p != '\n'; p++) ncomma += *p == ',';
   // the header names every column, geometry lines count for nothing
   {
-    sprTrace* t2 = spr_trace_open_with(m, TRACE_PATH ".2", SPR_TRACE_POSES, err, sizeof err);
+    sprTrace* t2 = spr_trace_open_opt(m, TRACE_PATH ".2", SPR_TRACE_POSES, err, sizeof err);
     assert_int_equal(spr_trace_ncolumns(t2), ncomma + 1);
     spr_trace_close(t2);
     remove(TRACE_PATH ".2");
@@ -194,7 +194,7 @@ static void test_pose_columns(void** state) {
   free(text);
   // unknown flags are refused with a message
   err[0] = 0;
-  assert_null(spr_trace_open_with(m, TRACE_PATH, 0x10, err, sizeof err));
+  assert_null(spr_trace_open_opt(m, TRACE_PATH, 0x10, err, sizeof err));
   assert_contains(err, "flags");
   remove(TRACE_PATH);
   spr_data_free(d);
@@ -208,7 +208,7 @@ static void test_pose_columns(void** state) {
 // centre of pressure (under the foot's centre at rest)
 static void test_link_ground_force(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   for (int feet = 0; feet < 2; feet++) {
     sprSpec* s = spr_spec_new();
     sprBodyDef base = box_body(feet ? "trunk" : "box", 2.0, 0.3, 0.2, 0.1);
@@ -251,7 +251,7 @@ static void test_link_ground_force(void** state) {
     spr_spec_free(s);
     sprData* d = fx_data(m);
     for (int k = 0; k < 20000; k++) assert_int_equal(spr_step(m, d), SPR_OK); // 2 s: at rest
-    sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+    sprTrace* t = spr_trace_open_opt(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
     assert_non_null(t);
     assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
     assert_int_equal(spr_trace_close(t), SPR_OK);
@@ -316,8 +316,8 @@ static void test_mesh_thinning(void** state) {
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   sprData* d = fx_data(m);
-  char err[256];
-  sprTrace* t = spr_trace_open_with(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
+  char err[SPR_ERROR_SIZE];
+  sprTrace* t = spr_trace_open_opt(m, TRACE_PATH, SPR_TRACE_POSES, err, sizeof err);
   assert_non_null(t);
   assert_int_equal(spr_trace_close(t), SPR_OK);
   char* text = slurp(TRACE_PATH);
@@ -364,7 +364,7 @@ int main(void) {
       cmocka_unit_test(test_mesh_thinning),
   };
   // biped7.urdf names preset="biobiped", which the models layer registers
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   if (spr_models_register(err, sizeof err) != SPR_OK) {
     fprintf(stderr, "%s\n", err);
     return 1;

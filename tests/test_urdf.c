@@ -25,7 +25,7 @@ static int setup(void** state) {
   g_warnings[0] = 0;
   spr_set_log(capture_log, NULL);
   // examples/urdf/biped7.urdf names preset="biobiped", which libsprung_models provides
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   return spr_models_register(err, sizeof err) == SPR_OK ? 0 : -1;
 }
 
@@ -40,7 +40,7 @@ static int teardown(void** state) {
 
 // parse text; expect failure and an error containing each needle
 static void expect_error(const char* xml, const char* n1, const char* n2) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprSpec* s = spr_urdf_parse(xml, strlen(xml), "t.urdf", err, sizeof err);
   sprModel* m = NULL;
   if (s) {
@@ -58,10 +58,10 @@ static void expect_error(const char* xml, const char* n1, const char* n2) {
 
 // the same under strict: what a repair rule would mend is refused
 static void expect_error_strict(const char* xml, const char* n1, const char* n2) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprUrdfOptions o = spr_urdf_options_default();
   o.strict = 1;
-  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), "t.urdf", &o, err, sizeof err);
+  sprSpec* s = spr_urdf_parse_opt(xml, strlen(xml), "t.urdf", &o, err, sizeof err);
   sprModel* m = NULL;
   if (s) {
     m = spr_compile(s, err, sizeof err);
@@ -76,7 +76,7 @@ static void expect_error_strict(const char* xml, const char* n1, const char* n2)
 }
 
 static sprModel* load_ok(const char* xml) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprSpec* s = spr_urdf_parse(xml, strlen(xml), "t.urdf", err, sizeof err);
   if (!s) fail_msg("parse failed: %s", err);
   sprModel* m = spr_compile(s, err, sizeof err);
@@ -178,7 +178,7 @@ static void test_unknown_elements_warn(void** state) {
 
 static void test_missing_file(void** state) {
   (void)state;
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   assert_null(spr_urdf_load("/nonexistent/robot.urdf", err, sizeof err));
   assert_contains(err, "cannot open '/nonexistent/robot.urdf'");
 }
@@ -285,8 +285,8 @@ static void test_floating_root(void** state) {
 #define INERTIAL(m, i) "<inertial><mass value=\"" m "\"/><inertia ixx=\"" i "\" iyy=\"" i "\" izz=\"" i "\"/></inertial>"
 
 static sprModel* load_opt(const char* xml, const sprUrdfOptions* o) {
-  char err[1024] = "";
-  sprSpec* s = spr_urdf_parse_ex(xml, strlen(xml), "t.urdf", o, err, sizeof err);
+  char err[SPR_ERROR_SIZE] = "";
+  sprSpec* s = spr_urdf_parse_opt(xml, strlen(xml), "t.urdf", o, err, sizeof err);
   if (!s) fail_msg("parse failed: %s", err);
   sprModel* m = spr_compile(s, err, sizeof err);
   spr_spec_free(s);
@@ -559,7 +559,7 @@ static void test_root_and_contact_options(void** state) {
   spr_model_free(m);
   o.root = 17;
   char err[SPR_ERROR_SIZE] = "";
-  assert_null(spr_urdf_parse_ex(arm, strlen(arm), "t.urdf", &o, err, sizeof err));
+  assert_null(spr_urdf_parse_opt(arm, strlen(arm), "t.urdf", &o, err, sizeof err));
   assert_contains(err, "root type 17 is unknown");
   int c = -1;
   assert_int_equal(spr_urdf_contact_from_name("collision", &c), SPR_OK);
@@ -634,7 +634,7 @@ static void test_meshes(void** state) {
   // the primitives are closed: their mass properties are the solids' (box exactly; the
   // 24-sided cylinder's volume is (24/2pi) sin(2pi/24) of the round one's)
   double mass, com[3], I[9];
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_model_collision(m, 0, NULL, &mesh), SPR_OK);
   assert_int_equal(spr_mesh_mass_properties(&mesh, 1000, &mass, com, I, err, sizeof err), SPR_OK);
   assert_near(mass, 1000 * 0.1 * 0.2 * 0.3, 1e-12);
@@ -723,7 +723,7 @@ static void test_coupling_api(void** state) {
   assert_int_equal(spr_spec_add_coupling(s, 0, 0, 1, 0), SPR_ERR_INVALID);
   assert_int_equal(spr_spec_add_coupling(s, 0, 1, NAN, 0), SPR_ERR_INVALID);
   assert_int_equal(spr_spec_coupling_count(s), 1);
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   assert_non_null(m);
   assert_int_equal(spr_model_coupling_count(m), 1);

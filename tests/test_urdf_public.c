@@ -44,7 +44,7 @@ static int load(const char* name, int strict, char* err, size_t errsz) {
   snprintf(path, sizeof path, "%s/%s", CORPUS, name);
   sprUrdfOptions o = spr_urdf_options_default();
   o.strict = strict;
-  sprSpec* s = spr_urdf_load_ex(path, &o, err, errsz);
+  sprSpec* s = spr_urdf_load_opt(path, &o, err, errsz);
   if (!s) return 0;
   sprModel* m = spr_compile(s, err, errsz);
   spr_spec_free(s);
@@ -70,7 +70,7 @@ static void test_corpus(void** state) {
     if (f) fclose(f);
     if (!e[i].checked_in) continue;
     nin++;
-    char err[1024] = "";
+    char err[SPR_ERROR_SIZE] = "";
     if (load(e[i].name, 1, err, sizeof err)) {
       ok++;
     } else {

@@ -21,7 +21,7 @@ static void test_seed000_single_step(void** state) {
   sprOlasatBipedParams p = spr_olasat_biped_default();
   const double v[2] = {p.V0 * cos(p.phi0), -p.V0 * sin(p.phi0)};
   sprOlasatStep s1, s2;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_olasat_biped_step(&p, v, INFINITY, NULL, NULL, &s1, err, sizeof err), SPR_OK);
   assert_int_equal(spr_olasat_biped_step(&p, v, p.a_over_R, NULL, NULL, &s2, err, sizeof err), SPR_OK);
   const double l1 = 1 - s1.ke_ftd_after / s1.ke_ftd_before, l2 = 1 - s2.ke_ftd_after / s2.ke_ftd_before;
@@ -61,7 +61,7 @@ static void test_seed000_five_steps(void** state) {
   (void)state;
   sprOlasatBipedParams p = spr_olasat_biped_default();
   sprOlasatWalk w[3];
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   static const char* const names[3] = {"single spring", "fixed OLASAT", "controller"};
   static const double seed_dk[3] = {0.0892, 0.0527, 0.052};
   for (int c = 0; c < 3; c++) {
@@ -95,7 +95,7 @@ static void test_seed000_transition_loss(void** state) {
   sprOlasatBipedParams p0 = spr_olasat_biped_default(), pf = p0;
   assert_true(p0.transition_loss == 0); // the default: today's lossless reset
   pf.transition_loss = f;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   for (int c = 0; c < 3; c++) {
     sprOlasatWalk w0, wf;
     assert_int_equal(spr_olasat_biped_walk(&p0, (sprOlasatCase)c, 2, NULL, NULL, &w0, err, sizeof err), SPR_OK);
@@ -135,7 +135,7 @@ static void test_seed002_pendulum(void** state) {
   (void)state;
   sprPendulumParams p = spr_pendulum_default();
   sprPendulumRun r[3];
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   for (int c = 0; c < 3; c++) assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)(c + 1), &r[c], err, sizeof err), SPR_OK);
   // case 1: constant equilibrium: the quasi-stiffness is the controller's 10 N m/rad/kg
   int defined = 0;
@@ -197,7 +197,7 @@ static void test_seed002_pendulum(void** state) {
 static void test_seed002_eq1_readings(void** state) {
   (void)state;
   sprPendulumParams p = spr_pendulum_default();
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   for (int c = 1; c <= 3; c++) {
     sprPendulumRun eng, ode[2];
     assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)c, &eng, err, sizeof err), SPR_OK);
@@ -255,7 +255,7 @@ static void test_seed002_rocker_gait(void** state) {
   sprRockerParams p = spr_rocker_default();
   const double x0[SPR_ROCKER_NX] = {-0.2, 0.4, 1.0, -0.5};
   sprFixedPointResult r;
-  char err[256] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprStatus st = spr_rocker_gait(&p, x0, 6, 1e-10, &r, err, sizeof err);
   if (st != SPR_OK) fail_msg("gait search: %s", err);
   print_message("rocker gait: x* = (%.8f, %.8f, %.8f, %.8f), residual %.2e after %d Newton iterations (%d steps simulated)\n",

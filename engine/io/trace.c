@@ -266,10 +266,10 @@ static void put_link_grf(sprTrace* t, const sprModel* m, sprData* d, int* first,
 }
 
 sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz) {
-  return spr_trace_open_with(m, path, 0, err, errsz);
+  return spr_trace_open_opt(m, path, 0, err, errsz);
 }
 
-sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, char* err, size_t errsz) {
+sprTrace* spr_trace_open_opt(const sprModel* m, const char* path, int flags, char* err, size_t errsz) {
   if (!m || !path) {
     spr__err(err, errsz, "model or path is NULL");
     return NULL;

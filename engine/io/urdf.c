@@ -385,7 +385,7 @@ static void inertial_from_meshes(Ctx* c, Link* L) {
     const LinkMesh* lm = &L->mesh[i];
     if (lm->kind != SPR_MESH_COLLISION) continue;
     double m, com[3], I[9], R[9];
-    char err[256];
+    char err[SPR_ERROR_SIZE];
     if (spr_mesh_mass_properties(&lm->mesh, c->density, &m, com, I, err, sizeof err) != SPR_OK) {
       warn_at(c, L->node, "link '%s': no inertia from its collision mesh %d: %s", L->name, i, err);
       return;
@@ -882,7 +882,7 @@ static void ext_plugin(Ctx* c, xmlNodePtr e) {
   // loading a shared object runs its constructors before any check: only when the caller allows it
   if (!c->opt.allow_plugins) {
     fail_at(c, e, "the model wants to load code from '%s'; plugins in model files are refused unless allowed "
-                  "(sprung --allow-plugins, or allow_plugins in the sprUrdfOptions of spr_urdf_load_ex)", path);
+                  "(sprung --allow-plugins, or allow_plugins in the sprUrdfOptions of spr_urdf_load_opt)", path);
     xmlFree(path);
     return;
   }
@@ -1696,7 +1696,7 @@ sprStatus spr_urdf_contact_from_name(const char* name, int* out) {
   return SPR_ERR_INVALID;
 }
 
-sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt, char* err,
+sprSpec* spr_urdf_parse_opt(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt, char* err,
                            size_t errsz) {
   if (!xml) {
     spr__err(err, errsz, "no URDF text");
@@ -1706,10 +1706,10 @@ sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, cons
 }
 
 sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
-  return spr_urdf_parse_ex(xml, len, source, NULL, err, errsz);
+  return spr_urdf_parse_opt(xml, len, source, NULL, err, errsz);
 }
 
-sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz) {
+sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz) {
   if (!path) {
     spr__err(err, errsz, "no URDF path");
     return NULL;
@@ -1753,4 +1753,4 @@ sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err
   return s;
 }
 
-sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) { return spr_urdf_load_ex(path, NULL, err, errsz); }
+sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz) { return spr_urdf_load_opt(path, NULL, err, errsz); }

@@ -43,10 +43,10 @@ typedef struct sprTrace sprTrace;
 
 /// Open path for writing and write the header. NULL on failure (err says why).
 SPR_API sprTrace* spr_trace_open(const sprModel* m, const char* path, char* err, size_t errsz);
-enum { SPR_TRACE_POSES = 1 }; ///< flag of spr_trace_open_with: body poses and the model's geometry
+enum { SPR_TRACE_POSES = 1 }; ///< flag of spr_trace_open_opt: body poses and the model's geometry
 
 /// spr_trace_open with flags (0 or SPR_TRACE_POSES).
-SPR_API sprTrace* spr_trace_open_with(const sprModel* m, const char* path, int flags, char* err, size_t errsz);
+SPR_API sprTrace* spr_trace_open_opt(const sprModel* m, const char* path, int flags, char* err, size_t errsz);
 /// Append one row for the current state of d.
 SPR_API sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d);
 /// Flush, close and give the file its name; SPR_ERR_IO if a write or the rename failed (then no

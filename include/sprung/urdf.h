@@ -47,7 +47,7 @@
  * Code from model files. <sprung:plugin path=...> loads a shared object, and loading runs its
  * constructors before sprung can check anything: a model file from elsewhere could run any code.
  * spr_urdf_load and spr_urdf_parse therefore refuse it with an error; set allow_plugins in the
- * options of the _ex functions (the CLI: --allow-plugins) to load plugins named by a trusted model. A
+ * options of the _opt functions (the CLI: --allow-plugins) to load plugins named by a trusted model. A
  * relative path is taken relative to the model file.
  * SPDX-License-Identifier: MIT */
 #ifndef SPRUNG_URDF_H
@@ -112,9 +112,9 @@ SPR_API sprSpec* spr_urdf_load(const char* path, char* err, size_t errsz);
 /// Same, from a string in memory; source names it in messages (relative mesh paths: the current folder).
 SPR_API sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz);
 /// spr_urdf_load and spr_urdf_parse with options (NULL = the defaults).
-SPR_API sprSpec* spr_urdf_load_ex(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
+SPR_API sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
 /// spr_urdf_parse with options (NULL = the defaults).
-SPR_API sprSpec* spr_urdf_parse_ex(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
+SPR_API sprSpec* spr_urdf_parse_opt(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
                                    char* err, size_t errsz);
 
 #endif

@@ -332,7 +332,7 @@ def load_urdf(path, root=None, contact="auto", package_path=None, fix_inertia=Fa
     path = str(path)
     o, keep = _urdf_options("load_urdf", root, contact, package_path, fix_inertia, strict, no_meshes, allow_plugins)
     err = _errbuf()
-    s = lib.spr_urdf_load_ex(_s(path), o, err, _ERRSZ)
+    s = lib.spr_urdf_load_opt(_s(path), o, err, _ERRSZ)
     if s == ffi.NULL:
         raise Error(_str(err))
     return Spec(s, source=path)
@@ -344,7 +344,7 @@ def parse_urdf(text, source="<string>", root=None, contact="auto", package_path=
     o, keep = _urdf_options("parse_urdf", root, contact, package_path, fix_inertia, strict, no_meshes, allow_plugins)
     err = _errbuf()
     b = _s(text)
-    s = lib.spr_urdf_parse_ex(b, len(b), _s(source), o, err, _ERRSZ)
+    s = lib.spr_urdf_parse_opt(b, len(b), _s(source), o, err, _ERRSZ)
     if s == ffi.NULL:
         raise Error(_str(err))
     return Spec(s, source=source)

@@ -51,7 +51,7 @@ def _params(variant, height, stiffness_scale, tendon_set, overrides):
 # the segment masses it names (spr_biobiped_segments)
 _CHOICES = {"posture": ("spr_biobiped_posture", "sprBioBipedPosture*"),
             "stiction": ("spr_biobiped_stiction", "sprBioBipedStiction*"),
-            "segments": ("spr_biobiped_segments_parse", "sprBioBipedSegments*")}
+            "segments": ("spr_biobiped_segments_from_name", "sprBioBipedSegments*")}
 
 
 def _set_choice(p, k, val):

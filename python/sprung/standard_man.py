@@ -14,13 +14,13 @@ def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc
     p = ffi.new("sprStandardManParams*", lib.spr_standard_man_default())
     err = ffi.new("char[]", 1024)
     g = ffi.new("sprGait*")
-    if lib.spr_gait_parse(gait.encode(), g) != lib.SPR_OK:
+    if lib.spr_gait_from_name(gait.encode(), g) != lib.SPR_OK:
         raise Error("unknown gait '%s' (walk, run)" % gait)
     p.gait = g[0]
-    for text, fn, field, what in ((model, lib.spr_sm_model_parse, "model", "model (I, II)"),
-                                  (mode, lib.spr_sm_drive_parse, "drive", "mode (motion, torque)"),
-                                  (compliance, lib.spr_sm_joint_parse, "compliance", "compliance (hip, knee, ankle, none)"),
-                                  (segments, lib.spr_sm_segments_parse, "segments", "segments (winter, deleva)")):
+    for text, fn, field, what in ((model, lib.spr_sm_model_from_name, "model", "model (I, II)"),
+                                  (mode, lib.spr_sm_drive_from_name, "drive", "mode (motion, torque)"),
+                                  (compliance, lib.spr_sm_joint_from_name, "compliance", "compliance (hip, knee, ankle, none)"),
+                                  (segments, lib.spr_sm_segments_from_name, "segments", "segments (winter, deleva)")):
         out = ffi.new("int*")
         if fn(str(text).encode(), ffi.cast(ffi.typeof(fn).args[1], out)) != lib.SPR_OK:
             raise Error("unknown %s: '%s'" % (what, text))

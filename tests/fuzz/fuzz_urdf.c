@@ -12,7 +12,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  char err[512];
+  char err[SPR_ERROR_SIZE];
   spr_set_log_level(SPR_LOG_ERROR); // the inputs' warnings (unknown elements) are expected
   sprSpec* s = spr_urdf_parse((const char*)data, size, "fuzz.urdf", err, sizeof err);
   if (!s) return 0;

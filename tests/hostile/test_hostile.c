@@ -35,7 +35,7 @@ static sprSpec* two_bodies(void) {
 }
 
 static void expect_compile_fails(sprSpec* s, const char* a, const char* b) {
-  char err[512] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprModel* m = spr_compile(s, err, sizeof err);
   if (m) fail_msg("compile succeeded; expected an error with '%s'", a);
   assert_contains(err, a);
@@ -96,7 +96,7 @@ static sprSpec* urdf(const char* joint_body, const char* robot_body, char* err, 
 }
 
 static void expect_urdf_fails(const char* jb, const char* rb, const char* a, const char* b) {
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   sprSpec* s = urdf(jb, rb, err, sizeof err);
   if (s) {
     spr_spec_free(s);
@@ -109,7 +109,7 @@ static void expect_urdf_fails(const char* jb, const char* rb, const char* a, con
 
 static void test_urdf_typos_and_units(void** state) {
   (void)state;
-  char err[1024];
+  char err[SPR_ERROR_SIZE];
   sprSpec* ok = urdf("", "<sprung:joint name=\"j\" damping=\"0.5\" armature=\"2 g*cm^2\"/>", err, sizeof err);
   if (!ok) fail_msg("valid URDF refused: %s", err);
   assert_near(spr_spec_joint(ok, 0)->armature, 2e-7, 1e-20);
@@ -154,7 +154,7 @@ static void test_urdf_entity_bomb(void** state) {
   n += (size_t)snprintf(xml + n, cap - n, "\">\n]>\n<robot name=\"");
   for (int i = 0; i < 2000; i++) n += (size_t)snprintf(xml + n, cap - n, "&e;");
   n += (size_t)snprintf(xml + n, cap - n, "\"><link name=\"a\"/></robot>");
-  char err[512] = "";
+  char err[SPR_ERROR_SIZE] = "";
   double t0 = now();
   sprSpec* s = spr_urdf_parse(xml, n, "bomb.urdf", err, sizeof err);
   double dt = now() - t0;
@@ -169,21 +169,21 @@ static void test_urdf_plugin_needs_permission(void** state) {
   (void)state;
   const char* xml = "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"a\"><inertial><mass value=\"1\"/>"
                     "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link>\n<sprung:plugin path=\"/nonexistent/evil.so\"/></robot>";
-  char err[1024] = "";
+  char err[SPR_ERROR_SIZE] = "";
   assert_null(spr_urdf_parse(xml, strlen(xml), "p.urdf", err, sizeof err));
   assert_contains(err, "p.urdf:2:");
   assert_contains(err, "--allow-plugins");
   // allowed: it tries to load the file (which does not exist)
   sprUrdfOptions allow = spr_urdf_options_default();
   allow.allow_plugins = 1;
-  assert_null(spr_urdf_parse_ex(xml, strlen(xml), "p.urdf", &allow, err, sizeof err));
+  assert_null(spr_urdf_parse_opt(xml, strlen(xml), "p.urdf", &allow, err, sizeof err));
   assert_contains(err, "/nonexistent/evil.so");
   assert_null(strstr(err, "--allow-plugins"));
 }
 
 static void test_urdf_sizes_and_directories(void** state) {
   (void)state;
-  char err[512] = "";
+  char err[SPR_ERROR_SIZE] = "";
   // the length is refused before a byte is read (no 2 GiB buffer needed)
   const char small[] = "<robot/>";
   assert_null(spr_urdf_parse(small, (size_t)0x80000000u, "huge.urdf", err, sizeof err));
@@ -259,7 +259,7 @@ static const sprActuatorPlugin kHuge = {
 
 static void test_huge_force_caught(void** state) {
   (void)state;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_plugin_register(&kHuge, err, sizeof err), SPR_OK);
   sprSpec* s = two_bodies();
   int jt[1] = {0};
@@ -355,7 +355,7 @@ static double setup_seconds(int n, long* grew_kb) {
   long rss0 = rss_kb();
   double t0 = now();
   sprSpec* s = chain(n);
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   sprModel* m = spr_compile(s, err, sizeof err);
   double dt = now() - t0;
   spr_spec_free(s);
@@ -410,7 +410,7 @@ static void test_trace_temporary_and_abort(void** state) {
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
   sprData* d = fx_data(m);
-  char err[256], buf[4096];
+  char err[SPR_ERROR_SIZE], buf[4096];
   sprTrace* t = spr_trace_open(m, path, err, sizeof err);
   assert_non_null(t);
   assert_int_equal(spr_trace_write(t, m, d), SPR_OK);
@@ -451,7 +451,7 @@ static void test_trace_temporary_and_abort(void** state) {
 static void test_quantities_strict(void** state) {
   (void)state;
   double v = 0;
-  char err[256];
+  char err[SPR_ERROR_SIZE];
   assert_int_equal(spr_parse_quantity("5deg", "", &v, err, sizeof err), SPR_ERR_INVALID);
   assert_contains(err, "plain number");
   assert_int_equal(spr_parse_quantity("1e400", "m", &v, err, sizeof err), SPR_ERR_INVALID);

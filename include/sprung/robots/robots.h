@@ -123,7 +123,7 @@ SPR_API sprStatus spr_biobiped_stiction(const char* name, sprBioBipedStiction* o
 /// Name of a segment set: "default" or "light-legs".
 SPR_API const char* spr_biobiped_segments_name(sprBioBipedSegments v);
 /// Parse "default" or "light-legs".
-SPR_API sprStatus spr_biobiped_segments_parse(const char* name, sprBioBipedSegments* out);
+SPR_API sprStatus spr_biobiped_segments_from_name(const char* name, sprBioBipedSegments* out);
 /// Seed 003 Table I's ground (registered as contact preset "biobiped" by spr_models_register()):
 /// Hunt-Crossley n = 1, k = 8e3 N/m, c = lambda = 1e4 N s/m^2; stick-slip mu_k 0.6, mu_s 0.8,
 /// v_trans 1 mm/s, k_t 1e4 N/m, d_t 40 N s/m, as printed. How the robot spreads them over its contact
@@ -175,7 +175,7 @@ SPR_API sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, doubl
                                                double tol, double* height, char* err, size_t errsz);
 /// The same with the trials' integration (integrator, dt, rtol, atol) taken from opt (NULL: the
 /// defaults); opt's stop criteria and hook are not used.
-SPR_API sprStatus spr_biobiped_critical_height_with(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
+SPR_API sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
                                                     double lo, double hi, double tol, double* height, char* err,
                                                     size_t errsz);
 

@@ -59,9 +59,9 @@ enum { SPR_GAIT_HIP = 0, SPR_GAIT_KNEE = 1, SPR_GAIT_ANKLE = 2 };
 typedef struct sprGaitProfile sprGaitProfile;
 
 /// Parse "walk"/"run" and "fourier"/"table"; SPR_ERR_INVALID for anything else.
-SPR_API sprStatus spr_gait_parse(const char* name, sprGait* out);
+SPR_API sprStatus spr_gait_from_name(const char* name, sprGait* out);
 /// Parse "fourier" or "table".
-SPR_API sprStatus spr_gait_source_parse(const char* name, sprGaitSource* out);
+SPR_API sprStatus spr_gait_source_from_name(const char* name, sprGaitSource* out);
 /// Name of a gait: "walk" or "run".
 SPR_API const char* spr_gait_name(sprGait g);
 
@@ -210,15 +210,15 @@ SPR_API sprContactParams spr_standard_man_contact(void);
 /// "inf" give INFINITY; zero, negative and non-numbers are SPR_ERR_INVALID with a message.
 SPR_API sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_t errsz);
 /// Parse "hip", "knee", "ankle", "none"; "I"/"1", "II"/"2"; "winter", "deleva"; "motion", "torque".
-SPR_API sprStatus spr_sm_joint_parse(const char* text, sprSmJoint* out);
+SPR_API sprStatus spr_sm_joint_from_name(const char* text, sprSmJoint* out);
 /// Parse "I"/"1" or "II"/"2".
-SPR_API sprStatus spr_sm_model_parse(const char* text, sprSmModel* out);
+SPR_API sprStatus spr_sm_model_from_name(const char* text, sprSmModel* out);
 /// Parse "winter" or "deleva".
-SPR_API sprStatus spr_sm_segments_parse(const char* text, sprSmSegments* out);
+SPR_API sprStatus spr_sm_segments_from_name(const char* text, sprSmSegments* out);
 /// Parse "motion" or "torque".
-SPR_API sprStatus spr_sm_drive_parse(const char* text, sprSmDrive* out);
+SPR_API sprStatus spr_sm_drive_from_name(const char* text, sprSmDrive* out);
 /// Parse "pd" or "replay".
-SPR_API sprStatus spr_sm_torque_mode_parse(const char* text, sprSmTorqueMode* out);
+SPR_API sprStatus spr_sm_torque_mode_from_name(const char* text, sprSmTorqueMode* out);
 /// Name of a torque mode: "pd" or "replay" ("?" otherwise).
 SPR_API const char* spr_sm_torque_mode_name(sprSmTorqueMode m);
 /// K1's travel to its hard stop (m) for the parameters: k1_stop_force / stiffness; INFINITY if unlimited or rigid.
@@ -227,7 +227,7 @@ SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);
 /// (Model II's ankle included) widened by p->stop_margin. Both NAN without joint stops.
 SPR_API void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, double* upper);
 /// Parse "points" or "arc".
-SPR_API sprStatus spr_sm_foot_parse(const char* text, sprSmFoot* out);
+SPR_API sprStatus spr_sm_foot_from_name(const char* text, sprSmFoot* out);
 /// Name of a foot shape: "points" or "arc" ("?" otherwise).
 SPR_API const char* spr_sm_foot_name(sprSmFoot f);
 /// Name of a compliance location: "hip", "knee", "ankle" or "none" ("?" otherwise).

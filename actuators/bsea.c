@@ -20,15 +20,37 @@
 #include "sprung/plugin.h"
 
 // the motor rows first (motor.h), in SPR_MP_* order
-enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_K, P_C, P_LAMBDA, P_COUNT };
-_Static_assert((int)P_K == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
+enum {
+  P_N,
+  P_JR,
+  P_JG,
+  P_RATIO,
+  P_KP,
+  P_KD,
+  P_B,
+  P_TARGET,
+  P_HOLD,
+  P_TMAX,
+  P_TLIM,
+  P_ETA,
+  P_ETAB,
+  P_TC,
+  P_WS,
+  P_K,
+  P_C,
+  P_LAMBDA,
+  P_COUNT
+};
+_Static_assert((int)P_K == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD,
+               "the motor rows come first, in SPR_MP_* order");
 enum { X_PSI, X_PSID, X_OVER, X_SAT, X_COUNT };
 
 static const sprParam params[P_COUNT] = {
     SPR_MOTOR_PARAM_ROWS("joint angle at which the actuator delivers hold at rest"),
     {"k", "N*m/rad", NAN, 0, INFINITY, "series spring stiffness, joint side, > 0"},
     {"c", "N*m*s/rad", 0, 0, INFINITY, "damper parallel to the spring, joint side"},
-    {"lambda", "N*m*s/rad^2", 0, 0, INFINITY, "damping proportional to the deflection: (c + lambda |psi - q|) d/dt(psi - q)"},
+    {"lambda", "N*m*s/rad^2", 0, 0, INFINITY,
+     "damping proportional to the deflection: (c + lambda |psi - q|) d/dt(psi - q)"},
 };
 
 static const char* const extra_names[X_COUNT] = {"motor_pos", "motor_vel", "over_limit", "saturated"};
@@ -42,10 +64,13 @@ static double setpoint(const double* p, const sprMotor* m) {
 }
 
 static int validate(const double* p, int njoint, const sprJointInfo* joints, char* err, size_t errsz) {
-  if (joints[0].prismatic) return act_fail(err, errsz, "acts on rotary joints only ('%s' is prismatic)", joints[0].name);
+  if (joints[0].prismatic)
+    return act_fail(err, errsz, "acts on rotary joints only ('%s' is prismatic)", joints[0].name);
   if (spr_motor_check_params(p, err, errsz)) return 1;
   if (!(p[P_JR] + p[P_JG] > 0))
-    return act_fail(err, errsz, "J_rotor + J_gear must be > 0: the motor is a dynamic coordinate (use 'spring' for a massless one)");
+    return act_fail(
+        err, errsz,
+        "J_rotor + J_gear must be > 0: the motor is a dynamic coordinate (use 'spring' for a massless one)");
   if (!(p[P_K] > 0)) return act_fail(err, errsz, "k must be > 0 N m/rad (got %g)", p[P_K]);
   return 0;
 }

@@ -17,15 +17,8 @@ const sprActuatorPlugin* const* spr__builtin_plugins(int* n);
 
 const sprActuatorPlugin* const* spr__builtin_plugins(int* n) {
   static const sprActuatorPlugin* const list[] = {
-      &spr_actuator_spring,
-      &spr_actuator_stiff,
-      &spr_actuator_bsea,
-      &spr_actuator_impedance,
-      &spr_actuator_tendon,
-      &spr_actuator_tendon2,
-      &spr_actuator_rasat,
-      &spr_actuator_lasat,
-      &spr_actuator_olasat,
+      &spr_actuator_spring,  &spr_actuator_stiff, &spr_actuator_bsea,  &spr_actuator_impedance, &spr_actuator_tendon,
+      &spr_actuator_tendon2, &spr_actuator_rasat, &spr_actuator_lasat, &spr_actuator_olasat,
   };
   *n = (int)(sizeof list / sizeof list[0]);
   return list;

@@ -24,7 +24,8 @@ static const sprParam params[P_COUNT] = {
     {"kp", "N*m/rad/kg | N*m/rad | N/m", NAN, 0, INFINITY, "stiffness per kg of 'mass' (absolute when mass = 1)"},
     {"kd", "N*m*s/rad/kg | N*m*s/rad | N*s/m", 0, 0, INFINITY, "damping per kg of 'mass' (absolute when mass = 1)"},
     {"mass", "kg", 1, 0, INFINITY, "mass that scales kp and kd (seed 002 gives gains per kg), > 0"},
-    {"theta_d", "rad | m", 0, -INFINITY, INFINITY, "equilibrium (offset of the sine) when no table or reference is given"},
+    {"theta_d", "rad | m", 0, -INFINITY, INFINITY,
+     "equilibrium (offset of the sine) when no table or reference is given"},
     {"amp", "rad | m", 0, -INFINITY, INFINITY, "amplitude of the sine equilibrium"},
     {"freq", "Hz", 0, 0, INFINITY, "frequency of the sine equilibrium"},
     {"phase", "rad", 0, -INFINITY, INFINITY, "phase of the sine equilibrium"},
@@ -75,8 +76,10 @@ static void from_table(const double* tab, int ntab, int periodic, double t, doub
   int lo = 0, hi = n - 1; // tab time at lo <= t < tab time at hi
   while (hi - lo > 1) {
     int mid = (lo + hi) / 2;
-    if (tab[2 * mid] <= t) lo = mid;
-    else hi = mid;
+    if (tab[2 * mid] <= t)
+      lo = mid;
+    else
+      hi = mid;
   }
   const double ta = tab[2 * lo], tb = tab[2 * hi], va = tab[2 * lo + 1], vb = tab[2 * hi + 1];
   if (!(tb > ta) || !(t >= ta && t < tb)) {

@@ -37,7 +37,7 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   for (int k = 0; k < P_N; k++)
     if (isnan(p[k]) || (isinf(p[k]) && k != P_LS) || p[k] < params[k].min || p[k] > params[k].max)
       return act_fail(err, errsz, "parameter '%s' = %g is not a finite number in [%g, %g]", params[k].name, p[k],
-                  params[k].min, params[k].max);
+                      params[k].min, params[k].max);
   if (!(p[P_KS2] > 0)) return act_fail(err, errsz, "parameter 'k_s2' must be > 0");
   if (!(p[P_RHO] > 0)) return act_fail(err, errsz, "parameter 'rho' must be > 0");
   if (!(p[P_LAMBDA] > 0 && p[P_LAMBDA] < 1)) return act_fail(err, errsz, "parameter 'lambda' must be in (0, 1)");

@@ -33,44 +33,62 @@
 
 // The parameter rows every motorised joint plugin declares first, in this order (stiff, bsea);
 // TARGET_DOC says what `target` means for the plugin.
-enum { SPR_MP_N, SPR_MP_JR, SPR_MP_JG, SPR_MP_RATIO, SPR_MP_KP, SPR_MP_KD, SPR_MP_B, SPR_MP_TARGET, SPR_MP_HOLD,
-       SPR_MP_TMAX, SPR_MP_TLIM, SPR_MP_ETA, SPR_MP_ETAB, SPR_MP_TC, SPR_MP_WS, SPR_MP_COUNT };
+enum {
+  SPR_MP_N,
+  SPR_MP_JR,
+  SPR_MP_JG,
+  SPR_MP_RATIO,
+  SPR_MP_KP,
+  SPR_MP_KD,
+  SPR_MP_B,
+  SPR_MP_TARGET,
+  SPR_MP_HOLD,
+  SPR_MP_TMAX,
+  SPR_MP_TLIM,
+  SPR_MP_ETA,
+  SPR_MP_ETAB,
+  SPR_MP_TC,
+  SPR_MP_WS,
+  SPR_MP_COUNT
+};
 // No default names a particular motor: the gearbox, the rotor and the gains are required
 // (NAN), the gearbox inertia defaults to 0 (fold it into J_rotor if the data sheet lumps them)
 // and no torque limit is flagged unless tau_limit is given.
-#define SPR_MOTOR_PARAM_ROWS(TARGET_DOC)                                                                          \
-  {"N", "", NAN, 0, INFINITY, "gearbox ratio (motor turns per output turn), > 0"},                               \
-  {"J_rotor", "kg*m^2", NAN, 0, INFINITY, "rotor inertia"},                                                       \
-  {"J_gear", "kg*m^2", 0, 0, INFINITY, "gearbox inertia referred to the motor shaft"},                            \
-  {"ratio", "", 1, 0, INFINITY, "transmission between gearbox output and joint, > 0; z = N ratio"},              \
-  {"kp", "N*m/rad", NAN, 0, INFINITY, "PD stiffness on the motor position at the motor shaft (joint side: z^2 kp)"}, \
-  {"kd", "N*m*s/rad", NAN, 0, INFINITY, "PD damping on the motor velocity at the motor shaft (joint side: z^2 kd)"}, \
-  {"b", "N*m*s/rad", 0, 0, INFINITY, "viscous motor friction at the motor shaft (joint side: z^2 b)"},            \
-  {"target", "rad", 0, -INFINITY, INFINITY, TARGET_DOC},                                                         \
-  {"hold", "N*m", 0, -INFINITY, INFINITY, "joint torque delivered at rest at q = target (e.g. gravity compensation)"}, \
-  {"tau_max", "N*m", INFINITY, 0, INFINITY, "saturation of the motor torque at the gearbox output (default: none)"}, \
-  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "gearbox torque above which over_limit is flagged (default: never)"}, \
-  SPR_GEAR_LOSS_ROWS("")
+#define SPR_MOTOR_PARAM_ROWS(TARGET_DOC) \
+  {"N", "", NAN, 0, INFINITY, "gearbox ratio (motor turns per output turn), > 0"}, \
+      {"J_rotor", "kg*m^2", NAN, 0, INFINITY, "rotor inertia"}, \
+      {"J_gear", "kg*m^2", 0, 0, INFINITY, "gearbox inertia referred to the motor shaft"}, \
+      {"ratio", "", 1, 0, INFINITY, "transmission between gearbox output and joint, > 0; z = N ratio"}, \
+      {"kp", "N*m/rad", NAN, 0, INFINITY, "PD stiffness on the motor position at the motor shaft (joint side: z^2 kp)"}, \
+      {"kd", "N*m*s/rad", NAN, 0, INFINITY, "PD damping on the motor velocity at the motor shaft (joint side: z^2 kd)"}, \
+      {"b", "N*m*s/rad", 0, 0, INFINITY, "viscous motor friction at the motor shaft (joint side: z^2 b)"}, \
+      {"target", "rad", 0, -INFINITY, INFINITY, TARGET_DOC}, \
+      {"hold",    "N*m",    0, \
+       -INFINITY, INFINITY, "joint torque delivered at rest at q = target (e.g. gravity compensation)"}, \
+      {"tau_max", "N*m", INFINITY, 0, INFINITY, "saturation of the motor torque at the gearbox output (default: none)"}, \
+      {"tau_limit", "N*m", INFINITY, 0, INFINITY, "gearbox torque above which over_limit is flagged (default: never)"}, \
+      SPR_GEAR_LOSS_ROWS("")
 
 // The gearbox-loss rows (motor.h header comment); tendon.c prefixes their docs with "active: ".
-#define SPR_GEAR_LOSS_ROWS(PRE)                                                                                    \
-  {"eta", "", 1, 0, 1, PRE "gearbox efficiency driving the load (T_out = eta T_in), in (0, 1]; 1: lossless"},       \
-  {"eta_back", "", 1, 0, 1, PRE "gearbox efficiency backdriven (T_in = eta_back T_out), in (0, 1]; 1: lossless"},  \
-  {"tau_c", "N*m", 0, 0, INFINITY, PRE "no-load Coulomb friction of motor and gearbox, at the gearbox output"},     \
-  {"w_s", "rad/s", 0.1, 0, INFINITY, PRE "gearbox output speed below which the friction is regularised linearly, > 0"}
+#define SPR_GEAR_LOSS_ROWS(PRE) \
+  {"eta", "", 1, 0, 1, PRE "gearbox efficiency driving the load (T_out = eta T_in), in (0, 1]; 1: lossless"}, \
+      {"eta_back", "", 1, 0, 1, PRE "gearbox efficiency backdriven (T_in = eta_back T_out), in (0, 1]; 1: lossless"}, \
+      {"tau_c", "N*m", 0, 0, INFINITY, PRE "no-load Coulomb friction of motor and gearbox, at the gearbox output"}, { \
+    "w_s", "rad/s", 0.1, 0, INFINITY, PRE "gearbox output speed below which the friction is regularised linearly, > 0" \
+  }
 
 typedef struct sprMotor {
-  double N;        // gear ratio
-  double z_e;      // transmission between gearbox output and joint
-  double J_rotor;  // kg m^2
-  double J_gear;   // kg m^2, referred to the motor shaft
-  double kp;       // N m/rad at the motor shaft
-  double kd;       // N m s/rad at the motor shaft
-  double b;        // N m s/rad, viscous friction at the motor shaft
-  double tau_max;  // N m, saturation of the gearbox output torque; INFINITY = off
+  double N;             // gear ratio
+  double z_e;           // transmission between gearbox output and joint
+  double J_rotor;       // kg m^2
+  double J_gear;        // kg m^2, referred to the motor shaft
+  double kp;            // N m/rad at the motor shaft
+  double kd;            // N m s/rad at the motor shaft
+  double b;             // N m s/rad, viscous friction at the motor shaft
+  double tau_max;       // N m, saturation of the gearbox output torque; INFINITY = off
   double eta, eta_back; // gearbox efficiencies, driving and backdriven (1: lossless)
-  double tau_c;    // N m, Coulomb friction at the gearbox output
-  double w_s;      // rad/s, regularisation speed at the gearbox output
+  double tau_c;         // N m, Coulomb friction at the gearbox output
+  double w_s;           // rad/s, regularisation speed at the gearbox output
 } sprMotor;
 
 static inline double spr_motor_z(const sprMotor* m) { return m->N * m->z_e; }
@@ -82,14 +100,20 @@ static inline double spr_motor_inertia(const sprMotor* m) {
 
 // the motor of a plugin whose parameters start with SPR_MOTOR_PARAM_ROWS
 static inline sprMotor spr_motor_of_params(const double* p) {
-  sprMotor m = {p[SPR_MP_N], p[SPR_MP_RATIO], p[SPR_MP_JR], p[SPR_MP_JG], p[SPR_MP_KP], p[SPR_MP_KD], p[SPR_MP_B],
-                p[SPR_MP_TMAX], p[SPR_MP_ETA], p[SPR_MP_ETAB], p[SPR_MP_TC], p[SPR_MP_WS]};
+  sprMotor m = {p[SPR_MP_N], p[SPR_MP_RATIO], p[SPR_MP_JR],  p[SPR_MP_JG],   p[SPR_MP_KP], p[SPR_MP_KD],
+                p[SPR_MP_B], p[SPR_MP_TMAX],  p[SPR_MP_ETA], p[SPR_MP_ETAB], p[SPR_MP_TC], p[SPR_MP_WS]};
   return m;
 }
 
 // joint-side stiffness and damping of the position loop: z^2 kp and z^2 kd
-static inline double spr_motor_kp_joint(const sprMotor* m) { double z = spr_motor_z(m); return z * z * m->kp; }
-static inline double spr_motor_kd_joint(const sprMotor* m) { double z = spr_motor_z(m); return z * z * m->kd; }
+static inline double spr_motor_kp_joint(const sprMotor* m) {
+  double z = spr_motor_z(m);
+  return z * z * m->kp;
+}
+static inline double spr_motor_kd_joint(const sprMotor* m) {
+  double z = spr_motor_z(m);
+  return z * z * m->kd;
+}
 
 // joint-side torque the motor generates (PD on the motor position, saturated at the gearbox
 // output), given the motor position psi, its rate and the setpoint psi_d, all in joint units

@@ -28,7 +28,8 @@ static const sprParam params[P_N] = {
     {"a", "m", NAN, 0, INFINITY, "initial offset a at which spring 2 engages (state s[0])"},
     {"a_max", "m", INFINITY, 0, INFINITY, "largest offset the adjuster reaches"},
     {"R", "m", 0, 0, INFINITY, "pulley radius mapping a rotary joint angle to deflection (rotary joints)"},
-    {"neutral", "rad | m", 0, -INFINITY, INFINITY, "joint position of zero deflection (seed 000: foot perpendicular to leg)"},
+    {"neutral", "rad | m", 0, -INFINITY, INFINITY,
+     "joint position of zero deflection (seed 000: foot perpendicular to leg)"},
     {"sign", "", 1, -1, 1, "+1: increasing q deflects the tendon; -1: decreasing q does"},
     {"adjust_tol", "N", 0, 0, INFINITY, "spr_asat_adjust accepts a change while F <= adjust_tol"},
 };
@@ -39,7 +40,7 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   for (int k = 0; k < P_N; k++)
     if (isnan(p[k]) || (isinf(p[k]) && k != P_AMAX) || p[k] < params[k].min || p[k] > params[k].max)
       return act_fail(err, errsz, "parameter '%s' = %g is not a finite number in [%g, %g]", params[k].name, p[k],
-                  params[k].min, params[k].max);
+                      params[k].min, params[k].max);
   if (!(p[P_K] > 0)) return act_fail(err, errsz, "parameter 'k' must be > 0");
   if (p[P_A] > p[P_AMAX]) return act_fail(err, errsz, "parameter 'a' = %g m exceeds 'a_max' = %g m", p[P_A], p[P_AMAX]);
   if (p[P_SIGN] != 1 && p[P_SIGN] != -1) return act_fail(err, errsz, "parameter 'sign' must be +1 or -1");

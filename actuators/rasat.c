@@ -41,8 +41,9 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   for (int k = 0; k < P_N; k++)
     if (!isfinite(p[k]) || p[k] < params[k].min || p[k] > params[k].max)
       return act_fail(err, errsz, "parameter '%s' = %g is not a finite number in [%g, %g]", params[k].name, p[k],
-                  params[k].min, params[k].max);
-  if (joints && joints[0].prismatic) return act_fail(err, errsz, "joint '%s' is prismatic; RASAT is rotary", joints[0].name);
+                      params[k].min, params[k].max);
+  if (joints && joints[0].prismatic)
+    return act_fail(err, errsz, "joint '%s' is prismatic; RASAT is rotary", joints[0].name);
   if (!(p[P_K1] > 0)) return act_fail(err, errsz, "parameter 'k1' must be > 0");
   if (!(p[P_DMAX] > 0)) return act_fail(err, errsz, "parameter 'd_max' must be > 0");
   if (p[P_D] > p[P_DMAX]) return act_fail(err, errsz, "parameter 'd' = %g m exceeds 'd_max' = %g m", p[P_D], p[P_DMAX]);

@@ -86,8 +86,9 @@ static void compute(const sprActuatorCompute* io) {
 const sprActuatorPlugin spr_actuator_spring = {
     SPR_PLUGIN_TABLE_HEADER,
     .name = "spring",
-    .summary = "passive spring-damper with rest position on a rotary or linear joint; optional travel stops, "
-               "compression only",
+    .summary =
+        "passive spring-damper with rest position on a rotary or linear joint; optional travel stops, "
+        "compression only",
     .njoint = 1,
     .nparam = P_N,
     .params = params,

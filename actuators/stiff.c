@@ -17,8 +17,26 @@
 #include "sprung/plugin.h"
 
 // the motor rows first (motor.h), in SPR_MP_* order
-enum { P_N, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TARGET, P_HOLD, P_TMAX, P_TLIM, P_ETA, P_ETAB, P_TC, P_WS, P_COUNT };
-_Static_assert((int)P_COUNT == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD, "the motor rows come first, in SPR_MP_* order");
+enum {
+  P_N,
+  P_JR,
+  P_JG,
+  P_RATIO,
+  P_KP,
+  P_KD,
+  P_B,
+  P_TARGET,
+  P_HOLD,
+  P_TMAX,
+  P_TLIM,
+  P_ETA,
+  P_ETAB,
+  P_TC,
+  P_WS,
+  P_COUNT
+};
+_Static_assert((int)P_COUNT == (int)SPR_MP_COUNT && (int)P_HOLD == (int)SPR_MP_HOLD,
+               "the motor rows come first, in SPR_MP_* order");
 enum { X_OVER, X_SAT, X_QSET, X_COUNT };
 
 // kp = 0.5 and kd = 2e-3 at the motor shaft give 2178 N m/rad and 8.71 N m s/rad at the joint
@@ -37,7 +55,8 @@ static double setpoint(const double* p, const sprMotor* m) {
 }
 
 static int validate(const double* p, int njoint, const sprJointInfo* joints, char* err, size_t errsz) {
-  if (joints[0].prismatic) return act_fail(err, errsz, "acts on rotary joints only ('%s' is prismatic)", joints[0].name);
+  if (joints[0].prismatic)
+    return act_fail(err, errsz, "acts on rotary joints only ('%s' is prismatic)", joints[0].name);
   return spr_motor_check_params(p, err, errsz);
 }
 

@@ -41,13 +41,45 @@
 #endif
 
 enum {
-  P_K, P_C, P_PRE, P_ACTIVE,
-  P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET,
-  P_HOLD, P_RM, P_NG, P_JR, P_JG, P_RATIO, P_KP, P_KD, P_B, P_TMAX, P_TLIM,
-  P_ETA, P_ETAB, P_TC, P_WS, P_MU, P_WRAP, P_VS, P_LAMBDA,
+  P_K,
+  P_C,
+  P_PRE,
+  P_ACTIVE,
+  P_SIGN,
+  P_Q0,
+  P_GEOM,
+  P_R,
+  P_L,
+  P_PHI0,
+  P_TARGET,
+  P_HOLD,
+  P_RM,
+  P_NG,
+  P_JR,
+  P_JG,
+  P_RATIO,
+  P_KP,
+  P_KD,
+  P_B,
+  P_TMAX,
+  P_TLIM,
+  P_ETA,
+  P_ETAB,
+  P_TC,
+  P_WS,
+  P_MU,
+  P_WRAP,
+  P_VS,
+  P_LAMBDA,
   P_N1,
   // tendon2 only: the second joint
-  P2_SIGN = P_N1, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET,
+  P2_SIGN = P_N1,
+  P2_Q0,
+  P2_GEOM,
+  P2_R,
+  P2_L,
+  P2_PHI0,
+  P2_TARGET,
   P_N2
 };
 
@@ -56,37 +88,44 @@ enum { G_SIGN, G_Q0, G_GEOM, G_R, G_L, G_PHI0, G_TARGET, G_N };
 static const int kGeo[2][G_N] = {{P_SIGN, P_Q0, P_GEOM, P_R, P_L, P_PHI0, P_TARGET},
                                  {P2_SIGN, P2_Q0, P2_GEOM, P2_R, P2_L, P2_PHI0, P2_TARGET}};
 
-#define JOINT_PARAMS(S, J)                                                                                         \
-  {"sign" S, "", NAN, -1, 1, "+1: increasing " J " angle stretches the tendon; -1: decreasing stretches it"},      \
-  {"q0" S, "rad", NAN, -INFINITY, INFINITY, J " angle at which the tendon is just taut (no pretension, no take-up)"}, \
-  {"geom" S, "", 0, 0, 1, "0: constant moment arm r (pulley); 1: lever, hole at r, cable anchor at L"},            \
-  {"r" S, "m", NAN, 0, INFINITY, "moment arm / pulley radius / hole distance from the axis, > 0"},                 \
-  {"L" S, "m", 0, 0, INFINITY, "lever: distance from the axis of the cable's other end (anchor or routing pulley)"}, \
-  {"phi0" S, "rad", M_PI / 2, 0, M_PI, "lever: angle between axis->hole and axis->anchor at q = q0, in (0, pi)"},  \
-  {"target" S, "rad", 0, -INFINITY, INFINITY, "active: " J " angle the motor holds"}
+#define JOINT_PARAMS(S, J) \
+  {"sign" S, "", NAN, -1, 1, "+1: increasing " J " angle stretches the tendon; -1: decreasing stretches it"}, \
+      {"q0" S,    "rad",    NAN, \
+       -INFINITY, INFINITY, J " angle at which the tendon is just taut (no pretension, no take-up)"}, \
+      {"geom" S, "", 0, 0, 1, "0: constant moment arm r (pulley); 1: lever, hole at r, cable anchor at L"}, \
+      {"r" S, "m", NAN, 0, INFINITY, "moment arm / pulley radius / hole distance from the axis, > 0"}, \
+      {"L" S, "m", 0, 0, INFINITY, "lever: distance from the axis of the cable's other end (anchor or routing pulley)"}, \
+      {"phi0" S, "rad", M_PI / 2, 0, M_PI, "lever: angle between axis->hole and axis->anchor at q = q0, in (0, pi)"}, \
+  { \
+    "target" S, "rad", 0, -INFINITY, INFINITY, "active: " J " angle the motor holds" \
+  }
 
-#define COMMON_PARAMS                                                                                             \
-  {"k", "N/m", NAN, 0, INFINITY, "spring stiffness (URDF/CLI also take N/mm)"},                                    \
-  {"c", "N*s/m", 0, 0, INFINITY, "spring damping; acts only while taut and never pushes"},                         \
-  {"pretension", "N", 0, 0, INFINITY, "spring force at q = q0 without motor take-up"},                             \
-  {"active", "", 0, 0, 1, "1: a geared motor winds the cable (PD in motor space); 0: cable end fixed"},           \
-  JOINT_PARAMS("", "joint"),                                                                                      \
-  {"hold", "N*m", 0, -INFINITY, INFINITY, "active: torque the tendon delivers at rest at q = target (tendon2: first joint)"},       \
-  {"r_motor", "m", 0, 0, INFINITY, "active: radius of the motor pulley winding the cable, > 0"},               \
-  {"N", "", 0, 0, INFINITY, "active: gear ratio, > 0"},                                                         \
-  {"J_rotor", "kg*m^2", 0, 0, INFINITY, "active: rotor inertia (J_rotor + J_gear > 0)"},                       \
-  {"J_gear", "kg*m^2", 0, 0, INFINITY, "active: gearbox inertia at the motor shaft"},                           \
-  {"ratio", "", 1, 0, INFINITY, "active: reduction between gearbox output and motor pulley"},                     \
-  {"kp", "N*m/rad", 0, 0, INFINITY, "active: PD stiffness at the motor shaft, > 0"},                            \
-  {"kd", "N*m*s/rad", 0, 0, INFINITY, "active: PD damping at the motor shaft"},                                  \
-  {"b", "N*m*s/rad", 0, 0, INFINITY, "active: viscous friction at the motor shaft"},                               \
-  {"tau_max", "N*m", INFINITY, 0, INFINITY, "active: saturation of the motor torque at the gearbox output"},        \
-  {"tau_limit", "N*m", INFINITY, 0, INFINITY, "active: gearbox torque limit for the 'load' channel (default: none)"}, \
-  SPR_GEAR_LOSS_ROWS("active: "),                                                                                   \
-  {"mu", "", 0, 0, INFINITY, "friction coefficient of the cable on its fixed guides (capstan); 0: none"},          \
-  {"wrap", "rad", 0, 0, INFINITY, "total wrap angle of the cable over fixed guides between spring and joint"},      \
-  {"v_s", "m/s", 5e-3, 0, INFINITY, "cable speed below which the capstan friction is regularised linearly, > 0"},    \
-  {"lambda", "N*s/m^2", 0, 0, INFINITY, "spring damping proportional to the stretch: (c + lambda s) s_dot; 0: none"}
+#define COMMON_PARAMS \
+  {"k", "N/m", NAN, 0, INFINITY, "spring stiffness (URDF/CLI also take N/mm)"}, \
+      {"c", "N*s/m", 0, 0, INFINITY, "spring damping; acts only while taut and never pushes"}, \
+      {"pretension", "N", 0, 0, INFINITY, "spring force at q = q0 without motor take-up"}, \
+      {"active", "", 0, 0, 1, "1: a geared motor winds the cable (PD in motor space); 0: cable end fixed"}, \
+      JOINT_PARAMS("", "joint"), \
+      {"hold",    "N*m",    0, \
+       -INFINITY, INFINITY, "active: torque the tendon delivers at rest at q = target (tendon2: first joint)"}, \
+      {"r_motor", "m", 0, 0, INFINITY, "active: radius of the motor pulley winding the cable, > 0"}, \
+      {"N", "", 0, 0, INFINITY, "active: gear ratio, > 0"}, \
+      {"J_rotor", "kg*m^2", 0, 0, INFINITY, "active: rotor inertia (J_rotor + J_gear > 0)"}, \
+      {"J_gear", "kg*m^2", 0, 0, INFINITY, "active: gearbox inertia at the motor shaft"}, \
+      {"ratio", "", 1, 0, INFINITY, "active: reduction between gearbox output and motor pulley"}, \
+      {"kp", "N*m/rad", 0, 0, INFINITY, "active: PD stiffness at the motor shaft, > 0"}, \
+      {"kd", "N*m*s/rad", 0, 0, INFINITY, "active: PD damping at the motor shaft"}, \
+      {"b", "N*m*s/rad", 0, 0, INFINITY, "active: viscous friction at the motor shaft"}, \
+      {"tau_max", "N*m", INFINITY, 0, INFINITY, "active: saturation of the motor torque at the gearbox output"}, \
+      {"tau_limit", "N*m",    INFINITY, \
+       0,           INFINITY, "active: gearbox torque limit for the 'load' channel (default: none)"}, \
+      SPR_GEAR_LOSS_ROWS("active: "), \
+      {"mu", "", 0, 0, INFINITY, "friction coefficient of the cable on its fixed guides (capstan); 0: none"}, \
+      {"wrap", "rad", 0, 0, INFINITY, "total wrap angle of the cable over fixed guides between spring and joint"}, \
+      {"v_s", "m/s", 5e-3, 0, INFINITY, "cable speed below which the capstan friction is regularised linearly, > 0"}, \
+  { \
+    "lambda", "N*s/m^2", 0, 0, INFINITY, "spring damping proportional to the stretch: (c + lambda s) s_dot; 0: none" \
+  }
 
 static const sprParam params1[P_N1] = {COMMON_PARAMS};
 static const sprParam params2[P_N2] = {COMMON_PARAMS, JOINT_PARAMS("_2", "second joint")};
@@ -238,7 +277,7 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   for (int k = 0; k < np; k++)
     if (isnan(p[k]) || (isinf(p[k]) && k != P_TMAX && k != P_TLIM) || p[k] < tab[k].min || p[k] > tab[k].max)
       return act_fail(err, n, "parameter '%s' = %g is not a finite number in [%g, %g]", tab[k].name, p[k], tab[k].min,
-                  tab[k].max);
+                      tab[k].max);
   if (!(p[P_K] > 0)) return act_fail(err, n, "parameter 'k' must be > 0 (got %g N/m)", p[P_K]);
   if (!(p[P_VS] > 0)) return act_fail(err, n, "parameter 'v_s' must be > 0 m/s (got %g)", p[P_VS]);
   if (p[P_MU] * p[P_WRAP] > 20)
@@ -248,7 +287,8 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   for (int j = 0; j < nj; j++) {
     const int* gi = kGeo[j];
     if (joints && joints[j].prismatic)
-      return act_fail(err, n, "joint '%s' is prismatic; a tendon spans rotary joints", joints[j].name ? joints[j].name : "?");
+      return act_fail(err, n, "joint '%s' is prismatic; a tendon spans rotary joints",
+                      joints[j].name ? joints[j].name : "?");
     if (p[gi[G_SIGN]] != 1 && p[gi[G_SIGN]] != -1)
       return act_fail(err, n, "parameter '%s' must be +1 or -1 (got %g)", tab[gi[G_SIGN]].name, p[gi[G_SIGN]]);
     if (p[gi[G_GEOM]] != 0 && p[gi[G_GEOM]] != 1)
@@ -259,8 +299,9 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
       double L = p[gi[G_L]], phi0 = p[gi[G_PHI0]];
       if (!(L > 0) || !(fabs(L - r) > 1e-6 * (L + r)))
         return act_fail(err, n, "parameter '%s' = %g m must be > 0 and differ from the hole distance %g m (lever)",
-                    tab[gi[G_L]].name, L, r);
-      if (!(phi0 > 0 && phi0 < M_PI)) return act_fail(err, n, "parameter '%s' must be in (0, pi) (lever)", tab[gi[G_PHI0]].name);
+                        tab[gi[G_L]].name, L, r);
+      if (!(phi0 > 0 && phi0 < M_PI))
+        return act_fail(err, n, "parameter '%s' must be in (0, pi) (lever)", tab[gi[G_PHI0]].name);
     }
   }
   if (p[P_ACTIVE] == 0) {
@@ -271,7 +312,8 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   if (!(p[P_NG] > 0)) return act_fail(err, n, "parameter 'N' must be > 0");
   if (!(p[P_RATIO] > 0)) return act_fail(err, n, "parameter 'ratio' must be > 0");
   if (!(p[P_KP] > 0)) return act_fail(err, n, "parameter 'kp' must be > 0 (the motor's position loop holds the cable)");
-  if (!(p[P_JR] + p[P_JG] > 0)) return act_fail(err, n, "parameters 'J_rotor' + 'J_gear' must be > 0 (the motor's inertia)");
+  if (!(p[P_JR] + p[P_JG] > 0))
+    return act_fail(err, n, "parameters 'J_rotor' + 'J_gear' must be > 0 (the motor's inertia)");
   if (!(p[P_TMAX] > 0)) return act_fail(err, n, "parameter 'tau_max' must be > 0");
   if (!(p[P_TLIM] > 0)) return act_fail(err, n, "parameter 'tau_limit' must be > 0");
   if (spr_motor_check_losses(p[P_ETA], p[P_ETAB], p[P_WS], err, n)) return 1;
@@ -279,14 +321,18 @@ static int validate(const double* p, int nj, const sprJointInfo* joints, char* e
   load(p, nj, &t);
   double F, ueq, ud;
   switch (setpoint(&t, &F, &ueq, &ud)) {
-  case 1:
-    return act_fail(err, n, "parameter 'hold' = %g N m: the tendon can only pull; at target it gives torques of the "
-                        "opposite sign (or has no moment arm)", p[P_HOLD]);
-  case 2:
-    return act_fail(err, n, "parameter 'hold' = %g N m needs a cable force of %g N, above the motor's limit 'tau_max' "
-                        "(%g N)", p[P_HOLD], F, force_limit(&t));
-  case 3: return act_fail(err, n, "parameter 'hold' != 0 needs 'kp' > 0");
-  default: break;
+    case 1:
+      return act_fail(err, n,
+                      "parameter 'hold' = %g N m: the tendon can only pull; at target it gives torques of the "
+                      "opposite sign (or has no moment arm)",
+                      p[P_HOLD]);
+    case 2:
+      return act_fail(err, n,
+                      "parameter 'hold' = %g N m needs a cable force of %g N, above the motor's limit 'tau_max' "
+                      "(%g N)",
+                      p[P_HOLD], F, force_limit(&t));
+    case 3: return act_fail(err, n, "parameter 'hold' != 0 needs 'kp' > 0");
+    default: break;
   }
   return 0;
 }
@@ -365,7 +411,7 @@ static void compute(const sprActuatorCompute* io) {
   out->E_kinetic = 0.5 * B * ud * ud;
   out->P_motor = Fm * ud;
   out->P_dissipated += -Ff * ud;
-  out->tau_motor = Fm / t.z_e;   // motor torque at the gearbox output
+  out->tau_motor = Fm / t.z_e;    // motor torque at the gearbox output
   out->tau_gearbox = e.F / t.z_e; // cable load on the gearbox output: F r_motor / ratio
   if (t.nj == 1) x[5] = fabs(out->tau_gearbox) / io->ctx.p[P_TLIM];
 }
@@ -424,8 +470,8 @@ sprStatus spr_tendon_setpoint(const sprActuatorPlugin* plugin, const double* par
   return SPR_OK;
 }
 
-sprStatus spr_tendon_eval(const sprActuatorPlugin* plugin, const double* params, const double* q,
-                          const double* takeup, sprTendonState* out, char* err, size_t errsz) {
+sprStatus spr_tendon_eval(const sprActuatorPlugin* plugin, const double* params, const double* q, const double* takeup,
+                          sprTendonState* out, char* err, size_t errsz) {
   if (!out || !q) {
     act_fail(err, errsz, "q and out must not be NULL");
     return SPR_ERR_INVALID;

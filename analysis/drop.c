@@ -17,28 +17,28 @@ struct sprDropAnalyzer {
   int ndof[SPR_DROP_MAXGROUP];
   int dof[SPR_DROP_MAXGROUP][2];
   int joint[SPR_DROP_MAXGROUP][2];
-  double f_on;         // contact threshold, N
-  double t_chatter;    // s
-  double h_clear;      // m, a flight must lift the lowest contact point this high
-  double f_stance;     // N, a stance must carry this much at some instant, else it is a tap
+  double f_on;           // contact threshold, N
+  double t_chatter;      // s
+  double h_clear;        // m, a flight must lift the lowest contact point this high
+  double f_stance;       // N, a stance must carry this much at some instant, else it is a tap
   sprDropBounce pending; // the bounce a new stance ended, pushed once that stance is confirmed
   int have_pending;
   int phase;
   // the bounce being measured
   sprDropBounce cur;
-  double t_lift;       // tentative lift-off time
+  double t_lift; // tentative lift-off time
   double lift_apex, lift_clear;
   sprDropResult res;
-  double t_still;      // time the CoM speed fell below the threshold, or -1
+  double t_still;        // time the CoM speed fell below the threshold, or -1
   double t_prev, f_prev; // the previous sample (t_prev < 0: none), for crossing times
-  double h_prev;       // its lowest contact point's height, m
+  double h_prev;         // its lowest contact point's height, m
   // the peak signals of the last two samples (grf, grf_leg, then per group joint and gearbox
   // torque), for the parabolic refinement of a peak between samples; nsig_hist samples held
   double sig[2][NSIG], sig_t[2];
   int nsig_hist;
   int fed_grf, fed_tq; // whether the previous sample counted in cur's force / torque peaks
   int settled;
-  int nfoot;           // bodies that carry contacts
+  int nfoot; // bodies that carry contacts
   int foot[8];
   // a model that touches through link geoms only: the vertices of its <collision> triangle sets
   // in their bodies' frames, whose lowest is the lowest contact point (NULL with contact elements)
@@ -78,7 +78,8 @@ static int geom_points(sprDropAnalyzer* a, const sprModel* m, char* err, size_t 
     if (spr_model_collision(m, i, &b, &mesh) == SPR_OK) total += mesh.nvert;
   }
   if (total == 0 || !spr_model_has_geometry(m) || spr_model_geom_count(m) == 0) {
-    if (err && errsz) snprintf(err, errsz, "drop analyzer: the model has no contacts (no contact elements, no link geoms)");
+    if (err && errsz)
+      snprintf(err, errsz, "drop analyzer: the model has no contacts (no contact elements, no link geoms)");
     return -1;
   }
   a->vert = malloc((size_t)total * 3 * sizeof(double));
@@ -119,7 +120,8 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
     for (int k = 0; k < 2 && groups[g].joints[k]; k++) {
       int j = spr_joint_id(m, groups[g].joints[k]);
       if (j == SPR_NONE || m->jnt_nv[j] != 1) {
-        if (err && errsz) snprintf(err, errsz, "drop analyzer: group '%s': no 1-DOF joint named '%s'", a->name[g], groups[g].joints[k]);
+        if (err && errsz)
+          snprintf(err, errsz, "drop analyzer: group '%s': no 1-DOF joint named '%s'", a->name[g], groups[g].joints[k]);
         spr_drop_analyzer_free(a);
         return NULL;
       }
@@ -166,14 +168,14 @@ sprDropCriteria spr_drop_criteria_default(void) {
 }
 
 sprStatus spr_drop_analyzer_set_criteria(sprDropAnalyzer* a, const sprDropCriteria* c, char* err, size_t errsz) {
-  const char* bad = !a || !c ? "no analyzer or criteria"
-                    : !(c->clearance >= 0 && isfinite(c->clearance)) ? "clearance must be a finite height >= 0 m"
+  const char* bad = !a || !c                                           ? "no analyzer or criteria"
+                    : !(c->clearance >= 0 && isfinite(c->clearance))   ? "clearance must be a finite height >= 0 m"
                     : !(c->min_flight >= 0 && isfinite(c->min_flight)) ? "min_flight must be a finite time >= 0 s"
-                    : NULL;
+                                                                       : NULL;
   if (bad) {
     if (err && errsz)
-      snprintf(err, errsz, "drop bounce criteria: %s (got clearance %g m, min_flight %g s)", bad, c ? c->clearance : NAN,
-               c ? c->min_flight : NAN);
+      snprintf(err, errsz, "drop bounce criteria: %s (got clearance %g m, min_flight %g s)", bad,
+               c ? c->clearance : NAN, c ? c->min_flight : NAN);
     return SPR_ERR_INVALID;
   }
   a->h_clear = c->clearance;
@@ -373,9 +375,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
     a->have_pending = 0;
     a->phase = FLIGHT;
   }
-  if (a->have_pending && f >= a->f_stance) {
-    push_bounce_pending(a);
-  }
+  if (a->have_pending && f >= a->f_stance) { push_bounce_pending(a); }
   a->fed_grf = a->phase == STANCE || a->phase == LIFTING;
   a->fed_tq = a->fed_grf || a->phase == FLIGHT;
   if (a->phase == STANCE || a->phase == LIFTING) {

@@ -50,7 +50,8 @@ sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out
   }
   if (!(opt->duration > 0) || !isfinite(opt->duration))
     return fail(err, errsz, SPR_ERR_INVALID, "duration must be a positive, finite time (s)");
-  if (!(opt->dt >= 0) || !isfinite(opt->dt)) return fail(err, errsz, SPR_ERR_INVALID, "dt must be >= 0 s (0: automatic)");
+  if (!(opt->dt >= 0) || !isfinite(opt->dt))
+    return fail(err, errsz, SPR_ERR_INVALID, "dt must be >= 0 s (0: automatic)");
   if (!(opt->rest_window > 0)) return fail(err, errsz, SPR_ERR_INVALID, "rest_window must be > 0 s");
   if (opt->hold && (!(opt->hold_kp >= 0) || !isfinite(opt->hold_kp) || !(opt->hold_kd >= 0) || !isfinite(opt->hold_kd)))
     return fail(err, errsz, SPR_ERR_INVALID, "hold: kp must be > 0 (0: auto) and kd >= 0 (finite)");

@@ -14,7 +14,7 @@
 
 // ---------------------------------------------------------------- eigenvalues
 
-#define A_(i, j) a[((i) - 1) * n + ((j) - 1)] /* 1-based access */
+#define A_(i, j) a[((i)-1) * n + ((j)-1)] /* 1-based access */
 
 static void balance(double* a, int n) {
   const double radix = 2.0, sqrdx = radix * radix;
@@ -59,8 +59,16 @@ static void hessenberg(double* a, int n) {
         i = j;
       }
     if (i != m) {
-      for (int j = m - 1; j <= n; j++) { double t = A_(i, j); A_(i, j) = A_(m, j); A_(m, j) = t; }
-      for (int j = 1; j <= n; j++) { double t = A_(j, i); A_(j, i) = A_(j, m); A_(j, m) = t; }
+      for (int j = m - 1; j <= n; j++) {
+        double t = A_(i, j);
+        A_(i, j) = A_(m, j);
+        A_(m, j) = t;
+      }
+      for (int j = 1; j <= n; j++) {
+        double t = A_(j, i);
+        A_(j, i) = A_(j, m);
+        A_(j, m) = t;
+      }
     }
     if (x != 0) {
       for (i = m + 1; i <= n; i++) {
@@ -285,7 +293,8 @@ sprStatus spr_fixed_point(sprStepMapFn map, void* user, int n, const double* x0,
   sprStatus st = map(x, px, user);
   out->evaluations++;
   if (st != SPR_OK) {
-    if (err && errsz) snprintf(err, errsz, "fixed point: the map fails at the initial guess (%s)", spr_status_string(st));
+    if (err && errsz)
+      snprintf(err, errsz, "fixed point: the map fails at the initial guess (%s)", spr_status_string(st));
     memcpy(out->x, x, (size_t)n * sizeof(double));
     out->residual = INFINITY;
     return SPR_ERR_DIVERGED;
@@ -355,7 +364,9 @@ sprStatus spr_fixed_point(sprStepMapFn map, void* user, int n, const double* x0,
   for (int i = 0; i < n; i++) idx[i] = i;
   for (int i = 1; i < n; i++)
     for (int j = i; j > 0 && hypot(re[idx[j]], im[idx[j]]) > hypot(re[idx[j - 1]], im[idx[j - 1]]); j--) {
-      int t = idx[j]; idx[j] = idx[j - 1]; idx[j - 1] = t;
+      int t = idx[j];
+      idx[j] = idx[j - 1];
+      idx[j - 1] = t;
     }
   for (int i = 0; i < n; i++) {
     out->eig_re[i] = re[idx[i]];

@@ -13,7 +13,8 @@
 
 #include "sprung/analysis/plot.h"
 
-static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                      "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 #define MINUS "\xe2\x88\x92" // U+2212, the typographic minus sign
 
 // ------------------------------------------------------------------ backends
@@ -32,17 +33,22 @@ struct Canvas {
 
 static void svg_esc(FILE* f, const char* s) {
   for (; s && *s; s++) {
-    if (*s == '<') fputs("&lt;", f);
-    else if (*s == '>') fputs("&gt;", f);
-    else if (*s == '&') fputs("&amp;", f);
-    else if (*s == '"') fputs("&quot;", f);
-    else fputc(*s, f);
+    if (*s == '<')
+      fputs("&lt;", f);
+    else if (*s == '>')
+      fputs("&gt;", f);
+    else if (*s == '&')
+      fputs("&amp;", f);
+    else if (*s == '"')
+      fputs("&quot;", f);
+    else
+      fputc(*s, f);
   }
 }
 
 static void svg_path(Canvas* c, const double* xy, int n, const char* color, double width, int dashed) {
-  fprintf(c->f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.2g\" stroke-linejoin=\"round\"%s points=\"", color,
-          width, dashed ? " stroke-dasharray=\"6,3\"" : "");
+  fprintf(c->f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.2g\" stroke-linejoin=\"round\"%s points=\"",
+          color, width, dashed ? " stroke-dasharray=\"6,3\"" : "");
   for (int i = 0; i < n; i++) fprintf(c->f, "%.1f,%.1f ", xy[2 * i], xy[2 * i + 1]);
   fputs("\"/>\n", c->f);
 }
@@ -54,16 +60,18 @@ static void svg_rect(Canvas* c, double x, double y, double w, double h, const ch
 
 static void svg_text(Canvas* c, double x, double y, const char* s, double size, int anchor, int bold, int vertical) {
   static const char* const an[3] = {"start", "middle", "end"};
-  if (vertical) fprintf(c->f, "<text transform=\"translate(%.1f,%.1f) rotate(-90)\"", x, y);
-  else fprintf(c->f, "<text x=\"%.1f\" y=\"%.1f\"", x, y);
+  if (vertical)
+    fprintf(c->f, "<text transform=\"translate(%.1f,%.1f) rotate(-90)\"", x, y);
+  else
+    fprintf(c->f, "<text x=\"%.1f\" y=\"%.1f\"", x, y);
   fprintf(c->f, " font-size=\"%.3g\" text-anchor=\"%s\"%s>", size, an[anchor], bold ? " font-weight=\"bold\"" : "");
   svg_esc(c->f, s);
   fputs("</text>\n", c->f);
 }
 
 static void svg_dot(Canvas* c, double x, double y, double r, const char* color) {
-  fprintf(c->f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.2g\" fill=\"%s\" stroke=\"white\" stroke-width=\"0.8\"/>\n", x, y, r,
-          color);
+  fprintf(c->f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.2g\" fill=\"%s\" stroke=\"white\" stroke-width=\"0.8\"/>\n", x,
+          y, r, color);
 }
 
 // SVG has no font metrics at write time: a generous average advance of sans-serif (0.6 em;
@@ -103,8 +111,10 @@ static void cr_rect(Canvas* c, double x, double y, double w, double h, const cha
   cairo_rectangle(cr, x, y, w, h);
   if (fill) {
     cr_color(cr, fill);
-    if (stroke) cairo_fill_preserve(cr);
-    else cairo_fill(cr);
+    if (stroke)
+      cairo_fill_preserve(cr);
+    else
+      cairo_fill(cr);
   }
   if (stroke) {
     cairo_set_line_width(cr, 0.5);
@@ -114,7 +124,8 @@ static void cr_rect(Canvas* c, double x, double y, double w, double h, const cha
 }
 
 static void cr_font(cairo_t* cr, double size, int bold) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
 }
 
@@ -168,7 +179,8 @@ static void tick_label(char* out, size_t n, double v, double step) {
     if (*p == '-') {
       memcpy(out + k, MINUS, 3);
       k += 3;
-    } else out[k++] = *p;
+    } else
+      out[k++] = *p;
   }
   out[k] = 0;
 }
@@ -177,8 +189,8 @@ typedef struct {
   double x0, x1, y0, y1, dx, dy; // data ranges and tick steps
   double top, ml, pw, ph;        // panel origin (y), plot area left, width, height
   int legend_below;
-  double legend_h;               // height of the legend rows below the plot (0 when at the right)
-  double height;                 // whole panel
+  double legend_h; // height of the legend rows below the plot (0 when at the right)
+  double height;   // whole panel
 } PanelLayout;
 
 typedef struct {
@@ -191,10 +203,19 @@ static void data_range(const sprPanel* pn, PanelLayout* L) {
     for (int i = 0; i < pn->series[s].n; i++) {
       double x = pn->series[s].x[i], y = pn->series[s].y[i];
       if (!isfinite(x) || !isfinite(y)) continue;
-      x0 = fmin(x0, x); x1 = fmax(x1, x); y0 = fmin(y0, y); y1 = fmax(y1, y);
+      x0 = fmin(x0, x);
+      x1 = fmax(x1, x);
+      y0 = fmin(y0, y);
+      y1 = fmax(y1, y);
     }
-  if (!(x1 > x0)) { x0 = isfinite(x0) ? x0 - 0.5 : 0; x1 = x0 + 1; }
-  if (!(y1 > y0)) { y0 = isfinite(y0) ? y0 - 1 : 0; y1 = y0 + 2; }
+  if (!(x1 > x0)) {
+    x0 = isfinite(x0) ? x0 - 0.5 : 0;
+    x1 = x0 + 1;
+  }
+  if (!(y1 > y0)) {
+    y0 = isfinite(y0) ? y0 - 1 : 0;
+    y1 = y0 + 2;
+  }
   L->dy = nice_step(y1 - y0, 5);
   L->dx = nice_step(x1 - x0, 8);
   L->y0 = floor(y0 / L->dy) * L->dy;
@@ -208,8 +229,8 @@ static double legend_item_w(Canvas* c, const sprSeries* s, double fs) {
 }
 
 // fixed_w > 0: the figure is that wide (PDF); else as wide as plot and legend need (SVG)
-static void layout(Canvas* c, Figure* F, PanelLayout* L, const char* title, const sprPanel* panels, int np, double fixed_w,
-                   double fs) {
+static void layout(Canvas* c, Figure* F, PanelLayout* L, const char* title, const sprPanel* panels, int np,
+                   double fixed_w, double fs) {
   F->fs = fs;
   F->title_h = title ? 2.2 * fs : 0.6 * fs;
   double legend_w = 0, ml = 0;
@@ -357,8 +378,10 @@ static int draw(Canvas* c, const Figure* F, PanelLayout* L, const char* title, c
           while (j < se->n && isfinite(se->x[j]) && isfinite(se->y[j])) j++;
           if (j > i) {
             int n = reduce(se, i, j, SX, SY, &P, c->unit, xy);
-            if (n == 1) c->dot(c, xy[0], xy[1], 0.9 * lw, col);
-            else c->path(c, xy, n, col, lw, (se->style & SPR_SERIES_DASHED));
+            if (n == 1)
+              c->dot(c, xy[0], xy[1], 0.9 * lw, col);
+            else
+              c->path(c, xy, n, col, lw, (se->style & SPR_SERIES_DASHED));
           }
           i = j;
         }
@@ -386,8 +409,10 @@ static int draw(Canvas* c, const Figure* F, PanelLayout* L, const char* title, c
       c->path(c, seg, 2, col, 1.6 * fs / 8.0, (se->style & SPR_SERIES_DASHED));
       if ((se->style & SPR_SERIES_MARKERS)) c->dot(c, lx + 0.9 * fs, ly - 0.3 * fs, 0.3 * fs, col);
       c->text(c, lx + 2.2 * fs, ly, se->name ? se->name : "", fs, 0, 0, 0);
-      if (P.legend_below) lx += w;
-      else ly += 1.35 * fs;
+      if (P.legend_below)
+        lx += w;
+      else
+        ly += 1.35 * fs;
     }
   }
   free(xy);

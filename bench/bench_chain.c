@@ -106,9 +106,13 @@ static int chain_row(int n, sprBackendType be, double out[3]) {
 
 static void chain_scaling(int json, int max_links) {
   static const int sizes[] = {10, 30, 100, 300, 1000, 3000, 10000};
-  if (json) printf(",\"chain_scaling\":[");
-  else printf("\nSerial chains, fixed base, Euler, no contact: set-up (compile + data) + 10 steps, us/step, peak RSS\n"
-              "  %6s  %-10s %14s %12s %12s %12s\n", "links", "backend", "setup+10 s", "us/step", "us/link", "peak MB");
+  if (json)
+    printf(",\"chain_scaling\":[");
+  else
+    printf(
+        "\nSerial chains, fixed base, Euler, no contact: set-up (compile + data) + 10 steps, us/step, peak RSS\n"
+        "  %6s  %-10s %14s %12s %12s %12s\n",
+        "links", "backend", "setup+10 s", "us/step", "us/link", "peak MB");
   int first = 1;
   for (int k = 0; k < (int)(sizeof sizes / sizeof sizes[0]); k++) {
     if (sizes[k] > max_links) break;
@@ -118,8 +122,10 @@ static void chain_scaling(int json, int max_links) {
       double r[3];
       if (chain_row(sizes[k], (sprBackendType)be, r)) continue;
       if (json)
-        printf("%s{\"links\":%d,\"backend\":\"%s\",\"setup_plus_10_steps_s\":%.4f,\"us_per_step\":%.3f,\"peak_rss_mb\":%.1f}",
-               first ? "" : ",", sizes[k], spr_backend_name((sprBackendType)be), r[0], r[1], r[2]);
+        printf(
+            "%s{\"links\":%d,\"backend\":\"%s\",\"setup_plus_10_steps_s\":%.4f,\"us_per_step\":%.3f,\"peak_rss_mb\":%."
+            "1f}",
+            first ? "" : ",", sizes[k], spr_backend_name((sprBackendType)be), r[0], r[1], r[2]);
       else
         printf("  %6d  %-10s %14.4f %12.2f %12.4f %12.1f\n", sizes[k], spr_backend_name((sprBackendType)be), r[0], r[1],
                r[1] / sizes[k], r[2]);
@@ -133,8 +139,10 @@ int main(int argc, char** argv) {
   const char* src = argc > 1 && argv[1][0] != '-' ? argv[1] : ".";
   int json = 0, max_links = 10000;
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--json")) json = 1;
-    else if (!strcmp(argv[i], "--max-links") && i + 1 < argc) max_links = atoi(argv[++i]);
+    if (!strcmp(argv[i], "--json"))
+      json = 1;
+    else if (!strcmp(argv[i], "--max-links") && i + 1 < argc)
+      max_links = atoi(argv[++i]);
   }
   char path[1024], err[512], cpu[256];
   snprintf(path, sizeof path, "%s/examples/urdf/biped7.urdf", src);
@@ -143,8 +151,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   bench_cpu(cpu, sizeof cpu);
-  if (json) printf("{\"cpu\":\"%s\",\"rows\":[", cpu);
-  else printf("sprung %s, 7-DOF chain (slider + 2 x 3-joint legs), dt = 1e-4 s, on %s\n", SPRUNG_VERSION_STRING, cpu);
+  if (json)
+    printf("{\"cpu\":\"%s\",\"rows\":[", cpu);
+  else
+    printf("sprung %s, 7-DOF chain (slider + 2 x 3-joint legs), dt = 1e-4 s, on %s\n", SPRUNG_VERSION_STRING, cpu);
   int first = 1;
   for (int contacts = 0; contacts < 2; contacts++) {
     for (int k = 0; k < 4; k++) {
@@ -180,9 +190,11 @@ int main(int argc, char** argv) {
       bench_stats(us, 7, &med, &lo, &hi);
       const char* name = in ? "rk4" : "euler";
       if (json)
-        printf("%s{\"contacts\":%s,\"integrator\":\"%s\",\"backend\":\"%s\",\"us_per_step\":%.4f,\"min\":%.4f,\"max\":%.4f,\"steps_per_s\":%.0f}",
-               first ? "" : ",", contacts ? "true" : "false", name, spr_backend_name((sprBackendType)be), med, lo, hi,
-               1e6 / med);
+        printf(
+            "%s{\"contacts\":%s,\"integrator\":\"%s\",\"backend\":\"%s\",\"us_per_step\":%.4f,\"min\":%.4f,\"max\":%."
+            "4f,\"steps_per_s\":%.0f}",
+            first ? "" : ",", contacts ? "true" : "false", name, spr_backend_name((sprBackendType)be), med, lo, hi,
+            1e6 / med);
       else
         printf("  %-8s %-6s %-7s %7.3f us/step (min %.3f, max %.3f)  %9.0f steps/s  %6.1f x real time\n",
                contacts ? "contact" : "air", name, spr_backend_name((sprBackendType)be), med, lo, hi, 1e6 / med,

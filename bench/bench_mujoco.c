@@ -188,13 +188,13 @@ static void track_slip(Trace* tr, int c, double x, double h) {
 
 typedef struct {
   int bounces;
-  double peak_grf;     // N, all contacts
-  double t_touchdown;  // s, first
-  double z_min;        // m, CoM minimum in the first stance
-  double z_apex1;      // m, CoM apex of the first flight (NAN if none)
-  double z_end;        // m, CoM at the end
-  double flight1;      // s, first flight
-  double slip;         // m, mean horizontal travel of a contact point while touching the ground
+  double peak_grf;    // N, all contacts
+  double t_touchdown; // s, first
+  double z_min;       // m, CoM minimum in the first stance
+  double z_apex1;     // m, CoM apex of the first flight (NAN if none)
+  double z_end;       // m, CoM at the end
+  double flight1;     // s, first flight
+  double slip;        // m, mean horizontal travel of a contact point while touching the ground
 } DropMetrics;
 
 static DropMetrics analyze(const Trace* tr, double weight) {
@@ -487,8 +487,13 @@ typedef struct {
 static void drop_bench(void) {
   const double T = 1.5, H = 0.15;
   ContactTune ct = tune_contact(H);
-  struct { sprIntegrator in; double dt; } cfg[] = {
-      {SPR_INTEGRATOR_EULER, 5e-5}, {SPR_INTEGRATOR_EULER, 1e-4}, {SPR_INTEGRATOR_EULER, 2e-4}, {SPR_INTEGRATOR_RK4, 1e-4}};
+  struct {
+    sprIntegrator in;
+    double dt;
+  } cfg[] = {{SPR_INTEGRATOR_EULER, 5e-5},
+             {SPR_INTEGRATOR_EULER, 1e-4},
+             {SPR_INTEGRATOR_EULER, 2e-4},
+             {SPR_INTEGRATOR_RK4, 1e-4}};
   enum { NCFG = sizeof cfg / sizeof cfg[0] };
   DropRow rows[NCFG];
   double default_dt = 0;
@@ -564,10 +569,11 @@ static void drop_bench(void) {
   }
 
   if (g_json) {
-    printf("{\"section\":\"drop\",\"robot\":\"BioBiped b-SEA (default parameters)\",\"height_m\":%g,\"duration_s\":%g,"
-           "\"default_dt\":%g,\"weight_N\":%.4f,\"contact\":{\"sinkage_sprung_m\":%.6g,\"sinkage_mujoco_m\":%.6g,"
-           "\"solref\":[%.6g,%.6g],\"contacts_standing\":%d,\"iterations\":%d},\"rows\":[",
-           H, T, default_dt, weight, ct.sink_spr, ct.sink_mj, -ct.k, -ct.c, ct.ncon, ct.iterations);
+    printf(
+        "{\"section\":\"drop\",\"robot\":\"BioBiped b-SEA (default parameters)\",\"height_m\":%g,\"duration_s\":%g,"
+        "\"default_dt\":%g,\"weight_N\":%.4f,\"contact\":{\"sinkage_sprung_m\":%.6g,\"sinkage_mujoco_m\":%.6g,"
+        "\"solref\":[%.6g,%.6g],\"contacts_standing\":%d,\"iterations\":%d},\"rows\":[",
+        H, T, default_dt, weight, ct.sink_spr, ct.sink_mj, -ct.k, -ct.c, ct.ncon, ct.iterations);
     for (int i = 0; i < NCFG; i++) {
       DropRow* r = &rows[i];
       printf("%s{\"integrator\":\"%s\",\"dt\":%g,\"steps\":%ld,", i ? "," : "", r->integrator, r->dt, r->steps);
@@ -576,31 +582,35 @@ static void drop_bench(void) {
       json_stat("us_per_step_mujoco", r->tm.us_mj);
       putchar(',');
       json_stat("speedup_sprung_over_mujoco", r->tm.ratio);
-      printf(",\"simsec_per_wallsec_sprung\":%.2f,\"simsec_per_wallsec_mujoco\":%.2f,", r->dt / (1e-6 * r->tm.us_spr.med),
-             r->dt / (1e-6 * r->tm.us_mj.med));
-      printf("\"sprung\":{\"peak_grf_N\":%.2f,\"bounces\":%d,\"t_touchdown_s\":%.4f,\"zcom_min_m\":%.4f,"
-             "\"zcom_apex1_m\":%.4f,\"zcom_end_m\":%.4f,\"flight1_s\":%.4f,\"slip_m\":%.5f,\"analyzer_bounces\":%d},",
-             r->ms.peak_grf, r->ms.bounces, r->ms.t_touchdown, r->ms.z_min, r->ms.z_apex1, r->ms.z_end, r->ms.flight1,
-             r->ms.slip, r->official.nbounce);
-      printf("\"mujoco\":{\"peak_grf_N\":%.2f,\"bounces\":%d,\"t_touchdown_s\":%.4f,\"zcom_min_m\":%.4f,"
-             "\"zcom_apex1_m\":%.4f,\"zcom_end_m\":%.4f,\"flight1_s\":%.4f,\"slip_m\":%.5f},",
-             r->mm.peak_grf, r->mm.bounces, r->mm.t_touchdown, r->mm.z_min, r->mm.z_apex1, r->mm.z_end, r->mm.flight1,
-             r->mm.slip);
+      printf(",\"simsec_per_wallsec_sprung\":%.2f,\"simsec_per_wallsec_mujoco\":%.2f,",
+             r->dt / (1e-6 * r->tm.us_spr.med), r->dt / (1e-6 * r->tm.us_mj.med));
+      printf(
+          "\"sprung\":{\"peak_grf_N\":%.2f,\"bounces\":%d,\"t_touchdown_s\":%.4f,\"zcom_min_m\":%.4f,"
+          "\"zcom_apex1_m\":%.4f,\"zcom_end_m\":%.4f,\"flight1_s\":%.4f,\"slip_m\":%.5f,\"analyzer_bounces\":%d},",
+          r->ms.peak_grf, r->ms.bounces, r->ms.t_touchdown, r->ms.z_min, r->ms.z_apex1, r->ms.z_end, r->ms.flight1,
+          r->ms.slip, r->official.nbounce);
+      printf(
+          "\"mujoco\":{\"peak_grf_N\":%.2f,\"bounces\":%d,\"t_touchdown_s\":%.4f,\"zcom_min_m\":%.4f,"
+          "\"zcom_apex1_m\":%.4f,\"zcom_end_m\":%.4f,\"flight1_s\":%.4f,\"slip_m\":%.5f},",
+          r->mm.peak_grf, r->mm.bounces, r->mm.t_touchdown, r->mm.z_min, r->mm.z_apex1, r->mm.z_end, r->mm.flight1,
+          r->mm.slip);
       printf("\"zcom_rms_diff_m\":%.5f,\"zcom_max_diff_m\":%.5f}", r->rms_dz, r->max_dz);
     }
     printf("]}\n");
     return;
   }
   if (g_quick)
-    printf("\n   --quick: the drop timings cover the first 0.3 s only (mostly the free fall, no contact):\n"
-           "   not the 1.5 s drop's figures.");
+    printf(
+        "\n   --quick: the drop timings cover the first 0.3 s only (mostly the free fall, no contact):\n"
+        "   not the 1.5 s drop's figures.");
   if (fabs(ct.sink_mj / ct.sink_spr - 1) >= 5e-3)
     printf("\n   note: the contact tuning did not converge in %d iterations (MuJoCo sinks %.3f mm)", ct.iterations - 1,
            1e3 * ct.sink_mj);
-  printf("\n1. Drop test: BioBiped b-SEA robot (default parameters), %.0f cm, %.1f s simulated; the model's\n"
-         "   default step is %g s. MuJoCo contact: solref = (%.4g, %.4g) (direct form), tuned so the\n"
-         "   standing robot sinks %.3f mm as in sprung (MuJoCo %.3f mm, %d contacts); %d reps interleaved.\n",
-         100 * H, T, default_dt, -ct.k, -ct.c, 1e3 * ct.sink_spr, 1e3 * ct.sink_mj, ct.ncon, g_reps);
+  printf(
+      "\n1. Drop test: BioBiped b-SEA robot (default parameters), %.0f cm, %.1f s simulated; the model's\n"
+      "   default step is %g s. MuJoCo contact: solref = (%.4g, %.4g) (direct form), tuned so the\n"
+      "   standing robot sinks %.3f mm as in sprung (MuJoCo %.3f mm, %d contacts); %d reps interleaved.\n",
+      100 * H, T, default_dt, -ct.k, -ct.c, 1e3 * ct.sink_spr, 1e3 * ct.sink_mj, ct.ncon, g_reps);
   printf("   %-6s %-8s %-24s %-24s %-10s %-22s\n", "integ.", "dt [s]", "sprung us/step", "MuJoCo us/step",
          "sim-s/wall-s", "MuJoCo/sprung time");
   printf("   %-6s %-8s %-24s %-24s %-10s %-22s\n", "", "", "median (min-max)", "median (min-max)", "spr / MJ",
@@ -627,8 +637,8 @@ static void drop_bench(void) {
     snprintf(f, sizeof f, "%.4f / %.4f", r->ms.z_apex1, r->mm.z_apex1);
     snprintf(g, sizeof g, "%.4f / %.4f", r->ms.z_end, r->mm.z_end);
     snprintf(sl, sizeof sl, "%.2f / %.2f", 1e3 * r->ms.slip, 1e3 * r->mm.slip);
-    printf("   %-6s %-8g %-17s %-11s %-15s %-15s %-15s %-15s %-12s %.1f mm\n", r->integrator, r->dt, a, b, c, e, f, g, sl,
-           1e3 * r->rms_dz);
+    printf("   %-6s %-8g %-17s %-11s %-15s %-15s %-15s %-15s %-12s %.1f mm\n", r->integrator, r->dt, a, b, c, e, f, g,
+           sl, 1e3 * r->rms_dz);
   }
   printf("   (each cell: sprung / MuJoCo)\n");
 }
@@ -716,7 +726,8 @@ static void scaling_bench(void) {
     printf("],\"linearity\":{");
     for (int tree = 0; tree < 2; tree++)
       printf("%s\"%s\":{\"sprung\":%.3f,\"mujoco\":%.3f}", tree ? "," : "", tree ? "tree" : "chain",
-             (t[tree][4].us_spr.med / 127) / (t[tree][0].us_spr.med / 7), (t[tree][4].us_mj.med / 127) / (t[tree][0].us_mj.med / 7));
+             (t[tree][4].us_spr.med / 127) / (t[tree][0].us_spr.med / 7),
+             (t[tree][4].us_mj.med / 127) / (t[tree][0].us_mj.med / 7));
     printf("}}\n");
     return;
   }
@@ -759,9 +770,11 @@ static void accuracy_bench(void) {
   const double T = 10.0;
   // the same step for both integrators, and semi-implicit Euler at a quarter of RK4's step (the
   // same number of evaluations, so about the same cost)
-  struct { sprIntegrator in; double dt; } cfg[] = {
-      {SPR_INTEGRATOR_RK4, 1e-3}, {SPR_INTEGRATOR_EULER, 1e-3}, {SPR_INTEGRATOR_EULER, 2.5e-4},
-      {SPR_INTEGRATOR_RK4, 1e-4}, {SPR_INTEGRATOR_EULER, 1e-4}, {SPR_INTEGRATOR_EULER, 2.5e-5}};
+  struct {
+    sprIntegrator in;
+    double dt;
+  } cfg[] = {{SPR_INTEGRATOR_RK4, 1e-3}, {SPR_INTEGRATOR_EULER, 1e-3}, {SPR_INTEGRATOR_EULER, 2.5e-4},
+             {SPR_INTEGRATOR_RK4, 1e-4}, {SPR_INTEGRATOR_EULER, 1e-4}, {SPR_INTEGRATOR_EULER, 2.5e-5}};
   enum { NCFG = sizeof cfg / sizeof cfg[0] };
   AccRow rows[NCFG];
   char path[1024], err[512];
@@ -806,12 +819,14 @@ static void accuracy_bench(void) {
     pair_close(&p);
   }
   if (g_json) {
-    printf("{\"section\":\"accuracy\",\"model\":\"examples/urdf/double_pendulum.urdf\",\"duration_s\":%g,\"rows\":[", T);
+    printf("{\"section\":\"accuracy\",\"model\":\"examples/urdf/double_pendulum.urdf\",\"duration_s\":%g,\"rows\":[",
+           T);
     for (int i = 0; i < NCFG; i++) {
       AccRow* r = &rows[i];
-      printf("%s{\"integrator\":\"%s\",\"dt\":%g,\"max_drift_sprung_J\":%.4g,\"end_drift_sprung_J\":%.4g,"
-             "\"max_drift_mujoco_J\":%.4g,\"end_drift_mujoco_J\":%.4g,",
-             i ? "," : "", r->integrator, r->dt, r->drift_spr, r->end_spr, r->drift_mj, r->end_mj);
+      printf(
+          "%s{\"integrator\":\"%s\",\"dt\":%g,\"max_drift_sprung_J\":%.4g,\"end_drift_sprung_J\":%.4g,"
+          "\"max_drift_mujoco_J\":%.4g,\"end_drift_mujoco_J\":%.4g,",
+          i ? "," : "", r->integrator, r->dt, r->drift_spr, r->end_spr, r->drift_mj, r->end_mj);
       json_stat("us_per_step_sprung", r->tm.us_spr);
       putchar(',');
       json_stat("us_per_step_mujoco", r->tm.us_mj);
@@ -836,7 +851,6 @@ static void accuracy_bench(void) {
 }
 
 // ---------------------------------------------------------------- main
-
 
 // ---------------------------------------------------------------- public robots, both backends
 
@@ -933,13 +947,27 @@ static int robot_bench_one(const char* path, const char* name, const char* xml, 
   time_mujoco(&p, n / 4 + 1);
   for (int k = 0; k < reps; k++) {
     switch (k % 3) { // rotate the order
-      case 0: a[k] = time_sprung(&p, n); b[k] = time_steps_of(mn, dn, n); c[k] = time_mujoco(&p, n); break;
-      case 1: b[k] = time_steps_of(mn, dn, n); c[k] = time_mujoco(&p, n); a[k] = time_sprung(&p, n); break;
-      default: c[k] = time_mujoco(&p, n); a[k] = time_sprung(&p, n); b[k] = time_steps_of(mn, dn, n); break;
+      case 0:
+        a[k] = time_sprung(&p, n);
+        b[k] = time_steps_of(mn, dn, n);
+        c[k] = time_mujoco(&p, n);
+        break;
+      case 1:
+        b[k] = time_steps_of(mn, dn, n);
+        c[k] = time_mujoco(&p, n);
+        a[k] = time_sprung(&p, n);
+        break;
+      default:
+        c[k] = time_mujoco(&p, n);
+        a[k] = time_sprung(&p, n);
+        b[k] = time_steps_of(mn, dn, n);
+        break;
     }
     ra[k] = a[k] / c[k];
     rb[k] = b[k] / c[k];
-    a[k] *= 1e6; b[k] *= 1e6; c[k] *= 1e6;
+    a[k] *= 1e6;
+    b[k] *= 1e6;
+    c[k] *= 1e6;
   }
   snprintf(row->name, sizeof row->name, "%s", name);
   row->in = in;
@@ -961,14 +989,13 @@ static int urdf_entry(const struct dirent* e) {
   return n > 5 && strcmp(e->d_name + n - 5, ".urdf") == 0;
 }
 
-static void quiet_log(sprLogLevel level, const char* msg, void* user) {
-  (void)level, (void)msg, (void)user;
-}
+static void quiet_log(sprLogLevel level, const char* msg, void* user) { (void)level, (void)msg, (void)user; }
 
 static void robots_bench(void) {
   spr_set_log(quiet_log, NULL); // the corpus' missing meshes and assumptions, once per load
-  static const char* const kDefault[] = {"anymal_b_simple__anymal.urdf", "solo__solo12.urdf", "panda__panda.urdf",
-                                         "ur__ur5_robot.urdf", "hyq__hyq_no_sensors.urdf", "baxter__baxter.urdf"};
+  static const char* const kDefault[] = {
+      "anymal_b_simple__anymal.urdf", "solo__solo12.urdf",        "panda__panda.urdf",
+      "ur__ur5_robot.urdf",           "hyq__hyq_no_sensors.urdf", "baxter__baxter.urdf"};
   char dir[1024];
   char* names[256];
   int nn = 0;
@@ -1025,8 +1052,9 @@ static void robots_bench(void) {
     }
     printf("]}\n");
   } else {
-    printf("\n5. Public robots, no contact (fixed base, limits and damping off), dt = 1e-4 s: us/step median (min),\n"
-           "   and sprung's time over MuJoCo's, rep by rep (median (min)); < 1 = faster than MuJoCo\n");
+    printf(
+        "\n5. Public robots, no contact (fixed base, limits and damping off), dt = 1e-4 s: us/step median (min),\n"
+        "   and sprung's time over MuJoCo's, rep by rep (median (min)); < 1 = faster than MuJoCo\n");
     printf("   %-36s %-5s %4s %4s  %-17s %-17s %-17s %-15s %-15s\n", "robot", "integ", "DOF", "body", "sprung-bullet",
            "sprung-native", "MuJoCo", "bullet/MuJoCo", "native/MuJoCo");
     for (int i = 0; i < nr; i++) {
@@ -1048,22 +1076,35 @@ static void robots_bench(void) {
 int main(int argc, char** argv) {
   int drop = 0, scaling = 0, accuracy = 0, robots = 0;
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--json")) g_json = 1;
-    else if (!strcmp(argv[i], "--quick")) g_quick = 1;
-    else if (!strcmp(argv[i], "--reps") && i + 1 < argc) g_reps = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--mjcf-dir") && i + 1 < argc) g_mjcf_dir = argv[++i];
-    else if (!strcmp(argv[i], "--source-dir") && i + 1 < argc) g_src = argv[++i];
-    else if (!strcmp(argv[i], "--mj-impedance") && i + 1 < argc) g_contact_d = atof(argv[++i]);
-    else if (!strcmp(argv[i], "--robots") && i + 1 < argc) g_robots = argv[++i];
-    else if (!strcmp(argv[i], "all")) drop = scaling = accuracy = robots = 1;
-    else if (!strcmp(argv[i], "robots")) robots = 1;
-    else if (!strcmp(argv[i], "drop")) drop = 1;
-    else if (!strcmp(argv[i], "scaling")) scaling = 1;
-    else if (!strcmp(argv[i], "accuracy")) accuracy = 1;
+    if (!strcmp(argv[i], "--json"))
+      g_json = 1;
+    else if (!strcmp(argv[i], "--quick"))
+      g_quick = 1;
+    else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
+      g_reps = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--mjcf-dir") && i + 1 < argc)
+      g_mjcf_dir = argv[++i];
+    else if (!strcmp(argv[i], "--source-dir") && i + 1 < argc)
+      g_src = argv[++i];
+    else if (!strcmp(argv[i], "--mj-impedance") && i + 1 < argc)
+      g_contact_d = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--robots") && i + 1 < argc)
+      g_robots = argv[++i];
+    else if (!strcmp(argv[i], "all"))
+      drop = scaling = accuracy = robots = 1;
+    else if (!strcmp(argv[i], "robots"))
+      robots = 1;
+    else if (!strcmp(argv[i], "drop"))
+      drop = 1;
+    else if (!strcmp(argv[i], "scaling"))
+      scaling = 1;
+    else if (!strcmp(argv[i], "accuracy"))
+      accuracy = 1;
     else {
-      fprintf(stderr,
-              "usage: bench_mujoco [all|drop|scaling|accuracy|robots]... [--json] [--reps N] [--quick] [--mjcf-dir DIR] "
-              "[--source-dir DIR] [--robots DIR]\n");
+      fprintf(
+          stderr,
+          "usage: bench_mujoco [all|drop|scaling|accuracy|robots]... [--json] [--reps N] [--quick] [--mjcf-dir DIR] "
+          "[--source-dir DIR] [--robots DIR]\n");
       return 2;
     }
   }
@@ -1073,8 +1114,8 @@ int main(int argc, char** argv) {
   char cpu[256];
   bench_cpu(cpu, sizeof cpu);
   if (g_json)
-    printf("{\"section\":\"machine\",\"cpu\":\"%s\",\"sprung\":\"%s\",\"mujoco\":\"%s\",\"reps\":%d,\"quick\":%s}\n", cpu,
-           SPRUNG_VERSION_STRING, mj_versionString(), g_reps, g_quick ? "true" : "false");
+    printf("{\"section\":\"machine\",\"cpu\":\"%s\",\"sprung\":\"%s\",\"mujoco\":\"%s\",\"reps\":%d,\"quick\":%s}\n",
+           cpu, SPRUNG_VERSION_STRING, mj_versionString(), g_reps, g_quick ? "true" : "false");
   else
     printf("sprung %s against MuJoCo %s, one process, on %s\n", SPRUNG_VERSION_STRING, mj_versionString(), cpu);
   if (drop) drop_bench();

@@ -64,10 +64,10 @@ static void grid_mesh(int n, int closed, double** v, int* nv, int** t, int* nt) 
   apex[0] = apex[1] = 0;
   apex[2] = -0.1;
   // the border, walked counter-clockwise seen from above, fanned to the apex below
-  for (int j = 0; j < n; j++) TRI(j + 1, j, nvtop);                                            // y = -0.5
-  for (int i = 0; i < n; i++) TRI((i + 1) * (n + 1) + n, i * (n + 1) + n, nvtop);              // x = +0.5
-  for (int j = 0; j < n; j++) TRI(n * (n + 1) + j, n * (n + 1) + j + 1, nvtop);                // y = +0.5
-  for (int i = 0; i < n; i++) TRI(i * (n + 1), (i + 1) * (n + 1), nvtop);                      // x = -0.5
+  for (int j = 0; j < n; j++) TRI(j + 1, j, nvtop);                               // y = -0.5
+  for (int i = 0; i < n; i++) TRI((i + 1) * (n + 1) + n, i * (n + 1) + n, nvtop); // x = +0.5
+  for (int j = 0; j < n; j++) TRI(n * (n + 1) + j, n * (n + 1) + j + 1, nvtop);   // y = +0.5
+  for (int i = 0; i < n; i++) TRI(i * (n + 1), (i + 1) * (n + 1), nvtop);         // x = -0.5
 #undef TRI
 }
 
@@ -198,10 +198,14 @@ static Stat stat_of(double* v, int n) {
 int main(int argc, char** argv) {
   int reps = 7, quick = 0, json = 0;
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--grid") && i + 1 < argc) g_grid = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--quick")) quick = 1;
-    else if (!strcmp(argv[i], "--json")) json = 1;
+    if (!strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--grid") && i + 1 < argc)
+      g_grid = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--quick"))
+      quick = 1;
+    else if (!strcmp(argv[i], "--json"))
+      json = 1;
     else {
       fprintf(stderr, "usage: bench_terrain [--reps N] [--grid N] [--quick] [--json]\n");
       return 2;
@@ -248,23 +252,27 @@ int main(int argc, char** argv) {
   }
   const int ntri = 2 * g_grid * g_grid;
   if (json) {
-    printf("{\"section\":\"terrain\",\"grid\":%d,\"mesh_triangles\":%d,\"steps\":%ld,\"reps\":%d,\"rows\":[", g_grid, ntri,
-           nsteps, reps);
+    printf("{\"section\":\"terrain\",\"grid\":%d,\"mesh_triangles\":%d,\"steps\":%ld,\"reps\":%d,\"rows\":[", g_grid,
+           ntri, nsteps, reps);
     for (int t = 0; t < NT; t++) {
-      printf("%s{\"terrain\":\"%s\",\"contacts_sprung\":%d,\"us_per_step_sprung\":{\"median\":%.4f,\"min\":%.4f,\"max\":%.4f},"
-             "\"contact_us_sprung\":%.4f",
-             t ? "," : "", kName[t], ncon_s[t], S[t].med, S[t].lo, S[t].hi, S[t].med - S[T_NONE].med);
+      printf(
+          "%s{\"terrain\":\"%s\",\"contacts_sprung\":%d,\"us_per_step_sprung\":{\"median\":%.4f,\"min\":%.4f,\"max\":%."
+          "4f},"
+          "\"contact_us_sprung\":%.4f",
+          t ? "," : "", kName[t], ncon_s[t], S[t].med, S[t].lo, S[t].hi, S[t].med - S[T_NONE].med);
       if (mm[t])
-        printf(",\"contacts_mujoco\":%d,\"us_per_step_mujoco\":{\"median\":%.4f,\"min\":%.4f,\"max\":%.4f},"
-               "\"contact_us_mujoco\":%.4f",
-               ncon_m[t], M[t].med, M[t].lo, M[t].hi, M[t].med - M[T_NONE].med);
+        printf(
+            ",\"contacts_mujoco\":%d,\"us_per_step_mujoco\":{\"median\":%.4f,\"min\":%.4f,\"max\":%.4f},"
+            "\"contact_us_mujoco\":%.4f",
+            ncon_m[t], M[t].med, M[t].lo, M[t].hi, M[t].med - M[T_NONE].med);
       printf("}");
     }
     printf("]}\n");
   } else {
-    printf("Contact cost on terrain: a block on four 1 cm spheres, Euler, dt 1e-4 s; mesh and height field %d x %d "
-           "(%d triangles); median (min-max) of %d reps, us\n",
-           g_grid, g_grid, ntri, reps);
+    printf(
+        "Contact cost on terrain: a block on four 1 cm spheres, Euler, dt 1e-4 s; mesh and height field %d x %d "
+        "(%d triangles); median (min-max) of %d reps, us\n",
+        g_grid, g_grid, ntri, reps);
     printf("%-8s %-9s %-24s %-14s %-9s %-24s %s\n", "terrain", "contacts", "sprung us/step", "contact us", "contacts",
            "MuJoCo us/step", "contact us");
     for (int t = 0; t < NT; t++) {

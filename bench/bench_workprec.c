@@ -156,8 +156,8 @@ static double run_mujoco(Case c, int rk4, double dt, double T, double* q) {
 // ---------------------------------------------------------------- table and plot
 
 enum { MAXPT = 8, NMETH = 6 };
-static const char* const kMeth[NMETH] = {"sprung euler", "sprung rk4", "sprung dopri5", "sprung bdf", "mujoco euler",
-                                         "mujoco rk4"};
+static const char* const kMeth[NMETH] = {"sprung euler", "sprung rk4",   "sprung dopri5",
+                                         "sprung bdf",   "mujoco euler", "mujoco rk4"};
 typedef struct {
   int n;
   double knob[MAXPT], wall[MAXPT], err[MAXPT], lw[MAXPT], le[MAXPT];
@@ -186,15 +186,18 @@ static void add_point(Case c, int meth, double knob, double wall, double err, lo
 int main(int argc, char** argv) {
   const char* svg = NULL;
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--quick")) g_quick = 1;
-    else if (!strcmp(argv[i], "--json")) g_json = 1;
-    else if (!strcmp(argv[i], "--svg") && i + 1 < argc) svg = argv[++i];
+    if (!strcmp(argv[i], "--quick"))
+      g_quick = 1;
+    else if (!strcmp(argv[i], "--json"))
+      g_json = 1;
+    else if (!strcmp(argv[i], "--svg") && i + 1 < argc)
+      svg = argv[++i];
     else {
       fprintf(stderr, "usage: bench_workprec [--quick] [--svg FILE] [--json]\n");
       return 2;
     }
   }
-  const double T = g_quick ? 0.25 : 0.5;     // s simulated: touchdown at ~0.17 s, then stance
+  const double T = g_quick ? 0.25 : 0.5;       // s simulated: touchdown at ~0.17 s, then stance
   const double ref_dt = g_quick ? 4e-6 : 1e-6; // the references' RK4 step
   const double dts[3] = {2e-4, 1e-4, 5e-5};
   // every decade: at equal error the least time an engine needs is read off its own points
@@ -230,7 +233,9 @@ int main(int argc, char** argv) {
   bench_cpu(cpu, sizeof cpu);
   if (!g_json) printf("work-precision, %g s simulated, references RK4 at %g s (%s)\n", T, ref_dt, cpu);
   for (int c = 0; c < NCASE; c++) {
-    if (!g_json) printf("\n%-8s %-14s %10s %12s %12s %10s\n", kCaseName[c], "method", "dt / rtol", "wall [ms]", "max|dq|", "evals");
+    if (!g_json)
+      printf("\n%-8s %-14s %10s %12s %12s %10s\n", kCaseName[c], "method", "dt / rtol", "wall [ms]", "max|dq|",
+             "evals");
     for (int k = 0; k < NMETH; k++)
       for (int i = 0; i < g_curve[c][k].n; i++) {
         const Curve* cv = &g_curve[c][k];
@@ -238,7 +243,8 @@ int main(int argc, char** argv) {
           printf("{\"case\":\"%s\",\"method\":\"%s\",\"knob\":%g,\"wall_s\":%.6g,\"error\":%.6g,\"evaluations\":%ld}\n",
                  kCaseName[c], kMeth[k], cv->knob[i], cv->wall[i], cv->err[i], cv->evals[i]);
         else if (g_json) // a run that failed (the message went to stderr)
-          printf("{\"case\":\"%s\",\"method\":\"%s\",\"knob\":%g,\"failed\":true}\n", kCaseName[c], kMeth[k], cv->knob[i]);
+          printf("{\"case\":\"%s\",\"method\":\"%s\",\"knob\":%g,\"failed\":true}\n", kCaseName[c], kMeth[k],
+                 cv->knob[i]);
         else
           printf("%-8s %-14s %10.3g %12.3f %12.3g %10ld\n", "", kMeth[k], cv->knob[i], 1e3 * cv->wall[i], cv->err[i],
                  cv->evals[i]);
@@ -255,8 +261,10 @@ int main(int argc, char** argv) {
           for (int ii = 0; ii < g_curve[c][kk].n; ii++) {
             const Curve* cv = &g_curve[c][kk];
             if (!isfinite(cv->wall[ii]) || !(cv->err[ii] <= e)) continue;
-            if (kk >= 4) t_mj = fmin(t_mj, cv->wall[ii]);
-            else t_spr = fmin(t_spr, cv->wall[ii]);
+            if (kk >= 4)
+              t_mj = fmin(t_mj, cv->wall[ii]);
+            else
+              t_spr = fmin(t_spr, cv->wall[ii]);
           }
         if (isfinite(t_spr))
           printf("%-8s at error %.3g (%s %g): MuJoCo's least %.3f ms, sprung's %.3f ms (%.2fx)\n", "", e, kMeth[k],
@@ -274,7 +282,8 @@ int main(int argc, char** argv) {
       int ns = 0;
       for (int k = 0; k < NMETH; k++)
         if (g_curve[c][k].n)
-          series[c][ns++] = (sprSeries){kMeth[k], g_curve[c][k].lw, g_curve[c][k].le, g_curve[c][k].n, k >= 4, k % 4 + 1};
+          series[c][ns++] =
+              (sprSeries){kMeth[k], g_curve[c][k].lw, g_curve[c][k].le, g_curve[c][k].n, k >= 4, k % 4 + 1};
       panels[c] = (sprPanel){kCaseName[c], "log10 wall time [s]", "log10 max |q - q_ref|", series[c], ns};
     }
     if (spr_plot_svg(svg, "work-precision: final-state error against wall time", panels, NCASE) != SPR_OK)

@@ -108,9 +108,15 @@ static void rot_tmul(const double* R, const double* a, double* o) {
 
 static void quat_to_rot(const double* q, double* R) {
   double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
+  R[0] = 1 - 2 * (y * y + z * z);
+  R[1] = 2 * (x * y - w * z);
+  R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z);
+  R[4] = 1 - 2 * (x * x + z * z);
+  R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y);
+  R[7] = 2 * (y * z + w * x);
+  R[8] = 1 - 2 * (x * x + y * y);
 }
 
 // ---------------------------------------------------------------- export
@@ -146,28 +152,49 @@ static const char* G = "%.17g"; // every number exactly
 
 static void num(Buf* b, double v) { put(b, G, v); }
 static void vec3(Buf* b, const double* v) {
-  num(b, v[0]); put(b, " "); num(b, v[1]); put(b, " "); num(b, v[2]);
+  num(b, v[0]);
+  put(b, " ");
+  num(b, v[1]);
+  put(b, " ");
+  num(b, v[2]);
 }
 
 static void joint_attrs(Ctx* c, int j) {
   const sprModel* m = c->m;
   Buf* b = c->b;
   int dof = m->jnt_dadr[j];
-  put(b, " armature=\""); num(b, m->dof_armature[dof]); put(b, "\"");
+  put(b, " armature=\"");
+  num(b, m->dof_armature[dof]);
+  put(b, "\"");
   double damp = m->jnt_damping[j] + c->jdamp[j];
-  if (damp != 0) { put(b, " damping=\""); num(b, damp); put(b, "\""); }
+  if (damp != 0) {
+    put(b, " damping=\"");
+    num(b, damp);
+    put(b, "\"");
+  }
   if (c->jspring[j]) {
     // one spring per joint in MJCF: the joint's own (a plugin spring was folded in below)
-    put(b, " stiffness=\""); num(b, m->jnt_stiffness[j] + c->jstiff[j]); put(b, "\"");
+    put(b, " stiffness=\"");
+    num(b, m->jnt_stiffness[j] + c->jstiff[j]);
+    put(b, "\"");
     double k = m->jnt_stiffness[j] + c->jstiff[j];
     double rest = k != 0 ? (m->jnt_stiffness[j] * m->jnt_rest[j] + c->jstiff[j] * c->jrest[j]) / k : 0;
-    put(b, " springref=\""); num(b, rest); put(b, "\"");
+    put(b, " springref=\"");
+    num(b, rest);
+    put(b, "\"");
   }
   if (m->jnt_limited[j]) {
-    put(b, " limited=\"true\" range=\""); num(b, m->jnt_range[2 * j]); put(b, " "); num(b, m->jnt_range[2 * j + 1]);
+    put(b, " limited=\"true\" range=\"");
+    num(b, m->jnt_range[2 * j]);
+    put(b, " ");
+    num(b, m->jnt_range[2 * j + 1]);
     put(b, "\"");
     if (m->jnt_limit_k[j] > 0) {
-      put(b, " solreflimit=\""); num(b, -m->jnt_limit_k[j]); put(b, " "); num(b, -m->jnt_limit_c[j]); put(b, "\"");
+      put(b, " solreflimit=\"");
+      num(b, -m->jnt_limit_k[j]);
+      put(b, " ");
+      num(b, -m->jnt_limit_c[j]);
+      put(b, "\"");
     }
   }
 }
@@ -182,7 +209,14 @@ static void body(Ctx* c, int i, int depth) {
   rot_to_quat(R, q);
   put(b, "%*s<body name=\"%s\" pos=\"", 2 * depth, "", xml_name(m->body_name[i], nm, sizeof nm));
   vec3(b, m->jnt_pos + 3 * i);
-  put(b, "\" quat=\""); num(b, q[0]); put(b, " "); num(b, q[1]); put(b, " "); num(b, q[2]); put(b, " "); num(b, q[3]);
+  put(b, "\" quat=\"");
+  num(b, q[0]);
+  put(b, " ");
+  num(b, q[1]);
+  put(b, " ");
+  num(b, q[2]);
+  put(b, " ");
+  num(b, q[3]);
   put(b, "\">\n");
   const double* I = m->body_inertia + 9 * i;
   // a massless frame, or a root welded to the world (sprung does not check its inertia, it has
@@ -190,10 +224,21 @@ static void body(Ctx* c, int i, int depth) {
   if (m->body_mass[i] > 0 && !(i == 0 && m->root_type == SPR_ROOT_FIXED)) {
     put(b, "%*s  <inertial pos=\"", 2 * depth, "");
     vec3(b, m->body_com + 3 * i);
-    put(b, "\" mass=\""); num(b, m->body_mass[i]);
+    put(b, "\" mass=\"");
+    num(b, m->body_mass[i]);
     put(b, "\" fullinertia=\"");
-    num(b, I[0]); put(b, " "); num(b, I[4]); put(b, " "); num(b, I[8]); put(b, " ");
-    num(b, I[1]); put(b, " "); num(b, I[2]); put(b, " "); num(b, I[5]); put(b, "\"/>\n");
+    num(b, I[0]);
+    put(b, " ");
+    num(b, I[4]);
+    put(b, " ");
+    num(b, I[8]);
+    put(b, " ");
+    num(b, I[1]);
+    put(b, " ");
+    num(b, I[2]);
+    put(b, " ");
+    num(b, I[5]);
+    put(b, "\"/>\n");
   }
 
   if (i == 0) {
@@ -205,16 +250,31 @@ static void body(Ctx* c, int i, int depth) {
     int n = 0;
     switch (m->root_type) {
       case SPR_ROOT_FIXED: break;
-      case SPR_ROOT_SLIDER: axes[0] = m->jnt_axis; n = 1; break;
-      case SPR_ROOT_PLANAR_XZ: axes[0] = x; axes[1] = z; n = 2; break;
-      case SPR_ROOT_PLANAR_XZ_PITCH: axes[0] = x; axes[1] = z; axes[2] = y; n = 3; break;
+      case SPR_ROOT_SLIDER:
+        axes[0] = m->jnt_axis;
+        n = 1;
+        break;
+      case SPR_ROOT_PLANAR_XZ:
+        axes[0] = x;
+        axes[1] = z;
+        n = 2;
+        break;
+      case SPR_ROOT_PLANAR_XZ_PITCH:
+        axes[0] = x;
+        axes[1] = z;
+        axes[2] = y;
+        n = 3;
+        break;
       case SPR_ROOT_FLOATING: break;
     }
     for (int k = 0; k < n; k++) {
       rot_tmul(R, axes[k], a); // world axis in the root body frame
-      put(b, "%*s  <joint name=\"%s\" type=\"%s\" axis=\"", 2 * depth, "", xml_name(m->q_name[k], nm, sizeof nm), type[k]);
+      put(b, "%*s  <joint name=\"%s\" type=\"%s\" axis=\"", 2 * depth, "", xml_name(m->q_name[k], nm, sizeof nm),
+          type[k]);
       vec3(b, a);
-      put(b, "\" armature=\""); num(b, m->dof_armature[k]); put(b, "\"/>\n");
+      put(b, "\" armature=\"");
+      num(b, m->dof_armature[k]);
+      put(b, "\"/>\n");
       c->kq[c->nkq++] = d->q[k];
       c->kv[c->nkv++] = d->qd[k];
     }
@@ -254,15 +314,24 @@ static void body(Ctx* c, int i, int depth) {
     double mu = c->o->friction >= 0 ? c->o->friction : (p->friction == SPR_FRICTION_NONE ? 0 : p->mu_s);
     put(b, "%*s  <geom name=\"%s\" type=\"sphere\" size=\"", 2 * depth, "", xml_name(m->con_name[k], nm, sizeof nm));
     num(b, r);
-    put(b, "\" pos=\""); vec3(b, pos);
+    put(b, "\" pos=\"");
+    vec3(b, pos);
     put(b, "\" contype=\"1\" conaffinity=\"0\" condim=\"%d\" friction=\"", mu > 0 ? 3 : 1);
     num(b, mu);
     put(b, " 0.005 0.0001\"");
     if (c->o->contact_k > 0) {
-      put(b, " solref=\""); num(b, -c->o->contact_k); put(b, " "); num(b, -c->o->contact_c); put(b, "\"");
+      put(b, " solref=\"");
+      num(b, -c->o->contact_k);
+      put(b, " ");
+      num(b, -c->o->contact_c);
+      put(b, "\"");
     }
     if (c->o->contact_d > 0) {
-      put(b, " solimp=\""); num(b, c->o->contact_d); put(b, " "); num(b, c->o->contact_d); put(b, " 0.001 0.5 2\"");
+      put(b, " solimp=\"");
+      num(b, c->o->contact_d);
+      put(b, " ");
+      num(b, c->o->contact_d);
+      put(b, " 0.001 0.5 2\"");
     }
     put(b, "/>\n");
   }
@@ -293,7 +362,8 @@ static char* export_urdf(const sprModel* m, char* err, size_t errsz) {
     return NULL;
   }
   for (int j = 1; j < m->njoint; j++)
-    if (m->jnt_stiffness[j] != 0 || m->jnt_limited[j] || m->dof_armature[m->jnt_dadr[j]] != 0 || m->jnt_damping[j] != 0) {
+    if (m->jnt_stiffness[j] != 0 || m->jnt_limited[j] || m->dof_armature[m->jnt_dadr[j]] != 0 ||
+        m->jnt_damping[j] != 0) {
       snprintf(err, errsz, "URDF export: joint '%s' has a spring, damper, limit or armature", m->jnt_name[j]);
       return NULL;
     }
@@ -303,27 +373,46 @@ static char* export_urdf(const sprModel* m, char* err, size_t errsz) {
   put(B, "<?xml version=\"1.0\"?>\n<!-- generated by sprung's bench/mjcf_export.c from the compiled model '%s' -->\n",
       m->name ? m->name : "");
   put(B, "<robot name=\"%s\">\n", xml_name(m->name ? m->name : "sprung", nm, sizeof nm));
-  put(B, "  <mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\" fusestatic=\"false\" discardvisual=\"true\"/></mujoco>\n");
+  put(B,
+      "  <mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\" fusestatic=\"false\" "
+      "discardvisual=\"true\"/></mujoco>\n");
   for (int i = 0; i < m->nbody; i++) {
     const double* I = m->body_inertia + 9 * i;
     put(B, "  <link name=\"%s\"><inertial><origin xyz=\"", xml_name(m->body_name[i], nm, sizeof nm));
     vec3(B, m->body_com + 3 * i);
-    put(B, "\"/><mass value=\""); num(B, m->body_mass[i]);
-    put(B, "\"/><inertia ixx=\""); num(B, I[0]); put(B, "\" iyy=\""); num(B, I[4]); put(B, "\" izz=\""); num(B, I[8]);
-    put(B, "\" ixy=\""); num(B, I[1]); put(B, "\" ixz=\""); num(B, I[2]); put(B, "\" iyz=\""); num(B, I[5]);
+    put(B, "\"/><mass value=\"");
+    num(B, m->body_mass[i]);
+    put(B, "\"/><inertia ixx=\"");
+    num(B, I[0]);
+    put(B, "\" iyy=\"");
+    num(B, I[4]);
+    put(B, "\" izz=\"");
+    num(B, I[8]);
+    put(B, "\" ixy=\"");
+    num(B, I[1]);
+    put(B, "\" ixz=\"");
+    num(B, I[2]);
+    put(B, "\" iyz=\"");
+    num(B, I[5]);
     put(B, "\"/></inertial></link>\n");
   }
   for (int i = 1; i < m->nbody; i++) {
     double rpy[3];
     rot_to_rpy(m->jnt_rot + 9 * i, rpy);
-    const char* type = m->jnt_type[i] == SPR_JOINT_REVOLUTE ? "continuous" : m->jnt_type[i] == SPR_JOINT_PRISMATIC ? "prismatic" : "fixed";
+    const char* type = m->jnt_type[i] == SPR_JOINT_REVOLUTE    ? "continuous"
+                       : m->jnt_type[i] == SPR_JOINT_PRISMATIC ? "prismatic"
+                                                               : "fixed";
     put(B, "  <joint name=\"%s\" type=\"%s\"><parent link=\"%s\"/><child link=\"%s\"/><origin xyz=\"",
         xml_name(m->jnt_name[i], nm, sizeof nm), type, xml_name(m->body_name[m->body_parent[i]], nm2, sizeof nm2),
         xml_name(m->body_name[i], nm3, sizeof nm3));
     vec3(B, m->jnt_pos + 3 * i);
-    put(B, "\" rpy=\""); vec3(B, rpy);
-    put(B, "\"/><axis xyz=\""); vec3(B, m->jnt_axis + 3 * i);
-    put(B, "\"/>%s</joint>\n", m->jnt_type[i] == SPR_JOINT_PRISMATIC ? "<limit lower=\"-1e9\" upper=\"1e9\" effort=\"0\" velocity=\"0\"/>" : "");
+    put(B, "\" rpy=\"");
+    vec3(B, rpy);
+    put(B, "\"/><axis xyz=\"");
+    vec3(B, m->jnt_axis + 3 * i);
+    put(B, "\"/>%s</joint>\n",
+        m->jnt_type[i] == SPR_JOINT_PRISMATIC ? "<limit lower=\"-1e9\" upper=\"1e9\" effort=\"0\" velocity=\"0\"/>"
+                                              : "");
   }
   put(B, "</robot>\n");
   if (b.failed) {
@@ -410,7 +499,9 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     const double* n = m->ground.normal;
     double q[4], ax[3] = {-n[1], n[0], 0}, s = sqrt(n[0] * n[0] + n[1] * n[1]);
     if (s < 1e-15) {
-      q[0] = n[2] > 0 ? 1 : 0; q[1] = n[2] > 0 ? 0 : 1; q[2] = q[3] = 0;
+      q[0] = n[2] > 0 ? 1 : 0;
+      q[1] = n[2] > 0 ? 0 : 1;
+      q[2] = q[3] = 0;
     } else {
       double ang = atan2(s, n[2]);
       q[0] = cos(0.5 * ang);
@@ -419,7 +510,13 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     double p[3] = {n[0] * m->ground.height, n[1] * m->ground.height, n[2] * m->ground.height};
     put(&b, "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" pos=\"");
     vec3(&b, p);
-    put(&b, "\" quat=\""); num(&b, q[0]); put(&b, " "); num(&b, q[1]); put(&b, " "); num(&b, q[2]); put(&b, " ");
+    put(&b, "\" quat=\"");
+    num(&b, q[0]);
+    put(&b, " ");
+    num(&b, q[1]);
+    put(&b, " ");
+    num(&b, q[2]);
+    put(&b, " ");
     num(&b, q[3]);
     put(&b, "\" contype=\"0\" conaffinity=\"1\" friction=\"0 0 0\" solmix=\"0\"/>\n");
   }
@@ -434,13 +531,23 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     char mn[600];
     snprintf(mn, sizeof mn, "%s/motor", m->act_name[a]);
     put(&b, "    <body name=\"%s\">\n", xml_name(mn, nm, sizeof nm));
-    put(&b, "      <inertial pos=\"0 0 0\" mass=\""); num(&b, mmot);
-    put(&b, "\" diaginertia=\""); num(&b, Imot); put(&b, " "); num(&b, Imot); put(&b, " "); num(&b, Imot);
+    put(&b, "      <inertial pos=\"0 0 0\" mass=\"");
+    num(&b, mmot);
+    put(&b, "\" diaginertia=\"");
+    num(&b, Imot);
+    put(&b, " ");
+    num(&b, Imot);
+    put(&b, " ");
+    num(&b, Imot);
     put(&b, "\"/>\n      <joint name=\"%s\" type=\"hinge\" axis=\"0 1 0\" armature=\"", nm);
     num(&b, B - Imot);
     put(&b, "\"");
     double bm = z * z * param(m, a, "b");
-    if (bm != 0) { put(&b, " damping=\""); num(&b, bm); put(&b, "\""); }
+    if (bm != 0) {
+      put(&b, " damping=\"");
+      num(&b, bm);
+      put(&b, "\"");
+    }
     put(&b, "/>\n    </body>\n");
     int x = m->act_xadr[a];
     c.kq[c.nkq++] = d->x[x];
@@ -463,7 +570,8 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     num(&b, param(m, a, "c"));
     put(&b, "\" springlength=\"0\">\n");
     put(&b, "      <joint joint=\"%s\" coef=\"1\"/>\n", xml_name(mn, nm, sizeof nm));
-    put(&b, "      <joint joint=\"%s\" coef=\"-1\"/>\n", xml_name(m->jnt_name[m->act_joint[SPR_ACT_MAXJOINT * a]], nm2, sizeof nm2));
+    put(&b, "      <joint joint=\"%s\" coef=\"-1\"/>\n",
+        xml_name(m->jnt_name[m->act_joint[SPR_ACT_MAXJOINT * a]], nm2, sizeof nm2));
     put(&b, "    </fixed>\n");
   }
   if (any) put(&b, "  </tendon>\n");
@@ -484,7 +592,8 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     char mn[600];
     snprintf(mn, sizeof mn, "%s/motor", m->act_name[a]);
     const char* jn = bsea ? mn : m->jnt_name[m->act_joint[SPR_ACT_MAXJOINT * a]];
-    put(&b, "    <general name=\"%s\" joint=\"%s\" ctrllimited=\"false\" gaintype=\"fixed\" biastype=\"affine\" gainprm=\"",
+    put(&b,
+        "    <general name=\"%s\" joint=\"%s\" ctrllimited=\"false\" gaintype=\"fixed\" biastype=\"affine\" gainprm=\"",
         xml_name(m->act_name[a], nm, sizeof nm), xml_name(jn, nm2, sizeof nm2));
     num(&b, kpj);
     put(&b, "\" biasprm=\"0 ");
@@ -494,7 +603,11 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
     put(&b, "\"");
     double tmax = param(m, a, "tau_max") * param(m, a, "ratio");
     if (isfinite(tmax)) {
-      put(&b, " forcelimited=\"true\" forcerange=\""); num(&b, -tmax); put(&b, " "); num(&b, tmax); put(&b, "\"");
+      put(&b, " forcelimited=\"true\" forcerange=\"");
+      num(&b, -tmax);
+      put(&b, " ");
+      num(&b, tmax);
+      put(&b, "\"");
     }
     put(&b, "/>\n");
     c.kc[c.nkc++] = set;
@@ -504,13 +617,22 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
   put(&b, "  <keyframe>\n    <key name=\"initial\" time=\"");
   num(&b, d->time);
   put(&b, "\" qpos=\"");
-  for (int k = 0; k < c.nkq; k++) { if (k) put(&b, " "); num(&b, c.kq[k]); }
+  for (int k = 0; k < c.nkq; k++) {
+    if (k) put(&b, " ");
+    num(&b, c.kq[k]);
+  }
   put(&b, "\" qvel=\"");
-  for (int k = 0; k < c.nkv; k++) { if (k) put(&b, " "); num(&b, c.kv[k]); }
+  for (int k = 0; k < c.nkv; k++) {
+    if (k) put(&b, " ");
+    num(&b, c.kv[k]);
+  }
   put(&b, "\"");
   if (c.nkc) {
     put(&b, " ctrl=\"");
-    for (int k = 0; k < c.nkc; k++) { if (k) put(&b, " "); num(&b, c.kc[k]); }
+    for (int k = 0; k < c.nkc; k++) {
+      if (k) put(&b, " ");
+      num(&b, c.kc[k]);
+    }
     put(&b, "\"");
   }
   put(&b, "/>\n  </keyframe>\n</mujoco>\n");
@@ -522,7 +644,13 @@ char* spr_mjcf_export(const sprModel* m, const sprData* d_in, const sprMjcfOptio
   b.s = NULL;
 done:
   free(b.s);
-  free(c.kq); free(c.kv); free(c.kc); free(c.jdamp); free(c.jstiff); free(c.jrest); free(c.jspring);
+  free(c.kq);
+  free(c.kv);
+  free(c.kc);
+  free(c.jdamp);
+  free(c.jstiff);
+  free(c.jrest);
+  free(c.jspring);
   spr_data_free(own);
   return out;
 }

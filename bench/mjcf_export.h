@@ -51,14 +51,13 @@ mjModel* spr_mjcf_load(const char* xml, char* err, size_t errsz);
 /// Set timestep, gravity and integrator on a loaded model (what URDF cannot say).
 void spr_mjcf_apply_options(const sprModel* m, const sprMjcfOptions* o, mjModel* mm);
 
-
 /// Where each sprung coordinate lives in the MuJoCo model (found by name).
 typedef struct sprMjcfMap {
   int nq, nv, nx;
-  int* qpos; ///< (nq) qpos index of sprung q[k]
-  int* qvel; ///< (nv) qvel index of sprung qd[k]
-  int* xpos; ///< (nx) qpos index of actuator internal coordinate x[k]
-  int* xvel; ///< (nx) qvel index of xd[k]
+  int* qpos;    ///< (nq) qpos index of sprung q[k]
+  int* qvel;    ///< (nv) qvel index of sprung qd[k]
+  int* xpos;    ///< (nx) qpos index of actuator internal coordinate x[k]
+  int* xvel;    ///< (nx) qvel index of xd[k]
   int floating; ///< free root: angular velocities are world (sprung) vs local (MuJoCo)
 } sprMjcfMap;
 

@@ -20,9 +20,7 @@ static void mj_warn(const char* msg) {
   (void)msg;
   g_mjwarn++;
 }
-static void quiet(sprLogLevel level, const char* msg, void* user) {
-  (void)level, (void)msg, (void)user;
-}
+static void quiet(sprLogLevel level, const char* msg, void* user) { (void)level, (void)msg, (void)user; }
 
 static int cmp(const void* a, const void* b) { return strcmp(*(char* const*)a, *(char* const*)b); }
 
@@ -88,8 +86,10 @@ int main(int argc, char** argv) {
   int check = 0;
   const char* dir = SPRUNG_SOURCE_DIR "/tests/data/urdf-public";
   for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--check") == 0) check = 1;
-    else dir = argv[i];
+    if (strcmp(argv[i], "--check") == 0)
+      check = 1;
+    else
+      dir = argv[i];
   }
   mju_user_warning = mj_warn;
   spr_set_log(quiet, NULL);
@@ -165,11 +165,13 @@ int main(int argc, char** argv) {
     if (mm) mj_deleteModel(mm);
     free(names[i]);
   }
-  printf("\n%d files: sprung loads %d as published (%d under --strict), MuJoCo %s loads %d, both %d; dynamics "
-         "compared on %d, %d agree to 1e-6 rad (worst %.3g rad)\n", n, n_default, n_spr, mj_versionString(), n_mj,
-         n_both, n_cmp, n_agree, worst_all);
+  printf(
+      "\n%d files: sprung loads %d as published (%d under --strict), MuJoCo %s loads %d, both %d; dynamics "
+      "compared on %d, %d agree to 1e-6 rad (worst %.3g rad)\n",
+      n, n_default, n_spr, mj_versionString(), n_mj, n_both, n_cmp, n_agree, worst_all);
   if (check && (n_spr < n_mj || n_agree < 10 || n_agree < n_cmp)) {
-    fprintf(stderr, "urdf_public: FAILED (need sprung >= MuJoCo loads and >= 10 agreeing files, all compared agreeing)\n");
+    fprintf(stderr,
+            "urdf_public: FAILED (need sprung >= MuJoCo loads and >= 10 agreeing files, all compared agreeing)\n");
     return 1;
   }
   return 0;

@@ -52,12 +52,12 @@ typedef struct {
   int ncparam;
   const char* cparam[32];
   int nterrain;
-  const char* terrain[8];   // --terrain FILE (terrain files, in order)
-  int capacity;             // --contact-capacity N (0: the model's)
-  int backend;              // --backend bullet|native (-1: the model's; fill with -1 first)
-  int collision;            // --collision-geoms: --contact collision (cli_model_urdf_options applies it)
-  sprUrdfOptions urdf;      // --root, --contact, --allow-plugins, --fix-inertia, --package-path, --no-meshes
-                            // (the command sets urdf.strict from its --strict)
+  const char* terrain[8]; // --terrain FILE (terrain files, in order)
+  int capacity;           // --contact-capacity N (0: the model's)
+  int backend;            // --backend bullet|native (-1: the model's; fill with -1 first)
+  int collision;          // --collision-geoms: --contact collision (cli_model_urdf_options applies it)
+  sprUrdfOptions urdf;    // --root, --contact, --allow-plugins, --fix-inertia, --package-path, --no-meshes
+                          // (the command sets urdf.strict from its --strict)
 } ModelEdits;
 extern const CliOpt cli_model_group[];
 // the URDF reader's options of the model group: urdf, with --collision-geoms and --strict applied
@@ -90,8 +90,8 @@ extern const CliOpt cli_run_output_group[];
 // on a terminal (or forced), once the run is planned to take more than 10 s of wall time, a line
 // a second with the simulated time and an estimate of the time left.
 typedef struct {
-  int forced, quiet;  // --progress; --quiet (or JSON on stdout)
-  double duration;    // s, simulated time of the run
+  int forced, quiet; // --progress; --quiet (or JSON on stdout)
+  double duration;   // s, simulated time of the run
   const char* what;
   int active, shown;
   double wall0, sim0, next;
@@ -132,7 +132,7 @@ void cli_columns_free(double** const* cols, int ncol);
 /// `sprung sim --json`: one JSON object (model, integrator, dt s, t_end s, steps, q and qd by
 /// coordinate name, the energy ledger at the end in J, the largest |residual| of the run in J,
 /// the peak energy in J and their ratio, wall time s). Numbers keep every bit; NAN is null.
-void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy, double wall_s,
-                  double peak_grf);
+void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max_residual, double peak_energy,
+                  double wall_s, double peak_grf);
 
 #endif

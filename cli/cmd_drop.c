@@ -37,92 +37,202 @@ static int parse_segments(const CliOpt* o, const char* v, void* base) {
 }
 
 static const CliChoice kRobots[] = {{"biobiped1", 0, 0}, {NULL, 0, 0}};
-static const CliChoice kVariants[] = {{"stiff", SPR_BIOBIPED_STIFF, 0}, {"bsea", SPR_BIOBIPED_BSEA, 0},
-                                      {"biobiped1", SPR_BIOBIPED_BIOBIPED1, 0}, {NULL, 0, 0}};
+static const CliChoice kVariants[] = {{"stiff", SPR_BIOBIPED_STIFF, 0},
+                                      {"bsea", SPR_BIOBIPED_BSEA, 0},
+                                      {"biobiped1", SPR_BIOBIPED_BIOBIPED1, 0},
+                                      {NULL, 0, 0}};
 static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kTendonSets[] = {{"1", 1, 0}, {"2", 2, 0}, {NULL, 0, 0}};
-static const CliChoice kPostures[] = {{"pitch", SPR_BIOBIPED_POSTURE_PITCH, 0}, {"flat", SPR_BIOBIPED_POSTURE_FLAT, 0},
-                                      {NULL, 0, 0}};
-static const CliChoice kStictions[] = {{"point", SPR_BIOBIPED_STICTION_POINT, 0},
-                                       {"foot", SPR_BIOBIPED_STICTION_FOOT, 0}, {NULL, 0, 0}};
+static const CliChoice kPostures[] = {
+    {"pitch", SPR_BIOBIPED_POSTURE_PITCH, 0}, {"flat", SPR_BIOBIPED_POSTURE_FLAT, 0}, {NULL, 0, 0}};
+static const CliChoice kStictions[] = {
+    {"point", SPR_BIOBIPED_STICTION_POINT, 0}, {"foot", SPR_BIOBIPED_STICTION_FOOT, 0}, {NULL, 0, 0}};
 
 #define OFF(m) offsetof(DropArgs, m)
 static const CliOpt kDropOpts[] = {
-    {.name = "--robot", .kind = CLI_OPT_ENUM, .off = OFF(robot), .choices = kRobots,
-     .help = "the BioBiped1-class drop robot", .dflt = "biobiped1"},
-    {.name = "--variant", .kind = CLI_OPT_ENUM, .off = OFF(p.variant), .choices = kVariants, .meta = "V",
-     .help = "stiff, bsea or biobiped1", .dflt = "bsea"},
-    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(p.height), .seen = CLI_SEEN(DropArgs, have_height),
-     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 5, .why = "must be between 0 and 5 m",
+    {.name = "--robot",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(robot),
+     .choices = kRobots,
+     .help = "the BioBiped1-class drop robot",
+     .dflt = "biobiped1"},
+    {.name = "--variant",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.variant),
+     .choices = kVariants,
+     .meta = "V",
+     .help = "stiff, bsea or biobiped1",
+     .dflt = "bsea"},
+    {.name = "--height",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.height),
+     .seen = CLI_SEEN(DropArgs, have_height),
+     .meta = "H",
+     .unit = "m",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 5,
+     .why = "must be between 0 and 5 m",
      .help = "drop height, m (units allowed: 15cm); required"},
-    {.name = "--stiffness-scale", .kind = CLI_OPT_NUMBER, .off = OFF(scale), .meta = "X", .unit = "", .lim = CLI_GT_LO,
-     .why = "must be positive", .help = "b-SEA stiffness multiplier (Table III uses 1, 5, 10, 20)", .dflt = "1"},
-    {.name = "--tendon-set", .kind = CLI_OPT_ENUM, .off = OFF(tendon_set), .choices = kTendonSets,
-     .why = "must be 1 or 2", .help = "BioBiped1 tendon setting", .dflt = "1"},
-    {.name = "--posture", .kind = CLI_OPT_ENUM, .off = OFF(p.posture), .choices = kPostures,
+    {.name = "--stiffness-scale",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(scale),
+     .meta = "X",
+     .unit = "",
+     .lim = CLI_GT_LO,
+     .why = "must be positive",
+     .help = "b-SEA stiffness multiplier (Table III uses 1, 5, 10, 20)",
+     .dflt = "1"},
+    {.name = "--tendon-set",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(tendon_set),
+     .choices = kTendonSets,
+     .why = "must be 1 or 2",
+     .help = "BioBiped1 tendon setting",
+     .dflt = "1"},
+    {.name = "--posture",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.posture),
+     .choices = kPostures,
      .help = "how seed 003's angles are read: one pitch sense, foot 29 deg toe-down (pitch), or the ankle reversed, "
              "sole nearly flat",
      .dflt = "pitch"},
-    {.name = "--stiction", .kind = CLI_OPT_ENUM, .off = OFF(p.stiction), .choices = kStictions,
-     .help = "Table I's stiction spring per contact point or per foot", .dflt = "point"},
-    {.name = "--sole-points", .kind = CLI_OPT_INT, .off = OFF(p.sole_points), .meta = "N", .lo = 1, .hi = 16,
-     .help = "contact points across the sole in the heel and toe rows", .dflt = "2"},
-    {.name = "--segments", .kind = CLI_OPT_CUSTOM, .parse = parse_segments, .meta = "default|light-legs",
-     .help = "segment mass set (same total mass; robots/README.md)", .dflt = "default"},
-    {.name = "--losses", .kind = CLI_OPT_ENUM, .off = OFF(losses), .choices = kOnOff, .why = "must be on or off",
+    {.name = "--stiction",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.stiction),
+     .choices = kStictions,
+     .help = "Table I's stiction spring per contact point or per foot",
+     .dflt = "point"},
+    {.name = "--sole-points",
+     .kind = CLI_OPT_INT,
+     .off = OFF(p.sole_points),
+     .meta = "N",
+     .lo = 1,
+     .hi = 16,
+     .help = "contact points across the sole in the heel and toe rows",
+     .dflt = "2"},
+    {.name = "--segments",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_segments,
+     .meta = "default|light-legs",
+     .help = "segment mass set (same total mass; robots/README.md)",
+     .dflt = "default"},
+    {.name = "--losses",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(losses),
+     .choices = kOnOff,
+     .why = "must be on or off",
      .help = "actuation losses (gearbox efficiency and friction, tendon damping, cable friction on guides; values: "
              "robots/README.md)",
      .dflt = "off"},
-    {.name = "--bsea-ratio", .kind = CLI_OPT_NUMBER, .off = OFF(p.bsea_ratio), .meta = "X", .unit = "",
-     .lim = CLI_GT_LO, .why = "must be a positive number", .help = "b-SEA transmission between gearbox and joint",
+    {.name = "--bsea-ratio",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.bsea_ratio),
+     .meta = "X",
+     .unit = "",
+     .lim = CLI_GT_LO,
+     .why = "must be a positive number",
+     .help = "b-SEA transmission between gearbox and joint",
      .dflt = "2.34"},
-    {.name = "--bounce-clearance", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.criteria.clearance), .meta = "H",
-     .unit = "m", .lim = CLI_GE_LO, .why = "must be >= 0",
-     .help = "a flight must lift the feet this high to count as a bounce, m", .dflt = "2 mm"},
-    {.name = "--bounce-min-flight", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.criteria.min_flight), .meta = "S",
-     .unit = "s", .lim = CLI_GE_LO, .why = "must be >= 0", .help = "a shorter flight is contact chatter, s",
+    {.name = "--bounce-clearance",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(dopt.criteria.clearance),
+     .meta = "H",
+     .unit = "m",
+     .lim = CLI_GE_LO,
+     .why = "must be >= 0",
+     .help = "a flight must lift the feet this high to count as a bounce, m",
+     .dflt = "2 mm"},
+    {.name = "--bounce-min-flight",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(dopt.criteria.min_flight),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GE_LO,
+     .why = "must be >= 0",
+     .help = "a shorter flight is contact chatter, s",
      .dflt = "10 ms"},
-    {.name = "--critical", .kind = CLI_OPT_FLAG, .off = OFF(critical),
+    {.name = "--critical",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(critical),
      .help = "also find the critical height (largest H with every gearbox peak at most 12 N m) by bisection "
              "between 1 cm and 2 m"},
-    {.name = "--t-max", .kind = CLI_OPT_NUMBER, .off = OFF(t_max), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 60, .why = "must be in (0, 60] s", .help = "time limit, s",
+    {.name = "--t-max",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(t_max),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 60,
+     .why = "must be in (0, 60] s",
+     .help = "time limit, s",
      .dflt = "3"},
-    {.name = "--terrain", .kind = CLI_OPT_STRING, .off = OFF(terrain), .meta = "FILE",
+    {.name = "--terrain",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(terrain),
+     .meta = "FILE",
      .help = "land on this terrain (a terrain file: steps, height fields, meshes; see contact/README.md); the feet "
              "stay point contacts"},
-    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(dopt.dt), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s",
-     .help = "time step, or output period of an adaptive integrator", .dflt = "2.5e-4 s"},
-    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci),
+    {.name = "--dt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(dopt.dt),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 1e-2,
+     .why = "must be in (0, 0.01] s",
+     .help = "time step, or output period of an adaptive integrator",
+     .dflt = "2.5e-4 s"},
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_integrator_group,
+     .off = OFF(ci),
      .help = "(default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within 0.03 % of RK4 at 1e-6 s; euler "
              "at --dt 1e-4 is as cheap, less accurate)"},
-    {.name = "--trace", .kind = CLI_OPT_STRING, .off = OFF(trace), .meta = "FILE.csv",
+    {.name = "--trace",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(trace),
+     .meta = "FILE.csv",
      .help = "write the run (every --every steps)"},
-    {.name = "--every", .kind = CLI_OPT_INT, .off = OFF(every), .meta = "N", .lo = 1, .hi = INT_MAX,
-     .help = "trace and plot decimation", .dflt = "10: every 2.5 ms at the default --dt"},
+    {.name = "--every",
+     .kind = CLI_OPT_INT,
+     .off = OFF(every),
+     .meta = "N",
+     .lo = 1,
+     .hi = INT_MAX,
+     .help = "trace and plot decimation",
+     .dflt = "10: every 2.5 ms at the default --dt"},
     {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro)},
-    {.kind = CLI_OPT_GROUP, .group = cli_plot_group, .off = OFF(plot),
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_plot_group,
+     .off = OFF(plot),
      .help = "(the plot: joint angles with q_d dashed, torques and GRF against time)"},
     {.name = NULL}};
 #undef OFF
 
 static const CliSpec kDrop = {
     .name = "drop",
-    .usage = "usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
-             "       sprung drop MODEL.urdf --height H [options]   (any robot: sprung drop MODEL.urdf --help)",
-    .about = "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
-             "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
-             "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
-             "phase, peak gearbox torque tau_e,M and joint torque tau_e,J per joint, peak GRF.",
+    .usage =
+        "usage: sprung drop --robot biobiped1 --variant stiff|bsea|biobiped1 --height H [options]\n"
+        "       sprung drop MODEL.urdf --height H [options]   (any robot: sprung drop MODEL.urdf --help)",
+    .about =
+        "Drop a BioBiped robot on its 1-D guide from H (lowest foot point above the ground) with\n"
+        "its joints held by PD control, run until the motion settles, and print seed 003's metrics\n"
+        "per bounce: energy restitution, hopping height, ground clearance, duty factor, flight\n"
+        "phase, peak gearbox torque tau_e,M and joint torque tau_e,J per joint, peak GRF.",
     .opts = kDropOpts,
 };
 
 void help_drop(FILE* out) { cli_help(&kDrop, out); }
 
 static void print_table(const sprBioBipedParams* p, const sprDropResult* r) {
-  printf("bounce  E-restit.  hop      clearance  duty    flight   tau_e,M ank knee hip       (tau_e,J ank knee hip)    GRF total / one leg\n");
-  printf("        [%%]        [m]      [m]        [%%]     [ms]     [N m]                      [N m]                     [N]\n");
+  printf(
+      "bounce  E-restit.  hop      clearance  duty    flight   tau_e,M ank knee hip       (tau_e,J ank knee hip)    "
+      "GRF total / one leg\n");
+  printf(
+      "        [%%]        [m]      [m]        [%%]     [ms]     [N m]                      [N m]                     "
+      "[N]\n");
   static const char* const ord[] = {"1st", "2nd", "3rd", "4th", "5th", "6th", "7th", "8th"};
   for (int i = 0; i < r->nbounce; i++) {
     const sprDropBounce* b = &r->bounce[i];
@@ -132,9 +242,11 @@ static void print_table(const sprBioBipedParams* p, const sprDropResult* r) {
            b->peak_joint[2], b->peak_joint[1], b->peak_joint[0], b->peak_grf, b->peak_grf_leg);
   }
   if (r->nbounce == 0) printf("(no bounce: the robot did not leave the ground after the first touchdown)\n");
-  printf("\nwhole run: peak gearbox torque ankle %.2f, knee %.2f, hip %.2f N m; peak joint torque ankle %.2f, knee %.2f, hip %.2f N m; peak GRF %.1f N\n",
-         r->peak_gearbox[2], r->peak_gearbox[1], r->peak_gearbox[0], r->peak_joint[2], r->peak_joint[1], r->peak_joint[0],
-         r->peak_grf);
+  printf(
+      "\nwhole run: peak gearbox torque ankle %.2f, knee %.2f, hip %.2f N m; peak joint torque ankle %.2f, knee %.2f, "
+      "hip %.2f N m; peak GRF %.1f N\n",
+      r->peak_gearbox[2], r->peak_gearbox[1], r->peak_gearbox[0], r->peak_joint[2], r->peak_joint[1], r->peak_joint[0],
+      r->peak_grf);
   printf("gearbox rating %.0f N m: %s; short-term limit %.0f N m: %s\n", p->rated,
          r->max_gearbox > p->rated ? "EXCEEDED" : "not exceeded", p->limit,
          r->max_gearbox > p->limit ? "EXCEEDED" : "not exceeded");
@@ -258,7 +370,8 @@ int cmd_drop(int argc, char** argv) {
     rc = CLI_FAIL;
   } else {
     double hc = NAN;
-    if (critical && spr_biobiped_critical_height_opt(&p, &o, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
+    if (critical &&
+        spr_biobiped_critical_height_opt(&p, &o, p.limit, 0.01, 2.0, 0.005, &hc, err, sizeof err) != SPR_OK) {
       cli_error("%s", err);
       rc = CLI_FAIL;
     }

@@ -26,29 +26,68 @@ typedef struct {
 
 #define OFF(m) offsetof(DropUrdfArgs, m)
 static const CliOpt kOpts[] = {
-    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(height), .seen = CLI_SEEN(DropUrdfArgs, have_height),
-     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 100,
+    {.name = "--height",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(height),
+     .seen = CLI_SEEN(DropUrdfArgs, have_height),
+     .meta = "H",
+     .unit = "m",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 100,
      .why = "must be a height above the ground between 0 and 100 m",
      .help = "the lowest contact point's height above the ground at the start, m (units allowed: 30cm); required"},
-    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(duration), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 3600, .why = "must be in (0, 3600] s", .help = "simulated time, s",
+    {.name = "--duration",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(duration),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 3600,
+     .why = "must be in (0, 3600] s",
+     .help = "simulated time, s",
      .dflt = "2"},
-    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(dt), .meta = "S", .unit = "s", .lim = CLI_GT_LO | CLI_LE_HI,
-     .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s", .help = "time step, s",
+    {.name = "--dt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(dt),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 1e-2,
+     .why = "must be in (0, 0.01] s",
+     .help = "time step, s",
      .dflt = "the model's, else chosen from its stiffest element"},
     {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci)},
-    {.name = "--hold", .kind = CLI_OPT_STRING, .off = OFF(hold), .meta = "KP,KD|auto",
+    {.name = "--hold",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(hold),
+     .meta = "KP,KD|auto",
      .help = "hold the initial pose with a joint PD: KP in N m/rad (N/m for a prismatic joint), KD in N m s/rad; "
              "auto: KP = 10 N m/rad per kg of the robot, KD = KP x 0.05 s",
      .dflt = "no hold: the joints are free"},
-    {.name = "--trace", .kind = CLI_OPT_STRING, .off = OFF(trace), .meta = "FILE.csv",
+    {.name = "--trace",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(trace),
+     .meta = "FILE.csv",
      .help = "write the run (every --every steps): the header names every column"},
-    {.name = "--every", .kind = CLI_OPT_INT, .off = OFF(every), .meta = "N", .lo = 1, .hi = INT_MAX,
-     .help = "trace decimation", .dflt = "1"},
-    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
+    {.name = "--every",
+     .kind = CLI_OPT_INT,
+     .off = OFF(every),
+     .meta = "N",
+     .lo = 1,
+     .hi = INT_MAX,
+     .help = "trace decimation",
+     .dflt = "1"},
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_run_output_group,
+     .off = OFF(ro),
      .help = "(--animate without --trace: a temporary trace sampled every 1 ms)"},
     {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
-    {.name = "--progress", .kind = CLI_OPT_FLAG, .off = OFF(progress),
+    {.name = "--progress",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(progress),
      .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
              "10 s)"},
     {.kind = CLI_OPT_GROUP, .group = cli_model_group, .off = OFF(edits)},
@@ -58,12 +97,13 @@ static const CliOpt kOpts[] = {
 static const CliSpec kSpec = {
     .name = "drop",
     .usage = "usage: sprung drop MODEL.urdf --height H [options]",
-    .about = "Drop any robot: place its lowest contact point H above the ground at rest in its initial pose, run\n"
-             "it, and print its bounces (as the drop analyzer measures them: restitution, hopping height,\n"
-             "ground clearance, duty factor, flight, peak ground force), the mean ground force at rest\n"
-             "against its weight, and the peak force on each link that touched. A floating model with no\n"
-             "contact declaration touches the ground with its links' <collision> shapes (--contact).\n"
-             "Exit 1 when the robot never touches anything.",
+    .about =
+        "Drop any robot: place its lowest contact point H above the ground at rest in its initial pose, run\n"
+        "it, and print its bounces (as the drop analyzer measures them: restitution, hopping height,\n"
+        "ground clearance, duty factor, flight, peak ground force), the mean ground force at rest\n"
+        "against its weight, and the peak force on each link that touched. A floating model with no\n"
+        "contact declaration touches the ground with its links' <collision> shapes (--contact).\n"
+        "Exit 1 when the robot never touches anything.",
     .opts = kOpts,
     .positional = "model file",
     .pos_off = offsetof(DropUrdfArgs, model),
@@ -95,8 +135,10 @@ static int hook(const sprModel* m, sprData* d, void* user) {
     return 1;
   }
   if (h->k == 0 && h->animate_tmp) h->every = (int)fmax(1, floor(1e-3 / m->opt.timestep + 0.5)); // every 1 ms
-  if (h->k == 0) cli_progress_start(&h->progress, "drop", m, d);
-  else cli_progress_tick(&h->progress, d->time);
+  if (h->k == 0)
+    cli_progress_start(&h->progress, "drop", m, d);
+  else
+    cli_progress_tick(&h->progress, d->time);
   h->k++;
   return 0;
 }
@@ -244,8 +286,10 @@ int cmd_drop_urdf(int argc, char** argv) {
   }
   int view_failed = 0;
   if (a.ro.animate) {
-    if (ok) view_failed = cli_animate_finish(h.path, a.trace, a.ro.animate, "sprung drop") != 0; // it says why
-    else if (!a.trace) remove(h.path);
+    if (ok)
+      view_failed = cli_animate_finish(h.path, a.trace, a.ro.animate, "sprung drop") != 0; // it says why
+    else if (!a.trace)
+      remove(h.path);
   }
   if (h.failed) {
     cli_error("%s", h.err);
@@ -258,11 +302,15 @@ int cmd_drop_urdf(int argc, char** argv) {
   }
   if (!r.touched) {
     if (r.steps == 0)
-      cli_error("%s: the robot never touched anything: it has no contact point and no contact geom (a welded model "
-                "gets none by default: --root floating or --contact collision)", a.model);
+      cli_error(
+          "%s: the robot never touched anything: it has no contact point and no contact geom (a welded model "
+          "gets none by default: --root floating or --contact collision)",
+          a.model);
     else
-      cli_error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
-                "floating (--root floating) and does it have contact (--contact)?", a.model, a.duration);
+      cli_error(
+          "%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
+          "floating (--root floating) and does it have contact (--contact)?",
+          a.model, a.duration);
     return CLI_FAIL;
   }
   if (cli_ledger_check("the peak mechanical energy", r.max_residual_rel, 1.0, a.ro.strict)) return CLI_FAIL;

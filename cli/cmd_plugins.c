@@ -24,15 +24,19 @@ static int load_plugin(const CliOpt* o, const char* v, void* base) {
 
 static const CliOpt kPluginsOpts[] = {
     {.name = "--json", .kind = CLI_OPT_FLAG, .off = offsetof(PluginsArgs, json), .help = "machine-readable output"},
-    {.name = "--plugin", .kind = CLI_OPT_CUSTOM, .parse = load_plugin, .meta = "PATH",
+    {.name = "--plugin",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = load_plugin,
+     .meta = "PATH",
      .help = "load a shared-object plugin first"},
     {.name = NULL}};
 
 static const CliSpec kPlugins = {
     .name = "plugins",
     .usage = "usage: sprung plugins [NAME] [--json] [--plugin PATH.so ...]",
-    .about = "Without NAME: every registered actuator plugin with its one-line summary.\n"
-             "With NAME: the plugin's parameter table (name, unit, default, allowed range, description).",
+    .about =
+        "Without NAME: every registered actuator plugin with its one-line summary.\n"
+        "With NAME: the plugin's parameter table (name, unit, default, allowed range, description).",
     .opts = kPluginsOpts,
     .positional = "plugin name",
     .pos_off = offsetof(PluginsArgs, name),
@@ -48,8 +52,10 @@ static const char* plugin_name(const void* ctx, int i) {
 // a parameter's bound: null when absent (NAN), the strings "inf" / "-inf" for no bound (JSON
 // has no infinity), else the number
 static void json_bound(cJSON* o, const char* key, double v) {
-  if (isinf(v)) sj_add_str(o, key, v > 0 ? "inf" : "-inf");
-  else sj_add_num(o, key, v);
+  if (isinf(v))
+    sj_add_str(o, key, v > 0 ? "inf" : "-inf");
+  else
+    sj_add_num(o, key, v);
 }
 
 // one plugin: name, summary, counts and (with params) its parameters; a new object
@@ -89,8 +95,10 @@ static int print_json(cJSON* doc) {
 }
 
 static void print_value(double v) {
-  if (isnan(v)) printf("%-12s", "(required)");
-  else printf("%-12g", v);
+  if (isnan(v))
+    printf("%-12s", "(required)");
+  else
+    printf("%-12g", v);
 }
 
 int cmd_plugins(int argc, char** argv) {
@@ -104,8 +112,10 @@ int cmd_plugins(int argc, char** argv) {
     cJSON* list = json ? cJSON_CreateArray() : NULL;
     for (int i = 0; i < n; i++) {
       const sprActuatorPlugin* p = spr_plugin_at(i);
-      if (json) sj_add(list, NULL, plugin_json(p, 0));
-      else printf("%-12s %s\n", p->name, p->summary ? p->summary : "");
+      if (json)
+        sj_add(list, NULL, plugin_json(p, 0));
+      else
+        printf("%-12s %s\n", p->name, p->summary ? p->summary : "");
     }
     return json ? print_json(list) : CLI_OK;
   }
@@ -116,12 +126,10 @@ int cmd_plugins(int argc, char** argv) {
               cli_name_list(list, sizeof list, plugin_name, NULL, spr_plugin_count()));
     return CLI_FAIL;
   }
-  if (json) {
-    return print_json(plugin_json(p, 1));
-  }
+  if (json) { return print_json(plugin_json(p, 1)); }
   printf("%s: %s\n", p->name, p->summary ? p->summary : "");
-  printf("acts on %d joint%s; %d internal coordinate%s, %d first-order state%s\n\n", p->njoint, p->njoint > 1 ? "s" : "",
-         p->ncoord, p->ncoord == 1 ? "" : "s", p->nstate, p->nstate == 1 ? "" : "s");
+  printf("acts on %d joint%s; %d internal coordinate%s, %d first-order state%s\n\n", p->njoint,
+         p->njoint > 1 ? "s" : "", p->ncoord, p->ncoord == 1 ? "" : "s", p->nstate, p->nstate == 1 ? "" : "s");
   printf("%-14s %-18s %-12s %-26s %s\n", "parameter", "unit", "default", "range", "description");
   for (int k = 0; k < p->nparam; k++) {
     const sprParam* q = &p->params[k];

@@ -21,24 +21,57 @@ typedef struct {
 
 #define OFF(m) offsetof(SimArgs, m)
 static const CliOpt kSimOpts[] = {
-    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(duration), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
-     .why = "must be positive", .help = "simulated time, s", .dflt = "1"},
-    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(dt), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
-     .why = "must be a positive, finite time step", .help = "time step, s",
+    {.name = "--duration",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(duration),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO,
+     .why = "must be positive",
+     .help = "simulated time, s",
+     .dflt = "1"},
+    {.name = "--dt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(dt),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO,
+     .why = "must be a positive, finite time step",
+     .help = "time step, s",
      .dflt = "the model's, else chosen from its stiffest element"},
     {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci)},
-    {.name = "--out", .kind = CLI_OPT_STRING, .off = OFF(out), .meta = "FILE.csv",
+    {.name = "--out",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(out),
+     .meta = "FILE.csv",
      .help = "write a trace; the header names every column"},
-    {.name = "--every", .kind = CLI_OPT_INT, .off = OFF(every), .meta = "N", .lo = 1, .hi = INT_MAX,
-     .help = "write every N-th step to the trace", .dflt = "1"},
-    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
+    {.name = "--every",
+     .kind = CLI_OPT_INT,
+     .off = OFF(every),
+     .meta = "N",
+     .lo = 1,
+     .hi = INT_MAX,
+     .help = "write every N-th step to the trace",
+     .dflt = "1"},
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_run_output_group,
+     .off = OFF(ro),
      .help = "(--animate without --out: a temporary trace sampled every 1 ms)"},
     {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
-    {.name = "--progress", .kind = CLI_OPT_FLAG, .off = OFF(progress),
+    {.name = "--progress",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(progress),
      .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
              "10 s)"},
-    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(height), .seen = CLI_SEEN(SimArgs, have_height),
-     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 100,
+    {.name = "--height",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(height),
+     .seen = CLI_SEEN(SimArgs, have_height),
+     .meta = "H",
+     .unit = "m",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 100,
      .why = "must be a height above the ground between 0 and 100 m",
      .help = "start at rest with the lowest contact point H above the ground (moves the root), m"},
     {.kind = CLI_OPT_GROUP, .group = cli_model_group, .off = OFF(edits)},
@@ -164,7 +197,8 @@ int cmd_sim(int argc, char** argv) {
       break;
     }
     spr_energy(m, d, &e);
-    if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak) peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
+    if (fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity) > peak)
+      peak = fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity);
     if (fabs(e.residual) > worst) worst = fabs(e.residual);
     if (ground) {
       double f[3];
@@ -187,8 +221,10 @@ int cmd_sim(int argc, char** argv) {
     rc = CLI_FAIL;
   }
   if (animate) {
-    if (rc == CLI_OK) rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
-    else if (!out) remove(path);
+    if (rc == CLI_OK)
+      rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
+    else if (!out)
+      remove(path);
   }
   if (json && rc == CLI_OK) {
     cli_sim_json(stdout, m, d, k, worst, peak, wall, peak_grf);
@@ -198,8 +234,8 @@ int cmd_sim(int argc, char** argv) {
     if (spr_integrator_adaptive(m->opt.integrator)) {
       sprIntegratorStats is;
       spr_integrator_stats(d, &is);
-      printf("solver      %s, rtol %g, atol %g: %ld evaluations, %ld events, %ld restarts\n", spr_integrator_name(m->opt.integrator),
-             m->opt.rtol, m->opt.atol, is.evaluations, is.events, is.restarts);
+      printf("solver      %s, rtol %g, atol %g: %ld evaluations, %ld events, %ld restarts\n",
+             spr_integrator_name(m->opt.integrator), m->opt.rtol, m->opt.atol, is.evaluations, is.events, is.restarts);
     }
     if (spr_model_has_geometry(m))
       printf("geometry    %d contact geoms, %d terrain elements (ODE collision); %d contacts at the end\n",

@@ -18,30 +18,59 @@ typedef struct {
 } SweepArgs;
 
 static const CliOpt kSweepOpts[] = {
-    {.name = "--jobs", .kind = CLI_OPT_INT, .off = offsetof(SweepArgs, jobs), .meta = "N", .lo = 1, .hi = 1024,
-     .help = "simultaneous runs", .dflt = "every core"},
-    {.name = "--db", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, db), .meta = "FILE",
+    {.name = "--jobs",
+     .kind = CLI_OPT_INT,
+     .off = offsetof(SweepArgs, jobs),
+     .meta = "N",
+     .lo = 1,
+     .hi = 1024,
+     .help = "simultaneous runs",
+     .dflt = "every core"},
+    {.name = "--db",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, db),
+     .meta = "FILE",
      .help = "the database (overrides the spec's)"},
-    {.name = "--retry-failed", .kind = CLI_OPT_FLAG, .off = offsetof(SweepArgs, retry),
+    {.name = "--retry-failed",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(SweepArgs, retry),
      .help = "run again the points recorded as failed"},
-    {.name = "--list", .kind = CLI_OPT_FLAG, .off = offsetof(SweepArgs, list),
+    {.name = "--list",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(SweepArgs, list),
      .help = "print the points' command lines and exit"},
-    {.name = "--csv", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, csv), .meta = "FILE.csv",
+    {.name = "--csv",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, csv),
+     .meta = "FILE.csv",
      .help = "then write the recorded runs (every ok row's p_* parameters and m_* metrics) as CSV"},
-    {.name = "--plot", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, plot), .meta = "FILE.svg|pdf",
+    {.name = "--plot",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, plot),
+     .meta = "FILE.svg|pdf",
      .help = "then plot --y against --x from the recorded runs, one line per value of --by"},
-    {.name = "--x", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, x), .meta = "NAME",
+    {.name = "--x",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, x),
+     .meta = "NAME",
      .help = "the plot's x: a parameter or metric name (e.g. height)"},
-    {.name = "--y", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, y), .meta = "NAME",
+    {.name = "--y",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, y),
+     .meta = "NAME",
      .help = "the plot's y: a parameter or metric name (e.g. peak_grf)"},
-    {.name = "--by", .kind = CLI_OPT_STRING, .off = offsetof(SweepArgs, by), .meta = "NAME",
+    {.name = "--by",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(SweepArgs, by),
+     .meta = "NAME",
      .help = "one line per value of this parameter or metric (at most 24)"},
     {.name = NULL}};
 
 static const CliSpec kSweep = {
     .name = "sweep",
-    .usage = "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]\n"
-             "                         [--csv FILE.csv] [--plot FILE.svg|pdf --x X --y Y [--by Z]]",
+    .usage =
+        "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]\n"
+        "                         [--csv FILE.csv] [--plot FILE.svg|pdf --x X --y Y [--by Z]]",
     .about =
         "Run one command over a set of parameter values and record every run in SQLite. SPEC is\n"
         "a JSON object:\n"
@@ -61,10 +90,11 @@ static const CliSpec kSweep = {
     .opts = kSweepOpts,
     .positional = "SPEC",
     .pos_off = offsetof(SweepArgs, spec),
-    .epilog = "Under Open MPI (`mpirun -n N sprung sweep SPEC`) rank 0 hands out points and writes the\n"
-              "database, the other ranks run them; only rank 0 needs the database's folder, the spec is\n"
-              "sent to every rank. The exit code is 0 when every point is recorded and none failed, 1 when\n"
-              "some failed (their errors are in the table), 2 for a bad spec or option.\n",
+    .epilog =
+        "Under Open MPI (`mpirun -n N sprung sweep SPEC`) rank 0 hands out points and writes the\n"
+        "database, the other ranks run them; only rank 0 needs the database's folder, the spec is\n"
+        "sent to every rank. The exit code is 0 when every point is recorded and none failed, 1 when\n"
+        "some failed (their errors are in the table), 2 for a bad spec or option.\n",
 };
 
 void help_sweep(FILE* out) { cli_help(&kSweep, out); }
@@ -111,8 +141,10 @@ int cmd_sweep(int argc, char** argv) {
     setenv("SPRUNG_EXE", exe, 1);
     argv[0] = drv;
     execv(drv, argv);
-    cli_error("sweep: running under MPI, but the MPI driver '%s' cannot be started (%s): build sprung with "
-              "Open MPI (Debian libopenmpi-dev)", drv, strerror(errno));
+    cli_error(
+        "sweep: running under MPI, but the MPI driver '%s' cannot be started (%s): build sprung with "
+        "Open MPI (Debian libopenmpi-dev)",
+        drv, strerror(errno));
     return CLI_FAIL;
   }
   Sweep sw;

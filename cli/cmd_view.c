@@ -13,23 +13,35 @@ typedef struct {
 } ViewArgs;
 
 static const CliOpt kViewOpts[] = {
-    {.name = "--out", .kind = CLI_OPT_STRING, .off = offsetof(ViewArgs, out), .meta = "FILE.html",
+    {.name = "--out",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(ViewArgs, out),
+     .meta = "FILE.html",
      .help = "the page to write (written whole or not at all)"},
-    {.name = "--fps", .kind = CLI_OPT_NUMBER, .off = offsetof(ViewArgs, o.fps), .meta = "N", .unit = "1/s",
-     .lim = CLI_GE_LO | CLI_LE_HI, .lo = 1, .hi = 1000, .why = "must be within 1 to 1000 frames/s",
-     .help = "display rate of the poses, frames/s (10 s of a walk at 60 frames/s is under 1 MB)", .dflt = "60"},
+    {.name = "--fps",
+     .kind = CLI_OPT_NUMBER,
+     .off = offsetof(ViewArgs, o.fps),
+     .meta = "N",
+     .unit = "1/s",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 1,
+     .hi = 1000,
+     .why = "must be within 1 to 1000 frames/s",
+     .help = "display rate of the poses, frames/s (10 s of a walk at 60 frames/s is under 1 MB)",
+     .dflt = "60"},
     {.name = NULL}};
 
 static const CliSpec kView = {
     .name = "view",
     .usage = "usage: sprung view TRACE.csv --out FILE.html [--fps N]",
-    .about = "Make one self-contained HTML file (no network, no external code) that plays a run: the\n"
-             "bodies as capsules and boxes from their inertia, the ground, contact points with their\n"
-             "forces, a time slider, play/pause, speed 0.1x to 2x, a turnable camera (side view preset\n"
-             "for planar robots), and plots of joint angles, joint torques and ground reaction force\n"
-             "with a cursor at the current time. The trace must carry body poses: record it with\n"
-             "`sprung sim --poses --out`, or `drop`/`walk` --trace with --poses (--animate on sim, drop\n"
-             "and walk does both steps at once).",
+    .about =
+        "Make one self-contained HTML file (no network, no external code) that plays a run: the\n"
+        "bodies as capsules and boxes from their inertia, the ground, contact points with their\n"
+        "forces, a time slider, play/pause, speed 0.1x to 2x, a turnable camera (side view preset\n"
+        "for planar robots), and plots of joint angles, joint torques and ground reaction force\n"
+        "with a cursor at the current time. The trace must carry body poses: record it with\n"
+        "`sprung sim --poses --out`, or `drop`/`walk` --trace with --poses (--animate on sim, drop\n"
+        "and walk does both steps at once).",
     .opts = kViewOpts,
     .positional = "trace",
     .pos_off = offsetof(ViewArgs, in),

@@ -62,111 +62,269 @@ static int parse_stiffness(const CliOpt* o, const char* v, void* base) {
 }
 
 static const CliChoice kGaits[] = {{"walk", SPR_GAIT_WALK, 0}, {"run", SPR_GAIT_RUN, 0}, {NULL, 0, 0}};
-static const CliChoice kModels[] = {{"I", SPR_SM_MODEL_I, 0}, {"II", SPR_SM_MODEL_II, 0}, {"1", SPR_SM_MODEL_I, 1},
-                                    {"2", SPR_SM_MODEL_II, 1}, {NULL, 0, 0}};
+static const CliChoice kModels[] = {{"I", SPR_SM_MODEL_I, 0},
+                                    {"II", SPR_SM_MODEL_II, 0},
+                                    {"1", SPR_SM_MODEL_I, 1},
+                                    {"2", SPR_SM_MODEL_II, 1},
+                                    {NULL, 0, 0}};
 static const CliChoice kDrives[] = {{"motion", SPR_SM_MOTION, 0}, {"torque", SPR_SM_TORQUE, 0}, {NULL, 0, 0}};
-static const CliChoice kTorqueModes[] = {{"pd", SPR_SM_TORQUE_PD, 0}, {"replay", SPR_SM_TORQUE_REPLAY, 0},
-                                         {NULL, 0, 0}};
+static const CliChoice kTorqueModes[] = {
+    {"pd", SPR_SM_TORQUE_PD, 0}, {"replay", SPR_SM_TORQUE_REPLAY, 0}, {NULL, 0, 0}};
 static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kSides[] = {{"one", 1, 0}, {"two", 0, 0}, {NULL, 0, 0}};
-static const CliChoice kJoints[] = {{"hip", SPR_SM_HIP, 0}, {"knee", SPR_SM_KNEE, 0}, {"ankle", SPR_SM_ANKLE, 0},
-                                    {"none", SPR_SM_NONE, 0}, {NULL, 0, 0}};
+static const CliChoice kJoints[] = {{"hip", SPR_SM_HIP, 0},
+                                    {"knee", SPR_SM_KNEE, 0},
+                                    {"ankle", SPR_SM_ANKLE, 0},
+                                    {"none", SPR_SM_NONE, 0},
+                                    {NULL, 0, 0}};
 static const CliChoice kSegments[] = {{"winter", SPR_SM_WINTER, 0}, {"deleva", SPR_SM_DELEVA, 0}, {NULL, 0, 0}};
 static const CliChoice kProfiles[] = {{"fourier", SPR_GAIT_FOURIER, 0}, {"table", SPR_GAIT_TABLE, 0}, {NULL, 0, 0}};
 static const CliChoice kFeet[] = {{"points", SPR_SM_FOOT_POINTS, 0}, {"arc", SPR_SM_FOOT_ARC, 0}, {NULL, 0, 0}};
 
 #define OFF(m) offsetof(WalkArgs, m)
 static const CliOpt kWalkOpts[] = {
-    {.name = "--gait", .kind = CLI_OPT_ENUM, .off = OFF(p.gait), .choices = kGaits,
-     .help = "Winter walking (1.325 m/s) or Fukuchi 2017 running (3.5 m/s)", .dflt = "walk"},
-    {.name = "--model", .kind = CLI_OPT_ENUM, .off = OFF(p.model), .choices = kModels,
-     .help = "I: human ankle profile; II: sole parallel to the ground (ankle = knee - hip)", .dflt = "I"},
-    {.name = "--mode", .kind = CLI_OPT_ENUM, .off = OFF(p.drive), .choices = kDrives,
+    {.name = "--gait",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.gait),
+     .choices = kGaits,
+     .help = "Winter walking (1.325 m/s) or Fukuchi 2017 running (3.5 m/s)",
+     .dflt = "walk"},
+    {.name = "--model",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.model),
+     .choices = kModels,
+     .help = "I: human ankle profile; II: sole parallel to the ground (ankle = knee - hip)",
+     .dflt = "I"},
+    {.name = "--mode",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.drive),
+     .choices = kDrives,
      .help = "motion: the joint angles are prescribed exactly and the torques computed; torque: those torques are "
              "the inputs",
      .dflt = "motion"},
-    {.name = "--torque-mode", .kind = CLI_OPT_ENUM, .off = OFF(p.torque_mode), .choices = kTorqueModes,
+    {.name = "--torque-mode",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.torque_mode),
+     .choices = kTorqueModes,
      .help = "torque input: pd adds a low-gain PD about the profile to the motion input's torques; replay applies "
              "them alone (open loop)",
      .dflt = "pd"},
-    {.name = "--pd-kp", .kind = CLI_OPT_CUSTOM, .parse = parse_gains, .meta = "H,K,A",
-     .help = "the PD's stiffness at hip, knee, ankle, N m/rad", .dflt = "500,500,150"},
-    {.name = "--pd-kd", .kind = CLI_OPT_CUSTOM, .parse = parse_gains, .meta = "H,K,A",
-     .help = "its damping, N m s/rad", .dflt = "50,30,6"},
-    {.name = "--ff-harmonics", .kind = CLI_OPT_NUMBER, .off = OFF(p.ff_harmonics), .meta = "N", .unit = "",
-     .lim = CLI_GE_LO, .why = "must be a finite number >= 0",
+    {.name = "--pd-kp",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_gains,
+     .meta = "H,K,A",
+     .help = "the PD's stiffness at hip, knee, ankle, N m/rad",
+     .dflt = "500,500,150"},
+    {.name = "--pd-kd",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_gains,
+     .meta = "H,K,A",
+     .help = "its damping, N m s/rad",
+     .dflt = "50,30,6"},
+    {.name = "--ff-harmonics",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.ff_harmonics),
+     .meta = "N",
+     .unit = "",
+     .lim = CLI_GE_LO,
+     .why = "must be a finite number >= 0",
      .help = "pd: the torques are low-passed (zero phase) at N stride harmonics; 0: unfiltered",
      .dflt = "12: 10.5 Hz walking, 16.4 Hz running"},
-    {.name = "--joint-damping", .kind = CLI_OPT_NUMBER, .off = OFF(p.joint_damping), .meta = "C",
-     .unit = "N*m*s/rad", .lim = CLI_GE_LO, .why = "must not be negative",
-     .help = "viscous damping in the six revolutes, N m s/rad", .dflt = "0"},
-    {.name = "--joint-stops", .kind = CLI_OPT_ENUM, .off = OFF(p.joint_stops), .choices = kOnOff,
-     .help = "limit each revolute to its input's range +- the margin", .dflt = "on"},
-    {.name = "--stop-margin", .kind = CLI_OPT_NUMBER, .off = OFF(stop_margin_deg),
-     .seen = CLI_SEEN(WalkArgs, have_margin), .meta = "DEG", .unit = "", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0,
-     .hi = 180, .why = "must be in [0, 180] degrees", .help = "that margin, degrees", .dflt = "10"},
-    {.name = "--k1-stop-force", .kind = CLI_OPT_NUMBER, .off = OFF(p.k1_stop_force), .meta = "F|inf", .unit = "N",
-     .lim = CLI_GT_LO, .why = "must be positive or inf", .word = "inf", .word_value = INFINITY,
+    {.name = "--joint-damping",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.joint_damping),
+     .meta = "C",
+     .unit = "N*m*s/rad",
+     .lim = CLI_GE_LO,
+     .why = "must not be negative",
+     .help = "viscous damping in the six revolutes, N m s/rad",
+     .dflt = "0"},
+    {.name = "--joint-stops",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.joint_stops),
+     .choices = kOnOff,
+     .help = "limit each revolute to its input's range +- the margin",
+     .dflt = "on"},
+    {.name = "--stop-margin",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(stop_margin_deg),
+     .seen = CLI_SEEN(WalkArgs, have_margin),
+     .meta = "DEG",
+     .unit = "",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 180,
+     .why = "must be in [0, 180] degrees",
+     .help = "that margin, degrees",
+     .dflt = "10"},
+    {.name = "--k1-stop-force",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.k1_stop_force),
+     .meta = "F|inf",
+     .unit = "N",
+     .lim = CLI_GT_LO,
+     .why = "must be positive or inf",
+     .word = "inf",
+     .word_value = INFINITY,
      .help = "K1 reaches its hard stop at F, N: travel F / K1 (700: seed 001's mount, 8 mm at Kc); inf: unlimited "
              "travel",
      .dflt = "inf"},
-    {.name = "--k1-sides", .kind = CLI_OPT_ENUM, .off = OFF(p.k1_one_sided), .choices = kSides,
+    {.name = "--k1-sides",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.k1_one_sided),
+     .choices = kSides,
      .help = "one: K1 only pushes, held at its free length in extension; two: linear both ways (a travel limits "
              "both)",
      .dflt = "two"},
-    {.name = "--compliance", .kind = CLI_OPT_ENUM, .off = OFF(p.compliance), .choices = kJoints, .meta = "LOC",
-     .help = "where K1 goes (both legs): hip, knee, ankle or none", .dflt = "none"},
-    {.name = "--stiffness", .kind = CLI_OPT_CUSTOM, .parse = parse_stiffness, .seen = CLI_SEEN(WalkArgs, have_k),
+    {.name = "--compliance",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.compliance),
+     .choices = kJoints,
+     .meta = "LOC",
+     .help = "where K1 goes (both legs): hip, knee, ankle or none",
+     .dflt = "none"},
+    {.name = "--stiffness",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_stiffness,
+     .seen = CLI_SEEN(WalkArgs, have_k),
      .meta = "K",
      .help = "K1: Ka (rigid), Kb 686700, Kc 87500, Kd 29166.67, Ke 17500 N/m, or a value (units allowed: "
              "87.5N/mm)",
      .dflt = "Kc with a location"},
-    {.name = "--damping", .kind = CLI_OPT_NUMBER, .off = OFF(p.damping), .meta = "C", .unit = "N*s/m",
-     .lim = CLI_GE_LO, .why = "must not be negative", .help = "K1's damping, N s/m",
+    {.name = "--damping",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.damping),
+     .meta = "C",
+     .unit = "N*s/m",
+     .lim = CLI_GE_LO,
+     .why = "must not be negative",
+     .help = "K1's damping, N s/m",
      .dflt = "1113.7, seed 001 eq. 7"},
-    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(o.duration), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 600, .why = "must be in (0, 600] s", .help = "simulated time, s",
+    {.name = "--duration",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(o.duration),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 600,
+     .why = "must be in (0, 600] s",
+     .help = "simulated time, s",
      .dflt = "10"},
-    {.name = "--segments", .kind = CLI_OPT_ENUM, .off = OFF(p.segments), .choices = kSegments,
-     .help = "segment data (winter: Winter Table 4.1)", .dflt = "winter"},
-    {.name = "--profile", .kind = CLI_OPT_ENUM, .off = OFF(p.source), .choices = kProfiles,
-     .help = "the 8-harmonic Fourier fits or the sampled table", .dflt = "fourier"},
-    {.name = "--table", .kind = CLI_OPT_STRING, .off = OFF(p.table), .meta = "FILE.csv",
+    {.name = "--segments",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.segments),
+     .choices = kSegments,
+     .help = "segment data (winter: Winter Table 4.1)",
+     .dflt = "winter"},
+    {.name = "--profile",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.source),
+     .choices = kProfiles,
+     .help = "the 8-harmonic Fourier fits or the sampled table",
+     .dflt = "fourier"},
+    {.name = "--table",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(p.table),
+     .meta = "FILE.csv",
      .help = "a user profile table (pct_gc, hip, knee, ankle in degrees)"},
-    {.name = "--period", .kind = CLI_OPT_NUMBER, .off = OFF(p.period), .meta = "S", .unit = "s", .lim = CLI_GE_LO,
-     .why = "must be positive", .help = "stride time, s", .dflt = "the data set's"},
-    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(p.timestep), .meta = "S|auto", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s or auto", .word = "auto",
+    {.name = "--period",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.period),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GE_LO,
+     .why = "must be positive",
+     .help = "stride time, s",
+     .dflt = "the data set's"},
+    {.name = "--dt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.timestep),
+     .meta = "S|auto",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 1e-2,
+     .why = "must be in (0, 0.01] s or auto",
+     .word = "auto",
      .word_value = -1,
      .help = "time step, s (auto = the step spr_suggest_timestep gives, 2.5e-5 s); the output period of an "
              "adaptive integrator",
      .dflt = "1e-4 walking, 5e-5 running"},
     {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci), .help = "(default euler)"},
-    {.name = "--contact-param", .kind = CLI_OPT_LIST, .off = OFF(cparam), .count_off = OFF(ncparam), .max = 32,
-     .meta = "KEY=VAL", .help = "change the ground contact (k, c, mu_k, mu_s, v_trans, ...)"},
-    {.name = "--foot", .kind = CLI_OPT_ENUM, .off = OFF(p.foot), .choices = kFeet,
-     .help = "heel and toe spheres, or a row of spheres along an arc that rolls over", .dflt = "points"},
-    {.name = "--foot-radius", .kind = CLI_OPT_NUMBER, .off = OFF(p.foot_radius), .meta = "R", .unit = "m",
-     .word = "inf", .word_value = INFINITY, .help = "the arc's radius, m (inf: a flat row)", .dflt = "0.3"},
-    {.name = "--foot-spheres", .kind = CLI_OPT_INT, .off = OFF(p.foot_spheres), .meta = "N", .lo = 3, .hi = 32,
-     .why = "must be an integer in [3, 32]", .help = "spheres per foot on the arc", .dflt = "9"},
-    {.name = "--pelvis-tilt", .kind = CLI_OPT_NUMBER, .off = OFF(p.pelvis_tilt), .meta = "A", .unit = "rad",
+    {.name = "--contact-param",
+     .kind = CLI_OPT_LIST,
+     .off = OFF(cparam),
+     .count_off = OFF(ncparam),
+     .max = 32,
+     .meta = "KEY=VAL",
+     .help = "change the ground contact (k, c, mu_k, mu_s, v_trans, ...)"},
+    {.name = "--foot",
+     .kind = CLI_OPT_ENUM,
+     .off = OFF(p.foot),
+     .choices = kFeet,
+     .help = "heel and toe spheres, or a row of spheres along an arc that rolls over",
+     .dflt = "points"},
+    {.name = "--foot-radius",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.foot_radius),
+     .meta = "R",
+     .unit = "m",
+     .word = "inf",
+     .word_value = INFINITY,
+     .help = "the arc's radius, m (inf: a flat row)",
+     .dflt = "0.3"},
+    {.name = "--foot-spheres",
+     .kind = CLI_OPT_INT,
+     .off = OFF(p.foot_spheres),
+     .meta = "N",
+     .lo = 3,
+     .hi = 32,
+     .why = "must be an integer in [3, 32]",
+     .help = "spheres per foot on the arc",
+     .dflt = "9"},
+    {.name = "--pelvis-tilt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(p.pelvis_tilt),
+     .meta = "A",
+     .unit = "rad",
      .help = "anterior pelvis tilt the hip data are measured from, rad (units allowed: 4deg); the thigh turns by "
              "hip - A",
      .dflt = "0"},
-    {.name = "--terrain", .kind = CLI_OPT_STRING, .off = OFF(o.terrain), .meta = "FILE",
+    {.name = "--terrain",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(o.terrain),
+     .meta = "FILE",
      .help = "walk on this terrain (a terrain file: a height-field bump, steps, meshes; see contact/README.md); the "
              "foot spheres stay spheres"},
-    {.name = "--data", .kind = CLI_OPT_STRING, .off = OFF(data), .meta = "DIR",
-     .help = "data directory holding gait/*.csv", .dflt = "$SPRUNG_DATA_DIR, else next to the executable, else the "
-                                                          "source tree's data/"},
-    {.name = "--trace", .kind = CLI_OPT_STRING, .off = OFF(trace), .meta = "FILE.csv",
+    {.name = "--data",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(data),
+     .meta = "DIR",
+     .help = "data directory holding gait/*.csv",
+     .dflt = "$SPRUNG_DATA_DIR, else next to the executable, else the "
+             "source tree's data/"},
+    {.name = "--trace",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(trace),
+     .meta = "FILE.csv",
      .help = "write the run every --every seconds"},
-    {.name = "--every", .kind = CLI_OPT_NUMBER, .off = OFF(every), .meta = "S", .unit = "s", .lim = CLI_GT_LO,
-     .why = "must be positive", .help = "sampling interval of --trace, s", .dflt = "0.01"},
-    {.kind = CLI_OPT_GROUP, .group = cli_run_output_group, .off = OFF(ro),
+    {.name = "--every",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(every),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO,
+     .why = "must be positive",
+     .help = "sampling interval of --trace, s",
+     .dflt = "0.01"},
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_run_output_group,
+     .off = OFF(ro),
      .help = "(--animate without --trace: a temporary trace sampled every 5 ms)"},
-    {.kind = CLI_OPT_GROUP, .group = cli_plot_group, .off = OFF(plot),
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_plot_group,
+     .off = OFF(plot),
      .help = "(the plot: CoM speed, joint angles against their input, torques, GRF; every step recorded, each "
              "pixel column shows its minimum and maximum)"},
     {.name = NULL}};
@@ -174,15 +332,18 @@ static const CliOpt kWalkOpts[] = {
 
 static const CliSpec kWalk = {
     .name = "walk",
-    .usage = "usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
-             "                   [--compliance hip|knee|ankle|none] [--stiffness Ka|Kb|Kc|Kd|Ke|VALUE] [options]",
-    .about = "Run the 70 kg, 1.72 m standard-man biped of seed 001 (trunk on a wall: x and z only) by\n"
-             "human joint-angle profiles, the left leg half a cycle behind the right, and print the mean\n"
-             "CoM forward speed, the distance travelled, the joint torque and power peaks at ground impact,\n"
-             "the compliant elements' deflection and the energy ledger.",
+    .usage =
+        "usage: sprung walk [--gait walk|run] [--model I|II] [--mode motion|torque]\n"
+        "                   [--compliance hip|knee|ankle|none] [--stiffness Ka|Kb|Kc|Kd|Ke|VALUE] [options]",
+    .about =
+        "Run the 70 kg, 1.72 m standard-man biped of seed 001 (trunk on a wall: x and z only) by\n"
+        "human joint-angle profiles, the left leg half a cycle behind the right, and print the mean\n"
+        "CoM forward speed, the distance travelled, the joint torque and power peaks at ground impact,\n"
+        "the compliant elements' deflection and the energy ledger.",
     .opts = kWalkOpts,
-    .epilog = "\nA run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
-              "measured and exits with status 1.\n",
+    .epilog =
+        "\nA run that falls (hips below 0.6 x the standing hip height) stops there, prints what it\n"
+        "measured and exits with status 1.\n",
 };
 
 void help_walk(FILE* out) { cli_help(&kWalk, out); }
@@ -200,7 +361,9 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
   static const char* const jn[3] = {"hip", "knee", "ankle"};
   printf("standard man (%s segments, %.2f kg), %s (%s), Model %s, %s input\n",
          p->segments == SPR_SM_DELEVA ? "de Leva" : "Winter", mass, p->gait == SPR_GAIT_RUN ? "running" : "walking",
-         p->table ? p->table : p->source == SPR_GAIT_TABLE ? "table, periodic spline" : "Fourier fit",
+         p->table                      ? p->table
+         : p->source == SPR_GAIT_TABLE ? "table, periodic spline"
+                                       : "Fourier fit",
          p->model == SPR_SM_MODEL_II ? "II" : "I", p->drive == SPR_SM_TORQUE ? "torque" : "motion");
   if (p->foot == SPR_SM_FOOT_ARC)
     printf("foot: %d spheres on an arc of radius %.3g m; pelvis tilt %.1f deg\n", p->foot_spheres, p->foot_radius,
@@ -218,16 +381,18 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
            p->k1_one_sided ? "compression only" : "both ways", tr);
   }
   if (p->joint_stops)
-    printf("joint stops at the input's range +- %.1f deg (%s); joint damping %g N m s/rad\n", p->stop_margin * 180 / M_PI,
+    printf("joint stops at the input's range +- %.1f deg (%s); joint damping %g N m s/rad\n",
+           p->stop_margin * 180 / M_PI,
            p->stop_stiffness > 0 ? "given stiffness" : "automatic stiffness, critically damped", p->joint_damping);
   else
     printf("no joint stops; joint damping %g N m s/rad\n", p->joint_damping);
   if (p->drive == SPR_SM_TORQUE) {
     if (p->torque_mode == SPR_SM_TORQUE_PD)
-      printf("torque input: the motion input's torques (low-passed at %g stride harmonics%s) + PD about the profile,\n"
-             "    kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle)\n",
-             p->ff_harmonics, p->ff_harmonics > 0 ? "" : ": unfiltered", p->pd_kp[0], p->pd_kp[1], p->pd_kp[2], p->pd_kd[0],
-             p->pd_kd[1], p->pd_kd[2]);
+      printf(
+          "torque input: the motion input's torques (low-passed at %g stride harmonics%s) + PD about the profile,\n"
+          "    kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle)\n",
+          p->ff_harmonics, p->ff_harmonics > 0 ? "" : ": unfiltered", p->pd_kp[0], p->pd_kp[1], p->pd_kp[2],
+          p->pd_kd[0], p->pd_kd[1], p->pd_kd[2]);
     else
       printf("torque input: the motion input's torques replayed open loop\n");
   }
@@ -245,7 +410,8 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
          r->hip_height_min, standing);
   printf("\nat ground impact (%d touchdowns; 50 ms after each, touching-down leg)\n", r->nimpact);
   printf("                         %10s %10s %10s\n", jn[0], jn[1], jn[2]);
-  printf("  peak torque  [N m]     %10.1f %10.1f %10.1f\n", r->impact_torque[0], r->impact_torque[1], r->impact_torque[2]);
+  printf("  peak torque  [N m]     %10.1f %10.1f %10.1f\n", r->impact_torque[0], r->impact_torque[1],
+         r->impact_torque[2]);
   printf("  mean of peaks [N m]    %10.1f %10.1f %10.1f\n", r->impact_torque_mean[0], r->impact_torque_mean[1],
          r->impact_torque_mean[2]);
   printf("  peak power   [W]       %10.1f %10.1f %10.1f\n", r->impact_power[0], r->impact_power[1], r->impact_power[2]);
@@ -260,21 +426,25 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
     printf("\nK1 deflection            min %.2f mm, max %.2f mm, rms %.2f mm; largest compressive force %.0f N\n",
            1e3 * r->defl_min, 1e3 * r->defl_max, 1e3 * r->defl_rms, r->spring_force_max);
   printf("feet slid                %.3f m while loaded (both feet; force-weighted per foot)\n", r->slip_distance);
-  printf("foot loading             heel peak %.0f N (%.2f BW), heel share of the impulse %.1f %%; double support\n"
-         "                         %.1f %% of the time, flight %.1f %%\n",
-         r->heel_peak, r->heel_peak / (mass * 9.81), 100 * r->heel_share, 100 * r->double_support, 100 * r->flight);
+  printf(
+      "foot loading             heel peak %.0f N (%.2f BW), heel share of the impulse %.1f %%; double support\n"
+      "                         %.1f %% of the time, flight %.1f %%\n",
+      r->heel_peak, r->heel_peak / (mass * 9.81), 100 * r->heel_share, 100 * r->double_support, 100 * r->flight);
   printf("ground reaction at impact largest %.0f N (%.2f BW), one foot, 50 ms after a touchdown\n", r->impact_grf,
          r->impact_grf / (mass * 9.81));
   if (p->drive == SPR_SM_MOTION)
     printf("\ntracking (motion input)  largest |qdd - prescribed qdd| %.3g rad/s^2, largest angle error %.3g rad\n",
            r->tracking_error, r->tracking_angle);
   else {
-    printf("\ndrift (torque input)     joint angle minus input, rms / max [deg]: hip %.2f / %.2f, knee %.2f / %.2f, "
-           "ankle %.2f / %.2f\n",
-           r->drift_rms[0] * 180 / M_PI, r->drift_max[0] * 180 / M_PI, r->drift_rms[1] * 180 / M_PI,
-           r->drift_max[1] * 180 / M_PI, r->drift_rms[2] * 180 / M_PI, r->drift_max[2] * 180 / M_PI);
-    if (isnan(r->t_drift)) printf("                         no joint drifted 5 deg off its input\n");
-    else printf("                         a joint first drifted 5 deg off its input at t = %.3f s\n", r->t_drift);
+    printf(
+        "\ndrift (torque input)     joint angle minus input, rms / max [deg]: hip %.2f / %.2f, knee %.2f / %.2f, "
+        "ankle %.2f / %.2f\n",
+        r->drift_rms[0] * 180 / M_PI, r->drift_max[0] * 180 / M_PI, r->drift_rms[1] * 180 / M_PI,
+        r->drift_max[1] * 180 / M_PI, r->drift_rms[2] * 180 / M_PI, r->drift_max[2] * 180 / M_PI);
+    if (isnan(r->t_drift))
+      printf("                         no joint drifted 5 deg off its input\n");
+    else
+      printf("                         a joint first drifted 5 deg off its input at t = %.3f s\n", r->t_drift);
   }
   const sprEnergy* e = &r->energy;
   printf("\nenergy ledger [J]        kinetic %.1f, gravity %.1f, elastic %.1f (ground %.2f, K1 %.2f)\n", e->kinetic,
@@ -303,7 +473,8 @@ static int write_plot(const char* path, const char* title, WalkRecord* r, double
   sprSeries ang[6] = {{"hip", r->t, r->q[0], r->n, 0, 1},   {"hip input", r->t, r->q_ref[0], r->n, 1, 1},
                       {"knee", r->t, r->q[1], r->n, 0, 2},  {"knee input", r->t, r->q_ref[1], r->n, 1, 2},
                       {"ankle", r->t, r->q[2], r->n, 0, 3}, {"ankle input", r->t, r->q_ref[2], r->n, 1, 3}};
-  sprSeries tq[3] = {{"hip", r->t, r->tau[0], r->n, 0, 1}, {"knee", r->t, r->tau[1], r->n, 0, 2},
+  sprSeries tq[3] = {{"hip", r->t, r->tau[0], r->n, 0, 1},
+                     {"knee", r->t, r->tau[1], r->n, 0, 2},
                      {"ankle", r->t, r->tau[2], r->n, 0, 3}};
   sprSeries grf[1] = {{"GRF (both feet)", r->t, r->grf, r->n, 0, 0}};
   sprPanel panels[4] = {{"CoM forward speed", "t [s]", "v [m/s]", sp, 2},
@@ -392,8 +563,10 @@ int cmd_walk(int argc, char** argv) {
     cli_error("%s", msg);
     rc = CLI_FAIL;
   } else {
-    if (json) print_json(&p, &r);
-    else print_text(&p, &r, mass, standing);
+    if (json)
+      print_json(&p, &r);
+    else
+      print_text(&p, &r, mass, standing);
     if (r.fell) {
       cli_error("%s", r.message);
       rc = CLI_FAIL;

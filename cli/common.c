@@ -46,8 +46,10 @@ int cli_steps(double duration, double h, long* n) {
   }
   const double r = duration / h; // compared as a double: no float-to-integer overflow
   if (!(r <= CLI_MAX_STEPS)) {
-    cli_error("%g s at a time step of %g s would take %.3g steps (at most %.0e): use a larger time step or a "
-              "shorter duration", duration, h, r, CLI_MAX_STEPS);
+    cli_error(
+        "%g s at a time step of %g s would take %.3g steps (at most %.0e): use a larger time step or a "
+        "shorter duration",
+        duration, h, r, CLI_MAX_STEPS);
     return -1;
   }
   long k = (long)floor(r + 0.5);
@@ -63,12 +65,16 @@ int cli_ledger_check(const char* what, double residual, double scale, int strict
   const double rel = scale > 0 ? fabs(residual) / scale : 0;
   if (!(rel > CLI_LEDGER_TOLERANCE) && isfinite(residual)) return 0;
   if (strict) {
-    cli_error("energy ledger: residual %.3g J is %.3g of %s (more than %g): the run is not accurate; reduce the "
-              "time step", residual, rel, what, CLI_LEDGER_TOLERANCE);
+    cli_error(
+        "energy ledger: residual %.3g J is %.3g of %s (more than %g): the run is not accurate; reduce the "
+        "time step",
+        residual, rel, what, CLI_LEDGER_TOLERANCE);
     return -1;
   }
-  fprintf(stderr, "sprung: warning: energy ledger: residual %.3g J is %.3g of %s (more than %g); reduce the time "
-                  "step (--strict makes this an error)\n", residual, rel, what, CLI_LEDGER_TOLERANCE);
+  fprintf(stderr,
+          "sprung: warning: energy ledger: residual %.3g J is %.3g of %s (more than %g); reduce the time "
+          "step (--strict makes this an error)\n",
+          residual, rel, what, CLI_LEDGER_TOLERANCE);
   return 0;
 }
 
@@ -121,32 +127,57 @@ double cli_wall_seconds(void) {
 
 // ---------------------------------------------------------------- the shared option groups
 
-static const CliChoice kIntegrators[] = {{"euler", SPR_INTEGRATOR_EULER, 0}, {"rk4", SPR_INTEGRATOR_RK4, 0},
-                                         {"dopri5", SPR_INTEGRATOR_DOPRI5, 0}, {"bdf", SPR_INTEGRATOR_BDF, 0},
+static const CliChoice kIntegrators[] = {{"euler", SPR_INTEGRATOR_EULER, 0},
+                                         {"rk4", SPR_INTEGRATOR_RK4, 0},
+                                         {"dopri5", SPR_INTEGRATOR_DOPRI5, 0},
+                                         {"bdf", SPR_INTEGRATOR_BDF, 0},
                                          {NULL, 0, 0}};
 _Static_assert(sizeof(sprIntegrator) == sizeof(int), "--integrator is stored as an int");
 
 const CliOpt cli_integrator_group[] = {
-    {.name = "--integrator", .kind = CLI_OPT_ENUM, .off = offsetof(CliIntegrator, integrator),
-     .seen = CLI_SEEN(CliIntegrator, given), .meta = "NAME", .choices = kIntegrators,
+    {.name = "--integrator",
+     .kind = CLI_OPT_ENUM,
+     .off = offsetof(CliIntegrator, integrator),
+     .seen = CLI_SEEN(CliIntegrator, given),
+     .meta = "NAME",
+     .choices = kIntegrators,
      .help = "euler (semi-implicit), rk4, dopri5 (adaptive Dormand-Prince 5(4)) or bdf (adaptive, stiff); adaptive "
              "ones take --dt as the output period"},
-    {.name = "--rtol", .kind = CLI_OPT_NUMBER, .off = offsetof(CliIntegrator, rtol), .meta = "X", .lim = CLI_GT_LO,
-     .why = "must be a positive, finite tolerance", .help = "adaptive integrators' relative tolerance (> 0)"},
-    {.name = "--atol", .kind = CLI_OPT_NUMBER, .off = offsetof(CliIntegrator, atol), .meta = "X", .lim = CLI_GT_LO,
-     .why = "must be a positive, finite tolerance", .help = "adaptive integrators' absolute tolerance (> 0)"},
+    {.name = "--rtol",
+     .kind = CLI_OPT_NUMBER,
+     .off = offsetof(CliIntegrator, rtol),
+     .meta = "X",
+     .lim = CLI_GT_LO,
+     .why = "must be a positive, finite tolerance",
+     .help = "adaptive integrators' relative tolerance (> 0)"},
+    {.name = "--atol",
+     .kind = CLI_OPT_NUMBER,
+     .off = offsetof(CliIntegrator, atol),
+     .meta = "X",
+     .lim = CLI_GT_LO,
+     .why = "must be a positive, finite tolerance",
+     .help = "adaptive integrators' absolute tolerance (> 0)"},
     {.name = NULL}};
 
 const CliOpt cli_run_output_group[] = {
-    {.name = "--poses", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, poses),
+    {.name = "--poses",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(CliRunOutputs, poses),
      .help = "the trace also holds body poses, contact points and forces, and the model's geometry in '#' lines "
              "(see `sprung view`)"},
-    {.name = "--animate", .kind = CLI_OPT_STRING, .off = offsetof(CliRunOutputs, animate), .meta = "FILE.html",
+    {.name = "--animate",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(CliRunOutputs, animate),
+     .meta = "FILE.html",
      .help = "write an animated view of the run (from the trace, with poses, if one is written; else from a "
              "temporary one)"},
-    {.name = "--json", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, json),
+    {.name = "--json",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(CliRunOutputs, json),
      .help = "print the results as one JSON object (what `sprung sweep` records)"},
-    {.name = "--strict", .kind = CLI_OPT_FLAG, .off = offsetof(CliRunOutputs, strict),
+    {.name = "--strict",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(CliRunOutputs, strict),
      .help = "an energy-ledger residual above 5 % of the run's energy scale (the peak energy; walk: the work put "
              "in) is an error (without it, a warning)"},
     {.name = NULL}};
@@ -163,60 +194,114 @@ static int parse_plugin(const CliOpt* o, const char* v, void* base) {
   return 0;
 }
 
-static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0}, {"auto", SPR_URDF_ROOT_FLOAT_WELDED, 0},
+static const CliChoice kRoots[] = {{"file", SPR_URDF_ROOT_FILE, 0},
+                                   {"auto", SPR_URDF_ROOT_FLOAT_WELDED, 0},
                                    {"fixed", SPR_ROOT_FIXED, 0},
-                                   {"floating", SPR_ROOT_FLOATING, 0},   {"slider", SPR_ROOT_SLIDER, 0},
-                                   {"planar", SPR_ROOT_PLANAR_XZ_PITCH, 0}, {"planar_xz", SPR_ROOT_PLANAR_XZ, 0},
-                                   {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH, 1}, {NULL, 0, 0}};
-static const CliChoice kBackends[] = {{"bullet", SPR_BACKEND_BULLET, 0}, {"native", SPR_BACKEND_NATIVE, 0},
-                                      {NULL, 0, 0}};
-static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0}, {"collision", SPR_URDF_CONTACT_COLLISION, 0},
-                                      {"points", SPR_URDF_CONTACT_POINTS, 0}, {"none", SPR_URDF_CONTACT_NONE, 0},
+                                   {"floating", SPR_ROOT_FLOATING, 0},
+                                   {"slider", SPR_ROOT_SLIDER, 0},
+                                   {"planar", SPR_ROOT_PLANAR_XZ_PITCH, 0},
+                                   {"planar_xz", SPR_ROOT_PLANAR_XZ, 0},
+                                   {"planar_xz_pitch", SPR_ROOT_PLANAR_XZ_PITCH, 1},
+                                   {NULL, 0, 0}};
+static const CliChoice kBackends[] = {
+    {"bullet", SPR_BACKEND_BULLET, 0}, {"native", SPR_BACKEND_NATIVE, 0}, {NULL, 0, 0}};
+static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0},
+                                      {"collision", SPR_URDF_CONTACT_COLLISION, 0},
+                                      {"points", SPR_URDF_CONTACT_POINTS, 0},
+                                      {"none", SPR_URDF_CONTACT_NONE, 0},
                                       {NULL, 0, 0}};
 
 #define ME(m) offsetof(ModelEdits, m)
 const CliOpt cli_model_group[] = {
-    {.name = "--root", .kind = CLI_OPT_ENUM, .off = ME(urdf.root), .choices = kRoots, .meta = "TYPE",
+    {.name = "--root",
+     .kind = CLI_OPT_ENUM,
+     .off = ME(urdf.root),
+     .choices = kRoots,
+     .meta = "TYPE",
      .dflt = "file (drop: auto)",
      .help = "the root joint, replacing the file's: fixed (welded to the world, URDF's default), floating (a free "
              "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says; auto: "
              "as the model says, but floating where it welds the robot to the world"},
-    {.name = "--backend", .kind = CLI_OPT_ENUM, .off = ME(backend), .choices = kBackends, .meta = "NAME",
+    {.name = "--backend",
+     .kind = CLI_OPT_ENUM,
+     .off = ME(backend),
+     .choices = kBackends,
+     .meta = "NAME",
      .dflt = "the model's (backend= in <sprung:options>), else bullet",
      .help = "the articulated-body pass: bullet (Bullet's btMultiBody) or native (sprung's own Featherstone "
              "algorithm: the same equations, about half MuJoCo's time per step)"},
-    {.name = "--contact", .kind = CLI_OPT_ENUM, .off = ME(urdf.contact), .choices = kContacts, .meta = "MODE",
+    {.name = "--contact",
+     .kind = CLI_OPT_ENUM,
+     .off = ME(urdf.contact),
+     .choices = kContacts,
+     .meta = "MODE",
      .dflt = "auto",
      .help = "where contact comes from: collision (the links' <collision> shapes touch the ground and terrain), "
              "points (only <sprung:contact> declarations), none (nothing touches); auto: points, or collision for "
              "a floating model that declares no contact (with a note)"},
-    {.name = "--set", .kind = CLI_OPT_LIST, .off = ME(set), .count_off = ME(nset), .max = 64, .meta = "COORD.q=VALUE",
+    {.name = "--set",
+     .kind = CLI_OPT_LIST,
+     .off = ME(set),
+     .count_off = ME(nset),
+     .max = 64,
+     .meta = "COORD.q=VALUE",
      .help = "initial position of a coordinate (joint name, or root_x, root_z, ...); COORD.qd=VALUE: its initial "
              "velocity; values in SI or with a unit (e.g. -25deg, 5cm)"},
-    {.name = "--actuator", .kind = CLI_OPT_LIST, .off = ME(act), .count_off = ME(nact), .max = 64, .meta = "SPEC",
+    {.name = "--actuator",
+     .kind = CLI_OPT_LIST,
+     .off = ME(act),
+     .count_off = ME(nact),
+     .max = 64,
+     .meta = "SPEC",
      .help = "add or replace an actuator: JOINT:PLUGIN[:KEY=VALUE,...], e.g. knee:bsea:k=87,kp=5 (replaces the "
              "joint's existing actuators; `sprung plugins` lists the plugins)"},
-    {.name = "--plugin", .kind = CLI_OPT_CUSTOM, .parse = parse_plugin, .meta = "PATH.so",
+    {.name = "--plugin",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_plugin,
+     .meta = "PATH.so",
      .help = "load a user actuator plugin from a shared object"},
-    {.name = "--allow-plugins", .kind = CLI_OPT_FLAG, .off = ME(urdf.allow_plugins),
+    {.name = "--allow-plugins",
+     .kind = CLI_OPT_FLAG,
+     .off = ME(urdf.allow_plugins),
      .help = "let the model file load plugins (<sprung:plugin path=...>): that runs the shared object's code, so "
              "only for model files you trust"},
-    {.name = "--contact-param", .kind = CLI_OPT_LIST, .off = ME(cparam), .count_off = ME(ncparam), .max = 32,
+    {.name = "--contact-param",
+     .kind = CLI_OPT_LIST,
+     .off = ME(cparam),
+     .count_off = ME(ncparam),
+     .max = 32,
      .meta = "KEY=VAL",
      .help = "set a parameter on every contact (k, c, n, mu_k, mu_s, v_trans, k_t, d_t, "
              "normal=kelvin_voigt|hunt_crossley, friction=none|stick_slip|...)"},
-    {.name = "--terrain", .kind = CLI_OPT_LIST, .off = ME(terrain), .count_off = ME(nterrain), .max = 8,
+    {.name = "--terrain",
+     .kind = CLI_OPT_LIST,
+     .off = ME(terrain),
+     .count_off = ME(nterrain),
+     .max = 8,
      .meta = "FILE",
      .help = "add the terrain of a terrain file (steps, slopes, height fields, meshes; format in contact/README.md)"},
-    {.name = "--collision-geoms", .kind = CLI_OPT_FLAG, .off = ME(collision),
+    {.name = "--collision-geoms",
+     .kind = CLI_OPT_FLAG,
+     .off = ME(collision),
      .help = "the same as --contact collision (default laws, changed with --contact-param)"},
-    {.name = "--contact-capacity", .kind = CLI_OPT_INT, .off = ME(capacity), .meta = "N", .lo = 1, .hi = 10000000,
-     .why = "needs a positive number of contacts", .help = "contacts the collision buffer holds",
+    {.name = "--contact-capacity",
+     .kind = CLI_OPT_INT,
+     .off = ME(capacity),
+     .meta = "N",
+     .lo = 1,
+     .hi = 10000000,
+     .why = "needs a positive number of contacts",
+     .help = "contacts the collision buffer holds",
      .dflt = "64 + 16 per geom, a mesh its vertex count"},
-    {.name = "--fix-inertia", .kind = CLI_OPT_FLAG, .off = ME(urdf.fix_inertia),
+    {.name = "--fix-inertia",
+     .kind = CLI_OPT_FLAG,
+     .off = ME(urdf.fix_inertia),
      .help = "repair invalid link inertias even under --strict (they are repaired by default, each change printed; "
              "--strict refuses what a repair rule would mend)"},
-    {.name = "--package-path", .kind = CLI_OPT_STRING, .off = ME(urdf.package_path), .meta = "DIRS",
+    {.name = "--package-path",
+     .kind = CLI_OPT_STRING,
+     .off = ME(urdf.package_path),
+     .meta = "DIRS",
      .help = "':'-separated folders searched first for package://NAME/ meshes (then ROS_PACKAGE_PATH, then the "
              "URDF's folder and its parents)"},
     {.name = "--no-meshes", .kind = CLI_OPT_FLAG, .off = ME(urdf.no_meshes), .help = "do not read mesh files"},
@@ -290,7 +375,7 @@ static int apply_actuator(sprSpec* s, const char* spec) {
   char* params = strchr(plugin, ':');
   if (params) *params++ = 0;
   int joints[2] = {SPR_NONE, SPR_NONE}, nj = 0;
-  char* j2 = strchr(joint, '+');  // biarticular: knee+ankle
+  char* j2 = strchr(joint, '+'); // biarticular: knee+ankle
   if (j2) *j2++ = 0;
   const char* js[2] = {joint, j2};
   for (int k = 0; k < 2 && js[k]; k++) {
@@ -553,8 +638,10 @@ void cli_sim_json(FILE* f, const sprModel* m, sprData* d, long steps, double max
   int touching = 0;
   for (int c = 0; c < m->ncontact; c++) touching += d->con_depth[c] > 0;
   sj_add_int(o, "contacts_end", touching + spr_geom_contact_count(m, d));
-  if (sj_write(f, o, 0) == 0) fputc('\n', f);
-  else cli_error("out of memory writing the run's JSON");
+  if (sj_write(f, o, 0) == 0)
+    fputc('\n', f);
+  else
+    cli_error("out of memory writing the run's JSON");
   cJSON_Delete(o);
 }
 

@@ -15,9 +15,10 @@ static int ends_with(const char* s, const char* tail) {
 int cli_plot_check(const char* path) {
   if (ends_with(path, ".pdf")) {
     if (!spr_plot_pdf_available()) {
-      cli_error("--plot %s: this sprung was built without cairo, so PDF is unavailable (install libcairo2-dev "
-                "and reconfigure; or write .svg)",
-                path);
+      cli_error(
+          "--plot %s: this sprung was built without cairo, so PDF is unavailable (install libcairo2-dev "
+          "and reconfigure; or write .svg)",
+          path);
       return -1;
     }
     return 0;
@@ -28,8 +29,10 @@ int cli_plot_check(const char* path) {
 }
 
 int cli_figure_width(const char* text, double* width_mm) {
-  if (!strcmp(text, "single")) *width_mm = SPR_FIGURE_SINGLE;
-  else if (!strcmp(text, "double")) *width_mm = SPR_FIGURE_DOUBLE;
+  if (!strcmp(text, "single"))
+    *width_mm = SPR_FIGURE_SINGLE;
+  else if (!strcmp(text, "double"))
+    *width_mm = SPR_FIGURE_DOUBLE;
   else {
     double m;
     char msg[128];
@@ -53,12 +56,18 @@ static int parse_width(const CliOpt* o, const char* v, void* base) {
   return cli_figure_width(v, &((CliPlotOpts*)base)->width_mm) ? CLI_USAGE : 0;
 }
 
-const CliOpt cli_plot_group[] = {
-    {.name = "--plot", .kind = CLI_OPT_CUSTOM, .parse = parse_plot, .meta = "FILE.svg|FILE.pdf",
-     .help = "plot the run against time (SVG or PDF by the ending)"},
-    {.name = "--figure-width", .kind = CLI_OPT_CUSTOM, .parse = parse_width, .meta = "single|double|MM",
-     .help = "PDF width: one column (88 mm), two (180 mm) or a width (e.g. 120mm)", .dflt = "double"},
-    {.name = NULL}};
+const CliOpt cli_plot_group[] = {{.name = "--plot",
+                                  .kind = CLI_OPT_CUSTOM,
+                                  .parse = parse_plot,
+                                  .meta = "FILE.svg|FILE.pdf",
+                                  .help = "plot the run against time (SVG or PDF by the ending)"},
+                                 {.name = "--figure-width",
+                                  .kind = CLI_OPT_CUSTOM,
+                                  .parse = parse_width,
+                                  .meta = "single|double|MM",
+                                  .help = "PDF width: one column (88 mm), two (180 mm) or a width (e.g. 120mm)",
+                                  .dflt = "double"},
+                                 {.name = NULL}};
 
 int cli_plot(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm) {
   // drawn under a temporary name and renamed: a failed plot leaves an existing file as it was

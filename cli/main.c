@@ -9,7 +9,8 @@ static const CliCommand kEngineCommands[] = {
     {"sim", "simulate a URDF model and write a CSV trace", cmd_sim, help_sim},
     {"plugins", "list actuator plugins, or show one plugin's parameters", cmd_plugins, help_plugins},
     {"view", "make an animated HTML view of a pose trace", cmd_view, help_view},
-    {"sweep", "run a command over a parameter grid or Latin hypercube into SQLite (threads or MPI)", cmd_sweep, help_sweep},
+    {"sweep", "run a command over a parameter grid or Latin hypercube into SQLite (threads or MPI)", cmd_sweep,
+     help_sweep},
 };
 #define NENGINE ((int)(sizeof kEngineCommands / sizeof kEngineCommands[0]))
 static CliCommand kCommands[NENGINE + CLI_MAX_MODEL_COMMANDS];

@@ -93,8 +93,10 @@ static const char* str_at(const void* ctx, int i) { return ((const char* const*)
 // every option name of a table, groups included
 static int collect_names(const CliOpt* o, const char** names, int n) {
   for (; o->kind != CLI_OPT_END && n < MAX_NAMES; o++)
-    if (o->kind == CLI_OPT_GROUP) n = collect_names(o->group, names, n);
-    else names[n++] = o->name;
+    if (o->kind == CLI_OPT_GROUP)
+      n = collect_names(o->group, names, n);
+    else
+      names[n++] = o->name;
   return n;
 }
 
@@ -229,8 +231,10 @@ static int apply(const CliOpt* o, char* base, const char* v) {
     case CLI_OPT_INT: {
       long n = 0;
       if (!whole(v, (long)o->lo, (long)o->hi, &n)) {
-        if (o->why) cli_error("%s %s (got '%.64s')", o->name, o->why, v);
-        else cli_error("%s needs a whole number from %ld to %ld (got '%.64s')", o->name, (long)o->lo, (long)o->hi, v);
+        if (o->why)
+          cli_error("%s %s (got '%.64s')", o->name, o->why, v);
+        else
+          cli_error("%s needs a whole number from %ld to %ld (got '%.64s')", o->name, (long)o->lo, (long)o->hi, v);
         return CLI_USAGE;
       }
       *(int*)dst = (int)n;
@@ -244,16 +248,16 @@ static int apply(const CliOpt* o, char* base, const char* v) {
       }
       if (cli_number(o->name, v, o->unit, &x)) return CLI_USAGE;
       if (out_of_range(o, x)) {
-        if (o->unit && o->unit[0]) cli_error("%s %s (got %g %s)", o->name, o->why, x, o->unit);
-        else cli_error("%s %s (got '%s')", o->name, o->why, v);
+        if (o->unit && o->unit[0])
+          cli_error("%s %s (got %g %s)", o->name, o->why, x, o->unit);
+        else
+          cli_error("%s %s (got '%s')", o->name, o->why, v);
         return CLI_USAGE;
       }
       *(double*)dst = x;
       return 0;
     }
-    case CLI_OPT_STRING:
-      *(const char**)dst = v;
-      return 0;
+    case CLI_OPT_STRING: *(const char**)dst = v; return 0;
     case CLI_OPT_ENUM: {
       for (const CliChoice* c = o->choices; c->name; c++)
         if (!strcmp(c->name, v)) {
@@ -261,7 +265,8 @@ static int apply(const CliOpt* o, char* base, const char* v) {
           return 0;
         }
       char list[512];
-      if (o->why) cli_error("%s %s (got '%s')", o->name, o->why, v);
+      if (o->why)
+        cli_error("%s %s (got '%s')", o->name, o->why, v);
       else
         cli_error("%s '%s' is unknown (%s)", o->name, v,
                   cli_name_list(list, sizeof list, choice_at, o->choices, choice_count(o->choices)));
@@ -276,10 +281,8 @@ static int apply(const CliOpt* o, char* base, const char* v) {
       ((const char**)dst)[(*n)++] = v;
       return 0;
     }
-    case CLI_OPT_CUSTOM:
-      return o->parse(o, v, base);
-    default:
-      return 0;
+    case CLI_OPT_CUSTOM: return o->parse(o, v, base);
+    default: return 0;
   }
 }
 

@@ -35,35 +35,35 @@ typedef struct CliOpt CliOpt;
 typedef int (*CliParseFn)(const CliOpt* o, const char* value, void* base);
 
 struct CliOpt {
-  const char* name;  // "--height"
+  const char* name; // "--height"
   CliOptKind kind;
-  size_t off;        // destination: offset in the table's struct
-  size_t seen;       // CLI_SEEN(type, member): an int set to 1 when the option is given; 0: none
-  const char* meta;  // the value in help ("H", "FILE.csv"); enums: the choices
-  const char* help;  // wrapped to the help's width; '\n' breaks a line
-  const char* dflt;  // default shown in help, or NULL
-  const char* unit;  // NUMBER: the SI unit (see units.h); "" a plain number, NULL any unit
-  int lim;           // NUMBER: CLI_GT_LO ... bits
-  double lo, hi;     // NUMBER: the limits; INT: the range
-  const char* why;   // NUMBER/INT: "must be ..." when out of range; ENUM: replaces "is unknown (...)"
-  const char* word;  // NUMBER: a word accepted instead of a number ("inf", "auto") ...
-  double word_value; // ... and its value (no limits apply)
+  size_t off;               // destination: offset in the table's struct
+  size_t seen;              // CLI_SEEN(type, member): an int set to 1 when the option is given; 0: none
+  const char* meta;         // the value in help ("H", "FILE.csv"); enums: the choices
+  const char* help;         // wrapped to the help's width; '\n' breaks a line
+  const char* dflt;         // default shown in help, or NULL
+  const char* unit;         // NUMBER: the SI unit (see units.h); "" a plain number, NULL any unit
+  int lim;                  // NUMBER: CLI_GT_LO ... bits
+  double lo, hi;            // NUMBER: the limits; INT: the range
+  const char* why;          // NUMBER/INT: "must be ..." when out of range; ENUM: replaces "is unknown (...)"
+  const char* word;         // NUMBER: a word accepted instead of a number ("inf", "auto") ...
+  double word_value;        // ... and its value (no limits apply)
   const CliChoice* choices; // ENUM: ends with a NULL name
-  size_t count_off;  // LIST: offset of the int count
-  int max;           // LIST: capacity of the array
-  CliParseFn parse;  // CUSTOM
-  const CliOpt* group; // GROUP
+  size_t count_off;         // LIST: offset of the int count
+  int max;                  // LIST: capacity of the array
+  CliParseFn parse;         // CUSTOM
+  const CliOpt* group;      // GROUP
 };
 #define CLI_SEEN(type, member) (offsetof(type, member) + 1)
 
 typedef struct {
-  const char* name;       // "drop", "study seed001": names the command in messages
-  const char* usage;      // "usage: ..." line(s)
-  const char* about;      // the paragraph after usage, or NULL
+  const char* name;  // "drop", "study seed001": names the command in messages
+  const char* usage; // "usage: ..." line(s)
+  const char* about; // the paragraph after usage, or NULL
   const CliOpt* opts;
-  const char* positional; // the one positional argument's name in messages ("model file"), or NULL
-  size_t pos_off;         // its const char* in the struct
-  const char* epilog;     // text after the options, or NULL
+  const char* positional;       // the one positional argument's name in messages ("model file"), or NULL
+  size_t pos_off;               // its const char* in the struct
+  const char* epilog;           // text after the options, or NULL
   void (*epilog_fn)(FILE* out); // more text after that (lists built at run time), or NULL
 } CliSpec;
 

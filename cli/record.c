@@ -10,8 +10,8 @@
 
 // the recorder's columns, for cli_columns_grow / cli_columns_free
 #define COLUMNS(r) \
-  double** const cols[] = {&r->t, &r->q[0], &r->q[1], &r->q[2], &r->q_set[0], &r->q_set[1], &r->q_set[2], &r->tm[0], \
-                           &r->tm[1], &r->tm[2], &r->tj[0], &r->tj[1], &r->tj[2], &r->grf}; \
+  double** const cols[] = {&r->t,     &r->q[0],  &r->q[1],  &r->q[2],  &r->q_set[0], &r->q_set[1], &r->q_set[2], \
+                           &r->tm[0], &r->tm[1], &r->tm[2], &r->tj[0], &r->tj[1],    &r->tj[2],    &r->grf}; \
   const int ncol = (int)(sizeof cols / sizeof cols[0])
 
 static int grow(DropRecord* r) {
@@ -69,4 +69,3 @@ void drop_record_free(DropRecord* r) {
   cli_columns_free(cols, ncol);
   r->n = r->cap = 0;
 }
-

@@ -98,7 +98,8 @@ static int run_child(char* const* argv, char** out, char** errtext, int* code, d
         cap[k] = cap[k] * 2 + 4096;
       }
       ssize_t r = read(fds[k].fd, buf[k] + len[k], 4096);
-      if (r > 0) len[k] += (size_t)r;
+      if (r > 0)
+        len[k] += (size_t)r;
       else if (r == 0 || errno != EINTR) {
         close(fds[k].fd);
         fds[k].fd = -1;
@@ -109,8 +110,7 @@ static int run_child(char* const* argv, char** out, char** errtext, int* code, d
   for (int k = 0; k < 2; k++)
     if (fds[k].fd >= 0) close(fds[k].fd);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   *wall = now_s() - t0;
   *code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
   for (int k = 0; k < 2; k++)
@@ -151,8 +151,10 @@ static char* read_file(const char* path, char* err, size_t errsz) {
     }
   }
   fclose(f);
-  if (s) s[n] = 0;
-  else if (!*err) say(err, errsz, "out of memory reading '%s'", path);
+  if (s)
+    s[n] = 0;
+  else if (!*err)
+    say(err, errsz, "out of memory reading '%s'", path);
   return s;
 }
 
@@ -224,8 +226,10 @@ static int parse_param(SweepParam* p, const cJSON* v, const char* where, char* e
     return 0;
   }
   if (!cJSON_IsObject(v) || !v->child || v->child->next) {
-    say(err, errsz, "%s: give a list of values or one of {\"linspace\": [lo, hi, n]}, {\"logspace\": [a, b, n]}, "
-                    "{\"range\": [lo, hi]}, {\"log_range\": [lo, hi]}", where);
+    say(err, errsz,
+        "%s: give a list of values or one of {\"linspace\": [lo, hi, n]}, {\"logspace\": [a, b, n]}, "
+        "{\"range\": [lo, hi]}, {\"log_range\": [lo, hi]}",
+        where);
     return -1;
   }
   const cJSON* a = v->child;
@@ -244,13 +248,14 @@ static int parse_param(SweepParam* p, const cJSON* v, const char* where, char* e
   }
   int k = 0;
   for (const cJSON* e = a->child; e; e = e->next, k++) {
-    if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble)) return say(err, errsz, "%s.%s: needs %d numbers", where, kind, want), -1;
+    if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+      return say(err, errsz, "%s.%s: needs %d numbers", where, kind, want), -1;
     x[k] = e->valuedouble;
   }
   if (is_range) {
-    if (!(x[1] > x[0])) return say(err, errsz, "%s.%s: empty range [%g, %g] (needs lo < hi)", where, kind, x[0], x[1]), -1;
-    if (!strcmp(kind, "log_range") && !(x[0] > 0))
-      return say(err, errsz, "%s.log_range: needs 0 < lo < hi", where), -1;
+    if (!(x[1] > x[0]))
+      return say(err, errsz, "%s.%s: empty range [%g, %g] (needs lo < hi)", where, kind, x[0], x[1]), -1;
+    if (!strcmp(kind, "log_range") && !(x[0] > 0)) return say(err, errsz, "%s.log_range: needs 0 < lo < hi", where), -1;
     p->lhs = 1;
     p->lhs_log = !strcmp(kind, "log_range");
     p->lo = x[0];
@@ -294,7 +299,8 @@ static int command_has_option(const char* exe, const char* command, const char* 
   snprintf(opt, sizeof opt, "--%s", name);
   for (const char* s = help_cache; (s = strstr(s, opt)); s += strlen(opt)) {
     char c = s[strlen(opt)];
-    if ((s == help_cache || s[-1] == ' ' || s[-1] == '[' || s[-1] == '\n') && (c == ' ' || c == '\n' || c == '=' || c == ']' || c == 0))
+    if ((s == help_cache || s[-1] == ' ' || s[-1] == '[' || s[-1] == '\n') &&
+        (c == ' ' || c == '\n' || c == '=' || c == ']' || c == 0))
       return 1;
   }
   return 0;
@@ -384,13 +390,15 @@ static int build_points(Sweep* sw, char* err, size_t errsz) {
       for (int i = 0; i < n; i++) {
         double u = (perm[i] + unit_rand(&rng)) / n;
         if (p->lhs) {
-          double v = p->lhs_log ? pow(10.0, log10(p->lo) + u * (log10(p->hi) - log10(p->lo))) : p->lo + u * (p->hi - p->lo);
+          double v =
+              p->lhs_log ? pow(10.0, log10(p->lo) + u * (log10(p->hi) - log10(p->lo))) : p->lo + u * (p->hi - p->lo);
           number_text(v, txt, sizeof txt);
         } else {
           int idx = (int)(u * p->nvalues);
           snprintf(txt, sizeof txt, "%s", p->values[idx < p->nvalues ? idx : p->nvalues - 1]);
         }
-        if (!(sw->point_values[(size_t)i * np + j] = dup_str(txt))) return free(perm), say(err, errsz, "out of memory"), -1;
+        if (!(sw->point_values[(size_t)i * np + j] = dup_str(txt)))
+          return free(perm), say(err, errsz, "out of memory"), -1;
       }
     }
     free(perm);
@@ -399,14 +407,16 @@ static int build_points(Sweep* sw, char* err, size_t errsz) {
   double total = 1;
   for (int j = 0; j < np; j++) {
     if (sw->param[j].lhs) {
-      say(err, errsz, "parameters.%s: a range is sampled only by a Latin hypercube design (\"design\": "
-                      "{\"latin_hypercube\": {\"samples\": N, \"seed\": S}}); a grid needs a list, linspace or logspace",
+      say(err, errsz,
+          "parameters.%s: a range is sampled only by a Latin hypercube design (\"design\": "
+          "{\"latin_hypercube\": {\"samples\": N, \"seed\": S}}); a grid needs a list, linspace or logspace",
           sw->param[j].name);
       return -1;
     }
     total *= sw->param[j].nvalues;
   }
-  if (total > SWEEP_MAX_POINTS) return say(err, errsz, "the grid has %.0f points (at most %d)", total, SWEEP_MAX_POINTS), -1;
+  if (total > SWEEP_MAX_POINTS)
+    return say(err, errsz, "the grid has %.0f points (at most %d)", total, SWEEP_MAX_POINTS), -1;
   int n = (int)total;
   sw->npoint = n;
   sw->point_values = calloc((size_t)n * (size_t)(np ? np : 1), sizeof(char*));
@@ -448,7 +458,8 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     goto done;
   }
   if (!strcmp(cmd->valuestring, "sweep") || !strcmp(cmd->valuestring, "study")) {
-    say(err, errsz, "%s: \"command\": '%s' cannot be swept (it has no single-run --json output)", path, cmd->valuestring);
+    say(err, errsz, "%s: \"command\": '%s' cannot be swept (it has no single-run --json output)", path,
+        cmd->valuestring);
     goto done;
   }
   snprintf(sw->command, sizeof sw->command, "%s", cmd->valuestring);
@@ -521,12 +532,14 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     static const char* const lk[] = {"samples", "seed", NULL};
     if (!lhs || check_keys(design, "design", dk, err, errsz) || !cJSON_IsObject(lhs) ||
         check_keys(lhs, "design.latin_hypercube", lk, err, errsz)) {
-      if (!*err) say(err, errsz, "%s: \"design\" is \"grid\" or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}", path);
+      if (!*err)
+        say(err, errsz, "%s: \"design\" is \"grid\" or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}", path);
       goto done;
     }
     const cJSON* ns = cJSON_GetObjectItemCaseSensitive(lhs, "samples");
     const cJSON* seed = cJSON_GetObjectItemCaseSensitive(lhs, "seed");
-    if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 || ns->valuedouble > SWEEP_MAX_POINTS) {
+    if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 ||
+        ns->valuedouble > SWEEP_MAX_POINTS) {
       say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, SWEEP_MAX_POINTS);
       goto done;
     }
@@ -539,7 +552,8 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
   }
   const cJSON* metrics = cJSON_GetObjectItemCaseSensitive(root, "metrics");
   if (!cJSON_IsArray(metrics) || cJSON_GetArraySize(metrics) == 0) {
-    say(err, errsz, "%s: \"metrics\" must list at least one key of 'sprung %s --json' (e.g. \"peak_grf\")", path, sw->command);
+    say(err, errsz, "%s: \"metrics\" must list at least one key of 'sprung %s --json' (e.g. \"peak_grf\")", path,
+        sw->command);
     goto done;
   }
   for (const cJSON* m = metrics->child; m; m = m->next) {
@@ -557,12 +571,14 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     say(err, errsz, "%s: \"database\" must be a file name", path);
     goto done;
   }
-  if (db && db->valuestring[0] == '/') snprintf(sw->database, sizeof sw->database, "%s", db->valuestring);
+  if (db && db->valuestring[0] == '/')
+    snprintf(sw->database, sizeof sw->database, "%s", db->valuestring);
   else {
     // relative to the spec's folder; default: the spec's name with .db
     const char* slash = strrchr(path, '/');
     int dirlen = slash ? (int)(slash - path + 1) : 0;
-    if (db) snprintf(sw->database, sizeof sw->database, "%.*s%s", dirlen, path, db->valuestring);
+    if (db)
+      snprintf(sw->database, sizeof sw->database, "%.*s%s", dirlen, path, db->valuestring);
     else {
       const char* dot = strrchr(path, '.');
       int stem = dot && dot > (slash ? slash : path) ? (int)(dot - path) : (int)strlen(path);
@@ -599,12 +615,13 @@ void sweep_free(Sweep* sw) {
   memset(sw, 0, sizeof *sw);
 }
 
-int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names,
-                 int nargs, const char* const* args, char* err, size_t errsz) {
+int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names, int nargs,
+                 const char* const* args, char* err, size_t errsz) {
   memset(sw, 0, sizeof *sw);
   if (nparam < 1 || nparam > SWEEP_MAX_PARAMS || nargs < 0 || nargs > SWEEP_MAX_ARGS)
     return say(err, errsz, "%s: %d parameters and %d arguments (at most %d and %d)", command, nparam, nargs,
-               SWEEP_MAX_PARAMS, SWEEP_MAX_ARGS), -1;
+               SWEEP_MAX_PARAMS, SWEEP_MAX_ARGS),
+           -1;
   snprintf(sw->command, sizeof sw->command, "%s", command);
   snprintf(sw->spec_path, sizeof sw->spec_path, "%s", command);
   snprintf(sw->database, sizeof sw->database, "%s", database);
@@ -689,8 +706,10 @@ void sweep_run_point(const Sweep* sw, int i, const char* exe, SweepResult* r) {
   if (r->exit_code != 0) {
     char line[900];
     last_line(etext, line, sizeof line);
-    if (r->exit_code > 128) say(r->error, sizeof r->error, "killed by signal %d: %s", r->exit_code - 128, line);
-    else say(r->error, sizeof r->error, "exit %d: %s", r->exit_code, line[0] ? line : "(no message)");
+    if (r->exit_code > 128)
+      say(r->error, sizeof r->error, "killed by signal %d: %s", r->exit_code - 128, line);
+    else
+      say(r->error, sizeof r->error, "exit %d: %s", r->exit_code, line[0] ? line : "(no message)");
     free(out), free(etext);
     return;
   }
@@ -739,9 +758,11 @@ static void signature(const Sweep* sw, char* out, size_t n) {
   size_t k = (size_t)snprintf(out, n, "command=%s model=%s args=", sw->command, sw->model_hash);
   for (int i = 0; i < sw->nargs && k < n; i++) k += (size_t)snprintf(out + k, n - k, "%s%s", i ? " " : "", sw->args[i]);
   if (k < n) k += (size_t)snprintf(out + k, n - k, " params=");
-  for (int j = 0; j < sw->nparam && k < n; j++) k += (size_t)snprintf(out + k, n - k, "%s%s", j ? "," : "", sw->param[j].name);
+  for (int j = 0; j < sw->nparam && k < n; j++)
+    k += (size_t)snprintf(out + k, n - k, "%s%s", j ? "," : "", sw->param[j].name);
   if (k < n) k += (size_t)snprintf(out + k, n - k, " metrics=");
-  for (int m = 0; m < sw->nmetric && k < n; m++) k += (size_t)snprintf(out + k, n - k, "%s%s", m ? "," : "", sw->metric[m].path);
+  for (int m = 0; m < sw->nmetric && k < n; m++)
+    k += (size_t)snprintf(out + k, n - k, "%s%s", m ? "," : "", sw->metric[m].path);
 }
 
 SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
@@ -754,8 +775,10 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
   }
   sqlite3_busy_timeout(d->db, 10000);
   char sql[16384], sig[4096];
-  if (exec_sql(d->db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"
-                      "CREATE TABLE IF NOT EXISTS sweep (key TEXT PRIMARY KEY, value TEXT);", err, errsz)) {
+  if (exec_sql(d->db,
+               "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"
+               "CREATE TABLE IF NOT EXISTS sweep (key TEXT PRIMARY KEY, value TEXT);",
+               err, errsz)) {
     char tmp[512];
     snprintf(tmp, sizeof tmp, "%s", err);
     say(err, errsz, "database '%s': %s", sw->database, tmp);
@@ -776,7 +799,8 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
   if (have_old && strcmp(old, sig)) {
     sqlite3_stmt* cnt = NULL;
     int rows = 0;
-    if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs", -1, &cnt, NULL) == SQLITE_OK && sqlite3_step(cnt) == SQLITE_ROW)
+    if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs", -1, &cnt, NULL) == SQLITE_OK &&
+        sqlite3_step(cnt) == SQLITE_ROW)
       rows = sqlite3_column_int(cnt, 0);
     sqlite3_finalize(cnt);
     if (rows > 0 && sw->cache) {
@@ -792,23 +816,28 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
         return NULL;
       }
     } else {
-      say(err, errsz, "the database '%s' holds another sweep (%s); this spec is (%s): give it another \"database\" or --db",
+      say(err, errsz,
+          "the database '%s' holds another sweep (%s); this spec is (%s): give it another \"database\" or --db",
           sw->database, old, sig);
       sweep_db_close(d);
       return NULL;
     }
   }
-  size_t k = (size_t)snprintf(sql, sizeof sql, "CREATE TABLE IF NOT EXISTS runs (point INTEGER NOT NULL, key TEXT NOT NULL UNIQUE");
+  size_t k = (size_t)snprintf(sql, sizeof sql,
+                              "CREATE TABLE IF NOT EXISTS runs (point INTEGER NOT NULL, key TEXT NOT NULL UNIQUE");
   for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
-  for (int m = 0; m < sw->nmetric; m++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
-  snprintf(sql + k, sizeof sql - k, ", status TEXT NOT NULL, error TEXT, exit_code INTEGER, wall_s REAL, version TEXT, "
-                                    "model_hash TEXT, json TEXT, finished TEXT);");
+  for (int m = 0; m < sw->nmetric; m++)
+    k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
+  snprintf(sql + k, sizeof sql - k,
+           ", status TEXT NOT NULL, error TEXT, exit_code INTEGER, wall_s REAL, version TEXT, "
+           "model_hash TEXT, json TEXT, finished TEXT);");
   if (exec_sql(d->db, sql, err, errsz)) {
     sweep_db_close(d);
     return NULL;
   }
-  sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO sweep (key, value) VALUES ('signature', ?1), ('spec', ?2), ('command', ?3)",
-                     -1, &st, NULL);
+  sqlite3_prepare_v2(
+      d->db, "INSERT OR REPLACE INTO sweep (key, value) VALUES ('signature', ?1), ('spec', ?2), ('command', ?3)", -1,
+      &st, NULL);
   if (st) {
     sqlite3_bind_text(st, 1, sig, -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 2, sw->spec_text, -1, SQLITE_TRANSIENT);
@@ -818,14 +847,18 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
   }
   k = (size_t)snprintf(sql, sizeof sql, "INSERT INTO runs (point, key");
   for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
-  for (int m = 0; m < sw->nmetric; m++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
-  k += (size_t)snprintf(sql + k, sizeof sql - k, ", status, error, exit_code, wall_s, version, model_hash, json, finished) VALUES (?, ?");
+  for (int m = 0; m < sw->nmetric; m++)
+    k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
+  k += (size_t)snprintf(sql + k, sizeof sql - k,
+                        ", status, error, exit_code, wall_s, version, model_hash, json, finished) VALUES (?, ?");
   for (int c = 0; c < sw->nparam + sw->nmetric + 7; c++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", ?");
   snprintf(sql + k, sizeof sql - k, ", strftime('%%Y-%%m-%%dT%%H:%%M:%%fZ','now'))");
   if (sqlite3_prepare_v2(d->db, sql, -1, &d->insert, NULL) != SQLITE_OK ||
       sqlite3_prepare_v2(d->db, "SELECT 1 FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(d->db, "SELECT status, error, json FROM runs WHERE key = ?", -1, &d->fetch, NULL) != SQLITE_OK) {
-    say(err, errsz, "database '%s': %s (was it made by an older sweep with other columns?)", sw->database, sqlite3_errmsg(d->db));
+      sqlite3_prepare_v2(d->db, "SELECT status, error, json FROM runs WHERE key = ?", -1, &d->fetch, NULL) !=
+          SQLITE_OK) {
+    say(err, errsz, "database '%s': %s (was it made by an older sweep with other columns?)", sw->database,
+        sqlite3_errmsg(d->db));
     sweep_db_close(d);
     return NULL;
   }
@@ -865,8 +898,10 @@ static const cJSON* json_path(const cJSON* j, const char* path) {
 static void bind_param(sqlite3_stmt* st, int col, const char* text) {
   char* end;
   double v = strtod(text, &end);
-  if (*text && !*end && isfinite(v)) sqlite3_bind_double(st, col, v);
-  else sqlite3_bind_text(st, col, text, -1, SQLITE_TRANSIENT);
+  if (*text && !*end && isfinite(v))
+    sqlite3_bind_double(st, col, v);
+  else
+    sqlite3_bind_text(st, col, text, -1, SQLITE_TRANSIENT);
 }
 
 int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz) {
@@ -885,8 +920,10 @@ int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* er
       strncat(keys, c != j->child ? ", " : "", sizeof keys - strlen(keys) - 1);
       strncat(keys, c->string, sizeof keys - strlen(keys) - 1);
     }
-    say(err, errsz, "unknown metric '%s': not in the output of 'sprung %s --json' (its keys: %s; nested keys as a.b, "
-                    "list items as a.0.b)", sw->metric[missing].path, sw->command, keys);
+    say(err, errsz,
+        "unknown metric '%s': not in the output of 'sprung %s --json' (its keys: %s; nested keys as a.b, "
+        "list items as a.0.b)",
+        sw->metric[missing].path, sw->command, keys);
     cJSON_Delete(j);
     return -2;
   }
@@ -899,10 +936,14 @@ int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* er
   for (int q = 0; q < sw->nparam; q++) bind_param(st, c++, sw->point_values[(size_t)i * sw->nparam + q]);
   for (int m = 0; m < sw->nmetric; m++, c++) {
     const cJSON* v = j ? json_path(j, sw->metric[m].path) : NULL;
-    if (!v || cJSON_IsNull(v)) sqlite3_bind_null(st, c);
-    else if (cJSON_IsNumber(v)) sqlite3_bind_double(st, c, v->valuedouble);
-    else if (cJSON_IsBool(v)) sqlite3_bind_int(st, c, cJSON_IsTrue(v));
-    else if (cJSON_IsString(v)) sqlite3_bind_text(st, c, v->valuestring, -1, SQLITE_TRANSIENT);
+    if (!v || cJSON_IsNull(v))
+      sqlite3_bind_null(st, c);
+    else if (cJSON_IsNumber(v))
+      sqlite3_bind_double(st, c, v->valuedouble);
+    else if (cJSON_IsBool(v))
+      sqlite3_bind_int(st, c, cJSON_IsTrue(v));
+    else if (cJSON_IsString(v))
+      sqlite3_bind_text(st, c, v->valuestring, -1, SQLITE_TRANSIENT);
     else {
       char* txt = cJSON_PrintUnformatted(v);
       sqlite3_bind_text(st, c, txt ? txt : "", -1, SQLITE_TRANSIENT);
@@ -911,14 +952,18 @@ int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* er
   }
   cJSON_Delete(j);
   sqlite3_bind_text(st, c++, r->ok ? "ok" : "failed", -1, SQLITE_STATIC);
-  if (r->ok) sqlite3_bind_null(st, c++);
-  else sqlite3_bind_text(st, c++, r->error, -1, SQLITE_TRANSIENT);
+  if (r->ok)
+    sqlite3_bind_null(st, c++);
+  else
+    sqlite3_bind_text(st, c++, r->error, -1, SQLITE_TRANSIENT);
   sqlite3_bind_int(st, c++, r->exit_code);
   sqlite3_bind_double(st, c++, r->wall_s);
   sqlite3_bind_text(st, c++, SPRUNG_VERSION_STRING, -1, SQLITE_STATIC);
   sqlite3_bind_text(st, c++, sw->model_hash, -1, SQLITE_STATIC);
-  if (r->json) sqlite3_bind_text(st, c++, r->json, -1, SQLITE_TRANSIENT);
-  else sqlite3_bind_null(st, c++);
+  if (r->json)
+    sqlite3_bind_text(st, c++, r->json, -1, SQLITE_TRANSIENT);
+  else
+    sqlite3_bind_null(st, c++);
   int rc = sqlite3_step(st); // autocommit: the row is durable when this returns
   if (rc != SQLITE_DONE) {
     say(err, errsz, "database '%s': %s", sw->database, sqlite3_errmsg(d->db));
@@ -949,8 +994,10 @@ int sweep_db_fetch(SweepDb* d, const Sweep* sw, int i, char** json, char* error,
   sqlite3_bind_text(d->fetch, 1, key, -1, SQLITE_TRANSIENT);
   int rc = sqlite3_step(d->fetch);
   if (rc != SQLITE_ROW) {
-    if (rc == SQLITE_DONE) say(error, n, "point %s is not in '%s'", key, sw->database);
-    else say(error, n, "database '%s': %s", sw->database, sqlite3_errmsg(d->db));
+    if (rc == SQLITE_DONE)
+      say(error, n, "point %s is not in '%s'", key, sw->database);
+    else
+      say(error, n, "database '%s': %s", sw->database, sqlite3_errmsg(d->db));
     return -1;
   }
   const char* status = (const char*)sqlite3_column_text(d->fetch, 0);
@@ -989,8 +1036,8 @@ static void progress_print(SweepProgress* p, int final) {
   double rate = el > 0 ? p->done / el : 0;
   double eta = rate > 0 ? (pending - p->done) / rate : NAN;
   fprintf(stderr, "\r[%d/%d] %.2f points/s, ETA %s%.0f s, %d failed%s%s", p->done + p->skipped, p->total, rate,
-          isfinite(eta) ? "" : "? ", isfinite(eta) ? eta : 0.0, p->failed,
-          p->skipped ? " (resumed)" : "", final ? "\n" : "   ");
+          isfinite(eta) ? "" : "? ", isfinite(eta) ? eta : 0.0, p->failed, p->skipped ? " (resumed)" : "",
+          final ? "\n" : "   ");
   fflush(stderr);
 }
 

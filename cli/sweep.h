@@ -21,12 +21,12 @@
 #define SWEEP_MAX_POINTS 1000000
 
 typedef struct SweepParam {
-  char name[64];    // the command's option without "--", e.g. "height"
-  char column[72];  // its column in the runs table ("p_height")
-  int nvalues;      // grid values (after expanding ranges); 0 for a Latin-hypercube range
-  char** values;    // (nvalues) the option's text, exactly as passed to the command
-  int lhs;          // 1: sampled by the Latin hypercube over [lo, hi]
-  int lhs_log;      // sample log10 uniformly
+  char name[64];   // the command's option without "--", e.g. "height"
+  char column[72]; // its column in the runs table ("p_height")
+  int nvalues;     // grid values (after expanding ranges); 0 for a Latin-hypercube range
+  char** values;   // (nvalues) the option's text, exactly as passed to the command
+  int lhs;         // 1: sampled by the Latin hypercube over [lo, hi]
+  int lhs_log;     // sample log10 uniformly
   double lo, hi;
 } SweepParam;
 
@@ -37,7 +37,7 @@ typedef struct SweepMetric {
 
 typedef struct Sweep {
   char spec_path[1024];
-  char* spec_text;        // the file as read (kept for the database's record of the sweep)
+  char* spec_text; // the file as read (kept for the database's record of the sweep)
   char command[32];
   int nargs;
   char* args[SWEEP_MAX_ARGS];
@@ -45,16 +45,16 @@ typedef struct Sweep {
   SweepParam param[SWEEP_MAX_PARAMS];
   int nmetric;
   SweepMetric metric[SWEEP_MAX_METRICS];
-  int lhs_samples;        // > 0: Latin hypercube design with this many points
+  int lhs_samples; // > 0: Latin hypercube design with this many points
   unsigned long long lhs_seed;
-  char database[1024];    // path of the SQLite file
-  char model_hash[17];    // FNV-1a of the command, its fixed args and every file they name
-                          // (sweep_define: also of the executable and the sprung libraries)
-  int cache;              // sweep_define: records of another signature are dropped, not an error
+  char database[1024]; // path of the SQLite file
+  char model_hash[17]; // FNV-1a of the command, its fixed args and every file they name
+                       // (sweep_define: also of the executable and the sprung libraries)
+  int cache;           // sweep_define: records of another signature are dropped, not an error
   int npoint;
-  char** point_values;    // npoint x nparam option texts (row-major)
-  int point_cap;          // sweep_add_point: rows allocated
-  int own_values;         // the texts in point_values are the sweep's own (freed with it)
+  char** point_values; // npoint x nparam option texts (row-major)
+  int point_cap;       // sweep_add_point: rows allocated
+  int own_values;      // the texts in point_values are the sweep's own (freed with it)
 } Sweep;
 
 /// Read and check a spec: unknown keys, empty ranges, bad designs are errors naming the key.
@@ -72,11 +72,11 @@ void sweep_point_key(const Sweep* sw, int i, char* out, size_t n);
 
 /// One run's outcome.
 typedef struct SweepResult {
-  int ok;            // the command exited 0 and printed a JSON object
-  int exit_code;     // the child's exit status (128 + signal if killed)
-  double wall_s;     // wall time of the child
-  char* json;        // its standard output (malloc'd), or NULL
-  char error[1024];  // on failure: the child's last stderr line, or why it did not run
+  int ok;           // the command exited 0 and printed a JSON object
+  int exit_code;    // the child's exit status (128 + signal if killed)
+  double wall_s;    // wall time of the child
+  char* json;       // its standard output (malloc'd), or NULL
+  char error[1024]; // on failure: the child's last stderr line, or why it did not run
 } SweepResult;
 
 /// Run point i as a child process and collect its output. Thread-safe.
@@ -88,8 +88,8 @@ void sweep_result_free(SweepResult* r);
 /// (may be NULL) are settings shared by every point, part of the sweep's identity. The identity
 /// also covers this executable and the sprung libraries it loaded: the database is a cache, and
 /// records made by another build are dropped and run again.
-int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names,
-                 int nargs, const char* const* args, char* err, size_t errsz);
+int sweep_define(Sweep* sw, const char* command, const char* database, int nparam, const char* const* names, int nargs,
+                 const char* const* args, char* err, size_t errsz);
 /// Append a point (nparam texts, copied); returns its index, or -1 when out of memory.
 int sweep_add_point(Sweep* sw, const char* const* values);
 
@@ -102,7 +102,7 @@ typedef struct SweepExec {
   const char* exe;    // runner NULL: each point is `exe COMMAND ...` as a child process
   SweepRunner runner; // else the points run in this process
   void* user;
-  int ran, skipped;   // out: points run now, points found already recorded
+  int ran, skipped; // out: points run now, points found already recorded
 } SweepExec;
 
 typedef struct SweepDb SweepDb;

@@ -17,7 +17,7 @@ typedef struct {
   char** name; // without the p_ / m_ prefix
   char** full; // as in the table
   long nrow;
-  double* v;   // nrow x ncol
+  double* v; // nrow x ncol
 } Rows;
 
 static void rows_free(Rows* r) {
@@ -74,7 +74,8 @@ static int rows_read(const char* db, Rows* r, char* err, size_t errsz) {
     }
     for (int k = 0; k < r->ncol; k++) {
       const int t = sqlite3_column_type(st, which[k]);
-      r->v[r->nrow * r->ncol + k] = t == SQLITE_INTEGER || t == SQLITE_FLOAT ? sqlite3_column_double(st, which[k]) : NAN;
+      r->v[r->nrow * r->ncol + k] =
+          t == SQLITE_INTEGER || t == SQLITE_FLOAT ? sqlite3_column_double(st, which[k]) : NAN;
     }
     r->nrow++;
   }
@@ -185,8 +186,10 @@ int sweep_export_plot(const char* db, const char* path, const char* x, const cha
     }
     qsort(xy, (size_t)n, 2 * sizeof(double), by_x); // a line along x
     for (long i = 0; i < n; i++) xs[off + i] = xy[2 * i], ys[off + i] = xy[2 * i + 1];
-    if (cz >= 0) snprintf(names[g], sizeof names[g], "%s = %g", by, zval[g]);
-    else snprintf(names[g], sizeof names[g], "%s", y);
+    if (cz >= 0)
+      snprintf(names[g], sizeof names[g], "%s = %g", by, zval[g]);
+    else
+      snprintf(names[g], sizeof names[g], "%s", y);
     series[g] = (sprSeries){names[g], xs + off, ys + off, (int)n, SPR_SERIES_MARKERS, 0};
     off += n;
   }

@@ -74,8 +74,8 @@ typedef struct {
   const double* v; // nrow x ncol, owned by csv
   // links with a ground force per link (grf_*:<link>, cop_*:<link>: "ground force per link" below)
   int nlink;
-  int* link_body;   // (nlink)
-  int* link_col;    // (6 nlink) cop_x, cop_y, cop_z, grf_x, grf_y, grf_z
+  int* link_body;    // (nlink)
+  int* link_col;     // (6 nlink) cop_x, cop_y, cop_z, grf_x, grf_y, grf_z
   char** link_label; // (nlink) "z: <link>" for the ground-reaction plot
 } Trace;
 
@@ -124,8 +124,10 @@ static int fail(const Trace* t, long line, const char* fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  if (line > 0) cli_error("%s:%ld: %s", t->path, line, msg);
-  else cli_error("%s: %s", t->path, msg);
+  if (line > 0)
+    cli_error("%s:%ld: %s", t->path, line, msg);
+  else
+    cli_error("%s: %s", t->path, msg);
   return -1;
 }
 
@@ -170,7 +172,8 @@ static int parse_comment(Trace* t, const char* s, long line) {
     Contact* c = &t->con[t->ncon];
     if (sscanf(s + 10, "%d %lf %lf %lf %lf", &c->body, &c->pos[0], &c->pos[1], &c->pos[2], &c->radius) != 5)
       return fail(t, line, "malformed '# contact' line (expected body x y z radius and a name)");
-    if (c->body < 0 || c->body >= t->nbody) return fail(t, line, "'# contact' names body %d, which does not exist", c->body);
+    if (c->body < 0 || c->body >= t->nbody)
+      return fail(t, line, "'# contact' names body %d, which does not exist", c->body);
     if (!(c->name = dupstr(skip_fields(s + 10, 5)))) return fail(t, line, "out of memory");
     t->ncon++;
   } else if (!strncmp(s, "# mesh ", 7)) {
@@ -181,7 +184,8 @@ static int parse_comment(Trace* t, const char* s, long line) {
                &me->rgba[3]) != 7)
       return fail(t, line, "malformed '# mesh' line (expected body nvert ntri r g b a)");
     t->nmesh++;
-    if (me->body < 0 || me->body >= t->nbody) return fail(t, line, "'# mesh' names body %d, which does not exist", me->body);
+    if (me->body < 0 || me->body >= t->nbody)
+      return fail(t, line, "'# mesh' names body %d, which does not exist", me->body);
     if (me->nv < 3 || me->nt < 1 || me->nv > 10000000 || me->nt > 10000000)
       return fail(t, line, "'# mesh' with %d vertices and %d triangles", me->nv, me->nt);
     me->v = malloc(sizeof(double) * 3 * (size_t)me->nv);
@@ -197,7 +201,8 @@ static int parse_comment(Trace* t, const char* s, long line) {
       if (end == p) return fail(t, line, "malformed mesh data");
       if (tri) {
         if (me->gott == 3 * me->nt) return fail(t, line, "more triangles than the '# mesh' line says");
-        if (!(x >= 0 && x < me->nv) || x != floor(x)) return fail(t, line, "triangle corner %g is not a vertex index", x);
+        if (!(x >= 0 && x < me->nv) || x != floor(x))
+          return fail(t, line, "triangle corner %g is not a vertex index", x);
         me->t[me->gott++] = (int)x;
       } else {
         if (me->gotv == 3 * me->nv) return fail(t, line, "more vertices than the '# mesh' line says");
@@ -412,7 +417,8 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
       for (int c = 0; c < 3; c++) vnum(pose, NULL, lerp_col(t, pc[7 * b + c], i, a), 6);
       double q[4], dot = 0, n = 0;
       if (a > 0)
-        for (int c = 0; c < 4; c++) dot += t->v[i * t->ncol + pc[7 * b + 3 + c]] * t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]];
+        for (int c = 0; c < 4; c++)
+          dot += t->v[i * t->ncol + pc[7 * b + 3 + c]] * t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]];
       for (int c = 0; c < 4; c++) {
         double q0 = t->v[i * t->ncol + pc[7 * b + 3 + c]];
         double q1 = a > 0 ? t->v[(i + 1) * t->ncol + pc[7 * b + 3 + c]] : q0;

@@ -7,8 +7,8 @@
 #include <stddef.h>
 
 typedef struct {
-  double fps;     // display rate of the poses, frames per second (default 60)
-  int plot_bins;  // time bins of the plots (min and max kept per bin; default 1000)
+  double fps;         // display rate of the poses, frames per second (default 60)
+  int plot_bins;      // time bins of the plots (min and max kept per bin; default 1000)
   const char* source; // what the page names as its source (default: the trace's file name)
 } CliViewOptions;
 

@@ -13,8 +13,9 @@
 
 // the recorder's columns, for cli_columns_grow / cli_columns_free
 #define COLUMNS(r) \
-  double** const cols[] = {&r->t, &r->com_x, &r->vcom_x, &r->hip_z, &r->q[0], &r->q[1], &r->q[2], &r->q_ref[0], \
-                           &r->q_ref[1], &r->q_ref[2], &r->tau[0], &r->tau[1], &r->tau[2], &r->grf, &r->defl}; \
+  double** const cols[] = {&r->t,      &r->com_x,  &r->vcom_x,   &r->hip_z,    &r->q[0], \
+                           &r->q[1],   &r->q[2],   &r->q_ref[0], &r->q_ref[1], &r->q_ref[2], \
+                           &r->tau[0], &r->tau[1], &r->tau[2],   &r->grf,      &r->defl}; \
   const int ncol = (int)(sizeof cols / sizeof cols[0])
 
 static int grow(WalkRecord* r) {

@@ -7,11 +7,11 @@
 #include "sprung/robots/standard_man.h"
 
 typedef struct {
-  double every_s;        // sampling interval, s (default 0.01)
-  double record_s;       // sampling interval of the recorded columns, s (0: every_s; below the
-                         // time step: every step, so that a plot shows every peak)
-  const char* trace_path;// optional: also write a CSV row (spr_trace) every every_s
-  int trace_flags;       // spr_trace_open_opt flags (SPR_TRACE_POSES)
+  double every_s;            // sampling interval, s (default 0.01)
+  double record_s;           // sampling interval of the recorded columns, s (0: every_s; below the
+                             // time step: every step, so that a plot shows every peak)
+  const char* trace_path;    // optional: also write a CSV row (spr_trace) every every_s
+  int trace_flags;           // spr_trace_open_opt flags (SPR_TRACE_POSES)
   const sprStandardMan* ref; // optional: the robot whose reference angles to record (else NAN)
   sprTrace* trace;
   long k, every, every_rec;
@@ -20,11 +20,11 @@ typedef struct {
   double* com_x;
   double* vcom_x;
   double* hip_z;
-  double* q[3];          // right leg hip, knee, ankle, rad
-  double* q_ref[3];      // the input profile
-  double* tau[3];        // right leg joint torques (prescribed or applied), N m
-  double* grf;           // total vertical ground force, N
-  double* defl;          // right leg K1 deflection, m (NAN if rigid)
+  double* q[3];     // right leg hip, knee, ankle, rad
+  double* q_ref[3]; // the input profile
+  double* tau[3];   // right leg joint torques (prescribed or applied), N m
+  double* grf;      // total vertical ground force, N
+  double* defl;     // right leg K1 deflection, m (NAN if rigid)
   int qa[3], dof[3], k1, rz;
   char err[256];
 } WalkRecord;

@@ -152,8 +152,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
     case SPR_SHAPE_CAPSULE:
     case SPR_SHAPE_CYLINDER:
       if (!(sz[0] > 0 && sz[1] > 0) || !isfinite(sz[0]) || !isfinite(sz[1])) {
-        spr__err(err, errsz, "%s: %s radius and length must be positive (got %g, %g m)", what, shape_name(in->shape), sz[0],
-                 sz[1]);
+        spr__err(err, errsz, "%s: %s radius and length must be positive (got %g, %g m)", what, shape_name(in->shape),
+                 sz[0], sz[1]);
         return -1;
       }
       break;
@@ -172,7 +172,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
     }
     case SPR_SHAPE_MESH: {
       if (!(in->scale[0] > 0 && in->scale[1] > 0 && in->scale[2] > 0) || !v3_finite(in->scale)) {
-        spr__err(err, errsz, "%s: mesh scale must be positive (got %g %g %g)", what, in->scale[0], in->scale[1], in->scale[2]);
+        spr__err(err, errsz, "%s: mesh scale must be positive (got %g %g %g)", what, in->scale[0], in->scale[1],
+                 in->scale[2]);
         return -1;
       }
       int nv, nt;
@@ -199,7 +200,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
       }
       char label[600];
       const int say_file = in->file && !strstr(what, in->file);
-      snprintf(label, sizeof label, "%s%s%s%s", what, say_file ? " (mesh '" : "", say_file ? in->file : "", say_file ? "')" : "");
+      snprintf(label, sizeof label, "%s%s%s%s", what, say_file ? " (mesh '" : "", say_file ? in->file : "",
+               say_file ? "')" : "");
       if (spr__mesh_check(label, nv, v, nt, t, err, errsz)) {
         free(v);
         free(t);
@@ -217,7 +219,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
         return -1;
       }
       if (!(in->hf_dx > 0 && in->hf_dy > 0) || !isfinite(in->hf_dx) || !isfinite(in->hf_dy)) {
-        spr__err(err, errsz, "%s: height-field spacing dx, dy must be positive (got %g, %g m)", what, in->hf_dx, in->hf_dy);
+        spr__err(err, errsz, "%s: height-field spacing dx, dy must be positive (got %g, %g m)", what, in->hf_dx,
+                 in->hf_dy);
         return -1;
       }
       double* h = NULL;
@@ -233,7 +236,8 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
         }
         for (int i = 0; i < nx * ny; i++)
           if (!isfinite(in->hf_height[i])) {
-            spr__err(err, errsz, "%s: height at row %d, column %d is not a finite number (a hole)", what, i / nx, i % nx);
+            spr__err(err, errsz, "%s: height at row %d, column %d is not a finite number (a hole)", what, i / nx,
+                     i % nx);
             return -1;
           }
         h = dup_mem(in->hf_height, (size_t)nx * ny * sizeof(double));
@@ -247,9 +251,7 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
       out->hf_height = h;
       break;
     }
-    default:
-      spr__err(err, errsz, "%s: unknown shape %d", what, (int)in->shape);
-      return -1;
+    default: spr__err(err, errsz, "%s: unknown shape %d", what, (int)in->shape); return -1;
   }
   if ((in->name && !(out->name = spr__strdup(in->name))) || (in->file && !(out->file = spr__strdup(in->file)))) {
     def_free(out);
@@ -625,7 +627,8 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
       if (!tr->hf) goto nomem;
       // ODE's rows run along its local z, which the placement turns into world -y: reverse them
       for (int r = 0; r < tr->ny; r++)
-        memcpy(tr->hf + (size_t)(tr->ny - 1 - r) * tr->nx, d->hf_height + (size_t)r * tr->nx, (size_t)tr->nx * sizeof(double));
+        memcpy(tr->hf + (size_t)(tr->ny - 1 - r) * tr->nx, d->hf_height + (size_t)r * tr->nx,
+               (size_t)tr->nx * sizeof(double));
     }
   }
   for (int i = 0; i < gs->ngeom; i++)
@@ -645,18 +648,21 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
     g->capacity = g->opt.capacity;
   } else {
     long cap = 64;
-    for (int i = 0; i < g->nitem; i++) cap += g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > 16 ? g->item[i].nvert : 16;
+    for (int i = 0; i < g->nitem; i++)
+      cap += g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > 16 ? g->item[i].nvert : 16;
     g->capacity = cap > 10000000 ? 10000000 : (int)cap;
   }
   // a link mesh touching a plane makes up to one contact per vertex: refuse what cannot fit
   for (int i = 0; i < gs->ngeom; i++)
     if (g->item[i].shape == SPR_SHAPE_MESH && g->item[i].nvert > g->capacity) {
-      spr__err(err, errsz,
-               "geom '%s': its collision mesh%s%s%s has %d vertices, so it can make up to %d contacts, more than the contact "
-               "buffer holds (capacity %d, short by %d): raise the capacity (sprGeomOptions.capacity, <sprung:collision "
-               "capacity=...>) or simplify the mesh",
-               g->item[i].name, gs->geom[i].file ? " '" : "", gs->geom[i].file ? gs->geom[i].file : "",
-               gs->geom[i].file ? "'" : "", g->item[i].nvert, g->item[i].nvert, g->capacity, g->item[i].nvert - g->capacity);
+      spr__err(
+          err, errsz,
+          "geom '%s': its collision mesh%s%s%s has %d vertices, so it can make up to %d contacts, more than the "
+          "contact "
+          "buffer holds (capacity %d, short by %d): raise the capacity (sprGeomOptions.capacity, <sprung:collision "
+          "capacity=...>) or simplify the mesh",
+          g->item[i].name, gs->geom[i].file ? " '" : "", gs->geom[i].file ? gs->geom[i].file : "",
+          gs->geom[i].file ? "'" : "", g->item[i].nvert, g->item[i].nvert, g->capacity, g->item[i].nvert - g->capacity);
       return -1;
     }
   (void)per_item_cap;
@@ -669,42 +675,42 @@ nomem:
 // ---------------------------------------------------------------- data
 
 typedef struct GContact {
-  int item, other;      // other: terrain index >= 0, or -1 - item for self-collision
+  int item, other; // other: terrain index >= 0, or -1 - item for self-collision
   double pos[3], normal[3], depth;
-  double pbody[3];      // the contact point in the body frame (lift-off accounting)
+  double pbody[3]; // the contact point in the body frame (lift-off accounting)
   double anchor[3];
-  double vt_last[3];    // slip velocity at the last mode update (the stick-slip law's reversal test)
+  double vt_last[3]; // slip velocity at the last mode update (the stick-slip law's reversal test)
   int mode;
   double force[3], fn;
 } GContact;
 
 struct sprGeomData {
   dSpaceID space;
-  dGeomID* item_geom;    // (nitem)
-  dGeomID* terr_geom;    // (nterr)
-  dTriMeshDataID* tmd;   // (nitem + nterr), NULL where not a mesh
+  dGeomID* item_geom;      // (nitem)
+  dGeomID* terr_geom;      // (nterr)
+  dTriMeshDataID* tmd;     // (nitem + nterr), NULL where not a mesh
   dHeightfieldDataID* hfd; // (nterr)
-  dContactGeom* raw;     // (capacity) ODE's output
-  int* raw_item;         // (capacity) the item and other of each raw contact
+  dContactGeom* raw;       // (capacity) ODE's output
+  int* raw_item;           // (capacity) the item and other of each raw contact
   int* raw_other;
   dContactGeom* scratch; // (COUNT_SCRATCH) for counting what did not fit
   int nraw, overflow;
-  GContact* cur;         // (capacity) this evaluation
-  GContact* prev;        // (capacity) the persistent set from the last step's end
+  GContact* cur;  // (capacity) this evaluation
+  GContact* prev; // (capacity) the persistent set from the last step's end
   int ncur, nprev;
-  unsigned char* used;   // (capacity) matching
-  GContact* show;        // the contacts of the last evaluation (cur, or prev after a step's end)
+  unsigned char* used; // (capacity) matching
+  GContact* show;      // the contacts of the last evaluation (cur, or prev after a step's end)
   int nshow;
   const struct sprGeomModel* gm;
   int nitem, nterr, capacity;
-  int lock;              // take g_trimesh_lock around the collision pass
+  int lock; // take g_trimesh_lock around the collision pass
   // merge_mesh_pair: a plane outside the space, the merged contacts, the groups' planes
   dGeomID plane;
-  dContactGeom* out;     // (capacity)
-  int* out_item;         // (capacity)
+  dContactGeom* out; // (capacity)
+  int* out_item;     // (capacity)
   int* out_other;
-  int* grp;              // (capacity) each raw contact's group, or -1
-  int* grp_tri;          // (capacity) each group's first triangle
+  int* grp;     // (capacity) each raw contact's group, or -1
+  int* grp_tri; // (capacity) each group's first triangle
 };
 
 static void set_pose(dGeomID g, const double* p, const double* R) {
@@ -750,8 +756,8 @@ static void warm_up(struct sprGeomData* g, dGeomID target) {
     e[k] = 0.5 * (bb[2 * k + 1] - bb[2 * k]) + 1e-3;
   }
   const double r = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-  dGeomID probe[5] = {dCreateBox(NULL, 2 * e[0], 2 * e[1], 2 * e[2]), dCreateSphere(NULL, r), dCreateCapsule(NULL, r, r),
-                      dCreateCylinder(NULL, r, 2 * r), dCreateRay(NULL, 2 * e[2])};
+  dGeomID probe[5] = {dCreateBox(NULL, 2 * e[0], 2 * e[1], 2 * e[2]), dCreateSphere(NULL, r),
+                      dCreateCapsule(NULL, r, r), dCreateCylinder(NULL, r, 2 * r), dCreateRay(NULL, 2 * e[2])};
   for (int k = 0; k < 5; k++) {
     if (!probe[k]) continue;
     if (k == 4)
@@ -795,7 +801,8 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
   g->grp_tri = calloc((size_t)cap, sizeof(int));
   g->plane = dCreatePlane(NULL, 0, 0, 1, 0);
   if (!g->item_geom || !g->terr_geom || !g->tmd || !g->hfd || !g->raw || !g->raw_item || !g->raw_other || !g->scratch ||
-      !g->cur || !g->prev || !g->used || !g->out || !g->out_item || !g->out_other || !g->grp || !g->grp_tri || !g->plane)
+      !g->cur || !g->prev || !g->used || !g->out || !g->out_item || !g->out_other || !g->grp || !g->grp_tri ||
+      !g->plane)
     goto nomem;
   // a simple space: AABB tests over all pairs (a robot has tens of geoms); ODE's hash space
   // allocates its hash table on every call, which the step loop must not do
@@ -832,9 +839,7 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     dGeomID geo = NULL;
     double R[9];
     switch (tr->shape) {
-      case SPR_SHAPE_PLANE:
-        geo = dCreatePlane(NULL, tr->normal[0], tr->normal[1], tr->normal[2], tr->height);
-        break;
+      case SPR_SHAPE_PLANE: geo = dCreatePlane(NULL, tr->normal[0], tr->normal[1], tr->normal[2], tr->height); break;
       case SPR_SHAPE_MESH:
         geo = make_mesh(&g->tmd[gm->nitem + t], tr->nvert, tr->vert, tr->ntri, tr->tri);
         if (geo) set_pose(geo, tr->pos, tr->R);
@@ -847,8 +852,8 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
           lo = fmin(lo, tr->hf[k]);
           hi = fmax(hi, tr->hf[k]);
         }
-        dGeomHeightfieldDataBuildDouble(g->hfd[t], tr->hf, 0, (tr->nx - 1) * tr->dx, (tr->ny - 1) * tr->dy, tr->nx, tr->ny,
-                                        1.0, 0.0, 1.0, 0);
+        dGeomHeightfieldDataBuildDouble(g->hfd[t], tr->hf, 0, (tr->nx - 1) * tr->dx, (tr->ny - 1) * tr->dy, tr->nx,
+                                        tr->ny, 1.0, 0.0, 1.0, 0);
         dGeomHeightfieldDataSetBounds(g->hfd[t], lo, hi);
         geo = dCreateHeightfield(NULL, g->hfd[t], 1);
         m3_mul(R, tr->R, hf_rot);
@@ -931,7 +936,8 @@ void spr__geom_data_copy(const sprModel* m, struct sprGeomData* dst, const struc
 
 static int pair_allowed(const struct sprGeomModel* gm, int a, int b) {
   for (int p = 0; p < gm->npair; p++)
-    if ((gm->pair[2 * p] == a && gm->pair[2 * p + 1] == b) || (gm->pair[2 * p] == b && gm->pair[2 * p + 1] == a)) return 1;
+    if ((gm->pair[2 * p] == a && gm->pair[2 * p + 1] == b) || (gm->pair[2 * p] == b && gm->pair[2 * p + 1] == a))
+      return 1;
   return 0;
 }
 
@@ -1199,10 +1205,11 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
   if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
   if (gm->has_mesh && g->overflow == 0) merge_coplanar(g);
   if (g->overflow > 0) {
-    snprintf(d->error, sizeof d->error,
-             "contact buffer overflow at t = %.9g s: %d contacts found, at least %d more did not fit (capacity %d); raise "
-             "the capacity (sprGeomOptions.capacity, <sprung:collision capacity=...>, --contact-capacity)",
-             d->time, g->nraw, g->overflow, g->capacity);
+    snprintf(
+        d->error, sizeof d->error,
+        "contact buffer overflow at t = %.9g s: %d contacts found, at least %d more did not fit (capacity %d); raise "
+        "the capacity (sprGeomOptions.capacity, <sprung:collision capacity=...>, --contact-capacity)",
+        d->time, g->nraw, g->overflow, g->capacity);
     return -1;
   }
   // 2b. one touch reported by several triangles (a sphere over a mesh vertex, a box corner on a

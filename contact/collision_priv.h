@@ -9,13 +9,13 @@
 // spec side: owned copies of the definitions (names, files, vertex, index and height arrays)
 struct sprGeomSpec {
   int ngeom, cap_geom;
-  sprGeomDef* geom;   // link geoms
+  sprGeomDef* geom; // link geoms
   int nterr, cap_terr;
-  sprGeomDef* terr;   // terrain elements
+  sprGeomDef* terr; // terrain elements
   int ncoll, cap_coll;
-  sprGeomDef* coll;   // URDF <collision> shapes, used on request
+  sprGeomDef* coll; // URDF <collision> shapes, used on request
   int npair, cap_pair;
-  int* pair;          // self-collision body pairs (2 per pair, spec body ids)
+  int* pair; // self-collision body pairs (2 per pair, spec body ids)
   int no_ground_plane;
   sprGeomOptions opt;
 };
@@ -25,46 +25,46 @@ enum { GI_GEOM = 0, GI_SPHERE_ELEMENT = 1, GI_POINT_ELEMENT = 2 };
 typedef struct GeomItem {
   int kind, index, body;
   sprShape shape;
-  double pos[3], R[9];      // in the body frame
+  double pos[3], R[9]; // in the body frame
   double size[3];
   int nvert, ntri;
-  double* vert;             // owned (meshes)
+  double* vert; // owned (meshes)
   int* tri;
   const sprContactParams* params;
-  const char* name;         // owned
+  const char* name; // owned
 } GeomItem;
 
 typedef struct Terrain {
   sprShape shape;
-  double pos[3], R[9];      // world
+  double pos[3], R[9]; // world
   double size[3], normal[3], height;
   int nvert, ntri;
-  double* vert;             // owned
+  double* vert; // owned
   int* tri;
   int nx, ny;
   double dx, dy;
-  double* hf;               // heights in ODE's row order (owned)
-  const char* name;         // owned
+  double* hf;       // heights in ODE's row order (owned)
+  const char* name; // owned
   // meshes, for merging what coplanar triangles report (collision.c, merge_mesh_pair): per
   // triangle its world plane (unit normal, offset) and world vertices, and per edge (k: vertex k
   // to k + 1) the triangle across it and whether that one lies in the same plane (owned)
-  double* tplane;           // (4 ntri) nx ny nz h: {p : n.p = h}
-  double* twv;              // (9 ntri) world vertices
-  unsigned char* tflat;     // (3 ntri)
-  int* tnbr;                // (3 ntri) the triangle across each edge, or -1
+  double* tplane;       // (4 ntri) nx ny nz h: {p : n.p = h}
+  double* twv;          // (9 ntri) world vertices
+  unsigned char* tflat; // (3 ntri)
+  int* tnbr;            // (3 ntri) the triangle across each edge, or -1
 } Terrain;
 
 struct sprGeomModel {
-  int nitem, ngeom;         // items: the ngeom link geoms first, then the contact elements
+  int nitem, ngeom; // items: the ngeom link geoms first, then the contact elements
   GeomItem* item;
   int nterr;
   Terrain* terr;
   int npair;
-  int* pair;                // model body ids
+  int* pair; // model body ids
   sprGeomOptions opt;
   int capacity;
-  int has_mesh;             // ODE's trimesh colliders share one cache unless it is thread-local
-  double up[3];             // against gravity: the direction point rays are cast from
+  int has_mesh; // ODE's trimesh colliders share one cache unless it is thread-local
+  double up[3]; // against gravity: the direction point rays are cast from
 };
 
 // terrain.c: read a height-field CSV (rows along y, columns along x); NaN, empty cells and ragged
@@ -72,8 +72,7 @@ struct sprGeomModel {
 int spr__hfield_read_csv(const char* path, double** h, int* nx, int* ny, char* err, size_t errsz);
 // check a triangle mesh: indices in range, finite vertices, no degenerate triangle, every edge
 // shared by at most two triangles with opposite orientation (manifold, consistently wound)
-int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err,
-                    size_t errsz);
+int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err, size_t errsz);
 // load a mesh file through the mesh loader into malloc'ed arrays
 int spr__mesh_file(const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri, char* err,
                    size_t errsz);

@@ -89,8 +89,10 @@ static int params_equal(const sprContactParams* a, const sprContactParams* b) {
 
 sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err, size_t errsz) {
   if (!preset_name_ok(name)) {
-    spr__err(err, errsz, "contact preset name '%s' is empty, longer than %d characters or has characters other than "
-             "letters, digits, '_' and '-'", name ? name : "(null)", PRESET_NAME - 1);
+    spr__err(err, errsz,
+             "contact preset name '%s' is empty, longer than %d characters or has characters other than "
+             "letters, digits, '_' and '-'",
+             name ? name : "(null)", PRESET_NAME - 1);
     return SPR_ERR_INVALID;
   }
   char msg[256];
@@ -160,17 +162,21 @@ sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t 
       return SPR_ERR_INVALID; \
     } \
   } while (0)
-  REQ(p->normal == SPR_NORMAL_KELVIN_VOIGT || p->normal == SPR_NORMAL_HUNT_CROSSLEY, "unknown normal law %d", (int)p->normal);
-  REQ(p->friction >= SPR_FRICTION_NONE && p->friction <= SPR_FRICTION_COULOMB, "unknown friction law %d", (int)p->friction);
+  REQ(p->normal == SPR_NORMAL_KELVIN_VOIGT || p->normal == SPR_NORMAL_HUNT_CROSSLEY, "unknown normal law %d",
+      (int)p->normal);
+  REQ(p->friction >= SPR_FRICTION_NONE && p->friction <= SPR_FRICTION_COULOMB, "unknown friction law %d",
+      (int)p->friction);
   REQ(isfinite(p->k) && p->k > 0, "stiffness k must be positive (got %g)", p->k);
   REQ(isfinite(p->c) && p->c >= 0, "damping c must not be negative (got %g)", p->c);
   REQ(isfinite(p->n) && p->n >= 1, "exponent n must be >= 1 (got %g)", p->n);
   if (p->friction != SPR_FRICTION_NONE) {
     REQ(isfinite(p->mu_k) && p->mu_k >= 0, "kinetic friction coefficient mu_k must not be negative (got %g)", p->mu_k);
-    REQ(isfinite(p->v_trans) && p->v_trans > 0, "transition velocity v_trans must be positive (got %g m/s)", p->v_trans);
+    REQ(isfinite(p->v_trans) && p->v_trans > 0, "transition velocity v_trans must be positive (got %g m/s)",
+        p->v_trans);
   }
   if (p->friction == SPR_FRICTION_STICK_SLIP || p->friction == SPR_FRICTION_CONTINUOUS)
-    REQ(isfinite(p->mu_s) && p->mu_s >= p->mu_k, "static friction coefficient mu_s (%g) must be >= mu_k (%g)", p->mu_s, p->mu_k);
+    REQ(isfinite(p->mu_s) && p->mu_s >= p->mu_k, "static friction coefficient mu_s (%g) must be >= mu_k (%g)", p->mu_s,
+        p->mu_k);
   if (p->friction == SPR_FRICTION_STICK_SLIP) {
     REQ(isfinite(p->k_t) && p->k_t > 0, "stiction stiffness k_t must be positive (got %g)", p->k_t);
     REQ(isfinite(p->d_t) && p->d_t >= 0, "stiction damping d_t must not be negative (got %g)", p->d_t);
@@ -181,10 +187,15 @@ sprStatus spr_contact_params_check(const sprContactParams* p, char* err, size_t 
 
 sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const char* value, char* err, size_t errsz) {
   if (!p || !key || !value)
-    return spr__fail(err, errsz, SPR_ERR_INVALID, "spr_contact_params_set: %s is NULL", !p ? "params" : !key ? "key" : "value");
+    return spr__fail(err, errsz, SPR_ERR_INVALID, "spr_contact_params_set: %s is NULL",
+                     !p     ? "params"
+                     : !key ? "key"
+                            : "value");
   if (strcmp(key, "normal") == 0) {
-    if (strcmp(value, "kelvin_voigt") == 0) p->normal = SPR_NORMAL_KELVIN_VOIGT;
-    else if (strcmp(value, "hunt_crossley") == 0) p->normal = SPR_NORMAL_HUNT_CROSSLEY;
+    if (strcmp(value, "kelvin_voigt") == 0)
+      p->normal = SPR_NORMAL_KELVIN_VOIGT;
+    else if (strcmp(value, "hunt_crossley") == 0)
+      p->normal = SPR_NORMAL_HUNT_CROSSLEY;
     else {
       spr__err(err, errsz, "contact parameter 'normal': unknown law '%s' (kelvin_voigt, hunt_crossley)", value);
       return SPR_ERR_INVALID;
@@ -192,20 +203,36 @@ sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const cha
     return SPR_OK;
   }
   if (strcmp(key, "friction") == 0) {
-    if (strcmp(value, "none") == 0) p->friction = SPR_FRICTION_NONE;
-    else if (strcmp(value, "stick_slip") == 0) p->friction = SPR_FRICTION_STICK_SLIP;
-    else if (strcmp(value, "continuous") == 0) p->friction = SPR_FRICTION_CONTINUOUS;
-    else if (strcmp(value, "coulomb") == 0) p->friction = SPR_FRICTION_COULOMB;
+    if (strcmp(value, "none") == 0)
+      p->friction = SPR_FRICTION_NONE;
+    else if (strcmp(value, "stick_slip") == 0)
+      p->friction = SPR_FRICTION_STICK_SLIP;
+    else if (strcmp(value, "continuous") == 0)
+      p->friction = SPR_FRICTION_CONTINUOUS;
+    else if (strcmp(value, "coulomb") == 0)
+      p->friction = SPR_FRICTION_COULOMB;
     else {
-      spr__err(err, errsz, "contact parameter 'friction': unknown law '%s' (none, stick_slip, continuous, coulomb)", value);
+      spr__err(err, errsz, "contact parameter 'friction': unknown law '%s' (none, stick_slip, continuous, coulomb)",
+               value);
       return SPR_ERR_INVALID;
     }
     return SPR_OK;
   }
   // numbers may carry a unit where one fits (units.h): k and k_t in N/mm, v_trans in m/s
-  struct { const char* name; double* field; const char* unit; } f[] = {
-      {"k", &p->k, "N/m"}, {"c", &p->c, ""}, {"lambda", &p->c, ""}, {"n", &p->n, ""}, {"mu_k", &p->mu_k, ""},
-      {"mu_s", &p->mu_s, ""}, {"v_trans", &p->v_trans, "m/s"}, {"k_t", &p->k_t, "N/m"}, {"d_t", &p->d_t, ""},
+  struct {
+    const char* name;
+    double* field;
+    const char* unit;
+  } f[] = {
+      {"k", &p->k, "N/m"},
+      {"c", &p->c, ""},
+      {"lambda", &p->c, ""},
+      {"n", &p->n, ""},
+      {"mu_k", &p->mu_k, ""},
+      {"mu_s", &p->mu_s, ""},
+      {"v_trans", &p->v_trans, "m/s"},
+      {"k_t", &p->k_t, "N/m"},
+      {"d_t", &p->d_t, ""},
       {"damp_compression_only", NULL, ""},
   };
   for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
@@ -216,12 +243,16 @@ sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const cha
       spr__err(err, errsz, "contact parameter '%s': %s", key, msg);
       return SPR_ERR_INVALID;
     }
-    if (f[i].field) *f[i].field = v;
-    else p->damp_compression_only = v != 0;
+    if (f[i].field)
+      *f[i].field = v;
+    else
+      p->damp_compression_only = v != 0;
     return SPR_OK;
   }
   spr__err(err, errsz,
-           "unknown contact parameter '%s' (normal, friction, k, c, n, mu_k, mu_s, v_trans, k_t, d_t, damp_compression_only)", key);
+           "unknown contact parameter '%s' (normal, friction, k, c, n, mu_k, mu_s, v_trans, k_t, d_t, "
+           "damp_compression_only)",
+           key);
   return SPR_ERR_INVALID;
 }
 
@@ -278,8 +309,8 @@ static double stiction_energy(const sprContactParams* p, const double* pc, const
 // body's material point at the contact and v its velocity relative to the other side. Mode and
 // anchor are read, and written when update_modes (stick-slip) or always (the memoryless laws).
 void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
-                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
-                      double* quad_ground, double* F, double* fn_out) {
+                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r, double* quad_ground,
+                      double* F, double* fn_out) {
   double t[3], vt[3];
   const double vn = v3_dot(v, n);
   tangential(vt, v, n);
@@ -306,9 +337,7 @@ void spr__contact_law(const sprContactParams* p, double depth, const double* n, 
   // friction
   double ft[3] = {0, 0, 0};
   switch (p->friction) {
-    case SPR_FRICTION_NONE:
-      *mode_io = SPR_CONTACT_SLIP;
-      break;
+    case SPR_FRICTION_NONE: *mode_io = SPR_CONTACT_SLIP; break;
     case SPR_FRICTION_STICK_SLIP: {
       int mode = *mode_io;
       if (update_modes) {
@@ -464,7 +493,8 @@ double spr__contact_law_frequency(const sprContactParams* p, double mass) {
 double spr__contact_max_frequency(const sprModel* m, const char** which) {
   double wmax = 0;
   for (int c = 0; c < m->ncontact; c++) {
-    if (!(m->body_mass[m->con_body[c]] > 0)) continue; // a massless frame moves with the bodies below it: no own vibration
+    if (!(m->body_mass[m->con_body[c]] > 0))
+      continue; // a massless frame moves with the bodies below it: no own vibration
     double w = spr__contact_law_frequency(&m->con_params[c], m->body_mass[m->con_body[c]]);
     if (w > wmax) {
       wmax = w;

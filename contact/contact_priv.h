@@ -16,13 +16,12 @@ void spr__contact_reset(const sprModel* m, sprData* d);
 // the force laws of one contact, shared by the plane fast path and the geometry module
 // (anchor and vt_last: the stick-slip anchor and the slip velocity at the last mode update)
 void spr__contact_law(const sprContactParams* p, double depth, const double* n, const double* pc, const double* v,
-                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r,
-                      double* quad_ground, double* F, double* fn_out);
+                      int* mode_io, double* anchor, double* vt_last, int update_modes, sprRates* r, double* quad_ground,
+                      double* F, double* fn_out);
 double spr__contact_law_frequency(const sprContactParams* p, double mass);
 // plane contact c's sphere centre, the body's material point touching the plane and (v != NULL)
 // that point's arm from the COM and velocity, at the evaluated poses (contact/contact.c)
-void spr__contact_point(const sprModel* m, const sprData* d, int c, double* centre, double* pc, double* arm,
-                        double* v);
+void spr__contact_point(const sprModel* m, const sprData* d, int c, double* centre, double* pc, double* arm, double* v);
 // contact c's stick-slip transition where its switching function is zero (an event's boundary
 // case; contact/contact.c); 1 if the mode changed
 int spr__contact_cross(const sprModel* m, sprData* d, int c);

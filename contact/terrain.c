@@ -42,8 +42,9 @@ int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, cha
   }
   for (long k = 0; k < ny * nx; k++)
     if (!isfinite(h[k])) {
-      spr__err(err, errsz, "%s:%ld: column %d: height is %g (a hole in the height field: every cell needs a finite height)",
-               path, spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k]);
+      spr__err(err, errsz,
+               "%s:%ld: column %d: height is %g (a hole in the height field: every cell needs a finite height)", path,
+               spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k]);
       goto done;
     }
   double* copy = malloc((size_t)(ny * nx) * sizeof(double));
@@ -64,8 +65,8 @@ done:
 // ---------------------------------------------------------------- meshes
 
 typedef struct {
-  int a, b;   // a < b
-  int fwd;    // 1 if the triangle runs a -> b
+  int a, b; // a < b
+  int fwd;  // 1 if the triangle runs a -> b
   int tri;
 } Edge;
 
@@ -76,7 +77,8 @@ static int edge_cmp(const void* x, const void* y) {
   return e->tri < f->tri ? -1 : e->tri > f->tri;
 }
 
-int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err, size_t errsz) {
+int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err,
+                    size_t errsz) {
   for (int i = 0; i < nvert; i++)
     if (!v3_finite(vert + 3 * i)) {
       spr__err(err, errsz, "%s: vertex %d is not finite", what, i);
@@ -128,8 +130,8 @@ int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, c
     int j = i;
     while (j < 3 * ntri && e[j].a == e[i].a && e[j].b == e[i].b) j++;
     if (j - i > 2) {
-      spr__err(err, errsz, "%s is not manifold: edge %d-%d is shared by %d triangles (%d, %d, %d, ...)", what, e[i].a, e[i].b,
-               j - i, e[i].tri, e[i + 1].tri, e[i + 2].tri);
+      spr__err(err, errsz, "%s is not manifold: edge %d-%d is shared by %d triangles (%d, %d, %d, ...)", what, e[i].a,
+               e[i].b, j - i, e[i].tri, e[i + 1].tri, e[i + 2].tri);
       rc = -1;
     } else if (j - i == 2 && e[i].fwd == e[i + 1].fwd) {
       spr__err(err, errsz,
@@ -192,16 +194,24 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
   if (!g || !key || !value) return SPR_ERR_INVALID;
   char msg[256];
   if (!strcmp(key, "type")) {
-    static const struct { const char* n; sprShape s; } T[] = {
-        {"plane", SPR_SHAPE_PLANE}, {"slope", SPR_SHAPE_PLANE},        {"box", SPR_SHAPE_BOX},
-        {"sphere", SPR_SHAPE_SPHERE}, {"capsule", SPR_SHAPE_CAPSULE}, {"cylinder", SPR_SHAPE_CYLINDER},
-        {"heightfield", SPR_SHAPE_HEIGHTFIELD}, {"mesh", SPR_SHAPE_MESH}};
+    static const struct {
+      const char* n;
+      sprShape s;
+    } T[] = {{"plane", SPR_SHAPE_PLANE},
+             {"slope", SPR_SHAPE_PLANE},
+             {"box", SPR_SHAPE_BOX},
+             {"sphere", SPR_SHAPE_SPHERE},
+             {"capsule", SPR_SHAPE_CAPSULE},
+             {"cylinder", SPR_SHAPE_CYLINDER},
+             {"heightfield", SPR_SHAPE_HEIGHTFIELD},
+             {"mesh", SPR_SHAPE_MESH}};
     for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)
       if (!strcmp(value, T[i].n)) {
         g->shape = T[i].s;
         return SPR_OK;
       }
-    spr__err(err, errsz, "terrain type '%s' is unknown (plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, none)",
+    spr__err(err, errsz,
+             "terrain type '%s' is unknown (plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, none)",
              value);
     return SPR_ERR_INVALID;
   }
@@ -213,9 +223,13 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
     g->name = value;
     return SPR_OK;
   }
-  struct { const char* k; double* v; int n; const char* unit; } V[] = {
-      {"xyz", g->pos, 3, "m"}, {"pos", g->pos, 3, "m"}, {"rpy", g->rpy, 3, "rad"}, {"normal", g->normal, 3, NULL},
-      {"size", g->size, 3, "m"}, {"scale", g->scale, 3, NULL}};
+  struct {
+    const char* k;
+    double* v;
+    int n;
+    const char* unit;
+  } V[] = {{"xyz", g->pos, 3, "m"},        {"pos", g->pos, 3, "m"},   {"rpy", g->rpy, 3, "rad"},
+           {"normal", g->normal, 3, NULL}, {"size", g->size, 3, "m"}, {"scale", g->scale, 3, NULL}};
   for (size_t i = 0; i < sizeof V / sizeof V[0]; i++) {
     if (strcmp(key, V[i].k)) continue;
     double tmp[3];
@@ -229,9 +243,15 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
     if (!strcmp(key, "scale") && n == 1) V[i].v[1] = V[i].v[2] = tmp[0];
     return SPR_OK;
   }
-  struct { const char* k; double* v; const char* unit; } S[] = {
-      {"height", &g->height, "m"}, {"dx", &g->hf_dx, "m"}, {"dy", &g->hf_dy, "m"},
-      {"radius", &g->size[0], "m"}, {"length", &g->size[1], "m"}};
+  struct {
+    const char* k;
+    double* v;
+    const char* unit;
+  } S[] = {{"height", &g->height, "m"},
+           {"dx", &g->hf_dx, "m"},
+           {"dy", &g->hf_dy, "m"},
+           {"radius", &g->size[0], "m"},
+           {"length", &g->size[1], "m"}};
   for (size_t i = 0; i < sizeof S / sizeof S[0]; i++) {
     if (strcmp(key, S[i].k)) continue;
     if (spr_parse_quantity(value, S[i].unit, S[i].v, msg, sizeof msg) != SPR_OK) {
@@ -252,7 +272,8 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
     return SPR_OK;
   }
   spr__err(err, errsz,
-           "unknown terrain key '%s' (type, name, xyz, rpy, size, radius, length, normal, height, slope, file, scale, dx, dy)",
+           "unknown terrain key '%s' (type, name, xyz, rpy, size, radius, length, normal, height, slope, file, scale, "
+           "dx, dy)",
            key);
   return SPR_ERR_INVALID;
 }

@@ -126,19 +126,24 @@ static sprStatus copy_table(const sprActuatorPlugin* p, Entry* e, char* err, siz
     return SPR_OK;
   }
   if (p->abi != SPR_PLUGIN_ABI) {
-    spr__err(err, errsz, "plugin table has plugin ABI version %d; this sprung loads versions 1 and %d (rebuild the "
-             "plugin against this sprung's plugin.h)", p->abi, SPR_PLUGIN_ABI);
+    spr__err(err, errsz,
+             "plugin table has plugin ABI version %d; this sprung loads versions 1 and %d (rebuild the "
+             "plugin against this sprung's plugin.h)",
+             p->abi, SPR_PLUGIN_ABI);
     return SPR_ERR_PLUGIN;
   }
   if (p->struct_size < MIN_TABLE_SIZE) {
-    spr__err(err, errsz, "plugin table is %u bytes, smaller than any ABI %d table (%zu): set it with "
-             "spr_plugin_default() or SPR_PLUGIN_TABLE_HEADER", p->struct_size, SPR_PLUGIN_ABI, (size_t)MIN_TABLE_SIZE);
+    spr__err(err, errsz,
+             "plugin table is %u bytes, smaller than any ABI %d table (%zu): set it with "
+             "spr_plugin_default() or SPR_PLUGIN_TABLE_HEADER",
+             p->struct_size, SPR_PLUGIN_ABI, (size_t)MIN_TABLE_SIZE);
     return SPR_ERR_PLUGIN;
   }
   if (p->struct_size > sizeof(sprActuatorPlugin)) {
-    spr__err(err, errsz, "plugin '%s' has a %u-byte table, larger than this sprung's (%zu): it was built against a "
-             "newer plugin.h; rebuild it against this sprung's", valid_name(p->name) ? p->name : "?", p->struct_size,
-             sizeof(sprActuatorPlugin));
+    spr__err(err, errsz,
+             "plugin '%s' has a %u-byte table, larger than this sprung's (%zu): it was built against a "
+             "newer plugin.h; rebuild it against this sprung's",
+             valid_name(p->name) ? p->name : "?", p->struct_size, sizeof(sprActuatorPlugin));
     return SPR_ERR_PLUGIN;
   }
   // fields the plugin's header did not have stay zero: unknown callbacks read as NULL
@@ -177,8 +182,8 @@ static sprStatus check_table(const sprActuatorPlugin* p, char* err, size_t errsz
     const sprParam* q = &p->params[k];
     if (!valid_name(q->name) || !q->unit || !q->doc || !(q->min <= q->max) ||
         (!isnan(q->dflt) && (q->dflt < q->min || q->dflt > q->max))) {
-      spr__err(err, errsz, "plugin '%s': parameter %d ('%s') is malformed (name, unit, doc, range, default)", p->name, k,
-               q->name ? q->name : "(null)");
+      spr__err(err, errsz, "plugin '%s': parameter %d ('%s') is malformed (name, unit, doc, range, default)", p->name,
+               k, q->name ? q->name : "(null)");
       return SPR_ERR_PLUGIN;
     }
     for (int j = 0; j < k; j++)
@@ -259,8 +264,10 @@ sprStatus spr_plugin_load(const char* path, const sprActuatorPlugin** out, char*
   }
   void* sym = dlsym(h, "spr_plugin_entry");
   if (!sym) {
-    spr__err(err, errsz, "'%s' is not a sprung plugin: it exports no spr_plugin_entry function (declare it with "
-             "SPR_PLUGIN_EXPORT)", path);
+    spr__err(err, errsz,
+             "'%s' is not a sprung plugin: it exports no spr_plugin_entry function (declare it with "
+             "SPR_PLUGIN_EXPORT)",
+             path);
     dlclose(h);
     return SPR_ERR_PLUGIN;
   }
@@ -538,14 +545,15 @@ sprStatus spr_actuator_stiffness(const sprModel* m, sprData* d, int a, double* K
     return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: %s is NULL", !m ? "model" : !d ? "data" : "K");
   if (a < 0 || a >= m->nact)
     return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: actuator id %d is out of range (model '%s' has %d)",
-                      a, m->name, m->nact);
+                     a, m->name, m->nact);
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   const sprActuatorPlugin* p = m->act_plugin[a];
   enum { MAXC = 64 };
   if (p->ncoord > MAXC || p->nstate > MAXC)
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_actuator_stiffness: actuator '%s' has more than %d internal coordinates or states",
-                      m->act_name[a], MAXC);
+    return SPR__FAIL(d, SPR_ERR_INVALID,
+                     "spr_actuator_stiffness: actuator '%s' has more than %d internal coordinates or states",
+                     m->act_name[a], MAXC);
   double q[SPR_ACT_MAXJOINT], qd[SPR_ACT_MAXJOINT], xdd[MAXC], sd[MAXC];
   const int nj = m->act_njoint[a];
   sprActuatorCompute io = {

@@ -21,12 +21,11 @@ typedef struct sprBackendClass {
   // push the state; kinematics() and forward_dynamics() then refer to it
   void (*set_state)(sprBackend* b, const sprModel* m, const double* q, const double* qd);
   // body frames, COMs and velocities in the world frame (see sprData's body_* arrays)
-  void (*kinematics)(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
-                     double* omega, double* vcom);
+  void (*kinematics)(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
+                     double* vcom);
   // accelerations from generalized forces tau (nv) and body wrenches (nbody x 6: force at the
   // COM and torque about the COM, world frame); gravity is in the wrenches. 0 on success.
-  int (*forward_dynamics)(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
-                          double* qdd);
+  int (*forward_dynamics)(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd);
   // column dof of the inverse mass matrix (nv), valid after forward_dynamics at the same state
   int (*minv_column)(sprBackend* b, const sprModel* m, int dof, double* out);
   // M^-1 tau (nv) for any tau, under the same terms as minv_column; NULL = not supplied (the

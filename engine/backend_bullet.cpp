@@ -28,34 +28,34 @@ extern "C" {
 namespace {
 
 struct BodyMap {
-  int link;        // Bullet link index, -1 = base
-  double P[9];     // principal axes (columns) in the body frame
+  int link;    // Bullet link index, -1 = base
+  double P[9]; // principal axes (columns) in the body frame
   double lambda[3];
-  int P_identity;  // inertia already diagonal in body axes: skip the rotation
+  int P_identity; // inertia already diagonal in body axes: skip the rotation
 };
 
-}  // namespace
+} // namespace
 
 struct sprBackend {
   btMultiBody* mb;
   int nlinks;
-  int nvirt;       // virtual root links
+  int nvirt; // virtual root links
   int floating;
-  int ndof;        // Bullet DOFs (excluding a floating base)
-  BodyMap* body;   // (nbody)
-  int* link_dof;   // sprung DOF of each Bullet joint DOF (ndof)
-  btVector3* omega_loc;   // (nlinks + 1)
-  btVector3* vel_loc;     // (nlinks + 1)
-  double* rot_wl;         // local -> world rotation per link, row-major ((nlinks + 1) x 9)
-  double* pos_com;        // COM world position per link ((nlinks + 1) x 3)
+  int ndof;             // Bullet DOFs (excluding a floating base)
+  BodyMap* body;        // (nbody)
+  int* link_dof;        // sprung DOF of each Bullet joint DOF (ndof)
+  btVector3* omega_loc; // (nlinks + 1)
+  btVector3* vel_loc;   // (nlinks + 1)
+  double* rot_wl;       // local -> world rotation per link, row-major ((nlinks + 1) x 9)
+  double* pos_com;      // COM world position per link ((nlinks + 1) x 3)
   btAlignedObjectArray<btScalar> sr, sr2;
   btAlignedObjectArray<btVector3> sv, sv2;
   btAlignedObjectArray<btMatrix3x3> sm;
-  double* fvec;           // (6 + ndof)
-  double* dvec;           // (6 + ndof)
-  double* jvel;           // joint velocity of each link as last set (nlinks)
-  double r_root[3];       // floating root: COM - origin, world (from the last set_state)
-  double w_root[3];       // floating root: angular velocity, world
+  double* fvec;     // (6 + ndof)
+  double* dvec;     // (6 + ndof)
+  double* jvel;     // joint velocity of each link as last set (nlinks)
+  double r_root[3]; // floating root: COM - origin, world (from the last set_state)
+  double w_root[3]; // floating root: angular velocity, world
 };
 
 static btQuaternion quat_of(const double* R) {
@@ -93,7 +93,9 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   b->floating = m->root_type == SPR_ROOT_FLOATING;
   int nvirt = 0;
   switch (m->root_type) {
-    case SPR_ROOT_FIXED: case SPR_ROOT_FLOATING: case SPR_ROOT_SLIDER: nvirt = 0; break;
+    case SPR_ROOT_FIXED:
+    case SPR_ROOT_FLOATING:
+    case SPR_ROOT_SLIDER: nvirt = 0; break;
     case SPR_ROOT_PLANAR_XZ: nvirt = 1; break;
     case SPR_ROOT_PLANAR_XZ_PITCH: nvirt = 2; break;
   }
@@ -119,7 +121,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   const BodyMap& B0 = b->body[0];
   const double* com0 = m->body_com;
   double R0P[9], RbT[9];
-  m3_mul(R0P, m->jnt_rot, B0.P);  // root principal frame in the world at q = 0
+  m3_mul(R0P, m->jnt_rot, B0.P); // root principal frame in the world at q = 0
   btVector3 I0(B0.lambda[0], B0.lambda[1], B0.lambda[2]);
   if (root_is_base) {
     b->mb = new btMultiBody(b->nlinks, m->body_mass[0], I0, m->root_type == SPR_ROOT_FIXED, false);
@@ -140,7 +142,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   // root joint as virtual links from the world base
   if (!root_is_base) {
     double Z[9], dloc[3], aw[3], athis[3];
-    m3_transpose(Z, R0P);  // world -> root principal frame
+    m3_transpose(Z, R0P); // world -> root principal frame
     m3_tmulv(dloc, B0.P, com0);
     btVector3 d = vec(dloc);
     if (m->root_type == SPR_ROOT_SLIDER) {
@@ -182,9 +184,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
       case SPR_JOINT_PRISMATIC:
         mb->setupPrismatic(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(a_loc), vec(e_loc), vec(d_loc), true);
         break;
-      default:
-        mb->setupFixed(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(e_loc), vec(d_loc), true);
-        break;
+      default: mb->setupFixed(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(e_loc), vec(d_loc), true); break;
     }
   }
   mb->finalizeMultiDof();
@@ -290,7 +290,7 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
     double Z[9], r[3], rw[3];
     mat_of(Zm, Z);
     double* Rl = b->rot_wl + 9 * (l + 1);
-    m3_mult(Rl, b->rot_wl + 9 * (pl + 1), Z);  // local -> world = parent's local -> world times Z^T
+    m3_mult(Rl, b->rot_wl + 9 * (pl + 1), Z); // local -> world = parent's local -> world times Z^T
     const btVector3& rv = link.m_cachedRVector;
     v3_set(r, rv[0], rv[1], rv[2]);
     m3_mulv(rw, Rl, r);
@@ -313,7 +313,7 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
     if (Bi.P_identity)
       memcpy(R, Rl, 9 * sizeof(double));
     else
-      m3_mult(R, Rl, Bi.P);  // body axes = principal frame * P^T
+      m3_mult(R, Rl, Bi.P); // body axes = principal frame * P^T
     v3_copy(xcom + 3 * i, b->pos_com + 3 * s);
     m3_mulv(c, R, m->body_com + 3 * i);
     v3_sub(xpos + 3 * i, xcom + 3 * i, c);
@@ -324,8 +324,7 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   }
 }
 
-static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
-                                 double* qdd) {
+static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
   try {
     btMultiBody* mb = b->mb;
     // The applied forces are written into the links directly: what clearForcesAndTorques() and
@@ -379,9 +378,7 @@ static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double*
       v3_copy(qdd + 3, wd);
     }
     return 0;
-  } catch (...) {
-    return -1;
-  }
+  } catch (...) { return -1; }
 }
 
 static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* out) {
@@ -395,7 +392,9 @@ static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* o
         double e[3] = {0, 0, 0}, t[3];
         e[dof] = 1.0;
         v3_cross(t, b->r_root, e);
-        b->fvec[0] = -t[0]; b->fvec[1] = -t[1]; b->fvec[2] = -t[2];
+        b->fvec[0] = -t[0];
+        b->fvec[1] = -t[1];
+        b->fvec[2] = -t[2];
         b->fvec[3 + dof] = 1.0;
       } else {
         b->fvec[dof - 3] = 1.0;
@@ -413,9 +412,7 @@ static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* o
       v3_copy(out + 3, wd);
     }
     return 0;
-  } catch (...) {
-    return -1;
-  }
+  } catch (...) { return -1; }
 }
 
 extern "C" {
@@ -423,9 +420,7 @@ extern "C" {
 static sprBackend* bt_create(const sprModel* m, char* err, size_t errsz) {
   try {
     return create_impl(m, err, errsz);
-  } catch (const std::bad_alloc&) {
-    spr__err(err, errsz, "out of memory creating the Bullet multibody");
-  } catch (...) {
+  } catch (const std::bad_alloc&) { spr__err(err, errsz, "out of memory creating the Bullet multibody"); } catch (...) {
     spr__err(err, errsz, "Bullet raised an exception while building the multibody");
   }
   return nullptr;
@@ -454,4 +449,4 @@ const sprBackendClass spr__bullet_backend = {
     "bullet", bt_create, bt_destroy, bt_set_state, bt_kinematics, bt_forward_dynamics, bt_minv_column, nullptr,
 };
 
-}  // extern "C"
+} // extern "C"

@@ -23,28 +23,28 @@
 #include "rbd.h"
 
 struct sprBackend {
-  int nb, nr;       // bodies; root DOFs
-  double S0[36];    // root columns (6 x nr, column k at S0 + 6k): (omega, velocity at O) per unit qd
-  double H0[36];    // Cholesky factor (lower, row-major nr x nr) of S0^T IA0 S0 from the last pass
-  double c0[6];     // root velocity-product acceleration
-  double proot[3];  // O: the root body's origin, world
-  int* dof;         // (nb) the body's DOF, -1 = fixed joint (and the root)
-  double* R;        // (nb x 9) body -> world, row-major
-  double* p;        // (nb x 3) body origin, world
-  double* xcom;     // (nb x 3) COM, world
-  double* c;        // (nb x 3) COM - O
-  double* S;        // (nb x 6) joint motion per unit qd
-  double* v;        // (nb x 6) spatial velocity
-  double* cb;       // (nb x 6) velocity-product acceleration of the joint
-  double* IA;       // (nb x 36) articulated inertia, row-major
-  double* pA;       // (nb x 6) articulated bias force
-  double* U;        // (nb x 6) IA S
-  double* Dinv;     // (nb) 1 / (S^T IA S)
-  double* u;        // (nb) tau - S^T pA
-  double* a;        // (nb x 6) spatial acceleration
-  int* mark;        // (nb) minv_apply: bodies on the paths of tau's DOFs, marked with stamp
+  int nb, nr;      // bodies; root DOFs
+  double S0[36];   // root columns (6 x nr, column k at S0 + 6k): (omega, velocity at O) per unit qd
+  double H0[36];   // Cholesky factor (lower, row-major nr x nr) of S0^T IA0 S0 from the last pass
+  double c0[6];    // root velocity-product acceleration
+  double proot[3]; // O: the root body's origin, world
+  int* dof;        // (nb) the body's DOF, -1 = fixed joint (and the root)
+  double* R;       // (nb x 9) body -> world, row-major
+  double* p;       // (nb x 3) body origin, world
+  double* xcom;    // (nb x 3) COM, world
+  double* c;       // (nb x 3) COM - O
+  double* S;       // (nb x 6) joint motion per unit qd
+  double* v;       // (nb x 6) spatial velocity
+  double* cb;      // (nb x 6) velocity-product acceleration of the joint
+  double* IA;      // (nb x 36) articulated inertia, row-major
+  double* pA;      // (nb x 6) articulated bias force
+  double* U;       // (nb x 6) IA S
+  double* Dinv;    // (nb) 1 / (S^T IA S)
+  double* u;       // (nb) tau - S^T pA
+  double* a;       // (nb x 6) spatial acceleration
+  int* mark;       // (nb) minv_apply: bodies on the paths of tau's DOFs, marked with stamp
   int stamp;
-  int* cpath;       // bodies on the paths from the root to the coupled DOFs, parents first
+  int* cpath; // bodies on the paths from the root to the coupled DOFs, parents first
   int ncpath;
   // bodies welded to their parent (fixed joints) move as one rigid body with the nearest body
   // above them that has a DOF (or the root): the group's inertia is summed once at create
@@ -152,9 +152,22 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
     memset(b->mark, 0, (size_t)nb * sizeof(int));
   }
   double* s = b->R + 9 * (size_t)nb;
-#define TAKE(f, k) (b->f = s, s += (size_t)(k) * nb)
-  TAKE(p, 3); TAKE(xcom, 3); TAKE(c, 3); TAKE(S, 6); TAKE(v, 6); TAKE(cb, 6); TAKE(IA, 36); TAKE(pA, 6);
-  TAKE(U, 6); TAKE(Dinv, 1); TAKE(u, 1); TAKE(a, 6); TAKE(gmass, 1); TAKE(gcom, 3); TAKE(ginertia, 9);
+#define TAKE(f, k) (b->f = s, s += (size_t)(k)*nb)
+  TAKE(p, 3);
+  TAKE(xcom, 3);
+  TAKE(c, 3);
+  TAKE(S, 6);
+  TAKE(v, 6);
+  TAKE(cb, 6);
+  TAKE(IA, 36);
+  TAKE(pA, 6);
+  TAKE(U, 6);
+  TAKE(Dinv, 1);
+  TAKE(u, 1);
+  TAKE(a, 6);
+  TAKE(gmass, 1);
+  TAKE(gcom, 3);
+  TAKE(ginertia, 9);
 #undef TAKE
   fuse_groups(b, m);
   for (int i = 0; i < nb; i++) b->dof[i] = i > 0 && m->jnt_nv[i] ? m->jnt_dadr[i] : -1;
@@ -163,9 +176,13 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   switch (m->root_type) {
     case SPR_ROOT_FIXED: break;
     case SPR_ROOT_SLIDER: v3_copy(S0 + 3, m->jnt_axis); break;
-    case SPR_ROOT_PLANAR_XZ_PITCH: S0[12 + 1] = 1; // pitch: omega along y; then x, z as planar
+    case SPR_ROOT_PLANAR_XZ_PITCH:
+      S0[12 + 1] = 1; // pitch: omega along y; then x, z as planar
     /* fall through */
-    case SPR_ROOT_PLANAR_XZ: S0[3] = 1; S0[6 + 5] = 1; break;
+    case SPR_ROOT_PLANAR_XZ:
+      S0[3] = 1;
+      S0[6 + 5] = 1;
+      break;
     case SPR_ROOT_FLOATING:
       for (int k = 0; k < 3; k++) {
         S0[6 * k + 3 + k] = 1;   // qd[k]: velocity of the origin
@@ -267,9 +284,15 @@ static void body_inertia(sprBackend* b, int g) {
   // [[Ic + m (|c|^2 1 - c c^T), m [c]x], [-m [c]x, m 1]]
   for (int r = 0; r < 3; r++)
     for (int k = 0; k < 3; k++) I[6 * r + k] = Ic[3 * r + k] + (r == k ? mass * cc : 0.0) - mc[r] * c[k];
-  I[3] = 0;       I[4] = -mc[2]; I[5] = mc[1];
-  I[9] = mc[2];   I[10] = 0;     I[11] = -mc[0];
-  I[15] = -mc[1]; I[16] = mc[0]; I[17] = 0;
+  I[3] = 0;
+  I[4] = -mc[2];
+  I[5] = mc[1];
+  I[9] = mc[2];
+  I[10] = 0;
+  I[11] = -mc[0];
+  I[15] = -mc[1];
+  I[16] = mc[0];
+  I[17] = 0;
   for (int r = 0; r < 3; r++)
     for (int k = 0; k < 3; k++) {
       I[6 * (r + 3) + k] = I[6 * k + 3 + r]; // -m [c]x = (m [c]x)^T
@@ -374,8 +397,7 @@ static void root_accel(sprBackend* b, const double* tau, const double* f, int bi
   }
 }
 
-static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
-                                double* qdd) {
+static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
   const int nb = b->nb;
   for (int i = 0; i < nb; i++)
     if (b->group[i] == i) body_inertia(b, i);
@@ -447,8 +469,10 @@ static int nat_minv_column(sprBackend* b, const sprModel* m, int dof, double* ou
       for (int j = 0; j < 6; j++) f[j] += b->U[6 * i + j] * uD;
     }
   }
-  if (b->nr) root_accel(b, e, f, 0, out);
-  else memset(b->a, 0, 6 * sizeof(double));
+  if (b->nr)
+    root_accel(b, e, f, 0, out);
+  else
+    memset(b->a, 0, 6 * sizeof(double));
   forward_pass(b, m, 0, out);
   return 0;
 }
@@ -491,11 +515,15 @@ static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, i
     }
   }
   for (int i = nb - 1; i > 0; i--) {
-    if (mark[i] == st) minv_back(b, m, tau, i);
-    else b->u[i] = 0.0;
+    if (mark[i] == st)
+      minv_back(b, m, tau, i);
+    else
+      b->u[i] = 0.0;
   }
-  if (b->nr) root_accel(b, tau, b->pA, 0, out);
-  else memset(b->a, 0, 6 * sizeof(double));
+  if (b->nr)
+    root_accel(b, tau, b->pA, 0, out);
+  else
+    memset(b->a, 0, 6 * sizeof(double));
   if (!coupled) {
     forward_pass(b, m, 0, out);
     return 0;
@@ -515,6 +543,6 @@ static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, i
 }
 
 const sprBackendClass spr__native_backend = {
-    "native", nat_create, nat_destroy, nat_set_state, nat_kinematics, nat_forward_dynamics, nat_minv_column,
-    nat_minv_apply,
+    "native",       nat_create,           nat_destroy,     nat_set_state,
+    nat_kinematics, nat_forward_dynamics, nat_minv_column, nat_minv_apply,
 };

@@ -47,7 +47,12 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   sprModel* m = calloc(1, sizeof *m);
   struct sprModelPriv* priv = calloc(1, sizeof *priv);
   if (!parent_joint || !order || !newidx || !stack || !m || !priv) {
-    free(parent_joint); free(order); free(newidx); free(stack); free(m); free(priv);
+    free(parent_joint);
+    free(order);
+    free(newidx);
+    free(stack);
+    free(m);
+    free(priv);
     spr__err(err, errsz, "out of memory");
     return NULL;
   }
@@ -80,7 +85,8 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     int* first = malloc((size_t)nb * sizeof(int)); // first child joint of body b, then next sibling
     int* next = malloc((size_t)(s->njoint + 1) * sizeof(int));
     if (!first || !next) {
-      free(first); free(next);
+      free(first);
+      free(next);
       goto nomem;
     }
     for (int b = 0; b < nb; b++) first[b] = -1;
@@ -103,7 +109,8 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       top += cnt;
       for (int j = first[b], k = 0; j >= 0; j = next[j], k++) stack[base + cnt - 1 - k] = s->joint[j].child;
     }
-    free(first); free(next);
+    free(first);
+    free(next);
     if (n < nb) {
       int c = 0;
       while (newidx[c] >= 0) c++;
@@ -211,13 +218,17 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
     for (int i = 0; i < nb; i++) {
       if (body_mass[i] > 0) continue;
       if (i == 0 && s->root.type != SPR_ROOT_FIXED) {
-        spr__err(err, errsz, "root body '%s' has no mass but its root joint lets it move: give it a mass, "
-                 "or make a body with mass the root", body_name[0]);
+        spr__err(err, errsz,
+                 "root body '%s' has no mass but its root joint lets it move: give it a mass, "
+                 "or make a body with mass the root",
+                 body_name[0]);
         goto fail;
       }
       if (i > 0 && jnt_type[i] != SPR_JOINT_FIXED && !(sub[i] > 0)) {
-        spr__err(err, errsz, "body '%s' has no mass and nothing attached below it has: joint '%s' moves no inertia "
-                 "(give the body a mass, or make the joint fixed)", body_name[i], jnt_name[i]);
+        spr__err(err, errsz,
+                 "body '%s' has no mass and nothing attached below it has: joint '%s' moves no inertia "
+                 "(give the body a mass, or make the joint fixed)",
+                 body_name[i], jnt_name[i]);
         goto fail;
       }
     }
@@ -323,7 +334,8 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       goto fail;
     }
     char msg[256] = "";
-    if (p->validate && p->validate(act_param + paramadr, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], msg, sizeof msg)) {
+    if (p->validate &&
+        p->validate(act_param + paramadr, sa->njoint, &priv->act_jinfo[SPR_ACT_MAXJOINT * a], msg, sizeof msg)) {
       spr__err(err, errsz, "actuator '%s' (%s): %s", sa->name, p->name, msg);
       goto fail;
     }
@@ -442,13 +454,19 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   if (m->opt.timestep <= 0) m->opt.timestep = m->timestep_suggested;
   if (spr__divergence_setup(m)) goto nomem;
 
-  free(parent_joint); free(order); free(newidx); free(stack);
+  free(parent_joint);
+  free(order);
+  free(newidx);
+  free(stack);
   return m;
 
 nomem:
   spr__err(err, errsz, "out of memory");
 fail:
-  free(parent_joint); free(order); free(newidx); free(stack);
+  free(parent_joint);
+  free(order);
+  free(newidx);
+  free(stack);
   spr_model_free(m);
   return NULL;
 }

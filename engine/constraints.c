@@ -35,11 +35,24 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
   struct {
     double** p;
     size_t n;
-  } blocks[] = {{&H->J, R * nv1},   {&H->W, R * nv1},        {&H->A, R * R},           {&H->bias, R},
-                {&H->perr, R},      {&H->dir, 3 * R},        {&H->rhs, R},             {&H->lam, R},
-                {&H->y, R},         {&H->jv, 3 * nv1},        {&H->jw, 3 * nv1},
-                {&H->qfrc, nv1},    {&H->dq, nv1},           {&H->q0, (size_t)m->nq + 1}, {&H->qd0, nv1},
-                {&H->x0, (size_t)m->nx + 1}, {&H->xd0, (size_t)m->nx + 1}, {&H->s0, (size_t)m->ns + 1},
+  } blocks[] = {{&H->J, R * nv1},
+                {&H->W, R * nv1},
+                {&H->A, R * R},
+                {&H->bias, R},
+                {&H->perr, R},
+                {&H->dir, 3 * R},
+                {&H->rhs, R},
+                {&H->lam, R},
+                {&H->y, R},
+                {&H->jv, 3 * nv1},
+                {&H->jw, 3 * nv1},
+                {&H->qfrc, nv1},
+                {&H->dq, nv1},
+                {&H->q0, (size_t)m->nq + 1},
+                {&H->qd0, nv1},
+                {&H->x0, (size_t)m->nx + 1},
+                {&H->xd0, (size_t)m->nx + 1},
+                {&H->s0, (size_t)m->ns + 1},
                 {&H->anchor0, 6 * (size_t)m->ncontact + 1}};
   for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++)
     if (!(*blocks[i].p = calloc(blocks[i].n, sizeof(double)))) goto fail;
@@ -58,8 +71,8 @@ fail:
 
 void spr__hybrid_free(sprHybrid* H) {
   if (!H) return;
-  double* arr[] = {H->J, H->W, H->A, H->bias, H->perr, H->dir, H->rhs, H->lam, H->y, H->Minv,
-                   H->jv, H->jw, H->qfrc, H->dq, H->q0, H->qd0, H->x0, H->xd0, H->s0, H->anchor0};
+  double* arr[] = {H->J,  H->W,  H->A,    H->bias, H->perr, H->dir, H->rhs, H->lam, H->y,  H->Minv,
+                   H->jv, H->jw, H->qfrc, H->dq,   H->q0,   H->qd0, H->x0,  H->xd0, H->s0, H->anchor0};
   for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
   free(H->perm);
   free(H->rcon);
@@ -77,7 +90,8 @@ void spr__hybrid_copy(const sprModel* m, sprHybrid* dst, const sprHybrid* src) {
   dst->event_tol = src->event_tol;
   dst->have_qfrc = src->have_qfrc;
   memcpy(dst->qfrc, src->qfrc, (size_t)m->nv * sizeof(double));
-  if (src->Minv && !dst->Minv) dst->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)); // NULL: the step says so
+  if (src->Minv && !dst->Minv)
+    dst->Minv = calloc((size_t)m->nv * (size_t)m->nv + 1, sizeof(double)); // NULL: the step says so
 }
 
 void spr__hybrid_reset(sprHybrid* H) {
@@ -294,9 +308,19 @@ static int solve_psd(double* A, const double* b, double* x, int n, int* perm, do
       if (A[j * n + j] > A[p * n + p]) p = j;
     if (!(A[p * n + p] > tol)) break;
     if (p != k) {
-      for (int j = 0; j < n; j++) { double t = A[k * n + j]; A[k * n + j] = A[p * n + j]; A[p * n + j] = t; }
-      for (int i = 0; i < n; i++) { double t = A[i * n + k]; A[i * n + k] = A[i * n + p]; A[i * n + p] = t; }
-      int t = perm[k]; perm[k] = perm[p]; perm[p] = t;
+      for (int j = 0; j < n; j++) {
+        double t = A[k * n + j];
+        A[k * n + j] = A[p * n + j];
+        A[p * n + j] = t;
+      }
+      for (int i = 0; i < n; i++) {
+        double t = A[i * n + k];
+        A[i * n + k] = A[i * n + p];
+        A[i * n + p] = t;
+      }
+      int t = perm[k];
+      perm[k] = perm[p];
+      perm[p] = t;
     }
     const double l = sqrt(A[k * n + k]);
     A[k * n + k] = l;
@@ -476,7 +500,8 @@ static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates*
     }
     double a = d->qdd[f] - mult * d->qdd[l];
     if (w > 0) {
-      const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - cc[2 * r + 1];
+      const double perr =
+          d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - cc[2 * r + 1];
       a += 2 * w * (d->qd[f] - mult * d->qd[l]) + w * w * perr;
     }
     H->rhs[r] = -a;
@@ -579,7 +604,8 @@ int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* de
     return SPR_NONE;
   }
   if (def->type == SPR_CONSTRAINT_ROLL && (!(def->radius > 0) || !isfinite(def->radius) || m->nv > 64)) {
-    spr__err(err, errsz, "rolling constraint on body '%s': radius %g must be positive and finite (and the model at most 64 DOFs)",
+    spr__err(err, errsz,
+             "rolling constraint on body '%s': radius %g must be positive and finite (and the model at most 64 DOFs)",
              m->body_name[def->body], def->radius);
     return SPR_NONE;
   }
@@ -627,7 +653,8 @@ int spr_constraint_add(const sprModel* m, sprData* d, const sprConstraintDef* de
 sprStatus spr_constraint_remove(sprData* d, int c) {
   sprHybrid* H = hyb(d);
   if (!H || c < 0 || c >= SPR_MAX_CONSTRAINTS || !H->con[c].used)
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_remove: %s", !H ? "data is NULL" : "no active constraint has this id");
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_remove: %s",
+                     !H ? "data is NULL" : "no active constraint has this id");
   H->con[c].used = 0;
   H->ncon--;
   d->priv->valid = 0;
@@ -655,7 +682,8 @@ int spr_constraint_active(const sprData* d, int c) {
 sprStatus spr_constraint_set_baumgarte(sprData* d, double omega) {
   sprHybrid* H = hyb(d);
   if (!H || !(omega >= 0) || !isfinite(omega))
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_set_baumgarte: %s", !H ? "data is NULL" : "omega must be finite and >= 0 (1/s)");
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_set_baumgarte: %s",
+                     !H ? "data is NULL" : "omega must be finite and >= 0 (1/s)");
   H->baumgarte = omega;
   d->priv->valid = 0;
   return SPR_OK;
@@ -665,7 +693,7 @@ sprStatus spr_constraint_force(const sprModel* m, sprData* d, int c, double forc
   sprHybrid* H = hyb(d);
   if (!m || !H || !force || !spr_constraint_active(d, c))
     return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_force: %s",
-                      !m || !H || !force ? "model, data or output is NULL" : "no active constraint has this id");
+                     !m || !H || !force ? "model, data or output is NULL" : "no active constraint has this id");
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   v3_copy(force, H->con[c].force);
@@ -724,7 +752,8 @@ static sprStatus velocity_projection(const sprModel* m, sprData* d, sprImpact* o
   if (st != SPR_OK) return st;
   const double K0 = kinetic(m, d);
   const int nr = build_rows(m, d, H);
-  if (form_system(m, d, H, nr)) return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_impact: the inverse-mass columns failed at t = %.9g s", d->time);
+  if (form_system(m, d, H, nr))
+    return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_impact: the inverse-mass columns failed at t = %.9g s", d->time);
   for (int r = 0; r < nr; r++) H->rhs[r] = -row_velocity(m, H, d, r);
   const int rank = solve_psd(H->A, H->rhs, H->lam, nr, H->perm, H->y);
   for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].impulse, 0, 0, 0);
@@ -765,7 +794,8 @@ sprStatus spr_impact(const sprModel* m, sprData* d, sprImpact* out) {
 sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int maxit) {
   sprHybrid* H = hyb(d);
   if (!m || !H || !(tol > 0))
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_project: %s", !m || !H ? "model or data is NULL" : "tol must be > 0");
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_constraint_project: %s",
+                     !m || !H ? "model or data is NULL" : "tol must be > 0");
   if (!has_rows(m, H)) return SPR_OK;
   const int nv = m->nv;
   for (int it = 0; it < maxit; it++) {
@@ -788,7 +818,8 @@ sprStatus spr_constraint_project(const sprModel* m, sprData* d, double tol, int 
     }
     if (emax <= tol || nh == 0) break;
     if (form_system(m, d, H, nh))
-      return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_constraint_project: the inverse-mass columns failed at t = %.9g s", d->time);
+      return SPR__FAIL(d, SPR_ERR_BACKEND, "spr_constraint_project: the inverse-mass columns failed at t = %.9g s",
+                       d->time);
     for (int r = 0; r < nh; r++) H->rhs[r] = -H->perr[r];
     solve_psd(H->A, H->rhs, H->lam, nh, H->perm, H->y);
     for (int i = 0; i < nv; i++) H->dq[i] = 0;

@@ -147,13 +147,15 @@ sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double mul
   if (!g) return SPR_ERR_NOMEM;
   for (int i = 0; i < g->ncouple; i++)
     if (g->couple[i].follower == follower) {
-      snprintf(s->error, sizeof s->error, "joint '%s' already follows joint '%s'", f->name, s->joint[g->couple[i].leader].name);
+      snprintf(s->error, sizeof s->error, "joint '%s' already follows joint '%s'", f->name,
+               s->joint[g->couple[i].leader].name);
       return SPR_ERR_INVALID;
     }
   // no cycles: walk up the leaders of the leader
   for (int j = leader, steps = 0; steps <= g->ncouple; steps++) {
     if (j == follower) {
-      snprintf(s->error, sizeof s->error, "coupling of joint '%s' to '%s' closes a cycle of couplings", f->name, l->name);
+      snprintf(s->error, sizeof s->error, "coupling of joint '%s' to '%s' closes a cycle of couplings", f->name,
+               l->name);
       return SPR_ERR_INVALID;
     }
     int next = -1;
@@ -178,8 +180,10 @@ int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* er
   priv->geom = mg;
   int nm = g ? g->nmesh : 0;
   for (int i = 0; i < nm; i++) {
-    if (g->mesh[i].kind == SPR_MESH_VISUAL) mg->nvisual++;
-    else mg->ncollision++;
+    if (g->mesh[i].kind == SPR_MESH_VISUAL)
+      mg->nvisual++;
+    else
+      mg->ncollision++;
   }
   mg->visual = spr__arena_alloc(&priv->arena, (size_t)(mg->nvisual + 1) * sizeof(ModelMesh));
   mg->collision = spr__arena_alloc(&priv->arena, (size_t)(mg->ncollision + 1) * sizeof(ModelMesh));
@@ -205,7 +209,8 @@ int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* er
   priv->couple_coef = spr__arena_alloc(&priv->arena, (size_t)(2 * ncp + 1) * sizeof(double));
   if (!priv->couple_dof || !priv->couple_coef) goto nomem;
   if (ncp > 0 && priv->npresc > 0) {
-    spr__err(err, errsz, "joint '%s' follows joint '%s' (a coupling): couplings cannot be combined with prescribed joints",
+    spr__err(err, errsz,
+             "joint '%s' follows joint '%s' (a coupling): couplings cannot be combined with prescribed joints",
              s->joint[g->couple[0].follower].name, s->joint[g->couple[0].leader].name);
     return -1;
   }

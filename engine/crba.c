@@ -72,8 +72,8 @@ static void crb_to_parent(const sprModel* m, double* work, int i) {
   const double rr = v3_dot(r, r), rh = v3_dot(r, h);
   for (int a = 0; a < 3; a++)
     for (int k = 0; k < 3; k++)
-      P[C_I + 3 * a + k] += I[3 * a + k] + M * ((a == k) * rr - r[a] * r[k]) + 2 * (a == k) * rh - h[a] * r[k] -
-                            r[a] * h[k];
+      P[C_I + 3 * a + k] +=
+          I[3 * a + k] + M * ((a == k) * rr - r[a] * r[k]) + 2 * (a == k) * rh - h[a] * r[k] - r[a] * h[k];
   for (int k = 0; k < 3; k++) P[C_H + k] += h[k] + M * r[k];
   P[C_M] += M;
 }
@@ -95,8 +95,15 @@ static int root_twists(const sprModel* m, double S[6][6]) {
   switch (m->root_type) {
     case SPR_ROOT_FIXED: return 0;
     case SPR_ROOT_SLIDER: v3_copy(S[0] + 3, m->jnt_axis); return 1;
-    case SPR_ROOT_PLANAR_XZ: S[0][3] = 1; S[1][5] = 1; return 2;
-    case SPR_ROOT_PLANAR_XZ_PITCH: S[0][3] = 1; S[1][5] = 1; S[2][1] = 1; return 3;
+    case SPR_ROOT_PLANAR_XZ:
+      S[0][3] = 1;
+      S[1][5] = 1;
+      return 2;
+    case SPR_ROOT_PLANAR_XZ_PITCH:
+      S[0][3] = 1;
+      S[1][5] = 1;
+      S[2][1] = 1;
+      return 3;
     case SPR_ROOT_FLOATING:
       for (int k = 0; k < 3; k++) S[k][3 + k] = S[3 + k][k] = 1;
       return 6;
@@ -188,8 +195,16 @@ int spr__mass_diag(const sprModel* m, const double* q, double* Md) {
     case SPR_ROOT_FIXED: break;
     case SPR_ROOT_SLIDER: Md[0] = M; break;
     case SPR_ROOT_PLANAR_XZ: Md[0] = Md[1] = M; break;
-    case SPR_ROOT_PLANAR_XZ_PITCH: Md[0] = Md[1] = M; Md[2] = I0[4]; break;
-    case SPR_ROOT_FLOATING: Md[0] = Md[1] = Md[2] = M; Md[3] = I0[0]; Md[4] = I0[4]; Md[5] = I0[8]; break;
+    case SPR_ROOT_PLANAR_XZ_PITCH:
+      Md[0] = Md[1] = M;
+      Md[2] = I0[4];
+      break;
+    case SPR_ROOT_FLOATING:
+      Md[0] = Md[1] = Md[2] = M;
+      Md[3] = I0[0];
+      Md[4] = I0[4];
+      Md[5] = I0[8];
+      break;
   }
   for (int k = 0; k < m->nv; k++) Md[k] += m->dof_armature[k];
   free(work);

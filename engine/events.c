@@ -56,7 +56,8 @@ double spr_guard_value(const sprModel* m, sprData* d, int i) {
 sprStatus spr_event_set_tolerance(sprData* d, double tol) {
   sprHybrid* H = hyb(d);
   if (!H || !(tol > 0) || !isfinite(tol))
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_event_set_tolerance: %s", !H ? "data is NULL" : "tol must be finite and > 0 (s)");
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_event_set_tolerance: %s",
+                     !H ? "data is NULL" : "tol must be finite and > 0 (s)");
   H->event_tol = tol;
   return SPR_OK;
 }
@@ -113,8 +114,8 @@ static double guard_eval(const sprModel* m, sprData* d, const sprGuard* g) { ret
 
 // Locate the crossing of guard k on (0, hi], given g(0) = fa (before) and g(hi) = fb (after).
 // Leaves the data at the returned tau (after side); *width = final bracket width.
-static sprStatus locate(const sprModel* m, sprData* d, sprHybrid* H, int k, int dir, double hi, double fa,
-                        double fb, double* tau, double* width, int* iters, double* at) {
+static sprStatus locate(const sprModel* m, sprData* d, sprHybrid* H, int k, int dir, double hi, double fa, double fb,
+                        double* tau, double* width, int* iters, double* at) {
   const sprGuard* g = &H->guard[k];
   const double tol = H->event_tol;
   double a = 0, b = hi;
@@ -278,7 +279,8 @@ sprStatus spr_run_until(const sprModel* m, sprData* d, double t_end, sprEvent* e
     ev->name = "";
   }
   if (!m || !d) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: model or data is NULL");
-  if (!isfinite(t_end)) return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: end time %g s is not a finite number", t_end);
+  if (!isfinite(t_end))
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_run_until: end time %g s is not a finite number", t_end);
   const double h = m->opt.timestep;
   while (d->time < t_end) {
     double left = t_end - d->time;

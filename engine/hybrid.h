@@ -15,12 +15,12 @@ typedef struct sprCon {
   char name[32];
   sprConstraintType type;
   int body;
-  double pos[3];      // body frame
-  double anchor[3];   // PIN: world anchor
-  int axes;           // PIN: bit mask of world axes
-  double radius;      // ROLL
-  double force[3];    // force on the body from the last evaluation, world
-  double impulse[3];  // impulse of the last spr_impact, world
+  double pos[3];     // body frame
+  double anchor[3];  // PIN: world anchor
+  int axes;          // PIN: bit mask of world axes
+  double radius;     // ROLL
+  double force[3];   // force on the body from the last evaluation, world
+  double impulse[3]; // impulse of the last spr_impact, world
 } sprCon;
 
 typedef struct sprGuard {
@@ -34,29 +34,29 @@ typedef struct sprGuard {
 struct sprHybrid {
   int nv, nq, nx, ns, nc;
   sprCon con[SPR_MAX_CONSTRAINTS];
-  int ncon;           // active constraints
-  double baumgarte;   // rad/s
+  int ncon;         // active constraints
+  double baumgarte; // rad/s
   sprGuard guard[SPR_MAX_GUARDS];
-  double event_tol;   // s
-  int have_qfrc;      // qfrc is non-zero
+  double event_tol; // s
+  int have_qfrc;    // qfrc is non-zero
   // constraint rows and solve scratch (SPR_HYB_MAXROWS rows)
-  double* J;          // (rows x nv)
-  double* W;          // M^-1 J^T, stored by rows (rows x nv)
-  double* A;          // (rows x rows)
-  double* bias;       // Jdot qd (rows)
-  double* perr;       // position error of holonomic rows, NAN for velocity-only rows (rows)
-  double* dir;        // direction of each row, world (rows x 3)
-  double* rhs;        // (rows)
-  double* lam;        // (rows)
-  double* y;          // (rows)
-  int* perm;          // (rows)
-  int* rcon;          // constraint of each row (rows)
-  double* Minv;       // columns of M^-1 (nv x nv)
-  int* need;          // DOFs touched by a row (nv)
-  double* jv;         // point Jacobian, linear (3 x nv)
-  double* jw;         // angular (3 x nv)
-  double* qfrc;       // J^T lambda of the last evaluation (nv)
-  double* dq;         // (nv)
+  double* J;    // (rows x nv)
+  double* W;    // M^-1 J^T, stored by rows (rows x nv)
+  double* A;    // (rows x rows)
+  double* bias; // Jdot qd (rows)
+  double* perr; // position error of holonomic rows, NAN for velocity-only rows (rows)
+  double* dir;  // direction of each row, world (rows x 3)
+  double* rhs;  // (rows)
+  double* lam;  // (rows)
+  double* y;    // (rows)
+  int* perm;    // (rows)
+  int* rcon;    // constraint of each row (rows)
+  double* Minv; // columns of M^-1 (nv x nv)
+  int* need;    // DOFs touched by a row (nv)
+  double* jv;   // point Jacobian, linear (3 x nv)
+  double* jw;   // angular (3 x nv)
+  double* qfrc; // J^T lambda of the last evaluation (nv)
+  double* dq;   // (nv)
   // event stepping: the state at the start of the step
   double time0;
   double *q0, *qd0, *x0, *xd0, *s0, *anchor0;

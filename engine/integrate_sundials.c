@@ -55,10 +55,10 @@ struct sprSundials {
   N_Vector y, atol, ele, ewt;
   SUNMatrix A;
   SUNLinearSolver LS;
-  int* root_kind;   // (nroot)
-  int* root_index;  // contact or joint (nroot)
-  int* rootsfound;  // (nroot)
-  int* mode;        // contact modes scratch (ncontact)
+  int* root_kind;  // (nroot)
+  int* root_index; // contact or joint (nroot)
+  int* rootsfound; // (nroot)
+  int* mode;       // contact modes scratch (ncontact)
   // the state the solver stands at, to notice changes between calls
   double* rec;
   int nrec, started, need_init;
@@ -71,7 +71,7 @@ struct sprSundials {
   sprData* d;
   sprStatus rhs_status;
   char rhs_msg[SPR_ERROR_SIZE];
-  char msg[256];    // SUNDIALS' last message
+  char msg[256]; // SUNDIALS' last message
   // statistics over the data's life (see spr_integrator_stats)
   long nrhs, nevents, ninit;
   double t_event;
@@ -102,11 +102,16 @@ int spr_integrator_adaptive(sprIntegrator in) { return in == SPR_INTEGRATOR_DOPR
 static int state_size(const sprModel* m) { return m->nq + m->nv + 2 * m->nx + m->ns + SPR_NQUAD; }
 
 static void pack(const sprModel* m, const sprData* d, double* y) {
-  memcpy(y, d->q, (size_t)m->nq * sizeof(double)); y += m->nq;
-  memcpy(y, d->qd, (size_t)m->nv * sizeof(double)); y += m->nv;
-  memcpy(y, d->x, (size_t)m->nx * sizeof(double)); y += m->nx;
-  memcpy(y, d->xd, (size_t)m->nx * sizeof(double)); y += m->nx;
-  memcpy(y, d->s, (size_t)m->ns * sizeof(double)); y += m->ns;
+  memcpy(y, d->q, (size_t)m->nq * sizeof(double));
+  y += m->nq;
+  memcpy(y, d->qd, (size_t)m->nv * sizeof(double));
+  y += m->nv;
+  memcpy(y, d->x, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(y, d->xd, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(y, d->s, (size_t)m->ns * sizeof(double));
+  y += m->ns;
   memcpy(y, d->priv->quad, SPR_NQUAD * sizeof(double));
 }
 
@@ -121,18 +126,28 @@ static void unpack(const sprModel* m, sprData* d, double t, const double* y) {
       for (int k = 0; k < 4; k++) qq[k] /= nrm;
   }
   y += m->nq;
-  memcpy(d->qd, y, (size_t)m->nv * sizeof(double)); y += m->nv;
-  memcpy(d->x, y, (size_t)m->nx * sizeof(double)); y += m->nx;
-  memcpy(d->xd, y, (size_t)m->nx * sizeof(double)); y += m->nx;
-  memcpy(d->s, y, (size_t)m->ns * sizeof(double)); y += m->ns;
+  memcpy(d->qd, y, (size_t)m->nv * sizeof(double));
+  y += m->nv;
+  memcpy(d->x, y, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(d->xd, y, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(d->s, y, (size_t)m->ns * sizeof(double));
+  y += m->ns;
   memcpy(d->priv->quad, y, SPR_NQUAD * sizeof(double));
 }
 
 // what a component of y is, for messages
 static void component_name(const sprModel* m, int i, char* out, size_t n) {
-  if (i < m->nq) { snprintf(out, n, "coordinate '%s' (joint '%s')", m->q_name[i], m->jnt_name[m->q_joint[i]]); return; }
+  if (i < m->nq) {
+    snprintf(out, n, "coordinate '%s' (joint '%s')", m->q_name[i], m->jnt_name[m->q_joint[i]]);
+    return;
+  }
   i -= m->nq;
-  if (i < m->nv) { snprintf(out, n, "velocity '%s' (joint '%s')", m->dof_name[i], m->jnt_name[m->dof_joint[i]]); return; }
+  if (i < m->nv) {
+    snprintf(out, n, "velocity '%s' (joint '%s')", m->dof_name[i], m->jnt_name[m->dof_joint[i]]);
+    return;
+  }
   i -= m->nv;
   for (int pass = 0; pass < 2; pass++, i -= m->nx)
     if (i < m->nx) {
@@ -196,12 +211,20 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void* user) {
   }
   for (int k = k0, j = j0; k < m->nq; k++, j++) yd[k] = d->qd[j];
   double* p = yd + m->nq;
-  memcpy(p, d->qdd, (size_t)m->nv * sizeof(double)); p += m->nv;
-  memcpy(p, d->xd, (size_t)m->nx * sizeof(double)); p += m->nx;
-  memcpy(p, d->xdd, (size_t)m->nx * sizeof(double)); p += m->nx;
-  memcpy(p, d->sd, (size_t)m->ns * sizeof(double)); p += m->ns;
+  memcpy(p, d->qdd, (size_t)m->nv * sizeof(double));
+  p += m->nv;
+  memcpy(p, d->xd, (size_t)m->nx * sizeof(double));
+  p += m->nx;
+  memcpy(p, d->xdd, (size_t)m->nx * sizeof(double));
+  p += m->nx;
+  memcpy(p, d->sd, (size_t)m->ns * sizeof(double));
+  p += m->ns;
   const sprRates* r = &d->priv->rates;
-  p[0] = r->P_motor; p[1] = r->P_applied; p[2] = r->D_joint; p[3] = r->D_actuator; p[4] = r->D_ground;
+  p[0] = r->P_motor;
+  p[1] = r->P_applied;
+  p[2] = r->D_joint;
+  p[3] = r->D_actuator;
+  p[4] = r->D_ground;
   for (int i = 0; i < S->n; i++)
     if (!isfinite(yd[i])) return 1; // recoverable: the solver retries with a smaller step
   return 0;
@@ -265,8 +288,10 @@ static void on_error(int code, const char* module, const char* function, char* m
 void spr__sundials_free(sprSundials* S) {
   if (!S) return;
   if (S->mem) {
-    if (S->kind == SPR_INTEGRATOR_BDF) CVodeFree(&S->mem);
-    else ERKStepFree(&S->mem);
+    if (S->kind == SPR_INTEGRATOR_BDF)
+      CVodeFree(&S->mem);
+    else
+      ERKStepFree(&S->mem);
   }
   if (S->LS) SUNLinSolFree(S->LS);
   if (S->A) SUNMatDestroy(S->A);
@@ -304,13 +329,19 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
   if (!S->root_kind || !S->root_index || !S->rootsfound || !S->mode || !S->rec || !S->cy) goto nomem;
   int r = 0;
   for (int c = 0; c < m->ncontact; c++) {
-    S->root_kind[r] = ROOT_DEPTH; S->root_index[r++] = c;
-    if (m->con_params[c].friction == SPR_FRICTION_STICK_SLIP) { S->root_kind[r] = ROOT_SWITCH; S->root_index[r++] = c; }
+    S->root_kind[r] = ROOT_DEPTH;
+    S->root_index[r++] = c;
+    if (m->con_params[c].friction == SPR_FRICTION_STICK_SLIP) {
+      S->root_kind[r] = ROOT_SWITCH;
+      S->root_index[r++] = c;
+    }
   }
   for (int j = 1; j < m->njoint; j++)
     if (m->jnt_limited[j] && m->jnt_nv[j] > 0) {
-      S->root_kind[r] = ROOT_LOWER; S->root_index[r++] = j;
-      S->root_kind[r] = ROOT_UPPER; S->root_index[r++] = j;
+      S->root_kind[r] = ROOT_LOWER;
+      S->root_index[r++] = j;
+      S->root_kind[r] = ROOT_UPPER;
+      S->root_index[r++] = j;
     }
 
   if (SUNContext_Create(NULL, &S->ctx)) goto nomem;
@@ -379,8 +410,10 @@ static void make_record(const sprModel* m, const sprData* d, double* rec) {
   rec[0] = d->time;
   pack(m, d, rec + 1);
   double* p = rec + 1 + state_size(m);
-  memcpy(p, d->qfrc_applied, (size_t)m->nv * sizeof(double)); p += m->nv;
-  memcpy(p, d->xfrc_applied, (size_t)6 * m->nbody * sizeof(double)); p += 6 * m->nbody;
+  memcpy(p, d->qfrc_applied, (size_t)m->nv * sizeof(double));
+  p += m->nv;
+  memcpy(p, d->xfrc_applied, (size_t)6 * m->nbody * sizeof(double));
+  p += 6 * m->nbody;
   for (int c = 0; c < m->ncontact; c++) *p++ = d->con_mode[c];
   memcpy(p, d->priv->con_anchor, (size_t)3 * m->ncontact * sizeof(double));
 }
@@ -458,8 +491,10 @@ static sprStatus fail_message(sprSundials* S, const sprModel* m, sprData* d, int
   }
   const int bdf = S->kind == SPR_INTEGRATOR_BDF;
   double t = 0;
-  if (bdf) CVodeGetCurrentTime(S->mem, &t);
-  else ERKStepGetCurrentTime(S->mem, &t);
+  if (bdf)
+    CVodeGetCurrentTime(S->mem, &t);
+  else
+    ERKStepGetCurrentTime(S->mem, &t);
   // the component with the largest weighted error estimate is the one that limited the step
   int worst = 0;
   if ((bdf ? CVodeGetEstLocalErrors(S->mem, S->ele) : ERKStepGetEstLocalErrors(S->mem, S->ele)) == 0 &&
@@ -467,7 +502,10 @@ static sprStatus fail_message(sprSundials* S, const sprModel* m, sprData* d, int
     const double *e = N_VGetArrayPointer(S->ele), *w = N_VGetArrayPointer(S->ewt);
     double best = -1;
     for (int i = 0; i < S->n; i++)
-      if (fabs(e[i] * w[i]) > best) { best = fabs(e[i] * w[i]); worst = i; }
+      if (fabs(e[i] * w[i]) > best) {
+        best = fabs(e[i] * w[i]);
+        worst = i;
+      }
   }
   char comp[160];
   component_name(m, worst, comp, sizeof comp);
@@ -476,7 +514,8 @@ static sprStatus fail_message(sprSundials* S, const sprModel* m, sprData* d, int
   if (flag == (bdf ? CV_TOO_MUCH_WORK : ARK_TOO_MUCH_WORK)) {
     what = "too many internal steps in one output interval";
     fix = bdf ? "loosen rtol/atol or shorten the output period (dt)"
-              : "the model is stiff for dopri5: use --integrator bdf, loosen rtol/atol, or shorten the output period (dt)";
+              : "the model is stiff for dopri5: use --integrator bdf, loosen rtol/atol, or shorten the output period "
+                "(dt)";
   } else if (flag == (bdf ? CV_ERR_FAILURE : ARK_ERR_FAILURE) || flag == (bdf ? CV_CONV_FAILURE : ARK_CONV_FAILURE) ||
              flag == (bdf ? CV_TOO_CLOSE : ARK_TOO_CLOSE)) {
     what = "the step size fell to its lower limit (step size underflow)";
@@ -518,8 +557,10 @@ sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h) {
   // continue only from the very state the last call left (same inputs, modes, no constraints)
   double hlast = 0;
   if (S->started) {
-    if (bdf) CVodeGetLastStep(S->mem, &hlast);
-    else ERKStepGetLastStep(S->mem, &hlast);
+    if (bdf)
+      CVodeGetLastStep(S->mem, &hlast);
+    else
+      ERKStepGetLastStep(S->mem, &hlast);
   }
   int fresh = !S->started || S->need_init || spr_constraint_count(d) > 0;
   if (!fresh) {
@@ -552,8 +593,10 @@ sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h) {
     unpack(m, d, t, N_VGetArrayPointer(S->y));
     sprStatus st = transitions(S, m, d);
     if (st != SPR_OK) return st;
-    if (bdf) CVodeGetLastStep(S->mem, &hlast);
-    else ERKStepGetLastStep(S->mem, &hlast);
+    if (bdf)
+      CVodeGetLastStep(S->mem, &hlast);
+    else
+      ERKStepGetLastStep(S->mem, &hlast);
     if (tout - t <= 1e-14 * fmax(1.0, fabs(tout))) { // the event is the output point
       S->need_init = 1;
       break;
@@ -590,7 +633,8 @@ sprStatus spr_integrator_stats(const sprData* d, sprIntegratorStats* out) {
 sprStatus spr_integrate_to(const sprModel* m, sprData* d, double t_end) {
   if (!m || !d) return SPR_ERR_INVALID;
   if (!isfinite(t_end) || t_end < d->time) {
-    snprintf(d->error, sizeof d->error, "spr_integrate_to: end time %g s is before the current time %g s", t_end, d->time);
+    snprintf(d->error, sizeof d->error, "spr_integrate_to: end time %g s is before the current time %g s", t_end,
+             d->time);
     return SPR_ERR_INVALID;
   }
   if (spr_integrator_adaptive(m->opt.integrator)) return t_end > d->time ? spr__step_h(m, d, t_end - d->time) : SPR_OK;

@@ -19,8 +19,8 @@ typedef struct sprSpecActuator {
   const sprActuatorPlugin* plugin;
   int njoint;
   int joint[SPR_ACT_MAXJOINT];
-  double* param;     // (nparam) values; NAN = not set and required
-  double* table;     // copied table or NULL
+  double* param; // (nparam) values; NAN = not set and required
+  double* table; // copied table or NULL
   int ntable;
   sprReferenceFn ref;
   void* ref_user;
@@ -28,21 +28,21 @@ typedef struct sprSpecActuator {
 
 struct sprSpec {
   char* name;
-  sprMotionFn* presc_fn;    // per joint (cap_joint), NULL = free
+  sprMotionFn* presc_fn; // per joint (cap_joint), NULL = free
   void** presc_user;
   sprOptions opt;
   sprRootDef root;
   int nbody, cap_body;
-  sprBodyDef* body;      // names owned
+  sprBodyDef* body; // names owned
   int njoint, cap_joint;
-  sprJointDef* joint;    // names owned
+  sprJointDef* joint; // names owned
   int ncontact, cap_contact;
-  sprContactDef* contact;// names owned
+  sprContactDef* contact; // names owned
   sprGroundDef ground;
   int nact, cap_act;
   sprSpecActuator* act;
   struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/collision.c); NULL = none
-  struct sprSpecGeom* geom;   // meshes and joint couplings (engine/couplings.c)
+  struct sprSpecGeom* geom;  // meshes and joint couplings (engine/couplings.c)
   char error[SPR_ERROR_SIZE];
   // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
   // building an n-link spec O(n)
@@ -73,11 +73,11 @@ int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
 
 // One row per sprRootType (engine/spec.c): the root joint's coordinates and their names.
 typedef struct sprRootInfo {
-  const char* name;         // as the URDF extension <sprung:root type="..."> spells it
-  int nq, nv;               // coordinates and velocities
-  int nlinear;              // leading coordinates (and velocities) in m (m/s); the rest rad (rad/s)
-  const char* qsuffix[7];   // coordinate k is named <root name><qsuffix[k]>
-  const char* vsuffix[6];   // velocity k is named <root name><vsuffix[k]>
+  const char* name;       // as the URDF extension <sprung:root type="..."> spells it
+  int nq, nv;             // coordinates and velocities
+  int nlinear;            // leading coordinates (and velocities) in m (m/s); the rest rad (rad/s)
+  const char* qsuffix[7]; // coordinate k is named <root name><qsuffix[k]>
+  const char* vsuffix[6]; // velocity k is named <root name><vsuffix[k]>
 } sprRootInfo;
 enum { SPR__NROOT = SPR_ROOT_FLOATING + 1 };
 extern const sprRootInfo spr__root_info[SPR__NROOT];
@@ -87,7 +87,7 @@ extern const sprRootInfo spr__root_info[SPR__NROOT];
 
 // The arrays of sprModelPriv, X(type, name, rows, cols) as in sprung/xmacro.h.
 #define SPR__MODEL_PRIV_ARRAYS(X) \
-  X(int, arm_dof, nv, 1) /* DOFs with armature (the first narm entries) */ \
+  X(int, arm_dof, nv, 1)    /* DOFs with armature (the first narm entries) */ \
   X(int, dof_parent, nv, 1) /* the nearest DOF towards the root whose motion moves this one's, -1 = none */ \
   X(sprJointInfo, act_jinfo, nact, SPR_ACT_MAXJOINT) \
   X(const double*, act_table, nact, 1) \
@@ -101,16 +101,16 @@ extern const sprRootInfo spr__root_info[SPR__NROOT];
 struct sprModelPriv {
   sprArena arena;
   const sprBackendClass* backend;
-  int narm;                  // DOFs with armature
-  int npresc;                // prescribed DOFs
-  int dense_minv;            // armature and prescribed corrections from a factored M (step.c)
+  int narm;       // DOFs with armature
+  int npresc;     // prescribed DOFs
+  int dense_minv; // armature and prescribed corrections from a factored M (step.c)
 #define SPR__X(type, name, rows, cols) type* name;
   SPR__MODEL_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
-  int nstamp;                // doubles in the state stamp
+  int nstamp;                 // doubles in the state stamp
   struct sprGeomModel* cgeom; // contact geometry (contact/collision.c); NULL = the plane fast path
   char timestep_reason[256];
-  struct sprModelGeom* geom;  // meshes (engine/couplings.c), in the arena
+  struct sprModelGeom* geom; // meshes (engine/couplings.c), in the arena
   int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
   int* couple_dof;           // (ncouple x 2): follower, leader DOF
   double* couple_coef;       // (ncouple x 2): multiplier, offset
@@ -139,7 +139,7 @@ enum {
 #define SPR__X(slot, rate, field) SPR__Q_##slot,
   SPR__LEDGER_INTEGRATED(SPR__X)
 #undef SPR__X
-  SPR_NQUAD
+      SPR_NQUAD
 };
 
 // power and energy of one evaluation, summed over the force elements
@@ -150,7 +150,7 @@ typedef struct sprRates {
 #define SPR__X(stored, field) double stored; // J, stored elastic energy
   SPR__LEDGER_STORED(SPR__X)
 #undef SPR__X
-  double K_internal;                      // J, kinetic energy of actuator internal inertias
+  double K_internal; // J, kinetic energy of actuator internal inertias
 } sprRates;
 
 // The double arrays of sprDataPriv, X(name, rows, cols) as in sprung/xmacro.h (narm, npresc and
@@ -160,23 +160,23 @@ typedef struct sprRates {
   X(con_vt, ncontact, 3)     /* stick-slip: tangential slip velocity at the last mode update, world */ \
   X(stamp, nstamp, 1)        /* the state the cached evaluation belongs to */
 #define SPR__DATA_PRIV_SCRATCH(X) \
-  X(xfrc, nbody, 6)    /* total body wrench at the COM, world */ \
-  X(tau, nv, 1)        /* total generalized force */ \
-  X(minv, narm, nv)    /* inverse mass matrix columns of armature DOFs */ \
+  X(xfrc, nbody, 6) /* total body wrench at the COM, world */ \
+  X(tau, nv, 1)     /* total generalized force */ \
+  X(minv, narm, nv) /* inverse mass matrix columns of armature DOFs */ \
   X(armA, narm, narm) \
   X(army, narm, 1) \
-  X(pW, npresc, nv)    /* armature-corrected M^-1 columns of prescribed DOFs */ \
+  X(pW, npresc, nv) /* armature-corrected M^-1 columns of prescribed DOFs */ \
   X(pA, npresc, npresc) \
   X(pb, npresc, 1) \
-  X(mfac, nmfac, 1)    /* dense path: Cholesky factor of M0 + armature (nv x nv) ... */ \
+  X(mfac, nmfac, 1)     /* dense path: Cholesky factor of M0 + armature (nv x nv) ... */ \
   X(crb_work, ncrbw, 1) /* ... the composite rigid-body recursion's scratch ... */ \
-  X(mvec, nmvec, 1)    /* ... and a right-hand side (nv); empty on the backend-column path */ \
-  X(q0, nq, 1)         /* integrator: start-of-step state ... */ \
+  X(mvec, nmvec, 1)     /* ... and a right-hand side (nv); empty on the backend-column path */ \
+  X(q0, nq, 1)          /* integrator: start-of-step state ... */ \
   X(qd0, nv, 1) \
   X(x0, nx, 1) \
   X(xd0, nx, 1) \
   X(s0, ns, 1) \
-  X(kqd, 4, nv)        /* ... and RK4 stage derivatives */ \
+  X(kqd, 4, nv) /* ... and RK4 stage derivatives */ \
   X(kqdd, 4, nv) \
   X(kxd, 4, nx) \
   X(kxdd, 4, nx) \
@@ -190,19 +190,19 @@ struct sprDataPriv {
 #define SPR__X(name, rows, cols) double* name;
   SPR__DATA_PRIV_ARRAYS(SPR__X)
 #undef SPR__X
-  sprRates rates;          // from the last evaluation
-  double quad[SPR_NQUAD];  // integrated ledger quantities (SPR__Q_*), J
-  double E0;               // total energy at time 0
+  sprRates rates;         // from the last evaluation
+  double quad[SPR_NQUAD]; // integrated ledger quantities (SPR__Q_*), J
+  double E0;              // total energy at time 0
   int have_E0;
   double kquad[4 * SPR_NQUAD]; // RK4 stage rates of the ledger
-  int valid;               // the cached evaluation belongs to stamp
-  int mfac_valid;          // mfac belongs to the state of the last evaluation
+  int valid;                   // the cached evaluation belongs to stamp
+  int mfac_valid;              // mfac belongs to the state of the last evaluation
   // guards, point constraints and their scratch (engine/constraints.c, engine/events.c)
   struct sprHybrid* hyb;
   // plugins' per-instance scratch (engine/actuators.c): instance a at act_user + act_useradr[a]
   unsigned char* act_user;
-  size_t* act_useradr;     // (nact)
-  size_t act_usersize;     // bytes
+  size_t* act_useradr; // (nact)
+  size_t act_usersize; // bytes
   // adaptive integrator's solver (engine/integrate_sundials.c); NULL for Euler and RK4
   struct sprSundials* sun;
   struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/collision.c), if the model has them
@@ -233,8 +233,8 @@ int spr__divergence_setup(sprModel* m);
 
 // independent rigid-body algorithms (engine/rbd.c)
 // recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (no armature); g_on = 0 drops gravity
-void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on,
-               double* tau, double* work);
+void spr__rnea(const sprModel* m, const double* q, const double* qd, const double* qdd, int g_on, double* tau,
+               double* work);
 size_t spr__rnea_work_size(const sprModel* m);
 // diagonal of M(q) plus armature (nv) in O(n); 0, or -1 if out of memory
 int spr__mass_diag(const sprModel* m, const double* q, double* Md);
@@ -249,8 +249,8 @@ double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, s
 // spr_inverse_dynamics, so that a controller calling them each step allocates nothing
 size_t spr__dyn_work_size(const sprModel* m);
 // body frames and velocities from q, qd by sprung's own recursion (for tests and inverse dynamics)
-void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, double* xpos,
-                         double* xrot, double* omega, double* vorigin);
+void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, double* xpos, double* xrot,
+                         double* omega, double* vorigin);
 
 // ---------------------------------------------------------------- hybrid dynamics
 

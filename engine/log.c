@@ -40,7 +40,11 @@ void spr__log(sprLogLevel level, const char* fmt, ...) {
   if (g_log_fn) {
     g_log_fn(level, buf, g_log_user);
   } else if (level >= g_log_level) {
-    fprintf(stderr, "sprung: %s: %s\n", level == SPR_LOG_ERROR ? "error" : level == SPR_LOG_WARNING ? "warning" : "info", buf);
+    fprintf(stderr, "sprung: %s: %s\n",
+            level == SPR_LOG_ERROR     ? "error"
+            : level == SPR_LOG_WARNING ? "warning"
+                                       : "info",
+            buf);
   }
 }
 
@@ -58,8 +62,10 @@ sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, 
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  if (err && errsz) snprintf(err, errsz, "%s", buf);
-  else spr__log(SPR_LOG_ERROR, "%s", buf);
+  if (err && errsz)
+    snprintf(err, errsz, "%s", buf);
+  else
+    spr__log(SPR_LOG_ERROR, "%s", buf);
   return status;
 }
 

@@ -111,7 +111,8 @@ sprStatus spr_spec_place(sprSpec* s, double height) {
     case SPR_ROOT_SLIDER: {
       const double an = v3_dot(r.axis, n); // the root moves by q along its axis
       if (fabs(an) < 1e-9 * v3_norm(r.axis)) {
-        spr__err(err, errsz, "placement: the slider root's axis is parallel to the ground, so it cannot lift the "
+        spr__err(err, errsz,
+                 "placement: the slider root's axis is parallel to the ground, so it cannot lift the "
                  "model");
         return SPR_ERR_INVALID;
       }
@@ -125,7 +126,7 @@ sprStatus spr_spec_place(sprSpec* s, double height) {
   memset(r.qd0, 0, sizeof r.qd0); // at rest
   for (int j = 0; j < s->njoint; j++) s->joint[j].qd0 = 0;
   sprStatus st = spr_spec_set_root(s, &r);
-  if (st == SPR_OK) spr__log(SPR_LOG_INFO, "placed: lowest point (%s) moved by %.6g m to %.6g m above the ground", what,
-                             shift, height);
+  if (st == SPR_OK)
+    spr__log(SPR_LOG_INFO, "placed: lowest point (%s) moved by %.6g m to %.6g m above the ground", what, shift, height);
   return st;
 }

@@ -44,7 +44,7 @@ static sprStatus check_body(const char* fn, const sprModel* m, sprData* d, int b
   if (st != SPR_OK) return st;
   if (body < 0 || body >= m->nbody)
     return SPR__FAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d)", fn, body,
-                      m->name, m->nbody - 1);
+                     m->name, m->nbody - 1);
   return spr__ensure(m, d);
 }
 
@@ -158,7 +158,7 @@ sprStatus spr_ground_reaction(const sprModel* m, sprData* d, int body, double fo
   sprStatus st = check_data(__func__, m, d);
   if (st == SPR_OK && body != SPR_NONE && (body < 0 || body >= m->nbody))
     st = SPR__FAIL(d, SPR_ERR_INVALID, "%s: body id %d is out of range (model '%s' has bodies 0 to %d; SPR_NONE = all)",
-                    __func__, body, m->name, m->nbody - 1);
+                   __func__, body, m->name, m->nbody - 1);
   if (st == SPR_OK) st = spr__ensure(m, d);
   if (st != SPR_OK) {
     fill_nan(force, 3);

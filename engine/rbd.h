@@ -56,14 +56,20 @@ static inline void spr__root_motion(const sprModel* m, const double* v, double* 
     case SPR_ROOT_FIXED: break;
     case SPR_ROOT_SLIDER: v3_scale(lin, m->jnt_axis, v[0]); break;
     case SPR_ROOT_PLANAR_XZ: v3_set(lin, v[0], 0, v[1]); break;
-    case SPR_ROOT_PLANAR_XZ_PITCH: v3_set(lin, v[0], 0, v[1]); v3_set(w, 0, v[2], 0); break;
-    case SPR_ROOT_FLOATING: v3_copy(lin, v); v3_copy(w, v + 3); break;
+    case SPR_ROOT_PLANAR_XZ_PITCH:
+      v3_set(lin, v[0], 0, v[1]);
+      v3_set(w, 0, v[2], 0);
+      break;
+    case SPR_ROOT_FLOATING:
+      v3_copy(lin, v);
+      v3_copy(w, v + 3);
+      break;
   }
 }
 
 // pose of body i from its parent's pose; a_w receives the joint axis in world
-static inline void spr__child_pose(const sprModel* m, int i, const double* q, const double* Rp, const double* pp, double* R,
-                       double* p, double* a_w) {
+static inline void spr__child_pose(const sprModel* m, int i, const double* q, const double* Rp, const double* pp,
+                                   double* R, double* p, double* a_w) {
   double Rj[9], off[3];
   m3_mul(Rj, Rp, m->jnt_rot + 9 * i);
   m3_mulv(off, Rp, m->jnt_pos + 3 * i);

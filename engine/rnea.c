@@ -85,9 +85,19 @@ void spr__rnea(const sprModel* m, const double* q, const double* qd, const doubl
       switch (m->root_type) {
         case SPR_ROOT_FIXED: break;
         case SPR_ROOT_SLIDER: t0[0] = v3_dot(m->jnt_axis, f); break;
-        case SPR_ROOT_PLANAR_XZ: t0[0] = f[0]; t0[1] = f[2]; break;
-        case SPR_ROOT_PLANAR_XZ_PITCH: t0[0] = f[0]; t0[1] = f[2]; t0[2] = n[1]; break;
-        case SPR_ROOT_FLOATING: v3_copy(t0, f); v3_copy(t0 + 3, n); break;
+        case SPR_ROOT_PLANAR_XZ:
+          t0[0] = f[0];
+          t0[1] = f[2];
+          break;
+        case SPR_ROOT_PLANAR_XZ_PITCH:
+          t0[0] = f[0];
+          t0[1] = f[2];
+          t0[2] = n[1];
+          break;
+        case SPR_ROOT_FLOATING:
+          v3_copy(t0, f);
+          v3_copy(t0 + 3, n);
+          break;
       }
       break;
     }

@@ -114,7 +114,11 @@ const sprRootInfo spr__root_info[SPR__NROOT] = {
     [SPR_ROOT_SLIDER] = {"slider", 1, 1, 1, {""}, {""}},
     [SPR_ROOT_PLANAR_XZ] = {"planar_xz", 2, 2, 2, {"_x", "_z"}, {"_x", "_z"}},
     [SPR_ROOT_PLANAR_XZ_PITCH] = {"planar_xz_pitch", 3, 3, 2, {"_x", "_z", "_pitch"}, {"_x", "_z", "_pitch"}},
-    [SPR_ROOT_FLOATING] = {"floating", 7, 6, 3, {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"},
+    [SPR_ROOT_FLOATING] = {"floating",
+                           7,
+                           6,
+                           3,
+                           {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"},
                            {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"}},
 };
 
@@ -129,15 +133,18 @@ static int root_coord(const sprSpec* s, const char* coord, int velocity) {
 }
 
 sprStatus spr_spec_set_initial(sprSpec* s, const char* coord, int velocity, double value) {
-  if (!s || !coord) return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_initial: %s is NULL", !s ? "spec" : "coordinate name");
+  if (!s || !coord)
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_initial: %s is NULL", !s ? "spec" : "coordinate name");
   if (!isfinite(value)) {
     snprintf(s->error, sizeof s->error, "initial %s of '%s' must be finite", velocity ? "velocity" : "position", coord);
     return SPR_ERR_INVALID;
   }
   int j = spr_spec_find_joint(s, coord);
   if (j != SPR_NONE && s->joint[j].type != SPR_JOINT_FIXED) {
-    if (velocity) s->joint[j].qd0 = value;
-    else s->joint[j].q0 = value;
+    if (velocity)
+      s->joint[j].qd0 = value;
+    else
+      s->joint[j].q0 = value;
     return SPR_OK;
   }
   int k = root_coord(s, coord, velocity);
@@ -145,8 +152,10 @@ sprStatus spr_spec_set_initial(sprSpec* s, const char* coord, int velocity, doub
     snprintf(s->error, sizeof s->error, "the model has no %s named '%s'", velocity ? "velocity" : "coordinate", coord);
     return SPR_ERR_INVALID;
   }
-  if (velocity) s->root.qd0[k] = value;
-  else s->root.q0[k] = value;
+  if (velocity)
+    s->root.qd0[k] = value;
+  else
+    s->root.q0[k] = value;
   return SPR_OK;
 }
 
@@ -159,10 +168,10 @@ int spr_spec_coord_is_linear(const sprSpec* s, const char* coord, int velocity) 
   return k < spr__root_info[s->root.type].nlinear;
 }
 
-#define SPEC_FAIL(s, ...)                                  \
-  do {                                                     \
-    snprintf((s)->error, sizeof (s)->error, __VA_ARGS__); \
-    return SPR_NONE;                                       \
+#define SPEC_FAIL(s, ...) \
+  do { \
+    snprintf((s)->error, sizeof(s)->error, __VA_ARGS__); \
+    return SPR_NONE; \
   } while (0)
 
 static int grow(void** arr, int* cap, int n, size_t elem) {
@@ -206,7 +215,8 @@ int spr__check_body(const sprBodyDef* def, char* err, size_t errsz) {
     return 0; // a massless frame: spr_compile checks that something below it carries mass
   }
   if (!isfinite(def->mass) || def->mass <= 0) {
-    spr__err(err, errsz, "mass must be positive and finite (got %g kg; 0 with a zero inertia is a massless frame)", def->mass);
+    spr__err(err, errsz, "mass must be positive and finite (got %g kg; 0 with a zero inertia is a massless frame)",
+             def->mass);
     return -1;
   }
   if (!finite_n(def->com, 3) || !finite_n(def->inertia, 6)) {
@@ -222,7 +232,8 @@ int spr__check_body(const sprBodyDef* def, char* err, size_t errsz) {
     if (!(l[k] > 1e-12 * lmax) || l[k] <= 0) {
       spr__err(err, errsz,
                "inertia is not positive definite (principal moments %g, %g, %g kg m^2; "
-               "a point mass needs a small positive inertia)", l[0], l[1], l[2]);
+               "a point mass needs a small positive inertia)",
+               l[0], l[1], l[2]);
       return -1;
     }
   }
@@ -232,7 +243,8 @@ int spr__check_body(const sprBodyDef* def, char* err, size_t errsz) {
     if (a + b < l[k] * (1 - 1e-9)) {
       spr__err(err, errsz,
                "inertia violates the triangle inequality (principal moments %g, %g, %g kg m^2: "
-               "%g + %g < %g)", l[0], l[1], l[2], a, b, l[k]);
+               "%g + %g < %g)",
+               l[0], l[1], l[2], a, b, l[k]);
       return -1;
     }
   }
@@ -261,7 +273,8 @@ static int index_find(const sprSpec* s, const int* tab, int cap, const char* (*n
 
 // add id (whose name is already stored) to the index, growing it to keep it at most half full;
 // all n entries are re-inserted on growth. 0, or -1 if out of memory.
-static int index_add(const sprSpec* s, int** tab, int* cap, int n, const char* (*name_at)(const sprSpec*, int), int id) {
+static int index_add(const sprSpec* s, int** tab, int* cap, int n, const char* (*name_at)(const sprSpec*, int),
+                     int id) {
   if (2 * (n + 1) > *cap) {
     int nc = *cap ? 2 * *cap : 16;
     while (2 * (n + 1) > nc) nc *= 2;
@@ -312,7 +325,8 @@ int spr_spec_add_body(sprSpec* s, const sprBodyDef* def) {
   b.name = spr__strdup(def->name);
   if (!b.name) SPEC_FAIL(s, "out of memory");
   s->body[s->nbody] = b;
-  int* bp = bcap == s->cap_body ? s->body_parent_joint : realloc(s->body_parent_joint, (size_t)s->cap_body * sizeof(int));
+  int* bp =
+      bcap == s->cap_body ? s->body_parent_joint : realloc(s->body_parent_joint, (size_t)s->cap_body * sizeof(int));
   if (!bp || index_add(s, &s->body_index, &s->body_index_cap, s->nbody, body_name_at, s->nbody)) {
     if (bp) s->body_parent_joint = bp;
     free((char*)b.name);
@@ -470,9 +484,12 @@ sprStatus spr_spec_set_ground(sprSpec* s, const sprGroundDef* def) {
 int spr_spec_add_actuator(sprSpec* s, const char* plugin, const char* name, const int* joints, int njoint) {
   if (!s) return SPR_NONE;
   const sprActuatorPlugin* p = plugin ? spr_plugin_find(plugin) : NULL;
-  if (!p) SPEC_FAIL(s, "actuator %s: unknown plugin '%s' (see `sprung plugins`)", name ? name : "", plugin ? plugin : "(null)");
+  if (!p)
+    SPEC_FAIL(s, "actuator %s: unknown plugin '%s' (see `sprung plugins`)", name ? name : "",
+              plugin ? plugin : "(null)");
   if (njoint != p->njoint)
-    SPEC_FAIL(s, "actuator %s: plugin '%s' acts on %d joint(s), %d given", name ? name : "", p->name, p->njoint, njoint);
+    SPEC_FAIL(s, "actuator %s: plugin '%s' acts on %d joint(s), %d given", name ? name : "", p->name, p->njoint,
+              njoint);
   for (int k = 0; k < njoint; k++) {
     if (!joints || joints[k] < 0 || joints[k] >= s->njoint)
       SPEC_FAIL(s, "actuator %s: joint %d does not exist", name ? name : p->name, joints ? joints[k] : -1);
@@ -527,8 +544,8 @@ sprStatus spr_spec_set_actuator_param(sprSpec* s, int act, const char* param, do
   const sprParam* pp = &a->plugin->params[k];
   // NaN never; an infinity only where the declared range includes it (e.g. tau_max = inf: no limit)
   if (isnan(value) || value < pp->min || value > pp->max) {
-    snprintf(s->error, sizeof s->error, "actuator '%s': parameter '%s' = %g %s is outside [%g, %g]", a->name,
-             pp->name, value, pp->unit, pp->min, pp->max);
+    snprintf(s->error, sizeof s->error, "actuator '%s': parameter '%s' = %g %s is outside [%g, %g]", a->name, pp->name,
+             value, pp->unit, pp->min, pp->max);
     return SPR_ERR_INVALID;
   }
   a->param[k] = value;
@@ -544,7 +561,9 @@ double spr_spec_actuator_param(const sprSpec* s, int act, const char* param) {
 sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values, int n) {
   if (!s || act < 0 || act >= s->nact || n < 0 || (n > 0 && !values))
     return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_table: %s",
-                     !s ? "spec is NULL" : act < 0 || act >= s->nact ? "actuator id out of range" : "bad table (n < 0 or values NULL)");
+                     !s                          ? "spec is NULL"
+                     : act < 0 || act >= s->nact ? "actuator id out of range"
+                                                 : "bad table (n < 0 or values NULL)");
   if (!finite_n(values, n)) {
     snprintf(s->error, sizeof s->error, "actuator '%s': table has a non-finite value", s->act[act].name);
     return SPR_ERR_INVALID;
@@ -563,7 +582,8 @@ sprStatus spr_spec_set_actuator_table(sprSpec* s, int act, const double* values,
 
 sprStatus spr_spec_set_actuator_reference(sprSpec* s, int act, sprReferenceFn fn, void* user) {
   if (!s || act < 0 || act >= s->nact)
-    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_reference: %s", !s ? "spec is NULL" : "actuator id out of range");
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_set_actuator_reference: %s",
+                     !s ? "spec is NULL" : "actuator id out of range");
   s->act[act].ref = fn;
   s->act[act].ref_user = user;
   return SPR_OK;
@@ -571,7 +591,8 @@ sprStatus spr_spec_set_actuator_reference(sprSpec* s, int act, sprReferenceFn fn
 
 sprStatus spr_spec_remove_actuator(sprSpec* s, int act) {
   if (!s || act < 0 || act >= s->nact)
-    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_remove_actuator: %s", !s ? "spec is NULL" : "actuator id out of range");
+    return SPR__FAIL(s, SPR_ERR_INVALID, "spr_spec_remove_actuator: %s",
+                     !s ? "spec is NULL" : "actuator id out of range");
   free(s->act[act].name);
   free(s->act[act].param);
   free(s->act[act].table);

@@ -18,12 +18,18 @@
 static void write_stamp(const sprModel* m, const sprData* d, double* st) {
   double* p = st;
   *p++ = d->time;
-  memcpy(p, d->q, (size_t)m->nq * sizeof(double)); p += m->nq;
-  memcpy(p, d->qd, (size_t)m->nv * sizeof(double)); p += m->nv;
-  memcpy(p, d->x, (size_t)m->nx * sizeof(double)); p += m->nx;
-  memcpy(p, d->xd, (size_t)m->nx * sizeof(double)); p += m->nx;
-  memcpy(p, d->s, (size_t)m->ns * sizeof(double)); p += m->ns;
-  memcpy(p, d->qfrc_applied, (size_t)m->nv * sizeof(double)); p += m->nv;
+  memcpy(p, d->q, (size_t)m->nq * sizeof(double));
+  p += m->nq;
+  memcpy(p, d->qd, (size_t)m->nv * sizeof(double));
+  p += m->nv;
+  memcpy(p, d->x, (size_t)m->nx * sizeof(double));
+  p += m->nx;
+  memcpy(p, d->xd, (size_t)m->nx * sizeof(double));
+  p += m->nx;
+  memcpy(p, d->s, (size_t)m->ns * sizeof(double));
+  p += m->ns;
+  memcpy(p, d->qfrc_applied, (size_t)m->nv * sizeof(double));
+  p += m->nv;
   memcpy(p, d->xfrc_applied, (size_t)6 * m->nbody * sizeof(double));
 }
 
@@ -39,7 +45,11 @@ static int stamp_diff(const sprModel* m, const sprData* d) {
     if ((n) > 0 && memcmp(p, (arr), (size_t)(n) * sizeof(double)) != 0) return 2; \
     p += (n); \
   } while (0)
-  CMP(d->q, m->nq); CMP(d->qd, m->nv); CMP(d->x, m->nx); CMP(d->xd, m->nx); CMP(d->s, m->ns);
+  CMP(d->q, m->nq);
+  CMP(d->qd, m->nv);
+  CMP(d->x, m->nx);
+  CMP(d->xd, m->nx);
+  CMP(d->s, m->ns);
 #undef CMP
   if (m->nv && memcmp(p, d->qfrc_applied, (size_t)m->nv * sizeof(double)) != 0) return 1;
   p += m->nv;
@@ -98,9 +108,7 @@ static inline int pair_next(int* i, int* j, const int* par) {
   return k;
 }
 
-int spr__mass_factor_current(const sprModel* m, const sprData* d) {
-  return m->priv->dense_minv && d->priv->mfac_valid;
-}
+int spr__mass_factor_current(const sprModel* m, const sprData* d) { return m->priv->dense_minv && d->priv->mfac_valid; }
 
 void spr__mass_half_pair(const sprModel* m, const sprData* d, double* b, int i, int j) {
   const double* H = d->priv->mfac;
@@ -223,7 +231,7 @@ int spr__minv_apply(const sprModel* m, sprData* d, const double* tau, int couple
   const sprBackendClass* be = m->priv->backend;
   if (!be->minv_apply) return -1;
   if (m->priv->dense_minv && load_armature(m, d)) return -1; // the dense path leaves minv unloaded
-  if (m->priv->narm) coupled = 0; // Woodbury mixes every armature DOF's entry in
+  if (m->priv->narm) coupled = 0;                            // Woodbury mixes every armature DOF's entry in
   if (be->minv_apply(d->priv->be, m, tau, coupled, out)) return -1;
   return armature_apply(m, d, out);
 }
@@ -403,13 +411,23 @@ static int check_state(const sprModel* m, sprData* d, double t, double h) {
   const char* where = NULL;
   double val = 0;
   for (int k = 0; k < m->nq && !what; k++)
-    if (jumped(d->q[k], p->q0[k], mp->q_scale[k])) { what = "q"; where = m->jnt_name[m->q_joint[k]]; val = d->q[k]; }
-  for (int k = 0; k < m->nv && !what; k++)
-    if (jumped(h * d->qd[k], h * p->qd0[k], mp->v_scale[k])) {
-      what = "qd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qd[k];
+    if (jumped(d->q[k], p->q0[k], mp->q_scale[k])) {
+      what = "q";
+      where = m->jnt_name[m->q_joint[k]];
+      val = d->q[k];
     }
   for (int k = 0; k < m->nv && !what; k++)
-    if (!isfinite(d->qdd[k])) { what = "qdd"; where = m->jnt_name[m->dof_joint[k]]; val = d->qdd[k]; }
+    if (jumped(h * d->qd[k], h * p->qd0[k], mp->v_scale[k])) {
+      what = "qd";
+      where = m->jnt_name[m->dof_joint[k]];
+      val = d->qd[k];
+    }
+  for (int k = 0; k < m->nv && !what; k++)
+    if (!isfinite(d->qdd[k])) {
+      what = "qdd";
+      where = m->jnt_name[m->dof_joint[k]];
+      val = d->qdd[k];
+    }
   for (int a = 0; a < m->nact && !what; a++) {
     const sprActuatorPlugin* pl = m->act_plugin[a];
     for (int k = 0; k < pl->ncoord && !what; k++) {
@@ -423,7 +441,11 @@ static int check_state(const sprModel* m, sprData* d, double t, double h) {
     }
     for (int k = 0; k < pl->nstate && !what; k++) {
       int i = m->act_sadr[a] + k;
-      if (jumped(d->s[i], p->s0[i], kJump * fmax(1.0, fabs(p->s0[i])))) { what = "state"; where = m->act_name[a]; val = d->s[i]; }
+      if (jumped(d->s[i], p->s0[i], kJump * fmax(1.0, fabs(p->s0[i])))) {
+        what = "state";
+        where = m->act_name[a];
+        val = d->s[i];
+      }
     }
   }
   if (!what) return 0;
@@ -435,7 +457,8 @@ static int check_state(const sprModel* m, sprData* d, double t, double h) {
     snprintf(advice, sizeof advice, "reduce the time step: dt %g s > 2/omega = %.3g s of the stiffest element", h,
              2.0 / mp->omega_max);
   else
-    snprintf(advice, sizeof advice, "dt %g s is stable for the stiffest element: check the forces (actuators, inputs)", h);
+    snprintf(advice, sizeof advice, "dt %g s is stable for the stiffest element: check the forces (actuators, inputs)",
+             h);
   snprintf(d->error, sizeof d->error, "simulation diverged at t = %.9g s: %s of %s '%s' became %g; %s", t, what,
            strcmp(what, "q") && strcmp(what, "qd") && strcmp(what, "qdd") ? "actuator" : "joint", where, val, advice);
   return 1;
@@ -526,8 +549,10 @@ static sprStatus step_rk4(const sprModel* m, sprData* d, double h) {
   for (int i = 0; i < ns; i++)
     d->s[i] = p->s0[i] + h * (p->ksd[i] + 2 * p->ksd[ns + i] + 2 * p->ksd[2 * ns + i] + p->ksd[3 * ns + i]) / 6.0;
   for (int i = 0; i < SPR_NQUAD; i++)
-    p->quad[i] += h * (p->kquad[i] + 2 * p->kquad[SPR_NQUAD + i] + 2 * p->kquad[2 * SPR_NQUAD + i] +
-                       p->kquad[3 * SPR_NQUAD + i]) / 6.0;
+    p->quad[i] +=
+        h *
+        (p->kquad[i] + 2 * p->kquad[SPR_NQUAD + i] + 2 * p->kquad[2 * SPR_NQUAD + i] + p->kquad[3 * SPR_NQUAD + i]) /
+        6.0;
   d->time = t0;
   return SPR_OK;
 }

@@ -24,7 +24,7 @@ sprStatus spr__fail(char* err, size_t errsz, sprStatus status, const char* fmt, 
     __attribute__((format(printf, 4, 5)));
 // spr__fail into the error buffer of obj (a sprData* or sprSpec*; NULL: the log)
 #define SPR__FAIL(obj, status, ...) \
-  spr__fail((obj) ? (obj)->error : NULL, (obj) ? sizeof (obj)->error : 0, status, __VA_ARGS__)
+  spr__fail((obj) ? (obj)->error : NULL, (obj) ? sizeof(obj)->error : 0, status, __VA_ARGS__)
 char* spr__strdup(const char* s);
 
 // ---------------------------------------------------------------- arena (engine/log.c)

@@ -32,15 +32,26 @@ int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz) {
   REQ(j->parent >= 0 && j->parent < nbody, "joint '%s': parent body %d does not exist", nm, j->parent);
   REQ(j->child >= 0 && j->child < nbody, "joint '%s': child body %d does not exist", nm, j->child);
   REQ(j->parent != j->child, "joint '%s': body %d cannot be its own parent", nm, j->child);
-  struct { const char* key; double v; } f[] = {
-      {"q0", j->q0}, {"qd0", j->qd0}, {"stiffness", j->stiffness}, {"rest", j->rest}, {"damping", j->damping},
-      {"armature", j->armature}, {"limit_stiffness", j->limit_stiffness}, {"limit_damping", j->limit_damping},
-      {"lower", j->lower}, {"upper", j->upper}};
+  struct {
+    const char* key;
+    double v;
+  } f[] = {{"q0", j->q0},
+           {"qd0", j->qd0},
+           {"stiffness", j->stiffness},
+           {"rest", j->rest},
+           {"damping", j->damping},
+           {"armature", j->armature},
+           {"limit_stiffness", j->limit_stiffness},
+           {"limit_damping", j->limit_damping},
+           {"lower", j->lower},
+           {"upper", j->upper}};
   for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) // limits may be infinite (one-sided), never NaN
     REQ(i < 8 ? isfinite(f[i].v) : !isnan(f[i].v), "joint '%s': %s is not finite (%g)", nm, f[i].key, f[i].v);
-  REQ(finite_n(j->pos, 3) && finite_n(j->rpy, 3) && finite_n(j->axis, 3), "joint '%s': origin or axis is not finite", nm);
+  REQ(finite_n(j->pos, 3) && finite_n(j->rpy, 3) && finite_n(j->axis, 3), "joint '%s': origin or axis is not finite",
+      nm);
   REQ(j->type == SPR_JOINT_FIXED || v3_norm(j->axis) >= 1e-12, "joint '%s': axis is zero", nm);
-  REQ(!j->limited || j->lower <= j->upper, "joint '%s': lower limit %g is above upper limit %g", nm, j->lower, j->upper);
+  REQ(!j->limited || j->lower <= j->upper, "joint '%s': lower limit %g is above upper limit %g", nm, j->lower,
+      j->upper);
   for (size_t i = 2; i < 8; i++) {
     if (i == 3) continue; // rest may be any position
     REQ(f[i].v >= 0, "joint '%s': %s must be >= 0 (got %g)", nm, f[i].key, f[i].v);

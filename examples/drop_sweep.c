@@ -10,7 +10,8 @@ int main(void) {
   char err[512];
   for (int v = SPR_BIOBIPED_STIFF; v <= SPR_BIOBIPED_BSEA; v++) {
     sprBioBipedParams p = spr_biobiped_default((sprBioBipedVariant)v);
-    printf("%s robot\n  height  bounces  E-restitution  peak gearbox torque ankle/knee/hip\n", spr_biobiped_variant_name(p.variant));
+    printf("%s robot\n  height  bounces  E-restitution  peak gearbox torque ankle/knee/hip\n",
+           spr_biobiped_variant_name(p.variant));
     for (int i = 0; i < 4; i++) {
       p.height = heights[i];
       sprDropResult r;

@@ -17,7 +17,7 @@ int main(void) {
   sprBodyDef bob = spr_body_def_default();
   bob.name = "bob";
   bob.mass = 1.0;
-  bob.com[0] = 1.0;                                 // 1 m along the arm
+  bob.com[0] = 1.0;                                        // 1 m along the arm
   bob.inertia[0] = bob.inertia[1] = bob.inertia[2] = 1e-9; // a point mass needs a tiny inertia
   int b0 = spr_spec_add_body(s, &base), b1 = spr_spec_add_body(s, &bob);
 

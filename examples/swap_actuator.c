@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   }
   if (!rc) {
     double values[32];
-    for (int k = 0; k < builtin->nparam && k < 32; k++) values[k] = spr_spec_actuator_param(s, act, builtin->params[k].name);
+    for (int k = 0; k < builtin->nparam && k < 32; k++)
+      values[k] = spr_spec_actuator_param(s, act, builtin->params[k].name);
     spr_spec_remove_actuator(s, act);
     int a = spr_spec_add_actuator(s, user->name, NULL, &joint, 1);
     // a parameter the user plugin does not declare (e.g. the gearbox losses) must be at the

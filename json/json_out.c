@@ -72,11 +72,15 @@ cJSON* sj_add(cJSON* parent, const char* key, cJSON* item) {
 }
 
 cJSON* sj_add_num(cJSON* parent, const char* key, double v) { return parent ? sj_add(parent, key, sj_num(v)) : NULL; }
-cJSON* sj_add_int(cJSON* parent, const char* key, long long v) { return parent ? sj_add(parent, key, sj_int(v)) : NULL; }
+cJSON* sj_add_int(cJSON* parent, const char* key, long long v) {
+  return parent ? sj_add(parent, key, sj_int(v)) : NULL;
+}
 cJSON* sj_add_str(cJSON* parent, const char* key, const char* s) {
   return parent ? sj_add(parent, key, cJSON_CreateString(s ? s : "")) : NULL;
 }
-cJSON* sj_add_bool(cJSON* parent, const char* key, int b) { return parent ? sj_add(parent, key, cJSON_CreateBool(b)) : NULL; }
+cJSON* sj_add_bool(cJSON* parent, const char* key, int b) {
+  return parent ? sj_add(parent, key, cJSON_CreateBool(b)) : NULL;
+}
 cJSON* sj_add_null(cJSON* parent, const char* key) { return parent ? sj_add(parent, key, cJSON_CreateNull()) : NULL; }
 cJSON* sj_add_obj(cJSON* parent, const char* key) { return parent ? sj_add(parent, key, cJSON_CreateObject()) : NULL; }
 cJSON* sj_add_arr(cJSON* parent, const char* key) { return parent ? sj_add(parent, key, cJSON_CreateArray()) : NULL; }
@@ -101,8 +105,10 @@ cJSON* sj_add_nums(cJSON* parent, const char* key, const double* v, int n) {
 static size_t html_len(const unsigned char* s, int* any) {
   size_t n = 0;
   for (; *s; s++, n++) {
-    if (*s == '<' || *s == '>' || *s == '&' || *s == 0x7f) n += 5, *any = 1;
-    else if (s[0] == 0xe2 && s[1] == 0x80 && (s[2] == 0xa8 || s[2] == 0xa9)) n += 3, s += 2, *any = 1;
+    if (*s == '<' || *s == '>' || *s == '&' || *s == 0x7f)
+      n += 5, *any = 1;
+    else if (s[0] == 0xe2 && s[1] == 0x80 && (s[2] == 0xa8 || s[2] == 0xa9))
+      n += 3, s += 2, *any = 1;
   }
   return n;
 }

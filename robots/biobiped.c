@@ -24,17 +24,17 @@
 #define RE30_J_ROTOR 3.35e-6 /* kg m^2 */
 #define GP32C_J_GEAR 0.7e-7  /* kg m^2 at the motor shaft */
 #define GP32C_RATIO 66.0
-#define GP32C_RATED 6.0      /* N m, continuous (seed 003 section II) */
-#define GP32C_PEAK 12.0      /* N m, assumed short-term limit (seed 003 section II) */
+#define GP32C_RATED 6.0 /* N m, continuous (seed 003 section II) */
+#define GP32C_PEAK 12.0 /* N m, assumed short-term limit (seed 003 section II) */
 // Losses (spr_biobiped_losses; sources in robots/README.md, "Actuation losses")
-#define GP32C_ETA 0.70       /* GP 32 C 3-stage maximum efficiency (data sheet) */
-#define GP32C_ETA_BACK 0.57  /* derived: 2 - 1/eta, the same mesh loss per stage in both directions */
-#define RE30_TAU_C 0.28      /* N m at the output: no-load current 165 mA x kt 25.9 mN m/A x 66 */
-#define TENDON_C 20.0        /* N s/m, assumed: loss factor ~0.05 of a 7-16 N/mm spring at ~10 Hz */
-#define CABLE_MU 0.15        /* assumed: steel or polymer cable on aluminium guides */
+#define GP32C_ETA 0.70        /* GP 32 C 3-stage maximum efficiency (data sheet) */
+#define GP32C_ETA_BACK 0.57   /* derived: 2 - 1/eta, the same mesh loss per stage in both directions */
+#define RE30_TAU_C 0.28       /* N m at the output: no-load current 165 mA x kt 25.9 mN m/A x 66 */
+#define TENDON_C 20.0         /* N s/m, assumed: loss factor ~0.05 of a 7-16 N/mm spring at ~10 Hz */
+#define CABLE_MU 0.15         /* assumed: steel or polymer cable on aluminium guides */
 #define CABLE_WRAP (M_PI / 2) /* rad, assumed: one quarter-turn guide between spring and joint */
 
-#define FOOT_WIDTH 0.06   /* m, assumed (the sole's contact rows span it) */
+#define FOOT_WIDTH 0.06 /* m, assumed (the sole's contact rows span it) */
 
 static const char* const kSide[2] = {"l", "r"};
 
@@ -117,13 +117,16 @@ sprStatus spr_biobiped_segments(sprBioBipedParams* p, sprBioBipedSegments set) {
   return SPR_OK;
 }
 
-#define NAMES(fn, parse, T, n0, n1)                                   \
-  const char* fn(T v) { return v == 0 ? n0 : v == 1 ? n1 : "?"; }      \
-  sprStatus parse(const char* name, T* out) {                          \
-    if (name && !strcmp(name, n0)) *out = (T)0;                        \
-    else if (name && !strcmp(name, n1)) *out = (T)1;                   \
-    else return SPR_ERR_INVALID;                                       \
-    return SPR_OK;                                                     \
+#define NAMES(fn, parse, T, n0, n1) \
+  const char* fn(T v) { return v == 0 ? n0 : v == 1 ? n1 : "?"; } \
+  sprStatus parse(const char* name, T* out) { \
+    if (name && !strcmp(name, n0)) \
+      *out = (T)0; \
+    else if (name && !strcmp(name, n1)) \
+      *out = (T)1; \
+    else \
+      return SPR_ERR_INVALID; \
+    return SPR_OK; \
   }
 NAMES(spr_biobiped_posture_name, spr_biobiped_posture, sprBioBipedPosture, "pitch", "flat")
 NAMES(spr_biobiped_stiction_name, spr_biobiped_stiction, sprBioBipedStiction, "point", "foot")
@@ -173,24 +176,33 @@ static int check(const sprBioBipedParams* p, char* err, size_t errsz) {
       return -1; \
     } \
   } while (0)
-  REQ(p->variant >= SPR_BIOBIPED_STIFF && p->variant <= SPR_BIOBIPED_BIOBIPED1, "unknown variant %d (stiff, bsea, biobiped1)", (int)p->variant);
-  REQ(isfinite(p->height) && p->height >= 0 && p->height <= 5.0, "drop height must be between 0 and 5 m (got %g m)", p->height);
-  REQ(isfinite(p->stiffness_scale) && p->stiffness_scale > 0, "stiffness multiplier must be positive (got %g)", p->stiffness_scale);
+  REQ(p->variant >= SPR_BIOBIPED_STIFF && p->variant <= SPR_BIOBIPED_BIOBIPED1,
+      "unknown variant %d (stiff, bsea, biobiped1)", (int)p->variant);
+  REQ(isfinite(p->height) && p->height >= 0 && p->height <= 5.0, "drop height must be between 0 and 5 m (got %g m)",
+      p->height);
+  REQ(isfinite(p->stiffness_scale) && p->stiffness_scale > 0, "stiffness multiplier must be positive (got %g)",
+      p->stiffness_scale);
   REQ(p->tendon_set == 1 || p->tendon_set == 2, "tendon set must be 1 or 2 (got %d)", p->tendon_set);
-  REQ(p->mass_scale > 0 && p->m_trunk > 0 && p->m_thigh > 0 && p->m_shank > 0 && p->m_foot > 0, "segment masses must be positive");
-  REQ(p->l_thigh > 0 && p->l_shank > 0 && p->foot_height > 0 && p->foot_heel + p->foot_toe > 0, "segment lengths must be positive");
+  REQ(p->mass_scale > 0 && p->m_trunk > 0 && p->m_thigh > 0 && p->m_shank > 0 && p->m_foot > 0,
+      "segment masses must be positive");
+  REQ(p->l_thigh > 0 && p->l_shank > 0 && p->foot_height > 0 && p->foot_heel + p->foot_toe > 0,
+      "segment lengths must be positive");
   REQ(p->contact_share > 0, "contact share must be positive (got %g)", p->contact_share);
   for (int k = 0; k < 3; k++)
-    REQ(isfinite(p->bsea_joint_k[k]) && p->bsea_joint_k[k] >= 0, "b-SEA stiffness of joint %d (hip, knee, ankle) must be >= 0 N m/rad (0: bsea_k; got %g)", k, p->bsea_joint_k[k]);
-  REQ(p->posture == SPR_BIOBIPED_POSTURE_PITCH || p->posture == SPR_BIOBIPED_POSTURE_FLAT, "unknown posture reading %d (pitch, flat)", (int)p->posture);
-  REQ(p->stiction == SPR_BIOBIPED_STICTION_POINT || p->stiction == SPR_BIOBIPED_STICTION_FOOT, "unknown stiction reading %d (point, foot)", (int)p->stiction);
+    REQ(isfinite(p->bsea_joint_k[k]) && p->bsea_joint_k[k] >= 0,
+        "b-SEA stiffness of joint %d (hip, knee, ankle) must be >= 0 N m/rad (0: bsea_k; got %g)", k,
+        p->bsea_joint_k[k]);
+  REQ(p->posture == SPR_BIOBIPED_POSTURE_PITCH || p->posture == SPR_BIOBIPED_POSTURE_FLAT,
+      "unknown posture reading %d (pitch, flat)", (int)p->posture);
+  REQ(p->stiction == SPR_BIOBIPED_STICTION_POINT || p->stiction == SPR_BIOBIPED_STICTION_FOOT,
+      "unknown stiction reading %d (point, foot)", (int)p->stiction);
   REQ(p->sole_points >= 1 && p->sole_points <= 16, "sole points must be 1 to 16 per row (got %d)", p->sole_points);
   REQ(p->kp_joint > 0 && p->kd_joint >= 0, "PD gains must be positive");
   REQ(p->gear_eta > 0 && p->gear_eta <= 1 && p->gear_eta_back > 0 && p->gear_eta_back <= 1,
       "gearbox efficiencies must be in (0, 1] (got %g driving, %g backdriven)", p->gear_eta, p->gear_eta_back);
   REQ(p->gear_tau_c >= 0 && p->tendon_c >= 0 && p->tendon_mu >= 0 && p->tendon_wrap >= 0,
-      "loss parameters must be >= 0 (tau_c %g N m, tendon c %g N s/m, mu %g, wrap %g rad)", p->gear_tau_c,
-      p->tendon_c, p->tendon_mu, p->tendon_wrap);
+      "loss parameters must be >= 0 (tau_c %g N m, tendon c %g N s/m, mu %g, wrap %g rad)", p->gear_tau_c, p->tendon_c,
+      p->tendon_mu, p->tendon_wrap);
 #undef REQ
   return 0;
 }
@@ -226,10 +238,22 @@ static int add_joint(sprSpec* s, const char* name, int parent, int child, double
 // the motor parameters shared by every motorised plugin (actuators/motor.h conventions)
 static int set_motor(sprSpec* s, int a, const sprBioBipedParams* p, double ratio, double target, double hold) {
   double z = p->gear_ratio * ratio; // the PD gains are joint-space: motor space is z^2 smaller
-  struct { const char* k; double v; } kv[] = {
-      {"N", p->gear_ratio}, {"J_rotor", p->J_rotor}, {"J_gear", p->J_gear}, {"ratio", ratio},
-      {"kp", p->kp_joint / (z * z)}, {"kd", p->kd_joint / (z * z)}, {"target", target}, {"hold", hold},
-      {"tau_limit", p->limit}, {"eta", p->gear_eta}, {"eta_back", p->gear_eta_back}, {"tau_c", p->gear_tau_c},
+  struct {
+    const char* k;
+    double v;
+  } kv[] = {
+      {"N", p->gear_ratio},
+      {"J_rotor", p->J_rotor},
+      {"J_gear", p->J_gear},
+      {"ratio", ratio},
+      {"kp", p->kp_joint / (z * z)},
+      {"kd", p->kd_joint / (z * z)},
+      {"target", target},
+      {"hold", hold},
+      {"tau_limit", p->limit},
+      {"eta", p->gear_eta},
+      {"eta_back", p->gear_eta_back},
+      {"tau_c", p->gear_tau_c},
   };
   for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
     if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) return -1;
@@ -281,10 +305,13 @@ static int add_tendon_pair(sprSpec* s, const sprBioBipedParams* p, int side, int
   double arm = spr_spec_actuator_param(s, aa, "r");
   double z = p->gear_ratio * arm / spr_spec_actuator_param(s, aa, "r_motor");
   double hold = need - ps.tau[0];
-  struct { const char* k; double v; } kv[] = {
-      {"N", p->gear_ratio}, {"J_rotor", p->J_rotor}, {"J_gear", p->J_gear}, {"ratio", 1.0},
-      {"kp", p->kp_joint / (z * z)}, {"kd", p->kd_joint / (z * z)}, {"target", target}, {"tau_limit", p->limit},
-      {"eta", p->gear_eta}, {"eta_back", p->gear_eta_back}, {"tau_c", p->gear_tau_c},
+  struct {
+    const char* k;
+    double v;
+  } kv[] = {
+      {"N", p->gear_ratio},          {"J_rotor", p->J_rotor},        {"J_gear", p->J_gear},    {"ratio", 1.0},
+      {"kp", p->kp_joint / (z * z)}, {"kd", p->kd_joint / (z * z)},  {"target", target},       {"tau_limit", p->limit},
+      {"eta", p->gear_eta},          {"eta_back", p->gear_eta_back}, {"tau_c", p->gear_tau_c},
   };
   for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
     if (spr_spec_set_actuator_param(s, aa, kv[i].k, kv[i].v) != SPR_OK) {
@@ -318,7 +345,8 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
     sprBodyDef th = box_body(n[0], p->m_thigh * ms, 0, -p->c_thigh, 0.05, 0.05, p->l_thigh);
     sprBodyDef sh = box_body(n[1], p->m_shank * ms, 0, -p->c_shank, 0.04, 0.04, p->l_shank);
     double fl = p->foot_heel + p->foot_toe;
-    sprBodyDef ft = box_body(n[2], p->m_foot * ms, 0.5 * (p->foot_toe - p->foot_heel), -0.5 * p->foot_height, fl, FOOT_WIDTH, p->foot_height);
+    sprBodyDef ft = box_body(n[2], p->m_foot * ms, 0.5 * (p->foot_toe - p->foot_heel), -0.5 * p->foot_height, fl,
+                             FOOT_WIDTH, p->foot_height);
     int b1 = spr_spec_add_body(s, &th), b2 = spr_spec_add_body(s, &sh), b3 = spr_spec_add_body(s, &ft);
     char jn[3][32];
     snprintf(jn[0], 32, "hip_%s", kSide[side]);
@@ -327,15 +355,18 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
     double y = side == 0 ? p->hip_width : -p->hip_width;
     joint_ids[side][0] = add_joint(s, jn[0], bt, b1, y, 0, -1, p->q_hip);
     joint_ids[side][1] = add_joint(s, jn[1], b1, b2, 0, -p->l_thigh, -1, p->q_knee);
-    joint_ids[side][2] = add_joint(s, jn[2], b2, b3, 0, -p->l_shank, p->posture == SPR_BIOBIPED_POSTURE_FLAT ? 1 : -1, p->q_ankle);
+    joint_ids[side][2] =
+        add_joint(s, jn[2], b2, b3, 0, -p->l_shank, p->posture == SPR_BIOBIPED_POSTURE_FLAT ? 1 : -1, p->q_ankle);
     // a heel row and a toe row of sole_points contacts each across the sole. The normal law is
     // calibrated per row (contact_share of Table I, split among the row's points); the stiction
     // spring and damper are Table I's at every point, or the foot's total split among its points
     const int np = p->sole_points;
     for (int c = 0; c < 2 * np; c++) {
       char cn[32];
-      if (np == 1) snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", kSide[side]);
-      else snprintf(cn, sizeof cn, "%s%d_%s", c / np ? "toe" : "heel", c % np + 1, kSide[side]);
+      if (np == 1)
+        snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", kSide[side]);
+      else
+        snprintf(cn, sizeof cn, "%s%d_%s", c / np ? "toe" : "heel", c % np + 1, kSide[side]);
       sprContactDef cd = spr_contact_def_default();
       cd.name = cn;
       cd.body = b3;
@@ -407,8 +438,9 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
         a = spr_spec_add_actuator(s, "bsea", NULL, &j, 1);
         const int all_bsea = p->variant == SPR_BIOBIPED_BSEA;
         const double kb = all_bsea && p->bsea_joint_k[k] > 0 ? p->bsea_joint_k[k] : p->bsea_k;
-        if (a != SPR_NONE && (set_motor(s, a, p, p->bsea_ratio, q0[k], hold[side][k]) ||
-                              spr_spec_set_actuator_param(s, a, "k", kb * (all_bsea ? p->stiffness_scale : 1.0)) != SPR_OK))
+        if (a != SPR_NONE &&
+            (set_motor(s, a, p, p->bsea_ratio, q0[k], hold[side][k]) ||
+             spr_spec_set_actuator_param(s, a, "k", kb * (all_bsea ? p->stiffness_scale : 1.0)) != SPR_OK))
           a = SPR_NONE;
       } else if (add_tendon_pair(s, p, side, k, j, q0[k], hold[side][k], err, errsz)) {
         return SPR_ERR_PLUGIN;
@@ -493,8 +525,10 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
   if (!m) return SPR_ERR_INVALID;
   sprData* d = spr_data_new(m, err, errsz);
   sprDropAnalyzer* an = d ? spr_drop_analyzer_new(m, bb.groups, bb.ngroups, err, errsz) : NULL;
-  if (!d || !an) st = SPR_ERR_INVALID;
-  else st = spr_drop_analyzer_set_criteria(an, &o.criteria, err, errsz);
+  if (!d || !an)
+    st = SPR_ERR_INVALID;
+  else
+    st = spr_drop_analyzer_set_criteria(an, &o.criteria, err, errsz);
   if (st == SPR_OK) {
     spr_drop_analyzer_step(an, m, d);
     if (o.hook) o.hook(m, d, o.user);
@@ -529,8 +563,7 @@ sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit,
 // whether it exceeds the limit or not once no midpoint stayed below it, and a drop from lo (1 cm
 // in the studies) rarely completes two bounces and runs until it settles, the dearest trial.
 sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
-                                            double lo, double hi, double tol, double* height, char* err,
-                                            size_t errsz) {
+                                           double lo, double hi, double tol, double* height, char* err, size_t errsz) {
   if (!p || !height || !(lo >= 0) || !(hi > lo) || !(tol > 0)) return SPR_ERR_INVALID;
   sprBioBipedParams q = *p;
   sprDropOptions o = spr_drop_options_default();
@@ -544,12 +577,12 @@ sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const spr
   o.stop_after_bounces = 2;
   sprDropResult r;
   sprStatus st;
-#define PEAK_AT(h, over)                                   \
-  do {                                                     \
-    q.height = (h);                                        \
-    st = spr_biobiped_drop(&q, &o, &r, err, errsz);        \
-    if (st != SPR_OK) return st;                           \
-    (over) = r.max_gearbox > limit;                        \
+#define PEAK_AT(h, over) \
+  do { \
+    q.height = (h); \
+    st = spr_biobiped_drop(&q, &o, &r, err, errsz); \
+    if (st != SPR_OK) return st; \
+    (over) = r.max_gearbox > limit; \
   } while (0)
   int over;
   PEAK_AT(hi, over);
@@ -560,8 +593,10 @@ sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const spr
   while (hi - lo > tol) {
     double mid = 0.5 * (lo + hi);
     PEAK_AT(mid, over);
-    if (over) hi = mid;
-    else lo = mid;
+    if (over)
+      hi = mid;
+    else
+      lo = mid;
   }
 #undef PEAK_AT
   *height = lo;
@@ -615,24 +650,38 @@ sprStatus spr_biobiped_calibrate(const sprBioBipedParams* p, sprBioBipedCalibrat
   Fit f = {*p, out, err, errsz, 0};
   // Nelder-Mead on (log m, log c): a simplex of three points
   double x[3][2] = {{log(p->mass_scale), log(p->contact_share)}, {0, 0}, {0, 0}}, fx[3];
-  x[1][0] = x[0][0] + 0.3; x[1][1] = x[0][1];
-  x[2][0] = x[0][0];       x[2][1] = x[0][1] + 0.3;
+  x[1][0] = x[0][0] + 0.3;
+  x[1][1] = x[0][1];
+  x[2][0] = x[0][0];
+  x[2][1] = x[0][1] + 0.3;
   for (int i = 0; i < 3; i++) fx[i] = objective(&f, x[i], 0);
   for (int it = 0; it < 60 && !f.failed; it++) {
     // order: best 0, worst 2
     for (int a = 0; a < 3; a++)
       for (int b = a + 1; b < 3; b++)
         if (fx[b] < fx[a]) {
-          double t = fx[a]; fx[a] = fx[b]; fx[b] = t;
-          for (int k = 0; k < 2; k++) { t = x[a][k]; x[a][k] = x[b][k]; x[b][k] = t; }
+          double t = fx[a];
+          fx[a] = fx[b];
+          fx[b] = t;
+          for (int k = 0; k < 2; k++) {
+            t = x[a][k];
+            x[a][k] = x[b][k];
+            x[b][k] = t;
+          }
         }
-    if (fabs(x[2][0] - x[0][0]) + fabs(x[2][1] - x[0][1]) + fabs(x[1][0] - x[0][0]) + fabs(x[1][1] - x[0][1]) < 2e-3) break;
+    if (fabs(x[2][0] - x[0][0]) + fabs(x[2][1] - x[0][1]) + fabs(x[1][0] - x[0][0]) + fabs(x[1][1] - x[0][1]) < 2e-3)
+      break;
     double c[2] = {0.5 * (x[0][0] + x[1][0]), 0.5 * (x[0][1] + x[1][1])};
     double xr[2] = {2 * c[0] - x[2][0], 2 * c[1] - x[2][1]}, fr = objective(&f, xr, 0);
     if (fr < fx[0]) {
       double xe[2] = {3 * c[0] - 2 * x[2][0], 3 * c[1] - 2 * x[2][1]}, fe = objective(&f, xe, 0);
-      if (fe < fr) { memcpy(x[2], xe, sizeof xe); fx[2] = fe; }
-      else { memcpy(x[2], xr, sizeof xr); fx[2] = fr; }
+      if (fe < fr) {
+        memcpy(x[2], xe, sizeof xe);
+        fx[2] = fe;
+      } else {
+        memcpy(x[2], xr, sizeof xr);
+        fx[2] = fr;
+      }
     } else if (fr < fx[1]) {
       memcpy(x[2], xr, sizeof xr);
       fx[2] = fr;

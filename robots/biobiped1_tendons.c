@@ -61,16 +61,19 @@ sprStatus spr_biobiped1_tendon_preset(sprSpec* s, int actuator, const char* musc
   for (size_t i = 0; i < sizeof kMuscles / sizeof kMuscles[0] && muscle; i++)
     if (strcasecmp(kMuscles[i].name, muscle) == 0) mu = &kMuscles[i];
   if (!mu) {
-    if (err && errsz) snprintf(err, errsz, "unknown BioBiped1 muscle '%s' (VAS, PL, SOL, TA)", muscle ? muscle : "(null)");
+    if (err && errsz)
+      snprintf(err, errsz, "unknown BioBiped1 muscle '%s' (VAS, PL, SOL, TA)", muscle ? muscle : "(null)");
     return SPR_ERR_INVALID;
   }
   int i = set - 1;
   struct {
     const char* name;
     double v;
-  } kv[] = {{"k", mu->k[i]},  {"active", mu->active}, {"sign", mu->sign},    {"q0", mu->q0[i]},
-            {"geom", 0},      {"r", mu->attach[i] > 0 ? spr_biobiped1_attach_radius((int)mu->attach[i]) : PASSIVE_ARM},
-            {"pretension", 0}, {"r_motor", MOTOR_PULLEY}};
+  } kv[] = {
+      {"k", mu->k[i]},    {"active", mu->active},
+      {"sign", mu->sign}, {"q0", mu->q0[i]},
+      {"geom", 0},        {"r", mu->attach[i] > 0 ? spr_biobiped1_attach_radius((int)mu->attach[i]) : PASSIVE_ARM},
+      {"pretension", 0},  {"r_motor", MOTOR_PULLEY}};
   for (size_t k = 0; k < sizeof kv / sizeof kv[0]; k++)
     if (spr_spec_set_actuator_param(s, actuator, kv[k].name, kv[k].v) != SPR_OK) {
       if (err && errsz) snprintf(err, errsz, "%s", spr_spec_error(s));

@@ -69,17 +69,23 @@ const char* spr_data_dir(void) {
 
 sprStatus spr_gait_from_name(const char* name, sprGait* out) {
   if (!name || !out) return SPR_ERR_INVALID;
-  if (!strcmp(name, "walk")) *out = SPR_GAIT_WALK;
-  else if (!strcmp(name, "run")) *out = SPR_GAIT_RUN;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(name, "walk"))
+    *out = SPR_GAIT_WALK;
+  else if (!strcmp(name, "run"))
+    *out = SPR_GAIT_RUN;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_gait_source_from_name(const char* name, sprGaitSource* out) {
   if (!name || !out) return SPR_ERR_INVALID;
-  if (!strcmp(name, "fourier")) *out = SPR_GAIT_FOURIER;
-  else if (!strcmp(name, "table")) *out = SPR_GAIT_TABLE;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(name, "fourier"))
+    *out = SPR_GAIT_FOURIER;
+  else if (!strcmp(name, "table"))
+    *out = SPR_GAIT_TABLE;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
@@ -88,20 +94,27 @@ const char* spr_gait_name(sprGait g) { return g == SPR_GAIT_RUN ? "run" : "walk"
 // ---------------------------------------------------------------- the data set of each gait
 
 typedef struct {
-  const char* fourier_key;   // 'gait' column of the Fourier file
+  const char* fourier_key; // 'gait' column of the Fourier file
   const char* table_file;
   const char* table_col[3];
-  const char* st_gait;       // spatiotemporal file: gait and dataset rows giving the stride time
+  const char* st_gait; // spatiotemporal file: gait and dataset rows giving the stride time
   const char* st_dataset;
   const char* st_speed_dataset; // the row giving the profile's own speed
 } GaitData;
 
 static const GaitData kGait[2] = {
-    {"walk_winter", "winter_walking_normal_cadence_joint_angles_grf.csv",
-     {"hip_flex_r_deg", "knee_flex_r_deg", "ankle_dorsi_r_deg"}, "walk", "Winter normal cadence", "Winter normal cadence"},
+    {"walk_winter",
+     "winter_walking_normal_cadence_joint_angles_grf.csv",
+     {"hip_flex_r_deg", "knee_flex_r_deg", "ankle_dorsi_r_deg"},
+     "walk",
+     "Winter normal cadence",
+     "Winter normal cadence"},
     // the Fukuchi files hold no stride time: subject P01 (1.73 m, 73 kg, 3.47 m/s) gives it
-    {"run_fukuchi3p5", "fukuchi2017_running_3p5ms_joint_angles.csv",
-     {"mean_hip_flex_deg", "mean_knee_flex_deg", "mean_ankle_dorsi_deg"}, "run", "BioMAC IMU2D normrunning",
+    {"run_fukuchi3p5",
+     "fukuchi2017_running_3p5ms_joint_angles.csv",
+     {"mean_hip_flex_deg", "mean_knee_flex_deg", "mean_ankle_dorsi_deg"},
+     "run",
+     "BioMAC IMU2D normrunning",
      "Fukuchi 2017 treadmill 3.5 m/s"},
 };
 static const char* const kJointKey[3] = {"hip_flex_deg", "knee_flex_deg", "ankle_dorsi_deg"};
@@ -120,7 +133,8 @@ static int spatiotemporal(const char* dir, sprGait gait, double* period, double*
   int cg = spr_csv_find(c, "gait"), cd = spr_csv_find(c, "dataset"), ct = spr_csv_find(c, "stride_time_s"),
       cs = spr_csv_find(c, "speed_m_s");
   if (cg < 0 || cd < 0 || ct < 0 || cs < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks gait, dataset, speed_m_s or stride_time_s", path, (int)spr_csv_header_line(c));
+    snprintf(err, errsz, "%s:%d: the header lacks gait, dataset, speed_m_s or stride_time_s", path,
+             (int)spr_csv_header_line(c));
     spr_csv_free(c);
     return -1;
   }
@@ -140,7 +154,8 @@ static int spatiotemporal(const char* dir, sprGait gait, double* period, double*
   }
   int ok = found_t && found_v;
   if (!ok && !bad)
-    snprintf(err, errsz, "%s: no '%s' row for dataset '%s'", path, g->st_gait, found_t ? g->st_speed_dataset : g->st_dataset);
+    snprintf(err, errsz, "%s: no '%s' row for dataset '%s'", path, g->st_gait,
+             found_t ? g->st_speed_dataset : g->st_dataset);
   spr_csv_free(c);
   return ok ? 0 : -1;
 }
@@ -184,8 +199,8 @@ static int load_fourier(const char* dir, sprGaitProfile* g, char* err, size_t er
   for (int i = 0; i < 1 + 2 * NHARM; i++)
     if (cc[i] < 0) cg = -1;
   if (cg < 0 || cj < 0 || ce < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks gait, joint, a0..a%d, b1..b%d or max_err_deg", path, (int)spr_csv_header_line(c),
-             NHARM, NHARM);
+    snprintf(err, errsz, "%s:%d: the header lacks gait, joint, a0..a%d, b1..b%d or max_err_deg", path,
+             (int)spr_csv_header_line(c), NHARM, NHARM);
     goto done;
   }
   const char* key = kGait[g->gait].fourier_key;
@@ -248,9 +263,10 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
   int cp = spr_csv_find(c, "pct_gc"), cj[3];
   for (int j = 0; j < 3; j++) cj[j] = find_col(c, g->gait, j);
   if (cp < 0 || cj[0] < 0 || cj[1] < 0 || cj[2] < 0) {
-    snprintf(err, errsz, "%s:%d: the header needs pct_gc and the hip, knee and ankle columns (%s, %s, %s or %s, %s, %s)",
-             path, (int)spr_csv_header_line(c), kGait[g->gait].table_col[0], kGait[g->gait].table_col[1], kGait[g->gait].table_col[2],
-             kGenericCol[0], kGenericCol[1], kGenericCol[2]);
+    snprintf(err, errsz,
+             "%s:%d: the header needs pct_gc and the hip, knee and ankle columns (%s, %s, %s or %s, %s, %s)", path,
+             (int)spr_csv_header_line(c), kGait[g->gait].table_col[0], kGait[g->gait].table_col[1],
+             kGait[g->gait].table_col[2], kGenericCol[0], kGenericCol[1], kGenericCol[2]);
     goto done;
   }
   if ((int)spr_csv_nrows(c) < 8) {
@@ -272,7 +288,8 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
   }
   const double step = bad ? 0 : pct[1] - pct[0];
   if (!bad && fabs(pct[0]) > 1e-9) {
-    snprintf(err, errsz, "%s:%d: the table must start at pct_gc = 0 (foot strike), not %g", path, (int)spr_csv_line(c, 0), pct[0]);
+    snprintf(err, errsz, "%s:%d: the table must start at pct_gc = 0 (foot strike), not %g", path,
+             (int)spr_csv_line(c, 0), pct[0]);
     bad = 1;
   }
   if (!bad && !(step > 0 && step <= 100.0 / 8)) {
@@ -316,7 +333,8 @@ static int load_table_file(const char* path, sprGaitProfile* g, char* err, size_
       snprintf(err, errsz,
                "%s:%d: non-periodic end: column '%s' jumps from %g deg (%g %%) to %g deg (0 %%), a kink of %.3g deg "
                "against at most %.3g deg inside the table",
-               path, (int)spr_csv_line(c, n - 1), spr_csv_column(c, cj[j]), val[3 * (n - 1) + j], pct[n - 1], val[j], w, inner);
+               path, (int)spr_csv_line(c, n - 1), spr_csv_column(c, cj[j]), val[3 * (n - 1) + j], pct[n - 1], val[j], w,
+               inner);
       bad = 1;
     }
   }

@@ -55,7 +55,8 @@ typedef struct {
 } Biped;
 
 static int check(const sprOlasatBipedParams* p, char* err, size_t errsz) {
-  const double pos[] = {p->m2, p->l2, p->g, p->beta, p->psi, p->zeta, p->varsigma, p->R, p->foot_length, p->dt, p->t_max};
+  const double pos[] = {p->m2,       p->l2, p->g,           p->beta, p->psi,  p->zeta,
+                        p->varsigma, p->R,  p->foot_length, p->dt,   p->t_max};
   for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
     if (!(pos[i] > 0) || !isfinite(pos[i])) {
       snprintf(err, errsz, "OLASAT biped: masses, lengths, varsigma, R, dt and t_max must be positive and finite");
@@ -71,12 +72,14 @@ static int check(const sprOlasatBipedParams* p, char* err, size_t errsz) {
     return -1;
   }
   if (p->nu != 0) {
-    snprintf(err, errsz, "OLASAT biped: the trailing-leg spring (nu = %g) is not modelled; seed 000 uses nu = 0 in every run", p->nu);
+    snprintf(err, errsz,
+             "OLASAT biped: the trailing-leg spring (nu = %g) is not modelled; seed 000 uses nu = 0 in every run",
+             p->nu);
     return -1;
   }
   if (p->foot_length <= p->psi * p->l2) {
-    snprintf(err, errsz, "OLASAT biped: the foot (%g m) must reach beyond the ankle (%g m from the heel)", p->foot_length,
-             p->psi * p->l2);
+    snprintf(err, errsz, "OLASAT biped: the foot (%g m) must reach beyond the ankle (%g m from the heel)",
+             p->foot_length, p->psi * p->l2);
     return -1;
   }
   return 0;
@@ -332,8 +335,10 @@ static sprStatus stance(Biped* b, const double v_start[2], double a_over_R, sprO
       phase = SPR_OLASAT_PRELOAD;
     }
     if (spr_event_fired(&ev, g_s2)) {
-      if (isnan(out->t_A)) out->t_A = d->time;
-      else if (isnan(out->t_D)) out->t_D = d->time;
+      if (isnan(out->t_A))
+        out->t_A = d->time;
+      else if (isnan(out->t_D))
+        out->t_D = d->time;
     }
     if (spr_event_fired(&ev, g_sl) && isnan(out->t_E)) out->t_E = d->time;
     if (hook) {
@@ -385,7 +390,8 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
   // leg at 90 deg - phi0) is replaced by the heel-strike configuration
   const double l1 = p->psi * p->l2, d1 = p->zeta * p->l2;
   const double pe_end = p->m2 * p->g * p->l2 * cos(p->phi0);
-  const double pe_hs = p->m2 * p->g * (l1 * sin(p->theta1_hs) + p->l2 * sin(p->theta2_hs)) + m1 * p->g * d1 * sin(p->theta1_hs);
+  const double pe_hs =
+      p->m2 * p->g * (l1 * sin(p->theta1_hs) + p->l2 * sin(p->theta2_hs)) + m1 * p->g * d1 * sin(p->theta1_hs);
   sprStatus st = SPR_OK;
   double sum_ftd = 0, sum_hs = 0, sum_step = 0, sum_reset = 0, sum_speed = 0;
   const double keep = sqrt(1 - p->transition_loss); // of the speed, in each step-to-step transition
@@ -405,7 +411,8 @@ sprStatus spr_olasat_biped_walk(const sprOlasatBipedParams* p, sprOlasatCase c, 
     v[0] = keep * s->v_end[0];
     v[1] = keep * s->v_end[1];
     if (n < nsteps - 1)
-      out->transition_ke += p->transition_loss * 0.5 * (m1 + p->m2) * (s->v_end[0] * s->v_end[0] + s->v_end[1] * s->v_end[1]);
+      out->transition_ke +=
+          p->transition_loss * 0.5 * (m1 + p->m2) * (s->v_end[0] * s->v_end[0] + s->v_end[1] * s->v_end[1]);
     if (n < nsteps - 1) sum_reset += 0.5 * m1 * (v[0] * v[0] + v[1] * v[1]);
     if (c == SPR_OLASAT_CONTROLLED) {
       sprOlasatInput in;

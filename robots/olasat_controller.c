@@ -56,7 +56,7 @@ sprStatus spr_olasat_offset(const sprOlasatInput* in, sprOlasatOutput* out, char
   out->K_adjust = K;
   out->theta2_dot_en = wen;
   out->dvartheta = sqrt(K / (in->R * in->R * in->K_sp2)) * sqrt(rad); // eq. 28
-  out->a_over_R = in->theta1_hs - out->dvartheta;                    // eq. 29
+  out->a_over_R = in->theta1_hs - out->dvartheta;                     // eq. 29
   out->clamped = out->a_over_R < 0;
   out->a = out->clamped ? 0.0 : in->R * out->a_over_R;
   return SPR_OK;

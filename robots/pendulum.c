@@ -238,7 +238,8 @@ sprStatus spr_pendulum_eq1(const sprPendulumParams* p, sprPendulumCase c, sprEq1
   if (!(p->mass > 0 && p->length > 0 && p->dt > 0 && p->duration > 0 && p->kp >= 0 && p->kd >= 0) ||
       (c != SPR_PENDULUM_CONSTANT && c != SPR_PENDULUM_PASSIVE && c != SPR_PENDULUM_SINE) ||
       (reading != SPR_EQ1_RESTORING && reading != SPR_EQ1_AS_PRINTED)) {
-    snprintf(err, errsz, "pendulum eq. 1: mass, length, dt, duration must be positive, gains >= 0, case 1-3, reading 0-1");
+    snprintf(err, errsz,
+             "pendulum eq. 1: mass, length, dt, duration must be positive, gains >= 0, case 1-3, reading 0-1");
     return SPR_ERR_INVALID;
   }
   if (!(p->duration / p->dt <= 1e8)) {
@@ -248,7 +249,8 @@ sprStatus spr_pendulum_eq1(const sprPendulumParams* p, sprPendulumCase c, sprEq1
   const Eq1 e = {p, c, reading == SPR_EQ1_RESTORING ? 1.0 : -1.0};
   const int n = (int)floor(p->duration / p->dt + 0.5) + 1;
   if (n < 2) {
-    snprintf(err, errsz, "pendulum eq. 1: the run needs at least two samples (duration %g s, dt %g s)", p->duration, p->dt);
+    snprintf(err, errsz, "pendulum eq. 1: the run needs at least two samples (duration %g s, dt %g s)", p->duration,
+             p->dt);
     return SPR_ERR_INVALID;
   }
   out->t = malloc((size_t)n * sizeof(double));

@@ -62,12 +62,12 @@ typedef struct {
   const sprRockerParams* p;
   sprModel* m;
   sprData* d;
-  int rolling;         // 0 heel contact (controller off), 1 rolling
-  double n[3], t[3];   // slope normal and downhill tangent
-  double f0;           // theta_s_des as the COP leaves the heel
+  int rolling;                  // 0 heel contact (controller off), 1 rolling
+  double n[3], t[3];            // slope normal and downhill tangent
+  double f0;                    // theta_s_des as the COP leaves the heel
   int roll, pin_heel, pin_foot; // constraint ids
-  double kp, kd;       // absolute gains
-  double des, des_rate; // the last reference
+  double kp, kd;                // absolute gains
+  double des, des_rate;         // the last reference
 } Walker;
 
 // ---------------------------------------------------------------- kinematics from the evaluated data
@@ -194,8 +194,8 @@ static double g_unroll(const sprModel* m, sprData* d, void* user) {
 // ---------------------------------------------------------------- the model
 
 static int check(const sprRockerParams* p, char* err, size_t errsz) {
-  const double pos[] = {p->m_hip, p->m_leg, p->l, p->leg_com, p->leg_inertia, p->R_f, p->R_s, p->gain_mass,
-                        p->m_foot, p->foot_inertia, p->dt, p->t_max};
+  const double pos[] = {p->m_hip, p->m_leg,     p->l,      p->leg_com,      p->leg_inertia, p->R_f,
+                        p->R_s,   p->gain_mass, p->m_foot, p->foot_inertia, p->dt,          p->t_max};
   for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
     if (!(pos[i] > 0) || !isfinite(pos[i])) {
       snprintf(err, errsz, "rocker walker: masses, lengths, inertias, radii, dt and t_max must be positive");

@@ -33,7 +33,7 @@ struct sprStandardMan {
   Motion motion[2][3];
   double standing;
   double stops[3][2]; // revolute stops (rad), lower and upper; NAN without joint stops
-  double tilt; // pelvis tilt, rad (subtracted from the hip's data angle)
+  double tilt;        // pelvis tilt, rad (subtracted from the hip's data angle)
 };
 
 static const char* const kSideSuffix[2] = {"r", "l"};
@@ -104,10 +104,13 @@ sprContactParams spr_standard_man_contact(void) {
 
 sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_t errsz) {
   if (!text || !out) return SPR_ERR_INVALID;
-  static const struct { const char* name; double k; } named[] = {
-      {"Ka", SPR_SM_KA}, {"Kb", SPR_SM_KB}, {"Kc", SPR_SM_KC}, {"Kd", SPR_SM_KD}, {"Ke", SPR_SM_KE},
-      {"ka", SPR_SM_KA}, {"kb", SPR_SM_KB}, {"kc", SPR_SM_KC}, {"kd", SPR_SM_KD}, {"ke", SPR_SM_KE},
-      {"inf", INFINITY}, {"rigid", INFINITY},
+  static const struct {
+    const char* name;
+    double k;
+  } named[] = {
+      {"Ka", SPR_SM_KA}, {"Kb", SPR_SM_KB}, {"Kc", SPR_SM_KC}, {"Kd", SPR_SM_KD},
+      {"Ke", SPR_SM_KE}, {"ka", SPR_SM_KA}, {"kb", SPR_SM_KB}, {"kc", SPR_SM_KC},
+      {"kd", SPR_SM_KD}, {"ke", SPR_SM_KE}, {"inf", INFINITY}, {"rigid", INFINITY},
   };
   for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
     if (!strcmp(text, named[i].name)) {
@@ -130,51 +133,71 @@ sprStatus spr_sm_stiffness_parse(const char* text, double* out, char* err, size_
 
 sprStatus spr_sm_joint_from_name(const char* text, sprSmJoint* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "hip")) *out = SPR_SM_HIP;
-  else if (!strcmp(text, "knee")) *out = SPR_SM_KNEE;
-  else if (!strcmp(text, "ankle")) *out = SPR_SM_ANKLE;
-  else if (!strcmp(text, "none")) *out = SPR_SM_NONE;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "hip"))
+    *out = SPR_SM_HIP;
+  else if (!strcmp(text, "knee"))
+    *out = SPR_SM_KNEE;
+  else if (!strcmp(text, "ankle"))
+    *out = SPR_SM_ANKLE;
+  else if (!strcmp(text, "none"))
+    *out = SPR_SM_NONE;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_sm_model_from_name(const char* text, sprSmModel* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "I") || !strcmp(text, "1")) *out = SPR_SM_MODEL_I;
-  else if (!strcmp(text, "II") || !strcmp(text, "2")) *out = SPR_SM_MODEL_II;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "I") || !strcmp(text, "1"))
+    *out = SPR_SM_MODEL_I;
+  else if (!strcmp(text, "II") || !strcmp(text, "2"))
+    *out = SPR_SM_MODEL_II;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_sm_segments_from_name(const char* text, sprSmSegments* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "winter")) *out = SPR_SM_WINTER;
-  else if (!strcmp(text, "deleva")) *out = SPR_SM_DELEVA;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "winter"))
+    *out = SPR_SM_WINTER;
+  else if (!strcmp(text, "deleva"))
+    *out = SPR_SM_DELEVA;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_sm_drive_from_name(const char* text, sprSmDrive* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "motion")) *out = SPR_SM_MOTION;
-  else if (!strcmp(text, "torque")) *out = SPR_SM_TORQUE;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "motion"))
+    *out = SPR_SM_MOTION;
+  else if (!strcmp(text, "torque"))
+    *out = SPR_SM_TORQUE;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_sm_torque_mode_from_name(const char* text, sprSmTorqueMode* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "pd")) *out = SPR_SM_TORQUE_PD;
-  else if (!strcmp(text, "replay")) *out = SPR_SM_TORQUE_REPLAY;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "pd"))
+    *out = SPR_SM_TORQUE_PD;
+  else if (!strcmp(text, "replay"))
+    *out = SPR_SM_TORQUE_REPLAY;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
 sprStatus spr_sm_foot_from_name(const char* text, sprSmFoot* out) {
   if (!text || !out) return SPR_ERR_INVALID;
-  if (!strcmp(text, "points")) *out = SPR_SM_FOOT_POINTS;
-  else if (!strcmp(text, "arc")) *out = SPR_SM_FOOT_ARC;
-  else return SPR_ERR_INVALID;
+  if (!strcmp(text, "points"))
+    *out = SPR_SM_FOOT_POINTS;
+  else if (!strcmp(text, "arc"))
+    *out = SPR_SM_FOOT_ARC;
+  else
+    return SPR_ERR_INVALID;
   return SPR_OK;
 }
 
@@ -193,7 +216,9 @@ void spr_standard_man_stops(const sprStandardMan* sm, int joint, double* lower, 
   if (upper) *upper = ok ? sm->stops[joint][1] : NAN;
 }
 
-const char* spr_sm_foot_name(sprSmFoot f) { return f == SPR_SM_FOOT_ARC ? "arc" : f == SPR_SM_FOOT_POINTS ? "points" : "?"; }
+const char* spr_sm_foot_name(sprSmFoot f) {
+  return f == SPR_SM_FOOT_ARC ? "arc" : f == SPR_SM_FOOT_POINTS ? "points" : "?";
+}
 
 const char* spr_sm_joint_name(sprSmJoint j) {
   switch (j) {
@@ -240,7 +265,8 @@ static int load_segments(const sprStandardManParams* p, sprStandardMan* sm, char
     for (int k = 0; k < 5; k++)
       if (spr_csv_number(c, row, cv[k], &v[k], err, errsz)) goto done;
     if (!(v[0] > 0) || !(v[1] > 0) || !(v[4] > 0)) {
-      snprintf(err, errsz, "%s:%d: segment '%s' needs a positive mass, length and inertia", path, (int)spr_csv_line(c, row), seg[s]);
+      snprintf(err, errsz, "%s:%d: segment '%s' needs a positive mass, length and inertia", path,
+               (int)spr_csv_line(c, row), seg[s]);
       goto done;
     }
     sm->seg[s] = (sprSmSegment){v[0], v[1], v[2], v[3], v[4]};
@@ -261,7 +287,8 @@ static int load_contacts(const sprStandardManParams* p, sprStandardMan* sm, char
   int cm = spr_csv_find(c, "model"), cp = spr_csv_find(c, "point"), cx = spr_csv_find(c, "x_m"),
       cy = spr_csv_find(c, "y_m"), cr = spr_csv_find(c, "radius_m");
   if (cm < 0 || cp < 0 || cx < 0 || cy < 0 || cr < 0) {
-    snprintf(err, errsz, "%s:%d: the header lacks model, point, x_m, y_m or radius_m", path, (int)spr_csv_header_line(c));
+    snprintf(err, errsz, "%s:%d: the header lacks model, point, x_m, y_m or radius_m", path,
+             (int)spr_csv_header_line(c));
     goto done;
   }
   static const char* const kModel = "scaled_1.72m (gait2dc recipe)";
@@ -283,8 +310,9 @@ static int load_contacts(const sprStandardManParams* p, sprStandardMan* sm, char
   }
   if (found != 7) {
     snprintf(err, errsz, "%s: missing the %s row", path,
-             !(found & 1) ? "'scaled_1.72m (gait2dc recipe)' heel" : !(found & 2) ? "'scaled_1.72m (gait2dc recipe)' toe"
-                                                                    : "'gait2d.osim' heel_r (sphere radius)");
+             !(found & 1)   ? "'scaled_1.72m (gait2dc recipe)' heel"
+             : !(found & 2) ? "'scaled_1.72m (gait2dc recipe)' toe"
+                            : "'gait2d.osim' heel_r (sphere radius)");
     goto done;
   }
   if (!(sm->radius > 0) || sm->toe[0] <= sm->heel[0]) {
@@ -384,10 +412,10 @@ static int add_segment(sprSpec* s, const char* name, const sprSmSegment* g, doub
   bx /= mb;
   bz /= mb;
   double I = g->inertia - mb * ((bx - cx) * (bx - cx) + (bz - cz) * (bz - cz));
-  for (int i = 0; i < nh; i++)
-    I -= Ih + mh * ((hp[i][0] - cx) * (hp[i][0] - cx) + (hp[i][1] - cz) * (hp[i][1] - cz));
+  for (int i = 0; i < nh; i++) I -= Ih + mh * ((hp[i][0] - cx) * (hp[i][0] - cx) + (hp[i][1] - cz) * (hp[i][1] - cz));
   if (!(I > 0)) {
-    snprintf(err, errsz, "housing mass %g kg is too large for segment '%s' (its inertia would be %g kg m^2)", mh, name, I);
+    snprintf(err, errsz, "housing mass %g kg is too large for segment '%s' (its inertia would be %g kg m^2)", mh, name,
+             I);
     return SPR_NONE;
   }
   sprBodyDef b = spr_body_def_default();
@@ -406,8 +434,8 @@ static int add_segment(sprSpec* s, const char* name, const sprSmSegment* g, doub
   return id;
 }
 
-static int add_joint(sprSpec* s, const char* name, sprJointType type, int parent, int child, double x, double y, double z,
-                     double ay, char* err, size_t errsz) {
+static int add_joint(sprSpec* s, const char* name, sprJointType type, int parent, int child, double x, double y,
+                     double z, double ay, char* err, size_t errsz) {
   sprJointDef j = spr_joint_def_default();
   j.name = name;
   j.type = type;
@@ -440,35 +468,38 @@ static int check(const sprStandardManParams* p, char* err, size_t errsz) {
     } \
   } while (0)
   REQ(p->gait == SPR_GAIT_WALK || p->gait == SPR_GAIT_RUN, "unknown gait %d (walk, run)", (int)p->gait);
-  REQ(p->source == SPR_GAIT_FOURIER || p->source == SPR_GAIT_TABLE, "unknown profile source %d (fourier, table)", (int)p->source);
+  REQ(p->source == SPR_GAIT_FOURIER || p->source == SPR_GAIT_TABLE, "unknown profile source %d (fourier, table)",
+      (int)p->source);
   REQ(p->model == SPR_SM_MODEL_I || p->model == SPR_SM_MODEL_II, "unknown model %d (I, II)", (int)p->model);
-  REQ(p->compliance >= SPR_SM_NONE && p->compliance <= SPR_SM_ANKLE, "unknown compliance location %d (hip, knee, ankle, none)",
-      (int)p->compliance);
-  REQ(p->segments == SPR_SM_WINTER || p->segments == SPR_SM_DELEVA, "unknown segment data %d (winter, deleva)", (int)p->segments);
+  REQ(p->compliance >= SPR_SM_NONE && p->compliance <= SPR_SM_ANKLE,
+      "unknown compliance location %d (hip, knee, ankle, none)", (int)p->compliance);
+  REQ(p->segments == SPR_SM_WINTER || p->segments == SPR_SM_DELEVA, "unknown segment data %d (winter, deleva)",
+      (int)p->segments);
   REQ(p->drive == SPR_SM_MOTION || p->drive == SPR_SM_TORQUE, "unknown drive %d (motion, torque)", (int)p->drive);
   REQ(p->stiffness > 0, "stiffness must be positive (got %g N/m; Ka = INFINITY means rigid)", p->stiffness);
   REQ(isfinite(p->damping) && p->damping >= 0, "damping must not be negative (got %g N s/m)", p->damping);
   REQ(isfinite(p->period) && p->period >= 0, "stride time must be positive, or 0 for the data's (got %g s)", p->period);
-  REQ(isfinite(p->housing_mass) && p->housing_mass > 0 && p->housing_mass < 1, "housing mass must be in (0, 1) kg (got %g kg)",
-      p->housing_mass);
-  REQ(isfinite(p->hip_width) && p->hip_width >= 0 && p->hip_width < 0.5, "hip half-width must be in [0, 0.5) m (got %g m)",
-      p->hip_width);
-  REQ(p->torque_mode == SPR_SM_TORQUE_PD || p->torque_mode == SPR_SM_TORQUE_REPLAY, "unknown torque mode %d (pd, replay)",
-      (int)p->torque_mode);
+  REQ(isfinite(p->housing_mass) && p->housing_mass > 0 && p->housing_mass < 1,
+      "housing mass must be in (0, 1) kg (got %g kg)", p->housing_mass);
+  REQ(isfinite(p->hip_width) && p->hip_width >= 0 && p->hip_width < 0.5,
+      "hip half-width must be in [0, 0.5) m (got %g m)", p->hip_width);
+  REQ(p->torque_mode == SPR_SM_TORQUE_PD || p->torque_mode == SPR_SM_TORQUE_REPLAY,
+      "unknown torque mode %d (pd, replay)", (int)p->torque_mode);
   for (int k = 0; k < 3; k++)
     REQ(isfinite(p->pd_kp[k]) && p->pd_kp[k] >= 0 && isfinite(p->pd_kd[k]) && p->pd_kd[k] >= 0,
         "%s PD gains must be finite and not negative (got kp %g N m/rad, kd %g N m s/rad)", kJointBase[k], p->pd_kp[k],
         p->pd_kd[k]);
   REQ(isfinite(p->joint_damping) && p->joint_damping >= 0, "joint damping must not be negative (got %g N m s/rad)",
       p->joint_damping);
-  REQ(isfinite(p->stop_margin) && p->stop_margin >= 0 && p->stop_margin <= M_PI, "stop margin must be in [0, pi] rad (got %g rad)",
-      p->stop_margin);
+  REQ(isfinite(p->stop_margin) && p->stop_margin >= 0 && p->stop_margin <= M_PI,
+      "stop margin must be in [0, pi] rad (got %g rad)", p->stop_margin);
   REQ(isfinite(p->stop_stiffness) && p->stop_stiffness >= 0 && isfinite(p->stop_damping) && p->stop_damping >= 0,
       "joint stop stiffness and damping must not be negative (got %g N m/rad, %g N m s/rad)", p->stop_stiffness,
       p->stop_damping);
   REQ(isfinite(p->ff_harmonics) && p->ff_harmonics >= 0, "feed-forward harmonics must not be negative (got %g)",
       p->ff_harmonics);
-  REQ(p->k1_stop_force > 0, "K1 stop force must be positive, INFINITY for unlimited travel (got %g N)", p->k1_stop_force);
+  REQ(p->k1_stop_force > 0, "K1 stop force must be positive, INFINITY for unlimited travel (got %g N)",
+      p->k1_stop_force);
   REQ(p->foot == SPR_SM_FOOT_POINTS || p->foot == SPR_SM_FOOT_ARC, "unknown foot shape %d (points, arc)", (int)p->foot);
   REQ(p->foot != SPR_SM_FOOT_ARC || (p->foot_spheres >= 3 && p->foot_spheres <= 32),
       "foot_spheres must be in [3, 32] (got %d)", p->foot_spheres);
@@ -477,7 +508,8 @@ static int check(const sprStandardManParams* p, char* err, size_t errsz) {
   REQ(isfinite(p->pelvis_tilt) && fabs(p->pelvis_tilt) <= 0.5, "pelvis_tilt must be in [-0.5, 0.5] rad (got %g rad)",
       p->pelvis_tilt);
   REQ(isfinite(p->timestep) && p->timestep <= 1e-2,
-      "time step must be in (0, 0.01] s, 0 for the gait's default or negative for spr_suggest_timestep (got %g s)", p->timestep);
+      "time step must be in (0, 0.01] s, 0 for the gait's default or negative for spr_suggest_timestep (got %g s)",
+      p->timestep);
 #undef REQ
   char msg[256];
   if (spr_contact_params_check(&p->contact, msg, sizeof msg) != SPR_OK) {
@@ -542,7 +574,8 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
   // ankle housing, foot
   const double w = p->hip_width;
   const double hips[2][2] = {{0, 0}, {0, 0}}; // hip housings in the trunk's x-z plane (at y = -w, +w)
-  int trunk = add_segment(s, "trunk", &g[SEG_TRUNK], g[SEG_TRUNK].com_x, g[SEG_TRUNK].com_z, 2, hips, mh, Ih, err, errsz);
+  int trunk =
+      add_segment(s, "trunk", &g[SEG_TRUNK], g[SEG_TRUNK].com_x, g[SEG_TRUNK].com_z, 2, hips, mh, Ih, err, errsz);
   if (trunk == SPR_NONE) goto fail;
   const int compliant = p->compliance != SPR_SM_NONE && isfinite(p->stiffness);
   const double travel = spr_sm_k1_travel(p);
@@ -561,9 +594,14 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
     int id[6];
     const double knee[1][2] = {{0, -g[SEG_THIGH].length}}, ankle[1][2] = {{0, -g[SEG_SHANK].length}};
     for (int k = 0; k < 6; k++) {
-      if (k == 1) id[k] = add_segment(s, n[k], &g[SEG_THIGH], g[SEG_THIGH].com_x, g[SEG_THIGH].com_z, 1, knee, mh, Ih, err, errsz);
-      else if (k == 3) id[k] = add_segment(s, n[k], &g[SEG_SHANK], g[SEG_SHANK].com_x, g[SEG_SHANK].com_z, 1, ankle, mh, Ih, err, errsz);
-      else if (k == 5) id[k] = add_segment(s, n[k], &g[SEG_FOOT], g[SEG_FOOT].com_x, g[SEG_FOOT].com_z, 0, NULL, mh, Ih, err, errsz);
+      if (k == 1)
+        id[k] =
+            add_segment(s, n[k], &g[SEG_THIGH], g[SEG_THIGH].com_x, g[SEG_THIGH].com_z, 1, knee, mh, Ih, err, errsz);
+      else if (k == 3)
+        id[k] =
+            add_segment(s, n[k], &g[SEG_SHANK], g[SEG_SHANK].com_x, g[SEG_SHANK].com_z, 1, ankle, mh, Ih, err, errsz);
+      else if (k == 5)
+        id[k] = add_segment(s, n[k], &g[SEG_FOOT], g[SEG_FOOT].com_x, g[SEG_FOOT].com_z, 0, NULL, mh, Ih, err, errsz);
       else {
         h.name = n[k];
         id[k] = spr_spec_add_body(s, &h);
@@ -584,7 +622,8 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
       int pj = add_joint(s, kn, here ? SPR_JOINT_PRISMATIC : SPR_JOINT_FIXED, parent[k], id[2 * k], 0, k == 0 ? y : 0,
                          z1[k], 0, err, errsz);
       if (pj == SPR_NONE) goto fail;
-      int rj = add_joint(s, kJointNames[side][k], SPR_JOINT_REVOLUTE, id[2 * k], id[2 * k + 1], 0, 0, 0, ay[k], err, errsz);
+      int rj =
+          add_joint(s, kJointNames[side][k], SPR_JOINT_REVOLUTE, id[2 * k], id[2 * k + 1], 0, 0, 0, ay[k], err, errsz);
       if (rj == SPR_NONE) goto fail;
       double r0[3];
       spr_standard_man_reference(sm, side, k, 0.0, r0);
@@ -629,8 +668,10 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
     const int nc = p->foot == SPR_SM_FOOT_ARC ? p->foot_spheres : 2;
     for (int c = 0; c < nc; c++) {
       char cn[32];
-      if (c == 0 || c == nc - 1) snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", sx);
-      else snprintf(cn, sizeof cn, "sole%d_%s", c, sx);
+      if (c == 0 || c == nc - 1)
+        snprintf(cn, sizeof cn, "%s_%s", c ? "toe" : "heel", sx);
+      else
+        snprintf(cn, sizeof cn, "sole%d_%s", c, sx);
       sprContactDef cd = spr_contact_def_default();
       cd.name = cn;
       cd.body = id[5];

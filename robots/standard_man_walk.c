@@ -48,11 +48,11 @@ static double wall_now(void) {
 }
 
 typedef struct {
-  int on;            // in contact
-  double t_off;      // when the force last fell below 1 N
-  double t_td;       // touchdown being measured, or -1
+  int on;       // in contact
+  double t_off; // when the force last fell below 1 N
+  double t_td;  // touchdown being measured, or -1
   double pk_tau[3], pk_pow[3];
-  double pk_grf;     // the foot's largest normal force in the window, N
+  double pk_grf; // the foot's largest normal force in the window, N
 } Foot;
 
 // zero-phase low-pass of one column of an (n x stride) table: a 2nd-order Butterworth run
@@ -89,8 +89,8 @@ static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
   f->t_td = -1;
 }
 
-sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOptions* opt, sprWalkResult* out,
-                                char* err, size_t errsz) {
+sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOptions* opt, sprWalkResult* out, char* err,
+                                size_t errsz) {
   if (!p || !out) {
     snprintf(err, errsz, "spr_standard_man_walk: NULL parameters or result");
     return SPR_ERR_INVALID;
@@ -155,8 +155,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     memcpy(ff, o.replay->tau, (size_t)o.replay->n * 6 * sizeof(double));
     const double fc = p->ff_harmonics / T;
     if (!(fc * dt < 0.25)) {
-      snprintf(err, errsz, "the feed-forward cutoff %g Hz (%g harmonics of the %g s stride) is not below a quarter of the "
-               "step rate %g Hz", fc, p->ff_harmonics, T, 1 / dt);
+      snprintf(err, errsz,
+               "the feed-forward cutoff %g Hz (%g harmonics of the %g s stride) is not below a quarter of the "
+               "step rate %g Hz",
+               fc, p->ff_harmonics, T, 1 / dt);
       st = SPR_ERR_INVALID;
       goto done;
     }
@@ -164,7 +166,8 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
   const double* tau_ff = ff ? ff : o.replay ? o.replay->tau : NULL;
   if (torque && fabs(o.replay->dt - dt) > 1e-12 * dt) {
-    snprintf(err, errsz, "the torques to replay were recorded with dt = %g s, the model steps with %g s", o.replay->dt, dt);
+    snprintf(err, errsz, "the torques to replay were recorded with dt = %g s, the model steps with %g s", o.replay->dt,
+             dt);
     st = SPR_ERR_INVALID;
     goto done;
   }
@@ -192,7 +195,8 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
         con[side][ncon[side]++] = c;
       }
     if (ncon[side] < 2) {
-      snprintf(err, errsz, "the %s foot has %d contact spheres (at least 2 expected)", side ? "left" : "right", ncon[side]);
+      snprintf(err, errsz, "the %s foot has %d contact spheres (at least 2 expected)", side ? "left" : "right",
+               ncon[side]);
       st = SPR_ERR_INVALID;
       goto done;
     }

@@ -13,20 +13,33 @@ static int parse_pdf(const CliOpt* o, const char* v, void* base) {
   return 0;
 }
 
-const CliOpt study_out_group[] = {
-    {.name = "--out", .kind = CLI_OPT_STRING, .off = offsetof(StudyCommon, dir), .meta = "DIR",
-     .help = "where the CSV, JSON and SVG figures go", .dflt = "study-STUDY"},
-    {.name = NULL}};
+const CliOpt study_out_group[] = {{.name = "--out",
+                                   .kind = CLI_OPT_STRING,
+                                   .off = offsetof(StudyCommon, dir),
+                                   .meta = "DIR",
+                                   .help = "where the CSV, JSON and SVG figures go",
+                                   .dflt = "study-STUDY"},
+                                  {.name = NULL}};
 
-const CliOpt study_runs_group[] = {
-    {.kind = CLI_OPT_GROUP, .group = study_out_group},
-    {.name = "--jobs", .kind = CLI_OPT_INT, .off = offsetof(StudyCommon, jobs), .meta = "N", .lo = 1, .hi = 64,
-     .help = "simultaneous runs", .dflt = "the processors online"},
-    {.name = "--fresh", .kind = CLI_OPT_FLAG, .off = offsetof(StudyCommon, fresh),
-     .help = "forget the runs recorded in DIR/runs.db and run everything again"},
-    {.name = "--pdf", .kind = CLI_OPT_CUSTOM, .parse = parse_pdf, .meta = "single|double",
-     .help = "also write each figure as PDF, one column (88 mm) or two (180 mm) wide"},
-    {.name = NULL}};
+const CliOpt study_runs_group[] = {{.kind = CLI_OPT_GROUP, .group = study_out_group},
+                                   {.name = "--jobs",
+                                    .kind = CLI_OPT_INT,
+                                    .off = offsetof(StudyCommon, jobs),
+                                    .meta = "N",
+                                    .lo = 1,
+                                    .hi = 64,
+                                    .help = "simultaneous runs",
+                                    .dflt = "the processors online"},
+                                   {.name = "--fresh",
+                                    .kind = CLI_OPT_FLAG,
+                                    .off = offsetof(StudyCommon, fresh),
+                                    .help = "forget the runs recorded in DIR/runs.db and run everything again"},
+                                   {.name = "--pdf",
+                                    .kind = CLI_OPT_CUSTOM,
+                                    .parse = parse_pdf,
+                                    .meta = "single|double",
+                                    .help = "also write each figure as PDF, one column (88 mm) or two (180 mm) wide"},
+                                   {.name = NULL}};
 
 static const struct {
   const char* name;
@@ -52,10 +65,11 @@ void help_study(FILE* out) {
     fprintf(out, "\noptions (%s):\n", kStudies[i].name);
     cli_help_options(kStudies[i].spec->opts, out);
   }
-  fputs("\nThe studies that run many simulations record them one by one in DIR/runs.db (SQLite, table\n"
-        "runs: one row per run with its JSON); a rerun reads back the runs recorded there and runs only\n"
-        "the missing ones, and the tables and figures are built from the database.\n",
-        out);
+  fputs(
+      "\nThe studies that run many simulations record them one by one in DIR/runs.db (SQLite, table\n"
+      "runs: one row per run with its JSON); a rerun reads back the runs recorded there and runs only\n"
+      "the missing ones, and the tables and figures are built from the database.\n",
+      out);
 }
 
 int cmd_study(int argc, char** argv) {

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 FindingStatus finding_status(int holds) { return holds ? FINDING_HOLDS : FINDING_FAILS; }
 
 const char* finding_label(FindingStatus s) {
@@ -38,9 +37,11 @@ void finding_print_counts(FILE* out, const Finding* f, int n) {
   Counts c = count(f, n);
   int s[3];
   for (int k = 0; k < 3; k++) s[k] = c.n[0][k] + c.n[1][k];
-  fprintf(out, "  %d findings: %d hold, %d DO NOT HOLD, %d CANNOT DETERMINE; predicted %d (%d/%d/%d), fitted %d (%d/%d/%d)\n",
-          n, s[0], s[1], s[2], c.n[0][0] + c.n[0][1] + c.n[0][2], c.n[0][0], c.n[0][1], c.n[0][2],
-          c.n[1][0] + c.n[1][1] + c.n[1][2], c.n[1][0], c.n[1][1], c.n[1][2]);
+  fprintf(
+      out,
+      "  %d findings: %d hold, %d DO NOT HOLD, %d CANNOT DETERMINE; predicted %d (%d/%d/%d), fitted %d (%d/%d/%d)\n", n,
+      s[0], s[1], s[2], c.n[0][0] + c.n[0][1] + c.n[0][2], c.n[0][0], c.n[0][1], c.n[0][2],
+      c.n[1][0] + c.n[1][1] + c.n[1][2], c.n[1][0], c.n[1][1], c.n[1][2]);
 }
 
 void finding_print_all(FILE* out, const char* heading, const Finding* f, int n) {
@@ -50,8 +51,10 @@ void finding_print_all(FILE* out, const char* heading, const Finding* f, int n) 
 }
 
 static void str_or_null(cJSON* o, const char* key, const char* s) {
-  if (s) sj_add_str(o, key, s);
-  else sj_add_null(o, key);
+  if (s)
+    sj_add_str(o, key, s);
+  else
+    sj_add_null(o, key);
 }
 
 cJSON* finding_tree(const Finding* f, int n) {
@@ -64,8 +67,10 @@ cJSON* finding_tree(const Finding* f, int n) {
     str_or_null(o, "section", f[i].section);
     sj_add_str(o, "basis", finding_basis(f[i].basis));
     sj_add_str(o, "status", kStatus[f[i].status]);
-    if (f[i].status == FINDING_UNDETERMINED) sj_add_null(o, "holds");
-    else sj_add_bool(o, "holds", f[i].status == FINDING_HOLDS);
+    if (f[i].status == FINDING_UNDETERMINED)
+      sj_add_null(o, "holds");
+    else
+      sj_add_bool(o, "holds", f[i].status == FINDING_HOLDS);
     sj_add_str(o, "detail", f[i].detail);
     if (f[i].basis == BASIS_FITTED && f[i].fitted) sj_add_str(o, "fitted", f[i].fitted);
     if (f[i].model) sj_add_str(o, "model", f[i].model);
@@ -124,8 +129,10 @@ static int rows(const Compared* c, int n, Row* out) {
       int m = 0, miss = 0;
       for (int j = i; j < n; j++) {
         if (strcmp(c[j].table, c[i].table) || (int)c[j].basis != b) continue;
-        if (isnan(c[j].paper) || isnan(c[j].sprung) || c[j].paper == 0) miss++;
-        else e[m++] = 100 * fabs(c[j].sprung - c[j].paper) / fabs(c[j].paper);
+        if (isnan(c[j].paper) || isnan(c[j].sprung) || c[j].paper == 0)
+          miss++;
+        else
+          e[m++] = 100 * fabs(c[j].sprung - c[j].paper) / fabs(c[j].paper);
       }
       if (!m && !miss) continue;
       qsort(e, (size_t)m, sizeof *e, cmp_double);
@@ -148,7 +155,8 @@ void compared_print(FILE* out, const char* heading, const char* fit, const Compa
   fprintf(out, "%s\n  the fit: %s\n  %-22s %-9s %5s %9s %9s\n", heading, fit, "table", "basis", "n", "median %",
           "worst %");
   for (int i = 0; i < nr; i++) {
-    fprintf(out, "  %-22s %-9s %5d %9.1f %9.1f", r[i].table, finding_basis(r[i].basis), r[i].n, r[i].median, r[i].worst);
+    fprintf(out, "  %-22s %-9s %5d %9.1f %9.1f", r[i].table, finding_basis(r[i].basis), r[i].n, r[i].median,
+            r[i].worst);
     if (r[i].missing) fprintf(out, "   (%d sprung lacks)", r[i].missing);
     fputc('\n', out);
   }

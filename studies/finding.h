@@ -16,15 +16,15 @@ typedef enum { FINDING_HOLDS, FINDING_FAILS, FINDING_UNDETERMINED } FindingStatu
 typedef enum { BASIS_PREDICTED, BASIS_FITTED } FindingBasis;
 
 typedef struct {
-  const char* text;     ///< the finding, in the document's terms (short)
-  const char* quote;    ///< the source's whole sentence, verbatim
-  const char* section;  ///< where the sentence stands ("III.A", "6.2", "Table IV")
+  const char* text;    ///< the finding, in the document's terms (short)
+  const char* quote;   ///< the source's whole sentence, verbatim
+  const char* section; ///< where the sentence stands ("III.A", "6.2", "Table IV")
   FindingBasis basis;
-  const char* fitted;   ///< BASIS_FITTED: what entered the fit or set the parameter
-  const char* model;    ///< optional: the model setting the verdict used (e.g. losses) and why
+  const char* fitted; ///< BASIS_FITTED: what entered the fit or set the parameter
+  const char* model;  ///< optional: the model setting the verdict used (e.g. losses) and why
   FindingStatus status;
-  char detail[1400];    ///< sprung's numbers behind the answer
-  char reason[256];     ///< FINDING_UNDETERMINED: the quantity the paper lacks, in one line
+  char detail[1400]; ///< sprung's numbers behind the answer
+  char reason[256];  ///< FINDING_UNDETERMINED: the quantity the paper lacks, in one line
 } Finding;
 
 /// FINDING_HOLDS when holds is non-zero, else FINDING_FAILS.

@@ -207,16 +207,36 @@ static int columns_from_json(const cJSON* o, const Column* cols, int ncol) {
 }
 
 #define WALK_COLUMNS(r) \
-  Column cols[] = { \
-      {"t", &r->t}, {"com_x", &r->com_x}, {"vcom_x", &r->vcom_x}, {"hip_z", &r->hip_z}, {"q_hip", &r->q[0]}, \
-      {"q_knee", &r->q[1]}, {"q_ankle", &r->q[2]}, {"q_ref_hip", &r->q_ref[0]}, {"q_ref_knee", &r->q_ref[1]}, \
-      {"q_ref_ankle", &r->q_ref[2]}, {"tau_hip", &r->tau[0]}, {"tau_knee", &r->tau[1]}, {"tau_ankle", &r->tau[2]}, \
-      {"grf", &r->grf}, {"defl", &r->defl}}
+  Column cols[] = {{"t", &r->t}, \
+                   {"com_x", &r->com_x}, \
+                   {"vcom_x", &r->vcom_x}, \
+                   {"hip_z", &r->hip_z}, \
+                   {"q_hip", &r->q[0]}, \
+                   {"q_knee", &r->q[1]}, \
+                   {"q_ankle", &r->q[2]}, \
+                   {"q_ref_hip", &r->q_ref[0]}, \
+                   {"q_ref_knee", &r->q_ref[1]}, \
+                   {"q_ref_ankle", &r->q_ref[2]}, \
+                   {"tau_hip", &r->tau[0]}, \
+                   {"tau_knee", &r->tau[1]}, \
+                   {"tau_ankle", &r->tau[2]}, \
+                   {"grf", &r->grf}, \
+                   {"defl", &r->defl}}
 #define DROP_COLUMNS(r) \
-  Column cols[] = { \
-      {"t", &r->t}, {"q_hip", &r->q[0]}, {"q_knee", &r->q[1]}, {"q_ankle", &r->q[2]}, {"q_set_hip", &r->q_set[0]}, \
-      {"q_set_knee", &r->q_set[1]}, {"q_set_ankle", &r->q_set[2]}, {"tm_hip", &r->tm[0]}, {"tm_knee", &r->tm[1]}, \
-      {"tm_ankle", &r->tm[2]}, {"tj_hip", &r->tj[0]}, {"tj_knee", &r->tj[1]}, {"tj_ankle", &r->tj[2]}, {"grf", &r->grf}}
+  Column cols[] = {{"t", &r->t}, \
+                   {"q_hip", &r->q[0]}, \
+                   {"q_knee", &r->q[1]}, \
+                   {"q_ankle", &r->q[2]}, \
+                   {"q_set_hip", &r->q_set[0]}, \
+                   {"q_set_knee", &r->q_set[1]}, \
+                   {"q_set_ankle", &r->q_set[2]}, \
+                   {"tm_hip", &r->tm[0]}, \
+                   {"tm_knee", &r->tm[1]}, \
+                   {"tm_ankle", &r->tm[2]}, \
+                   {"tj_hip", &r->tj[0]}, \
+                   {"tj_knee", &r->tj[1]}, \
+                   {"tj_ankle", &r->tj[2]}, \
+                   {"grf", &r->grf}}
 #define NCOLS (int)(sizeof cols / sizeof cols[0])
 
 cJSON* walk_record_tree(const WalkRecord* cr) {
@@ -257,8 +277,7 @@ int drop_record_from_json(const cJSON* o, DropRecord* r) {
 
 // ---------------------------------------------------------------- the database
 
-int study_db_run(Sweep* sw, int fresh, int jobs, SweepRunner fn, void* user, SweepDb** db,
-                 SweepExec* x) {
+int study_db_run(Sweep* sw, int fresh, int jobs, SweepRunner fn, void* user, SweepDb** db, SweepExec* x) {
   char err[2048];
   *db = NULL;
   if (fresh) {

@@ -109,11 +109,11 @@ static const double kLossGrid[] = {0, 0.05, 0.107, 0.15, 0.20};
 
 // what the findings compare, from one setting of the model
 typedef struct {
-  double f;                  // transition_loss
-  sprOlasatStep s[2];        // single step, case 1 and 2
-  sprOlasatWalk w[3];        // five steps
+  double f;           // transition_loss
+  sprOlasatStep s[2]; // single step, case 1 and 2
+  sprOlasatWalk w[3]; // five steps
   double ftd_loss[2], jump[2], v_final[2];
-  int fell[3];               // 0, or the step (1-5) in which the biped fell back
+  int fell[3]; // 0, or the step (1-5) in which the biped fell back
 } Set;
 
 static void set_fill(Set* g) {
@@ -153,39 +153,54 @@ static double dk5_of(sprOlasatBipedParams p, int c, double f, char* err, size_t 
 static const double kMagTol = 0.15;
 static int near(double x, double seed) { return fabs(x / seed - 1) <= kMagTol; }
 enum {
-  F_FTD, F_JUMP, F_VFINAL, F_TORQUE, F_SUST1, F_KE0, F_VZ, // sec. 6.1, one stance
-  F_SUSTAINED, F_PERIOD, F_STEP1, F_FLAT, F_STEP2, F_DKORDER, F_CTRLJUMP, F_CONTROLLER, // sec. 6.2
-  F_STEPRATIO, F_CTRLOK, // sec. 7
+  F_FTD,
+  F_JUMP,
+  F_VFINAL,
+  F_TORQUE,
+  F_SUST1,
+  F_KE0,
+  F_VZ, // sec. 6.1, one stance
+  F_SUSTAINED,
+  F_PERIOD,
+  F_STEP1,
+  F_FLAT,
+  F_STEP2,
+  F_DKORDER,
+  F_CTRLJUMP,
+  F_CONTROLLER, // sec. 6.2
+  F_STEPRATIO,
+  F_CTRLOK, // sec. 7
   NF
 };
 static int predicate(const Set* g, int k) {
   const sprOlasatWalk* w = g->w;
   switch (k) {
-  case F_FTD: return g->ftd_loss[1] < 0.1 * g->ftd_loss[0]; // seed: 1 % of 20 %, a twentieth
-  case F_JUMP: return g->jump[1] < g->jump[0] / 5;          // seed: 0.01 against 0.15 m/s
-  case F_VFINAL: return g->v_final[1] > g->v_final[0];
-  case F_TORQUE: return g->s[0].tau_peak < 0.5 * g->s[1].tau_peak; // "much lower": under half
-  case F_SUST1: return g->s[0].sustained && g->s[1].sustained;
-  case F_KE0: return near(w[0].ke0, kSeedKe0);
-  case F_SUSTAINED: return !g->fell[0] && !g->fell[1] && !g->fell[2];
-  case F_PERIOD: {
-    int up = !g->fell[0];
-    for (int n = 1; n < 5; n++) up &= w[0].step[n].t_end > w[0].step[n - 1].t_end;
-    return up;
-  }
-  case F_STEP1: return near(w[0].mean_step_loss, kSeedStepLoss[0]) && near(dk5(g, 0), kSeedDk[0]);
-  case F_FLAT: { // OLASAT's step period and COM speed change by a small fraction of the single spring's
-    double r0 = w[0].step[4].t_end - w[0].step[0].t_end, r1 = 0;
-    for (int n = 1; n < 5; n++) r1 = fmax(r1, fabs(w[1].step[n].t_end - w[1].step[0].t_end));
-    return !g->fell[0] && !g->fell[1] && r1 < 0.1 * fabs(r0) && fabs(w[1].mean_speed_loss) < 0.1 * fabs(w[0].mean_speed_loss);
-  }
-  case F_STEP2: return near(w[1].mean_step_loss, kSeedStepLoss[1]) && near(dk5(g, 1), kSeedDk[1]);
-  case F_DKORDER: return dk5(g, 0) > dk5(g, 1);
-  case F_CTRLJUMP: return w[2].mean_ftd_loss < w[0].mean_ftd_loss && w[2].mean_ftd_loss < w[1].mean_ftd_loss;
-  case F_CONTROLLER: return dk5(g, 2) < dk5(g, 1) && dk5(g, 2) < dk5(g, 0) && near(dk5(g, 2), kSeedDk[2]);
-  case F_STEPRATIO: return w[1].mean_step_loss < 0.2 * w[0].mean_step_loss; // kinetic energy, as the sentence says
-  case F_CTRLOK: return dk5(g, 2) < dk5(g, 0);
-  default: return 0;
+    case F_FTD: return g->ftd_loss[1] < 0.1 * g->ftd_loss[0]; // seed: 1 % of 20 %, a twentieth
+    case F_JUMP: return g->jump[1] < g->jump[0] / 5;          // seed: 0.01 against 0.15 m/s
+    case F_VFINAL: return g->v_final[1] > g->v_final[0];
+    case F_TORQUE: return g->s[0].tau_peak < 0.5 * g->s[1].tau_peak; // "much lower": under half
+    case F_SUST1: return g->s[0].sustained && g->s[1].sustained;
+    case F_KE0: return near(w[0].ke0, kSeedKe0);
+    case F_SUSTAINED: return !g->fell[0] && !g->fell[1] && !g->fell[2];
+    case F_PERIOD: {
+      int up = !g->fell[0];
+      for (int n = 1; n < 5; n++) up &= w[0].step[n].t_end > w[0].step[n - 1].t_end;
+      return up;
+    }
+    case F_STEP1: return near(w[0].mean_step_loss, kSeedStepLoss[0]) && near(dk5(g, 0), kSeedDk[0]);
+    case F_FLAT: { // OLASAT's step period and COM speed change by a small fraction of the single spring's
+      double r0 = w[0].step[4].t_end - w[0].step[0].t_end, r1 = 0;
+      for (int n = 1; n < 5; n++) r1 = fmax(r1, fabs(w[1].step[n].t_end - w[1].step[0].t_end));
+      return !g->fell[0] && !g->fell[1] && r1 < 0.1 * fabs(r0) &&
+             fabs(w[1].mean_speed_loss) < 0.1 * fabs(w[0].mean_speed_loss);
+    }
+    case F_STEP2: return near(w[1].mean_step_loss, kSeedStepLoss[1]) && near(dk5(g, 1), kSeedDk[1]);
+    case F_DKORDER: return dk5(g, 0) > dk5(g, 1);
+    case F_CTRLJUMP: return w[2].mean_ftd_loss < w[0].mean_ftd_loss && w[2].mean_ftd_loss < w[1].mean_ftd_loss;
+    case F_CONTROLLER: return dk5(g, 2) < dk5(g, 1) && dk5(g, 2) < dk5(g, 0) && near(dk5(g, 2), kSeedDk[2]);
+    case F_STEPRATIO: return w[1].mean_step_loss < 0.2 * w[0].mean_step_loss; // kinetic energy, as the sentence says
+    case F_CTRLOK: return dk5(g, 2) < dk5(g, 0);
+    default: return 0;
   }
 }
 
@@ -209,22 +224,27 @@ static void literal_status(Finding* f, const Set* grid, int k) {
     snprintf(f->detail + len, sizeof f->detail - len, "; the same over the transition loss f = 0-%.0f %% (sensitivity)",
              100 * kLossGrid[NGRID - 1]);
   else
-    snprintf(f->detail + len, sizeof f->detail - len, "; sensitivity to the unpublished transition loss f: holds at f = %s %%, "
-             "not at %s %%", on, off);
+    snprintf(f->detail + len, sizeof f->detail - len,
+             "; sensitivity to the unpublished transition loss f: holds at f = %s %%, "
+             "not at %s %%",
+             on, off);
 }
 
 // f at which the model's dkappa5 of case c equals the seed's: the grid brackets it, bisection
 // (5 halvings) narrows it; NAN when the grid does not bracket it
 static double matching_loss(const sprOlasatBipedParams* p, const Set* grid, int c, char* err, size_t errsz) {
   for (int i = 0; i + 1 < NGRID; i++) {
-    double lo = kLossGrid[i], hi = kLossGrid[i + 1], a = dk5(&grid[i], c) - kSeedDk[c], b = dk5(&grid[i + 1], c) - kSeedDk[c];
+    double lo = kLossGrid[i], hi = kLossGrid[i + 1], a = dk5(&grid[i], c) - kSeedDk[c],
+           b = dk5(&grid[i + 1], c) - kSeedDk[c];
     if (a == 0) return lo;
     if ((a < 0) == (b < 0)) continue;
     for (int k = 0; k < 5; k++) {
       double mid = 0.5 * (lo + hi), m = dk5_of(*p, c, mid, err, errsz) - kSeedDk[c];
       if (isnan(m)) return NAN;
-      if ((m < 0) == (a < 0)) lo = mid, a = m;
-      else hi = mid;
+      if ((m < 0) == (a < 0))
+        lo = mid, a = m;
+      else
+        hi = mid;
     }
     return 0.5 * (lo + hi);
   }
@@ -255,7 +275,10 @@ static int parse_loss(const CliOpt* o, const char* v, void* base) {
 
 static const CliOpt kSeed000Opts[] = {
     {.kind = CLI_OPT_GROUP, .group = study_out_group, .off = offsetof(Seed000Args, c)},
-    {.name = "--transition-loss", .kind = CLI_OPT_CUSTOM, .parse = parse_loss, .meta = "F",
+    {.name = "--transition-loss",
+     .kind = CLI_OPT_CUSTOM,
+     .parse = parse_loss,
+     .meta = "F",
      .help = "the fraction (or F%) of the kinetic energy lost between two stances, which seed 000 does not publish; "
              "the study also sweeps it over 0-20 %",
      .dflt = "0"},
@@ -281,13 +304,15 @@ int study_seed000(int argc, char** argv) {
   double t0 = cli_wall_seconds();
   char err[512];
   const double W = p.m2 * p.g * p.l2;
-  printf("seed 000: OLASAT in the stance phase of bipedal walking (sec. 3-6), re-run by sprung %s\n\n", SPRUNG_VERSION_STRING);
-  printf("model (Fig. 13, Table 2): m2 = %g kg, l2 = %g m, beta %g, psi %g, zeta %g, varsigma %g, eta %g, nu %g;\n"
-         "pulley R = %g m (only K1 R^2 = %.4g N m/rad enters), foot %g m heel to toe; heel strike at theta1 = %g deg,\n"
-         "theta2 = %g deg, V0 = %g m/s along -%g deg; RK4, dt %g s; impacts and phase changes at located events;\n"
-         "step-transition loss %g %% of the kinetic energy between two stances (unpublished; --transition-loss).\n\n",
-         p.m2, p.l2, p.beta, p.psi, p.zeta, p.varsigma, p.eta, p.nu, p.R, p.varsigma * W, p.foot_length, p.theta1_hs / DEG,
-         p.theta2_hs / DEG, p.V0, p.phi0 / DEG, p.dt, 100 * p.transition_loss);
+  printf("seed 000: OLASAT in the stance phase of bipedal walking (sec. 3-6), re-run by sprung %s\n\n",
+         SPRUNG_VERSION_STRING);
+  printf(
+      "model (Fig. 13, Table 2): m2 = %g kg, l2 = %g m, beta %g, psi %g, zeta %g, varsigma %g, eta %g, nu %g;\n"
+      "pulley R = %g m (only K1 R^2 = %.4g N m/rad enters), foot %g m heel to toe; heel strike at theta1 = %g deg,\n"
+      "theta2 = %g deg, V0 = %g m/s along -%g deg; RK4, dt %g s; impacts and phase changes at located events;\n"
+      "step-transition loss %g %% of the kinetic energy between two stances (unpublished; --transition-loss).\n\n",
+      p.m2, p.l2, p.beta, p.psi, p.zeta, p.varsigma, p.eta, p.nu, p.R, p.varsigma * W, p.foot_length, p.theta1_hs / DEG,
+      p.theta2_hs / DEG, p.V0, p.phi0 / DEG, p.dt, 100 * p.transition_loss);
 
   // ---- single step, Fig. 15-16
   const double v0[2] = {p.V0 * cos(p.phi0), -p.V0 * sin(p.phi0)};
@@ -320,14 +345,18 @@ int study_seed000(int argc, char** argv) {
   row("final COM speed, case 2 [m/s]", "higher", hypot(s[1].v_end[0], s[1].v_end[1]), "");
   row("peak ankle torque / (m2 g l2), case 1", "-", s[0].tau_peak, "");
   row("peak ankle torque / (m2 g l2), case 2", "-", s[1].tau_peak, "");
-  printf("  Fig. 16 points [s]: case 1 B (foot-touch-down) %.4f, F (end of rebound, tendon unloads) %.4f;\n"
-         "                     case 2 A (spring 2 engages) %.4f, C (foot-touch-down) %.4f, D (spring 2 lets go) %.4f,\n"
-         "                     E (end of rebound) %.4f; midstance %.4f / %.4f, step ends %.4f / %.4f\n",
-         s[0].t_ftd, s[0].t_E, s[1].t_A, s[1].t_ftd, s[1].t_D, s[1].t_E, s[0].t_md, s[1].t_md, s[0].t_end, s[1].t_end);
-  printf("  bilateral pins (the seed keeps the foot on the ground): least normal force heel %.3f / %.3f N, toe %.3f / %.3f N\n"
-         "  (a negative toe force means the ground holds the toe down during the rebound); drift %.1e m, ledger %.1e J\n\n",
-         s[0].heel_fz_min, s[1].heel_fz_min, s[0].toe_fz_min, s[1].toe_fz_min, fmax(s[0].drift, s[1].drift),
-         fmax(fabs(s[0].ledger), fabs(s[1].ledger)));
+  printf(
+      "  Fig. 16 points [s]: case 1 B (foot-touch-down) %.4f, F (end of rebound, tendon unloads) %.4f;\n"
+      "                     case 2 A (spring 2 engages) %.4f, C (foot-touch-down) %.4f, D (spring 2 lets go) %.4f,\n"
+      "                     E (end of rebound) %.4f; midstance %.4f / %.4f, step ends %.4f / %.4f\n",
+      s[0].t_ftd, s[0].t_E, s[1].t_A, s[1].t_ftd, s[1].t_D, s[1].t_E, s[0].t_md, s[1].t_md, s[0].t_end, s[1].t_end);
+  printf(
+      "  bilateral pins (the seed keeps the foot on the ground): least normal force heel %.3f / %.3f N, toe %.3f / "
+      "%.3f N\n"
+      "  (a negative toe force means the ground holds the toe down during the rebound); drift %.1e m, ledger %.1e "
+      "J\n\n",
+      s[0].heel_fz_min, s[1].heel_fz_min, s[0].toe_fz_min, s[1].toe_fz_min, fmax(s[0].drift, s[1].drift),
+      fmax(fabs(s[0].ledger), fabs(s[1].ledger)));
 
   // ---- five steps, Fig. 17
   sprOlasatWalk w[3];
@@ -337,7 +366,8 @@ int study_seed000(int argc, char** argv) {
   static const char* const seed_loss[3] = {"8", "0.5", "-"};
   int rc = CLI_OK;
   for (int c = 0; c < 3 && rc == CLI_OK; c++)
-    if (spr_olasat_biped_walk(&p, (sprOlasatCase)c, 5, rec_hook, &r5[c], &w[c], err, sizeof err) != SPR_OK || w[c].nsteps != 5) {
+    if (spr_olasat_biped_walk(&p, (sprOlasatCase)c, 5, rec_hook, &r5[c], &w[c], err, sizeof err) != SPR_OK ||
+        w[c].nsteps != 5) {
       cli_error("five steps, %s: %s", cname[c], w[c].nsteps != 5 ? "the biped did not complete five steps" : err);
       rc = CLI_FAIL;
     }
@@ -346,14 +376,17 @@ int study_seed000(int argc, char** argv) {
     for (int c = 0; c < 2; c++) rec_free(&r1[c]);
     return rc;
   }
-  printf("five steps (sec. 6.2); reset between steps: the heel-strike configuration, the whole biped moving at the\n"
-         "body's final velocity (the new foot is given it: +%.4f J per step; the configuration change: %+.5f J)\n",
-         w[0].reset_ke, w[0].reset_pe);
+  printf(
+      "five steps (sec. 6.2); reset between steps: the heel-strike configuration, the whole biped moving at the\n"
+      "body's final velocity (the new foot is given it: +%.4f J per step; the configuration change: %+.5f J)\n",
+      w[0].reset_ke, w[0].reset_pe);
   printf("  %-16s %9s %9s   %-50s %s\n", "", "seed", "sprung", "mean loss per step, % (seed)", "a/R per step, deg");
   for (int c = 0; c < 3; c++) {
     printf("  %-16s %9.4f %9.4f   FTD %5.2f; whole step: energy %5.2f, speed %5.2f (%s)  ", cname[c], kSeedDk[c],
-           w[c].dkappa[4], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss, 100 * w[c].mean_speed_loss, seed_loss[c]);
-    for (int n = 0; n < w[c].nsteps; n++) printf(isinf(w[c].step[n].a_over_R) ? " -" : " %.2f", w[c].step[n].a_over_R / DEG);
+           w[c].dkappa[4], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss, 100 * w[c].mean_speed_loss,
+           seed_loss[c]);
+    for (int n = 0; n < w[c].nsteps; n++)
+      printf(isinf(w[c].step[n].a_over_R) ? " -" : " %.2f", w[c].step[n].a_over_R / DEG);
     putchar('\n');
   }
   printf("  (dkappa5 = (kinetic energy before the first heel strike - at the end of step 5) / (m2 g l2))\n");
@@ -370,7 +403,8 @@ int study_seed000(int argc, char** argv) {
   // it keeps (|v_end| / |v_start|); the reading whose sprung value lies nearer the seed's is named
   double e_of_speed[2];
   for (int c = 0; c < 2; c++) e_of_speed[c] = 1 - (1 - kSeedStepLoss[c]) * (1 - kSeedStepLoss[c]);
-  const double d_speed = fabs(w[0].mean_speed_loss - kSeedStepLoss[0]), d_energy = fabs(w[0].mean_step_loss - kSeedStepLoss[0]);
+  const double d_speed = fabs(w[0].mean_speed_loss - kSeedStepLoss[0]),
+               d_energy = fabs(w[0].mean_step_loss - kSeedStepLoss[0]);
   const char* reading = d_speed < d_energy ? "speed" : "energy";
   printf("per-step loss: seed 000 says 8 %% (single spring) and 0.5 %% (OLASAT) \"of the kinetic energy\" per step\n");
   printf("  %-16s %8s   %-28s %-28s\n", "", "seed", "sprung: kinetic energy lost", "sprung: body COM speed lost");
@@ -378,11 +412,12 @@ int study_seed000(int argc, char** argv) {
     printf("  %-16s %7s%%   %6.2f %% (= %5.2f %% of speed)  %6.2f %% (= %5.2f %% of energy)\n", cname[c], seed_loss[c],
            100 * w[c].mean_step_loss, 100 * (1 - sqrt(1 - w[c].mean_step_loss)), 100 * w[c].mean_speed_loss,
            100 * (1 - (1 - w[c].mean_speed_loss) * (1 - w[c].mean_speed_loss)));
-  printf("  read as COM speed, the seed's 8 %% / 0.5 %% are %.2f %% / %.2f %% of the energy. The seed's numbers match\n"
-         "  sprung's %s loss (single spring %.2f %% against 8 %%), so they are read as %s.\n\n",
-         100 * e_of_speed[0], 100 * e_of_speed[1], !strcmp(reading, "speed") ? "COM speed" : "kinetic energy",
-         100 * (!strcmp(reading, "speed") ? w[0].mean_speed_loss : w[0].mean_step_loss),
-         !strcmp(reading, "speed") ? "losses of COM speed, not of kinetic energy" : "losses of kinetic energy");
+  printf(
+      "  read as COM speed, the seed's 8 %% / 0.5 %% are %.2f %% / %.2f %% of the energy. The seed's numbers match\n"
+      "  sprung's %s loss (single spring %.2f %% against 8 %%), so they are read as %s.\n\n",
+      100 * e_of_speed[0], 100 * e_of_speed[1], !strcmp(reading, "speed") ? "COM speed" : "kinetic energy",
+      100 * (!strcmp(reading, "speed") ? w[0].mean_speed_loss : w[0].mean_step_loss),
+      !strcmp(reading, "speed") ? "losses of COM speed, not of kinetic energy" : "losses of kinetic energy");
 
   // ---- what the seed's dkappa5 values imply: its own arithmetic
   // kappa5 = kappa0 k^5 with k the fraction kept per step; if the stance loses the published l
@@ -398,21 +433,28 @@ int study_seed000(int argc, char** argv) {
     // the same loss only in the 4 transitions between the 5 stances: k^5 = l_s^5 (1 - x)^4
     x_speed4[c] = 1 - pow(pow(kept[c] / ls, 5), 0.25);
   }
-  printf("what seed 000's dkappa5 values imply (kappa0 = %.3f J / (m2 g l2) = %.5f; kept per step k = (1 - dkappa5/kappa0)^(1/5);\n"
-         "the loss outside the stance x: 1 - x = k / (1 - l) reading l as energy, k / (1 - l)^2 reading it as speed)\n",
-         kSeedKe0, kappa0);
-  printf("  %-16s %8s %11s %12s %20s %19s %s\n", "", "dkappa5", "kept/step", "published l", "x, l as energy", "x, l as speed",
-         "(x if only in the 4 transitions)");
+  printf(
+      "what seed 000's dkappa5 values imply (kappa0 = %.3f J / (m2 g l2) = %.5f; kept per step k = (1 - "
+      "dkappa5/kappa0)^(1/5);\n"
+      "the loss outside the stance x: 1 - x = k / (1 - l) reading l as energy, k / (1 - l)^2 reading it as speed)\n",
+      kSeedKe0, kappa0);
+  printf("  %-16s %8s %11s %12s %20s %19s %s\n", "", "dkappa5", "kept/step", "published l", "x, l as energy",
+         "x, l as speed", "(x if only in the 4 transitions)");
   for (int c = 0; c < 3; c++) {
     printf("  %-16s %8.4f %9.2f %% %10s %%", cname[c], kSeedDk[c], 100 * kept[c], seed_loss[c]);
-    if (c < 2) printf(" %18.2f %% %17.2f %%   (%.2f %%)\n", 100 * x_energy[c], 100 * x_speed[c], 100 * x_speed4[c]);
-    else printf("   (%.2f %% lost per step in all)\n", 100 * (1 - kept[c]));
+    if (c < 2)
+      printf(" %18.2f %% %17.2f %%   (%.2f %%)\n", 100 * x_energy[c], 100 * x_speed[c], 100 * x_speed4[c]);
+    else
+      printf("   (%.2f %% lost per step in all)\n", 100 * (1 - kept[c]));
   }
-  printf("  Read as speed, the seed's numbers imply %.1f %% (OLASAT) and %.1f %% (single spring) of the kinetic energy lost\n"
-         "  per step outside the stance, close to one loss common to both cases; read as energy, %.1f %% and %.1f %%.\n"
-         "  sprung's default reset between stances loses nothing; the transition is unpublished, so its loss is an option\n"
-         "  (transition_loss, --transition-loss), applied in the 4 transitions between the 5 stances:\n\n",
-         100 * x_speed[1], 100 * x_speed[0], 100 * x_energy[1], 100 * x_energy[0]);
+  printf(
+      "  Read as speed, the seed's numbers imply %.1f %% (OLASAT) and %.1f %% (single spring) of the kinetic energy "
+      "lost\n"
+      "  per step outside the stance, close to one loss common to both cases; read as energy, %.1f %% and %.1f %%.\n"
+      "  sprung's default reset between stances loses nothing; the transition is unpublished, so its loss is an "
+      "option\n"
+      "  (transition_loss, --transition-loss), applied in the 4 transitions between the 5 stances:\n\n",
+      100 * x_speed[1], 100 * x_speed[0], 100 * x_energy[1], 100 * x_energy[0]);
 
   // ---- sensitivity to the transition loss (the main run stands for its own value of f)
   Set grid[NGRID];
@@ -431,28 +473,31 @@ int study_seed000(int argc, char** argv) {
     }
   }
   printf("sensitivity to the step-transition loss f (the fraction of the kinetic energy lost between two stances)\n");
-  printf("  %7s  %-19s %-27s %-22s %-22s %s\n", "f", "FTD loss s/f [%]", "dkappa5 single/fixed/ctrl", "step energy s/f/c [%]",
-         "step speed s/f/c [%]", "single: 1st/5th period [s]");
+  printf("  %7s  %-19s %-27s %-22s %-22s %s\n", "f", "FTD loss s/f [%]", "dkappa5 single/fixed/ctrl",
+         "step energy s/f/c [%]", "step speed s/f/c [%]", "single: 1st/5th period [s]");
   for (int i = 0; i < NGRID; i++) {
     const Set* g = &grid[i];
-    printf("  %5.1f %%  %5.2f / %-11.2f %.4f / %.4f / %-9.4f %5.2f/%5.2f/%-9.2f %5.2f/%5.2f/%-9.2f %.3f / %.3f", 100 * g->f,
-           100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, dk5(g, 0), dk5(g, 1), dk5(g, 2), 100 * g->w[0].mean_step_loss,
-           100 * g->w[1].mean_step_loss, 100 * g->w[2].mean_step_loss, 100 * g->w[0].mean_speed_loss,
-           100 * g->w[1].mean_speed_loss, 100 * g->w[2].mean_speed_loss, g->w[0].step[0].t_end,
-           g->w[0].step[g->w[0].nsteps - 1].t_end);
+    printf("  %5.1f %%  %5.2f / %-11.2f %.4f / %.4f / %-9.4f %5.2f/%5.2f/%-9.2f %5.2f/%5.2f/%-9.2f %.3f / %.3f",
+           100 * g->f, 100 * g->w[0].mean_ftd_loss, 100 * g->w[1].mean_ftd_loss, dk5(g, 0), dk5(g, 1), dk5(g, 2),
+           100 * g->w[0].mean_step_loss, 100 * g->w[1].mean_step_loss, 100 * g->w[2].mean_step_loss,
+           100 * g->w[0].mean_speed_loss, 100 * g->w[1].mean_speed_loss, 100 * g->w[2].mean_speed_loss,
+           g->w[0].step[0].t_end, g->w[0].step[g->w[0].nsteps - 1].t_end);
     for (int c = 0; c < 3; c++)
       if (g->fell[c]) printf("  (%s falls back in step %d)", cname[c], g->fell[c]);
     putchar('\n');
   }
-  printf("  %7s  %5s / %-11s %.4f / %.4f / %-9.4f %5s/%5s/%-9s %5s/%5s/%-9s\n", "seed", "20", "1", kSeedDk[0], kSeedDk[1],
-         kSeedDk[2], "8", "0.5", "-", "8", "0.5", "-");
+  printf("  %7s  %5s / %-11s %.4f / %.4f / %-9.4f %5s/%5s/%-9s %5s/%5s/%-9s\n", "seed", "20", "1", kSeedDk[0],
+         kSeedDk[1], kSeedDk[2], "8", "0.5", "-", "8", "0.5", "-");
   // the fixed offset is tuned to one speed: slower, the foot stops short of the ground and falls later
-  printf("  fixed OLASAT, step 2 at f = %.0f %%: starts at %.4f m/s (step 1: %.4f), foot-touch-down at %.3f s (step 1: %.3f s),\n"
-         "  foot at %.2f rad/s (step 1: %.2f), FTD loss %.2f %% (step 1: %.2f %%): a/R = 6 deg suits V0 = 1.5 m/s only\n",
-         100 * grid[1].f, hypot(grid[1].w[1].step[1].v_start[0], grid[1].w[1].step[1].v_start[1]), p.V0, grid[1].w[1].step[1].t_ftd,
-         grid[1].w[1].step[0].t_ftd, grid[1].w[1].step[1].theta1_dot_ftd, grid[1].w[1].step[0].theta1_dot_ftd,
-         100 * (1 - grid[1].w[1].step[1].ke_ftd_after / grid[1].w[1].step[1].ke_ftd_before),
-         100 * (1 - grid[1].w[1].step[0].ke_ftd_after / grid[1].w[1].step[0].ke_ftd_before));
+  printf(
+      "  fixed OLASAT, step 2 at f = %.0f %%: starts at %.4f m/s (step 1: %.4f), foot-touch-down at %.3f s (step 1: "
+      "%.3f s),\n"
+      "  foot at %.2f rad/s (step 1: %.2f), FTD loss %.2f %% (step 1: %.2f %%): a/R = 6 deg suits V0 = 1.5 m/s only\n",
+      100 * grid[1].f, hypot(grid[1].w[1].step[1].v_start[0], grid[1].w[1].step[1].v_start[1]), p.V0,
+      grid[1].w[1].step[1].t_ftd, grid[1].w[1].step[0].t_ftd, grid[1].w[1].step[1].theta1_dot_ftd,
+      grid[1].w[1].step[0].theta1_dot_ftd,
+      100 * (1 - grid[1].w[1].step[1].ke_ftd_after / grid[1].w[1].step[1].ke_ftd_before),
+      100 * (1 - grid[1].w[1].step[0].ke_ftd_after / grid[1].w[1].step[0].ke_ftd_before));
   double f_match[3];
   for (int c = 0; c < 3; c++) {
     err[0] = '\0';
@@ -464,9 +509,11 @@ int study_seed000(int argc, char** argv) {
       return CLI_FAIL;
     }
   }
-  printf("  sprung's dkappa5 equals the seed's at f = %.1f %% (single spring), %.1f %% (fixed OLASAT), %.1f %% (controller)\n"
-         "  (bisection between the rows; nan: not within %.0f .. %.1f %%)\n\n",
-         100 * f_match[0], 100 * f_match[1], 100 * f_match[2], 100 * kLossGrid[0], 100 * kLossGrid[NGRID - 1]);
+  printf(
+      "  sprung's dkappa5 equals the seed's at f = %.1f %% (single spring), %.1f %% (fixed OLASAT), %.1f %% "
+      "(controller)\n"
+      "  (bisection between the rows; nan: not within %.0f .. %.1f %%)\n\n",
+      100 * f_match[0], 100 * f_match[1], 100 * f_match[2], 100 * kLossGrid[0], 100 * kLossGrid[NGRID - 1]);
 
   // ---- the findings: sec. 6 and 7 sentence by sentence, each verdict on the literal model (f = 0)
   Finding fd[NF];
@@ -475,63 +522,78 @@ int study_seed000(int argc, char** argv) {
   static const struct {
     const char *section, *text, *quote;
   } kF[NF] = {
-      [F_FTD] = {"6.1", "OLASAT (a/R = 6 deg) cuts the kinetic energy lost at foot-touch-down from 20 % (single spring) to 1 %",
-                 "Fig. 15c depicts the  $\\kappa$  versus time, and the comparison of the results indicates that the kinetic "
-                 "energy loss at the FTD is significantly reduced in case 2, that is by 1%, resulting from the proper "
-                 "adjustment of the OLASAT, compared to the  $\\kappa$  in case 1 which is as high as 20%."},
-      [F_JUMP] = {"6.1", "the COM velocity jump at foot-touch-down falls from 0.15 m/s (single spring) to 0.01 m/s (OLASAT)",
-                  "As shown in Fig. 15b, the velocity jump of the COM of the body during the FTD in case 2, which equals "
-                  "0.01  $\\frac{m}{sec}$ , is significantly lower than case 1, which equals 0.15  $\\frac{m}{sec}$ ."},
+      [F_FTD] =
+          {"6.1",
+           "OLASAT (a/R = 6 deg) cuts the kinetic energy lost at foot-touch-down from 20 % (single spring) to 1 %",
+           "Fig. 15c depicts the  $\\kappa$  versus time, and the comparison of the results indicates that the kinetic "
+           "energy loss at the FTD is significantly reduced in case 2, that is by 1%, resulting from the proper "
+           "adjustment of the OLASAT, compared to the  $\\kappa$  in case 1 which is as high as 20%."},
+      [F_JUMP] =
+          {"6.1", "the COM velocity jump at foot-touch-down falls from 0.15 m/s (single spring) to 0.01 m/s (OLASAT)",
+           "As shown in Fig. 15b, the velocity jump of the COM of the body during the FTD in case 2, which equals "
+           "0.01  $\\frac{m}{sec}$ , is significantly lower than case 1, which equals 0.15  $\\frac{m}{sec}$ ."},
       [F_VFINAL] = {"6.1", "the final COM speed is higher with OLASAT than with the single spring",
                     "Consequently, the final velocity of the COM of the body is higher in case 2 compared to case 1."},
       [F_TORQUE] = {"6.1", "Fig. 16: the single spring's ankle torque is much lower than OLASAT's",
                     "The exerted torque by OLASAT in case 1 is much lower than case 2."},
-      [F_SUST1] = {"6.1", "the motion is sustained through the stance in both cases",
-                   "These results indicate that the biped can sustain the motion during the stance phase in both cases."},
-      [F_KE0] = {"6.1", "the kinetic energy before heel strike is 1.125 J",
-                 "Using those initial conditions, the total kinetic energy of the biped before the heel-strike is equal to "
-                 "1.125 [J]."},
-      [F_VZ] = {"6.1", "Fig. 15d: the body COM's vertical velocity falls gradually during the collision phase",
-                "Fig. 15d shows that the vertical component of the velocity of the body's COM is gradually decreased during "
-                "the collision phase which can reduce the energy loss at the FTD as discussed in Section 4."},
+      [F_SUST1] =
+          {"6.1", "the motion is sustained through the stance in both cases",
+           "These results indicate that the biped can sustain the motion during the stance phase in both cases."},
+      [F_KE0] =
+          {"6.1", "the kinetic energy before heel strike is 1.125 J",
+           "Using those initial conditions, the total kinetic energy of the biped before the heel-strike is equal to "
+           "1.125 [J]."},
+      [F_VZ] =
+          {"6.1", "Fig. 15d: the body COM's vertical velocity falls gradually during the collision phase",
+           "Fig. 15d shows that the vertical component of the velocity of the body's COM is gradually decreased during "
+           "the collision phase which can reduce the energy loss at the FTD as discussed in Section 4."},
       [F_SUSTAINED] = {"6.2", "Fig. 17: the motion is sustained in all five steps in every case",
                        "It also demonstrates that the motion of the biped is sustained in all steps for all cases."},
-      [F_PERIOD] = {"6.2", "Fig. 17: the single spring's step period grows step by step",
-                    "For the case of a single spring, it shows how stepping forward increases the period of each walking "
-                    "step."},
-      [F_STEP1] = {"6.2", "single spring: 8 % of the kinetic energy lost per step, dkappa5 = 0.0892",
-                   "On average, for the single spring with the bests stiffness, 8% of the kinetic energy of the biped is "
-                   "dissipated in each step and  $\\Delta \\kappa_5 = 0.0892$ ."},
+      [F_PERIOD] =
+          {"6.2", "Fig. 17: the single spring's step period grows step by step",
+           "For the case of a single spring, it shows how stepping forward increases the period of each walking "
+           "step."},
+      [F_STEP1] =
+          {"6.2", "single spring: 8 % of the kinetic energy lost per step, dkappa5 = 0.0892",
+           "On average, for the single spring with the bests stiffness, 8% of the kinetic energy of the biped is "
+           "dissipated in each step and  $\\Delta \\kappa_5 = 0.0892$ ."},
       [F_FLAT] = {"6.2", "fixed OLASAT: step period and COM speed change insignificantly against the single spring's",
                   "For the case of OLASAT the changes in the step period and velocity of the COM of the body are "
                   "insignificant as compared with those for the case of the single spring."},
-      [F_STEP2] = {"6.2", "fixed OLASAT: 0.5 % of the kinetic energy lost per step, dkappa5 = 0.0527",
-                   "On average in this case, 0.5% of the kinetic energy of the biped is dissipated in each walking step when  "
-                   "$\\Delta \\kappa_5 = 0.0527$ ."},
-      [F_DKORDER] = {"6.2", "OLASAT improves the energetics: dkappa5 below the single spring's",
-                     "These results show how the OLASAT, with ability of proper adjustment of the stiffness, significantly "
-                     "improves the energetics of the biped and makes it more efficient."},
+      [F_STEP2] =
+          {"6.2", "fixed OLASAT: 0.5 % of the kinetic energy lost per step, dkappa5 = 0.0527",
+           "On average in this case, 0.5% of the kinetic energy of the biped is dissipated in each walking step when  "
+           "$\\Delta \\kappa_5 = 0.0527$ ."},
+      [F_DKORDER] =
+          {"6.2", "OLASAT improves the energetics: dkappa5 below the single spring's",
+           "These results show how the OLASAT, with ability of proper adjustment of the stiffness, significantly "
+           "improves the energetics of the biped and makes it more efficient."},
       [F_CTRLJUMP] = {"6.2", "the controller's velocity change at foot-touch-down is below both others'",
                       "As shown in Fig. 17, the sudden change in the velocity of the COM of the body is significantly "
                       "reduced with compare to both the single spring and fixed stiffness."},
-      [F_CONTROLLER] = {"6.2", "the offset controller (eq. 26-29) loses the least: dkappa = 0.052 against cases 1 and 2",
-                        "The energy loss is also significantly reduced,  $\\Delta \\kappa = 0.052$ , compared to case 1 and "
-                        "2."},
-      [F_STEPRATIO] = {"7", "over five steps the loss per step falls from 8 % (single spring) to 0.5 % (OLASAT)",
-                       "On average, the kinetic energy loss during multiple walking steps is reduced from 8% to 0.5% in each "
-                       "walking step."},
-      [F_CTRLOK] = {"7", "the automated stiffness adjustment reduces the energy loss",
-                    "Simulation results illustrated that the automated stiffness adjustment controller can successfully "
-                    "reduce the energy loss during the stance phase."},
+      [F_CONTROLLER] =
+          {"6.2", "the offset controller (eq. 26-29) loses the least: dkappa = 0.052 against cases 1 and 2",
+           "The energy loss is also significantly reduced,  $\\Delta \\kappa = 0.052$ , compared to case 1 and "
+           "2."},
+      [F_STEPRATIO] =
+          {"7", "over five steps the loss per step falls from 8 % (single spring) to 0.5 % (OLASAT)",
+           "On average, the kinetic energy loss during multiple walking steps is reduced from 8% to 0.5% in each "
+           "walking step."},
+      [F_CTRLOK] =
+          {"7", "the automated stiffness adjustment reduces the energy loss",
+           "Simulation results illustrated that the automated stiffness adjustment controller can successfully "
+           "reduce the energy loss during the stance phase."},
   };
   for (int k = 0; k < NF; k++) {
     fd[k].section = kF[k].section;
     fd[k].text = kF[k].text;
     fd[k].quote = kF[k].quote;
-    fd[k].model = "step-transition loss f = 0: the seed publishes none (its model has no swing leg); f swept as sensitivity";
+    fd[k].model =
+        "step-transition loss f = 0: the seed publishes none (its model has no swing leg); f swept as sensitivity";
   }
 #define D(k, ...) snprintf(fd[k].detail, sizeof fd[k].detail, __VA_ARGS__)
-  D(F_FTD, "case 1 %.2f %%, case 2 %.2f %% (ratio %.3f; seed 0.05; criterion: under a tenth); one stance, no transition",
+  D(F_FTD,
+    "case 1 %.2f %%, case 2 %.2f %% (ratio %.3f; seed 0.05; criterion: under a tenth); one stance, no transition",
     100 * g0->ftd_loss[0], 100 * g0->ftd_loss[1], g0->ftd_loss[1] / g0->ftd_loss[0]);
   D(F_JUMP, "%.4f vs %.4f m/s (criterion: under a fifth)", g0->jump[0], g0->jump[1]);
   D(F_VFINAL, "%.4f vs %.4f m/s", g0->v_final[1], g0->v_final[0]);
@@ -539,32 +601,41 @@ int study_seed000(int argc, char** argv) {
     g0->s[1].tau_peak);
   D(F_SUST1, "single step: single spring %s, OLASAT %s", g0->s[0].sustained ? "sustained" : "falls back",
     g0->s[1].sustained ? "sustained" : "falls back");
-  D(F_KE0, "sprung %.4f J: the whole biped, foot (beta m2) included, at V0; the body alone, m2 V0^2 / 2, is 1.125 J "
-           "(criterion: within %.0f %%)", g0->w[0].ke0, 100 * kMagTol);
+  D(F_KE0,
+    "sprung %.4f J: the whole biped, foot (beta m2) included, at V0; the body alone, m2 V0^2 / 2, is 1.125 J "
+    "(criterion: within %.0f %%)",
+    g0->w[0].ke0, 100 * kMagTol);
   D(F_SUSTAINED, "f = 0: single spring %s, fixed OLASAT %s, controller %s", g0->fell[0] ? "falls back" : "sustained",
     g0->fell[1] ? "falls back" : "sustained", g0->fell[2] ? "falls back" : "sustained");
   D(F_PERIOD, "%.3f, %.3f, %.3f, %.3f, %.3f s", g0->w[0].step[0].t_end, g0->w[0].step[1].t_end, g0->w[0].step[2].t_end,
     g0->w[0].step[3].t_end, g0->w[0].step[4].t_end);
-  D(F_STEP1, "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 8 %% and "
-             "0.0892; read as COM speed the 8 %% is met)", 100 * g0->w[0].mean_step_loss, 100 * g0->w[0].mean_speed_loss,
-    dk5(g0, 0), 100 * kMagTol);
-  D(F_FLAT, "step 1 -> 5: OLASAT %.4f -> %.4f s, single spring %.3f -> %.3f s; COM speed lost per step %.2f vs %.2f %% "
-            "(criterion: under a tenth of the single spring's change in both)", g0->w[1].step[0].t_end,
-    g0->w[1].step[4].t_end, g0->w[0].step[0].t_end, g0->w[0].step[4].t_end, 100 * g0->w[1].mean_speed_loss,
-    100 * g0->w[0].mean_speed_loss);
-  D(F_STEP2, "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 0.5 %% and "
-             "0.0527); the seed's values are met at f = %.1f %% (dkappa5)", 100 * g0->w[1].mean_step_loss,
-    100 * g0->w[1].mean_speed_loss, dk5(g0, 1), 100 * kMagTol, 100 * f_match[1]);
+  D(F_STEP1,
+    "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 8 %% and "
+    "0.0892; read as COM speed the 8 %% is met)",
+    100 * g0->w[0].mean_step_loss, 100 * g0->w[0].mean_speed_loss, dk5(g0, 0), 100 * kMagTol);
+  D(F_FLAT,
+    "step 1 -> 5: OLASAT %.4f -> %.4f s, single spring %.3f -> %.3f s; COM speed lost per step %.2f vs %.2f %% "
+    "(criterion: under a tenth of the single spring's change in both)",
+    g0->w[1].step[0].t_end, g0->w[1].step[4].t_end, g0->w[0].step[0].t_end, g0->w[0].step[4].t_end,
+    100 * g0->w[1].mean_speed_loss, 100 * g0->w[0].mean_speed_loss);
+  D(F_STEP2,
+    "energy lost per step %.2f %% (COM speed %.2f %%), dkappa5 %.4f (criterion: both within %.0f %% of 0.5 %% and "
+    "0.0527); the seed's values are met at f = %.1f %% (dkappa5)",
+    100 * g0->w[1].mean_step_loss, 100 * g0->w[1].mean_speed_loss, dk5(g0, 1), 100 * kMagTol, 100 * f_match[1]);
   D(F_DKORDER, "dkappa5 single spring %.4f, fixed OLASAT %.4f", dk5(g0, 0), dk5(g0, 1));
-  D(F_CTRLJUMP, "kinetic energy lost at foot-touch-down, mean over the steps: controller %.2f %%, fixed OLASAT %.2f %%, "
-                "single spring %.2f %%", 100 * g0->w[2].mean_ftd_loss, 100 * g0->w[1].mean_ftd_loss,
-    100 * g0->w[0].mean_ftd_loss);
-  D(F_CONTROLLER, "controller %.4f, fixed OLASAT %.4f, single spring %.4f (a/R of steps 2-5: %.2f .. %.2f deg; criterion: "
-                  "the least and within %.0f %% of 0.052); the seed's value is met at f = %.1f %%",
+  D(F_CTRLJUMP,
+    "kinetic energy lost at foot-touch-down, mean over the steps: controller %.2f %%, fixed OLASAT %.2f %%, "
+    "single spring %.2f %%",
+    100 * g0->w[2].mean_ftd_loss, 100 * g0->w[1].mean_ftd_loss, 100 * g0->w[0].mean_ftd_loss);
+  D(F_CONTROLLER,
+    "controller %.4f, fixed OLASAT %.4f, single spring %.4f (a/R of steps 2-5: %.2f .. %.2f deg; criterion: "
+    "the least and within %.0f %% of 0.052); the seed's value is met at f = %.1f %%",
     dk5(g0, 2), dk5(g0, 1), dk5(g0, 0), g0->w[2].step[1].a_over_R / DEG, g0->w[2].step[4].a_over_R / DEG, 100 * kMagTol,
     100 * f_match[2]);
-  D(F_STEPRATIO, "energy lost per step: OLASAT %.2f %%, single spring %.2f %% (criterion: under a fifth; COM speed %.2f vs "
-                 "%.2f %%)", 100 * g0->w[1].mean_step_loss, 100 * g0->w[0].mean_step_loss, 100 * g0->w[1].mean_speed_loss,
+  D(F_STEPRATIO,
+    "energy lost per step: OLASAT %.2f %%, single spring %.2f %% (criterion: under a fifth; COM speed %.2f vs "
+    "%.2f %%)",
+    100 * g0->w[1].mean_step_loss, 100 * g0->w[0].mean_step_loss, 100 * g0->w[1].mean_speed_loss,
     100 * g0->w[0].mean_speed_loss);
   D(F_CTRLOK, "dkappa5 controller %.4f, single spring %.4f", dk5(g0, 2), dk5(g0, 0));
   {
@@ -581,26 +652,36 @@ int study_seed000(int argc, char** argv) {
       }
     }
     fd[F_VZ].status = finding_status(fmax(-vz1[1], 0) < fmax(-vz0[1], 0));
-    D(F_VZ, "vertical velocity of the body COM, heel strike -> fastest down -> foot-touch-down: OLASAT %.3f -> %.3f -> %.3f m/s, "
-            "single spring %.3f -> %.3f -> %.3f m/s (criterion: OLASAT's downward speed at FTD below its heel-strike value); "
-            "one stance, no transition", vz0[1], lo[1], vz1[1], vz0[0], lo[0], vz1[0]);
+    D(F_VZ,
+      "vertical velocity of the body COM, heel strike -> fastest down -> foot-touch-down: OLASAT %.3f -> %.3f -> %.3f "
+      "m/s, "
+      "single spring %.3f -> %.3f -> %.3f m/s (criterion: OLASAT's downward speed at FTD below its heel-strike value); "
+      "one stance, no transition",
+      vz0[1], lo[1], vz1[1], vz0[0], lo[0], vz1[0]);
   }
 #undef D
   for (int k = 0; k < NF; k++)
     if (k != F_VZ) literal_status(&fd[k], grid, k);
-  finding_print_all(stdout, "seed 000's findings in sprung's model (the literal model: no step-transition loss)", fd, NF);
+  finding_print_all(stdout, "seed 000's findings in sprung's model (the literal model: no step-transition loss)", fd,
+                    NF);
   putchar('\n');
   // the published numbers against sprung's (nothing was fitted to them)
   const Compared cmp[] = {
-      {"6.1", BASIS_PREDICTED, 20, 100 * g0->ftd_loss[0]},       {"6.1", BASIS_PREDICTED, 1, 100 * g0->ftd_loss[1]},
-      {"6.1", BASIS_PREDICTED, 0.15, g0->jump[0]},               {"6.1", BASIS_PREDICTED, 0.01, g0->jump[1]},
-      {"6.1", BASIS_PREDICTED, kSeedKe0, g0->w[0].ke0},          {"6.2", BASIS_PREDICTED, 8, 100 * g0->w[0].mean_step_loss},
-      {"6.2", BASIS_PREDICTED, 0.5, 100 * g0->w[1].mean_step_loss}, {"6.2", BASIS_PREDICTED, kSeedDk[0], dk5(g0, 0)},
-      {"6.2", BASIS_PREDICTED, kSeedDk[1], dk5(g0, 1)},          {"6.2", BASIS_PREDICTED, kSeedDk[2], dk5(g0, 2)},
+      {"6.1", BASIS_PREDICTED, 20, 100 * g0->ftd_loss[0]},
+      {"6.1", BASIS_PREDICTED, 1, 100 * g0->ftd_loss[1]},
+      {"6.1", BASIS_PREDICTED, 0.15, g0->jump[0]},
+      {"6.1", BASIS_PREDICTED, 0.01, g0->jump[1]},
+      {"6.1", BASIS_PREDICTED, kSeedKe0, g0->w[0].ke0},
+      {"6.2", BASIS_PREDICTED, 8, 100 * g0->w[0].mean_step_loss},
+      {"6.2", BASIS_PREDICTED, 0.5, 100 * g0->w[1].mean_step_loss},
+      {"6.2", BASIS_PREDICTED, kSeedDk[0], dk5(g0, 0)},
+      {"6.2", BASIS_PREDICTED, kSeedDk[1], dk5(g0, 1)},
+      {"6.2", BASIS_PREDICTED, kSeedDk[2], dk5(g0, 2)},
   };
   const int ncmp = (int)(sizeof cmp / sizeof cmp[0]);
-  static const char* const kFit0 = "none: no parameter was fitted to the seed's results (Table 2's parameters, a/R = 6 deg "
-                                   "and the initial conditions are the seed's; losses per step in the kinetic-energy reading)";
+  static const char* const kFit0 =
+      "none: no parameter was fitted to the seed's results (Table 2's parameters, a/R = 6 deg "
+      "and the initial conditions are the seed's; losses per step in the kinetic-energy reading)";
   compared_print(stdout, "seed 000: |sprung - seed| / seed of its published numbers (literal model, f = 0)", kFit0, cmp,
                  ncmp);
   putchar('\n');
@@ -613,21 +694,23 @@ int study_seed000(int argc, char** argv) {
     for (int c = 0; c < 2; c++)
       for (int i = 0; i < r1[c].n; i++) {
         const sprOlasatSample* q = &r1[c].s[i];
-        fprintf(f, "%d,%.6f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%d,%d\n", c + 1, q->t, q->theta1,
-                q->theta2, q->theta1_dot, q->theta2_dot, q->xb, q->zb, q->vbx, q->vbz, q->vb, q->kappa, q->tau,
-                q->deflection, q->engaged, q->phase);
+        fprintf(f, "%d,%.6f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%.8f,%d,%d\n", c + 1, q->t,
+                q->theta1, q->theta2, q->theta1_dot, q->theta2_dot, q->xb, q->zb, q->vbx, q->vbz, q->vb, q->kappa,
+                q->tau, q->deflection, q->engaged, q->phase);
       }
     if (cli_close_out(f, path)) rc = CLI_FAIL;
-  } else rc = CLI_FAIL;
+  } else
+    rc = CLI_FAIL;
   f = cli_open_out(path, sizeof path, dir, "seed000_five_steps.csv");
   if (f) {
     fprintf(f, "case,step,t,vb,kappa,tau\n");
     for (int c = 0; c < 3; c++)
       for (int i = 0; i < r5[c].n; i++)
-        fprintf(f, "%s,%d,%.6f,%.8f,%.8f,%.8f\n", cname[c], r5[c].step_of[i], r5[c].s[i].t, r5[c].s[i].vb, r5[c].s[i].kappa,
-                r5[c].s[i].tau);
+        fprintf(f, "%s,%d,%.6f,%.8f,%.8f,%.8f\n", cname[c], r5[c].step_of[i], r5[c].s[i].t, r5[c].s[i].vb,
+                r5[c].s[i].kappa, r5[c].s[i].tau);
     if (cli_close_out(f, path)) rc = CLI_FAIL;
-  } else rc = CLI_FAIL;
+  } else
+    rc = CLI_FAIL;
   f = cli_open_out(path, sizeof path, dir, "seed000.json");
   if (f) {
     // numbers at the tables' precision (6 significant digits), f_match in full
@@ -718,10 +801,11 @@ int study_seed000(int argc, char** argv) {
     compared_add(js, kFit0, cmp, ncmp);
     if (study_write_json(f, path, js)) rc = CLI_FAIL;
     cJSON_Delete(js);
-  } else rc = CLI_FAIL;
+  } else
+    rc = CLI_FAIL;
 
   // ---- Fig. 15: angles, COM speed, kappa, COM path with velocity vectors in the collision phase
-  double* t[2], *th1[2], *th2[2], *vb[2], *ka[2], *tau[2], *xb[2], *zb[2];
+  double *t[2], *th1[2], *th2[2], *vb[2], *ka[2], *tau[2], *xb[2], *zb[2];
   for (int c = 0; c < 2; c++) {
     t[c] = COL(&r1[c], t, 1);
     th1[c] = COL(&r1[c], theta1, 1 / DEG);
@@ -749,20 +833,24 @@ int study_seed000(int argc, char** argv) {
     ax[na] = az[na] = NAN;
     na++;
   }
-  sprSeries a15[4] = {{"case 1 theta1", t[0], th1[0], r1[0].n, 0, 1}, {"case 1 theta2 - 90", t[0], th2[0], r1[0].n, 1, 1},
-                      {"case 2 theta1", t[1], th1[1], r1[1].n, 0, 2}, {"case 2 theta2 - 90", t[1], th2[1], r1[1].n, 1, 2}};
+  sprSeries a15[4] = {{"case 1 theta1", t[0], th1[0], r1[0].n, 0, 1},
+                      {"case 1 theta2 - 90", t[0], th2[0], r1[0].n, 1, 1},
+                      {"case 2 theta1", t[1], th1[1], r1[1].n, 0, 2},
+                      {"case 2 theta2 - 90", t[1], th2[1], r1[1].n, 1, 2}};
   for (int c = 0; c < 2; c++)
     for (int i = 0; i < r1[c].n; i++) th2[c][i] -= 90;
   sprSeries b15[2] = {{"case 1: spring 1", t[0], vb[0], r1[0].n, 0, 1}, {"case 2: OLASAT", t[1], vb[1], r1[1].n, 0, 2}};
   sprSeries c15[2] = {{"case 1", t[0], ka[0], r1[0].n, 0, 1}, {"case 2", t[1], ka[1], r1[1].n, 0, 2}};
-  sprSeries d15[3] = {{"case 1 body COM", xb[0], zb[0], r1[0].n, 0, 1}, {"case 2 body COM", xb[1], zb[1], r1[1].n, 0, 2},
+  sprSeries d15[3] = {{"case 1 body COM", xb[0], zb[0], r1[0].n, 0, 1},
+                      {"case 2 body COM", xb[1], zb[1], r1[1].n, 0, 2},
                       {"case 2 v x 0.02 s", ax, az, na, 1, 3}};
   sprPanel f15[4] = {{"(a) joint angles (theta2 shown as theta2 - 90 deg)", "t [s]", "angle [deg]", a15, 4},
                      {"(b) speed of the body COM", "t [s]", "|v| [m/s]", b15, 2},
                      {"(c) dimensionless kinetic energy kappa = KE / (m2 g l2)", "t [s]", "kappa", c15, 2},
                      {"(d) body COM relative to the heel in the collision phase", "x [m]", "z [m]", d15, 3}};
   snprintf(path, sizeof path, "%s/fig15_single_step.svg", dir);
-  if (cli_study_figure(path, "seed 000 Fig. 15: one stance, single spring vs OLASAT", f15, 4) != SPR_OK) rc = CLI_FAIL; // it said why
+  if (cli_study_figure(path, "seed 000 Fig. 15: one stance, single spring vs OLASAT", f15, 4) != SPR_OK)
+    rc = CLI_FAIL; // it said why
   // ---- Fig. 16: ankle torque with the engagement points
   double tx[2][32], ty[2][32];
   const double pts1[2] = {s[0].t_ftd, s[0].t_E}, pts2[4] = {s[1].t_A, s[1].t_ftd, s[1].t_D, s[1].t_E};
@@ -774,22 +862,32 @@ int study_seed000(int argc, char** argv) {
   sprPanel f16 = {"OLASAT ankle torque / (m2 g l2); ticks: B, C foot-touch-down, A/D spring 2 on/off, E, F unloaded",
                   "t [s]", "tau_ankle", s16, 4};
   snprintf(path, sizeof path, "%s/fig16_ankle_torque.svg", dir);
-  if (cli_study_figure(path, "seed 000 Fig. 16: dimensionless OLASAT torque", &f16, 1) != SPR_OK) rc = CLI_FAIL; // it said why
+  if (cli_study_figure(path, "seed 000 Fig. 16: dimensionless OLASAT torque", &f16, 1) != SPR_OK)
+    rc = CLI_FAIL; // it said why
   // ---- Fig. 17: COM speed over five steps
-  double* t5[3], *v5[3];
+  double *t5[3], *v5[3];
   for (int c = 0; c < 3; c++) {
     t5[c] = COL(&r5[c], t, 1);
     v5[c] = COL(&r5[c], vb, 1);
     for (int i = 1; i < r5[c].n; i++) // break the line at each reset
       if (r5[c].step_of[i] != r5[c].step_of[i - 1]) v5[c][i - 1] = NAN;
   }
-  sprSeries s17[3] = {{"single spring", t5[0], v5[0], r5[0].n, 0, 1}, {"OLASAT 6 deg", t5[1], v5[1], r5[1].n, 0, 2},
+  sprSeries s17[3] = {{"single spring", t5[0], v5[0], r5[0].n, 0, 1},
+                      {"OLASAT 6 deg", t5[1], v5[1], r5[1].n, 0, 2},
                       {"controller", t5[2], v5[2], r5[2].n, 1, 3}};
   sprPanel f17 = {"speed of the body COM over five stances", "t [s]", "|v| [m/s]", s17, 3};
   snprintf(path, sizeof path, "%s/fig17_five_steps.svg", dir);
-  if (cli_study_figure(path, "seed 000 Fig. 17: five consecutive steps", &f17, 1) != SPR_OK) rc = CLI_FAIL; // it said why
+  if (cli_study_figure(path, "seed 000 Fig. 17: five consecutive steps", &f17, 1) != SPR_OK)
+    rc = CLI_FAIL; // it said why
   for (int c = 0; c < 2; c++) {
-    free(t[c]); free(th1[c]); free(th2[c]); free(vb[c]); free(ka[c]); free(tau[c]); free(xb[c]); free(zb[c]);
+    free(t[c]);
+    free(th1[c]);
+    free(th2[c]);
+    free(vb[c]);
+    free(ka[c]);
+    free(tau[c]);
+    free(xb[c]);
+    free(zb[c]);
     rec_free(&r1[c]);
   }
   for (int c = 0; c < 3; c++) {
@@ -798,7 +896,7 @@ int study_seed000(int argc, char** argv) {
     rec_free(&r5[c]);
   }
   if (rc == CLI_OK) // each failure has named its file
-    printf("wrote %s/seed000_single_step.csv, seed000_five_steps.csv, seed000.json and fig15..fig17 (SVG) in %.2f s\n", dir,
-         cli_wall_seconds() - t0);
+    printf("wrote %s/seed000_single_step.csv, seed000_five_steps.csv, seed000.json and fig15..fig17 (SVG) in %.2f s\n",
+           dir, cli_wall_seconds() - t0);
   return rc;
 }

@@ -36,7 +36,7 @@ typedef struct {
   sprSmJoint loc; // SPR_SM_NONE with ik = 0: rigid
   int ik;         // index in kStiff
   double contact_k;
-  int record;     // keep the time series
+  int record; // keep the time series
   // results
   sprStatus st;
   char err[256];
@@ -131,24 +131,56 @@ static const struct {
   int torque;                    // 1: the torque-input replay is run and measured too
   SensApply apply;
 } kSens[] = {
-    {"foot", "the foot's contact shape: heel and toe spheres (default) or 9 spheres on a 0.3 m arc", {"points", "arc", NULL},
-     0, sens_foot},
-    {"foot_radius", "the arc sole's radius, m (inf: a flat row of 9)", {"0.15", "0.3", "0.5", "inf", NULL}, 0,
+    {"foot",
+     "the foot's contact shape: heel and toe spheres (default) or 9 spheres on a 0.3 m arc",
+     {"points", "arc", NULL},
+     0,
+     sens_foot},
+    {"foot_radius",
+     "the arc sole's radius, m (inf: a flat row of 9)",
+     {"0.15", "0.3", "0.5", "inf", NULL},
+     0,
      sens_foot_radius},
     {"foot_spheres", "spheres on the 0.3 m arc sole", {"5", "9", "17", NULL}, 0, sens_foot_spheres},
-    {"pelvis_tilt", "anterior pelvis tilt the hip data are read from, heel and toe foot (default 0)",
-     {"0deg", "2deg", "4deg", "6deg", NULL}, 0, sens_tilt},
-    {"pelvis_tilt_arc", "the same tilt with the 0.3 m arc sole", {"0deg", "2deg", "4deg", "6deg", NULL}, 0, sens_tilt_arc},
-    {"pd_gain", "torque input's PD gains times this (kd times its root; default 1: kp 500/500/150 N m/rad)",
-     {"0.6", "0.8", "1", "2", NULL}, 1, sens_pd_gain},
-    {"ff_harmonics", "torque input's feed-forward low-pass, stride harmonics (0: raw; default 12)", {"0", "8", "12", "20", NULL},
-     1, sens_ff},
-    {"joint_damping", "viscous damping in the revolutes, N m s/rad (default 0)", {"0", "2", "10", NULL}, 1, sens_joint_damping},
-    {"stop_margin", "joint stops beyond the input's range (default 10 deg)", {"5deg", "10deg", "20deg", NULL}, 1,
+    {"pelvis_tilt",
+     "anterior pelvis tilt the hip data are read from, heel and toe foot (default 0)",
+     {"0deg", "2deg", "4deg", "6deg", NULL},
+     0,
+     sens_tilt},
+    {"pelvis_tilt_arc",
+     "the same tilt with the 0.3 m arc sole",
+     {"0deg", "2deg", "4deg", "6deg", NULL},
+     0,
+     sens_tilt_arc},
+    {"pd_gain",
+     "torque input's PD gains times this (kd times its root; default 1: kp 500/500/150 N m/rad)",
+     {"0.6", "0.8", "1", "2", NULL},
+     1,
+     sens_pd_gain},
+    {"ff_harmonics",
+     "torque input's feed-forward low-pass, stride harmonics (0: raw; default 12)",
+     {"0", "8", "12", "20", NULL},
+     1,
+     sens_ff},
+    {"joint_damping",
+     "viscous damping in the revolutes, N m s/rad (default 0)",
+     {"0", "2", "10", NULL},
+     1,
+     sens_joint_damping},
+    {"stop_margin",
+     "joint stops beyond the input's range (default 10 deg)",
+     {"5deg", "10deg", "20deg", NULL},
+     1,
      sens_stop_margin},
-    {"k1_stop_force", "K1's hard stop, N, compression only when finite (700: the mount; default inf: linear)",
-     {"inf", "350N", "700N", "1400N", NULL}, 0, sens_k1_stop},
-    {"k1_sides", "K1 with the 700 N stop: compression only (the mount) or linear both ways", {"one", "two", NULL}, 0,
+    {"k1_stop_force",
+     "K1's hard stop, N, compression only when finite (700: the mount; default inf: linear)",
+     {"inf", "350N", "700N", "1400N", NULL},
+     0,
+     sens_k1_stop},
+    {"k1_sides",
+     "K1 with the 700 N stop: compression only (the mount) or linear both ways",
+     {"one", "two", NULL},
+     0,
      sens_k1_sides},
 };
 enum { NSENS = (int)(sizeof kSens / sizeof kSens[0]) };
@@ -215,7 +247,9 @@ static void run_one(Run* r, const char* data, double duration, const CliIntegrat
 static const char* run_label(const Run* r, char* buf, size_t n) {
   snprintf(buf, n, "%s Model %s, K1 %s %s%s", spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I",
            r->loc == SPR_SM_NONE ? "none" : spr_sm_joint_name(r->loc), kStiffName[r->ik],
-           r->group == GROUP_CONTACT ? ", contact k changed" : r->group == GROUP_MOUNT ? ", K1 as the mount" : "");
+           r->group == GROUP_CONTACT ? ", contact k changed"
+           : r->group == GROUP_MOUNT ? ", K1 as the mount"
+                                     : "");
   return buf;
 }
 
@@ -230,8 +264,10 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* res) {
   if (r.st == SPR_OK) {
     cJSON* o = cJSON_CreateObject();
     sj_add(o, "motion", study_walk_node(&pm, &r.mo));
-    if (!r.sens || kSens[r.sens - 1].torque) sj_add(o, "torque", study_walk_node(&pt, &r.tq));
-    else sj_add_null(o, "torque");
+    if (!r.sens || kSens[r.sens - 1].torque)
+      sj_add(o, "torque", study_walk_node(&pt, &r.tq));
+    else
+      sj_add_null(o, "torque");
     if (r.record) {
       cJSON* se = sj_add_obj(o, "series");
       sj_add(se, "motion", walk_record_tree(&r.rec));
@@ -302,11 +338,14 @@ static const Run* X(sprGait g, sprSmModel m, sprSmJoint loc, int ik) {
 
 static void csv_row(FILE* f, const Run* r, const sprWalkResult* w, const char* mode) {
   fprintf(f, "%s,%s,%s,%s,%s,%.6g,%s,%d,%.6g,%.6g,%.6g,%.6g",
-          r->group == GROUP_CONTACT ? "contact" : r->group == GROUP_MOUNT ? "mount" : "cross",
-          spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc), kStiffName[r->ik],
-          r->contact_k, mode, w->fell, w->t_end, w->mean_speed, isnan(w->steady_speed) ? 0 : w->steady_speed, w->distance);
-  const double* a[6] = {w->impact_torque, w->impact_power, w->impact_torque_mean, w->impact_power_mean, w->peak_torque,
-                        w->peak_power};
+          r->group == GROUP_CONTACT ? "contact"
+          : r->group == GROUP_MOUNT ? "mount"
+                                    : "cross",
+          spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
+          kStiffName[r->ik], r->contact_k, mode, w->fell, w->t_end, w->mean_speed,
+          isnan(w->steady_speed) ? 0 : w->steady_speed, w->distance);
+  const double* a[6] = {w->impact_torque,     w->impact_power, w->impact_torque_mean,
+                        w->impact_power_mean, w->peak_torque,  w->peak_power};
   for (int k = 0; k < 6; k++) fprintf(f, ",%.6g,%.6g,%.6g", a[k][0], a[k][1], a[k][2]);
   fprintf(f, ",%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w->nimpact, w->work_positive,
           w->defl_min, w->defl_max, w->defl_rms, w->spring_force_max, w->slip_distance, w->tracking_error,
@@ -330,7 +369,8 @@ static double pct(double a, double b) { return 100.0 * (a - b) / b; }
 // the findings: a published magnitude ("about", "around") is met within kMagTol1
 static const double kMagTol1 = 0.15;
 static const char* const kQuoteTorqueInput =
-    "With this novel input, we reduced the maximum peak torques in the joints and the speed of our model is from around 0.9 "
+    "With this novel input, we reduced the maximum peak torques in the joints and the speed of our model is from "
+    "around 0.9 "
     "m/s (from the **Figure 7**) to around 0.6 m/s, which may be optimized in future works.";
 static const char* const kFit1 =
     "none of the seed's results entered a fit: the contact law's stiffness (unpublished) is sprung's choice, swept as "
@@ -340,14 +380,15 @@ static const char* const kFit1 =
 static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJoint loc, int power) {
   double s = 0;
   for (int k = 0; k < 3; k++)
-    if (k != (int)loc) s += power ? pct(c->impact_power[k], rigid->impact_power[k]) : pct(c->impact_torque[k], rigid->impact_torque[k]);
+    if (k != (int)loc)
+      s += power ? pct(c->impact_power[k], rigid->impact_power[k]) : pct(c->impact_torque[k], rigid->impact_torque[k]);
   return s / 2;
 }
 
 static void print_table(sprGait g, sprSmModel m) {
   printf("%s, Model %s (motion input)\n", g == SPR_GAIT_RUN ? "running" : "walking", m == SPR_SM_MODEL_II ? "II" : "I");
-  printf("  %-6s %-3s %7s %7s %8s %8s %8s %9s %9s %9s %8s %8s\n", "K1 at", "K", "v m/s", "dist m", "tq hip",
-         "tq knee", "tq ank", "P hip", "P knee", "P ank", "defl mm", "tq fall");
+  printf("  %-6s %-3s %7s %7s %8s %8s %8s %9s %9s %9s %8s %8s\n", "K1 at", "K", "v m/s", "dist m", "tq hip", "tq knee",
+         "tq ank", "P hip", "P knee", "P ank", "defl mm", "tq fall");
   for (int loc = -1; loc < 3; loc++)
     for (int ik = loc < 0 ? 0 : 1; ik < (loc < 0 ? 1 : 5); ik++) {
       const Run* r = X(g, m, (sprSmJoint)loc, ik);
@@ -358,8 +399,9 @@ static void print_table(sprGait g, sprSmModel m) {
              w->impact_torque[1], w->impact_torque[2], w->impact_power[0], w->impact_power[1], w->impact_power[2],
              loc < 0 ? 0.0 : 1e3 * w->defl_min, r->tq.t_end, w->fell ? "  FELL" : "");
     }
-  printf("  (tq: impact peak torque [N m], P: impact peak power [W], defl: largest K1 compression, tq fall: time the\n"
-         "   torque-input replay of the run fell or ended [s])\n\n");
+  printf(
+      "  (tq: impact peak torque [N m], P: impact peak power [W], defl: largest K1 compression, tq fall: time the\n"
+      "   torque-input replay of the run fell or ended [s])\n\n");
 }
 
 // ---------------------------------------------------------------- figures
@@ -392,16 +434,22 @@ static int fig_torque_input(const char* dir) {
   sprSeries s[6];
   for (int k = 0; k < 3; k++) {
     s[2 * k] = (sprSeries){kJoint[k], b->t, b->q[k], b->n, 0, k + 1};
-    s[2 * k + 1] = (sprSeries){k == 0 ? "hip input" : k == 1 ? "knee input" : "ankle input", b->t, b->q_ref[k], b->n, 1, k + 1};
+    s[2 * k + 1] =
+        (sprSeries){k == 0 ? "hip input" : k == 1 ? "knee input" : "ankle input", b->t, b->q_ref[k], b->n, 1, k + 1};
   }
-  sprSeries tq[3] = {{"hip", b->t, b->tau[0], b->n, 0, 1}, {"knee", b->t, b->tau[1], b->n, 0, 2},
+  sprSeries tq[3] = {{"hip", b->t, b->tau[0], b->n, 0, 1},
+                     {"knee", b->t, b->tau[1], b->n, 0, 2},
                      {"ankle", b->t, b->tau[2], b->n, 0, 3}};
-  sprPanel p[2] = {{"right leg: kinematic output under torque input (solid) and the input profile (dashed)", "t [s]",
-                    "q [rad]", s, 6},
-                   {"the input torques (the motion input's, low-passed, plus the PD; or replayed)", "t [s]", "torque [N m]", tq, 3}};
+  sprPanel p[2] = {
+      {"right leg: kinematic output under torque input (solid) and the input profile (dashed)", "t [s]", "q [rad]", s,
+       6},
+      {"the input torques (the motion input's, low-passed, plus the PD; or replayed)", "t [s]", "torque [N m]", tq, 3}};
   char path[1024];
   snprintf(path, sizeof path, "%s/fig8_torque_input.svg", dir);
-  return cli_study_figure(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) == SPR_OK ? 0 : -1;
+  return cli_study_figure(path, "Fig. 8: torque input against the kinematic input, walking, Model I, Ka", p, 2) ==
+                 SPR_OK
+             ? 0
+             : -1;
 }
 
 static int fig_distance(const char* dir, const char* file, const char* title, sprGait g, const int* iks, int nk,
@@ -454,9 +502,10 @@ static int fig_peaks(const char* dir, sprGait g, int power) {
         y[loc][k][i] = r && r->st == SPR_OK ? (power ? r->mo.impact_power[k] : r->mo.impact_torque[k]) : NAN;
     }
     for (int k = 0; k < 3; k++) s[loc][k] = (sprSeries){kJoint[k], x[loc], y[loc][k], 4, SPR_SERIES_MARKERS, k + 1};
-    snprintf(title[loc], sizeof title[loc], "K1 in the %s: impact peak %s at each joint", kJoint[loc], power ? "power" : "torque");
-    p[loc] = (sprPanel){title[loc], "log10 K1 [N/m]  (Ke 4.24, Kd 4.46, Kc 4.94, Kb 5.84)", power ? "P [W]" : "torque [N m]",
-                        s[loc], 6};
+    snprintf(title[loc], sizeof title[loc], "K1 in the %s: impact peak %s at each joint", kJoint[loc],
+             power ? "power" : "torque");
+    p[loc] = (sprPanel){title[loc], "log10 K1 [N/m]  (Ke 4.24, Kd 4.46, Kc 4.94, Kb 5.84)",
+                        power ? "P [W]" : "torque [N m]", s[loc], 6};
   }
   rx[0] = log10(SPR_SM_KE);
   rx[1] = log10(SPR_SM_KB);
@@ -520,7 +569,6 @@ static int best_location(int b, const sprWalkResult* r0, const sprWalkResult* co
 
 // ---------------------------------------------------------------- the study
 
-
 // ---------------------------------------------------------------- --sensitivity
 
 // The reduced case set each value is run on (motion input; the torque replay only for rows that
@@ -533,10 +581,10 @@ static const struct {
   sprSmJoint loc;
   int ik;
 } kSensCase[] = {
-    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0}, {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_HIP, 2},
-    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2}, {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_ANKLE, 2},
+    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0},  {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_HIP, 2},
+    {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2},  {SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_ANKLE, 2},
     {SPR_GAIT_WALK, SPR_SM_MODEL_II, SPR_SM_NONE, 0}, {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0},
-    {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2},  {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3},
+    {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2},   {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3},
     {SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4},
 };
 enum { NSCASE = (int)(sizeof kSensCase / sizeof kSensCase[0]) };
@@ -589,7 +637,8 @@ static const struct {
     {"run Kd", "running knee Kd distance, m (4.4: above Kc)", sm_run_kd},
     {"run Ke", "running knee Ke distance, m (4.4: above Kd, seed about 25 in 10 s)", sm_run_ke},
     {"tq fall", "walking Ka torque input: time it fell or ended, s (rows with the replay)", sm_walk_tq_fall},
-    {"tq dist", "walking Ka torque input: distance, m (rows with torque input; motion input 9.9 in 10 s)", sm_walk_tq_dist},
+    {"tq dist", "walking Ka torque input: distance, m (rows with torque input; motion input 9.9 in 10 s)",
+     sm_walk_tq_dist},
     {"tq peak", "walking Ka torque input: largest joint torque, N m (motion input 574)", sm_walk_tq_peak},
 };
 enum { NSMETRIC = (int)(sizeof kSensMetric / sizeof kSensMetric[0]) };
@@ -606,8 +655,8 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     for (int c = 0; c < NSENS; c++) known |= !strcmp(vary[v], kSens[c].name);
     if (!known) {
       char list[512];
-      cli_error("--vary '%s' is not an unpublished choice of seed 001 (%s; see `sprung study seed001 --help`)",
-                vary[v], cli_name_list(list, sizeof list, sens_name, NULL, NSENS));
+      cli_error("--vary '%s' is not an unpublished choice of seed 001 (%s; see `sprung study seed001 --help`)", vary[v],
+                cli_name_list(list, sizeof list, sens_name, NULL, NSENS));
       return CLI_USAGE;
     }
   }
@@ -627,10 +676,11 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
         runs[i].sval = v;
       }
   }
-  printf("seed 001: sensitivity to the choices the document does not publish (each varied alone from the\n"
-         "defaults; per value %d motion-input runs of %g s: walking Model I rigid and hip/knee/ankle Kc, Model II\n"
-         "rigid; running Model I rigid and knee Kc/Kd/Ke). %d runs on %d thread%s.\n\n",
-         NSCASE, duration, nruns, jobs, jobs == 1 ? "" : "s");
+  printf(
+      "seed 001: sensitivity to the choices the document does not publish (each varied alone from the\n"
+      "defaults; per value %d motion-input runs of %g s: walking Model I rigid and hip/knee/ankle Kc, Model II\n"
+      "rigid; running Model I rigid and knee Kc/Kd/Ke). %d runs on %d thread%s.\n\n",
+      NSCASE, duration, nruns, jobs, jobs == 1 ? "" : "s");
   fflush(stdout);
   static const char* const kP[7] = {"choice", "value", "gait", "model", "compliance", "stiffness", "duration"};
   const char* const shared[2] = {"--data", data};
@@ -646,8 +696,13 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     const Run* r = &runs[i];
     char du[32];
     study_num_text(duration, du, sizeof du);
-    const char* v[7] = {kSens[r->sens - 1].name, kSens[r->sens - 1].values[r->sval], spr_gait_name(r->gait),
-                        r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc), kStiffName[r->ik], du};
+    const char* v[7] = {kSens[r->sens - 1].name,
+                        kSens[r->sens - 1].values[r->sval],
+                        spr_gait_name(r->gait),
+                        r->model == SPR_SM_MODEL_II ? "II" : "I",
+                        spr_sm_joint_name(r->loc),
+                        kStiffName[r->ik],
+                        du};
     if (sweep_add_point(&sw, v) != i) {
       cli_error("out of memory");
       sweep_free(&sw);
@@ -709,8 +764,10 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
       sj_add_str(val, "value", kSens[c].values[v]);
       for (int k = 0; k < NSMETRIC; k++) {
         double m = ok ? kSensMetric[k].f(rr) : NAN;
-        if (isfinite(m)) printf(" %8.3g", m);
-        else printf(" %8s", "-");
+        if (isfinite(m))
+          printf(" %8.3g", m);
+        else
+          printf(" %8s", "-");
         sj_add_num_digits(val, kSensMetric[k].name, m, 6);
         if (isfinite(m)) lo[k] = fmin(lo[k], m), hi[k] = fmax(hi[k], m);
       }
@@ -722,8 +779,10 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     printf("  %-8s", "moves by");
     for (int k = 0; k < NSMETRIC; k++) {
       range[c][k] = hi[k] >= lo[k] ? hi[k] - lo[k] : NAN;
-      if (isfinite(range[c][k])) printf(" %8.3g", range[c][k]);
-      else printf(" %8s", "-");
+      if (isfinite(range[c][k]))
+        printf(" %8.3g", range[c][k]);
+      else
+        printf(" %8s", "-");
     }
     printf("\n\n");
   }
@@ -733,7 +792,8 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     int w = -1;
     for (int c = 0; c < NSENS; c++)
       if (isfinite(range[c][k]) && (w < 0 || range[c][k] > range[w][k])) w = c;
-    if (w >= 0) printf("  %-8s %-74s %-16s %.3g\n", kSensMetric[k].name, kSensMetric[k].what, kSens[w].name, range[w][k]);
+    if (w >= 0)
+      printf("  %-8s %-74s %-16s %.3g\n", kSensMetric[k].name, kSensMetric[k].what, kSens[w].name, range[w][k]);
   }
   if (js) {
     cJSON* metrics = sj_add_arr(doc, "metrics");
@@ -745,7 +805,8 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
     if (study_write_json(js, path, doc)) rc = CLI_FAIL;
   }
   cJSON_Delete(doc);
-  printf("\nwrote %s/seed001_sensitivity.json; %d run now, %d from the database %s\n", dir, x.ran, x.skipped, sw.database);
+  printf("\nwrote %s/seed001_sensitivity.json; %d run now, %d from the database %s\n", dir, x.ran, x.skipped,
+         sw.database);
   sweep_free(&sw);
   return rc;
 }
@@ -771,31 +832,55 @@ static void seed001_choices(FILE* out) {
 #define OFF(m) offsetof(Seed001Args, m)
 static const CliOpt kSeed001Opts[] = {
     {.kind = CLI_OPT_GROUP, .group = study_runs_group, .off = OFF(c)},
-    {.name = "--duration", .kind = CLI_OPT_NUMBER, .off = OFF(duration), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 600, .why = "must be in (0, 600] s",
-     .help = "simulated time per run, s", .dflt = "10, as in seed 001"},
-    {.name = "--no-contact", .kind = CLI_OPT_UNFLAG, .off = OFF(contact),
+    {.name = "--duration",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(duration),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 600,
+     .why = "must be in (0, 600] s",
+     .help = "simulated time per run, s",
+     .dflt = "10, as in seed 001"},
+    {.name = "--no-contact",
+     .kind = CLI_OPT_UNFLAG,
+     .off = OFF(contact),
      .help = "skip the contact-stiffness sensitivity runs"},
-    {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci),
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_integrator_group,
+     .off = OFF(ci),
      .help = "(default euler; the adaptive ones take the gait's step as output period)"},
-    {.name = "--sensitivity", .kind = CLI_OPT_FLAG, .off = OFF(sens),
+    {.name = "--sensitivity",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(sens),
      .help = "instead of the study: vary each choice seed 001 does not publish over its plausible values (on a "
              "reduced set of runs) and print how far each metric moves; the runs are recorded in DIR/sensitivity.db, "
              "the table in DIR/seed001_sensitivity.json"},
-    {.name = "--vary", .kind = CLI_OPT_LIST, .off = OFF(vary), .count_off = OFF(nvary), .max = 16, .meta = "NAME",
+    {.name = "--vary",
+     .kind = CLI_OPT_LIST,
+     .off = OFF(vary),
+     .count_off = OFF(nvary),
+     .max = 16,
+     .meta = "NAME",
      .help = "with --sensitivity: only this choice (the choices are listed below)"},
-    {.name = "--data", .kind = CLI_OPT_STRING, .off = OFF(data), .meta = "DIR",
+    {.name = "--data",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(data),
+     .meta = "DIR",
      .help = "data directory holding gait/*.csv"},
     {.name = NULL}};
 #undef OFF
 
 const CliSpec study_seed001_spec = {
     .name = "study seed001",
-    .usage = "usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
-             "                             [--sensitivity [--vary NAME]...]",
+    .usage =
+        "usage: sprung study seed001 [--out DIR] [--duration S] [--jobs N] [--fresh] [--no-contact] [--data DIR]\n"
+        "                             [--sensitivity [--vary NAME]...]",
     .opts = kSeed001Opts,
-    .epilog = "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
-              "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
+    .epilog =
+        "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs, one row per run with its JSON);\n"
+        "a rerun runs only the ones missing there, and the tables and figures are read back from it.\n",
     .epilog_fn = seed001_choices,
 };
 
@@ -855,7 +940,8 @@ int study_seed001(int argc, char** argv) {
     for (int m = 1; m <= 2; m++) {
       add(GROUP_CROSS, (sprGait)g, (sprSmModel)m, SPR_SM_NONE, 0, g_contact_k0, 1);
       for (int loc = 0; loc < 3; loc++)
-        for (int ik = 1; ik < 5; ik++) add(GROUP_CROSS, (sprGait)g, (sprSmModel)m, (sprSmJoint)loc, ik, g_contact_k0, loc == SPR_SM_KNEE);
+        for (int ik = 1; ik < 5; ik++)
+          add(GROUP_CROSS, (sprGait)g, (sprSmModel)m, (sprSmJoint)loc, ik, g_contact_k0, loc == SPR_SM_KNEE);
     }
   // contact stiffness: a third and three times the preset's, for the runs the findings rest on
   const double kc[2] = {g_contact_k0 / 3, 3 * g_contact_k0};
@@ -881,40 +967,48 @@ int study_seed001(int argc, char** argv) {
     return CLI_FAIL;
   }
 
-  printf("seed 001: the standard-man biped with a compliant hip, knee or ankle, re-run by sprung %s\n\n", SPRUNG_VERSION_STRING);
-  printf("model: 70 kg, 1.72 m (Winter Table 4.1 segments, robots/README.md), trunk on a wall (x, z only); K1 =\n"
-         "spring plugin on a prismatic joint along the proximal segment, damping %.1f N s/m; heel and toe spheres\n"
-         "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
-         "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
-         "(stride 1.1396 s) and Fukuchi 2017 running (stride 0.7335 s); dt 1e-4 s walking, 5e-5 s running,\n"
-         "%s%s; %g s per run.\n"
-         "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
-         p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans,
-         ci.integrator == SPR_INTEGRATOR_EULER ? "semi-implicit Euler" : spr_integrator_name(ci.integrator),
-         spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", duration, nruns, jobs,
-         jobs == 1 ? "" : "s");
+  printf("seed 001: the standard-man biped with a compliant hip, knee or ankle, re-run by sprung %s\n\n",
+         SPRUNG_VERSION_STRING);
+  printf(
+      "model: 70 kg, 1.72 m (Winter Table 4.1 segments, robots/README.md), trunk on a wall (x, z only); K1 =\n"
+      "spring plugin on a prismatic joint along the proximal segment, damping %.1f N s/m; heel and toe spheres\n"
+      "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
+      "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
+      "(stride 1.1396 s) and Fukuchi 2017 running (stride 0.7335 s); dt 1e-4 s walking, 5e-5 s running,\n"
+      "%s%s; %g s per run.\n"
+      "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
+      p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans,
+      ci.integrator == SPR_INTEGRATOR_EULER ? "semi-implicit Euler" : spr_integrator_name(ci.integrator),
+      spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", duration, nruns, jobs,
+      jobs == 1 ? "" : "s");
   // the choices seed 001 leaves open, and why (robots/README.md)
-  printf("K1 is seed 001's elastomer mount: %s, with a hard stop at %g N (8 mm at Kc, as the mount's 700 N, 8 mm;\n"
-         "Kb %.1f, Kd %.0f, Ke %.0f mm: the series of mounts shares the load). Joint stops: each revolute is limited to its\n"
-         "input's range +- %.0f deg, critically damped 50 Hz stops; joint damping %g N m s/rad.\n",
-         p0.k1_one_sided ? "compression only (it pushes, and is held at its free length in extension)" : "linear both ways",
-         p0.k1_stop_force, 1e3 * p0.k1_stop_force / SPR_SM_KB, 1e3 * p0.k1_stop_force / SPR_SM_KD,
-         1e3 * p0.k1_stop_force / SPR_SM_KE, p0.stop_margin * 180 / M_PI, p0.joint_damping);
+  printf(
+      "K1 is seed 001's elastomer mount: %s, with a hard stop at %g N (8 mm at Kc, as the mount's 700 N, 8 mm;\n"
+      "Kb %.1f, Kd %.0f, Ke %.0f mm: the series of mounts shares the load). Joint stops: each revolute is limited to "
+      "its\n"
+      "input's range +- %.0f deg, critically damped 50 Hz stops; joint damping %g N m s/rad.\n",
+      p0.k1_one_sided ? "compression only (it pushes, and is held at its free length in extension)"
+                      : "linear both ways",
+      p0.k1_stop_force, 1e3 * p0.k1_stop_force / SPR_SM_KB, 1e3 * p0.k1_stop_force / SPR_SM_KD,
+      1e3 * p0.k1_stop_force / SPR_SM_KE, p0.stop_margin * 180 / M_PI, p0.joint_damping);
   if (p0.torque_mode == SPR_SM_TORQUE_PD)
-    printf("Torque input: the motion input's torques, low-passed at %g stride harmonics (zero phase), plus a PD about the\n"
-           "profile, kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle). Why: seed 001's torque input\n"
-           "\"reduced the maximum peak torques\" and walked on (Fig. 8), so it was not the recorded torques replayed: a\n"
-           "replay keeps the impact spikes and, open loop, falls within 2 s in every run (sprung walk --torque-mode\n"
-           "replay). The PD is the least feedback that keeps the walk up; below about 400 N m/rad at hip and knee the\n"
-           "stance knee folds under the body's weight or the robot walks in place.\n\n",
-           p0.ff_harmonics, p0.pd_kp[0], p0.pd_kp[1], p0.pd_kp[2], p0.pd_kd[0], p0.pd_kd[1], p0.pd_kd[2]);
+    printf(
+        "Torque input: the motion input's torques, low-passed at %g stride harmonics (zero phase), plus a PD about "
+        "the\n"
+        "profile, kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle). Why: seed 001's torque "
+        "input\n"
+        "\"reduced the maximum peak torques\" and walked on (Fig. 8), so it was not the recorded torques replayed: a\n"
+        "replay keeps the impact spikes and, open loop, falls within 2 s in every run (sprung walk --torque-mode\n"
+        "replay). The PD is the least feedback that keeps the walk up; below about 400 N m/rad at hip and knee the\n"
+        "stance knee folds under the body's weight or the robot walks in place.\n\n",
+        p0.ff_harmonics, p0.pd_kp[0], p0.pd_kp[1], p0.pd_kp[2], p0.pd_kd[0], p0.pd_kd[1], p0.pd_kd[2]);
   else
     printf("Torque input: the motion input's torques replayed open loop.\n\n");
   fflush(stdout);
 
   // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
-  static const char* const kParams[9] = {"gait",   "model", "compliance", "stiffness", "contact_k", "duration",
-                                         "series", "k1",    "integration"};
+  static const char* const kParams[9] = {"gait",     "model",  "compliance", "stiffness",  "contact_k",
+                                         "duration", "series", "k1",         "integration"};
   const char* const shared[2] = {"--data", data};
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
@@ -937,8 +1031,14 @@ int study_seed001(int argc, char** argv) {
       snprintf(in, sizeof in, "%s rtol=%s atol=%s", spr_integrator_name(ci.integrator), rt, at);
     else
       snprintf(in, sizeof in, "%s", spr_integrator_name(ci.integrator));
-    const char* v[9] = {spr_gait_name(r->gait), r->model == SPR_SM_MODEL_II ? "II" : "I", spr_sm_joint_name(r->loc),
-                        kStiffName[r->ik], ck, du, r->record ? "yes" : "no", r->group == GROUP_MOUNT ? "mount" : "linear",
+    const char* v[9] = {spr_gait_name(r->gait),
+                        r->model == SPR_SM_MODEL_II ? "II" : "I",
+                        spr_sm_joint_name(r->loc),
+                        kStiffName[r->ik],
+                        ck,
+                        du,
+                        r->record ? "yes" : "no",
+                        r->group == GROUP_MOUNT ? "mount" : "linear",
                         in};
     if (sweep_add_point(&sw, v) != i) {
       cli_error("out of memory");
@@ -976,22 +1076,26 @@ int study_seed001(int argc, char** argv) {
   const Run* rr = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
   printf("4.1 model validation: walking, Model I, rigid joints (Ka)\n");
   if (rw && rw->st == SPR_OK) {
-    printf("  motion input: mean CoM speed %.3f m/s (seed 001 Fig. 7: about 0.9 m/s), %.2f m in %.0f s; the\n"
-           "    prescribed accelerations are met to %.2g rad/s^2 (round-off), the angles exactly\n",
-           rw->mo.mean_speed, rw->mo.distance, rw->mo.t_end, rw->mo.tracking_error);
-    printf("  torque input (%s): %s; %.2f m at %.3f m/s%s; a joint is first 5 deg off its input\n"
-           "    after %.3f s; largest drift hip %.1f, knee %.1f, ankle %.1f deg, rms %.1f, %.1f, %.1f deg; seed: it walks on\n"
-           "    at about 0.6 m/s, Fig. 8 close to the input\n",
-           p0.torque_mode == SPR_SM_TORQUE_PD ? "low-passed recorded torques + PD" : "the recorded torques replayed",
-           rw->tq.fell ? "falls" : "stays up", rw->tq.distance, rw->tq.mean_speed, rw->tq.fell ? " until then" : "",
-           rw->tq.t_drift, rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI,
-           rw->tq.drift_max[2] * 180 / M_PI, rw->tq.drift_rms[0] * 180 / M_PI, rw->tq.drift_rms[1] * 180 / M_PI,
-           rw->tq.drift_rms[2] * 180 / M_PI);
+    printf(
+        "  motion input: mean CoM speed %.3f m/s (seed 001 Fig. 7: about 0.9 m/s), %.2f m in %.0f s; the\n"
+        "    prescribed accelerations are met to %.2g rad/s^2 (round-off), the angles exactly\n",
+        rw->mo.mean_speed, rw->mo.distance, rw->mo.t_end, rw->mo.tracking_error);
+    printf(
+        "  torque input (%s): %s; %.2f m at %.3f m/s%s; a joint is first 5 deg off its input\n"
+        "    after %.3f s; largest drift hip %.1f, knee %.1f, ankle %.1f deg, rms %.1f, %.1f, %.1f deg; seed: it walks "
+        "on\n"
+        "    at about 0.6 m/s, Fig. 8 close to the input\n",
+        p0.torque_mode == SPR_SM_TORQUE_PD ? "low-passed recorded torques + PD" : "the recorded torques replayed",
+        rw->tq.fell ? "falls" : "stays up", rw->tq.distance, rw->tq.mean_speed, rw->tq.fell ? " until then" : "",
+        rw->tq.t_drift, rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI,
+        rw->tq.drift_max[2] * 180 / M_PI, rw->tq.drift_rms[0] * 180 / M_PI, rw->tq.drift_rms[1] * 180 / M_PI,
+        rw->tq.drift_rms[2] * 180 / M_PI);
     if (rw->tq.fell) printf("    (%s)\n", rw->tq.message);
   }
   if (rr && rr->st == SPR_OK)
-    printf("  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input %s %.2f s\n",
-           rr->mo.mean_speed, rr->mo.distance, rr->tq.fell ? "falls at" : "stays up for the whole run,", rr->tq.t_end);
+    printf(
+        "  running, Model I, Ka, motion input: %.3f m/s, %.2f m (the data's speed 3.5 m/s); torque input %s %.2f s\n",
+        rr->mo.mean_speed, rr->mo.distance, rr->tq.fell ? "falls at" : "stays up for the whole run,", rr->tq.t_end);
   putchar('\n');
   // ---- the foot: where the load goes (human walking: heel strike, double support about 25 %)
   printf("foot loading (motion input, after the first cycle; heel: the spheres behind the ankle)\n");
@@ -1010,7 +1114,9 @@ int study_seed001(int argc, char** argv) {
   printf("  (the default foot and pelvis; `sprung study seed001 --sensitivity` varies them)\n\n");
 
   // ---- 4.2-4.4 the cross analysis
-  printf("4.2 cross analysis: K1 in one joint kind (both legs), the others rigid; peaks within 50 ms of each touchdown\n\n");
+  printf(
+      "4.2 cross analysis: K1 in one joint kind (both legs), the others rigid; peaks within 50 ms of each "
+      "touchdown\n\n");
   for (int g = 0; g < 2; g++)
     for (int m = 1; m <= 2; m++) print_table((sprGait)g, (sprSmModel)m);
 
@@ -1033,7 +1139,8 @@ int study_seed001(int argc, char** argv) {
       for (int ik = 1; ik < 5; ik++)
         for (int pw = 0; pw < 2; pw++) {
           const Run* r0 = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
-          const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik), *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
+          const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik),
+                    *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
                     *ra = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_ANKLE, ik);
           if (!r0 || !rh || !rk || !ra || r0->st || rh->st || rk->st || ra->st) continue;
           const sprWalkResult* rl[3] = {&rh->mo, &rk->mo, &ra->mo};
@@ -1061,10 +1168,11 @@ int study_seed001(int argc, char** argv) {
     for (int b = 0; b < NBEST; b++)
       printf("  %-11s %2d of %2d | %2d of %2d  %s%s\n", kBest[b].name, knee[b][0], total[b][0], knee[b][1], total[b][1],
              kBest[b].what, kBest[b].meant ? "  [the reading the sentence names]" : "");
-    printf("  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
-           "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined.\n"
-           "   Verdict: holds if the knee is best in every one of the seed's cases under both of those readings, does\n"
-           "   not hold if under neither, cannot be determined if under one only)\n\n");
+    printf(
+        "  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
+        "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined.\n"
+        "   Verdict: holds if the knee is best in every one of the seed's cases under both of those readings, does\n"
+        "   not hold if under neither, cannot be determined if under one only)\n\n");
     // the verdict: the readings the sentence names, on the seed's cases
     int nmeant = 0, nall = 0;
     char det[1300] = ""; // leaves room for the detail's prefix
@@ -1074,25 +1182,28 @@ int study_seed001(int argc, char** argv) {
         nmeant++;
         nall += total[b][0] > 0 && knee[b][0] == total[b][0];
       }
-      dl += (size_t)snprintf(det + dl, sizeof det - dl, "%s%s %d/%d%s%s%s", b ? "; " : "",
-                             kBest[b].name, knee[b][0], total[b][0], len[b] ? " (best instead: " : "", d[b],
-                             len[b] ? ")" : "");
+      dl += (size_t)snprintf(det + dl, sizeof det - dl, "%s%s %d/%d%s%s%s", b ? "; " : "", kBest[b].name, knee[b][0],
+                             total[b][0], len[b] ? " (best instead: " : "", d[b], len[b] ? ")" : "");
       if (dl >= sizeof det) dl = sizeof det - 1;
     }
     memcpy(kb_total, total, sizeof kb_total);
     memcpy(kb_knee, knee, sizeof kb_knee);
     f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
     f[nf].section = "4.2";
-    f[nf].quote = "With our research we noted that the best location of the compliant element is in the knee joint as it "
-                  "brings greater benefits to the other joints by reducing the peaks due to the impact with the ground.";
+    f[nf].quote =
+        "With our research we noted that the best location of the compliant element is in the knee joint as it "
+        "brings greater benefits to the other joints by reducing the peaks due to the impact with the ground.";
     snprintf(f[nf].detail, sizeof f[nf].detail, "knee best (walk/run x Kb, Kc [x torque/power]) by reading: %s", det);
-    if (nall == nmeant) f[nf].status = FINDING_HOLDS;
-    else if (nall == 0) f[nf].status = FINDING_FAILS;
+    if (nall == nmeant)
+      f[nf].status = FINDING_HOLDS;
+    else if (nall == 0)
+      f[nf].status = FINDING_FAILS;
     else {
       f[nf].status = FINDING_UNDETERMINED;
-      snprintf(f[nf].reason, sizeof f[nf].reason,
-               "how the other joints' peaks are combined into \"greater benefits\": the seed never defines it, and the two "
-               "readings disagree here");
+      snprintf(
+          f[nf].reason, sizeof f[nf].reason,
+          "how the other joints' peaks are combined into \"greater benefits\": the seed never defines it, and the two "
+          "readings disagree here");
     }
     nf++;
   }
@@ -1104,7 +1215,8 @@ int study_seed001(int argc, char** argv) {
     size_t len = 0, elen = 0;
     for (int g = 0; g < 2; g++)
       for (int ik = 0; ik < 5; ik++) {
-        const Run *a = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik), *b = X((sprGait)g, SPR_SM_MODEL_II, SPR_SM_KNEE, ik);
+        const Run *a = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
+                  *b = X((sprGait)g, SPR_SM_MODEL_II, SPR_SM_KNEE, ik);
         if (!a || !b || a->st || b->st) continue;
         int l = b->mo.distance < a->mo.distance;
         if (g == SPR_GAIT_WALK && ik <= 2) {
@@ -1123,24 +1235,31 @@ int study_seed001(int argc, char** argv) {
       }
     f[nf].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
     f[nf].section = "4.3";
-    f[nf].quote = "It is possible to note how the performances of the Model II are inferior respect to the ones of the Model I.";
+    f[nf].quote =
+        "It is possible to note how the performances of the Model II are inferior respect to the ones of the Model I.";
     f[nf].status = finding_status(total > 0 && less == total);
-    snprintf(f[nf].detail, sizeof f[nf].detail, "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
-             "running): shorter in %d of %d%s%s", less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
+    snprintf(f[nf].detail, sizeof f[nf].detail,
+             "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
+             "running): shorter in %d of %d%s%s",
+             less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
     nf++;
   }
   {
     // 4.4, sentence by sentence: running, Model I, K1 in the knee at Kc, Kd, Ke
-    const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
+    const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2),
+              *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
               *e = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
     if (c && dd && e && !c->st && !dd->st && !e->st) {
       double g1 = pct(dd->mo.distance, c->mo.distance), g2 = pct(e->mo.distance, dd->mo.distance);
-      const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2), *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
+      const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2),
+                *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
                 *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
       int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
       char base[400];
-      snprintf(base, sizeof base, "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%) (Model II: Kc %.2f, Kd %.2f, "
-               "Ke %.2f m)", c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
+      snprintf(base, sizeof base,
+               "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%) (Model II: Kc %.2f, Kd %.2f, "
+               "Ke %.2f m)",
+               c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
                have2 ? d2->mo.distance : NAN, have2 ? e2->mo.distance : NAN);
       // the same with K1 as the mount (travel 700 N / K, compression only): a sensitivity row
       const Run *cm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, g_contact_k0),
@@ -1148,8 +1267,10 @@ int study_seed001(int argc, char** argv) {
                 *em = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, g_contact_k0);
       char mount[200] = "";
       if (cm && dm && em && !cm->st && !dm->st && !em->st)
-        snprintf(mount, sizeof mount, "; K1 as the mount (stop at 700 N, compression only; sensitivity): Kc %.2f, Kd %.2f, "
-                 "Ke %.2f m", cm->mo.distance, dm->mo.distance, em->mo.distance);
+        snprintf(mount, sizeof mount,
+                 "; K1 as the mount (stop at 700 N, compression only; sensitivity): Kc %.2f, Kd %.2f, "
+                 "Ke %.2f m",
+                 cm->mo.distance, dm->mo.distance, em->mo.distance);
       Finding* fx = &f[nf++];
       fx->section = "4.4";
       fx->text = "4.4: a lower knee stiffness lets the runner go further (Kc -> Kd -> Ke)";
@@ -1159,31 +1280,37 @@ int study_seed001(int argc, char** argv) {
       fx = &f[nf++];
       fx->section = "4.4";
       fx->text = "4.4: with Ke (17,500 N/m) the runner travels about 25 m in 10 s";
-      fx->quote = "In fact with a stiffness value of $17,500 \\frac{N}{m}$, it can travel a distance of about 25 m in 10 s (of "
-                 "simulation).";
+      fx->quote =
+          "In fact with a stiffness value of $17,500 \\frac{N}{m}$, it can travel a distance of about 25 m in 10 s (of "
+          "simulation).";
       fx->status = finding_status(fabs(e->mo.distance / 25 - 1) <= kMagTol1);
-      snprintf(fx->detail, sizeof fx->detail, "Ke: %.2f m (criterion: within %.0f %% of 25 m)", e->mo.distance, 100 * kMagTol1);
+      snprintf(fx->detail, sizeof fx->detail, "Ke: %.2f m (criterion: within %.0f %% of 25 m)", e->mo.distance,
+               100 * kMagTol1);
       fx = &f[nf++];
       fx->section = "4.4";
       fx->text = "4.4: with Kd the runner travels more than 25 m in 10 s";
-      fx->quote = "Another indicator that shows how the optimization procedure has almost reached convergence toward an ideal "
-                 "value of stiffness is shown in **Figure 10**, where using k_d a travelled distance of more than 25 m in 10 s "
-                 "of simulation may be reached.";
+      fx->quote =
+          "Another indicator that shows how the optimization procedure has almost reached convergence toward an ideal "
+          "value of stiffness is shown in **Figure 10**, where using k_d a travelled distance of more than 25 m in 10 "
+          "s "
+          "of simulation may be reached.";
       fx->status = finding_status(dd->mo.distance > 25);
       snprintf(fx->detail, sizeof fx->detail, "Kd: %.2f m", dd->mo.distance);
       fx = &f[nf++];
       fx->section = "4.4";
       fx->text = "4.4: Kc -> Kd changes the distance by about 54 %";
-      fx->quote = "On the other hand, there is a greater difference in the final CoM displacement depending on the use of a "
-                 "stiffness equal to K_d or one equal to K_c because we have a percentage change of about 54%.";
+      fx->quote =
+          "On the other hand, there is a greater difference in the final CoM displacement depending on the use of a "
+          "stiffness equal to K_d or one equal to K_c because we have a percentage change of about 54%.";
       fx->status = finding_status(fabs(g1 / 54 - 1) <= kMagTol1);
       snprintf(fx->detail, sizeof fx->detail, "Kc -> Kd: %+.1f %% (criterion: within %.0f %% of +54 %%); %s", g1,
                100 * kMagTol1, base);
       fx = &f[nf++];
       fx->section = "4.4";
       fx->text = "4.4: below Kd the distance changes by less than 5 %";
-      fx->quote = "It would be useless to go down to lower values because we will get percentage changes in final CoM "
-                 "displacement less than 5%.";
+      fx->quote =
+          "It would be useless to go down to lower values because we will get percentage changes in final CoM "
+          "displacement less than 5%.";
       fx->status = finding_status(fabs(g2) < 5);
       snprintf(fx->detail, sizeof fx->detail, "Kd -> Ke: %+.1f %%%s", g2, mount);
     }
@@ -1214,25 +1341,32 @@ int study_seed001(int argc, char** argv) {
       if (have) {
         Finding* fx = &f[nf++];
         fx->section = "4.4";
-        fx->text = "4.4: the joints' impact torque and power are close to an absolute minimum at Kd (walking and running)";
-        fx->quote = "If we observe the torque and power trends at the robot joints as a function of the compliant element "
-                   "stiffness value in the knee joint, we can notice that for the stiffness value corresponding to K_d with "
-                   "presence of damping, we are close to an absolute minimum both for walking and running gait.";
+        fx->text =
+            "4.4: the joints' impact torque and power are close to an absolute minimum at Kd (walking and running)";
+        fx->quote =
+            "If we observe the torque and power trends at the robot joints as a function of the compliant element "
+            "stiffness value in the knee joint, we can notice that for the stiffness value corresponding to K_d with "
+            "presence of damping, we are close to an absolute minimum both for walking and running gait.";
         fx->status = finding_status(ok);
-        snprintf(fx->detail, sizeof fx->detail, "largest impact peak over the joints, K1 in the knee: %s (criterion: Kd within "
-                 "10 %% of the least in all four)", d);
+        snprintf(fx->detail, sizeof fx->detail,
+                 "largest impact peak over the joints, K1 in the knee: %s (criterion: Kd within "
+                 "10 %% of the least in all four)",
+                 d);
       }
     }
     // 4.3: the 10 s walking distances of Fig. 9 (Model I, knee)
     {
-      const Run *ka = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0), *kb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
+      const Run *ka = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
+                *kb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
                 *wc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
       if (ka && kb && wc && !ka->st && !kb->st && !wc->st) {
         Finding* fx = &f[nf++];
         fx->section = "4.3";
         fx->text = "4.3: walking 10 s, Model I travels under 5 m with Ka or Kb and over 5 m with Kc (knee)";
-        fx->quote = "In 10 s, if $K_1 = K_a$ (or $K_1 = K_b$) the CoM of the Model I travels a distance of minus than 5 m; on the "
-                   "contrary, using $K_1 = K_c$ the travelled distance is more than 5 m.";
+        fx->quote =
+            "In 10 s, if $K_1 = K_a$ (or $K_1 = K_b$) the CoM of the Model I travels a distance of minus than 5 m; on "
+            "the "
+            "contrary, using $K_1 = K_c$ the travelled distance is more than 5 m.";
         fx->status = finding_status(ka->mo.distance < 5 && kb->mo.distance < 5 && wc->mo.distance > 5);
         snprintf(fx->detail, sizeof fx->detail, "Ka %.2f m, Kb %.2f m, Kc %.2f m", ka->mo.distance, kb->mo.distance,
                  wc->mo.distance);
@@ -1242,19 +1376,23 @@ int study_seed001(int argc, char** argv) {
     // drives' positive work per metre against the rigid runner's; and 5: speed from the stiffness
     // alone, the input unchanged
     {
-      const Run *r0 = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0), *re = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+      const Run *r0 = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
+                *re = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
       if (r0 && re && !r0->st && !re->st) {
         double w0 = r0->mo.work_positive / r0->mo.distance, we = re->mo.work_positive / re->mo.distance;
         Finding* fx = &f[nf++];
         fx->section = "4.4";
         fx->text = "4.4: the compliant knee (Ke) runs with a significant reduction in energy expenditure";
-        fx->quote = "This confirms how a compliant element in the knee joint let us to obtain better performance with a "
-                    "significant reduction in energy expenditure.";
+        fx->quote =
+            "This confirms how a compliant element in the knee joint let us to obtain better performance with a "
+            "significant reduction in energy expenditure.";
         fx->status = finding_status(we < 0.9 * w0 && re->mo.distance > r0->mo.distance);
-        snprintf(fx->detail, sizeof fx->detail, "running, Model I: drives' positive work %.0f J over %.2f m (%.0f J/m) with "
-                 "knee Ke, %.0f J over %.2f m (%.0f J/m) rigid (criterion: at least 10 %% less work per metre and a longer "
-                 "run; energy expenditure read as the drives' positive work)", re->mo.work_positive, re->mo.distance, we,
-                 r0->mo.work_positive, r0->mo.distance, w0);
+        snprintf(
+            fx->detail, sizeof fx->detail,
+            "running, Model I: drives' positive work %.0f J over %.2f m (%.0f J/m) with "
+            "knee Ke, %.0f J over %.2f m (%.0f J/m) rigid (criterion: at least 10 %% less work per metre and a longer "
+            "run; energy expenditure read as the drives' positive work)",
+            re->mo.work_positive, re->mo.distance, we, r0->mo.work_positive, r0->mo.distance, w0);
       }
       const Run* w0r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
       if (w0r && !w0r->st && r0 && !r0->st) {
@@ -1270,13 +1408,15 @@ int study_seed001(int argc, char** argv) {
         Finding* fx = &f[nf++];
         fx->section = "5";
         fx->text = "5: the robot can walk and run faster by changing only the joints' stiffness and damping";
-        fx->quote = "We performed also comparison of different stiffness and damping coefficients, underlining some good "
-                    "values and how the robot may increase its speed without modifying the input to the actuators but only "
-                    "modifying the stiffness and damping value of the joints.";
+        fx->quote =
+            "We performed also comparison of different stiffness and damping coefficients, underlining some good "
+            "values and how the robot may increase its speed without modifying the input to the actuators but only "
+            "modifying the stiffness and damping value of the joints.";
         fx->status = finding_status(best[0] > w0r->mo.mean_speed && best[1] > r0->mo.mean_speed);
-        snprintf(fx->detail, sizeof fx->detail, "fastest compliant K1 (Kb..Ke, any joint): walking %.3f m/s (%s) against rigid "
-                 "%.3f, running %.3f m/s (%s) against rigid %.3f", best[0], at[0], w0r->mo.mean_speed, best[1], at[1],
-                 r0->mo.mean_speed);
+        snprintf(fx->detail, sizeof fx->detail,
+                 "fastest compliant K1 (Kb..Ke, any joint): walking %.3f m/s (%s) against rigid "
+                 "%.3f, running %.3f m/s (%s) against rigid %.3f",
+                 best[0], at[0], w0r->mo.mean_speed, best[1], at[1], r0->mo.mean_speed);
       }
     }
     // 5: the knee's compliance raises the performance (the distance) more than the hip's or ankle's
@@ -1289,17 +1429,22 @@ int study_seed001(int argc, char** argv) {
           if (!r || r->st) have = 0;
           dist[g][j] = r && !r->st ? r->mo.distance : NAN;
         }
-      for (int g = 0; g < 2; g++) ok &= dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_HIP] && dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_ANKLE];
+      for (int g = 0; g < 2; g++)
+        ok &= dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_HIP] && dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_ANKLE];
       if (have) {
         Finding* fx = &f[nf++];
         fx->section = "5";
         fx->text = "5: compliance in the knee raises the performance more than in the hip or the ankle";
-        fx->quote = "In particular, the robot performances are increased more including the compliance in the knee joint respect "
-                   "to include the compliance in hip and ankle.";
+        fx->quote =
+            "In particular, the robot performances are increased more including the compliance in the knee joint "
+            "respect "
+            "to include the compliance in hip and ankle.";
         fx->status = finding_status(ok);
-        snprintf(fx->detail, sizeof fx->detail, "distance in 10 s with K1 = Kc at the hip / knee / ankle: walking %.2f / %.2f / "
-                 "%.2f m, running %.2f / %.2f / %.2f m (performance read as the distance, the seed's measure in 4.3-4.4)",
-                 dist[0][0], dist[0][1], dist[0][2], dist[1][0], dist[1][1], dist[1][2]);
+        snprintf(
+            fx->detail, sizeof fx->detail,
+            "distance in 10 s with K1 = Kc at the hip / knee / ankle: walking %.2f / %.2f / "
+            "%.2f m, running %.2f / %.2f / %.2f m (performance read as the distance, the seed's measure in 4.3-4.4)",
+            dist[0][0], dist[0][1], dist[0][2], dist[1][0], dist[1][1], dist[1][2]);
       }
     }
   }
@@ -1311,23 +1456,26 @@ int study_seed001(int argc, char** argv) {
     f[nf].section = "4.1";
     f[nf].quote = kQuoteTorqueInput;
     f[nf].basis = BASIS_FITTED;
-    f[nf].fitted = "torque input is defined as the motion-input run's own joint torques, low-passed (plus a PD about the "
-                   "profile): lower peaks follow from the low-pass by construction";
+    f[nf].fitted =
+        "torque input is defined as the motion-input run's own joint torques, low-passed (plus a PD about the "
+        "profile): lower peaks follow from the low-pass by construction";
     if (rw && !rw->st) {
       const sprWalkResult *a = &rw->mo, *b = &rw->tq;
       double ma = 0, mb = 0;
       for (int k = 0; k < 3; k++) ma = fmax(ma, a->peak_torque[k]), mb = fmax(mb, b->peak_torque[k]);
       f[nf].status = finding_status(!b->fell && mb < ma);
       snprintf(f[nf].detail, sizeof f[nf].detail,
-               "walking, rigid: whole-run peak torque hip %.0f vs %.0f N m (%+.1f %%), knee %.0f vs %.0f (%+.1f %%), ankle %.0f vs "
-               "%.0f (%+.1f %%), torque vs motion input; impact peaks hip %.0f vs %.0f, knee %.0f vs %.0f, ankle %.0f vs %.0f N m; "
+               "walking, rigid: whole-run peak torque hip %.0f vs %.0f N m (%+.1f %%), knee %.0f vs %.0f (%+.1f %%), "
+               "ankle %.0f vs "
+               "%.0f (%+.1f %%), torque vs motion input; impact peaks hip %.0f vs %.0f, knee %.0f vs %.0f, ankle %.0f "
+               "vs %.0f N m; "
                "the torque-input walk %s (%.2f s), drift rms hip %.1f, knee %.1f, ankle %.1f deg (%s torque input)",
                b->peak_torque[0], a->peak_torque[0], pct(b->peak_torque[0], a->peak_torque[0]), b->peak_torque[1],
                a->peak_torque[1], pct(b->peak_torque[1], a->peak_torque[1]), b->peak_torque[2], a->peak_torque[2],
                pct(b->peak_torque[2], a->peak_torque[2]), b->impact_torque[0], a->impact_torque[0], b->impact_torque[1],
-               a->impact_torque[1], b->impact_torque[2], a->impact_torque[2], b->fell ? "falls" : "stays up for the whole run",
-               b->t_end, b->drift_rms[0] * 180 / M_PI, b->drift_rms[1] * 180 / M_PI, b->drift_rms[2] * 180 / M_PI,
-               spr_sm_torque_mode_name(p0.torque_mode));
+               a->impact_torque[1], b->impact_torque[2], a->impact_torque[2],
+               b->fell ? "falls" : "stays up for the whole run", b->t_end, b->drift_rms[0] * 180 / M_PI,
+               b->drift_rms[1] * 180 / M_PI, b->drift_rms[2] * 180 / M_PI, spr_sm_torque_mode_name(p0.torque_mode));
     } else {
       f[nf].status = finding_status(0);
       snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
@@ -1340,9 +1488,11 @@ int study_seed001(int argc, char** argv) {
     if (rw && !rw->st) {
       f[nf].status = finding_status(!rw->tq.fell && fabs(rw->tq.mean_speed / 0.6 - 1) <= kMagTol1 &&
                                     fabs(rw->mo.mean_speed / 0.9 - 1) <= kMagTol1);
-      snprintf(f[nf].detail, sizeof f[nf].detail, "walking, rigid: %.3f m/s in torque input against %.3f m/s in motion input "
-               "(%+.1f %%; seed about -33 %%; criterion: both within 15 %% of the seed's)%s", rw->tq.mean_speed, rw->mo.mean_speed,
-               pct(rw->tq.mean_speed, rw->mo.mean_speed), rw->tq.fell ? "; the torque-input walk falls" : "");
+      snprintf(f[nf].detail, sizeof f[nf].detail,
+               "walking, rigid: %.3f m/s in torque input against %.3f m/s in motion input "
+               "(%+.1f %%; seed about -33 %%; criterion: both within 15 %% of the seed's)%s",
+               rw->tq.mean_speed, rw->mo.mean_speed, pct(rw->tq.mean_speed, rw->mo.mean_speed),
+               rw->tq.fell ? "; the torque-input walk falls" : "");
     } else {
       f[nf].status = finding_status(0);
       snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
@@ -1353,39 +1503,48 @@ int study_seed001(int argc, char** argv) {
     Finding* fx = &f[nf++];
     fx->section = "4.1";
     fx->text = "4.1: with motion input (rigid K1) Model I walks at about 0.9 m/s";
-    fx->quote = "It may be noted how the mean value of the CoM speed of the model I is approximately 0.9 m/s during walking gait.";
+    fx->quote =
+        "It may be noted how the mean value of the CoM speed of the model I is approximately 0.9 m/s during walking "
+        "gait.";
     fx->status = finding_status(fabs(rw->mo.mean_speed / 0.9 - 1) <= kMagTol1);
     snprintf(fx->detail, sizeof fx->detail, "%.3f m/s (criterion: within %.0f %%)", rw->mo.mean_speed, 100 * kMagTol1);
   }
   for (int i = 0; i < nf; i++)
-    f[i].model = "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear (the mount as a "
-                 "sensitivity row)";
+    f[i].model =
+        "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear (the mount as a "
+        "sensitivity row)";
   finding_print_all(stdout, "seed 001's findings in sprung's model", f, nf);
   putchar('\n');
 
   // ---- the seed's reported values (judged among the findings above) and their errors
   if (rw && !rw->st) {
-    const Run *rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
+    const Run *rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2),
+              *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
               *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
     if (rkc && rkd && rke) {
       const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},
                               {"4.1", BASIS_PREDICTED, 0.6, rw->tq.mean_speed},
                               {"4.4", BASIS_PREDICTED, 25, rke->mo.distance},
                               {"4.4", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
-      compared_print(stdout, "seed 001: |sprung - seed| / seed of its point values (its bounds, < 5 m and > 25 m, are "
-                     "findings)", kFit1, cmp, 4);
+      compared_print(stdout,
+                     "seed 001: |sprung - seed| / seed of its point values (its bounds, < 5 m and > 25 m, are "
+                     "findings)",
+                     kFit1, cmp, 4);
       putchar('\n');
     }
   }
   printf("values seed 001 reports, beside sprung's\n");
-  const Run *wkc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2), *wkb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
-            *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4), *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3);
+  const Run *wkc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2),
+            *wkb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
+            *rke = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4),
+            *rkd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3);
   if (rw && wkc && wkb && rke && rkd) {
-    printf("  walking, Ka, motion input: mean CoM speed      seed about 0.9 m/s    sprung %.3f m/s\n", rw->mo.mean_speed);
+    printf("  walking, Ka, motion input: mean CoM speed      seed about 0.9 m/s    sprung %.3f m/s\n",
+           rw->mo.mean_speed);
     printf("  walking, Ka, torque input: mean CoM speed      seed about 0.6 m/s    sprung %.3f m/s %s %.2f s\n",
            rw->tq.mean_speed, rw->tq.fell ? "until it falls at" : "over", rw->tq.t_end);
-    printf("  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f m, %.2f m\n", rw->mo.distance,
-           wkb->mo.distance);
+    printf("  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f m, %.2f m\n",
+           rw->mo.distance, wkb->mo.distance);
     printf("  walking, Model I, 10 s, Kc (knee)              seed over 5 m         sprung %.2f m\n", wkc->mo.distance);
     printf("  running, Model I, 10 s, Ke (knee)              seed about 25 m       sprung %.2f m\n", rke->mo.distance);
     printf("  running, Model I, 10 s, Kd (knee)              seed over 25 m        sprung %.2f m\n", rkd->mo.distance);
@@ -1394,10 +1553,12 @@ int study_seed001(int argc, char** argv) {
 
   // ---- contact stiffness sensitivity
   if (contact) {
-    printf("sensitivity to the contact stiffness (not given by seed 001; preset %.3g N/m per sphere, c fixed at %.3g N s/m)\n",
-           g_contact_k0, p0.contact.c);
-    printf("  %-8s %-5s %-6s %-3s %9s %9s %9s %9s %9s %9s\n", "gait", "model", "K1 at", "K", "k N/m", "dist m", "tq hip",
-           "tq knee", "tq ank", "P knee");
+    printf(
+        "sensitivity to the contact stiffness (not given by seed 001; preset %.3g N/m per sphere, c fixed at %.3g N "
+        "s/m)\n",
+        g_contact_k0, p0.contact.c);
+    printf("  %-8s %-5s %-6s %-3s %9s %9s %9s %9s %9s %9s\n", "gait", "model", "K1 at", "K", "k N/m", "dist m",
+           "tq hip", "tq knee", "tq ank", "P knee");
     const double ks[3] = {kc[0], g_contact_k0, kc[1]};
     for (int g = 0; g < 2; g++)
       for (int row = 0; row < 7; row++) {
@@ -1415,7 +1576,9 @@ int study_seed001(int argc, char** argv) {
         }
       }
     // do the findings hold at the other contact stiffnesses?
-    printf("  the findings at the other contact stiffnesses (4.2 at Kc: which K1 location reduces the other joints' peaks most)\n");
+    printf(
+        "  the findings at the other contact stiffnesses (4.2 at Kc: which K1 location reduces the other joints' peaks "
+        "most)\n");
     for (int c = 0; c < 2; c++) {
       printf("    k = %.3g N/m:", kc[c]);
       for (int g = 0; g < 2; g++)
@@ -1430,7 +1593,10 @@ int study_seed001(int argc, char** argv) {
           if (!ok) continue;
           double h = others(&rl[0]->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rl[1]->mo, &r0->mo, SPR_SM_KNEE, pw),
                  a = others(&rl[2]->mo, &r0->mo, SPR_SM_ANKLE, pw);
-          printf(" %s %s: %s;", g ? "run" : "walk", pw ? "power" : "torque", k < h && k < a ? "knee" : h < a ? "hip" : "ankle");
+          printf(" %s %s: %s;", g ? "run" : "walk", pw ? "power" : "torque",
+                 k < h && k < a ? "knee"
+                 : h < a        ? "hip"
+                                : "ankle");
         }
       putchar('\n');
       const Run *w1 = find(GROUP_CONTACT, SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c]),
@@ -1441,28 +1607,31 @@ int study_seed001(int argc, char** argv) {
                 *d3 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, kc[c]),
                 *e3 = find(GROUP_CONTACT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, kc[c]);
       if (w1 && w2 && r1 && r2 && c3 && d3 && e3)
-        printf("      4.3 Model II vs I (Ka): walk %.2f vs %.2f m, run %.2f vs %.2f m; 4.4 running knee Kc / Kd / Ke:\n"
-               "      %.2f / %.2f / %.2f m\n",
-               w2->mo.distance, w1->mo.distance, r2->mo.distance, r1->mo.distance, c3->mo.distance, d3->mo.distance,
-               e3->mo.distance);
+        printf(
+            "      4.3 Model II vs I (Ka): walk %.2f vs %.2f m, run %.2f vs %.2f m; 4.4 running knee Kc / Kd / Ke:\n"
+            "      %.2f / %.2f / %.2f m\n",
+            w2->mo.distance, w1->mo.distance, r2->mo.distance, r1->mo.distance, c3->mo.distance, d3->mo.distance,
+            e3->mo.distance);
     }
     putchar('\n');
   }
 
   // ---- K1 as the elastomer mount
   {
-    printf("K1 as seed 001's elastomer mount (a hard stop at %g N: travel 8 mm at Kc, 24 mm at Kd, 40 mm at Ke;\n"
-           "compression only) against the linear, unlimited K1 of the cross analysis (Model I, motion input)\n",
-           SPR_SM_MOUNT_FORCE);
-    printf("  %-8s %-6s %-3s %9s %9s %9s %9s %9s %9s %9s\n", "gait", "K1 at", "K", "dist m", "linear", "tq hip", "tq knee",
-           "tq ank", "defl mm", "linear");
+    printf(
+        "K1 as seed 001's elastomer mount (a hard stop at %g N: travel 8 mm at Kc, 24 mm at Kd, 40 mm at Ke;\n"
+        "compression only) against the linear, unlimited K1 of the cross analysis (Model I, motion input)\n",
+        SPR_SM_MOUNT_FORCE);
+    printf("  %-8s %-6s %-3s %9s %9s %9s %9s %9s %9s %9s\n", "gait", "K1 at", "K", "dist m", "linear", "tq hip",
+           "tq knee", "tq ank", "defl mm", "linear");
     for (int i = 0; i < nruns; i++) {
       const Run* r = &runs[i];
       if (r->group != GROUP_MOUNT || r->st) continue;
       const Run* l = X(r->gait, r->model, r->loc, r->ik);
-      printf("  %-8s %-6s %-3s %9.2f %9.2f %9.1f %9.1f %9.1f %9.1f %9.1f\n", r->gait ? "running" : "walking", kJoint[r->loc],
-             kStiffName[r->ik], r->mo.distance, l && !l->st ? l->mo.distance : NAN, r->mo.impact_torque[0],
-             r->mo.impact_torque[1], r->mo.impact_torque[2], 1e3 * r->mo.defl_min, l && !l->st ? 1e3 * l->mo.defl_min : NAN);
+      printf("  %-8s %-6s %-3s %9.2f %9.2f %9.1f %9.1f %9.1f %9.1f %9.1f\n", r->gait ? "running" : "walking",
+             kJoint[r->loc], kStiffName[r->ik], r->mo.distance, l && !l->st ? l->mo.distance : NAN,
+             r->mo.impact_torque[0], r->mo.impact_torque[1], r->mo.impact_torque[2], 1e3 * r->mo.defl_min,
+             l && !l->st ? 1e3 * l->mo.defl_min : NAN);
     }
     printf("  4.2 at Kc with the mount (which K1 location lowers the other joints' impact peaks most):");
     for (int g = 0; g < 2; g++)
@@ -1477,10 +1646,16 @@ int study_seed001(int argc, char** argv) {
         if (!ok) continue;
         double h = others(&rl[0]->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rl[1]->mo, &r0->mo, SPR_SM_KNEE, pw),
                a = others(&rl[2]->mo, &r0->mo, SPR_SM_ANKLE, pw);
-        printf("\n    %s %s: %s best (K1 at the hip %+.0f %%, knee %+.0f %%, ankle %+.0f %%)", g ? "running" : "walking",
-               pw ? "power " : "torque", k < h && k < a ? "knee" : h < a ? "hip" : "ankle", h, k, a);
+        printf("\n    %s %s: %s best (K1 at the hip %+.0f %%, knee %+.0f %%, ankle %+.0f %%)",
+               g ? "running" : "walking", pw ? "power " : "torque",
+               k < h && k < a ? "knee"
+               : h < a        ? "hip"
+                              : "ankle",
+               h, k, a);
       }
-    printf("\n  (every mount reaches its stop: the deflection column; beyond 700 N a landing passes through the stop)\n\n");
+    printf(
+        "\n  (every mount reaches its stop: the deflection column; beyond 700 N a landing passes through the "
+        "stop)\n\n");
   }
 
   // ---- torque input across the cross analysis
@@ -1506,11 +1681,12 @@ int study_seed001(int argc, char** argv) {
         dmax = fmax(dmax, r->tq.t_drift);
       }
     }
-    printf("torque input (%s):\n  %d of %d runs fall%s;\n  the runs end at %.2f to %.2f s; a joint first drifts 5 deg off"
-           " its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
-           p0.torque_mode == SPR_SM_TORQUE_PD ? "the recorded torques, low-passed, plus the PD about the profile"
-                                              : "each run's recorded torques replayed, open loop",
-           nfell, ncross, fell, tmin, tmax, dmin, dmax);
+    printf(
+        "torque input (%s):\n  %d of %d runs fall%s;\n  the runs end at %.2f to %.2f s; a joint first drifts 5 deg off"
+        " its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
+        p0.torque_mode == SPR_SM_TORQUE_PD ? "the recorded torques, low-passed, plus the PD about the profile"
+                                           : "each run's recorded torques replayed, open loop",
+        nfell, ncross, fell, tmin, tmax, dmin, dmax);
   }
 
   // ---- files
@@ -1561,17 +1737,20 @@ int study_seed001(int argc, char** argv) {
         const char* what;
         double seed;
         const char* bound;
-      } kSv[7] = {{"walking Ka motion mean speed", 0.9, NULL},          {"walking Ka torque mean speed", 0.6, NULL},
-                  {"walking Model I Ka distance 10 s", 0, "< 5"},       {"walking Model I Kb knee distance 10 s", 0, "< 5"},
-                  {"walking Model I Kc knee distance 10 s", 0, "> 5"},  {"running Model I Ke knee distance 10 s", 25, NULL},
-                  {"running Model I Kd knee distance 10 s", 0, "> 25"}};
+      } kSv[7] = {
+          {"walking Ka motion mean speed", 0.9, NULL},         {"walking Ka torque mean speed", 0.6, NULL},
+          {"walking Model I Ka distance 10 s", 0, "< 5"},      {"walking Model I Kb knee distance 10 s", 0, "< 5"},
+          {"walking Model I Kc knee distance 10 s", 0, "> 5"}, {"running Model I Ke knee distance 10 s", 25, NULL},
+          {"running Model I Kd knee distance 10 s", 0, "> 25"}};
       const double got[7] = {rw->mo.mean_speed, rw->tq.mean_speed, rw->mo.distance, wkb->mo.distance,
                              wkc->mo.distance,  rke->mo.distance,  rkd->mo.distance};
       for (int k = 0; k < 7; k++) {
         cJSON* o = sj_add_obj(sv, NULL);
         sj_add_str(o, "what", kSv[k].what);
-        if (kSv[k].bound) sj_add_str(o, "seed", kSv[k].bound);
-        else sj_add_num(o, "seed", kSv[k].seed);
+        if (kSv[k].bound)
+          sj_add_str(o, "seed", kSv[k].bound);
+        else
+          sj_add_num(o, "seed", kSv[k].seed);
         sj_add_num_digits(o, "sprung", got[k], 6);
         if (k == 1) sj_add_num_digits(o, "fell_at", rw->tq.t_end, 6);
       }
@@ -1586,7 +1765,8 @@ int study_seed001(int argc, char** argv) {
   if (fig_speed(dir) || fig_torque_input(dir) ||
       fig_distance(dir, "fig9_model_I_II.svg", "Fig. 9: walking, Model I (solid) and Model II (dashed), K1 in the knee",
                    SPR_GAIT_WALK, ik3, 3, 1) ||
-      fig_distance(dir, "fig10_running_knee.svg", "Fig. 10: running, Model I, K1 in the knee", SPR_GAIT_RUN, ik4, 4, 0) ||
+      fig_distance(dir, "fig10_running_knee.svg", "Fig. 10: running, Model I, K1 in the knee", SPR_GAIT_RUN, ik4, 4,
+                   0) ||
       fig_peaks(dir, SPR_GAIT_WALK, 0) || fig_peaks(dir, SPR_GAIT_WALK, 1) || fig_peaks(dir, SPR_GAIT_RUN, 0) ||
       fig_peaks(dir, SPR_GAIT_RUN, 1)) {
     cli_error("cannot write the figures into '%s'", dir);
@@ -1600,11 +1780,12 @@ int study_seed001(int argc, char** argv) {
     walk_record_free(&runs[i].rec);
     walk_record_free(&runs[i].trec);
   }
-  printf("wrote %s/seed001_runs.csv, %s/seed001.json, fig7_com_speed, fig8_torque_input, fig9_model_I_II,\n"
-         "fig10_running_knee and peaks_{torque,power}_{walk,run} (SVG); %d runs in %.1f s wall time (%.1f s for the\n"
-         "runs on %d threads; %.1f us per step in motion input); %d run now, %d from the database %s\n",
-         dir, dir, nruns, cli_wall_seconds() - t0, t_runs, jobs, steps ? us / (double)steps : 0, x.ran, x.skipped,
-         sw.database);
+  printf(
+      "wrote %s/seed001_runs.csv, %s/seed001.json, fig7_com_speed, fig8_torque_input, fig9_model_I_II,\n"
+      "fig10_running_knee and peaks_{torque,power}_{walk,run} (SVG); %d runs in %.1f s wall time (%.1f s for the\n"
+      "runs on %d threads; %.1f us per step in motion input); %d run now, %d from the database %s\n",
+      dir, dir, nruns, cli_wall_seconds() - t0, t_runs, jobs, steps ? us / (double)steps : 0, x.ran, x.skipped,
+      sw.database);
   sweep_free(&sw);
   free(runs);
   runs = NULL;

@@ -21,8 +21,9 @@
 
 enum { M_ER, M_HOP, M_CLEAR, M_DUTY, M_FLIGHT, M_TMA, M_TMK, M_TMH, M_TJA, M_TJK, M_TJH, M_GRF, NMET };
 static const char* const kMetName[NMET] = {"energy_restitution_pct", "hopping_height_m", "ground_clearance_m",
-                                           "duty_factor_pct", "flight_ms", "tauM_ankle_Nm", "tauM_knee_Nm",
-                                           "tauM_hip_Nm", "tauJ_ankle_Nm", "tauJ_knee_Nm", "tauJ_hip_Nm", "grf_leg_N"};
+                                           "duty_factor_pct",        "flight_ms",        "tauM_ankle_Nm",
+                                           "tauM_knee_Nm",           "tauM_hip_Nm",      "tauJ_ankle_Nm",
+                                           "tauJ_knee_Nm",           "tauJ_hip_Nm",      "grf_leg_N"};
 #define NA NAN
 
 typedef struct {
@@ -37,24 +38,78 @@ typedef struct {
 
 // seed 003 Tables II, III and IV as printed (NA: not given)
 static const Case kCases[] = {
-    {"II", "stiff 0.05 m", SPR_BIOBIPED_STIFF, 0.05, 1, 1, 1,
+    {"II",
+     "stiff 0.05 m",
+     SPR_BIOBIPED_STIFF,
+     0.05,
+     1,
+     1,
+     1,
      {{17.15, 0.036, 0.004, 52.49, 85, 13.89, 3.67, 0.95, NA, NA, NA, 188.32}}},
-    {"II", "stiff 0.10 m", SPR_BIOBIPED_STIFF, 0.10, 1, 1, 1,
+    {"II",
+     "stiff 0.10 m",
+     SPR_BIOBIPED_STIFF,
+     0.10,
+     1,
+     1,
+     1,
      {{13.12, 0.036, 0.009, 52.49, 85, 19.16, 4.9, 1.38, NA, NA, NA, 258.4}}},
-    {"II", "stiff 0.15 m", SPR_BIOBIPED_STIFF, 0.15, 1, 1, 1,
+    {"II",
+     "stiff 0.15 m",
+     SPR_BIOBIPED_STIFF,
+     0.15,
+     1,
+     1,
+     1,
      {{11.05, 0.036, 0.012, 52.49, 85, 23.54, 5.91, 1.73, NA, NA, NA, 316}}},
-    {"III", "b-SEA 1 x 87", SPR_BIOBIPED_BSEA, 0.15, 1, 1, 2,
+    {"III",
+     "b-SEA 1 x 87",
+     SPR_BIOBIPED_BSEA,
+     0.15,
+     1,
+     1,
+     2,
      {{26.9, 0.082, 0.035, 40.14, 169, 9.51, 2.63, 0.83, 21.03, 6.39, 1.98, 224.6},
       {31.99, 0.034, 0.006, 64.10, 69, NA, NA, NA, NA, NA, NA, 132.38}}},
-    {"III", "b-SEA 5 x 87", SPR_BIOBIPED_BSEA, 0.15, 5, 1, 1,
+    {"III",
+     "b-SEA 5 x 87",
+     SPR_BIOBIPED_BSEA,
+     0.15,
+     5,
+     1,
+     1,
      {{12.71, 0.048, 0.014, 47.09, 108, 9.55, 2.52, 0.42, 23.79, 7.17, 1.38, 307.78}}},
-    {"III", "b-SEA 10 x 87", SPR_BIOBIPED_BSEA, 0.15, 10, 1, 1,
+    {"III",
+     "b-SEA 10 x 87",
+     SPR_BIOBIPED_BSEA,
+     0.15,
+     10,
+     1,
+     1,
      {{11.33, 0.044, 0.012, 48.48, 101, 9.22, 2.4, 0.39, 23.75, 6.23, 1.31, 317.71}}},
-    {"III", "b-SEA 20 x 87", SPR_BIOBIPED_BSEA, 0.15, 20, 1, 1,
+    {"III",
+     "b-SEA 20 x 87",
+     SPR_BIOBIPED_BSEA,
+     0.15,
+     20,
+     1,
+     1,
      {{10.71, 0.043, 0.011, 49.48, 97, 8.97, 2.45, 0.53, 23.57, 6.23, 1.46, 321.11}}},
-    {"IV", "BioBiped1 Set 1", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 1, 1,
+    {"IV",
+     "BioBiped1 Set 1",
+     SPR_BIOBIPED_BIOBIPED1,
+     0.15,
+     1,
+     1,
+     1,
      {{31.3, 0.11, 0.032, 51.88, 165, 4.52, 3.85, 1.95, 11.36, 7.16, 4.46, 213.11}}},
-    {"IV", "BioBiped1 Set 2", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 2, 4,
+    {"IV",
+     "BioBiped1 Set 2",
+     SPR_BIOBIPED_BIOBIPED1,
+     0.15,
+     1,
+     2,
+     4,
      {{44.61, 0.118, 0.066, 35.73, 222, 6.77, 5.63, 1.57, 21.09, 6.11, 3.62, 205.18},
       {53.08, 0.070, 0.030, 45.52, 151, NA, NA, NA, NA, NA, NA, 155.16},
       {54.90, 0.043, 0.012, 57.83, 96, NA, NA, NA, NA, NA, NA, 122.13},
@@ -97,12 +152,13 @@ static sprStatus run(const sprBioBipedParams* p, const sprDropOptions* integ, Dr
 
 enum { P_CASE, P_BSEA, P_BB1, P_EXTRA, P_CRITICAL };
 typedef struct {
-  int kind, index; // P_CASE: kCases[index]; P_BSEA: H[index]; P_BB1: H7[index]; P_EXTRA: kExtra[index]; P_CRITICAL: variant
+  int kind,
+      index; // P_CASE: kCases[index]; P_BSEA: H[index]; P_BB1: H7[index]; P_EXTRA: kExtra[index]; P_CRITICAL: variant
   sprBioBipedVariant variant;
   double height, scale;
   int set, record;
-  int losses;      // 1: spr_biobiped_losses(on)
-  int bsea_set2;   // 1: the b-SEA robot with Set 2's joint stiffnesses (kBseaSet2)
+  int losses;    // 1: spr_biobiped_losses(on)
+  int bsea_set2; // 1: the b-SEA robot with Set 2's joint stiffnesses (kBseaSet2)
 } Point;
 
 // seed 003 section IV: "a b-SEA robot with the parameters of Set 2 (87, 56, 56 N m/rad for the
@@ -155,9 +211,17 @@ static void add_point(Plan* pl, Sweep* sw, Point p) {
     snprintf(in, sizeof in, "%s dt=%s rtol=%s atol=%s", spr_integrator_name(pl->integ.integrator), a, b, c);
   else
     snprintf(in, sizeof in, "%s dt=%s", spr_integrator_name(pl->integ.integrator), a);
-  const char* v[11] = {p.kind == P_CRITICAL ? "critical_height" : "drop", spr_biobiped_variant_name(p.variant),
-                       p.kind == P_CRITICAL ? "-" : h, sc, set, ms, cs, p.record ? "yes" : "no", p.losses ? "on" : "off",
-                       p.bsea_set2 ? "87/56/56" : "-", in};
+  const char* v[11] = {p.kind == P_CRITICAL ? "critical_height" : "drop",
+                       spr_biobiped_variant_name(p.variant),
+                       p.kind == P_CRITICAL ? "-" : h,
+                       sc,
+                       set,
+                       ms,
+                       cs,
+                       p.record ? "yes" : "no",
+                       p.losses ? "on" : "off",
+                       p.bsea_set2 ? "87/56/56" : "-",
+                       in};
   if (sweep_add_point(sw, v) >= 0) pl->pt[pl->n++] = p;
 }
 
@@ -172,7 +236,7 @@ static void run_point(const Sweep* sw, int i, void* user, SweepResult* r) {
     sprBioBipedParams q = point_params(pl, p);
     double h = NAN;
     if (spr_biobiped_critical_height_opt(&q, &pl->integ, pl->base.limit, 0.01, 2.0, 0.005, &h, r->error,
-                                          sizeof r->error) != SPR_OK) {
+                                         sizeof r->error) != SPR_OK) {
       cJSON_Delete(o);
       return;
     }
@@ -214,10 +278,14 @@ static int read_drop(SweepDb* db, const Sweep* sw, int i, sprDropResult* d, Drop
 static void print_row(const char* what, const double* v) {
   printf("  %-7s", what);
   for (int k = 0; k < NMET; k++) {
-    if (isnan(v[k])) printf(" %8s", "-");
-    else if (k == M_HOP || k == M_CLEAR) printf(" %8.3f", v[k]);
-    else if (k == M_FLIGHT || k == M_GRF) printf(" %8.1f", v[k]);
-    else printf(" %8.2f", v[k]);
+    if (isnan(v[k]))
+      printf(" %8s", "-");
+    else if (k == M_HOP || k == M_CLEAR)
+      printf(" %8.3f", v[k]);
+    else if (k == M_FLIGHT || k == M_GRF)
+      printf(" %8.1f", v[k]);
+    else
+      printf(" %8.2f", v[k]);
   }
   putchar('\n');
 }
@@ -237,9 +305,10 @@ static int figure(const char* dir, const char* file, const char* title, DropReco
     tq[2 * i + 1] = (sprSeries){lab, recs[i].t, recs[i].tj[2], recs[i].n, 1, i + 1};
     grf[i] = (sprSeries){names[i], recs[i].t, recs[i].grf, recs[i].n, 0, i + 1};
   }
-  sprPanel panels[3] = {{"ankle angle q (dashed: setpoint q_d)", "t [s]", "q [rad]", ang, 2 * n},
-                        {"ankle torque: gearbox tau_e,M (solid), joint tau_e,J (dashed)", "t [s]", "torque [N m]", tq, 2 * n},
-                        {"vertical ground reaction force (both legs)", "t [s]", "GRF [N]", grf, n}};
+  sprPanel panels[3] = {
+      {"ankle angle q (dashed: setpoint q_d)", "t [s]", "q [rad]", ang, 2 * n},
+      {"ankle torque: gearbox tau_e,M (solid), joint tau_e,J (dashed)", "t [s]", "torque [N m]", tq, 2 * n},
+      {"vertical ground reaction force (both legs)", "t [s]", "GRF [N]", grf, n}};
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", dir, file);
   sprStatus st = cli_study_figure(path, title, panels, 3);
@@ -250,10 +319,7 @@ static int figure(const char* dir, const char* file, const char* title, DropReco
   return st == SPR_OK ? 0 : -1;
 }
 
-
 static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
-
-
 
 // ---------------------------------------------------------------- findings: what was fitted
 
@@ -261,21 +327,25 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 static const char* const kLossless =
     "losses off, the study's model: the paper omits the actuation's Coulomb friction (II.C)";
 static const char* const kLossesOn =
-    "losses on, the project's BioBiped1 hardware values (data sheets, not fitted; docs/guide/robots.md): the claim is about "
+    "losses on, the project's BioBiped1 hardware values (data sheets, not fitted; docs/guide/robots.md): the claim is "
+    "about "
     "the real motors' safe drop height, and II.C omits Coulomb friction from the stiff robot only ('as well')";
 static const char* const kFitStiff =
     "the mass scale and contact share were fitted to Table II's peak GRF and flight phase (spr_biobiped_calibrate) and "
     "the toe length set from its ankle lever (ankle tau_e,M / GRF): the stiff ankle peak agrees by construction";
 static const char* const kFitPulley =
-    "the knee's and ankle's joint/gearbox ratios are the tendon hole radii (fitted to III.C's 36 and 19 N m/rad) over the "
+    "the knee's and ankle's joint/gearbox ratios are the tendon hole radii (fitted to III.C's 36 and 19 N m/rad) over "
+    "the "
     "assumed 20 mm motor pulley: 3.33 at the knee while VAS carries the load";
 static const char* const kFitHoles =
-    "the tendon hole radii were fitted so that BioBiped1 Set 2's linearised knee and ankle stiffnesses are 56/56 N m/rad, "
+    "the tendon hole radii were fitted so that BioBiped1 Set 2's linearised knee and ankle stiffnesses are 56/56 N "
+    "m/rad, "
     "the b-SEA's values here, by construction";
 // the data the fits used (Tables II-IV's error distributions)
 static const char* const kFit3 =
     "mass scale and contact share fitted to Table II's peak GRF and flight at 5/10/15 cm (spr_biobiped_calibrate, "
-    "--calibrate; 6 numbers); toe length set from Table II's ankle lever (its 3 ankle tau_e,M); bsea_ratio 2.34 = the mean "
+    "--calibrate; 6 numbers); toe length set from Table II's ankle lever (its 3 ankle tau_e,M); bsea_ratio 2.34 = the "
+    "mean "
     "tau_e,J / tau_e,M of Table III's 1 x 87 row (its 6 torques); tendon hole radii fitted to the linearised 36/19 and "
     "56/56 N m/rad (III.C, Table IV's stiffness column, not among the metrics)";
 
@@ -363,19 +433,38 @@ typedef struct {
 #define OFF(m) offsetof(Seed003Args, m)
 static const CliOpt kSeed003Opts[] = {
     {.kind = CLI_OPT_GROUP, .group = study_runs_group, .off = OFF(c)},
-    {.name = "--calibrate", .kind = CLI_OPT_FLAG, .off = OFF(calibrate),
+    {.name = "--calibrate",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(calibrate),
      .help = "refit the two calibrated unknowns (mass scale, contact share) first"},
-    {.name = "--no-critical", .kind = CLI_OPT_UNFLAG, .off = OFF(critical), .help = "skip the critical-height searches"},
-    {.name = "--sensitivity", .kind = CLI_OPT_FLAG, .off = OFF(sensitivity),
+    {.name = "--no-critical",
+     .kind = CLI_OPT_UNFLAG,
+     .off = OFF(critical),
+     .help = "skip the critical-height searches"},
+    {.name = "--sensitivity",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(sensitivity),
      .help = "instead of the tables: run every choice seed 003 leaves unpublished over its values and print how much "
              "each metric moves against the default model (DIR/seed003_sensitivity.csv, runs in DIR/sensitivity.db)"},
-    {.name = "--damping", .kind = CLI_OPT_FLAG, .off = OFF(damping), // issue 28: fitted spring damping, held-out cases
+    {.name = "--damping",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(damping), // issue 28: fitted spring damping, held-out cases
      .help = "instead of the tables: fit one stretch-proportional spring damping per actuation (tendons on Table IV's "
              "Set 2, b-SEA on Table III's 1 x 87), test it on the held-out cases (DIR/seed003_damping.json)"},
-    {.name = "--only", .kind = CLI_OPT_STRING, .off = OFF(only), .meta = "NAME",
+    {.name = "--only",
+     .kind = CLI_OPT_STRING,
+     .off = OFF(only),
+     .meta = "NAME",
      .help = "with --sensitivity: only that choice (posture, stiction, sole_points, segments, ...)"},
-    {.name = "--dt", .kind = CLI_OPT_NUMBER, .off = OFF(integ.dt), .meta = "S", .unit = "s",
-     .lim = CLI_GT_LO | CLI_LE_HI, .lo = 0, .hi = 1e-2, .why = "must be in (0, 0.01] s",
+    {.name = "--dt",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(integ.dt),
+     .meta = "S",
+     .unit = "s",
+     .lim = CLI_GT_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 1e-2,
+     .why = "must be in (0, 0.01] s",
      .help = "every drop's step, or output period of an adaptive integrator"},
     {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci)},
     {.name = NULL}};
@@ -385,9 +474,10 @@ const CliSpec study_seed003_spec = {
     .name = "study seed003",
     .usage = "usage: sprung study seed003 [--out DIR] [options]",
     .opts = kSeed003Opts,
-    .epilog = "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
-              "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
-              "tables and figures are built from the database.\n",
+    .epilog =
+        "\nThe runs are recorded one by one in DIR/runs.db (SQLite, table runs: one row per run with its\n"
+        "JSON); a rerun reads back the runs recorded there and runs only the missing ones, and the\n"
+        "tables and figures are built from the database.\n",
 };
 
 int study_seed003(int argc, char** argv) {
@@ -443,30 +533,33 @@ int study_seed003(int argc, char** argv) {
   }
   if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
   if (damping) return study_seed003_damping(&base, dir);
-  printf("model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
-         "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
-         "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
-         "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; integrator %s, %s %g s",
-         spr_biobiped_segments_name(base.segments),
-         base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
-         base.posture == SPR_BIOBIPED_POSTURE_PITCH ? "one pitch sense" : "the flat reading (ankle reversed)",
-         (base.q_hip + base.q_knee + (base.posture == SPR_BIOBIPED_POSTURE_PITCH ? 1 : -1) * base.q_ankle) * 180 / M_PI,
-         base.sole_points, base.sole_points == 1 ? "" : "s", base.contact_share,
-         base.stiction == SPR_BIOBIPED_STICTION_POINT ? "contact point" : "foot", base.kp_joint, base.kd_joint,
-         base.bsea_ratio, spr_integrator_name(integ.integrator),
-         spr_integrator_adaptive(integ.integrator) ? "output period" : "step", integ.dt);
+  printf(
+      "model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
+      "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
+      "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
+      "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; integrator %s, %s %g s",
+      spr_biobiped_segments_name(base.segments),
+      base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
+      base.posture == SPR_BIOBIPED_POSTURE_PITCH ? "one pitch sense" : "the flat reading (ankle reversed)",
+      (base.q_hip + base.q_knee + (base.posture == SPR_BIOBIPED_POSTURE_PITCH ? 1 : -1) * base.q_ankle) * 180 / M_PI,
+      base.sole_points, base.sole_points == 1 ? "" : "s", base.contact_share,
+      base.stiction == SPR_BIOBIPED_STICTION_POINT ? "contact point" : "foot", base.kp_joint, base.kd_joint,
+      base.bsea_ratio, spr_integrator_name(integ.integrator),
+      spr_integrator_adaptive(integ.integrator) ? "output period" : "step", integ.dt);
   if (spr_integrator_adaptive(integ.integrator)) printf(", rtol %g, atol %g", integ.rtol, integ.atol);
   printf(".\n");
   {
     sprDropCriteria dc = spr_drop_options_default().criteria;
-    printf("actuation lossless (the paper omits Coulomb friction; the losses are run once, for Table IV); a bounce\n"
-           "needs %.0f mm ground clearance and a %.0f ms flight (robots/README.md).\n\n",
-           1e3 * dc.clearance, 1e3 * dc.min_flight);
+    printf(
+        "actuation lossless (the paper omits Coulomb friction; the losses are run once, for Table IV); a bounce\n"
+        "needs %.0f mm ground clearance and a %.0f ms flight (robots/README.md).\n\n",
+        1e3 * dc.clearance, 1e3 * dc.min_flight);
   }
 
   // ---- every run, as the points of a sweep recorded in DIR/runs.db
-  static const char* const kParams[11] = {"run", "variant", "height", "stiffness_scale", "tendon_set", "mass_scale",
-                                          "contact_share", "series", "losses", "bsea_k", "integration"};
+  static const char* const kParams[11] = {"run",        "variant",    "height",        "stiffness_scale",
+                                          "tendon_set", "mass_scale", "contact_share", "series",
+                                          "losses",     "bsea_k",     "integration"};
   char path[1024];
   snprintf(path, sizeof path, "%s/runs.db", dir);
   Sweep sw;
@@ -479,7 +572,8 @@ int study_seed003(int argc, char** argv) {
   plan->base = base;
   plan->integ = integ;
   for (int c = 0; c < NCASE; c++) // Tables II-IV: points 0 .. NCASE-1
-    add_point(plan, &sw, (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1, 0, 0});
+    add_point(plan, &sw,
+              (Point){P_CASE, c, kCases[c].variant, kCases[c].height, kCases[c].scale, kCases[c].set, 1, 0, 0});
   for (int i = 0; i < 2; i++) // the b-SEA robot at 5 and 10 cm (15 cm is Table III's 1 x 87)
     add_point(plan, &sw, (Point){P_BSEA, i, SPR_BIOBIPED_BSEA, kH[i], 1, 1, 0, 0, 0});
   for (int i = 0; i < 4; i++) // BioBiped1 from 10, 40, 100, 140 cm (Fig. 7 draws three)
@@ -543,7 +637,9 @@ int study_seed003(int argc, char** argv) {
     if (strcmp(table, k->table)) {
       table = k->table;
       printf("Table %s — %s, dropped from %.2f m\n", table,
-             k->variant == SPR_BIOBIPED_STIFF ? "stiff robot" : k->variant == SPR_BIOBIPED_BSEA ? "b-SEA robot, joint stiffness varied" : "BioBiped1 robot, tendon settings",
+             k->variant == SPR_BIOBIPED_STIFF  ? "stiff robot"
+             : k->variant == SPR_BIOBIPED_BSEA ? "b-SEA robot, joint stiffness varied"
+                                               : "BioBiped1 robot, tendon settings",
              k->height);
       printf("  %-7s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "E-rest%", "hop m", "clear m", "duty%",
              "flight", "tM ank", "tM kne", "tM hip", "tJ ank", "tJ kne", "tJ hip", "GRF/leg");
@@ -607,7 +703,8 @@ int study_seed003(int argc, char** argv) {
         l[g] = 1e3 * res[i].peak_gearbox[2 - g] / res[i].peak_grf_leg;
         lp[g] = 1e3 * pp[M_TMA + g] / pp[M_GRF];
       }
-      printf("  %4.2f m  %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f\n", kCases[i].height, l[0], lp[0], l[1], lp[1], l[2], lp[2]);
+      printf("  %4.2f m  %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f\n", kCases[i].height, l[0], lp[0], l[1], lp[1], l[2],
+             lp[2]);
       cJSON* lo = sj_add_obj(levers, NULL);
       char h[32]; // the heights in cm
       snprintf(h, sizeof h, "%.2f", kCases[i].height);
@@ -626,8 +723,10 @@ int study_seed003(int argc, char** argv) {
   memset(fig7, 0, sizeof fig7);
   for (int i = 0; i < 3 && rc == CLI_OK; i++) {
     stiffres[i] = res[i];
-    if (i == 2) bsea[i] = res[3]; // Table III's 1 x 87 row is the b-SEA robot at 15 cm
-    else if (read_drop(db, &sw, p_bsea + i, &bsea[i], NULL, err, sizeof err)) rc = CLI_FAIL;
+    if (i == 2)
+      bsea[i] = res[3]; // Table III's 1 x 87 row is the b-SEA robot at 15 cm
+    else if (read_drop(db, &sw, p_bsea + i, &bsea[i], NULL, err, sizeof err))
+      rc = CLI_FAIL;
   }
   for (int i = 0; i < 4 && rc == CLI_OK; i++) {
     DropRecord* rec = i == 2 ? NULL : &fig7[i < 2 ? i : 2];
@@ -637,7 +736,8 @@ int study_seed003(int argc, char** argv) {
   DropRecord rec_bsea2;
   memset(&rec_bsea2, 0, sizeof rec_bsea2);
   for (int i = 0; i < NEXTRA && rc == CLI_OK; i++)
-    if (read_drop(db, &sw, p_extra + i, &extra[i], kExtra[i].record ? &rec_bsea2 : NULL, err, sizeof err)) rc = CLI_FAIL;
+    if (read_drop(db, &sw, p_extra + i, &extra[i], kExtra[i].record ? &rec_bsea2 : NULL, err, sizeof err))
+      rc = CLI_FAIL;
   if (rc != CLI_OK) {
     cli_error("%s", err);
     cli_abort_out(csv);
@@ -655,7 +755,8 @@ int study_seed003(int argc, char** argv) {
   // ---- critical heights
   double crit[NCRIT] = {NA, NA, NA, NA, NA};
   if (critical) {
-    printf("critical height: the largest drop height with every gearbox peak at most %.0f N m (bisection, 5 mm)\n", base.limit);
+    printf("critical height: the largest drop height with every gearbox peak at most %.0f N m (bisection, 5 mm)\n",
+           base.limit);
     static const char* const kName[NCRIT] = {"stiff", "bsea", "biobiped1", "bsea 0.5x", "biobiped1 losses on"};
     static const char* const kPaper[NCRIT] = {"below 0.05 m (already exceeded at 5 cm)", "about 0.25 m",
                                               "at least 1.4 m", "larger than at 1 x (III.B)", "at least 1.4 m"};
@@ -692,54 +793,70 @@ int study_seed003(int argc, char** argv) {
   // ankle motors PD-held), against sprung's BioBiped1 with Set 1, the "typical actuation
   // configuration" (III.C)
   {
-    static const char* kExp = "the experiment is the real robot's (ref. [8]); sprung's BioBiped1 Set 1 at 15 cm stands in "
-                              "for it, the paper's validated model of that robot";
+    static const char* kExp =
+        "the experiment is the real robot's (ref. [8]); sprung's BioBiped1 Set 1 at 15 cm stands in "
+        "for it, the paper's validated model of that robot";
     const sprDropBounce* b = s1->nbounce ? &s1->bounce[0] : NULL;
-    Finding* fx = new_finding(f, &nf, "I", "experiment: the robot rebounds and lifts off its weight by about 5 cm",
-                     "It could be observed that the robot was able to rebound and lift off its weight by about 5 cm.");
+    Finding* fx =
+        new_finding(f, &nf, "I", "experiment: the robot rebounds and lifts off its weight by about 5 cm",
+                    "It could be observed that the robot was able to rebound and lift off its weight by about 5 cm.");
     // "lift off its weight by" read as the hop or as the clearance: the text does not say which
-    fx->status = finding_status(b && (fabs(b->hopping_height / 0.05 - 1) <= 0.15 || fabs(b->ground_clearance / 0.05 - 1) <= 0.15));
-    DET(fx, "Set 1, first hop %.3f m, clearance %.3f m (criterion: either within 15 %% of 5 cm); with the losses on %.3f and "
-            "%.3f m; %s", b ? b->hopping_height : NA, b ? b->ground_clearance : NA,
-        l1->nbounce ? l1->bounce[0].hopping_height : NA, l1->nbounce ? l1->bounce[0].ground_clearance : NA, kExp);
+    fx->status = finding_status(
+        b && (fabs(b->hopping_height / 0.05 - 1) <= 0.15 || fabs(b->ground_clearance / 0.05 - 1) <= 0.15));
+    DET(fx,
+        "Set 1, first hop %.3f m, clearance %.3f m (criterion: either within 15 %% of 5 cm); with the losses on %.3f "
+        "and "
+        "%.3f m; %s",
+        b ? b->hopping_height : NA, b ? b->ground_clearance : NA, l1->nbounce ? l1->bounce[0].hopping_height : NA,
+        l1->nbounce ? l1->bounce[0].ground_clearance : NA, kExp);
     fx = new_finding(f, &nf, "I", "experiment: at least two rebounds",
                      "It was capable of rebounding at least twice (cf. Fig. 2).");
     fx->status = finding_status(s1->nbounce >= 2);
     DET(fx, "Set 1: %d bounces (with the losses on %d); %s", s1->nbounce, l1->nbounce, kExp);
-    fx = new_finding(f, &nf, "I", "experiment: the flight between the first and second bounce lasts about 150 ms",
-                     "The initiated flight phase between the first and second bounce lasted for about 150 ms (cf. Fig. 2).");
+    fx = new_finding(
+        f, &nf, "I", "experiment: the flight between the first and second bounce lasts about 150 ms",
+        "The initiated flight phase between the first and second bounce lasted for about 150 ms (cf. Fig. 2).");
     fx->status = finding_status(b && fabs(1e3 * b->flight_time / 150 - 1) <= 0.15);
     DET(fx, "Set 1, first flight %.0f ms (criterion: within 15 %% of 150 ms); with the losses on %.0f ms; %s",
         b ? 1e3 * b->flight_time : NA, l1->nbounce ? 1e3 * l1->bounce[0].flight_time : NA, kExp);
-    fx = new_finding(f, &nf, "I", "experiment: the peaks at the joints and motors decrease distally, smallest at the hip",
-                     "Further, the peaks arriving at the joints and thus motors decrease distally, being smallest at the hip "
-                     "level.");
-    fx->status = finding_status(s1->peak_gearbox[0] < s1->peak_gearbox[1] && s1->peak_gearbox[0] < s1->peak_gearbox[2] &&
-                                s1->peak_joint[0] < s1->peak_joint[1] && s1->peak_joint[0] < s1->peak_joint[2]);
-    DET(fx, "Set 1, gearbox ankle/knee/hip %.2f/%.2f/%.2f N m, joint %.2f/%.2f/%.2f N m (paper's own Table IV Set 1: 4.52/"
-            "3.85/1.95 and 11.36/7.16/4.46); %s", s1->peak_gearbox[2], s1->peak_gearbox[1], s1->peak_gearbox[0],
-        s1->peak_joint[2], s1->peak_joint[1], s1->peak_joint[0], kExp);
+    fx = new_finding(
+        f, &nf, "I", "experiment: the peaks at the joints and motors decrease distally, smallest at the hip",
+        "Further, the peaks arriving at the joints and thus motors decrease distally, being smallest at the hip "
+        "level.");
+    fx->status =
+        finding_status(s1->peak_gearbox[0] < s1->peak_gearbox[1] && s1->peak_gearbox[0] < s1->peak_gearbox[2] &&
+                       s1->peak_joint[0] < s1->peak_joint[1] && s1->peak_joint[0] < s1->peak_joint[2]);
+    DET(fx,
+        "Set 1, gearbox ankle/knee/hip %.2f/%.2f/%.2f N m, joint %.2f/%.2f/%.2f N m (paper's own Table IV Set 1: 4.52/"
+        "3.85/1.95 and 11.36/7.16/4.46); %s",
+        s1->peak_gearbox[2], s1->peak_gearbox[1], s1->peak_gearbox[0], s1->peak_joint[2], s1->peak_joint[1],
+        s1->peak_joint[0], kExp);
   }
   // --- III.A, the stiff robot
-  Finding* fx = new_finding(f, &nf, "III.A", "stiff: the ankle gearbox peak exceeds 12 N m already at 5 cm",
-                           "Assuming a maximum possible peak torque of 12 Nm, a dropping height of only 5 cm seems to be "
-                           "already causing some damage to the motors.");
+  Finding* fx =
+      new_finding(f, &nf, "III.A", "stiff: the ankle gearbox peak exceeds 12 N m already at 5 cm",
+                  "Assuming a maximum possible peak torque of 12 Nm, a dropping height of only 5 cm seems to be "
+                  "already causing some damage to the motors.");
   fitted(fx, kFitStiff);
   fx->status = finding_status(stiffres[0].max_gearbox > base.limit);
   DET(fx, "largest gearbox peak at 5 cm: %.2f N m (ankle; paper 13.89)", stiffres[0].max_gearbox);
-  fx = new_finding(f, &nf, "III.A", "stiff: the ankle gearbox peak is significantly higher than the knee's or the hip's",
+  fx =
+      new_finding(f, &nf, "III.A", "stiff: the ankle gearbox peak is significantly higher than the knee's or the hip's",
                   "The maximum torques arriving at the gearbox of the ankle motor amounts to 13.99 Nm, significantly "
                   "higher than that for the knee or hip motor.");
   fitted(fx, kFitStiff);
   {
     int ok = 1;
-    for (int i = 0; i < 3; i++) ok &= stiffres[i].peak_gearbox[2] > 2 * fmax(stiffres[i].peak_gearbox[1], stiffres[i].peak_gearbox[0]);
+    for (int i = 0; i < 3; i++)
+      ok &= stiffres[i].peak_gearbox[2] > 2 * fmax(stiffres[i].peak_gearbox[1], stiffres[i].peak_gearbox[0]);
     fx->status = finding_status(ok);
-    DET(fx, "5 cm: ankle %.2f, knee %.2f, hip %.2f N m (paper 13.89, 3.67, 0.95; the text's 13.99 is the table's "
-           "13.89); criterion: ankle over twice the others at every height",
+    DET(fx,
+        "5 cm: ankle %.2f, knee %.2f, hip %.2f N m (paper 13.89, 3.67, 0.95; the text's 13.99 is the table's "
+        "13.89); criterion: ankle over twice the others at every height",
         stiffres[0].peak_gearbox[2], stiffres[0].peak_gearbox[1], stiffres[0].peak_gearbox[0]);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: the gearbox peaks fall drastically from the ankle to the knee to the hip",
+  fx =
+      new_finding(f, &nf, "III.A", "stiff: the gearbox peaks fall drastically from the ankle to the knee to the hip",
                   "The peak torques on the gears caused by peak GRF at ground contact seem to decrease drastically for "
                   "the distal joints resp. motors.");
   fitted(fx, kFitStiff);
@@ -747,30 +864,38 @@ int study_seed003(int argc, char** argv) {
     // Table II falls by 3.4-4.0 fx at each step; "drastically" read as each step at least halving
     int ok = 1;
     for (int i = 0; i < 3; i++)
-      ok &= stiffres[i].peak_gearbox[2] > 2 * stiffres[i].peak_gearbox[1] && stiffres[i].peak_gearbox[1] > 2 * stiffres[i].peak_gearbox[0];
+      ok &= stiffres[i].peak_gearbox[2] > 2 * stiffres[i].peak_gearbox[1] &&
+            stiffres[i].peak_gearbox[1] > 2 * stiffres[i].peak_gearbox[0];
     fx->status = finding_status(ok);
-    DET(fx, "15 cm: ankle/knee %.2f x, knee/hip %.2f x (Table II %.2f x and %.2f x); criterion: each step at least halves "
-           "the peak at every height (the knee/hip step is the predicted one)",
-        stiffres[2].peak_gearbox[2] / stiffres[2].peak_gearbox[1], stiffres[2].peak_gearbox[1] / stiffres[2].peak_gearbox[0],
-        23.54 / 5.91, 5.91 / 1.73);
+    DET(fx,
+        "15 cm: ankle/knee %.2f x, knee/hip %.2f x (Table II %.2f x and %.2f x); criterion: each step at least halves "
+        "the peak at every height (the knee/hip step is the predicted one)",
+        stiffres[2].peak_gearbox[2] / stiffres[2].peak_gearbox[1],
+        stiffres[2].peak_gearbox[1] / stiffres[2].peak_gearbox[0], 23.54 / 5.91, 5.91 / 1.73);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: the same hopping height, duty factor and flight phase at every height",
-                  "Interestingly, at all different dropping heights the same hopping height\u00b9, duty factor and flight "
-                  "phase duration are achieved.");
-  fitted(fx, "Table II's flight phase at 5/10/15 cm was a calibration target (spr_biobiped_calibrate), which could not "
-            "make it constant; hopping height and duty factor were not fitted");
+  fx = new_finding(
+      f, &nf, "III.A", "stiff: the same hopping height, duty factor and flight phase at every height",
+      "Interestingly, at all different dropping heights the same hopping height\u00b9, duty factor and flight "
+      "phase duration are achieved.");
+  fitted(fx,
+         "Table II's flight phase at 5/10/15 cm was a calibration target (spr_biobiped_calibrate), which could not "
+         "make it constant; hopping height and duty factor were not fitted");
   {
     double sh = spread3(stiffres, 0), sd = spread3(stiffres, 1), sf = spread3(stiffres, 2);
     // the table's rounding: 1 mm, 0.01 %, 1 ms (footnote 1: equal to the fifth decimal)
     fx->status = finding_status(sh < 0.0005 && sd < 0.005 && sf < 0.0005);
-    DET(fx, "5/10/15 cm: hop %.3f/%.3f/%.3f m, duty %.2f/%.2f/%.2f %%, flight %.0f/%.0f/%.0f ms (paper 0.036, 52.49 %%, 85 ms "
-           "at all three); criterion: equal to the table's rounding",
-        stiffres[0].bounce[0].hopping_height, stiffres[1].bounce[0].hopping_height, stiffres[2].bounce[0].hopping_height,
-        100 * stiffres[0].bounce[0].duty_factor, 100 * stiffres[1].bounce[0].duty_factor,
-        100 * stiffres[2].bounce[0].duty_factor, 1e3 * stiffres[0].bounce[0].flight_time,
-        1e3 * stiffres[1].bounce[0].flight_time, 1e3 * stiffres[2].bounce[0].flight_time);
+    DET(fx,
+        "5/10/15 cm: hop %.3f/%.3f/%.3f m, duty %.2f/%.2f/%.2f %%, flight %.0f/%.0f/%.0f ms (paper 0.036, 52.49 %%, 85 "
+        "ms "
+        "at all three); criterion: equal to the table's rounding",
+        stiffres[0].bounce[0].hopping_height, stiffres[1].bounce[0].hopping_height,
+        stiffres[2].bounce[0].hopping_height, 100 * stiffres[0].bounce[0].duty_factor,
+        100 * stiffres[1].bounce[0].duty_factor, 100 * stiffres[2].bounce[0].duty_factor,
+        1e3 * stiffres[0].bounce[0].flight_time, 1e3 * stiffres[1].bounce[0].flight_time,
+        1e3 * stiffres[2].bounce[0].flight_time);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: the ground clearance differs between the heights, not widely",
+  fx =
+      new_finding(f, &nf, "III.A", "stiff: the ground clearance differs between the heights, not widely",
                   "Note, however, that the achieved hopping heights correlate with different ground clearances, albeit "
                   "not differing too widely.");
   {
@@ -780,9 +905,10 @@ int study_seed003(int argc, char** argv) {
     DET(fx, "5/10/15 cm: %.1f/%.1f/%.1f mm (paper 4/9/12 mm); criterion: rises with the height and stays under 5 cm",
         1e3 * c[0], 1e3 * c[1], 1e3 * c[2]);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: contact and flight phases last the same at every height",
-                  "As can be seen in Fig. 5, due to the larger falling heights the first contact points after falling are "
-                  "shifted, but the duration of the contact and flight phases are identical.");
+  fx = new_finding(
+      f, &nf, "III.A", "stiff: contact and flight phases last the same at every height",
+      "As can be seen in Fig. 5, due to the larger falling heights the first contact points after falling are "
+      "shifted, but the duration of the contact and flight phases are identical.");
   fitted(fx, "the flight phase was a calibration target (spr_biobiped_calibrate); the contact duration was not");
   {
     double st[3], fl[3];
@@ -792,18 +918,22 @@ int study_seed003(int argc, char** argv) {
       st[i] = fl[i] * b->duty_factor / (1 - b->duty_factor); // duty = stance / (stance + flight)
     }
     fx->status = finding_status(fmax(fmax(st[0], st[1]), st[2]) - fmin(fmin(st[0], st[1]), st[2]) < 1 &&
-                               fmax(fmax(fl[0], fl[1]), fl[2]) - fmin(fmin(fl[0], fl[1]), fl[2]) < 1);
-    DET(fx, "5/10/15 cm: contact %.0f/%.0f/%.0f ms, flight %.0f/%.0f/%.0f ms (paper: 94 and 85 ms at all three, from its "
-           "duty factor and flight); criterion: equal to 1 ms",
+                                fmax(fmax(fl[0], fl[1]), fl[2]) - fmin(fmin(fl[0], fl[1]), fl[2]) < 1);
+    DET(fx,
+        "5/10/15 cm: contact %.0f/%.0f/%.0f ms, flight %.0f/%.0f/%.0f ms (paper: 94 and 85 ms at all three, from its "
+        "duty factor and flight); criterion: equal to 1 ms",
         st[0], st[1], st[2], fl[0], fl[1], fl[2]);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: the energy restitution falls as the height rises",
+  fx =
+      new_finding(f, &nf, "III.A", "stiff: the energy restitution falls as the height rises",
                   "Also, the energy restitution decreases for larger falling heights, i.e. more energy is dissipated.");
   fx->status = finding_status(ER(&stiffres[0]) > ER(&stiffres[1]) && ER(&stiffres[1]) > ER(&stiffres[2]));
-  DET(fx, "5/10/15 cm: %.2f, %.2f, %.2f %% (paper 17.15, 13.12, 11.05)", ER(&stiffres[0]), ER(&stiffres[1]), ER(&stiffres[2]));
-  fx = new_finding(f, &nf, "III.A", "stiff: above 5 cm the ankle motor is at risk (critical height at most 5 cm)",
-                  "Finally, based on the peak torques given in the table it can be concluded that dropping a such stiff "
-                  "robot from heights larger than 5 cm can cause critical damage to the ankle motor.");
+  DET(fx, "5/10/15 cm: %.2f, %.2f, %.2f %% (paper 17.15, 13.12, 11.05)", ER(&stiffres[0]), ER(&stiffres[1]),
+      ER(&stiffres[2]));
+  fx = new_finding(
+      f, &nf, "III.A", "stiff: above 5 cm the ankle motor is at risk (critical height at most 5 cm)",
+      "Finally, based on the peak torques given in the table it can be concluded that dropping a such stiff "
+      "robot from heights larger than 5 cm can cause critical damage to the ankle motor.");
   fitted(fx, kFitStiff);
   if (critical) {
     fx->status = finding_status(crit[0] <= 0.05);
@@ -812,21 +942,27 @@ int study_seed003(int argc, char** argv) {
     fx->status = finding_status(stiffres[0].max_gearbox > base.limit);
     DET(fx, "5 cm: %.2f N m (critical heights not run: --no-critical)", stiffres[0].max_gearbox);
   }
-  fx = new_finding(f, &nf, "III.A", "stiff: one bounce at every height",
-                  "Note also that regardless of the falling height only one bounce is initiated by the first impact which "
-                  "explains the small energy restitution ratios.");
+  fx = new_finding(
+      f, &nf, "III.A", "stiff: one bounce at every height",
+      "Note also that regardless of the falling height only one bounce is initiated by the first impact which "
+      "explains the small energy restitution ratios.");
   fx->status = finding_status(stiffres[0].nbounce == 1 && stiffres[1].nbounce == 1 && stiffres[2].nbounce == 1);
-  DET(fx, "bounces at 5/10/15 cm: %d, %d, %d (bounce criteria, unpublished: --sensitivity rows bounce_clearance, "
-         "bounce_min_flight)", stiffres[0].nbounce, stiffres[1].nbounce, stiffres[2].nbounce);
+  DET(fx,
+      "bounces at 5/10/15 cm: %d, %d, %d (bounce criteria, unpublished: --sensitivity rows bounce_clearance, "
+      "bounce_min_flight)",
+      stiffres[0].nbounce, stiffres[1].nbounce, stiffres[2].nbounce);
   // --- III.B, the b-SEA robot
   if (critical) { // the critical heights (skipped with --no-critical, and these findings with them)
-    fx = new_finding(f, &nf, "III.B", "b-SEA (87 N m/rad): gearbox limit reached at about 25 cm",
-                     "In contrast to the stiff robot, here the falling heights can be up to 25 cm before the torques acting "
-                     "on the motor gearboxes enter the range of critical values potentially damaging the motors.");
+    fx = new_finding(
+        f, &nf, "III.B", "b-SEA (87 N m/rad): gearbox limit reached at about 25 cm",
+        "In contrast to the stiff robot, here the falling heights can be up to 25 cm before the torques acting "
+        "on the motor gearboxes enter the range of critical values potentially damaging the motors.");
     // the paper's heights are multiples of 5 cm: 25 cm passes and 30 cm does not
     fx->status = finding_status(crit[1] >= 0.25 && crit[1] < 0.30);
-    DET(fx, "critical height %.3f m; criterion: in [0.25, 0.30) m (25 cm passes, the next 5 cm step does not); "
-            "bsea_ratio moves it (--sensitivity)", crit[1]);
+    DET(fx,
+        "critical height %.3f m; criterion: in [0.25, 0.30) m (25 cm passes, the next 5 cm step does not); "
+        "bsea_ratio moves it (--sensitivity)",
+        crit[1]);
     fx = new_finding(f, &nf, "III.B", "b-SEA: less stiff joints allow larger drops",
                      "The falling heights can be however also even larger for less stiffer joints.");
     fx->status = finding_status(crit[3] > crit[1]);
@@ -839,17 +975,19 @@ int study_seed003(int argc, char** argv) {
       gs[i] = stiffres[i].peak_grf_leg;
     }
     fx = new_finding(f, &nf, "III.B", "b-SEA: the GRF peak rises more slowly with the height than the stiff robot's",
-                    "As for the GRF peaks, it can be noted that they increase less quickly than for the stiff robot.");
+                     "As for the GRF peaks, it can be noted that they increase less quickly than for the stiff robot.");
     fitted(fx, "the stiff robot's GRF was a calibration target (spr_biobiped_calibrate); the b-SEA's is predicted");
     fx->status = finding_status(gb[2] - gb[0] < gs[2] - gs[0]);
-    DET(fx, "5 -> 15 cm, one leg: b-SEA %.0f -> %.0f N (+%.0f), stiff %.0f -> %.0f N (+%.0f)", gb[0], gb[2], gb[2] - gb[0],
-        gs[0], gs[2], gs[2] - gs[0]);
-    fx = new_finding(f, &nf, "III.B", "b-SEA: the GRF peak is already lower at 5 cm and stays lower",
-                    "At 5 cm they are already significantly smaller and increase slower than for the stiff robot at larger "
-                    "falling heights.");
+    DET(fx, "5 -> 15 cm, one leg: b-SEA %.0f -> %.0f N (+%.0f), stiff %.0f -> %.0f N (+%.0f)", gb[0], gb[2],
+        gb[2] - gb[0], gs[0], gs[2], gs[2] - gs[0]);
+    fx = new_finding(
+        f, &nf, "III.B", "b-SEA: the GRF peak is already lower at 5 cm and stays lower",
+        "At 5 cm they are already significantly smaller and increase slower than for the stiff robot at larger "
+        "falling heights.");
     fitted(fx, "the stiff robot's GRF was a calibration target (spr_biobiped_calibrate); the b-SEA's is predicted");
     fx->status = finding_status(gb[0] < gs[0] && gb[1] < gs[1] && gb[2] < gs[2] && gb[2] - gb[0] < gs[2] - gs[0]);
-    DET(fx, "one leg, 5/10/15 cm: b-SEA %.0f/%.0f/%.0f N, stiff %.0f/%.0f/%.0f N", gb[0], gb[1], gb[2], gs[0], gs[1], gs[2]);
+    DET(fx, "one leg, 5/10/15 cm: b-SEA %.0f/%.0f/%.0f N, stiff %.0f/%.0f/%.0f N", gb[0], gb[1], gb[2], gs[0], gs[1],
+        gs[2]);
   }
   for (int k = 0; k < 2; k++) {
     // Table III's joint torques against Table II's gearbox torques at 15 cm agree within 14.5 %
@@ -861,44 +999,52 @@ int study_seed003(int argc, char** argv) {
         double e = rel(bsea[i].bounce[0].peak_joint[g], stiffres[i].bounce[0].peak_gearbox[g]);
         if (e > w) w = e, wi = i, wg = g;
       }
-    fx = new_finding(f, &nf, "III.B",
-                    k ? "b-SEA joint torques = stiff gearbox torques at 5 and 10 cm as well"
-                      : "b-SEA joint torques at 15 cm agree very well with the stiff robot's gearbox torques",
-                    k ? "This is also true for the other falling heights the stiff robot was tested at."
-                      : "It can be also recognized that the torques at the joints agree very well with the torques on the "
-                        "motor of the stiff robot at this falling height proving the same simulation conditions and setup "
-                        "for each study.");
+    fx = new_finding(
+        f, &nf, "III.B",
+        k ? "b-SEA joint torques = stiff gearbox torques at 5 and 10 cm as well"
+          : "b-SEA joint torques at 15 cm agree very well with the stiff robot's gearbox torques",
+        k ? "This is also true for the other falling heights the stiff robot was tested at."
+          : "It can be also recognized that the torques at the joints agree very well with the torques on the "
+            "motor of the stiff robot at this falling height proving the same simulation conditions and setup "
+            "for each study.");
     fitted(fx, kFitStiff);
     fx->status = finding_status(w <= 0.15);
-    DET(fx, "%s: b-SEA joint ankle/knee/hip %.2f/%.2f/%.2f vs stiff gearbox %.2f/%.2f/%.2f N m; largest difference %.1f %% "
-           "(%s at %.0f cm); criterion: within 15 %% (the paper's own at 15 cm: 10.7/8.1/14.5 %%)",
+    DET(fx,
+        "%s: b-SEA joint ankle/knee/hip %.2f/%.2f/%.2f vs stiff gearbox %.2f/%.2f/%.2f N m; largest difference %.1f %% "
+        "(%s at %.0f cm); criterion: within 15 %% (the paper's own at 15 cm: 10.7/8.1/14.5 %%)",
         k ? "10 cm" : "15 cm", bsea[hi].bounce[0].peak_joint[2], bsea[hi].bounce[0].peak_joint[1],
-        bsea[hi].bounce[0].peak_joint[0], stiffres[hi].bounce[0].peak_gearbox[2], stiffres[hi].bounce[0].peak_gearbox[1],
-        stiffres[hi].bounce[0].peak_gearbox[0], 100 * w,
-        kJointName[wg], 100 * kH[wi]);
+        bsea[hi].bounce[0].peak_joint[0], stiffres[hi].bounce[0].peak_gearbox[2],
+        stiffres[hi].bounce[0].peak_gearbox[1], stiffres[hi].bounce[0].peak_gearbox[0], 100 * w, kJointName[wg],
+        100 * kH[wi]);
   }
-  fx = new_finding(f, &nf, "III.B", "b-SEA: the restitution rises with the compliance and falls with the height",
+  fx =
+      new_finding(f, &nf, "III.B", "b-SEA: the restitution rises with the compliance and falls with the height",
                   "Note that the energy restitution ratio increases with joint compliance, it decreases with increased "
                   "falling height.");
   fx->status = finding_status(ER(&t3[0]) > ER(&t3[1]) && ER(&t3[1]) > ER(&t3[2]) && ER(&t3[2]) > ER(&t3[3]) &&
-                             ER(&bsea[0]) > ER(&bsea[1]) && ER(&bsea[1]) > ER(&bsea[2]));
-  DET(fx, "15 cm x1/5/10/20: %.2f, %.2f, %.2f, %.2f %% (paper 26.9, 12.71, 11.33, 10.71); 1 x at 5/10/15 cm: %.2f, %.2f, %.2f %%",
+                              ER(&bsea[0]) > ER(&bsea[1]) && ER(&bsea[1]) > ER(&bsea[2]));
+  DET(fx,
+      "15 cm x1/5/10/20: %.2f, %.2f, %.2f, %.2f %% (paper 26.9, 12.71, 11.33, 10.71); 1 x at 5/10/15 cm: %.2f, %.2f, "
+      "%.2f %%",
       ER(&t3[0]), ER(&t3[1]), ER(&t3[2]), ER(&t3[3]), ER(&bsea[0]), ER(&bsea[1]), ER(&bsea[2]));
-  fx = new_finding(f, &nf, "III.B", "b-SEA x1 -> x20: the restitution falls rapidly and the bounces go from two to one",
-                  "It can be noticed that the energy restitution ratio diminishes rapidly with higher joint stiffness, and "
-                  "with it also the number of bounces from two to one.");
+  fx = new_finding(
+      f, &nf, "III.B", "b-SEA x1 -> x20: the restitution falls rapidly and the bounces go from two to one",
+      "It can be noticed that the energy restitution ratio diminishes rapidly with higher joint stiffness, and "
+      "with it also the number of bounces from two to one.");
   fx->status = finding_status(ER(&t3[0]) > ER(&t3[1]) && ER(&t3[1]) > ER(&t3[2]) && ER(&t3[2]) > ER(&t3[3]) &&
-                             t3[0].nbounce == 2 && t3[1].nbounce == 1 && t3[2].nbounce == 1 && t3[3].nbounce == 1);
+                              t3[0].nbounce == 2 && t3[1].nbounce == 1 && t3[2].nbounce == 1 && t3[3].nbounce == 1);
   DET(fx, "x1/5/10/20: restitution %.2f, %.2f, %.2f, %.2f %%, bounces %d, %d, %d, %d (paper 2, 1, 1, 1)", ER(&t3[0]),
       ER(&t3[1]), ER(&t3[2]), ER(&t3[3]), t3[0].nbounce, t3[1].nbounce, t3[2].nbounce, t3[3].nbounce);
-  fx = new_finding(f, &nf, "III.B", "b-SEA x20 approximately rebounds like the stiff robot",
-                  "Further it can be read off of the curves in Fig. 6 and of the numbers in Table III that joint "
-                  "stiffness values of around 20 x 87 Nnyrad approximately yield the passive rebound behavior of the stiff "
-                  "robot.");
+  fx = new_finding(
+      f, &nf, "III.B", "b-SEA x20 approximately rebounds like the stiff robot",
+      "Further it can be read off of the curves in Fig. 6 and of the numbers in Table III that joint "
+      "stiffness values of around 20 x 87 Nnyrad approximately yield the passive rebound behavior of the stiff "
+      "robot.");
   fx->status = finding_status(t3[3].nbounce == stiffres[2].nbounce &&
-                             fabs(ER(&t3[3]) - ER(&stiffres[2])) < fabs(ER(&t3[2]) - ER(&stiffres[2])));
-  DET(fx, "15 cm: %d vs %d bounces; restitution x10 %.2f, x20 %.2f, stiff %.2f %%; criterion: the same bounce count and "
-         "x20 nearer the stiff robot than x10",
+                              fabs(ER(&t3[3]) - ER(&stiffres[2])) < fabs(ER(&t3[2]) - ER(&stiffres[2])));
+  DET(fx,
+      "15 cm: %d vs %d bounces; restitution x10 %.2f, x20 %.2f, stiff %.2f %%; criterion: the same bounce count and "
+      "x20 nearer the stiff robot than x10",
       t3[3].nbounce, stiffres[2].nbounce, ER(&t3[2]), ER(&t3[3]), ER(&stiffres[2]));
   {
     double s20[NMET], sst[NMET], worst = 0;
@@ -912,78 +1058,97 @@ int study_seed003(int argc, char** argv) {
       if (rel(s20[m], sst[m]) > worst) worst = rel(s20[m], sst[m]), wm = m;
     }
     fx = new_finding(f, &nf, "III.B", "b-SEA x20: each rebound criterion very close to the stiff robot's",
-                    "The values for each performance criteria are very close.");
+                     "The values for each performance criteria are very close.");
     fitted(fx, "the stiff robot's GRF and flight phase were calibration targets (spr_biobiped_calibrate)");
     fx->status = finding_status(worst <= 0.194);
-    DET(fx, "largest difference %.1f %% (%s: %.4g vs %.4g); criterion: within the paper's own largest x20-vs-stiff difference, "
-           "19.4 %% (hopping height 0.043 vs 0.036 m)", 100 * worst, kMetName[wm], s20[wm], sst[wm]);
+    DET(fx,
+        "largest difference %.1f %% (%s: %.4g vs %.4g); criterion: within the paper's own largest x20-vs-stiff "
+        "difference, "
+        "19.4 %% (hopping height 0.043 vs 0.036 m)",
+        100 * worst, kMetName[wm], s20[wm], sst[wm]);
   }
   // --- III.C, BioBiped1
-  fx = new_finding(f, &nf, "III.C", "BioBiped1: drops up to at least 1.4 m stay under the 12 N m gearbox limit",
-                  "The falling heights can go up to at least 1.4 m without running the risk of exceeding the maximum "
-                  "possible motor torque values, assuming that the segments and the overall mechanics are robust enough for "
-                  "the impact forces occurring at these heights which amount to approximately 13 times the body weight of "
-                  "BioBiped1.");
+  fx = new_finding(
+      f, &nf, "III.C", "BioBiped1: drops up to at least 1.4 m stay under the 12 N m gearbox limit",
+      "The falling heights can go up to at least 1.4 m without running the risk of exceeding the maximum "
+      "possible motor torque values, assuming that the segments and the overall mechanics are robust enough for "
+      "the impact forces occurring at these heights which amount to approximately 13 times the body weight of "
+      "BioBiped1.");
   fx->model = kLossesOn;
   fx->status = finding_status(l14->max_gearbox <= base.limit && (!critical || crit[4] >= 1.4));
   DET(fx, "losses on: largest gearbox peak at 1.4 m %.2f N m, critical height %.3f m; lossless: %.2f N m, %.3f m",
       l14->max_gearbox, critical ? crit[4] : NA, bb1[3].max_gearbox, critical ? crit[2] : NA);
-  fx = new_finding(f, &nf, "III.C", "BioBiped1 at 1.4 m: impact forces about 13 times the body weight",
-                  f[nf - 1].quote);
-  fitted(fx, "the body weight is the total mass, whose mass scale was fitted to Table II's peak GRF and flight "
-             "(spr_biobiped_calibrate)");
+  fx =
+      new_finding(f, &nf, "III.C", "BioBiped1 at 1.4 m: impact forces about 13 times the body weight", f[nf - 1].quote);
+  fitted(fx,
+         "the body weight is the total mass, whose mass scale was fitted to Table II's peak GRF and flight "
+         "(spr_biobiped_calibrate)");
   {
     double bw = mtot * g0, a = bb1[3].peak_grf / bw, b = l14->peak_grf / bw;
     fx->status = finding_status(fabs(a - 13) <= 0.15 * 13);
-    DET(fx, "peak GRF of both legs at 1.4 m %.0f N = %.1f x body weight (%.2f kg; one leg %.1f x); with the losses on %.1f x; "
-           "criterion: within 15 %% of 13", bb1[3].peak_grf, a, mtot, bb1[3].peak_grf_leg / bw, b);
+    DET(fx,
+        "peak GRF of both legs at 1.4 m %.0f N = %.1f x body weight (%.2f kg; one leg %.1f x); with the losses on %.1f "
+        "x; "
+        "criterion: within 15 %% of 13",
+        bb1[3].peak_grf, a, mtot, bb1[3].peak_grf_leg / bw, b);
   }
   {
     double r = bb1[3].max_gearbox / bb1[0].max_gearbox;
-    fx = new_finding(f, &nf, "III.C", "BioBiped1: the gearbox torques rise only very slowly with the height",
-                    "Further, increasing the falling heights leads only very slowly to increased torques at the gearboxes.");
+    fx = new_finding(
+        f, &nf, "III.C", "BioBiped1: the gearbox torques rise only very slowly with the height",
+        "Further, increasing the falling heights leads only very slowly to increased torques at the gearboxes.");
     // a linear spring's peak force grows with the impact speed, sqrt(h): 3.74 fx from 0.1 to 1.4 m
     fx->status = finding_status(r < sqrt(1.4 / 0.1));
-    DET(fx, "largest gearbox peak 0.1/0.4/1.0/1.4 m: %.2f/%.2f/%.2f/%.2f N m, %.2f x from 0.1 to 1.4 m; criterion: under the "
-           "impact speed's %.2f x (a linear spring's growth)",
+    DET(fx,
+        "largest gearbox peak 0.1/0.4/1.0/1.4 m: %.2f/%.2f/%.2f/%.2f N m, %.2f x from 0.1 to 1.4 m; criterion: under "
+        "the "
+        "impact speed's %.2f x (a linear spring's growth)",
         bb1[0].max_gearbox, bb1[1].max_gearbox, bb1[2].max_gearbox, bb1[3].max_gearbox, r, sqrt(1.4 / 0.1));
   }
   fx = new_finding(f, &nf, "III.C", "BioBiped1: gearbox torques start much lower than the b-SEA robot's",
-                  "The values start already at a much lower level for the BioBiped1 robot compared to the b-SEA robot "
-                  "which is due to the softer knee and ankle stiffness values.");
-  fx->status = finding_status(bb1[0].peak_gearbox[2] < bsea[1].peak_gearbox[2] && bb1[0].peak_gearbox[1] < bsea[1].peak_gearbox[1]);
+                   "The values start already at a much lower level for the BioBiped1 robot compared to the b-SEA robot "
+                   "which is due to the softer knee and ankle stiffness values.");
+  fx->status = finding_status(bb1[0].peak_gearbox[2] < bsea[1].peak_gearbox[2] &&
+                              bb1[0].peak_gearbox[1] < bsea[1].peak_gearbox[1]);
   DET(fx, "10 cm, ankle/knee gearbox: BioBiped1 %.2f/%.2f vs b-SEA %.2f/%.2f N m (15 cm: %.2f/%.2f vs %.2f/%.2f)",
-      bb1[0].peak_gearbox[2], bb1[0].peak_gearbox[1], bsea[1].peak_gearbox[2], bsea[1].peak_gearbox[1], s1->peak_gearbox[2],
-      s1->peak_gearbox[1], bsea[2].peak_gearbox[2], bsea[2].peak_gearbox[1]);
+      bb1[0].peak_gearbox[2], bb1[0].peak_gearbox[1], bsea[1].peak_gearbox[2], bsea[1].peak_gearbox[1],
+      s1->peak_gearbox[2], s1->peak_gearbox[1], bsea[2].peak_gearbox[2], bsea[2].peak_gearbox[1]);
   {
     int ok = 1;
     for (int i = 0; i < 4; i++)
       for (int g = 1; g < 3; g++) ok &= bb1[i].peak_joint[g] >= 2 * bb1[i].peak_gearbox[g];
-    fx = new_finding(f, &nf, "III.C", "BioBiped1: joint torques become extremely large while the motor torques stay small",
-                    "It should be also noted that the torques on the joints, $\\tau_{e, \\mathrm{Hip}}$, $\\tau_{e, "
-                    "\\mathrm{Kne}}$, $\\tau_{e, \\mathrm{Ank}}$, become extremely large while the torques on the motors "
-                    "remain relatively small.");
+    fx = new_finding(
+        f, &nf, "III.C", "BioBiped1: joint torques become extremely large while the motor torques stay small",
+        "It should be also noted that the torques on the joints, $\\tau_{e, \\mathrm{Hip}}$, $\\tau_{e, "
+        "\\mathrm{Kne}}$, $\\tau_{e, \\mathrm{Ank}}$, become extremely large while the torques on the motors "
+        "remain relatively small.");
     fitted(fx, kFitPulley);
     fx->status = finding_status(ok);
-    DET(fx, "1.4 m: knee joint %.2f vs gearbox %.2f, ankle %.2f vs %.2f N m; criterion: knee and ankle joint torques at least "
-           "twice the gearbox's at every height", bb1[3].peak_joint[1], bb1[3].peak_gearbox[1], bb1[3].peak_joint[2],
-        bb1[3].peak_gearbox[2]);
+    DET(fx,
+        "1.4 m: knee joint %.2f vs gearbox %.2f, ankle %.2f vs %.2f N m; criterion: knee and ankle joint torques at "
+        "least "
+        "twice the gearbox's at every height",
+        bb1[3].peak_joint[1], bb1[3].peak_gearbox[1], bb1[3].peak_joint[2], bb1[3].peak_gearbox[2]);
   }
   {
     double gj = bb1[3].peak_joint[1] / bb1[0].peak_joint[1], gm = bb1[3].peak_gearbox[1] / bb1[0].peak_gearbox[1];
     double ga = bb1[3].peak_joint[2] / bb1[0].peak_joint[2], gma = bb1[3].peak_gearbox[2] / bb1[0].peak_gearbox[2];
-    fx = new_finding(f, &nf, "III.C", "BioBiped1: gearbox torques do not grow by the joint torques' ratio",
+    fx =
+        new_finding(f, &nf, "III.C", "BioBiped1: gearbox torques do not grow by the joint torques' ratio",
                     "Especially they do not increase by the same ratio as the joint torques which is due to the highly "
                     "nonlinear actuation.");
     fx->status = finding_status(fabs(gj / gm - 1) > 0.1 || fabs(ga / gma - 1) > 0.1);
-    DET(fx, "0.1 -> 1.4 m: knee joint x %.2f, gearbox x %.2f; ankle joint x %.2f, gearbox x %.2f; criterion: the growths "
-           "differ by more than 10 %% at the knee or the ankle", gj, gm, ga, gma);
+    DET(fx,
+        "0.1 -> 1.4 m: knee joint x %.2f, gearbox x %.2f; ankle joint x %.2f, gearbox x %.2f; criterion: the growths "
+        "differ by more than 10 %% at the knee or the ankle",
+        gj, gm, ga, gma);
   }
   {
     double r = bb1[2].peak_joint[1] / bb1[2].peak_gearbox[1];
-    fx = new_finding(f, &nf, "III.C", "BioBiped1 at 1 m: knee joint torque almost three times the motor's",
-                    "For instance, at the falling height of 1 m the torques on the knee joint are almost three times higher "
-                    "than on the coupled motor.");
+    fx = new_finding(
+        f, &nf, "III.C", "BioBiped1 at 1 m: knee joint torque almost three times the motor's",
+        "For instance, at the falling height of 1 m the torques on the knee joint are almost three times higher "
+        "than on the coupled motor.");
     fitted(fx, kFitPulley);
     fx->status = finding_status(r >= 2.5 && r < 3.5);
     DET(fx, "1 m: knee joint %.2f vs gearbox %.2f N m, ratio %.2f; criterion: rounds to 3", bb1[2].peak_joint[1],
@@ -997,17 +1162,21 @@ int study_seed003(int argc, char** argv) {
       opp &= (ER(&bb1[i + 1]) - ER(&bb1[i])) * (bb1[i + 1].max_gearbox - bb1[i].max_gearbox) < 0;
     }
     char hs[256];
-    snprintf(hs, sizeof hs, "0.1/0.4/1.0/1.4 m: restitution %.1f/%.1f/%.1f/%.1f %%, bounces %d/%d/%d/%d, largest gearbox peak "
-             "%.2f/%.2f/%.2f/%.2f N m", ER(&bb1[0]), ER(&bb1[1]), ER(&bb1[2]), ER(&bb1[3]), bb1[0].nbounce, bb1[1].nbounce,
-             bb1[2].nbounce, bb1[3].nbounce, bb1[0].max_gearbox, bb1[1].max_gearbox, bb1[2].max_gearbox, bb1[3].max_gearbox);
+    snprintf(hs, sizeof hs,
+             "0.1/0.4/1.0/1.4 m: restitution %.1f/%.1f/%.1f/%.1f %%, bounces %d/%d/%d/%d, largest gearbox peak "
+             "%.2f/%.2f/%.2f/%.2f N m",
+             ER(&bb1[0]), ER(&bb1[1]), ER(&bb1[2]), ER(&bb1[3]), bb1[0].nbounce, bb1[1].nbounce, bb1[2].nbounce,
+             bb1[3].nbounce, bb1[0].max_gearbox, bb1[1].max_gearbox, bb1[2].max_gearbox, bb1[3].max_gearbox);
     fx = new_finding(f, &nf, "III.C", "BioBiped1 over the heights: the restitution moves against the gearbox torques",
-                    "Note also that the energy restitution change seems to run counter to the value changes of "
-                    "$\\tau_{\\rm e,M\\,Ank},\\,\\tau_{\\rm e,M\\,Kne},$ and $\\tau_{\\rm e,M\\,Hip}.$");
+                     "Note also that the energy restitution change seems to run counter to the value changes of "
+                     "$\\tau_{\\rm e,M\\,Ank},\\,\\tau_{\\rm e,M\\,Kne},$ and $\\tau_{\\rm e,M\\,Hip}.$");
     fx->status = finding_status(opp);
     DET(fx, "%s; criterion: opposite signs between consecutive heights", hs);
-    fx = new_finding(f, &nf, "III.C", "BioBiped1 over the heights: restitution falls, bounces go from one to two, gearbox "
-                    "torques rise", "As the energy restitution decreases, the number of bounces increases from one to two "
-                    "and the torques at the gearbox continuously increase.");
+    fx = new_finding(f, &nf, "III.C",
+                     "BioBiped1 over the heights: restitution falls, bounces go from one to two, gearbox "
+                     "torques rise",
+                     "As the energy restitution decreases, the number of bounces increases from one to two "
+                     "and the torques at the gearbox continuously increase.");
     int nb_ok = bb1[0].nbounce == 1 && bb1[3].nbounce == 2;
     for (int i = 0; i + 1 < 4; i++) nb_ok &= bb1[i + 1].nbounce >= bb1[i].nbounce;
     fx->status = finding_status(dec && inc && nb_ok);
@@ -1018,74 +1187,97 @@ int study_seed003(int argc, char** argv) {
     // appears: between the highest restitution with one bounce and the lowest with two or more
     double hi1[2] = {-1, -1}, lo2[2] = {1e9, 1e9};
     for (int i = 0; i < 4; i++) { // b-SEA: Table III's four stiffnesses
-      if (t3[i].nbounce == 1) hi1[0] = fmax(hi1[0], ER(&t3[i]));
-      else if (t3[i].nbounce > 1) lo2[0] = fmin(lo2[0], ER(&t3[i]));
+      if (t3[i].nbounce == 1)
+        hi1[0] = fmax(hi1[0], ER(&t3[i]));
+      else if (t3[i].nbounce > 1)
+        lo2[0] = fmin(lo2[0], ER(&t3[i]));
     }
     for (int i = 0; i < 4; i++) { // BioBiped1: Fig. 7's heights and 1 m
-      if (bb1[i].nbounce == 1) hi1[1] = fmax(hi1[1], ER(&bb1[i]));
-      else if (bb1[i].nbounce > 1) lo2[1] = fmin(lo2[1], ER(&bb1[i]));
+      if (bb1[i].nbounce == 1)
+        hi1[1] = fmax(hi1[1], ER(&bb1[i]));
+      else if (bb1[i].nbounce > 1)
+        lo2[1] = fmin(lo2[1], ER(&bb1[i]));
     }
     int ok = 1;
     for (int k = 0; k < 2; k++) ok &= hi1[k] >= 0 && lo2[k] < 1e9 && hi1[k] - 3 <= 28 && 28 <= lo2[k] + 3;
-    fx = new_finding(f, &nf, "III.C", "b-SEA and BioBiped1: the second bounce appears at the same restitution, about 28 %",
-                    "Interestingly the increase of bounces can be detected both for the b-SEA and BioBiped1 robot at almost "
-                    "the same ratio of 28 % despite the different joint stiffness values.");
+    fx = new_finding(
+        f, &nf, "III.C", "b-SEA and BioBiped1: the second bounce appears at the same restitution, about 28 %",
+        "Interestingly the increase of bounces can be detected both for the b-SEA and BioBiped1 robot at almost "
+        "the same ratio of 28 % despite the different joint stiffness values.");
     fx->status = finding_status(ok);
     char b[2][96];
     for (int k = 0; k < 2; k++) {
-      if (hi1[k] < 0 || lo2[k] >= 1e9) snprintf(b[k], sizeof b[k], "no change of the bounce count (%s)",
-                                                 hi1[k] < 0 ? "two or more in every run" : "one in every run");
-      else snprintf(b[k], sizeof b[k], "one bounce up to %.1f %%, two or more from %.1f %%", hi1[k], lo2[k]);
+      if (hi1[k] < 0 || lo2[k] >= 1e9)
+        snprintf(b[k], sizeof b[k], "no change of the bounce count (%s)",
+                 hi1[k] < 0 ? "two or more in every run" : "one in every run");
+      else
+        snprintf(b[k], sizeof b[k], "one bounce up to %.1f %%, two or more from %.1f %%", hi1[k], lo2[k]);
     }
-    DET(fx, "the ratio read as the first bounce's restitution at which a second bounce appears; b-SEA (Table III's four "
-           "stiffnesses): %s; BioBiped1 Set 1 (0.1, 0.4, 1.0, 1.4 m): %s; criterion: 28 %% inside both brackets (3 points "
-           "of slack)", b[0], b[1]);
+    DET(fx,
+        "the ratio read as the first bounce's restitution at which a second bounce appears; b-SEA (Table III's four "
+        "stiffnesses): %s; BioBiped1 Set 1 (0.1, 0.4, 1.0, 1.4 m): %s; criterion: 28 %% inside both brackets (3 points "
+        "of slack)",
+        b[0], b[1]);
   }
   // Table IV: Set 1 against Set 2 (lossless; with the losses in the details)
   fx = new_finding(f, &nf, "III.C", "BioBiped1: the restitution rises from Set 1 to the stiffer Set 2",
-                  "At first sight it might be not quite understandable why the energy restitution ratio rises for "
-                  "increased joint stiffness in knee and ankle joints.");
+                   "At first sight it might be not quite understandable why the energy restitution ratio rises for "
+                   "increased joint stiffness in knee and ankle joints.");
   fx->status = finding_status(ER(s2) > ER(s1));
-  DET(fx, "first bounce: Set 1 %.2f %%, Set 2 %.2f %% (paper 31.3, 44.61); with the losses on %.2f, %.2f %%", ER(s1), ER(s2),
-      ER(l1), ER(l2));
-  fx = new_finding(f, &nf, "III.C", "BioBiped1: the bounces increase up to four (Set 1 once, Set 2 four times; Table IV)",
-                  "Also the number of bounces increases up to four.");
+  DET(fx, "first bounce: Set 1 %.2f %%, Set 2 %.2f %% (paper 31.3, 44.61); with the losses on %.2f, %.2f %%", ER(s1),
+      ER(s2), ER(l1), ER(l2));
+  fx = new_finding(f, &nf, "III.C",
+                   "BioBiped1: the bounces increase up to four (Set 1 once, Set 2 four times; Table IV)",
+                   "Also the number of bounces increases up to four.");
   fx->status = finding_status(s1->nbounce == 1 && s2->nbounce == 4);
-  DET(fx, "Set 1 / Set 2: %d / %d bounces (paper 1 / 4); with the losses on (--losses on): %d / %d; no loss setting "
-         "sprung has gives both (tendon_c, tendon_mu: --sensitivity)", s1->nbounce, s2->nbounce, l1->nbounce, l2->nbounce);
-  fx = new_finding(f, &nf, "III.C", "BioBiped1: Set 2 hops higher with more ground clearance than Set 1",
-                  "In fact, the whole passive movement seem to become more dynamic, with larger hopping heights and ground "
-                  "clearances.");
+  DET(fx,
+      "Set 1 / Set 2: %d / %d bounces (paper 1 / 4); with the losses on (--losses on): %d / %d; no loss setting "
+      "sprung has gives both (tendon_c, tendon_mu: --sensitivity)",
+      s1->nbounce, s2->nbounce, l1->nbounce, l2->nbounce);
+  fx = new_finding(
+      f, &nf, "III.C", "BioBiped1: Set 2 hops higher with more ground clearance than Set 1",
+      "In fact, the whole passive movement seem to become more dynamic, with larger hopping heights and ground "
+      "clearances.");
   fx->status = finding_status(s2->bounce[0].hopping_height > s1->bounce[0].hopping_height &&
-                             s2->bounce[0].ground_clearance > s1->bounce[0].ground_clearance);
-  DET(fx, "first bounce, Set 2 vs Set 1: hop %.3f vs %.3f m, clearance %.3f vs %.3f m (paper 0.118 vs 0.11, 0.066 vs 0.032); "
-         "with the losses on: hop %.3f vs %.3f m", s2->bounce[0].hopping_height, s1->bounce[0].hopping_height,
-      s2->bounce[0].ground_clearance, s1->bounce[0].ground_clearance, l2->nbounce ? l2->bounce[0].hopping_height : NA,
+                              s2->bounce[0].ground_clearance > s1->bounce[0].ground_clearance);
+  DET(fx,
+      "first bounce, Set 2 vs Set 1: hop %.3f vs %.3f m, clearance %.3f vs %.3f m (paper 0.118 vs 0.11, 0.066 vs "
+      "0.032); "
+      "with the losses on: hop %.3f vs %.3f m",
+      s2->bounce[0].hopping_height, s1->bounce[0].hopping_height, s2->bounce[0].ground_clearance,
+      s1->bounce[0].ground_clearance, l2->nbounce ? l2->bounce[0].hopping_height : NA,
       l1->nbounce ? l1->bounce[0].hopping_height : NA);
   fx = new_finding(f, &nf, "III.C", "BioBiped1: the knee and ankle motor peaks rise from Set 1 to Set 2",
-                  "Only the increase in peak torques on the motors indicates the increased joint stiffness.");
+                   "Only the increase in peak torques on the motors indicates the increased joint stiffness.");
   fx->status = finding_status(s2->bounce[0].peak_gearbox[2] > s1->bounce[0].peak_gearbox[2] &&
-                             s2->bounce[0].peak_gearbox[1] > s1->bounce[0].peak_gearbox[1]);
-  DET(fx, "first bounce, Set 1 -> Set 2: ankle %.2f -> %.2f, knee %.2f -> %.2f N m (paper 4.52 -> 6.77, 3.85 -> 5.63; the "
-         "stiffened joints)", s1->bounce[0].peak_gearbox[2], s2->bounce[0].peak_gearbox[2], s1->bounce[0].peak_gearbox[1],
+                              s2->bounce[0].peak_gearbox[1] > s1->bounce[0].peak_gearbox[1]);
+  DET(fx,
+      "first bounce, Set 1 -> Set 2: ankle %.2f -> %.2f, knee %.2f -> %.2f N m (paper 4.52 -> 6.77, 3.85 -> 5.63; the "
+      "stiffened joints)",
+      s1->bounce[0].peak_gearbox[2], s2->bounce[0].peak_gearbox[2], s1->bounce[0].peak_gearbox[1],
       s2->bounce[0].peak_gearbox[1]);
   {
     double p1, dip, p2;
     int ok = grf_double_peak(&recs[7], &p1, &dip, &p2);
-    fx = new_finding(f, &nf, "III.C", "BioBiped1 Set 1: the GRF dips slightly before a second, higher peak (Fig. 8)",
-                    "By analyzing the curves plotted in Fig. 8 we recognize that due to the soft ankle joint and the "
-                    "nonlinear actuation dynamics the GRF slightly decrease before going up to a second even higher peak.");
+    fx = new_finding(
+        f, &nf, "III.C", "BioBiped1 Set 1: the GRF dips slightly before a second, higher peak (Fig. 8)",
+        "By analyzing the curves plotted in Fig. 8 we recognize that due to the soft ankle joint and the "
+        "nonlinear actuation dynamics the GRF slightly decrease before going up to a second even higher peak.");
     fx->status = finding_status(ok);
-    DET(fx, "first stance, both legs: first peak %.0f N, dip to %.0f N, then %.0f N; criterion: a dip of at least 1 %% of the "
-           "largest peak between a first peak and a higher one", p1, dip, p2);
+    DET(fx,
+        "first stance, both legs: first peak %.0f N, dip to %.0f N, then %.0f N; criterion: a dip of at least 1 %% of "
+        "the "
+        "largest peak between a first peak and a higher one",
+        p1, dip, p2);
   }
   {
     double d1[3], d2[3];
     hold_error(&recs[7], d1);
     hold_error(&recs[8], d2);
-    fx = new_finding(f, &nf, "III.C", "BioBiped1: Set 2 holds the initial joint positions much better than Set 1 (Fig. 8)",
-                    "As can be seen in the curves of Fig. 8 the original positions are held much better by the stiffer "
-                    "configured robot (Set 2).");
+    fx = new_finding(
+        f, &nf, "III.C", "BioBiped1: Set 2 holds the initial joint positions much better than Set 1 (Fig. 8)",
+        "As can be seen in the curves of Fig. 8 the original positions are held much better by the stiffer "
+        "configured robot (Set 2).");
     fx->status = finding_status(d2[2] < d1[2] && d2[1] < d1[1]);
     DET(fx, "largest departure from the initial angle, Set 1 / Set 2: ankle %.1f / %.1f deg, knee %.1f / %.1f deg",
         d1[2] * 180 / M_PI, d2[2] * 180 / M_PI, d1[1] * 180 / M_PI, d2[1] * 180 / M_PI);
@@ -1095,23 +1287,28 @@ int study_seed003(int argc, char** argv) {
     int ok = 1;
     for (int i = 0; i < 3; i++) ok &= ER(&bsea[i]) > ER(&stiffres[i]);
     ok &= ER(s1) > ER(&stiffres[2]) && ER(s2) > ER(&stiffres[2]);
-    fx = new_finding(f, &nf, "IV", "compliant robots restitute more energy than the stiff one",
-                    "While the energy restitution ratio increases for compliant systems, compared to stiff systems, it should "
-                    "be noted that it also depends on the type of actuation.");
+    fx = new_finding(
+        f, &nf, "IV", "compliant robots restitute more energy than the stiff one",
+        "While the energy restitution ratio increases for compliant systems, compared to stiff systems, it should "
+        "be noted that it also depends on the type of actuation.");
     fx->status = finding_status(ok);
-    DET(fx, "5/10/15 cm: b-SEA %.1f/%.1f/%.1f vs stiff %.1f/%.1f/%.1f %%; 15 cm BioBiped1 Set 1/Set 2 %.1f/%.1f %%", ER(&bsea[0]),
-        ER(&bsea[1]), ER(&bsea[2]), ER(&stiffres[0]), ER(&stiffres[1]), ER(&stiffres[2]), ER(s1), ER(s2));
+    DET(fx, "5/10/15 cm: b-SEA %.1f/%.1f/%.1f vs stiff %.1f/%.1f/%.1f %%; 15 cm BioBiped1 Set 1/Set 2 %.1f/%.1f %%",
+        ER(&bsea[0]), ER(&bsea[1]), ER(&bsea[2]), ER(&stiffres[0]), ER(&stiffres[1]), ER(&stiffres[2]), ER(s1), ER(s2));
   }
   {
     int lower = 1;
     for (int i = 0; i < 3; i++)
       for (int g = 0; g < 3; g++) lower &= bsea[i].peak_gearbox[g] < stiffres[i].peak_gearbox[g];
-    fx = new_finding(f, &nf, "IV", "stiff actuation passes the impacts to the motors: higher gearbox peaks than the b-SEA's",
-                    "Due to the stiff actuation the impact forces are directly transmitted to the motors.");
-    fitted(fx, "the stiff robot's ankle peak through the toe length (Table II's ankle lever), and the b-SEA gearbox torque is "
-              "its joint torque over bsea_ratio 2.34, the mean tau_e,J / tau_e,M of Table III's 1 x 87 row");
+    fx = new_finding(f, &nf, "IV",
+                     "stiff actuation passes the impacts to the motors: higher gearbox peaks than the b-SEA's",
+                     "Due to the stiff actuation the impact forces are directly transmitted to the motors.");
+    fitted(
+        fx,
+        "the stiff robot's ankle peak through the toe length (Table II's ankle lever), and the b-SEA gearbox torque is "
+        "its joint torque over bsea_ratio 2.34, the mean tau_e,J / tau_e,M of Table III's 1 x 87 row");
     fx->status = finding_status(lower);
-    DET(fx, "15 cm ankle/knee/hip: b-SEA %.2f/%.2f/%.2f vs stiff %.2f/%.2f/%.2f N m (every joint at 5, 10, 15 cm compared)",
+    DET(fx,
+        "15 cm ankle/knee/hip: b-SEA %.2f/%.2f/%.2f vs stiff %.2f/%.2f/%.2f N m (every joint at 5, 10, 15 cm compared)",
         bsea[2].peak_gearbox[2], bsea[2].peak_gearbox[1], bsea[2].peak_gearbox[0], stiffres[2].peak_gearbox[2],
         stiffres[2].peak_gearbox[1], stiffres[2].peak_gearbox[0]);
   }
@@ -1126,23 +1323,30 @@ int study_seed003(int argc, char** argv) {
         if (rel(vb[m], vt[m]) > w) w = rel(vb[m], vt[m]), wmet = m;
       }
     }
-    fx = new_finding(f, &nf, "IV", "b-SEA with Set 2's stiffnesses (87/56/56 N m/rad) gives almost the same results as "
-                    "BioBiped1 Set 2", "Simulating a b-SEA robot with the parameters of \"Set 2\" (87 Nm/rad, 56 Nm/rad, 56 "
-                    "Nm/rad for the hip, knee and ankle joint) yields almost the same results as for the BioBiped1 actuation.");
+    fx = new_finding(
+        f, &nf, "IV",
+        "b-SEA with Set 2's stiffnesses (87/56/56 N m/rad) gives almost the same results as "
+        "BioBiped1 Set 2",
+        "Simulating a b-SEA robot with the parameters of \"Set 2\" (87 Nm/rad, 56 Nm/rad, 56 "
+        "Nm/rad for the hip, knee and ankle joint) yields almost the same results as for the BioBiped1 actuation.");
     fitted(fx, kFitHoles);
     fx->status = finding_status(have && bs2->nbounce == s2->nbounce && w <= 0.15);
     if (have)
-      DET(fx, "15 cm: %d vs %d bounces; first-bounce rebound metrics differ by at most %.1f %% (%s: %.4g vs %.4g; 15 %% "
-             "allowed); ankle gearbox %.2f vs %.2f N m, joint %.2f vs %.2f N m; with the losses on the tendons lose energy the "
-             "b-SEA does not", bs2->nbounce, s2->nbounce, 100 * w, kMetName[wmet], vb[wmet], vt[wmet], vb[M_TMA], vt[M_TMA],
-          vb[M_TJA], vt[M_TJA]);
+      DET(fx,
+          "15 cm: %d vs %d bounces; first-bounce rebound metrics differ by at most %.1f %% (%s: %.4g vs %.4g; 15 %% "
+          "allowed); ankle gearbox %.2f vs %.2f N m, joint %.2f vs %.2f N m; with the losses on the tendons lose "
+          "energy the "
+          "b-SEA does not",
+          bs2->nbounce, s2->nbounce, 100 * w, kMetName[wmet], vb[wmet], vt[wmet], vb[M_TMA], vt[M_TMA], vb[M_TJA],
+          vt[M_TJA]);
     else
       DET(fx, "15 cm: %d vs %d bounces", bs2->nbounce, s2->nbounce);
   }
   {
     // the drop starts from rest: the fall lasts sqrt(2 h / g), whatever the robot
     double t5 = 1e3 * sqrt(2 * 0.05 / g0), t14 = 1e3 * sqrt(2 * 1.4 / g0), h227 = 0.5 * g0 * 0.227 * 0.227;
-    fx = new_finding(f, &nf, "IV", "falling times between 102 and 227 ms",
+    fx =
+        new_finding(f, &nf, "IV", "falling times between 102 and 227 ms",
                     "In our studies the falling times vary between 102 ms and 227 ms depending on the falling height.");
     fx->status = finding_status(t14 <= 227.5 && t5 >= 101.5);
     DET(fx, "from rest, the paper's heights 5 cm to 1.4 m fall %.0f to %.0f ms; 227 ms is a %.3f m fall, 102 ms %.3f m",
@@ -1160,16 +1364,21 @@ int study_seed003(int argc, char** argv) {
         hi = fmax(hi, r);
       }
     }
-    fx = new_finding(f, &nf, "II.B", "b-SEA: joint torque = the combined transmission ratio x gearbox torque",
-                    "The joint torques are given with respect to the joint, i.e. including the combined transmission ratio, "
-                    "while the torques acting on the motors are given with respect to the gearbox output, i.e. including "
-                    "only the motor gear ratio.");
+    fx = new_finding(
+        f, &nf, "II.B", "b-SEA: joint torque = the combined transmission ratio x gearbox torque",
+        "The joint torques are given with respect to the joint, i.e. including the combined transmission ratio, "
+        "while the torques acting on the motors are given with respect to the gearbox output, i.e. including "
+        "only the motor gear ratio.");
     fitted(fx, "bsea_ratio 2.34 is the mean tau_e,J / tau_e,M of Table III's 1 x 87 row");
     fx->status = FINDING_UNDETERMINED;
-    DET(fx, "Tables III-IV's b-SEA joints imply tau_e,J / tau_e,M = %.2f-%.2f (Table III 1 x 87: 2.21/2.43/2.39 ankle/knee/"
-           "hip); one spring gives one ratio at every instant; sprung uses %.2f (--bsea-ratio)", lo, hi, base.bsea_ratio);
-    snprintf(fx->reason, sizeof fx->reason, "the b-SEA's elastic transmission ratio: the paper never gives it, and its own "
-             "peaks imply %.2f-%.2f, which no one fixed ratio gives", lo, hi);
+    DET(fx,
+        "Tables III-IV's b-SEA joints imply tau_e,J / tau_e,M = %.2f-%.2f (Table III 1 x 87: 2.21/2.43/2.39 ankle/knee/"
+        "hip); one spring gives one ratio at every instant; sprung uses %.2f (--bsea-ratio)",
+        lo, hi, base.bsea_ratio);
+    snprintf(fx->reason, sizeof fx->reason,
+             "the b-SEA's elastic transmission ratio: the paper never gives it, and its own "
+             "peaks imply %.2f-%.2f, which no one fixed ratio gives",
+             lo, hi);
   }
   // Table II's lever arms (joint torque / GRF of one leg)
   {
@@ -1187,12 +1396,17 @@ int study_seed003(int argc, char** argv) {
       spread[g] = hi / lo - 1;
       pspread[g] = phi / plo - 1;
     }
-    static const char* kT2 = "SIMULATION RESULTS FOR PASSIVE REBOUND WITH THE STIFF ROBOT DROPPED FROM DIFFERENT HEIGHTS.";
-    fx = new_finding(f, &nf, "Table II", "stiff: joint torque / GRF is the same at every height (Table II's lever arms)", kT2);
+    static const char* kT2 =
+        "SIMULATION RESULTS FOR PASSIVE REBOUND WITH THE STIFF ROBOT DROPPED FROM DIFFERENT HEIGHTS.";
+    fx = new_finding(f, &nf, "Table II",
+                     "stiff: joint torque / GRF is the same at every height (Table II's lever arms)", kT2);
     fitted(fx, "the ankle's lever set the toe length; the knee's and hip's constancy is predicted");
     fx->status = finding_status(spread[0] <= pspread[0] && spread[1] <= pspread[1] && spread[2] <= pspread[2]);
-    DET(fx, "spread over 5-15 cm ankle/knee/hip: %.1f/%.1f/%.1f %% (Table II %.1f/%.1f/%.1f %%); criterion: no wider than the "
-           "table's", 100 * spread[0], 100 * spread[1], 100 * spread[2], 100 * pspread[0], 100 * pspread[1], 100 * pspread[2]);
+    DET(fx,
+        "spread over 5-15 cm ankle/knee/hip: %.1f/%.1f/%.1f %% (Table II %.1f/%.1f/%.1f %%); criterion: no wider than "
+        "the "
+        "table's",
+        100 * spread[0], 100 * spread[1], 100 * spread[2], 100 * pspread[0], 100 * pspread[1], 100 * pspread[2]);
     double ek = 0, eh = 0;
     for (int i = 0; i < 3; i++) {
       ek += (lev[i][1] / pl[i][1] - 1) / 3;
@@ -1200,15 +1414,19 @@ int study_seed003(int argc, char** argv) {
     }
     fx = new_finding(f, &nf, "Table II", "stiff: Table II's knee and hip lever arms (about 19 and 5 mm)", kT2);
     fx->status = finding_status(fabs(ek) <= 0.15 && fabs(eh) <= 0.15);
-    DET(fx, "5/10/15 cm: knee %.1f/%.1f/%.1f mm (paper %.1f/%.1f/%.1f), hip %.1f/%.1f/%.1f mm (paper %.1f/%.1f/%.1f): mean "
-           "%+.0f %% and %+.0f %%; criterion: within 15 %%; the unpublished sole contact points move the hip's by -88..+88 %% "
-           "(--sensitivity sole_points)", lev[0][1], lev[1][1], lev[2][1], pl[0][1], pl[1][1], pl[2][1], lev[0][2], lev[1][2],
-        lev[2][2], pl[0][2], pl[1][2], pl[2][2], 100 * ek, 100 * eh);
+    DET(fx,
+        "5/10/15 cm: knee %.1f/%.1f/%.1f mm (paper %.1f/%.1f/%.1f), hip %.1f/%.1f/%.1f mm (paper %.1f/%.1f/%.1f): mean "
+        "%+.0f %% and %+.0f %%; criterion: within 15 %%; the unpublished sole contact points move the hip's by "
+        "-88..+88 %% "
+        "(--sensitivity sole_points)",
+        lev[0][1], lev[1][1], lev[2][1], pl[0][1], pl[1][1], pl[2][1], lev[0][2], lev[1][2], lev[2][2], pl[0][2],
+        pl[1][2], pl[2][2], 100 * ek, 100 * eh);
   }
 #undef ER
   finding_print_all(stdout, "seed 003's findings in sprung's model", f, nf);
   putchar('\n');
-  compared_print(stdout, "seed 003: |sprung - paper| / paper over Tables II-IV, fitted and predicted apart", kFit3, cmp, ncmp);
+  compared_print(stdout, "seed 003: |sprung - paper| / paper over Tables II-IV, fitted and predicted apart", kFit3, cmp,
+                 ncmp);
   sj_add(doc, "findings", finding_tree(f, nf));
   finding_counts_add(doc, f, nf);
   compared_add(doc, kFit3, cmp, ncmp);
@@ -1221,19 +1439,24 @@ int study_seed003(int argc, char** argv) {
   const char* n7[3] = {"10 cm", "40 cm", "140 cm"};
   const char* n8[4] = {"BBp Set 1", "BBp Set 2", "b-SEA 87", "b-SEA 87/56/56"};
   DropRecord r8[4] = {recs[7], recs[8], recs[3], rec_bsea2};
-  if (figure(dir, "fig5_stiff_heights.svg", "Fig. 5: stiff robot dropped from different heights (ankle)", recs, n5, 3) ||
-      figure(dir, "fig6_bsea_stiffness.svg", "Fig. 6: b-SEA robot, joint stiffness varied, 15 cm (ankle)", recs + 3, n6, 4) ||
-      figure(dir, "fig7_biobiped1_heights.svg", "Fig. 7: BioBiped1 dropped from 10, 40 and 140 cm (ankle)", fig7, n7, 3) ||
-      figure(dir, "fig8_biobiped1_sets.svg", "Fig. 8: BioBiped1 Set 1 and Set 2 against the b-SEA robot, 15 cm (ankle)", r8, n8, 4)) {
+  if (figure(dir, "fig5_stiff_heights.svg", "Fig. 5: stiff robot dropped from different heights (ankle)", recs, n5,
+             3) ||
+      figure(dir, "fig6_bsea_stiffness.svg", "Fig. 6: b-SEA robot, joint stiffness varied, 15 cm (ankle)", recs + 3, n6,
+             4) ||
+      figure(dir, "fig7_biobiped1_heights.svg", "Fig. 7: BioBiped1 dropped from 10, 40 and 140 cm (ankle)", fig7, n7,
+             3) ||
+      figure(dir, "fig8_biobiped1_sets.svg", "Fig. 8: BioBiped1 Set 1 and Set 2 against the b-SEA robot, 15 cm (ankle)",
+             r8, n8, 4)) {
     cli_error("cannot write the figures into '%s'", dir);
     rc = CLI_FAIL;
   }
   for (int c = 0; c < NCASE; c++) drop_record_free(&recs[c]);
   for (int i = 0; i < 3; i++) drop_record_free(&fig7[i]);
   drop_record_free(&rec_bsea2);
-  printf("\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n"
-         "%d runs: %d run now on %d thread%s, %d from the database %s\n",
-         dir, dir, dir, cli_wall_seconds() - t0, sw.npoint, x.ran, jobs, jobs == 1 ? "" : "s", x.skipped, sw.database);
+  printf(
+      "\nwrote %s/seed003_tables.csv, %s/seed003.json and %s/fig5..fig8 (SVG) in %.2f s\n"
+      "%d runs: %d run now on %d thread%s, %d from the database %s\n",
+      dir, dir, dir, cli_wall_seconds() - t0, sw.npoint, x.ran, jobs, jobs == 1 ? "" : "s", x.skipped, sw.database);
   sweep_db_close(db);
   sweep_free(&sw);
   free(plan);

@@ -37,14 +37,25 @@ typedef struct {
 
 // Tables III and IV's rebound metrics (15 cm), as printed
 static const DCase kD[] = {
-    {"b-SEA 1 x 87", SPR_BIOBIPED_BSEA, 1, 1, 2, {{26.9, 0.082, 0.035, 40.14, 169, 224.6}, {31.99, 0.034, 0.006, 64.10, 69, 132.38}}},
+    {"b-SEA 1 x 87",
+     SPR_BIOBIPED_BSEA,
+     1,
+     1,
+     2,
+     {{26.9, 0.082, 0.035, 40.14, 169, 224.6}, {31.99, 0.034, 0.006, 64.10, 69, 132.38}}},
     {"b-SEA 5 x 87", SPR_BIOBIPED_BSEA, 5, 1, 1, {{12.71, 0.048, 0.014, 47.09, 108, 307.78}}},
     {"b-SEA 10 x 87", SPR_BIOBIPED_BSEA, 10, 1, 1, {{11.33, 0.044, 0.012, 48.48, 101, 317.71}}},
     {"b-SEA 20 x 87", SPR_BIOBIPED_BSEA, 20, 1, 1, {{10.71, 0.043, 0.011, 49.48, 97, 321.11}}},
     {"BioBiped1 Set 1", SPR_BIOBIPED_BIOBIPED1, 1, 1, 1, {{31.3, 0.11, 0.032, 51.88, 165, 213.11}}},
-    {"BioBiped1 Set 2", SPR_BIOBIPED_BIOBIPED1, 1, 2, 4,
-     {{44.61, 0.118, 0.066, 35.73, 222, 205.18}, {53.08, 0.070, 0.030, 45.52, 151, 155.16},
-      {54.90, 0.043, 0.012, 57.83, 96, 122.13}, {59.08, 0.028, 0.003, 75.25, 48, 96.70}}},
+    {"BioBiped1 Set 2",
+     SPR_BIOBIPED_BIOBIPED1,
+     1,
+     2,
+     4,
+     {{44.61, 0.118, 0.066, 35.73, 222, 205.18},
+      {53.08, 0.070, 0.030, 45.52, 151, 155.16},
+      {54.90, 0.043, 0.012, 57.83, 96, 122.13},
+      {59.08, 0.028, 0.003, 75.25, 48, 96.70}}},
 };
 enum { ND = sizeof kD / sizeof kD[0] };
 
@@ -149,7 +160,8 @@ static int fit(const sprBioBipedParams* base, int c, const char* param, double l
   const double g = (sqrt(5) - 1) / 2;
   double a = log(lo), b = log(hi), x1 = b - g * (b - a), x2 = a + g * (b - a);
   Eval e1, e2;
-  if (eval_case(base, c, param, exp(x1), &e1, err, errsz) || eval_case(base, c, param, exp(x2), &e2, err, errsz)) return -1;
+  if (eval_case(base, c, param, exp(x1), &e1, err, errsz) || eval_case(base, c, param, exp(x2), &e2, err, errsz))
+    return -1;
   *nev = 2;
   while (b - a > 0.02) { // 2 % in lambda
     if (e1.rms < e2.rms) {
@@ -192,7 +204,8 @@ int study_seed003_damping(const sprBioBipedParams* base, const char* dir) {
   char err[512], path[1024];
   FILE* jf = cli_open_out(path, sizeof path, dir, "seed003_damping.json"); // says why it fails
   if (!jf) return CLI_FAIL;
-  printf("spring damping fitted on one case, tested on the held-out ones (15 cm; rebound metrics; lossless otherwise)\n");
+  printf(
+      "spring damping fitted on one case, tested on the held-out ones (15 cm; rebound metrics; lossless otherwise)\n");
   cJSON* doc = cJSON_CreateObject();
   sj_add_str(doc, "study", "seed003");
   cJSON* js = sj_add_arr(doc, "damping");
@@ -203,10 +216,11 @@ int study_seed003_damping(const sprBioBipedParams* base, const char* dir) {
     const char *what, *param;
     int fit, test[3], ntest;
     double lo, hi;
-  } kFits[4] = {{"tendon spring, constant c [N s/m]; fitted on Set 1 alone", "c", 4, {0}, 0, 1, 1e3},
-                {"tendon spring, constant c [N s/m]; fitted on Set 2 alone", "c", 5, {0}, 0, 1, 1e3},
-                {"tendon spring, F = k s + lambda s s_dot [N s/m^2]; fitted on Set 2", "lambda", 5, {4}, 1, 100, 1e5},
-                {"b-SEA spring, (c + lambda |e|) e_dot [N m s/rad^2]; fitted on 1 x 87", "lambda", 0, {1, 2, 3}, 3, 0.1, 1e3}};
+  } kFits[4] = {
+      {"tendon spring, constant c [N s/m]; fitted on Set 1 alone", "c", 4, {0}, 0, 1, 1e3},
+      {"tendon spring, constant c [N s/m]; fitted on Set 2 alone", "c", 5, {0}, 0, 1, 1e3},
+      {"tendon spring, F = k s + lambda s s_dot [N s/m^2]; fitted on Set 2", "lambda", 5, {4}, 1, 100, 1e5},
+      {"b-SEA spring, (c + lambda |e|) e_dot [N m s/rad^2]; fitted on 1 x 87", "lambda", 0, {1, 2, 3}, 3, 0.1, 1e3}};
   for (int f = 0; f < 4 && rc == CLI_OK; f++) {
     double lam;
     Eval e;

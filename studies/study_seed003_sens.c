@@ -99,31 +99,67 @@ static int set_bsea_ratio(sprBioBipedParams* p, sprDropOptions* o, const char* v
 
 // every choice seed 003 does not publish (robots/README.md gives each one's reasons)
 static const Choice kChoices[] = {
-    {"posture", "sign of the ankle angle: one pitch sense (toe-down 29 deg) or the ankle reversed (sole -1 deg)", 2,
-     {"pitch", "flat"}, set_posture},
-    {"stiction", "Table I's stiction spring k_t and damper d_t at every contact point, or the foot's total", 2,
-     {"point", "foot"}, set_stiction},
-    {"sole_points", "contact points across the sole in the heel and toe rows (2: a box sole's corners)", 4,
-     {"2", "1", "4", "10"}, set_sole_points},
-    {"segments", "segment mass set at the same total mass (light-legs: knee/ankle motors on the trunk)", 2,
-     {"default", "light-legs"}, set_segments},
+    {"posture",
+     "sign of the ankle angle: one pitch sense (toe-down 29 deg) or the ankle reversed (sole -1 deg)",
+     2,
+     {"pitch", "flat"},
+     set_posture},
+    {"stiction",
+     "Table I's stiction spring k_t and damper d_t at every contact point, or the foot's total",
+     2,
+     {"point", "foot"},
+     set_stiction},
+    {"sole_points",
+     "contact points across the sole in the heel and toe rows (2: a box sole's corners)",
+     4,
+     {"2", "1", "4", "10"},
+     set_sole_points},
+    {"segments",
+     "segment mass set at the same total mass (light-legs: knee/ankle motors on the trunk)",
+     2,
+     {"default", "light-legs"},
+     set_segments},
     // the actuation's losses (seed 003 omits Coulomb friction; values and sources: robots/README.md)
-    {"losses", "every actuation loss at BioBiped1's hardware values (GP 32 C efficiency, RE 30 no-load, tendons)", 2,
-     {"off", "on"}, set_losses},
-    {"gear_eta", "gearbox efficiency driving / backdriven (data sheet 0.70; backdriven 2 - 1/eta; lower at part load)", 3,
-     {"1/1", "0.7/0.57", "0.6/0.33"}, set_gear_eta},
-    {"gear_tau_c", "gearbox no-load Coulomb friction at the output, N m (RE 30 no-load current x kt x 66 = 0.28)", 3,
-     {"0", "0.28", "0.5"}, set_gear_tau_c},
-    {"tendon_c", "damping of every tendon's spring, N s/m (loss factor 0 to about 0.3)", 4, {"0", "20", "80", "150"},
+    {"losses",
+     "every actuation loss at BioBiped1's hardware values (GP 32 C efficiency, RE 30 no-load, tendons)",
+     2,
+     {"off", "on"},
+     set_losses},
+    {"gear_eta",
+     "gearbox efficiency driving / backdriven (data sheet 0.70; backdriven 2 - 1/eta; lower at part load)",
+     3,
+     {"1/1", "0.7/0.57", "0.6/0.33"},
+     set_gear_eta},
+    {"gear_tau_c",
+     "gearbox no-load Coulomb friction at the output, N m (RE 30 no-load current x kt x 66 = 0.28)",
+     3,
+     {"0", "0.28", "0.5"},
+     set_gear_tau_c},
+    {"tendon_c",
+     "damping of every tendon's spring, N s/m (loss factor 0 to about 0.3)",
+     4,
+     {"0", "20", "80", "150"},
      set_tendon_c},
-    {"tendon_mu", "friction coefficient of each cable on its guide over a quarter turn (cable on aluminium 0.1-0.3)", 3,
-     {"0", "0.15", "0.3"}, set_tendon_mu},
+    {"tendon_mu",
+     "friction coefficient of each cable on its guide over a quarter turn (cable on aluminium 0.1-0.3)",
+     3,
+     {"0", "0.15", "0.3"},
+     set_tendon_mu},
     // what the paper counts (it defines neither)
-    {"bounce_clearance", "clearance a flight needs to count as a bounce, mm (the paper counts a 3 mm bounce)", 3,
-     {"2", "0.5", "3"}, set_clearance},
-    {"bounce_min_flight", "shortest flight that counts as a bounce, ms (the paper counts a 48 ms flight)", 3,
-     {"10", "5", "48"}, set_min_flight},
-    {"bsea_ratio", "b-SEA joint/gearbox torque ratio (Tables III-IV imply 2.21 to 3.36)", 3, {"2.34", "2.21", "3.36"},
+    {"bounce_clearance",
+     "clearance a flight needs to count as a bounce, mm (the paper counts a 3 mm bounce)",
+     3,
+     {"2", "0.5", "3"},
+     set_clearance},
+    {"bounce_min_flight",
+     "shortest flight that counts as a bounce, ms (the paper counts a 48 ms flight)",
+     3,
+     {"10", "5", "48"},
+     set_min_flight},
+    {"bsea_ratio",
+     "b-SEA joint/gearbox torque ratio (Tables III-IV imply 2.21 to 3.36)",
+     3,
+     {"2.34", "2.21", "3.36"},
      set_bsea_ratio},
 };
 enum { NCHOICE = sizeof kChoices / sizeof kChoices[0] };
@@ -138,18 +174,19 @@ typedef struct {
 // the drops the metrics are read from: Table II's three heights, the b-SEA robot and both
 // BioBiped1 sets at 15 cm; then the three critical heights
 static const SCase kSCases[] = {
-    {"stiff 0.05 m", SPR_BIOBIPED_STIFF, 0.05, 1, 1},      {"stiff 0.10 m", SPR_BIOBIPED_STIFF, 0.10, 1, 1},
-    {"stiff 0.15 m", SPR_BIOBIPED_STIFF, 0.15, 1, 1},      {"b-SEA 1 x 87", SPR_BIOBIPED_BSEA, 0.15, 1, 1},
+    {"stiff 0.05 m", SPR_BIOBIPED_STIFF, 0.05, 1, 1},        {"stiff 0.10 m", SPR_BIOBIPED_STIFF, 0.10, 1, 1},
+    {"stiff 0.15 m", SPR_BIOBIPED_STIFF, 0.15, 1, 1},        {"b-SEA 1 x 87", SPR_BIOBIPED_BSEA, 0.15, 1, 1},
     {"BioBiped1 Set 1", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 1}, {"BioBiped1 Set 2", SPR_BIOBIPED_BIOBIPED1, 0.15, 1, 2},
 };
 enum { NSCASE = sizeof kSCases / sizeof kSCases[0] };
 
 enum { S_NB, S_ER, S_HOP, S_DUTY, S_FLIGHT, S_TMA, S_TMK, S_TMH, S_GRF, S_LA, S_LK, S_LH, NSMET };
-static const char* const kSMet[NSMET] = {"bounces", "E-rest%", "hop m", "duty%", "flight", "tM ank", "tM kne",
-                                          "tM hip", "GRF/leg", "lev ank", "lev kne", "lev hip"};
-static const char* const kSMetKey[NSMET] = {"bounces", "energy_restitution_pct", "hopping_height_m", "duty_factor_pct",
-                                             "flight_ms", "tauM_ankle_Nm", "tauM_knee_Nm", "tauM_hip_Nm", "grf_leg_N",
-                                             "lever_ankle_mm", "lever_knee_mm", "lever_hip_mm"};
+static const char* const kSMet[NSMET] = {"bounces", "E-rest%", "hop m",   "duty%",   "flight",  "tM ank",
+                                         "tM kne",  "tM hip",  "GRF/leg", "lev ank", "lev kne", "lev hip"};
+static const char* const kSMetKey[NSMET] = {
+    "bounces",   "energy_restitution_pct", "hopping_height_m", "duty_factor_pct",
+    "flight_ms", "tauM_ankle_Nm",          "tauM_knee_Nm",     "tauM_hip_Nm",
+    "grf_leg_N", "lever_ankle_mm",         "lever_knee_mm",    "lever_hip_mm"};
 
 typedef struct {
   int choice, value; // choice -1: the default model
@@ -235,10 +272,14 @@ static int read_spoint(SweepDb* db, const Sweep* sw, int i, int crit, double* v,
 
 // change of one metric against the default: the difference for bounce counts, else percent
 static void put_change(int m, double v, double ref) {
-  if (isnan(v) || isnan(ref)) printf(" %8s", "-");
-  else if (m == S_NB) printf(" %+8.0f", v - ref);
-  else if (ref == 0) printf(" %8s", v == 0 ? "0" : "inf");
-  else printf(" %+7.1f%%", 100 * (v - ref) / fabs(ref));
+  if (isnan(v) || isnan(ref))
+    printf(" %8s", "-");
+  else if (m == S_NB)
+    printf(" %+8.0f", v - ref);
+  else if (ref == 0)
+    printf(" %8s", v == 0 ? "0" : "inf");
+  else
+    printf(" %+7.1f%%", 100 * (v - ref) / fabs(ref));
 }
 
 int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, const char* only, int critical, int fresh,
@@ -281,12 +322,16 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
     for (int v = c < 0 ? 0 : 1; v < (c < 0 ? 1 : kChoices[c].nvalue); v++)
       for (int k = 0; k < nrun; k++) {
         char run[48];
-        if (k < NSCASE) snprintf(run, sizeof run, "%s", kSCases[k].label);
-        else snprintf(run, sizeof run, "critical %s", spr_biobiped_variant_name((sprBioBipedVariant)(k - NSCASE)));
-        const char* vals[6] = {c < 0 ? "default" : kChoices[c].name, c < 0 ? "-" : kChoices[c].value[v], run, ms, cs,
-                               model};
-        if (pl->n >= (int)(sizeof pl->pt / sizeof pl->pt[0]) || sweep_add_point(&sw, vals) < 0) oom = 1;
-        else pl->pt[pl->n++] = (SPoint){c, v, k};
+        if (k < NSCASE)
+          snprintf(run, sizeof run, "%s", kSCases[k].label);
+        else
+          snprintf(run, sizeof run, "critical %s", spr_biobiped_variant_name((sprBioBipedVariant)(k - NSCASE)));
+        const char* vals[6] = {
+            c < 0 ? "default" : kChoices[c].name, c < 0 ? "-" : kChoices[c].value[v], run, ms, cs, model};
+        if (pl->n >= (int)(sizeof pl->pt / sizeof pl->pt[0]) || sweep_add_point(&sw, vals) < 0)
+          oom = 1;
+        else
+          pl->pt[pl->n++] = (SPoint){c, v, k};
       }
   }
   if (oom) {
@@ -316,15 +361,19 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
   double ref[NSCASE][NSMET], ref_crit[3] = {NAN, NAN, NAN};
   for (int k = 0; k < nrun && rc == CLI_OK; k++) {
     double v[NSMET];
-    if (read_spoint(db, &sw, k, k >= NSCASE, v, err, sizeof err)) rc = CLI_FAIL;
-    else if (k < NSCASE) memcpy(ref[k], v, sizeof v);
-    else ref_crit[k - NSCASE] = v[0];
+    if (read_spoint(db, &sw, k, k >= NSCASE, v, err, sizeof err))
+      rc = CLI_FAIL;
+    else if (k < NSCASE)
+      memcpy(ref[k], v, sizeof v);
+    else
+      ref_crit[k - NSCASE] = v[0];
   }
 
-  printf("seed 003's unpublished choices: what each moves, against sprung's default model\n"
-         "(every choice at the default's calibration: mass scale %s, contact share %s; first bounce, whole-run\n"
-         "gearbox peaks tM [N m], lever = tM / GRF of one leg [mm]; bounces as a difference, the rest in %%)\n\n",
-         ms, cs);
+  printf(
+      "seed 003's unpublished choices: what each moves, against sprung's default model\n"
+      "(every choice at the default's calibration: mass scale %s, contact share %s; first bounce, whole-run\n"
+      "gearbox peaks tM [N m], lever = tM / GRF of one leg [mm]; bounces as a difference, the rest in %%)\n\n",
+      ms, cs);
   printf("  %-22s", "default model");
   for (int m = 0; m < NSMET; m++) printf(" %8s", kSMet[m]);
   putchar('\n');
@@ -355,8 +404,8 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
         }
         if (k >= NSCASE) {
           int vv = k - NSCASE;
-          printf("    critical %-12s %.3f m (default %.3f m)\n", spr_biobiped_variant_name((sprBioBipedVariant)vv), val[0],
-                 ref_crit[vv]);
+          printf("    critical %-12s %.3f m (default %.3f m)\n", spr_biobiped_variant_name((sprBioBipedVariant)vv),
+                 val[0], ref_crit[vv]);
           fprintf(csv, "%s,%s,critical %s,critical_height_m,%.6g,%.6g,%.4g,pct\n", ch->name, ch->value[v],
                   spr_biobiped_variant_name((sprBioBipedVariant)vv), ref_crit[vv], val[0],
                   100 * (val[0] - ref_crit[vv]) / ref_crit[vv]);
@@ -370,8 +419,8 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
             lo[m] = fmin(lo[m], d);
             hi[m] = fmax(hi[m], d);
           }
-          fprintf(csv, "%s,%s,%s,%s,%.6g,%.6g,%.4g,%s\n", ch->name, ch->value[v], kSCases[k].label, kSMetKey[m], ref[k][m],
-                  val[m], d, m == S_NB ? "count" : "pct");
+          fprintf(csv, "%s,%s,%s,%s,%.6g,%.6g,%.4g,%s\n", ch->name, ch->value[v], kSCases[k].label, kSMetKey[m],
+                  ref[k][m], val[m], d, m == S_NB ? "count" : "pct");
         }
         putchar('\n');
       }
@@ -381,12 +430,16 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
     for (int m = 0; m < NSMET; m++) printf(" %8s", kSMet[m]);
     printf("\n  %-22s", "min");
     for (int m = 0; m < NSMET; m++)
-      if (isfinite(lo[m])) printf(m == S_NB ? " %+8.0f" : " %+7.1f%%", lo[m]);
-      else printf(" %8s", "-");
+      if (isfinite(lo[m]))
+        printf(m == S_NB ? " %+8.0f" : " %+7.1f%%", lo[m]);
+      else
+        printf(" %8s", "-");
     printf("\n  %-22s", "max");
     for (int m = 0; m < NSMET; m++)
-      if (isfinite(hi[m])) printf(m == S_NB ? " %+8.0f" : " %+7.1f%%", hi[m]);
-      else printf(" %8s", "-");
+      if (isfinite(hi[m]))
+        printf(m == S_NB ? " %+8.0f" : " %+7.1f%%", hi[m]);
+      else
+        printf(" %8s", "-");
     printf("\n\n");
   }
   if (rc != CLI_OK) {

@@ -17,24 +17,23 @@
 #include "sprung/sprung.h"
 
 // cmocka 1.1.5 has no double comparison (assert_float_equal casts to float)
-#define assert_near(a, b, tol)                                                                   \
-  do {                                                                                           \
-    double a_ = (a), b_ = (b), t_ = (tol);                                                       \
-    if (!(fabs(a_ - b_) <= t_))                                                                  \
+#define assert_near(a, b, tol) \
+  do { \
+    double a_ = (a), b_ = (b), t_ = (tol); \
+    if (!(fabs(a_ - b_) <= t_)) \
       fail_msg("%s = %.17g, %s = %.17g, |diff| = %.3g > tol %.3g", #a, a_, #b, b_, fabs(a_ - b_), t_); \
   } while (0)
 
-#define assert_rel(a, b, rel)                                                                    \
-  do {                                                                                           \
-    double a_ = (a), b_ = (b), r_ = (rel);                                                       \
-    if (!(fabs(a_ - b_) <= r_ * fabs(b_)))                                                       \
-      fail_msg("%s = %.17g, %s = %.17g, relative diff %.3g > %.3g", #a, a_, #b, b_,             \
-               fabs(a_ - b_) / fabs(b_), r_);                                                    \
+#define assert_rel(a, b, rel) \
+  do { \
+    double a_ = (a), b_ = (b), r_ = (rel); \
+    if (!(fabs(a_ - b_) <= r_ * fabs(b_))) \
+      fail_msg("%s = %.17g, %s = %.17g, relative diff %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_) / fabs(b_), r_); \
   } while (0)
 
-#define assert_contains(haystack, needle)                                                        \
-  do {                                                                                           \
-    const char* h_ = (haystack);                                                                 \
+#define assert_contains(haystack, needle) \
+  do { \
+    const char* h_ = (haystack); \
     if (!h_ || !strstr(h_, (needle))) fail_msg("'%s' does not contain '%s'", h_ ? h_ : "(null)", (needle)); \
   } while (0)
 
@@ -50,8 +49,8 @@ static inline sprBodyDef fx_body(const char* name, double mass, double cx, doubl
   return b;
 }
 
-static inline int fx_joint(sprSpec* s, const char* name, sprJointType type, int parent, int child, double px,
-                           double py, double pz, double ax, double ay, double az) {
+static inline int fx_joint(sprSpec* s, const char* name, sprJointType type, int parent, int child, double px, double py,
+                           double pz, double ax, double ay, double az) {
   sprJointDef j = spr_joint_def_default();
   j.name = name;
   j.type = type;
@@ -73,8 +72,11 @@ static inline int fx_joint(sprSpec* s, const char* name, sprJointType type, int 
 static inline void fx_geared_motor(sprSpec* s, int a, double kd) {
   const sprActuatorPlugin* p = spr_spec_actuator_plugin(s, a);
   const int tendon = p && strncmp(p->name, "tendon", 6) == 0;
-  const struct { const char* k; double v; } kv[] = {
-      {"N", 66}, {"J_rotor", 3.35e-6}, {"J_gear", 0.7e-7}, {"kp", 0.5}, {"kd", kd}, {"tau_limit", 12}, {"r_motor", 0.02}};
+  const struct {
+    const char* k;
+    double v;
+  } kv[] = {{"N", 66},  {"J_rotor", 3.35e-6}, {"J_gear", 0.7e-7}, {"kp", 0.5},
+            {"kd", kd}, {"tau_limit", 12},    {"r_motor", 0.02}};
   for (int i = 0; i < (int)(sizeof kv / sizeof kv[0]) - !tendon; i++)
     if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) fail_msg("%s", spr_spec_error(s));
 }

@@ -287,8 +287,8 @@ static void test_urdf_deep_chain(void** state) {
       int bi = spr_spec_add_body(s, &b);
       snprintf(name, sizeof name, "j%d", i);
       int parent = tree ? (i - 1) / 2 : i - 1;
-      int j = fx_joint(s, name, SPR_JOINT_REVOLUTE, parent, bi, 0, tree ? (i % 2 ? 0.02 : -0.02) : 0, -0.05,
-                       i % 2, (i + 1) % 2, 0.1);
+      int j = fx_joint(s, name, SPR_JOINT_REVOLUTE, parent, bi, 0, tree ? (i % 2 ? 0.02 : -0.02) : 0, -0.05, i % 2,
+                       (i + 1) % 2, 0.1);
       spr_spec_joint(s, j)->rpy[0] = 0.05 * (i % 5);
       spr_spec_joint(s, j)->rpy[2] = -0.03 * (i % 7);
       spr_spec_joint(s, j)->q0 = 0.2 * fx_rand(&seed);
@@ -309,10 +309,8 @@ static void test_urdf_deep_chain(void** state) {
 int main(void) {
   mju_user_warning = NULL;
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_tree_every_root),
-      cmocka_unit_test(test_bsea_pendulum),
-      cmocka_unit_test(test_biobiped_in_air),
-      cmocka_unit_test(test_double_pendulum_motion),
+      cmocka_unit_test(test_tree_every_root), cmocka_unit_test(test_bsea_pendulum),
+      cmocka_unit_test(test_biobiped_in_air), cmocka_unit_test(test_double_pendulum_motion),
       cmocka_unit_test(test_urdf_deep_chain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -23,7 +23,8 @@ static int g_ncache;
 static const sprWalkResult* run(sprGait g, sprSmModel m, sprSmJoint loc, double k) {
   if (!isfinite(k)) loc = SPR_SM_NONE;
   for (int i = 0; i < g_ncache; i++)
-    if (g_cache[i].gait == g && g_cache[i].model == m && g_cache[i].loc == loc && g_cache[i].k == k) return &g_cache[i].r;
+    if (g_cache[i].gait == g && g_cache[i].model == m && g_cache[i].loc == loc && g_cache[i].k == k)
+      return &g_cache[i].r;
   if (g_ncache == 32) fail_msg("cache full");
   Cached* c = &g_cache[g_ncache++];
   *c = (Cached){g, m, loc, k, {0}, 0};
@@ -44,7 +45,8 @@ static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJo
   double s = 0;
   for (int k = 0; k < 3; k++)
     if (k != (int)loc) {
-      double a = power ? c->impact_power[k] : c->impact_torque[k], b = power ? rigid->impact_power[k] : rigid->impact_torque[k];
+      double a = power ? c->impact_power[k] : c->impact_torque[k],
+             b = power ? rigid->impact_power[k] : rigid->impact_torque[k];
       s += 100 * (a - b) / b;
     }
   return s / 2;

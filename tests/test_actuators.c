@@ -19,7 +19,8 @@ static int act_add(sprSpec* s, const char* plugin, const char* joint) {
   if (a == SPR_NONE) fail_msg("add_actuator %s: %s", plugin, spr_spec_error(s));
   // the motorised plugins name no motor: the tests' geared motor, and an 87 N m/rad b-SEA spring
   if (!strcmp(plugin, "stiff") || !strcmp(plugin, "bsea")) fx_geared_motor(s, a, 2e-3);
-  if (!strcmp(plugin, "bsea") && spr_spec_set_actuator_param(s, a, "k", 87) != SPR_OK) fail_msg("%s", spr_spec_error(s));
+  if (!strcmp(plugin, "bsea") && spr_spec_set_actuator_param(s, a, "k", 87) != SPR_OK)
+    fail_msg("%s", spr_spec_error(s));
   return a;
 }
 
@@ -376,7 +377,7 @@ static void test_saturation_and_limit_flags(void** state) {
   assert_rel(t->tau_gearbox, (10 - B * qdd) / 2, 1e-12);
   assert_true((10 - B * qdd) / 2 > 2);
   assert_near(t->extra[0], 1, 0); // over_limit
-  d->q[0] = 1.0 - 1e-6; // small error: not saturated, far below the limit
+  d->q[0] = 1.0 - 1e-6;           // small error: not saturated, far below the limit
   spr_forward(m, d);
   assert_near(t->extra[1], 0, 0);
   assert_near(t->extra[0], 0, 0);
@@ -416,7 +417,7 @@ static void impedance_case1(double kd, double* qs_min, double* qs_max) {
   for (int k = 1; k < NSEED; k++) {
     assert_int_equal(spr_step(m, d), SPR_OK);
     double dq = d->q[0] - q0, dqd = d->qd[0] - qd0, dt = d->act[0].tau[0] - t0;
-    double raw = -dt / dq / 80;                 // quasi-stiffness per kg
+    double raw = -dt / dq / 80; // quasi-stiffness per kg
     double corrected = -(dt + 80 * kd * dqd) / dq / 80;
     worst = fmax(worst, fabs(corrected / 10 - 1));
     *qs_min = fmin(*qs_min, raw);
@@ -425,8 +426,10 @@ static void impedance_case1(double kd, double* qs_min, double* qs_max) {
     qd0 = d->qd[0];
     t0 = d->act[0].tau[0];
   }
-  print_message("impedance case 1 (kd = %g): stiffness from slopes within %.2e of 10 N m/rad/kg; raw "
-                "quasi-stiffness %.6g .. %.6g N m/rad/kg; q(0.5 s) = %.6f rad\n", kd, worst, *qs_min, *qs_max, d->q[0]);
+  print_message(
+      "impedance case 1 (kd = %g): stiffness from slopes within %.2e of 10 N m/rad/kg; raw "
+      "quasi-stiffness %.6g .. %.6g N m/rad/kg; q(0.5 s) = %.6f rad\n",
+      kd, worst, *qs_min, *qs_max, d->q[0]);
   assert_true(worst < 1e-6);
   assert_near(d->time, 0.5, 1e-12);
   spr_data_free(d);
@@ -527,8 +530,10 @@ static void test_impedance_case2_passive(void** state) {
   double cb = impedance_case2(&ps, 0, 0.19, &grav);
   double tb = impedance_case2(&ps, 1, 0, &grav);
   double bound = 800 * ps.h * ps.h * qdd_max / 8;
-  print_message("impedance case 2: max |tau| = %.2e N m (callback, Kd = 0.19/kg), %.2e N m (table; bound "
-                "Kp h^2 |qdd|/8 = %.2e); peak gravity torque %.4g N m\n", cb, tb, bound, grav);
+  print_message(
+      "impedance case 2: max |tau| = %.2e N m (callback, Kd = 0.19/kg), %.2e N m (table; bound "
+      "Kp h^2 |qdd|/8 = %.2e); peak gravity torque %.4g N m\n",
+      cb, tb, bound, grav);
   assert_true(cb < 1e-9);
   assert_true(tb < bound);
   free(buf);
@@ -571,9 +576,12 @@ static void test_impedance_sources(void** state) {
 
   // table: clamped outside, linear inside; periodic wraps with period t_last - t_first
   const double tab[6] = {1.0, 0.0, 2.0, 1.0, 3.0, -1.0};
-  const double probe[5][4] = {
-      // t, clamped value, clamped rate, periodic value (period 2 s)
-      {0.5, 0.0, 0.0, 0.0}, {1.25, 0.25, 1.0, 0.25}, {2.5, 0.0, -2.0, 0.0}, {3.5, -1.0, 0.0, 0.5}, {5.25, -1.0, 0.0, 0.25}};
+  const double probe[5][4] = {// t, clamped value, clamped rate, periodic value (period 2 s)
+                              {0.5, 0.0, 0.0, 0.0},
+                              {1.25, 0.25, 1.0, 0.25},
+                              {2.5, 0.0, -2.0, 0.0},
+                              {3.5, -1.0, 0.0, 0.5},
+                              {5.25, -1.0, 0.0, 0.25}};
   for (int periodic = 0; periodic < 2; periodic++) {
     s = disc_spec(0.05, 0, 0);
     a = act_add(s, "impedance", "j");
@@ -796,7 +804,8 @@ static void test_spring_one_sided(void** state) {
   spr_data_free(d);
   assert_true(qmax > 0.01); // it did lift off (a two-sided spring-damper would pull there)
   double min_tau, q = settle(mo, 4.0, &min_tau);
-  print_message("resting on a one-sided spring: q %.9f m (closed form %.9f), least force %.3g N\n", q, -m * g / k, min_tau);
+  print_message("resting on a one-sided spring: q %.9f m (closed form %.9f), least force %.3g N\n", q, -m * g / k,
+                min_tau);
   assert_near(q, -m * g / k, 1e-9);
   assert_true(min_tau >= 0);
   spr_model_free(mo);
@@ -828,8 +837,9 @@ static void test_spring_travel_stop(void** state) {
     double min_tau, q = settle(mo, 4.0, &min_tau);
     const double K = sk > 0 ? sk : 100 * k;
     const double expect = m * g < k * travel ? -m * g / k : -(m * g + K * travel) / (k + K);
-    print_message("%.1f kg on %g mm of travel (stop %g N/m): q %.9f m, closed form %.9f m; ledger residual %.2e of %.3g J\n",
-                  m, 1e3 * travel, K, q, expect, r, peak);
+    print_message(
+        "%.1f kg on %g mm of travel (stop %g N/m): q %.9f m, closed form %.9f m; ledger residual %.2e of %.3g J\n", m,
+        1e3 * travel, K, q, expect, r, peak);
     assert_near(q, expect, 1e-9);
     assert_true(c == 0 ? q > -travel : q < -travel);
     assert_true(r < 1e-6);
@@ -922,7 +932,8 @@ static void test_registry_errors(void** state) {
   (void)state;
   char err[SPR_ERROR_SIZE], want[64];
   // wrong ABI version: the message names it and the versions this sprung loads
-  static sprActuatorPlugin future = {SPR_PLUGIN_TABLE_HEADER, .name = "from_the_future", .njoint = 1, .compute = nop_compute};
+  static sprActuatorPlugin future = {SPR_PLUGIN_TABLE_HEADER, .name = "from_the_future", .njoint = 1,
+                                     .compute = nop_compute};
   future.abi = SPR_PLUGIN_ABI + 1;
   assert_int_equal(spr_plugin_register(&future, err, sizeof err), SPR_ERR_PLUGIN);
   snprintf(want, sizeof want, "ABI version %d", SPR_PLUGIN_ABI + 1);
@@ -975,7 +986,12 @@ static void test_validation_errors(void** state) {
   act_add(s, "impedance", "j"); // kp is required
   expect_compile_error(s, "impedance:j", "'kp'");
 
-  struct { const char* plugin; const char* param; double v; const char* needle; } bad[] = {
+  struct {
+    const char* plugin;
+    const char* param;
+    double v;
+    const char* needle;
+  } bad[] = {
       {"stiff", "N", 0, "N must be > 0"},
       {"bsea", "N", 0, "N must be > 0"},
       {"stiff", "ratio", 0, "ratio must be > 0"},

@@ -112,13 +112,12 @@ static void run_drop(sprBioBipedVariant v, sprIntegrator in, int nsteps) {
   count_stop();
   long allocs = g_allocs, frees = g_frees;
   assert_true(d->time > 0.99 * (nsteps + 1) * 1e-4); // every step ran
-  assert_true(touched && stuck);                      // through contact and stiction
+  assert_true(touched && stuck);                     // through contact and stiction
   if (allocs || frees)
     fail_msg("%s robot (%s): %ld allocations and %ld frees in %d steps", spr_biobiped_variant_name(v),
              spr_integrator_name(in), allocs, frees, nsteps);
   print_message("%s robot (%s): 0 allocations in %d steps (%d DOF, %d internal coordinates, %d contacts)\n",
-                spr_biobiped_variant_name(v), spr_integrator_name(in), nsteps, m->nv, m->nx,
-                m->ncontact);
+                spr_biobiped_variant_name(v), spr_integrator_name(in), nsteps, m->nv, m->nx, m->ncontact);
   spr_data_free(d);
   spr_model_free(m);
 }
@@ -212,8 +211,8 @@ static void run_terrain(int mesh, sprIntegrator in, int nsteps) {
   if (allocs || frees)
     fail_msg("box on %s terrain (%s): %ld allocations and %ld frees in %d steps", mesh ? "mesh" : "height-field",
              in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", allocs, frees, nsteps);
-  print_message("box on %s terrain (%s): 0 allocations in %d steps (up to %d contacts)\n", mesh ? "mesh" : "height-field",
-                in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", nsteps, most);
+  print_message("box on %s terrain (%s): 0 allocations in %d steps (up to %d contacts)\n",
+                mesh ? "mesh" : "height-field", in == SPR_INTEGRATOR_RK4 ? "rk4" : "euler", nsteps, most);
   spr_data_free(d);
   spr_model_free(m);
 }
@@ -257,9 +256,10 @@ static void run_dynamics_queries(sprBioBipedVariant v, int nsteps) {
   if (allocs || frees)
     fail_msg("%s robot: %ld allocations and %ld frees in %d steps with the dynamics queries",
              spr_biobiped_variant_name(v), allocs, frees, nsteps);
-  print_message("%s robot: 0 allocations in %d steps, each with spr_mass_matrix, spr_bias_forces and "
-                "spr_inverse_dynamics (%d DOF; |M qdd + b - tau| / (1 + |tau|) <= %.2g)\n",
-                spr_biobiped_variant_name(v), nsteps, nv, worst);
+  print_message(
+      "%s robot: 0 allocations in %d steps, each with spr_mass_matrix, spr_bias_forces and "
+      "spr_inverse_dynamics (%d DOF; |M qdd + b - tau| / (1 + |tau|) <= %.2g)\n",
+      spr_biobiped_variant_name(v), nsteps, nv, worst);
   free(M);
   free(b);
   free(tau);
@@ -288,8 +288,8 @@ static void run_motion_input(sprIntegrator in, int nsteps) {
   long allocs = g_allocs, frees = g_frees;
   assert_true(ok);
   if (allocs || frees)
-    fail_msg("standard man, motion input (%s): %ld allocations and %ld frees in %d steps", spr_integrator_name(in), allocs,
-             frees, nsteps);
+    fail_msg("standard man, motion input (%s): %ld allocations and %ld frees in %d steps", spr_integrator_name(in),
+             allocs, frees, nsteps);
   print_message("standard man, motion input (%s): 0 allocations in %d steps\n", spr_integrator_name(in), nsteps);
   spr_data_free(d);
   spr_model_free(m);
@@ -337,12 +337,9 @@ static void test_step_loop_tendons(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_interposer_counts),
-      cmocka_unit_test(test_step_loop_bsea),
-      cmocka_unit_test(test_step_loop_stiff_armature),
-      cmocka_unit_test(test_step_loop_tendons),
-      cmocka_unit_test(test_step_loop_terrain),
-      cmocka_unit_test(test_dynamics_queries_each_step),
+      cmocka_unit_test(test_interposer_counts),        cmocka_unit_test(test_step_loop_bsea),
+      cmocka_unit_test(test_step_loop_stiff_armature), cmocka_unit_test(test_step_loop_tendons),
+      cmocka_unit_test(test_step_loop_terrain),        cmocka_unit_test(test_dynamics_queries_each_step),
       cmocka_unit_test(test_step_loop_motion_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -162,7 +162,10 @@ static void test_root_coordinates(void** state) {
       {SPR_ROOT_SLIDER, 1, 1, {"base"}, {"base"}},
       {SPR_ROOT_PLANAR_XZ, 2, 2, {"base_x", "base_z"}, {"base_x", "base_z"}},
       {SPR_ROOT_PLANAR_XZ_PITCH, 3, 3, {"base_x", "base_z", "base_pitch"}, {"base_x", "base_z", "base_pitch"}},
-      {SPR_ROOT_FLOATING, 7, 6, {"base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"},
+      {SPR_ROOT_FLOATING,
+       7,
+       6,
+       {"base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"},
        {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"}},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

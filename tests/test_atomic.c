@@ -207,8 +207,8 @@ static void test_no_umask_in_the_sources(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_commit_replaces),      cmocka_unit_test(test_abort_leaves_the_old_file),
-      cmocka_unit_test(test_failures_say_why),     cmocka_unit_test(test_unique_temporaries),
+      cmocka_unit_test(test_commit_replaces),        cmocka_unit_test(test_abort_leaves_the_old_file),
+      cmocka_unit_test(test_failures_say_why),       cmocka_unit_test(test_unique_temporaries),
       cmocka_unit_test(test_mode_follows_the_umask), cmocka_unit_test(test_no_umask_in_the_sources),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

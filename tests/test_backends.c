@@ -11,9 +11,7 @@
 #include "internal.h"
 #include "mathx.h"
 
-static void quiet(sprLogLevel level, const char* msg, void* user) {
-  (void)level, (void)msg, (void)user;
-}
+static void quiet(sprLogLevel level, const char* msg, void* user) { (void)level, (void)msg, (void)user; }
 
 static uint64_t g_seed = 12345;
 static double urand(void) { return fx_rand(&g_seed); }
@@ -181,8 +179,14 @@ static void test_urdf_corpus(void** state) {
 static sprSpec* tree(sprRootType root) {
   sprSpec* s = spr_spec_new();
   const int parent[8] = {-1, 0, 1, 2, 0, 4, 0, 5};
-  const sprJointType type[8] = {0, SPR_JOINT_REVOLUTE, SPR_JOINT_PRISMATIC, SPR_JOINT_REVOLUTE, SPR_JOINT_REVOLUTE,
-                                SPR_JOINT_FIXED, SPR_JOINT_FIXED, SPR_JOINT_REVOLUTE};
+  const sprJointType type[8] = {0,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_PRISMATIC,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_FIXED,
+                                SPR_JOINT_FIXED,
+                                SPR_JOINT_REVOLUTE};
   uint64_t seed = 7;
   for (int i = 0; i < 8; i++) {
     sprBodyDef b = spr_body_def_default();
@@ -193,8 +197,12 @@ static sprSpec* tree(sprRootType root) {
     for (int k = 0; k < 3; k++) b.com[k] = 0.1 * (u01(&seed) - 0.5);
     double d0 = 0.01 + 0.01 * u01(&seed), d1 = 0.01 + 0.01 * u01(&seed);
     double d2 = 0.01 + 0.01 * u01(&seed);
-    b.inertia[0] = d0 + d1; b.inertia[1] = d1 + d2; b.inertia[2] = d0 + d2;
-    b.inertia[3] = 0.002; b.inertia[4] = -0.001; b.inertia[5] = 0.0015;
+    b.inertia[0] = d0 + d1;
+    b.inertia[1] = d1 + d2;
+    b.inertia[2] = d0 + d2;
+    b.inertia[3] = 0.002;
+    b.inertia[4] = -0.001;
+    b.inertia[5] = 0.0015;
     assert_int_equal(spr_spec_add_body(s, &b), i);
     if (i == 0) continue;
     sprJointDef j = spr_joint_def_default();
@@ -227,8 +235,8 @@ static void test_root_types(void** state) {
     sprSpec* sb = tree((sprRootType)rt);
     sprSpec* sn = tree((sprRootType)rt);
     Agreement g = compare_backends(sb, sn, 0.5);
-    printf("  root %-16s |dqdd|/scale %.2e  |dMinv| %.2e  kin %.2e  0.5 s: |dq| %.2e\n", spr__root_info[rt].name,
-           g.qdd, g.minv, g.kin, g.q);
+    printf("  root %-16s |dqdd|/scale %.2e  |dMinv| %.2e  kin %.2e  0.5 s: |dq| %.2e\n", spr__root_info[rt].name, g.qdd,
+           g.minv, g.kin, g.q);
     assert_true(g.qdd <= 1e-10 && g.minv <= 1e-10 && g.kin <= 1e-12 && g.q <= 1e-9);
     spr_spec_free(sb);
     spr_spec_free(sn);
@@ -247,8 +255,8 @@ static void test_couplings_paths(void** state) {
       sprData* ds[3];
       for (int v = 0; v < 3; v++) {
         sprSpec* s = tree((sprRootType)rt);
-        assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j1"), 0.7, 0.05),
-                         SPR_OK);
+        assert_int_equal(
+            spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j1"), 0.7, 0.05), SPR_OK);
         assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j7"), spr_spec_find_joint(s, "j4"), -1.2, 0),
                          SPR_OK);
         if (arm) spr_spec_joint(s, spr_spec_find_joint(s, "j4"))->armature = 0.05;
@@ -269,8 +277,8 @@ static void test_couplings_paths(void** state) {
         const double scale = fmax(1.0, maxabs(ds[1]->qdd, nv));
         for (int v = 0; v < 3; v += 2) worst[v / 2] = fmax(worst[v / 2], maxdiff(ds[v]->qdd, ds[1]->qdd, nv) / scale);
       }
-      printf("  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e\n", spr__root_info[rt].name,
-             arm ? ", armature" : "", worst[0], worst[1]);
+      printf("  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e\n",
+             spr__root_info[rt].name, arm ? ", armature" : "", worst[0], worst[1]);
       assert_true(worst[0] < 1e-10 && worst[1] < 1e-10);
       for (int v = 0; v < 3; v++) {
         spr_data_free(ds[v]);
@@ -302,7 +310,9 @@ static void test_pendulum(void** state) {
   b.name = "bob";
   b.mass = 2.0;
   v3_set(b.com, 0, 0, -0.6);
-  b.inertia[0] = 0.03; b.inertia[1] = 0.02; b.inertia[2] = 0.01;
+  b.inertia[0] = 0.03;
+  b.inertia[1] = 0.02;
+  b.inertia[2] = 0.01;
   spr_spec_add_body(s, &b);
   sprJointDef j = spr_joint_def_default();
   j.name = "hinge";
@@ -348,8 +358,12 @@ static void test_free_precession(void** state) {
   b.name = "brick";
   b.mass = 3.0;
   v3_set(b.com, 0.05, -0.02, 0.1); // the origin off the COM exercises the root's conversions
-  b.inertia[0] = 0.05; b.inertia[1] = 0.03; b.inertia[2] = 0.07;
-  b.inertia[3] = 0.004; b.inertia[4] = -0.002; b.inertia[5] = 0.001;
+  b.inertia[0] = 0.05;
+  b.inertia[1] = 0.03;
+  b.inertia[2] = 0.07;
+  b.inertia[3] = 0.004;
+  b.inertia[4] = -0.002;
+  b.inertia[5] = 0.001;
   spr_spec_add_body(s, &b);
   sprRootDef r = spr_root_def_default();
   r.type = SPR_ROOT_FLOATING;
@@ -388,8 +402,8 @@ static void test_free_precession(void** state) {
       v3_addscl(c, v0, d->time);
       double dw[3];
       v3_sub(dw, d->body_omega, w_start);
-      printf("  free body: |L| %.3f |dL| %.2e, K %.3f dK %.2e, COM off the line %.2e, omega moved by %.2f rad/s\n", v3_norm(L0), v3_norm(dL),
-             K0, K - K0, maxdiff(c, d->body_xcom, 3), v3_norm(dw));
+      printf("  free body: |L| %.3f |dL| %.2e, K %.3f dK %.2e, COM off the line %.2e, omega moved by %.2f rad/s\n",
+             v3_norm(L0), v3_norm(dL), K0, K - K0, maxdiff(c, d->body_xcom, 3), v3_norm(dw));
       // RK4's truncation error at 1e-4 s over 2 s (the step's local error, not the backend's)
       assert_true(v3_norm(dL) < 1e-8 * v3_norm(L0));
       assert_true(fabs(K - K0) < 1e-8 * K0);
@@ -404,11 +418,8 @@ static void test_free_precession(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_root_types),
-      cmocka_unit_test(test_couplings_paths),
-      cmocka_unit_test(test_pendulum),
-      cmocka_unit_test(test_free_precession),
-      cmocka_unit_test(test_urdf_corpus),
+      cmocka_unit_test(test_root_types),      cmocka_unit_test(test_couplings_paths), cmocka_unit_test(test_pendulum),
+      cmocka_unit_test(test_free_precession), cmocka_unit_test(test_urdf_corpus),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

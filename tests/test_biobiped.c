@@ -76,8 +76,8 @@ static void test_calibration_grf(void** state) {
   for (int i = 0; i < 3; i++) {
     sprDropResult r = drop(SPR_BIOBIPED_STIFF, H[i], 1, 1);
     double eg = (r.peak_grf_leg - grf[i]) / grf[i];
-    print_message("stiff robot, %.0f cm: peak GRF (one leg) %.2f N, Table II %.2f N (%+.2f %%)\n", 100 * H[i], r.peak_grf_leg,
-                  grf[i], 100 * eg);
+    print_message("stiff robot, %.0f cm: peak GRF (one leg) %.2f N, Table II %.2f N (%+.2f %%)\n", 100 * H[i],
+                  r.peak_grf_leg, grf[i], 100 * eg);
     assert_true(fabs(eg) < 0.05);
   }
 }
@@ -201,22 +201,41 @@ static void test_contact_options(void** state) {
   sprBioBipedParams a = spr_biobiped_default(SPR_BIOBIPED_STIFF), b = a;
   assert_int_equal(spr_biobiped_segments(&b, SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS), SPR_OK);
   assert_int_equal(b.segments, SPR_BIOBIPED_SEGMENTS_LIGHT_LEGS);
-  assert_near(a.m_trunk + 2 * (a.m_thigh + a.m_shank + a.m_foot), b.m_trunk + 2 * (b.m_thigh + b.m_shank + b.m_foot), 1e-12);
+  assert_near(a.m_trunk + 2 * (a.m_thigh + a.m_shank + a.m_foot), b.m_trunk + 2 * (b.m_thigh + b.m_shank + b.m_foot),
+              1e-12);
   assert_true(b.m_thigh + b.m_shank + b.m_foot < 0.6 * (a.m_thigh + a.m_shank + a.m_foot));
 }
 
 static void test_bad_input(void** state) {
   (void)state;
   sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_BSEA), q;
-  q = p; q.height = -0.1; expect_bad(q, "drop height");
-  q = p; q.height = 50; expect_bad(q, "drop height");
-  q = p; q.height = NAN; expect_bad(q, "drop height");
-  q = p; q.stiffness_scale = 0; expect_bad(q, "stiffness multiplier");
-  q = p; q.tendon_set = 3; expect_bad(q, "tendon set");
-  q = p; q.variant = (sprBioBipedVariant)7; expect_bad(q, "unknown variant");
-  q = p; q.posture = (sprBioBipedPosture)5; expect_bad(q, "posture");
-  q = p; q.stiction = (sprBioBipedStiction)5; expect_bad(q, "stiction");
-  q = p; q.sole_points = 0; expect_bad(q, "sole points");
+  q = p;
+  q.height = -0.1;
+  expect_bad(q, "drop height");
+  q = p;
+  q.height = 50;
+  expect_bad(q, "drop height");
+  q = p;
+  q.height = NAN;
+  expect_bad(q, "drop height");
+  q = p;
+  q.stiffness_scale = 0;
+  expect_bad(q, "stiffness multiplier");
+  q = p;
+  q.tendon_set = 3;
+  expect_bad(q, "tendon set");
+  q = p;
+  q.variant = (sprBioBipedVariant)7;
+  expect_bad(q, "unknown variant");
+  q = p;
+  q.posture = (sprBioBipedPosture)5;
+  expect_bad(q, "posture");
+  q = p;
+  q.stiction = (sprBioBipedStiction)5;
+  expect_bad(q, "stiction");
+  q = p;
+  q.sole_points = 0;
+  expect_bad(q, "sole points");
   assert_int_equal(spr_biobiped_segments(&q, (sprBioBipedSegments)9), SPR_ERR_INVALID);
   sprBioBipedVariant v;
   assert_int_equal(spr_biobiped_variant("bsea", &v), SPR_OK);
@@ -226,10 +245,10 @@ static void test_bad_input(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_stiff_findings),     cmocka_unit_test(test_bsea_against_stiff),
+      cmocka_unit_test(test_stiff_findings),       cmocka_unit_test(test_bsea_against_stiff),
       cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_grf),
-      cmocka_unit_test(test_initial_state),      cmocka_unit_test(test_bad_input),
-      cmocka_unit_test(test_biobiped1_torques),  cmocka_unit_test(test_lever_arms),
+      cmocka_unit_test(test_initial_state),        cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_biobiped1_torques),    cmocka_unit_test(test_lever_arms),
       cmocka_unit_test(test_contact_options),
   };
   return cmocka_run_group_tests_name("biobiped", tests, NULL, NULL);

@@ -29,33 +29,65 @@ typedef struct {
 
 static const CliChoice kModes[] = {{"fast", 1, 0}, {"slow", 2, 0}, {"1", 1, 1}, {NULL, 0, 0}};
 
-static const CliOpt kInner[] = {
-    {.name = "--level", .kind = CLI_OPT_INT, .off = offsetof(Inner, level), .meta = "N", .lo = 0, .hi = 9,
-     .help = "a level"},
-    {.name = "--tol", .kind = CLI_OPT_NUMBER, .off = offsetof(Inner, tol), .meta = "X", .lim = CLI_GT_LO,
-     .why = "must be positive", .help = "a tolerance"},
-    {.name = NULL}};
+static const CliOpt kInner[] = {{.name = "--level",
+                                 .kind = CLI_OPT_INT,
+                                 .off = offsetof(Inner, level),
+                                 .meta = "N",
+                                 .lo = 0,
+                                 .hi = 9,
+                                 .help = "a level"},
+                                {.name = "--tol",
+                                 .kind = CLI_OPT_NUMBER,
+                                 .off = offsetof(Inner, tol),
+                                 .meta = "X",
+                                 .lim = CLI_GT_LO,
+                                 .why = "must be positive",
+                                 .help = "a tolerance"},
+                                {.name = NULL}};
 
 #define OFF(m) offsetof(Args, m)
 static const CliOpt kOpts[] = {
     {.name = "--flag", .kind = CLI_OPT_FLAG, .off = OFF(flag), .help = "a flag"},
     {.name = "--no-on", .kind = CLI_OPT_UNFLAG, .off = OFF(on), .help = "clears on"},
     {.name = "--count", .kind = CLI_OPT_INT, .off = OFF(count), .meta = "N", .lo = 1, .hi = 16, .help = "a count"},
-    {.name = "--height", .kind = CLI_OPT_NUMBER, .off = OFF(height), .seen = CLI_SEEN(Args, have_height),
-     .meta = "H", .unit = "m", .lim = CLI_GE_LO | CLI_LE_HI, .lo = 0, .hi = 5, .why = "must be between 0 and 5 m",
-     .help = "a height", .dflt = "none"},
-    {.name = "--speed", .kind = CLI_OPT_NUMBER, .off = OFF(speed), .meta = "V|inf", .unit = "m/s", .word = "inf",
-     .word_value = 1e300, .help = "a speed"},
+    {.name = "--height",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(height),
+     .seen = CLI_SEEN(Args, have_height),
+     .meta = "H",
+     .unit = "m",
+     .lim = CLI_GE_LO | CLI_LE_HI,
+     .lo = 0,
+     .hi = 5,
+     .why = "must be between 0 and 5 m",
+     .help = "a height",
+     .dflt = "none"},
+    {.name = "--speed",
+     .kind = CLI_OPT_NUMBER,
+     .off = OFF(speed),
+     .meta = "V|inf",
+     .unit = "m/s",
+     .word = "inf",
+     .word_value = 1e300,
+     .help = "a speed"},
     {.name = "--name", .kind = CLI_OPT_STRING, .off = OFF(name), .meta = "S", .help = "a name"},
     {.name = "--mode", .kind = CLI_OPT_ENUM, .off = OFF(mode), .choices = kModes, .help = "a mode"},
-    {.name = "--item", .kind = CLI_OPT_LIST, .off = OFF(item), .count_off = OFF(nitem), .max = 3, .meta = "X",
+    {.name = "--item",
+     .kind = CLI_OPT_LIST,
+     .off = OFF(item),
+     .count_off = OFF(nitem),
+     .max = 3,
+     .meta = "X",
      .help = "an item"},
     {.kind = CLI_OPT_GROUP, .group = kInner, .off = OFF(inner), .help = "(the inner group)"},
     {.name = NULL}};
 #undef OFF
 
-static const CliSpec kSpec = {.name = "test", .usage = "usage: test IN [options]", .opts = kOpts,
-                              .positional = "input", .pos_off = offsetof(Args, in)};
+static const CliSpec kSpec = {.name = "test",
+                              .usage = "usage: test IN [options]",
+                              .opts = kOpts,
+                              .positional = "input",
+                              .pos_off = offsetof(Args, in)};
 
 // parse a NULL-terminated argument list (argv[0] is the command)
 static int parse(Args* a, ...) {
@@ -73,8 +105,8 @@ static int parse(Args* a, ...) {
 static void test_kinds(void** state) {
   (void)state;
   Args a;
-  assert_int_equal(parse(&a, "in.txt", "--flag", "--no-on", "--count", "4", "--height", "15cm", "--name", "x",
-                         "--mode", "slow", "--item", "a", "--item=b", "--level", "3", "--tol=1e-6", NULL),
+  assert_int_equal(parse(&a, "in.txt", "--flag", "--no-on", "--count", "4", "--height", "15cm", "--name", "x", "--mode",
+                         "slow", "--item", "a", "--item=b", "--level", "3", "--tol=1e-6", NULL),
                    0);
   assert_string_equal(a.in, "in.txt");
   assert_int_equal(a.flag, 1);
@@ -169,8 +201,8 @@ static void test_help(void** state) {
   assert_non_null(f);
   cli_help(&kSpec, f);
   fclose(f);
-  const char* rows[] = {"  --flag ", "  --no-on ", "  --count N ", "  --height H ", "  --speed V|inf ",
-                        "  --name S ", "  --mode fast|slow ", "  --item X ", "  --level N ", "  --tol X "};
+  const char* rows[] = {"  --flag ",   "  --no-on ",          "  --count N ", "  --height H ", "  --speed V|inf ",
+                        "  --name S ", "  --mode fast|slow ", "  --item X ",  "  --level N ",  "  --tol X "};
   for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) assert_non_null(strstr(text, rows[i]));
   assert_null(strstr(text, "|1")); // hidden choices are not shown
   assert_non_null(strstr(text, "(default none)"));

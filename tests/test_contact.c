@@ -92,11 +92,14 @@ static Bounce bounce(const sprContactParams* p, double mass, double v_in, double
     double dd = -d->qd[0];
     double dn = p->normal == SPR_NORMAL_HUNT_CROSSLEY ? pow(fmax(depth, 0), p->n) : depth;
     double f = p->normal == SPR_NORMAL_HUNT_CROSSLEY ? dn * (p->k + p->c * dd) : p->k * depth + p->c * dd;
-    if (b.t_in < 0 && prev_depth <= 0 && depth > 0) b.t_in = t_prev + (d->time - t_prev) * (-prev_depth) / (depth - prev_depth);
+    if (b.t_in < 0 && prev_depth <= 0 && depth > 0)
+      b.t_in = t_prev + (d->time - t_prev) * (-prev_depth) / (depth - prev_depth);
     if (b.t_in >= 0) {
       if (depth > b.x_max) b.x_max = depth;
-      if (prev_f > 0 && f <= 0) b.t_out = t_prev + (d->time - t_prev) * prev_f / (prev_f - f);
-      else if (prev_depth > 0 && depth <= 0) b.t_out = t_prev + (d->time - t_prev) * prev_depth / (prev_depth - depth);
+      if (prev_f > 0 && f <= 0)
+        b.t_out = t_prev + (d->time - t_prev) * prev_f / (prev_f - f);
+      else if (prev_depth > 0 && depth <= 0)
+        b.t_out = t_prev + (d->time - t_prev) * prev_depth / (prev_depth - depth);
     }
     prev_depth = depth;
     prev_f = depth > 0 ? f : -1;
@@ -117,8 +120,10 @@ static Bounce bounce(const sprContactParams* p, double mass, double v_in, double
 // m = 1, k = 1e4, v_in = 1: e and the contact time t_c for several damping ratios
 static void test_kelvin_voigt_restitution(void** state) {
   (void)state;
-  const double rows[4][3] = {{0.05, 0.858758, 3.045360e-2}, {0.30, 0.450975, 2.654475e-2},
-                             {0.70, 0.210285, 2.227562e-2}, {0.95, 0.144813, 2.034015e-2}};
+  const double rows[4][3] = {{0.05, 0.858758, 3.045360e-2},
+                             {0.30, 0.450975, 2.654475e-2},
+                             {0.70, 0.210285, 2.227562e-2},
+                             {0.95, 0.144813, 2.034015e-2}};
   for (int r = 0; r < 4; r++) {
     sprContactParams p = spr_contact_params_default();
     p.k = 1e4;
@@ -173,7 +178,7 @@ static void test_hunt_crossley_bounce(void** state) {
     double v = rows[r][3];
     double a = p.c * v / p.k;
     double xmax = pow((p.n + 1) / (p.c * p.c) * (p.c * v - p.k * log(1 + a)), 1 / (p.n + 1));
-    assert_rel(xmax, rows[r][4], 1e-7);  // the closed form reproduces the table
+    assert_rel(xmax, rows[r][4], 1e-7); // the closed form reproduces the table
     assert_rel(hc_e(a), rows[r][5], 1e-6);
     Bounce b = bounce(&p, 1.0, v, 1e-6);
     assert_rel(b.x_max, xmax, 1e-3);
@@ -306,10 +311,14 @@ static void test_continuous_friction_law(void** state) {
       d->qd[1] = 0;
       assert_int_equal(spr_forward(m, d), SPR_OK);
       double mu;
-      if (law) mu = p.mu_k * tanh(v / p.v_trans);
-      else if (v < p.v_trans) mu = p.mu_s * v / p.v_trans;
-      else if (v < 1.5 * p.v_trans) mu = p.mu_s - (v - p.v_trans) * (p.mu_s - p.mu_k) / (0.5 * p.v_trans);
-      else mu = p.mu_k;
+      if (law)
+        mu = p.mu_k * tanh(v / p.v_trans);
+      else if (v < p.v_trans)
+        mu = p.mu_s * v / p.v_trans;
+      else if (v < 1.5 * p.v_trans)
+        mu = p.mu_s - (v - p.v_trans) * (p.mu_s - p.mu_k) / (0.5 * p.v_trans);
+      else
+        mu = p.mu_k;
       assert_near(d->con_force[0], -mu * d->con_fn[0], 1e-12);
     }
     spr_data_free(d);
@@ -446,12 +455,29 @@ static void expect_bad(sprContactParams p, const char* needle) {
 static void test_bad_input(void** state) {
   (void)state;
   sprContactParams p = spr_contact_params_default(), q;
-  q = p; q.k = -1; expect_bad(q, "stiffness k");
-  q = p; q.c = -1; expect_bad(q, "damping c");
-  q = p; q.friction = SPR_FRICTION_STICK_SLIP; q.mu_s = 0.5; q.mu_k = 0.6; expect_bad(q, "mu_s");
-  q = p; q.friction = SPR_FRICTION_CONTINUOUS; q.v_trans = 0; expect_bad(q, "v_trans");
-  q = p; q.friction = SPR_FRICTION_STICK_SLIP; q.k_t = -3; expect_bad(q, "k_t");
-  q = p; q.friction = SPR_FRICTION_STICK_SLIP; q.d_t = -3; expect_bad(q, "d_t");
+  q = p;
+  q.k = -1;
+  expect_bad(q, "stiffness k");
+  q = p;
+  q.c = -1;
+  expect_bad(q, "damping c");
+  q = p;
+  q.friction = SPR_FRICTION_STICK_SLIP;
+  q.mu_s = 0.5;
+  q.mu_k = 0.6;
+  expect_bad(q, "mu_s");
+  q = p;
+  q.friction = SPR_FRICTION_CONTINUOUS;
+  q.v_trans = 0;
+  expect_bad(q, "v_trans");
+  q = p;
+  q.friction = SPR_FRICTION_STICK_SLIP;
+  q.k_t = -3;
+  expect_bad(q, "k_t");
+  q = p;
+  q.friction = SPR_FRICTION_STICK_SLIP;
+  q.d_t = -3;
+  expect_bad(q, "d_t");
   // a contact on a body that does not exist
   sprSpec* s = spr_spec_new();
   sprContactDef c = spr_contact_def_default();
@@ -475,10 +501,11 @@ static void test_bad_input(void** state) {
 // URDF: a contact element with a preset and overrides, in N/mm
 static void test_urdf_contact(void** state) {
   (void)state;
-  const char* xml = "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"foot\"><inertial>"
-                    "<mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
-                    "<sprung:contact name=\"toe\" link=\"foot\" xyz=\"0.1 0 -0.05\" preset=\"biobiped\" k=\"9N/mm\" mu_k=\"0.5\"/>"
-                    "<sprung:ground normal=\"0 0 1\" height=\"0.01\"/></robot>";
+  const char* xml =
+      "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"foot\"><inertial>"
+      "<mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
+      "<sprung:contact name=\"toe\" link=\"foot\" xyz=\"0.1 0 -0.05\" preset=\"biobiped\" k=\"9N/mm\" mu_k=\"0.5\"/>"
+      "<sprung:ground normal=\"0 0 1\" height=\"0.01\"/></robot>";
   char err[SPR_ERROR_SIZE];
   sprSpec* s = spr_urdf_parse(xml, strlen(xml), "c.urdf", err, sizeof err);
   if (!s) fail_msg("%s", err);

@@ -13,8 +13,15 @@ static sprSpec* tree_spec(sprRootType root) {
   sprSpec* s = spr_spec_new();
   const char* names[9] = {"pelvis", "thigh_l", "shank_l", "foot_l", "thigh_r", "shank_r", "foot_r", "pack", "toe_r"};
   const int parent[9] = {-1, 0, 1, 2, 0, 4, 5, 0, 6};
-  const sprJointType type[9] = {0, SPR_JOINT_REVOLUTE, SPR_JOINT_PRISMATIC, SPR_JOINT_REVOLUTE, SPR_JOINT_REVOLUTE,
-                                SPR_JOINT_REVOLUTE, SPR_JOINT_REVOLUTE, SPR_JOINT_FIXED, SPR_JOINT_PRISMATIC};
+  const sprJointType type[9] = {0,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_PRISMATIC,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_REVOLUTE,
+                                SPR_JOINT_FIXED,
+                                SPR_JOINT_PRISMATIC};
   const double armature[9] = {0, 0.05, 0, 0.02, 0, 0.3, 0, 0, 0.7};
   uint64_t seed = 2024;
   for (int i = 0; i < 9; i++) {
@@ -115,7 +122,8 @@ static void test_crba_matches_rnea(void** state) {
       // from the backend's evaluated poses (what the step uses): the same matrix
       spr__crba_poses(m, d->body_xpos, d->body_xrot, Mp, work);
       for (int i = 0; i < nv * nv; i++)
-        if (!(fabs(Mp[i] - Mc[i]) <= 1e-12 * dmax)) fail_msg("root type %d: CRBA from poses [%d] = %.17g, from q %.17g", (int)kRoots[ri], i, Mp[i], Mc[i]);
+        if (!(fabs(Mp[i] - Mc[i]) <= 1e-12 * dmax))
+          fail_msg("root type %d: CRBA from poses [%d] = %.17g, from q %.17g", (int)kRoots[ri], i, Mp[i], Mc[i]);
       for (int i = 0; i < nv; i++)
         for (int j = 0; j < nv; j++) {
           assert_true(Mc[i * nv + j] == Mc[j * nv + i]);
@@ -184,7 +192,8 @@ static void test_dense_armature_and_columns(void** state) {
         double r = b[i] - d->qfrc_applied[i];
         for (int j = 0; j < nv; j++) r += M[i * nv + j] * d->qdd[j];
         worst_res = fmax(worst_res, fabs(r) / scale);
-        if (!(fabs(r) <= 1e-11 * scale)) fail_msg("root type %d: (M + A) qdd - (tau - bias) [%d] = %.3g", (int)kRoots[ri], i, r);
+        if (!(fabs(r) <= 1e-11 * scale))
+          fail_msg("root type %d: (M + A) qdd - (tau - bias) [%d] = %.3g", (int)kRoots[ri], i, r);
       }
       for (int k = 0; k < nv; k++) {
         d->priv->mfac_valid = 1;
@@ -196,13 +205,17 @@ static void test_dense_armature_and_columns(void** state) {
         for (int i = 0; i < nv; i++) {
           const double e = fabs(c1[i] - c2[i]) / cmax;
           worst_col = fmax(worst_col, e);
-          if (!(e <= 1e-11)) fail_msg("root type %d: column %d of (M0 + A)^-1 [%d]: factored %.17g, backend %.17g", (int)kRoots[ri], k, i, c1[i], c2[i]);
+          if (!(e <= 1e-11))
+            fail_msg("root type %d: column %d of (M0 + A)^-1 [%d]: factored %.17g, backend %.17g", (int)kRoots[ri], k,
+                     i, c1[i], c2[i]);
         }
       }
       d->priv->mfac_valid = 1;
     }
-    print_message("root type %d: |(M + A) qdd - (tau - bias)| <= %.2g, factored vs backend (M0 + A)^-1 columns <= %.2g (relative)\n",
-                  (int)kRoots[ri], worst_res, worst_col);
+    print_message(
+        "root type %d: |(M + A) qdd - (tau - bias)| <= %.2g, factored vs backend (M0 + A)^-1 columns <= %.2g "
+        "(relative)\n",
+        (int)kRoots[ri], worst_res, worst_col);
     free(M);
     free(b);
     free(c1);

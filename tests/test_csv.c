@@ -30,7 +30,7 @@ static void expect_error(const char* text, size_t n, int flags, const char* need
 static void test_header_rows_comments(void** state) {
   char err[SPR_ERROR_SIZE];
   sprCsv* c = spr_csv_read(PUT("# a comment\n\nname, value ,\"x, y\"\n  # indented comment\n"
-                                "first, 1.5, \"say \"\"hi\"\"\"\n   \nsecond,2e3,\n"),
+                               "first, 1.5, \"say \"\"hi\"\"\"\n   \nsecond,2e3,\n"),
                            0, err, sizeof err);
   if (!c) fail_msg("%s", err);
   assert_int_equal(spr_csv_ncols(c), 3);
@@ -161,8 +161,11 @@ static void test_errors(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_header_rows_comments), cmocka_unit_test(test_line_ends), cmocka_unit_test(test_long_lines),
-      cmocka_unit_test(test_numbers),              cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_header_rows_comments),
+      cmocka_unit_test(test_line_ends),
+      cmocka_unit_test(test_long_lines),
+      cmocka_unit_test(test_numbers),
+      cmocka_unit_test(test_errors),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   remove(CSV_PATH);

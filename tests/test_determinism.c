@@ -66,8 +66,8 @@ static void test_drop_twice(void** state) {
     char err[SPR_ERROR_SIZE];
     if (spr_biobiped_drop(&p, &o, &r[k], err, sizeof err) != SPR_OK) fail_msg("%s", err);
   }
-  printf("  BioBiped1 from 25 cm: %d bounces, %ld states, t_end %.4f s, z_rest %.9g m (twice)\n", r[0].nbounce, f[0].calls,
-         r[0].t_end, r[0].z_rest);
+  printf("  BioBiped1 from 25 cm: %d bounces, %ld states, t_end %.4f s, z_rest %.9g m (twice)\n", r[0].nbounce,
+         f[0].calls, r[0].t_end, r[0].z_rest);
   assert_true(r[0].nbounce >= 3); // the chaotic bounces are there to be compared
   assert_same_final(&f[0], &f[1]);
   assert_true(memcmp(&r[0], &r[1], sizeof r[0]) == 0);
@@ -94,8 +94,10 @@ static void test_walk_twice(void** state) {
     if (spr_standard_man_walk(&p, &o, &r[k], err, sizeof err) != SPR_OK) fail_msg("%s", err);
     r[k].wall_seconds = r[k].us_per_step = 0; // the only fields that are not the simulation's
   }
-  printf("  running, ankle Kc, 2 s: %ld steps, distance %.9g m, %d touchdowns, impact torques %.6g %.6g %.6g N m (twice)\n",
-         r[0].steps, r[0].distance, r[0].nimpact, r[0].impact_torque[0], r[0].impact_torque[1], r[0].impact_torque[2]);
+  printf(
+      "  running, ankle Kc, 2 s: %ld steps, distance %.9g m, %d touchdowns, impact torques %.6g %.6g %.6g N m "
+      "(twice)\n",
+      r[0].steps, r[0].distance, r[0].nimpact, r[0].impact_torque[0], r[0].impact_torque[1], r[0].impact_torque[2]);
   assert_false(r[0].fell);
   assert_true(r[0].nimpact > 0);
   assert_same_final(&f[0], &f[1]);
@@ -106,12 +108,13 @@ static void test_walk_twice(void** state) {
 
 // two data objects of one model, stepped alternately: identical after every step
 static void same_data(const sprModel* m, sprData* a, sprData* b, long step) {
-  int same = a->time == b->time && !memcmp(a->q, b->q, (size_t)m->nq * sizeof(double)) &&
-             !memcmp(a->qd, b->qd, (size_t)m->nv * sizeof(double)) && !memcmp(a->qdd, b->qdd, (size_t)m->nv * sizeof(double)) &&
-             !memcmp(a->x, b->x, (size_t)m->nx * sizeof(double)) && !memcmp(a->xd, b->xd, (size_t)m->nx * sizeof(double)) &&
-             !memcmp(a->s, b->s, (size_t)m->ns * sizeof(double)) &&
-             !memcmp(a->con_force, b->con_force, (size_t)m->ncontact * 3 * sizeof(double)) &&
-             !memcmp(a->con_mode, b->con_mode, (size_t)m->ncontact * sizeof(int));
+  int same =
+      a->time == b->time && !memcmp(a->q, b->q, (size_t)m->nq * sizeof(double)) &&
+      !memcmp(a->qd, b->qd, (size_t)m->nv * sizeof(double)) &&
+      !memcmp(a->qdd, b->qdd, (size_t)m->nv * sizeof(double)) && !memcmp(a->x, b->x, (size_t)m->nx * sizeof(double)) &&
+      !memcmp(a->xd, b->xd, (size_t)m->nx * sizeof(double)) && !memcmp(a->s, b->s, (size_t)m->ns * sizeof(double)) &&
+      !memcmp(a->con_force, b->con_force, (size_t)m->ncontact * 3 * sizeof(double)) &&
+      !memcmp(a->con_mode, b->con_mode, (size_t)m->ncontact * sizeof(int));
   if (!same) fail_msg("the two data objects differ after step %ld (t = %.6f s)", step, a->time);
   sprEnergy ea, eb;
   memset(&ea, 0, sizeof ea);

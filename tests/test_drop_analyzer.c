@@ -63,8 +63,10 @@ static void bounce_closed_form(int uneven) {
   assert_non_null(a);
   spr_drop_analyzer_step(a, m, d);
   for (int i = 0; d->time < 1.0; i++) {
-    if (uneven) assert_int_equal(spr_integrate_to(m, d, d->time + (i % 2 ? 1.4e-3 : 0.6e-3)), SPR_OK);
-    else assert_int_equal(spr_step(m, d), SPR_OK);
+    if (uneven)
+      assert_int_equal(spr_integrate_to(m, d, d->time + (i % 2 ? 1.4e-3 : 0.6e-3)), SPR_OK);
+    else
+      assert_int_equal(spr_step(m, d), SPR_OK);
     spr_drop_analyzer_step(a, m, d);
   }
   sprDropResult r;
@@ -98,6 +100,7 @@ static void test_bounce_uneven_outputs(void** state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_bounce_closed_form), cmocka_unit_test(test_bounce_uneven_outputs)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_bounce_closed_form),
+                                     cmocka_unit_test(test_bounce_uneven_outputs)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

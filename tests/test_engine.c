@@ -156,8 +156,8 @@ static void test_pendulum_period(void** state) {
         double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
         double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
         double f = h00 * qd_prev + h10 * h * qdd_prev + h01 * qd + h11 * h * qdd;
-        double df = (6 * u * u - 6 * u) * qd_prev + (3 * u * u - 4 * u + 1) * h * qdd_prev +
-                    (-6 * u * u + 6 * u) * qd + (3 * u * u - 2 * u) * h * qdd;
+        double df = (6 * u * u - 6 * u) * qd_prev + (3 * u * u - 4 * u + 1) * h * qdd_prev + (-6 * u * u + 6 * u) * qd +
+                    (3 * u * u - 2 * u) * h * qdd;
         u -= f / df;
       }
       crossings[nc++] = t_prev + u * h;
@@ -291,8 +291,8 @@ static void test_double_pendulum_reference(void** state) {
   (void)state;
   sprModel* m = double_pendulum(SPR_INTEGRATOR_RK4, 1e-4);
   sprData* d = fx_data(m);
-  const double ref[3][3] = {{1, -1.6111074947, -1.4062329789}, {2, 1.7194611152, 1.0148566460},
-                            {5, -1.2183250790, -0.5201327386}};
+  const double ref[3][3] = {
+      {1, -1.6111074947, -1.4062329789}, {2, 1.7194611152, 1.0148566460}, {5, -1.2183250790, -0.5201327386}};
   for (int r = 0; r < 3; r++) {
     while (d->time < ref[r][0] - 1e-9) assert_int_equal(spr_step(m, d), SPR_OK);
     assert_near(M_PI / 2 - d->q[0], ref[r][1], 1e-7);
@@ -314,8 +314,12 @@ static sprSpec* branched_spec(sprRootType root) {
     sprBodyDef b = fx_body(names[i], 1.0 + 2.0 * fabs(fx_rand(&seed)), 0.05 * fx_rand(&seed), 0.03 * fx_rand(&seed),
                            -0.15 + 0.05 * fx_rand(&seed), 0);
     double a = 0.02 + 0.01 * fabs(fx_rand(&seed)), bb = 0.03 + 0.01 * fabs(fx_rand(&seed)), c = 0.04;
-    b.inertia[0] = a; b.inertia[1] = bb; b.inertia[2] = c;
-    b.inertia[3] = 0.004 * fx_rand(&seed); b.inertia[4] = 0.003 * fx_rand(&seed); b.inertia[5] = 0.002 * fx_rand(&seed);
+    b.inertia[0] = a;
+    b.inertia[1] = bb;
+    b.inertia[2] = c;
+    b.inertia[3] = 0.004 * fx_rand(&seed);
+    b.inertia[4] = 0.003 * fx_rand(&seed);
+    b.inertia[5] = 0.002 * fx_rand(&seed);
     assert_int_not_equal(spr_spec_add_body(s, &b), SPR_NONE);
   }
   const int parent[7] = {-1, 0, 1, 2, 0, 4, 5};
@@ -439,15 +443,17 @@ static void check_mass_matrix_consistency(sprRootType root) {
     for (int j = 0; j < nv; j++)
       for (int i = 0; i < nv; i++) Mc[i * nv + j] -= col[i];
     double asym = asymmetry(Mc, nv);
-    if (!(asym <= 1e-12)) fail_msg("inverse-dynamics columns of M not symmetric: max |M_ij - M_ji| / max M_ii = %.3g", asym);
+    if (!(asym <= 1e-12))
+      fail_msg("inverse-dynamics columns of M not symmetric: max |M_ij - M_ji| / max M_ii = %.3g", asym);
     for (int i = 0; i < nv; i++)
       for (int j = 0; j < nv; j++) assert_near(M[i * nv + j], 0.5 * (Mc[i * nv + j] + Mc[j * nv + i]), 1e-12 * dmax);
     amax = fmax(amax, asym);
     // and positive definite: the Cholesky factorisation exists
     pmin = fmin(pmin, cholesky_min_pivot(M, nv));
   }
-  print_message("root type %d, 20 states: M asymmetric by <= %.2g, smallest Cholesky pivot %.3g (both relative to max M_ii)\n",
-                (int)root, amax, pmin);
+  print_message(
+      "root type %d, 20 states: M asymmetric by <= %.2g, smallest Cholesky pivot %.3g (both relative to max M_ii)\n",
+      (int)root, amax, pmin);
   free(Mc);
   free(e);
   free(col);
@@ -458,10 +464,22 @@ static void check_mass_matrix_consistency(sprRootType root) {
   spr_model_free(m);
 }
 
-static void test_mass_matrix_floating(void** state) { (void)state; check_mass_matrix_consistency(SPR_ROOT_FLOATING); }
-static void test_mass_matrix_fixed(void** state) { (void)state; check_mass_matrix_consistency(SPR_ROOT_FIXED); }
-static void test_mass_matrix_slider(void** state) { (void)state; check_mass_matrix_consistency(SPR_ROOT_SLIDER); }
-static void test_mass_matrix_planar(void** state) { (void)state; check_mass_matrix_consistency(SPR_ROOT_PLANAR_XZ); }
+static void test_mass_matrix_floating(void** state) {
+  (void)state;
+  check_mass_matrix_consistency(SPR_ROOT_FLOATING);
+}
+static void test_mass_matrix_fixed(void** state) {
+  (void)state;
+  check_mass_matrix_consistency(SPR_ROOT_FIXED);
+}
+static void test_mass_matrix_slider(void** state) {
+  (void)state;
+  check_mass_matrix_consistency(SPR_ROOT_SLIDER);
+}
+static void test_mass_matrix_planar(void** state) {
+  (void)state;
+  check_mass_matrix_consistency(SPR_ROOT_PLANAR_XZ);
+}
 static void test_mass_matrix_planar_pitch(void** state) {
   (void)state;
   check_mass_matrix_consistency(SPR_ROOT_PLANAR_XZ_PITCH);
@@ -772,7 +790,8 @@ static double prescribed_run(double h, int check) {
 static void test_prescribed_motion(void** state) {
   (void)state;
   double e1 = prescribed_run(2e-4, 1), e2 = prescribed_run(1e-4, 1);
-  print_message("torque replay of the prescribed force, 0.1 s: elbow off by %.3g rad (h = 2e-4), %.3g (1e-4)\n", e1, e2);
+  print_message("torque replay of the prescribed force, 0.1 s: elbow off by %.3g rad (h = 2e-4), %.3g (1e-4)\n", e1,
+                e2);
   assert_true(e1 / e2 > 1.6 && e1 / e2 < 2.5);
 }
 

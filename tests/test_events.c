@@ -161,7 +161,11 @@ static void test_event_simultaneous(void** state) {
 // Solving these two equations gives W1, W2, hence the kinetic energy lost.
 static double cross_y(const double* a, const double* b) { return a[2] * b[0] - a[0] * b[2]; }
 static double v3_dot_test(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void w_cross(double w, const double* r, double* out) { out[0] = w * r[2]; out[1] = 0; out[2] = -w * r[0]; }
+static void w_cross(double w, const double* r, double* out) {
+  out[0] = w * r[2];
+  out[1] = 0;
+  out[2] = -w * r[0];
+}
 
 static void test_impact_two_link(void** state) {
   (void)state;
@@ -219,8 +223,8 @@ static void test_impact_two_link(void** state) {
   w_cross(W1p, J, aJ);
   w_cross(W2p, sv, t);
   for (int k = 0; k < 3; k++) a2[k] = aJ[k] + t[k];
-  const double K1 = 0.5 * m1 * v3_dot_test(a1, a1) + 0.5 * I1 * W1p * W1p + 0.5 * m2 * v3_dot_test(a2, a2) +
-                    0.5 * I2 * W2p * W2p;
+  const double K1 =
+      0.5 * m1 * v3_dot_test(a1, a1) + 0.5 * I1 * W1p * W1p + 0.5 * m2 * v3_dot_test(a2, a2) + 0.5 * I2 * W2p * W2p;
 
   // sprung: pin the impact point, apply the plastic impact
   sprConstraintDef c = spr_constraint_def_default();
@@ -233,8 +237,9 @@ static void test_impact_two_link(void** state) {
   spr_energy(m, d, &e0);
   assert_int_equal(spr_impact(m, d, &im), SPR_OK);
   spr_energy(m, d, &e1);
-  print_message("two-link impact: KE %.12f -> %.12f J (hand %.12f -> %.12f), lost %.12f J (hand %.12f), rank %d of %d rows\n",
-                im.kinetic_before, im.kinetic_after, K0, K1, im.dissipated, K0 - K1, im.rank, im.rows);
+  print_message(
+      "two-link impact: KE %.12f -> %.12f J (hand %.12f -> %.12f), lost %.12f J (hand %.12f), rank %d of %d rows\n",
+      im.kinetic_before, im.kinetic_after, K0, K1, im.dissipated, K0 - K1, im.rank, im.rows);
   assert_int_equal(im.rows, 3);
   assert_int_equal(im.rank, 2); // x and z; the planar model cannot move along y: that row is dropped
   assert_near(im.kinetic_before, K0, 1e-12);
@@ -324,8 +329,10 @@ static void test_constraint_pinned_pendulum(void** state) {
   spr_energy(mf, df, &e);
   double f[3];
   spr_constraint_force(mf, df, id, f);
-  print_message("pinned rod vs hinged rod over 3 s: |d theta| <= %.2e rad, drift %.2e m, %.2e m/s, ledger %.2e J, pin force (%.3f, %.3f) N\n",
-                worst, drift, vdrift, e.residual, f[0], f[2]);
+  print_message(
+      "pinned rod vs hinged rod over 3 s: |d theta| <= %.2e rad, drift %.2e m, %.2e m/s, ledger %.2e J, pin force "
+      "(%.3f, %.3f) N\n",
+      worst, drift, vdrift, e.residual, f[0], f[2]);
   assert_true(worst < 1e-9);
   assert_true(drift < 1e-9);
   assert_true(vdrift < 1e-9);
@@ -458,9 +465,10 @@ static void test_constraint_floating_chain(void** state) {
     drift_b = fmax(drift_b, ep);
   }
   spr_energy(m, d, &e1);
-  print_message("pinned floating chain, 1 s at 0.25 ms: drift %.2e m (Baumgarte 100 rad/s: %.2e m), ledger %.2e J of %.3f J\n",
-                drift, drift_b, e1.residual - e0.residual, e1.total);
-  assert_true(drift < 1e-5);     // second-order orientation integration (see above)
+  print_message(
+      "pinned floating chain, 1 s at 0.25 ms: drift %.2e m (Baumgarte 100 rad/s: %.2e m), ledger %.2e J of %.3f J\n",
+      drift, drift_b, e1.residual - e0.residual, e1.total);
+  assert_true(drift < 1e-5); // second-order orientation integration (see above)
   assert_true(drift_b < 0.1 * drift && drift_b < 1e-7);
   assert_true(fabs(e1.residual - e0.residual) < 1e-6);
   spr_data_reset(m, db);
@@ -499,8 +507,10 @@ static void test_constraint_rolling_disc(void** state) {
   const double sl = 0.5 * acc * t * t;
   double ep, ev;
   spr_constraint_drift(m, d, &ep, &ev);
-  print_message("rolling disc: %.12f m along the slope after %.3f s (closed form %.12f), drift %.2e m, slip %.2e m/s, spin %.9f rad (s / r %.9f)\n",
-                d->q[0] / cos(a), t, sl, ep, ev, d->q[2], sl / rr);
+  print_message(
+      "rolling disc: %.12f m along the slope after %.3f s (closed form %.12f), drift %.2e m, slip %.2e m/s, spin %.9f "
+      "rad (s / r %.9f)\n",
+      d->q[0] / cos(a), t, sl, ep, ev, d->q[2], sl / rr);
   assert_near(d->q[0], sl * cos(a), 1e-10);
   assert_near(d->q[1], rr / cos(a) - sl * sin(a), 1e-10);
   assert_near(d->q[2], sl / rr, 1e-9); // rolls, does not slide
@@ -559,8 +569,12 @@ static double char_residual(const double* A, int n, double zr, double zi) {
       if (hypot(Ar[r * n + c], Ai[r * n + c]) > hypot(Ar[p * n + c], Ai[p * n + c])) p = r;
     if (p != c)
       for (int k = 0; k < n; k++) {
-        double t = Ar[c * n + k]; Ar[c * n + k] = Ar[p * n + k]; Ar[p * n + k] = t;
-        t = Ai[c * n + k]; Ai[c * n + k] = Ai[p * n + k]; Ai[p * n + k] = t;
+        double t = Ar[c * n + k];
+        Ar[c * n + k] = Ar[p * n + k];
+        Ar[p * n + k] = t;
+        t = Ai[c * n + k];
+        Ai[c * n + k] = Ai[p * n + k];
+        Ai[p * n + k] = t;
       }
     double pr = Ar[c * n + c], pi = Ai[c * n + c];
     double nr = dr * pr - di * pi, ni = dr * pi + di * pr;
@@ -592,10 +606,17 @@ static void test_eigenvalues(void** state) {
   const double S[9] = {1, 2, 0.5, 0, 1, -1, 0.3, 0, 1};
   double Si[9], T[9], Mx[9];
   // inverse of S by cofactors
-  double det = S[0] * (S[4] * S[8] - S[5] * S[7]) - S[1] * (S[3] * S[8] - S[5] * S[6]) + S[2] * (S[3] * S[7] - S[4] * S[6]);
-  Si[0] = (S[4] * S[8] - S[5] * S[7]) / det; Si[1] = (S[2] * S[7] - S[1] * S[8]) / det; Si[2] = (S[1] * S[5] - S[2] * S[4]) / det;
-  Si[3] = (S[5] * S[6] - S[3] * S[8]) / det; Si[4] = (S[0] * S[8] - S[2] * S[6]) / det; Si[5] = (S[2] * S[3] - S[0] * S[5]) / det;
-  Si[6] = (S[3] * S[7] - S[4] * S[6]) / det; Si[7] = (S[1] * S[6] - S[0] * S[7]) / det; Si[8] = (S[0] * S[4] - S[1] * S[3]) / det;
+  double det =
+      S[0] * (S[4] * S[8] - S[5] * S[7]) - S[1] * (S[3] * S[8] - S[5] * S[6]) + S[2] * (S[3] * S[7] - S[4] * S[6]);
+  Si[0] = (S[4] * S[8] - S[5] * S[7]) / det;
+  Si[1] = (S[2] * S[7] - S[1] * S[8]) / det;
+  Si[2] = (S[1] * S[5] - S[2] * S[4]) / det;
+  Si[3] = (S[5] * S[6] - S[3] * S[8]) / det;
+  Si[4] = (S[0] * S[8] - S[2] * S[6]) / det;
+  Si[5] = (S[2] * S[3] - S[0] * S[5]) / det;
+  Si[6] = (S[3] * S[7] - S[4] * S[6]) / det;
+  Si[7] = (S[1] * S[6] - S[0] * S[7]) / det;
+  Si[8] = (S[0] * S[4] - S[1] * S[3]) / det;
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       T[3 * i + j] = 0;
@@ -621,7 +642,8 @@ static void test_eigenvalues(void** state) {
     si += im[k];
     worst = fmax(worst, char_residual(R, 8, re[k], im[k]));
   }
-  print_message("random 8x8: trace %.15f vs eigenvalue sum %.15f%+.1ei, largest |det(A - z I)| %.2e\n", tr, sr, si, worst);
+  print_message("random 8x8: trace %.15f vs eigenvalue sum %.15f%+.1ei, largest |det(A - z I)| %.2e\n", tr, sr, si,
+                worst);
   assert_near(sr, tr, 1e-12);
   assert_near(si, 0, 1e-12);
   assert_true(worst < 1e-10);
@@ -692,12 +714,17 @@ static void test_quasi_stiffness(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_event_falling_mass),       cmocka_unit_test(test_event_earliest_of_two),
+      cmocka_unit_test(test_event_falling_mass),
+      cmocka_unit_test(test_event_earliest_of_two),
       cmocka_unit_test(test_event_simultaneous),
-      cmocka_unit_test(test_impact_two_link),          cmocka_unit_test(test_constraint_pinned_pendulum),
-      cmocka_unit_test(test_constraint_floating_chain), cmocka_unit_test(test_constraint_rolling_disc),
-      cmocka_unit_test(test_constraint_bad_input),     cmocka_unit_test(test_eigenvalues),
-      cmocka_unit_test(test_fixed_point),              cmocka_unit_test(test_quasi_stiffness),
+      cmocka_unit_test(test_impact_two_link),
+      cmocka_unit_test(test_constraint_pinned_pendulum),
+      cmocka_unit_test(test_constraint_floating_chain),
+      cmocka_unit_test(test_constraint_rolling_disc),
+      cmocka_unit_test(test_constraint_bad_input),
+      cmocka_unit_test(test_eigenvalues),
+      cmocka_unit_test(test_fixed_point),
+      cmocka_unit_test(test_quasi_stiffness),
   };
   return cmocka_run_group_tests_name("events", tests, NULL, NULL);
 }

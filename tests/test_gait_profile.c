@@ -56,7 +56,8 @@ static void test_fourier_matches_table(void** state) {
         worst = fmax(worst, fabs(qf - qt) / DEG);
       }
       double stated = spr_gait_profile_fit_error(f, j);
-      printf("  %s joint %d: largest |Fourier - table| %.4f deg (stated %.3f)\n", spr_gait_name((sprGait)g), j, worst, stated);
+      printf("  %s joint %d: largest |Fourier - table| %.4f deg (stated %.3f)\n", spr_gait_name((sprGait)g), j, worst,
+             stated);
       // the coefficients are printed to 4 decimals: allow 5e-4 deg for their rounding
       assert_true(worst <= stated + 5e-4);
       assert_true(worst <= 0.65);
@@ -258,7 +259,10 @@ static void test_bad_data_dir(void** state) {
   printf("  %s\n", err);
   assert_contains(err, "fourier_coefficients_joint_angles.csv: no row for gait 'run_fukuchi3p5', joint 'hip_flex_deg'");
   // a bad mass in the segment file
-  snprintf(path, sizeof path, "sed -i 's/^A_Winter,thigh,7.0000,/A_Winter,thigh,seven,/' '%s/gait/standard_man_70kg_1720mm_planar_model_params.csv'", dir);
+  snprintf(path, sizeof path,
+           "sed -i 's/^A_Winter,thigh,7.0000,/A_Winter,thigh,seven,/' "
+           "'%s/gait/standard_man_70kg_1720mm_planar_model_params.csv'",
+           dir);
   assert_int_equal(system(path), 0);
   sprStandardManParams p = spr_standard_man_default();
   p.data_dir = dir;
@@ -312,9 +316,12 @@ static sprModel* build(sprStandardManParams p, sprStandardMan** sm_out) {
   if (!sm) fail_msg("%s", err);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
-  if (sm_out) *sm_out = sm;
-  else if (g_nkeep < 64) g_keep[g_nkeep++] = sm;
-  else fail_msg("too many robots kept");
+  if (sm_out)
+    *sm_out = sm;
+  else if (g_nkeep < 64)
+    g_keep[g_nkeep++] = sm;
+  else
+    fail_msg("too many robots kept");
   return m;
 }
 
@@ -372,7 +379,8 @@ static void test_builder_segments(void** state) {
     assert_near(mt, csv[0].m, 1e-12);
     assert_near(cz, csv[0].cz, 1e-12);
     double I = m->body_inertia[9 * t + 4] + m->body_mass[t] * pow(m->body_com[3 * t + 2] - cz, 2) +
-               m->body_inertia[9 * hr + 4] + m->body_inertia[9 * hl + 4] + (m->body_mass[hr] + m->body_mass[hl]) * cz * cz;
+               m->body_inertia[9 * hr + 4] + m->body_inertia[9 * hl + 4] +
+               (m->body_mass[hr] + m->body_mass[hl]) * cz * cz;
     assert_near(I, csv[0].I, 1e-12);
     // standing hip height: thigh + shank + the sole 0.0702 m below the ankle
     assert_near(spr_standard_man_standing_height(sm), csv[1].L + csv[2].L + 0.0702, 1e-12);
@@ -454,8 +462,8 @@ static void test_sign_conventions(void** state) {
   spr_body_pose(m, d, spr_body_id(m, "thigh_l"), ph, NULL);
   spr_body_pose(m, d, spr_body_id(m, "shank_l"), pk, NULL);
   spr_body_pose(m, d, spr_body_id(m, "foot_l"), pa, NULL);
-  assert_true(pk[0] > ph[0]);  // hip flexion: the knee ahead of the hip
-  assert_true(pa[0] < pk[0]);  // shank pitched back (hip - knee < 0): the ankle behind the knee
+  assert_true(pk[0] > ph[0]); // hip flexion: the knee ahead of the hip
+  assert_true(pa[0] < pk[0]); // shank pitched back (hip - knee < 0): the ankle behind the knee
   assert_near(pk[0] - ph[0], 0.4214 * sin(hip), 1e-12);
   assert_near(pa[0] - pk[0], 0.4231 * sin(hip - knee), 1e-12);
   assert_near(pitch_toe_up(m, d, "foot_l"), hip - knee + ankle, 1e-12);
@@ -485,11 +493,13 @@ static void test_model_ii_sole_level(void** state) {
         if (model == 2) assert_near(r[2][0], r[1][0] - r[0][0], 1e-15);
       }
     }
-    printf("  Model %s: sole pitch = hip - knee + ankle to %.2g rad; largest |pitch| %.3g rad\n", model == 2 ? "II" : "I",
-           worst, span);
+    printf("  Model %s: sole pitch = hip - knee + ankle to %.2g rad; largest |pitch| %.3g rad\n",
+           model == 2 ? "II" : "I", worst, span);
     assert_true(worst < 1e-9);
-    if (model == 2) assert_true(span < 1e-9);
-    else assert_true(span > 0.3);
+    if (model == 2)
+      assert_true(span < 1e-9);
+    else
+      assert_true(span > 0.3);
     spr_data_free(d);
     spr_model_free(m);
     spr_standard_man_free(sm);
@@ -566,16 +576,38 @@ static void test_bad_input(void** state) {
   assert_int_equal(mo, SPR_SM_MODEL_II);
   // the builder names the field
   sprStandardManParams p = spr_standard_man_default(), q;
-  q = p; q.compliance = SPR_SM_KNEE; q.stiffness = 0; expect_build_error(q, "stiffness must be positive");
-  q = p; q.compliance = SPR_SM_HIP; q.stiffness = -1; expect_build_error(q, "stiffness must be positive");
-  q = p; q.stiffness = NAN; expect_build_error(q, "stiffness must be positive");
-  q = p; q.gait = (sprGait)5; expect_build_error(q, "unknown gait");
-  q = p; q.model = (sprSmModel)3; expect_build_error(q, "unknown model");
-  q = p; q.compliance = (sprSmJoint)4; expect_build_error(q, "unknown compliance location");
-  q = p; q.damping = -1; expect_build_error(q, "damping must not be negative");
-  q = p; q.housing_mass = 0; expect_build_error(q, "housing mass");
-  q = p; q.contact.k = 0; expect_build_error(q, "contact: stiffness k must be positive");
-  q = p; q.data_dir = "/nonexistent"; expect_build_error(q, "/nonexistent/gait/standard_man_70kg_1720mm_planar_model_params.csv: cannot open");
+  q = p;
+  q.compliance = SPR_SM_KNEE;
+  q.stiffness = 0;
+  expect_build_error(q, "stiffness must be positive");
+  q = p;
+  q.compliance = SPR_SM_HIP;
+  q.stiffness = -1;
+  expect_build_error(q, "stiffness must be positive");
+  q = p;
+  q.stiffness = NAN;
+  expect_build_error(q, "stiffness must be positive");
+  q = p;
+  q.gait = (sprGait)5;
+  expect_build_error(q, "unknown gait");
+  q = p;
+  q.model = (sprSmModel)3;
+  expect_build_error(q, "unknown model");
+  q = p;
+  q.compliance = (sprSmJoint)4;
+  expect_build_error(q, "unknown compliance location");
+  q = p;
+  q.damping = -1;
+  expect_build_error(q, "damping must not be negative");
+  q = p;
+  q.housing_mass = 0;
+  expect_build_error(q, "housing mass");
+  q = p;
+  q.contact.k = 0;
+  expect_build_error(q, "contact: stiffness k must be positive");
+  q = p;
+  q.data_dir = "/nonexistent";
+  expect_build_error(q, "/nonexistent/gait/standard_man_70kg_1720mm_planar_model_params.csv: cannot open");
   // a walk with a bad duration
   sprWalkOptions o = spr_walk_options_default();
   o.duration = 0;
@@ -586,11 +618,16 @@ static void test_bad_input(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_fourier_matches_table), cmocka_unit_test(test_periodic_and_smooth),
-      cmocka_unit_test(test_period_and_speed),      cmocka_unit_test(test_bad_tables),
-      cmocka_unit_test(test_bad_data_dir),          cmocka_unit_test(test_builder_segments),
-      cmocka_unit_test(test_builder_structure),     cmocka_unit_test(test_sign_conventions),
-      cmocka_unit_test(test_model_ii_sole_level),   cmocka_unit_test(test_start_state),
+      cmocka_unit_test(test_fourier_matches_table),
+      cmocka_unit_test(test_periodic_and_smooth),
+      cmocka_unit_test(test_period_and_speed),
+      cmocka_unit_test(test_bad_tables),
+      cmocka_unit_test(test_bad_data_dir),
+      cmocka_unit_test(test_builder_segments),
+      cmocka_unit_test(test_builder_structure),
+      cmocka_unit_test(test_sign_conventions),
+      cmocka_unit_test(test_model_ii_sole_level),
+      cmocka_unit_test(test_start_state),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests_name("gait_profile", tests, setup, teardown);

@@ -364,10 +364,11 @@ static void test_mesh_ramp_as_slope(void** state) {
   int n[2];
   for (int mesh = 0; mesh < 2; mesh++) {
     ramp_box(mesh, &yaw[mesh], &drift[mesh], &acc[mesh], &n[mesh]);
-    print_message("%s: yaw %.3g rad, lateral drift %.3g m, acceleration %.12g (g (sin - mu cos) %.12g, error %.3g), %d "
-                  "contacts\n",
-                  mesh ? "two-triangle ramp" : "analytic slope", yaw[mesh], drift[mesh], acc[mesh], want,
-                  acc[mesh] - want, n[mesh]);
+    print_message(
+        "%s: yaw %.3g rad, lateral drift %.3g m, acceleration %.12g (g (sin - mu cos) %.12g, error %.3g), %d "
+        "contacts\n",
+        mesh ? "two-triangle ramp" : "analytic slope", yaw[mesh], drift[mesh], acc[mesh], want, acc[mesh] - want,
+        n[mesh]);
   }
   for (int mesh = 0; mesh < 2; mesh++) {
     assert_true(fabs(yaw[mesh]) < 1e-6);
@@ -476,9 +477,10 @@ static void test_mesh_plane_as_plane(void** state) {
     double fz[2], z[2];
     int n[2];
     for (int mesh = 0; mesh < 2; mesh++) rest_on_grid(mesh, shape, &fz[mesh], &z[mesh], &n[mesh]);
-    print_message("%s: plane %d contacts, F_n %.12g N, z %.12g m; 800-triangle mesh %d contacts, F_n %.12g N, "
-                  "z %.12g m\n",
-                  shape ? "sphere" : "box", n[0], fz[0], z[0], n[1], fz[1], z[1]);
+    print_message(
+        "%s: plane %d contacts, F_n %.12g N, z %.12g m; 800-triangle mesh %d contacts, F_n %.12g N, "
+        "z %.12g m\n",
+        shape ? "sphere" : "box", n[0], fz[0], z[0], n[1], fz[1], z[1]);
     assert_int_equal(n[1], n[0]);
     assert_int_equal(n[0], shape ? 1 : 4);
     assert_rel(fz[1], fz[0], 1e-9);
@@ -542,7 +544,8 @@ static void test_box_edge_first(void** state) {
   sprEnergy e;
   spr_energy(m, d, &e);
   assert_true(e.dissipated_ground > 0.9 * mass * G * h);
-  if (!(fabs(e.residual) < 2e-3 * mass * G * (h + below))) fail_msg("residual %g J, dissipated %g J", e.residual, e.dissipated_ground);
+  if (!(fabs(e.residual) < 2e-3 * mass * G * (h + below)))
+    fail_msg("residual %g J, dissipated %g J", e.residual, e.dissipated_ground);
   spr_data_free(d);
   spr_model_free(m);
 }
@@ -583,7 +586,8 @@ static void test_sphere_leaves_step(void** state) {
     if (getenv("GEOM_DEBUG") && (int)(d->time * 1e5) % 500 == 0) {
       sprGeomContact gc;
       if (n) spr_geom_contact(m, d, 0, &gc);
-      printf("t %.4f x %.4f z %.4f vx %.4f n %d other %d depth %g\n", d->time, d->body_xpos[0], d->body_xpos[2], d->qd[0], n, n ? gc.other : -9, n ? gc.depth : 0);
+      printf("t %.4f x %.4f z %.4f vx %.4f n %d other %d depth %g\n", d->time, d->body_xpos[0], d->body_xpos[2],
+             d->qd[0], n, n ? gc.other : -9, n ? gc.depth : 0);
     }
     if (n == 0 && d->body_xpos[0] > 0 && vx_flight < 0) {
       vx_flight = d->qd[0];
@@ -811,9 +815,10 @@ static void test_terrain_file_and_bad_input(void** state) {
   (void)state;
   sprSpec* s = body_spec(1, 0.01, SPR_ROOT_FLOATING, NULL, 0);
   tmpfile_with("geom_test_bump.csv", "# heights\n0,0,0\n0,0.02,0\n0,0,0\n");
-  const char* tf = tmpfile_with("geom_test.terrain",
-                                "# a step and a bump\nbox size=0.4,0.4,3cm xyz=0.3,0,0.015\n"
-                                "heightfield file=geom_test_bump.csv dx=0.1 dy=0.1 xyz=1,0,0\nslope slope=5deg height=-1\n");
+  const char* tf =
+      tmpfile_with("geom_test.terrain",
+                   "# a step and a bump\nbox size=0.4,0.4,3cm xyz=0.3,0,0.015\n"
+                   "heightfield file=geom_test_bump.csv dx=0.1 dy=0.1 xyz=1,0,0\nslope slope=5deg height=-1\n");
   if (spr_spec_load_terrain(s, tf) != SPR_OK) fail_msg("%s", spr_spec_error(s));
   assert_int_equal(spr_spec_terrain_count(s), 3);
   // a height field with a NaN, an empty cell, a ragged row
@@ -1014,7 +1019,8 @@ static void test_mesh_files(void** state) {
   t.file = "/nonexistent/ground.stl";
   assert_int_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
   assert_contains(spr_spec_error(s), "/nonexistent/ground.stl");
-  const char* obj = tmpfile_with("geom_test_fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  const char* obj =
+      tmpfile_with("geom_test_fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
   t.file = obj;
   assert_int_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
   assert_contains(spr_spec_error(s), "geom_test_fan.obj') is not manifold: edge ");

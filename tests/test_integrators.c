@@ -234,8 +234,9 @@ static void test_biobiped_vs_rk4(void** state) {
     dq = fmax(dq, fabs(q1[k] - q0[k]));
     dqd = fmax(dqd, fabs(qd1[k] - qd0[k]));
   }
-  print_message("b-SEA drop at 0.25 s: max |dq| %.3g, max |dqd| %.3g, dE %.3g J, ddissipated %.3g J; dopri5 %ld evaluations\n",
-                dq, dqd, fabs(E1[0] - E0[0]), fabs(E1[1] - E0[1]), ev1);
+  print_message(
+      "b-SEA drop at 0.25 s: max |dq| %.3g, max |dqd| %.3g, dE %.3g J, ddissipated %.3g J; dopri5 %ld evaluations\n",
+      dq, dqd, fabs(E1[0] - E0[0]), fabs(E1[1] - E0[1]), ev1);
   // RK4 switches the feet's stick-slip modes at its step ends, an O(dt) error: at 1e-5 s it is
   // 5e-5 m/s in the velocities (measured: 2e-6 s halves the gap to dopri5's state, by 1/5), far
   // above dopri5's own error at rtol 1e-8; the bounds hold the fixed-step method's share
@@ -433,7 +434,8 @@ static void test_prescribed_no_restart(void** state) {
   print_message("prescribed shoulder, 0.5 s: %ld evaluations, %ld restart(s), elbow within %.3g rad of RK4\n",
                 st.evaluations, st.restarts, worst);
   assert_int_equal(st.restarts, 1);
-  assert_true(st.evaluations < 3000); // 500 outputs: a restart at each would cost at least 2 evaluations more per output
+  assert_true(st.evaluations <
+              3000); // 500 outputs: a restart at each would cost at least 2 evaluations more per output
   assert_true(worst < 1e-7);
   spr_data_free(d);
   spr_data_free(e);
@@ -481,10 +483,10 @@ static void test_breakaway_on_the_zero(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_oscillator_scaling), cmocka_unit_test(test_contact_onset_time),
-      cmocka_unit_test(test_slip_to_stick_time), cmocka_unit_test(test_biobiped_vs_rk4),
-      cmocka_unit_test(test_bad_options),        cmocka_unit_test(test_solver_gives_up),
-      cmocka_unit_test(test_onset_on_near_side), cmocka_unit_test(test_prescribed_no_restart),
+      cmocka_unit_test(test_oscillator_scaling),    cmocka_unit_test(test_contact_onset_time),
+      cmocka_unit_test(test_slip_to_stick_time),    cmocka_unit_test(test_biobiped_vs_rk4),
+      cmocka_unit_test(test_bad_options),           cmocka_unit_test(test_solver_gives_up),
+      cmocka_unit_test(test_onset_on_near_side),    cmocka_unit_test(test_prescribed_no_restart),
       cmocka_unit_test(test_breakaway_on_the_zero),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

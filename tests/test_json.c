@@ -19,8 +19,8 @@
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 static void test_numbers_read_back(void** state) {
-  const double v[] = {1e-300, 0.1, -0.0, 0.0, 1.0 / 3, DBL_MAX, -DBL_MAX, DBL_MIN, 5e-324, 1e21, 123456789.123,
-                      2.0 / 3e8, 100000, 1e6, -42, 0.30000000000000004};
+  const double v[] = {1e-300, 0.1,  -0.0,          0.0,       1.0 / 3, DBL_MAX, -DBL_MAX, DBL_MIN,
+                      5e-324, 1e21, 123456789.123, 2.0 / 3e8, 100000,  1e6,     -42,      0.30000000000000004};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
     char t[SJ_NUM_MAX];
     sj_num_text(v[i], t);
@@ -118,8 +118,9 @@ static void test_nested_in_order(void** state) {
   sj_add_arr(o, "empty");
   sj_add_num(o, "a", -1e-7);
   char* s = sj_print(o, 0);
-  assert_string_equal(s, "{\"z\":\"first\",\"inner\":{\"steps\":1000000,\"ok\":true,\"none\":null,\"list\":[{\"x\":2.5}]},"
-                         "\"empty\":[],\"a\":-1e-07}");
+  assert_string_equal(s,
+                      "{\"z\":\"first\",\"inner\":{\"steps\":1000000,\"ok\":true,\"none\":null,\"list\":[{\"x\":2.5}]},"
+                      "\"empty\":[],\"a\":-1e-07}");
   free(s);
   cJSON_Delete(o);
 }
@@ -184,7 +185,7 @@ static void test_failed_node_fails_the_print(void** state) {
   cJSON* o = cJSON_CreateObject();
   cJSON* in = sj_add_obj(o, "inner");
   sj_add_num(in, "a", 1);
-  assert_null(sj_add(in, "b", NULL)); // as when out of memory
+  assert_null(sj_add(in, "b", NULL));    // as when out of memory
   assert_null(sj_add_num(NULL, "c", 1)); // adding under a failed parent is a no-op
   assert_null(sj_print(o, 0));
   char buf[16] = "x";
@@ -198,11 +199,10 @@ static void test_failed_node_fails_the_print(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_numbers_read_back),  cmocka_unit_test(test_same_text_as_linear_search),
-      cmocka_unit_test(test_document_round_trip),
-      cmocka_unit_test(test_nested_in_order),    cmocka_unit_test(test_strings_escaped),
-      cmocka_unit_test(test_html_safe),          cmocka_unit_test(test_snprint_contract),
-      cmocka_unit_test(test_failed_node_fails_the_print),
+      cmocka_unit_test(test_numbers_read_back),   cmocka_unit_test(test_same_text_as_linear_search),
+      cmocka_unit_test(test_document_round_trip), cmocka_unit_test(test_nested_in_order),
+      cmocka_unit_test(test_strings_escaped),     cmocka_unit_test(test_html_safe),
+      cmocka_unit_test(test_snprint_contract),    cmocka_unit_test(test_failed_node_fails_the_print),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

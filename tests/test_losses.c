@@ -15,7 +15,8 @@ typedef struct {
 
 static void set_kv(sprSpec* s, int a, const KV* kv, int n) {
   for (int i = 0; i < n; i++)
-    if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) fail_msg("%s = %g: %s", kv[i].k, kv[i].v, spr_spec_error(s));
+    if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK)
+      fail_msg("%s = %g: %s", kv[i].k, kv[i].v, spr_spec_error(s));
 }
 #define SET(s, a, ...) set_kv(s, a, (KV[]){__VA_ARGS__}, (int)(sizeof((KV[]){__VA_ARGS__}) / sizeof(KV)))
 
@@ -66,7 +67,7 @@ static void test_gear_efficiency_stiff(void** state) {
   assert_rel(d->act[0].tau[0], eta * tm, 1e-12);
   assert_rel(d->act[0].P_dissipated, (1 - eta) * tm * 0.5, 1e-12);
   assert_rel(d->act[0].tau_motor, tm / ratio, 1e-12); // the motor's own torque is unchanged
-  d->qd[0] = -0.5; // backdriven
+  d->qd[0] = -0.5;                                    // backdriven
   assert_int_equal(spr_forward(m, d), SPR_OK);
   print_message("backdriven %.6f (tau_m / eta_back %.6f)\n", d->act[0].tau[0], tm / eta_b);
   assert_rel(d->act[0].tau[0], tm / eta_b, 1e-12);
@@ -103,8 +104,8 @@ static void test_gear_efficiency_bsea(void** state) {
     d->xd[0] = dir * 1.0; // 1 rad/s at the joint side: 2.34 rad/s at the gearbox output, >> w_s
     assert_int_equal(spr_forward(m, d), SPR_OK);
     double want = dir > 0 ? -ts / eta : -eta_b * ts;
-    print_message("bsea tau_s %.3f N m, %s: B psidd %.6f N m (closed form %.6f)\n", ts, dir > 0 ? "driving" : "backdriven",
-                  B * d->xdd[0], want);
+    print_message("bsea tau_s %.3f N m, %s: B psidd %.6f N m (closed form %.6f)\n", ts,
+                  dir > 0 ? "driving" : "backdriven", B * d->xdd[0], want);
     assert_rel(B * d->xdd[0], want, 1e-12);
     assert_rel(d->act[0].tau[0], ts, 1e-15); // the joint sees the spring, whatever the gearbox loses
     assert_rel(d->act[0].P_dissipated, fabs(want + ts) * 1.0, 1e-12);
@@ -160,8 +161,8 @@ static void test_gear_efficiency_tendon(void** state) {
     assert_int_equal(spr_forward(m, d), SPR_OK);
     double extra = B * (d->xdd[0] - rest); // what the gearbox adds to the rotor's balance
     double want = dir > 0 ? -(1 / eta - 1) * F : (1 - eta_b) * F;
-    print_message("tendon F %.3f N, %s: gearbox friction %.6f N (closed form %.6f)\n", F, dir > 0 ? "winding in" : "paying out",
-                  extra, want);
+    print_message("tendon F %.3f N, %s: gearbox friction %.6f N (closed form %.6f)\n", F,
+                  dir > 0 ? "winding in" : "paying out", extra, want);
     assert_rel(extra, want, 1e-9);
   }
   spr_data_free(d);
@@ -191,8 +192,9 @@ static void test_capstan_ratio(void** state) {
     assert_int_equal(spr_forward(m, d), SPR_OK);
     tau[i] = d->act[0].tau[0];
   }
-  print_message("capstan mu theta = %.4f: pulled out %.6f, released %.6f, at rest %.6f N m; ratio %.6f (e^{2 mu theta} = %.6f)\n",
-                mu * wrap, tau[0], tau[1], tau[2], tau[0] / tau[1], exp(2 * mu * wrap));
+  print_message(
+      "capstan mu theta = %.4f: pulled out %.6f, released %.6f, at rest %.6f N m; ratio %.6f (e^{2 mu theta} = %.6f)\n",
+      mu * wrap, tau[0], tau[1], tau[2], tau[0] / tau[1], exp(2 * mu * wrap));
   assert_rel(tau[2], -F * r, 1e-12);
   assert_rel(tau[0], -F * r * exp(mu * wrap), 1e-12);
   assert_rel(tau[1], -F * r * exp(-mu * wrap), 1e-12);
@@ -229,8 +231,9 @@ static void test_capstan_stiffness(void** state) {
   d->q[0] = q;
   assert_int_equal(spr_forward(m, d), SPR_OK);
   const double K = d->act[0].extra[3], fd = -(t[0] - t[1]) / (2 * h), v = -d->act[0].extra[2] * qd;
-  print_message("lever with capstan, cable speed %.4f m/s (band %.2f): stiffness %.6f N m/rad, central difference %.6f\n", v,
-                0.05, K, fd);
+  print_message(
+      "lever with capstan, cable speed %.4f m/s (band %.2f): stiffness %.6f N m/rad, central difference %.6f\n", v,
+      0.05, K, fd);
   assert_true(fabs(v) < 0.05); // inside the band: the direction blend's slope counts
   assert_rel(K, fd, 1e-6);
   spr_data_free(d);
@@ -273,9 +276,10 @@ static void test_tendon_damping(void** state) {
   sprEnergy e;
   spr_energy(m, d, &e);
   double x = d->q[0], lost = k * r * r * x0 * x0 - (0.5 * I * d->qd[0] * d->qd[0] + k * r * r * x * x);
-  print_message("damped tendons zeta %.4f, w0 %.2f rad/s, %.2f s: |q - closed form| <= %.2e rad; dissipated %.8f J "
-                "(ledger), %.8f J (integral c v^2), %.8f J (energy lost)\n",
-                zeta, w0, T, worst, e.dissipated_actuator, diss, lost);
+  print_message(
+      "damped tendons zeta %.4f, w0 %.2f rad/s, %.2f s: |q - closed form| <= %.2e rad; dissipated %.8f J "
+      "(ledger), %.8f J (integral c v^2), %.8f J (energy lost)\n",
+      zeta, w0, T, worst, e.dissipated_actuator, diss, lost);
   assert_true(worst < 1e-8);
   assert_rel(e.dissipated_actuator, diss, 1e-5); // the trapezoid's O(h^2) on a 30 rad/s signal
   assert_rel(e.dissipated_actuator, lost, 1e-8);
@@ -309,9 +313,10 @@ static void test_tendon_stretch_damping(void** state) {
   spr_energy(m, d, &e);
   double x = d->q[0], lost = E0 - (0.5 * I * d->qd[0] * d->qd[0] + k * r * r * x * x);
   double closed = E0 * (1 - exp(-2 * zeta * w0 * Td));
-  print_message("stretch-proportional tendon damping lambda %.0f N s/m^2 (c = lambda s0 = %.2f N s/m, zeta %.4f): one period "
-                "loses %.6e J (ledger), %.6e J (motion), closed form %.6e J (%.2f %%)\n",
-                lambda, lambda * s0, zeta, e.dissipated_actuator, lost, closed, 100 * (lost / closed - 1));
+  print_message(
+      "stretch-proportional tendon damping lambda %.0f N s/m^2 (c = lambda s0 = %.2f N s/m, zeta %.4f): one period "
+      "loses %.6e J (ledger), %.6e J (motion), closed form %.6e J (%.2f %%)\n",
+      lambda, lambda * s0, zeta, e.dissipated_actuator, lost, closed, 100 * (lost / closed - 1));
   assert_rel(e.dissipated_actuator, lost, 1e-6);
   assert_rel(lost, closed, 0.02); // r x0 / s0 = 3 %: the stretch's swing modulates c by that much
   spr_data_free(d);
@@ -338,8 +343,8 @@ static void test_ledger_with_losses(void** state) {
     int a = add(s, pl);
     SET(s, a, {"eta", 0.7}, {"eta_back", 0.57}, {"tau_c", 0.05}, {"w_s", 0.2});
     if (which == 0)
-      SET(s, a, {"k", 5000}, {"c", 5}, {"sign", -1}, {"q0", 0.0}, {"r", 0.05}, {"active", 1}, {"hold", 0.3}, {"kp", 0.01},
-          {"kd", 2e-4}, {"mu", 0.15}, {"wrap", M_PI / 2}, {"v_s", 5e-3});
+      SET(s, a, {"k", 5000}, {"c", 5}, {"sign", -1}, {"q0", 0.0}, {"r", 0.05}, {"active", 1}, {"hold", 0.3},
+          {"kp", 0.01}, {"kd", 2e-4}, {"mu", 0.15}, {"wrap", M_PI / 2}, {"v_s", 5e-3});
     else if (which == 1)
       SET(s, a, {"kp", 1e-3}, {"kd", 2e-4}, {"target", 0.0});
     else
@@ -354,8 +359,10 @@ static void test_ledger_with_losses(void** state) {
       worst = fmax(worst, fabs(e.residual));
       peak = fmax(peak, e.kinetic + e.elastic);
     }
-    print_message("%s with losses, RK4 1e-5 s, 0.5 s: ledger residual %.3g of peak %.4f J (dissipated %.4f J, motor work %.4f J)\n",
-                  pl, worst / peak, peak, e.dissipated_actuator, e.work_motor);
+    print_message(
+        "%s with losses, RK4 1e-5 s, 0.5 s: ledger residual %.3g of peak %.4f J (dissipated %.4f J, motor work %.4f "
+        "J)\n",
+        pl, worst / peak, peak, e.dissipated_actuator, e.work_motor);
     assert_true(e.dissipated_actuator > 1e-3);
     if (!(worst < 1e-6 * peak)) fail_msg("%s: ledger residual %.3g of peak", pl, worst / peak);
     spr_data_free(d);
@@ -367,11 +374,14 @@ static void test_ledger_with_losses(void** state) {
 
 static void test_loss_bad_input(void** state) {
   (void)state;
-  static const struct { const char* plugin; const char* name; double v; const char* msg; } bad[] = {
-      {"stiff", "eta", 0, "eta must be in (0, 1]"},
-      {"bsea", "eta_back", 0, "eta_back must be in (0, 1]"},
-      {"stiff", "w_s", 0, "w_s must be"},
-      {"tendon", "v_s", 0, "'v_s' must be > 0"},
+  static const struct {
+    const char* plugin;
+    const char* name;
+    double v;
+    const char* msg;
+  } bad[] = {
+      {"stiff", "eta", 0, "eta must be in (0, 1]"}, {"bsea", "eta_back", 0, "eta_back must be in (0, 1]"},
+      {"stiff", "w_s", 0, "w_s must be"},           {"tendon", "v_s", 0, "'v_s' must be > 0"},
       {"tendon", "wrap", 200, "capstan ratio"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -414,7 +424,8 @@ static void test_bounce_criteria(void** state) {
   o.criteria.min_flight = 0.5 * (base.bounce[nb - 1].flight_time + base.bounce[nb - 2].flight_time);
   if (spr_biobiped_drop(&p, &o, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
   print_message("b-SEA 15 cm: %d bounces (flights %.1f .. %.1f ms); min_flight %.1f ms: %d bounces\n", nb,
-                1e3 * base.bounce[0].flight_time, 1e3 * base.bounce[nb - 1].flight_time, 1e3 * o.criteria.min_flight, r.nbounce);
+                1e3 * base.bounce[0].flight_time, 1e3 * base.bounce[nb - 1].flight_time, 1e3 * o.criteria.min_flight,
+                r.nbounce);
   assert_int_equal(r.nbounce, nb - 1);
   for (int b = 0; b < nb - 1; b++) assert_near(r.bounce[b].flight_time, base.bounce[b].flight_time, 1e-12);
   // clearance above the first flight's: no bounce at all
@@ -435,16 +446,11 @@ static void test_bounce_criteria(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_gear_efficiency_stiff),
-      cmocka_unit_test(test_gear_efficiency_bsea),
-      cmocka_unit_test(test_gear_coulomb),
-      cmocka_unit_test(test_gear_efficiency_tendon),
-      cmocka_unit_test(test_capstan_ratio),
-      cmocka_unit_test(test_capstan_stiffness),
-      cmocka_unit_test(test_tendon_damping),
-      cmocka_unit_test(test_tendon_stretch_damping),
-      cmocka_unit_test(test_ledger_with_losses),
-      cmocka_unit_test(test_loss_bad_input),
+      cmocka_unit_test(test_gear_efficiency_stiff), cmocka_unit_test(test_gear_efficiency_bsea),
+      cmocka_unit_test(test_gear_coulomb),          cmocka_unit_test(test_gear_efficiency_tendon),
+      cmocka_unit_test(test_capstan_ratio),         cmocka_unit_test(test_capstan_stiffness),
+      cmocka_unit_test(test_tendon_damping),        cmocka_unit_test(test_tendon_stretch_damping),
+      cmocka_unit_test(test_ledger_with_losses),    cmocka_unit_test(test_loss_bad_input),
       cmocka_unit_test(test_bounce_criteria),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -92,11 +92,12 @@ static void test_box_dae_gltf(void** st) {
 
 static void test_icosahedron(void** st) {
   // in double precision (built here): the formula is exact up to rounding
-  static const int F[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                            3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+  static const int F[60] = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                            4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                            6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
   const double p = (1 + sqrt(5)) / 2, h = 0.05; // edge 2 h
-  double v[36] = {-1, p, 0, 1, p, 0, -1, -p, 0, 1, -p, 0, 0, -1, p, 0, 1, p,
-                  0, -1, -p, 0, 1, -p, p, 0, -1, p, 0, 1, -p, 0, -1, -p, 0, 1};
+  double v[36] = {-1, p,  0,  1, p, 0,  -1, -p, 0,  1, -p, 0, 0,  -1, p,  0,  1, p,
+                  0,  -1, -p, 0, 1, -p, p,  0,  -1, p, 0,  1, -p, 0,  -1, -p, 0, 1};
   for (int k = 0; k < 36; k++) v[k] *= h;
   int f[60];
   memcpy(f, F, sizeof f);
@@ -185,9 +186,10 @@ static void test_missing_and_bad(void** st) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_box_stl),     cmocka_unit_test(test_box_obj_scaled),    cmocka_unit_test(test_icosahedron),
-      cmocka_unit_test(test_box_dae_gltf),
-      cmocka_unit_test(test_icosphere),   cmocka_unit_test(test_open_and_inverted), cmocka_unit_test(test_missing_and_bad),
+      cmocka_unit_test(test_box_stl),         cmocka_unit_test(test_box_obj_scaled),
+      cmocka_unit_test(test_icosahedron),     cmocka_unit_test(test_box_dae_gltf),
+      cmocka_unit_test(test_icosphere),       cmocka_unit_test(test_open_and_inverted),
+      cmocka_unit_test(test_missing_and_bad),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

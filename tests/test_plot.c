@@ -103,7 +103,9 @@ static void test_svg(void** state) {
   assert_true(npts <= 4 * ((int)pw + 2));
   assert_true(npts > (int)pw); // and it is not decimated to less than a point per column
   // tick labels: U+2212, never an ASCII hyphen before a digit
-  assert_contains(svg, ">\xe2\x88\x92" "500</text>");
+  assert_contains(svg,
+                  ">\xe2\x88\x92"
+                  "500</text>");
   assert_null(strstr(svg, ">-5"));
   // the long label: shown whole, and the figure is wide enough for it (0.6 em per character)
   const char* lab = strstr(svg, kLong);

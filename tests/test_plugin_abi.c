@@ -26,7 +26,10 @@ static sprModel* pendulum(const char* plugin) {
   spr_spec_joint(s, j)->q0 = 40 * M_PI / 180;
   int a = spr_spec_add_actuator(s, plugin, NULL, &j, 1);
   if (a == SPR_NONE) fail_msg("%s", spr_spec_error(s));
-  const struct { const char* k; double v; } kv[] = {{"k", 20}, {"c", 0.3}, {"rest", 5 * M_PI / 180}};
+  const struct {
+    const char* k;
+    double v;
+  } kv[] = {{"k", 20}, {"c", 0.3}, {"rest", 5 * M_PI / 180}};
   for (int i = 0; i < 3; i++)
     if (spr_spec_set_actuator_param(s, a, kv[i].k, kv[i].v) != SPR_OK) fail_msg("%s", spr_spec_error(s));
   fx_set_dt(s, 1e-3, SPR_INTEGRATOR_RK4);

@@ -35,10 +35,10 @@ typedef struct {
 } Case;
 
 static const Case kCases[] = {
-    {SPR_BIOBIPED_STIFF, 0.05, 1}, {SPR_BIOBIPED_STIFF, 0.10, 1}, {SPR_BIOBIPED_STIFF, 0.15, 1},
-    {SPR_BIOBIPED_STIFF, 0.25, 1}, {SPR_BIOBIPED_STIFF, 0.40, 1}, {SPR_BIOBIPED_BSEA, 0.05, 1},
-    {SPR_BIOBIPED_BSEA, 0.10, 1},  {SPR_BIOBIPED_BSEA, 0.15, 1},  {SPR_BIOBIPED_BSEA, 0.25, 1},
-    {SPR_BIOBIPED_BSEA, 0.40, 1},  {SPR_BIOBIPED_BIOBIPED1, 0.05, 1}, {SPR_BIOBIPED_BIOBIPED1, 0.10, 1},
+    {SPR_BIOBIPED_STIFF, 0.05, 1},     {SPR_BIOBIPED_STIFF, 0.10, 1},     {SPR_BIOBIPED_STIFF, 0.15, 1},
+    {SPR_BIOBIPED_STIFF, 0.25, 1},     {SPR_BIOBIPED_STIFF, 0.40, 1},     {SPR_BIOBIPED_BSEA, 0.05, 1},
+    {SPR_BIOBIPED_BSEA, 0.10, 1},      {SPR_BIOBIPED_BSEA, 0.15, 1},      {SPR_BIOBIPED_BSEA, 0.25, 1},
+    {SPR_BIOBIPED_BSEA, 0.40, 1},      {SPR_BIOBIPED_BIOBIPED1, 0.05, 1}, {SPR_BIOBIPED_BIOBIPED1, 0.10, 1},
     {SPR_BIOBIPED_BIOBIPED1, 0.15, 1}, {SPR_BIOBIPED_BIOBIPED1, 0.25, 1}, {SPR_BIOBIPED_BIOBIPED1, 0.40, 1},
     {SPR_BIOBIPED_BIOBIPED1, 1.00, 1}, {SPR_BIOBIPED_BIOBIPED1, 1.40, 1}, {SPR_BIOBIPED_BIOBIPED1, 0.15, 2},
 };
@@ -151,8 +151,10 @@ static int combine(Row* const* runs, const int* n, int nrun, Row* out, double* s
   for (int r = 1; r < nrun; r++)
     for (int i = 0; i < n[0] || i < n[r]; i++)
       if (i >= n[0] || i >= n[r] || strcmp(runs[r][i].key, runs[0][i].key)) {
-        snprintf(msg, msgsz, "the perturbed runs give different metrics (%s in one, %s in another): a bounce count "
-                 "that round-off changes", i < n[0] ? runs[0][i].key : "none", i < n[r] ? runs[r][i].key : "none");
+        snprintf(msg, msgsz,
+                 "the perturbed runs give different metrics (%s in one, %s in another): a bounce count "
+                 "that round-off changes",
+                 i < n[0] ? runs[0][i].key : "none", i < n[r] ? runs[r][i].key : "none");
         return -1;
       }
   for (int i = 0; i < n[0]; i++) {
@@ -268,12 +270,14 @@ static int regen(const char* path) {
   if (f) {
     int widened = 0, nsens = 0;
     for (int c = 0; c < NCASE; c++) nsens += sensitive[c];
-    fprintf(f, "# sprung drop-test golden metrics (SI; percentages as %%) and their tolerances: the larger of the kind's\n"
-               "# and the spread over %d runs with the drop height scaled by 1 + (-4.75 .. 4.75) x 1e-12. A case with a\n"
-               "# wider tolerance is round-off-sensitive: its values are medians over %d runs with 1 + (-2, -1, 0, 1, 2) x\n"
-               "# 1e-12; the others' are the unperturbed run's (tests/test_regression_drop.c).\n"
-               "# Regenerate: cmake --build build --target regen-golden\n",
-            NSPREAD, NPERT);
+    fprintf(
+        f,
+        "# sprung drop-test golden metrics (SI; percentages as %%) and their tolerances: the larger of the kind's\n"
+        "# and the spread over %d runs with the drop height scaled by 1 + (-4.75 .. 4.75) x 1e-12. A case with a\n"
+        "# wider tolerance is round-off-sensitive: its values are medians over %d runs with 1 + (-2, -1, 0, 1, 2) x\n"
+        "# 1e-12; the others' are the unperturbed run's (tests/test_regression_drop.c).\n"
+        "# Regenerate: cmake --build build --target regen-golden\n",
+        NSPREAD, NPERT);
     fprintf(f, "key,value,tol\n");
     for (int i = 0; i < nout; i++) {
       double t = kind_tol(out[i].value, out[i].kind);
@@ -284,10 +288,13 @@ static int regen(const char* path) {
       fprintf(f, "%s,%.9g,%.6g\n", out[i].key, out[i].value, t);
     }
     bad |= fclose(f) != 0;
-    if (bad) fprintf(stderr, "test_regression_drop: error writing %s\n", path);
+    if (bad)
+      fprintf(stderr, "test_regression_drop: error writing %s\n", path);
     else
-      printf("wrote %d golden values to %s: %d with a tolerance set by the round-off spread, in %d round-off-sensitive "
-             "cases\n", nout, path, widened, nsens);
+      printf(
+          "wrote %d golden values to %s: %d with a tolerance set by the round-off spread, in %d round-off-sensitive "
+          "cases\n",
+          nout, path, widened, nsens);
   }
   free(base);
   free(sp);
@@ -357,14 +364,20 @@ static void test_drop_metrics_golden(void** state) {
       bad++;
     }
   }
-  print_message("%d metrics against the golden file; %d round-off-sensitive cases compared as medians of %d perturbed "
-                "runs, %d metrics with a tolerance set by the round-off spread\n", matched, nsens, NPERT, spread);
+  print_message(
+      "%d metrics against the golden file; %d round-off-sensitive cases compared as medians of %d perturbed "
+      "runs, %d metrics with a tolerance set by the round-off spread\n",
+      matched, nsens, NPERT, spread);
   if (matched != ng) print_error("%d metrics in the golden file, %d produced and matched\n", ng, matched);
   free(g);
   free(base);
   free(rows);
   free(gi);
-  if (bad || matched != ng) fail_msg("%d golden metric(s) moved beyond tolerance or missing (see above; the regen-golden target after an intended change)", bad + (matched != ng));
+  if (bad || matched != ng)
+    fail_msg(
+        "%d golden metric(s) moved beyond tolerance or missing (see above; the regen-golden target after an intended "
+        "change)",
+        bad + (matched != ng));
 }
 
 int main(int argc, char** argv) {
@@ -373,6 +386,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "usage: %s [--regen FILE]\n", argv[0]);
     return 2;
   }
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_drop_metrics_golden), cmocka_unit_test(test_calibration_residual)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_drop_metrics_golden),
+                                     cmocka_unit_test(test_calibration_residual)};
   return cmocka_run_group_tests_name("regression_drop", tests, NULL, NULL);
 }

@@ -22,12 +22,12 @@
 #include "standard_man_runs.h"
 
 // sprung's values, measured (Release build, x86-64); the seed's claims are in the tests' comments
-#define PIN_T_FALL 0.6562 // s
-#define PIN_T_DRIFT 0.3243 // s
-#define PIN_KC 27.7313 // m
-#define PIN_KD_I 26.4358 // m
-#define PIN_KD_II 31.9170 // m
-#define PIN_KE 25.0936 // m
+#define PIN_T_FALL 0.6562     // s
+#define PIN_T_DRIFT 0.3243    // s
+#define PIN_KC 27.7313        // m
+#define PIN_KD_I 26.4358      // m
+#define PIN_KD_II 31.9170     // m
+#define PIN_KE 25.0936        // m
 #define PIN_DEFL_KE -0.098638 // m
 
 #define DEG (M_PI / 180.0)
@@ -60,8 +60,8 @@ static void test_torque_input_drift(void** state) {
   for (int k = 0; k < 3; k++) assert_true(r.drift_max[k] < 1e-3);
   o.duration = 10;
   assert_int_equal(spr_standard_man_walk(&p, &o, &r, err, sizeof err), SPR_OK);
-  printf("  10 s asked: %s; 5 deg off after %.3f s; drift rms hip %.1f, knee %.1f, ankle %.1f deg\n", r.message, r.t_drift,
-         r.drift_rms[0] / DEG, r.drift_rms[1] / DEG, r.drift_rms[2] / DEG);
+  printf("  10 s asked: %s; 5 deg off after %.3f s; drift rms hip %.1f, knee %.1f, ankle %.1f deg\n", r.message,
+         r.t_drift, r.drift_rms[0] / DEG, r.drift_rms[1] / DEG, r.drift_rms[2] / DEG);
   assert_true(r.fell);
   assert_contains(r.message, "the robot fell at t = ");
   pin("fall time (s)", r.t_end, PIN_T_FALL, 1e-3);
@@ -106,8 +106,10 @@ static void test_finding_knee_location_running(void** state) {
   const sprWalkResult* ankle = run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_ANKLE, SPR_SM_KC);
   double ktq = others(knee, r0, SPR_SM_KNEE, 0), atq = others(ankle, r0, SPR_SM_ANKLE, 0);
   double kpw = others(knee, r0, SPR_SM_KNEE, 1), apw = others(ankle, r0, SPR_SM_ANKLE, 1);
-  printf("  running Kc, the other joints' impact peaks against the rigid runner: knee compliant torque %.3f %%, power "
-         "%.3f %%; ankle compliant torque %.3f %%, power %.3f %%\n", ktq, kpw, atq, apw);
+  printf(
+      "  running Kc, the other joints' impact peaks against the rigid runner: knee compliant torque %.3f %%, power "
+      "%.3f %%; ankle compliant torque %.3f %%, power %.3f %%\n",
+      ktq, kpw, atq, apw);
   // knee compliance lowers the hip and ankle torque peaks by more than 25 % (observed 32.8 %)
   assert_true(ktq < -25);
   // ankle compliance lowers the hip and knee torque peaks by more than 50 % (observed 57.2 .. 58.8 %)
@@ -124,10 +126,10 @@ static void test_finding_knee_location_running(void** state) {
 // as Model II (the same at dt 2.5e-5 s). Pinned: both distances in 10 s.
 static void test_finding_model_ii_running(void** state) {
   (void)state;
-  pin("running, knee Kd, Model I: distance in 10 s (m)", run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KD)->distance,
-      PIN_KD_I, 1e-3 * PIN_KD_I);
-  pin("running, knee Kd, Model II: distance in 10 s (m)", run(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, SPR_SM_KD)->distance,
-      PIN_KD_II, 1e-3 * PIN_KD_II);
+  pin("running, knee Kd, Model I: distance in 10 s (m)",
+      run(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, SPR_SM_KD)->distance, PIN_KD_I, 1e-3 * PIN_KD_I);
+  pin("running, knee Kd, Model II: distance in 10 s (m)",
+      run(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, SPR_SM_KD)->distance, PIN_KD_II, 1e-3 * PIN_KD_II);
 }
 
 // Finding 4.4. Seed 001: "a lower stiffness allows the robot to go further": the running distance

@@ -15,10 +15,10 @@
 #include "sprung/robots/walkers.h"
 
 // sprung's values, measured (Release build, x86-64)
-#define PIN_DK5_SINGLE 0.066267 // (dimensionless)
-#define PIN_DK5_FIXED 0.0019175 // (dimensionless)
+#define PIN_DK5_SINGLE 0.066267     // (dimensionless)
+#define PIN_DK5_FIXED 0.0019175     // (dimensionless)
 #define PIN_DK5_CONTROLLER 0.022228 // (dimensionless)
-#define PIN_TC_CASE3 0.3334 // s
+#define PIN_TC_CASE3 0.3334         // s
 
 static void pin(const char* what, double now, double pinned, double tol) {
   printf("  %s: %.6g (pinned %.6g +- %.2g)\n", what, now, pinned, tol);

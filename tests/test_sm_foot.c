@@ -81,8 +81,10 @@ static void test_pelvis_tilt(void** state) {
       spr_standard_man_reference(b, 0, SPR_GAIT_ANKLE, t, a1);
       assert_near(h1[0], h0[0] - 4 * DEG, 1e-15);
       assert_near(h1[1], h0[1], 0);
-      if (model == 2) assert_near(h1[0] - k1[0] + a1[0], 0, 1e-14);
-      else assert_near(a1[0], a0[0], 0);
+      if (model == 2)
+        assert_near(h1[0] - k1[0] + a1[0], 0, 1e-14);
+      else
+        assert_near(a1[0], a0[0], 0);
     }
     spr_standard_man_free(a);
     spr_standard_man_free(b);
@@ -171,7 +173,8 @@ static void test_bad_parameters(void** state) {
   (void)state;
   char err[SPR_ERROR_SIZE];
   sprStandardManParams p;
-  const char* want[4] = {"foot_radius 0.1 m must exceed half the heel-toe distance", "foot_spheres must be in [3, 32] (got 2)",
+  const char* want[4] = {"foot_radius 0.1 m must exceed half the heel-toe distance",
+                         "foot_spheres must be in [3, 32] (got 2)",
                          "pelvis_tilt must be in [-0.5, 0.5] rad (got 1 rad)", "unknown foot shape 7 (points, arc)"};
   for (int i = 0; i < 4; i++) {
     p = spr_standard_man_default();

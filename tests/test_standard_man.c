@@ -20,8 +20,8 @@ static void test_motion_tracks_to_roundoff(void** state) {
   const sprWalkResult* a[2] = {w, r};
   for (int i = 0; i < 2; i++) {
     printf("  %s: |qdd - prescribed| <= %.3g rad/s^2, |q - profile| <= %.3g rad; ledger residual %.3g J of %.4g J in\n",
-           i ? "running, knee Ke" : "walking, knee Kc", a[i]->tracking_error, a[i]->tracking_angle, a[i]->energy.residual,
-           a[i]->energy.work_in);
+           i ? "running, knee Ke" : "walking, knee Kc", a[i]->tracking_error, a[i]->tracking_angle,
+           a[i]->energy.residual, a[i]->energy.work_in);
     assert_true(a[i]->tracking_error < 1e-8);
     assert_true(a[i]->tracking_angle == 0);
     assert_true(fabs(a[i]->energy.residual) < 0.01 * a[i]->energy.work_in);
@@ -42,9 +42,11 @@ static void test_finding_knee_location_walking(void** state) {
   for (int pw = 0; pw < 2; pw++)
     for (int loc = 0; loc < 3; loc++)
       c[pw][loc] = others(run(SPR_GAIT_WALK, SPR_SM_MODEL_I, (sprSmJoint)loc, SPR_SM_KC), r0, (sprSmJoint)loc, pw);
-  printf("  walking, Kc: the other joints' impact peaks change, torque hip %+.1f knee %+.1f ankle %+.1f %%, power hip %+.1f "
-         "knee %+.1f ankle %+.1f %%\n",
-         c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2]);
+  printf(
+      "  walking, Kc: the other joints' impact peaks change, torque hip %+.1f knee %+.1f ankle %+.1f %%, power hip "
+      "%+.1f "
+      "knee %+.1f ankle %+.1f %%\n",
+      c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2]);
   for (int pw = 0; pw < 2; pw++) {
     assert_true(c[pw][SPR_SM_KNEE] < 0);
     assert_true(c[pw][SPR_SM_KNEE] < c[pw][SPR_SM_HIP]);
@@ -98,10 +100,12 @@ static void test_torque_input_pd_walks(void** state) {
   assert_int_equal(spr_standard_man_walk(&p, &o, &tq, err, sizeof err), SPR_OK);
   double ma = 0, mb = 0;
   for (int k = 0; k < 3; k++) ma = fmax(ma, mo.peak_torque[k]), mb = fmax(mb, tq.peak_torque[k]);
-  printf("  torque input (PD): %s, %.2f s, %.2f m; drift rms hip %.2f knee %.2f ankle %.2f deg; largest joint torque %.0f N m "
-         "(motion input %.0f N m)\n",
-         tq.fell ? tq.message : "up", tq.t_end, tq.distance, tq.drift_rms[0] * 180 / M_PI, tq.drift_rms[1] * 180 / M_PI,
-         tq.drift_rms[2] * 180 / M_PI, mb, ma);
+  printf(
+      "  torque input (PD): %s, %.2f s, %.2f m; drift rms hip %.2f knee %.2f ankle %.2f deg; largest joint torque %.0f "
+      "N m "
+      "(motion input %.0f N m)\n",
+      tq.fell ? tq.message : "up", tq.t_end, tq.distance, tq.drift_rms[0] * 180 / M_PI, tq.drift_rms[1] * 180 / M_PI,
+      tq.drift_rms[2] * 180 / M_PI, mb, ma);
   assert_false(tq.fell);
   assert_near(tq.t_end, 10.0, 1e-9);
   for (int k = 0; k < 3; k++) assert_true(tq.drift_rms[k] < 5 * M_PI / 180);
@@ -115,10 +119,8 @@ static void test_torque_input_pd_walks(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_motion_tracks_to_roundoff),
-      cmocka_unit_test(test_finding_knee_location_walking),
-      cmocka_unit_test(test_finding_model_ii_walking),
-      cmocka_unit_test(test_finding_running_distance_ke),
+      cmocka_unit_test(test_motion_tracks_to_roundoff), cmocka_unit_test(test_finding_knee_location_walking),
+      cmocka_unit_test(test_finding_model_ii_walking),  cmocka_unit_test(test_finding_running_distance_ke),
       cmocka_unit_test(test_torque_input_pd_walks),
   };
   return cmocka_run_group_tests_name("standard_man", tests, NULL, NULL);

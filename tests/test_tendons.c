@@ -30,7 +30,8 @@ static sprSpec* spec1(int prismatic, double mass, double L) {
   sprBodyDef base = fx_body("base", 1, 0, 0, 0, 1e-2), link = fx_body("link", mass, 0, 0, -L, 1e-3);
   spr_spec_add_body(s, &base);
   spr_spec_add_body(s, &link);
-  int j = fx_joint(s, "j", prismatic ? SPR_JOINT_PRISMATIC : SPR_JOINT_REVOLUTE, 0, 1, 0, 0, 0, prismatic, !prismatic, 0);
+  int j =
+      fx_joint(s, "j", prismatic ? SPR_JOINT_PRISMATIC : SPR_JOINT_REVOLUTE, 0, 1, 0, 0, 0, prismatic, !prismatic, 0);
   spr_spec_joint(s, j)->limited = 0;
   return s;
 }
@@ -59,7 +60,8 @@ static int add_tendon(sprSpec* s, const char* plugin, const char* name, const in
 
 static int add1(sprSpec* s, const char* plugin, const KV* kv, int n) {
   int j = 0;
-  int a = strncmp(plugin, "tendon", 6) == 0 ? add_tendon(s, plugin, "act", &j, 1) : spr_spec_add_actuator(s, plugin, "act", &j, 1);
+  int a = strncmp(plugin, "tendon", 6) == 0 ? add_tendon(s, plugin, "act", &j, 1)
+                                            : spr_spec_add_actuator(s, plugin, "act", &j, 1);
   if (a == SPR_NONE) fail_msg("%s", spr_spec_error(s));
   set_params(s, a, kv, n);
   return a;
@@ -122,8 +124,10 @@ static void test_rasat_figs_2_3(void** state) {
       assert_near(idx, ref, 1e-12 * fabs(ref) + 1e-15);
       // bidirectional: the mirror deflection gives the mirror torque
       assert_near(-at(m, d, -th, 0)->tau[0] / (R_K1 * R_DMAX * R_DMAX), -ref, 1e-12 * fabs(ref) + 1e-15);
-      if (d->act[0].extra[3] > 0) both++;
-      else one++;
+      if (d->act[0].extra[3] > 0)
+        both++;
+      else
+        one++;
     }
   }
   assert_true(both > 20 && one > 20); // the grid covers both branches of eq. 1
@@ -216,7 +220,7 @@ static double lasat_eq10(double x, double rho, double lam) {
 
 static sprModel* lasat_model(double rho) {
   // sign -1 on a rotary joint: d = -R (q - rest), so the mapping is exercised with a sign flip
-  const KV kv[] = {{"k_s2", L_KS2}, {"rho", rho}, {"lambda", 0.5}, {"Ls", L_LS},
+  const KV kv[] = {{"k_s2", L_KS2}, {"rho", rho},     {"lambda", 0.5}, {"Ls", L_LS},
                    {"R", L_R},      {"rest", L_REST}, {"sign", -1}};
   return build1("lasat", 0, kv, NKV(kv));
 }
@@ -313,8 +317,8 @@ static double olasat_eq12(double x, double eta) {
 
 static sprModel* olasat_model(double tol, double a_max) {
   // a_max = 0 leaves the default (unlimited travel)
-  const KV kv[] = {{"k", O_K}, {"eta", 5}, {"R", O_R}, {"neutral", O_NEUTRAL}, {"adjust_tol", tol}, {"a", O_A},
-                   {"a_max", a_max}};
+  const KV kv[] = {{"k", O_K},          {"eta", 5}, {"R", O_R},      {"neutral", O_NEUTRAL},
+                   {"adjust_tol", tol}, {"a", O_A}, {"a_max", a_max}};
   return build1("olasat", 0, kv, NKV(kv) - (a_max > 0 ? 0 : 1));
 }
 
@@ -408,8 +412,18 @@ static void test_olasat_adjust(void** state) {
 static void test_olasat_controller(void** state) {
   (void)state;
   char err[SPR_ERROR_SIZE];
-  sprOlasatInput in = {.theta2_dot_md = -1.2, .phi0 = 11.7 * DEG, .theta1_hs = 15 * DEG, .K_t = 0, .dL_col = 0,
-                       .dL_dss = 0, .m2 = 1, .l2 = 1, .g = 9.81, .K_sp2 = 7848, .R = 0.05, .K_adjust = NAN};
+  sprOlasatInput in = {.theta2_dot_md = -1.2,
+                       .phi0 = 11.7 * DEG,
+                       .theta1_hs = 15 * DEG,
+                       .K_t = 0,
+                       .dL_col = 0,
+                       .dL_dss = 0,
+                       .m2 = 1,
+                       .l2 = 1,
+                       .g = 9.81,
+                       .K_sp2 = 7848,
+                       .R = 0.05,
+                       .K_adjust = NAN};
   sprOlasatOutput out;
   assert_int_equal(spr_olasat_offset(&in, &out, err, sizeof err), SPR_OK);
   assert_rel(out.K_adjust, 3.6, 1e-12);
@@ -429,8 +443,15 @@ static void test_olasat_controller(void** state) {
   assert_rel(out.dvartheta, 0.05350328397, 1e-9);
   assert_rel(out.a, 10.41480519e-3, 1e-9);
 
-  sprOlasatInput c3 = {.theta2_dot_md = -2.5, .phi0 = 20 * DEG, .theta1_hs = 5 * DEG, .m2 = 1, .l2 = 1, .g = 9.81,
-                       .K_sp2 = 7848, .R = 0.05, .K_adjust = NAN};
+  sprOlasatInput c3 = {.theta2_dot_md = -2.5,
+                       .phi0 = 20 * DEG,
+                       .theta1_hs = 5 * DEG,
+                       .m2 = 1,
+                       .l2 = 1,
+                       .g = 9.81,
+                       .K_sp2 = 7848,
+                       .R = 0.05,
+                       .K_adjust = NAN};
   assert_int_equal(spr_olasat_offset(&c3, &out, err, sizeof err), SPR_OK);
   assert_rel(out.K_adjust, 7.5, 1e-12);
   assert_rel(out.dvartheta, 0.5765296179, 1e-9);
@@ -462,7 +483,7 @@ static void test_tendon_slack(void** state) {
   assert_near(t->E_elastic, 0, 0);
   assert_near(t->P_dissipated, 0, 0);
   assert_true(isnan(t->tau_gearbox)); // passive: no motor
-  t = at(m, d, 0.3, -100); // taut (s = 4 mm, 20 N) but shortening at 4 m/s: c s_dot = -200 N
+  t = at(m, d, 0.3, -100);            // taut (s = 4 mm, 20 N) but shortening at 4 m/s: c s_dot = -200 N
   assert_near(t->tau[0], 0, 0);
   assert_true(t->P_dissipated >= 0);
   t = at(m, d, 0.3, 1.0); // taut, lengthening: F = 20 N + 50 * 0.04 N
@@ -491,8 +512,8 @@ static void test_tendon_slack(void** state) {
   m = fx_compile(s);
   spr_spec_free(s);
   d = fx_data(m);
-  d->q[0] = 0.1;  // +3 mm
-  d->q[1] = 0.1;  // -5 mm
+  d->q[0] = 0.1; // +3 mm
+  d->q[1] = 0.1; // -5 mm
   d->qd[0] = 2.0;
   assert_int_equal(spr_forward(m, d), SPR_OK);
   assert_near(d->act[0].tau[0], 0, 0);
@@ -550,8 +571,8 @@ static void test_tendon_energy_and_stiffness(void** state) {
   spr_data_free(d);
   spr_model_free(m);
   // lever, active with a fixed take-up, damped and moving (the channel includes the c d2l/dq2 qd term)
-  const KV ka[] = {{"k", 6000}, {"c", 40}, {"sign", 1}, {"q0", 0.1}, {"geom", 1}, {"r", 0.0466},
-                   {"L", 0.2}, {"phi0", 2.0}, {"active", 1}};
+  const KV ka[] = {{"k", 6000},   {"c", 40},  {"sign", 1},   {"q0", 0.1},  {"geom", 1},
+                   {"r", 0.0466}, {"L", 0.2}, {"phi0", 2.0}, {"active", 1}};
   m = build1("tendon", 0, ka, NKV(ka));
   d = fx_data(m);
   q = 0.4;
@@ -564,7 +585,7 @@ static void test_tendon_energy_and_stiffness(void** state) {
   sprSpec* s = spec2();
   int js[2] = {0, 1};
   int a = add_tendon(s, "tendon2", "gas", js, 2);
-  const KV k2[] = {{"k", 4000},  {"sign", 1}, {"q0", 0},     {"geom", 1},       {"r", 0.03},  {"L", 0.3},
+  const KV k2[] = {{"k", 4000},   {"sign", 1},    {"q0", 0},     {"geom", 1},     {"r", 0.03},  {"L", 0.3},
                    {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"r_2", 0.0596}, {"active", 1}};
   set_params(s, a, k2, NKV(k2));
   m = fx_compile(s);
@@ -584,7 +605,7 @@ static void test_tendon_stiffness_api(void** state) {
   sprSpec* s = spec2();
   int js[2] = {0, 1};
   int a = add_tendon(s, "tendon2", "gas", js, 2);
-  const KV k2[] = {{"k", 4000},  {"sign", 1}, {"q0", 0},     {"geom", 1},       {"r", 0.03},  {"L", 0.3},
+  const KV k2[] = {{"k", 4000},   {"sign", 1},    {"q0", 0},     {"geom", 1},     {"r", 0.03},  {"L", 0.3},
                    {"phi0", 1.4}, {"sign_2", -1}, {"q0_2", 0.2}, {"r_2", 0.0596}, {"active", 1}};
   set_params(s, a, k2, NKV(k2));
   sprModel* m = fx_compile(s);
@@ -592,7 +613,7 @@ static void test_tendon_stiffness_api(void** state) {
   const double q[2] = {0.3, -0.2}, u = 0.002, h = 1e-6;
   double K[4];
   if (spr_tendon_stiffness(s, a, q, &u, K, err, sizeof err) != SPR_OK) fail_msg("%s", err);
-  assert_true(fabs(K[1]) > 1.0);   // coupled
+  assert_true(fabs(K[1]) > 1.0);  // coupled
   assert_near(K[1], K[2], 1e-12); // symmetric
   for (int j = 0; j < 2; j++) {
     double tp[2], tm[2];
@@ -624,8 +645,8 @@ static void test_tendon_hold(void** state) {
   char err[SPR_ERROR_SIZE];
   sprSpec* s = spec1(0, 1.0, 0.3);
   spr_spec_joint(s, 0)->q0 = -0.4;
-  const KV kv[] = {{"k", 7900}, {"sign", -1}, {"q0", -1.4}, {"r", 0.0666}, {"active", 1}, {"target", -0.4},
-                   {"hold", 2.5}, {"r_motor", 0.015}, {"ratio", 1.5}, {"pretension", 5}};
+  const KV kv[] = {{"k", 7900},      {"sign", -1},  {"q0", -1.4},       {"r", 0.0666},  {"active", 1},
+                   {"target", -0.4}, {"hold", 2.5}, {"r_motor", 0.015}, {"ratio", 1.5}, {"pretension", 5}};
   int a = add1(s, "tendon", kv, NKV(kv));
   sprModel* m = fx_compile(s);
   sprData* d = fx_data(m);
@@ -705,10 +726,11 @@ static void test_biobiped_stiffness(void** state) {
         if (spr_tendon_stiffness(s, act[i], q, NULL, &k[i], err, sizeof err) != SPR_OK) fail_msg("%s", err);
       }
       double kk = k[0] + k[1], ka = k[2] + k[3];
-      print_message("BioBiped1 set %d (loads %.1f, %.1f N m): knee %.3f N m/rad (published %.0f, %+.2f %%), ankle "
-                    "%.3f N m/rad (published %.0f, %+.2f %%)\n",
-                    set, loads[L][0], loads[L][1], kk, published[set - 1][0], 100 * (kk / published[set - 1][0] - 1),
-                    ka, published[set - 1][1], 100 * (ka / published[set - 1][1] - 1));
+      print_message(
+          "BioBiped1 set %d (loads %.1f, %.1f N m): knee %.3f N m/rad (published %.0f, %+.2f %%), ankle "
+          "%.3f N m/rad (published %.0f, %+.2f %%)\n",
+          set, loads[L][0], loads[L][1], kk, published[set - 1][0], 100 * (kk / published[set - 1][0] - 1), ka,
+          published[set - 1][1], 100 * (ka / published[set - 1][1] - 1));
       assert_rel(kk, published[set - 1][0], 0.05);
       assert_rel(ka, published[set - 1][1], 0.05);
       // the same numbers from a running model initialised in the configuration (stiffness channel)
@@ -836,8 +858,8 @@ static void test_bad_input(void** state) {
     KV kv;
     const char* needle;
   } bad[] = {
-      {{"geom", 0.5}, "'geom'"},  {{"sign", 0}, "'sign'"},  {{"k", 0}, "'k'"},
-      {{"active", 0.5}, "'active'"},  {{"hold", 1.0}, "'hold'"}, // passive tendon with a hold torque
+      {{"geom", 0.5}, "'geom'"},     {{"sign", 0}, "'sign'"},   {{"k", 0}, "'k'"},
+      {{"active", 0.5}, "'active'"}, {{"hold", 1.0}, "'hold'"}, // passive tendon with a hold torque
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     double keep = spr_spec_actuator_param(s, a, bad[i].kv.k);
@@ -961,8 +983,8 @@ static double tendon_ledger(double h, int mode, double T, int* crossings, double
   spr_spec_joint(s, 0)->q0 = mode == 2 ? 0.93 : 0.6; // mode 2: equilibrium 0.83 rad, tendon taut below 1 rad
   fx_set_dt(s, h, SPR_INTEGRATOR_RK4);
   if (mode == 1)
-    add1(s, "tendon", (KV[]){{"k", 5000}, {"sign", -1}, {"q0", 0.0}, {"geom", 1}, {"r", 0.04}, {"L", 0.2}, {"phi0", 1.3}},
-         7);
+    add1(s, "tendon",
+         (KV[]){{"k", 5000}, {"sign", -1}, {"q0", 0.0}, {"geom", 1}, {"r", 0.04}, {"L", 0.2}, {"phi0", 1.3}}, 7);
   else
     add1(s, "tendon", (KV[]){{"k", 5000}, {"sign", -1}, {"q0", mode == 2 ? 1.0 : 0.0}, {"r", 0.05}}, 4);
   sprModel* m = fx_compile(s);
@@ -995,9 +1017,10 @@ static void test_tendon_ledger(void** state) {
   for (int mode = 0; mode < 2; mode++) {
     double coarse = tendon_ledger(4e-4, mode, 3.0, &n, &peak);
     double fine = tendon_ledger(5e-5, mode, 3.0, &n, &peak);
-    print_message("%s tendon pendulum, RK4, 3 s, %d slack/taut crossings, peak energy %.3f J: ledger residual "
-                  "%.3g (h = 4e-4 s), %.3g (h = 5e-5 s) of peak; ratio %.0f for 8x smaller h\n",
-                  mode ? "lever" : "pulley", n, peak, coarse, fine, coarse / fine);
+    print_message(
+        "%s tendon pendulum, RK4, 3 s, %d slack/taut crossings, peak energy %.3f J: ledger residual "
+        "%.3g (h = 4e-4 s), %.3g (h = 5e-5 s) of peak; ratio %.0f for 8x smaller h\n",
+        mode ? "lever" : "pulley", n, peak, coarse, fine, coarse / fine);
     assert_true(n >= 6);
     if (!(fine < 1e-6)) fail_msg("ledger residual %.3g of peak energy at h = 5e-5 s", fine);
     // about second order (64x), far from RK4's smooth-case order
@@ -1005,7 +1028,8 @@ static void test_tendon_ledger(void** state) {
   }
   // the same pendulum with the tendon always taut: RK4's own order (energy error ~h^5, 32x per halving)
   double c = tendon_ledger(8e-3, 2, 3.0, &n, &peak), f = tendon_ledger(4e-3, 2, 3.0, &n, &peak);
-  print_message("always-taut tendon pendulum: residual %.3g (h = 8e-3 s), %.3g (h = 4e-3 s); ratio %.1f\n", c, f, c / f);
+  print_message("always-taut tendon pendulum: residual %.3g (h = 8e-3 s), %.3g (h = 4e-3 s); ratio %.1f\n", c, f,
+                c / f);
   assert_int_equal(n, 0);
   assert_true(c / f > 20);
 }
@@ -1017,8 +1041,18 @@ static void test_tendon_ledger_active(void** state) {
   sprSpec* s = spec1(0, 1.0, 0.3);
   spr_spec_joint(s, 0)->q0 = 0.3;
   fx_set_dt(s, 1e-5, SPR_INTEGRATOR_RK4);
-  add1(s, "tendon", (KV[]){{"k", 5000}, {"c", 5}, {"sign", -1}, {"q0", 0.0}, {"r", 0.05}, {"active", 1},
-                           {"target", 0.0}, {"hold", 0.3}, {"b", 1e-5}, {"kp", 0.01}, {"kd", 2e-4}},
+  add1(s, "tendon",
+       (KV[]){{"k", 5000},
+              {"c", 5},
+              {"sign", -1},
+              {"q0", 0.0},
+              {"r", 0.05},
+              {"active", 1},
+              {"target", 0.0},
+              {"hold", 0.3},
+              {"b", 1e-5},
+              {"kp", 0.01},
+              {"kd", 2e-4}},
        11);
   sprModel* m = fx_compile(s);
   spr_spec_free(s);
@@ -1033,9 +1067,10 @@ static void test_tendon_ledger_active(void** state) {
   }
   assert_true(e.dissipated_actuator > 1e-3);
   assert_true(fabs(e.work_motor) > 1e-3);
-  print_message("active tendon pendulum, RK4 h = 1e-5 s, 1 s: ledger residual %.3g of peak energy %.3f J (motor work "
-                "%.4f J, dissipated %.4f J)\n",
-                worst / peak, peak, e.work_motor, e.dissipated_actuator);
+  print_message(
+      "active tendon pendulum, RK4 h = 1e-5 s, 1 s: ledger residual %.3g of peak energy %.3f J (motor work "
+      "%.4f J, dissipated %.4f J)\n",
+      worst / peak, peak, e.work_motor, e.dissipated_actuator);
   if (!(worst < 1e-6 * peak)) fail_msg("ledger residual %.3g of peak energy", worst / peak);
   spr_data_free(d);
   spr_model_free(m);

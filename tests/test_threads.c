@@ -14,9 +14,9 @@
 enum { NSTEP = 2000 };
 
 typedef struct {
-  const char* path;     // load this model (own-model threads) ...
-  const sprModel* m;    // ... or step this shared one
-  uint64_t hash;        // of q and qd after every step
+  const char* path;  // load this model (own-model threads) ...
+  const sprModel* m; // ... or step this shared one
+  uint64_t hash;     // of q and qd after every step
   sprStatus st;
   char err[SPR_ERROR_SIZE];
 } Job;

@@ -165,9 +165,9 @@ static void test_pose_columns(void** state) {
     }
     // the quaternion gives back the rotation matrix the data holds
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                         2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                         2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                         2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                         2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
     for (int k = 0; k < 9; k++) assert_near(R[k], d->body_xrot[9 * b + k], 1e-8);
   }
   // the contact forces add up to the total ground reaction, which carries the weight at rest
@@ -287,7 +287,8 @@ static void test_link_ground_force(void** state) {
 static void test_mesh_thinning(void** state) {
   (void)state;
   enum { G = 101 };
-  sprMesh me = {G * G, 2 * (G - 1) * (G - 1), malloc(sizeof(double) * 3 * G * G), malloc(sizeof(int) * 6 * (G - 1) * (G - 1))};
+  sprMesh me = {G * G, 2 * (G - 1) * (G - 1), malloc(sizeof(double) * 3 * G * G),
+                malloc(sizeof(int) * 6 * (G - 1) * (G - 1))};
   assert_non_null(me.vert);
   assert_non_null(me.tri);
   for (int i = 0; i < G; i++)
@@ -303,7 +304,12 @@ static void test_mesh_thinning(void** state) {
     for (int j = 0; j + 1 < G; j++) {
       int a = i * G + j, b = a + G, c = a + 1, d = b + 1;
       int* t = me.tri + 3 * nt;
-      t[0] = a; t[1] = b; t[2] = c; t[3] = c; t[4] = b; t[5] = d;
+      t[0] = a;
+      t[1] = b;
+      t[2] = c;
+      t[3] = c;
+      t[4] = b;
+      t[5] = d;
       nt += 2;
     }
   sprSpec* s = spr_spec_new();

@@ -36,7 +36,9 @@ static int teardown(void** state) {
 }
 
 #define HDR "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\">\n"
-#define LINK(n, m) "<link name=\"" n "\"><inertial><mass value=\"" m "\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>\n"
+#define LINK(n, m) \
+  "<link name=\"" n "\"><inertial><mass value=\"" m \
+  "\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>\n"
 
 // parse text; expect failure and an error containing each needle
 static void expect_error(const char* xml, const char* n1, const char* n2) {
@@ -106,13 +108,13 @@ static void test_sample_models_load(void** state) {
 
 static void test_structure_and_values(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR LINK("trunk", "10") LINK("leg", "2")
-                        "<joint name=\"hip\" type=\"revolute\"><parent link=\"trunk\"/><child link=\"leg\"/>"
-                        "<origin xyz=\"0 0.1 -0.2\" rpy=\"0 0.5 0\"/><axis xyz=\"0 1 0\"/>"
-                        "<limit lower=\"-1\" upper=\"1.5\" effort=\"10\" velocity=\"5\"/><dynamics damping=\"0.3\"/>"
-                        "<sprung:joint stiffness=\"20\" rest=\"10deg\" q0=\"-25deg\"/></joint>"
-                        "<sprung:root type=\"slider\" axis=\"0 0 1\" xyz=\"0 0 1\" q0=\"0.05\"/>"
-                        "<sprung:options dt=\"0.5ms\" integrator=\"rk4\"/></robot>");
+  sprModel* m = load_ok(HDR LINK("trunk", "10") LINK(
+      "leg", "2") "<joint name=\"hip\" type=\"revolute\"><parent link=\"trunk\"/><child link=\"leg\"/>"
+                  "<origin xyz=\"0 0.1 -0.2\" rpy=\"0 0.5 0\"/><axis xyz=\"0 1 0\"/>"
+                  "<limit lower=\"-1\" upper=\"1.5\" effort=\"10\" velocity=\"5\"/><dynamics damping=\"0.3\"/>"
+                  "<sprung:joint stiffness=\"20\" rest=\"10deg\" q0=\"-25deg\"/></joint>"
+                  "<sprung:root type=\"slider\" axis=\"0 0 1\" xyz=\"0 0 1\" q0=\"0.05\"/>"
+                  "<sprung:options dt=\"0.5ms\" integrator=\"rk4\"/></robot>");
   assert_int_equal(m->nbody, 2);
   assert_int_equal(m->nq, 2);
   assert_int_equal(m->root_type, SPR_ROOT_SLIDER);
@@ -134,14 +136,14 @@ static void test_structure_and_values(void** state) {
 // a continuous joint has no limits; a revolute joint needs <limit>
 static void test_continuous_and_limits(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR LINK("a", "1") LINK("b", "1")
-                        "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+  sprModel* m = load_ok(HDR LINK("a", "1") LINK(
+      "b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
   assert_int_equal(m->jnt_limited[1], 0);
   assert_near(m->jnt_axis[3], 1.0, 0); // URDF default axis x
   spr_model_free(m);
   // URDF requires <limit> on a revolute joint; without one it is read as unlimited, said once
-  m = load_ok(HDR LINK("a", "1") LINK("b", "1")
-              "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+  m = load_ok(HDR LINK("a", "1") LINK(
+      "b", "1") "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
   assert_int_equal(m->jnt_limited[1], 0);
   assert_contains(g_warnings, "without <limit> are unlimited: 'j'");
   spr_model_free(m);
@@ -151,10 +153,13 @@ static void test_continuous_and_limits(void** state) {
 // leaf frame on a fixed joint is dropped with a warning
 static void test_world_link_and_frames(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR "<link name=\"world\"/>" LINK("base", "3") LINK("arm", "1") "<link name=\"tip_frame\"/>"
-                        "<joint name=\"weld\" type=\"fixed\"><parent link=\"world\"/><child link=\"base\"/><origin xyz=\"0 0 2\"/></joint>"
-                        "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/></joint>"
-                        "<joint name=\"tipj\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip_frame\"/></joint></robot>");
+  sprModel* m = load_ok(HDR "<link name=\"world\"/>" LINK("base", "3") LINK(
+      "arm",
+      "1") "<link name=\"tip_frame\"/>"
+           "<joint name=\"weld\" type=\"fixed\"><parent link=\"world\"/><child link=\"base\"/><origin xyz=\"0 0 "
+           "2\"/></joint>"
+           "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/></joint>"
+           "<joint name=\"tipj\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip_frame\"/></joint></robot>");
   assert_int_equal(m->nbody, 2);
   assert_int_equal(m->root_type, SPR_ROOT_FIXED);
   assert_near(m->jnt_pos[2], 2.0, 0);
@@ -164,7 +169,8 @@ static void test_world_link_and_frames(void** state) {
 
 static void test_unknown_elements_warn(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/>"
+  sprModel* m = load_ok(HDR
+                        "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/>"
                         "</inertial><visual/><wibble/></link><material name=\"red\"/><frobnicate/>"
                         "<sprung:teleport/></robot>");
   assert_contains(g_warnings, "t.urdf:3: link 'a': unknown element <wibble> ignored");
@@ -185,18 +191,21 @@ static void test_missing_file(void** state) {
 
 static void test_malformed_xml_line(void** state) {
   (void)state;
-  expect_error(HDR LINK("a", "1") "<link name=\"b\">\n<inertial>\n</link></robot>", "t.urdf:6: malformed XML", "mismatch");
+  expect_error(HDR LINK("a", "1") "<link name=\"b\">\n<inertial>\n</link></robot>", "t.urdf:6: malformed XML",
+               "mismatch");
   expect_error("<notrobot/>", "must be <robot>", NULL);
 }
 
 static void test_joint_errors(void** state) {
   (void)state;
   // a parent that does not exist: file, line, element and names
-  expect_error(HDR LINK("a", "1") LINK("b", "1")
-               "<joint name=\"knee\" type=\"continuous\"><parent link=\"thighh\"/><child link=\"b\"/></joint></robot>",
-               "t.urdf:5: <joint name=\"knee\">", "parent link 'thighh' does not exist");
-  expect_error(HDR LINK("a", "1") LINK("b", "1")
-               "<joint name=\"j\" type=\"ball\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>",
+  expect_error(
+      HDR LINK("a", "1") LINK(
+          "b",
+          "1") "<joint name=\"knee\" type=\"continuous\"><parent link=\"thighh\"/><child link=\"b\"/></joint></robot>",
+      "t.urdf:5: <joint name=\"knee\">", "parent link 'thighh' does not exist");
+  expect_error(HDR LINK("a", "1") LINK(
+                   "b", "1") "<joint name=\"j\" type=\"ball\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>",
                "joint 'j' is ball", "three revolute joints");
   expect_error(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"fixed\"><child link=\"b\"/></joint></robot>",
                "has no <parent link=...>", NULL);
@@ -222,12 +231,16 @@ static void test_cycle(void** state) {
 }
 
 // a link "a" with the given inertial, on a moving joint below a root "base"
-#define MOVING(inertial) HDR LINK("base", "1") "<link name=\"a\"><inertial>" inertial "</inertial></link>" \
-  "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint>"
+#define MOVING(inertial) \
+  HDR LINK("base", "1") "<link name=\"a\"><inertial>" inertial \
+                        "</inertial></link>" \
+                        "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint>"
 
 static void test_mass_and_inertia_errors(void** state) {
   (void)state;
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
+  expect_error(HDR
+               "<link name=\"a\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" "
+               "izz=\"1\"/></inertial></link></robot>",
                "t.urdf:3: <mass>: link 'a'", "mass must be positive");
   // inertias a repair rule mends load by default (test_fix_inertia) and are refused under strict
   expect_error_strict(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"-1\"/>") "</robot>",
@@ -238,17 +251,22 @@ static void test_mass_and_inertia_errors(void** state) {
   // principal moments 1, 1, 5: 1 + 1 < 5
   expect_error_strict(MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>",
                       "triangle inequality", "<sprung:options fix_inertia");
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link></robot>", "has no <inertia>", NULL);
-  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"abc\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link></robot>",
+  expect_error(HDR "<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link></robot>", "has no <inertia>",
+               NULL);
+  expect_error(HDR
+               "<link name=\"a\"><inertial><mass value=\"abc\"/><inertia ixx=\"1\" iyy=\"1\" "
+               "izz=\"1\"/></inertial></link></robot>",
                "attribute value", "not a number");
 }
 
 static void test_extension_errors(void** state) {
   (void)state;
   expect_error(HDR LINK("a", "1") "<sprung:options dt=\"-1\"/></robot>", "time step must be positive", NULL);
-  expect_error(HDR LINK("a", "1") "<sprung:options integrator=\"verlet\"/></robot>", "integrator 'verlet' is unknown", NULL);
+  expect_error(HDR LINK("a", "1") "<sprung:options integrator=\"verlet\"/></robot>", "integrator 'verlet' is unknown",
+               NULL);
   expect_error(HDR LINK("a", "1") "<sprung:root type=\"hovering\"/></robot>", "root type 'hovering' is unknown", NULL);
-  expect_error(HDR LINK("a", "1") "<sprung:joint name=\"nope\" stiffness=\"1\"/></robot>", "joint 'nope' does not exist", NULL);
+  expect_error(HDR LINK("a", "1") "<sprung:joint name=\"nope\" stiffness=\"1\"/></robot>",
+               "joint 'nope' does not exist", NULL);
   expect_error(HDR LINK("a", "1") LINK("b", "1")
                "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
                "<sprung:joint stifness=\"3\"/></joint></robot>",
@@ -258,17 +276,20 @@ static void test_extension_errors(void** state) {
                "<sprung:joint stiffness=\"3deg\"/></joint></robot>",
                "unit 'deg' does not fit", NULL);
   expect_error(HDR LINK("a", "1") "<sprung:contact link=\"b\"/></robot>", "link 'b' does not exist", NULL);
-  expect_error(HDR LINK("a", "1") "<sprung:contact link=\"a\" k=\"-5\"/></robot>", "stiffness k must be positive", NULL);
+  expect_error(HDR LINK("a", "1") "<sprung:contact link=\"a\" k=\"-5\"/></robot>", "stiffness k must be positive",
+               NULL);
   // presets come from a registry (the models register theirs in setup); a bad name lists them
   expect_error(HDR LINK("a", "1") "<sprung:contact link=\"a\" preset=\"moon\"/></robot>",
                "contact preset 'moon' is unknown (registered: ", "biobiped, standard_man");
-  expect_error(HDR LINK("a", "1") "<sprung:actuator plugin=\"warpdrive\" joint=\"j\"/></robot>", "plugin 'warpdrive' is unknown", NULL);
+  expect_error(HDR LINK("a", "1") "<sprung:actuator plugin=\"warpdrive\" joint=\"j\"/></robot>",
+               "plugin 'warpdrive' is unknown", NULL);
 }
 
 // floating root: the origin composes with q0 into the absolute initial pose
 static void test_floating_root(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR LINK("a", "1") "<sprung:root type=\"floating\" xyz=\"1 2 3\" rpy=\"0 0 1.5707963267948966\"/></robot>");
+  sprModel* m = load_ok(
+      HDR LINK("a", "1") "<sprung:root type=\"floating\" xyz=\"1 2 3\" rpy=\"0 0 1.5707963267948966\"/></robot>");
   assert_int_equal(m->nq, 7);
   assert_int_equal(m->nv, 6);
   assert_near(m->q0[0], 1, 1e-15);
@@ -282,7 +303,8 @@ static void test_floating_root(void** state) {
 
 // ---------------------------------------------------------------- what published URDF files do
 
-#define INERTIAL(m, i) "<inertial><mass value=\"" m "\"/><inertia ixx=\"" i "\" iyy=\"" i "\" izz=\"" i "\"/></inertial>"
+#define INERTIAL(m, i) \
+  "<inertial><mass value=\"" m "\"/><inertia ixx=\"" i "\" iyy=\"" i "\" izz=\"" i "\"/></inertial>"
 
 static sprModel* load_opt(const char* xml, const sprUrdfOptions* o) {
   char err[SPR_ERROR_SIZE] = "";
@@ -355,14 +377,20 @@ static void test_massless_frames_fused(void** state) {
 // conservative system is kept by RK4); a joint that moves only massless links is frozen.
 static void test_massless_moving_links(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR "<link name=\"base\">" INERTIAL("1", "0.01") "</link><link name=\"yaw\"/>"
-                        "<link name=\"pitch\"><inertial><origin xyz=\"0 0 -0.3\"/><mass value=\"1.5\"/><inertia ixx=\"0.01\" iyy=\"0.02\" izz=\"0.03\"/></inertial></link>"
-                        "<link name=\"cam_pan\"/><link name=\"cam\"/>"
-                        "<joint name=\"jy\" type=\"continuous\"><parent link=\"base\"/><child link=\"yaw\"/><axis xyz=\"0 0 1\"/></joint>"
-                        "<joint name=\"jp\" type=\"continuous\"><parent link=\"yaw\"/><child link=\"pitch\"/><origin xyz=\"0.1 0 0\"/><axis xyz=\"0 1 0\"/></joint>"
-                        "<joint name=\"pan\" type=\"continuous\"><parent link=\"base\"/><child link=\"cam_pan\"/><axis xyz=\"0 0 1\"/></joint>"
-                        "<joint name=\"tilt\" type=\"continuous\"><parent link=\"cam_pan\"/><child link=\"cam\"/><axis xyz=\"0 1 0\"/></joint>"
-                        "<sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>");
+  sprModel* m = load_ok(HDR "<link name=\"base\">" INERTIAL(
+      "1", "0.01") "</link><link name=\"yaw\"/>"
+                   "<link name=\"pitch\"><inertial><origin xyz=\"0 0 -0.3\"/><mass value=\"1.5\"/><inertia "
+                   "ixx=\"0.01\" iyy=\"0.02\" izz=\"0.03\"/></inertial></link>"
+                   "<link name=\"cam_pan\"/><link name=\"cam\"/>"
+                   "<joint name=\"jy\" type=\"continuous\"><parent link=\"base\"/><child link=\"yaw\"/><axis xyz=\"0 0 "
+                   "1\"/></joint>"
+                   "<joint name=\"jp\" type=\"continuous\"><parent link=\"yaw\"/><child link=\"pitch\"/><origin "
+                   "xyz=\"0.1 0 0\"/><axis xyz=\"0 1 0\"/></joint>"
+                   "<joint name=\"pan\" type=\"continuous\"><parent link=\"base\"/><child link=\"cam_pan\"/><axis "
+                   "xyz=\"0 0 1\"/></joint>"
+                   "<joint name=\"tilt\" type=\"continuous\"><parent link=\"cam_pan\"/><child link=\"cam\"/><axis "
+                   "xyz=\"0 1 0\"/></joint>"
+                   "<sprung:options integrator=\"rk4\" dt=\"1e-4\"/></robot>");
   assert_int_equal(m->nv, 2);
   assert_near(m->body_mass[spr_body_id(m, "yaw")], 0, 0);
   assert_contains(g_warnings, "massless bodies (the links below them carry the inertia): 'yaw'");
@@ -384,21 +412,32 @@ static void test_massless_moving_links(void** state) {
 // moving joint: a pendulum whose first acceleration is the closed form -m g l / (I + m l^2).
 static void test_fixed_root_and_world_mount(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR "<link name=\"base\"><inertial><mass value=\"0\"/><inertia ixx=\"0.1\" iyy=\"0\" izz=\"0\"/></inertial></link>"
-                        LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
+  sprModel* m = load_ok(
+      HDR
+      "<link name=\"base\"><inertial><mass value=\"0\"/><inertia ixx=\"0.1\" iyy=\"0\" "
+      "izz=\"0\"/></inertial></link>" LINK(
+          "a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
   spr_model_free(m);
-  m = load_ok(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
-              LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
+  m = load_ok(
+      HDR
+      "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" "
+      "izz=\"0\"/></inertial></link>" LINK(
+          "a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>");
   assert_contains(g_warnings, "its inertial has no effect and is not checked: 'base'");
   spr_model_free(m);
   // the same root allowed to move must have a valid inertia
-  expect_error_strict(HDR "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
-                      "<sprung:root type=\"floating\"/></robot>", "not positive definite", "fix_inertia");
+  expect_error_strict(
+      HDR
+      "<link name=\"base\"><inertial><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+      "<sprung:root type=\"floating\"/></robot>",
+      "not positive definite", "fix_inertia");
   g_warnings[0] = 0;
-  m = load_ok(HDR "<link name=\"world\"/><link name=\"arm\"><inertial><origin xyz=\"0.4 0 0\"/><mass value=\"2\"/>"
-              "<inertia ixx=\"0.01\" iyy=\"0.05\" izz=\"0.05\"/></inertial></link>"
-              "<joint name=\"shoulder\" type=\"revolute\"><parent link=\"world\"/><child link=\"arm\"/><origin xyz=\"0 0 1\"/>"
-              "<axis xyz=\"0 1 0\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+  m = load_ok(
+      HDR
+      "<link name=\"world\"/><link name=\"arm\"><inertial><origin xyz=\"0.4 0 0\"/><mass value=\"2\"/>"
+      "<inertia ixx=\"0.01\" iyy=\"0.05\" izz=\"0.05\"/></inertial></link>"
+      "<joint name=\"shoulder\" type=\"revolute\"><parent link=\"world\"/><child link=\"arm\"/><origin xyz=\"0 0 1\"/>"
+      "<axis xyz=\"0 1 0\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint></robot>");
   assert_int_equal(m->nv, 1);
   assert_int_equal(m->root_type, SPR_ROOT_FIXED);
   sprData* d = fx_data(m);
@@ -408,8 +447,10 @@ static void test_fixed_root_and_world_mount(void** state) {
   spr_data_free(d);
   spr_model_free(m);
   // a floating joint from the world makes the root floating
-  m = load_ok(HDR "<link name=\"world\"/>" LINK("trunk", "5")
-              "<joint name=\"free\" type=\"floating\"><parent link=\"world\"/><child link=\"trunk\"/><origin xyz=\"0 0 0.5\"/></joint></robot>");
+  m = load_ok(HDR "<link name=\"world\"/>" LINK(
+      "trunk",
+      "5") "<joint name=\"free\" type=\"floating\"><parent link=\"world\"/><child link=\"trunk\"/><origin xyz=\"0 0 "
+           "0.5\"/></joint></robot>");
   assert_int_equal(m->root_type, SPR_ROOT_FLOATING);
   assert_near(m->q0[2], 0.5, 0);
   spr_model_free(m);
@@ -473,8 +514,9 @@ static void test_mimic_gripper(void** state) {
   assert_near(d->q[1], 0.5 * d->q[0] + 0.01, 1e-9);
   spr_data_free(d);
   spr_model_free(m);
-  m = load_ok(HDR LINK("a", "1") LINK("b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
-              "<mimic joint=\"nope\"/></joint></robot>");
+  m = load_ok(HDR LINK("a", "1") LINK(
+      "b", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+                "<mimic joint=\"nope\"/></joint></robot>");
   assert_contains(g_warnings, "mimics joint 'nope', which does not exist: it moves on its own");
   spr_model_free(m);
 }
@@ -485,8 +527,9 @@ static void test_fix_inertia(void** state) {
   (void)state;
   const char* bad = MOVING("<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"5\"/>") "</robot>";
   sprModel* m = load_ok(bad);
-  assert_contains(g_warnings, "link 'a': inertia repaired (rule: balance the principal moments to their mean): 1, 1, 5 "
-                              "-> 2.33333, 2.33333, 2.33333 kg m^2");
+  assert_contains(g_warnings,
+                  "link 'a': inertia repaired (rule: balance the principal moments to their mean): 1, 1, 5 "
+                  "-> 2.33333, 2.33333, 2.33333 kg m^2");
   const double* I = m->body_inertia + 9 * spr_body_id(m, "a");
   for (int k = 0; k < 9; k++) assert_near(I[k], k % 4 == 0 ? 7.0 / 3 : 0, 1e-12); // (1 + 1 + 5) / 3, isotropic
   spr_model_free(m);
@@ -514,8 +557,9 @@ static void test_swapped_limits(void** state) {
       "<joint name=\"knee\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 1 0\"/>"
       "<limit lower=\"0.5\" upper=\"-1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
   sprModel* m = load_ok(xml);
-  assert_contains(g_warnings, "joint 'knee': lower limit 0.5 is above upper limit -1: repaired (rule: swap the limits) "
-                              "to [-1, 0.5]");
+  assert_contains(g_warnings,
+                  "joint 'knee': lower limit 0.5 is above upper limit -1: repaired (rule: swap the limits) "
+                  "to [-1, 0.5]");
   int j = spr_joint_id(m, "knee");
   assert_near(m->jnt_range[2 * j], -1, 0);
   assert_near(m->jnt_range[2 * j + 1], 0.5, 0);
@@ -527,9 +571,10 @@ static void test_swapped_limits(void** state) {
 // without any contact declaration gets its <collision> shapes, with a note
 static void test_root_and_contact_options(void** state) {
   (void)state;
-  const char* arm = HDR "<link name=\"base\"><inertial><mass value=\"2\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/>"
-      "</inertial><collision><geometry><box size=\"0.2 0.2 0.1\"/></geometry></collision></link>"
-      LINK("a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>";
+  const char* arm = HDR
+      "<link name=\"base\"><inertial><mass value=\"2\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/>"
+      "</inertial><collision><geometry><box size=\"0.2 0.2 0.1\"/></geometry></collision></link>" LINK(
+          "a", "1") "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>";
   // as the file says: welded to the world, points only (none declared), no geoms
   sprModel* m = load_ok(arm);
   assert_int_equal(m->root_type, SPR_ROOT_FIXED);
@@ -543,7 +588,8 @@ static void test_root_and_contact_options(void** state) {
   assert_int_equal(m->nq, 7 + 1);
   assert_near(m->q0[3], 1, 0); // identity quaternion
   assert_int_equal(spr_model_geom_count(m), 1);
-  assert_contains(g_warnings, "the model floats and declares no contact: its links' 1 <collision> shapes touch the ground");
+  assert_contains(g_warnings,
+                  "the model floats and declares no contact: its links' 1 <collision> shapes touch the ground");
   spr_model_free(m);
   g_warnings[0] = 0;
   o.contact = SPR_URDF_CONTACT_NONE;
@@ -571,14 +617,15 @@ static void test_root_and_contact_options(void** state) {
 // initial values outside the limits, and beyond 2 pi with limits, are warned about once
 static void test_initial_value_warnings(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR LINK("base", "1") LINK("a", "1") LINK("b", "1")
-      "<joint name=\"calf\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 1 0\"/>"
-      "<limit lower=\"-2.7\" upper=\"-0.9\" effort=\"1\" velocity=\"1\"/></joint>"
-      "<joint name=\"wrist\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/>"
-      "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
-      "<sprung:joint name=\"wrist\" q0=\"7\"/></robot>");
-  assert_contains(g_warnings, "1 joint(s) start outside their limits, where the limit spring throws them: 'calf' 0 "
-                              "outside [-2.7, -0.9]");
+  sprModel* m = load_ok(HDR LINK("base", "1") LINK("a", "1") LINK(
+      "b", "1") "<joint name=\"calf\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 1 0\"/>"
+                "<limit lower=\"-2.7\" upper=\"-0.9\" effort=\"1\" velocity=\"1\"/></joint>"
+                "<joint name=\"wrist\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/>"
+                "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
+                "<sprung:joint name=\"wrist\" q0=\"7\"/></robot>");
+  assert_contains(g_warnings,
+                  "1 joint(s) start outside their limits, where the limit spring throws them: 'calf' 0 "
+                  "outside [-2.7, -0.9]");
   assert_contains(g_warnings, "1 revolute joint(s) with limits start beyond 2 pi: 'wrist' 7 rad");
   assert_int_equal(count_lines(g_warnings, "start outside their limits"), 1);
   spr_model_free(m);
@@ -587,10 +634,12 @@ static void test_initial_value_warnings(void** state) {
 // transmissions, gazebo and bullet's <contact>: one summary line
 static void test_ignored_summary(void** state) {
   (void)state;
-  sprModel* m = load_ok(HDR "<link name=\"a\">" INERTIAL("1", "1") "<contact><lateral_friction value=\"1\"/></contact>"
-                        "<visual/><visual/></link><transmission name=\"t1\"/><transmission name=\"t2\"/>"
-                        "<gazebo reference=\"a\"/><gazebo/><gazebo/></robot>");
-  assert_contains(g_warnings, "ignored (no effect on the dynamics): 2 <visual>, 2 <transmission>, 3 <gazebo>, 1 <contact>");
+  sprModel* m = load_ok(HDR "<link name=\"a\">" INERTIAL(
+      "1", "1") "<contact><lateral_friction value=\"1\"/></contact>"
+                "<visual/><visual/></link><transmission name=\"t1\"/><transmission name=\"t2\"/>"
+                "<gazebo reference=\"a\"/><gazebo/><gazebo/></robot>");
+  assert_contains(g_warnings,
+                  "ignored (no effect on the dynamics): 2 <visual>, 2 <transmission>, 3 <gazebo>, 1 <contact>");
   assert_int_equal(count_lines(g_warnings, "\n"), 1);
   spr_model_free(m);
 }
@@ -610,7 +659,8 @@ static void test_meshes(void** state) {
   sprUrdfOptions o = spr_urdf_options_default();
   o.package_path = "/nonexistent:" SPRUNG_SOURCE_DIR "/tests";
   sprModel* m = load_opt(xml, &o);
-  assert_contains(g_warnings, "mesh 'package://nopkg/meshes/gone.dae' not found (searched /nonexistent/nopkg/meshes/gone.dae");
+  assert_contains(g_warnings,
+                  "mesh 'package://nopkg/meshes/gone.dae' not found (searched /nonexistent/nopkg/meshes/gone.dae");
   assert_int_equal(spr_model_visual_count(m), 1);
   assert_int_equal(spr_model_collision_count(m), 2);
   int body = -1;
@@ -685,9 +735,12 @@ static void test_public_failure_modes(void** state) {
   sprModel* m = load_opt(icub, &o);
   assert_near(m->body_mass[spr_body_id(m, "a")], 0.7, 0);
   spr_model_free(m);
-  m = load_ok(HDR LINK("base", "2") "<link name=\"ft\"><inertial><mass value=\"0.1\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
-              "<joint name=\"w\" type=\"fixed\"><parent link=\"base\"/><child link=\"ft\"/><origin xyz=\"0 0 0.1\"/></joint>"
-              "<sprung:root type=\"floating\"/></robot>");
+  m = load_ok(HDR LINK(
+      "base",
+      "2") "<link name=\"ft\"><inertial><mass value=\"0.1\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial></link>"
+           "<joint name=\"w\" type=\"fixed\"><parent link=\"base\"/><child link=\"ft\"/><origin xyz=\"0 0 "
+           "0.1\"/></joint>"
+           "<sprung:root type=\"floating\"/></robot>");
   assert_int_equal(m->nbody, 1);
   assert_near(m->body_mass[0], 2.1, 1e-15);
   assert_near(m->body_com[2], 0.1 * 0.1 / 2.1, 1e-15);

@@ -10,9 +10,7 @@
 
 #define CORPUS SPRUNG_SOURCE_DIR "/tests/data/urdf-public"
 
-static void quiet(sprLogLevel level, const char* msg, void* user) {
-  (void)level, (void)msg, (void)user;
-}
+static void quiet(sprLogLevel level, const char* msg, void* user) { (void)level, (void)msg, (void)user; }
 
 typedef struct {
   char name[128];
@@ -79,8 +77,10 @@ static void test_corpus(void** state) {
       assert_contains(err, "fix_inertia=\"true\"");
     }
     // by default the repair rules mend them (each with a warning)
-    if (load(e[i].name, 0, err, sizeof err)) ok_fixed++;
-    else fail_msg("%s with the default repairs: %s", e[i].name, err);
+    if (load(e[i].name, 0, err, sizeof err))
+      ok_fixed++;
+    else
+      fail_msg("%s with the default repairs: %s", e[i].name, err);
   }
   spr_set_log(NULL, NULL);
   // regression: measured on this corpus (MuJoCo 2.2.2 loads 24 of these 34)

@@ -29,8 +29,8 @@ static void test_seed000_single_step(void** state) {
   print_message("seed 000 single step, kinetic energy before heel strike %.4f J (seed 1.125 J: the body alone)\n",
                 s1.ke_hs_before);
   print_message("  FTD velocity jump: case 1 %.4f m/s (seed 0.15), case 2 %.4f m/s (seed 0.01)\n", j1, j2);
-  print_message("  FTD kinetic energy loss: case 1 %.2f %% (seed 20 %%), case 2 %.2f %% (seed 1 %%); ratio %.3f\n", 100 * l1,
-                100 * l2, l2 / l1);
+  print_message("  FTD kinetic energy loss: case 1 %.2f %% (seed 20 %%), case 2 %.2f %% (seed 1 %%); ratio %.3f\n",
+                100 * l1, 100 * l2, l2 / l1);
   print_message("  foot angular velocity before FTD: %.3f vs %.3f rad/s; stance %.3f vs %.3f s\n", s1.theta1_dot_ftd,
                 s2.theta1_dot_ftd, s1.t_end, s2.t_end);
   assert_true(s1.sustained && s2.sustained);
@@ -68,9 +68,11 @@ static void test_seed000_five_steps(void** state) {
     assert_int_equal(spr_olasat_biped_walk(&p, (sprOlasatCase)c, 5, NULL, NULL, &w[c], err, sizeof err), SPR_OK);
     assert_int_equal(w[c].nsteps, 5);
     for (int n = 0; n < 5; n++) assert_true(w[c].step[n].sustained);
-    print_message("%-13s dkappa5 %.4f (seed %.4f), mean FTD loss %.2f %%, mean step loss %.2f %% (seed: 8 %% / 0.5 %%), a/R of step 5 %.2f deg\n",
-                  names[c], w[c].dkappa[4], seed_dk[c], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss,
-                  w[c].step[4].a_over_R / DEG);
+    print_message(
+        "%-13s dkappa5 %.4f (seed %.4f), mean FTD loss %.2f %%, mean step loss %.2f %% (seed: 8 %% / 0.5 %%), a/R of "
+        "step 5 %.2f deg\n",
+        names[c], w[c].dkappa[4], seed_dk[c], 100 * w[c].mean_ftd_loss, 100 * w[c].mean_step_loss,
+        w[c].step[4].a_over_R / DEG);
   }
   // what holds: the single spring's dkappa5 exceeds OLASAT's (seed 0.0892 vs 0.0527), it loses
   // far more at foot-touch-down (seed 20 % vs 1 %), and its steps get slower (Fig. 17). The sizes
@@ -106,8 +108,8 @@ static void test_seed000_transition_loss(void** state) {
     assert_true(wf.step[0].ke_end == w0.step[0].ke_end && wf.step[0].t_end == w0.step[0].t_end);
     // step 2 starts with (1 - f) of the lossless energy, sqrt(1 - f) of its speed, in the same direction
     const sprOlasatStep *a = &w0.step[1], *b = &wf.step[1];
-    print_message("case %d: step 2 starts with %.9f J (lossless %.9f J, ratio %.12f; 1 - f = %.12f)\n", c, b->ke_hs_before,
-                  a->ke_hs_before, b->ke_hs_before / a->ke_hs_before, 1 - f);
+    print_message("case %d: step 2 starts with %.9f J (lossless %.9f J, ratio %.12f; 1 - f = %.12f)\n", c,
+                  b->ke_hs_before, a->ke_hs_before, b->ke_hs_before / a->ke_hs_before, 1 - f);
     assert_rel(b->ke_hs_before, (1 - f) * a->ke_hs_before, 1e-12);
     assert_rel(hypot(b->v_start[0], b->v_start[1]), sqrt(1 - f) * hypot(a->v_start[0], a->v_start[1]), 1e-12);
     assert_near(atan2(b->v_start[1], b->v_start[0]), atan2(a->v_start[1], a->v_start[0]), 1e-12);
@@ -136,7 +138,8 @@ static void test_seed002_pendulum(void** state) {
   sprPendulumParams p = spr_pendulum_default();
   sprPendulumRun r[3];
   char err[SPR_ERROR_SIZE];
-  for (int c = 0; c < 3; c++) assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)(c + 1), &r[c], err, sizeof err), SPR_OK);
+  for (int c = 0; c < 3; c++)
+    assert_int_equal(spr_pendulum_run(&p, (sprPendulumCase)(c + 1), &r[c], err, sizeof err), SPR_OK);
   // case 1: constant equilibrium: the quasi-stiffness is the controller's 10 N m/rad/kg
   int defined = 0;
   double worst = 0;
@@ -180,8 +183,10 @@ static void test_seed002_pendulum(void** state) {
       tc = t[i];
     }
   }
-  print_message("case 3: negative from %.0f to %.2f N m/rad/kg until t = %.3f s, then positive up to %.3f (seed: -8580 to -140 throughout)\n",
-                neg_min, neg_max, tc, r[2].kq_max);
+  print_message(
+      "case 3: negative from %.0f to %.2f N m/rad/kg until t = %.3f s, then positive up to %.3f (seed: -8580 to -140 "
+      "throughout)\n",
+      neg_min, neg_max, tc, r[2].kq_max);
   assert_true(consistent);
   assert_true(neg_min < -8580 && neg_max > -140); // the seed's range lies inside the negative branch
   for (int c = 0; c < 3; c++) spr_pendulum_free(&r[c]);
@@ -206,8 +211,9 @@ static void test_seed002_eq1_readings(void** state) {
     assert_int_equal(ode[0].n, eng.n);
     double dth = 0;
     for (int i = 0; i < eng.n; i++) dth = fmax(dth, fabs(eng.theta[i] - ode[0].theta[i]));
-    print_message("case %d: restoring eq. 1 vs the engine: |theta| differs by <= %.2e rad; printed signs end at %.4f rad\n", c,
-                  dth, ode[1].theta[ode[1].n - 1]);
+    print_message(
+        "case %d: restoring eq. 1 vs the engine: |theta| differs by <= %.2e rad; printed signs end at %.4f rad\n", c,
+        dth, ode[1].theta[ode[1].n - 1]);
     assert_true(dth < 1e-8);
     for (int r = 0; r < 2; r++) {
       const sprPendulumRun* q = &ode[r];
@@ -258,8 +264,9 @@ static void test_seed002_rocker_gait(void** state) {
   char err[SPR_ERROR_SIZE] = "";
   sprStatus st = spr_rocker_gait(&p, x0, 6, 1e-10, &r, err, sizeof err);
   if (st != SPR_OK) fail_msg("gait search: %s", err);
-  print_message("rocker gait: x* = (%.8f, %.8f, %.8f, %.8f), residual %.2e after %d Newton iterations (%d steps simulated)\n",
-                r.x[0], r.x[1], r.x[2], r.x[3], r.residual, r.iterations, r.evaluations);
+  print_message(
+      "rocker gait: x* = (%.8f, %.8f, %.8f, %.8f), residual %.2e after %d Newton iterations (%d steps simulated)\n",
+      r.x[0], r.x[1], r.x[2], r.x[3], r.residual, r.iterations, r.evaluations);
   for (int i = 0; i < SPR_ROCKER_NX; i++)
     print_message("  eigenvalue %d: %+.6f %+.6fi, |.| = %.6f\n", i + 1, r.eig_re[i], r.eig_im[i], r.eig_abs[i]);
   assert_true(r.converged);
@@ -272,8 +279,10 @@ static void test_seed002_rocker_gait(void** state) {
   assert_int_equal(spr_rocker_step(&p, r.x, trace_hook, tr, &s, err, sizeof err), SPR_OK);
   double res = 0;
   for (int i = 0; i < SPR_ROCKER_NX; i++) res = fmax(res, fabs(s.x_next[i] - r.x[i]));
-  print_message("  step %.3f m in %.3f s (%.3f m/s), foot rolls from %.3f s, heel-strike loss %.3f J, ankle work %.3f J, trailing ankle lifts at %.3f m/s\n",
-                s.step_length, s.t_step, s.speed, s.t_roll, s.ke_loss, s.motor_work, s.trail_lift);
+  print_message(
+      "  step %.3f m in %.3f s (%.3f m/s), foot rolls from %.3f s, heel-strike loss %.3f J, ankle work %.3f J, "
+      "trailing ankle lifts at %.3f m/s\n",
+      s.step_length, s.t_step, s.speed, s.t_roll, s.ke_loss, s.motor_work, s.trail_lift);
   assert_true(res < 1e-8);
   assert_true(s.trail_lift > 0);
   // quasi-stiffness along stance, per kg (K = -du/dq_ank = du/dtheta_ank)
@@ -294,9 +303,11 @@ static void test_seed002_rocker_gait(void** state) {
       kmax = fmax(kmax, k);
     }
   }
-  print_message("  quasi-stiffness: 0 in %d of %d heel-contact samples; positive in %d of %d rolling samples, up to %.2f N m/rad/kg; within 10 %% of 6 in %d\n",
-                heel_zero, heel, roll_pos, roll, kmax, near6);
-  assert_int_equal(heel_zero, heel); // "about zero after heel strike"
+  print_message(
+      "  quasi-stiffness: 0 in %d of %d heel-contact samples; positive in %d of %d rolling samples, up to %.2f N "
+      "m/rad/kg; within 10 %% of 6 in %d\n",
+      heel_zero, heel, roll_pos, roll, kmax, near6);
+  assert_int_equal(heel_zero, heel);   // "about zero after heel strike"
   assert_true(roll_pos > 0.95 * roll); // "then positive" (sprung's stance ends before it turns negative)
   assert_true(near6 < 0.2 * roll);     // "passing 6 N m/rad/kg only briefly"
   free(kq);
@@ -305,12 +316,9 @@ static void test_seed002_rocker_gait(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_seed000_single_step),
-      cmocka_unit_test(test_seed000_five_steps),
-      cmocka_unit_test(test_seed000_transition_loss),
-      cmocka_unit_test(test_seed002_pendulum),
-      cmocka_unit_test(test_seed002_eq1_readings),
-      cmocka_unit_test(test_seed002_rocker_gait),
+      cmocka_unit_test(test_seed000_single_step),     cmocka_unit_test(test_seed000_five_steps),
+      cmocka_unit_test(test_seed000_transition_loss), cmocka_unit_test(test_seed002_pendulum),
+      cmocka_unit_test(test_seed002_eq1_readings),    cmocka_unit_test(test_seed002_rocker_gait),
   };
   return cmocka_run_group_tests_name("walkers", tests, NULL, NULL);
 }

@@ -68,7 +68,9 @@ static char* pack(int point, const SweepResult* r, int* len) {
   size_t n = strlen(r->error) + (r->json ? strlen(r->json) : 0) + 96;
   char* b = malloc(n);
   if (!b) return NULL;
-  *len = snprintf(b, n, "%d %d %d %.17g\n%s\n%s", point, r->ok, r->exit_code, r->wall_s, r->error, r->json ? r->json : "") + 1;
+  *len = snprintf(b, n, "%d %d %d %.17g\n%s\n%s", point, r->ok, r->exit_code, r->wall_s, r->error,
+                  r->json ? r->json : "") +
+         1;
   return b;
 }
 
@@ -106,15 +108,21 @@ int main(int argc, char** argv) {
   int retry = 0, bad = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "sweep") && i == 1) continue;
-    if (!strcmp(argv[i], "--db") && i + 1 < argc) dbpath = argv[++i];
-    else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) i++; // one run per rank under MPI
-    else if (!strcmp(argv[i], "--retry-failed")) retry = 1;
-    else if (argv[i][0] == '-') bad = 1;
-    else spec = argv[i];
+    if (!strcmp(argv[i], "--db") && i + 1 < argc)
+      dbpath = argv[++i];
+    else if (!strcmp(argv[i], "--jobs") && i + 1 < argc)
+      i++; // one run per rank under MPI
+    else if (!strcmp(argv[i], "--retry-failed"))
+      retry = 1;
+    else if (argv[i][0] == '-')
+      bad = 1;
+    else
+      spec = argv[i];
   }
   char exe[PATH_MAX];
   const char* env = getenv("SPRUNG_EXE");
-  if (env) snprintf(exe, sizeof exe, "%s", env);
+  if (env)
+    snprintf(exe, sizeof exe, "%s", env);
   else { // beside this driver
     sweep_self_exe(exe, sizeof exe);
     char* slash = strrchr(exe, '/');
@@ -131,8 +139,10 @@ int main(int argc, char** argv) {
       len = ftell(f);
       fseek(f, 0, SEEK_SET);
       text = malloc((size_t)len + 1);
-      if (!text || fread(text, 1, (size_t)len, f) != (size_t)len) len = -1;
-      else text[len] = 0;
+      if (!text || fread(text, 1, (size_t)len, f) != (size_t)len)
+        len = -1;
+      else
+        text[len] = 0;
       fclose(f);
     } else {
       len = -1;
@@ -140,7 +150,9 @@ int main(int argc, char** argv) {
   }
   MPI_Bcast(&len, 1, MPI_LONG, 0, MPI_COMM_WORLD);
   if (len < 0) {
-    int rc = rank == 0 ? usage_error(bad ? "sweep: unknown option (see sprung sweep --help)" : "sweep: cannot read the SPEC") : 2;
+    int rc = rank == 0
+                 ? usage_error(bad ? "sweep: unknown option (see sprung sweep --help)" : "sweep: cannot read the SPEC")
+                 : 2;
     MPI_Finalize();
     return rc;
   }
@@ -228,16 +240,20 @@ int main(int argc, char** argv) {
     MPI_Send(&next, 1, MPI_INT, st.MPI_SOURCE, TAG_POINT, MPI_COMM_WORLD);
     if (next < 0) active--;
   }
-  if (have_thread) pthread_join(th, NULL);
-  else local_worker(&m);
+  if (have_thread)
+    pthread_join(th, NULL);
+  else
+    local_worker(&m);
   sweep_progress_end(&m.progress);
   if (m.fatal && m.db) {
     fprintf(stderr, "sprung: error: %s\n", m.fatal_msg);
     rc = 2;
   } else if (m.db) {
     int failed = sweep_db_count_failed(m.db);
-    printf("sweep %s: %d points on %d ranks, %d run now, %d already recorded, %d failed in all; results in %s (table runs)\n",
-           spec, m.sw.npoint, size, m.progress.done, m.sw.npoint - m.npending, failed, m.sw.database);
+    printf(
+        "sweep %s: %d points on %d ranks, %d run now, %d already recorded, %d failed in all; results in %s (table "
+        "runs)\n",
+        spec, m.sw.npoint, size, m.progress.done, m.sw.npoint - m.npending, failed, m.sw.database);
     if (failed > 0) rc = 1;
   }
   pthread_mutex_destroy(&m.lock);

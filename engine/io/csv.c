@@ -120,8 +120,10 @@ static int add_comment(sprCsv* c, const char* s, long line) {
 
 // "column 3 ('x')" or, without a header, "column 3"
 static void column_label(const sprCsv* c, int k, char* out, size_t n) {
-  if (c->col) snprintf(out, n, "column %d ('%s')", k + 1, c->col[k]);
-  else snprintf(out, n, "column %d", k + 1);
+  if (c->col)
+    snprintf(out, n, "column %d ('%s')", k + 1, c->col[k]);
+  else
+    snprintf(out, n, "column %d", k + 1);
 }
 
 // a row of fields into the table; -1 with the message in err
@@ -164,8 +166,10 @@ static int add_row(sprCsv* c, char** f, int n, const char* name, long line, char
       if (!*f[k] || end == f[k] || *end) {
         char lab[300];
         column_label(c, k, lab, sizeof lab);
-        if (!*f[k]) spr__err(err, errsz, "%s:%ld: %s: empty cell", name, line, lab);
-        else spr__err(err, errsz, "%s:%ld: %s: '%.64s' is not a number", name, line, lab, f[k]);
+        if (!*f[k])
+          spr__err(err, errsz, "%s:%ld: %s: empty cell", name, line, lab);
+        else
+          spr__err(err, errsz, "%s:%ld: %s: '%.64s' is not a number", name, line, lab, f[k]);
         return -1;
       }
       c->num[base + (size_t)k] = x;
@@ -230,8 +234,10 @@ sprCsv* spr_csv_read_stream(FILE* fp, const char* name, int flags, char* err, si
     }
     int n = split(L.s, &f, &fcap);
     if (n < 0) {
-      if (n == -1) spr__err(err, errsz, "%s:%ld: unterminated quoted field", name, line);
-      else spr__err(err, errsz, "%s: out of memory", name);
+      if (n == -1)
+        spr__err(err, errsz, "%s:%ld: unterminated quoted field", name, line);
+      else
+        spr__err(err, errsz, "%s: out of memory", name);
       bad = 1;
     } else if (c->ncol < 0 && !(flags & SPR_CSV_NO_HEADER)) {
       c->ncol = n;

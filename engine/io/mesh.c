@@ -53,7 +53,8 @@ static void gather_node(Gather* g, const struct aiScene* sc, const struct aiNode
     w[4 * r + 3] += parent[4 * r + 3];
   }
   // a mirroring transform (negative determinant) flips the triangles' winding
-  double det = w[0] * (w[5] * w[10] - w[6] * w[9]) - w[1] * (w[4] * w[10] - w[6] * w[8]) + w[2] * (w[4] * w[9] - w[5] * w[8]);
+  double det =
+      w[0] * (w[5] * w[10] - w[6] * w[9]) - w[1] * (w[4] * w[10] - w[6] * w[8]) + w[2] * (w[4] * w[9] - w[5] * w[8]);
   int flip = det < 0;
   for (unsigned k = 0; k < nd->mNumMeshes && !g->nomem; k++) {
     const struct aiMesh* am = sc->mMeshes[nd->mMeshes[k]];
@@ -66,7 +67,8 @@ static void gather_node(Gather* g, const struct aiScene* sc, const struct aiNode
     for (unsigned i = 0; i < am->mNumVertices; i++) {
       const struct aiVector3D* p = &am->mVertices[i];
       for (int r = 0; r < 3; r++)
-        m->vert[3 * (v0 + (int)i) + r] = g->scale[r] * (w[4 * r] * p->x + w[4 * r + 1] * p->y + w[4 * r + 2] * p->z + w[4 * r + 3]);
+        m->vert[3 * (v0 + (int)i) + r] =
+            g->scale[r] * (w[4 * r] * p->x + w[4 * r + 1] * p->y + w[4 * r + 2] * p->z + w[4 * r + 3]);
     }
     m->nvert += (int)am->mNumVertices;
     for (unsigned f = 0; f < am->mNumFaces; f++) {
@@ -157,7 +159,8 @@ sprStatus spr_mesh_load(const char* path, const double scale[3], sprMesh* out, c
   if (scale) {
     for (int k = 0; k < 3; k++) {
       if (!isfinite(scale[k]) || scale[k] == 0) {
-        spr__err(err, errsz, "mesh '%s': scale %g %g %g must be finite and nonzero", path, scale[0], scale[1], scale[2]);
+        spr__err(err, errsz, "mesh '%s': scale %g %g %g must be finite and nonzero", path, scale[0], scale[1],
+                 scale[2]);
         return SPR_ERR_INVALID;
       }
       s[k] = scale[k];
@@ -246,11 +249,15 @@ static int check_closed(const sprMesh* m, char* err, size_t errsz) {
   }
   free(e);
   if (bad == 1)
-    spr__err(err, errsz, "mesh is not consistently oriented: edge %u-%u is used twice in the same direction "
-             "(flip the inward-facing triangles, or give the link an <inertial>)", ba, bb);
+    spr__err(err, errsz,
+             "mesh is not consistently oriented: edge %u-%u is used twice in the same direction "
+             "(flip the inward-facing triangles, or give the link an <inertial>)",
+             ba, bb);
   else if (bad == 2)
-    spr__err(err, errsz, "mesh is not closed: edge %u-%u borders one triangle only "
-             "(close the mesh, or give the link an <inertial>)", ba, bb);
+    spr__err(err, errsz,
+             "mesh is not closed: edge %u-%u borders one triangle only "
+             "(close the mesh, or give the link an <inertial>)",
+             ba, bb);
   return bad ? SPR_ERR_INVALID : SPR_OK;
 }
 
@@ -293,8 +300,10 @@ sprStatus spr_mesh_mass_properties(const sprMesh* mesh, double density, double* 
         cov[3 * i + j] += det / 120 * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + s[i] * s[j]);
   }
   if (!(vol > 0)) {
-    spr__err(err, errsz, "mesh encloses volume %g m^3: its triangles face inwards or it is flat "
-             "(orient them counter-clockwise seen from outside, or give the link an <inertial>)", vol);
+    spr__err(err, errsz,
+             "mesh encloses volume %g m^3: its triangles face inwards or it is flat "
+             "(orient them counter-clockwise seen from outside, or give the link an <inertial>)",
+             vol);
     return SPR_ERR_INVALID;
   }
   double c[3] = {mom[0] / vol, mom[1] / vol, mom[2] / vol};

@@ -18,8 +18,8 @@ struct sprTrace {
   int io_error;
   sprAtomicFile* out; // rows go to a temporary beside the file until spr_trace_close commits it
   int flags;
-  int nlink;  // links with link geoms: per-link ground force columns (link_grf_cols)
-  int* link;  // their body ids
+  int nlink; // links with link geoms: per-link ground force columns (link_grf_cols)
+  int* link; // their body ids
 };
 
 static int add_col(sprTrace* t, int* cap, const char* fmt, const char* a, const char* b) {
@@ -38,9 +38,10 @@ static int add_col(sprTrace* t, int* cap, const char* fmt, const char* a, const 
   return 0;
 }
 
-static const char* const kActCols[] = {"tau", "tau_gearbox", "tau_motor", "tau_elastic", "E_elastic", "P_motor", "P_diss"};
-static const char* const kTopCols[] = {"com_x", "com_y", "com_z", "vcom_x", "vcom_y", "vcom_z", "E_kin", "E_grav",
-                                       "E_elastic", "E_total", "W_in", "W_diss", "E_residual"};
+static const char* const kActCols[] = {"tau",       "tau_gearbox", "tau_motor", "tau_elastic",
+                                       "E_elastic", "P_motor",     "P_diss"};
+static const char* const kTopCols[] = {"com_x",  "com_y",     "com_z",   "vcom_x", "vcom_y", "vcom_z",    "E_kin",
+                                       "E_grav", "E_elastic", "E_total", "W_in",   "W_diss", "E_residual"};
 
 // a name on a `#` line: the rest of the line, so only line breaks need replacing
 static void put_name(FILE* f, const char* s) {
@@ -63,7 +64,8 @@ static void body_shape(const sprModel* m, int b, const char** kind, double dim[3
   }
   double big = fmax(dim[0], fmax(dim[1], dim[2]));
   *kind = "box";
-  if (!(mass > 0)) *kind = "none";
+  if (!(mass > 0))
+    *kind = "none";
   else if (!(big > 1e-4)) { // a point mass: a small sphere
     *kind = "sphere";
     dim[0] = dim[1] = dim[2] = 0.02;
@@ -75,8 +77,13 @@ static void body_shape(const sprModel* m, int b, const char** kind, double dim[3
       double r = 0.25 * (w1 + w2), len = big;
       if (a != 0) { // rotate the shape so that its x axis is principal axis a
         double Ra[9], qa[4], qo[4];
-        if (a == 1) { double R1[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}; memcpy(Ra, R1, sizeof Ra); }
-        else { double R2[9] = {0, 0, -1, 0, 1, 0, 1, 0, 0}; memcpy(Ra, R2, sizeof Ra); }
+        if (a == 1) {
+          double R1[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+          memcpy(Ra, R1, sizeof Ra);
+        } else {
+          double R2[9] = {0, 0, -1, 0, 1, 0, 1, 0, 0};
+          memcpy(Ra, R2, sizeof Ra);
+        }
         m3_to_quat(qa, Ra);
         quat_mul(qo, quat, qa);
         quat_normalize(qo);
@@ -115,7 +122,10 @@ static int write_mesh(FILE* f, int body, const sprMesh* me, const double rgba[4]
   double* vout = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
   int* tout = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
   if (!map || !key || !vout || !tout) {
-    free(map); free(key); free(vout); free(tout);
+    free(map);
+    free(key);
+    free(vout);
+    free(tout);
     return -1;
   }
   int nvo = nv, nto = 0;
@@ -152,7 +162,9 @@ static int write_mesh(FILE* f, int body, const sprMesh* me, const double rgba[4]
     for (int t = 0; t < nt; t++) {
       int a = map[me->tri[3 * t]], b = map[me->tri[3 * t + 1]], c = map[me->tri[3 * t + 2]];
       if (a == b || b == c || a == c) continue;
-      tout[3 * nto] = a; tout[3 * nto + 1] = b; tout[3 * nto + 2] = c;
+      tout[3 * nto] = a;
+      tout[3 * nto + 1] = b;
+      tout[3 * nto + 2] = c;
       nto++;
     }
     if (nto <= kMeshTriangles || cells <= 2) break;
@@ -164,7 +176,10 @@ static int write_mesh(FILE* f, int body, const sprMesh* me, const double rgba[4]
   for (int t = 0; t < nto; t++)
     fprintf(f, "%s%d %d %d%s", t % 60 ? " " : "# mt ", tout[3 * t], tout[3 * t + 1], tout[3 * t + 2],
             t % 60 == 59 || t == nto - 1 ? "\n" : "");
-  free(map); free(key); free(vout); free(tout);
+  free(map);
+  free(key);
+  free(vout);
+  free(tout);
   return 0;
 }
 
@@ -215,8 +230,7 @@ static int write_geometry(FILE* f, const sprModel* m) {
     int body;
     sprMesh me;
     double rgba[4];
-    if (spr_model_visual(m, i, &body, &me, rgba) == SPR_OK && me.ntri > 0 && write_mesh(f, body, &me, rgba))
-      return -1;
+    if (spr_model_visual(m, i, &body, &me, rgba) == SPR_OK && me.ntri > 0 && write_mesh(f, body, &me, rgba)) return -1;
   }
   return 0;
 }
@@ -331,7 +345,8 @@ sprTrace* spr_trace_open_opt(const sprModel* m, const char* path, int flags, cha
   for (int i = 0; i < t->ncol; i++)
     for (const char* q = t->names[i]; *q; q++)
       if ((unsigned char)*q < 0x20 || *q == 0x7f) {
-        spr__err(err, errsz, "column '%s': a name with a control character (newline, tab, ...) cannot head a CSV column",
+        spr__err(err, errsz,
+                 "column '%s': a name with a control character (newline, tab, ...) cannot head a CSV column",
                  t->names[i]);
         spr_trace_abort(t);
         return NULL;
@@ -374,7 +389,8 @@ static void put(sprTrace* t, double v, int* first) {
 
 sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
   if (!t || !m || !d || !t->f)
-    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_trace_write: %s", !t || !t->f ? "the trace is NULL or closed" : "model or data is NULL");
+    return SPR__FAIL(d, SPR_ERR_INVALID, "spr_trace_write: %s",
+                     !t || !t->f ? "the trace is NULL or closed" : "model or data is NULL");
   sprStatus st = spr__ensure(m, d);
   if (st != SPR_OK) return st;
   int first = 1;
@@ -385,8 +401,8 @@ sprStatus spr_trace_write(sprTrace* t, const sprModel* m, sprData* d) {
   spr_com(m, d, com, vcom);
   sprEnergy e;
   spr_energy(m, d, &e);
-  double top[] = {com[0], com[1], com[2], vcom[0], vcom[1], vcom[2], e.kinetic, e.gravity, e.elastic, e.total,
-                  e.work_in, e.dissipated, e.residual};
+  double top[] = {com[0],    com[1],    com[2],  vcom[0],   vcom[1],      vcom[2],   e.kinetic,
+                  e.gravity, e.elastic, e.total, e.work_in, e.dissipated, e.residual};
   for (size_t k = 0; k < sizeof top / sizeof top[0]; k++) put(t, top[k], &first);
   for (int a = 0; a < m->nact; a++) {
     const sprActuatorTelemetry* q = &d->act[a];
@@ -436,8 +452,10 @@ sprStatus spr_trace_close(sprTrace* t) {
   if (!t) return SPR_OK;
   sprStatus st = SPR_OK;
   if (t->out) {
-    if (t->io_error) spr_atomic_abort(t->out); // a row went missing: keep the file as it was
-    else st = spr_atomic_commit(t->out, NULL, 0);
+    if (t->io_error)
+      spr_atomic_abort(t->out); // a row went missing: keep the file as it was
+    else
+      st = spr_atomic_commit(t->out, NULL, 0);
   }
   int bad = t->io_error || st != SPR_OK;
   trace_free(t);

@@ -18,12 +18,29 @@ typedef struct {
 } Unit;
 
 static const Unit kUnits[] = {
-    {"rad", 1.0, "rad"}, {"deg", M_PI / 180.0, "rad"}, {"m", 1.0, "m"}, {"cm", 1e-2, "m"}, {"mm", 1e-3, "m"},
-    {"s", 1.0, "s"}, {"ms", 1e-3, "s"}, {"N/m", 1.0, "N/m"}, {"N/mm", 1e3, "N/m"}, {"N*m/rad", 1.0, "N*m/rad"},
-    {"Nm/rad", 1.0, "N*m/rad"}, {"N*m/deg", 180.0 / M_PI, "N*m/rad"}, {"kg*m^2", 1.0, "kg*m^2"},
-    {"g*cm^2", 1e-7, "kg*m^2"}, {"kg", 1.0, "kg"}, {"g", 1e-3, "kg"}, {"m/s", 1.0, "m/s"},
-    {"rad/s", 1.0, "rad/s"}, {"deg/s", M_PI / 180.0, "rad/s"}, {"N", 1.0, "N"}, {"kN", 1e3, "N"},
-    {"N*m", 1.0, "N*m"}, {"Nm", 1.0, "N*m"},
+    {"rad", 1.0, "rad"},
+    {"deg", M_PI / 180.0, "rad"},
+    {"m", 1.0, "m"},
+    {"cm", 1e-2, "m"},
+    {"mm", 1e-3, "m"},
+    {"s", 1.0, "s"},
+    {"ms", 1e-3, "s"},
+    {"N/m", 1.0, "N/m"},
+    {"N/mm", 1e3, "N/m"},
+    {"N*m/rad", 1.0, "N*m/rad"},
+    {"Nm/rad", 1.0, "N*m/rad"},
+    {"N*m/deg", 180.0 / M_PI, "N*m/rad"},
+    {"kg*m^2", 1.0, "kg*m^2"},
+    {"g*cm^2", 1e-7, "kg*m^2"},
+    {"kg", 1.0, "kg"},
+    {"g", 1e-3, "kg"},
+    {"m/s", 1.0, "m/s"},
+    {"rad/s", 1.0, "rad/s"},
+    {"deg/s", M_PI / 180.0, "rad/s"},
+    {"N", 1.0, "N"},
+    {"kN", 1e3, "N"},
+    {"N*m", 1.0, "N*m"},
+    {"Nm", 1.0, "N*m"},
 };
 
 // does unit u appear among the alternatives of spec ("a | b")?

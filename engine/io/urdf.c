@@ -23,11 +23,24 @@
 
 // what the loader assumed, one kind per line of the summary (kAssumeText)
 enum {
-  A_XML_VERSION, A_ROOT_DROPPED, A_ROOT_FLOATING, A_ROOT_INERTIA, A_FUSED, A_FUSED_SINGULAR, A_MASSLESS_MOVING,
-  A_FROZEN, A_ZERO_MASS_INERTIA, A_NO_LIMIT, A_FRICTION, A_MESH_INERTIA, A_MIMIC, A_COUNT
+  A_XML_VERSION,
+  A_ROOT_DROPPED,
+  A_ROOT_FLOATING,
+  A_ROOT_INERTIA,
+  A_FUSED,
+  A_FUSED_SINGULAR,
+  A_MASSLESS_MOVING,
+  A_FROZEN,
+  A_ZERO_MASS_INERTIA,
+  A_NO_LIMIT,
+  A_FRICTION,
+  A_MESH_INERTIA,
+  A_MIMIC,
+  A_COUNT
 };
 static const char* const kAssumeText[A_COUNT] = {
-    "an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML 1.0, UTF-8",
+    "an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML 1.0, "
+    "UTF-8",
     "a massless root link with one fixed child is dropped, the child is the root at the joint's origin",
     "a floating joint from the massless root makes the root floating (<sprung:root type=\"floating\">)",
     "the root is welded to the world, so its inertial has no effect and is not checked",
@@ -48,19 +61,19 @@ typedef struct {
 } Assumption;
 
 typedef struct {
-  int kind;          // sprMeshKind
-  sprMesh mesh;      // in the geometry's own frame (scale applied)
+  int kind;     // sprMeshKind
+  sprMesh mesh; // in the geometry's own frame (scale applied)
   double xyz[3], rpy[3];
   double rgba[4];
-  int shape;         // <collision>: the shape as given (sprShape; ODE collides primitives as such)
-  double size[3];    // its sizes (sprGeomDef.size)
+  int shape;      // <collision>: the shape as given (sprShape; ODE collides primitives as such)
+  double size[3]; // its sizes (sprGeomDef.size)
 } LinkMesh;
 
 typedef struct {
   char* name;
   xmlNodePtr node;
-  sprBodyDef def;    // as read (mass 0: massless); def.name = name
-  sprBodyDef acc;    // with the links fused into it
+  sprBodyDef def; // as read (mass 0: massless); def.name = name
+  sprBodyDef acc; // with the links fused into it
   int has_inertial;
   int parent_joint;  // pending joint index, -1 for a root
   int body;          // link whose body this link is part of (itself unless fused or dropped)
@@ -76,32 +89,32 @@ typedef struct {
   char* parent;
   char* child;
   sprJointDef def;
-  int pl, cl;        // parent and child link index
-  int floating;      // URDF type "floating"
-  int skip;          // consumed: fused, or the dropped root's joint
-  int frozen;        // moves only massless links: made fixed
-  char* mimic;       // leader joint name, or NULL
+  int pl, cl;   // parent and child link index
+  int floating; // URDF type "floating"
+  int skip;     // consumed: fused, or the dropped root's joint
+  int frozen;   // moves only massless links: made fixed
+  char* mimic;  // leader joint name, or NULL
   double mimic_mult, mimic_offset;
 } PendingJoint;
 
 typedef struct {
-  const char* file;    // for messages
-  char dir[1024];      // directory of the file, for relative plugin and mesh paths
+  const char* file; // for messages
+  char dir[1024];   // directory of the file, for relative plugin and mesh paths
   sprSpec* s;
   char* err;
   size_t errsz;
   int failed;
   sprUrdfOptions opt;
-  double density;      // kg/m^3 for mesh inertials, 0 = off
+  double density; // kg/m^3 for mesh inertials, 0 = off
   int fix_inertia;
-  int root_fixed;      // no <sprung:root>, or one of type fixed
+  int root_fixed; // no <sprung:root>, or one of type fixed
   int has_root_ext;
   int contact_skipped; // <sprung:contact> elements ignored under SPR_URDF_CONTACT_NONE
   xmlNodePtr robot;
   Link* link;
   int nlink, caplink;
   int nignored[16];
-  int nmissing;        // mesh files not found
+  int nmissing; // mesh files not found
   Assumption assumed[A_COUNT];
 } Ctx;
 
@@ -228,8 +241,16 @@ static int read_origin(Ctx* c, xmlNodePtr parent, double* xyz, double* rpy) {
 // ---------------------------------------------------------------- links and joints
 
 // known elements with no effect on the dynamics: counted, reported in one line (kIgnored order)
-static const char* const kIgnored[] = {"visual", "collision", "transmission", "gazebo", "contact", "material",
-                                       "self_collision_checking", "calibration", "safety_controller", NULL};
+static const char* const kIgnored[] = {"visual",
+                                       "collision",
+                                       "transmission",
+                                       "gazebo",
+                                       "contact",
+                                       "material",
+                                       "self_collision_checking",
+                                       "calibration",
+                                       "safety_controller",
+                                       NULL};
 static const char* const kIgnoredLinkChildren[] = {"visual", "collision", "self_collision_checking", "contact", NULL};
 static const char* const kIgnoredJointChildren[] = {"calibration", "safety_controller", NULL};
 static const char* const kIgnoredTop[] = {"material", "transmission", "gazebo", NULL};
@@ -410,8 +431,12 @@ static void inertial_from_meshes(Ctx* c, Link* L) {
     for (int b = 0; b < 3; b++) J[3 * a + b] -= M * ((a == b ? v3_dot(com, com) : 0) - com[a] * com[b]);
   L->def.mass = M;
   v3_copy(L->def.com, com);
-  L->def.inertia[0] = J[0]; L->def.inertia[1] = J[4]; L->def.inertia[2] = J[8];
-  L->def.inertia[3] = J[1]; L->def.inertia[4] = J[2]; L->def.inertia[5] = J[5];
+  L->def.inertia[0] = J[0];
+  L->def.inertia[1] = J[4];
+  L->def.inertia[2] = J[8];
+  L->def.inertia[3] = J[1];
+  L->def.inertia[4] = J[2];
+  L->def.inertia[5] = J[5];
   L->has_inertial = 1;
   char line[160];
   snprintf(line, sizeof line, "%s (%.6g kg)", L->name, M);
@@ -458,8 +483,14 @@ static void read_link(Ctx* c, xmlNodePtr n) {
       if (read_origin(c, k, xyz, rpy)) break;
       xmlNodePtr mass = child(k, "mass");
       xmlNodePtr in = child(k, "inertia");
-      if (!mass) { fail_at(c, k, "inertial has no <mass>"); break; }
-      if (!in) { fail_at(c, k, "inertial has no <inertia>"); break; }
+      if (!mass) {
+        fail_at(c, k, "inertial has no <mass>");
+        break;
+      }
+      if (!in) {
+        fail_at(c, k, "inertial has no <inertia>");
+        break;
+      }
       if (num_attr(c, mass, "value", "kg", 1, &L->def.mass) < 0) break;
       if (!(L->def.mass >= 0) || !isfinite(L->def.mass)) {
         fail_at(c, mass, "link '%s': mass must be positive and finite (got %g kg; 0 makes the link a massless frame)",
@@ -476,13 +507,18 @@ static void read_link(Ctx* c, xmlNodePtr n) {
       m3_from_rpy(R, rpy);
       m3_mul(T, R, A);
       m3_mult(B, T, R);
-      L->def.inertia[0] = B[0]; L->def.inertia[1] = B[4]; L->def.inertia[2] = B[8];
-      L->def.inertia[3] = B[1]; L->def.inertia[4] = B[2]; L->def.inertia[5] = B[5];
+      L->def.inertia[0] = B[0];
+      L->def.inertia[1] = B[4];
+      L->def.inertia[2] = B[8];
+      L->def.inertia[3] = B[1];
+      L->def.inertia[4] = B[2];
+      L->def.inertia[5] = B[5];
       v3_copy(L->def.com, xyz);
       L->has_inertial = 1;
       if (L->def.mass == 0) {
         // no mass: a frame, whatever inertia it states
-        if (L->def.inertia[0] != 0 || L->def.inertia[1] != 0 || L->def.inertia[2] != 0) assume(c, A_ZERO_MASS_INERTIA, name);
+        if (L->def.inertia[0] != 0 || L->def.inertia[1] != 0 || L->def.inertia[2] != 0)
+          assume(c, A_ZERO_MASS_INERTIA, name);
         memset(L->def.inertia, 0, sizeof L->def.inertia);
         v3_set(L->def.com, 0, 0, 0);
       }
@@ -545,25 +581,33 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
     j->type = SPR_JOINT_FIXED;
     pj->floating = 1; // allowed from a massless root only (resolved with the tree)
   } else if (strcmp(type, "spherical") == 0 || strcmp(type, "ball") == 0) {
-    fail_at(c, n, "joint '%s' is %s: sprung's joints have one coordinate each, and a ball joint needs a "
+    fail_at(c, n,
+            "joint '%s' is %s: sprung's joints have one coordinate each, and a ball joint needs a "
             "quaternion; replace it with three revolute joints (axes x, y, z) through two massless links, "
-            "or with a fixed joint", pj->name, type);
+            "or with a fixed joint",
+            pj->name, type);
     xmlFree(type);
     return;
   } else if (strcmp(type, "planar") == 0) {
-    fail_at(c, n, "joint '%s' is planar: replace it with two prismatic and one revolute joint through two massless "
-            "links (or, for the root, use <sprung:root type=\"planar_xz_pitch\">)", pj->name);
+    fail_at(c, n,
+            "joint '%s' is planar: replace it with two prismatic and one revolute joint through two massless "
+            "links (or, for the root, use <sprung:root type=\"planar_xz_pitch\">)",
+            pj->name);
     xmlFree(type);
     return;
   } else {
-    fail_at(c, n, "joint type '%s' is not supported (revolute, continuous, prismatic, fixed, floating from the root; "
-            "the root joint can also be set with <sprung:root>)", type);
+    fail_at(c, n,
+            "joint type '%s' is not supported (revolute, continuous, prismatic, fixed, floating from the root; "
+            "the root joint can also be set with <sprung:root>)",
+            type);
     xmlFree(type);
     return;
   }
   int needs_limit = j->limited;
   xmlFree(type);
-  j->axis[0] = 1; j->axis[1] = 0; j->axis[2] = 0; // URDF default axis
+  j->axis[0] = 1;
+  j->axis[1] = 0;
+  j->axis[2] = 0; // URDF default axis
   xmlNodePtr p = child(n, "parent"), ch = child(n, "child");
   if (!p || !(pj->parent = attr(p, "link"))) {
     fail_at(c, n, "joint '%s' has no <parent link=...>", pj->name);
@@ -598,12 +642,16 @@ static void read_joint(Ctx* c, xmlNodePtr n, PendingJoint* pj) {
         if (num_attr(c, k, "lower", u, 0, &j->lower) < 0 || num_attr(c, k, "upper", u, 0, &j->upper) < 0) return;
         if (j->lower > j->upper) {
           if (c->opt.strict) {
-            fail_at(c, k, "joint '%s': lower limit %g is above upper limit %g (refused under strict; without it the "
-                    "limits are swapped)", pj->name, j->lower, j->upper);
+            fail_at(c, k,
+                    "joint '%s': lower limit %g is above upper limit %g (refused under strict; without it the "
+                    "limits are swapped)",
+                    pj->name, j->lower, j->upper);
             return;
           }
-          warn_at(c, k, "joint '%s': lower limit %g is above upper limit %g: repaired (rule: swap the limits) to "
-                  "[%g, %g]", pj->name, j->lower, j->upper, j->upper, j->lower);
+          warn_at(c, k,
+                  "joint '%s': lower limit %g is above upper limit %g: repaired (rule: swap the limits) to "
+                  "[%g, %g]",
+                  pj->name, j->lower, j->upper, j->upper, j->lower);
           double t = j->lower;
           j->lower = j->upper;
           j->upper = t;
@@ -637,10 +685,19 @@ static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
   const char* vel = j->type == SPR_JOINT_PRISMATIC ? "m/s" : "rad/s";
   const char* arm = j->type == SPR_JOINT_PRISMATIC ? "kg" : "kg*m^2";
   // damping (N m s/rad or N s/m) has no unit in the list: a plain number
-  struct { const char* key; double* field; const char* unit; } f[] = {
-      {"stiffness", &j->stiffness, lin}, {"rest", &j->rest, pos}, {"damping", &j->damping, ""},
-      {"armature", &j->armature, arm}, {"limit_stiffness", &j->limit_stiffness, lin},
-      {"limit_damping", &j->limit_damping, ""}, {"q0", &j->q0, pos}, {"qd0", &j->qd0, vel},
+  struct {
+    const char* key;
+    double* field;
+    const char* unit;
+  } f[] = {
+      {"stiffness", &j->stiffness, lin},
+      {"rest", &j->rest, pos},
+      {"damping", &j->damping, ""},
+      {"armature", &j->armature, arm},
+      {"limit_stiffness", &j->limit_stiffness, lin},
+      {"limit_damping", &j->limit_damping, ""},
+      {"q0", &j->q0, pos},
+      {"qd0", &j->qd0, vel},
   };
   for (xmlAttrPtr a = e->properties; a; a = a->next) {
     const char* k = (const char*)a->name;
@@ -649,7 +706,9 @@ static int read_joint_ext(Ctx* c, xmlNodePtr e, sprJointDef* j) {
     for (; i < sizeof f / sizeof f[0]; i++)
       if (strcmp(k, f[i].key) == 0) break;
     if (i == sizeof f / sizeof f[0]) {
-      fail_at(c, e, "unknown attribute '%s' (stiffness, rest, damping, armature, limit_stiffness, limit_damping, q0, qd0)", k);
+      fail_at(c, e,
+              "unknown attribute '%s' (stiffness, rest, damping, armature, limit_stiffness, limit_damping, q0, qd0)",
+              k);
       return -1;
     }
     if (num_attr(c, e, k, f[i].unit, 1, f[i].field) < 0) return -1;
@@ -712,7 +771,8 @@ static void ext_joint(Ctx* c, xmlNodePtr e) {
 }
 
 static void ext_options(Ctx* c, xmlNodePtr e) {
-  static const char* const known[] = {"dt", "integrator", "backend", "rtol", "atol", "gravity", "fix_inertia", "mesh_density", NULL};
+  static const char* const known[] = {"dt",      "integrator",  "backend",      "rtol", "atol",
+                                      "gravity", "fix_inertia", "mesh_density", NULL};
   // (fix_inertia and mesh_density are read by prescan())
   if (known_attrs(c, e, known)) return;
   sprOptions o = spr_spec_options(c->s);
@@ -801,8 +861,10 @@ static void ext_contact(Ctx* c, xmlNodePtr e) {
     if (names[0])
       fail_at(c, e, "contact preset '%s' is unknown (registered: %s)", preset, names);
     else
-      fail_at(c, e, "contact preset '%s' is unknown: no presets are registered (a program using libsprung_models "
-              "calls spr_models_register() first)", preset);
+      fail_at(c, e,
+              "contact preset '%s' is unknown: no presets are registered (a program using libsprung_models "
+              "calls spr_models_register() first)",
+              preset);
     goto done;
   }
   if (vec_attr(c, e, "xyz", 3, d.pos) < 0 || num_attr(c, e, "radius", "m", 0, &d.radius) < 0) goto done;
@@ -860,7 +922,8 @@ static void ext_self_collision(Ctx* c, xmlNodePtr e) {
 static void ext_collision(Ctx* c, xmlNodePtr e) {
   sprGeomOptions o = spr_spec_geom_options(c->s);
   double cap = o.capacity;
-  if (num_attr(c, e, "capacity", NULL, 0, &cap) < 0 || num_attr(c, e, "match_distance", "m", 0, &o.match_distance) < 0 ||
+  if (num_attr(c, e, "capacity", NULL, 0, &cap) < 0 ||
+      num_attr(c, e, "match_distance", "m", 0, &o.match_distance) < 0 ||
       num_attr(c, e, "point_reach", "m", 0, &o.point_reach) < 0)
     return;
   if (cap != floor(cap) || cap < 0 || cap > 1e7) {
@@ -881,8 +944,10 @@ static void ext_plugin(Ctx* c, xmlNodePtr e) {
   }
   // loading a shared object runs its constructors before any check: only when the caller allows it
   if (!c->opt.allow_plugins) {
-    fail_at(c, e, "the model wants to load code from '%s'; plugins in model files are refused unless allowed "
-                  "(sprung --allow-plugins, or allow_plugins in the sprUrdfOptions of spr_urdf_load_opt)", path);
+    fail_at(c, e,
+            "the model wants to load code from '%s'; plugins in model files are refused unless allowed "
+            "(sprung --allow-plugins, or allow_plugins in the sprUrdfOptions of spr_urdf_load_opt)",
+            path);
     xmlFree(path);
     return;
   }
@@ -943,19 +1008,25 @@ static void ext_actuator(Ctx* c, xmlNodePtr e) {
         if (!*q) break;
         char* end;
         double x = strtod(q, &end);
-        if (end == q || !isfinite(x) || (*end && *end != ' ' && *end != '\t' && *end != '\n' && *end != '\r' && *end != ',')) {
+        if (end == q || !isfinite(x) ||
+            (*end && *end != ' ' && *end != '\t' && *end != '\n' && *end != '\r' && *end != ',')) {
           fail_at(c, e, "attribute table: entry %d '%.32s' is not a finite number", n + 1, q);
           break;
         }
         if (n == cap) {
           double* nt = realloc(t, (size_t)(cap *= 2) * sizeof(double));
-          if (!nt) { free(t); t = NULL; break; }
+          if (!nt) {
+            free(t);
+            t = NULL;
+            break;
+          }
           t = nt;
         }
         t[n++] = x;
         q = end;
       }
-      if (!c->failed && (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK)) fail_at(c, e, "table: %s", spr_spec_error(c->s));
+      if (!c->failed && (!t || spr_spec_set_actuator_table(c->s, a, t, n) != SPR_OK))
+        fail_at(c, e, "table: %s", spr_spec_error(c->s));
       free(t);
       xmlFree(v);
       continue;
@@ -979,10 +1050,15 @@ done:
 }
 
 typedef void (*ExtFn)(Ctx*, xmlNodePtr);
-static const struct { const char* name; ExtFn fn; } kExtensions[] = {
-    {"root", ext_root}, {"joint", ext_joint}, {"options", ext_options}, {"ground", ext_ground},
-    {"contact", ext_contact}, {"actuator", ext_actuator}, {"plugin", ext_plugin},
-    {"self_collision", ext_self_collision}, {"collision", ext_collision},
+static const struct {
+  const char* name;
+  ExtFn fn;
+} kExtensions[] = {
+    {"root", ext_root},           {"joint", ext_joint},
+    {"options", ext_options},     {"ground", ext_ground},
+    {"contact", ext_contact},     {"actuator", ext_actuator},
+    {"plugin", ext_plugin},       {"self_collision", ext_self_collision},
+    {"collision", ext_collision},
 };
 
 // ---------------------------------------------------------------- the tree: frames, fusion, roots
@@ -1018,8 +1094,12 @@ static void inertia_matrix(const sprBodyDef* b, double* A) {
 }
 
 static void set_inertia(sprBodyDef* b, const double* A) {
-  b->inertia[0] = A[0]; b->inertia[1] = A[4]; b->inertia[2] = A[8];
-  b->inertia[3] = A[1]; b->inertia[4] = A[2]; b->inertia[5] = A[5];
+  b->inertia[0] = A[0];
+  b->inertia[1] = A[4];
+  b->inertia[2] = A[8];
+  b->inertia[3] = A[1];
+  b->inertia[4] = A[2];
+  b->inertia[5] = A[5];
 }
 
 // add body x (placed by R, p in acc's frame) to acc: masses, centres and inertias combined exactly
@@ -1060,10 +1140,14 @@ static void repair_inertia(Ctx* c, Link* L, sprBodyDef* b) {
   l[0] = l[1] = l[2] = mean;
   double B[9];
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) B[3 * i + j] = V[3 * i] * l[0] * V[3 * j] + V[3 * i + 1] * l[1] * V[3 * j + 1] + V[3 * i + 2] * l[2] * V[3 * j + 2];
+    for (int j = 0; j < 3; j++)
+      B[3 * i + j] =
+          V[3 * i] * l[0] * V[3 * j] + V[3 * i + 1] * l[1] * V[3 * j + 1] + V[3 * i + 2] * l[2] * V[3 * j + 2];
   set_inertia(b, B);
-  spr__log(SPR_LOG_WARNING, "%s:%ld: link '%s': inertia repaired (rule: balance the principal moments to their "
-           "mean): %.6g, %.6g, %.6g -> %.6g, %.6g, %.6g kg m^2", c->file, (long)xmlGetLineNo(L->node), L->name, l0[0], l0[1], l0[2], l[0], l[1], l[2]);
+  spr__log(SPR_LOG_WARNING,
+           "%s:%ld: link '%s': inertia repaired (rule: balance the principal moments to their "
+           "mean): %.6g, %.6g, %.6g -> %.6g, %.6g, %.6g kg m^2",
+           c->file, (long)xmlGetLineNo(L->node), L->name, l0[0], l0[1], l0[2], l[0], l[1], l[2]);
 }
 
 static int link_index(Ctx* c, const char* name) {
@@ -1083,21 +1167,27 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
   for (int i = 0; i < nj && !c->failed; i++) {
     pj[i].pl = link_index(c, pj[i].parent);
     pj[i].cl = link_index(c, pj[i].child);
-    if (pj[i].pl < 0) fail_at(c, pj[i].node, "parent link '%s' does not exist", pj[i].parent);
-    else if (pj[i].cl < 0) fail_at(c, pj[i].node, "child link '%s' does not exist", pj[i].child);
-    else if (pj[i].pl == pj[i].cl) fail_at(c, pj[i].node, "joint '%s' joins link '%s' to itself", pj[i].name, pj[i].child);
+    if (pj[i].pl < 0)
+      fail_at(c, pj[i].node, "parent link '%s' does not exist", pj[i].parent);
+    else if (pj[i].cl < 0)
+      fail_at(c, pj[i].node, "child link '%s' does not exist", pj[i].child);
+    else if (pj[i].pl == pj[i].cl)
+      fail_at(c, pj[i].node, "joint '%s' joins link '%s' to itself", pj[i].name, pj[i].child);
     else if (c->link[pj[i].cl].parent_joint >= 0)
       fail_at(c, pj[i].node, "link '%s' already has parent joint '%s': a link has one parent (a URDF is a tree)",
               pj[i].child, pj[c->link[pj[i].cl].parent_joint].name);
-    else c->link[pj[i].cl].parent_joint = i;
+    else
+      c->link[pj[i].cl].parent_joint = i;
   }
   if (c->failed) goto done;
   int root = -1;
   for (int l = 0; l < nl && !c->failed; l++) {
     if (c->link[l].parent_joint >= 0) continue;
     if (root >= 0)
-      fail_at(c, c->link[l].node, "links '%s' and '%s' both have no parent joint: a robot has exactly one root link "
-              "(join them with a joint, or remove one)", c->link[root].name, c->link[l].name);
+      fail_at(c, c->link[l].node,
+              "links '%s' and '%s' both have no parent joint: a robot has exactly one root link "
+              "(join them with a joint, or remove one)",
+              c->link[root].name, c->link[l].name);
     root = l;
   }
   if (c->failed) goto done;
@@ -1167,8 +1257,10 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
   }
   for (int i = 0; i < nj && !c->failed; i++)
     if (pj[i].floating && !pj[i].skip)
-      fail_at(c, pj[i].node, "joint '%s' is floating, which sprung allows only from a massless root link (e.g. "
-              "'world') to the robot; use <sprung:root type=\"floating\"> on the root instead", pj[i].name);
+      fail_at(c, pj[i].node,
+              "joint '%s' is floating, which sprung allows only from a massless root link (e.g. "
+              "'world') to the robot; use <sprung:root type=\"floating\"> on the root instead",
+              pj[i].name);
   if (c->failed) goto done;
   // joints that move nothing with mass are frozen
   for (int i = 0; i < nj; i++)
@@ -1222,8 +1314,10 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
         repair_inertia(c, L, b);
         if (spr__check_body(b, msg, sizeof msg)) fail_at(c, L->node, "link '%s': %s (after the repair)", L->name, msg);
       } else {
-        fail_at(c, L->node, "%s (refused under strict); correct the link's <inertial>, or let sprung repair it with "
-                "<sprung:options fix_inertia=\"true\"/> (sprung sim --fix-inertia)", msg);
+        fail_at(c, L->node,
+                "%s (refused under strict); correct the link's <inertial>, or let sprung repair it with "
+                "<sprung:options fix_inertia=\"true\"/> (sprung sim --fix-inertia)",
+                msg);
       }
     }
     if (c->failed) break;
@@ -1250,7 +1344,8 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
       m3_from_rpy(Rm, lm->rpy);
       compose(L->R, L->p, Rm, lm->xyz, R, p);
       rpy_of(R, rpy);
-      if (lm->mesh.ntri > 0 && spr_spec_add_mesh(c->s, L->sid, (sprMeshKind)lm->kind, &lm->mesh, p, rpy, lm->rgba) == SPR_NONE)
+      if (lm->mesh.ntri > 0 &&
+          spr_spec_add_mesh(c->s, L->sid, (sprMeshKind)lm->kind, &lm->mesh, p, rpy, lm->rgba) == SPR_NONE)
         fail_at(c, L->node, "%s", spr_spec_error(c->s));
       if (lm->kind != SPR_MESH_COLLISION || c->failed) continue;
       // the same shape for contact, used on request (<sprung:contact geometry="collision"/>)
@@ -1279,13 +1374,15 @@ static void resolve_tree(Ctx* c, PendingJoint* pj, int nj) {
       if (strcmp(pj[k].name, J->mimic) == 0) li = k;
     if (li < 0) {
       // a broken reference in a published file: said, and the joint moves on its own
-      warn_at(c, J->node, "joint '%s' mimics joint '%s', which does not exist: it moves on its own (name the leader "
-              "joint in <mimic joint=...>)", J->name, J->mimic);
+      warn_at(c, J->node,
+              "joint '%s' mimics joint '%s', which does not exist: it moves on its own (name the leader "
+              "joint in <mimic joint=...>)",
+              J->name, J->mimic);
       continue;
     }
     if (J->frozen || pj[li].frozen || f == SPR_NONE || ld == SPR_NONE || pj[li].def.type == SPR_JOINT_FIXED) {
-      warn_at(c, J->node, "joint '%s' mimics '%s', but one of them is fixed or frozen: the coupling is dropped", J->name,
-              J->mimic);
+      warn_at(c, J->node, "joint '%s' mimics '%s', but one of them is fixed or frozen: the coupling is dropped",
+              J->name, J->mimic);
       continue;
     }
     if (spr_spec_add_coupling(c->s, f, ld, J->mimic_mult, J->mimic_offset) != SPR_OK)
@@ -1309,15 +1406,20 @@ static void prescan(Ctx* c, xmlNodePtr robot) {
     if (strcmp(en, "options") == 0) {
       char* fi = attr(n, "fix_inertia");
       if (fi) {
-        if (!strcmp(fi, "true") || !strcmp(fi, "1")) c->fix_inertia = 1;
-        else if (!strcmp(fi, "false") || !strcmp(fi, "0")) c->fix_inertia = c->opt.fix_inertia;
-        else fail_at(c, n, "fix_inertia=\"%s\" must be true or false", fi);
+        if (!strcmp(fi, "true") || !strcmp(fi, "1"))
+          c->fix_inertia = 1;
+        else if (!strcmp(fi, "false") || !strcmp(fi, "0"))
+          c->fix_inertia = c->opt.fix_inertia;
+        else
+          fail_at(c, n, "fix_inertia=\"%s\" must be true or false", fi);
         xmlFree(fi);
       }
       double rho = 0;
       int r = num_attr(c, n, "mesh_density", "kg/m^3", 0, &rho);
-      if (r > 0 && !(rho > 0 && isfinite(rho))) fail_at(c, n, "mesh_density must be a positive density in kg/m^3 (got %g)", rho);
-      else if (r > 0) c->density = rho;
+      if (r > 0 && !(rho > 0 && isfinite(rho)))
+        fail_at(c, n, "mesh_density must be a positive density in kg/m^3 (got %g)", rho);
+      else if (r > 0)
+        c->density = rho;
     } else if (strcmp(en, "root") == 0) {
       c->has_root_ext = 1;
       char* t = attr(n, "type");
@@ -1342,13 +1444,15 @@ static void report(Ctx* c) {
   line[0] = 0;
   for (int i = 0; kIgnored[i]; i++) {
     if (!c->nignored[i]) continue;
-    n += (size_t)snprintf(line + n, n < sizeof line ? sizeof line - n : 0, "%s%d <%s>", n ? ", " : "", c->nignored[i], kIgnored[i]);
+    n += (size_t)snprintf(line + n, n < sizeof line ? sizeof line - n : 0, "%s%d <%s>", n ? ", " : "", c->nignored[i],
+                          kIgnored[i]);
     if (n >= sizeof line) break;
   }
   if (line[0]) spr__log(SPR_LOG_WARNING, "%s: ignored (no effect on the dynamics): %s", c->file, line);
   if (c->nmissing > 3)
-    spr__log(SPR_LOG_WARNING, "%s: %d mesh files were not found (the first 3 are named above); the model runs without them",
-             c->file, c->nmissing);
+    spr__log(SPR_LOG_WARNING,
+             "%s: %d mesh files were not found (the first 3 are named above); the model runs without them", c->file,
+             c->nmissing);
   for (int k = 0; k < A_COUNT; k++)
     if (c->assumed[k].count)
       spr__log(SPR_LOG_WARNING, "%s: assumed: %s: %s", c->file, kAssumeText[k], c->assumed[k].names);
@@ -1370,13 +1474,17 @@ static void finish(Ctx* c) {
   if (root == SPR_URDF_ROOT_FLOAT_WELDED) {
     root = r.type == SPR_ROOT_FIXED ? SPR_ROOT_FLOATING : SPR_URDF_ROOT_FILE;
     if (root == SPR_ROOT_FLOATING)
-      spr__log(SPR_LOG_WARNING, "%s: assumed: the file welds the robot to the world; it floats here (--root fixed "
-               "keeps it welded)", c->file);
+      spr__log(SPR_LOG_WARNING,
+               "%s: assumed: the file welds the robot to the world; it floats here (--root fixed "
+               "keeps it welded)",
+               c->file);
   }
   if (root != SPR_URDF_ROOT_FILE) {
     if (root < SPR_ROOT_FIXED || root > SPR_ROOT_FLOATING) {
-      fail_at(c, c->robot, "root type %d is unknown (the sprRootType values, SPR_URDF_ROOT_FILE or "
-              "SPR_URDF_ROOT_FLOAT_WELDED)", root);
+      fail_at(c, c->robot,
+              "root type %d is unknown (the sprRootType values, SPR_URDF_ROOT_FILE or "
+              "SPR_URDF_ROOT_FLOAT_WELDED)",
+              root);
       return;
     }
     if ((int)r.type != root) {
@@ -1398,7 +1506,8 @@ static void finish(Ctx* c) {
     return;
   }
   const int declared = spr_spec_contact_count(s) + spr_spec_geom_count(s);
-  if (mode == SPR_URDF_CONTACT_AUTO) mode = floating && declared == 0 ? SPR_URDF_CONTACT_COLLISION : SPR_URDF_CONTACT_POINTS;
+  if (mode == SPR_URDF_CONTACT_AUTO)
+    mode = floating && declared == 0 ? SPR_URDF_CONTACT_COLLISION : SPR_URDF_CONTACT_POINTS;
   if (mode == SPR_URDF_CONTACT_COLLISION) {
     // every link's <collision> shapes, except links whose laws the file already gave, with
     // spr_urdf_collision_params()
@@ -1411,21 +1520,27 @@ static void finish(Ctx* c) {
       if (n > 0) made += n;
     }
     if (made > 0 && c->opt.contact == SPR_URDF_CONTACT_AUTO)
-      spr__log(SPR_LOG_WARNING, "%s: assumed: the model floats and declares no contact: its links' %d <collision> shapes touch "
-               "the ground (contact=collision; contact=none turns this off)", c->file, made);
+      spr__log(SPR_LOG_WARNING,
+               "%s: assumed: the model floats and declares no contact: its links' %d <collision> shapes touch "
+               "the ground (contact=collision; contact=none turns this off)",
+               c->file, made);
     if (made == 0 && spr_spec_geom_count(s) == 0 && c->opt.contact == SPR_URDF_CONTACT_COLLISION) {
       fail_at(c, c->robot, "contact=collision: the model has no <collision> shapes");
       return;
     }
     if (made == 0 && declared == 0 && floating)
-      spr__log(SPR_LOG_WARNING, "%s: the model floats but has no contact: no <sprung:contact> and no <collision> "
-               "shape, so it falls through the ground", c->file);
+      spr__log(SPR_LOG_WARNING,
+               "%s: the model floats but has no contact: no <sprung:contact> and no <collision> "
+               "shape, so it falls through the ground",
+               c->file);
   } else if (mode == SPR_URDF_CONTACT_NONE) {
     spr__log(SPR_LOG_WARNING, "%s: contact=none: the model touches nothing%s", c->file,
              c->contact_skipped ? " (its <sprung:contact> elements are ignored)" : "");
   } else if (floating && declared == 0) {
-    spr__log(SPR_LOG_WARNING, "%s: the model floats but declares no contact (contact=points): it falls through the "
-             "ground", c->file);
+    spr__log(SPR_LOG_WARNING,
+             "%s: the model floats but declares no contact (contact=points): it falls through the "
+             "ground",
+             c->file);
   }
   // initial values against the limits
   char out[512] = "", wrap[512] = "";
@@ -1447,9 +1562,10 @@ static void finish(Ctx* c) {
     }
   }
   if (nout)
-    spr__log(SPR_LOG_WARNING, "%s: %d joint(s) start outside their limits, where the limit spring throws them: %s%s "
-             "(set q0 inside the range: <sprung:joint q0=...>, or --set JOINT.q=...)", c->file, nout, out,
-             (int)strlen(out) + 80 >= (int)sizeof out ? ", ..." : "");
+    spr__log(SPR_LOG_WARNING,
+             "%s: %d joint(s) start outside their limits, where the limit spring throws them: %s%s "
+             "(set q0 inside the range: <sprung:joint q0=...>, or --set JOINT.q=...)",
+             c->file, nout, out, (int)strlen(out) + 80 >= (int)sizeof out ? ", ..." : "");
   if (nwrap)
     spr__log(SPR_LOG_WARNING, "%s: %d revolute joint(s) with limits start beyond 2 pi: %s (degrees given as radians?)",
              c->file, nwrap, wrap);
@@ -1507,8 +1623,10 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
       const char* en = ext_name(n);
       if (!en) {
         if (pass == 1 && !is_elem(n, "link") && !is_elem(n, "joint")) {
-          if (in_list(kIgnoredTop, (const char*)n->name)) count_ignored(c, (const char*)n->name);
-          else warn_at(c, n, "unknown element <%s> ignored", (const char*)n->name);
+          if (in_list(kIgnoredTop, (const char*)n->name))
+            count_ignored(c, (const char*)n->name);
+          else
+            warn_at(c, n, "unknown element <%s> ignored", (const char*)n->name);
         }
         continue;
       }
@@ -1545,16 +1663,15 @@ static void first_error(void* user, xmlErrorPtr e) {
   snprintf(f->msg, sizeof f->msg, "%s", e->message ? e->message : "not well-formed XML");
 }
 
-
 // pybullet writes <?xml version="0.0"?>, which libxml2 refuses, and generated files often put
 // white space before the declaration, which XML forbids. Such a declaration is blanked out
 // (spaces, so line numbers stay), and the text read as XML 1.0 in UTF-8. Returns the rewritten
 // copy (to free), or NULL if the text needs none.
 static char* fix_xml_decl(const char* buf, size_t len) {
   size_t bom = 0, i;
-  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF) bom = 3;
-  for (i = bom; i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'); i++) {
-  }
+  if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB && (unsigned char)buf[2] == 0xBF)
+    bom = 3;
+  for (i = bom; i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'); i++) {}
   if (len - i < 6 || strncmp(buf + i, "<?xml", 5) != 0) return NULL;
   size_t end = i;
   while (end + 1 < len && !(buf[end] == '?' && buf[end + 1] == '>')) end++;
@@ -1592,7 +1709,10 @@ static void free_links(Ctx* c) {
 // gigabytes (one 100 KB entity used 2,000 times): the first declaration stops the parse
 static void refuse_entity(void* ctx, const xmlChar* name, int type, const xmlChar* pub, const xmlChar* sys,
                           xmlChar* content) {
-  (void)type; (void)pub; (void)sys; (void)content;
+  (void)type;
+  (void)pub;
+  (void)sys;
+  (void)content;
   xmlParserCtxtPtr ctxt = ctx;
   FirstError* f = ctxt->_private;
   if (f && !f->have) {
@@ -1684,7 +1804,8 @@ sprUrdfOptions spr_urdf_options_default(void) {
 static const char* const kContactNames[] = {"auto", "collision", "points", "none"};
 
 const char* spr_urdf_contact_name(int contact) {
-  return contact >= 0 && contact < (int)(sizeof kContactNames / sizeof kContactNames[0]) ? kContactNames[contact] : NULL;
+  return contact >= 0 && contact < (int)(sizeof kContactNames / sizeof kContactNames[0]) ? kContactNames[contact]
+                                                                                         : NULL;
 }
 
 sprStatus spr_urdf_contact_from_name(const char* name, int* out) {
@@ -1697,7 +1818,7 @@ sprStatus spr_urdf_contact_from_name(const char* name, int* out) {
 }
 
 sprSpec* spr_urdf_parse_opt(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt, char* err,
-                           size_t errsz) {
+                            size_t errsz) {
   if (!xml) {
     spr__err(err, errsz, "no URDF text");
     return NULL;

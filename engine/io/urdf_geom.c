@@ -177,7 +177,7 @@ int spr__mesh_sphere(double r, int rings, int seg, sprMesh* m) {
       v[2] = z;
     }
   }
-#define RV(k, i) (2 + ((k) - 1) * seg + ((i) % seg))
+#define RV(k, i) (2 + ((k)-1) * seg + ((i) % seg))
   int t = 0;
   for (int i = 0; i < seg; i++) {
     set_tri(m, t++, 0, RV(1, i + 1), RV(1, i));

@@ -55,13 +55,20 @@ static Derived derive(const double* p) {
 
 static int validate(const double* p, int njoint, const sprJointInfo* joints, char* err, size_t errsz) {
   const char* why = NULL;
-  if (joints[0].prismatic) why = "acts on rotary joints only";
-  else if (!(p[N_] > 0) || !(p[RATIO] > 0)) why = "N and ratio must be > 0";
-  else if (!(p[JR] + p[JG] > 0)) why = "J_rotor + J_gear must be > 0";
-  else if (!(p[K] > 0)) why = "k must be > 0";
-  else if (!(p[TMAX] > 0)) why = "tau_max must be > 0";
-  else if (p[HOLD] != 0 && !(p[KP] > 0)) why = "hold needs kp > 0";
-  else if (fabs(p[HOLD]) > p[TMAX] * p[RATIO]) why = "hold exceeds tau_max";
+  if (joints[0].prismatic)
+    why = "acts on rotary joints only";
+  else if (!(p[N_] > 0) || !(p[RATIO] > 0))
+    why = "N and ratio must be > 0";
+  else if (!(p[JR] + p[JG] > 0))
+    why = "J_rotor + J_gear must be > 0";
+  else if (!(p[K] > 0))
+    why = "k must be > 0";
+  else if (!(p[TMAX] > 0))
+    why = "tau_max must be > 0";
+  else if (p[HOLD] != 0 && !(p[KP] > 0))
+    why = "hold needs kp > 0";
+  else if (fabs(p[HOLD]) > p[TMAX] * p[RATIO])
+    why = "hold exceeds tau_max";
   if (why) snprintf(err, errsz, "%s", why);
   return why != NULL;
 }

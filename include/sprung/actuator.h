@@ -12,8 +12,7 @@
 /// name and joints are copied. The spec and every model compiled from it refer to the registered
 /// plugin (sprModel.act_plugin), which must stay registered and loaded while they live.
 /// Returns the actuator id or SPR_NONE (spr_spec_error() names the plugin or joint at fault).
-SPR_API int spr_spec_add_actuator(sprSpec* s, const char* plugin, const char* name,
-                                  const int* joints, int njoint);
+SPR_API int spr_spec_add_actuator(sprSpec* s, const char* plugin, const char* name, const int* joints, int njoint);
 /// Set a parameter by name, in the plugin's SI unit. Unknown names and out-of-range values fail
 /// with a message naming the actuator, the parameter and the allowed range.
 SPR_API sprStatus spr_spec_set_actuator_param(sprSpec* s, int actuator, const char* param, double value);

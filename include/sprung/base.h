@@ -78,12 +78,13 @@ SPR_API const char* spr_version_string(void);
 /// Result of a fallible call. Zero is success; negative values are errors.
 typedef enum sprStatus {
   SPR_OK = 0,
-  SPR_ERR_INVALID = -1,  ///< bad argument, bad model or bad parameter (message says which)
-  SPR_ERR_NOMEM = -2,    ///< allocation failed
-  SPR_ERR_PLUGIN = -3,   ///< plugin missing, wrong ABI version, or failed to load
-  SPR_ERR_BACKEND = -4,  ///< the dynamics backend failed (an exception caught in the shim)
-  SPR_ERR_DIVERGED = -5, ///< the state became NaN or infinite or exploded within a step (spr_step; message gives time and joint)
-  SPR_ERR_IO = -6,       ///< a file could not be read or written
+  SPR_ERR_INVALID = -1, ///< bad argument, bad model or bad parameter (message says which)
+  SPR_ERR_NOMEM = -2,   ///< allocation failed
+  SPR_ERR_PLUGIN = -3,  ///< plugin missing, wrong ABI version, or failed to load
+  SPR_ERR_BACKEND = -4, ///< the dynamics backend failed (an exception caught in the shim)
+  SPR_ERR_DIVERGED =
+      -5, ///< the state became NaN or infinite or exploded within a step (spr_step; message gives time and joint)
+  SPR_ERR_IO = -6, ///< a file could not be read or written
 } sprStatus;
 
 /// Name of a status code, e.g. "diverged".

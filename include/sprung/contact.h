@@ -83,7 +83,8 @@ SPR_API sprGroundDef spr_ground_def_slope(double angle);
 /// Registering a checked set under a new name (letters, digits, '_', '-'; < 64 characters) or
 /// the identical set again succeeds; a different set under a taken name, an invalid set or a
 /// full registry (64) fails with a message. The registry copies the set.
-SPR_API sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err, size_t errsz);
+SPR_API sprStatus spr_contact_preset_register(const char* name, const sprContactParams* params, char* err,
+                                              size_t errsz);
 /// Copy the preset `name` into *out. SPR_ERR_INVALID (out untouched) for an unknown name.
 SPR_API sprStatus spr_contact_preset(const char* name, sprContactParams* out);
 /// Number of registered presets and the i-th name (NULL if out of range; valid for the process).
@@ -95,8 +96,8 @@ SPR_API sprStatus spr_contact_params_check(const sprContactParams* p, char* err,
 /// Set one parameter by name ("k", "c", "n", "mu_k", "mu_s", "v_trans", "k_t", "d_t",
 /// "normal" = kelvin_voigt|hunt_crossley, "friction" = none|stick_slip|continuous|coulomb,
 /// "damp_compression_only" = 0|1). Value is text so enumerations can be given by name.
-SPR_API sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const char* value,
-                                         char* err, size_t errsz);
+SPR_API sprStatus spr_contact_params_set(sprContactParams* p, const char* key, const char* value, char* err,
+                                         size_t errsz);
 
 /// Add a contact element. Returns its id or SPR_NONE (spr_spec_error() names the parameter).
 SPR_API int spr_spec_add_contact(sprSpec* s, const sprContactDef* def);

@@ -98,13 +98,13 @@ typedef enum sprConstraintType {
 
 /// A constraint. Fill with spr_constraint_def_default().
 typedef struct sprConstraintDef {
-  const char* name;        ///< optional, copied (at most 31 characters)
+  const char* name;       ///< optional, copied (at most 31 characters)
   sprConstraintType type; ///< SPR_CONSTRAINT_PIN (default) or SPR_CONSTRAINT_ROLL
-  int body;                ///< body id
-  double pos[3];           ///< PIN: the point; ROLL: the circle's centre; body frame, m
-  double anchor[3];        ///< PIN: world position it is held at; NAN (default): its current position
-  int axes;                ///< PIN: world axes held, bits 1 = x, 2 = y, 4 = z; 0 (default) = all three
-  double radius;           ///< ROLL: circle radius, m (> 0); the contact is the point below the centre
+  int body;               ///< body id
+  double pos[3];          ///< PIN: the point; ROLL: the circle's centre; body frame, m
+  double anchor[3];       ///< PIN: world position it is held at; NAN (default): its current position
+  int axes;               ///< PIN: world axes held, bits 1 = x, 2 = y, 4 = z; 0 (default) = all three
+  double radius;          ///< ROLL: circle radius, m (> 0); the contact is the point below the centre
 } sprConstraintDef;
 
 /// Defaults: a PIN on body SPR_NONE (set it) at the body origin, anchor NAN (its current
@@ -144,12 +144,12 @@ SPR_API sprStatus spr_constraint_project(const sprModel* m, sprData* d, double t
 
 /// The outcome of a plastic impact.
 typedef struct sprImpact {
-  double kinetic_before;   ///< J
-  double kinetic_after;    ///< J
-  double dissipated;       ///< kinetic_before - kinetic_after, J (>= 0 up to round-off)
-  int rows;                ///< constraint rows taken
-  int rank;                ///< independent rows (dependent ones are dropped)
-  double residual;         ///< largest |J qd+| after the impulse, m/s
+  double kinetic_before; ///< J
+  double kinetic_after;  ///< J
+  double dissipated;     ///< kinetic_before - kinetic_after, J (>= 0 up to round-off)
+  int rows;              ///< constraint rows taken
+  int rank;              ///< independent rows (dependent ones are dropped)
+  double residual;       ///< largest |J qd+| after the impulse, m/s
 } sprImpact;
 
 /// Apply the rigid perfectly plastic impact onto the active constraints (see the header comment)

@@ -57,52 +57,52 @@ typedef enum sprShape {
 
 /// A link geom or a terrain element. Fill with spr_geom_def_default().
 typedef struct sprGeomDef {
-  const char* name;       ///< optional; copied (default "`<body>`:g`<i>`" or "terrain`<i>`")
-  int body;               ///< link geoms: body id; ignored for terrain
-  sprShape shape; ///< default SPR_SHAPE_SPHERE
-  double pos[3];          ///< position in the body frame (link geom) or the world (terrain), m
-  double rpy[3];          ///< orientation, roll-pitch-yaw (URDF convention), rad
-  double size[3];         ///< see sprShape; every used entry > 0, m
-  double normal[3];       ///< plane: unit normal out of the ground (normalised); default +z
-  double height;          ///< plane: offset along the normal, m
-  const char* file;       ///< mesh file (loaded with spr_mesh_load) or height-field CSV; copied
-  double scale[3];        ///< mesh: scale per axis (default 1 1 1)
+  const char* name; ///< optional; copied (default "`<body>`:g`<i>`" or "terrain`<i>`")
+  int body;         ///< link geoms: body id; ignored for terrain
+  sprShape shape;   ///< default SPR_SHAPE_SPHERE
+  double pos[3];    ///< position in the body frame (link geom) or the world (terrain), m
+  double rpy[3];    ///< orientation, roll-pitch-yaw (URDF convention), rad
+  double size[3];   ///< see sprShape; every used entry > 0, m
+  double normal[3]; ///< plane: unit normal out of the ground (normalised); default +z
+  double height;    ///< plane: offset along the normal, m
+  const char* file; ///< mesh file (loaded with spr_mesh_load) or height-field CSV; copied
+  double scale[3];  ///< mesh: scale per axis (default 1 1 1)
   ///@{
-  int nvert, ntri;        ///< mesh given as arrays (when file is NULL): vertex and triangle counts
+  int nvert, ntri; ///< mesh given as arrays (when file is NULL): vertex and triangle counts
   ///@}
-  const double* vert;     ///< (nvert x 3) vertices in the geom frame, m; copied
-  const int* tri;         ///< (ntri x 3) vertex indices, counter-clockwise seen from outside; copied
+  const double* vert; ///< (nvert x 3) vertices in the geom frame, m; copied
+  const int* tri;     ///< (ntri x 3) vertex indices, counter-clockwise seen from outside; copied
   ///@{
-  int hf_nx, hf_ny;       ///< height field given as an array: columns (along x) and rows (along y), >= 2
+  int hf_nx, hf_ny; ///< height field given as an array: columns (along x) and rows (along y), >= 2
   ///@}
-  const double* hf_height;///< (hf_ny x hf_nx) heights, row i at y = -(ny-1) dy/2 + i dy; copied; m
+  const double* hf_height; ///< (hf_ny x hf_nx) heights, row i at y = -(ny-1) dy/2 + i dy; copied; m
   ///@{
-  double hf_dx, hf_dy;    ///< height-field grid spacing, m (the grid is centred on pos; heights add to pos z)
+  double hf_dx, hf_dy; ///< height-field grid spacing, m (the grid is centred on pos; heights add to pos z)
   ///@}
-  sprContactParams params;///< link geoms: force laws (terrain: unused)
+  sprContactParams params; ///< link geoms: force laws (terrain: unused)
 } sprGeomDef;
 
 /// Run-time settings of the geometry module.
 typedef struct sprGeomOptions {
-  int capacity;           ///< contact buffer, contacts per data (default 0: 64 + 16 per geom/element, a mesh its vertex count)
-  double match_distance;  ///< stick-slip matching radius, m (default 0.01)
-  double point_reach;     ///< point elements: the ray starts this far above the point, m (default 0.05)
+  int capacity; ///< contact buffer, contacts per data (default 0: 64 + 16 per geom/element, a mesh its vertex count)
+  double match_distance; ///< stick-slip matching radius, m (default 0.01)
+  double point_reach;    ///< point elements: the ray starts this far above the point, m (default 0.05)
 } sprGeomOptions;
 
 /// One contact of the last evaluation (spr_geom_contact).
 typedef struct sprGeomContact {
   ///@{
-  int body, body2;        ///< the body pushed (+force) and, for self-collision, the other body (else -1)
+  int body, body2; ///< the body pushed (+force) and, for self-collision, the other body (else -1)
   ///@}
-  int geom;               ///< link geom id, or -1 - e for point/sphere element e
-  int other;              ///< terrain element id, or the other body's link geom for self-collision
-  int self;               ///< 1 for a self-collision contact
-  double pos[3];          ///< contact point (where the force acts), world, m
-  double normal[3];       ///< unit normal, pointing towards the body pushed, world
-  double depth;           ///< penetration, m (> 0)
-  double fn;              ///< normal force, N (>= 0)
-  double force[3];        ///< total force on `body`, world, N
-  int mode;               ///< sprContactMode
+  int geom;         ///< link geom id, or -1 - e for point/sphere element e
+  int other;        ///< terrain element id, or the other body's link geom for self-collision
+  int self;         ///< 1 for a self-collision contact
+  double pos[3];    ///< contact point (where the force acts), world, m
+  double normal[3]; ///< unit normal, pointing towards the body pushed, world
+  double depth;     ///< penetration, m (> 0)
+  double fn;        ///< normal force, N (>= 0)
+  double force[3];  ///< total force on `body`, world, N
+  int mode;         ///< sprContactMode
 } sprGeomContact;
 
 /// Defaults: a sphere on body SPR_NONE (set it), sizes 0 (set them), normal +z, scale 1 1 1,

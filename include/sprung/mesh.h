@@ -12,8 +12,8 @@ typedef struct sprMesh {
   ///@{
   int nvert, ntri; ///< vertex and triangle counts
   ///@}
-  double* vert;   ///< 3*nvert, m, in the frame the caller asked for (scale applied)
-  int* tri;       ///< 3*ntri vertex indices, counter-clockwise seen from outside
+  double* vert; ///< 3*nvert, m, in the frame the caller asked for (scale applied)
+  int* tri;     ///< 3*ntri vertex indices, counter-clockwise seen from outside
 } sprMesh;
 
 /// Read every mesh of a file into one triangle set: assimp triangulates polygons and joins

@@ -39,7 +39,8 @@ typedef enum sprRootType {
   SPR_ROOT_SLIDER = 1,          ///< 1 DOF translation along a world axis (drop-test guide); q in m
   SPR_ROOT_PLANAR_XZ = 2,       ///< x and z translation, no rotation (trunk on a wall); q = (x, z) in m
   SPR_ROOT_PLANAR_XZ_PITCH = 3, ///< x, z translation and pitch about +y; q = (x, z [m], pitch [rad])
-  SPR_ROOT_FLOATING = 4,        ///< 6 DOF; q = (x, y, z [m], qw, qx, qy, qz), qd = (v [m/s], w [rad/s]), both in world frame, v of the body origin
+  SPR_ROOT_FLOATING =
+      4, ///< 6 DOF; q = (x, y, z [m], qw, qx, qy, qz), qd = (v [m/s], w [rad/s]), both in world frame, v of the body origin
 } sprRootType;
 
 /// Time integrator. sprung owns integration; the backend only supplies accelerations.
@@ -73,12 +74,14 @@ SPR_API const char* spr_backend_name(sprBackendType b);
 
 /// Global options. Fill with spr_options_default().
 typedef struct sprOptions {
-  double timestep;          ///< s; 0 = choose from the model's stiffest element (see spr_suggest_timestep). Adaptive integrators: the output period
+  double
+      timestep; ///< s; 0 = choose from the model's stiffest element (see spr_suggest_timestep). Adaptive integrators: the output period
   sprIntegrator integrator; ///< default SPR_INTEGRATOR_EULER
   double gravity[3];        ///< m/s^2; default (0, 0, -9.81)
   double rtol;              ///< adaptive integrators: relative tolerance (> 0), default 1e-6
-  double atol;              ///< adaptive integrators: absolute tolerance (> 0) in the state's SI units (m, rad, m/s, rad/s, actuator units), default 1e-8; the ledger's energies use atol * total mass * 9.81 m/s^2 * 1 m (J)
-  sprBackendType backend;   ///< default SPR_BACKEND_BULLET
+  double
+      atol; ///< adaptive integrators: absolute tolerance (> 0) in the state's SI units (m, rad, m/s, rad/s, actuator units), default 1e-8; the ledger's energies use atol * total mass * 9.81 m/s^2 * 1 m (J)
+  sprBackendType backend; ///< default SPR_BACKEND_BULLET
 } sprOptions;
 
 /// Integrator by name ("euler", "rk4", "dopri5", "bdf"): SPR_OK, or SPR_ERR_INVALID for an
@@ -93,44 +96,45 @@ SPR_API int spr_integrator_adaptive(sprIntegrator in);
 
 /// A rigid body. Fill with spr_body_def_default().
 typedef struct sprBodyDef {
-  const char* name;   ///< unique, non-empty; copied
-  double mass;        ///< kg, > 0
-  double com[3];      ///< centre of mass in the body frame, m
-  double inertia[6];  ///< inertia about the COM in body axes, kg m^2: ixx, iyy, izz, ixy, ixz, iyz
+  const char* name;  ///< unique, non-empty; copied
+  double mass;       ///< kg, > 0
+  double com[3];     ///< centre of mass in the body frame, m
+  double inertia[6]; ///< inertia about the COM in body axes, kg m^2: ixx, iyy, izz, ixy, ixz, iyz
 } sprBodyDef;
 
 /// A joint connecting child to parent. Fill with spr_joint_def_default().
 typedef struct sprJointDef {
-  const char* name;        ///< unique among joints (including the root); copied
-  sprJointType type;       ///< default SPR_JOINT_REVOLUTE
-  int parent;              ///< parent body id (from spr_spec_add_body)
-  int child;               ///< child body id; each body has at most one parent joint
-  double pos[3];           ///< joint frame origin in the parent body frame, m
-  double rpy[3];           ///< joint frame orientation in the parent frame: URDF fixed-axis roll, pitch, yaw, rad
-  double axis[3];          ///< joint axis in the joint frame (normalised on compile); default (0, 1, 0)
-  double q0;               ///< initial position, rad or m
-  double qd0;              ///< initial velocity, rad/s or m/s
-  int limited;             ///< nonzero: [lower, upper] enforced by a stiff one-sided spring-damper
+  const char* name;  ///< unique among joints (including the root); copied
+  sprJointType type; ///< default SPR_JOINT_REVOLUTE
+  int parent;        ///< parent body id (from spr_spec_add_body)
+  int child;         ///< child body id; each body has at most one parent joint
+  double pos[3];     ///< joint frame origin in the parent body frame, m
+  double rpy[3];     ///< joint frame orientation in the parent frame: URDF fixed-axis roll, pitch, yaw, rad
+  double axis[3];    ///< joint axis in the joint frame (normalised on compile); default (0, 1, 0)
+  double q0;         ///< initial position, rad or m
+  double qd0;        ///< initial velocity, rad/s or m/s
+  int limited;       ///< nonzero: [lower, upper] enforced by a stiff one-sided spring-damper
   ///@{
-  double lower, upper;     ///< limits, rad or m
+  double lower, upper; ///< limits, rad or m
   ///@}
-  double limit_stiffness;  ///< N m/rad or N/m; 0 (default) = automatic: the joint's inertia at q0 times (2 pi 50 Hz)^2
-  double limit_damping;    ///< N m s/rad or N s/m; 0 with automatic stiffness = critical damping. Acts only while violated, never pulls
-  double stiffness;        ///< passive spring, N m/rad or N/m; default 0
-  double rest;             ///< spring rest position, rad or m
-  double damping;          ///< passive viscous damping, N m s/rad or N s/m; default 0
-  double armature;         ///< inertia added to this joint's diagonal of M (reflected rotor), kg m^2 or kg
+  double limit_stiffness; ///< N m/rad or N/m; 0 (default) = automatic: the joint's inertia at q0 times (2 pi 50 Hz)^2
+  double
+      limit_damping; ///< N m s/rad or N s/m; 0 with automatic stiffness = critical damping. Acts only while violated, never pulls
+  double stiffness; ///< passive spring, N m/rad or N/m; default 0
+  double rest;      ///< spring rest position, rad or m
+  double damping;   ///< passive viscous damping, N m s/rad or N s/m; default 0
+  double armature;  ///< inertia added to this joint's diagonal of M (reflected rotor), kg m^2 or kg
 } sprJointDef;
 
 /// The root joint (attaches the root body to the world). Fill with spr_root_def_default().
 typedef struct sprRootDef {
-  const char* name;  ///< default "root"; coordinates are named name, or name_x, name_z, name_pitch, ...
-  sprRootType type;  ///< default SPR_ROOT_FIXED
-  double pos[3];     ///< root body frame origin in the world at q = 0, m
-  double rpy[3];     ///< root body frame orientation at q = 0, rad
-  double axis[3];    ///< slider axis in the world frame (SPR_ROOT_SLIDER); default (0, 0, 1)
-  double q0[7];      ///< initial coordinates in the order of sprRootType (floating: x y z qw qx qy qz)
-  double qd0[6];     ///< initial velocities
+  const char* name; ///< default "root"; coordinates are named name, or name_x, name_z, name_pitch, ...
+  sprRootType type; ///< default SPR_ROOT_FIXED
+  double pos[3];    ///< root body frame origin in the world at q = 0, m
+  double rpy[3];    ///< root body frame orientation at q = 0, rad
+  double axis[3];   ///< slider axis in the world frame (SPR_ROOT_SLIDER); default (0, 0, 1)
+  double q0[7];     ///< initial coordinates in the order of sprRootType (floating: x y z qw qx qy qz)
+  double qd0[6];    ///< initial velocities
 } sprRootDef;
 
 /// Defaults: timestep 0 (automatic), semi-implicit Euler, gravity (0, 0, -9.81) m/s^2,

@@ -69,9 +69,9 @@ SPR_API sprStatus spr_integrate_to(const sprModel* m, sprData* d, double t_end);
 
 /// Work of an adaptive integrator over the data's life (zeros for Euler and RK4).
 typedef struct sprIntegratorStats {
-  long evaluations; ///< model evaluations by the solver (right-hand sides, root functions, Jacobian columns)
-  long events;      ///< contact and joint-limit events located by the rootfinder
-  long restarts;    ///< solver (re)initialisations: at the start, after events and after changes by hand
+  long evaluations;       ///< model evaluations by the solver (right-hand sides, root functions, Jacobian columns)
+  long events;            ///< contact and joint-limit events located by the rootfinder
+  long restarts;          ///< solver (re)initialisations: at the start, after events and after changes by hand
   double last_event_time; ///< s, time the rootfinder located the last event at (NAN if none)
 } sprIntegratorStats;
 /// The adaptive integrator's statistics of a data, written to *out.
@@ -105,8 +105,8 @@ SPR_API sprStatus spr_body_pose(const sprModel* m, sprData* d, int body, double 
 SPR_API sprStatus spr_body_velocity(const sprModel* m, sprData* d, int body, double omega[3], double v[3]);
 /// World position (m) and velocity (m/s) of a point given in a body's frame (m). Either output
 /// may be NULL.
-SPR_API sprStatus spr_point_state(const sprModel* m, sprData* d, int body, const double local[3],
-                                  double pos[3], double vel[3]);
+SPR_API sprStatus spr_point_state(const sprModel* m, sprData* d, int body, const double local[3], double pos[3],
+                                  double vel[3]);
 /// Centre of mass of the whole system (m) and its velocity (m/s). Either may be NULL.
 SPR_API sprStatus spr_com(const sprModel* m, sprData* d, double com[3], double vcom[3]);
 

@@ -17,15 +17,15 @@
 
 /// A tendon evaluated in static conditions (joint and motor velocities zero).
 typedef struct sprTendonState {
-  int njoint;        ///< 1 (tendon) or 2 (tendon2)
-  int taut;          ///< 1 if the spring is stretched (s > 0)
-  double length;     ///< change of the cable path length from q0 (and q0_2), m
-  double stretch;    ///< spring elongation s, m (<= 0: slack)
-  double force;      ///< cable tension, N (>= 0)
-  double takeup;     ///< motor take-up used, m (0 for a passive tendon)
-  double tau[2];     ///< joint torques, N m
-  double arm[2];     ///< moment arms tau_j / force = -dl/dq_j, m
-  double K[4];       ///< stiffness -d tau_i / d q_j with the motor fixed, N m/rad, row-major njoint x njoint
+  int njoint;     ///< 1 (tendon) or 2 (tendon2)
+  int taut;       ///< 1 if the spring is stretched (s > 0)
+  double length;  ///< change of the cable path length from q0 (and q0_2), m
+  double stretch; ///< spring elongation s, m (<= 0: slack)
+  double force;   ///< cable tension, N (>= 0)
+  double takeup;  ///< motor take-up used, m (0 for a passive tendon)
+  double tau[2];  ///< joint torques, N m
+  double arm[2];  ///< moment arms tau_j / force = -dl/dq_j, m
+  double K[4];    ///< stiffness -d tau_i / d q_j with the motor fixed, N m/rad, row-major njoint x njoint
 } sprTendonState;
 
 /// Evaluate a "tendon" or "tendon2" instance given its parameter values (in the plugin's
@@ -51,7 +51,7 @@ SPR_API sprStatus spr_tendon_spec_eval(const sprSpec* s, int actuator, const dou
 ///   K_ij = k (dl/dq_i)(dl/dq_j) + F d2l/dq_i^2 delta_ij  while taut, 0 while slack.
 /// K is njoint x njoint, row-major. takeup as in spr_tendon_eval (NULL: motor at its setpoint
 /// equilibrium). The stiffness of an antagonistic pair is the sum over its tendons.
-SPR_API sprStatus spr_tendon_stiffness(const sprSpec* s, int actuator, const double* q, const double* takeup,
-                                       double* K, char* err, size_t errsz);
+SPR_API sprStatus spr_tendon_stiffness(const sprSpec* s, int actuator, const double* q, const double* takeup, double* K,
+                                       char* err, size_t errsz);
 
 #endif

@@ -84,13 +84,13 @@ typedef enum sprUrdfContact {
 typedef struct sprUrdfOptions {
   int fix_inertia;          ///< nonzero: repair invalid inertias even under strict (as `fix_inertia="true"`)
   const char* package_path; ///< ':'-separated folders searched first for package://NAME/...; NULL = none
-  int no_meshes;            ///< nonzero: keep no geometry, read no mesh file (`<visual>`, `<collision>` count as ignored)
-  double mesh_density;      ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
-  int allow_plugins;        ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
-  int strict;               ///< nonzero: refuse what a repair rule would mend (see above)
-  int root;                 ///< SPR_URDF_ROOT_FILE, SPR_URDF_ROOT_FLOAT_WELDED, or an sprRootType that replaces the file's root joint
-                            ///< (e.g. SPR_ROOT_FLOATING for a robot the file welds to the world)
-  int contact;              ///< an sprUrdfContact; default SPR_URDF_CONTACT_AUTO
+  int no_meshes;       ///< nonzero: keep no geometry, read no mesh file (`<visual>`, `<collision>` count as ignored)
+  double mesh_density; ///< kg/m^3, > 0: as mesh_density="..." (the file's value wins); 0 = off
+  int allow_plugins;   ///< nonzero: let <sprung:plugin path=...> load (and run) a shared object
+  int strict;          ///< nonzero: refuse what a repair rule would mend (see above)
+  int root; ///< SPR_URDF_ROOT_FILE, SPR_URDF_ROOT_FLOAT_WELDED, or an sprRootType that replaces the file's root joint
+            ///< (e.g. SPR_ROOT_FLOATING for a robot the file welds to the world)
+  int contact; ///< an sprUrdfContact; default SPR_URDF_CONTACT_AUTO
 } sprUrdfOptions;
 
 /// The contact laws SPR_URDF_CONTACT_COLLISION gives the links' `<collision>` shapes: Hunt-Crossley
@@ -115,6 +115,6 @@ SPR_API sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source,
 SPR_API sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* err, size_t errsz);
 /// spr_urdf_parse with options (NULL = the defaults).
 SPR_API sprSpec* spr_urdf_parse_opt(const char* xml, size_t len, const char* source, const sprUrdfOptions* opt,
-                                   char* err, size_t errsz);
+                                    char* err, size_t errsz);
 
 #endif

@@ -23,7 +23,8 @@ int LLVMFuzzerInitialize(int* argc, char*** argv);
 static int g_null = -1, g_err = -1;
 
 int LLVMFuzzerInitialize(int* argc, char*** argv) {
-  (void)argc; (void)argv;
+  (void)argc;
+  (void)argv;
   if (!getenv("SPRUNG_FUZZ_VERBOSE")) {
     g_null = open("/dev/null", O_WRONLY);
     g_err = dup(2);
@@ -74,9 +75,12 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   argv[argc++] = (char*)"--fuzz-stop-here";
   argv[argc] = NULL;
   quiet(1);
-  if (data[0] % 3 == 0) cmd_sim(argc, argv);
-  else if (data[0] % 3 == 1) cmd_drop(argc, argv);
-  else cmd_walk(argc, argv);
+  if (data[0] % 3 == 0)
+    cmd_sim(argc, argv);
+  else if (data[0] % 3 == 1)
+    cmd_drop(argc, argv);
+  else
+    cmd_walk(argc, argv);
   quiet(0);
   free(buf);
   return 0;

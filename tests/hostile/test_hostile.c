@@ -49,11 +49,17 @@ static void test_compile_rechecks_pointer_edits(void** state) {
   struct {
     const char* a;
     const char* b;
-  } want[] = {{"child body 1000", "hinge"}, {"parent body -7", "hinge"}, {"unknown type 9", "hinge"},
-              {"damping must be >= 0", "hinge"}, {"stiffness must be >= 0", "hinge"},
-              {"armature must be >= 0", "hinge"}, {"limit_stiffness must be >= 0", "hinge"},
-              {"lower limit 1 is above upper limit -1", "hinge"}, {"root joint 'root': unknown type 9", NULL},
-              {"contact 'foot': body 99 does not exist", NULL}, {"q0 is not finite", "hinge"}};
+  } want[] = {{"child body 1000", "hinge"},
+              {"parent body -7", "hinge"},
+              {"unknown type 9", "hinge"},
+              {"damping must be >= 0", "hinge"},
+              {"stiffness must be >= 0", "hinge"},
+              {"armature must be >= 0", "hinge"},
+              {"limit_stiffness must be >= 0", "hinge"},
+              {"lower limit 1 is above upper limit -1", "hinge"},
+              {"root joint 'root': unknown type 9", NULL},
+              {"contact 'foot': body 99 does not exist", NULL},
+              {"q0 is not finite", "hinge"}};
   for (int k = 0; k < (int)(sizeof want / sizeof want[0]); k++) {
     sprSpec* s = two_bodies();
     sprJointDef* j = spr_spec_joint(s, 0);
@@ -65,7 +71,11 @@ static void test_compile_rechecks_pointer_edits(void** state) {
       case 4: j->stiffness = -1; break;
       case 5: j->armature = -1e-3; break;
       case 6: j->limit_stiffness = -5; break;
-      case 7: j->limited = 1; j->lower = 1; j->upper = -1; break;
+      case 7:
+        j->limited = 1;
+        j->lower = 1;
+        j->upper = -1;
+        break;
       case 8: spr_spec_root(s)->type = (sprRootType)9; break;
       case 9: {
         sprContactDef c = spr_contact_def_default();
@@ -84,10 +94,11 @@ static void test_compile_rechecks_pointer_edits(void** state) {
 
 // ---------------------------------------------------------------- URDF
 
-static const char* kHead = "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\">"
-                           "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
-                           "<link name=\"b\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
-                           "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/>";
+static const char* kHead =
+    "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\">"
+    "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
+    "<link name=\"b\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\"/></inertial></link>"
+    "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/>";
 
 static sprSpec* urdf(const char* joint_body, const char* robot_body, char* err, size_t errsz) {
   char xml[8192];
@@ -167,8 +178,10 @@ static void test_urdf_entity_bomb(void** state) {
 
 static void test_urdf_plugin_needs_permission(void** state) {
   (void)state;
-  const char* xml = "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"a\"><inertial><mass value=\"1\"/>"
-                    "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link>\n<sprung:plugin path=\"/nonexistent/evil.so\"/></robot>";
+  const char* xml =
+      "<robot name=\"r\" xmlns:sprung=\"https://sprung.dev/urdf\"><link name=\"a\"><inertial><mass value=\"1\"/>"
+      "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link>\n<sprung:plugin "
+      "path=\"/nonexistent/evil.so\"/></robot>";
   char err[SPR_ERROR_SIZE] = "";
   assert_null(spr_urdf_parse(xml, strlen(xml), "p.urdf", err, sizeof err));
   assert_contains(err, "p.urdf:2:");
@@ -254,8 +267,8 @@ static void test_blowup_caught_with_advice(void** state) {
 
 // a plugin that returns 1e300 N m: a small step cannot help, and the message does not say it can
 static void huge_compute(const sprActuatorCompute* io) { io->out->tau[0] = 1e300; }
-static const sprActuatorPlugin kHuge = {
-    SPR_PLUGIN_TABLE_HEADER, .name = "hostile_huge", .summary = "returns 1e300 N m", .njoint = 1, .compute = huge_compute};
+static const sprActuatorPlugin kHuge = {SPR_PLUGIN_TABLE_HEADER, .name = "hostile_huge", .summary = "returns 1e300 N m",
+                                        .njoint = 1, .compute = huge_compute};
 
 static void test_huge_force_caught(void** state) {
   (void)state;

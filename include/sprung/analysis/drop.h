@@ -42,15 +42,15 @@ typedef struct sprDropBounce {
   ///@{
   double t_touchdown, t_liftoff, t_next; ///< s; t_next = next touchdown (or end of run)
   ///@}
-  double energy_restitution;  ///< fraction (not %)
-  double hopping_height;      ///< m
-  double ground_clearance;    ///< m
-  double duty_factor;         ///< fraction
-  double flight_time;         ///< s
-  double peak_grf;            ///< N, all contacts together
-  double peak_grf_leg;        ///< N, the largest over contact bodies (one foot = one leg)
+  double energy_restitution; ///< fraction (not %)
+  double hopping_height;     ///< m
+  double ground_clearance;   ///< m
+  double duty_factor;        ///< fraction
+  double flight_time;        ///< s
+  double peak_grf;           ///< N, all contacts together
+  double peak_grf_leg;       ///< N, the largest over contact bodies (one foot = one leg)
   ///@{
-  double z_apex, z_min;       ///< m, CoM
+  double z_apex, z_min; ///< m, CoM
   ///@}
   double peak_gearbox[SPR_DROP_MAXGROUP]; ///< N m, NAN if no motor in the group
   double peak_joint[SPR_DROP_MAXGROUP];   ///< N m
@@ -58,20 +58,20 @@ typedef struct sprDropBounce {
 
 /// The metrics of a whole drop, per bounce and over the run.
 typedef struct sprDropResult {
-  int ngroup; ///< joint groups reported
-  char group[SPR_DROP_MAXGROUP][16]; ///< their names, in the order of the peak_* arrays
-  int nbounce;                 ///< stances followed by a flight
+  int ngroup;                               ///< joint groups reported
+  char group[SPR_DROP_MAXGROUP][16];        ///< their names, in the order of the peak_* arrays
+  int nbounce;                              ///< stances followed by a flight
   sprDropBounce bounce[SPR_DROP_MAXBOUNCE]; ///< (nbounce) the bounces, first first
-  double peak_gearbox[SPR_DROP_MAXGROUP]; ///< over the whole run, N m
-  double peak_joint[SPR_DROP_MAXGROUP];   ///< over the whole run, N m
-  double peak_grf;             ///< over the whole run, N
-  double peak_grf_leg;         ///< over the whole run, one contact body, N
-  double max_gearbox;          ///< largest gearbox torque of any group, N m
-  double z_com0;               ///< initial CoM height, m
-  double z_rest;               ///< CoM height at rest (end of run), m
-  double t_first_touchdown;    ///< s
-  double t_end;                ///< s
-  int settled;                 ///< 1 if the motion settled before the time limit
+  double peak_gearbox[SPR_DROP_MAXGROUP];   ///< over the whole run, N m
+  double peak_joint[SPR_DROP_MAXGROUP];     ///< over the whole run, N m
+  double peak_grf;                          ///< over the whole run, N
+  double peak_grf_leg;                      ///< over the whole run, one contact body, N
+  double max_gearbox;                       ///< largest gearbox torque of any group, N m
+  double z_com0;                            ///< initial CoM height, m
+  double z_rest;                            ///< CoM height at rest (end of run), m
+  double t_first_touchdown;                 ///< s
+  double t_end;                             ///< s
+  int settled;                              ///< 1 if the motion settled before the time limit
 } sprDropResult;
 
 /// Measures a drop while it steps (spr_drop_analyzer_new).
@@ -92,8 +92,8 @@ SPR_API sprStatus spr_drop_analyzer_set_criteria(sprDropAnalyzer* a, const sprDr
 
 /// Create an analyzer for model m with up to SPR_DROP_MAXGROUP joint groups. NULL with a message
 /// if a joint name is unknown.
-SPR_API sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* groups, int ngroup,
-                                               char* err, size_t errsz);
+SPR_API sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* groups, int ngroup, char* err,
+                                               size_t errsz);
 /// Free an analyzer. NULL is allowed.
 SPR_API void spr_drop_analyzer_free(sprDropAnalyzer* a);
 /// Feed the current state (call once before the first step and after every step).

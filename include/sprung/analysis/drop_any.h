@@ -22,39 +22,39 @@ typedef int (*sprDropAnyHook)(const sprModel* m, sprData* d, void* user);
 
 /// Options of spr_drop_any. Fill with spr_drop_any_options_default().
 typedef struct sprDropAnyOptions {
-  double height;   ///< m, >= 0: the lowest contact point's height above the ground at the start
-  double duration; ///< s, > 0: simulated time (default 2)
-  double dt;       ///< s: time step (output period for dopri5/bdf); 0 = the model's, else the suggestion
-  int integrator;  ///< an sprIntegrator, or -1 = the model's
-  int hold;        ///< nonzero: hold the initial pose with a joint PD of hold_kp, hold_kd
-  double hold_kp;  ///< N m/rad (N/m on a prismatic joint), > 0; 0 = auto: 10 N m/rad per kg of the model
-  double hold_kd;  ///< N m s/rad (N s/m), >= 0; with hold_kp auto: 0.05 s times the automatic kp
-  double rest_window; ///< s, > 0: grf_rest is the mean over this last part of the run (default 0.25)
+  double height;       ///< m, >= 0: the lowest contact point's height above the ground at the start
+  double duration;     ///< s, > 0: simulated time (default 2)
+  double dt;           ///< s: time step (output period for dopri5/bdf); 0 = the model's, else the suggestion
+  int integrator;      ///< an sprIntegrator, or -1 = the model's
+  int hold;            ///< nonzero: hold the initial pose with a joint PD of hold_kp, hold_kd
+  double hold_kp;      ///< N m/rad (N/m on a prismatic joint), > 0; 0 = auto: 10 N m/rad per kg of the model
+  double hold_kd;      ///< N m s/rad (N s/m), >= 0; with hold_kp auto: 0.05 s times the automatic kp
+  double rest_window;  ///< s, > 0: grf_rest is the mean over this last part of the run (default 0.25)
   sprDropAnyHook hook; ///< called after every step (and once before the first); NULL = none
-  void* user; ///< passed to hook
+  void* user;          ///< passed to hook
 } sprDropAnyOptions;
 
 /// The peak vertical ground force on one link.
 typedef struct sprDropFoot {
-  char name[64];   ///< the link (body) name
-  double peak_fz;  ///< N
+  char name[64];  ///< the link (body) name
+  double peak_fz; ///< N
 } sprDropFoot;
 
 /// What spr_drop_any measured.
 typedef struct sprDropAny {
-  sprDropResult drop;   ///< per-bounce metrics (drop.h), no joint groups
-  double mass;          ///< kg, the model's total
-  double weight;        ///< N, mass times |gravity|
-  double dt;            ///< s, the step used
-  int integrator;       ///< the sprIntegrator used
-  long steps;           ///< steps taken
-  int settled;          ///< 1 if the analyzer found the motion settled before the end
-  int touched;          ///< 1 if any ground force acted during the run
-  double grf_rest;      ///< N, mean total vertical ground force over the last rest_window s
-  double peak_grf;      ///< N, the largest total vertical ground force
-  int nfeet;            ///< links that touched (at most SPR_DROP_ANY_MAXFEET)
+  sprDropResult drop;                     ///< per-bounce metrics (drop.h), no joint groups
+  double mass;                            ///< kg, the model's total
+  double weight;                          ///< N, mass times |gravity|
+  double dt;                              ///< s, the step used
+  int integrator;                         ///< the sprIntegrator used
+  long steps;                             ///< steps taken
+  int settled;                            ///< 1 if the analyzer found the motion settled before the end
+  int touched;                            ///< 1 if any ground force acted during the run
+  double grf_rest;                        ///< N, mean total vertical ground force over the last rest_window s
+  double peak_grf;                        ///< N, the largest total vertical ground force
+  int nfeet;                              ///< links that touched (at most SPR_DROP_ANY_MAXFEET)
   sprDropFoot feet[SPR_DROP_ANY_MAXFEET]; ///< their peak forces
-  double max_residual_rel; ///< largest |energy ledger residual| over the run's peak mechanical energy
+  double max_residual_rel;                ///< largest |energy ledger residual| over the run's peak mechanical energy
 } sprDropAny;
 
 /// Defaults: height 0 (set it), 2 s, the model's step and integrator, no hold (kp 0, kd 0),

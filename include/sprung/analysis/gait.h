@@ -22,28 +22,28 @@ typedef sprStatus (*sprStepMapFn)(const double* x, double* px, void* user);
 
 /// Options of spr_fixed_point(). Fill with spr_fixed_point_options_default().
 typedef struct sprFixedPointOptions {
-  double tol;        ///< stop when |P(x) - x|_inf <= tol (default 1e-10)
-  int max_iter;      ///< Newton iterations (default 30)
-  double fd_step;    ///< finite-difference step for coordinate i: fd_step * scale_i (default 1e-6)
+  double tol;          ///< stop when |P(x) - x|_inf <= tol (default 1e-10)
+  int max_iter;        ///< Newton iterations (default 30)
+  double fd_step;      ///< finite-difference step for coordinate i: fd_step * scale_i (default 1e-6)
   const double* scale; ///< per-coordinate scale (n values; NULL: max(1, |x_i|))
-  int central;       ///< 1: central differences (default), 0: forward
+  int central;         ///< 1: central differences (default), 0: forward
 } sprFixedPointOptions;
 
 /// What spr_fixed_point() found.
 typedef struct sprFixedPointResult {
-  int n;             ///< dimension of the state
-  int converged;     ///< 1 if the residual reached tol
-  int iterations;    ///< Newton iterations taken
-  int evaluations;   ///< map evaluations
-  double x[SPR_GAIT_MAXDIM];        ///< the fixed point
-  double residual;                  ///< |P(x) - x|_inf at x
+  int n;                                              ///< dimension of the state
+  int converged;                                      ///< 1 if the residual reached tol
+  int iterations;                                     ///< Newton iterations taken
+  int evaluations;                                    ///< map evaluations
+  double x[SPR_GAIT_MAXDIM];                          ///< the fixed point
+  double residual;                                    ///< |P(x) - x|_inf at x
   double jacobian[SPR_GAIT_MAXDIM * SPR_GAIT_MAXDIM]; ///< dP/dx at x, row-major (n x n)
   ///@{
   double eig_re[SPR_GAIT_MAXDIM], eig_im[SPR_GAIT_MAXDIM]; ///< its eigenvalues
   ///@}
-  double eig_abs[SPR_GAIT_MAXDIM];  ///< their moduli, largest first (eig_re/eig_im in the same order)
-  double spectral_radius;           ///< largest modulus
-  int stable;                       ///< 1 if every modulus is below 1
+  double eig_abs[SPR_GAIT_MAXDIM]; ///< their moduli, largest first (eig_re/eig_im in the same order)
+  double spectral_radius;          ///< largest modulus
+  int stable;                      ///< 1 if every modulus is below 1
 } sprFixedPointResult;
 
 /// Defaults: tol 1e-10, 30 Newton iterations, central differences with step 1e-6, no scaling.
@@ -52,8 +52,8 @@ SPR_API sprFixedPointOptions spr_fixed_point_options_default(void);
 /// Find a fixed point of map near x0 (n <= SPR_GAIT_MAXDIM). Returns SPR_OK when converged;
 /// SPR_ERR_DIVERGED (message in err) if Newton stalls or the map fails at x0. out holds the last
 /// iterate, its residual and (when converged) the Jacobian and eigenvalues.
-SPR_API sprStatus spr_fixed_point(sprStepMapFn map, void* user, int n, const double* x0, const sprFixedPointOptions* opt,
-                                  sprFixedPointResult* out, char* err, size_t errsz);
+SPR_API sprStatus spr_fixed_point(sprStepMapFn map, void* user, int n, const double* x0,
+                                  const sprFixedPointOptions* opt, sprFixedPointResult* out, char* err, size_t errsz);
 
 /// Finite-difference Jacobian of map at x (row-major n x n); steps h (n values) or NULL (1e-6 max(1, |x_i|));
 /// central (1) or forward (0). px (may be NULL) receives P(x).

@@ -14,12 +14,12 @@
 
 /// One curve of a panel.
 typedef struct sprSeries {
-  const char* name;  ///< legend entry (UTF-8; shown whole: the legend widens to fit it)
-  const double* x;   ///< (n)
-  const double* y;   ///< (n); NAN values break the line
-  int n; ///< number of points
-  int style;         ///< sprSeriesStyle bits: 0 solid, SPR_SERIES_DASHED, | SPR_SERIES_MARKERS
-  int color;         ///< 0: by position in the panel; k > 0: the k-th palette colour
+  const char* name; ///< legend entry (UTF-8; shown whole: the legend widens to fit it)
+  const double* x;  ///< (n)
+  const double* y;  ///< (n); NAN values break the line
+  int n;            ///< number of points
+  int style;        ///< sprSeriesStyle bits: 0 solid, SPR_SERIES_DASHED, | SPR_SERIES_MARKERS
+  int color;        ///< 0: by position in the panel; k > 0: the k-th palette colour
 } sprSeries;
 
 /// Style bits of a sprSeries.
@@ -30,11 +30,11 @@ typedef enum sprSeriesStyle {
 
 /// One chart: axes, labels and its curves.
 typedef struct sprPanel {
-  const char* title; ///< shown above the chart (may be NULL)
-  const char* xlabel; ///< x axis label, with its unit
-  const char* ylabel; ///< y axis label, with its unit
+  const char* title;       ///< shown above the chart (may be NULL)
+  const char* xlabel;      ///< x axis label, with its unit
+  const char* ylabel;      ///< y axis label, with its unit
   const sprSeries* series; ///< (nseries) the curves
-  int nseries; ///< number of curves
+  int nseries;             ///< number of curves
 } sprPanel;
 
 /// Figure widths for spr_plot_pdf, mm: one column and two columns of a two-column journal page.
@@ -47,7 +47,8 @@ SPR_API sprStatus spr_plot_svg(const char* path, const char* title, const sprPan
 /// The same figure as a one-page PDF, width_mm wide (e.g. SPR_FIGURE_SINGLE; fonts 7 pt at one
 /// column, 8 pt wider). SPR_ERR_IO if the file cannot be written; SPR_ERR_INVALID if sprung was
 /// built without cairo (spr_plot_pdf_available() == 0) or width_mm is not within 40-500 mm.
-SPR_API sprStatus spr_plot_pdf(const char* path, const char* title, const sprPanel* panels, int npanels, double width_mm);
+SPR_API sprStatus spr_plot_pdf(const char* path, const char* title, const sprPanel* panels, int npanels,
+                               double width_mm);
 /// 1 if spr_plot_pdf can write PDF (sprung built with cairo), else 0.
 SPR_API int spr_plot_pdf_available(void);
 

@@ -19,13 +19,13 @@ SPR_API int spr_quasi_stiffness(const double* q, const double* tau, int n, doubl
 
 /// Summary of a quasi-stiffness trace over the defined values.
 typedef struct sprQuasiSummary {
-  int defined;      ///< values that are not NAN
+  int defined; ///< values that are not NAN
   ///@{
-  double min, max;  ///< extremes
+  double min, max; ///< extremes
   ///@}
-  double mean;      ///< mean
-  int positive;     ///< values > 0
-  int negative;     ///< values < 0
+  double mean;        ///< mean
+  int positive;       ///< values > 0
+  int negative;       ///< values < 0
   double max_abs_tau; ///< largest |tau| of the trace
 } sprQuasiSummary;
 

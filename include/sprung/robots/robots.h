@@ -43,53 +43,53 @@ typedef enum sprBioBipedSegments {
 /// docs/guide/robots.md with its origin (assumed, derived or calibrated).
 typedef struct sprBioBipedParams {
   sprBioBipedVariant variant; ///< which robot
-  double stiffness_scale;  ///< b-SEA stiffness multiplier (Table III: 1, 5, 10, 20)
-  int tendon_set;          ///< 1 or 2 (seed 003 section III.C)
-  double height;           ///< drop height: lowest foot point above the ground at t = 0, m
+  double stiffness_scale;     ///< b-SEA stiffness multiplier (Table III: 1, 5, 10, 20)
+  int tendon_set;             ///< 1 or 2 (seed 003 section III.C)
+  double height;              ///< drop height: lowest foot point above the ground at t = 0, m
   ///@{
   double q_hip, q_knee, q_ankle; ///< initial joint angles, rad (seed 003: 10, -25, -14 deg)
   ///@}
-  sprBioBipedPosture posture;    ///< how the angles' signs are read (default: one pitch sense)
-  sprBioBipedStiction stiction;  ///< Table I's stiction per contact point (default) or per foot
-  int sole_points;               ///< contact points across the sole in the heel row and in the toe row (>= 1)
-  sprBioBipedSegments segments;  ///< which set filled the m_ and c_ fields (set by spr_biobiped_segments)
-  double mass_scale;       ///< calibrated: scales every segment mass and inertia
-  double contact_share;    ///< calibrated: fraction of Table I's k and lambda given to each heel or toe row
-                           ///< (each of its sole_points points carries contact_share / sole_points)
+  sprBioBipedPosture posture;   ///< how the angles' signs are read (default: one pitch sense)
+  sprBioBipedStiction stiction; ///< Table I's stiction per contact point (default) or per foot
+  int sole_points;              ///< contact points across the sole in the heel row and in the toe row (>= 1)
+  sprBioBipedSegments segments; ///< which set filled the m_ and c_ fields (set by spr_biobiped_segments)
+  double mass_scale;            ///< calibrated: scales every segment mass and inertia
+  double contact_share;         ///< calibrated: fraction of Table I's k and lambda given to each heel or toe row
+                                ///< (each of its sole_points points carries contact_share / sole_points)
   ///@{
-  double m_trunk, m_thigh, m_shank, m_foot;   ///< kg (before mass_scale)
+  double m_trunk, m_thigh, m_shank, m_foot; ///< kg (before mass_scale)
   ///@}
   ///@{
-  double l_thigh, l_shank;                    ///< m, joint to joint
+  double l_thigh, l_shank; ///< m, joint to joint
   ///@}
   ///@{
-  double c_thigh, c_shank;                    ///< m, COM below the proximal joint
+  double c_thigh, c_shank; ///< m, COM below the proximal joint
   ///@}
   ///@{
-  double foot_heel, foot_toe, foot_height;    ///< m: heel behind / toe ahead of the ankle, sole below it
+  double foot_heel, foot_toe, foot_height; ///< m: heel behind / toe ahead of the ankle, sole below it
   ///@}
-  double hip_width;                           ///< m, half distance between the hips
+  double hip_width; ///< m, half distance between the hips
   ///@{
-  double kp_joint, kd_joint;                  ///< joint-space PD gains, N m/rad and N m s/rad (z^2 k_motor)
+  double kp_joint, kd_joint; ///< joint-space PD gains, N m/rad and N m s/rad (z^2 k_motor)
   ///@}
-  double bsea_k;                              ///< N m/rad, b-SEA stiffness before stiffness_scale
-  double bsea_ratio;                          ///< elastic transmission between a b-SEA's gearbox and its joint
+  double bsea_k;     ///< N m/rad, b-SEA stiffness before stiffness_scale
+  double bsea_ratio; ///< elastic transmission between a b-SEA's gearbox and its joint
   ///@{
-  double gear_ratio, J_rotor, J_gear;         ///< motor and gearbox (RE 30 + GP 32 C)
+  double gear_ratio, J_rotor, J_gear; ///< motor and gearbox (RE 30 + GP 32 C)
   ///@}
   ///@{
-  double rated, limit;                        ///< N m: gearbox rating (6) and short-term limit (12)
+  double rated, limit; ///< N m: gearbox rating (6) and short-term limit (12)
   ///@}
-  sprContactParams contact;                   ///< Table I (k, c times contact_share; k_t, d_t per the stiction field)
+  sprContactParams contact; ///< Table I (k, c times contact_share; k_t, d_t per the stiction field)
   /// Actuation losses (actuators/motor.h, tendon.c; values and sources: docs/guide/robots.md).
   /// Lossless: eta = eta_back = 1 and the rest 0.
   ///@{
   double gear_eta, gear_eta_back; ///< gearbox efficiency driving / backdriven, (0, 1]
   ///@}
-  double gear_tau_c;              ///< N m, no-load Coulomb friction at the gearbox output
-  double tendon_c;                ///< N s/m, damping of every tendon's spring
+  double gear_tau_c; ///< N m, no-load Coulomb friction at the gearbox output
+  double tendon_c;   ///< N s/m, damping of every tendon's spring
   ///@{
-  double tendon_mu, tendon_wrap;  ///< cable-on-guide friction coefficient, wrap angle (rad) per tendon
+  double tendon_mu, tendon_wrap; ///< cable-on-guide friction coefficient, wrap angle (rad) per tendon
   ///@}
   /// b-SEA robot: per-joint stiffness hip, knee, ankle (N m/rad, before stiffness_scale); 0: bsea_k.
   /// Seed 003 section IV's b-SEA robot "with the parameters of Set 2" is {87, 56, 56}.
@@ -99,7 +99,7 @@ typedef struct sprBioBipedParams {
 /// Names the builder used (joints: hip_l, knee_l, ankle_l, hip_r, ...; root "guide").
 typedef struct sprBioBiped {
   sprJointGroup groups[3]; ///< hip, knee and ankle joint groups for the drop analyzer
-  int ngroups; ///< number of groups (3)
+  int ngroups;             ///< number of groups (3)
 } sprBioBiped;
 
 /// The default parameters of a variant (each field's value and origin: docs/guide/robots.md).
@@ -152,9 +152,9 @@ typedef struct sprDropOptions {
   /// Integration: integrator, step (fixed-step) or output period (adaptive; the analyzer and the
   /// hook see every output), tolerances (adaptive). Defaults: see spr_drop_options_default().
   sprIntegrator integrator;
-  double dt;              ///< s, > 0
+  double dt; ///< s, > 0
   ///@{
-  double rtol, atol;      ///< see sprOptions
+  double rtol, atol; ///< see sprOptions
   ///@}
   sprDropCriteria criteria; ///< what counts as a bounce (spr_drop_criteria_default())
 } sprDropOptions;
@@ -176,27 +176,28 @@ SPR_API sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, doubl
 /// The same with the trials' integration (integrator, dt, rtol, atol) taken from opt (NULL: the
 /// defaults); opt's stop criteria and hook are not used.
 SPR_API sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
-                                                    double lo, double hi, double tol, double* height, char* err,
-                                                    size_t errsz);
+                                                   double lo, double hi, double tol, double* height, char* err,
+                                                   size_t errsz);
 
 /// The calibration targets and outcome: the stiff robot's peak GRF and first flight phase at 5,
 /// 10 and 15 cm (seed 003 Table II) against mass_scale and contact_share.
 typedef struct sprBioBipedCalibration {
   ///@{
-  double mass_scale, contact_share;   ///< the fitted values
+  double mass_scale, contact_share; ///< the fitted values
   ///@}
-  double rms;                         ///< RMS relative error over the six targets
+  double rms; ///< RMS relative error over the six targets
   ///@{
-  double grf[3], flight[3];           ///< sprung's values at the fit, N and s
+  double grf[3], flight[3]; ///< sprung's values at the fit, N and s
   ///@}
   ///@{
   double grf_paper[3], flight_paper[3]; ///< Table II's values, N and s
   ///@}
-  int evaluations;                    ///< drops simulated
+  int evaluations; ///< drops simulated
 } sprBioBipedCalibration;
 
 /// Fit mass_scale and contact_share (Nelder-Mead on their logarithms, starting from p's values)
 /// so the stiff robot matches Table II's peak GRF and flight phase. Other fields of p are kept.
-SPR_API sprStatus spr_biobiped_calibrate(const sprBioBipedParams* p, sprBioBipedCalibration* out, char* err, size_t errsz);
+SPR_API sprStatus spr_biobiped_calibrate(const sprBioBipedParams* p, sprBioBipedCalibration* out, char* err,
+                                         size_t errsz);
 
 #endif

@@ -154,47 +154,47 @@ typedef enum sprSmTorqueMode {
 
 /// Fill with spr_standard_man_default(); every field and its origin: docs/guide/robots.md.
 typedef struct sprStandardManParams {
-  const char* data_dir;      ///< NULL: spr_data_dir()
-  sprSmSegments segments; ///< segment data set (SPR_SM_WINTER)
-  sprGait gait; ///< walking or running profile
-  sprGaitSource source; ///< Fourier fit or sampled table
-  const char* table;         ///< a user profile table (see spr_gait_profile_load_table), else NULL
-  double period;             ///< stride time, s; 0: the data set's
-  sprSmModel model; ///< Model I or II
-  sprSmJoint compliance;     ///< SPR_SM_NONE: all joints rigid
-  double stiffness;          ///< K1, N/m, > 0; INFINITY (SPR_SM_KA) = rigid: no prismatic joint
-  double damping;            ///< K1's damping, N s/m (SPR_SM_DAMPING)
-  sprSmDrive drive; ///< motion input (prescribed angles) or torque input
-  double housing_mass;       ///< kg: the joint housing between K1 and the revolute, taken out of the proximal segment
-  double hip_width;          ///< m: half the distance between the hip joints (no effect in the plane)
-  sprContactParams contact;  ///< per contact sphere (`standard_man` preset)
-  double timestep;           ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
-                             ///< (the output period for an adaptive integrator)
-  sprIntegrator integrator;  ///< SPR_INTEGRATOR_EULER (default), RK4, DOPRI5 or BDF
+  const char* data_dir;     ///< NULL: spr_data_dir()
+  sprSmSegments segments;   ///< segment data set (SPR_SM_WINTER)
+  sprGait gait;             ///< walking or running profile
+  sprGaitSource source;     ///< Fourier fit or sampled table
+  const char* table;        ///< a user profile table (see spr_gait_profile_load_table), else NULL
+  double period;            ///< stride time, s; 0: the data set's
+  sprSmModel model;         ///< Model I or II
+  sprSmJoint compliance;    ///< SPR_SM_NONE: all joints rigid
+  double stiffness;         ///< K1, N/m, > 0; INFINITY (SPR_SM_KA) = rigid: no prismatic joint
+  double damping;           ///< K1's damping, N s/m (SPR_SM_DAMPING)
+  sprSmDrive drive;         ///< motion input (prescribed angles) or torque input
+  double housing_mass;      ///< kg: the joint housing between K1 and the revolute, taken out of the proximal segment
+  double hip_width;         ///< m: half the distance between the hip joints (no effect in the plane)
+  sprContactParams contact; ///< per contact sphere (`standard_man` preset)
+  double timestep;          ///< s; 0 (default): 1e-4 walking, 5e-5 running; < 0: spr_suggest_timestep
+                            ///< (the output period for an adaptive integrator)
+  sprIntegrator integrator; ///< SPR_INTEGRATOR_EULER (default), RK4, DOPRI5 or BDF
   ///@{
-  double rtol, atol;         ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
+  double rtol, atol; ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
   ///@}
   // ---- torque input, joint stops and damping, K1's travel (seed 001 leaves them open; the
   // defaults and why: docs/guide/robots.md, "Torque input" and "The compliant element")
   sprSmTorqueMode torque_mode; ///< torque drive: SPR_SM_TORQUE_PD (default) or SPR_SM_TORQUE_REPLAY
-  double pd_kp[3];           ///< N m/rad, hip, knee, ankle: SPR_SM_TORQUE_PD's stiffness about the profile
-  double pd_kd[3];           ///< N m s/rad, hip, knee, ankle: its damping about the profile's rate
-  double joint_damping;      ///< N m s/rad: viscous damping in the six revolutes, both drives (default 0)
-  int joint_stops;           ///< nonzero (default): each revolute is limited to its input's range +- stop_margin
-  double stop_margin;        ///< rad (default 10 deg)
-  double stop_stiffness;     ///< N m/rad; 0 (default): the engine's automatic limit stiffness (50 Hz, critical)
-  double stop_damping;       ///< N m s/rad; 0 with automatic stiffness: critical
-  double k1_stop_force;      ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness;
-                             ///< INFINITY (default): unlimited; SPR_SM_MOUNT_FORCE: seed 001's mount, 8 mm at Kc
-  int k1_one_sided;          ///< nonzero: K1 only pushes (compression) and is held at its free length in
-                             ///< extension; 0 (default): linear both ways, the travel limited both ways
-  double ff_harmonics;       ///< SPR_SM_TORQUE_PD's feed-forward is low-passed (zero phase) at this many
-                             ///< stride harmonics, Hz x stride time (default 12; the profiles have 8); 0: raw
-  sprSmFoot foot;            ///< the foot's contact shape
-  double foot_radius;        ///< m: the arc's radius (SPR_SM_FOOT_ARC), > half the heel-toe distance; INFINITY: flat row
-  int foot_spheres;          ///< spheres per foot along the arc (SPR_SM_FOOT_ARC), 3..32; the first is heel_*, the last toe_*
-  double pelvis_tilt;        ///< rad, anterior positive: the data's hip flexion is measured from a pelvis tilted
-                             ///< this far forward, so the thigh's angle from the upright trunk is hip - pelvis_tilt
+  double pd_kp[3];             ///< N m/rad, hip, knee, ankle: SPR_SM_TORQUE_PD's stiffness about the profile
+  double pd_kd[3];             ///< N m s/rad, hip, knee, ankle: its damping about the profile's rate
+  double joint_damping;        ///< N m s/rad: viscous damping in the six revolutes, both drives (default 0)
+  int joint_stops;             ///< nonzero (default): each revolute is limited to its input's range +- stop_margin
+  double stop_margin;          ///< rad (default 10 deg)
+  double stop_stiffness;       ///< N m/rad; 0 (default): the engine's automatic limit stiffness (50 Hz, critical)
+  double stop_damping;         ///< N m s/rad; 0 with automatic stiffness: critical
+  double k1_stop_force;        ///< N: K1 reaches its hard stop at this force, travel = k1_stop_force / stiffness;
+                               ///< INFINITY (default): unlimited; SPR_SM_MOUNT_FORCE: seed 001's mount, 8 mm at Kc
+  int k1_one_sided;            ///< nonzero: K1 only pushes (compression) and is held at its free length in
+                               ///< extension; 0 (default): linear both ways, the travel limited both ways
+  double ff_harmonics;         ///< SPR_SM_TORQUE_PD's feed-forward is low-passed (zero phase) at this many
+                               ///< stride harmonics, Hz x stride time (default 12; the profiles have 8); 0: raw
+  sprSmFoot foot;              ///< the foot's contact shape
+  double foot_radius; ///< m: the arc's radius (SPR_SM_FOOT_ARC), > half the heel-toe distance; INFINITY: flat row
+  int foot_spheres;   ///< spheres per foot along the arc (SPR_SM_FOOT_ARC), 3..32; the first is heel_*, the last toe_*
+  double pelvis_tilt; ///< rad, anterior positive: the data's hip flexion is measured from a pelvis tilted
+                      ///< this far forward, so the thigh's angle from the upright trunk is hip - pelvis_tilt
 } sprStandardManParams;
 
 /// A built standard man: the profile its prescribed joints follow and its segment data.
@@ -277,28 +277,28 @@ SPR_API void spr_walk_torques_free(sprWalkTorques* t);
 
 /// Fill with spr_walk_options_default().
 typedef struct sprWalkOptions {
-  double duration;       ///< s (default 10)
-  double fall_height;    ///< m: the run falls when the hip joints drop below this (default 0.6 x standing)
-  double impact_window;  ///< s after each touchdown in which the impact peaks are taken (default 0.05)
-  double skip;           ///< s: touchdowns before this time are not counted; < 0 (default) = one gait cycle
-  double drift_limit;    ///< rad: torque input's "drifted" threshold (default 5 deg)
-  sprWalkTorques* record;         ///< motion: if not NULL, receives the torques (free with spr_walk_torques_free)
-  const sprWalkTorques* replay;   ///< torque: the torques to replay (NULL: a motion run first records them)
-  sprStepHook hook;      ///< sees the initial state and every step (may be NULL)
-  void* user;            ///< passed to hook
-  const char* terrain;   ///< terrain file (spr_spec_load_terrain) to walk on, or NULL for the flat ground
+  double duration;              ///< s (default 10)
+  double fall_height;           ///< m: the run falls when the hip joints drop below this (default 0.6 x standing)
+  double impact_window;         ///< s after each touchdown in which the impact peaks are taken (default 0.05)
+  double skip;                  ///< s: touchdowns before this time are not counted; < 0 (default) = one gait cycle
+  double drift_limit;           ///< rad: torque input's "drifted" threshold (default 5 deg)
+  sprWalkTorques* record;       ///< motion: if not NULL, receives the torques (free with spr_walk_torques_free)
+  const sprWalkTorques* replay; ///< torque: the torques to replay (NULL: a motion run first records them)
+  sprStepHook hook;             ///< sees the initial state and every step (may be NULL)
+  void* user;                   ///< passed to hook
+  const char* terrain;          ///< terrain file (spr_spec_load_terrain) to walk on, or NULL for the flat ground
 } sprWalkOptions;
 
 /// The metrics of a walk or run (spr_standard_man_walk).
 typedef struct sprWalkResult {
-  int fell;                ///< 1 if the run fell (message says when and how low)
-  char message[200]; ///< how the run ended, when it fell
-  double t_end;            ///< s
-  long steps; ///< integration steps taken
-  double dt;               ///< s
-  double distance;         ///< m: CoM x at t_end minus at t = 0
-  double mean_speed;       ///< m/s: distance / t_end
-  double steady_speed;     ///< m/s: CoM x travelled after the first gait cycle / the time since
+  int fell;            ///< 1 if the run fell (message says when and how low)
+  char message[200];   ///< how the run ended, when it fell
+  double t_end;        ///< s
+  long steps;          ///< integration steps taken
+  double dt;           ///< s
+  double distance;     ///< m: CoM x at t_end minus at t = 0
+  double mean_speed;   ///< m/s: distance / t_end
+  double steady_speed; ///< m/s: CoM x travelled after the first gait cycle / the time since
   ///@{
   double hip_height_min, hip_height_mean; ///< m
   ///@}
@@ -312,7 +312,7 @@ typedef struct sprWalkResult {
   ///@{
   double peak_torque[3], peak_power[3]; ///< the largest over the whole run after skip, both legs
   ///@}
-  double work_positive;    ///< J: the joint actuators' positive work, both legs, after skip
+  double work_positive; ///< J: the joint actuators' positive work, both legs, after skip
   ///@{
   double defl_min, defl_max, defl_rms; ///< m: the compliant elements (extension +, compression -); 0 if rigid
   ///@}
@@ -322,19 +322,19 @@ typedef struct sprWalkResult {
   ///@{
   double drift_rms[3], drift_max[3]; ///< torque: joint angle minus the input profile, rad, both legs
   ///@}
-  double t_drift;          ///< torque: first time a joint is drift_limit off its input (NAN if never)
-  double slip_distance;    ///< m: how far the feet slid while carrying load (both feet; per foot the
-                           ///< normal-force-weighted mean of its points' sliding speeds, integrated)
-  sprEnergy energy;        ///< the ledger at t_end
+  double t_drift;       ///< torque: first time a joint is drift_limit off its input (NAN if never)
+  double slip_distance; ///< m: how far the feet slid while carrying load (both feet; per foot the
+                        ///< normal-force-weighted mean of its points' sliding speeds, integrated)
+  sprEnergy energy;     ///< the ledger at t_end
   ///@{
   double wall_seconds, us_per_step; ///< the run's wall time, s, and per step, us
   ///@}
   // foot loading, after skip, both feet (heel: the contact spheres behind the ankle joint)
-  double heel_peak;          ///< N: the largest normal force carried by one foot's heel spheres
-  double heel_share;         ///< the heel spheres' share of the feet's normal-force impulse (0..1)
-  double double_support;     ///< fraction of the time both feet carry more than 2 % of the body weight
-  double flight;             ///< fraction of the time neither foot carries more than 2 % of the body weight
-  double impact_grf;         ///< N: the touching-down foot's largest normal force within impact_window of a counted touchdown
+  double heel_peak;      ///< N: the largest normal force carried by one foot's heel spheres
+  double heel_share;     ///< the heel spheres' share of the feet's normal-force impulse (0..1)
+  double double_support; ///< fraction of the time both feet carry more than 2 % of the body weight
+  double flight;         ///< fraction of the time neither foot carries more than 2 % of the body weight
+  double impact_grf; ///< N: the touching-down foot's largest normal force within impact_window of a counted touchdown
   ///@{
   double vcom_min, vcom_max; ///< m/s: the CoM's slowest and fastest forward speed after skip
   ///@}

@@ -344,7 +344,7 @@ def cli_drop(path, *args):
 
 
 @pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
-@pytest.mark.parametrize("case", ["box", "biped7", "biped7_hold"])
+@pytest.mark.parametrize("case", ["box", "biped7", "biped7_hold", "go2"])
 def test_drop_any_is_the_cli_json(tmp_path, case):
     """every value of sprung.drop(...) == `sprung drop MODEL --height H --json`, parsed"""
     if case == "box":
@@ -355,6 +355,11 @@ def test_drop_any_is_the_cli_json(tmp_path, case):
     elif case == "biped7":
         path = os.path.join(URDF, "biped7.urdf")
         py, args = sprung.drop(path, 0.1), ["--height", "0.1"]
+    elif case == "go2":  # a public robot as published: DAE and STL meshes, collision contact
+        path = os.path.join(SRC, "tests", "data", "robots", "example-robot-data", "robots", "go2_description", "urdf",
+                            "go2.urdf")
+        py, args = sprung.drop(path, 0.3, duration=0.4, hold="auto"), ["--height", "0.3", "--duration", "0.4",
+                                                                        "--hold", "auto"]
     else:
         path = os.path.join(URDF, "biped7.urdf")
         py = sprung.drop(path, 0.05, duration=0.8, dt=2e-4, integrator="rk4", hold=(40, 0.5), root="planar")

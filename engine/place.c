@@ -87,6 +87,8 @@ sprStatus spr_spec_place(sprSpec* s, double height) {
     for (int k = 0; k < mesh.nvert; k++) lo = fmin(lo, height_of(m, d, b, mesh.vert + 3 * k, n));
   }
   if (!what && isfinite(lo)) what = "a <collision> shape";
+  char name[128] = ""; // what names a string of the model, which is freed next
+  if (what) snprintf(name, sizeof name, "%s", what);
   spr_data_free(d);
   spr_model_free(m);
   if (!what || !isfinite(lo)) {
@@ -127,6 +129,6 @@ sprStatus spr_spec_place(sprSpec* s, double height) {
   for (int j = 0; j < s->njoint; j++) s->joint[j].qd0 = 0;
   sprStatus st = spr_spec_set_root(s, &r);
   if (st == SPR_OK)
-    spr__log(SPR_LOG_INFO, "placed: lowest point (%s) moved by %.6g m to %.6g m above the ground", what, shift, height);
+    spr__log(SPR_LOG_INFO, "placed: lowest point (%s) moved by %.6g m to %.6g m above the ground", name, shift, height);
   return st;
 }

@@ -108,7 +108,7 @@ static size_t html_len(const unsigned char* s, int* any) {
     if (*s == '<' || *s == '>' || *s == '&' || *s == 0x7f)
       n += 5, *any = 1;
     else if (s[0] == 0xe2 && s[1] == 0x80 && (s[2] == 0xa8 || s[2] == 0xa9))
-      n += 3, s += 2, *any = 1;
+      n += 5, s += 2, *any = 1; // three bytes in, six characters out (the loop counts one)
   }
   return n;
 }

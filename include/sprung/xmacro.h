@@ -15,11 +15,12 @@
 
 #include "model.h"
 
+// the lists are laid out by hand, a row of fields per line
+// clang-format off
 /// The scalar fields of sprModel: X(name).
 #define SPR_MODEL_SCALARS(X) \
-  X(name) \
-  X(nbody) X(njoint) X(nq) X(nv) X(ncontact) X(nact) X(nx) X(ns) X(opt) X(timestep_suggested) X(root_type) \
-      X(total_mass) X(ground) X(priv)
+  X(name) X(nbody) X(njoint) X(nq) X(nv) X(ncontact) X(nact) X(nx) X(ns) X(opt) \
+  X(timestep_suggested) X(root_type) X(total_mass) X(ground) X(priv)
 
 /// The arrays of sprModel: X(type, name, rows, cols).
 #define SPR_MODEL_ARRAYS(X) \
@@ -99,9 +100,10 @@
 // sprEnergy: all doubles, J
 /// The fields of sprEnergy: X(name).
 #define SPR_ENERGY_FIELDS(X) \
-  X(kinetic) \
-  X(gravity) X(elastic) X(elastic_joint) X(elastic_actuator) X(elastic_ground) X(total) X(total0) X(work_motor) \
-      X(work_applied) X(dissipated_joint) X(dissipated_actuator) X(dissipated_ground) X(work_in) X(dissipated) \
-          X(residual)
+  X(kinetic) X(gravity) X(elastic) X(elastic_joint) X(elastic_actuator) X(elastic_ground) X(total) \
+  X(total0) X(work_motor) X(work_applied) X(dissipated_joint) X(dissipated_actuator) \
+  X(dissipated_ground) X(work_in) X(dissipated) X(residual)
+
+// clang-format on
 
 #endif

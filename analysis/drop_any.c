@@ -2,6 +2,7 @@
  * Uses only the public API. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sprung/analysis/drop_any.h"
@@ -97,6 +98,13 @@ sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out
   out->dt = m->opt.timestep;
   out->integrator = (int)m->opt.integrator;
   double peak_body[SPR_DROP_ANY_MAXFEET];
+  double* fzb = calloc((size_t)m->nbody + 1, sizeof(double)); // per body, reused every step
+  if (!fzb) {
+    spr_drop_analyzer_free(an);
+    spr_data_free(d);
+    spr_model_free(m);
+    return fail(err, errsz, SPR_ERR_NOMEM, "out of memory");
+  }
   int body_of[SPR_DROP_ANY_MAXFEET];
   const double t_end = opt->duration, t_rest = opt->duration - opt->rest_window;
   double rest_sum = 0, rest_time = 0, peak_energy = 0, worst = 0;
@@ -122,20 +130,30 @@ sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out
       rest_sum += w * f[2];
       rest_time += w;
     }
-    if (out->touched)
-      for (int b = 0; b < m->nbody; b++) {
-        double fb[3];
-        if (spr_ground_reaction(m, d, b, fb, NULL) != SPR_OK || !(fb[2] > 0)) continue;
-        int k = 0;
-        while (k < out->nfeet && body_of[k] != b) k++;
-        if (k == out->nfeet) {
-          if (k == SPR_DROP_ANY_MAXFEET) continue;
-          body_of[k] = b;
-          peak_body[k] = 0;
-          out->nfeet++;
-        }
-        peak_body[k] = fmax(peak_body[k], fb[2]);
+    if (out->touched) {
+      // each body's vertical ground force in one pass over the contacts, summed in the order
+      // spr_ground_reaction(m, d, body) sums them (the elements', then the link geoms' terrain
+      // contacts), so each value is that call's to the bit
+      memset(fzb, 0, (size_t)m->nbody * sizeof(double));
+      for (int c = 0; c < m->ncontact; c++) fzb[m->con_body[c]] += d->con_force[3 * c + 2];
+      for (int i = 0, n = spr_geom_contact_count(m, d); i < n; i++) {
+        sprGeomContact gc;
+        spr_geom_contact(m, d, i, &gc);
+        if (gc.geom >= 0 && !gc.self) fzb[gc.body] += gc.force[2];
       }
+    }
+    for (int b = 0; out->touched && b < m->nbody; b++) {
+      if (!(fzb[b] > 0)) continue;
+      int k = 0;
+      while (k < out->nfeet && body_of[k] != b) k++;
+      if (k == out->nfeet) {
+        if (k == SPR_DROP_ANY_MAXFEET) continue;
+        body_of[k] = b;
+        peak_body[k] = 0;
+        out->nfeet++;
+      }
+      peak_body[k] = fmax(peak_body[k], fzb[b]);
+    }
     spr_energy(m, d, &e);
     peak_energy = fmax(peak_energy, fabs(e.kinetic) + fabs(e.elastic) + fabs(e.gravity));
     worst = fmax(worst, fabs(e.residual));
@@ -160,6 +178,7 @@ sprStatus spr_drop_any(sprSpec* s, const sprDropAnyOptions* opt, sprDropAny* out
     snprintf(out->feet[k].name, sizeof out->feet[k].name, "%s", m->body_name[body_of[k]]);
     out->feet[k].peak_fz = peak_body[k];
   }
+  free(fzb);
   spr_drop_analyzer_free(an);
   spr_data_free(d);
   spr_model_free(m);

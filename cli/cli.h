@@ -86,6 +86,12 @@ typedef struct {
 } CliRunOutputs;
 extern const CliOpt cli_run_output_group[];
 
+// What a long run prints while it runs, for sim and drop MODEL.urdf: --quiet, --progress.
+typedef struct {
+  int quiet, progress;
+} CliFeedback;
+extern const CliOpt cli_feedback_group[];
+
 // Progress of a long run on stderr: before the run its step and step count (unless quiet); then,
 // on a terminal (or forced), once the run is planned to take more than 10 s of wall time, a line
 // a second with the simulated time and an estimate of the time left.

@@ -18,7 +18,8 @@ typedef struct {
   const char* hold;
   const char* trace;
   double height, duration, dt;
-  int have_height, every, quiet, progress;
+  int have_height, every;
+  CliFeedback fb;
   CliIntegrator ci;
   CliRunOutputs ro;
   ModelEdits edits;
@@ -84,12 +85,7 @@ static const CliOpt kOpts[] = {
      .group = cli_run_output_group,
      .off = OFF(ro),
      .help = "(--animate without --trace: a temporary trace sampled every 1 ms)"},
-    {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
-    {.name = "--progress",
-     .kind = CLI_OPT_FLAG,
-     .off = OFF(progress),
-     .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
-             "10 s)"},
+    {.kind = CLI_OPT_GROUP, .group = cli_feedback_group, .off = OFF(fb)},
     {.kind = CLI_OPT_GROUP, .group = cli_model_group, .off = OFF(edits)},
     {.name = NULL}};
 #undef OFF
@@ -263,8 +259,8 @@ int cmd_drop_urdf(int argc, char** argv) {
   memset(&h, 0, sizeof h);
   h.every = a.every;
   h.flags = a.ro.poses || a.ro.animate ? SPR_TRACE_POSES : 0;
-  h.progress.forced = a.progress;
-  h.progress.quiet = a.quiet || a.ro.json;
+  h.progress.forced = a.fb.progress;
+  h.progress.quiet = a.fb.quiet || a.ro.json;
   h.progress.duration = a.duration;
   char tmp[4096];
   h.path = a.trace;
@@ -318,6 +314,6 @@ int cmd_drop_urdf(int argc, char** argv) {
     cli_error("writing the JSON failed (out of memory or standard output closed)");
     return CLI_FAIL;
   }
-  if (!a.ro.json && !a.quiet) print_text(a.model, &r);
+  if (!a.ro.json && !a.fb.quiet) print_text(a.model, &r);
   return CLI_OK;
 }

@@ -12,7 +12,8 @@ typedef struct {
   const char* model;
   const char* out;
   double duration, dt;
-  int every, quiet, progress, have_height;
+  int every, have_height;
+  CliFeedback fb;
   double height;
   CliIntegrator ci;
   CliRunOutputs ro;
@@ -57,12 +58,7 @@ static const CliOpt kSimOpts[] = {
      .group = cli_run_output_group,
      .off = OFF(ro),
      .help = "(--animate without --out: a temporary trace sampled every 1 ms)"},
-    {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = OFF(quiet), .help = "print nothing but errors"},
-    {.name = "--progress",
-     .kind = CLI_OPT_FLAG,
-     .off = OFF(progress),
-     .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
-             "10 s)"},
+    {.kind = CLI_OPT_GROUP, .group = cli_feedback_group, .off = OFF(fb)},
     {.name = "--height",
      .kind = CLI_OPT_NUMBER,
      .off = OFF(height),
@@ -103,7 +99,7 @@ int cmd_sim(int argc, char** argv) {
   const char* model = a.model;
   const char* out = a.out;
   const char* animate = a.ro.animate;
-  const int poses = a.ro.poses, quiet = a.quiet, strict = a.ro.strict, json = a.ro.json;
+  const int poses = a.ro.poses, quiet = a.fb.quiet, strict = a.ro.strict, json = a.ro.json;
   const double duration = a.duration, dt = a.dt;
   int every = a.every;
   const CliIntegrator ci = a.ci;
@@ -185,7 +181,7 @@ int cmd_sim(int argc, char** argv) {
   const int ground = m->ncontact > 0 || spr_model_geom_count(m) > 0; // something can touch
   int rc = CLI_OK;
   if (tr) spr_trace_write(tr, m, d);
-  CliProgress prog = {.forced = a.progress, .quiet = quiet || json, .duration = duration};
+  CliProgress prog = {.forced = a.fb.progress, .quiet = quiet || json, .duration = duration};
   cli_progress_start(&prog, "sim", m, d);
   double t0 = cli_wall_seconds();
   long k = 0;

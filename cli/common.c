@@ -159,6 +159,15 @@ const CliOpt cli_integrator_group[] = {
      .help = "adaptive integrators' absolute tolerance (> 0)"},
     {.name = NULL}};
 
+const CliOpt cli_feedback_group[] = {
+    {.name = "--quiet", .kind = CLI_OPT_FLAG, .off = offsetof(CliFeedback, quiet), .help = "print nothing but errors"},
+    {.name = "--progress",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(CliFeedback, progress),
+     .help = "print progress with an estimated end time (default: on a terminal, for runs planned to take over "
+             "10 s)"},
+    {.name = NULL}};
+
 const CliOpt cli_run_output_group[] = {
     {.name = "--poses",
      .kind = CLI_OPT_FLAG,

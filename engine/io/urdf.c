@@ -1787,7 +1787,7 @@ sprContactParams spr_urdf_collision_params(void) {
   // light link's contact is not dominated by a damper tuned for the whole robot
   p.normal = SPR_NORMAL_HUNT_CROSSLEY;
   p.n = 1;
-  p.c = 3 * p.k; // N s/m^2 (alpha = c / (1.5 k) = 2 s/m): a landing foot keeps about half its speed
+  p.c = 3 * p.k; // N s/m^2: chosen so that the Go2 and Bolt drops settle (tests/cli_own_robot_test.sh)
   p.friction = SPR_FRICTION_STICK_SLIP;
   p.d_t = 2; // N s/m: a light stiction damper, for the same reason
   return p;

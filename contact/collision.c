@@ -292,6 +292,11 @@ int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def) {
   }
   sprGeomDef o;
   if (def_own(def, &o, what, 0, s->error, sizeof s->error)) return SPR_NONE;
+  if (o.file && spr_spec_add_file(s, o.file) != SPR_OK) {
+    def_free(&o);
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_NONE;
+  }
   g->geom[g->ngeom] = o;
   return g->ngeom++;
 }
@@ -323,6 +328,11 @@ int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
     snprintf(what, sizeof what, "terrain %d (%s)", g->nterr, shape_name(def->shape));
   sprGeomDef o;
   if (def_own(def, &o, what, 1, s->error, sizeof s->error)) return SPR_NONE;
+  if (o.file && spr_spec_add_file(s, o.file) != SPR_OK) {
+    def_free(&o);
+    spr__err(s->error, sizeof s->error, "out of memory");
+    return SPR_NONE;
+  }
   g->terr[g->nterr] = o;
   return g->nterr++;
 }

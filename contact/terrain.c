@@ -288,6 +288,10 @@ sprStatus spr_spec_load_terrain(sprSpec* s, const char* path) {
     spr__fail(err, errsz, SPR_ERR_INVALID, "spr_spec_load_terrain: no spec or no path");
     return SPR_ERR_INVALID;
   }
+  if (spr_spec_add_file(s, path) != SPR_OK) {
+    spr__err(err, errsz, "out of memory");
+    return SPR_ERR_NOMEM;
+  }
   FILE* f = fopen(path, "r");
   if (!f) {
     spr__err(err, errsz, "cannot open terrain file '%s': %s", path, strerror(errno));

@@ -43,6 +43,8 @@ struct sprSpec {
   sprSpecActuator* act;
   struct sprGeomSpec* cgeom; // link geoms, terrain, self-collision pairs (contact/collision.c); NULL = none
   struct sprSpecGeom* geom;  // meshes and joint couplings (engine/couplings.c)
+  char** file;               // spr_spec_file: the files read, owned, each once
+  int nfile, cap_file;
   char error[SPR_ERROR_SIZE];
   // name indexes (engine/spec.c): open addressing, id + 1 per slot, 0 = empty; O(1) lookups keep
   // building an n-link spec O(n)

@@ -102,9 +102,32 @@ void spr_spec_free(sprSpec* s) {
   spr__geom_spec_free(s->cgeom);
   free(s->act);
   spr__spec_geom_free(s->geom);
+  for (int i = 0; i < s->nfile; i++) free(s->file[i]);
+  free(s->file);
   free((char*)s->root.name);
   free(s->name);
   free(s);
+}
+
+int spr_spec_file_count(const sprSpec* s) { return s ? s->nfile : 0; }
+
+const char* spr_spec_file(const sprSpec* s, int i) { return s && i >= 0 && i < s->nfile ? s->file[i] : NULL; }
+
+sprStatus spr_spec_add_file(sprSpec* s, const char* path) {
+  if (!s || !path || !path[0]) return SPR_ERR_INVALID;
+  // a linear scan: models name tens to hundreds of files, and this runs once per file at load
+  for (int i = 0; i < s->nfile; i++)
+    if (strcmp(s->file[i], path) == 0) return SPR_OK;
+  if (s->nfile == s->cap_file) {
+    int cap = s->cap_file ? 2 * s->cap_file : 8;
+    char** f = realloc(s->file, (size_t)cap * sizeof *f);
+    if (!f) return SPR_ERR_NOMEM;
+    s->file = f;
+    s->cap_file = cap;
+  }
+  if (!(s->file[s->nfile] = spr__strdup(path))) return SPR_ERR_NOMEM;
+  s->nfile++;
+  return SPR_OK;
 }
 
 const char* spr_spec_error(const sprSpec* s) { return s ? s->error : "no spec"; }

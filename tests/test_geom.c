@@ -821,6 +821,20 @@ static void test_terrain_file_and_bad_input(void** state) {
                    "heightfield file=geom_test_bump.csv dx=0.1 dy=0.1 xyz=1,0,0\nslope slope=5deg height=-1\n");
   if (spr_spec_load_terrain(s, tf) != SPR_OK) fail_msg("%s", spr_spec_error(s));
   assert_int_equal(spr_spec_terrain_count(s), 3);
+  // the files read: the terrain file, then the height field's CSV it names; each once, even when
+  // a second element names the same CSV
+  sprGeomDef again = spr_geom_def_default();
+  again.shape = SPR_SHAPE_HEIGHTFIELD;
+  again.file = spr_spec_file(s, 1);
+  again.hf_dx = again.hf_dy = 0.1;
+  assert_int_equal(spr_spec_file_count(s), 2);
+  assert_string_equal(spr_spec_file(s, 0), tf);
+  assert_contains(spr_spec_file(s, 1), "geom_test_bump.csv");
+  assert_int_not_equal(spr_spec_add_terrain(s, &again), SPR_NONE);
+  assert_int_equal(spr_spec_file_count(s), 2);
+  assert_null(spr_spec_file(s, 2));
+  assert_null(spr_spec_file(s, -1));
+  assert_int_equal(spr_spec_add_file(s, ""), SPR_ERR_INVALID);
   // a height field with a NaN, an empty cell, a ragged row
   const char* bad[3] = {"0,0\n0,nan\n", "0,0\n0,\n", "0,0,0\n0,0\n"};
   const char* why[3] = {"column 2: height is nan", "column 2: empty cell", "row has 2 cells"};

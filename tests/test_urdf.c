@@ -695,6 +695,37 @@ static void test_meshes(void** state) {
   spr_model_free(m);
 }
 
+// spr_spec_file: a URDF read from disk lists itself first, then each mesh it names, each once
+// (the same mesh on a visual and a collision element is one file)
+static void test_files_read(void** state) {
+  (void)state;
+  const char* xml =
+      HDR "<link name=\"base\">" INERTIAL("1", "1") "<visual><geometry><mesh filename=\"" DATA
+                                                    "/meshes/box.stl\"/></geometry></visual>"
+                                                    "<collision><geometry><mesh filename=\"" DATA
+                                                    "/meshes/box.stl\"/></geometry></collision>"
+                                                    "<collision><geometry><mesh filename=\"" DATA
+                                                    "/meshes/icosahedron.obj\"/></geometry></collision></link></robot>";
+  char path[512], err[SPR_ERROR_SIZE];
+  snprintf(path, sizeof path, "%s/urdf_test_files.urdf", SPRUNG_BINARY_DIR);
+  FILE* f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(xml, f);
+  fclose(f);
+  sprSpec* s = spr_urdf_load(path, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  assert_int_equal(spr_spec_file_count(s), 3);
+  assert_string_equal(spr_spec_file(s, 0), path);
+  assert_contains(spr_spec_file(s, 1), "meshes/box.stl");
+  assert_contains(spr_spec_file(s, 2), "meshes/icosahedron.obj");
+  spr_spec_free(s);
+  // a string has no file
+  s = spr_urdf_parse(xml, strlen(xml), "text", err, sizeof err);
+  assert_non_null(s);
+  assert_int_equal(spr_spec_file_count(s), 2);
+  spr_spec_free(s);
+}
+
 // mesh_density: a link without <inertial> takes its closed collision mesh's exact mass
 // properties (box: m = rho a b c, I = m (b^2 + c^2) / 12; icosahedron: I = m s^2 (3 + sqrt 5) / 20)
 static void test_mesh_density_inertia(void** state) {
@@ -786,6 +817,7 @@ static void test_coupling_api(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test_setup_teardown(test_files_read, setup, teardown),
       cmocka_unit_test_setup_teardown(test_sample_models_load, setup, teardown),
       cmocka_unit_test_setup_teardown(test_structure_and_values, setup, teardown),
       cmocka_unit_test_setup_teardown(test_continuous_and_limits, setup, teardown),

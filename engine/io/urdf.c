@@ -99,6 +99,7 @@ typedef struct {
 
 typedef struct {
   const char* file; // for messages
+  int is_file;      // file names a file on disk (spr_urdf_load), not a string's label
   char dir[1024];   // directory of the file, for relative plugin and mesh paths
   sprSpec* s;
   char* err;
@@ -354,6 +355,8 @@ static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
       c->nmissing++;
       if (c->nmissing <= 3)
         warn_at(c, s, "link '%s': mesh '%s' not found (searched %s); the model runs without it", L->name, fn, searched);
+    } else if (spr_spec_add_file(c->s, path) != SPR_OK) {
+      fail_at(c, s, "out of memory");
     } else if (spr_mesh_load(path, scale, &mesh, msg, sizeof msg) != SPR_OK) {
       warn_at(c, s, "link '%s': %s; the model runs without it", L->name, msg);
     } else {
@@ -1583,6 +1586,10 @@ static sprSpec* build(Ctx* c, xmlDocPtr doc) {
     spr__err(c->err, c->errsz, "out of memory");
     return NULL;
   }
+  if (c->is_file && spr_spec_add_file(c->s, c->file) != SPR_OK) {
+    spr__err(c->err, c->errsz, "out of memory");
+    return NULL;
+  }
   char* rname = attr(root, "name");
   if (rname) spr_spec_set_name(c->s, rname);
   xmlFree(rname);
@@ -1727,8 +1734,8 @@ static void refuse_entity(void* ctx, const xmlChar* name, int type, const xmlCha
 static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
 static void xml_init(void) { xmlInitParser(); }
 
-static sprSpec* parse(const char* buf, size_t len, const char* file, const char* dir, const sprUrdfOptions* opt,
-                      char* err, size_t errsz) {
+static sprSpec* parse(const char* buf, size_t len, const char* file, int is_file, const char* dir,
+                      const sprUrdfOptions* opt, char* err, size_t errsz) {
   pthread_once(&xml_once, xml_init);
   if (len > (size_t)INT_MAX) {
     spr__err(err, errsz, "%s: %zu bytes is more than a URDF may hold (%d)", file, len, INT_MAX);
@@ -1737,6 +1744,7 @@ static sprSpec* parse(const char* buf, size_t len, const char* file, const char*
   Ctx c;
   memset(&c, 0, sizeof c);
   c.file = file;
+  c.is_file = is_file;
   c.err = err;
   c.errsz = errsz;
   c.opt = opt ? *opt : spr_urdf_options_default();
@@ -1823,7 +1831,7 @@ sprSpec* spr_urdf_parse_opt(const char* xml, size_t len, const char* source, con
     spr__err(err, errsz, "no URDF text");
     return NULL;
   }
-  return parse(xml, len, source ? source : "<string>", ".", opt, err, errsz);
+  return parse(xml, len, source ? source : "<string>", 0, ".", opt, err, errsz);
 }
 
 sprSpec* spr_urdf_parse(const char* xml, size_t len, const char* source, char* err, size_t errsz) {
@@ -1869,7 +1877,7 @@ sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* er
     *slash = 0;
   else
     snprintf(dir, sizeof dir, ".");
-  sprSpec* s = parse(buf, (size_t)n, path, dir, opt, err, errsz);
+  sprSpec* s = parse(buf, (size_t)n, path, 1, dir, opt, err, errsz);
   free(buf);
   return s;
 }

@@ -218,6 +218,18 @@ SPR_API int spr_spec_coupling_count(const sprSpec* s);
 /// Couplings in a compiled model.
 SPR_API int spr_model_coupling_count(const sprModel* m);
 
+/// The files this spec was read from, transitively: the model file, every mesh and every file a
+/// mesh names, terrain files and the height-field CSVs and meshes their elements name — each once,
+/// in the order first named, as the path the loader opened (relative paths stay relative to the
+/// working directory). The command line refuses an output that is one of them; a sweep hashes
+/// them all. A file a loader could not open is listed too (it was named, so it is an input).
+SPR_API int spr_spec_file_count(const sprSpec* s);
+/// File i of that list (borrowed: valid while the spec lives), NULL when i is out of range.
+SPR_API const char* spr_spec_file(const sprSpec* s, int i);
+/// Add a path to that list (the loaders call it; a program reading its own data files may too).
+/// A path already listed is not added again. SPR_ERR_INVALID for NULL or "", SPR_ERR_NOMEM.
+SPR_API sprStatus spr_spec_add_file(sprSpec* s, const char* path);
+
 /// Message of the last failed spr_spec_* call ("" if none).
 SPR_API const char* spr_spec_error(const sprSpec* s);
 

@@ -68,8 +68,10 @@ static const CliChoice kModels[] = {{"I", SPR_SM_MODEL_I, 0},
                                     {"2", SPR_SM_MODEL_II, 1},
                                     {NULL, 0, 0}};
 static const CliChoice kDrives[] = {{"motion", SPR_SM_MOTION, 0}, {"torque", SPR_SM_TORQUE, 0}, {NULL, 0, 0}};
-static const CliChoice kTorqueModes[] = {
-    {"pd", SPR_SM_TORQUE_PD, 0}, {"replay", SPR_SM_TORQUE_REPLAY, 0}, {NULL, 0, 0}};
+static const CliChoice kTorqueModes[] = {{"pd", SPR_SM_TORQUE_PD, 0},
+                                         {"replay", SPR_SM_TORQUE_REPLAY, 0},
+                                         {"feedback", SPR_SM_TORQUE_FEEDBACK, 0},
+                                         {NULL, 0, 0}};
 static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kSides[] = {{"one", 1, 0}, {"two", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kJoints[] = {{"hip", SPR_SM_HIP, 0},

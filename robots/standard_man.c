@@ -185,6 +185,8 @@ sprStatus spr_sm_torque_mode_from_name(const char* text, sprSmTorqueMode* out) {
     *out = SPR_SM_TORQUE_PD;
   else if (!strcmp(text, "replay"))
     *out = SPR_SM_TORQUE_REPLAY;
+  else if (!strcmp(text, "feedback"))
+    *out = SPR_SM_TORQUE_FEEDBACK;
   else
     return SPR_ERR_INVALID;
   return SPR_OK;
@@ -202,7 +204,10 @@ sprStatus spr_sm_foot_from_name(const char* text, sprSmFoot* out) {
 }
 
 const char* spr_sm_torque_mode_name(sprSmTorqueMode m) {
-  return m == SPR_SM_TORQUE_PD ? "pd" : m == SPR_SM_TORQUE_REPLAY ? "replay" : "?";
+  return m == SPR_SM_TORQUE_PD         ? "pd"
+         : m == SPR_SM_TORQUE_REPLAY   ? "replay"
+         : m == SPR_SM_TORQUE_FEEDBACK ? "feedback"
+                                       : "?";
 }
 
 double spr_sm_k1_travel(const sprStandardManParams* p) {
@@ -483,8 +488,9 @@ static int check(const sprStandardManParams* p, char* err, size_t errsz) {
       "housing mass must be in (0, 1) kg (got %g kg)", p->housing_mass);
   REQ(isfinite(p->hip_width) && p->hip_width >= 0 && p->hip_width < 0.5,
       "hip half-width must be in [0, 0.5) m (got %g m)", p->hip_width);
-  REQ(p->torque_mode == SPR_SM_TORQUE_PD || p->torque_mode == SPR_SM_TORQUE_REPLAY,
-      "unknown torque mode %d (pd, replay)", (int)p->torque_mode);
+  REQ(p->torque_mode == SPR_SM_TORQUE_PD || p->torque_mode == SPR_SM_TORQUE_REPLAY ||
+          p->torque_mode == SPR_SM_TORQUE_FEEDBACK,
+      "unknown torque mode %d (pd, replay, feedback)", (int)p->torque_mode);
   for (int k = 0; k < 3; k++)
     REQ(isfinite(p->pd_kp[k]) && p->pd_kp[k] >= 0 && isfinite(p->pd_kd[k]) && p->pd_kd[k] >= 0,
         "%s PD gains must be finite and not negative (got kp %g N m/rad, kd %g N m s/rad)", kJointBase[k], p->pd_kp[k],

@@ -107,7 +107,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
   // torque input without a recording: record one in motion input first
   sprWalkTorques own = {0, 0, NULL};
-  if (p->drive == SPR_SM_TORQUE && !o.replay) {
+  if (p->drive == SPR_SM_TORQUE && p->torque_mode != SPR_SM_TORQUE_FEEDBACK && !o.replay) {
     sprStandardManParams pm = *p;
     pm.drive = SPR_SM_MOTION;
     sprWalkOptions om = o;
@@ -124,7 +124,8 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
 
   sprStatus st = SPR_OK;
-  double* ff = NULL; // torque input's filtered feed-forward
+  double* ff = NULL;   // torque input's filtered feed-forward
+  double* bias = NULL; // feedback: the bias forces (nv)
   sprSpec* s = spr_spec_new();
   sprStandardMan* sm = s ? spr_standard_man_build(s, p, err, errsz) : NULL;
   if (sm && o.terrain && spr_spec_load_terrain(s, o.terrain) != SPR_OK) {
@@ -145,6 +146,20 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   const double fall = isnan(o.fall_height) ? 0.6 * spr_standard_man_standing_height(sm) : o.fall_height;
   const int torque = p->drive == SPR_SM_TORQUE;
   const int pd = torque && p->torque_mode == SPR_SM_TORQUE_PD;
+  const int fbk = torque && p->torque_mode == SPR_SM_TORQUE_FEEDBACK;
+  if (torque && !fbk && !o.replay) {
+    snprintf(err, errsz, "torque input (%s) needs the torques to replay", spr_sm_torque_mode_name(p->torque_mode));
+    st = SPR_ERR_INVALID;
+    goto done;
+  }
+  if (fbk && !(bias = malloc((size_t)m->nv * sizeof(double)))) {
+    snprintf(err, errsz, "out of memory");
+    st = SPR_ERR_NOMEM;
+    goto done;
+  }
+  // feedback: the load term's causal first-order low-pass, y += a (x - y)
+  const double fb_a = fbk && p->ff_harmonics > 0 ? dt / (T / (2 * M_PI * p->ff_harmonics) + dt) : 1;
+  double load[2][3] = {{0}};
   // PD mode's feed-forward: the recording low-passed at ff_harmonics stride harmonics
   if (pd && p->ff_harmonics > 0 && o.replay->n > 0) {
     if (!(ff = malloc((size_t)o.replay->n * 6 * sizeof(double)))) {
@@ -165,7 +180,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
     for (int c = 0; c < 6; c++) lowpass(ff + c, o.replay->n, 6, fc, dt);
   }
   const double* tau_ff = ff ? ff : o.replay ? o.replay->tau : NULL;
-  if (torque && fabs(o.replay->dt - dt) > 1e-12 * dt) {
+  if (torque && !fbk && fabs(o.replay->dt - dt) > 1e-12 * dt) {
     snprintf(err, errsz, "the torques to replay were recorded with dt = %g s, the model steps with %g s", o.replay->dt,
              dt);
     st = SPR_ERR_INVALID;
@@ -174,10 +189,11 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   // indices
   // each foot's contact spheres (all on its body) and which of them are behind the ankle (heel)
   enum { MAXC = 32 };
-  int dof[2][3], qa[2][3], kq[2] = {-1, -1}, ka[2] = {-1, -1}, con[2][MAXC], ncon[2] = {0, 0}, heel[2][MAXC];
+  int dof[2][3], qa[2][3], jid[2][3], kq[2] = {-1, -1}, ka[2] = {-1, -1}, con[2][MAXC], ncon[2] = {0, 0}, heel[2][MAXC];
   for (int side = 0; side < 2; side++) {
     for (int k = 0; k < 3; k++) {
       int j = spr_joint_id(m, spr_standard_man_joint(side, k));
+      jid[side][k] = j;
       dof[side][k] = m->jnt_dadr[j];
       qa[side][k] = m->jnt_qadr[j];
     }
@@ -252,7 +268,41 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   const double t0w = wall_now();
   long n = 0;
   for (; n < nsteps; n++) {
-    if (torque) {
+    if (fbk) {
+      // the leg's measured load: the distal weight (bias rows) less the moment of the foot's
+      // contact forces of the last evaluation about each joint (a one-step-old sensor reading)
+      if ((st = spr_bias_forces(m, d, bias)) != SPR_OK) {
+        snprintf(err, errsz, "%s", d->error);
+        goto done;
+      }
+      for (int side = 0; side < 2; side++)
+        for (int k = 0; k < 3; k++) {
+          const int j = jid[side][k], pb = m->body_parent[j];
+          const double *R = d->body_xrot + 9 * pb, *jp = m->jnt_pos + 3 * j, *jr = m->jnt_rot + 9 * j,
+                       *ax = m->jnt_axis + 3 * j;
+          double anc[3], aj[3], a[3];
+          for (int r = 0; r < 3; r++) {
+            anc[r] = d->body_xpos[3 * pb + r] + R[3 * r] * jp[0] + R[3 * r + 1] * jp[1] + R[3 * r + 2] * jp[2];
+            aj[r] = jr[3 * r] * ax[0] + jr[3 * r + 1] * ax[1] + jr[3 * r + 2] * ax[2];
+          }
+          for (int r = 0; r < 3; r++) a[r] = R[3 * r] * aj[0] + R[3 * r + 1] * aj[1] + R[3 * r + 2] * aj[2];
+          double x = bias[dof[side][k]];
+          for (int c = 0; c < ncon[side]; c++) {
+            const double *cp = d->con_point + 3 * con[side][c], *F = d->con_force + 3 * con[side][c];
+            const double r0 = cp[0] - anc[0], r1 = cp[1] - anc[1], r2 = cp[2] - anc[2];
+            x -= a[0] * (r1 * F[2] - r2 * F[1]) + a[1] * (r2 * F[0] - r0 * F[2]) + a[2] * (r0 * F[1] - r1 * F[0]);
+          }
+          load[side][k] = n == 0 ? x : load[side][k] + fb_a * (x - load[side][k]);
+          double ref[3];
+          spr_standard_man_reference(sm, side, k, d->time, ref);
+          d->qfrc_applied[dof[side][k]] =
+              load[side][k] + p->pd_kp[k] * (ref[0] - d->q[qa[side][k]]) + p->pd_kd[k] * (ref[1] - d->qd[dof[side][k]]);
+        }
+      if ((st = spr_forward(m, d)) != SPR_OK) {
+        snprintf(err, errsz, "%s", d->error);
+        goto done;
+      }
+    } else if (torque) {
       if (n >= o.replay->n) {
         snprintf(out->message, sizeof out->message, "the recorded torques end at t = %.4g s", d->time);
         break;
@@ -425,6 +475,7 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   spr_energy(m, d, &out->energy);
 done:
   free(ff);
+  free(bias);
   spr_data_free(d);
   spr_model_free(m);
   spr_standard_man_free(sm);

@@ -150,6 +150,12 @@ typedef enum sprSmDrive {
 typedef enum sprSmTorqueMode {
   SPR_SM_TORQUE_PD = 0,     ///< tau = tau_ff + kp (q_ref - q) + kd (qd_ref - qd): a low-gain PD about the profile
   SPR_SM_TORQUE_REPLAY = 1, ///< tau = tau_ff, open loop (falls within 2 s)
+  /// tau = kp (q_ref - q) + kd (qd_ref - qd) + LP(tau_load): feedback on the profile alone, no
+  /// recorded torques. tau_load holds the leg against its measured load: the joint rows of the
+  /// bias forces (the distal segments' weight) minus the moment of the foot's contact forces
+  /// about the joint (the stance leg carrying the body), low-passed causally at ff_harmonics
+  /// stride harmonics (a force sensor's filter: the PD alone meets the impact).
+  SPR_SM_TORQUE_FEEDBACK = 2,
 } sprSmTorqueMode;
 
 /// Fill with spr_standard_man_default(); every field and its origin: docs/guide/robots.md.
@@ -217,9 +223,9 @@ SPR_API sprStatus spr_sm_model_from_name(const char* text, sprSmModel* out);
 SPR_API sprStatus spr_sm_segments_from_name(const char* text, sprSmSegments* out);
 /// Parse "motion" or "torque".
 SPR_API sprStatus spr_sm_drive_from_name(const char* text, sprSmDrive* out);
-/// Parse "pd" or "replay".
+/// Parse "pd", "replay" or "feedback".
 SPR_API sprStatus spr_sm_torque_mode_from_name(const char* text, sprSmTorqueMode* out);
-/// Name of a torque mode: "pd" or "replay" ("?" otherwise).
+/// Name of a torque mode: "pd", "replay" or "feedback" ("?" otherwise).
 SPR_API const char* spr_sm_torque_mode_name(sprSmTorqueMode m);
 /// K1's travel to its hard stop (m) for the parameters: k1_stop_force / stiffness; INFINITY if unlimited or rigid.
 SPR_API double spr_sm_k1_travel(const sprStandardManParams* p);

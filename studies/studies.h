@@ -28,5 +28,8 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
 /// `study seed003 --damping`: one stretch-proportional spring damping fitted per actuation type
 /// (tendons on Table IV's Set 2, the b-SEA on Table III's 1 x 87) and tested on the held-out cases.
 int study_seed003_damping(const sprBioBipedParams* base, const char* dir);
+/// `study seed003 --masses`: the thigh and shank masses fitted to Table II's knee and hip lever
+/// arms (its 0.05 and 0.15 m rows), tested on its 0.10 m row and Table III's hip torques
+int study_seed003_masses(const sprBioBipedParams* base, const char* dir);
 
 #endif

@@ -54,6 +54,16 @@ typedef struct {
 
 static double g_contact_k0; // the preset's normal stiffness
 
+// torque input (seed 001 4.2-4.4 "included torques input instead of kinematic ones"): feedback on
+// the profile alone (SPR_SM_TORQUE_FEEDBACK), no recorded torques; the gains are stiff enough
+// that the walk and the run complete 10 s in every case at every contact stiffness the study runs
+static const double kFbKp[3] = {5000, 5000, 1500}, kFbKd[3] = {150, 100, 30}; // N m/rad, N m s/rad
+static const char* const kTorqueInput = "feedback kp 5000/5000/1500 kd 150/100/30 load 12 harmonics";
+
+// the drive the findings of 4.2-5 are taken on: 1 torque input (the verdicts), 0 motion input
+static int g_drive = 1;
+#define WR(r) (g_drive ? &(r)->tq : &(r)->mo)
+
 // ---------------------------------------------------------------- the unpublished choices
 
 // `study seed001 --sensitivity`: each row is one choice seed 001 does not publish, varied over its
@@ -197,6 +207,8 @@ static void run_one(Run* r, const char* data, double duration, const CliIntegrat
   }
   p.gait = r->gait;
   p.model = r->model;
+  p.torque_mode = SPR_SM_TORQUE_FEEDBACK; // the motion-input half ignores it
+  for (int k = 0; k < 3; k++) p.pd_kp[k] = kFbKp[k], p.pd_kd[k] = kFbKd[k];
   p.compliance = r->loc;
   p.stiffness = kStiff[r->ik];
   p.contact.k = r->contact_k;
@@ -210,8 +222,6 @@ static void run_one(Run* r, const char* data, double duration, const CliIntegrat
   }
   sprWalkOptions o = spr_walk_options_default();
   o.duration = duration;
-  sprWalkTorques tor = {0, 0, NULL};
-  o.record = &tor;
   sprSpec* s = NULL;
   sprStandardMan* sm = NULL;
   if (r->record) {
@@ -233,12 +243,9 @@ static void run_one(Run* r, const char* data, double duration, const CliIntegrat
   if (r->st == SPR_OK && (!r->sens || kSens[r->sens - 1].torque)) {
     p.drive = SPR_SM_TORQUE;
     *pt = p;
-    o.record = NULL;
-    o.replay = &tor;
     o.user = &r->trec;
     r->st = spr_standard_man_walk(&p, &o, &r->tq, r->err, sizeof r->err);
   }
-  spr_walk_torques_free(&tor);
   // the records keep a pointer to the robot only for the hook
   r->rec.ref = r->trec.ref = NULL;
   spr_standard_man_free(sm);
@@ -374,7 +381,8 @@ static const char* const kQuoteTorqueInput =
     "m/s (from the **Figure 7**) to around 0.6 m/s, which may be optimized in future works.";
 static const char* const kFit1 =
     "none of the seed's results entered a fit: the contact law's stiffness (unpublished) is sprung's choice, swept as "
-    "sensitivity; torque input replays the motion-input torques, low-passed";
+    "sensitivity; torque input is feedback on the published profiles (its gains chosen so that every case completes "
+    "10 s, not to match a result)";
 
 // the mean relative change (%) of the impact peaks at the two joints other than loc
 static double others(const sprWalkResult* c, const sprWalkResult* rigid, sprSmJoint loc, int power) {
@@ -991,29 +999,22 @@ int study_seed001(int argc, char** argv) {
                       : "linear both ways",
       p0.k1_stop_force, 1e3 * p0.k1_stop_force / SPR_SM_KB, 1e3 * p0.k1_stop_force / SPR_SM_KD,
       1e3 * p0.k1_stop_force / SPR_SM_KE, p0.stop_margin * 180 / M_PI, p0.joint_damping);
-  if (p0.torque_mode == SPR_SM_TORQUE_PD)
-    printf(
-        "Torque input: the motion input's torques, low-passed at %g stride harmonics (zero phase), plus a PD about "
-        "the\n"
-        "profile, kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle). Why: seed 001's torque "
-        "input\n"
-        "\"reduced the maximum peak torques\" and walked on (Fig. 8), so it was not the recorded torques replayed: a\n"
-        "replay keeps the impact spikes and, open loop, falls within 2 s in every run (sprung walk --torque-mode\n"
-        "replay). The PD is the least feedback that keeps the walk up; below about 400 N m/rad at hip and knee the\n"
-        "stance knee folds under the body's weight or the robot walks in place.\n\n",
-        p0.ff_harmonics, p0.pd_kp[0], p0.pd_kp[1], p0.pd_kp[2], p0.pd_kd[0], p0.pd_kd[1], p0.pd_kd[2]);
-  else
-    printf("Torque input: the motion input's torques replayed open loop.\n\n");
+  printf(
+      "Torque input (the basis of the 4.2-5 verdicts; motion input beside them): feedback on the published\n"
+      "profiles alone, no recorded torques: tau = kp (q_ref - q) + kd (qd_ref - qd) + the leg's measured load\n"
+      "(the distal segments' weight less the moment of the foot's contact forces about the joint), low-passed\n"
+      "at 12 stride harmonics; kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle).\n\n",
+      kFbKp[0], kFbKp[1], kFbKp[2], kFbKd[0], kFbKd[1], kFbKd[2]);
   fflush(stdout);
 
   // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
-  static const char* const kParams[9] = {"gait",     "model",  "compliance", "stiffness",  "contact_k",
-                                         "duration", "series", "k1",         "integration"};
+  static const char* const kParams[10] = {"gait",     "model",  "compliance", "stiffness",   "contact_k",
+                                          "duration", "series", "k1",         "integration", "torque_input"};
   const char* const shared[2] = {"--data", data};
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
   Sweep sw;
-  if (sweep_define(&sw, "study seed001", dbpath, 9, kParams, 2, shared, err, sizeof err)) {
+  if (sweep_define(&sw, "study seed001", dbpath, 10, kParams, 2, shared, err, sizeof err)) {
     cli_error("%s", err);
     free(runs);
     runs = NULL;
@@ -1031,15 +1032,16 @@ int study_seed001(int argc, char** argv) {
       snprintf(in, sizeof in, "%s rtol=%s atol=%s", spr_integrator_name(ci.integrator), rt, at);
     else
       snprintf(in, sizeof in, "%s", spr_integrator_name(ci.integrator));
-    const char* v[9] = {spr_gait_name(r->gait),
-                        r->model == SPR_SM_MODEL_II ? "II" : "I",
-                        spr_sm_joint_name(r->loc),
-                        kStiffName[r->ik],
-                        ck,
-                        du,
-                        r->record ? "yes" : "no",
-                        r->group == GROUP_MOUNT ? "mount" : "linear",
-                        in};
+    const char* v[10] = {spr_gait_name(r->gait),
+                         r->model == SPR_SM_MODEL_II ? "II" : "I",
+                         spr_sm_joint_name(r->loc),
+                         kStiffName[r->ik],
+                         ck,
+                         du,
+                         r->record ? "yes" : "no",
+                         r->group == GROUP_MOUNT ? "mount" : "linear",
+                         in,
+                         kTorqueInput};
     if (sweep_add_point(&sw, v) != i) {
       cli_error("out of memory");
       sweep_free(&sw);
@@ -1085,11 +1087,10 @@ int study_seed001(int argc, char** argv) {
         "    after %.3f s; largest drift hip %.1f, knee %.1f, ankle %.1f deg, rms %.1f, %.1f, %.1f deg; seed: it walks "
         "on\n"
         "    at about 0.6 m/s, Fig. 8 close to the input\n",
-        p0.torque_mode == SPR_SM_TORQUE_PD ? "low-passed recorded torques + PD" : "the recorded torques replayed",
-        rw->tq.fell ? "falls" : "stays up", rw->tq.distance, rw->tq.mean_speed, rw->tq.fell ? " until then" : "",
-        rw->tq.t_drift, rw->tq.drift_max[0] * 180 / M_PI, rw->tq.drift_max[1] * 180 / M_PI,
-        rw->tq.drift_max[2] * 180 / M_PI, rw->tq.drift_rms[0] * 180 / M_PI, rw->tq.drift_rms[1] * 180 / M_PI,
-        rw->tq.drift_rms[2] * 180 / M_PI);
+        "feedback on the profile", rw->tq.fell ? "falls" : "stays up", rw->tq.distance, rw->tq.mean_speed,
+        rw->tq.fell ? " until then" : "", rw->tq.t_drift, rw->tq.drift_max[0] * 180 / M_PI,
+        rw->tq.drift_max[1] * 180 / M_PI, rw->tq.drift_max[2] * 180 / M_PI, rw->tq.drift_rms[0] * 180 / M_PI,
+        rw->tq.drift_rms[1] * 180 / M_PI, rw->tq.drift_rms[2] * 180 / M_PI);
     if (rw->tq.fell) printf("    (%s)\n", rw->tq.message);
   }
   if (rr && rr->st == SPR_OK)
@@ -1121,332 +1122,353 @@ int study_seed001(int argc, char** argv) {
     for (int m = 1; m <= 2; m++) print_table((sprGait)g, (sprSmModel)m);
 
   // ---- the findings
-  Finding f[24];
+  Finding f[24], fm[16];
   memset(f, 0, sizeof f);
-  int nf = 0;
-  int kb_total[NBEST][2], kb_knee[NBEST][2]; // 4.2's counts per reading, for the JSON
-  {
-    // 1: "the best location of the compliant element is in the knee joint as it brings greater
-    // benefits to the other joints by reducing the peaks due to the impact with the ground". The
-    // seed's cross analysis uses Ka, Kb and Kc (section 4.2): the verdict is taken there; Kd and
-    // Ke are shown as well. The seed never says how "best" is scored: every reading in kBest is
-    // counted, and the verdict comes from the readings the sentence names (kBest[].meant)
-    int total[NBEST][2] = {{0}}, knee[NBEST][2] = {{0}};
-    char d[NBEST][400] = {""};
-    size_t len[NBEST] = {0};
-    printf("4.2 in detail: which K1 location reduces the other two joints' impact peaks most (mean change %%)\n");
-    for (int g = 0; g < 2; g++)
-      for (int ik = 1; ik < 5; ik++)
-        for (int pw = 0; pw < 2; pw++) {
-          const Run* r0 = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
-          const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik),
-                    *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
-                    *ra = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_ANKLE, ik);
-          if (!r0 || !rh || !rk || !ra || r0->st || rh->st || rk->st || ra->st) continue;
-          const sprWalkResult* rl[3] = {&rh->mo, &rk->mo, &ra->mo};
-          double h = others(&rh->mo, &r0->mo, SPR_SM_HIP, pw), k = others(&rk->mo, &r0->mo, SPR_SM_KNEE, pw),
-                 a = others(&ra->mo, &r0->mo, SPR_SM_ANKLE, pw);
-          printf("  %-7s %s %-6s  hip %+7.1f  knee %+7.1f  ankle %+7.1f  -> %-5s%s\n", g ? "running" : "walking",
-                 kStiffName[ik], pw ? "power" : "torque", h, k, a, kJoint[best_location(0, &r0->mo, rl, pw)],
-                 ik <= 2 ? "" : "   (beyond the seed's 4.2)");
-          for (int b = 0; b < NBEST; b++) {
-            if (!kBest[b].per_quantity && pw) continue; // one case per gait and stiffness
-            int w = best_location(b, &r0->mo, rl, pw), in = ik <= 2;
-            for (int set = 0; set < 2; set++)
-              if (set || in) {
-                total[b][set]++;
-                knee[b][set] += w == SPR_SM_KNEE;
-              }
-            if (in && w != SPR_SM_KNEE && len[b] < sizeof d[b] - 60)
-              len[b] += (size_t)snprintf(d[b] + len[b], sizeof d[b] - len[b], "%s%s %s%s%s: %s", len[b] ? "; " : "",
-                                         g ? "run" : "walk", kStiffName[ik], kBest[b].per_quantity ? " " : "",
-                                         kBest[b].per_quantity ? (pw ? "power" : "torque") : "", kJoint[w]);
-          }
-        }
-    putchar('\n');
-    printf("4.2 under each reading of \"best\" (knee best in n of the cases: the seed's Kb, Kc | all of Kb..Ke)\n");
-    for (int b = 0; b < NBEST; b++)
-      printf("  %-11s %2d of %2d | %2d of %2d  %s%s\n", kBest[b].name, knee[b][0], total[b][0], knee[b][1], total[b][1],
-             kBest[b].what, kBest[b].meant ? "  [the reading the sentence names]" : "");
-    printf(
-        "  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
-        "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined.\n"
-        "   Verdict: holds if the knee is best in every one of the seed's cases under both of those readings, does\n"
-        "   not hold if under neither, cannot be determined if under one only)\n\n");
-    // the verdict: the readings the sentence names, on the seed's cases
-    int nmeant = 0, nall = 0;
-    char det[1300] = ""; // leaves room for the detail's prefix
-    size_t dl = 0;
-    for (int b = 0; b < NBEST; b++) {
-      if (kBest[b].meant) {
-        nmeant++;
-        nall += total[b][0] > 0 && knee[b][0] == total[b][0];
-      }
-      dl += (size_t)snprintf(det + dl, sizeof det - dl, "%s%s %d/%d%s%s%s", b ? "; " : "", kBest[b].name, knee[b][0],
-                             total[b][0], len[b] ? " (best instead: " : "", d[b], len[b] ? ")" : "");
-      if (dl >= sizeof det) dl = sizeof det - 1;
-    }
-    memcpy(kb_total, total, sizeof kb_total);
-    memcpy(kb_knee, knee, sizeof kb_knee);
-    f[nf].text = "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
-    f[nf].section = "4.2";
-    f[nf].quote =
-        "With our research we noted that the best location of the compliant element is in the knee joint as it "
-        "brings greater benefits to the other joints by reducing the peaks due to the impact with the ground.";
-    snprintf(f[nf].detail, sizeof f[nf].detail, "knee best (walk/run x Kb, Kc [x torque/power]) by reading: %s", det);
-    if (nall == nmeant)
-      f[nf].status = FINDING_HOLDS;
-    else if (nall == 0)
-      f[nf].status = FINDING_FAILS;
-    else {
-      f[nf].status = FINDING_UNDETERMINED;
-      snprintf(
-          f[nf].reason, sizeof f[nf].reason,
-          "how the other joints' peaks are combined into \"greater benefits\": the seed never defines it, and the two "
-          "readings disagree here");
-    }
-    nf++;
-  }
-  {
-    // 2: Model II travels less far than Model I: the seed's Fig. 9 is walking with Ka, Kb, Kc
-    // (knee); running is shown as well
-    int total = 0, less = 0, rtotal = 0, rless = 0;
-    char d[512] = "", e[256] = "";
-    size_t len = 0, elen = 0;
-    for (int g = 0; g < 2; g++)
-      for (int ik = 0; ik < 5; ik++) {
-        const Run *a = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
-                  *b = X((sprGait)g, SPR_SM_MODEL_II, SPR_SM_KNEE, ik);
-        if (!a || !b || a->st || b->st) continue;
-        int l = b->mo.distance < a->mo.distance;
-        if (g == SPR_GAIT_WALK && ik <= 2) {
-          total++;
-          less += l;
-          if (len < sizeof d - 60)
-            len += (size_t)snprintf(d + len, sizeof d - len, "%s%s %.2f vs %.2f m", len ? ", " : "", kStiffName[ik],
-                                    b->mo.distance, a->mo.distance);
-        } else {
-          rtotal++;
-          rless += l;
-          if (!l && elen < sizeof e - 60)
-            elen += (size_t)snprintf(e + elen, sizeof e - elen, "%s%s %s %.2f vs %.2f m", elen ? ", " : "",
-                                     g ? "run" : "walk", kStiffName[ik], b->mo.distance, a->mo.distance);
-        }
-      }
-    f[nf].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
-    f[nf].section = "4.3";
-    f[nf].quote =
-        "It is possible to note how the performances of the Model II are inferior respect to the ones of the Model I.";
-    f[nf].status = finding_status(total > 0 && less == total);
-    snprintf(f[nf].detail, sizeof f[nf].detail,
-             "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
-             "running): shorter in %d of %d%s%s",
-             less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
-    nf++;
-  }
-  {
-    // 4.4, sentence by sentence: running, Model I, K1 in the knee at Kc, Kd, Ke
-    const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2),
-              *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
-              *e = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
-    if (c && dd && e && !c->st && !dd->st && !e->st) {
-      double g1 = pct(dd->mo.distance, c->mo.distance), g2 = pct(e->mo.distance, dd->mo.distance);
-      const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2),
-                *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
-                *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
-      int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
-      char base[400];
-      snprintf(base, sizeof base,
-               "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%) (Model II: Kc %.2f, Kd %.2f, "
-               "Ke %.2f m)",
-               c->mo.distance, dd->mo.distance, g1, e->mo.distance, g2, have2 ? c2->mo.distance : NAN,
-               have2 ? d2->mo.distance : NAN, have2 ? e2->mo.distance : NAN);
-      // the same with K1 as the mount (travel 700 N / K, compression only): a sensitivity row
-      const Run *cm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, g_contact_k0),
-                *dm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, g_contact_k0),
-                *em = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, g_contact_k0);
-      char mount[200] = "";
-      if (cm && dm && em && !cm->st && !dm->st && !em->st)
-        snprintf(mount, sizeof mount,
-                 "; K1 as the mount (stop at 700 N, compression only; sensitivity): Kc %.2f, Kd %.2f, "
-                 "Ke %.2f m",
-                 cm->mo.distance, dm->mo.distance, em->mo.distance);
-      Finding* fx = &f[nf++];
-      fx->section = "4.4";
-      fx->text = "4.4: a lower knee stiffness lets the runner go further (Kc -> Kd -> Ke)";
-      fx->quote = "From **Figure 10**, we can notice that a lower stiffness allows the robot to go further.";
-      fx->status = finding_status(g1 > 0 && g2 > 0);
-      snprintf(fx->detail, sizeof fx->detail, "%s%s", base, mount);
-      fx = &f[nf++];
-      fx->section = "4.4";
-      fx->text = "4.4: with Ke (17,500 N/m) the runner travels about 25 m in 10 s";
-      fx->quote =
-          "In fact with a stiffness value of $17,500 \\frac{N}{m}$, it can travel a distance of about 25 m in 10 s (of "
-          "simulation).";
-      fx->status = finding_status(fabs(e->mo.distance / 25 - 1) <= kMagTol1);
-      snprintf(fx->detail, sizeof fx->detail, "Ke: %.2f m (criterion: within %.0f %% of 25 m)", e->mo.distance,
-               100 * kMagTol1);
-      fx = &f[nf++];
-      fx->section = "4.4";
-      fx->text = "4.4: with Kd the runner travels more than 25 m in 10 s";
-      fx->quote =
-          "Another indicator that shows how the optimization procedure has almost reached convergence toward an ideal "
-          "value of stiffness is shown in **Figure 10**, where using k_d a travelled distance of more than 25 m in 10 "
-          "s "
-          "of simulation may be reached.";
-      fx->status = finding_status(dd->mo.distance > 25);
-      snprintf(fx->detail, sizeof fx->detail, "Kd: %.2f m", dd->mo.distance);
-      fx = &f[nf++];
-      fx->section = "4.4";
-      fx->text = "4.4: Kc -> Kd changes the distance by about 54 %";
-      fx->quote =
-          "On the other hand, there is a greater difference in the final CoM displacement depending on the use of a "
-          "stiffness equal to K_d or one equal to K_c because we have a percentage change of about 54%.";
-      fx->status = finding_status(fabs(g1 / 54 - 1) <= kMagTol1);
-      snprintf(fx->detail, sizeof fx->detail, "Kc -> Kd: %+.1f %% (criterion: within %.0f %% of +54 %%); %s", g1,
-               100 * kMagTol1, base);
-      fx = &f[nf++];
-      fx->section = "4.4";
-      fx->text = "4.4: below Kd the distance changes by less than 5 %";
-      fx->quote =
-          "It would be useless to go down to lower values because we will get percentage changes in final CoM "
-          "displacement less than 5%.";
-      fx->status = finding_status(fabs(g2) < 5);
-      snprintf(fx->detail, sizeof fx->detail, "Kd -> Ke: %+.1f %%%s", g2, mount);
-    }
-    // 4.4: torque and power near an absolute minimum at Kd (walking and running, knee K1)
+  memset(fm, 0, sizeof fm);
+  int nf = 0, nfm = 0;
+  // 4.2's counts per reading, per drive (0 motion, 1 torque), for the JSON
+  int kb_total[2][NBEST][2], kb_knee[2][NBEST][2];
+  for (int drive = 1; drive >= 0; drive--) {
+    // 4.2-5 on torque input (the basis of the verdicts, as in seed 001 4.2-4.4) and, beside them,
+    // on motion input
+    g_drive = drive;
+    Finding* const F_ = drive ? f : fm;
+    int nf_ = 0;
+    printf("---- 4.2-5 on %s\n\n", drive ? "TORQUE input (the verdicts)" : "motion input (beside them)");
     {
-      int ok = 1, have = 1;
-      char d[600] = "";
+      // 1: "the best location of the compliant element is in the knee joint as it brings greater
+      // benefits to the other joints by reducing the peaks due to the impact with the ground". The
+      // seed's cross analysis uses Ka, Kb and Kc (section 4.2): the verdict is taken there; Kd and
+      // Ke are shown as well. The seed never says how "best" is scored: every reading in kBest is
+      // counted, and the verdict comes from the readings the sentence names (kBest[].meant)
+      int total[NBEST][2] = {{0}}, knee[NBEST][2] = {{0}};
+      char d[NBEST][400] = {""};
+      size_t len[NBEST] = {0};
+      printf("4.2 in detail: which K1 location reduces the other two joints' impact peaks most (mean change %%)\n");
+      for (int g = 0; g < 2; g++)
+        for (int ik = 1; ik < 5; ik++)
+          for (int pw = 0; pw < 2; pw++) {
+            const Run* r0 = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+            const Run *rh = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_HIP, ik),
+                      *rk = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
+                      *ra = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_ANKLE, ik);
+            if (!r0 || !rh || !rk || !ra || r0->st || rh->st || rk->st || ra->st) continue;
+            const sprWalkResult* rl[3] = {WR(rh), WR(rk), WR(ra)};
+            double h = others(WR(rh), WR(r0), SPR_SM_HIP, pw), k = others(WR(rk), WR(r0), SPR_SM_KNEE, pw),
+                   a = others(WR(ra), WR(r0), SPR_SM_ANKLE, pw);
+            printf("  %-7s %s %-6s  hip %+7.1f  knee %+7.1f  ankle %+7.1f  -> %-5s%s\n", g ? "running" : "walking",
+                   kStiffName[ik], pw ? "power" : "torque", h, k, a, kJoint[best_location(0, WR(r0), rl, pw)],
+                   ik <= 2 ? "" : "   (beyond the seed's 4.2)");
+            for (int b = 0; b < NBEST; b++) {
+              if (!kBest[b].per_quantity && pw) continue; // one case per gait and stiffness
+              int w = best_location(b, WR(r0), rl, pw), in = ik <= 2;
+              for (int set = 0; set < 2; set++)
+                if (set || in) {
+                  total[b][set]++;
+                  knee[b][set] += w == SPR_SM_KNEE;
+                }
+              if (in && w != SPR_SM_KNEE && len[b] < sizeof d[b] - 60)
+                len[b] += (size_t)snprintf(d[b] + len[b], sizeof d[b] - len[b], "%s%s %s%s%s: %s", len[b] ? "; " : "",
+                                           g ? "run" : "walk", kStiffName[ik], kBest[b].per_quantity ? " " : "",
+                                           kBest[b].per_quantity ? (pw ? "power" : "torque") : "", kJoint[w]);
+            }
+          }
+      putchar('\n');
+      printf("4.2 under each reading of \"best\" (knee best in n of the cases: the seed's Kb, Kc | all of Kb..Ke)\n");
+      for (int b = 0; b < NBEST; b++)
+        printf("  %-11s %2d of %2d | %2d of %2d  %s%s\n", kBest[b].name, knee[b][0], total[b][0], knee[b][1],
+               total[b][1], kBest[b].what, kBest[b].meant ? "  [the reading the sentence names]" : "");
+      printf(
+          "  (the sentence credits the knee with \"greater benefits to the other joints by reducing the peaks\": the\n"
+          "   other joints' impact peaks, as torque and power; it does not say how the two other joints are combined.\n"
+          "   Verdict: holds if the knee is best in every one of the seed's cases under both of those readings, does\n"
+          "   not hold if under neither, cannot be determined if under one only)\n\n");
+      // the verdict: the readings the sentence names, on the seed's cases
+      int nmeant = 0, nall = 0;
+      char det[1300] = ""; // leaves room for the detail's prefix
       size_t dl = 0;
+      for (int b = 0; b < NBEST; b++) {
+        if (kBest[b].meant) {
+          nmeant++;
+          nall += total[b][0] > 0 && knee[b][0] == total[b][0];
+        }
+        dl += (size_t)snprintf(det + dl, sizeof det - dl, "%s%s %d/%d%s%s%s", b ? "; " : "", kBest[b].name, knee[b][0],
+                               total[b][0], len[b] ? " (best instead: " : "", d[b], len[b] ? ")" : "");
+        if (dl >= sizeof det) dl = sizeof det - 1;
+      }
+      memcpy(kb_total[drive], total, sizeof kb_total[drive]);
+      memcpy(kb_knee[drive], knee, sizeof kb_knee[drive]);
+      F_[nf_].text =
+          "4.2: knee compliance reduces the impact peaks at the other joints more than hip or ankle compliance";
+      F_[nf_].section = "4.2";
+      F_[nf_].quote =
+          "With our research we noted that the best location of the compliant element is in the knee joint as it "
+          "brings greater benefits to the other joints by reducing the peaks due to the impact with the ground.";
+      snprintf(F_[nf_].detail, sizeof F_[nf_].detail, "knee best (walk/run x Kb, Kc [x torque/power]) by reading: %s",
+               det);
+      if (nall == nmeant)
+        F_[nf_].status = FINDING_HOLDS;
+      else if (nall == 0)
+        F_[nf_].status = FINDING_FAILS;
+      else {
+        F_[nf_].status = FINDING_UNDETERMINED;
+        snprintf(F_[nf_].reason, sizeof F_[nf_].reason,
+                 "how the other joints' peaks are combined into \"greater benefits\": the seed never defines it, and "
+                 "the two "
+                 "readings disagree here");
+      }
+      nf_++;
+    }
+    {
+      // 2: Model II travels less far than Model I: the seed's Fig. 9 is walking with Ka, Kb, Kc
+      // (knee); running is shown as well
+      int total = 0, less = 0, rtotal = 0, rless = 0;
+      char d[512] = "", e[256] = "";
+      size_t len = 0, elen = 0;
       for (int g = 0; g < 2; g++)
-        for (int pw = 0; pw < 2; pw++) {
-          double v[5], lo = INFINITY;
-          for (int ik = 0; ik < 5; ik++) {
-            const Run* r = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik);
-            if (!r || r->st) {
-              have = 0;
-              v[ik] = NAN;
-              continue;
-            }
-            const double* q = pw ? r->mo.impact_power : r->mo.impact_torque;
-            v[ik] = fmax(fmax(q[0], q[1]), q[2]);
-            lo = fmin(lo, v[ik]);
+        for (int ik = 0; ik < 5; ik++) {
+          const Run *a = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik),
+                    *b = X((sprGait)g, SPR_SM_MODEL_II, SPR_SM_KNEE, ik);
+          if (!a || !b || a->st || b->st) continue;
+          int l = WR(b)->distance < WR(a)->distance;
+          if (g == SPR_GAIT_WALK && ik <= 2) {
+            total++;
+            less += l;
+            if (len < sizeof d - 60)
+              len += (size_t)snprintf(d + len, sizeof d - len, "%s%s %.2f vs %.2f m", len ? ", " : "", kStiffName[ik],
+                                      WR(b)->distance, WR(a)->distance);
+          } else {
+            rtotal++;
+            rless += l;
+            if (!l && elen < sizeof e - 60)
+              elen += (size_t)snprintf(e + elen, sizeof e - elen, "%s%s %s %.2f vs %.2f m", elen ? ", " : "",
+                                       g ? "run" : "walk", kStiffName[ik], WR(b)->distance, WR(a)->distance);
           }
-          ok &= v[3] <= 1.1 * lo;
-          if (dl < sizeof d - 120)
-            dl += (size_t)snprintf(d + dl, sizeof d - dl, "%s%s %s Ka..Ke %.0f/%.0f/%.0f/%.0f/%.0f", dl ? "; " : "",
-                                   g ? "run" : "walk", pw ? "power W" : "torque N m", v[0], v[1], v[2], v[3], v[4]);
         }
-      if (have) {
-        Finding* fx = &f[nf++];
-        fx->section = "4.4";
-        fx->text =
-            "4.4: the joints' impact torque and power are close to an absolute minimum at Kd (walking and running)";
-        fx->quote =
-            "If we observe the torque and power trends at the robot joints as a function of the compliant element "
-            "stiffness value in the knee joint, we can notice that for the stiffness value corresponding to K_d with "
-            "presence of damping, we are close to an absolute minimum both for walking and running gait.";
-        fx->status = finding_status(ok);
-        snprintf(fx->detail, sizeof fx->detail,
-                 "largest impact peak over the joints, K1 in the knee: %s (criterion: Kd within "
-                 "10 %% of the least in all four)",
-                 d);
-      }
+      F_[nf_].text = "4.3: Model II travels less far than Model I (walking, knee K1 Ka, Kb, Kc: Fig. 9)";
+      F_[nf_].section = "4.3";
+      F_[nf_].quote =
+          "It is possible to note how the performances of the Model II are inferior respect to the ones of the Model "
+          "I.";
+      F_[nf_].status = finding_status(total > 0 && less == total);
+      snprintf(F_[nf_].detail, sizeof F_[nf_].detail,
+               "Model II shorter in %d of %d (II vs I: %s); beyond Fig. 9 (walking Kd, Ke; "
+               "running): shorter in %d of %d%s%s",
+               less, total, d, rless, rtotal, elen ? ", longer in " : "", e);
+      nf_++;
     }
-    // 4.3: the 10 s walking distances of Fig. 9 (Model I, knee)
     {
-      const Run *ka = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
-                *kb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
-                *wc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
-      if (ka && kb && wc && !ka->st && !kb->st && !wc->st) {
-        Finding* fx = &f[nf++];
-        fx->section = "4.3";
-        fx->text = "4.3: walking 10 s, Model I travels under 5 m with Ka or Kb and over 5 m with Kc (knee)";
-        fx->quote =
-            "In 10 s, if $K_1 = K_a$ (or $K_1 = K_b$) the CoM of the Model I travels a distance of minus than 5 m; on "
-            "the "
-            "contrary, using $K_1 = K_c$ the travelled distance is more than 5 m.";
-        fx->status = finding_status(ka->mo.distance < 5 && kb->mo.distance < 5 && wc->mo.distance > 5);
-        snprintf(fx->detail, sizeof fx->detail, "Ka %.2f m, Kb %.2f m, Kc %.2f m", ka->mo.distance, kb->mo.distance,
-                 wc->mo.distance);
-      }
-    }
-    // 4.4: "a significant reduction in energy expenditure" with the compliant knee, read as the
-    // drives' positive work per metre against the rigid runner's; and 5: speed from the stiffness
-    // alone, the input unchanged
-    {
-      const Run *r0 = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
-                *re = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
-      if (r0 && re && !r0->st && !re->st) {
-        double w0 = r0->mo.work_positive / r0->mo.distance, we = re->mo.work_positive / re->mo.distance;
-        Finding* fx = &f[nf++];
+      // 4.4, sentence by sentence: running, Model I, K1 in the knee at Kc, Kd, Ke
+      const Run *c = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2),
+                *dd = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3),
+                *e = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+      if (c && dd && e && !c->st && !dd->st && !e->st) {
+        double g1 = pct(WR(dd)->distance, WR(c)->distance), g2 = pct(WR(e)->distance, WR(dd)->distance);
+        const Run *c2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 2),
+                  *d2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 3),
+                  *e2 = X(SPR_GAIT_RUN, SPR_SM_MODEL_II, SPR_SM_KNEE, 4);
+        int have2 = c2 && d2 && e2 && !c2->st && !d2->st && !e2->st;
+        char base[400];
+        snprintf(base, sizeof base,
+                 "Model I: Kc %.2f m, Kd %.2f m (%+.1f %%), Ke %.2f m (%+.1f %%) (Model II: Kc %.2f, Kd %.2f, "
+                 "Ke %.2f m)",
+                 WR(c)->distance, WR(dd)->distance, g1, WR(e)->distance, g2, have2 ? WR(c2)->distance : NAN,
+                 have2 ? WR(d2)->distance : NAN, have2 ? WR(e2)->distance : NAN);
+        // the same with K1 as the mount (travel 700 N / K, compression only): a sensitivity row
+        const Run *cm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2, g_contact_k0),
+                  *dm = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, g_contact_k0),
+                  *em = find(GROUP_MOUNT, SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, g_contact_k0);
+        char mount[200] = "";
+        if (cm && dm && em && !cm->st && !dm->st && !em->st)
+          snprintf(mount, sizeof mount,
+                   "; K1 as the mount (stop at 700 N, compression only; sensitivity): Kc %.2f, Kd %.2f, "
+                   "Ke %.2f m",
+                   WR(cm)->distance, WR(dm)->distance, WR(em)->distance);
+        Finding* fx = &F_[nf_++];
         fx->section = "4.4";
-        fx->text = "4.4: the compliant knee (Ke) runs with a significant reduction in energy expenditure";
+        fx->text = "4.4: a lower knee stiffness lets the runner go further (Kc -> Kd -> Ke)";
+        fx->quote = "From **Figure 10**, we can notice that a lower stiffness allows the robot to go further.";
+        fx->status = finding_status(g1 > 0 && g2 > 0);
+        snprintf(fx->detail, sizeof fx->detail, "%s%s", base, mount);
+        fx = &F_[nf_++];
+        fx->section = "4.4";
+        fx->text = "4.4: with Ke (17,500 N/m) the runner travels about 25 m in 10 s";
         fx->quote =
-            "This confirms how a compliant element in the knee joint let us to obtain better performance with a "
-            "significant reduction in energy expenditure.";
-        fx->status = finding_status(we < 0.9 * w0 && re->mo.distance > r0->mo.distance);
-        snprintf(
-            fx->detail, sizeof fx->detail,
-            "running, Model I: drives' positive work %.0f J over %.2f m (%.0f J/m) with "
-            "knee Ke, %.0f J over %.2f m (%.0f J/m) rigid (criterion: at least 10 %% less work per metre and a longer "
-            "run; energy expenditure read as the drives' positive work)",
-            re->mo.work_positive, re->mo.distance, we, r0->mo.work_positive, r0->mo.distance, w0);
+            "In fact with a stiffness value of $17,500 \\frac{N}{m}$, it can travel a distance of about 25 m in 10 s "
+            "(of "
+            "simulation).";
+        fx->status = finding_status(fabs(WR(e)->distance / 25 - 1) <= kMagTol1);
+        snprintf(fx->detail, sizeof fx->detail, "Ke: %.2f m (criterion: within %.0f %% of 25 m)", WR(e)->distance,
+                 100 * kMagTol1);
+        fx = &F_[nf_++];
+        fx->section = "4.4";
+        fx->text = "4.4: with Kd the runner travels more than 25 m in 10 s";
+        fx->quote =
+            "Another indicator that shows how the optimization procedure has almost reached convergence toward an "
+            "ideal "
+            "value of stiffness is shown in **Figure 10**, where using k_d a travelled distance of more than 25 m in "
+            "10 "
+            "s "
+            "of simulation may be reached.";
+        fx->status = finding_status(WR(dd)->distance > 25);
+        snprintf(fx->detail, sizeof fx->detail, "Kd: %.2f m", WR(dd)->distance);
+        fx = &F_[nf_++];
+        fx->section = "4.4";
+        fx->text = "4.4: Kc -> Kd changes the distance by about 54 %";
+        fx->quote =
+            "On the other hand, there is a greater difference in the final CoM displacement depending on the use of a "
+            "stiffness equal to K_d or one equal to K_c because we have a percentage change of about 54%.";
+        fx->status = finding_status(fabs(g1 / 54 - 1) <= kMagTol1);
+        snprintf(fx->detail, sizeof fx->detail, "Kc -> Kd: %+.1f %% (criterion: within %.0f %% of +54 %%); %s", g1,
+                 100 * kMagTol1, base);
+        fx = &F_[nf_++];
+        fx->section = "4.4";
+        fx->text = "4.4: below Kd the distance changes by less than 5 %";
+        fx->quote =
+            "It would be useless to go down to lower values because we will get percentage changes in final CoM "
+            "displacement less than 5%.";
+        fx->status = finding_status(fabs(g2) < 5);
+        snprintf(fx->detail, sizeof fx->detail, "Kd -> Ke: %+.1f %%%s", g2, mount);
       }
-      const Run* w0r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
-      if (w0r && !w0r->st && r0 && !r0->st) {
-        double best[2] = {0, 0};
-        const char* at[2] = {"", ""};
-        static const char* const kLoc[3] = {"hip", "knee", "ankle"};
+      // 4.4: torque and power near an absolute minimum at Kd (walking and running, knee K1)
+      {
+        int ok = 1, have = 1;
+        char d[600] = "";
+        size_t dl = 0;
         for (int g = 0; g < 2; g++)
-          for (int j = 0; j < 3; j++)
-            for (int ik = 1; ik < 5; ik++) {
-              const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, ik);
-              if (r && !r->st && r->mo.mean_speed > best[g]) best[g] = r->mo.mean_speed, at[g] = kLoc[j];
+          for (int pw = 0; pw < 2; pw++) {
+            double v[5], lo = INFINITY;
+            for (int ik = 0; ik < 5; ik++) {
+              const Run* r = X((sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, ik);
+              if (!r || r->st) {
+                have = 0;
+                v[ik] = NAN;
+                continue;
+              }
+              const double* q = pw ? WR(r)->impact_power : WR(r)->impact_torque;
+              v[ik] = fmax(fmax(q[0], q[1]), q[2]);
+              lo = fmin(lo, v[ik]);
             }
-        Finding* fx = &f[nf++];
-        fx->section = "5";
-        fx->text = "5: the robot can walk and run faster by changing only the joints' stiffness and damping";
-        fx->quote =
-            "We performed also comparison of different stiffness and damping coefficients, underlining some good "
-            "values and how the robot may increase its speed without modifying the input to the actuators but only "
-            "modifying the stiffness and damping value of the joints.";
-        fx->status = finding_status(best[0] > w0r->mo.mean_speed && best[1] > r0->mo.mean_speed);
-        snprintf(fx->detail, sizeof fx->detail,
-                 "fastest compliant K1 (Kb..Ke, any joint): walking %.3f m/s (%s) against rigid "
-                 "%.3f, running %.3f m/s (%s) against rigid %.3f",
-                 best[0], at[0], w0r->mo.mean_speed, best[1], at[1], r0->mo.mean_speed);
-      }
-    }
-    // 5: the knee's compliance raises the performance (the distance) more than the hip's or ankle's
-    {
-      int ok = 1, have = 1;
-      double dist[2][3];
-      for (int g = 0; g < 2; g++)
-        for (int j = 0; j < 3; j++) {
-          const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, 2);
-          if (!r || r->st) have = 0;
-          dist[g][j] = r && !r->st ? r->mo.distance : NAN;
+            ok &= v[3] <= 1.1 * lo;
+            if (dl < sizeof d - 120)
+              dl += (size_t)snprintf(d + dl, sizeof d - dl, "%s%s %s Ka..Ke %.0f/%.0f/%.0f/%.0f/%.0f", dl ? "; " : "",
+                                     g ? "run" : "walk", pw ? "power W" : "torque N m", v[0], v[1], v[2], v[3], v[4]);
+          }
+        if (have) {
+          Finding* fx = &F_[nf_++];
+          fx->section = "4.4";
+          fx->text =
+              "4.4: the joints' impact torque and power are close to an absolute minimum at Kd (walking and running)";
+          fx->quote =
+              "If we observe the torque and power trends at the robot joints as a function of the compliant element "
+              "stiffness value in the knee joint, we can notice that for the stiffness value corresponding to K_d with "
+              "presence of damping, we are close to an absolute minimum both for walking and running gait.";
+          fx->status = finding_status(ok);
+          snprintf(fx->detail, sizeof fx->detail,
+                   "largest impact peak over the joints, K1 in the knee: %s (criterion: Kd within "
+                   "10 %% of the least in all four)",
+                   d);
         }
-      for (int g = 0; g < 2; g++)
-        ok &= dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_HIP] && dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_ANKLE];
-      if (have) {
-        Finding* fx = &f[nf++];
-        fx->section = "5";
-        fx->text = "5: compliance in the knee raises the performance more than in the hip or the ankle";
-        fx->quote =
-            "In particular, the robot performances are increased more including the compliance in the knee joint "
-            "respect "
-            "to include the compliance in hip and ankle.";
-        fx->status = finding_status(ok);
-        snprintf(
-            fx->detail, sizeof fx->detail,
-            "distance in 10 s with K1 = Kc at the hip / knee / ankle: walking %.2f / %.2f / "
-            "%.2f m, running %.2f / %.2f / %.2f m (performance read as the distance, the seed's measure in 4.3-4.4)",
-            dist[0][0], dist[0][1], dist[0][2], dist[1][0], dist[1][1], dist[1][2]);
+      }
+      // 4.3: the 10 s walking distances of Fig. 9 (Model I, knee)
+      {
+        const Run *ka = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
+                  *kb = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 1),
+                  *wc = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
+        if (ka && kb && wc && !ka->st && !kb->st && !wc->st) {
+          Finding* fx = &F_[nf_++];
+          fx->section = "4.3";
+          fx->text = "4.3: walking 10 s, Model I travels under 5 m with Ka or Kb and over 5 m with Kc (knee)";
+          fx->quote =
+              "In 10 s, if $K_1 = K_a$ (or $K_1 = K_b$) the CoM of the Model I travels a distance of minus than 5 m; "
+              "on "
+              "the "
+              "contrary, using $K_1 = K_c$ the travelled distance is more than 5 m.";
+          fx->status = finding_status(WR(ka)->distance < 5 && WR(kb)->distance < 5 && WR(wc)->distance > 5);
+          snprintf(fx->detail, sizeof fx->detail, "Ka %.2f m, Kb %.2f m, Kc %.2f m", WR(ka)->distance, WR(kb)->distance,
+                   WR(wc)->distance);
+        }
+      }
+      // 4.4: "a significant reduction in energy expenditure" with the compliant knee, read as the
+      // drives' positive work per metre against the rigid runner's; and 5: speed from the stiffness
+      // alone, the input unchanged
+      {
+        const Run *r0 = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_NONE, 0),
+                  *re = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 4);
+        if (r0 && re && !r0->st && !re->st) {
+          double w0 = WR(r0)->work_positive / WR(r0)->distance, we = WR(re)->work_positive / WR(re)->distance;
+          Finding* fx = &F_[nf_++];
+          fx->section = "4.4";
+          fx->text = "4.4: the compliant knee (Ke) runs with a significant reduction in energy expenditure";
+          fx->quote =
+              "This confirms how a compliant element in the knee joint let us to obtain better performance with a "
+              "significant reduction in energy expenditure.";
+          fx->status = finding_status(we < 0.9 * w0 && WR(re)->distance > WR(r0)->distance);
+          snprintf(fx->detail, sizeof fx->detail,
+                   "running, Model I: drives' positive work %.0f J over %.2f m (%.0f J/m) with "
+                   "knee Ke, %.0f J over %.2f m (%.0f J/m) rigid (criterion: at least 10 %% less work per metre and a "
+                   "longer "
+                   "run; energy expenditure read as the drives' positive work)",
+                   WR(re)->work_positive, WR(re)->distance, we, WR(r0)->work_positive, WR(r0)->distance, w0);
+        }
+        const Run* w0r = X(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, 0);
+        if (w0r && !w0r->st && r0 && !r0->st) {
+          double best[2] = {0, 0};
+          const char* at[2] = {"", ""};
+          static const char* const kLoc[3] = {"hip", "knee", "ankle"};
+          for (int g = 0; g < 2; g++)
+            for (int j = 0; j < 3; j++)
+              for (int ik = 1; ik < 5; ik++) {
+                const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, ik);
+                if (r && !r->st && WR(r)->mean_speed > best[g]) best[g] = WR(r)->mean_speed, at[g] = kLoc[j];
+              }
+          Finding* fx = &F_[nf_++];
+          fx->section = "5";
+          fx->text = "5: the robot can walk and run faster by changing only the joints' stiffness and damping";
+          fx->quote =
+              "We performed also comparison of different stiffness and damping coefficients, underlining some good "
+              "values and how the robot may increase its speed without modifying the input to the actuators but only "
+              "modifying the stiffness and damping value of the joints.";
+          fx->status = finding_status(best[0] > WR(w0r)->mean_speed && best[1] > WR(r0)->mean_speed);
+          snprintf(fx->detail, sizeof fx->detail,
+                   "fastest compliant K1 (Kb..Ke, any joint): walking %.3f m/s (%s) against rigid "
+                   "%.3f, running %.3f m/s (%s) against rigid %.3f",
+                   best[0], at[0], WR(w0r)->mean_speed, best[1], at[1], WR(r0)->mean_speed);
+        }
+      }
+      // 5: the knee's compliance raises the performance (the distance) more than the hip's or ankle's
+      {
+        int ok = 1, have = 1;
+        double dist[2][3];
+        for (int g = 0; g < 2; g++)
+          for (int j = 0; j < 3; j++) {
+            const Run* r = X((sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)j, 2);
+            if (!r || r->st) have = 0;
+            dist[g][j] = r && !r->st ? WR(r)->distance : NAN;
+          }
+        for (int g = 0; g < 2; g++)
+          ok &= dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_HIP] && dist[g][SPR_SM_KNEE] > dist[g][SPR_SM_ANKLE];
+        if (have) {
+          Finding* fx = &F_[nf_++];
+          fx->section = "5";
+          fx->text = "5: compliance in the knee raises the performance more than in the hip or the ankle";
+          fx->quote =
+              "In particular, the robot performances are increased more including the compliance in the knee joint "
+              "respect "
+              "to include the compliance in hip and ankle.";
+          fx->status = finding_status(ok);
+          snprintf(
+              fx->detail, sizeof fx->detail,
+              "distance in 10 s with K1 = Kc at the hip / knee / ankle: walking %.2f / %.2f / "
+              "%.2f m, running %.2f / %.2f / %.2f m (performance read as the distance, the seed's measure in 4.3-4.4)",
+              dist[0][0], dist[0][1], dist[0][2], dist[1][0], dist[1][1], dist[1][2]);
+        }
       }
     }
+    if (drive)
+      nf = nf_;
+    else
+      nfm = nf_;
   }
   {
     // 4: torque input "reduced the maximum peak torques in the joints" (4.1: walking, Model I, rigid)
@@ -1455,10 +1477,6 @@ int study_seed001(int argc, char** argv) {
     f[nf].text = "4.1: torque input (the input kinematics as output) lowers the maximum peak joint torque";
     f[nf].section = "4.1";
     f[nf].quote = kQuoteTorqueInput;
-    f[nf].basis = BASIS_FITTED;
-    f[nf].fitted =
-        "torque input is defined as the motion-input run's own joint torques, low-passed (plus a PD about the "
-        "profile): lower peaks follow from the low-pass by construction";
     if (rw && !rw->st) {
       const sprWalkResult *a = &rw->mo, *b = &rw->tq;
       double ma = 0, mb = 0;
@@ -1475,7 +1493,7 @@ int study_seed001(int argc, char** argv) {
                pct(b->peak_torque[2], a->peak_torque[2]), b->impact_torque[0], a->impact_torque[0], b->impact_torque[1],
                a->impact_torque[1], b->impact_torque[2], a->impact_torque[2],
                b->fell ? "falls" : "stays up for the whole run", b->t_end, b->drift_rms[0] * 180 / M_PI,
-               b->drift_rms[1] * 180 / M_PI, b->drift_rms[2] * 180 / M_PI, spr_sm_torque_mode_name(p0.torque_mode));
+               b->drift_rms[1] * 180 / M_PI, b->drift_rms[2] * 180 / M_PI, "feedback");
     } else {
       f[nf].status = finding_status(0);
       snprintf(f[nf].detail, sizeof f[nf].detail, "runs missing");
@@ -1510,10 +1528,18 @@ int study_seed001(int argc, char** argv) {
     snprintf(fx->detail, sizeof fx->detail, "%.3f m/s (criterion: within %.0f %%)", rw->mo.mean_speed, 100 * kMagTol1);
   }
   for (int i = 0; i < nf; i++)
-    f[i].model =
-        "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear (the mount as a "
-        "sensitivity row)";
-  finding_print_all(stdout, "seed 001's findings in sprung's model", f, nf);
+    f[i].model = !strcmp(f[i].section, "4.1")
+                     ? "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear"
+                     : "TORQUE input (seed 001 4.2-4.4): feedback on the profile, kp 5000/5000/1500 N m/rad, kd "
+                       "150/100/30 N m s/rad, plus the leg's measured load low-passed at 12 stride harmonics; contact "
+                       "1e5 N/m per sphere (swept as sensitivity), K1 linear (the mount as a sensitivity row)";
+  for (int i = 0; i < nfm; i++)
+    fm[i].model =
+        "MOTION input (beside the torque-input verdicts): the angles prescribed; contact 1e5 N/m per sphere, "
+        "K1 linear";
+  finding_print_all(stdout, "seed 001's findings in sprung's model (4.2-5 on torque input)", f, nf);
+  putchar('\n');
+  finding_print_all(stdout, "beside them: 4.2-5 on motion input", fm, nfm);
   putchar('\n');
 
   // ---- the seed's reported values (judged among the findings above) and their errors
@@ -1524,12 +1550,14 @@ int study_seed001(int argc, char** argv) {
     if (rkc && rkd && rke) {
       const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},
                               {"4.1", BASIS_PREDICTED, 0.6, rw->tq.mean_speed},
-                              {"4.4", BASIS_PREDICTED, 25, rke->mo.distance},
-                              {"4.4", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
+                              {"4.4 torque input", BASIS_PREDICTED, 25, rke->tq.distance},
+                              {"4.4 torque input", BASIS_PREDICTED, 54, pct(rkd->tq.distance, rkc->tq.distance)},
+                              {"4.4 motion input", BASIS_PREDICTED, 25, rke->mo.distance},
+                              {"4.4 motion input", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
       compared_print(stdout,
                      "seed 001: |sprung - seed| / seed of its point values (its bounds, < 5 m and > 25 m, are "
                      "findings)",
-                     kFit1, cmp, 4);
+                     kFit1, cmp, 6);
       putchar('\n');
     }
   }
@@ -1543,11 +1571,16 @@ int study_seed001(int argc, char** argv) {
            rw->mo.mean_speed);
     printf("  walking, Ka, torque input: mean CoM speed      seed about 0.6 m/s    sprung %.3f m/s %s %.2f s\n",
            rw->tq.mean_speed, rw->tq.fell ? "until it falls at" : "over", rw->tq.t_end);
-    printf("  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f m, %.2f m\n",
-           rw->mo.distance, wkb->mo.distance);
-    printf("  walking, Model I, 10 s, Kc (knee)              seed over 5 m         sprung %.2f m\n", wkc->mo.distance);
-    printf("  running, Model I, 10 s, Ke (knee)              seed about 25 m       sprung %.2f m\n", rke->mo.distance);
-    printf("  running, Model I, 10 s, Kd (knee)              seed over 25 m        sprung %.2f m\n", rkd->mo.distance);
+    printf("  (distances: torque input, the verdicts' basis | motion input beside)\n");
+    printf(
+        "  walking, Model I, 10 s, Ka and Kb (knee)       seed under 5 m        sprung %.2f, %.2f m | %.2f, %.2f m\n",
+        rw->tq.distance, wkb->tq.distance, rw->mo.distance, wkb->mo.distance);
+    printf("  walking, Model I, 10 s, Kc (knee)              seed over 5 m         sprung %.2f m | %.2f m\n",
+           wkc->tq.distance, wkc->mo.distance);
+    printf("  running, Model I, 10 s, Ke (knee)              seed about 25 m       sprung %.2f m | %.2f m\n",
+           rke->tq.distance, rke->mo.distance);
+    printf("  running, Model I, 10 s, Kd (knee)              seed over 25 m        sprung %.2f m | %.2f m\n",
+           rkd->tq.distance, rkd->mo.distance);
   }
   putchar('\n');
 
@@ -1557,8 +1590,8 @@ int study_seed001(int argc, char** argv) {
         "sensitivity to the contact stiffness (not given by seed 001; preset %.3g N/m per sphere, c fixed at %.3g N "
         "s/m)\n",
         g_contact_k0, p0.contact.c);
-    printf("  %-8s %-5s %-6s %-3s %9s %9s %9s %9s %9s %9s\n", "gait", "model", "K1 at", "K", "k N/m", "dist m",
-           "tq hip", "tq knee", "tq ank", "P knee");
+    printf("  %-8s %-5s %-6s %-3s %9s %9s %9s %9s %9s %9s %10s %7s\n", "gait", "model", "K1 at", "K", "k N/m", "dist m",
+           "tq hip", "tq knee", "tq ank", "P knee", "TQ dist m", "TQ t s");
     const double ks[3] = {kc[0], g_contact_k0, kc[1]};
     for (int g = 0; g < 2; g++)
       for (int row = 0; row < 7; row++) {
@@ -1569,12 +1602,13 @@ int study_seed001(int argc, char** argv) {
         for (int c = 0; c < 3; c++) {
           const Run* r = find(c == 1 ? GROUP_CROSS : GROUP_CONTACT, (sprGait)g, m, loc, ik, ks[c]);
           if (!r || r->st) continue;
-          printf("  %-8s %-5s %-6s %-3s %9.3g %9.2f %9.1f %9.1f %9.1f %9.1f\n", g ? "running" : "walking",
+          printf("  %-8s %-5s %-6s %-3s %9.3g %9.2f %9.1f %9.1f %9.1f %9.1f %10.2f %7.2f\n", g ? "running" : "walking",
                  m == SPR_SM_MODEL_II ? "II" : "I", loc == SPR_SM_NONE ? "none" : kJoint[loc], kStiffName[ik], ks[c],
                  r->mo.distance, r->mo.impact_torque[0], r->mo.impact_torque[1], r->mo.impact_torque[2],
-                 r->mo.impact_power[1]);
+                 r->mo.impact_power[1], r->tq.distance, r->tq.t_end);
         }
       }
+    printf("  (motion input; TQ: torque input's distance and how long it ran)\n");
     // do the findings hold at the other contact stiffnesses?
     printf(
         "  the findings at the other contact stiffnesses (4.2 at Kc: which K1 location reduces the other joints' peaks "
@@ -1684,9 +1718,7 @@ int study_seed001(int argc, char** argv) {
     printf(
         "torque input (%s):\n  %d of %d runs fall%s;\n  the runs end at %.2f to %.2f s; a joint first drifts 5 deg off"
         " its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
-        p0.torque_mode == SPR_SM_TORQUE_PD ? "the recorded torques, low-passed, plus the PD about the profile"
-                                           : "each run's recorded torques replayed, open loop",
-        nfell, ncross, fell, tmin, tmax, dmin, dmax);
+        "feedback on the profile: PD plus the leg's measured load", nfell, ncross, fell, tmin, tmax, dmin, dmax);
   }
 
   // ---- files
@@ -1710,25 +1742,71 @@ int study_seed001(int argc, char** argv) {
     sj_add_num(doc, "dt_run", 5e-5);
     sj_add_num_digits(doc, "contact_k", g_contact_k0, 6);
     sj_add_int(doc, "runs", nruns);
+    sj_add_str(doc, "torque_input", kTorqueInput);
+    sj_add_str(doc, "findings_drive", "4.1 as its sentences say; 4.2-5 on torque input");
     sj_add(doc, "findings", finding_tree(f, nf));
     finding_counts_add(doc, f, nf);
-    cJSON* kb = sj_add_obj(doc, "knee_best"); // 4.2: knee best in n of the seed's Kb, Kc cases | of all Kb..Ke
-    for (int b = 0; b < NBEST; b++) {
-      cJSON* o = sj_add_obj(kb, kBest[b].name);
-      cJSON* sc = sj_add_arr(o, "seed_cases");
-      sj_add_int(sc, NULL, kb_knee[b][0]);
-      sj_add_int(sc, NULL, kb_total[b][0]);
-      cJSON* al = sj_add_arr(o, "all");
-      sj_add_int(al, NULL, kb_knee[b][1]);
-      sj_add_int(al, NULL, kb_total[b][1]);
+    sj_add(doc, "findings_motion_input", finding_tree(fm, nfm));
+    if (contact) {
+      // each case the contact runs repeat: distance in 10 s at k / 3, k, 3 k, torque and motion input;
+      // spread = (largest - smallest) / the mean
+      cJSON* ct = sj_add_arr(doc, "contact_distance");
+      const double ks[3] = {kc[0], g_contact_k0, kc[1]};
+      for (int g = 0; g < 2; g++)
+        for (int row = 0; row < 7; row++) {
+          sprSmModel m = row == 6 ? SPR_SM_MODEL_II : SPR_SM_MODEL_I;
+          sprSmJoint loc = row == 0 || row == 6 ? SPR_SM_NONE : row <= 3 ? (sprSmJoint)(row - 1) : SPR_SM_KNEE;
+          int ik = row == 0 || row == 6 ? 0 : row <= 3 ? 2 : row == 4 ? 3 : 4;
+          if (g == SPR_GAIT_WALK && (row == 4 || row == 5)) continue;
+          const Run* rc3[3];
+          int ok = 1;
+          for (int c = 0; c < 3; c++) {
+            rc3[c] = find(c == 1 ? GROUP_CROSS : GROUP_CONTACT, (sprGait)g, m, loc, ik, ks[c]);
+            ok = ok && rc3[c] && !rc3[c]->st;
+          }
+          if (!ok) continue;
+          cJSON* o = sj_add_obj(ct, NULL);
+          sj_add_str(o, "gait", spr_gait_name((sprGait)g));
+          sj_add_str(o, "model", m == SPR_SM_MODEL_II ? "II" : "I");
+          sj_add_str(o, "compliance", spr_sm_joint_name(loc));
+          sj_add_str(o, "stiffness", kStiffName[ik]);
+          for (int dr = 1; dr >= 0; dr--) {
+            cJSON* a = sj_add_arr(o, dr ? "torque" : "motion");
+            double lo = INFINITY, hi = -INFINITY, sum = 0;
+            for (int c = 0; c < 3; c++) {
+              const sprWalkResult* w = dr ? &rc3[c]->tq : &rc3[c]->mo;
+              sj_add_num_digits(a, NULL, w->distance, 6);
+              lo = fmin(lo, w->distance), hi = fmax(hi, w->distance), sum += w->distance;
+            }
+            sj_add_num_digits(o, dr ? "torque_spread" : "motion_spread", (hi - lo) / (sum / 3), 4);
+          }
+          int full = 1;
+          for (int c = 0; c < 3; c++) full &= !rc3[c]->tq.fell && rc3[c]->tq.t_end >= duration - 1e-6;
+          sj_add_bool(o, "torque_full_run", full);
+        }
+    }
+    // 4.2: knee best in n of the seed's Kb, Kc cases | of all Kb..Ke; torque input, and motion input beside
+    for (int dr = 1; dr >= 0; dr--) {
+      cJSON* kb = sj_add_obj(doc, dr ? "knee_best" : "knee_best_motion_input");
+      for (int b = 0; b < NBEST; b++) {
+        cJSON* o = sj_add_obj(kb, kBest[b].name);
+        cJSON* sc = sj_add_arr(o, "seed_cases");
+        sj_add_int(sc, NULL, kb_knee[dr][b][0]);
+        sj_add_int(sc, NULL, kb_total[dr][b][0]);
+        cJSON* al = sj_add_arr(o, "all");
+        sj_add_int(al, NULL, kb_knee[dr][b][1]);
+        sj_add_int(al, NULL, kb_total[dr][b][1]);
+      }
     }
     if (rw && rke && rkd && X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2)) {
       const Run* rkc = X(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, 2);
       const Compared cmp[] = {{"4.1", BASIS_PREDICTED, 0.9, rw->mo.mean_speed},
                               {"4.1", BASIS_PREDICTED, 0.6, rw->tq.mean_speed},
-                              {"4.4", BASIS_PREDICTED, 25, rke->mo.distance},
-                              {"4.4", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
-      compared_add(doc, kFit1, cmp, 4);
+                              {"4.4 torque input", BASIS_PREDICTED, 25, rke->tq.distance},
+                              {"4.4 torque input", BASIS_PREDICTED, 54, pct(rkd->tq.distance, rkc->tq.distance)},
+                              {"4.4 motion input", BASIS_PREDICTED, 25, rke->mo.distance},
+                              {"4.4 motion input", BASIS_PREDICTED, 54, pct(rkd->mo.distance, rkc->mo.distance)}};
+      compared_add(doc, kFit1, cmp, 6);
     }
     cJSON* sv = sj_add_arr(doc, "seed_values");
     if (rw && wkc && rke && rkd && wkb) {
@@ -1737,14 +1815,22 @@ int study_seed001(int argc, char** argv) {
         const char* what;
         double seed;
         const char* bound;
-      } kSv[7] = {
-          {"walking Ka motion mean speed", 0.9, NULL},         {"walking Ka torque mean speed", 0.6, NULL},
-          {"walking Model I Ka distance 10 s", 0, "< 5"},      {"walking Model I Kb knee distance 10 s", 0, "< 5"},
-          {"walking Model I Kc knee distance 10 s", 0, "> 5"}, {"running Model I Ke knee distance 10 s", 25, NULL},
-          {"running Model I Kd knee distance 10 s", 0, "> 25"}};
-      const double got[7] = {rw->mo.mean_speed, rw->tq.mean_speed, rw->mo.distance, wkb->mo.distance,
-                             wkc->mo.distance,  rke->mo.distance,  rkd->mo.distance};
-      for (int k = 0; k < 7; k++) {
+      } kSv[12] = {{"walking Ka motion mean speed", 0.9, NULL},
+                   {"walking Ka torque mean speed", 0.6, NULL},
+                   {"walking Model I Ka distance 10 s", 0, "< 5"},
+                   {"walking Model I Kb knee distance 10 s", 0, "< 5"},
+                   {"walking Model I Kc knee distance 10 s", 0, "> 5"},
+                   {"running Model I Ke knee distance 10 s", 25, NULL},
+                   {"running Model I Kd knee distance 10 s", 0, "> 25"},
+                   {"torque input: walking Model I Ka distance 10 s", 0, "< 5"},
+                   {"torque input: walking Model I Kb knee distance 10 s", 0, "< 5"},
+                   {"torque input: walking Model I Kc knee distance 10 s", 0, "> 5"},
+                   {"torque input: running Model I Ke knee distance 10 s", 25, NULL},
+                   {"torque input: running Model I Kd knee distance 10 s", 0, "> 25"}};
+      const double got[12] = {rw->mo.mean_speed, rw->tq.mean_speed, rw->mo.distance,  wkb->mo.distance,
+                              wkc->mo.distance,  rke->mo.distance,  rkd->mo.distance, rw->tq.distance,
+                              wkb->tq.distance,  wkc->tq.distance,  rke->tq.distance, rkd->tq.distance};
+      for (int k = 0; k < 12; k++) {
         cJSON* o = sj_add_obj(sv, NULL);
         sj_add_str(o, "what", kSv[k].what);
         if (kSv[k].bound)

@@ -426,7 +426,7 @@ typedef struct {
   StudyCommon c;
   sprDropOptions integ;
   CliIntegrator ci;
-  int calibrate, critical, sensitivity, damping;
+  int calibrate, critical, sensitivity, damping, masses;
   const char* only;
 } Seed003Args;
 
@@ -451,6 +451,11 @@ static const CliOpt kSeed003Opts[] = {
      .off = OFF(damping), // issue 28: fitted spring damping, held-out cases
      .help = "instead of the tables: fit one stretch-proportional spring damping per actuation (tendons on Table IV's "
              "Set 2, b-SEA on Table III's 1 x 87), test it on the held-out cases (DIR/seed003_damping.json)"},
+    {.name = "--masses",
+     .kind = CLI_OPT_FLAG,
+     .off = OFF(masses),
+     .help = "instead of the tables: fit the thigh and shank masses to Table II's knee and hip lever arms (0.05 and "
+             "0.15 m rows), test them on its 0.10 m row and Table III's hip torques (DIR/seed003_masses.json)"},
     {.name = "--only",
      .kind = CLI_OPT_STRING,
      .off = OFF(only),
@@ -533,6 +538,7 @@ int study_seed003(int argc, char** argv) {
   }
   if (sensitivity) return study_seed003_sensitivity(&base, dir, only, critical, fresh, jobs);
   if (damping) return study_seed003_damping(&base, dir);
+  if (args.masses) return study_seed003_masses(&base, dir);
   printf(
       "model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
       "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
@@ -1430,6 +1436,29 @@ int study_seed003(int argc, char** argv) {
   sj_add(doc, "findings", finding_tree(f, nf));
   finding_counts_add(doc, f, nf);
   compared_add(doc, kFit3, cmp, ncmp);
+  {
+    // every fitted parameter, the data subset it was fitted on and where its verdicts are tested
+    static const char* const kFits[][3] = {
+        {"mass_scale, contact_share", "Table II: peak GRF and flight phase of the 0.05, 0.10 and 0.15 m rows",
+         "Tables III and IV (every number); Table II's other columns"},
+        {"toe length", "Table II: ankle tau_e,M / GRF of its three rows",
+         "Table II's knee and hip levers; Tables III-IV"},
+        {"bsea_ratio", "Table III: tau_e,J / tau_e,M of the 1 x 87 row (6 torques)",
+         "Table III's 5, 10, 20 x 87 rows; Table IV's hip"},
+        {"tendon hole radii", "III.C's 36 / 19 N m/rad and Table IV's 56 / 56 N m/rad (not among the metrics)",
+         "every Table IV metric"},
+        {"thigh and shank masses (study seed003 --masses, not used here)",
+         "Table II: knee and hip tau_e,M / GRF of the 0.05 and 0.15 m rows",
+         "Table II's 0.10 m row; Table III's hip torques"},
+    };
+    cJSON* fits = sj_add_arr(doc, "fits");
+    for (size_t i = 0; i < sizeof kFits / sizeof kFits[0]; i++) {
+      cJSON* o = sj_add_obj(fits, NULL);
+      sj_add_str(o, "parameter", kFits[i][0]);
+      sj_add_str(o, "data", kFits[i][1]);
+      sj_add_str(o, "held_out", kFits[i][2]);
+    }
+  }
   if (cli_close_out(csv, csv_path) | study_write_json(js, js_path, doc)) rc = CLI_FAIL;
   cJSON_Delete(doc);
 

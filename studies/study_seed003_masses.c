@@ -188,10 +188,13 @@ int study_seed003_masses(const sprBioBipedParams* base, const char* dir) {
     return CLI_FAIL;
   }
   const double ms = base->mass_scale;
-  printf("masses, kg (x mass scale %.4f): thigh %.3f -> %.3f, shank %.3f -> %.3f, trunk %.3f -> %.3f, foot %.3f "
-         "(held); %d drops in the fit\n\n",
-         ms, ms * base->m_thigh, ms * p.m_thigh, ms * base->m_shank, ms * p.m_shank, ms * base->m_trunk,
-         ms * p.m_trunk, ms * p.m_foot, f.evaluations);
+  printf(
+      "masses, kg (x mass scale %.4f): thigh %.3f -> %.3f, shank %.3f -> %.3f, trunk %.3f -> %.3f, foot %.3f "
+      "(held)%s; %d drops in the fit\n\n",
+      ms, ms * base->m_thigh, ms * p.m_thigh, ms * base->m_shank, ms * p.m_shank, ms * base->m_trunk, ms * p.m_trunk,
+      ms * p.m_foot,
+      p.m_trunk <= 0.1001 * f.total ? " (the trunk at its bound, 10 % of the total: the levers ask for more)" : "",
+      f.evaluations);
   printf("  %-26s %8s %9s %9s %7s\n", "number", "paper", "before", "fitted", "basis");
   static const char* const kJ[2] = {"knee", "hip"};
   for (int i = 0; i < 3; i++)
@@ -215,7 +218,8 @@ int study_seed003_masses(const sprBioBipedParams* base, const char* dir) {
   // findings: the fitted rows' levers agree by construction; the held-out ones are the test
   Finding fx[2];
   memset(fx, 0, sizeof fx);
-  static const char* kQ2 = "SIMULATION RESULTS FOR PASSIVE REBOUND WITH THE STIFF ROBOT DROPPED FROM DIFFERENT HEIGHTS.";
+  static const char* kQ2 =
+      "SIMULATION RESULTS FOR PASSIVE REBOUND WITH THE STIFF ROBOT DROPPED FROM DIFFERENT HEIGHTS.";
   static const char* kQ3 =
       "Simulation results for passive rebound with the B-SEA robot with varied joint stiffnesses dropped from "
       "$15\\,\\mathrm{cm}$.";
@@ -256,6 +260,7 @@ int study_seed003_masses(const sprBioBipedParams* base, const char* dir) {
   sj_add_str(fit, "data", "Table II rows 0.05 m and 0.15 m: knee and hip tau_e,M / GRF");
   sj_add_str(fit, "held_out", "Table II row 0.10 m (knee and hip levers); Table III hip tau_e,M and tau_e,J");
   sj_add_int(fit, "drops", f.evaluations);
+  sj_add_bool(fit, "at_bound", p.m_trunk <= 0.1001 * f.total);
   cJSON* mo = sj_add_obj(doc, "masses_kg");
   sj_add_num_digits(mo, "thigh", ms * p.m_thigh, 5);
   sj_add_num_digits(mo, "shank", ms * p.m_shank, 5);

@@ -58,8 +58,10 @@ static void test_distance_band_across_contact(void** state) {
     sprGait g;
     sprSmJoint loc;
     double k1;
-  } kCase[] = {{SPR_GAIT_WALK, SPR_SM_NONE, SPR_SM_KA}, {SPR_GAIT_WALK, SPR_SM_KNEE, SPR_SM_KC},
-               {SPR_GAIT_RUN, SPR_SM_NONE, SPR_SM_KA},  {SPR_GAIT_RUN, SPR_SM_KNEE, SPR_SM_KC},
+  } kCase[] = {{SPR_GAIT_WALK, SPR_SM_NONE, SPR_SM_KA},
+               {SPR_GAIT_WALK, SPR_SM_KNEE, SPR_SM_KC},
+               {SPR_GAIT_RUN, SPR_SM_NONE, SPR_SM_KA},
+               {SPR_GAIT_RUN, SPR_SM_KNEE, SPR_SM_KC},
                {SPR_GAIT_RUN, SPR_SM_KNEE, SPR_SM_KE}};
   for (size_t c = 0; c < sizeof kCase / sizeof kCase[0]; c++) {
     double d[3], lo = INFINITY, hi = -INFINITY, sum = 0;

@@ -109,7 +109,7 @@ static const CliOpt kWalkOpts[] = {
      .off = OFF(p.torque_mode),
      .choices = kTorqueModes,
      .help = "torque input: pd adds a low-gain PD about the profile to the motion input's torques; replay applies "
-             "them alone (open loop)",
+             "them alone (open loop); feedback: PD on the profile plus the leg's measured load, no recorded torques",
      .dflt = "pd"},
     {.name = "--pd-kp",
      .kind = CLI_OPT_CUSTOM,

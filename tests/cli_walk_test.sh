@@ -65,7 +65,7 @@ expect 1 "the robot fell at t = " -- walk --mode torque --torque-mode replay --j
 # torque input's default: the PD about the profile, its gains reported; K1 as the mount
 expect 0 "kp 500 / 500 / 150 N m/rad, kd 50 / 30 / 6 N m s/rad" -- walk --mode torque --duration 0.2
 expect 0 "compression only, travel 8 mm to the stop (700 N); the other joints rigid" -- walk --compliance knee --k1-stop-force 700 --k1-sides one --duration 0.05
-expect 2 "--torque-mode 'pid' is unknown (pd, replay)" -- walk --torque-mode pid
+expect 2 "--torque-mode 'pid' is unknown (pd, replay, feedback)" -- walk --torque-mode pid
 expect 2 "--pd-kp '1,2': expected three numbers hip,knee,ankle" -- walk --pd-kp 1,2
 expect 2 "--pd-kd '1,-2,3': gains must be finite and not negative" -- walk --pd-kd 1,-2,3
 expect 2 "--k1-sides 'three' is unknown (one, two)" -- walk --k1-sides three

@@ -68,8 +68,10 @@ static const CliChoice kModels[] = {{"I", SPR_SM_MODEL_I, 0},
                                     {"2", SPR_SM_MODEL_II, 1},
                                     {NULL, 0, 0}};
 static const CliChoice kDrives[] = {{"motion", SPR_SM_MOTION, 0}, {"torque", SPR_SM_TORQUE, 0}, {NULL, 0, 0}};
-static const CliChoice kTorqueModes[] = {
-    {"pd", SPR_SM_TORQUE_PD, 0}, {"replay", SPR_SM_TORQUE_REPLAY, 0}, {NULL, 0, 0}};
+static const CliChoice kTorqueModes[] = {{"pd", SPR_SM_TORQUE_PD, 0},
+                                         {"replay", SPR_SM_TORQUE_REPLAY, 0},
+                                         {"feedback", SPR_SM_TORQUE_FEEDBACK, 0},
+                                         {NULL, 0, 0}};
 static const CliChoice kOnOff[] = {{"on", 1, 0}, {"off", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kSides[] = {{"one", 1, 0}, {"two", 0, 0}, {NULL, 0, 0}};
 static const CliChoice kJoints[] = {{"hip", SPR_SM_HIP, 0},
@@ -107,7 +109,7 @@ static const CliOpt kWalkOpts[] = {
      .off = OFF(p.torque_mode),
      .choices = kTorqueModes,
      .help = "torque input: pd adds a low-gain PD about the profile to the motion input's torques; replay applies "
-             "them alone (open loop)",
+             "them alone (open loop); feedback: PD on the profile plus the leg's measured load, no recorded torques",
      .dflt = "pd"},
     {.name = "--pd-kp",
      .kind = CLI_OPT_CUSTOM,

@@ -27,25 +27,101 @@ HEADERS = ["sprung/sprung.h", "sprung/events.h", "sprung/asat.h", "sprung/tendon
 
 # C helpers compiled into the module: loops that should not cross into Python per step
 SOURCE_EXTRA = r"""
+#include <time.h>
+static double sprpy_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 /* n steps in C (the GIL is released for the whole call); the number done, or -1 - k when step k failed */
 static long sprpy_step_n(const sprModel* m, sprData* d, long n) {
   for (long k = 0; k < n; k++)
     if (spr_step(m, d) != SPR_OK) return -1 - k;
   return n;
 }
+/* The per-Data "in use" flag of the binding (an unsigned long the Data owns): 0 when free, else
+   the pthread_self() of the thread inside a call. Taken by compare-and-swap in C, so step() needs
+   no Python lock; the owner's id in it tells, after an exception, whether the thread still holds it. */
+#include <limits.h>
+#include <pthread.h>
+#define SPRPY_BUSY LONG_MIN
+static unsigned long sprpy_self(void) { return (unsigned long)pthread_self(); }
+/* 1: taken now (release it), 2: this thread holds it already (a re-entry: do not release), 0: another thread does */
+static int sprpy_acquire(unsigned long* flag) {
+  unsigned long free_ = 0, me = sprpy_self();
+  if (__atomic_compare_exchange_n(flag, &free_, me, 0, __ATOMIC_ACQUIRE, __ATOMIC_RELAXED)) return 1;
+  return free_ == me ? 2 : 0;
+}
+static void sprpy_release(unsigned long* flag) { __atomic_store_n(flag, 0UL, __ATOMIC_RELEASE); }
+/* release it if this thread holds it (after an exception in Python) */
+static void sprpy_release_mine(unsigned long* flag) {
+  unsigned long me = sprpy_self();
+  __atomic_compare_exchange_n(flag, &me, 0UL, 0, __ATOMIC_RELEASE, __ATOMIC_RELAXED);
+}
+/* Up to n steps, returning once about `seconds` of wall time have passed, so that Python runs its
+   signal handlers (Ctrl-C) between two calls: the steps done (>= 1 when n >= 1), -1 - k when step
+   k failed, SPRPY_BUSY when another thread holds the flag. The flag is taken (or already held by
+   this thread) and released on return unless the call returns early (fewer than n steps done, no
+   error): then the caller holds it for the calls that go on. The clock is read on a geometric
+   schedule (after the first step, then each time a quarter of the time left is predicted to be used
+   up): a handful of reads per call, whatever the step costs, instead of one per step. */
+static long sprpy_step_for(const sprModel* m, sprData* d, long n, double seconds, unsigned long* flag) {
+  if (!sprpy_acquire(flag)) return SPRPY_BUSY;
+  long done = n;
+  if (n == 1) { /* step(): no clock to read */
+    done = spr_step(m, d) == SPR_OK ? 1 : -1;
+  } else {
+    const double t0 = sprpy_now();
+    long check = 1;
+    for (long k = 0; k < n; k++) {
+      if (spr_step(m, d) != SPR_OK) {
+        done = -1 - k;
+        break;
+      }
+      if (k + 1 == check) {
+        const double el = sprpy_now() - t0;
+        if (el >= seconds) return k + 1; /* early: the caller holds the flag */
+        const double per = el / (double)(k + 1);
+        const double more = per > 0 ? 0.25 * (seconds - el) / per : (double)(k + 1);
+        check = k + 1 + (more < 1 ? 1 : more > 1e9 ? 1000000000L : (long)more);
+      }
+    }
+  }
+  sprpy_release(flag);
+  return done;
+}
+/* a step hook (spr_drop_any's) that asks Python every SPRPY_POLL_SECONDS of wall time whether
+   to go on: sprpy_py_poll takes the GIL, where pending signal handlers run (a KeyboardInterrupt
+   makes it return 1, which stops the run at a step boundary). user: a double, the next poll's
+   time (0 at the start). */
+#define SPRPY_POLL_SECONDS 0.05
+static int sprpy_py_poll(void); /* extern "Python": cffi defines it after this source */
+static int sprpy_poll_hook(const sprModel* m, sprData* d, void* user) {
+  double* next = (double*)user;
+  (void)m;
+  (void)d;
+  const double now = sprpy_now();
+  if (now < *next) return 0;
+  *next = now + SPRPY_POLL_SECONDS;
+  return sprpy_py_poll();
+}
 /* seconds of wall time for n steps of a plain C loop over spr_step (the benchmark's reference) */
-#include <time.h>
 static double sprpy_time_c_loop(const sprModel* m, sprData* d, long n) {
-  struct timespec a, b;
-  clock_gettime(CLOCK_MONOTONIC, &a);
+  const double a = sprpy_now();
   for (long k = 0; k < n; k++)
     if (spr_step(m, d) != SPR_OK) return -1;
-  clock_gettime(CLOCK_MONOTONIC, &b);
-  return (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+  return sprpy_now() - a;
 }
 """
 CDEF_EXTRA = """
 long sprpy_step_n(const sprModel* m, sprData* d, long n);
+#define SPRPY_BUSY ...
+int sprpy_acquire(unsigned long* flag);
+void sprpy_release(unsigned long* flag);
+void sprpy_release_mine(unsigned long* flag);
+long sprpy_step_for(const sprModel* m, sprData* d, long n, double seconds, unsigned long* flag);
+extern "Python" int sprpy_py_poll(void);
+int sprpy_poll_hook(const sprModel* m, sprData* d, void* user);
 double sprpy_time_c_loop(const sprModel* m, sprData* d, long n);
 """
 

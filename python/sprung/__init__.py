@@ -4,6 +4,12 @@ A thin layer over the C library (libsprung, libsprung_models) through a compiled
 the state arrays are NumPy views on the C arrays (no copies), every call into C releases the
 GIL, and errors arrive as sprung.Error carrying the C library's message.
 
+Long calls stop on Ctrl-C: Data.step (and run_until) runs in slices of about 50 ms of wall time
+with Python's signal check between them, sprung.drop asks Python every 50 ms, and the models'
+runs (biobiped.drop, walk) are waited for in a way Ctrl-C interrupts; each raises
+KeyboardInterrupt within about 50 ms. One Data is used by one thread at a time: a call on a Data
+that another thread is inside raises RuntimeError (see Data).
+
     import sprung
     data = sprung.load_urdf("biped7.urdf").compile().data()
     data.step(1000); print(data.time, data.q)
@@ -12,6 +18,7 @@ Units are SI throughout (m, kg, s, rad, N, N m, J).
 """
 import math
 import os
+import threading
 import warnings
 
 import numpy as np
@@ -53,6 +60,53 @@ def _errbuf():
 def _check(status, what):
     if status != lib.SPR_OK:
         raise Error("%s: %s" % (what, ffi.string(lib.spr_status_string(status)).decode()))
+
+
+# ---------------------------------------------------------------- Ctrl-C in long calls
+
+_SLICE_SECONDS = 0.05  # wall time of one slice of Data.step: Ctrl-C waits at most about this long
+_tls = threading.local()  # the exception a signal handler raised inside sprpy_py_poll, per thread
+
+
+def _poll_failed(exc_type, exc, tb):
+    _tls.pending = exc  # raised again by the call that ran the hook, once C has returned
+
+
+@ffi.def_extern(error=1, onerror=_poll_failed)
+def sprpy_py_poll():
+    """Called by sprpy_poll_hook every 50 ms of a C run, with the GIL: pending signal handlers
+    run as this frame starts, and an exception they raise (KeyboardInterrupt) makes it return
+    the error value 1, which stops the run."""
+    return 0
+
+
+def _poll_begin():
+    """hook and user for an sprDropAnyHook that stops the run on a signal, and the handle to
+    keep alive during it"""
+    _tls.pending = None
+    user = ffi.new("double*", 0.0)
+    return ffi.addressof(lib, "sprpy_poll_hook"), user
+
+
+def _poll_end():
+    exc, _tls.pending = getattr(_tls, "pending", None), None
+    if exc is not None:
+        raise exc
+
+
+def _interruptible(fn, *args, keep=None):
+    """fn(*args), a C call whose hook cannot stop it (the models' runs take a void sprStepHook),
+    made in a worker thread that the main thread waits for: the wait is where Ctrl-C raises
+    KeyboardInterrupt, at once. The interrupted run goes on in the background to its own end
+    (its result is dropped; args and keep, the buffers args point into, stay referenced by the
+    worker until it ends). Off the main thread, which receives no signals, fn is called directly."""
+    if threading.current_thread() is not threading.main_thread():
+        return fn(*args)
+    out = []
+    t = threading.Thread(target=lambda: out.append((fn(*args), keep)[0]), name="sprung run", daemon=True)
+    t.start()
+    t.join()  # a lock wait: interrupted by signals (POSIX)
+    return out[0]
 
 
 # ---------------------------------------------------------------- plugins
@@ -409,7 +463,11 @@ def drop(model, height, duration=2.0, dt=None, integrator=None, hold=None, root=
             o.hold_kp, o.hold_kd = kp, kd
     r = ffi.new("sprDropAny*")
     err = _errbuf()
-    if lib.spr_drop_any(spec._ptr(), o, r, err, _ERRSZ) != lib.SPR_OK:
+    o.hook, user = _poll_begin()  # Ctrl-C stops the run within 50 ms
+    o.user = user
+    st = lib.spr_drop_any(spec._ptr(), o, r, err, _ERRSZ)
+    _poll_end()
+    if st != lib.SPR_OK:
         raise Error("%s: %s" % (name, _str(err)))
     if not r.touched:
         raise Error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
@@ -572,7 +630,16 @@ def _view(ptr, shape, writable, owner):
 class Data:
     """One run's mutable state. The arrays are NumPy views on the C arrays: reading them copies
     nothing, and writing q, qd, qfrc_applied or xfrc_applied changes the state in place.
-    Quantities computed by the library (qdd, forces, poses) are read-only views."""
+    Quantities computed by the library (qdd, forces, poses) are read-only views.
+
+    One Data is used by one thread at a time (the C library forbids concurrent use of one
+    sprData; two threads stepping one Data would interleave their steps). Every call that goes
+    into C with it (step, run_until, forward, reset, the queries, assigning an array, free)
+    holds the Data's lock, and a call from a second thread while one is inside raises
+    RuntimeError naming the Data, at once, rather than waiting: a second thread on the same
+    Data is a bug to fix (give each thread its own model.data()), not a queue to join. Reading
+    or writing the NumPy views themselves (data.q[0], data.joint(...).q) is not guarded: while
+    another thread steps, they show a state at some step, possibly half written."""
 
     # name: (size attribute of sprModel, writable, trailing shape)
     _ARRAYS = {
@@ -596,8 +663,32 @@ class Data:
             n = getattr(m, size)
             views[name] = _view(getattr(ptr, name), (n,) + tail, writable, owner)
         object.__setattr__(self, "_views", views)
+        # "in use" by a thread (sprpy_acquire in build_ffi.py): a C flag, so step() takes it in its one C call
+        object.__setattr__(self, "_flag", ffi.new("unsigned long*"))
         # the views sit in the instance's dict, so reading d.q is a plain attribute lookup
         self.__dict__.update(views)
+
+    def __repr__(self):
+        p = self.__dict__.get("_p")
+        state = "freed" if p is None else "t=%.6g s" % p.time
+        name = _str(self.model._p.name) if self.model._p is not None else None
+        return "sprung.Data(model %r, %s, at 0x%x)" % (name, state, id(self))
+
+    def _busy(self, what):
+        raise RuntimeError("%r: %s() while another thread is inside a call on this Data: one Data is used by one "
+                           "thread at a time (give each thread its own model.data())" % (self, what))
+
+    def _locked(self, what, fn, *args):
+        """fn(model, data, *args) holding the Data's flag"""
+        d = self._ptr()
+        got = lib.sprpy_acquire(self._flag)
+        if not got:
+            self._busy(what)
+        try:
+            return fn(self.model._p, d, *args)
+        finally:
+            if got == 1:
+                lib.sprpy_release(self._flag)
 
     def _ptr(self):
         if self._p is None or self.model._p is None:
@@ -606,11 +697,18 @@ class Data:
 
     def free(self):
         if self._p is not None:
-            # released by its finaliser as soon as no view (and nothing else) refers to it
-            self._p = None
-            for name in self._views:  # no view may outlive the C arrays
-                self.__dict__.pop(name, None)
-            object.__setattr__(self, "_views", {})
+            got = lib.sprpy_acquire(self._flag)
+            if not got:
+                self._busy("free")
+            try:
+                # released by its finaliser as soon as no view (and nothing else) refers to it
+                self._p = None
+                for name in self._views:  # no view may outlive the C arrays
+                    self.__dict__.pop(name, None)
+                object.__setattr__(self, "_views", {})
+            finally:
+                if got == 1:
+                    lib.sprpy_release(self._flag)
 
     def __getattr__(self, name):  # only reached when the views are gone
         if name in Data._ARRAYS:
@@ -634,11 +732,16 @@ class Data:
                 raise Error("Data.%s: needs shape %s (the model's %s), got %s" % (name, dst.shape, size, src.shape))
             if not np.all(np.isfinite(src)):
                 raise Error("Data.%s: values must be finite" % name)
-            dst.flags.writeable = True
+            got = lib.sprpy_acquire(self._flag)
+            if not got:
+                self._busy("assigning Data.%s" % name)
             try:
+                dst.flags.writeable = True
                 np.copyto(dst, src, casting="same_kind" if src.dtype.kind == "f" else "unsafe")
             finally:
                 dst.flags.writeable = writable
+                if got == 1:
+                    lib.sprpy_release(self._flag)
             return
         object.__setattr__(self, name, value)
 
@@ -651,29 +754,43 @@ class Data:
         return _str(self._ptr().error)
 
     def step(self, n=1):
-        """Advance n steps of the model's time step (in C, with the GIL released)."""
+        """Advance n steps of the model's time step (in C, with the GIL released). The steps run
+        in slices of about 50 ms of wall time with Python's signal check between them, so
+        Ctrl-C raises KeyboardInterrupt within about 50 ms even in step(10**9): the data is
+        then at a step boundary, consistent, and keeps the steps done so far (data.time says
+        how far it got; stepping on continues from there)."""
         d = self._ptr()
         n = int(n)
         if n < 0:
             raise Error("step(n): n must be >= 0, got %d" % n)
-        done = lib.sprpy_step_n(self.model._ptr(), d, n)
-        if done < 0:
-            raise Error("step %d of %d: %s" % (-done, n, _str(d.error) or "failed"))
+        m, flag, done = self.model._p, self._flag, 0
+        try:
+            while done < n:  # Python runs signal handlers here, between slices
+                # takes the flag, and releases it unless it returns early (then this loop holds it)
+                k = lib.sprpy_step_for(m, d, n - done, _SLICE_SECONDS, flag)
+                if k < 0:
+                    if k == lib.SPRPY_BUSY:
+                        self._busy("step")
+                    raise Error("step %d of %d: %s" % (done - k, n, _str(d.error) or "failed"))
+                done += k
+        except BaseException:  # KeyboardInterrupt between slices: give the flag back if this thread holds it
+            lib.sprpy_release_mine(flag)
+            raise
         return self
 
     def run_until(self, t):
-        """Step until time t (s)."""
+        """Step until time t (s); Ctrl-C stops it as it stops step()."""
         dt = self.model.timestep
         n = max(0, int(math.ceil((t - self.time) / dt - 1e-9)))
         return self.step(n)
 
     def forward(self):
         """Recompute every derived quantity after writing the state by hand."""
-        _check(lib.spr_forward(self.model._ptr(), self._ptr()), "forward")
+        _check(self._locked("forward", lib.spr_forward), "forward")
         return self
 
     def reset(self):
-        _check(lib.spr_data_reset(self.model._ptr(), self._ptr()), "reset")
+        _check(self._locked("reset", lib.spr_data_reset), "reset")
         return self
 
     def _query(self, status, what):
@@ -684,7 +801,7 @@ class Data:
     def energy(self):
         """The energy ledger (dict of J values, see sprEnergy)."""
         e = ffi.new("sprEnergy*")
-        self._query(lib.spr_energy(self.model._ptr(), self._ptr(), e), "energy")
+        self._query(self._locked("energy", lib.spr_energy, e), "energy")
         return {f: getattr(e, f) for f, _ in ffi.typeof("sprEnergy").fields}
 
     def body_pose(self, body):
@@ -693,33 +810,33 @@ class Data:
         if not 0 <= b < self.model.nbody:
             raise Error("body id %d out of range (0..%d)" % (b, self.model.nbody - 1))
         pos, rot = ffi.new("double[3]"), ffi.new("double[9]")
-        self._query(lib.spr_body_pose(self.model._ptr(), self._ptr(), b, pos, rot), "body_pose")
+        self._query(self._locked("body_pose", lib.spr_body_pose, b, pos, rot), "body_pose")
         return np.array(list(pos)), np.array(list(rot)).reshape(3, 3)
 
     def com(self):
         """Centre of mass (m) and its velocity (m/s)."""
         c, v = ffi.new("double[3]"), ffi.new("double[3]")
-        self._query(lib.spr_com(self.model._ptr(), self._ptr(), c, v), "com")
+        self._query(self._locked("com", lib.spr_com, c, v), "com")
         return np.array(list(c)), np.array(list(v))
 
     def ground_reaction(self, body=None):
         """Ground reaction force (N, world) on one body or all, and its centre of pressure (m)."""
         b = -1 if body is None else (self.model.body_id(body) if isinstance(body, str) else int(body))
         f, c = ffi.new("double[3]"), ffi.new("double[3]")
-        self._query(lib.spr_ground_reaction(self.model._ptr(), self._ptr(), b, f, c), "ground_reaction")
+        self._query(self._locked("ground_reaction", lib.spr_ground_reaction, b, f, c), "ground_reaction")
         return np.array(list(f)), np.array(list(c))
 
     def mass_matrix(self):
         """Joint-space mass matrix, armature included (nv x nv)."""
         nv = self.model.nv
         out = np.empty((nv, nv))
-        _check(lib.spr_mass_matrix(self.model._ptr(), self._ptr(), ffi.cast("double*", out.ctypes.data)), "mass_matrix")
+        _check(self._locked("mass_matrix", lib.spr_mass_matrix, ffi.cast("double*", out.ctypes.data)), "mass_matrix")
         return out
 
     def bias_forces(self):
         nv = self.model.nv
         out = np.empty(nv)
-        _check(lib.spr_bias_forces(self.model._ptr(), self._ptr(), ffi.cast("double*", out.ctypes.data)), "bias_forces")
+        _check(self._locked("bias_forces", lib.spr_bias_forces, ffi.cast("double*", out.ctypes.data)), "bias_forces")
         return out
 
     def inverse_dynamics(self, qdd):
@@ -728,8 +845,8 @@ class Data:
         if a.shape != (nv,):
             raise Error("inverse_dynamics: qdd needs shape (%d,), got %s" % (nv, a.shape))
         out = np.empty(nv)
-        _check(lib.spr_inverse_dynamics(self.model._ptr(), self._ptr(), ffi.cast("const double*", a.ctypes.data),
-                                        ffi.cast("double*", out.ctypes.data)), "inverse_dynamics")
+        _check(self._locked("inverse_dynamics", lib.spr_inverse_dynamics, ffi.cast("const double*", a.ctypes.data),
+                            ffi.cast("double*", out.ctypes.data)), "inverse_dynamics")
         return out
 
     def joint(self, name):

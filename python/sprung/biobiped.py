@@ -72,19 +72,20 @@ def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3
     Extra keywords override fields of sprBioBipedParams: numbers (mass_scale=0.6), counts
     (sole_points=2), the per-joint b-SEA stiffnesses as a sequence (bsea_joint_k=(87, 56, 56):
     hip, knee, ankle, N m/rad) and the named choices (posture="flat", stiction="foot",
-    segments="light-legs")."""
-    from . import Error
+    segments="light-legs"). Ctrl-C raises KeyboardInterrupt at once (the run itself, which
+    cannot be stopped, ends in the background)."""
+    from . import Error, _interruptible
     p = _params(variant, height, stiffness_scale, tendon_set, params)
     o = ffi.new("sprDropOptions*", lib.spr_drop_options_default())
     o.t_max = float(t_max)
     r = ffi.new("sprDropResult*")
     err = ffi.new("char[]", 1024)
-    if lib.spr_biobiped_drop(p, o, r, err, 1024) != lib.SPR_OK:
+    if _interruptible(lib.spr_biobiped_drop, p, o, r, err, 1024) != lib.SPR_OK:
         raise Error(ffi.string(err).decode())
     hc = math.nan
     if critical:
         h = ffi.new("double*")
-        if lib.spr_biobiped_critical_height(p, p.limit, 0.01, 2.0, 0.005, h, err, 1024) != lib.SPR_OK:
+        if _interruptible(lib.spr_biobiped_critical_height, p, p.limit, 0.01, 2.0, 0.005, h, err, 1024) != lib.SPR_OK:
             raise Error(ffi.string(err).decode())
         hc = h[0]
     n = lib.spr_drop_json(p, r, hc, ffi.NULL, 0)
@@ -95,12 +96,12 @@ def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3
 
 def critical_height(variant="stiff", stiffness_scale=1.0, tendon_set=1, limit=None, lo=0.01, hi=2.0, tol=0.005):
     """Largest drop height (m) at which no gearbox peak exceeds `limit` (N m; default the
-    robot's short-term limit), by bisection to tol."""
-    from . import Error
+    robot's short-term limit), by bisection to tol. Ctrl-C raises KeyboardInterrupt at once."""
+    from . import Error, _interruptible
     p = _params(variant, None, stiffness_scale, tendon_set, {})
     h = ffi.new("double*")
     err = ffi.new("char[]", 1024)
-    if lib.spr_biobiped_critical_height(p, p.limit if limit is None else float(limit), lo, hi, tol, h, err,
-                                        1024) != lib.SPR_OK:
+    if _interruptible(lib.spr_biobiped_critical_height, p, p.limit if limit is None else float(limit), lo, hi, tol,
+                      h, err, 1024) != lib.SPR_OK:
         raise Error(ffi.string(err).decode())
     return h[0]

@@ -9,8 +9,10 @@ __all__ = ["walk"]
 
 def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc", duration=10.0, damping=None,
          segments="winter", dt=None, data_dir=None):
-    """Run the standard man and measure it (dict with the keys of `sprung walk --json`)."""
-    from . import Error
+    """Run the standard man and measure it (dict with the keys of `sprung walk --json`).
+    Ctrl-C raises KeyboardInterrupt at once (the run itself, which cannot be stopped, ends in
+    the background)."""
+    from . import Error, _interruptible
     p = ffi.new("sprStandardManParams*", lib.spr_standard_man_default())
     err = ffi.new("char[]", 1024)
     g = ffi.new("sprGait*")
@@ -41,7 +43,7 @@ def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc
     o = ffi.new("sprWalkOptions*", lib.spr_walk_options_default())
     o.duration = float(duration)
     r = ffi.new("sprWalkResult*")
-    if lib.spr_standard_man_walk(p, o, r, err, 1024) != lib.SPR_OK:
+    if _interruptible(lib.spr_standard_man_walk, p, o, r, err, 1024, keep=keep) != lib.SPR_OK:
         raise Error(ffi.string(err).decode())
     n = lib.spr_walk_json(p, r, ffi.NULL, 0)
     buf = ffi.new("char[]", n + 1)

@@ -347,6 +347,13 @@ int cmd_drop(int argc, char** argv) {
   o.user = &rec;
   o.terrain = terrain;
   sprStatus st = spr_biobiped_drop(&p, &o, &r, err, sizeof err);
+  if (st == SPR_OK && !isfinite(r.t_first_touchdown)) { // measured nothing: a failure (issue 29)
+    snprintf(err, sizeof err,
+             "nothing touched the ground in --t-max %.3g s: the lowest foot point started %.3g m above it, and a "
+             "free fall from there takes %.3g s; nothing to measure (a longer --t-max or a lower --height)",
+             t_max, p.height, sqrt(2 * p.height / 9.81)); // the robot's gravity (spr_biobiped_build)
+    st = SPR_ERR_INVALID;
+  }
   int rc = CLI_OK;
   if (st == SPR_OK && (rec.failed || cli_ledger_check("the peak energy", rec.e_worst, rec.e_peak, strict))) {
     if (rec.failed) cli_error("recording the run failed (out of memory, or writing %s)", tpath ? tpath : "the record");

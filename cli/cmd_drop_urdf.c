@@ -275,7 +275,7 @@ int cmd_drop_urdf(int argc, char** argv) {
   sprStatus st = spr_drop_any(s, &o, &r, err, sizeof err);
   spr_spec_free(s);
   cli_progress_end(&h.progress);
-  int ok = st == SPR_OK && r.touched;
+  int ok = st == SPR_OK && r.touched && isfinite(r.drop.t_first_touchdown);
   if (h.trace && (ok ? spr_trace_close(h.trace) : (spr_trace_abort(h.trace), SPR_OK)) != SPR_OK) {
     snprintf(h.err, sizeof h.err, "writing %s failed", h.path);
     h.failed = 1, ok = 0;
@@ -296,17 +296,30 @@ int cmd_drop_urdf(int argc, char** argv) {
     cli_error("%s: %s", a.model, err);
     return st == SPR_ERR_INVALID ? CLI_USAGE : CLI_FAIL;
   }
-  if (!r.touched) {
-    if (r.steps == 0)
+  // a run that measured nothing is a failure, never a row of NaN (issue 29)
+  if (!r.touched && r.steps == 0) {
+    cli_error(
+        "%s: the robot never touched anything: it has no contact point and no contact geom (a welded model "
+        "gets none by default: --root floating or --contact collision)",
+        a.model);
+    return CLI_FAIL;
+  }
+  if (!r.touched || !isfinite(r.drop.t_first_touchdown)) {
+    char fall[160] = "";
+    if (r.mass > 0 && r.weight > 0)
+      snprintf(fall, sizeof fall, ", and a free fall from there takes %.3g s", sqrt(2 * a.height * r.mass / r.weight));
+    if (!r.touched)
       cli_error(
-          "%s: the robot never touched anything: it has no contact point and no contact geom (a welded model "
-          "gets none by default: --root floating or --contact collision)",
-          a.model);
+          "%s: nothing touched the ground in %.3g s (no ground force): the lowest contact point started %.3g m "
+          "above it%s; nothing to measure (a longer --duration, a lower --height; is it floating (--root "
+          "floating) and does it have contact (--contact)?)",
+          a.model, a.duration, a.height, fall);
     else
       cli_error(
-          "%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
-          "floating (--root floating) and does it have contact (--contact)?",
-          a.model, a.duration);
+          "%s: no touchdown in %.3g s: the ground force never exceeded 5 %% of the weight (peak %.3g N, weight "
+          "%.3g N; the lowest contact point started %.3g m above the ground%s); nothing to measure (a longer "
+          "--duration)",
+          a.model, a.duration, r.peak_grf, r.weight, a.height, fall);
     return CLI_FAIL;
   }
   if (cli_ledger_check("the peak mechanical energy", r.max_residual_rel, 1.0, a.ro.strict)) return CLI_FAIL;

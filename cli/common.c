@@ -143,20 +143,26 @@ const CliOpt cli_integrator_group[] = {
      .choices = kIntegrators,
      .help = "euler (semi-implicit), rk4, dopri5 (adaptive Dormand-Prince 5(4)) or bdf (adaptive, stiff); adaptive "
              "ones take --dt as the output period"},
+    // both plain numbers: rtol is a ratio, and atol bounds every state component in its own SI
+    // unit (rad or m, rad/s or m/s, ...), so no one unit could be converted (engine/integrate_sundials.c)
     {.name = "--rtol",
      .kind = CLI_OPT_NUMBER,
      .off = offsetof(CliIntegrator, rtol),
      .meta = "X",
+     .unit = "",
      .lim = CLI_GT_LO,
      .why = "must be a positive, finite tolerance",
-     .help = "adaptive integrators' relative tolerance (> 0)"},
+     .help = "adaptive integrators' relative tolerance, a plain number (> 0; below 2.2e-14, 100 x the double's "
+             "roundoff, 2.2e-14 is used, with a warning)"},
     {.name = "--atol",
      .kind = CLI_OPT_NUMBER,
      .off = offsetof(CliIntegrator, atol),
      .meta = "X",
+     .unit = "",
      .lim = CLI_GT_LO,
      .why = "must be a positive, finite tolerance",
-     .help = "adaptive integrators' absolute tolerance (> 0)"},
+     .help = "adaptive integrators' absolute tolerance, a plain number (> 0) applied to every state component "
+             "in its own SI unit (rad or m, rad/s or m/s)"},
     {.name = NULL}};
 
 const CliOpt cli_feedback_group[] = {

@@ -27,6 +27,7 @@
  * across calls unless the state, the inputs, the contact modes or the constraints were changed
  * between them (then it restarts from the data). Everything is allocated in spr__sundials_new;
  * stepping allocates nothing. SUNDIALS' messages go to the data's error text, never to stderr. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,6 +45,12 @@
 
 // internal steps allowed per output interval before the solver gives up
 #define MAX_STEPS 200000L
+// The smallest relative tolerance used: 100 x the double's unit roundoff (2.2e-14), MATLAB's floor
+// for RelTol in its ODE suite (odeset, raised with a warning there too). A relative error below it
+// is rounding noise the error estimate cannot see, and ARKODE and CVODE give up on it ("too much
+// accuracy requested") once atol is as small; rtol and atol are plain numbers (atol is applied to
+// every state component in its own SI unit: rad or m, rad/s or m/s, ...).
+#define RTOL_FLOOR (100 * DBL_EPSILON)
 
 enum { ROOT_DEPTH, ROOT_SWITCH, ROOT_LOWER, ROOT_UPPER };
 
@@ -356,13 +363,21 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
   for (int i = S->n - SPR_NQUAD; i < S->n; i++) at[i] = m->opt.atol * fmax(m->total_mass, 1e-3) * 9.81;
   N_VConst(0.0, S->y);
 
+  double rtol = m->opt.rtol;
+  if (rtol < RTOL_FLOOR) {
+    spr__log(SPR_LOG_WARNING,
+             "%s: rtol %g is below %.2g (100 x the double's unit roundoff, where the relative error is rounding "
+             "noise): using rtol = %.2g",
+             spr_integrator_name(S->kind), rtol, RTOL_FLOOR, RTOL_FLOOR);
+    rtol = RTOL_FLOOR;
+  }
   int fail = 0;
   if (S->kind == SPR_INTEGRATOR_BDF) {
     S->mem = CVodeCreate(CV_BDF, S->ctx);
     if (!S->mem) goto nomem;
     fail |= CVodeSetErrHandlerFn(S->mem, on_error, S);
     fail |= CVodeInit(S->mem, rhs, 0.0, S->y);
-    fail |= CVodeSVtolerances(S->mem, m->opt.rtol, S->atol);
+    fail |= CVodeSVtolerances(S->mem, rtol, S->atol);
     fail |= CVodeSetUserData(S->mem, S);
     fail |= CVodeSetMaxNumSteps(S->mem, MAX_STEPS);
     S->A = SUNDenseMatrix(S->n, S->n, S->ctx);
@@ -378,7 +393,7 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
     if (!S->mem) goto nomem;
     fail |= ERKStepSetErrHandlerFn(S->mem, on_error, S);
     fail |= ERKStepSetTableNum(S->mem, ARKODE_DORMAND_PRINCE_7_4_5);
-    fail |= ERKStepSVtolerances(S->mem, m->opt.rtol, S->atol);
+    fail |= ERKStepSVtolerances(S->mem, rtol, S->atol);
     fail |= ERKStepSetUserData(S->mem, S);
     fail |= ERKStepSetMaxNumSteps(S->mem, MAX_STEPS);
     // cubic Hermite dense output: built from the step ends and their derivatives (the FSAL

@@ -212,6 +212,10 @@ sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
+# issue 29: the integrator tolerances (library and CLI) and drops that measured nothing
+sprung_test(test_hostile_py SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile_py.c LABELS "unit;hostile")
+add_test(NAME cli_hostile_py COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_py.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_hostile_py PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 120)
 # the animated view in a real browser (Debian chromium, headless): loads without errors, the
 # slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
 # without chromium.

@@ -433,7 +433,8 @@ def drop(model, height, duration=2.0, dt=None, integrator=None, hold=None, root=
     and changed (placed at the height, hold actuators added). height (m): the lowest contact
     point's height above the ground; duration (s); dt (s; None: the model's, else automatic);
     integrator (None: the model's); hold None (free joints), "auto" or (kp, kd) to hold the
-    initial pose with joint PDs. Raises Error for a robot that never touches anything. (The
+    initial pose with joint PDs. Raises Error for a robot that never touches anything (or whose
+    ground force never reaches 5 % of its weight: no touchdown) in the duration. (The
     bundled BioBiped robots are sprung.biobiped.drop(variant=..., height=...).)"""
     strict = load.get("strict", False)
     if isinstance(model, Spec):
@@ -469,9 +470,17 @@ def drop(model, height, duration=2.0, dt=None, integrator=None, hold=None, root=
     _poll_end()
     if st != lib.SPR_OK:
         raise Error("%s: %s" % (name, _str(err)))
+    # a run that measured nothing raises, as the CLI exits 1 (never a dict of None)
+    fall = ", and a free fall from there takes %.3g s" % math.sqrt(2 * o.height * r.mass / r.weight) \
+        if r.mass > 0 and r.weight > 0 else ""
     if not r.touched:
-        raise Error("%s: the robot never touched anything in %.3g s (no ground force): nothing to measure; is it "
-                    "floating (root='floating') and does it have contact (contact=...)?" % (name, o.duration))
+        raise Error("%s: nothing touched the ground in %.3g s (no ground force): the lowest contact point started "
+                    "%.3g m above it%s; nothing to measure (a longer duration, a lower height; is it floating "
+                    "(root='floating') and does it have contact (contact=...)?)" % (name, o.duration, o.height, fall))
+    if not math.isfinite(r.drop.t_first_touchdown):
+        raise Error("%s: no touchdown in %.3g s: the ground force never exceeded 5 %% of the weight (peak %.3g N, "
+                    "weight %.3g N; the lowest contact point started %.3g m above the ground%s); nothing to measure "
+                    "(a longer duration)" % (name, o.duration, r.peak_grf, r.weight, o.height, fall))
     rel = r.max_residual_rel
     if not (abs(rel) <= _LEDGER_TOLERANCE):
         msg = "energy ledger: residual is %.3g of the peak mechanical energy (more than %g)" % (rel, _LEDGER_TOLERANCE)

@@ -3,6 +3,7 @@ SIGINT and must stop within a second, keeping a consistent state) and one Data u
 threads at once (the second gets RuntimeError, the first loses no step)."""
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -151,3 +152,28 @@ def test_separate_data_in_threads_still_run_at_once():
         t.join()
     assert all(round(d.time / m.timestep) == 2000 for d in ds)
     assert np.array_equal(ds[0].q, ds[1].q)
+
+
+def _soft(spec):
+    """the CLI's --contact-param k=100 --contact-param c=0 on every contact of the spec"""
+    from sprung._sprung import ffi, lib
+    s, err = spec._ptr(), ffi.new("char[]", 512)
+    for c in range(lib.spr_spec_contact_count(s)):
+        params = ffi.addressof(lib.spr_spec_contact(s, c)[0], "params")
+        for k, v in ((b"k", b"100"), (b"c", b"0")):
+            assert lib.spr_contact_params_set(params, k, v, err, 512) == lib.SPR_OK
+    return spec
+
+
+def test_drop_without_touchdown_raises():
+    # it touches 2 ms before the end on a soft spring (k 100 N/m, no damping): the ground force
+    # stays below the analyzer's 5 % of the weight, so no touchdown was measured; a free fall of
+    # 0.1 m takes sqrt(2 * 0.1 / 9.81) = 0.143 s (closed form)
+    msg = "no touchdown in 0.145 s: the ground force never exceeded 5 % of the weight"
+    with pytest.raises(sprung.Error, match=re.escape(msg) + r".*a free fall from there takes 0\.143 s"):
+        sprung.drop(_soft(sprung.load_urdf(BIPED, root="auto")), 0.1, duration=0.145)
+    cli = os.environ.get("SPRUNG_CLI")
+    if cli:
+        out = subprocess.run([cli, "drop", BIPED, "--height", "0.1", "--duration", "0.145", "--contact-param", "k=100",
+                              "--contact-param", "c=0", "--json"], capture_output=True, text=True)
+        assert out.returncode == 1 and msg in out.stderr and out.stdout == ""  # no JSON of nulls

@@ -4,6 +4,7 @@ exceptions carrying sprung's message, threads running separate models, and any r
 the CLI drops it."""
 import json
 import os
+import re
 import subprocess
 import threading
 import tracemalloc
@@ -382,10 +383,11 @@ def test_drop_any_is_the_cli_json(tmp_path, case):
 def test_drop_never_touching_raises(tmp_path):
     path = tmp_path / "box.urdf"
     path.write_text(BOX)
-    with pytest.raises(sprung.Error, match="never touched anything"):  # welded 10 cm above the ground
+    msg = "nothing touched the ground in 0.2 s (no ground force): the lowest contact point started 0.1 m above it"
+    with pytest.raises(sprung.Error, match=re.escape(msg)):  # welded 10 cm above the ground
         sprung.drop(path, 0.1, duration=0.2, root="fixed", contact="collision")
     out = cli_drop(path, "--height", "0.1", "--duration", "0.2", "--root", "fixed", "--contact", "collision")
-    assert out.returncode == 1 and "never touched anything" in out.stderr
+    assert out.returncode == 1 and msg in out.stderr
 
 
 def test_drop_a_spec_and_bad_options():

@@ -33,12 +33,6 @@ static double sprpy_now(void) {
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
-/* n steps in C (the GIL is released for the whole call); the number done, or -1 - k when step k failed */
-static long sprpy_step_n(const sprModel* m, sprData* d, long n) {
-  for (long k = 0; k < n; k++)
-    if (spr_step(m, d) != SPR_OK) return -1 - k;
-  return n;
-}
 /* The per-Data "in use" flag of the binding (an unsigned long the Data owns): 0 when free, else
    the pthread_self() of the thread inside a call. Taken by compare-and-swap in C, so step() needs
    no Python lock; the owner's id in it tells, after an exception, whether the thread still holds it. */
@@ -66,6 +60,8 @@ static void sprpy_release_mine(unsigned long* flag) {
    schedule (after the first step, then each time a quarter of the time left is predicted to be used
    up): a handful of reads per call, whatever the step costs, instead of one per step. */
 static long sprpy_step_for(const sprModel* m, sprData* d, long n, double seconds, unsigned long* flag) {
+  /* (a re-entry of the holding thread, from a signal handler between slices, steps and releases
+     it; the interrupted call takes it again at its next slice) */
   if (!sprpy_acquire(flag)) return SPRPY_BUSY;
   long done = n;
   if (n == 1) { /* step(): no clock to read */
@@ -114,7 +110,6 @@ static double sprpy_time_c_loop(const sprModel* m, sprData* d, long n) {
 }
 """
 CDEF_EXTRA = """
-long sprpy_step_n(const sprModel* m, sprData* d, long n);
 #define SPRPY_BUSY ...
 int sprpy_acquire(unsigned long* flag);
 void sprpy_release(unsigned long* flag);

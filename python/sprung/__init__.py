@@ -684,7 +684,7 @@ class Data:
         return "sprung.Data(model %r, %s, at 0x%x)" % (name, state, id(self))
 
     def _busy(self, what):
-        raise RuntimeError("%r: %s() while another thread is inside a call on this Data: one Data is used by one "
+        raise RuntimeError("%r: %s while another thread is inside a call on this Data: one Data is used by one "
                            "thread at a time (give each thread its own model.data())" % (self, what))
 
     def _locked(self, what, fn, *args):
@@ -692,7 +692,7 @@ class Data:
         d = self._ptr()
         got = lib.sprpy_acquire(self._flag)
         if not got:
-            self._busy(what)
+            self._busy(what + "()")
         try:
             return fn(self.model._p, d, *args)
         finally:
@@ -708,7 +708,7 @@ class Data:
         if self._p is not None:
             got = lib.sprpy_acquire(self._flag)
             if not got:
-                self._busy("free")
+                self._busy("free()")
             try:
                 # released by its finaliser as soon as no view (and nothing else) refers to it
                 self._p = None
@@ -779,7 +779,7 @@ class Data:
                 k = lib.sprpy_step_for(m, d, n - done, _SLICE_SECONDS, flag)
                 if k < 0:
                     if k == lib.SPRPY_BUSY:
-                        self._busy("step")
+                        self._busy("step()")
                     raise Error("step %d of %d: %s" % (done - k, n, _str(d.error) or "failed"))
                 done += k
         except BaseException:  # KeyboardInterrupt between slices: give the flag back if this thread holds it

@@ -121,7 +121,7 @@ def test_two_threads_on_one_data():
         d.step(1)
     with pytest.raises(RuntimeError, match=r"forward\(\) while another thread"):
         d.forward()
-    with pytest.raises(RuntimeError, match=r"assigning Data.qfrc_applied\(\) while another thread"):
+    with pytest.raises(RuntimeError, match=r"assigning Data.qfrc_applied while another thread"):
         d.qfrc_applied = 0.0
     with pytest.raises(RuntimeError, match=r"free\(\) while another thread"):
         d.free()

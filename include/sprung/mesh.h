@@ -19,8 +19,40 @@ typedef struct sprMesh {
 /// Read every mesh of a file into one triangle set: assimp triangulates polygons and joins
 /// identical vertices; node transforms are applied, then scale (per axis; NULL = 1 1 1).
 /// Lines and points in the file are dropped. On failure out is zeroed and err says why
-/// (SPR_ERR_IO: missing or unreadable file; SPR_ERR_INVALID: no triangles).
+/// (SPR_ERR_IO: missing or unreadable file; SPR_ERR_INVALID: no triangles, or refused as
+/// spr_mesh_load_opt says, with the mesh's own folder as the only root).
 SPR_API sprStatus spr_mesh_load(const char* path, const double scale[3], sprMesh* out, char* err, size_t errsz);
+/// Deepest nesting a mesh file may have: XML elements (COLLADA), JSON arrays/objects and the node
+/// tree (glTF, COLLADA <node> and <instance_node>), counted from the top; deeper files are refused
+/// before assimp reads them (its parsers recurse once per level).
+#define SPR_MESH_MAX_DEPTH 256
+/// Most nodes a mesh's node tree may expand to (COLLADA <instance_node> and glTF children may name
+/// one node many times, so a small file can stand for exponentially many).
+#define SPR_MESH_MAX_NODES 100000
+
+/// Options of spr_mesh_load_opt. Fill with spr_mesh_options_default().
+typedef struct sprMeshOptions {
+  /// Folders the files a mesh names (a glTF's .bin, an OBJ's .mtl, a COLLADA image) may lie in,
+  /// symbolic links resolved; the mesh's own folder always may. NULL/0 = that folder only.
+  const char* const* roots;
+  int nroots; ///< entries of roots
+  /// When not NULL, every file the mesh reads (itself and its sub-resources) is recorded with
+  /// spr_spec_add_file (spr_spec_file lists them).
+  sprSpec* spec;
+} sprMeshOptions;
+
+/// Defaults: no extra roots, no spec.
+SPR_API sprMeshOptions spr_mesh_options_default(void);
+
+/// spr_mesh_load with options. Besides spr_mesh_load's checks, refused with SPR_ERR_INVALID and a
+/// message naming the file: anything but a regular file (a FIFO, a device, a folder) as the mesh
+/// or one of its sub-resources; a sub-resource outside the mesh's folder and opt->roots; nesting
+/// deeper than SPR_MESH_MAX_DEPTH or a node tree of more than SPR_MESH_MAX_NODES nodes (or a
+/// cycle); a count a header states (PLY elements, binary STL triangles, OFF vertices and faces,
+/// COLLADA count/offset/vcount, glTF accessor counts and buffer lengths) that the file's length
+/// cannot hold or that would need more than a quarter of physical memory.
+SPR_API sprStatus spr_mesh_load_opt(const char* path, const double scale[3], const sprMeshOptions* opt, sprMesh* out,
+                                    char* err, size_t errsz);
 /// Free a mesh's arrays and zero it. NULL and a zeroed mesh are allowed.
 SPR_API void spr_mesh_free(sprMesh* mesh);
 /// Exact polyhedral mass properties of a closed mesh of uniform density (kg/m^3): mass kg,

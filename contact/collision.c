@@ -123,7 +123,8 @@ static int grow_defs(sprGeomDef** a, int* cap, int n) {
 }
 
 // check the shape's sizes and read its data (mesh file, height-field CSV) into an owned copy
-static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int terrain, char* err, size_t errsz) {
+static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char* what, int terrain, char* err,
+                   size_t errsz) {
   *out = *in;
   out->name = NULL;
   out->file = NULL;
@@ -180,7 +181,7 @@ static int def_own(const sprGeomDef* in, sprGeomDef* out, const char* what, int 
       double* v = NULL;
       int* t = NULL;
       if (in->file) {
-        if (spr__mesh_file(in->file, in->scale, &nv, &v, &nt, &t, err, errsz)) return -1;
+        if (spr__mesh_file(s, in->file, in->scale, &nv, &v, &nt, &t, err, errsz)) return -1;
       } else {
         if (in->nvert < 3 || in->ntri < 1 || !in->vert || !in->tri) {
           spr__err(err, errsz, "%s: a mesh needs a file or at least 3 vertices and 1 triangle", what);
@@ -291,7 +292,7 @@ int spr_spec_add_geom(sprSpec* s, const sprGeomDef* def) {
     return SPR_NONE;
   }
   sprGeomDef o;
-  if (def_own(def, &o, what, 0, s->error, sizeof s->error)) return SPR_NONE;
+  if (def_own(s, def, &o, what, 0, s->error, sizeof s->error)) return SPR_NONE;
   if (o.file && spr_spec_add_file(s, o.file) != SPR_OK) {
     def_free(&o);
     spr__err(s->error, sizeof s->error, "out of memory");
@@ -327,7 +328,7 @@ int spr_spec_add_terrain(sprSpec* s, const sprGeomDef* def) {
   else
     snprintf(what, sizeof what, "terrain %d (%s)", g->nterr, shape_name(def->shape));
   sprGeomDef o;
-  if (def_own(def, &o, what, 1, s->error, sizeof s->error)) return SPR_NONE;
+  if (def_own(s, def, &o, what, 1, s->error, sizeof s->error)) return SPR_NONE;
   if (o.file && spr_spec_add_file(s, o.file) != SPR_OK) {
     def_free(&o);
     spr__err(s->error, sizeof s->error, "out of memory");

@@ -73,8 +73,9 @@ int spr__hfield_read_csv(const char* path, double** h, int* nx, int* ny, char* e
 // check a triangle mesh: indices in range, finite vertices, no degenerate triangle, every edge
 // shared by at most two triangles with opposite orientation (manifold, consistently wound)
 int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, const int* tri, char* err, size_t errsz);
-// load a mesh file through the mesh loader into malloc'ed arrays
-int spr__mesh_file(const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri, char* err,
-                   size_t errsz);
+// load a mesh file through the mesh loader into malloc'ed arrays; the files it reads are recorded
+// in s (NULL: not recorded)
+int spr__mesh_file(sprSpec* s, const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri,
+                   char* err, size_t errsz);
 
 #endif

@@ -146,13 +146,16 @@ int spr__mesh_check(const char* what, int nvert, const double* vert, int ntri, c
   return rc;
 }
 
-int spr__mesh_file(const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri, char* err,
-                   size_t errsz) {
+int spr__mesh_file(sprSpec* s, const char* path, const double* scale, int* nvert, double** vert, int* ntri, int** tri,
+                   char* err, size_t errsz) {
   sprMesh mesh;
   memset(&mesh, 0, sizeof mesh);
   char msg[512];
   double sc[3] = {scale[0], scale[1], scale[2]};
-  if (spr_mesh_load(path, sc, &mesh, msg, sizeof msg) != SPR_OK) {
+  // its sub-resources (a glTF's .bin) from its own folder only, each listed in the spec's files
+  sprMeshOptions mo = spr_mesh_options_default();
+  mo.spec = s;
+  if (spr_mesh_load_opt(path, sc, &mo, &mesh, msg, sizeof msg) != SPR_OK) {
     spr__err(err, errsz, "%s", msg);
     return -1;
   }

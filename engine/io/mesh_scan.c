@@ -19,7 +19,9 @@
 // for the memory budget: a generous average, not an exact figure
 #define BYTES_PER_ITEM 64
 
-static int is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+static int is_space(unsigned char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
 
 static int line_of(const sprMeshScan* in, size_t pos) {
   int ln = 1;
@@ -54,9 +56,9 @@ static int over_budget(const sprMeshScan* in, uint64_t items, const char* what, 
 // ---------------------------------------------------------------- node graphs
 
 typedef struct {
-  int n, cap;      // nodes
-  int ne, cap_e;   // edges
-  int (*e)[2];     // parent -> child (a nested node or an instanced one)
+  int n, cap;    // nodes
+  int ne, cap_e; // edges
+  int (*e)[2];   // parent -> child (a nested node or an instanced one)
   int nomem;
 } Graph;
 
@@ -97,7 +99,7 @@ static int graph_check(const sprMeshScan* in, Graph* g, const char* what, char* 
   unsigned char* state = calloc((size_t)g->n, 1);
   uint64_t* size = calloc((size_t)g->n, sizeof *size);
   int* depth = calloc((size_t)g->n, sizeof *depth);
-  int (*stack)[2] = malloc((size_t)g->n * sizeof *stack);
+  int(*stack)[2] = malloc((size_t)g->n * sizeof *stack);
   int rc = 0;
   if (!first || !indeg || !state || !size || !depth || !stack) {
     spr__err(err, errsz, "out of memory checking mesh '%s'", in->path);
@@ -186,7 +188,7 @@ typedef struct {
 
 // the primitive elements whose count= assimp multiplies by the inputs' offsets
 static int is_prim(const unsigned char* n, size_t len) {
-  static const char* k[] = {"triangles", "polylist", "polygons", "lines",         "linestrips",
+  static const char* k[] = {"triangles", "polylist",  "polygons", "lines",         "linestrips",
                             "trifans",   "tristrips", "vertices", "vertex_weights"};
   for (size_t i = 0; i < sizeof k / sizeof *k; i++)
     if (strlen(k[i]) == len && !memcmp(k[i], n, len)) return 1;
@@ -337,9 +339,10 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
     }
     if (rc) break;
     if (mul_sat(count, stride) > len) {
-      spr__err(err, errsz, "mesh '%s' line %d: <%.*s count=\"%llu\" stride=\"%llu\"> cannot fit in the file's %llu bytes",
-               in->path, line_of(in, pos), (int)nlen, (const char*)n, (unsigned long long)count,
-               (unsigned long long)stride, (unsigned long long)len);
+      spr__err(err, errsz,
+               "mesh '%s' line %d: <%.*s count=\"%llu\" stride=\"%llu\"> cannot fit in the file's %llu bytes", in->path,
+               line_of(in, pos), (int)nlen, (const char*)n, (unsigned long long)count, (unsigned long long)stride,
+               (unsigned long long)len);
       rc = -1;
       break;
     }
@@ -414,11 +417,11 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
 // ---------------------------------------------------------------- JSON (glTF)
 
 typedef struct {
-  double stated;    // byteLength
-  long long avail;  // bytes the uri or the GLB chunk holds (-1: not known yet)
-  char uri[1024];   // decoded; empty: none
+  double stated;   // byteLength
+  long long avail; // bytes the uri or the GLB chunk holds (-1: not known yet)
+  char uri[1024];  // decoded; empty: none
   int has_uri;
-  char key[128];    // glTF 1: its name
+  char key[128]; // glTF 1: its name
 } JBuf;
 
 typedef struct {
@@ -432,8 +435,8 @@ typedef struct {
 } JNode;
 
 typedef struct {
-  int node;  // parent index
-  double num; // child index (glTF 2) or -1
+  int node;      // parent index
+  double num;    // child index (glTF 2) or -1
   char key[128]; // child name (glTF 1)
 } JChild;
 
@@ -461,7 +464,10 @@ static int jstr(const unsigned char* s, size_t n, char* out, size_t outsz) {
           unsigned v = 0;
           for (int k = 0; k < 4 && i + 1 < n; k++) {
             unsigned h = s[++i];
-            v = v * 16 + (h >= '0' && h <= '9' ? h - '0' : h >= 'a' && h <= 'f' ? h - 'a' + 10 : h >= 'A' && h <= 'F' ? h - 'A' + 10 : 0);
+            v = v * 16 + (h >= '0' && h <= '9'   ? h - '0'
+                          : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                          : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                                 : 0);
           }
           if (v >= 0x80) { // UTF-8 (a surrogate half stands as itself: nothing interesting is outside ASCII)
             if (o + 3 >= outsz) return 0;
@@ -698,8 +704,7 @@ static int json_scan(const sprMeshScan* in, const unsigned char* js, size_t jlen
     const JAcc* a = &d.acc[i];
     double elem = (double)comp_bytes(a->comp) * type_comps(a->type);
     double need = a->count * elem;
-    if (!(a->count >= 0) || !(a->sparse >= 0) || a->sparse > a->count ||
-        (a->has_view && need > (double)total)) {
+    if (!(a->count >= 0) || !(a->sparse >= 0) || a->sparse > a->count || (a->has_view && need > (double)total)) {
       spr__err(err, errsz, "mesh '%s': accessor %d states count %.0f (%.0f bytes) but its buffers hold %llu bytes",
                in->path, i, a->count, need, (unsigned long long)total);
       rc = -1;
@@ -786,9 +791,9 @@ static int ply_prop_size(const unsigned char* t, size_t n) {
   static const struct {
     const char* n;
     int s;
-  } k[] = {{"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},  {"short", 2},   {"ushort", 2},  {"int16", 2},
-           {"uint16", 2}, {"int", 4},    {"uint", 4},   {"int32", 4},  {"uint32", 4},  {"float", 4},   {"float32", 4},
-           {"double", 8}, {"float64", 8}};
+  } k[] = {{"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+           {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+           {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (size_t i = 0; i < sizeof k / sizeof *k; i++)
     if (strlen(k[i].n) == n && !memcmp(k[i].n, t, n)) return k[i].s;
   return 1;
@@ -842,7 +847,7 @@ static int ply_scan(const sprMeshScan* in, char* err, size_t errsz) {
       nel++;
     } else if (n == 8 && !memcmp(w, "property", 8) && nel) {
       w = word(&q, e, &n);
-      if (n == 4 && !memcmp(w, "list", 4)) w = word(&q, e, &n); // the count's type: an empty list is that
+      if (n == 4 && !memcmp(w, "list", 4)) w = word(&q, e, &n);       // the count's type: an empty list is that
       el[nel - 1].minb += binary ? (uint64_t)ply_prop_size(w, n) : 2; // ascii: a digit and a separator
     }
     p = e < end ? e + 1 : end;

@@ -325,6 +325,45 @@ static int add_link_mesh(Ctx* c, Link* L, int kind, sprMesh* mesh, const double 
   return 0;
 }
 
+// A link's mesh file, its sub-resources (a glTF's .bin, an OBJ's .mtl) confined to the folders
+// the loader searched: the URDF's, the package folder the mesh was found in, package_path's
+// entries (and the mesh's own, always); each file it reads goes into the spec's file list.
+static sprStatus load_link_mesh(Ctx* c, const char* uri, const char* path, const double scale[3], sprMesh* mesh,
+                                char* msg, size_t msgsz) {
+  enum { MAXR = 32 };
+  const char* roots[MAXR];
+  char store[MAXR][1024];
+  int n = 0;
+  if (c->dir[0]) roots[n++] = c->dir;
+  if (strncmp(uri, "package://", 10) == 0) {
+    const char* rest = strchr(uri + 10, '/'); // package://NAME/REST was found as ROOT/REST
+    size_t lp = strlen(path), lr = rest ? strlen(rest) : 0;
+    if (rest && lr < lp && strcmp(path + lp - lr, rest) == 0 && lp - lr < sizeof store[0]) {
+      memcpy(store[n], path, lp - lr);
+      store[n][lp - lr] = 0;
+      roots[n] = store[n];
+      n++;
+    }
+  }
+  for (const char* p = c->opt.package_path; p && *p && n < MAXR;) {
+    const char* e = strchr(p, ':');
+    size_t len = e ? (size_t)(e - p) : strlen(p);
+    if (len > 0 && len < sizeof store[0]) {
+      memcpy(store[n], p, len);
+      store[n][len] = 0;
+      roots[n] = store[n];
+      n++;
+    }
+    if (!e) break;
+    p = e + 1;
+  }
+  sprMeshOptions mo = spr_mesh_options_default();
+  mo.roots = roots;
+  mo.nroots = n;
+  mo.spec = c->s;
+  return spr_mesh_load_opt(path, scale, &mo, mesh, msg, msgsz);
+}
+
 // one <visual> or <collision>: its geometry as a triangle set; a missing file is a warning
 static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
   const char* tag = kind == SPR_MESH_VISUAL ? "visual" : "collision";
@@ -357,7 +396,7 @@ static void read_geometry(Ctx* c, Link* L, xmlNodePtr g, int kind) {
         warn_at(c, s, "link '%s': mesh '%s' not found (searched %s); the model runs without it", L->name, fn, searched);
     } else if (spr_spec_add_file(c->s, path) != SPR_OK) {
       fail_at(c, s, "out of memory");
-    } else if (spr_mesh_load(path, scale, &mesh, msg, sizeof msg) != SPR_OK) {
+    } else if (load_link_mesh(c, fn, path, scale, &mesh, msg, sizeof msg) != SPR_OK) {
       warn_at(c, s, "link '%s': %s; the model runs without it", L->name, msg);
     } else {
       ok = 1;

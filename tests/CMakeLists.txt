@@ -210,6 +210,10 @@ sprung_test(test_hostile SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostil
 sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.c ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_urdf.c
             LABELS "unit;hostile")
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
+# hostile mesh files (issue 29) and the mesh fuzzer's regression inputs (tests/hostile/corpus_mesh/)
+sprung_test(test_hostile_mesh SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile_mesh.c
+            ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_mesh.c LABELS "unit;hostile")
+target_compile_definitions(test_hostile_mesh PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
 # the animated view in a real browser (Debian chromium, headless): loads without errors, the

@@ -12,6 +12,11 @@ target_compile_options(fuzz_urdf PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_options(fuzz_urdf PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_libraries(fuzz_urdf PRIVATE sprung_static)
 
+add_executable(fuzz_mesh fuzz_mesh.c)
+target_compile_options(fuzz_mesh PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_options(fuzz_mesh PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_libraries(fuzz_mesh PRIVATE sprung_static)
+
 # the CLI's sources without its main()
 file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c ${PROJECT_SOURCE_DIR}/studies/*.c)
 list(REMOVE_ITEM _cli_sources ${PROJECT_SOURCE_DIR}/cli/main.c)

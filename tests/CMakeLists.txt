@@ -243,7 +243,7 @@ endforeach()
 # PDF figures reach fontconfig through cairo: its lifetime caches are not leaks of sprung's
 # (test_plot and cli_view draw PDFs; both are in the unit label the ASan build runs)
 if(SPRUNG_SANITIZE)
-  set_tests_properties(test_plot cli_view PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  set_tests_properties(test_plot cli_view test_hostile_mesh PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # every test above: exactly one of unit and slow; timeouts scaled under the sanitizers

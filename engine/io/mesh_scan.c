@@ -93,7 +93,7 @@ static int graph_check(const sprMeshScan* in, Graph* g, const char* what, char* 
     return -1;
   }
   if (g->n == 0) return 0;
-  qsort(g->e, (size_t)g->ne, sizeof *g->e, cmp_edge);
+  if (g->ne) qsort(g->e, (size_t)g->ne, sizeof *g->e, cmp_edge); // (NULL, 0) is undefined
   int* first = calloc((size_t)g->n + 1, sizeof *first);
   int* indeg = calloc((size_t)g->n, sizeof *indeg);
   unsigned char* state = calloc((size_t)g->n, 1);
@@ -584,9 +584,8 @@ static void jopen(JDoc* d, JFrame* st, int depth) {
   }
 }
 
-static int comp_bytes(double c) {
-  int t = (int)c;
-  return t == 5120 || t == 5121 ? 1 : t == 5122 || t == 5123 ? 2 : t == 5125 || t == 5126 ? 4 : 4;
+static int comp_bytes(double t) { // compared as doubles: a fuzzed value need not fit an int
+  return t == 5120 || t == 5121 ? 1 : t == 5122 || t == 5123 ? 2 : 4;
 }
 
 static int type_comps(const char* t) {
@@ -710,7 +709,7 @@ static int json_scan(const sprMeshScan* in, const unsigned char* js, size_t jlen
       rc = -1;
       break;
     }
-    items = add_sat(items, (uint64_t)a->count);
+    items = add_sat(items, a->count < 1e18 ? (uint64_t)a->count : UINT64_MAX);
   }
   if (!rc && over_budget(in, items, "its accessors", err, errsz)) rc = -1;
   if (!rc && !d.nomem) {
@@ -852,7 +851,10 @@ static int ply_scan(const sprMeshScan* in, char* err, size_t errsz) {
     }
     p = e < end ? e + 1 : end;
   }
-  if (!body) return 0; // no header end: assimp refuses it
+  if (!body) { // assimp 5.2.5 loops forever looking for it (found by fuzz_mesh)
+    spr__err(err, errsz, "mesh '%s': PLY header has no end_header line", in->path);
+    return -1;
+  }
   uint64_t room = in->len - body, need = 0, items = 0;
   for (int i = 0; i < nel; i++) {
     uint64_t b = mul_sat(el[i].count, el[i].minb ? el[i].minb : 1);

@@ -23,10 +23,10 @@ typedef struct sprMesh {
 /// spr_mesh_load_opt says, with the mesh's own folder as the only root).
 SPR_API sprStatus spr_mesh_load(const char* path, const double scale[3], sprMesh* out, char* err, size_t errsz);
 /// Deepest nesting a mesh file may have: XML elements (COLLADA), JSON arrays/objects and the node
-/// tree (glTF, COLLADA <node> and <instance_node>), counted from the top; deeper files are refused
+/// tree (glTF, COLLADA `<node>` and `<instance_node>`), counted from the top; deeper files are refused
 /// before assimp reads them (its parsers recurse once per level).
 #define SPR_MESH_MAX_DEPTH 256
-/// Most nodes a mesh's node tree may expand to (COLLADA <instance_node> and glTF children may name
+/// Most nodes a mesh's node tree may expand to (COLLADA `<instance_node>` and glTF children may name
 /// one node many times, so a small file can stand for exponentially many).
 #define SPR_MESH_MAX_NODES 100000
 

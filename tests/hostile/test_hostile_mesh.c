@@ -167,15 +167,18 @@ static void test_collada_instances(void** state) {
   char* x = malloc(200000);
   assert_non_null(x);
   const char* head = "<?xml version=\"1.0\"?><COLLADA version=\"1.4.1\"><library_nodes>";
-  const char* tail = "</library_nodes><library_visual_scenes><visual_scene id=\"s\"><node id=\"top\">"
-                     "<instance_node url=\"#n0\"/></node></visual_scene></library_visual_scenes></COLLADA>";
+  const char* tail =
+      "</library_nodes><library_visual_scenes><visual_scene id=\"s\"><node id=\"top\">"
+      "<instance_node url=\"#n0\"/></node></visual_scene></library_visual_scenes></COLLADA>";
   size_t n = (size_t)sprintf(x, "%s", head);
-  for (int i = 0; i < 400; i++) n += (size_t)sprintf(x + n, "<node id=\"n%d\"><instance_node url=\"#n%d\"/></node>", i, i + 1);
+  for (int i = 0; i < 400; i++)
+    n += (size_t)sprintf(x + n, "<node id=\"n%d\"><instance_node url=\"#n%d\"/></node>", i, i + 1);
   n += (size_t)sprintf(x + n, "<node id=\"n400\"/>%s", tail);
   write_str("in", "chain.dae", x);
   expect_refused("chain.dae", SPR_ERR_INVALID, "nest more than 256 levels deep");
-  n = (size_t)sprintf(x, "%s<node id=\"n0\"><instance_node url=\"#n1\"/></node>"
-                         "<node id=\"n1\"><instance_node url=\"#n0\"/></node>%s",
+  n = (size_t)sprintf(x,
+                      "%s<node id=\"n0\"><instance_node url=\"#n1\"/></node>"
+                      "<node id=\"n1\"><instance_node url=\"#n0\"/></node>%s",
                       head, tail);
   write_str("in", "cycle.dae", x);
   expect_refused("cycle.dae", SPR_ERR_INVALID, "form a cycle");

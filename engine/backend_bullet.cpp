@@ -3,7 +3,9 @@
 // Bullet supplies the articulated-body algorithm and the kinematic caches only: no world, no
 // constraint solver, no collision. Gravity and all forces come from sprung; integration too.
 // Bullet's link frames sit at each link's COM along its principal axes, so every body's inertia
-// is diagonalised here and the rotation folded into the joint frames. Damping is zeroed, the
+// is diagonalised here and the rotation folded into the joint frames. Bodies welded by fixed
+// joints are one link with their group's head (the model's fusion plan, engine/fuse.c): their
+// frames and velocities follow from the head's, their wrenches move to the group's COM. Damping is zeroed, the
 // velocity clamp is lifted and sleeping is off, so no game-engine default touches a result.
 //
 // Mapping: the root joint becomes Bullet's base (fixed or floating root) or a chain of massless
@@ -28,8 +30,8 @@ extern "C" {
 namespace {
 
 struct BodyMap {
-  int link;    // Bullet link index, -1 = base
-  double P[9]; // principal axes (columns) in the body frame
+  int link;    // Bullet link index of the body's group (engine/fuse.c), -1 = base
+  double P[9]; // a group head: principal axes (columns) of the group's inertia in the body frame
   double lambda[3];
   int P_identity; // inertia already diagonal in body axes: skip the rotation
 };
@@ -56,6 +58,7 @@ struct sprBackend {
   double* jvel;     // joint velocity of each link as last set (nlinks)
   double r_root[3]; // floating root: COM - origin, world (from the last set_state)
   double w_root[3]; // floating root: angular velocity, world
+  double* lever;    // (nbody x 3) a welded body's COM - its group's COM, world (from kinematics)
 };
 
 static btQuaternion quat_of(const double* R) {
@@ -83,12 +86,16 @@ static void destroy_impl(sprBackend* b) {
   delete[] b->fvec;
   delete[] b->dvec;
   delete[] b->jvel;
+  delete[] b->lever;
   delete b;
 }
 
 static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
+  const struct sprModelPriv* F = m->priv; // the fusion plan: one Bullet link per group (engine/fuse.c)
+  const int* group = F->fuse_group;
   sprBackend* b = new sprBackend();
   b->mb = nullptr;
+  b->lever = nullptr;
   b->body = new BodyMap[m->nbody];
   b->floating = m->root_type == SPR_ROOT_FLOATING;
   int nvirt = 0;
@@ -101,11 +108,15 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   }
   const int root_is_base = m->root_type == SPR_ROOT_FIXED || m->root_type == SPR_ROOT_FLOATING;
   b->nvirt = nvirt;
-  b->nlinks = nvirt + m->nbody - (root_is_base ? 1 : 0);
+  b->nlinks = nvirt + (m->nbody - F->nfuse) - (root_is_base ? 1 : 0);
 
-  // principal frames of every body
-  for (int i = 0; i < m->nbody; i++) {
-    const double* I = m->body_inertia + 9 * i;
+  // principal frames of every group, links numbered by head in body order
+  for (int i = 0, h = 0; i < m->nbody; i++) {
+    if (group[i] != i) {
+      b->body[i] = b->body[group[i]]; // heads come first
+      continue;
+    }
+    const double* I = F->fuse_inertia + 9 * i;
     if (I[1] == 0 && I[2] == 0 && I[5] == 0) {
       // diagonal already: keep the body axes (no rounding from the eigen-solver)
       m3_identity(b->body[i].P);
@@ -115,16 +126,18 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
       m3_sym_eig(I, b->body[i].lambda, b->body[i].P);
       b->body[i].P_identity = 0;
     }
-    b->body[i].link = root_is_base ? i - 1 : i + nvirt;
+    b->body[i].link = root_is_base ? h - 1 : h + nvirt;
+    h++;
   }
 
   const BodyMap& B0 = b->body[0];
-  const double* com0 = m->body_com;
+  const double* com0 = F->fuse_com;
+  const double mass0 = F->fuse_mass[0];
   double R0P[9], RbT[9];
   m3_mul(R0P, m->jnt_rot, B0.P); // root principal frame in the world at q = 0
   btVector3 I0(B0.lambda[0], B0.lambda[1], B0.lambda[2]);
   if (root_is_base) {
-    b->mb = new btMultiBody(b->nlinks, m->body_mass[0], I0, m->root_type == SPR_ROOT_FIXED, false);
+    b->mb = new btMultiBody(b->nlinks, mass0, I0, m->root_type == SPR_ROOT_FIXED, false);
     double c[3], pc[3];
     m3_mulv(c, m->jnt_rot, com0);
     v3_add(pc, m->jnt_pos, c);
@@ -148,43 +161,54 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
     if (m->root_type == SPR_ROOT_SLIDER) {
       v3_copy(aw, m->jnt_axis);
       m3_mulv(athis, Z, aw);
-      mb->setupPrismatic(0, m->body_mass[0], I0, -1, quat_of(Z), vec(athis), vec(m->jnt_pos), d, true);
+      mb->setupPrismatic(0, mass0, I0, -1, quat_of(Z), vec(athis), vec(m->jnt_pos), d, true);
     } else {
       mb->setupPrismatic(0, 0.0, zero, -1, ident, btVector3(1, 0, 0), vec(m->jnt_pos), zero, true);
       if (m->root_type == SPR_ROOT_PLANAR_XZ) {
         v3_set(aw, 0, 0, 1);
         m3_mulv(athis, Z, aw);
-        mb->setupPrismatic(1, m->body_mass[0], I0, 0, quat_of(Z), vec(athis), zero, d, true);
+        mb->setupPrismatic(1, mass0, I0, 0, quat_of(Z), vec(athis), zero, d, true);
       } else {
         mb->setupPrismatic(1, 0.0, zero, 0, ident, btVector3(0, 0, 1), zero, zero, true);
         v3_set(aw, 0, 1, 0);
         m3_mulv(athis, Z, aw);
-        mb->setupRevolute(2, m->body_mass[0], I0, 1, quat_of(Z), vec(athis), zero, d, true);
+        mb->setupRevolute(2, mass0, I0, 1, quat_of(Z), vec(athis), zero, d, true);
       }
     }
   }
 
-  // the joints of the tree
+  // the joints of the tree, one per group: the joint frame in the parent group's head frame
   for (int i = 1; i < m->nbody; i++) {
+    if (group[i] != i) continue;
+    const int pa = m->body_parent[i], gp = group[pa];
     const BodyMap& Bi = b->body[i];
-    const BodyMap& Bp = b->body[m->body_parent[i]];
-    double T[9], Z[9], e[3], e_loc[3], d_loc[3], a_loc[3];
+    const BodyMap& Bp = b->body[gp];
+    double Rj[9], pj[3], T[9], Z[9], e[3], e_loc[3], d_loc[3], a_loc[3];
+    if (pa == gp) {
+      memcpy(Rj, m->jnt_rot + 9 * i, sizeof Rj);
+      v3_copy(pj, m->jnt_pos + 3 * i);
+    } else {
+      m3_mul(Rj, F->fuse_rot + 9 * pa, m->jnt_rot + 9 * i);
+      m3_mulv(pj, F->fuse_rot + 9 * pa, m->jnt_pos + 3 * i);
+      v3_add(pj, pj, F->fuse_pos + 3 * pa);
+    }
     // Z maps parent-principal vectors to child-principal vectors at q = 0
-    m3_mul(T, m->jnt_rot + 9 * i, Bi.P);
+    m3_mul(T, Rj, Bi.P);
     m3_tmul(Z, T, Bp.P);
-    v3_sub(e, m->jnt_pos + 3 * i, m->body_com + 3 * m->body_parent[i]);
+    v3_sub(e, pj, F->fuse_com + 3 * gp);
     m3_tmulv(e_loc, Bp.P, e);
-    m3_tmulv(d_loc, Bi.P, m->body_com + 3 * i);
+    m3_tmulv(d_loc, Bi.P, F->fuse_com + 3 * i);
     m3_tmulv(a_loc, Bi.P, m->jnt_axis + 3 * i);
     btVector3 I(Bi.lambda[0], Bi.lambda[1], Bi.lambda[2]);
+    const double mass = F->fuse_mass[i];
     switch (m->jnt_type[i]) {
       case SPR_JOINT_REVOLUTE:
-        mb->setupRevolute(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(a_loc), vec(e_loc), vec(d_loc), true);
+        mb->setupRevolute(Bi.link, mass, I, Bp.link, quat_of(Z), vec(a_loc), vec(e_loc), vec(d_loc), true);
         break;
       case SPR_JOINT_PRISMATIC:
-        mb->setupPrismatic(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(a_loc), vec(e_loc), vec(d_loc), true);
+        mb->setupPrismatic(Bi.link, mass, I, Bp.link, quat_of(Z), vec(a_loc), vec(e_loc), vec(d_loc), true);
         break;
-      default: mb->setupFixed(Bi.link, m->body_mass[i], I, Bp.link, quat_of(Z), vec(e_loc), vec(d_loc), true); break;
+      default: mb->setupFixed(Bi.link, mass, I, Bp.link, quat_of(Z), vec(e_loc), vec(d_loc), true); break;
     }
   }
   mb->finalizeMultiDof();
@@ -213,6 +237,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   b->fvec = new double[6 + b->ndof];
   b->dvec = new double[6 + b->ndof];
   b->jvel = new double[b->nlinks + 1]();
+  b->lever = new double[3 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
   b->sr.resize(2 * b->ndof + 7);
   b->sv.resize(8 * b->nlinks + 6);
@@ -245,7 +270,7 @@ static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, co
       quat_to_m3(R, q + 3);
       m3_mul(RP, R, B0.P);
       m3_transpose(RPt, RP);
-      m3_mulv(c, R, m->body_com);
+      m3_mulv(c, R, m->priv->fuse_com); // the root group's COM
       v3_add(pc, q, c);
       v3_cross(t, qd + 3, c);
       v3_add(vc, qd, t);
@@ -304,23 +329,54 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
       vloc[l + 1] += qd * link.getAxisBottom(0);
     }
   }
+  // the bodies: a group head from its link, a welded body from its head (heads come first)
+  const struct sprModelPriv* F = m->priv;
   for (int i = 0; i < m->nbody; i++) {
     const BodyMap& Bi = b->body[i];
     int s = Bi.link + 1;
     const double* Rl = b->rot_wl + 9 * s;
     double* R = xrot + 9 * i;
     double c[3], wl[3], vl[3];
-    if (Bi.P_identity)
-      memcpy(R, Rl, 9 * sizeof(double));
-    else
-      m3_mult(R, Rl, Bi.P); // body axes = principal frame * P^T
-    v3_copy(xcom + 3 * i, b->pos_com + 3 * s);
+    const int g = F->fuse_group[i];
+    if (g == i && F->fuse_members[i] == 0) {
+      if (Bi.P_identity)
+        memcpy(R, Rl, 9 * sizeof(double));
+      else
+        m3_mult(R, Rl, Bi.P); // body axes = principal frame * P^T
+      v3_copy(xcom + 3 * i, b->pos_com + 3 * s);
+      m3_mulv(c, R, m->body_com + 3 * i);
+      v3_sub(xpos + 3 * i, xcom + 3 * i, c);
+      v3_set(wl, b->omega_loc[s][0], b->omega_loc[s][1], b->omega_loc[s][2]);
+      v3_set(vl, b->vel_loc[s][0], b->vel_loc[s][1], b->vel_loc[s][2]);
+      m3_mulv(omega + 3 * i, Rl, wl);
+      m3_mulv(vcom + 3 * i, Rl, vl);
+      continue;
+    }
+    // the link sits at the group's COM
+    double vg[3], r[3], t[3];
+    if (g == i) {
+      if (Bi.P_identity)
+        memcpy(R, Rl, 9 * sizeof(double));
+      else
+        m3_mult(R, Rl, Bi.P);
+      m3_mulv(c, R, F->fuse_com + 3 * i);
+      v3_sub(xpos + 3 * i, b->pos_com + 3 * s, c);
+    } else {
+      const double* Rg = xrot + 9 * g;
+      m3_mul(R, Rg, F->fuse_rot + 9 * i);
+      m3_mulv(c, Rg, F->fuse_pos + 3 * i);
+      v3_add(xpos + 3 * i, xpos + 3 * g, c);
+    }
     m3_mulv(c, R, m->body_com + 3 * i);
-    v3_sub(xpos + 3 * i, xcom + 3 * i, c);
+    v3_add(xcom + 3 * i, xpos + 3 * i, c);
     v3_set(wl, b->omega_loc[s][0], b->omega_loc[s][1], b->omega_loc[s][2]);
     v3_set(vl, b->vel_loc[s][0], b->vel_loc[s][1], b->vel_loc[s][2]);
     m3_mulv(omega + 3 * i, Rl, wl);
-    m3_mulv(vcom + 3 * i, Rl, vl);
+    m3_mulv(vg, Rl, vl);
+    v3_sub(r, xcom + 3 * i, b->pos_com + 3 * s);
+    v3_copy(b->lever + 3 * i, r);
+    v3_cross(t, omega + 3 * i, r);
+    v3_add(vcom + 3 * i, vg, t);
   }
 }
 
@@ -330,21 +386,28 @@ static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double*
     // The applied forces are written into the links directly: what clearForcesAndTorques() and
     // the add*() calls do (zero, then += each term), without a library call per vector. The
     // explicit 0 + x keeps the results bit-identical to that sequence (it turns -0 into +0).
-    // Every body has its own link (or the base); the virtual root links carry no force and the
-    // fixed links no joint torque, so theirs stay zero from the construction on.
+    // Every group has its own link (or the base); a welded body's wrench moves to its group's
+    // COM (the lever from kinematics), after its head's. The virtual root links carry no force.
     const btVector3 zero(0.0, 0.0, 0.0);
     const_cast<btVector3&>(mb->getBaseForce()).setValue(0.0, 0.0, 0.0);
     const_cast<btVector3&>(mb->getBaseTorque()).setValue(0.0, 0.0, 0.0);
+    const int* group = m->priv->fuse_group;
     for (int i = 0; i < m->nbody; i++) {
       const double* w = xfrc + 6 * i;
       int l = b->body[i].link;
+      btVector3 f = vec(w), n = vec(w + 3);
+      if (m->priv->fuse_members[group[i]]) n += vec(b->lever + 3 * i).cross(f); // about the group's COM
       if (l < 0) {
-        mb->addBaseForce(vec(w));
-        mb->addBaseTorque(vec(w + 3));
+        mb->addBaseForce(f);
+        mb->addBaseTorque(n);
+      } else if (group[i] == i) {
+        btMultibodyLink& link = mb->getLink(l);
+        link.m_appliedForce = zero + f;
+        link.m_appliedTorque = zero + n;
       } else {
         btMultibodyLink& link = mb->getLink(l);
-        link.m_appliedForce = zero + vec(w);
-        link.m_appliedTorque = zero + vec(w + 3);
+        link.m_appliedForce += f;
+        link.m_appliedTorque += n;
       }
     }
     if (b->floating) {

@@ -13,7 +13,7 @@
  * 2 (planar xz), 3 (planar xz + pitch) or 6 (floating) DOFs with constant columns S0 at O, its
  * articulated inertia solved by a Cholesky factor kept for minv_column. Bodies welded to their
  * parent by fixed joints are one rigid body with it here (their masses, COMs and inertias summed
- * at create); the model keeps them as bodies, so their frames, names and kinematics stay.
+ * once per model: engine/fuse.c); the model keeps them as bodies, so their frames, names and kinematics stay.
  * Armature is not in M here, as with Bullet: engine/step.c corrects for it. All scratch is
  * allocated at create, O(n). */
 #include <math.h>
@@ -47,11 +47,11 @@ struct sprBackend {
   int* cpath; // bodies on the paths from the root to the coupled DOFs, parents first
   int ncpath;
   // bodies welded to their parent (fixed joints) move as one rigid body with the nearest body
-  // above them that has a DOF (or the root): the group's inertia is summed once at create
-  int* group;       // (nb) the group's first body (itself for a body with a DOF and the root)
-  double* gmass;    // (nb) group mass, at the group's first body
-  double* gcom;     // (nb x 3) group COM in that body's frame
-  double* ginertia; // (nb x 9) group inertia about the group COM, that body's axes
+  // above them that has a DOF (or the root): the model's fusion plan (engine/fuse.c)
+  const int* group;       // (nb) the group's head (itself for a body with a DOF and the root)
+  const double* gmass;    // (nb) group mass, at the head
+  const double* gcom;     // (nb x 3) group COM in the head's frame
+  const double* ginertia; // (nb x 9) group inertia about the group COM, the head's axes
 };
 
 // o = v x u (motion cross motion)
@@ -77,56 +77,8 @@ static void nat_destroy(sprBackend* b) {
   free(b->dof);
   free(b->mark);
   free(b->cpath);
-  free(b->group);
   free(b->R);
   free(b);
-}
-
-// The welded groups: each member's pose in its group's first body (b->R and b->p as scratch,
-// parents first), its mass, COM and inertia summed there (parallel-axis theorem)
-static void fuse_groups(sprBackend* b, const sprModel* m) {
-  const int nb = m->nbody;
-  double* Rg = b->R; // member -> group frame
-  double* pg = b->p;
-  for (int i = 0; i < nb; i++) {
-    const int pa = m->body_parent[i];
-    const int own = i == 0 || m->jnt_nv[i] > 0;
-    b->group[i] = own ? i : b->group[pa];
-    if (own) {
-      m3_identity(Rg + 9 * i);
-      v3_set(pg + 3 * i, 0, 0, 0);
-    } else {
-      double t[3];
-      m3_mul(Rg + 9 * i, Rg + 9 * pa, m->jnt_rot + 9 * i);
-      m3_mulv(t, Rg + 9 * pa, m->jnt_pos + 3 * i);
-      v3_add(pg + 3 * i, pg + 3 * pa, t);
-    }
-  }
-  // mass and first moment, then the inertia about the group COM
-  for (int i = 0; i < nb; i++) {
-    const int g = b->group[i];
-    double c[3];
-    m3_mulv(c, Rg + 9 * i, m->body_com + 3 * i);
-    v3_add(c, c, pg + 3 * i);
-    b->gmass[g] += m->body_mass[i];
-    v3_addscl(b->gcom + 3 * g, c, m->body_mass[i]);
-  }
-  for (int g = 0; g < nb; g++)
-    if (b->group[g] == g && b->gmass[g] > 0) v3_scale(b->gcom + 3 * g, b->gcom + 3 * g, 1.0 / b->gmass[g]);
-  for (int i = 0; i < nb; i++) {
-    const int g = b->group[i];
-    double c[3], d[3], RI[9], Ii[9];
-    m3_mulv(c, Rg + 9 * i, m->body_com + 3 * i);
-    v3_add(c, c, pg + 3 * i);
-    v3_sub(d, c, b->gcom + 3 * g);
-    m3_mul(RI, Rg + 9 * i, m->body_inertia + 9 * i);
-    m3_mult(Ii, RI, Rg + 9 * i);
-    const double mi = m->body_mass[i], dd = v3_dot(d, d);
-    double* I = b->ginertia + 9 * g;
-    for (int r = 0; r < 3; r++)
-      for (int k = 0; k < 3; k++) I[3 * r + k] += Ii[3 * r + k] + mi * ((r == k ? dd : 0.0) - d[r] * d[k]);
-  }
-  memset(Rg, 0, (size_t)nb * 12 * sizeof(double));
 }
 
 static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
@@ -138,11 +90,10 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   b->dof = malloc((size_t)nb * sizeof(int));
   b->mark = calloc((size_t)nb, sizeof(int));
   // one block for every per-body double array
-  const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6 + 1 + 3 + 9;
+  const size_t per = 9 + 3 + 3 + 3 + 6 + 6 + 6 + 36 + 6 + 6 + 1 + 1 + 6;
   b->R = calloc((size_t)nb * per, sizeof(double));
   b->cpath = malloc((size_t)nb * sizeof(int));
-  b->group = malloc((size_t)nb * sizeof(int));
-  if (!b->dof || !b->mark || !b->cpath || !b->group || !b->R) goto nomem;
+  if (!b->dof || !b->mark || !b->cpath || !b->R) goto nomem;
   {
     const struct sprModelPriv* P = m->priv;
     for (int c = 0; c < 2 * P->ncouple; c++)
@@ -165,11 +116,11 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   TAKE(Dinv, 1);
   TAKE(u, 1);
   TAKE(a, 6);
-  TAKE(gmass, 1);
-  TAKE(gcom, 3);
-  TAKE(ginertia, 9);
 #undef TAKE
-  fuse_groups(b, m);
+  b->group = m->priv->fuse_group;
+  b->gmass = m->priv->fuse_mass;
+  b->gcom = m->priv->fuse_com;
+  b->ginertia = m->priv->fuse_inertia;
   for (int i = 0; i < nb; i++) b->dof[i] = i > 0 && m->jnt_nv[i] ? m->jnt_dadr[i] : -1;
   // root columns at O = the root origin (sprung's root velocities: engine/rbd.h, spr__root_motion)
   double* S0 = b->S0;

@@ -402,6 +402,9 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   SPR_MODEL_ARRAYS(X)
 #undef X
 
+  // ---- the bodies welded by fixed joints, merged for the backends (engine/fuse.c)
+  spr__fuse_plan(m);
+
   // ---- meshes and joint couplings (engine/couplings.c)
   if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;
 

@@ -65,6 +65,8 @@ void spr__spec_geom_free(struct sprSpecGeom* g);
 int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz);
 // validate one joint's fields against nbody bodies, the root, the whole spec (engine/validate.c);
 // 0, or -1 with a message naming the element and parameter
+// the fusion plan of a compiled model's bodies into priv->fuse_* (engine/fuse.c)
+void spr__fuse_plan(sprModel* m);
 int spr__check_joint(const sprJointDef* j, int nbody, char* err, size_t errsz);
 int spr__check_root(const sprRootDef* r, char* err, size_t errsz);
 int spr__validate_spec(const sprSpec* s, char* err, size_t errsz);
@@ -96,7 +98,14 @@ extern const sprRootInfo spr__root_info[SPR__NROOT];
   X(void*, act_ref_user, nact, 1) \
   X(int, presc_dof, npresc, 1) \
   X(sprMotionFn, presc_fn, npresc, 1) \
-  X(void*, presc_user, npresc, 1)
+  X(void*, presc_user, npresc, 1) \
+  X(int, fuse_group, nb, 1)      /* fusion plan (engine/fuse.c): the body's group head */ \
+  X(int, fuse_members, nb, 1)    /* at a head: bodies welded to it */ \
+  X(double, fuse_rot, nb, 9)     /* the body's frame in its head's frame (rotation, row-major) */ \
+  X(double, fuse_pos, nb, 3)     /* ... and origin */ \
+  X(double, fuse_mass, nb, 1)    /* at a head: the group's mass, kg */ \
+  X(double, fuse_com, nb, 3)     /* ... COM in the head frame, m */ \
+  X(double, fuse_inertia, nb, 9) /* ... inertia about that COM in head axes, kg m^2 */
 
 struct sprModelPriv {
   sprArena arena;
@@ -117,6 +126,7 @@ struct sprModelPriv {
   double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
   double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
   double* v_scale;           // (nv)
+  int nfuse;                 // bodies welded into a group head (fuse_* arrays); 0 = none
 };
 
 // ---------------------------------------------------------------- data

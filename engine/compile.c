@@ -417,17 +417,22 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
   // So one corrected DOF always stays with the backend (its column is cheaper than the CRBA);
   // long chains stay with it until k is large (F grows as nv^3 / 6). The joint couplings'
   // rows (URDF <mimic>) are the model's and solved at every evaluation (engine/constraints.c):
-  // their columns, one per DOF a coupling names, count too, unless the backend applies M^-1 to
-  // a vector (the native one): then each row is one O(nv) pass, as cheap as its columns' half
-  // and needing no factor. Point constraints added at run time are a run's, not the model's.
+  // their columns, one per DOF a coupling names, count too; a backend that applies M^-1 to a
+  // vector (the native one) solves them with one O(nv) pass per row plus one for the
+  // correction, measured at about a quarter of a column each (nao, 17 couplings: 9 us a step
+  // for 18 passes, 42 DOFs), against the factored path's CRBA, factor and sparse products along
+  // the couplings' paths. Point constraints added at run time are a run's, not the model's.
   {
     int k = priv->narm + priv->npresc;
+    double rows = 0; // the native rows' passes, in columns
     if (priv->ncouple > 0 && !priv->backend->minv_apply) {
       int* named = calloc((size_t)nv + 1, sizeof(int));
       if (!named) goto nomem;
       for (int c = 0; c < 2 * priv->ncouple; c++) named[priv->couple_dof[c]] = 1;
       for (int j = 0; j < nv; j++) k += named[j] && !(dof_armature[j] > 0); // armature DOFs counted above
       free(named);
+    } else if (priv->ncouple > 0) {
+      rows = 0.25 * (priv->ncouple + 1);
     }
     double F = 0;
     for (int j = 0; j < nv; j++) {
@@ -435,7 +440,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       for (int a = j; a >= 0; a = priv->dof_parent[a]) depth++;
       F += 0.5 * depth * depth;
     }
-    priv->dense_minv = k > 0 && 1.2 * nv + 0.034 * F < (double)k * nv;
+    priv->dense_minv = (k > 0 || rows > 0) && 1.2 * nv + 0.034 * F < (k + rows) * nv;
   }
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia

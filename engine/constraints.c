@@ -429,22 +429,39 @@ static double row_velocity(const sprModel* m, const sprHybrid* H, const sprData*
 
 // The couplings alone (no point constraint) on the factored mass matrix M = L^T D L: with
 // Y = L^-T J^T, A = J M^-1 J^T = Y^T D^-1 Y, each column of Y a walk up the two coupled DOFs'
-// paths, and the correction M^-1 J^T lambda one solve; no inverse-mass column is formed.
+// paths (listed at compile, engine/couplings.c), and the correction M^-1 J^T lambda =
+// L^-1 (D^-1 Y lambda) one forward sweep; no inverse-mass column is formed.
 static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprRates* rates) {
   const struct sprModelPriv* P = m->priv;
   const int nv = m->nv, nr = P->ncouple;
   const int* cd = P->couple_dof;
+  const int *padr = P->couple_padr, *path = P->couple_path, *par = P->dof_parent;
+  const double* L = d->priv->mfac;
   const double w = H->baumgarte;
+  double* Dinv = H->jv; // scratch (nv): D^-1 on the coupled paths
+  for (int n = 0; n < padr[nr]; n++) Dinv[path[n]] = 1.0 / L[(size_t)path[n] * nv + path[n]];
   for (int r = 0; r < nr; r++) {
     const int f = cd[2 * r], l = cd[2 * r + 1];
     const double mult = P->couple_coef[2 * r], off = P->couple_coef[2 * r + 1];
-    double* Y = H->W + (size_t)r * nv;
+    double* Y = H->W + (size_t)r * nv; // zero off the row's path
+    double* Z = H->J + (size_t)r * nv; // D^-1 Y, on the path only
     memset(Y, 0, (size_t)nv * sizeof(double));
     Y[f] = 1;
     Y[l] -= mult;
-    spr__mass_half_pair(m, d, Y, f, l);
-    for (int q = 0; q <= r; q++)
-      H->A[r * nr + q] = H->A[q * nr + r] = spr__mass_dot_pair(m, d, Y, H->W + (size_t)q * nv, f, l);
+    for (int n = padr[r]; n < padr[r + 1]; n++) {
+      const int k = path[n];
+      const double yk = Y[k];
+      Z[k] = yk * Dinv[k];
+      if (yk == 0) continue;
+      const double* Lk = L + (size_t)k * nv;
+      for (int a = par[k]; a >= 0; a = par[a]) Y[a] -= Lk[a] * yk;
+    }
+    for (int q = 0; q <= r; q++) {
+      const double* Yq = H->W + (size_t)q * nv;
+      double s = 0;
+      for (int n = padr[r]; n < padr[r + 1]; n++) s += Z[path[n]] * Yq[path[n]];
+      H->A[r * nr + q] = H->A[q * nr + r] = s;
+    }
     double a = d->qdd[f] - mult * d->qdd[l];
     if (w > 0) {
       const double perr = d->q[m->jnt_qadr[m->dof_joint[f]]] - mult * d->q[m->jnt_qadr[m->dof_joint[l]]] - off;
@@ -455,13 +472,18 @@ static void couplings_factored(const sprModel* m, sprData* d, sprHybrid* H, sprR
   solve_coupled(H, nr);
   memset(H->qfrc, 0, (size_t)nv * sizeof(double));
   for (int c = 0; c < SPR_MAX_CONSTRAINTS; c++) v3_set(H->con[c].force, 0, 0, 0);
+  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
+  memset(x, 0, (size_t)nv * sizeof(double));
   for (int r = 0; r < nr; r++) {
     H->qfrc[cd[2 * r]] += H->lam[r];
     H->qfrc[cd[2 * r + 1]] -= P->couple_coef[2 * r] * H->lam[r];
+    const double* Z = H->J + (size_t)r * nv;
+    for (int n = padr[r]; n < padr[r + 1]; n++) x[path[n]] += Z[path[n]] * H->lam[r];
   }
-  double* x = H->W + (size_t)nr * nv; // a free row (R > ncouple)
-  memcpy(x, H->qfrc, (size_t)nv * sizeof(double));
-  spr__mass_solve(m, d, x);
+  for (int i = 0; i < nv; i++) { // x := L^-1 x
+    const double* Li = L + (size_t)i * nv;
+    for (int j = par[i]; j >= 0; j = par[j]) x[i] -= Li[j] * x[j];
+  }
   double Pw = 0;
   for (int i = 0; i < nv; i++) {
     d->qdd[i] += x[i];

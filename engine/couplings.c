@@ -229,6 +229,31 @@ int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* er
       q0[m->jnt_qadr[fj]] = c->mult * q0[m->jnt_qadr[lj]] + c->offset;
       qd0[fd] = c->mult * qd0[ld];
     }
+  // each coupling's DOF path: the union of its two DOFs' ancestors along the DOF tree, deepest
+  // first (DOF parents precede their children), for the factored solve (engine/constraints.c)
+  const int* par = priv->dof_parent;
+  int npath = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int c = 0; c < ncp; c++) {
+      if (pass) priv->couple_padr[c] = npath;
+      int i = priv->couple_dof[2 * c], j = priv->couple_dof[2 * c + 1];
+      while (i >= 0 || j >= 0) {
+        const int k = i > j ? i : j;
+        if (pass) priv->couple_path[npath] = k;
+        npath++;
+        if (i == k) i = par[k];
+        if (j == k) j = par[k];
+      }
+    }
+    if (pass) {
+      priv->couple_padr[ncp] = npath;
+      break;
+    }
+    priv->couple_padr = spr__arena_alloc(&priv->arena, (size_t)(ncp + 1) * sizeof(int));
+    priv->couple_path = spr__arena_alloc(&priv->arena, (size_t)(npath + 1) * sizeof(int));
+    if (!priv->couple_padr || !priv->couple_path) goto nomem;
+    npath = 0;
+  }
   return 0;
 nomem:
   spr__err(err, errsz, "out of memory");

@@ -123,6 +123,8 @@ struct sprModelPriv {
   int ncouple;               // joint couplings q[f] = mult q[l] + offset, solved with the constraints
   int* couple_dof;           // (ncouple x 2): follower, leader DOF
   double* couple_coef;       // (ncouple x 2): multiplier, offset
+  int* couple_padr;          // (ncouple + 1): coupling c's DOF path starts at couple_path[couple_padr[c]]
+  int* couple_path;          // the DOFs on the paths from its two DOFs to the root, deepest first
   double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
   double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
   double* v_scale;           // (nv)

@@ -251,36 +251,44 @@ static void test_couplings_paths(void** state) {
   (void)state;
   for (int arm = 0; arm < 2; arm++)
     for (int rt = 0; rt < SPR__NROOT; rt += SPR_ROOT_FLOATING) {
-      sprModel* ms[3];
-      sprData* ds[3];
-      for (int v = 0; v < 3; v++) {
+      sprModel* ms[4];
+      sprData* ds[4];
+      for (int v = 0; v < 4; v++) {
         sprSpec* s = tree((sprRootType)rt);
         assert_int_equal(
             spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j1"), 0.7, 0.05), SPR_OK);
         assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j7"), spr_spec_find_joint(s, "j4"), -1.2, 0),
                          SPR_OK);
         if (arm) spr_spec_joint(s, spr_spec_find_joint(s, "j4"))->armature = 0.05;
-        ms[v] = compile_as(s, v == 2 ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
-        if (v == 1) ms[v]->priv->dense_minv = 0; // before the data: no factor, columns from Bullet
+        ms[v] = compile_as(s, v >= 2 ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
+        // before the data: v 1 no factor, columns from Bullet; v 2 the native rows (one
+        // minv_apply pass per row); v 3 the native factored path; v 0 the path the rule picks
+        if (v == 1 || v == 2) ms[v]->priv->dense_minv = 0;
+        if (v == 3) ms[v]->priv->dense_minv = 1;
         ds[v] = fx_data(ms[v]);
         spr_spec_free(s);
       }
       assert_true(ms[0]->priv->dense_minv);
-      assert_false(ms[2]->priv->dense_minv);
       const int nv = ms[0]->nv;
-      double worst[2] = {0, 0};
+      double worst[3] = {0, 0, 0};
       for (int trial = 0; trial < 4; trial++) {
         random_state(ms[0], ds[0], ds[1]);
-        memcpy(ds[2]->q, ds[0]->q, (size_t)ms[0]->nq * sizeof(double));
-        memcpy(ds[2]->qd, ds[0]->qd, (size_t)nv * sizeof(double));
-        for (int v = 0; v < 3; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
+        for (int v = 2; v < 4; v++) {
+          memcpy(ds[v]->q, ds[0]->q, (size_t)ms[0]->nq * sizeof(double));
+          memcpy(ds[v]->qd, ds[0]->qd, (size_t)nv * sizeof(double));
+        }
+        for (int v = 0; v < 4; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
         const double scale = fmax(1.0, maxabs(ds[1]->qdd, nv));
-        for (int v = 0; v < 3; v += 2) worst[v / 2] = fmax(worst[v / 2], maxdiff(ds[v]->qdd, ds[1]->qdd, nv) / scale);
+        worst[0] = fmax(worst[0], maxdiff(ds[0]->qdd, ds[1]->qdd, nv) / scale);
+        worst[1] = fmax(worst[1], maxdiff(ds[2]->qdd, ds[1]->qdd, nv) / scale);
+        worst[2] = fmax(worst[2], maxdiff(ds[3]->qdd, ds[2]->qdd, nv) / scale); // one backend, two solves
       }
-      printf("  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e\n",
-             spr__root_info[rt].name, arm ? ", armature" : "", worst[0], worst[1]);
-      assert_true(worst[0] < 1e-10 && worst[1] < 1e-10);
-      for (int v = 0; v < 3; v++) {
+      printf(
+          "  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e, native factored vs "
+          "native rows %.2e\n",
+          spr__root_info[rt].name, arm ? ", armature" : "", worst[0], worst[1], worst[2]);
+      assert_true(worst[0] < 1e-10 && worst[1] < 1e-10 && worst[2] < 1e-10);
+      for (int v = 0; v < 4; v++) {
         spr_data_free(ds[v]);
         spr_model_free(ms[v]);
       }

@@ -117,8 +117,7 @@ static void chain_scaling(int json, int max_links) {
   for (int k = 0; k < (int)(sizeof sizes / sizeof sizes[0]); k++) {
     if (sizes[k] > max_links) break;
     for (int be = 1; be >= 0; be--) {
-      // Bullet's finalizeMultiDof sizes scratch with dofCount^2: the largest chains are native only
-      if (be == SPR_BACKEND_BULLET && sizes[k] > 1000) continue;
+      // Bullet's finalizeMultiDof sizes scratch with dofCount^2 doubles: 800 MB at 10,000 links
       double r[3];
       if (chain_row(sizes[k], (sprBackendType)be, r)) continue;
       if (json)

@@ -100,20 +100,24 @@ static void reset(Pair* p) {
   spr_mjcf_reset(p->m, p->d0, &p->map, p->mm, p->md);
 }
 
+// the public robots' section times CPU (the thread's), the others wall time
+static int g_cpu_time = 0;
+static double clock_now(void) { return g_cpu_time ? bench_cpu_now() : bench_now(); }
+
 // seconds per step of n steps from the initial state
 static double time_sprung(Pair* p, long n) {
   spr_data_reset(p->m, p->d);
-  double t0 = bench_now();
+  double t0 = clock_now();
   for (long k = 0; k < n; k++)
     if (spr_step(p->m, p->d) != SPR_OK) die("sprung step", p->d->error);
-  return (bench_now() - t0) / (double)n;
+  return (clock_now() - t0) / (double)n;
 }
 
 static double time_mujoco(Pair* p, long n) {
   spr_mjcf_reset(p->m, p->d0, &p->map, p->mm, p->md);
-  double t0 = bench_now();
+  double t0 = clock_now();
   for (long k = 0; k < n; k++) mj_step(p->mm, p->md);
-  return (bench_now() - t0) / (double)n;
+  return (clock_now() - t0) / (double)n;
 }
 
 typedef struct {
@@ -911,10 +915,10 @@ static sprModel* robot_model(const char* xml, const char* path, sprBackendType b
 
 static double time_steps_of(const sprModel* m, sprData* d, long n) {
   spr_data_reset(m, d);
-  double t0 = bench_now();
+  double t0 = clock_now();
   for (long k = 0; k < n; k++)
     if (spr_step(m, d) != SPR_OK) die("sprung step", d->error);
-  return (bench_now() - t0) / (double)n;
+  return (clock_now() - t0) / (double)n;
 }
 
 typedef struct {
@@ -993,9 +997,21 @@ static void quiet_log(sprLogLevel level, const char* msg, void* user) { (void)le
 
 static void robots_bench(void) {
   spr_set_log(quiet_log, NULL); // the corpus' missing meshes and assumptions, once per load
-  static const char* const kDefault[] = {
-      "anymal_b_simple__anymal.urdf", "solo__solo12.urdf",        "panda__panda.urdf",
-      "ur__ur5_robot.urdf",           "hyq__hyq_no_sensors.urdf", "baxter__baxter.urdf"};
+  // twelve robots of the repository: quadrupeds, arms, humanoids, a hand, mimic couplings
+  // (panda, baxter, romeo); relative to tests/data/urdf-public
+  static const char* const kDefault[] = {"anymal_b_simple__anymal.urdf",
+                                         "anymal_c_simple__anymal.urdf",
+                                         "solo__solo12.urdf",
+                                         "hyq__hyq_no_sensors.urdf",
+                                         "../robots/example-robot-data/robots/go2_description/urdf/go2.urdf",
+                                         "bolt__bolt.urdf",
+                                         "panda__panda.urdf",
+                                         "ur__ur5_robot.urdf",
+                                         "kinova__kinova.urdf",
+                                         "baxter__baxter.urdf",
+                                         "romeo__romeo.urdf",
+                                         "allegro_hand__allegro_left_hand.urdf"};
+  g_cpu_time = 1;
   char dir[1024];
   char* names[256];
   int nn = 0;
@@ -1020,7 +1036,9 @@ static void robots_bench(void) {
     char* xml = read_text(path);
     if (!xml) continue;
     char base[64];
-    snprintf(base, sizeof base, "%.*s", (int)(strlen(names[i]) - 5 < 50 ? strlen(names[i]) - 5 : 50), names[i]);
+    const char* slash = strrchr(names[i], '/');
+    const char* nm0 = slash ? slash + 1 : names[i];
+    snprintf(base, sizeof base, "%.*s", (int)(strlen(nm0) - 5 < 50 ? strlen(nm0) - 5 : 50), nm0);
     const int mimic = strstr(xml, "<mimic") != NULL;
     for (int variant = 0; variant <= mimic; variant++) {
       char* text = variant ? strip_mimic(xml) : xml;
@@ -1053,7 +1071,7 @@ static void robots_bench(void) {
     printf("]}\n");
   } else {
     printf(
-        "\n5. Public robots, no contact (fixed base, limits and damping off), dt = 1e-4 s: us/step median (min),\n"
+        "\n5. Public robots, no contact (fixed base, limits and damping off), dt = 1e-4 s: CPU us/step median (min),\n"
         "   and sprung's time over MuJoCo's, rep by rep (median (min)); < 1 = faster than MuJoCo\n");
     printf("   %-36s %-5s %4s %4s  %-17s %-17s %-17s %-15s %-15s\n", "robot", "integ", "DOF", "body", "sprung-bullet",
            "sprung-native", "MuJoCo", "bullet/MuJoCo", "native/MuJoCo");
@@ -1070,6 +1088,7 @@ static void robots_bench(void) {
     }
   }
   free(rows);
+  g_cpu_time = 0;
   spr_set_log(NULL, NULL);
 }
 

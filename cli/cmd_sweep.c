@@ -14,7 +14,7 @@
 
 typedef struct {
   const char *spec, *db, *csv, *plot, *x, *y, *by;
-  int jobs, retry, list;
+  int jobs, retry, retry_timeout, list, allow_plugins;
 } SweepArgs;
 
 static const CliOpt kSweepOpts[] = {
@@ -34,7 +34,16 @@ static const CliOpt kSweepOpts[] = {
     {.name = "--retry-failed",
      .kind = CLI_OPT_FLAG,
      .off = offsetof(SweepArgs, retry),
-     .help = "run again the points recorded as failed"},
+     .help = "run again the points recorded as failed or timed out"},
+    {.name = "--retry-timeout",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(SweepArgs, retry_timeout),
+     .help = "run again the points recorded as timed out (e.g. after raising \"timeout\"); a plain rerun keeps them"},
+    {.name = "--allow-plugins",
+     .kind = CLI_OPT_FLAG,
+     .off = offsetof(SweepArgs, allow_plugins),
+     .help = "let the spec's points load code (--plugin, --allow-plugins in its args or parameters): only for "
+             "specs and models you trust"},
     {.name = "--list",
      .kind = CLI_OPT_FLAG,
      .off = offsetof(SweepArgs, list),
@@ -69,7 +78,8 @@ static const CliOpt kSweepOpts[] = {
 static const CliSpec kSweep = {
     .name = "sweep",
     .usage =
-        "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--list]\n"
+        "usage: sprung sweep SPEC.json [--jobs N] [--db FILE] [--retry-failed] [--retry-timeout] [--list]\n"
+        "                         [--allow-plugins]\n"
         "                         [--csv FILE.csv] [--plot FILE.svg|pdf --x X --y Y [--by Z]]",
     .about =
         "Run one command over a set of parameter values and record every run in SQLite. SPEC is\n"
@@ -81,12 +91,14 @@ static const CliSpec kSweep = {
         "                  \"k\": {\"range\": [10, 90]}},  (range/log_range: Latin hypercube)\n"
         "   \"design\": \"grid\",                          or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}\n"
         "   \"metrics\": [\"peak_grf\", \"bounces.0.energy_restitution\"],  keys of the command's JSON\n"
-        "   \"database\": \"sweep.db\"}                    relative to SPEC (default SPEC's name .db)\n"
+        "   \"database\": \"sweep.db\",                    relative to SPEC (default SPEC's name .db)\n"
+        "   \"timeout\": 600}                            a point's wall-time limit, s (default 600; 0: none)\n"
         "Every point runs `sprung COMMAND ARGS --NAME VALUE ... --json` as its own process, so a row\n"
         "holds exactly what the single command prints (column json) and a failing point records its\n"
         "error while the sweep goes on. Table `runs`: point, key, p_<parameter>..., m_<metric>...,\n"
-        "status (ok|failed), error, exit_code, wall_s, version, model_hash, json, finished. Rows are\n"
-        "committed one by one: rerunning a sweep skips the points already recorded.",
+        "status (ok|failed|timeout), error, exit_code, wall_s, version, model_hash, json, finished.\n"
+        "Rows are committed one by one: rerunning a sweep skips the points already recorded, except\n"
+        "those whose files (the models, meshes and terrain files they read) changed since.",
     .opts = kSweepOpts,
     .positional = "SPEC",
     .pos_off = offsetof(SweepArgs, spec),
@@ -127,8 +139,6 @@ int cmd_sweep(int argc, char** argv) {
     return CLI_USAGE;
   }
   if (a.plot && cli_plot_check(a.plot)) return CLI_USAGE;
-  const char* outs[2] = {a.csv, a.plot};
-  if (cli_check_outputs(outs, 2, &spec, 1)) return CLI_USAGE;
   char exe[PATH_MAX];
   if (sweep_self_exe(exe, sizeof exe)) {
     cli_error("sweep: cannot find the sprung executable (/proc/self/exe)");
@@ -149,7 +159,8 @@ int cmd_sweep(int argc, char** argv) {
   }
   Sweep sw;
   char err[2048];
-  if (sweep_load(&sw, spec, exe, err, sizeof err)) {
+  err[0] = 0;
+  if (sweep_load(&sw, spec, exe, a.allow_plugins ? SWEEP_ALLOW_PLUGINS : 0, err, sizeof err)) {
     cli_error("%s", err);
     sweep_free(&sw);
     return CLI_USAGE;
@@ -165,6 +176,33 @@ int cmd_sweep(int argc, char** argv) {
     sweep_free(&sw);
     return CLI_OK;
   }
+  if (sweep_hash_inputs(&sw, err, sizeof err)) {
+    cli_error("%s", err);
+    sweep_free(&sw);
+    return CLI_FAIL;
+  }
+  // no output may be an input: the spec, every file a point reads (its models' meshes and
+  // terrain CSVs too) and every argument a point is given (so a point cannot write the database)
+  {
+    const char* outs[3] = {sw.database, a.csv, a.plot};
+    int nin = 0;
+    const char** ins = malloc(sizeof *ins * (size_t)(sw.ninput + sw.nargs + 1));
+    if (!ins) {
+      cli_error("out of memory");
+      sweep_free(&sw);
+      return CLI_FAIL;
+    }
+    for (int k = 0; k < sw.ninput; k++) ins[nin++] = sw.input[k];
+    for (int k = 0; k < sw.nargs; k++) ins[nin++] = sw.args[k];
+    int bad = cli_check_outputs(outs, 3, ins, nin);
+    for (int j = 0; j < sw.nparam && !bad; j++)
+      bad = cli_check_outputs(outs, 3, (const char* const*)sw.param[j].values, sw.param[j].nvalues);
+    free(ins);
+    if (bad) {
+      sweep_free(&sw);
+      return CLI_USAGE;
+    }
+  }
   SweepDb* db = sweep_db_open(&sw, err, sizeof err);
   if (!db) {
     cli_error("%s", err);
@@ -172,15 +210,20 @@ int cmd_sweep(int argc, char** argv) {
     return CLI_FAIL;
   }
   if (retry) sweep_db_forget_failed(db);
+  if (a.retry_timeout) sweep_db_forget_timeouts(db);
   SweepExec x = {.jobs = jobs, .exe = exe};
   int rc = CLI_OK, fatal = sweep_execute(&sw, db, &x, err, sizeof err);
   if (fatal) {
     cli_error("%s", err);
     rc = fatal == -2 ? CLI_USAGE : CLI_FAIL;
   } else {
-    int failed = sweep_db_count_failed(db);
+    int failed = sweep_db_count_failed(db), timeouts = sweep_db_count_timeouts(db);
+    if (x.stale > 0) printf("sweep %s: %d recorded points read files that changed since: run again\n", spec, x.stale);
     printf("sweep %s: %d points, %d run now, %d already recorded, %d failed in all; results in %s (table runs)\n", spec,
            sw.npoint, x.ran, x.skipped, failed, sw.database);
+    if (timeouts > 0)
+      printf("sweep %s: %d of the failed points timed out (limit %g s; --retry-timeout runs them again)\n", spec,
+             timeouts, sw.timeout_s);
     if (failed > 0) rc = CLI_FAIL;
   }
   sweep_db_close(db);

@@ -26,6 +26,8 @@
 #include <unistd.h>
 
 #include "sprung/base.h"
+#include "sprung/geom.h"
+#include "sprung/urdf.h"
 
 extern char** environ;
 
@@ -52,13 +54,72 @@ int sweep_self_exe(char* out, size_t n) {
 
 // ---------------------------------------------------------------- child processes
 
-// Run argv, collecting stdout and stderr (both read as they come, so neither pipe fills).
-static int run_child(char* const* argv, char** out, char** errtext, int* code, double* wall) {
+// The children running now, by process group (each child leads its own, so a point that
+// starts processes of its own is killed whole): a signal that ends the sweep ends them too.
+#define MAX_CHILDREN 1100
+static volatile pid_t g_child[MAX_CHILDREN];
+static pthread_mutex_t g_child_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct sigaction g_old_action[4];
+static const int kForwarded[4] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+static void on_fatal_signal(int sig) {
+  for (int k = 0; k < MAX_CHILDREN; k++) {
+    pid_t p = g_child[k];
+    if (p > 0) kill(-p, SIGKILL);
+  }
+  for (int k = 0; k < 4; k++)
+    if (kForwarded[k] == sig) {
+      // then what was there before: another handler, or the default (the sweep ends)
+      if (g_old_action[k].sa_handler != SIG_DFL && g_old_action[k].sa_handler != SIG_IGN &&
+          !(g_old_action[k].sa_flags & SA_SIGINFO)) {
+        g_old_action[k].sa_handler(sig);
+        return;
+      }
+      sigaction(sig, &g_old_action[k], NULL);
+      raise(sig);
+    }
+}
+
+static void install_forwarding(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_fatal_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int k = 0; k < 4; k++) {
+    sigaction(kForwarded[k], NULL, &g_old_action[k]);
+    if (g_old_action[k].sa_handler == SIG_IGN) continue; // nohup: stay immune
+    sigaction(kForwarded[k], &sa, NULL);
+  }
+}
+
+static int child_register(pid_t pid) {
+  static pthread_once_t once = PTHREAD_ONCE_INIT;
+  pthread_once(&once, install_forwarding);
+  pthread_mutex_lock(&g_child_lock);
+  int slot = -1;
+  for (int k = 0; k < MAX_CHILDREN && slot < 0; k++)
+    if (g_child[k] == 0) g_child[slot = k] = pid;
+  pthread_mutex_unlock(&g_child_lock);
+  return slot;
+}
+
+static void child_unregister(int slot) {
+  if (slot < 0) return;
+  pthread_mutex_lock(&g_child_lock);
+  g_child[slot] = 0;
+  pthread_mutex_unlock(&g_child_lock);
+}
+
+// Run argv, collecting stdout and stderr (both read as they come, so neither pipe fills). With
+// timeout > 0 (s), a child still running then is killed with its process group (*timed_out).
+static int run_child(char* const* argv, double timeout, char** out, char** errtext, int* code, double* wall,
+                     int* timed_out) {
   int po[2], pe[2];
   *out = *errtext = NULL;
   *code = -1;
-  if (pipe(po)) return -1;
-  if (pipe(pe)) {
+  *timed_out = 0;
+  if (pipe2(po, O_CLOEXEC)) return -1;
+  if (pipe2(pe, O_CLOEXEC)) {
     close(po[0]), close(po[1]);
     return -1;
   }
@@ -66,13 +127,20 @@ static int run_child(char* const* argv, char** out, char** errtext, int* code, d
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, po[1], 1);
   posix_spawn_file_actions_adddup2(&fa, pe[1], 2);
-  posix_spawn_file_actions_addclose(&fa, po[0]);
-  posix_spawn_file_actions_addclose(&fa, pe[0]);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  posix_spawnattr_setpgroup(&at, 0); // its own process group, killed whole
+  sigset_t dfl;
+  sigemptyset(&dfl);
+  for (int k = 0; k < 4; k++) sigaddset(&dfl, kForwarded[k]);
+  posix_spawnattr_setsigdefault(&at, &dfl);
+  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
   pid_t pid;
   double t0 = now_s();
-  int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
+  int rc = posix_spawn(&pid, argv[0], &fa, &at, argv, environ);
   posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
   close(po[1]);
   close(pe[1]);
   if (rc) {
@@ -80,16 +148,34 @@ static int run_child(char* const* argv, char** out, char** errtext, int* code, d
     errno = rc;
     return -1;
   }
+  int slot = child_register(pid);
   size_t cap[2] = {4096, 1024}, len[2] = {0, 0};
   char* buf[2] = {malloc(cap[0]), malloc(cap[1])};
   struct pollfd fds[2] = {{po[0], POLLIN, 0}, {pe[0], POLLIN, 0}};
   int open_fds = 2;
+  double killed_at = 0;
   while (open_fds > 0 && buf[0] && buf[1]) {
-    if (poll(fds, 2, -1) < 0) {
+    int wait_ms = -1;
+    const double t = now_s();
+    if (killed_at > 0) { // the group is dead; a process that left it may hold the pipes: 2 s more
+      if (t - killed_at > 2) break;
+      wait_ms = 100;
+    } else if (timeout > 0) {
+      if (t - t0 >= timeout) {
+        kill(-pid, SIGKILL);
+        *timed_out = 1;
+        killed_at = t;
+        continue;
+      }
+      const double left = (timeout - (t - t0)) * 1e3 + 1;
+      wait_ms = left > 60000 ? 60000 : (int)left;
+    }
+    int pr = poll(fds, 2, wait_ms);
+    if (pr < 0) {
       if (errno == EINTR) continue;
       break;
     }
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 2 && pr > 0; k++) {
       if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       if (len[k] + 4096 + 1 > cap[k]) {
         char* nb = realloc(buf[k], cap[k] * 2 + 4096);
@@ -109,8 +195,10 @@ static int run_child(char* const* argv, char** out, char** errtext, int* code, d
   }
   for (int k = 0; k < 2; k++)
     if (fds[k].fd >= 0) close(fds[k].fd);
+  if (!buf[0] || !buf[1]) kill(-pid, SIGKILL); // out of memory: do not wait for it forever
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+  child_unregister(slot);
   *wall = now_s() - t0;
   *code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
   for (int k = 0; k < 2; k++)
@@ -273,36 +361,39 @@ static int parse_param(SweepParam* p, const cJSON* v, const char* where, char* e
     double val = x[0] + t * (x[1] - x[0]);
     if (!strcmp(kind, "logspace")) val = pow(10.0, val);
     number_text(val, txt, sizeof txt);
+    // the values rise (or fall) monotonically, so two that round to one double are neighbours;
+    // a point is known by its values, so a repeat is refused rather than run twice
+    if (p->nvalues > 0 && !strcmp(p->values[p->nvalues - 1], txt))
+      return say(err, errsz,
+                 "%s.%s: values %d and %d of %d are both %s (the range [%.17g, %.17g] is too narrow for %d distinct "
+                 "doubles): use fewer points or a wider range",
+                 where, kind, p->nvalues, p->nvalues + 1, n, txt, x[0], x[1], n),
+             -1;
     if (!(p->values[p->nvalues++] = dup_str(txt))) return say(err, errsz, "out of memory"), -1;
   }
   return 0;
 }
 
-// Does `exe COMMAND --help` document the option --name?
-static int command_has_option(const char* exe, const char* command, const char* name, char* help_cache, size_t n,
-                              int* have_help, char* err, size_t errsz) {
-  if (!*have_help) {
-    char* argv[] = {(char*)exe, (char*)command, (char*)"--help", NULL};
-    char *out, *etext;
-    int code;
-    double wall;
-    if (run_child(argv, &out, &etext, &code, &wall) || code != 0) {
-      say(err, errsz, "'sprung %s --help' failed (exit %d): is '%s' a sprung command?", command, code, command);
-      free(out), free(etext);
-      return -1;
-    }
-    snprintf(help_cache, n, "%s", out);
-    free(out), free(etext);
-    *have_help = 1;
-  }
+// Does the command's --help text document the option --name?
+static int help_has_option(const char* help, const char* name) {
   char opt[80];
   snprintf(opt, sizeof opt, "--%s", name);
-  for (const char* s = help_cache; (s = strstr(s, opt)); s += strlen(opt)) {
+  for (const char* s = help; (s = strstr(s, opt)); s += strlen(opt)) {
     char c = s[strlen(opt)];
-    if ((s == help_cache || s[-1] == ' ' || s[-1] == '[' || s[-1] == '\n') &&
+    if ((s == help || s[-1] == ' ' || s[-1] == '[' || s[-1] == '\n') &&
         (c == ' ' || c == '\n' || c == '=' || c == ']' || c == 0))
       return 1;
   }
+  return 0;
+}
+
+int sweep_check_params(const Sweep* sw, const char* help, char* err, size_t errsz) {
+  for (int j = 0; j < sw->nparam; j++)
+    if (!help_has_option(help, sw->param[j].name)) {
+      say(err, errsz, "%s: unknown parameter '%s': 'sprung %s' has no option --%s (see sprung %s --help)",
+          sw->spec_path, sw->param[j].name, sw->command, sw->param[j].name, sw->command);
+      return -1;
+    }
   return 0;
 }
 
@@ -348,6 +439,147 @@ static uint64_t fnv1a_file(uint64_t h, const char* path) {
   return h;
 }
 
+// ---------------------------------------------------------------- what the points read
+
+static int add_input(Sweep* sw, const char* path) {
+  for (int k = 0; k < sw->ninput; k++)
+    if (!strcmp(sw->input[k], path)) return 0;
+  char** in = realloc(sw->input, sizeof *in * (size_t)(sw->ninput + 1));
+  if (!in) return -1;
+  sw->input = in;
+  if (!(in[sw->ninput] = dup_str(path))) return -1;
+  sw->ninput++;
+  return 0;
+}
+
+static int is_regular(const char* path) {
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// the files a model or terrain file names, transitively, as the library's loaders read them
+static void quiet_log(sprLogLevel level, const char* message, void* user) { (void)level, (void)message, (void)user; }
+
+static int looks_like_xml(const char* path) {
+  FILE* f = fopen(path, "rb");
+  int c = EOF;
+  if (f) {
+    while ((c = fgetc(f)) == ' ' || c == '\t' || c == '\n' || c == '\r' || c == 0xEF || c == 0xBB || c == 0xBF) {}
+    fclose(f);
+  }
+  return c == '<';
+}
+
+// The hash of one file a point names (its bytes, and for a URDF or terrain file every file it
+// names in turn), each added to sw->input. A model that does not load (the point will fail and
+// say why) is hashed as its own bytes. Plugins are never loaded here.
+static int hash_named_file(Sweep* sw, const char* path, int terrain, const char* package_path, uint64_t* out) {
+  uint64_t h = fnv1a(0xcbf29ce484222325ull, path, strlen(path) + 1);
+  h = fnv1a_file(h, path);
+  if (add_input(sw, path)) return -1;
+  sprSpec* s = NULL;
+  if (terrain) {
+    if ((s = spr_spec_new())) spr_spec_load_terrain(s, path); // its files are listed even when it fails
+  } else if (looks_like_xml(path)) {
+    sprUrdfOptions o = spr_urdf_options_default();
+    o.package_path = package_path;
+    char e[256];
+    s = spr_urdf_load_opt(path, &o, e, sizeof e);
+  }
+  for (int k = 0; s && k < spr_spec_file_count(s); k++) {
+    const char* f = spr_spec_file(s, k);
+    h = fnv1a(h, f, strlen(f) + 1);
+    h = fnv1a_file(h, f);
+    if (add_input(sw, f)) return spr_spec_free(s), -1;
+  }
+  spr_spec_free(s);
+  *out = h;
+  return 0;
+}
+
+// the option an argument is the value of (args[i - 1] = "--terrain"), or its own "--terrain=FILE"
+static const char* arg_value(const Sweep* sw, int i, const char* opt) {
+  const size_t n = strlen(opt);
+  if (!strncmp(sw->args[i], opt, n) && sw->args[i][n] == '=') return sw->args[i] + n + 1;
+  if (i > 0 && !strcmp(sw->args[i - 1], opt)) return sw->args[i];
+  return NULL;
+}
+
+int sweep_hash_inputs(Sweep* sw, char* err, size_t errsz) {
+  if (add_input(sw, sw->spec_path)) return say(err, errsz, "out of memory"), -1;
+  spr_set_log(quiet_log, NULL); // the points print the models' warnings themselves
+  const char* package_path = NULL;
+  for (int i = 0; i < sw->nargs; i++)
+    if (arg_value(sw, i, "--package-path")) package_path = arg_value(sw, i, "--package-path");
+  uint64_t h = 0xcbf29ce484222325ull;
+  h = fnv1a(h, sw->command, strlen(sw->command) + 1);
+  h = fnv1a(h, SPRUNG_VERSION_STRING, sizeof SPRUNG_VERSION_STRING);
+  int rc = 0;
+  for (int i = 0; i < sw->nargs && !rc; i++) {
+    h = fnv1a(h, sw->args[i], strlen(sw->args[i]) + 1);
+    const char* terrain = arg_value(sw, i, "--terrain");
+    const char* path = terrain ? terrain : sw->args[i];
+    uint64_t fh;
+    if (is_regular(path)) {
+      rc = hash_named_file(sw, path, terrain != NULL, package_path, &fh);
+      h = fnv1a(h, &fh, sizeof fh);
+    }
+  }
+  snprintf(sw->model_hash, sizeof sw->model_hash, "%016llx", (unsigned long long)h);
+  // a parameter's values may name files too (one model per point): each its own hash
+  uint64_t* vh[SWEEP_MAX_PARAMS] = {NULL};
+  int any = 0;
+  for (int j = 0; j < sw->nparam && !rc; j++) {
+    const SweepParam* p = &sw->param[j];
+    for (int k = 0; k < p->nvalues && !rc; k++) {
+      if (!is_regular(p->values[k])) continue;
+      if (!vh[j] && !(vh[j] = calloc((size_t)p->nvalues, sizeof(uint64_t)))) rc = -1;
+      if (!rc) rc = hash_named_file(sw, p->values[k], !strcmp(p->name, "terrain"), package_path, &vh[j][k]);
+      any = 1;
+    }
+  }
+  free(sw->point_hash);
+  sw->point_hash = NULL;
+  if (!rc && any && !(sw->point_hash = malloc(sizeof(uint64_t) * (size_t)(sw->npoint ? sw->npoint : 1)))) rc = -1;
+  for (int i = 0; i < sw->npoint && sw->point_hash && !rc; i++) {
+    uint64_t ph = h;
+    for (int j = 0; j < sw->nparam; j++) {
+      if (!vh[j]) continue;
+      const char* v = sw->point_values[(size_t)i * sw->nparam + j];
+      for (int k = 0; k < sw->param[j].nvalues; k++)
+        if (sw->param[j].values[k] == v || !strcmp(sw->param[j].values[k], v)) {
+          ph = fnv1a(ph, &vh[j][k], sizeof vh[j][k]);
+          break;
+        }
+    }
+    sw->point_hash[i] = ph;
+  }
+  for (int j = 0; j < SWEEP_MAX_PARAMS; j++) free(vh[j]);
+  spr_set_log(NULL, NULL);
+  if (rc) say(err, errsz, "out of memory");
+  return rc;
+}
+
+void sweep_point_hash(const Sweep* sw, int i, char out[17]) {
+  if (sw->point_hash && i >= 0 && i < sw->npoint)
+    snprintf(out, 17, "%016llx", sw->point_hash[i]);
+  else
+    snprintf(out, 17, "%s", sw->model_hash);
+}
+
+static int same_file(const char* a, const char* b) {
+  struct stat sa, sb;
+  return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+const char* sweep_input_named(const Sweep* sw, const char* path) {
+  if (!path) return NULL;
+  if (!strcmp(path, sw->spec_path) || same_file(path, sw->spec_path)) return sw->spec_path;
+  for (int k = 0; k < sw->ninput; k++)
+    if (!strcmp(path, sw->input[k]) || same_file(path, sw->input[k])) return sw->input[k];
+  return NULL;
+}
+
 static int hash_sprung_object(struct dl_phdr_info* info, size_t size, void* user) {
   (void)size;
   const char* slash = strrchr(info->dlpi_name, '/');
@@ -366,6 +598,51 @@ static void code_hash(Sweep* sw) {
   h = fnv1a_file(h, "/proc/self/exe");
   dl_iterate_phdr(hash_sprung_object, &h);
   snprintf(sw->model_hash, sizeof sw->model_hash, "%016llx", (unsigned long long)h);
+}
+
+typedef struct {
+  uint64_t h;
+  int i;
+} PointHash;
+
+static int by_hash(const void* a, const void* b) {
+  const PointHash *x = a, *y = b;
+  return x->h < y->h ? -1 : x->h > y->h ? 1 : x->i - y->i;
+}
+
+// A Latin hypercube over lists can draw one combination twice (more samples than combinations,
+// or two strata rounding to one number): a point is known by its values, so that is an error.
+static int lhs_unique(const Sweep* sw, char* err, size_t errsz) {
+  const int np = sw->nparam, n = sw->npoint;
+  PointHash* ph = malloc(sizeof *ph * (size_t)(n ? n : 1));
+  if (!ph) return say(err, errsz, "out of memory"), -1;
+  for (int i = 0; i < n; i++) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (int j = 0; j < np; j++) {
+      const char* v = sw->point_values[(size_t)i * np + j];
+      h = fnv1a(h, v, strlen(v) + 1);
+    }
+    ph[i] = (PointHash){h, i};
+  }
+  qsort(ph, (size_t)n, sizeof *ph, by_hash);
+  for (int k = 0; k + 1 < n; k++) {
+    for (int m = k + 1; m < n && ph[m].h == ph[k].h; m++) {
+      int same = 1;
+      for (int j = 0; j < np && same; j++)
+        same = !strcmp(sw->point_values[(size_t)ph[k].i * np + j], sw->point_values[(size_t)ph[m].i * np + j]);
+      if (!same) continue;
+      char key[SWEEP_KEY_MAX];
+      sweep_point_key(sw, ph[k].i, key, sizeof key);
+      say(err, errsz,
+          "%s: design.latin_hypercube: points %d and %d are the same point %.900s (%d samples from these lists "
+          "and ranges repeat a combination): use fewer samples or ranges",
+          sw->spec_path, ph[k].i, ph[m].i, key, n);
+      free(ph);
+      return -1;
+    }
+  }
+  free(ph);
+  return 0;
 }
 
 static int build_points(Sweep* sw, char* err, size_t errsz) {
@@ -402,7 +679,7 @@ static int build_points(Sweep* sw, char* err, size_t errsz) {
       }
     }
     free(perm);
-    return 0;
+    return lhs_unique(sw, err, errsz);
   }
   double total = 1;
   for (int j = 0; j < np; j++) {
@@ -415,8 +692,8 @@ static int build_points(Sweep* sw, char* err, size_t errsz) {
     }
     total *= sw->param[j].nvalues;
   }
-  if (total > SWEEP_MAX_POINTS)
-    return say(err, errsz, "the grid has %.0f points (at most %d)", total, SWEEP_MAX_POINTS), -1;
+  if (total > sw->max_points)
+    return say(err, errsz, "the grid has %.0f points (at most %d)", total, sw->max_points), -1;
   int n = (int)total;
   sw->npoint = n;
   sw->point_values = calloc((size_t)n * (size_t)(np ? np : 1), sizeof(char*));
@@ -432,8 +709,30 @@ static int build_points(Sweep* sw, char* err, size_t errsz) {
   return 0;
 }
 
-int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, char* err, size_t errsz) {
+// Does this argument of a point's command line name code to load? --plugin[=]PATH loads a
+// shared object (its constructors run as it loads); --allow-plugins lets the model file load its
+// own <sprung:plugin>. The option parser (cli/options.c) takes whole option names only.
+static const char* names_code(const char* a) {
+  static const char* const opts[] = {"--plugin", "--allow-plugins", NULL};
+  for (int i = 0; opts[i]; i++) {
+    size_t n = strlen(opts[i]);
+    if (!strncmp(a, opts[i], n) && (a[n] == 0 || a[n] == '=')) return opts[i];
+  }
+  return NULL;
+}
+
+static void refuse_code(char* err, size_t errsz, const char* path, const char* where, const char* what) {
+  say(err, errsz,
+      "%s: %s names code to load (%s: %s, and a shared object runs its code as it loads); a spec is input like a "
+      "model file, so code loads only when you say so: sprung sweep %s --allow-plugins",
+      path, where, what, strcmp(what, "--plugin") ? "lets the model file load its plugins" : "loads a plugin", path);
+}
+
+int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, char* err, size_t errsz) {
+  const int max_points = sw->max_points > 0 && sw->max_points < SWEEP_MAX_POINTS ? sw->max_points : SWEEP_MAX_POINTS;
   memset(sw, 0, sizeof *sw);
+  sw->max_points = max_points;
+  sw->timeout_s = SWEEP_DEFAULT_TIMEOUT;
   snprintf(sw->spec_path, sizeof sw->spec_path, "%s", path);
   if (!(sw->spec_text = dup_str(text))) return say(err, errsz, "out of memory"), -1;
   const char* where_end = NULL;
@@ -446,7 +745,8 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
   }
   int rc = -1;
   char where[160];
-  static const char* const top[] = {"command", "args", "parameters", "design", "metrics", "database", "comment", NULL};
+  static const char* const top[] = {"command",  "args",    "parameters", "design", "metrics",
+                                    "database", "timeout", "comment",    NULL};
   if (!cJSON_IsObject(root)) {
     say(err, errsz, "%s: a sweep spec is a JSON object", path);
     goto done;
@@ -457,6 +757,12 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     say(err, errsz, "%s: \"command\" must name a sprung command (drop, walk, sim, ...)", path);
     goto done;
   }
+  for (const char* c = cmd->valuestring; *c; c++)
+    if (!((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') || *c == '_' || (*c == '-' && c > cmd->valuestring))) {
+      say(err, errsz, "%s: \"command\" must name a sprung command (drop, walk, sim, ...), not '%s'", path,
+          cmd->valuestring);
+      goto done;
+    }
   if (!strcmp(cmd->valuestring, "sweep") || !strcmp(cmd->valuestring, "study")) {
     say(err, errsz, "%s: \"command\": '%s' cannot be swept (it has no single-run --json output)", path,
         cmd->valuestring);
@@ -475,6 +781,13 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
         goto done;
       }
       if (!strcmp(a->valuestring, "--json")) continue; // always added
+      const char* code = names_code(a->valuestring);
+      if (code && !(flags & SWEEP_ALLOW_PLUGINS)) {
+        char what[96];
+        snprintf(what, sizeof what, "\"args\" item %d ('%.40s')", sw->nargs + 1, a->valuestring);
+        refuse_code(err, errsz, path, what, code);
+        goto done;
+      }
       if (!(sw->args[sw->nargs++] = dup_str(a->valuestring))) goto done;
     }
   }
@@ -483,48 +796,49 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     say(err, errsz, "%s: \"parameters\" must be an object with at least one option to vary", path);
     goto done;
   }
-  char* help = malloc(1 << 16);
-  int have_help = 0;
-  if (!help) goto done;
   for (const cJSON* p = params->child; p; p = p->next) {
     if (sw->nparam >= SWEEP_MAX_PARAMS) {
       say(err, errsz, "%s: at most %d parameters", path, SWEEP_MAX_PARAMS);
-      free(help);
       goto done;
     }
     SweepParam* sp = &sw->param[sw->nparam++];
     const char* name = p->string[0] == '-' && p->string[1] == '-' ? p->string + 2 : p->string;
-    if (!name[0] || strlen(name) >= sizeof sp->name) {
-      say(err, errsz, "%s: parameter name '%s' is empty or too long", path, p->string);
-      free(help);
+    int plain = name[0] != 0 && name[0] != '-';
+    for (const char* c = name; *c; c++)
+      plain &=
+          (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '-' || *c == '_';
+    if (!plain || strlen(name) >= sizeof sp->name) {
+      say(err, errsz, "%s: parameter name '%.80s' is not an option name (letters, digits, '-', under 64 characters)",
+          path, p->string);
       goto done;
     }
     snprintf(sp->name, sizeof sp->name, "%s", name);
     column_name("p_", name, sp->column, sizeof sp->column);
+    char opt[72];
+    snprintf(opt, sizeof opt, "--%s", name);
+    const char* code = names_code(opt);
+    if (code && !(flags & SWEEP_ALLOW_PLUGINS)) {
+      char what[96];
+      snprintf(what, sizeof what, "the parameter '%s'", name);
+      refuse_code(err, errsz, path, what, code);
+      goto done;
+    }
     for (int q = 0; q + 1 < sw->nparam; q++)
-      if (!strcmp(sw->param[q].name, name)) {
-        say(err, errsz, "%s: parameter '%s' given twice", path, name);
-        free(help);
+      if (!strcmp(sw->param[q].name, name) || !strcmp(sw->param[q].column, sp->column)) {
+        say(err, errsz, "%s: parameter '%s' given twice%s", path, name,
+            strcmp(sw->param[q].name, name) ? " (as '-' and '_': one column)" : "");
         goto done;
       }
     snprintf(where, sizeof where, "%s: parameters.%s", path, name);
-    if (parse_param(sp, p, where, err, errsz)) {
-      free(help);
-      goto done;
-    }
-    int has = command_has_option(exe, sw->command, name, help, 1 << 16, &have_help, err, errsz);
-    if (has < 0) {
-      free(help);
-      goto done;
-    }
-    if (!has) {
-      say(err, errsz, "%s: unknown parameter '%s': 'sprung %s' has no option --%s (see sprung %s --help)", path, name,
-          sw->command, name, sw->command);
-      free(help);
-      goto done;
-    }
+    if (parse_param(sp, p, where, err, errsz)) goto done;
+    for (int k = 0; k < sp->nvalues; k++) // a value starting with -- would be read as an option
+      if ((code = names_code(sp->values[k])) && !(flags & SWEEP_ALLOW_PLUGINS)) {
+        char what[128];
+        snprintf(what, sizeof what, "parameters.%s's value '%.40s'", name, sp->values[k]);
+        refuse_code(err, errsz, path, what, code);
+        goto done;
+      }
   }
-  free(help);
   const cJSON* design = cJSON_GetObjectItemCaseSensitive(root, "design");
   if (design && !(cJSON_IsString(design) && !strcmp(design->valuestring, "grid"))) {
     const cJSON* lhs = cJSON_IsObject(design) ? cJSON_GetObjectItemCaseSensitive(design, "latin_hypercube") : NULL;
@@ -539,8 +853,8 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     const cJSON* ns = cJSON_GetObjectItemCaseSensitive(lhs, "samples");
     const cJSON* seed = cJSON_GetObjectItemCaseSensitive(lhs, "seed");
     if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 ||
-        ns->valuedouble > SWEEP_MAX_POINTS) {
-      say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, SWEEP_MAX_POINTS);
+        ns->valuedouble > sw->max_points) {
+      say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, sw->max_points);
       goto done;
     }
     if (seed && (!cJSON_IsNumber(seed) || seed->valuedouble < 0 || seed->valuedouble != floor(seed->valuedouble))) {
@@ -565,6 +879,12 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
     SweepMetric* sm = &sw->metric[sw->nmetric++];
     snprintf(sm->path, sizeof sm->path, "%s", m->valuestring);
     column_name("m_", sm->path, sm->column, sizeof sm->column);
+    for (int q = 0; q + 1 < sw->nmetric; q++)
+      if (!strcmp(sw->metric[q].column, sm->column)) {
+        say(err, errsz, "%s: metrics '%s' and '%s' would share the column %s", path, sw->metric[q].path, sm->path,
+            sm->column);
+        goto done;
+      }
   }
   const cJSON* db = cJSON_GetObjectItemCaseSensitive(root, "database");
   if (db && (!cJSON_IsString(db) || !db->valuestring[0])) {
@@ -585,6 +905,15 @@ int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, 
       snprintf(sw->database, sizeof sw->database, "%.*s.db", stem, path);
     }
   }
+  const cJSON* to = cJSON_GetObjectItemCaseSensitive(root, "timeout");
+  if (to) {
+    if (!cJSON_IsNumber(to) || !(to->valuedouble >= 0) || to->valuedouble > SWEEP_MAX_TIMEOUT) {
+      say(err, errsz, "%s: \"timeout\" is a point's wall-time limit in seconds, from 0 (none) to %.0f", path,
+          SWEEP_MAX_TIMEOUT);
+      goto done;
+    }
+    sw->timeout_s = to->valuedouble;
+  }
   model_hash(sw);
   if (build_points(sw, err, errsz)) goto done;
   rc = 0;
@@ -593,11 +922,29 @@ done:
   return rc;
 }
 
-int sweep_load(Sweep* sw, const char* path, const char* exe, char* err, size_t errsz) {
+int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, int flags, char* err, size_t errsz) {
+  memset(sw, 0, sizeof *sw);
+  if (sweep_parse_spec(sw, path, text, flags, err, errsz)) return -1;
+  char* argv[] = {(char*)exe, sw->command, (char*)"--help", NULL};
+  char *out, *etext;
+  int code, timed_out;
+  double wall;
+  if (run_child(argv, 60, &out, &etext, &code, &wall, &timed_out) || code != 0) {
+    say(err, errsz, "%s: 'sprung %s --help' failed (exit %d): is '%s' a sprung command?", path, sw->command, code,
+        sw->command);
+    free(out), free(etext);
+    return -1;
+  }
+  int rc = sweep_check_params(sw, out, err, errsz);
+  free(out), free(etext);
+  return rc;
+}
+
+int sweep_load(Sweep* sw, const char* path, const char* exe, int flags, char* err, size_t errsz) {
   memset(sw, 0, sizeof *sw);
   char* text = read_file(path, err, errsz);
   if (!text) return -1;
-  int rc = sweep_parse(sw, path, text, exe, err, errsz);
+  int rc = sweep_parse(sw, path, text, exe, flags, err, errsz);
   free(text);
   return rc;
 }
@@ -611,6 +958,9 @@ void sweep_free(Sweep* sw) {
     free(sw->param[j].values);
   }
   for (int i = 0; i < sw->nargs; i++) free(sw->args[i]);
+  for (int k = 0; k < sw->ninput; k++) free(sw->input[k]);
+  free(sw->input);
+  free(sw->point_hash);
   free(sw->spec_text);
   memset(sw, 0, sizeof *sw);
 }
@@ -698,8 +1048,15 @@ void sweep_run_point(const Sweep* sw, int i, const char* exe, SweepResult* r) {
   char* argv[SWEEP_MAX_ARGS + 2 * SWEEP_MAX_PARAMS + 4];
   sweep_point_argv(sw, i, exe, argv);
   char *out = NULL, *etext = NULL;
-  if (run_child(argv, &out, &etext, &r->exit_code, &r->wall_s)) {
+  if (run_child(argv, sw->timeout_s, &out, &etext, &r->exit_code, &r->wall_s, &r->timed_out)) {
     say(r->error, sizeof r->error, "could not run '%s %s': %s", exe, sw->command, strerror(errno));
+    free(out), free(etext);
+    return;
+  }
+  if (r->timed_out) {
+    say(r->error, sizeof r->error,
+        "timeout: still running after the limit of %g s (\"timeout\" in the spec), killed with its process group",
+        sw->timeout_s);
     free(out), free(etext);
     return;
   }
@@ -754,8 +1111,12 @@ static int exec_sql(sqlite3* db, const char* sql, char* err, size_t errsz) {
 }
 
 // the sweep's identity: a database holds one sweep (its command, arguments, model and metrics)
+// A spec's points are checked one by one against the hash of the files each reads (a row of
+// another hash runs again), so its signature leaves the hash out; a study's database is dropped
+// whole when this build's code hash changes.
 static void signature(const Sweep* sw, char* out, size_t n) {
-  size_t k = (size_t)snprintf(out, n, "command=%s model=%s args=", sw->command, sw->model_hash);
+  size_t k = sw->cache ? (size_t)snprintf(out, n, "command=%s model=%s args=", sw->command, sw->model_hash)
+                       : (size_t)snprintf(out, n, "command=%s args=", sw->command);
   for (int i = 0; i < sw->nargs && k < n; i++) k += (size_t)snprintf(out + k, n - k, "%s%s", i ? " " : "", sw->args[i]);
   if (k < n) k += (size_t)snprintf(out + k, n - k, " params=");
   for (int j = 0; j < sw->nparam && k < n; j++)
@@ -796,6 +1157,9 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
     have_old = 1;
   }
   sqlite3_finalize(st);
+  char* model = have_old && !sw->cache ? strstr(old, " model=") : NULL;
+  if (model && strlen(model) >= 24 && model[23] == ' ') // an older sweep's: the hash was global then
+    memmove(model, model + 23, strlen(model + 23) + 1);
   if (have_old && strcmp(old, sig)) {
     sqlite3_stmt* cnt = NULL;
     int rows = 0;
@@ -845,7 +1209,8 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
     sqlite3_step(st);
     sqlite3_finalize(st);
   }
-  k = (size_t)snprintf(sql, sizeof sql, "INSERT INTO runs (point, key");
+  // OR REPLACE: the row of a point whose files changed since (sweep_db_done: 2) is replaced
+  k = (size_t)snprintf(sql, sizeof sql, "INSERT OR REPLACE INTO runs (point, key");
   for (int j = 0; j < sw->nparam; j++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->param[j].column);
   for (int m = 0; m < sw->nmetric; m++)
     k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", sw->metric[m].column);
@@ -854,7 +1219,7 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
   for (int c = 0; c < sw->nparam + sw->nmetric + 7; c++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", ?");
   snprintf(sql + k, sizeof sql - k, ", strftime('%%Y-%%m-%%dT%%H:%%M:%%fZ','now'))");
   if (sqlite3_prepare_v2(d->db, sql, -1, &d->insert, NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(d->db, "SELECT 1 FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(d->db, "SELECT model_hash FROM runs WHERE key = ?", -1, &d->done, NULL) != SQLITE_OK ||
       sqlite3_prepare_v2(d->db, "SELECT status, error, json FROM runs WHERE key = ?", -1, &d->fetch, NULL) !=
           SQLITE_OK) {
     say(err, errsz, "database '%s': %s (was it made by an older sweep with other columns?)", sw->database,
@@ -866,12 +1231,16 @@ SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz) {
 }
 
 int sweep_db_done(SweepDb* d, const Sweep* sw, int i) {
-  char key[4096];
+  char key[SWEEP_KEY_MAX];
   sweep_point_key(sw, i, key, sizeof key);
   sqlite3_reset(d->done);
   sqlite3_bind_text(d->done, 1, key, -1, SQLITE_TRANSIENT);
   int rc = sqlite3_step(d->done);
-  return rc == SQLITE_ROW ? 1 : rc == SQLITE_DONE ? 0 : -1;
+  if (rc != SQLITE_ROW) return rc == SQLITE_DONE ? 0 : -1;
+  char hash[17];
+  sweep_point_hash(sw, i, hash);
+  const char* was = (const char*)sqlite3_column_text(d->done, 0);
+  return was && !strcmp(was, hash) ? 1 : 2;
 }
 
 static const cJSON* json_path(const cJSON* j, const char* path) {
@@ -905,7 +1274,7 @@ static void bind_param(sqlite3_stmt* st, int col, const char* text) {
 }
 
 int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz) {
-  char key[4096];
+  char key[SWEEP_KEY_MAX];
   sweep_point_key(sw, i, key, sizeof key);
   cJSON* j = r->ok ? cJSON_Parse(r->json) : NULL;
   int missing = -1;
@@ -951,7 +1320,7 @@ int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* er
     }
   }
   cJSON_Delete(j);
-  sqlite3_bind_text(st, c++, r->ok ? "ok" : "failed", -1, SQLITE_STATIC);
+  sqlite3_bind_text(st, c++, r->ok ? "ok" : r->timed_out ? "timeout" : "failed", -1, SQLITE_STATIC);
   if (r->ok)
     sqlite3_bind_null(st, c++);
   else
@@ -959,7 +1328,9 @@ int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* er
   sqlite3_bind_int(st, c++, r->exit_code);
   sqlite3_bind_double(st, c++, r->wall_s);
   sqlite3_bind_text(st, c++, SPRUNG_VERSION_STRING, -1, SQLITE_STATIC);
-  sqlite3_bind_text(st, c++, sw->model_hash, -1, SQLITE_STATIC);
+  char hash[17];
+  sweep_point_hash(sw, i, hash);
+  sqlite3_bind_text(st, c++, hash, -1, SQLITE_TRANSIENT);
   if (r->json)
     sqlite3_bind_text(st, c++, r->json, -1, SQLITE_TRANSIENT);
   else
@@ -976,6 +1347,20 @@ int sweep_db_forget_failed(SweepDb* d) {
   return sqlite3_exec(d->db, "DELETE FROM runs WHERE status != 'ok'", NULL, NULL, NULL) == SQLITE_OK ? 0 : -1;
 }
 
+int sweep_db_forget_timeouts(SweepDb* d) {
+  return sqlite3_exec(d->db, "DELETE FROM runs WHERE status = 'timeout'", NULL, NULL, NULL) == SQLITE_OK ? 0 : -1;
+}
+
+int sweep_db_count_timeouts(SweepDb* d) {
+  sqlite3_stmt* st = NULL;
+  int n = -1;
+  if (sqlite3_prepare_v2(d->db, "SELECT count(*) FROM runs WHERE status = 'timeout'", -1, &st, NULL) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    n = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  return n;
+}
+
 int sweep_db_count_failed(SweepDb* d) {
   sqlite3_stmt* st = NULL;
   int n = -1;
@@ -987,7 +1372,7 @@ int sweep_db_count_failed(SweepDb* d) {
 }
 
 int sweep_db_fetch(SweepDb* d, const Sweep* sw, int i, char** json, char* error, size_t n) {
-  char key[4096];
+  char key[SWEEP_KEY_MAX];
   sweep_point_key(sw, i, key, sizeof key);
   *json = NULL;
   sqlite3_reset(d->fetch);
@@ -1110,7 +1495,7 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
   p.sw = sw;
   p.db = db;
   p.x = x;
-  x->ran = x->skipped = 0;
+  x->ran = x->skipped = x->stale = 0;
   p.pending = malloc(sizeof(int) * (size_t)(sw->npoint ? sw->npoint : 1));
   if (!p.pending) return say(err, errsz, "out of memory"), -1;
   for (int i = 0; i < sw->npoint; i++) {
@@ -1120,7 +1505,8 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
       free(p.pending);
       return -1;
     }
-    if (!done) p.pending[p.npending++] = i;
+    if (done != 1) p.pending[p.npending++] = i;
+    x->stale += done == 2;
   }
   pthread_mutex_init(&p.lock, NULL);
   sweep_progress_start(&p.progress, sw->npoint, sw->npoint - p.npending);

@@ -19,6 +19,13 @@
 #define SWEEP_MAX_METRICS 64
 #define SWEEP_MAX_ARGS 64
 #define SWEEP_MAX_POINTS 1000000
+#define SWEEP_KEY_MAX 16384         // a point key: 16 parameters, names and values JSON-escaped
+#define SWEEP_DEFAULT_TIMEOUT 600.0 // s: a point's wall-time limit when the spec gives no "timeout"
+#define SWEEP_MAX_TIMEOUT 2592000.0 // s (30 days)
+
+/// sweep_parse flags: the sweep's own command line consented to code named by the spec
+/// (`sprung sweep SPEC --allow-plugins`); without it a spec that names a shared object is refused.
+enum { SWEEP_ALLOW_PLUGINS = 1 };
 
 typedef struct SweepParam {
   char name[64];   // the command's option without "--", e.g. "height"
@@ -47,10 +54,15 @@ typedef struct Sweep {
   SweepMetric metric[SWEEP_MAX_METRICS];
   int lhs_samples; // > 0: Latin hypercube design with this many points
   unsigned long long lhs_seed;
-  char database[1024]; // path of the SQLite file
-  char model_hash[17]; // FNV-1a of the command, its fixed args and every file they name
-                       // (sweep_define: also of the executable and the sprung libraries)
-  int cache;           // sweep_define: records of another signature are dropped, not an error
+  char database[1024];            // path of the SQLite file
+  char model_hash[17];            // FNV-1a of the command, its fixed args and every file they read, transitively
+                                  // (sweep_define: also of the executable and the sprung libraries)
+  double timeout_s;               // a point's wall-time limit (s), 0 = none ("timeout"; default SWEEP_DEFAULT_TIMEOUT)
+  int max_points;                 // sweep_parse_spec: the largest design accepted (0 = SWEEP_MAX_POINTS)
+  unsigned long long* point_hash; // sweep_hash_inputs: per point, model_hash and the files its values name
+  int ninput;                     // sweep_hash_inputs: every file the points read (spec first), each once
+  char** input;
+  int cache; // sweep_define: records of another signature are dropped, not an error
   int npoint;
   char** point_values; // npoint x nparam option texts (row-major)
   int point_cap;       // sweep_add_point: rows allocated
@@ -58,21 +70,39 @@ typedef struct Sweep {
 } Sweep;
 
 /// Read and check a spec: unknown keys, empty ranges, bad designs are errors naming the key.
-/// exe is the sprung executable used to check that the command accepts each parameter.
-int sweep_load(Sweep* sw, const char* path, const char* exe, char* err, size_t errsz);
+/// exe is the sprung executable used to check that the command accepts each parameter; flags
+/// are SWEEP_ALLOW_PLUGINS or 0. Does not read the files the spec names (sweep_hash_inputs).
+int sweep_load(Sweep* sw, const char* path, const char* exe, int flags, char* err, size_t errsz);
 /// The same from text already read (MPI: rank 0 broadcasts the file).
-int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, char* err, size_t errsz);
+int sweep_parse(Sweep* sw, const char* path, const char* text, const char* exe, int flags, char* err, size_t errsz);
+/// The spec alone, with no process started and no file read (the fuzz target's entry): every
+/// check of sweep_parse but whether the command has the parameters' options. sw->max_points
+/// set beforehand (and kept) caps the design; memset sw to 0 otherwise.
+int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, char* err, size_t errsz);
+/// Does the command's --help text (help) document every parameter's option? 0, or -1 naming one.
+int sweep_check_params(const Sweep* sw, const char* help, char* err, size_t errsz);
+/// Hash what each point reads besides its parameters: every file named by the args or by a
+/// parameter's values, and for a model (URDF) or terrain file every file it names in turn
+/// (spr_spec_file). Fills model_hash, point_hash and input. 0, or -1 out of memory.
+int sweep_hash_inputs(Sweep* sw, char* err, size_t errsz);
+/// The input of the sweep (the spec, or a file in sw->input) that path names or is (the same
+/// file by another name), or NULL: a database or export must not overwrite one.
+const char* sweep_input_named(const Sweep* sw, const char* path);
+/// Point i's input hash as 16 hex digits (model_hash before sweep_hash_inputs).
+void sweep_point_hash(const Sweep* sw, int i, char out[17]);
 void sweep_free(Sweep* sw);
 
 /// The argv of point i's run (exe, command, fixed args, --name value ..., --json), NULL-ended;
 /// strings point into sw. argv must hold SWEEP_MAX_ARGS + 2 * SWEEP_MAX_PARAMS + 4 entries.
 void sweep_point_argv(const Sweep* sw, int i, const char* exe, char** argv);
-/// A point's canonical key (JSON object of its parameters), for resuming.
+/// A point's canonical key (JSON object of its parameters, written by the JSON writer, so two
+/// different values never share a key), for resuming. n: SWEEP_KEY_MAX.
 void sweep_point_key(const Sweep* sw, int i, char* out, size_t n);
 
 /// One run's outcome.
 typedef struct SweepResult {
   int ok;           // the command exited 0 and printed a JSON object
+  int timed_out;    // killed (with its process group) after sw->timeout_s
   int exit_code;    // the child's exit status (128 + signal if killed)
   double wall_s;    // wall time of the child
   char* json;       // its standard output (malloc'd), or NULL
@@ -103,6 +133,7 @@ typedef struct SweepExec {
   SweepRunner runner; // else the points run in this process
   void* user;
   int ran, skipped; // out: points run now, points found already recorded
+  int stale;        // out: points rerun because a file they read changed
 } SweepExec;
 
 typedef struct SweepDb SweepDb;
@@ -112,13 +143,19 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
 
 /// The results database.
 SweepDb* sweep_db_open(const Sweep* sw, char* err, size_t errsz);
-/// 1 if point i is already recorded (ok or failed), 0 if not, -1 on error.
+/// 1 if point i is already recorded (ok, failed or timed out) with its current input hash, 2 if
+/// it is recorded with another (a file it reads changed: run it again, its row is replaced), 0 if
+/// not recorded, -1 on error.
 int sweep_db_done(SweepDb* db, const Sweep* sw, int i);
 /// Record point i (the metrics are taken from r->json); committed before it returns.
 /// A metric absent from a successful run's JSON makes the row a failure naming it.
 int sweep_db_record(SweepDb* db, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz);
-/// Delete the rows of failed points, so they run again. Failed rows in all (after a run).
+/// Delete the rows of failed and timed-out points, so they run again.
 int sweep_db_forget_failed(SweepDb* db);
+/// Delete the rows of timed-out points only (`--retry-timeout`).
+int sweep_db_forget_timeouts(SweepDb* db);
+/// Rows with status "timeout".
+int sweep_db_count_timeouts(SweepDb* db);
 /// Read point i back: 1 and *json (malloc'd) if it ran fine, 0 and its error in error[n] if it
 /// failed, -1 if it is not recorded (or the database cannot be read; error says which).
 int sweep_db_fetch(SweepDb* db, const Sweep* sw, int i, char** json, char* error, size_t n);

@@ -21,7 +21,7 @@ typedef struct {
   SweepDb* db;
   const char* exe;
   int* pending;
-  int npending, next, local_done, fatal;
+  int npending, next, local_done, fatal, stale;
   char fatal_msg[1024];
   SweepProgress progress;
   pthread_mutex_t lock;
@@ -63,12 +63,12 @@ static void* local_worker(void* arg) {
   return NULL;
 }
 
-// a result travels as "point ok exit_code wall\nerror\njson"
+// a result travels as "point ok exit_code wall timed_out\nerror\njson"
 static char* pack(int point, const SweepResult* r, int* len) {
   size_t n = strlen(r->error) + (r->json ? strlen(r->json) : 0) + 96;
   char* b = malloc(n);
   if (!b) return NULL;
-  *len = snprintf(b, n, "%d %d %d %.17g\n%s\n%s", point, r->ok, r->exit_code, r->wall_s, r->error,
+  *len = snprintf(b, n, "%d %d %d %.17g %d\n%s\n%s", point, r->ok, r->exit_code, r->wall_s, r->timed_out, r->error,
                   r->json ? r->json : "") +
          1;
   return b;
@@ -77,7 +77,7 @@ static char* pack(int point, const SweepResult* r, int* len) {
 static int unpack(char* b, SweepResult* r) {
   memset(r, 0, sizeof *r);
   int point = -1, n = 0;
-  if (sscanf(b, "%d %d %d %lf%n", &point, &r->ok, &r->exit_code, &r->wall_s, &n) != 4) return -1;
+  if (sscanf(b, "%d %d %d %lf %d%n", &point, &r->ok, &r->exit_code, &r->wall_s, &r->timed_out, &n) != 5) return -1;
   char* e = strchr(b + n, '\n');
   if (!e) return -1;
   char* j = strchr(e + 1, '\n');
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   // the same options as `sprung sweep` (argv[1] is "sweep" when started by the CLI)
   const char* spec = NULL;
   const char* dbpath = NULL;
-  int retry = 0, bad = 0;
+  int retry = 0, retry_timeout = 0, allow_plugins = 0, bad = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "sweep") && i == 1) continue;
     if (!strcmp(argv[i], "--db") && i + 1 < argc)
@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
       i++; // one run per rank under MPI
     else if (!strcmp(argv[i], "--retry-failed"))
       retry = 1;
+    else if (!strcmp(argv[i], "--retry-timeout"))
+      retry_timeout = 1;
+    else if (!strcmp(argv[i], "--allow-plugins"))
+      allow_plugins = 1;
     else if (argv[i][0] == '-')
       bad = 1;
     else
@@ -162,7 +166,8 @@ int main(int argc, char** argv) {
   Master m;
   memset(&m, 0, sizeof m);
   // every rank parses the spec (the points must agree); only rank 0 checks the options
-  int ok = sweep_parse(&m.sw, spec ? spec : "spec", text, exe, err, sizeof err) == 0;
+  int ok = sweep_parse(&m.sw, spec ? spec : "spec", text, exe, allow_plugins ? SWEEP_ALLOW_PLUGINS : 0, err,
+                       sizeof err) == 0;
   free(text);
   int all_ok = 0;
   MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
@@ -198,7 +203,18 @@ int main(int argc, char** argv) {
   }
   if (dbpath) snprintf(m.sw.database, sizeof m.sw.database, "%s", dbpath);
   m.exe = exe;
-  m.db = sweep_db_open(&m.sw, err, sizeof err);
+  // only rank 0 reads the files the points name (for their hashes) and writes the database,
+  // which must not be one of them
+  const char* clash = NULL;
+  err[0] = 0;
+  if (sweep_hash_inputs(&m.sw, err, sizeof err) == 0 && (clash = sweep_input_named(&m.sw, m.sw.database)))
+    snprintf(err, sizeof err, "'%s' is an input of this run (%s): it would be overwritten; choose another database",
+             m.sw.database, clash);
+  for (int k = 0; k < m.sw.nargs && !clash && !err[0]; k++)
+    if (!strcmp(m.sw.args[k], m.sw.database))
+      snprintf(err, sizeof err, "the database '%s' is an argument of every point: choose another database",
+               m.sw.database);
+  m.db = err[0] ? NULL : sweep_db_open(&m.sw, err, sizeof err);
   m.pending = malloc(sizeof(int) * (size_t)(m.sw.npoint ? m.sw.npoint : 1));
   int rc = 0;
   if (!m.db || !m.pending) {
@@ -207,8 +223,12 @@ int main(int argc, char** argv) {
     m.fatal = 1;
   } else {
     if (retry) sweep_db_forget_failed(m.db);
-    for (int i = 0; i < m.sw.npoint; i++)
-      if (sweep_db_done(m.db, &m.sw, i) == 0) m.pending[m.npending++] = i;
+    if (retry_timeout) sweep_db_forget_timeouts(m.db);
+    for (int i = 0; i < m.sw.npoint; i++) {
+      const int done = sweep_db_done(m.db, &m.sw, i);
+      if (done == 0 || done == 2) m.pending[m.npending++] = i; // 2: a file it reads changed
+      m.stale += done == 2;
+    }
   }
   pthread_mutex_init(&m.lock, NULL);
   sweep_progress_start(&m.progress, m.sw.npoint, m.sw.npoint - m.npending);
@@ -249,11 +269,15 @@ int main(int argc, char** argv) {
     fprintf(stderr, "sprung: error: %s\n", m.fatal_msg);
     rc = 2;
   } else if (m.db) {
-    int failed = sweep_db_count_failed(m.db);
+    int failed = sweep_db_count_failed(m.db), timeouts = sweep_db_count_timeouts(m.db);
+    if (m.stale > 0) printf("sweep %s: %d recorded points read files that changed since: run again\n", spec, m.stale);
     printf(
         "sweep %s: %d points on %d ranks, %d run now, %d already recorded, %d failed in all; results in %s (table "
         "runs)\n",
         spec, m.sw.npoint, size, m.progress.done, m.sw.npoint - m.npending, failed, m.sw.database);
+    if (timeouts > 0)
+      printf("sweep %s: %d of the failed points timed out (limit %g s; --retry-timeout runs them again)\n", spec,
+             timeouts, m.sw.timeout_s);
     if (failed > 0) rc = 1;
   }
   pthread_mutex_destroy(&m.lock);

@@ -505,6 +505,16 @@ static const char* arg_value(const Sweep* sw, int i, const char* opt) {
   return NULL;
 }
 
+// the commands' output options (sim --out, drop/walk --trace, --animate, --plot): a file they name is
+// what a point writes, not what it reads, so it is no input (and its hash would change each run)
+static const char* const kOutputOpts[] = {"--out", "--trace", "--animate", "--plot", "--csv", NULL};
+
+static int is_output_opt(const char* opt) {
+  for (int k = 0; kOutputOpts[k]; k++)
+    if (!strcmp(opt, kOutputOpts[k])) return 1;
+  return 0;
+}
+
 int sweep_hash_inputs(Sweep* sw, char* err, size_t errsz) {
   if (add_input(sw, sw->spec_path)) return say(err, errsz, "out of memory"), -1;
   spr_set_log(quiet_log, NULL); // the points print the models' warnings themselves
@@ -519,8 +529,10 @@ int sweep_hash_inputs(Sweep* sw, char* err, size_t errsz) {
     h = fnv1a(h, sw->args[i], strlen(sw->args[i]) + 1);
     const char* terrain = arg_value(sw, i, "--terrain");
     const char* path = terrain ? terrain : sw->args[i];
+    int written = 0;
+    for (int k = 0; kOutputOpts[k]; k++) written |= arg_value(sw, i, kOutputOpts[k]) != NULL;
     uint64_t fh;
-    if (is_regular(path)) {
+    if (!written && is_regular(path)) {
       rc = hash_named_file(sw, path, terrain != NULL, package_path, &fh);
       h = fnv1a(h, &fh, sizeof fh);
     }
@@ -531,6 +543,9 @@ int sweep_hash_inputs(Sweep* sw, char* err, size_t errsz) {
   int any = 0;
   for (int j = 0; j < sw->nparam && !rc; j++) {
     const SweepParam* p = &sw->param[j];
+    char opt[72];
+    snprintf(opt, sizeof opt, "--%s", p->name);
+    if (is_output_opt(opt)) continue;
     for (int k = 0; k < p->nvalues && !rc; k++) {
       if (!is_regular(p->values[k])) continue;
       if (!vh[j] && !(vh[j] = calloc((size_t)p->nvalues, sizeof(uint64_t)))) rc = -1;
@@ -791,11 +806,40 @@ int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, c
       if (!(sw->args[sw->nargs++] = dup_str(a->valuestring))) goto done;
     }
   }
+  // the design first: a grid's size is known (and capped) as its parameters are read
+  const cJSON* design = cJSON_GetObjectItemCaseSensitive(root, "design");
+  if (design && !(cJSON_IsString(design) && !strcmp(design->valuestring, "grid"))) {
+    const cJSON* lhs = cJSON_IsObject(design) ? cJSON_GetObjectItemCaseSensitive(design, "latin_hypercube") : NULL;
+    static const char* const dk[] = {"latin_hypercube", NULL};
+    static const char* const lk[] = {"samples", "seed", NULL};
+    if (!lhs || check_keys(design, "design", dk, err, errsz) || !cJSON_IsObject(lhs) ||
+        check_keys(lhs, "design.latin_hypercube", lk, err, errsz)) {
+      if (!*err)
+        say(err, errsz, "%s: \"design\" is \"grid\" or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}", path);
+      goto done;
+    }
+    const cJSON* ns = cJSON_GetObjectItemCaseSensitive(lhs, "samples");
+    const cJSON* seed = cJSON_GetObjectItemCaseSensitive(lhs, "seed");
+    if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 ||
+        ns->valuedouble > sw->max_points) {
+      say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, sw->max_points);
+      goto done;
+    }
+    // doubles hold every integer up to 2^53 exactly (and a larger one would overflow the cast)
+    if (seed && (!cJSON_IsNumber(seed) || !(seed->valuedouble >= 0 && seed->valuedouble <= 9007199254740992.0) ||
+                 seed->valuedouble != floor(seed->valuedouble))) {
+      say(err, errsz, "%s: design.latin_hypercube.seed must be an integer from 0 to 2^53 (9007199254740992)", path);
+      goto done;
+    }
+    sw->lhs_samples = (int)ns->valuedouble;
+    sw->lhs_seed = seed ? (unsigned long long)seed->valuedouble : 1;
+  }
   const cJSON* params = cJSON_GetObjectItemCaseSensitive(root, "parameters");
   if (!cJSON_IsObject(params) || !params->child) {
     say(err, errsz, "%s: \"parameters\" must be an object with at least one option to vary", path);
     goto done;
   }
+  double grid = 1;
   for (const cJSON* p = params->child; p; p = p->next) {
     if (sw->nparam >= SWEEP_MAX_PARAMS) {
       say(err, errsz, "%s: at most %d parameters", path, SWEEP_MAX_PARAMS);
@@ -831,6 +875,11 @@ int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, c
       }
     snprintf(where, sizeof where, "%s: parameters.%s", path, name);
     if (parse_param(sp, p, where, err, errsz)) goto done;
+    if (!sw->lhs_samples && (grid *= sp->nvalues > 0 ? sp->nvalues : 1) > sw->max_points) {
+      say(err, errsz, "%s: the grid has %.0f points up to parameters.%s (at most %d)", path, grid, name,
+          sw->max_points);
+      goto done;
+    }
     for (int k = 0; k < sp->nvalues; k++) // a value starting with -- would be read as an option
       if ((code = names_code(sp->values[k])) && !(flags & SWEEP_ALLOW_PLUGINS)) {
         char what[128];
@@ -838,31 +887,6 @@ int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, c
         refuse_code(err, errsz, path, what, code);
         goto done;
       }
-  }
-  const cJSON* design = cJSON_GetObjectItemCaseSensitive(root, "design");
-  if (design && !(cJSON_IsString(design) && !strcmp(design->valuestring, "grid"))) {
-    const cJSON* lhs = cJSON_IsObject(design) ? cJSON_GetObjectItemCaseSensitive(design, "latin_hypercube") : NULL;
-    static const char* const dk[] = {"latin_hypercube", NULL};
-    static const char* const lk[] = {"samples", "seed", NULL};
-    if (!lhs || check_keys(design, "design", dk, err, errsz) || !cJSON_IsObject(lhs) ||
-        check_keys(lhs, "design.latin_hypercube", lk, err, errsz)) {
-      if (!*err)
-        say(err, errsz, "%s: \"design\" is \"grid\" or {\"latin_hypercube\": {\"samples\": N, \"seed\": S}}", path);
-      goto done;
-    }
-    const cJSON* ns = cJSON_GetObjectItemCaseSensitive(lhs, "samples");
-    const cJSON* seed = cJSON_GetObjectItemCaseSensitive(lhs, "seed");
-    if (!cJSON_IsNumber(ns) || ns->valuedouble != floor(ns->valuedouble) || ns->valuedouble < 1 ||
-        ns->valuedouble > sw->max_points) {
-      say(err, errsz, "%s: design.latin_hypercube.samples must be an integer from 1 to %d", path, sw->max_points);
-      goto done;
-    }
-    if (seed && (!cJSON_IsNumber(seed) || seed->valuedouble < 0 || seed->valuedouble != floor(seed->valuedouble))) {
-      say(err, errsz, "%s: design.latin_hypercube.seed must be a non-negative integer", path);
-      goto done;
-    }
-    sw->lhs_samples = (int)ns->valuedouble;
-    sw->lhs_seed = seed ? (unsigned long long)seed->valuedouble : 1;
   }
   const cJSON* metrics = cJSON_GetObjectItemCaseSensitive(root, "metrics");
   if (!cJSON_IsArray(metrics) || cJSON_GetArraySize(metrics) == 0) {
@@ -914,7 +938,6 @@ int sweep_parse_spec(Sweep* sw, const char* path, const char* text, int flags, c
     }
     sw->timeout_s = to->valuedouble;
   }
-  model_hash(sw);
   if (build_points(sw, err, errsz)) goto done;
   rc = 0;
 done:

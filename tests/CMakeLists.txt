@@ -210,6 +210,16 @@ sprung_test(test_hostile SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostil
 sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.c ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_urdf.c
             LABELS "unit;hostile")
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
+# the sweep spec fuzzer's regression inputs and seeds, through its target (cli/sweep.c, nothing run)
+sprung_test(test_corpus_sweep SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus_sweep.c
+            ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_sweep_spec.c ${PROJECT_SOURCE_DIR}/cli/sweep.c LABELS "unit;hostile")
+target_compile_definitions(test_corpus_sweep PRIVATE SPRUNG_FUZZ_REPLAY)
+target_include_directories(test_corpus_sweep PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/json)
+target_link_libraries(test_corpus_sweep PRIVATE sprung_json PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+# `sprung sweep` against hostile specs: timeouts, code without consent, keys, changed files, outputs
+add_test(NAME cli_hostile_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_sweep.sh $<TARGET_FILE:sprung_cli>
+                                        ${PROJECT_SOURCE_DIR} ${SPRUNG_HAVE_MPI})
+set_tests_properties(cli_hostile_sweep PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 120)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
 # the animated view in a real browser (Debian chromium, headless): loads without errors, the

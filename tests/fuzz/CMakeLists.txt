@@ -23,3 +23,11 @@ target_compile_definitions(fuzz_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_options(fuzz_cli PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_libraries(fuzz_cli PRIVATE sprung_models_static sprung_static PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+
+# the sweep spec parser (cli/sweep.c without running anything): seeds in tests/fuzz/sweep_seeds/
+add_executable(fuzz_sweep_spec fuzz_sweep_spec.c ${PROJECT_SOURCE_DIR}/cli/sweep.c)
+target_include_directories(fuzz_sweep_spec PRIVATE ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/json)
+target_compile_definitions(fuzz_sweep_spec PRIVATE _DEFAULT_SOURCE)
+target_compile_options(fuzz_sweep_spec PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_options(fuzz_sweep_spec PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_libraries(fuzz_sweep_spec PRIVATE sprung_json sprung_static PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)

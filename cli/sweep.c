@@ -131,11 +131,7 @@ static int run_child(char* const* argv, double timeout, char** out, char** errte
   posix_spawnattr_t at;
   posix_spawnattr_init(&at);
   posix_spawnattr_setpgroup(&at, 0); // its own process group, killed whole
-  sigset_t dfl;
-  sigemptyset(&dfl);
-  for (int k = 0; k < 4; k++) sigaddset(&dfl, kForwarded[k]);
-  posix_spawnattr_setsigdefault(&at, &dfl);
-  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP);
   pid_t pid;
   double t0 = now_s();
   int rc = posix_spawn(&pid, argv[0], &fa, &at, argv, environ);

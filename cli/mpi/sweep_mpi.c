@@ -214,12 +214,13 @@ int main(int argc, char** argv) {
     if (!strcmp(m.sw.args[k], m.sw.database))
       snprintf(err, sizeof err, "the database '%s' is an argument of every point: choose another database",
                m.sw.database);
-  m.db = err[0] ? NULL : sweep_db_open(&m.sw, err, sizeof err);
+  const int refused = err[0] != 0; // a usage error (exit 2), as `sprung sweep` says it
+  m.db = refused ? NULL : sweep_db_open(&m.sw, err, sizeof err);
   m.pending = malloc(sizeof(int) * (size_t)(m.sw.npoint ? m.sw.npoint : 1));
   int rc = 0;
   if (!m.db || !m.pending) {
     fprintf(stderr, "sprung: error: %s\n", m.db ? "out of memory" : err);
-    rc = 1;
+    rc = refused ? 2 : 1;
     m.fatal = 1;
   } else {
     if (retry) sweep_db_forget_failed(m.db);

@@ -15,9 +15,10 @@
 #include "sweep.h"
 
 // what `sprung sim --help` says of a few options (the parameters' names are checked against it)
-static const char kHelp[] = "usage: sprung sim MODEL [--duration S] [--dt S] [--set COORD.q=VALUE]\n"
-                            "  --terrain FILE   a terrain file\n  --plugin PATH.so  a plugin\n"
-                            "  --allow-plugins  model plugins\n  --height H\n  --rtol X\n";
+static const char kHelp[] =
+    "usage: sprung sim MODEL [--duration S] [--dt S] [--set COORD.q=VALUE]\n"
+    "  --terrain FILE   a terrain file\n  --plugin PATH.so  a plugin\n"
+    "  --allow-plugins  model plugins\n  --height H\n  --rtol X\n";
 
 #define CHECKED_POINTS 64
 
@@ -27,9 +28,9 @@ static void broken(const char* what, const char* detail) {
 }
 
 static int names_code(const char* a) {
-  return !strncmp(a, "--plugin", 8) && (a[8] == 0 || a[8] == '=') ? 1
+  return !strncmp(a, "--plugin", 8) && (a[8] == 0 || a[8] == '=')             ? 1
          : !strncmp(a, "--allow-plugins", 15) && (a[15] == 0 || a[15] == '=') ? 1
-                                                                               : 0;
+                                                                              : 0;
 }
 
 static void check(const Sweep* sw, int flags) {

@@ -93,6 +93,13 @@ cat >plugin_eq.json <<'J'
 J
 expect 2 "sprung sweep plugin_eq.json --allow-plugins" -- sweep plugin_eq.json
 check "refused specs: no database made" [ ! -e plugin_param.db -a ! -e plugin_value.db -a ! -e plugin_eq.db ]
+if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+    mpirun -n 2 --oversubscribe "$bin" sweep plugin_args.json >mpi_plugin.log 2>&1
+  rc=$?
+  check "mpirun -n 2: the plugin spec refused (exit $rc)" [ $rc != 0 -a ! -e plugin_args.db ]
+  check "mpirun -n 2: the refusal names the item" grep -q "\"args\" item 2 ('--plugin') names code to load" mpi_plugin.log
+fi
 # with consent the point runs (and fails on its own: there is no such shared object)
 expect 1 "1 points, 1 run now" -- sweep plugin_args.json --allow-plugins
 check "with --allow-plugins the point ran: $(q plugin_args.db "select status, error from runs")" \

@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "commands.h"
 #include "json_out.h"
@@ -92,7 +93,17 @@ done:
   return rc;
 }
 
+// the export is written under a temporary name and renamed: onto the database it would replace it
+static int is_database(const char* db, const char* path, char* err, size_t errsz) {
+  struct stat a, b;
+  if (strcmp(db, path) && !(stat(db, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+    return 0;
+  snprintf(err, errsz, "'%s' is the sweep's database: it would be overwritten; choose another output file", path);
+  return 1;
+}
+
 int sweep_export_csv(const char* db, const char* path, char* err, size_t errsz) {
+  if (is_database(db, path, err, errsz)) return -1;
   Rows r;
   if (rows_read(db, &r, err, errsz)) return -1;
   sprAtomicFile* a = spr_atomic_open(path, err, errsz);
@@ -133,6 +144,7 @@ static int by_x(const void* a, const void* b) {
 
 int sweep_export_plot(const char* db, const char* path, const char* x, const char* y, const char* by, char* err,
                       size_t errsz) {
+  if (is_database(db, path, err, errsz)) return -1;
   Rows r;
   if (rows_read(db, &r, err, errsz)) return -1;
   int cx = column(&r, x, err, errsz), cy = cx < 0 ? -1 : column(&r, y, err, errsz);

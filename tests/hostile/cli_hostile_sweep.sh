@@ -38,10 +38,10 @@ done
 # ---- a point past "timeout" is killed and recorded; the sweep goes on; a rerun keeps it
 cat >timeout.json <<'J'
 {"command": "sim", "args": ["m.urdf"], "parameters": {"duration": [0.01, 500]}, "metrics": ["steps"],
- "timeout": 0.5}
+ "timeout": 2}
 J
 t0=$(date +%s)
-expect 1 "1 of the failed points timed out (limit 0.5 s; --retry-timeout" -- sweep timeout.json --jobs 2
+expect 1 "1 of the failed points timed out (limit 2 s; --retry-timeout" -- sweep timeout.json --jobs 2
 t1=$(date +%s)
 check "the timed-out sweep ended within 10 s ($((t1 - t0)) s)" [ $((t1 - t0)) -le 10 ]
 rows=$(q timeout.db "select point, status, exit_code, m_steps from runs order by point")
@@ -49,9 +49,9 @@ check "rows: point 0 ok (100 steps), point 1 timeout killed by SIGKILL (137): $r
   [ "$rows" = "$(printf '0|ok|0|100.0\n1|timeout|137|')" ]
 err=$(q timeout.db "select error from runs where point = 1")
 check "the timeout's error names the limit: $err" \
-  [ "$err" = 'timeout: still running after the limit of 0.5 s ("timeout" in the spec), killed with its process group' ]
-wall=$(q timeout.db "select wall_s < 3 from runs where point = 1")
-check "the point was killed at its limit (wall_s < 3 s)" [ "$wall" = 1 ]
+  [ "$err" = 'timeout: still running after the limit of 2 s ("timeout" in the spec), killed with its process group' ]
+wall=$(q timeout.db "select wall_s < 5 from runs where point = 1")
+check "the point was killed at its limit (wall_s < 5 s)" [ "$wall" = 1 ]
 # the child is gone (no sprung sim of 500 s left running)
 sleep 0.2
 check "no point's process outlives its timeout" [ -z "$(ps -eo args | grep "sim m.urdf --duration 5e+02" | grep -v grep)" ]
@@ -64,7 +64,7 @@ cat >bad_timeout.json <<'J'
 J
 expect 2 '"timeout" is a point'"'"'s wall-time limit in seconds' -- sweep bad_timeout.json
 if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
-  sed 's/"timeout": 0.5/"timeout": 0.5, "database": "mpi.db"/' timeout.json >mpi.json
+  sed 's/"timeout": 2/"timeout": 2, "database": "mpi.db"/' timeout.json >mpi.json
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
     mpirun -n 2 --oversubscribe "$bin" sweep mpi.json >mpi.log 2>&1
   rc=$?

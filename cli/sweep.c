@@ -453,7 +453,7 @@ static int is_regular(const char* path) {
   return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-// the files a model or terrain file names, transitively, as the library's loaders read them
+// the models' warnings, while they are loaded only to list their files
 static void quiet_log(sprLogLevel level, const char* message, void* user) { (void)level, (void)message, (void)user; }
 
 static int looks_like_xml(const char* path) {

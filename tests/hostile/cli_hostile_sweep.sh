@@ -2,7 +2,7 @@
 # sprung tests — hostile/cli_hostile_sweep.sh: `sprung sweep` against hostile and careless specs
 # (issue 29). Each case asserts the exit code, the message and the database's rows: a point that
 # runs past "timeout" is killed and recorded as "timeout" while the sweep goes on (threads, and
-# mpirun when the MPI driver is built); code named by the spec loads only with the sweep's own
+# mpirun when the MPI driver is built), and a sweep ended by SIGTERM ends its points; code named by the spec loads only with the sweep's own
 # --allow-plugins; values differing by a quote are two points; a changed mesh or terrain CSV makes
 # a resumed sweep rerun exactly the points that read it; a linspace whose values round to one
 # double is refused; no output may be an input. The points are 10 ms runs of the double pendulum.
@@ -63,6 +63,23 @@ cat >bad_timeout.json <<'J'
 {"command": "sim", "args": ["m.urdf"], "parameters": {"duration": [0.01]}, "metrics": ["steps"], "timeout": -1}
 J
 expect 2 '"timeout" is a point'"'"'s wall-time limit in seconds' -- sweep bad_timeout.json
+# a sweep ended by a signal ends its points (each runs in its own process group, which the
+# terminal's Ctrl-C would not reach)
+cat >signal.json <<'J'
+{"command": "sim", "args": ["m.urdf"], "parameters": {"duration": [5001]}, "metrics": ["steps"], "timeout": 0}
+J
+"$bin" sweep signal.json >/dev/null 2>&1 &
+spid=$!
+running() { ps -eo args | grep "sim m.urdf --duration 5001 --json" | grep -v grep; }
+for i in $(seq 1 100); do [ -n "$(running)" ] && break; sleep 0.05; done
+check "the point of signal.json started" [ -n "$(running)" ]
+kill -TERM $spid
+wait $spid
+rc=$?
+sleep 0.2
+check "SIGTERM ended the sweep (exit $rc = 128 + 15) and its running point" [ $rc = 143 -a -z "$(running)" ]
+# (had it survived, it would run for minutes: end it, by its id)
+for p in $(ps -eo pid,args | grep "sim m.urdf --duration 5001 --json" | grep -v grep | awk '{print $1}'); do kill -9 "$p"; done
 if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
   sed 's/"timeout": 2/"timeout": 2, "database": "mpi.db"/' timeout.json >mpi.json
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \

@@ -443,11 +443,30 @@ static sprStatus load(const char* path, const double s[3], MeshIo* io, sprMesh* 
   aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   struct aiFileIO fio = {io_open, io_close, (aiUserData)(void*)io};
   pthread_mutex_lock(&g_assimp_lock);
-  const struct aiScene* sc = aiImportFileExWithProperties(
-      // ValidateDataStructure first: a face index out of range (a PLY can claim any) is then an
-      // error here, not a read past an array inside assimp's later steps
-      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices, &fio, props);
+  // ValidateDataStructure first: a face index out of range (a PLY can claim any) is then an
+  // error here, not a read past an array inside assimp's later steps. The other steps run only
+  // once every face has a vertex: assimp 5.2's triangulation aborts the process (an assertion)
+  // on a face with none, which a PLY or OFF file can state.
+  msg[0] = 0;
+  const struct aiScene* sc = aiImportFileExWithProperties(path, aiProcess_ValidateDataStructure, &fio, props);
   if (!sc || !sc->mRootNode) snprintf(msg, sizeof msg, "%s", aiGetErrorString());
+  for (unsigned k = 0; sc && sc->mRootNode && !msg[0] && k < sc->mNumMeshes; k++)
+    for (unsigned f = 0; f < sc->mMeshes[k]->mNumFaces; f++)
+      if (sc->mMeshes[k]->mFaces[f].mNumIndices == 0) {
+        snprintf(msg, sizeof msg, "face %u of mesh %u has no vertices", f, k);
+        break;
+      }
+  if (sc && sc->mRootNode && !msg[0]) {
+    const struct aiScene* pp = aiApplyPostProcessing(sc, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    if (!pp) {
+      snprintf(msg, sizeof msg, "%s", aiGetErrorString());
+      sc = NULL; // assimp frees the scene when a post-processing step fails
+    }
+  }
+  if (msg[0] && sc && sc->mRootNode) {
+    aiReleaseImport(sc);
+    sc = NULL;
+  }
   pthread_mutex_unlock(&g_assimp_lock);
   aiReleasePropertyStore(props);
   if (io->failed || !sc || !sc->mRootNode) {

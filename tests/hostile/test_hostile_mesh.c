@@ -277,6 +277,28 @@ static void test_huge_counts(void** state) {
 
 // ---------------------------------------------------------------- what a file is
 
+// a face with no vertex (PLY and OFF can state one): assimp 5.2's triangulation aborts the process
+// on it (an assertion), so the loader refuses it before that step; the same file without that
+// face loads (4 triangles of a tetrahedron)
+static void test_face_without_vertices(void** state) {
+  (void)state;
+  const char* head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face %d\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n%s";
+  char text[512];
+  snprintf(text, sizeof text, head, 5, "0\n");
+  write_str("in", "emptyface.ply", text);
+  expect_refused("emptyface.ply", SPR_ERR_INVALID, "face 4 of mesh 0 has no vertices");
+  snprintf(text, sizeof text, head, 4, "");
+  write_str("in", "tet.ply", text);
+  sprMesh m;
+  char err[SPR_ERROR_SIZE];
+  if (load("tet.ply", &m, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  assert_int_equal(m.ntri, 4);
+  spr_mesh_free(&m);
+}
+
 static void test_not_regular(void** state) {
   (void)state;
   char p[512];
@@ -468,6 +490,7 @@ int main(void) {
       cmocka_unit_test(test_collada_instances),
       cmocka_unit_test(test_deep_gltf),
       cmocka_unit_test(test_huge_counts),
+      cmocka_unit_test(test_face_without_vertices),
       cmocka_unit_test(test_not_regular),
       cmocka_unit_test(test_outside_root),
       cmocka_unit_test(test_urdf_lists_subresources),

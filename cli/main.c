@@ -1,8 +1,34 @@
 /* sprung — cli/main.c: the `sprung` command-line tool. Every command documents its options
  * with --help; errors go to stderr with a non-zero exit (2 for usage errors). */
+#include <signal.h>
 #include <string.h>
 
 #include "cli.h"
+#include "sprung/file.h"
+
+// SIGINT, SIGTERM, SIGHUP: remove the temporaries in flight (the atomic writer's and the
+// view's scratch trace, all registered in the library's table), then die of the same signal
+// (SA_RESETHAND restored the default action; the signal, blocked in the handler, is delivered on
+// return) so the caller sees the usual status. The targets stay as they were: no rename happened.
+static void on_fatal_signal(int sig) {
+  spr_temp_remove_all(); // async-signal-safe
+  raise(sig);
+}
+
+static void install_signal_handlers(void) {
+  static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+    struct sigaction old, sa;
+    // a signal the parent ignores (nohup, a background job's SIGINT) stays ignored
+    if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_fatal_signal;
+    sigemptyset(&sa.sa_mask);
+    for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) sigaddset(&sa.sa_mask, sigs[k]); // one handler at a time
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(sigs[i], &sa, NULL);
+  }
+}
 
 // the engine's commands, then the models layer's (cli/commands.c)
 static const CliCommand kEngineCommands[] = {
@@ -37,6 +63,7 @@ static void usage(FILE* out) {
 }
 
 int main(int argc, char** argv) {
+  install_signal_handlers();
   collect_commands();
   if (argc < 2) {
     usage(stderr);

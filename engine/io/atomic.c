@@ -15,7 +15,53 @@ struct sprAtomicFile {
   FILE* f;
   char* path;
   char* tmp;
+  int slot; // in the table of temporaries in flight (-1: not registered)
 };
+
+// ---- the temporaries in flight (file.h): a fixed table a signal handler can walk. A slot is
+// free (0), being filled (1: a handler skips it) or live (2). Only lock-free atomics and the
+// slots' own path copies are touched, so spr_temp_remove_all is async-signal-safe.
+enum { SLOT_FREE, SLOT_FILLING, SLOT_LIVE };
+typedef struct {
+  atomic_int state;
+  char path[SPR_TEMP_PATH_MAX];
+} TempSlot;
+_Static_assert(ATOMIC_INT_LOCK_FREE == 2, "the table is read from signal handlers: its atomics must be lock-free");
+static TempSlot g_temp[SPR_TEMP_MAX];
+static atomic_uint g_temp_next; // where the search for a free slot starts: slots are reused late
+
+int spr_temp_register(const char* path) {
+  if (!path || !*path) return -1;
+  const size_t n = strlen(path);
+  if (n >= SPR_TEMP_PATH_MAX) return -1;
+  const unsigned start = atomic_fetch_add(&g_temp_next, 1u);
+  for (unsigned k = 0; k < SPR_TEMP_MAX; k++) {
+    const int i = (int)((start + k) % SPR_TEMP_MAX);
+    int expect = SLOT_FREE;
+    if (!atomic_compare_exchange_strong(&g_temp[i].state, &expect, SLOT_FILLING)) continue;
+    memcpy(g_temp[i].path, path, n + 1);
+    atomic_store(&g_temp[i].state, SLOT_LIVE); // the path is complete before a handler may read it
+    return i;
+  }
+  return -1;
+}
+
+void spr_temp_unregister(int slot) {
+  if (slot >= 0 && slot < SPR_TEMP_MAX) atomic_store(&g_temp[slot].state, SLOT_FREE);
+}
+
+int spr_temp_remove_all(void) {
+  int n = 0;
+  for (int i = 0; i < SPR_TEMP_MAX; i++)
+    if (atomic_load(&g_temp[i].state) == SLOT_LIVE && unlink(g_temp[i].path) == 0) n++;
+  return n;
+}
+
+int spr_temp_count(void) {
+  int n = 0;
+  for (int i = 0; i < SPR_TEMP_MAX; i++) n += atomic_load(&g_temp[i].state) == SLOT_LIVE;
+  return n;
+}
 
 static atomic_uint g_counter; // with the pid and random bits: names unique across threads and processes
 
@@ -37,6 +83,7 @@ sprAtomicFile* spr_atomic_open(const char* path, char* err, size_t errsz) {
   }
   sprAtomicFile* a = calloc(1, sizeof *a);
   size_t n = strlen(path) + 64;
+  if (a) a->slot = -1;
   if (a) a->path = spr__strdup(path);
   if (a) a->tmp = malloc(n);
   if (!a || !a->path || !a->tmp) {
@@ -61,6 +108,8 @@ sprAtomicFile* spr_atomic_open(const char* path, char* err, size_t errsz) {
     spr_atomic_abort(a); // no stream: nothing of ours to remove
     return NULL;
   }
+  // registered once the file is ours (a name that failed with EEXIST is someone else's)
+  a->slot = spr_temp_register(a->tmp);
   return a;
 }
 
@@ -69,6 +118,7 @@ FILE* spr_atomic_stream(sprAtomicFile* a) { return a ? a->f : NULL; }
 const char* spr_atomic_temp_path(const sprAtomicFile* a) { return a ? a->tmp : NULL; }
 
 static void atomic_free(sprAtomicFile* a) {
+  spr_temp_unregister(a->slot); // after the rename or unlink: a signal before it still removes the file
   free(a->path);
   free(a->tmp);
   free(a);

@@ -36,4 +36,30 @@ SPR_API sprStatus spr_atomic_commit(sprAtomicFile* a, char* err, size_t errsz);
 /// Close and remove the temporary: the target is left as it was. Frees the handle; NULL is allowed.
 SPR_API void spr_atomic_abort(sprAtomicFile* a);
 
+/* The temporary files in flight, for a program's signal handlers. Every spr_atomic_open
+ * registers its temporary in a fixed table of the process until commit or abort; a program
+ * registers its own scratch files too. spr_temp_remove_all, called from a handler for SIGINT,
+ * SIGTERM, ... (which the program installs: the library installs none), removes them all, so an
+ * interrupted run leaves no temporary and, the rename never having happened, every target as
+ * it was. A path of SPR_TEMP_PATH_MAX bytes or more, or one more than SPR_TEMP_MAX at once, is
+ * not registered (the file is written as usual, only not removed by a handler). */
+
+/// Files the table holds at once.
+#define SPR_TEMP_MAX 64
+/// Bytes of the longest path it holds, its terminating zero included.
+#define SPR_TEMP_PATH_MAX 1024
+/// Register a temporary file (the path is copied, as given: relative to the working directory).
+/// Returns its slot (>= 0) for spr_temp_unregister, or -1 when the path is NULL, empty or too
+/// long or the table is full. Safe to call from several threads at once.
+SPR_API int spr_temp_register(const char* path);
+/// Forget slot (from spr_temp_register; -1 and out-of-range slots are ignored). The file is not
+/// removed.
+SPR_API void spr_temp_unregister(int slot);
+/// Remove (unlink) every registered file; returns how many were removed. Async-signal-safe: no
+/// lock, no allocation, no stdio, only unlink(2) on the table's own copies of the paths. The
+/// slots stay registered (a commit after it fails: its temporary is gone).
+SPR_API int spr_temp_remove_all(void);
+/// How many files are registered now.
+SPR_API int spr_temp_count(void);
+
 #endif

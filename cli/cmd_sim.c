@@ -170,7 +170,7 @@ int cmd_sim(int argc, char** argv) {
   if (animate && !out) every = (int)fmax(1, floor(1e-3 / h + 0.5)); // the temporary trace: every 1 ms
   if (path && !(tr = spr_trace_open_opt(m, path, poses || animate ? SPR_TRACE_POSES : 0, err, sizeof err))) {
     cli_error("%s", err);
-    if (animate && !out) remove(path);
+    if (animate) cli_animate_discard(path, out);
     spr_data_free(d);
     spr_model_free(m);
     return CLI_FAIL;
@@ -219,8 +219,8 @@ int cmd_sim(int argc, char** argv) {
   if (animate) {
     if (rc == CLI_OK)
       rc = cli_animate_finish(path, out, animate, "sprung sim") ? CLI_FAIL : CLI_OK;
-    else if (!out)
-      remove(path);
+    else
+      cli_animate_discard(path, out);
   }
   if (json && rc == CLI_OK) {
     cli_sim_json(stdout, m, d, k, worst, peak, wall, peak_grf);

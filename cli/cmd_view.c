@@ -41,7 +41,11 @@ static const CliSpec kView = {
         "for planar robots), and plots of joint angles, joint torques and ground reaction force\n"
         "with a cursor at the current time. The trace must carry body poses: record it with\n"
         "`sprung sim --poses --out`, or `drop`/`walk` --trace with --poses (--animate on sim, drop\n"
-        "and walk does both steps at once).",
+        "and walk does both steps at once).\n"
+        "\n"
+        "A page holds at most 100 MB and 100 frames per row of the trace: a trace whose span at\n"
+        "--fps would exceed either is shown at a lower frame rate, and a note says so. A value\n"
+        "the page would show that is not finite (NaN, inf) is an error naming its line and column.",
     .opts = kViewOpts,
     .positional = "trace",
     .pos_off = offsetof(ViewArgs, in),
@@ -57,5 +61,7 @@ int cmd_view(int argc, char** argv) {
     cli_error("view needs a trace and --out FILE.html (see `sprung view --help`)");
     return CLI_USAGE;
   }
+  const char* outs[1] = {a.out};
+  if (cli_check_outputs(outs, 1, &a.in, 1)) return CLI_USAGE; // view T.csv --out T.csv would replace its input
   return cli_view_write(a.in, a.out, &a.o) ? CLI_FAIL : CLI_OK;
 }

@@ -138,6 +138,14 @@ static int grow(void** p, int n, size_t size) {
   return 0;
 }
 
+// every number of a '#' line goes into the page: NaN or infinity there would break it
+static int all_finite(const double* v, int n) {
+  for (int i = 0; i < n; i++)
+    if (!isfinite(v[i])) return 0;
+  return 1;
+}
+#define NOT_FINITE(what) fail(t, line, "'# %s' line has a value that is not finite (the page could not draw it)", what)
+
 static int parse_comment(Trace* t, const char* s, long line) {
   if (!strncmp(s, "# sprung trace ", 15)) {
     t->have_magic = 1;
@@ -147,6 +155,7 @@ static int parse_comment(Trace* t, const char* s, long line) {
   } else if (!strncmp(s, "# ground ", 9)) {
     if (sscanf(s + 9, "%lf %lf %lf %lf", &t->ground[0], &t->ground[1], &t->ground[2], &t->ground[3]) != 4)
       return fail(t, line, "malformed '# ground' line (expected nx ny nz height)");
+    if (!all_finite(t->ground, 4)) return NOT_FINITE("ground");
   } else if (!strncmp(s, "# planar ", 9)) {
     t->planar = atoi(s + 9) != 0;
   } else if (!strncmp(s, "# body ", 7)) {
@@ -157,6 +166,8 @@ static int parse_comment(Trace* t, const char* s, long line) {
                b->shape, &b->dim[0], &b->dim[1], &b->dim[2], &b->com[0], &b->com[1], &b->com[2], &b->quat[0],
                &b->quat[1], &b->quat[2], &b->quat[3]) != 14)
       return fail(t, line, "malformed '# body' line (expected 14 fields and a name)");
+    if (!isfinite(b->mass) || !all_finite(b->dim, 3) || !all_finite(b->com, 3) || !all_finite(b->quat, 4))
+      return NOT_FINITE("body");
     if (b->index != t->nbody || b->parent >= b->index || b->parent < -1)
       return fail(t, line, "'# body' line out of order (index %d, parent %d)", b->index, b->parent);
     if (!(b->name = dupstr(skip_fields(s + 7, 14)))) return fail(t, line, "out of memory");
@@ -172,6 +183,7 @@ static int parse_comment(Trace* t, const char* s, long line) {
     Contact* c = &t->con[t->ncon];
     if (sscanf(s + 10, "%d %lf %lf %lf %lf", &c->body, &c->pos[0], &c->pos[1], &c->pos[2], &c->radius) != 5)
       return fail(t, line, "malformed '# contact' line (expected body x y z radius and a name)");
+    if (!all_finite(c->pos, 3) || !isfinite(c->radius)) return NOT_FINITE("contact");
     if (c->body < 0 || c->body >= t->nbody)
       return fail(t, line, "'# contact' names body %d, which does not exist", c->body);
     if (!(c->name = dupstr(skip_fields(s + 10, 5)))) return fail(t, line, "out of memory");
@@ -184,6 +196,7 @@ static int parse_comment(Trace* t, const char* s, long line) {
                &me->rgba[3]) != 7)
       return fail(t, line, "malformed '# mesh' line (expected body nvert ntri r g b a)");
     t->nmesh++;
+    if (!all_finite(me->rgba, 4)) return NOT_FINITE("mesh");
     if (me->body < 0 || me->body >= t->nbody)
       return fail(t, line, "'# mesh' names body %d, which does not exist", me->body);
     if (me->nv < 3 || me->nt < 1 || me->nv > 10000000 || me->nt > 10000000)
@@ -256,6 +269,22 @@ static int read_trace(Trace* t, const char* path) {
     if (t->mesh[i].gotv != 3 * t->mesh[i].nv || t->mesh[i].gott != 3 * t->mesh[i].nt)
       return fail(t, 0, "mesh %d of body %d is incomplete", i, t->mesh[i].body);
   if (t->nrow == 0) return fail(t, 0, "no data rows after the header");
+  const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
+  if (!isfinite(t1 - t0)) return fail(t, 0, "its time runs from %g s to %g s: the span is not finite", t0, t1);
+  return 0;
+}
+
+// Every cell of the columns the page shows must be finite: the page's JSON cannot hold NaN or
+// infinity, and a null in a pose or a plot would stop the page drawing.
+static int check_finite(const Trace* t, const int* cols, int n) {
+  for (long r = 0; r < t->nrow; r++)
+    for (int k = 0; k < n; k++) {
+      const double v = t->v[r * t->ncol + cols[k]];
+      if (!isfinite(v))
+        return fail(t, spr_csv_line(t->csv, r),
+                    "column '%s' is %g: a view needs finite values (the page could not draw it)",
+                    spr_csv_column(t->csv, cols[k]), v);
+    }
   return 0;
 }
 
@@ -360,12 +389,100 @@ static void plot_add_links(Plot* p, const Trace* t) {
   for (int i = 0; i < t->nlink; i++) plot_add(p, t->link_col[6 * i + 5], t->link_label[i]);
 }
 
+// the plots: joint angles, joint forces, ground reaction force
+static void build_plots(const Trace* t, Plot plots[3]) {
+  memset(plots, 0, 3 * sizeof *plots);
+  plots[0] = (Plot){"joint angles", "rad", 0, {0}, {0}};
+  plots[1] = (Plot){"joint torques (actuator + prescribed + applied)", "N m", 0, {0}, {0}};
+  plots[2] = (Plot){"ground reaction force", "N", 0, {0}, {0}};
+  for (int c = 0; c < t->ncoord; c++) {
+    if (!strcmp(t->coord[c].kind, "root")) continue;
+    int angle = !strcmp(t->coord[c].kind, "revolute");
+    if (angle) plot_add(&plots[0], col_index(t, "q:", t->coord[c].name), t->coord[c].name);
+    plot_add(&plots[1], col_index(t, "qfrc:", t->coord[c].name), t->coord[c].name);
+  }
+  static const char* const gl[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) {
+    char cn[8];
+    snprintf(cn, sizeof cn, "grf_%s", gl[k]);
+    plot_add(&plots[2], col_index(t, "", cn), gl[k]);
+  }
+  plot_add_links(&plots[2], t);
+}
+
+// ------------------------------------------------------------------ the page's size
+// Bytes a number takes in the page at most: 6 digits, sign, point, exponent "e-100", comma.
+#define NUM_BYTES 14.0
+
+// The page without frames, over-estimated: the template, names (escaped: 6 bytes a character
+// at most), meshes and plots.
+static double fixed_bytes(const Trace* t, const Plot* plots, int nb) {
+  double b = (double)sizeof kTemplate + 4096;
+  for (int i = 0; i < t->nbody; i++) b += 6.0 * (double)strlen(t->body[i].name) + 15 * NUM_BYTES + 100;
+  for (int i = 0; i < t->ncon; i++) b += 6.0 * (double)strlen(t->con[i].name) + 4 * NUM_BYTES + 100;
+  for (int i = 0; i < t->nlink; i++) b += 6.0 * (double)strlen(t->body[t->link_body[i]].name) + 100;
+  for (int i = 0; i < t->nmesh; i++) b += 3.0 * t->mesh[i].nv * NUM_BYTES + 3.0 * t->mesh[i].nt * 9 + 100;
+  b += (double)nb * NUM_BYTES; // plot_t
+  for (int p = 0; p < 3; p++)
+    for (int k = 0; k < plots[p].n; k++) b += 6.0 * (double)strlen(plots[p].label[k]) + 2.0 * nb * NUM_BYTES + 100;
+  return b;
+}
+
+// The frames the page holds: the span at the display rate, unless that exceeds a limit of the
+// trace (CLI_VIEW_FRAMES_PER_ROW frames per row of it: more only interpolate between the same two
+// rows) or of the page (CLI_VIEW_MAX_BYTES); then a lower rate, said in a note. -1 when even a
+// page without frames would be too large.
+static int plan_frames(const Trace* t, const CliViewOptions* o, const Plot* plots, int nb, double* fps, long* nf) {
+  const double span = t->v[(t->nrow - 1) * t->ncol] - t->v[0], fps0 = o->fps; // fps may be &o->fps
+  const double fixed = fixed_bytes(t, plots, nb);
+  const double per_frame = NUM_BYTES * (7.0 * t->nbody + 6.0 * t->ncon + 6.0 * t->nlink);
+  const double want = floor(span * fps0 + 1e-9) + 1; // a double: a span of 1e300 s does not overflow
+  if (fixed + 2 * per_frame > CLI_VIEW_MAX_BYTES)
+    return fail(t, 0,
+                "the page would take about %.3g MB before its frames (meshes, plots), more than the %.0f MB limit",
+                fixed / 1e6, CLI_VIEW_MAX_BYTES / 1e6);
+  const double by_size = floor((CLI_VIEW_MAX_BYTES - fixed) / per_frame);
+  const double by_rows = CLI_VIEW_FRAMES_PER_ROW * (double)t->nrow;
+  const double cap = fmin(by_size, by_rows);
+  *fps = fps0;
+  if (want <= cap) {
+    *nf = (long)want;
+    return 0;
+  }
+  // the highest rate of three significant digits that fits: written exactly into the page
+  const double r = (cap - 1) / span;
+  const double scale = pow(10, floor(log10(r)) - 2);
+  char text[32];
+  snprintf(text, sizeof text, "%.3g", floor(r / scale) * scale);
+  *fps = strtod(text, NULL);
+  *nf = (long)fmin(floor(span * *fps + 1e-9) + 1, cap);
+  fprintf(stderr,
+          "sprung: note: %s spans %.6g s in %ld rows (one per %.3g s): at %g frames/s its view would hold %.3g frames "
+          "(up to %.3g MB); writing %ld frames at %g frames/s instead (at most %.0f frames per row of the trace and "
+          "%.0f MB per page)\n",
+          t->path, span, t->nrow, t->nrow > 1 ? span / (double)(t->nrow - 1) : span, fps0, want,
+          (fixed + want * per_frame) / 1e6, *nf, *fps, CLI_VIEW_FRAMES_PER_ROW, CLI_VIEW_MAX_BYTES / 1e6);
+  return 0;
+}
+
+// the first number of the page that is not finite (sj_num prints it as null), NULL if none:
+// the last guard, after every input was checked
+static const char* null_in(const cJSON* n, const char* key) {
+  for (; n; n = n->next) {
+    const char* k = n->string ? n->string : key;
+    if (cJSON_IsRaw(n) && n->valuestring && !strcmp(n->valuestring, "null")) return k;
+    const char* in = n->child ? null_in(n->child, k) : NULL;
+    if (in) return in;
+  }
+  return NULL;
+}
+
 // the page's data: one JSON object, printed safe for a <script> element (SJ_HTML_SAFE)
-static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc) {
+// (o->fps is the planned rate, nf the planned frames: plan_frames)
+static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc, const Plot* plots,
+                      long nf, const char** null_at) {
   const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
   const double dur = t1 - t0;
-  long nf = (long)floor(dur * o->fps + 1e-9) + 1;
-  if (nf < 1) nf = 1;
   cJSON* doc = cJSON_CreateObject();
   sj_add_str(doc, "format", "sprung-view-1");
   sj_add_str(doc, "model", t->model ? t->model : "");
@@ -438,25 +555,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   }
   write_links(doc, t, o, nf);
 
-  // plots: joint angles, joint forces, ground reaction force; min and max per time bin
-  Plot plots[3];
-  memset(plots, 0, sizeof plots);
-  plots[0] = (Plot){"joint angles", "rad", 0, {0}, {0}};
-  plots[1] = (Plot){"joint torques (actuator + prescribed + applied)", "N m", 0, {0}, {0}};
-  plots[2] = (Plot){"ground reaction force", "N", 0, {0}, {0}};
-  for (int c = 0; c < t->ncoord; c++) {
-    if (!strcmp(t->coord[c].kind, "root")) continue;
-    int angle = !strcmp(t->coord[c].kind, "revolute");
-    if (angle) plot_add(&plots[0], col_index(t, "q:", t->coord[c].name), t->coord[c].name);
-    plot_add(&plots[1], col_index(t, "qfrc:", t->coord[c].name), t->coord[c].name);
-  }
-  static const char* const gl[3] = {"x", "y", "z"};
-  for (int k = 0; k < 3; k++) {
-    char cn[8];
-    snprintf(cn, sizeof cn, "grf_%s", gl[k]);
-    plot_add(&plots[2], col_index(t, "", cn), gl[k]);
-  }
-  plot_add_links(&plots[2], t);
+  // plots: min and max per time bin
   int nb = o->plot_bins;
   if (t->nrow < nb) nb = (int)t->nrow;
   cJSON* pt = sj_add_arr(doc, "plot_t");
@@ -498,7 +597,8 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
       }
     }
   }
-  int rc = sj_write(f, doc, SJ_HTML_SAFE);
+  *null_at = doc ? null_in(doc->child, "") : NULL;
+  int rc = *null_at ? 0 : sj_write(f, doc, SJ_HTML_SAFE);
   cJSON_Delete(doc);
   return rc;
 }
@@ -552,6 +652,15 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
       if ((cc[6 * c + k] = col_index(&t, cn[k], t.con[c].name)) < 0)
         rc = fail(&t, 0, "has no column '%s%s'", cn[k], t.con[c].name);
   if (!rc) rc = find_link_columns(&t);
+  Plot plots[3];
+  build_plots(&t, plots);
+  if (!rc) rc = check_finite(&t, pc, 7 * t.nbody);
+  if (!rc) rc = check_finite(&t, cc, 6 * t.ncon);
+  if (!rc) rc = check_finite(&t, t.link_col, 6 * t.nlink);
+  for (int p = 0; p < 3 && !rc; p++) rc = check_finite(&t, plots[p].col, plots[p].n);
+  const int nb = o.plot_bins < t.nrow ? o.plot_bins : (int)t.nrow;
+  long nf = 0;
+  if (!rc) rc = plan_frames(&t, &o, plots, nb, &o.fps, &nf);
   if (rc) goto done;
 
   char err[4400];
@@ -564,9 +673,13 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
   FILE* f = spr_atomic_stream(out);
   const char* mark = strstr(kTemplate, DATA_MARK);
   fwrite(kTemplate, 1, (size_t)(mark - kTemplate), f);
-  if (write_data(f, &t, &o, pc, cc)) {
+  const char* null_at = NULL;
+  if (write_data(f, &t, &o, pc, cc, plots, nf, &null_at) || null_at) {
     spr_atomic_abort(out);
-    cli_error("writing '%s' failed: out of memory", html);
+    if (null_at)
+      fail(&t, 0, "the view of it would hold a number that is not finite (in '%s'): '%s' not written", null_at, html);
+    else
+      cli_error("writing '%s' failed: out of memory", html);
     rc = -1;
     goto done;
   }
@@ -582,6 +695,9 @@ done:
   return rc;
 }
 
+// the temporary trace's slot in the library's table of temporaries (one run per process)
+static int g_animate_slot = -1;
+
 const char* cli_animate_trace(const char* user_trace, char* buf, size_t n) {
   if (user_trace) return user_trace;
   const char* dir = getenv("TMPDIR");
@@ -596,13 +712,21 @@ const char* cli_animate_trace(const char* user_trace, char* buf, size_t n) {
     return NULL;
   }
   close(fd);
+  g_animate_slot = spr_temp_register(buf); // a signal during the run removes it too
   return buf;
+}
+
+void cli_animate_discard(const char* trace, const char* user_trace) {
+  if (user_trace || !trace) return;
+  unlink(trace);
+  spr_temp_unregister(g_animate_slot);
+  g_animate_slot = -1;
 }
 
 int cli_animate_finish(const char* trace, const char* user_trace, const char* html, const char* what) {
   CliViewOptions o = cli_view_defaults();
   if (!user_trace) o.source = what;
   int rc = cli_view_write(trace, html, &o);
-  if (!user_trace) unlink(trace);
+  cli_animate_discard(trace, user_trace);
   return rc;
 }

@@ -361,6 +361,27 @@ def main():
              "--animate", boxpage])
         check('"links":[{"name":' in open(boxpage, encoding="utf-8").read(), "box_feet: the page carries its links' ground force")
 
+        # a hand-edited two-row trace spanning 10^6 s: the view lowers its frame rate (200 frames
+        # at most, 100 per row) instead of writing 6e7 frames; the page must still load and play
+        short_csv, span_csv = os.path.join(work, "short.csv"), os.path.join(work, "span.csv")
+        run([sprung, "sim", os.path.join(src, "examples/urdf/double_pendulum.urdf"), "--duration", "0.01", "--quiet",
+             "--poses", "--out", short_csv])
+        lines, rows = [], 0
+        for line in open(short_csv):
+            if line[:1].isdigit() or line[:1] == "-":
+                rows += 1
+                if rows > 2:
+                    break
+                if rows == 2:
+                    line = "1e6" + line[line.index(","):]
+            lines.append(line)
+        with open(span_csv, "w") as f:
+            f.writelines(lines)
+        spanpage = os.path.join(outdir, "span.html")
+        run([sprung, "view", span_csv, "--out", spanpage])
+        check(os.path.getsize(spanpage) < 200000, "span: the view of a 10^6 s two-row trace is %d bytes" %
+              os.path.getsize(spanpage))
+
         br = Browser(exe, os.path.join(work, "profile"))
         try:
             play_check(br, drop, "drop", [0.05, 0.30, 0.60], outdir)   # falling, at touchdown, rebounding
@@ -396,6 +417,16 @@ def main():
             check(js(br, s, "document.scripts.length") == 2, "injection: the page has its two script elements only")
             errs = errors_in(br.events)
             check(not errs, "injection: no dialogs, script or console errors" + ((": " + "; ".join(errs)) if errs else ""))
+            br.events.clear()
+            s = open_page(br, spanpage)
+            check(js(br, s, "document.body.dataset.status") == "ok", "span: the page of a lowered frame rate loads")
+            last = int(js(br, s, "document.getElementById('time').max"))
+            js(br, s, "(function(){const e=document.getElementById('time'); e.value='%d';"
+                      "e.dispatchEvent(new Event('input')); return 0;})()" % last)
+            check(last == 199 and int(js(br, s, "document.body.dataset.frame")) == last,
+                  "span: 200 frames, and the slider's end shows the last (max %d)" % last)
+            errs = errors_in(br.events)
+            check(not errs, "span: no script or console errors" + ((": " + "; ".join(errs)) if errs else ""))
         finally:
             br.close()
     finally:

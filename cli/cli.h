@@ -39,6 +39,14 @@ int cli_ledger_check(const char* what, double residual, double scale, int strict
 int cli_same_file(const char* a, const char* b);
 // refuse outputs that are an input, a directory, or named twice; 0, or -1 with an error
 int cli_check_outputs(const char* const* outs, int nout, const char* const* ins, int nin);
+// the same against ins and every file the spec was read from (spr_spec_file: the URDF, its
+// meshes, terrain files and the CSVs and meshes they name); s may be NULL. Call it before the
+// spec is freed and before anything is written.
+int cli_check_outputs_spec(const char* const* outs, int nout, const sprSpec* s, const char* const* ins, int nin);
+// the same for a command whose model is built in code: the terrain files named on the command
+// line and the files they name (loaded into a scratch spec for the list), and ins
+int cli_check_outputs_terrain(const char* const* outs, int nout, const char* const* terrain, int nterrain,
+                              const char* const* ins, int nin);
 
 // The model group, for commands that load a URDF: --root TYPE, --contact MODE, --set COORD.q=V /
 // COORD.qd=V, --actuator J:P:k=v,..., --plugin PATH, --allow-plugins, --contact-param KEY=VALUE,

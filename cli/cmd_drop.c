@@ -308,7 +308,7 @@ int cmd_drop(int argc, char** argv) {
   const int every = a.every;
   const double t_max = a.t_max, fig_width = a.plot.width_mm;
   const char* outs[3] = {trace, plot, animate};
-  if (cli_check_outputs(outs, 3, NULL, 0)) return CLI_USAGE;
+  if (cli_check_outputs_terrain(outs, 3, &terrain, 1, NULL, 0)) return CLI_USAGE; // the terrain and its files
   if (animate && cli_view_check_out(animate)) return CLI_FAIL;
   DropRecord rec;
   memset(&rec, 0, sizeof rec);

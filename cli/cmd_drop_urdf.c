@@ -254,6 +254,10 @@ int cmd_drop_urdf(int argc, char** argv) {
     spr_spec_free(s);
     return CLI_USAGE;
   }
+  if (cli_check_outputs_spec(outs, 2, s, &a.model, 1)) { // its meshes, terrain files and their CSVs
+    spr_spec_free(s);
+    return CLI_USAGE;
+  }
   // the run's outputs: the trace (or the animation's temporary one), written from the step hook
   Hook h;
   memset(&h, 0, sizeof h);

@@ -138,6 +138,11 @@ int cmd_sim(int argc, char** argv) {
     spr_spec_free(s);
     return CLI_USAGE;
   }
+  // every file the model was read from (meshes, terrain files, their CSVs), before anything is written
+  if (cli_check_outputs_spec(outs, 2, s, &model, 1)) {
+    spr_spec_free(s);
+    return CLI_USAGE;
+  }
   sprModel* m = spr_compile(s, err, sizeof err);
   spr_spec_free(s);
   if (!m) {

@@ -533,7 +533,7 @@ int cmd_walk(int argc, char** argv) {
 
   const char* outs[3] = {trace, plot, animate};
   const char* ins[1] = {p.table};
-  if (cli_check_outputs(outs, 3, ins, 1)) {
+  if (cli_check_outputs_terrain(outs, 3, &o.terrain, 1, ins, 1)) { // the terrain and its files too
     spr_standard_man_free(sm);
     return CLI_USAGE;
   }

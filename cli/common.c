@@ -110,6 +110,36 @@ int cli_check_outputs(const char* const* outs, int nout, const char* const* ins,
   return 0;
 }
 
+int cli_check_outputs_spec(const char* const* outs, int nout, const sprSpec* s, const char* const* ins, int nin) {
+  const int nfile = s ? spr_spec_file_count(s) : 0;
+  const char** all = malloc(sizeof *all * (size_t)(nin + nfile + 1));
+  if (!all) {
+    cli_error("out of memory");
+    return -1;
+  }
+  for (int i = 0; i < nin; i++) all[i] = ins[i];
+  for (int i = 0; i < nfile; i++) all[nin + i] = spr_spec_file(s, i);
+  const int rc = cli_check_outputs(outs, nout, all, nin + nfile);
+  free(all);
+  return rc;
+}
+
+int cli_check_outputs_terrain(const char* const* outs, int nout, const char* const* terrain, int nterrain,
+                              const char* const* ins, int nin) {
+  sprSpec* s = nterrain > 0 ? spr_spec_new() : NULL;
+  if (nterrain > 0 && !s) {
+    cli_error("out of memory");
+    return -1;
+  }
+  // loaded only for the list of files; a terrain that fails to load is reported by the run
+  // itself (its files up to the failure are listed, the terrain file first)
+  for (int i = 0; i < nterrain; i++)
+    if (terrain[i]) spr_spec_load_terrain(s, terrain[i]);
+  const int rc = cli_check_outputs_spec(outs, nout, s, ins, nin);
+  spr_spec_free(s);
+  return rc;
+}
+
 int cli_number(const char* opt, const char* text, const char* unit, double* out) {
   char msg[256];
   if (spr_parse_quantity(text, unit, out, msg, sizeof msg) != SPR_OK) {

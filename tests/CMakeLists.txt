@@ -212,6 +212,9 @@ sprung_test(test_corpus SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_corpus.
 target_compile_definitions(test_corpus PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
+# the view's limits, outputs against every input the model reads, signals (issue 29)
+add_test(NAME cli_hostile_view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_view.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_hostile_view PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 120)
 # the animated view in a real browser (Debian chromium, headless): loads without errors, the
 # slider moves the robot; screenshots kept in the build tree's browser/ folder. Skipped (77)
 # without chromium.

@@ -455,6 +455,8 @@ static int plan_frames(const Trace* t, const CliViewOptions* o, const Plot* plot
   char text[32];
   snprintf(text, sizeof text, "%.3g", floor(r / scale) * scale);
   *fps = strtod(text, NULL);
+  if (!(*fps > 0)) // a span near the largest double: no rate of one frame in it is representable
+    return fail(t, 0, "spans %g s: too long for a view at any frame rate", span);
   *nf = (long)fmin(floor(span * *fps + 1e-9) + 1, cap);
   fprintf(stderr,
           "sprung: note: %s spans %.6g s in %ld rows (one per %.3g s): at %g frames/s its view would hold %.3g frames "
@@ -480,7 +482,7 @@ static const char* null_in(const cJSON* n, const char* key) {
 // the page's data: one JSON object, printed safe for a <script> element (SJ_HTML_SAFE)
 // (o->fps is the planned rate, nf the planned frames: plan_frames)
 static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const int* pc, const int* cc, const Plot* plots,
-                      long nf, const char** null_at) {
+                      long nf, char* null_at, size_t null_n) {
   const double t0 = t->v[0], t1 = t->v[(t->nrow - 1) * t->ncol];
   const double dur = t1 - t0;
   cJSON* doc = cJSON_CreateObject();
@@ -489,7 +491,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   const char* base = strrchr(t->path, '/');
   sj_add_str(doc, "source", o->source ? o->source : base ? base + 1 : t->path);
   sj_add_int(doc, "planar", t->planar);
-  vnum(doc, "fps", o->fps, 6);
+  sj_add_num_digits(doc, "fps", o->fps, 6); // not vnum: a lowered rate may be far below 1e-12 frames/s
   vnum(doc, "t0", t0, 9);
   vnum(doc, "t1", t1, 9);
   sj_add_int(doc, "nframe", nf);
@@ -559,7 +561,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
   int nb = o->plot_bins;
   if (t->nrow < nb) nb = (int)t->nrow;
   cJSON* pt = sj_add_arr(doc, "plot_t");
-  for (int k = 0; k < nb; k++) vnum(pt, NULL, nb > 1 ? t0 + dur * k / (nb - 1) : t0, 7);
+  for (int k = 0; k < nb; k++) vnum(pt, NULL, nb > 1 ? t0 + dur * ((double)k / (nb - 1)) : t0, 7);
   cJSON* pl = sj_add_arr(doc, "plots");
   for (int p = 0; p < 3; p++) {
     if (!plots[p].n) continue;
@@ -576,7 +578,7 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
         long i = 0;
         for (int k = 0; k < nb; k++) {
           // bin k covers [tb - w/2, tb + w/2); each sample goes to the bin nearest to it
-          double tb = nb > 1 ? t0 + dur * k / (nb - 1) : t0, w = nb > 1 ? dur / (nb - 1) : 0;
+          double tb = nb > 1 ? t0 + dur * ((double)k / (nb - 1)) : t0, w = nb > 1 ? dur / (nb - 1) : 0;
           double lo = INFINITY, hi = -INFINITY;
           while (i < t->nrow && (k == nb - 1 || t->v[i * t->ncol] < tb + 0.5 * w)) {
             double v = t->v[i * t->ncol + c];
@@ -597,8 +599,9 @@ static int write_data(FILE* f, const Trace* t, const CliViewOptions* o, const in
       }
     }
   }
-  *null_at = doc ? null_in(doc->child, "") : NULL;
-  int rc = *null_at ? 0 : sj_write(f, doc, SJ_HTML_SAFE);
+  const char* in = doc ? null_in(doc->child, "") : NULL;
+  snprintf(null_at, null_n, "%s", in ? in : ""); // copied: the key dies with the document
+  int rc = in ? 0 : sj_write(f, doc, SJ_HTML_SAFE);
   cJSON_Delete(doc);
   return rc;
 }
@@ -673,10 +676,10 @@ int cli_view_write(const char* trace, const char* html, const CliViewOptions* op
   FILE* f = spr_atomic_stream(out);
   const char* mark = strstr(kTemplate, DATA_MARK);
   fwrite(kTemplate, 1, (size_t)(mark - kTemplate), f);
-  const char* null_at = NULL;
-  if (write_data(f, &t, &o, pc, cc, plots, nf, &null_at) || null_at) {
+  char null_at[64] = "";
+  if (write_data(f, &t, &o, pc, cc, plots, nf, null_at, sizeof null_at) || *null_at) {
     spr_atomic_abort(out);
-    if (null_at)
+    if (*null_at)
       fail(&t, 0, "the view of it would hold a number that is not finite (in '%s'): '%s' not written", null_at, html);
     else
       cli_error("writing '%s' failed: out of memory", html);

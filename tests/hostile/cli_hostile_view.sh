@@ -42,6 +42,11 @@ awk -v h="$header" 'NR <= h + 1 { print; next } NR == h + 2 { sub(/^[^,]*/, "1e3
 expect 0 "writing 200 frames" -- view "$tmp/span300.csv" --out "$tmp/span300.html"
 size=$(wc -c < "$tmp/span300.html")
 [ "$size" -lt 200000 ] && ok "the view of a 10^300 s trace is $size bytes" || bad "span300 view is $size bytes"
+# from -8e307 s to 8e307 s: the span is finite, span x rate is not (the plot's times must not overflow)
+awk -v h="$header" 'NR <= h { print; next } NR == h + 1 { sub(/^[^,]*/, "-8e307"); print }
+                    NR == h + 2 { sub(/^[^,]*/, "8e307"); print }' "$tmp/p.csv" > "$tmp/max_span.csv"
+expect 0 "writing 199 frames at 1.24e-306 frames/s" -- view "$tmp/max_span.csv" --out "$tmp/max_span.html"
+grep -q '"fps":1.24e-306,' "$tmp/max_span.html" && ok "a rate below 1e-300 frames/s is written as it is" || bad "max_span page's rate"
 awk -v h="$header" 'NR <= h { print; next } NR == h + 1 { sub(/^[^,]*/, "-1e308"); print }
                     NR == h + 2 { sub(/^[^,]*/, "1e308"); print }' "$tmp/p.csv" > "$tmp/inf_span.csv"
 expect 1 "inf_span.csv: its time runs from -1e+308 s to 1e+308 s: the span is not finite" -- view "$tmp/inf_span.csv" --out "$tmp/inf_span.html"

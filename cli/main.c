@@ -12,6 +12,14 @@
 // return) so the caller sees the usual status. The targets stay as they were: no rename happened.
 static void on_fatal_signal(int sig) {
   spr_temp_remove_all(); // async-signal-safe
+  // the default action set here too, not only by SA_RESETHAND: a handler that chains to this one
+  // (the sweep's, which kills its points first) calls it directly, and its own disposition would
+  // otherwise take the re-raised signal again, for ever
+  struct sigaction dfl;
+  memset(&dfl, 0, sizeof dfl);
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(sig, &dfl, NULL);
   raise(sig);
 }
 

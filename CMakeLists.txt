@@ -151,7 +151,7 @@ endif()
 configure_file(include/sprung/version.h.in ${PROJECT_BINARY_DIR}/include/sprung/version.h @ONLY)
 
 # ================================================================ layer 1: libsprung
-file(GLOB SPRUNG_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c engine/*.cpp engine/io/*.c contact/*.c actuators/*.c)
+file(GLOB SPRUNG_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c engine/*.cpp engine/io/*.c contact/*.c contact/*.cpp actuators/*.c)
 # one set of objects for the shared library (the product) and a static one (white-box tests
 # reach the engine's internal symbols through it)
 add_library(sprung_obj OBJECT ${SPRUNG_ENGINE_SOURCES})

@@ -24,6 +24,7 @@
 
 #include "collision_priv.h"
 #include "mathx.h"
+#include "ode_shim.h"
 
 enum { QUAD_D_GROUND = 4, COUNT_SCRATCH = 512 };
 
@@ -35,11 +36,11 @@ static pthread_mutex_t g_trimesh_lock = PTHREAD_MUTEX_INITIALIZER;
 static _Thread_local int g_ode_thread_ready = 0;
 
 static void ode_init_once(void) {
-  g_ode_ok = dInitODE2(0) != 0;
+  g_ode_ok = spr__ode_init() == 0;
   // Without thread-local storage (Debian's build), ODE's trimesh colliders share one global
   // cache: collisions involving meshes are then serialised by g_trimesh_lock.
   g_ode_mt = dCheckConfiguration("ODE_EXT_mt_collisions");
-  if (g_ode_ok) g_ode_ok = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  if (g_ode_ok) g_ode_ok = spr__ode_thread_init() == 0;
   if (g_ode_ok) g_ode_thread_ready = 1;
 }
 
@@ -47,7 +48,7 @@ static int ode_ready(void) {
   pthread_once(&g_ode_once, ode_init_once);
   if (!g_ode_ok) return 0;
   // thread-local collider caches: each thread allocates its own once; global ones: nothing to do
-  if (!g_ode_thread_ready) g_ode_thread_ready = g_ode_mt ? dAllocateODEDataForThread(dAllocateMaskAll) != 0 : 1;
+  if (!g_ode_thread_ready) g_ode_thread_ready = g_ode_mt ? spr__ode_thread_init() == 0 : 1;
   return g_ode_thread_ready;
 }
 
@@ -122,6 +123,19 @@ static int grow_defs(sprGeomDef** a, int* cap, int n) {
   return 0;
 }
 
+// A length read from a file or a definition within the limits (collision_priv.h): finite and in
+// [lo, SPR__LEN_MAX]; else the message names the parameter (its terrain-file key) and the limit.
+static int len_ok(const char* what, const char* key, double v, double lo, char* err, size_t errsz) {
+  if (isfinite(v) && v >= lo && v <= SPR__LEN_MAX) return 1;
+  if (isfinite(v) && v > SPR__LEN_MAX)
+    spr__err(err, errsz, "%s: parameter %s: %g m is beyond the limit of %g m", what, key, v, SPR__LEN_MAX);
+  else if (lo > 0 && isfinite(v) && v > 0)
+    spr__err(err, errsz, "%s: parameter %s: %g m is below the limit of %g m", what, key, v, lo);
+  else
+    spr__err(err, errsz, "%s: parameter %s: %g m must be positive and finite", what, key, v);
+  return 0;
+}
+
 // check the shape's sizes and read its data (mesh file, height-field CSV) into an owned copy
 static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char* what, int terrain, char* err,
                    size_t errsz) {
@@ -137,18 +151,29 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
       spr__err(err, errsz, "%s: position and orientation must be finite", what);
       return -1;
     }
+  for (int k = 0; k < 3; k++)
+    if (fabs(in->pos[k]) > SPR__LEN_MAX) {
+      spr__err(err, errsz, "%s: parameter xyz: %g m is beyond the limit of %g m from the origin", what, in->pos[k],
+               SPR__LEN_MAX);
+      return -1;
+    }
+  // terrain sizes have a floor too (a link's <collision> shapes from published URDFs may be tiny)
+  const double lo = terrain ? SPR__LEN_MIN : 0;
   switch (in->shape) {
     case SPR_SHAPE_SPHERE:
       if (!(sz[0] > 0) || !isfinite(sz[0])) {
         spr__err(err, errsz, "%s: sphere radius must be positive (got %g m)", what, sz[0]);
         return -1;
       }
+      if (!len_ok(what, "radius", sz[0], lo, err, errsz)) return -1;
       break;
     case SPR_SHAPE_BOX:
       if (!(sz[0] > 0 && sz[1] > 0 && sz[2] > 0) || !v3_finite(sz)) {
         spr__err(err, errsz, "%s: box sizes must be positive (got %g %g %g m)", what, sz[0], sz[1], sz[2]);
         return -1;
       }
+      for (int k = 0; k < 3; k++)
+        if (!len_ok(what, "size", sz[k], lo, err, errsz)) return -1;
       break;
     case SPR_SHAPE_CAPSULE:
     case SPR_SHAPE_CYLINDER:
@@ -157,6 +182,7 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
                  sz[0], sz[1]);
         return -1;
       }
+      if (!len_ok(what, "radius", sz[0], lo, err, errsz) || !len_ok(what, "length", sz[1], lo, err, errsz)) return -1;
       break;
     case SPR_SHAPE_PLANE: {
       if (!terrain) {
@@ -166,6 +192,10 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
       double n = v3_norm(in->normal);
       if (!(n > 0) || !isfinite(n) || !isfinite(in->height)) {
         spr__err(err, errsz, "%s: plane normal must be finite and non-zero, height finite", what);
+        return -1;
+      }
+      if (fabs(in->height) > SPR__LEN_MAX) {
+        spr__err(err, errsz, "%s: parameter height: %g m is beyond the limit of %g m", what, in->height, SPR__LEN_MAX);
         return -1;
       }
       v3_scale(out->normal, in->normal, 1.0 / n);
@@ -203,6 +233,16 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
       const int say_file = in->file && !strstr(what, in->file);
       snprintf(label, sizeof label, "%s%s%s%s", what, say_file ? " (mesh '" : "", say_file ? in->file : "",
                say_file ? "')" : "");
+      int far = -1;
+      for (int i = 0; i < 3 * nv && far < 0; i++)
+        if (fabs(v[i]) > SPR__LEN_MAX) far = i / 3; // (NaN: spr__mesh_check's message)
+      if (far >= 0) {
+        spr__err(err, errsz, "%s: vertex %d at (%g, %g, %g) m (after scale) is beyond the limit of %g m", label, far,
+                 v[3 * far], v[3 * far + 1], v[3 * far + 2], SPR__LEN_MAX);
+        free(v);
+        free(t);
+        return -1;
+      }
       if (spr__mesh_check(label, nv, v, nt, t, err, errsz)) {
         free(v);
         free(t);
@@ -224,6 +264,9 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
                  in->hf_dy);
         return -1;
       }
+      if (!len_ok(what, "dx", in->hf_dx, SPR__HF_DX_MIN, err, errsz) ||
+          !len_ok(what, "dy", in->hf_dy, SPR__HF_DX_MIN, err, errsz))
+        return -1;
       double* h = NULL;
       int nx, ny;
       if (in->file) {
@@ -235,10 +278,19 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
           spr__err(err, errsz, "%s: a height field needs a file or a grid of at least 2 x 2 heights", what);
           return -1;
         }
-        for (int i = 0; i < nx * ny; i++)
-          if (!isfinite(in->hf_height[i])) {
-            spr__err(err, errsz, "%s: height at row %d, column %d is not a finite number (a hole)", what, i / nx,
-                     i % nx);
+        double gb;
+        const long limit = spr__hf_cell_limit(&gb);
+        if ((long)nx * ny > limit) {
+          spr__err(err, errsz,
+                   "%s: %d x %d heights: more than the limit of %ld cells (the smaller of %ld and what half of this "
+                   "machine's %.3g GB of memory holds)",
+                   what, nx, ny, limit, (long)SPR__HF_CELLS_MAX, gb);
+          return -1;
+        }
+        for (long i = 0; i < (long)nx * ny; i++)
+          if (!isfinite(in->hf_height[i]) || fabs(in->hf_height[i]) > SPR__LEN_MAX) {
+            spr__err(err, errsz, "%s: height at row %ld, column %ld is %g: %s", what, i / nx, i % nx, in->hf_height[i],
+                     isfinite(in->hf_height[i]) ? "beyond the limit of 1e4 m" : "not a finite number (a hole)");
             return -1;
           }
         h = dup_mem(in->hf_height, (size_t)nx * ny * sizeof(double));
@@ -246,6 +298,12 @@ static int def_own(sprSpec* s, const sprGeomDef* in, sprGeomDef* out, const char
           spr__err(err, errsz, "out of memory");
           return -1;
         }
+      }
+      // the extent, not only the spacing: ODE's cell indices are ints of (coordinate / dx)
+      if (!len_ok(what, "dx x (columns - 1)", (nx - 1) * in->hf_dx, 0, err, errsz) ||
+          !len_ok(what, "dy x (rows - 1)", (ny - 1) * in->hf_dy, 0, err, errsz)) {
+        free(h);
+        return -1;
       }
       out->hf_nx = nx;
       out->hf_ny = ny;
@@ -548,9 +606,33 @@ static int mesh_planes(Terrain* tr) {
   return 0;
 }
 
+// the radius of a ball about the item's origin that holds it in any orientation, m
+static double item_radius(const GeomItem* it, double point_reach) {
+  const double* s = it->size;
+  if (it->kind == GI_POINT_ELEMENT) return point_reach; // the ray
+  switch (it->shape) {
+    case SPR_SHAPE_SPHERE: return s[0];
+    case SPR_SHAPE_BOX: return 0.5 * sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    case SPR_SHAPE_CAPSULE: return s[0] + 0.5 * s[1];
+    case SPR_SHAPE_CYLINDER: return sqrt(s[0] * s[0] + 0.25 * s[1] * s[1]);
+    default: break;
+  }
+  double r = 0;
+  for (int k = 0; k < it->nvert; k++) r = fmax(r, v3_norm(it->vert + 3 * k));
+  return r;
+}
+
+// samples of a height field that a ball of radius r can cover at once (its AABB's span in
+// cells plus the cells either end of it), at most the whole grid
+static double hf_zone(const Terrain* tr, double r) {
+  return fmin(2 * r / tr->dx + 3, tr->nx) * fmin(2 * r / tr->dy + 3, tr->ny);
+}
+
 int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
   const struct sprGeomSpec* gs = s->cgeom;
-  if (!gs || (gs->ngeom == 0 && gs->nterr == 0)) return 0; // the plane fast path
+  // the plane fast path always has its plane: contact elements on no ground at all (`none`,
+  // spr_spec_set_ground_plane(s, 0), no terrain) take the geometry path, which finds nothing
+  if (!gs || (gs->ngeom == 0 && gs->nterr == 0 && !(gs->no_ground_plane && s->ncontact > 0))) return 0;
   if (!ode_ready()) {
     spr__err(err, errsz, "ODE's collision library failed to initialise");
     return -1;
@@ -644,6 +726,28 @@ int spr__geom_compile(const sprSpec* s, sprModel* m, const int* newidx, char* er
   }
   for (int i = 0; i < gs->ngeom; i++)
     if (g->item[i].shape == SPR_SHAPE_MESH) g->has_mesh = 1;
+  // ODE's height-field collider groups the triangles under a geom into planes with work and
+  // memory growing as the square of the samples it covers (16 bytes x samples^2 of reserved
+  // lists): a geom large for the grid is refused instead of stalling every step
+  int big = -1;
+  for (int i = 0; i < g->nitem; i++) {
+    const double r = item_radius(&g->item[i], g->opt.point_reach);
+    if (r > g->item_radius) g->item_radius = r, big = i;
+  }
+  for (int ti = 0; ti < g->nterr && big >= 0; ti++) {
+    const Terrain* tr = &g->terr[ti];
+    if (tr->shape != SPR_SHAPE_HEIGHTFIELD) continue;
+    const double zone = hf_zone(tr, g->item_radius);
+    if (zone > SPR__HF_ZONE_MAX) {
+      spr__err(err, errsz,
+               "terrain '%s': parameters dx=%g dy=%g m: geom '%s' (%.3g m across) covers up to %.0f of its samples at "
+               "once, more than the %d ODE's height-field collider can handle per step: use a coarser grid (dx, dy of "
+               "at least %.3g m) or a mesh",
+               tr->name, tr->dx, tr->dy, g->item[big].name, 2 * g->item_radius, zone, SPR__HF_ZONE_MAX,
+               2 * g->item_radius / (sqrt((double)SPR__HF_ZONE_MAX) - 3));
+      return -1;
+    }
+  }
   for (int p = 0; p < 2 * g->npair; p++) g->pair[p] = newidx[gs->pair[p]];
   // the contact parameters of the link geoms, in the model's arena (the spec may go away)
   {
@@ -722,6 +826,7 @@ struct sprGeomData {
   int* out_other;
   int* grp;     // (capacity) each raw contact's group, or -1
   int* grp_tri; // (capacity) each group's first triangle
+  int broken;   // an ODE call threw (out of memory): this data's ODE objects are not used again
 };
 
 static void set_pose(dGeomID g, const double* p, const double* R) {
@@ -736,29 +841,22 @@ static void set_pose(dGeomID g, const double* p, const double* R) {
 
 static dGeomID make_shape(sprShape sh, const double* size) {
   switch (sh) {
-    case SPR_SHAPE_SPHERE: return dCreateSphere(NULL, size[0]);
-    case SPR_SHAPE_BOX: return dCreateBox(NULL, size[0], size[1], size[2]);
-    case SPR_SHAPE_CAPSULE: return dCreateCapsule(NULL, size[0], size[1]);
-    case SPR_SHAPE_CYLINDER: return dCreateCylinder(NULL, size[0], size[1]);
+    case SPR_SHAPE_SPHERE: return spr__ode_geom(SPR_ODE_SPHERE, size);
+    case SPR_SHAPE_BOX: return spr__ode_geom(SPR_ODE_BOX, size);
+    case SPR_SHAPE_CAPSULE: return spr__ode_geom(SPR_ODE_CAPSULE, size);
+    case SPR_SHAPE_CYLINDER: return spr__ode_geom(SPR_ODE_CYLINDER, size);
     default: return NULL;
   }
-}
-
-static dGeomID make_mesh(dTriMeshDataID* td, int nv, const double* v, int nt, const int* t) {
-  *td = dGeomTriMeshDataCreate();
-  if (!*td) return NULL;
-  dGeomTriMeshDataBuildDouble(*td, v, 3 * sizeof(double), nv, t, 3 * nt, 3 * sizeof(int));
-  return dCreateTriMesh(NULL, *td, NULL, NULL, NULL);
 }
 
 enum { CAT_TERRAIN = 1, CAT_ROBOT = 2 };
 
 // ODE's trimesh and height-field colliders grow working buffers (OPCODE's lists of touched
 // triangles, the height field's cell buffers) on first use and keep them. Colliding each kind of
-// shape once over the whole of a mesh or height field makes them reach their largest size here,
-// at data creation, instead of in the step loop. (A mesh-mesh pair can still grow its pair list
-// the first time it overlaps more triangle pairs than before.)
-static void warm_up(struct sprGeomData* g, dGeomID target) {
+// shape once over the whole of a mesh makes them reach their largest size here, at data
+// creation, instead of in the step loop. (A mesh-mesh pair can still grow its pair list the
+// first time it overlaps more triangle pairs than before.) -1 where ODE threw.
+static int warm_up(struct sprGeomData* g, dGeomID target) {
   dReal bb[6];
   dGeomGetAABB(target, bb);
   double c[3], e[3];
@@ -767,17 +865,74 @@ static void warm_up(struct sprGeomData* g, dGeomID target) {
     e[k] = 0.5 * (bb[2 * k + 1] - bb[2 * k]) + 1e-3;
   }
   const double r = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-  dGeomID probe[5] = {dCreateBox(NULL, 2 * e[0], 2 * e[1], 2 * e[2]), dCreateSphere(NULL, r),
-                      dCreateCapsule(NULL, r, r), dCreateCylinder(NULL, r, 2 * r), dCreateRay(NULL, 2 * e[2])};
-  for (int k = 0; k < 5; k++) {
-    if (!probe[k]) continue;
+  const double a[5][3] = {{2 * e[0], 2 * e[1], 2 * e[2]}, {r}, {r, r}, {r, 2 * r}, {2 * e[2]}};
+  static const sprOdeKind kind[5] = {SPR_ODE_BOX, SPR_ODE_SPHERE, SPR_ODE_CAPSULE, SPR_ODE_CYLINDER, SPR_ODE_RAY};
+  int rc = 0;
+  for (int k = 0; k < 5 && rc == 0; k++) {
+    dGeomID probe = spr__ode_geom(kind[k], a[k]);
+    if (!probe) return -1;
     if (k == 4)
-      dGeomRaySet(probe[k], c[0], c[1], c[2] + e[2], 0, 0, -1);
+      dGeomRaySet(probe, c[0], c[1], c[2] + e[2], 0, 0, -1);
     else
-      dGeomSetPosition(probe[k], c[0], c[1], c[2]);
-    dCollide(probe[k], target, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
-    dGeomDestroy(probe[k]);
+      dGeomSetPosition(probe, c[0], c[1], c[2]);
+    if (spr__ode_collide(probe, target, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom)) < 0) rc = -1;
+    dGeomDestroy(probe);
   }
+  return rc;
+}
+
+// A height field's buffers grow with the samples a geom covers (ODE's zone), and its grouping of
+// the zone's triangles into planes reserves, for the k-th plane, room for every triangle after
+// the k-th: most when no two triangles are coplanar. So the probes, each within a ball of the
+// largest robot item's radius and aligned with the grid, collide with a stand-in grid of the real
+// spacing, as many samples as that ball can cover, with pseudo-random heights, set on the same
+// geom; then the real heights go back. Probing the whole real grid instead costs time and memory
+// growing as the square of its samples (a 300 x 300 grid: 15 s). -1 where ODE threw.
+static int warm_up_hfield(struct sprGeomData* g, dGeomID geo, const Terrain* tr, const double* R, double radius,
+                          dHeightfieldDataID real) {
+  const double r = radius + fmax(tr->dx, tr->dy);
+  const int nx = (int)fmin(ceil(2 * r / tr->dx) + 4, tr->nx), ny = (int)fmin(ceil(2 * r / tr->dy) + 4, tr->ny);
+  const double amp = fmin(tr->dx, tr->dy);
+  double* h = malloc((size_t)nx * ny * sizeof(double));
+  if (!h) return -1;
+  uint64_t x = 0x9e3779b97f4a7c15u;
+  for (long k = 0; k < (long)nx * ny; k++) {
+    x = x * 6364136223846793005u + 1442695040888963407u;
+    h[k] = amp * (double)(x >> 11) * 0x1p-53;
+  }
+  dHeightfieldDataID stand = spr__ode_hfield_data(h, (nx - 1) * tr->dx, (ny - 1) * tr->dy, nx, ny, 0, amp);
+  if (!stand) {
+    free(h);
+    return -1;
+  }
+  dGeomHeightfieldSetHeightfieldData(geo, stand);
+  set_pose(geo, tr->pos, R);               // its AABB from the stand-in's bounds
+  const double up[3] = {R[1], R[4], R[7]}; // the grid's height axis (local y) in the world
+  double c[3];
+  v3_copy(c, tr->pos);
+  v3_addscl(c, up, 0.5 * amp);
+  const double a[5][3] = {
+      {2 * radius, 2 * radius, 2 * radius}, {radius}, {0.5 * radius, radius}, {0.5 * radius, radius}, {2 * radius}};
+  static const sprOdeKind kind[5] = {SPR_ODE_BOX, SPR_ODE_SPHERE, SPR_ODE_CAPSULE, SPR_ODE_CYLINDER, SPR_ODE_RAY};
+  int rc = 0;
+  for (int k = 0; k < 5 && rc == 0; k++) {
+    dGeomID probe = spr__ode_geom(kind[k], a[k]);
+    if (!probe) {
+      rc = -1;
+      break;
+    }
+    if (k == 4)
+      dGeomRaySet(probe, c[0] + radius * up[0], c[1] + radius * up[1], c[2] + radius * up[2], -up[0], -up[1], -up[2]);
+    else
+      set_pose(probe, c, R);
+    if (spr__ode_collide(probe, geo, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom)) < 0) rc = -1;
+    dGeomDestroy(probe);
+  }
+  dGeomHeightfieldSetHeightfieldData(geo, real);
+  set_pose(geo, tr->pos, R);
+  if (rc == 0) dGeomHeightfieldDataDestroy(stand); // (after an exception ODE's state is unknown: leave it)
+  free(h);
+  return rc;
 }
 
 struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errsz) {
@@ -810,14 +965,14 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
   g->out_other = calloc((size_t)cap, sizeof(int));
   g->grp = calloc((size_t)cap, sizeof(int));
   g->grp_tri = calloc((size_t)cap, sizeof(int));
-  g->plane = dCreatePlane(NULL, 0, 0, 1, 0);
+  g->plane = spr__ode_geom(SPR_ODE_PLANE, (const double[4]){0, 0, 1, 0});
   if (!g->item_geom || !g->terr_geom || !g->tmd || !g->hfd || !g->raw || !g->raw_item || !g->raw_other || !g->scratch ||
       !g->cur || !g->prev || !g->used || !g->out || !g->out_item || !g->out_other || !g->grp || !g->grp_tri ||
       !g->plane)
     goto nomem;
   // a simple space: AABB tests over all pairs (a robot has tens of geoms); ODE's hash space
   // allocates its hash table on every call, which the step loop must not do
-  g->space = dSimpleSpaceCreate(NULL);
+  g->space = spr__ode_simple_space();
   if (!g->space) goto nomem;
   dSpaceSetCleanup(g->space, 0); // sprung destroys its geoms itself
   // self-collision pairs: which bodies' geoms must see each other
@@ -825,9 +980,9 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     const GeomItem* it = &gm->item[i];
     dGeomID geo;
     if (it->kind == GI_POINT_ELEMENT)
-      geo = dCreateRay(NULL, gm->opt.point_reach);
+      geo = spr__ode_geom(SPR_ODE_RAY, &gm->opt.point_reach);
     else if (it->shape == SPR_SHAPE_MESH)
-      geo = make_mesh(&g->tmd[i], it->nvert, it->vert, it->ntri, it->tri);
+      geo = spr__ode_trimesh(&g->tmd[i], it->nvert, it->vert, it->ntri, it->tri);
     else
       geo = make_shape(it->shape, it->size);
     if (!geo) goto nomem;
@@ -850,23 +1005,24 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     dGeomID geo = NULL;
     double R[9];
     switch (tr->shape) {
-      case SPR_SHAPE_PLANE: geo = dCreatePlane(NULL, tr->normal[0], tr->normal[1], tr->normal[2], tr->height); break;
+      case SPR_SHAPE_PLANE: {
+        const double a[4] = {tr->normal[0], tr->normal[1], tr->normal[2], tr->height};
+        geo = spr__ode_geom(SPR_ODE_PLANE, a);
+        break;
+      }
       case SPR_SHAPE_MESH:
-        geo = make_mesh(&g->tmd[gm->nitem + t], tr->nvert, tr->vert, tr->ntri, tr->tri);
+        geo = spr__ode_trimesh(&g->tmd[gm->nitem + t], tr->nvert, tr->vert, tr->ntri, tr->tri);
         if (geo) set_pose(geo, tr->pos, tr->R);
         break;
       case SPR_SHAPE_HEIGHTFIELD: {
-        g->hfd[t] = dGeomHeightfieldDataCreate();
-        if (!g->hfd[t]) goto nomem;
         double lo = tr->hf[0], hi = tr->hf[0];
-        for (int k = 1; k < tr->nx * tr->ny; k++) {
+        for (long k = 1; k < (long)tr->nx * tr->ny; k++) {
           lo = fmin(lo, tr->hf[k]);
           hi = fmax(hi, tr->hf[k]);
         }
-        dGeomHeightfieldDataBuildDouble(g->hfd[t], tr->hf, 0, (tr->nx - 1) * tr->dx, (tr->ny - 1) * tr->dy, tr->nx,
-                                        tr->ny, 1.0, 0.0, 1.0, 0);
-        dGeomHeightfieldDataSetBounds(g->hfd[t], lo, hi);
-        geo = dCreateHeightfield(NULL, g->hfd[t], 1);
+        g->hfd[t] = spr__ode_hfield_data(tr->hf, (tr->nx - 1) * tr->dx, (tr->ny - 1) * tr->dy, tr->nx, tr->ny, lo, hi);
+        if (!g->hfd[t]) goto nomem;
+        geo = spr__ode_hfield(g->hfd[t]);
         m3_mul(R, tr->R, hf_rot);
         if (geo) set_pose(geo, tr->pos, R);
         break;
@@ -884,11 +1040,23 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     dSpaceAdd(g->space, geo);
   }
   if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
-  for (int i = 0; i < gm->nitem; i++)
-    if (gm->item[i].shape == SPR_SHAPE_MESH) warm_up(g, g->item_geom[i]);
-  for (int t = 0; t < gm->nterr; t++)
-    if (gm->terr[t].shape == SPR_SHAPE_MESH || gm->terr[t].shape == SPR_SHAPE_HEIGHTFIELD) warm_up(g, g->terr_geom[t]);
+  int warm = 0;
+  for (int i = 0; i < gm->nitem && warm == 0; i++)
+    if (gm->item[i].shape == SPR_SHAPE_MESH) warm = warm_up(g, g->item_geom[i]);
+  for (int t = 0; t < gm->nterr && warm == 0; t++) {
+    const Terrain* tr = &gm->terr[t];
+    if (tr->shape == SPR_SHAPE_MESH) warm = warm_up(g, g->terr_geom[t]);
+    if (tr->shape == SPR_SHAPE_HEIGHTFIELD && gm->nitem > 0) {
+      double R[9];
+      m3_mul(R, tr->R, hf_rot);
+      warm = warm_up_hfield(g, g->terr_geom[t], tr, R, gm->item_radius, g->hfd[t]);
+    }
+  }
   if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
+  if (warm) {
+    g->broken = 1;
+    goto nomem;
+  }
   return g;
 nomem:
   spr__err(err, errsz, "out of memory (ODE geoms and contact buffers)");
@@ -898,6 +1066,7 @@ nomem:
 
 void spr__geom_data_free(struct sprGeomData* g) {
   if (!g) return;
+  if (g->broken) goto own; // ODE threw: its objects may hold dangling buffers, destroying them could crash
   if (g->space) dSpaceDestroy(g->space); // cleanup is off: the geoms are destroyed below
   for (int i = 0; g->item_geom && i < g->nitem; i++)
     if (g->item_geom[i]) dGeomDestroy(g->item_geom[i]);
@@ -907,6 +1076,8 @@ void spr__geom_data_free(struct sprGeomData* g) {
     if (g->tmd[i]) dGeomTriMeshDataDestroy(g->tmd[i]);
   for (int i = 0; g->hfd && i < g->nterr; i++)
     if (g->hfd[i]) dGeomHeightfieldDataDestroy(g->hfd[i]);
+  if (g->plane) dGeomDestroy(g->plane);
+own:
   free(g->item_geom);
   free(g->terr_geom);
   free(g->tmd);
@@ -923,7 +1094,6 @@ void spr__geom_data_free(struct sprGeomData* g) {
   free(g->out_other);
   free(g->grp);
   free(g->grp_tri);
-  if (g->plane) dGeomDestroy(g->plane);
   free(g);
 }
 
@@ -978,16 +1148,24 @@ static void near_cb(void* user, dGeomID a, dGeomID b) {
     o1 = g->item_geom[item];
     o2 = g->terr_geom[other];
   }
+  if (g->broken) return;
   int room = g->capacity - g->nraw;
   if (room <= 0) {
-    g->overflow += dCollide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    const int all = spr__ode_collide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    if (all < 0) g->broken = 1;
+    g->overflow += all > 0 ? all : 0;
     return;
   }
   if (room > 0xffff) room = 0xffff;
-  int n = dCollide(o1, o2, room, g->raw + g->nraw, sizeof(dContactGeom));
+  int n = spr__ode_collide(o1, o2, room, g->raw + g->nraw, sizeof(dContactGeom));
+  if (n < 0) {
+    g->broken = 1;
+    return;
+  }
   if (n == room) {
     // the buffer may have cut this pair short: count what it really has
-    int all = dCollide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    int all = spr__ode_collide(o1, o2, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    if (all < 0) g->broken = 1;
     if (all > n) g->overflow += all - n;
   }
   for (int k = 0; k < n; k++) {
@@ -1146,7 +1324,8 @@ static void merge_mesh_pair(struct sprGeomData* g, int k0, int k1, int* nout) {
       if (g->grp[k] == j && fabs(v3_dot(pl, g->raw[k].normal)) > fabs(best)) best = v3_dot(pl, g->raw[k].normal);
     const double sg = best >= 0 ? 1.0 : -1.0;
     dGeomPlaneSetParams(g->plane, sg * pl[0], sg * pl[1], sg * pl[2], sg * pl[3]);
-    const int nq = dCollide(g->item_geom[item], g->plane, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    int nq = spr__ode_collide(g->item_geom[item], g->plane, COUNT_SCRATCH, g->scratch, sizeof(dContactGeom));
+    if (nq < 0) g->broken = 1, nq = 0;
     for (int q = 0; q < nq; q++)
       for (int k = first; k < k1; k++)
         if (g->grp[k] == j && over_patch(tr, g->raw[k].side2, g->scratch[q].pos, 1e-9 * L)) {
@@ -1178,11 +1357,22 @@ static void merge_coplanar(struct sprGeomData* g) {
   g->nraw = n;
 }
 
+static int finite9(const double* R) {
+  for (int k = 0; k < 9; k++)
+    if (!isfinite(R[k])) return 0;
+  return 1;
+}
+
 int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_modes) {
   const struct sprGeomModel* gm = m->priv->cgeom;
   struct sprGeomData* g = d->priv->cgeom;
   double* quad = &d->priv->quad[QUAD_D_GROUND];
   if (!g_ode_thread_ready) ode_ready();
+  if (g->broken) {
+    snprintf(d->error, sizeof d->error,
+             "at t = %.9g s: ODE's collision library ran out of memory earlier in this data; make a new one", d->time);
+    return -1;
+  }
   // 1. place the robot's geoms
   for (int i = 0; i < gm->nitem; i++) {
     const GeomItem* it = &gm->item[i];
@@ -1190,6 +1380,16 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
     double p[3], Rw[9];
     m3_mulv(p, R, it->pos);
     v3_add(p, p, d->body_xpos + 3 * it->body);
+    // ODE asserts on a NaN pose (a height field's cell range) and its int cell indices overflow
+    // far away: a diverged state stops here, named
+    const double far = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+    if (!(far <= SPR__WORLD_MAX) || !finite9(R)) {
+      snprintf(d->error, sizeof d->error,
+               "at t = %.9g s: geom '%s' of body '%s' is at (%g, %g, %g) m, %s: the state diverged", d->time, it->name,
+               m->body_name[it->body], p[0], p[1], p[2],
+               far > SPR__WORLD_MAX ? "beyond 1e6 m from the origin" : "not a finite pose");
+      return -1;
+    }
     if (it->kind == GI_POINT_ELEMENT) {
       const double* up = gm->up;
       const double L = gm->opt.point_reach;
@@ -1212,9 +1412,13 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
   g->nraw = 0;
   g->overflow = 0;
   if (g->lock) pthread_mutex_lock(&g_trimesh_lock);
-  dSpaceCollide(g->space, g, near_cb);
+  if (spr__ode_space_collide(g->space, g, near_cb)) g->broken = 1;
   if (g->lock) pthread_mutex_unlock(&g_trimesh_lock);
-  if (gm->has_mesh && g->overflow == 0) merge_coplanar(g);
+  if (gm->has_mesh && g->overflow == 0 && !g->broken) merge_coplanar(g);
+  if (g->broken) {
+    snprintf(d->error, sizeof d->error, "at t = %.9g s: out of memory in ODE's collision library", d->time);
+    return -1;
+  }
   if (g->overflow > 0) {
     snprintf(
         d->error, sizeof d->error,

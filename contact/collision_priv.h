@@ -63,10 +63,28 @@ struct sprGeomModel {
   int* pair; // model body ids
   sprGeomOptions opt;
   int capacity;
-  int has_mesh; // ODE's trimesh colliders share one cache unless it is thread-local
-  double up[3]; // against gravity: the direction point rays are cast from
+  int has_mesh;       // ODE's trimesh colliders share one cache unless it is thread-local
+  double up[3];       // against gravity: the direction point rays are cast from
+  double item_radius; // the largest robot item's bounding radius, m (sizes the height-field warm-up)
 };
 
+// Limits on what a file or a definition may hold (the rule: docs/guide/contact-and-terrain.md,
+// "Limits"). ODE asserts (aborts) or throws on values far outside them: its height-field
+// collider turns coordinates / dx into int cell indices, and its colliders' working buffers
+// grow with the cells a geom covers.
+#define SPR__LEN_MAX 1e4                // m: any size, position, height, mesh coordinate (10 km)
+#define SPR__LEN_MIN 1e-6               // m: the smallest side, radius or length of a terrain element (1 um)
+#define SPR__HF_DX_MIN 1e-4             // m: the finest height-field spacing (0.1 mm)
+#define SPR__HF_CELLS_MAX (1L << 24)    // height-field samples, at most (4096 x 4096)
+#define SPR__HF_CELL_BYTES 32           // bytes a sample costs at its peak (CSV parse and copies)
+#define SPR__HF_ZONE_MAX 4096           // samples a robot geom may cover on a height field at once (64 x 64)
+#define SPR__WORLD_MAX 1e6              // m: a robot geom farther from the origin means the state diverged
+#define SPR__TERRAIN_LINE_MAX (1 << 20) // bytes of a terrain-file line, with its end
+#define SPR__TERRAIN_VALUE_MAX 4095     // bytes of one value (a file name: PATH_MAX - 1)
+
+// the height-field sample limit on this machine: SPR__HF_CELLS_MAX or what half its memory holds
+// at SPR__HF_CELL_BYTES a sample, the smaller; *mem_gb (may be NULL) the memory, GB
+long spr__hf_cell_limit(double* mem_gb);
 // terrain.c: read a height-field CSV (rows along y, columns along x); NaN, empty cells and ragged
 // rows are errors naming the file, line and column. *h is malloc'ed (ny x nx).
 int spr__hfield_read_csv(const char* path, double** h, int* nx, int* ny, char* err, size_t errsz);

@@ -3,15 +3,20 @@
  *
  * Terrain file (`sprung ... --terrain FILE`, spr_spec_load_terrain): one element per line,
  *     TYPE key=value key=value ...        # comment
- * TYPE is plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, or `none` (drop the
- * default ground plane). Keys are those of <sprung:ground> (spr_terrain_def_set); vectors are
- * written with commas (xyz=0.2,0,0.015); numbers may carry units (height=3cm, slope=20deg);
- * relative file names are taken from the terrain file's directory. */
+ * TYPE is plane, slope, box, sphere, capsule, cylinder, heightfield, mesh, or `none` (no ground
+ * plane: with no other element, no ground at all). Keys are those of <sprung:ground>
+ * (spr_terrain_def_set); vectors are written with commas (xyz=0.2,0,0.015); numbers may carry
+ * units (height=3cm, slope=20deg); relative file names are taken from the terrain file's
+ * directory. A line ends at \n, \r\n or a bare \r and is read whole; one longer than
+ * SPR__TERRAIN_LINE_MAX, a value longer than SPR__TERRAIN_VALUE_MAX or a NUL byte is refused
+ * with the file and line. Sizes are bounded by the limits in collision_priv.h. */
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "collision_priv.h"
 #include "mathx.h"
@@ -21,10 +26,78 @@
 
 // ---------------------------------------------------------------- height fields
 
+long spr__hf_cell_limit(double* mem_gb) {
+  // the machine's memory (not what is free now: that changes while the file is read)
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  const double bytes = pages > 0 && page > 0 ? (double)pages * (double)page : 0;
+  if (mem_gb) *mem_gb = bytes / 1e9;
+  const double by_mem = bytes > 0 ? 0.5 * bytes / SPR__HF_CELL_BYTES : (double)SPR__HF_CELLS_MAX;
+  return by_mem < (double)SPR__HF_CELLS_MAX ? (long)by_mem : SPR__HF_CELLS_MAX;
+}
+
+// Count the cells of a height-field CSV before parsing it, so that a grid over the limit is
+// refused after one pass over its bytes instead of after gigabytes of parsed rows: each
+// comma or line end of a line that is no comment ends at most one cell. -1 with the message
+// (the line where the count passed the limit).
+static int hf_count_cells(FILE* f, const char* path, char* err, size_t errsz) {
+  double gb;
+  const long limit = spr__hf_cell_limit(&gb);
+  long cells = 0, line = 1;
+  int c, prev = 0, first = 1, comment = 0, any = 0; // first: no non-blank character yet on this line
+  while ((c = getc(f)) != EOF) {
+    if (c == '\n' && prev == '\r') { // the \n of a \r\n: the line has ended already
+      prev = 0;
+      continue;
+    }
+    prev = c;
+    if (c == '\n' || c == '\r') {
+      cells += any && !comment;
+      line++;
+      first = 1;
+      comment = any = 0;
+    } else {
+      if (c == 0) {
+        spr__err(err, errsz, "%s:%ld: contains a NUL byte (not a text file)", path, line);
+        return -1;
+      }
+      if (first && c != ' ' && c != '\t') {
+        first = 0;
+        comment = c == '#';
+      }
+      any |= c != ' ' && c != '\t';
+      if (c == ',' && !comment) cells++;
+    }
+    if (cells > limit) {
+      spr__err(err, errsz,
+               "%s:%ld: the height field has more than %ld cells, the limit (the smaller of %ld and what half of "
+               "this machine's %.3g GB of memory holds at %d bytes a cell)",
+               path, line, limit, (long)SPR__HF_CELLS_MAX, gb, SPR__HF_CELL_BYTES);
+      return -1;
+    }
+  }
+  if (ferror(f)) {
+    spr__err(err, errsz, "height field '%s': read error: %s", path, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
 int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, char* err, size_t errsz) {
   FILE* f = fopen(path, "r");
   if (!f) {
     spr__err(err, errsz, "height field '%s': cannot open: %s", path, strerror(errno));
+    return -1;
+  }
+  // a regular file only: the count below reads it twice, and /dev/zero or a pipe never ends
+  struct stat st;
+  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+    spr__err(err, errsz, "height field '%s': not a regular file", path);
+    fclose(f);
+    return -1;
+  }
+  if (hf_count_cells(f, path, err, errsz) || fseek(f, 0, SEEK_SET) != 0) {
+    if (!err || !err[0]) spr__err(err, errsz, "height field '%s': cannot read it twice", path);
+    fclose(f);
     return -1;
   }
   // rows of heights, no header; '#' comments and blank lines skipped; an empty cell, a word or
@@ -41,15 +114,19 @@ int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, cha
     goto done;
   }
   for (long k = 0; k < ny * nx; k++)
-    if (!isfinite(h[k])) {
-      spr__err(err, errsz,
-               "%s:%ld: column %d: height is %g (a hole in the height field: every cell needs a finite height)", path,
-               spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k]);
+    if (!isfinite(h[k]) || fabs(h[k]) > SPR__LEN_MAX) {
+      if (!isfinite(h[k]))
+        spr__err(err, errsz,
+                 "%s:%ld: column %d: height is %g (a hole in the height field: every cell needs a finite height)", path,
+                 spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k]);
+      else
+        spr__err(err, errsz, "%s:%ld: column %d: height %g m is beyond the limit of %g m", path,
+                 spr_csv_line(c, k / nx), (int)(k % nx) + 1, h[k], SPR__LEN_MAX);
       goto done;
     }
   double* copy = malloc((size_t)(ny * nx) * sizeof(double));
   if (!copy) {
-    spr__err(err, errsz, "out of memory");
+    spr__err(err, errsz, "height field '%s': out of memory", path);
     goto done;
   }
   memcpy(copy, h, (size_t)(ny * nx) * sizeof(double));
@@ -179,17 +256,21 @@ int spr__mesh_file(sprSpec* s, const char* path, const double* scale, int* nvert
 // ---------------------------------------------------------------- element text
 
 // read up to max numbers separated by commas or spaces, each with an optional unit fitting
-// unit; returns the count, -1 on junk
+// unit; returns the count, -1 on junk, -2 out of memory (a copy: values of any length)
 static int read_vec(const char* s, const char* unit, double* out, int max) {
-  char buf[512];
-  snprintf(buf, sizeof buf, "%s", s);
+  char* buf = spr__strdup(s);
+  if (!buf) return -2;
   int k = 0;
   char* save = NULL;
   for (char* t = strtok_r(buf, ", \t", &save); t; t = strtok_r(NULL, ", \t", &save)) {
     char msg[128];
-    if (k == max || spr_parse_quantity(t, unit, &out[k], msg, sizeof msg) != SPR_OK || !isfinite(out[k])) return -1;
+    if (k == max || spr_parse_quantity(t, unit, &out[k], msg, sizeof msg) != SPR_OK || !isfinite(out[k])) {
+      k = -1;
+      break;
+    }
     k++;
   }
+  free(buf);
   return k;
 }
 
@@ -238,8 +319,13 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
     double tmp[3];
     int n = read_vec(value, V[i].unit, tmp, 3);
     int ok = n == V[i].n || (!strcmp(key, "size") && n >= 1) || (!strcmp(key, "scale") && n == 1);
+    if (n == -2) {
+      spr__err(err, errsz, "terrain %s: out of memory", key);
+      return SPR_ERR_NOMEM;
+    }
     if (n < 0 || !ok) {
-      spr__err(err, errsz, "terrain %s=\"%s\": expected %d numbers", key, value, V[i].n);
+      spr__err(err, errsz, "terrain %s=\"%.80s%s\": expected %d numbers", key, value, strlen(value) > 80 ? "..." : "",
+               V[i].n);
       return SPR_ERR_INVALID;
     }
     for (int k = 0; k < n; k++) V[i].v[k] = tmp[k];
@@ -283,6 +369,39 @@ sprStatus spr_terrain_def_set(sprGeomDef* g, const char* key, const char* value,
 
 // ---------------------------------------------------------------- the terrain file
 
+// One line of a terrain file, read whole into a growing buffer: it ends at \n, \r\n or a bare
+// \r. 1 with the line, 0 at the end of the file, -1 out of memory, -2 longer than
+// SPR__TERRAIN_LINE_MAX (the rest of that line is not read), -3 a NUL byte.
+static int terrain_line(FILE* f, char** buf, size_t* cap) {
+  size_t n = 0;
+  int c, any = 0;
+  while ((c = getc(f)) != EOF) {
+    any = 1;
+    if (c == '\n') break;
+    if (c == '\r') {
+      int d = getc(f);
+      if (d != '\n' && d != EOF) ungetc(d, f);
+      break;
+    }
+    if (c == 0) return -3;
+    if (n + 1 >= SPR__TERRAIN_LINE_MAX) return -2;
+    if (n + 1 >= *cap) {
+      size_t nc = *cap ? 2 * *cap : 256;
+      char* b = realloc(*buf, nc);
+      if (!b) return -1;
+      *buf = b;
+      *cap = nc;
+    }
+    (*buf)[n++] = (char)c;
+  }
+  if (!any) return 0;
+  if (!*buf) {
+    if (!(*buf = malloc(*cap = 256))) return -1;
+  }
+  (*buf)[n] = 0;
+  return 1;
+}
+
 sprStatus spr_spec_load_terrain(sprSpec* s, const char* path) {
   // a spec call: the reason goes into the spec's error (spr_spec_error), or the log without a spec
   char* err = s ? s->error : NULL;
@@ -300,56 +419,84 @@ sprStatus spr_spec_load_terrain(sprSpec* s, const char* path) {
     spr__err(err, errsz, "cannot open terrain file '%s': %s", path, strerror(errno));
     return SPR_ERR_IO;
   }
-  char dir[1024];
-  snprintf(dir, sizeof dir, "%s", path);
-  char* slash = strrchr(dir, '/');
-  if (slash)
-    slash[1] = 0;
-  else
-    dir[0] = 0;
-  char line[4096], msg[768];
-  int ln = 0, nel = 0;
+  // relative file names are beside the terrain file: its directory, of any length
+  const char* slash = strrchr(path, '/');
+  const size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+  char *line = NULL, *full = NULL, msg[768];
+  size_t cap = 0;
+  long ln = 0;
+  int nel = 0, r;
   sprStatus st = SPR_OK;
-  while (st == SPR_OK && fgets(line, sizeof line, f)) {
+  while (st == SPR_OK && (r = terrain_line(f, &line, &cap)) != 0) {
     ln++;
+    if (r < 0) {
+      if (r == -1)
+        spr__err(err, errsz, "%s:%ld: out of memory", path, ln);
+      else if (r == -2)
+        spr__err(err, errsz, "%s:%ld: line longer than %d bytes (a terrain line is one element)", path, ln,
+                 SPR__TERRAIN_LINE_MAX - 1);
+      else
+        spr__err(err, errsz, "%s:%ld: contains a NUL byte (not a text file)", path, ln);
+      st = r == -1 ? SPR_ERR_NOMEM : SPR_ERR_INVALID;
+      break;
+    }
     char* hash = strchr(line, '#');
     if (hash) *hash = 0;
     char* save = NULL;
-    char* tok = strtok_r(line, " \t\r\n", &save);
+    char* tok = strtok_r(line, " \t", &save);
     if (!tok) continue;
     if (!strcmp(tok, "none")) {
+      if ((tok = strtok_r(NULL, " \t", &save))) {
+        spr__err(err, errsz, "%s:%ld: 'none' (no ground plane) takes no keys, got '%.80s'", path, ln, tok);
+        st = SPR_ERR_INVALID;
+        break;
+      }
       spr_spec_set_ground_plane(s, 0);
       nel++;
       continue;
     }
     sprGeomDef g = spr_geom_def_default();
-    char full[2048];
     if (spr_terrain_def_set(&g, "type", tok, msg, sizeof msg) != SPR_OK) {
-      spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
+      spr__err(err, errsz, "%s:%ld: %s", path, ln, msg);
       st = SPR_ERR_INVALID;
       break;
     }
-    while (st == SPR_OK && (tok = strtok_r(NULL, " \t\r\n", &save))) {
+    while (st == SPR_OK && (tok = strtok_r(NULL, " \t", &save))) {
       char* eq = strchr(tok, '=');
       if (!eq) {
-        spr__err(err, errsz, "%s:%d: '%s' must be KEY=VALUE", path, ln, tok);
+        spr__err(err, errsz, "%s:%ld: '%.80s' must be KEY=VALUE", path, ln, tok);
         st = SPR_ERR_INVALID;
         break;
       }
       *eq = 0;
-      if (spr_terrain_def_set(&g, tok, eq + 1, msg, sizeof msg) != SPR_OK) {
-        spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
+      const size_t vlen = strlen(eq + 1);
+      if (vlen > SPR__TERRAIN_VALUE_MAX) {
+        spr__err(err, errsz, "%s:%ld: parameter '%.80s': value of %zu bytes, longer than the %d allowed", path, ln, tok,
+                 vlen, SPR__TERRAIN_VALUE_MAX);
         st = SPR_ERR_INVALID;
+        break;
+      }
+      const sprStatus k = spr_terrain_def_set(&g, tok, eq + 1, msg, sizeof msg);
+      if (k != SPR_OK) {
+        spr__err(err, errsz, "%s:%ld: %s", path, ln, msg);
+        st = k;
       }
     }
     if (st != SPR_OK) break;
-    if (g.file && g.file[0] != '/') {
-      snprintf(full, sizeof full, "%s%s", dir, g.file);
+    if (g.file && g.file[0] != '/' && dirlen) {
+      free(full);
+      if (!(full = malloc(dirlen + strlen(g.file) + 1))) {
+        spr__err(err, errsz, "%s:%ld: out of memory", path, ln);
+        st = SPR_ERR_NOMEM;
+        break;
+      }
+      memcpy(full, path, dirlen);
+      strcpy(full + dirlen, g.file);
       g.file = full;
     }
     if (spr_spec_add_terrain(s, &g) == SPR_NONE) {
       snprintf(msg, sizeof msg, "%s", spr_spec_error(s)); // the spec's message is the buffer written next
-      spr__err(err, errsz, "%s:%d: %s", path, ln, msg);
+      spr__err(err, errsz, "%s:%ld: %s", path, ln, msg);
       st = SPR_ERR_INVALID;
       break;
     }
@@ -363,6 +510,8 @@ sprStatus spr_spec_load_terrain(sprSpec* s, const char* path) {
     spr__err(err, errsz, "terrain file '%s' has no elements", path);
     st = SPR_ERR_INVALID;
   }
+  free(line);
+  free(full);
   fclose(f);
   return st;
 }

@@ -1383,11 +1383,11 @@ int spr__geom_compute(const sprModel* m, sprData* d, sprRates* r, int update_mod
     // ODE asserts on a NaN pose (a height field's cell range) and its int cell indices overflow
     // far away: a diverged state stops here, named
     const double far = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
-    if (!(far <= SPR__WORLD_MAX) || !finite9(R)) {
+    if (!(far <= SPR__WORLD_MAX) || !v3_finite(p) || !finite9(R)) { // (fmax drops a NaN)
       snprintf(d->error, sizeof d->error,
                "at t = %.9g s: geom '%s' of body '%s' is at (%g, %g, %g) m, %s: the state diverged", d->time, it->name,
                m->body_name[it->body], p[0], p[1], p[2],
-               far > SPR__WORLD_MAX ? "beyond 1e6 m from the origin" : "not a finite pose");
+               v3_finite(p) && far > SPR__WORLD_MAX ? "beyond 1e6 m from the origin" : "not a finite pose");
       return -1;
     }
     if (it->kind == GI_POINT_ELEMENT) {

@@ -50,9 +50,9 @@ static int hf_count_cells(FILE* f, const char* path, char* err, size_t errsz) {
       continue;
     }
     prev = c;
-    if (c == '\n' || c == '\r') {
+    const int end = c == '\n' || c == '\r';
+    if (end) {
       cells += any && !comment;
-      line++;
       first = 1;
       comment = any = 0;
     } else {
@@ -74,6 +74,7 @@ static int hf_count_cells(FILE* f, const char* path, char* err, size_t errsz) {
                path, line, limit, (long)SPR__HF_CELLS_MAX, gb, SPR__HF_CELL_BYTES);
       return -1;
     }
+    line += end;
   }
   if (ferror(f)) {
     spr__err(err, errsz, "height field '%s': read error: %s", path, strerror(errno));

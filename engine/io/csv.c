@@ -28,7 +28,8 @@ typedef struct {
   int nul, ended; // the line holds a NUL byte; it ended with a line end (not end of file)
 } Line;
 
-// read the next line (a line ends at \n, \r\n or a bare \r); 0 at end of file, -1 out of memory
+// read the next line (a line ends at \n, \r\n or a bare \r), or up to a NUL byte; 0 at end of
+// file, -1 out of memory
 static int read_line(FILE* f, Line* L) {
   L->n = 0;
   L->nul = L->ended = 0;
@@ -49,8 +50,11 @@ static int read_line(FILE* f, Line* L) {
       L->s = s;
       L->cap = cap;
     }
-    if (c == 0) L->nul = 1;
     L->s[L->n++] = (char)c;
+    if (c == 0) { // an error: stop here (/dev/zero would be one endless line)
+      L->nul = 1;
+      break;
+    }
   }
   if (c == EOF && L->n == 0) return 0;
   if (!L->s && !(L->s = malloc(L->cap = 16))) return -1; // an empty line before any text

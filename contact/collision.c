@@ -824,9 +824,10 @@ struct sprGeomData {
   dContactGeom* out; // (capacity)
   int* out_item;     // (capacity)
   int* out_other;
-  int* grp;     // (capacity) each raw contact's group, or -1
-  int* grp_tri; // (capacity) each group's first triangle
-  int broken;   // an ODE call threw (out of memory): this data's ODE objects are not used again
+  int* grp;          // (capacity) each raw contact's group, or -1
+  int* grp_tri;      // (capacity) each group's first triangle
+  int broken;        // an ODE call threw (out of memory): this data's ODE objects are not used again
+  dGeomID* hf_probe; // (nitem) a copy of each robot geom, posed in a height field's frame (hf_touch)
 };
 
 static void set_pose(dGeomID g, const double* p, const double* R) {
@@ -999,6 +1000,21 @@ struct sprGeomData* spr__geom_data_new(const sprModel* m, char* err, size_t errs
     dGeomSetData(geo, (void*)(intptr_t)(i + 1));
     dSpaceAdd(g->space, geo);
   }
+  int has_hf = 0;
+  for (int t = 0; t < gm->nterr; t++) has_hf |= gm->terr[t].shape == SPR_SHAPE_HEIGHTFIELD;
+  if (has_hf) {
+    if (!(g->hf_probe = calloc((size_t)gm->nitem + 1, sizeof(dGeomID)))) goto nomem;
+    for (int i = 0; i < gm->nitem; i++) {
+      const GeomItem* it = &gm->item[i];
+      if (it->kind == GI_POINT_ELEMENT)
+        g->hf_probe[i] = spr__ode_geom(SPR_ODE_RAY, &gm->opt.point_reach);
+      else if (it->shape == SPR_SHAPE_MESH)
+        g->hf_probe[i] = spr__ode_trimesh_geom(g->tmd[i]);
+      else
+        g->hf_probe[i] = make_shape(it->shape, it->size);
+      if (!g->hf_probe[i]) goto nomem;
+    }
+  }
   static const double hf_rot[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0}; // ODE's height axis (local y) up
   for (int t = 0; t < gm->nterr; t++) {
     const Terrain* tr = &gm->terr[t];
@@ -1076,8 +1092,11 @@ void spr__geom_data_free(struct sprGeomData* g) {
     if (g->tmd[i]) dGeomTriMeshDataDestroy(g->tmd[i]);
   for (int i = 0; g->hfd && i < g->nterr; i++)
     if (g->hfd[i]) dGeomHeightfieldDataDestroy(g->hfd[i]);
+  for (int i = 0; g->hf_probe && i < g->nitem; i++)
+    if (g->hf_probe[i]) dGeomDestroy(g->hf_probe[i]);
   if (g->plane) dGeomDestroy(g->plane);
 own:
+  free(g->hf_probe);
   free(g->item_geom);
   free(g->terr_geom);
   free(g->tmd);
@@ -1122,6 +1141,27 @@ static int pair_allowed(const struct sprGeomModel* gm, int a, int b) {
   return 0;
 }
 
+// Whether robot item i reaches into height field t's samples. ODE's collider (dCollideHeightfield)
+// poses the geom in the grid's frame, takes its AABB there and asserts (aborts the process) when
+// that AABB starts at the grid's far edge to within rounding: its clamped cell range is then
+// empty. The same pose, on a copy of the geom, gives the same AABB; a geom that overlaps the
+// grid by less than 1e-9 of its size has no cell to touch and is left out.
+static int hf_touch(struct sprGeomData* g, int i, int t) {
+  const Terrain* tr = &g->gm->terr[t];
+  const dReal *hp = dGeomGetPosition(g->terr_geom[t]), *hR = dGeomGetRotation(g->terr_geom[t]);
+  const dReal *op = dGeomGetPosition(g->item_geom[i]), *oR = dGeomGetRotation(g->item_geom[i]);
+  const double W = (tr->nx - 1) * tr->dx, D = (tr->ny - 1) * tr->dy; // as spr__ode_hfield_data gave them
+  dVector3 d = {op[0] - hp[0], op[1] - hp[1], op[2] - hp[2], 0}, p;
+  dMatrix3 R;
+  dMultiply1_331(p, hR, d);
+  dMultiply1_333(R, hR, oR);
+  dGeomSetPosition(g->hf_probe[i], p[0] + W / 2, p[1], p[2] + D / 2);
+  dGeomSetRotation(g->hf_probe[i], R);
+  dReal bb[6];
+  dGeomGetAABB(g->hf_probe[i], bb);
+  return bb[0] < W * (1 - 1e-9) && bb[4] < D * (1 - 1e-9);
+}
+
 // dSpaceCollide's callback: one candidate pair from the broadphase
 static void near_cb(void* user, dGeomID a, dGeomID b) {
   struct sprGeomData* g = user;
@@ -1147,6 +1187,7 @@ static void near_cb(void* user, dGeomID a, dGeomID b) {
     other = (int)(-(ca > 0 ? cb : ca)) - 1;
     o1 = g->item_geom[item];
     o2 = g->terr_geom[other];
+    if (gm->terr[other].shape == SPR_SHAPE_HEIGHTFIELD && !hf_touch(g, item, other)) return;
   }
   if (g->broken) return;
   int room = g->capacity - g->nraw;

@@ -75,6 +75,12 @@ extern "C" dGeomID spr__ode_trimesh(dTriMeshDataID* td, int nv, const double* v,
   }
 }
 
+extern "C" dGeomID spr__ode_trimesh_geom(dTriMeshDataID td) {
+  try {
+    return td ? dCreateTriMesh(NULL, td, NULL, NULL, NULL) : NULL;
+  } catch (...) { return NULL; }
+}
+
 extern "C" dHeightfieldDataID spr__ode_hfield_data(const double* h, double width, double depth, int nx, int ny,
                                                    double lo, double hi) {
   dHeightfieldDataID d = NULL;

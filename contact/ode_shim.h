@@ -28,6 +28,8 @@ dGeomID spr__ode_geom(sprOdeKind kind, const double* a);
 // a trimesh from (nv x 3) vertices and (nt x 3) indices, which must outlive it; *td its data
 // (to destroy, also when NULL is returned)
 dGeomID spr__ode_trimesh(dTriMeshDataID* td, int nv, const double* v, int nt, const int* t);
+// another trimesh geom on the same data
+dGeomID spr__ode_trimesh_geom(dTriMeshDataID td);
 // height-field data over (nx x ny) samples h (not copied) spanning width x depth, bounds lo..hi
 dHeightfieldDataID spr__ode_hfield_data(const double* h, double width, double depth, int nx, int ny, double lo,
                                         double hi);

@@ -346,6 +346,49 @@ static void test_state_over_hfield(void** state) {
   spr_model_free(m);
 }
 
+// a geom whose AABB starts at a height field's far edge to within rounding (sane, finite
+// values): ODE's cell range is empty and it asserted "(nMinX < nMaxX) && (nMinZ < nMaxZ)",
+// aborting the process; now the pair is left out (it overlaps no cell)
+static void test_hfield_edge(void** state) {
+  (void)state;
+  double h[16] = {0};
+  int n = 0;
+  for (int trial = 0; trial < 300; trial++) { // (trial 138 aborted: a box's far side at the +y edge)
+    const double dx = 0.1 * (1 + (trial % 97) * 0.013), R = 0.05 * (1 + (trial % 13) * 0.1), W = 3 * dx;
+    const int side = trial % 4;
+    const double e = (trial / 4 % 7 - 3) * 1e-17; // a few ulps either way
+    sprSpec* s = spr_spec_new();
+    sprBodyDef b = fx_body("b", 1, 0, 0, 0, 1e-2);
+    int id = spr_spec_add_body(s, &b);
+    sprRootDef r = spr_root_def_default();
+    r.type = SPR_ROOT_FLOATING;
+    r.pos[0] = side == 0 ? W / 2 + R + e : side == 1 ? -W / 2 - R + e : 0;
+    r.pos[1] = side == 2 ? W / 2 + R + e : side == 3 ? -W / 2 - R + e : 0;
+    spr_spec_set_root(s, &r);
+    sprGeomDef g = spr_geom_def_default();
+    g.body = id;
+    g.shape = trial % 2 ? SPR_SHAPE_SPHERE : SPR_SHAPE_BOX;
+    g.size[0] = g.size[1] = g.size[2] = R;
+    assert_int_not_equal(spr_spec_add_geom(s, &g), SPR_NONE);
+    sprGeomDef t = spr_geom_def_default();
+    t.shape = SPR_SHAPE_HEIGHTFIELD;
+    t.hf_nx = t.hf_ny = 4;
+    t.hf_height = h;
+    t.hf_dx = t.hf_dy = dx;
+    assert_int_not_equal(spr_spec_add_terrain(s, &t), SPR_NONE);
+    spr_spec_set_ground_plane(s, 0);
+    fx_set_dt(s, 1e-4, SPR_INTEGRATOR_EULER);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    sprData* d = fx_data(m);
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    n++;
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+  assert_int_equal(n, 300);
+}
+
 // `none` alone: no ground at all. A point contact falls freely through where the floor was:
 // z(t) = z0 - g t^2 / 2 (closed form; RK4 is exact on a quadratic), no contact force
 static void test_none_alone(void** state) {
@@ -426,11 +469,17 @@ static void test_ode_out_of_memory(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_long_lines), cmocka_unit_test(test_long_values),
-      cmocka_unit_test(test_line_ends),  cmocka_unit_test(test_nul),
-      cmocka_unit_test(test_limits),     cmocka_unit_test(test_cell_limit),
-      cmocka_unit_test(test_zone_limit), cmocka_unit_test(test_state_over_hfield),
-      cmocka_unit_test(test_none_alone), cmocka_unit_test(test_ode_out_of_memory),
+      cmocka_unit_test(test_long_lines),
+      cmocka_unit_test(test_long_values),
+      cmocka_unit_test(test_line_ends),
+      cmocka_unit_test(test_nul),
+      cmocka_unit_test(test_limits),
+      cmocka_unit_test(test_cell_limit),
+      cmocka_unit_test(test_zone_limit),
+      cmocka_unit_test(test_state_over_hfield),
+      cmocka_unit_test(test_hfield_edge),
+      cmocka_unit_test(test_none_alone),
+      cmocka_unit_test(test_ode_out_of_memory),
   };
   spr_set_log_level(SPR_LOG_ERROR);
   return cmocka_run_group_tests(tests, setup, teardown);

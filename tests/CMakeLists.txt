@@ -224,9 +224,14 @@ target_link_libraries(test_corpus_sweep PRIVATE sprung_json PkgConfig::SQLITE3 P
 add_test(NAME cli_hostile_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_sweep.sh $<TARGET_FILE:sprung_cli>
                                         ${PROJECT_SOURCE_DIR} ${SPRUNG_HAVE_MPI})
 set_tests_properties(cli_hostile_sweep PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 120)
-sprung_test(test_hostile_terrain SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile_terrain.c LABELS "unit;hostile")
+sprung_test(test_hostile_terrain SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile_terrain.c
+            ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_terrain.c LABELS "unit;hostile")
+target_compile_definitions(test_hostile_terrain PRIVATE SPRUNG_FUZZ_REPLAY)
 add_test(NAME cli_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 180)
+# terrain files against the command line (issue 29)
+add_test(NAME cli_hostile_terrain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_terrain.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_hostile_terrain PROPERTIES LABELS "unit;cli;hostile" TIMEOUT 120)
 # issue 29: the integrator tolerances (library and CLI) and drops that measured nothing
 sprung_test(test_hostile_py SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile_py.c LABELS "unit;hostile")
 add_test(NAME cli_hostile_py COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cli_hostile_py.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-# libFuzzer targets (SPRUNG_FUZZ=ON, clang only): the URDF parser and the command line's option
+# libFuzzer targets (SPRUNG_FUZZ=ON, clang only): the URDF parser, the terrain file and the command line's option
 # parsers. scripts/fuzz builds and runs them for a bounded time; their crashes become regression
 # inputs in tests/hostile/corpus/, replayed by the normal test test_corpus.
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
@@ -36,3 +36,9 @@ target_compile_definitions(fuzz_sweep_spec PRIVATE _DEFAULT_SOURCE)
 target_compile_options(fuzz_sweep_spec PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_options(fuzz_sweep_spec PRIVATE ${SPRUNG_FUZZ_FLAGS})
 target_link_libraries(fuzz_sweep_spec PRIVATE sprung_json sprung_static PkgConfig::SQLITE3 PkgConfig::CJSON Threads::Threads)
+
+# the terrain file and the height-field CSV reader (seeds: tests/fuzz/terrain_seeds/)
+add_executable(fuzz_terrain fuzz_terrain.c)
+target_compile_options(fuzz_terrain PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_options(fuzz_terrain PRIVATE ${SPRUNG_FUZZ_FLAGS})
+target_link_libraries(fuzz_terrain PRIVATE sprung_static)

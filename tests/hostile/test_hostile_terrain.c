@@ -6,6 +6,7 @@
  * assertion before); ODE out of memory under an address-space limit (a C++ exception before);
  * `none` alone: no ground at all. Each case asserts the status and the message's file, line and
  * parameter. cli_hostile_terrain.sh covers the command line. */
+#include <dirent.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -467,6 +468,42 @@ static void test_ode_out_of_memory(void** state) {
 #endif
 }
 
+int spr_fuzz_terrain_one(const uint8_t* data, size_t size); // tests/fuzz/fuzz_terrain.c
+
+static int replay_dir(const char* dir) {
+  DIR* d = opendir(dir);
+  if (!d) fail_msg("cannot open %s", dir);
+  int n = 0;
+  for (struct dirent* e; (e = readdir(d));) {
+    size_t len = strlen(e->d_name);
+    if (len < 8 || strcmp(e->d_name + len - 8, ".terrain") != 0) continue;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    FILE* f = fopen(path, "rb");
+    assert_non_null(f);
+    unsigned char buf[65536];
+    size_t sz = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    spr_fuzz_terrain_one(buf, sz);
+    n++;
+  }
+  closedir(d);
+  return n;
+}
+
+// the terrain fuzzer's regression inputs (tests/hostile/corpus/*.terrain: inputs that crashed,
+// aborted or hung it) and its seeds, through its own code: none may crash, leak or trip a
+// sanitizer (this suite runs under ASan/UBSan in scripts/test)
+static void test_replay_corpus(void** state) {
+  (void)state;
+  int n = replay_dir(SPRUNG_SOURCE_DIR "/tests/hostile/corpus");
+  int seeds =
+      replay_dir(SPRUNG_SOURCE_DIR "/tests/fuzz/terrain_seeds") + replay_dir(SPRUNG_SOURCE_DIR "/examples/terrain");
+  print_message("replayed %d regression inputs and %d seeds\n", n, seeds);
+  assert_true(n >= 6);
+  assert_true(seeds >= 8);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_long_lines),
@@ -480,6 +517,7 @@ int main(void) {
       cmocka_unit_test(test_hfield_edge),
       cmocka_unit_test(test_none_alone),
       cmocka_unit_test(test_ode_out_of_memory),
+      cmocka_unit_test(test_replay_corpus),
   };
   spr_set_log_level(SPR_LOG_ERROR);
   return cmocka_run_group_tests(tests, setup, teardown);

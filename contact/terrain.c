@@ -96,8 +96,12 @@ int spr__hfield_read_csv(const char* path, double** out, int* onx, int* ony, cha
     fclose(f);
     return -1;
   }
-  if (hf_count_cells(f, path, err, errsz) || fseek(f, 0, SEEK_SET) != 0) {
-    if (!err || !err[0]) spr__err(err, errsz, "height field '%s': cannot read it twice", path);
+  if (hf_count_cells(f, path, err, errsz)) {
+    fclose(f);
+    return -1;
+  }
+  if (fseek(f, 0, SEEK_SET) != 0) {
+    spr__err(err, errsz, "height field '%s': cannot rewind it: %s", path, strerror(errno));
     fclose(f);
     return -1;
   }

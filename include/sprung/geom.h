@@ -19,7 +19,9 @@
  * an ODE sphere, a point as a short ray cast down from `point_reach` above it (the hit's depth is
  * measured along the surface normal). A model with neither keeps the fast special case: point
  * and sphere elements against the one plane, evaluated in closed form; both paths use the same
- * force laws and give identical results for a sphere on a plane.
+ * force laws and give identical results for a sphere on a plane. Without the ground plane
+ * (spr_spec_set_ground_plane(s, 0), `none`) and without terrain there is no ground at all: the
+ * elements take the geometry path and touch nothing.
  *
  * A mesh that is flat pushes like the plane: for a sphere, box, capsule or cylinder on terrain
  * meshes, the contacts that coplanar triangles report (each its own piece of the touch, with

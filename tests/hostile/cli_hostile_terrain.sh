@@ -60,15 +60,9 @@ expect 2 "nonekey.terrain:1: 'none' (no ground plane) takes no keys" -- sim "$b7
 # touching nothing, where the floor would have stopped it
 expect 0 "geometry    0 contact geoms, 0 terrain elements (ODE collision); 0 contacts at the end" -- sim "$b7" --terrain "$tmp/none.terrain" --duration 0.1
 expect 0 "final       root=0.00090095 " -- sim "$b7" --terrain "$tmp/none.terrain" --duration 0.1
-# drop MODEL.urdf: the robot never touches anything (an error of its own)
-expect 1 "never touched anything" -- drop "$b7" --terrain "$tmp/none.terrain" --height 5cm
-# drop (BioBiped): no ground force at all in the run (its exit code is another issue's)
-out=$("$bin" drop --terrain "$tmp/none.terrain" --height 5cm --t-max 0.3 2>&1)
-if printf '%s' "$out" | grep -q "peak GRF 0.0 N" && printf '%s' "$out" | grep -q "first touchdown at nan"; then
-  echo "ok: sprung drop --terrain none.terrain: no ground force"
-else
-  bad "sprung drop --terrain none.terrain touched something"; printf '%s\n' "$out" | tail -4
-fi
+# both drops: nothing touched the ground (a run that measured nothing is an error)
+expect 1 "nothing touched the ground in 2 s (no ground force)" -- drop "$b7" --terrain "$tmp/none.terrain" --height 5cm
+expect 1 "nothing touched the ground in --t-max 0.3 s" -- drop --terrain "$tmp/none.terrain" --height 5cm --t-max 0.3
 
 # ---- no input changed
 [ "$(sums)" = "$before" ] && echo "ok: inputs unchanged" || bad "an input file changed"

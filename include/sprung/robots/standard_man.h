@@ -27,6 +27,7 @@
 #ifndef SPRUNG_STANDARD_MAN_H
 #define SPRUNG_STANDARD_MAN_H
 
+#include <math.h> // SPR_SM_KA is INFINITY
 #include "../model.h"
 #include "robots.h"
 #include "../spec.h"

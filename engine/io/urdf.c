@@ -100,7 +100,7 @@ typedef struct {
 typedef struct {
   const char* file; // for messages
   int is_file;      // file names a file on disk (spr_urdf_load), not a string's label
-  char dir[1024];   // directory of the file, for relative plugin and mesh paths
+  char dir[4096];   // directory of the file, for relative plugin and mesh paths (a longer path is refused)
   sprSpec* s;
   char* err;
   size_t errsz;
@@ -847,14 +847,17 @@ static void ext_ground(Ctx* c, xmlNodePtr e) {
       return;
     }
     sprGeomDef g = spr_geom_def_default();
-    char msg[512], full[2048];
+    char msg[512], full[sizeof c->dir + 4096];
     char* vals[32];
     int nv = 0;
     for (xmlAttrPtr a = e->properties; a && !c->failed && nv < 32; a = a->next) {
       const char* k = (const char*)a->name;
       char* v = vals[nv++] = attr(e, k);
       if (!strcmp(k, "file") && v[0] != '/') {
-        snprintf(full, sizeof full, "%s/%s", c->dir, v);
+        if (snprintf(full, sizeof full, "%s/%s", c->dir, v) >= (int)sizeof full) {
+          fail_at(c, e, "<sprung:ground> file: the path is longer than %zu bytes", sizeof full - 1);
+          break;
+        }
         v = full;
       }
       if (spr_terrain_def_set(&g, k, v, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
@@ -993,11 +996,13 @@ static void ext_plugin(Ctx* c, xmlNodePtr e) {
     xmlFree(path);
     return;
   }
-  char full[2048];
-  if (path[0] == '/')
-    snprintf(full, sizeof full, "%s", path);
-  else
-    snprintf(full, sizeof full, "%s/%s", c->dir, path);
+  char full[sizeof c->dir + 4096];
+  if (snprintf(full, sizeof full, "%s%s%s", path[0] == '/' ? "" : c->dir, path[0] == '/' ? "" : "/", path) >=
+      (int)sizeof full) {
+    fail_at(c, e, "<sprung:plugin> file: the path is longer than %zu bytes", sizeof full - 1);
+    xmlFree(path);
+    return;
+  }
   char msg[512];
   if (spr_plugin_load(full, NULL, msg, sizeof msg) != SPR_OK) fail_at(c, e, "%s", msg);
   xmlFree(path);
@@ -1882,6 +1887,10 @@ sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* er
     spr__err(err, errsz, "no URDF path");
     return NULL;
   }
+  if (strlen(path) >= sizeof((Ctx*)0)->dir) {
+    spr__err(err, errsz, "cannot read '%.200s...': the path is longer than %zu bytes", path, sizeof((Ctx*)0)->dir - 1);
+    return NULL;
+  }
   FILE* f = fopen(path, "rb");
   if (!f) {
     spr__err(err, errsz, "cannot open '%s': %s", path, strerror(errno));
@@ -1909,7 +1918,7 @@ sprSpec* spr_urdf_load_opt(const char* path, const sprUrdfOptions* opt, char* er
   }
   fclose(f);
   buf[n] = 0;
-  char dir[1024];
+  char dir[sizeof((Ctx*)0)->dir];
   snprintf(dir, sizeof dir, "%s", path);
   char* slash = strrchr(dir, '/');
   if (slash)

@@ -31,7 +31,7 @@ static int try_root(const char* root, const char* pkg, const char* rest, char* o
                     size_t ssz) {
   size_t n = strlen(root);
   while (n > 1 && root[n - 1] == '/') n--;
-  char r[2048];
+  char r[4096];
   if (n == 0 || n >= sizeof r) return 0;
   memcpy(r, root, n);
   r[n] = 0;
@@ -50,7 +50,7 @@ static int try_list(const char* list, const char* pkg, const char* rest, char* o
   while (*p) {
     const char* e = strchr(p, ':');
     size_t n = e ? (size_t)(e - p) : strlen(p);
-    char dir[2048];
+    char dir[4096];
     if (n > 0 && n < sizeof dir) {
       memcpy(dir, p, n);
       dir[n] = 0;
@@ -81,8 +81,8 @@ int spr__urdf_resolve(const char* uri, const char* urdf_dir, const char* package
     if (try_list(package_path, pkg, rest, out, outsz, searched, ssz)) return 1;
     if (try_list(getenv("ROS_PACKAGE_PATH"), pkg, rest, out, outsz, searched, ssz)) return 1;
     // the URDF's folder and its parents (a package usually holds urdf/ and meshes/ side by side)
-    char dir[2048];
-    snprintf(dir, sizeof dir, "%s", urdf_dir && urdf_dir[0] ? urdf_dir : ".");
+    char dir[4096];
+    if (snprintf(dir, sizeof dir, "%s", urdf_dir && urdf_dir[0] ? urdf_dir : ".") >= (int)sizeof dir) return 0;
     for (int up = 0; up < 4; up++) {
       if (try_root(dir, pkg, rest, out, outsz, searched, ssz)) return 1;
       char* sl = strrchr(dir, '/');
@@ -94,7 +94,7 @@ int spr__urdf_resolve(const char* uri, const char* urdf_dir, const char* package
   const char* path = strncmp(uri, "file://", 7) == 0 ? uri + 7 : uri;
   if (path[0] == '/') {
     note(searched, ssz, path);
-    if (!exists(path)) return 0;
+    if (!exists(path) || strlen(path) >= outsz) return 0; // a cut path could name another file
     snprintf(out, outsz, "%s", path);
     return 1;
   }

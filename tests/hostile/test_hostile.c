@@ -203,6 +203,13 @@ static void test_urdf_sizes_and_directories(void** state) {
   assert_contains(err, "more than a URDF may hold");
   assert_null(spr_urdf_load(SPRUNG_SOURCE_DIR "/examples", err, sizeof err));
   assert_contains(err, "is a directory");
+  // a path longer than the loader's folder buffer is refused, not cut (a cut path could name
+  // another file, and the meshes beside it would be searched in the wrong folder)
+  char longpath[5001];
+  memset(longpath, 'a', sizeof longpath - 1);
+  longpath[sizeof longpath - 1] = 0;
+  assert_null(spr_urdf_load(longpath, err, sizeof err));
+  assert_contains(err, "the path is longer than 4095 bytes");
 }
 
 // ---------------------------------------------------------------- divergence

@@ -27,7 +27,9 @@
 #ifndef SPRUNG_STANDARD_MAN_H
 #define SPRUNG_STANDARD_MAN_H
 
-#include <math.h> // SPR_SM_KA is INFINITY
+#ifndef SPR_DECLARATIONS_ONLY // binding generators read the declarations without the C library's headers
+#include <math.h>             // SPR_SM_KA is INFINITY
+#endif
 #include "../model.h"
 #include "robots.h"
 #include "../spec.h"

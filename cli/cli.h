@@ -68,6 +68,9 @@ typedef struct {
                           // (the command sets urdf.strict from its --strict)
 } ModelEdits;
 extern const CliOpt cli_model_group[];
+// --backend bullet|native, the one row every command that builds a model shares: into the int
+// (a sprBackendType; ModelEdits: -1 keeps the model's) at the group's offset
+extern const CliOpt cli_backend_group[];
 // the URDF reader's options of the model group: urdf, with --collision-geoms and --strict applied
 sprUrdfOptions cli_model_urdf_options(const ModelEdits* e, int strict);
 // apply --actuator, --terrain, --contact-capacity and --contact-param edits to

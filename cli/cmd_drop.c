@@ -24,7 +24,7 @@ typedef struct {
 } DropArgs;
 
 _Static_assert(sizeof(sprBioBipedVariant) == sizeof(int) && sizeof(sprBioBipedPosture) == sizeof(int) &&
-                   sizeof(sprBioBipedStiction) == sizeof(int),
+                   sizeof(sprBioBipedStiction) == sizeof(int) && sizeof(sprBackendType) == sizeof(int),
                "the enum options are stored as ints");
 
 static int parse_segments(const CliOpt* o, const char* v, void* base) {
@@ -190,6 +190,7 @@ static const CliOpt kDropOpts[] = {
      .off = OFF(ci),
      .help = "(default dopri5, rtol 1e-6, atol 1e-8: every seed-003 metric within 0.03 % of RK4 at 1e-6 s; euler "
              "at --dt 1e-4 is as cheap, less accurate)"},
+    {.kind = CLI_OPT_GROUP, .group = cli_backend_group, .off = OFF(p.backend)},
     {.name = "--trace",
      .kind = CLI_OPT_STRING,
      .off = OFF(trace),
@@ -388,7 +389,8 @@ int cmd_drop(int argc, char** argv) {
       printf("BioBiped drop test: %s robot", spr_biobiped_variant_name(p.variant));
       if (p.variant == SPR_BIOBIPED_BSEA) printf(" (b-SEA %g x %g N m/rad)", p.stiffness_scale, p.bsea_k);
       if (p.variant == SPR_BIOBIPED_BIOBIPED1) printf(" (tendon set %d)", p.tendon_set);
-      printf(", dropped from %.3f m%s%s\n\n", p.height, terrain ? " onto " : "", terrain ? terrain : "");
+      printf(", dropped from %.3f m%s%s; %s backend\n\n", p.height, terrain ? " onto " : "", terrain ? terrain : "",
+             spr_backend_name(p.backend));
       print_table(&p, &r);
       if (critical) printf("critical height (every gearbox peak <= %.0f N m): %.3f m\n", p.limit, hc);
     }

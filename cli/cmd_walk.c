@@ -29,7 +29,8 @@ typedef struct {
 _Static_assert(sizeof(sprGait) == sizeof(int) && sizeof(sprSmModel) == sizeof(int) &&
                    sizeof(sprSmDrive) == sizeof(int) && sizeof(sprSmTorqueMode) == sizeof(int) &&
                    sizeof(sprSmJoint) == sizeof(int) && sizeof(sprSmSegments) == sizeof(int) &&
-                   sizeof(sprGaitSource) == sizeof(int) && sizeof(sprSmFoot) == sizeof(int),
+                   sizeof(sprGaitSource) == sizeof(int) && sizeof(sprSmFoot) == sizeof(int) &&
+                   sizeof(sprBackendType) == sizeof(int),
                "the enum options are stored as ints");
 
 // --pd-kp / --pd-kd H,K,A
@@ -254,6 +255,7 @@ static const CliOpt kWalkOpts[] = {
              "adaptive integrator",
      .dflt = "1e-4 walking, 5e-5 running"},
     {.kind = CLI_OPT_GROUP, .group = cli_integrator_group, .off = OFF(ci), .help = "(default euler)"},
+    {.kind = CLI_OPT_GROUP, .group = cli_backend_group, .off = OFF(p.backend)},
     {.name = "--contact-param",
      .kind = CLI_OPT_LIST,
      .off = OFF(cparam),
@@ -399,12 +401,13 @@ static void print_text(const sprStandardManParams* p, const sprWalkResult* r, do
       printf("torque input: the motion input's torques replayed open loop\n");
   }
   if (spr_integrator_adaptive(p->integrator))
-    printf("%s, rtol %g, atol %g, output period %g s; %.3f s simulated in %.2f s (%.2f us/output)\n\n",
-           spr_integrator_name(p->integrator), p->rtol, p->atol, r->dt, r->t_end, r->wall_seconds, r->us_per_step);
+    printf("%s, rtol %g, atol %g, output period %g s, %s backend; %.3f s simulated in %.2f s (%.2f us/output)\n\n",
+           spr_integrator_name(p->integrator), p->rtol, p->atol, r->dt, spr_backend_name(p->backend), r->t_end,
+           r->wall_seconds, r->us_per_step);
   else
-    printf("time step %g s (%s); %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt,
-           p->integrator == SPR_INTEGRATOR_RK4 ? "RK4" : "semi-implicit Euler", r->t_end, r->wall_seconds,
-           r->us_per_step);
+    printf("time step %g s (%s), %s backend; %.3f s simulated in %.2f s (%.2f us/step)\n\n", r->dt,
+           p->integrator == SPR_INTEGRATOR_RK4 ? "RK4" : "semi-implicit Euler", spr_backend_name(p->backend), r->t_end,
+           r->wall_seconds, r->us_per_step);
   printf("mean CoM forward speed   %.3f m/s (after the first gait cycle %.3f m/s)\n", r->mean_speed, r->steady_speed);
   printf("CoM forward speed range  %.3f to %.3f m/s (after the first gait cycle)\n", r->vcom_min, r->vcom_max);
   printf("distance travelled       %.3f m in %.3f s\n", r->distance, r->t_end);

@@ -256,6 +256,16 @@ static const CliChoice kContacts[] = {{"auto", SPR_URDF_CONTACT_AUTO, 0},
                                       {"none", SPR_URDF_CONTACT_NONE, 0},
                                       {NULL, 0, 0}};
 
+const CliOpt cli_backend_group[] = {
+    {.name = "--backend",
+     .kind = CLI_OPT_ENUM,
+     .choices = kBackends,
+     .meta = "NAME",
+     .dflt = "bullet",
+     .help = "the articulated-body pass: bullet (Bullet's btMultiBody) or native (sprung's own Featherstone "
+             "algorithm: the same equations, about half MuJoCo's time per step)"},
+    {.name = NULL}};
+
 #define ME(m) offsetof(ModelEdits, m)
 const CliOpt cli_model_group[] = {
     {.name = "--root",
@@ -267,14 +277,10 @@ const CliOpt cli_model_group[] = {
      .help = "the root joint, replacing the file's: fixed (welded to the world, URDF's default), floating (a free "
              "6-DOF body), slider (along z), planar (x, z and pitch), planar_xz; file: as the model says; auto: "
              "as the model says, but floating where it welds the robot to the world"},
-    {.name = "--backend",
-     .kind = CLI_OPT_ENUM,
+    {.kind = CLI_OPT_GROUP,
+     .group = cli_backend_group,
      .off = ME(backend),
-     .choices = kBackends,
-     .meta = "NAME",
-     .dflt = "the model's (backend= in <sprung:options>), else bullet",
-     .help = "the articulated-body pass: bullet (Bullet's btMultiBody) or native (sprung's own Featherstone "
-             "algorithm: the same equations, about half MuJoCo's time per step)"},
+     .help = "(without --backend: the model file's backend= in <sprung:options>, else bullet)"},
     {.name = "--contact",
      .kind = CLI_OPT_ENUM,
      .off = ME(urdf.contact),

@@ -51,6 +51,7 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.posture = SPR_BIOBIPED_POSTURE_PITCH;
   p.stiction = SPR_BIOBIPED_STICTION_POINT;
   p.sole_points = 2; // four corners per sole (robots/README.md, "Stiction")
+  p.backend = SPR_BACKEND_BULLET;
   // calibrated against Table II (stiff robot: peak GRF and flight phase at 5, 10, 15 cm) by
   // spr_biobiped_calibrate (`sprung study seed003 --calibrate`) with this default model (one
   // pitch sense, four-corner soles, foot_toe 0.115 m): RMS relative error 8.7 % (147 drops)
@@ -456,7 +457,11 @@ sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped
   sprOptions o = spr_spec_options(s);
   o.timestep = 1e-4;
   o.integrator = SPR_INTEGRATOR_EULER;
-  spr_spec_set_options(s, &o);
+  o.backend = p->backend;
+  if (spr_spec_set_options(s, &o) != SPR_OK) {
+    snprintf(err, errsz, "backend: %s", spr_spec_error(s));
+    return SPR_ERR_INVALID;
+  }
 
   if (out) {
     static const char* const gname[3] = {"hip", "knee", "ankle"};

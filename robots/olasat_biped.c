@@ -43,6 +43,7 @@ sprOlasatBipedParams spr_olasat_biped_default(void) {
   p.point_inertia = 1e-9;
   p.dt = 1e-4;
   p.t_max = 3.0;
+  p.backend = SPR_BACKEND_BULLET;
   return p;
 }
 
@@ -122,7 +123,12 @@ static int build(const sprOlasatBipedParams* p, Biped* b, char* err, size_t errs
   o.integrator = SPR_INTEGRATOR_RK4;
   o.gravity[0] = o.gravity[1] = 0;
   o.gravity[2] = -p->g;
-  spr_spec_set_options(s, &o);
+  o.backend = p->backend;
+  if (spr_spec_set_options(s, &o) != SPR_OK) { // names a bad backend
+    snprintf(err, errsz, "OLASAT biped: %s", spr_spec_error(s));
+    spr_spec_free(s);
+    return -1;
+  }
   // OLASAT: K1 R^2 = varsigma m2 l2 g; deflection d = R (theta2 - theta1 - 90 deg) = -R (q_ankle + 90 deg)
   const double K1 = p->varsigma * p->m2 * p->l2 * p->g / (p->R * p->R);
   int a = spr_spec_add_actuator(s, "olasat", "olasat", &ja, 1);

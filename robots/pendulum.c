@@ -30,6 +30,7 @@ sprPendulumParams spr_pendulum_default(void) {
   p.theta_const = 0.17;
   p.amp = 0.35;
   p.freq = 0.5;
+  p.backend = SPR_BACKEND_BULLET;
   return p;
 }
 
@@ -130,11 +131,12 @@ sprStatus spr_pendulum_run(const sprPendulumParams* p, sprPendulumCase c, sprPen
   o.timestep = p->dt;
   o.integrator = SPR_INTEGRATOR_RK4;
   o.gravity[2] = -p->g;
-  spr_spec_set_options(s, &o);
-  int a = spr_spec_add_actuator(s, "impedance", "motor", &jj, 1);
-  int bad = a < 0 || spr_spec_set_actuator_param(s, a, "kp", p->kp) != SPR_OK ||
-            spr_spec_set_actuator_param(s, a, "kd", p->kd) != SPR_OK ||
-            spr_spec_set_actuator_param(s, a, "mass", p->mass) != SPR_OK;
+  o.backend = p->backend;
+  int bad = spr_spec_set_options(s, &o) != SPR_OK; // names a bad backend
+  int a = bad ? -1 : spr_spec_add_actuator(s, "impedance", "motor", &jj, 1);
+  bad = bad || a < 0 || spr_spec_set_actuator_param(s, a, "kp", p->kp) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "kd", p->kd) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "mass", p->mass) != SPR_OK;
   if (!bad && c == SPR_PENDULUM_CONSTANT) bad = spr_spec_set_actuator_param(s, a, "theta_d", p->theta_const) != SPR_OK;
   if (!bad && c == SPR_PENDULUM_SINE)
     bad = spr_spec_set_actuator_param(s, a, "amp", p->amp) != SPR_OK ||

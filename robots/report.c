@@ -34,6 +34,7 @@ size_t spr_drop_json(const sprBioBipedParams* p, const sprDropResult* r, double 
   sj_add_int(o, "sole_points", p->sole_points);
   sj_add_str(o, "segments", spr_biobiped_segments_name(p->segments));
   sj_add_num(o, "bsea_ratio", p->bsea_ratio);
+  sj_add_str(o, "backend", spr_backend_name(p->backend));
   // the actuation losses the run used (all 1 / 0: lossless)
   cJSON* l = sj_add_obj(o, "losses");
   sj_add_num(l, "eta", p->gear_eta);
@@ -98,6 +99,7 @@ size_t spr_walk_json(const sprStandardManParams* p, const sprWalkResult* r, char
     triple(o, "pd_kd", p->pd_kd);
     sj_add_num(o, "ff_harmonics", p->ff_harmonics);
   }
+  sj_add_str(o, "backend", spr_backend_name(p->backend));
   sj_add_num(o, "dt", r->dt);
   sj_add_num(o, "t_end", r->t_end);
   sj_add_bool(o, "fell", r->fell);

@@ -55,6 +55,7 @@ sprRockerParams spr_rocker_default(void) {
   p.foot_inertia = 0.2 * 0.2 * 0.2 / 12; // a 0.2 kg plate 0.2 m long
   p.dt = 2e-4;
   p.t_max = 2.0;
+  p.backend = SPR_BACKEND_BULLET;
   return p;
 }
 
@@ -259,12 +260,13 @@ static int build(const sprRockerParams* p, Walker* w, char* err, size_t errsz) {
   sprOptions o = spr_spec_options(s);
   o.timestep = p->dt;
   o.integrator = SPR_INTEGRATOR_RK4;
-  spr_spec_set_options(s, &o);
-  int a = spr_spec_add_actuator(s, "impedance", "ankle_impedance", &ja, 1);
-  int bad = a < 0 || spr_spec_set_actuator_param(s, a, "kp", p->kp) != SPR_OK ||
-            spr_spec_set_actuator_param(s, a, "kd", p->kd) != SPR_OK ||
-            spr_spec_set_actuator_param(s, a, "mass", p->gain_mass) != SPR_OK ||
-            spr_spec_set_actuator_reference(s, a, reference, w) != SPR_OK;
+  o.backend = p->backend;
+  int bad = spr_spec_set_options(s, &o) != SPR_OK; // names a bad backend
+  int a = bad ? -1 : spr_spec_add_actuator(s, "impedance", "ankle_impedance", &ja, 1);
+  bad = bad || a < 0 || spr_spec_set_actuator_param(s, a, "kp", p->kp) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "kd", p->kd) != SPR_OK ||
+        spr_spec_set_actuator_param(s, a, "mass", p->gain_mass) != SPR_OK ||
+        spr_spec_set_actuator_reference(s, a, reference, w) != SPR_OK;
   if (bad) {
     snprintf(err, errsz, "rocker walker: %s", spr_spec_error(s));
     spr_spec_free(s);

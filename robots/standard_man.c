@@ -65,6 +65,7 @@ sprStandardManParams spr_standard_man_default(void) {
   p.integrator = SPR_INTEGRATOR_EULER;
   p.rtol = 1e-6;
   p.atol = 1e-8;
+  p.backend = SPR_BACKEND_BULLET;
   // torque input and the compliant element's travel (robots/README.md, "Torque input",
   // "The compliant element")
   p.torque_mode = SPR_SM_TORQUE_PD;
@@ -706,7 +707,8 @@ sprStandardMan* spr_standard_man_build(sprSpec* s, const sprStandardManParams* p
   o.integrator = p->integrator;
   o.rtol = p->rtol;
   o.atol = p->atol;
-  if (spr_spec_set_options(s, &o) != SPR_OK) { // names the bad integrator or tolerance
+  o.backend = p->backend;
+  if (spr_spec_set_options(s, &o) != SPR_OK) { // names the bad integrator, tolerance or backend
     snprintf(err, errsz, "standard man: %s", spr_spec_error(s));
     goto fail;
   }

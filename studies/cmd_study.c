@@ -13,13 +13,15 @@ static int parse_pdf(const CliOpt* o, const char* v, void* base) {
   return 0;
 }
 
-const CliOpt study_out_group[] = {{.name = "--out",
-                                   .kind = CLI_OPT_STRING,
-                                   .off = offsetof(StudyCommon, dir),
-                                   .meta = "DIR",
-                                   .help = "where the CSV, JSON and SVG figures go",
-                                   .dflt = "study-STUDY"},
-                                  {.name = NULL}};
+const CliOpt study_out_group[] = {
+    {.name = "--out",
+     .kind = CLI_OPT_STRING,
+     .off = offsetof(StudyCommon, dir),
+     .meta = "DIR",
+     .help = "where the CSV, JSON and SVG figures go",
+     .dflt = "study-STUDY"},
+    {.kind = CLI_OPT_GROUP, .group = cli_backend_group, .off = offsetof(StudyCommon, backend)},
+    {.name = NULL}};
 
 const CliOpt study_runs_group[] = {{.kind = CLI_OPT_GROUP, .group = study_out_group},
                                    {.name = "--jobs",

@@ -6,11 +6,13 @@
 
 #include "commands.h"
 
-// the options every study shares (studies/cmd_study.c): --out DIR, and for the studies that run
-// many simulations --jobs N, --fresh and --pdf single|double (which calls cli_study_pdf)
+// the options every study shares (studies/cmd_study.c): --out DIR and --backend NAME, and for the
+// studies that run many simulations --jobs N, --fresh and --pdf single|double (which calls
+// cli_study_pdf)
 typedef struct {
   const char* dir;
   int jobs, fresh;
+  int backend; // a sprBackendType, every model of the study (0: bullet)
 } StudyCommon;
 extern const CliOpt study_out_group[];
 extern const CliOpt study_runs_group[];

@@ -292,11 +292,12 @@ const CliSpec study_seed000_spec = {
 
 int study_seed000(int argc, char** argv) {
   sprOlasatBipedParams p = spr_olasat_biped_default();
-  Seed000Args args = {{"study-seed000", 0, 0}, p.transition_loss};
+  Seed000Args args = {{"study-seed000", 0, 0, SPR_BACKEND_BULLET}, p.transition_loss};
   const int parsed = cli_parse(&study_seed000_spec, argc, argv, &args);
   if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
   const char* dir = args.c.dir;
   p.transition_loss = args.loss;
+  p.backend = (sprBackendType)args.c.backend;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);
     return CLI_FAIL;
@@ -309,10 +310,11 @@ int study_seed000(int argc, char** argv) {
   printf(
       "model (Fig. 13, Table 2): m2 = %g kg, l2 = %g m, beta %g, psi %g, zeta %g, varsigma %g, eta %g, nu %g;\n"
       "pulley R = %g m (only K1 R^2 = %.4g N m/rad enters), foot %g m heel to toe; heel strike at theta1 = %g deg,\n"
-      "theta2 = %g deg, V0 = %g m/s along -%g deg; RK4, dt %g s; impacts and phase changes at located events;\n"
-      "step-transition loss %g %% of the kinetic energy between two stances (unpublished; --transition-loss).\n\n",
+      "theta2 = %g deg, V0 = %g m/s along -%g deg; RK4, dt %g s, %s backend; impacts and phase changes at located\n"
+      "events; step-transition loss %g %% of the kinetic energy between two stances (unpublished; "
+      "--transition-loss).\n\n",
       p.m2, p.l2, p.beta, p.psi, p.zeta, p.varsigma, p.eta, p.nu, p.R, p.varsigma * W, p.foot_length, p.theta1_hs / DEG,
-      p.theta2_hs / DEG, p.V0, p.phi0 / DEG, p.dt, 100 * p.transition_loss);
+      p.theta2_hs / DEG, p.V0, p.phi0 / DEG, p.dt, spr_backend_name(p.backend), 100 * p.transition_loss);
 
   // ---- single step, Fig. 15-16
   const double v0[2] = {p.V0 * cos(p.phi0), -p.V0 * sin(p.phi0)};
@@ -716,6 +718,7 @@ int study_seed000(int argc, char** argv) {
     // numbers at the tables' precision (6 significant digits), f_match in full
     cJSON* js = cJSON_CreateObject();
     sj_add_str(js, "study", "seed000");
+    sj_add_str(js, "backend", spr_backend_name(p.backend));
     cJSON* single = sj_add_obj(js, "single_step");
     for (int c = 0; c < 2; c++) {
       char key[16];

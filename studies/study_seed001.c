@@ -52,7 +52,8 @@ typedef struct {
   const CliIntegrator* integ; // every run's integrator and tolerances (NULL: the robot's default)
 } Plan;
 
-static double g_contact_k0; // the preset's normal stiffness
+static double g_contact_k0;      // the preset's normal stiffness
+static sprBackendType g_backend; // --backend: every run's (set before the runs start)
 
 // torque input (seed 001 4.2-4.4 "included torques input instead of kinematic ones"): feedback on
 // the profile alone (SPR_SM_TORQUE_FEEDBACK), no recorded torques; the gains are stiff enough
@@ -200,6 +201,7 @@ static void run_one(Run* r, const char* data, double duration, const CliIntegrat
                     sprStandardManParams* pt) {
   sprStandardManParams p = spr_standard_man_default();
   p.data_dir = data;
+  p.backend = g_backend;
   if (ci) { // NULL: the robot's default integration (the sensitivity runs)
     p.integrator = ci->integrator;
     p.rtol = ci->rtol;
@@ -691,12 +693,12 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
       NSCASE, duration, nruns, jobs, jobs == 1 ? "" : "s");
   fflush(stdout);
   static const char* const kP[7] = {"choice", "value", "gait", "model", "compliance", "stiffness", "duration"};
-  const char* const shared[2] = {"--data", data};
+  const char* const shared[4] = {"--data", data, "--backend", spr_backend_name(g_backend)}; // the cache's identity
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/sensitivity.db", dir);
   Sweep sw;
   int rc = CLI_OK;
-  if (sweep_define(&sw, "study seed001 --sensitivity", dbpath, 7, kP, 2, shared, err, sizeof err)) {
+  if (sweep_define(&sw, "study seed001 --sensitivity", dbpath, 7, kP, 4, shared, err, sizeof err)) {
     cli_error("%s", err);
     return CLI_FAIL;
   }
@@ -741,6 +743,7 @@ static int sensitivity(const char* dir, const char* data, double duration, int j
   // the document is built as the table prints, and written at the end
   cJSON* doc = js ? cJSON_CreateObject() : NULL;
   sj_add_str(doc, "study", "seed001");
+  sj_add_str(doc, "backend", spr_backend_name(g_backend));
   cJSON* sens = sj_add_arr(doc, "sensitivity");
   for (int c = 0; c < NSENS; c++) {
     int have = 0;
@@ -896,7 +899,7 @@ int study_seed001(int argc, char** argv) {
   const sprStandardManParams pd = spr_standard_man_default();
   Seed001Args args;
   memset(&args, 0, sizeof args);
-  args.c = (StudyCommon){"study-seed001", (int)sysconf(_SC_NPROCESSORS_ONLN), 0};
+  args.c = (StudyCommon){"study-seed001", (int)sysconf(_SC_NPROCESSORS_ONLN), 0, SPR_BACKEND_BULLET};
   args.duration = 10.0;
   args.contact = 1;
   args.ci = (CliIntegrator){pd.integrator, pd.rtol, pd.atol, 0};
@@ -908,6 +911,7 @@ int study_seed001(int argc, char** argv) {
   const int contact = args.contact, fresh = args.c.fresh, sens = args.sens, nvary = args.nvary;
   const char* const* vary = args.vary;
   const CliIntegrator ci = args.ci;
+  g_backend = (sprBackendType)args.c.backend;
   if (jobs < 1) jobs = 1;
   if (mkdir(dir, 0777) != 0 && access(dir, W_OK) != 0) {
     cli_error("cannot create or write the output folder '%s'", dir);
@@ -983,12 +987,12 @@ int study_seed001(int argc, char** argv) {
       "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
       "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
       "(stride 1.1396 s) and Fukuchi 2017 running (stride 0.7335 s); dt 1e-4 s walking, 5e-5 s running,\n"
-      "%s%s; %g s per run.\n"
+      "%s%s, %s backend; %g s per run.\n"
       "%d runs on %d thread%s (each a motion-input run and the replay of its torques as torque input).\n\n",
       p0.damping, p0.contact.k, p0.contact.c, p0.contact.mu_k, p0.contact.mu_s, p0.contact.v_trans,
       ci.integrator == SPR_INTEGRATOR_EULER ? "semi-implicit Euler" : spr_integrator_name(ci.integrator),
-      spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", duration, nruns, jobs,
-      jobs == 1 ? "" : "s");
+      spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", spr_backend_name(g_backend),
+      duration, nruns, jobs, jobs == 1 ? "" : "s");
   // the choices seed 001 leaves open, and why (robots/README.md)
   printf(
       "K1 is seed 001's elastomer mount: %s, with a hard stop at %g N (8 mm at Kc, as the mount's 700 N, 8 mm;\n"
@@ -1010,11 +1014,11 @@ int study_seed001(int argc, char** argv) {
   // every run is a point of a sweep recorded in DIR/runs.db; the results are read back from it
   static const char* const kParams[10] = {"gait",     "model",  "compliance", "stiffness",   "contact_k",
                                           "duration", "series", "k1",         "integration", "torque_input"};
-  const char* const shared[2] = {"--data", data};
+  const char* const shared[4] = {"--data", data, "--backend", spr_backend_name(g_backend)}; // the cache's identity
   char dbpath[1024], err[1024];
   snprintf(dbpath, sizeof dbpath, "%s/runs.db", dir);
   Sweep sw;
-  if (sweep_define(&sw, "study seed001", dbpath, 10, kParams, 2, shared, err, sizeof err)) {
+  if (sweep_define(&sw, "study seed001", dbpath, 10, kParams, 4, shared, err, sizeof err)) {
     cli_error("%s", err);
     free(runs);
     runs = NULL;
@@ -1737,6 +1741,7 @@ int study_seed001(int argc, char** argv) {
     }
     cJSON* doc = cJSON_CreateObject();
     sj_add_str(doc, "study", "seed001");
+    sj_add_str(doc, "backend", spr_backend_name(g_backend));
     sj_add_num_digits(doc, "duration", duration, 6);
     sj_add_num(doc, "dt_walk", 1e-4);
     sj_add_num(doc, "dt_run", 5e-5);

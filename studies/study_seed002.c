@@ -43,7 +43,7 @@ const CliSpec study_seed002_spec = {
 };
 
 int study_seed002(int argc, char** argv) {
-  StudyCommon args = {"study-seed002", 0, 0};
+  StudyCommon args = {"study-seed002", 0, 0, SPR_BACKEND_BULLET};
   const int parsed = cli_parse(&study_seed002_spec, argc, argv, &args);
   if (parsed) return parsed == CLI_HELP_SHOWN ? CLI_OK : parsed;
   const char* dir = args.dir;
@@ -54,11 +54,13 @@ int study_seed002(int argc, char** argv) {
   double t0 = cli_wall_seconds();
   char err[512], path[1024];
   int rc = CLI_OK;
-  printf("seed 002: the difference between stiffness and quasi-stiffness, re-run by sprung %s\n\n",
-         SPRUNG_VERSION_STRING);
+  const sprBackendType backend = (sprBackendType)args.backend;
+  printf("seed 002: the difference between stiffness and quasi-stiffness, re-run by sprung %s (%s backend)\n\n",
+         SPRUNG_VERSION_STRING, spr_backend_name(backend));
 
   // ---------------------------------------------------------------- pendulum (sec. II, Fig. 2)
-  const sprPendulumParams pp = spr_pendulum_default();
+  sprPendulumParams pp = spr_pendulum_default();
+  pp.backend = backend;
   printf(
       "inverted pendulum (sec. II): %g kg point mass on %g m, impedance motor Kp = %g N m/rad/kg (Kd = %g), start %g "
       "rad\n"
@@ -344,7 +346,8 @@ int study_seed002(int argc, char** argv) {
   }
 
   // ---------------------------------------------------------------- rocker-foot walker (sec. III, Fig. 5)
-  const sprRockerParams p = spr_rocker_default();
+  sprRockerParams p = spr_rocker_default();
+  p.backend = backend;
   printf(
       "rocker-foot walker (sec. III, Table I): hip %g kg, legs %g kg (COM %.4f m below the hip, %.4f kg m^2; de "
       "Leva),\n"
@@ -536,6 +539,7 @@ int study_seed002(int argc, char** argv) {
     if (f) {
       cJSON* doc = cJSON_CreateObject();
       sj_add_str(doc, "study", "seed002");
+      sj_add_str(doc, "backend", spr_backend_name(backend));
       cJSON* pe = sj_add_obj(doc, "pendulum");
       cJSON* k1 = sj_add_arr(pe, "case1_kq");
       sj_add_num_digits(k1, NULL, pr[0].kq_min, 10);

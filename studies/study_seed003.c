@@ -488,7 +488,7 @@ const CliSpec study_seed003_spec = {
 int study_seed003(int argc, char** argv) {
   Seed003Args args;
   memset(&args, 0, sizeof args);
-  args.c = (StudyCommon){"study-seed003", (int)sysconf(_SC_NPROCESSORS_ONLN), 0};
+  args.c = (StudyCommon){"study-seed003", (int)sysconf(_SC_NPROCESSORS_ONLN), 0, SPR_BACKEND_BULLET};
   args.integ = spr_drop_options_default();
   args.ci = (CliIntegrator){args.integ.integrator, args.integ.rtol, args.integ.atol, 0};
   args.critical = 1;
@@ -512,6 +512,7 @@ int study_seed003(int argc, char** argv) {
   double t0 = cli_wall_seconds();
   char err[512];
   sprBioBipedParams base = spr_biobiped_default(SPR_BIOBIPED_STIFF);
+  base.backend = (sprBackendType)args.c.backend; // every run's, the calibration's and the sub-studies'
 
   printf("seed 003: passive rebound of BioBiped robots (stiff, b-SEA, tendon), re-run by sprung %s\n\n",
          SPRUNG_VERSION_STRING);
@@ -543,14 +544,14 @@ int study_seed003(int argc, char** argv) {
       "model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
       "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
       "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
-      "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; integrator %s, %s %g s",
+      "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; %s backend, integrator %s, %s %g s",
       spr_biobiped_segments_name(base.segments),
       base.mass_scale * (base.m_trunk + 2 * (base.m_thigh + base.m_shank + base.m_foot)), base.mass_scale,
       base.posture == SPR_BIOBIPED_POSTURE_PITCH ? "one pitch sense" : "the flat reading (ankle reversed)",
       (base.q_hip + base.q_knee + (base.posture == SPR_BIOBIPED_POSTURE_PITCH ? 1 : -1) * base.q_ankle) * 180 / M_PI,
       base.sole_points, base.sole_points == 1 ? "" : "s", base.contact_share,
       base.stiction == SPR_BIOBIPED_STICTION_POINT ? "contact point" : "foot", base.kp_joint, base.kd_joint,
-      base.bsea_ratio, spr_integrator_name(integ.integrator),
+      base.bsea_ratio, spr_backend_name(base.backend), spr_integrator_name(integ.integrator),
       spr_integrator_adaptive(integ.integrator) ? "output period" : "step", integ.dt);
   if (spr_integrator_adaptive(integ.integrator)) printf(", rtol %g, atol %g", integ.rtol, integ.atol);
   printf(".\n");
@@ -570,7 +571,8 @@ int study_seed003(int argc, char** argv) {
   snprintf(path, sizeof path, "%s/runs.db", dir);
   Sweep sw;
   Plan* plan = calloc(1, sizeof *plan);
-  if (!plan || sweep_define(&sw, "study seed003", path, 11, kParams, 0, NULL, err, sizeof err)) {
+  const char* const shared[2] = {"--backend", spr_backend_name(base.backend)}; // the cache's identity
+  if (!plan || sweep_define(&sw, "study seed003", path, 11, kParams, 2, shared, err, sizeof err)) {
     cli_error("%s", plan ? err : "out of memory");
     free(plan);
     return CLI_FAIL;
@@ -625,6 +627,7 @@ int study_seed003(int argc, char** argv) {
   // the document is built as the tables print, and written at the end
   cJSON* doc = cJSON_CreateObject();
   sj_add_str(doc, "study", "seed003");
+  sj_add_str(doc, "backend", spr_backend_name(base.backend));
   sj_add_num_digits(doc, "mass_scale", base.mass_scale, 6);
   sj_add_num_digits(doc, "contact_share", base.contact_share, 6);
   cJSON* cases = sj_add_arr(doc, "cases");

@@ -208,6 +208,7 @@ int study_seed003_damping(const sprBioBipedParams* base, const char* dir) {
       "spring damping fitted on one case, tested on the held-out ones (15 cm; rebound metrics; lossless otherwise)\n");
   cJSON* doc = cJSON_CreateObject();
   sj_add_str(doc, "study", "seed003");
+  sj_add_str(doc, "backend", spr_backend_name(base->backend));
   cJSON* js = sj_add_arr(doc, "damping");
   int rc = CLI_OK;
   // the constant damping c fitted on each set alone first: the evidence for lambda (its ratio

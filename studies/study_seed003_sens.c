@@ -303,7 +303,8 @@ int study_seed003_sensitivity(const sprBioBipedParams* base, const char* dir, co
   static const char* const kParams[6] = {"choice", "value", "run", "mass_scale", "contact_share", "model"};
   Sweep sw;
   SPlan* pl = calloc(1, sizeof *pl);
-  if (!pl || sweep_define(&sw, "study seed003 --sensitivity", path, 6, kParams, 0, NULL, err, sizeof err)) {
+  const char* const shared[2] = {"--backend", spr_backend_name(base->backend)}; // the cache's identity
+  if (!pl || sweep_define(&sw, "study seed003 --sensitivity", path, 6, kParams, 2, shared, err, sizeof err)) {
     cli_error("%s", pl ? err : "out of memory");
     free(pl);
     return CLI_FAIL;

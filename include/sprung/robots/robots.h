@@ -94,6 +94,9 @@ typedef struct sprBioBipedParams {
   /// b-SEA robot: per-joint stiffness hip, knee, ankle (N m/rad, before stiffness_scale); 0: bsea_k.
   /// Seed 003 section IV's b-SEA robot "with the parameters of Set 2" is {87, 56, 56}.
   double bsea_joint_k[3];
+  /// The dynamics backend of every model built from these parameters (the drop, the critical-height
+  /// trials, the calibration): SPR_BACKEND_BULLET (default) or SPR_BACKEND_NATIVE (sprOptions.backend).
+  sprBackendType backend;
 } sprBioBipedParams;
 
 /// Names the builder used (joints: hip_l, knee_l, ankle_l, hip_r, ...; root "guide").

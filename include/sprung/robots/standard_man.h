@@ -180,6 +180,7 @@ typedef struct sprStandardManParams {
   ///@{
   double rtol, atol; ///< adaptive integrators' tolerances (1e-6, 1e-8; see sprOptions)
   ///@}
+  sprBackendType backend; ///< dynamics backend: SPR_BACKEND_BULLET (default) or SPR_BACKEND_NATIVE (sprOptions)
   // ---- torque input, joint stops and damping, K1's travel (seed 001 leaves them open; the
   // defaults and why: docs/guide/robots.md, "Torque input" and "The compliant element")
   sprSmTorqueMode torque_mode; ///< torque drive: SPR_SM_TORQUE_PD (default) or SPR_SM_TORQUE_REPLAY

@@ -43,6 +43,7 @@ typedef struct sprOlasatBipedParams {
   double point_inertia;   ///< kg m^2 given to the two point masses (a body needs one; 1e-9)
   double dt;              ///< s, RK4 step (1e-4)
   double t_max;           ///< s, longest stance (3)
+  sprBackendType backend; ///< dynamics backend (SPR_BACKEND_BULLET; SPR_BACKEND_NATIVE: see sprOptions)
 } sprOlasatBipedParams;
 
 /// The default parameters (the values in parentheses above).
@@ -168,6 +169,7 @@ typedef struct sprPendulumParams {
   ///@{
   double amp, freq; ///< rad, Hz, case 3 (0.35, 0.5)
   ///@}
+  sprBackendType backend; ///< dynamics backend of spr_pendulum_run (SPR_BACKEND_BULLET; see sprOptions)
 } sprPendulumParams;
 
 /// The default parameters (the values in parentheses above).
@@ -248,8 +250,9 @@ typedef struct sprRockerParams {
   ///@{
   double m_foot, foot_com, foot_inertia; ///< kg, m ahead of the heel, kg m^2 (small: the paper's feet are massless)
   ///@}
-  double dt;    ///< s, RK4 step (2e-4)
-  double t_max; ///< s, longest step (2)
+  double dt;              ///< s, RK4 step (2e-4)
+  double t_max;           ///< s, longest step (2)
+  sprBackendType backend; ///< dynamics backend (SPR_BACKEND_BULLET; SPR_BACKEND_NATIVE: see sprOptions)
 } sprRockerParams;
 
 /// The default parameters (the values in parentheses above).

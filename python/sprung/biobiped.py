@@ -12,18 +12,28 @@ def variants():
     return ["stiff", "bsea", "biobiped1"]
 
 
-def _params(variant, height, stiffness_scale, tendon_set, overrides):
+def _backend(name):
+    """The sprBackendType of 'bullet' or 'native'."""
+    from . import Error
+    b = ffi.new("sprBackendType*")
+    if not isinstance(name, str) or lib.spr_backend_from_name(name.encode(), b) != lib.SPR_OK:
+        raise Error("unknown backend %r (known: bullet, native)" % (name,))
+    return b[0]
+
+
+def _params(variant, height, stiffness_scale, tendon_set, overrides, backend="bullet"):
     from . import Error
     v = ffi.new("sprBioBipedVariant*")
     if lib.spr_biobiped_variant(variant.encode(), v) != lib.SPR_OK:
         raise Error("unknown BioBiped variant '%s' (%s)" % (variant, ", ".join(variants())))
     p = ffi.new("sprBioBipedParams*", lib.spr_biobiped_default(v[0]))
+    p.backend = _backend(backend)
     if height is not None:
         p.height = float(height)
     p.stiffness_scale = float(stiffness_scale)
     p.tendon_set = int(tendon_set)
     for k, val in overrides.items():
-        if not hasattr(p, k) or k in ("variant", "contact"):
+        if not hasattr(p, k) or k in ("variant", "contact", "backend"):
             raise Error("drop: unknown robot parameter '%s'" % k)
         if k in _CHOICES:
             _set_choice(p, k, val)
@@ -66,16 +76,18 @@ def _set_choice(p, k, val):
         setattr(p, k, out[0])
 
 
-def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3.0, critical=False, **params):
+def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3.0, critical=False, backend="bullet",
+         **params):
     """Drop the robot from `height` (m, lowest foot point above the ground) and measure it.
     Returns a dict with the keys of `sprung drop --json`; critical=True adds critical_height (m).
+    backend: the dynamics backend, 'bullet' (default) or 'native' (`sprung drop --backend`).
     Extra keywords override fields of sprBioBipedParams: numbers (mass_scale=0.6), counts
     (sole_points=2), the per-joint b-SEA stiffnesses as a sequence (bsea_joint_k=(87, 56, 56):
     hip, knee, ankle, N m/rad) and the named choices (posture="flat", stiction="foot",
     segments="light-legs"). Ctrl-C raises KeyboardInterrupt at once (the run itself, which
     cannot be stopped, ends in the background)."""
     from . import Error, _interruptible
-    p = _params(variant, height, stiffness_scale, tendon_set, params)
+    p = _params(variant, height, stiffness_scale, tendon_set, params, backend)
     o = ffi.new("sprDropOptions*", lib.spr_drop_options_default())
     o.t_max = float(t_max)
     r = ffi.new("sprDropResult*")
@@ -94,11 +106,13 @@ def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3
     return json.loads(ffi.string(buf).decode())
 
 
-def critical_height(variant="stiff", stiffness_scale=1.0, tendon_set=1, limit=None, lo=0.01, hi=2.0, tol=0.005):
+def critical_height(variant="stiff", stiffness_scale=1.0, tendon_set=1, limit=None, lo=0.01, hi=2.0, tol=0.005,
+                    backend="bullet"):
     """Largest drop height (m) at which no gearbox peak exceeds `limit` (N m; default the
-    robot's short-term limit), by bisection to tol. Ctrl-C raises KeyboardInterrupt at once."""
+    robot's short-term limit), by bisection to tol; backend 'bullet' (default) or 'native'.
+    Ctrl-C raises KeyboardInterrupt at once."""
     from . import Error, _interruptible
-    p = _params(variant, None, stiffness_scale, tendon_set, {})
+    p = _params(variant, None, stiffness_scale, tendon_set, {}, backend)
     h = ffi.new("double*")
     err = ffi.new("char[]", 1024)
     if _interruptible(lib.spr_biobiped_critical_height, p, p.limit if limit is None else float(limit), lo, hi, tol,

@@ -8,12 +8,15 @@ __all__ = ["walk"]
 
 
 def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc", duration=10.0, damping=None,
-         segments="winter", dt=None, data_dir=None):
-    """Run the standard man and measure it (dict with the keys of `sprung walk --json`).
+         segments="winter", dt=None, data_dir=None, backend="bullet"):
+    """Run the standard man and measure it (dict with the keys of `sprung walk --json`);
+    backend: the dynamics backend, 'bullet' (default) or 'native' (`sprung walk --backend`).
     Ctrl-C raises KeyboardInterrupt at once (the run itself, which cannot be stopped, ends in
     the background)."""
     from . import Error, _interruptible
+    from .biobiped import _backend
     p = ffi.new("sprStandardManParams*", lib.spr_standard_man_default())
+    p.backend = _backend(backend)
     err = ffi.new("char[]", 1024)
     g = ffi.new("sprGait*")
     if lib.spr_gait_from_name(gait.encode(), g) != lib.SPR_OK:

@@ -211,6 +211,24 @@ def test_drop_choices_are_the_cli_options():
     assert py == cli
 
 
+@pytest.mark.skipif(not CLI, reason="needs the sprung CLI (SPRUNG_CLI)")
+def test_backend_is_the_cli_option():
+    # backend= builds the robot on the native backend exactly as `--backend native` does; the two
+    # backends agree to round-off (tests/test_backends.c), not bit for bit
+    py = sprung.biobiped.drop(variant="stiff", height=0.1, t_max=0.6, backend="native")
+    cli = json.loads(subprocess.run([CLI, "drop", "--variant", "stiff", "--height", "0.1", "--t-max", "0.6",
+                                     "--backend", "native", "--json"], check=True, capture_output=True,
+                                    text=True).stdout)
+    assert py == cli and py["backend"] == "native"
+    bullet = sprung.biobiped.drop(variant="stiff", height=0.1, t_max=0.6)
+    assert bullet["backend"] == "bullet"
+    assert abs(py["peak_grf"] - bullet["peak_grf"]) <= 1e-6 * bullet["peak_grf"]
+    walk = sprung.walk(duration=0.2, backend="native")
+    assert walk["backend"] == "native"
+    with pytest.raises(sprung.Error, match="backend"):
+        sprung.biobiped.drop(variant="stiff", height=0.1, t_max=0.1, backend="ode")
+
+
 def test_drop_per_joint_bsea_stiffness():
     base = sprung.biobiped.drop(variant="bsea", height=0.1, t_max=0.6)
     # the per-joint stiffnesses at the common value are the common value (0 there means bsea_k)

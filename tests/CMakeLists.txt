@@ -157,6 +157,17 @@ set_tests_properties(cli_study_walkers PROPERTIES LABELS "slow;cli" TIMEOUT 180)
 add_test(NAME study_docs_numbers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_numbers_test.sh $<TARGET_FILE:sprung_cli>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_docs_numbers PROPERTIES LABELS "slow;cli" TIMEOUT 400)
+# --backend on drop --variant, walk and the studies (quick); seed003 and seed001 on both backends:
+# every tabulated metric within 0.1 %, every finding's status the same
+add_test(NAME backends_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
+         ${PROJECT_SOURCE_DIR} quick)
+set_tests_properties(backends_cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)
+add_test(NAME backends_seed003 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
+         ${PROJECT_SOURCE_DIR} seed003)
+set_tests_properties(backends_seed003 PROPERTIES LABELS "slow;cli;validation" TIMEOUT 300)
+add_test(NAME backends_seed001 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
+         ${PROJECT_SOURCE_DIR} seed001)
+set_tests_properties(backends_seed001 PROPERTIES LABELS "slow;cli;validation" TIMEOUT 2400)
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "unit;cli" TIMEOUT 120)

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""sprung tests — test_backends_studies.py: one study run on the Bullet and on the native backend
+gives the same tables and verdicts. The backends solve the same equations (tests/test_backends.c:
+accelerations agree to ~1e-13), so the independent computation here is the other backend.
+
+usage: test_backends_studies.py STUDY BULLET_DIR NATIVE_DIR
+
+Checks: each JSON names its backend; every tabulated metric agrees within 0.1 % (both NaN counts
+as agreeing; |x| < 1e-9 compares absolutely): seed003's tables (the `sprung` column of
+seed003_tables.csv), seed001's runs (every metric column of seed001_runs.csv but the wall time
+per step and the motion input's tracking error, which is round-off by definition); every finding
+has the same status; seed003's critical heights agree within 0.1 % and each case has as many
+bounces."""
+import csv
+import json
+import math
+import sys
+
+REL = 1e-3  # 0.1 %
+
+TABLES = {"seed003": ("seed003.json", "seed003_tables.csv", ("table", "case", "bounce", "metric")),
+          "seed001": ("seed001.json", "seed001_runs.csv", ("group", "gait", "model", "compliance", "stiffness",
+                                                           "contact_k", "mode"))}
+NOT_COMPARED = ("us_per_step", "tracking_error")
+
+
+def long_rows(rows, key_cols):
+    """The rows as (key, value) pairs: seed003's CSV is already long; seed001's has a metric per column."""
+    if "sprung" in rows[0]:
+        return [(tuple(r[c] for c in key_cols), r["sprung"]) for r in rows]
+    return [(tuple(r[c] for c in key_cols) + (m,), r[m]) for r in rows for m in r
+            if m not in key_cols and m not in NOT_COMPARED]
+
+
+def close(a, b):
+    if math.isnan(a) or math.isnan(b):
+        return math.isnan(a) and math.isnan(b)
+    return abs(a - b) <= REL * max(abs(a), abs(b)) or abs(a - b) < 1e-9
+
+
+def main():
+    study, dir_b, dir_n = sys.argv[1:4]
+    js_name, csv_name, key_cols = TABLES[study]
+    fails = []
+    jb, jn = (json.load(open("%s/%s" % (d, js_name))) for d in (dir_b, dir_n))
+    for j, want in ((jb, "bullet"), (jn, "native")):
+        if j.get("backend") != want:
+            fails.append("%s names backend %r, expected %r" % (js_name, j.get("backend"), want))
+
+    rb, rn = (long_rows(list(csv.DictReader(open("%s/%s" % (d, csv_name)))), key_cols) for d in (dir_b, dir_n))
+    if len(rb) != len(rn) or not rb:
+        fails.append("%s: %d values on bullet, %d on native" % (csv_name, len(rb), len(rn)))
+    worst = (0.0, None)
+    for (kx, x), (ky, y) in zip(rb, rn):
+        if kx != ky:
+            fails.append("%s: row %s on bullet is %s on native" % (csv_name, kx, ky))
+            continue
+        a, b = float(x or "nan"), float(y or "nan")
+        if not close(a, b):
+            fails.append("%s %s: bullet %.9g, native %.9g (%.3g %%)" % (csv_name, " ".join(kx), a, b,
+                                                                         100 * abs(a - b) / max(abs(a), abs(b))))
+        elif a == a and a != b:
+            worst = max(worst, (abs(a - b) / max(abs(a), abs(b)), "%s: %.9g / %.9g" % (" ".join(kx), a, b)))
+
+    fb, fn = ({f["finding"]: f["status"] for f in j["findings"]} for j in (jb, jn))
+    if set(fb) != set(fn) or not fb:
+        fails.append("the findings differ: %s" % sorted(set(fb) ^ set(fn)))
+    for k in fb:
+        if k in fn and fb[k] != fn[k]:
+            fails.append("finding '%s': %s on bullet, %s on native" % (k, fb[k], fn[k]))
+
+    if study == "seed003":
+        for k, v in jb["critical_height"].items():
+            if not close(v, jn["critical_height"].get(k, math.nan)):
+                fails.append("critical height %s: bullet %.6g m, native %.6g m" % (k, v, jn["critical_height"].get(k)))
+        for cb, cn in zip(jb["cases"], jn["cases"]):
+            if cb["case"] != cn["case"] or cb["bounces"] != cn["bounces"]:
+                fails.append("case %s: %s bounces on bullet, %s on native" % (cb["case"], cb["bounces"], cn["bounces"]))
+
+    for f in fails:
+        print("FAIL:", f)
+    print("%s: %d tabulated metrics, %d findings; largest difference %.2g %% (%s)" %
+          (study, len(rb), len(fb), 100 * worst[0], worst[1]))
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -158,7 +158,8 @@ add_test(NAME study_docs_numbers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_number
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_docs_numbers PROPERTIES LABELS "slow;cli" TIMEOUT 400)
 # --backend on drop --variant, walk and the studies (quick); seed003 and seed001 on both backends:
-# every tabulated metric within 0.1 %, every finding's status the same
+# every finding's status the same, seed003's tabulated metrics within 0.1 % (seed001's 10 s walks
+# are ill-conditioned: a 1e-9 change of the step moves them as much as the backend does)
 add_test(NAME backends_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
          ${PROJECT_SOURCE_DIR} quick)
 set_tests_properties(backends_cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)

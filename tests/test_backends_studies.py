@@ -5,12 +5,17 @@ accelerations agree to ~1e-13), so the independent computation here is the other
 
 usage: test_backends_studies.py STUDY BULLET_DIR NATIVE_DIR
 
-Checks: each JSON names its backend; every tabulated metric agrees within 0.1 % (both NaN counts
-as agreeing; |x| < 1e-9 compares absolutely): seed003's tables (the `sprung` column of
-seed003_tables.csv), seed001's runs (every metric column of seed001_runs.csv but the wall time
-per step and the motion input's tracking error, which is round-off by definition); every finding
-has the same status; seed003's critical heights agree within 0.1 % and each case has as many
-bounces."""
+Checks: each JSON names its backend; every finding has the same status; seed003: every tabulated
+metric (the `sprung` column of seed003_tables.csv) within 0.1 % (both NaN counts as agreeing;
+|x| < 1e-9 compares absolutely), the critical heights within 0.1 % and as many bounces per case.
+
+seed001's run metrics (seed001_runs.csv) are compared and summarised but not asserted: its 10 s
+walks at a fixed Euler step are ill-conditioned. On one backend, a change of the step by 1e-9 of
+itself moves the rigid walk's torque-input knee impact torque from 245.5 to 215.5 N m and its
+heel peak from 1006 to 571 N, as much as the change of backend does (245.5 -> 214.8 N m,
+1006 -> 548 N); and the standard man starts with its lowest sphere at depth 0, whose round-off
+sign (bullet +1.0e-16 m, native -8.7e-18 m) decides whether that contact acts at t = 0. Its
+findings carry margins against such round-off, and those are asserted."""
 import csv
 import json
 import math
@@ -18,6 +23,7 @@ import sys
 
 REL = 1e-3  # 0.1 %
 
+ASSERT_METRICS = {"seed003": True, "seed001": False}
 TABLES = {"seed003": ("seed003.json", "seed003_tables.csv", ("table", "case", "bounce", "metric")),
           "seed001": ("seed001.json", "seed001_runs.csv", ("group", "gait", "model", "compliance", "stiffness",
                                                            "contact_k", "mode"))}
@@ -51,16 +57,25 @@ def main():
     if len(rb) != len(rn) or not rb:
         fails.append("%s: %d values on bullet, %d on native" % (csv_name, len(rb), len(rn)))
     worst = (0.0, None)
+    off = []  # (relative difference, text) beyond 0.1 %
     for (kx, x), (ky, y) in zip(rb, rn):
         if kx != ky:
             fails.append("%s: row %s on bullet is %s on native" % (csv_name, kx, ky))
             continue
         a, b = float(x or "nan"), float(y or "nan")
         if not close(a, b):
-            fails.append("%s %s: bullet %.9g, native %.9g (%.3g %%)" % (csv_name, " ".join(kx), a, b,
-                                                                         100 * abs(a - b) / max(abs(a), abs(b))))
+            rel = abs(a - b) / max(abs(a), abs(b)) if a == a and b == b else math.inf
+            off.append((rel, "%s %s: bullet %.9g, native %.9g (%.3g %%)" % (csv_name, " ".join(kx), a, b, 100 * rel)))
         elif a == a and a != b:
             worst = max(worst, (abs(a - b) / max(abs(a), abs(b)), "%s: %.9g / %.9g" % (" ".join(kx), a, b)))
+
+    if ASSERT_METRICS[study]:
+        fails += [t for _, t in off]
+    elif off:
+        off.sort(reverse=True)
+        print("not asserted (ill-conditioned, see this script's header): %d of %d metrics differ by more than 0.1 %%; the largest:" % (len(off), len(rb)))
+        for _, t in off[:5]:
+            print("  " + t)
 
     fb, fn = ({f["finding"]: f["status"] for f in j["findings"]} for j in (jb, jn))
     if set(fb) != set(fn) or not fb:
@@ -79,8 +94,8 @@ def main():
 
     for f in fails:
         print("FAIL:", f)
-    print("%s: %d tabulated metrics, %d findings; largest difference %.2g %% (%s)" %
-          (study, len(rb), len(fb), 100 * worst[0], worst[1]))
+    print("%s: %d tabulated metrics (%d within 0.1 %%), %d findings; largest difference within 0.1 %%: %.2g %% (%s)" %
+          (study, len(rb), len(rb) - len(off), len(fb), 100 * worst[0], worst[1]))
     return 1 if fails else 0
 
 

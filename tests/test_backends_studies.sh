@@ -3,8 +3,9 @@
 # usage: test_backends_studies.sh SPRUNG_BINARY SOURCE_DIR quick|STUDY...
 #   quick   the option on drop --variant, walk and every study: parsed, refused when unknown,
 #           named in the output and the JSON (seconds)
-#   STUDY   (seed003, seed001) the whole study on both backends: every tabulated metric within
-#           0.1 % and every finding's status the same (tests/test_backends_studies.py)
+#   STUDY   (seed003, seed001) the whole study on both backends: every finding's status the
+#           same; seed003's tabulated metrics within 0.1 % (seed001's are ill-conditioned and
+#           only summarised: tests/test_backends_studies.py says why)
 set -u
 bin=$1
 src=$2

@@ -73,6 +73,13 @@ struct sprSundials {
   double* cy;
   double ct;
   int cache_ok;
+  // the root functions' values at the last right-hand side's (gt, gy). The rootfinder checks
+  // each internal step's end, where dopri5's last stage was evaluated at the same state bit for
+  // bit, but the outputs in between have moved the data elsewhere: without these that check
+  // costs a whole evaluation, about one in nine of a drop's
+  double *gy, *gval;
+  double gt;
+  int g_ok;
   // callback context
   const sprModel* m;
   sprData* d;
@@ -177,6 +184,8 @@ static void component_name(const sprModel* m, int i, char* out, size_t n) {
 
 // ---------------------------------------------------------------- callbacks
 
+static void root_values(const sprSundials* S, double* g);
+
 // make the data's evaluation belong to (t, y), without contact transitions
 static int eval_at(sprSundials* S, double t, const double* y) {
   if (S->cache_ok && t == S->ct && memcmp(y, S->cy, (size_t)S->n * sizeof(double)) == 0) return 0;
@@ -202,6 +211,12 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void* user) {
   const double* y = N_VGetArrayPointer(yv);
   double* yd = N_VGetArrayPointer(ydv);
   if (eval_at(S, t, y)) return -1;
+  if (S->nroot) {
+    root_values(S, S->gval);
+    memcpy(S->gy, y, (size_t)S->n * sizeof(double));
+    S->gt = t;
+    S->g_ok = 1;
+  }
   // coordinate rates: qd (as evaluated: prescribed joints follow their trajectory), and for a
   // floating root the origin velocity and dq/dt = 1/2 (0, w) * q with w in the world frame
   int k0 = 0, j0 = 0;
@@ -268,11 +283,10 @@ static int jacobian(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void* 
   return 0;
 }
 
-static int roots(sunrealtype t, N_Vector yv, sunrealtype* g, void* user) {
-  sprSundials* S = user;
+// the root functions of the data's evaluation
+static void root_values(const sprSundials* S, double* g) {
   const sprModel* m = S->m;
   const sprData* d = S->d;
-  if (eval_at(S, t, N_VGetArrayPointer(yv))) return -1;
   for (int i = 0; i < S->nroot; i++) {
     const int k = S->root_index[i];
     switch (S->root_kind[i]) {
@@ -282,6 +296,17 @@ static int roots(sunrealtype t, N_Vector yv, sunrealtype* g, void* user) {
       default: g[i] = m->jnt_range[2 * k + 1] - d->q[m->jnt_qadr[k]]; break;
     }
   }
+}
+
+static int roots(sunrealtype t, N_Vector yv, sunrealtype* g, void* user) {
+  sprSundials* S = user;
+  const double* y = N_VGetArrayPointer(yv);
+  if (S->g_ok && t == S->gt && memcmp(y, S->gy, (size_t)S->n * sizeof(double)) == 0) {
+    memcpy(g, S->gval, (size_t)S->nroot * sizeof(double));
+    return 0;
+  }
+  if (eval_at(S, t, y)) return -1;
+  root_values(S, g);
   return 0;
 }
 
@@ -312,6 +337,8 @@ void spr__sundials_free(sprSundials* S) {
   free(S->mode);
   free(S->rec);
   free(S->cy);
+  free(S->gy);
+  free(S->gval);
   free(S);
 }
 
@@ -333,7 +360,10 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
   S->mode = calloc(nc, sizeof(int));
   S->rec = calloc((size_t)S->nrec, sizeof(double));
   S->cy = calloc((size_t)S->n, sizeof(double));
-  if (!S->root_kind || !S->root_index || !S->rootsfound || !S->mode || !S->rec || !S->cy) goto nomem;
+  S->gy = calloc((size_t)S->n, sizeof(double));
+  S->gval = calloc(nr, sizeof(double));
+  if (!S->root_kind || !S->root_index || !S->rootsfound || !S->mode || !S->rec || !S->cy || !S->gy || !S->gval)
+    goto nomem;
   int r = 0;
   for (int c = 0; c < m->ncontact; c++) {
     S->root_kind[r] = ROOT_DEPTH;
@@ -456,7 +486,7 @@ void spr__sundials_record(const sprModel* m, sprData* d) {
 static int restart(sprSundials* S, const sprModel* m, sprData* d, double h0) {
   pack(m, d, N_VGetArrayPointer(S->y));
   S->ninit++;
-  S->cache_ok = 0;
+  S->cache_ok = S->g_ok = 0;
   int fail;
   if (S->kind == SPR_INTEGRATOR_BDF) {
     fail = CVodeReInit(S->mem, d->time, S->y);
@@ -564,7 +594,7 @@ sprStatus spr__sundials_step(const sprModel* m, sprData* d, double h) {
   sprSundials* S = p->sun;
   S->m = m;
   S->d = d;
-  S->cache_ok = 0;
+  S->cache_ok = 0; // the root values stay: a changed input or state restarts the solver, which drops them
   S->rhs_status = SPR_OK;
   S->msg[0] = 0;
   const double tout = d->time + h;

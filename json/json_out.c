@@ -20,26 +20,34 @@ void sj_num_text(double v, char* buf) {
   // %.17g always does. More digits never read back worse (the p + 1 digit rounding is at least
   // as near), and the doubles that read back form an interval symmetric about v except at a
   // power of two (the gap below is half the gap above): there the digits are tried one by one,
-  // elsewhere by bisection, which finds the same count in 4 tries instead of up to 12.
+  // elsewhere by bisection.
   int e;
   if (frexp(v, &e) == 0.5 || frexp(v, &e) == -0.5) {
     for (int p = 6; p <= 17; p++)
       if (reads_back(v, p, buf)) return;
     return;
   }
-  int lo = 6, hi = 17, have = 0; // have: buf holds the text of hi
+  // A computed double mostly needs 16 or 17 digits: try those first (two tries instead of four),
+  // and bisect below 16 only for the ones 15 digits already give
   char t[SJ_NUM_MAX];
+  if (!reads_back(v, 16, t)) {
+    reads_back(v, 17, buf);
+    return;
+  }
+  if (!reads_back(v, 15, buf)) {
+    memcpy(buf, t, SJ_NUM_MAX);
+    return;
+  }
+  int lo = 6, hi = 15; // buf holds the text of hi
   while (lo < hi) {
     int mid = (lo + hi) / 2;
     if (reads_back(v, mid, t)) {
       hi = mid;
       memcpy(buf, t, SJ_NUM_MAX);
-      have = 1;
     } else {
       lo = mid + 1;
     }
   }
-  if (!have) reads_back(v, 17, buf);
 }
 
 cJSON* sj_num(double v) {

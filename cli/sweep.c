@@ -1527,6 +1527,13 @@ int sweep_execute(const Sweep* sw, SweepDb* db, SweepExec* x, char* err, size_t 
     if (done != 1) p.pending[p.npending++] = i;
     x->stale += done == 2;
   }
+  if (sw->cost) // costliest first, stable (insertion: the studies' sweeps are small)
+    for (int a = 1; a < p.npending; a++) {
+      const int k = p.pending[a];
+      int b = a;
+      for (; b > 0 && sw->cost[p.pending[b - 1]] < sw->cost[k]; b--) p.pending[b] = p.pending[b - 1];
+      p.pending[b] = k;
+    }
   pthread_mutex_init(&p.lock, NULL);
   sweep_progress_start(&p.progress, sw->npoint, sw->npoint - p.npending);
   int jobs = x->jobs < 1 ? 1 : x->jobs > 1024 ? 1024 : x->jobs;

@@ -67,6 +67,8 @@ typedef struct Sweep {
   char** point_values; // npoint x nparam option texts (row-major)
   int point_cap;       // sweep_add_point: rows allocated
   int own_values;      // the texts in point_values are the sweep's own (freed with it)
+  const double* cost;  // NULL, or (npoint) each point's expected cost: sweep_execute starts the
+                       // costliest first (ties in order), so the longest do not end the run alone
 } Sweep;
 
 /// Read and check a spec: unknown keys, empty ranges, bad designs are errors naming the key.

@@ -601,6 +601,11 @@ int study_seed003(int argc, char** argv) {
     free(plan);
     return CLI_FAIL;
   }
+  // the critical-height searches (eight or nine drops each) are the longest points: first, so
+  // that on a few threads they do not end the run alone (2.8 s -> 2.4 s on 2 threads)
+  double cost[sizeof plan->pt / sizeof plan->pt[0]];
+  for (int i = 0; i < sw.npoint; i++) cost[i] = plan->pt[i].kind == P_CRITICAL ? 4 : 1;
+  sw.cost = cost;
   SweepDb* db = NULL;
   SweepExec x;
   if (study_db_run(&sw, fresh, jobs, run_point, plan, &db, &x)) {

@@ -11,11 +11,12 @@ metric (the `sprung` column of seed003_tables.csv) within 0.1 % (both NaN counts
 
 seed001's run metrics (seed001_runs.csv) are compared and summarised but not asserted: its 10 s
 walks at a fixed Euler step are ill-conditioned. On one backend, a change of the step by 1e-9 of
-itself moves the rigid walk's torque-input knee impact torque from 245.5 to 215.5 N m and its
-heel peak from 1006 to 571 N, as much as the change of backend does (245.5 -> 214.8 N m,
-1006 -> 548 N); and the standard man starts with its lowest sphere at depth 0, whose round-off
-sign (bullet +1.0e-16 m, native -8.7e-18 m) decides whether that contact acts at t = 0. Its
-findings carry margins against such round-off, and those are asserted."""
+itself moves the rigid walk's torque-input knee impact torque (`sprung walk --mode torque
+--torque-mode feedback --pd-kp 5000,5000,1500 --pd-kd 150,100,30`, the study's drive) from 511.6
+to 465.8 N m, as much as the change of backend does (553.6 N m); and the standard man starts with
+its lowest sphere at depth 0, whose round-off sign (bullet +7.5e-17 m, native -8.7e-18 m) decides
+whether that contact acts at t = 0 (52 N or none). Its findings carry margins against such
+round-off, and those are asserted."""
 import csv
 import json
 import math

@@ -28,6 +28,7 @@ option(SPRUNG_TSAN "Build with ThreadSanitizer (the thread tests)" OFF)
 option(SPRUNG_FUZZ "Build the libFuzzer targets (tests/fuzz/; needs clang)" OFF)
 option(SPRUNG_WERROR "Treat the project's own warnings as errors (-Werror; CI turns it on)" OFF)
 option(SPRUNG_BUILD_TESTS "Build the cmocka test suites" ${PROJECT_IS_TOP_LEVEL})
+option(SPRUNG_LONG_TESTS "Also register the tests that take minutes each (seed001 on both backends)" OFF)
 option(SPRUNG_BUILD_BENCH "Build the benchmarks (needs MuJoCo for the comparisons)" ${PROJECT_IS_TOP_LEVEL})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

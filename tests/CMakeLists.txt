@@ -166,9 +166,13 @@ set_tests_properties(backends_cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 add_test(NAME backends_seed003 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
          ${PROJECT_SOURCE_DIR} seed003)
 set_tests_properties(backends_seed003 PROPERTIES LABELS "slow;cli;validation" TIMEOUT 300)
-add_test(NAME backends_seed001 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
-         ${PROJECT_SOURCE_DIR} seed001)
-set_tests_properties(backends_seed001 PROPERTIES LABELS "slow;cli;validation" TIMEOUT 2400)
+# seed001 on both backends takes 3 to 7 minutes of two cores: outside the default run
+# (-DSPRUNG_LONG_TESTS=ON adds it)
+if(SPRUNG_LONG_TESTS)
+  add_test(NAME backends_seed001 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_backends_studies.sh $<TARGET_FILE:sprung_cli>
+           ${PROJECT_SOURCE_DIR} seed001)
+  set_tests_properties(backends_seed001 PROPERTIES LABELS "slow;cli;validation" TIMEOUT 2400)
+endif()
 # `sprung walk` and `sprung study seed001`
 add_test(NAME cli_walk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_walk_test.sh $<TARGET_FILE:sprung_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_walk PROPERTIES LABELS "unit;cli" TIMEOUT 120)

@@ -19,7 +19,7 @@ static int grow(DropRecord* r) {
   return cli_columns_grow(cols, ncol, r->n, &r->cap);
 }
 
-void drop_record_hook(const sprModel* m, sprData* d, void* user) {
+int drop_record_hook(const sprModel* m, sprData* d, void* user) {
   DropRecord* r = user;
   if (!r->ready) {
     static const char* const jn[3] = {"hip_l", "knee_l", "ankle_l"};
@@ -43,11 +43,11 @@ void drop_record_hook(const sprModel* m, sprData* d, void* user) {
   spr_energy(m, d, &en);
   r->e_peak = fmax(r->e_peak, fabs(en.kinetic) + fabs(en.elastic) + fabs(en.gravity));
   if (!(fabs(en.residual) <= r->e_worst)) r->e_worst = fabs(en.residual); // NaN sticks
-  if (r->k++ % r->every) return;
+  if (r->k++ % r->every) return 0;
   if (r->trace && spr_trace_write(r->trace, m, d) != SPR_OK) r->failed = 1;
   if (grow(r)) {
     r->failed = 1;
-    return;
+    return 0;
   }
   double F[3];
   spr_ground_reaction(m, d, SPR_NONE, F, NULL);
@@ -62,6 +62,7 @@ void drop_record_hook(const sprModel* m, sprData* d, void* user) {
     r->q_set[g][i] = r->target[g];
   }
   r->grf[i] = F[2];
+  return 0;
 }
 
 void drop_record_free(DropRecord* r) {

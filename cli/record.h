@@ -21,7 +21,7 @@ typedef struct {
 } DropRecord;
 
 // a sprStepHook: pass a zeroed DropRecord with `every` set as user
-void drop_record_hook(const sprModel* m, sprData* d, void* user);
+int drop_record_hook(const sprModel* m, sprData* d, void* user);
 void drop_record_free(DropRecord* r);
 
 #endif

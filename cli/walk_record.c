@@ -23,9 +23,9 @@ static int grow(WalkRecord* r) {
   return cli_columns_grow(cols, ncol, r->n, &r->cap);
 }
 
-void walk_record_hook(const sprModel* m, sprData* d, void* user) {
+int walk_record_hook(const sprModel* m, sprData* d, void* user) {
   WalkRecord* r = user;
-  if (r->failed) return;
+  if (r->failed) return 0;
   if (!r->ready) {
     for (int k = 0; k < 3; k++) {
       int j = spr_joint_id(m, spr_standard_man_joint(0, k));
@@ -49,7 +49,7 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
       r->trace = spr_trace_open_opt(m, r->trace_path, r->trace_flags, r->err, sizeof r->err);
       if (!r->trace) {
         r->failed = 1;
-        return;
+        return 0;
       }
     }
     r->ready = 1;
@@ -59,11 +59,11 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
     snprintf(r->err, sizeof r->err, "writing %s failed", r->trace_path);
     r->failed = 1;
   }
-  if (step % r->every_rec) return;
+  if (step % r->every_rec) return 0;
   if (grow(r)) {
     snprintf(r->err, sizeof r->err, "out of memory");
     r->failed = 1;
-    return;
+    return 0;
   }
   int i = r->n++;
   double c[3], v[3], F[3];
@@ -83,6 +83,7 @@ void walk_record_hook(const sprModel* m, sprData* d, void* user) {
   }
   r->grf[i] = F[2];
   r->defl[i] = r->k1 >= 0 ? d->q[r->k1] : NAN;
+  return 0;
 }
 
 void walk_record_free(WalkRecord* r) {

@@ -30,7 +30,7 @@ typedef struct {
 } WalkRecord;
 
 // a sprStepHook: pass a zeroed WalkRecord (every_s, trace_path, ref set as wished) as user
-void walk_record_hook(const sprModel* m, sprData* d, void* user);
+int walk_record_hook(const sprModel* m, sprData* d, void* user);
 void walk_record_free(WalkRecord* r);
 // moving average of y over a window of w samples (centred), written to out (n)
 void walk_moving_average(const double* y, int n, int w, double* out);

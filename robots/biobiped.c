@@ -498,6 +498,12 @@ sprDropOptions spr_drop_options_default(void) {
   return o;
 }
 
+// a step hook asked to stop (sprStepHook): the run ends there, and not as a success
+static sprStatus hook_stopped(const sprData* d, char* err, size_t errsz) {
+  snprintf(err, errsz, "stopped by the step hook at t = %.6g s", d->time);
+  return SPR_ERR_IO;
+}
+
 sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* opt, sprDropResult* out, char* err,
                             size_t errsz) {
   if (!p || !out) return SPR_ERR_INVALID;
@@ -536,15 +542,18 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
     st = spr_drop_analyzer_set_criteria(an, &o.criteria, err, errsz);
   if (st == SPR_OK) {
     spr_drop_analyzer_step(an, m, d);
-    if (o.hook) o.hook(m, d, o.user);
-    while (d->time < o.t_max && !spr_drop_analyzer_settled(an)) {
+    if (o.hook && o.hook(m, d, o.user)) st = hook_stopped(d, err, errsz);
+    while (st == SPR_OK && d->time < o.t_max && !spr_drop_analyzer_settled(an)) {
       st = spr_step(m, d);
       if (st != SPR_OK) {
         snprintf(err, errsz, "%s", d->error);
         break;
       }
       spr_drop_analyzer_step(an, m, d);
-      if (o.hook) o.hook(m, d, o.user);
+      if (o.hook && o.hook(m, d, o.user)) {
+        st = hook_stopped(d, err, errsz);
+        break;
+      }
       if (spr_drop_analyzer_max_gearbox(an) > o.stop_above) break;
       if (o.stop_after_bounces > 0 && spr_drop_analyzer_bounces(an) >= o.stop_after_bounces) break;
     }

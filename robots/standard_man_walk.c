@@ -89,6 +89,12 @@ static void finish_impact(Foot* f, double skip, sprWalkResult* r) {
   f->t_td = -1;
 }
 
+// a step hook asked to stop (sprStepHook): the run ends there, and not as a success
+static sprStatus hook_stopped(const sprData* d, char* err, size_t errsz) {
+  snprintf(err, errsz, "stopped by the step hook at t = %.6g s", d->time);
+  return SPR_ERR_IO;
+}
+
 sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOptions* opt, sprWalkResult* out, char* err,
                                 size_t errsz) {
   if (!p || !out) {
@@ -264,7 +270,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   }
   spr_com(m, d, com, NULL);
   x0 = com[0];
-  if (o.hook) o.hook(m, d, o.user);
+  if (o.hook && o.hook(m, d, o.user)) {
+    st = hook_stopped(d, err, errsz);
+    goto done;
+  }
   const double t0w = wall_now();
   long n = 0;
   for (; n < nsteps; n++) {
@@ -443,7 +452,10 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
       snprintf(err, errsz, "%s", d->error);
       goto done;
     }
-    if (o.hook) o.hook(m, d, o.user);
+    if (o.hook && o.hook(m, d, o.user)) {
+      st = hook_stopped(d, err, errsz);
+      goto done;
+    }
   }
   out->wall_seconds = wall_now() - t0w;
   out->steps = n;

@@ -7,6 +7,7 @@
 
 #include "fixtures.h"
 #include "sprung/robots/robots.h"
+#include "sprung/robots/standard_man.h"
 
 static sprDropResult drop(sprBioBipedVariant v, double h, double scale, int set) {
   sprBioBipedParams p = spr_biobiped_default(v);
@@ -23,6 +24,36 @@ static const double H[3] = {0.05, 0.10, 0.15};
 
 // Finding 1 (stiff robot): energy restitution falls as the height rises; one bounce; gearbox
 // peaks ankle > knee > hip (Table II)
+// a step hook's nonzero return stops the run there (sprStepHook): the drop and the walk end
+// with SPR_ERR_IO and the time, not as a success, after exactly the steps the hook allowed
+static int stop_after(const sprModel* m, sprData* d, void* user) {
+  (void)m;
+  (void)d;
+  return --*(int*)user <= 0;
+}
+
+static void test_hook_stops_the_run(void** state) {
+  (void)state;
+  char err[SPR_ERROR_SIZE];
+  sprDropResult r;
+  sprBioBipedParams p = spr_biobiped_default(SPR_BIOBIPED_STIFF);
+  sprDropOptions o = spr_drop_options_default();
+  int left = 11; // the first call (before any step) and 10 steps
+  o.hook = stop_after;
+  o.user = &left;
+  assert_int_equal(spr_biobiped_drop(&p, &o, &r, err, sizeof err), SPR_ERR_IO);
+  assert_contains(err, "stopped by the step hook at t = ");
+  assert_int_equal(left, 0);
+  sprStandardManParams sm = spr_standard_man_default();
+  sprWalkOptions wo = spr_walk_options_default();
+  sprWalkResult w;
+  left = 1; // stops before the first step
+  wo.hook = stop_after;
+  wo.user = &left;
+  assert_int_equal(spr_standard_man_walk(&sm, &wo, &w, err, sizeof err), SPR_ERR_IO);
+  assert_contains(err, "stopped by the step hook at t = 0 s");
+}
+
 static void test_stiff_findings(void** state) {
   (void)state;
   sprDropResult r[3];
@@ -245,11 +276,11 @@ static void test_bad_input(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_stiff_findings),       cmocka_unit_test(test_bsea_against_stiff),
-      cmocka_unit_test(test_stiffness_multiplier), cmocka_unit_test(test_calibration_grf),
-      cmocka_unit_test(test_initial_state),        cmocka_unit_test(test_bad_input),
-      cmocka_unit_test(test_biobiped1_torques),    cmocka_unit_test(test_lever_arms),
-      cmocka_unit_test(test_contact_options),
+      cmocka_unit_test(test_hook_stops_the_run), cmocka_unit_test(test_stiff_findings),
+      cmocka_unit_test(test_bsea_against_stiff), cmocka_unit_test(test_stiffness_multiplier),
+      cmocka_unit_test(test_calibration_grf),    cmocka_unit_test(test_initial_state),
+      cmocka_unit_test(test_bad_input),          cmocka_unit_test(test_biobiped1_torques),
+      cmocka_unit_test(test_lever_arms),         cmocka_unit_test(test_contact_options),
   };
   return cmocka_run_group_tests_name("biobiped", tests, NULL, NULL);
 }

@@ -23,7 +23,7 @@ typedef struct {
   long calls;
 } Final;
 
-static void final_hook(const sprModel* m, sprData* d, void* user) {
+static int final_hook(const sprModel* m, sprData* d, void* user) {
   Final* f = user;
   if (!f->buf) {
     f->nq = m->nq, f->nv = m->nv, f->nx = m->nx, f->ns = m->ns;
@@ -38,6 +38,7 @@ static void final_hook(const sprModel* m, sprData* d, void* user) {
   memcpy(p, d->s, (size_t)m->ns * sizeof *p);
   f->time = d->time;
   f->calls++;
+  return 0;
 }
 
 static size_t final_size(const Final* f) { return (size_t)(f->nq + 2 * f->nv + 2 * f->nx + f->ns) * sizeof(double); }

@@ -252,10 +252,11 @@ typedef struct {
   int unmoded; // outputs with a stick-slip contact in penetration but without a mode
 } OnsetCheck;
 
-static void onset_hook(const sprModel* m, sprData* d, void* user) {
+static int onset_hook(const sprModel* m, sprData* d, void* user) {
   OnsetCheck* c = user;
   for (int k = 0; k < m->ncontact; k++)
     if (d->con_depth[k] > 0 && d->con_mode[k] == SPR_CONTACT_NONE) c->unmoded++;
+  return 0;
 }
 
 // The rootfinder may locate a penetration's zero on the near side (depth exactly 0): the onset

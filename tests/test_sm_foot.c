@@ -100,11 +100,11 @@ typedef struct {
   long n, ndouble, nflight;
 } Count;
 
-static void count_hook(const sprModel* m, sprData* d, void* user) {
+static int count_hook(const sprModel* m, sprData* d, void* user) {
   Count* c = user;
   // the walk measures the state before each step: the hook sees the state after it, which the
   // walk measures at the next step; the last state (t_end) it does not measure
-  if (!(d->time >= c->skip) || d->time > c->t_last) return;
+  if (!(d->time >= c->skip) || d->time > c->t_last) return 0;
   int loaded = 0;
   for (int side = 0; side < 2; side++) {
     double F = 0, Fh = 0;
@@ -121,6 +121,7 @@ static void count_hook(const sprModel* m, sprData* d, void* user) {
   c->n++;
   c->ndouble += loaded == 2;
   c->nflight += loaded == 0;
+  return 0;
 }
 
 static void check_counts(sprStandardManParams* p, const char* label) {

@@ -95,7 +95,7 @@ def _poll_end():
 
 
 def _interruptible(fn, *args, keep=None):
-    """fn(*args), a C call whose hook cannot stop it (the models' runs take a void sprStepHook),
+    """fn(*args), a C call with no step hook to stop it (spr_biobiped_critical_height),
     made in a worker thread that the main thread waits for: the wait is where Ctrl-C raises
     KeyboardInterrupt, at once. The interrupted run goes on in the background to its own end
     (its result is dropped; args and keep, the buffers args point into, stay referenced by the

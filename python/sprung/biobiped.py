@@ -84,15 +84,20 @@ def drop(variant="bsea", height=0.15, stiffness_scale=1.0, tendon_set=1, t_max=3
     Extra keywords override fields of sprBioBipedParams: numbers (mass_scale=0.6), counts
     (sole_points=2), the per-joint b-SEA stiffnesses as a sequence (bsea_joint_k=(87, 56, 56):
     hip, knee, ankle, N m/rad) and the named choices (posture="flat", stiction="foot",
-    segments="light-legs"). Ctrl-C raises KeyboardInterrupt at once (the run itself, which
-    cannot be stopped, ends in the background)."""
-    from . import Error, _interruptible
+    segments="light-legs"). Ctrl-C stops the run within 50 ms (its step hook polls Python) and
+    raises KeyboardInterrupt; with critical=True, the critical-height search returns control at
+    once and finishes in the background."""
+    from . import Error, _interruptible, _poll_begin, _poll_end
     p = _params(variant, height, stiffness_scale, tendon_set, params, backend)
     o = ffi.new("sprDropOptions*", lib.spr_drop_options_default())
     o.t_max = float(t_max)
+    o.hook, user = _poll_begin()  # Ctrl-C stops the run within 50 ms
+    o.user = user
     r = ffi.new("sprDropResult*")
     err = ffi.new("char[]", 1024)
-    if _interruptible(lib.spr_biobiped_drop, p, o, r, err, 1024) != lib.SPR_OK:
+    st = lib.spr_biobiped_drop(p, o, r, err, 1024)
+    _poll_end()
+    if st != lib.SPR_OK:
         raise Error(ffi.string(err).decode())
     hc = math.nan
     if critical:

@@ -11,9 +11,8 @@ def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc
          segments="winter", dt=None, data_dir=None, backend="bullet"):
     """Run the standard man and measure it (dict with the keys of `sprung walk --json`);
     backend: the dynamics backend, 'bullet' (default) or 'native' (`sprung walk --backend`).
-    Ctrl-C raises KeyboardInterrupt at once (the run itself, which cannot be stopped, ends in
-    the background)."""
-    from . import Error, _interruptible
+    Ctrl-C stops the run within 50 ms (its step hook polls Python) and raises KeyboardInterrupt."""
+    from . import Error, _poll_begin, _poll_end
     from .biobiped import _backend
     p = ffi.new("sprStandardManParams*", lib.spr_standard_man_default())
     p.backend = _backend(backend)
@@ -45,8 +44,12 @@ def walk(gait="walk", model="I", mode="motion", compliance="none", stiffness="Kc
         p.data_dir = keep
     o = ffi.new("sprWalkOptions*", lib.spr_walk_options_default())
     o.duration = float(duration)
+    o.hook, user = _poll_begin()  # Ctrl-C stops the run within 50 ms
+    o.user = user
     r = ffi.new("sprWalkResult*")
-    if _interruptible(lib.spr_standard_man_walk, p, o, r, err, 1024, keep=keep) != lib.SPR_OK:
+    st = lib.spr_standard_man_walk(p, o, r, err, 1024)
+    _poll_end()
+    if st != lib.SPR_OK:
         raise Error(ffi.string(err).decode())
     n = lib.spr_walk_json(p, r, ffi.NULL, 0)
     buf = ffi.new("char[]", n + 1)

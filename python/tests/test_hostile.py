@@ -34,6 +34,9 @@ CHILD = textwrap.dedent("""
     except KeyboardInterrupt:
         out["interrupted"] = True
         out["t_caught"] = time.monotonic()
+        c0 = time.process_time()  # a run left going in the background would use this CPU
+        time.sleep(0.5)
+        out["busy"] = time.process_time() - c0
     out["time"], out["dt"] = d.time, d.model.timestep
     if d.time > 0:
         k = round(d.time / d.model.timestep)
@@ -93,9 +96,11 @@ def test_ctrl_c_stops_drop():
 
 
 def test_ctrl_c_stops_walk():
-    # the models' runs cannot stop (void hook): the caller's wait is interrupted, the process exits
+    # the walk's step hook polls Python every 50 ms and stops the run: nothing goes on after the
+    # KeyboardInterrupt (the process uses no CPU in the half second after it)
     caught, t_exit, r = interrupt("sprung.walk(duration=600)")
     assert r["interrupted"] and caught < 1.0
+    assert r["busy"] < 0.1, "%.3f s of CPU after the interrupt: the run went on" % r["busy"]
     assert t_exit < 5.0
 
 

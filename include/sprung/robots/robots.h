@@ -141,8 +141,10 @@ SPR_API const char* spr_biobiped_variant_name(sprBioBipedVariant v);
 /// point is `height` above the ground. Errors (a bad height, set or multiplier) name the field.
 SPR_API sprStatus spr_biobiped_build(sprSpec* s, const sprBioBipedParams* p, sprBioBiped* out, char* err, size_t errsz);
 
-/// Called once before the first step and after every step of a run (e.g. to record a trace).
-typedef void (*sprStepHook)(const sprModel* m, sprData* d, void* user);
+/// Called once before the first step and after every step of a run (e.g. to record a trace). A
+/// nonzero return stops the run there: the run's call returns SPR_ERR_IO with "stopped by the
+/// step hook at t = ... s" (a run that did not finish is never a success; Python's Ctrl-C uses it).
+typedef int (*sprStepHook)(const sprModel* m, sprData* d, void* user);
 
 /// How long a drop runs. Fill with spr_drop_options_default(): until settled or 3 s.
 typedef struct sprDropOptions {

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(sprung VERSION 0.3.0 LANGUAGES C CXX)
+project(sprung VERSION 0.4.0 LANGUAGES C CXX)
 # The shared libraries' soname numbers, one per library. Bump one whenever a public struct that
 # callers allocate or read by field changes layout in that library's headers: SPRUNG_SOVERSION for
 # libsprung (include/sprung/*.h: sprModel, sprData, sprEnergy, the spec's definitions, ...),
@@ -8,8 +8,8 @@ project(sprung VERSION 0.3.0 LANGUAGES C CXX)
 # fingerprint and its number disagree. The plugin tables are versioned on their own
 # (SPR_PLUGIN_ABI and the table's struct_size), so a plugin built against an older plugin.h keeps
 # loading.
-set(SPRUNG_SOVERSION 6)
-set(SPRUNG_MODELS_SOVERSION 5)
+set(SPRUNG_SOVERSION 7)
+set(SPRUNG_MODELS_SOVERSION 6)
 
 # Layers, each a folder, and the libraries they make:
 #   libsprung         engine/          the core: spec -> model -> data, step, integrators, backends,

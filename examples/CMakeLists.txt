@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.22)
 if(NOT TARGET sprung::sprung)
   project(sprung_examples LANGUAGES C)
-  find_package(sprung 0.3 REQUIRED)
+  find_package(sprung 0.4 REQUIRED)
   enable_testing()
   set(EX_FLAGS -Wall -Wextra)
   # the installed sample models

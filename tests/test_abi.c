@@ -47,7 +47,7 @@ typedef struct {
   int soversion;
   uint64_t fingerprint;
 } Recorded;
-static const Recorded kEngine = {6, 0x2e015216e7dc948aull}, kModels = {5, 0x91a6a456188226b7ull};
+static const Recorded kEngine = {7, 0x08b44797dd34ce52ull}, kModels = {6, 0x869ba8fca9afa324ull};
 // the first layout of libsprung_models' headers in g_layouts (the ones before it are libsprung's)
 #define FIRST_MODELS_LAYOUT "sprJointGroup"
 
@@ -200,6 +200,9 @@ static Layout g_layouts[] = {
     FIELD(sprMesh, ntri),
     FIELD(sprMesh, vert),
     FIELD(sprMesh, tri) LAYOUT_END,
+    LAYOUT_BEGIN(sprMeshOptions) FIELD(sprMeshOptions, roots),
+    FIELD(sprMeshOptions, nroots),
+    FIELD(sprMeshOptions, spec) LAYOUT_END,
     LAYOUT_BEGIN(sprIntegratorStats) FIELD(sprIntegratorStats, evaluations),
     FIELD(sprIntegratorStats, events),
     FIELD(sprIntegratorStats, restarts),

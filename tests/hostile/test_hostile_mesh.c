@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
+#include "replay.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
@@ -451,34 +452,10 @@ static void test_two_threads(void** state) {
 
 // ---------------------------------------------------------------- the fuzzer's regression inputs
 
-static int replay_dir(const char* dir) {
-  DIR* d = opendir(dir);
-  if (!d) fail_msg("cannot open %s", dir);
-  int n = 0;
-  for (struct dirent* e; (e = readdir(d));) {
-    if (e->d_name[0] == '.') continue;
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-    FILE* f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long sz = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char* buf = malloc((size_t)sz + 1);
-    assert_int_equal(fread(buf, 1, (size_t)sz, f), (size_t)sz);
-    fclose(f);
-    LLVMFuzzerTestOneInput(buf, (size_t)sz);
-    free(buf);
-    n++;
-  }
-  closedir(d);
-  return n;
-}
-
 static void test_replay(void** state) {
   (void)state;
-  int n = replay_dir(SPRUNG_SOURCE_DIR "/tests/hostile/corpus_mesh");
-  int seeds = replay_dir(SPRUNG_SOURCE_DIR "/tests/fuzz/mesh_seeds");
+  int n = replay_dir(SPRUNG_SOURCE_DIR "/tests/hostile/corpus_mesh", "", LLVMFuzzerTestOneInput);
+  int seeds = replay_dir(SPRUNG_SOURCE_DIR "/tests/fuzz/mesh_seeds", "", LLVMFuzzerTestOneInput);
   print_message("replayed %d mesh regression inputs and %d seeds\n", n, seeds);
   assert_true(seeds >= 6);
 }

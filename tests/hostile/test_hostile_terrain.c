@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "fixtures.h"
+#include "replay.h"
 #include "collision_priv.h"
 #include "sprung/csv.h"
 
@@ -470,35 +471,14 @@ static void test_ode_out_of_memory(void** state) {
 
 int spr_fuzz_terrain_one(const uint8_t* data, size_t size); // tests/fuzz/fuzz_terrain.c
 
-static int replay_dir(const char* dir) {
-  DIR* d = opendir(dir);
-  if (!d) fail_msg("cannot open %s", dir);
-  int n = 0;
-  for (struct dirent* e; (e = readdir(d));) {
-    size_t len = strlen(e->d_name);
-    if (len < 8 || strcmp(e->d_name + len - 8, ".terrain") != 0) continue;
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-    FILE* f = fopen(path, "rb");
-    assert_non_null(f);
-    unsigned char buf[65536];
-    size_t sz = fread(buf, 1, sizeof buf, f);
-    fclose(f);
-    spr_fuzz_terrain_one(buf, sz);
-    n++;
-  }
-  closedir(d);
-  return n;
-}
-
 // the terrain fuzzer's regression inputs (tests/hostile/corpus/*.terrain: inputs that crashed,
 // aborted or hung it) and its seeds, through its own code: none may crash, leak or trip a
 // sanitizer (this suite runs under ASan/UBSan in scripts/test)
 static void test_replay_corpus(void** state) {
   (void)state;
-  int n = replay_dir(SPRUNG_SOURCE_DIR "/tests/hostile/corpus");
-  int seeds =
-      replay_dir(SPRUNG_SOURCE_DIR "/tests/fuzz/terrain_seeds") + replay_dir(SPRUNG_SOURCE_DIR "/examples/terrain");
+  int n = replay_dir(SPRUNG_SOURCE_DIR "/tests/hostile/corpus", ".terrain", spr_fuzz_terrain_one);
+  int seeds = replay_dir(SPRUNG_SOURCE_DIR "/tests/fuzz/terrain_seeds", ".terrain", spr_fuzz_terrain_one) +
+              replay_dir(SPRUNG_SOURCE_DIR "/examples/terrain", ".terrain", spr_fuzz_terrain_one);
   print_message("replayed %d regression inputs and %d seeds\n", n, seeds);
   assert_true(n >= 6);
   assert_true(seeds >= 8);

@@ -80,9 +80,13 @@ sleep 0.2
 check "SIGTERM ended the sweep (exit $rc = 128 + 15) and its running point" [ $rc = 143 -a -z "$(running)" ]
 # (had it survived, it would run for minutes: end it, by its id)
 for p in $(ps -eo pid,args | grep "sim m.urdf --duration 5001 --json" | grep -v grep | awk '{print $1}'); do kill -9 "$p"; done
+# under the ASan build (scripts/test), Open MPI's own allocations, made in components it loads and
+# unloads, are reported as leaks without a usable stack; the MPI runs alone go without the leak
+# check (the thread runner's cases above keep it)
+mpi_asan="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
   sed 's/"timeout": 2/"timeout": 2, "database": "mpi.db"/' timeout.json >mpi.json
-  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+  ASAN_OPTIONS=$mpi_asan OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
     mpirun -n 2 --oversubscribe "$bin" sweep mpi.json >mpi.log 2>&1
   rc=$?
   check "mpirun -n 2: exit 1 and the timeout reported (exit $rc)" grep -q "1 of the failed points timed out" mpi.log
@@ -111,7 +115,7 @@ J
 expect 2 "sprung sweep plugin_eq.json --allow-plugins" -- sweep plugin_eq.json
 check "refused specs: no database made" [ ! -e plugin_param.db -a ! -e plugin_value.db -a ! -e plugin_eq.db ]
 if [ "$have_mpi" = ON ] && command -v mpirun >/dev/null 2>&1; then
-  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+  ASAN_OPTIONS=$mpi_asan OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
     mpirun -n 2 --oversubscribe "$bin" sweep plugin_args.json >mpi_plugin.log 2>&1
   rc=$?
   check "mpirun -n 2: the plugin spec refused (exit $rc)" [ $rc != 0 -a ! -e plugin_args.db ]

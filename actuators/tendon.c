@@ -1,7 +1,7 @@
 /* sprung — actuators/tendon.c: muscle-tendon units (as in BioBiped-class robots). A cable in
  * series with a linear extension spring spans one joint ("tendon") or two ("tendon2",
  * biarticular); its far end is fixed (passive) or wound by a geared motor through a pulley
- * (active). Model and parameters: actuators/README_tendons.md; the BioBiped1 design it follows:
+ * (active). Model and parameters: docs/guide/actuators.md; the BioBiped1 design it follows:
  * docs/biobiped1.md section 2.
  *
  *   path length change   dl(q) = sum_j dl_j(q_j)           (per joint: pulley or lever)

@@ -115,7 +115,7 @@ static const CliOpt kDropOpts[] = {
      .kind = CLI_OPT_CUSTOM,
      .parse = parse_segments,
      .meta = "default|light-legs",
-     .help = "segment mass set (same total mass; robots/README.md)",
+     .help = "segment mass set (same total mass; docs/guide/robots.md)",
      .dflt = "default"},
     {.name = "--losses",
      .kind = CLI_OPT_ENUM,
@@ -123,7 +123,7 @@ static const CliOpt kDropOpts[] = {
      .choices = kOnOff,
      .why = "must be on or off",
      .help = "actuation losses (gearbox efficiency and friction, tendon damping, cable friction on guides; values: "
-             "robots/README.md)",
+             "docs/guide/robots.md)",
      .dflt = "off"},
     {.name = "--bsea-ratio",
      .kind = CLI_OPT_NUMBER,

@@ -1,13 +1,13 @@
 /* sprung — robots/biobiped.c: the BioBiped1-class drop robots of seed 003 (stiff, b-SEA and
  * tendon-actuated), built with the public API only. Segment data and where each number comes
- * from: robots/README.md.
+ * from: docs/guide/robots.md.
  *
  * Sign convention (seed 003 section II: every joint has "a degree of freedom along the pitch
  * axis"): one pitch sense for all three joints. With x forward and z up, hip, knee and ankle
  * rotate about -y: hip flexion positive, knee flexion negative, ankle plantarflexion negative,
  * and the sole's pitch is q_hip + q_knee + q_ankle = 10 - 25 - 14 = -29 deg: the foot lands toe
  * first. SPR_BIOBIPED_POSTURE_FLAT reverses the ankle (about +y, and the SOL/TA rest angles with
- * it): pitch q_hip + q_knee - q_ankle = -1 deg. Reasons: robots/README.md. */
+ * it): pitch q_hip + q_knee - q_ankle = -1 deg. Reasons: docs/guide/robots.md. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,7 +26,7 @@
 #define GP32C_RATIO 66.0
 #define GP32C_RATED 6.0 /* N m, continuous (seed 003 section II) */
 #define GP32C_PEAK 12.0 /* N m, assumed short-term limit (seed 003 section II) */
-// Losses (spr_biobiped_losses; sources in robots/README.md, "Actuation losses")
+// Losses (spr_biobiped_losses; sources in docs/guide/robots.md, "Actuation losses")
 #define GP32C_ETA 0.70        /* GP 32 C 3-stage maximum efficiency (data sheet) */
 #define GP32C_ETA_BACK 0.57   /* derived: 2 - 1/eta, the same mesh loss per stage in both directions */
 #define RE30_TAU_C 0.28       /* N m at the output: no-load current 165 mA x kt 25.9 mN m/A x 66 */
@@ -50,7 +50,7 @@ sprBioBipedParams spr_biobiped_default(sprBioBipedVariant variant) {
   p.q_ankle = -14 * DEG;
   p.posture = SPR_BIOBIPED_POSTURE_PITCH;
   p.stiction = SPR_BIOBIPED_STICTION_POINT;
-  p.sole_points = 2; // four corners per sole (robots/README.md, "Stiction")
+  p.sole_points = 2; // four corners per sole (docs/guide/robots.md, "Stiction")
   p.backend = SPR_BACKEND_BULLET;
   // calibrated against Table II (stiff robot: peak GRF and flight phase at 5, 10, 15 cm) by
   // spr_biobiped_calibrate (`sprung study seed003 --calibrate`) with this default model (one
@@ -93,7 +93,7 @@ void spr_biobiped_losses(sprBioBipedParams* p, int on) {
 sprStatus spr_biobiped_segments(sprBioBipedParams* p, sprBioBipedSegments set) {
   if (!p) return SPR_ERR_INVALID;
   switch (set) {
-    case SPR_BIOBIPED_SEGMENTS_DEFAULT: // BioBiped1-class (assumed; robots/README.md)
+    case SPR_BIOBIPED_SEGMENTS_DEFAULT: // BioBiped1-class (assumed; docs/guide/robots.md)
       p->m_trunk = 4.0;
       p->m_thigh = 1.5;
       p->m_shank = 0.6;
@@ -632,7 +632,7 @@ typedef struct {
 } Fit;
 
 // RMS relative error of the six targets at (log mass_scale, log contact_share). Table II's GRF
-// is read as one leg's peak (see robots/README.md for why)
+// is read as one leg's peak (see docs/guide/robots.md for why)
 static double objective(Fit* f, const double* x, int record) {
   sprBioBipedParams q = f->p;
   q.variant = SPR_BIOBIPED_STIFF;

@@ -11,7 +11,7 @@
 #define DEG (M_PI / 180.0)
 
 // Calibrated attachment-point table (hole -> distance from the joint axis). Not published:
-// fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (robots/README.md).
+// fitted to seed 003's linearised stiffnesses 36/19 and 56/56 N m/rad (docs/guide/robots.md).
 static const double kAttach[SPR_BIOBIPED1_NATTACH] = {0.0373, 0.0446, 0.0519, 0.0592, 0.0666};
 
 double spr_biobiped1_attach_radius(int hole) {
@@ -27,7 +27,7 @@ double spr_biobiped1_attach_radius(int hole) {
 // -25, ankle -14 deg) both passive partners are taut and both active muscles are wound in by
 // their motors: PL stretched by 60 deg (Set 2: 50), TA by 24 deg (34).
 // The passive partners' lever arms are not published: both run over a 15 mm pulley (decision
-// and reasons in robots/README.md); the active muscles' motor pulley is assumed 20 mm.
+// and reasons in docs/guide/robots.md); the active muscles' motor pulley is assumed 20 mm.
 #define PASSIVE_ARM 0.015
 #define MOTOR_PULLEY 0.02
 

@@ -3,7 +3,7 @@
  * at the heel), the leg hangs on the ankle joint, the "olasat" plugin acts across the ankle.
  * Heel strike and foot-touch-down are plastic impacts onto pins (events.h); the heel is pinned
  * through the collision phase, the toe from foot-touch-down on. Modelling choices:
- * robots/README.md.
+ * docs/guide/robots.md.
  *
  * sprung's coordinates: q = (x_heel, z_heel, pitch_foot, q_ankle). Pitch is about +y, so the
  * seed's angles from the horizontal are theta1 = -pitch_foot and theta2 = -(pitch_foot +

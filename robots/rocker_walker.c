@@ -1,7 +1,7 @@
 /* sprung — robots/rocker_walker.c: seed 002's planar biped with rocker feet and the ankle
  * impedance controller that tracks the effective shape (Fig. 3, Table I), and its gait search.
  * Public API only (spec, the "impedance" plugin, events.h, gait.h). Modelling choices:
- * robots/README.md ("Rocker-foot walker").
+ * docs/guide/robots.md ("Rocker-foot walker").
  *
  * Tree: the stance foot is the root body (planar x-z + pitch, origin at the heel = the ankle),
  * the stance leg hangs on the ankle joint and carries the hip mass at the hip, the swing leg hangs
@@ -33,7 +33,7 @@ sprRockerParams spr_rocker_default(void) {
   // de Leva 1996 (73 kg male): thigh 14.16 % of mass, 422.2 mm, COM 40.95 %, r_gyr 0.329; shank
   // 4.33 %, 434.0 mm, COM 44.59 %, r_gyr 0.249 (data/gait/segment_params_deleva1996_*.csv). The
   // straight leg (thigh + shank = 13.5 kg, 0.856 m, Table I) has its COM 0.2766 m below the hip
-  // and 0.7110 kg m^2 about it (robots/README.md).
+  // and 0.7110 kg m^2 about it (docs/guide/robots.md).
   {
     const double M = 73.0, mt = 0.1416 * M, ms = 0.0433 * M, lt = 0.4222, ls = 0.4340;
     const double ct = 0.4095 * lt, cs = lt + 0.4459 * ls;

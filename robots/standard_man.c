@@ -1,6 +1,6 @@
 /* sprung — robots/standard_man.c: the 70 kg, 1.72 m standard-man biped of seed 001, built with
  * the public API only from the CSV files of data/gait/ (read at run time). Segment data, the
- * compliant element's placement, the contact choice and the sign conventions: robots/README.md.
+ * compliant element's placement, the contact choice and the sign conventions: docs/guide/robots.md.
  *
  * Frames (gait2d's, with its y as sprung's z): each segment's frame sits at its proximal joint,
  * z up along the segment when standing, x forward; the trunk's frame is at the hips' midpoint.
@@ -61,12 +61,12 @@ sprStandardManParams spr_standard_man_default(void) {
   p.housing_mass = 0.1;
   p.hip_width = 0.085;
   p.contact = spr_standard_man_contact();
-  p.timestep = 0; // 1e-4 s walking, 5e-5 s running (robots/README.md, "Time step")
+  p.timestep = 0; // 1e-4 s walking, 5e-5 s running (docs/guide/robots.md, "Time step")
   p.integrator = SPR_INTEGRATOR_EULER;
   p.rtol = 1e-6;
   p.atol = 1e-8;
   p.backend = SPR_BACKEND_BULLET;
-  // torque input and the compliant element's travel (robots/README.md, "Torque input",
+  // torque input and the compliant element's travel (docs/guide/robots.md, "Torque input",
   // "The compliant element")
   p.torque_mode = SPR_SM_TORQUE_PD;
   static const double kp[3] = {500, 500, 150}, kd[3] = {50, 30, 6}; // N m/rad, N m s/rad
@@ -79,7 +79,7 @@ sprStandardManParams spr_standard_man_default(void) {
   p.k1_stop_force = INFINITY; // a Simscape prismatic spring: linear, unlimited; the mount: 700 N, one-sided
   p.k1_one_sided = 0;
   p.ff_harmonics = 12;
-  // the foot and the pelvis: robots/README.md, "The foot"
+  // the foot and the pelvis: docs/guide/robots.md, "The foot"
   p.foot = SPR_SM_FOOT_POINTS;
   p.foot_radius = 0.3;
   p.foot_spheres = 9;

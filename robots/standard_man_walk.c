@@ -1,7 +1,7 @@
 /* sprung — robots/standard_man_walk.c: a walking or running run of the standard man (standard_man.h) and
  * seed 001's metrics, computed online from each step's data. Uses only the public API.
  *
- * Definitions (robots/README.md, "Metrics"):
+ * Definitions (docs/guide/robots.md, "Metrics"):
  *   touchdown   a foot's normal force (heel + toe) rises above 2 % of the body weight after the
  *               foot has carried less than 1 N for at least 30 ms (shorter lifts are chatter)
  *   at impact   within impact_window (50 ms) after a touchdown, on the touching-down leg's

@@ -103,7 +103,7 @@ static int sens_tilt_arc(sprStandardManParams* p, const char* v, char* err, size
   return sens_tilt(p, v, err, errsz);
 }
 
-// torque input and K1's travel (robots/README.md, "Torque input", "K1's travel")
+// torque input and K1's travel (docs/guide/robots.md, "Torque input", "K1's travel")
 static int sens_pd_gain(sprStandardManParams* p, const char* v, char* err, size_t errsz) {
   double g;
   if (sens_number(v, "", &g, err, errsz)) return -1;
@@ -982,7 +982,7 @@ int study_seed001(int argc, char** argv) {
   printf("seed 001: the standard-man biped with a compliant hip, knee or ankle, re-run by sprung %s\n\n",
          SPRUNG_VERSION_STRING);
   printf(
-      "model: 70 kg, 1.72 m (Winter Table 4.1 segments, robots/README.md), trunk on a wall (x, z only); K1 =\n"
+      "model: 70 kg, 1.72 m (Winter Table 4.1 segments, docs/guide/robots.md), trunk on a wall (x, z only); K1 =\n"
       "spring plugin on a prismatic joint along the proximal segment, damping %.1f N s/m; heel and toe spheres\n"
       "on the standard_man ground (k %.3g N/m, c %.3g N s/m per sphere, damping while compressing, stick-slip\n"
       "continuous friction mu_k %.1f, mu_s %.1f, v %.2f m/s); profiles: 8-harmonic Fourier fits of Winter walking\n"
@@ -993,7 +993,7 @@ int study_seed001(int argc, char** argv) {
       ci.integrator == SPR_INTEGRATOR_EULER ? "semi-implicit Euler" : spr_integrator_name(ci.integrator),
       spr_integrator_adaptive(ci.integrator) ? " (the step is the output period)" : "", spr_backend_name(g_backend),
       duration, nruns, jobs, jobs == 1 ? "" : "s");
-  // the choices seed 001 leaves open, and why (robots/README.md)
+  // the choices seed 001 leaves open, and why (docs/guide/robots.md)
   printf(
       "K1 is seed 001's elastomer mount: %s, with a hard stop at %g N (8 mm at Kc, as the mount's 700 N, 8 mm;\n"
       "Kb %.1f, Kd %.0f, Ke %.0f mm: the series of mounts shares the load). Joint stops: each revolute is limited to "

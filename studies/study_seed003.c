@@ -127,7 +127,7 @@ static void metrics(const sprDropBounce* b, double* v) {
     v[M_TMA + g] = b->peak_gearbox[2 - g];
     v[M_TJA + g] = b->peak_joint[2 - g];
   }
-  v[M_GRF] = b->peak_grf_leg; // Table II-IV's GRF read as one leg's peak (robots/README.md)
+  v[M_GRF] = b->peak_grf_leg; // Table II-IV's GRF read as one leg's peak (docs/guide/robots.md)
 }
 
 static int g_progress = 0;
@@ -541,7 +541,7 @@ int study_seed003(int argc, char** argv) {
   if (damping) return study_seed003_damping(&base, dir);
   if (args.masses) return study_seed003_masses(&base, dir);
   printf(
-      "model: BioBiped1-class segments (%s set; robots/README.md), total mass %.2f kg (mass scale\n"
+      "model: BioBiped1-class segments (%s set; docs/guide/robots.md), total mass %.2f kg (mass scale\n"
       "%.4f); posture read in %s (sole pitch %.0f deg at touchdown); %d contact point%s across each sole's\n"
       "heel and toe rows, Table I's k and lambda x %.4f per row, its stiction spring per %s; joint-space PD\n"
       "%g N m/rad, %g N m s/rad; b-SEA elastic transmission %.2f; %s backend, integrator %s, %s %g s",
@@ -559,7 +559,7 @@ int study_seed003(int argc, char** argv) {
     sprDropCriteria dc = spr_drop_options_default().criteria;
     printf(
         "actuation lossless (the paper omits Coulomb friction; the losses are run once, for Table IV); a bounce\n"
-        "needs %.0f mm ground clearance and a %.0f ms flight (robots/README.md).\n\n",
+        "needs %.0f mm ground clearance and a %.0f ms flight (docs/guide/robots.md).\n\n",
         1e3 * dc.clearance, 1e3 * dc.min_flight);
   }
 
@@ -705,7 +705,7 @@ int study_seed003(int argc, char** argv) {
   }
 
   // ---- Table II's lever arms: joint torque / GRF of one leg, constant with height in the table;
-  // a check of the foot geometry (the ankle's fixed the toe length; robots/README.md)
+  // a check of the foot geometry (the ankle's fixed the toe length; docs/guide/robots.md)
   if (rc == CLI_OK) {
     printf("lever arms of the stiff robot, gearbox peak / GRF peak of one leg [mm] (Table II's arithmetic)\n");
     printf("  %-7s %8s %8s %8s %8s %8s %8s\n", "height", "ankle", "paper", "knee", "paper", "hip", "paper");

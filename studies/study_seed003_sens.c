@@ -97,7 +97,7 @@ static int set_bsea_ratio(sprBioBipedParams* p, sprDropOptions* o, const char* v
   return num(v, &p->bsea_ratio);
 }
 
-// every choice seed 003 does not publish (robots/README.md gives each one's reasons)
+// every choice seed 003 does not publish (docs/guide/robots.md gives each one's reasons)
 static const Choice kChoices[] = {
     {"posture",
      "sign of the ankle angle: one pitch sense (toe-down 29 deg) or the ankle reversed (sole -1 deg)",
@@ -119,7 +119,7 @@ static const Choice kChoices[] = {
      2,
      {"default", "light-legs"},
      set_segments},
-    // the actuation's losses (seed 003 omits Coulomb friction; values and sources: robots/README.md)
+    // the actuation's losses (seed 003 omits Coulomb friction; values and sources: docs/guide/robots.md)
     {"losses",
      "every actuation loss at BioBiped1's hardware values (GP 32 C efficiency, RE 30 no-load, tendons)",
      2,

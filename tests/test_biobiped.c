@@ -1,7 +1,7 @@
 /* labels: validation;unit -- sprung tests, test_biobiped.c: the BioBiped drop robots against
  * seed 003's findings (section III) and Table II (validation), and the builder's initial state and
  * bad input (unit). Findings that do not hold in sprung's model are not asserted here; the study
- * prints them and robots/README.md says why. The calibration's own residual is pinned in
+ * prints them and docs/guide/robots.md says why. The calibration's own residual is pinned in
  * test_regression_drop.c. */
 #include <stdlib.h>
 

@@ -205,7 +205,7 @@ static int collect_compared(const Row* base, int nbase, const int* sensitive, Ro
 
 // The stored calibration's residual against Table II's peak GRF (one leg: 188.32, 258.4,
 // 316.0 N at 5, 10, 15 cm) and flight phase (0.085 s): the RMS relative error over the six
-// targets is sprung's own value (robots/README.md quotes it), pinned to 0.1 percentage point.
+// targets is sprung's own value (docs/guide/robots.md quotes it), pinned to 0.1 percentage point.
 // The stiff robot's drops are not sensitive to round-off (a 1e-12 relative change of the height
 // moves this by less than 1e-9).
 #define PIN_CALIBRATION_RMS 0.086617 // measured (Release build, x86-64), one pitch sense, four-corner soles

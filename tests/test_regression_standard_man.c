@@ -3,7 +3,7 @@
  * open-loop torque replay that drifts and falls, and the parts of findings 4.2, 4.3 and 4.4 that
  * do not hold in sprung's model. Each test pins what sprung computes today, with the paper's
  * claim quoted beside it, so a change to the model or the integrator that moves these numbers is
- * seen; it does not claim the paper is wrong (robots/README.md discusses the differences).
+ * seen; it does not claim the paper is wrong (docs/guide/robots.md discusses the differences).
  * The parts that hold are validation tests in test_standard_man.c.
  *
  * Tolerances (the runs are deterministic; these absorb compiler and CPU differences, as in

@@ -4,7 +4,7 @@
  * paper's claims. Where a finding does not hold, sprung's measured value is pinned in
  * test_regression_standard_man.c instead (a regression test: it says what sprung does, not what
  * the paper says); `sprung study seed001` prints the full cross analysis and
- * robots/README.md explains. Runs shared by several tests are simulated once. */
+ * docs/guide/robots.md explains. Runs shared by several tests are simulated once. */
 #include <stdlib.h>
 
 #include "sprung/robots/report.h"

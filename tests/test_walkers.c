@@ -2,7 +2,7 @@
  * stance-phase biped) and seed 002 (impedance pendulum, rocker-foot walker) against the
  * published values and closed forms. Where sprung's value differs from the seed's, this file
  * asserts only what holds and prints both; sprung's own value is pinned in
- * test_regression_walkers.c, and robots/README.md explains the differences. */
+ * test_regression_walkers.c, and docs/guide/robots.md explains the differences. */
 #include <stdlib.h>
 
 #include "fixtures.h"

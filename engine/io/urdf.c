@@ -39,8 +39,8 @@ enum {
   A_COUNT
 };
 static const char* const kAssumeText[A_COUNT] = {
-    "an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML 1.0, "
-    "UTF-8",
+    ("an XML declaration with a version other than 1.x, or after white space, is skipped: the file is read as XML "
+     "1.0, UTF-8"), // one element (parentheses: clang's -Wstring-concatenation)
     "a massless root link with one fixed child is dropped, the child is the root at the joint's origin",
     "a floating joint from the massless root makes the root floating (<sprung:root type=\"floating\">)",
     "the root is welded to the world, so its inertial has no effect and is not checked",

@@ -7,6 +7,7 @@
  * Inputs naming a path with '/' are skipped (no file outside the directory is read). With
  * SPRUNG_FUZZ_REPLAY (tests/hostile/test_hostile_terrain.c replays the corpus) the entry point is
  * spr_fuzz_terrain_one instead of LLVMFuzzerTestOneInput. */
+#define _GNU_SOURCE // mkdtemp
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>

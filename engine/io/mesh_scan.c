@@ -11,6 +11,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "sprung/mesh.h"
 #include "util.h"
@@ -948,7 +949,10 @@ int spr__mesh_scan(const sprMeshScan* in, char* err, size_t errsz) {
   if (len >= 12 && !memcmp(in->buf, "glTF", 4)) return glb_scan(in, err, errsz);
   if (rest && *p == '<') return xml_scan(in, err, errsz);
   if (rest && (*p == '{' || *p == '[')) return json_scan(in, p, rest, -1, err, errsz);
-  if (len >= 3 && (!memcmp(in->buf, "ply", 3) || !memcmp(in->buf, "PLY", 3))) return ply_scan(in, err, errsz);
+  // PLY by its extension or its magic in any case: assimp reads a ".ply" (or a "Ply" file) as PLY,
+  // and loops for ever on one without end_header
+  if (ext_is(in->path, ".ply") || (len >= 3 && !strncasecmp((const char*)in->buf, "ply", 3)))
+    return ply_scan(in, err, errsz);
   if (ext_is(in->path, ".off") || (rest >= 3 && memmem(p, rest < 8 ? rest : 8, "OFF", 3)))
     return off_scan(in, err, errsz);
   return stl_scan(in, ext_is(in->path, ".stl"), err, errsz);

@@ -291,6 +291,10 @@ static void test_face_without_vertices(void** state) {
   snprintf(text, sizeof text, head, 5, "0\n");
   write_str("in", "emptyface.ply", text);
   expect_refused("emptyface.ply", SPR_ERR_INVALID, "face 4 of mesh 0 has no vertices");
+  // a PLY whose magic is not lower case, without end_header (assimp reads it as PLY by its
+  // extension and loops for ever): found by fuzz_mesh, refused like "ply"
+  write_str("in", "mixed.ply", "Ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n0\n");
+  expect_refused("mixed.ply", SPR_ERR_INVALID, "PLY header has no end_header line");
   snprintf(text, sizeof text, head, 4, "");
   write_str("in", "tet.ply", text);
   sprMesh m;

@@ -601,10 +601,20 @@ int study_seed003(int argc, char** argv) {
     free(plan);
     return CLI_FAIL;
   }
-  // the critical-height searches (eight or nine drops each) are the longest points: first, so
-  // that on a few threads they do not end the run alone (2.8 s -> 2.4 s on 2 threads)
+  // the longest points first (the sweep starts the costliest first), so that on a few threads
+  // the last to end are short: each point's time relative to a stiff drop's, measured (native,
+  // --jobs 1; simulated on two threads from those times: 2.39 -> 2.31 s, a perfect split): the
+  // critical-height searches 2.5-7 (the tendon robot's most, with the losses more), the b-SEA's
+  // and BioBiped1's drops 2-3.5 (more bounces, to 3 s; a recorded series adds a little)
   double cost[sizeof plan->pt / sizeof plan->pt[0]];
-  for (int i = 0; i < sw.npoint; i++) cost[i] = plan->pt[i].kind == P_CRITICAL ? 4 : 1;
+  for (int i = 0; i < sw.npoint; i++) {
+    const Point* p = &plan->pt[i];
+    const int bb1 = p->variant == SPR_BIOBIPED_BIOBIPED1, bsea = p->variant == SPR_BIOBIPED_BSEA;
+    if (p->kind == P_CRITICAL)
+      cost[i] = bb1 ? (p->losses ? 7.2 : 5.8) : bsea ? (p->scale < 1 ? 4.2 : 3) : 2.5;
+    else
+      cost[i] = (bb1 ? 2.5 : bsea ? 2 : 1) * (p->record ? 1.3 : 1);
+  }
   sw.cost = cost;
   SweepDb* db = NULL;
   SweepExec x;

@@ -228,9 +228,30 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
   const uint64_t len = in->len;
   while (p < end && !rc) {
     if (*p != '<') {
-      // text: only a <vcount>'s numbers matter (their sum sizes an index array)
+      // text: only the index lists matter. A <vcount>'s sum sizes an index array; a <p> is read
+      // by assimp 5.2 until its text ends, one integer at a time, and a character that is not
+      // a digit, a sign or a space is never consumed: it pushes zeros until memory runs out
       const unsigned char* q = memchr(p, '<', (size_t)(end - p));
       if (!q) q = end;
+      if (depth >= 2 && name_is(st[depth - 1].name, st[depth - 1].len, "p") && st[depth - 2].prim) {
+        for (const unsigned char* c = p; c < q; c++)
+          if (!((*c >= '0' && *c <= '9') || *c == '-' || *c == '+' || *c == ' ' || *c == '\t' || *c == '\n' ||
+                *c == '\r')) {
+            char what[16];
+            if (*c >= 0x21 && *c < 0x7f)
+              snprintf(what, sizeof what, "'%c'", *c);
+            else
+              snprintf(what, sizeof what, "byte 0x%02x", *c);
+            spr__err(err, errsz,
+                     "mesh '%s' line %d: the <p> of <%.*s> holds %s, not an index: an index list is whole numbers "
+                     "separated by spaces",
+                     in->path, line_of(in, (size_t)(c - in->buf)), (int)st[depth - 2].len,
+                     (const char*)st[depth - 2].name, what);
+            rc = -1;
+            break;
+          }
+        if (rc) break;
+      }
       if (depth > 0 && name_is(st[depth - 1].name, st[depth - 1].len, "vcount") && depth >= 2) {
         uint64_t sum = 0;
         while (p < q) {

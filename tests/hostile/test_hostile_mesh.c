@@ -304,6 +304,45 @@ static void test_face_without_vertices(void** state) {
   spr_mesh_free(&m);
 }
 
+// a COLLADA index list with a character that is not a digit, a sign or a space: assimp 5.2
+// reads a <p> until its text ends and never consumes such a character, pushing zero indices
+// until memory runs out (1.2 GB asked for within a second; found by fuzz_mesh, both inputs in
+// tests/hostile/corpus_mesh/dae-oom-*); refused by the pre-scan with the line, before assimp runs.
+// The same box with a clean list loads (12 triangles)
+static void test_collada_index_text(void** state) {
+  (void)state;
+  static const char kBox[] =
+      "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+      "version=\"1.4.1\">\n<library_geometries><geometry id=\"box\"><mesh>\n"
+      "<source id=\"pos\"><float_array id=\"pa\" count=\"24\">-1 -1 -1 -1 -1 1 -1 1 -1 -1 1 1 1 -1 -1 1 -1 1 1 1 "
+      "-1 1 1 1</float_array><technique_common><accessor source=\"#pa\" count=\"8\" stride=\"3\"><param "
+      "name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" "
+      "type=\"float\"/></accessor></technique_common></source>\n"
+      "<vertices id=\"vtx\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
+      "<triangles count=\"12\"><input semantic=\"VERTEX\" source=\"#vtx\" offset=\"0\"/>\n"
+      "<p>1 3 2 1 2 0 4 6 7 4 7 5 0 4 5 0 5 1 3 7 6 3 6 2 2 6 4 2 4 0 1 5 7 1 7 %s</p></triangles>\n"
+      "</mesh></geometry></library_geometries>\n<library_visual_scenes><visual_scene id=\"s\"><node "
+      "id=\"n\"><instance_geometry url=\"#box\"/></node></visual_scene></library_visual_scenes>\n"
+      "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  char text[2048];
+  static const struct {
+    const char *tail, *what;
+  } kBad[] = {{"3.0", "holds '.'"}, {"3,", "holds ','"}, {"x3", "holds 'x'"}, {"3\x01", "holds byte 0x01"}};
+  for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; i++) {
+    snprintf(text, sizeof text, kBox, kBad[i].tail);
+    write_str("in", "badp.dae", text);
+    expect_refused("badp.dae", SPR_ERR_INVALID, "line 7: the <p> of <triangles>");
+    expect_refused("badp.dae", SPR_ERR_INVALID, kBad[i].what);
+  }
+  snprintf(text, sizeof text, kBox, "+3");
+  write_str("in", "goodp.dae", text);
+  sprMesh m;
+  char err[SPR_ERROR_SIZE];
+  if (load("goodp.dae", &m, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  assert_int_equal(m.ntri, 12);
+  spr_mesh_free(&m);
+}
+
 static void test_not_regular(void** state) {
   (void)state;
   char p[512];
@@ -472,6 +511,7 @@ int main(void) {
       cmocka_unit_test(test_deep_gltf),
       cmocka_unit_test(test_huge_counts),
       cmocka_unit_test(test_face_without_vertices),
+      cmocka_unit_test(test_collada_index_text),
       cmocka_unit_test(test_not_regular),
       cmocka_unit_test(test_outside_root),
       cmocka_unit_test(test_urdf_lists_subresources),

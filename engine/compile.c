@@ -441,6 +441,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       F += 0.5 * depth * depth;
     }
     priv->dense_minv = (k > 0 || rows > 0) && 1.2 * nv + 0.034 * F < (k + rows) * nv;
+    priv->reduced = priv->nred > 0;
   }
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia

@@ -63,6 +63,12 @@ sprHybrid* spr__hybrid_new(const sprModel* m) {
   if (!H->perm || !H->rcon || !H->need || !H->mode0) goto fail;
   // joint couplings (mimic) are rows from the start: their inverse-mass columns too
   if (m->priv->ncouple > 0 && !(H->Minv = calloc(nv * nv + 1, sizeof(double)))) goto fail;
+  // follower elimination's scratch whenever the model has the map (the path may be switched)
+  const size_t nred = (size_t)m->priv->nred;
+  if (nred > 0 && (!(H->Mf = calloc(nv * nv, sizeof(double))) || !(H->Mr = calloc(nred * nred, sizeof(double))) ||
+                   !(H->cb = calloc(nv, sizeof(double))) || !(H->br = calloc(nred, sizeof(double))) ||
+                   !(H->rwork = calloc(spr__crba_bias_work_size(m), sizeof(double)))))
+    goto fail;
   return H;
 fail:
   spr__hybrid_free(H);
@@ -71,8 +77,9 @@ fail:
 
 void spr__hybrid_free(sprHybrid* H) {
   if (!H) return;
-  double* arr[] = {H->J,  H->W,  H->A,    H->bias, H->perr, H->dir, H->rhs, H->lam, H->y,  H->Minv,
-                   H->jv, H->jw, H->qfrc, H->dq,   H->q0,   H->qd0, H->x0,  H->xd0, H->s0, H->anchor0};
+  double* arr[] = {H->J,    H->W,       H->A,  H->bias, H->perr, H->dir, H->rhs,  H->lam, H->y,
+                   H->Minv, H->jv,      H->jw, H->qfrc, H->dq,   H->q0,  H->qd0,  H->x0,  H->xd0,
+                   H->s0,   H->anchor0, H->Mf, H->Mr,   H->cb,   H->br,  H->rwork};
   for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
   free(H->perm);
   free(H->rcon);
@@ -392,6 +399,10 @@ static void solve_coupled(sprHybrid* H, int n) {
 static int form_system(const sprModel* m, sprData* d, sprHybrid* H, int nr) {
   const int nv = m->nv;
   if (!H->Minv) return -1;
+  if (H->fd_stale) { // the evaluation was reduced: the backend's columns need its pass first
+    if (spr__backend_refresh(m, d, H->dq)) return -1;
+    H->fd_stale = 0;
+  }
   for (int i = 0; i < nv; i++) H->need[i] = 0;
   for (int r = 0; r < nr; r++)
     for (int i = 0; i < nv; i++)
@@ -546,9 +557,108 @@ static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates*
   return 0;
 }
 
+// ---------------------------------------------------------------- follower elimination
+//
+// With qd = G qd_r (engine/couplings.c) and the couplings linear, qdd = G qdd_r exactly, and the
+// coupled dynamics are the reduced system G^T M G qdd_r = G^T (tau - C), M with armature from
+// the CRBA and C (Coriolis, gravity, the body wrenches) from Newton-Euler at qdd = 0, both on the
+// evaluated poses. G holds one gain per DOF, so G^T M G is a scatter-add of M's entries along
+// the DOF tree, factored along its own elimination tree. This replaces the backend's
+// articulated-body pass: one mass-matrix pass in place of a forward-dynamics pass plus one.
+// The state stays full: the integrators are linear in qdd, so a consistent state stays
+// consistent to round-off. The coupling force M qdd + C - tau (at the coupled DOFs; zero
+// elsewhere) is kept as the rows' J^T lambda is, for spr_constraint_qfrc and the ledger.
+
+// b := Mr^-1 b from the LTDL factor along par (step.c's ltdl_solve)
+static void red_factor_solve(const double* H, const int* par, int n, double* b) {
+  for (int i = n - 1; i >= 0; i--) {
+    const double* Hi = H + (size_t)i * n;
+    for (int j = par[i]; j >= 0; j = par[j]) b[j] -= Hi[j] * b[i];
+  }
+  for (int i = 0; i < n; i++) b[i] /= H[(size_t)i * n + i];
+  for (int i = 0; i < n; i++) {
+    const double* Hi = H + (size_t)i * n;
+    for (int j = par[i]; j >= 0; j = par[j]) b[i] -= Hi[j] * b[j];
+  }
+}
+
+int spr__couplings_reduced(const sprModel* m, sprData* d, sprRates* rates) {
+  sprHybrid* H = hyb(d);
+  const struct sprModelPriv* P = m->priv;
+  if (!P->reduced || !H || !H->Mr || H->ncon > 0 || H->baumgarte > 0) return 1;
+  const int nv = m->nv, nr = P->nred;
+  const int *par = P->dof_parent, *rpar = P->red_parent, *ro = P->red_of;
+  const double* g = P->red_gain;
+  const double* tau = d->priv->tau;
+  double *M = H->Mf, *Mr = H->Mr, *c = H->cb, *br = H->br;
+  spr__crba_bias_poses(m, d->body_xpos, d->body_xrot, d->body_omega, d->qd, d->priv->xfrc, M, c, H->rwork);
+  // clear what the factorisation reads: each row's diagonal and its elimination-tree path
+  for (int a = 0; a < nr; a++) {
+    double* Ra = Mr + (size_t)a * nr;
+    Ra[a] = 0;
+    for (int b = rpar[a]; b >= 0; b = rpar[b]) Ra[b] = 0;
+    br[a] = 0;
+  }
+  for (int k = 0; k < nv; k++) {
+    const int a = ro[k];
+    const double gk = g[k];
+    double* Mk = M + (size_t)k * nv;
+    Mk[k] += m->dof_armature[k];
+    br[a] += gk * (tau[k] - c[k]);
+    Mr[(size_t)a * nr + a] += gk * gk * Mk[k];
+    for (int j = par[k]; j >= 0; j = par[j]) {
+      const int b = ro[j];
+      const double v = gk * g[j] * Mk[j];
+      if (a == b)
+        Mr[(size_t)a * nr + a] += 2 * v;
+      else if (a > b)
+        Mr[(size_t)a * nr + b] += v;
+      else
+        Mr[(size_t)b * nr + a] += v;
+    }
+  }
+  // LTDL along the reduced elimination tree (step.c's ltdl_factor); a pivot that is not
+  // positive (a diverging state) hands over to the ordinary path, which propagates it
+  for (int k = nr - 1; k >= 0; k--) {
+    double* Hk = Mr + (size_t)k * nr;
+    if (!(Hk[k] > 0)) return 1;
+    for (int i = rpar[k]; i >= 0; i = rpar[i]) {
+      const double a = Hk[i] / Hk[k];
+      double* Hi = Mr + (size_t)i * nr;
+      for (int j = i; j >= 0; j = rpar[j]) Hi[j] -= Hk[j] * a;
+      Hk[i] = a;
+    }
+  }
+  red_factor_solve(Mr, rpar, nr, br);
+  for (int k = 0; k < nv; k++) d->qdd[k] = g[k] * br[ro[k]];
+  // the coupling force M qdd + C - tau at the coupled DOFs (y = M qdd in H->dq)
+  double* y = H->dq;
+  for (int k = 0; k < nv; k++) y[k] = M[(size_t)k * nv + k] * d->qdd[k];
+  for (int k = 0; k < nv; k++) {
+    const double* Mk = M + (size_t)k * nv;
+    for (int j = par[k]; j >= 0; j = par[j]) {
+      y[k] += Mk[j] * d->qdd[j];
+      y[j] += Mk[j] * d->qdd[k];
+    }
+  }
+  memset(H->qfrc, 0, (size_t)nv * sizeof(double));
+  for (int cpl = 0; cpl < 2 * P->ncouple; cpl++) {
+    const int k = P->couple_dof[cpl];
+    H->qfrc[k] = y[k] + c[k] - tau[k];
+  }
+  double Pw = 0;
+  for (int k = 0; k < nv; k++) Pw += H->qfrc[k] * d->qd[k];
+  rates->P_applied += Pw; // the work of the coupling forces: zero but for drift
+  for (int i = 0; i < SPR_MAX_CONSTRAINTS; i++) v3_set(H->con[i].force, 0, 0, 0);
+  H->have_qfrc = 1;
+  H->fd_stale = 1;
+  return 0;
+}
+
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   if (!H) return 0;
+  H->fd_stale = 0; // the ordinary path: the backend's pass is this evaluation's
   const int nv = m->nv;
   if (!has_rows(m, H)) {
     if (H->have_qfrc) memset(H->qfrc, 0, (size_t)nv * sizeof(double));

@@ -172,6 +172,68 @@ sprStatus spr_spec_add_coupling(sprSpec* s, int follower, int leader, double mul
 int spr_spec_coupling_count(const sprSpec* s) { return s && s->geom ? s->geom->ncouple : 0; }
 int spr_model_coupling_count(const sprModel* m) { return m && m->priv ? m->priv->ncouple : 0; }
 
+// Follower elimination: each follower's velocity is gain x its ultimate leader's (a chain of
+// couplings multiplies the gains), so qd = G qd_r with the reduced coordinates the DOFs that
+// follow no one, in DOF order. G^T M G couples two reduced coordinates when any of their DOFs
+// are related along the DOF tree; its elimination tree (symbolic LTDL from the last coordinate
+// up: a row's parent is its deepest remaining neighbour, which inherits the rest as fill) lets
+// the factorisation walk parents as step.c's does on M. A model above kMaxReduced DOFs keeps
+// the constraint rows (the symbolic pass is O(nred^2) in memory). 0, or -1 out of memory.
+enum { kMaxReduced = 2048 };
+
+static int reduced_map(sprModel* m) {
+  struct sprModelPriv* P = m->priv;
+  const int nv = m->nv, ncp = P->ncouple;
+  P->nred = 0;
+  if (nv > kMaxReduced) return 0;
+  int* lead = spr__arena_alloc(&P->arena, (size_t)nv * sizeof(int));
+  P->red_of = spr__arena_alloc(&P->arena, (size_t)nv * sizeof(int));
+  P->red_gain = spr__arena_alloc(&P->arena, (size_t)nv * sizeof(double));
+  P->red_parent = spr__arena_alloc(&P->arena, (size_t)nv * sizeof(int));
+  if (!lead || !P->red_of || !P->red_gain || !P->red_parent) return -1;
+  for (int k = 0; k < nv; k++) lead[k] = -1;
+  for (int c = 0; c < ncp; c++) lead[P->couple_dof[2 * c]] = c;
+  int nred = 0;
+  for (int k = 0; k < nv; k++)
+    if (lead[k] < 0) P->red_of[k] = nred++;
+  for (int k = 0; k < nv; k++) {
+    double g = 1;
+    int j = k;
+    for (int steps = 0; lead[j] >= 0 && steps <= ncp; steps++) { // no cycles (spr_spec_add_coupling)
+      g *= P->couple_coef[2 * lead[j]];
+      j = P->couple_dof[2 * lead[j] + 1];
+    }
+    P->red_of[k] = P->red_of[j];
+    P->red_gain[k] = g;
+  }
+  unsigned char* adj = calloc((size_t)nred * (size_t)nred, 1); // adj[a * nred + b], b < a
+  if (!adj) return -1;
+  const int* par = P->dof_parent;
+  for (int k = 0; k < nv; k++)
+    for (int j = par[k]; j >= 0; j = par[j]) {
+      const int a = P->red_of[k], b = P->red_of[j];
+      if (a != b) adj[(size_t)(a > b ? a : b) * nred + (a > b ? b : a)] = 1;
+    }
+  double flops = 0;
+  for (int a = nred - 1; a >= 0; a--) {
+    int pa = -1;
+    for (int b = a - 1; b >= 0 && pa < 0; b--)
+      if (adj[(size_t)a * nred + b]) pa = b;
+    P->red_parent[a] = pa;
+    for (int b = 0; pa >= 0 && b < pa; b++)
+      if (adj[(size_t)a * nred + b]) adj[(size_t)pa * nred + b] = 1;
+  }
+  free(adj);
+  for (int a = 0; a < nred; a++) {
+    int dpt = 1;
+    for (int b = P->red_parent[a]; b >= 0; b = P->red_parent[b]) dpt++;
+    flops += 0.5 * dpt * dpt;
+  }
+  P->red_flops = flops;
+  P->nred = nred;
+  return 0;
+}
+
 int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* err, size_t errsz) {
   struct sprModelPriv* priv = m->priv;
   const struct sprSpecGeom* g = s->geom;
@@ -254,6 +316,7 @@ int spr__compile_geom(const sprSpec* s, sprModel* m, const int* newidx, char* er
     if (!priv->couple_padr || !priv->couple_path) goto nomem;
     npath = 0;
   }
+  if (ncp > 0 && reduced_map(m)) goto nomem;
   return 0;
 nomem:
   spr__err(err, errsz, "out of memory");

@@ -122,12 +122,13 @@ static void joint_twist(const sprModel* m, const double* work, int i, double* s)
 
 static double twist_dot(const double* s, const double* f, const double* n) { return v3_dot(s, n) + v3_dot(s + 3, f); }
 
-// M from the setup in work
-static void crba(const sprModel* m, double* M, double* work) {
+// M from the setup in work; full = 0: the lower triangle along the DOF tree only (what a
+// factorisation along the tree reads), no clearing
+static void crba(const sprModel* m, double* M, double* work, int full) {
   const int nb = m->nbody, nv = m->nv;
   double S0[6][6];
   const int nr = root_twists(m, S0);
-  memset(M, 0, (size_t)nv * nv * sizeof(double));
+  if (full) memset(M, 0, (size_t)nv * nv * sizeof(double));
   for (int i = nb - 1; i > 0; i--) {
     if (m->jnt_nv[i]) {
       const int di = m->jnt_dadr[i];
@@ -147,28 +148,143 @@ static void crba(const sprModel* m, double* M, double* work) {
           const int dj = m->jnt_dadr[j];
           double sj[6];
           joint_twist(m, work, j, sj);
-          M[di * nv + dj] = M[dj * nv + di] = twist_dot(sj, f, n);
+          M[di * nv + dj] = twist_dot(sj, f, n);
+          if (full) M[dj * nv + di] = M[di * nv + dj];
         }
       }
-      for (int k = 0; k < nr; k++) M[di * nv + k] = M[k * nv + di] = twist_dot(S0[k], f, n);
+      for (int k = 0; k < nr; k++) {
+        M[di * nv + k] = twist_dot(S0[k], f, n);
+        if (full) M[k * nv + di] = M[di * nv + k];
+      }
     }
     crb_to_parent(m, work, i);
   }
   for (int k = 0; k < nr; k++) {
     double f[3], n[3];
     crb_apply(work, S0[k], f, n);
-    for (int l = 0; l <= k; l++) M[l * nv + k] = M[k * nv + l] = twist_dot(S0[l], f, n);
+    for (int l = 0; l <= k; l++) {
+      M[k * nv + l] = twist_dot(S0[l], f, n);
+      if (full) M[l * nv + k] = M[k * nv + l];
+    }
   }
 }
 
 void spr__crba(const sprModel* m, const double* q, double* M, double* work) {
   crb_setup(m, q, work);
-  crba(m, M, work);
+  crba(m, M, work, 1);
 }
 
 void spr__crba_poses(const sprModel* m, const double* xpos, const double* xrot, double* M, double* work) {
   crb_setup_poses(m, xpos, xrot, work);
-  crba(m, M, work);
+  crba(m, M, work, 1);
+}
+
+// ---------------------------------------------------------------- bias forces on the same set-up
+//
+// Newton-Euler at qdd = 0 on the evaluated poses and angular velocities, each body's own inertia
+// about its origin taken from the composite set-up before the CRBA accumulates it. At qdd = 0
+// the root does not accelerate (its velocities are world-frame origin velocity and omega) and
+//   alpha_i = alpha_p + (w_p x a) qd_i                          (revolute),
+//   acc_i   = acc_p + alpha_p x r + w_p x (w_p x r) [+ 2 (w_p x a) qd_i, prismatic],
+// r the origin offset from the parent's; the wrench about the origin for body (m, h = m c, I_o):
+//   f = m acc + alpha x h + w x (w x h),  n = I_o alpha + w x I_o w + h x acc,
+// less the applied wrench (force F at the COM, moment T about it): f -= F, n -= T + c x F.
+enum { B_AL = 0, B_A = 3, B_F = 6, B_N = 9, B_STRIDE = 12 };
+
+size_t spr__crba_bias_work_size(const sprModel* m) { return (size_t)m->nbody * (W_STRIDE + B_STRIDE); }
+
+void spr__crba_bias_poses(const sprModel* m, const double* xpos, const double* xrot, const double* omega,
+                          const double* qd, const double* xfrc, double* M, double* bias, double* work) {
+  const int nb = m->nbody;
+  double* B = work + (size_t)W_STRIDE * nb;
+  crb_setup_poses(m, xpos, xrot, work);
+  for (int i = 0; i < nb; i++) {
+    const double* W = work + W_STRIDE * i;
+    double* X = B + B_STRIDE * i;
+    double *al = X + B_AL, *acc = X + B_A, *f = X + B_F, *n = X + B_N;
+    const double* w = omega + 3 * i;
+    if (i == 0) {
+      v3_set(al, 0, 0, 0);
+      v3_set(acc, 0, 0, 0);
+    } else {
+      const int pa = m->body_parent[i];
+      const double* Xp = B + B_STRIDE * pa;
+      const double* wp = omega + 3 * pa;
+      double r[3], t[3], t2[3];
+      v3_sub(r, W + W_P, work + W_STRIDE * pa + W_P);
+      v3_copy(al, Xp + B_AL);
+      v3_cross(t, Xp + B_AL, r);
+      v3_add(acc, Xp + B_A, t);
+      v3_cross(t, wp, r);
+      v3_cross(t2, wp, t);
+      v3_add(acc, acc, t2);
+      if (m->jnt_nv[i]) {
+        const double qdi = qd[m->jnt_dadr[i]];
+        double c[3];
+        v3_cross(c, wp, W + C_A);
+        if (m->jnt_type[i] == SPR_JOINT_REVOLUTE)
+          v3_addscl(al, c, qdi);
+        else
+          v3_addscl(acc, c, 2.0 * qdi);
+      }
+    }
+    const double mass = W[C_M], *h = W + C_H, *I = W + C_I;
+    const double* F = xfrc + 6 * i;
+    double t[3], t2[3], Iw[3], c[3];
+    v3_scale(f, acc, mass);
+    v3_cross(t, al, h);
+    v3_add(f, f, t);
+    v3_cross(t, w, h);
+    v3_cross(t2, w, t);
+    v3_add(f, f, t2);
+    m3_mulv(n, I, al);
+    m3_mulv(Iw, I, w);
+    v3_cross(t, w, Iw);
+    v3_add(n, n, t);
+    v3_cross(t, h, acc);
+    v3_add(n, n, t);
+    m3_mulv(c, W + W_R, m->body_com + 3 * i);
+    v3_cross(t, c, F);
+    v3_sub(f, f, F);
+    n[0] -= F[3] + t[0];
+    n[1] -= F[4] + t[1];
+    n[2] -= F[5] + t[2];
+  }
+  for (int i = nb - 1; i > 0; i--) {
+    const double* X = B + B_STRIDE * i;
+    const double *f = X + B_F, *n = X + B_N;
+    if (m->jnt_nv[i]) {
+      const double* a = work + W_STRIDE * i + C_A;
+      bias[m->jnt_dadr[i]] = m->jnt_type[i] == SPR_JOINT_REVOLUTE ? v3_dot(a, n) : v3_dot(a, f);
+    }
+    const int pa = m->body_parent[i];
+    double* Xp = B + B_STRIDE * pa;
+    double r[3], t[3];
+    v3_sub(r, work + W_STRIDE * i + W_P, work + W_STRIDE * pa + W_P);
+    v3_add(Xp + B_F, Xp + B_F, f);
+    v3_cross(t, r, f);
+    v3_add(Xp + B_N, Xp + B_N, n);
+    v3_add(Xp + B_N, Xp + B_N, t);
+  }
+  const double *f0 = B + B_F, *n0 = B + B_N;
+  switch (m->root_type) {
+    case SPR_ROOT_FIXED: break;
+    case SPR_ROOT_SLIDER: bias[0] = v3_dot(m->jnt_axis, f0); break;
+    case SPR_ROOT_PLANAR_XZ:
+      bias[0] = f0[0];
+      bias[1] = f0[2];
+      break;
+    case SPR_ROOT_PLANAR_XZ_PITCH:
+      bias[0] = f0[0];
+      bias[1] = f0[2];
+      bias[2] = n0[1];
+      break;
+    case SPR_ROOT_FLOATING:
+      v3_copy(bias, f0);
+      v3_copy(bias + 3, n0);
+      break;
+  }
+  crba(m, M, work, 0);
 }
 
 // Diagonal of the joint-space mass matrix (armature included) in O(n): M_jj is the subtree's

@@ -57,6 +57,13 @@ struct sprHybrid {
   double* jw;   // angular (3 x nv)
   double* qfrc; // J^T lambda of the last evaluation (nv)
   double* dq;   // (nv)
+  // follower elimination (spr__couplings_reduced); NULL unless the model has a reduced map
+  double* Mf;    // M + armature, lower triangle along the DOF tree (nv x nv)
+  double* Mr;    // G^T M G, then its LTDL factor (nred x nred)
+  double* cb;    // bias C - J^T xfrc (nv)
+  double* br;    // G^T (tau - C), then qdd_r (nred)
+  double* rwork; // spr__crba_bias_work_size
+  int fd_stale;  // the last evaluation was reduced: the backend has not run its forward dynamics
   // event stepping: the state at the start of the step
   double time0;
   double *q0, *qd0, *x0, *xd0, *s0, *anchor0;

@@ -127,10 +127,18 @@ struct sprModelPriv {
   double* couple_coef;       // (ncouple x 2): multiplier, offset
   int* couple_padr;          // (ncouple + 1): coupling c's DOF path starts at couple_path[couple_padr[c]]
   int* couple_path;          // the DOFs on the paths from its two DOFs to the root, deepest first
-  double omega_max;          // rad/s: the fastest vibration (timestep_reason names its element)
-  double* q_scale;           // (nq) m or rad: a coordinate's own scale, for the divergence check
-  double* v_scale;           // (nv)
-  int nfuse;                 // bodies welded into a group head (fuse_* arrays); 0 = none
+  // follower elimination (engine/couplings.c, constraints.c): qd = G qd_r with G one gain per
+  // DOF, the followers' columns folded into their (ultimate) leader's reduced coordinate
+  int reduced;      // the couplings take the reduced system G^T M G (the path rule, compile.c)
+  int nred;         // reduced coordinates; 0 = not built (no couplings, or too large)
+  int* red_of;      // (nv) the DOF's reduced coordinate
+  double* red_gain; // (nv) qd[k] = red_gain[k] qd_r[red_of[k]]
+  int* red_parent;  // (nred) elimination tree of G^T M G (-1 = none): its LTDL keeps the sparsity
+  double red_flops; // multiply-adds of that factorisation (sum of tree depth^2 / 2)
+  double omega_max; // rad/s: the fastest vibration (timestep_reason names its element)
+  double* q_scale;  // (nq) m or rad: a coordinate's own scale, for the divergence check
+  double* v_scale;  // (nv)
+  int nfuse;        // bodies welded into a group head (fuse_* arrays); 0 = none
 };
 
 // ---------------------------------------------------------------- data
@@ -257,6 +265,13 @@ int spr__mass_diag(const sprModel* m, const double* q, double* Md);
 void spr__crba(const sprModel* m, const double* q, double* M, double* work);
 // the same from body poses already computed at q (sprData's body_xpos, body_xrot)
 void spr__crba_poses(const sprModel* m, const double* xpos, const double* xrot, double* M, double* work);
+// M (lower triangle along the DOF tree only; other entries untouched, no armature) and the
+// bias C(q, qd) - J^T xfrc (nv; xfrc the body wrenches at the COM, world, gravity included)
+// from evaluated body poses and angular velocities, in one composite-inertia set-up; work holds
+// spr__crba_bias_work_size(m) doubles
+size_t spr__crba_bias_work_size(const sprModel* m);
+void spr__crba_bias_poses(const sprModel* m, const double* xpos, const double* xrot, const double* omega,
+                          const double* qd, const double* xfrc, double* M, double* bias, double* work);
 // the model's fastest vibration (rad/s) from the diagonal inertias Md; what names its element
 double spr__fastest_frequency(const sprModel* m, const double* Md, char* what, size_t whatsz);
 // doubles of sprDataPriv.dyn_work: the scratch of spr_mass_matrix, spr_bias_forces and
@@ -277,6 +292,13 @@ void spr__hybrid_copy(const sprModel* m, sprHybrid* dst, const sprHybrid* src);
 void spr__hybrid_reset(sprHybrid* h);
 // the step hook: add the forces of the active constraints to d->qdd (0 on success)
 int spr__constraints_apply(const sprModel* m, sprData* d, sprRates* r);
+// the couplings by follower elimination (engine/constraints.c): qdd from the reduced system in
+// place of the backend's forward dynamics and every correction; 0 when done, else the
+// ordinary path must run (not chosen, point constraints, Baumgarte, or a failed factor)
+int spr__couplings_reduced(const sprModel* m, sprData* d, sprRates* r);
+// after a reduced evaluation: run the backend's forward dynamics (into scratch, nv) so its
+// inverse-mass columns are current for the constraint solve (engine/step.c); 0 on success
+int spr__backend_refresh(const sprModel* m, sprData* d, double* scratch);
 // armature-corrected column dof of M^-1 at the state of the last evaluation (engine/step.c)
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out);
 // (M0 + A)^-1 tau likewise, from the factor or the backend's minv_apply; -1 if neither is there

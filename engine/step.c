@@ -206,6 +206,12 @@ static int armature_correct(const sprModel* m, sprData* d) {
   return load_armature(m, d) || armature_apply(m, d, d->qdd);
 }
 
+int spr__backend_refresh(const sprModel* m, sprData* d, double* scratch) {
+  struct sprDataPriv* p = d->priv;
+  if (m->priv->backend->forward_dynamics(p->be, m, p->tau, p->xfrc, scratch)) return -1;
+  return m->priv->dense_minv ? 0 : load_armature(m, d); // the dense path loads its own when needed
+}
+
 // Armature-corrected column dof of (M0 + A)^-1 at the state of the last evaluation, for the
 // constraint solve and the impact map (engine/constraints.c): from the evaluation's factor when
 // it is current, else the backend's column and Woodbury.
@@ -323,8 +329,10 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   // Hybrid-dynamics hook (engine/constraints.c): the forces of the active point constraints
   // are added to qdd last, after the armature correction and the prescribed-motion solve, so
   // they see the exact accelerations qdd0 of the unconstrained system. No constraints: no-op.
-  if (be->forward_dynamics(p->be, m, p->tau, p->xfrc, d->qdd) || armature_correct(m, d) || prescribe(m, d, &r) ||
-      spr__constraints_apply(m, d, &r)) {
+  // Joint couplings on the reduced path (follower elimination) replace all of it.
+  if (spr__couplings_reduced(m, d, &r) &&
+      (be->forward_dynamics(p->be, m, p->tau, p->xfrc, d->qdd) || armature_correct(m, d) || prescribe(m, d, &r) ||
+       spr__constraints_apply(m, d, &r))) {
     p->valid = 0;
     snprintf(d->error, sizeof d->error, "backend '%s' failed at t = %.9g s", be->name, d->time);
     return SPR_ERR_BACKEND;

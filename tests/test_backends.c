@@ -243,52 +243,69 @@ static void test_root_types(void** state) {
   }
 }
 
-// Joint couplings three ways: Bullet on the factored mass matrix (the path rule's choice), Bullet
-// with inverse-mass columns (the path forced), native with one M^-1 pass per row. The tree of
+// Joint couplings five ways: Bullet on the factored mass matrix, Bullet with inverse-mass
+// columns (the path forced), native with one M^-1 pass per row, native factored, and follower
+// elimination (the reduced system G^T M G, the path rule's choice) on both backends. The tree of
 // test_root_types with j3 following j1 and j7 following j4 (multipliers, offsets), with and
-// without armature on a coupled DOF; the same accelerations and coupling forces at random states.
+// without armature on a coupled DOF; the same accelerations and coupling forces at random
+// states (not consistent with the couplings: both solves hold J qdd = 0 all the same).
 static void test_couplings_paths(void** state) {
   (void)state;
+  enum { NV = 6 };
   for (int arm = 0; arm < 2; arm++)
     for (int rt = 0; rt < SPR__NROOT; rt += SPR_ROOT_FLOATING) {
-      sprModel* ms[4];
-      sprData* ds[4];
-      for (int v = 0; v < 4; v++) {
+      sprModel* ms[NV];
+      sprData* ds[NV];
+      for (int v = 0; v < NV; v++) {
         sprSpec* s = tree((sprRootType)rt);
         assert_int_equal(
             spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j1"), 0.7, 0.05), SPR_OK);
         assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j7"), spr_spec_find_joint(s, "j4"), -1.2, 0),
                          SPR_OK);
         if (arm) spr_spec_joint(s, spr_spec_find_joint(s, "j4"))->armature = 0.05;
-        ms[v] = compile_as(s, v >= 2 ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
-        // before the data: v 1 no factor, columns from Bullet; v 2 the native rows (one
-        // minv_apply pass per row); v 3 the native factored path; v 0 the path the rule picks
+        ms[v] = compile_as(s, v == 2 || v == 3 || v == 5 ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4,
+                           1e-4);
+        // before the data: v 0 Bullet factored, v 1 no factor, columns from Bullet; v 2 the
+        // native rows (one minv_apply pass per row); v 3 the native factored path; v 4, 5
+        // Bullet and native reduced, as the rule picks
+        if (v < 4) assert_true(ms[v]->priv->reduced);
+        if (v < 4) ms[v]->priv->reduced = 0;
+        if (v == 0 || v == 3) ms[v]->priv->dense_minv = 1;
         if (v == 1 || v == 2) ms[v]->priv->dense_minv = 0;
-        if (v == 3) ms[v]->priv->dense_minv = 1;
         ds[v] = fx_data(ms[v]);
         spr_spec_free(s);
       }
-      assert_true(ms[0]->priv->dense_minv);
       const int nv = ms[0]->nv;
-      double worst[3] = {0, 0, 0};
+      double worst[5] = {0, 0, 0, 0, 0};
       for (int trial = 0; trial < 4; trial++) {
         random_state(ms[0], ds[0], ds[1]);
-        for (int v = 2; v < 4; v++) {
+        for (int v = 2; v < NV; v++) {
           memcpy(ds[v]->q, ds[0]->q, (size_t)ms[0]->nq * sizeof(double));
           memcpy(ds[v]->qd, ds[0]->qd, (size_t)nv * sizeof(double));
         }
-        for (int v = 0; v < 4; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
+        for (int v = 0; v < NV; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
         const double scale = fmax(1.0, maxabs(ds[1]->qdd, nv));
         worst[0] = fmax(worst[0], maxdiff(ds[0]->qdd, ds[1]->qdd, nv) / scale);
         worst[1] = fmax(worst[1], maxdiff(ds[2]->qdd, ds[1]->qdd, nv) / scale);
         worst[2] = fmax(worst[2], maxdiff(ds[3]->qdd, ds[2]->qdd, nv) / scale); // one backend, two solves
+        worst[3] = fmax(worst[3], maxdiff(ds[4]->qdd, ds[1]->qdd, nv) / scale);
+        worst[4] = fmax(worst[4], maxdiff(ds[5]->qdd, ds[2]->qdd, nv) / scale);
+        // the coupling forces J^T lambda against the reduced path's M qdd + C - tau
+        double f1[64], f4[64], f5[64];
+        assert_true(nv <= 64);
+        assert_int_equal(spr_constraint_qfrc(ms[1], ds[1], f1), SPR_OK);
+        assert_int_equal(spr_constraint_qfrc(ms[4], ds[4], f4), SPR_OK);
+        assert_int_equal(spr_constraint_qfrc(ms[5], ds[5], f5), SPR_OK);
+        const double fs = fmax(1.0, maxabs(f1, nv));
+        assert_true(maxabs(f1, nv) > 1e-6); // the couplings do act
+        assert_true(maxdiff(f4, f1, nv) / fs < 1e-10 && maxdiff(f5, f1, nv) / fs < 1e-10);
       }
       printf(
           "  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e, native factored vs "
-          "native rows %.2e\n",
-          spr__root_info[rt].name, arm ? ", armature" : "", worst[0], worst[1], worst[2]);
-      assert_true(worst[0] < 1e-10 && worst[1] < 1e-10 && worst[2] < 1e-10);
-      for (int v = 0; v < 4; v++) {
+          "native rows %.2e, reduced vs columns (Bullet) %.2e, reduced vs rows (native) %.2e\n",
+          spr__root_info[rt].name, arm ? ", armature" : "", worst[0], worst[1], worst[2], worst[3], worst[4]);
+      for (int w = 0; w < 5; w++) assert_true(worst[w] < 1e-10);
+      for (int v = 0; v < NV; v++) {
         spr_data_free(ds[v]);
         spr_model_free(ms[v]);
       }

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 
 #include "fixtures.h"
+#include "internal.h"
 #include "sprung/robots/robots.h"
 #include "sprung/robots/standard_man.h"
 
@@ -330,6 +331,42 @@ static void test_step_loop_stiff_armature(void** state) {
   run_drop(SPR_BIOBIPED_STIFF, SPR_INTEGRATOR_RK4, 2000);
 }
 
+// A gripper on a two-link arm whose fingers follow one another (a coupling, as URDF <mimic>):
+// the couplings' reduced system (follower elimination, engine/constraints.c), both integrators
+static void test_step_loop_couplings(void** state) {
+  (void)state;
+  for (int in = 0; in < 2; in++) {
+    sprSpec* s = spr_spec_new();
+    sprBodyDef b = fx_body("base", 2.0, 0, 0, 0, 0.01);
+    spr_spec_add_body(s, &b);
+    const char* names[4] = {"upper", "lower", "finger_l", "finger_r"};
+    for (int i = 0; i < 4; i++) {
+      b = fx_body(names[i], 0.5, 0.05, 0, -0.1, 0.002);
+      spr_spec_add_body(s, &b);
+      fx_joint(s, names[i], i < 2 ? SPR_JOINT_REVOLUTE : SPR_JOINT_PRISMATIC, i < 2 ? i : 2, i + 1, 0, 0, -0.2, i % 2,
+               (i + 1) % 2, 0);
+    }
+    assert_int_equal(spr_spec_add_coupling(s, 3, 2, -1.0, 0.0), SPR_OK);
+    spr_spec_set_ground_plane(s, 0);
+    fx_set_dt(s, 1e-4, in ? SPR_INTEGRATOR_RK4 : SPR_INTEGRATOR_EULER);
+    sprModel* m = fx_compile(s);
+    spr_spec_free(s);
+    assert_true(m->priv->reduced);
+    sprData* d = fx_data(m);
+    assert_int_equal(spr_step(m, d), SPR_OK);
+    count_start();
+    int ok = 1;
+    for (int k = 0; k < 3000 && ok; k++) ok = spr_step(m, d) == SPR_OK;
+    count_stop();
+    long allocs = g_allocs, frees = g_frees;
+    assert_true(ok);
+    if (allocs || frees) fail_msg("coupled gripper: %ld allocations and %ld frees in 3000 steps", allocs, frees);
+    print_message("coupled gripper (%s): 0 allocations in 3000 steps\n", in ? "rk4" : "euler");
+    spr_data_free(d);
+    spr_model_free(m);
+  }
+}
+
 static void test_step_loop_tendons(void** state) {
   (void)state;
   run_drop(SPR_BIOBIPED_BIOBIPED1, SPR_INTEGRATOR_EULER, 5000);
@@ -340,7 +377,7 @@ int main(void) {
       cmocka_unit_test(test_interposer_counts),        cmocka_unit_test(test_step_loop_bsea),
       cmocka_unit_test(test_step_loop_stiff_armature), cmocka_unit_test(test_step_loop_tendons),
       cmocka_unit_test(test_step_loop_terrain),        cmocka_unit_test(test_dynamics_queries_each_step),
-      cmocka_unit_test(test_step_loop_motion_input),
+      cmocka_unit_test(test_step_loop_motion_input),   cmocka_unit_test(test_step_loop_couplings),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,7 +14,7 @@
 
 // nlimb limbs of len revolute links each off a root body (floating if nlimb > 1, else fixed),
 // armature on the first k joints
-static sprModel* limbs(int nlimb, int len, int k) {
+static sprModel* limbs_ex(int nlimb, int len, int k, int ncoup, sprBackendType be) {
   sprSpec* s = spr_spec_new();
   sprBodyDef b = spr_body_def_default();
   b.name = "root";
@@ -56,7 +56,15 @@ static sprModel* limbs(int nlimb, int len, int k) {
   o.timestep = 1e-4;
   o.integrator = SPR_INTEGRATOR_EULER;
   o.gravity[2] = 0; // a floating tree in zero gravity keeps a bounded state for any run length
+  o.backend = be;
   spr_spec_set_options(s, &o);
+  // couplings: limb l's last joint follows the one before it (a gripper's finger), one limb
+  // after another; a chain takes its last ncoup joints, each following its predecessor
+  for (int c = 0; c < ncoup; c++) {
+    const int l = nlimb > 1 ? c % nlimb : 0, i = nlimb > 1 ? len - 1 - c / nlimb : len - 1 - c;
+    if (i < 1) break;
+    spr_spec_add_coupling(s, l * len + i, l * len + i - 1, 0.8, 0.0);
+  }
   char err[512];
   sprModel* m = spr_compile(s, err, sizeof err);
   spr_spec_free(s);
@@ -67,9 +75,11 @@ static sprModel* limbs(int nlimb, int len, int k) {
   return m;
 }
 
+static sprModel* limbs(int nlimb, int len, int k) { return limbs_ex(nlimb, len, k, 0, SPR_BACKEND_BULLET); }
+
 // us per step, the smallest of 5 repeats, with the correction forced to one path
 static double us_per_step(sprModel* m, int dense) {
-  m->priv->dense_minv = dense; // before spr_data_new: it sizes the dense path's buffers
+  if (dense >= 0) m->priv->dense_minv = dense; // before spr_data_new: it sizes the dense path's buffers
   char err[512];
   sprData* d = spr_data_new(m, err, sizeof err);
   if (!d) {
@@ -117,5 +127,35 @@ int main(void) {
         spr_model_free(m);
       }
     }
+  // the joint couplings: follower elimination (the reduced system) against the rows on the
+  // path the armature rule picks (factored M, or the backend's columns / native M^-1 passes)
+  printf("\njoint couplings: reduced system against the constraint rows, us/step\n");
+  printf("%-22s %-7s %5s %5s %9s %10s %10s %8s %8s\n", "model", "backend", "nv", "ncoup", "rows via", "reduced", "rows",
+         "ratio", "rule");
+  for (int be = 0; be < 2; be++)
+    for (int shape = 0; shape < 2; shape++)
+      for (size_t li = 0; li < sizeof lens / sizeof lens[0]; li++) {
+        const int nlimb = shape ? 4 : 1, len = shape ? lens[li] / 4 + (lens[li] < 8) : lens[li];
+        const int ncs[3] = {1, 4, nlimb * len / 3};
+        for (int ci = 0; ci < 3; ci++) {
+          if (ci > 0 && ncs[ci] <= ncs[ci - 1]) continue;
+          sprModel* m = limbs_ex(nlimb, len, 0, ncs[ci], be ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET);
+          const int rule = m->priv->reduced, dense = m->priv->dense_minv;
+          m->priv->reduced = 1;
+          const double tr = us_per_step(m, -1);
+          m->priv->reduced = 0;
+          const double tc = us_per_step(m, -1);
+          char name[64];
+          snprintf(name, sizeof name, shape ? "floating, 4 x %d links" : "chain, %d links", len);
+          printf("%-22s %-7s %5d %5d %9s %10.2f %10.2f %8.2f %8s\n", name, be ? "native" : "bullet", m->nv,
+                 m->priv->ncouple,
+                 dense ? "factored"
+                 : be  ? "passes"
+                       : "columns",
+                 tr, tc, tr / tc, rule ? "reduced" : "rows");
+          fflush(stdout);
+          spr_model_free(m);
+        }
+      }
   return 0;
 }

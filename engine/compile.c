@@ -441,7 +441,19 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
       F += 0.5 * depth * depth;
     }
     priv->dense_minv = (k > 0 || rows > 0) && 1.2 * nv + 0.034 * F < (k + rows) * nv;
-    priv->reduced = priv->nred > 0;
+    // Follower elimination (engine/constraints.c) replaces the backend's forward dynamics and
+    // the rows by a CRBA and a Newton-Euler pass on the evaluated poses and a factorisation of
+    // the reduced G^T M G: about 1.9 nv + 0.034 F_r in the units above (F_r its elimination
+    // tree's multiply-adds), against the forward-dynamics pass (about 1.5 nv native, 3.5 nv
+    // Bullet) plus the cheaper of the two ways above. Fitted to bench/bench_dense's couplings
+    // table (chains and four-limb trees, nv 6..102, 1 to nv/3 couplings, both backends): short
+    // and branched models and many couplings take it, long chains with few couplings keep
+    // the rows (their CRBA and factor grow as nv^2 and nv^3).
+    if (priv->nred > 0) {
+      const double fd = priv->backend->minv_apply ? 1.5 : 3.5;
+      const double old = fd * nv + fmin(1.2 * nv + 0.034 * F, (k + rows) * nv);
+      priv->reduced = 1.9 * nv + 0.034 * priv->red_flops < old;
+    }
   }
 
   // ---- automatic limit gains: a 50 Hz, critically damped one-sided spring on the joint's inertia

@@ -223,7 +223,8 @@ static sprSpec* chain(void) {
   r.type = SPR_ROOT_FLOATING;
   spr_spec_set_root(s, &r);
   spr_spec_set_ground_plane(s, 0);
-  assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j2"), spr_spec_find_joint(s, "j1"), 0.5, 0), SPR_OK);
+  assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j2"), spr_spec_find_joint(s, "j1"), 0.5, 0),
+                   SPR_OK);
   assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j3"), spr_spec_find_joint(s, "j2"), -2, 0.1),
                    SPR_OK);
   assert_int_equal(spr_spec_add_coupling(s, spr_spec_find_joint(s, "j5"), spr_spec_find_joint(s, "j1"), 1.5, 0),

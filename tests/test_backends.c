@@ -75,6 +75,10 @@ static Agreement compare_backends(sprSpec* sb, sprSpec* sn, double t_end) {
     random_state(mb, db, dn);
     assert_int_equal(spr_forward(mb, db), SPR_OK);
     assert_int_equal(spr_forward(mn, dn), SPR_OK);
+    // the raw backend columns below need the backend's own pass, which a coupled model's
+    // reduced evaluation (follower elimination) skips
+    assert_int_equal(spr__backend_refresh(mb, db, cb), 0);
+    assert_int_equal(spr__backend_refresh(mn, dn, cn), 0);
     const double scale = fmax(1.0, maxabs(db->qdd, nv));
     g.qdd = fmax(g.qdd, maxdiff(db->qdd, dn->qdd, nv) / scale);
     g.kin = fmax(g.kin, maxdiff(db->body_xpos, dn->body_xpos, 3 * nb));
@@ -267,9 +271,9 @@ static void test_couplings_paths(void** state) {
                            1e-4);
         // before the data: v 0 Bullet factored, v 1 no factor, columns from Bullet; v 2 the
         // native rows (one minv_apply pass per row); v 3 the native factored path; v 4, 5
-        // Bullet and native reduced, as the rule picks
-        if (v < 4) assert_true(ms[v]->priv->reduced);
-        if (v < 4) ms[v]->priv->reduced = 0;
+        // Bullet and native reduced (follower elimination)
+        assert_true(ms[v]->priv->nred > 0);
+        ms[v]->priv->reduced = v >= 4;
         if (v == 0 || v == 3) ms[v]->priv->dense_minv = 1;
         if (v == 1 || v == 2) ms[v]->priv->dense_minv = 0;
         ds[v] = fx_data(ms[v]);

@@ -164,7 +164,7 @@ static const struct {
      0,
      sens_tilt_arc},
     {"pd_gain",
-     "torque input's PD gains times this (kd times its root; default 1: kp 500/500/150 N m/rad)",
+     "torque input's PD gains times this (kd times its root; default 1: kp 5000/5000/1500 N m/rad)",
      {"0.6", "0.8", "1", "2", NULL},
      1,
      sens_pd_gain},

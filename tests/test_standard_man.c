@@ -4,7 +4,10 @@
  * paper's claims. Where a finding does not hold, sprung's measured value is pinned in
  * test_regression_standard_man.c instead (a regression test: it says what sprung does, not what
  * the paper says); `sprung study seed001` prints the full cross analysis and
- * docs/guide/robots.md explains. Runs shared by several tests are simulated once. */
+ * docs/guide/robots.md explains. Runs shared by several tests are simulated once. The study's
+ * 4.2-4.4 verdicts rest on torque input (feedback on the profile): the test_torque_input_*
+ * tests run that input briefly and assert the mechanism (the run completes, moves forward and
+ * follows its input; each finding's quantity is measured and finite), never a verdict. */
 #include <stdlib.h>
 
 #include "sprung/robots/report.h"
@@ -117,11 +120,94 @@ static void test_torque_input_pd_walks(void** state) {
   spr_walk_torques_free(&rec);
 }
 
+// ---- torque input (study seed001's basis of the 4.2-4.4 verdicts): feedback on the profile
+// (SPR_SM_TORQUE_FEEDBACK) with the study's gains, short runs: the mechanism each finding rests
+// on works and yields finite numbers. The 10 s runs, every case completing and the distance band
+// across the contact stiffness, are in test_sm_feedback.c (slow); the verdicts themselves are the
+// study's (`sprung study seed001`), not asserted here.
+static const double kFbKp[3] = {5000, 5000, 1500}, kFbKd[3] = {150, 100, 30}; // study seed001's gains
+static const double kFbDuration = 2.0;                                        // s: two cycles or more
+
+static sprWalkResult feedback(sprGait g, sprSmModel m, sprSmJoint loc, double k1) {
+  sprStandardManParams p = spr_standard_man_default();
+  p.gait = g;
+  p.model = m;
+  p.compliance = isfinite(k1) ? loc : SPR_SM_NONE;
+  p.stiffness = k1;
+  p.drive = SPR_SM_TORQUE;
+  p.torque_mode = SPR_SM_TORQUE_FEEDBACK;
+  for (int k = 0; k < 3; k++) p.pd_kp[k] = kFbKp[k], p.pd_kd[k] = kFbKd[k];
+  sprWalkOptions o = spr_walk_options_default();
+  o.duration = kFbDuration;
+  sprWalkResult r;
+  char err[SPR_ERROR_SIZE];
+  if (spr_standard_man_walk(&p, &o, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  // it completes the run without falling, forward, and follows the profile within 5 deg rms
+  if (r.fell) fail_msg("%s", r.message);
+  assert_near(r.t_end, kFbDuration, 1e-6);
+  assert_true(r.distance > 0.3 * kFbDuration); // forward, not in place (walking ~0.9 m/s, running ~3 m/s)
+  for (int k = 0; k < 3; k++) assert_true(r.drift_rms[k] < 5 * M_PI / 180);
+  return r;
+}
+
+// 4.2 on torque input: the impact peaks each location is compared by (torque and power at the
+// other joints, against the rigid run) are measured at counted touchdowns and finite
+static void test_torque_input_knee_location_quantities(void** state) {
+  (void)state;
+  sprWalkResult r0 = feedback(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_NONE, SPR_SM_KA);
+  assert_true(r0.nimpact >= 2);
+  for (int loc = 0; loc < 3; loc++) {
+    sprWalkResult c = feedback(SPR_GAIT_WALK, SPR_SM_MODEL_I, (sprSmJoint)loc, SPR_SM_KC);
+    assert_true(c.nimpact >= 2);
+    const double t = others(&c, &r0, (sprSmJoint)loc, 0), pw = others(&c, &r0, (sprSmJoint)loc, 1);
+    printf(
+        "  torque input, walking, K1 %s Kc: %d touchdowns; other joints' impact peaks %+.1f %% torque, %+.1f %% "
+        "power\n",
+        spr_sm_joint_name((sprSmJoint)loc), c.nimpact, t, pw);
+    assert_true(isfinite(t) && isfinite(pw));
+    for (int k = 0; k < 3; k++) assert_true(c.impact_torque[k] > 0 && isfinite(c.impact_power[k]));
+    assert_true(c.defl_max - c.defl_min > 0); // K1 works: it deflects
+  }
+}
+
+// 4.3 on torque input: the distances of Model I and II walking with knee Ka, Kb, Kc are computed
+static void test_torque_input_model_ii_quantities(void** state) {
+  (void)state;
+  const double k[3] = {SPR_SM_KA, SPR_SM_KB, SPR_SM_KC};
+  for (int i = 0; i < 3; i++) {
+    sprWalkResult a = feedback(SPR_GAIT_WALK, SPR_SM_MODEL_I, SPR_SM_KNEE, k[i]),
+                  b = feedback(SPR_GAIT_WALK, SPR_SM_MODEL_II, SPR_SM_KNEE, k[i]);
+    printf("  torque input, walking %g s, knee K%c: Model I %.2f m, Model II %.2f m\n", kFbDuration, 'a' + i,
+           a.distance, b.distance);
+    assert_true(isfinite(a.distance) && isfinite(b.distance));
+  }
+}
+
+// 4.4 on torque input: the runner with knee Kc, Kd, Ke: its distance, the joints' impact torque
+// and power and the positive work are computed and finite
+static void test_torque_input_running_quantities(void** state) {
+  (void)state;
+  const double k[3] = {SPR_SM_KC, SPR_SM_KD, SPR_SM_KE};
+  for (int i = 0; i < 3; i++) {
+    sprWalkResult r = feedback(SPR_GAIT_RUN, SPR_SM_MODEL_I, SPR_SM_KNEE, k[i]);
+    printf("  torque input, running %g s, knee K%c: %.2f m, impact torque knee %.0f N m, positive work %.0f J\n",
+           kFbDuration, 'c' + i, r.distance, r.impact_torque[1], r.work_positive);
+    assert_true(r.nimpact >= 1); // the runner's flights are long: a touchdown or two after the first cycle
+    for (int j = 0; j < 3; j++) assert_true(r.impact_torque[j] > 0 && isfinite(r.impact_power[j]));
+    assert_true(r.work_positive > 0 && isfinite(r.work_positive));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_motion_tracks_to_roundoff), cmocka_unit_test(test_finding_knee_location_walking),
-      cmocka_unit_test(test_finding_model_ii_walking),  cmocka_unit_test(test_finding_running_distance_ke),
+      cmocka_unit_test(test_motion_tracks_to_roundoff),
+      cmocka_unit_test(test_finding_knee_location_walking),
+      cmocka_unit_test(test_finding_model_ii_walking),
+      cmocka_unit_test(test_finding_running_distance_ke),
       cmocka_unit_test(test_torque_input_pd_walks),
+      cmocka_unit_test(test_torque_input_knee_location_quantities),
+      cmocka_unit_test(test_torque_input_model_ii_quantities),
+      cmocka_unit_test(test_torque_input_running_quantities),
   };
   return cmocka_run_group_tests_name("standard_man", tests, NULL, NULL);
 }

@@ -9,6 +9,7 @@
 #define _GNU_SOURCE // memmem
 #include "mesh_scan.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -450,7 +451,12 @@ typedef struct {
   double count, sparse, comp;
   char type[8];
   int has_view;
+  double view, offset; // glTF 2: its bufferView's index (-1: named, glTF 1) and byteOffset
 } JAcc;
+
+typedef struct {
+  double buffer, offset, length, stride; // glTF 2 bufferView (buffer -1: named, glTF 1)
+} JView;
 
 typedef struct {
   char key[128]; // glTF 1: its name
@@ -524,9 +530,10 @@ static int jkey_is(const JFrame* f, const char* s) {
 typedef struct {
   JBuf* buf;
   JAcc* acc;
+  JView* view;
   JNode* node;
   JChild* child;
-  int nbuf, nacc, nnode, nchild, capb, capa, capn, capc;
+  int nbuf, nacc, nview, nnode, nchild, capb, capa, capv, capn, capc;
   int nomem;
 } JDoc;
 
@@ -547,10 +554,14 @@ static void* grow(void* p, int* cap, int n, size_t elem, int* nomem) {
 // (buffers/accessors/nodes), st[2] one item, st[3] a member of it
 static void jvalue(JDoc* d, JFrame* st, int depth, int is_str, const unsigned char* s, size_t n) {
   if (depth < 3) return;
-  int which = jkey_is(&st[0], "buffers") ? 1 : jkey_is(&st[0], "accessors") ? 2 : jkey_is(&st[0], "nodes") ? 3 : 0;
+  int which = jkey_is(&st[0], "buffers")       ? 1
+              : jkey_is(&st[0], "accessors")   ? 2
+              : jkey_is(&st[0], "nodes")       ? 3
+              : jkey_is(&st[0], "bufferViews") ? 4
+                                               : 0;
   if (!which) return;
   // the item is the one opened last (jopen): a scalar among the items has no record
-  int item = (which == 1 ? d->nbuf : which == 2 ? d->nacc : d->nnode) - 1;
+  int item = (which == 1 ? d->nbuf : which == 2 ? d->nacc : which == 3 ? d->nnode : d->nview) - 1;
   if (item < 0) return;
   char tmp[1024];
   double num = 0;
@@ -572,8 +583,15 @@ static void jvalue(JDoc* d, JFrame* st, int depth, int is_str, const unsigned ch
     JAcc* a = &d->acc[item];
     if (jkey_is(&st[2], "count") && !is_str) a->count = num;
     if (jkey_is(&st[2], "componentType") && !is_str) a->comp = num;
-    if (jkey_is(&st[2], "bufferView")) a->has_view = 1;
+    if (jkey_is(&st[2], "bufferView")) a->has_view = 1, a->view = is_str ? -1 : num;
+    if (jkey_is(&st[2], "byteOffset") && !is_str) a->offset = num;
     if (jkey_is(&st[2], "type") && is_str) jstr(s, n, a->type, sizeof a->type);
+  } else if (which == 4 && depth == 3) {
+    JView* v = &d->view[item];
+    if (jkey_is(&st[2], "buffer")) v->buffer = is_str ? -1 : num;
+    if (jkey_is(&st[2], "byteOffset") && !is_str) v->offset = num;
+    if (jkey_is(&st[2], "byteLength") && !is_str) v->length = num;
+    if (jkey_is(&st[2], "byteStride") && !is_str) v->stride = num;
   } else if (which == 2 && depth == 4 && jkey_is(&st[2], "sparse") && jkey_is(&st[3], "count") && !is_str) {
     d->acc[item].sparse = num;
   } else if (which == 3 && depth == 4 && jkey_is(&st[2], "children")) {
@@ -599,7 +617,11 @@ static void jopen(JDoc* d, JFrame* st, int depth) {
     snprintf(d->buf[d->nbuf++].key, sizeof d->buf->key, "%s", key);
   } else if (jkey_is(&st[0], "accessors")) {
     d->acc = grow(d->acc, &d->capa, d->nacc, sizeof *d->acc, &d->nomem);
-    if (!d->nomem) d->nacc++;
+    if (!d->nomem) d->acc[d->nacc++].view = -1;
+  } else if (jkey_is(&st[0], "bufferViews")) {
+    d->view = grow(d->view, &d->capv, d->nview, sizeof *d->view, &d->nomem);
+    if (!d->nomem) d->view[d->nview++].buffer = -2; // -2: no buffer stated
+
   } else if (jkey_is(&st[0], "nodes")) {
     d->node = grow(d->node, &d->capn, d->nnode, sizeof *d->node, &d->nomem);
     if (!d->nomem) snprintf(d->node[d->nnode++].key, sizeof d->node->key, "%s", key);
@@ -734,6 +756,45 @@ static int json_scan(const sprMeshScan* in, const unsigned char* js, size_t jlen
     items = add_sat(items, a->count < 1e18 ? (uint64_t)a->count : UINT64_MAX);
   }
   if (!rc && over_budget(in, items, "its accessors", err, errsz)) rc = -1;
+  // glTF 2's ranges, each within what holds it (assimp 5.2 checks some of them in arithmetic that
+  // wraps, and reads past its buffers otherwise): a view within its buffer, an accessor's
+  // elements within its view. Compared as doubles: fuzzed values need not fit an integer
+  for (int i = 0; i < d.nview && !rc; i++) {
+    const JView* v = &d.view[i];
+    if (v->buffer == -1) continue; // glTF 1: buffers by name
+    const double blen =
+        v->buffer >= 0 && v->buffer < d.nbuf && v->buffer == floor(v->buffer) ? d.buf[(int)v->buffer].stated : -1;
+    if (!(blen >= 0) || !(v->offset >= 0) || !(v->length >= 0) || v->offset + v->length > blen || !(v->stride >= 0) ||
+        v->stride > 252) {
+      spr__err(err, errsz,
+               "mesh '%s': bufferView %d (buffer %.0f, byteOffset %.0f, byteLength %.0f, byteStride %.0f) does not lie "
+               "within a buffer of the file (%d buffers%s)",
+               in->path, i, v->buffer, v->offset, v->length, v->stride, d.nbuf,
+               blen >= 0 ? ", that one holds fewer bytes" : "");
+      rc = -1;
+    }
+  }
+  for (int i = 0; i < d.nacc && !rc; i++) {
+    const JAcc* a = &d.acc[i];
+    if (!a->has_view || a->view == -1) continue; // no view (zeros, or sparse only), or glTF 1
+    if (!(a->view >= 0) || a->view >= d.nview || a->view != floor(a->view) || d.view[(int)a->view].buffer == -1) {
+      spr__err(err, errsz, "mesh '%s': accessor %d names bufferView %.0f, but the file has %d", in->path, i, a->view,
+               d.nview);
+      rc = -1;
+      break;
+    }
+    const JView* v = &d.view[(int)a->view];
+    const double elem = (double)comp_bytes(a->comp) * type_comps(a->type);
+    const double stride = v->stride > 0 ? v->stride : elem;
+    const double span = a->count > 0 ? (a->count - 1) * stride + elem : 0;
+    if (!(a->offset >= 0) || a->offset + span > v->length) {
+      spr__err(err, errsz,
+               "mesh '%s': accessor %d (byteOffset %.0f, count %.0f of %.0f bytes, stride %.0f) reaches past its "
+               "bufferView %d of %.0f bytes",
+               in->path, i, a->offset, a->count, elem, stride, (int)a->view, v->length);
+      rc = -1;
+    }
+  }
   if (!rc && !d.nomem) {
     Graph g;
     memset(&g, 0, sizeof g);
@@ -762,6 +823,7 @@ static int json_scan(const sprMeshScan* in, const unsigned char* js, size_t jlen
     free(g.e);
   }
   free(d.buf);
+  free(d.view);
   free(d.acc);
   free(d.node);
   free(d.child);

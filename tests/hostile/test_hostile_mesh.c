@@ -276,6 +276,37 @@ static void test_huge_counts(void** state) {
   expect_refused("hugedata.gltf", SPR_ERR_INVALID, "buffer 0 states byteLength 1000000000000 but its data: URI");
 }
 
+// glTF ranges: a bufferView past its buffer, an accessor past its view (by its count, or by a
+// byteOffset near 2^64 that wraps a size_t sum, the class of assimp's glTF2 read overflows) and
+// a view named that does not exist are refused with the item, before assimp reads the buffer
+static void test_gltf_ranges(void** state) {
+  (void)state;
+  unsigned char bin[72];
+  tet_bin(bin);
+  char p[512];
+  path_in(p, sizeof p, "in", "tet.bin");
+  write_file(p, bin, sizeof bin);
+  static const struct {
+    const char *from, *to, *what;
+  } kCase[] = {
+      {"\"byteOffset\":48,\"byteLength\":24", "\"byteOffset\":48,\"byteLength\":40",
+       "bufferView 1 (buffer 0, byteOffset 48, byteLength 40, byteStride 0) does not lie within"},
+      {"{\"buffer\":0,\"byteOffset\":0", "{\"buffer\":3,\"byteOffset\":0", "bufferView 0 (buffer 3"},
+      {"\"count\":4,", "\"count\":5,", "accessor 0 (byteOffset 0, count 5 of 12 bytes, stride 12) reaches past"},
+      {"{\"bufferView\":1,", "{\"bufferView\":1,\"byteOffset\":18446744073709551608,", "accessor 1 (byteOffset"},
+      {"{\"bufferView\":1,", "{\"bufferView\":7,", "accessor 1 names bufferView 7, but the file has 2"},
+  };
+  char js[2048], bad[2300];
+  tet_gltf(js, sizeof js, "tet.bin", 72, 4, NULL);
+  for (size_t i = 0; i < sizeof kCase / sizeof kCase[0]; i++) {
+    const char* at = strstr(js, kCase[i].from);
+    assert_non_null(at);
+    snprintf(bad, sizeof bad, "%.*s%s%s", (int)(at - js), js, kCase[i].to, at + strlen(kCase[i].from));
+    write_str("in", "range.gltf", bad);
+    expect_refused("range.gltf", SPR_ERR_INVALID, kCase[i].what);
+  }
+}
+
 // ---------------------------------------------------------------- what a file is
 
 // a face with no vertex (PLY and OFF can state one): assimp 5.2's triangulation aborts the process
@@ -512,6 +543,7 @@ int main(void) {
       cmocka_unit_test(test_huge_counts),
       cmocka_unit_test(test_face_without_vertices),
       cmocka_unit_test(test_collada_index_text),
+      cmocka_unit_test(test_gltf_ranges),
       cmocka_unit_test(test_not_regular),
       cmocka_unit_test(test_outside_root),
       cmocka_unit_test(test_urdf_lists_subresources),

@@ -188,6 +188,16 @@ typedef struct {
   int parent; // the node it sits in
 } XInst;
 
+// a data array (<float_array id count>) or an accessor into one (<accessor source="#id" count
+// stride offset>): assimp 5.2 reads an accessor's values without checking them against the
+// array, and takes a missing count= as 0 (its reads then start at a null pointer)
+typedef struct {
+  const unsigned char* id; // the array's id, or the accessor's source without '#'
+  size_t len;
+  uint64_t count, stride, offset;
+  size_t pos;
+} XArr;
+
 // the primitive elements whose count= assimp multiplies by the inputs' offsets
 static int is_prim(const unsigned char* n, size_t len) {
   static const char* k[] = {"triangles", "polylist",  "polygons", "lines",         "linestrips",
@@ -223,7 +233,8 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
   int depth = 0, rc = 0;
   XNode* nodes = NULL;
   XInst* inst = NULL;
-  int nnodes = 0, capn = 0, ninst = 0, capi = 0;
+  XArr *arrs = NULL, *accs = NULL;
+  int nnodes = 0, capn = 0, ninst = 0, capi = 0, narr = 0, capar = 0, nacc = 0, capac = 0;
   Graph g;
   memset(&g, 0, sizeof g);
   const uint64_t len = in->len;
@@ -310,8 +321,11 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
     int is_node = name_is(n, nlen, "node"), is_inst = name_is(n, nlen, "instance_node");
     const unsigned char *id = NULL, *url = NULL;
     size_t idlen = 0, urllen = 0;
-    uint64_t count = 0, stride = 1;
-    int selfclose = 0;
+    uint64_t count = 0, stride = 1, offset = 0;
+    int selfclose = 0, has_count = 0;
+    const int is_array = nlen > 6 && !memcmp(n + nlen - 6, "_array", 6), is_acc = name_is(n, nlen, "accessor");
+    const unsigned char* src = NULL;
+    size_t srclen = 0;
     while (p < end && !rc) {
       while (p < end && is_space(*p)) p++;
       if (p >= end) break;
@@ -348,8 +362,9 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
                    (unsigned long long)num, (unsigned long long)len);
           rc = -1;
         }
-        if (name_is(a, alen, "count")) count = num;
+        if (name_is(a, alen, "count")) count = num, has_count = 1;
         if (name_is(a, alen, "stride")) stride = num;
+        if (name_is(a, alen, "offset")) offset = num;
         if (name_is(a, alen, "offset") && depth > 0 && st[depth - 1].prim && num > st[depth - 1].maxoff)
           st[depth - 1].maxoff = num;
       } else if (name_is(a, alen, "id")) {
@@ -358,9 +373,35 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
       } else if (name_is(a, alen, "url")) {
         url = v;
         urllen = (size_t)(ve - v);
+      } else if (name_is(a, alen, "source")) {
+        src = v;
+        srclen = (size_t)(ve - v);
       }
     }
     if (rc) break;
+    if (is_array && !has_count) {
+      spr__err(err, errsz, "mesh '%s' line %d: <%.*s> has no count= (the number of its values)", in->path,
+               line_of(in, pos), (int)nlen, (const char*)n);
+      rc = -1;
+      break;
+    }
+    if (is_array || (is_acc && src && srclen > 1 && src[0] == '#')) {
+      XArr** list = is_array ? &arrs : &accs;
+      int *nl = is_array ? &narr : &nacc, *cl = is_array ? &capar : &capac;
+      if (*nl == *cl) {
+        *cl = *cl ? 2 * *cl : 16;
+        void* q = realloc(*list, (size_t)*cl * sizeof **list);
+        if (!q) {
+          g.nomem = 1;
+          break;
+        }
+        *list = q;
+      }
+      XArr* x = &(*list)[(*nl)++];
+      x->id = is_array ? id : src + 1;
+      x->len = is_array ? (id ? idlen : 0) : srclen - 1;
+      x->count = count, x->stride = stride, x->offset = offset, x->pos = pos;
+    }
     if (mul_sat(count, stride) > len) {
       spr__err(err, errsz,
                "mesh '%s' line %d: <%.*s count=\"%llu\" stride=\"%llu\"> cannot fit in the file's %llu bytes", in->path,
@@ -431,6 +472,35 @@ static int xml_scan(const sprMeshScan* in, char* err, size_t errsz) {
     }
     if (!rc) rc = graph_check(in, &g, "<node>s and <instance_node>s", err, errsz);
   }
+  // each accessor within the array it names (offset + count x stride values); an accessor naming
+  // no array of the file is assimp's to refuse
+  for (int i = 0; i < nacc && !rc; i++) {
+    const XArr* c = &accs[i];
+    if ((uint64_t)i * (uint64_t)narr > 100000000u) {
+      spr__err(err, errsz, "mesh '%s': %d <accessor>s among %d arrays, too many to resolve", in->path, nacc, narr);
+      rc = -1;
+      break;
+    }
+    for (int j = 0; j < narr; j++) {
+      const XArr* a = &arrs[j];
+      if (!a->id || a->len != c->len || memcmp(a->id, c->id, c->len)) continue;
+      if (c->count > 0 && add_sat(c->offset, mul_sat(c->count, c->stride)) > a->count) {
+        spr__err(err, errsz,
+                 "mesh '%s' line %d: <accessor count=\"%llu\" stride=\"%llu\" offset=\"%llu\"> reads past its "
+                 "array '%.*s' of %llu values",
+                 in->path, line_of(in, c->pos), (unsigned long long)c->count, (unsigned long long)c->stride,
+                 (unsigned long long)c->offset, (int)c->len, (const char*)c->id, (unsigned long long)a->count);
+        rc = -1;
+      }
+      break;
+    }
+  }
+  if (g.nomem && !rc) {
+    spr__err(err, errsz, "out of memory checking mesh '%s'", in->path);
+    rc = -1;
+  }
+  free(arrs);
+  free(accs);
   free(nodes);
   free(inst);
   free(g.e);

@@ -276,6 +276,50 @@ static void test_huge_counts(void** state) {
   expect_refused("hugedata.gltf", SPR_ERR_INVALID, "buffer 0 states byteLength 1000000000000 but its data: URI");
 }
 
+// COLLADA data arrays and their accessors: assimp 5.2 takes a <float_array> without count= as
+// empty and reads an accessor's values without checking them against the array, so both ran
+// off their storage (a null-pointer read; found by fuzz_mesh, tests/hostile/corpus_mesh/
+// dae-segv-array-without-count; valgrind showed the reads). Refused with the line; the box itself
+// loads (test_collada_index_text)
+static void test_collada_accessors(void** state) {
+  (void)state;
+  static const char kBox[] =
+      "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+      "version=\"1.4.1\">\n<library_geometries><geometry id=\"box\"><mesh>\n"
+      "<source id=\"pos\"><float_array id=\"pa\" %s>-1 -1 -1 -1 -1 1 -1 1 -1 -1 1 1 1 -1 -1 1 -1 1 1 1 "
+      "-1 1 1 1</float_array>\n<technique_common><accessor source=\"#pa\" %s><param "
+      "name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" "
+      "type=\"float\"/></accessor></technique_common></source>\n"
+      "<vertices id=\"vtx\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
+      "<triangles count=\"12\"><input semantic=\"VERTEX\" source=\"#vtx\" offset=\"0\"/>\n"
+      "<p>1 3 2 1 2 0 4 6 7 4 7 5 0 4 5 0 5 1 3 7 6 3 6 2 2 6 4 2 4 0 1 5 7 1 7 3</p></triangles>\n"
+      "</mesh></geometry></library_geometries>\n<library_visual_scenes><visual_scene id=\"s\"><node "
+      "id=\"n\"><instance_geometry url=\"#box\"/></node></visual_scene></library_visual_scenes>\n"
+      "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  static const struct {
+    const char *array, *acc, *what;
+  } kCase[] = {
+      {"fount=\"24\"", "count=\"8\" stride=\"3\"", "line 4: <float_array> has no count="},
+      {"count=\"20\"", "count=\"8\" stride=\"3\"",
+       "line 5: <accessor count=\"8\" stride=\"3\" offset=\"0\"> reads past its array 'pa' of 20 values"},
+      {"count=\"24\"", "count=\"9\" stride=\"3\"", "reads past its array 'pa' of 24 values"},
+      {"count=\"24\"", "count=\"8\" stride=\"3\" offset=\"1\"", "offset=\"1\"> reads past"},
+  };
+  char text[2048];
+  for (size_t i = 0; i < sizeof kCase / sizeof kCase[0]; i++) {
+    snprintf(text, sizeof text, kBox, kCase[i].array, kCase[i].acc);
+    write_str("in", "acc.dae", text);
+    expect_refused("acc.dae", SPR_ERR_INVALID, kCase[i].what);
+  }
+  snprintf(text, sizeof text, kBox, "count=\"24\"", "count=\"8\" stride=\"3\"");
+  write_str("in", "accok.dae", text);
+  sprMesh m;
+  char err[SPR_ERROR_SIZE];
+  if (load("accok.dae", &m, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+  assert_int_equal(m.ntri, 12);
+  spr_mesh_free(&m);
+}
+
 // glTF ranges: a bufferView past its buffer, an accessor past its view (by its count, or by a
 // byteOffset near 2^64 that wraps a size_t sum, the class of assimp's glTF2 read overflows) and
 // a view named that does not exist are refused with the item, before assimp reads the buffer
@@ -544,6 +588,7 @@ int main(void) {
       cmocka_unit_test(test_face_without_vertices),
       cmocka_unit_test(test_collada_index_text),
       cmocka_unit_test(test_gltf_ranges),
+      cmocka_unit_test(test_collada_accessors),
       cmocka_unit_test(test_not_regular),
       cmocka_unit_test(test_outside_root),
       cmocka_unit_test(test_urdf_lists_subresources),

@@ -949,6 +949,13 @@ static int ply_prop_size(const unsigned char* t, size_t n) {
            {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (size_t i = 0; i < sizeof k / sizeof *k; i++)
     if (strlen(k[i].n) == n && !memcmp(k[i].n, t, n)) return k[i].s;
+  return 0;
+}
+
+static int all_digits(const unsigned char* w, size_t n) {
+  if (!n) return 0;
+  for (size_t i = 0; i < n; i++)
+    if (w[i] < '0' || w[i] > '9') return 0;
   return 1;
 }
 
@@ -984,7 +991,13 @@ static int ply_scan(const sprMeshScan* in, char* err, size_t errsz) {
       body = (size_t)((e < end ? e + 1 : end) - in->buf);
       break;
     }
-    if (n == 6 && !memcmp(w, "format", 6)) {
+    // every header line is one of the keywords, with well-formed fields: assimp 5.2.5 reads a
+    // malformed one its own way (a garbled element line made it allocate 45 GB), so what the
+    // counts below check must be what assimp will read
+    int bad = 0;
+    if (ln == 1 || n == 0 || (n == 7 && !memcmp(w, "comment", 7)) || (n == 8 && !memcmp(w, "obj_info", 8))) {
+      // the magic (checked by the caller), a blank line, free text
+    } else if (n == 6 && !memcmp(w, "format", 6)) {
       w = word(&q, e, &n);
       binary = n > 6 && !memcmp(w, "binary", 6);
     } else if (n == 7 && !memcmp(w, "element", 7)) {
@@ -993,15 +1006,34 @@ static int ply_scan(const sprMeshScan* in, char* err, size_t errsz) {
         return -1;
       }
       el[nel].name = word(&q, e, &el[nel].nlen);
-      while (q < e && is_space(*q)) q++;
-      el[nel].count = read_u64(q, e, NULL);
+      size_t cn;
+      const unsigned char* c = word(&q, e, &cn);
+      bad = !el[nel].nlen || !all_digits(c, cn) || (word(&q, e, &n), n != 0);
+      el[nel].count = read_u64(c, c + cn, NULL);
       el[nel].minb = 0;
       el[nel].line = ln;
       nel++;
     } else if (n == 8 && !memcmp(w, "property", 8) && nel) {
       w = word(&q, e, &n);
-      if (n == 4 && !memcmp(w, "list", 4)) w = word(&q, e, &n);       // the count's type: an empty list is that
-      el[nel - 1].minb += binary ? (uint64_t)ply_prop_size(w, n) : 2; // ascii: a digit and a separator
+      int size = ply_prop_size(w, n);
+      if (n == 4 && !memcmp(w, "list", 4)) { // list COUNT_TYPE ITEM_TYPE NAME: an empty list is its count
+        w = word(&q, e, &n);
+        size = ply_prop_size(w, n);
+        const unsigned char* t = word(&q, e, &n);
+        bad = !ply_prop_size(t, n);
+      }
+      bad = bad || !size || (word(&q, e, &n), n == 0);
+      el[nel - 1].minb += binary ? (uint64_t)size : 2; // ascii: a digit and a separator
+    } else {
+      bad = 1;
+    }
+    if (bad) {
+      size_t ll = (size_t)(e - p);
+      spr__err(err, errsz,
+               "mesh '%s' line %d: PLY header line '%.*s' is not 'format', 'comment', 'obj_info', 'element NAME "
+               "COUNT', 'property TYPE NAME', 'property list TYPE TYPE NAME' or 'end_header'",
+               in->path, ln, (int)(ll > 60 ? 60 : ll), (const char*)p);
+      return -1;
     }
     p = e < end ? e + 1 : end;
   }
@@ -1100,8 +1132,12 @@ int spr__mesh_scan(const sprMeshScan* in, char* err, size_t errsz) {
   // by content: assimp chooses its importer by extension and falls back to the content, so a
   // format is checked wherever it appears
   if (len >= 12 && !memcmp(in->buf, "glTF", 4)) return glb_scan(in, err, errsz);
-  if (rest && *p == '<') return xml_scan(in, err, errsz);
-  if (rest && (*p == '{' || *p == '[')) return json_scan(in, p, rest, -1, err, errsz);
+  // COLLADA and glTF also by extension or by the root element: assimp picks its importer by the
+  // extension, and reads past bytes before the XML declaration
+  if ((rest && *p == '<') || ext_is(in->path, ".dae") ||
+      (len && memmem(in->buf, len < 4096 ? len : 4096, "<COLLADA", 8)))
+    return xml_scan(in, err, errsz);
+  if ((rest && (*p == '{' || *p == '[')) || ext_is(in->path, ".gltf")) return json_scan(in, p, rest, -1, err, errsz);
   // PLY by its extension or its magic in any case: assimp reads a ".ply" (or a "Ply" file) as PLY,
   // and loops for ever on one without end_header
   if (ext_is(in->path, ".ply") || (len >= 3 && !strncasecmp((const char*)in->buf, "ply", 3)))

@@ -367,9 +367,26 @@ static void test_face_without_vertices(void** state) {
   write_str("in", "emptyface.ply", text);
   expect_refused("emptyface.ply", SPR_ERR_INVALID, "face 4 of mesh 0 has no vertices");
   // a PLY whose magic is not lower case, without end_header (assimp reads it as PLY by its
-  // extension and loops for ever): found by fuzz_mesh, refused like "ply"
+  // extension and loops for ever): found by fuzz_mesh, refused like "ply", at its first line
+  // that is not a header line (the data), or at the end when there is none
   write_str("in", "mixed.ply", "Ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n0\n");
-  expect_refused("mixed.ply", SPR_ERR_INVALID, "PLY header has no end_header line");
+  expect_refused("mixed.ply", SPR_ERR_INVALID, "line 5: PLY header line '0' is not 'format'");
+  write_str("in", "noend.ply", "Ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
+  expect_refused("noend.ply", SPR_ERR_INVALID, "PLY header has no end_header line");
+  // header lines assimp would read its own way: a garbled keyword (found by fuzz_mesh: assimp
+  // asked for 45 GB; tests/hostile/corpus_mesh/ply-oom-garbled-element), a count that is not a
+  // number, an unknown property type
+  static const struct {
+    const char *line, *what;
+  } kBad[] = {{"elemen\xff\xff f1 1.0", "line 3: PLY header line 'elemen"},
+              {"element vertex 4x", "line 3: PLY header line 'element vertex 4x'"},
+              {"element vertex 4\nproperty quad x", "line 4: PLY header line 'property quad x'"},
+              {"element vertex 4\nproperty list uchar", "line 4: PLY header line 'property list uchar'"}};
+  for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; i++) {
+    snprintf(text, sizeof text, "ply\nformat ascii 1.0\n%s\nend_header\n", kBad[i].line);
+    write_str("in", "badhead.ply", text);
+    expect_refused("badhead.ply", SPR_ERR_INVALID, kBad[i].what);
+  }
   snprintf(text, sizeof text, head, 4, "");
   write_str("in", "tet.ply", text);
   sprMesh m;
@@ -409,6 +426,13 @@ static void test_collada_index_text(void** state) {
     expect_refused("badp.dae", SPR_ERR_INVALID, "line 7: the <p> of <triangles>");
     expect_refused("badp.dae", SPR_ERR_INVALID, kBad[i].what);
   }
+  // the same behind bytes that are not XML (assimp reads a .dae past them; found by fuzz_mesh,
+  // tests/hostile/corpus_mesh/dae-oom-prefix-before-xml): the scan finds the file by its name
+  snprintf(text, sizeof text, "\xee\xdf%s", kBox);
+  char text2[2100];
+  snprintf(text2, sizeof text2, text, "3.0");
+  write_str("in", "prefixp.dae", text2);
+  expect_refused("prefixp.dae", SPR_ERR_INVALID, "the <p> of <triangles> holds '.'");
   snprintf(text, sizeof text, kBox, "+3");
   write_str("in", "goodp.dae", text);
   sprMesh m;

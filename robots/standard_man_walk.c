@@ -166,6 +166,31 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
   // feedback: the load term's causal first-order low-pass, y += a (x - y)
   const double fb_a = fbk && p->ff_harmonics > 0 ? dt / (T / (2 * M_PI * p->ff_harmonics) + dt) : 1;
   double load[2][3] = {{0}};
+  // feedback's stance law (SPR_SM_TORQUE_FEEDBACK; docs/guide/robots.md, "The stance law"): for
+  // an absorption time t_a after each touchdown the leg is a spring-damper along its hip-ankle
+  // axis, with the quarter period t_a on the body's mass and twice-critical damping. t_a is 1.5 x
+  // the profile's foot strike to the knee's first flexion peak (the human leg's own yield).
+  double ctl_td[2] = {-1, -1}, ctl_off[2] = {-1, -1};
+  int ctl_on[2] = {0, 0};
+  double ta = 0, kv = 0, cv = 0, l1 = 0, l2 = 0;
+  if (fbk) {
+    double qk, dk, ddk, prev = -INFINITY;
+    ta = 0.15 * T; // no flexion peak in the first half cycle (a user table): 15 % of the stride
+    for (int i = 0; i <= 500; i++) {
+      spr_gait_profile_eval(spr_standard_man_profile(sm), SPR_GAIT_KNEE, 0.5 * i / 500, &qk, &dk, &ddk);
+      if (i > 0 && qk < prev) {
+        ta = 0.5 * (i - 1) / 500 * T;
+        break;
+      }
+      prev = qk;
+    }
+    ta *= 1.5;
+    const double w0 = M_PI / (2 * ta);
+    kv = m->total_mass * w0 * w0;
+    cv = 2 * 2.0 * sqrt(kv * m->total_mass);
+    l1 = spr_standard_man_segment(sm, 1).length;
+    l2 = spr_standard_man_segment(sm, 2).length;
+  }
   // PD mode's feed-forward: the recording low-passed at ff_harmonics stride harmonics
   if (pd && p->ff_harmonics > 0 && o.replay->n > 0) {
     if (!(ff = malloc((size_t)o.replay->n * 6 * sizeof(double)))) {
@@ -284,7 +309,21 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
         snprintf(err, errsz, "%s", d->error);
         goto done;
       }
-      for (int side = 0; side < 2; side++)
+      const double t = d->time;
+      // touchdowns, from each foot's contact force of the last evaluation
+      for (int side = 0; side < 2; side++) {
+        double F = 0;
+        for (int c = 0; c < ncon[side]; c++) F += d->con_fn[con[side][c]];
+        if (ctl_on[side] && F < 1.0) {
+          ctl_on[side] = 0;
+          ctl_off[side] = t;
+        } else if (!ctl_on[side] && F > 0.02 * BW) {
+          ctl_on[side] = 1;
+          if (t - ctl_off[side] >= 0.03) ctl_td[side] = t; // the metrics' touchdown rule
+        }
+      }
+      for (int side = 0; side < 2; side++) {
+        double ref[3][3], tl[3];
         for (int k = 0; k < 3; k++) {
           const int j = jid[side][k], pb = m->body_parent[j];
           const double *R = d->body_xrot + 9 * pb, *jp = m->jnt_pos + 3 * j, *jr = m->jnt_rot + 9 * j,
@@ -302,11 +341,41 @@ sprStatus spr_standard_man_walk(const sprStandardManParams* p, const sprWalkOpti
             x -= a[0] * (r1 * F[2] - r2 * F[1]) + a[1] * (r2 * F[0] - r0 * F[2]) + a[2] * (r0 * F[1] - r1 * F[0]);
           }
           load[side][k] = n == 0 ? x : load[side][k] + fb_a * (x - load[side][k]);
-          double ref[3];
-          spr_standard_man_reference(sm, side, k, d->time, ref);
-          d->qfrc_applied[dof[side][k]] =
-              load[side][k] + p->pd_kp[k] * (ref[0] - d->q[qa[side][k]]) + p->pd_kd[k] * (ref[1] - d->qd[dof[side][k]]);
+          spr_standard_man_reference(sm, side, k, t, ref[k]);
+          tl[k] = load[side][k] + p->pd_kp[k] * (ref[k][0] - d->q[qa[side][k]]) +
+                  p->pd_kd[k] * (ref[k][1] - d->qd[dof[side][k]]);
         }
+        // the stance law, weight w: 1 for t_a after the touchdown, then a half-cosine back to
+        // the joint PD over another t_a
+        const double u = ctl_td[side] >= 0 ? (t - ctl_td[side]) / ta : INFINITY;
+        const double w = u < 1 ? 1 : u < 2 ? 0.5 * (1 + cos(M_PI * (u - 1))) : 0;
+        if (w > 0) {
+          // the leg in polar coordinates (the trunk cannot pitch): length L(knee) hip to ankle and
+          // angle alpha = hip - psi(knee) of the hip-ankle line. The hip's PD holds alpha, so
+          // tau_h is the moment about the hip; the knee adds the axial force, the spring-damper
+          // about the profile's length plus the load term's axial part (tau_k = c tau_h + J F);
+          // the ankle holds the sole's pitch (hip - knee + ankle), not its joint angle, so it
+          // does not stiffen the leg's length through a flat foot
+          const double qh = d->q[qa[side][0]], qhd = d->qd[dof[side][0]];
+          const double th = d->q[qa[side][1]], thd = d->qd[dof[side][1]], thr = ref[1][0], thrd = ref[1][1];
+          const double L = sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * cos(th)), J = -l1 * l2 * sin(th) / L;
+          const double Lr = sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * cos(thr)), Jr = -l1 * l2 * sin(thr) / Lr;
+          const double psi = atan2(l2 * sin(th), l1 + l2 * cos(th)), dpsi = l2 * (l2 + l1 * cos(th)) / (L * L);
+          const double psir = atan2(l2 * sin(thr), l1 + l2 * cos(thr)), dpsir = l2 * (l2 + l1 * cos(thr)) / (Lr * Lr);
+          const double ea = (ref[0][0] - psir) - (qh - psi), ead = (ref[0][1] - dpsir * thrd) - (qhd - dpsi * thd);
+          const double tau_h = load[side][0] + p->pd_kp[0] * ea + p->pd_kd[0] * ead;
+          const double Fv = kv * (Lr - L) + cv * (Jr * thrd - J * thd);
+          const double c = -dpsi;
+          const double tk = c * tau_h + J * Fv + (load[side][1] - c * load[side][0]);
+          double ep = (ref[0][0] - ref[1][0] + ref[2][0]) - (qh - th + d->q[qa[side][2]]);
+          double epd = (ref[0][1] - ref[1][1] + ref[2][1]) - (qhd - thd + d->qd[dof[side][2]]);
+          const double tau_a = load[side][2] + p->pd_kp[2] * ep + p->pd_kd[2] * epd;
+          tl[0] = (1 - w) * tl[0] + w * tau_h;
+          tl[1] = (1 - w) * tl[1] + w * tk;
+          tl[2] = (1 - w) * tl[2] + w * tau_a;
+        }
+        for (int k = 0; k < 3; k++) d->qfrc_applied[dof[side][k]] = tl[k];
+      }
       if ((st = spr_forward(m, d)) != SPR_OK) {
         snprintf(err, errsz, "%s", d->error);
         goto done;

@@ -59,7 +59,8 @@ static sprBackendType g_backend; // --backend: every run's (set before the runs 
 // the profile alone (SPR_SM_TORQUE_FEEDBACK), no recorded torques; the gains are stiff enough
 // that the walk and the run complete 10 s in every case at every contact stiffness the study runs
 static const double kFbKp[3] = {5000, 5000, 1500}, kFbKd[3] = {150, 100, 30}; // N m/rad, N m s/rad
-static const char* const kTorqueInput = "feedback kp 5000/5000/1500 kd 150/100/30 load 12 harmonics";
+static const char* const kTorqueInput =
+    "feedback kp 5000/5000/1500 kd 150/100/30 load 12 harmonics, stance law (leg spring-damper after touchdown)";
 
 // the drive the findings of 4.2-5 are taken on: 1 torque input (the verdicts), 0 motion input
 static int g_drive = 1;
@@ -1007,7 +1008,9 @@ int study_seed001(int argc, char** argv) {
       "Torque input (the basis of the 4.2-5 verdicts; motion input beside them): feedback on the published\n"
       "profiles alone, no recorded torques: tau = kp (q_ref - q) + kd (qd_ref - qd) + the leg's measured load\n"
       "(the distal segments' weight less the moment of the foot's contact forces about the joint), low-passed\n"
-      "at 12 stride harmonics; kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle).\n\n",
+      "at 12 stride harmonics; kp %g / %g / %g N m/rad, kd %g / %g / %g N m s/rad (hip / knee / ankle). After\n"
+      "each touchdown the stance law makes the leg a spring-damper along its hip-ankle axis (quarter period\n"
+      "1.5 x the profile's knee-yield time on the body's mass, twice critical damping; docs/guide/robots.md).\n\n",
       kFbKp[0], kFbKp[1], kFbKp[2], kFbKd[0], kFbKd[1], kFbKd[2]);
   fflush(stdout);
 
@@ -1535,7 +1538,8 @@ int study_seed001(int argc, char** argv) {
     f[i].model = !strcmp(f[i].section, "4.1")
                      ? "contact 1e5 N/m per sphere (unpublished; swept as sensitivity, --sensitivity), K1 linear"
                      : "TORQUE input (seed 001 4.2-4.4): feedback on the profile, kp 5000/5000/1500 N m/rad, kd "
-                       "150/100/30 N m s/rad, plus the leg's measured load low-passed at 12 stride harmonics; contact "
+                       "150/100/30 N m s/rad, plus the leg's measured load low-passed at 12 stride harmonics, and the "
+                       "stance law's leg spring-damper after each touchdown; contact "
                        "1e5 N/m per sphere (swept as sensitivity), K1 linear (the mount as a sensitivity row)";
   for (int i = 0; i < nfm; i++)
     fm[i].model =
@@ -1722,7 +1726,8 @@ int study_seed001(int argc, char** argv) {
     printf(
         "torque input (%s):\n  %d of %d runs fall%s;\n  the runs end at %.2f to %.2f s; a joint first drifts 5 deg off"
         " its input after %.3f to %.3f s (the columns 'tq fall' above)\n\n",
-        "feedback on the profile: PD plus the leg's measured load", nfell, ncross, fell, tmin, tmax, dmin, dmax);
+        "feedback on the profile: PD plus the leg's measured load, stance law", nfell, ncross, fell, tmin, tmax, dmin,
+        dmax);
   }
 
   // ---- files

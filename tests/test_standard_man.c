@@ -142,11 +142,12 @@ static sprWalkResult feedback(sprGait g, sprSmModel m, sprSmJoint loc, double k1
   sprWalkResult r;
   char err[SPR_ERROR_SIZE];
   if (spr_standard_man_walk(&p, &o, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
-  // it completes the run without falling, forward, and follows the profile within 5 deg rms
+  // it completes the run without falling, forward, and follows the profile within 15 deg rms
   if (r.fell) fail_msg("%s", r.message);
   assert_near(r.t_end, kFbDuration, 1e-6);
   assert_true(r.distance > 0.3 * kFbDuration); // forward, not in place (walking ~0.9 m/s, running ~3 m/s)
-  for (int k = 0; k < 3; k++) assert_true(r.drift_rms[k] < 5 * M_PI / 180);
+  // the stance law lets the knee yield from its profile by design (test_sm_feedback.c): 15 deg rms
+  for (int k = 0; k < 3; k++) assert_true(r.drift_rms[k] < 15 * M_PI / 180);
   return r;
 }
 

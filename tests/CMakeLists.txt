@@ -54,6 +54,8 @@ foreach(src ${SPRUNG_TEST_SOURCES})
   endif()
   sprung_test(${name} SOURCES ${src} LABELS "${labels}")
 endforeach()
+# the feedback walker's 52 ten-second runs: about 3 min of one core when idle
+set_tests_properties(test_sm_feedback PROPERTIES TIMEOUT 600)
 
 # test_cli_options: the CLI's option tables (cli/options.c) with the shared pieces they call
 target_sources(test_cli_options PRIVATE ${PROJECT_SOURCE_DIR}/cli/options.c ${PROJECT_SOURCE_DIR}/cli/common.c)

@@ -1129,20 +1129,23 @@ int spr__mesh_scan(const sprMeshScan* in, char* err, size_t errsz) {
   if (len >= 3 && p[0] == 0xEF && p[1] == 0xBB && p[2] == 0xBF) p += 3; // UTF-8 byte order mark
   while (p < in->buf + len && is_space(*p)) p++;
   size_t rest = (size_t)(in->buf + len - p);
-  // by content: assimp chooses its importer by extension and falls back to the content, so a
-  // format is checked wherever it appears
+  // by content and by name: assimp chooses its importer by the extension and falls back to the
+  // content, so every format a file could be read as is checked (a ".ply" holding "<COLLADA"
+  // gets both the PLY and the XML checks)
   if (len >= 12 && !memcmp(in->buf, "glTF", 4)) return glb_scan(in, err, errsz);
-  // COLLADA and glTF also by extension or by the root element: assimp picks its importer by the
-  // extension, and reads past bytes before the XML declaration
-  if ((rest && *p == '<') || ext_is(in->path, ".dae") ||
-      (len && memmem(in->buf, len < 4096 ? len : 4096, "<COLLADA", 8)))
-    return xml_scan(in, err, errsz);
-  if ((rest && (*p == '{' || *p == '[')) || ext_is(in->path, ".gltf")) return json_scan(in, p, rest, -1, err, errsz);
   // PLY by its extension or its magic in any case: assimp reads a ".ply" (or a "Ply" file) as PLY,
   // and loops for ever on one without end_header
-  if (ext_is(in->path, ".ply") || (len >= 3 && !strncasecmp((const char*)in->buf, "ply", 3)))
-    return ply_scan(in, err, errsz);
-  if (ext_is(in->path, ".off") || (rest >= 3 && memmem(p, rest < 8 ? rest : 8, "OFF", 3)))
+  const int ply = ext_is(in->path, ".ply") || (len >= 3 && !strncasecmp((const char*)in->buf, "ply", 3));
+  if (ply && ply_scan(in, err, errsz)) return -1;
+  // COLLADA also behind bytes that are not XML (assimp reads a .dae past them)
+  const int xml = (rest && *p == '<') || ext_is(in->path, ".dae") ||
+                  (len && memmem(in->buf, len < 4096 ? len : 4096, "<COLLADA", 8));
+  if (xml && xml_scan(in, err, errsz)) return -1;
+  const int json = (rest && (*p == '{' || *p == '[')) || ext_is(in->path, ".gltf");
+  if (json && json_scan(in, p, rest, -1, err, errsz)) return -1;
+  const int named = ply || xml || json;
+  if (ext_is(in->path, ".off") || (!named && rest >= 3 && memmem(p, rest < 8 ? rest : 8, "OFF", 3)))
     return off_scan(in, err, errsz);
+  if (named && !ext_is(in->path, ".stl")) return 0;
   return stl_scan(in, ext_is(in->path, ".stl"), err, errsz);
 }

@@ -381,7 +381,10 @@ static void test_face_without_vertices(void** state) {
   } kBad[] = {{"elemen\xff\xff f1 1.0", "line 3: PLY header line 'elemen"},
               {"element vertex 4x", "line 3: PLY header line 'element vertex 4x'"},
               {"element vertex 4\nproperty quad x", "line 4: PLY header line 'property quad x'"},
-              {"element vertex 4\nproperty list uchar", "line 4: PLY header line 'property list uchar'"}};
+              {"element vertex 4\nproperty list uchar", "line 4: PLY header line 'property list uchar'"},
+              // a PLY holding "<COLLADA" is still checked as PLY (found by fuzz_mesh: the XML check
+              // alone let assimp's PLY reader loop; tests/hostile/corpus_mesh/ply-hang-*)
+              {"element vertex 4\nprope<COLLADA x", "line 4: PLY header line 'prope<COLLADA x'"}};
   for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; i++) {
     snprintf(text, sizeof text, "ply\nformat ascii 1.0\n%s\nend_header\n", kBad[i].line);
     write_str("in", "badhead.ply", text);

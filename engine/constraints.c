@@ -569,19 +569,6 @@ static int couplings_rows(const sprModel* m, sprData* d, sprHybrid* H, sprRates*
 // consistent to round-off. The coupling force M qdd + C - tau (at the coupled DOFs; zero
 // elsewhere) is kept as the rows' J^T lambda is, for spr_constraint_qfrc and the ledger.
 
-// b := Mr^-1 b from the LTDL factor along par (step.c's ltdl_solve)
-static void red_factor_solve(const double* H, const int* par, int n, double* b) {
-  for (int i = n - 1; i >= 0; i--) {
-    const double* Hi = H + (size_t)i * n;
-    for (int j = par[i]; j >= 0; j = par[j]) b[j] -= Hi[j] * b[i];
-  }
-  for (int i = 0; i < n; i++) b[i] /= H[(size_t)i * n + i];
-  for (int i = 0; i < n; i++) {
-    const double* Hi = H + (size_t)i * n;
-    for (int j = par[i]; j >= 0; j = par[j]) b[i] -= Hi[j] * b[j];
-  }
-}
-
 int spr__couplings_reduced(const sprModel* m, sprData* d, sprRates* rates) {
   sprHybrid* H = hyb(d);
   const struct sprModelPriv* P = m->priv;
@@ -617,19 +604,10 @@ int spr__couplings_reduced(const sprModel* m, sprData* d, sprRates* rates) {
         Mr[(size_t)b * nr + a] += v;
     }
   }
-  // LTDL along the reduced elimination tree (step.c's ltdl_factor); a pivot that is not
-  // positive (a diverging state) hands over to the ordinary path, which propagates it
-  for (int k = nr - 1; k >= 0; k--) {
-    double* Hk = Mr + (size_t)k * nr;
-    if (!(Hk[k] > 0)) return 1;
-    for (int i = rpar[k]; i >= 0; i = rpar[i]) {
-      const double a = Hk[i] / Hk[k];
-      double* Hi = Mr + (size_t)i * nr;
-      for (int j = i; j >= 0; j = rpar[j]) Hi[j] -= Hk[j] * a;
-      Hk[i] = a;
-    }
-  }
-  red_factor_solve(Mr, rpar, nr, br);
+  // LTDL along the reduced elimination tree; a pivot that is not positive (a diverging state)
+  // hands over to the ordinary path, which propagates it
+  if (spr__ltdl_factor(Mr, rpar, nr)) return 1;
+  spr__ltdl_solve(Mr, rpar, nr, br, nr - 1);
   for (int k = 0; k < nv; k++) d->qdd[k] = g[k] * br[ro[k]];
   // the coupling force M qdd + C - tau at the coupled DOFs (y = M qdd in H->dq)
   double* y = H->dq;

@@ -299,6 +299,11 @@ int spr__couplings_reduced(const sprModel* m, sprData* d, sprRates* r);
 // after a reduced evaluation: run the backend's forward dynamics (into scratch, nv) so its
 // inverse-mass columns are current for the constraint solve (engine/step.c); 0 on success
 int spr__backend_refresh(const sprModel* m, sprData* d, double* scratch);
+// H := its L^T D L factor along the elimination tree par (Featherstone's LTDL, engine/step.c;
+// n x n rows, entries off the tree paths unread): 0, or -1 at a pivot that is not positive
+int spr__ltdl_factor(double* H, const int* par, int n);
+// b := H^-1 b from that factor, given b[k] = 0 for k > top
+void spr__ltdl_solve(const double* H, const int* par, int n, double* b, int top);
 // armature-corrected column dof of M^-1 at the state of the last evaluation (engine/step.c)
 int spr__minv_column(const sprModel* m, sprData* d, int dof, double* out);
 // (M0 + A)^-1 tau likewise, from the factor or the backend's minv_apply; -1 if neither is there

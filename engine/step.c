@@ -70,7 +70,7 @@ static int stamp_diff(const sprModel* m, const sprData* d) {
 // triangular, stored below the diagonal, D on it). With par the DOF parents, L has M's
 // sparsity, so the factorisation costs sum over DOFs of depth^2 / 2 and a solve 2 x sum of
 // depths (a chain is the dense worst case: nv^3 / 6 and nv^2).
-static int ltdl_factor(double* H, const int* par, int n) {
+int spr__ltdl_factor(double* H, const int* par, int n) {
   for (int k = n - 1; k >= 0; k--) {
     double* Hk = H + (size_t)k * n;
     if (!(Hk[k] > 0)) return -1; // not finite (a diverging state) or not positive definite
@@ -85,7 +85,7 @@ static int ltdl_factor(double* H, const int* par, int n) {
 }
 
 // b := M^-1 b from the factor, given b[k] = 0 for k > top
-static void ltdl_solve(const double* H, const int* par, int n, double* b, int top) {
+void spr__ltdl_solve(const double* H, const int* par, int n, double* b, int top) {
   for (int i = top; i >= 0; i--) {
     const double* Hi = H + (size_t)i * n;
     for (int j = par[i]; j >= 0; j = par[j]) b[j] -= Hi[j] * b[i];
@@ -131,7 +131,7 @@ double spr__mass_dot_pair(const sprModel* m, const sprData* d, const double* x, 
 }
 
 void spr__mass_solve(const sprModel* m, const sprData* d, double* b) {
-  ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, b, m->nv - 1);
+  spr__ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, b, m->nv - 1);
 }
 
 // M0 from the evaluated body poses (the backend's kinematics at this q)
@@ -140,7 +140,7 @@ static int mass_factor(const sprModel* m, sprData* d) {
   const int nv = m->nv;
   spr__crba_poses(m, d->body_xpos, d->body_xrot, p->mfac, p->crb_work);
   for (int k = 0; k < nv; k++) p->mfac[(size_t)k * nv + k] += m->dof_armature[k];
-  if (ltdl_factor(p->mfac, m->priv->dof_parent, nv)) return -1;
+  if (spr__ltdl_factor(p->mfac, m->priv->dof_parent, nv)) return -1;
   p->mfac_valid = 1;
   return 0;
 }
@@ -149,7 +149,7 @@ static int mass_factor(const sprModel* m, sprData* d) {
 static void dense_column(const sprModel* m, const sprData* d, int dof, double* out) {
   memset(out, 0, (size_t)m->nv * sizeof(double));
   out[dof] = 1.0;
-  ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, out, dof);
+  spr__ltdl_solve(d->priv->mfac, m->priv->dof_parent, m->nv, out, dof);
 }
 
 // (M0 + A) qdd = M0 qdd0 = tau - bias: qdd = qdd0 - (M0 + A)^-1 A qdd0, one solve
@@ -161,7 +161,7 @@ static void dense_armature(const sprModel* m, sprData* d) {
   double* y = p->mvec;
   memset(y, 0, (size_t)nv * sizeof(double));
   for (int a = 0; a < na; a++) y[mp->arm_dof[a]] = m->dof_armature[mp->arm_dof[a]] * d->qdd[mp->arm_dof[a]];
-  ltdl_solve(p->mfac, mp->dof_parent, nv, y, mp->arm_dof[na - 1]);
+  spr__ltdl_solve(p->mfac, mp->dof_parent, nv, y, mp->arm_dof[na - 1]);
   for (int k = 0; k < nv; k++) d->qdd[k] -= y[k];
 }
 

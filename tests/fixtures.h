@@ -126,4 +126,17 @@ static inline double fx_rand(uint64_t* s) {
   return (double)(*s >> 11) / (double)(1ull << 53) * 2.0 - 1.0;
 }
 
+// the largest |a[k]| and |a[k] - b[k]| over n entries (the agreement checks' norm)
+static inline double fx_maxabs(const double* a, int n) {
+  double x = 0;
+  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k]));
+  return x;
+}
+
+static inline double fx_maxdiff(const double* a, const double* b, int n) {
+  double x = 0;
+  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k] - b[k]));
+  return x;
+}
+
 #endif

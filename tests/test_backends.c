@@ -30,18 +30,6 @@ static sprModel* compile_as(sprSpec* s, sprBackendType b, sprIntegrator in, doub
   return m;
 }
 
-static double maxabs(const double* a, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k]));
-  return x;
-}
-
-static double maxdiff(const double* a, const double* b, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k] - b[k]));
-  return x;
-}
-
 // a random state about q0 (the same in both datas)
 static void random_state(const sprModel* m, sprData* a, sprData* b) {
   for (int k = 0; k < m->nq; k++) a->q[k] = m->q0[k] + 0.5 * urand();
@@ -79,17 +67,17 @@ static Agreement compare_backends(sprSpec* sb, sprSpec* sn, double t_end) {
     // reduced evaluation (follower elimination) skips
     assert_int_equal(spr__backend_refresh(mb, db, cb), 0);
     assert_int_equal(spr__backend_refresh(mn, dn, cn), 0);
-    const double scale = fmax(1.0, maxabs(db->qdd, nv));
-    g.qdd = fmax(g.qdd, maxdiff(db->qdd, dn->qdd, nv) / scale);
-    g.kin = fmax(g.kin, maxdiff(db->body_xpos, dn->body_xpos, 3 * nb));
-    g.kin = fmax(g.kin, maxdiff(db->body_xrot, dn->body_xrot, 9 * nb));
-    g.kin = fmax(g.kin, maxdiff(db->body_xcom, dn->body_xcom, 3 * nb));
-    g.kin = fmax(g.kin, maxdiff(db->body_omega, dn->body_omega, 3 * nb));
-    g.kin = fmax(g.kin, maxdiff(db->body_vcom, dn->body_vcom, 3 * nb));
+    const double scale = fmax(1.0, fx_maxabs(db->qdd, nv));
+    g.qdd = fmax(g.qdd, fx_maxdiff(db->qdd, dn->qdd, nv) / scale);
+    g.kin = fmax(g.kin, fx_maxdiff(db->body_xpos, dn->body_xpos, 3 * nb));
+    g.kin = fmax(g.kin, fx_maxdiff(db->body_xrot, dn->body_xrot, 9 * nb));
+    g.kin = fmax(g.kin, fx_maxdiff(db->body_xcom, dn->body_xcom, 3 * nb));
+    g.kin = fmax(g.kin, fx_maxdiff(db->body_omega, dn->body_omega, 3 * nb));
+    g.kin = fmax(g.kin, fx_maxdiff(db->body_vcom, dn->body_vcom, 3 * nb));
     for (int k = 0; k < nv; k++) {
       assert_int_equal(mb->priv->backend->minv_column(db->priv->be, mb, k, cb), 0);
       assert_int_equal(mn->priv->backend->minv_column(dn->priv->be, mn, k, cn), 0);
-      g.minv = fmax(g.minv, maxdiff(cb, cn, nv) / fmax(1e-300, maxabs(cb, nv)));
+      g.minv = fmax(g.minv, fx_maxdiff(cb, cn, nv) / fmax(1e-300, fx_maxabs(cb, nv)));
     }
   }
   // the trajectory: from q0 with a small perturbation, at rest
@@ -102,8 +90,8 @@ static Agreement compare_backends(sprSpec* sb, sprSpec* sn, double t_end) {
   if (mb->root_type == SPR_ROOT_FLOATING) db->q[2] = dn->q[2] = mb->q0[2] + 100.0; // above any terrain
   if (spr_integrate_to(mb, db, t_end) != SPR_OK) fail_msg("bullet: %s", db->error);
   if (spr_integrate_to(mn, dn, t_end) != SPR_OK) fail_msg("native: %s", dn->error);
-  g.q = maxdiff(db->q, dn->q, mb->nq);
-  g.qd = maxdiff(db->qd, dn->qd, nv);
+  g.q = fx_maxdiff(db->q, dn->q, mb->nq);
+  g.qd = fx_maxdiff(db->qd, dn->qd, nv);
   free(cb);
   free(cn);
   spr_data_free(db);
@@ -288,21 +276,21 @@ static void test_couplings_paths(void** state) {
           memcpy(ds[v]->qd, ds[0]->qd, (size_t)nv * sizeof(double));
         }
         for (int v = 0; v < NV; v++) assert_int_equal(spr_forward(ms[v], ds[v]), SPR_OK);
-        const double scale = fmax(1.0, maxabs(ds[1]->qdd, nv));
-        worst[0] = fmax(worst[0], maxdiff(ds[0]->qdd, ds[1]->qdd, nv) / scale);
-        worst[1] = fmax(worst[1], maxdiff(ds[2]->qdd, ds[1]->qdd, nv) / scale);
-        worst[2] = fmax(worst[2], maxdiff(ds[3]->qdd, ds[2]->qdd, nv) / scale); // one backend, two solves
-        worst[3] = fmax(worst[3], maxdiff(ds[4]->qdd, ds[1]->qdd, nv) / scale);
-        worst[4] = fmax(worst[4], maxdiff(ds[5]->qdd, ds[2]->qdd, nv) / scale);
+        const double scale = fmax(1.0, fx_maxabs(ds[1]->qdd, nv));
+        worst[0] = fmax(worst[0], fx_maxdiff(ds[0]->qdd, ds[1]->qdd, nv) / scale);
+        worst[1] = fmax(worst[1], fx_maxdiff(ds[2]->qdd, ds[1]->qdd, nv) / scale);
+        worst[2] = fmax(worst[2], fx_maxdiff(ds[3]->qdd, ds[2]->qdd, nv) / scale); // one backend, two solves
+        worst[3] = fmax(worst[3], fx_maxdiff(ds[4]->qdd, ds[1]->qdd, nv) / scale);
+        worst[4] = fmax(worst[4], fx_maxdiff(ds[5]->qdd, ds[2]->qdd, nv) / scale);
         // the coupling forces J^T lambda against the reduced path's M qdd + C - tau
         double f1[64], f4[64], f5[64];
         assert_true(nv <= 64);
         assert_int_equal(spr_constraint_qfrc(ms[1], ds[1], f1), SPR_OK);
         assert_int_equal(spr_constraint_qfrc(ms[4], ds[4], f4), SPR_OK);
         assert_int_equal(spr_constraint_qfrc(ms[5], ds[5], f5), SPR_OK);
-        const double fs = fmax(1.0, maxabs(f1, nv));
-        assert_true(maxabs(f1, nv) > 1e-6); // the couplings do act
-        assert_true(maxdiff(f4, f1, nv) / fs < 1e-10 && maxdiff(f5, f1, nv) / fs < 1e-10);
+        const double fs = fmax(1.0, fx_maxabs(f1, nv));
+        assert_true(fx_maxabs(f1, nv) > 1e-6); // the couplings do act
+        assert_true(fx_maxdiff(f4, f1, nv) / fs < 1e-10 && fx_maxdiff(f5, f1, nv) / fs < 1e-10);
       }
       printf(
           "  couplings (%s root%s): factored vs columns %.2e, native rows vs columns %.2e, native factored vs "
@@ -432,11 +420,11 @@ static void test_free_precession(void** state) {
       double dw[3];
       v3_sub(dw, d->body_omega, w_start);
       printf("  free body: |L| %.3f |dL| %.2e, K %.3f dK %.2e, COM off the line %.2e, omega moved by %.2f rad/s\n",
-             v3_norm(L0), v3_norm(dL), K0, K - K0, maxdiff(c, d->body_xcom, 3), v3_norm(dw));
+             v3_norm(L0), v3_norm(dL), K0, K - K0, fx_maxdiff(c, d->body_xcom, 3), v3_norm(dw));
       // RK4's truncation error at 1e-4 s over 2 s (the step's local error, not the backend's)
       assert_true(v3_norm(dL) < 1e-8 * v3_norm(L0));
       assert_true(fabs(K - K0) < 1e-8 * K0);
-      assert_true(maxdiff(c, d->body_xcom, 3) < 1e-8);
+      assert_true(fx_maxdiff(c, d->body_xcom, 3) < 1e-8);
       assert_true(v3_norm(dw) > 0.5); // it did precess
     }
   }

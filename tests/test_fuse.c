@@ -104,18 +104,6 @@ static void unfuse(sprModel* m) {
   P->nfuse = 0;
 }
 
-static double maxdiff(const double* a, const double* b, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k] - b[k]));
-  return x;
-}
-
-static double maxabs(const double* a, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k]));
-  return x;
-}
-
 static void test_plan(void** state) {
   (void)state;
   sprSpec* s = welded_tree(SPR_ROOT_FLOATING);
@@ -181,19 +169,19 @@ static void test_fused_vs_unfused(void** state) {
       assert_int_equal(spr_forward(mf, df), SPR_OK);
       assert_int_equal(spr_forward(mu, du), SPR_OK);
       assert_int_equal(spr_forward(mn, dn), SPR_OK);
-      const double scale = fmax(1.0, maxabs(du->qdd, nv));
-      wq = fmax(wq, maxdiff(df->qdd, du->qdd, nv) / scale);
-      wn = fmax(wn, maxdiff(dn->qdd, du->qdd, nv) / scale);
-      wk = fmax(wk, maxdiff(df->body_xpos, du->body_xpos, 3 * nb));
-      wk = fmax(wk, maxdiff(df->body_xrot, du->body_xrot, 9 * nb));
-      wk = fmax(wk, maxdiff(df->body_xcom, du->body_xcom, 3 * nb));
-      wk = fmax(wk, maxdiff(df->body_omega, du->body_omega, 3 * nb));
-      wk = fmax(wk, maxdiff(df->body_vcom, du->body_vcom, 3 * nb));
+      const double scale = fmax(1.0, fx_maxabs(du->qdd, nv));
+      wq = fmax(wq, fx_maxdiff(df->qdd, du->qdd, nv) / scale);
+      wn = fmax(wn, fx_maxdiff(dn->qdd, du->qdd, nv) / scale);
+      wk = fmax(wk, fx_maxdiff(df->body_xpos, du->body_xpos, 3 * nb));
+      wk = fmax(wk, fx_maxdiff(df->body_xrot, du->body_xrot, 9 * nb));
+      wk = fmax(wk, fx_maxdiff(df->body_xcom, du->body_xcom, 3 * nb));
+      wk = fmax(wk, fx_maxdiff(df->body_omega, du->body_omega, 3 * nb));
+      wk = fmax(wk, fx_maxdiff(df->body_vcom, du->body_vcom, 3 * nb));
       // sprung's own recursion: the welded bodies' world frames
       spr__kinematics_rbd(mf, df->q, df->qd, xpos, xrot, om, vo);
-      wr = fmax(wr, maxdiff(df->body_xpos, xpos, 3 * nb));
-      wr = fmax(wr, maxdiff(df->body_xrot, xrot, 9 * nb));
-      wr = fmax(wr, maxdiff(df->body_omega, om, 3 * nb));
+      wr = fmax(wr, fx_maxdiff(df->body_xpos, xpos, 3 * nb));
+      wr = fmax(wr, fx_maxdiff(df->body_xrot, xrot, 9 * nb));
+      wr = fmax(wr, fx_maxdiff(df->body_omega, om, 3 * nb));
     }
     printf(
         "  %-14s fused vs unfused Bullet: |dqdd|/scale %.2e, kinematics %.2e; native %.2e; "
@@ -231,7 +219,7 @@ static void test_trajectory(void** state) {
     assert_int_equal(spr_step(mf, df), SPR_OK);
     assert_int_equal(spr_step(mu, du), SPR_OK);
   }
-  const double dq = maxdiff(df->q, du->q, mf->nq), dv = maxdiff(df->qd, du->qd, mf->nv);
+  const double dq = fx_maxdiff(df->q, du->q, mf->nq), dv = fx_maxdiff(df->qd, du->qd, mf->nv);
   printf("  0.2 s RK4, fused vs unfused Bullet: |dq| %.2e |dqd| %.2e\n", dq, dv);
   assert_true(dq < 1e-11 && dv < 1e-10);
   spr_data_free(df);

@@ -46,18 +46,6 @@ static sprModel* compile_as(sprSpec* s, sprBackendType b, sprIntegrator in, int 
   return m;
 }
 
-static double maxabs(const double* a, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k]));
-  return x;
-}
-
-static double maxdiff(const double* a, const double* b, int n) {
-  double x = 0;
-  for (int k = 0; k < n; k++) x = fmax(x, fabs(a[k] - b[k]));
-  return x;
-}
-
 // a random state about q0 (followers random too: both solves hold J qdd = 0 regardless)
 static void random_state(const sprModel* m, sprData* d, uint64_t* seed, int consistent) {
   for (int k = 0; k < m->nq; k++) d->q[k] = m->q0[k] + 0.5 * fx_rand(seed);
@@ -122,11 +110,11 @@ static void test_robots_qdd(void** state) {
         memcpy(dc->qd, dr->qd, (size_t)nv * sizeof(double));
         assert_int_equal(spr_forward(mr, dr), SPR_OK);
         assert_int_equal(spr_forward(mc, dc), SPR_OK);
-        wq = fmax(wq, maxdiff(dr->qdd, dc->qdd, nv) / fmax(1.0, maxabs(dc->qdd, nv)));
+        wq = fmax(wq, fx_maxdiff(dr->qdd, dc->qdd, nv) / fmax(1.0, fx_maxabs(dc->qdd, nv)));
         assert_int_equal(spr_constraint_qfrc(mr, dr, fr), SPR_OK);
         assert_int_equal(spr_constraint_qfrc(mc, dc, fc), SPR_OK);
-        assert_true(maxabs(fc, nv) > 1e-9); // the couplings carry force
-        wf = fmax(wf, maxdiff(fr, fc, nv) / fmax(1.0, maxabs(fc, nv)));
+        assert_true(fx_maxabs(fc, nv) > 1e-9); // the couplings carry force
+        wf = fmax(wf, fx_maxdiff(fr, fc, nv) / fmax(1.0, fx_maxabs(fc, nv)));
       }
       print_message("%-22s %-6s %2d DOF, %2d couplings, %2d reduced: |dqdd|/scale %.2e, |dqfrc|/scale %.2e\n",
                     kRobots[r], spr_backend_name(b), nv, mr->priv->ncouple, mr->priv->nred, wq, wf);
@@ -180,7 +168,7 @@ static void test_robots_trajectory(void** state) {
         pos = fmax(pos, p);
         vel = fmax(vel, v);
       }
-      const double dq = maxdiff(dr->q, dc->q, mr->nq);
+      const double dq = fx_maxdiff(dr->q, dc->q, mr->nq);
       print_message("%-22s %-6s %-5s 0.05 s: coupling drift %.1e rad, %.1e rad/s (start %.1e, %.1e); |dq| %.1e\n",
                     kRobots[r], spr_backend_name(b), spr_integrator_name(integ), pos, vel, pos0, vel0, dq);
       assert_true(pos < 1e-12 && vel < 1e-10);
@@ -256,7 +244,7 @@ static void test_chain_of_couplings(void** state) {
       memcpy(dc->qd, dr->qd, (size_t)mr->nv * sizeof(double));
       assert_int_equal(spr_forward(mr, dr), SPR_OK);
       assert_int_equal(spr_forward(mc, dc), SPR_OK);
-      w = fmax(w, maxdiff(dr->qdd, dc->qdd, mr->nv) / fmax(1.0, maxabs(dc->qdd, mr->nv)));
+      w = fmax(w, fx_maxdiff(dr->qdd, dc->qdd, mr->nv) / fmax(1.0, fx_maxabs(dc->qdd, mr->nv)));
       // the followers' accelerations are the gain times their leader's
       assert_true(fabs(dr->qdd[j3] + dr->qdd[j1]) < 1e-12 * fmax(1.0, fabs(dr->qdd[j1])));
     }
@@ -305,8 +293,8 @@ static void test_project_after_reduced(void** state) {
     assert_int_equal(spr_constraint_project(mc, dc, 1e-12, 20), SPR_OK);
     spr_constraint_drift(mr, dr, &p1, &v1);
     assert_true(p1 < 1e-12 && v1 < 1e-12);
-    assert_true(maxdiff(dr->q, dc->q, mr->nq) < 1e-12);
-    assert_true(maxdiff(dr->qd, dc->qd, mr->nv) < 1e-12);
+    assert_true(fx_maxdiff(dr->q, dc->q, mr->nq) < 1e-12);
+    assert_true(fx_maxdiff(dr->qd, dc->qd, mr->nv) < 1e-12);
     spr_data_free(dr);
     spr_data_free(dc);
     spr_model_free(mr);

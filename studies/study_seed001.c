@@ -330,6 +330,17 @@ static int add(int group, sprGait g, sprSmModel m, sprSmJoint loc, int ik, doubl
   return nruns++;
 }
 
+// The contact-stiffness sweep's cases, one row each (the printed table and the JSON list
+// both walk them): rigid, K1 Kc at the hip, knee and ankle, the knee at Kd and Ke (running
+// only), and Model II rigid. 0 for a row the gait does not sweep.
+static int contact_case(sprGait g, int row, sprSmModel* m, sprSmJoint* loc, int* ik) {
+  if (g == SPR_GAIT_WALK && (row == 4 || row == 5)) return 0;
+  *m = row == 6 ? SPR_SM_MODEL_II : SPR_SM_MODEL_I;
+  *loc = row == 0 || row == 6 ? SPR_SM_NONE : row <= 3 ? (sprSmJoint)(row - 1) : SPR_SM_KNEE;
+  *ik = row == 0 || row == 6 ? 0 : row <= 3 ? 2 : row == 4 ? 3 : 4;
+  return 1;
+}
+
 static const Run* find(int group, sprGait g, sprSmModel m, sprSmJoint loc, int ik, double ck) {
   if (ik == 0) loc = SPR_SM_NONE;
   for (int i = 0; i < nruns; i++) {
@@ -960,15 +971,13 @@ int study_seed001(int argc, char** argv) {
   const double kc[2] = {g_contact_k0 / 3, 3 * g_contact_k0};
   if (contact)
     for (int c = 0; c < 2; c++)
-      for (int g = 0; g < 2; g++) {
-        add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_NONE, 0, kc[c], 0);
-        for (int loc = 0; loc < 3; loc++) add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, kc[c], 0);
-        if (g == SPR_GAIT_RUN) {
-          add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, 3, kc[c], 0);
-          add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_I, SPR_SM_KNEE, 4, kc[c], 0);
+      for (int g = 0; g < 2; g++)
+        for (int row = 0; row < 7; row++) {
+          sprSmModel m;
+          sprSmJoint loc;
+          int ik;
+          if (contact_case((sprGait)g, row, &m, &loc, &ik)) add(GROUP_CONTACT, (sprGait)g, m, loc, ik, kc[c], 0);
         }
-        add(GROUP_CONTACT, (sprGait)g, SPR_SM_MODEL_II, SPR_SM_NONE, 0, kc[c], 0);
-      }
   // K1 as the mount: the runs findings 4.2 (Kc) and 4.4 (running Kc, Kd, Ke) rest on
   for (int g = 0; g < 2; g++) {
     for (int loc = 0; loc < 3; loc++) add(GROUP_MOUNT, (sprGait)g, SPR_SM_MODEL_I, (sprSmJoint)loc, 2, g_contact_k0, 0);
@@ -1603,10 +1612,10 @@ int study_seed001(int argc, char** argv) {
     const double ks[3] = {kc[0], g_contact_k0, kc[1]};
     for (int g = 0; g < 2; g++)
       for (int row = 0; row < 7; row++) {
-        sprSmModel m = row == 6 ? SPR_SM_MODEL_II : SPR_SM_MODEL_I;
-        sprSmJoint loc = row == 0 || row == 6 ? SPR_SM_NONE : row <= 3 ? (sprSmJoint)(row - 1) : SPR_SM_KNEE;
-        int ik = row == 0 || row == 6 ? 0 : row <= 3 ? 2 : row == 4 ? 3 : 4;
-        if (g == SPR_GAIT_WALK && (row == 4 || row == 5)) continue;
+        sprSmModel m;
+        sprSmJoint loc;
+        int ik;
+        if (!contact_case((sprGait)g, row, &m, &loc, &ik)) continue;
         for (int c = 0; c < 3; c++) {
           const Run* r = find(c == 1 ? GROUP_CROSS : GROUP_CONTACT, (sprGait)g, m, loc, ik, ks[c]);
           if (!r || r->st) continue;
@@ -1764,10 +1773,10 @@ int study_seed001(int argc, char** argv) {
       const double ks[3] = {kc[0], g_contact_k0, kc[1]};
       for (int g = 0; g < 2; g++)
         for (int row = 0; row < 7; row++) {
-          sprSmModel m = row == 6 ? SPR_SM_MODEL_II : SPR_SM_MODEL_I;
-          sprSmJoint loc = row == 0 || row == 6 ? SPR_SM_NONE : row <= 3 ? (sprSmJoint)(row - 1) : SPR_SM_KNEE;
-          int ik = row == 0 || row == 6 ? 0 : row <= 3 ? 2 : row == 4 ? 3 : 4;
-          if (g == SPR_GAIT_WALK && (row == 4 || row == 5)) continue;
+          sprSmModel m;
+          sprSmJoint loc;
+          int ik;
+          if (!contact_case((sprGait)g, row, &m, &loc, &ik)) continue;
           const Run* rc3[3];
           int ok = 1;
           for (int c = 0; c < 3; c++) {

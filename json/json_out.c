@@ -2,6 +2,7 @@
 #include "json_out.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -106,6 +107,89 @@ cJSON* sj_add_nums(cJSON* parent, const char* key, const double* v, int n) {
   cJSON* a = sj_add_arr(parent, key);
   for (int i = 0; a && i < n; i++) sj_add_num(a, NULL, v[i]);
   return a;
+}
+
+static const char kB64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+cJSON* sj_add_f64s(cJSON* parent, const char* key, const double* v, int n) {
+  if (n < 0 || (size_t)n > (SIZE_MAX / 8 - 3) / 4 * 3 / 8) return sj_add(parent, key, NULL);
+  const size_t nb = (size_t)n * 8, len = (nb + 2) / 3 * 4;
+  char* text = malloc(len + 1);
+  if (!text) return sj_add(parent, key, NULL); // marks the parent: its print fails
+  char* w = text;
+  unsigned char b[3];
+  int k = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t u;
+    memcpy(&u, &v[i], 8);
+    for (int j = 0; j < 8; j++, u >>= 8) {
+      b[k++] = (unsigned char)(u & 0xff);
+      if (k == 3) {
+        *w++ = kB64[b[0] >> 2];
+        *w++ = kB64[((b[0] & 3) << 4) | (b[1] >> 4)];
+        *w++ = kB64[((b[1] & 15) << 2) | (b[2] >> 6)];
+        *w++ = kB64[b[2] & 63];
+        k = 0;
+      }
+    }
+  }
+  if (k) { // one or two bytes left: padded to four characters
+    if (k == 1) b[1] = 0;
+    *w++ = kB64[b[0] >> 2];
+    *w++ = kB64[((b[0] & 3) << 4) | (b[1] >> 4)];
+    *w++ = k == 2 ? kB64[(b[1] & 15) << 2] : '=';
+    *w++ = '=';
+  }
+  *w = 0;
+  cJSON* item = cJSON_CreateString(text);
+  free(text);
+  return sj_add(parent, key, item);
+}
+
+// the value of a base64 character, or -1
+static int b64_value(unsigned char c) {
+  if (c >= 'A' && c <= 'Z') return c - 'A';
+  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+  if (c >= '0' && c <= '9') return c - '0' + 52;
+  return c == '+' ? 62 : c == '/' ? 63 : -1;
+}
+
+int sj_read_f64s(const cJSON* item, int n, double* out) {
+  if (n < 0 || !item) return -1;
+  if (cJSON_IsArray(item)) {
+    if (cJSON_GetArraySize(item) != n) return -1;
+    int i = 0;
+    const cJSON* e;
+    cJSON_ArrayForEach(e, item) {
+      if (!cJSON_IsNumber(e) && !cJSON_IsNull(e)) return -1;
+      out[i++] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+    }
+    return 0;
+  }
+  if (!cJSON_IsString(item) || (size_t)n > SIZE_MAX / 8) return -1;
+  const unsigned char* s = (const unsigned char*)item->valuestring;
+  const size_t nb = (size_t)n * 8, len = strlen((const char*)s);
+  if (len != (nb + 2) / 3 * 4) return -1;
+  uint64_t u = 0;
+  size_t byte = 0;
+  for (size_t c = 0; c < len; c += 4) {
+    int x[4];
+    for (int j = 0; j < 4; j++) x[j] = b64_value(s[c + j]);
+    const size_t left = nb - byte; // bytes this group still carries: 3, or 1-2 in a padded last one
+    if (x[0] < 0 || x[1] < 0 || (left >= 2 ? x[2] < 0 : s[c + 2] != '=') || (left >= 3 ? x[3] < 0 : s[c + 3] != '='))
+      return -1;
+    const unsigned char b[3] = {(unsigned char)(x[0] << 2 | x[1] >> 4),
+                                (unsigned char)((x[1] & 15) << 4 | (x[2] & 63) >> 2),
+                                (unsigned char)((x[2] & 3) << 6 | (x[3] & 63))};
+    for (int j = 0; j < 3 && byte < nb; j++, byte++) {
+      u |= (uint64_t)b[j] << (8 * (byte % 8));
+      if (byte % 8 == 7) {
+        memcpy(&out[byte / 8], &u, 8);
+        u = 0;
+      }
+    }
+  }
+  return 0;
 }
 
 // the characters SJ_HTML_SAFE escapes; they occur only inside strings (numbers, keywords and

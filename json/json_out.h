@@ -32,6 +32,14 @@ cJSON* sj_add_arr(cJSON* parent, const char* key);
 cJSON* sj_add_num_digits(cJSON* parent, const char* key, double v, int digits);
 /// An array of n numbers.
 cJSON* sj_add_nums(cJSON* parent, const char* key, const double* v, int n);
+/// n doubles packed, bit for bit, as one string: base64 (RFC 4648, padded) of their IEEE-754
+/// binary64 bytes, least significant byte first. For long time series: a number's shortest
+/// text costs a few conversions each way, the packed form a table look-up per byte, and NAN
+/// and infinities survive it.
+cJSON* sj_add_f64s(cJSON* parent, const char* key, const double* v, int n);
+/// Read n doubles into out from a node sj_add_f64s wrote, or from an array of n numbers (null
+/// reads as NAN): 0, or -1 if the node is neither or does not hold exactly n values.
+int sj_read_f64s(const cJSON* item, int n, double* out);
 
 enum {
   /// also escape '<', '>', '&', DEL and U+2028/U+2029 in strings (as \uXXXX), so the text can

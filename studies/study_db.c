@@ -170,14 +170,14 @@ void drop_result_from_json(const cJSON* o, sprDropResult* r) {
 
 // ---------------------------------------------------------------- records
 
+// a column packed by sj_add_f64s, or an array of numbers (the databases of sprung 0.4 and before)
 static int column_from_json(const cJSON* o, const char* key, int n, double** out) {
-  const cJSON* a = cJSON_GetObjectItemCaseSensitive(o, key);
-  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != n) return -1;
   double* v = malloc((size_t)(n ? n : 1) * sizeof *v);
   if (!v) return -1;
-  int i = 0;
-  const cJSON* e;
-  cJSON_ArrayForEach(e, a) v[i++] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+  if (sj_read_f64s(cJSON_GetObjectItemCaseSensitive(o, key), n, v)) {
+    free(v);
+    return -1;
+  }
   *out = v;
   return 0;
 }
@@ -188,11 +188,12 @@ typedef struct {
   double** col;
 } Column;
 
-// {"n":N,"name":[...],...}
+// {"n":N,"name":"<N doubles, packed>",...}: bit for bit, and a few times cheaper to write and
+// read than N shortest-text numbers (seed 003's figures hold 0.6 million samples)
 static cJSON* columns_tree(int n, const Column* cols, int ncol) {
   cJSON* o = cJSON_CreateObject();
   sj_add_int(o, "n", n);
-  for (int c = 0; c < ncol; c++) sj_add_nums(o, cols[c].name, *cols[c].col, n);
+  for (int c = 0; c < ncol; c++) sj_add_f64s(o, cols[c].name, *cols[c].col, n);
   return o;
 }
 

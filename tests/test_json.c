@@ -1,7 +1,7 @@
 /* labels: unit -- the one JSON writer (json/json_out.h): numbers as the shortest text that reads
  * back as the same double (NAN and infinities null), nested documents in order, strings escaped
  * (and made safe for an HTML <script> element), snprintf's contract, and a failed node never
- * printed as a complete document. */
+ * printed as a complete document; doubles packed bit for bit (sj_add_f64s) and read back. */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -197,12 +197,60 @@ static void test_failed_node_fails_the_print(void** state) {
   cJSON_Delete(o);
 }
 
+// packed doubles: every bit survives (NAN payload and sign, infinities, -0, subnormals), every
+// length's padding (8n bytes: n mod 3 = 0, 1, 2 leave 0, 2 and 1 bytes for the last group) reads
+// back, the encoding is RFC 4648's (a known vector), and a damaged string is refused
+static void test_packed_doubles(void** state) {
+  (void)state;
+  uint64_t nan_bits = 0x7ff8dead0000beefULL;
+  double v[7] = {1.0 / 3, -0.0, INFINITY, -INFINITY, 4.9e-324, DBL_MAX, 0};
+  memcpy(&v[6], &nan_bits, 8);
+  for (int n = 0; n <= 7; n++) {
+    cJSON* o = cJSON_CreateObject();
+    assert_non_null(sj_add_f64s(o, "v", v, n));
+    char* s = sj_print(o, 0);
+    assert_non_null(s);
+    cJSON* back = cJSON_Parse(s);
+    double w[7];
+    assert_int_equal(sj_read_f64s(cJSON_GetObjectItemCaseSensitive(back, "v"), n, w), 0);
+    for (int i = 0; i < n; i++) assert_true(same_bits(v[i], w[i]));
+    assert_int_equal(sj_read_f64s(cJSON_GetObjectItemCaseSensitive(back, "v"), n + 1, w), -1); // wrong count
+    cJSON_Delete(back);
+    free(s);
+    cJSON_Delete(o);
+  }
+  // 1.0 is 00 00 00 00 00 00 f0 3f least significant byte first: base64 "AAAAAAAA8D8="
+  double one = 1.0, two[2] = {1.0, 1.0}, r[2];
+  cJSON* o = cJSON_CreateObject();
+  sj_add_f64s(o, "x", &one, 1);
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(o, "x")->valuestring, "AAAAAAAA8D8=");
+  sj_add_f64s(o, "y", two, 2);
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(o, "y")->valuestring, "AAAAAAAA8D8AAAAAAADwPw==");
+  const char* bad[] = {"AAAAAAAA8D8", "AAAAAAAA8D8==", "AAAAAAA*8D8=", "AAAAAAAA8D==", "AAAAAAAA=D8="};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cJSON* b = cJSON_CreateString(bad[i]);
+    assert_int_equal(sj_read_f64s(b, 1, r), -1);
+    cJSON_Delete(b);
+  }
+  // the array form (older databases) reads too, null as NAN; other elements are refused
+  cJSON* a = cJSON_Parse("[1.5,null]");
+  assert_int_equal(sj_read_f64s(a, 2, r), 0);
+  assert_true(r[0] == 1.5 && isnan(r[1]));
+  cJSON_Delete(a);
+  a = cJSON_Parse("[1.5,\"x\"]");
+  assert_int_equal(sj_read_f64s(a, 2, r), -1);
+  cJSON_Delete(a);
+  assert_int_equal(sj_read_f64s(NULL, 0, r), -1);
+  cJSON_Delete(o);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_numbers_read_back),   cmocka_unit_test(test_same_text_as_linear_search),
       cmocka_unit_test(test_document_round_trip), cmocka_unit_test(test_nested_in_order),
       cmocka_unit_test(test_strings_escaped),     cmocka_unit_test(test_html_safe),
       cmocka_unit_test(test_snprint_contract),    cmocka_unit_test(test_failed_node_fails_the_print),
+      cmocka_unit_test(test_packed_doubles),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -41,6 +41,7 @@
 
 #include "internal.h"
 #include "contact_priv.h"
+#include "sundials_vector.h"
 #include "sprung/events.h"
 
 // internal steps allowed per output interval before the solver gives up
@@ -382,10 +383,13 @@ sprSundials* spr__sundials_new(const sprModel* m, char* err, size_t errsz) {
     }
 
   if (SUNContext_Create(NULL, &S->ctx)) goto nomem;
-  S->y = N_VNew_Serial(S->n, S->ctx);
-  S->atol = N_VNew_Serial(S->n, S->ctx);
-  S->ele = N_VNew_Serial(S->n, S->ctx);
-  S->ewt = N_VNew_Serial(S->n, S->ctx);
+  // dopri5 on the library's own vector (engine/sundials_vector.c: Debian's NVECTOR_SERIAL is
+  // built unoptimised); CVODE's dense linear solver takes only NVECTOR_SERIAL's
+  N_Vector (*vec)(sunindextype, SUNContext) = S->kind == SPR_INTEGRATOR_BDF ? N_VNew_Serial : spr__nvector_new;
+  S->y = vec(S->n, S->ctx);
+  S->atol = vec(S->n, S->ctx);
+  S->ele = vec(S->n, S->ctx);
+  S->ewt = vec(S->n, S->ctx);
   if (!S->y || !S->atol || !S->ele || !S->ewt) goto nomem;
   // absolute tolerances: atol in the state's own units; the ledger's joules scaled by m g (1 m)
   double* at = N_VGetArrayPointer(S->atol);

@@ -5,8 +5,12 @@
  * free fall's contact onset located by the rootfinder (t = sqrt(2 h / g)), and the slip-to-stick
  * transition of a block sliding up a ramp (t = (v0 - v_trans) / (g (sin a + mu_k cos a))).
  * Against an independent computation: the BioBiped b-SEA drop's trajectory from dopri5 and from
- * sprung's RK4 at a small fixed step. Bad input: tolerances, names, a solver that must give up. */
+ * sprung's RK4 at a small fixed step. Bad input: tolerances, names, a solver that must give up.
+ * dopri5's vector (engine/sundials_vector.c) against SUNDIALS' NVECTOR_SERIAL, bit for bit. */
+#include <nvector/nvector_serial.h>
+
 #include "fixtures.h"
+#include "sundials_vector.h"
 #include "sprung/events.h"
 #include "sprung/robots/robots.h"
 
@@ -482,13 +486,122 @@ static void test_breakaway_on_the_zero(void** state) {
   assert_true(e < 1e-6);
 }
 
+// ---------------------------------------------------------------- the vector
+
+static int same_bits(const double* a, const double* b, int n) { return memcmp(a, b, (size_t)n * sizeof *a) == 0; }
+
+// every operation dopri5 can reach gives NVECTOR_SERIAL's bits: the linear sum over the
+// coefficient pairs NVECTOR_SERIAL treats apart (+-1, a == b, a == -b, 0) and with z aliasing
+// x or y, the linear combination against SUNDIALS' fallback (fused operations off, the default),
+// the norms and reductions; a signed zero is kept (1 x - 1 y with x == y, -1 x + 1 y)
+static void test_vector_matches_serial(void** state) {
+  (void)state;
+  SUNContext ctx;
+  assert_int_equal(SUNContext_Create(NULL, &ctx), 0);
+  enum { N = 37 };
+  N_Vector s[4], v[4];
+  for (int k = 0; k < 4; k++) {
+    s[k] = N_VNew_Serial(N, ctx);
+    v[k] = spr__nvector_new(N, ctx);
+    assert_non_null(s[k]);
+    assert_non_null(v[k]);
+  }
+  unsigned r = 12345;
+  for (int k = 0; k < 3; k++)
+    for (int i = 0; i < N; i++) {
+      r = r * 1103515245u + 12345u;
+      double x = ((double)(r >> 8) / 16777216.0 - 0.5) * pow(10.0, (int)(r % 7) - 3);
+      if (k == 1 && i % 5 == 0) x = N_VGetArrayPointer(s[0])[i]; // x == y: signed zeros
+      N_VGetArrayPointer(s[k])[i] = N_VGetArrayPointer(v[k])[i] = x;
+    }
+  N_VGetArrayPointer(s[2])[3] = N_VGetArrayPointer(v[2])[3] = 0.0; // a zero weight, a zero divisor
+#define SAME(k) assert_true(same_bits(N_VGetArrayPointer(s[k]), N_VGetArrayPointer(v[k]), N))
+#define RESET(k, from) \
+  do { \
+    N_VScale(1.0, s[from], s[k]); \
+    N_VScale(1.0, v[from], v[k]); \
+  } while (0)
+  const double c[] = {1, -1, 0, -0.0, 2.5, -2.5, 0.3, 1.0 / 3};
+  const int nc = (int)(sizeof c / sizeof c[0]);
+  for (int i = 0; i < nc; i++)
+    for (int j = 0; j < nc; j++) {
+      N_VLinearSum(c[i], s[0], c[j], s[1], s[3]);
+      N_VLinearSum(c[i], v[0], c[j], v[1], v[3]);
+      SAME(3);
+      RESET(3, 1); // z == y
+      N_VLinearSum(c[i], s[0], c[j], s[3], s[3]);
+      N_VLinearSum(c[i], v[0], c[j], v[3], v[3]);
+      SAME(3);
+      RESET(3, 0); // z == x
+      N_VLinearSum(c[i], s[3], c[j], s[1], s[3]);
+      N_VLinearSum(c[i], v[3], c[j], v[1], v[3]);
+      SAME(3);
+    }
+  double cc[3] = {0.7, -1.0 / 3, 2.5};
+  N_Vector sx[3] = {s[0], s[1], s[2]}, vx[3] = {v[0], v[1], v[2]};
+  for (int nv = 1; nv <= 3; nv++) {
+    N_VLinearCombination(nv, cc, sx, s[3]);
+    N_VLinearCombination(nv, cc, vx, v[3]);
+    SAME(3);
+  }
+  for (int i = 0; i < nc; i++) {
+    N_VScale(c[i], s[0], s[3]);
+    N_VScale(c[i], v[0], v[3]);
+    SAME(3);
+    N_VAddConst(s[0], c[i], s[3]);
+    N_VAddConst(v[0], c[i], v[3]);
+    SAME(3);
+    N_VConst(c[i], s[3]);
+    N_VConst(c[i], v[3]);
+    SAME(3);
+  }
+  N_VProd(s[0], s[1], s[3]);
+  N_VProd(v[0], v[1], v[3]);
+  SAME(3);
+  N_VDiv(s[0], s[2], s[3]);
+  N_VDiv(v[0], v[2], v[3]);
+  SAME(3);
+  N_VAbs(s[0], s[3]);
+  N_VAbs(v[0], v[3]);
+  SAME(3);
+  N_VInv(s[0], s[3]);
+  N_VInv(v[0], v[3]);
+  SAME(3);
+  N_VCompare(0.01, s[0], s[3]);
+  N_VCompare(0.01, v[0], v[3]);
+  SAME(3);
+  assert_int_equal(N_VInvTest(s[2], s[3]), N_VInvTest(v[2], v[3]));
+  SAME(3);
+  const double rs[] = {N_VWrmsNorm(s[0], s[1]), N_VWrmsNormMask(s[0], s[1], s[2]),
+                       N_VMaxNorm(s[0]),        N_VMin(s[0]),
+                       N_VWL2Norm(s[0], s[1]),  N_VL1Norm(s[0]),
+                       N_VDotProd(s[0], s[1]),  N_VMinQuotient(s[0], s[2])};
+  const double rv[] = {N_VWrmsNorm(v[0], v[1]), N_VWrmsNormMask(v[0], v[1], v[2]),
+                       N_VMaxNorm(v[0]),        N_VMin(v[0]),
+                       N_VWL2Norm(v[0], v[1]),  N_VL1Norm(v[0]),
+                       N_VDotProd(v[0], v[1]),  N_VMinQuotient(v[0], v[2])};
+  assert_true(same_bits(rs, rv, (int)(sizeof rs / sizeof rs[0])));
+  N_Vector w = N_VClone(v[0]);
+  assert_non_null(w);
+  assert_int_equal(N_VGetLength(w), N);
+  assert_int_equal(N_VGetVectorID(w), SUNDIALS_NVEC_CUSTOM);
+  N_VDestroy(w);
+#undef SAME
+#undef RESET
+  for (int k = 0; k < 4; k++) {
+    N_VDestroy(s[k]);
+    N_VDestroy(v[k]);
+  }
+  SUNContext_Free(&ctx);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_oscillator_scaling),    cmocka_unit_test(test_contact_onset_time),
       cmocka_unit_test(test_slip_to_stick_time),    cmocka_unit_test(test_biobiped_vs_rk4),
       cmocka_unit_test(test_bad_options),           cmocka_unit_test(test_solver_gives_up),
       cmocka_unit_test(test_onset_on_near_side),    cmocka_unit_test(test_prescribed_no_restart),
-      cmocka_unit_test(test_breakaway_on_the_zero),
+      cmocka_unit_test(test_breakaway_on_the_zero), cmocka_unit_test(test_vector_matches_serial),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

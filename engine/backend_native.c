@@ -36,7 +36,7 @@ struct sprBackend {
   double* S;       // (nb x 6) joint motion per unit qd
   double* v;       // (nb x 6) spatial velocity
   double* cb;      // (nb x 6) velocity-product acceleration of the joint
-  double* IA;      // (nb x 36) articulated inertia, row-major
+  double* IA;      // (nb x 36) articulated inertia, column-major (IA + 6 j is column j)
   double* pA;      // (nb x 6) articulated bias force
   double* U;       // (nb x 6) IA S
   double* Dinv;    // (nb) 1 / (S^T IA S)
@@ -67,9 +67,30 @@ static inline double dot6(const double* a, const double* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
 }
 
-// o = A x (6 x 6 row-major)
+// Pairs of doubles in one register (GCC/Clang vector extensions; plain code where the target
+// has no vector unit): the 6 x 6 updates below on pairs of rows. Each lane does the scalar
+// code's operations in its order, so the results are the same bits.
+typedef double v2d __attribute__((vector_size(16)));
+static inline v2d ld2(const double* p) {
+  v2d v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void st2(double* p, v2d v) { memcpy(p, &v, sizeof v); }
+
+// o = A x, A 6 x 6 column-major: column by column, rows in pairs; each row sums its terms in
+// dot6's order (j = 0 .. 5), so the bits are a dot product's
 static inline void mul6(double* o, const double* A, const double* x) {
-  for (int r = 0; r < 6; r++) o[r] = dot6(A + 6 * r, x);
+  v2d o0 = ld2(A) * x[0], o1 = ld2(A + 2) * x[0], o2 = ld2(A + 4) * x[0];
+  for (int j = 1; j < 6; j++) {
+    const double* c = A + 6 * j;
+    o0 += ld2(c) * x[j];
+    o1 += ld2(c + 2) * x[j];
+    o2 += ld2(c + 4) * x[j];
+  }
+  st2(o, o0);
+  st2(o + 2, o1);
+  st2(o + 4, o2);
 }
 
 static void nat_destroy(sprBackend* b) {
@@ -232,23 +253,18 @@ static void body_inertia(sprBackend* b, int g) {
   m3_mult(Ic, RI, R); // R Ig R^T: the inertia about the COM in world axes
   const double cc = v3_dot(c, c);
   const double mc[3] = {mass * c[0], mass * c[1], mass * c[2]};
-  // [[Ic + m (|c|^2 1 - c c^T), m [c]x], [-m [c]x, m 1]]
+  // [[Ic + m (|c|^2 1 - c c^T), m [c]x], [-m [c]x, m 1]], element (r, k) at I[6 k + r]
+#define E(r, k) I[6 * (k) + (r)]
   for (int r = 0; r < 3; r++)
-    for (int k = 0; k < 3; k++) I[6 * r + k] = Ic[3 * r + k] + (r == k ? mass * cc : 0.0) - mc[r] * c[k];
-  I[3] = 0;
-  I[4] = -mc[2];
-  I[5] = mc[1];
-  I[9] = mc[2];
-  I[10] = 0;
-  I[11] = -mc[0];
-  I[15] = -mc[1];
-  I[16] = mc[0];
-  I[17] = 0;
+    for (int k = 0; k < 3; k++) E(r, k) = Ic[3 * r + k] + (r == k ? mass * cc : 0.0) - mc[r] * c[k];
+  const double mcx[9] = {0, -mc[2], mc[1], mc[2], 0, -mc[0], -mc[1], mc[0], 0}; // m [c]x, row-major
   for (int r = 0; r < 3; r++)
     for (int k = 0; k < 3; k++) {
-      I[6 * (r + 3) + k] = I[6 * k + 3 + r]; // -m [c]x = (m [c]x)^T
-      I[6 * (r + 3) + 3 + k] = r == k ? mass : 0.0;
+      E(r, 3 + k) = mcx[3 * r + k];
+      E(3 + r, k) = mcx[3 * k + r]; // -m [c]x = (m [c]x)^T
+      E(3 + r, 3 + k) = r == k ? mass : 0.0;
     }
+#undef E
   // momentum: h = m (v_O + omega x c), L = Ic omega + c x h; bias = v x* (L, h)
   double h[3], L[3], t[3];
   v3_cross(t, v, c);
@@ -369,16 +385,19 @@ static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* 
     const double u = tau[k] - dot6(S, pA);
     b->Dinv[i] = Dinv;
     b->u[i] = u;
-    // Ia = IA - U U^T / D; pa = pA + Ia cb + U u / D
-    for (int r = 0; r < 6; r++) {
-      const double f = U[r] * Dinv;
-      for (int j = 0; j < 6; j++) IA[6 * r + j] -= f * U[j];
+    // Ia = IA - U U^T / D; pa = pA + Ia cb + U u / D (element (r, j) less (U_r / D) U_j)
+    const v2d f0 = ld2(U) * Dinv, f1 = ld2(U + 2) * Dinv, f2 = ld2(U + 4) * Dinv;
+    for (int j = 0; j < 6; j++) {
+      double* c = IA + 6 * j;
+      st2(c, ld2(c) - f0 * U[j]);
+      st2(c + 2, ld2(c + 2) - f1 * U[j]);
+      st2(c + 4, ld2(c + 4) - f2 * U[j]);
     }
     double t[6];
     mul6(t, IA, b->cb + 6 * i);
     const double uD = u * Dinv;
-    for (int r = 0; r < 6; r++) pAp[r] += pA[r] + t[r] + U[r] * uD;
-    for (int j = 0; j < 36; j++) IAp[j] += IA[j];
+    for (int r = 0; r < 6; r += 2) st2(pAp + r, ld2(pAp + r) + (ld2(pA + r) + ld2(t + r) + ld2(U + r) * uD));
+    for (int j = 0; j < 36; j += 2) st2(IAp + j, ld2(IAp + j) + ld2(IA + j));
   }
   if (b->nr) {
     double f[6];

@@ -504,8 +504,76 @@ static sprStatus hook_stopped(const sprData* d, char* err, size_t errsz) {
   return SPR_ERR_IO;
 }
 
+// A fall recorded at each output until the first contact (a critical-height search's highest
+// trial): time, the state (q, qd, x, xd, s) and the largest contact penetration (< 0 apart)
+typedef struct {
+  int n, cap, width, done, failed;
+  double *t, *y, *depth;
+} Fall;
+
+static void fall_free(Fall* f) {
+  free(f->t);
+  free(f->y);
+  free(f->depth);
+}
+
+// a step hook (sprStepHook) that records each output of the fall into user (a Fall)
+static int fall_record(const sprModel* m, sprData* d, void* user) {
+  Fall* f = user;
+  if (f->done || f->failed) return 0;
+  f->width = m->nq + m->nv + 2 * m->nx + m->ns;
+  double depth = -INFINITY;
+  for (int c = 0; c < m->ncontact; c++) depth = fmax(depth, d->con_depth[c]);
+  if (depth >= 0) { // the first contact: the fall ends here
+    f->done = 1;
+    return 0;
+  }
+  if (f->n == f->cap) {
+    const int cap = f->cap ? 2 * f->cap : 1024;
+    double* t = realloc(f->t, (size_t)cap * sizeof *t);
+    if (t) f->t = t;
+    double* y = realloc(f->y, (size_t)cap * f->width * sizeof *y);
+    if (y) f->y = y;
+    double* dp = realloc(f->depth, (size_t)cap * sizeof *dp);
+    if (dp) f->depth = dp;
+    if (!t || !y || !dp) {
+      f->failed = 1; // no reuse: the trials run from rest
+      return 0;
+    }
+    f->cap = cap;
+  }
+  double* y = f->y + (size_t)f->n * f->width;
+  memcpy(y, d->q, (size_t)m->nq * sizeof(double));
+  y += m->nq;
+  memcpy(y, d->qd, (size_t)m->nv * sizeof(double));
+  y += m->nv;
+  memcpy(y, d->x, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(y, d->xd, (size_t)m->nx * sizeof(double));
+  y += m->nx;
+  memcpy(y, d->s, (size_t)m->ns * sizeof(double));
+  f->t[f->n] = d->time;
+  f->depth[f->n++] = depth;
+  return 0;
+}
+
+// where a drop starts: from rest (NULL), or from output k of a recorded fall moved down by the
+// difference of the two drops' initial root heights
+typedef struct {
+  const Fall* fall;
+  int k;
+} FallStart;
+
+static sprStatus drop_impl(const sprBioBipedParams* p, const sprDropOptions* opt, const FallStart* from,
+                           sprDropResult* out, char* err, size_t errsz);
+
 sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* opt, sprDropResult* out, char* err,
                             size_t errsz) {
+  return drop_impl(p, opt, NULL, out, err, errsz);
+}
+
+static sprStatus drop_impl(const sprBioBipedParams* p, const sprDropOptions* opt, const FallStart* from,
+                           sprDropResult* out, char* err, size_t errsz) {
   if (!p || !out) return SPR_ERR_INVALID;
   sprDropOptions o = opt ? *opt : spr_drop_options_default();
   if (!(o.t_max > 0) || o.t_max > 60) {
@@ -540,6 +608,26 @@ sprStatus spr_biobiped_drop(const sprBioBipedParams* p, const sprDropOptions* op
     st = SPR_ERR_INVALID;
   else
     st = spr_drop_analyzer_set_criteria(an, &o.criteria, err, errsz);
+  if (st == SPR_OK && from) {
+    // the recorded fall's state at its output k, lowered by the difference of the initial root
+    // heights (this drop's data still holds its own initial state); the analyzer starts there,
+    // in the fall, which it does not measure
+    const Fall* f = from->fall;
+    const double shift = f->y[0] - d->q[0];
+    const double* y = f->y + (size_t)from->k * f->width;
+    memcpy(d->q, y, (size_t)m->nq * sizeof(double));
+    y += m->nq;
+    memcpy(d->qd, y, (size_t)m->nv * sizeof(double));
+    y += m->nv;
+    memcpy(d->x, y, (size_t)m->nx * sizeof(double));
+    y += m->nx;
+    memcpy(d->xd, y, (size_t)m->nx * sizeof(double));
+    y += m->nx;
+    memcpy(d->s, y, (size_t)m->ns * sizeof(double));
+    d->q[0] -= shift;
+    d->time = f->t[from->k];
+    if ((st = spr_forward(m, d)) != SPR_OK) snprintf(err, errsz, "%s", d->error);
+  }
   if (st == SPR_OK) {
     spr_drop_analyzer_step(an, m, d);
     if (o.hook && o.hook(m, d, o.user)) st = hook_stopped(d, err, errsz);
@@ -576,6 +664,13 @@ sprStatus spr_biobiped_critical_height(const sprBioBipedParams* p, double limit,
 // values would land elsewhere within the bracket. lo itself is never tried: the answer is lo
 // whether it exceeds the limit or not once no midpoint stayed below it, and a drop from lo (1 cm
 // in the studies) rarely completes two bounces and runs until it settles, the dearest trial.
+//
+// The fall before the first contact is the same at every height: the robot hangs on its guide
+// in the air, and nothing in its dynamics depends on how high it is (the ground acts only
+// through the contacts). So the highest trial's fall is recorded, and each lower trial starts
+// from it three outputs before its own first contact, moved down (in exact arithmetic the same
+// state; the solver's steps differ, within its tolerances). The falls were 25-53 % of seed
+// 003's five searches' evaluations; the analyzer measures nothing before the first contact.
 sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const sprDropOptions* opt, double limit,
                                            double lo, double hi, double tol, double* height, char* err, size_t errsz) {
   if (!p || !height || !(lo >= 0) || !(hi > lo) || !(tol > 0)) return SPR_ERR_INVALID;
@@ -590,29 +685,45 @@ sprStatus spr_biobiped_critical_height_opt(const sprBioBipedParams* p, const spr
   o.stop_above = limit;
   o.stop_after_bounces = 2;
   sprDropResult r;
-  sprStatus st;
-#define PEAK_AT(h, over) \
-  do { \
-    q.height = (h); \
-    st = spr_biobiped_drop(&q, &o, &r, err, errsz); \
-    if (st != SPR_OK) return st; \
-    (over) = r.max_gearbox > limit; \
-  } while (0)
-  int over;
-  PEAK_AT(hi, over);
-  if (!over) {
+  Fall fall = {0};
+  // the highest trial, its fall recorded
+  q.height = hi;
+  sprDropOptions orec = o;
+  orec.hook = fall_record;
+  orec.user = &fall;
+  sprStatus st = drop_impl(&q, &orec, NULL, &r, err, errsz);
+  if (st != SPR_OK) {
+    fall_free(&fall);
+    return st;
+  }
+  if (!(r.max_gearbox > limit)) {
+    fall_free(&fall);
     *height = hi;
     return SPR_OK;
   }
+  const int reuse = fall.done && !fall.failed;
+  const double h_fall = hi;
   while (hi - lo > tol) {
-    double mid = 0.5 * (lo + hi);
-    PEAK_AT(mid, over);
-    if (over)
+    const double mid = 0.5 * (lo + hi);
+    q.height = mid;
+    // the first recorded output at which this trial, h_fall - mid lower, would be within 1 mm
+    // of the ground; it starts three outputs before that (the analyzer's peak refinement looks
+    // two samples back)
+    FallStart from = {&fall, -1};
+    if (reuse) {
+      int j = 0;
+      while (j < fall.n && fall.depth[j] + (h_fall - mid) < -1e-3) j++;
+      from.k = j - 3;
+    }
+    st = drop_impl(&q, &o, from.k >= 1 ? &from : NULL, &r, err, errsz);
+    if (st != SPR_OK) break;
+    if (r.max_gearbox > limit)
       hi = mid;
     else
       lo = mid;
   }
-#undef PEAK_AT
+  fall_free(&fall);
+  if (st != SPR_OK) return st;
   *height = lo;
   return SPR_OK;
 }

@@ -274,13 +274,61 @@ static void test_bad_input(void** state) {
   assert_int_equal(spr_biobiped_variant("rigid", &v), SPR_ERR_INVALID);
 }
 
+// The critical-height search starts each lower trial from the highest trial's fall, recorded
+// and moved down (robots/biobiped.c). Against an independent computation: the same bisection
+// with every trial dropped from rest by spr_biobiped_drop. The heights must be the same grid
+// point (the trials' peaks differ only within the solver's tolerances), for the stiff robot
+// (3.7 cm: mostly trials over the limit) and the b-SEA robot (26.7 cm: both kinds)
+static void test_critical_height_from_rest(void** state) {
+  (void)state;
+  const char* be = getenv("SPRUNG_TEST_BACKEND");
+  const sprBioBipedVariant vs[2] = {SPR_BIOBIPED_STIFF, SPR_BIOBIPED_BSEA};
+  const double limit = 12.0, tol = 0.005;
+  for (int k = 0; k < 2; k++) {
+    sprBioBipedParams p = spr_biobiped_default(vs[k]);
+    if (be && spr_backend_from_name(be, &p.backend) != SPR_OK) fail_msg("SPRUNG_TEST_BACKEND=%s", be);
+    char err[SPR_ERROR_SIZE];
+    double h = NAN;
+    assert_int_equal(spr_biobiped_critical_height(&p, limit, 0.01, 2.0, tol, &h, err, sizeof err), SPR_OK);
+    sprDropOptions o = spr_drop_options_default();
+    o.stop_above = limit;
+    o.stop_after_bounces = 2;
+    double lo = 0.01, hi = 2.0;
+    sprDropResult r;
+    p.height = hi;
+    if (spr_biobiped_drop(&p, &o, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+    assert_true(r.max_gearbox > limit); // 2 m breaks every robot's gearbox
+    int over_seen = 0, under_seen = 0;
+    while (hi - lo > tol) {
+      p.height = 0.5 * (lo + hi);
+      if (spr_biobiped_drop(&p, &o, &r, err, sizeof err) != SPR_OK) fail_msg("%s", err);
+      if (r.max_gearbox > limit) {
+        hi = p.height;
+        over_seen = 1;
+      } else {
+        lo = p.height;
+        under_seen = 1;
+      }
+    }
+    assert_true(over_seen && under_seen);
+    assert_true(h == lo);
+    assert_in_range(h * 1000, k ? 250 : 30, k ? 290 : 45); // mm: seed 003's robots (regression)
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_hook_stops_the_run), cmocka_unit_test(test_stiff_findings),
-      cmocka_unit_test(test_bsea_against_stiff), cmocka_unit_test(test_stiffness_multiplier),
-      cmocka_unit_test(test_calibration_grf),    cmocka_unit_test(test_initial_state),
-      cmocka_unit_test(test_bad_input),          cmocka_unit_test(test_biobiped1_torques),
-      cmocka_unit_test(test_lever_arms),         cmocka_unit_test(test_contact_options),
+      cmocka_unit_test(test_hook_stops_the_run),
+      cmocka_unit_test(test_stiff_findings),
+      cmocka_unit_test(test_bsea_against_stiff),
+      cmocka_unit_test(test_stiffness_multiplier),
+      cmocka_unit_test(test_calibration_grf),
+      cmocka_unit_test(test_initial_state),
+      cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_biobiped1_torques),
+      cmocka_unit_test(test_lever_arms),
+      cmocka_unit_test(test_contact_options),
+      cmocka_unit_test(test_critical_height_from_rest),
   };
   return cmocka_run_group_tests_name("biobiped", tests, NULL, NULL);
 }

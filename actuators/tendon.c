@@ -363,9 +363,28 @@ static void init(const sprActuatorInit* io) {
   io->xd[0] = 0;
 }
 
-static void compute(const sprActuatorCompute* io) {
+// The instance block (zeroed by spr_data_reset): the parameters as loaded and the static
+// setpoint, both functions of the parameters alone, which a compiled model never changes;
+// compute() makes them on its first call instead of at each evaluation (a quarter of its cost)
+typedef struct {
+  int ready, sp_fail;
   Tendon t;
-  load(io->ctx.p, io->ctx.njoint, &t);
+  double F_req, u_eq, u_d;
+} Cache;
+
+static const Cache* cache_of(const sprActuatorContext* ctx) {
+  Cache* c = ctx->user;
+  if (!c->ready) {
+    load(ctx->p, ctx->njoint, &c->t);
+    c->sp_fail = c->t.active ? setpoint(&c->t, &c->F_req, &c->u_eq, &c->u_d) : 0;
+    c->ready = 1;
+  }
+  return c;
+}
+
+static void compute(const sprActuatorCompute* io) {
+  const Cache* cache = cache_of(&io->ctx);
+  const Tendon t = cache->t;
   sprActuatorTelemetry* out = io->out;
   double u = t.active ? io->x[0] : 0, ud = t.active ? io->xd[0] : 0;
   Eval e;
@@ -402,8 +421,7 @@ static void compute(const sprActuatorCompute* io) {
     io->xdd[0] = 0;
     return; // tau_gearbox and tau_motor stay NAN: no motor
   }
-  double F_req, ueq, u_d;
-  if (setpoint(&t, &F_req, &ueq, &u_d)) u_d = 0; // cannot happen after validate
+  const double u_d = cache->sp_fail ? 0 : cache->u_d; // a failure cannot happen after validate
   double Fm = spr_motor_torque(&t.mot, u_d, u, ud);
   double Ff = spr_motor_friction(&t.mot, ud) + spr_motor_gear_friction(&t.mot, e.F, 0, ud);
   double B = spr_motor_inertia(&t.mot);
@@ -426,6 +444,7 @@ const sprActuatorPlugin spr_actuator_tendon = {
     .params = params1,
     .nextra = 6,
     .extra_names = extra1,
+    .instance_size = sizeof(Cache),
     .validate = validate,
     .init = init,
     .compute = compute,
@@ -441,6 +460,7 @@ const sprActuatorPlugin spr_actuator_tendon2 = {
     .params = params2,
     .nextra = 6,
     .extra_names = extra2,
+    .instance_size = sizeof(Cache),
     .validate = validate,
     .init = init,
     .compute = compute,

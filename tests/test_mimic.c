@@ -302,12 +302,37 @@ static void test_project_after_reduced(void** state) {
   }
 }
 
+static void hold_still(double t, void* user, double* q, double* qd, double* qdd) {
+  (void)t, (void)user;
+  *q = *qd = *qdd = 0;
+}
+
+// a coupling and a prescribed joint in one model are refused at compile, naming the coupled
+// joints (the reduced system has no rows for a prescribed trajectory), not stepped wrongly
+static void test_coupling_with_prescribed_refused(void** state) {
+  (void)state;
+  sprSpec* s = chain();
+  assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "j4"), hold_still, NULL), SPR_OK);
+  char err[SPR_ERROR_SIZE] = "";
+  sprModel* m = spr_compile(s, err, sizeof err);
+  assert_null(m);
+  assert_non_null(strstr(err, "joint 'j2' follows joint 'j1'"));
+  assert_non_null(strstr(err, "prescribed"));
+  // without the trajectory it compiles
+  assert_int_equal(spr_spec_set_prescribed(s, spr_spec_find_joint(s, "j4"), NULL, NULL), SPR_OK);
+  m = spr_compile(s, err, sizeof err);
+  assert_non_null(m);
+  spr_model_free(m);
+  spr_spec_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_robots_qdd),
       cmocka_unit_test(test_robots_trajectory),
       cmocka_unit_test(test_chain_of_couplings),
       cmocka_unit_test(test_project_after_reduced),
+      cmocka_unit_test(test_coupling_with_prescribed_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -38,24 +38,48 @@ struct BodyMap {
 
 } // namespace
 
+// What set_state needs of each Bullet link, gathered at creation, and the link's rotation from
+// its parent as a matrix (Bullet caches the quaternion only). set_state writes Bullet's joint
+// caches itself, as btMultibodyLink::updateCacheMultiDof() computes them (the same header
+// code, so the same bits), and only when the coordinate changed: the caches are a function of
+// q and the link's constants.
+struct LinkMap {
+  int kind;        // LINK_REVOLUTE, LINK_PRISMATIC or LINK_FIXED (no coordinate)
+  int parent;      // parent link, -1 = base
+  int qadr, dadr;  // sprung's coordinate and velocity of the link's DOF
+  int have_q;      // q holds the coordinate the caches were computed from
+  double q;        // last coordinate pushed (compared by bits)
+  double axis_len; // |axis top|, as btQuaternion(axis, angle) computes it
+  btVector3 d_rot; // prismatic: m_dVector + quatRotate(m_cachedRotParentToThis, m_eVector), fixed
+  btScalar* vel;   // Bullet's velocity slot of the DOF (m_realBuf)
+  double Z[9];     // btMatrix3x3(m_cachedRotParentToThis), row-major
+  double r[3];     // m_cachedRVector
+  double top[3];   // axis top and bottom of the DOF (LINK_FIXED: unused)
+  double bottom[3];
+};
+
+enum { LINK_FIXED = 0, LINK_REVOLUTE = 1, LINK_PRISMATIC = 2 };
+
 struct sprBackend {
   btMultiBody* mb;
   int nlinks;
   int nvirt; // virtual root links
   int floating;
-  int ndof;             // Bullet DOFs (excluding a floating base)
-  BodyMap* body;        // (nbody)
-  int* link_dof;        // sprung DOF of each Bullet joint DOF (ndof)
-  btVector3* omega_loc; // (nlinks + 1)
-  btVector3* vel_loc;   // (nlinks + 1)
-  double* rot_wl;       // local -> world rotation per link, row-major ((nlinks + 1) x 9)
-  double* pos_com;      // COM world position per link ((nlinks + 1) x 3)
+  int ndof;          // Bullet DOFs (excluding a floating base)
+  BodyMap* body;     // (nbody)
+  LinkMap* lmap;     // (nlinks)
+  int* link_dof;     // sprung DOF of each Bullet joint DOF (ndof)
+  double* omega_loc; // link angular velocity in its own frame ((nlinks + 1) x 3)
+  double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 3)
+  double* rot_wl;    // local -> world rotation per link, row-major ((nlinks + 1) x 9)
+  double* pos_com;   // COM world position per link ((nlinks + 1) x 3)
+  double base_q[4];  // the base rotation rot_wl[0] was computed from (bits), have_base: valid
+  int have_base;
   btAlignedObjectArray<btScalar> sr, sr2;
   btAlignedObjectArray<btVector3> sv, sv2;
   btAlignedObjectArray<btMatrix3x3> sm;
   double* fvec;     // (6 + ndof)
   double* dvec;     // (6 + ndof)
-  double* jvel;     // joint velocity of each link as last set (nlinks)
   double r_root[3]; // floating root: COM - origin, world (from the last set_state)
   double w_root[3]; // floating root: angular velocity, world
   double* lever;    // (nbody x 3) a welded body's COM - its group's COM, world (from kinematics)
@@ -78,6 +102,7 @@ static void destroy_impl(sprBackend* b) {
   if (!b) return;
   delete b->mb;
   delete[] b->body;
+  delete[] b->lmap;
   delete[] b->link_dof;
   delete[] b->omega_loc;
   delete[] b->vel_loc;
@@ -85,7 +110,6 @@ static void destroy_impl(sprBackend* b) {
   delete[] b->pos_com;
   delete[] b->fvec;
   delete[] b->dvec;
-  delete[] b->jvel;
   delete[] b->lever;
   delete b;
 }
@@ -96,6 +120,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   sprBackend* b = new sprBackend();
   b->mb = nullptr;
   b->lever = nullptr;
+  b->lmap = nullptr;
   b->body = new BodyMap[m->nbody];
   b->floating = m->root_type == SPR_ROOT_FLOATING;
   int nvirt = 0;
@@ -230,13 +255,54 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   }
   b->link_dof = new int[b->ndof > 0 ? b->ndof : 1];
   for (int k = 0; k < b->ndof; k++) b->link_dof[k] = k + (b->floating ? 6 : 0);
-  b->omega_loc = new btVector3[b->nlinks + 1];
-  b->vel_loc = new btVector3[b->nlinks + 1];
+  b->omega_loc = new double[3 * (b->nlinks + 1)];
+  b->vel_loc = new double[3 * (b->nlinks + 1)];
   b->rot_wl = new double[9 * (b->nlinks + 1)];
   b->pos_com = new double[3 * (b->nlinks + 1)];
   b->fvec = new double[6 + b->ndof];
   b->dvec = new double[6 + b->ndof];
-  b->jvel = new double[b->nlinks + 1]();
+  b->have_base = 0;
+  // each link's coordinate (the root's virtual links first, then one per moving group) and the
+  // constants of its caches; the caches stay as finalizeMultiDof() left them until set_state
+  b->lmap = new LinkMap[b->nlinks > 0 ? b->nlinks : 1];
+  for (int l = 0; l < b->nlinks; l++) b->lmap[l].qadr = b->lmap[l].dadr = -1;
+  if (!root_is_base)
+    for (int k = 0; k < m->jnt_nq[0]; k++) {
+      b->lmap[k].qadr = m->jnt_qadr[0] + k;
+      b->lmap[k].dadr = m->jnt_dadr[0] + k;
+    }
+  for (int i = 1; i < m->nbody; i++) {
+    if (m->jnt_nq[i] == 0) continue;
+    b->lmap[b->body[i].link].qadr = m->jnt_qadr[i];
+    b->lmap[b->body[i].link].dadr = m->jnt_dadr[i];
+  }
+  btScalar* velbuf = const_cast<btScalar*>(mb->getVelocityVector());
+  for (int l = 0; l < b->nlinks; l++) {
+    LinkMap& L = b->lmap[l];
+    const btMultibodyLink& link = mb->getLink(l);
+    switch (link.m_jointType) {
+      case btMultibodyLink::eRevolute: L.kind = LINK_REVOLUTE; break;
+      case btMultibodyLink::ePrismatic: L.kind = LINK_PRISMATIC; break;
+      default: L.kind = LINK_FIXED; break;
+    }
+    if ((L.kind == LINK_FIXED) != (L.qadr < 0) || (L.kind != LINK_FIXED && link.m_dofCount != 1)) {
+      spr__err(err, errsz, "internal error: backend link %d does not match the model's coordinates", l);
+      destroy_impl(b);
+      return nullptr;
+    }
+    L.parent = link.m_parent;
+    L.have_q = 0;
+    L.q = 0;
+    L.axis_len = link.getAxisTop(0).length();
+    L.d_rot = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
+    L.vel = velbuf + 6 + link.m_dofOffset;
+    const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
+    mat_of(Zm, L.Z);
+    v3_set(L.r, link.m_cachedRVector[0], link.m_cachedRVector[1], link.m_cachedRVector[2]);
+    const btVector3 &top = link.getAxisTop(0), &bot = link.getAxisBottom(0);
+    v3_set(L.top, top[0], top[1], top[2]);
+    v3_set(L.bottom, bot[0], bot[1], bot[2]);
+  }
   b->lever = new double[3 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
   b->sr.resize(2 * b->ndof + 7);
@@ -249,107 +315,146 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
 
 static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
   btMultiBody* mb = b->mb;
-  const BodyMap& B0 = b->body[0];
-  switch (m->root_type) {
-    case SPR_ROOT_FIXED: break;
-    case SPR_ROOT_SLIDER:
-      mb->setJointPos(0, q[0]);
-      mb->setJointVel(0, qd[0]);
-      b->jvel[0] = qd[0];
-      break;
-    case SPR_ROOT_PLANAR_XZ:
-    case SPR_ROOT_PLANAR_XZ_PITCH:
-      for (int k = 0; k < m->jnt_nq[0]; k++) {
-        mb->setJointPos(k, q[k]);
-        mb->setJointVel(k, qd[k]);
-        b->jvel[k] = qd[k];
-      }
-      break;
-    case SPR_ROOT_FLOATING: {
-      double R[9], RP[9], RPt[9], c[3], pc[3], vc[3], t[3];
-      quat_to_m3(R, q + 3);
-      m3_mul(RP, R, B0.P);
-      m3_transpose(RPt, RP);
-      m3_mulv(c, R, m->priv->fuse_com); // the root group's COM
-      v3_add(pc, q, c);
-      v3_cross(t, qd + 3, c);
-      v3_add(vc, qd, t);
-      v3_copy(b->r_root, c);
-      v3_copy(b->w_root, qd + 3);
-      mb->setBasePos(vec(pc));
-      mb->setWorldToBaseRot(quat_of(RPt));
-      mb->setBaseVel(vec(vc));
-      mb->setBaseOmega(vec(qd + 3));
-      break;
+  if (m->root_type == SPR_ROOT_FLOATING) {
+    const BodyMap& B0 = b->body[0];
+    double R[9], RP[9], RPt[9], c[3], pc[3], vc[3], t[3];
+    quat_to_m3(R, q + 3);
+    m3_mul(RP, R, B0.P);
+    m3_transpose(RPt, RP);
+    m3_mulv(c, R, m->priv->fuse_com); // the root group's COM
+    v3_add(pc, q, c);
+    v3_cross(t, qd + 3, c);
+    v3_add(vc, qd, t);
+    v3_copy(b->r_root, c);
+    v3_copy(b->w_root, qd + 3);
+    mb->setBasePos(vec(pc));
+    mb->setWorldToBaseRot(quat_of(RPt));
+    mb->setBaseVel(vec(vc));
+    mb->setBaseOmega(vec(qd + 3));
+  }
+  // what setJointVel and setJointPos do per link: the velocity into Bullet's vector, the
+  // coordinate and updateCacheMultiDof()'s caches (written out with the same header code)
+  for (int l = 0; l < b->nlinks; l++) {
+    LinkMap& L = b->lmap[l];
+    if (L.kind == LINK_FIXED) continue;
+    *L.vel = qd[L.dadr];
+    const double ql = q[L.qadr];
+    if (L.have_q && memcmp(&ql, &L.q, sizeof ql) == 0) continue; // the caches are q's already
+    L.q = ql;
+    L.have_q = 1;
+    btMultibodyLink& link = mb->getLink(l);
+    link.m_jointPos[0] = ql;
+    if (L.kind == LINK_REVOLUTE) {
+      // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
+      const btVector3& ax = link.getAxisTop(0);
+      const btScalar ang = -ql;
+      const btScalar s = btSin(ang * btScalar(0.5)) / L.axis_len;
+      const btQuaternion qa(ax.x() * s, ax.y() * s, ax.z() * s, btCos(ang * btScalar(0.5)));
+      link.m_cachedRotParentToThis = qa * link.m_zeroRotParentToThis;
+      link.m_cachedRVector = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
+      const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
+      mat_of(Zm, L.Z);
+    } else {
+      // the rotation never changes; m_dVector + quatRotate(rot, m_eVector) is L.d_rot
+      link.m_cachedRVector = L.d_rot + ql * link.getAxisBottom(0);
     }
+    link.m_cachedRotParentToThis_interpolate = link.m_cachedRotParentToThis;
+    link.m_cachedRVector_interpolate = link.m_cachedRVector;
+    const btVector3& rv = link.m_cachedRVector;
+    v3_set(L.r, rv[0], rv[1], rv[2]);
   }
-  for (int i = 1; i < m->nbody; i++) {
-    if (m->jnt_nq[i] == 0) continue;
-    mb->setJointPos(b->body[i].link, q[m->jnt_qadr[i]]);
-    mb->setJointVel(b->body[i].link, qd[m->jnt_dadr[i]]);
-    b->jvel[b->body[i].link] = qd[m->jnt_dadr[i]];
-  }
+}
+
+// o = A B^T and o = A a, as mathx.h's m3_mult and m3_mulv (the same operations), for arrays
+// that do not alias
+static inline void mult_r(double* __restrict o, const double* __restrict A, const double* __restrict B) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      o[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+}
+static inline void mulv_r(double* __restrict o, const double* __restrict R, const double* __restrict a) {
+  o[0] = R[0] * a[0] + R[1] * a[1] + R[2] * a[2];
+  o[1] = R[3] * a[0] + R[4] * a[1] + R[5] * a[2];
+  o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
 static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
                             double* vcom) {
   btMultiBody* mb = b->mb;
-  // link frames in the world, from Bullet's cached parent-to-link transforms, and the link
-  // velocities in their own frames. The velocities are btMultiBody::compTreeLinkVelocities()'s,
-  // written out here with the same operations in the same order (so the same bits) in the loop
-  // that already has each link's rotation matrix.
-  double Rb[9];
+  double* __restrict rot = b->rot_wl;
+  double* __restrict pos = b->pos_com;
+  double* __restrict wloc = b->omega_loc;
+  double* __restrict vloc = b->vel_loc;
+  // link frames in the world, from the parent-to-link rotations and vectors set_state cached,
+  // and the link velocities in their own frames. The velocities are
+  // btMultiBody::compTreeLinkVelocities()'s, written out here with the same operations in the
+  // same order (so the same bits) in the loop that already has each link's rotation matrix.
   const btQuaternion& base_rot = mb->getWorldToBaseRot();
-  mat_of(btMatrix3x3(base_rot), Rb);
-  m3_transpose(b->rot_wl, Rb);
-  btVector3 bp = mb->getBasePos();
-  v3_set(b->pos_com, bp[0], bp[1], bp[2]);
-  btVector3* wloc = b->omega_loc;
-  btVector3* vloc = b->vel_loc;
-  wloc[0] = quatRotate(base_rot, mb->getBaseOmega());
-  vloc[0] = quatRotate(base_rot, mb->getBaseVel());
+  const double bq[4] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w()};
+  if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
+    const btMatrix3x3 Mb(base_rot);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) rot[3 * i + j] = Mb[j][i];
+    memcpy(b->base_q, bq, sizeof bq);
+    b->have_base = 1;
+  }
+  const btVector3& bp = mb->getBasePos();
+  v3_set(pos, bp[0], bp[1], bp[2]);
+  const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
+  v3_set(wloc, w0[0], w0[1], w0[2]);
+  v3_set(vloc, v0[0], v0[1], v0[2]);
   for (int l = 0; l < b->nlinks; l++) {
-    const btMultibodyLink& link = mb->getLink(l);
-    const int pl = link.m_parent;
-    const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-    double Z[9], r[3], rw[3];
-    mat_of(Zm, Z);
-    double* Rl = b->rot_wl + 9 * (l + 1);
-    m3_mult(Rl, b->rot_wl + 9 * (pl + 1), Z); // local -> world = parent's local -> world times Z^T
-    const btVector3& rv = link.m_cachedRVector;
-    v3_set(r, rv[0], rv[1], rv[2]);
-    m3_mulv(rw, Rl, r);
-    v3_add(b->pos_com + 3 * (l + 1), b->pos_com + 3 * (pl + 1), rw);
+    const LinkMap& L = b->lmap[l];
+    const int p = L.parent + 1, s = l + 1;
+    const double* Z = L.Z;
+    const double* r = L.r;
+    double* Rl = rot + 9 * s;
+    mult_r(Rl, rot + 9 * p, Z); // local -> world = parent's local -> world times Z^T
+    double rw[3];
+    mulv_r(rw, Rl, r);
+    v3_add(pos + 3 * s, pos + 3 * p, rw);
     // btMultiBody::spatialTransform, then + qdot * (axis top, axis bottom)
-    wloc[l + 1] = Zm * wloc[pl + 1];
-    vloc[l + 1] = -rv.cross(wloc[l + 1]) + Zm * vloc[pl + 1];
-    if (link.m_dofCount == 1) {
-      const btScalar qd = b->jvel[l];
-      wloc[l + 1] += qd * link.getAxisTop(0);
-      vloc[l + 1] += qd * link.getAxisBottom(0);
+    double* w = wloc + 3 * s;
+    double* v = vloc + 3 * s;
+    double zv[3];
+    mulv_r(w, Z, wloc + 3 * p);
+    mulv_r(zv, Z, vloc + 3 * p);
+    v[0] = -(r[1] * w[2] - r[2] * w[1]) + zv[0];
+    v[1] = -(r[2] * w[0] - r[0] * w[2]) + zv[1];
+    v[2] = -(r[0] * w[1] - r[1] * w[0]) + zv[2];
+    if (L.kind != LINK_FIXED) {
+      const double qd = *L.vel;
+      w[0] += qd * L.top[0];
+      w[1] += qd * L.top[1];
+      w[2] += qd * L.top[2];
+      v[0] += qd * L.bottom[0];
+      v[1] += qd * L.bottom[1];
+      v[2] += qd * L.bottom[2];
     }
   }
   // the bodies: a group head from its link, a welded body from its head (heads come first)
   const struct sprModelPriv* F = m->priv;
+  const int* group = F->fuse_group;
+  const int* members = F->fuse_members;
+  const double* body_com = m->body_com;
   for (int i = 0; i < m->nbody; i++) {
     const BodyMap& Bi = b->body[i];
-    int s = Bi.link + 1;
-    const double* Rl = b->rot_wl + 9 * s;
+    const int s = Bi.link + 1;
+    const double* Rl = rot + 9 * s;
+    const double* wl = wloc + 3 * s;
     double* R = xrot + 9 * i;
-    double c[3], wl[3], vl[3];
-    const int g = F->fuse_group[i];
-    if (g == i && F->fuse_members[i] == 0) {
+    double c[3];
+    const int g = group[i];
+    if (g == i && members[i] == 0) {
       if (Bi.P_identity)
         memcpy(R, Rl, 9 * sizeof(double));
       else
-        m3_mult(R, Rl, Bi.P); // body axes = principal frame * P^T
-      v3_copy(xcom + 3 * i, b->pos_com + 3 * s);
-      m3_mulv(c, R, m->body_com + 3 * i);
+        mult_r(R, Rl, Bi.P); // body axes = principal frame * P^T
+      v3_copy(xcom + 3 * i, pos + 3 * s);
+      mulv_r(c, R, body_com + 3 * i);
       v3_sub(xpos + 3 * i, xcom + 3 * i, c);
-      v3_set(wl, b->omega_loc[s][0], b->omega_loc[s][1], b->omega_loc[s][2]);
-      v3_set(vl, b->vel_loc[s][0], b->vel_loc[s][1], b->vel_loc[s][2]);
-      m3_mulv(omega + 3 * i, Rl, wl);
-      m3_mulv(vcom + 3 * i, Rl, vl);
+      mulv_r(omega + 3 * i, Rl, wl);
+      mulv_r(vcom + 3 * i, Rl, vloc + 3 * s);
       continue;
     }
     // the link sits at the group's COM
@@ -358,22 +463,20 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
       if (Bi.P_identity)
         memcpy(R, Rl, 9 * sizeof(double));
       else
-        m3_mult(R, Rl, Bi.P);
-      m3_mulv(c, R, F->fuse_com + 3 * i);
-      v3_sub(xpos + 3 * i, b->pos_com + 3 * s, c);
+        mult_r(R, Rl, Bi.P);
+      mulv_r(c, R, F->fuse_com + 3 * i);
+      v3_sub(xpos + 3 * i, pos + 3 * s, c);
     } else {
       const double* Rg = xrot + 9 * g;
       m3_mul(R, Rg, F->fuse_rot + 9 * i);
-      m3_mulv(c, Rg, F->fuse_pos + 3 * i);
+      mulv_r(c, Rg, F->fuse_pos + 3 * i);
       v3_add(xpos + 3 * i, xpos + 3 * g, c);
     }
-    m3_mulv(c, R, m->body_com + 3 * i);
+    mulv_r(c, R, body_com + 3 * i);
     v3_add(xcom + 3 * i, xpos + 3 * i, c);
-    v3_set(wl, b->omega_loc[s][0], b->omega_loc[s][1], b->omega_loc[s][2]);
-    v3_set(vl, b->vel_loc[s][0], b->vel_loc[s][1], b->vel_loc[s][2]);
-    m3_mulv(omega + 3 * i, Rl, wl);
-    m3_mulv(vg, Rl, vl);
-    v3_sub(r, xcom + 3 * i, b->pos_com + 3 * s);
+    mulv_r(omega + 3 * i, Rl, wl);
+    mulv_r(vg, Rl, vloc + 3 * s);
+    v3_sub(r, xcom + 3 * i, pos + 3 * s);
     v3_copy(b->lever + 3 * i, r);
     v3_cross(t, omega + 3 * i, r);
     v3_add(vcom + 3 * i, vg, t);

@@ -73,7 +73,7 @@ struct sprBackend {
   double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 3)
   double* rot_wl;    // local -> world rotation per link, row-major ((nlinks + 1) x 9)
   double* pos_com;   // COM world position per link ((nlinks + 1) x 3)
-  double base_q[4];  // the base rotation rot_wl[0] was computed from (bits), have_base: valid
+  double base_q[10]; // the base rotation, omega and v rot_wl[0], omega_loc[0], vel_loc[0] are from (bits)
   int have_base;
   btAlignedObjectArray<btScalar> sr, sr2;
   btAlignedObjectArray<btVector3> sv, sv2;
@@ -389,20 +389,23 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   // and the link velocities in their own frames. The velocities are
   // btMultiBody::compTreeLinkVelocities()'s, written out here with the same operations in the
   // same order (so the same bits) in the loop that already has each link's rotation matrix.
+  // the base (a fixed base never changes)
   const btQuaternion& base_rot = mb->getWorldToBaseRot();
-  const double bq[4] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w()};
+  const btScalar* bv = mb->getVelocityVector(); // omega, v
+  const double bq[10] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w(), bv[0],
+                         bv[1],        bv[2],        bv[3],        bv[4],        bv[5]};
   if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
     const btMatrix3x3 Mb(base_rot);
     for (int i = 0; i < 3; i++)
       for (int j = 0; j < 3; j++) rot[3 * i + j] = Mb[j][i];
+    const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
+    v3_set(wloc, w0[0], w0[1], w0[2]);
+    v3_set(vloc, v0[0], v0[1], v0[2]);
     memcpy(b->base_q, bq, sizeof bq);
     b->have_base = 1;
   }
   const btVector3& bp = mb->getBasePos();
   v3_set(pos, bp[0], bp[1], bp[2]);
-  const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
-  v3_set(wloc, w0[0], w0[1], w0[2]);
-  v3_set(vloc, v0[0], v0[1], v0[2]);
   for (int l = 0; l < b->nlinks; l++) {
     const LinkMap& L = b->lmap[l];
     const int p = L.parent + 1, s = l + 1;

@@ -433,10 +433,92 @@ static void test_free_precession(void** state) {
   spr_spec_free(s);
 }
 
+// The Bullet backend recomputes a link's joint caches only when its coordinate's bits change
+// (engine/backend_bullet.cpp): an evaluation after others must give the bits of a fresh
+// backend's first evaluation at the same state. State A, then B (half the joints moved; one
+// coordinate +0 in A and -0 in B, which the bits tell apart), then A again, on the tree of
+// test_root_types under every root type; each compared by memcmp with a fresh data's (an
+// independent backend instance). A cache that went stale fails here.
+typedef struct {
+  double* v;
+  size_t n;
+} Snap;
+
+static Snap snap(const sprModel* m, const sprData* d) {
+  const size_t nb = (size_t)m->nbody, nv = (size_t)m->nv;
+  Snap s = {malloc((nv + 21 * nb) * sizeof(double)), nv + 21 * nb};
+  double* o = s.v;
+  memcpy(o, d->qdd, nv * sizeof(double)), o += nv;
+  memcpy(o, d->body_xpos, 3 * nb * sizeof(double)), o += 3 * nb;
+  memcpy(o, d->body_xrot, 9 * nb * sizeof(double)), o += 9 * nb;
+  memcpy(o, d->body_xcom, 3 * nb * sizeof(double)), o += 3 * nb;
+  memcpy(o, d->body_omega, 3 * nb * sizeof(double)), o += 3 * nb;
+  memcpy(o, d->body_vcom, 3 * nb * sizeof(double));
+  return s;
+}
+
+static Snap fresh_snap(const sprModel* m, const double* q, const double* qd) {
+  sprData* d = fx_data(m);
+  memcpy(d->q, q, (size_t)m->nq * sizeof(double));
+  memcpy(d->qd, qd, (size_t)m->nv * sizeof(double));
+  assert_int_equal(spr_forward(m, d), SPR_OK);
+  Snap s = snap(m, d);
+  spr_data_free(d);
+  return s;
+}
+
+static void test_bullet_state_cache(void** state) {
+  (void)state;
+  for (int rt = 0; rt < SPR__NROOT; rt++) {
+    sprSpec* s = tree((sprRootType)rt);
+    sprModel* m = compile_as(s, SPR_BACKEND_BULLET, SPR_INTEGRATOR_RK4, 1e-4);
+    sprData* d = fx_data(m);
+    sprData* scratch = fx_data(m);
+    const int nq = m->nq, nv = m->nv;
+    double* qa = malloc((size_t)nq * sizeof(double));
+    double* qda = malloc((size_t)nv * sizeof(double));
+    double* qb = malloc((size_t)nq * sizeof(double));
+    random_state(m, d, scratch);
+    const int z = m->jnt_qadr[3]; // j3, revolute
+    d->q[z] = 0.0;
+    memcpy(qa, d->q, (size_t)nq * sizeof(double));
+    memcpy(qda, d->qd, (size_t)nv * sizeof(double));
+    memcpy(qb, qa, (size_t)nq * sizeof(double));
+    for (int j = 1; j < m->njoint; j += 2)
+      if (m->jnt_nq[j]) qb[m->jnt_qadr[j]] += 0.25;
+    qb[z] = -0.0;
+    Snap fa = fresh_snap(m, qa, qda), fb = fresh_snap(m, qb, qda);
+    assert_int_equal(spr_forward(m, d), SPR_OK);
+    Snap a1 = snap(m, d);
+    memcpy(d->q, qb, (size_t)nq * sizeof(double));
+    assert_int_equal(spr_forward(m, d), SPR_OK);
+    Snap b1 = snap(m, d);
+    memcpy(d->q, qa, (size_t)nq * sizeof(double));
+    assert_int_equal(spr_forward(m, d), SPR_OK);
+    Snap a2 = snap(m, d);
+    printf("  root %-16s A, B, A again: %s\n", spr__root_info[rt].name,
+           memcmp(a1.v, fa.v, fa.n * sizeof(double)) || memcmp(b1.v, fb.v, fb.n * sizeof(double)) ||
+                   memcmp(a2.v, fa.v, fa.n * sizeof(double))
+               ? "DIFFER"
+               : "bit for bit a fresh backend's");
+    assert_true(fx_maxdiff(fa.v, fb.v, (int)fa.n) > 1e-3); // B is another state
+    assert_memory_equal(a1.v, fa.v, fa.n * sizeof(double));
+    assert_memory_equal(b1.v, fb.v, fb.n * sizeof(double));
+    assert_memory_equal(a2.v, fa.v, fa.n * sizeof(double));
+    free(fa.v), free(fb.v), free(a1.v), free(b1.v), free(a2.v);
+    free(qa), free(qda), free(qb);
+    spr_data_free(d);
+    spr_data_free(scratch);
+    spr_model_free(m);
+    spr_spec_free(s);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_root_types),      cmocka_unit_test(test_couplings_paths), cmocka_unit_test(test_pendulum),
-      cmocka_unit_test(test_free_precession), cmocka_unit_test(test_urdf_corpus),
+      cmocka_unit_test(test_root_types),  cmocka_unit_test(test_couplings_paths),
+      cmocka_unit_test(test_pendulum),    cmocka_unit_test(test_free_precession),
+      cmocka_unit_test(test_urdf_corpus), cmocka_unit_test(test_bullet_state_cache),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,6 +10,13 @@ target_compile_options(bench_dense PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-protot
 target_link_libraries(bench_dense PRIVATE sprung_static) # forces the path through the model's private flag
 target_compile_definitions(bench_dense PRIVATE _DEFAULT_SOURCE)
 
+# CPU time per step of URDF robots, for one build against another (built by hand against an
+# older tree too: its header says how)
+add_executable(bench_backend_steps bench_backend_steps.c)
+target_compile_options(bench_backend_steps PRIVATE ${SPRUNG_C_FLAGS} -Wno-missing-prototypes)
+target_link_libraries(bench_backend_steps PRIVATE sprung)
+target_compile_definitions(bench_backend_steps PRIVATE _DEFAULT_SOURCE)
+
 # sprung against MuJoCo on the same models (MJCF written from the compiled sprung model)
 if(SPRUNG_HAVE_MUJOCO)
   add_library(sprung_mjcf STATIC mjcf_export.c)

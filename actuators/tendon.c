@@ -384,30 +384,31 @@ static const Cache* cache_of(const sprActuatorContext* ctx) {
 
 static void compute(const sprActuatorCompute* io) {
   const Cache* cache = cache_of(&io->ctx);
-  const Tendon t = cache->t;
+  const Tendon* t = &cache->t;
   sprActuatorTelemetry* out = io->out;
-  double u = t.active ? io->x[0] : 0, ud = t.active ? io->xd[0] : 0;
+  double u = t->active ? io->x[0] : 0, ud = t->active ? io->xd[0] : 0;
   Eval e;
-  tendon_eval(&t, io->ctx.q, io->ctx.qd, u, ud, &e);
+  tendon_eval(t, io->ctx.q, io->ctx.qd, u, ud, &e);
   const double Fj = e.F * e.fac; // tension at the joint
-  for (int j = 0; j < t.nj; j++) out->tau[j] = -Fj * e.g[j];
+  for (int j = 0; j < t->nj; j++) out->tau[j] = -Fj * e.g[j];
   out->tau_elastic = e.Fs;
-  out->E_elastic = e.s > 0 ? 0.5 * t.k * e.s * e.s : 0;
+  out->E_elastic = e.s > 0 ? 0.5 * t->k * e.s * e.s : 0;
   // (c + lambda s) s_dot^2, or -Fs s_dot >= 0 where the clamp acts; the guides (Fj - F) v >= 0
   out->P_dissipated = (e.F - e.Fs) * e.sd + (Fj - e.F) * e.v;
   // exact -d tau/dq at this state (qd, u, u_dot held): F = k s + (c + lambda s) s_dot depends on q
   // through s (slope dl/dq) and s_dot (slope d2l/dq2 qd), the capstan factor through v (same slope)
   double K[2] = {0, 0};
   if (e.F > 0)
-    for (int j = 0; j < t.nj; j++) {
+    for (int j = 0; j < t->nj; j++) {
       double dv = e.h[j] * io->ctx.qd[j];
-      K[j] = (((t.k + t.lambda * e.sd) * e.g[j] + (t.c + t.lambda * e.s) * dv) * e.fac + e.F * e.dfac * dv) * e.g[j] +
-             Fj * e.h[j];
+      K[j] =
+          (((t->k + t->lambda * e.sd) * e.g[j] + (t->c + t->lambda * e.s) * dv) * e.fac + e.F * e.dfac * dv) * e.g[j] +
+          Fj * e.h[j];
     }
   double* x = out->extra;
   x[0] = Fj;
   x[1] = e.s;
-  if (t.nj == 2) {
+  if (t->nj == 2) {
     x[2] = -e.g[0];
     x[3] = -e.g[1];
     x[4] = K[0];
@@ -417,21 +418,21 @@ static void compute(const sprActuatorCompute* io) {
     x[3] = K[0];
     x[4] = u;
   }
-  if (!t.active) {
+  if (!t->active) {
     io->xdd[0] = 0;
     return; // tau_gearbox and tau_motor stay NAN: no motor
   }
   const double u_d = cache->sp_fail ? 0 : cache->u_d; // a failure cannot happen after validate
-  double Fm = spr_motor_torque(&t.mot, u_d, u, ud);
-  double Ff = spr_motor_friction(&t.mot, ud) + spr_motor_gear_friction(&t.mot, e.F, 0, ud);
-  double B = spr_motor_inertia(&t.mot);
+  double Fm = spr_motor_torque(&t->mot, u_d, u, ud);
+  double Ff = spr_motor_friction(&t->mot, ud) + spr_motor_gear_friction(&t->mot, e.F, 0, ud);
+  double B = spr_motor_inertia(&t->mot);
   io->xdd[0] = (Fm + Ff - e.F) / B;
   out->E_kinetic = 0.5 * B * ud * ud;
   out->P_motor = Fm * ud;
   out->P_dissipated += -Ff * ud;
-  out->tau_motor = Fm / t.z_e;    // motor torque at the gearbox output
-  out->tau_gearbox = e.F / t.z_e; // cable load on the gearbox output: F r_motor / ratio
-  if (t.nj == 1) x[5] = fabs(out->tau_gearbox) / io->ctx.p[P_TLIM];
+  out->tau_motor = Fm / t->z_e;    // motor torque at the gearbox output
+  out->tau_gearbox = e.F / t->z_e; // cable load on the gearbox output: F r_motor / ratio
+  if (t->nj == 1) x[5] = fabs(out->tau_gearbox) / io->ctx.p[P_TLIM];
 }
 
 const sprActuatorPlugin spr_actuator_tendon = {

@@ -29,22 +29,6 @@
 
 static void quiet_log(sprLogLevel level, const char* msg, void* user) { (void)level, (void)msg, (void)user; }
 
-static char* read_text(const char* path) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char* s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-    free(s);
-    s = NULL;
-  }
-  if (s) s[n] = 0;
-  fclose(f);
-  return s;
-}
-
 static sprModel* robot_model(const char* xml, const char* path, int native, sprIntegrator in, char* err, size_t errsz) {
   sprUrdfOptions uo = spr_urdf_options_default();
   sprSpec* s = BENCH_URDF_PARSE(xml, strlen(xml), path, &uo, err, errsz);
@@ -120,7 +104,7 @@ int main(int argc, char** argv) {
          "max_us", "|q|_end");
   int rc = 0;
   for (int i = first; i < argc; i++) {
-    char* xml = read_text(argv[i]);
+    char* xml = bench_read_file(argv[i]);
     if (!xml) {
       fprintf(stderr, "bench_backend_steps: %s: cannot read\n", argv[i]);
       rc = 1;

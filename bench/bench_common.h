@@ -1,4 +1,4 @@
-/* sprung bench — bench_common.h: timing helpers shared by the benchmarks (not a library API). */
+/* sprung bench — bench_common.h: timing and file helpers shared by the benchmarks (not a library API). */
 #ifndef SPRUNG_BENCH_COMMON_H
 #define SPRUNG_BENCH_COMMON_H
 
@@ -31,6 +31,23 @@ static inline void bench_stats(double* v, int n, double* med, double* lo, double
   *lo = v[0];
   *hi = v[n - 1];
   *med = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// a whole file as a NUL-terminated string (free()), or NULL when it cannot be read
+static inline char* bench_read_file(const char* path) {
+  FILE* f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char* s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+    free(s);
+    s = NULL;
+  }
+  if (s) s[n] = 0;
+  fclose(f);
+  return s;
 }
 
 static inline void bench_cpu(char* out, size_t n) {

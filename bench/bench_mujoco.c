@@ -873,19 +873,6 @@ static char* strip_mimic(const char* xml) {
   return out;
 }
 
-static char* read_text(const char* path) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char* t = malloc((size_t)n + 1);
-  if (fread(t, 1, (size_t)n, f) != (size_t)n) n = 0;
-  t[n] = 0;
-  fclose(f);
-  return t;
-}
-
 // the robot for timing: no ground, no limits, no damping or springs (MuJoCo's import keeps the
 // rest); NULL if sprung refuses the file
 static sprModel* robot_model(const char* xml, const char* path, sprBackendType be, sprIntegrator in) {
@@ -1033,7 +1020,7 @@ static void robots_bench(void) {
   for (int i = 0; i < nn; i++) {
     char path[2048];
     snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    char* xml = read_text(path);
+    char* xml = bench_read_file(path);
     if (!xml) continue;
     char base[64];
     const char* slash = strrchr(names[i], '/');

@@ -511,6 +511,17 @@ typedef struct {
   double *t, *y, *depth;
 } Fall;
 
+// copy a data's state (q, qd, x, xd, s) into y (save) or from y into the data
+static void state_io(const sprModel* m, sprData* d, double* y, int save) {
+  double* const part[5] = {d->q, d->qd, d->x, d->xd, d->s};
+  const int len[5] = {m->nq, m->nv, m->nx, m->nx, m->ns};
+  for (int k = 0; k < 5; y += len[k++])
+    if (save)
+      memcpy(y, part[k], (size_t)len[k] * sizeof(double));
+    else
+      memcpy(part[k], y, (size_t)len[k] * sizeof(double));
+}
+
 static void fall_free(Fall* f) {
   free(f->t);
   free(f->y);
@@ -542,16 +553,7 @@ static int fall_record(const sprModel* m, sprData* d, void* user) {
     }
     f->cap = cap;
   }
-  double* y = f->y + (size_t)f->n * f->width;
-  memcpy(y, d->q, (size_t)m->nq * sizeof(double));
-  y += m->nq;
-  memcpy(y, d->qd, (size_t)m->nv * sizeof(double));
-  y += m->nv;
-  memcpy(y, d->x, (size_t)m->nx * sizeof(double));
-  y += m->nx;
-  memcpy(y, d->xd, (size_t)m->nx * sizeof(double));
-  y += m->nx;
-  memcpy(y, d->s, (size_t)m->ns * sizeof(double));
+  state_io(m, d, f->y + (size_t)f->n * f->width, 1);
   f->t[f->n] = d->time;
   f->depth[f->n++] = depth;
   return 0;
@@ -614,16 +616,7 @@ static sprStatus drop_impl(const sprBioBipedParams* p, const sprDropOptions* opt
     // in the fall, which it does not measure
     const Fall* f = from->fall;
     const double shift = f->y[0] - d->q[0];
-    const double* y = f->y + (size_t)from->k * f->width;
-    memcpy(d->q, y, (size_t)m->nq * sizeof(double));
-    y += m->nq;
-    memcpy(d->qd, y, (size_t)m->nv * sizeof(double));
-    y += m->nv;
-    memcpy(d->x, y, (size_t)m->nx * sizeof(double));
-    y += m->nx;
-    memcpy(d->xd, y, (size_t)m->nx * sizeof(double));
-    y += m->nx;
-    memcpy(d->s, y, (size_t)m->ns * sizeof(double));
+    state_io(m, d, f->y + (size_t)from->k * f->width, 0);
     d->q[0] -= shift;
     d->time = f->t[from->k];
     if ((st = spr_forward(m, d)) != SPR_OK) snprintf(err, errsz, "%s", d->error);

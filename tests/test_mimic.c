@@ -71,11 +71,23 @@ static void random_state(const sprModel* m, sprData* d, uint64_t* seed, int cons
 static const char* const kRobots[] = {"panda__panda.urdf", "baxter__baxter.urdf", "romeo__romeo.urdf"};
 static const int kCouplings[] = {1, 2, 0};
 
-// skip a robot without couplings (after checking it has the count expected)
-static int coupled(const sprModel* m, size_t r) {
-  assert_int_equal(m->priv->ncouple, kCouplings[r]);
-  assert_true((m->priv->nred > 0) == (kCouplings[r] > 0));
-  return m->priv->ncouple > 0;
+// robot r compiled twice on backend b (reduced into *mr, constraint rows into *mc; smooth: no
+// joint limits), with the coupling count checked; 0 (nothing kept) for a robot without couplings
+static int robot_pair(size_t r, sprBackendType b, sprIntegrator in, int smooth, sprModel** mr, sprModel** mc) {
+  char path[512];
+  snprintf(path, sizeof path, CORPUS "%s", kRobots[r]);
+  sprSpec* s = load_urdf(path);
+  if (smooth)
+    for (int j = 0; j < spr_spec_joint_count(s); j++) spr_spec_joint(s, j)->limited = 0;
+  *mr = compile_as(s, b, in, 1);
+  *mc = compile_as(s, b, in, 0);
+  spr_spec_free(s);
+  assert_int_equal((*mr)->priv->ncouple, kCouplings[r]);
+  assert_true(((*mr)->priv->nred > 0) == (kCouplings[r] > 0));
+  if ((*mr)->priv->ncouple > 0) return 1;
+  spr_model_free(*mr);
+  spr_model_free(*mc);
+  return 0;
 }
 
 // the accelerations and coupling forces of the two solves at 6 random states, per robot and
@@ -85,18 +97,9 @@ static void test_robots_qdd(void** state) {
   spr_set_log(quiet, NULL);
   for (size_t r = 0; r < sizeof kRobots / sizeof kRobots[0]; r++)
     for (int be = 0; be < 2; be++) {
-      char path[512];
-      snprintf(path, sizeof path, CORPUS "%s", kRobots[r]);
-      sprSpec* s = load_urdf(path);
       const sprBackendType b = be ? SPR_BACKEND_NATIVE : SPR_BACKEND_BULLET;
-      sprModel* mr = compile_as(s, b, SPR_INTEGRATOR_RK4, 1);
-      sprModel* mc = compile_as(s, b, SPR_INTEGRATOR_RK4, 0);
-      spr_spec_free(s);
-      if (!coupled(mr, r)) {
-        spr_model_free(mr);
-        spr_model_free(mc);
-        continue;
-      }
+      sprModel *mr, *mc;
+      if (!robot_pair(r, b, SPR_INTEGRATOR_RK4, 0, &mr, &mc)) continue;
       sprData* dr = fx_data(mr);
       sprData* dc = fx_data(mc);
       const int nv = mr->nv;
@@ -138,20 +141,10 @@ static void test_robots_trajectory(void** state) {
   spr_set_log(quiet, NULL);
   for (size_t r = 0; r < sizeof kRobots / sizeof kRobots[0]; r++)
     for (int in = 0; in < 2; in++) {
-      char path[512];
-      snprintf(path, sizeof path, CORPUS "%s", kRobots[r]);
-      sprSpec* s = load_urdf(path);
-      for (int j = 0; j < spr_spec_joint_count(s); j++) spr_spec_joint(s, j)->limited = 0; // smooth
       const sprIntegrator integ = in ? SPR_INTEGRATOR_EULER : SPR_INTEGRATOR_RK4;
       const sprBackendType b = r % 2 ? SPR_BACKEND_BULLET : SPR_BACKEND_NATIVE;
-      sprModel* mr = compile_as(s, b, integ, 1);
-      sprModel* mc = compile_as(s, b, integ, 0);
-      spr_spec_free(s);
-      if (!coupled(mr, r)) {
-        spr_model_free(mr);
-        spr_model_free(mc);
-        continue;
-      }
+      sprModel *mr, *mc;
+      if (!robot_pair(r, b, integ, 1, &mr, &mc)) continue;
       sprData* dr = fx_data(mr);
       sprData* dc = fx_data(mc);
       uint64_t seed = 777 + r;

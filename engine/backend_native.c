@@ -15,7 +15,8 @@
  * parent by fixed joints are one rigid body with it here (their masses, COMs and inertias summed
  * once per model: engine/fuse.c); the model keeps them as bodies, so their frames, names and kinematics stay.
  * Armature is not in M here, as with Bullet: engine/step.c corrects for it. All scratch is
- * allocated at create, O(n). */
+ * allocated at create, O(n). A model that moves in the xz plane alone (the drop tests, the
+ * sagittal walkers) takes the same passes on 3-component vectors (the planar section below). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,7 @@
 
 struct sprBackend {
   int nb, nr;      // bodies; root DOFs
+  int planar;      // the model moves in the xz plane: the planar section's functions, on 3-vectors
   double S0[36];   // root columns (6 x nr, column k at S0 + 6k): (omega, velocity at O) per unit qd
   double H0[36];   // Cholesky factor (lower, row-major nr x nr) of S0^T IA0 S0 from the last pass
   double c0[6];    // root velocity-product acceleration
@@ -93,6 +95,370 @@ static inline void mul6(double* o, const double* A, const double* x) {
   st2(o + 4, o2);
 }
 
+// the root block's solve with the Cholesky factor in H0 (root_factor, pl_root_factor)
+static void root_solve(const sprBackend* b, double* x) {
+  const int nr = b->nr;
+  const double* H = b->H0;
+  for (int r = 0; r < nr; r++) {
+    double s = x[r];
+    for (int k = 0; k < r; k++) s -= H[nr * r + k] * x[k];
+    x[r] = s / H[nr * r + r];
+  }
+  for (int r = nr - 1; r >= 0; r--) {
+    double s = x[r];
+    for (int k = r + 1; k < nr; k++) s -= H[nr * k + r] * x[k];
+    x[r] = s / H[nr * r + r];
+  }
+}
+
+// ---------------------------------------------------------------- planar models
+// A model that moves in the world xz plane whatever q (spr__model_planar: every joint turns
+// about y or slides in the plane, on a root that moves in it) needs three components per
+// spatial vector: motion (omega_y, v_x, v_z), force (moment_y, f_x, f_z), at O as above, and a
+// 3 x 3 inertia per body from its mass, its COM's x and z and its Iyy about the COM (Iyy is the
+// same in every frame turned about y). A body's other inertia products and its y offsets load
+// only the forces that hold the motion in the plane, which the generalized forces never see, so
+// this is the same dynamics as the general pass (equal to round-off: tests/test_backends.c) for
+// about a quarter of its arithmetic. The arrays above hold the 3-vectors with stride 3 and the
+// inertias (3 x 3, row-major) with stride 9; R, p, xcom and c are as in the general pass.
+
+static inline double dot3p(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static inline void mul3p(double* o, const double* A, const double* x) {
+  o[0] = A[0] * x[0] + A[1] * x[1] + A[2] * x[2];
+  o[1] = A[3] * x[0] + A[4] * x[1] + A[5] * x[2];
+  o[2] = A[6] * x[0] + A[7] * x[1] + A[8] * x[2];
+}
+
+// o = v x u (motion cross motion) in the plane: the angular part is zero
+static inline void crm_p(double* o, const double* v, const double* u) {
+  o[0] = 0;
+  o[1] = v[0] * u[2] - u[0] * v[2];
+  o[2] = u[0] * v[1] - v[0] * u[1];
+}
+
+// the rotation about y by (c, s) = (cos, sin), row-major
+static inline void y_rot(double* R, double c, double s) {
+  R[0] = c, R[1] = 0, R[2] = s;
+  R[3] = 0, R[4] = 1, R[5] = 0;
+  R[6] = -s, R[7] = 0, R[8] = c;
+}
+
+// the root's columns (3 x nr, column k at S0 + 3k) at O = the root origin
+static void pl_root_columns(sprBackend* b, const sprModel* m) {
+  double* S0 = b->S0;
+  switch (m->root_type) {
+    case SPR_ROOT_SLIDER:
+      S0[1] = m->jnt_axis[0];
+      S0[2] = m->jnt_axis[2];
+      break;
+    case SPR_ROOT_PLANAR_XZ_PITCH: S0[6] = 1; /* fall through */
+    case SPR_ROOT_PLANAR_XZ:
+      S0[1] = 1;
+      S0[3 + 2] = 1;
+      break;
+    default: break;
+  }
+}
+
+static void pl_set_state(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+  const int nb = b->nb;
+  const double* O = b->p;
+  // the root (spr__root_pose and spr__root_motion in the plane)
+  double c = m->jnt_rot[0], s = m->jnt_rot[2], w = 0, lx = 0, lz = 0;
+  v3_copy(b->p, m->jnt_pos);
+  switch (m->root_type) {
+    case SPR_ROOT_SLIDER:
+      v3_addscl(b->p, m->jnt_axis, q[0]);
+      lx = m->jnt_axis[0] * qd[0];
+      lz = m->jnt_axis[2] * qd[0];
+      break;
+    case SPR_ROOT_PLANAR_XZ_PITCH: {
+      const double cq = cos(q[2]), sq = sin(q[2]), c0 = c;
+      c = cq * c0 - sq * s;
+      s = sq * c0 + cq * s;
+      w = qd[2];
+    }
+    /* fall through */
+    case SPR_ROOT_PLANAR_XZ:
+      b->p[0] += q[0];
+      b->p[2] += q[1];
+      lx = qd[0];
+      lz = qd[1];
+      break;
+    default: break;
+  }
+  y_rot(b->R, c, s);
+  v3_copy(b->proot, b->p);
+  b->v[0] = w, b->v[1] = lx, b->v[2] = lz;
+  b->c0[0] = 0, b->c0[1] = -w * lz, b->c0[2] = w * lx; // (0, -omega x v of the origin), as above
+  for (int i = 0; i < nb; i++) {
+    double* R = b->R + 9 * i;
+    double* p = b->p + 3 * i;
+    if (i > 0) {
+      const int pa = m->body_parent[i];
+      const double* Rp = b->R + 9 * pa;
+      const double* pp = b->p + 3 * pa;
+      const double* o = m->jnt_pos + 3 * i;
+      const double* Rf = m->jnt_rot + 9 * i;
+      const double cp = Rp[0], sp = Rp[2];
+      p[0] = pp[0] + (cp * o[0] + sp * o[2]);
+      p[1] = pp[1] + o[1];
+      p[2] = pp[2] + (cp * o[2] - sp * o[0]);
+      c = cp * Rf[0] - sp * Rf[2]; // the joint frame
+      s = sp * Rf[0] + cp * Rf[2];
+      double* S = b->S + 3 * i;
+      double* v = b->v + 3 * i;
+      const double* vp = b->v + 3 * pa;
+      v[0] = vp[0], v[1] = vp[1], v[2] = vp[2];
+      const int k = b->dof[i];
+      if (k >= 0) {
+        const double qi = q[m->jnt_qadr[i]];
+        const double* ax = m->jnt_axis + 3 * i;
+        if (m->jnt_type[i] == SPR_JOINT_REVOLUTE) {
+          const double a = ax[1], cq = cos(qi), sq = a * sin(qi), cj = c;
+          c = cj * cq - s * sq;
+          s = s * cq + cj * sq;
+          S[0] = a;
+          S[1] = -a * (p[2] - O[2]);
+          S[2] = a * (p[0] - O[0]);
+        } else { // prismatic: the axis in world
+          S[0] = 0;
+          S[1] = c * ax[0] + s * ax[2];
+          S[2] = c * ax[2] - s * ax[0];
+          p[0] += S[1] * qi;
+          p[2] += S[2] * qi;
+        }
+        const double sq[3] = {S[0] * qd[k], S[1] * qd[k], S[2] * qd[k]};
+        crm_p(b->cb + 3 * i, v, sq);
+        v[0] += sq[0], v[1] += sq[1], v[2] += sq[2];
+      } else {
+        S[0] = S[1] = S[2] = 0;
+        b->cb[3 * i] = b->cb[3 * i + 1] = b->cb[3 * i + 2] = 0;
+      }
+      y_rot(R, c, s);
+    }
+    const double* com = m->body_com + 3 * i;
+    double* x = b->xcom + 3 * i;
+    x[0] = p[0] + (R[0] * com[0] + R[2] * com[2]);
+    x[1] = p[1] + com[1];
+    x[2] = p[2] + (R[8] * com[2] + R[6] * com[0]);
+    v3_sub(b->c + 3 * i, x, b->proot);
+  }
+}
+
+static void pl_kinematics(sprBackend* b, double* xpos, double* xrot, double* xcom, double* omega, double* vcom) {
+  const int nb = b->nb;
+  memcpy(xpos, b->p, (size_t)nb * 3 * sizeof(double));
+  memcpy(xrot, b->R, (size_t)nb * 9 * sizeof(double));
+  memcpy(xcom, b->xcom, (size_t)nb * 3 * sizeof(double));
+  for (int i = 0; i < nb; i++) {
+    const double* v = b->v + 3 * i;
+    const double* c = b->c + 3 * i;
+    v3_set(omega + 3 * i, 0, v[0], 0);
+    v3_set(vcom + 3 * i, v[1] + v[0] * c[2], 0, v[2] - v[0] * c[0]);
+  }
+}
+
+// group g's planar inertia at O into IA_g and its velocity-product bias force into pA_g
+static void pl_body_inertia(sprBackend* b, int g) {
+  const double mass = b->gmass[g];
+  const double* R = b->R + 9 * g;
+  const double* gc = b->gcom + 3 * g;
+  const double* p = b->p + 3 * g;
+  const double* v = b->v + 3 * g;
+  const double cx = (R[0] * gc[0] + R[2] * gc[2]) + p[0] - b->proot[0]; // the group COM - O
+  const double cz = (R[8] * gc[2] + R[6] * gc[0]) + p[2] - b->proot[2];
+  double* I = b->IA + 9 * g;
+  I[0] = b->ginertia[9 * g + 4] + mass * (cx * cx + cz * cz);
+  I[1] = I[3] = mass * cz;
+  I[2] = I[6] = -mass * cx;
+  I[4] = I[8] = mass;
+  I[5] = I[7] = 0;
+  // momentum h = m (v_O + omega x c); bias = v x* (L, h), of which only (v x h)_y and omega x h
+  // lie in the plane
+  const double hx = mass * (v[1] + v[0] * cz), hz = mass * (v[2] - v[0] * cx);
+  double* pA = b->pA + 3 * g;
+  pA[0] = v[2] * hx - v[1] * hz;
+  pA[1] = v[0] * hz;
+  pA[2] = -v[0] * hx;
+}
+
+// the root block's factor and solve (Cholesky, as root_factor and root_solve) on 3-vectors
+static int pl_root_factor(sprBackend* b) {
+  const int nr = b->nr;
+  double* H = b->H0;
+  for (int r = 0; r < nr; r++) {
+    double t[3];
+    mul3p(t, b->IA, b->S0 + 3 * r);
+    for (int k = 0; k <= r; k++) H[nr * r + k] = dot3p(b->S0 + 3 * k, t);
+  }
+  for (int j = 0; j < nr; j++) {
+    double d = H[nr * j + j];
+    for (int k = 0; k < j; k++) d -= H[nr * j + k] * H[nr * j + k];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    H[nr * j + j] = d;
+    for (int r = j + 1; r < nr; r++) {
+      double x = H[nr * r + j];
+      for (int k = 0; k < j; k++) x -= H[nr * r + k] * H[nr * j + k];
+      H[nr * r + j] = x / d;
+    }
+  }
+  return 0;
+}
+
+static void pl_root_accel(sprBackend* b, const double* tau, const double* f, int bias, double* qdd) {
+  const int nr = b->nr;
+  double* a0 = b->a;
+  double x[3];
+  for (int k = 0; k < nr; k++) x[k] = (tau ? tau[k] : 0.0) - dot3p(b->S0 + 3 * k, f);
+  root_solve(b, x);
+  for (int j = 0; j < 3; j++) a0[j] = bias ? b->c0[j] : 0.0;
+  for (int k = 0; k < nr; k++) {
+    qdd[k] = x[k];
+    for (int j = 0; j < 3; j++) a0[j] += b->S0[3 * k + j] * x[k];
+  }
+}
+
+static void pl_forward_pass(sprBackend* b, const sprModel* m, int bias, double* qdd) {
+  for (int i = 1; i < b->nb; i++) {
+    double* a = b->a + 3 * i;
+    const double* ap = b->a + 3 * m->body_parent[i];
+    const int k = b->dof[i];
+    const double* cb = b->cb + 3 * i;
+    if (bias && k >= 0)
+      a[0] = ap[0] + cb[0], a[1] = ap[1] + cb[1], a[2] = ap[2] + cb[2];
+    else
+      a[0] = ap[0], a[1] = ap[1], a[2] = ap[2];
+    if (k < 0) continue;
+    const double* S = b->S + 3 * i;
+    const double x = (b->u[i] - dot3p(b->U + 3 * i, a)) * b->Dinv[i];
+    qdd[k] = x;
+    a[0] += S[0] * x, a[1] += S[1] * x, a[2] += S[2] * x;
+  }
+}
+
+static void pl_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
+  const int nb = b->nb;
+  for (int i = 0; i < nb; i++)
+    if (b->group[i] == i) pl_body_inertia(b, i);
+  for (int i = 0; i < nb; i++) { // minus the applied wrenches, moved to O (body_wrench)
+    const double* f = xfrc + 6 * i;
+    const double* c = b->c + 3 * i;
+    double* pA = b->pA + 3 * b->group[i];
+    pA[0] -= f[4] + (c[2] * f[0] - c[0] * f[2]);
+    pA[1] -= f[0];
+    pA[2] -= f[2];
+  }
+  for (int i = nb - 1; i > 0; i--) {
+    const int k = b->dof[i];
+    if (k < 0) continue;
+    double* IA = b->IA + 9 * i;
+    const double* pA = b->pA + 3 * i;
+    const int pa = b->group[m->body_parent[i]];
+    double* IAp = b->IA + 9 * pa;
+    double* pAp = b->pA + 3 * pa;
+    const double* S = b->S + 3 * i;
+    double* U = b->U + 3 * i;
+    mul3p(U, IA, S);
+    const double Dinv = 1.0 / dot3p(S, U);
+    const double u = tau[k] - dot3p(S, pA);
+    b->Dinv[i] = Dinv;
+    b->u[i] = u;
+    for (int r = 0; r < 3; r++) {
+      const double f = U[r] * Dinv;
+      for (int j = 0; j < 3; j++) IA[3 * r + j] -= f * U[j];
+    }
+    double t[3];
+    mul3p(t, IA, b->cb + 3 * i);
+    const double uD = u * Dinv;
+    for (int r = 0; r < 3; r++) pAp[r] += pA[r] + t[r] + U[r] * uD;
+    for (int j = 0; j < 9; j++) IAp[j] += IA[j];
+  }
+  if (b->nr) {
+    double f[3];
+    mul3p(f, b->IA, b->c0);
+    for (int j = 0; j < 3; j++) f[j] += b->pA[j];
+    if (pl_root_factor(b)) {
+      for (int k = 0; k < m->nv; k++) qdd[k] = NAN;
+      return;
+    }
+    pl_root_accel(b, tau, f, 1, qdd);
+  } else {
+    b->a[0] = b->a[1] = b->a[2] = 0;
+  }
+  pl_forward_pass(b, m, 1, qdd);
+}
+
+// nat_minv_column on 3-vectors
+static void pl_minv_column(sprBackend* b, const sprModel* m, int dof, double* out) {
+  for (int i = 1; i < b->nb; i++) b->u[i] = 0.0;
+  double f[3] = {0, 0, 0}, e[3] = {0, 0, 0};
+  if (dof < b->nr) {
+    e[dof] = 1.0;
+  } else {
+    int i = m->dof_joint[dof];
+    double uD = b->Dinv[i];
+    b->u[i] = 1.0;
+    for (int j = 0; j < 3; j++) f[j] = b->U[3 * i + j] * uD;
+    for (i = m->body_parent[i]; i > 0; i = m->body_parent[i]) {
+      if (b->dof[i] < 0) continue;
+      const double u = -dot3p(b->S + 3 * i, f);
+      b->u[i] = u;
+      uD = u * b->Dinv[i];
+      for (int j = 0; j < 3; j++) f[j] += b->U[3 * i + j] * uD;
+    }
+  }
+  if (b->nr)
+    pl_root_accel(b, e, f, 0, out);
+  else
+    b->a[0] = b->a[1] = b->a[2] = 0;
+  pl_forward_pass(b, m, 0, out);
+}
+
+// nat_minv_apply's backward pass on 3-vectors, over the bodies marked by the caller; then the
+// forward pass (all of it, or the coupled DOFs' paths)
+static void pl_minv_apply(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out) {
+  const int st = b->stamp;
+  for (int i = b->nb - 1; i > 0; i--) {
+    if (b->mark[i] != st) {
+      b->u[i] = 0.0;
+      continue;
+    }
+    const double* pA = b->pA + 3 * i;
+    double* pAp = b->pA + 3 * m->body_parent[i];
+    const int k = b->dof[i];
+    if (k < 0) {
+      for (int j = 0; j < 3; j++) pAp[j] += pA[j];
+      continue;
+    }
+    const double u = tau[k] - dot3p(b->S + 3 * i, pA);
+    const double uD = u * b->Dinv[i];
+    b->u[i] = u;
+    for (int j = 0; j < 3; j++) pAp[j] += pA[j] + b->U[3 * i + j] * uD;
+  }
+  if (b->nr)
+    pl_root_accel(b, tau, b->pA, 0, out);
+  else
+    b->a[0] = b->a[1] = b->a[2] = 0;
+  if (!coupled) {
+    pl_forward_pass(b, m, 0, out);
+    return;
+  }
+  for (int n = 0; n < b->ncpath; n++) {
+    const int i = b->cpath[n];
+    double* a = b->a + 3 * i;
+    const double* ap = b->a + 3 * m->body_parent[i];
+    a[0] = ap[0], a[1] = ap[1], a[2] = ap[2];
+    const int k = b->dof[i];
+    if (k < 0) continue;
+    const double x = (b->u[i] - dot3p(b->U + 3 * i, a)) * b->Dinv[i];
+    out[k] = x;
+    for (int j = 0; j < 3; j++) a[j] += b->S[3 * i + j] * x;
+  }
+}
+
 static void nat_destroy(sprBackend* b) {
   if (!b) return;
   free(b->dof);
@@ -143,24 +509,29 @@ static sprBackend* nat_create(const sprModel* m, char* err, size_t errsz) {
   b->gcom = m->priv->fuse_com;
   b->ginertia = m->priv->fuse_inertia;
   for (int i = 0; i < nb; i++) b->dof[i] = i > 0 && m->jnt_nv[i] ? m->jnt_dadr[i] : -1;
-  // root columns at O = the root origin (sprung's root velocities: engine/rbd.h, spr__root_motion)
-  double* S0 = b->S0;
-  switch (m->root_type) {
-    case SPR_ROOT_FIXED: break;
-    case SPR_ROOT_SLIDER: v3_copy(S0 + 3, m->jnt_axis); break;
-    case SPR_ROOT_PLANAR_XZ_PITCH:
-      S0[12 + 1] = 1; // pitch: omega along y; then x, z as planar
-    /* fall through */
-    case SPR_ROOT_PLANAR_XZ:
-      S0[3] = 1;
-      S0[6 + 5] = 1;
-      break;
-    case SPR_ROOT_FLOATING:
-      for (int k = 0; k < 3; k++) {
-        S0[6 * k + 3 + k] = 1;   // qd[k]: velocity of the origin
-        S0[6 * (k + 3) + k] = 1; // qd[3 + k]: omega
-      }
-      break;
+  b->planar = m->priv->planar;
+  if (b->planar) {
+    pl_root_columns(b, m);
+  } else {
+    // root columns at O = the root origin (sprung's root velocities: engine/rbd.h, spr__root_motion)
+    double* S0 = b->S0;
+    switch (m->root_type) {
+      case SPR_ROOT_FIXED: break;
+      case SPR_ROOT_SLIDER: v3_copy(S0 + 3, m->jnt_axis); break;
+      case SPR_ROOT_PLANAR_XZ_PITCH:
+        S0[12 + 1] = 1; // pitch: omega along y; then x, z as planar
+      /* fall through */
+      case SPR_ROOT_PLANAR_XZ:
+        S0[3] = 1;
+        S0[6 + 5] = 1;
+        break;
+      case SPR_ROOT_FLOATING:
+        for (int k = 0; k < 3; k++) {
+          S0[6 * k + 3 + k] = 1;   // qd[k]: velocity of the origin
+          S0[6 * (k + 3) + k] = 1; // qd[3 + k]: omega
+        }
+        break;
+    }
   }
   if (b->nr != spr__root_info[m->root_type].nv) {
     spr__err(err, errsz, "internal error: root has %d DOFs, expected %d", b->nr, spr__root_info[m->root_type].nv);
@@ -175,6 +546,10 @@ nomem:
 }
 
 static void nat_set_state(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+  if (b->planar) {
+    pl_set_state(b, m, q, qd);
+    return;
+  }
   const int nb = b->nb;
   double w0[3], l0[3];
   spr__root_pose(m, q, b->R, b->p);
@@ -226,6 +601,10 @@ static void nat_set_state(sprBackend* b, const sprModel* m, const double* q, con
 static void nat_kinematics(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
                            double* vcom) {
   (void)m;
+  if (b->planar) {
+    pl_kinematics(b, xpos, xrot, xcom, omega, vcom);
+    return;
+  }
   const int nb = b->nb;
   memcpy(xpos, b->p, (size_t)nb * 3 * sizeof(double));
   memcpy(xrot, b->R, (size_t)nb * 9 * sizeof(double));
@@ -316,21 +695,6 @@ static int root_factor(sprBackend* b) {
   return 0;
 }
 
-static void root_solve(const sprBackend* b, double* x) {
-  const int nr = b->nr;
-  const double* H = b->H0;
-  for (int r = 0; r < nr; r++) {
-    double s = x[r];
-    for (int k = 0; k < r; k++) s -= H[nr * r + k] * x[k];
-    x[r] = s / H[nr * r + r];
-  }
-  for (int r = nr - 1; r >= 0; r--) {
-    double s = x[r];
-    for (int k = r + 1; k < nr; k++) s -= H[nr * k + r] * x[k];
-    x[r] = s / H[nr * r + r];
-  }
-}
-
 // a_i = a_parent + cb_i, qdd_i = D^-1 (u_i - U_i . a_i), a_i += S_i qdd_i, from the root's a
 static void forward_pass(sprBackend* b, const sprModel* m, int bias, double* qdd) {
   for (int i = 1; i < b->nb; i++) {
@@ -365,6 +729,10 @@ static void root_accel(sprBackend* b, const double* tau, const double* f, int bi
 }
 
 static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
+  if (b->planar) {
+    pl_forward_dynamics(b, m, tau, xfrc, qdd);
+    return 0;
+  }
   const int nb = b->nb;
   for (int i = 0; i < nb; i++)
     if (b->group[i] == i) body_inertia(b, i);
@@ -420,6 +788,10 @@ static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* 
 // inertias of the last forward_dynamics. The bias forces are non-zero only on dof's path to
 // the root, so the backward pass walks that path alone; the forward pass is O(n).
 static int nat_minv_column(sprBackend* b, const sprModel* m, int dof, double* out) {
+  if (b->planar) {
+    pl_minv_column(b, m, dof, out);
+    return 0;
+  }
   const int nb = b->nb;
   for (int i = 1; i < nb; i++) b->u[i] = 0.0;
   double f[6] = {0, 0, 0, 0, 0, 0};
@@ -474,15 +846,19 @@ static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, i
     memset(mark, 0, (size_t)nb * sizeof(int));
     b->stamp = 1;
   }
-  const int st = b->stamp;
+  const int st = b->stamp, nf = b->planar ? 3 : 6; // a force's components
   mark[0] = st;
-  memset(b->pA, 0, 6 * sizeof(double));
+  memset(b->pA, 0, (size_t)nf * sizeof(double));
   for (int k = b->nr; k < m->nv; k++) {
     if (tau[k] == 0) continue;
     for (int i = m->dof_joint[k]; mark[i] != st; i = m->body_parent[i]) {
       mark[i] = st;
-      memset(b->pA + 6 * i, 0, 6 * sizeof(double));
+      memset(b->pA + nf * i, 0, (size_t)nf * sizeof(double));
     }
+  }
+  if (b->planar) {
+    pl_minv_apply(b, m, tau, coupled, out);
+    return 0;
   }
   for (int i = nb - 1; i > 0; i--) {
     if (mark[i] == st)

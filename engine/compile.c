@@ -404,6 +404,7 @@ sprModel* spr_compile(const sprSpec* s, char* err, size_t errsz) {
 
   // ---- the bodies welded by fixed joints, merged for the backends (engine/fuse.c)
   spr__fuse_plan(m);
+  priv->planar = spr__model_planar(m);
 
   // ---- meshes and joint couplings (engine/couplings.c)
   if (spr__compile_geom(s, m, newidx, err, errsz)) goto fail;

@@ -139,6 +139,8 @@ struct sprModelPriv {
   double* q_scale;  // (nq) m or rad: a coordinate's own scale, for the divergence check
   double* v_scale;  // (nv)
   int nfuse;        // bodies welded into a group head (fuse_* arrays); 0 = none
+  int planar;       // every body moves in the world xz plane (spr__model_planar): the native
+                    // backend then runs on three-component spatial vectors
 };
 
 // ---------------------------------------------------------------- data
@@ -280,6 +282,10 @@ size_t spr__dyn_work_size(const sprModel* m);
 // body frames and velocities from q, qd by sprung's own recursion (for tests and inverse dynamics)
 void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, double* xpos, double* xrot,
                          double* omega, double* vorigin);
+// 1 if every body of the model moves in the world xz plane whatever q: a root that moves in it
+// (fixed, slider with no y part, planar_xz, planar_xz_pitch) turned only about y, every joint
+// frame turned only about y, revolute axes along y, prismatic axes with no y part
+int spr__model_planar(const sprModel* m);
 
 // ---------------------------------------------------------------- hybrid dynamics
 

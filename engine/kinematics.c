@@ -1,6 +1,7 @@
 /* sprung — engine/kinematics.c: forward kinematics by sprung's own recursion (body frames and velocities
  * from q, qd; used by inverse dynamics and by the tests that check the backend) and the position
  * update q (+) h v with the floating root's quaternion. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,6 +31,28 @@ void spr__kinematics_rbd(const sprModel* m, const double* q, const double* qd, d
     if (m->jnt_type[i] == SPR_JOINT_REVOLUTE) v3_addscl(w, a_w, qdi);
     if (m->jnt_type[i] == SPR_JOINT_PRISMATIC) v3_addscl(v, a_w, qdi);
   }
+}
+
+// R (row-major) turns about y alone: its y row and column are exactly those of the identity
+static int y_turn(const double* R) { return R[1] == 0 && R[3] == 0 && R[4] == 1 && R[5] == 0 && R[7] == 0; }
+
+int spr__model_planar(const sprModel* m) {
+  switch (m->root_type) {
+    case SPR_ROOT_FIXED:
+    case SPR_ROOT_PLANAR_XZ:
+    case SPR_ROOT_PLANAR_XZ_PITCH: break;
+    case SPR_ROOT_SLIDER:
+      if (m->jnt_axis[1] != 0) return 0;
+      break;
+    default: return 0;
+  }
+  for (int i = 0; i < m->njoint; i++) {
+    const double* a = m->jnt_axis + 3 * i;
+    if (!y_turn(m->jnt_rot + 9 * i)) return 0;
+    if (i > 0 && m->jnt_type[i] == SPR_JOINT_REVOLUTE && !(a[0] == 0 && a[2] == 0 && fabs(a[1]) == 1)) return 0;
+    if (i > 0 && m->jnt_type[i] == SPR_JOINT_PRISMATIC && a[1] != 0) return 0;
+  }
+  return 1;
 }
 
 void spr__integrate_q(const sprModel* m, const double* q, const double* v, double h, double* qout) {

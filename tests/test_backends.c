@@ -167,8 +167,10 @@ static void test_urdf_corpus(void** state) {
 }
 
 // a branched tree with revolute, prismatic and fixed joints (a mass on the fixed one), tilted
-// axes, off-axis COMs and full inertias, on each root type
-static sprSpec* tree(sprRootType root) {
+// axes, off-axis COMs and full inertias, on each root type. planar: the same tree in the xz
+// plane (spr__model_planar), every frame turned about y alone, revolute axes +-y, prismatic
+// axes and the slider's in the plane; the offsets, COMs and inertia products keep their y parts
+static sprSpec* tree_of(sprRootType root, int planar) {
   sprSpec* s = spr_spec_new();
   const int parent[8] = {-1, 0, 1, 2, 0, 4, 0, 5};
   const sprJointType type[8] = {0,
@@ -208,6 +210,13 @@ static sprSpec* tree(sprRootType root) {
       j.rpy[k] = u01(&seed) - 0.5;
       j.axis[k] = u01(&seed) - 0.5;
     }
+    if (planar) {
+      j.rpy[0] = j.rpy[2] = 0;
+      if (j.type == SPR_JOINT_REVOLUTE)
+        v3_set(j.axis, 0, i % 2 ? 1 : -1, 0);
+      else
+        j.axis[1] = 0;
+    }
     j.q0 = 0.3;
     assert_int_not_equal(spr_spec_add_joint(s, &j), SPR_NONE);
   }
@@ -216,10 +225,16 @@ static sprSpec* tree(sprRootType root) {
   v3_set(r.pos, 0.1, -0.2, 0.3);
   v3_set(r.rpy, 0.2, -0.1, 0.3);
   v3_set(r.axis, 0.3, 0.4, 1.0);
+  if (planar) {
+    r.rpy[0] = r.rpy[2] = 0;
+    r.axis[1] = 0;
+  }
   assert_int_equal(spr_spec_set_root(s, &r), SPR_OK);
   spr_spec_set_ground_plane(s, 0);
   return s;
 }
+
+static sprSpec* tree(sprRootType root) { return tree_of(root, 0); }
 
 static void test_root_types(void** state) {
   (void)state;
@@ -230,6 +245,88 @@ static void test_root_types(void** state) {
     printf("  root %-16s |dqdd|/scale %.2e  |dMinv| %.2e  kin %.2e  0.5 s: |dq| %.2e\n", spr__root_info[rt].name, g.qdd,
            g.minv, g.kin, g.q);
     assert_true(g.qdd <= 1e-10 && g.minv <= 1e-10 && g.kin <= 1e-12 && g.q <= 1e-9);
+    spr_spec_free(sb);
+    spr_spec_free(sn);
+  }
+}
+
+// The native backend's planar pass (3-component spatial vectors) against its general one and
+// against Bullet, on the planar tree under each root that moves in the plane: accelerations,
+// inverse-mass columns, M^-1 tau and kinematics at random states, and 0.5 s of RK4. The general
+// pass is forced by clearing the model's planar flag before the data is made. The general tree
+// and a planar tree with one axis tilted out of the plane by 1e-9 rad are not planar.
+static void test_planar(void** state) {
+  (void)state;
+  for (int rt = 0; rt < SPR__NROOT; rt++) {
+    sprSpec* sg = tree((sprRootType)rt);
+    sprModel* mg = compile_as(sg, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+    assert_int_equal(mg->priv->planar, 0);
+    spr_model_free(mg);
+    spr_spec_free(sg);
+  }
+  {
+    sprSpec* st = tree_of(SPR_ROOT_FIXED, 1);
+    v3_set(spr_spec_joint(st, spr_spec_find_joint(st, "j4"))->axis, 0, 1, 1e-9);
+    sprModel* mt = compile_as(st, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+    assert_int_equal(mt->priv->planar, 0);
+    spr_model_free(mt);
+    spr_spec_free(st);
+  }
+  const sprRootType roots[4] = {SPR_ROOT_FIXED, SPR_ROOT_SLIDER, SPR_ROOT_PLANAR_XZ, SPR_ROOT_PLANAR_XZ_PITCH};
+  for (int r = 0; r < 4; r++) {
+    sprSpec* sb = tree_of(roots[r], 1);
+    sprSpec* sn = tree_of(roots[r], 1);
+    Agreement g = compare_backends(sb, sn, 0.5); // native takes the planar pass here
+    sprModel* mp = compile_as(sn, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+    sprModel* m3 = compile_as(sn, SPR_BACKEND_NATIVE, SPR_INTEGRATOR_RK4, 1e-4);
+    assert_int_equal(mp->priv->planar, 1);
+    m3->priv->planar = 0;
+    sprData* dp = fx_data(mp);
+    sprData* d3 = fx_data(m3);
+    const int nv = mp->nv, nb = mp->nbody;
+    double *cp = malloc((size_t)nv * sizeof(double)), *c3 = malloc((size_t)nv * sizeof(double));
+    double* tau = malloc((size_t)nv * sizeof(double));
+    double qdd = 0, minv = 0, kin = 0, traj = 0;
+    for (int trial = 0; trial < 3; trial++) {
+      random_state(mp, dp, d3);
+      assert_int_equal(spr_forward(mp, dp), SPR_OK);
+      assert_int_equal(spr_forward(m3, d3), SPR_OK);
+      qdd = fmax(qdd, fx_maxdiff(dp->qdd, d3->qdd, nv) / fmax(1.0, fx_maxabs(d3->qdd, nv)));
+      kin = fmax(kin, fx_maxdiff(dp->body_xpos, d3->body_xpos, 3 * nb));
+      kin = fmax(kin, fx_maxdiff(dp->body_xrot, d3->body_xrot, 9 * nb));
+      kin = fmax(kin, fx_maxdiff(dp->body_xcom, d3->body_xcom, 3 * nb));
+      kin = fmax(kin, fx_maxdiff(dp->body_omega, d3->body_omega, 3 * nb));
+      kin = fmax(kin, fx_maxdiff(dp->body_vcom, d3->body_vcom, 3 * nb));
+      assert_int_equal(spr__backend_refresh(mp, dp, cp), 0);
+      assert_int_equal(spr__backend_refresh(m3, d3, c3), 0);
+      for (int k = 0; k < nv; k++) {
+        assert_int_equal(mp->priv->backend->minv_column(dp->priv->be, mp, k, cp), 0);
+        assert_int_equal(m3->priv->backend->minv_column(d3->priv->be, m3, k, c3), 0);
+        minv = fmax(minv, fx_maxdiff(cp, c3, nv) / fx_maxabs(c3, nv));
+      }
+      for (int k = 0; k < nv; k++) tau[k] = k == nv - 1 || k == mp->jnt_nv[0] ? urand() : 0.0; // two paths
+      assert_int_equal(mp->priv->backend->minv_apply(dp->priv->be, mp, tau, 0, cp), 0);
+      assert_int_equal(m3->priv->backend->minv_apply(d3->priv->be, m3, tau, 0, c3), 0);
+      minv = fmax(minv, fx_maxdiff(cp, c3, nv) / fx_maxabs(c3, nv));
+    }
+    assert_int_equal(spr_data_reset(mp, dp), SPR_OK);
+    assert_int_equal(spr_data_reset(m3, d3), SPR_OK);
+    assert_int_equal(spr_integrate_to(mp, dp, 0.5), SPR_OK);
+    assert_int_equal(spr_integrate_to(m3, d3, 0.5), SPR_OK);
+    traj = fx_maxdiff(dp->q, d3->q, mp->nq);
+    printf(
+        "  planar, root %-16s vs general: |dqdd|/scale %.2e |dMinv| %.2e kin %.2e 0.5 s |dq| %.2e; vs Bullet: "
+        "|dqdd| %.2e |dMinv| %.2e kin %.2e |dq| %.2e\n",
+        spr__root_info[roots[r]].name, qdd, minv, kin, traj, g.qdd, g.minv, g.kin, g.q);
+    assert_true(qdd <= 1e-12 && minv <= 1e-12 && kin <= 1e-14 && traj <= 1e-11);
+    assert_true(g.qdd <= 1e-10 && g.minv <= 1e-10 && g.kin <= 1e-12 && g.q <= 1e-9);
+    free(cp);
+    free(c3);
+    free(tau);
+    spr_data_free(dp);
+    spr_data_free(d3);
+    spr_model_free(mp);
+    spr_model_free(m3);
     spr_spec_free(sb);
     spr_spec_free(sn);
   }
@@ -516,9 +613,10 @@ static void test_bullet_state_cache(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_root_types),  cmocka_unit_test(test_couplings_paths),
-      cmocka_unit_test(test_pendulum),    cmocka_unit_test(test_free_precession),
-      cmocka_unit_test(test_urdf_corpus), cmocka_unit_test(test_bullet_state_cache),
+      cmocka_unit_test(test_root_types),         cmocka_unit_test(test_planar),
+      cmocka_unit_test(test_couplings_paths),    cmocka_unit_test(test_pendulum),
+      cmocka_unit_test(test_free_precession),    cmocka_unit_test(test_urdf_corpus),
+      cmocka_unit_test(test_bullet_state_cache),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,11 +3,22 @@
 gives the same tables and verdicts. The backends solve the same equations (tests/test_backends.c:
 accelerations agree to ~1e-13), so the independent computation here is the other backend.
 
-usage: test_backends_studies.py STUDY BULLET_DIR NATIVE_DIR
+usage: test_backends_studies.py STUDY BULLET_DIR NATIVE_DIR [PERTURBED_BULLET_DIR...]
 
 Checks: each JSON names its backend; every finding has the same status; seed003: every tabulated
 metric (the `sprung` column of seed003_tables.csv) within 0.1 % (both NaN counts as agreeing;
 |x| < 1e-9 compares absolutely), the critical heights within 0.1 % and as many bounces per case.
+
+A metric the backends give more than 0.1 % apart passes only if round-off alone moves it as far
+on one backend: the PERTURBED_BULLET_DIRs are Bullet runs with dopri5's rtol moved by 1e-6 of
+itself (a change far below the tolerance's own meaning, which changes nothing but the step-size
+sequence), and the native value must lie within the spread of the Bullet runs (the
+unperturbed one and these), widened by 0.1 %. Such a metric is printed with all its values and,
+where tests/golden/seed003_reference.json (RK4 at 1e-6 s) has it, the reference, which both
+backends must then match within the 0.5 % that scripts/seed003_accuracy.py holds the study's
+integration to. Measured: BioBiped1 Set 1's fourth bounce, tauJ_knee_Nm, 1.6290 N m on Bullet,
+1.6280 and 1.6310 at rtol x (1 +- 1e-6), 1.6310 native, reference 1.6295 (its peak is reached in
+the fourth stance after three flights, where the step sequence's error compounds).
 
 seed001's run metrics (seed001_runs.csv) are compared and summarised but not asserted: its 10 s
 walks at a fixed Euler step are ill-conditioned. On one backend, a change of the step by 1e-9 of
@@ -20,6 +31,7 @@ round-off, and those are asserted."""
 import csv
 import json
 import math
+import os
 import sys
 
 REL = 1e-3  # 0.1 %
@@ -45,8 +57,18 @@ def close(a, b):
     return abs(a - b) <= REL * max(abs(a), abs(b)) or abs(a - b) < 1e-9
 
 
+def reference_value(ref, key):
+    """The reference integration's value of a seed003 CSV row (table, case, bounce, metric), or None."""
+    case = ref.get("cases", {}).get(key[1]) if ref else None
+    try:
+        return case["rows"][int(key[2]) - 1][key[3]]
+    except (TypeError, KeyError, IndexError, ValueError):
+        return None
+
+
 def main():
     study, dir_b, dir_n = sys.argv[1:4]
+    dirs_p = sys.argv[4:]
     js_name, csv_name, key_cols = TABLES[study]
     fails = []
     jb, jn = (json.load(open("%s/%s" % (d, js_name))) for d in (dir_b, dir_n))
@@ -55,6 +77,12 @@ def main():
             fails.append("%s names backend %r, expected %r" % (js_name, j.get("backend"), want))
 
     rb, rn = (long_rows(list(csv.DictReader(open("%s/%s" % (d, csv_name)))), key_cols) for d in (dir_b, dir_n))
+    rp = [dict(long_rows(list(csv.DictReader(open("%s/%s" % (d, csv_name)))), key_cols)) for d in dirs_p]
+    ref = None
+    if study == "seed003" and dirs_p:
+        ref = json.load(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "golden",
+                                          "seed003_reference.json")))
+    roundoff = []  # (text) beyond 0.1 %, but within what round-off moves them on Bullet
     if len(rb) != len(rn) or not rb:
         fails.append("%s: %d values on bullet, %d on native" % (csv_name, len(rb), len(rn)))
     worst = (0.0, None)
@@ -66,7 +94,23 @@ def main():
         a, b = float(x or "nan"), float(y or "nan")
         if not close(a, b):
             rel = abs(a - b) / max(abs(a), abs(b)) if a == a and b == b else math.inf
-            off.append((rel, "%s %s: bullet %.9g, native %.9g (%.3g %%)" % (csv_name, " ".join(kx), a, b, 100 * rel)))
+            text = "%s %s: bullet %.9g, native %.9g (%.3g %%)" % (csv_name, " ".join(kx), a, b, 100 * rel)
+            ps = [float(r.get(kx) or "nan") for r in rp]
+            runs = [a] + ps
+            if rp and rel < math.inf and all(x == x for x in ps):
+                lo, hi = min(runs), max(runs)
+                w = REL * max(abs(lo), abs(hi))
+                if lo - w <= b <= hi + w:
+                    r = reference_value(ref, kx)
+                    text += "; bullet at rtol x (1 +- 1e-6): %s" % ", ".join("%.9g" % x for x in ps)
+                    if r is not None:
+                        text += "; reference %.9g" % r
+                        if max(abs(a - r), abs(b - r)) > 5e-3 * abs(r):
+                            off.append((rel, text + ": a backend is more than 0.5 % from the reference"))
+                            continue
+                    roundoff.append(text)
+                    continue
+            off.append((rel, text))
         elif a == a and a != b:
             worst = max(worst, (abs(a - b) / max(abs(a), abs(b)), "%s: %.9g / %.9g" % (" ".join(kx), a, b)))
 
@@ -93,10 +137,13 @@ def main():
             if cb["case"] != cn["case"] or cb["bounces"] != cn["bounces"]:
                 fails.append("case %s: %s bounces on bullet, %s on native" % (cb["case"], cb["bounces"], cn["bounces"]))
 
+    for t in roundoff:
+        print("moves with round-off (passes):", t)
     for f in fails:
         print("FAIL:", f)
-    print("%s: %d tabulated metrics (%d within 0.1 %%), %d findings; largest difference within 0.1 %%: %.2g %% (%s)" %
-          (study, len(rb), len(rb) - len(off), len(fb), 100 * worst[0], worst[1]))
+    print("%s: %d tabulated metrics (%d within 0.1 %%, %d within round-off's reach), %d findings; largest difference "
+          "within 0.1 %%: %.2g %% (%s)" % (study, len(rb), len(rb) - len(off) - len(roundoff), len(roundoff), len(fb),
+                                          100 * worst[0], worst[1]))
     return 1 if fails else 0
 
 

@@ -4,8 +4,9 @@
 #   quick   the option on drop --variant, walk and every study: parsed, refused when unknown,
 #           named in the output and the JSON (seconds)
 #   STUDY   (seed003, seed001) the whole study on both backends: every finding's status the
-#           same; seed003's tabulated metrics within 0.1 % (seed001's are ill-conditioned and
-#           only summarised: tests/test_backends_studies.py says why)
+#           same; seed003's tabulated metrics within 0.1 %, or within what round-off alone moves
+#           them (seed001's are ill-conditioned and only summarised: tests/test_backends_studies.py
+#           says why)
 set -u
 bin=$1
 src=$2
@@ -59,7 +60,22 @@ for what in "$@"; do
       grep -q "$b backend" "$tmp/$what-$b.txt" && echo "ok: the report names the $b backend" \
         || { echo "FAIL: study $what's report does not name the $b backend"; fails=$((fails+1)); }
     done
-    if python3 "$src/tests/test_backends_studies.py" "$what" "$tmp/$what-bullet" "$tmp/$what-native"; then
+    perturbed=""
+    if [ "$what" = seed003 ]; then
+      # Bullet twice more with dopri5's rtol moved by 1e-6 of itself either way: how far
+      # round-off alone moves each metric (test_backends_studies.py's header says why)
+      rtol=$(sed -n 's/.*, rtol \([0-9.e+-]*\),.*/\1/p' "$tmp/$what-bullet.txt" | head -1)
+      for f in 1.000001 0.999999; do
+        r=$(python3 -c "import sys; print(repr(float(sys.argv[1]) * float(sys.argv[2])))" "$rtol" $f)
+        if "$bin" study seed003 --backend bullet --rtol "$r" --out "$tmp/$what-bullet-$f" > /dev/null 2>&1; then
+          echo "ok: study seed003 --backend bullet --rtol $r"
+          perturbed="$perturbed $tmp/$what-bullet-$f"
+        else
+          echo "FAIL: study seed003 --backend bullet --rtol $r"; fails=$((fails+1))
+        fi
+      done
+    fi
+    if python3 "$src/tests/test_backends_studies.py" "$what" "$tmp/$what-bullet" "$tmp/$what-native" $perturbed; then
       echo "ok: study $what agrees on both backends"
     else
       fails=$((fails+1))

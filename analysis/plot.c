@@ -12,6 +12,7 @@
 #endif
 
 #include "sprung/analysis/plot.h"
+#include "svg_number.h"
 
 static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                       "#9467bd", "#8c564b", "#e377c2", "#17becf"};
@@ -49,7 +50,17 @@ static void svg_esc(FILE* f, const char* s) {
 static void svg_path(Canvas* c, const double* xy, int n, const char* color, double width, int dashed) {
   fprintf(c->f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.2g\" stroke-linejoin=\"round\"%s points=\"",
           color, width, dashed ? " stroke-dasharray=\"6,3\"" : "");
-  for (int i = 0; i < n; i++) fprintf(c->f, "%.1f,%.1f ", xy[2 * i], xy[2 * i + 1]);
+  for (int i = 0; i < n; i++) { // "%.1f,%.1f " per point
+    char b[72];
+    const int k = spr__svg_f1(b, xy[2 * i]), k2 = k < 0 ? -1 : spr__svg_f1(b + k + 1, xy[2 * i + 1]);
+    if (k2 < 0) {
+      fprintf(c->f, "%.1f,%.1f ", xy[2 * i], xy[2 * i + 1]);
+      continue;
+    }
+    b[k] = ',';
+    b[k + 1 + k2] = ' ';
+    fwrite(b, 1, (size_t)(k + k2 + 2), c->f);
+  }
   fputs("\"/>\n", c->f);
 }
 

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "sprung/analysis/plot.h"
+#include "../analysis/svg_number.h"
 
 #define SVG SPRUNG_BINARY_DIR "/test_plot.svg"
 #define PDF SPRUNG_BINARY_DIR "/test_plot.pdf"
@@ -62,6 +63,39 @@ static void figure(sprSeries* s, sprPanel* p) {
   s[2] = (sprSeries){"peaks", kx, ky, 4, SPR_SERIES_MARKERS, 2};
   p[0] = (sprPanel){"spike", "t [s]", "torque [N m]", s, 2};
   p[1] = (sprPanel){"peaks against stiffness", "log10 K", "P [W]", s + 2, 1};
+}
+
+// the polylines' coordinates (spr__svg_f1) are printf's "%.1f", digit for digit: exact ties and
+// their neighbours one ulp away, random values over twenty decades, signed zeros and tiny
+// negatives ("-0.0"), and what is left to printf (NaN, infinities, 1e8 and above)
+static void expect_f1(double x) {
+  char a[64], b[64];
+  const int n = spr__svg_f1(a, x);
+  if (n < 0) { // left to printf: only what it must not take
+    if (isfinite(x) && fabs(x) < 1e8) fail_msg("%.17g left to printf", x);
+    return;
+  }
+  snprintf(b, sizeof b, "%.1f", x);
+  if (strcmp(a, b) != 0 || n != (int)strlen(b)) fail_msg("%.17g: \"%s\" for printf's \"%s\"", x, a, b);
+}
+
+static void test_svg_numbers(void** state) {
+  (void)state;
+  for (int k = -200000; k <= 200000; k++) {
+    const double x = k / 20.0; // every multiple of 0.05: the ties and the exact tenths
+    expect_f1(x);
+    expect_f1(nextafter(x, INFINITY));
+    expect_f1(nextafter(x, -INFINITY));
+  }
+  uint64_t seed = 3;
+  for (int i = 0; i < 1000000; i++) {
+    const double u = 0.5 * (fx_rand(&seed) + 1.0), e = 20 * fx_rand(&seed) - 10;
+    expect_f1((fx_rand(&seed) < 0 ? -1 : 1) * u * pow(10.0, e));
+  }
+  const double special[] = {
+      0.0, -0.0,     1e-300,    -1e-300,    0.04999999999999999, -0.05, 0.15, 0.25, 1e8, 99999999.95, 1e9, -1e15, 1e300,
+      NAN, INFINITY, -INFINITY, 123456.789, 4503599627370495.5};
+  for (size_t i = 0; i < sizeof special / sizeof special[0]; i++) expect_f1(special[i]);
 }
 
 static void test_svg(void** state) {
@@ -153,6 +187,7 @@ static void test_pdf(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_svg_numbers),
       cmocka_unit_test(test_svg),
       cmocka_unit_test(test_pdf),
   };

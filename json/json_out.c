@@ -2,6 +2,7 @@
 #include "json_out.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -146,12 +147,12 @@ cJSON* sj_add_f64s(cJSON* parent, const char* key, const double* v, int n) {
   return sj_add(parent, key, item);
 }
 
-// the value of a base64 character, or -1
-static int b64_value(unsigned char c) {
-  if (c >= 'A' && c <= 'Z') return c - 'A';
-  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-  if (c >= '0' && c <= '9') return c - '0' + 52;
-  return c == '+' ? 62 : c == '/' ? 63 : -1;
+// the value of each base64 character, -1 for every other byte
+static signed char kB64Value[256];
+static pthread_once_t kB64Once = PTHREAD_ONCE_INIT;
+static void b64_table(void) {
+  memset(kB64Value, -1, sizeof kB64Value);
+  for (int v = 0; v < 64; v++) kB64Value[(unsigned char)kB64[v]] = (signed char)v;
 }
 
 int sj_read_f64s(const cJSON* item, int n, double* out) {
@@ -167,28 +168,37 @@ int sj_read_f64s(const cJSON* item, int n, double* out) {
     return 0;
   }
   if (!cJSON_IsString(item) || (size_t)n > SIZE_MAX / 8) return -1;
+  pthread_once(&kB64Once, b64_table);
   const unsigned char* s = (const unsigned char*)item->valuestring;
   const size_t nb = (size_t)n * 8, len = strlen((const char*)s);
   if (len != (nb + 2) / 3 * 4) return -1;
-  uint64_t u = 0;
-  size_t byte = 0;
-  for (size_t c = 0; c < len; c += 4) {
-    int x[4];
-    for (int j = 0; j < 4; j++) x[j] = b64_value(s[c + j]);
-    const size_t left = nb - byte; // bytes this group still carries: 3, or 1-2 in a padded last one
-    if (x[0] < 0 || x[1] < 0 || (left >= 2 ? x[2] < 0 : s[c + 2] != '=') || (left >= 3 ? x[3] < 0 : s[c + 3] != '='))
-      return -1;
-    const unsigned char b[3] = {(unsigned char)(x[0] << 2 | x[1] >> 4),
-                                (unsigned char)((x[1] & 15) << 4 | (x[2] & 63) >> 2),
-                                (unsigned char)((x[2] & 3) << 6 | (x[3] & 63))};
-    for (int j = 0; j < 3 && byte < nb; j++, byte++) {
-      u |= (uint64_t)b[j] << (8 * (byte % 8));
-      if (byte % 8 == 7) {
-        memcpy(&out[byte / 8], &u, 8);
-        u = 0;
-      }
-    }
+  // whole groups of four characters to three bytes, straight into out; the last group (one to
+  // three bytes, padded with '=') on its own
+  unsigned char* o = (unsigned char*)out;
+  const size_t full = nb / 3;
+  for (size_t g = 0; g < full; g++, s += 4, o += 3) {
+    const int a = kB64Value[s[0]], b = kB64Value[s[1]], c = kB64Value[s[2]], d = kB64Value[s[3]];
+    if ((a | b | c | d) < 0) return -1;
+    const unsigned v = (unsigned)a << 18 | (unsigned)b << 12 | (unsigned)c << 6 | (unsigned)d;
+    o[0] = (unsigned char)(v >> 16);
+    o[1] = (unsigned char)(v >> 8);
+    o[2] = (unsigned char)v;
   }
+  const size_t left = nb - 3 * full; // 0, 1 or 2 bytes
+  if (left) {
+    const int a = kB64Value[s[0]], b = kB64Value[s[1]], c = left == 2 ? kB64Value[s[2]] : 0;
+    if ((a | b | c) < 0 || (left == 1 && s[2] != '=') || s[3] != '=') return -1;
+    o[0] = (unsigned char)(a << 2 | b >> 4);
+    if (left == 2) o[1] = (unsigned char)((b & 15) << 4 | c >> 2);
+  }
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  for (int i = 0; i < n; i++) { // the bytes are little-endian (sj_add_f64s)
+    uint64_t u;
+    memcpy(&u, &out[i], 8);
+    u = __builtin_bswap64(u);
+    memcpy(&out[i], &u, 8);
+  }
+#endif
   return 0;
 }
 

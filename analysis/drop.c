@@ -17,11 +17,13 @@ struct sprDropAnalyzer {
   int ndof[SPR_DROP_MAXGROUP];
   int dof[SPR_DROP_MAXGROUP][2];
   int joint[SPR_DROP_MAXGROUP][2];
-  double f_on;           // contact threshold, N
-  double t_chatter;      // s
-  double h_clear;        // m, a flight must lift the lowest contact point this high
-  double f_stance;       // N, a stance must carry this much at some instant, else it is a tap
-  sprDropBounce pending; // the bounce a new stance ended, pushed once that stance is confirmed
+  int* gact;                           // the actuators on group g's joints: gact[gact_adr[g] ..]
+  int gact_adr[SPR_DROP_MAXGROUP + 1]; // (found once: the peaks read them at every sample)
+  double f_on;                         // contact threshold, N
+  double t_chatter;                    // s
+  double h_clear;                      // m, a flight must lift the lowest contact point this high
+  double f_stance;                     // N, a stance must carry this much at some instant, else it is a tap
+  sprDropBounce pending;               // the bounce a new stance ended, pushed once that stance is confirmed
   int have_pending;
   int phase;
   // the bounce being measured
@@ -129,6 +131,22 @@ sprDropAnalyzer* spr_drop_analyzer_new(const sprModel* m, const sprJointGroup* g
       a->dof[g][a->ndof[g]++] = m->jnt_dadr[j];
     }
   }
+  a->gact = malloc(((size_t)ngroup * 2 * (size_t)m->nact + 1) * sizeof(int));
+  if (!a->gact) {
+    if (err && errsz) snprintf(err, errsz, "drop analyzer: out of memory");
+    spr_drop_analyzer_free(a);
+    return NULL;
+  }
+  for (int g = 0, n = 0; g < ngroup; g++) {
+    a->gact_adr[g] = n;
+    for (int k = 0; k < a->ndof[g]; k++)
+      for (int i = 0; i < m->nact; i++) {
+        int on = 0;
+        for (int s = 0; s < m->act_njoint[i]; s++) on |= m->act_joint[SPR_ACT_MAXJOINT * i + s] == a->joint[g][k];
+        if (on) a->gact[n++] = i;
+      }
+    a->gact_adr[g + 1] = n;
+  }
   double g = sqrt(m->opt.gravity[0] * m->opt.gravity[0] + m->opt.gravity[1] * m->opt.gravity[1] +
                   m->opt.gravity[2] * m->opt.gravity[2]);
   a->f_on = fmax(0.05 * m->total_mass * g, 1e-6);
@@ -159,6 +177,7 @@ void spr_drop_analyzer_free(sprDropAnalyzer* a) {
   if (!a) return;
   free(a->vert);
   free(a->vbody);
+  free(a->gact);
   free(a);
 }
 
@@ -229,18 +248,15 @@ static void push_bounce_pending(sprDropAnalyzer* a) {
 
 // This instant's peak signals: total and one-leg GRF, and per group the largest joint torque and
 // gearbox torque magnitudes (NAN: the group has no gearbox)
-static void peak_signals(const sprDropAnalyzer* a, const sprModel* m, const sprData* d, double f, double fleg,
-                         double* sig) {
+static void peak_signals(const sprDropAnalyzer* a, const sprData* d, double f, double fleg, double* sig) {
   sig[0] = f;
   sig[1] = fleg;
   for (int g = 0; g < a->ngroup; g++) {
     double tj = 0, tg = NAN;
-    for (int k = 0; k < a->ndof[g]; k++) {
-      tj = fmax(tj, fabs(d->qfrc_actuator[a->dof[g][k]]));
-      for (int i = 0; i < m->nact; i++)
-        for (int s = 0; s < m->act_njoint[i]; s++)
-          if (m->act_joint[SPR_ACT_MAXJOINT * i + s] == a->joint[g][k] && !isnan(d->act[i].tau_gearbox))
-            tg = fmax_nan(tg, fabs(d->act[i].tau_gearbox));
+    for (int k = 0; k < a->ndof[g]; k++) tj = fmax(tj, fabs(d->qfrc_actuator[a->dof[g][k]]));
+    for (int n = a->gact_adr[g]; n < a->gact_adr[g + 1]; n++) {
+      const double t = d->act[a->gact[n]].tau_gearbox;
+      if (!isnan(t)) tg = fmax_nan(tg, fabs(t));
     }
     sig[2 + g] = tj;
     sig[2 + SPR_DROP_MAXGROUP + g] = tg;
@@ -315,7 +331,7 @@ void spr_drop_analyzer_step(sprDropAnalyzer* a, const sprModel* m, sprData* d) {
   a->f_prev = f;
   a->h_prev = h;
   double sig[NSIG];
-  peak_signals(a, m, d, f, fleg, sig);
+  peak_signals(a, d, f, fleg, sig);
   refine_peaks(a, t, sig);
   memcpy(a->sig[1], a->sig[0], sizeof sig);
   memcpy(a->sig[0], sig, sizeof sig);

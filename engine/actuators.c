@@ -329,22 +329,44 @@ static size_t user_align(size_t n) {
   return (n + A - 1) / A * A;
 }
 
-int spr__actuators_data_alloc(const sprModel* m, struct sprDataPriv* p) {
+static void* user_of(const sprModel* m, const sprData* d, int a);
+static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, int a, double* q, double* qd);
+
+int spr__actuators_data_alloc(const sprModel* m, sprData* d) {
+  struct sprDataPriv* p = d->priv;
+  const size_t na = m->nact ? (size_t)m->nact : 1;
   size_t total = 0;
-  p->act_useradr = calloc(m->nact ? (size_t)m->nact : 1, sizeof(size_t));
-  if (!p->act_useradr) return -1;
+  p->act_useradr = calloc(na, sizeof(size_t));
+  p->act_io = calloc(na, sizeof *p->act_io);
+  p->act_qqd = calloc(na * 2 * SPR_ACT_MAXJOINT, sizeof(double));
+  if (!p->act_useradr || !p->act_io || !p->act_qqd) return -1;
   for (int a = 0; a < m->nact; a++) {
     p->act_useradr[a] = total;
     total += user_align(m->act_plugin[a]->instance_size);
   }
   p->act_usersize = total;
   p->act_user = total ? calloc(1, total) : NULL;
-  return total && !p->act_user ? -1 : 0;
+  if (total && !p->act_user) return -1;
+  for (int a = 0; a < m->nact; a++) {
+    double* q = p->act_qqd + 2 * SPR_ACT_MAXJOINT * a;
+    p->act_io[a] = (sprActuatorCompute){
+        .ctx = make_ctx(m, d, a, q, q + SPR_ACT_MAXJOINT),
+        .x = d->x + m->act_xadr[a],
+        .xd = d->xd + m->act_xadr[a],
+        .s = d->s + m->act_sadr[a],
+        .xdd = d->xdd + m->act_xadr[a],
+        .sd = d->sd + m->act_sadr[a],
+        .out = &d->act[a],
+    };
+  }
+  return 0;
 }
 
 void spr__actuators_data_free(struct sprDataPriv* p) {
   free(p->act_user);
   free(p->act_useradr);
+  free(p->act_io);
+  free(p->act_qqd);
 }
 
 void spr__actuators_data_copy(struct sprDataPriv* dst, const struct sprDataPriv* src) {
@@ -382,26 +404,25 @@ static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, i
 }
 
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r) {
+  struct sprDataPriv* dp = d->priv;
   for (int a = 0; a < m->nact; a++) {
     const sprActuatorPlugin* p = m->act_plugin[a];
-    double q[SPR_ACT_MAXJOINT], qd[SPR_ACT_MAXJOINT];
+    sprActuatorCompute* io = &dp->act_io[a];
+    double* q = dp->act_qqd + 2 * SPR_ACT_MAXJOINT * a;
+    const int nj = m->act_njoint[a];
+    const int* jnt = m->act_joint + SPR_ACT_MAXJOINT * a;
+    for (int k = 0; k < nj; k++) {
+      q[k] = d->q[m->jnt_qadr[jnt[k]]];
+      q[SPR_ACT_MAXJOINT + k] = d->qd[m->jnt_dadr[jnt[k]]];
+    }
+    io->ctx.t = d->time;
     sprActuatorTelemetry* t = &d->act[a];
-    const sprActuatorCompute io = {
-        .ctx = make_ctx(m, d, a, q, qd),
-        .x = d->x + m->act_xadr[a],
-        .xd = d->xd + m->act_xadr[a],
-        .s = d->s + m->act_sadr[a],
-        .xdd = d->xdd + m->act_xadr[a],
-        .sd = d->sd + m->act_sadr[a],
-        .out = t,
-    };
     memset(t, 0, sizeof *t);
     t->tau_gearbox = t->tau_motor = NAN;
-    for (int k = 0; k < p->ncoord; k++) io.xdd[k] = 0;
-    for (int k = 0; k < p->nstate; k++) io.sd[k] = 0;
-    p->compute(&io);
-    const int* jnt = m->act_joint + SPR_ACT_MAXJOINT * a;
-    for (int k = 0; k < io.ctx.njoint; k++) d->qfrc_actuator[m->jnt_dadr[jnt[k]]] += t->tau[k];
+    for (int k = 0; k < p->ncoord; k++) io->xdd[k] = 0;
+    for (int k = 0; k < p->nstate; k++) io->sd[k] = 0;
+    p->compute(io);
+    for (int k = 0; k < nj; k++) d->qfrc_actuator[m->jnt_dadr[jnt[k]]] += t->tau[k];
     r->P_motor += t->P_motor;
     r->D_actuator += t->P_dissipated;
     r->E_actuator += t->E_elastic;

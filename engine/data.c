@@ -42,7 +42,7 @@ sprData* spr_data_new(const sprModel* m, char* err, size_t errsz) {
   SPR__DATA_PRIV_ARRAYS(X)
 #undef X
   p->hyb = spr__hybrid_new(m);
-  if (!p->hyb || spr__actuators_data_alloc(m, p)) goto nomem;
+  if (!p->hyb || spr__actuators_data_alloc(m, d)) goto nomem;
   if (m->priv->cgeom && !(p->cgeom = spr__geom_data_new(m, err, errsz))) {
     spr_data_free(d);
     return NULL;

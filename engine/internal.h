@@ -227,6 +227,10 @@ struct sprDataPriv {
   unsigned char* act_user;
   size_t* act_useradr; // (nact)
   size_t act_usersize; // bytes
+  // compute()'s arguments per instance (engine/actuators.c), made with the data: each
+  // evaluation writes only the time and the joints' q and qd (act_qqd: q, then qd, per instance)
+  struct sprActuatorCompute* act_io; // (nact)
+  double* act_qqd;                   // (nact x 2 SPR_ACT_MAXJOINT)
   // adaptive integrator's solver (engine/integrate_sundials.c); NULL for Euler and RK4
   struct sprSundials* sun;
   struct sprGeomData* cgeom; // ODE geoms and the contact buffers (contact/collision.c), if the model has them
@@ -241,7 +245,7 @@ void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r);
 void spr__actuators_post(const sprModel* m, sprData* d);
 int spr__actuators_init(const sprModel* m, sprData* d, char* err, size_t errsz);
 // the data's per-instance plugin scratch: allocate (0 or -1), free, copy
-int spr__actuators_data_alloc(const sprModel* m, struct sprDataPriv* p);
+int spr__actuators_data_alloc(const sprModel* m, sprData* d);
 void spr__actuators_data_free(struct sprDataPriv* p);
 void spr__actuators_data_copy(struct sprDataPriv* dst, const struct sprDataPriv* src);
 // fastest vibration an actuator adds, from finite differences about the initial state, rad/s

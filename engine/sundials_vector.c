@@ -18,6 +18,7 @@
 #include <sundials/sundials_nvector.h>
 
 #include "sundials_vector.h"
+#include "util.h"
 
 typedef struct {
   sunindextype n;
@@ -80,7 +81,7 @@ static double* get_data(N_Vector v) { return DATA(v); }
 static void set_data(double* x, N_Vector v) { DATA(v) = x; }
 static sunindextype length(N_Vector v) { return LEN(v); }
 
-static void linear_sum(double a, N_Vector X, double b, N_Vector Y, N_Vector Z) {
+SPR__CLONES static void linear_sum(double a, N_Vector X, double b, N_Vector Y, N_Vector Z) {
   const sunindextype n = LEN(X);
   const double *x = DATA(X), *y = DATA(Y);
   double* z = DATA(Z);
@@ -241,7 +242,7 @@ static double min_quotient(N_Vector NUM, N_Vector DEN) {
   return m;
 }
 
-static int linear_combination(int nv, double* c, N_Vector* X, N_Vector Z) {
+SPR__CLONES static int linear_combination(int nv, double* c, N_Vector* X, N_Vector Z) {
   double* z = DATA(Z);
   const sunindextype n = LEN(Z);
   const double* x0 = DATA(X[0]);

@@ -1295,7 +1295,7 @@ static void bind_param(sqlite3_stmt* st, int col, const char* text) {
 int sweep_db_record(SweepDb* d, const Sweep* sw, int i, SweepResult* r, char* err, size_t errsz) {
   char key[SWEEP_KEY_MAX];
   sweep_point_key(sw, i, key, sizeof key);
-  cJSON* j = r->ok ? cJSON_Parse(r->json) : NULL;
+  cJSON* j = r->ok && sw->nmetric > 0 ? cJSON_Parse(r->json) : NULL; // for the metrics' columns only
   int missing = -1;
   for (int m = 0; j && m < sw->nmetric; m++)
     if (!json_path(j, sw->metric[m].path)) {

@@ -403,6 +403,16 @@ static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, i
   };
 }
 
+// x[0 .. n) = 0 for the one or two coordinates most plugins have, without a call to memset
+static inline void zero_few(double* x, int n) {
+  if (n > 2) {
+    memset(x, 0, (size_t)n * sizeof(double));
+    return;
+  }
+  if (n > 0) x[0] = 0;
+  if (n > 1) x[1] = 0;
+}
+
 void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r) {
   struct sprDataPriv* dp = d->priv;
   for (int a = 0; a < m->nact; a++) {
@@ -419,8 +429,8 @@ void spr__actuators_compute(const sprModel* m, sprData* d, sprRates* r) {
     sprActuatorTelemetry* t = &d->act[a];
     memset(t, 0, sizeof *t);
     t->tau_gearbox = t->tau_motor = NAN;
-    for (int k = 0; k < p->ncoord; k++) io->xdd[k] = 0;
-    for (int k = 0; k < p->nstate; k++) io->sd[k] = 0;
+    zero_few(io->xdd, p->ncoord);
+    zero_few(io->sd, p->nstate);
     p->compute(io);
     for (int k = 0; k < nj; k++) d->qfrc_actuator[m->jnt_dadr[jnt[k]]] += t->tau[k];
     r->P_motor += t->P_motor;

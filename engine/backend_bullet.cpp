@@ -52,10 +52,10 @@ struct LinkMap {
   double axis_len; // |axis top|, as btQuaternion(axis, angle) computes it
   btVector3 d_rot; // prismatic: m_dVector + quatRotate(m_cachedRotParentToThis, m_eVector), fixed
   btScalar* vel;   // Bullet's velocity slot of the DOF (m_realBuf)
-  double Z[9];     // btMatrix3x3(m_cachedRotParentToThis), row-major
+  double Z[12];    // btMatrix3x3(m_cachedRotParentToThis) by columns, each padded to 4 (kinematics)
   double r[3];     // m_cachedRVector
-  double top[3];   // axis top and bottom of the DOF (LINK_FIXED: unused)
-  double bottom[3];
+  double top[4];   // axis top and bottom of the DOF, padded with 0 (LINK_FIXED: unused)
+  double bottom[4];
 };
 
 enum { LINK_FIXED = 0, LINK_REVOLUTE = 1, LINK_PRISMATIC = 2 };
@@ -65,14 +65,15 @@ struct sprBackend {
   int nlinks;
   int nvirt; // virtual root links
   int floating;
-  int ndof;          // Bullet DOFs (excluding a floating base)
-  BodyMap* body;     // (nbody)
-  LinkMap* lmap;     // (nlinks)
-  int* link_dof;     // sprung DOF of each Bullet joint DOF (ndof)
-  double* omega_loc; // link angular velocity in its own frame ((nlinks + 1) x 3)
-  double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 3)
-  double* rot_wl;    // local -> world rotation per link, row-major ((nlinks + 1) x 9)
-  double* pos_com;   // COM world position per link ((nlinks + 1) x 3)
+  int ndof;      // Bullet DOFs (excluding a floating base)
+  BodyMap* body; // (nbody)
+  LinkMap* lmap; // (nlinks)
+  int* link_dof; // sprung DOF of each Bullet joint DOF (ndof)
+  // kinematics' link frames, every vector and matrix column padded to 4 doubles (v4d)
+  double* omega_loc; // link angular velocity in its own frame ((nlinks + 1) x 4)
+  double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 4)
+  double* rot_wl;    // local -> world rotation per link, by columns ((nlinks + 1) x 12)
+  double* pos_com;   // COM world position per link ((nlinks + 1) x 4)
   double base_q[10]; // the base rotation, omega and v rot_wl[0], omega_loc[0], vel_loc[0] are from (bits)
   int have_base;
   btAlignedObjectArray<btScalar> sr, sr2;
@@ -91,9 +92,10 @@ static btQuaternion quat_of(const double* R) {
   return btQuaternion(q[1], q[2], q[3], q[0]);
 }
 
-static void mat_of(const btMatrix3x3& B, double* R) {
+// B column by column, each padded to 4 (the padding is left as it is)
+static void mat_of_cols(const btMatrix3x3& B, double* R) {
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) R[3 * i + j] = B[i][j];
+    for (int j = 0; j < 3; j++) R[4 * j + i] = B[i][j];
 }
 
 static btVector3 vec(const double* v) { return btVector3(v[0], v[1], v[2]); }
@@ -255,10 +257,10 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   }
   b->link_dof = new int[b->ndof > 0 ? b->ndof : 1];
   for (int k = 0; k < b->ndof; k++) b->link_dof[k] = k + (b->floating ? 6 : 0);
-  b->omega_loc = new double[3 * (b->nlinks + 1)];
-  b->vel_loc = new double[3 * (b->nlinks + 1)];
-  b->rot_wl = new double[9 * (b->nlinks + 1)];
-  b->pos_com = new double[3 * (b->nlinks + 1)];
+  b->omega_loc = new double[4 * (b->nlinks + 1)]();
+  b->vel_loc = new double[4 * (b->nlinks + 1)]();
+  b->rot_wl = new double[12 * (b->nlinks + 1)]();
+  b->pos_com = new double[4 * (b->nlinks + 1)]();
   b->fvec = new double[6 + b->ndof];
   b->dvec = new double[6 + b->ndof];
   b->have_base = 0;
@@ -297,11 +299,13 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
     L.d_rot = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
     L.vel = velbuf + 6 + link.m_dofOffset;
     const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-    mat_of(Zm, L.Z);
+    memset(L.Z, 0, sizeof L.Z);
+    mat_of_cols(Zm, L.Z);
     v3_set(L.r, link.m_cachedRVector[0], link.m_cachedRVector[1], link.m_cachedRVector[2]);
     const btVector3 &top = link.getAxisTop(0), &bot = link.getAxisBottom(0);
     v3_set(L.top, top[0], top[1], top[2]);
     v3_set(L.bottom, bot[0], bot[1], bot[2]);
+    L.top[3] = L.bottom[3] = 0;
   }
   b->lever = new double[3 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
@@ -313,7 +317,14 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   return b;
 }
 
-static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+// the AVX2 clone where the CPU has it (no FMA: the same bits as the plain code)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+#define SPR_BT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SPR_BT_CLONES
+#endif
+
+SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
   btMultiBody* mb = b->mb;
   if (m->root_type == SPR_ROOT_FLOATING) {
     const BodyMap& B0 = b->body[0];
@@ -353,7 +364,7 @@ static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, co
       link.m_cachedRotParentToThis = qa * link.m_zeroRotParentToThis;
       link.m_cachedRVector = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
       const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-      mat_of(Zm, L.Z);
+      mat_of_cols(Zm, L.Z);
     } else {
       // the rotation never changes; m_dVector + quatRotate(rot, m_eVector) is L.d_rot
       link.m_cachedRVector = L.d_rot + ql * link.getAxisBottom(0);
@@ -365,21 +376,51 @@ static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, co
   }
 }
 
-// o = A B^T and o = A a, as mathx.h's m3_mult and m3_mulv (the same operations), for arrays
-// that do not alias
-static inline void mult_r(double* __restrict o, const double* __restrict A, const double* __restrict B) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      o[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
-}
+// o = R a (R row-major), as mathx.h's m3_mulv (the same operations), for arrays that do not alias
 static inline void mulv_r(double* __restrict o, const double* __restrict R, const double* __restrict a) {
   o[0] = R[0] * a[0] + R[1] * a[1] + R[2] * a[2];
   o[1] = R[3] * a[0] + R[4] * a[1] + R[5] * a[2];
   o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
-static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
-                            double* vcom) {
+// Kinematics keeps the links' rotations column by column, each column and each vector padded to
+// four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
+// register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
+// (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value between inline helpers only, never across an ABI
+#endif
+typedef double v4d __attribute__((vector_size(32)));
+static inline v4d ld4(const double* p) {
+  v4d v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
+static inline void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
+  p[0] = v[0];
+  p[1] = v[1];
+  p[2] = v[2];
+}
+// M a, M four-padded columns
+static inline v4d mulv4(const double* __restrict M, const double* __restrict a) {
+  return ld4(M) * a[0] + ld4(M + 4) * a[1] + ld4(M + 8) * a[2];
+}
+// o = A B^T, A and o four-padded columns: column j of o is A times row j of B (B(j,k) = B[bj * j
+// + bk * k]), element (i, j) = A(i,0) B(j,0) + A(i,1) B(j,1) + A(i,2) B(j,2) as m3_mult
+template <int bj, int bk>
+static inline void mult4(double* __restrict o, const double* __restrict A, const double* __restrict B) {
+  const v4d a0 = ld4(A), a1 = ld4(A + 4), a2 = ld4(A + 8);
+  for (int j = 0; j < 3; j++) st4(o + 4 * j, a0 * B[bj * j] + a1 * B[bj * j + bk] + a2 * B[bj * j + 2 * bk]);
+}
+// a four-padded column matrix into sprung's row-major
+static inline void store_rows(double* __restrict R, const double* __restrict M) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) R[3 * i + j] = M[4 * j + i];
+}
+
+SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                                          double* omega, double* vcom) {
   btMultiBody* mb = b->mb;
   double* __restrict rot = b->rot_wl;
   double* __restrict pos = b->pos_com;
@@ -395,9 +436,9 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   const double bq[10] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w(), bv[0],
                          bv[1],        bv[2],        bv[3],        bv[4],        bv[5]};
   if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
-    const btMatrix3x3 Mb(base_rot);
+    const btMatrix3x3 Mb(base_rot); // world -> base: its rows are the base's columns
     for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) rot[3 * i + j] = Mb[j][i];
+      for (int j = 0; j < 3; j++) rot[4 * i + j] = Mb[i][j];
     const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
     v3_set(wloc, w0[0], w0[1], w0[2]);
     v3_set(vloc, v0[0], v0[1], v0[2]);
@@ -411,29 +452,21 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
     const int p = L.parent + 1, s = l + 1;
     const double* Z = L.Z;
     const double* r = L.r;
-    double* Rl = rot + 9 * s;
-    mult_r(Rl, rot + 9 * p, Z); // local -> world = parent's local -> world times Z^T
-    double rw[3];
-    mulv_r(rw, Rl, r);
-    v3_add(pos + 3 * s, pos + 3 * p, rw);
+    double* Rl = rot + 12 * s;
+    mult4<1, 4>(Rl, rot + 12 * p, Z); // local -> world = parent's local -> world times Z^T
+    st4(pos + 4 * s, ld4(pos + 4 * p) + mulv4(Rl, r));
     // btMultiBody::spatialTransform, then + qdot * (axis top, axis bottom)
-    double* w = wloc + 3 * s;
-    double* v = vloc + 3 * s;
-    double zv[3];
-    mulv_r(w, Z, wloc + 3 * p);
-    mulv_r(zv, Z, vloc + 3 * p);
-    v[0] = -(r[1] * w[2] - r[2] * w[1]) + zv[0];
-    v[1] = -(r[2] * w[0] - r[0] * w[2]) + zv[1];
-    v[2] = -(r[0] * w[1] - r[1] * w[0]) + zv[2];
+    v4d w = mulv4(Z, wloc + 4 * p);
+    const v4d zv = mulv4(Z, vloc + 4 * p);
+    v4d v = {-(r[1] * w[2] - r[2] * w[1]) + zv[0], -(r[2] * w[0] - r[0] * w[2]) + zv[1],
+             -(r[0] * w[1] - r[1] * w[0]) + zv[2], 0.0};
     if (L.kind != LINK_FIXED) {
       const double qd = *L.vel;
-      w[0] += qd * L.top[0];
-      w[1] += qd * L.top[1];
-      w[2] += qd * L.top[2];
-      v[0] += qd * L.bottom[0];
-      v[1] += qd * L.bottom[1];
-      v[2] += qd * L.bottom[2];
+      w += qd * ld4(L.top);
+      v += qd * ld4(L.bottom);
     }
+    st4(wloc + 4 * s, w);
+    st4(vloc + 4 * s, v);
   }
   // the bodies: a group head from its link, a welded body from its head (heads come first)
   const struct sprModelPriv* F = m->priv;
@@ -443,43 +476,42 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   for (int i = 0; i < m->nbody; i++) {
     const BodyMap& Bi = b->body[i];
     const int s = Bi.link + 1;
-    const double* Rl = rot + 9 * s;
-    const double* wl = wloc + 3 * s;
+    const double* Rl = rot + 12 * s;
+    const double* wl = wloc + 4 * s;
     double* R = xrot + 9 * i;
     double c[3];
     const int g = group[i];
-    if (g == i && members[i] == 0) {
-      if (Bi.P_identity)
-        memcpy(R, Rl, 9 * sizeof(double));
-      else
-        mult_r(R, Rl, Bi.P); // body axes = principal frame * P^T
-      v3_copy(xcom + 3 * i, pos + 3 * s);
-      mulv_r(c, R, body_com + 3 * i);
-      v3_sub(xpos + 3 * i, xcom + 3 * i, c);
-      mulv_r(omega + 3 * i, Rl, wl);
-      mulv_r(vcom + 3 * i, Rl, vloc + 3 * s);
-      continue;
-    }
-    // the link sits at the group's COM
-    double vg[3], r[3], t[3];
     if (g == i) {
-      if (Bi.P_identity)
-        memcpy(R, Rl, 9 * sizeof(double));
-      else
-        mult_r(R, Rl, Bi.P);
-      mulv_r(c, R, F->fuse_com + 3 * i);
-      v3_sub(xpos + 3 * i, pos + 3 * s, c);
+      // body axes = principal frame * P^T
+      double Rc[12];
+      const double* Rb = Rl;
+      if (!Bi.P_identity) {
+        mult4<3, 1>(Rc, Rl, Bi.P);
+        Rb = Rc;
+      }
+      store_rows(R, Rb);
+      if (members[i] == 0) {
+        const v4d pc = ld4(pos + 4 * s);
+        st3(xcom + 3 * i, pc);
+        st3(xpos + 3 * i, pc - mulv4(Rb, body_com + 3 * i));
+        st3(omega + 3 * i, mulv4(Rl, wl));
+        st3(vcom + 3 * i, mulv4(Rl, vloc + 4 * s));
+        continue;
+      }
+      // the link sits at the group's COM
+      st3(xpos + 3 * i, ld4(pos + 4 * s) - mulv4(Rb, F->fuse_com + 3 * i));
     } else {
       const double* Rg = xrot + 9 * g;
       m3_mul(R, Rg, F->fuse_rot + 9 * i);
       mulv_r(c, Rg, F->fuse_pos + 3 * i);
       v3_add(xpos + 3 * i, xpos + 3 * g, c);
     }
+    double vg[3], r[3], t[3];
     mulv_r(c, R, body_com + 3 * i);
     v3_add(xcom + 3 * i, xpos + 3 * i, c);
-    mulv_r(omega + 3 * i, Rl, wl);
-    mulv_r(vg, Rl, vloc + 3 * s);
-    v3_sub(r, xcom + 3 * i, pos + 3 * s);
+    st3(omega + 3 * i, mulv4(Rl, wl));
+    st3(vg, mulv4(Rl, vloc + 4 * s));
+    v3_sub(r, xcom + 3 * i, pos + 4 * s);
     v3_copy(b->lever + 3 * i, r);
     v3_cross(t, omega + 3 * i, r);
     v3_add(vcom + 3 * i, vg, t);

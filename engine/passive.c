@@ -6,6 +6,9 @@
 #include "internal.h"
 
 void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r) {
+  // the ledger's sums in locals (the same additions in the same order), not through r, which
+  // the stores to qfrc_passive may alias
+  double E = r->E_joint, D = r->D_joint;
   for (int j = 1; j < m->njoint; j++) {
     if (m->jnt_nv[j] == 0) continue;
     const int a = m->jnt_dadr[j];
@@ -15,8 +18,8 @@ void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r) {
     if (k != 0 || c != 0) {
       const double e = q - m->jnt_rest[j];
       tau += -k * e - c * qd;
-      r->E_joint += 0.5 * k * e * e;
-      r->D_joint += c * qd * qd;
+      E += 0.5 * k * e * e;
+      D += c * qd * qd;
     }
     if (m->jnt_limited[j]) {
       const double kl = m->jnt_limit_k[j], cl = m->jnt_limit_c[j];
@@ -35,10 +38,12 @@ void spr__passive_compute(const sprModel* m, sprData* d, sprRates* r) {
       }
       if (v > 0) {
         tau += tl;
-        r->E_joint += 0.5 * kl * v * v;
-        r->D_joint += -tl * qd - kl * v * vd;
+        E += 0.5 * kl * v * v;
+        D += -tl * qd - kl * v * vd;
       }
     }
     d->qfrc_passive[a] = tau;
   }
+  r->E_joint = E;
+  r->D_joint = D;
 }

@@ -308,8 +308,11 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
   }
   spr__actuators_compute(m, d, &r);
 
-  // applied inputs (force and torque given about the body origin) and gravity
-  for (int k = 0; k < nv; k++) r.P_applied += d->qfrc_applied[k] * d->qd[k];
+  // applied inputs (force and torque given about the body origin) and gravity. Their power is
+  // summed in a local (the same additions in the same order): r's field would make each term
+  // wait for the last one's store, as the stores to p->xfrc may alias it.
+  double P_applied = r.P_applied;
+  for (int k = 0; k < nv; k++) P_applied += d->qfrc_applied[k] * d->qd[k];
   for (int i = 0; i < nb; i++) {
     const double* fa = d->xfrc_applied + 6 * i;
     double* w = p->xfrc + 6 * i;
@@ -320,10 +323,11 @@ sprStatus spr__evaluate(const sprModel* m, sprData* d, int update_modes) {
     w[3] += fa[3] - t[0];
     w[4] += fa[4] - t[1];
     w[5] += fa[5] - t[2];
-    r.P_applied += v3_dot(fa, d->body_vcom + 3 * i) + (fa[3] - t[0]) * d->body_omega[3 * i] +
-                   (fa[4] - t[1]) * d->body_omega[3 * i + 1] + (fa[5] - t[2]) * d->body_omega[3 * i + 2];
+    P_applied += v3_dot(fa, d->body_vcom + 3 * i) + (fa[3] - t[0]) * d->body_omega[3 * i] +
+                 (fa[4] - t[1]) * d->body_omega[3 * i + 1] + (fa[5] - t[2]) * d->body_omega[3 * i + 2];
     v3_addscl(w, m->opt.gravity, m->body_mass[i]);
   }
+  r.P_applied = P_applied;
   for (int k = 0; k < nv; k++) p->tau[k] = d->qfrc_passive[k] + d->qfrc_actuator[k] + d->qfrc_applied[k];
 
   // Hybrid-dynamics hook (engine/constraints.c): the forces of the active point constraints

@@ -56,6 +56,11 @@ struct LinkMap {
   double r[3];     // m_cachedRVector
   double top[4];   // axis top and bottom of the DOF, padded with 0 (LINK_FIXED: unused)
   double bottom[4];
+  // a revolute link's constants of the quaternion products, lane by lane (see rotate_link)
+  double ax[3][4]; // the axis top permuted: (x y z x), (y z x y), (z x y z)
+  double zr[4][4]; // m_zeroRotParentToThis: (x y z w), (w w w -x), (z x y -y), (-y -z -x -z)
+  double e[3][4];  // m_eVector: (x y z -x), (z x y -y), (-y -z -x -z)
+  double d[4];     // m_dVector
 };
 
 enum { LINK_FIXED = 0, LINK_REVOLUTE = 1, LINK_PRISMATIC = 2 };
@@ -114,6 +119,48 @@ static void destroy_impl(sprBackend* b) {
   delete[] b->dvec;
   delete[] b->lever;
   delete b;
+}
+
+// Kinematics keeps the links' rotations column by column, each column and each vector padded to
+// four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
+// register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
+// (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value between inline helpers only, never across an ABI
+#endif
+typedef double v4d __attribute__((vector_size(32)));
+static inline v4d ld4(const double* p) {
+  v4d v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
+// lanes of a rotated by the indices i0..i3 (GCC's __builtin_shuffle, Clang's __builtin_shufflevector)
+#if defined(__clang__)
+#define SHUF4(a, i0, i1, i2, i3) __builtin_shufflevector((a), (a), i0, i1, i2, i3)
+#else
+typedef long long v4i __attribute__((vector_size(32)));
+#define SHUF4(a, i0, i1, i2, i3) __builtin_shuffle((a), v4i{i0, i1, i2, i3})
+#endif
+
+// A revolute link's rotation from its parent and its vector, as updateCacheMultiDof():
+// rot = btQuaternion(axis, -q) * m_zeroRotParentToThis and m_dVector + quatRotate(rot,
+// m_eVector), the products four lanes at once. Lane k sums Bullet's terms of component k in
+// their order (a - b as a + (-b), exact; the signs ride on the constants), so the bits are its
+// scalar code's. sn = sin(-q / 2) / |axis|, cs = cos(-q / 2).
+static inline void rotate_link(const LinkMap& L, double sn, double cs, v4d* rot_out, v4d* r_out) {
+  // qa * zr with qa = (axis sn, cs)
+  const v4d rot = ((cs * ld4(L.zr[0]) + (ld4(L.ax[0]) * sn) * ld4(L.zr[1])) + (ld4(L.ax[1]) * sn) * ld4(L.zr[2])) +
+                  (ld4(L.ax[2]) * sn) * ld4(L.zr[3]);
+  // t = rot * e (a quaternion times a vector), then t * rot.inverse(), x y z
+  const v4d t = (SHUF4(rot, 3, 3, 3, 0) * ld4(L.e[0]) + SHUF4(rot, 1, 2, 0, 1) * ld4(L.e[1])) +
+                SHUF4(rot, 2, 0, 1, 2) * ld4(L.e[2]);
+  const v4d nr = -rot; // rot.inverse()'s x y z
+  const v4d q =
+      ((SHUF4(t, 3, 3, 3, 3) * nr + t * SHUF4(rot, 3, 3, 3, 3)) + SHUF4(t, 1, 2, 0, 3) * SHUF4(nr, 2, 0, 1, 3)) -
+      SHUF4(t, 2, 0, 1, 3) * SHUF4(nr, 1, 2, 0, 3);
+  *rot_out = rot;
+  *r_out = ld4(L.d) + q;
 }
 
 static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
@@ -306,6 +353,22 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
     v3_set(L.top, top[0], top[1], top[2]);
     v3_set(L.bottom, bot[0], bot[1], bot[2]);
     L.top[3] = L.bottom[3] = 0;
+    const btQuaternion& z = link.m_zeroRotParentToThis;
+    const btVector3 &e = link.m_eVector, &dv = link.m_dVector;
+    const double ax[4][4] = {{top[0], top[1], top[2], top[0]},
+                             {top[1], top[2], top[0], top[1]},
+                             {top[2], top[0], top[1], top[2]},
+                             {0, 0, 0, 0}};
+    const double zr[4][4] = {{z.x(), z.y(), z.z(), z.w()},
+                             {z.w(), z.w(), z.w(), -z.x()},
+                             {z.z(), z.x(), z.y(), -z.y()},
+                             {-z.y(), -z.z(), -z.x(), -z.z()}};
+    const double ev[3][4] = {{e[0], e[1], e[2], -e[0]}, {e[2], e[0], e[1], -e[1]}, {-e[1], -e[2], -e[0], -e[2]}};
+    memcpy(L.ax, ax, sizeof L.ax);
+    memcpy(L.zr, zr, sizeof L.zr);
+    memcpy(L.e, ev, sizeof L.e);
+    v3_set(L.d, dv[0], dv[1], dv[2]);
+    L.d[3] = 0;
   }
   b->lever = new double[3 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
@@ -357,12 +420,12 @@ SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const
     link.m_jointPos[0] = ql;
     if (L.kind == LINK_REVOLUTE) {
       // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
-      const btVector3& ax = link.getAxisTop(0);
       const btScalar ang = -ql;
       const btScalar s = btSin(ang * btScalar(0.5)) / L.axis_len;
-      const btQuaternion qa(ax.x() * s, ax.y() * s, ax.z() * s, btCos(ang * btScalar(0.5)));
-      link.m_cachedRotParentToThis = qa * link.m_zeroRotParentToThis;
-      link.m_cachedRVector = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
+      v4d rot, rv;
+      rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot, &rv);
+      link.m_cachedRotParentToThis.setValue(rot[0], rot[1], rot[2], rot[3]);
+      link.m_cachedRVector.setValue(rv[0], rv[1], rv[2]);
       const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
       mat_of_cols(Zm, L.Z);
     } else {
@@ -383,20 +446,6 @@ static inline void mulv_r(double* __restrict o, const double* __restrict R, cons
   o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
-// Kinematics keeps the links' rotations column by column, each column and each vector padded to
-// four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
-// register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
-// (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value between inline helpers only, never across an ABI
-#endif
-typedef double v4d __attribute__((vector_size(32)));
-static inline v4d ld4(const double* p) {
-  v4d v;
-  memcpy(&v, p, sizeof v);
-  return v;
-}
-static inline void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
 static inline void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
   p[0] = v[0];
   p[1] = v[1];

@@ -421,7 +421,8 @@ SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const
     if (L.kind == LINK_REVOLUTE) {
       // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
       const btScalar ang = -ql;
-      const btScalar s = btSin(ang * btScalar(0.5)) / L.axis_len;
+      btScalar s = btSin(ang * btScalar(0.5));
+      if (L.axis_len != 1.0) s /= L.axis_len; // x / 1 is x, bit for bit
       v4d rot, rv;
       rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot, &rv);
       link.m_cachedRotParentToThis.setValue(rot[0], rot[1], rot[2], rot[3]);
@@ -567,7 +568,8 @@ SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, doub
   }
 }
 
-static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
+SPR_BT_CLONES static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
+                                               double* qdd) {
   try {
     btMultiBody* mb = b->mb;
     // The applied forces are written into the links directly: what clearForcesAndTorques() and

@@ -667,6 +667,58 @@ static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* o
   } catch (...) { return -1; }
 }
 
+// For tests/test_backends.c: the backend's own copies of Bullet's arithmetic against Bullet's, bit
+// for bit, at the state of the last evaluation (spr_forward): (1) every moving link's caches
+// against btMultibodyLink::updateCacheMultiDof() at its joint position, (2) kinematics' link
+// rotations against the articulated-body pass' rot_from_world (its scratch), (3) kinematics' link
+// velocities against btMultiBody::compTreeLinkVelocities(). poke: move link 0's joint position by
+// 1e-9 without its caches during the check, which (1) must then report. Returns the number of
+// mismatching values (the first named in msg), -1 on a backend that is not Bullet's.
+extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
+
+extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz) {
+  if (m->priv->backend != &spr__bullet_backend) return -1;
+  sprBackend* b = d->priv->be;
+  btMultiBody* mb = b->mb;
+  const int n = b->nlinks;
+  int bad = 0;
+  snprintf(msg, msgsz, "bit for bit Bullet's");
+  auto mismatch = [&](const char* what, int link, int k, double ours, double bullet) {
+    if (memcmp(&ours, &bullet, sizeof ours) == 0) return;
+    if (!bad++)
+      snprintf(msg, msgsz, "%s of link %d, element %d: %.17g here, %.17g from Bullet", what, link, k, ours, bullet);
+  };
+  poke = poke && n > 0 && b->lmap[0].kind != LINK_FIXED;
+  const double q0 = n > 0 ? mb->getLink(0).m_jointPos[0] : 0;
+  if (poke) mb->getLink(0).m_jointPos[0] += 1e-9;
+  for (int l = 0; l < n; l++) {
+    if (b->lmap[l].kind == LINK_FIXED) continue;
+    btMultibodyLink ref = mb->getLink(l); // a copy: Bullet's own update from its joint position
+    ref.updateCacheMultiDof();
+    const btMultibodyLink& link = mb->getLink(l);
+    for (int k = 0; k < 4; k++)
+      mismatch("m_cachedRotParentToThis", l, k, link.m_cachedRotParentToThis[k], ref.m_cachedRotParentToThis[k]);
+    for (int k = 0; k < 3; k++) mismatch("m_cachedRVector", l, k, link.m_cachedRVector[k], ref.m_cachedRVector[k]);
+  }
+  const btMatrix3x3* rfw = &b->sm[0]; // the pass' rot_from_world, world -> link, base first
+  for (int s = 0; s <= n; s++)
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++)
+        mismatch("the link rotation", s - 1, 3 * i + j, b->rot_wl[12 * s + 4 * j + i], rfw[s][j][i]);
+  btVector3* w = new btVector3[n + 1];
+  btVector3* v = new btVector3[n + 1];
+  mb->compTreeLinkVelocities(w, v);
+  for (int s = 0; s <= n; s++)
+    for (int k = 0; k < 3; k++) {
+      mismatch("the link angular velocity", s - 1, k, b->omega_loc[4 * s + k], w[s][k]);
+      mismatch("the link velocity", s - 1, k, b->vel_loc[4 * s + k], v[s][k]);
+    }
+  delete[] w;
+  delete[] v;
+  if (poke) mb->getLink(0).m_jointPos[0] = q0;
+  return bad;
+}
+
 extern "C" {
 
 static sprBackend* bt_create(const sprModel* m, char* err, size_t errsz) {

@@ -514,11 +514,53 @@ static void test_bullet_state_cache(void** state) {
   }
 }
 
+// engine/backend_bullet.cpp's test hook (no header declares it): the backend's copies of Bullet's
+// arithmetic against Bullet's own, bit for bit; the number of mismatching values
+int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
+
+// The Bullet backend writes Bullet's joint caches and computes the link frames and velocities
+// itself (pairs and fours of lanes, an AVX2 clone): they must be the bits Bullet's own code gives
+// (updateCacheMultiDof, the articulated-body pass' rot_from_world, compTreeLinkVelocities) on
+// the tree of test_root_types under every root type, at random states and along 50 Euler steps;
+// a joint position moved behind the caches' back must be caught.
+static void test_bullet_own_bits(void** state) {
+  (void)state;
+  char msg[256];
+  for (int rt = 0; rt < SPR__NROOT; rt++) {
+    sprSpec* s = tree((sprRootType)rt);
+    sprModel* m = compile_as(s, SPR_BACKEND_BULLET, SPR_INTEGRATOR_EULER, 1e-3);
+    sprData* d = fx_data(m);
+    sprData* scratch = fx_data(m);
+    int checked = 0;
+    for (int trial = 0; trial < 3; trial++) {
+      random_state(m, d, scratch);
+      assert_int_equal(spr_forward(m, d), SPR_OK);
+      for (int k = 0; k <= 50; k++, checked++) {
+        if (k) assert_int_equal(spr_step(m, d), SPR_OK); // its closing evaluation is at the new state
+        const int bad = spr__bullet_check(m, d, 0, msg, sizeof msg);
+        if (bad)
+          fail_msg("root %s, trial %d, step %d: %d values differ: %s", spr__root_info[rt].name, trial, k, bad, msg);
+      }
+    }
+    const int poked = spr__bullet_check(m, d, 1, msg, sizeof msg);
+    printf("  root %-16s %d states: bit for bit Bullet's; a joint moved behind the caches: %d values, %s\n",
+           spr__root_info[rt].name, checked, poked, msg);
+    assert_true(poked > 0);
+    assert_non_null(strstr(msg, "m_cachedRotParentToThis of link 0") ? msg : strstr(msg, "m_cachedRVector of link 0"));
+    assert_int_equal(spr__bullet_check(m, d, 0, msg, sizeof msg), 0); // the poke is undone
+    spr_data_free(d);
+    spr_data_free(scratch);
+    spr_model_free(m);
+    spr_spec_free(s);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_root_types),  cmocka_unit_test(test_couplings_paths),
-      cmocka_unit_test(test_pendulum),    cmocka_unit_test(test_free_precession),
-      cmocka_unit_test(test_urdf_corpus), cmocka_unit_test(test_bullet_state_cache),
+      cmocka_unit_test(test_root_types),      cmocka_unit_test(test_couplings_paths),
+      cmocka_unit_test(test_pendulum),        cmocka_unit_test(test_free_precession),
+      cmocka_unit_test(test_urdf_corpus),     cmocka_unit_test(test_bullet_state_cache),
+      cmocka_unit_test(test_bullet_own_bits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -126,15 +126,18 @@ static void destroy_impl(sprBackend* b) {
 // register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
 // (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value between inline helpers only, never across an ABI
+#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value only into always-inlined helpers (V4D_INLINE)
 #endif
 typedef double v4d __attribute__((vector_size(32)));
-static inline v4d ld4(const double* p) {
+// The v4d helpers are always inlined: called out of line (a build without optimisation), the
+// AVX2 clones would pass v4d in registers to a default-target helper that expects them in memory.
+#define V4D_INLINE inline __attribute__((always_inline))
+static V4D_INLINE v4d ld4(const double* p) {
   v4d v;
   memcpy(&v, p, sizeof v);
   return v;
 }
-static inline void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
+static V4D_INLINE void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
 // lanes of a rotated by the indices i0..i3 (GCC's __builtin_shuffle, Clang's __builtin_shufflevector)
 #if defined(__clang__)
 #define SHUF4(a, i0, i1, i2, i3) __builtin_shufflevector((a), (a), i0, i1, i2, i3)
@@ -148,7 +151,7 @@ typedef long long v4i __attribute__((vector_size(32)));
 // m_eVector), the products four lanes at once. Lane k sums Bullet's terms of component k in
 // their order (a - b as a + (-b), exact; the signs ride on the constants), so the bits are its
 // scalar code's. sn = sin(-q / 2) / |axis|, cs = cos(-q / 2).
-static inline void rotate_link(const LinkMap& L, double sn, double cs, v4d* rot_out, v4d* r_out) {
+static V4D_INLINE void rotate_link(const LinkMap& L, double sn, double cs, v4d* rot_out, v4d* r_out) {
   // qa * zr with qa = (axis sn, cs)
   const v4d rot = ((cs * ld4(L.zr[0]) + (ld4(L.ax[0]) * sn) * ld4(L.zr[1])) + (ld4(L.ax[1]) * sn) * ld4(L.zr[2])) +
                   (ld4(L.ax[2]) * sn) * ld4(L.zr[3]);
@@ -447,19 +450,19 @@ static inline void mulv_r(double* __restrict o, const double* __restrict R, cons
   o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
-static inline void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
+static V4D_INLINE void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
   p[0] = v[0];
   p[1] = v[1];
   p[2] = v[2];
 }
 // M a, M four-padded columns
-static inline v4d mulv4(const double* __restrict M, const double* __restrict a) {
+static V4D_INLINE v4d mulv4(const double* __restrict M, const double* __restrict a) {
   return ld4(M) * a[0] + ld4(M + 4) * a[1] + ld4(M + 8) * a[2];
 }
 // o = A B^T, A and o four-padded columns: column j of o is A times row j of B (B(j,k) = B[bj * j
 // + bk * k]), element (i, j) = A(i,0) B(j,0) + A(i,1) B(j,1) + A(i,2) B(j,2) as m3_mult
 template <int bj, int bk>
-static inline void mult4(double* __restrict o, const double* __restrict A, const double* __restrict B) {
+static V4D_INLINE void mult4(double* __restrict o, const double* __restrict A, const double* __restrict B) {
   const v4d a0 = ld4(A), a1 = ld4(A + 4), a2 = ld4(A + 8);
   for (int j = 0; j < 3; j++) st4(o + 4 * j, a0 * B[bj * j] + a1 * B[bj * j + bk] + a2 * B[bj * j + 2 * bk]);
 }

@@ -89,6 +89,7 @@ struct sprBackend {
   double r_root[3]; // floating root: COM - origin, world (from the last set_state)
   double w_root[3]; // floating root: angular velocity, world
   double* lever;    // (nbody x 3) a welded body's COM - its group's COM, world (from kinematics)
+  double* rot_body; // (nbody x 12) kinematics: a body's rotation by padded columns (heads with members, welded bodies)
 };
 
 static btQuaternion quat_of(const double* R) {
@@ -118,6 +119,7 @@ static void destroy_impl(sprBackend* b) {
   delete[] b->fvec;
   delete[] b->dvec;
   delete[] b->lever;
+  delete[] b->rot_body;
   delete b;
 }
 
@@ -172,6 +174,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   sprBackend* b = new sprBackend();
   b->mb = nullptr;
   b->lever = nullptr;
+  b->rot_body = nullptr;
   b->lmap = nullptr;
   b->body = new BodyMap[m->nbody];
   b->floating = m->root_type == SPR_ROOT_FLOATING;
@@ -374,6 +377,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
     L.d[3] = 0;
   }
   b->lever = new double[3 * m->nbody]();
+  b->rot_body = new double[12 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
   b->sr.resize(2 * b->ndof + 7);
   b->sv.resize(8 * b->nlinks + 6);
@@ -534,14 +538,14 @@ SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, doub
     double* R = xrot + 9 * i;
     double c[3];
     const int g = group[i];
+    double* Rc = b->rot_body + 12 * i; // the body's rotation by columns (a welded body's head's is read)
+    const double* Rb = Rc;
     if (g == i) {
       // body axes = principal frame * P^T
-      double Rc[12];
-      const double* Rb = Rl;
-      if (!Bi.P_identity) {
+      if (Bi.P_identity)
+        Rb = Rl;
+      else
         mult4<3, 1>(Rc, Rl, Bi.P);
-        Rb = Rc;
-      }
       store_rows(R, Rb);
       if (members[i] == 0) {
         const v4d pc = ld4(pos + 4 * s);
@@ -553,14 +557,17 @@ SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, doub
       }
       // the link sits at the group's COM
       st3(xpos + 3 * i, ld4(pos + 4 * s) - mulv4(Rb, F->fuse_com + 3 * i));
+      if (Rb == Rl) memcpy(Rc, Rl, sizeof(double) * 12); // for its welded bodies
     } else {
-      const double* Rg = xrot + 9 * g;
-      m3_mul(R, Rg, F->fuse_rot + 9 * i);
-      mulv_r(c, Rg, F->fuse_pos + 3 * i);
+      // R = R_head fuse_rot as m3_mul, column by column
+      const double* Rg = b->rot_body + 12 * g;
+      mult4<1, 3>(Rc, Rg, F->fuse_rot + 9 * i);
+      store_rows(R, Rc);
+      st3(c, mulv4(Rg, F->fuse_pos + 3 * i));
       v3_add(xpos + 3 * i, xpos + 3 * g, c);
     }
     double vg[3], r[3], t[3];
-    mulv_r(c, R, body_com + 3 * i);
+    st3(c, mulv4(Rb, body_com + 3 * i));
     v3_add(xcom + 3 * i, xpos + 3 * i, c);
     st3(omega + 3 * i, mulv4(Rl, wl));
     st3(vg, mulv4(Rl, vloc + 4 * s));

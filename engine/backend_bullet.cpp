@@ -425,24 +425,30 @@ SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const
     L.have_q = 1;
     btMultibodyLink& link = mb->getLink(l);
     link.m_jointPos[0] = ql;
+    btQuaternion rot;
+    btVector3 rv;
     if (L.kind == LINK_REVOLUTE) {
       // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
       const btScalar ang = -ql;
       btScalar s = btSin(ang * btScalar(0.5));
       if (L.axis_len != 1.0) s /= L.axis_len; // x / 1 is x, bit for bit
-      v4d rot, rv;
-      rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot, &rv);
-      link.m_cachedRotParentToThis.setValue(rot[0], rot[1], rot[2], rot[3]);
-      link.m_cachedRVector.setValue(rv[0], rv[1], rv[2]);
-      const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-      mat_of_cols(Zm, L.Z);
+      v4d rot4, r4;
+      rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot4, &r4);
+      rot.setValue(rot4[0], rot4[1], rot4[2], rot4[3]);
+      rv.setValue(r4[0], r4[1], r4[2]);
+      link.m_cachedRotParentToThis = rot;
+      // Z column by column, each one store (kinematics loads it whole: pieces would stall it)
+      const btMatrix3x3 Zm(rot);
+      for (int j = 0; j < 3; j++) st4(L.Z + 4 * j, v4d{Zm[0][j], Zm[1][j], Zm[2][j], 0.0});
     } else {
       // the rotation never changes; m_dVector + quatRotate(rot, m_eVector) is L.d_rot
-      link.m_cachedRVector = L.d_rot + ql * link.getAxisBottom(0);
+      rot = link.m_cachedRotParentToThis;
+      rv = L.d_rot + ql * link.getAxisBottom(0);
     }
-    link.m_cachedRotParentToThis_interpolate = link.m_cachedRotParentToThis;
-    link.m_cachedRVector_interpolate = link.m_cachedRVector;
-    const btVector3& rv = link.m_cachedRVector;
+    // the copies from registers, not read back from the stores just made
+    link.m_cachedRVector = rv;
+    link.m_cachedRotParentToThis_interpolate = rot;
+    link.m_cachedRVector_interpolate = rv;
     v3_set(L.r, rv[0], rv[1], rv[2]);
   }
 }
@@ -503,7 +509,7 @@ SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, doub
     b->have_base = 1;
   }
   const btVector3& bp = mb->getBasePos();
-  v3_set(pos, bp[0], bp[1], bp[2]);
+  st4(pos, v4d{bp[0], bp[1], bp[2], 0.0}); // one store: the links load it whole
   for (int l = 0; l < b->nlinks; l++) {
     const LinkMap& L = b->lmap[l];
     const int p = L.parent + 1, s = l + 1;

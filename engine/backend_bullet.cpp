@@ -23,6 +23,17 @@ extern "C" {
 #include "mathx.h"
 }
 
+// AVX2 clones where the CPU has it (no FMA: the same bits as the plain code). set_state and
+// kinematics run their four-lane code in the AVX2 clones only; the default clones (and a build
+// without clones) run the scalar code: four lanes as SSE2 pairs are slower than it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+#define SPR_BT_CLONES __attribute__((target_clones("avx2", "default")))
+#define SPR_BT_AVX2 1
+#else
+#define SPR_BT_CLONES
+#define SPR_BT_AVX2 0
+#endif
+
 #if !defined(BT_USE_DOUBLE_PRECISION)
 #error "sprung must be built against bullet-float64 (BT_USE_DOUBLE_PRECISION)"
 #endif
@@ -52,10 +63,15 @@ struct LinkMap {
   double axis_len; // |axis top|, as btQuaternion(axis, angle) computes it
   btVector3 d_rot; // prismatic: m_dVector + quatRotate(m_cachedRotParentToThis, m_eVector), fixed
   btScalar* vel;   // Bullet's velocity slot of the DOF (m_realBuf)
-  double Z[9];     // btMatrix3x3(m_cachedRotParentToThis), row-major
+  double Z[12];    // btMatrix3x3(m_cachedRotParentToThis) by columns, each padded to 4 (kinematics)
   double r[3];     // m_cachedRVector
-  double top[3];   // axis top and bottom of the DOF (LINK_FIXED: unused)
-  double bottom[3];
+  double top[4];   // axis top and bottom of the DOF, padded with 0 (LINK_FIXED: unused)
+  double bottom[4];
+  // a revolute link's constants of the quaternion products, lane by lane (see rotate_link)
+  double ax[3][4]; // the axis top permuted: (x y z x), (y z x y), (z x y z)
+  double zr[4][4]; // m_zeroRotParentToThis: (x y z w), (w w w -x), (z x y -y), (-y -z -x -z)
+  double e[3][4];  // m_eVector: (x y z -x), (z x y -y), (-y -z -x -z)
+  double d[4];     // m_dVector
 };
 
 enum { LINK_FIXED = 0, LINK_REVOLUTE = 1, LINK_PRISMATIC = 2 };
@@ -65,16 +81,18 @@ struct sprBackend {
   int nlinks;
   int nvirt; // virtual root links
   int floating;
-  int ndof;          // Bullet DOFs (excluding a floating base)
-  BodyMap* body;     // (nbody)
-  LinkMap* lmap;     // (nlinks)
-  int* link_dof;     // sprung DOF of each Bullet joint DOF (ndof)
-  double* omega_loc; // link angular velocity in its own frame ((nlinks + 1) x 3)
-  double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 3)
-  double* rot_wl;    // local -> world rotation per link, row-major ((nlinks + 1) x 9)
-  double* pos_com;   // COM world position per link ((nlinks + 1) x 3)
+  int ndof;      // Bullet DOFs (excluding a floating base)
+  BodyMap* body; // (nbody)
+  LinkMap* lmap; // (nlinks)
+  int* link_dof; // sprung DOF of each Bullet joint DOF (ndof)
+  // kinematics' link frames, every vector and matrix column padded to 4 doubles (v4d)
+  double* omega_loc; // link angular velocity in its own frame ((nlinks + 1) x 4)
+  double* vel_loc;   // link COM velocity in its own frame ((nlinks + 1) x 4)
+  double* rot_wl;    // local -> world rotation per link, by columns ((nlinks + 1) x 12)
+  double* pos_com;   // COM world position per link ((nlinks + 1) x 4)
   double base_q[10]; // the base rotation, omega and v rot_wl[0], omega_loc[0], vel_loc[0] are from (bits)
   int have_base;
+  int avx2; // the AVX2 clones run: set_state and kinematics take their four-lane code
   btAlignedObjectArray<btScalar> sr, sr2;
   btAlignedObjectArray<btVector3> sv, sv2;
   btAlignedObjectArray<btMatrix3x3> sm;
@@ -83,6 +101,7 @@ struct sprBackend {
   double r_root[3]; // floating root: COM - origin, world (from the last set_state)
   double w_root[3]; // floating root: angular velocity, world
   double* lever;    // (nbody x 3) a welded body's COM - its group's COM, world (from kinematics)
+  double* rot_body; // (nbody x 12) kinematics: a body's rotation by padded columns (heads with members, welded bodies)
 };
 
 static btQuaternion quat_of(const double* R) {
@@ -91,9 +110,10 @@ static btQuaternion quat_of(const double* R) {
   return btQuaternion(q[1], q[2], q[3], q[0]);
 }
 
-static void mat_of(const btMatrix3x3& B, double* R) {
+// B column by column, each padded to 4 (the padding is left as it is)
+static void mat_of_cols(const btMatrix3x3& B, double* R) {
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) R[3 * i + j] = B[i][j];
+    for (int j = 0; j < 3; j++) R[4 * j + i] = B[i][j];
 }
 
 static btVector3 vec(const double* v) { return btVector3(v[0], v[1], v[2]); }
@@ -111,7 +131,53 @@ static void destroy_impl(sprBackend* b) {
   delete[] b->fvec;
   delete[] b->dvec;
   delete[] b->lever;
+  delete[] b->rot_body;
   delete b;
+}
+
+// Kinematics keeps the links' rotations column by column, each column and each vector padded to
+// four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
+// register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
+// (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi" // v4d by value only into always-inlined helpers (V4D_INLINE)
+#endif
+typedef double v4d __attribute__((vector_size(32)));
+// The v4d helpers are always inlined: called out of line (a build without optimisation), the
+// AVX2 clones would pass v4d in registers to a default-target helper that expects them in memory.
+#define V4D_INLINE inline __attribute__((always_inline))
+static V4D_INLINE v4d ld4(const double* p) {
+  v4d v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static V4D_INLINE void st4(double* p, v4d v) { memcpy(p, &v, sizeof v); }
+// lanes of a rotated by the indices i0..i3 (GCC's __builtin_shuffle, Clang's __builtin_shufflevector)
+#if defined(__clang__)
+#define SHUF4(a, i0, i1, i2, i3) __builtin_shufflevector((a), (a), i0, i1, i2, i3)
+#else
+typedef long long v4i __attribute__((vector_size(32)));
+#define SHUF4(a, i0, i1, i2, i3) __builtin_shuffle((a), v4i{i0, i1, i2, i3})
+#endif
+
+// A revolute link's rotation from its parent and its vector, as updateCacheMultiDof():
+// rot = btQuaternion(axis, -q) * m_zeroRotParentToThis and m_dVector + quatRotate(rot,
+// m_eVector), the products four lanes at once. Lane k sums Bullet's terms of component k in
+// their order (a - b as a + (-b), exact; the signs ride on the constants), so the bits are its
+// scalar code's. sn = sin(-q / 2) / |axis|, cs = cos(-q / 2).
+static V4D_INLINE void rotate_link(const LinkMap& L, double sn, double cs, v4d* rot_out, v4d* r_out) {
+  // qa * zr with qa = (axis sn, cs)
+  const v4d rot = ((cs * ld4(L.zr[0]) + (ld4(L.ax[0]) * sn) * ld4(L.zr[1])) + (ld4(L.ax[1]) * sn) * ld4(L.zr[2])) +
+                  (ld4(L.ax[2]) * sn) * ld4(L.zr[3]);
+  // t = rot * e (a quaternion times a vector), then t * rot.inverse(), x y z
+  const v4d t = (SHUF4(rot, 3, 3, 3, 0) * ld4(L.e[0]) + SHUF4(rot, 1, 2, 0, 1) * ld4(L.e[1])) +
+                SHUF4(rot, 2, 0, 1, 2) * ld4(L.e[2]);
+  const v4d nr = -rot; // rot.inverse()'s x y z
+  const v4d q =
+      ((SHUF4(t, 3, 3, 3, 3) * nr + t * SHUF4(rot, 3, 3, 3, 3)) + SHUF4(t, 1, 2, 0, 3) * SHUF4(nr, 2, 0, 1, 3)) -
+      SHUF4(t, 2, 0, 1, 3) * SHUF4(nr, 1, 2, 0, 3);
+  *rot_out = rot;
+  *r_out = ld4(L.d) + q;
 }
 
 static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
@@ -120,9 +186,15 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   sprBackend* b = new sprBackend();
   b->mb = nullptr;
   b->lever = nullptr;
+  b->rot_body = nullptr;
   b->lmap = nullptr;
   b->body = new BodyMap[m->nbody];
   b->floating = m->root_type == SPR_ROOT_FLOATING;
+#if SPR_BT_AVX2
+  b->avx2 = __builtin_cpu_supports("avx2");
+#else
+  b->avx2 = 0;
+#endif
   int nvirt = 0;
   switch (m->root_type) {
     case SPR_ROOT_FIXED:
@@ -255,10 +327,10 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   }
   b->link_dof = new int[b->ndof > 0 ? b->ndof : 1];
   for (int k = 0; k < b->ndof; k++) b->link_dof[k] = k + (b->floating ? 6 : 0);
-  b->omega_loc = new double[3 * (b->nlinks + 1)];
-  b->vel_loc = new double[3 * (b->nlinks + 1)];
-  b->rot_wl = new double[9 * (b->nlinks + 1)];
-  b->pos_com = new double[3 * (b->nlinks + 1)];
+  b->omega_loc = new double[4 * (b->nlinks + 1)]();
+  b->vel_loc = new double[4 * (b->nlinks + 1)]();
+  b->rot_wl = new double[12 * (b->nlinks + 1)]();
+  b->pos_com = new double[4 * (b->nlinks + 1)]();
   b->fvec = new double[6 + b->ndof];
   b->dvec = new double[6 + b->ndof];
   b->have_base = 0;
@@ -297,13 +369,32 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
     L.d_rot = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
     L.vel = velbuf + 6 + link.m_dofOffset;
     const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-    mat_of(Zm, L.Z);
+    memset(L.Z, 0, sizeof L.Z);
+    mat_of_cols(Zm, L.Z);
     v3_set(L.r, link.m_cachedRVector[0], link.m_cachedRVector[1], link.m_cachedRVector[2]);
     const btVector3 &top = link.getAxisTop(0), &bot = link.getAxisBottom(0);
     v3_set(L.top, top[0], top[1], top[2]);
     v3_set(L.bottom, bot[0], bot[1], bot[2]);
+    L.top[3] = L.bottom[3] = 0;
+    const btQuaternion& z = link.m_zeroRotParentToThis;
+    const btVector3 &e = link.m_eVector, &dv = link.m_dVector;
+    const double ax[4][4] = {{top[0], top[1], top[2], top[0]},
+                             {top[1], top[2], top[0], top[1]},
+                             {top[2], top[0], top[1], top[2]},
+                             {0, 0, 0, 0}};
+    const double zr[4][4] = {{z.x(), z.y(), z.z(), z.w()},
+                             {z.w(), z.w(), z.w(), -z.x()},
+                             {z.z(), z.x(), z.y(), -z.y()},
+                             {-z.y(), -z.z(), -z.x(), -z.z()}};
+    const double ev[3][4] = {{e[0], e[1], e[2], -e[0]}, {e[2], e[0], e[1], -e[1]}, {-e[1], -e[2], -e[0], -e[2]}};
+    memcpy(L.ax, ax, sizeof L.ax);
+    memcpy(L.zr, zr, sizeof L.zr);
+    memcpy(L.e, ev, sizeof L.e);
+    v3_set(L.d, dv[0], dv[1], dv[2]);
+    L.d[3] = 0;
   }
   b->lever = new double[3 * m->nbody]();
+  b->rot_body = new double[12 * m->nbody]();
   // size the scratch arrays now, so the step loop never allocates
   b->sr.resize(2 * b->ndof + 7);
   b->sv.resize(8 * b->nlinks + 6);
@@ -313,7 +404,9 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   return b;
 }
 
-static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+// wide: the four-lane products (rotate_link, Z whole columns); else Bullet's scalar code
+template <bool wide>
+static V4D_INLINE void set_state_t(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
   btMultiBody* mb = b->mb;
   if (m->root_type == SPR_ROOT_FLOATING) {
     const BodyMap& B0 = b->body[0];
@@ -344,42 +437,77 @@ static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, co
     L.have_q = 1;
     btMultibodyLink& link = mb->getLink(l);
     link.m_jointPos[0] = ql;
-    if (L.kind == LINK_REVOLUTE) {
+    btQuaternion rot;
+    btVector3 rv;
+    if (L.kind == LINK_REVOLUTE && !wide) {
       // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
       const btVector3& ax = link.getAxisTop(0);
       const btScalar ang = -ql;
-      const btScalar s = btSin(ang * btScalar(0.5)) / L.axis_len;
+      btScalar s = btSin(ang * btScalar(0.5));
+      if (L.axis_len != 1.0) s /= L.axis_len; // x / 1 is x, bit for bit
       const btQuaternion qa(ax.x() * s, ax.y() * s, ax.z() * s, btCos(ang * btScalar(0.5)));
-      link.m_cachedRotParentToThis = qa * link.m_zeroRotParentToThis;
-      link.m_cachedRVector = link.m_dVector + quatRotate(link.m_cachedRotParentToThis, link.m_eVector);
-      const btMatrix3x3 Zm(link.m_cachedRotParentToThis);
-      mat_of(Zm, L.Z);
+      rot = qa * link.m_zeroRotParentToThis;
+      rv = link.m_dVector + quatRotate(rot, link.m_eVector);
+      link.m_cachedRotParentToThis = rot;
+      const btMatrix3x3 Zm(rot);
+      mat_of_cols(Zm, L.Z);
+    } else if (L.kind == LINK_REVOLUTE) {
+      const btScalar ang = -ql;
+      btScalar s = btSin(ang * btScalar(0.5));
+      if (L.axis_len != 1.0) s /= L.axis_len;
+      v4d rot4, r4;
+      rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot4, &r4);
+      rot.setValue(rot4[0], rot4[1], rot4[2], rot4[3]);
+      rv.setValue(r4[0], r4[1], r4[2]);
+      link.m_cachedRotParentToThis = rot;
+      // Z column by column, each one store (kinematics loads it whole: pieces would stall it)
+      const btMatrix3x3 Zm(rot);
+      for (int j = 0; j < 3; j++) st4(L.Z + 4 * j, v4d{Zm[0][j], Zm[1][j], Zm[2][j], 0.0});
     } else {
       // the rotation never changes; m_dVector + quatRotate(rot, m_eVector) is L.d_rot
-      link.m_cachedRVector = L.d_rot + ql * link.getAxisBottom(0);
+      rot = link.m_cachedRotParentToThis;
+      rv = L.d_rot + ql * link.getAxisBottom(0);
     }
-    link.m_cachedRotParentToThis_interpolate = link.m_cachedRotParentToThis;
-    link.m_cachedRVector_interpolate = link.m_cachedRVector;
-    const btVector3& rv = link.m_cachedRVector;
+    // the copies from registers, not read back from the stores just made
+    link.m_cachedRVector = rv;
+    link.m_cachedRotParentToThis_interpolate = rot;
+    link.m_cachedRVector_interpolate = rv;
     v3_set(L.r, rv[0], rv[1], rv[2]);
   }
 }
 
-// o = A B^T and o = A a, as mathx.h's m3_mult and m3_mulv (the same operations), for arrays
-// that do not alias
-static inline void mult_r(double* __restrict o, const double* __restrict A, const double* __restrict B) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      o[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
-}
+// o = R a (R row-major), as mathx.h's m3_mulv (the same operations), for arrays that do not alias
 static inline void mulv_r(double* __restrict o, const double* __restrict R, const double* __restrict a) {
   o[0] = R[0] * a[0] + R[1] * a[1] + R[2] * a[2];
   o[1] = R[3] * a[0] + R[4] * a[1] + R[5] * a[2];
   o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
-static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom, double* omega,
-                            double* vcom) {
+static V4D_INLINE void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
+  p[0] = v[0];
+  p[1] = v[1];
+  p[2] = v[2];
+}
+// M a, M four-padded columns
+static V4D_INLINE v4d mulv4(const double* __restrict M, const double* __restrict a) {
+  return ld4(M) * a[0] + ld4(M + 4) * a[1] + ld4(M + 8) * a[2];
+}
+// o = A B^T, A and o four-padded columns: column j of o is A times row j of B (B(j,k) = B[bj * j
+// + bk * k]), element (i, j) = A(i,0) B(j,0) + A(i,1) B(j,1) + A(i,2) B(j,2) as m3_mult
+template <int bj, int bk>
+static V4D_INLINE void mult4(double* __restrict o, const double* __restrict A, const double* __restrict B) {
+  const v4d a0 = ld4(A), a1 = ld4(A + 4), a2 = ld4(A + 8);
+  for (int j = 0; j < 3; j++) st4(o + 4 * j, a0 * B[bj * j] + a1 * B[bj * j + bk] + a2 * B[bj * j + 2 * bk]);
+}
+// a four-padded column matrix into sprung's row-major
+static inline void store_rows(double* __restrict R, const double* __restrict M) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) R[3 * i + j] = M[4 * j + i];
+}
+
+// kinematics on four lanes (the AVX2 path)
+static V4D_INLINE void kinematics_v4(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                                     double* omega, double* vcom) {
   btMultiBody* mb = b->mb;
   double* __restrict rot = b->rot_wl;
   double* __restrict pos = b->pos_com;
@@ -395,9 +523,118 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   const double bq[10] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w(), bv[0],
                          bv[1],        bv[2],        bv[3],        bv[4],        bv[5]};
   if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
+    const btMatrix3x3 Mb(base_rot); // world -> base: its rows are the base's columns
+    for (int i = 0; i < 3; i++) st4(rot + 4 * i, v4d{Mb[i][0], Mb[i][1], Mb[i][2], 0.0});
+    const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
+    v3_set(wloc, w0[0], w0[1], w0[2]);
+    v3_set(vloc, v0[0], v0[1], v0[2]);
+    memcpy(b->base_q, bq, sizeof bq);
+    b->have_base = 1;
+  }
+  const btVector3& bp = mb->getBasePos();
+  st4(pos, v4d{bp[0], bp[1], bp[2], 0.0}); // one store: the links load it whole
+  for (int l = 0; l < b->nlinks; l++) {
+    const LinkMap& L = b->lmap[l];
+    const int p = L.parent + 1, s = l + 1;
+    const double* Z = L.Z;
+    const double* r = L.r;
+    double* Rl = rot + 12 * s;
+    mult4<1, 4>(Rl, rot + 12 * p, Z); // local -> world = parent's local -> world times Z^T
+    st4(pos + 4 * s, ld4(pos + 4 * p) + mulv4(Rl, r));
+    // btMultiBody::spatialTransform, then + qdot * (axis top, axis bottom)
+    v4d w = mulv4(Z, wloc + 4 * p);
+    const v4d zv = mulv4(Z, vloc + 4 * p);
+    v4d v = {-(r[1] * w[2] - r[2] * w[1]) + zv[0], -(r[2] * w[0] - r[0] * w[2]) + zv[1],
+             -(r[0] * w[1] - r[1] * w[0]) + zv[2], 0.0};
+    if (L.kind != LINK_FIXED) {
+      const double qd = *L.vel;
+      w += qd * ld4(L.top);
+      v += qd * ld4(L.bottom);
+    }
+    st4(wloc + 4 * s, w);
+    st4(vloc + 4 * s, v);
+  }
+  // the bodies: a group head from its link, a welded body from its head (heads come first)
+  const struct sprModelPriv* F = m->priv;
+  const int* group = F->fuse_group;
+  const int* members = F->fuse_members;
+  const double* body_com = m->body_com;
+  for (int i = 0; i < m->nbody; i++) {
+    const BodyMap& Bi = b->body[i];
+    const int s = Bi.link + 1;
+    const double* Rl = rot + 12 * s;
+    const double* wl = wloc + 4 * s;
+    double* R = xrot + 9 * i;
+    double c[3];
+    const int g = group[i];
+    double* Rc = b->rot_body + 12 * i; // the body's rotation by columns (a welded body's head's is read)
+    const double* Rb = Rc;
+    if (g == i) {
+      // body axes = principal frame * P^T
+      if (Bi.P_identity)
+        Rb = Rl;
+      else
+        mult4<3, 1>(Rc, Rl, Bi.P);
+      store_rows(R, Rb);
+      if (members[i] == 0) {
+        const v4d pc = ld4(pos + 4 * s);
+        st3(xcom + 3 * i, pc);
+        st3(xpos + 3 * i, pc - mulv4(Rb, body_com + 3 * i));
+        st3(omega + 3 * i, mulv4(Rl, wl));
+        st3(vcom + 3 * i, mulv4(Rl, vloc + 4 * s));
+        continue;
+      }
+      // the link sits at the group's COM
+      st3(xpos + 3 * i, ld4(pos + 4 * s) - mulv4(Rb, F->fuse_com + 3 * i));
+      if (Rb == Rl) memcpy(Rc, Rl, sizeof(double) * 12); // for its welded bodies
+    } else {
+      // R = R_head fuse_rot as m3_mul, column by column
+      const double* Rg = b->rot_body + 12 * g;
+      mult4<1, 3>(Rc, Rg, F->fuse_rot + 9 * i);
+      store_rows(R, Rc);
+      st3(c, mulv4(Rg, F->fuse_pos + 3 * i));
+      v3_add(xpos + 3 * i, xpos + 3 * g, c);
+    }
+    double vg[3], r[3], t[3];
+    st3(c, mulv4(Rb, body_com + 3 * i));
+    v3_add(xcom + 3 * i, xpos + 3 * i, c);
+    st3(omega + 3 * i, mulv4(Rl, wl));
+    st3(vg, mulv4(Rl, vloc + 4 * s));
+    v3_sub(r, xcom + 3 * i, pos + 4 * s);
+    v3_copy(b->lever + 3 * i, r);
+    v3_cross(t, omega + 3 * i, r);
+    v3_add(vcom + 3 * i, vg, t);
+  }
+}
+
+// the plain path's products on the padded columns: o = M a, and o = A B^T with B(j,k) = B[bj j
+// + bk k], each element summed in mulv_r's and m3_mult's order as the four-lane code
+static inline void mulv_p(double* __restrict o, const double* __restrict M, const double* __restrict a) {
+  for (int i = 0; i < 3; i++) o[i] = M[i] * a[0] + M[4 + i] * a[1] + M[8 + i] * a[2];
+}
+template <int bj, int bk>
+static inline void mult_p(double* __restrict o, const double* __restrict A, const double* __restrict B) {
+  for (int j = 0; j < 3; j++)
+    for (int i = 0; i < 3; i++)
+      o[4 * j + i] = A[i] * B[bj * j] + A[4 + i] * B[bj * j + bk] + A[8 + i] * B[bj * j + 2 * bk];
+}
+
+// kinematics_v4's operations one value at a time (the path without AVX2)
+static V4D_INLINE void kinematics_plain(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                                        double* omega, double* vcom) {
+  btMultiBody* mb = b->mb;
+  double* __restrict rot = b->rot_wl;
+  double* __restrict pos = b->pos_com;
+  double* __restrict wloc = b->omega_loc;
+  double* __restrict vloc = b->vel_loc;
+  const btQuaternion& base_rot = mb->getWorldToBaseRot();
+  const btScalar* bv = mb->getVelocityVector(); // omega, v
+  const double bq[10] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w(), bv[0],
+                         bv[1],        bv[2],        bv[3],        bv[4],        bv[5]};
+  if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
     const btMatrix3x3 Mb(base_rot);
     for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) rot[3 * i + j] = Mb[j][i];
+      for (int j = 0; j < 3; j++) rot[4 * i + j] = Mb[i][j];
     const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
     v3_set(wloc, w0[0], w0[1], w0[2]);
     v3_set(vloc, v0[0], v0[1], v0[2]);
@@ -411,31 +648,27 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
     const int p = L.parent + 1, s = l + 1;
     const double* Z = L.Z;
     const double* r = L.r;
-    double* Rl = rot + 9 * s;
-    mult_r(Rl, rot + 9 * p, Z); // local -> world = parent's local -> world times Z^T
+    double* Rl = rot + 12 * s;
+    mult_p<1, 4>(Rl, rot + 12 * p, Z);
     double rw[3];
-    mulv_r(rw, Rl, r);
-    v3_add(pos + 3 * s, pos + 3 * p, rw);
-    // btMultiBody::spatialTransform, then + qdot * (axis top, axis bottom)
-    double* w = wloc + 3 * s;
-    double* v = vloc + 3 * s;
+    mulv_p(rw, Rl, r);
+    v3_add(pos + 4 * s, pos + 4 * p, rw);
+    double* w = wloc + 4 * s;
+    double* v = vloc + 4 * s;
     double zv[3];
-    mulv_r(w, Z, wloc + 3 * p);
-    mulv_r(zv, Z, vloc + 3 * p);
+    mulv_p(w, Z, wloc + 4 * p);
+    mulv_p(zv, Z, vloc + 4 * p);
     v[0] = -(r[1] * w[2] - r[2] * w[1]) + zv[0];
     v[1] = -(r[2] * w[0] - r[0] * w[2]) + zv[1];
     v[2] = -(r[0] * w[1] - r[1] * w[0]) + zv[2];
     if (L.kind != LINK_FIXED) {
       const double qd = *L.vel;
-      w[0] += qd * L.top[0];
-      w[1] += qd * L.top[1];
-      w[2] += qd * L.top[2];
-      v[0] += qd * L.bottom[0];
-      v[1] += qd * L.bottom[1];
-      v[2] += qd * L.bottom[2];
+      for (int k = 0; k < 3; k++) {
+        w[k] += qd * L.top[k];
+        v[k] += qd * L.bottom[k];
+      }
     }
   }
-  // the bodies: a group head from its link, a welded body from its head (heads come first)
   const struct sprModelPriv* F = m->priv;
   const int* group = F->fuse_group;
   const int* members = F->fuse_members;
@@ -443,50 +676,66 @@ static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, doub
   for (int i = 0; i < m->nbody; i++) {
     const BodyMap& Bi = b->body[i];
     const int s = Bi.link + 1;
-    const double* Rl = rot + 9 * s;
-    const double* wl = wloc + 3 * s;
+    const double* Rl = rot + 12 * s;
+    const double* wl = wloc + 4 * s;
     double* R = xrot + 9 * i;
     double c[3];
     const int g = group[i];
-    if (g == i && members[i] == 0) {
-      if (Bi.P_identity)
-        memcpy(R, Rl, 9 * sizeof(double));
-      else
-        mult_r(R, Rl, Bi.P); // body axes = principal frame * P^T
-      v3_copy(xcom + 3 * i, pos + 3 * s);
-      mulv_r(c, R, body_com + 3 * i);
-      v3_sub(xpos + 3 * i, xcom + 3 * i, c);
-      mulv_r(omega + 3 * i, Rl, wl);
-      mulv_r(vcom + 3 * i, Rl, vloc + 3 * s);
-      continue;
-    }
-    // the link sits at the group's COM
-    double vg[3], r[3], t[3];
+    double* Rc = b->rot_body + 12 * i;
+    const double* Rb = Rc;
     if (g == i) {
       if (Bi.P_identity)
-        memcpy(R, Rl, 9 * sizeof(double));
+        Rb = Rl;
       else
-        mult_r(R, Rl, Bi.P);
-      mulv_r(c, R, F->fuse_com + 3 * i);
-      v3_sub(xpos + 3 * i, pos + 3 * s, c);
+        mult_p<3, 1>(Rc, Rl, Bi.P);
+      store_rows(R, Rb);
+      if (members[i] == 0) {
+        v3_copy(xcom + 3 * i, pos + 4 * s);
+        mulv_p(c, Rb, body_com + 3 * i);
+        v3_sub(xpos + 3 * i, xcom + 3 * i, c);
+        mulv_p(omega + 3 * i, Rl, wl);
+        mulv_p(vcom + 3 * i, Rl, vloc + 4 * s);
+        continue;
+      }
+      mulv_p(c, Rb, F->fuse_com + 3 * i);
+      v3_sub(xpos + 3 * i, pos + 4 * s, c);
+      if (Rb == Rl) memcpy(Rc, Rl, sizeof(double) * 12);
     } else {
-      const double* Rg = xrot + 9 * g;
-      m3_mul(R, Rg, F->fuse_rot + 9 * i);
-      mulv_r(c, Rg, F->fuse_pos + 3 * i);
+      const double* Rg = b->rot_body + 12 * g;
+      mult_p<1, 3>(Rc, Rg, F->fuse_rot + 9 * i);
+      store_rows(R, Rc);
+      mulv_p(c, Rg, F->fuse_pos + 3 * i);
       v3_add(xpos + 3 * i, xpos + 3 * g, c);
     }
-    mulv_r(c, R, body_com + 3 * i);
+    double vg[3], r[3], t[3];
+    mulv_p(c, Rb, body_com + 3 * i);
     v3_add(xcom + 3 * i, xpos + 3 * i, c);
-    mulv_r(omega + 3 * i, Rl, wl);
-    mulv_r(vg, Rl, vloc + 3 * s);
-    v3_sub(r, xcom + 3 * i, pos + 3 * s);
+    mulv_p(omega + 3 * i, Rl, wl);
+    mulv_p(vg, Rl, vloc + 4 * s);
+    v3_sub(r, xcom + 3 * i, pos + 4 * s);
     v3_copy(b->lever + 3 * i, r);
     v3_cross(t, omega + 3 * i, r);
     v3_add(vcom + 3 * i, vg, t);
   }
 }
 
-static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
+// b->avx2: the AVX2 clones are the ones called (create_impl makes their resolver's CPU test)
+SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+  if (b->avx2)
+    set_state_t<true>(b, m, q, qd);
+  else
+    set_state_t<false>(b, m, q, qd);
+}
+SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                                          double* omega, double* vcom) {
+  if (b->avx2)
+    kinematics_v4(b, m, xpos, xrot, xcom, omega, vcom);
+  else
+    kinematics_plain(b, m, xpos, xrot, xcom, omega, vcom);
+}
+
+SPR_BT_CLONES static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
+                                               double* qdd) {
   try {
     btMultiBody* mb = b->mb;
     // The applied forces are written into the links directly: what clearForcesAndTorques() and
@@ -582,6 +831,58 @@ static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* o
     }
     return 0;
   } catch (...) { return -1; }
+}
+
+// For tests/test_backends.c: the backend's own copies of Bullet's arithmetic against Bullet's, bit
+// for bit, at the state of the last evaluation (spr_forward): (1) every moving link's caches
+// against btMultibodyLink::updateCacheMultiDof() at its joint position, (2) kinematics' link
+// rotations against the articulated-body pass' rot_from_world (its scratch), (3) kinematics' link
+// velocities against btMultiBody::compTreeLinkVelocities(). poke: move link 0's joint position by
+// 1e-9 without its caches during the check, which (1) must then report. Returns the number of
+// mismatching values (the first named in msg), -1 on a backend that is not Bullet's.
+extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
+
+extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz) {
+  if (m->priv->backend != &spr__bullet_backend) return -1;
+  sprBackend* b = d->priv->be;
+  btMultiBody* mb = b->mb;
+  const int n = b->nlinks;
+  int bad = 0;
+  snprintf(msg, msgsz, "bit for bit Bullet's");
+  auto mismatch = [&](const char* what, int link, int k, double ours, double bullet) {
+    if (memcmp(&ours, &bullet, sizeof ours) == 0) return;
+    if (!bad++)
+      snprintf(msg, msgsz, "%s of link %d, element %d: %.17g here, %.17g from Bullet", what, link, k, ours, bullet);
+  };
+  poke = poke && n > 0 && b->lmap[0].kind != LINK_FIXED;
+  const double q0 = n > 0 ? mb->getLink(0).m_jointPos[0] : 0;
+  if (poke) mb->getLink(0).m_jointPos[0] += 1e-9;
+  for (int l = 0; l < n; l++) {
+    if (b->lmap[l].kind == LINK_FIXED) continue;
+    btMultibodyLink ref = mb->getLink(l); // a copy: Bullet's own update from its joint position
+    ref.updateCacheMultiDof();
+    const btMultibodyLink& link = mb->getLink(l);
+    for (int k = 0; k < 4; k++)
+      mismatch("m_cachedRotParentToThis", l, k, link.m_cachedRotParentToThis[k], ref.m_cachedRotParentToThis[k]);
+    for (int k = 0; k < 3; k++) mismatch("m_cachedRVector", l, k, link.m_cachedRVector[k], ref.m_cachedRVector[k]);
+  }
+  const btMatrix3x3* rfw = &b->sm[0]; // the pass' rot_from_world, world -> link, base first
+  for (int s = 0; s <= n; s++)
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++)
+        mismatch("the link rotation", s - 1, 3 * i + j, b->rot_wl[12 * s + 4 * j + i], rfw[s][j][i]);
+  btVector3* w = new btVector3[n + 1];
+  btVector3* v = new btVector3[n + 1];
+  mb->compTreeLinkVelocities(w, v);
+  for (int s = 0; s <= n; s++)
+    for (int k = 0; k < 3; k++) {
+      mismatch("the link angular velocity", s - 1, k, b->omega_loc[4 * s + k], w[s][k]);
+      mismatch("the link velocity", s - 1, k, b->vel_loc[4 * s + k], v[s][k]);
+    }
+  delete[] w;
+  delete[] v;
+  if (poke) mb->getLink(0).m_jointPos[0] = q0;
+  return bad;
 }
 
 extern "C" {

@@ -37,4 +37,10 @@ typedef struct sprBackendClass {
 extern const sprBackendClass spr__bullet_backend;
 extern const sprBackendClass spr__native_backend; // engine/backend_native.c
 
+// For tests/test_backends.c (engine/backend_bullet.cpp): the Bullet backend's copies of Bullet's
+// arithmetic (joint caches, link rotations and velocities) against Bullet's own, bit for bit, at
+// the state of the last evaluation; poke moves a joint behind the caches' back, which must be
+// caught. The number of mismatching values (the first named in msg); -1 for another backend.
+int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
+
 #endif

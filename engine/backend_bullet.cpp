@@ -23,16 +23,9 @@ extern "C" {
 #include "mathx.h"
 }
 
-// AVX2 clones where the CPU has it (no FMA: the same bits as the plain code). set_state and
-// kinematics run their four-lane code in the AVX2 clones only; the default clones (and a build
-// without clones) run the scalar code: four lanes as SSE2 pairs are slower than it.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
-#define SPR_BT_CLONES __attribute__((target_clones("avx2", "default")))
-#define SPR_BT_AVX2 1
-#else
-#define SPR_BT_CLONES
-#define SPR_BT_AVX2 0
-#endif
+// set_state, kinematics and forward_dynamics are compiled plain and for AVX2 (SPR__CLONES,
+// engine/util.h: no FMA, the same bits): their four-lane code (v4d below) is one AVX register
+// per vector where the CPU has it, two SSE2 pairs elsewhere.
 
 #if !defined(BT_USE_DOUBLE_PRECISION)
 #error "sprung must be built against bullet-float64 (BT_USE_DOUBLE_PRECISION)"
@@ -92,7 +85,6 @@ struct sprBackend {
   double* pos_com;   // COM world position per link ((nlinks + 1) x 4)
   double base_q[10]; // the base rotation, omega and v rot_wl[0], omega_loc[0], vel_loc[0] are from (bits)
   int have_base;
-  int avx2; // the AVX2 clones run: set_state and kinematics take their four-lane code
   btAlignedObjectArray<btScalar> sr, sr2;
   btAlignedObjectArray<btVector3> sv, sv2;
   btAlignedObjectArray<btMatrix3x3> sm;
@@ -137,7 +129,7 @@ static void destroy_impl(sprBackend* b) {
 
 // Kinematics keeps the links' rotations column by column, each column and each vector padded to
 // four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
-// register, or two SSE2 pairs). Each lane sums its row's terms in mulv_r's and m3_mult's order
+// register, or two SSE2 pairs). Each lane sums its row's terms in m3_mulv's and m3_mult's order
 // (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi" // v4d by value only into always-inlined helpers (V4D_INLINE)
@@ -190,11 +182,6 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   b->lmap = nullptr;
   b->body = new BodyMap[m->nbody];
   b->floating = m->root_type == SPR_ROOT_FLOATING;
-#if SPR_BT_AVX2
-  b->avx2 = __builtin_cpu_supports("avx2");
-#else
-  b->avx2 = 0;
-#endif
   int nvirt = 0;
   switch (m->root_type) {
     case SPR_ROOT_FIXED:
@@ -404,9 +391,7 @@ static sprBackend* create_impl(const sprModel* m, char* err, size_t errsz) {
   return b;
 }
 
-// wide: the four-lane products (rotate_link, Z whole columns); else Bullet's scalar code
-template <bool wide>
-static V4D_INLINE void set_state_t(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
+SPR__CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
   btMultiBody* mb = b->mb;
   if (m->root_type == SPR_ROOT_FLOATING) {
     const BodyMap& B0 = b->body[0];
@@ -439,22 +424,10 @@ static V4D_INLINE void set_state_t(sprBackend* b, const sprModel* m, const doubl
     link.m_jointPos[0] = ql;
     btQuaternion rot;
     btVector3 rv;
-    if (L.kind == LINK_REVOLUTE && !wide) {
-      // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
-      const btVector3& ax = link.getAxisTop(0);
+    if (L.kind == LINK_REVOLUTE) { // btQuaternion(getAxisTop(0), -q) with the axis length hoisted
       const btScalar ang = -ql;
       btScalar s = btSin(ang * btScalar(0.5));
       if (L.axis_len != 1.0) s /= L.axis_len; // x / 1 is x, bit for bit
-      const btQuaternion qa(ax.x() * s, ax.y() * s, ax.z() * s, btCos(ang * btScalar(0.5)));
-      rot = qa * link.m_zeroRotParentToThis;
-      rv = link.m_dVector + quatRotate(rot, link.m_eVector);
-      link.m_cachedRotParentToThis = rot;
-      const btMatrix3x3 Zm(rot);
-      mat_of_cols(Zm, L.Z);
-    } else if (L.kind == LINK_REVOLUTE) {
-      const btScalar ang = -ql;
-      btScalar s = btSin(ang * btScalar(0.5));
-      if (L.axis_len != 1.0) s /= L.axis_len;
       v4d rot4, r4;
       rotate_link(L, s, btCos(ang * btScalar(0.5)), &rot4, &r4);
       rot.setValue(rot4[0], rot4[1], rot4[2], rot4[3]);
@@ -474,13 +447,6 @@ static V4D_INLINE void set_state_t(sprBackend* b, const sprModel* m, const doubl
     link.m_cachedRVector_interpolate = rv;
     v3_set(L.r, rv[0], rv[1], rv[2]);
   }
-}
-
-// o = R a (R row-major), as mathx.h's m3_mulv (the same operations), for arrays that do not alias
-static inline void mulv_r(double* __restrict o, const double* __restrict R, const double* __restrict a) {
-  o[0] = R[0] * a[0] + R[1] * a[1] + R[2] * a[2];
-  o[1] = R[3] * a[0] + R[4] * a[1] + R[5] * a[2];
-  o[2] = R[6] * a[0] + R[7] * a[1] + R[8] * a[2];
 }
 
 static V4D_INLINE void st3(double* p, v4d v) { // the three rows only (p may be a packed sprung array)
@@ -505,9 +471,9 @@ static inline void store_rows(double* __restrict R, const double* __restrict M) 
     for (int j = 0; j < 3; j++) R[3 * i + j] = M[4 * j + i];
 }
 
-// kinematics on four lanes (the AVX2 path)
-static V4D_INLINE void kinematics_v4(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
-                                     double* omega, double* vcom) {
+// the world kinematics from Bullet's link caches, on four lanes
+SPR__CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
+                                        double* omega, double* vcom) {
   btMultiBody* mb = b->mb;
   double* __restrict rot = b->rot_wl;
   double* __restrict pos = b->pos_com;
@@ -607,134 +573,7 @@ static V4D_INLINE void kinematics_v4(sprBackend* b, const sprModel* m, double* x
   }
 }
 
-// the plain path's products on the padded columns: o = M a, and o = A B^T with B(j,k) = B[bj j
-// + bk k], each element summed in mulv_r's and m3_mult's order as the four-lane code
-static inline void mulv_p(double* __restrict o, const double* __restrict M, const double* __restrict a) {
-  for (int i = 0; i < 3; i++) o[i] = M[i] * a[0] + M[4 + i] * a[1] + M[8 + i] * a[2];
-}
-template <int bj, int bk>
-static inline void mult_p(double* __restrict o, const double* __restrict A, const double* __restrict B) {
-  for (int j = 0; j < 3; j++)
-    for (int i = 0; i < 3; i++)
-      o[4 * j + i] = A[i] * B[bj * j] + A[4 + i] * B[bj * j + bk] + A[8 + i] * B[bj * j + 2 * bk];
-}
-
-// kinematics_v4's operations one value at a time (the path without AVX2)
-static V4D_INLINE void kinematics_plain(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
-                                        double* omega, double* vcom) {
-  btMultiBody* mb = b->mb;
-  double* __restrict rot = b->rot_wl;
-  double* __restrict pos = b->pos_com;
-  double* __restrict wloc = b->omega_loc;
-  double* __restrict vloc = b->vel_loc;
-  const btQuaternion& base_rot = mb->getWorldToBaseRot();
-  const btScalar* bv = mb->getVelocityVector(); // omega, v
-  const double bq[10] = {base_rot.x(), base_rot.y(), base_rot.z(), base_rot.w(), bv[0],
-                         bv[1],        bv[2],        bv[3],        bv[4],        bv[5]};
-  if (!b->have_base || memcmp(bq, b->base_q, sizeof bq) != 0) {
-    const btMatrix3x3 Mb(base_rot);
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) rot[4 * i + j] = Mb[i][j];
-    const btVector3 w0 = quatRotate(base_rot, mb->getBaseOmega()), v0 = quatRotate(base_rot, mb->getBaseVel());
-    v3_set(wloc, w0[0], w0[1], w0[2]);
-    v3_set(vloc, v0[0], v0[1], v0[2]);
-    memcpy(b->base_q, bq, sizeof bq);
-    b->have_base = 1;
-  }
-  const btVector3& bp = mb->getBasePos();
-  v3_set(pos, bp[0], bp[1], bp[2]);
-  for (int l = 0; l < b->nlinks; l++) {
-    const LinkMap& L = b->lmap[l];
-    const int p = L.parent + 1, s = l + 1;
-    const double* Z = L.Z;
-    const double* r = L.r;
-    double* Rl = rot + 12 * s;
-    mult_p<1, 4>(Rl, rot + 12 * p, Z);
-    double rw[3];
-    mulv_p(rw, Rl, r);
-    v3_add(pos + 4 * s, pos + 4 * p, rw);
-    double* w = wloc + 4 * s;
-    double* v = vloc + 4 * s;
-    double zv[3];
-    mulv_p(w, Z, wloc + 4 * p);
-    mulv_p(zv, Z, vloc + 4 * p);
-    v[0] = -(r[1] * w[2] - r[2] * w[1]) + zv[0];
-    v[1] = -(r[2] * w[0] - r[0] * w[2]) + zv[1];
-    v[2] = -(r[0] * w[1] - r[1] * w[0]) + zv[2];
-    if (L.kind != LINK_FIXED) {
-      const double qd = *L.vel;
-      for (int k = 0; k < 3; k++) {
-        w[k] += qd * L.top[k];
-        v[k] += qd * L.bottom[k];
-      }
-    }
-  }
-  const struct sprModelPriv* F = m->priv;
-  const int* group = F->fuse_group;
-  const int* members = F->fuse_members;
-  const double* body_com = m->body_com;
-  for (int i = 0; i < m->nbody; i++) {
-    const BodyMap& Bi = b->body[i];
-    const int s = Bi.link + 1;
-    const double* Rl = rot + 12 * s;
-    const double* wl = wloc + 4 * s;
-    double* R = xrot + 9 * i;
-    double c[3];
-    const int g = group[i];
-    double* Rc = b->rot_body + 12 * i;
-    const double* Rb = Rc;
-    if (g == i) {
-      if (Bi.P_identity)
-        Rb = Rl;
-      else
-        mult_p<3, 1>(Rc, Rl, Bi.P);
-      store_rows(R, Rb);
-      if (members[i] == 0) {
-        v3_copy(xcom + 3 * i, pos + 4 * s);
-        mulv_p(c, Rb, body_com + 3 * i);
-        v3_sub(xpos + 3 * i, xcom + 3 * i, c);
-        mulv_p(omega + 3 * i, Rl, wl);
-        mulv_p(vcom + 3 * i, Rl, vloc + 4 * s);
-        continue;
-      }
-      mulv_p(c, Rb, F->fuse_com + 3 * i);
-      v3_sub(xpos + 3 * i, pos + 4 * s, c);
-      if (Rb == Rl) memcpy(Rc, Rl, sizeof(double) * 12);
-    } else {
-      const double* Rg = b->rot_body + 12 * g;
-      mult_p<1, 3>(Rc, Rg, F->fuse_rot + 9 * i);
-      store_rows(R, Rc);
-      mulv_p(c, Rg, F->fuse_pos + 3 * i);
-      v3_add(xpos + 3 * i, xpos + 3 * g, c);
-    }
-    double vg[3], r[3], t[3];
-    mulv_p(c, Rb, body_com + 3 * i);
-    v3_add(xcom + 3 * i, xpos + 3 * i, c);
-    mulv_p(omega + 3 * i, Rl, wl);
-    mulv_p(vg, Rl, vloc + 4 * s);
-    v3_sub(r, xcom + 3 * i, pos + 4 * s);
-    v3_copy(b->lever + 3 * i, r);
-    v3_cross(t, omega + 3 * i, r);
-    v3_add(vcom + 3 * i, vg, t);
-  }
-}
-
-// b->avx2: the AVX2 clones are the ones called (create_impl makes their resolver's CPU test)
-SPR_BT_CLONES static void set_state_impl(sprBackend* b, const sprModel* m, const double* q, const double* qd) {
-  if (b->avx2)
-    set_state_t<true>(b, m, q, qd);
-  else
-    set_state_t<false>(b, m, q, qd);
-}
-SPR_BT_CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, double* xpos, double* xrot, double* xcom,
-                                          double* omega, double* vcom) {
-  if (b->avx2)
-    kinematics_v4(b, m, xpos, xrot, xcom, omega, vcom);
-  else
-    kinematics_plain(b, m, xpos, xrot, xcom, omega, vcom);
-}
-
-SPR_BT_CLONES static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
+SPR__CLONES static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
                                                double* qdd) {
   try {
     btMultiBody* mb = b->mb;
@@ -840,8 +679,6 @@ static int minv_column_impl(sprBackend* b, const sprModel* m, int dof, double* o
 // velocities against btMultiBody::compTreeLinkVelocities(). poke: move link 0's joint position by
 // 1e-9 without its caches during the check, which (1) must then report. Returns the number of
 // mismatching values (the first named in msg), -1 on a backend that is not Bullet's.
-extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
-
 extern "C" int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz) {
   if (m->priv->backend != &spr__bullet_backend) return -1;
   sprBackend* b = d->priv->be;

@@ -611,10 +611,6 @@ static void test_bullet_state_cache(void** state) {
   }
 }
 
-// engine/backend_bullet.cpp's test hook (no header declares it): the backend's copies of Bullet's
-// arithmetic against Bullet's own, bit for bit; the number of mismatching values
-int spr__bullet_check(const sprModel* m, sprData* d, int poke, char* msg, size_t msgsz);
-
 // The Bullet backend writes Bullet's joint caches and computes the link frames and velocities
 // itself (pairs and fours of lanes, an AVX2 clone): they must be the bits Bullet's own code gives
 // (updateCacheMultiDof, the articulated-body pass' rot_from_world, compTreeLinkVelocities) on

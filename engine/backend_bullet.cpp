@@ -574,7 +574,7 @@ SPR__CLONES static void kinematics_impl(sprBackend* b, const sprModel* m, double
 }
 
 SPR__CLONES static int forward_dynamics_impl(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc,
-                                               double* qdd) {
+                                             double* qdd) {
   try {
     btMultiBody* mb = b->mb;
     // The applied forces are written into the links directly: what clearForcesAndTorques() and

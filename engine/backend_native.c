@@ -95,6 +95,23 @@ static inline void mul6(double* o, const double* A, const double* x) {
   st2(o + 4, o2);
 }
 
+// H (lower, row-major nr x nr) replaced by its Cholesky factor; -1 if not positive definite
+static int root_cholesky(double* H, int nr) {
+  for (int j = 0; j < nr; j++) {
+    double d = H[nr * j + j];
+    for (int k = 0; k < j; k++) d -= H[nr * j + k] * H[nr * j + k];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    H[nr * j + j] = d;
+    for (int r = j + 1; r < nr; r++) {
+      double x = H[nr * r + j];
+      for (int k = 0; k < j; k++) x -= H[nr * r + k] * H[nr * j + k];
+      H[nr * r + j] = x / d;
+    }
+  }
+  return 0;
+}
+
 // the root block's solve with the Cholesky factor in H0 (root_factor, pl_root_factor)
 static void root_solve(const sprBackend* b, double* x) {
   const int nr = b->nr;
@@ -109,6 +126,109 @@ static void root_solve(const sprBackend* b, double* x) {
     for (int k = r + 1; k < nr; k++) s -= H[nr * k + r] * x[k];
     x[r] = s / H[nr * r + r];
   }
+}
+
+// The passes that touch no inertia matrix are one code for the general vectors (n = 6) and the
+// planar ones (n = 3, below): always inlined with n a constant, so each keeps its fixed-size
+// loops, and the dot products sum left to right as dot6 does.
+#define NAT_INLINE static inline __attribute__((always_inline))
+
+NAT_INLINE double dotn(const double* a, const double* b, int n) {
+  double s = a[0] * b[0];
+  for (int k = 1; k < n; k++) s += a[k] * b[k];
+  return s;
+}
+
+// the root's accelerations from its articulated inertia (factored) and bias force f, tau_r the
+// root's generalized forces (NULL = 0); c0 added when bias
+NAT_INLINE void root_accel_n(sprBackend* b, const double* tau, const double* f, int bias, double* qdd, int n) {
+  const int nr = b->nr;
+  double* a0 = b->a;
+  double x[6];
+  for (int k = 0; k < nr; k++) x[k] = (tau ? tau[k] : 0.0) - dotn(b->S0 + n * k, f, n);
+  root_solve(b, x);
+  for (int j = 0; j < n; j++) a0[j] = bias ? b->c0[j] : 0.0;
+  for (int k = 0; k < nr; k++) {
+    qdd[k] = x[k];
+    for (int j = 0; j < n; j++) a0[j] += b->S0[n * k + j] * x[k];
+  }
+}
+
+// the root's acceleration (nr = 0: none), then a_i = a_parent + cb_i, qdd_i = D^-1 (u_i - U_i .
+// a_i), a_i += S_i qdd_i; coupled: only on the bodies of the couplings' paths (cpath), no bias
+NAT_INLINE void forward_n(sprBackend* b, const sprModel* m, const double* tau, const double* f, int bias, int coupled,
+                          double* qdd, int n) {
+  if (b->nr)
+    root_accel_n(b, tau, f, bias, qdd, n);
+  else
+    for (int j = 0; j < n; j++) b->a[j] = 0;
+  const int nloop = coupled ? b->ncpath : b->nb - 1;
+  for (int c = 0; c < nloop; c++) {
+    const int i = coupled ? b->cpath[c] : c + 1;
+    double* a = b->a + n * i;
+    const double* ap = b->a + n * m->body_parent[i];
+    const int k = b->dof[i];
+    const double* cb = b->cb + n * i;
+    if (bias && k >= 0)
+      for (int j = 0; j < n; j++) a[j] = ap[j] + cb[j];
+    else
+      for (int j = 0; j < n; j++) a[j] = ap[j];
+    if (k < 0) continue;
+    const double* S = b->S + n * i;
+    const double x = (b->u[i] - dotn(b->U + n * i, a, n)) * b->Dinv[i];
+    qdd[k] = x;
+    for (int j = 0; j < n; j++) a[j] += S[j] * x;
+  }
+}
+
+// column dof of M^-1: unit tau at dof, no velocity, gravity or wrench, on the articulated
+// inertias of the last forward_dynamics. The bias forces are non-zero only on dof's path to
+// the root, so the backward pass walks that path alone; the forward pass is O(n).
+NAT_INLINE void minv_column_n(sprBackend* b, const sprModel* m, int dof, double* out, int n) {
+  for (int i = 1; i < b->nb; i++) b->u[i] = 0.0;
+  double f[6] = {0, 0, 0, 0, 0, 0};
+  double e[6] = {0, 0, 0, 0, 0, 0};
+  if (dof < b->nr) {
+    e[dof] = 1.0;
+  } else {
+    int i = m->dof_joint[dof];
+    double uD = b->Dinv[i]; // u = 1 at the column's DOF, pA = 0 below it
+    b->u[i] = 1.0;
+    for (int j = 0; j < n; j++) f[j] = b->U[n * i + j] * uD;
+    for (i = m->body_parent[i]; i > 0; i = m->body_parent[i]) {
+      if (b->dof[i] < 0) continue;
+      const double u = -dotn(b->S + n * i, f, n);
+      b->u[i] = u;
+      uD = u * b->Dinv[i];
+      for (int j = 0; j < n; j++) f[j] += b->U[n * i + j] * uD;
+    }
+  }
+  forward_n(b, m, e, f, 0, 0, out, n);
+}
+
+// M^-1 tau's backward pass over the bodies nat_minv_apply marked (the bias forces of tau alone
+// on the last pass's articulated inertias), deepest first; then the forward pass
+NAT_INLINE void minv_apply_n(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out, int n) {
+  const int st = b->stamp;
+  for (int i = b->nb - 1; i > 0; i--) {
+    if (b->mark[i] != st) {
+      b->u[i] = 0.0;
+      continue;
+    }
+    const double* pA = b->pA + n * i;
+    double* pAp = b->pA + n * m->body_parent[i];
+    const int k = b->dof[i];
+    if (k < 0) {
+      for (int j = 0; j < n; j++) pAp[j] += pA[j];
+      continue;
+    }
+    const double u = tau[k] - dotn(b->S + n * i, pA, n);
+    const double uD = u * b->Dinv[i];
+    const double* U = b->U + n * i;
+    b->u[i] = u;
+    for (int j = 0; j < n; j++) pAp[j] += pA[j] + U[j] * uD;
+  }
+  forward_n(b, m, tau, b->pA, 0, coupled, out, n);
 }
 
 // ---------------------------------------------------------------- planar models
@@ -284,7 +404,7 @@ static void pl_body_inertia(sprBackend* b, int g) {
   pA[2] = -v[0] * hx;
 }
 
-// the root block's factor and solve (Cholesky, as root_factor and root_solve) on 3-vectors
+// root_factor on 3-vectors
 static int pl_root_factor(sprBackend* b) {
   const int nr = b->nr;
   double* H = b->H0;
@@ -293,50 +413,7 @@ static int pl_root_factor(sprBackend* b) {
     mul3p(t, b->IA, b->S0 + 3 * r);
     for (int k = 0; k <= r; k++) H[nr * r + k] = dot3p(b->S0 + 3 * k, t);
   }
-  for (int j = 0; j < nr; j++) {
-    double d = H[nr * j + j];
-    for (int k = 0; k < j; k++) d -= H[nr * j + k] * H[nr * j + k];
-    if (!(d > 0)) return -1;
-    d = sqrt(d);
-    H[nr * j + j] = d;
-    for (int r = j + 1; r < nr; r++) {
-      double x = H[nr * r + j];
-      for (int k = 0; k < j; k++) x -= H[nr * r + k] * H[nr * j + k];
-      H[nr * r + j] = x / d;
-    }
-  }
-  return 0;
-}
-
-static void pl_root_accel(sprBackend* b, const double* tau, const double* f, int bias, double* qdd) {
-  const int nr = b->nr;
-  double* a0 = b->a;
-  double x[3];
-  for (int k = 0; k < nr; k++) x[k] = (tau ? tau[k] : 0.0) - dot3p(b->S0 + 3 * k, f);
-  root_solve(b, x);
-  for (int j = 0; j < 3; j++) a0[j] = bias ? b->c0[j] : 0.0;
-  for (int k = 0; k < nr; k++) {
-    qdd[k] = x[k];
-    for (int j = 0; j < 3; j++) a0[j] += b->S0[3 * k + j] * x[k];
-  }
-}
-
-static void pl_forward_pass(sprBackend* b, const sprModel* m, int bias, double* qdd) {
-  for (int i = 1; i < b->nb; i++) {
-    double* a = b->a + 3 * i;
-    const double* ap = b->a + 3 * m->body_parent[i];
-    const int k = b->dof[i];
-    const double* cb = b->cb + 3 * i;
-    if (bias && k >= 0)
-      a[0] = ap[0] + cb[0], a[1] = ap[1] + cb[1], a[2] = ap[2] + cb[2];
-    else
-      a[0] = ap[0], a[1] = ap[1], a[2] = ap[2];
-    if (k < 0) continue;
-    const double* S = b->S + 3 * i;
-    const double x = (b->u[i] - dot3p(b->U + 3 * i, a)) * b->Dinv[i];
-    qdd[k] = x;
-    a[0] += S[0] * x, a[1] += S[1] * x, a[2] += S[2] * x;
-  }
+  return root_cholesky(H, nr);
 }
 
 static void pl_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
@@ -376,87 +453,16 @@ static void pl_forward_dynamics(sprBackend* b, const sprModel* m, const double* 
     for (int r = 0; r < 3; r++) pAp[r] += pA[r] + t[r] + U[r] * uD;
     for (int j = 0; j < 9; j++) IAp[j] += IA[j];
   }
+  double f[3] = {0, 0, 0};
   if (b->nr) {
-    double f[3];
     mul3p(f, b->IA, b->c0);
     for (int j = 0; j < 3; j++) f[j] += b->pA[j];
     if (pl_root_factor(b)) {
       for (int k = 0; k < m->nv; k++) qdd[k] = NAN;
       return;
     }
-    pl_root_accel(b, tau, f, 1, qdd);
-  } else {
-    b->a[0] = b->a[1] = b->a[2] = 0;
   }
-  pl_forward_pass(b, m, 1, qdd);
-}
-
-// nat_minv_column on 3-vectors
-static void pl_minv_column(sprBackend* b, const sprModel* m, int dof, double* out) {
-  for (int i = 1; i < b->nb; i++) b->u[i] = 0.0;
-  double f[3] = {0, 0, 0}, e[3] = {0, 0, 0};
-  if (dof < b->nr) {
-    e[dof] = 1.0;
-  } else {
-    int i = m->dof_joint[dof];
-    double uD = b->Dinv[i];
-    b->u[i] = 1.0;
-    for (int j = 0; j < 3; j++) f[j] = b->U[3 * i + j] * uD;
-    for (i = m->body_parent[i]; i > 0; i = m->body_parent[i]) {
-      if (b->dof[i] < 0) continue;
-      const double u = -dot3p(b->S + 3 * i, f);
-      b->u[i] = u;
-      uD = u * b->Dinv[i];
-      for (int j = 0; j < 3; j++) f[j] += b->U[3 * i + j] * uD;
-    }
-  }
-  if (b->nr)
-    pl_root_accel(b, e, f, 0, out);
-  else
-    b->a[0] = b->a[1] = b->a[2] = 0;
-  pl_forward_pass(b, m, 0, out);
-}
-
-// nat_minv_apply's backward pass on 3-vectors, over the bodies marked by the caller; then the
-// forward pass (all of it, or the coupled DOFs' paths)
-static void pl_minv_apply(sprBackend* b, const sprModel* m, const double* tau, int coupled, double* out) {
-  const int st = b->stamp;
-  for (int i = b->nb - 1; i > 0; i--) {
-    if (b->mark[i] != st) {
-      b->u[i] = 0.0;
-      continue;
-    }
-    const double* pA = b->pA + 3 * i;
-    double* pAp = b->pA + 3 * m->body_parent[i];
-    const int k = b->dof[i];
-    if (k < 0) {
-      for (int j = 0; j < 3; j++) pAp[j] += pA[j];
-      continue;
-    }
-    const double u = tau[k] - dot3p(b->S + 3 * i, pA);
-    const double uD = u * b->Dinv[i];
-    b->u[i] = u;
-    for (int j = 0; j < 3; j++) pAp[j] += pA[j] + b->U[3 * i + j] * uD;
-  }
-  if (b->nr)
-    pl_root_accel(b, tau, b->pA, 0, out);
-  else
-    b->a[0] = b->a[1] = b->a[2] = 0;
-  if (!coupled) {
-    pl_forward_pass(b, m, 0, out);
-    return;
-  }
-  for (int n = 0; n < b->ncpath; n++) {
-    const int i = b->cpath[n];
-    double* a = b->a + 3 * i;
-    const double* ap = b->a + 3 * m->body_parent[i];
-    a[0] = ap[0], a[1] = ap[1], a[2] = ap[2];
-    const int k = b->dof[i];
-    if (k < 0) continue;
-    const double x = (b->u[i] - dot3p(b->U + 3 * i, a)) * b->Dinv[i];
-    out[k] = x;
-    for (int j = 0; j < 3; j++) a[j] += b->S[3 * i + j] * x;
-  }
+  forward_n(b, m, tau, f, 1, 0, qdd, 3);
 }
 
 static void nat_destroy(sprBackend* b) {
@@ -680,52 +686,7 @@ static int root_factor(sprBackend* b) {
     mul6(t, b->IA, b->S0 + 6 * r);
     for (int k = 0; k <= r; k++) H[nr * r + k] = dot6(b->S0 + 6 * k, t);
   }
-  for (int j = 0; j < nr; j++) {
-    double d = H[nr * j + j];
-    for (int k = 0; k < j; k++) d -= H[nr * j + k] * H[nr * j + k];
-    if (!(d > 0)) return -1;
-    d = sqrt(d);
-    H[nr * j + j] = d;
-    for (int r = j + 1; r < nr; r++) {
-      double x = H[nr * r + j];
-      for (int k = 0; k < j; k++) x -= H[nr * r + k] * H[nr * j + k];
-      H[nr * r + j] = x / d;
-    }
-  }
-  return 0;
-}
-
-// a_i = a_parent + cb_i, qdd_i = D^-1 (u_i - U_i . a_i), a_i += S_i qdd_i, from the root's a
-static void forward_pass(sprBackend* b, const sprModel* m, int bias, double* qdd) {
-  for (int i = 1; i < b->nb; i++) {
-    double* a = b->a + 6 * i;
-    const double* ap = b->a + 6 * m->body_parent[i];
-    const int k = b->dof[i];
-    if (bias && k >= 0)
-      for (int j = 0; j < 6; j++) a[j] = ap[j] + b->cb[6 * i + j];
-    else
-      memcpy(a, ap, 6 * sizeof(double));
-    if (k < 0) continue;
-    const double* S = b->S + 6 * i;
-    const double x = (b->u[i] - dot6(b->U + 6 * i, a)) * b->Dinv[i];
-    qdd[k] = x;
-    for (int j = 0; j < 6; j++) a[j] += S[j] * x;
-  }
-}
-
-// the root's accelerations from its articulated inertia (factored) and bias force f, tau_r the
-// root's generalized forces (NULL = 0); c0 added when bias
-static void root_accel(sprBackend* b, const double* tau, const double* f, int bias, double* qdd) {
-  const int nr = b->nr;
-  double* a0 = b->a;
-  double x[6];
-  for (int k = 0; k < nr; k++) x[k] = (tau ? tau[k] : 0.0) - dot6(b->S0 + 6 * k, f);
-  root_solve(b, x);
-  for (int j = 0; j < 6; j++) a0[j] = bias ? b->c0[j] : 0.0;
-  for (int k = 0; k < nr; k++) {
-    qdd[k] = x[k];
-    for (int j = 0; j < 6; j++) a0[j] += b->S0[6 * k + j] * x[k];
-  }
+  return root_cholesky(H, nr);
 }
 
 static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* tau, const double* xfrc, double* qdd) {
@@ -767,8 +728,8 @@ static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* 
     for (int r = 0; r < 6; r += 2) st2(pAp + r, ld2(pAp + r) + (ld2(pA + r) + ld2(t + r) + ld2(U + r) * uD));
     for (int j = 0; j < 36; j += 2) st2(IAp + j, ld2(IAp + j) + ld2(IA + j));
   }
+  double f[6] = {0, 0, 0, 0, 0, 0};
   if (b->nr) {
-    double f[6];
     mul6(f, b->IA, b->c0);
     for (int j = 0; j < 6; j++) f[j] += b->pA[j];
     if (root_factor(b)) {
@@ -776,63 +737,17 @@ static int nat_forward_dynamics(sprBackend* b, const sprModel* m, const double* 
       for (int k = 0; k < m->nv; k++) qdd[k] = NAN;
       return 0;
     }
-    root_accel(b, tau, f, 1, qdd);
-  } else {
-    memset(b->a, 0, 6 * sizeof(double));
   }
-  forward_pass(b, m, 1, qdd);
+  forward_n(b, m, tau, f, 1, 0, qdd, 6);
   return 0;
 }
 
-// column dof of M^-1: unit tau at dof, no velocity, gravity or wrench, on the articulated
-// inertias of the last forward_dynamics. The bias forces are non-zero only on dof's path to
-// the root, so the backward pass walks that path alone; the forward pass is O(n).
 static int nat_minv_column(sprBackend* b, const sprModel* m, int dof, double* out) {
-  if (b->planar) {
-    pl_minv_column(b, m, dof, out);
-    return 0;
-  }
-  const int nb = b->nb;
-  for (int i = 1; i < nb; i++) b->u[i] = 0.0;
-  double f[6] = {0, 0, 0, 0, 0, 0};
-  double e[6] = {0, 0, 0, 0, 0, 0};
-  if (dof < b->nr) {
-    e[dof] = 1.0;
-  } else {
-    int i = m->dof_joint[dof];
-    double uD = b->Dinv[i]; // u = 1 at the column's DOF, pA = 0 below it
-    b->u[i] = 1.0;
-    for (int j = 0; j < 6; j++) f[j] = b->U[6 * i + j] * uD;
-    for (i = m->body_parent[i]; i > 0; i = m->body_parent[i]) {
-      if (b->dof[i] < 0) continue;
-      const double u = -dot6(b->S + 6 * i, f);
-      b->u[i] = u;
-      uD = u * b->Dinv[i];
-      for (int j = 0; j < 6; j++) f[j] += b->U[6 * i + j] * uD;
-    }
-  }
-  if (b->nr)
-    root_accel(b, e, f, 0, out);
+  if (b->planar)
+    minv_column_n(b, m, dof, out, 3);
   else
-    memset(b->a, 0, 6 * sizeof(double));
-  forward_pass(b, m, 0, out);
+    minv_column_n(b, m, dof, out, 6);
   return 0;
-}
-
-// one body of minv_apply's backward pass: its bias force across its joint into its parent's
-static inline void minv_back(sprBackend* b, const sprModel* m, const double* tau, int i) {
-  const double* pA = b->pA + 6 * i;
-  double* pAp = b->pA + 6 * m->body_parent[i];
-  const int k = b->dof[i];
-  if (k < 0) {
-    for (int j = 0; j < 6; j++) pAp[j] += pA[j];
-    return;
-  }
-  const double u = tau[k] - dot6(b->S + 6 * i, pA);
-  const double uD = u * b->Dinv[i];
-  const double* U = b->U + 6 * i;
-  b->u[i] = u;
-  for (int j = 0; j < 6; j++) pAp[j] += pA[j] + U[j] * uD;
 }
 
 // M^-1 tau: the backward pass for the bias forces of tau alone (no velocity, gravity or wrench)
@@ -856,35 +771,10 @@ static int nat_minv_apply(sprBackend* b, const sprModel* m, const double* tau, i
       memset(b->pA + nf * i, 0, (size_t)nf * sizeof(double));
     }
   }
-  if (b->planar) {
-    pl_minv_apply(b, m, tau, coupled, out);
-    return 0;
-  }
-  for (int i = nb - 1; i > 0; i--) {
-    if (mark[i] == st)
-      minv_back(b, m, tau, i);
-    else
-      b->u[i] = 0.0;
-  }
-  if (b->nr)
-    root_accel(b, tau, b->pA, 0, out);
+  if (b->planar)
+    minv_apply_n(b, m, tau, coupled, out, 3);
   else
-    memset(b->a, 0, 6 * sizeof(double));
-  if (!coupled) {
-    forward_pass(b, m, 0, out);
-    return 0;
-  }
-  // the coupled DOFs' accelerations need the bodies on their paths only (parents first)
-  for (int n = 0; n < b->ncpath; n++) {
-    const int i = b->cpath[n];
-    double* a = b->a + 6 * i;
-    memcpy(a, b->a + 6 * m->body_parent[i], 6 * sizeof(double));
-    const int k = b->dof[i];
-    if (k < 0) continue;
-    const double x = (b->u[i] - dot6(b->U + 6 * i, a)) * b->Dinv[i];
-    out[k] = x;
-    for (int j = 0; j < 6; j++) a[j] += b->S[6 * i + j] * x;
-  }
+    minv_apply_n(b, m, tau, coupled, out, 6);
   return 0;
 }
 

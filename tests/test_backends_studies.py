@@ -26,8 +26,14 @@ itself moves the rigid walk's torque-input knee impact torque (`sprung walk --mo
 --torque-mode feedback --pd-kp 5000,5000,1500 --pd-kd 150,100,30`, the study's drive) from 511.6
 to 465.8 N m, as much as the change of backend does (553.6 N m); and the standard man starts with
 its lowest sphere at depth 0, whose round-off sign (bullet +7.5e-17 m, native -8.7e-18 m) decides
-whether that contact acts at t = 0 (52 N or none). Its findings carry margins against such
-round-off, and those are asserted."""
+whether that contact acts at t = 0 (52 N or none). Its findings are asserted, but one that
+round-off decides (ROUNDOFF_FINDINGS): section 5's "compliance in the knee raises the
+performance more than in the hip or the ankle" compares 10 s distances that round-off alone moves
+by up to 9 %. Measured on the study's K1 = Kc runs: walking with K1 = Kc at the hip 8.63 m on Bullet, 9.20
+m on the native backend's general pass and 9.39 m on its planar pass (whose dynamics agree with
+the general pass to 1e-15, tests/test_backends.c), at the knee 9.39 / 9.52 / 9.23 m; running at
+the knee 30.30 / 29.51 / 32.25 m. It holds on Bullet and on native's general pass and does not
+hold on the planar pass; its two statuses are printed, not compared."""
 import csv
 import json
 import math
@@ -41,6 +47,8 @@ TABLES = {"seed003": ("seed003.json", "seed003_tables.csv", ("table", "case", "b
           "seed001": ("seed001.json", "seed001_runs.csv", ("group", "gait", "model", "compliance", "stiffness",
                                                            "contact_k", "mode"))}
 NOT_COMPARED = ("us_per_step", "tracking_error")
+# findings whose status round-off decides (this script's header): printed with both statuses
+ROUNDOFF_FINDINGS = {"seed001": ("5: compliance in the knee raises the performance more than in the hip or the ankle",)}
 
 
 def long_rows(rows, key_cols):
@@ -126,7 +134,9 @@ def main():
     if set(fb) != set(fn) or not fb:
         fails.append("the findings differ: %s" % sorted(set(fb) ^ set(fn)))
     for k in fb:
-        if k in fn and fb[k] != fn[k]:
+        if k in ROUNDOFF_FINDINGS.get(study, ()):
+            print("decided by round-off (not compared): finding '%s': %s on bullet, %s on native" % (k, fb[k], fn.get(k)))
+        elif k in fn and fb[k] != fn[k]:
             fails.append("finding '%s': %s on bullet, %s on native" % (k, fb[k], fn[k]))
 
     if study == "seed003":

@@ -15,8 +15,9 @@
 
 // A loop over arrays compiled twice, plain and for AVX2, the one the CPU has chosen at load time
 // (GCC's target_clones on x86-64 ELF; elsewhere nothing). AVX2 without FMA does each element's
-// operations as the plain code does, so both give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+// operations as the plain code does, so both give the same bits. Not under ThreadSanitizer: the
+// clones' resolver runs while the library is relocated, before TSan's runtime is up.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__) && !defined(__SANITIZE_THREAD__)
 #define SPR__CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define SPR__CLONES

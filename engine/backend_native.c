@@ -239,8 +239,9 @@ NAT_INLINE void minv_apply_n(sprBackend* b, const sprModel* m, const double* tau
 // same in every frame turned about y). A body's other inertia products and its y offsets load
 // only the forces that hold the motion in the plane, which the generalized forces never see, so
 // this is the same dynamics as the general pass (equal to round-off: tests/test_backends.c) for
-// about a quarter of its arithmetic. The arrays above hold the 3-vectors with stride 3 and the
-// inertias (3 x 3, row-major) with stride 9; R, p, xcom and c are as in the general pass.
+// about two fifths of its instructions (with the kinematics, on a BioBiped drop). The struct's
+// arrays hold the 3-vectors with stride 3 and the inertias (3 x 3, row-major) with stride 9; R,
+// p, xcom and c are as in the general pass.
 
 static inline double dot3p(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 

@@ -417,7 +417,7 @@ int study_seed002(int argc, char** argv) {
       des[i] = wr.s[i].rolling ? wr.s[i].theta_ank + (wr.s[i].theta_s - wr.s[i].u_des) : NAN; // the target ankle angle
     }
     spr_quasi_stiffness(qa, uu, n, 1e-9, kq);
-    int nr = 0, heel = 0, heel0 = 0, pos = 0, neg = 0, near6 = 0, neg_after = 0, seen_pos = 0;
+    int nr = 0, heel = 0, heel0 = 0, pos = 0, near6 = 0, neg_after = 0, seen_pos = 0;
     double kmin = INFINITY, kmax = -INFINITY, kend = NAN;
     for (int i = 0; i < n; i++) {
       kq[i] /= p.gain_mass;
@@ -434,7 +434,6 @@ int study_seed002(int argc, char** argv) {
       kqr[i] = kq[i];
       nr++;
       pos += kq[i] > 0;
-      neg += kq[i] < 0;
       if (kq[i] > 0)
         seen_pos = 1;
       else if (kq[i] < 0 && seen_pos)

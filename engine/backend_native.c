@@ -16,7 +16,7 @@
  * once per model: engine/fuse.c); the model keeps them as bodies, so their frames, names and kinematics stay.
  * Armature is not in M here, as with Bullet: engine/step.c corrects for it. All scratch is
  * allocated at create, O(n). A model that moves in the xz plane alone (the drop tests, the
- * sagittal walkers) takes the same passes on 3-component vectors (the planar section below). */
+ * standard man) takes the same passes on 3-component vectors (the planar section below). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

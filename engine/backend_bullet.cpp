@@ -131,7 +131,7 @@ static void destroy_impl(sprBackend* b) {
 // four doubles, so a product's three rows are one vector (GCC/Clang vector extensions: one AVX
 // register, or two SSE2 pairs). Each lane sums its row's terms in m3_mulv's and m3_mult's order
 // (column 0, 1, 2), so the bits are the scalar code's; the fourth lane is never read out.
-#if defined(__GNUC__) // GCC and Clang
+#if defined(__GNUC__)                    // GCC and Clang
 #pragma GCC diagnostic ignored "-Wpsabi" // v4d by value only into always-inlined helpers (V4D_INLINE)
 #endif
 typedef double v4d __attribute__((vector_size(32)));

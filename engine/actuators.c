@@ -329,8 +329,35 @@ static size_t user_align(size_t n) {
   return (n + A - 1) / A * A;
 }
 
-static void* user_of(const sprModel* m, const sprData* d, int a);
-static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, int a, double* q, double* qd);
+static void* user_of(const sprModel* m, const sprData* d, int a) {
+  const struct sprDataPriv* p = d->priv;
+  return m->act_plugin[a]->instance_size ? p->act_user + p->act_useradr[a] : NULL;
+}
+
+// what every phase sees of instance a (q and qd are filled from the data)
+static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, int a, double* q, double* qd) {
+  const struct sprModelPriv* mp = m->priv;
+  const int nj = m->act_njoint[a];
+  const int* jnt = m->act_joint + SPR_ACT_MAXJOINT * a;
+  for (int k = 0; k < nj; k++) {
+    q[k] = d->q[m->jnt_qadr[jnt[k]]];
+    qd[k] = d->qd[m->jnt_dadr[jnt[k]]];
+  }
+  return (sprActuatorContext){
+      .plugin = m->act_plugin[a],
+      .t = d->time,
+      .njoint = nj,
+      .joint = &mp->act_jinfo[SPR_ACT_MAXJOINT * a],
+      .q = q,
+      .qd = qd,
+      .p = m->act_param + m->act_paramadr[a],
+      .table = mp->act_table[a],
+      .ntable = mp->act_ntable[a],
+      .ref = mp->act_ref[a],
+      .ref_user = mp->act_ref_user[a],
+      .user = user_of(m, d, a),
+  };
+}
 
 int spr__actuators_data_alloc(const sprModel* m, sprData* d) {
   struct sprDataPriv* p = d->priv;
@@ -371,36 +398,6 @@ void spr__actuators_data_free(struct sprDataPriv* p) {
 
 void spr__actuators_data_copy(struct sprDataPriv* dst, const struct sprDataPriv* src) {
   if (src->act_usersize) memcpy(dst->act_user, src->act_user, src->act_usersize);
-}
-
-static void* user_of(const sprModel* m, const sprData* d, int a) {
-  const struct sprDataPriv* p = d->priv;
-  return m->act_plugin[a]->instance_size ? p->act_user + p->act_useradr[a] : NULL;
-}
-
-// what every phase sees of instance a (q and qd are filled from the data)
-static inline sprActuatorContext make_ctx(const sprModel* m, const sprData* d, int a, double* q, double* qd) {
-  const struct sprModelPriv* mp = m->priv;
-  const int nj = m->act_njoint[a];
-  const int* jnt = m->act_joint + SPR_ACT_MAXJOINT * a;
-  for (int k = 0; k < nj; k++) {
-    q[k] = d->q[m->jnt_qadr[jnt[k]]];
-    qd[k] = d->qd[m->jnt_dadr[jnt[k]]];
-  }
-  return (sprActuatorContext){
-      .plugin = m->act_plugin[a],
-      .t = d->time,
-      .njoint = nj,
-      .joint = &mp->act_jinfo[SPR_ACT_MAXJOINT * a],
-      .q = q,
-      .qd = qd,
-      .p = m->act_param + m->act_paramadr[a],
-      .table = mp->act_table[a],
-      .ntable = mp->act_ntable[a],
-      .ref = mp->act_ref[a],
-      .ref_user = mp->act_ref_user[a],
-      .user = user_of(m, d, a),
-  };
 }
 
 // x[0 .. n) = 0 for the one or two coordinates most plugins have, without a call to memset
